@@ -1,0 +1,31 @@
+# hofa: model spec -> GiNaC derivation of the modified HOFA law -> generated C++ -> runtime.
+cmake_minimum_required(VERSION 3.20)
+project(hofa VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(HOFA_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
+
+# Warnings as errors on our own targets only.
+add_library(hofa_warnings INTERFACE)
+target_compile_options(hofa_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror)
+
+add_subdirectory(derive)
+add_subdirectory(runtime)
+
+if(HOFA_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,71 @@
+// One C++ function body built from GiNaC expressions, with common-subexpression
+// elimination across every expression of the body (GiNaC has none, DESIGN §2).
+//
+// Symbols must be bound to C++ names before use. compute() emits `const double tN = ...;`
+// for each subexpression used more than once and returns the C++ text of each expression.
+// Output is byte-identical from run to run: operands are ordered by CanonicalOrder, never by
+// GiNaC's internal order. Small integer powers are written as products, rationals as exact-to-the-last-bit double
+// literals, each function call once per argument. operations() counts the arithmetic
+// operations and calls of everything emitted (the `// operations: N` figure).
+#pragma once
+
+#include <ginac/ginac.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "canonical_order.h"
+
+namespace hofa {
+
+class CodeBlock {
+ public:
+  // Makes `e` (a symbol, or any expression already computed) available as `cpp`.
+  void bind(const GiNaC::ex& e, const std::string& cpp) { available_[e] = cpp; }
+
+  // Emits the temporaries the expressions need; returns their C++ text, in order.
+  [[nodiscard]] std::vector<std::string> compute(const std::vector<GiNaC::ex>& expressions);
+
+  // Like bind(), but `const double name = source;` is emitted only if the symbol is used.
+  void declare(const GiNaC::ex& symbol, const std::string& name, const std::string& source, int operations = 0) {
+    declared_[symbol] = {name, source, operations};
+  }
+  // `const double name = e;`, after which e is available as name.
+  void define(const std::string& name, const GiNaC::ex& e);
+  // A literal line of code and the operations it performs.
+  void line(const std::string& code, int operations = 0);
+
+  [[nodiscard]] int operations() const { return operations_; }
+  [[nodiscard]] const std::string& text() const { return text_; }
+
+ private:
+  struct Printed {
+    std::string text;
+    int operations = 0;
+    bool is_sum = false;  // needs parentheses as a factor
+  };
+  void count(const GiNaC::ex& e);
+  std::string use(const GiNaC::ex& e);  // name or literal of e, emitting what it needs
+  Printed print(const GiNaC::ex& e);
+  Printed print_product(const GiNaC::ex& e, bool* negative);
+  std::string factor_text(const GiNaC::ex& e);
+  std::string repeated(const GiNaC::ex& base, long exponent, int* operations);
+
+  std::map<GiNaC::ex, std::string, GiNaC::ex_is_less> available_;
+  struct Declared {
+    std::string name, source;
+    int operations;
+  };
+  std::map<GiNaC::ex, Declared, GiNaC::ex_is_less> declared_;
+  std::map<GiNaC::ex, int, GiNaC::ex_is_less> uses_;
+  CanonicalOrder order_;
+  std::string text_;
+  int operations_ = 0;
+  int next_temporary_ = 0;
+};
+
+// The shortest decimal literal that reads back as the same double: 9.8, 0.5, 1296.0.
+[[nodiscard]] std::string double_literal(double value);
+
+}  // namespace hofa

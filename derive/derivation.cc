@@ -1,0 +1,602 @@
+#include "derivation.h"
+
+#include <algorithm>
+#include <cassert>
+#include <set>
+#include <sstream>
+
+#include "canonical_order.h"
+#include "expression_parser.h"
+
+namespace hofa {
+
+using GiNaC::ex;
+
+std::string method_name(Method method) {
+  switch (method) {
+    case Method::kFullyActuated:
+      return "fully actuated (Prop. 1)";
+    case Method::kOriginalHofa:
+      return "original HOFA (Sec. II-B, Assumption 1)";
+    case Method::kModifiedHofa:
+      return "modified HOFA (Sec. III, Assumption 2)";
+  }
+  return "";
+}
+
+GiNaC::ex determinant(const ExMatrix& M) {
+  if (M.empty()) return 1;
+  GiNaC::matrix g(M.size(), M.size());
+  for (std::size_t i = 0; i < M.size(); ++i)
+    for (std::size_t j = 0; j < M.size(); ++j) g(i, j) = M[i][j];
+  return g.determinant().expand();
+}
+
+ExMatrix adjugate(const ExMatrix& M) {
+  const std::size_t n = M.size();
+  ExMatrix adj(n, ExVector(n, 0));
+  if (n == 1) {
+    adj[0][0] = 1;
+    return adj;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      ExMatrix minor;
+      for (std::size_t r = 0; r < n; ++r) {
+        if (r == i) continue;
+        ExVector row;
+        for (std::size_t c = 0; c < n; ++c)
+          if (c != j) row.push_back(M[r][c]);
+        minor.push_back(row);
+      }
+      adj[j][i] = (((i + j) % 2) ? -1 : 1) * determinant(minor);
+    }
+  }
+  return adj;
+}
+
+namespace {
+
+// Rows of constant coefficients: each entry a linear combination of the given symbols.
+GiNaC::matrix linear_rows(const std::vector<Text>& entries, const std::vector<GiNaC::symbol>& symbols,
+                          const Vocabulary& vocabulary, const std::string& what) {
+  GiNaC::matrix rows(entries.size(), symbols.size());
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const ex e = parse_expression(entries[i].text, entries[i].where, vocabulary).expand();
+    ex rest = e;
+    for (std::size_t j = 0; j < symbols.size(); ++j) {
+      const ex c = e.diff(symbols[j]);
+      if (!GiNaC::is_a<GiNaC::numeric>(c)) {
+        throw Error(entries[i].where, what + " entry '" + entries[i].text + "' is not a constant linear combination");
+      }
+      rows(i, j) = c;
+      rest -= c * symbols[j];
+    }
+    if (!rest.expand().is_zero()) {
+      throw Error(entries[i].where, what + " entry '" + entries[i].text + "' is not a constant linear combination");
+    }
+  }
+  return rows;
+}
+
+// The index of the unit vector a row is, or -1.
+int unit_index(const GiNaC::matrix& M, unsigned row) {
+  int found = -1;
+  for (unsigned j = 0; j < M.cols(); ++j) {
+    if (M(row, j).is_zero()) continue;
+    if (M(row, j) != 1 || found >= 0) return -1;
+    found = static_cast<int>(j);
+  }
+  return found;
+}
+
+GiNaC::matrix stack(const GiNaC::matrix& top, const GiNaC::matrix& bottom) {
+  GiNaC::matrix M(top.rows() + bottom.rows(), std::max(top.cols(), bottom.cols()));
+  for (unsigned i = 0; i < top.rows(); ++i)
+    for (unsigned j = 0; j < top.cols(); ++j) M(i, j) = top(i, j);
+  for (unsigned i = 0; i < bottom.rows(); ++i)
+    for (unsigned j = 0; j < bottom.cols(); ++j) M(top.rows() + i, j) = bottom(i, j);
+  return M;
+}
+
+// Jets for the transformed variables w = T v: reuse v's symbols where a row of T is a unit
+// vector (so names stay the user's), else new symbols `prefix<i>` with a map back to v.
+void transformed_jets(const GiNaC::matrix& T, const SymbolJets& v, const std::vector<std::string>& v_names,
+                      const std::string& prefix, std::vector<std::string>& names, SymbolJets& jets,
+                      GiNaC::exmap& back) {
+  for (unsigned i = 0; i < T.rows(); ++i) {
+    const int unit = unit_index(T, i);
+    if (unit >= 0) {
+      names.push_back(v_names[unit]);
+      jets.push_back(v[unit]);
+      continue;
+    }
+    names.push_back(prefix + std::to_string(i + 1));
+    std::vector<GiNaC::symbol> w;
+    for (std::size_t k = 0; k < v[0].size(); ++k) {
+      w.emplace_back(jet_name(names.back(), static_cast<int>(k)));
+      ex value = 0;
+      for (unsigned j = 0; j < T.cols(); ++j) value += T(i, j) * v[j][k];
+      back[w.back()] = value;
+    }
+    jets.push_back(std::move(w));
+  }
+}
+
+Partition make_partition(const Model& model, const GiNaC::matrix& Q, const GiNaC::matrix& P_inverse,
+                         int z1_count, int uz1_count) {
+  Partition p;
+  p.Q = Q;
+  p.P = P_inverse.inverse();
+  p.z1_count = z1_count;
+  p.uz1_count = uz1_count;
+  transformed_jets(Q, model.q, model.coordinate_names, "z", p.z_names, p.z, p.z_to_q);
+  transformed_jets(P_inverse, model.u, model.input_names, "uz", p.uz_names, p.uz, p.uz_to_u);
+  return p;
+}
+
+Partition partition_from_spec(const Model& model, const Spec::Partition& given) {
+  const int n = model.n(), r = model.r();
+  Vocabulary coordinates, inputs;
+  coordinates.context = "in a partition (coordinates only)";
+  inputs.context = "in a partition (inputs only)";
+  std::vector<GiNaC::symbol> q0, u0;
+  for (int i = 0; i < n; ++i) {
+    coordinates.add(model.coordinate_names[i], {model.q[i][0]});
+    q0.push_back(model.q[i][0]);
+  }
+  for (int j = 0; j < r; ++j) {
+    inputs.add(model.input_names[j], {model.u[j][0]});
+    u0.push_back(model.u[j][0]);
+  }
+  const auto expect_count = [&](const std::vector<Text>& entries, int count, const std::string& what,
+                                const std::string& why) {
+    if (static_cast<int>(entries.size()) != count) {
+      throw Error(given.where, "hofa: " + what + " must have " + std::to_string(count) + " entries (" + why +
+                                   "), got " + std::to_string(entries.size()));
+    }
+  };
+  expect_count(given.z1, n - r, "z1", "n - r");
+  expect_count(given.z2, r, "z2", "r");
+  expect_count(given.uz1, 2 * r - n, "uz1", "2r - n");
+  expect_count(given.uz2, n - r, "uz2", "n - r");
+  const GiNaC::matrix Q = stack(linear_rows(given.z1, q0, coordinates, "z1"),
+                                linear_rows(given.z2, q0, coordinates, "z2"));
+  const GiNaC::matrix P_inverse = stack(linear_rows(given.uz1, u0, inputs, "uz1"),
+                                        linear_rows(given.uz2, u0, inputs, "uz2"));
+  if (Q.determinant().is_zero()) throw Error(given.where, "hofa: Q (z = Q q) is singular");
+  if (P_inverse.determinant().is_zero()) throw Error(given.where, "hofa: P (u_z = P^-1 u) is singular");
+  return make_partition(model, Q, P_inverse, n - r, 2 * r - n);
+}
+
+// Permutation rows: `first` indices on top, the others below, in order.
+GiNaC::matrix selection(int size, const std::vector<int>& first) {
+  GiNaC::matrix M(size, size);
+  std::vector<int> order = first;
+  for (int i = 0; i < size; ++i)
+    if (std::find(first.begin(), first.end(), i) == first.end()) order.push_back(i);
+  for (int i = 0; i < size; ++i) M(i, order[i]) = 1;
+  return M;
+}
+
+class Deriver {
+ public:
+  Deriver(const Model& model, const Spec& spec, Partition partition) : model_(model), spec_(spec) {
+    d_.model = &model;
+    d_.partition = std::move(partition);
+  }
+
+  Derivation run() {
+    transform();
+    check_block_form();
+    check_assumption_2();
+    select_outputs();
+    design();
+    if (p().z1_count > 0) paper_form();
+    leftover_law();
+    exact_law();
+    return std::move(d_);
+  }
+
+ private:
+  const Partition& p() const { return d_.partition; }
+  int m() const { return model_.order; }
+  int n1() const { return p().z1_count; }
+  int nu1() const { return p().uz1_count; }
+  int n() const { return model_.n(); }
+  int r() const { return model_.r(); }
+  const GiNaC::symbol& z(int i, int k) const { return p().z[i][k]; }
+  const GiNaC::symbol& uz(int j, int k) const { return p().uz[j][k]; }
+  std::string z_name(int i, int k = 0) const { return jet_name(p().z_names[i], k); }
+
+  const SourceLocation& where_row(int i) const {
+    static const SourceLocation none;
+    const int unit = unit_index(p().Q, i);
+    return unit >= 0 ? model_.dynamics_where[unit] : (spec_.partition ? spec_.partition->where : none);
+  }
+
+  // z^(m) = Q f(Q^-1 z) + Q B(Q^-1 z) P u_z   (24)
+  void transform() {
+    GiNaC::exmap q_of_z;
+    const GiNaC::matrix Q_inverse = p().Q.inverse();
+    for (int i = 0; i < n(); ++i)
+      for (int k = 0; k < m(); ++k) {
+        ex value = 0;
+        for (int j = 0; j < n(); ++j) value += Q_inverse(i, j) * z(j, k);
+        if (value != model_.q[i][k]) q_of_z[model_.q[i][k]] = value;
+      }
+    for (int i = 0; i < n(); ++i) {
+      ex fi = 0;
+      ExVector gi(r(), 0);
+      for (int l = 0; l < n(); ++l) {
+        fi += p().Q(i, l) * model_.f[l];
+        for (int j = 0; j < r(); ++j)
+          for (int c = 0; c < r(); ++c) gi[j] += p().Q(i, l) * model_.B[l][c] * p().P(c, j);
+      }
+      d_.Fz.push_back(fi.subs(q_of_z).expand());
+      for (auto& g : gi) g = g.subs(q_of_z).expand();
+      d_.Gz.push_back(gi);
+    }
+    std::ostringstream words;
+    words << "Q = " << p().Q << ", P = " << p().P << " (both invertible)";
+    d_.checks.push_back(words.str());
+  }
+
+  // (23): the z1 rows of Q B P have zeros in every u_z2 column.
+  void check_block_form() {
+    for (int i = 0; i < n1(); ++i)
+      for (int j = nu1(); j < r(); ++j)
+        if (!d_.Gz[i][j].is_zero()) {
+          throw Error(where_row(i), "(23) block form violated: z1 row '" + z_name(i) + "' is actuated by u_z2 input '" +
+                                        p().uz_names[j] + "' through " + to_text(d_.Gz[i][j]) +
+                                        "; no partition with this z1 gives a HOFA subsystem");
+        }
+    if (n1() > 0) d_.checks.push_back("(23) block form: the z1 rows of Q B P have zeros in every u_z2 column");
+  }
+
+  // Assumption 2 (25): f1, G1 depend on z1^(0~m-1) and z2, never on z2', z2'', ...
+  void check_assumption_2() {
+    for (int i = 0; i < n1(); ++i) {
+      ExVector parts{d_.Fz[i]};
+      for (int j = 0; j < nu1(); ++j) parts.push_back(d_.Gz[i][j]);
+      for (const ex& part : parts)
+        for (int l = n1(); l < n(); ++l)
+          for (int k = 1; k < m(); ++k)
+            if (part.has(z(l, k))) {
+              throw Error(where_row(i), "Assumption 2 violated: z1 row '" + z_name(i) + "' depends on '" +
+                                            z_name(l, k) + "', a derivative of z2, through " + to_text(part));
+            }
+    }
+    if (n1() == 0) {
+      d_.method = Method::kFullyActuated;
+      d_.checks.push_back("fully actuated: r = n, B invertible is checked as det L below");
+      return;
+    }
+    d_.checks.push_back("Assumption 2: z1^(m) = f1(z1^(0~m-1), z2) + G1(z1^(0~m-1), z2) u_z1");
+    // Assumption 1 is the special case z1^(m) = g(z1^(0~m-1)) + B1 z2 with no u_z1.
+    bool original = nu1() == 0;
+    for (int i = 0; i < n1() && original; ++i)
+      for (int l = n1(); l < n(); ++l) {
+        const ex c = d_.Fz[i].diff(z(l, 0));
+        original = original && GiNaC::is_a<GiNaC::numeric>(c);
+      }
+    d_.method = original ? Method::kOriginalHofa : Method::kModifiedHofa;
+  }
+
+  // The leftover rows y2: z2 rows not actuated by u_z2 (15)-(22).
+  void select_outputs() {
+    for (int i = 0; i < n1(); ++i) d_.output_rows.push_back(i);
+    std::vector<int> leftover;
+    for (int i = n1(); i < n(); ++i) {
+      bool free = true;
+      for (int j = nu1(); j < r(); ++j) free = free && d_.Gz[i][j].is_zero();
+      if (free) leftover.push_back(i);
+    }
+    if (static_cast<int>(leftover.size()) != nu1()) {
+      std::string rows;
+      for (int i : leftover) rows += (rows.empty() ? "'" : ", '") + z_name(i) + "'";
+      throw Error(spec_.partition ? spec_.partition->where : spec_.control_where,
+                  "the leftover system needs " + std::to_string(nu1()) + " z2 rows not actuated by u_z2 (2r - n), found " +
+                      std::to_string(leftover.size()) + (rows.empty() ? "" : " (" + rows + ")"));
+    }
+    d_.output_rows.insert(d_.output_rows.end(), leftover.begin(), leftover.end());
+  }
+
+  // Closed-loop design per output, gains and reference jets as symbols.
+  void design() {
+    std::set<std::string> wanted;
+    for (int row : d_.output_rows) wanted.insert(p().z_names[row]);
+    for (const auto& c : spec_.control)
+      if (!wanted.count(c.output.text)) {
+        std::string list;
+        for (int row : d_.output_rows) list += (list.empty() ? "" : ", ") + p().z_names[row];
+        throw Error(c.output.where, "'" + c.output.text + "' is not a controlled output of this partition (outputs: " +
+                                        list + ")");
+      }
+    for (std::size_t o = 0; o < d_.output_rows.size(); ++o) {
+      const int row = d_.output_rows[o];
+      const std::string& name = p().z_names[row];
+      const auto found = std::find_if(spec_.control.begin(), spec_.control.end(),
+                                      [&](const Spec::Control& c) { return c.output.text == name; });
+      if (found == spec_.control.end()) {
+        throw Error(spec_.control_where, "control: no design for output '" + name + "'");
+      }
+      const bool is_z1 = row < n1();
+      d_.loops.push_back(design_loop(*found, is_z1 ? 2 * m() : m(), is_z1 ? "2m for a z1 output" : "m for a leftover output"));
+      const LoopDesign& loop = d_.loops.back();
+      const int needed = static_cast<int>(loop.numerator.size()) - 1 + (is_z1 ? 0 : m());
+      d_.reference_jets = std::max(d_.reference_jets, needed + 1);
+    }
+    for (std::size_t o = 0; o < d_.loops.size(); ++o) {
+      const std::string& name = d_.loops[o].output;
+      std::vector<GiNaC::symbol> a, b, ref;
+      for (int k = 0; k < d_.loops[o].degree(); ++k) a.emplace_back("a_" + name + "_" + std::to_string(k));
+      for (std::size_t k = 0; k < d_.loops[o].numerator.size(); ++k) b.emplace_back("b_" + name + "_" + std::to_string(k));
+      for (int k = 0; k <= d_.reference_jets; ++k) ref.emplace_back(jet_name(name + "_ref", k));
+      ex v = 0;
+      for (std::size_t k = 0; k < b.size(); ++k) v += b[k] * ref[k];
+      d_.a.push_back(a);
+      d_.b.push_back(b);
+      d_.reference.push_back(ref);
+      d_.v.push_back(v);
+    }
+  }
+
+  // D on the paper's jet space: state jets to the next, z^(m-1) to the model (24),
+  // u_z jets to the next. Used for the z1 jets in terms of state and u_z1 jets.
+  TotalDerivative paper_derivative() const {
+    TotalDerivative D;
+    for (int i = 0; i < n(); ++i) {
+      for (int k = 0; k + 1 < m(); ++k) D.set(z(i, k), z(i, k + 1));
+      ex rhs = d_.Fz[i];
+      for (int j = 0; j < r(); ++j) rhs += d_.Gz[i][j] * uz(j, 0);
+      D.set(z(i, m() - 1), rhs);
+    }
+    for (int j = 0; j < r(); ++j)
+      for (std::size_t k = 0; k + 1 < p().uz[j].size(); ++k) D.set(uz(j, k), uz(j, k + 1));
+    return D;
+  }
+
+  TotalDerivative free_derivative() const {
+    TotalDerivative D;
+    for (const auto* family : {&p().z, &p().uz})
+      for (const auto& jets : *family)
+        for (std::size_t k = 0; k + 1 < jets.size(); ++k) D.set(jets[k], jets[k + 1]);
+    return D;
+  }
+
+  // (26)-(30): psi and zeta by the Leibniz expansion, in state and u_z1 jets.
+  void paper_form() {
+    const TotalDerivative D = free_derivative();
+    const TotalDerivative Dp = paper_derivative();
+    GiNaC::exmap z1_high;  // z1^(k), k >= m, in state and u_z1 jets
+    d_.paper_output_jets.assign(n1(), ExVector());
+    for (int i = 0; i < n1(); ++i) {
+      ex jet = z(i, 0);
+      for (int k = 0; k < 2 * m(); ++k) {
+        d_.paper_output_jets[i].push_back(jet);
+        if (k >= m()) z1_high[z(i, k)] = jet;
+        if (k + 1 < 2 * m()) jet = Dp(jet);
+      }
+    }
+    for (int i = 0; i < n1(); ++i) {
+      // z1^(2m) = D^m f1 + sum_k C(m,k) (D^k G1) u_z1^(m-k)     (26)
+      ex h = D.power(d_.Fz[i], m());
+      for (int j = 0; j < nu1(); ++j) {
+        ex Gk = d_.Gz[i][j];
+        for (int k = 0; k <= m(); ++k) {
+          h += GiNaC::binomial(m(), k) * Gk * uz(j, m() - k);
+          Gk = D(Gk);
+        }
+      }
+      d_.leibniz.push_back(h.expand());
+      // Affine in z2^(m): the coefficient is zeta, the rest psi   (28)-(30)
+      ExVector zeta_row;
+      ex psi = d_.leibniz.back();
+      for (int l = n1(); l < n(); ++l) {
+        const ex c = d_.leibniz.back().diff(z(l, m()));
+        if (!c.diff(z(l, m())).is_zero()) {
+          throw Error(where_row(i), "z1^(2m) of '" + z_name(i) + "' is not affine in '" + z_name(l, m()) + "'");
+        }
+        zeta_row.push_back(c.subs(z1_high).expand());
+        psi -= c * z(l, m());
+      }
+      d_.psi.push_back(psi.expand().subs(z1_high).expand());
+      d_.zeta.push_back(zeta_row);
+    }
+    d_.checks.push_back("Leibniz expansion (26)-(30): z1^(2m) = psi + zeta z2^(m)");
+
+    // (32)-(33): zeta G22 u_z2 = v1 - A z1^(0~2m-1) - psi - zeta (f2 + G21 u_z1)
+    d_.paper_gain.assign(n1(), ExVector(r() - nu1(), 0));
+    for (int i = 0; i < n1(); ++i) {
+      ex rhs = d_.v[i] - d_.psi[i];
+      for (int k = 0; k < 2 * m(); ++k) rhs -= d_.a[i][k] * d_.paper_output_jets[i][k];
+      for (int l = 0; l < r(); ++l) {
+        ex f2 = d_.Fz[n1() + l];
+        for (int j = 0; j < nu1(); ++j) f2 += d_.Gz[n1() + l][j] * uz(j, 0);
+        rhs -= d_.zeta[i][l] * f2;
+        for (int j = nu1(); j < r(); ++j) d_.paper_gain[i][j - nu1()] += d_.zeta[i][l] * d_.Gz[n1() + l][j];
+      }
+      d_.paper_uz2_rhs.push_back(rhs.expand());
+    }
+    for (auto& row : d_.paper_gain)
+      for (auto& g : row) g = g.expand();
+    if (determinant(d_.paper_gain).is_zero()) {
+      throw Error(where_row(0), "the decoupling block zeta G22 of (33) is identically singular");
+    }
+  }
+
+  // A determinant the law divides by: a guarded inverse symbol (Remark 3).
+  ex inverse_of(const ex& det, const std::string& name, const std::string& meaning) {
+    if (GiNaC::is_a<GiNaC::numeric>(det)) return 1 / det;
+    d_.singularities.push_back({name, meaning, det, GiNaC::symbol("inv_" + name)});
+    return d_.singularities.back().inverse;
+  }
+
+  // (41): u_z1 = L^-1 (v2 - A y2^(0~m-1) - f2y), L = G21 on the leftover rows.
+  void leftover_law() {
+    ExMatrix L;
+    ExVector rhs;
+    for (int o = n1(); o < static_cast<int>(d_.output_rows.size()); ++o) {
+      const int row = d_.output_rows[o];
+      L.emplace_back(d_.Gz[row].begin(), d_.Gz[row].begin() + nu1());
+      ex e = d_.v[o] - d_.Fz[row];
+      for (int k = 0; k < m(); ++k) e -= d_.a[o][k] * z(row, k);
+      rhs.push_back(e);
+    }
+    if (nu1() == 0) return;
+    const ex det = determinant(L);
+    if (det.is_zero()) {
+      throw Error(where_row(d_.output_rows[n1()]), "the decoupling block L of the leftover law (21) is identically singular");
+    }
+    const ex inverse = inverse_of(det, "det_L", "det of the leftover gain L, eq. (21)/(41)");
+    const ExMatrix adj = adjugate(L);
+    for (int j = 0; j < nu1(); ++j) {
+      ex value = 0;
+      for (int l = 0; l < nu1(); ++l) value += adj[j][l] * rhs[l];
+      d_.alpha.push_back((inverse * value).expand());
+    }
+    d_.checks.push_back("leftover law (41): det L = " + to_text(det) + " not identically zero");
+  }
+
+  // D along the closed loop: u_z1 = alpha, u_z2 a symbol that D must not meet.
+  TotalDerivative closed_loop_derivative() const {
+    TotalDerivative D;
+    GiNaC::exmap uz1_law;
+    for (int j = 0; j < nu1(); ++j) uz1_law[uz(j, 0)] = d_.alpha[j];
+    for (int i = 0; i < n(); ++i) {
+      for (int k = 0; k + 1 < m(); ++k) D.set(z(i, k), z(i, k + 1));
+      ex rhs = d_.Fz[i];
+      for (int j = 0; j < r(); ++j) rhs += d_.Gz[i][j] * uz(j, 0);
+      D.set(z(i, m() - 1), rhs.subs(uz1_law).expand());
+    }
+    for (const auto& ref : d_.reference)
+      for (std::size_t k = 0; k + 1 < ref.size(); ++k) D.set(ref[k], ref[k + 1]);
+    for (int j = nu1(); j < r(); ++j) {
+      D.forbid(uz(j, 0), [this, j] {
+        throw Error(where_row(0), "relative degree below 2m: the closed-loop derivatives of z1 meet u_z2 input '" +
+                                      p().uz_names[j] + "' before z1^(2m)");
+      });
+    }
+    return D;
+  }
+
+  void exact_law() {
+    TotalDerivative D = closed_loop_derivative();
+    for (const Singularity& s : d_.singularities) D.set(s.inverse, (-GiNaC::pow(s.inverse, 2) * D(s.measure)).expand());
+
+    // Closed-loop jets of u_z1: alpha^(0~m). alpha^(m) is affine in u_z2; lower ones must not see it.
+    GiNaC::exmap uz1_jets;
+    d_.alpha_jets.assign(nu1(), ExVector());
+    for (int j = 0; j < nu1(); ++j) {
+      ex jet = d_.alpha[j];
+      for (int k = 0; k <= m(); ++k) {
+        d_.alpha_jets[j].push_back(jet);
+        uz1_jets[uz(j, k)] = jet;
+        if (k < m()) jet = D(jet);
+      }
+    }
+
+    // Closed-loop output jets.
+    for (std::size_t o = 0; o < d_.output_rows.size(); ++o) {
+      const int row = d_.output_rows[o];
+      ExVector jets;
+      for (int k = 0; k < d_.loops[o].degree(); ++k) {
+        jets.push_back(row < n1() ? d_.paper_output_jets[row][k].subs(uz1_jets).expand() : ex(z(row, k)));
+      }
+      d_.output_jets.push_back(jets);
+    }
+    if (n1() == 0) return;
+    for (int i = 0; i < n1(); ++i)
+      for (int k = 0; k < 2 * m(); ++k)
+        for (int j = nu1(); j < r(); ++j)
+          if (d_.output_jets[i][k].has(uz(j, 0))) {
+            throw Error(where_row(i), "relative degree below 2m: " + z_name(i, k) + " depends on u_z2 input '" +
+                                          p().uz_names[j] + "'");
+          }
+    d_.checks.push_back("relative degree: z1^(k), k < 2m, does not depend on u_z2 in the closed loop");
+
+    // z1^(2m) = psi(alpha^(0~m)) + zeta(alpha) (f2 + G21 alpha + G22 u_z2) = Phi + Gamma u_z2
+    GiNaC::exmap no_uz2;
+    for (int j = nu1(); j < r(); ++j) no_uz2[uz(j, 0)] = 0;
+    d_.Gamma.assign(n1(), ExVector());
+    for (int i = 0; i < n1(); ++i) {
+      ex z1_2m = d_.psi[i].subs(uz1_jets);
+      for (int l = 0; l < r(); ++l) {
+        ex z2_m = d_.Fz[n1() + l];
+        for (int j = 0; j < r(); ++j) z2_m += d_.Gz[n1() + l][j] * uz(j, 0);
+        z1_2m += d_.zeta[i][l].subs(uz1_jets) * z2_m.subs(uz1_jets);
+      }
+      z1_2m = z1_2m.expand();
+      for (int j = nu1(); j < r(); ++j) {
+        const ex c = z1_2m.diff(uz(j, 0)).expand();
+        if (!c.diff(uz(j, 0)).is_zero()) throw Error(where_row(i), "z1^(2m) is not affine in u_z2 '" + p().uz_names[j] + "'");
+        d_.Gamma[i].push_back(c);
+      }
+      d_.Phi.push_back(z1_2m.subs(no_uz2).expand());
+      ex rhs = d_.v[i] - d_.Phi[i];
+      for (int k = 0; k < 2 * m(); ++k) rhs -= d_.a[i][k] * d_.output_jets[i][k];
+      d_.exact_uz2_rhs.push_back(rhs.expand());
+    }
+    const ex det = determinant(d_.Gamma);
+    if (det.is_zero()) throw Error(where_row(0), "the decoupling block Gamma of the exact law is identically singular");
+    d_.singularities.push_back({"det_Gamma", "det of Gamma, the u_z2 gain of the exact law", det, GiNaC::symbol("inv_det_Gamma")});
+    d_.checks.push_back("exact law: det Gamma not identically zero");
+  }
+
+  const Model& model_;
+  const Spec& spec_;
+  Derivation d_;
+};
+
+std::vector<std::vector<int>> combinations(int n, int k) {
+  std::vector<std::vector<int>> all;
+  std::vector<int> pick(k);
+  std::function<void(int, int)> next = [&](int start, int depth) {
+    if (depth == k) {
+      all.push_back(pick);
+      return;
+    }
+    for (int i = start; i < n; ++i) {
+      pick[depth] = i;
+      next(i + 1, depth + 1);
+    }
+  };
+  next(0, 0);
+  return all;
+}
+
+}  // namespace
+
+Derivation derive(const Model& model, const Spec& spec) {
+  const int n = model.n(), r = model.r();
+  if (r > n) throw Error(spec.inputs.back().where, "more inputs than coordinates (over-actuated models are not supported)");
+  if (spec.partition) return Deriver(model, spec, partition_from_spec(model, *spec.partition)).run();
+  if (r == n) {
+    return Deriver(model, spec, make_partition(model, selection(n, {}), selection(r, {}), 0, r)).run();
+  }
+  if (2 * r < n) throw Error(spec.inputs.front().where, "fewer than n/2 inputs: the HOFA partition needs 2r >= n");
+  // Partition search: z1 among the coordinates, u_z2 among the inputs, in a fixed order.
+  std::string reasons;
+  for (const auto& z1 : combinations(n, n - r)) {
+    for (const auto& uz2 : combinations(r, n - r)) {
+      std::vector<int> uz1;
+      for (int j = 0; j < r; ++j)
+        if (std::find(uz2.begin(), uz2.end(), j) == uz2.end()) uz1.push_back(j);
+      std::vector<int> input_order = uz1;
+      input_order.insert(input_order.end(), uz2.begin(), uz2.end());
+      try {
+        return Deriver(model, spec, make_partition(model, selection(n, z1), selection(r, input_order), n - r, 2 * r - n))
+            .run();
+      } catch (const Error& e) {
+        std::string z1_names, uz2_names;
+        for (int i : z1) z1_names += (z1_names.empty() ? "" : ",") + model.coordinate_names[i];
+        for (int j : uz2) uz2_names += (uz2_names.empty() ? "" : ",") + model.input_names[j];
+        reasons += "\n  z1 = [" + z1_names + "], uz2 = [" + uz2_names + "]: " + e.message();
+      }
+    }
+  }
+  throw Error(spec.control_where, "no HOFA partition found; tried:" + reasons);
+}
+
+}  // namespace hofa

@@ -1,0 +1,92 @@
+// The HOFA derivation of one model (Sec. II-III of the seed paper, DESIGN §2).
+//
+// Everything lives on the jet space of z = Q q and u_z = P^-1 u. In order:
+//   partition      z = (z1, z2), u_z = (u_z1, u_z2), with Q and P checked invertible;
+//   (23)           the z1 rows of Q B P have zeros in every u_z2 column;
+//   Assumption 2   z1^(m) = f1 + G1 u_z1 sees z1^(0~m-1) and z2, never z2', z2'', ...;
+//   (26)-(30)      z1^(2m) = psi + zeta z2^(m) by the Leibniz expansion (the paper form);
+//   (15)-(22),(41) the leftover rows y2 of z2 (not actuated by u_z2) and their law
+//                  u_z1 = alpha = L^-1 (v2 - A y2^(0~m-1) - f2y);
+//   exact law      alpha substituted, differentiated along the closed loop, the coefficient
+//                  Gamma of u_z2 in z1^(2m) collected, u_z2 = Gamma^-1 (v1 - A z1^(0~2m-1) - Phi).
+// Fully actuated models (r = n, Prop. 1) are the case with no z1: only the leftover law.
+#pragma once
+
+#include <ginac/ginac.h>
+
+#include <string>
+#include <vector>
+
+#include "design.h"
+#include "model.h"
+
+namespace hofa {
+
+enum class Method { kFullyActuated, kOriginalHofa, kModifiedHofa };
+[[nodiscard]] std::string method_name(Method method);
+
+using SymbolJets = std::vector<std::vector<GiNaC::symbol>>;  // [index][derivative order]
+
+struct Partition {
+  GiNaC::matrix Q;      // z = Q q
+  GiNaC::matrix P;      // u = P u_z
+  int z1_count = 0;     // n - r
+  int uz1_count = 0;    // 2r - n (r for a fully actuated model)
+  std::vector<std::string> z_names, uz_names;
+  SymbolJets z, uz;     // jets of z (z1 first) and of u_z (u_z1 first)
+  GiNaC::exmap z_to_q;  // z^(k) -> Q q^(k) where z is not simply a coordinate
+  GiNaC::exmap uz_to_u;  // u_z -> P^-1 u, likewise
+};
+
+// A determinant that the law divides by (Remark 3): guarded at run time, its inverse
+// stands in the expressions as `inverse`, whose total derivative D knows.
+struct Singularity {
+  std::string name;     // "det_L", "det_Gamma"
+  std::string meaning;  // for documentation
+  GiNaC::ex measure;    // in state, reference and parameter symbols
+  GiNaC::symbol inverse;
+};
+
+struct Derivation {
+  const Model* model = nullptr;
+  Method method = Method::kModifiedHofa;
+  Partition partition;
+  std::vector<std::string> checks;  // each condition verified, in words
+
+  ExVector Fz;  // z^(m) = Fz + Gz u_z        (24)
+  ExMatrix Gz;
+
+  // Outputs: z1 rows, then the leftover rows y2 (indices into z).
+  std::vector<int> output_rows;
+  std::vector<LoopDesign> loops;  // per output
+  SymbolJets a, b;                // characteristic and numerator gains per output
+  SymbolJets reference;           // r_o^(k)
+  int reference_jets = 0;         // how many jets r_o, r_o', ... the laws read
+  ExVector v;                     // v_o = n_o(d/dt) r_o
+
+  // Paper form, in state and u_z1 jets (the u_z1 derivatives as available signals).
+  ExVector leibniz;   // (26): z1^(2m) on the free jet space
+  ExVector psi;       // (30)
+  ExMatrix zeta;      // (30), n-r x r
+  ExMatrix paper_output_jets;  // z1^(k), k = 0..2m-1
+  ExVector paper_uz2_rhs;      // (33): zeta G22 u_z2 = paper_uz2_rhs
+  ExMatrix paper_gain;         // zeta G22
+
+  // Leftover law (41) and the exact law.
+  std::vector<Singularity> singularities;  // det_L first (if any), then det_Gamma
+  ExVector alpha;                           // u_z1
+  ExMatrix alpha_jets;                      // alpha^(j), j = 0..m; the last is affine in u_z2
+  ExMatrix output_jets;                     // closed-loop y_o^(k), k < degree of output o
+  ExMatrix Gamma;                           // coefficient of u_z2 in z1^(2m)
+  ExVector Phi;                             // the rest
+  ExVector exact_uz2_rhs;                   // Gamma u_z2 = exact_uz2_rhs
+};
+
+// Derives the laws. Throws hofa::Error naming the condition, entry and expression that fail.
+[[nodiscard]] Derivation derive(const Model& model, const Spec& spec);
+
+// Adjugate of a square matrix (the transposed cofactors), so that M^-1 = adj(M) / det(M).
+[[nodiscard]] ExMatrix adjugate(const ExMatrix& M);
+[[nodiscard]] GiNaC::ex determinant(const ExMatrix& M);
+
+}  // namespace hofa

@@ -1,0 +1,113 @@
+#include "design.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <cstdio>
+#include <sstream>
+
+#include "canonical_order.h"
+#include "expression_parser.h"
+
+namespace hofa {
+namespace {
+
+const GiNaC::symbol& laplace_symbol() {
+  static const GiNaC::symbol s("s");
+  return s;
+}
+
+// Coefficients c_0..c_d of a polynomial in s with rational coefficients, or throws.
+std::vector<GiNaC::numeric> coefficients(const GiNaC::ex& polynomial, const Text& text, const std::string& what) {
+  const GiNaC::symbol& s = laplace_symbol();
+  const GiNaC::ex p = polynomial.expand();
+  if (!p.is_polynomial(s)) throw Error(text.where, what + " '" + text.text + "' is not a polynomial in s");
+  std::vector<GiNaC::numeric> c;
+  for (int k = 0; k <= p.degree(s); ++k) {
+    const GiNaC::ex ck = p.coeff(s, k);
+    if (!GiNaC::is_a<GiNaC::numeric>(ck) || !GiNaC::ex_to<GiNaC::numeric>(ck).is_real()) {
+      throw Error(text.where, what + " '" + text.text + "' must have constant real coefficients");
+    }
+    c.push_back(GiNaC::ex_to<GiNaC::numeric>(ck));
+  }
+  return c;
+}
+
+std::string format_root(std::complex<double> z) {
+  char buffer[96];
+  if (std::abs(z.imag()) < 1e-12 * std::max(1.0, std::abs(z.real()))) {
+    std::snprintf(buffer, sizeof buffer, "%.6g", z.real() == 0 ? 0.0 : z.real());
+  } else {
+    std::snprintf(buffer, sizeof buffer, "%.6g%+.6gi", z.real(), z.imag());
+  }
+  return buffer;
+}
+
+}  // namespace
+
+const GiNaC::symbol& time_symbol() {
+  static const GiNaC::symbol t("t");
+  return t;
+}
+
+LoopDesign design_loop(const Spec::Control& control, int degree, const std::string& why_degree) {
+  LoopDesign design;
+  design.output = control.output.text;
+  const std::string& y = design.output;
+
+  Vocabulary in_s;
+  in_s.context = "in a polynomial in s";
+  in_s.add("s", {laplace_symbol()});
+  const GiNaC::ex characteristic = parse_expression(control.characteristic.text, control.characteristic.where, in_s);
+  std::vector<GiNaC::numeric> c = coefficients(characteristic, control.characteristic, "the characteristic polynomial");
+  const int d = static_cast<int>(c.size()) - 1;
+  if (d != degree) {
+    throw Error(control.characteristic.where, "the characteristic polynomial of '" + y + "' has degree " +
+                                                  std::to_string(d) + "; expected " + std::to_string(degree) + " (" +
+                                                  why_degree + ")");
+  }
+  const GiNaC::numeric lead = c.back();
+  for (auto& ck : c) ck /= lead;
+
+  // Roots: eigenvalues of the companion matrix.
+  Eigen::MatrixXd companion = Eigen::MatrixXd::Zero(d, d);
+  for (int k = 0; k < d; ++k) companion(0, k) = -c[d - 1 - k].to_double();
+  for (int k = 1; k < d; ++k) companion(k, k - 1) = 1.0;
+  const Eigen::VectorXcd roots = Eigen::EigenSolver<Eigen::MatrixXd>(companion, false).eigenvalues();
+  for (int k = 0; k < d; ++k) {
+    if (roots[k].real() >= -1e-12) {
+      throw Error(control.characteristic.where, "the characteristic polynomial of '" + y + "' has the root " +
+                                                    format_root(roots[k]) +
+                                                    " with non-negative real part; the closed loop would not be stable");
+    }
+  }
+  design.characteristic.assign(c.begin(), c.end() - 1);
+
+  // n(s) = transfer(s) * characteristic(s) must be a polynomial.
+  GiNaC::ex transfer = 1;
+  Text transfer_text{"1", control.characteristic.where};
+  if (control.transfer) {
+    transfer_text = *control.transfer;
+    transfer = parse_expression(transfer_text.text, transfer_text.where, in_s);
+  }
+  const GiNaC::ex ratio = GiNaC::normal(transfer * characteristic / lead);
+  const GiNaC::ex denominator = ratio.denom().expand();
+  if (!denominator.is_polynomial(laplace_symbol()) || denominator.degree(laplace_symbol()) != 0) {
+    throw Error(transfer_text.where, "the transfer of '" + y + "' times its characteristic polynomial is not a " +
+                                         "polynomial (n(s) = " + to_text(ratio) + ")");
+  }
+  design.numerator = coefficients(ratio.numer().expand() / denominator, transfer_text, "the transfer numerator");
+  if (static_cast<int>(design.numerator.size()) - 1 > d) {
+    throw Error(transfer_text.where, "the transfer of '" + y + "' is improper (numerator degree above " +
+                                         std::to_string(d) + ")");
+  }
+
+  Vocabulary in_t;
+  in_t.context = "in a reference (only t may appear)";
+  in_t.add("t", {time_symbol()});
+  design.reference = control.reference
+                         ? parse_expression(control.reference->text, control.reference->where, in_t)
+                         : GiNaC::ex(0);
+  return design;
+}
+
+}  // namespace hofa

@@ -1,0 +1,499 @@
+#include "emit_controller.h"
+
+#include <sstream>
+
+#include "code_block.h"
+#include "version.h"
+
+namespace hofa {
+namespace {
+
+using GiNaC::ex;
+
+// A C++ identifier for a jet: theta'' -> theta_d2.
+std::string local_name(const std::string& prefix, const std::string& name, int k) {
+  return prefix + name + (k > 0 ? "_d" + std::to_string(k) : "");
+}
+
+std::string join(const std::vector<std::string>& items, const std::string& separator) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? separator : "") + items[i];
+  return out;
+}
+
+std::string quoted_list(const std::vector<std::string>& names) {
+  std::vector<std::string> q;
+  for (const auto& n : names) q.push_back("\"" + n + "\"");
+  return join(q, ", ");
+}
+
+class Emitter {
+ public:
+  Emitter(const Derivation& d, std::string spec_name) : d_(d), model_(*d.model), spec_name_(std::move(spec_name)) {}
+
+  Emission run() {
+    plant();
+    if (nu1() > 0) leftover_law();
+    exact_law();
+    if (n1() > 0) {
+      psi();
+      zeta();
+      paper_law();
+      if (nu1() > 0) closed_loop_uz1_jets();
+    }
+    output_jets();
+    singularity_measures();
+    reference_jets();
+    Emission emission;
+    emission.files.push_back({model_.name + ".h", header()});
+    emission.functions = functions_;
+    return emission;
+  }
+
+ private:
+  int n1() const { return d_.partition.z1_count; }
+  int nu1() const { return d_.partition.uz1_count; }
+  int nu2() const { return model_.r() - nu1(); }
+  int m() const { return model_.order; }
+  int outputs() const { return static_cast<int>(d_.output_rows.size()); }
+  int output_jet_count() const {
+    int count = 0;
+    for (const auto& loop : d_.loops) count += loop.degree();
+    return count;
+  }
+  int gain_count() const {
+    int count = 0;
+    for (std::size_t o = 0; o < d_.a.size(); ++o) count += static_cast<int>(d_.a[o].size() + d_.b[o].size());
+    return count;
+  }
+
+  // Expressions in z are emitted in the state's q.
+  ex in_q(const ex& e) const { return d_.partition.z_to_q.empty() ? e : e.subs(d_.partition.z_to_q).expand(); }
+
+  void declare_state(CodeBlock& block) const {
+    for (int k = 0; k < m(); ++k)
+      for (int i = 0; i < model_.n(); ++i) {
+        block.declare(model_.q[i][k], local_name("s_", model_.coordinate_names[i], k),
+                      "state[" + std::to_string(k * model_.n() + i) + "]");
+      }
+  }
+  void declare_parameters(CodeBlock& block) const {
+    for (std::size_t i = 0; i < model_.parameters.size(); ++i) {
+      block.declare(model_.parameters[i].symbol, "p_" + model_.parameters[i].name,
+                    "parameters[" + std::to_string(i) + "]");
+    }
+  }
+  void declare_reference(CodeBlock& block) const {
+    for (int o = 0; o < outputs(); ++o)
+      for (int k = 0; k < d_.reference_jets; ++k) {
+        block.declare(d_.reference[o][k], local_name("r_", d_.loops[o].output, k),
+                      "reference(" + std::to_string(o) + ", " + std::to_string(k) + ")");
+      }
+  }
+  void declare_gains(CodeBlock& block) const {
+    int index = 0;
+    for (std::size_t o = 0; o < d_.a.size(); ++o) {
+      for (const auto* family : {&d_.a[o], &d_.b[o]})
+        for (const auto& g : *family) {
+          block.declare(g, "k_" + g.get_name(), "gains[" + std::to_string(index++) + "]");
+        }
+    }
+  }
+  void declare_uz1_jets(CodeBlock& block) const {
+    for (int j = 0; j < nu1(); ++j)
+      for (int k = 0; k <= m(); ++k) {
+        block.declare(d_.partition.uz[j][k], local_name("w_", d_.partition.uz_names[j], k),
+                      "uz1_jets(" + std::to_string(j) + ", " + std::to_string(k) + ")");
+      }
+  }
+  void declare_all(CodeBlock& block) const {
+    declare_state(block);
+    declare_parameters(block);
+    declare_reference(block);
+    declare_gains(block);
+  }
+
+  // The guarded inverses of the singular measures that `expressions` use (det_L ...).
+  void guard_singularities(CodeBlock& block, const ExVector& expressions, bool gamma_too) const {
+    for (const Singularity& s : d_.singularities) {
+      if (s.name == "det_Gamma" && !gamma_too) continue;
+      bool used = false;
+      for (const ex& e : expressions) used = used || e.has(s.inverse);
+      if (!used) continue;
+      block.define(s.name, in_q(s.measure));
+      block.declare(s.inverse, "inv_" + s.name, "1.0 / detail::guard(" + s.name + ", margin, guard_activations)", 1);
+    }
+  }
+
+  // Solves gain * x = rhs (square, symbolic adjugate over a guarded determinant); binds
+  // and returns the names of x.
+  std::vector<std::string> solve(CodeBlock& block, const ExMatrix& gain, const ExVector& rhs,
+                                 const std::string& prefix, const std::string& det_name) const {
+    const std::size_t n = rhs.size();
+    ExVector flat;
+    for (const auto& row : gain) flat.insert(flat.end(), row.begin(), row.end());
+    flat.insert(flat.end(), rhs.begin(), rhs.end());
+    const std::vector<std::string> texts = block.compute(flat);
+    ExMatrix g(n, ExVector(n));
+    ExVector b(n);
+    std::vector<GiNaC::symbol> scratch;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < n; ++j) {
+        const std::string name = "gain_" + std::to_string(i) + "_" + std::to_string(j);
+        block.line("const double " + name + " = " + texts[i * n + j] + ";");
+        scratch.emplace_back(name);
+        block.bind(scratch.back(), name);
+        g[i][j] = scratch.back();
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::string name = "rhs_" + std::to_string(i);
+      block.line("const double " + name + " = " + texts[n * n + i] + ";");
+      scratch.emplace_back(name);
+      block.bind(scratch.back(), name);
+      b[i] = scratch.back();
+    }
+    block.define(det_name, determinant(g));
+    block.line("const double inv_" + det_name + " = 1.0 / detail::guard(" + det_name + ", margin, guard_activations);", 1);
+    const GiNaC::symbol inverse("inv_" + det_name);
+    block.bind(inverse, "inv_" + det_name);
+    const ExMatrix adj = adjugate(g);
+    ExVector x;
+    for (std::size_t i = 0; i < n; ++i) {
+      ex value = 0;
+      for (std::size_t j = 0; j < n; ++j) value += adj[i][j] * b[j];
+      x.push_back((inverse * value).expand());
+    }
+    std::vector<std::string> names;
+    const std::vector<std::string> solved = block.compute(x);
+    for (std::size_t i = 0; i < n; ++i) {
+      names.push_back(prefix + std::to_string(i));
+      block.line("const double " + names.back() + " = " + solved[i] + ";");
+    }
+    return names;
+  }
+
+  // Writes `result[i] = texts[i];` and the function around the block.
+  void finish(const std::string& doc, const std::string& signature, const std::string& result_type,
+              CodeBlock& block, const std::vector<std::string>& texts, bool guarded, int cols = 1) {
+    std::ostringstream body;
+    body << block.text();
+    body << "  " << result_type << " result;\n";
+    for (std::size_t i = 0; i < texts.size(); ++i) {
+      if (cols == 1) {
+        body << "  result[" << i << "] = " << texts[i] << ";\n";
+      } else {
+        body << "  result(" << i / cols << ", " << i % cols << ") = " << texts[i] << ";\n";
+      }
+    }
+    if (guarded) body << "  detail::finite_or_zero(result, guard_activations);\n";
+    body << "  return result;\n";
+    functions_.push_back({signature.substr(0, signature.find('(')), block.operations()});
+    code_ << "\n" << doc << "// operations: " << block.operations() << "\n"
+          << "inline " << result_type << " " << signature << " noexcept {\n"
+          << body.str() << "}\n";
+  }
+
+  static std::string law_arguments() {
+    return "const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, "
+           "double margin = kDefaultGuardMargin, int* guard_activations = nullptr";
+  }
+
+  void plant() {
+    CodeBlock block;
+    declare_state(block);
+    declare_parameters(block);
+    for (int j = 0; j < model_.r(); ++j) {
+      block.declare(model_.u[j][0], "u_" + model_.input_names[j], "input[" + std::to_string(j) + "]");
+    }
+    ExVector derivative;
+    for (int k = 1; k < m(); ++k)
+      for (int i = 0; i < model_.n(); ++i) derivative.push_back(model_.q[i][k]);
+    for (int i = 0; i < model_.n(); ++i) {
+      ex e = model_.f[i];
+      for (int j = 0; j < model_.r(); ++j) e += model_.B[i][j] * model_.u[j][0];
+      derivative.push_back(e.expand());
+    }
+    finish("// The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u).\n",
+           "plant(const State& state, const Input& input, [[maybe_unused]] const Parameters& parameters)", "State",
+           block, block.compute(derivative), false);
+  }
+
+  void leftover_law() {
+    CodeBlock block;
+    declare_all(block);
+    ExVector alpha;
+    for (const ex& e : d_.alpha) alpha.push_back(in_q(e));
+    guard_singularities(block, alpha, false);
+    finish("// The leftover law (eq. 21, 41): u_z1 = L^-1 (v2 - A y2^(0~m-1) - f2y), which makes each leftover\n"
+           "// output y2 follow y2^(m) + A y2^(0~m-1) = v2 (eq. 22, 42).\n",
+           "leftover_law(" + law_arguments() + ")", "Uz1", block, block.compute(alpha), true);
+  }
+
+  void exact_law() {
+    CodeBlock block;
+    declare_all(block);
+    ExVector all;
+    for (const ex& e : d_.alpha) all.push_back(in_q(e));
+    for (const auto& row : d_.Gamma)
+      for (const ex& e : row) all.push_back(in_q(e));
+    for (const ex& e : d_.exact_uz2_rhs) all.push_back(in_q(e));
+    guard_singularities(block, all, false);
+    std::vector<GiNaC::symbol> uz_local;
+    const std::vector<std::string> alpha = block.compute(ExVector(all.begin(), all.begin() + nu1()));
+    for (int j = 0; j < nu1(); ++j) {
+      block.line("const double alpha_" + std::to_string(j) + " = " + alpha[j] + ";");
+      uz_local.emplace_back("alpha_" + std::to_string(j));
+    }
+    if (n1() > 0) {
+      ExMatrix gamma;
+      for (const auto& row : d_.Gamma) {
+        ExVector r;
+        for (const ex& e : row) r.push_back(in_q(e));
+        gamma.push_back(r);
+      }
+      ExVector rhs;
+      for (const ex& e : d_.exact_uz2_rhs) rhs.push_back(in_q(e));
+      for (const std::string& name : solve(block, gamma, rhs, "uz2_", "det_Gamma")) uz_local.emplace_back(name);
+    }
+    for (const auto& s : uz_local) block.bind(s, s.get_name());
+    // u = P u_z
+    ExVector u;
+    for (int i = 0; i < model_.r(); ++i) {
+      ex e = 0;
+      for (int j = 0; j < model_.r(); ++j) e += d_.partition.P(i, j) * uz_local[j];
+      u.push_back(e);
+    }
+    std::string what = n1() > 0 ? "u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34) with\n"
+                                  "// the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where\n"
+                                  "// Gamma and Phi come from differentiating alpha along the closed loop (DESIGN §2)."
+                                : "u = B^-1 (v - A q^(0~m-1) - f) (Prop. 1, eq. 3-4).";
+    finish("// The exact control law: " + what + "\n// Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.\n",
+           "exact_law(" + law_arguments() + ")", "Input", block, block.compute(u), true);
+  }
+
+  void paper_inputs(CodeBlock& block) const {
+    declare_state(block);
+    declare_parameters(block);
+    declare_uz1_jets(block);
+  }
+
+  void psi() {
+    CodeBlock block;
+    paper_inputs(block);
+    ExVector e;
+    for (const ex& p : d_.psi) e.push_back(in_q(p));
+    finish("// psi of eq. (30): z1^(2m) = psi + zeta z2^(m), with the u_z1 derivatives as inputs (paper form).\n",
+           "psi([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, "
+           "[[maybe_unused]] const Parameters& parameters)",
+           "Z1", block, block.compute(e), false);
+  }
+
+  void zeta() {
+    CodeBlock block;
+    paper_inputs(block);
+    ExVector e;
+    for (const auto& row : d_.zeta)
+      for (const ex& z : row) e.push_back(in_q(z));
+    finish("// zeta of eq. (30): the coefficient of z2^(m) in z1^(2m), (n-r) x r.\n",
+           "zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, "
+           "[[maybe_unused]] const Parameters& parameters)",
+           "Zeta", block, block.compute(e), false, model_.r());
+  }
+
+  void paper_law() {
+    CodeBlock block;
+    paper_inputs(block);
+    declare_reference(block);
+    declare_gains(block);
+    ExMatrix gain;
+    for (const auto& row : d_.paper_gain) {
+      ExVector r;
+      for (const ex& e : row) r.push_back(in_q(e));
+      gain.push_back(r);
+    }
+    ExVector rhs;
+    for (const ex& e : d_.paper_uz2_rhs) rhs.push_back(in_q(e));
+    const std::vector<std::string> names = solve(block, gain, rhs, "uz2_", "det_zeta_G22");
+    finish("// The paper form of the u_z2 law (eq. 33): u_z2 = -(zeta G22)^-1 (A z1^(0~2m-1) + psi + zeta (f2 + G21 u_z1)\n"
+           "// - v1), with u_z1 and its derivatives taken as available signals (uz1_jets(j, k) = u_z1j^(k)).\n",
+           "paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, "
+           "[[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, "
+           "[[maybe_unused]] const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr)",
+           "Uz2", block, names, true);
+  }
+
+  void closed_loop_uz1_jets() {
+    CodeBlock block;
+    declare_all(block);
+    for (int j = nu1(); j < model_.r(); ++j) {
+      block.declare(d_.partition.uz[j][0], "uz2_" + std::to_string(j - nu1()), "uz2[" + std::to_string(j - nu1()) + "]");
+    }
+    ExVector e;
+    for (const auto& row : d_.alpha_jets)
+      for (const ex& x : row) e.push_back(in_q(x));
+    guard_singularities(block, e, false);
+    finish("// The true derivatives of u_z1 = alpha along the closed loop for a given u_z2: result(j, k) = u_z1j^(k),\n"
+           "// k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit, DESIGN §2).\n",
+           "closed_loop_uz1_jets(const State& state, const ReferenceJets& reference, [[maybe_unused]] const Uz2& uz2, "
+           "const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, "
+           "int* guard_activations = nullptr)",
+           "Uz1Jets", block, block.compute(e), true, m() + 1);
+  }
+
+  void output_jets() {
+    CodeBlock block;
+    declare_all(block);
+    ExVector e;
+    for (const auto& jets : d_.output_jets)
+      for (const ex& x : jets) e.push_back(in_q(x));
+    guard_singularities(block, e, false);
+    finish("// The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then\n"
+           "// y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).\n",
+           "output_jets([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, "
+           "[[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, "
+           "[[maybe_unused]] double margin = kDefaultGuardMargin, [[maybe_unused]] int* guard_activations = nullptr)",
+           "OutputJets", block, block.compute(e), true);
+  }
+
+  void singularity_measures() {
+    CodeBlock block;
+    declare_all(block);
+    std::vector<std::string> names;
+    for (const Singularity& s : d_.singularities) {
+      block.define(s.name, in_q(s.measure));
+      block.declare(s.inverse, "inv_" + s.name, "1.0 / detail::guard(" + s.name + ", margin, nullptr)", 1);
+      names.push_back(s.name);
+    }
+    finish("// The singular measures the laws divide by (Remark 3): " +
+               [&] {
+                 std::vector<std::string> m;
+                 for (const auto& s : d_.singularities) m.push_back(s.name + " (" + s.meaning + ")");
+                 return join(m, ", ");
+               }() +
+               ".\n// A law clips each to at least `margin` in magnitude and counts the clip.\n",
+           "singularity_measures([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, "
+           "[[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, "
+           "[[maybe_unused]] double margin = kDefaultGuardMargin)",
+           "Singularities", block, names, false);
+  }
+
+  void reference_jets() {
+    CodeBlock block;
+    block.declare(time_symbol(), "time", "t");
+    ExVector e;
+    for (const auto& loop : d_.loops) {
+      ex jet = loop.reference;
+      for (int k = 0; k < d_.reference_jets; ++k) {
+        e.push_back(jet);
+        jet = jet.diff(time_symbol());
+      }
+    }
+    finish("// The spec's references and their exact derivatives: result(o, k) = r_o^(k)(t).\n",
+           "reference_jets([[maybe_unused]] double t)", "ReferenceJets", block, block.compute(e), false,
+           d_.reference_jets);
+  }
+
+  std::string header() const {
+    std::ostringstream h;
+    const auto& p = d_.partition;
+    std::vector<std::string> output_names, param_names, gain_names, uz_names;
+    for (const auto& loop : d_.loops) output_names.push_back(loop.output);
+    for (const auto& par : model_.parameters) param_names.push_back(par.name);
+    for (std::size_t o = 0; o < d_.a.size(); ++o)
+      for (const auto* family : {&d_.a[o], &d_.b[o]})
+        for (const auto& g : *family) gain_names.push_back(g.get_name());
+    h << "// Autogenerated by hofa " << kVersion << " from " << spec_name_ << ". Do NOT modify by hand:\n"
+      << "// edit the spec and run `hofa derive` again.\n"
+      << "//\n"
+      << "// Model " << model_.name << ", method: " << method_name(d_.method) << ".\n"
+      << "// z = Q q with z = (" << join(p.z_names, ", ") << "), z1 = the first " << n1() << ";"
+      << " u_z = P^-1 u with u_z = (" << join(p.uz_names, ", ") << "), u_z1 = the first " << nu1() << ".\n"
+      << "// Depends on the C++ standard library and Eigen only.\n"
+      << "#pragma once\n\n#include <Eigen/Core>\n\n#include <cmath>\n\n"
+      << "namespace " << model_.name << " {\n\n";
+    const auto constant = [&](const std::string& name, int value, const std::string& comment) {
+      h << "constexpr int " << name << " = " << value << ";  // " << comment << "\n";
+    };
+    constant("kOrder", m(), "m");
+    constant("kCoordinates", model_.n(), "n");
+    constant("kInputs", model_.r(), "r");
+    constant("kStateSize", model_.n() * m(), "s = (q, q', ..., q^(m-1))");
+    constant("kParameters", static_cast<int>(model_.parameters.size()), "run-time parameters, spec defaults below");
+    constant("kOutputs", outputs(), "controlled outputs: z1, then the leftover y2");
+    constant("kReferenceJets", d_.reference_jets, "r_o, r_o', ... per output");
+    constant("kGains", gain_count(), "per output: characteristic a_0..a_{d-1}, then numerator b_0..b_p");
+    constant("kOutputJets", output_jet_count(), "per output: y^(0~d-1)");
+    constant("kUz1", nu1(), "2r - n");
+    constant("kUz2", nu2(), "n - r");
+    constant("kSingularities", static_cast<int>(d_.singularities.size()), "guarded divisors");
+    h << "constexpr double kDefaultGuardMargin = 1e-6;  // |divisor| is kept >= this (Remark 3)\n\n";
+    h << "inline constexpr const char* kStateNames[] = {" << quoted_list(model_.state_names()) << "};\n"
+      << "inline constexpr const char* kInputNames[] = {" << quoted_list(model_.input_names) << "};\n"
+      << "inline constexpr const char* kOutputNames[] = {" << quoted_list(output_names) << "};\n";
+    if (!param_names.empty()) h << "inline constexpr const char* kParameterNames[] = {" << quoted_list(param_names) << "};\n";
+    h << "inline constexpr const char* kGainNames[] = {" << quoted_list(gain_names) << "};\n";
+    h << "inline constexpr int kOutputDegrees[] = {";
+    for (int o = 0; o < outputs(); ++o) h << (o ? ", " : "") << d_.loops[o].degree();
+    h << "};\n\n";
+    h << "using State = Eigen::Matrix<double, kStateSize, 1>;\n"
+      << "using Input = Eigen::Matrix<double, kInputs, 1>;\n"
+      << "using Parameters = Eigen::Matrix<double, kParameters, 1>;\n"
+      << "using Gains = Eigen::Matrix<double, kGains, 1>;\n"
+      << "using ReferenceJets = Eigen::Matrix<double, kOutputs, kReferenceJets>;  // (o, k) = r_o^(k)\n"
+      << "using OutputJets = Eigen::Matrix<double, kOutputJets, 1>;\n"
+      << "using Singularities = Eigen::Matrix<double, kSingularities, 1>;\n";
+    if (nu1() > 0) {
+      h << "using Uz1 = Eigen::Matrix<double, kUz1, 1>;\n"
+        << "using Uz1Jets = Eigen::Matrix<double, kUz1, kOrder + 1>;  // (j, k) = u_z1j^(k)\n";
+    }
+    if (n1() > 0) {
+      h << "using Uz2 = Eigen::Matrix<double, kUz2, 1>;\n"
+        << "using Z1 = Eigen::Matrix<double, kCoordinates - kInputs, 1>;\n"
+        << "using Zeta = Eigen::Matrix<double, kCoordinates - kInputs, kInputs>;\n";
+    }
+    h << "\n// The spec's parameter values.\ninline Parameters default_parameters() noexcept {\n  Parameters p;\n";
+    for (std::size_t i = 0; i < model_.parameters.size(); ++i) {
+      h << "  p[" << i << "] = " << double_literal(model_.parameters[i].value.to_double()) << ";  // "
+        << model_.parameters[i].name << "\n";
+    }
+    h << "  return p;\n}\n\n// The spec's closed-loop design: characteristic and numerator coefficients.\n"
+      << "inline Gains default_gains() noexcept {\n  Gains k;\n";
+    int index = 0;
+    for (const auto& loop : d_.loops)
+      for (const auto* family : {&loop.characteristic, &loop.numerator})
+        for (const auto& c : *family) {
+          h << "  k[" << index << "] = " << double_literal(c.to_double()) << ";  // " << gain_names[index] << "\n";
+          ++index;
+        }
+    h << "  return k;\n}\n\nnamespace detail {\n"
+      << "// Remark 3: keeps a divisor at least `margin` away from zero (NaN included) and counts each clip.\n"
+      << "inline double guard(double value, double margin, int* activations) noexcept {\n"
+      << "  if (std::abs(value) >= margin) return value;\n"
+      << "  if (activations != nullptr) ++*activations;\n"
+      << "  return std::signbit(value) ? -margin : margin;\n}\n\n"
+      << "// No NaN or Inf leaves a law: a non-finite entry becomes 0 and counts as a guard activation.\n"
+      << "template <typename Vector>\ninline void finite_or_zero(Vector& v, int* activations) noexcept {\n"
+      << "  for (int i = 0; i < v.size(); ++i) {\n"
+      << "    if (std::isfinite(v.data()[i])) continue;\n"
+      << "    v.data()[i] = 0.0;\n"
+      << "    if (activations != nullptr) ++*activations;\n  }\n}\n}  // namespace detail\n";
+    h << code_.str();
+    h << "\n}  // namespace " << model_.name << "\n";
+    return h.str();
+  }
+
+  const Derivation& d_;
+  const Model& model_;
+  std::string spec_name_;
+  std::ostringstream code_;
+  std::vector<EmittedFunction> functions_;
+};
+
+}  // namespace
+
+Emission emit_controller(const Derivation& derivation, const std::string& spec_name) {
+  return Emitter(derivation, spec_name).run();
+}
+
+}  // namespace hofa

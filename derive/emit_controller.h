@@ -1,0 +1,31 @@
+// C++ emission of a derived model: one header `<model>.h` that depends on the standard
+// library and Eigen only. Every function is noexcept, allocates nothing, takes fixed-size
+// Eigen inputs by const reference, and is preceded by `// operations: N` (after CSE).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "derivation.h"
+
+namespace hofa {
+
+struct GeneratedFile {
+  std::string name;  // relative to the model's output directory
+  std::string content;
+};
+
+struct EmittedFunction {
+  std::string name;
+  int operations = 0;
+};
+
+struct Emission {
+  std::vector<GeneratedFile> files;
+  std::vector<EmittedFunction> functions;
+};
+
+// `spec_name` is the spec's file name as the preamble shows it.
+[[nodiscard]] Emission emit_controller(const Derivation& derivation, const std::string& spec_name);
+
+}  // namespace hofa

@@ -1,0 +1,269 @@
+// Recursive-descent parser for spec expressions (see expression_parser.h). Grammar:
+//   sum     := product (('+' | '-') product)*
+//   product := unary (('*' | '/') unary)*
+//   unary   := ('-' | '+') unary | power
+//   power   := primary (('^' | '**') unary)?          right-associative, -x^2 = -(x^2)
+//   primary := number | name '\''* | function '(' sum (',' sum)* ')' | '(' sum ')'
+#include "expression_parser.h"
+
+#include <algorithm>
+#include <cctype>
+#include <functional>
+
+namespace hofa {
+namespace {
+
+using GiNaC::ex;
+
+using Function1 = ex (*)(const ex&);
+
+const std::map<std::string, Function1>& unary_functions() {
+  static const std::map<std::string, Function1> table = {
+      {"sin", [](const ex& a) -> ex { return GiNaC::sin(a); }},
+      {"cos", [](const ex& a) -> ex { return GiNaC::cos(a); }},
+      {"tan", [](const ex& a) -> ex { return GiNaC::tan(a); }},
+      {"asin", [](const ex& a) -> ex { return GiNaC::asin(a); }},
+      {"acos", [](const ex& a) -> ex { return GiNaC::acos(a); }},
+      {"atan", [](const ex& a) -> ex { return GiNaC::atan(a); }},
+      {"sinh", [](const ex& a) -> ex { return GiNaC::sinh(a); }},
+      {"cosh", [](const ex& a) -> ex { return GiNaC::cosh(a); }},
+      {"tanh", [](const ex& a) -> ex { return GiNaC::tanh(a); }},
+      {"exp", [](const ex& a) -> ex { return GiNaC::exp(a); }},
+      {"log", [](const ex& a) -> ex { return GiNaC::log(a); }},
+      {"sqrt", [](const ex& a) -> ex { return GiNaC::sqrt(a); }},
+  };
+  return table;
+}
+
+// Edit distance, for "did you mean" suggestions.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+class Parser {
+ public:
+  Parser(const std::string& text, const SourceLocation& where, const Vocabulary& vocabulary)
+      : text_(text), where_(where), vocabulary_(vocabulary) {}
+
+  ex parse() {
+    skip_space();
+    if (at_end()) fail(pos_, "empty expression");
+    ex result = sum();
+    skip_space();
+    if (!at_end()) fail(pos_, std::string("unexpected '") + text_[pos_] + "'");
+    return result;
+  }
+
+ private:
+  [[noreturn]] void fail(std::size_t at, const std::string& message) const {
+    throw Error(where_.shifted(static_cast<int>(at)), message);
+  }
+
+  bool at_end() const { return pos_ >= text_.size(); }
+  void skip_space() {
+    while (!at_end() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+  }
+  bool accept(const char* token) {
+    skip_space();
+    const std::size_t n = std::char_traits<char>::length(token);
+    if (text_.compare(pos_, n, token) != 0) return false;
+    pos_ += n;
+    return true;
+  }
+  void expect(char c) {
+    skip_space();
+    if (at_end()) fail(pos_, std::string("expected '") + c + "' at end of expression");
+    if (text_[pos_] != c) fail(pos_, std::string("expected '") + c + "', found '" + text_[pos_] + "'");
+    ++pos_;
+  }
+
+  ex sum() {
+    ex result = product();
+    for (;;) {
+      if (accept("+")) {
+        result += product();
+      } else if (accept("-")) {
+        result -= product();
+      } else {
+        return result;
+      }
+    }
+  }
+
+  ex product() {
+    ex result = unary();
+    for (;;) {
+      skip_space();
+      if (text_.compare(pos_, 2, "**") == 0) return result;  // handled in power()
+      if (accept("*")) {
+        result *= unary();
+      } else if (accept("/")) {
+        const std::size_t at = pos_;
+        const ex divisor = unary();
+        if (divisor.is_zero()) fail(at, "division by zero");
+        result /= divisor;
+      } else {
+        return result;
+      }
+    }
+  }
+
+  ex unary() {
+    if (accept("-")) return -unary();
+    if (accept("+")) return unary();
+    return power();
+  }
+
+  ex power() {
+    const ex base = primary();
+    if (accept("^") || accept("**")) {
+      const std::size_t at = pos_;
+      const ex exponent = unary();
+      if (base.is_zero() && GiNaC::is_a<GiNaC::numeric>(exponent) &&
+          GiNaC::ex_to<GiNaC::numeric>(exponent).is_negative()) {
+        fail(at, "zero to a negative power");
+      }
+      return GiNaC::pow(base, exponent);
+    }
+    return base;
+  }
+
+  ex primary() {
+    skip_space();
+    if (at_end()) fail(pos_, "expected an operand at end of expression");
+    const char c = text_[pos_];
+    if (c == '(') {
+      ++pos_;
+      const ex inner = sum();
+      expect(')');
+      return inner;
+    }
+    if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') return number();
+    if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') return name();
+    fail(pos_, std::string("unexpected '") + c + "'");
+  }
+
+  // A decimal literal, read exactly: 9.8 is 49/5, 1e-3 is 1/1000.
+  ex number() {
+    const std::size_t start = pos_;
+    std::string digits;
+    int exponent = 0;
+    bool seen_digit = false;
+    while (!at_end() && std::isdigit(static_cast<unsigned char>(text_[pos_]))) {
+      digits += text_[pos_++];
+      seen_digit = true;
+    }
+    if (!at_end() && text_[pos_] == '.') {
+      ++pos_;
+      while (!at_end() && std::isdigit(static_cast<unsigned char>(text_[pos_]))) {
+        digits += text_[pos_++];
+        --exponent;
+        seen_digit = true;
+      }
+    }
+    if (!seen_digit) fail(start, "malformed number");
+    if (!at_end() && (text_[pos_] == 'e' || text_[pos_] == 'E')) {
+      std::size_t p = pos_ + 1;
+      int sign = 1;
+      if (p < text_.size() && (text_[p] == '+' || text_[p] == '-')) sign = text_[p++] == '-' ? -1 : 1;
+      if (p < text_.size() && std::isdigit(static_cast<unsigned char>(text_[p]))) {
+        int e = 0;
+        while (p < text_.size() && std::isdigit(static_cast<unsigned char>(text_[p]))) {
+          e = e * 10 + (text_[p++] - '0');
+          if (e > 400) fail(start, "number out of range");
+        }
+        exponent += sign * e;
+        pos_ = p;
+      }
+    }
+    digits.erase(0, std::min(digits.find_first_not_of('0'), digits.size() - 1));
+    return GiNaC::numeric(digits.c_str()) * GiNaC::pow(GiNaC::numeric(10), exponent);
+  }
+
+  ex name() {
+    const std::size_t start = pos_;
+    while (!at_end() && (std::isalnum(static_cast<unsigned char>(text_[pos_])) || text_[pos_] == '_')) ++pos_;
+    const std::string identifier = text_.substr(start, pos_ - start);
+    std::size_t primes = 0;
+    while (!at_end() && text_[pos_] == '\'') {
+      ++primes;
+      ++pos_;
+    }
+    const auto known = vocabulary_.names.find(identifier);
+    if (known != vocabulary_.names.end()) {
+      const auto& jets = known->second;
+      if (primes >= jets.size()) {
+        if (jets.size() == 1) fail(start, "'" + identifier + "' has no time derivative " + vocabulary_.context);
+        fail(start, "'" + text_.substr(start, pos_ - start) + "' is not available " + vocabulary_.context +
+                        " (at most " + identifier + std::string(jets.size() - 1, '\'') + ")");
+      }
+      return jets[primes];
+    }
+    skip_space();
+    const bool call = !at_end() && text_[pos_] == '(';
+    if (call && primes == 0) return function_call(start, identifier);
+    if (identifier == "Pi" && primes == 0) return GiNaC::Pi;
+    std::string message = "unknown symbol '" + identifier + "' " + vocabulary_.context;
+    if (const std::string closest = suggestion(identifier); !closest.empty()) {
+      message += "; did you mean '" + closest + "'?";
+    }
+    fail(start, message);
+  }
+
+  ex function_call(std::size_t start, const std::string& function) {
+    expect('(');
+    std::vector<ex> arguments{sum()};
+    while (accept(",")) arguments.push_back(sum());
+    expect(')');
+    const auto one = unary_functions().find(function);
+    if (one != unary_functions().end() && arguments.size() == 1) return one->second(arguments[0]);
+    if (function == "atan2" && arguments.size() == 2) return GiNaC::atan2(arguments[0], arguments[1]);
+    if (function == "pow" && arguments.size() == 2) return GiNaC::pow(arguments[0], arguments[1]);
+    if (one != unary_functions().end() || function == "atan2" || function == "pow") {
+      fail(start, "wrong number of arguments to '" + function + "'");
+    }
+    fail(start, "unknown function '" + function + "'");
+  }
+
+  std::string suggestion(const std::string& identifier) const {
+    std::string best;
+    std::size_t best_distance = std::max<std::size_t>(2, identifier.size() / 3) + 1;
+    for (const auto& [known, jets] : vocabulary_.names) {
+      const std::size_t d = edit_distance(identifier, known);
+      if (d < best_distance && d < identifier.size()) {
+        best_distance = d;
+        best = known;
+      }
+    }
+    return best;
+  }
+
+  const std::string& text_;
+  SourceLocation where_;
+  const Vocabulary& vocabulary_;
+  std::size_t pos_ = 0;
+};
+
+}  // namespace
+
+bool is_reserved_function(const std::string& name) {
+  return unary_functions().count(name) > 0 || name == "atan2" || name == "pow";
+}
+
+GiNaC::ex parse_expression(const std::string& text, const SourceLocation& where,
+                           const Vocabulary& vocabulary) {
+  return Parser(text, where, vocabulary).parse();
+}
+
+}  // namespace hofa

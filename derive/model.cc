@@ -1,0 +1,124 @@
+#include "model.h"
+
+#include <algorithm>
+#include <map>
+
+#include "expression_parser.h"
+
+namespace hofa {
+
+std::string jet_name(const std::string& name, int k) { return name + std::string(k, '\''); }
+
+ExVector Model::state() const {
+  ExVector s;
+  for (int k = 0; k < order; ++k)
+    for (const auto& jets : q) s.push_back(jets[k]);
+  return s;
+}
+
+std::vector<std::string> Model::state_names() const {
+  std::vector<std::string> names;
+  for (int k = 0; k < order; ++k)
+    for (const auto& c : coordinate_names) names.push_back(jet_name(c, k));
+  return names;
+}
+
+TotalDerivative Model::free_derivative() const {
+  TotalDerivative D;
+  for (const auto* family : {&q, &u})
+    for (const auto& jets : *family)
+      for (std::size_t k = 0; k + 1 < jets.size(); ++k) D.set(jets[k], jets[k + 1]);
+  return D;
+}
+
+namespace {
+
+std::vector<GiNaC::symbol> make_jets(const std::string& name, int depth) {
+  std::vector<GiNaC::symbol> jets;
+  for (int k = 0; k <= depth; ++k) jets.emplace_back(jet_name(name, k));
+  return jets;
+}
+
+GiNaC::numeric constant_value(const Text& value, const std::string& name) {
+  Vocabulary none;
+  none.context = "in a parameter value";
+  const GiNaC::ex exact = parse_expression(value.text, value.where, none);
+  // Keep rationals exact (9.8 is 49/5); evalf only for irrational constants such as Pi.
+  if (GiNaC::is_a<GiNaC::numeric>(exact) && GiNaC::ex_to<GiNaC::numeric>(exact).is_rational()) {
+    return GiNaC::ex_to<GiNaC::numeric>(exact);
+  }
+  const GiNaC::ex approximate = GiNaC::evalf(exact);
+  if (!GiNaC::is_a<GiNaC::numeric>(approximate) || !GiNaC::ex_to<GiNaC::numeric>(approximate).is_real()) {
+    throw Error(value.where, "the value of parameter '" + name + "' is not a real number");
+  }
+  return GiNaC::ex_to<GiNaC::numeric>(approximate);
+}
+
+}  // namespace
+
+Model build_model(const Spec& spec) {
+  Model model;
+  model.name = spec.name.text;
+  model.order = spec.order;
+  const int m = spec.order;
+
+  // Symbols in a fixed order: parameters by name, then coordinates, then inputs.
+  std::vector<const Spec::Parameter*> sorted;
+  for (const auto& p : spec.parameters) sorted.push_back(&p);
+  std::sort(sorted.begin(), sorted.end(), [](auto* a, auto* b) { return a->name.text < b->name.text; });
+  for (const auto* p : sorted) {
+    model.parameters.push_back({p->name.text, GiNaC::symbol(p->name.text), constant_value(p->value, p->name.text)});
+  }
+  for (const auto& c : spec.coordinates) {
+    model.coordinate_names.push_back(c.text);
+    model.q.push_back(make_jets(c.text, coordinate_jet_depth(m)));
+  }
+  for (const auto& in : spec.inputs) {
+    model.input_names.push_back(in.text);
+    model.u.push_back(make_jets(in.text, input_jet_depth(m)));
+  }
+
+  Vocabulary vocabulary;
+  vocabulary.context = "in the dynamics";
+  for (const auto& p : model.parameters) vocabulary.add(p.name, {p.symbol});
+  for (int i = 0; i < model.n(); ++i) {
+    vocabulary.add(model.coordinate_names[i], ExVector(model.q[i].begin(), model.q[i].begin() + m));
+  }
+  for (int j = 0; j < model.r(); ++j) vocabulary.add(model.input_names[j], {model.u[j][0]});
+
+  std::map<std::string, const Spec::Dynamics*> by_coordinate;
+  for (const auto& d : spec.dynamics) {
+    if (std::find(model.coordinate_names.begin(), model.coordinate_names.end(), d.coordinate.text) ==
+        model.coordinate_names.end()) {
+      throw Error(d.coordinate.where, "dynamics for unknown coordinate '" + d.coordinate.text + "'");
+    }
+    by_coordinate[d.coordinate.text] = &d;
+  }
+  for (int i = 0; i < model.n(); ++i) {
+    const auto found = by_coordinate.find(model.coordinate_names[i]);
+    if (found == by_coordinate.end()) {
+      throw Error(spec.coordinates[i].where, "coordinate '" + model.coordinate_names[i] + "' has no dynamics");
+    }
+    const Text& text = found->second->expression;
+    const GiNaC::ex e = parse_expression(text.text, text.where, vocabulary).expand();
+    ExVector row;
+    for (int j = 0; j < model.r(); ++j) {
+      const GiNaC::ex b = e.diff(model.u[j][0]);
+      for (int k = 0; k < model.r(); ++k) {
+        if (!b.diff(model.u[k][0]).expand().is_zero()) {
+          throw Error(text.where, "the dynamics of '" + model.coordinate_names[i] + "' are not affine in input '" +
+                                      model.input_names[j] + "'");
+        }
+      }
+      row.push_back(b);
+    }
+    GiNaC::exmap zero;
+    for (int j = 0; j < model.r(); ++j) zero[model.u[j][0]] = 0;
+    model.f.push_back(e.subs(zero).expand());
+    model.B.push_back(std::move(row));
+    model.dynamics_where.push_back(text.where);
+  }
+  return model;
+}
+
+}  // namespace hofa

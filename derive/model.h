@@ -1,0 +1,56 @@
+// The plant q^(m) = f(q^(0~m-1)) + B(q^(0~m-1)) u (eq. 2), built from a spec: one GiNaC
+// symbol per jet q_i^(k) and u_j^(k), created in a fixed order so that output is
+// reproducible, and the dynamics split into f and B with an affinity check.
+#pragma once
+
+#include <ginac/ginac.h>
+
+#include <string>
+#include <vector>
+
+#include "spec.h"
+#include "total_derivative.h"
+
+namespace hofa {
+
+using ExVector = std::vector<GiNaC::ex>;
+using ExMatrix = std::vector<ExVector>;  // row-major, rows x cols
+
+struct Parameter {
+  std::string name;
+  GiNaC::symbol symbol;
+  GiNaC::numeric value;  // the spec's default
+};
+
+struct Model {
+  std::string name;
+  int order = 0;  // m
+  std::vector<std::string> coordinate_names;
+  std::vector<std::string> input_names;
+  std::vector<std::vector<GiNaC::symbol>> q;  // q[i][k] = k-th derivative of coordinate i
+  std::vector<std::vector<GiNaC::symbol>> u;  // u[j][k] = k-th derivative of input j
+  std::vector<Parameter> parameters;          // sorted by name
+  ExVector f;                                 // n
+  ExMatrix B;                                 // n x r
+  std::vector<SourceLocation> dynamics_where;  // per coordinate
+
+  [[nodiscard]] int n() const { return static_cast<int>(q.size()); }
+  [[nodiscard]] int r() const { return static_cast<int>(u.size()); }
+  // The state s = (q, q', ..., q^(m-1)), coordinates fastest.
+  [[nodiscard]] ExVector state() const;
+  [[nodiscard]] std::vector<std::string> state_names() const;
+  // D on the free jet space: every jet to the next one, nothing substituted.
+  [[nodiscard]] TotalDerivative free_derivative() const;
+};
+
+// How many derivatives of each coordinate and input the jet space holds.
+inline int coordinate_jet_depth(int order) { return 3 * order + 2; }
+inline int input_jet_depth(int order) { return 2 * order + 2; }
+
+// The name of a jet with primes: jet_name("x", 2) == "x''".
+[[nodiscard]] std::string jet_name(const std::string& name, int k);
+
+// Builds the model from the spec. Throws hofa::Error at the offending entry.
+[[nodiscard]] Model build_model(const Spec& spec);
+
+}  // namespace hofa

@@ -1,0 +1,229 @@
+// YAML -> Spec, with a position on every message (yaml-cpp marks are 0-based).
+#include "spec.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cctype>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "expression_parser.h"
+
+namespace hofa {
+namespace {
+
+class Reader {
+ public:
+  explicit Reader(std::string path) : path_(std::move(path)) {}
+
+  SourceLocation at(const YAML::Node& node) const {
+    const YAML::Mark mark = node.Mark();
+    if (mark.is_null()) return {path_, 0, 0};
+    return {path_, mark.line + 1, mark.column + 1};
+  }
+  SourceLocation at(const YAML::Mark& mark) const { return {path_, mark.line + 1, mark.column + 1}; }
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& message) const {
+    throw Error(at(node), message);
+  }
+
+  // A scalar; for an expression the location points at its first character.
+  Text scalar(const YAML::Node& node, const std::string& what) const {
+    if (!node.IsScalar()) fail(node, what + " must be a scalar");
+    SourceLocation where = at(node);
+    const std::string& tag = node.Tag();
+    if (tag == "!") where = where.shifted(1);  // quoted: the text starts after the quote
+    return {node.Scalar(), where};
+  }
+
+  // A C++-safe identifier that is not one of the expression functions.
+  Text identifier(const YAML::Node& node, const std::string& what) const {
+    Text name = scalar(node, what);
+    const std::string& s = name.text;
+    bool valid = !s.empty() && (std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_');
+    for (char c : s) valid = valid && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+    if (!valid) throw Error(name.where, what + " '" + s + "' is not an identifier (letters, digits, '_')");
+    if (is_reserved_function(s)) {
+      throw Error(name.where, what + " '" + s + "' is the name of a function; choose another name");
+    }
+    return name;
+  }
+
+  int integer(const YAML::Node& node, const std::string& what) const {
+    const Text t = scalar(node, what);
+    std::size_t used = 0;
+    int value = 0;
+    try {
+      value = std::stoi(t.text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != t.text.size()) throw Error(t.where, what + " must be an integer, got '" + t.text + "'");
+    return value;
+  }
+
+  double real(const YAML::Node& node, const std::string& what) const {
+    const Text t = scalar(node, what);
+    std::size_t used = 0;
+    double value = 0;
+    try {
+      value = std::stod(t.text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != t.text.size()) throw Error(t.where, what + " must be a number, got '" + t.text + "'");
+    return value;
+  }
+
+  // A sequence of distinct identifiers.
+  std::vector<Text> names(const YAML::Node& node, const std::string& what, std::set<std::string>& taken) const {
+    if (!node.IsSequence()) fail(node, what + "s must be a list");
+    if (node.size() == 0) fail(node, what + "s must not be empty");
+    std::vector<Text> result;
+    for (const YAML::Node& item : node) {
+      Text name = identifier(item, what);
+      if (!taken.insert(name.text).second) throw Error(name.where, "duplicate name '" + name.text + "'");
+      result.push_back(std::move(name));
+    }
+    return result;
+  }
+
+  std::vector<Text> expressions(const YAML::Node& node, const std::string& what) const {
+    if (!node.IsSequence()) fail(node, what + " must be a list");
+    std::vector<Text> result;
+    for (const YAML::Node& item : node) result.push_back(scalar(item, "an entry of " + what));
+    return result;
+  }
+
+  void only_keys(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& where) const {
+    for (const auto& entry : map) {
+      const std::string key = entry.first.as<std::string>();
+      if (allowed.count(key) == 0) fail(entry.first, "unknown key '" + key + "' " + where);
+    }
+  }
+
+  const YAML::Node& required(const YAML::Node& map, const char* key, const YAML::Node& owner) const {
+    // yaml-cpp returns a fresh node from operator[]; keep it alive in the cache.
+    cache_.push_back(map[key]);
+    if (!cache_.back().IsDefined() || cache_.back().IsNull()) fail(owner, std::string("missing key '") + key + "'");
+    return cache_.back();
+  }
+
+  Spec read(const std::string& source) const;
+
+ private:
+  std::string path_;
+  mutable std::vector<YAML::Node> cache_;
+};
+
+bool is_text(const std::string& bytes) {
+  for (unsigned char c : bytes) {
+    if (c == 0 || (c < 0x20 && c != '\n' && c != '\r' && c != '\t')) return false;
+  }
+  return true;
+}
+
+Spec Reader::read(const std::string& source) const {
+  if (!is_text(source)) throw Error({path_, 0, 0}, "not a text file");
+  YAML::Node root;
+  try {
+    root = YAML::Load(source);
+  } catch (const YAML::ParserException& e) {
+    throw Error(at(e.mark), "invalid YAML: " + e.msg);
+  }
+  if (root.IsNull() || !root.IsDefined()) throw Error({path_, 0, 0}, "empty spec");
+  if (!root.IsMap()) fail(root, "a spec must be a map of keys (name, order, coordinates, ...)");
+  only_keys(root, {"name", "order", "coordinates", "inputs", "parameters", "dynamics", "hofa", "control", "simulation"},
+            "at the top level");
+
+  Spec spec;
+  spec.path = path_;
+  spec.source = source;
+  spec.name = identifier(required(root, "name", root), "the model name");
+  const YAML::Node& order = required(root, "order", root);
+  spec.order = integer(order, "order");
+  spec.order_where = at(order);
+  if (spec.order < 1 || spec.order > 4) fail(order, "order must be between 1 and 4, got " + std::to_string(spec.order));
+
+  std::set<std::string> taken;
+  spec.coordinates = names(required(root, "coordinates", root), "coordinate", taken);
+  spec.inputs = names(required(root, "inputs", root), "input", taken);
+
+  if (const YAML::Node parameters = root["parameters"]; parameters && !parameters.IsNull()) {
+    if (!parameters.IsMap()) fail(parameters, "parameters must be a map of name: value");
+    for (const auto& entry : parameters) {
+      Text name = identifier(entry.first, "parameter");
+      if (!taken.insert(name.text).second) throw Error(name.where, "duplicate name '" + name.text + "'");
+      spec.parameters.push_back({std::move(name), scalar(entry.second, "a parameter value")});
+    }
+  }
+
+  const YAML::Node& dynamics = required(root, "dynamics", root);
+  if (!dynamics.IsMap()) fail(dynamics, "dynamics must be a map of coordinate: expression");
+  std::set<std::string> seen;
+  for (const auto& entry : dynamics) {
+    Text coordinate = scalar(entry.first, "a dynamics key");
+    if (!seen.insert(coordinate.text).second) {
+      throw Error(coordinate.where, "duplicate dynamics for '" + coordinate.text + "'");
+    }
+    spec.dynamics.push_back({std::move(coordinate), scalar(entry.second, "a dynamics expression")});
+  }
+
+  if (const YAML::Node hofa = root["hofa"]; hofa && !hofa.IsNull()) {
+    if (!hofa.IsMap()) fail(hofa, "hofa must be a map with z1, z2, uz1, uz2");
+    only_keys(hofa, {"z1", "z2", "uz1", "uz2"}, "in hofa");
+    Spec::Partition partition;
+    partition.where = at(hofa);
+    partition.z1 = expressions(required(hofa, "z1", hofa), "z1");
+    partition.z2 = expressions(required(hofa, "z2", hofa), "z2");
+    partition.uz1 = hofa["uz1"] ? expressions(hofa["uz1"], "uz1") : std::vector<Text>{};
+    partition.uz2 = expressions(required(hofa, "uz2", hofa), "uz2");
+    spec.partition = std::move(partition);
+  }
+
+  const YAML::Node& control = required(root, "control", root);
+  if (!control.IsMap()) fail(control, "control must be a map of output: {characteristic, transfer, reference}");
+  spec.control_where = at(control);
+  for (const auto& entry : control) {
+    Spec::Control c;
+    c.output = scalar(entry.first, "a controlled output");
+    const YAML::Node& design = entry.second;
+    if (!design.IsMap()) fail(design, "the design of '" + c.output.text + "' must be a map");
+    only_keys(design, {"characteristic", "transfer", "reference"}, "in the design of '" + c.output.text + "'");
+    c.characteristic = scalar(required(design, "characteristic", entry.first), "characteristic");
+    if (design["transfer"]) c.transfer = scalar(design["transfer"], "transfer");
+    if (design["reference"]) c.reference = scalar(design["reference"], "reference");
+    spec.control.push_back(std::move(c));
+  }
+
+  if (const YAML::Node simulation = root["simulation"]; simulation && !simulation.IsNull()) {
+    if (!simulation.IsMap()) fail(simulation, "simulation must be a map");
+    only_keys(simulation, {"duration", "initial"}, "in simulation");
+    if (simulation["duration"]) {
+      spec.simulation.duration = real(simulation["duration"], "duration");
+      if (!(*spec.simulation.duration > 0)) fail(simulation["duration"], "duration must be positive");
+    }
+    if (const YAML::Node initial = simulation["initial"]; initial && !initial.IsNull()) {
+      if (!initial.IsMap()) fail(initial, "initial must be a map of coordinate jet: value");
+      for (const auto& entry : initial) {
+        spec.simulation.initial.push_back({scalar(entry.first, "an initial key"), scalar(entry.second, "an initial value")});
+      }
+    }
+  }
+  return spec;
+}
+
+}  // namespace
+
+Spec parse_spec(const std::string& source, const std::string& path) { return Reader(path).read(source); }
+
+Spec read_spec(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw Error({path, 0, 0}, "cannot open spec file");
+  std::ostringstream bytes;
+  bytes << file.rdbuf();
+  return parse_spec(bytes.str(), path);
+}
+
+}  // namespace hofa

@@ -1,0 +1,70 @@
+// The model spec as written (DESIGN §4): names, expression texts and where each stands in
+// the YAML file. Only shape is checked here (keys, types, duplicates); the meaning of the
+// expressions is checked when the model is built (model.h).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "error.h"
+
+namespace hofa {
+
+// A scalar of the spec (a name or an expression) and where it stands.
+struct Text {
+  std::string text;
+  SourceLocation where;
+};
+
+struct Spec {
+  std::string path;
+  std::string source;  // the file's bytes, for cache keys and the generated preamble
+  Text name;
+  int order = 0;  // m
+  SourceLocation order_where;
+  std::vector<Text> coordinates;  // q
+  std::vector<Text> inputs;       // u
+  struct Parameter {
+    Text name;
+    Text value;  // a constant expression
+  };
+  std::vector<Parameter> parameters;
+  struct Dynamics {
+    Text coordinate;
+    Text expression;  // q_i^(m)
+  };
+  std::vector<Dynamics> dynamics;
+
+  // z = Q q and u_z = P^-1 u as constant linear combinations (Sec. III).
+  struct Partition {
+    SourceLocation where;
+    std::vector<Text> z1, z2, uz1, uz2;
+  };
+  std::optional<Partition> partition;
+
+  struct Control {
+    Text output;
+    Text characteristic;               // polynomial in s
+    std::optional<Text> transfer;      // default 1
+    std::optional<Text> reference;     // expression in t, default 0
+  };
+  SourceLocation control_where;
+  std::vector<Control> control;
+
+  struct Initial {
+    Text name;  // a coordinate with primes, `x'`
+    Text value;
+  };
+  struct Simulation {
+    std::optional<double> duration;
+    std::vector<Initial> initial;
+  } simulation;
+};
+
+// Reads and shape-checks a spec file. Throws hofa::Error.
+[[nodiscard]] Spec read_spec(const std::string& path);
+// The same from text already in memory; `path` is used in messages.
+[[nodiscard]] Spec parse_spec(const std::string& source, const std::string& path);
+
+}  // namespace hofa

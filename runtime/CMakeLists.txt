@@ -1,0 +1,1 @@
+# runtime/: Eigen only, never GiNaC.

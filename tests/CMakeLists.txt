@@ -1,0 +1,31 @@
+# tests/: GoogleTest, grouped by what they check.
+include(GoogleTest)
+
+# The generated seed controller against the hand-written laws: Eigen only, no GiNaC.
+add_executable(test_seed_generated test_seed_generated.cc)
+target_include_directories(test_seed_generated PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_seed_generated PRIVATE Eigen3::Eigen GTest::gtest_main hofa_warnings)
+gtest_discover_tests(test_seed_generated)
+
+# The derivation, symbolically.
+add_executable(test_derivation test_derivation.cc)
+target_link_libraries(test_derivation PRIVATE hofa_derive GTest::gtest_main hofa_warnings)
+target_compile_definitions(test_derivation PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_derivation)
+
+# The command line.
+add_executable(test_cli test_cli.cc)
+target_link_libraries(test_cli PRIVATE GTest::gtest_main hofa_warnings)
+target_compile_definitions(test_cli PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>")
+add_dependencies(test_cli hofa)
+gtest_discover_tests(test_cli)
+
+# Every committed generated header compiles alone with the strictest warnings.
+file(GLOB_RECURSE generated_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*.h)
+get_target_property(eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+foreach(header ${generated_headers})
+  get_filename_component(model ${header} NAME_WE)
+  add_test(NAME GeneratedCompiles.${model}
+    COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -Wall -Wextra -Wpedantic -Werror -fsyntax-only
+            -isystem ${eigen_include} -include ${header} -x c++ /dev/null)
+endforeach()

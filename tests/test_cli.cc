@@ -1,0 +1,179 @@
+// The hofa command line: derive and check on the seed, the freshness of the committed
+// generated sources, and bad input: exact compiler-style messages, non-zero exit, nothing
+// written.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "cli_runner.h"
+
+namespace fs = std::filesystem;
+using hofa_test::fresh_directory;
+using hofa_test::run_hofa;
+using hofa_test::slurp;
+using hofa_test::write_file;
+
+namespace {
+
+const fs::path kSource = HOFA_SOURCE_DIR;
+
+// The seed spec with `from` replaced by `to` (each must occur once).
+std::string seed_with(const std::string& from, const std::string& to) {
+  std::string spec = slurp(kSource / "models/planar_quadrotor.yaml");
+  const std::size_t at = spec.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  EXPECT_EQ(spec.find(from, at + 1), std::string::npos) << from;
+  return spec.replace(at, from.size(), to);
+}
+
+// Runs `hofa derive bad.yaml -o out` on `spec` and expects exactly `message` on stderr.
+void expect_refused(const std::string& name, const std::string& spec, const std::string& message) {
+  const fs::path dir = fresh_directory(name);
+  write_file(dir / "bad.yaml", spec);
+  const hofa_test::Run run = run_hofa("derive bad.yaml -o out", dir);
+  EXPECT_EQ(run.status, 1) << name;
+  EXPECT_EQ(run.err, message + "\n") << name;
+  EXPECT_EQ(run.out, "") << name;
+  EXPECT_FALSE(fs::exists(dir / "out" / "planar_quadrotor")) << name << ": partial output written";
+  const hofa_test::Run check = run_hofa("check bad.yaml", dir);
+  EXPECT_EQ(check.status, 1) << name;
+  EXPECT_EQ(check.err, message + "\n") << name;
+  fs::remove_all(dir);
+}
+
+}  // namespace
+
+// The committed sources are what derive writes now; on a difference, say how to refresh.
+TEST(Cli, CommittedGeneratedSourcesAreFresh) {
+  const fs::path dir = fresh_directory("fresh");
+  for (const auto& spec : fs::directory_iterator(kSource / "models")) {
+    if (spec.path().extension() != ".yaml") continue;
+    const std::string model = spec.path().stem().string();
+    const hofa_test::Run run = run_hofa("derive '" + spec.path().string() + "' -o '" + dir.string() + "'", kSource);
+    ASSERT_EQ(run.status, 0) << run.err;
+    for (const auto& file : fs::directory_iterator(dir / model)) {
+      const fs::path committed = kSource / "generated" / model / file.path().filename();
+      EXPECT_TRUE(fs::exists(committed) && slurp(committed) == slurp(file.path()))
+          << committed << " is stale; regenerate with:\n  build/derive/hofa derive models/" << model
+          << ".yaml -o generated";
+    }
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Cli, DeriveWritesTheModelDirectory) {
+  const fs::path dir = fresh_directory("derive");
+  const hofa_test::Run run = run_hofa("derive '" + (kSource / "models/planar_quadrotor.yaml").string() + "' -o out", dir);
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(run.out, "wrote out/planar_quadrotor/ (modified HOFA (Sec. III, Assumption 2))\n");
+  EXPECT_TRUE(fs::exists(dir / "out/planar_quadrotor/planar_quadrotor.h"));
+  // Nothing but the model's directory: no staging leftovers.
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir / "out"), fs::directory_iterator{}), 1);
+  fs::remove_all(dir);
+}
+
+TEST(Cli, CheckPrintsMethodPsiZetaAndLaws) {
+  const hofa_test::Run run = run_hofa("check models/planar_quadrotor.yaml", kSource);
+  EXPECT_EQ(run.status, 0) << run.err;
+  for (const char* line : {
+           "method: modified HOFA (Sec. III, Assumption 2)\n",
+           "partition: z1 = [x], z2 = [z, theta], u_z1 = [u1], u_z2 = [u2]\n",
+           "  ok  (23) block form: the z1 rows of Q B P have zeros in every u_z2 column\n",
+           "psi[0]  (30) = 2*cos(theta)*theta'*u1' - sin(theta)*theta'^2*u1 + sin(theta)*u1''\n",
+           "zeta[0] (30) = [0, cos(theta)*u1]\n",
+           "det_L = cos(theta)",
+           "  x^(4) + 24 x''' + 216 x'' + 864 x' + 1296 x = v,  v = 1296 x_ref + 432 x_ref' + 36 x_ref''",
+           "  z^(2) + 16 z' + 64 z = v,  v = 64 z_ref + 8 z_ref'",
+       }) {
+    EXPECT_NE(run.out.find(line), std::string::npos) << "missing: " << line << "\nin:\n" << run.out;
+  }
+}
+
+TEST(Cli, RefusesAMissingFile) {
+  const fs::path dir = fresh_directory("missing");
+  const hofa_test::Run run = run_hofa("derive nothing.yaml -o out", dir);
+  EXPECT_EQ(run.status, 1);
+  EXPECT_EQ(run.err, "nothing.yaml: error: cannot open spec file\n");
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
+TEST(Cli, RefusesAnUnknownSymbolSuggestingTheClosest) {
+  expect_refused("unknown", seed_with("x: u1*sin(theta)", "x: u1*sin(thta)"),
+                 "bad.yaml:9:13: error: unknown symbol 'thta' in the dynamics; did you mean 'theta'?");
+}
+
+TEST(Cli, RefusesASyntaxErrorAtItsColumn) {
+  expect_refused("syntax", seed_with("x: u1*sin(theta)", "x: u1*sin(theta"),
+                 "bad.yaml:9:18: error: expected ')' at end of expression");
+  expect_refused("operator", seed_with("x: u1*sin(theta)", "x: u1*/sin(theta)"),
+                 "bad.yaml:9:9: error: unexpected '/'");
+}
+
+TEST(Cli, RefusesDynamicsNotAffineInAnInput) {
+  expect_refused("affine", seed_with("x: u1*sin(theta)", "x: u1^2*sin(theta)"),
+                 "bad.yaml:9:6: error: the dynamics of 'x' are not affine in input 'u1'");
+}
+
+TEST(Cli, RefusesADerivativeBeyondTheState) {
+  expect_refused("jet", seed_with("theta: u2", "theta: u2 + x''"),
+                 "bad.yaml:11:15: error: 'x''' is not available in the dynamics (at most x')");
+}
+
+TEST(Cli, RefusesAWronglyTypedOrder) {
+  expect_refused("order", seed_with("order: 2", "order: two"), "bad.yaml:4:8: error: order must be an integer, got 'two'");
+  expect_refused("order0", seed_with("order: 2", "order: 0"), "bad.yaml:4:8: error: order must be between 1 and 4, got 0");
+}
+
+TEST(Cli, RefusesACoordinateWithoutDynamics) {
+  expect_refused("nodyn", seed_with("  theta: u2\n", ""), "bad.yaml:5:21: error: coordinate 'theta' has no dynamics");
+}
+
+TEST(Cli, RefusesDynamicsForAnUnknownCoordinate) {
+  expect_refused("unknowncoord", seed_with("  theta: u2\n", "  theta: u2\n  phi: u2\n"),
+                 "bad.yaml:12:3: error: dynamics for unknown coordinate 'phi'");
+}
+
+TEST(Cli, RefusesADuplicateName) {
+  expect_refused("duplicate", seed_with("inputs: [u1, u2]", "inputs: [u1, x]"),
+                 "bad.yaml:6:14: error: duplicate name 'x'");
+}
+
+TEST(Cli, RefusesInvalidYaml) {
+  expect_refused("yaml", seed_with("coordinates: [x, z, theta]", "coordinates: [x, z, theta"),
+                 "bad.yaml:6:7: error: invalid YAML: end of sequence flow not found");
+}
+
+TEST(Cli, RefusesAnEmptyFile) { expect_refused("empty", "", "bad.yaml: error: empty spec"); }
+
+TEST(Cli, RefusesBinaryInput) { expect_refused("binary", std::string("\x7f" "ELF\0\x01", 6), "bad.yaml: error: not a text file"); }
+
+TEST(Cli, RefusesTheBlockFormViolatedByPvtolCoupling) {
+  const std::string pvtol = seed_with("x: u1*sin(theta)", "x: -u1*sin(theta) + eps*u2*cos(theta)");
+  expect_refused("pvtol", pvtol.substr(0, pvtol.find("parameters: {g: 9.8}")) + "parameters: {g: 9.8, eps: 0.1}" +
+                              pvtol.substr(pvtol.find("parameters: {g: 9.8}") + 20),
+                 "bad.yaml:9:6: error: (23) block form violated: z1 row 'x' is actuated by u_z2 input 'u2' through "
+                 "cos(theta)*eps; no partition with this z1 gives a HOFA subsystem");
+}
+
+TEST(Cli, RefusesAnUnstableCharacteristicNamingTheRoot) {
+  expect_refused("unstable", seed_with("s^2+16*s+64", "s^2-s+64"),
+                 "bad.yaml:19:23: error: the characteristic polynomial of 'z' has the root 0.5+7.98436i with "
+                 "non-negative real part; the closed loop would not be stable");
+}
+
+TEST(Cli, RefusesACharacteristicOfTheWrongDegree) {
+  expect_refused("degree", seed_with("(s+6)^4", "(s+6)^3"),
+                 "bad.yaml:18:23: error: the characteristic polynomial of 'x' has degree 3; expected 4 (2m for a z1 "
+                 "output)");
+}
+
+TEST(Cli, RefusesATransferWhoseNumeratorIsNotAPolynomial) {
+  expect_refused("transfer", seed_with("36/(s+6)^2", "36/(s+5)^2"),
+                 "bad.yaml:18:42: error: the transfer of 'x' times its characteristic polynomial is not a polynomial "
+                 "(n(s) = 36*(6 + s)^4/(5 + s)^2)");
+}
+
+TEST(Cli, RefusesAReferenceThatDependsOnTheState) {
+  expect_refused("reference", seed_with("reference: sin(t)", "reference: sin(t)*x"),
+                 "bad.yaml:18:72: error: unknown symbol 'x' in a reference (only t may appear)");
+}

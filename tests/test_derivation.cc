@@ -1,0 +1,122 @@
+// The derivation itself, symbolically: the Leibniz expansion against direct
+// differentiation, psi and zeta in closed form, the closed-loop design, the exact law's
+// structure. Known answers (exam) and consistency checks (check), in GiNaC's sense.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "pipeline.h"
+
+namespace {
+
+std::string seed_path() { return std::string(HOFA_SOURCE_DIR) + "/models/planar_quadrotor.yaml"; }
+
+GiNaC::ex jet(const hofa::Model& model, const std::string& name, int k) {
+  for (int i = 0; i < model.n(); ++i)
+    if (model.coordinate_names[i] == name) return model.q[i][k];
+  for (int j = 0; j < model.r(); ++j)
+    if (model.input_names[j] == name) return model.u[j][k];
+  ADD_FAILURE() << "no jet " << name;
+  return 0;
+}
+
+class Seed : public ::testing::Test {
+ protected:
+  hofa::Pipeline pipeline{seed_path()};
+  const hofa::Model& model = pipeline.model;
+  const hofa::Derivation& d = pipeline.derivation;
+  GiNaC::ex q(const std::string& name, int k = 0) { return jet(model, name, k); }
+};
+
+}  // namespace
+
+TEST_F(Seed, TakesTheModifiedHofaPath) {
+  EXPECT_EQ(d.method, hofa::Method::kModifiedHofa);
+  EXPECT_EQ(d.partition.z1_count, 1);
+  EXPECT_EQ(d.partition.uz1_count, 1);
+  EXPECT_EQ(d.output_rows, (std::vector<int>{0, 1}));  // x (z1), then z (leftover y2)
+}
+
+// (26): the Leibniz expansion equals D^m applied to z1^(m) = f1 + G1 u_z1 directly.
+TEST_F(Seed, LeibnizExpansionEqualsDirectDifferentiation) {
+  const hofa::TotalDerivative D = model.free_derivative();
+  const GiNaC::ex z1_m = d.Fz[0] + d.Gz[0][0] * q("u1");
+  const GiNaC::ex direct = D.power(z1_m, model.order);
+  EXPECT_TRUE((d.leibniz[0] - direct).expand().is_zero()) << d.leibniz[0] << " vs " << direct;
+}
+
+// eq. (38): psi = u1'' sin th + 2 u1' th' cos th - th'^2 u1 sin th, zeta = [0, u1 cos th].
+TEST_F(Seed, PsiAndZetaAreEquation38) {
+  const GiNaC::ex th = q("theta"), dth = q("theta", 1);
+  const GiNaC::ex u1 = q("u1"), du1 = q("u1", 1), ddu1 = q("u1", 2);
+  const GiNaC::ex psi = ddu1 * sin(th) + 2 * du1 * dth * cos(th) - pow(dth, 2) * u1 * sin(th);
+  EXPECT_TRUE((d.psi[0] - psi).expand().is_zero()) << d.psi[0];
+  EXPECT_TRUE(d.zeta[0][0].is_zero());
+  EXPECT_TRUE((d.zeta[0][1] - u1 * cos(th)).expand().is_zero()) << d.zeta[0][1];
+}
+
+// psi + zeta z2^(m) with the model substituted equals z1^(2m) differentiated on the model.
+TEST_F(Seed, PaperFormEqualsFourthDerivativeAlongTheModel) {
+  const GiNaC::ex th = q("theta"), dth = q("theta", 1), u1 = q("u1"), u2 = q("u2");
+  // x'''' with th'' = u2 and z'' = u1 cos th - g, by hand
+  const GiNaC::ex x4 = q("u1", 2) * sin(th) + 2 * q("u1", 1) * dth * cos(th) - pow(dth, 2) * u1 * sin(th) +
+                       u2 * u1 * cos(th);
+  const GiNaC::ex paper = d.psi[0] + d.paper_gain[0][0] * u2 +
+                          d.zeta[0][0] * (d.Fz[1] + d.Gz[1][0] * u1) + d.zeta[0][1] * (d.Fz[2] + d.Gz[2][0] * u1);
+  EXPECT_TRUE((paper - x4).expand().is_zero()) << paper;
+}
+
+// The design of eq. (43): (s+6)^4 with 36/(s+6)^2, and s^2+16s+64 with 8/(s+8).
+TEST_F(Seed, DesignIsEquation43) {
+  ASSERT_EQ(d.loops.size(), 2u);
+  const auto& x = d.loops[0];
+  const auto& z = d.loops[1];
+  EXPECT_EQ(x.characteristic, (std::vector<GiNaC::numeric>{1296, 864, 216, 24}));
+  EXPECT_EQ(x.numerator, (std::vector<GiNaC::numeric>{1296, 432, 36}));  // v1 = 36 r'' + 432 r' + 1296 r
+  EXPECT_EQ(z.characteristic, (std::vector<GiNaC::numeric>{64, 16}));
+  EXPECT_EQ(z.numerator, (std::vector<GiNaC::numeric>{64, 8}));  // v2 = 8 r' + 64 r
+}
+
+// The exact law's gain: Gamma = u1 / cos th with u1 = alpha, i.e. alpha / cos th.
+TEST_F(Seed, ExactGainIsAlphaOverCosTheta) {
+  ASSERT_EQ(d.singularities.size(), 2u);
+  const hofa::Singularity& det_L = d.singularities[0];
+  EXPECT_TRUE((det_L.measure - cos(q("theta"))).expand().is_zero());
+  // alpha = inv_det_L * w; Gamma * cos(theta) * inv_det_L^-1 ... compare numerically exact:
+  // substitute inv_det_L = 1/cos(theta) and check Gamma - alpha/cos(theta) normalizes to 0.
+  GiNaC::exmap inverse{{det_L.inverse, 1 / cos(q("theta"))}};
+  const GiNaC::ex alpha = d.alpha[0].subs(inverse);
+  const GiNaC::ex gamma = d.Gamma[0][0].subs(inverse);
+  const GiNaC::ex difference = (gamma - alpha / cos(q("theta"))).subs(pow(sin(q("theta")), 2) == 1 - pow(cos(q("theta")), 2));
+  EXPECT_TRUE(GiNaC::normal(difference.expand()).is_zero()) << GiNaC::normal(difference.expand());
+}
+
+TEST_F(Seed, RelativeDegreeIsTwoM) {
+  // No closed-loop output jet z1^(k), k < 2m, sees u2.
+  for (const auto& jet : d.output_jets[0]) EXPECT_FALSE(jet.has(q("u2"))) << jet;
+  // alpha'' does: that is the implicit loop of eq. (39).
+  EXPECT_TRUE(d.alpha_jets[0][2].has(q("u2")));
+  EXPECT_FALSE(d.alpha_jets[0][1].has(q("u2")));
+}
+
+TEST(Emission, IsByteIdenticalAcrossDerivations) {
+  const hofa::Pipeline first(seed_path());
+  const hofa::Pipeline second(seed_path());
+  ASSERT_EQ(first.emission.files.size(), second.emission.files.size());
+  for (std::size_t i = 0; i < first.emission.files.size(); ++i) {
+    EXPECT_EQ(first.emission.files[i].content, second.emission.files[i].content);
+  }
+}
+
+TEST(Emission, PrecedesEveryFunctionWithItsOperationCount) {
+  const hofa::Pipeline pipeline(seed_path());
+  const std::string& header = pipeline.emission.files.at(0).content;
+  EXPECT_EQ(header.rfind("// Autogenerated by hofa", 0), 0u);
+  for (const auto& f : pipeline.emission.functions) {
+    const std::string expected = "// operations: " + std::to_string(f.operations) + "\ninline ";
+    const std::size_t at = header.find(expected);
+    ASSERT_NE(at, std::string::npos) << f.name;
+    EXPECT_NE(header.find(" " + f.name + "(", at), std::string::npos) << f.name;
+    EXPECT_GT(f.operations, 0) << f.name;
+  }
+}

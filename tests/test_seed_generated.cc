@@ -1,0 +1,189 @@
+// The generated seed controller (generated/planar_quadrotor) against the hand-written laws
+// of eq. (38)-(41) and the exact law derived on paper, at random points. Eigen only: this
+// target proves the generated code needs no computer algebra.
+#include <planar_quadrotor/planar_quadrotor.h>
+
+#include "handwritten/planar_quadrotor_laws.h"
+#include "test_util.h"
+
+namespace pq = planar_quadrotor;
+using hofa_test::relative_difference;
+
+namespace {
+
+constexpr int kPoints = 1000;
+constexpr double kTolerance = 1e-12;
+
+// A random point away from the singular sets cos(theta) = 0 and u1 = 0 (Remark 3).
+struct Point {
+  pq::State state;
+  pq::ReferenceJets reference;
+  pq::Parameters parameters;
+  pq::Gains gains;
+  double u1, du1, ddu1;  // free u_z1 jets for the paper form
+};
+
+Point random_point(hofa_test::RandomPoints& random) {
+  Point p;
+  for (int i = 0; i < pq::kStateSize; ++i) p.state[i] = random.uniform(-2, 2);
+  p.state[2] = random.uniform(-1.2, 1.2);  // theta
+  for (int o = 0; o < pq::kOutputs; ++o)
+    for (int k = 0; k < pq::kReferenceJets; ++k) p.reference(o, k) = random.uniform(-1, 1);
+  p.parameters[0] = random.uniform(5, 15);
+  for (int i = 0; i < pq::kGains; ++i) p.gains[i] = random.uniform(0.5, 50);
+  p.u1 = random.uniform(1, 20) * (random.uniform(0, 1) < 0.5 ? -1 : 1);
+  p.du1 = random.uniform(-10, 10);
+  p.ddu1 = random.uniform(-10, 10);
+  return p;
+}
+
+pq::Uz1Jets paper_jets(double u1, double du1, double ddu1) {
+  pq::Uz1Jets jets;
+  jets << u1, du1, ddu1;
+  return jets;
+}
+
+class SeedGenerated : public ::testing::Test {
+ protected:
+  hofa_test::RandomPoints random;
+  double worst = 0;
+  void record(double a, double b) { worst = std::max(worst, relative_difference(a, b)); }
+  void TearDown() override {
+    RecordProperty("largest_relative_difference", std::to_string(worst));
+    EXPECT_LE(worst, kTolerance);
+  }
+};
+
+}  // namespace
+
+TEST_F(SeedGenerated, PsiEqualsEquation38AtRandomPoints) {
+  for (int i = 0; i < kPoints; ++i) {
+    const Point p = random_point(random);
+    const double th = p.state[2], dth = p.state[5];
+    record(pq::psi(p.state, paper_jets(p.u1, p.du1, p.ddu1), p.parameters)[0],
+           handwritten::psi(th, dth, p.u1, p.du1, p.ddu1));
+  }
+}
+
+TEST_F(SeedGenerated, ZetaEqualsEquation38AtRandomPoints) {
+  for (int i = 0; i < kPoints; ++i) {
+    const Point p = random_point(random);
+    const pq::Zeta zeta = pq::zeta(p.state, paper_jets(p.u1, p.du1, p.ddu1), p.parameters);
+    const Eigen::Vector2d expected = handwritten::zeta(p.state[2], p.u1);
+    record(zeta(0, 0), expected[0]);
+    record(zeta(0, 1), expected[1]);
+  }
+}
+
+TEST_F(SeedGenerated, LeftoverLawEqualsEquation41AtRandomPoints) {
+  for (int i = 0; i < kPoints; ++i) {
+    const Point p = random_point(random);
+    record(pq::leftover_law(p.state, p.reference, p.parameters, p.gains)[0],
+           handwritten::leftover_u1(p.state, p.reference, p.gains, p.parameters[0]));
+  }
+}
+
+TEST_F(SeedGenerated, PaperLawEqualsEquation39AtRandomPoints) {
+  for (int i = 0; i < kPoints; ++i) {
+    const Point p = random_point(random);
+    record(pq::paper_law(p.state, paper_jets(p.u1, p.du1, p.ddu1), p.reference, p.parameters, p.gains)[0],
+           handwritten::paper_u2(p.state, p.reference, p.gains, p.u1, p.du1, p.ddu1));
+  }
+}
+
+TEST_F(SeedGenerated, ExactLawEqualsHandDerivedLawAtRandomPoints) {
+  for (int i = 0; i < kPoints; ++i) {
+    const Point p = random_point(random);
+    const pq::Input u = pq::exact_law(p.state, p.reference, p.parameters, p.gains);
+    const handwritten::ExactLaw expected = handwritten::exact_law(p.state, p.reference, p.gains, p.parameters[0]);
+    record(u[0], expected.u1);
+    record(u[1], expected.u2);
+  }
+}
+
+TEST_F(SeedGenerated, ExactGainIsU1OverCosTheta) {
+  for (int i = 0; i < kPoints; ++i) {
+    const Point p = random_point(random);
+    const pq::Singularities measures = pq::singularity_measures(p.state, p.reference, p.parameters, p.gains);
+    const double u1 = handwritten::leftover_u1(p.state, p.reference, p.gains, p.parameters[0]);
+    record(measures[0], std::cos(p.state[2]));      // det L
+    record(measures[1], u1 / std::cos(p.state[2]));  // det Gamma: u1 / cos(theta), not u1 cos(theta)
+  }
+}
+
+// Feeding the paper form (eq. 39) the true u1', u1'' of the exact law returns the exact u2.
+// Eq. (39) forms u2 from terms of the size of u1'' / (u1 cos th), which cancel down to u2:
+// its rounding error is relative to that size, so the comparison is scaled by it.
+TEST_F(SeedGenerated, PaperLawFedTrueDerivativesReturnsExactU2) {
+  for (int i = 0; i < kPoints; ++i) {
+    const Point p = random_point(random);
+    const pq::Input u = pq::exact_law(p.state, p.reference, p.parameters, p.gains);
+    pq::Uz2 uz2;
+    uz2 << u[1];
+    const pq::Uz1Jets jets = pq::closed_loop_uz1_jets(p.state, p.reference, uz2, p.parameters, p.gains);
+    const handwritten::ExactLaw expected = handwritten::exact_law(p.state, p.reference, p.gains, p.parameters[0]);
+    record(jets(0, 0), u[0]);
+    record(jets(0, 1), expected.du1);
+    record(jets(0, 2), expected.ddu1);
+    const double paper_u2 = pq::paper_law(p.state, jets, p.reference, p.parameters, p.gains)[0];
+    const double scale = std::max({1.0, std::abs(u[1]), std::abs(jets(0, 2) / (u[0] * std::cos(p.state[2])))});
+    worst = std::max(worst, std::abs(paper_u2 - u[1]) / scale);
+  }
+}
+
+TEST_F(SeedGenerated, DefaultsAreTheSpecsDesign) {
+  const pq::Gains k = pq::default_gains();
+  const double expected[] = {1296, 864, 216, 24, 1296, 432, 36, 64, 16, 64, 8};
+  for (int i = 0; i < pq::kGains; ++i) EXPECT_EQ(k[i], expected[i]) << pq::kGainNames[i];
+  EXPECT_EQ(pq::default_parameters()[0], 9.8);
+}
+
+TEST(SeedGuard, SingularPointsGiveFiniteInputsAndCountActivations) {
+  pq::State state = pq::State::Zero();
+  pq::ReferenceJets reference = pq::ReferenceJets::Zero();
+  const pq::Parameters parameters = pq::default_parameters();
+  const pq::Gains gains = pq::default_gains();
+  state[2] = M_PI / 2;  // cos(theta) = 0: det L vanishes
+  int activations = 0;
+  pq::Input u = pq::exact_law(state, reference, parameters, gains, pq::kDefaultGuardMargin, &activations);
+  EXPECT_TRUE(u.allFinite());
+  EXPECT_GT(activations, 0);
+
+  state[2] = 0;  // u1 = 0: hover thrust cancelled by the reference, det Gamma vanishes
+  reference(1, 0) = -9.8 / 64;
+  activations = 0;
+  u = pq::exact_law(state, reference, parameters, gains, pq::kDefaultGuardMargin, &activations);
+  EXPECT_TRUE(u.allFinite());
+  EXPECT_EQ(activations, 1);
+
+  state[0] = std::nan("");  // a NaN state never leaves as a NaN input
+  activations = 0;
+  u = pq::exact_law(state, reference, parameters, gains, pq::kDefaultGuardMargin, &activations);
+  EXPECT_TRUE(u.allFinite());
+  EXPECT_GT(activations, 0);
+}
+
+TEST(SeedReference, JetsAreExactDerivatives) {
+  for (double t : {0.0, 0.3, 1.7, 9.2}) {
+    const pq::ReferenceJets r = pq::reference_jets(t);
+    EXPECT_NEAR(r(0, 0), std::sin(t), 1e-15);
+    EXPECT_NEAR(r(0, 1), std::cos(t), 1e-15);
+    EXPECT_NEAR(r(0, 2), -std::sin(t), 1e-15);
+    EXPECT_NEAR(r(1, 0), 0.5 * std::sin(2 * t), 1e-15);
+    EXPECT_NEAR(r(1, 3), -4 * std::cos(2 * t), 1e-14);
+  }
+}
+
+TEST(SeedPlant, IsEquation35) {
+  hofa_test::RandomPoints random;
+  for (int i = 0; i < 100; ++i) {
+    pq::State s;
+    for (int j = 0; j < pq::kStateSize; ++j) s[j] = random.uniform(-2, 2);
+    const pq::Input u(random.uniform(0, 20), random.uniform(-5, 5));
+    const pq::State ds = pq::plant(s, u, pq::default_parameters());
+    EXPECT_EQ(ds.head<3>(), s.tail<3>());
+    EXPECT_DOUBLE_EQ(ds[3], u[0] * std::sin(s[2]));
+    EXPECT_DOUBLE_EQ(ds[4], u[0] * std::cos(s[2]) - 9.8);
+    EXPECT_DOUBLE_EQ(ds[5], u[1]);
+  }
+}
