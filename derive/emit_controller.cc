@@ -1,5 +1,7 @@
 #include "emit_controller.h"
 
+#include <cstdint>
+#include <cstdio>
 #include <sstream>
 
 #include "code_block.h"
@@ -29,7 +31,8 @@ std::string quoted_list(const std::vector<std::string>& names) {
 
 class Emitter {
  public:
-  Emitter(const Derivation& d, std::string spec_name) : d_(d), model_(*d.model), spec_name_(std::move(spec_name)) {}
+  Emitter(const Derivation& d, std::string spec_name, std::string spec_digest)
+      : d_(d), model_(*d.model), spec_name_(std::move(spec_name)), spec_digest_(std::move(spec_digest)) {}
 
   Emission run() {
     plant();
@@ -380,7 +383,7 @@ class Emitter {
 
   void reference_jets() {
     CodeBlock block;
-    block.declare(time_symbol(), "time", "t");
+    block.bind(time_symbol(), "t");
     ExVector e;
     for (const auto& loop : d_.loops) {
       ex jet = loop.reference;
@@ -392,6 +395,67 @@ class Emitter {
     finish("// The spec's references and their exact derivatives: result(o, k) = r_o^(k)(t).\n",
            "reference_jets([[maybe_unused]] double t)", "ReferenceJets", block, block.compute(e), false,
            d_.reference_jets);
+  }
+
+  // The plain-C view (runtime/include/hofa/law_abi.h), when that header was included first.
+  std::string c_entry() const {
+    const std::string ns = model_.name + "::";
+    const std::string law_args = "const double* s, const double* r, const double* p, const double* k, double margin";
+    const std::string law_maps =
+        "Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), "
+        "Eigen::Map<const Gains>(k), margin";
+    std::ostringstream c;
+    c << "\n#ifdef HOFA_LAW_V1_DEFINED\nnamespace " << model_.name << " {\n\n"
+      << "// The law as the plain-C struct of law_abi.h (ABI 1).\n"
+      << "inline const hofa_law_v1& law_v1() noexcept {\n"
+      << "  static const hofa_law_v1 law = {\n"
+      << "      1, kModel, kToolVersion, kSpecDigest, kMethod,\n"
+      << "      kOrder, kCoordinates, kInputs, kStateSize, kParameters, kOutputs, kReferenceJets, kGains, kOutputJets, kUz1,\n"
+      << "      kUz2, kSingularities,\n"
+      << "      kStateNames, kInputNames, kOutputNames, " << (model_.parameters.empty() ? "nullptr" : "kParameterNames")
+      << ", kGainNames, kOutputDegrees, kNumeratorTerms,\n"
+      << "      " << (model_.parameters.empty() ? "nullptr" : "kDefaultParameters")
+      << ", kDefaultGains, kOutputMap, kInputMap,\n"
+      << "      [](const double* s, const double* u, const double* p, double* ds) {\n"
+      << "        Eigen::Map<State> result(ds);\n        result = plant(Eigen::Map<const State>(s), Eigen::Map<const Input>(u), "
+         "Eigen::Map<const Parameters>(p));\n      },\n"
+      << "      [](" << law_args << ", double* u) {\n"
+      << "        int activations = 0;\n"
+      << "        Eigen::Map<Input> result(u);\n        result = exact_law(" << law_maps << ", &activations);\n"
+      << "        return activations;\n      },\n";
+    if (nu1() > 0) {
+      c << "      [](" << law_args << ", double* uz1) {\n"
+        << "        int activations = 0;\n"
+        << "        Eigen::Map<Uz1> result(uz1);\n        result = leftover_law(" << law_maps << ", &activations);\n"
+        << "        return activations;\n      },\n";
+    } else {
+      c << "      nullptr,\n";
+    }
+    if (n1() > 0) {
+      c << "      [](const double* s, const double* jets, const double* r, const double* p, const double* k, double margin,\n"
+        << "         double* uz2) {\n"
+        << "        int activations = 0;\n"
+        << "        Eigen::Map<Uz2> result(uz2);\n        result = paper_law(Eigen::Map<const State>(s), "
+        << (nu1() > 0 ? "Eigen::Map<const Uz1Jets>(jets)" : "Uz1Jets()")
+        << ", Eigen::Map<const ReferenceJets>(r),\n"
+        << "                                         Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, "
+           "&activations);\n"
+        << "        return activations;\n      },\n";
+    } else {
+      c << "      nullptr,\n";
+    }
+    c << "      [](double t, double* r) { Eigen::Map<ReferenceJets> result(r);\n        result = reference_jets(t); },\n"
+      << "      [](" << law_args << ", double* jets) {\n"
+      << "        int activations = 0;\n"
+      << "        Eigen::Map<OutputJets> result(jets);\n        result = output_jets(" << law_maps << ", &activations);\n"
+      << "        return activations;\n      },\n"
+      << "      [](" << law_args << ", double* measures) {\n"
+      << "        Eigen::Map<Singularities> result(measures);\n        result = singularity_measures(" << law_maps << ");\n      },\n"
+      << "  };\n  return law;\n}\n\n}  // namespace " << model_.name << "\n"
+      << "#ifdef HOFA_DEFINE_C_ENTRY\n"
+      << "extern \"C\" const hofa_law_v1* hofa_law_v1_entry(void) { return &" << ns << "law_v1(); }\n"
+      << "#endif\n#endif  // HOFA_LAW_V1_DEFINED\n";
+    return c.str();
   }
 
   std::string header() const {
@@ -427,7 +491,7 @@ class Emitter {
     constant("kUz1", nu1(), "2r - n");
     constant("kUz2", nu2(), "n - r");
     constant("kSingularities", static_cast<int>(d_.singularities.size()), "guarded divisors");
-    h << "constexpr double kDefaultGuardMargin = 1e-6;  // |divisor| is kept >= this (Remark 3)\n\n";
+    h << "constexpr double kDefaultGuardMargin = 1e-2;  // |divisor| is kept >= this (Remark 3)\n\n";
     h << "inline constexpr const char* kStateNames[] = {" << quoted_list(model_.state_names()) << "};\n"
       << "inline constexpr const char* kInputNames[] = {" << quoted_list(model_.input_names) << "};\n"
       << "inline constexpr const char* kOutputNames[] = {" << quoted_list(output_names) << "};\n";
@@ -435,6 +499,8 @@ class Emitter {
     h << "inline constexpr const char* kGainNames[] = {" << quoted_list(gain_names) << "};\n";
     h << "inline constexpr int kOutputDegrees[] = {";
     for (int o = 0; o < outputs(); ++o) h << (o ? ", " : "") << d_.loops[o].degree();
+    h << "};\ninline constexpr int kNumeratorTerms[] = {";
+    for (int o = 0; o < outputs(); ++o) h << (o ? ", " : "") << d_.loops[o].numerator.size();
     h << "};\n\n";
     h << "using State = Eigen::Matrix<double, kStateSize, 1>;\n"
       << "using Input = Eigen::Matrix<double, kInputs, 1>;\n"
@@ -452,21 +518,30 @@ class Emitter {
         << "using Z1 = Eigen::Matrix<double, kCoordinates - kInputs, 1>;\n"
         << "using Zeta = Eigen::Matrix<double, kCoordinates - kInputs, kInputs>;\n";
     }
-    h << "\n// The spec's parameter values.\ninline Parameters default_parameters() noexcept {\n  Parameters p;\n";
-    for (std::size_t i = 0; i < model_.parameters.size(); ++i) {
-      h << "  p[" << i << "] = " << double_literal(model_.parameters[i].value.to_double()) << ";  // "
-        << model_.parameters[i].name << "\n";
-    }
-    h << "  return p;\n}\n\n// The spec's closed-loop design: characteristic and numerator coefficients.\n"
-      << "inline Gains default_gains() noexcept {\n  Gains k;\n";
-    int index = 0;
+    std::vector<std::string> parameter_values, gain_values, output_map, input_map;
+    for (const auto& par : model_.parameters) parameter_values.push_back(double_literal(par.value.to_double()));
     for (const auto& loop : d_.loops)
       for (const auto* family : {&loop.characteristic, &loop.numerator})
-        for (const auto& c : *family) {
-          h << "  k[" << index << "] = " << double_literal(c.to_double()) << ";  // " << gain_names[index] << "\n";
-          ++index;
-        }
-    h << "  return k;\n}\n\nnamespace detail {\n"
+        for (const auto& c : *family) gain_values.push_back(double_literal(c.to_double()));
+    for (int i = 0; i < model_.n(); ++i)
+      for (int o = 0; o < outputs(); ++o) {
+        output_map.push_back(double_literal(GiNaC::ex_to<GiNaC::numeric>(p.Q(d_.output_rows[o], i)).to_double()));
+      }
+    for (int j = 0; j < model_.r(); ++j)
+      for (int i = 0; i < model_.r(); ++i) input_map.push_back(double_literal(GiNaC::ex_to<GiNaC::numeric>(p.P(i, j)).to_double()));
+    h << "\ninline constexpr const char* kModel = \"" << model_.name << "\";\n"
+      << "inline constexpr const char* kMethod = \"" << method_name(d_.method) << "\";\n"
+      << "inline constexpr const char* kToolVersion = \"" << kVersion << "\";\n"
+      << "inline constexpr const char* kSpecDigest = \"" << spec_digest_ << "\";  // FNV-1a 64 of the spec\n";
+    if (!parameter_values.empty()) {
+      h << "inline constexpr double kDefaultParameters[] = {" << join(parameter_values, ", ") << "};  // the spec's values\n";
+    }
+    h << "inline constexpr double kDefaultGains[] = {" << join(gain_values, ", ") << "};  // the spec's design\n"
+      << "inline constexpr double kOutputMap[] = {" << join(output_map, ", ") << "};  // y = C q, column-major\n"
+      << "inline constexpr double kInputMap[] = {" << join(input_map, ", ") << "};  // u = P u_z, column-major\n";
+    h << "\ninline Parameters default_parameters() noexcept {\n"
+      << (parameter_values.empty() ? "  return Parameters();\n" : "  return Eigen::Map<const Parameters>(kDefaultParameters);\n")
+      << "}\n\ninline Gains default_gains() noexcept { return Eigen::Map<const Gains>(kDefaultGains); }\n\nnamespace detail {\n"
       << "// Remark 3: keeps a divisor at least `margin` away from zero (NaN included) and counts each clip.\n"
       << "inline double guard(double value, double margin, int* activations) noexcept {\n"
       << "  if (std::abs(value) >= margin) return value;\n"
@@ -479,21 +554,33 @@ class Emitter {
       << "    v.data()[i] = 0.0;\n"
       << "    if (activations != nullptr) ++*activations;\n  }\n}\n}  // namespace detail\n";
     h << code_.str();
-    h << "\n}  // namespace " << model_.name << "\n";
+    h << "\n}  // namespace " << model_.name << "\n" << c_entry();
     return h.str();
   }
 
   const Derivation& d_;
   const Model& model_;
   std::string spec_name_;
+  std::string spec_digest_;
   std::ostringstream code_;
   std::vector<EmittedFunction> functions_;
 };
 
 }  // namespace
 
-Emission emit_controller(const Derivation& derivation, const std::string& spec_name) {
-  return Emitter(derivation, spec_name).run();
+std::string spec_digest(const std::string& source) {
+  std::uint64_t hash = 14695981039346656037ULL;  // FNV-1a 64
+  for (unsigned char c : source) {
+    hash ^= c;
+    hash *= 1099511628211ULL;
+  }
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
+
+Emission emit_controller(const Derivation& derivation, const std::string& spec_name, const std::string& spec_source) {
+  return Emitter(derivation, spec_name, spec_digest(spec_source)).run();
 }
 
 }  // namespace hofa

@@ -25,7 +25,12 @@ struct Emission {
   std::vector<EmittedFunction> functions;
 };
 
-// `spec_name` is the spec's file name as the preamble shows it.
-[[nodiscard]] Emission emit_controller(const Derivation& derivation, const std::string& spec_name);
+// `spec_name` is the spec's file name as the preamble shows it; `spec_source` its bytes,
+// whose digest the law carries so that a loader can refuse a law built from another spec.
+[[nodiscard]] Emission emit_controller(const Derivation& derivation, const std::string& spec_name,
+                                       const std::string& spec_source);
+
+// FNV-1a 64 of the bytes, as 16 hex digits.
+[[nodiscard]] std::string spec_digest(const std::string& source);
 
 }  // namespace hofa

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "error.h"
+#include <hofa/error.h>
 
 namespace hofa {
 

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "pipeline.h"
+#include "sim_command.h"
 #include "version.h"
 
 int main(int argc, char** argv) {
@@ -20,8 +21,25 @@ int main(int argc, char** argv) {
   CLI::App* check = app.add_subcommand("check", "run every structural check and print the derivation summary");
   check->add_option("SPEC", spec_path, "model spec (YAML)")->required();
 
+  hofa::SimArguments sim_arguments;
+  CLI::App* sim = app.add_subcommand("sim", "derive, compile (cached) and simulate the closed loop; print metrics");
+  sim->add_option("SPEC", sim_arguments.spec_path, "model spec (YAML)")->required();
+  sim->add_option("--duration", sim_arguments.duration, "seconds (default: the spec's, else 10)");
+  CLI::Option* rate = sim->add_option("--rate", sim_arguments.rate, "sample rate in Hz of the zero-order hold (default 1000)");
+  sim->add_flag("--continuous", sim_arguments.continuous, "evaluate the law inside the integrator (adaptive)")
+      ->excludes(rate);
+  sim->add_option("--baseline", sim_arguments.baseline, "also run a baseline controller")
+      ->check(CLI::IsMember({"pid"}));
+  sim->add_flag("--paper-form", sim_arguments.paper_form,
+                "also run the paper form (eq. 33/39, u_z1 derivatives by backward differences)");
+  sim->add_option("--guard-margin", sim_arguments.guard_margin, "smallest |divisor| the laws accept (default 1e-2, Remark 3)");
+  sim->add_option("--csv", sim_arguments.csv, "write the trajectory as CSV");
+  sim->add_option("--json", sim_arguments.json, "write the metrics as JSON (- for stdout)");
+  sim->add_option("--plot", sim_arguments.plot, "write tracking and error plots (PNG, gnuplot)");
+
   CLI11_PARSE(app, argc, argv);
   try {
+    if (*sim) return hofa::run_sim(sim_arguments);
     const hofa::Pipeline pipeline(spec_path);
     if (*derive) {
       hofa::write_generated(output_directory, pipeline.model.name, pipeline.emission);

@@ -23,7 +23,7 @@ Pipeline::Pipeline(Spec parsed)
     : spec(std::move(parsed)),
       model(build_model(spec)),
       derivation(derive(model, spec)),
-      emission(emit_controller(derivation, base_name(spec.path))) {}
+      emission(emit_controller(derivation, base_name(spec.path), spec.source)) {}
 
 void write_generated(const std::string& directory, const std::string& model_name, const Emission& emission) {
   const fs::path root(directory);

@@ -134,7 +134,7 @@ Spec Reader::read(const std::string& source) const {
   }
   if (root.IsNull() || !root.IsDefined()) throw Error({path_, 0, 0}, "empty spec");
   if (!root.IsMap()) fail(root, "a spec must be a map of keys (name, order, coordinates, ...)");
-  only_keys(root, {"name", "order", "coordinates", "inputs", "parameters", "dynamics", "hofa", "control", "simulation"},
+  only_keys(root, {"name", "order", "coordinates", "inputs", "parameters", "dynamics", "hofa", "control", "simulation", "units"},
             "at the top level");
 
   Spec spec;
@@ -209,6 +209,12 @@ Spec Reader::read(const std::string& source) const {
       for (const auto& entry : initial) {
         spec.simulation.initial.push_back({scalar(entry.first, "an initial key"), scalar(entry.second, "an initial value")});
       }
+    }
+  }
+  if (const YAML::Node units = root["units"]; units && !units.IsNull()) {
+    if (!units.IsMap()) fail(units, "units must be a map of name: unit");
+    for (const auto& entry : units) {
+      spec.units.emplace_back(scalar(entry.first, "a units key").text, scalar(entry.second, "a unit").text);
     }
   }
   return spec;

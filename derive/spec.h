@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "error.h"
+#include <hofa/error.h>
 
 namespace hofa {
 
@@ -60,6 +60,7 @@ struct Spec {
     std::optional<double> duration;
     std::vector<Initial> initial;
   } simulation;
+  std::vector<std::pair<std::string, std::string>> units;  // optional: name -> unit, for plots
 };
 
 // Reads and shape-checks a spec file. Throws hofa::Error.

@@ -18,3 +18,4 @@ control:
   x: {characteristic: (s+6)^4, transfer: 36/(s+6)^2, reference: sin(t)}
   z: {characteristic: s^2+16*s+64, transfer: 8/(s+8), reference: 0.5*sin(2*t)}
 simulation: {duration: 10, initial: {x: 0, "x'": 0}}
+units: {x: m, z: m, theta: rad}

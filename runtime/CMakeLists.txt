@@ -1,1 +1,16 @@
-# runtime/: Eigen only, never GiNaC.
+# runtime/: Eigen only, never GiNaC: the compiled-law interface (law_abi.h), integrators,
+# controllers, the linear closed-loop model, simulation and metrics.
+add_library(hofa_runtime STATIC
+  src/controllers.cc
+  src/integrators.cc
+  src/law.cc
+  src/report.cc
+  src/linear_closed_loop.cc
+  src/simulation.cc
+)
+add_library(hofa::runtime ALIAS hofa_runtime)
+target_include_directories(hofa_runtime PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(hofa_runtime PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS} PRIVATE hofa_warnings)
+set_target_properties(hofa_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -29,3 +29,16 @@ foreach(header ${generated_headers})
     COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -Wall -Wextra -Wpedantic -Werror -fsyntax-only
             -isystem ${eigen_include} -include ${header} -x c++ /dev/null)
 endforeach()
+
+# The runtime around the compiled-in generated laws: integrators, linear loop, closed loops.
+add_executable(test_runtime test_runtime.cc)
+target_include_directories(test_runtime PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_runtime PRIVATE hofa_runtime GTest::gtest_main hofa_warnings)
+gtest_discover_tests(test_runtime)
+
+# hofa sim: compile, cache, load, simulate, report.
+add_executable(test_sim test_sim.cc)
+target_link_libraries(test_sim PRIVATE hofa_runtime GTest::gtest_main hofa_warnings)
+target_compile_definitions(test_sim PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>")
+add_dependencies(test_sim hofa)
+gtest_discover_tests(test_sim)

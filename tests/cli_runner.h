@@ -22,10 +22,13 @@ inline std::string slurp(const std::filesystem::path& path) {
   return s.str();
 }
 
-// `arguments` are passed to the shell as written; run in `directory`.
-inline Run run_hofa(const std::string& arguments, const std::filesystem::path& directory) {
+// `arguments` are passed to the shell as written; run in `directory`, with `environment`
+// ("NAME=value ...") set for the command.
+inline Run run_hofa(const std::string& arguments, const std::filesystem::path& directory,
+                    const std::string& environment = "") {
   const std::filesystem::path out = directory / ".hofa_stdout", err = directory / ".hofa_stderr";
-  const std::string command = "cd '" + directory.string() + "' && '" + HOFA_BINARY + "' " + arguments + " >'" +
+  const std::string command = "cd '" + directory.string() + "' && " + environment + " '" + HOFA_BINARY + "' " +
+                              arguments + " >'" +
                               out.string() + "' 2>'" + err.string() + "' </dev/null";
   Run run;
   const int raw = std::system(command.c_str());

@@ -24,7 +24,7 @@ constexpr int kOutputJets = 6;  // per output: y^(0~d-1)
 constexpr int kUz1 = 1;  // 2r - n
 constexpr int kUz2 = 1;  // n - r
 constexpr int kSingularities = 2;  // guarded divisors
-constexpr double kDefaultGuardMargin = 1e-6;  // |divisor| is kept >= this (Remark 3)
+constexpr double kDefaultGuardMargin = 1e-2;  // |divisor| is kept >= this (Remark 3)
 
 inline constexpr const char* kStateNames[] = {"x", "z", "theta", "x'", "z'", "theta'"};
 inline constexpr const char* kInputNames[] = {"u1", "u2"};
@@ -32,6 +32,7 @@ inline constexpr const char* kOutputNames[] = {"x", "z"};
 inline constexpr const char* kParameterNames[] = {"g"};
 inline constexpr const char* kGainNames[] = {"a_x_0", "a_x_1", "a_x_2", "a_x_3", "b_x_0", "b_x_1", "b_x_2", "a_z_0", "a_z_1", "b_z_0", "b_z_1"};
 inline constexpr int kOutputDegrees[] = {4, 2};
+inline constexpr int kNumeratorTerms[] = {3, 2};
 
 using State = Eigen::Matrix<double, kStateSize, 1>;
 using Input = Eigen::Matrix<double, kInputs, 1>;
@@ -46,29 +47,20 @@ using Uz2 = Eigen::Matrix<double, kUz2, 1>;
 using Z1 = Eigen::Matrix<double, kCoordinates - kInputs, 1>;
 using Zeta = Eigen::Matrix<double, kCoordinates - kInputs, kInputs>;
 
-// The spec's parameter values.
+inline constexpr const char* kModel = "planar_quadrotor";
+inline constexpr const char* kMethod = "modified HOFA (Sec. III, Assumption 2)";
+inline constexpr const char* kToolVersion = "0.1.0";
+inline constexpr const char* kSpecDigest = "1a1d511ee8180247";  // FNV-1a 64 of the spec
+inline constexpr double kDefaultParameters[] = {9.8};  // the spec's values
+inline constexpr double kDefaultGains[] = {1296.0, 864.0, 216.0, 24.0, 1296.0, 432.0, 36.0, 64.0, 16.0, 64.0, 8.0};  // the spec's design
+inline constexpr double kOutputMap[] = {1.0, 0.0, 0.0, 1.0, 0.0, 0.0};  // y = C q, column-major
+inline constexpr double kInputMap[] = {1.0, 0.0, 0.0, 1.0};  // u = P u_z, column-major
+
 inline Parameters default_parameters() noexcept {
-  Parameters p;
-  p[0] = 9.8;  // g
-  return p;
+  return Eigen::Map<const Parameters>(kDefaultParameters);
 }
 
-// The spec's closed-loop design: characteristic and numerator coefficients.
-inline Gains default_gains() noexcept {
-  Gains k;
-  k[0] = 1296.0;  // a_x_0
-  k[1] = 864.0;  // a_x_1
-  k[2] = 216.0;  // a_x_2
-  k[3] = 24.0;  // a_x_3
-  k[4] = 1296.0;  // b_x_0
-  k[5] = 432.0;  // b_x_1
-  k[6] = 36.0;  // b_x_2
-  k[7] = 64.0;  // a_z_0
-  k[8] = 16.0;  // a_z_1
-  k[9] = 64.0;  // b_z_0
-  k[10] = 8.0;  // b_z_1
-  return k;
-}
+inline Gains default_gains() noexcept { return Eigen::Map<const Gains>(kDefaultGains); }
 
 namespace detail {
 // Remark 3: keeps a divisor at least `margin` away from zero (NaN included) and counts each clip.
@@ -340,10 +332,9 @@ inline Singularities singularity_measures([[maybe_unused]] const State& state, [
 // The spec's references and their exact derivatives: result(o, k) = r_o^(k)(t).
 // operations: 12
 inline ReferenceJets reference_jets([[maybe_unused]] double t) noexcept {
-  const double time = t;
-  const double t0 = std::sin(time);
-  const double t1 = std::cos(time);
-  const double t2 = 2.0 * time;
+  const double t0 = std::sin(t);
+  const double t1 = std::cos(t);
+  const double t2 = 2.0 * t;
   const double t3 = std::sin(t2);
   const double t4 = std::cos(t2);
   ReferenceJets result;
@@ -359,3 +350,60 @@ inline ReferenceJets reference_jets([[maybe_unused]] double t) noexcept {
 }
 
 }  // namespace planar_quadrotor
+
+#ifdef HOFA_LAW_V1_DEFINED
+namespace planar_quadrotor {
+
+// The law as the plain-C struct of law_abi.h (ABI 1).
+inline const hofa_law_v1& law_v1() noexcept {
+  static const hofa_law_v1 law = {
+      1, kModel, kToolVersion, kSpecDigest, kMethod,
+      kOrder, kCoordinates, kInputs, kStateSize, kParameters, kOutputs, kReferenceJets, kGains, kOutputJets, kUz1,
+      kUz2, kSingularities,
+      kStateNames, kInputNames, kOutputNames, kParameterNames, kGainNames, kOutputDegrees, kNumeratorTerms,
+      kDefaultParameters, kDefaultGains, kOutputMap, kInputMap,
+      [](const double* s, const double* u, const double* p, double* ds) {
+        Eigen::Map<State> result(ds);
+        result = plant(Eigen::Map<const State>(s), Eigen::Map<const Input>(u), Eigen::Map<const Parameters>(p));
+      },
+      [](const double* s, const double* r, const double* p, const double* k, double margin, double* u) {
+        int activations = 0;
+        Eigen::Map<Input> result(u);
+        result = exact_law(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
+        return activations;
+      },
+      [](const double* s, const double* r, const double* p, const double* k, double margin, double* uz1) {
+        int activations = 0;
+        Eigen::Map<Uz1> result(uz1);
+        result = leftover_law(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
+        return activations;
+      },
+      [](const double* s, const double* jets, const double* r, const double* p, const double* k, double margin,
+         double* uz2) {
+        int activations = 0;
+        Eigen::Map<Uz2> result(uz2);
+        result = paper_law(Eigen::Map<const State>(s), Eigen::Map<const Uz1Jets>(jets), Eigen::Map<const ReferenceJets>(r),
+                                         Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
+        return activations;
+      },
+      [](double t, double* r) { Eigen::Map<ReferenceJets> result(r);
+        result = reference_jets(t); },
+      [](const double* s, const double* r, const double* p, const double* k, double margin, double* jets) {
+        int activations = 0;
+        Eigen::Map<OutputJets> result(jets);
+        result = output_jets(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
+        return activations;
+      },
+      [](const double* s, const double* r, const double* p, const double* k, double margin, double* measures) {
+        Eigen::Map<Singularities> result(measures);
+        result = singularity_measures(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin);
+      },
+  };
+  return law;
+}
+
+}  // namespace planar_quadrotor
+#ifdef HOFA_DEFINE_C_ENTRY
+extern "C" const hofa_law_v1* hofa_law_v1_entry(void) { return &planar_quadrotor::law_v1(); }
+#endif
+#endif  // HOFA_LAW_V1_DEFINED

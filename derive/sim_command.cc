@@ -1,0 +1,117 @@
+#include "sim_command.h"
+
+#include <hofa/controllers.h>
+#include <hofa/error.h>
+#include <hofa/law.h>
+#include <hofa/report.h>
+#include <hofa/simulation.h>
+
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "expression_parser.h"
+#include "law_cache.h"
+#include "pipeline.h"
+#include "version.h"
+
+namespace hofa {
+namespace {
+
+// The spec's `simulation.initial`: coordinate jets by name with primes, the rest zero.
+Eigen::VectorXd initial_state(const Pipeline& pipeline) {
+  const auto names = pipeline.model.state_names();
+  Eigen::VectorXd state = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(names.size()));
+  Vocabulary constants;
+  constants.context = "in an initial value";
+  for (const auto& initial : pipeline.spec.simulation.initial) {
+    const auto found = std::find(names.begin(), names.end(), initial.name.text);
+    if (found == names.end()) {
+      throw Error(initial.name.where, "'" + initial.name.text + "' is not a state entry (" + [&] {
+        std::string list;
+        for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+        return list;
+      }() + ")");
+    }
+    const GiNaC::ex value = GiNaC::evalf(parse_expression(initial.value.text, initial.value.where, constants));
+    if (!GiNaC::is_a<GiNaC::numeric>(value) || !GiNaC::ex_to<GiNaC::numeric>(value).is_real()) {
+      throw Error(initial.value.where, "an initial value must be a real number");
+    }
+    state[found - names.begin()] = GiNaC::ex_to<GiNaC::numeric>(value).to_double();
+  }
+  return state;
+}
+
+void check_writable(const std::string& path, const char* what) {
+  if (path.empty() || path == "-") return;
+  const std::filesystem::path parent = std::filesystem::absolute(path).parent_path();
+  if (!std::filesystem::is_directory(parent)) {
+    throw Error({path, 0, 0}, std::string("cannot write the ") + what + ": no directory " + parent.string());
+  }
+}
+
+}  // namespace
+
+int run_sim(const SimArguments& arguments) {
+  if (arguments.rate <= 0) throw Error({}, "--rate must be positive");
+  if (arguments.duration < 0) throw Error({}, "--duration must be positive");
+  check_writable(arguments.csv, "CSV");
+  check_writable(arguments.json, "JSON");
+  check_writable(arguments.plot, "plot");
+
+  const Pipeline pipeline(arguments.spec_path);
+  const Eigen::VectorXd x0 = initial_state(pipeline);
+  const CompiledLaw compiled = compile_law(pipeline);
+  std::cerr << (compiled.from_cache ? "hofa: law from cache " : "hofa: compiled law ") << compiled.shared_object;
+  if (!compiled.from_cache) std::cerr << " in " << compiled.compile_seconds << " s";
+  std::cerr << "\n";
+  const Law law = Law::load(compiled.shared_object, compiled.digest, kVersion);
+
+  LoopSettings settings{law.default_parameters(), law.default_gains(), arguments.guard_margin};
+  SimulationOptions options;
+  options.duration = arguments.duration > 0 ? arguments.duration : pipeline.spec.simulation.duration.value_or(10.0);
+  options.rate = arguments.rate;
+  options.continuous = arguments.continuous;
+
+  RunReport report;
+  report.model = law.model();
+  report.duration = options.duration;
+  std::ostringstream mode;
+  if (options.continuous) {
+    mode << "continuous (Dormand-Prince 5(4), rtol " << options.adaptive.relative_tolerance << ")";
+  } else {
+    mode << "sampled at " << options.rate << " Hz (zero-order hold, RK4)";
+  }
+  report.mode = mode.str();
+  report.output_names = law.output_names();
+  for (const auto& name : report.output_names) {
+    std::string unit;
+    for (const auto& [key, value] : pipeline.spec.units)
+      if (key == name) unit = value;
+    report.units.push_back(unit);
+  }
+  std::vector<std::string> controllers{"hofa"};
+  if (!arguments.baseline.empty()) controllers.push_back(arguments.baseline);
+  if (arguments.paper_form) controllers.push_back("paper");
+  std::vector<std::unique_ptr<Controller>> made;
+  for (const auto& name : controllers) made.push_back(make_controller(name, law, settings, options.rate));  // refuse before running
+  for (std::size_t i = 0; i < controllers.size(); ++i) {
+    Run run;
+    run.controller = controllers[i];
+    run.trajectory = simulate(law, *made[i], settings, x0, options);
+    run.metrics = output_metrics(run.trajectory);
+    report.runs.push_back(std::move(run));
+  }
+
+  std::cout << metrics_table(report);
+  if (!arguments.csv.empty()) write_csv(arguments.csv, law, report.runs[0]);
+  if (arguments.json == "-") {
+    std::cout << metrics_json(report);
+  } else if (!arguments.json.empty()) {
+    write_atomically(arguments.json, metrics_json(report));
+  }
+  if (!arguments.plot.empty()) write_plot(arguments.plot, report);
+  return 0;
+}
+
+}  // namespace hofa

@@ -1,0 +1,23 @@
+// `hofa sim`: derive, compile the law into a cached shared object, load it, close the loop
+// around the nonlinear model beside the assigned linear one, and report.
+#pragma once
+
+#include <string>
+
+namespace hofa {
+
+struct SimArguments {
+  std::string spec_path;
+  double duration = 0;  // 0: the spec's, else 10 s
+  double rate = 1000;
+  bool continuous = false;
+  std::string baseline;     // "" or "pid"
+  bool paper_form = false;  // also run the paper form (eq. 33/39 with backward differences)
+  std::string csv, json, plot;
+  double guard_margin = 1e-2;
+};
+
+// Returns the exit status; throws hofa::Error for bad input.
+int run_sim(const SimArguments& arguments);
+
+}  // namespace hofa

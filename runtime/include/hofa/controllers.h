@@ -1,0 +1,98 @@
+// The controllers a closed loop can run around the plant of a Law:
+//   ExactController      the exact HOFA law (DESIGN §2), as generated;
+//   PaperFormController  the paper's eq. (33)/(39) with the u_z1 derivatives from backward
+//                        differences of the applied u_z1, as a practitioner implements it;
+//   PidController        a cascaded PD baseline for planar-quadrotor-shaped models whose
+//                        linearization at hover has the HOFA design's closed-loop poles.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <deque>
+#include <memory>
+#include <string>
+
+#include "law.h"
+
+namespace hofa {
+
+// What every controller reads besides the state.
+struct LoopSettings {
+  Eigen::VectorXd parameters;  // of the law's plant and law
+  Eigen::VectorXd gains;       // characteristic and numerator coefficients, per output
+  double guard_margin = 1e-2;  // |divisor| >= margin (Remark 3)
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  [[nodiscard]] virtual std::string name() const = 0;
+  // The input at time t. `sample` is true at the sample instants of a sampled loop, where a
+  // controller with memory records the values it differentiates.
+  virtual Eigen::VectorXd input(double t, const Eigen::VectorXd& state, bool sample) = 0;
+  // Called after each accepted step of a continuous loop, with the state's derivative.
+  virtual void accepted(double /*t*/, const Eigen::VectorXd& /*state*/, const Eigen::VectorXd& /*derivative*/) {}
+  [[nodiscard]] int guard_activations() const { return guard_activations_; }
+
+ protected:
+  int guard_activations_ = 0;
+};
+
+class ExactController : public Controller {
+ public:
+  ExactController(const Law& law, LoopSettings settings) : law_(law), settings_(std::move(settings)) {}
+  [[nodiscard]] std::string name() const override { return "hofa"; }
+  Eigen::VectorXd input(double t, const Eigen::VectorXd& state, bool sample) override;
+
+ private:
+  const Law& law_;
+  LoopSettings settings_;
+};
+
+// u_z1^(k) ~ k-th backward difference of u_z1 = alpha with step h = 1 / rate:
+//   u' ~ (u(t) - u(t-h)) / h,   u'' ~ (u(t) - 2 u(t-h) + u(t-2h)) / h^2.
+// Sampled, u(t - k h) are the values applied at the previous samples; continuous, they are
+// alpha at the state of t - k h, interpolated (cubic Hermite) from the accepted steps, so
+// that the right-hand side stays smooth. Before t = 0 the values are u(0).
+class PaperFormController : public Controller {
+ public:
+  // Throws hofa::Error if the law has no paper form (no z1 or no u_z1).
+  PaperFormController(const Law& law, LoopSettings settings, double difference_step);
+  [[nodiscard]] std::string name() const override { return "paper"; }
+  Eigen::VectorXd input(double t, const Eigen::VectorXd& state, bool sample) override;
+  void accepted(double t, const Eigen::VectorXd& state, const Eigen::VectorXd& derivative) override;
+
+ private:
+  Eigen::VectorXd leftover(double t, const Eigen::VectorXd& state);
+  Eigen::VectorXd past_leftover(double t);  // continuous: alpha at the interpolated state of time t
+  const Law& law_;
+  LoopSettings settings_;
+  double h_;
+  std::deque<Eigen::VectorXd> samples_;  // sampled: previous u_z1, newest first
+  struct Step {
+    double t;
+    Eigen::VectorXd state, derivative;
+  };
+  std::deque<Step> steps_;  // continuous: accepted steps, oldest first
+};
+
+class PidController : public Controller {
+ public:
+  // Throws hofa::Error if the law is not planar-quadrotor shaped (3 coordinates, 2 inputs,
+  // order 2, outputs z1 then a leftover y2, a parameter named g).
+  PidController(const Law& law, LoopSettings settings);
+  [[nodiscard]] std::string name() const override { return "pid"; }
+  Eigen::VectorXd input(double t, const Eigen::VectorXd& state, bool sample) override;
+
+ private:
+  const Law& law_;
+  LoopSettings settings_;
+  int x_, z_, theta_;  // coordinate indices
+  double g_;
+};
+
+// "hofa", "paper" (differences with step 1 / rate) or "pid".
+[[nodiscard]] std::unique_ptr<Controller> make_controller(const std::string& name, const Law& law,
+                                                          const LoopSettings& settings, double rate);
+
+}  // namespace hofa

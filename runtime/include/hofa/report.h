@@ -1,0 +1,39 @@
+// What `hofa sim` shows of a run: the metrics table, CSV, JSON (DESIGN §4) and gnuplot plots.
+// Each file is written to a temporary name and renamed into place.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "law.h"
+#include "simulation.h"
+
+namespace hofa {
+
+struct Run {
+  std::string controller;  // "hofa", "pid", "paper"
+  Trajectory trajectory;
+  std::vector<OutputMetrics> metrics;
+};
+
+struct RunReport {
+  std::string model;
+  double duration = 0;
+  std::string mode;  // "sampled at 1000 Hz (RK4)" or "continuous (Dormand-Prince 5(4))"
+  std::vector<std::string> output_names;
+  std::vector<std::string> units;  // per output, "" if unknown
+  std::vector<Run> runs;           // HOFA first
+};
+
+[[nodiscard]] std::string metrics_table(const RunReport& report);
+// CSV of the first run: t, the state by name, the inputs, then <output>_ref.
+void write_csv(const std::string& path, const Law& law, const Run& run);
+// JSON of DESIGN §4; the second run, if any, is `baseline`, a paper-form run `paper_form`.
+[[nodiscard]] std::string metrics_json(const RunReport& report);
+// Tracking and error per output for every run (the seed's Figs. 3-6), through gnuplot.
+void write_plot(const std::string& path, const RunReport& report);
+
+// Writes text to path atomically (temporary file, then rename). Throws hofa::Error.
+void write_atomically(const std::string& path, const std::string& text);
+
+}  // namespace hofa

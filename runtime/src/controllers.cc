@@ -1,0 +1,152 @@
+#include "hofa/controllers.h"
+
+#include <cmath>
+
+#include "hofa/error.h"
+
+namespace hofa {
+
+Eigen::VectorXd ExactController::input(double t, const Eigen::VectorXd& state, bool) {
+  const Eigen::MatrixXd r = law_.reference_jets(t);
+  Eigen::VectorXd u(law_.inputs());
+  guard_activations_ += law_.c().exact_law(state.data(), r.data(), settings_.parameters.data(),
+                                           settings_.gains.data(), settings_.guard_margin, u.data());
+  return u;
+}
+
+PaperFormController::PaperFormController(const Law& law, LoopSettings settings, double difference_step)
+    : law_(law), settings_(std::move(settings)), h_(difference_step) {
+  if (law.c().paper_law == nullptr || law.c().leftover_law == nullptr) {
+    throw Error({}, "model '" + law.model() + "' has no paper form (it needs both z1 and u_z1)");
+  }
+}
+
+Eigen::VectorXd PaperFormController::leftover(double t, const Eigen::VectorXd& state) {
+  const Eigen::MatrixXd r = law_.reference_jets(t);
+  Eigen::VectorXd uz1(law_.c().uz1);
+  guard_activations_ += law_.c().leftover_law(state.data(), r.data(), settings_.parameters.data(),
+                                              settings_.gains.data(), settings_.guard_margin, uz1.data());
+  return uz1;
+}
+
+Eigen::VectorXd PaperFormController::past_leftover(double t) {
+  t = std::max(t, steps_.front().t);
+  std::size_t i = 1;
+  while (i + 1 < steps_.size() && steps_[i].t < t) ++i;
+  const Step& a = steps_[i - 1];
+  const Step& b = steps_[std::min(i, steps_.size() - 1)];
+  const double dt = b.t - a.t;
+  if (dt <= 0) return leftover(t, a.state);
+  const double s = (t - a.t) / dt;
+  const double h00 = (1 + 2 * s) * (1 - s) * (1 - s), h10 = s * (1 - s) * (1 - s), h01 = s * s * (3 - 2 * s),
+               h11 = s * s * (s - 1);
+  const Eigen::VectorXd state = h00 * a.state + h10 * dt * a.derivative + h01 * b.state + h11 * dt * b.derivative;
+  return leftover(t, state);
+}
+
+Eigen::VectorXd PaperFormController::input(double t, const Eigen::VectorXd& state, bool sample) {
+  const int m = law_.order();
+  const Eigen::VectorXd now = leftover(t, state);
+  std::vector<Eigen::VectorXd> values{now};  // u(t), u(t-h), ..., u(t-mh)
+  for (int k = 1; k <= m; ++k) {
+    if (sample) {
+      values.push_back(samples_.empty() ? now : samples_[std::min<std::size_t>(k - 1, samples_.size() - 1)]);
+    } else {
+      values.push_back(steps_.empty() ? now : past_leftover(t - k * h_));
+    }
+  }
+  if (sample) {
+    samples_.push_front(now);
+    if (samples_.size() > static_cast<std::size_t>(m)) samples_.pop_back();
+  }
+  // Backward differences: nabla^k u / h^k.
+  Eigen::MatrixXd jets(now.size(), m + 1);
+  std::vector<Eigen::VectorXd> table = values;
+  jets.col(0) = now;
+  for (int k = 1; k <= m; ++k) {
+    for (int i = 0; i + k <= m; ++i) table[i] = table[i] - table[i + 1];
+    jets.col(k) = table[0] / std::pow(h_, k);
+  }
+  const Eigen::MatrixXd r = law_.reference_jets(t);
+  Eigen::VectorXd uz2(law_.c().uz2);
+  guard_activations_ += law_.c().paper_law(state.data(), jets.data(), r.data(), settings_.parameters.data(),
+                                           settings_.gains.data(), settings_.guard_margin, uz2.data());
+  Eigen::VectorXd uz(law_.inputs());
+  uz << now, uz2;
+  const Eigen::Map<const Eigen::MatrixXd> P(law_.c().input_map, law_.inputs(), law_.inputs());
+  Eigen::VectorXd u = P * uz;
+  for (Eigen::Index i = 0; i < u.size(); ++i) {
+    if (!std::isfinite(u[i])) u[i] = 0, ++guard_activations_;
+  }
+  return u;
+}
+
+void PaperFormController::accepted(double t, const Eigen::VectorXd& state, const Eigen::VectorXd& derivative) {
+  steps_.push_back({t, state, derivative});
+  // Keep what t - m h can reach from the next steps.
+  while (steps_.size() > 2 && steps_[1].t < t - (law_.order() + 1) * h_) steps_.pop_front();
+}
+
+PidController::PidController(const Law& law, LoopSettings settings) : law_(law), settings_(std::move(settings)) {
+  const hofa_law_v1& c = law.c();
+  const auto refuse = [&](const std::string& why) {
+    throw Error({}, "--baseline pid is defined for planar-quadrotor-shaped models: " + why);
+  };
+  if (c.coordinates != 3 || c.inputs != 2 || c.order != 2 || c.outputs != 2 || c.output_degrees[0] != 4 ||
+      c.output_degrees[1] != 2) {
+    refuse("3 coordinates, 2 inputs, order 2, outputs x (degree 4) and z (degree 2)");
+  }
+  // Output rows of the output map are unit vectors picking x and z; theta is the third.
+  const Eigen::Map<const Eigen::MatrixXd> C(c.output_map, 2, 3);
+  x_ = z_ = -1;
+  for (int i = 0; i < 3; ++i) {
+    if (C(0, i) == 1) x_ = i;
+    if (C(1, i) == 1) z_ = i;
+  }
+  if (x_ < 0 || z_ < 0) refuse("the outputs must be coordinates");
+  const Eigen::Map<const Eigen::MatrixXd> P(c.input_map, 2, 2);
+  if (!P.isIdentity()) refuse("the inputs must be (thrust, torque) with P = I");
+  theta_ = 3 - x_ - z_;
+  g_ = -1;
+  for (int i = 0; i < c.parameters; ++i)
+    if (std::string(c.parameter_names[i]) == "g") g_ = settings_.parameters[i];
+  if (g_ <= 0) refuse("a positive parameter g (gravity) is needed for the hover linearization");
+}
+
+// Altitude: eq. (41). Position: theta_c = (v1 terms / kp - kd_o x' - kp_o x) / g with
+// x'' = g theta at hover; attitude: u2 = kp (theta_c - theta) - kd theta' + (b3 r''' + b4 r'''') / g.
+// Gains from the x characteristic a_0..a_3 (s^4 + a3 s^3 + a2 s^2 + a1 s + a0):
+// kd = a3, kp = a2, kd_o = a1 / a2, kp_o = a0 / a2, so the hover linearization has the
+// HOFA poles and the HOFA transfer (for (s+6)^4: inner 24, 216; outer 4, 6).
+Eigen::VectorXd PidController::input(double t, const Eigen::VectorXd& s, bool) {
+  const Eigen::MatrixXd r = law_.reference_jets(t);
+  const Eigen::VectorXd& k = settings_.gains;
+  const int nb_x = law_.c().numerator_terms[0], nb_z = law_.c().numerator_terms[1];
+  const double a0 = k[0], a1 = k[1], a2 = k[2], a3 = k[3];
+  double v1_low = 0, v1_high = 0;
+  for (int j = 0; j < nb_x; ++j) (j <= 2 ? v1_low : v1_high) += k[4 + j] * r(0, j);
+  const int z0 = 4 + nb_x;  // a_z_0, a_z_1, then b_z
+  double v2 = 0;
+  for (int j = 0; j < nb_z; ++j) v2 += k[z0 + 2 + j] * r(1, j);
+  const double x = s[x_], z = s[z_], th = s[theta_], dx = s[3 + x_], dz = s[3 + z_], dth = s[3 + theta_];
+  double c = std::cos(th);
+  if (std::abs(c) < settings_.guard_margin) c = std::copysign(settings_.guard_margin, c), ++guard_activations_;
+  const double u1 = (g_ - k[z0] * z - k[z0 + 1] * dz + v2) / c;
+  const double kd = a3, kp = a2, kd_outer = a1 / a2, kp_outer = a0 / a2;
+  const double theta_command = (v1_low / kp - kd_outer * dx - kp_outer * x) / g_;
+  const double u2 = kp * (theta_command - th) - kd * dth + v1_high / g_;
+  Eigen::VectorXd u(2);
+  u[0] = u1;
+  u[1] = u2;
+  return u;
+}
+
+std::unique_ptr<Controller> make_controller(const std::string& name, const Law& law, const LoopSettings& settings,
+                                            double rate) {
+  if (name == "hofa") return std::make_unique<ExactController>(law, settings);
+  if (name == "paper") return std::make_unique<PaperFormController>(law, settings, 1.0 / rate);
+  if (name == "pid") return std::make_unique<PidController>(law, settings);
+  throw Error({}, "unknown controller '" + name + "' (hofa, paper, pid)");
+}
+
+}  // namespace hofa

@@ -1,0 +1,192 @@
+// The runtime: integrators on known solutions, the linear closed loop on its closed-form step
+// response, and the headline figure: the nonlinear closed loop of the generated seed law
+// is the assigned linear one. The laws are compiled in (no GiNaC, no compiler at run time).
+#include <hofa/law_abi.h>  // before the generated headers: enables their law_v1()
+#include <planar_quadrotor/planar_quadrotor.h>
+#include <planar_quadrotor_aggressive/planar_quadrotor_aggressive.h>
+
+#include <hofa/controllers.h>
+#include <hofa/error.h>
+#include <hofa/linear_closed_loop.h>
+#include <hofa/simulation.h>
+
+#include <cmath>
+
+#include "test_util.h"
+
+namespace {
+
+hofa::LoopSettings defaults(const hofa::Law& law) { return {law.default_parameters(), law.default_gains(), 1e-2}; }
+
+Eigen::VectorXd zero_state(const hofa::Law& law) { return Eigen::VectorXd::Zero(law.state_size()); }
+
+double rk4_error(double h) {
+  const hofa::Rhs decay = [](double, const Eigen::VectorXd& y, Eigen::VectorXd& dy) { dy = -y; };
+  Eigen::VectorXd y = Eigen::VectorXd::Ones(1);
+  const int steps = static_cast<int>(std::lround(1.0 / h));
+  for (int i = 0; i < steps; ++i) y = hofa::rk4_step(decay, i * h, y, h);
+  return std::abs(y[0] - std::exp(-1.0));
+}
+
+}  // namespace
+
+TEST(Rk4, ErrorFallsSixteenfoldWhenTheStepHalves) {
+  const double ratio = rk4_error(0.1) / rk4_error(0.05);
+  EXPECT_GT(ratio, 15.0);
+  EXPECT_LT(ratio, 17.0);
+}
+
+TEST(DormandPrince, MeetsItsToleranceOnTheHarmonicOscillator) {
+  const hofa::Rhs oscillator = [](double, const Eigen::VectorXd& y, Eigen::VectorXd& dy) {
+    dy.resize(2);
+    dy << y[1], -y[0];
+  };
+  for (double tolerance : {1e-6, 1e-9, 1e-12}) {
+    hofa::DormandPrince integrator({tolerance, tolerance});
+    Eigen::VectorXd y(2);
+    y << 1, 0;
+    std::vector<double> times;
+    for (int i = 0; i <= 100; ++i) times.push_back(0.1 * i);
+    double worst = 0;
+    integrator.integrate(oscillator, 0, 10, y, times, [&](double t, const Eigen::VectorXd& yt) {
+      worst = std::max({worst, std::abs(yt[0] - std::cos(t)), std::abs(yt[1] + std::sin(t))});
+    });
+    // Local tolerance per step; over ~a period and a half the global error stays within 100x.
+    EXPECT_LT(worst, 100 * tolerance) << "tolerance " << tolerance;
+    EXPECT_LT(std::abs(y[0] - std::cos(10.0)), 100 * tolerance);
+  }
+}
+
+TEST(DormandPrince, FailsWithTheTimeOfABlowUpInsteadOfHanging) {
+  const hofa::Rhs blow_up = [](double, const Eigen::VectorXd& y, Eigen::VectorXd& dy) { dy = y.cwiseProduct(y); };
+  hofa::DormandPrince integrator;
+  Eigen::VectorXd y = Eigen::VectorXd::Ones(1);  // y = 1 / (1 - t)
+  try {
+    integrator.integrate(blow_up, 0, 2, y, {}, {});
+    FAIL() << "no error";
+  } catch (const hofa::Error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("error: integration failed at t = 0.99", 0), 0u) << what;
+  }
+}
+
+TEST(LinearClosedLoop, MatchesTheClosedFormStepResponse) {
+  // y'' + 16 y' + 64 y = 64 r, r = 1: y = 1 - exp(-8t) (1 + 8t).
+  Eigen::VectorXd gains(3);
+  gains << 64, 16, 64;
+  const hofa::LinearClosedLoop loop({2}, {1}, gains);
+  const Eigen::MatrixXd step = Eigen::MatrixXd::Ones(1, 1);
+  const hofa::Rhs rhs = [&](double, const Eigen::VectorXd& w, Eigen::VectorXd& dw) {
+    dw.resize(2);
+    loop.derivative(step, w, dw);
+  };
+  hofa::DormandPrince integrator({1e-12, 1e-14});
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(2);
+  double worst = 0;
+  std::vector<double> times;
+  for (int i = 0; i <= 200; ++i) times.push_back(0.01 * i);
+  integrator.integrate(rhs, 0, 2, w, times, [&](double t, const Eigen::VectorXd& wt) {
+    worst = std::max(worst, std::abs(loop.outputs(wt)[0] - (1 - std::exp(-8 * t) * (1 + 8 * t))));
+  });
+  EXPECT_LT(worst, 1e-10);
+}
+
+// The headline: continuous loop, seed model, 10 s: |y_nonlinear - y_linear| <= 1e-8.
+TEST(ClosedLoop, SeedFollowsTheAssignedLinearLoopContinuously) {
+  const hofa::Law law(planar_quadrotor::law_v1());
+  hofa::ExactController hofa_law(law, defaults(law));
+  hofa::SimulationOptions options;
+  options.continuous = true;
+  const hofa::Trajectory run = hofa::simulate(law, hofa_law, defaults(law), zero_state(law), options);
+  const auto metrics = hofa::output_metrics(run);
+  ASSERT_EQ(metrics.size(), 2u);
+  for (std::size_t o = 0; o < metrics.size(); ++o) {
+    RecordProperty("max_deviation_from_linear_" + law.output_names()[o], std::to_string(metrics[o].max_deviation_from_linear));
+    EXPECT_LE(metrics[o].max_deviation_from_linear, 1e-8) << law.output_names()[o];
+  }
+  EXPECT_EQ(run.guard_activations, 0);
+  EXPECT_EQ(run.time.size(), 10001u);
+  // The loop tracks: the linear loop's own error is the design's lag, not zero.
+  EXPECT_GT(metrics[0].rms_error, 0.1);
+}
+
+// Sampled at 1 kHz the zero-order hold itself deviates; halving the period shrinks it.
+TEST(ClosedLoop, SampledDeviationComesFromTheHoldAndShrinksWithTheRate) {
+  const hofa::Law law(planar_quadrotor::law_v1());
+  double deviation[2];
+  for (int i = 0; i < 2; ++i) {
+    hofa::ExactController controller(law, defaults(law));
+    hofa::SimulationOptions options;
+    options.duration = 2;
+    options.rate = i == 0 ? 500 : 1000;
+    deviation[i] = hofa::output_metrics(hofa::simulate(law, controller, defaults(law), zero_state(law), options))[0]
+                       .max_deviation_from_linear;
+  }
+  EXPECT_LT(deviation[1], 0.6 * deviation[0]);
+  EXPECT_LT(deviation[1], 1e-3);
+}
+
+// Aggressive scenario (x_ref = 2 sin 2t, transfer 1) at 1 kHz: the exact law's steady RMS
+// error is at most 1% of the cascaded PID's, whose hover linearization has the same poles.
+TEST(ClosedLoop, AggressiveScenarioBeatsThePidBaselineHundredfold) {
+  const hofa::Law law(planar_quadrotor_aggressive::law_v1());
+  hofa::SimulationOptions options;
+  hofa::ExactController hofa_law(law, defaults(law));
+  hofa::PidController pid(law, defaults(law));
+  const auto exact = hofa::output_metrics(hofa::simulate(law, hofa_law, defaults(law), zero_state(law), options));
+  const auto baseline = hofa::output_metrics(hofa::simulate(law, pid, defaults(law), zero_state(law), options));
+  RecordProperty("steady_rms_ratio", std::to_string(exact[0].steady_rms_error / baseline[0].steady_rms_error));
+  EXPECT_LE(exact[0].steady_rms_error, 0.01 * baseline[0].steady_rms_error);
+}
+
+// The PID's gains reproduce the HOFA poles at hover: for small motions the two loops agree.
+TEST(PidBaseline, LinearizationAtHoverHasTheHofaClosedLoop) {
+  const hofa::Law law(planar_quadrotor::law_v1());
+  hofa::LoopSettings settings = defaults(law);
+  // No references: hover, and a small initial offset of x decays.
+  settings.gains[4] = settings.gains[5] = settings.gains[6] = settings.gains[9] = settings.gains[10] = 0;
+  hofa::ExactController hofa_law(law, settings);
+  hofa::PidController pid(law, settings);
+  Eigen::VectorXd x0 = zero_state(law);
+  x0[0] = 1e-4;
+  hofa::SimulationOptions options;
+  options.duration = 3;
+  options.continuous = true;
+  const auto a = hofa::simulate(law, hofa_law, settings, x0, options);
+  const auto b = hofa::simulate(law, pid, settings, x0, options);
+  double worst = 0;
+  for (std::size_t i = 0; i < a.time.size(); ++i) worst = std::max(worst, std::abs(a.output[i][0] - b.output[i][0]));
+  EXPECT_LT(worst, 1e-4 * 1e-2);  // second order in the amplitude
+}
+
+TEST(PaperForm, FollowsTheExactLawClosely) {
+  const hofa::Law law(planar_quadrotor::law_v1());
+  hofa::PaperFormController paper(law, defaults(law), 1e-3);
+  hofa::SimulationOptions options;
+  options.continuous = true;
+  options.duration = 4;
+  const auto m = hofa::output_metrics(hofa::simulate(law, paper, defaults(law), zero_state(law), options));
+  EXPECT_LT(m[0].max_deviation_from_linear, 1e-3);  // backward differences: O(h) from the exact loop
+  EXPECT_GT(m[0].max_deviation_from_linear, 1e-9);  // but not exact
+}
+
+namespace {
+class Runaway : public hofa::Controller {
+ public:
+  std::string name() const override { return "runaway"; }
+  Eigen::VectorXd input(double, const Eigen::VectorXd&, bool) override { return Eigen::Vector2d(1e8, 1e8); }
+};
+}  // namespace
+
+TEST(ClosedLoop, DivergenceStopsWithTheTimeAndTheState) {
+  const hofa::Law law(planar_quadrotor::law_v1());
+  Runaway runaway;
+  try {
+    (void)hofa::simulate(law, runaway, defaults(law), zero_state(law), {});
+    FAIL() << "no error";
+  } catch (const hofa::Error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("error: the simulation diverged at t = ", 0), 0u) << what;
+    EXPECT_NE(what.find("theta' = "), std::string::npos) << what;
+  }
+}

@@ -1,0 +1,147 @@
+// `hofa sim` end to end: the law compiled by the system compiler and loaded at run time,
+// the output contracts (DESIGN §4), the cache, and the guard under a reference that
+// demands negative thrust.
+#include <gtest/gtest.h>
+
+#include <hofa/error.h>
+#include <hofa/law.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "cli_runner.h"
+
+namespace fs = std::filesystem;
+using hofa_test::fresh_directory;
+using hofa_test::run_hofa;
+using hofa_test::slurp;
+
+namespace {
+
+const fs::path kSource = HOFA_SOURCE_DIR;
+
+class Sim : public ::testing::Test {
+ protected:
+  void SetUp() override { dir = fresh_directory("sim"); }
+  void TearDown() override { fs::remove_all(dir); }
+  hofa_test::Run sim(const std::string& arguments) {
+    return run_hofa("sim " + arguments, dir, "HOFA_CACHE_DIR='" + (dir / "cache").string() + "'");
+  }
+  fs::path seed() const { return kSource / "models/planar_quadrotor.yaml"; }
+  fs::path dir;
+};
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> result;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) result.push_back(line);
+  return result;
+}
+
+fs::path only_shared_object(const fs::path& cache) {
+  fs::path found;
+  for (const auto& entry : fs::recursive_directory_iterator(cache))
+    if (entry.path().extension() == ".so") found = entry.path();
+  return found;
+}
+
+}  // namespace
+
+TEST_F(Sim, PrintsTheMetricsTableAndWritesCsvAndJsonByContract) {
+  const auto run = sim("'" + seed().string() + "' --baseline pid --csv out.csv --json out.json --duration 2");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto table = lines(run.out);
+  ASSERT_EQ(table.size(), 6u) << run.out;
+  EXPECT_EQ(table[0], "planar_quadrotor: 2 s, sampled at 1000 Hz (zero-order hold, RK4)");
+  EXPECT_EQ(table[2].rfind("x        hofa", 0), 0u) << table[2];
+  EXPECT_EQ(table[3].rfind("x        pid", 0), 0u) << table[3];
+
+  const auto csv = lines(slurp(dir / "out.csv"));
+  ASSERT_EQ(csv.size(), 2002u);  // header and 2001 samples
+  EXPECT_EQ(csv[0], "t,x,z,theta,x',z',theta',u1,u2,x_ref,z_ref");
+  EXPECT_EQ(csv[1].rfind("0,0,0,0,0,0,0,", 0), 0u) << csv[1];
+  EXPECT_EQ(csv.back().rfind("2,", 0), 0u) << csv.back();
+
+  const std::string json = slurp(dir / "out.json");
+  for (const char* key : {"\"model\": \"planar_quadrotor\"", "\"duration\": 2", "\"wall_seconds\": ",
+                          "\"guard_activations\": 0", "\"outputs\": {", "\"x\": {\"rms_error\": ",
+                          "\"steady_rms_error\": ", "\"max_error\": ", "\"max_deviation_from_linear\": ",
+                          "\"baseline\": {", "\"controller\": \"pid\""}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key << " missing in\n" << json;
+  }
+  EXPECT_EQ(json.find("null"), std::string::npos);
+}
+
+TEST_F(Sim, SecondRunUsesTheCachedLawWithoutRecompiling) {
+  const auto first = sim("'" + seed().string() + "' --duration 0.1");
+  ASSERT_EQ(first.status, 0) << first.err;
+  EXPECT_EQ(first.err.rfind("hofa: compiled law ", 0), 0u) << first.err;
+  const fs::path so = only_shared_object(dir / "cache");
+  ASSERT_FALSE(so.empty());
+  const auto written = fs::last_write_time(so);
+  const auto second = sim("'" + seed().string() + "' --duration 0.1");
+  ASSERT_EQ(second.status, 0) << second.err;
+  EXPECT_EQ(second.err.rfind("hofa: law from cache ", 0), 0u) << second.err;
+  EXPECT_EQ(fs::last_write_time(so), written);
+  EXPECT_EQ(first.out, second.out);
+}
+
+TEST_F(Sim, TheLoaderRefusesALawBuiltFromAnotherSpecOrVersion) {
+  ASSERT_EQ(sim("'" + seed().string() + "' --duration 0.01").status, 0);
+  const fs::path so = only_shared_object(dir / "cache");
+  std::uint64_t hash = 14695981039346656037ULL;  // FNV-1a 64 of the spec, as the loader checks
+  for (unsigned char c : slurp(seed())) hash = (hash ^ c) * 1099511628211ULL;
+  char digest[17];
+  std::snprintf(digest, sizeof digest, "%016llx", static_cast<unsigned long long>(hash));
+  const hofa::Law law = hofa::Law::load(so.string(), digest, "0.1.0");
+  EXPECT_EQ(law.model(), "planar_quadrotor");
+  try {
+    (void)hofa::Law::load(so.string(), "0000000000000000", "0.1.0");
+    FAIL() << "loaded a law for another spec";
+  } catch (const hofa::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("the law was built from another spec (digest "), std::string::npos) << e.what();
+  }
+  try {
+    (void)hofa::Law::load(so.string(), law.c().spec_digest, "9.9.9");
+    FAIL() << "loaded a law of another tool version";
+  } catch (const hofa::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("the law was built by hofa 0.1.0, expected 9.9.9"), std::string::npos)
+        << e.what();
+  }
+}
+
+// z_ref = -6 t^2 asks for z'' = -12 < -g: the thrust must cross zero, where det Gamma = u1/cos(theta)
+// vanishes. The run finishes, every number finite, and the guard says it acted.
+TEST_F(Sim, NegativeThrustReferenceFinishesFiniteWithGuardActivations) {
+  std::string spec = slurp(seed());
+  spec.replace(spec.find("reference: 0.5*sin(2*t)"), 23, "reference: -6*t^2");
+  hofa_test::write_file(dir / "negative.yaml", spec);
+  const auto run = sim("negative.yaml --json - --csv out.csv");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::size_t at = run.out.find("\"guard_activations\": ");
+  ASSERT_NE(at, std::string::npos) << run.out;
+  EXPECT_GT(std::stoi(run.out.substr(at + 21)), 0) << run.out;
+  EXPECT_EQ(run.out.find("null"), std::string::npos) << run.out;
+  const std::string csv = slurp(dir / "out.csv");
+  EXPECT_EQ(csv.find("nan"), std::string::npos);
+  EXPECT_EQ(csv.find("inf"), std::string::npos);
+}
+
+TEST_F(Sim, WritesAPlot) {
+  const auto run = sim("'" + seed().string() + "' --duration 1 --baseline pid --plot out.png");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::string png = slurp(dir / "out.png");
+  ASSERT_GT(png.size(), 1000u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+}
+
+TEST_F(Sim, RefusesABaselineTheModelCannotHave) {
+  std::string spec = slurp(seed());
+  hofa_test::write_file(dir / "bad.yaml", spec);
+  const auto run = sim("bad.yaml --baseline lqr");
+  EXPECT_NE(run.status, 0);
+  EXPECT_NE(run.err.find("--baseline: lqr not in {pid}"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(dir / "cache"));
+}
