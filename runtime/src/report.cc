@@ -130,6 +130,13 @@ std::string metrics_json(const RunReport& report) {
   return out.str();
 }
 
+// One look per controller in every panel.
+static std::string style(const std::string& controller) {
+  if (controller == "hofa") return "lw 2 lc rgb '#1f77b4'";
+  if (controller == "pid") return "lw 1.5 lc rgb '#d62728'";
+  return "lw 1.5 dt 3 lc rgb '#2ca02c'";
+}
+
 void write_plot(const std::string& path, const RunReport& report) {
   const fs::path scratch = fs::temp_directory_path() / ("hofa_plot_" + std::to_string(::getpid()));
   fs::create_directories(scratch);
@@ -158,14 +165,15 @@ void write_plot(const std::string& path, const RunReport& report) {
     gp << "'" << (scratch / (report.runs[0].controller + ".dat")).string() << "' using 1:" << col + 1
        << " with lines lw 2 dt 2 lc rgb 'black' title '" << y << "_{ref}'";
     for (const Run& run : report.runs) {
-      gp << ", '" << (scratch / (run.controller + ".dat")).string() << "' using 1:" << col << " with lines title '"
-         << y << " (" << run.controller << ")'";
+      gp << ", '" << (scratch / (run.controller + ".dat")).string() << "' using 1:" << col << " with lines " << style(run.controller)
+         << " title '" << y << " (" << run.controller << ")'";
     }
     gp << "\nset title 'tracking error of " << y << "'\nset ylabel '" << y << " - " << y << "_{ref}" << unit
        << "'\nplot ";
     for (std::size_t r = 0; r < report.runs.size(); ++r) {
       gp << (r ? ", " : "") << "'" << (scratch / (report.runs[r].controller + ".dat")).string() << "' using 1:($" << col
-         << "-$" << col + 1 << ") with lines title '" << report.runs[r].controller << "'";
+         << "-$" << col + 1 << ") with lines " << style(report.runs[r].controller) << " title '"
+         << report.runs[r].controller << "'";
     }
     gp << "\n";
   }
