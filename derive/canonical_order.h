@@ -16,13 +16,28 @@ namespace hofa {
 
 class CanonicalOrder {
  public:
-  // A string that identifies e up to GiNaC's internal operand order.
+  // A string that identifies the value of e, independent of GiNaC's internal operand order
+  // and of the sign GiNaC gives a sum inside a product ((a - b) c or -(b - a) c).
   const std::string& key(const GiNaC::ex& e);
-  // e's operands, sums and products sorted by key(); other operands as they are.
-  std::vector<GiNaC::ex> operands(const GiNaC::ex& e);
+  // The canonical sign of a sum: +1 if its first term (by key, numeric factors aside) is
+  // positive, else -1; +1 for anything else. sign(e) * e is the sum's canonical form.
+  int sign(const GiNaC::ex& e);
+  // e's operands, a sum's terms sorted by the keys of sign * term, a product's factors by
+  // their canonical keys.
+  std::vector<GiNaC::ex> operands(const GiNaC::ex& e, int sign = 1);
 
  private:
+  struct Factored {
+    GiNaC::numeric coefficient = 1;
+    std::vector<std::string> factors;  // canonical keys
+  };
+  Factored factored(const GiNaC::ex& e);
+  std::string factor_key(const GiNaC::ex& factor, GiNaC::numeric* coefficient);
+  std::string sum_key(const GiNaC::ex& sum, int sign);
+  static std::string product_key(Factored f);
+
   std::map<GiNaC::ex, std::string, GiNaC::ex_is_less> keys_;
+  std::map<GiNaC::ex, int, GiNaC::ex_is_less> signs_;
 };
 
 // e in spec syntax (`^` for powers, primes for derivatives), deterministic across runs.

@@ -1,8 +1,8 @@
 #include "code_block.h"
 
+#include <algorithm>
 #include <cassert>
 #include <charconv>
-#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -15,6 +15,11 @@ bool is_atom(const ex& e) {
   return GiNaC::is_a<GiNaC::symbol>(e) || GiNaC::is_a<GiNaC::numeric>(e) || GiNaC::is_a<GiNaC::constant>(e);
 }
 
+bool is_integer_power(const ex& e) {
+  return GiNaC::is_a<GiNaC::power>(e) && GiNaC::is_a<GiNaC::numeric>(e.op(1)) &&
+         GiNaC::ex_to<GiNaC::numeric>(e.op(1)).is_integer();
+}
+
 const std::map<std::string, std::string>& cpp_functions() {
   static const std::map<std::string, std::string> table = {
       {"sin", "std::sin"},   {"cos", "std::cos"},   {"tan", "std::tan"},     {"asin", "std::asin"},
@@ -24,6 +29,9 @@ const std::map<std::string, std::string>& cpp_functions() {
   };
   return table;
 }
+
+// "(-x)" for the negation of a printed value.
+std::string negated(const std::string& text) { return "(-" + text + ")"; }
 
 }  // namespace
 
@@ -35,10 +43,25 @@ std::string double_literal(double value) {
   return text;
 }
 
+// GiNaC stores a sum that is a factor of a product with its sign chosen by hash order:
+// (a - b) c in one run, -(b - a) c in the next. A sum is printed in its canonical sign
+// (CanonicalOrder::sign) and its uses make up for it.
+int CodeBlock::sign_of(const ex& e) { return order_.sign(e); }
+
+// sign_of(e) * e: a sum and its negative are one subexpression.
+ex CodeBlock::canonical(const ex& e) {
+  if (sign_of(e) > 0) return e;
+  if (const auto found = negated_.find(e); found != negated_.end()) return found->second;
+  ex sum = 0;
+  for (std::size_t i = 0; i < e.nops(); ++i) sum -= e.op(i);
+  return negated_.emplace(e, sum).first->second;
+}
+
 void CodeBlock::count(const ex& e) {
-  if (available_.count(e) || is_atom(e)) return;
-  if (++uses_[e] > 1) return;
-  for (std::size_t i = 0; i < e.nops(); ++i) count(e.op(i));
+  const ex c = canonical(e);
+  if (available_.count(c) || is_atom(c)) return;
+  if (++uses_[c] > 1) return;
+  for (std::size_t i = 0; i < c.nops(); ++i) count(c.op(i));
 }
 
 std::vector<std::string> CodeBlock::compute(const std::vector<ex>& expressions) {
@@ -46,32 +69,25 @@ std::vector<std::string> CodeBlock::compute(const std::vector<ex>& expressions) 
   for (const ex& e : expressions) count(e);
   std::vector<std::string> texts;
   for (const ex& e : expressions) {
-    if (available_.count(e) || is_atom(e)) {
-      texts.push_back(use(e));
-    } else if (uses_[e] >= 2) {  // also used inside another expression of this block
-      const std::string name = "t" + std::to_string(next_temporary_++);
-      define(name, e);
-      texts.push_back(name);
-    } else {
-      const Printed p = print(e);
+    const ex c = canonical(e);
+    if (!available_.count(c) && !is_atom(c) && uses_[c] < 2) {
+      Printed p = print(e);
       operations_ += p.operations;
+      if (sign_of(e) < 0) {
+        p.text = "-(" + p.text + ")";
+        ++operations_;
+      }
       texts.push_back(p.text);
+      continue;
     }
+    texts.push_back(value(e));
   }
   return texts;
 }
 
 void CodeBlock::define(const std::string& name, const ex& e) {
-  std::string text;
-  if (available_.count(e) || is_atom(e)) {
-    text = use(e);
-  } else {
-    const Printed p = print(e);
-    operations_ += p.operations;
-    text = p.text;
-  }
-  text_ += "  const double " + name + " = " + text + ";\n";
-  available_[e] = name;
+  text_ += "  const double " + name + " = " + value(e) + ";\n";
+  available_[canonical(e)] = {name, sign_of(e)};
 }
 
 void CodeBlock::line(const std::string& code, int operations) {
@@ -79,19 +95,31 @@ void CodeBlock::line(const std::string& code, int operations) {
   operations_ += operations;
 }
 
+std::string CodeBlock::value(const ex& e) {
+  const std::string text = use(e);
+  if (sign_of(e) > 0) return text;
+  ++operations_;
+  return negated(text);
+}
+
 std::string CodeBlock::use(const ex& e) {
-  if (const auto found = available_.find(e); found != available_.end()) return found->second;
+  const ex c = canonical(e);
+  if (const auto found = available_.find(c); found != available_.end()) {
+    if (found->second.sign > 0) return found->second.name;
+    ++operations_;
+    return negated(found->second.name);
+  }
   if (const auto found = declared_.find(e); found != declared_.end()) {
-    const auto [name, source, operations] = found->second;
-    text_ += "  const double " + name + " = " + source + ";\n";
-    operations_ += operations;
-    available_[e] = name;
+    const Declared d = found->second;
     declared_.erase(found);
-    return name;
+    text_ += "  const double " + d.name + " = " + d.source + ";\n";
+    operations_ += d.operations;
+    available_[e] = {d.name, 1};
+    return d.name;
   }
   if (GiNaC::is_a<GiNaC::numeric>(e)) {
     const GiNaC::numeric& x = GiNaC::ex_to<GiNaC::numeric>(e);
-    if (!x.is_real()) throw std::logic_error("CodeBlock: complex constant " + std::to_string(x.real().to_double()));
+    if (!x.is_real()) throw std::logic_error("CodeBlock: complex constant");
     const std::string literal = double_literal(x.to_double());
     return x.is_negative() ? "(" + literal + ")" : literal;
   }
@@ -99,15 +127,14 @@ std::string CodeBlock::use(const ex& e) {
   if (GiNaC::is_a<GiNaC::symbol>(e)) {
     throw std::logic_error("CodeBlock: unbound symbol " + GiNaC::ex_to<GiNaC::symbol>(e).get_name());
   }
-  const Printed p = print(e);
-  if (uses_[e] >= 2) {
+  const Printed p = print(c);
+  operations_ += p.operations;
+  if (uses_[c] >= 2) {
     const std::string name = "t" + std::to_string(next_temporary_++);
     text_ += "  const double " + name + " = " + p.text + ";\n";
-    operations_ += p.operations;
-    available_[e] = name;
+    available_[c] = {name, 1};
     return name;
   }
-  operations_ += p.operations;
   return p.is_sum ? "(" + p.text + ")" : p.text;
 }
 
@@ -116,16 +143,20 @@ std::string CodeBlock::factor_text(const ex& e) {
   return (!text.empty() && text[0] == '-') ? "(" + text + ")" : text;
 }
 
-// base * base * ... (exponent factors); a compound base is computed once first.
-std::string CodeBlock::repeated(const ex& base, long exponent, int* operations) {
+// base * base * ... (exponent factors) of the canonical-signed base; a compound base is
+// computed once first. *sign gets the sign the text carries relative to base^exponent.
+std::string CodeBlock::repeated(const ex& base, long exponent, int* operations, int* sign) {
   std::string b;
-  if (exponent >= 2 && !is_atom(base) && !available_.count(base)) {
+  if (exponent >= 2 && !is_atom(base) && !available_.count(canonical(base))) {
     const std::string name = "t" + std::to_string(next_temporary_++);
-    define(name, base);
+    const std::string text = use(base);  // canonical
+    text_ += "  const double " + name + " = " + text + ";\n";
+    available_[canonical(base)] = {name, 1};
     b = name;
   } else {
     b = factor_text(base);
   }
+  *sign = (sign_of(base) < 0 && exponent % 2 != 0) ? -1 : 1;
   std::string text = b;
   for (long i = 1; i < exponent; ++i) text += " * " + b;
   *operations += static_cast<int>(exponent - 1);
@@ -134,16 +165,21 @@ std::string CodeBlock::repeated(const ex& base, long exponent, int* operations) 
 
 CodeBlock::Printed CodeBlock::print_product(const ex& e, bool* negative) {
   GiNaC::numeric coefficient = 1;
-  std::vector<ex> numerator, denominator;
+  struct Item {
+    ex base;
+    long exponent;
+  };
+  std::vector<Item> numerator, denominator;
   const auto take = [&](const ex& f) {
     if (GiNaC::is_a<GiNaC::numeric>(f)) {
       coefficient *= GiNaC::ex_to<GiNaC::numeric>(f);
-    } else if (GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::numeric>(f.op(1)) &&
-               GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_integer() &&
-               GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative()) {
-      denominator.push_back(GiNaC::pow(f.op(0), -f.op(1)));
+    } else if (is_integer_power(f) && GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative()) {
+      denominator.push_back({f.op(0), -GiNaC::ex_to<GiNaC::numeric>(f.op(1)).to_long()});
+    } else if (is_integer_power(f) && (f.is_equal(e) || GiNaC::is_a<GiNaC::add>(f.op(0)) || uses_[canonical(f)] < 2)) {
+      // written out as a product; a shared power of a non-sum stays one temporary instead
+      numerator.push_back({f.op(0), GiNaC::ex_to<GiNaC::numeric>(f.op(1)).to_long()});
     } else {
-      numerator.push_back(f);
+      numerator.push_back({f, 1});
     }
   };
   if (GiNaC::is_a<GiNaC::mul>(e)) {
@@ -151,57 +187,60 @@ CodeBlock::Printed CodeBlock::print_product(const ex& e, bool* negative) {
   } else {
     take(e);
   }
-  *negative = coefficient.is_negative();
-  coefficient = GiNaC::abs(coefficient);
 
   Printed p;
-  std::vector<std::string> parts;
-  if (coefficient != 1 || numerator.empty()) parts.push_back(double_literal(coefficient.to_double()));
   const int before = operations_;
-  for (const ex& f : numerator) {
-    parts.push_back(factor_text(f));
-  }
+  int sign = coefficient.is_negative() ? -1 : 1;
+  const auto text_of = [&](const Item& item) {
+    if (item.exponent == 1) {
+      sign *= sign_of(item.base);
+      return factor_text(item.base);
+    }
+    int s = 1;
+    const std::string text = repeated(item.base, item.exponent, &p.operations, &s);
+    sign *= s;
+    return text;
+  };
+  std::vector<std::string> parts;
+  const GiNaC::numeric magnitude = GiNaC::abs(coefficient);
+  if (magnitude != 1 || numerator.empty()) parts.push_back(double_literal(magnitude.to_double()));
+  for (const Item& item : numerator) parts.push_back(text_of(item));
   for (std::size_t i = 0; i < parts.size(); ++i) p.text += (i ? " * " : "") + parts[i];
   p.operations += static_cast<int>(parts.size()) - 1;
   if (!denominator.empty()) {
     std::string below;
-    for (std::size_t i = 0; i < denominator.size(); ++i) {
-      std::string f;
-      const ex& d = denominator[i];
-      if (GiNaC::is_a<GiNaC::power>(d) && GiNaC::ex_to<GiNaC::numeric>(d.op(1)).is_pos_integer()) {
-        f = repeated(d.op(0), GiNaC::ex_to<GiNaC::numeric>(d.op(1)).to_long(), &p.operations);
-      } else {
-        f = factor_text(d);
-      }
-      below += (i ? " * " : "") + f;
-    }
+    for (std::size_t i = 0; i < denominator.size(); ++i) below += (i ? " * " : "") + text_of(denominator[i]);
     const bool compound = below.find_first_of("*/ ") != std::string::npos;
     p.text += " / " + (compound ? "(" + below + ")" : below);
     p.operations += static_cast<int>(denominator.size());
   }
+  *negative = sign < 0;
   // Operations of factors emitted inline were added to operations_ by use(); move them here.
   p.operations += operations_ - before;
   operations_ = before;
   return p;
 }
 
+// The text of e, canonically signed: sign_of(e) * e.
 CodeBlock::Printed CodeBlock::print(const ex& e) {
   Printed p;
   const int before = operations_;
   if (GiNaC::is_a<GiNaC::add>(e)) {
     p.is_sum = true;
-    const std::vector<ex> terms = order_.operands(e);
+    const bool flip = sign_of(e) < 0;  // print() is called on canonical sums; this is for safety
+    const std::vector<ex> terms = order_.operands(e, sign_of(e));
     for (std::size_t i = 0; i < terms.size(); ++i) {
       const ex& term = terms[i];
       bool negative = false;
       std::string text;
-      if (GiNaC::is_a<GiNaC::mul>(term) || GiNaC::is_a<GiNaC::numeric>(term)) {
+      if (GiNaC::is_a<GiNaC::mul>(term) || GiNaC::is_a<GiNaC::numeric>(term) || is_integer_power(term)) {
         const Printed t = print_product(term, &negative);
         text = t.text;
         p.operations += t.operations;
       } else {
-        text = use(term);
+        text = value(term);
       }
+      if (flip) negative = !negative;
       if (i == 0) {
         p.text = negative ? "-" + text : text;
         if (negative) ++p.operations;
@@ -210,7 +249,7 @@ CodeBlock::Printed CodeBlock::print(const ex& e) {
         ++p.operations;
       }
     }
-  } else if (GiNaC::is_a<GiNaC::mul>(e)) {
+  } else if (GiNaC::is_a<GiNaC::mul>(e) || is_integer_power(e)) {
     bool negative = false;
     const Printed t = print_product(e, &negative);
     p.text = negative ? "-" + t.text : t.text;
@@ -220,21 +259,14 @@ CodeBlock::Printed CodeBlock::print(const ex& e) {
     const ex& exponent = e.op(1);
     const GiNaC::numeric* k =
         GiNaC::is_a<GiNaC::numeric>(exponent) ? &GiNaC::ex_to<GiNaC::numeric>(exponent) : nullptr;
-    if (k && k->is_integer() && k->is_positive()) {
-      p.text = repeated(base, k->to_long(), &p.operations);
-    } else if (k && k->is_integer()) {
-      bool unused = false;
-      const Printed t = print_product(e, &unused);
-      p.text = t.text;
-      p.operations += t.operations;
-    } else if (k && *k == GiNaC::numeric(1, 2)) {
-      p.text = "std::sqrt(" + use(base) + ")";
+    if (k && *k == GiNaC::numeric(1, 2)) {
+      p.text = "std::sqrt(" + value(base) + ")";
       p.operations += 1;
     } else if (k && *k == GiNaC::numeric(-1, 2)) {
-      p.text = "1.0 / std::sqrt(" + use(base) + ")";
+      p.text = "1.0 / std::sqrt(" + value(base) + ")";
       p.operations += 2;
     } else {
-      p.text = "std::pow(" + use(base) + ", " + use(exponent) + ")";
+      p.text = "std::pow(" + value(base) + ", " + value(exponent) + ")";
       p.operations += 1;
     }
   } else if (GiNaC::is_a<GiNaC::function>(e)) {
@@ -242,7 +274,7 @@ CodeBlock::Printed CodeBlock::print(const ex& e) {
     const auto found = cpp_functions().find(name);
     if (found == cpp_functions().end()) throw std::logic_error("CodeBlock: no C++ for function " + name);
     p.text = found->second + "(";
-    for (std::size_t i = 0; i < e.nops(); ++i) p.text += (i ? ", " : "") + use(e.op(i));
+    for (std::size_t i = 0; i < e.nops(); ++i) p.text += (i ? ", " : "") + value(e.op(i));
     p.text += ")";
     p.operations += 1;
   } else {

@@ -22,7 +22,7 @@ namespace hofa {
 class CodeBlock {
  public:
   // Makes `e` (a symbol, or any expression already computed) available as `cpp`.
-  void bind(const GiNaC::ex& e, const std::string& cpp) { available_[e] = cpp; }
+  void bind(const GiNaC::ex& e, const std::string& cpp) { available_[canonical(e)] = {cpp, sign_of(e)}; }
 
   // Emits the temporaries the expressions need; returns their C++ text, in order.
   [[nodiscard]] std::vector<std::string> compute(const std::vector<GiNaC::ex>& expressions);
@@ -46,13 +46,21 @@ class CodeBlock {
     bool is_sum = false;  // needs parentheses as a factor
   };
   void count(const GiNaC::ex& e);
-  std::string use(const GiNaC::ex& e);  // name or literal of e, emitting what it needs
+  int sign_of(const GiNaC::ex& e);
+  GiNaC::ex canonical(const GiNaC::ex& e);
+  std::string use(const GiNaC::ex& e);    // text of sign_of(e) * e, emitting what it needs
+  std::string value(const GiNaC::ex& e);  // text of e itself
   Printed print(const GiNaC::ex& e);
   Printed print_product(const GiNaC::ex& e, bool* negative);
   std::string factor_text(const GiNaC::ex& e);
-  std::string repeated(const GiNaC::ex& base, long exponent, int* operations);
+  std::string repeated(const GiNaC::ex& base, long exponent, int* operations, int* sign);
 
-  std::map<GiNaC::ex, std::string, GiNaC::ex_is_less> available_;
+  struct Named {
+    std::string name;
+    int sign;  // name holds sign * expression
+  };
+  std::map<GiNaC::ex, Named, GiNaC::ex_is_less> available_;  // by canonical()
+  std::map<GiNaC::ex, GiNaC::ex, GiNaC::ex_is_less> negated_;
   struct Declared {
     std::string name, source;
     int operations;

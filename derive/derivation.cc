@@ -24,6 +24,12 @@ std::string method_name(Method method) {
   return "";
 }
 
+GiNaC::ex Derivation::in_state(const GiNaC::ex& e) const {
+  GiNaC::exmap values;
+  for (const Intermediate& i : intermediates) values[i.symbol] = i.value;
+  return e.subs(values);
+}
+
 GiNaC::ex determinant(const ExMatrix& M) {
   if (M.empty()) return 1;
   GiNaC::matrix g(M.size(), M.size());
@@ -233,10 +239,13 @@ class Deriver {
         for (int j = 0; j < r(); ++j)
           for (int c = 0; c < r(); ++c) gi[j] += p().Q(i, l) * model_.B[l][c] * p().P(c, j);
       }
-      d_.Fz.push_back(fi.subs(q_of_z).expand());
-      for (auto& g : gi) g = g.subs(q_of_z).expand();
+      // A manipulator-form model keeps M^-1 unexpanded (its laws use M itself, see leftover_law).
+      const bool expand = !model_.implicit;
+      d_.Fz.push_back(expand ? fi.subs(q_of_z).expand() : fi.subs(q_of_z));
+      for (auto& g : gi) g = expand ? g.subs(q_of_z).expand() : g.subs(q_of_z);
       d_.Gz.push_back(gi);
     }
+    q_of_z_ = q_of_z;
     std::ostringstream words;
     words << "Q = " << p().Q << ", P = " << p().P << " (both invertible)";
     d_.checks.push_back(words.str());
@@ -273,13 +282,19 @@ class Deriver {
       return;
     }
     d_.checks.push_back("Assumption 2: z1^(m) = f1(z1^(0~m-1), z2) + G1(z1^(0~m-1), z2) u_z1");
-    // Assumption 1 is the special case z1^(m) = g(z1^(0~m-1)) + B1 z2 with no u_z1.
+    // Assumption 1 is the special case z1^(m) = g(z1^(0~m-1)) + B1 z2 with no u_z1 and B1
+    // constant (parameters only).
     bool original = nu1() == 0;
-    for (int i = 0; i < n1() && original; ++i)
+    for (int i = 0; i < n1() && original; ++i) {
+      ex g = d_.Fz[i];
       for (int l = n1(); l < n(); ++l) {
-        const ex c = d_.Fz[i].diff(z(l, 0));
-        original = original && GiNaC::is_a<GiNaC::numeric>(c);
+        const ex c = d_.Fz[i].diff(z(l, 0)).expand();
+        for (const auto& jets : p().z)
+          for (const auto& s : jets) original = original && !c.has(s);
+        g -= c * z(l, 0);
       }
+      for (int l = n1(); l < n(); ++l) original = original && !g.expand().has(z(l, 0));
+    }
     d_.method = original ? Method::kOriginalHofa : Method::kModifiedHofa;
   }
 
@@ -434,9 +449,40 @@ class Deriver {
   }
 
   // (41): u_z1 = L^-1 (v2 - A y2^(0~m-1) - f2y), L = G21 on the leftover rows.
+  // Fully actuated in manipulator form: M Q^-1 z^(m) = force + S P u_z gives the computed
+  // torque u_z = (S P)^-1 (M Q^-1 (v - A z^(0~m-1)) - force), without M^-1 (Prop. 1).
+  bool computed_torque(ExMatrix& L, ExVector& rhs) const {
+    if (!model_.implicit || n1() > 0) return false;
+    const auto& form = *model_.implicit;
+    const GiNaC::matrix Q_inverse = p().Q.inverse();
+    ExVector w;  // z^(m) the loop asks for, per z row
+    for (int o = 0; o < static_cast<int>(d_.output_rows.size()); ++o) {
+      const int row = d_.output_rows[o];
+      ex e = d_.v[o];
+      for (int k = 0; k < m(); ++k) e -= d_.a[o][k] * z(row, k);
+      w.resize(std::max<std::size_t>(w.size(), row + 1));
+      w[row] = e;
+    }
+    for (int i = 0; i < n(); ++i) {
+      ex e = -form.force[i];
+      for (int j = 0; j < n(); ++j)
+        for (int l = 0; l < n(); ++l) e += form.mass_matrix[i][j] * Q_inverse(j, l) * w[l];
+      rhs.push_back(e.subs(q_of_z_).expand());
+      ExVector row(r(), 0);
+      for (int j = 0; j < r(); ++j)
+        for (int c = 0; c < r(); ++c) row[j] += form.input_matrix[i][c].subs(q_of_z_) * p().P(c, j);
+      L.push_back(row);
+    }
+    return true;
+  }
+
   void leftover_law() {
     ExMatrix L;
     ExVector rhs;
+    if (computed_torque(L, rhs)) {
+      solve_leftover(L, rhs, "computed torque (Prop. 1, manipulator form): u = (S P)^-1 (M (v - A q) + h)");
+      return;
+    }
     for (int o = n1(); o < static_cast<int>(d_.output_rows.size()); ++o) {
       const int row = d_.output_rows[o];
       L.emplace_back(d_.Gz[row].begin(), d_.Gz[row].begin() + nu1());
@@ -445,6 +491,11 @@ class Deriver {
       rhs.push_back(e);
     }
     if (nu1() == 0) return;
+    solve_leftover(L, rhs, "leftover law (41)");
+  }
+
+  // alpha = L^-1 rhs = adj(L) rhs / det L, the determinant guarded unless constant.
+  void solve_leftover(const ExMatrix& L, const ExVector& rhs, const std::string& what) {
     const ex det = determinant(L);
     if (det.is_zero()) {
       throw Error(where_row(d_.output_rows[n1()]), "the decoupling block L of the leftover law (21) is identically singular");
@@ -456,7 +507,7 @@ class Deriver {
       for (int l = 0; l < nu1(); ++l) value += adj[j][l] * rhs[l];
       d_.alpha.push_back((inverse * value).expand());
     }
-    d_.checks.push_back("leftover law (41): det L = " + to_text(det) + " not identically zero");
+    d_.checks.push_back(what + ": det L = " + to_text(det) + " not identically zero");
   }
 
   // D along the closed loop: u_z1 = alpha, u_z2 a symbol that D must not meet.
@@ -485,35 +536,60 @@ class Deriver {
     TotalDerivative D = closed_loop_derivative();
     for (const Singularity& s : d_.singularities) D.set(s.inverse, (-GiNaC::pow(s.inverse, 2) * D(s.measure)).expand());
 
-    // Closed-loop jets of u_z1: alpha^(0~m). alpha^(m) is affine in u_z2; lower ones must not see it.
-    GiNaC::exmap uz1_jets;
+    // Closed-loop jets of u_z1: alpha^(k) up to the order psi and the z1 jets use (at most m),
+    // kept as intermediates: the law is emitted in terms of them, not with them substituted
+    // and expanded. alpha^(k), k < m, must not see u_z2 (relative degree); alpha^(m) is
+    // affine in it: alpha^(m) = phi_u + gamma_u u_z2.
+    GiNaC::exmap top_jets;  // u_z1j^(m) -> phi_u_j + gamma_u_j u_z2
     d_.alpha_jets.assign(nu1(), ExVector());
     for (int j = 0; j < nu1(); ++j) {
+      int needed = 0;
+      for (int k = 1; k <= m(); ++k) {
+        for (const ex& e : d_.psi) needed = e.has(uz(j, k)) ? k : needed;
+        for (const auto& row : d_.paper_output_jets)
+          for (const ex& e : row) needed = e.has(uz(j, k)) ? std::max(needed, k) : needed;
+      }
       ex jet = d_.alpha[j];
-      for (int k = 0; k <= m(); ++k) {
+      for (int k = 0; k <= needed; ++k) {
         d_.alpha_jets[j].push_back(jet);
-        uz1_jets[uz(j, k)] = jet;
-        if (k < m()) jet = D(jet);
+        if (k < m()) {
+          for (int l = nu1(); l < r(); ++l)
+            if (jet.has(uz(l, 0)) && jet.expand().has(uz(l, 0))) {
+              throw Error(where_row(0), "relative degree below 2m: the closed-loop derivative " +
+                                            jet_name(p().uz_names[j], k) + " of u_z1 = alpha depends on u_z2 input '" +
+                                            p().uz_names[l] + "', so z1 does before z1^(2m)");
+            }
+          d_.intermediates.push_back({uz(j, k), jet, "alpha_" + p().uz_names[j] + "_d" + std::to_string(k)});
+        } else {
+          GiNaC::exmap no_uz2;
+          for (int l = nu1(); l < r(); ++l) no_uz2[uz(l, 0)] = 0;
+          const GiNaC::symbol phi_u(jet_name(p().uz_names[j], k) + "|u_z2=0");
+          const std::string top_name = "alpha_" + p().uz_names[j] + "_d" + std::to_string(k);
+          d_.intermediates.push_back({phi_u, jet.subs(no_uz2), top_name + "_free"});
+          ex top = phi_u;
+          for (int l = nu1(); l < r(); ++l) {
+            const GiNaC::symbol gamma_u("d" + jet_name(p().uz_names[j], k) + "/d" + p().uz_names[l]);
+            const ex c = jet.diff(uz(l, 0));
+            if (!c.diff(uz(l, 0)).expand().is_zero()) {
+              throw Error(where_row(0), "the closed-loop derivative " + jet_name(p().uz_names[j], k) +
+                                            " is not affine in u_z2 '" + p().uz_names[l] + "'");
+            }
+            d_.intermediates.push_back({gamma_u, c, top_name + "_per_" + p().uz_names[l]});
+            top += gamma_u * uz(l, 0);
+          }
+          top_jets[uz(j, k)] = top;
+        }
+        if (k < needed) jet = D(jet);
       }
     }
 
-    // Closed-loop output jets.
+    // Closed-loop output jets: the paper-form jets, with the u_z1 jets as intermediates.
     for (std::size_t o = 0; o < d_.output_rows.size(); ++o) {
       const int row = d_.output_rows[o];
-      ExVector jets;
-      for (int k = 0; k < d_.loops[o].degree(); ++k) {
-        jets.push_back(row < n1() ? d_.paper_output_jets[row][k].subs(uz1_jets).expand() : ex(z(row, k)));
-      }
-      d_.output_jets.push_back(jets);
+      d_.output_jets.push_back(row < n1() ? d_.paper_output_jets[row] : ExVector());
+      for (int k = 0; k < d_.loops[o].degree() && row >= n1(); ++k) d_.output_jets[o].push_back(z(row, k));
     }
     if (n1() == 0) return;
-    for (int i = 0; i < n1(); ++i)
-      for (int k = 0; k < 2 * m(); ++k)
-        for (int j = nu1(); j < r(); ++j)
-          if (d_.output_jets[i][k].has(uz(j, 0))) {
-            throw Error(where_row(i), "relative degree below 2m: " + z_name(i, k) + " depends on u_z2 input '" +
-                                          p().uz_names[j] + "'");
-          }
     d_.checks.push_back("relative degree: z1^(k), k < 2m, does not depend on u_z2 in the closed loop");
 
     // z1^(2m) = psi(alpha^(0~m)) + zeta(alpha) (f2 + G21 alpha + G22 u_z2) = Phi + Gamma u_z2
@@ -521,11 +597,11 @@ class Deriver {
     for (int j = nu1(); j < r(); ++j) no_uz2[uz(j, 0)] = 0;
     d_.Gamma.assign(n1(), ExVector());
     for (int i = 0; i < n1(); ++i) {
-      ex z1_2m = d_.psi[i].subs(uz1_jets);
+      ex z1_2m = d_.psi[i].subs(top_jets);
       for (int l = 0; l < r(); ++l) {
         ex z2_m = d_.Fz[n1() + l];
         for (int j = 0; j < r(); ++j) z2_m += d_.Gz[n1() + l][j] * uz(j, 0);
-        z1_2m += d_.zeta[i][l].subs(uz1_jets) * z2_m.subs(uz1_jets);
+        z1_2m += d_.zeta[i][l] * z2_m;
       }
       z1_2m = z1_2m.expand();
       for (int j = nu1(); j < r(); ++j) {
@@ -539,14 +615,17 @@ class Deriver {
       d_.exact_uz2_rhs.push_back(rhs.expand());
     }
     const ex det = determinant(d_.Gamma);
-    if (det.is_zero()) throw Error(where_row(0), "the decoupling block Gamma of the exact law is identically singular");
+    if (in_state(det).expand().is_zero()) throw Error(where_row(0), "the decoupling block Gamma of the exact law is identically singular");
     d_.singularities.push_back({"det_Gamma", "det of Gamma, the u_z2 gain of the exact law", det, GiNaC::symbol("inv_det_Gamma")});
     d_.checks.push_back("exact law: det Gamma not identically zero");
   }
 
+  ex in_state(const ex& e) const { return d_.in_state(e); }
+
   const Model& model_;
   const Spec& spec_;
   Derivation d_;
+  GiNaC::exmap q_of_z_;  // q^(k) -> Q^-1 z^(k), where they differ
 };
 
 std::vector<std::vector<int>> combinations(int n, int k) {

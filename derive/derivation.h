@@ -75,11 +75,23 @@ struct Derivation {
   // Leftover law (41) and the exact law.
   std::vector<Singularity> singularities;  // det_L first (if any), then det_Gamma
   ExVector alpha;                           // u_z1
-  ExMatrix alpha_jets;                      // alpha^(j), j = 0..m; the last is affine in u_z2
-  ExMatrix output_jets;                     // closed-loop y_o^(k), k < degree of output o
-  ExMatrix Gamma;                           // coefficient of u_z2 in z1^(2m)
-  ExVector Phi;                             // the rest
-  ExVector exact_uz2_rhs;                   // Gamma u_z2 = exact_uz2_rhs
+  ExMatrix alpha_jets;                      // alpha^(k) along the closed loop, k up to what psi reads
+  // The closed-loop u_z1 jets as named intermediates: u_z1j^(k) (the jet symbol itself) for
+  // k < m, and for k = m the parts phi_u, gamma_u of alpha^(m) = phi_u + gamma_u u_z2. The
+  // expressions below use these symbols; in_state() substitutes them.
+  struct Intermediate {
+    GiNaC::symbol symbol;
+    GiNaC::ex value;   // in state, reference, parameter, gain and singular-inverse symbols
+    std::string name;  // a C++ identifier for it
+  };
+  std::vector<Intermediate> intermediates;
+  ExMatrix output_jets;     // closed-loop y_o^(k), k < degree of output o
+  ExMatrix Gamma;           // coefficient of u_z2 in z1^(2m)
+  ExVector Phi;             // the rest
+  ExVector exact_uz2_rhs;   // Gamma u_z2 = exact_uz2_rhs
+
+  // e with the intermediates replaced by their values.
+  [[nodiscard]] GiNaC::ex in_state(const GiNaC::ex& e) const;
 };
 
 // Derives the laws. Throws hofa::Error naming the condition, entry and expression that fail.

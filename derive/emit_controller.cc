@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "canonical_order.h"
 #include "code_block.h"
 #include "version.h"
 
@@ -70,8 +71,10 @@ class Emitter {
     return count;
   }
 
-  // Expressions in z are emitted in the state's q.
-  ex in_q(const ex& e) const { return d_.partition.z_to_q.empty() ? e : e.subs(d_.partition.z_to_q).expand(); }
+  // Expressions in z are emitted in the state's q, in a run-independent shape.
+  ex in_q(const ex& e) const {
+    return d_.partition.z_to_q.empty() ? e : e.subs(d_.partition.z_to_q).expand();
+  }
 
   void declare_state(CodeBlock& block) const {
     for (int k = 0; k < m(); ++k)
@@ -125,6 +128,28 @@ class Emitter {
       if (!used) continue;
       block.define(s.name, in_q(s.measure));
       block.declare(s.inverse, "inv_" + s.name, "1.0 / detail::guard(" + s.name + ", margin, guard_activations)", 1);
+    }
+  }
+
+  // The closed-loop u_z1 jets that `expressions` use, computed first (with the guarded
+  // inverses they need) and bound to their names.
+  void emit_intermediates(CodeBlock& block, const ExVector& expressions) const {
+    ExVector values;
+    std::vector<const Derivation::Intermediate*> used;
+    for (const auto& i : d_.intermediates) {
+      bool needed = false;
+      for (const ex& e : expressions) needed = needed || e.has(i.symbol);
+      if (!needed) continue;
+      used.push_back(&i);
+      values.push_back(in_q(i.value));
+    }
+    ExVector all = values;
+    all.insert(all.end(), expressions.begin(), expressions.end());
+    guard_singularities(block, all, false);
+    const std::vector<std::string> texts = block.compute(values);
+    for (std::size_t k = 0; k < used.size(); ++k) {
+      block.line("const double " + used[k]->name + " = " + texts[k] + ";");
+      block.bind(used[k]->symbol, used[k]->name);
     }
   }
 
@@ -199,7 +224,7 @@ class Emitter {
 
   static std::string law_arguments() {
     return "const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, "
-           "double margin = kDefaultGuardMargin, int* guard_activations = nullptr";
+           "[[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr";
   }
 
   void plant() {
@@ -236,41 +261,38 @@ class Emitter {
   void exact_law() {
     CodeBlock block;
     declare_all(block);
-    ExVector all;
-    for (const ex& e : d_.alpha) all.push_back(in_q(e));
-    for (const auto& row : d_.Gamma)
-      for (const ex& e : row) all.push_back(in_q(e));
-    for (const ex& e : d_.exact_uz2_rhs) all.push_back(in_q(e));
-    guard_singularities(block, all, false);
-    std::vector<GiNaC::symbol> uz_local;
-    const std::vector<std::string> alpha = block.compute(ExVector(all.begin(), all.begin() + nu1()));
-    for (int j = 0; j < nu1(); ++j) {
-      block.line("const double alpha_" + std::to_string(j) + " = " + alpha[j] + ";");
-      uz_local.emplace_back("alpha_" + std::to_string(j));
+    ExMatrix gamma;
+    ExVector rhs, targets;
+    for (const auto& row : d_.Gamma) {
+      ExVector r;
+      for (const ex& e : row) r.push_back(in_q(e));
+      gamma.push_back(r);
+      targets.insert(targets.end(), r.begin(), r.end());
     }
+    for (const ex& e : d_.exact_uz2_rhs) rhs.push_back(in_q(e));
+    targets.insert(targets.end(), rhs.begin(), rhs.end());
+    ExVector uz;  // u_z = (alpha, u_z2)
+    for (int j = 0; j < nu1(); ++j) uz.push_back(d_.partition.uz[j][0]);
+    targets.insert(targets.end(), uz.begin(), uz.end());
+    emit_intermediates(block, targets);
     if (n1() > 0) {
-      ExMatrix gamma;
-      for (const auto& row : d_.Gamma) {
-        ExVector r;
-        for (const ex& e : row) r.push_back(in_q(e));
-        gamma.push_back(r);
+      for (const std::string& name : solve(block, gamma, rhs, "uz2_", "det_Gamma")) {
+        const GiNaC::symbol local(name);
+        block.bind(local, name);
+        uz.push_back(local);
       }
-      ExVector rhs;
-      for (const ex& e : d_.exact_uz2_rhs) rhs.push_back(in_q(e));
-      for (const std::string& name : solve(block, gamma, rhs, "uz2_", "det_Gamma")) uz_local.emplace_back(name);
     }
-    for (const auto& s : uz_local) block.bind(s, s.get_name());
-    // u = P u_z
-    ExVector u;
+    ExVector u;  // u = P u_z
     for (int i = 0; i < model_.r(); ++i) {
       ex e = 0;
-      for (int j = 0; j < model_.r(); ++j) e += d_.partition.P(i, j) * uz_local[j];
+      for (int j = 0; j < model_.r(); ++j) e += d_.partition.P(i, j) * uz[j];
       u.push_back(e);
     }
-    std::string what = n1() > 0 ? "u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34) with\n"
-                                  "// the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where\n"
-                                  "// Gamma and Phi come from differentiating alpha along the closed loop (DESIGN §2)."
-                                : "u = B^-1 (v - A q^(0~m-1) - f) (Prop. 1, eq. 3-4).";
+    const std::string what =
+        n1() > 0 ? "u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34) with\n"
+                   "// the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where\n"
+                   "// Gamma and Phi come from differentiating alpha along the closed loop (DESIGN §2)."
+                 : "u = B^-1 (v - A q^(0~m-1) - f) (Prop. 1, eq. 3-4).";
     finish("// The exact control law: " + what + "\n// Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.\n",
            "exact_law(" + law_arguments() + ")", "Input", block, block.compute(u), true);
   }
@@ -334,10 +356,11 @@ class Emitter {
     }
     ExVector e;
     for (const auto& row : d_.alpha_jets)
-      for (const ex& x : row) e.push_back(in_q(x));
+      for (int k = 0; k <= m(); ++k) e.push_back(k < static_cast<int>(row.size()) ? in_q(row[k]) : ex(0));
     guard_singularities(block, e, false);
     finish("// The true derivatives of u_z1 = alpha along the closed loop for a given u_z2: result(j, k) = u_z1j^(k),\n"
-           "// k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit, DESIGN §2).\n",
+           "// k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit, DESIGN §2). Orders that\n"
+           "// no law reads (psi does not contain them) are 0.\n",
            "closed_loop_uz1_jets(const State& state, const ReferenceJets& reference, [[maybe_unused]] const Uz2& uz2, "
            "const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, "
            "int* guard_activations = nullptr)",
@@ -350,7 +373,7 @@ class Emitter {
     ExVector e;
     for (const auto& jets : d_.output_jets)
       for (const ex& x : jets) e.push_back(in_q(x));
-    guard_singularities(block, e, false);
+    emit_intermediates(block, e);
     finish("// The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then\n"
            "// y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).\n",
            "output_jets([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, "
@@ -362,18 +385,15 @@ class Emitter {
   void singularity_measures() {
     CodeBlock block;
     declare_all(block);
-    std::vector<std::string> names;
-    for (const Singularity& s : d_.singularities) {
-      block.define(s.name, in_q(s.measure));
-      block.declare(s.inverse, "inv_" + s.name, "1.0 / detail::guard(" + s.name + ", margin, nullptr)", 1);
-      names.push_back(s.name);
-    }
-    finish("// The singular measures the laws divide by (Remark 3): " +
-               [&] {
-                 std::vector<std::string> m;
-                 for (const auto& s : d_.singularities) m.push_back(s.name + " (" + s.meaning + ")");
-                 return join(m, ", ");
-               }() +
+    // det_Gamma reads the closed-loop u_z1 jets, and through them the guarded det_L (uncounted here).
+    block.line("[[maybe_unused]] int* const guard_activations = nullptr;");
+    ExVector measures;
+    for (const Singularity& s : d_.singularities) measures.push_back(in_q(s.measure));
+    emit_intermediates(block, measures);
+    const std::vector<std::string> names = block.compute(measures);
+    std::vector<std::string> meanings;
+    for (const auto& s : d_.singularities) meanings.push_back(s.name + " (" + s.meaning + ")");
+    finish("// The singular measures the laws divide by (Remark 3): " + join(meanings, ", ") +
                ".\n// A law clips each to at least `margin` in magnitude and counts the clip.\n",
            "singularity_measures([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, "
            "[[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, "
@@ -509,10 +529,8 @@ class Emitter {
       << "using ReferenceJets = Eigen::Matrix<double, kOutputs, kReferenceJets>;  // (o, k) = r_o^(k)\n"
       << "using OutputJets = Eigen::Matrix<double, kOutputJets, 1>;\n"
       << "using Singularities = Eigen::Matrix<double, kSingularities, 1>;\n";
-    if (nu1() > 0) {
-      h << "using Uz1 = Eigen::Matrix<double, kUz1, 1>;\n"
-        << "using Uz1Jets = Eigen::Matrix<double, kUz1, kOrder + 1>;  // (j, k) = u_z1j^(k)\n";
-    }
+    h << "using Uz1 = Eigen::Matrix<double, kUz1, 1>;\n"
+      << "using Uz1Jets = Eigen::Matrix<double, kUz1, kOrder + 1>;  // (j, k) = u_z1j^(k)\n";
     if (n1() > 0) {
       h << "using Uz2 = Eigen::Matrix<double, kUz2, 1>;\n"
         << "using Z1 = Eigen::Matrix<double, kCoordinates - kInputs, 1>;\n"

@@ -54,6 +54,63 @@ GiNaC::numeric constant_value(const Text& value, const std::string& name) {
   return GiNaC::ex_to<GiNaC::numeric>(approximate);
 }
 
+// q'' = M^-1 (S u - h) = adj(M) (S u - h) / det(M).
+std::vector<GiNaC::ex> manipulator_rhs(Model& model, const Spec::Manipulator& given, const Vocabulary& vocabulary) {
+  const int n = model.n(), r = model.r();
+  GiNaC::matrix M(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const Text& t = given.mass_matrix[i][j];
+      M(i, j) = parse_expression(t.text, t.where, vocabulary);
+      for (int k = 0; k < r; ++k)
+        if (M(i, j).has(model.u[k][0])) throw Error(t.where, "the mass matrix may not depend on an input");
+    }
+  const GiNaC::ex det = M.determinant();
+  if (det.expand().is_zero()) throw Error(given.where, "the mass matrix is identically singular");
+  std::vector<GiNaC::ex> force(n);
+  for (int i = 0; i < n; ++i) {
+    const Text& h = given.bias[i];
+    force[i] = -parse_expression(h.text, h.where, vocabulary);
+    for (int j = 0; j < r; ++j) {
+      force[i] += (given.input_matrix.empty()
+                       ? GiNaC::ex(i == j ? 1 : 0)
+                       : parse_expression(given.input_matrix[i][j].text, given.input_matrix[i][j].where, vocabulary)) *
+                  model.u[j][0];
+    }
+  }
+  Model::ImplicitForm implicit;
+  implicit.force = force;
+  for (int i = 0; i < n; ++i) {
+    ExVector row, s_row;
+    for (int j = 0; j < n; ++j) row.push_back(M(i, j));
+    for (int j = 0; j < r; ++j) {
+      s_row.push_back(force[i].diff(model.u[j][0]));
+      implicit.force[i] = implicit.force[i].subs(model.u[j][0] == 0);
+    }
+    implicit.mass_matrix.push_back(row);
+    implicit.input_matrix.push_back(s_row);
+  }
+  model.implicit = implicit;
+  std::vector<GiNaC::ex> rhs(n, 0);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      GiNaC::matrix minor(n - 1, n - 1);  // cofactor (j, i) of M: adj(M)(i, j)
+      for (int a = 0, ra = 0; a < n; ++a) {
+        if (a == j) continue;
+        for (int b = 0, cb = 0; b < n; ++b) {
+          if (b == i) continue;
+          minor(ra, cb++) = M(a, b);
+        }
+        ++ra;
+      }
+      const GiNaC::ex cofactor = (n == 1 ? GiNaC::ex(1) : minor.determinant()) * (((i + j) % 2) ? -1 : 1);
+      rhs[i] += cofactor * force[j];
+    }
+    rhs[i] = rhs[i] / det;  // unexpanded: expanding the cofactors over det(M) only swells
+  }
+  return rhs;
+}
+
 }  // namespace
 
 Model build_model(const Spec& spec) {
@@ -86,37 +143,48 @@ Model build_model(const Spec& spec) {
   }
   for (int j = 0; j < model.r(); ++j) vocabulary.add(model.input_names[j], {model.u[j][0]});
 
-  std::map<std::string, const Spec::Dynamics*> by_coordinate;
-  for (const auto& d : spec.dynamics) {
-    if (std::find(model.coordinate_names.begin(), model.coordinate_names.end(), d.coordinate.text) ==
-        model.coordinate_names.end()) {
-      throw Error(d.coordinate.where, "dynamics for unknown coordinate '" + d.coordinate.text + "'");
+  // The right-hand sides q_i^(m), from `dynamics` or formed from the manipulator form.
+  std::vector<GiNaC::ex> rhs;
+  if (spec.manipulator) {
+    rhs = manipulator_rhs(model, *spec.manipulator, vocabulary);
+    model.dynamics_where.assign(model.n(), spec.manipulator->where);
+  } else {
+    std::map<std::string, const Spec::Dynamics*> by_coordinate;
+    for (const auto& d : spec.dynamics) {
+      if (std::find(model.coordinate_names.begin(), model.coordinate_names.end(), d.coordinate.text) ==
+          model.coordinate_names.end()) {
+        throw Error(d.coordinate.where, "dynamics for unknown coordinate '" + d.coordinate.text + "'");
+      }
+      by_coordinate[d.coordinate.text] = &d;
     }
-    by_coordinate[d.coordinate.text] = &d;
+    for (int i = 0; i < model.n(); ++i) {
+      const auto found = by_coordinate.find(model.coordinate_names[i]);
+      if (found == by_coordinate.end()) {
+        throw Error(spec.coordinates[i].where, "coordinate '" + model.coordinate_names[i] + "' has no dynamics");
+      }
+      const Text& text = found->second->expression;
+      rhs.push_back(parse_expression(text.text, text.where, vocabulary).expand());
+      model.dynamics_where.push_back(text.where);
+    }
   }
+  // Split q^(m) = f + B u, checking affinity.
   for (int i = 0; i < model.n(); ++i) {
-    const auto found = by_coordinate.find(model.coordinate_names[i]);
-    if (found == by_coordinate.end()) {
-      throw Error(spec.coordinates[i].where, "coordinate '" + model.coordinate_names[i] + "' has no dynamics");
-    }
-    const Text& text = found->second->expression;
-    const GiNaC::ex e = parse_expression(text.text, text.where, vocabulary).expand();
+    const GiNaC::ex& e = rhs[i];
     ExVector row;
     for (int j = 0; j < model.r(); ++j) {
       const GiNaC::ex b = e.diff(model.u[j][0]);
       for (int k = 0; k < model.r(); ++k) {
         if (!b.diff(model.u[k][0]).expand().is_zero()) {
-          throw Error(text.where, "the dynamics of '" + model.coordinate_names[i] + "' are not affine in input '" +
-                                      model.input_names[j] + "'");
+          throw Error(model.dynamics_where[i], "the dynamics of '" + model.coordinate_names[i] +
+                                                   "' are not affine in input '" + model.input_names[j] + "'");
         }
       }
-      row.push_back(b);
+      row.push_back(model.implicit ? b : b.expand());
     }
     GiNaC::exmap zero;
     for (int j = 0; j < model.r(); ++j) zero[model.u[j][0]] = 0;
-    model.f.push_back(e.subs(zero).expand());
+    model.f.push_back(model.implicit ? e.subs(zero) : e.subs(zero).expand());
     model.B.push_back(std::move(row));
-    model.dynamics_where.push_back(text.where);
   }
   return model;
 }

@@ -5,6 +5,7 @@
 
 #include <ginac/ginac.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,15 @@ struct Model {
   ExVector f;                                 // n
   ExMatrix B;                                 // n x r
   std::vector<SourceLocation> dynamics_where;  // per coordinate
+
+  // The manipulator form M(q) q^(m) = force + S u when the spec gives it; f and B above are
+  // then M^-1 force and M^-1 S, left unexpanded.
+  struct ImplicitForm {
+    ExMatrix mass_matrix;  // n x n
+    ExVector force;        // n: -h
+    ExMatrix input_matrix;  // n x r
+  };
+  std::optional<ImplicitForm> implicit;
 
   [[nodiscard]] int n() const { return static_cast<int>(q.size()); }
   [[nodiscard]] int r() const { return static_cast<int>(u.size()); }

@@ -134,7 +134,8 @@ Spec Reader::read(const std::string& source) const {
   }
   if (root.IsNull() || !root.IsDefined()) throw Error({path_, 0, 0}, "empty spec");
   if (!root.IsMap()) fail(root, "a spec must be a map of keys (name, order, coordinates, ...)");
-  only_keys(root, {"name", "order", "coordinates", "inputs", "parameters", "dynamics", "hofa", "control", "simulation", "units"},
+  only_keys(root, {"name", "order", "coordinates", "inputs", "parameters", "dynamics", "manipulator", "hofa", "control",
+             "simulation", "units"},
             "at the top level");
 
   Spec spec;
@@ -159,15 +160,48 @@ Spec Reader::read(const std::string& source) const {
     }
   }
 
-  const YAML::Node& dynamics = required(root, "dynamics", root);
-  if (!dynamics.IsMap()) fail(dynamics, "dynamics must be a map of coordinate: expression");
-  std::set<std::string> seen;
-  for (const auto& entry : dynamics) {
-    Text coordinate = scalar(entry.first, "a dynamics key");
-    if (!seen.insert(coordinate.text).second) {
-      throw Error(coordinate.where, "duplicate dynamics for '" + coordinate.text + "'");
+  if (const YAML::Node manipulator = root["manipulator"]; manipulator && !manipulator.IsNull()) {
+    if (root["dynamics"]) fail(root["dynamics"], "give either dynamics or manipulator, not both");
+    if (spec.order != 2) fail(manipulator, "the manipulator form needs order 2");
+    if (!manipulator.IsMap()) fail(manipulator, "manipulator must be a map with mass_matrix, bias, input_matrix");
+    only_keys(manipulator, {"mass_matrix", "bias", "input_matrix"}, "in manipulator");
+    Spec::Manipulator m;
+    m.where = at(manipulator);
+    const auto matrix = [&](const YAML::Node& node, std::size_t rows, std::size_t cols, const std::string& what) {
+      if (!node.IsSequence() || node.size() != rows) {
+        fail(node, what + " must be a list of " + std::to_string(rows) + " rows");
+      }
+      std::vector<std::vector<Text>> result;
+      for (const YAML::Node& row : node) {
+        if (!row.IsSequence() || row.size() != cols) {
+          fail(row, "each row of " + what + " must have " + std::to_string(cols) + " entries");
+        }
+        result.push_back(expressions(row, what));
+      }
+      return result;
+    };
+    const std::size_t n = spec.coordinates.size(), r = spec.inputs.size();
+    m.mass_matrix = matrix(required(manipulator, "mass_matrix", manipulator), n, n, "mass_matrix");
+    const YAML::Node& bias = required(manipulator, "bias", manipulator);
+    if (!bias.IsSequence() || bias.size() != n) fail(bias, "bias must be a list of " + std::to_string(n) + " entries");
+    m.bias = expressions(bias, "bias");
+    if (manipulator["input_matrix"]) {
+      m.input_matrix = matrix(manipulator["input_matrix"], n, r, "input_matrix");
+    } else if (r != n) {
+      fail(manipulator, "input_matrix is required when there are fewer inputs than coordinates");
     }
-    spec.dynamics.push_back({std::move(coordinate), scalar(entry.second, "a dynamics expression")});
+    spec.manipulator = std::move(m);
+  } else {
+    const YAML::Node& dynamics = required(root, "dynamics", root);
+    if (!dynamics.IsMap()) fail(dynamics, "dynamics must be a map of coordinate: expression");
+    std::set<std::string> seen;
+    for (const auto& entry : dynamics) {
+      Text coordinate = scalar(entry.first, "a dynamics key");
+      if (!seen.insert(coordinate.text).second) {
+        throw Error(coordinate.where, "duplicate dynamics for '" + coordinate.text + "'");
+      }
+      spec.dynamics.push_back({std::move(coordinate), scalar(entry.second, "a dynamics expression")});
+    }
   }
 
   if (const YAML::Node hofa = root["hofa"]; hofa && !hofa.IsNull()) {

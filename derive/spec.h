@@ -36,6 +36,16 @@ struct Spec {
   };
   std::vector<Dynamics> dynamics;
 
+  // Instead of `dynamics`, for order 2: M(q) q'' + h(q, q') = S u, so that nobody writes M^-1
+  // by hand; q'' = M^-1 (S u - h) is formed symbolically (adjugate over determinant).
+  struct Manipulator {
+    SourceLocation where;
+    std::vector<std::vector<Text>> mass_matrix;   // n x n
+    std::vector<Text> bias;                       // n
+    std::vector<std::vector<Text>> input_matrix;  // n x r; empty: identity (r = n)
+  };
+  std::optional<Manipulator> manipulator;
+
   // z = Q q and u_z = P^-1 u as constant linear combinations (Sec. III).
   struct Partition {
     SourceLocation where;

@@ -1,6 +1,9 @@
 #include "total_derivative.h"
 
+
+#include <algorithm>
 #include <cassert>
+#include <vector>
 
 namespace hofa {
 
@@ -14,7 +17,14 @@ GiNaC::exset symbols_of(const GiNaC::ex& e) {
 
 GiNaC::ex TotalDerivative::operator()(const GiNaC::ex& e) const {
   GiNaC::ex result = 0;
-  for (const GiNaC::ex& s : symbols_of(e)) {
+  // In name order, not GiNaC's hash order, so that the unexpanded result has the same shape in
+  // every run.
+  const GiNaC::exset found = symbols_of(e);
+  std::vector<GiNaC::ex> symbols(found.begin(), found.end());
+  std::sort(symbols.begin(), symbols.end(), [](const GiNaC::ex& a, const GiNaC::ex& b) {
+    return GiNaC::ex_to<GiNaC::symbol>(a).get_name() < GiNaC::ex_to<GiNaC::symbol>(b).get_name();
+  });
+  for (const GiNaC::ex& s : symbols) {
     if (const auto bad = forbidden_.find(s); bad != forbidden_.end()) {
       bad->second();
       assert(false && "a forbid() callback must throw");
@@ -23,7 +33,7 @@ GiNaC::ex TotalDerivative::operator()(const GiNaC::ex& e) const {
     if (rule == rules_.end()) continue;
     result += e.diff(GiNaC::ex_to<GiNaC::symbol>(s)) * rule->second;
   }
-  return result.expand();
+  return result;
 }
 
 GiNaC::ex TotalDerivative::power(const GiNaC::ex& e, int k) const {

@@ -78,7 +78,7 @@ TEST(Cli, CheckPrintsMethodPsiZetaAndLaws) {
            "method: modified HOFA (Sec. III, Assumption 2)\n",
            "partition: z1 = [x], z2 = [z, theta], u_z1 = [u1], u_z2 = [u2]\n",
            "  ok  (23) block form: the z1 rows of Q B P have zeros in every u_z2 column\n",
-           "psi[0]  (30) = 2*cos(theta)*theta'*u1' - sin(theta)*theta'^2*u1 + sin(theta)*u1''\n",
+           "psi[0]  (30) = -sin(theta)*theta'^2*u1 + sin(theta)*u1'' + 2*cos(theta)*theta'*u1'\n",
            "zeta[0] (30) = [0, cos(theta)*u1]\n",
            "det_L = cos(theta)",
            "  x^(4) + 24 x''' + 216 x'' + 864 x' + 1296 x = v,  v = 1296 x_ref + 432 x_ref' + 36 x_ref''",

@@ -86,14 +86,14 @@ TEST_F(Seed, ExactGainIsAlphaOverCosTheta) {
   // substitute inv_det_L = 1/cos(theta) and check Gamma - alpha/cos(theta) normalizes to 0.
   GiNaC::exmap inverse{{det_L.inverse, 1 / cos(q("theta"))}};
   const GiNaC::ex alpha = d.alpha[0].subs(inverse);
-  const GiNaC::ex gamma = d.Gamma[0][0].subs(inverse);
+  const GiNaC::ex gamma = d.in_state(d.Gamma[0][0]).subs(inverse);
   const GiNaC::ex difference = (gamma - alpha / cos(q("theta"))).subs(pow(sin(q("theta")), 2) == 1 - pow(cos(q("theta")), 2));
   EXPECT_TRUE(GiNaC::normal(difference.expand()).is_zero()) << GiNaC::normal(difference.expand());
 }
 
 TEST_F(Seed, RelativeDegreeIsTwoM) {
   // No closed-loop output jet z1^(k), k < 2m, sees u2.
-  for (const auto& jet : d.output_jets[0]) EXPECT_FALSE(jet.has(q("u2"))) << jet;
+  for (const auto& jet : d.output_jets[0]) EXPECT_FALSE(d.in_state(jet).expand().has(q("u2"))) << jet;
   // alpha'' does: that is the implicit loop of eq. (39).
   EXPECT_TRUE(d.alpha_jets[0][2].has(q("u2")));
   EXPECT_FALSE(d.alpha_jets[0][1].has(q("u2")));

@@ -82,7 +82,7 @@ inline void finite_or_zero(Vector& v, int* activations) noexcept {
 }  // namespace detail
 
 // The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u).
-// operations: 5
+// operations: 6
 inline State plant(const State& state, const Input& input, [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_x_d1 = state[3];
   const double s_z_d1 = state[4];
@@ -96,29 +96,29 @@ inline State plant(const State& state, const Input& input, [[maybe_unused]] cons
   result[1] = s_z_d1;
   result[2] = s_theta_d1;
   result[3] = std::sin(s_theta) * u_u1;
-  result[4] = std::cos(s_theta) * u_u1 - p_g;
+  result[4] = -p_g + std::cos(s_theta) * u_u1;
   result[5] = u_u2;
   return result;
 }
 
 // The leftover law (eq. 21, 41): u_z1 = L^-1 (v2 - A y2^(0~m-1) - f2y), which makes each leftover
 // output y2 follow y2^(m) + A y2^(0~m-1) = v2 (eq. 22, 42).
-// operations: 16
-inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+// operations: 17
+inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
-  const double k_a_z_0 = gains[9];
-  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
-  const double s_z = state[1];
-  const double k_a_z_1 = gains[10];
-  const double s_z_d1 = state[4];
   const double k_b_z_0 = gains[11];
+  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[12];
   const double r_z_d1 = reference(1, 1);
   const double p_g = parameters[0];
+  const double k_a_z_0 = gains[9];
+  const double s_z = state[1];
+  const double k_a_z_1 = gains[10];
+  const double s_z_d1 = state[4];
   Uz1 result;
-  result[0] = -k_a_z_0 * inv_det_L * s_z - k_a_z_1 * inv_det_L * s_z_d1 + k_b_z_0 * inv_det_L * r_z + k_b_z_1 * inv_det_L * r_z_d1 + p_g * inv_det_L;
+  result[0] = -(-k_b_z_0 * inv_det_L * r_z - k_b_z_1 * inv_det_L * r_z_d1 - p_g * inv_det_L + k_a_z_0 * inv_det_L * s_z + k_a_z_1 * inv_det_L * s_z_d1);
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
@@ -127,38 +127,31 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
 // the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
 // Gamma and Phi come from differentiating alpha along the closed loop (DESIGN §2).
 // Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
-// operations: 533
-inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+// operations: 216
+inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
-  const double k_a_z_0 = gains[9];
-  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
-  const double s_z = state[1];
-  const double k_a_z_1 = gains[10];
-  const double s_z_d1 = state[4];
   const double k_b_z_0 = gains[11];
+  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[12];
   const double r_z_d1 = reference(1, 1);
   const double p_g = parameters[0];
-  const double alpha_0 = -k_a_z_0 * inv_det_L * s_z - k_a_z_1 * inv_det_L * s_z_d1 + k_b_z_0 * inv_det_L * r_z + k_b_z_1 * inv_det_L * r_z_d1 + p_g * inv_det_L;
-  const double t0 = std::sin(s_theta);
-  const double t1 = t0 * t0;
+  const double k_a_z_0 = gains[9];
+  const double s_z = state[1];
+  const double k_a_z_1 = gains[10];
+  const double s_z_d1 = state[4];
+  const double t0 = -k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1;
+  const double t1 = std::sin(s_theta);
   const double t2 = inv_det_L * inv_det_L;
-  const double t3 = k_a_z_1 * k_a_z_1;
-  const double k_a_x_3 = gains[3];
   const double s_theta_d1 = state[5];
-  const double t4 = s_theta_d1 * s_theta_d1;
+  const double t3 = -det_L * k_b_z_0 * inv_det_L * r_z - det_L * k_b_z_1 * inv_det_L * r_z_d1 - det_L * p_g * inv_det_L + det_L * k_a_z_0 * inv_det_L * s_z + det_L * k_a_z_1 * inv_det_L * s_z_d1 + p_g;
   const double r_z_d2 = reference(1, 2);
-  const double t5 = inv_det_L * inv_det_L * inv_det_L;
-  const double t6 = det_L * det_L;
-  const double k_a_x_2 = gains[2];
   const double r_z_d3 = reference(1, 3);
-  const double k_a_x_0 = gains[0];
-  const double s_x = state[0];
-  const double k_a_x_1 = gains[1];
-  const double s_x_d1 = state[3];
-  const double t7 = t0 * t0 * t0;
+  const double alpha_u1_d0 = -(-k_b_z_0 * inv_det_L * r_z - k_b_z_1 * inv_det_L * r_z_d1 - p_g * inv_det_L + k_a_z_0 * inv_det_L * s_z + k_a_z_1 * inv_det_L * s_z_d1);
+  const double alpha_u1_d1 = -t0 * t1 * t2 * s_theta_d1 - k_a_z_0 * inv_det_L * s_z_d1 + t3 * k_a_z_1 * inv_det_L + k_b_z_0 * inv_det_L * r_z_d1 + k_b_z_1 * inv_det_L * r_z_d2;
+  const double alpha_u1_d2_free = -(-(-t1 * t2 * k_a_z_0 * s_theta_d1 + det_L * t2 * k_a_z_0 * k_a_z_1) * s_z_d1 - (-k_a_z_0 * s_z_d1 - 2.0 * t0 * t1 * inv_det_L * s_theta_d1 + t3 * k_a_z_1 + (-det_L * k_b_z_0 * r_z - det_L * k_b_z_1 * r_z_d1 - det_L * p_g + det_L * k_a_z_0 * s_z + det_L * k_a_z_1 * s_z_d1) * k_a_z_1 * inv_det_L + k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2) * t1 * t2 * s_theta_d1 - k_b_z_1 * inv_det_L * r_z_d3 + t3 * (-t1 * t2 * k_a_z_1 * s_theta_d1 - k_a_z_0 * inv_det_L + det_L * k_a_z_1 * k_a_z_1 * t2) + (-t1 * t2 * k_b_z_0 * s_theta_d1 + det_L * t2 * k_a_z_1 * k_b_z_0) * r_z_d1 + (-t1 * t2 * k_b_z_1 * s_theta_d1 - k_b_z_0 * inv_det_L + det_L * t2 * k_a_z_1 * k_b_z_1) * r_z_d2 + ((-t1 * k_b_z_0 * inv_det_L * r_z - t1 * k_b_z_1 * inv_det_L * r_z_d1 - t1 * p_g * inv_det_L + t1 * k_a_z_0 * inv_det_L * s_z + t1 * k_a_z_1 * inv_det_L * s_z_d1) * k_a_z_1 * inv_det_L + t0 * det_L * t2 * s_theta_d1) * s_theta_d1);
+  const double alpha_u1_d2_per_u2 = -t0 * t1 * t2;
   const double k_b_x_0 = gains[4];
   const double r_x = reference(0, 0);
   const double k_b_x_1 = gains[5];
@@ -169,29 +162,35 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double r_x_d3 = reference(0, 3);
   const double k_b_x_4 = gains[8];
   const double r_x_d4 = reference(0, 4);
-  const double gain_0_0 = -det_L * k_a_z_0 * inv_det_L * s_z - det_L * k_a_z_1 * inv_det_L * s_z_d1 + det_L * k_b_z_0 * inv_det_L * r_z + det_L * k_b_z_1 * inv_det_L * r_z_d1 + det_L * p_g * inv_det_L - t1 * t2 * k_a_z_0 * s_z - t1 * t2 * k_a_z_1 * s_z_d1 + t1 * t2 * k_b_z_0 * r_z + t1 * t2 * k_b_z_1 * r_z_d1 + t1 * t2 * p_g;
-  const double rhs_0 = -det_L * t0 * k_a_z_0 * k_a_z_0 * t2 * s_z - det_L * t0 * t3 * t2 * k_a_x_3 * s_z_d1 - det_L * t0 * t2 * k_a_x_3 * k_a_z_0 * k_a_z_1 * s_z - 2.0 * det_L * t0 * t2 * k_a_z_0 * k_a_z_1 * s_z_d1 - 3.0 * det_L * t0 * t2 * t4 * k_b_z_0 * r_z - 3.0 * det_L * t0 * t2 * t4 * k_b_z_1 * r_z_d1 - 3.0 * det_L * t0 * t2 * t4 * p_g + 3.0 * det_L * t0 * t2 * t4 * k_a_z_0 * s_z + 3.0 * det_L * t0 * t2 * t4 * k_a_z_1 * s_z_d1 + det_L * t0 * t3 * t2 * p_g + det_L * t0 * t2 * k_a_x_3 * k_a_z_1 * k_b_z_0 * r_z + det_L * t0 * t2 * k_a_x_3 * k_a_z_1 * k_b_z_1 * r_z_d1 + det_L * t0 * t2 * k_a_x_3 * k_a_z_1 * p_g + det_L * t0 * t2 * k_a_z_0 * k_b_z_0 * r_z + det_L * t0 * t2 * k_a_z_0 * k_b_z_1 * r_z_d1 + det_L * t0 * t2 * k_a_z_0 * p_g + det_L * t0 * t2 * k_a_z_1 * k_b_z_0 * r_z_d1 + det_L * t0 * t2 * k_a_z_1 * k_b_z_1 * r_z_d2 - det_L * k_a_x_3 * k_b_z_0 * inv_det_L * s_theta_d1 * r_z - det_L * k_a_x_3 * k_b_z_1 * inv_det_L * s_theta_d1 * r_z_d1 - det_L * k_a_x_3 * p_g * inv_det_L * s_theta_d1 - 2.0 * det_L * k_a_z_1 * p_g * inv_det_L * s_theta_d1 - 2.0 * det_L * k_b_z_0 * inv_det_L * s_theta_d1 * r_z_d1 - 2.0 * det_L * k_b_z_1 * inv_det_L * s_theta_d1 * r_z_d2 - 3.0 * det_L * t1 * t3 * t5 * s_theta_d1 * s_z_d1 - 3.0 * det_L * t1 * t5 * k_a_z_0 * k_a_z_1 * s_theta_d1 * s_z + 2.0 * det_L * k_a_z_0 * inv_det_L * s_theta_d1 * s_z_d1 + 3.0 * det_L * t1 * t5 * k_a_z_1 * k_b_z_0 * s_theta_d1 * r_z + 3.0 * det_L * t1 * t5 * k_a_z_1 * k_b_z_1 * s_theta_d1 * r_z_d1 + 3.0 * det_L * t1 * t5 * k_a_z_1 * p_g * s_theta_d1 + det_L * k_a_x_3 * k_a_z_0 * inv_det_L * s_theta_d1 * s_z + det_L * k_a_x_3 * k_a_z_1 * inv_det_L * s_theta_d1 * s_z_d1 - t0 * t6 * t3 * t5 * k_b_z_0 * r_z - t0 * t6 * t3 * t5 * k_b_z_1 * r_z_d1 - t0 * t6 * t3 * t5 * p_g - t0 * t4 * k_a_z_0 * inv_det_L * s_z - t0 * t4 * k_a_z_1 * inv_det_L * s_z_d1 - t0 * k_a_x_2 * k_b_z_0 * inv_det_L * r_z - t0 * k_a_x_2 * k_b_z_1 * inv_det_L * r_z_d1 - t0 * k_a_x_2 * p_g * inv_det_L - t0 * k_a_x_3 * k_a_z_1 * p_g * inv_det_L - t0 * k_a_x_3 * k_b_z_0 * inv_det_L * r_z_d1 - t0 * k_a_x_3 * k_b_z_1 * inv_det_L * r_z_d2 - t0 * k_a_z_0 * p_g * inv_det_L - t0 * k_b_z_0 * inv_det_L * r_z_d2 - t0 * k_b_z_1 * inv_det_L * r_z_d3 + t0 * t6 * t3 * t5 * k_a_z_0 * s_z + t0 * t6 * k_a_z_1 * k_a_z_1 * k_a_z_1 * t5 * s_z_d1 + t0 * t4 * k_b_z_0 * inv_det_L * r_z + t0 * t4 * k_b_z_1 * inv_det_L * r_z_d1 + t0 * t4 * p_g * inv_det_L + t0 * k_a_x_2 * k_a_z_0 * inv_det_L * s_z + t0 * k_a_x_2 * k_a_z_1 * inv_det_L * s_z_d1 + t0 * k_a_x_3 * k_a_z_0 * inv_det_L * s_z_d1 - t1 * t2 * k_a_x_3 * k_b_z_0 * s_theta_d1 * r_z - t1 * t2 * k_a_x_3 * k_b_z_1 * s_theta_d1 * r_z_d1 - t1 * t2 * k_a_x_3 * p_g * s_theta_d1 - t1 * t2 * k_a_z_1 * k_b_z_0 * s_theta_d1 * r_z - t1 * t2 * k_a_z_1 * k_b_z_1 * s_theta_d1 * r_z_d1 - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 - 2.0 * t6 * t3 * t2 * s_theta_d1 * s_z_d1 - 2.0 * t6 * t2 * k_a_z_0 * k_a_z_1 * s_theta_d1 * s_z - 2.0 * t1 * t2 * k_b_z_0 * s_theta_d1 * r_z_d1 - 2.0 * t1 * t2 * k_b_z_1 * s_theta_d1 * r_z_d2 - 2.0 * t7 * t5 * t4 * k_b_z_0 * r_z - 2.0 * t7 * t5 * t4 * k_b_z_1 * r_z_d1 - 2.0 * t7 * t5 * t4 * p_g - 3.0 * t1 * t2 * k_a_z_1 * p_g * s_theta_d1 + 2.0 * t6 * t2 * k_a_z_1 * k_b_z_0 * s_theta_d1 * r_z + 2.0 * t6 * t2 * k_a_z_1 * k_b_z_1 * s_theta_d1 * r_z_d1 + 2.0 * t6 * t2 * k_a_z_1 * p_g * s_theta_d1 + 2.0 * t1 * t2 * k_a_z_0 * s_theta_d1 * s_z_d1 + 2.0 * t7 * t5 * t4 * k_a_z_0 * s_z + 2.0 * t7 * t5 * t4 * k_a_z_1 * s_z_d1 + t1 * t3 * t2 * s_theta_d1 * s_z_d1 + t1 * t2 * k_a_x_3 * k_a_z_0 * s_theta_d1 * s_z + t1 * t2 * k_a_x_3 * k_a_z_1 * s_theta_d1 * s_z_d1 + t1 * t2 * k_a_z_0 * k_a_z_1 * s_theta_d1 * s_z + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3 + k_b_x_4 * r_x_d4;
+  const double k_a_x_3 = gains[3];
+  const double k_a_x_2 = gains[2];
+  const double k_a_x_0 = gains[0];
+  const double s_x = state[0];
+  const double k_a_x_1 = gains[1];
+  const double s_x_d1 = state[3];
+  const double gain_0_0 = det_L * alpha_u1_d0 + t1 * alpha_u1_d2_per_u2;
+  const double rhs_0 = -(-t1 * s_theta_d1 * s_theta_d1 * alpha_u1_d0 - k_b_x_0 * r_x - k_b_x_1 * r_x_d1 - k_b_x_2 * r_x_d2 - k_b_x_3 * r_x_d3 - k_b_x_4 * r_x_d4 + det_L * k_a_x_3 * s_theta_d1 * alpha_u1_d0 + t1 * k_a_x_2 * alpha_u1_d0 + t1 * k_a_x_3 * alpha_u1_d1 + t1 * alpha_u1_d2_free + k_a_x_0 * s_x + k_a_x_1 * s_x_d1 + 2.0 * det_L * s_theta_d1 * alpha_u1_d1);
   const double det_Gamma = gain_0_0;
   const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
   const double uz2_0 = inv_det_Gamma * rhs_0;
   Input result;
-  result[0] = alpha_0;
+  result[0] = alpha_u1_d0;
   result[1] = uz2_0;
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
 
 // psi of eq. (30): z1^(2m) = psi + zeta z2^(m), with the u_z1 derivatives as inputs (paper form).
-// operations: 11
+// operations: 12
 inline Z1 psi([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_theta = state[2];
-  const double s_theta_d1 = state[5];
-  const double w_u1_d1 = uz1_jets(0, 1);
   const double t0 = std::sin(s_theta);
+  const double s_theta_d1 = state[5];
   const double w_u1 = uz1_jets(0, 0);
   const double w_u1_d2 = uz1_jets(0, 2);
+  const double w_u1_d1 = uz1_jets(0, 1);
   Z1 result;
-  result[0] = 2.0 * std::cos(s_theta) * s_theta_d1 * w_u1_d1 - t0 * s_theta_d1 * s_theta_d1 * w_u1 + t0 * w_u1_d2;
+  result[0] = -t0 * s_theta_d1 * s_theta_d1 * w_u1 + t0 * w_u1_d2 + 2.0 * std::cos(s_theta) * s_theta_d1 * w_u1_d1;
   return result;
 }
 
@@ -208,21 +207,13 @@ inline Zeta zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1
 
 // The paper form of the u_z2 law (eq. 33): u_z2 = -(zeta G22)^-1 (A z1^(0~2m-1) + psi + zeta (f2 + G21 u_z1)
 // - v1), with u_z1 and its derivatives taken as available signals (uz1_jets(j, k) = u_z1j^(k)).
-// operations: 39
+// operations: 40
 inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double t0 = std::cos(s_theta);
   const double w_u1 = uz1_jets(0, 0);
-  const double k_a_x_3 = gains[3];
-  const double s_theta_d1 = state[5];
-  const double w_u1_d1 = uz1_jets(0, 1);
   const double t1 = std::sin(s_theta);
-  const double k_a_x_2 = gains[2];
-  const double w_u1_d2 = uz1_jets(0, 2);
-  const double k_a_x_0 = gains[0];
-  const double s_x = state[0];
-  const double k_a_x_1 = gains[1];
-  const double s_x_d1 = state[3];
+  const double s_theta_d1 = state[5];
   const double k_b_x_0 = gains[4];
   const double r_x = reference(0, 0);
   const double k_b_x_1 = gains[5];
@@ -233,8 +224,16 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
   const double r_x_d3 = reference(0, 3);
   const double k_b_x_4 = gains[8];
   const double r_x_d4 = reference(0, 4);
+  const double k_a_x_3 = gains[3];
+  const double k_a_x_2 = gains[2];
+  const double w_u1_d1 = uz1_jets(0, 1);
+  const double w_u1_d2 = uz1_jets(0, 2);
+  const double k_a_x_0 = gains[0];
+  const double s_x = state[0];
+  const double k_a_x_1 = gains[1];
+  const double s_x_d1 = state[3];
   const double gain_0_0 = t0 * w_u1;
-  const double rhs_0 = -t0 * k_a_x_3 * s_theta_d1 * w_u1 - 2.0 * t0 * s_theta_d1 * w_u1_d1 - t1 * k_a_x_2 * w_u1 - t1 * k_a_x_3 * w_u1_d1 - t1 * w_u1_d2 + t1 * s_theta_d1 * s_theta_d1 * w_u1 - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3 + k_b_x_4 * r_x_d4;
+  const double rhs_0 = -(-t1 * s_theta_d1 * s_theta_d1 * w_u1 - k_b_x_0 * r_x - k_b_x_1 * r_x_d1 - k_b_x_2 * r_x_d2 - k_b_x_3 * r_x_d3 - k_b_x_4 * r_x_d4 + t0 * k_a_x_3 * s_theta_d1 * w_u1 + t1 * k_a_x_2 * w_u1 + t1 * k_a_x_3 * w_u1_d1 + t1 * w_u1_d2 + k_a_x_0 * s_x + k_a_x_1 * s_x_d1 + 2.0 * t0 * s_theta_d1 * w_u1_d1);
   const double det_zeta_G22 = gain_0_0;
   const double inv_det_zeta_G22 = 1.0 / detail::guard(det_zeta_G22, margin, guard_activations);
   const double uz2_0 = inv_det_zeta_G22 * rhs_0;
@@ -245,68 +244,66 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
 }
 
 // The true derivatives of u_z1 = alpha along the closed loop for a given u_z2: result(j, k) = u_z1j^(k),
-// k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit, DESIGN §2).
-// operations: 318
+// k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit, DESIGN §2). Orders that
+// no law reads (psi does not contain them) are 0.
+// operations: 177
 inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& reference, [[maybe_unused]] const Uz2& uz2, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
-  const double k_a_z_0 = gains[9];
-  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
-  const double s_z = state[1];
-  const double k_a_z_1 = gains[10];
-  const double s_z_d1 = state[4];
   const double k_b_z_0 = gains[11];
+  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[12];
   const double r_z_d1 = reference(1, 1);
   const double p_g = parameters[0];
-  const double t0 = inv_det_L * inv_det_L;
-  const double t1 = k_a_z_1 * k_a_z_1;
-  const double t2 = std::sin(s_theta);
+  const double k_a_z_0 = gains[9];
+  const double s_z = state[1];
+  const double k_a_z_1 = gains[10];
+  const double s_z_d1 = state[4];
+  const double t0 = -k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1;
+  const double t1 = std::sin(s_theta);
+  const double t2 = inv_det_L * inv_det_L;
   const double s_theta_d1 = state[5];
+  const double t3 = -det_L * k_b_z_0 * inv_det_L * r_z - det_L * k_b_z_1 * inv_det_L * r_z_d1 - det_L * p_g * inv_det_L + det_L * k_a_z_0 * inv_det_L * s_z + det_L * k_a_z_1 * inv_det_L * s_z_d1 + p_g;
   const double r_z_d2 = reference(1, 2);
-  const double t3 = inv_det_L * inv_det_L * inv_det_L;
-  const double t4 = s_theta_d1 * s_theta_d1;
-  const double uz2_0 = uz2[0];
-  const double t5 = det_L * det_L;
-  const double t6 = t2 * t2;
   const double r_z_d3 = reference(1, 3);
+  const double uz2_0 = uz2[0];
   Uz1Jets result;
-  result(0, 0) = -k_a_z_0 * inv_det_L * s_z - k_a_z_1 * inv_det_L * s_z_d1 + k_b_z_0 * inv_det_L * r_z + k_b_z_1 * inv_det_L * r_z_d1 + p_g * inv_det_L;
-  result(0, 1) = -det_L * t0 * k_a_z_1 * k_b_z_0 * r_z - det_L * t0 * k_a_z_1 * k_b_z_1 * r_z_d1 - det_L * t0 * k_a_z_1 * p_g + det_L * t1 * t0 * s_z_d1 + det_L * t0 * k_a_z_0 * k_a_z_1 * s_z - t2 * t0 * k_a_z_0 * s_theta_d1 * s_z - t2 * t0 * k_a_z_1 * s_theta_d1 * s_z_d1 + t2 * t0 * k_b_z_0 * s_theta_d1 * r_z + t2 * t0 * k_b_z_1 * s_theta_d1 * r_z_d1 + t2 * t0 * p_g * s_theta_d1 - k_a_z_0 * inv_det_L * s_z_d1 + k_a_z_1 * p_g * inv_det_L + k_b_z_0 * inv_det_L * r_z_d1 + k_b_z_1 * inv_det_L * r_z_d2;
-  result(0, 2) = -3.0 * det_L * t2 * t3 * k_a_z_1 * k_b_z_0 * s_theta_d1 * r_z - 3.0 * det_L * t2 * t3 * k_a_z_1 * k_b_z_1 * s_theta_d1 * r_z_d1 - 3.0 * det_L * t2 * t3 * k_a_z_1 * p_g * s_theta_d1 + 3.0 * det_L * t2 * t1 * t3 * s_theta_d1 * s_z_d1 + 3.0 * det_L * t2 * t3 * k_a_z_0 * k_a_z_1 * s_theta_d1 * s_z - det_L * t1 * t0 * p_g - det_L * t0 * t4 * k_a_z_0 * s_z - det_L * t0 * t4 * k_a_z_1 * s_z_d1 - det_L * t0 * k_a_z_0 * k_b_z_0 * r_z - det_L * t0 * k_a_z_0 * k_b_z_1 * r_z_d1 - det_L * t0 * k_a_z_0 * p_g - det_L * t0 * k_a_z_1 * k_b_z_0 * r_z_d1 - det_L * t0 * k_a_z_1 * k_b_z_1 * r_z_d2 + 2.0 * det_L * t0 * k_a_z_0 * k_a_z_1 * s_z_d1 + det_L * k_a_z_0 * k_a_z_0 * t0 * s_z + det_L * t0 * t4 * k_b_z_0 * r_z + det_L * t0 * t4 * k_b_z_1 * r_z_d1 + det_L * t0 * t4 * p_g - t2 * t1 * t0 * s_theta_d1 * s_z_d1 - t2 * t0 * k_a_z_0 * k_a_z_1 * s_theta_d1 * s_z - t2 * t0 * k_a_z_0 * uz2_0 * s_z - t2 * t0 * k_a_z_1 * uz2_0 * s_z_d1 - 2.0 * t2 * t0 * k_a_z_0 * s_theta_d1 * s_z_d1 + 2.0 * t2 * t0 * k_b_z_0 * s_theta_d1 * r_z_d1 + 2.0 * t2 * t0 * k_b_z_1 * s_theta_d1 * r_z_d2 + 3.0 * t2 * t0 * k_a_z_1 * p_g * s_theta_d1 + t2 * t0 * k_a_z_1 * k_b_z_0 * s_theta_d1 * r_z + t2 * t0 * k_a_z_1 * k_b_z_1 * s_theta_d1 * r_z_d1 + t2 * t0 * k_b_z_0 * uz2_0 * r_z + t2 * t0 * k_b_z_1 * uz2_0 * r_z_d1 + t2 * t0 * p_g * uz2_0 - t5 * t1 * t3 * k_a_z_0 * s_z - t5 * k_a_z_1 * k_a_z_1 * k_a_z_1 * t3 * s_z_d1 - 2.0 * t6 * t3 * t4 * k_a_z_0 * s_z - 2.0 * t6 * t3 * t4 * k_a_z_1 * s_z_d1 + 2.0 * t6 * t3 * t4 * k_b_z_0 * r_z + 2.0 * t6 * t3 * t4 * k_b_z_1 * r_z_d1 + 2.0 * t6 * t3 * t4 * p_g + t5 * t1 * t3 * k_b_z_0 * r_z + t5 * t1 * t3 * k_b_z_1 * r_z_d1 + t5 * t1 * t3 * p_g + k_a_z_0 * p_g * inv_det_L + k_b_z_0 * inv_det_L * r_z_d2 + k_b_z_1 * inv_det_L * r_z_d3;
+  result(0, 0) = -(-k_b_z_0 * inv_det_L * r_z - k_b_z_1 * inv_det_L * r_z_d1 - p_g * inv_det_L + k_a_z_0 * inv_det_L * s_z + k_a_z_1 * inv_det_L * s_z_d1);
+  result(0, 1) = -t0 * t1 * t2 * s_theta_d1 - k_a_z_0 * inv_det_L * s_z_d1 + t3 * k_a_z_1 * inv_det_L + k_b_z_0 * inv_det_L * r_z_d1 + k_b_z_1 * inv_det_L * r_z_d2;
+  result(0, 2) = -(-(-t1 * t2 * k_a_z_0 * s_theta_d1 + det_L * t2 * k_a_z_0 * k_a_z_1) * s_z_d1 - (-k_a_z_0 * s_z_d1 - 2.0 * t0 * t1 * inv_det_L * s_theta_d1 + t3 * k_a_z_1 + (-det_L * k_b_z_0 * r_z - det_L * k_b_z_1 * r_z_d1 - det_L * p_g + det_L * k_a_z_0 * s_z + det_L * k_a_z_1 * s_z_d1) * k_a_z_1 * inv_det_L + k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2) * t1 * t2 * s_theta_d1 - k_b_z_1 * inv_det_L * r_z_d3 + t3 * (-t1 * t2 * k_a_z_1 * s_theta_d1 - k_a_z_0 * inv_det_L + det_L * k_a_z_1 * k_a_z_1 * t2) + (-t1 * t2 * k_b_z_0 * s_theta_d1 + det_L * t2 * k_a_z_1 * k_b_z_0) * r_z_d1 + (-t1 * t2 * k_b_z_1 * s_theta_d1 - k_b_z_0 * inv_det_L + det_L * t2 * k_a_z_1 * k_b_z_1) * r_z_d2 + t0 * t1 * t2 * uz2_0 + ((-t1 * k_b_z_0 * inv_det_L * r_z - t1 * k_b_z_1 * inv_det_L * r_z_d1 - t1 * p_g * inv_det_L + t1 * k_a_z_0 * inv_det_L * s_z + t1 * k_a_z_1 * inv_det_L * s_z_d1) * k_a_z_1 * inv_det_L + t0 * det_L * t2 * s_theta_d1) * s_theta_d1);
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
 
 // The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then
 // y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).
-// operations: 117
+// operations: 70
 inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, [[maybe_unused]] int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
-  const double s_x = state[0];
-  const double s_x_d1 = state[3];
-  const double t0 = std::sin(s_theta);
-  const double k_a_z_0 = gains[9];
-  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
-  const double s_z = state[1];
-  const double k_a_z_1 = gains[10];
-  const double s_z_d1 = state[4];
   const double k_b_z_0 = gains[11];
+  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[12];
   const double r_z_d1 = reference(1, 1);
   const double p_g = parameters[0];
-  const double t1 = inv_det_L * inv_det_L;
+  const double k_a_z_0 = gains[9];
+  const double s_z = state[1];
+  const double k_a_z_1 = gains[10];
+  const double s_z_d1 = state[4];
   const double s_theta_d1 = state[5];
   const double r_z_d2 = reference(1, 2);
-  const double t2 = t0 * t0;
+  const double alpha_u1_d0 = -(-k_b_z_0 * inv_det_L * r_z - k_b_z_1 * inv_det_L * r_z_d1 - p_g * inv_det_L + k_a_z_0 * inv_det_L * s_z + k_a_z_1 * inv_det_L * s_z_d1);
+  const double alpha_u1_d1 = -(-k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1) * std::sin(s_theta) * inv_det_L * inv_det_L * s_theta_d1 - k_a_z_0 * inv_det_L * s_z_d1 + (-det_L * k_b_z_0 * inv_det_L * r_z - det_L * k_b_z_1 * inv_det_L * r_z_d1 - det_L * p_g * inv_det_L + det_L * k_a_z_0 * inv_det_L * s_z + det_L * k_a_z_1 * inv_det_L * s_z_d1 + p_g) * k_a_z_1 * inv_det_L + k_b_z_0 * inv_det_L * r_z_d1 + k_b_z_1 * inv_det_L * r_z_d2;
+  const double s_x = state[0];
+  const double s_x_d1 = state[3];
+  const double t0 = std::sin(s_theta);
   OutputJets result;
   result[0] = s_x;
   result[1] = s_x_d1;
-  result[2] = -t0 * k_a_z_0 * inv_det_L * s_z - t0 * k_a_z_1 * inv_det_L * s_z_d1 + t0 * k_b_z_0 * inv_det_L * r_z + t0 * k_b_z_1 * inv_det_L * r_z_d1 + t0 * p_g * inv_det_L;
-  result[3] = -det_L * t0 * t1 * k_a_z_1 * k_b_z_0 * r_z - det_L * t0 * t1 * k_a_z_1 * k_b_z_1 * r_z_d1 - det_L * t0 * t1 * k_a_z_1 * p_g + det_L * t0 * k_a_z_1 * k_a_z_1 * t1 * s_z_d1 + det_L * t0 * t1 * k_a_z_0 * k_a_z_1 * s_z - det_L * k_a_z_0 * inv_det_L * s_theta_d1 * s_z - det_L * k_a_z_1 * inv_det_L * s_theta_d1 * s_z_d1 + det_L * k_b_z_0 * inv_det_L * s_theta_d1 * r_z + det_L * k_b_z_1 * inv_det_L * s_theta_d1 * r_z_d1 + det_L * p_g * inv_det_L * s_theta_d1 - t0 * k_a_z_0 * inv_det_L * s_z_d1 + t0 * k_a_z_1 * p_g * inv_det_L + t0 * k_b_z_0 * inv_det_L * r_z_d1 + t0 * k_b_z_1 * inv_det_L * r_z_d2 - t2 * t1 * k_a_z_0 * s_theta_d1 * s_z - t2 * t1 * k_a_z_1 * s_theta_d1 * s_z_d1 + t2 * t1 * k_b_z_0 * s_theta_d1 * r_z + t2 * t1 * k_b_z_1 * s_theta_d1 * r_z_d1 + t2 * t1 * p_g * s_theta_d1;
+  result[2] = t0 * alpha_u1_d0;
+  result[3] = det_L * s_theta_d1 * alpha_u1_d0 + t0 * alpha_u1_d1;
   result[4] = s_z;
   result[5] = s_z_d1;
   detail::finite_or_zero(result, guard_activations);
@@ -315,25 +312,26 @@ inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unuse
 
 // The singular measures the laws divide by (Remark 3): det_L (det of the leftover gain L, eq. (21)/(41)), det_Gamma (det of Gamma, the u_z2 gain of the exact law).
 // A law clips each to at least `margin` in magnitude and counts the clip.
-// operations: 51
+// operations: 35
 inline Singularities singularity_measures([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin) noexcept {
+  [[maybe_unused]] int* const guard_activations = nullptr;
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
-  const double k_a_z_0 = gains[9];
-  const double inv_det_L = 1.0 / detail::guard(det_L, margin, nullptr);
-  const double s_z = state[1];
-  const double k_a_z_1 = gains[10];
-  const double s_z_d1 = state[4];
   const double k_b_z_0 = gains[11];
+  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[12];
   const double r_z_d1 = reference(1, 1);
   const double p_g = parameters[0];
-  const double t0 = std::sin(s_theta);
-  const double det_Gamma = -det_L * k_a_z_0 * inv_det_L * s_z - det_L * k_a_z_1 * inv_det_L * s_z_d1 + det_L * k_b_z_0 * inv_det_L * r_z + det_L * k_b_z_1 * inv_det_L * r_z_d1 + det_L * p_g * inv_det_L - t0 * t0 * inv_det_L * inv_det_L * k_a_z_0 * s_z - t0 * t0 * inv_det_L * inv_det_L * k_a_z_1 * s_z_d1 + t0 * t0 * inv_det_L * inv_det_L * k_b_z_0 * r_z + t0 * t0 * inv_det_L * inv_det_L * k_b_z_1 * r_z_d1 + t0 * t0 * inv_det_L * inv_det_L * p_g;
+  const double k_a_z_0 = gains[9];
+  const double s_z = state[1];
+  const double k_a_z_1 = gains[10];
+  const double s_z_d1 = state[4];
+  const double alpha_u1_d0 = -(-k_b_z_0 * inv_det_L * r_z - k_b_z_1 * inv_det_L * r_z_d1 - p_g * inv_det_L + k_a_z_0 * inv_det_L * s_z + k_a_z_1 * inv_det_L * s_z_d1);
+  const double alpha_u1_d2_per_u2 = -(-k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1) * std::sin(s_theta) * inv_det_L * inv_det_L;
   Singularities result;
   result[0] = det_L;
-  result[1] = det_Gamma;
+  result[1] = det_L * alpha_u1_d0 + std::sin(s_theta) * alpha_u1_d2_per_u2;
   return result;
 }
 
