@@ -467,7 +467,7 @@ class Deriver {
       ex e = -form.force[i];
       for (int j = 0; j < n(); ++j)
         for (int l = 0; l < n(); ++l) e += form.mass_matrix[i][j] * Q_inverse(j, l) * w[l];
-      rhs.push_back(e.subs(q_of_z_).expand());
+      rhs.push_back(e.subs(q_of_z_));
       ExVector row(r(), 0);
       for (int j = 0; j < r(); ++j)
         for (int c = 0; c < r(); ++c) row[j] += form.input_matrix[i][c].subs(q_of_z_) * p().P(c, j);
@@ -505,7 +505,7 @@ class Deriver {
     for (int j = 0; j < nu1(); ++j) {
       ex value = 0;
       for (int l = 0; l < nu1(); ++l) value += adj[j][l] * rhs[l];
-      d_.alpha.push_back((inverse * value).expand());
+      d_.alpha.push_back(inverse * value);
     }
     d_.checks.push_back(what + ": det L = " + to_text(det) + " not identically zero");
   }

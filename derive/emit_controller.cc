@@ -156,7 +156,7 @@ class Emitter {
   // Solves gain * x = rhs (square, symbolic adjugate over a guarded determinant); binds
   // and returns the names of x.
   std::vector<std::string> solve(CodeBlock& block, const ExMatrix& gain, const ExVector& rhs,
-                                 const std::string& prefix, const std::string& det_name) const {
+                                 const std::string& prefix, const std::string& det_name, bool guarded = true) const {
     const std::size_t n = rhs.size();
     ExVector flat;
     for (const auto& row : gain) flat.insert(flat.end(), row.begin(), row.end());
@@ -182,7 +182,9 @@ class Emitter {
       b[i] = scratch.back();
     }
     block.define(det_name, determinant(g));
-    block.line("const double inv_" + det_name + " = 1.0 / detail::guard(" + det_name + ", margin, guard_activations);", 1);
+    block.line("const double inv_" + det_name + " = 1.0 / " +
+                   (guarded ? "detail::guard(" + det_name + ", margin, guard_activations)" : det_name) + ";",
+               1);
     const GiNaC::symbol inverse("inv_" + det_name);
     block.bind(inverse, "inv_" + det_name);
     const ExMatrix adj = adjugate(g);
@@ -237,12 +239,33 @@ class Emitter {
     ExVector derivative;
     for (int k = 1; k < m(); ++k)
       for (int i = 0; i < model_.n(); ++i) derivative.push_back(model_.q[i][k]);
-    for (int i = 0; i < model_.n(); ++i) {
-      ex e = model_.f[i];
-      for (int j = 0; j < model_.r(); ++j) e += model_.B[i][j] * model_.u[j][0];
-      derivative.push_back(e.expand());
+    if (model_.implicit) {
+      // M q'' = force + S u, solved numerically (adjugate over the determinant of M).
+      const auto& form = *model_.implicit;
+      ExVector rhs;
+      for (int i = 0; i < model_.n(); ++i) {
+        ex e = form.force[i];
+        for (int j = 0; j < model_.r(); ++j) e += form.input_matrix[i][j] * model_.u[j][0];
+        rhs.push_back(e.expand());
+      }
+      ExMatrix M = form.mass_matrix;
+      for (auto& row : M)
+        for (auto& x : row) x = x.expand();
+      const std::vector<std::string> names = solve(block, M, rhs, "acceleration_", "det_M", false);
+      for (const auto& name : names) {
+        const GiNaC::symbol local(name);
+        block.bind(local, name);
+        derivative.push_back(local);
+      }
+    } else {
+      for (int i = 0; i < model_.n(); ++i) {
+        ex e = model_.f[i];
+        for (int j = 0; j < model_.r(); ++j) e += model_.B[i][j] * model_.u[j][0];
+        derivative.push_back(e.expand());
+      }
     }
-    finish("// The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u).\n",
+    finish(std::string("// The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u)") +
+               (model_.implicit ? ", with q^(m) from M(q) q^(m) = -h + S u.\n" : ".\n"),
            "plant(const State& state, const Input& input, [[maybe_unused]] const Parameters& parameters)", "State",
            block, block.compute(derivative), false);
   }
@@ -452,8 +475,9 @@ class Emitter {
       c << "      nullptr,\n";
     }
     if (n1() > 0) {
-      c << "      [](const double* s, const double* jets, const double* r, const double* p, const double* k, double margin,\n"
-        << "         double* uz2) {\n"
+      c << "      [](const double* s, [[maybe_unused]] const double* jets, const double* r, const double* p, const double* k,\n"
+        << "         double margin,"
+        << " double* uz2) {\n"
         << "        int activations = 0;\n"
         << "        Eigen::Map<Uz2> result(uz2);\n        result = paper_law(Eigen::Map<const State>(s), "
         << (nu1() > 0 ? "Eigen::Map<const Uz1Jets>(jets)" : "Uz1Jets()")

@@ -20,7 +20,8 @@ target_compile_definitions(test_cli PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DI
 add_dependencies(test_cli hofa)
 gtest_discover_tests(test_cli)
 
-# Every committed generated header compiles alone with the strictest warnings.
+# Every committed generated header compiles alone with the strictest warnings, both as the
+# plain Eigen API and with the plain-C entry that `hofa sim` builds.
 file(GLOB_RECURSE generated_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*.h)
 get_target_property(eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 foreach(header ${generated_headers})
@@ -28,6 +29,10 @@ foreach(header ${generated_headers})
   add_test(NAME GeneratedCompiles.${model}
     COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -Wall -Wextra -Wpedantic -Werror -fsyntax-only
             -isystem ${eigen_include} -include ${header} -x c++ /dev/null)
+  add_test(NAME GeneratedCompiles.${model}.c_entry
+    COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -Wall -Wextra -Wpedantic -Werror -fsyntax-only -DHOFA_DEFINE_C_ENTRY
+            -isystem ${eigen_include} -include ${PROJECT_SOURCE_DIR}/runtime/include/hofa/law_abi.h
+            -include ${header} -x c++ /dev/null)
 endforeach()
 
 # The runtime around the compiled-in generated laws: integrators, linear loop, closed loops.
@@ -42,3 +47,9 @@ target_link_libraries(test_sim PRIVATE hofa_runtime GTest::gtest_main hofa_warni
 target_compile_definitions(test_sim PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>")
 add_dependencies(test_sim hofa)
 gtest_discover_tests(test_sim)
+
+# The other models: hand-written laws and closed-loop conformance.
+add_executable(test_models test_models.cc)
+target_include_directories(test_models PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_models PRIVATE hofa_runtime GTest::gtest_main hofa_warnings)
+gtest_discover_tests(test_models)

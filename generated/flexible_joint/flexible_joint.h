@@ -282,8 +282,8 @@ inline const hofa_law_v1& law_v1() noexcept {
         return activations;
       },
       nullptr,
-      [](const double* s, const double* jets, const double* r, const double* p, const double* k, double margin,
-         double* uz2) {
+      [](const double* s, [[maybe_unused]] const double* jets, const double* r, const double* p, const double* k,
+         double margin, double* uz2) {
         int activations = 0;
         Eigen::Map<Uz2> result(uz2);
         result = paper_law(Eigen::Map<const State>(s), Uz1Jets(), Eigen::Map<const ReferenceJets>(r),

@@ -103,12 +103,11 @@ inline State plant(const State& state, const Input& input, [[maybe_unused]] cons
 
 // The leftover law (eq. 21, 41): u_z1 = L^-1 (v2 - A y2^(0~m-1) - f2y), which makes each leftover
 // output y2 follow y2^(m) + A y2^(0~m-1) = v2 (eq. 22, 42).
-// operations: 17
+// operations: 13
 inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
   const double k_b_z_0 = gains[11];
-  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[12];
   const double r_z_d1 = reference(1, 1);
@@ -117,8 +116,9 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
   const double s_z = state[1];
   const double k_a_z_1 = gains[10];
   const double s_z_d1 = state[4];
+  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   Uz1 result;
-  result[0] = -(-k_b_z_0 * inv_det_L * r_z - k_b_z_1 * inv_det_L * r_z_d1 - p_g * inv_det_L + k_a_z_0 * inv_det_L * s_z + k_a_z_1 * inv_det_L * s_z_d1);
+  result[0] = -(-k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1) * inv_det_L;
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
@@ -127,12 +127,11 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
 // the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
 // Gamma and Phi come from differentiating alpha along the closed loop (DESIGN §2).
 // Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
-// operations: 216
+// operations: 203
 inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
   const double k_b_z_0 = gains[11];
-  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[12];
   const double r_z_d1 = reference(1, 1);
@@ -142,13 +141,14 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double k_a_z_1 = gains[10];
   const double s_z_d1 = state[4];
   const double t0 = -k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1;
+  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double t1 = std::sin(s_theta);
   const double t2 = inv_det_L * inv_det_L;
   const double s_theta_d1 = state[5];
   const double t3 = -det_L * k_b_z_0 * inv_det_L * r_z - det_L * k_b_z_1 * inv_det_L * r_z_d1 - det_L * p_g * inv_det_L + det_L * k_a_z_0 * inv_det_L * s_z + det_L * k_a_z_1 * inv_det_L * s_z_d1 + p_g;
   const double r_z_d2 = reference(1, 2);
   const double r_z_d3 = reference(1, 3);
-  const double alpha_u1_d0 = -(-k_b_z_0 * inv_det_L * r_z - k_b_z_1 * inv_det_L * r_z_d1 - p_g * inv_det_L + k_a_z_0 * inv_det_L * s_z + k_a_z_1 * inv_det_L * s_z_d1);
+  const double alpha_u1_d0 = -t0 * inv_det_L;
   const double alpha_u1_d1 = -t0 * t1 * t2 * s_theta_d1 - k_a_z_0 * inv_det_L * s_z_d1 + t3 * k_a_z_1 * inv_det_L + k_b_z_0 * inv_det_L * r_z_d1 + k_b_z_1 * inv_det_L * r_z_d2;
   const double alpha_u1_d2_free = -(-(-t1 * t2 * k_a_z_0 * s_theta_d1 + det_L * t2 * k_a_z_0 * k_a_z_1) * s_z_d1 - (-k_a_z_0 * s_z_d1 - 2.0 * t0 * t1 * inv_det_L * s_theta_d1 + t3 * k_a_z_1 + (-det_L * k_b_z_0 * r_z - det_L * k_b_z_1 * r_z_d1 - det_L * p_g + det_L * k_a_z_0 * s_z + det_L * k_a_z_1 * s_z_d1) * k_a_z_1 * inv_det_L + k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2) * t1 * t2 * s_theta_d1 - k_b_z_1 * inv_det_L * r_z_d3 + t3 * (-t1 * t2 * k_a_z_1 * s_theta_d1 - k_a_z_0 * inv_det_L + det_L * k_a_z_1 * k_a_z_1 * t2) + (-t1 * t2 * k_b_z_0 * s_theta_d1 + det_L * t2 * k_a_z_1 * k_b_z_0) * r_z_d1 + (-t1 * t2 * k_b_z_1 * s_theta_d1 - k_b_z_0 * inv_det_L + det_L * t2 * k_a_z_1 * k_b_z_1) * r_z_d2 + ((-t1 * k_b_z_0 * inv_det_L * r_z - t1 * k_b_z_1 * inv_det_L * r_z_d1 - t1 * p_g * inv_det_L + t1 * k_a_z_0 * inv_det_L * s_z + t1 * k_a_z_1 * inv_det_L * s_z_d1) * k_a_z_1 * inv_det_L + t0 * det_L * t2 * s_theta_d1) * s_theta_d1);
   const double alpha_u1_d2_per_u2 = -t0 * t1 * t2;
@@ -246,12 +246,11 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
 // The true derivatives of u_z1 = alpha along the closed loop for a given u_z2: result(j, k) = u_z1j^(k),
 // k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit, DESIGN §2). Orders that
 // no law reads (psi does not contain them) are 0.
-// operations: 177
+// operations: 164
 inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& reference, [[maybe_unused]] const Uz2& uz2, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
   const double k_b_z_0 = gains[11];
-  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[12];
   const double r_z_d1 = reference(1, 1);
@@ -261,6 +260,7 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double k_a_z_1 = gains[10];
   const double s_z_d1 = state[4];
   const double t0 = -k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1;
+  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double t1 = std::sin(s_theta);
   const double t2 = inv_det_L * inv_det_L;
   const double s_theta_d1 = state[5];
@@ -269,7 +269,7 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double r_z_d3 = reference(1, 3);
   const double uz2_0 = uz2[0];
   Uz1Jets result;
-  result(0, 0) = -(-k_b_z_0 * inv_det_L * r_z - k_b_z_1 * inv_det_L * r_z_d1 - p_g * inv_det_L + k_a_z_0 * inv_det_L * s_z + k_a_z_1 * inv_det_L * s_z_d1);
+  result(0, 0) = -t0 * inv_det_L;
   result(0, 1) = -t0 * t1 * t2 * s_theta_d1 - k_a_z_0 * inv_det_L * s_z_d1 + t3 * k_a_z_1 * inv_det_L + k_b_z_0 * inv_det_L * r_z_d1 + k_b_z_1 * inv_det_L * r_z_d2;
   result(0, 2) = -(-(-t1 * t2 * k_a_z_0 * s_theta_d1 + det_L * t2 * k_a_z_0 * k_a_z_1) * s_z_d1 - (-k_a_z_0 * s_z_d1 - 2.0 * t0 * t1 * inv_det_L * s_theta_d1 + t3 * k_a_z_1 + (-det_L * k_b_z_0 * r_z - det_L * k_b_z_1 * r_z_d1 - det_L * p_g + det_L * k_a_z_0 * s_z + det_L * k_a_z_1 * s_z_d1) * k_a_z_1 * inv_det_L + k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2) * t1 * t2 * s_theta_d1 - k_b_z_1 * inv_det_L * r_z_d3 + t3 * (-t1 * t2 * k_a_z_1 * s_theta_d1 - k_a_z_0 * inv_det_L + det_L * k_a_z_1 * k_a_z_1 * t2) + (-t1 * t2 * k_b_z_0 * s_theta_d1 + det_L * t2 * k_a_z_1 * k_b_z_0) * r_z_d1 + (-t1 * t2 * k_b_z_1 * s_theta_d1 - k_b_z_0 * inv_det_L + det_L * t2 * k_a_z_1 * k_b_z_1) * r_z_d2 + t0 * t1 * t2 * uz2_0 + ((-t1 * k_b_z_0 * inv_det_L * r_z - t1 * k_b_z_1 * inv_det_L * r_z_d1 - t1 * p_g * inv_det_L + t1 * k_a_z_0 * inv_det_L * s_z + t1 * k_a_z_1 * inv_det_L * s_z_d1) * k_a_z_1 * inv_det_L + t0 * det_L * t2 * s_theta_d1) * s_theta_d1);
   detail::finite_or_zero(result, guard_activations);
@@ -278,12 +278,11 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
 
 // The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then
 // y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).
-// operations: 70
+// operations: 57
 inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, [[maybe_unused]] int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
   const double k_b_z_0 = gains[11];
-  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[12];
   const double r_z_d1 = reference(1, 1);
@@ -292,18 +291,20 @@ inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unuse
   const double s_z = state[1];
   const double k_a_z_1 = gains[10];
   const double s_z_d1 = state[4];
+  const double t0 = -k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1;
+  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double s_theta_d1 = state[5];
   const double r_z_d2 = reference(1, 2);
-  const double alpha_u1_d0 = -(-k_b_z_0 * inv_det_L * r_z - k_b_z_1 * inv_det_L * r_z_d1 - p_g * inv_det_L + k_a_z_0 * inv_det_L * s_z + k_a_z_1 * inv_det_L * s_z_d1);
-  const double alpha_u1_d1 = -(-k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1) * std::sin(s_theta) * inv_det_L * inv_det_L * s_theta_d1 - k_a_z_0 * inv_det_L * s_z_d1 + (-det_L * k_b_z_0 * inv_det_L * r_z - det_L * k_b_z_1 * inv_det_L * r_z_d1 - det_L * p_g * inv_det_L + det_L * k_a_z_0 * inv_det_L * s_z + det_L * k_a_z_1 * inv_det_L * s_z_d1 + p_g) * k_a_z_1 * inv_det_L + k_b_z_0 * inv_det_L * r_z_d1 + k_b_z_1 * inv_det_L * r_z_d2;
+  const double alpha_u1_d0 = -t0 * inv_det_L;
+  const double alpha_u1_d1 = -t0 * std::sin(s_theta) * inv_det_L * inv_det_L * s_theta_d1 - k_a_z_0 * inv_det_L * s_z_d1 + (-det_L * k_b_z_0 * inv_det_L * r_z - det_L * k_b_z_1 * inv_det_L * r_z_d1 - det_L * p_g * inv_det_L + det_L * k_a_z_0 * inv_det_L * s_z + det_L * k_a_z_1 * inv_det_L * s_z_d1 + p_g) * k_a_z_1 * inv_det_L + k_b_z_0 * inv_det_L * r_z_d1 + k_b_z_1 * inv_det_L * r_z_d2;
   const double s_x = state[0];
   const double s_x_d1 = state[3];
-  const double t0 = std::sin(s_theta);
+  const double t1 = std::sin(s_theta);
   OutputJets result;
   result[0] = s_x;
   result[1] = s_x_d1;
-  result[2] = t0 * alpha_u1_d0;
-  result[3] = det_L * s_theta_d1 * alpha_u1_d0 + t0 * alpha_u1_d1;
+  result[2] = t1 * alpha_u1_d0;
+  result[3] = det_L * s_theta_d1 * alpha_u1_d0 + t1 * alpha_u1_d1;
   result[4] = s_z;
   result[5] = s_z_d1;
   detail::finite_or_zero(result, guard_activations);
@@ -312,13 +313,12 @@ inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unuse
 
 // The singular measures the laws divide by (Remark 3): det_L (det of the leftover gain L, eq. (21)/(41)), det_Gamma (det of Gamma, the u_z2 gain of the exact law).
 // A law clips each to at least `margin` in magnitude and counts the clip.
-// operations: 35
+// operations: 22
 inline Singularities singularity_measures([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin) noexcept {
   [[maybe_unused]] int* const guard_activations = nullptr;
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
   const double k_b_z_0 = gains[11];
-  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[12];
   const double r_z_d1 = reference(1, 1);
@@ -327,8 +327,10 @@ inline Singularities singularity_measures([[maybe_unused]] const State& state, [
   const double s_z = state[1];
   const double k_a_z_1 = gains[10];
   const double s_z_d1 = state[4];
-  const double alpha_u1_d0 = -(-k_b_z_0 * inv_det_L * r_z - k_b_z_1 * inv_det_L * r_z_d1 - p_g * inv_det_L + k_a_z_0 * inv_det_L * s_z + k_a_z_1 * inv_det_L * s_z_d1);
-  const double alpha_u1_d2_per_u2 = -(-k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1) * std::sin(s_theta) * inv_det_L * inv_det_L;
+  const double t0 = -k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1;
+  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
+  const double alpha_u1_d0 = -t0 * inv_det_L;
+  const double alpha_u1_d2_per_u2 = -t0 * std::sin(s_theta) * inv_det_L * inv_det_L;
   Singularities result;
   result[0] = det_L;
   result[1] = det_L * alpha_u1_d0 + std::sin(s_theta) * alpha_u1_d2_per_u2;
@@ -384,8 +386,8 @@ inline const hofa_law_v1& law_v1() noexcept {
         result = leftover_law(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
         return activations;
       },
-      [](const double* s, const double* jets, const double* r, const double* p, const double* k, double margin,
-         double* uz2) {
+      [](const double* s, [[maybe_unused]] const double* jets, const double* r, const double* p, const double* k,
+         double margin, double* uz2) {
         int activations = 0;
         Eigen::Map<Uz2> result(uz2);
         result = paper_law(Eigen::Map<const State>(s), Eigen::Map<const Uz1Jets>(jets), Eigen::Map<const ReferenceJets>(r),

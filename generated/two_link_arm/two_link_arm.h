@@ -78,128 +78,130 @@ inline void finite_or_zero(Vector& v, int* activations) noexcept {
 }
 }  // namespace detail
 
-// The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u).
-// operations: 1415
+// The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u), with q^(m) from M(q) q^(m) = -h + S u.
+// operations: 89
 inline State plant(const State& state, const Input& input, [[maybe_unused]] const Parameters& parameters) noexcept {
-  const double s_q1_d1 = state[2];
-  const double s_q2_d1 = state[3];
-  const double s_q1 = state[0];
-  const double t0 = std::cos(s_q1);
-  const double p_lc2 = parameters[5];
-  const double t1 = p_lc2 * p_lc2;
-  const double p_m2 = parameters[7];
-  const double t2 = p_m2 * p_m2;
-  const double p_g = parameters[2];
   const double p_l1 = parameters[3];
-  const double t3 = p_l1 * p_l1;
-  const double p_I2 = parameters[1];
+  const double p_m2 = parameters[7];
   const double p_lc1 = parameters[4];
-  const double t4 = p_lc1 * p_lc1;
   const double p_m1 = parameters[6];
-  const double p_I1 = parameters[0];
+  const double p_lc2 = parameters[5];
   const double s_q2 = state[1];
-  const double t6 = std::cos(s_q2);
-  const double t5 = t6;
-  const double u_tau2 = input[1];
-  const double t7 = std::cos((s_q1 + s_q2));
-  const double t8 = std::sin(s_q2);
-  const double t9 = s_q1_d1 * s_q1_d1;
-  const double t10 = p_lc2 * p_lc2 * p_lc2;
-  const double t11 = s_q2_d1 * s_q2_d1;
+  const double t0 = std::cos(s_q2);
+  const double p_I1 = parameters[0];
+  const double p_I2 = parameters[1];
+  const double t1 = t0 * p_l1 * p_lc2 * p_m2 + p_lc2 * p_lc2 * p_m2 + p_I2;
+  const double t2 = std::sin(s_q2);
+  const double s_q2_d1 = state[3];
   const double u_tau1 = input[0];
+  const double s_q1_d1 = state[2];
+  const double s_q1 = state[0];
+  const double p_g = parameters[2];
+  const double t3 = std::cos(s_q1);
+  const double u_tau2 = input[1];
+  const double gain_0_0 = p_l1 * p_l1 * p_m2 + p_lc1 * p_lc1 * p_m1 + p_lc2 * p_lc2 * p_m2 + 2.0 * t0 * p_l1 * p_lc2 * p_m2 + p_I1 + p_I2;
+  const double gain_0_1 = t1;
+  const double gain_1_0 = t1;
+  const double gain_1_1 = p_lc2 * p_lc2 * p_m2 + p_I2;
+  const double rhs_0 = -(-t2 * s_q2_d1 * s_q2_d1 * p_l1 * p_lc2 * p_m2 - u_tau1 - 2.0 * t2 * p_l1 * p_lc2 * p_m2 * s_q1_d1 * s_q2_d1 + std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 + t3 * p_g * p_l1 * p_m2 + t3 * p_g * p_lc1 * p_m1);
+  const double rhs_1 = -(-u_tau2 + std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 + t2 * s_q1_d1 * s_q1_d1 * p_l1 * p_lc2 * p_m2);
+  const double det_M = (-gain_0_1 * gain_1_0 + gain_0_0 * gain_1_1);
+  const double inv_det_M = 1.0 / det_M;
+  const double acceleration_0 = -(-gain_1_1 * inv_det_M * rhs_0 + gain_0_1 * inv_det_M * rhs_1);
+  const double acceleration_1 = -gain_1_0 * inv_det_M * rhs_0 + gain_0_0 * inv_det_M * rhs_1;
   State result;
   result[0] = s_q1_d1;
   result[1] = s_q2_d1;
-  result[2] = -(-t0 * t1 * t2 * p_g * p_l1 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) - t0 * t1 * p_g * p_lc1 * p_m1 * p_m2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) - t0 * p_I2 * p_g * p_l1 * p_m2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) - t0 * p_I2 * p_g * p_lc1 * p_m1 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) - t5 * p_l1 * p_lc2 * p_m2 * u_tau2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) - t1 * p_m2 * u_tau2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) - p_I2 * u_tau2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t7 * t5 * t1 * t2 * p_g * p_l1 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t5 * t8 * t3 * t1 * t2 * t9 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t8 * t10 * t2 * t9 * p_l1 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t8 * t10 * t2 * t11 * p_l1 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t8 * t9 * p_I2 * p_l1 * p_lc2 * p_m2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t8 * t11 * p_I2 * p_l1 * p_lc2 * p_m2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t1 * p_m2 * u_tau1 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + p_I2 * u_tau1 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + 2.0 * t8 * t10 * t2 * p_l1 * s_q1_d1 * s_q2_d1 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + 2.0 * t8 * p_I2 * p_l1 * p_lc2 * p_m2 * s_q1_d1 * s_q2_d1 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)));
-  result[3] = -t0 * t5 * t3 * t2 * p_g * p_lc2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) - t0 * t5 * p_g * p_l1 * p_lc1 * p_lc2 * p_m1 * p_m2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) - t0 * t1 * t2 * p_g * p_l1 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) - t0 * t1 * p_g * p_lc1 * p_m1 * p_m2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) - t0 * p_I2 * p_g * p_l1 * p_m2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) - t0 * p_I2 * p_g * p_lc1 * p_m1 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) - t3 * p_m2 * u_tau2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) - t4 * p_m1 * u_tau2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) - t1 * p_m2 * u_tau2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) - p_I1 * u_tau2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) - p_I2 * u_tau2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) - 2.0 * t5 * p_l1 * p_lc2 * p_m2 * u_tau2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t7 * t5 * t1 * t2 * p_g * p_l1 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t7 * t3 * t2 * p_g * p_lc2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t7 * t4 * p_g * p_lc2 * p_m1 * p_m2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t7 * p_I1 * p_g * p_lc2 * p_m2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t5 * t8 * t3 * t1 * t2 * t11 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t5 * p_l1 * p_lc2 * p_m2 * u_tau1 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t8 * p_l1 * p_l1 * p_l1 * t2 * t9 * p_lc2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t8 * t4 * t9 * p_l1 * p_lc2 * p_m1 * p_m2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t8 * t10 * t2 * t9 * p_l1 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t8 * t10 * t2 * t11 * p_l1 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t8 * t9 * p_I1 * p_l1 * p_lc2 * p_m2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t8 * t9 * p_I2 * p_l1 * p_lc2 * p_m2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t8 * t11 * p_I2 * p_l1 * p_lc2 * p_m2 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + t1 * p_m2 * u_tau1 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + p_I2 * u_tau1 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + 2.0 * t5 * t8 * t3 * t1 * t2 * t9 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + 2.0 * t5 * t8 * t3 * t1 * t2 * s_q1_d1 * s_q2_d1 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + 2.0 * t8 * t10 * t2 * p_l1 * s_q1_d1 * s_q2_d1 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2)) + 2.0 * t8 * p_I2 * p_l1 * p_lc2 * p_m2 * s_q1_d1 * s_q2_d1 / ((-t3 * t1 * t2 - t3 * p_I2 * p_m2 - t4 * t1 * p_m1 * p_m2 - t4 * p_I2 * p_m1 - t1 * p_I1 * p_m2 - p_I1 * p_I2 + t5 * t5 * t3 * t1 * t2));
+  result[2] = acceleration_0;
+  result[3] = acceleration_1;
   return result;
 }
 
 // The leftover law (eq. 21, 41): u_z1 = L^-1 (v2 - A y2^(0~m-1) - f2y), which makes each leftover
 // output y2 follow y2^(m) + A y2^(0~m-1) = v2 (eq. 22, 42).
-// operations: 335
+// operations: 88
 inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
-  const double s_q2 = state[1];
-  const double t0 = std::cos(s_q2);
-  const double k_a_q2_0 = gains[5];
   const double p_l1 = parameters[3];
-  const double p_lc2 = parameters[5];
   const double p_m2 = parameters[7];
-  const double k_a_q2_1 = gains[6];
-  const double s_q2_d1 = state[3];
-  const double t1 = std::sin(s_q2);
-  const double t2 = p_l1 * p_l1;
-  const double k_a_q1_0 = gains[0];
-  const double s_q1 = state[0];
-  const double k_a_q1_1 = gains[1];
-  const double s_q1_d1 = state[2];
   const double p_lc1 = parameters[4];
-  const double t3 = p_lc1 * p_lc1;
   const double p_m1 = parameters[6];
-  const double t4 = p_lc2 * p_lc2;
-  const double p_I1 = parameters[0];
-  const double p_I2 = parameters[1];
+  const double s_q1 = state[0];
   const double p_g = parameters[2];
-  const double t5 = std::cos(s_q1);
-  const double k_b_q2_0 = gains[7];
-  const double r_q2 = reference(1, 0);
-  const double k_b_q2_1 = gains[8];
-  const double r_q2_d1 = reference(1, 1);
-  const double k_b_q2_2 = gains[9];
-  const double r_q2_d2 = reference(1, 2);
+  const double s_q2 = state[1];
+  const double p_lc2 = parameters[5];
   const double k_b_q1_0 = gains[2];
   const double r_q1 = reference(0, 0);
   const double k_b_q1_1 = gains[3];
   const double r_q1_d1 = reference(0, 1);
   const double k_b_q1_2 = gains[4];
   const double r_q1_d2 = reference(0, 2);
+  const double k_a_q1_0 = gains[0];
+  const double k_a_q1_1 = gains[1];
+  const double s_q1_d1 = state[2];
+  const double t0 = -k_b_q1_0 * r_q1 - k_b_q1_1 * r_q1_d1 - k_b_q1_2 * r_q1_d2 + k_a_q1_0 * s_q1 + k_a_q1_1 * s_q1_d1;
+  const double t1 = std::cos(s_q2);
+  const double p_I1 = parameters[0];
+  const double p_I2 = parameters[1];
+  const double k_b_q2_0 = gains[7];
+  const double r_q2 = reference(1, 0);
+  const double k_b_q2_1 = gains[8];
+  const double r_q2_d1 = reference(1, 1);
+  const double k_b_q2_2 = gains[9];
+  const double r_q2_d2 = reference(1, 2);
+  const double k_a_q2_0 = gains[5];
+  const double k_a_q2_1 = gains[6];
+  const double s_q2_d1 = state[3];
+  const double t2 = -k_b_q2_0 * r_q2 - k_b_q2_1 * r_q2_d1 - k_b_q2_2 * r_q2_d2 + k_a_q2_0 * s_q2 + k_a_q2_1 * s_q2_d1;
+  const double t3 = (t1 * p_l1 * p_lc2 + p_lc2 * p_lc2) * p_m2 + p_I2;
+  const double t4 = std::sin(s_q2);
+  const double t5 = p_lc2 * p_lc2;
   Uz1 result;
-  result[0] = -t0 * k_a_q2_0 * p_l1 * p_lc2 * p_m2 * s_q2 - t0 * k_a_q2_1 * p_l1 * p_lc2 * p_m2 * s_q2_d1 - t1 * s_q2_d1 * s_q2_d1 * p_l1 * p_lc2 * p_m2 - t2 * k_a_q1_0 * p_m2 * s_q1 - t2 * k_a_q1_1 * p_m2 * s_q1_d1 - t3 * k_a_q1_0 * p_m1 * s_q1 - t3 * k_a_q1_1 * p_m1 * s_q1_d1 - t4 * k_a_q1_0 * p_m2 * s_q1 - t4 * k_a_q1_1 * p_m2 * s_q1_d1 - t4 * k_a_q2_0 * p_m2 * s_q2 - t4 * k_a_q2_1 * p_m2 * s_q2_d1 - p_I1 * k_a_q1_0 * s_q1 - p_I1 * k_a_q1_1 * s_q1_d1 - p_I2 * k_a_q1_0 * s_q1 - p_I2 * k_a_q1_1 * s_q1_d1 - p_I2 * k_a_q2_0 * s_q2 - p_I2 * k_a_q2_1 * s_q2_d1 - 2.0 * t0 * k_a_q1_0 * p_l1 * p_lc2 * p_m2 * s_q1 - 2.0 * t0 * k_a_q1_1 * p_l1 * p_lc2 * p_m2 * s_q1_d1 - 2.0 * t1 * p_l1 * p_lc2 * p_m2 * s_q1_d1 * s_q2_d1 + std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 + t5 * p_g * p_l1 * p_m2 + t5 * p_g * p_lc1 * p_m1 + t0 * k_b_q2_0 * p_l1 * p_lc2 * p_m2 * r_q2 + t0 * k_b_q2_1 * p_l1 * p_lc2 * p_m2 * r_q2_d1 + t0 * k_b_q2_2 * p_l1 * p_lc2 * p_m2 * r_q2_d2 + t2 * k_b_q1_0 * p_m2 * r_q1 + t2 * k_b_q1_1 * p_m2 * r_q1_d1 + t2 * k_b_q1_2 * p_m2 * r_q1_d2 + t3 * k_b_q1_0 * p_m1 * r_q1 + t3 * k_b_q1_1 * p_m1 * r_q1_d1 + t3 * k_b_q1_2 * p_m1 * r_q1_d2 + t4 * k_b_q1_0 * p_m2 * r_q1 + t4 * k_b_q1_1 * p_m2 * r_q1_d1 + t4 * k_b_q1_2 * p_m2 * r_q1_d2 + t4 * k_b_q2_0 * p_m2 * r_q2 + t4 * k_b_q2_1 * p_m2 * r_q2_d1 + t4 * k_b_q2_2 * p_m2 * r_q2_d2 + p_I1 * k_b_q1_0 * r_q1 + p_I1 * k_b_q1_1 * r_q1_d1 + p_I1 * k_b_q1_2 * r_q1_d2 + p_I2 * k_b_q1_0 * r_q1 + p_I2 * k_b_q1_1 * r_q1_d1 + p_I2 * k_b_q1_2 * r_q1_d2 + p_I2 * k_b_q2_0 * r_q2 + p_I2 * k_b_q2_1 * r_q2_d1 + p_I2 * k_b_q2_2 * r_q2_d2 + 2.0 * t0 * k_b_q1_0 * p_l1 * p_lc2 * p_m2 * r_q1 + 2.0 * t0 * k_b_q1_1 * p_l1 * p_lc2 * p_m2 * r_q1_d1 + 2.0 * t0 * k_b_q1_2 * p_l1 * p_lc2 * p_m2 * r_q1_d2;
-  result[1] = -t0 * k_a_q1_0 * p_l1 * p_lc2 * p_m2 * s_q1 - t0 * k_a_q1_1 * p_l1 * p_lc2 * p_m2 * s_q1_d1 - t4 * k_a_q1_0 * p_m2 * s_q1 - t4 * k_a_q1_1 * p_m2 * s_q1_d1 - t4 * k_a_q2_0 * p_m2 * s_q2 - t4 * k_a_q2_1 * p_m2 * s_q2_d1 - p_I2 * k_a_q1_0 * s_q1 - p_I2 * k_a_q1_1 * s_q1_d1 - p_I2 * k_a_q2_0 * s_q2 - p_I2 * k_a_q2_1 * s_q2_d1 + std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 + t0 * k_b_q1_0 * p_l1 * p_lc2 * p_m2 * r_q1 + t0 * k_b_q1_1 * p_l1 * p_lc2 * p_m2 * r_q1_d1 + t0 * k_b_q1_2 * p_l1 * p_lc2 * p_m2 * r_q1_d2 + t1 * s_q1_d1 * s_q1_d1 * p_l1 * p_lc2 * p_m2 + t4 * k_b_q1_0 * p_m2 * r_q1 + t4 * k_b_q1_1 * p_m2 * r_q1_d1 + t4 * k_b_q1_2 * p_m2 * r_q1_d2 + t4 * k_b_q2_0 * p_m2 * r_q2 + t4 * k_b_q2_1 * p_m2 * r_q2_d1 + t4 * k_b_q2_2 * p_m2 * r_q2_d2 + p_I2 * k_b_q1_0 * r_q1 + p_I2 * k_b_q1_1 * r_q1_d1 + p_I2 * k_b_q1_2 * r_q1_d2 + p_I2 * k_b_q2_0 * r_q2 + p_I2 * k_b_q2_1 * r_q2_d1 + p_I2 * k_b_q2_2 * r_q2_d2;
+  result[0] = -(-(p_l1 * p_m2 + p_lc1 * p_m1) * std::cos(s_q1) * p_g - std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 + t0 * ((2.0 * t1 * p_l1 * p_lc2 + p_l1 * p_l1 + p_lc2 * p_lc2) * p_m2 + p_lc1 * p_lc1 * p_m1 + p_I1 + p_I2) + t2 * t3 + (2.0 * s_q1_d1 * s_q2_d1 + s_q2_d1 * s_q2_d1) * t4 * p_l1 * p_lc2 * p_m2);
+  result[1] = -(-std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 - t4 * s_q1_d1 * s_q1_d1 * p_l1 * p_lc2 * p_m2 + t0 * t3 + t2 * (t5 * p_m2 + p_I2));
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
 
 // The exact control law: u = B^-1 (v - A q^(0~m-1) - f) (Prop. 1, eq. 3-4).
 // Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
-// operations: 335
+// operations: 88
 inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
-  const double s_q2 = state[1];
-  const double t0 = std::cos(s_q2);
-  const double k_a_q2_0 = gains[5];
   const double p_l1 = parameters[3];
-  const double p_lc2 = parameters[5];
   const double p_m2 = parameters[7];
-  const double k_a_q2_1 = gains[6];
-  const double s_q2_d1 = state[3];
-  const double t1 = std::sin(s_q2);
-  const double t2 = p_l1 * p_l1;
-  const double k_a_q1_0 = gains[0];
-  const double s_q1 = state[0];
-  const double k_a_q1_1 = gains[1];
-  const double s_q1_d1 = state[2];
   const double p_lc1 = parameters[4];
-  const double t3 = p_lc1 * p_lc1;
   const double p_m1 = parameters[6];
-  const double t4 = p_lc2 * p_lc2;
-  const double p_I1 = parameters[0];
-  const double p_I2 = parameters[1];
+  const double s_q1 = state[0];
   const double p_g = parameters[2];
-  const double t5 = std::cos(s_q1);
-  const double k_b_q2_0 = gains[7];
-  const double r_q2 = reference(1, 0);
-  const double k_b_q2_1 = gains[8];
-  const double r_q2_d1 = reference(1, 1);
-  const double k_b_q2_2 = gains[9];
-  const double r_q2_d2 = reference(1, 2);
+  const double s_q2 = state[1];
+  const double p_lc2 = parameters[5];
   const double k_b_q1_0 = gains[2];
   const double r_q1 = reference(0, 0);
   const double k_b_q1_1 = gains[3];
   const double r_q1_d1 = reference(0, 1);
   const double k_b_q1_2 = gains[4];
   const double r_q1_d2 = reference(0, 2);
-  const double alpha_tau1_d0 = -t0 * k_a_q2_0 * p_l1 * p_lc2 * p_m2 * s_q2 - t0 * k_a_q2_1 * p_l1 * p_lc2 * p_m2 * s_q2_d1 - t1 * s_q2_d1 * s_q2_d1 * p_l1 * p_lc2 * p_m2 - t2 * k_a_q1_0 * p_m2 * s_q1 - t2 * k_a_q1_1 * p_m2 * s_q1_d1 - t3 * k_a_q1_0 * p_m1 * s_q1 - t3 * k_a_q1_1 * p_m1 * s_q1_d1 - t4 * k_a_q1_0 * p_m2 * s_q1 - t4 * k_a_q1_1 * p_m2 * s_q1_d1 - t4 * k_a_q2_0 * p_m2 * s_q2 - t4 * k_a_q2_1 * p_m2 * s_q2_d1 - p_I1 * k_a_q1_0 * s_q1 - p_I1 * k_a_q1_1 * s_q1_d1 - p_I2 * k_a_q1_0 * s_q1 - p_I2 * k_a_q1_1 * s_q1_d1 - p_I2 * k_a_q2_0 * s_q2 - p_I2 * k_a_q2_1 * s_q2_d1 - 2.0 * t0 * k_a_q1_0 * p_l1 * p_lc2 * p_m2 * s_q1 - 2.0 * t0 * k_a_q1_1 * p_l1 * p_lc2 * p_m2 * s_q1_d1 - 2.0 * t1 * p_l1 * p_lc2 * p_m2 * s_q1_d1 * s_q2_d1 + std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 + t5 * p_g * p_l1 * p_m2 + t5 * p_g * p_lc1 * p_m1 + t0 * k_b_q2_0 * p_l1 * p_lc2 * p_m2 * r_q2 + t0 * k_b_q2_1 * p_l1 * p_lc2 * p_m2 * r_q2_d1 + t0 * k_b_q2_2 * p_l1 * p_lc2 * p_m2 * r_q2_d2 + t2 * k_b_q1_0 * p_m2 * r_q1 + t2 * k_b_q1_1 * p_m2 * r_q1_d1 + t2 * k_b_q1_2 * p_m2 * r_q1_d2 + t3 * k_b_q1_0 * p_m1 * r_q1 + t3 * k_b_q1_1 * p_m1 * r_q1_d1 + t3 * k_b_q1_2 * p_m1 * r_q1_d2 + t4 * k_b_q1_0 * p_m2 * r_q1 + t4 * k_b_q1_1 * p_m2 * r_q1_d1 + t4 * k_b_q1_2 * p_m2 * r_q1_d2 + t4 * k_b_q2_0 * p_m2 * r_q2 + t4 * k_b_q2_1 * p_m2 * r_q2_d1 + t4 * k_b_q2_2 * p_m2 * r_q2_d2 + p_I1 * k_b_q1_0 * r_q1 + p_I1 * k_b_q1_1 * r_q1_d1 + p_I1 * k_b_q1_2 * r_q1_d2 + p_I2 * k_b_q1_0 * r_q1 + p_I2 * k_b_q1_1 * r_q1_d1 + p_I2 * k_b_q1_2 * r_q1_d2 + p_I2 * k_b_q2_0 * r_q2 + p_I2 * k_b_q2_1 * r_q2_d1 + p_I2 * k_b_q2_2 * r_q2_d2 + 2.0 * t0 * k_b_q1_0 * p_l1 * p_lc2 * p_m2 * r_q1 + 2.0 * t0 * k_b_q1_1 * p_l1 * p_lc2 * p_m2 * r_q1_d1 + 2.0 * t0 * k_b_q1_2 * p_l1 * p_lc2 * p_m2 * r_q1_d2;
-  const double alpha_tau2_d0 = -t0 * k_a_q1_0 * p_l1 * p_lc2 * p_m2 * s_q1 - t0 * k_a_q1_1 * p_l1 * p_lc2 * p_m2 * s_q1_d1 - t4 * k_a_q1_0 * p_m2 * s_q1 - t4 * k_a_q1_1 * p_m2 * s_q1_d1 - t4 * k_a_q2_0 * p_m2 * s_q2 - t4 * k_a_q2_1 * p_m2 * s_q2_d1 - p_I2 * k_a_q1_0 * s_q1 - p_I2 * k_a_q1_1 * s_q1_d1 - p_I2 * k_a_q2_0 * s_q2 - p_I2 * k_a_q2_1 * s_q2_d1 + std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 + t0 * k_b_q1_0 * p_l1 * p_lc2 * p_m2 * r_q1 + t0 * k_b_q1_1 * p_l1 * p_lc2 * p_m2 * r_q1_d1 + t0 * k_b_q1_2 * p_l1 * p_lc2 * p_m2 * r_q1_d2 + t1 * s_q1_d1 * s_q1_d1 * p_l1 * p_lc2 * p_m2 + t4 * k_b_q1_0 * p_m2 * r_q1 + t4 * k_b_q1_1 * p_m2 * r_q1_d1 + t4 * k_b_q1_2 * p_m2 * r_q1_d2 + t4 * k_b_q2_0 * p_m2 * r_q2 + t4 * k_b_q2_1 * p_m2 * r_q2_d1 + t4 * k_b_q2_2 * p_m2 * r_q2_d2 + p_I2 * k_b_q1_0 * r_q1 + p_I2 * k_b_q1_1 * r_q1_d1 + p_I2 * k_b_q1_2 * r_q1_d2 + p_I2 * k_b_q2_0 * r_q2 + p_I2 * k_b_q2_1 * r_q2_d1 + p_I2 * k_b_q2_2 * r_q2_d2;
+  const double k_a_q1_0 = gains[0];
+  const double k_a_q1_1 = gains[1];
+  const double s_q1_d1 = state[2];
+  const double t0 = -k_b_q1_0 * r_q1 - k_b_q1_1 * r_q1_d1 - k_b_q1_2 * r_q1_d2 + k_a_q1_0 * s_q1 + k_a_q1_1 * s_q1_d1;
+  const double t1 = std::cos(s_q2);
+  const double p_I1 = parameters[0];
+  const double p_I2 = parameters[1];
+  const double k_b_q2_0 = gains[7];
+  const double r_q2 = reference(1, 0);
+  const double k_b_q2_1 = gains[8];
+  const double r_q2_d1 = reference(1, 1);
+  const double k_b_q2_2 = gains[9];
+  const double r_q2_d2 = reference(1, 2);
+  const double k_a_q2_0 = gains[5];
+  const double k_a_q2_1 = gains[6];
+  const double s_q2_d1 = state[3];
+  const double t2 = -k_b_q2_0 * r_q2 - k_b_q2_1 * r_q2_d1 - k_b_q2_2 * r_q2_d2 + k_a_q2_0 * s_q2 + k_a_q2_1 * s_q2_d1;
+  const double t3 = (t1 * p_l1 * p_lc2 + p_lc2 * p_lc2) * p_m2 + p_I2;
+  const double t4 = std::sin(s_q2);
+  const double t5 = p_lc2 * p_lc2;
+  const double alpha_tau1_d0 = -(-(p_l1 * p_m2 + p_lc1 * p_m1) * std::cos(s_q1) * p_g - std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 + t0 * ((2.0 * t1 * p_l1 * p_lc2 + p_l1 * p_l1 + p_lc2 * p_lc2) * p_m2 + p_lc1 * p_lc1 * p_m1 + p_I1 + p_I2) + t2 * t3 + (2.0 * s_q1_d1 * s_q2_d1 + s_q2_d1 * s_q2_d1) * t4 * p_l1 * p_lc2 * p_m2);
+  const double alpha_tau2_d0 = -(-std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 - t4 * s_q1_d1 * s_q1_d1 * p_l1 * p_lc2 * p_m2 + t0 * t3 + t2 * (t5 * p_m2 + p_I2));
   Input result;
   result[0] = alpha_tau1_d0;
   result[1] = alpha_tau2_d0;

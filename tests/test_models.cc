@@ -1,0 +1,164 @@
+// The models beyond the seed, compiled in: each generated law against its hand-written
+// counterpart at random points, and each closed loop against its assigned linear one.
+//   two_link_arm     fully actuated (Prop. 1), manipulator form: computed torque
+//   flexible_joint   original HOFA (Assumption 1): feedback linearization of Spong's arm
+//   quadrotor_6dof   vector modified HOFA: det(zeta G22) by hand; four outputs conform
+#include <hofa/law_abi.h>  // before the generated headers: enables their law_v1()
+#include <flexible_joint/flexible_joint.h>
+#include <quadrotor_6dof/quadrotor_6dof.h>
+#include <two_link_arm/two_link_arm.h>
+
+#include <hofa/controllers.h>
+#include <hofa/simulation.h>
+
+#include <Eigen/Dense>
+
+#include "test_util.h"
+
+using hofa_test::relative_difference;
+
+namespace {
+
+constexpr int kPoints = 1000;
+
+template <typename State, typename ReferenceJets>
+void randomize(hofa_test::RandomPoints& random, State& s, ReferenceJets& r) {
+  for (int i = 0; i < s.size(); ++i) s[i] = random.uniform(-1, 1);
+  for (int i = 0; i < r.size(); ++i) r.data()[i] = random.uniform(-1, 1);
+}
+
+double max_deviation_continuous(const hofa_law_v1& c, double duration) {
+  const hofa::Law law(c);
+  const hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
+  hofa::ExactController controller(law, settings);
+  hofa::SimulationOptions options;
+  options.duration = duration;
+  options.continuous = true;
+  const auto metrics = hofa::output_metrics(
+      hofa::simulate(law, controller, settings, Eigen::VectorXd::Zero(law.state_size()), options));
+  double worst = 0;
+  for (const auto& m : metrics) worst = std::max(worst, m.max_deviation_from_linear);
+  return worst;
+}
+
+}  // namespace
+
+// Computed torque: tau = M(q) (v - a0 q - a1 q') + h(q, q'), per joint v = b0 r + b1 r' + b2 r''.
+TEST(TwoLinkArm, GeneratedLawIsTheHandWrittenComputedTorque) {
+  namespace arm = two_link_arm;
+  hofa_test::RandomPoints random;
+  double worst = 0;
+  for (int i = 0; i < kPoints; ++i) {
+    arm::State s;
+    arm::ReferenceJets r;
+    randomize(random, s, r);
+    arm::Parameters p = arm::default_parameters();  // I1, I2, g, l1, lc1, lc2, m1, m2
+    for (int j = 0; j < p.size(); ++j) p[j] *= random.uniform(0.5, 1.5);
+    arm::Gains k;
+    for (int j = 0; j < k.size(); ++j) k[j] = random.uniform(1, 30);
+    const double I1 = p[0], I2 = p[1], g = p[2], l1 = p[3], lc1 = p[4], lc2 = p[5], m1 = p[6], m2 = p[7];
+    const double q1 = s[0], q2 = s[1], dq1 = s[2], dq2 = s[3];
+    Eigen::Matrix2d M;
+    M << m1 * lc1 * lc1 + m2 * (l1 * l1 + lc2 * lc2 + 2 * l1 * lc2 * std::cos(q2)) + I1 + I2,
+        m2 * (lc2 * lc2 + l1 * lc2 * std::cos(q2)) + I2, m2 * (lc2 * lc2 + l1 * lc2 * std::cos(q2)) + I2,
+        m2 * lc2 * lc2 + I2;
+    const Eigen::Vector2d h(
+        -m2 * l1 * lc2 * std::sin(q2) * (2 * dq1 * dq2 + dq2 * dq2) + (m1 * lc1 + m2 * l1) * g * std::cos(q1) +
+            m2 * lc2 * g * std::cos(q1 + q2),
+        m2 * l1 * lc2 * std::sin(q2) * dq1 * dq1 + m2 * lc2 * g * std::cos(q1 + q2));
+    Eigen::Vector2d acceleration;
+    for (int j = 0; j < 2; ++j) {
+      const double* a = &k[5 * j];  // a0, a1, b0, b1, b2
+      acceleration[j] = a[2] * r(j, 0) + a[3] * r(j, 1) + a[4] * r(j, 2) - a[0] * s[j] - a[1] * s[2 + j];
+    }
+    const Eigen::Vector2d expected = M * acceleration + h;
+    const arm::Input u = arm::exact_law(s, r, p, k);
+    worst = std::max({worst, relative_difference(u[0], expected[0]), relative_difference(u[1], expected[1])});
+    // and the plant, solved numerically, inverts M: q'' = M^-1 (tau - h)
+    const arm::State ds = arm::plant(s, u, p);
+    const Eigen::Vector2d qdd = M.lu().solve(u - h);
+    worst = std::max({worst, relative_difference(ds[2], qdd[0]), relative_difference(ds[3], qdd[1])});
+  }
+  RecordProperty("largest_relative_difference", std::to_string(worst));
+  EXPECT_LE(worst, 1e-12);
+}
+
+// Spong's arm, y = q1: y'' = -a sin q1 - b (q1 - q2), a = MgL/I, b = k/I;
+// y''' = -a cos q1 q1' - b (q1' - q2'); y'''' = a sin q1 q1'^2 - a cos q1 q1'' - b (q1'' - q2''),
+// q2'' = (k/J)(q1 - q2) + u/J, so u = (J/b) (v - A y^(0~3) - [y'''' without u]).
+TEST(FlexibleJoint, GeneratedLawIsTheHandWrittenFeedbackLinearization) {
+  namespace fj = flexible_joint;
+  EXPECT_STREQ(fj::kMethod, "original HOFA (Sec. II-B, Assumption 1)");
+  hofa_test::RandomPoints random;
+  double worst = 0;
+  for (int i = 0; i < kPoints; ++i) {
+    fj::State s;
+    fj::ReferenceJets r;
+    randomize(random, s, r);
+    fj::Parameters p = fj::default_parameters();  // I, J, MgL, k
+    for (int j = 0; j < p.size(); ++j) p[j] *= random.uniform(0.5, 1.5);
+    fj::Gains k;
+    for (int j = 0; j < k.size(); ++j) k[j] = random.uniform(1, 30);
+    const double I = p[0], J = p[1], MgL = p[2], stiffness = p[3];
+    const double a = MgL / I, b = stiffness / I;
+    const double q1 = s[0], q2 = s[1], dq1 = s[2], dq2 = s[3];
+    const double y2 = -a * std::sin(q1) - b * (q1 - q2);
+    const double y3 = -a * std::cos(q1) * dq1 - b * (dq1 - dq2);
+    const double drift = a * std::sin(q1) * dq1 * dq1 - a * std::cos(q1) * y2 - b * y2 + b * (stiffness / J) * (q1 - q2);
+    double v = 0;
+    for (int j = 0; j < 5; ++j) v += k[4 + j] * r(0, j);
+    const double linear = k[0] * q1 + k[1] * dq1 + k[2] * y2 + k[3] * y3;
+    const double expected = (J / b) * (v - linear - drift);
+    worst = std::max(worst, relative_difference(fj::exact_law(s, r, p, k)[0], expected));
+  }
+  RecordProperty("largest_relative_difference", std::to_string(worst));
+  EXPECT_LE(worst, 1e-12);
+}
+
+// det(zeta G22) = (F/m)^2 cos(phi)^2 cos(theta) / (Ix Iy): the paper-form decoupling block.
+TEST(Quadrotor6Dof, DecouplingDeterminantIsTheHandDerivedOne) {
+  namespace q6 = quadrotor_6dof;
+  hofa_test::RandomPoints random;
+  double worst = 0;
+  for (int i = 0; i < kPoints; ++i) {
+    q6::State s;
+    q6::ReferenceJets r;
+    randomize(random, s, r);
+    q6::Parameters p = q6::default_parameters();  // Ix, Iy, Iz, g, kx, ky, kz, m
+    for (int j = 0; j < p.size(); ++j) p[j] *= random.uniform(0.5, 1.5);
+    q6::Uz1Jets jets;
+    for (int j = 0; j < jets.size(); ++j) jets.data()[j] = random.uniform(1, 20);
+    const q6::Zeta zeta = q6::zeta(s, jets, p);  // columns z'', phi'', theta'', psi''
+    Eigen::Matrix2d gain;
+    gain << zeta(0, 1) / p[0], zeta(0, 2) / p[1], zeta(1, 1) / p[0], zeta(1, 2) / p[1];
+    const double F = jets(0, 0), m = p[7], phi = s[3], theta = s[4];
+    const double expected = (F / m) * (F / m) * std::cos(phi) * std::cos(phi) * std::cos(theta) / (p[0] * p[1]);
+    worst = std::max(worst, relative_difference(gain.determinant(), expected));
+  }
+  RecordProperty("largest_relative_difference", std::to_string(worst));
+  EXPECT_LE(worst, 1e-12);
+}
+
+TEST(Quadrotor6Dof, EveryOutputFollowsItsLinearClosedLoopContinuously) {
+  const hofa::Law law(quadrotor_6dof::law_v1());
+  const hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
+  hofa::ExactController controller(law, settings);
+  hofa::SimulationOptions options;
+  options.continuous = true;
+  const auto run = hofa::simulate(law, controller, settings, Eigen::VectorXd::Zero(law.state_size()), options);
+  const auto metrics = hofa::output_metrics(run);
+  ASSERT_EQ(law.output_names(), (std::vector<std::string>{"x", "y", "z", "psi"}));
+  for (std::size_t o = 0; o < metrics.size(); ++o) {
+    RecordProperty("max_deviation_from_linear_" + law.output_names()[o], std::to_string(metrics[o].max_deviation_from_linear));
+    EXPECT_LE(metrics[o].max_deviation_from_linear, 1e-7) << law.output_names()[o];
+  }
+  EXPECT_EQ(run.guard_activations, 0);
+}
+
+TEST(TwoLinkArm, FollowsItsLinearClosedLoopContinuously) {
+  EXPECT_LE(max_deviation_continuous(two_link_arm::law_v1(), 10), 1e-8);
+}
+
+TEST(FlexibleJoint, FollowsItsLinearClosedLoopContinuously) {
+  EXPECT_LE(max_deviation_continuous(flexible_joint::law_v1(), 10), 1e-8);
+}
