@@ -272,8 +272,8 @@ class Deriver {
         for (int l = n1(); l < n(); ++l)
           for (int k = 1; k < m(); ++k)
             if (part.has(z(l, k))) {
-              throw Error(where_row(i), "Assumption 2 violated: z1 row '" + z_name(i) + "' depends on '" +
-                                            z_name(l, k) + "', a derivative of z2, through " + to_text(part));
+              throw Error(where_row(i), "Assumption 2 violated: z1 row '" + z_name(i) + "' depends on " +
+                                            z_name(l, k) + " (a derivative of z2) through " + to_text(part));
             }
     }
     if (n1() == 0) {
@@ -497,8 +497,13 @@ class Deriver {
   // alpha = L^-1 rhs = adj(L) rhs / det L, the determinant guarded unless constant.
   void solve_leftover(const ExMatrix& L, const ExVector& rhs, const std::string& what) {
     const ex det = determinant(L);
-    if (det.is_zero()) {
-      throw Error(where_row(d_.output_rows[n1()]), "the decoupling block L of the leftover law (21) is identically singular");
+    if (det.expand().is_zero()) {
+      std::string rows, inputs;
+      for (std::size_t o = n1(); o < d_.output_rows.size(); ++o) rows += (rows.empty() ? "" : ", ") + z_name(d_.output_rows[o]);
+      for (int j = 0; j < nu1(); ++j) inputs += (inputs.empty() ? "" : ", ") + p().uz_names[j];
+      throw Error(where_row(d_.output_rows[n1()]), "the decoupling block L of the leftover law (21), the gain of u_z1 [" +
+                                                       inputs + "] on the leftover rows [" + rows +
+                                                       "], is identically singular");
     }
     const ex inverse = inverse_of(det, "det_L", "det of the leftover gain L, eq. (21)/(41)");
     const ExMatrix adj = adjugate(L);

@@ -177,3 +177,68 @@ TEST(Cli, RefusesAReferenceThatDependsOnTheState) {
   expect_refused("reference", seed_with("reference: sin(t)", "reference: sin(t)*x"),
                  "bad.yaml:18:72: error: unknown symbol 'x' in a reference (only t may appear)");
 }
+
+// Refusals of the method, each naming the condition, the entry and the expression.
+TEST(Cli, RefusesAssumption2WhenZ1SeesADerivativeOfZ2) {
+  expect_refused("assumption2", seed_with("x: u1*sin(theta)", "x: u1*sin(theta) + theta'/10"),
+                 "bad.yaml:9:6: error: Assumption 2 violated: z1 row 'x' depends on theta' (a derivative of z2) "
+                 "through theta'/10");
+}
+
+TEST(Cli, RefusesAnIdenticallySingularDecouplingBlock) {
+  expect_refused("singular", seed_with("z: u1*cos(theta) - g", "z: -g + 0*u1"),
+                 "bad.yaml:10:6: error: the decoupling block L of the leftover law (21), the gain of u_z1 [u1] on the "
+                 "leftover rows [z], is identically singular");
+}
+
+TEST(Cli, RefusesARelativeDegreeBelowTwoM) {
+  expect_refused("degree2m", seed_with("z: u1*cos(theta) - g", "z: u1*cos(theta) - g + theta'"),
+                 "bad.yaml:9:6: error: relative degree below 2m: the closed-loop derivative u1' of u_z1 = alpha "
+                 "depends on u_z2 input 'u2', so z1 does before z1^(2m)");
+}
+
+// The cart-pole: every z1 row sees the only input, and the search says so for each candidate.
+TEST(Cli, RefusesTheCartPoleListingEveryPartitionTried) {
+  const fs::path dir = fresh_directory("cartpole");
+  write_file(dir / "cart_pole.yaml",
+             "name: cart_pole\norder: 2\ncoordinates: [x, theta]\ninputs: [u]\nparameters: {g: 9.8}\n"
+             "dynamics:\n  x: u\n  theta: g*sin(theta) - u*cos(theta)\ncontrol:\n  x: {characteristic: (s+2)^4}\n");
+  const hofa_test::Run run = run_hofa("derive cart_pole.yaml -o out", dir);
+  EXPECT_EQ(run.status, 1);
+  EXPECT_EQ(run.err,
+            "cart_pole.yaml:10:3: error: no HOFA partition found; tried:\n"
+            "  z1 = [x], uz2 = [u]: (23) block form violated: z1 row 'x' is actuated by u_z2 input 'u' through 1; "
+            "no partition with this z1 gives a HOFA subsystem\n"
+            "  z1 = [theta], uz2 = [u]: (23) block form violated: z1 row 'theta' is actuated by u_z2 input 'u' "
+            "through -cos(theta); no partition with this z1 gives a HOFA subsystem\n");
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
+TEST(Cli, CheckSaysWhichMethodEachModelTakes) {
+  const std::pair<const char*, const char*> expected[] = {
+      {"planar_quadrotor", "modified HOFA (Sec. III, Assumption 2)"},
+      {"quadrotor_6dof", "modified HOFA (Sec. III, Assumption 2)"},
+      {"flexible_joint", "original HOFA (Sec. II-B, Assumption 1)"},
+      {"two_link_arm", "fully actuated (Prop. 1)"},
+  };
+  for (const auto& [model, method] : expected) {
+    const hofa_test::Run run = run_hofa(std::string("check models/") + model + ".yaml", kSource);
+    EXPECT_EQ(run.status, 0) << run.err;
+    EXPECT_NE(run.out.find(std::string("method: ") + method + "\n"), std::string::npos) << model << "\n" << run.out;
+  }
+}
+
+// Derivation is byte-identical from process to process (GiNaC's term order is not).
+TEST(Cli, DeriveIsByteIdenticalAcrossRuns) {
+  const fs::path dir = fresh_directory("determinism");
+  std::string first;
+  for (int run = 0; run < 5; ++run) {
+    ASSERT_EQ(run_hofa("derive '" + (kSource / "models/quadrotor_6dof.yaml").string() + "' -o out" +
+                           std::to_string(run), dir).status, 0);
+    const std::string text = slurp(dir / ("out" + std::to_string(run)) / "quadrotor_6dof/quadrotor_6dof.h");
+    if (run == 0) first = text;
+    EXPECT_EQ(text, first) << "run " << run;
+  }
+  fs::remove_all(dir);
+}

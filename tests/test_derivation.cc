@@ -3,6 +3,8 @@
 // structure. Known answers (exam) and consistency checks (check), in GiNaC's sense.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
 #include <sstream>
 
 #include "pipeline.h"
@@ -119,4 +121,55 @@ TEST(Emission, PrecedesEveryFunctionWithItsOperationCount) {
     EXPECT_NE(header.find(" " + f.name + "(", at), std::string::npos) << f.name;
     EXPECT_GT(f.operations, 0) << f.name;
   }
+}
+
+namespace {
+
+// The spec without its `hofa` section, so that the partition is searched.
+hofa::Spec without_partition(const std::string& model) {
+  std::ifstream in(std::string(HOFA_SOURCE_DIR) + "/models/" + model + ".yaml");
+  std::string text, line;
+  while (std::getline(in, line)) {
+    if (line.rfind("hofa:", 0) == 0 || line.rfind("  z1:", 0) == 0 || line.rfind("  z2:", 0) == 0 ||
+        line.rfind("  uz1:", 0) == 0 || line.rfind("  uz2:", 0) == 0) {
+      continue;
+    }
+    text += line + "\n";
+  }
+  return hofa::parse_spec(text, model + ".yaml");
+}
+
+std::string function_text(const hofa::Pipeline& p, const std::string& name) {
+  const std::string& h = p.emission.files.at(0).content;
+  const std::size_t start = h.find(" " + name + "(");
+  return h.substr(start, h.find("\n}\n", start) - start);
+}
+
+}  // namespace
+
+// Found without a `hofa` section: the same partition and the same emitted laws.
+TEST(PartitionSearch, FindsTheSeedAndSixDofPartitionsWithTheSameLaw) {
+  for (const std::string model : {"planar_quadrotor", "quadrotor_6dof"}) {
+    const hofa::Pipeline given(std::string(HOFA_SOURCE_DIR) + "/models/" + model + ".yaml");
+    const hofa::Pipeline searched(without_partition(model));
+    EXPECT_FALSE(searched.spec.partition.has_value());
+    EXPECT_EQ(searched.derivation.partition.z_names, given.derivation.partition.z_names) << model;
+    EXPECT_EQ(searched.derivation.partition.uz_names, given.derivation.partition.uz_names) << model;
+    for (const char* f : {"exact_law", "paper_law", "leftover_law", "psi", "zeta"}) {
+      EXPECT_EQ(function_text(searched, f), function_text(given, f)) << model << " " << f;
+    }
+  }
+}
+
+// A user's `I` is the user's inertia, not GiNaC's imaginary unit; `Pi` is the constant.
+TEST(ExpressionParser, KeepsUserNamesApartFromGinacConstants) {
+  const std::string spec =
+      "name: spinner\norder: 2\ncoordinates: [th]\ninputs: [u]\nparameters: {I: 2, E: 3}\n"
+      "dynamics:\n  th: u/I + E*Pi\ncontrol:\n  th: {characteristic: (s+1)^2}\n";
+  const hofa::Pipeline p(hofa::parse_spec(spec, "spinner.yaml"));
+  GiNaC::exmap values;
+  for (const auto& par : p.model.parameters) values[par.symbol] = par.value;
+  EXPECT_EQ(GiNaC::ex_to<GiNaC::numeric>(p.model.B[0][0].subs(values)), GiNaC::numeric(1, 2));
+  const GiNaC::ex f = GiNaC::evalf(p.model.f[0].subs(values));
+  EXPECT_NEAR(GiNaC::ex_to<GiNaC::numeric>(f).to_double(), 3 * M_PI, 1e-12);
 }
