@@ -13,6 +13,7 @@ add_library(hofa_derive STATIC
   canonical_order.cc
   code_block.cc
   derivation.cc
+  derivation_report.cc
   design.cc
   emit_controller.cc
   expression_parser.cc

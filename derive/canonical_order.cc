@@ -1,6 +1,7 @@
 #include "canonical_order.h"
 
 #include <algorithm>
+#include <cctype>
 #include <sstream>
 
 namespace hofa {
@@ -151,14 +152,85 @@ std::vector<ex> CanonicalOrder::operands(const ex& e, int sign) {
 
 namespace {
 
+const char* const kGreek[] = {"alpha", "beta",  "gamma", "delta", "epsilon", "zeta", "eta",   "theta",
+                              "iota",  "kappa", "lambda", "mu",   "nu",      "xi",   "pi",    "rho",
+                              "sigma", "tau",   "upsilon", "phi", "chi",     "psi",  "omega", "Gamma",
+                              "Delta", "Theta", "Lambda", "Xi",   "Pi",      "Sigma", "Phi",  "Psi", "Omega"};
+
+std::string latex_word(const std::string& word) {
+  for (const char* g : kGreek)
+    if (word == g) return std::string("\\") + g;
+  if (word.size() > 1 && !std::all_of(word.begin(), word.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
+    return "\\mathrm{" + word + "}";
+  }
+  return word;
+}
+
+// theta'' -> \ddot{\theta}, a_z_0 -> a_{z,0}, du1''/du2 -> \partial \ddot{u}_{1} / \partial u_{2}.
+std::string latex_name(const std::string& name) {
+  if (name.rfind("inv_det_", 0) == 0) return "\\left(\\det " + latex_word(name.substr(8)) + "\\right)^{-1}";
+  if (const std::size_t bar = name.find('|'); bar != std::string::npos) {
+    return "\\left." + latex_name(name.substr(0, bar)) + "\\right|_{u_{z2}=0}";
+  }
+  if (name.size() > 1 && name[0] == 'd' && name.find("/d") != std::string::npos) {
+    const std::size_t slash = name.find("/d");
+    return "\\frac{\\partial " + latex_name(name.substr(1, slash - 1)) + "}{\\partial " +
+           latex_name(name.substr(slash + 2)) + "}";
+  }
+  std::size_t primes = 0;
+  while (primes < name.size() && name[name.size() - 1 - primes] == '\'') ++primes;
+  std::string base = name.substr(0, name.size() - primes);
+  std::vector<std::string> parts;
+  for (std::size_t start = 0;;) {
+    const std::size_t underscore = base.find('_', start);
+    parts.push_back(base.substr(start, underscore - start));
+    if (underscore == std::string::npos) break;
+    start = underscore + 1;
+  }
+  // u1 -> u_{1}: a trailing number is a subscript.
+  if (parts.size() == 1) {
+    const std::size_t digits = parts[0].find_first_of("0123456789");
+    if (digits != std::string::npos && digits > 0 &&
+        parts[0].find_first_not_of("0123456789", digits) == std::string::npos) {
+      parts = {parts[0].substr(0, digits), parts[0].substr(digits)};
+    }
+  }
+  std::string text = latex_word(parts[0]);
+  if (primes == 1) text = "\\dot{" + text + "}";
+  if (primes == 2) text = "\\ddot{" + text + "}";
+  if (primes == 3) text = "\\dddot{" + text + "}";
+  if (parts.size() > 1) {
+    std::string sub;
+    for (std::size_t i = 1; i < parts.size(); ++i) sub += (i > 1 ? "," : "") + latex_word(parts[i]);
+    text += "_{" + sub + "}";
+  }
+  if (primes > 3) text += "^{(" + std::to_string(primes) + ")}";
+  return text;
+}
+
 // Precedence: 0 sum, 1 product, 2 power, 3 atom.
 struct Printer {
   CanonicalOrder order;
+  bool latex = false;
+
+  std::string parenthesized(const std::string& text) const {
+    return latex ? "\\left(" + text + "\\right)" : "(" + text + ")";
+  }
+  std::string number(const GiNaC::numeric& x) const {
+    std::ostringstream out;
+    if (latex && !x.is_integer()) {
+      out << (x.is_negative() ? "-" : "") << "\\frac{" << GiNaC::abs(x.numer()) << "}{" << x.denom() << "}";
+    } else {
+      out << x;
+    }
+    return out.str();
+  }
 
   // `sign` * e; only a sum takes -1 (the canonical sign of a factor sum).
   std::string print(const ex& e, int context, int sign = 1) {
     int level = 3;
     std::string text;
+    const std::string times = latex ? " " : "*";
     if (GiNaC::is_a<GiNaC::add>(e)) {
       level = 0;
       const std::vector<ex> terms = order.operands(e, sign);
@@ -169,9 +241,7 @@ struct Printer {
       }
     } else if (GiNaC::is_a<GiNaC::mul>(e)) {
       level = 1;
-      std::string numerator, denominator;
-      int below = 0;
-      bool negative = false;
+      std::vector<std::string> above, below;
       GiNaC::numeric coefficient = 1;
       for (const ex& f : order.operands(e)) {
         if (GiNaC::is_a<GiNaC::numeric>(f)) {
@@ -179,43 +249,64 @@ struct Printer {
         } else if (GiNaC::is_a<GiNaC::add>(f)) {
           const int s = order.sign(f);
           if (s < 0) coefficient = -coefficient;
-          numerator += (numerator.empty() ? "" : "*") + print(f, 1, s);
+          above.push_back(print(f, 1, s));
         } else if (GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::numeric>(f.op(1)) &&
                    GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative()) {
-          denominator += (denominator.empty() ? "" : "*") + print(GiNaC::pow(f.op(0), -f.op(1)), 2);
-          ++below;
+          below.push_back(print(GiNaC::pow(f.op(0), -f.op(1)), latex ? 1 : 2));
         } else {
-          numerator += (numerator.empty() ? "" : "*") + print(f, 1);
+          above.push_back(print(f, 1));
         }
       }
-      if (coefficient.is_negative()) {
-        negative = true;
-        coefficient = -coefficient;
+      const bool negative = coefficient.is_negative();
+      coefficient = GiNaC::abs(coefficient);
+      if (coefficient.numer() != 1) above.insert(above.begin(), number(coefficient.numer()));
+      if (coefficient.denom() != 1) below.insert(below.begin(), number(coefficient.denom()));
+      std::string num, den;
+      for (std::size_t i = 0; i < above.size(); ++i) num += (i ? times : "") + above[i];
+      for (std::size_t i = 0; i < below.size(); ++i) den += (i ? times : "") + below[i];
+      if (num.empty()) num = "1";
+      if (below.empty()) {
+        text = num;
+      } else if (latex) {
+        text = "\\frac{" + num + "}{" + den + "}";
+      } else {
+        text = num + "/" + (below.size() > 1 ? "(" + den + ")" : den);
       }
-      if (coefficient.numer() != 1) numerator = print(coefficient.numer(), 1) + (numerator.empty() ? "" : "*") + numerator;
-      if (coefficient.denom() != 1) {
-        denominator = print(coefficient.denom(), 1) + (denominator.empty() ? "" : "*") + denominator;
-        ++below;
-      }
-      if (numerator.empty()) numerator = "1";
-      text = numerator;
-      if (below > 0) text += "/" + (below > 1 ? "(" + denominator + ")" : denominator);
       if (negative) text = "-" + text;
     } else if (GiNaC::is_a<GiNaC::power>(e)) {
       level = 2;
-      text = print(e.op(0), 3) + "^" + print(e.op(1), 3);
+      if (latex && e.op(1) == GiNaC::numeric(1, 2)) {
+        text = "\\sqrt{" + print(e.op(0), 0) + "}";
+        level = 3;
+      } else {
+        text = latex ? "{" + print(e.op(0), 3) + "}^{" + print(e.op(1), 0) + "}"
+                     : print(e.op(0), 3) + "^" + print(e.op(1), 3);
+      }
     } else if (GiNaC::is_a<GiNaC::function>(e)) {
-      text = GiNaC::ex_to<GiNaC::function>(e).get_name() + "(";
-      for (std::size_t i = 0; i < e.nops(); ++i) text += (i ? ", " : "") + print(e.op(i), 0);
-      text += ")";
+      const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
+      std::string arguments;
+      for (std::size_t i = 0; i < e.nops(); ++i) arguments += (i ? ", " : "") + print(e.op(i), 0);
+      if (latex) {
+        const bool known = name == "sin" || name == "cos" || name == "tan" || name == "exp" || name == "log" ||
+                           name == "sinh" || name == "cosh" || name == "tanh";
+        text = (known ? "\\" + name : "\\operatorname{" + name + "}") + parenthesized(arguments);
+      } else {
+        text = name + "(" + arguments + ")";
+      }
+    } else if (GiNaC::is_a<GiNaC::symbol>(e)) {
+      const std::string& name = GiNaC::ex_to<GiNaC::symbol>(e).get_name();
+      text = latex ? latex_name(name) : name;
+    } else if (GiNaC::is_a<GiNaC::numeric>(e)) {
+      const GiNaC::numeric& x = GiNaC::ex_to<GiNaC::numeric>(e);
+      text = number(x);
+      if (!x.is_integer()) level = 1;
+      if (x.is_negative()) level = 0;
     } else {
       std::ostringstream out;
       out << e;
-      text = out.str();
-      if (GiNaC::is_a<GiNaC::numeric>(e) && !GiNaC::ex_to<GiNaC::numeric>(e).is_integer()) level = 1;
-      if (GiNaC::is_a<GiNaC::numeric>(e) && GiNaC::ex_to<GiNaC::numeric>(e).is_negative()) level = 0;
+      text = latex && out.str() == "Pi" ? "\\pi" : out.str();
     }
-    return level < context ? "(" + text + ")" : text;
+    return level < context ? parenthesized(text) : text;
   }
 };
 
@@ -223,6 +314,12 @@ struct Printer {
 
 std::string to_text(const ex& e) {
   Printer printer;
+  return printer.print(e, 0);
+}
+
+std::string to_latex(const ex& e) {
+  Printer printer;
+  printer.latex = true;
   return printer.print(e, 0);
 }
 

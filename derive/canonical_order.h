@@ -42,5 +42,7 @@ class CanonicalOrder {
 
 // e in spec syntax (`^` for powers, primes for derivatives), deterministic across runs.
 [[nodiscard]] std::string to_text(const GiNaC::ex& e);
+// e as LaTeX math (for the derivation report), deterministic in the same way.
+[[nodiscard]] std::string to_latex(const GiNaC::ex& e);
 
 }  // namespace hofa

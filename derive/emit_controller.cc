@@ -6,6 +6,7 @@
 
 #include "canonical_order.h"
 #include "code_block.h"
+#include "derivation_report.h"
 #include "version.h"
 
 namespace hofa {
@@ -50,6 +51,7 @@ class Emitter {
     reference_jets();
     Emission emission;
     emission.files.push_back({model_.name + ".h", header()});
+    emission.files.push_back({model_.name + ".md", derivation_report(d_, spec_name_, functions_)});
     emission.functions = functions_;
     return emission;
   }
