@@ -17,12 +17,16 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
 
-# Warnings as errors on our own targets only.
-add_library(hofa_warnings INTERFACE)
-target_compile_options(hofa_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror)
+# Warnings as errors on our own targets only (a function, not an interface library, so
+# that nothing of it leaks into the exported package).
+function(hofa_strict target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror)
+endfunction()
 
-add_subdirectory(derive)
 add_subdirectory(runtime)
+add_subdirectory(derive)
+include(cmake/hofaAddController.cmake)
+include(cmake/install.cmake)
 
 if(HOFA_BUILD_TESTS)
   enable_testing()

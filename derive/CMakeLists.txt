@@ -9,6 +9,8 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/law_abi_text.h.in
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/law_abi_text.h.in ${CMAKE_CURRENT_BINARY_DIR}/law_abi_text.h @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/runtime/include/hofa/law_abi.h)
 
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/version.h @ONLY)
+
 add_library(hofa_derive STATIC
   canonical_order.cc
   code_block.cc
@@ -24,13 +26,16 @@ add_library(hofa_derive STATIC
   spec.cc
   total_derivative.cc
 )
-target_include_directories(hofa_derive PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_include_directories(hofa_derive PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 get_target_property(hofa_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 target_compile_definitions(hofa_derive PRIVATE
   HOFA_CXX_COMPILER="${CMAKE_CXX_COMPILER}" HOFA_EIGEN_INCLUDE="${hofa_eigen_include}")
 target_link_libraries(hofa_derive
   PUBLIC PkgConfig::GINAC Eigen3::Eigen hofa_runtime
-  PRIVATE yaml-cpp hofa_warnings)
+  PRIVATE yaml-cpp)
+hofa_strict(hofa_derive)
 
 add_executable(hofa main.cc)
-target_link_libraries(hofa PRIVATE hofa_derive CLI11::CLI11 hofa_warnings)
+target_link_libraries(hofa PRIVATE hofa_derive CLI11::CLI11)
+hofa_strict(hofa)
+add_executable(hofa::hofa ALIAS hofa)

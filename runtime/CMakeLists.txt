@@ -12,5 +12,6 @@ add_library(hofa::runtime ALIAS hofa_runtime)
 target_include_directories(hofa_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(hofa_runtime PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS} PRIVATE hofa_warnings)
-set_target_properties(hofa_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(hofa_runtime PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS})
+hofa_strict(hofa_runtime)
+set_target_properties(hofa_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME runtime)

@@ -4,20 +4,24 @@ include(GoogleTest)
 # The generated seed controller against the hand-written laws: Eigen only, no GiNaC.
 add_executable(test_seed_generated test_seed_generated.cc)
 target_include_directories(test_seed_generated PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_seed_generated PRIVATE Eigen3::Eigen GTest::gtest_main hofa_warnings)
+target_link_libraries(test_seed_generated PRIVATE Eigen3::Eigen GTest::gtest_main)
+hofa_strict(test_seed_generated)
 gtest_discover_tests(test_seed_generated)
 
 # The derivation, symbolically.
 add_executable(test_derivation test_derivation.cc)
-target_link_libraries(test_derivation PRIVATE hofa_derive GTest::gtest_main hofa_warnings)
+target_link_libraries(test_derivation PRIVATE hofa_derive GTest::gtest_main)
 target_compile_definitions(test_derivation PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+hofa_strict(test_derivation)
 gtest_discover_tests(test_derivation)
 
 # The command line.
 add_executable(test_cli test_cli.cc)
-target_link_libraries(test_cli PRIVATE GTest::gtest_main hofa_warnings)
-target_compile_definitions(test_cli PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>")
+target_link_libraries(test_cli PRIVATE GTest::gtest_main)
+target_compile_definitions(test_cli PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>"
+  HOFA_VERSION="${PROJECT_VERSION}")
 add_dependencies(test_cli hofa)
+hofa_strict(test_cli)
 gtest_discover_tests(test_cli)
 
 # Every committed generated header compiles alone with the strictest warnings, both as the
@@ -38,18 +42,27 @@ endforeach()
 # The runtime around the compiled-in generated laws: integrators, linear loop, closed loops.
 add_executable(test_runtime test_runtime.cc)
 target_include_directories(test_runtime PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_runtime PRIVATE hofa_runtime GTest::gtest_main hofa_warnings)
+target_link_libraries(test_runtime PRIVATE hofa_runtime GTest::gtest_main)
+hofa_strict(test_runtime)
 gtest_discover_tests(test_runtime)
 
 # hofa sim: compile, cache, load, simulate, report.
 add_executable(test_sim test_sim.cc)
-target_link_libraries(test_sim PRIVATE hofa_runtime GTest::gtest_main hofa_warnings)
-target_compile_definitions(test_sim PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>")
+target_link_libraries(test_sim PRIVATE hofa_runtime GTest::gtest_main)
+target_compile_definitions(test_sim PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>"
+  HOFA_VERSION="${PROJECT_VERSION}")
 add_dependencies(test_sim hofa)
+hofa_strict(test_sim)
 gtest_discover_tests(test_sim)
 
 # The other models: hand-written laws and closed-loop conformance.
 add_executable(test_models test_models.cc)
 target_include_directories(test_models PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_models PRIVATE hofa_runtime GTest::gtest_main hofa_warnings)
+target_link_libraries(test_models PRIVATE hofa_runtime GTest::gtest_main)
+hofa_strict(test_models)
 gtest_discover_tests(test_models)
+
+# Use from another project: install, find_package(hofa), hofa_add_controller(), hofa::runtime.
+add_test(NAME Consumer.InstalledPackageBuildsAndRederives
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Consumer.InstalledPackageBuildsAndRederives PROPERTIES TIMEOUT 300)

@@ -242,3 +242,17 @@ TEST(Cli, DeriveIsByteIdenticalAcrossRuns) {
   }
   fs::remove_all(dir);
 }
+
+TEST(Cli, PrintsItsVersion) {
+  const hofa_test::Run run = run_hofa("--version", kSource);
+  EXPECT_EQ(run.status, 0);
+  EXPECT_EQ(run.out, std::string("hofa ") + HOFA_VERSION + "\n");
+}
+
+// The README's "Use in your project" snippets are the consumer project the ctest builds.
+TEST(Readme, UseInYourProjectShowsTheConsumerTestVerbatim) {
+  const std::string readme = slurp(kSource / "README.md");
+  for (const char* file : {"tests/consumer/CMakeLists.txt", "tests/consumer/main.cpp"}) {
+    EXPECT_NE(readme.find(slurp(kSource / file)), std::string::npos) << file << " is not in README.md verbatim";
+  }
+}

@@ -95,10 +95,10 @@ TEST_F(Sim, TheLoaderRefusesALawBuiltFromAnotherSpecOrVersion) {
   for (unsigned char c : slurp(seed())) hash = (hash ^ c) * 1099511628211ULL;
   char digest[17];
   std::snprintf(digest, sizeof digest, "%016llx", static_cast<unsigned long long>(hash));
-  const hofa::Law law = hofa::Law::load(so.string(), digest, "0.1.0");
+  const hofa::Law law = hofa::Law::load(so.string(), digest, HOFA_VERSION);
   EXPECT_EQ(law.model(), "planar_quadrotor");
   try {
-    (void)hofa::Law::load(so.string(), "0000000000000000", "0.1.0");
+    (void)hofa::Law::load(so.string(), "0000000000000000", HOFA_VERSION);
     FAIL() << "loaded a law for another spec";
   } catch (const hofa::Error& e) {
     EXPECT_NE(std::string(e.what()).find("the law was built from another spec (digest "), std::string::npos) << e.what();
@@ -107,7 +107,7 @@ TEST_F(Sim, TheLoaderRefusesALawBuiltFromAnotherSpecOrVersion) {
     (void)hofa::Law::load(so.string(), law.c().spec_digest, "9.9.9");
     FAIL() << "loaded a law of another tool version";
   } catch (const hofa::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("the law was built by hofa 0.1.0, expected 9.9.9"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find(std::string("the law was built by hofa ") + HOFA_VERSION + ", expected 9.9.9"), std::string::npos)
         << e.what();
   }
 }

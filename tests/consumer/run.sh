@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The consumer test: install hofa into a temporary prefix, build this project against it
+# with find_package(hofa), run it, edit the spec, and check that the next build re-derives.
+# Usage: run.sh BUILD_DIR SOURCE_DIR
+set -euo pipefail
+build=$1 source=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cmake --install "$build" --prefix "$work/prefix" >/dev/null
+mkdir "$work/project"
+cp "$source/tests/consumer/CMakeLists.txt" "$source/tests/consumer/main.cpp" "$work/project/"
+cp "$source/models/planar_quadrotor.yaml" "$work/project/"
+cmake -S "$work/project" -B "$work/build" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
+cmake --build "$work/build" >/dev/null
+"$work/build/flight" | tee "$work/first.txt"
+header="$work/build/quadrotor_law_generated/planar_quadrotor/planar_quadrotor.h"
+grep -q "kDefaultGains\[\] = {1296.0, 864.0, 216.0, 24.0" "$header"
+# Edit the spec: other poles for x. The next build must re-derive.
+sed -i 's|characteristic: (s+6)^4, transfer: 36/(s+6)^2|characteristic: (s+5)^4, transfer: 25/(s+5)^2|' \
+  "$work/project/planar_quadrotor.yaml"
+cmake --build "$work/build" >"$work/rebuild.log"
+grep -q "hofa: deriving planar_quadrotor" "$work/rebuild.log"
+grep -q "kDefaultGains\[\] = {625.0, 500.0, 150.0, 20.0" "$header"  # (s+5)^4
+"$work/build/flight" | tee "$work/second.txt"
+if cmp -s "$work/first.txt" "$work/second.txt"; then echo "the edited spec changed nothing" >&2; exit 1; fi
+echo "consumer: installed package, hofa_add_controller, hofa::runtime and re-derivation all work"
