@@ -40,7 +40,11 @@ CompiledLaw compile_law(const Pipeline& pipeline) {
   CompiledLaw law;
   law.digest = spec_digest(pipeline.spec.source);
   const std::string& model = pipeline.model.name;
-  const fs::path directory = fs::path(law_cache_directory()) / (model + "-" + law.digest + "-" + kVersion);
+  // Keyed by what is compiled: the generated sources carry the spec's digest and the tool
+  // version, and change with the generator itself.
+  std::string sources;
+  for (const GeneratedFile& file : pipeline.emission.files) sources += file.name + '\n' + file.content;
+  const fs::path directory = fs::path(law_cache_directory()) / (model + "-" + spec_digest(sources + kLawAbiText));
   const fs::path shared_object = directory / ("lib" + model + "_law.so");
   law.shared_object = shared_object.string();
   if (fs::exists(shared_object)) {

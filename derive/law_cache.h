@@ -1,5 +1,6 @@
 // Compiles a derived law into a shared object with the system C++ compiler, cached by the
-// spec's digest and the tool version, so that a second `hofa sim` reuses it.
+// digest of the generated sources (which carry the spec's digest and the tool version), so
+// that a second `hofa sim` of the same spec reuses it.
 #pragma once
 
 #include <string>
