@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(HOFA_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HOFA_BUILD_BENCHMARKS "Build hofa_bench (Google Benchmark)" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -27,6 +28,10 @@ add_subdirectory(runtime)
 add_subdirectory(derive)
 include(cmake/hofaAddController.cmake)
 include(cmake/install.cmake)
+
+if(HOFA_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
 
 if(HOFA_BUILD_TESTS)
   enable_testing()

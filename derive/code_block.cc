@@ -58,6 +58,7 @@ ex CodeBlock::canonical(const ex& e) {
 }
 
 void CodeBlock::count(const ex& e) {
+  if (!cse_) return;
   const ex c = canonical(e);
   if (available_.count(c) || is_atom(c)) return;
   if (++uses_[c] > 1) return;

@@ -21,6 +21,9 @@ namespace hofa {
 
 class CodeBlock {
  public:
+  // Without common_subexpressions, every expression is written out in full (for measuring).
+  explicit CodeBlock(bool common_subexpressions = true) : cse_(common_subexpressions) {}
+
   // Makes `e` (a symbol, or any expression already computed) available as `cpp`.
   void bind(const GiNaC::ex& e, const std::string& cpp) { available_[canonical(e)] = {cpp, sign_of(e)}; }
 
@@ -68,6 +71,7 @@ class CodeBlock {
   std::map<GiNaC::ex, Declared, GiNaC::ex_is_less> declared_;
   std::map<GiNaC::ex, int, GiNaC::ex_is_less> uses_;
   CanonicalOrder order_;
+  bool cse_;
   std::string text_;
   int operations_ = 0;
   int next_temporary_ = 0;

@@ -33,8 +33,13 @@ std::string quoted_list(const std::vector<std::string>& names) {
 
 class Emitter {
  public:
-  Emitter(const Derivation& d, std::string spec_name, std::string spec_digest)
-      : d_(d), model_(*d.model), spec_name_(std::move(spec_name)), spec_digest_(std::move(spec_digest)) {}
+  Emitter(const Derivation& d, std::string spec_name, std::string spec_digest, const EmitOptions& options)
+      : d_(d),
+        model_(*d.model),
+        spec_name_(std::move(spec_name)),
+        spec_digest_(std::move(spec_digest)),
+        ns_(d.model->name + options.suffix),
+        cse_(options.common_subexpressions) {}
 
   Emission run() {
     plant();
@@ -50,8 +55,8 @@ class Emitter {
     singularity_measures();
     reference_jets();
     Emission emission;
-    emission.files.push_back({model_.name + ".h", header()});
-    emission.files.push_back({model_.name + ".md", derivation_report(d_, spec_name_, functions_)});
+    emission.files.push_back({ns_ + ".h", header()});
+    emission.files.push_back({ns_ + ".md", derivation_report(d_, spec_name_, functions_)});
     emission.functions = functions_;
     return emission;
   }
@@ -232,7 +237,7 @@ class Emitter {
   }
 
   void plant() {
-    CodeBlock block;
+    CodeBlock block(cse_);
     declare_state(block);
     declare_parameters(block);
     for (int j = 0; j < model_.r(); ++j) {
@@ -273,7 +278,7 @@ class Emitter {
   }
 
   void leftover_law() {
-    CodeBlock block;
+    CodeBlock block(cse_);
     declare_all(block);
     ExVector alpha;
     for (const ex& e : d_.alpha) alpha.push_back(in_q(e));
@@ -284,7 +289,7 @@ class Emitter {
   }
 
   void exact_law() {
-    CodeBlock block;
+    CodeBlock block(cse_);
     declare_all(block);
     ExMatrix gamma;
     ExVector rhs, targets;
@@ -329,7 +334,7 @@ class Emitter {
   }
 
   void psi() {
-    CodeBlock block;
+    CodeBlock block(cse_);
     paper_inputs(block);
     ExVector e;
     for (const ex& p : d_.psi) e.push_back(in_q(p));
@@ -340,7 +345,7 @@ class Emitter {
   }
 
   void zeta() {
-    CodeBlock block;
+    CodeBlock block(cse_);
     paper_inputs(block);
     ExVector e;
     for (const auto& row : d_.zeta)
@@ -352,7 +357,7 @@ class Emitter {
   }
 
   void paper_law() {
-    CodeBlock block;
+    CodeBlock block(cse_);
     paper_inputs(block);
     declare_reference(block);
     declare_gains(block);
@@ -374,7 +379,7 @@ class Emitter {
   }
 
   void closed_loop_uz1_jets() {
-    CodeBlock block;
+    CodeBlock block(cse_);
     declare_all(block);
     for (int j = nu1(); j < model_.r(); ++j) {
       block.declare(d_.partition.uz[j][0], "uz2_" + std::to_string(j - nu1()), "uz2[" + std::to_string(j - nu1()) + "]");
@@ -393,7 +398,7 @@ class Emitter {
   }
 
   void output_jets() {
-    CodeBlock block;
+    CodeBlock block(cse_);
     declare_all(block);
     ExVector e;
     for (const auto& jets : d_.output_jets)
@@ -408,7 +413,7 @@ class Emitter {
   }
 
   void singularity_measures() {
-    CodeBlock block;
+    CodeBlock block(cse_);
     declare_all(block);
     // det_Gamma reads the closed-loop u_z1 jets, and through them the guarded det_L (uncounted here).
     block.line("[[maybe_unused]] int* const guard_activations = nullptr;");
@@ -427,7 +432,7 @@ class Emitter {
   }
 
   void reference_jets() {
-    CodeBlock block;
+    CodeBlock block(cse_);
     block.bind(time_symbol(), "t");
     ExVector e;
     for (const auto& loop : d_.loops) {
@@ -444,13 +449,13 @@ class Emitter {
 
   // The plain-C view (runtime/include/hofa/law_abi.h), when that header was included first.
   std::string c_entry() const {
-    const std::string ns = model_.name + "::";
+    const std::string ns = ns_ + "::";
     const std::string law_args = "const double* s, const double* r, const double* p, const double* k, double margin";
     const std::string law_maps =
         "Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), "
         "Eigen::Map<const Gains>(k), margin";
     std::ostringstream c;
-    c << "\n#ifdef HOFA_LAW_V1_DEFINED\nnamespace " << model_.name << " {\n\n"
+    c << "\n#ifdef HOFA_LAW_V1_DEFINED\nnamespace " << ns_ << " {\n\n"
       << "// The law as the plain-C struct of law_abi.h (ABI 1).\n"
       << "inline const hofa_law_v1& law_v1() noexcept {\n"
       << "  static const hofa_law_v1 law = {\n"
@@ -497,7 +502,7 @@ class Emitter {
       << "        return activations;\n      },\n"
       << "      [](" << law_args << ", double* measures) {\n"
       << "        Eigen::Map<Singularities> result(measures);\n        result = singularity_measures(" << law_maps << ");\n      },\n"
-      << "  };\n  return law;\n}\n\n}  // namespace " << model_.name << "\n"
+      << "  };\n  return law;\n}\n\n}  // namespace " << ns_ << "\n"
       << "#ifdef HOFA_DEFINE_C_ENTRY\n"
       << "extern \"C\" const hofa_law_v1* hofa_law_v1_entry(void) { return &" << ns << "law_v1(); }\n"
       << "#endif\n#endif  // HOFA_LAW_V1_DEFINED\n";
@@ -521,7 +526,7 @@ class Emitter {
       << " u_z = P^-1 u with u_z = (" << join(p.uz_names, ", ") << "), u_z1 = the first " << nu1() << ".\n"
       << "// Depends on the C++ standard library and Eigen only.\n"
       << "#pragma once\n\n#include <Eigen/Core>\n\n#include <cmath>\n\n"
-      << "namespace " << model_.name << " {\n\n";
+      << "namespace " << ns_ << " {\n\n";
     const auto constant = [&](const std::string& name, int value, const std::string& comment) {
       h << "constexpr int " << name << " = " << value << ";  // " << comment << "\n";
     };
@@ -598,7 +603,7 @@ class Emitter {
       << "    v.data()[i] = 0.0;\n"
       << "    if (activations != nullptr) ++*activations;\n  }\n}\n}  // namespace detail\n";
     h << code_.str();
-    h << "\n}  // namespace " << model_.name << "\n" << c_entry();
+    h << "\n}  // namespace " << ns_ << "\n" << c_entry();
     return h.str();
   }
 
@@ -606,6 +611,8 @@ class Emitter {
   const Model& model_;
   std::string spec_name_;
   std::string spec_digest_;
+  std::string ns_;  // namespace and file name
+  bool cse_;
   std::ostringstream code_;
   std::vector<EmittedFunction> functions_;
 };
@@ -623,8 +630,9 @@ std::string spec_digest(const std::string& source) {
   return text;
 }
 
-Emission emit_controller(const Derivation& derivation, const std::string& spec_name, const std::string& spec_source) {
-  return Emitter(derivation, spec_name, spec_digest(spec_source)).run();
+Emission emit_controller(const Derivation& derivation, const std::string& spec_name, const std::string& spec_source,
+                         const EmitOptions& options) {
+  return Emitter(derivation, spec_name, spec_digest(spec_source), options).run();
 }
 
 }  // namespace hofa

@@ -25,10 +25,15 @@ struct Emission {
   std::vector<EmittedFunction> functions;
 };
 
+struct EmitOptions {
+  bool common_subexpressions = true;  // off only to measure what CSE buys (benchmarks)
+  std::string suffix;                 // appended to the namespace and file names
+};
+
 // `spec_name` is the spec's file name as the preamble shows it; `spec_source` its bytes,
 // whose digest the law carries so that a loader can refuse a law built from another spec.
 [[nodiscard]] Emission emit_controller(const Derivation& derivation, const std::string& spec_name,
-                                       const std::string& spec_source);
+                                       const std::string& spec_source, const EmitOptions& options = {});
 
 // FNV-1a 64 of the bytes, as 16 hex digits.
 [[nodiscard]] std::string spec_digest(const std::string& source);

@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   CLI::App* derive = app.add_subcommand("derive", "derive the laws and write the model's C++ sources");
   derive->add_option("SPEC", spec_path, "model spec (YAML)")->required();
   derive->add_option("-o,--output", output_directory, "directory for <model>/ (default: generated)");
+  bool no_cse = false;
+  derive->add_flag("--no-cse", no_cse, "write <model>_no_cse/ without common-subexpression elimination (to measure it)");
 
   CLI::App* check = app.add_subcommand("check", "run every structural check and print the derivation summary");
   check->add_option("SPEC", spec_path, "model spec (YAML)")->required();
@@ -40,10 +42,13 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     if (*sim) return hofa::run_sim(sim_arguments);
-    const hofa::Pipeline pipeline(spec_path);
+    hofa::EmitOptions options;
+    if (no_cse) options = {false, "_no_cse"};
+    const hofa::Pipeline pipeline(spec_path, options);
     if (*derive) {
-      hofa::write_generated(output_directory, pipeline.model.name, pipeline.emission);
-      std::cout << "wrote " << output_directory << "/" << pipeline.model.name << "/ ("
+      const std::string name = pipeline.model.name + options.suffix;
+      hofa::write_generated(output_directory, name, pipeline.emission);
+      std::cout << "wrote " << output_directory << "/" << name << "/ ("
                 << hofa::method_name(pipeline.derivation.method) << ")\n";
     } else {
       std::cout << hofa::derivation_summary(pipeline);

@@ -17,13 +17,14 @@ std::string base_name(const std::string& path) { return fs::path(path).filename(
 
 }  // namespace
 
-Pipeline::Pipeline(const std::string& spec_path) : Pipeline(read_spec(spec_path)) {}
+Pipeline::Pipeline(const std::string& spec_path, const EmitOptions& options)
+    : Pipeline(read_spec(spec_path), options) {}
 
-Pipeline::Pipeline(Spec parsed)
+Pipeline::Pipeline(Spec parsed, const EmitOptions& options)
     : spec(std::move(parsed)),
       model(build_model(spec)),
       derivation(derive(model, spec)),
-      emission(emit_controller(derivation, base_name(spec.path), spec.source)) {}
+      emission(emit_controller(derivation, base_name(spec.path), spec.source, options)) {}
 
 void write_generated(const std::string& directory, const std::string& model_name, const Emission& emission) {
   const fs::path root(directory);

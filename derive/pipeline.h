@@ -12,8 +12,8 @@
 namespace hofa {
 
 struct Pipeline {
-  explicit Pipeline(const std::string& spec_path);
-  explicit Pipeline(Spec spec);
+  explicit Pipeline(const std::string& spec_path, const EmitOptions& options = {});
+  explicit Pipeline(Spec spec, const EmitOptions& options = {});
   Pipeline(const Pipeline&) = delete;
   Pipeline& operator=(const Pipeline&) = delete;
 

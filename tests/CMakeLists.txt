@@ -66,3 +66,11 @@ gtest_discover_tests(test_models)
 add_test(NAME Consumer.InstalledPackageBuildsAndRederives
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(Consumer.InstalledPackageBuildsAndRederives PROPERTIES TIMEOUT 300)
+
+# hofa_add_controller() in-tree: derive at build time, build against it.
+hofa_add_controller(seed_law_at_build_time SPEC ${PROJECT_SOURCE_DIR}/models/planar_quadrotor.yaml)
+add_executable(test_add_controller test_add_controller.cc)
+target_include_directories(test_add_controller PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_add_controller PRIVATE seed_law_at_build_time GTest::gtest_main)
+hofa_strict(test_add_controller)
+gtest_discover_tests(test_add_controller)

@@ -1,0 +1,130 @@
+// hofa_bench: derivation, the generated control laws against a hand-written one and against
+// the same law without common-subexpression elimination, and closed-loop simulation.
+// Reproduce: build/bench/hofa_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <hofa/law_abi.h>  // before the generated headers: enables their law_v1()
+#include <planar_quadrotor/planar_quadrotor.h>
+#include <quadrotor_6dof/quadrotor_6dof.h>
+#include <quadrotor_6dof_no_cse/quadrotor_6dof_no_cse.h>
+
+#include <hofa/controllers.h>
+#include <hofa/simulation.h>
+
+#include <random>
+#include <vector>
+
+#include "handwritten/planar_quadrotor_laws.h"
+#include "pipeline.h"
+
+namespace {
+
+const std::string kModels = HOFA_SOURCE_DIR "/models/";
+
+void BM_Derive(benchmark::State& state, const std::string& model) {
+  for (auto _ : state) {
+    const hofa::Pipeline pipeline(kModels + model + ".yaml");
+    benchmark::DoNotOptimize(pipeline.emission.files.front().content.data());
+  }
+}
+BENCHMARK_CAPTURE(BM_Derive, planar_quadrotor, std::string("planar_quadrotor"))->Name("BM_Derive/planar_quadrotor")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Derive, quadrotor_6dof, std::string("quadrotor_6dof"))->Name("BM_Derive/quadrotor_6dof")
+    ->Unit(benchmark::kMillisecond);
+
+// A fixed pool of random operating points away from the singular sets, cycled through.
+template <typename State, typename ReferenceJets>
+struct Points {
+  std::vector<State> states;
+  std::vector<ReferenceJets> references;
+  explicit Points(double angle) {
+    std::mt19937_64 random(7);
+    std::uniform_real_distribution<double> uniform(-1, 1);
+    for (int i = 0; i < 64; ++i) {
+      State s;
+      for (int j = 0; j < s.size(); ++j) s[j] = angle * uniform(random);
+      ReferenceJets r;
+      for (int j = 0; j < r.size(); ++j) r.data()[j] = uniform(random);
+      states.push_back(s);
+      references.push_back(r);
+    }
+  }
+};
+
+void BM_Control_planar_quadrotor_generated(benchmark::State& state) {
+  namespace pq = planar_quadrotor;
+  const Points<pq::State, pq::ReferenceJets> points(0.8);
+  const pq::Parameters p = pq::default_parameters();
+  const pq::Gains k = pq::default_gains();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const pq::Input u = pq::exact_law(points.states[i], points.references[i], p, k);
+    benchmark::DoNotOptimize(u);
+    i = (i + 1) & 63;
+  }
+}
+BENCHMARK(BM_Control_planar_quadrotor_generated)->Name("BM_Control/planar_quadrotor/generated");
+
+void BM_Control_planar_quadrotor_handwritten(benchmark::State& state) {
+  namespace pq = planar_quadrotor;
+  const Points<pq::State, pq::ReferenceJets> points(0.8);
+  const pq::Gains k = pq::default_gains();
+  const double g = pq::default_parameters()[0];
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const handwritten::ExactLaw u = handwritten::exact_law(points.states[i], points.references[i], k, g);
+    benchmark::DoNotOptimize(u);
+    i = (i + 1) & 63;
+  }
+}
+BENCHMARK(BM_Control_planar_quadrotor_handwritten)->Name("BM_Control/planar_quadrotor/handwritten");
+
+template <typename Law>
+void control_6dof(benchmark::State& state, Law law) {
+  const Points<quadrotor_6dof::State, quadrotor_6dof::ReferenceJets> points(0.5);
+  const quadrotor_6dof::Parameters p = quadrotor_6dof::default_parameters();
+  const quadrotor_6dof::Gains k = quadrotor_6dof::default_gains();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto u = law(points.states[i], points.references[i], p, k);
+    benchmark::DoNotOptimize(u);
+    i = (i + 1) & 63;
+  }
+}
+
+void BM_Control_6dof_generated(benchmark::State& state) {
+  namespace q6 = quadrotor_6dof;
+  control_6dof(state, [](const auto& s, const auto& r, const auto& p, const auto& k) {
+    return q6::exact_law(s, r, p, k);
+  });
+}
+BENCHMARK(BM_Control_6dof_generated)->Name("BM_Control/quadrotor_6dof/generated");
+
+void BM_Control_6dof_no_cse(benchmark::State& state) {
+  namespace q6 = quadrotor_6dof_no_cse;
+  control_6dof(state, [](const auto& s, const auto& r, const auto& p, const auto& k) {
+    return q6::exact_law(s, r, p, k);
+  });
+}
+BENCHMARK(BM_Control_6dof_no_cse)->Name("BM_Control/quadrotor_6dof/no_cse");
+
+// 10 s of the seed model at 1 kHz, zero-order hold, RK4, no I/O; items = simulated seconds.
+void BM_Simulate_planar_quadrotor(benchmark::State& state) {
+  const hofa::Law law(planar_quadrotor::law_v1());
+  const hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
+  hofa::SimulationOptions options;
+  options.duration = 10;
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(law.state_size());
+  for (auto _ : state) {
+    hofa::ExactController controller(law, settings);
+    const hofa::Trajectory run = hofa::simulate(law, controller, settings, x0, options);
+    benchmark::DoNotOptimize(run.state.back().data());
+  }
+  state.counters["real_time_factor"] =
+      benchmark::Counter(10.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Simulate_planar_quadrotor)->Name("BM_Simulate/planar_quadrotor")->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
