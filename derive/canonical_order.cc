@@ -250,6 +250,16 @@ struct Printer {
           const int s = order.sign(f);
           if (s < 0) coefficient = -coefficient;
           above.push_back(print(f, 1, s));
+        } else if (is_integer_power_of_sum(f)) {
+          // (sum)^k with the sum in its canonical sign; an odd k carries the sign out.
+          const int s = order.sign(f.op(0));
+          const long k = GiNaC::ex_to<GiNaC::numeric>(f.op(1)).to_long();
+          if (s < 0 && k % 2 != 0) coefficient = -coefficient;
+          const std::string base = parenthesized(print(f.op(0), 0, s));
+          const long power = k < 0 ? -k : k;
+          const std::string text =
+              power == 1 ? base : (latex ? "{" + base + "}^{" + std::to_string(power) + "}" : base + "^" + std::to_string(power));
+          (k < 0 ? below : above).push_back(text);
         } else if (GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::numeric>(f.op(1)) &&
                    GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative()) {
           below.push_back(print(GiNaC::pow(f.op(0), -f.op(1)), latex ? 1 : 2));
@@ -273,6 +283,13 @@ struct Printer {
         text = num + "/" + (below.size() > 1 ? "(" + den + ")" : den);
       }
       if (negative) text = "-" + text;
+    } else if (is_integer_power_of_sum(e)) {
+      const int s = order.sign(e.op(0));
+      const long k = GiNaC::ex_to<GiNaC::numeric>(e.op(1)).to_long();
+      level = (s < 0 && k % 2 != 0) ? 1 : 2;
+      const std::string base = parenthesized(print(e.op(0), 0, s));
+      text = (s < 0 && k % 2 != 0 ? "-" : "") +
+             (latex ? "{" + base + "}^{" + print(e.op(1), 0) + "}" : base + "^" + print(e.op(1), 3));
     } else if (GiNaC::is_a<GiNaC::power>(e)) {
       level = 2;
       if (latex && e.op(1) == GiNaC::numeric(1, 2)) {
