@@ -524,7 +524,7 @@ class Deriver {
       for (int k = 0; k + 1 < m(); ++k) D.set(z(i, k), z(i, k + 1));
       ex rhs = d_.Fz[i];
       for (int j = 0; j < r(); ++j) rhs += d_.Gz[i][j] * uz(j, 0);
-      D.set(z(i, m() - 1), rhs.subs(uz1_law).expand());
+      D.set(z(i, m() - 1), cancel_inverses(rhs.subs(uz1_law).expand()));
     }
     for (const auto& ref : d_.reference)
       for (std::size_t k = 0; k + 1 < ref.size(); ++k) D.set(ref[k], ref[k + 1]);
@@ -584,7 +584,7 @@ class Deriver {
           }
           top_jets[uz(j, k)] = top;
         }
-        if (k < needed) jet = D(jet);
+        if (k < needed) jet = cancel_inverses(D(jet));
       }
     }
 
@@ -626,6 +626,16 @@ class Deriver {
   }
 
   ex in_state(const ex& e) const { return d_.in_state(e); }
+
+  // measure * (1/measure) -> 1 for each guarded determinant: exact where the guard does not
+  // clip, and it keeps cos(theta) / cos(theta) out of the emitted code.
+  ex cancel_inverses(const ex& e) const {
+    ex result = e;
+    for (const Singularity& s : d_.singularities) {
+      result = result.subs(s.measure * s.inverse == 1, GiNaC::subs_options::algebraic);
+    }
+    return result;
+  }
 
   const Model& model_;
   const Spec& spec_;
