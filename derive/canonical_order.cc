@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <set>
 #include <sstream>
 
 namespace hofa {
@@ -342,3 +343,100 @@ std::string to_latex(const ex& e) {
 
 }  // namespace hofa
 
+
+namespace hofa {
+namespace {
+
+// Greedy factoring of sums: the factor shared by most terms is taken out, recursively.
+class Factorer {
+ public:
+  ex run(const ex& e) {
+    if (const auto found = memo_.find(e); found != memo_.end()) return found->second;
+    ex result = e;
+    if (GiNaC::is_a<GiNaC::add>(e)) {
+      result = factor_sum(e);
+    } else if (GiNaC::is_a<GiNaC::mul>(e) || GiNaC::is_a<GiNaC::power>(e) || GiNaC::is_a<GiNaC::function>(e)) {
+      result = e.map(mapper_);
+    }
+    memo_.emplace(e, result);
+    return result;
+  }
+
+  // For map(): GiNaC calls this on each operand.
+  struct Mapper : GiNaC::map_function {
+    explicit Mapper(Factorer& f) : factorer(f) {}
+    ex operator()(const ex& e) override { return factorer.run(e); }
+    Factorer& factorer;
+  };
+
+ private:
+  static std::vector<ex> factors_of(const ex& term) {
+    std::vector<ex> factors;
+    const auto take = [&](const ex& f) {
+      if (GiNaC::is_a<GiNaC::numeric>(f)) return;
+      if (GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::numeric>(f.op(1)) &&
+          GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_pos_integer()) {
+        factors.push_back(f.op(0));  // x^k shares x
+      } else {
+        factors.push_back(f);
+      }
+    };
+    if (GiNaC::is_a<GiNaC::mul>(term)) {
+      for (std::size_t i = 0; i < term.nops(); ++i) take(term.op(i));
+    } else {
+      take(term);
+    }
+    return factors;
+  }
+
+  ex factor_sum(const ex& sum) {
+    std::vector<ex> terms;
+    for (std::size_t i = 0; i < sum.nops(); ++i) terms.push_back(sum.op(i));
+    // The factor in most terms (at least two), ties broken by canonical key.
+    std::map<std::string, std::pair<int, ex>> counts;
+    for (const ex& t : terms) {
+      std::set<std::string> seen;
+      for (const ex& f : factors_of(t)) {
+        GiNaC::numeric unused = 1;
+        const std::string key = GiNaC::is_a<GiNaC::add>(f) ? order_.key(order_.sign(f) < 0 ? ex(-f) : f) : order_.key(f);
+        if (!seen.insert(key).second) continue;
+        auto& entry = counts[key];
+        if (entry.first == 0) entry.second = f;
+        ++entry.first;
+      }
+    }
+    const std::pair<int, ex>* best = nullptr;
+    for (const auto& [key, entry] : counts)
+      if (entry.first >= 2 && (!best || entry.first > best->first)) best = &entry;
+    if (!best) {
+      ex result = 0;
+      for (const ex& t : terms) result += t.map(mapper_);
+      return result;
+    }
+    const ex f = best->second;
+    ex inside = 0, outside = 0;
+    for (const ex& t : terms) {
+      bool has = false;
+      for (const ex& g : factors_of(t)) has = has || g.is_equal(f) || (GiNaC::is_a<GiNaC::add>(f) && (g + f).is_zero());
+      if (has) {
+        inside += t / f;
+      } else {
+        outside += t;
+      }
+    }
+    return run(f) * run(inside) + run(outside);
+  }
+
+  CanonicalOrder order_;
+  Mapper mapper_{*this};
+  std::map<ex, ex, GiNaC::ex_is_less> memo_;
+};
+
+}  // namespace
+
+GiNaC::ex factor_common(const GiNaC::ex& e) {
+  Factorer factorer;
+  return factorer.run(e);
+}
+
+}  // namespace hofa

@@ -42,6 +42,9 @@ class CanonicalOrder {
 
 // e in spec syntax (`^` for powers, primes for derivatives), deterministic across runs.
 [[nodiscard]] std::string to_text(const GiNaC::ex& e);
+// Greedy factoring for emission: in each sum the factor shared by the most terms (ties by
+// canonical key) is taken out, recursively: a*b + a*c + d -> a*(b + c) + d.
+[[nodiscard]] GiNaC::ex factor_common(const GiNaC::ex& e);
 // e as LaTeX math (for the derivation report), deterministic in the same way.
 [[nodiscard]] std::string to_latex(const GiNaC::ex& e);
 

@@ -80,7 +80,8 @@ class Emitter {
 
   // Expressions in z are emitted in the state's q, in a run-independent shape.
   ex in_q(const ex& e) const {
-    return d_.partition.z_to_q.empty() ? e : e.subs(d_.partition.z_to_q).expand();
+    const ex in_state = d_.partition.z_to_q.empty() ? e : e.subs(d_.partition.z_to_q).expand();
+    return cse_ ? factor_common(in_state) : in_state;
   }
 
   void declare_state(CodeBlock& block) const {

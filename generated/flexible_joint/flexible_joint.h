@@ -105,20 +105,23 @@ inline State plant(const State& state, const Input& input, [[maybe_unused]] cons
 // the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
 // Gamma and Phi come from differentiating alpha along the closed loop (DESIGN §2).
 // Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
-// operations: 91
+// operations: 59
 inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double p_k = parameters[3];
   const double p_I = parameters[0];
   const double p_J = parameters[1];
   const double s_q1 = state[0];
   const double t0 = std::cos(s_q1);
-  const double p_MgL = parameters[2];
   const double k_a_q1_3 = gains[3];
   const double s_q1_d1 = state[2];
-  const double s_q2 = state[1];
-  const double t1 = std::sin(s_q1);
   const double k_a_q1_2 = gains[2];
-  const double t2 = p_k * p_k;
+  const double p_MgL = parameters[2];
+  const double t1 = std::sin(s_q1);
+  const double k_a_q1_0 = gains[0];
+  const double k_a_q1_1 = gains[1];
+  const double s_q2 = state[1];
+  const double t2 = -s_q2 + s_q1;
+  const double s_q2_d1 = state[3];
   const double k_b_q1_0 = gains[4];
   const double r_q1 = reference(0, 0);
   const double k_b_q1_1 = gains[5];
@@ -129,11 +132,8 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double r_q1_d3 = reference(0, 3);
   const double k_b_q1_4 = gains[8];
   const double r_q1_d4 = reference(0, 4);
-  const double s_q2_d1 = state[3];
-  const double k_a_q1_0 = gains[0];
-  const double k_a_q1_1 = gains[1];
   const double gain_0_0 = p_k / (p_I * p_J);
-  const double rhs_0 = -(-t0 * p_MgL * k_a_q1_3 * s_q1_d1 / p_I - t0 * p_MgL * p_k * s_q2 / (p_I * p_I) - t1 * p_MgL * k_a_q1_2 / p_I - t2 * s_q2 / (p_I * p_J) - k_a_q1_2 * p_k * s_q1 / p_I - k_a_q1_3 * p_k * s_q1_d1 / p_I - t2 * s_q2 / (p_I * p_I) - k_b_q1_0 * r_q1 - k_b_q1_1 * r_q1_d1 - k_b_q1_2 * r_q1_d2 - k_b_q1_3 * r_q1_d3 - k_b_q1_4 * r_q1_d4 + t0 * t1 * p_MgL * p_MgL / (p_I * p_I) + t0 * p_MgL * p_k * s_q1 / (p_I * p_I) + t1 * s_q1_d1 * s_q1_d1 * p_MgL / p_I + t1 * p_MgL * p_k / (p_I * p_I) + t2 * s_q1 / (p_I * p_J) + k_a_q1_2 * p_k * s_q2 / p_I + k_a_q1_3 * p_k * s_q2_d1 / p_I + t2 * s_q1 / (p_I * p_I) + k_a_q1_0 * s_q1 + k_a_q1_1 * s_q1_d1);
+  const double rhs_0 = -(-t0 * k_a_q1_3 * s_q1_d1 / p_I + ((-k_a_q1_2 + s_q1_d1 * s_q1_d1) / p_I + t0 * p_MgL / (p_I * p_I)) * t1) * p_MgL - k_a_q1_0 * s_q1 - k_a_q1_1 * s_q1_d1 + (-((t1 + t2 * t0) * p_MgL + t2 * p_k) / (p_I * p_I) + (-t2 * p_k / p_J + (-s_q2_d1 + s_q1_d1) * k_a_q1_3 + t2 * k_a_q1_2) / p_I) * p_k + k_b_q1_0 * r_q1 + k_b_q1_1 * r_q1_d1 + k_b_q1_2 * r_q1_d2 + k_b_q1_3 * r_q1_d3 + k_b_q1_4 * r_q1_d4;
   const double det_Gamma = gain_0_0;
   const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
   const double uz2_0 = inv_det_Gamma * rhs_0;
@@ -144,19 +144,19 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
 }
 
 // psi of eq. (30): z1^(2m) = psi + zeta z2^(m), with the u_z1 derivatives as inputs (paper form).
-// operations: 39
+// operations: 21
 inline Z1 psi([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_q1 = state[0];
-  const double t0 = std::cos(s_q1);
+  const double t0 = std::sin(s_q1);
+  const double s_q2 = state[1];
+  const double t1 = -s_q2 + s_q1;
+  const double t2 = std::cos(s_q1);
   const double p_MgL = parameters[2];
   const double p_k = parameters[3];
-  const double s_q2 = state[1];
   const double p_I = parameters[0];
-  const double t1 = p_k * p_k;
-  const double t2 = std::sin(s_q1);
   const double s_q1_d1 = state[2];
   Z1 result;
-  result[0] = -t0 * p_MgL * p_k * s_q2 / (p_I * p_I) - t1 * s_q2 / (p_I * p_I) + t0 * t2 * p_MgL * p_MgL / (p_I * p_I) + t0 * p_MgL * p_k * s_q1 / (p_I * p_I) + t2 * s_q1_d1 * s_q1_d1 * p_MgL / p_I + t2 * p_MgL * p_k / (p_I * p_I) + t1 * s_q1 / (p_I * p_I);
+  result[0] = (((t0 + t1 * t2) * p_MgL + t1 * p_k) * p_k + t2 * t0 * p_MgL * p_MgL) / (p_I * p_I) + t0 * s_q1_d1 * s_q1_d1 * p_MgL / p_I;
   return result;
 }
 
@@ -172,20 +172,23 @@ inline Zeta zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1
 
 // The paper form of the u_z2 law (eq. 33): u_z2 = -(zeta G22)^-1 (A z1^(0~2m-1) + psi + zeta (f2 + G21 u_z1)
 // - v1), with u_z1 and its derivatives taken as available signals (uz1_jets(j, k) = u_z1j^(k)).
-// operations: 91
+// operations: 59
 inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double p_k = parameters[3];
   const double p_I = parameters[0];
   const double p_J = parameters[1];
   const double s_q1 = state[0];
   const double t0 = std::cos(s_q1);
-  const double p_MgL = parameters[2];
   const double k_a_q1_3 = gains[3];
   const double s_q1_d1 = state[2];
-  const double s_q2 = state[1];
-  const double t1 = std::sin(s_q1);
   const double k_a_q1_2 = gains[2];
-  const double t2 = p_k * p_k;
+  const double p_MgL = parameters[2];
+  const double t1 = std::sin(s_q1);
+  const double k_a_q1_0 = gains[0];
+  const double k_a_q1_1 = gains[1];
+  const double s_q2 = state[1];
+  const double t2 = -s_q2 + s_q1;
+  const double s_q2_d1 = state[3];
   const double k_b_q1_0 = gains[4];
   const double r_q1 = reference(0, 0);
   const double k_b_q1_1 = gains[5];
@@ -196,11 +199,8 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
   const double r_q1_d3 = reference(0, 3);
   const double k_b_q1_4 = gains[8];
   const double r_q1_d4 = reference(0, 4);
-  const double s_q2_d1 = state[3];
-  const double k_a_q1_0 = gains[0];
-  const double k_a_q1_1 = gains[1];
   const double gain_0_0 = p_k / (p_I * p_J);
-  const double rhs_0 = -(-t0 * p_MgL * k_a_q1_3 * s_q1_d1 / p_I - t0 * p_MgL * p_k * s_q2 / (p_I * p_I) - t1 * p_MgL * k_a_q1_2 / p_I - t2 * s_q2 / (p_I * p_J) - k_a_q1_2 * p_k * s_q1 / p_I - k_a_q1_3 * p_k * s_q1_d1 / p_I - t2 * s_q2 / (p_I * p_I) - k_b_q1_0 * r_q1 - k_b_q1_1 * r_q1_d1 - k_b_q1_2 * r_q1_d2 - k_b_q1_3 * r_q1_d3 - k_b_q1_4 * r_q1_d4 + t0 * t1 * p_MgL * p_MgL / (p_I * p_I) + t0 * p_MgL * p_k * s_q1 / (p_I * p_I) + t1 * s_q1_d1 * s_q1_d1 * p_MgL / p_I + t1 * p_MgL * p_k / (p_I * p_I) + t2 * s_q1 / (p_I * p_J) + k_a_q1_2 * p_k * s_q2 / p_I + k_a_q1_3 * p_k * s_q2_d1 / p_I + t2 * s_q1 / (p_I * p_I) + k_a_q1_0 * s_q1 + k_a_q1_1 * s_q1_d1);
+  const double rhs_0 = -(-t0 * k_a_q1_3 * s_q1_d1 / p_I + ((-k_a_q1_2 + s_q1_d1 * s_q1_d1) / p_I + t0 * p_MgL / (p_I * p_I)) * t1) * p_MgL - k_a_q1_0 * s_q1 - k_a_q1_1 * s_q1_d1 + (-((t1 + t2 * t0) * p_MgL + t2 * p_k) / (p_I * p_I) + (-t2 * p_k / p_J + (-s_q2_d1 + s_q1_d1) * k_a_q1_3 + t2 * k_a_q1_2) / p_I) * p_k + k_b_q1_0 * r_q1 + k_b_q1_1 * r_q1_d1 + k_b_q1_2 * r_q1_d2 + k_b_q1_3 * r_q1_d3 + k_b_q1_4 * r_q1_d4;
   const double det_zeta_G22 = gain_0_0;
   const double inv_det_zeta_G22 = 1.0 / detail::guard(det_zeta_G22, margin, guard_activations);
   const double uz2_0 = inv_det_zeta_G22 * rhs_0;
@@ -212,20 +212,20 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
 
 // The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then
 // y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).
-// operations: 22
+// operations: 18
 inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, [[maybe_unused]] int* guard_activations = nullptr) noexcept {
   const double s_q1 = state[0];
   const double s_q1_d1 = state[2];
-  const double p_k = parameters[3];
   const double s_q2 = state[1];
-  const double p_I = parameters[0];
+  const double p_k = parameters[3];
   const double p_MgL = parameters[2];
+  const double p_I = parameters[0];
   const double s_q2_d1 = state[3];
   OutputJets result;
   result[0] = s_q1;
   result[1] = s_q1_d1;
-  result[2] = -(-p_k * s_q2 / p_I + std::sin(s_q1) * p_MgL / p_I + p_k * s_q1 / p_I);
-  result[3] = -(-p_k * s_q2_d1 / p_I + (std::cos(s_q1) * p_MgL / p_I + p_k / p_I) * s_q1_d1);
+  result[2] = -((-s_q2 + s_q1) * p_k + std::sin(s_q1) * p_MgL) / p_I;
+  result[3] = -(-p_k * s_q2_d1 / p_I + (std::cos(s_q1) * p_MgL + p_k) * s_q1_d1 / p_I);
   detail::finite_or_zero(result, guard_activations);
   return result;
 }

@@ -119,16 +119,17 @@ inline State plant(const State& state, const Input& input, [[maybe_unused]] cons
 
 // The leftover law (eq. 21, 41): u_z1 = L^-1 (v2 - A y2^(0~m-1) - f2y), which makes each leftover
 // output y2 follow y2^(m) + A y2^(0~m-1) = v2 (eq. 22, 42).
-// operations: 88
+// operations: 80
 inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double p_l1 = parameters[3];
   const double p_m2 = parameters[7];
   const double p_lc1 = parameters[4];
   const double p_m1 = parameters[6];
   const double s_q1 = state[0];
-  const double p_g = parameters[2];
   const double s_q2 = state[1];
+  const double t0 = std::cos((s_q1 + s_q2));
   const double p_lc2 = parameters[5];
+  const double p_g = parameters[2];
   const double k_b_q1_0 = gains[2];
   const double r_q1 = reference(0, 0);
   const double k_b_q1_1 = gains[3];
@@ -138,8 +139,8 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
   const double k_a_q1_0 = gains[0];
   const double k_a_q1_1 = gains[1];
   const double s_q1_d1 = state[2];
-  const double t0 = -k_b_q1_0 * r_q1 - k_b_q1_1 * r_q1_d1 - k_b_q1_2 * r_q1_d2 + k_a_q1_0 * s_q1 + k_a_q1_1 * s_q1_d1;
-  const double t1 = std::cos(s_q2);
+  const double t1 = -k_b_q1_0 * r_q1 - k_b_q1_1 * r_q1_d1 - k_b_q1_2 * r_q1_d2 + k_a_q1_0 * s_q1 + k_a_q1_1 * s_q1_d1;
+  const double t2 = std::cos(s_q2);
   const double p_I1 = parameters[0];
   const double p_I2 = parameters[1];
   const double k_b_q2_0 = gains[7];
@@ -151,29 +152,30 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
   const double k_a_q2_0 = gains[5];
   const double k_a_q2_1 = gains[6];
   const double s_q2_d1 = state[3];
-  const double t2 = -k_b_q2_0 * r_q2 - k_b_q2_1 * r_q2_d1 - k_b_q2_2 * r_q2_d2 + k_a_q2_0 * s_q2 + k_a_q2_1 * s_q2_d1;
-  const double t3 = (t1 * p_l1 * p_lc2 + p_lc2 * p_lc2) * p_m2 + p_I2;
-  const double t4 = std::sin(s_q2);
-  const double t5 = p_lc2 * p_lc2;
+  const double t3 = -k_b_q2_0 * r_q2 - k_b_q2_1 * r_q2_d1 - k_b_q2_2 * r_q2_d2 + k_a_q2_0 * s_q2 + k_a_q2_1 * s_q2_d1;
+  const double t4 = (t2 * p_l1 + p_lc2) * p_lc2 * p_m2 + p_I2;
+  const double t5 = std::sin(s_q2);
+  const double t6 = p_lc2 * p_lc2;
   Uz1 result;
-  result[0] = -(-(p_l1 * p_m2 + p_lc1 * p_m1) * std::cos(s_q1) * p_g - std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 + t0 * ((2.0 * t1 * p_l1 * p_lc2 + p_l1 * p_l1 + p_lc2 * p_lc2) * p_m2 + p_lc1 * p_lc1 * p_m1 + p_I1 + p_I2) + t2 * t3 + (2.0 * s_q1_d1 * s_q2_d1 + s_q2_d1 * s_q2_d1) * t4 * p_l1 * p_lc2 * p_m2);
-  result[1] = -(-std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 - t4 * s_q1_d1 * s_q1_d1 * p_l1 * p_lc2 * p_m2 + t0 * t3 + t2 * (t5 * p_m2 + p_I2));
+  result[0] = -(-((p_l1 * p_m2 + p_lc1 * p_m1) * std::cos(s_q1) + t0 * p_lc2 * p_m2) * p_g + t1 * (((2.0 * t2 * p_lc2 + p_l1) * p_l1 + p_lc2 * p_lc2) * p_m2 + p_lc1 * p_lc1 * p_m1 + p_I1 + p_I2) + t3 * t4 + (2.0 * s_q1_d1 + s_q2_d1) * t5 * p_l1 * p_lc2 * p_m2 * s_q2_d1);
+  result[1] = -(-(t0 * p_g + t5 * s_q1_d1 * s_q1_d1 * p_l1) * p_lc2 * p_m2 + t1 * t4 + t3 * (t6 * p_m2 + p_I2));
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
 
 // The exact control law: u = B^-1 (v - A q^(0~m-1) - f) (Prop. 1, eq. 3-4).
 // Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
-// operations: 88
+// operations: 80
 inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double p_l1 = parameters[3];
   const double p_m2 = parameters[7];
   const double p_lc1 = parameters[4];
   const double p_m1 = parameters[6];
   const double s_q1 = state[0];
-  const double p_g = parameters[2];
   const double s_q2 = state[1];
+  const double t0 = std::cos((s_q1 + s_q2));
   const double p_lc2 = parameters[5];
+  const double p_g = parameters[2];
   const double k_b_q1_0 = gains[2];
   const double r_q1 = reference(0, 0);
   const double k_b_q1_1 = gains[3];
@@ -183,8 +185,8 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double k_a_q1_0 = gains[0];
   const double k_a_q1_1 = gains[1];
   const double s_q1_d1 = state[2];
-  const double t0 = -k_b_q1_0 * r_q1 - k_b_q1_1 * r_q1_d1 - k_b_q1_2 * r_q1_d2 + k_a_q1_0 * s_q1 + k_a_q1_1 * s_q1_d1;
-  const double t1 = std::cos(s_q2);
+  const double t1 = -k_b_q1_0 * r_q1 - k_b_q1_1 * r_q1_d1 - k_b_q1_2 * r_q1_d2 + k_a_q1_0 * s_q1 + k_a_q1_1 * s_q1_d1;
+  const double t2 = std::cos(s_q2);
   const double p_I1 = parameters[0];
   const double p_I2 = parameters[1];
   const double k_b_q2_0 = gains[7];
@@ -196,12 +198,12 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double k_a_q2_0 = gains[5];
   const double k_a_q2_1 = gains[6];
   const double s_q2_d1 = state[3];
-  const double t2 = -k_b_q2_0 * r_q2 - k_b_q2_1 * r_q2_d1 - k_b_q2_2 * r_q2_d2 + k_a_q2_0 * s_q2 + k_a_q2_1 * s_q2_d1;
-  const double t3 = (t1 * p_l1 * p_lc2 + p_lc2 * p_lc2) * p_m2 + p_I2;
-  const double t4 = std::sin(s_q2);
-  const double t5 = p_lc2 * p_lc2;
-  const double alpha_tau1_d0 = -(-(p_l1 * p_m2 + p_lc1 * p_m1) * std::cos(s_q1) * p_g - std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 + t0 * ((2.0 * t1 * p_l1 * p_lc2 + p_l1 * p_l1 + p_lc2 * p_lc2) * p_m2 + p_lc1 * p_lc1 * p_m1 + p_I1 + p_I2) + t2 * t3 + (2.0 * s_q1_d1 * s_q2_d1 + s_q2_d1 * s_q2_d1) * t4 * p_l1 * p_lc2 * p_m2);
-  const double alpha_tau2_d0 = -(-std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 - t4 * s_q1_d1 * s_q1_d1 * p_l1 * p_lc2 * p_m2 + t0 * t3 + t2 * (t5 * p_m2 + p_I2));
+  const double t3 = -k_b_q2_0 * r_q2 - k_b_q2_1 * r_q2_d1 - k_b_q2_2 * r_q2_d2 + k_a_q2_0 * s_q2 + k_a_q2_1 * s_q2_d1;
+  const double t4 = (t2 * p_l1 + p_lc2) * p_lc2 * p_m2 + p_I2;
+  const double t5 = std::sin(s_q2);
+  const double t6 = p_lc2 * p_lc2;
+  const double alpha_tau1_d0 = -(-((p_l1 * p_m2 + p_lc1 * p_m1) * std::cos(s_q1) + t0 * p_lc2 * p_m2) * p_g + t1 * (((2.0 * t2 * p_lc2 + p_l1) * p_l1 + p_lc2 * p_lc2) * p_m2 + p_lc1 * p_lc1 * p_m1 + p_I1 + p_I2) + t3 * t4 + (2.0 * s_q1_d1 + s_q2_d1) * t5 * p_l1 * p_lc2 * p_m2 * s_q2_d1);
+  const double alpha_tau2_d0 = -(-(t0 * p_g + t5 * s_q1_d1 * s_q1_d1 * p_l1) * p_lc2 * p_m2 + t1 * t4 + t3 * (t6 * p_m2 + p_I2));
   Input result;
   result[0] = alpha_tau1_d0;
   result[1] = alpha_tau2_d0;
