@@ -118,7 +118,7 @@ void BM_Simulate_planar_quadrotor(benchmark::State& state) {
   for (auto _ : state) {
     hofa::ExactController controller(law, settings);
     const hofa::Trajectory run = hofa::simulate(law, controller, settings, x0, options);
-    benchmark::DoNotOptimize(run.state.back().data());
+    benchmark::DoNotOptimize(run.state.data());
   }
   state.counters["real_time_factor"] =
       benchmark::Counter(10.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);

@@ -599,6 +599,7 @@ class Emitter {
       << "  return std::signbit(value) ? -margin : margin;\n}\n\n"
       << "// No NaN or Inf leaves a law: a non-finite entry becomes 0 and counts as a guard activation.\n"
       << "template <typename Vector>\ninline void finite_or_zero(Vector& v, int* activations) noexcept {\n"
+      << "  if (std::isfinite(v.sum())) return;  // the common case: one test\n"
       << "  for (int i = 0; i < v.size(); ++i) {\n"
       << "    if (std::isfinite(v.data()[i])) continue;\n"
       << "    v.data()[i] = 0.0;\n"

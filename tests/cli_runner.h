@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace hofa_test {
 
@@ -26,7 +27,11 @@ inline std::string slurp(const std::filesystem::path& path) {
 // ("NAME=value ...") set for the command.
 inline Run run_hofa(const std::string& arguments, const std::filesystem::path& directory,
                     const std::string& environment = "") {
-  const std::filesystem::path out = directory / ".hofa_stdout", err = directory / ".hofa_stderr";
+  // Captures go to private files: tests running in parallel may share `directory`.
+  static int runs = 0;
+  const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(runs++);
+  const std::filesystem::path temp = std::filesystem::temp_directory_path();
+  const std::filesystem::path out = temp / ("hofa_stdout_" + tag), err = temp / ("hofa_stderr_" + tag);
   const std::string command = "cd '" + directory.string() + "' && " + environment + " '" + HOFA_BINARY + "' " +
                               arguments + " >'" +
                               out.string() + "' 2>'" + err.string() + "' </dev/null";

@@ -155,7 +155,7 @@ TEST(PidBaseline, LinearizationAtHoverHasTheHofaClosedLoop) {
   const auto a = hofa::simulate(law, hofa_law, settings, x0, options);
   const auto b = hofa::simulate(law, pid, settings, x0, options);
   double worst = 0;
-  for (std::size_t i = 0; i < a.time.size(); ++i) worst = std::max(worst, std::abs(a.output[i][0] - b.output[i][0]));
+  for (std::size_t i = 0; i < a.time.size(); ++i) worst = std::max(worst, std::abs(a.output(i, 0) - b.output(i, 0)));
   EXPECT_LT(worst, 1e-4 * 1e-2);  // second order in the amplitude
 }
 
@@ -174,7 +174,7 @@ namespace {
 class Runaway : public hofa::Controller {
  public:
   std::string name() const override { return "runaway"; }
-  Eigen::VectorXd input(double, const Eigen::VectorXd&, bool) override { return Eigen::Vector2d(1e8, 1e8); }
+  void input(double, const Eigen::VectorXd&, bool, Eigen::Ref<Eigen::VectorXd> u) override { u.setConstant(1e8); }
 };
 }  // namespace
 

@@ -73,6 +73,7 @@ inline double guard(double value, double margin, int* activations) noexcept {
 // No NaN or Inf leaves a law: a non-finite entry becomes 0 and counts as a guard activation.
 template <typename Vector>
 inline void finite_or_zero(Vector& v, int* activations) noexcept {
+  if (std::isfinite(v.sum())) return;  // the common case: one test
   for (int i = 0; i < v.size(); ++i) {
     if (std::isfinite(v.data()[i])) continue;
     v.data()[i] = 0.0;

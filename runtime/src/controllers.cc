@@ -6,12 +6,10 @@
 
 namespace hofa {
 
-Eigen::VectorXd ExactController::input(double t, const Eigen::VectorXd& state, bool) {
-  const Eigen::MatrixXd r = law_.reference_jets(t);
-  Eigen::VectorXd u(law_.inputs());
-  guard_activations_ += law_.c().exact_law(state.data(), r.data(), settings_.parameters.data(),
+void ExactController::input(double t, const Eigen::VectorXd& state, bool, Eigen::Ref<Eigen::VectorXd> u) {
+  law_.c().reference_jets(t, reference_.data());
+  guard_activations_ += law_.c().exact_law(state.data(), reference_.data(), settings_.parameters.data(),
                                            settings_.gains.data(), settings_.guard_margin, u.data());
-  return u;
 }
 
 PaperFormController::PaperFormController(const Law& law, LoopSettings settings, double difference_step)
@@ -44,7 +42,7 @@ Eigen::VectorXd PaperFormController::past_leftover(double t) {
   return leftover(t, state);
 }
 
-Eigen::VectorXd PaperFormController::input(double t, const Eigen::VectorXd& state, bool sample) {
+void PaperFormController::input(double t, const Eigen::VectorXd& state, bool sample, Eigen::Ref<Eigen::VectorXd> u) {
   const int m = law_.order();
   const Eigen::VectorXd now = leftover(t, state);
   std::vector<Eigen::VectorXd> values{now};  // u(t), u(t-h), ..., u(t-mh)
@@ -74,11 +72,10 @@ Eigen::VectorXd PaperFormController::input(double t, const Eigen::VectorXd& stat
   Eigen::VectorXd uz(law_.inputs());
   uz << now, uz2;
   const Eigen::Map<const Eigen::MatrixXd> P(law_.c().input_map, law_.inputs(), law_.inputs());
-  Eigen::VectorXd u = P * uz;
+  u = P * uz;
   for (Eigen::Index i = 0; i < u.size(); ++i) {
     if (!std::isfinite(u[i])) u[i] = 0, ++guard_activations_;
   }
-  return u;
 }
 
 void PaperFormController::accepted(double t, const Eigen::VectorXd& state, const Eigen::VectorXd& derivative) {
@@ -118,7 +115,7 @@ PidController::PidController(const Law& law, LoopSettings settings) : law_(law),
 // Gains from the x characteristic a_0..a_3 (s^4 + a3 s^3 + a2 s^2 + a1 s + a0):
 // kd = a3, kp = a2, kd_o = a1 / a2, kp_o = a0 / a2, so the hover linearization has the
 // HOFA poles and the HOFA transfer (for (s+6)^4: inner 24, 216; outer 4, 6).
-Eigen::VectorXd PidController::input(double t, const Eigen::VectorXd& s, bool) {
+void PidController::input(double t, const Eigen::VectorXd& s, bool, Eigen::Ref<Eigen::VectorXd> u) {
   const Eigen::MatrixXd r = law_.reference_jets(t);
   const Eigen::VectorXd& k = settings_.gains;
   const int nb_x = law_.c().numerator_terms[0], nb_z = law_.c().numerator_terms[1];
@@ -134,11 +131,8 @@ Eigen::VectorXd PidController::input(double t, const Eigen::VectorXd& s, bool) {
   const double u1 = (g_ - k[z0] * z - k[z0 + 1] * dz + v2) / c;
   const double kd = a3, kp = a2, kd_outer = a1 / a2, kp_outer = a0 / a2;
   const double theta_command = (v1_low / kp - kd_outer * dx - kp_outer * x) / g_;
-  const double u2 = kp * (theta_command - th) - kd * dth + v1_high / g_;
-  Eigen::VectorXd u(2);
   u[0] = u1;
-  u[1] = u2;
-  return u;
+  u[1] = kp * (theta_command - th) - kd * dth + v1_high / g_;
 }
 
 std::unique_ptr<Controller> make_controller(const std::string& name, const Law& law, const LoopSettings& settings,

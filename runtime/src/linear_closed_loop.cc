@@ -19,7 +19,7 @@ LinearClosedLoop::LinearClosedLoop(const Law& law, const Eigen::VectorXd& gains)
     : LinearClosedLoop(std::vector<int>(law.c().output_degrees, law.c().output_degrees + law.outputs()),
                        std::vector<int>(law.c().numerator_terms, law.c().numerator_terms + law.outputs()), gains) {}
 
-void LinearClosedLoop::derivative(const Eigen::MatrixXd& reference, const Eigen::VectorXd& w,
+void LinearClosedLoop::derivative(const Eigen::MatrixXd& reference, const Eigen::Ref<const Eigen::VectorXd>& w,
                                   Eigen::Ref<Eigen::VectorXd> dw) const {
   for (std::size_t o = 0; o < loops_.size(); ++o) {
     const Loop& loop = loops_[o];
@@ -32,7 +32,7 @@ void LinearClosedLoop::derivative(const Eigen::MatrixXd& reference, const Eigen:
   }
 }
 
-Eigen::VectorXd LinearClosedLoop::outputs(const Eigen::VectorXd& w) const {
+Eigen::VectorXd LinearClosedLoop::outputs(const Eigen::Ref<const Eigen::VectorXd>& w) const {
   Eigen::VectorXd y(loops_.size());
   for (std::size_t o = 0; o < loops_.size(); ++o) y[o] = w[loops_[o].offset];
   return y;

@@ -104,9 +104,9 @@ void write_csv(const std::string& path, const Law& law, const Run& run) {
   const Trajectory& tr = run.trajectory;
   for (std::size_t i = 0; i < tr.time.size(); ++i) {
     out << number(tr.time[i]);
-    for (Eigen::Index j = 0; j < tr.state[i].size(); ++j) out << "," << number(tr.state[i][j]);
-    for (Eigen::Index j = 0; j < tr.input[i].size(); ++j) out << "," << number(tr.input[i][j]);
-    for (Eigen::Index j = 0; j < tr.reference[i].size(); ++j) out << "," << number(tr.reference[i][j]);
+    for (Eigen::Index j = 0; j < tr.state.cols(); ++j) out << "," << number(tr.state(i, j));
+    for (Eigen::Index j = 0; j < tr.input.cols(); ++j) out << "," << number(tr.input(i, j));
+    for (Eigen::Index j = 0; j < tr.reference.cols(); ++j) out << "," << number(tr.reference(i, j));
     out << "\n";
   }
   write_atomically(path, out.str());
@@ -147,7 +147,7 @@ void write_plot(const std::string& path, const RunReport& report) {
     const std::size_t stride = std::max<std::size_t>(1, tr.time.size() / 4000);
     for (std::size_t i = 0; i < tr.time.size(); i += stride) {
       data << tr.time[i];
-      for (std::size_t o = 0; o < outputs; ++o) data << " " << tr.output[i][o] << " " << tr.reference[i][o];
+      for (std::size_t o = 0; o < outputs; ++o) data << " " << tr.output(i, o) << " " << tr.reference(i, o);
       data << "\n";
     }
   }

@@ -29,7 +29,8 @@ class Controller {
   [[nodiscard]] virtual std::string name() const = 0;
   // The input at time t. `sample` is true at the sample instants of a sampled loop, where a
   // controller with memory records the values it differentiates.
-  virtual Eigen::VectorXd input(double t, const Eigen::VectorXd& state, bool sample) = 0;
+  // Writes into u (sized inputs): no allocation on the hot path.
+  virtual void input(double t, const Eigen::VectorXd& state, bool sample, Eigen::Ref<Eigen::VectorXd> u) = 0;
   // Called after each accepted step of a continuous loop, with the state's derivative.
   virtual void accepted(double /*t*/, const Eigen::VectorXd& /*state*/, const Eigen::VectorXd& /*derivative*/) {}
   [[nodiscard]] int guard_activations() const { return guard_activations_; }
@@ -40,13 +41,15 @@ class Controller {
 
 class ExactController : public Controller {
  public:
-  ExactController(const Law& law, LoopSettings settings) : law_(law), settings_(std::move(settings)) {}
+  ExactController(const Law& law, LoopSettings settings)
+      : law_(law), settings_(std::move(settings)), reference_(law.outputs(), law.c().reference_jet_count) {}
   [[nodiscard]] std::string name() const override { return "hofa"; }
-  Eigen::VectorXd input(double t, const Eigen::VectorXd& state, bool sample) override;
+  void input(double t, const Eigen::VectorXd& state, bool sample, Eigen::Ref<Eigen::VectorXd> u) override;
 
  private:
   const Law& law_;
   LoopSettings settings_;
+  Eigen::MatrixXd reference_;  // scratch
 };
 
 // u_z1^(k) ~ k-th backward difference of u_z1 = alpha with step h = 1 / rate:
@@ -59,7 +62,7 @@ class PaperFormController : public Controller {
   // Throws hofa::Error if the law has no paper form (no z1 or no u_z1).
   PaperFormController(const Law& law, LoopSettings settings, double difference_step);
   [[nodiscard]] std::string name() const override { return "paper"; }
-  Eigen::VectorXd input(double t, const Eigen::VectorXd& state, bool sample) override;
+  void input(double t, const Eigen::VectorXd& state, bool sample, Eigen::Ref<Eigen::VectorXd> u) override;
   void accepted(double t, const Eigen::VectorXd& state, const Eigen::VectorXd& derivative) override;
 
  private:
@@ -82,7 +85,7 @@ class PidController : public Controller {
   // order 2, outputs z1 then a leftover y2, a parameter named g).
   PidController(const Law& law, LoopSettings settings);
   [[nodiscard]] std::string name() const override { return "pid"; }
-  Eigen::VectorXd input(double t, const Eigen::VectorXd& state, bool sample) override;
+  void input(double t, const Eigen::VectorXd& state, bool sample, Eigen::Ref<Eigen::VectorXd> u) override;
 
  private:
   const Law& law_;

@@ -21,9 +21,10 @@ class LinearClosedLoop {
 
   [[nodiscard]] int size() const { return size_; }
   // dw/dt for the stacked companion states, given the reference jets r(o, k) at t.
-  void derivative(const Eigen::MatrixXd& reference, const Eigen::VectorXd& w, Eigen::Ref<Eigen::VectorXd> dw) const;
+  void derivative(const Eigen::MatrixXd& reference, const Eigen::Ref<const Eigen::VectorXd>& w,
+                  Eigen::Ref<Eigen::VectorXd> dw) const;
   // y_o of the stacked state.
-  [[nodiscard]] Eigen::VectorXd outputs(const Eigen::VectorXd& w) const;
+  [[nodiscard]] Eigen::VectorXd outputs(const Eigen::Ref<const Eigen::VectorXd>& w) const;
 
  private:
   struct Loop {

@@ -25,9 +25,10 @@ struct SimulationOptions {
   double divergence_limit = 1e6;  // a state entry beyond this stops the run
 };
 
+// One row per recorded instant.
 struct Trajectory {
   std::vector<double> time;
-  std::vector<Eigen::VectorXd> state, input, output, linear_output, reference;  // reference: r_o(t)
+  Eigen::MatrixXd state, input, output, linear_output, reference;  // reference: r_o(t)
   int guard_activations = 0;
   double wall_seconds = 0;  // the simulation loop only
 };
