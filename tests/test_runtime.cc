@@ -174,7 +174,9 @@ namespace {
 class Runaway : public hofa::Controller {
  public:
   std::string name() const override { return "runaway"; }
-  void input(double, const Eigen::VectorXd&, bool, Eigen::Ref<Eigen::VectorXd> u) override { u.setConstant(1e8); }
+  void input(double, const Eigen::VectorXd&, const Eigen::MatrixXd&, bool, Eigen::Ref<Eigen::VectorXd> u) override {
+    u.setConstant(1e8);
+  }
 };
 }  // namespace
 

@@ -6,9 +6,9 @@
 
 namespace hofa {
 
-void ExactController::input(double t, const Eigen::VectorXd& state, bool, Eigen::Ref<Eigen::VectorXd> u) {
-  law_.c().reference_jets(t, reference_.data());
-  guard_activations_ += law_.c().exact_law(state.data(), reference_.data(), settings_.parameters.data(),
+void ExactController::input(double, const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool,
+                            Eigen::Ref<Eigen::VectorXd> u) {
+  guard_activations_ += law_.c().exact_law(state.data(), reference.data(), settings_.parameters.data(),
                                            settings_.gains.data(), settings_.guard_margin, u.data());
 }
 
@@ -19,10 +19,9 @@ PaperFormController::PaperFormController(const Law& law, LoopSettings settings, 
   }
 }
 
-Eigen::VectorXd PaperFormController::leftover(double t, const Eigen::VectorXd& state) {
-  const Eigen::MatrixXd r = law_.reference_jets(t);
+Eigen::VectorXd PaperFormController::leftover(const Eigen::MatrixXd& reference, const Eigen::VectorXd& state) {
   Eigen::VectorXd uz1(law_.c().uz1);
-  guard_activations_ += law_.c().leftover_law(state.data(), r.data(), settings_.parameters.data(),
+  guard_activations_ += law_.c().leftover_law(state.data(), reference.data(), settings_.parameters.data(),
                                               settings_.gains.data(), settings_.guard_margin, uz1.data());
   return uz1;
 }
@@ -34,17 +33,18 @@ Eigen::VectorXd PaperFormController::past_leftover(double t) {
   const Step& a = steps_[i - 1];
   const Step& b = steps_[std::min(i, steps_.size() - 1)];
   const double dt = b.t - a.t;
-  if (dt <= 0) return leftover(t, a.state);
+  if (dt <= 0) return leftover(law_.reference_jets(t), a.state);
   const double s = (t - a.t) / dt;
   const double h00 = (1 + 2 * s) * (1 - s) * (1 - s), h10 = s * (1 - s) * (1 - s), h01 = s * s * (3 - 2 * s),
                h11 = s * s * (s - 1);
   const Eigen::VectorXd state = h00 * a.state + h10 * dt * a.derivative + h01 * b.state + h11 * dt * b.derivative;
-  return leftover(t, state);
+  return leftover(law_.reference_jets(t), state);
 }
 
-void PaperFormController::input(double t, const Eigen::VectorXd& state, bool sample, Eigen::Ref<Eigen::VectorXd> u) {
+void PaperFormController::input(double t, const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool sample,
+                                Eigen::Ref<Eigen::VectorXd> u) {
   const int m = law_.order();
-  const Eigen::VectorXd now = leftover(t, state);
+  const Eigen::VectorXd now = leftover(reference, state);
   std::vector<Eigen::VectorXd> values{now};  // u(t), u(t-h), ..., u(t-mh)
   for (int k = 1; k <= m; ++k) {
     if (sample) {
@@ -65,9 +65,8 @@ void PaperFormController::input(double t, const Eigen::VectorXd& state, bool sam
     for (int i = 0; i + k <= m; ++i) table[i] = table[i] - table[i + 1];
     jets.col(k) = table[0] / std::pow(h_, k);
   }
-  const Eigen::MatrixXd r = law_.reference_jets(t);
   Eigen::VectorXd uz2(law_.c().uz2);
-  guard_activations_ += law_.c().paper_law(state.data(), jets.data(), r.data(), settings_.parameters.data(),
+  guard_activations_ += law_.c().paper_law(state.data(), jets.data(), reference.data(), settings_.parameters.data(),
                                            settings_.gains.data(), settings_.guard_margin, uz2.data());
   Eigen::VectorXd uz(law_.inputs());
   uz << now, uz2;
@@ -115,8 +114,8 @@ PidController::PidController(const Law& law, LoopSettings settings) : law_(law),
 // Gains from the x characteristic a_0..a_3 (s^4 + a3 s^3 + a2 s^2 + a1 s + a0):
 // kd = a3, kp = a2, kd_o = a1 / a2, kp_o = a0 / a2, so the hover linearization has the
 // HOFA poles and the HOFA transfer (for (s+6)^4: inner 24, 216; outer 4, 6).
-void PidController::input(double t, const Eigen::VectorXd& s, bool, Eigen::Ref<Eigen::VectorXd> u) {
-  const Eigen::MatrixXd r = law_.reference_jets(t);
+void PidController::input(double, const Eigen::VectorXd& s, const Eigen::MatrixXd& r, bool,
+                          Eigen::Ref<Eigen::VectorXd> u) {
   const Eigen::VectorXd& k = settings_.gains;
   const int nb_x = law_.c().numerator_terms[0], nb_z = law_.c().numerator_terms[1];
   const double a0 = k[0], a1 = k[1], a2 = k[2], a3 = k[3];

@@ -71,7 +71,7 @@ Trajectory simulate(const Law& law, Controller& controller, const LoopSettings& 
     for (long k = 0; k <= samples; ++k) {
       const double t = static_cast<double>(k) * h;
       check_bounded(law, t, x, options.divergence_limit);
-      controller.input(t, x, true, u);
+      controller.input(t, x, r_now, true, u);
       record(t, x, w, r_now);
       if (k == samples) break;
       c.plant(x.data(), u.data(), p, k1.data());
@@ -102,9 +102,9 @@ Trajectory simulate(const Law& law, Controller& controller, const LoopSettings& 
     const Rhs rhs = [&](double t, const Eigen::VectorXd& yy, Eigen::VectorXd& dy) {
       dy.resize(yy.size());
       state = yy.head(n);
-      controller.input(t, state, false, u);
-      c.plant(state.data(), u.data(), settings.parameters.data(), dy.data());
       c.reference_jets(t, r_stage.data());
+      controller.input(t, state, r_stage, false, u);
+      c.plant(state.data(), u.data(), settings.parameters.data(), dy.data());
       linear.derivative(r_stage, yy.tail(linear.size()), dy.tail(linear.size()));
     };
     std::vector<double> grid(samples + 1);
@@ -115,8 +115,8 @@ Trajectory simulate(const Law& law, Controller& controller, const LoopSettings& 
         [&](double t, const Eigen::VectorXd& yy) {
           state = yy.head(n);
           lin = yy.tail(linear.size());
-          controller.input(t, state, false, u);
           c.reference_jets(t, r_stage.data());
+          controller.input(t, state, r_stage, false, u);
           record(t, state, lin, r_stage);
         },
         [&](double t, const Eigen::VectorXd& yy, const Eigen::VectorXd& dy) {

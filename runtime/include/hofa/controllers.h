@@ -27,10 +27,11 @@ class Controller {
  public:
   virtual ~Controller() = default;
   [[nodiscard]] virtual std::string name() const = 0;
-  // The input at time t. `sample` is true at the sample instants of a sampled loop, where a
-  // controller with memory records the values it differentiates.
-  // Writes into u (sized inputs): no allocation on the hot path.
-  virtual void input(double t, const Eigen::VectorXd& state, bool sample, Eigen::Ref<Eigen::VectorXd> u) = 0;
+  // The input at time t into u (sized inputs; no allocation on the hot path), given the
+  // reference jets r(o, k) at t. `sample` is true at the sample instants of a sampled loop,
+  // where a controller with memory records the values it differentiates.
+  virtual void input(double t, const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool sample,
+                     Eigen::Ref<Eigen::VectorXd> u) = 0;
   // Called after each accepted step of a continuous loop, with the state's derivative.
   virtual void accepted(double /*t*/, const Eigen::VectorXd& /*state*/, const Eigen::VectorXd& /*derivative*/) {}
   [[nodiscard]] int guard_activations() const { return guard_activations_; }
@@ -41,15 +42,14 @@ class Controller {
 
 class ExactController : public Controller {
  public:
-  ExactController(const Law& law, LoopSettings settings)
-      : law_(law), settings_(std::move(settings)), reference_(law.outputs(), law.c().reference_jet_count) {}
+  ExactController(const Law& law, LoopSettings settings) : law_(law), settings_(std::move(settings)) {}
   [[nodiscard]] std::string name() const override { return "hofa"; }
-  void input(double t, const Eigen::VectorXd& state, bool sample, Eigen::Ref<Eigen::VectorXd> u) override;
+  void input(double t, const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool sample,
+             Eigen::Ref<Eigen::VectorXd> u) override;
 
  private:
   const Law& law_;
   LoopSettings settings_;
-  Eigen::MatrixXd reference_;  // scratch
 };
 
 // u_z1^(k) ~ k-th backward difference of u_z1 = alpha with step h = 1 / rate:
@@ -62,11 +62,12 @@ class PaperFormController : public Controller {
   // Throws hofa::Error if the law has no paper form (no z1 or no u_z1).
   PaperFormController(const Law& law, LoopSettings settings, double difference_step);
   [[nodiscard]] std::string name() const override { return "paper"; }
-  void input(double t, const Eigen::VectorXd& state, bool sample, Eigen::Ref<Eigen::VectorXd> u) override;
+  void input(double t, const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool sample,
+             Eigen::Ref<Eigen::VectorXd> u) override;
   void accepted(double t, const Eigen::VectorXd& state, const Eigen::VectorXd& derivative) override;
 
  private:
-  Eigen::VectorXd leftover(double t, const Eigen::VectorXd& state);
+  Eigen::VectorXd leftover(const Eigen::MatrixXd& reference, const Eigen::VectorXd& state);
   Eigen::VectorXd past_leftover(double t);  // continuous: alpha at the interpolated state of time t
   const Law& law_;
   LoopSettings settings_;
@@ -85,7 +86,8 @@ class PidController : public Controller {
   // order 2, outputs z1 then a leftover y2, a parameter named g).
   PidController(const Law& law, LoopSettings settings);
   [[nodiscard]] std::string name() const override { return "pid"; }
-  void input(double t, const Eigen::VectorXd& state, bool sample, Eigen::Ref<Eigen::VectorXd> u) override;
+  void input(double t, const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool sample,
+             Eigen::Ref<Eigen::VectorXd> u) override;
 
  private:
   const Law& law_;
