@@ -7,6 +7,7 @@ z, psi; its derivatives along the closed loop; x'''' and y'''' with the loop clo
 (the u_z2 coefficient) and the right-hand side v1 - A z1^(0~3) - Phi; then `cse` over alpha,
 Gamma and the right-hand side together, and `count_ops` of the result.
 
+Both run as processes, alternately, and the medians are compared.
 Usage: bench/sympy_peer.py [HOFA_BINARY] [--repetitions N]
 """
 import argparse
@@ -96,6 +97,14 @@ def derive_with_sympy():
     return operations, time.perf_counter() - start
 
 
+def derive_with_sympy_process():
+    """The SymPy derivation as its own process, like `hofa derive`: (operations, wall seconds)."""
+    start = time.perf_counter()
+    result = subprocess.run([sys.executable, os.path.abspath(__file__), "--sympy-only"], check=True,
+                            capture_output=True, text=True)
+    return int(result.stdout.split()[0]), time.perf_counter() - start
+
+
 def derive_with_hofa(binary, out):
     start = time.perf_counter()
     subprocess.run([binary, "derive", SPEC, "-o", out], check=True, stdout=subprocess.DEVNULL)
@@ -109,17 +118,22 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("hofa", nargs="?", default=os.path.join(ROOT, "build", "derive", "hofa"))
     parser.add_argument("--repetitions", type=int, default=3)
+    parser.add_argument("--sympy-only", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.sympy_only:
+        print(derive_with_sympy()[0])
+        return
     hofa_times, sympy_times = [], []
     with tempfile.TemporaryDirectory() as out:
         for _ in range(args.repetitions):  # interleaved
             hofa_ops, t = derive_with_hofa(args.hofa, out)
             hofa_times.append(t)
-            sympy_ops, t = derive_with_sympy()
+            sympy_ops, t = derive_with_sympy_process()
             sympy_times.append(t)
     h, s = statistics.median(hofa_times), statistics.median(sympy_times)
     print(f"sympy {sp.__version__}, python {sys.version.split()[0]}, {args.repetitions} interleaved repetitions")
-    print(f"6-DOF derivation + CSE, wall time (median): hofa derive {h:.3f} s, SymPy {s:.3f} s, ratio {s / h:.1f}x")
+    print(f"6-DOF derivation + CSE, process wall time (median): hofa derive {h:.3f} s, SymPy {s:.3f} s, "
+          f"ratio {s / h:.1f}x")
     print(f"6-DOF exact law, operations after CSE: hofa {hofa_ops}, SymPy cse+count_ops {sympy_ops}, "
           f"ratio {hofa_ops / sympy_ops:.2f}")
 
