@@ -582,7 +582,7 @@ class Emitter {
     h << "\ninline constexpr const char* kModel = \"" << model_.name << "\";\n"
       << "inline constexpr const char* kMethod = \"" << method_name(d_.method) << "\";\n"
       << "inline constexpr const char* kToolVersion = \"" << kVersion << "\";\n"
-      << "inline constexpr const char* kSpecDigest = \"" << spec_digest_ << "\";  // FNV-1a 64 of the spec\n";
+      << "inline constexpr const char* kSpecDigest = \"" << spec_digest_ << "\";  // FNV-1a 64 of the spec's canonical text\n";
     if (!parameter_values.empty()) {
       h << "inline constexpr double kDefaultParameters[] = {" << join(parameter_values, ", ") << "};  // the spec's values\n";
     }
@@ -632,9 +632,9 @@ std::string spec_digest(const std::string& source) {
   return text;
 }
 
-Emission emit_controller(const Derivation& derivation, const std::string& spec_name, const std::string& spec_source,
-                         const EmitOptions& options) {
-  return Emitter(derivation, spec_name, spec_digest(spec_source), options).run();
+Emission emit_controller(const Derivation& derivation, const std::string& spec_name,
+                         const std::string& spec_identity, const EmitOptions& options) {
+  return Emitter(derivation, spec_name, spec_digest(spec_identity), options).run();
 }
 
 }  // namespace hofa

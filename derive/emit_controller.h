@@ -30,10 +30,11 @@ struct EmitOptions {
   std::string suffix;                 // appended to the namespace and file names
 };
 
-// `spec_name` is the spec's file name as the preamble shows it; `spec_source` its bytes,
-// whose digest the law carries so that a loader can refuse a law built from another spec.
+// `spec_name` is the spec's file name as the preamble shows it; `spec_identity` its
+// canonical_text(), whose digest the law carries so that a loader can refuse a law built
+// from another spec.
 [[nodiscard]] Emission emit_controller(const Derivation& derivation, const std::string& spec_name,
-                                       const std::string& spec_source, const EmitOptions& options = {});
+                                       const std::string& spec_identity, const EmitOptions& options = {});
 
 // FNV-1a 64 of the bytes, as 16 hex digits.
 [[nodiscard]] std::string spec_digest(const std::string& source);

@@ -38,7 +38,7 @@ void write(const fs::path& path, const std::string& text) {
 
 CompiledLaw compile_law(const Pipeline& pipeline) {
   CompiledLaw law;
-  law.digest = spec_digest(pipeline.spec.source);
+  law.digest = spec_digest(canonical_text(pipeline.spec));
   const std::string& model = pipeline.model.name;
   // Keyed by what is compiled: the generated sources carry the spec's digest and the tool
   // version, and change with the generator itself.

@@ -24,7 +24,7 @@ Pipeline::Pipeline(Spec parsed, const EmitOptions& options)
     : spec(std::move(parsed)),
       model(build_model(spec)),
       derivation(derive(model, spec)),
-      emission(emit_controller(derivation, base_name(spec.path), spec.source, options)) {}
+      emission(emit_controller(derivation, base_name(spec.path), canonical_text(spec), options)) {}
 
 void write_generated(const std::string& directory, const std::string& model_name, const Emission& emission) {
   const fs::path root(directory);

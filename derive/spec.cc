@@ -5,6 +5,7 @@
 
 #include <cctype>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -257,6 +258,48 @@ Spec Reader::read(const std::string& source) const {
 }  // namespace
 
 Spec parse_spec(const std::string& source, const std::string& path) { return Reader(path).read(source); }
+
+std::string canonical_text(const Spec& spec) {
+  std::ostringstream out;
+  const auto list = [&](const char* key, const std::vector<Text>& items) {
+    out << key << ":";
+    for (const auto& t : items) out << " [" << t.text << "]";
+    out << "\n";
+  };
+  out << "name: " << spec.name.text << "\norder: " << spec.order << "\n";
+  list("coordinates", spec.coordinates);
+  list("inputs", spec.inputs);
+  std::map<std::string, std::string> sorted;
+  for (const auto& p : spec.parameters) sorted[p.name.text] = p.value.text;
+  for (const auto& [name, value] : sorted) out << "parameter " << name << " = " << value << "\n";
+  for (const auto& c : spec.coordinates) {
+    for (const auto& d : spec.dynamics)
+      if (d.coordinate.text == c.text) out << "dynamics " << c.text << " = " << d.expression.text << "\n";
+  }
+  if (spec.manipulator) {
+    for (const auto& row : spec.manipulator->mass_matrix) list("mass_matrix", row);
+    list("bias", spec.manipulator->bias);
+    for (const auto& row : spec.manipulator->input_matrix) list("input_matrix", row);
+  }
+  if (spec.partition) {
+    list("z1", spec.partition->z1);
+    list("z2", spec.partition->z2);
+    list("uz1", spec.partition->uz1);
+    list("uz2", spec.partition->uz2);
+  }
+  std::map<std::string, std::string> control;
+  for (const auto& c : spec.control) {
+    control[c.output.text] = "[" + c.characteristic.text + "] [" + (c.transfer ? c.transfer->text : "1") + "] [" +
+                             (c.reference ? c.reference->text : "0") + "]";
+  }
+  for (const auto& [output, design] : control) out << "control " << output << " = " << design << "\n";
+  if (spec.simulation.duration) out << "duration " << *spec.simulation.duration << "\n";
+  std::map<std::string, std::string> initial, units(spec.units.begin(), spec.units.end());
+  for (const auto& i : spec.simulation.initial) initial[i.name.text] = i.value.text;
+  for (const auto& [name, value] : initial) out << "initial " << name << " = " << value << "\n";
+  for (const auto& [name, unit] : units) out << "unit " << name << " = " << unit << "\n";
+  return out.str();
+}
 
 Spec read_spec(const std::string& path) {
   std::ifstream file(path, std::ios::binary);

@@ -73,6 +73,11 @@ struct Spec {
   std::vector<std::pair<std::string, std::string>> units;  // optional: name -> unit, for plots
 };
 
+// The spec's meaning as text, independent of what carries none: comments, layout, and the
+// order of YAML keys, parameters, dynamics entries, control entries and units. Its digest
+// identifies a law (a cosmetic edit or a reordering keeps the generated code byte-identical).
+[[nodiscard]] std::string canonical_text(const Spec& spec);
+
 // Reads and shape-checks a spec file. Throws hofa::Error.
 [[nodiscard]] Spec read_spec(const std::string& path);
 // The same from text already in memory; `path` is used in messages.

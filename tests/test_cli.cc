@@ -256,3 +256,58 @@ TEST(Readme, UseInYourProjectShowsTheConsumerTestVerbatim) {
     EXPECT_NE(readme.find(slurp(kSource / file)), std::string::npos) << file << " is not in README.md verbatim";
   }
 }
+
+// Order that carries no meaning changes nothing: parameters, dynamics entries, control
+// entries and top-level keys permuted, comments and layout changed.
+TEST(Cli, DeriveIgnoresTheOrderOfKeysParametersAndEntries) {
+  const fs::path dir = fresh_directory("order");
+  fs::create_directories(dir / "permuted");
+  write_file(dir / "permuted" / "quadrotor_6dof.yaml", R"(# the same model, written in another order
+control:
+  psi: {characteristic: (s+4)^2, reference: 0.2*sin(0.5*t)}
+  z: {characteristic: (s+4)^2, reference: 0.3*sin(t)}
+  y: {characteristic: (s+3)^4, reference: 1 - cos(0.5*t)}
+  x: {characteristic: (s+3)^4, reference: sin(0.5*t)}
+units: {psi: rad, theta: rad, phi: rad, z: m, y: m, x: m}
+parameters: {Iz: 0.0412, Iy: 0.0213, Ix: 0.0213, kz: 0.15, ky: 0.1, kx: 0.1, g: 9.81, m: 1.2}
+dynamics:
+  psi: ((Ix - Iy)/Iz)*phi'*theta' + tau_psi/Iz
+  theta: ((Iz - Ix)/Iy)*phi'*psi' + tau_theta/Iy
+  phi: ((Iy - Iz)/Ix)*theta'*psi' + tau_phi/Ix
+  z: -(kz/m)*z' + cos(phi)*cos(theta)*F/m - g
+  y: -(ky/m)*y' + (cos(phi)*sin(theta)*sin(psi) - sin(phi)*cos(psi))*F/m
+  x: -(kx/m)*x' + (cos(phi)*sin(theta)*cos(psi) + sin(phi)*sin(psi))*F/m
+simulation: {duration: 10}
+hofa:
+  uz2: [tau_phi, tau_theta]
+  uz1: [F, tau_psi]
+  z2: [z, phi, theta, psi]
+  z1: [x, y]
+inputs: [F, tau_phi, tau_theta, tau_psi]
+coordinates: [x, y, z, phi, theta, psi]
+order: 2
+name: quadrotor_6dof
+)");
+  ASSERT_EQ(run_hofa("derive permuted/quadrotor_6dof.yaml -o out_permuted", dir).status, 0);
+  ASSERT_EQ(run_hofa("derive '" + (kSource / "models/quadrotor_6dof.yaml").string() + "' -o out_original", dir).status,
+            0);
+  for (const char* file : {"quadrotor_6dof.h", "quadrotor_6dof.md"}) {
+    EXPECT_EQ(slurp(dir / "out_permuted/quadrotor_6dof" / file), slurp(dir / "out_original/quadrotor_6dof" / file))
+        << file;
+  }
+  fs::remove_all(dir);
+}
+
+// A failed derive leaves an existing output directory exactly as it was.
+TEST(Cli, AFailedDeriveLeavesThePreviousOutputUntouched) {
+  const fs::path dir = fresh_directory("atomic");
+  ASSERT_EQ(run_hofa("derive '" + (kSource / "models/planar_quadrotor.yaml").string() + "' -o out", dir).status, 0);
+  const std::string before = slurp(dir / "out/planar_quadrotor/planar_quadrotor.h");
+  write_file(dir / "planar_quadrotor.yaml", seed_with("x: u1*sin(theta)", "x: u1*sin(theta"));
+  EXPECT_EQ(run_hofa("derive planar_quadrotor.yaml -o out", dir).status, 1);
+  EXPECT_EQ(slurp(dir / "out/planar_quadrotor/planar_quadrotor.h"), before);
+  std::size_t entries = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "out")) entries += e.is_regular_file() ? 1 : 0;
+  EXPECT_EQ(entries, 2u);  // the header and the report, nothing staged left behind
+  fs::remove_all(dir);
+}

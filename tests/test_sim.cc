@@ -6,8 +6,6 @@
 #include <hofa/error.h>
 #include <hofa/law.h>
 
-#include <cstdint>
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -91,10 +89,10 @@ TEST_F(Sim, SecondRunUsesTheCachedLawWithoutRecompiling) {
 TEST_F(Sim, TheLoaderRefusesALawBuiltFromAnotherSpecOrVersion) {
   ASSERT_EQ(sim("'" + seed().string() + "' --duration 0.01").status, 0);
   const fs::path so = only_shared_object(dir / "cache");
-  std::uint64_t hash = 14695981039346656037ULL;  // FNV-1a 64 of the spec, as the loader checks
-  for (unsigned char c : slurp(seed())) hash = (hash ^ c) * 1099511628211ULL;
-  char digest[17];
-  std::snprintf(digest, sizeof digest, "%016llx", static_cast<unsigned long long>(hash));
+  // The digest the spec has: the one its generated header, beside the object, carries.
+  const std::string header = slurp(so.parent_path() / "planar_quadrotor.h");
+  const std::size_t at = header.find("kSpecDigest = \"") + 15;
+  const std::string digest = header.substr(at, 16);
   const hofa::Law law = hofa::Law::load(so.string(), digest, HOFA_VERSION);
   EXPECT_EQ(law.model(), "planar_quadrotor");
   try {

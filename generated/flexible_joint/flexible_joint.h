@@ -50,7 +50,7 @@ using Zeta = Eigen::Matrix<double, kCoordinates - kInputs, kInputs>;
 inline constexpr const char* kModel = "flexible_joint";
 inline constexpr const char* kMethod = "original HOFA (Sec. II-B, Assumption 1)";
 inline constexpr const char* kToolVersion = "0.1.0";
-inline constexpr const char* kSpecDigest = "e912e72684543a25";  // FNV-1a 64 of the spec
+inline constexpr const char* kSpecDigest = "5504d641272909fa";  // FNV-1a 64 of the spec's canonical text
 inline constexpr double kDefaultParameters[] = {0.031, 0.004, 0.8, 7.13};  // the spec's values
 inline constexpr double kDefaultGains[] = {4096.0, 2048.0, 384.0, 32.0, 4096.0, 2048.0, 384.0, 32.0, 1.0};  // the spec's design
 inline constexpr double kOutputMap[] = {1.0, 0.0};  // y = C q, column-major

@@ -50,7 +50,7 @@ using Zeta = Eigen::Matrix<double, kCoordinates - kInputs, kInputs>;
 inline constexpr const char* kModel = "planar_quadrotor";
 inline constexpr const char* kMethod = "modified HOFA (Sec. III, Assumption 2)";
 inline constexpr const char* kToolVersion = "0.1.0";
-inline constexpr const char* kSpecDigest = "1a1d511ee8180247";  // FNV-1a 64 of the spec
+inline constexpr const char* kSpecDigest = "e7a9fa32f1876d85";  // FNV-1a 64 of the spec's canonical text
 inline constexpr double kDefaultParameters[] = {9.8};  // the spec's values
 inline constexpr double kDefaultGains[] = {1296.0, 864.0, 216.0, 24.0, 1296.0, 432.0, 36.0, 64.0, 16.0, 64.0, 8.0};  // the spec's design
 inline constexpr double kOutputMap[] = {1.0, 0.0, 0.0, 1.0, 0.0, 0.0};  // y = C q, column-major

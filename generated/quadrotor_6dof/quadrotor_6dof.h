@@ -50,7 +50,7 @@ using Zeta = Eigen::Matrix<double, kCoordinates - kInputs, kInputs>;
 inline constexpr const char* kModel = "quadrotor_6dof";
 inline constexpr const char* kMethod = "modified HOFA (Sec. III, Assumption 2)";
 inline constexpr const char* kToolVersion = "0.1.0";
-inline constexpr const char* kSpecDigest = "e62de3a0086cfd96";  // FNV-1a 64 of the spec
+inline constexpr const char* kSpecDigest = "478832b92c785f70";  // FNV-1a 64 of the spec's canonical text
 inline constexpr double kDefaultParameters[] = {0.0213, 0.0213, 0.0412, 9.81, 0.1, 0.1, 0.15, 1.2};  // the spec's values
 inline constexpr double kDefaultGains[] = {81.0, 108.0, 54.0, 12.0, 81.0, 108.0, 54.0, 12.0, 1.0, 81.0, 108.0, 54.0, 12.0, 81.0, 108.0, 54.0, 12.0, 1.0, 16.0, 8.0, 16.0, 8.0, 1.0, 16.0, 8.0, 16.0, 8.0, 1.0};  // the spec's design
 inline constexpr double kOutputMap[] = {1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0};  // y = C q, column-major

@@ -47,7 +47,7 @@ using Uz1Jets = Eigen::Matrix<double, kUz1, kOrder + 1>;  // (j, k) = u_z1j^(k)
 inline constexpr const char* kModel = "two_link_arm";
 inline constexpr const char* kMethod = "fully actuated (Prop. 1)";
 inline constexpr const char* kToolVersion = "0.1.0";
-inline constexpr const char* kSpecDigest = "f1b30c54ec087b54";  // FNV-1a 64 of the spec
+inline constexpr const char* kSpecDigest = "47f25692dd79bd6d";  // FNV-1a 64 of the spec's canonical text
 inline constexpr double kDefaultParameters[] = {0.0833, 0.0427, 9.81, 1.0, 0.5, 0.4, 1.0, 0.8};  // the spec's values
 inline constexpr double kDefaultGains[] = {25.0, 10.0, 25.0, 10.0, 1.0, 25.0, 10.0, 25.0, 10.0, 1.0};  // the spec's design
 inline constexpr double kOutputMap[] = {1.0, 0.0, 0.0, 1.0};  // y = C q, column-major

@@ -16,7 +16,7 @@ typedef struct hofa_law_v1 {
   int abi_version; /* 1 */
   const char* model;
   const char* tool_version;
-  const char* spec_digest; /* FNV-1a 64 of the spec's bytes, hex */
+  const char* spec_digest; /* FNV-1a 64 of the spec's canonical text, hex */
   const char* method;
   int order, coordinates, inputs, state_size, parameters, outputs, reference_jet_count, gains, output_jet_count, uz1, uz2,
       singularities;
