@@ -11,6 +11,11 @@ endif()
 
 option(HOFA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HOFA_BUILD_BENCHMARKS "Build hofa_bench (Google Benchmark)" ON)
+option(HOFA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(HOFA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

@@ -120,8 +120,10 @@ class Parser {
   }
 
   ex unary() {
+    if (++signs_ > 1000) fail(pos_, "too many signs in a row");
     if (accept("-")) return -unary();
     if (accept("+")) return unary();
+    signs_ = 0;
     return power();
   }
 
@@ -130,6 +132,10 @@ class Parser {
     if (accept("^") || accept("**")) {
       const std::size_t at = pos_;
       const ex exponent = unary();
+      // Symbolic expansion of (a + b)^k grows with k; no model needs more than this.
+      if (GiNaC::is_a<GiNaC::numeric>(exponent) && GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(exponent)) > 64) {
+        fail(at, "exponent out of range (at most 64 in magnitude)");
+      }
       if (base.is_zero() && GiNaC::is_a<GiNaC::numeric>(exponent) &&
           GiNaC::ex_to<GiNaC::numeric>(exponent).is_negative()) {
         fail(at, "zero to a negative power");
@@ -144,9 +150,11 @@ class Parser {
     if (at_end()) fail(pos_, "expected an operand at end of expression");
     const char c = text_[pos_];
     if (c == '(') {
+      if (++depth_ > 100) fail(pos_, "expression nested too deeply (more than 100 levels)");
       ++pos_;
       const ex inner = sum();
       expect(')');
+      --depth_;
       return inner;
     }
     if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') return number();
@@ -253,6 +261,8 @@ class Parser {
   SourceLocation where_;
   const Vocabulary& vocabulary_;
   std::size_t pos_ = 0;
+  int depth_ = 0;
+  int signs_ = 0;
 };
 
 }  // namespace

@@ -60,6 +60,10 @@ int run_sim(const SimArguments& arguments) {
   check_writable(arguments.plot, "plot");
 
   const Pipeline pipeline(arguments.spec_path);
+  const double duration = arguments.duration > 0 ? arguments.duration : pipeline.spec.simulation.duration.value_or(10.0);
+  if (duration * arguments.rate > 1e7) {
+    throw Error({}, "--duration times --rate asks for more than 10 million samples");
+  }
   const Eigen::VectorXd x0 = initial_state(pipeline);
   const CompiledLaw compiled = compile_law(pipeline);
   std::cerr << (compiled.from_cache ? "hofa: law from cache " : "hofa: compiled law ") << compiled.shared_object;
@@ -69,7 +73,7 @@ int run_sim(const SimArguments& arguments) {
 
   LoopSettings settings{law.default_parameters(), law.default_gains(), arguments.guard_margin};
   SimulationOptions options;
-  options.duration = arguments.duration > 0 ? arguments.duration : pipeline.spec.simulation.duration.value_or(10.0);
+  options.duration = duration;
   options.rate = arguments.rate;
   options.continuous = arguments.continuous;
 

@@ -151,6 +151,7 @@ Spec Reader::read(const std::string& source) const {
   std::set<std::string> taken;
   spec.coordinates = names(required(root, "coordinates", root), "coordinate", taken);
   spec.inputs = names(required(root, "inputs", root), "input", taken);
+  if (spec.coordinates.size() > 16) fail(root["coordinates"], "at most 16 coordinates are supported");
 
   if (const YAML::Node parameters = root["parameters"]; parameters && !parameters.IsNull()) {
     if (!parameters.IsMap()) fail(parameters, "parameters must be a map of name: value");

@@ -63,9 +63,12 @@ hofa_strict(test_models)
 gtest_discover_tests(test_models)
 
 # Use from another project: install, find_package(hofa), hofa_add_controller(), hofa::runtime.
-add_test(NAME Consumer.InstalledPackageBuildsAndRederives
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(Consumer.InstalledPackageBuildsAndRederives PROPERTIES TIMEOUT 300)
+# (Not under sanitizers: the consumer is built without them and cannot link a sanitized runtime.)
+if(NOT HOFA_SANITIZE)
+  add_test(NAME Consumer.InstalledPackageBuildsAndRederives
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Consumer.InstalledPackageBuildsAndRederives PROPERTIES TIMEOUT 300)
+endif()
 
 # hofa_add_controller() in-tree: derive at build time, build against it.
 hofa_add_controller(seed_law_at_build_time SPEC ${PROJECT_SOURCE_DIR}/models/planar_quadrotor.yaml)
@@ -74,3 +77,10 @@ target_include_directories(test_add_controller PRIVATE ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(test_add_controller PRIVATE seed_law_at_build_time GTest::gtest_main)
 hofa_strict(test_add_controller)
 gtest_discover_tests(test_add_controller)
+
+# Random mutations of the seed spec: results or clear errors, nothing else.
+add_executable(test_mutations test_mutations.cc)
+target_link_libraries(test_mutations PRIVATE hofa_derive GTest::gtest_main)
+target_compile_definitions(test_mutations PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+hofa_strict(test_mutations)
+gtest_discover_tests(test_mutations PROPERTIES TIMEOUT 300)
