@@ -99,7 +99,8 @@ class Reader {
 
   void only_keys(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& where) const {
     for (const auto& entry : map) {
-      const std::string key = entry.first.as<std::string>();
+      if (!entry.first.IsScalar()) fail(entry.first, "a key must be a plain name " + where);
+      const std::string key = entry.first.Scalar();
       if (allowed.count(key) == 0) fail(entry.first, "unknown key '" + key + "' " + where);
     }
   }
@@ -258,7 +259,14 @@ Spec Reader::read(const std::string& source) const {
 
 }  // namespace
 
-Spec parse_spec(const std::string& source, const std::string& path) { return Reader(path).read(source); }
+Spec parse_spec(const std::string& source, const std::string& path) {
+  try {
+    return Reader(path).read(source);
+  } catch (const YAML::Exception& e) {  // a shape yaml-cpp could not convert: still the spec's fault
+    throw Error(e.mark.is_null() ? SourceLocation{path, 0, 0} : SourceLocation{path, e.mark.line + 1, e.mark.column + 1},
+                "invalid YAML: " + e.msg);
+  }
+}
 
 std::string canonical_text(const Spec& spec) {
   std::ostringstream out;

@@ -69,3 +69,17 @@ TEST(Mutations, ThreeHundredMutantsOfTheSeedEndInResultsOrClearErrors) {
   EXPECT_GT(refused, 100);  // most mutants are broken, and were said to be
   EXPECT_GT(derived, 10);   // some are still models, and derive
 }
+
+// Regressions found by fuzz/run.sh.
+TEST(FuzzRegression, AKeyThatIsAMapIsAnErrorNotACrash) {
+  // crash-6811d04c: a flow map used as a key inside `simulation`
+  const std::string spec =
+      "name: a\norder: 2\ncoordinates: [x]\ninputs: [u]\ndynamics: {x: u}\ncontrol: {x: {characteristic: (s+1)^2}}\n"
+      "simulation: {duration: 10,&initial: {x: 0}}\n";
+  try {
+    (void)hofa::parse_spec(spec, "fuzz.yaml");
+    FAIL() << "accepted";
+  } catch (const hofa::Error& e) {
+    EXPECT_EQ(std::string(e.what()), "fuzz.yaml:7:27: error: a key must be a plain name in simulation");
+  }
+}
