@@ -311,3 +311,17 @@ TEST(Cli, AFailedDeriveLeavesThePreviousOutputUntouched) {
   EXPECT_EQ(entries, 2u);  // the header and the report, nothing staged left behind
   fs::remove_all(dir);
 }
+
+TEST(Cli, RefusesAMissingKey) {
+  expect_refused("missingkey", seed_with("order: 2\n", ""), "bad.yaml:3:1: error: missing key 'order'");
+}
+
+TEST(Cli, RefusesAUserNameThatIsAFunction) {
+  expect_refused("function", seed_with("parameters: {g: 9.8}", "parameters: {g: 9.8, sin: 1}"),
+                 "bad.yaml:7:22: error: parameter 'sin' is the name of a function; choose another name");
+}
+
+TEST(Cli, RefusesAnUnknownKeyAtTheTopLevel) {
+  expect_refused("unknownkey", seed_with("order: 2\n", "order: 2\nordre: 3\n"),
+                 "bad.yaml:5:1: error: unknown key 'ordre' at the top level");
+}
