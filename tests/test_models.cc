@@ -79,7 +79,7 @@ TEST(TwoLinkArm, GeneratedLawIsTheHandWrittenComputedTorque) {
     const Eigen::Vector2d qdd = M.lu().solve(u - h);
     worst = std::max({worst, relative_difference(ds[2], qdd[0]), relative_difference(ds[3], qdd[1])});
   }
-  RecordProperty("largest_relative_difference", std::to_string(worst));
+  RecordProperty("largest_relative_difference", hofa_test::figure(worst));
   EXPECT_LE(worst, 1e-12);
 }
 
@@ -111,7 +111,7 @@ TEST(FlexibleJoint, GeneratedLawIsTheHandWrittenFeedbackLinearization) {
     const double expected = (J / b) * (v - linear - drift);
     worst = std::max(worst, relative_difference(fj::exact_law(s, r, p, k)[0], expected));
   }
-  RecordProperty("largest_relative_difference", std::to_string(worst));
+  RecordProperty("largest_relative_difference", hofa_test::figure(worst));
   EXPECT_LE(worst, 1e-12);
 }
 
@@ -135,7 +135,7 @@ TEST(Quadrotor6Dof, DecouplingDeterminantIsTheHandDerivedOne) {
     const double expected = (F / m) * (F / m) * std::cos(phi) * std::cos(phi) * std::cos(theta) / (p[0] * p[1]);
     worst = std::max(worst, relative_difference(gain.determinant(), expected));
   }
-  RecordProperty("largest_relative_difference", std::to_string(worst));
+  RecordProperty("largest_relative_difference", hofa_test::figure(worst));
   EXPECT_LE(worst, 1e-12);
 }
 
@@ -149,7 +149,7 @@ TEST(Quadrotor6Dof, EveryOutputFollowsItsLinearClosedLoopContinuously) {
   const auto metrics = hofa::output_metrics(run);
   ASSERT_EQ(law.output_names(), (std::vector<std::string>{"x", "y", "z", "psi"}));
   for (std::size_t o = 0; o < metrics.size(); ++o) {
-    RecordProperty("max_deviation_from_linear_" + law.output_names()[o], std::to_string(metrics[o].max_deviation_from_linear));
+    RecordProperty("max_deviation_from_linear_" + law.output_names()[o], hofa_test::figure(metrics[o].max_deviation_from_linear));
     EXPECT_LE(metrics[o].max_deviation_from_linear, 1e-7) << law.output_names()[o];
   }
   EXPECT_EQ(run.guard_activations, 0);

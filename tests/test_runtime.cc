@@ -101,7 +101,7 @@ TEST(ClosedLoop, SeedFollowsTheAssignedLinearLoopContinuously) {
   const auto metrics = hofa::output_metrics(run);
   ASSERT_EQ(metrics.size(), 2u);
   for (std::size_t o = 0; o < metrics.size(); ++o) {
-    RecordProperty("max_deviation_from_linear_" + law.output_names()[o], std::to_string(metrics[o].max_deviation_from_linear));
+    RecordProperty("max_deviation_from_linear_" + law.output_names()[o], hofa_test::figure(metrics[o].max_deviation_from_linear));
     EXPECT_LE(metrics[o].max_deviation_from_linear, 1e-8) << law.output_names()[o];
   }
   EXPECT_EQ(run.guard_activations, 0);
@@ -135,7 +135,7 @@ TEST(ClosedLoop, AggressiveScenarioBeatsThePidBaselineHundredfold) {
   hofa::PidController pid(law, defaults(law));
   const auto exact = hofa::output_metrics(hofa::simulate(law, hofa_law, defaults(law), zero_state(law), options));
   const auto baseline = hofa::output_metrics(hofa::simulate(law, pid, defaults(law), zero_state(law), options));
-  RecordProperty("steady_rms_ratio", std::to_string(exact[0].steady_rms_error / baseline[0].steady_rms_error));
+  RecordProperty("steady_rms_ratio", hofa_test::figure(exact[0].steady_rms_error / baseline[0].steady_rms_error));
   EXPECT_LE(exact[0].steady_rms_error, 0.01 * baseline[0].steady_rms_error);
 }
 

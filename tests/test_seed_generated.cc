@@ -49,7 +49,7 @@ class SeedGenerated : public ::testing::Test {
   double worst = 0;
   void record(double a, double b) { worst = std::max(worst, relative_difference(a, b)); }
   void TearDown() override {
-    RecordProperty("largest_relative_difference", std::to_string(worst));
+    RecordProperty("largest_relative_difference", hofa_test::figure(worst));
     EXPECT_LE(worst, kTolerance);
   }
 };

@@ -5,13 +5,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <string>
 
 namespace hofa_test {
 
 // |a - b| / max(1, |a|, |b|): relative for large values, absolute near zero.
 inline double relative_difference(double a, double b) {
   return std::abs(a - b) / std::max({1.0, std::abs(a), std::abs(b)});
+}
+
+// A figure for RecordProperty: 3 significant digits, any magnitude.
+inline std::string figure(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", x);
+  return buffer;
 }
 
 #define EXPECT_RELATIVELY_CLOSE(a, b, tolerance) \
