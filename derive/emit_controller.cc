@@ -457,7 +457,8 @@ class Emitter {
         "Eigen::Map<const Gains>(k), margin";
     std::ostringstream c;
     c << "\n#ifdef HOFA_LAW_V1_DEFINED\nnamespace " << ns_ << " {\n\n"
-      << "// The law as the plain-C struct of law_abi.h (ABI 1).\n"
+      << "// The law as the plain-C struct of law_abi.h (ABI 1): wrappers of the functions above.\n"
+      << "// operations: 0\n"
       << "inline const hofa_law_v1& law_v1() noexcept {\n"
       << "  static const hofa_law_v1 law = {\n"
       << "      1, kModel, kToolVersion, kSpecDigest, kMethod,\n"
@@ -589,15 +590,18 @@ class Emitter {
     h << "inline constexpr double kDefaultGains[] = {" << join(gain_values, ", ") << "};  // the spec's design\n"
       << "inline constexpr double kOutputMap[] = {" << join(output_map, ", ") << "};  // y = C q, column-major\n"
       << "inline constexpr double kInputMap[] = {" << join(input_map, ", ") << "};  // u = P u_z, column-major\n";
-    h << "\ninline Parameters default_parameters() noexcept {\n"
+    h << "\n// The spec's parameter values.\n// operations: 0\ninline Parameters default_parameters() noexcept {\n"
       << (parameter_values.empty() ? "  return Parameters();\n" : "  return Eigen::Map<const Parameters>(kDefaultParameters);\n")
-      << "}\n\ninline Gains default_gains() noexcept { return Eigen::Map<const Gains>(kDefaultGains); }\n\nnamespace detail {\n"
+      << "}\n\n// The spec's closed-loop design.\n// operations: 0\n"
+      << "inline Gains default_gains() noexcept { return Eigen::Map<const Gains>(kDefaultGains); }\n\nnamespace detail {\n"
       << "// Remark 3: keeps a divisor at least `margin` away from zero (NaN included) and counts each clip.\n"
+      << "// operations: 2\n"
       << "inline double guard(double value, double margin, int* activations) noexcept {\n"
       << "  if (std::abs(value) >= margin) return value;\n"
       << "  if (activations != nullptr) ++*activations;\n"
       << "  return std::signbit(value) ? -margin : margin;\n}\n\n"
       << "// No NaN or Inf leaves a law: a non-finite entry becomes 0 and counts as a guard activation.\n"
+      << "// operations: n + 1 for n entries (a sum and a test)\n"
       << "template <typename Vector>\ninline void finite_or_zero(Vector& v, int* activations) noexcept {\n"
       << "  if (std::isfinite(v.sum())) return;  // the common case: one test\n"
       << "  for (int i = 0; i < v.size(); ++i) {\n"

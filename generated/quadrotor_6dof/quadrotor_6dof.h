@@ -56,14 +56,19 @@ inline constexpr double kDefaultGains[] = {81.0, 108.0, 54.0, 12.0, 81.0, 108.0,
 inline constexpr double kOutputMap[] = {1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0};  // y = C q, column-major
 inline constexpr double kInputMap[] = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0};  // u = P u_z, column-major
 
+// The spec's parameter values.
+// operations: 0
 inline Parameters default_parameters() noexcept {
   return Eigen::Map<const Parameters>(kDefaultParameters);
 }
 
+// The spec's closed-loop design.
+// operations: 0
 inline Gains default_gains() noexcept { return Eigen::Map<const Gains>(kDefaultGains); }
 
 namespace detail {
 // Remark 3: keeps a divisor at least `margin` away from zero (NaN included) and counts each clip.
+// operations: 2
 inline double guard(double value, double margin, int* activations) noexcept {
   if (std::abs(value) >= margin) return value;
   if (activations != nullptr) ++*activations;
@@ -71,6 +76,7 @@ inline double guard(double value, double margin, int* activations) noexcept {
 }
 
 // No NaN or Inf leaves a law: a non-finite entry becomes 0 and counts as a guard activation.
+// operations: n + 1 for n entries (a sum and a test)
 template <typename Vector>
 inline void finite_or_zero(Vector& v, int* activations) noexcept {
   if (std::isfinite(v.sum())) return;  // the common case: one test
@@ -646,7 +652,8 @@ inline ReferenceJets reference_jets([[maybe_unused]] double t) noexcept {
 #ifdef HOFA_LAW_V1_DEFINED
 namespace quadrotor_6dof {
 
-// The law as the plain-C struct of law_abi.h (ABI 1).
+// The law as the plain-C struct of law_abi.h (ABI 1): wrappers of the functions above.
+// operations: 0
 inline const hofa_law_v1& law_v1() noexcept {
   static const hofa_law_v1 law = {
       1, kModel, kToolVersion, kSpecDigest, kMethod,
