@@ -51,30 +51,25 @@ class Reader {
     return name;
   }
 
-  int integer(const YAML::Node& node, const std::string& what) const {
+  // A scalar read whole by `convert` (std::stoi, std::stod), or an error naming `kind`.
+  template <typename Convert>
+  auto number(const YAML::Node& node, const std::string& what, const char* kind, Convert convert) const {
     const Text t = scalar(node, what);
     std::size_t used = 0;
-    int value = 0;
+    decltype(convert(t.text, &used)) value{};
     try {
-      value = std::stoi(t.text, &used);
+      value = convert(t.text, &used);
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used == 0 || used != t.text.size()) throw Error(t.where, what + " must be an integer, got '" + t.text + "'");
+    if (used == 0 || used != t.text.size()) throw Error(t.where, what + " must be " + kind + ", got '" + t.text + "'");
     return value;
   }
-
+  int integer(const YAML::Node& node, const std::string& what) const {
+    return number(node, what, "an integer", [](const std::string& s, std::size_t* used) { return std::stoi(s, used); });
+  }
   double real(const YAML::Node& node, const std::string& what) const {
-    const Text t = scalar(node, what);
-    std::size_t used = 0;
-    double value = 0;
-    try {
-      value = std::stod(t.text, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != t.text.size()) throw Error(t.where, what + " must be a number, got '" + t.text + "'");
-    return value;
+    return number(node, what, "a number", [](const std::string& s, std::size_t* used) { return std::stod(s, used); });
   }
 
   // A sequence of distinct identifiers.

@@ -21,5 +21,7 @@ clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-reco
   -Iderive -Ibuild/derive -Iruntime/include -isystem /usr/include/eigen3 fuzz/spec_fuzzer.cc "${objects[@]}" \
   -lyaml-cpp -lginac -lcln -o "$out/spec_fuzzer"
 cp fuzz/corpus/* "$out/corpus/"
+# CLN's static tables outlive the process by design; they are not findings.
+export LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp:print_suppressions=0
 "$out/spec_fuzzer" "$out/corpus" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=4096 -max_len=4096 \
   -artifact_prefix=fuzz/findings/ -print_final_stats=1
