@@ -86,6 +86,30 @@ std::vector<std::string> CodeBlock::compute(const std::vector<ex>& expressions) 
   return texts;
 }
 
+void CodeBlock::define_in_order(const std::vector<std::string>& names, const std::vector<ex>& symbols,
+                                const std::vector<ex>& values) {
+  uses_.clear();
+  for (const ex& e : values) count(e);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const ex& e = values[i];
+    const ex c = canonical(e);
+    std::string text;
+    if (!available_.count(c) && !is_atom(c) && uses_[c] < 2) {
+      Printed p = print(e);
+      operations_ += p.operations;
+      if (sign_of(e) < 0) {
+        p.text = "-(" + p.text + ")";
+        ++operations_;
+      }
+      text = p.text;
+    } else {
+      text = value(e);
+    }
+    text_ += "  const double " + names[i] + " = " + text + ";\n";
+    bind(symbols[i], names[i]);
+  }
+}
+
 void CodeBlock::define(const std::string& name, const ex& e) {
   text_ += "  const double " + name + " = " + value(e) + ";\n";
   available_[canonical(e)] = {name, sign_of(e)};

@@ -1,11 +1,14 @@
 #include "derivation.h"
 
 #include <algorithm>
+#include <functional>
+#include <map>
 #include <cassert>
 #include <set>
 #include <sstream>
 
 #include "canonical_order.h"
+#include "code_block.h"
 #include "expression_parser.h"
 
 namespace hofa {
@@ -27,7 +30,13 @@ std::string method_name(Method method) {
 GiNaC::ex Derivation::in_state(const GiNaC::ex& e) const {
   GiNaC::exmap values;
   for (const Intermediate& i : intermediates) values[i.symbol] = i.value;
-  return e.subs(values);
+  ex result = e;
+  for (std::size_t pass = 0; pass <= intermediates.size(); ++pass) {  // values refer to earlier ones
+    const ex next = result.subs(values);
+    if (next.is_equal(result)) break;
+    result = next;
+  }
+  return result;
 }
 
 GiNaC::ex determinant(const ExMatrix& M) {
@@ -516,16 +525,18 @@ class Deriver {
   }
 
   // D along the closed loop: u_z1 = alpha, u_z2 a symbol that D must not meet.
+  // D along the closed loop with u_z1 and its derivatives as symbols (the jets are
+  // intermediates, defined in order), u_z2 a symbol that D must not meet.
   TotalDerivative closed_loop_derivative() const {
     TotalDerivative D;
-    GiNaC::exmap uz1_law;
-    for (int j = 0; j < nu1(); ++j) uz1_law[uz(j, 0)] = d_.alpha[j];
     for (int i = 0; i < n(); ++i) {
       for (int k = 0; k + 1 < m(); ++k) D.set(z(i, k), z(i, k + 1));
       ex rhs = d_.Fz[i];
       for (int j = 0; j < r(); ++j) rhs += d_.Gz[i][j] * uz(j, 0);
-      D.set(z(i, m() - 1), cancel_inverses(rhs.subs(uz1_law).expand()));
+      D.set(z(i, m() - 1), rhs.expand());
     }
+    for (int j = 0; j < nu1(); ++j)
+      for (std::size_t k = 0; k + 1 < p().uz[j].size(); ++k) D.set(uz(j, k), uz(j, k + 1));
     for (const auto& ref : d_.reference)
       for (std::size_t k = 0; k + 1 < ref.size(); ++k) D.set(ref[k], ref[k + 1]);
     for (int j = nu1(); j < r(); ++j) {
@@ -541,10 +552,33 @@ class Deriver {
     TotalDerivative D = closed_loop_derivative();
     for (const Singularity& s : d_.singularities) D.set(s.inverse, (-GiNaC::pow(s.inverse, 2) * D(s.measure)).expand());
 
-    // Closed-loop jets of u_z1: alpha^(k) up to the order psi and the z1 jets use (at most m),
-    // kept as intermediates: the law is emitted in terms of them, not with them substituted
-    // and expanded. alpha^(k), k < m, must not see u_z2 (relative degree); alpha^(m) is
-    // affine in it: alpha^(m) = phi_u + gamma_u u_z2.
+    // Closed-loop jets of u_z1 as intermediates, each defined from the previous one by D with
+    // the lower jets as symbols (as one derives by hand): u_z1j^(k+1) = D(u_z1j^(k)). Only the
+    // orders psi and the z1 jets read are defined, with what they refer to. The top jet
+    // u_z1j^(m) is affine in u_z2: = phi_u + gamma_u u_z2, with u_z2 brought out of any
+    // intermediate that holds it.
+    std::map<std::pair<int, int>, ex> values;  // (j, k) -> value
+    std::map<ex, bool, GiNaC::ex_is_less> sees_uz2;
+    const std::function<bool(const ex&)> depends_on_uz2 = [&](const ex& e) {
+      for (int l = nu1(); l < r(); ++l)
+        if (e.has(uz(l, 0))) return true;
+      for (const auto& [jk, v] : values) {
+        const ex sym = uz(jk.first, jk.second);
+        if (e.has(sym) && sees_uz2[sym]) return true;
+      }
+      return false;
+    };
+    const std::function<void(int, int)> define = [&](int j, int k) {
+      if (values.count({j, k})) return;
+      if (k > 0) define(j, k - 1);
+      ex v = k == 0 ? d_.alpha[j] : cancel_inverses(D(values.at({j, k - 1})));
+      for (int i = 0; i < nu1(); ++i)
+        for (int l = 0; l < k; ++l)
+          if (v.has(uz(i, l))) define(i, l);
+      values[{j, k}] = v;
+      sees_uz2[uz(j, k)] = depends_on_uz2(v);
+      d_.intermediates.push_back({uz(j, k), v, "alpha_" + p().uz_names[j] + "_d" + std::to_string(k)});
+    };
     GiNaC::exmap top_jets;  // u_z1j^(m) -> phi_u_j + gamma_u_j u_z2
     d_.alpha_jets.assign(nu1(), ExVector());
     for (int j = 0; j < nu1(); ++j) {
@@ -554,38 +588,55 @@ class Deriver {
         for (const auto& row : d_.paper_output_jets)
           for (const ex& e : row) needed = e.has(uz(j, k)) ? std::max(needed, k) : needed;
       }
-      ex jet = d_.alpha[j];
-      for (int k = 0; k <= needed; ++k) {
-        d_.alpha_jets[j].push_back(jet);
-        if (k < m()) {
-          for (int l = nu1(); l < r(); ++l)
-            if (jet.has(uz(l, 0)) && jet.expand().has(uz(l, 0))) {
-              throw Error(where_row(0), "relative degree below 2m: the closed-loop derivative " +
-                                            jet_name(p().uz_names[j], k) + " of u_z1 = alpha depends on u_z2 input '" +
-                                            p().uz_names[l] + "', so z1 does before z1^(2m)");
-            }
-          d_.intermediates.push_back({uz(j, k), jet, "alpha_" + p().uz_names[j] + "_d" + std::to_string(k)});
-        } else {
-          GiNaC::exmap no_uz2;
-          for (int l = nu1(); l < r(); ++l) no_uz2[uz(l, 0)] = 0;
-          const GiNaC::symbol phi_u(jet_name(p().uz_names[j], k) + "|u_z2=0");
-          const std::string top_name = "alpha_" + p().uz_names[j] + "_d" + std::to_string(k);
-          d_.intermediates.push_back({phi_u, jet.subs(no_uz2), top_name + "_free"});
-          ex top = phi_u;
+      for (int k = 0; k <= std::min(needed, m() - 1); ++k) {
+        define(j, k);
+        if (sees_uz2[uz(j, k)]) {
           for (int l = nu1(); l < r(); ++l) {
-            const GiNaC::symbol gamma_u("d" + jet_name(p().uz_names[j], k) + "/d" + p().uz_names[l]);
-            const ex c = jet.diff(uz(l, 0));
-            if (!c.diff(uz(l, 0)).expand().is_zero()) {
-              throw Error(where_row(0), "the closed-loop derivative " + jet_name(p().uz_names[j], k) +
-                                            " is not affine in u_z2 '" + p().uz_names[l] + "'");
-            }
-            d_.intermediates.push_back({gamma_u, c, top_name + "_per_" + p().uz_names[l]});
-            top += gamma_u * uz(l, 0);
+            if (!in_state(values.at({j, k})).expand().has(uz(l, 0))) continue;
+            throw Error(where_row(0), "relative degree below 2m: the closed-loop derivative " +
+                                          jet_name(p().uz_names[j], k) + " of u_z1 = alpha depends on u_z2 input '" +
+                                          p().uz_names[l] + "', so z1 does before z1^(2m)");
           }
-          top_jets[uz(j, k)] = top;
         }
-        if (k < needed) jet = cancel_inverses(D(jet));
+        d_.alpha_jets[j].push_back(uz(j, k));
       }
+      if (needed < m()) continue;
+      define(j, m() - 1);
+      ex top = cancel_inverses(D(values.at({j, m() - 1})));
+      for (int i = 0; i < nu1(); ++i)
+        for (int l = 0; l < m(); ++l)
+          if (top.has(uz(i, l))) define(i, l);
+      // Bring u_z2 out of the intermediates the top jet reads.
+      for (bool changed = true; changed;) {
+        changed = false;
+        for (const auto& [jk, v] : values) {
+          const ex sym = uz(jk.first, jk.second);
+          if (sees_uz2[sym] && top.has(sym)) {
+            top = top.subs(GiNaC::exmap{{sym, v}});
+            changed = true;
+          }
+        }
+      }
+
+      top = fewer_operations(top, top.expand());
+      d_.alpha_jets[j].push_back(top);
+      GiNaC::exmap no_uz2;
+      for (int l = nu1(); l < r(); ++l) no_uz2[uz(l, 0)] = 0;
+      const std::string top_name = "alpha_" + p().uz_names[j] + "_d" + std::to_string(m());
+      const GiNaC::symbol phi_u(jet_name(p().uz_names[j], m()) + "|u_z2=0");
+      d_.intermediates.push_back({phi_u, top.subs(no_uz2), top_name + "_free"});
+      ex split = phi_u;
+      for (int l = nu1(); l < r(); ++l) {
+        const GiNaC::symbol gamma_u("d" + jet_name(p().uz_names[j], m()) + "/d" + p().uz_names[l]);
+        const ex c = top.diff(uz(l, 0));
+        if (!c.diff(uz(l, 0)).expand().is_zero()) {
+          throw Error(where_row(0), "the closed-loop derivative " + jet_name(p().uz_names[j], m()) +
+                                        " is not affine in u_z2 '" + p().uz_names[l] + "'");
+        }
+        d_.intermediates.push_back({gamma_u, c, top_name + "_per_" + p().uz_names[l]});
+        split += gamma_u * uz(l, 0);
+      }
+      top_jets[uz(j, m())] = split;
     }
 
     // Closed-loop output jets: the paper-form jets, with the u_z1 jets as intermediates.
@@ -626,6 +677,17 @@ class Deriver {
   }
 
   ex in_state(const ex& e) const { return d_.in_state(e); }
+
+  // Of two forms of one expression, the one that emits fewer operations (ties: the first).
+  static ex fewer_operations(const ex& a, const ex& b) {
+    const auto cost = [](const ex& e) {
+      CodeBlock block;
+      for (const ex& s : symbols_of(e)) block.bind(s, "x");
+      (void)block.compute({factor_common(e)});
+      return block.operations();
+    };
+    return cost(b) < cost(a) ? b : a;
+  }
 
   // measure * (1/measure) -> 1 for each guarded determinant: exact where the guard does not
   // clip, and it keeps cos(theta) / cos(theta) out of the emitted code.

@@ -142,23 +142,27 @@ class Emitter {
   // The closed-loop u_z1 jets that `expressions` use, computed first (with the guarded
   // inverses they need) and bound to their names.
   void emit_intermediates(CodeBlock& block, const ExVector& expressions) const {
-    ExVector values;
-    std::vector<const Derivation::Intermediate*> used;
-    for (const auto& i : d_.intermediates) {
-      bool needed = false;
-      for (const ex& e : expressions) needed = needed || e.has(i.symbol);
-      if (!needed) continue;
-      used.push_back(&i);
-      values.push_back(in_q(i.value));
+    // Needed: those the expressions use, and (backwards, values refer to earlier ones) theirs.
+    const auto& all = d_.intermediates;
+    std::vector<bool> needed(all.size(), false);
+    for (std::size_t i = all.size(); i-- > 0;) {
+      for (const ex& e : expressions) needed[i] = needed[i] || e.has(all[i].symbol);
+      for (std::size_t later = i + 1; later < all.size() && !needed[i]; ++later) {
+        needed[i] = needed[later] && all[later].value.has(all[i].symbol);
+      }
     }
-    ExVector all = values;
-    all.insert(all.end(), expressions.begin(), expressions.end());
-    guard_singularities(block, all, false);
-    const std::vector<std::string> texts = block.compute(values);
-    for (std::size_t k = 0; k < used.size(); ++k) {
-      block.line("const double " + used[k]->name + " = " + texts[k] + ";");
-      block.bind(used[k]->symbol, used[k]->name);
+    std::vector<std::string> names;
+    ExVector symbols, values;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if (!needed[i]) continue;
+      names.push_back(all[i].name);
+      symbols.push_back(all[i].symbol);
+      values.push_back(in_q(all[i].value));
     }
+    ExVector everything = values;
+    everything.insert(everything.end(), expressions.begin(), expressions.end());
+    guard_singularities(block, everything, false);
+    block.define_in_order(names, symbols, values);
   }
 
   // Solves gain * x = rhs (square, symbolic adjugate over a guarded determinant); binds
@@ -388,7 +392,7 @@ class Emitter {
     ExVector e;
     for (const auto& row : d_.alpha_jets)
       for (int k = 0; k <= m(); ++k) e.push_back(k < static_cast<int>(row.size()) ? in_q(row[k]) : ex(0));
-    guard_singularities(block, e, false);
+    emit_intermediates(block, e);
     finish("// The true derivatives of u_z1 = alpha along the closed loop for a given u_z2: result(j, k) = u_z1j^(k),\n"
            "// k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit, DESIGN §2). Orders that\n"
            "// no law reads (psi does not contain them) are 0.\n",

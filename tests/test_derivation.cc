@@ -89,7 +89,8 @@ TEST_F(Seed, ExactGainIsAlphaOverCosTheta) {
   GiNaC::exmap inverse{{det_L.inverse, 1 / cos(q("theta"))}};
   const GiNaC::ex alpha = d.alpha[0].subs(inverse);
   const GiNaC::ex gamma = d.in_state(d.Gamma[0][0]).subs(inverse);
-  const GiNaC::ex difference = (gamma - alpha / cos(q("theta"))).subs(pow(sin(q("theta")), 2) == 1 - pow(cos(q("theta")), 2));
+  const GiNaC::ex difference =
+      (gamma - alpha / cos(q("theta"))).expand().subs(pow(sin(q("theta")), 2) == 1 - pow(cos(q("theta")), 2));
   EXPECT_TRUE(GiNaC::normal(difference.expand()).is_zero()) << GiNaC::normal(difference.expand());
 }
 

@@ -208,8 +208,8 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double t3 = -k_b_q2_0 * r_q2 - k_b_q2_1 * r_q2_d1 - k_b_q2_2 * r_q2_d2 + k_a_q2_0 * s_q2 + k_a_q2_1 * s_q2_d1;
   const double t4 = (t2 * p_l1 + p_lc2) * p_lc2 * p_m2 + p_I2;
   const double t5 = std::sin(s_q2);
-  const double t6 = p_lc2 * p_lc2;
   const double alpha_tau1_d0 = -(-((p_l1 * p_m2 + p_lc1 * p_m1) * std::cos(s_q1) + t0 * p_lc2 * p_m2) * p_g + t1 * (((2.0 * t2 * p_lc2 + p_l1) * p_l1 + p_lc2 * p_lc2) * p_m2 + p_lc1 * p_lc1 * p_m1 + p_I1 + p_I2) + t3 * t4 + (2.0 * s_q1_d1 + s_q2_d1) * t5 * p_l1 * p_lc2 * p_m2 * s_q2_d1);
+  const double t6 = p_lc2 * p_lc2;
   const double alpha_tau2_d0 = -(-(t0 * p_g + t5 * s_q1_d1 * s_q1_d1 * p_l1) * p_lc2 * p_m2 + t1 * t4 + t3 * (t6 * p_m2 + p_I2));
   Input result;
   result[0] = alpha_tau1_d0;
