@@ -75,13 +75,16 @@ struct Derivation {
   // Leftover law (41) and the exact law.
   std::vector<Singularity> singularities;  // det_L first (if any), then det_Gamma
   ExVector alpha;                           // u_z1
-  ExMatrix alpha_jets;                      // alpha^(k) along the closed loop, k up to what psi reads
-  // The closed-loop u_z1 jets as named intermediates: u_z1j^(k) (the jet symbol itself) for
-  // k < m, and for k = m the parts phi_u, gamma_u of alpha^(m) = phi_u + gamma_u u_z2. The
+  ExMatrix alpha_jets;  // alpha^(k) along the closed loop, k up to what psi reads: the jet
+                        // symbols u_z1j^(k) for k < m, then the top jet, affine in u_z2
+  // The closed-loop u_z1 jets as named intermediates, in definition order: u_z1j^(k) (the jet
+  // symbol itself) for k < m, each defined by D of the one before with the lower jets as
+  // symbols, and for k = m the parts phi_u, gamma_u of alpha^(m) = phi_u + gamma_u u_z2. The
   // expressions below use these symbols; in_state() substitutes them.
   struct Intermediate {
     GiNaC::symbol symbol;
-    GiNaC::ex value;   // in state, reference, parameter, gain and singular-inverse symbols
+    GiNaC::ex value;   // in state, reference, parameter, gain, singular-inverse and earlier
+                       // intermediate symbols
     std::string name;  // a C++ identifier for it
   };
   std::vector<Intermediate> intermediates;
