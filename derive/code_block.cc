@@ -65,24 +65,25 @@ void CodeBlock::count(const ex& e) {
   for (std::size_t i = 0; i < c.nops(); ++i) count(c.op(i));
 }
 
+// The text of one expression of a block, after the block's count(): inline when used once,
+// else through its temporary.
+std::string CodeBlock::root(const ex& e) {
+  const ex c = canonical(e);
+  if (available_.count(c) || is_atom(c) || uses_[c] >= 2) return value(e);
+  Printed p = print(e);
+  operations_ += p.operations;
+  if (sign_of(e) < 0) {
+    p.text = "-(" + p.text + ")";
+    ++operations_;
+  }
+  return p.text;
+}
+
 std::vector<std::string> CodeBlock::compute(const std::vector<ex>& expressions) {
   uses_.clear();
   for (const ex& e : expressions) count(e);
   std::vector<std::string> texts;
-  for (const ex& e : expressions) {
-    const ex c = canonical(e);
-    if (!available_.count(c) && !is_atom(c) && uses_[c] < 2) {
-      Printed p = print(e);
-      operations_ += p.operations;
-      if (sign_of(e) < 0) {
-        p.text = "-(" + p.text + ")";
-        ++operations_;
-      }
-      texts.push_back(p.text);
-      continue;
-    }
-    texts.push_back(value(e));
-  }
+  for (const ex& e : expressions) texts.push_back(root(e));
   return texts;
 }
 
@@ -91,21 +92,7 @@ void CodeBlock::define_in_order(const std::vector<std::string>& names, const std
   uses_.clear();
   for (const ex& e : values) count(e);
   for (std::size_t i = 0; i < values.size(); ++i) {
-    const ex& e = values[i];
-    const ex c = canonical(e);
-    std::string text;
-    if (!available_.count(c) && !is_atom(c) && uses_[c] < 2) {
-      Printed p = print(e);
-      operations_ += p.operations;
-      if (sign_of(e) < 0) {
-        p.text = "-(" + p.text + ")";
-        ++operations_;
-      }
-      text = p.text;
-    } else {
-      text = value(e);
-    }
-    text_ += "  const double " + names[i] + " = " + text + ";\n";
+    text_ += "  const double " + names[i] + " = " + root(values[i]) + ";\n";
     bind(symbols[i], names[i]);
   }
 }

@@ -57,6 +57,7 @@ class CodeBlock {
   GiNaC::ex canonical(const GiNaC::ex& e);
   std::string use(const GiNaC::ex& e);    // text of sign_of(e) * e, emitting what it needs
   std::string value(const GiNaC::ex& e);  // text of e itself
+  std::string root(const GiNaC::ex& e);   // text of a top-level expression of a block
   Printed print(const GiNaC::ex& e);
   Printed print_product(const GiNaC::ex& e, bool* negative);
   std::string factor_text(const GiNaC::ex& e);
