@@ -305,6 +305,7 @@ class Deriver {
       for (int l = n1(); l < n(); ++l) original = original && !g.expand().has(z(l, 0));
     }
     d_.method = original ? Method::kOriginalHofa : Method::kModifiedHofa;
+    if (original) d_.checks.push_back("Assumption 1 (7): z1^(m) = g(z1^(0~m-1)) + B1 z2 with B1 constant, no u_z1");
   }
 
   // The leftover rows y2: z2 rows not actuated by u_z2 (15)-(22).
