@@ -1,5 +1,6 @@
 #include "emit_controller.h"
 
+#include <cassert>
 #include <cstdint>
 #include <cstdio>
 #include <sstream>
@@ -294,6 +295,7 @@ class Emitter {
   }
 
   void exact_law() {
+    if (n1() == 0) return fully_actuated_exact_law();
     CodeBlock block(cse_);
     declare_all(block);
     ExMatrix gamma;
@@ -310,12 +312,10 @@ class Emitter {
     for (int j = 0; j < nu1(); ++j) uz.push_back(d_.partition.uz[j][0]);
     targets.insert(targets.end(), uz.begin(), uz.end());
     emit_intermediates(block, targets);
-    if (n1() > 0) {
-      for (const std::string& name : solve(block, gamma, rhs, "uz2_", "det_Gamma")) {
-        const GiNaC::symbol local(name);
-        block.bind(local, name);
-        uz.push_back(local);
-      }
+    for (const std::string& name : solve(block, gamma, rhs, "uz2_", "det_Gamma")) {
+      const GiNaC::symbol local(name);
+      block.bind(local, name);
+      uz.push_back(local);
     }
     ExVector u;  // u = P u_z
     for (int i = 0; i < model_.r(); ++i) {
@@ -324,11 +324,33 @@ class Emitter {
       u.push_back(e);
     }
     const std::string what =
-        n1() > 0 ? "u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34) with\n"
-                   "// the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where\n"
-                   "// Gamma and Phi come from differentiating alpha along the closed loop (DESIGN §2)."
-                 : "u = B^-1 (v - A q^(0~m-1) - f) (Prop. 1, eq. 3-4).";
+        "u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34) with\n"
+        "// the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where\n"
+        "// Gamma and Phi come from differentiating alpha along the closed loop (DESIGN §2).";
     finish("// The exact control law: " + what + "\n// Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.\n",
+           "exact_law(" + law_arguments() + ")", "Input", block, block.compute(u), true);
+  }
+
+  // Prop. 1: with no z1 the exact law is the leftover law mapped through P; it calls it.
+  void fully_actuated_exact_law() {
+    CodeBlock block(cse_);
+    assert(!functions_.empty() && functions_.back().name == "leftover_law");  // emitted just before
+    const int leftover_operations = functions_.back().operations;
+    block.line("const Uz1 uz = leftover_law(state, reference, parameters, gains, margin, guard_activations);",
+               leftover_operations);
+    ExVector u;  // u = P u_z
+    std::vector<GiNaC::symbol> uz;
+    for (int j = 0; j < model_.r(); ++j) {
+      uz.emplace_back("uz" + std::to_string(j));
+      block.bind(uz.back(), "uz[" + std::to_string(j) + "]");
+    }
+    for (int i = 0; i < model_.r(); ++i) {
+      ex e = 0;
+      for (int j = 0; j < model_.r(); ++j) e += d_.partition.P(i, j) * uz[j];
+      u.push_back(e);
+    }
+    finish("// The exact control law: u = B^-1 (v - A q^(0~m-1) - f) (Prop. 1, eq. 3-4), the leftover law\n"
+           "// mapped through P. Divisors are guarded (Remark 3), NaN never leaves.\n",
            "exact_law(" + law_arguments() + ")", "Input", block, block.compute(u), true);
   }
 

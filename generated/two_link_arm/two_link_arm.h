@@ -170,50 +170,14 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
   return result;
 }
 
-// The exact control law: u = B^-1 (v - A q^(0~m-1) - f) (Prop. 1, eq. 3-4).
-// Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
+// The exact control law: u = B^-1 (v - A q^(0~m-1) - f) (Prop. 1, eq. 3-4), the leftover law
+// mapped through P. Divisors are guarded (Remark 3), NaN never leaves.
 // operations: 80
 inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
-  const double p_l1 = parameters[3];
-  const double p_m2 = parameters[7];
-  const double p_lc1 = parameters[4];
-  const double p_m1 = parameters[6];
-  const double s_q1 = state[0];
-  const double s_q2 = state[1];
-  const double t0 = std::cos((s_q1 + s_q2));
-  const double p_lc2 = parameters[5];
-  const double p_g = parameters[2];
-  const double k_b_q1_0 = gains[2];
-  const double r_q1 = reference(0, 0);
-  const double k_b_q1_1 = gains[3];
-  const double r_q1_d1 = reference(0, 1);
-  const double k_b_q1_2 = gains[4];
-  const double r_q1_d2 = reference(0, 2);
-  const double k_a_q1_0 = gains[0];
-  const double k_a_q1_1 = gains[1];
-  const double s_q1_d1 = state[2];
-  const double t1 = -k_b_q1_0 * r_q1 - k_b_q1_1 * r_q1_d1 - k_b_q1_2 * r_q1_d2 + k_a_q1_0 * s_q1 + k_a_q1_1 * s_q1_d1;
-  const double t2 = std::cos(s_q2);
-  const double p_I1 = parameters[0];
-  const double p_I2 = parameters[1];
-  const double k_b_q2_0 = gains[7];
-  const double r_q2 = reference(1, 0);
-  const double k_b_q2_1 = gains[8];
-  const double r_q2_d1 = reference(1, 1);
-  const double k_b_q2_2 = gains[9];
-  const double r_q2_d2 = reference(1, 2);
-  const double k_a_q2_0 = gains[5];
-  const double k_a_q2_1 = gains[6];
-  const double s_q2_d1 = state[3];
-  const double t3 = -k_b_q2_0 * r_q2 - k_b_q2_1 * r_q2_d1 - k_b_q2_2 * r_q2_d2 + k_a_q2_0 * s_q2 + k_a_q2_1 * s_q2_d1;
-  const double t4 = (t2 * p_l1 + p_lc2) * p_lc2 * p_m2 + p_I2;
-  const double t5 = std::sin(s_q2);
-  const double alpha_tau1_d0 = -(-((p_l1 * p_m2 + p_lc1 * p_m1) * std::cos(s_q1) + t0 * p_lc2 * p_m2) * p_g + t1 * (((2.0 * t2 * p_lc2 + p_l1) * p_l1 + p_lc2 * p_lc2) * p_m2 + p_lc1 * p_lc1 * p_m1 + p_I1 + p_I2) + t3 * t4 + (2.0 * s_q1_d1 + s_q2_d1) * t5 * p_l1 * p_lc2 * p_m2 * s_q2_d1);
-  const double t6 = p_lc2 * p_lc2;
-  const double alpha_tau2_d0 = -(-(t0 * p_g + t5 * s_q1_d1 * s_q1_d1 * p_l1) * p_lc2 * p_m2 + t1 * t4 + t3 * (t6 * p_m2 + p_I2));
+  const Uz1 uz = leftover_law(state, reference, parameters, gains, margin, guard_activations);
   Input result;
-  result[0] = alpha_tau1_d0;
-  result[1] = alpha_tau2_d0;
+  result[0] = uz[0];
+  result[1] = uz[1];
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
