@@ -21,10 +21,23 @@ namespace {
 
 constexpr int kPoints = 1000;
 
+// Every entry uniform in [low, high).
+template <typename Matrix>
+void fill(hofa_test::RandomPoints& random, Matrix& m, double low, double high) {
+  for (int i = 0; i < m.size(); ++i) m.data()[i] = random.uniform(low, high);
+}
+
+// The spec's parameters, each scaled by a factor in [0.5, 1.5).
+template <typename Parameters>
+Parameters jittered(hofa_test::RandomPoints& random, Parameters p) {
+  for (int i = 0; i < p.size(); ++i) p[i] *= random.uniform(0.5, 1.5);
+  return p;
+}
+
 template <typename State, typename ReferenceJets>
 void randomize(hofa_test::RandomPoints& random, State& s, ReferenceJets& r) {
-  for (int i = 0; i < s.size(); ++i) s[i] = random.uniform(-1, 1);
-  for (int i = 0; i < r.size(); ++i) r.data()[i] = random.uniform(-1, 1);
+  fill(random, s, -1, 1);
+  fill(random, r, -1, 1);
 }
 
 double max_deviation_continuous(const hofa_law_v1& c, double duration) {
@@ -52,10 +65,9 @@ TEST(TwoLinkArm, GeneratedLawIsTheHandWrittenComputedTorque) {
     arm::State s;
     arm::ReferenceJets r;
     randomize(random, s, r);
-    arm::Parameters p = arm::default_parameters();  // I1, I2, g, l1, lc1, lc2, m1, m2
-    for (int j = 0; j < p.size(); ++j) p[j] *= random.uniform(0.5, 1.5);
+    const arm::Parameters p = jittered(random, arm::default_parameters());  // I1, I2, g, l1, lc1, lc2, m1, m2
     arm::Gains k;
-    for (int j = 0; j < k.size(); ++j) k[j] = random.uniform(1, 30);
+    fill(random, k, 1, 30);
     const double I1 = p[0], I2 = p[1], g = p[2], l1 = p[3], lc1 = p[4], lc2 = p[5], m1 = p[6], m2 = p[7];
     const double q1 = s[0], q2 = s[1], dq1 = s[2], dq2 = s[3];
     Eigen::Matrix2d M;
@@ -95,10 +107,9 @@ TEST(FlexibleJoint, GeneratedLawIsTheHandWrittenFeedbackLinearization) {
     fj::State s;
     fj::ReferenceJets r;
     randomize(random, s, r);
-    fj::Parameters p = fj::default_parameters();  // I, J, MgL, k
-    for (int j = 0; j < p.size(); ++j) p[j] *= random.uniform(0.5, 1.5);
+    const fj::Parameters p = jittered(random, fj::default_parameters());  // I, J, MgL, k
     fj::Gains k;
-    for (int j = 0; j < k.size(); ++j) k[j] = random.uniform(1, 30);
+    fill(random, k, 1, 30);
     const double I = p[0], J = p[1], MgL = p[2], stiffness = p[3];
     const double a = MgL / I, b = stiffness / I;
     const double q1 = s[0], q2 = s[1], dq1 = s[2], dq2 = s[3];
@@ -124,10 +135,9 @@ TEST(Quadrotor6Dof, DecouplingDeterminantIsTheHandDerivedOne) {
     q6::State s;
     q6::ReferenceJets r;
     randomize(random, s, r);
-    q6::Parameters p = q6::default_parameters();  // Ix, Iy, Iz, g, kx, ky, kz, m
-    for (int j = 0; j < p.size(); ++j) p[j] *= random.uniform(0.5, 1.5);
+    const q6::Parameters p = jittered(random, q6::default_parameters());  // Ix, Iy, Iz, g, kx, ky, kz, m
     q6::Uz1Jets jets;
-    for (int j = 0; j < jets.size(); ++j) jets.data()[j] = random.uniform(1, 20);
+    fill(random, jets, 1, 20);
     const q6::Zeta zeta = q6::zeta(s, jets, p);  // columns z'', phi'', theta'', psi''
     Eigen::Matrix2d gain;
     gain << zeta(0, 1) / p[0], zeta(0, 2) / p[1], zeta(1, 1) / p[0], zeta(1, 2) / p[1];
