@@ -23,7 +23,7 @@ class TotalDerivative {
   // D must not meet this symbol; `on_meet` is called (and must throw) if it does.
   void forbid(const GiNaC::symbol& symbol, std::function<void()> on_meet) { forbidden_[symbol] = std::move(on_meet); }
 
-  // D e, expanded.
+  // D e, unexpanded (the chain rule over the symbols of e, visited in name order).
   [[nodiscard]] GiNaC::ex operator()(const GiNaC::ex& e) const;
   // D^k e.
   [[nodiscard]] GiNaC::ex power(const GiNaC::ex& e, int k) const;
