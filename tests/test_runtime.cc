@@ -91,6 +91,40 @@ TEST(LinearClosedLoop, MatchesTheClosedFormStepResponse) {
   EXPECT_LT(worst, 1e-10);
 }
 
+// The sampled step (exact discretization, v cubic through t - 2h .. t + h) against the
+// continuous loop integrated by Dormand-Prince at tight tolerances, v = 64 sin(3t).
+TEST(LinearClosedLoop, SampledStepMatchesTheContinuousLoop) {
+  Eigen::VectorXd gains(3);
+  gains << 64, 16, 64;
+  hofa::LinearClosedLoop loop({2}, {1}, gains);
+  const double h = 1e-3;
+  loop.discretize(h);
+  const auto reference = [](double t) { return Eigen::MatrixXd::Constant(1, 1, std::sin(3 * t)); };
+  const hofa::Rhs rhs = [&](double t, const Eigen::VectorXd& w, Eigen::VectorXd& dw) {
+    dw.resize(2);
+    loop.derivative(reference(t), w, dw);
+  };
+  std::vector<double> times;
+  for (int i = 0; i <= 2000; ++i) times.push_back(i * h);
+  std::vector<double> continuous;
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(2);
+  hofa::DormandPrince({1e-13, 1e-15}).integrate(rhs, 0, 2, w, times, [&](double, const Eigen::VectorXd& wt) {
+    continuous.push_back(loop.outputs(wt)[0]);
+  });
+  Eigen::MatrixXd v_history(1, 4);
+  for (int i = 0; i < 3; ++i) loop.inputs(reference((i - 2) * h), &v_history(0, i));
+  w.setZero();
+  double worst = 0;
+  for (int k = 0; k < 2000; ++k) {
+    loop.inputs(reference((k + 1) * h), &v_history(0, 3));
+    loop.step(v_history, w);
+    worst = std::max(worst, std::abs(loop.outputs(w)[0] - continuous[k + 1]));
+    for (int i = 0; i < 3; ++i) v_history(0, i) = v_history(0, i + 1);
+  }
+  RecordProperty("max_difference", hofa_test::figure(worst));
+  EXPECT_LT(worst, 1e-11);
+}
+
 // The headline: continuous loop, seed model, 10 s: |y_nonlinear - y_linear| <= 1e-8.
 TEST(ClosedLoop, SeedFollowsTheAssignedLinearLoopContinuously) {
   const hofa::Law law(planar_quadrotor::law_v1());

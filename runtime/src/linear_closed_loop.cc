@@ -1,5 +1,10 @@
 #include "hofa/linear_closed_loop.h"
 
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include <algorithm>
+#include <cmath>
+
 namespace hofa {
 
 LinearClosedLoop::LinearClosedLoop(const std::vector<int>& degrees, const std::vector<int>& numerator_terms,
@@ -19,6 +24,14 @@ LinearClosedLoop::LinearClosedLoop(const Law& law, const Eigen::VectorXd& gains)
     : LinearClosedLoop(std::vector<int>(law.c().output_degrees, law.c().output_degrees + law.outputs()),
                        std::vector<int>(law.c().numerator_terms, law.c().numerator_terms + law.outputs()), gains) {}
 
+void LinearClosedLoop::inputs(const Eigen::MatrixXd& reference, double* v) const {
+  for (std::size_t o = 0; o < loops_.size(); ++o) {
+    double sum = 0;
+    for (std::size_t k = 0; k < loops_[o].b.size(); ++k) sum += loops_[o].b[k] * reference(o, k);
+    v[o] = sum;
+  }
+}
+
 void LinearClosedLoop::derivative(const Eigen::MatrixXd& reference, const Eigen::Ref<const Eigen::VectorXd>& w,
                                   Eigen::Ref<Eigen::VectorXd> dw) const {
   for (std::size_t o = 0; o < loops_.size(); ++o) {
@@ -32,9 +45,63 @@ void LinearClosedLoop::derivative(const Eigen::MatrixXd& reference, const Eigen:
   }
 }
 
+void LinearClosedLoop::discretize(double h) {
+  constexpr int kSamples = 4;  // the cubic's samples at t - 2h, t - h, t, t + h
+  int widest = 0;
+  for (const Loop& loop : loops_) widest = std::max(widest, static_cast<int>(loop.a.size()) + kSamples);
+  scratch_.resize(widest);
+  // The cubic in the scaled time s = tau / h: v = sum_j eta_j s^j / j!, eta_j = h^j v^(j)(t);
+  // samples = V eta with V(i, j) = (i - 2)^j / j!.
+  Eigen::MatrixXd V(kSamples, kSamples);
+  for (int i = 0; i < kSamples; ++i) {
+    double term = 1;
+    for (int j = 0; j < kSamples; ++j) {
+      V(i, j) = term;
+      term *= (i - 2.0) / (j + 1);
+    }
+  }
+  const Eigen::MatrixXd eta_of_samples = V.inverse();
+  for (Loop& loop : loops_) {
+    // Augmented loop (w, xi) with xi = (v, v', v'', v'''), xi' = (v', v'', v''', 0) and
+    // w^(d-1)' = -a w + v: its exponential over h holds the exact response to the cubic.
+    const int d = static_cast<int>(loop.a.size()), size = d + kSamples;
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(size, size);
+    for (int k = 0; k + 1 < size; ++k) M(k, k + 1) = 1;
+    for (int k = 0; k < d; ++k) M(d - 1, k) = -loop.a[k];
+    const Eigen::MatrixXd E = (M * h).exp();
+    Eigen::MatrixXd per_eta = E.topRightCorner(d, kSamples);  // per xi_j = eta_j / h^j
+    for (int j = 1; j < kSamples; ++j) per_eta.col(j) /= std::pow(h, j);
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> step(d, size);
+    step << E.topLeftCorner(d, d), per_eta * eta_of_samples;
+    loop.step_matrix.assign(step.data(), step.data() + step.size());
+  }
+}
+
+void LinearClosedLoop::step(const Eigen::MatrixXd& v_history, Eigen::VectorXd& w) {
+  const int samples = static_cast<int>(v_history.cols());
+  for (std::size_t o = 0; o < loops_.size(); ++o) {
+    const Loop& loop = loops_[o];
+    const int d = static_cast<int>(loop.a.size()), width = d + samples;
+    double* z = scratch_.data();  // (w of this loop, v_o at t - 2h .. t + h)
+    double* segment = w.data() + loop.offset;
+    for (int j = 0; j < d; ++j) z[j] = segment[j];
+    for (int j = 0; j < samples; ++j) z[d + j] = v_history(o, j);
+    const double* row = loop.step_matrix.data();
+    for (int i = 0; i < d; ++i, row += width) {
+      double next = 0;
+      for (int j = 0; j < width; ++j) next += row[j] * z[j];
+      segment[i] = next;
+    }
+  }
+}
+
+void LinearClosedLoop::outputs(const Eigen::Ref<const Eigen::VectorXd>& w, double* y) const {
+  for (std::size_t o = 0; o < loops_.size(); ++o) y[o] = w[loops_[o].offset];
+}
+
 Eigen::VectorXd LinearClosedLoop::outputs(const Eigen::Ref<const Eigen::VectorXd>& w) const {
   Eigen::VectorXd y(loops_.size());
-  for (std::size_t o = 0; o < loops_.size(); ++o) y[o] = w[loops_[o].offset];
+  outputs(w, y.data());
   return y;
 }
 

@@ -25,7 +25,7 @@ void check_bounded(const Law& law, double t, const Eigen::VectorXd& state, doubl
 Trajectory simulate(const Law& law, Controller& controller, const LoopSettings& settings,
                     const Eigen::VectorXd& initial_state, const SimulationOptions& options) {
   const hofa_law_v1& c = law.c();
-  const LinearClosedLoop linear(law, settings.gains);
+  LinearClosedLoop linear(law, settings.gains);
   const int n = law.state_size(), nq = law.coordinates(), outputs = law.outputs();
   const Eigen::Map<const Eigen::MatrixXd> C(c.output_map, outputs, nq);
   const long samples = std::lround(options.duration * options.rate);
@@ -39,8 +39,8 @@ Trajectory simulate(const Law& law, Controller& controller, const LoopSettings& 
   out.output.resize(samples + 1, outputs);
   out.linear_output.resize(samples + 1, outputs);
   out.reference.resize(samples + 1, outputs);
-  Eigen::MatrixXd r_now(outputs, c.reference_jet_count), r_half = r_now, r_next = r_now;
-  Eigen::VectorXd u(law.inputs()), w(linear.size());
+  Eigen::MatrixXd r_now(outputs, c.reference_jet_count), r_next = r_now;
+  Eigen::VectorXd u(law.inputs()), w(linear.size()), y_linear(outputs);
   long recorded = 0;
   const auto record = [&](double t, const Eigen::VectorXd& state, const Eigen::VectorXd& lin,
                           const Eigen::MatrixXd& reference) {
@@ -48,13 +48,14 @@ Trajectory simulate(const Law& law, Controller& controller, const LoopSettings& 
     out.time[i] = t;
     out.state.row(i) = state.transpose();
     out.input.row(i) = u.transpose();
+    linear.outputs(lin, y_linear.data());
     for (int o = 0; o < outputs; ++o) {
       double y = 0;
       for (int j = 0; j < nq; ++j) y += C(o, j) * state[j];
       out.output(i, o) = y;
       out.reference(i, o) = reference(o, 0);
+      out.linear_output(i, o) = y_linear[o];
     }
-    out.linear_output.row(i) = linear.outputs(lin).transpose();
   };
 
   // The linear loops start from the outputs' jets along the exact closed loop at t = 0.
@@ -64,36 +65,39 @@ Trajectory simulate(const Law& law, Controller& controller, const LoopSettings& 
   const auto start = std::chrono::steady_clock::now();
 
   if (!options.continuous) {
-    // Zero-order hold: u held over each sample; plant and linear loop advanced by one RK4 step.
-    Eigen::VectorXd x = initial_state, k1(n), k2(n), k3(n), k4(n), scratch(n);
-    Eigen::VectorXd l1(w.size()), l2(w.size()), l3(w.size()), l4(w.size()), lscratch(w.size());
+    // Zero-order hold: u held over each sample, the plant advanced by one RK4 step and the
+    // linear loops by their exact discretization (v = b r^(0~p) at t - 2h .. t + h).
+    linear.discretize(h);
+    Eigen::MatrixXd v_history(outputs, 4);  // (o, i) = v_o(t + (i - 2) h)
+    for (int i = 0; i < 2; ++i) {
+      c.reference_jets((i - 2) * h, r_next.data());
+      linear.inputs(r_next, v_history.col(i).data());
+    }
+    linear.inputs(r_now, v_history.col(2).data());
+    Eigen::VectorXd x = initial_state, k1(n), k2(n), k3(n), k4(n), stage(n);
     const double* p = settings.parameters.data();
+    const auto plant_at = [&](const Eigen::VectorXd& from, double step, const Eigen::VectorXd& slope,
+                              Eigen::VectorXd& k) {
+      for (int i = 0; i < n; ++i) stage[i] = from[i] + step * slope[i];
+      c.plant(stage.data(), u.data(), p, k.data());
+    };
     for (long k = 0; k <= samples; ++k) {
       const double t = static_cast<double>(k) * h;
-      check_bounded(law, t, x, options.divergence_limit);
+      for (int i = 0; i < n; ++i)
+        if (!(std::abs(x[i]) <= options.divergence_limit)) check_bounded(law, t, x, options.divergence_limit);
       controller.input(t, x, r_now, true, u);
       record(t, x, w, r_now);
       if (k == samples) break;
       c.plant(x.data(), u.data(), p, k1.data());
-      scratch = x + (h / 2) * k1;
-      c.plant(scratch.data(), u.data(), p, k2.data());
-      scratch = x + (h / 2) * k2;
-      c.plant(scratch.data(), u.data(), p, k3.data());
-      scratch = x + h * k3;
-      c.plant(scratch.data(), u.data(), p, k4.data());
-      x += (h / 6) * (k1 + 2 * k2 + 2 * k3 + k4);
-      c.reference_jets(t + h / 2, r_half.data());
+      plant_at(x, h / 2, k1, k2);
+      plant_at(x, h / 2, k2, k3);
+      plant_at(x, h, k3, k4);
+      for (int i = 0; i < n; ++i) x[i] += (h / 6) * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
       c.reference_jets(t + h, r_next.data());
-      linear.derivative(r_now, w, l1);
-      lscratch = w + (h / 2) * l1;
-      linear.derivative(r_half, lscratch, l2);
-      lscratch = w + (h / 2) * l2;
-      linear.derivative(r_half, lscratch, l3);
-      lscratch = w + h * l3;
-      linear.derivative(r_next, lscratch, l4);
-      w += (h / 6) * (l1 + 2 * l2 + 2 * l3 + l4);
+      linear.inputs(r_next, v_history.col(3).data());
+      linear.step(v_history, w);
+      for (int i = 0; i < 3; ++i) v_history.col(i) = v_history.col(i + 1);
       r_now.swap(r_next);
-      if (!x.allFinite()) check_bounded(law, t + h, x, options.divergence_limit);
     }
   } else {
     Eigen::VectorXd y(n + linear.size()), state(n), lin(linear.size());

@@ -23,16 +23,29 @@ class LinearClosedLoop {
   // dw/dt for the stacked companion states, given the reference jets r(o, k) at t.
   void derivative(const Eigen::MatrixXd& reference, const Eigen::Ref<const Eigen::VectorXd>& w,
                   Eigen::Ref<Eigen::VectorXd> dw) const;
-  // y_o of the stacked state.
+  // y_o of the stacked state, into y (no allocation) or returned.
+  void outputs(const Eigen::Ref<const Eigen::VectorXd>& w, double* y) const;
   [[nodiscard]] Eigen::VectorXd outputs(const Eigen::Ref<const Eigen::VectorXd>& w) const;
+
+  // v_o = b_0 r_o + ... + b_p r_o^(p) at one instant, into v (outputs entries).
+  void inputs(const Eigen::MatrixXd& reference, double* v) const;
+
+  // Sampled stepping: prepares step() for the period h by the exact discretization of each loop
+  // (the matrix exponential of the loop augmented with a cubic input), with v taken as the cubic
+  // through its samples at t - 2h, t - h, t, t + h (interpolation error O(h^4), like RK4's).
+  void discretize(double h);
+  // w(t + h) from w(t), in place; v_history(o, i) = v_o(t + (i - 2) h), i = 0..3.
+  void step(const Eigen::MatrixXd& v_history, Eigen::VectorXd& w);
 
  private:
   struct Loop {
     int offset;
     std::vector<double> a, b;
+    std::vector<double> step_matrix;  // discretize(): w(t + h) = [e^(A h), input gain] (w, v_history), row-major
   };
   std::vector<Loop> loops_;
   int size_ = 0;
+  Eigen::VectorXd scratch_;  // step()'s (w, v_history) of one loop
 };
 
 }  // namespace hofa
