@@ -79,7 +79,9 @@ inline double guard(double value, double margin, int* activations) noexcept {
 // operations: n + 1 for n entries (a sum and a test)
 template <typename Vector>
 inline void finite_or_zero(Vector& v, int* activations) noexcept {
-  if (std::isfinite(v.sum())) return;  // the common case: one test
+  double sum = 0.0;  // scalar adds: Eigen's packet sum() reloads the entries just stored
+  for (int i = 0; i < v.size(); ++i) sum += v.data()[i];
+  if (std::isfinite(sum)) return;  // the common case: one test
   for (int i = 0; i < v.size(); ++i) {
     if (std::isfinite(v.data()[i])) continue;
     v.data()[i] = 0.0;
