@@ -1,7 +1,8 @@
 // Closed loops around the nonlinear plant of a Law, beside the linear closed loop that was
 // assigned, started from the same initial output jets:
 //   sampled     zero-order hold at `rate` Hz, the controller evaluated at sample instants,
-//               plant and linear model advanced by one RK4 step per sample;
+//               the plant advanced by one RK4 step per sample, the linear loops by their
+//               exact discretization (LinearClosedLoop::step);
 //   continuous  the controller inside the right-hand side, everything integrated together
 //               by Dormand-Prince 5(4) at tight tolerances, recorded at `rate` Hz.
 #pragma once
