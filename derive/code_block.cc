@@ -88,9 +88,10 @@ std::vector<std::string> CodeBlock::compute(const std::vector<ex>& expressions) 
 }
 
 void CodeBlock::define_in_order(const std::vector<std::string>& names, const std::vector<ex>& symbols,
-                                const std::vector<ex>& values) {
+                                const std::vector<ex>& values, const std::vector<ex>& later) {
   uses_.clear();
   for (const ex& e : values) count(e);
+  for (const ex& e : later) count(e);
   for (std::size_t i = 0; i < values.size(); ++i) {
     text_ += "  const double " + names[i] + " = " + root(values[i]) + ";\n";
     bind(symbols[i], names[i]);

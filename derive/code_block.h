@@ -37,9 +37,10 @@ class CodeBlock {
   // `const double name = e;`, after which e is available as name.
   void define(const std::string& name, const GiNaC::ex& e);
   // `const double names[i] = values[i];` in order, binding symbols[i] to names[i] after each, so
-  // that later values may use earlier symbols; CSE counts across all of them.
+  // that later values may use earlier symbols; CSE counts across all of them and the `later`
+  // expressions the block computes next (so that a subexpression they share is named once).
   void define_in_order(const std::vector<std::string>& names, const std::vector<GiNaC::ex>& symbols,
-                       const std::vector<GiNaC::ex>& values);
+                       const std::vector<GiNaC::ex>& values, const std::vector<GiNaC::ex>& later = {});
   // A literal line of code and the operations it performs.
   void line(const std::string& code, int operations = 0);
 

@@ -521,6 +521,7 @@ class Deriver {
       ex value = 0;
       for (int l = 0; l < nu1(); ++l) value += adj[j][l] * rhs[l];
       d_.alpha.push_back(inverse * value);
+      if (GiNaC::is_a<GiNaC::symbol>(inverse)) alpha_numerators_.push_back(value);
     }
     d_.checks.push_back(what + ": det L = " + to_text(det) + " not identically zero");
   }
@@ -554,33 +555,79 @@ class Deriver {
     for (const Singularity& s : d_.singularities) D.set(s.inverse, (-GiNaC::pow(s.inverse, 2) * D(s.measure)).expand());
 
     // Closed-loop jets of u_z1 as intermediates, each defined from the previous one by D with
-    // the lower jets as symbols (as one derives by hand): u_z1j^(k+1) = D(u_z1j^(k)). Only the
-    // orders psi and the z1 jets read are defined, with what they refer to. The top jet
-    // u_z1j^(m) is affine in u_z2: = phi_u + gamma_u u_z2, with u_z2 brought out of any
-    // intermediate that holds it.
-    std::map<std::pair<int, int>, ex> values;  // (j, k) -> value
+    // the lower jets as symbols (as one derives by hand): u_z1j^(k+1) = D(u_z1j^(k)). Where
+    // det L is guarded, alpha_j = inv_det_L N_j and the jets of the numerator N_j are
+    // intermediates too (N^(k+1) = D(N^(k))); the closed loop's det L alpha_j reads N_j, and
+    // inv_det_L N_j^(k) folds back into alpha_j^(k). Only the orders psi and the z1 jets read are
+    // defined, with what they refer to. The top jet u_z1j^(m) is affine in u_z2:
+    // = phi_u + gamma_u u_z2, with u_z2 brought out of any intermediate that holds it.
+    const bool numerators = !alpha_numerators_.empty();
+    const ex inverse_L = numerators ? ex(d_.singularities.front().inverse) : ex(1);
+    std::vector<std::vector<GiNaC::symbol>> numerator(nu1());
+    for (int j = 0; j < nu1() && numerators; ++j) {
+      for (int k = 0; k <= m(); ++k) numerator[j].push_back(GiNaC::symbol(jet_name("N_" + p().uz_names[j], k)));
+      for (int k = 0; k < m(); ++k) D.set(numerator[j][k], numerator[j][k + 1]);
+      numerator_of_[d_.singularities.front().measure * uz(j, 0)] = numerator[j][0];
+    }
+    std::map<ex, ex, GiNaC::ex_is_less> values;  // jet symbol -> value
     std::map<ex, bool, GiNaC::ex_is_less> sees_uz2;
     const std::function<bool(const ex&)> depends_on_uz2 = [&](const ex& e) {
       for (int l = nu1(); l < r(); ++l)
         if (e.has(uz(l, 0))) return true;
-      for (const auto& [jk, v] : values) {
-        const ex sym = uz(jk.first, jk.second);
+      for (const auto& [sym, v] : values)
         if (e.has(sym) && sees_uz2[sym]) return true;
-      }
       return false;
     };
+    // inv_det_L * (value of a defined alpha jet) -> the jet.
+    const auto fold = [&](ex e) {
+      for (int i = 0; i < nu1() && numerators; ++i) {
+        for (int l = 0; l < m(); ++l) {
+          const auto it = values.find(uz(i, l));
+          if (it == values.end() || !GiNaC::is_a<GiNaC::mul>(it->second)) continue;
+          ex coefficient = 1, rest = 1;
+          for (std::size_t f = 0; f < it->second.nops(); ++f) {
+            (GiNaC::is_a<GiNaC::numeric>(it->second.op(f)) ? coefficient : rest) *= it->second.op(f);
+          }
+          e = e.subs(rest == uz(i, l) / coefficient, GiNaC::subs_options::algebraic);
+        }
+      }
+      return e;
+    };
+    std::function<void(const ex&)> define_references;
+    const auto define_jet = [&](const ex& sym, const std::function<ex()>& value, const std::string& name) {
+      if (values.count(sym)) return;
+      values[sym] = 0;  // in progress: the value refers to strictly lower jets only
+      const ex v = value();
+      define_references(v);
+      values[sym] = v;
+      sees_uz2[sym] = depends_on_uz2(v);
+      d_.intermediates.push_back({GiNaC::ex_to<GiNaC::symbol>(sym), v, name});
+    };
+    const std::function<void(int, int)> define_numerator = [&](int j, int k) {
+      define_jet(numerator[j][k], [&] {
+        if (k == 0) return alpha_numerators_[j];
+        define_numerator(j, k - 1);
+        return cancel_inverses(D(values.at(numerator[j][k - 1])));
+      }, "det_L_alpha_" + p().uz_names[j] + "_d" + std::to_string(k));
+    };
     const std::function<void(int, int)> define = [&](int j, int k) {
-      if (values.count({j, k})) return;
-      if (k > 0) define(j, k - 1);
-      ex v = k == 0 ? d_.alpha[j] : cancel_inverses(D(values.at({j, k - 1})));
-      for (int i = 0; i < nu1(); ++i)
-        for (int l = 0; l < k; ++l)
+      define_jet(uz(j, k), [&] {
+        if (k == 0) return numerators ? ex(inverse_L * numerator[j][0]) : d_.alpha[j];
+        define(j, k - 1);
+        const ex v = fold(cancel_inverses(D(values.at(uz(j, k - 1)))));
+        return numerators ? v.collect(inverse_L) : v;
+      }, "alpha_" + p().uz_names[j] + "_d" + std::to_string(k));
+    };
+    define_references = [&](const ex& v) {
+      for (int i = 0; i < nu1(); ++i) {
+        for (int l = 0; l < m(); ++l)
           if (v.has(uz(i, l))) define(i, l);
-      values[{j, k}] = v;
-      sees_uz2[uz(j, k)] = depends_on_uz2(v);
-      d_.intermediates.push_back({uz(j, k), v, "alpha_" + p().uz_names[j] + "_d" + std::to_string(k)});
+        for (std::size_t l = 0; l < numerator[i].size(); ++l)
+          if (v.has(numerator[i][l])) define_numerator(i, static_cast<int>(l));
+      }
     };
     GiNaC::exmap top_jets;  // u_z1j^(m) -> phi_u_j + gamma_u_j u_z2
+    GiNaC::exmap top_parts;  // phi_u_j, gamma_u_j -> their values
     d_.alpha_jets.assign(nu1(), ExVector());
     for (int j = 0; j < nu1(); ++j) {
       int needed = 0;
@@ -593,7 +640,7 @@ class Deriver {
         define(j, k);
         if (sees_uz2[uz(j, k)]) {
           for (int l = nu1(); l < r(); ++l) {
-            if (!in_state(values.at({j, k})).expand().has(uz(l, 0))) continue;
+            if (!in_state(values.at(uz(j, k))).expand().has(uz(l, 0))) continue;
             throw Error(where_row(0), "relative degree below 2m: the closed-loop derivative " +
                                           jet_name(p().uz_names[j], k) + " of u_z1 = alpha depends on u_z2 input '" +
                                           p().uz_names[l] + "', so z1 does before z1^(2m)");
@@ -603,15 +650,12 @@ class Deriver {
       }
       if (needed < m()) continue;
       define(j, m() - 1);
-      ex top = cancel_inverses(D(values.at({j, m() - 1})));
-      for (int i = 0; i < nu1(); ++i)
-        for (int l = 0; l < m(); ++l)
-          if (top.has(uz(i, l))) define(i, l);
+      ex top = fold(cancel_inverses(D(values.at(uz(j, m() - 1)))));
+      define_references(top);
       // Bring u_z2 out of the intermediates the top jet reads.
       for (bool changed = true; changed;) {
         changed = false;
-        for (const auto& [jk, v] : values) {
-          const ex sym = uz(jk.first, jk.second);
+        for (const auto& [sym, v] : values) {
           if (sees_uz2[sym] && top.has(sym)) {
             top = top.subs(GiNaC::exmap{{sym, v}});
             changed = true;
@@ -626,6 +670,7 @@ class Deriver {
       const std::string top_name = "alpha_" + p().uz_names[j] + "_d" + std::to_string(m());
       const GiNaC::symbol phi_u(jet_name(p().uz_names[j], m()) + "|u_z2=0");
       d_.intermediates.push_back({phi_u, top.subs(no_uz2), top_name + "_free"});
+      top_parts[phi_u] = top.subs(no_uz2);
       ex split = phi_u;
       for (int l = nu1(); l < r(); ++l) {
         const GiNaC::symbol gamma_u("d" + jet_name(p().uz_names[j], m()) + "/d" + p().uz_names[l]);
@@ -635,6 +680,7 @@ class Deriver {
                                         " is not affine in u_z2 '" + p().uz_names[l] + "'");
         }
         d_.intermediates.push_back({gamma_u, c, top_name + "_per_" + p().uz_names[l]});
+        top_parts[gamma_u] = c;
         split += gamma_u * uz(l, 0);
       }
       top_jets[uz(j, m())] = split;
@@ -660,7 +706,7 @@ class Deriver {
         for (int j = 0; j < r(); ++j) z2_m += d_.Gz[n1() + l][j] * uz(j, 0);
         z1_2m += d_.zeta[i][l] * z2_m;
       }
-      z1_2m = z1_2m.expand();
+      z1_2m = simplest_z1_2m(z1_2m.expand(), top_parts);
       for (int j = nu1(); j < r(); ++j) {
         const ex c = z1_2m.diff(uz(j, 0)).expand();
         if (!c.diff(uz(j, 0)).is_zero()) throw Error(where_row(i), "z1^(2m) is not affine in u_z2 '" + p().uz_names[j] + "'");
@@ -679,23 +725,48 @@ class Deriver {
 
   ex in_state(const ex& e) const { return d_.in_state(e); }
 
+  static int operations_of(const ex& e) {
+    CodeBlock block;
+    for (const ex& s : symbols_of(e)) block.bind(s, "x");
+    (void)block.compute({factor_common(e)});
+    return block.operations();
+  }
+
   // Of two forms of one expression, the one that emits fewer operations (ties: the first).
-  static ex fewer_operations(const ex& a, const ex& b) {
-    const auto cost = [](const ex& e) {
-      CodeBlock block;
-      for (const ex& s : symbols_of(e)) block.bind(s, "x");
-      (void)block.compute({factor_common(e)});
-      return block.operations();
-    };
-    return cost(b) < cost(a) ? b : a;
+  static ex fewer_operations(const ex& a, const ex& b) { return operations_of(b) < operations_of(a) ? b : a; }
+
+  // z1^(2m) hides sin^2 + cos^2 = 1 behind the guarded 1/det L (the seed's Gamma is
+  // u1 (sin^2/cos + cos) = u1/cos, its Phi (sin N'' + 2 u1' th')/cos): with the top jets'
+  // values in, times det L^k (k the power of 1/det L), the identity applied, divided back.
+  // Kept where it emits fewer operations than z1^(2m) with the top jets as intermediates
+  // (their operations counted too).
+  ex simplest_z1_2m(const ex& z1_2m, const GiNaC::exmap& top_parts) const {
+    if (d_.singularities.empty() || top_parts.empty()) return z1_2m;
+    const Singularity& L = d_.singularities.front();
+    ex e = z1_2m.subs(top_parts).expand();
+    e = cancel_inverses(e).expand();
+    const int k = e.degree(L.inverse);
+    if (k <= 0) return z1_2m;
+    const ex x = GiNaC::wild();
+    ex scaled = cancel_inverses((e * GiNaC::pow(L.measure, k)).expand()).expand();
+    scaled = scaled.subs(GiNaC::pow(GiNaC::sin(x), 2) == 1 - GiNaC::pow(GiNaC::cos(x), 2), GiNaC::subs_options::algebraic).expand();
+    const ex simplified = cancel_inverses((scaled * GiNaC::pow(L.inverse, k)).expand()).expand();
+    int before = operations_of(z1_2m);
+    for (const auto& [part, value] : top_parts) before += operations_of(value);
+    return operations_of(simplified) < before ? simplified : z1_2m;
   }
 
   // measure * (1/measure) -> 1 for each guarded determinant: exact where the guard does not
   // clip, and it keeps cos(theta) / cos(theta) out of the emitted code.
+  // Likewise det L * alpha_j -> N_j, the numerator alpha_j is formed from (41), once exact_law()
+  // has named it: the closed loop's f + G21 alpha then reads as one derives by hand.
   ex cancel_inverses(const ex& e) const {
     ex result = e;
     for (const Singularity& s : d_.singularities) {
       result = result.subs(s.measure * s.inverse == 1, GiNaC::subs_options::algebraic);
+    }
+    for (const auto& [product, numerator] : numerator_of_) {
+      result = result.subs(product == numerator, GiNaC::subs_options::algebraic);
     }
     return result;
   }
@@ -704,6 +775,8 @@ class Deriver {
   const Spec& spec_;
   Derivation d_;
   GiNaC::exmap q_of_z_;  // q^(k) -> Q^-1 z^(k), where they differ
+  ExVector alpha_numerators_;  // N_j = adj(L)_j rhs of (41), where det L is guarded
+  GiNaC::exmap numerator_of_;  // det L * u_z1j -> the symbol of N_j (exact_law())
 };
 
 std::vector<std::vector<int>> combinations(int n, int k) {

@@ -163,7 +163,9 @@ class Emitter {
     ExVector everything = values;
     everything.insert(everything.end(), expressions.begin(), expressions.end());
     guard_singularities(block, everything, false);
-    block.define_in_order(names, symbols, values);
+    ExVector later;
+    for (const ex& e : expressions) later.push_back(in_q(e));
+    block.define_in_order(names, symbols, values, later);
   }
 
   // Solves gain * x = rhs (square, symbolic adjugate over a guarded determinant); binds

@@ -92,6 +92,9 @@ TEST_F(Seed, ExactGainIsAlphaOverCosTheta) {
   const GiNaC::ex difference =
       (gamma - alpha / cos(q("theta"))).expand().subs(pow(sin(q("theta")), 2) == 1 - pow(cos(q("theta")), 2));
   EXPECT_TRUE(GiNaC::normal(difference.expand()).is_zero()) << GiNaC::normal(difference.expand());
+  // And it is emitted in that form: u1 (sin^2/cos + cos) reduced by sin^2 + cos^2 = 1 to
+  // inv_det_L * u1, the u1 of the law's own intermediate.
+  EXPECT_TRUE((d.Gamma[0][0] - det_L.inverse * d.alpha_jets[0][0]).expand().is_zero()) << d.Gamma[0][0];
 }
 
 TEST_F(Seed, RelativeDegreeIsTwoM) {

@@ -136,7 +136,7 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
 // the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
 // Gamma and Phi come from differentiating alpha along the closed loop (DESIGN §2).
 // Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
-// operations: 86
+// operations: 66
 inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
@@ -149,32 +149,31 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
   const double s_z_d1 = state[4];
-  const double t0 = -k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1;
+  const double det_L_alpha_u1_d0 = -(-k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1);
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
-  const double alpha_u1_d0 = -t0 * inv_det_L;
+  const double alpha_u1_d0 = det_L_alpha_u1_d0 * inv_det_L;
   const double r_z_d2 = reference(1, 2);
+  const double t0 = -p_g + det_L_alpha_u1_d0;
+  const double det_L_alpha_u1_d1 = -(-k_b_z_0 * r_z_d1 - k_b_z_1 * r_z_d2 + t0 * k_a_z_1 + k_a_z_0 * s_z_d1);
   const double t1 = std::sin(s_theta);
   const double s_theta_d1 = state[5];
-  const double t2 = -p_g + det_L * alpha_u1_d0;
-  const double t3 = -k_b_z_0 * r_z_d1 - k_b_z_1 * r_z_d2 + t0 * t1 * inv_det_L * s_theta_d1 + t2 * k_a_z_1 + k_a_z_0 * s_z_d1;
-  const double alpha_u1_d1 = -t3 * inv_det_L;
+  const double alpha_u1_d1 = (t1 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
   const double r_z_d3 = reference(1, 3);
-  const double alpha_u1_d2_free = -((-k_b_z_0 * r_z_d2 - k_b_z_1 * r_z_d3 + t2 * k_a_z_0 + ((-k_a_z_1 * alpha_u1_d0 + 2.0 * t3 * inv_det_L) * t1 + t0 * s_theta_d1) * s_theta_d1) * inv_det_L + k_a_z_1 * alpha_u1_d1);
-  const double alpha_u1_d2_per_u2 = -t0 * t1 * inv_det_L * inv_det_L;
-  const double k_a_x_3 = gains[3];
-  const double k_a_x_0 = gains[0];
-  const double s_x = state[0];
-  const double k_a_x_1 = gains[1];
-  const double s_x_d1 = state[3];
-  const double k_a_x_2 = gains[2];
+  const double det_L_alpha_u1_d2 = -(-k_b_z_0 * r_z_d2 - k_b_z_1 * r_z_d3 + t0 * k_a_z_0 + det_L_alpha_u1_d1 * k_a_z_1);
   const double k_b_x_0 = gains[4];
   const double r_x = reference(0, 0);
   const double k_b_x_1 = gains[5];
   const double r_x_d1 = reference(0, 1);
   const double k_b_x_2 = gains[6];
   const double r_x_d2 = reference(0, 2);
-  const double gain_0_0 = det_L * alpha_u1_d0 + t1 * alpha_u1_d2_per_u2;
-  const double rhs_0 = -(k_a_x_3 * alpha_u1_d0 + 2.0 * alpha_u1_d1) * det_L * s_theta_d1 - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 + (-k_a_x_3 * alpha_u1_d1 - alpha_u1_d2_free + (-k_a_x_2 + s_theta_d1 * s_theta_d1) * alpha_u1_d0) * t1 + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2;
+  const double k_a_x_3 = gains[3];
+  const double k_a_x_2 = gains[2];
+  const double k_a_x_0 = gains[0];
+  const double s_x = state[0];
+  const double k_a_x_1 = gains[1];
+  const double s_x_d1 = state[3];
+  const double gain_0_0 = inv_det_L * alpha_u1_d0;
+  const double rhs_0 = -(-k_b_x_0 * r_x - k_b_x_1 * r_x_d1 - k_b_x_2 * r_x_d2 + (det_L * k_a_x_3 * alpha_u1_d0 + 2.0 * inv_det_L * alpha_u1_d1) * s_theta_d1 + (det_L_alpha_u1_d2 * inv_det_L + k_a_x_2 * alpha_u1_d0 + k_a_x_3 * alpha_u1_d1) * t1 + k_a_x_0 * s_x + k_a_x_1 * s_x_d1);
   const double det_Gamma = gain_0_0;
   const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
   const double uz2_0 = inv_det_Gamma * rhs_0;
@@ -245,7 +244,7 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
 // The true derivatives of u_z1 = alpha along the closed loop for a given u_z2: result(j, k) = u_z1j^(k),
 // k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit, DESIGN §2). Orders that
 // no law reads (psi does not contain them) are 0.
-// operations: 71
+// operations: 48
 inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& reference, [[maybe_unused]] const Uz2& uz2, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
@@ -258,27 +257,29 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
   const double s_z_d1 = state[4];
-  const double t0 = -k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1;
+  const double det_L_alpha_u1_d0 = -(-k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1);
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
-  const double alpha_u1_d0 = -t0 * inv_det_L;
+  const double alpha_u1_d0 = det_L_alpha_u1_d0 * inv_det_L;
   const double r_z_d2 = reference(1, 2);
-  const double s_theta_d1 = state[5];
-  const double alpha_u1_d1 = -(-k_b_z_0 * r_z_d1 - k_b_z_1 * r_z_d2 + t0 * std::sin(s_theta) * inv_det_L * s_theta_d1 + (-p_g + det_L * alpha_u1_d0) * k_a_z_1 + k_a_z_0 * s_z_d1) * inv_det_L;
-  const double r_z_d3 = reference(1, 3);
-  const double uz2_0 = uz2[0];
+  const double t0 = -p_g + det_L_alpha_u1_d0;
+  const double det_L_alpha_u1_d1 = -(-k_b_z_0 * r_z_d1 - k_b_z_1 * r_z_d2 + t0 * k_a_z_1 + k_a_z_0 * s_z_d1);
   const double t1 = std::sin(s_theta);
-  const double t2 = -p_g + det_L * alpha_u1_d0;
+  const double s_theta_d1 = state[5];
+  const double alpha_u1_d1 = (t1 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
+  const double r_z_d3 = reference(1, 3);
+  const double det_L_alpha_u1_d2 = -(-k_b_z_0 * r_z_d2 - k_b_z_1 * r_z_d3 + t0 * k_a_z_0 + det_L_alpha_u1_d1 * k_a_z_1);
+  const double uz2_0 = uz2[0];
   Uz1Jets result;
   result(0, 0) = alpha_u1_d0;
   result(0, 1) = alpha_u1_d1;
-  result(0, 2) = -((-k_b_z_0 * r_z_d2 - k_b_z_1 * r_z_d3 + (-k_a_z_1 * s_theta_d1 * alpha_u1_d0 + (t0 * uz2_0 + 2.0 * (-k_b_z_0 * r_z_d1 - k_b_z_1 * r_z_d2 + t0 * t1 * inv_det_L * s_theta_d1 + t2 * k_a_z_1 + k_a_z_0 * s_z_d1) * s_theta_d1) * inv_det_L) * t1 + t0 * s_theta_d1 * s_theta_d1 + t2 * k_a_z_0) * inv_det_L + k_a_z_1 * alpha_u1_d1);
+  result(0, 2) = ((alpha_u1_d0 * uz2_0 + 2.0 * s_theta_d1 * alpha_u1_d1) * t1 + det_L_alpha_u1_d2) * inv_det_L + s_theta_d1 * s_theta_d1 * alpha_u1_d0;
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
 
 // The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then
 // y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).
-// operations: 37
+// operations: 34
 inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, [[maybe_unused]] int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
@@ -291,20 +292,21 @@ inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unuse
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
   const double s_z_d1 = state[4];
-  const double t0 = -k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1;
+  const double det_L_alpha_u1_d0 = -(-k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1);
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
-  const double alpha_u1_d0 = -t0 * inv_det_L;
+  const double alpha_u1_d0 = det_L_alpha_u1_d0 * inv_det_L;
   const double r_z_d2 = reference(1, 2);
+  const double det_L_alpha_u1_d1 = -(-k_b_z_0 * r_z_d1 - k_b_z_1 * r_z_d2 + (-p_g + det_L_alpha_u1_d0) * k_a_z_1 + k_a_z_0 * s_z_d1);
+  const double t0 = std::sin(s_theta);
   const double s_theta_d1 = state[5];
-  const double alpha_u1_d1 = -(-k_b_z_0 * r_z_d1 - k_b_z_1 * r_z_d2 + t0 * std::sin(s_theta) * inv_det_L * s_theta_d1 + (-p_g + det_L * alpha_u1_d0) * k_a_z_1 + k_a_z_0 * s_z_d1) * inv_det_L;
+  const double alpha_u1_d1 = (t0 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
   const double s_x = state[0];
   const double s_x_d1 = state[3];
-  const double t1 = std::sin(s_theta);
   OutputJets result;
   result[0] = s_x;
   result[1] = s_x_d1;
-  result[2] = t1 * alpha_u1_d0;
-  result[3] = det_L * s_theta_d1 * alpha_u1_d0 + t1 * alpha_u1_d1;
+  result[2] = t0 * alpha_u1_d0;
+  result[3] = det_L * s_theta_d1 * alpha_u1_d0 + t0 * alpha_u1_d1;
   result[4] = s_z;
   result[5] = s_z_d1;
   detail::finite_or_zero(result, guard_activations);
@@ -313,7 +315,7 @@ inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unuse
 
 // The singular measures the laws divide by (Remark 3): det_L (det of the leftover gain L, eq. (21)/(41)), det_Gamma (det of Gamma, the u_z2 gain of the exact law).
 // A law clips each to at least `margin` in magnitude and counts the clip.
-// operations: 22
+// operations: 14
 inline Singularities singularity_measures([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin) noexcept {
   [[maybe_unused]] int* const guard_activations = nullptr;
   const double s_theta = state[2];
@@ -327,13 +329,12 @@ inline Singularities singularity_measures([[maybe_unused]] const State& state, [
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
   const double s_z_d1 = state[4];
-  const double t0 = -k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1;
+  const double det_L_alpha_u1_d0 = -(-k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1);
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
-  const double alpha_u1_d0 = -t0 * inv_det_L;
-  const double alpha_u1_d2_per_u2 = -t0 * std::sin(s_theta) * inv_det_L * inv_det_L;
+  const double alpha_u1_d0 = det_L_alpha_u1_d0 * inv_det_L;
   Singularities result;
   result[0] = det_L;
-  result[1] = det_L * alpha_u1_d0 + std::sin(s_theta) * alpha_u1_d2_per_u2;
+  result[1] = inv_det_L * alpha_u1_d0;
   return result;
 }
 

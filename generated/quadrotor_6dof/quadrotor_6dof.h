@@ -182,7 +182,7 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
 // the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
 // Gamma and Phi come from differentiating alpha along the closed loop (DESIGN §2).
 // Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
-// operations: 601
+// operations: 558
 inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
@@ -202,53 +202,56 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
   const double p_g = parameters[3];
-  const double t1 = -k_a_z_0 * s_z + t0 * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g;
+  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + t0 * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
-  const double alpha_F_d0 = t1 * inv_det_L / p_Iz;
-  const double t2 = std::cos(s_phi);
-  const double t3 = std::cos(s_theta);
-  const double t4 = -p_g + (-p_kz * s_z_d1 + t2 * t3 * alpha_F_d0) / p_m;
+  const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
+  const double t1 = std::cos(s_phi);
+  const double t2 = std::cos(s_theta);
+  const double t3 = -p_g + (-p_kz * s_z_d1 + t1 * t2 * alpha_F_d0) / p_m;
   const double r_z_d3 = reference(2, 3);
-  const double t5 = std::sin(s_theta);
+  const double det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1 + t0 * t3 + k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
+  const double t4 = std::sin(s_theta);
   const double s_theta_d1 = state[10];
-  const double t6 = std::sin(s_phi);
+  const double t5 = std::sin(s_phi);
   const double s_phi_d1 = state[9];
-  const double t7 = t2 * t5 * s_theta_d1 + t3 * t6 * s_phi_d1;
-  const double t8 = inv_det_L * inv_det_L;
-  const double alpha_F_d1 = ((-k_a_z_0 * s_z_d1 + t0 * t4 + k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) * inv_det_L + t1 * t7 * t8 / (p_Iz * p_m)) / p_Iz;
+  const double t6 = t1 * t4 * s_theta_d1 + t2 * t5 * s_phi_d1;
+  const double alpha_F_d1 = (t6 * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L;
   const double r_z_d4 = reference(2, 4);
+  const double det_L_alpha_F_d2 = -(-((-t2 * t5 * alpha_F_d0 * s_phi_d1 + (-t4 * alpha_F_d0 * s_theta_d1 + t2 * alpha_F_d1) * t1) * t0 / p_m + k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 + k_b_z_2 * r_z_d4) / p_Iz + t3 * (t0 * p_kz / p_m + k_a_z_0) / p_Iz);
   const double p_Iy = parameters[1];
+  const double t7 = -p_Iz + p_Iy;
   const double s_psi_d1 = state[11];
   const double p_Ix = parameters[0];
-  const double alpha_F_d2_free = -(-(-k_a_z_0 * inv_det_L + t0 * (-p_kz + t7 * inv_det_L / p_Iz) * inv_det_L / p_m) * t4 / p_Iz - t0 * alpha_F_d1 - (-2.0 * k_a_z_0 * s_z_d1 + t0 * t4 + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3 + 2.0 * t1 * t7 * inv_det_L / (p_Iz * p_m) + 2.0 * k_b_z_0 * r_z_d1) * t7 * t8 / (p_Iz * p_Iz * p_m) - (t7 * t8 * k_b_z_1 / (p_Iz * p_m) + k_b_z_0 * inv_det_L) * r_z_d2 / p_Iz - (t7 * t8 * k_b_z_2 / (p_Iz * p_m) + k_b_z_1 * inv_det_L) * r_z_d3 / p_Iz + (-k_b_z_2 * r_z_d4 / p_Iz + (-(-p_Iz + p_Iy) * t3 * t6 * s_psi_d1 * s_theta_d1 / p_Ix + (-p_Iz + p_Ix) * t2 * t5 * s_phi_d1 * s_psi_d1 / p_Iy) * t1 * inv_det_L / (p_Iz * p_Iz * p_m)) * inv_det_L + (t1 * (-s_phi_d1 + t6 * t5 * inv_det_L * s_theta_d1 / (p_Iz * p_m)) * inv_det_L + t0 * t3 * t6 * alpha_F_d0 * inv_det_L / p_m) * s_phi_d1 / p_Iz + (t1 * (-s_theta_d1 + t6 * t5 * inv_det_L * s_phi_d1 / (p_Iz * p_m)) * inv_det_L + t0 * t2 * t5 * alpha_F_d0 * inv_det_L / p_m) * s_theta_d1 / p_Iz);
-  const double alpha_F_d2_per_tau_phi = t1 * t3 * t6 * t8 / (p_Ix * p_Iz * p_Iz * p_m);
-  const double alpha_F_d2_per_tau_theta = t1 * t2 * t5 * t8 / (p_Iy * p_Iz * p_Iz * p_m);
+  const double t8 = -p_Iz + p_Ix;
+  const double alpha_F_d2_free = -(-t6 * (2.0 * t6 * alpha_F_d0 / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L * inv_det_L / (p_Iz * p_m) + (-t6 * det_L_alpha_F_d1 * inv_det_L / (p_Iz * p_m) - det_L_alpha_F_d2 + (-(-t5 * t4 * s_phi_d1 + t1 * t2 * s_theta_d1) * s_theta_d1 / (p_Iz * p_m) - (-t5 * t4 * s_theta_d1 + t1 * t2 * s_phi_d1) * s_phi_d1 / (p_Iz * p_m) + (-t7 * t2 * t5 * s_psi_d1 * s_theta_d1 / p_Ix + t8 * t1 * t4 * s_phi_d1 * s_psi_d1 / p_Iy) / (p_Iz * p_m)) * alpha_F_d0) * inv_det_L);
+  const double alpha_F_d2_per_tau_phi = t2 * t5 * alpha_F_d0 * inv_det_L / (p_Ix * p_Iz * p_m);
+  const double alpha_F_d2_per_tau_theta = t1 * t4 * alpha_F_d0 * inv_det_L / (p_Iy * p_Iz * p_m);
   const double k_b_psi_0 = gains[25];
   const double r_psi = reference(3, 0);
   const double k_b_psi_1 = gains[26];
   const double r_psi_d1 = reference(3, 1);
   const double k_b_psi_2 = gains[27];
   const double r_psi_d2 = reference(3, 2);
+  const double t9 = -p_Iy + p_Ix;
   const double k_a_psi_0 = gains[23];
   const double s_psi = state[5];
   const double k_a_psi_1 = gains[24];
-  const double alpha_tau_psi_d0 = -(-k_b_psi_0 * r_psi - k_b_psi_1 * r_psi_d1 - k_b_psi_2 * r_psi_d2 + (-p_Iy + p_Ix) * s_phi_d1 * s_theta_d1 / p_Iz + k_a_psi_0 * s_psi + k_a_psi_1 * s_psi_d1) * t2 * t3 * inv_det_L / p_m;
-  const double t9 = std::cos(s_psi);
-  const double t10 = std::sin(s_psi);
-  const double t11 = t3 * alpha_F_d0 / p_Iy + t5 * alpha_F_d2_per_tau_theta;
-  const double t12 = t2 * t9 * t5 + t6 * t10;
+  const double det_L_alpha_tau_psi_d0 = -(-k_b_psi_0 * r_psi - k_b_psi_1 * r_psi_d1 - k_b_psi_2 * r_psi_d2 + t9 * s_phi_d1 * s_theta_d1 / p_Iz + k_a_psi_0 * s_psi + k_a_psi_1 * s_psi_d1) * t1 * t2 / p_m;
+  const double alpha_tau_psi_d0 = det_L_alpha_tau_psi_d0 * inv_det_L;
+  const double t10 = std::cos(s_psi);
+  const double t11 = std::sin(s_psi);
+  const double t12 = t2 * alpha_F_d0 / p_Iy + t4 * alpha_F_d2_per_tau_theta;
+  const double t13 = t1 * t10 * t4 + t5 * t11;
   const double k_a_x_3 = gains[3];
-  const double t13 = -s_phi_d1 + t5 * s_psi_d1;
-  const double t14 = -s_psi_d1 + t5 * s_phi_d1;
+  const double t14 = -s_phi_d1 + t4 * s_psi_d1;
+  const double t15 = -s_psi_d1 + t4 * s_phi_d1;
   const double p_kx = parameters[4];
   const double s_x_d1 = state[6];
   const double k_a_x_0 = gains[0];
   const double s_x = state[0];
   const double k_a_x_1 = gains[1];
-  const double t15 = s_psi_d1 * s_psi_d1;
+  const double t16 = s_psi_d1 * s_psi_d1;
   const double k_a_x_2 = gains[2];
-  const double t16 = -p_Iy + p_Ix;
-  const double t17 = -p_Iz + p_Iy;
   const double k_b_x_0 = gains[4];
   const double r_x = reference(0, 0);
   const double k_b_x_1 = gains[5];
@@ -263,7 +266,7 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double p_ky = parameters[5];
   const double s_y_d1 = state[7];
   const double k_a_y_3 = gains[12];
-  const double t18 = -t9 * t6 + t2 * t10 * t5;
+  const double t17 = -t10 * t5 + t1 * t11 * t4;
   const double k_a_y_0 = gains[9];
   const double s_y = state[1];
   const double k_a_y_1 = gains[10];
@@ -277,12 +280,12 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double r_y_d3 = reference(1, 3);
   const double k_b_y_4 = gains[17];
   const double r_y_d4 = reference(1, 4);
-  const double gain_0_0 = -(-(t9 * t5 * alpha_F_d2_per_tau_phi + t10 * alpha_F_d0 / p_Ix) * t2 + (-t10 * alpha_F_d2_per_tau_phi + t9 * t5 * alpha_F_d0 / p_Ix) * t6) / p_m;
-  const double gain_0_1 = (t11 * t2 * t9 + t6 * t10 * alpha_F_d2_per_tau_theta) / p_m;
-  const double gain_1_0 = -((-t10 * t5 * alpha_F_d2_per_tau_phi + t9 * alpha_F_d0 / p_Ix) * t2 + (t9 * alpha_F_d2_per_tau_phi + t10 * t5 * alpha_F_d0 / p_Ix) * t6) / p_m;
-  const double gain_1_1 = (-t9 * t6 * alpha_F_d2_per_tau_theta + t11 * t2 * t10) / p_m;
-  const double rhs_0 = -((-t12 * alpha_F_d1 + ((-(t3 * s_theta_d1 + t5 * k_a_x_3) * t9 + t13 * t10) * t2 + (-t10 * k_a_x_3 + t14 * t9) * t6) * alpha_F_d0 + k_a_x_3 * p_kx * s_x_d1) / (p_m * p_m) + (-p_kx * s_x_d1 + t12 * alpha_F_d0) * p_kx / (p_m * p_m * p_m)) * p_kx - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 + (-t12 * alpha_F_d2_free + ((-(-t15 + (-s_phi_d1 + 2.0 * t5 * s_psi_d1) * s_phi_d1 + k_a_x_2) * t10 + (-alpha_tau_psi_d0 / p_Iz + t14 * k_a_x_3 + ((-t16 / p_Iz + 2.0 * t3) * s_phi_d1 + t17 * t5 * s_psi_d1 / p_Ix) * s_theta_d1) * t9) * t6 + ((-k_a_x_3 * s_phi_d1 + ((-t17 / p_Ix + 2.0 * t3) * s_psi_d1 + t16 * t5 * s_phi_d1 / p_Iz) * s_theta_d1 + (alpha_tau_psi_d0 / p_Iz + k_a_x_3 * s_psi_d1) * t5) * t10 + (-2.0 * s_phi_d1 * s_psi_d1 + (-k_a_x_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * t5 + (-k_a_x_3 * s_theta_d1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1 / p_Iy) * t3) * t9) * t2) * alpha_F_d0 + ((-(t5 * k_a_x_3 + 2.0 * t3 * s_theta_d1) * t9 + 2.0 * t13 * t10) * t2 + (-t10 * k_a_x_3 + 2.0 * t14 * t9) * t6) * alpha_F_d1 + k_a_x_2 * p_kx * s_x_d1) / p_m + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3 + k_b_x_4 * r_x_d4;
-  const double rhs_1 = -(-k_a_y_2 * p_ky * s_y_d1 + (-((-alpha_tau_psi_d0 / p_Iz + t14 * k_a_y_3 + ((-t16 / p_Iz + 2.0 * t3) * s_phi_d1 + t17 * t5 * s_psi_d1 / p_Ix) * s_theta_d1) * t10 + (-t15 + (-s_phi_d1 + 2.0 * t5 * s_psi_d1) * s_phi_d1 + k_a_y_2) * t9) * t6 + (-(-2.0 * s_phi_d1 * s_psi_d1 + (-k_a_y_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * t5 + (-k_a_y_3 * s_theta_d1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1 / p_Iy) * t3) * t10 + (-k_a_y_3 * s_phi_d1 + ((-t17 / p_Ix + 2.0 * t3) * s_psi_d1 + t16 * t5 * s_phi_d1 / p_Iz) * s_theta_d1 + (alpha_tau_psi_d0 / p_Iz + k_a_y_3 * s_psi_d1) * t5) * t9) * t2) * alpha_F_d0 + (-(t9 * k_a_y_3 + 2.0 * t14 * t10) * t6 + ((t5 * k_a_y_3 + 2.0 * t3 * s_theta_d1) * t10 + 2.0 * t13 * t9) * t2) * alpha_F_d1 + t18 * alpha_F_d2_free) / p_m - k_a_y_0 * s_y - k_a_y_1 * s_y_d1 + (-(-p_ky * s_y_d1 + t18 * alpha_F_d0) * p_ky / (p_m * p_m * p_m) + (-k_a_y_3 * p_ky * s_y_d1 + (-(t14 * t10 + t9 * k_a_y_3) * t6 + (t13 * t9 + (t3 * s_theta_d1 + t5 * k_a_y_3) * t10) * t2) * alpha_F_d0 + t18 * alpha_F_d1) / (p_m * p_m)) * p_ky + k_b_y_0 * r_y + k_b_y_1 * r_y_d1 + k_b_y_2 * r_y_d2 + k_b_y_3 * r_y_d3 + k_b_y_4 * r_y_d4;
+  const double gain_0_0 = -(-(t10 * t4 * alpha_F_d2_per_tau_phi + t11 * alpha_F_d0 / p_Ix) * t1 + (-t11 * alpha_F_d2_per_tau_phi + t10 * t4 * alpha_F_d0 / p_Ix) * t5) / p_m;
+  const double gain_0_1 = (t12 * t1 * t10 + t5 * t11 * alpha_F_d2_per_tau_theta) / p_m;
+  const double gain_1_0 = -((-t11 * t4 * alpha_F_d2_per_tau_phi + t10 * alpha_F_d0 / p_Ix) * t1 + (t10 * alpha_F_d2_per_tau_phi + t11 * t4 * alpha_F_d0 / p_Ix) * t5) / p_m;
+  const double gain_1_1 = (-t10 * t5 * alpha_F_d2_per_tau_theta + t12 * t1 * t11) / p_m;
+  const double rhs_0 = -((-t13 * alpha_F_d1 + ((-(t2 * s_theta_d1 + t4 * k_a_x_3) * t10 + t14 * t11) * t1 + (-t11 * k_a_x_3 + t15 * t10) * t5) * alpha_F_d0 + k_a_x_3 * p_kx * s_x_d1) / (p_m * p_m) + (-p_kx * s_x_d1 + t13 * alpha_F_d0) * p_kx / (p_m * p_m * p_m)) * p_kx - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 + (-t13 * alpha_F_d2_free + ((-(-t16 + (-s_phi_d1 + 2.0 * t4 * s_psi_d1) * s_phi_d1 + k_a_x_2) * t11 + (-alpha_tau_psi_d0 / p_Iz + t15 * k_a_x_3 + ((-t9 / p_Iz + 2.0 * t2) * s_phi_d1 + t7 * t4 * s_psi_d1 / p_Ix) * s_theta_d1) * t10) * t5 + ((-k_a_x_3 * s_phi_d1 + ((-t7 / p_Ix + 2.0 * t2) * s_psi_d1 + t9 * t4 * s_phi_d1 / p_Iz) * s_theta_d1 + (alpha_tau_psi_d0 / p_Iz + k_a_x_3 * s_psi_d1) * t4) * t11 + (-2.0 * s_phi_d1 * s_psi_d1 + (-k_a_x_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * t4 + (-k_a_x_3 * s_theta_d1 + t8 * s_phi_d1 * s_psi_d1 / p_Iy) * t2) * t10) * t1) * alpha_F_d0 + ((-(t4 * k_a_x_3 + 2.0 * t2 * s_theta_d1) * t10 + 2.0 * t14 * t11) * t1 + (-t11 * k_a_x_3 + 2.0 * t15 * t10) * t5) * alpha_F_d1 + k_a_x_2 * p_kx * s_x_d1) / p_m + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3 + k_b_x_4 * r_x_d4;
+  const double rhs_1 = -(-k_a_y_2 * p_ky * s_y_d1 + (-((-alpha_tau_psi_d0 / p_Iz + t15 * k_a_y_3 + ((-t9 / p_Iz + 2.0 * t2) * s_phi_d1 + t7 * t4 * s_psi_d1 / p_Ix) * s_theta_d1) * t11 + (-t16 + (-s_phi_d1 + 2.0 * t4 * s_psi_d1) * s_phi_d1 + k_a_y_2) * t10) * t5 + (-(-2.0 * s_phi_d1 * s_psi_d1 + (-k_a_y_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * t4 + (-k_a_y_3 * s_theta_d1 + t8 * s_phi_d1 * s_psi_d1 / p_Iy) * t2) * t11 + (-k_a_y_3 * s_phi_d1 + ((-t7 / p_Ix + 2.0 * t2) * s_psi_d1 + t9 * t4 * s_phi_d1 / p_Iz) * s_theta_d1 + (alpha_tau_psi_d0 / p_Iz + k_a_y_3 * s_psi_d1) * t4) * t10) * t1) * alpha_F_d0 + (-(t10 * k_a_y_3 + 2.0 * t15 * t11) * t5 + ((t4 * k_a_y_3 + 2.0 * t2 * s_theta_d1) * t11 + 2.0 * t14 * t10) * t1) * alpha_F_d1 + t17 * alpha_F_d2_free) / p_m - k_a_y_0 * s_y - k_a_y_1 * s_y_d1 + (-(-p_ky * s_y_d1 + t17 * alpha_F_d0) * p_ky / (p_m * p_m * p_m) + (-k_a_y_3 * p_ky * s_y_d1 + (-(t15 * t11 + t10 * k_a_y_3) * t5 + (t14 * t10 + (t2 * s_theta_d1 + t4 * k_a_y_3) * t11) * t1) * alpha_F_d0 + t17 * alpha_F_d1) / (p_m * p_m)) * p_ky + k_b_y_0 * r_y + k_b_y_1 * r_y_d1 + k_b_y_2 * r_y_d2 + k_b_y_3 * r_y_d3 + k_b_y_4 * r_y_d4;
   const double det_Gamma = (-gain_0_1 * gain_1_0 + gain_0_0 * gain_1_1);
   const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
   const double uz2_0 = -(-gain_1_1 * inv_det_Gamma * rhs_0 + gain_0_1 * inv_det_Gamma * rhs_1);
@@ -445,7 +448,7 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
 // The true derivatives of u_z1 = alpha along the closed loop for a given u_z2: result(j, k) = u_z1j^(k),
 // k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit, DESIGN §2). Orders that
 // no law reads (psi does not contain them) are 0.
-// operations: 218
+// operations: 169
 inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& reference, [[maybe_unused]] const Uz2& uz2, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
@@ -465,15 +468,22 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
   const double p_g = parameters[3];
-  const double t1 = -k_a_z_0 * s_z + t0 * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g;
+  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + t0 * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
-  const double alpha_F_d0 = t1 * inv_det_L / p_Iz;
-  const double t2 = std::cos(s_phi);
-  const double t3 = std::cos(s_theta);
+  const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
+  const double t1 = std::cos(s_phi);
+  const double t2 = std::cos(s_theta);
+  const double t3 = -p_g + (-p_kz * s_z_d1 + t1 * t2 * alpha_F_d0) / p_m;
   const double r_z_d3 = reference(2, 3);
+  const double det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1 + t0 * t3 + k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
+  const double t4 = std::sin(s_theta);
   const double s_theta_d1 = state[10];
+  const double t5 = std::sin(s_phi);
   const double s_phi_d1 = state[9];
-  const double alpha_F_d1 = ((-k_a_z_0 * s_z_d1 + t0 * (-p_g + (-p_kz * s_z_d1 + t2 * t3 * alpha_F_d0) / p_m) + k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) * inv_det_L + t1 * (t2 * std::sin(s_theta) * s_theta_d1 + t3 * std::sin(s_phi) * s_phi_d1) * inv_det_L * inv_det_L / (p_Iz * p_m)) / p_Iz;
+  const double t6 = t1 * t4 * s_theta_d1 + t2 * t5 * s_phi_d1;
+  const double alpha_F_d1 = (t6 * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L;
+  const double r_z_d4 = reference(2, 4);
+  const double det_L_alpha_F_d2 = -(-((-t2 * t5 * alpha_F_d0 * s_phi_d1 + (-t4 * alpha_F_d0 * s_theta_d1 + t2 * alpha_F_d1) * t1) * t0 / p_m + k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 + k_b_z_2 * r_z_d4) / p_Iz + t3 * (t0 * p_kz / p_m + k_a_z_0) / p_Iz);
   const double k_b_psi_0 = gains[25];
   const double r_psi = reference(3, 0);
   const double k_b_psi_1 = gains[26];
@@ -486,19 +496,14 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double s_psi = state[5];
   const double k_a_psi_1 = gains[24];
   const double s_psi_d1 = state[11];
-  const double alpha_tau_psi_d0 = -(-k_b_psi_0 * r_psi - k_b_psi_1 * r_psi_d1 - k_b_psi_2 * r_psi_d2 + (-p_Iy + p_Ix) * s_phi_d1 * s_theta_d1 / p_Iz + k_a_psi_0 * s_psi + k_a_psi_1 * s_psi_d1) * t2 * t3 * inv_det_L / p_m;
-  const double t4 = std::sin(s_theta);
-  const double t5 = std::sin(s_phi);
-  const double t6 = t2 * t4 * s_theta_d1 + t3 * t5 * s_phi_d1;
-  const double t7 = -p_g + (-p_kz * s_z_d1 + t2 * t3 * alpha_F_d0) / p_m;
-  const double t8 = inv_det_L * inv_det_L;
-  const double r_z_d4 = reference(2, 4);
+  const double det_L_alpha_tau_psi_d0 = -(-k_b_psi_0 * r_psi - k_b_psi_1 * r_psi_d1 - k_b_psi_2 * r_psi_d2 + (-p_Iy + p_Ix) * s_phi_d1 * s_theta_d1 / p_Iz + k_a_psi_0 * s_psi + k_a_psi_1 * s_psi_d1) * t1 * t2 / p_m;
+  const double alpha_tau_psi_d0 = det_L_alpha_tau_psi_d0 * inv_det_L;
   const double uz2_0 = uz2[0];
   const double uz2_1 = uz2[1];
   Uz1Jets result;
   result(0, 0) = alpha_F_d0;
   result(0, 1) = alpha_F_d1;
-  result(0, 2) = -(-(-k_a_z_0 * inv_det_L + t0 * (-p_kz + t6 * inv_det_L / p_Iz) * inv_det_L / p_m) * t7 / p_Iz - t0 * alpha_F_d1 - (-2.0 * k_a_z_0 * s_z_d1 + t0 * t7 + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3 + 2.0 * t1 * t6 * inv_det_L / (p_Iz * p_m) + 2.0 * k_b_z_0 * r_z_d1) * t6 * t8 / (p_Iz * p_Iz * p_m) - (t6 * t8 * k_b_z_1 / (p_Iz * p_m) + k_b_z_0 * inv_det_L) * r_z_d2 / p_Iz - (t6 * t8 * k_b_z_2 / (p_Iz * p_m) + k_b_z_1 * inv_det_L) * r_z_d3 / p_Iz + (-k_b_z_2 * r_z_d4 / p_Iz + (-((-p_Iz + p_Iy) * s_psi_d1 * s_theta_d1 + uz2_0) * t3 * t5 / p_Ix + (-uz2_1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1) * t2 * t4 / p_Iy) * t1 * inv_det_L / (p_Iz * p_Iz * p_m)) * inv_det_L + (t1 * (-s_phi_d1 + t5 * t4 * inv_det_L * s_theta_d1 / (p_Iz * p_m)) * inv_det_L + t0 * t3 * t5 * alpha_F_d0 * inv_det_L / p_m) * s_phi_d1 / p_Iz + (t1 * (-s_theta_d1 + t5 * t4 * inv_det_L * s_phi_d1 / (p_Iz * p_m)) * inv_det_L + t0 * t2 * t4 * alpha_F_d0 * inv_det_L / p_m) * s_theta_d1 / p_Iz);
+  result(0, 2) = -(-t6 * (2.0 * t6 * alpha_F_d0 / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L * inv_det_L / (p_Iz * p_m) + (-t6 * det_L_alpha_F_d1 * inv_det_L / (p_Iz * p_m) - det_L_alpha_F_d2 + (-(-t5 * t4 * s_phi_d1 + t1 * t2 * s_theta_d1) * s_theta_d1 / (p_Iz * p_m) - (-t5 * t4 * s_theta_d1 + t1 * t2 * s_phi_d1) * s_phi_d1 / (p_Iz * p_m) + (-((-p_Iz + p_Iy) * s_psi_d1 * s_theta_d1 + uz2_0) * t2 * t5 / p_Ix + (-uz2_1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1) * t1 * t4 / p_Iy) / (p_Iz * p_m)) * alpha_F_d0) * inv_det_L);
   result(1, 0) = alpha_tau_psi_d0;
   result(1, 1) = 0.0;
   result(1, 2) = 0.0;
@@ -508,7 +513,7 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
 
 // The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then
 // y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).
-// operations: 131
+// operations: 128
 inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, [[maybe_unused]] int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
@@ -528,40 +533,41 @@ inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unuse
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
   const double p_g = parameters[3];
-  const double t1 = -k_a_z_0 * s_z + t0 * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g;
+  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + t0 * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
-  const double alpha_F_d0 = t1 * inv_det_L / p_Iz;
-  const double t2 = std::cos(s_phi);
-  const double t3 = std::cos(s_theta);
+  const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
+  const double t1 = std::cos(s_phi);
+  const double t2 = std::cos(s_theta);
   const double r_z_d3 = reference(2, 3);
+  const double det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1 + t0 * (-p_g + (-p_kz * s_z_d1 + t1 * t2 * alpha_F_d0) / p_m) + k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
+  const double t3 = std::sin(s_theta);
   const double s_theta_d1 = state[10];
+  const double t4 = std::sin(s_phi);
   const double s_phi_d1 = state[9];
-  const double alpha_F_d1 = ((-k_a_z_0 * s_z_d1 + t0 * (-p_g + (-p_kz * s_z_d1 + t2 * t3 * alpha_F_d0) / p_m) + k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) * inv_det_L + t1 * (t2 * std::sin(s_theta) * s_theta_d1 + t3 * std::sin(s_phi) * s_phi_d1) * inv_det_L * inv_det_L / (p_Iz * p_m)) / p_Iz;
+  const double alpha_F_d1 = ((t1 * t3 * s_theta_d1 + t2 * t4 * s_phi_d1) * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L;
   const double s_x = state[0];
   const double s_x_d1 = state[6];
   const double p_kx = parameters[4];
   const double s_psi = state[5];
-  const double t4 = std::cos(s_psi);
-  const double t5 = std::sin(s_theta);
-  const double t6 = std::sin(s_phi);
-  const double t7 = std::sin(s_psi);
-  const double t8 = t2 * t4 * t5 + t6 * t7;
-  const double t9 = -p_kx * s_x_d1 / p_m + t8 * alpha_F_d0 / p_m;
-  const double t10 = -t4 * t6 + t2 * t7 * t5;
+  const double t5 = std::cos(s_psi);
+  const double t6 = std::sin(s_psi);
+  const double t7 = t1 * t5 * t3 + t4 * t6;
+  const double t8 = -p_kx * s_x_d1 / p_m + t7 * alpha_F_d0 / p_m;
+  const double t9 = -t5 * t4 + t1 * t6 * t3;
   const double s_psi_d1 = state[11];
   const double s_y = state[1];
   const double s_y_d1 = state[7];
   const double p_ky = parameters[5];
-  const double t11 = -p_ky * s_y_d1 / p_m + t10 * alpha_F_d0 / p_m;
+  const double t10 = -p_ky * s_y_d1 / p_m + t9 * alpha_F_d0 / p_m;
   OutputJets result;
   result[0] = s_x;
   result[1] = s_x_d1;
-  result[2] = t9;
-  result[3] = -(-t8 * alpha_F_d1 / p_m + (-(-t4 * t6 * t5 + t2 * t7) * s_phi_d1 / p_m - t2 * t4 * t3 * s_theta_d1 / p_m + t10 * s_psi_d1 / p_m) * alpha_F_d0 + t9 * p_kx / p_m);
+  result[2] = t8;
+  result[3] = -(-t7 * alpha_F_d1 / p_m + (-(-t5 * t4 * t3 + t1 * t6) * s_phi_d1 / p_m - t1 * t5 * t2 * s_theta_d1 / p_m + t9 * s_psi_d1 / p_m) * alpha_F_d0 + t8 * p_kx / p_m);
   result[4] = s_y;
   result[5] = s_y_d1;
-  result[6] = t11;
-  result[7] = -(-t10 * alpha_F_d1 / p_m + (-t8 * s_psi_d1 / p_m - t2 * t3 * t7 * s_theta_d1 / p_m + (t2 * t4 + t6 * t7 * t5) * s_phi_d1 / p_m) * alpha_F_d0 + t11 * p_ky / p_m);
+  result[6] = t10;
+  result[7] = -(-t9 * alpha_F_d1 / p_m + (-t7 * s_psi_d1 / p_m - t1 * t2 * t6 * s_theta_d1 / p_m + (t1 * t5 + t4 * t6 * t3) * s_phi_d1 / p_m) * alpha_F_d0 + t10 * p_ky / p_m);
   result[8] = s_z;
   result[9] = s_z_d1;
   result[10] = s_psi;
@@ -572,7 +578,7 @@ inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unuse
 
 // The singular measures the laws divide by (Remark 3): det_L (det of the leftover gain L, eq. (21)/(41)), det_Gamma (det of Gamma, the u_z2 gain of the exact law).
 // A law clips each to at least `margin` in magnitude and counts the clip.
-// operations: 76
+// operations: 69
 inline Singularities singularity_measures([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin) noexcept {
   [[maybe_unused]] int* const guard_activations = nullptr;
   const double s_phi = state[3];
@@ -592,28 +598,27 @@ inline Singularities singularity_measures([[maybe_unused]] const State& state, [
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
   const double p_g = parameters[3];
-  const double t0 = -k_a_z_0 * s_z + (-k_a_z_1 + p_kz / p_m) * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g;
+  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + (-k_a_z_1 + p_kz / p_m) * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
-  const double alpha_F_d0 = t0 * inv_det_L / p_Iz;
-  const double t1 = inv_det_L * inv_det_L;
+  const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
+  const double t0 = std::cos(s_theta);
+  const double t1 = std::sin(s_phi);
   const double p_Ix = parameters[0];
-  const double alpha_F_d2_per_tau_phi = t0 * std::cos(s_theta) * std::sin(s_phi) * t1 / (p_Ix * p_Iz * p_Iz * p_m);
-  const double p_Iy = parameters[1];
-  const double alpha_F_d2_per_tau_theta = t0 * std::cos(s_phi) * std::sin(s_theta) * t1 / (p_Iy * p_Iz * p_Iz * p_m);
-  const double t2 = std::cos(s_theta);
+  const double alpha_F_d2_per_tau_phi = t0 * t1 * alpha_F_d0 * inv_det_L / (p_Ix * p_Iz * p_m);
+  const double t2 = std::cos(s_phi);
   const double t3 = std::sin(s_theta);
-  const double t4 = t2 * alpha_F_d0 / p_Iy + t3 * alpha_F_d2_per_tau_theta;
+  const double p_Iy = parameters[1];
+  const double alpha_F_d2_per_tau_theta = t2 * t3 * alpha_F_d0 * inv_det_L / (p_Iy * p_Iz * p_m);
+  const double t4 = t0 * alpha_F_d0 / p_Iy + t3 * alpha_F_d2_per_tau_theta;
   const double s_psi = state[5];
   const double t5 = std::cos(s_psi);
   const double t6 = t5 * t5;
   const double t7 = std::sin(s_psi);
   const double t8 = t7 * t7;
-  const double t9 = std::cos(s_phi);
-  const double t10 = t5 * t5 + t7 * t7;
-  const double t11 = std::sin(s_phi);
+  const double t9 = t5 * t5 + t7 * t7;
   Singularities result;
   result[0] = det_L;
-  result[1] = (((t4 * t6 + t4 * t8) * t9 / p_Ix + t10 * t2 * t11 * alpha_F_d2_per_tau_phi / p_Iy) * t9 + t10 * t3 * t11 * t11 * alpha_F_d2_per_tau_theta / p_Ix) * alpha_F_d0 / (p_m * p_m);
+  result[1] = (((t4 * t6 + t4 * t8) * t2 / p_Ix + t9 * t0 * t1 * alpha_F_d2_per_tau_phi / p_Iy) * t2 + t9 * t3 * t1 * t1 * alpha_F_d2_per_tau_theta / p_Ix) * alpha_F_d0 / (p_m * p_m);
   return result;
 }
 
