@@ -108,16 +108,18 @@ void BM_Control_6dof_no_cse(benchmark::State& state) {
 }
 BENCHMARK(BM_Control_6dof_no_cse)->Name("BM_Control/quadrotor_6dof/no_cse");
 
-// 10 s of the seed model at 1 kHz, zero-order hold, RK4, no I/O; items = simulated seconds.
+// 10 s of the seed model at 1 kHz, zero-order hold, RK4, no I/O, into a reused Trajectory;
+// real_time_factor = simulated seconds per second.
 void BM_Simulate_planar_quadrotor(benchmark::State& state) {
   const hofa::Law law(planar_quadrotor::law_v1());
   const hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
   hofa::SimulationOptions options;
   options.duration = 10;
   const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(law.state_size());
+  hofa::Trajectory run;  // reused, as a batch of runs would
   for (auto _ : state) {
     hofa::ExactController controller(law, settings);
-    const hofa::Trajectory run = hofa::simulate(law, controller, settings, x0, options);
+    hofa::simulate(law, controller, settings, x0, options, run);
     benchmark::DoNotOptimize(run.state.data());
   }
   state.counters["real_time_factor"] =

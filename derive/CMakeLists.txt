@@ -21,6 +21,7 @@ add_library(hofa_derive STATIC
   expression_parser.cc
   law_cache.cc
   model.cc
+  multiple_angles.cc
   pipeline.cc
   sim_command.cc
   spec.cc

@@ -8,6 +8,7 @@
 #include "canonical_order.h"
 #include "code_block.h"
 #include "derivation_report.h"
+#include "multiple_angles.h"
 #include "version.h"
 
 namespace hofa {
@@ -55,6 +56,7 @@ class Emitter {
     output_jets();
     singularity_measures();
     reference_jets();
+    sampled_run();
     Emission emission;
     emission.files.push_back({ns_ + ".h", header()});
     emission.files.push_back({ns_ + ".md", derivation_report(d_, spec_name_, functions_)});
@@ -471,9 +473,96 @@ class Emitter {
         jet = jet.diff(time_symbol());
       }
     }
+    e = multiple_angles(e);  // sin(2t) from sin(t), cos(t)
     finish("// The spec's references and their exact derivatives: result(o, k) = r_o^(k)(t).\n",
            "reference_jets([[maybe_unused]] double t)", "ReferenceJets", block, block.compute(e), false,
            d_.reference_jets);
+  }
+
+  int operations_of(const std::string& function) const {
+    for (const auto& f : functions_)
+      if (f.name == function) return f.operations;
+    return 0;
+  }
+
+  // The whole sampled closed loop in one function, so that the law, the plant's RK4 stages, the
+  // references and the linear loops compile together at fixed sizes and overlap (the runtime's
+  // loop calls them one by one through law_abi.h).
+  void sampled_run() {
+    const int n = model_.n() * m();
+    int v_operations = 0, linear_operations = 0;
+    for (const auto& loop : d_.loops) {
+      v_operations += 2 * static_cast<int>(loop.numerator.size()) - 1;
+      linear_operations += loop.degree() * (2 * (loop.degree() + 4) - 1);
+    }
+    // Per sample: the bound test (2 n), the law, the references, v, the linear loops, 4 plant
+    // evaluations, three RK4 stages (2 n each) and the update (7 n).
+    const int operations = 2 * n + operations_of("exact_law") + operations_of("reference_jets") + v_operations +
+                           linear_operations + 4 * operations_of("plant") + 13 * n;
+    functions_.push_back({"sampled_run", operations});
+    std::ostringstream linear;
+    int step_offset = 0, w_offset = 0;
+    for (int o = 0; o < outputs(); ++o) {
+      const int d = d_.loops[o].degree();
+      linear << "      {  // " << d_.loops[o].output << "\n"
+             << "        Eigen::Map<Eigen::Matrix<double, " << d << ", 1>> w(linear_state + " << w_offset << ");\n"
+             << "        Eigen::Matrix<double, " << d + 4 << ", 1> from;\n"
+             << "        from << w, v_window.row(" << o << ").transpose();\n"
+             << "        w = Eigen::Map<const Eigen::Matrix<double, " << d << ", " << d + 4
+             << ", Eigen::RowMajor>>(linear_step + " << step_offset << ") * from;\n"
+             << "      }\n";
+      step_offset += d * (d + 4);
+      w_offset += d;
+    }
+    code_ << "\n// The sampled closed loop under the exact law, for k = 0..samples: at t_k = k h the law at\n"
+          << "// reference_jets(t_k), held over [t_k, t_k + h) while the plant takes one RK4 step from\n"
+          << "// `state` (t = 0), and the linear loops advanced from `linear_state` by `linear_step` (per output\n"
+          << "// the d x (d + 4) row-major [e^(A h), input gain] on (w, v at t - 2h .. t + h), v = b r^(0~p)).\n"
+          << "// Row k of the column-major (samples + 1)-row arrays gets `states`, `inputs`, and per output\n"
+          << "// the reference r_o(t_k) and the linear loop's y_o(t_k). Returns k at the first state with an\n"
+          << "// entry beyond `limit` or NaN (its row written), else samples + 1. Operations are per sample.\n"
+          << "// operations: " << operations << "\n"
+          << "inline long sampled_run(State state, const Parameters& parameters, const Gains& gains, double margin, "
+             "long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, "
+             "double* inputs, double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {\n"
+          << "  const long rows = samples + 1;\n"
+          << "  const auto linear_inputs = [&gains](const ReferenceJets& r) {  // v_o = b_o r_o^(0~p)\n"
+          << "    Eigen::Matrix<double, kOutputs, 1> v;\n"
+          << "    for (int o = 0, g = 0; o < kOutputs; g += kNumeratorTerms[o], ++o) {\n"
+          << "      g += kOutputDegrees[o];\n"
+          << "      v[o] = 0.0;\n"
+          << "      for (int j = 0; j < kNumeratorTerms[o]; ++j) v[o] += gains[g + j] * r(o, j);\n"
+          << "    }\n"
+          << "    return v;\n"
+          << "  };\n"
+          << "  Eigen::Matrix<double, kOutputs, 4> v_window = Eigen::Matrix<double, kOutputs, 4>::Zero();\n"
+          << "  v_window.col(2) = linear_inputs(reference_jets(-2.0 * h));\n"
+          << "  v_window.col(3) = linear_inputs(reference_jets(-h));\n"
+          << "  for (long k = 0;; ++k) {\n"
+          << "    const ReferenceJets reference = reference_jets(static_cast<double>(k) * h);\n"
+          << "    const Input u = exact_law(state, reference, parameters, gains, margin, guard_activations);\n"
+          << "    bool diverged = false;\n"
+          << "    for (int i = 0; i < kStateSize; ++i) {\n"
+          << "      states[i * rows + k] = state[i];\n"
+          << "      diverged = diverged || !(std::abs(state[i]) <= limit);\n"
+          << "    }\n"
+          << "    if (diverged) return k;\n"
+          << "    for (int i = 0; i < kInputs; ++i) inputs[i * rows + k] = u[i];\n"
+          << "    // The linear loops' step from t_(k-1) to t_k, over v at t_(k-3) .. t_k.\n"
+          << "    for (int i = 0; i < 3; ++i) v_window.col(i) = v_window.col(i + 1);\n"
+          << "    v_window.col(3) = linear_inputs(reference);\n"
+          << "    if (k > 0) {\n" << linear.str() << "    }\n"
+          << "    for (int o = 0, w = 0; o < kOutputs; w += kOutputDegrees[o], ++o) {\n"
+          << "      references[o * rows + k] = reference(o, 0);\n"
+          << "      linear_outputs[o * rows + k] = linear_state[w];\n"
+          << "    }\n"
+          << "    if (k == samples) return rows;\n"
+          << "    const State k1 = plant(state, u, parameters);\n"
+          << "    const State k2 = plant(state + (h / 2) * k1, u, parameters);\n"
+          << "    const State k3 = plant(state + (h / 2) * k2, u, parameters);\n"
+          << "    const State k4 = plant(state + h * k3, u, parameters);\n"
+          << "    state += (h / 6) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);\n"
+          << "  }\n}\n";
   }
 
   // The plain-C view (runtime/include/hofa/law_abi.h), when that header was included first.
@@ -532,6 +621,13 @@ class Emitter {
       << "        return activations;\n      },\n"
       << "      [](" << law_args << ", double* measures) {\n"
       << "        Eigen::Map<Singularities> result(measures);\n        result = singularity_measures(" << law_maps << ");\n      },\n"
+      << "      [](const double* s, const double* p, const double* k, double margin, long samples, double h, double limit,\n"
+      << "         const double* linear_step, double* linear_state, double* states, double* inputs, double* references,\n"
+      << "         double* linear_outputs, int* activations) {\n"
+      << "        return sampled_run(Eigen::Map<const State>(s), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k),\n"
+      << "                           margin, samples, h, limit, linear_step, linear_state, states, inputs, references,\n"
+      << "                           linear_outputs, activations);\n"
+      << "      },\n"
       << "  };\n  return law;\n}\n\n}  // namespace " << ns_ << "\n"
       << "#ifdef HOFA_DEFINE_C_ENTRY\n"
       << "extern \"C\" const hofa_law_v1* hofa_law_v1_entry(void) { return &" << ns << "law_v1(); }\n"

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "multiple_angles.h"
 #include "pipeline.h"
 
 namespace {
@@ -176,4 +177,24 @@ TEST(ExpressionParser, KeepsUserNamesApartFromGinacConstants) {
   EXPECT_EQ(GiNaC::ex_to<GiNaC::numeric>(p.model.B[0][0].subs(values)), GiNaC::numeric(1, 2));
   const GiNaC::ex f = GiNaC::evalf(p.model.f[0].subs(values));
   EXPECT_NEAR(GiNaC::ex_to<GiNaC::numeric>(f).to_double(), 3 * M_PI, 1e-12);
+}
+
+// sin(k x), cos(k x) through sin(x), cos(x), k = 2..8: equal at random x, and free of the
+// multiple-angle calls; without sin(x) or cos(x) among the expressions nothing changes.
+TEST(MultipleAngles, RewritesHarmonicsThroughTheFundamental) {
+  const GiNaC::symbol t("t");
+  for (int k = 2; k <= 8; ++k) {
+    const std::vector<GiNaC::ex> original{GiNaC::sin(t), 0.5 * GiNaC::sin(k * t) + GiNaC::cos(k * t)};
+    const std::vector<GiNaC::ex> rewritten = hofa::multiple_angles(original);
+    ASSERT_EQ(rewritten.size(), 2u);
+    EXPECT_FALSE(rewritten[1].has(GiNaC::sin(k * t)) || rewritten[1].has(GiNaC::cos(k * t))) << rewritten[1];
+    for (double x : {-2.3, 0.1, 0.7, 1.9, 9.2}) {
+      const double expected = GiNaC::ex_to<GiNaC::numeric>(original[1].subs(t == x).evalf()).to_double();
+      const double got = GiNaC::ex_to<GiNaC::numeric>(rewritten[1].subs(t == x).evalf()).to_double();
+      EXPECT_NEAR(got, expected, 1e-13) << "k = " << k << ", t = " << x;
+    }
+  }
+  const std::vector<GiNaC::ex> alone{GiNaC::sin(3 * t)}, beyond{GiNaC::cos(t), GiNaC::sin(9 * t)};
+  EXPECT_TRUE(hofa::multiple_angles(alone)[0].is_equal(alone[0]));
+  EXPECT_TRUE(hofa::multiple_angles(beyond)[1].is_equal(beyond[1]));
 }

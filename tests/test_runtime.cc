@@ -117,7 +117,9 @@ TEST(LinearClosedLoop, SampledStepMatchesTheContinuousLoop) {
   double worst = 0;
   for (int k = 0; k < 2000; ++k) {
     loop.inputs(reference((k + 1) * h), &v_history(0, 3));
-    loop.step(v_history, w);
+    Eigen::VectorXd next(2);
+    loop.step(v_history, w, next);
+    w = next;
     worst = std::max(worst, std::abs(loop.outputs(w)[0] - continuous[k + 1]));
     for (int i = 0; i < 3; ++i) v_history(0, i) = v_history(0, i + 1);
   }
@@ -225,4 +227,69 @@ TEST(ClosedLoop, DivergenceStopsWithTheTimeAndTheState) {
     EXPECT_EQ(what.rfind("error: the simulation diverged at t = ", 0), 0u) << what;
     EXPECT_NE(what.find("theta' = "), std::string::npos) << what;
   }
+}
+
+namespace {
+
+// The law without its fused loop: hofa::simulate then runs sample by sample.
+hofa_law_v1 unfused(hofa_law_v1 law) {
+  law.sampled_run = nullptr;
+  return law;
+}
+
+// The largest relative_difference of two same-shaped arrays' entries.
+double largest_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  if (a.rows() != b.rows() || a.cols() != b.cols()) return INFINITY;
+  double worst = 0;
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    worst = std::max(worst, hofa_test::relative_difference(a.data()[i], b.data()[i]));
+  }
+  return worst;
+}
+
+}  // namespace
+
+// The fused loop of the generated header (law_abi.h sampled_run) is the runtime's loop over
+// the same law functions: the same trajectory, entry by entry, for both seed scenarios.
+TEST(ClosedLoop, FusedSampledLoopIsTheSampleBySampleOne) {
+  for (const hofa_law_v1* c : {&planar_quadrotor::law_v1(), &planar_quadrotor_aggressive::law_v1()}) {
+    ASSERT_NE(c->sampled_run, nullptr);
+    const hofa_law_v1 plain = unfused(*c);
+    const hofa::Law fused_law(*c), plain_law(plain);
+    hofa::ExactController fused_controller(fused_law, defaults(fused_law)), plain_controller(plain_law, defaults(plain_law));
+    hofa::SimulationOptions options;
+    options.duration = 3;
+    const hofa::Trajectory fused = hofa::simulate(fused_law, fused_controller, defaults(fused_law), zero_state(fused_law), options);
+    const hofa::Trajectory plain_run = hofa::simulate(plain_law, plain_controller, defaults(plain_law), zero_state(plain_law), options);
+    EXPECT_EQ(fused.time, plain_run.time);
+    EXPECT_LE(largest_difference(fused.state, plain_run.state), 1e-12) << c->model;
+    EXPECT_LE(largest_difference(fused.input, plain_run.input), 1e-12) << c->model;
+    EXPECT_LE(largest_difference(fused.output, plain_run.output), 1e-12) << c->model;
+    EXPECT_LE(largest_difference(fused.linear_output, plain_run.linear_output), 1e-12) << c->model;
+    EXPECT_EQ(fused.reference, plain_run.reference) << c->model;
+    EXPECT_EQ(fused.guard_activations, plain_run.guard_activations) << c->model;
+  }
+}
+
+// A hold too slow for the design (5 Hz) makes the loop diverge: the fused loop stops where the
+// sample-by-sample one does, with the same message.
+TEST(ClosedLoop, FusedSampledLoopDivergesWithTheSameMessage) {
+  const hofa_law_v1 plain = unfused(planar_quadrotor::law_v1());
+  std::vector<std::string> messages;
+  for (const hofa_law_v1* c : {&planar_quadrotor::law_v1(), &plain}) {
+    const hofa::Law law(*c);
+    hofa::ExactController controller(law, defaults(law));
+    hofa::SimulationOptions options;
+    options.rate = 5;
+    options.duration = 60;
+    try {
+      (void)hofa::simulate(law, controller, defaults(law), zero_state(law), options);
+      ADD_FAILURE() << "no divergence";
+    } catch (const hofa::Error& e) {
+      messages.push_back(e.what());
+    }
+  }
+  ASSERT_EQ(messages.size(), 2u);
+  EXPECT_EQ(messages[0].rfind("error: the simulation diverged at t = ", 0), 0u) << messages[0];
+  EXPECT_EQ(messages[0], messages[1]);
 }

@@ -211,26 +211,86 @@ inline Singularities singularity_measures([[maybe_unused]] const State& state, [
 }
 
 // The spec's references and their exact derivatives: result(o, k) = r_o^(k)(t).
-// operations: 18
+// operations: 23
 inline ReferenceJets reference_jets([[maybe_unused]] double t) noexcept {
   const double t0 = std::sin(t);
   const double t1 = 0.5 * t0;
   const double t2 = std::cos(t);
-  const double t3 = 2.0 * t;
-  const double t4 = std::sin(t3);
-  const double t5 = std::cos(t3);
+  const double t3 = t2 * t2;
   ReferenceJets result;
   result(0, 0) = t1;
   result(0, 1) = 0.5 * t2;
   result(0, 2) = -0.5 * t0;
   result(0, 3) = -0.5 * t2;
   result(0, 4) = t1;
-  result(1, 0) = 0.3 * t4;
-  result(1, 1) = 0.6 * t5;
-  result(1, 2) = -1.2 * t4;
-  result(1, 3) = -2.4 * t5;
-  result(1, 4) = 4.8 * t4;
+  result(1, 0) = 0.6 * t2 * t0;
+  result(1, 1) = -(-1.2 * t3 + 0.6);
+  result(1, 2) = -2.4 * t2 * t0;
+  result(1, 3) = -4.8 * t3 + 2.4;
+  result(1, 4) = 9.6 * t2 * t0;
   return result;
+}
+
+// The sampled closed loop under the exact law, for k = 0..samples: at t_k = k h the law at
+// reference_jets(t_k), held over [t_k, t_k + h) while the plant takes one RK4 step from
+// `state` (t = 0), and the linear loops advanced from `linear_state` by `linear_step` (per output
+// the d x (d + 4) row-major [e^(A h), input gain] on (w, v at t - 2h .. t + h), v = b r^(0~p)).
+// Row k of the column-major (samples + 1)-row arrays gets `states`, `inputs`, and per output
+// the reference r_o(t_k) and the linear loop's y_o(t_k). Returns k at the first state with an
+// entry beyond `limit` or NaN (its row written), else samples + 1. Operations are per sample.
+// operations: 573
+inline long sampled_run(State state, const Parameters& parameters, const Gains& gains, double margin, long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, double* inputs, double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {
+  const long rows = samples + 1;
+  const auto linear_inputs = [&gains](const ReferenceJets& r) {  // v_o = b_o r_o^(0~p)
+    Eigen::Matrix<double, kOutputs, 1> v;
+    for (int o = 0, g = 0; o < kOutputs; g += kNumeratorTerms[o], ++o) {
+      g += kOutputDegrees[o];
+      v[o] = 0.0;
+      for (int j = 0; j < kNumeratorTerms[o]; ++j) v[o] += gains[g + j] * r(o, j);
+    }
+    return v;
+  };
+  Eigen::Matrix<double, kOutputs, 4> v_window = Eigen::Matrix<double, kOutputs, 4>::Zero();
+  v_window.col(2) = linear_inputs(reference_jets(-2.0 * h));
+  v_window.col(3) = linear_inputs(reference_jets(-h));
+  for (long k = 0;; ++k) {
+    const ReferenceJets reference = reference_jets(static_cast<double>(k) * h);
+    const Input u = exact_law(state, reference, parameters, gains, margin, guard_activations);
+    bool diverged = false;
+    for (int i = 0; i < kStateSize; ++i) {
+      states[i * rows + k] = state[i];
+      diverged = diverged || !(std::abs(state[i]) <= limit);
+    }
+    if (diverged) return k;
+    for (int i = 0; i < kInputs; ++i) inputs[i * rows + k] = u[i];
+    // The linear loops' step from t_(k-1) to t_k, over v at t_(k-3) .. t_k.
+    for (int i = 0; i < 3; ++i) v_window.col(i) = v_window.col(i + 1);
+    v_window.col(3) = linear_inputs(reference);
+    if (k > 0) {
+      {  // q1
+        Eigen::Map<Eigen::Matrix<double, 2, 1>> w(linear_state + 0);
+        Eigen::Matrix<double, 6, 1> from;
+        from << w, v_window.row(0).transpose();
+        w = Eigen::Map<const Eigen::Matrix<double, 2, 6, Eigen::RowMajor>>(linear_step + 0) * from;
+      }
+      {  // q2
+        Eigen::Map<Eigen::Matrix<double, 2, 1>> w(linear_state + 2);
+        Eigen::Matrix<double, 6, 1> from;
+        from << w, v_window.row(1).transpose();
+        w = Eigen::Map<const Eigen::Matrix<double, 2, 6, Eigen::RowMajor>>(linear_step + 12) * from;
+      }
+    }
+    for (int o = 0, w = 0; o < kOutputs; w += kOutputDegrees[o], ++o) {
+      references[o * rows + k] = reference(o, 0);
+      linear_outputs[o * rows + k] = linear_state[w];
+    }
+    if (k == samples) return rows;
+    const State k1 = plant(state, u, parameters);
+    const State k2 = plant(state + (h / 2) * k1, u, parameters);
+    const State k3 = plant(state + (h / 2) * k2, u, parameters);
+    const State k4 = plant(state + h * k3, u, parameters);
+    state += (h / 6) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
 }
 
 }  // namespace two_link_arm
@@ -275,6 +335,13 @@ inline const hofa_law_v1& law_v1() noexcept {
       [](const double* s, const double* r, const double* p, const double* k, double margin, double* measures) {
         Eigen::Map<Singularities> result(measures);
         result = singularity_measures(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin);
+      },
+      [](const double* s, const double* p, const double* k, double margin, long samples, double h, double limit,
+         const double* linear_step, double* linear_state, double* states, double* inputs, double* references,
+         double* linear_outputs, int* activations) {
+        return sampled_run(Eigen::Map<const State>(s), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k),
+                           margin, samples, h, limit, linear_step, linear_state, states, inputs, references,
+                           linear_outputs, activations);
       },
   };
   return law;

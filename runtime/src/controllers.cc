@@ -12,6 +12,19 @@ void ExactController::input(double, const Eigen::VectorXd& state, const Eigen::M
                                            settings_.gains.data(), settings_.guard_margin, u.data());
 }
 
+long ExactController::run_sampled(const Eigen::VectorXd& initial_state, const LoopSettings& loop, long samples, double h, double limit, const SampledArrays& a) {
+  // The fused loop evaluates law, plant and linear loops with the controller's parameters and gains.
+  if (law_.c().sampled_run == nullptr || loop.parameters != settings_.parameters || loop.gains != settings_.gains) {
+    return -1;
+  }
+  int activations = 0;
+  const long done = law_.c().sampled_run(initial_state.data(), settings_.parameters.data(), settings_.gains.data(),
+                                         settings_.guard_margin, samples, h, limit, a.linear_step, a.linear_state,
+                                         a.states, a.inputs, a.references, a.linear_outputs, &activations);
+  guard_activations_ += activations;
+  return done;
+}
+
 PaperFormController::PaperFormController(const Law& law, LoopSettings settings, double difference_step)
     : law_(law), settings_(std::move(settings)), h_(difference_step) {
   if (law.c().paper_law == nullptr || law.c().leftover_law == nullptr) {

@@ -2,7 +2,6 @@
 
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include <algorithm>
 #include <cmath>
 
 namespace hofa {
@@ -47,9 +46,6 @@ void LinearClosedLoop::derivative(const Eigen::MatrixXd& reference, const Eigen:
 
 void LinearClosedLoop::discretize(double h) {
   constexpr int kSamples = 4;  // the cubic's samples at t - 2h, t - h, t, t + h
-  int widest = 0;
-  for (const Loop& loop : loops_) widest = std::max(widest, static_cast<int>(loop.a.size()) + kSamples);
-  scratch_.resize(widest);
   // The cubic in the scaled time s = tau / h: v = sum_j eta_j s^j / j!, eta_j = h^j v^(j)(t);
   // samples = V eta with V(i, j) = (i - 2)^j / j!.
   Eigen::MatrixXd V(kSamples, kSamples);
@@ -61,6 +57,7 @@ void LinearClosedLoop::discretize(double h) {
     }
   }
   const Eigen::MatrixXd eta_of_samples = V.inverse();
+  step_matrices_.clear();
   for (Loop& loop : loops_) {
     // Augmented loop (w, xi) with xi = (v, v', v'', v'''), xi' = (v', v'', v''', 0) and
     // w^(d-1)' = -a w + v: its exponential over h holds the exact response to the cubic.
@@ -73,24 +70,22 @@ void LinearClosedLoop::discretize(double h) {
     for (int j = 1; j < kSamples; ++j) per_eta.col(j) /= std::pow(h, j);
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> step(d, size);
     step << E.topLeftCorner(d, d), per_eta * eta_of_samples;
-    loop.step_matrix.assign(step.data(), step.data() + step.size());
+    loop.step_offset = step_matrices_.size();
+    step_matrices_.insert(step_matrices_.end(), step.data(), step.data() + step.size());
   }
 }
 
-void LinearClosedLoop::step(const Eigen::MatrixXd& v_history, Eigen::VectorXd& w) {
+void LinearClosedLoop::step(const Eigen::MatrixXd& v_history, const Eigen::VectorXd& w, Eigen::VectorXd& next) const {
   const int samples = static_cast<int>(v_history.cols());
   for (std::size_t o = 0; o < loops_.size(); ++o) {
     const Loop& loop = loops_[o];
-    const int d = static_cast<int>(loop.a.size()), width = d + samples;
-    double* z = scratch_.data();  // (w of this loop, v_o at t - 2h .. t + h)
-    double* segment = w.data() + loop.offset;
-    for (int j = 0; j < d; ++j) z[j] = segment[j];
-    for (int j = 0; j < samples; ++j) z[d + j] = v_history(o, j);
-    const double* row = loop.step_matrix.data();
-    for (int i = 0; i < d; ++i, row += width) {
-      double next = 0;
-      for (int j = 0; j < width; ++j) next += row[j] * z[j];
-      segment[i] = next;
+    const int d = static_cast<int>(loop.a.size());
+    const double* row = step_matrices_.data() + loop.step_offset;
+    for (int i = 0; i < d; ++i, row += d + samples) {
+      double free = 0, forced = 0;  // two independent sums: e^(A h) w and the input's part
+      for (int j = 0; j < d; ++j) free += row[j] * w[loop.offset + j];
+      for (int j = 0; j < samples; ++j) forced += row[d + j] * v_history(o, j);
+      next[loop.offset + i] = free + forced;
     }
   }
 }

@@ -20,10 +20,102 @@ void check_bounded(const Law& law, double t, const Eigen::VectorXd& state, doubl
   throw Error({}, message.str());
 }
 
+// The sampled loop sample by sample, for controllers without a fused one: the same
+// arithmetic as law_abi.h sampled_run, through the law's functions one by one.
+long sampled_loop(const Law& law, Controller& controller, const LoopSettings& settings,
+                  const Eigen::VectorXd& initial_state, long samples, double h, double limit,
+                  const LinearClosedLoop& linear, Eigen::VectorXd& w, Trajectory& out) {
+  const hofa_law_v1& c = law.c();
+  const int n = law.state_size(), outputs = law.outputs();
+  Eigen::MatrixXd reference(outputs, c.reference_jet_count), v_window = Eigen::MatrixXd::Zero(outputs, 4);
+  Eigen::VectorXd x = initial_state, u(law.inputs()), y(outputs), w_next(w.size());
+  Eigen::VectorXd k1(n), k2(n), k3(n), k4(n), stage(n);
+  for (int i = 2; i < 4; ++i) {  // v at -2h, -h
+    c.reference_jets((i - 4) * h, reference.data());
+    linear.inputs(reference, v_window.col(i).data());
+  }
+  const double* p = settings.parameters.data();
+  const auto plant_at = [&](double step, const Eigen::VectorXd& slope, Eigen::VectorXd& k) {
+    for (int i = 0; i < n; ++i) stage[i] = x[i] + step * slope[i];
+    c.plant(stage.data(), u.data(), p, k.data());
+  };
+  for (long k = 0;; ++k) {
+    const double t = static_cast<double>(k) * h;
+    c.reference_jets(t, reference.data());
+    controller.input(t, x, reference, true, u);
+    out.state.row(k) = x.transpose();
+    for (int i = 0; i < n; ++i)
+      if (!(std::abs(x[i]) <= limit)) return k;
+    out.input.row(k) = u.transpose();
+    // The linear loops' step from t_(k-1) to t_k, over v at t_(k-3) .. t_k.
+    for (int i = 0; i < 3; ++i) v_window.col(i) = v_window.col(i + 1);
+    linear.inputs(reference, v_window.col(3).data());
+    if (k > 0) {
+      linear.step(v_window, w, w_next);
+      w.swap(w_next);
+    }
+    linear.outputs(w, y.data());
+    out.reference.row(k) = reference.col(0).transpose();
+    out.linear_output.row(k) = y.transpose();
+    if (k == samples) return samples + 1;
+    c.plant(x.data(), u.data(), p, k1.data());
+    plant_at(h / 2, k1, k2);
+    plant_at(h / 2, k2, k3);
+    plant_at(h, k3, k4);
+    for (int i = 0; i < n; ++i) x[i] += (h / 6) * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+  }
+}
+
+// The controller inside the right-hand side, plant and linear loops integrated together by
+// Dormand-Prince and recorded at out.time; out.output is left to the caller.
+void continuous_loop(const Law& law, Controller& controller, const LoopSettings& settings,
+                     const Eigen::VectorXd& initial_state, const SimulationOptions& options,
+                     const LinearClosedLoop& linear, const Eigen::VectorXd& w, Trajectory& out) {
+  const hofa_law_v1& c = law.c();
+  const int n = law.state_size();
+  Eigen::MatrixXd reference(law.outputs(), c.reference_jet_count);
+  Eigen::VectorXd y(n + linear.size()), state(n), u(law.inputs()), y_linear(law.outputs());
+  y << initial_state, w;
+  const Rhs rhs = [&](double t, const Eigen::VectorXd& yy, Eigen::VectorXd& dy) {
+    dy.resize(yy.size());
+    state = yy.head(n);
+    c.reference_jets(t, reference.data());
+    controller.input(t, state, reference, false, u);
+    c.plant(state.data(), u.data(), settings.parameters.data(), dy.data());
+    linear.derivative(reference, yy.tail(linear.size()), dy.tail(linear.size()));
+  };
+  long recorded = 0;
+  DormandPrince integrator(options.adaptive);
+  integrator.integrate(
+      rhs, 0, out.time.back(), y, out.time,
+      [&](double t, const Eigen::VectorXd& yy) {
+        state = yy.head(n);
+        c.reference_jets(t, reference.data());
+        controller.input(t, state, reference, false, u);
+        const long i = recorded++;
+        out.state.row(i) = state.transpose();
+        out.input.row(i) = u.transpose();
+        out.reference.row(i) = reference.col(0).transpose();
+        linear.outputs(yy.tail(linear.size()), y_linear.data());
+        out.linear_output.row(i) = y_linear.transpose();
+      },
+      [&](double t, const Eigen::VectorXd& yy, const Eigen::VectorXd& dy) {
+        check_bounded(law, t, yy.head(n), options.divergence_limit);
+        controller.accepted(t, yy.head(n), dy.head(n));
+      });
+}
+
 }  // namespace
 
 Trajectory simulate(const Law& law, Controller& controller, const LoopSettings& settings,
                     const Eigen::VectorXd& initial_state, const SimulationOptions& options) {
+  Trajectory out;
+  simulate(law, controller, settings, initial_state, options, out);
+  return out;
+}
+
+void simulate(const Law& law, Controller& controller, const LoopSettings& settings,
+              const Eigen::VectorXd& initial_state, const SimulationOptions& options, Trajectory& out) {
   const hofa_law_v1& c = law.c();
   LinearClosedLoop linear(law, settings.gains);
   const int n = law.state_size(), nq = law.coordinates(), outputs = law.outputs();
@@ -32,105 +124,42 @@ Trajectory simulate(const Law& law, Controller& controller, const LoopSettings& 
   const double h = 1.0 / options.rate;
 
   // Everything the loops touch is allocated here, once.
-  Trajectory out;
   out.time.resize(samples + 1);
   out.state.resize(samples + 1, n);
   out.input.resize(samples + 1, law.inputs());
   out.output.resize(samples + 1, outputs);
   out.linear_output.resize(samples + 1, outputs);
   out.reference.resize(samples + 1, outputs);
-  Eigen::MatrixXd r_now(outputs, c.reference_jet_count), r_next = r_now;
-  Eigen::VectorXd u(law.inputs()), w(linear.size()), y_linear(outputs);
-  long recorded = 0;
-  const auto record = [&](double t, const Eigen::VectorXd& state, const Eigen::VectorXd& lin,
-                          const Eigen::MatrixXd& reference) {
-    const long i = recorded++;
-    out.time[i] = t;
-    out.state.row(i) = state.transpose();
-    out.input.row(i) = u.transpose();
-    linear.outputs(lin, y_linear.data());
-    for (int o = 0; o < outputs; ++o) {
-      double y = 0;
-      for (int j = 0; j < nq; ++j) y += C(o, j) * state[j];
-      out.output(i, o) = y;
-      out.reference(i, o) = reference(o, 0);
-      out.linear_output(i, o) = y_linear[o];
-    }
-  };
+  for (long k = 0; k <= samples; ++k) out.time[k] = static_cast<double>(k) * h;
 
   // The linear loops start from the outputs' jets along the exact closed loop at t = 0.
-  c.reference_jets(0, r_now.data());
-  (void)c.output_jets(initial_state.data(), r_now.data(), settings.parameters.data(), settings.gains.data(),
+  Eigen::MatrixXd reference(outputs, c.reference_jet_count);
+  Eigen::VectorXd w(linear.size());
+  c.reference_jets(0, reference.data());
+  (void)c.output_jets(initial_state.data(), reference.data(), settings.parameters.data(), settings.gains.data(),
                       settings.guard_margin, w.data());
   const auto start = std::chrono::steady_clock::now();
 
   if (!options.continuous) {
-    // Zero-order hold: u held over each sample, the plant advanced by one RK4 step and the
-    // linear loops by their exact discretization (v = b r^(0~p) at t - 2h .. t + h).
+    // Zero-order hold: u held over each sample while the plant takes one RK4 step and the linear
+    // loops their exact discretization; in one call where the controller has a fused loop.
     linear.discretize(h);
-    Eigen::MatrixXd v_history(outputs, 4);  // (o, i) = v_o(t + (i - 2) h)
-    for (int i = 0; i < 2; ++i) {
-      c.reference_jets((i - 2) * h, r_next.data());
-      linear.inputs(r_next, v_history.col(i).data());
+    const Controller::SampledArrays arrays{linear.step_matrices().data(), w.data(),         out.state.data(),
+                                           out.input.data(),              out.reference.data(),
+                                           out.linear_output.data()};
+    long done = controller.run_sampled(initial_state, settings, samples, h, options.divergence_limit, arrays);
+    if (done < 0) {
+      done = sampled_loop(law, controller, settings, initial_state, samples, h, options.divergence_limit, linear, w, out);
     }
-    linear.inputs(r_now, v_history.col(2).data());
-    Eigen::VectorXd x = initial_state, k1(n), k2(n), k3(n), k4(n), stage(n);
-    const double* p = settings.parameters.data();
-    const auto plant_at = [&](const Eigen::VectorXd& from, double step, const Eigen::VectorXd& slope,
-                              Eigen::VectorXd& k) {
-      for (int i = 0; i < n; ++i) stage[i] = from[i] + step * slope[i];
-      c.plant(stage.data(), u.data(), p, k.data());
-    };
-    for (long k = 0; k <= samples; ++k) {
-      const double t = static_cast<double>(k) * h;
-      for (int i = 0; i < n; ++i)
-        if (!(std::abs(x[i]) <= options.divergence_limit)) check_bounded(law, t, x, options.divergence_limit);
-      controller.input(t, x, r_now, true, u);
-      record(t, x, w, r_now);
-      if (k == samples) break;
-      c.plant(x.data(), u.data(), p, k1.data());
-      plant_at(x, h / 2, k1, k2);
-      plant_at(x, h / 2, k2, k3);
-      plant_at(x, h, k3, k4);
-      for (int i = 0; i < n; ++i) x[i] += (h / 6) * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
-      c.reference_jets(t + h, r_next.data());
-      linear.inputs(r_next, v_history.col(3).data());
-      linear.step(v_history, w);
-      for (int i = 0; i < 3; ++i) v_history.col(i) = v_history.col(i + 1);
-      r_now.swap(r_next);
+    if (done <= samples) {
+      check_bounded(law, static_cast<double>(done) * h, out.state.row(done).transpose(), options.divergence_limit);
     }
   } else {
-    Eigen::VectorXd y(n + linear.size()), state(n), lin(linear.size());
-    y << initial_state, w;
-    Eigen::MatrixXd r_stage = r_now;
-    const Rhs rhs = [&](double t, const Eigen::VectorXd& yy, Eigen::VectorXd& dy) {
-      dy.resize(yy.size());
-      state = yy.head(n);
-      c.reference_jets(t, r_stage.data());
-      controller.input(t, state, r_stage, false, u);
-      c.plant(state.data(), u.data(), settings.parameters.data(), dy.data());
-      linear.derivative(r_stage, yy.tail(linear.size()), dy.tail(linear.size()));
-    };
-    std::vector<double> grid(samples + 1);
-    for (long k = 0; k <= samples; ++k) grid[k] = static_cast<double>(k) * h;
-    DormandPrince integrator(options.adaptive);
-    integrator.integrate(
-        rhs, 0, grid.back(), y, grid,
-        [&](double t, const Eigen::VectorXd& yy) {
-          state = yy.head(n);
-          lin = yy.tail(linear.size());
-          c.reference_jets(t, r_stage.data());
-          controller.input(t, state, r_stage, false, u);
-          record(t, state, lin, r_stage);
-        },
-        [&](double t, const Eigen::VectorXd& yy, const Eigen::VectorXd& dy) {
-          check_bounded(law, t, yy.head(n), options.divergence_limit);
-          controller.accepted(t, yy.head(n), dy.head(n));
-        });
+    continuous_loop(law, controller, settings, initial_state, options, linear, w, out);
   }
+  out.output.noalias() = out.state.leftCols(nq) * C.transpose();
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.guard_activations = controller.guard_activations();
-  return out;
 }
 
 std::vector<OutputMetrics> output_metrics(const Trajectory& trajectory) {

@@ -34,6 +34,18 @@ class Controller {
                      Eigen::Ref<Eigen::VectorXd> u) = 0;
   // Called after each accepted step of a continuous loop, with the state's derivative.
   virtual void accepted(double /*t*/, const Eigen::VectorXd& /*state*/, const Eigen::VectorXd& /*derivative*/) {}
+  // The whole zero-order-hold loop in one call, where the controller has one fused with the
+  // plant for the loop's parameters and gains (law_abi.h sampled_run, whose arrays these are). Returns
+  // the samples done (samples + 1) or the first diverged one, or -1 where there is none and the
+  // loop runs sample by sample.
+  struct SampledArrays {
+    const double* linear_step;
+    double *linear_state, *states, *inputs, *references, *linear_outputs;
+  };
+  virtual long run_sampled(const Eigen::VectorXd& /*initial_state*/, const LoopSettings& /*loop*/,
+                           long /*samples*/, double /*h*/, double /*limit*/, const SampledArrays& /*arrays*/) {
+    return -1;
+  }
   [[nodiscard]] int guard_activations() const { return guard_activations_; }
 
  protected:
@@ -46,6 +58,8 @@ class ExactController : public Controller {
   [[nodiscard]] std::string name() const override { return "hofa"; }
   void input(double t, const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool sample,
              Eigen::Ref<Eigen::VectorXd> u) override;
+  long run_sampled(const Eigen::VectorXd& initial_state, const LoopSettings& loop, long samples,
+                   double h, double limit, const SampledArrays& arrays) override;
 
  private:
   const Law& law_;

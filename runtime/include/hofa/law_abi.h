@@ -45,6 +45,16 @@ typedef struct hofa_law_v1 {
                      double margin, double* jets);
   void (*singularity_measures)(const double* state, const double* reference, const double* parameters,
                                const double* gains, double margin, double* measures);
+  /* The sampled closed loop under the exact law, fused (<model>::sampled_run): samples + 1
+     instants t_k = k h; rows k of the column-major (samples + 1)-row arrays states, inputs,
+     references (r_o) and linear_outputs (y_o of the linear loops, advanced from linear_state
+     by linear_step: per output, the d_o x (d_o + 4) row-major [e^(A h), input gain] of
+     LinearClosedLoop). Returns the first k whose state exceeds limit, else samples + 1. NULL in
+     a law generated before it: the runtime then runs the loop sample by sample. */
+  long (*sampled_run)(const double* initial_state, const double* parameters, const double* gains, double margin,
+                      long samples, double h, double limit, const double* linear_step, double* linear_state,
+                      double* states, double* inputs, double* references, double* linear_outputs,
+                      int* guard_activations);
 } hofa_law_v1;
 
 /* The entry point of a shared object built with HOFA_DEFINE_C_ENTRY. */

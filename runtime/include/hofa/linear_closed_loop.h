@@ -34,18 +34,21 @@ class LinearClosedLoop {
   // (the matrix exponential of the loop augmented with a cubic input), with v taken as the cubic
   // through its samples at t - 2h, t - h, t, t + h (interpolation error O(h^4), like RK4's).
   void discretize(double h);
-  // w(t + h) from w(t), in place; v_history(o, i) = v_o(t + (i - 2) h), i = 0..3.
-  void step(const Eigen::MatrixXd& v_history, Eigen::VectorXd& w);
+  // next = w(t + h) from w = w(t); v_history(o, i) = v_o(t + (i - 2) h), i = 0..3.
+  void step(const Eigen::MatrixXd& v_history, const Eigen::VectorXd& w, Eigen::VectorXd& next) const;
+  // What step() multiplies by, for each output o in turn: the d_o x (d_o + 4) row-major
+  // [e^(A h), input gain], w(t + h) = [e^(A h), input gain] (w(t), v_history(o, :)) (law_abi.h).
+  [[nodiscard]] const std::vector<double>& step_matrices() const { return step_matrices_; }
 
  private:
   struct Loop {
     int offset;
     std::vector<double> a, b;
-    std::vector<double> step_matrix;  // discretize(): w(t + h) = [e^(A h), input gain] (w, v_history), row-major
+    std::size_t step_offset = 0;  // of its matrix in step_matrices_
   };
   std::vector<Loop> loops_;
   int size_ = 0;
-  Eigen::VectorXd scratch_;  // step()'s (w, v_history) of one loop
+  std::vector<double> step_matrices_;  // discretize()
 };
 
 }  // namespace hofa

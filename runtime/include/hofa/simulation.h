@@ -38,6 +38,9 @@ struct Trajectory {
 // the state).
 [[nodiscard]] Trajectory simulate(const Law& law, Controller& controller, const LoopSettings& settings,
                                   const Eigen::VectorXd& initial_state, const SimulationOptions& options);
+// The same into `out`, reusing its storage where the sizes match (runs in a loop allocate once).
+void simulate(const Law& law, Controller& controller, const LoopSettings& settings,
+              const Eigen::VectorXd& initial_state, const SimulationOptions& options, Trajectory& out);
 
 struct OutputMetrics {
   double rms_error = 0;         // of y - r over the whole run
