@@ -500,17 +500,26 @@ class Emitter {
     const int operations = 2 * n + operations_of("exact_law") + operations_of("reference_jets") + v_operations +
                            linear_operations + 4 * operations_of("plant") + 13 * n;
     functions_.push_back({"sampled_run", operations});
+    // Straight-line code per output: w+ = (e^(A h) w) + (input gain v), summed in the order of
+    // LinearClosedLoop::step (the runtime's loop gives the same numbers).
     std::ostringstream linear;
     int step_offset = 0, w_offset = 0;
     for (int o = 0; o < outputs(); ++o) {
       const int d = d_.loops[o].degree();
-      linear << "      {  // " << d_.loops[o].output << "\n"
-             << "        Eigen::Map<Eigen::Matrix<double, " << d << ", 1>> w(linear_state + " << w_offset << ");\n"
-             << "        Eigen::Matrix<double, " << d + 4 << ", 1> from;\n"
-             << "        from << w, v_window.row(" << o << ").transpose();\n"
-             << "        w = Eigen::Map<const Eigen::Matrix<double, " << d << ", " << d + 4
-             << ", Eigen::RowMajor>>(linear_step + " << step_offset << ") * from;\n"
-             << "      }\n";
+      linear << "      {  // " << d_.loops[o].output << "\n        const double ";
+      for (int j = 0; j < d; ++j) linear << (j ? ", " : "") << "w" << j << " = linear_state[" << w_offset + j << "]";
+      linear << ";\n";
+      for (int i = 0; i < d; ++i) {
+        const int row = step_offset + i * (d + 4);
+        linear << "        linear_state[" << w_offset + i << "] = (";
+        for (int j = 0; j < d; ++j) linear << (j ? " + " : "") << "linear_step[" << row + j << "] * w" << j;
+        linear << ") + (";
+        for (int j = 0; j < 4; ++j) {
+          linear << (j ? " + " : "") << "linear_step[" << row + d + j << "] * v_window(" << o << ", " << j << ")";
+        }
+        linear << ");\n";
+      }
+      linear << "      }\n";
       step_offset += d * (d + 4);
       w_offset += d;
     }
@@ -557,11 +566,15 @@ class Emitter {
           << "      linear_outputs[o * rows + k] = linear_state[w];\n"
           << "    }\n"
           << "    if (k == samples) return rows;\n"
+          << "    State stage;\n"
           << "    const State k1 = plant(state, u, parameters);\n"
-          << "    const State k2 = plant(state + (h / 2) * k1, u, parameters);\n"
-          << "    const State k3 = plant(state + (h / 2) * k2, u, parameters);\n"
-          << "    const State k4 = plant(state + h * k3, u, parameters);\n"
-          << "    state += (h / 6) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);\n"
+          << "    for (int i = 0; i < kStateSize; ++i) stage[i] = state[i] + (h / 2) * k1[i];\n"
+          << "    const State k2 = plant(stage, u, parameters);\n"
+          << "    for (int i = 0; i < kStateSize; ++i) stage[i] = state[i] + (h / 2) * k2[i];\n"
+          << "    const State k3 = plant(stage, u, parameters);\n"
+          << "    for (int i = 0; i < kStateSize; ++i) stage[i] = state[i] + h * k3[i];\n"
+          << "    const State k4 = plant(stage, u, parameters);\n"
+          << "    for (int i = 0; i < kStateSize; ++i) state[i] += (h / 6) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);\n"
           << "  }\n}\n";
   }
 

@@ -403,16 +403,16 @@ inline long sampled_run(State state, const Parameters& parameters, const Gains& 
     v_window.col(3) = linear_inputs(reference);
     if (k > 0) {
       {  // x
-        Eigen::Map<Eigen::Matrix<double, 4, 1>> w(linear_state + 0);
-        Eigen::Matrix<double, 8, 1> from;
-        from << w, v_window.row(0).transpose();
-        w = Eigen::Map<const Eigen::Matrix<double, 4, 8, Eigen::RowMajor>>(linear_step + 0) * from;
+        const double w0 = linear_state[0], w1 = linear_state[1], w2 = linear_state[2], w3 = linear_state[3];
+        linear_state[0] = (linear_step[0] * w0 + linear_step[1] * w1 + linear_step[2] * w2 + linear_step[3] * w3) + (linear_step[4] * v_window(0, 0) + linear_step[5] * v_window(0, 1) + linear_step[6] * v_window(0, 2) + linear_step[7] * v_window(0, 3));
+        linear_state[1] = (linear_step[8] * w0 + linear_step[9] * w1 + linear_step[10] * w2 + linear_step[11] * w3) + (linear_step[12] * v_window(0, 0) + linear_step[13] * v_window(0, 1) + linear_step[14] * v_window(0, 2) + linear_step[15] * v_window(0, 3));
+        linear_state[2] = (linear_step[16] * w0 + linear_step[17] * w1 + linear_step[18] * w2 + linear_step[19] * w3) + (linear_step[20] * v_window(0, 0) + linear_step[21] * v_window(0, 1) + linear_step[22] * v_window(0, 2) + linear_step[23] * v_window(0, 3));
+        linear_state[3] = (linear_step[24] * w0 + linear_step[25] * w1 + linear_step[26] * w2 + linear_step[27] * w3) + (linear_step[28] * v_window(0, 0) + linear_step[29] * v_window(0, 1) + linear_step[30] * v_window(0, 2) + linear_step[31] * v_window(0, 3));
       }
       {  // z
-        Eigen::Map<Eigen::Matrix<double, 2, 1>> w(linear_state + 4);
-        Eigen::Matrix<double, 6, 1> from;
-        from << w, v_window.row(1).transpose();
-        w = Eigen::Map<const Eigen::Matrix<double, 2, 6, Eigen::RowMajor>>(linear_step + 32) * from;
+        const double w0 = linear_state[4], w1 = linear_state[5];
+        linear_state[4] = (linear_step[32] * w0 + linear_step[33] * w1) + (linear_step[34] * v_window(1, 0) + linear_step[35] * v_window(1, 1) + linear_step[36] * v_window(1, 2) + linear_step[37] * v_window(1, 3));
+        linear_state[5] = (linear_step[38] * w0 + linear_step[39] * w1) + (linear_step[40] * v_window(1, 0) + linear_step[41] * v_window(1, 1) + linear_step[42] * v_window(1, 2) + linear_step[43] * v_window(1, 3));
       }
     }
     for (int o = 0, w = 0; o < kOutputs; w += kOutputDegrees[o], ++o) {
@@ -420,11 +420,15 @@ inline long sampled_run(State state, const Parameters& parameters, const Gains& 
       linear_outputs[o * rows + k] = linear_state[w];
     }
     if (k == samples) return rows;
+    State stage;
     const State k1 = plant(state, u, parameters);
-    const State k2 = plant(state + (h / 2) * k1, u, parameters);
-    const State k3 = plant(state + (h / 2) * k2, u, parameters);
-    const State k4 = plant(state + h * k3, u, parameters);
-    state += (h / 6) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    for (int i = 0; i < kStateSize; ++i) stage[i] = state[i] + (h / 2) * k1[i];
+    const State k2 = plant(stage, u, parameters);
+    for (int i = 0; i < kStateSize; ++i) stage[i] = state[i] + (h / 2) * k2[i];
+    const State k3 = plant(stage, u, parameters);
+    for (int i = 0; i < kStateSize; ++i) stage[i] = state[i] + h * k3[i];
+    const State k4 = plant(stage, u, parameters);
+    for (int i = 0; i < kStateSize; ++i) state[i] += (h / 6) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   }
 }
 

@@ -692,28 +692,28 @@ inline long sampled_run(State state, const Parameters& parameters, const Gains& 
     v_window.col(3) = linear_inputs(reference);
     if (k > 0) {
       {  // x
-        Eigen::Map<Eigen::Matrix<double, 4, 1>> w(linear_state + 0);
-        Eigen::Matrix<double, 8, 1> from;
-        from << w, v_window.row(0).transpose();
-        w = Eigen::Map<const Eigen::Matrix<double, 4, 8, Eigen::RowMajor>>(linear_step + 0) * from;
+        const double w0 = linear_state[0], w1 = linear_state[1], w2 = linear_state[2], w3 = linear_state[3];
+        linear_state[0] = (linear_step[0] * w0 + linear_step[1] * w1 + linear_step[2] * w2 + linear_step[3] * w3) + (linear_step[4] * v_window(0, 0) + linear_step[5] * v_window(0, 1) + linear_step[6] * v_window(0, 2) + linear_step[7] * v_window(0, 3));
+        linear_state[1] = (linear_step[8] * w0 + linear_step[9] * w1 + linear_step[10] * w2 + linear_step[11] * w3) + (linear_step[12] * v_window(0, 0) + linear_step[13] * v_window(0, 1) + linear_step[14] * v_window(0, 2) + linear_step[15] * v_window(0, 3));
+        linear_state[2] = (linear_step[16] * w0 + linear_step[17] * w1 + linear_step[18] * w2 + linear_step[19] * w3) + (linear_step[20] * v_window(0, 0) + linear_step[21] * v_window(0, 1) + linear_step[22] * v_window(0, 2) + linear_step[23] * v_window(0, 3));
+        linear_state[3] = (linear_step[24] * w0 + linear_step[25] * w1 + linear_step[26] * w2 + linear_step[27] * w3) + (linear_step[28] * v_window(0, 0) + linear_step[29] * v_window(0, 1) + linear_step[30] * v_window(0, 2) + linear_step[31] * v_window(0, 3));
       }
       {  // y
-        Eigen::Map<Eigen::Matrix<double, 4, 1>> w(linear_state + 4);
-        Eigen::Matrix<double, 8, 1> from;
-        from << w, v_window.row(1).transpose();
-        w = Eigen::Map<const Eigen::Matrix<double, 4, 8, Eigen::RowMajor>>(linear_step + 32) * from;
+        const double w0 = linear_state[4], w1 = linear_state[5], w2 = linear_state[6], w3 = linear_state[7];
+        linear_state[4] = (linear_step[32] * w0 + linear_step[33] * w1 + linear_step[34] * w2 + linear_step[35] * w3) + (linear_step[36] * v_window(1, 0) + linear_step[37] * v_window(1, 1) + linear_step[38] * v_window(1, 2) + linear_step[39] * v_window(1, 3));
+        linear_state[5] = (linear_step[40] * w0 + linear_step[41] * w1 + linear_step[42] * w2 + linear_step[43] * w3) + (linear_step[44] * v_window(1, 0) + linear_step[45] * v_window(1, 1) + linear_step[46] * v_window(1, 2) + linear_step[47] * v_window(1, 3));
+        linear_state[6] = (linear_step[48] * w0 + linear_step[49] * w1 + linear_step[50] * w2 + linear_step[51] * w3) + (linear_step[52] * v_window(1, 0) + linear_step[53] * v_window(1, 1) + linear_step[54] * v_window(1, 2) + linear_step[55] * v_window(1, 3));
+        linear_state[7] = (linear_step[56] * w0 + linear_step[57] * w1 + linear_step[58] * w2 + linear_step[59] * w3) + (linear_step[60] * v_window(1, 0) + linear_step[61] * v_window(1, 1) + linear_step[62] * v_window(1, 2) + linear_step[63] * v_window(1, 3));
       }
       {  // z
-        Eigen::Map<Eigen::Matrix<double, 2, 1>> w(linear_state + 8);
-        Eigen::Matrix<double, 6, 1> from;
-        from << w, v_window.row(2).transpose();
-        w = Eigen::Map<const Eigen::Matrix<double, 2, 6, Eigen::RowMajor>>(linear_step + 64) * from;
+        const double w0 = linear_state[8], w1 = linear_state[9];
+        linear_state[8] = (linear_step[64] * w0 + linear_step[65] * w1) + (linear_step[66] * v_window(2, 0) + linear_step[67] * v_window(2, 1) + linear_step[68] * v_window(2, 2) + linear_step[69] * v_window(2, 3));
+        linear_state[9] = (linear_step[70] * w0 + linear_step[71] * w1) + (linear_step[72] * v_window(2, 0) + linear_step[73] * v_window(2, 1) + linear_step[74] * v_window(2, 2) + linear_step[75] * v_window(2, 3));
       }
       {  // psi
-        Eigen::Map<Eigen::Matrix<double, 2, 1>> w(linear_state + 10);
-        Eigen::Matrix<double, 6, 1> from;
-        from << w, v_window.row(3).transpose();
-        w = Eigen::Map<const Eigen::Matrix<double, 2, 6, Eigen::RowMajor>>(linear_step + 76) * from;
+        const double w0 = linear_state[10], w1 = linear_state[11];
+        linear_state[10] = (linear_step[76] * w0 + linear_step[77] * w1) + (linear_step[78] * v_window(3, 0) + linear_step[79] * v_window(3, 1) + linear_step[80] * v_window(3, 2) + linear_step[81] * v_window(3, 3));
+        linear_state[11] = (linear_step[82] * w0 + linear_step[83] * w1) + (linear_step[84] * v_window(3, 0) + linear_step[85] * v_window(3, 1) + linear_step[86] * v_window(3, 2) + linear_step[87] * v_window(3, 3));
       }
     }
     for (int o = 0, w = 0; o < kOutputs; w += kOutputDegrees[o], ++o) {
@@ -721,11 +721,15 @@ inline long sampled_run(State state, const Parameters& parameters, const Gains& 
       linear_outputs[o * rows + k] = linear_state[w];
     }
     if (k == samples) return rows;
+    State stage;
     const State k1 = plant(state, u, parameters);
-    const State k2 = plant(state + (h / 2) * k1, u, parameters);
-    const State k3 = plant(state + (h / 2) * k2, u, parameters);
-    const State k4 = plant(state + h * k3, u, parameters);
-    state += (h / 6) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    for (int i = 0; i < kStateSize; ++i) stage[i] = state[i] + (h / 2) * k1[i];
+    const State k2 = plant(stage, u, parameters);
+    for (int i = 0; i < kStateSize; ++i) stage[i] = state[i] + (h / 2) * k2[i];
+    const State k3 = plant(stage, u, parameters);
+    for (int i = 0; i < kStateSize; ++i) stage[i] = state[i] + h * k3[i];
+    const State k4 = plant(stage, u, parameters);
+    for (int i = 0; i < kStateSize; ++i) state[i] += (h / 6) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   }
 }
 
