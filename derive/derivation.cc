@@ -578,7 +578,8 @@ class Deriver {
         if (e.has(sym) && sees_uz2[sym]) return true;
       return false;
     };
-    // inv_det_L * (value of a defined alpha jet) -> the jet.
+    // A defined alpha jet's value where it is a product (inv_det_L N, inv_det_L (N' + ...)),
+    // wherever it appears as a factor, back into the jet.
     const auto fold = [&](ex e) {
       for (int i = 0; i < nu1() && numerators; ++i) {
         for (int l = 0; l < m(); ++l) {
