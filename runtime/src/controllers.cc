@@ -12,7 +12,8 @@ void ExactController::input(double, const Eigen::VectorXd& state, const Eigen::M
                                            settings_.gains.data(), settings_.guard_margin, u.data());
 }
 
-long ExactController::run_sampled(const Eigen::VectorXd& initial_state, const LoopSettings& loop, long samples, double h, double limit, const SampledArrays& a) {
+long ExactController::run_sampled(const Eigen::VectorXd& initial_state, const LoopSettings& loop, long samples,
+                                  double h, double limit, const SampledArrays& a) {
   // The fused loop evaluates law, plant and linear loops with the controller's parameters and gains.
   if (law_.c().sampled_run == nullptr || loop.parameters != settings_.parameters || loop.gains != settings_.gains) {
     return -1;

@@ -144,9 +144,8 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
     // Zero-order hold: u held over each sample while the plant takes one RK4 step and the linear
     // loops their exact discretization; in one call where the controller has a fused loop.
     linear.discretize(h);
-    const Controller::SampledArrays arrays{linear.step_matrices().data(), w.data(),         out.state.data(),
-                                           out.input.data(),              out.reference.data(),
-                                           out.linear_output.data()};
+    const Controller::SampledArrays arrays{linear.step_matrices().data(), w.data(), out.state.data(),
+                                           out.input.data(), out.reference.data(), out.linear_output.data()};
     long done = controller.run_sampled(initial_state, settings, samples, h, options.divergence_limit, arrays);
     if (done < 0) {
       done = sampled_loop(law, controller, settings, initial_state, samples, h, options.divergence_limit, linear, w, out);

@@ -35,9 +35,9 @@ class Controller {
   // Called after each accepted step of a continuous loop, with the state's derivative.
   virtual void accepted(double /*t*/, const Eigen::VectorXd& /*state*/, const Eigen::VectorXd& /*derivative*/) {}
   // The whole zero-order-hold loop in one call, where the controller has one fused with the
-  // plant for the loop's parameters and gains (law_abi.h sampled_run, whose arrays these are). Returns
-  // the samples done (samples + 1) or the first diverged one, or -1 where there is none and the
-  // loop runs sample by sample.
+  // plant for the loop's parameters and gains (law_abi.h sampled_run, whose arrays these are).
+  // Returns the samples done (samples + 1) or the first diverged one, or -1 where there is none
+  // and the loop runs sample by sample.
   struct SampledArrays {
     const double* linear_step;
     double *linear_state, *states, *inputs, *references, *linear_outputs;
