@@ -51,39 +51,11 @@ struct Points {
   }
 };
 
-void BM_Control_planar_quadrotor_generated(benchmark::State& state) {
-  namespace pq = planar_quadrotor;
-  const Points<pq::State, pq::ReferenceJets> points(0.8);
-  const pq::Parameters p = pq::default_parameters();
-  const pq::Gains k = pq::default_gains();
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const pq::Input u = pq::exact_law(points.states[i], points.references[i], p, k);
-    benchmark::DoNotOptimize(u);
-    i = (i + 1) & 63;
-  }
-}
-BENCHMARK(BM_Control_planar_quadrotor_generated)->Name("BM_Control/planar_quadrotor/generated");
-
-void BM_Control_planar_quadrotor_handwritten(benchmark::State& state) {
-  namespace pq = planar_quadrotor;
-  const Points<pq::State, pq::ReferenceJets> points(0.8);
-  const pq::Gains k = pq::default_gains();
-  const double g = pq::default_parameters()[0];
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const handwritten::ExactLaw u = handwritten::exact_law(points.states[i], points.references[i], k, g);
-    benchmark::DoNotOptimize(u);
-    i = (i + 1) & 63;
-  }
-}
-BENCHMARK(BM_Control_planar_quadrotor_handwritten)->Name("BM_Control/planar_quadrotor/handwritten");
-
-template <typename Law>
-void control_6dof(benchmark::State& state, Law law) {
-  const Points<quadrotor_6dof::State, quadrotor_6dof::ReferenceJets> points(0.5);
-  const quadrotor_6dof::Parameters p = quadrotor_6dof::default_parameters();
-  const quadrotor_6dof::Gains k = quadrotor_6dof::default_gains();
+// One evaluation of `law(state, reference, parameters, gains)` per iteration, cycling through
+// the points.
+template <typename State, typename ReferenceJets, typename Parameters, typename Gains, typename Law>
+void control(benchmark::State& state, const Points<State, ReferenceJets>& points, const Parameters& p,
+             const Gains& k, Law law) {
   std::size_t i = 0;
   for (auto _ : state) {
     const auto u = law(points.states[i], points.references[i], p, k);
@@ -92,19 +64,32 @@ void control_6dof(benchmark::State& state, Law law) {
   }
 }
 
+namespace pq = planar_quadrotor;
+namespace q6 = quadrotor_6dof;
+
+void BM_Control_planar_quadrotor_generated(benchmark::State& state) {
+  control(state, Points<pq::State, pq::ReferenceJets>(0.8), pq::default_parameters(), pq::default_gains(),
+          [](const auto& s, const auto& r, const auto& p, const auto& k) { return pq::exact_law(s, r, p, k); });
+}
+BENCHMARK(BM_Control_planar_quadrotor_generated)->Name("BM_Control/planar_quadrotor/generated");
+
+void BM_Control_planar_quadrotor_handwritten(benchmark::State& state) {
+  control(state, Points<pq::State, pq::ReferenceJets>(0.8), pq::default_parameters(), pq::default_gains(),
+          [](const auto& s, const auto& r, const auto& p, const auto& k) { return handwritten::exact_law(s, r, k, p[0]); });
+}
+BENCHMARK(BM_Control_planar_quadrotor_handwritten)->Name("BM_Control/planar_quadrotor/handwritten");
+
 void BM_Control_6dof_generated(benchmark::State& state) {
-  namespace q6 = quadrotor_6dof;
-  control_6dof(state, [](const auto& s, const auto& r, const auto& p, const auto& k) {
-    return q6::exact_law(s, r, p, k);
-  });
+  control(state, Points<q6::State, q6::ReferenceJets>(0.5), q6::default_parameters(), q6::default_gains(),
+          [](const auto& s, const auto& r, const auto& p, const auto& k) { return q6::exact_law(s, r, p, k); });
 }
 BENCHMARK(BM_Control_6dof_generated)->Name("BM_Control/quadrotor_6dof/generated");
 
 void BM_Control_6dof_no_cse(benchmark::State& state) {
-  namespace q6 = quadrotor_6dof_no_cse;
-  control_6dof(state, [](const auto& s, const auto& r, const auto& p, const auto& k) {
-    return q6::exact_law(s, r, p, k);
-  });
+  control(state, Points<q6::State, q6::ReferenceJets>(0.5), q6::default_parameters(), q6::default_gains(),
+          [](const auto& s, const auto& r, const auto& p, const auto& k) {
+            return quadrotor_6dof_no_cse::exact_law(s, r, p, k);
+          });
 }
 BENCHMARK(BM_Control_6dof_no_cse)->Name("BM_Control/quadrotor_6dof/no_cse");
 

@@ -338,10 +338,9 @@ class Emitter {
   // Prop. 1: with no z1 the exact law is the leftover law mapped through P; it calls it.
   void fully_actuated_exact_law() {
     CodeBlock block(cse_);
-    assert(!functions_.empty() && functions_.back().name == "leftover_law");  // emitted just before
-    const int leftover_operations = functions_.back().operations;
+    assert(operations_of("leftover_law") > 0);  // emitted before
     block.line("const Uz1 uz = leftover_law(state, reference, parameters, gains, margin, guard_activations);",
-               leftover_operations);
+               operations_of("leftover_law"));
     ExVector u;  // u = P u_z
     std::vector<GiNaC::symbol> uz;
     for (int j = 0; j < model_.r(); ++j) {

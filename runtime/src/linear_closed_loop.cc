@@ -23,12 +23,14 @@ LinearClosedLoop::LinearClosedLoop(const Law& law, const Eigen::VectorXd& gains)
     : LinearClosedLoop(std::vector<int>(law.c().output_degrees, law.c().output_degrees + law.outputs()),
                        std::vector<int>(law.c().numerator_terms, law.c().numerator_terms + law.outputs()), gains) {}
 
+double LinearClosedLoop::input(std::size_t o, const Eigen::MatrixXd& reference) const {
+  double sum = 0;
+  for (std::size_t k = 0; k < loops_[o].b.size(); ++k) sum += loops_[o].b[k] * reference(o, k);
+  return sum;
+}
+
 void LinearClosedLoop::inputs(const Eigen::MatrixXd& reference, double* v) const {
-  for (std::size_t o = 0; o < loops_.size(); ++o) {
-    double sum = 0;
-    for (std::size_t k = 0; k < loops_[o].b.size(); ++k) sum += loops_[o].b[k] * reference(o, k);
-    v[o] = sum;
-  }
+  for (std::size_t o = 0; o < loops_.size(); ++o) v[o] = input(o, reference);
 }
 
 void LinearClosedLoop::derivative(const Eigen::MatrixXd& reference, const Eigen::Ref<const Eigen::VectorXd>& w,
@@ -36,8 +38,7 @@ void LinearClosedLoop::derivative(const Eigen::MatrixXd& reference, const Eigen:
   for (std::size_t o = 0; o < loops_.size(); ++o) {
     const Loop& loop = loops_[o];
     const int d = static_cast<int>(loop.a.size());
-    double highest = 0;
-    for (std::size_t k = 0; k < loop.b.size(); ++k) highest += loop.b[k] * reference(o, k);
+    double highest = input(o, reference);
     for (int k = 0; k < d; ++k) highest -= loop.a[k] * w[loop.offset + k];
     for (int k = 0; k + 1 < d; ++k) dw[loop.offset + k] = w[loop.offset + k + 1];
     dw[loop.offset + d - 1] = highest;

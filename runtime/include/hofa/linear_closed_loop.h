@@ -46,6 +46,7 @@ class LinearClosedLoop {
     std::vector<double> a, b;
     std::size_t step_offset = 0;  // of its matrix in step_matrices_
   };
+  double input(std::size_t o, const Eigen::MatrixXd& reference) const;  // v_o
   std::vector<Loop> loops_;
   int size_ = 0;
   std::vector<double> step_matrices_;  // discretize()
