@@ -12,6 +12,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/version.h @ONLY)
 
 add_library(hofa_derive STATIC
+  budget.cc
   canonical_order.cc
   code_block.cc
   derivation.cc
@@ -25,6 +26,7 @@ add_library(hofa_derive STATIC
   pipeline.cc
   sim_command.cc
   spec.cc
+  staging.cc
   total_derivative.cc
 )
 target_include_directories(hofa_derive PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
@@ -33,7 +35,7 @@ target_compile_definitions(hofa_derive PRIVATE
   HOFA_CXX_COMPILER="${CMAKE_CXX_COMPILER}" HOFA_EIGEN_INCLUDE="${hofa_eigen_include}")
 target_link_libraries(hofa_derive
   PUBLIC PkgConfig::GINAC Eigen3::Eigen hofa_runtime
-  PRIVATE yaml-cpp)
+  PRIVATE yaml-cpp OpenSSL::Crypto)
 hofa_strict(hofa_derive)
 
 add_executable(hofa main.cc)

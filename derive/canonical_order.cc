@@ -1,5 +1,7 @@
 #include "canonical_order.h"
 
+#include "budget.h"
+
 #include <algorithm>
 #include <cctype>
 #include <set>
@@ -102,6 +104,7 @@ int CanonicalOrder::sign(const ex& e) {
 }
 
 const std::string& CanonicalOrder::key(const ex& e) {
+  Budget::tick();
   if (const auto found = keys_.find(e); found != keys_.end()) return found->second;
   std::string key;
   if (GiNaC::is_a<GiNaC::symbol>(e)) {
@@ -329,6 +332,16 @@ struct Printer {
 };
 
 }  // namespace
+
+std::string to_text(const GiNaC::matrix& M) {
+  std::string text = "[";
+  for (unsigned i = 0; i < M.rows(); ++i) {
+    text += i ? ",[" : "[";
+    for (unsigned j = 0; j < M.cols(); ++j) text += (j ? "," : "") + to_text(M(i, j));
+    text += "]";
+  }
+  return text + "]";
+}
 
 std::string to_text(const ex& e) {
   Printer printer;

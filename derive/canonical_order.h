@@ -42,6 +42,8 @@ class CanonicalOrder {
 
 // e in spec syntax (`^` for powers, primes for derivatives), deterministic across runs.
 [[nodiscard]] std::string to_text(const GiNaC::ex& e);
+// A matrix as [[a, b], [c, d]], each entry by to_text.
+[[nodiscard]] std::string to_text(const GiNaC::matrix& M);
 // Greedy factoring for emission: in each sum the factor shared by the most terms (ties by
 // canonical key) is taken out, recursively: a*b + a*c + d -> a*(b + c) + d.
 [[nodiscard]] GiNaC::ex factor_common(const GiNaC::ex& e);

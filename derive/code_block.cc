@@ -1,10 +1,17 @@
 #include "code_block.h"
 
+
 #include <algorithm>
 #include <cassert>
 #include <charconv>
+#include <cmath>
+#include <set>
 #include <sstream>
 #include <stdexcept>
+
+#include <hofa/error.h>
+
+#include "budget.h"
 
 namespace hofa {
 namespace {
@@ -36,11 +43,27 @@ std::string negated(const std::string& text) { return "(-" + text + ")"; }
 }  // namespace
 
 std::string double_literal(double value) {
+  if (!std::isfinite(value)) throw Error({}, "a constant of the derived law does not fit a double");
   char buffer[64];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
   std::string text(buffer, result.ptr);
   if (text.find_first_of(".e") == std::string::npos) text += ".0";
   return text;
+}
+
+std::string cpp_identifier(const std::string& name) {
+  static const std::set<std::string> keywords = {
+      "alignas", "alignof", "and", "and_eq", "asm", "auto", "bitand", "bitor", "bool", "break", "case", "catch",
+      "char", "char8_t", "char16_t", "char32_t", "class", "compl", "concept", "const", "consteval", "constexpr",
+      "constinit", "const_cast", "continue", "co_await", "co_return", "co_yield", "decltype", "default", "delete",
+      "do", "double", "dynamic_cast", "else", "enum", "explicit", "export", "extern", "false", "float", "for",
+      "friend", "goto", "if", "inline", "int", "long", "mutable", "namespace", "new", "noexcept", "not", "not_eq",
+      "nullptr", "operator", "or", "or_eq", "private", "protected", "public", "register", "reinterpret_cast",
+      "requires", "return", "short", "signed", "sizeof", "static", "static_assert", "static_cast", "struct",
+      "switch", "template", "this", "thread_local", "throw", "true", "try", "typedef", "typeid", "typename",
+      "union", "unsigned", "using", "virtual", "void", "volatile", "wchar_t", "while", "xor", "xor_eq",
+      "std", "Eigen", "hofa", "detail"};
+  return keywords.count(name) ? name + "_" : name;
 }
 
 // GiNaC stores a sum that is a factor of a product with its sign chosen by hash order:
@@ -58,6 +81,7 @@ ex CodeBlock::canonical(const ex& e) {
 }
 
 void CodeBlock::count(const ex& e) {
+  Budget::tick();
   if (!cse_) return;
   const ex c = canonical(e);
   if (available_.count(c) || is_atom(c)) return;

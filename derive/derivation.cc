@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "budget.h"
 #include "canonical_order.h"
 #include "code_block.h"
 #include "expression_parser.h"
@@ -70,18 +71,32 @@ ExMatrix adjugate(const ExMatrix& M) {
   return adj;
 }
 
+GiNaC::ex at_spec_values(const GiNaC::ex& e, const Model& model) {
+  GiNaC::exmap values;
+  for (const auto& p : model.parameters) values[p.symbol] = p.value;
+  return GiNaC::evalf(e.subs(values));
+}
+
 namespace {
 
-// Rows of constant coefficients: each entry a linear combination of the given symbols.
+// Rows of constant coefficients: each entry a linear combination of the given symbols whose
+// coefficients are numbers or expressions in the parameters (constants, Sec. III).
 GiNaC::matrix linear_rows(const std::vector<Text>& entries, const std::vector<GiNaC::symbol>& symbols,
-                          const Vocabulary& vocabulary, const std::string& what) {
+                          const Vocabulary& vocabulary, const Model& model, const std::string& what) {
+  GiNaC::exset parameters;
+  for (const auto& p : model.parameters) parameters.insert(p.symbol);
+  const auto constant = [&](const ex& c) {
+    for (const ex& s : symbols_of(c))
+      if (parameters.count(s) == 0) return false;
+    return true;
+  };
   GiNaC::matrix rows(entries.size(), symbols.size());
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const ex e = parse_expression(entries[i].text, entries[i].where, vocabulary).expand();
     ex rest = e;
     for (std::size_t j = 0; j < symbols.size(); ++j) {
       const ex c = e.diff(symbols[j]);
-      if (!GiNaC::is_a<GiNaC::numeric>(c)) {
+      if (!constant(c)) {
         throw Error(entries[i].where, what + " entry '" + entries[i].text + "' is not a constant linear combination");
       }
       rows(i, j) = c;
@@ -143,6 +158,9 @@ Partition make_partition(const Model& model, const GiNaC::matrix& Q, const GiNaC
   Partition p;
   p.Q = Q;
   p.P = P_inverse.inverse();
+  for (unsigned i = 0; i < p.P.rows(); ++i)
+    for (unsigned j = 0; j < p.P.cols(); ++j) p.P(i, j) = p.P(i, j).normal();
+  p.P_inverse = P_inverse;
   p.z1_count = z1_count;
   p.uz1_count = uz1_count;
   transformed_jets(Q, model.q, model.coordinate_names, "z", p.z_names, p.z, p.z_to_q);
@@ -153,8 +171,12 @@ Partition make_partition(const Model& model, const GiNaC::matrix& Q, const GiNaC
 Partition partition_from_spec(const Model& model, const Spec::Partition& given) {
   const int n = model.n(), r = model.r();
   Vocabulary coordinates, inputs;
-  coordinates.context = "in a partition (coordinates only)";
-  inputs.context = "in a partition (inputs only)";
+  coordinates.context = "in a partition (coordinates and parameters only)";
+  inputs.context = "in a partition (inputs and parameters only)";
+  for (const auto& parameter : model.parameters) {
+    coordinates.add(parameter.name, {parameter.symbol});
+    inputs.add(parameter.name, {parameter.symbol});
+  }
   std::vector<GiNaC::symbol> q0, u0;
   for (int i = 0; i < n; ++i) {
     coordinates.add(model.coordinate_names[i], {model.q[i][0]});
@@ -175,12 +197,16 @@ Partition partition_from_spec(const Model& model, const Spec::Partition& given) 
   expect_count(given.z2, r, "z2", "r");
   expect_count(given.uz1, 2 * r - n, "uz1", "2r - n");
   expect_count(given.uz2, n - r, "uz2", "n - r");
-  const GiNaC::matrix Q = stack(linear_rows(given.z1, q0, coordinates, "z1"),
-                                linear_rows(given.z2, q0, coordinates, "z2"));
-  const GiNaC::matrix P_inverse = stack(linear_rows(given.uz1, u0, inputs, "uz1"),
-                                        linear_rows(given.uz2, u0, inputs, "uz2"));
-  if (Q.determinant().is_zero()) throw Error(given.where, "hofa: Q (z = Q q) is singular");
-  if (P_inverse.determinant().is_zero()) throw Error(given.where, "hofa: P (u_z = P^-1 u) is singular");
+  const GiNaC::matrix Q = stack(linear_rows(given.z1, q0, coordinates, model, "z1"),
+                                linear_rows(given.z2, q0, coordinates, model, "z2"));
+  const GiNaC::matrix P_inverse = stack(linear_rows(given.uz1, u0, inputs, model, "uz1"),
+                                        linear_rows(given.uz2, u0, inputs, model, "uz2"));
+  if (at_spec_values(Q.determinant(), model).is_zero()) {
+    throw Error(given.where, "hofa: Q (z = Q q) is singular" + std::string(model.parameters.empty() ? "" : " for the spec's parameter values"));
+  }
+  if (at_spec_values(P_inverse.determinant(), model).is_zero()) {
+    throw Error(given.where, "hofa: P (u_z = P^-1 u) is singular" + std::string(model.parameters.empty() ? "" : " for the spec's parameter values"));
+  }
   return make_partition(model, Q, P_inverse, n - r, 2 * r - n);
 }
 
@@ -210,6 +236,7 @@ class Deriver {
     if (p().z1_count > 0) paper_form();
     leftover_law();
     exact_law();
+    input_map();
     return std::move(d_);
   }
 
@@ -230,8 +257,32 @@ class Deriver {
     return unit >= 0 ? model_.dynamics_where[unit] : (spec_.partition ? spec_.partition->where : none);
   }
 
+  // u = P u_z. Where P^-1 holds parameters, P = adj(P^-1) / det(P^-1) with the determinant
+  // guarded at run time like every divisor (Remark 3): a user may set the parameters.
+  void input_map() {
+    const GiNaC::matrix& P_inverse = p().P_inverse;
+    const ex det = P_inverse.determinant().normal();
+    if (GiNaC::is_a<GiNaC::numeric>(det)) {
+      for (unsigned i = 0; i < p().P.rows(); ++i) {
+        d_.input_map.emplace_back();
+        for (unsigned j = 0; j < p().P.cols(); ++j) d_.input_map.back().push_back(p().P(i, j));
+      }
+      return;
+    }
+    d_.singularities.push_back({"det_P_inverse", "det of P^-1, the input map of the partition", det,
+                                GiNaC::symbol("inv_det_P_inverse")});
+    ExMatrix M(r(), ExVector(r()));
+    for (int i = 0; i < r(); ++i)
+      for (int j = 0; j < r(); ++j) M[i][j] = P_inverse(i, j);
+    d_.input_map = adjugate(M);
+    for (auto& row : d_.input_map)
+      for (auto& e : row) e = (e.expand() * d_.singularities.back().inverse);
+    d_.checks.push_back("P depends on parameters: det(P^-1) = " + to_text(det) + " is guarded at run time");
+  }
+
   // z^(m) = Q f(Q^-1 z) + Q B(Q^-1 z) P u_z   (24)
   void transform() {
+    Budget::stage("z = Q q, u = P u_z (24)");
     GiNaC::exmap q_of_z;
     const GiNaC::matrix Q_inverse = p().Q.inverse();
     for (int i = 0; i < n(); ++i)
@@ -256,12 +307,13 @@ class Deriver {
     }
     q_of_z_ = q_of_z;
     std::ostringstream words;
-    words << "Q = " << p().Q << ", P = " << p().P << " (both invertible)";
+    words << "Q = " << to_text(p().Q) << ", P = " << to_text(p().P) << " (both invertible)";
     d_.checks.push_back(words.str());
   }
 
   // (23): the z1 rows of Q B P have zeros in every u_z2 column.
   void check_block_form() {
+    Budget::stage("(23) block form");
     for (int i = 0; i < n1(); ++i)
       for (int j = nu1(); j < r(); ++j)
         if (!d_.Gz[i][j].is_zero()) {
@@ -274,6 +326,7 @@ class Deriver {
 
   // Assumption 2 (25): f1, G1 depend on z1^(0~m-1) and z2, never on z2', z2'', ...
   void check_assumption_2() {
+    Budget::stage("Assumption 2");
     for (int i = 0; i < n1(); ++i) {
       ExVector parts{d_.Fz[i]};
       for (int j = 0; j < nu1(); ++j) parts.push_back(d_.Gz[i][j]);
@@ -310,6 +363,7 @@ class Deriver {
 
   // The leftover rows y2: z2 rows not actuated by u_z2 (15)-(22).
   void select_outputs() {
+    Budget::stage("outputs");
     for (int i = 0; i < n1(); ++i) d_.output_rows.push_back(i);
     std::vector<int> leftover;
     for (int i = n1(); i < n(); ++i) {
@@ -329,6 +383,7 @@ class Deriver {
 
   // Closed-loop design per output, gains and reference jets as symbols.
   void design() {
+    Budget::stage("closed-loop design");
     std::set<std::string> wanted;
     for (int row : d_.output_rows) wanted.insert(p().z_names[row]);
     for (const auto& c : spec_.control)
@@ -392,6 +447,7 @@ class Deriver {
 
   // (26)-(30): psi and zeta by the Leibniz expansion, in state and u_z1 jets.
   void paper_form() {
+    Budget::stage("Leibniz expansion (26)-(30)");
     const TotalDerivative D = free_derivative();
     const TotalDerivative Dp = paper_derivative();
     GiNaC::exmap z1_high;  // z1^(k), k >= m, in state and u_z1 jets
@@ -414,7 +470,7 @@ class Deriver {
           Gk = D(Gk);
         }
       }
-      d_.leibniz.push_back(h.expand());
+      d_.leibniz.push_back(Budget::check(h.expand()));
       // Affine in z2^(m): the coefficient is zeta, the rest psi   (28)-(30)
       ExVector zeta_row;
       ex psi = d_.leibniz.back();
@@ -426,7 +482,7 @@ class Deriver {
         zeta_row.push_back(c.subs(z1_high).expand());
         psi -= c * z(l, m());
       }
-      d_.psi.push_back(psi.expand().subs(z1_high).expand());
+      d_.psi.push_back(Budget::check(psi.expand().subs(z1_high).expand()));
       d_.zeta.push_back(zeta_row);
     }
     d_.checks.push_back("Leibniz expansion (26)-(30): z1^(2m) = psi + zeta z2^(m)");
@@ -442,7 +498,7 @@ class Deriver {
         rhs -= d_.zeta[i][l] * f2;
         for (int j = nu1(); j < r(); ++j) d_.paper_gain[i][j - nu1()] += d_.zeta[i][l] * d_.Gz[n1() + l][j];
       }
-      d_.paper_uz2_rhs.push_back(rhs.expand());
+      d_.paper_uz2_rhs.push_back(Budget::check(rhs.expand()));
     }
     for (auto& row : d_.paper_gain)
       for (auto& g : row) g = g.expand();
@@ -487,6 +543,7 @@ class Deriver {
   }
 
   void leftover_law() {
+    Budget::stage("leftover law (41)");
     ExMatrix L;
     ExVector rhs;
     if (computed_torque(L, rhs)) {
@@ -551,6 +608,7 @@ class Deriver {
   }
 
   void exact_law() {
+    Budget::stage("exact law");
     TotalDerivative D = closed_loop_derivative();
     for (const Singularity& s : d_.singularities) D.set(s.inverse, (-GiNaC::pow(s.inverse, 2) * D(s.measure)).expand());
 
@@ -664,7 +722,7 @@ class Deriver {
         }
       }
 
-      top = fewer_operations(top, top.expand());
+      top = fewer_operations(top, Budget::check(top.expand()));
       d_.alpha_jets[j].push_back(top);
       GiNaC::exmap no_uz2;
       for (int l = nu1(); l < r(); ++l) no_uz2[uz(l, 0)] = 0;
@@ -707,16 +765,16 @@ class Deriver {
         for (int j = 0; j < r(); ++j) z2_m += d_.Gz[n1() + l][j] * uz(j, 0);
         z1_2m += d_.zeta[i][l] * z2_m;
       }
-      z1_2m = simplest_z1_2m(z1_2m.expand(), top_parts);
+      z1_2m = simplest_z1_2m(Budget::check(z1_2m.expand()), top_parts);
       for (int j = nu1(); j < r(); ++j) {
         const ex c = z1_2m.diff(uz(j, 0)).expand();
         if (!c.diff(uz(j, 0)).is_zero()) throw Error(where_row(i), "z1^(2m) is not affine in u_z2 '" + p().uz_names[j] + "'");
         d_.Gamma[i].push_back(c);
       }
-      d_.Phi.push_back(z1_2m.subs(no_uz2).expand());
+      d_.Phi.push_back(Budget::check(z1_2m.subs(no_uz2).expand()));
       ex rhs = d_.v[i] - d_.Phi[i];
       for (int k = 0; k < 2 * m(); ++k) rhs -= d_.a[i][k] * d_.output_jets[i][k];
-      d_.exact_uz2_rhs.push_back(rhs.expand());
+      d_.exact_uz2_rhs.push_back(Budget::check(rhs.expand()));
     }
     const ex det = determinant(d_.Gamma);
     if (in_state(det).expand().is_zero()) throw Error(where_row(0), "the decoupling block Gamma of the exact law is identically singular");
@@ -807,27 +865,59 @@ Derivation derive(const Model& model, const Spec& spec) {
     return Deriver(model, spec, make_partition(model, selection(n, {}), selection(r, {}), 0, r)).run();
   }
   if (2 * r < n) throw Error(spec.inputs.front().where, "fewer than n/2 inputs: the HOFA partition needs 2r >= n");
-  // Partition search: z1 among the coordinates, u_z2 among the inputs, in a fixed order.
-  std::string reasons;
+  // Partition search: z1 among the coordinates, u_z2 among the inputs, in a fixed order. A
+  // candidate whose z1 rows of B meet a u_z2 column fails (23) at once, without a derivation;
+  // the message shows the first few failures and counts the rest.
+  Budget::stage("partition search");
+  constexpr long kShown = 4;
+  std::string shown;
+  long tried = 0, block_form_failures = 0;
+  const auto names = [](const std::vector<int>& picked, const std::vector<std::string>& all) {
+    std::string text;
+    for (int i : picked) text += (text.empty() ? "" : ",") + all[i];
+    return text;
+  };
   for (const auto& z1 : combinations(n, n - r)) {
     for (const auto& uz2 : combinations(r, n - r)) {
-      std::vector<int> uz1;
-      for (int j = 0; j < r; ++j)
-        if (std::find(uz2.begin(), uz2.end(), j) == uz2.end()) uz1.push_back(j);
-      std::vector<int> input_order = uz1;
-      input_order.insert(input_order.end(), uz2.begin(), uz2.end());
-      try {
-        return Deriver(model, spec, make_partition(model, selection(n, z1), selection(r, input_order), n - r, 2 * r - n))
-            .run();
-      } catch (const Error& e) {
-        std::string z1_names, uz2_names;
-        for (int i : z1) z1_names += (z1_names.empty() ? "" : ",") + model.coordinate_names[i];
-        for (int j : uz2) uz2_names += (uz2_names.empty() ? "" : ",") + model.input_names[j];
-        reasons += "\n  z1 = [" + z1_names + "], uz2 = [" + uz2_names + "]: " + e.message();
+      ++tried;
+      Budget::check();
+      std::string why;
+      int row = -1, column = -1;
+      for (int i : z1)
+        for (int j : uz2)
+          if (row < 0 && !model.B[i][j].is_zero()) row = i, column = j;
+      if (row >= 0) {
+        ++block_form_failures;
+        if (tried <= kShown) {
+          why = "(23) block form violated: z1 row '" + model.coordinate_names[row] + "' is actuated by u_z2 input '" +
+                model.input_names[column] + "' through " + to_text(model.B[row][column]);
+        }
+      } else {
+        std::vector<int> uz1;
+        for (int j = 0; j < r; ++j)
+          if (std::find(uz2.begin(), uz2.end(), j) == uz2.end()) uz1.push_back(j);
+        std::vector<int> input_order = uz1;
+        input_order.insert(input_order.end(), uz2.begin(), uz2.end());
+        try {
+          return Deriver(model, spec, make_partition(model, selection(n, z1), selection(r, input_order), n - r, 2 * r - n))
+              .run();
+        } catch (const BudgetExceeded&) {
+          throw;
+        } catch (const Error& e) {
+          why = e.message();
+        }
+      }
+      if (tried <= kShown) {
+        shown += "\n  z1 = [" + names(z1, model.coordinate_names) + "], uz2 = [" + names(uz2, model.input_names) + "]: " + why;
       }
     }
   }
-  throw Error(spec.control_where, "no HOFA partition found; tried:" + reasons);
+  std::string summary = "no HOFA partition found; tried " + std::to_string(tried) + ":" + shown;
+  if (tried > kShown) {
+    summary += "\n  and " + std::to_string(tried - kShown) + " more (" + std::to_string(block_form_failures) + " of all " +
+               std::to_string(tried) + " fail the (23) block form)";
+  }
+  throw Error(spec.control_where, summary);
 }
 
 }  // namespace hofa

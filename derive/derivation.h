@@ -30,6 +30,7 @@ using SymbolJets = std::vector<std::vector<GiNaC::symbol>>;  // [index][derivati
 struct Partition {
   GiNaC::matrix Q;      // z = Q q
   GiNaC::matrix P;      // u = P u_z
+  GiNaC::matrix P_inverse;
   int z1_count = 0;     // n - r
   int uz1_count = 0;    // 2r - n (r for a fully actuated model)
   std::vector<std::string> z_names, uz_names;
@@ -73,7 +74,7 @@ struct Derivation {
   ExMatrix paper_gain;         // zeta G22
 
   // Leftover law (41) and the exact law.
-  std::vector<Singularity> singularities;  // det_L first (if any), then det_Gamma
+  std::vector<Singularity> singularities;  // det_L first (if any), then det_Gamma, then det_P_inverse
   ExVector alpha;                           // u_z1
   ExMatrix alpha_jets;  // alpha^(k) along the closed loop, k up to what psi reads: the jet
                         // symbols u_z1j^(k) for k < m, then the top jet, affine in u_z2
@@ -92,6 +93,7 @@ struct Derivation {
   ExMatrix Gamma;           // coefficient of u_z2 in z1^(2m)
   ExVector Phi;             // the rest
   ExVector exact_uz2_rhs;   // Gamma u_z2 = exact_uz2_rhs
+  ExMatrix input_map;       // u = input_map u_z: P, with a guarded 1/det(P^-1) where P^-1 holds parameters
 
   // e with the intermediates replaced by their values.
   [[nodiscard]] GiNaC::ex in_state(const GiNaC::ex& e) const;
@@ -99,6 +101,9 @@ struct Derivation {
 
 // Derives the laws. Throws hofa::Error naming the condition, entry and expression that fail.
 [[nodiscard]] Derivation derive(const Model& model, const Spec& spec);
+
+// A constant of the model (numbers and parameters) at the spec's parameter values, evaluated.
+[[nodiscard]] GiNaC::ex at_spec_values(const GiNaC::ex& e, const Model& model);
 
 // Adjugate of a square matrix (the transposed cofactors), so that M^-1 = adj(M) / det(M).
 [[nodiscard]] ExMatrix adjugate(const ExMatrix& M);

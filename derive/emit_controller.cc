@@ -40,7 +40,8 @@ class Emitter {
         model_(*d.model),
         spec_name_(std::move(spec_name)),
         spec_digest_(std::move(spec_digest)),
-        ns_(d.model->name + options.suffix),
+        ns_(cpp_identifier(d.model->name) + options.suffix),
+        file_(d.model->name + options.suffix),
         cse_(options.common_subexpressions) {}
 
   Emission run() {
@@ -58,13 +59,16 @@ class Emitter {
     reference_jets();
     sampled_run();
     Emission emission;
-    emission.files.push_back({ns_ + ".h", header()});
-    emission.files.push_back({ns_ + ".md", derivation_report(d_, spec_name_, functions_)});
+    emission.files.push_back({file_ + ".h", header()});
+    emission.files.push_back({file_ + ".md", derivation_report(d_, spec_name_, functions_)});
     emission.functions = functions_;
     return emission;
   }
 
  private:
+  // A constant of the model at the spec's parameter values (Q and P may hold parameters).
+  double spec_value(const ex& e) const { return GiNaC::ex_to<GiNaC::numeric>(at_spec_values(e, model_)).to_double(); }
+
   int n1() const { return d_.partition.z1_count; }
   int nu1() const { return d_.partition.uz1_count; }
   int nu2() const { return model_.r() - nu1(); }
@@ -315,6 +319,7 @@ class Emitter {
     ExVector uz;  // u_z = (alpha, u_z2)
     for (int j = 0; j < nu1(); ++j) uz.push_back(d_.partition.uz[j][0]);
     targets.insert(targets.end(), uz.begin(), uz.end());
+    for (const auto& row : d_.input_map) targets.insert(targets.end(), row.begin(), row.end());
     emit_intermediates(block, targets);
     for (const std::string& name : solve(block, gamma, rhs, "uz2_", "det_Gamma")) {
       const GiNaC::symbol local(name);
@@ -324,7 +329,7 @@ class Emitter {
     ExVector u;  // u = P u_z
     for (int i = 0; i < model_.r(); ++i) {
       ex e = 0;
-      for (int j = 0; j < model_.r(); ++j) e += d_.partition.P(i, j) * uz[j];
+      for (int j = 0; j < model_.r(); ++j) e += d_.input_map[i][j] * uz[j];
       u.push_back(e);
     }
     const std::string what =
@@ -349,9 +354,10 @@ class Emitter {
     }
     for (int i = 0; i < model_.r(); ++i) {
       ex e = 0;
-      for (int j = 0; j < model_.r(); ++j) e += d_.partition.P(i, j) * uz[j];
+      for (int j = 0; j < model_.r(); ++j) e += d_.input_map[i][j] * uz[j];
       u.push_back(e);
     }
+    guard_singularities(block, u, false);
     finish("// The exact control law: u = B^-1 (v - A q^(0~m-1) - f) (Prop. 1, eq. 3-4), the leftover law\n"
            "// mapped through P. Divisors are guarded (Remark 3), NaN never leaves.\n",
            "exact_law(" + law_arguments() + ")", "Input", block, block.compute(u), true);
@@ -712,10 +718,10 @@ class Emitter {
         for (const auto& c : *family) gain_values.push_back(double_literal(c.to_double()));
     for (int i = 0; i < model_.n(); ++i)
       for (int o = 0; o < outputs(); ++o) {
-        output_map.push_back(double_literal(GiNaC::ex_to<GiNaC::numeric>(p.Q(d_.output_rows[o], i)).to_double()));
+        output_map.push_back(double_literal(spec_value(p.Q(d_.output_rows[o], i))));
       }
     for (int j = 0; j < model_.r(); ++j)
-      for (int i = 0; i < model_.r(); ++i) input_map.push_back(double_literal(GiNaC::ex_to<GiNaC::numeric>(p.P(i, j)).to_double()));
+      for (int i = 0; i < model_.r(); ++i) input_map.push_back(double_literal(spec_value(p.P(i, j))));
     h << "\ninline constexpr const char* kModel = \"" << model_.name << "\";\n"
       << "inline constexpr const char* kMethod = \"" << method_name(d_.method) << "\";\n"
       << "inline constexpr const char* kToolVersion = \"" << kVersion << "\";\n"
@@ -755,7 +761,8 @@ class Emitter {
   const Model& model_;
   std::string spec_name_;
   std::string spec_digest_;
-  std::string ns_;  // namespace and file name
+  std::string ns_;    // the namespace
+  std::string file_;  // the file names
   bool cse_;
   std::ostringstream code_;
   std::vector<EmittedFunction> functions_;

@@ -112,7 +112,7 @@ class Parser {
         const std::size_t at = pos_;
         const ex divisor = unary();
         if (divisor.is_zero()) fail(at, "division by zero");
-        result /= divisor;
+        result = evaluated(at, "division", [&] { return result / divisor; });
       } else {
         return result;
       }
@@ -128,19 +128,13 @@ class Parser {
   }
 
   ex power() {
+    skip_space();
+    const std::size_t base_at = pos_;
     const ex base = primary();
     if (accept("^") || accept("**")) {
+      skip_space();
       const std::size_t at = pos_;
-      const ex exponent = unary();
-      // Symbolic expansion of (a + b)^k grows with k; no model needs more than this.
-      if (GiNaC::is_a<GiNaC::numeric>(exponent) && GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(exponent)) > 64) {
-        fail(at, "exponent out of range (at most 64 in magnitude)");
-      }
-      if (base.is_zero() && GiNaC::is_a<GiNaC::numeric>(exponent) &&
-          GiNaC::ex_to<GiNaC::numeric>(exponent).is_negative()) {
-        fail(at, "zero to a negative power");
-      }
-      return GiNaC::pow(base, exponent);
+      return raised(base_at, base, unary(), at);
     }
     return base;
   }
@@ -150,7 +144,7 @@ class Parser {
     if (at_end()) fail(pos_, "expected an operand at end of expression");
     const char c = text_[pos_];
     if (c == '(') {
-      if (++depth_ > 100) fail(pos_, "expression nested too deeply (more than 100 levels)");
+      enter(pos_);
       ++pos_;
       const ex inner = sum();
       expect(')');
@@ -189,14 +183,20 @@ class Parser {
         int e = 0;
         while (p < text_.size() && std::isdigit(static_cast<unsigned char>(text_[p]))) {
           e = e * 10 + (text_[p++] - '0');
-          if (e > 400) fail(start, "number out of range");
+          if (e > 400) fail(start, "number out of range (a double holds 1e-300 to 1e300)");
         }
         exponent += sign * e;
         pos_ = p;
       }
     }
     digits.erase(0, std::min(digits.find_first_not_of('0'), digits.size() - 1));
-    return GiNaC::numeric(digits.c_str()) * GiNaC::pow(GiNaC::numeric(10), exponent);
+    const GiNaC::numeric value = GiNaC::numeric(digits.c_str()) * GiNaC::numeric(10).power(exponent);
+    // Exact here, a double in the generated code: it must stay a finite, normal one there.
+    if (!value.is_zero() && (GiNaC::abs(value) > GiNaC::numeric(10).power(300) ||
+                             GiNaC::abs(value) < GiNaC::numeric(10).power(-300))) {
+      fail(start, "number out of range (a double holds 1e-300 to 1e300)");
+    }
+    return value;
   }
 
   ex name() {
@@ -230,18 +230,50 @@ class Parser {
   }
 
   ex function_call(std::size_t start, const std::string& function) {
+    enter(pos_);
     expect('(');
     std::vector<ex> arguments{sum()};
     while (accept(",")) arguments.push_back(sum());
     expect(')');
+    --depth_;
     const auto one = unary_functions().find(function);
-    if (one != unary_functions().end() && arguments.size() == 1) return one->second(arguments[0]);
-    if (function == "atan2" && arguments.size() == 2) return GiNaC::atan2(arguments[0], arguments[1]);
-    if (function == "pow" && arguments.size() == 2) return GiNaC::pow(arguments[0], arguments[1]);
+    if (one != unary_functions().end() && arguments.size() == 1) {
+      return evaluated(start, function, [&] { return one->second(arguments[0]); });
+    }
+    if (function == "atan2" && arguments.size() == 2) {
+      return evaluated(start, function, [&] { return GiNaC::atan2(arguments[0], arguments[1]); });
+    }
+    if (function == "pow" && arguments.size() == 2) return raised(start, arguments[0], arguments[1], start);
     if (one != unary_functions().end() || function == "atan2" || function == "pow") {
       fail(start, "wrong number of arguments to '" + function + "'");
     }
     fail(start, "unknown function '" + function + "'");
+  }
+
+  // One nesting level more, parentheses and function calls alike (recursion depth is bounded).
+  void enter(std::size_t at) {
+    if (++depth_ > kMaxDepth) fail(at, "expression nested too deeply (more than " + std::to_string(kMaxDepth) + " levels)");
+  }
+
+  // GiNaC evaluates as it builds (log(0), tan(Pi/2) are poles it throws for): a spec error here.
+  template <typename Build>
+  ex evaluated(std::size_t at, const std::string& what, Build build) const {
+    try {
+      return build();
+    } catch (const std::exception& e) {
+      fail(at, "'" + what + "' is undefined here (" + e.what() + ")");
+    }
+  }
+
+  // base^exponent, with the exponent bounded: symbolic expansion of (a + b)^k grows with k.
+  ex raised(std::size_t base_at, const ex& base, const ex& exponent, std::size_t exponent_at) const {
+    if (GiNaC::is_a<GiNaC::numeric>(exponent) && GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(exponent)) > kMaxExponent) {
+      fail(exponent_at, "exponent out of range (at most " + std::to_string(kMaxExponent) + " in magnitude)");
+    }
+    if (base.is_zero() && !(GiNaC::is_a<GiNaC::numeric>(exponent) && GiNaC::ex_to<GiNaC::numeric>(exponent).is_positive())) {
+      fail(exponent_at, "zero to a power that is not a positive number");
+    }
+    return evaluated(base_at, "power", [&] { return GiNaC::pow(base, exponent); });
   }
 
   std::string suggestion(const std::string& identifier) const {
@@ -256,6 +288,9 @@ class Parser {
     }
     return best;
   }
+
+  static constexpr int kMaxDepth = 100;
+  static constexpr int kMaxExponent = 64;
 
   const std::string& text_;
   SourceLocation where_;
@@ -273,7 +308,13 @@ bool is_reserved_function(const std::string& name) {
 
 GiNaC::ex parse_expression(const std::string& text, const SourceLocation& where,
                            const Vocabulary& vocabulary) {
-  return Parser(text, where, vocabulary).parse();
+  try {
+    return Parser(text, where, vocabulary).parse();
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {  // whatever GiNaC throws that the parser did not place
+    throw Error(where, std::string("cannot evaluate this expression (") + e.what() + ")");
+  }
 }
 
 }  // namespace hofa

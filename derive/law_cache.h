@@ -1,8 +1,13 @@
 // Compiles a derived law into a shared object with the system C++ compiler, cached by the
-// digest of the generated sources (which carry the spec's digest and the tool version), so
-// that a second `hofa sim` of the same spec reuses it.
+// SHA-256 of the generated sources (which carry the spec's digest and the tool version), so
+// that a second `hofa sim` of the same spec reuses it. The cache trusts nothing it finds
+// (SECURITY.md): its directories must be the caller's and private, no link is followed, every
+// object is built in a private staging directory and published whole with its SHA-256 beside
+// it, and an object is loaded only after its bytes, read through the descriptor that is then
+// loaded, match that hash; a missing, truncated, corrupt or foreign object is rebuilt.
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "pipeline.h"
@@ -10,16 +15,24 @@
 namespace hofa {
 
 struct CompiledLaw {
-  std::string shared_object;
-  std::string digest;
+  std::string shared_object;  // where it lies in the cache, for messages
+  std::string load_path;      // /proc/self/fd/N: the verified file itself, for dlopen
+  std::shared_ptr<int> descriptor;  // keeps load_path valid
+  std::string digest;         // the spec's digest, which the object must carry
   bool from_cache = false;
+  std::string rebuilt_because;  // why a cached object was not used, "" if there was none
   double compile_seconds = 0;
 };
 
-// The cache directory: $HOFA_CACHE_DIR, else $XDG_CACHE_HOME/hofa, else ~/.cache/hofa.
+// The cache directory: $HOFA_CACHE_DIR, else $XDG_CACHE_HOME/hofa, else ~/.cache/hofa, else
+// $TMPDIR/hofa-cache-<uid> (else /tmp/...).
 [[nodiscard]] std::string law_cache_directory();
 
-// Throws hofa::Error with the compiler's output if compilation fails.
+// Throws hofa::Error with the compiler's output if compilation fails, and naming the
+// directory if the cache is not private to the caller.
 [[nodiscard]] CompiledLaw compile_law(const Pipeline& pipeline);
+
+// The SHA-256 of `bytes`, in hex.
+[[nodiscard]] std::string sha256_hex(const std::string& bytes);
 
 }  // namespace hofa

@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
   hofa::SimArguments sim_arguments;
   CLI::App* sim = app.add_subcommand("sim", "derive, compile (cached) and simulate the closed loop; print metrics");
   sim->add_option("SPEC", sim_arguments.spec_path, "model spec (YAML)")->required();
-  sim->add_option("--duration", sim_arguments.duration, "seconds (default: the spec's, else 10)");
+  double duration = 0;
+  CLI::Option* duration_option = sim->add_option("--duration", duration, "seconds (default: the spec's, else 10)");
   CLI::Option* rate = sim->add_option("--rate", sim_arguments.rate, "sample rate in Hz of the zero-order hold (default 1000)");
   sim->add_flag("--continuous", sim_arguments.continuous, "evaluate the law inside the integrator (adaptive)")
       ->excludes(rate);
@@ -39,12 +40,27 @@ int main(int argc, char** argv) {
   sim->add_option("--json", sim_arguments.json, "write the metrics as JSON (- for stdout)");
   sim->add_option("--plot", sim_arguments.plot, "write tracking and error plots (PNG, gnuplot)");
 
+  // The derivation budget (budget.h), the same flags on every subcommand that derives.
+  hofa::BudgetLimits limits;
+  for (CLI::App* command : {derive, check, sim}) {
+    command->add_option("--time-limit", limits.seconds, "seconds the derivation may take (default 60)")
+        ->check(CLI::PositiveNumber);
+    command->add_option("--size-limit", limits.nodes, "nodes an expression of the derivation may have (default 200000)")
+        ->check(CLI::PositiveNumber);
+  }
+
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*sim) return hofa::run_sim(sim_arguments);
+    if (*sim) {
+      if (duration_option->count() > 0) sim_arguments.duration = duration;
+      sim_arguments.limits = limits;
+      return hofa::run_sim(sim_arguments);
+    }
     hofa::EmitOptions options;
     if (no_cse) options = {false, "_no_cse"};
-    const hofa::Pipeline pipeline(spec_path, options);
+    hofa::Budget::arm_watchdog(spec_path, limits);
+    const hofa::Pipeline pipeline(spec_path, options, limits);
+    hofa::Budget::disarm_watchdog();
     if (*derive) {
       const std::string name = pipeline.model.name + options.suffix;
       hofa::write_generated(output_directory, name, pipeline.emission);
@@ -55,6 +71,15 @@ int main(int argc, char** argv) {
     }
   } catch (const hofa::Error& e) {
     std::cerr << e.what() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << hofa::Error({spec_path.empty() ? sim_arguments.spec_path : spec_path, 0, 0}, "out of memory").what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {  // a fault of hofa's own, reported, never an abort
+    std::cerr << hofa::Error({spec_path.empty() ? sim_arguments.spec_path : spec_path, 0, 0},
+                             std::string("internal error: ") + e.what())
+                     .what()
+              << "\n";
     return 1;
   }
   return 0;

@@ -1,6 +1,7 @@
 #include "model.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 #include "expression_parser.h"
@@ -45,6 +46,9 @@ GiNaC::numeric constant_value(const Text& value, const std::string& name) {
   const GiNaC::ex exact = parse_expression(value.text, value.where, none);
   // Keep rationals exact (9.8 is 49/5); evalf only for irrational constants such as Pi.
   if (GiNaC::is_a<GiNaC::numeric>(exact) && GiNaC::ex_to<GiNaC::numeric>(exact).is_rational()) {
+    if (!std::isfinite(GiNaC::ex_to<GiNaC::numeric>(exact).to_double())) {
+      throw Error(value.where, "the value of parameter '" + name + "' does not fit a double");
+    }
     return GiNaC::ex_to<GiNaC::numeric>(exact);
   }
   const GiNaC::ex approximate = GiNaC::evalf(exact);

@@ -1,11 +1,12 @@
 #include "pipeline.h"
 
 #include "canonical_order.h"
+#include "staging.h"
 
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
+#include <sys/stat.h>
 
 namespace hofa {
 
@@ -17,50 +18,45 @@ std::string base_name(const std::string& path) { return fs::path(path).filename(
 
 }  // namespace
 
-Pipeline::Pipeline(const std::string& spec_path, const EmitOptions& options)
-    : Pipeline(read_spec(spec_path), options) {}
+Pipeline::Pipeline(const std::string& spec_path, const EmitOptions& options, const BudgetLimits& limits)
+    : Pipeline(read_spec(spec_path), options, limits) {}
 
-Pipeline::Pipeline(Spec parsed, const EmitOptions& options)
-    : spec(std::move(parsed)),
-      model(build_model(spec)),
-      derivation(derive(model, spec)),
-      emission(emit_controller(derivation, base_name(spec.path), canonical_text(spec), options)) {}
+Pipeline::Pipeline(Spec parsed, const EmitOptions& options, const BudgetLimits& limits) : spec(std::move(parsed)) {
+  const Budget budget(limits);
+  try {
+    model = build_model(spec);
+    derivation = derive(model, spec);
+    Budget::stage("code emission");
+    emission = emit_controller(derivation, base_name(spec.path), canonical_text(spec), options);
+    derivation_seconds = budget.elapsed();
+    peak_nodes = budget.peak_nodes();
+  } catch (const Error& e) {
+    if (!e.where().file.empty()) throw;
+    throw Error({spec.path, 0, 0}, e.message());  // (a BudgetExceeded ends here too: nothing searches past this)
+  } catch (const std::bad_alloc&) {
+    throw Error({spec.path, 0, 0}, std::string("out of memory in stage '") + Budget::current_stage() + "'");
+  } catch (const std::exception& e) {  // GiNaC's: a pole, a division by zero met while deriving
+    throw Error({spec.path, 0, 0}, std::string("stage '") + Budget::current_stage() + "' failed: " + e.what());
+  }
+}
 
 void write_generated(const std::string& directory, const std::string& model_name, const Emission& emission) {
-  const fs::path root(directory);
-  const fs::path target = root / model_name;
   std::error_code error;
-  fs::create_directories(root, error);
+  fs::create_directories(directory, error);
   if (error) throw Error({directory, 0, 0}, "cannot create the output directory: " + error.message());
-
-  // Stage every file in a sibling temporary directory, then swap it in with renames.
-  std::mt19937_64 random(std::random_device{}());
-  const std::string tag = std::to_string(random() % 1000000000ULL);
-  const fs::path staging = root / ("." + model_name + ".tmp" + tag);
-  const fs::path previous = root / ("." + model_name + ".old" + tag);
-  const auto fail = [&](const std::string& what) {
+  remove_stale_staging(directory, model_name);
+  const std::string staging = make_staging_directory(directory, model_name);
+  try {
+    for (const GeneratedFile& file : emission.files) write_new_file(staging + "/" + file.name, file.content);
+    // mkdtemp made it private; the output is as readable as any directory the user creates.
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    fs::permissions(staging, static_cast<fs::perms>(0777 & ~mask), error);
+  } catch (...) {
     fs::remove_all(staging, error);
-    throw Error({directory, 0, 0}, what);
-  };
-  fs::create_directory(staging, error);
-  if (error) fail("cannot create " + staging.string() + ": " + error.message());
-  for (const GeneratedFile& file : emission.files) {
-    std::ofstream out(staging / file.name, std::ios::binary);
-    out << file.content;
-    out.close();
-    if (!out) fail("cannot write " + (staging / file.name).string());
+    throw;
   }
-  const bool existed = fs::exists(target);
-  if (existed) {
-    fs::rename(target, previous, error);
-    if (error) fail("cannot replace " + target.string() + ": " + error.message());
-  }
-  fs::rename(staging, target, error);
-  if (error) {
-    if (existed) fs::rename(previous, target, error);
-    fail("cannot move the generated files into " + target.string());
-  }
-  if (existed) fs::remove_all(previous, error);
+  publish_directory(staging, directory + "/" + model_name);
 }
 
 std::string derivation_summary(const Pipeline& pipeline) {
@@ -79,7 +75,7 @@ std::string derivation_summary(const Pipeline& pipeline) {
   out << "partition: z1 = " << names(p.z_names, 0, p.z1_count) << ", z2 = " << names(p.z_names, p.z1_count, model.n())
       << ", u_z1 = " << names(p.uz_names, 0, p.uz1_count) << ", u_z2 = " << names(p.uz_names, p.uz1_count, model.r())
       << "\n";
-  out << "Q = " << p.Q << "\nP = " << p.P << "\n";
+  out << "Q = " << to_text(p.Q) << "\nP = " << to_text(p.P) << "\n";
   out << "conditions checked:\n";
   for (const auto& c : d.checks) out << "  ok  " << c << "\n";
   for (int i = 0; i < p.z1_count; ++i) {
@@ -108,6 +104,8 @@ std::string derivation_summary(const Pipeline& pipeline) {
     }
     out << ",  reference " << to_text(loop.reference) << "\n";
   }
+  out << "budget: " << pipeline.derivation_seconds << " s, largest expression " << pipeline.peak_nodes
+      << " nodes\n";
   out << "emitted functions (operations after CSE):\n";
   for (const auto& f : pipeline.emission.functions) out << "  " << f.name << ": " << f.operations << "\n";
   return out.str();

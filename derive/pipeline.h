@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "budget.h"
 #include "derivation.h"
 #include "emit_controller.h"
 #include "model.h"
@@ -11,9 +12,11 @@
 
 namespace hofa {
 
+// Every stage runs under the budget `limits` (budget.h). Throws hofa::Error: at the spec's
+// place where one is to blame, else naming the spec and the stage.
 struct Pipeline {
-  explicit Pipeline(const std::string& spec_path, const EmitOptions& options = {});
-  explicit Pipeline(Spec spec, const EmitOptions& options = {});
+  explicit Pipeline(const std::string& spec_path, const EmitOptions& options = {}, const BudgetLimits& limits = {});
+  explicit Pipeline(Spec spec, const EmitOptions& options = {}, const BudgetLimits& limits = {});
   Pipeline(const Pipeline&) = delete;
   Pipeline& operator=(const Pipeline&) = delete;
 
@@ -21,6 +24,8 @@ struct Pipeline {
   Model model;
   Derivation derivation;  // refers to model
   Emission emission;
+  double derivation_seconds = 0;  // what the budget measured
+  std::size_t peak_nodes = 0;
 };
 
 // Writes the files into `directory`/<model>/ atomically: all of them appear, replacing the

@@ -3,10 +3,11 @@
 #include <hofa/controllers.h>
 #include <hofa/error.h>
 #include <hofa/law.h>
+#include <hofa/output_file.h>
 #include <hofa/report.h>
 #include <hofa/simulation.h>
 
-#include <filesystem>
+#include <cmath>
 #include <iostream>
 #include <sstream>
 
@@ -42,34 +43,47 @@ Eigen::VectorXd initial_state(const Pipeline& pipeline) {
   return state;
 }
 
-void check_writable(const std::string& path, const char* what) {
-  if (path.empty() || path == "-") return;
-  const std::filesystem::path parent = std::filesystem::absolute(path).parent_path();
-  if (!std::filesystem::is_directory(parent)) {
-    throw Error({path, 0, 0}, std::string("cannot write the ") + what + ": no directory " + parent.string());
+// A value a user typed: finite and positive, or a message naming the option.
+void require_positive(double value, const char* option) {
+  if (!(std::isfinite(value) && value > 0)) {
+    std::ostringstream text;
+    text << option << " must be a positive finite number, got " << value;
+    throw Error({}, text.str());
   }
 }
 
 }  // namespace
 
 int run_sim(const SimArguments& arguments) {
-  if (arguments.rate <= 0) throw Error({}, "--rate must be positive");
-  if (arguments.duration < 0) throw Error({}, "--duration must be positive");
-  check_writable(arguments.csv, "CSV");
-  check_writable(arguments.json, "JSON");
-  check_writable(arguments.plot, "plot");
+  require_positive(arguments.rate, "--rate");
+  if (arguments.duration) require_positive(*arguments.duration, "--duration");
+  require_positive(arguments.guard_margin, "--guard-margin");
+  for (const std::string* path : {&arguments.csv, &arguments.json, &arguments.plot}) {
+    if (!path->empty()) check_output_path(*path);
+  }
+  if (arguments.plot == "-") throw Error({}, "--plot needs a file name (a PNG is not written to the terminal)");
 
-  const Pipeline pipeline(arguments.spec_path);
-  const double duration = arguments.duration > 0 ? arguments.duration : pipeline.spec.simulation.duration.value_or(10.0);
-  if (duration * arguments.rate > 1e7) {
+  Budget::arm_watchdog(arguments.spec_path, arguments.limits);
+  const Pipeline pipeline(arguments.spec_path, {}, arguments.limits);
+  Budget::disarm_watchdog();
+  const double duration = arguments.duration.value_or(pipeline.spec.simulation.duration.value_or(10.0));
+  if (!arguments.continuous && duration * arguments.rate > 1e7) {
     throw Error({}, "--duration times --rate asks for more than 10 million samples");
+  }
+  if (!arguments.continuous && duration * arguments.rate < 2) {
+    std::ostringstream text;
+    text << "--rate " << arguments.rate << " Hz takes fewer than 2 samples in " << duration << " s";
+    throw Error({}, text.str());
   }
   const Eigen::VectorXd x0 = initial_state(pipeline);
   const CompiledLaw compiled = compile_law(pipeline);
+  if (!compiled.rebuilt_because.empty()) {
+    std::cerr << "hofa: rebuilding the cached law (" << compiled.rebuilt_because << ")\n";
+  }
   std::cerr << (compiled.from_cache ? "hofa: law from cache " : "hofa: compiled law ") << compiled.shared_object;
   if (!compiled.from_cache) std::cerr << " in " << compiled.compile_seconds << " s";
   std::cerr << "\n";
-  const Law law = Law::load(compiled.shared_object, compiled.digest, kVersion);
+  const Law law = Law::load(compiled.load_path, compiled.digest, kVersion);
 
   LoopSettings settings{law.default_parameters(), law.default_gains(), arguments.guard_margin};
   SimulationOptions options;
@@ -107,13 +121,9 @@ int run_sim(const SimArguments& arguments) {
     report.runs.push_back(std::move(run));
   }
 
-  std::cout << metrics_table(report);
+  std::cout << metrics_table(report) << std::flush;
   if (!arguments.csv.empty()) write_csv(arguments.csv, law, report.runs[0]);
-  if (arguments.json == "-") {
-    std::cout << metrics_json(report);
-  } else if (!arguments.json.empty()) {
-    write_atomically(arguments.json, metrics_json(report));
-  }
+  if (!arguments.json.empty()) write_output(arguments.json, metrics_json(report));
   if (!arguments.plot.empty()) write_plot(arguments.plot, report);
   return 0;
 }

@@ -2,19 +2,23 @@
 // around the nonlinear model beside the assigned linear one, and report.
 #pragma once
 
+#include <optional>
 #include <string>
+
+#include "budget.h"
 
 namespace hofa {
 
 struct SimArguments {
   std::string spec_path;
-  double duration = 0;  // 0: the spec's, else 10 s
+  std::optional<double> duration;  // unset: the spec's, else 10 s
   double rate = 1000;
   bool continuous = false;
   std::string baseline;     // "" or "pid"
   bool paper_form = false;  // also run the paper form (eq. 33/39 with backward differences)
   std::string csv, json, plot;
   double guard_margin = 1e-2;
+  BudgetLimits limits;
 };
 
 // Returns the exit status; throws hofa::Error for bad input.

@@ -3,6 +3,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cctype>
 #include <fstream>
 #include <map>
@@ -246,7 +247,15 @@ Spec Reader::read(const std::string& source) const {
   if (const YAML::Node units = root["units"]; units && !units.IsNull()) {
     if (!units.IsMap()) fail(units, "units must be a map of name: unit");
     for (const auto& entry : units) {
-      spec.units.emplace_back(scalar(entry.first, "a units key").text, scalar(entry.second, "a unit").text);
+      const Text unit = scalar(entry.second, "a unit");
+      // A unit is a plot label (gnuplot, SECURITY.md): short printable text, one line.
+      const bool printable = std::all_of(unit.text.begin(), unit.text.end(), [](char c) {
+        return static_cast<unsigned char>(c) >= 0x20 && c != 0x7f;
+      });
+      if (!printable || unit.text.size() > 32) {
+        throw Error(unit.where, "a unit must be printable text of at most 32 characters on one line");
+      }
+      spec.units.emplace_back(scalar(entry.first, "a units key").text, unit.text);
     }
   }
   return spec;

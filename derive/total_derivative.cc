@@ -1,9 +1,10 @@
 #include "total_derivative.h"
 
-
 #include <algorithm>
 #include <cassert>
 #include <vector>
+
+#include "budget.h"
 
 namespace hofa {
 
@@ -16,6 +17,7 @@ GiNaC::exset symbols_of(const GiNaC::ex& e) {
 }
 
 GiNaC::ex TotalDerivative::operator()(const GiNaC::ex& e) const {
+  Budget::check(e);
   GiNaC::ex result = 0;
   // In name order, not GiNaC's hash order, so that the unexpanded result has the same shape in
   // every run.
@@ -32,8 +34,9 @@ GiNaC::ex TotalDerivative::operator()(const GiNaC::ex& e) const {
     const auto rule = rules_.find(s);
     if (rule == rules_.end()) continue;
     result += e.diff(GiNaC::ex_to<GiNaC::symbol>(s)) * rule->second;
+    Budget::check();
   }
-  return result;
+  return Budget::check(result);
 }
 
 GiNaC::ex TotalDerivative::power(const GiNaC::ex& e, int k) const {

@@ -206,11 +206,10 @@ TEST(Cli, RefusesTheCartPoleListingEveryPartitionTried) {
   const hofa_test::Run run = run_hofa("derive cart_pole.yaml -o out", dir);
   EXPECT_EQ(run.status, 1);
   EXPECT_EQ(run.err,
-            "cart_pole.yaml:10:3: error: no HOFA partition found; tried:\n"
-            "  z1 = [x], uz2 = [u]: (23) block form violated: z1 row 'x' is actuated by u_z2 input 'u' through 1; "
-            "no partition with this z1 gives a HOFA subsystem\n"
+            "cart_pole.yaml:10:3: error: no HOFA partition found; tried 2:\n"
+            "  z1 = [x], uz2 = [u]: (23) block form violated: z1 row 'x' is actuated by u_z2 input 'u' through 1\n"
             "  z1 = [theta], uz2 = [u]: (23) block form violated: z1 row 'theta' is actuated by u_z2 input 'u' "
-            "through -cos(theta); no partition with this z1 gives a HOFA subsystem\n");
+            "through -cos(theta)\n");
   EXPECT_FALSE(fs::exists(dir / "out"));
   fs::remove_all(dir);
 }

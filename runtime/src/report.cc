@@ -2,17 +2,13 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "hofa/error.h"
+#include "hofa/output_file.h"
+#include "hofa/process.h"
 
 namespace hofa {
-
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -54,26 +50,6 @@ std::string outputs_json(const RunReport& report, const Run& run, const std::str
 
 }  // namespace
 
-void write_atomically(const std::string& path, const std::string& text) {
-  const fs::path target(path);
-  const fs::path partial = target.parent_path() / ("." + target.filename().string() + "." + std::to_string(::getpid()));
-  {
-    std::ofstream out(partial, std::ios::binary);
-    out << text;
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(partial, ignored);
-      throw Error({path, 0, 0}, "cannot write");
-    }
-  }
-  std::error_code error;
-  fs::rename(partial, target, error);
-  if (error) {
-    fs::remove(partial, error);
-    throw Error({path, 0, 0}, "cannot write");
-  }
-}
-
 std::string metrics_table(const RunReport& report) {
   std::ostringstream out;
   out << report.model << ": " << report.duration << " s, " << report.mode << "\n";
@@ -109,7 +85,7 @@ void write_csv(const std::string& path, const Law& law, const Run& run) {
     for (Eigen::Index j = 0; j < tr.reference.cols(); ++j) out << "," << number(tr.reference(i, j));
     out << "\n";
   }
-  write_atomically(path, out.str());
+  write_output(path, out.str());
 }
 
 std::string metrics_json(const RunReport& report) {
@@ -137,62 +113,69 @@ static std::string style(const std::string& controller) {
   return "lw 1.5 dt 3 lc rgb '#2ca02c'";
 }
 
+// A gnuplot single-quoted string: no escapes are interpreted inside one but '' (a quote), so
+// text from the spec (names, units) stays text. Line breaks, which would end the command,
+// are refused by the spec reader and replaced here all the same.
+static std::string gnuplot_string(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) {
+    if (c == '\'') {
+      out += "''";
+    } else {
+      out += (static_cast<unsigned char>(c) < 0x20 ? ' ' : c);
+    }
+  }
+  return out + "'";
+}
+
 void write_plot(const std::string& path, const RunReport& report) {
-  const fs::path scratch = fs::temp_directory_path() / ("hofa_plot_" + std::to_string(::getpid()));
-  fs::create_directories(scratch);
+  // Everything goes through gnuplot's stdin (the data as inline data blocks) and the PNG comes
+  // back on its stdout: no temporary file, no shell, no path that gnuplot opens itself.
   const std::size_t outputs = report.output_names.size();
+  std::ostringstream gp;
   for (std::size_t r = 0; r < report.runs.size(); ++r) {
-    std::ofstream data(scratch / (report.runs[r].controller + ".dat"));
+    gp << "$run" << r << " << EOD\n";
     const Trajectory& tr = report.runs[r].trajectory;
     const std::size_t stride = std::max<std::size_t>(1, tr.time.size() / 4000);
     for (std::size_t i = 0; i < tr.time.size(); i += stride) {
-      data << tr.time[i];
-      for (std::size_t o = 0; o < outputs; ++o) data << " " << tr.output(i, o) << " " << tr.reference(i, o);
-      data << "\n";
+      gp << tr.time[i];
+      for (std::size_t o = 0; o < outputs; ++o) gp << " " << tr.output(i, o) << " " << tr.reference(i, o);
+      gp << "\n";
     }
+    gp << "EOD\n";
   }
-  const fs::path partial = fs::path(path).parent_path() / ("." + fs::path(path).filename().string() + ".partial.png");
-  std::ostringstream gp;
   gp << "set terminal pngcairo size 1400," << 380 * outputs << " font 'Sans,10'\n"
-     << "set output '" << partial.string() << "'\n"
-     << "set multiplot layout " << outputs << ",2 title \"" << report.model << ": " << report.mode << "\" noenhanced\n"
+     << "set output\n"  // stdout
+     << "set multiplot layout " << outputs << ",2 title " << gnuplot_string(report.model + ": " + report.mode)
+     << " noenhanced\n"
      << "set grid\nset key top right opaque box\nset xlabel 'time t [s]'\n";
   for (std::size_t o = 0; o < outputs; ++o) {
     const std::string& y = report.output_names[o];
     const std::string unit = report.units[o].empty() ? "" : " [" + report.units[o] + "]";
     const int col = static_cast<int>(2 + 2 * o);
-    gp << "set title 'tracking of " << y << "'\nset ylabel '" << y << unit << "'\nplot ";
-    gp << "'" << (scratch / (report.runs[0].controller + ".dat")).string() << "' using 1:" << col + 1
-       << " with lines lw 2 dt 2 lc rgb 'black' title '" << y << "_{ref}'";
-    for (const Run& run : report.runs) {
-      gp << ", '" << (scratch / (run.controller + ".dat")).string() << "' using 1:" << col << " with lines " << style(run.controller)
-         << " title '" << y << " (" << run.controller << ")'";
-    }
-    gp << "\nset title 'tracking error of " << y << "'\nset ylabel '" << y << " - " << y << "_{ref}" << unit
-       << "'\nplot ";
+    gp << "set title " << gnuplot_string("tracking of " + y) << " noenhanced\nset ylabel " << gnuplot_string(y + unit)
+       << " noenhanced\nplot $run0 using 1:" << col + 1 << " with lines lw 2 dt 2 lc rgb 'black' title "
+       << gnuplot_string(y + "_ref") << " noenhanced";
     for (std::size_t r = 0; r < report.runs.size(); ++r) {
-      gp << (r ? ", " : "") << "'" << (scratch / (report.runs[r].controller + ".dat")).string() << "' using 1:($" << col
-         << "-$" << col + 1 << ") with lines " << style(report.runs[r].controller) << " title '"
-         << report.runs[r].controller << "'";
+      gp << ", $run" << r << " using 1:" << col << " with lines " << style(report.runs[r].controller) << " title "
+         << gnuplot_string(y + " (" + report.runs[r].controller + ")") << " noenhanced";
+    }
+    gp << "\nset title " << gnuplot_string("tracking error of " + y) << " noenhanced\nset ylabel "
+       << gnuplot_string(y + " - " + y + "_ref" + unit) << " noenhanced\nplot ";
+    for (std::size_t r = 0; r < report.runs.size(); ++r) {
+      gp << (r ? ", " : "") << "$run" << r << " using 1:($" << col << "-$" << col + 1 << ") with lines "
+         << style(report.runs[r].controller) << " title " << gnuplot_string(report.runs[r].controller) << " noenhanced";
     }
     gp << "\n";
   }
   gp << "unset multiplot\n";
-  std::ofstream(scratch / "plot.gp") << gp.str();
-  const std::string command = "gnuplot '" + (scratch / "plot.gp").string() + "' 2>'" + (scratch / "log").string() + "'";
-  const int status = std::system(command.c_str());
-  std::error_code error;
-  if (status != 0) {
-    std::ifstream in(scratch / "log");
-    std::ostringstream log;
-    log << in.rdbuf();
-    fs::remove_all(scratch, error);
-    fs::remove(partial, error);
-    throw Error({path, 0, 0}, "gnuplot failed: " + log.str());
+  const ProcessResult gnuplot = run_process({"gnuplot"}, gp.str());
+  if (gnuplot.exit_status != 0) throw Error({path, 0, 0}, "gnuplot failed: " + gnuplot.errors);
+  static const std::string kPngSignature = "\x89PNG\r\n\x1a\n";
+  if (gnuplot.output.size() <= kPngSignature.size() || gnuplot.output.compare(0, kPngSignature.size(), kPngSignature) != 0) {
+    throw Error({path, 0, 0}, "gnuplot wrote no PNG image" + (gnuplot.errors.empty() ? "" : ": " + gnuplot.errors));
   }
-  fs::remove_all(scratch, error);
-  fs::rename(partial, path, error);
-  if (error) throw Error({path, 0, 0}, "cannot write the plot");
+  write_output(path, gnuplot.output);
 }
 
 }  // namespace hofa

@@ -1,5 +1,5 @@
 // What `hofa sim` shows of a run: the metrics table, CSV, JSON (DESIGN §4) and gnuplot plots.
-// Each file is written to a temporary name and renamed into place.
+// Files are written by write_output (output_file.h).
 #pragma once
 
 #include <string>
@@ -32,8 +32,5 @@ void write_csv(const std::string& path, const Law& law, const Run& run);
 [[nodiscard]] std::string metrics_json(const RunReport& report);
 // Tracking and error per output for every run (the seed's Figs. 3-6), through gnuplot.
 void write_plot(const std::string& path, const RunReport& report);
-
-// Writes text to path atomically (temporary file, then rename). Throws hofa::Error.
-void write_atomically(const std::string& path, const std::string& text);
 
 }  // namespace hofa

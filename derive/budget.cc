@@ -1,0 +1,113 @@
+#include "budget.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <vector>
+
+#include <csignal>
+#include <cstring>
+#include <sys/time.h>
+#include <unistd.h>
+
+namespace hofa {
+
+thread_local Budget* Budget::active_ = nullptr;
+
+namespace {
+
+// What the watchdog's signal handler may read: plain storage, written before it is armed.
+char watchdog_spec[1024];
+char watchdog_seconds[32];
+const char* volatile watchdog_stage = "reading the model";
+
+void append(char*& at, const char* end, const char* text) {
+  while (*text && at < end) *at++ = *text++;
+}
+
+extern "C" void watchdog_expired(int) {
+  char message[1600];
+  char* at = message;
+  const char* end = message + sizeof message - 1;
+  append(at, end, watchdog_spec);
+  append(at, end, ": error: the derivation took more than ");
+  append(at, end, watchdog_seconds);
+  append(at, end, " s in stage '");
+  append(at, end, watchdog_stage);
+  append(at, end, "' (raise it with --time-limit)\n");
+  [[maybe_unused]] const ssize_t ignored = ::write(STDERR_FILENO, message, static_cast<std::size_t>(at - message));
+  ::_exit(1);
+}
+
+}  // namespace
+
+void Budget::arm_watchdog(const std::string& spec, const BudgetLimits& limits, double grace) {
+  std::snprintf(watchdog_spec, sizeof watchdog_spec, "%s", spec.c_str());
+  std::snprintf(watchdog_seconds, sizeof watchdog_seconds, "%g", limits.seconds);
+  watchdog_stage = "reading the model";
+  std::signal(SIGALRM, watchdog_expired);
+  itimerval timer{};
+  const double total = limits.seconds + grace;
+  timer.it_value.tv_sec = static_cast<time_t>(total);
+  timer.it_value.tv_usec = static_cast<suseconds_t>((total - static_cast<double>(timer.it_value.tv_sec)) * 1e6);
+  ::setitimer(ITIMER_REAL, &timer, nullptr);
+}
+
+void Budget::disarm_watchdog() {
+  itimerval off{};
+  ::setitimer(ITIMER_REAL, &off, nullptr);
+  std::signal(SIGALRM, SIG_DFL);
+}
+
+Budget::Budget(const BudgetLimits& limits) : limits_(limits), start_(std::chrono::steady_clock::now()), outer_(active_) {
+  active_ = this;
+}
+
+Budget::~Budget() { active_ = outer_; }
+
+double Budget::elapsed() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void Budget::stage(const char* name) {
+  if (!active_) return;
+  active_->stage_ = name;
+  watchdog_stage = name;
+}
+
+const char* Budget::current_stage() { return active_ ? active_->stage_ : "the derivation"; }
+
+void Budget::check() {
+  if (!active_) return;
+  if (active_->elapsed() > active_->limits_.seconds) {
+    char text[160];
+    std::snprintf(text, sizeof text, "the derivation took more than %g s in stage '%s' (raise it with --time-limit)",
+                  active_->limits_.seconds, active_->stage_);
+    throw BudgetExceeded({}, text);
+  }
+}
+
+const GiNaC::ex& Budget::check(const GiNaC::ex& e) {
+  check();
+  if (!active_) return e;
+  const std::size_t size = expression_size(e, active_->limits_.nodes);
+  active_->peak_nodes_ = std::max(active_->peak_nodes_, size);
+  if (size > active_->limits_.nodes) {
+    throw BudgetExceeded({}, "an expression of stage '" + std::string(active_->stage_) + "' grew past " +
+                        std::to_string(active_->limits_.nodes) + " nodes (raise it with --size-limit)");
+  }
+  return e;
+}
+
+std::size_t expression_size(const GiNaC::ex& e, std::size_t cap) {
+  std::size_t count = 0;
+  std::vector<GiNaC::ex> pending{e};
+  while (!pending.empty() && count <= cap) {
+    const GiNaC::ex node = std::move(pending.back());
+    pending.pop_back();
+    ++count;
+    for (std::size_t i = 0; i < node.nops(); ++i) pending.push_back(node.op(i));
+  }
+  return std::min(count, cap + 1);
+}
+
+}  // namespace hofa

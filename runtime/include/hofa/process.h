@@ -1,0 +1,23 @@
+// Runs another program without a shell (SECURITY.md): posix_spawnp with an argument vector,
+// so no character of an argument, of $CXX or of a path is ever interpreted as shell syntax.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace hofa {
+
+struct ProcessResult {
+  int exit_status = -1;  // the program's exit status; -1 if a signal ended it
+  std::string output;    // what it wrote to stdout
+  std::string errors;    // what it wrote to stderr
+};
+
+// Runs argv[0] (looked up in PATH when it has no '/') with `input` on its stdin and both
+// outputs captured. Throws hofa::Error when the program cannot be started.
+[[nodiscard]] ProcessResult run_process(const std::vector<std::string>& argv, const std::string& input = "");
+
+// A command variable such as $CXX split into words at white space ("ccache g++ -g").
+[[nodiscard]] std::vector<std::string> split_words(const std::string& command);
+
+}  // namespace hofa
