@@ -34,9 +34,9 @@ Pipeline::Pipeline(Spec parsed, const EmitOptions& options, const BudgetLimits& 
     if (!e.where().file.empty()) throw;
     throw Error({spec.path, 0, 0}, e.message());  // (a BudgetExceeded ends here too: nothing searches past this)
   } catch (const std::bad_alloc&) {
-    throw Error({spec.path, 0, 0}, std::string("out of memory in stage '") + Budget::current_stage() + "'");
+    throw UnplacedFailure({spec.path, 0, 0}, std::string("out of memory in stage '") + Budget::current_stage() + "'");
   } catch (const std::exception& e) {  // GiNaC's: a pole, a division by zero met while deriving
-    throw Error({spec.path, 0, 0}, std::string("stage '") + Budget::current_stage() + "' failed: " + e.what());
+    throw UnplacedFailure({spec.path, 0, 0}, std::string("stage '") + Budget::current_stage() + "' failed: " + e.what());
   }
 }
 

@@ -12,6 +12,14 @@
 
 namespace hofa {
 
+// What the pipeline throws when GiNaC or the standard library fails where no check of hofa's
+// placed the problem: still a clean error for the user, but a finding for the fuzzer and the
+// tests (each such case deserves a positioned message).
+class UnplacedFailure : public Error {
+ public:
+  using Error::Error;
+};
+
 // Every stage runs under the budget `limits` (budget.h). Throws hofa::Error: at the spec's
 // place where one is to blame, else naming the spec and the stage.
 struct Pipeline {

@@ -2,26 +2,43 @@
 # Builds the libFuzzer target (Debian clang, -fsanitize=fuzzer,address,undefined) and runs it
 # for SECONDS (default 600) on the committed corpus; findings go to fuzz/findings/.
 # A crash found becomes a regression test in tests/test_mutations.cc or tests/test_cli.cc.
+#   FUZZ_JOBS     parallel compiles (default 2)
+#   FUZZ_BUILD=0  skip the build and only run
+#   extra arguments after SECONDS go to the fuzzer (e.g. -seed=1)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-600}
+shift || true
 command -v clang++ >/dev/null || { echo "fuzz: needs clang (apt-get install -y clang)" >&2; exit 1; }
-[ -f build/derive/version.h ] || scripts/setup.sh >/dev/null
+[ -f build/derive/version.h ] || { echo "fuzz: build/derive/version.h is missing (run scripts/setup.sh)" >&2; exit 1; }
 out=build/fuzz
 mkdir -p "$out" fuzz/findings "$out/corpus"
-sources="canonical_order code_block derivation derivation_report design emit_controller expression_parser model pipeline spec total_derivative"
-objects=()
-for s in $sources; do
-  clang++ -std=c++17 -O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined \
-    -Iderive -Ibuild/derive -Iruntime/include -isystem /usr/include/eigen3 -c "derive/$s.cc" -o "$out/$s.o" &
-  objects+=("$out/$s.o")
-done
-wait
-clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-  -Iderive -Ibuild/derive -Iruntime/include -isystem /usr/include/eigen3 fuzz/spec_fuzzer.cc "${objects[@]}" \
-  -lyaml-cpp -lginac -lcln -o "$out/spec_fuzzer"
+
+# The sources of the hofa_derive library (derive/CMakeLists.txt) less `hofa sim`'s (law_cache,
+# sim_command: the compiler, the cache, OpenSSL), plus the runtime file that staging.cc uses.
+sources=$(sed -n '/add_library(hofa_derive/,/)/p' derive/CMakeLists.txt | grep -o '[A-Za-z0-9_]*\.cc' |
+  grep -v -x -e law_cache.cc -e sim_command.cc -e main.cc | sed 's|^|derive/|')
+sources="$sources runtime/src/output_file.cc"
+flags=(-std=c++17 -O1 -g -fno-sanitize-recover=undefined -Iderive -Ibuild/derive -Iruntime/include -isystem /usr/include/eigen3)
+
+if [ "${FUZZ_BUILD:-1}" != 0 ]; then
+  for s in $sources; do
+    o="$out/$(basename "${s%.cc}").o"
+    # Rebuild only what changed (its source or any header newer than the object).
+    if [ -f "$o" ] && [ ! "$s" -nt "$o" ] &&
+      [ -z "$(find derive runtime/include build/derive -name '*.h' -newer "$o" | head -1)" ]; then
+      continue
+    fi
+    echo "$s"
+  done | xargs -r -P "${FUZZ_JOBS:-2}" -I{} sh -c \
+    'o='"$out"'/$(basename {} .cc).o; clang++ "$@" -fsanitize=fuzzer-no-link,address,undefined -c {} -o "$o"' sh "${flags[@]}"
+  objects=()
+  for s in $sources; do objects+=("$out/$(basename "${s%.cc}").o"); done
+  clang++ "${flags[@]}" -fsanitize=fuzzer,address,undefined fuzz/spec_fuzzer.cc "${objects[@]}" \
+    -lyaml-cpp -lginac -lcln -o "$out/spec_fuzzer"
+fi
 cp fuzz/corpus/* "$out/corpus/"
 # CLN's static tables outlive the process by design; they are not findings.
 export LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp:print_suppressions=0
 "$out/spec_fuzzer" "$out/corpus" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=4096 -max_len=4096 \
-  -artifact_prefix=fuzz/findings/ -print_final_stats=1
+  -artifact_prefix=fuzz/findings/ -print_final_stats=1 "$@"

@@ -55,6 +55,15 @@ add_dependencies(test_sim hofa)
 hofa_strict(test_sim)
 gtest_discover_tests(test_sim)
 
+# Faults a spec or a command line can cause: positioned errors, the budget, safe outputs and cache.
+add_executable(test_faults test_faults.cc)
+target_link_libraries(test_faults PRIVATE GTest::gtest_main)
+target_compile_definitions(test_faults PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>"
+  HOFA_EIGEN_INCLUDE="${eigen_include}")
+add_dependencies(test_faults hofa)
+hofa_strict(test_faults)
+gtest_discover_tests(test_faults)
+
 # The other models: hand-written laws and closed-loop conformance.
 add_executable(test_models test_models.cc)
 target_include_directories(test_models PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})

@@ -3,8 +3,11 @@
 //   two_link_arm     fully actuated (Prop. 1), manipulator form: computed torque
 //   flexible_joint   original HOFA (Assumption 1): feedback linearization of Spong's arm
 //   quadrotor_6dof   vector modified HOFA: det(zeta G22) by hand; four outputs conform
+//   planar_quadrotor_rotors  the seed in rotor forces, P holding parameters: the seed's
+//                    hand-written law mapped through P, and its closed loop
 #include <hofa/law_abi.h>  // before the generated headers: enables their law_v1()
 #include <flexible_joint/flexible_joint.h>
+#include <planar_quadrotor_rotors/planar_quadrotor_rotors.h>
 #include <quadrotor_6dof/quadrotor_6dof.h>
 #include <two_link_arm/two_link_arm.h>
 
@@ -13,6 +16,7 @@
 
 #include <Eigen/Dense>
 
+#include "handwritten/planar_quadrotor_laws.h"
 #include "test_util.h"
 
 using hofa_test::relative_difference;
@@ -171,4 +175,68 @@ TEST(TwoLinkArm, FollowsItsLinearClosedLoopContinuously) {
 
 TEST(FlexibleJoint, FollowsItsLinearClosedLoopContinuously) {
   EXPECT_LE(max_deviation_continuous(flexible_joint::law_v1(), 10), 1e-8);
+}
+
+// The rotor-force model is the seed with u = (f1 + f2)/m, u2 = L (f2 - f1)/J: its law must be the
+// seed's hand-written exact law mapped through f = P u_z, P = [[m/2, -J/(2L)], [m/2, J/(2L)]],
+// at every state, reference, gain and parameter value (P is formed from the parameters at run time).
+TEST(PlanarQuadrotorRotors, GeneratedLawIsTheSeedsHandWrittenLawThroughTheRotorMap) {
+  namespace pr = planar_quadrotor_rotors;
+  ASSERT_EQ(std::string(pr::kParameterNames[0]) + pr::kParameterNames[1] + pr::kParameterNames[2] + pr::kParameterNames[3],
+            "JLgm");
+  hofa_test::RandomPoints random;
+  double worst = 0;
+  for (int i = 0; i < kPoints; ++i) {
+    pr::State s;
+    pr::ReferenceJets r;
+    randomize(random, s, r);
+    s[2] = random.uniform(-1.2, 1.2);  // theta away from cos(theta) = 0
+    const pr::Parameters p = jittered(random, pr::default_parameters());
+    pr::Gains k;
+    fill(random, k, 0.5, 50);
+    const double J = p[0], L = p[1], g = p[2], m = p[3];
+    const handwritten::ExactLaw seed = handwritten::exact_law(s, r, k, g);
+    const double f1 = m / 2 * seed.u1 - J / (2 * L) * seed.u2, f2 = m / 2 * seed.u1 + J / (2 * L) * seed.u2;
+    const pr::Input f = pr::exact_law(s, r, p, k);
+    ASSERT_TRUE(std::isfinite(f[0]) && std::isfinite(f[1]) && std::isfinite(f1) && std::isfinite(f2)) << "point " << i;
+    worst = std::max({worst, relative_difference(f[0], f1), relative_difference(f[1], f2)});
+  }
+  RecordProperty("largest_relative_difference", hofa_test::figure(worst));
+  EXPECT_LE(worst, 1e-12);
+}
+
+// The rotor-force partition derives and its closed loop is the assigned linear one, at the
+// spec's parameters and at others (an airframe twice as heavy with a longer arm).
+TEST(PlanarQuadrotorRotors, FollowsItsLinearClosedLoopContinuously) {
+  const hofa::Law law(planar_quadrotor_rotors::law_v1());
+  for (const double scale : {1.0, 2.0}) {
+    Eigen::VectorXd parameters = law.default_parameters();  // J, L, g, m
+    parameters[0] *= scale, parameters[1] *= scale, parameters[3] *= scale;
+    const hofa::LoopSettings settings{parameters, law.default_gains(), 1e-2};
+    hofa::ExactController controller(law, settings);
+    hofa::SimulationOptions options;
+    options.continuous = true;
+    const auto run = hofa::simulate(law, controller, settings, Eigen::VectorXd::Zero(law.state_size()), options);
+    for (const auto& m : hofa::output_metrics(run)) {
+      RecordProperty("max_deviation_from_linear_scale_" + hofa_test::figure(scale), hofa_test::figure(m.max_deviation_from_linear));
+      EXPECT_TRUE(std::isfinite(m.max_deviation_from_linear));
+      EXPECT_LE(m.max_deviation_from_linear, 1e-12) << "scale " << scale;
+    }
+    EXPECT_EQ(run.guard_activations, 0);
+  }
+}
+
+// det(P^-1) = 2 L / (J m) is a divisor of the law like det L and det Gamma (Remark 3): an arm
+// length of zero is clipped and counted, and the law stays finite.
+TEST(PlanarQuadrotorRotors, AZeroArmLengthIsGuardedNotDividedBy) {
+  namespace pr = planar_quadrotor_rotors;
+  pr::Parameters p = pr::default_parameters();
+  p[1] = 0;  // L
+  pr::State s = pr::State::Zero();
+  int activations = 0;
+  const pr::Input f = pr::exact_law(s, pr::reference_jets(0.3), p, pr::default_gains(), pr::kDefaultGuardMargin, &activations);
+  EXPECT_TRUE(std::isfinite(f[0]) && std::isfinite(f[1])) << f.transpose();
+  EXPECT_GE(activations, 1);
+  const pr::Singularities measures = pr::singularity_measures(s, pr::reference_jets(0.3), p, pr::default_gains());
+  EXPECT_EQ(measures[2], 0.0);  // det_L, det_Gamma, det_P_inverse
 }

@@ -1,0 +1,303 @@
+// Faults a spec or a command line can cause (SECURITY.md): each one is a compiler-style
+// `error:` with its place, exit status 1 and nothing written; never an abort, a signal, an
+// unbounded derivation or a silent loss.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include "cli_runner.h"
+#include "test_util.h"
+
+namespace fs = std::filesystem;
+using hofa_test::fresh_directory;
+using hofa_test::run_hofa;
+using hofa_test::slurp;
+using hofa_test::write_file;
+
+namespace {
+
+const fs::path kSource = HOFA_SOURCE_DIR;
+
+std::string seed_with(const std::string& from, const std::string& to) {
+  std::string spec = slurp(kSource / "models/planar_quadrotor.yaml");
+  const std::size_t at = spec.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return at == std::string::npos ? spec : spec.replace(at, from.size(), to);
+}
+
+class Faults : public ::testing::Test {
+ protected:
+  void SetUp() override { dir = fresh_directory(::testing::UnitTest::GetInstance()->current_test_info()->name()); }
+  void TearDown() override { fs::remove_all(dir); }
+
+  // `hofa derive` and `hofa check` of `spec` both end in exactly `message`, status 1, nothing written.
+  void expect_refused(const std::string& spec, const std::string& message, const std::string& flags = "") {
+    write_file(dir / "bad.yaml", spec);
+    for (const std::string& command : {"derive bad.yaml -o out " + flags, "check bad.yaml " + flags}) {
+      const hofa_test::Run run = run_hofa(command, dir);
+      EXPECT_EQ(run.status, 1) << command;
+      EXPECT_EQ(run.err, message + "\n") << command;
+      EXPECT_EQ(run.out, "") << command;
+    }
+    EXPECT_FALSE(fs::exists(dir / "out")) << "output written";
+  }
+  // `hofa sim` with these arguments ends in exactly `message` and status 1, before any work.
+  void expect_sim_refused(const std::string& arguments, const std::string& message) {
+    const hofa_test::Run run = sim(arguments);
+    EXPECT_EQ(run.status, 1) << arguments;
+    EXPECT_EQ(run.err, message + "\n") << arguments;
+    EXPECT_FALSE(fs::exists(dir / "cache")) << arguments << ": compiled before refusing";
+  }
+  hofa_test::Run sim(const std::string& arguments) {
+    return run_hofa("sim " + arguments, dir, "HOFA_CACHE_DIR='" + (dir / "cache").string() + "'");
+  }
+  std::string seed() const { return "'" + (kSource / "models/planar_quadrotor.yaml").string() + "'"; }
+  fs::path dir;
+};
+
+}  // namespace
+
+// GiNaC evaluates as it builds and throws for poles; each is the spec's error at its column.
+TEST_F(Faults, PolesInTheSpecArePositionedErrors) {
+  expect_refused(seed_with("g: 9.8", "g: log(0)"), "bad.yaml:7:17: error: 'log' is undefined here (log_eval(): log(0))");
+  expect_refused(seed_with("x: u1*sin(theta)", "x: u1*sin(theta) + tan(Pi/2)"),
+                 "bad.yaml:9:22: error: 'tan' is undefined here (tan_eval(): simple pole)");
+  expect_refused(seed_with("x: u1*sin(theta)", "x: u1*sin(theta) + pow(0,-1)"),
+                 "bad.yaml:9:22: error: zero to a power that is not a positive number");
+  expect_refused(seed_with("0.5*sin(2*t)", "0.^sin(2*t)"),
+                 "bad.yaml:19:69: error: zero to a power that is not a positive number");
+  expect_refused(seed_with("x: u1*sin(theta)", "x: u1*sin(theta)/(theta - theta)"),
+                 "bad.yaml:9:20: error: division by zero");
+}
+
+// The nesting limit counts function calls as well as parentheses: 10,000 nested sin( once
+// overflowed the stack.
+TEST_F(Faults, DeeplyNestedCallsAreRefusedNotOverflowed) {
+  std::string nested = "theta";
+  for (int i = 0; i < 10000; ++i) nested = "sin(" + nested + ")";
+  expect_refused(seed_with("x: u1*sin(theta)", "x: u1*" + nested),
+                 "bad.yaml:9:412: error: expression nested too deeply (more than 100 levels)");
+}
+
+// What the generated code writes as a double must be one.
+TEST_F(Faults, NumbersThatDoNotFitADoubleAreRefused) {
+  expect_refused(seed_with("g: 9.8", "g: 1e400"), "bad.yaml:7:17: error: number out of range (a double holds 1e-300 to 1e300)");
+  expect_refused(seed_with("g: 9.8", "g: 1e-400"), "bad.yaml:7:17: error: number out of range (a double holds 1e-300 to 1e300)");
+  expect_refused(seed_with("g: 9.8", "g: (10^64)^5"), "bad.yaml:7:17: error: the value of parameter 'g' does not fit a double");
+}
+
+// A C++ keyword is a valid model name (DESIGN: names may be anything YAML and GiNaC accept):
+// the namespace becomes `class_`, and the header compiles with the strictest warnings.
+TEST_F(Faults, AKeywordAsModelNameStillCompiles) {
+  write_file(dir / "class.yaml", seed_with("name: planar_quadrotor", "name: class"));
+  const hofa_test::Run run = run_hofa("derive class.yaml -o out", dir);
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::string header = slurp(dir / "out/class/class.h");
+  EXPECT_NE(header.find("\nnamespace class_ {\n"), std::string::npos);
+  EXPECT_NE(header.find("inline constexpr const char* kModel = \"class\";"), std::string::npos);
+  write_file(dir / "use.cc", "#include <hofa/law_abi.h>\n#include \"out/class/class.h\"\n"
+                             "int main() { return class_::law_v1().coordinates == 3 ? 0 : 1; }\n");
+  const std::string compile = "cd '" + dir.string() + "' && c++ -std=c++17 -Wall -Wextra -Wpedantic -Werror -isystem " +
+                              HOFA_EIGEN_INCLUDE + " -I '" + (kSource / "runtime/include").string() + "' use.cc -o use && ./use";
+  EXPECT_EQ(std::system(compile.c_str()), 0) << compile;
+}
+
+// Units reach the gnuplot script: one printable line, quoted there (the injection test of the
+// security suite runs it).
+TEST_F(Faults, AUnitWithALineBreakIsRefused) {
+  expect_refused(seed_with("units: {x: m,", "units: {x: \"m\\nsystem 'id'\","),
+                 "bad.yaml:21:13: error: a unit must be printable text of at most 32 characters on one line");
+}
+
+// Every option value is checked before any work: NaN, infinities, zero and negatives.
+TEST_F(Faults, OptionValuesAreValidated) {
+  expect_sim_refused(seed() + " --rate nan", "error: --rate must be a positive finite number, got nan");
+  expect_sim_refused(seed() + " --rate -5", "error: --rate must be a positive finite number, got -5");
+  expect_sim_refused(seed() + " --duration 0", "error: --duration must be a positive finite number, got 0");
+  expect_sim_refused(seed() + " --duration nan", "error: --duration must be a positive finite number, got nan");
+  expect_sim_refused(seed() + " --duration inf", "error: --duration must be a positive finite number, got inf");
+  expect_sim_refused(seed() + " --guard-margin nan", "error: --guard-margin must be a positive finite number, got nan");
+  expect_sim_refused(seed() + " --guard-margin -1", "error: --guard-margin must be a positive finite number, got -1");
+  expect_sim_refused(seed() + " --guard-margin inf", "error: --guard-margin must be a positive finite number, got inf");
+  expect_sim_refused(seed() + " --rate 1e-9", "error: --rate 1e-09 Hz takes fewer than 2 samples in 10 s");
+  expect_sim_refused(seed() + " --plot -", "error: --plot needs a file name (a PNG is not written to the terminal)");
+  expect_sim_refused(seed() + " --json nodir/out.json", "nodir/out.json: error: cannot write: no directory nodir");
+}
+
+// `-` is stdout for --csv as for --json, not a file named `-`.
+TEST_F(Faults, CsvDashIsStandardOutput) {
+  const hofa_test::Run run = sim(seed() + " --duration 0.01 --csv -");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.out.find("\nt,x,z,theta,x',z',theta',u1,u2,x_ref,z_ref\n0,"), std::string::npos) << run.out;
+  EXPECT_FALSE(fs::exists(dir / "-"));
+}
+
+// No symbolic link is followed on write: a link where the output goes is refused, its target untouched.
+TEST_F(Faults, OutputsAreNeverWrittenThroughALink) {
+  write_file(dir / "precious", "keep");
+  fs::create_symlink(dir / "precious", dir / "out.json");
+  expect_sim_refused(seed() + " --json out.json",
+                     "out.json: error: cannot write: it is a symbolic link (hofa does not write through links)");
+  EXPECT_EQ(slurp(dir / "precious"), "keep");
+  fs::create_directory(dir / "generated");
+  fs::create_symlink(dir / "precious", dir / "generated/planar_quadrotor");
+  ASSERT_EQ(run_hofa("derive " + seed() + " -o generated", dir).status, 0);
+  EXPECT_FALSE(fs::is_symlink(dir / "generated/planar_quadrotor"));  // the link was replaced, not followed
+  EXPECT_EQ(slurp(dir / "precious"), "keep");
+}
+
+// A cache directory others can write is refused, naming it; so is one that is a link.
+TEST_F(Faults, ASharedCacheDirectoryIsRefused) {
+  fs::create_directory(dir / "cache");
+  fs::permissions(dir / "cache", fs::perms::all);
+  const hofa_test::Run shared = sim(seed() + " --duration 0.01");
+  EXPECT_EQ(shared.status, 1);
+  EXPECT_EQ(shared.err, (dir / "cache").string() +
+                            ": error: the law cache directory is writable by others (mode 0777); use a private one "
+                            "(set HOFA_CACHE_DIR)\n");
+  fs::remove(dir / "cache");
+  fs::create_directory(dir / "elsewhere");
+  fs::create_directory_symlink(dir / "elsewhere", dir / "cache");
+  const hofa_test::Run linked = sim(seed() + " --duration 0.01");
+  EXPECT_EQ(linked.status, 1);
+  EXPECT_EQ(linked.err, (dir / "cache").string() +
+                            ": error: the law cache directory is a symbolic link; hofa follows none (set HOFA_CACHE_DIR)\n");
+  EXPECT_TRUE(fs::is_empty(dir / "elsewhere"));
+}
+
+// A cached object that is truncated, replaced or a link is rebuilt, never loaded (a truncated
+// one once crashed hofa sim with SIGBUS).
+TEST_F(Faults, ABadCachedObjectIsRebuilt) {
+  ASSERT_EQ(sim(seed() + " --duration 0.01").status, 0);
+  fs::path object;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "cache"))
+    if (e.path().filename() == "law.so") object = e.path();
+  ASSERT_FALSE(object.empty());
+  const std::string good = slurp(object);
+  const std::pair<std::string, std::string> damages[] = {
+      {good.substr(0, 1000), "the object does not match its recorded SHA-256"},
+      {"garbage", "the object does not match its recorded SHA-256"},
+      {"", "the object is empty"},
+  };
+  for (const auto& [bytes, why] : damages) {
+    fs::remove(object);
+    write_file(object, bytes);
+    fs::permissions(object, fs::perms::owner_all);
+    const hofa_test::Run run = sim(seed() + " --duration 0.01");
+    EXPECT_EQ(run.status, 0) << run.err;
+    EXPECT_EQ(run.err.rfind("hofa: rebuilding the cached law (" + why + ")\nhofa: compiled law ", 0), 0u) << run.err;
+  }
+  fs::rename(object, dir / "real.so");
+  fs::create_symlink(dir / "real.so", object);
+  const hofa_test::Run linked = sim(seed() + " --duration 0.01");
+  EXPECT_EQ(linked.status, 0) << linked.err;
+  EXPECT_EQ(linked.err.rfind("hofa: rebuilding the cached law (law.so is a symbolic link)\n", 0), 0u) << linked.err;
+  EXPECT_FALSE(fs::is_symlink(object));
+  const hofa_test::Run again = sim(seed() + " --duration 0.01");
+  EXPECT_EQ(again.err.rfind("hofa: law from cache ", 0), 0u) << again.err;
+}
+
+// $CXX is split into words and run without a shell: a compiler with flags works, a quote is
+// just a character (it once gave "Unterminated quoted string").
+TEST_F(Faults, TheCompilerRunsWithoutAShell) {
+  const hofa_test::Run flags = run_hofa("sim " + seed() + " --duration 0.01", dir,
+                                        "HOFA_CACHE_DIR='" + (dir / "cache").string() + "' CXX='c++ -g'");
+  EXPECT_EQ(flags.status, 0) << flags.err;
+  fs::remove_all(dir / "cache");
+  const hofa_test::Run quote = run_hofa("sim " + seed() + " --duration 0.01", dir,
+                                        "HOFA_CACHE_DIR='" + (dir / "cache").string() + "' CXX=\"c++ '-DX=1\"");
+  EXPECT_EQ(quote.status, 1);
+  EXPECT_EQ(quote.err.find("Unterminated"), std::string::npos) << quote.err;
+  EXPECT_NE(quote.err.find("error: compiling the law failed (c++ '-DX=1 -std=c++17"), std::string::npos) << quote.err;
+}
+
+// The derivation budget: 398 bytes that once derived for minutes stop at the size limit,
+// naming the stage; the time limit names its stage too.
+TEST_F(Faults, TheDerivationBudgetStopsAnExplodingSpec) {
+  expect_refused(seed_with("x: u1*sin(theta)", "x: u1*sin(theta)*(1+theta+z+x)^16"),
+                 "bad.yaml: error: an expression of stage 'Leibniz expansion (26)-(30)' grew past 200000 nodes "
+                 "(raise it with --size-limit)");
+  expect_refused(seed_with("x: u1*sin(theta)", "x: u1*sin(theta)*(1+theta+z+x)^16"),
+                 "bad.yaml: error: an expression of stage 'Leibniz expansion (26)-(30)' grew past 1000 nodes "
+                 "(raise it with --size-limit)", "--size-limit 1000");
+  write_file(dir / "big.yaml", slurp(kSource / "models/quadrotor_6dof.yaml"));
+  const hofa_test::Run slow = run_hofa("check big.yaml --time-limit 0.000001", dir);
+  EXPECT_EQ(slow.status, 1);
+  EXPECT_EQ(slow.err.rfind("big.yaml: error: the derivation took more than 1e-06 s in stage '", 0), 0u) << slow.err;
+  EXPECT_NE(slow.err.find("' (raise it with --time-limit)\n"), std::string::npos) << slow.err;
+  // The shipped models stay far inside the defaults: hofa check reports what they used.
+  for (const char* model : {"planar_quadrotor", "quadrotor_6dof", "flexible_joint", "two_link_arm"}) {
+    const hofa_test::Run run = run_hofa(std::string("check models/") + model + ".yaml", kSource);
+    const std::size_t at = run.out.find("budget: ");
+    ASSERT_NE(at, std::string::npos) << run.out;
+    const double seconds = std::stod(run.out.substr(at + 8));
+    const std::size_t nodes = std::stoul(run.out.substr(run.out.find("largest expression ", at) + 19));
+    RecordProperty(std::string(model) + "_seconds", hofa_test::figure(seconds));
+    RecordProperty(std::string(model) + "_nodes", std::to_string(nodes));
+    EXPECT_LT(seconds, 60.0 / 100) << model;
+    EXPECT_LT(nodes, 200000u / 100) << model;
+  }
+}
+
+// The partition search on 16 coordinates and 9 inputs (411,840 candidates) ends in seconds
+// with a short message: the first four failures and a count.
+TEST_F(Faults, ThePartitionSearchReportsConcisely) {
+  std::string spec = "name: wide\norder: 2\ncoordinates: [";
+  for (int i = 1; i <= 16; ++i) spec += (i > 1 ? ", q" : "q") + std::to_string(i);
+  spec += "]\ninputs: [";
+  for (int j = 1; j <= 9; ++j) spec += (j > 1 ? ", u" : "u") + std::to_string(j);
+  spec += "]\ndynamics:\n";
+  for (int i = 1; i <= 16; ++i) {
+    spec += "  q" + std::to_string(i) + ": " +
+            (i <= 9 ? "u" + std::to_string(i) + "*cos(q" + std::to_string(i % 16 + 1) + ")"
+                    : "sin(q" + std::to_string(i - 9) + ")*q" + std::to_string(i - 1)) + "\n";
+  }
+  spec += "control:\n  q1: {characteristic: (s+2)^4}\n  q2: {characteristic: (s+2)^4}\n";
+  write_file(dir / "wide.yaml", spec);
+  const hofa_test::Run run = run_hofa("check wide.yaml", dir);
+  EXPECT_EQ(run.status, 1);
+  EXPECT_EQ(run.err.rfind("wide.yaml:23:3: error: no HOFA partition found; tried 411840:\n"
+                          "  z1 = [q1,q2,q3,q4,q5,q6,q7], uz2 = [u1,u2,u3,u4,u5,u6,u7]: (23) block form violated: z1 row "
+                          "'q1' is actuated by u_z2 input 'u1' through cos(q2)\n", 0), 0u) << run.err;
+  EXPECT_NE(run.err.find("\n  and 411836 more (410544 of all 411840 fail the (23) block form)\n"), std::string::npos) << run.err;
+  EXPECT_LT(run.err.size(), 1000u);
+}
+
+// The rotor-force partition (parameters in P) derives; a partition may not use the state.
+TEST_F(Faults, APartitionMayUseParametersButNotTheState) {
+  const hofa_test::Run run = run_hofa("check models/planar_quadrotor_rotors.yaml", kSource);
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.out.find("  ok  P depends on parameters: det(P^-1) = 2*L/(J*m) is guarded at run time\n"), std::string::npos)
+      << run.out;
+  const std::string rotors = slurp(kSource / "models/planar_quadrotor_rotors.yaml");
+  write_file(dir / "bad.yaml", rotors.substr(0, rotors.find("uz2: [L*(f2 - f1)/J]")) + "uz2: [theta*(f2 - f1)/J]" +
+                                   rotors.substr(rotors.find("uz2: [L*(f2 - f1)/J]") + 20));
+  const hofa_test::Run bad = run_hofa("check bad.yaml", dir);
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_EQ(bad.err, "bad.yaml:18:9: error: unknown symbol 'theta' in a partition (inputs and parameters only)\n");
+  write_file(dir / "zero.yaml", rotors.substr(0, rotors.find("L: 0.25")) + "L: 0" + rotors.substr(rotors.find("L: 0.25") + 7));
+  const hofa_test::Run singular = run_hofa("check zero.yaml", dir);
+  EXPECT_EQ(singular.status, 1);
+  EXPECT_EQ(singular.err, "zero.yaml:15:3: error: hofa: P (u_z = P^-1 u) is singular for the spec's parameter values\n");
+}
+
+// Cache paths that once threw std::filesystem_error: a link loop, a name longer than PATH_MAX.
+TEST_F(Faults, UnusableCachePathsAreErrors) {
+  fs::create_symlink(dir / "loop", dir / "loop");
+  const hofa_test::Run loop =
+      run_hofa("sim " + seed() + " --duration 0.01", dir, "HOFA_CACHE_DIR='" + (dir / "loop" / "cache").string() + "'");
+  EXPECT_EQ(loop.status, 1);
+  EXPECT_EQ(loop.err, (dir / "loop" / "cache").string() + ": error: cannot create the law cache directory: Too many "
+                          "levels of symbolic links (" + (dir / "loop" / "cache").string() + ")\n");
+  const std::string long_name = (dir / std::string(5000, 'c')).string();
+  const hofa_test::Run too_long = run_hofa("sim " + seed() + " --duration 0.01", dir, "HOFA_CACHE_DIR='" + long_name + "'");
+  EXPECT_EQ(too_long.status, 1);
+  EXPECT_EQ(too_long.err, long_name + ": error: the law cache directory name is empty or too long\n");
+}
+
+// The plot needs no temporary directory: a missing TMPDIR once aborted `hofa sim --plot`.
+TEST_F(Faults, APlotNeedsNoTemporaryDirectory) {
+  const hofa_test::Run run = run_hofa("sim " + seed() + " --duration 0.5 --plot out.png", dir,
+                                      "HOFA_CACHE_DIR='" + (dir / "cache").string() + "' TMPDIR=/nonexistent");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(slurp(dir / "out.png").substr(0, 8), "\x89PNG\r\n\x1a\n");
+}
