@@ -2,7 +2,7 @@
 """The peer comparison of issue 5: the 6-DOF quadrotor's exact law derived and CSE'd by SymPy,
 timed against `hofa derive` in the same run, interleaved, on the same machine.
 
-SymPy does what hofa does (DESIGN §2): the leftover law alpha for (F, tau_psi) on the rows
+SymPy does what hofa does (docs/design.md §2): the leftover law alpha for (F, tau_psi) on the rows
 z, psi; its derivatives along the closed loop; x'''' and y'''' with the loop closed; Gamma
 (the u_z2 coefficient) and the right-hand side v1 - A z1^(0~3) - Phi; then `cse` over alpha,
 Gamma and the right-hand side together, and `count_ops` of the result.

@@ -1,5 +1,5 @@
 // One C++ function body built from GiNaC expressions, with common-subexpression
-// elimination across every expression of the body (GiNaC has none, DESIGN §2).
+// elimination across every expression of the body (GiNaC has none, docs/design.md §2).
 //
 // Symbols must be bound to C++ names before use. compute() emits `const double tN = ...;`
 // for each subexpression used more than once and returns the C++ text of each expression.

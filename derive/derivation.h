@@ -1,4 +1,4 @@
-// The HOFA derivation of one model (Sec. II-III of the seed paper, DESIGN §2).
+// The HOFA derivation of one model (Sec. II-III of the seed paper, docs/design.md §2).
 //
 // Everything lives on the jet space of z = Q q and u_z = P^-1 u. In order:
 //   partition      z = (z1, z2), u_z = (u_z1, u_z2), with Q and P checked invertible;

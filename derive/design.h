@@ -1,4 +1,4 @@
-// Closed-loop design (DESIGN §2): the user gives, per controlled output y, a characteristic
+// Closed-loop design (docs/design.md §2): the user gives, per controlled output y, a characteristic
 // polynomial and a transfer function; this turns them into the coefficients of the linear
 // closed loop  y^(d) + a_{d-1} y^(d-1) + ... + a_0 y = v  and the feedforward
 // v = n(d/dt) r with n(s) = transfer(s) * characteristic(s)  (eq. 43: v1 = 36 r'' + 432 r' + 1296 r).

@@ -335,7 +335,7 @@ class Emitter {
     const std::string what =
         "u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34) with\n"
         "// the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where\n"
-        "// Gamma and Phi come from differentiating alpha along the closed loop (DESIGN §2).";
+        "// Gamma and Phi come from differentiating alpha along the closed loop (docs/design.md §2).";
     finish("// The exact control law: " + what + "\n// Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.\n",
            "exact_law(" + law_arguments() + ")", "Input", block, block.compute(u), true);
   }
@@ -425,7 +425,7 @@ class Emitter {
       for (int k = 0; k <= m(); ++k) e.push_back(k < static_cast<int>(row.size()) ? in_q(row[k]) : ex(0));
     emit_intermediates(block, e);
     finish("// The true derivatives of u_z1 = alpha along the closed loop for a given u_z2: result(j, k) = u_z1j^(k),\n"
-           "// k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit, DESIGN §2). Orders that\n"
+           "// k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit, docs/design.md §2). Orders that\n"
            "// no law reads (psi does not contain them) are 0.\n",
            "closed_loop_uz1_jets(const State& state, const ReferenceJets& reference, [[maybe_unused]] const Uz2& uz2, "
            "const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, "

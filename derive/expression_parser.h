@@ -3,7 +3,7 @@
 //
 // Hand-written rather than GiNaC's own parser because that one reports no position, maps
 // `I` to the imaginary unit even when the symbol table has an `I`, and reads `Pi`, `Euler`,
-// `Catalan` as constants (DESIGN §2). Here every identifier is looked up in the caller's
+// `Catalan` as constants (docs/design.md §2). Here every identifier is looked up in the caller's
 // vocabulary first, so a user's `I` is the user's inertia; `Pi` is the constant only when
 // no user name shadows it. Errors carry the column inside the expression.
 #pragma once

@@ -1,4 +1,4 @@
-// The model spec as written (DESIGN §4): names, expression texts and where each stands in
+// The model spec as written (docs/design.md §4): names, expression texts and where each stands in
 // the YAML file. Only shape is checked here (keys, types, duplicates); the meaning of the
 // expressions is checked when the model is built (model.h).
 #pragma once

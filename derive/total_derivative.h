@@ -1,4 +1,4 @@
-// The total time derivative D on a jet space (DESIGN §2).
+// The total time derivative D on a jet space (docs/design.md §2).
 //
 // GiNaC's diff() only takes symbols, so D is the chain rule over the symbols that carry
 // time: D e = sum_s (de/ds) * D(s), where D(s) is given per symbol: the next jet

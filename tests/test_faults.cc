@@ -85,7 +85,7 @@ TEST_F(Faults, NumbersThatDoNotFitADoubleAreRefused) {
   expect_refused(seed_with("g: 9.8", "g: (10^64)^5"), "bad.yaml:7:17: error: the value of parameter 'g' does not fit a double");
 }
 
-// A C++ keyword is a valid model name (DESIGN: names may be anything YAML and GiNaC accept):
+// A C++ keyword is a valid model name (docs/design.md §4: names may be anything YAML and the parser accept):
 // the namespace becomes `class_`, and the header compiles with the strictest warnings.
 TEST_F(Faults, AKeywordAsModelNameStillCompiles) {
   write_file(dir / "class.yaml", seed_with("name: planar_quadrotor", "name: class"));

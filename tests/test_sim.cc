@@ -1,5 +1,5 @@
 // `hofa sim` end to end: the law compiled by the system compiler and loaded at run time,
-// the output contracts (DESIGN §4), the cache, and the guard under a reference that
+// the output contracts (docs/design.md §4), the cache, and the guard under a reference that
 // demands negative thrust.
 #include <gtest/gtest.h>
 

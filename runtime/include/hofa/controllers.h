@@ -1,5 +1,5 @@
 // The controllers a closed loop can run around the plant of a Law:
-//   ExactController      the exact HOFA law (DESIGN §2), as generated;
+//   ExactController      the exact HOFA law (docs/design.md §2), as generated;
 //   PaperFormController  the paper's eq. (33)/(39) with the u_z1 derivatives from backward
 //                        differences of the applied u_z1, as a practitioner implements it;
 //   PidController        a cascaded PD baseline for planar-quadrotor-shaped models whose

@@ -1,4 +1,4 @@
-// What `hofa sim` shows of a run: the metrics table, CSV, JSON (DESIGN §4) and gnuplot plots.
+// What `hofa sim` shows of a run: the metrics table, CSV, JSON (docs/design.md §4) and gnuplot plots.
 // Files are written by write_output (output_file.h).
 #pragma once
 
@@ -28,7 +28,7 @@ struct RunReport {
 [[nodiscard]] std::string metrics_table(const RunReport& report);
 // CSV of the first run: t, the state by name, the inputs, then <output>_ref.
 void write_csv(const std::string& path, const Law& law, const Run& run);
-// JSON of DESIGN §4; the second run, if any, is `baseline`, a paper-form run `paper_form`.
+// JSON of docs/design.md §4; the second run, if any, is `baseline`, a paper-form run `paper_form`.
 [[nodiscard]] std::string metrics_json(const RunReport& report);
 // Tracking and error per output for every run (the seed's Figs. 3-6), through gnuplot.
 void write_plot(const std::string& path, const RunReport& report);
