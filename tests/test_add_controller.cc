@@ -8,7 +8,7 @@
 TEST(AddController, BuildTimeDerivedLawIsTheHandWrittenOne) {
   namespace pq = planar_quadrotor;
   hofa_test::RandomPoints random;
-  double worst = 0;
+  hofa_test::Comparison compare;
   for (int i = 0; i < 100; ++i) {
     pq::State s;
     for (int j = 0; j < s.size(); ++j) s[j] = random.uniform(-1, 1);
@@ -16,8 +16,8 @@ TEST(AddController, BuildTimeDerivedLawIsTheHandWrittenOne) {
     for (int j = 0; j < r.size(); ++j) r.data()[j] = random.uniform(-1, 1);
     const pq::Input u = pq::exact_law(s, r, pq::default_parameters(), pq::default_gains());
     const auto expected = handwritten::exact_law(s, r, pq::default_gains(), 9.8);
-    worst = std::max({worst, hofa_test::relative_difference(u[0], expected.u1),
-                      hofa_test::relative_difference(u[1], expected.u2)});
+    compare.relative(u[0], expected.u1, i);
+    compare.relative(u[1], expected.u2, i);
   }
-  EXPECT_LE(worst, 1e-12);
+  compare.expect_at_most(1e-12);
 }

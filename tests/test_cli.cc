@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <set>
+
 #include "cli_runner.h"
 
 namespace fs = std::filesystem;
@@ -42,9 +44,12 @@ void expect_refused(const std::string& name, const std::string& spec, const std:
 
 }  // namespace
 
-// The committed sources are what derive writes now; on a difference, say how to refresh.
+// The committed sources are what derive writes now, and nothing else: a file in generated/
+// that no model produces (a stale model, a renamed function's leftovers) fails too. On a
+// difference, say how to refresh.
 TEST(Cli, CommittedGeneratedSourcesAreFresh) {
   const fs::path dir = fresh_directory("fresh");
+  std::set<fs::path> produced;
   for (const auto& spec : fs::directory_iterator(kSource / "models")) {
     if (spec.path().extension() != ".yaml") continue;
     const std::string model = spec.path().stem().string();
@@ -52,11 +57,17 @@ TEST(Cli, CommittedGeneratedSourcesAreFresh) {
     ASSERT_EQ(run.status, 0) << run.err;
     for (const auto& file : fs::directory_iterator(dir / model)) {
       const fs::path committed = kSource / "generated" / model / file.path().filename();
+      produced.insert(committed);
       EXPECT_TRUE(fs::exists(committed) && slurp(committed) == slurp(file.path()))
           << committed << " is stale; regenerate with:\n  build/derive/hofa derive models/" << model
           << ".yaml -o generated";
     }
   }
+  for (const auto& entry : fs::recursive_directory_iterator(kSource / "generated")) {
+    if (entry.is_directory()) continue;
+    EXPECT_TRUE(produced.count(entry.path())) << entry.path() << " is produced by no model in models/; remove it";
+  }
+  EXPECT_GE(produced.size(), 2u);
   fs::remove_all(dir);
 }
 

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "multiple_angles.h"
@@ -197,4 +199,50 @@ TEST(MultipleAngles, RewritesHarmonicsThroughTheFundamental) {
   const std::vector<GiNaC::ex> alone{GiNaC::sin(3 * t)}, beyond{GiNaC::cos(t), GiNaC::sin(9 * t)};
   EXPECT_TRUE(hofa::multiple_angles(alone)[0].is_equal(alone[0]));
   EXPECT_TRUE(hofa::multiple_angles(beyond)[1].is_equal(beyond[1]));
+}
+
+// Operation counts after CSE, pinned. They measure what the README's performance figures rest
+// on (the seed's 66-operation exact law, the 6-DOF's 558), so they may only go down: a rise is a
+// regression of the derivation, the factoring or the CSE, and fails here; a fall is progress,
+// and fails here too until the pin (and the README's figure) says the new count.
+TEST(Emission, OperationCountsArePinnedAndMayOnlyGoDown) {
+  const std::map<std::string, std::map<std::string, int>> pinned = {
+      {"flexible_joint", {{"plant", 19}, {"exact_law", 59}, {"psi", 21}, {"zeta", 1}, {"paper_law", 59},
+                          {"output_jets", 18}, {"singularity_measures", 2}, {"reference_jets", 8}, {"sampled_run", 272}}},
+      {"planar_quadrotor", {{"plant", 6}, {"leftover_law", 13}, {"exact_law", 66}, {"psi", 13}, {"zeta", 2},
+                            {"paper_law", 31}, {"closed_loop_uz1_jets", 48}, {"output_jets", 34},
+                            {"singularity_measures", 14}, {"reference_jets", 16}, {"sampled_run", 286}}},
+      {"planar_quadrotor_aggressive", {{"plant", 6}, {"leftover_law", 13}, {"exact_law", 70}, {"psi", 13}, {"zeta", 2},
+                                       {"paper_law", 35}, {"closed_loop_uz1_jets", 48}, {"output_jets", 34},
+                                       {"singularity_measures", 14}, {"reference_jets", 16}, {"sampled_run", 294}}},
+      {"planar_quadrotor_rotors", {{"plant", 21}, {"leftover_law", 13}, {"exact_law", 83}, {"psi", 13}, {"zeta", 2},
+                                   {"paper_law", 31}, {"closed_loop_uz1_jets", 48}, {"output_jets", 34},
+                                   {"singularity_measures", 17}, {"reference_jets", 16}, {"sampled_run", 363}}},
+      {"quadrotor_6dof", {{"plant", 69}, {"leftover_law", 45}, {"exact_law", 558}, {"psi", 139}, {"zeta", 42},
+                          {"paper_law", 368}, {"closed_loop_uz1_jets", 169}, {"output_jets", 128},
+                          {"singularity_measures", 69}, {"reference_jets", 32}, {"sampled_run", 1238}}},
+      {"two_link_arm", {{"plant", 89}, {"leftover_law", 80}, {"exact_law", 80}, {"output_jets", 0},
+                        {"singularity_measures", 0}, {"reference_jets", 23}, {"sampled_run", 573}}},
+  };
+  std::size_t models = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(HOFA_SOURCE_DIR) + "/models")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++models;
+    const std::string model = entry.path().stem().string();
+    const auto pins = pinned.find(model);
+    ASSERT_NE(pins, pinned.end()) << "a new model: pin its operation counts here (" << model << ")";
+    const hofa::Pipeline pipeline(entry.path().string());
+    std::map<std::string, int> counted;
+    for (const auto& f : pipeline.emission.functions) counted[f.name] = f.operations;
+    EXPECT_EQ(counted.size(), pins->second.size()) << model << ": the emitted functions changed";
+    for (const auto& [function, pin] : pins->second) {
+      const auto found = counted.find(function);
+      ASSERT_NE(found, counted.end()) << model << "::" << function << " is no longer emitted";
+      EXPECT_LE(found->second, pin) << model << "::" << function << " grew from " << pin << " to " << found->second
+                                    << " operations: a regression";
+      EXPECT_GE(found->second, pin) << model << "::" << function << " fell from " << pin << " to " << found->second
+                                    << " operations: progress; lower the pin (and the README's figure if it is quoted)";
+    }
+  }
+  EXPECT_EQ(models, pinned.size()) << "a model was removed: unpin it";
 }

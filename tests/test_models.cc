@@ -1,10 +1,10 @@
 // The models beyond the seed, compiled in: each generated law against its hand-written
-// counterpart at random points, and each closed loop against its assigned linear one.
+// counterpart at random points (their closed loops: test_closed_loops.cc).
 //   two_link_arm     fully actuated (Prop. 1), manipulator form: computed torque
 //   flexible_joint   original HOFA (Assumption 1): feedback linearization of Spong's arm
-//   quadrotor_6dof   vector modified HOFA: det(zeta G22) by hand; four outputs conform
+//   quadrotor_6dof   vector modified HOFA: det(zeta G22) and the exact law by hand (jets)
 //   planar_quadrotor_rotors  the seed in rotor forces, P holding parameters: the seed's
-//                    hand-written law mapped through P, and its closed loop
+//                    hand-written law mapped through P, at other parameters too
 #include <hofa/law_abi.h>  // before the generated headers: enables their law_v1()
 #include <flexible_joint/flexible_joint.h>
 #include <planar_quadrotor_rotors/planar_quadrotor_rotors.h>
@@ -17,6 +17,7 @@
 #include <Eigen/Dense>
 
 #include "handwritten/planar_quadrotor_laws.h"
+#include "handwritten/quadrotor_6dof_laws.h"
 #include "test_util.h"
 
 using hofa_test::relative_difference;
@@ -44,27 +45,13 @@ void randomize(hofa_test::RandomPoints& random, State& s, ReferenceJets& r) {
   fill(random, r, -1, 1);
 }
 
-double max_deviation_continuous(const hofa_law_v1& c, double duration) {
-  const hofa::Law law(c);
-  const hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
-  hofa::ExactController controller(law, settings);
-  hofa::SimulationOptions options;
-  options.duration = duration;
-  options.continuous = true;
-  const auto metrics = hofa::output_metrics(
-      hofa::simulate(law, controller, settings, Eigen::VectorXd::Zero(law.state_size()), options));
-  double worst = 0;
-  for (const auto& m : metrics) worst = std::max(worst, m.max_deviation_from_linear);
-  return worst;
-}
-
 }  // namespace
 
 // Computed torque: tau = M(q) (v - a0 q - a1 q') + h(q, q'), per joint v = b0 r + b1 r' + b2 r''.
 TEST(TwoLinkArm, GeneratedLawIsTheHandWrittenComputedTorque) {
   namespace arm = two_link_arm;
   hofa_test::RandomPoints random;
-  double worst = 0;
+  hofa_test::Comparison compare;
   for (int i = 0; i < kPoints; ++i) {
     arm::State s;
     arm::ReferenceJets r;
@@ -89,14 +76,15 @@ TEST(TwoLinkArm, GeneratedLawIsTheHandWrittenComputedTorque) {
     }
     const Eigen::Vector2d expected = M * acceleration + h;
     const arm::Input u = arm::exact_law(s, r, p, k);
-    worst = std::max({worst, relative_difference(u[0], expected[0]), relative_difference(u[1], expected[1])});
+    compare.relative(u[0], expected[0], i);
+    compare.relative(u[1], expected[1], i);
     // and the plant, solved numerically, inverts M: q'' = M^-1 (tau - h)
     const arm::State ds = arm::plant(s, u, p);
     const Eigen::Vector2d qdd = M.lu().solve(u - h);
-    worst = std::max({worst, relative_difference(ds[2], qdd[0]), relative_difference(ds[3], qdd[1])});
+    compare.relative(ds[2], qdd[0], i);
+    compare.relative(ds[3], qdd[1], i);
   }
-  RecordProperty("largest_relative_difference", hofa_test::figure(worst));
-  EXPECT_LE(worst, 1e-12);
+  compare.expect_at_most(1e-12);
 }
 
 // Spong's arm, y = q1: y'' = -a sin q1 - b (q1 - q2), a = MgL/I, b = k/I;
@@ -106,7 +94,7 @@ TEST(FlexibleJoint, GeneratedLawIsTheHandWrittenFeedbackLinearization) {
   namespace fj = flexible_joint;
   EXPECT_STREQ(fj::kMethod, "original HOFA (Sec. II-B, Assumption 1)");
   hofa_test::RandomPoints random;
-  double worst = 0;
+  hofa_test::Comparison compare;
   for (int i = 0; i < kPoints; ++i) {
     fj::State s;
     fj::ReferenceJets r;
@@ -124,17 +112,16 @@ TEST(FlexibleJoint, GeneratedLawIsTheHandWrittenFeedbackLinearization) {
     for (int j = 0; j < 5; ++j) v += k[4 + j] * r(0, j);
     const double linear = k[0] * q1 + k[1] * dq1 + k[2] * y2 + k[3] * y3;
     const double expected = (J / b) * (v - linear - drift);
-    worst = std::max(worst, relative_difference(fj::exact_law(s, r, p, k)[0], expected));
+    compare.relative(fj::exact_law(s, r, p, k)[0], expected, i);
   }
-  RecordProperty("largest_relative_difference", hofa_test::figure(worst));
-  EXPECT_LE(worst, 1e-12);
+  compare.expect_at_most(1e-12);
 }
 
 // det(zeta G22) = (F/m)^2 cos(phi)^2 cos(theta) / (Ix Iy): the paper-form decoupling block.
 TEST(Quadrotor6Dof, DecouplingDeterminantIsTheHandDerivedOne) {
   namespace q6 = quadrotor_6dof;
   hofa_test::RandomPoints random;
-  double worst = 0;
+  hofa_test::Comparison compare;
   for (int i = 0; i < kPoints; ++i) {
     q6::State s;
     q6::ReferenceJets r;
@@ -147,34 +134,40 @@ TEST(Quadrotor6Dof, DecouplingDeterminantIsTheHandDerivedOne) {
     gain << zeta(0, 1) / p[0], zeta(0, 2) / p[1], zeta(1, 1) / p[0], zeta(1, 2) / p[1];
     const double F = jets(0, 0), m = p[7], phi = s[3], theta = s[4];
     const double expected = (F / m) * (F / m) * std::cos(phi) * std::cos(phi) * std::cos(theta) / (p[0] * p[1]);
-    worst = std::max(worst, relative_difference(gain.determinant(), expected));
+    compare.relative(gain.determinant(), expected, i);
   }
-  RecordProperty("largest_relative_difference", hofa_test::figure(worst));
-  EXPECT_LE(worst, 1e-12);
+  compare.expect_at_most(1e-12);
 }
 
-TEST(Quadrotor6Dof, EveryOutputFollowsItsLinearClosedLoopContinuously) {
-  const hofa::Law law(quadrotor_6dof::law_v1());
-  const hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
-  hofa::ExactController controller(law, settings);
-  hofa::SimulationOptions options;
-  options.continuous = true;
-  const auto run = hofa::simulate(law, controller, settings, Eigen::VectorXd::Zero(law.state_size()), options);
-  const auto metrics = hofa::output_metrics(run);
-  ASSERT_EQ(law.output_names(), (std::vector<std::string>{"x", "y", "z", "psi"}));
-  for (std::size_t o = 0; o < metrics.size(); ++o) {
-    RecordProperty("max_deviation_from_linear_" + law.output_names()[o], hofa_test::figure(metrics[o].max_deviation_from_linear));
-    EXPECT_LE(metrics[o].max_deviation_from_linear, 1e-7) << law.output_names()[o];
+// The exact law (eq. 41 for u_z1 = (F, tau_psi), eq. 33-34 with the loop through u_z1's
+// derivatives closed for u_z2 = (tau_phi, tau_theta)) against the one written from the model's
+// equations in handwritten/quadrotor_6dof_laws.h (truncated-Taylor jets, Cramer's rule).
+// The torques are compared as the angular accelerations they command, tau_phi/Ix,
+// tau_theta/Iy, tau_psi/Iz: the inertias are ~0.02, so the torques are mostly below 1 and
+// relative_difference (which divides by max(1, |a|, |b|)) would compare them absolutely, hiding
+// a relative error up to ~50x; divided by the inertia they are on the scale of F/m and the
+// comparison is relative. F (~m g ~ 10) is compared as it is.
+TEST(Quadrotor6Dof, GeneratedExactLawIsTheHandWrittenOne) {
+  namespace q6 = quadrotor_6dof;
+  hofa_test::RandomPoints random;
+  hofa_test::Comparison compare;
+  for (int i = 0; i < kPoints; ++i) {
+    q6::State s;
+    q6::ReferenceJets r;
+    randomize(random, s, r);
+    for (int j = 3; j < 6; ++j) s[j] = random.uniform(-0.8, 0.8);  // phi, theta, psi: c_phi c_th >= 0.48
+    for (int j = 6; j < 12; ++j) s[j] = random.uniform(-2, 2);  // rates
+    const q6::Parameters p = jittered(random, q6::default_parameters());  // Ix, Iy, Iz, g, kx, ky, kz, m
+    q6::Gains k;
+    fill(random, k, 0.5, 50);
+    int activations = 0;
+    const q6::Input u = q6::exact_law(s, r, p, k, q6::kDefaultGuardMargin, &activations);
+    const handwritten::quadrotor_6dof::Input expected = handwritten::quadrotor_6dof::exact_law(s, r, p, k);
+    ASSERT_EQ(activations, 0) << "point " << i << ": a guard clipped the generated law";
+    const double scale[4] = {1, 1 / p[0], 1 / p[1], 1 / p[2]};  // F, tau_phi/Ix, tau_theta/Iy, tau_psi/Iz
+    for (int j = 0; j < 4; ++j) compare.relative(scale[j] * u[j], scale[j] * expected[j], i);
   }
-  EXPECT_EQ(run.guard_activations, 0);
-}
-
-TEST(TwoLinkArm, FollowsItsLinearClosedLoopContinuously) {
-  EXPECT_LE(max_deviation_continuous(two_link_arm::law_v1(), 10), 1e-8);
-}
-
-TEST(FlexibleJoint, FollowsItsLinearClosedLoopContinuously) {
-  EXPECT_LE(max_deviation_continuous(flexible_joint::law_v1(), 10), 1e-8);
+  compare.expect_at_most(1e-12);  // figure 1.4e-13
 }
 
 // The rotor-force model is the seed with u = (f1 + f2)/m, u2 = L (f2 - f1)/J: its law must be the
@@ -185,7 +178,7 @@ TEST(PlanarQuadrotorRotors, GeneratedLawIsTheSeedsHandWrittenLawThroughTheRotorM
   ASSERT_EQ(std::string(pr::kParameterNames[0]) + pr::kParameterNames[1] + pr::kParameterNames[2] + pr::kParameterNames[3],
             "JLgm");
   hofa_test::RandomPoints random;
-  double worst = 0;
+  hofa_test::Comparison compare;
   for (int i = 0; i < kPoints; ++i) {
     pr::State s;
     pr::ReferenceJets r;
@@ -198,18 +191,18 @@ TEST(PlanarQuadrotorRotors, GeneratedLawIsTheSeedsHandWrittenLawThroughTheRotorM
     const handwritten::ExactLaw seed = handwritten::exact_law(s, r, k, g);
     const double f1 = m / 2 * seed.u1 - J / (2 * L) * seed.u2, f2 = m / 2 * seed.u1 + J / (2 * L) * seed.u2;
     const pr::Input f = pr::exact_law(s, r, p, k);
-    ASSERT_TRUE(std::isfinite(f[0]) && std::isfinite(f[1]) && std::isfinite(f1) && std::isfinite(f2)) << "point " << i;
-    worst = std::max({worst, relative_difference(f[0], f1), relative_difference(f[1], f2)});
+    compare.relative(f[0], f1, i);
+    compare.relative(f[1], f2, i);
   }
-  RecordProperty("largest_relative_difference", hofa_test::figure(worst));
-  EXPECT_LE(worst, 1e-12);
+  compare.expect_at_most(1e-12);
 }
 
-// The rotor-force partition derives and its closed loop is the assigned linear one, at the
-// spec's parameters and at others (an airframe twice as heavy with a longer arm).
-TEST(PlanarQuadrotorRotors, FollowsItsLinearClosedLoopContinuously) {
+// The rotor-force closed loop is the assigned linear one at other parameters than the spec's
+// too (an airframe twice as heavy, with a longer arm): P is formed from them at run time.
+// Figures 3.1e-15 (x), 1.1e-16 (z); at the spec's parameters see test_closed_loops.cc.
+TEST(PlanarQuadrotorRotors, FollowsItsLinearClosedLoopAtOtherParameters) {
   const hofa::Law law(planar_quadrotor_rotors::law_v1());
-  for (const double scale : {1.0, 2.0}) {
+  for (const double scale : {2.0}) {
     Eigen::VectorXd parameters = law.default_parameters();  // J, L, g, m
     parameters[0] *= scale, parameters[1] *= scale, parameters[3] *= scale;
     const hofa::LoopSettings settings{parameters, law.default_gains(), 1e-2};

@@ -47,12 +47,14 @@ TEST(DormandPrince, MeetsItsToleranceOnTheHarmonicOscillator) {
     y << 1, 0;
     std::vector<double> times;
     for (int i = 0; i <= 100; ++i) times.push_back(0.1 * i);
-    double worst = 0;
+    hofa_test::Comparison compare;
+    long point = 0;
     integrator.integrate(oscillator, 0, 10, y, times, [&](double t, const Eigen::VectorXd& yt) {
-      worst = std::max({worst, std::abs(yt[0] - std::cos(t)), std::abs(yt[1] + std::sin(t))});
+      compare.absolute(yt[0], std::cos(t), point);
+      compare.absolute(yt[1], -std::sin(t), point++);
     });
     // Local tolerance per step; over ~a period and a half the global error stays within 100x.
-    EXPECT_LT(worst, 100 * tolerance) << "tolerance " << tolerance;
+    compare.expect_at_most(100 * tolerance, "max_error_rtol_" + hofa_test::figure(tolerance));
     EXPECT_LT(std::abs(y[0] - std::cos(10.0)), 100 * tolerance);
   }
 }
@@ -82,13 +84,14 @@ TEST(LinearClosedLoop, MatchesTheClosedFormStepResponse) {
   };
   hofa::DormandPrince integrator({1e-12, 1e-14});
   Eigen::VectorXd w = Eigen::VectorXd::Zero(2);
-  double worst = 0;
+  hofa_test::Comparison compare;
+  long point = 0;
   std::vector<double> times;
   for (int i = 0; i <= 200; ++i) times.push_back(0.01 * i);
   integrator.integrate(rhs, 0, 2, w, times, [&](double t, const Eigen::VectorXd& wt) {
-    worst = std::max(worst, std::abs(loop.outputs(wt)[0] - (1 - std::exp(-8 * t) * (1 + 8 * t))));
+    compare.absolute(loop.outputs(wt)[0], 1 - std::exp(-8 * t) * (1 + 8 * t), point++);
   });
-  EXPECT_LT(worst, 1e-10);
+  compare.expect_at_most(1e-12, "max_error");
 }
 
 // The sampled step (exact discretization, v cubic through t - 2h .. t + h) against the
@@ -114,65 +117,31 @@ TEST(LinearClosedLoop, SampledStepMatchesTheContinuousLoop) {
   Eigen::MatrixXd v_history(1, 4);
   for (int i = 0; i < 3; ++i) loop.inputs(reference((i - 2) * h), &v_history(0, i));
   w.setZero();
-  double worst = 0;
+  hofa_test::Comparison compare;
   for (int k = 0; k < 2000; ++k) {
     loop.inputs(reference((k + 1) * h), &v_history(0, 3));
     Eigen::VectorXd next(2);
     loop.step(v_history, w, next);
     w = next;
-    worst = std::max(worst, std::abs(loop.outputs(w)[0] - continuous[k + 1]));
+    compare.absolute(loop.outputs(w)[0], continuous[k + 1], k);
     for (int i = 0; i < 3; ++i) v_history(0, i) = v_history(0, i + 1);
   }
-  RecordProperty("max_difference", hofa_test::figure(worst));
-  EXPECT_LT(worst, 1e-11);
-}
-
-// The headline: continuous loop, seed model, 10 s: |y_nonlinear - y_linear| <= 1e-8.
-TEST(ClosedLoop, SeedFollowsTheAssignedLinearLoopContinuously) {
-  const hofa::Law law(planar_quadrotor::law_v1());
-  hofa::ExactController hofa_law(law, defaults(law));
-  hofa::SimulationOptions options;
-  options.continuous = true;
-  const hofa::Trajectory run = hofa::simulate(law, hofa_law, defaults(law), zero_state(law), options);
-  const auto metrics = hofa::output_metrics(run);
-  ASSERT_EQ(metrics.size(), 2u);
-  for (std::size_t o = 0; o < metrics.size(); ++o) {
-    RecordProperty("max_deviation_from_linear_" + law.output_names()[o], hofa_test::figure(metrics[o].max_deviation_from_linear));
-    EXPECT_LE(metrics[o].max_deviation_from_linear, 1e-8) << law.output_names()[o];
-  }
-  EXPECT_EQ(run.guard_activations, 0);
-  EXPECT_EQ(run.time.size(), 10001u);
-  // The loop tracks: the linear loop's own error is the design's lag, not zero.
-  EXPECT_GT(metrics[0].rms_error, 0.1);
-}
-
-// Sampled at 1 kHz the zero-order hold itself deviates; halving the period shrinks it.
-TEST(ClosedLoop, SampledDeviationComesFromTheHoldAndShrinksWithTheRate) {
-  const hofa::Law law(planar_quadrotor::law_v1());
-  double deviation[2];
-  for (int i = 0; i < 2; ++i) {
-    hofa::ExactController controller(law, defaults(law));
-    hofa::SimulationOptions options;
-    options.duration = 2;
-    options.rate = i == 0 ? 500 : 1000;
-    deviation[i] = hofa::output_metrics(hofa::simulate(law, controller, defaults(law), zero_state(law), options))[0]
-                       .max_deviation_from_linear;
-  }
-  EXPECT_LT(deviation[1], 0.6 * deviation[0]);
-  EXPECT_LT(deviation[1], 1e-3);
+  compare.expect_at_most(1e-11, "max_difference");
 }
 
 // Aggressive scenario (x_ref = 2 sin 2t, transfer 1) at 1 kHz: the exact law's steady RMS
-// error is at most 1% of the cascaded PID's, whose hover linearization has the same poles.
-TEST(ClosedLoop, AggressiveScenarioBeatsThePidBaselineHundredfold) {
+// error is at most 0.1% of the cascaded PID's, whose hover linearization has the same poles.
+TEST(ClosedLoop, AggressiveScenarioBeatsThePidBaselineThousandfold) {
   const hofa::Law law(planar_quadrotor_aggressive::law_v1());
   hofa::SimulationOptions options;
   hofa::ExactController hofa_law(law, defaults(law));
   hofa::PidController pid(law, defaults(law));
   const auto exact = hofa::output_metrics(hofa::simulate(law, hofa_law, defaults(law), zero_state(law), options));
   const auto baseline = hofa::output_metrics(hofa::simulate(law, pid, defaults(law), zero_state(law), options));
-  RecordProperty("steady_rms_ratio", hofa_test::figure(exact[0].steady_rms_error / baseline[0].steady_rms_error));
-  EXPECT_LE(exact[0].steady_rms_error, 0.01 * baseline[0].steady_rms_error);
+  hofa_test::Comparison ratio;  // figure 1.7e-4 (README), bound within 10x of it
+  ratio.difference(exact[0].steady_rms_error / baseline[0].steady_rms_error, exact[0].steady_rms_error,
+                   baseline[0].steady_rms_error, 0);
+  ratio.expect_at_most(1e-3, "steady_rms_ratio");
 }
 
 // The PID's gains reproduce the HOFA poles at hover: for small motions the two loops agree.
@@ -190,9 +159,9 @@ TEST(PidBaseline, LinearizationAtHoverHasTheHofaClosedLoop) {
   options.continuous = true;
   const auto a = hofa::simulate(law, hofa_law, settings, x0, options);
   const auto b = hofa::simulate(law, pid, settings, x0, options);
-  double worst = 0;
-  for (std::size_t i = 0; i < a.time.size(); ++i) worst = std::max(worst, std::abs(a.output(i, 0) - b.output(i, 0)));
-  EXPECT_LT(worst, 1e-4 * 1e-2);  // second order in the amplitude
+  hofa_test::Comparison compare;
+  for (std::size_t i = 0; i < a.time.size(); ++i) compare.absolute(b.output(i, 0), a.output(i, 0), static_cast<long>(i));
+  compare.expect_at_most(1e-12, "max_difference");  // second order in the amplitude 1e-4, and more
 }
 
 TEST(PaperForm, FollowsTheExactLawClosely) {
@@ -200,10 +169,13 @@ TEST(PaperForm, FollowsTheExactLawClosely) {
   hofa::PaperFormController paper(law, defaults(law), 1e-3);
   hofa::SimulationOptions options;
   options.continuous = true;
-  options.duration = 4;
+  options.duration = 10;
   const auto m = hofa::output_metrics(hofa::simulate(law, paper, defaults(law), zero_state(law), options));
-  EXPECT_LT(m[0].max_deviation_from_linear, 1e-3);  // backward differences: O(h) from the exact loop
-  EXPECT_GT(m[0].max_deviation_from_linear, 1e-9);  // but not exact
+  // Backward differences of u1 (step 1 ms): O(h) from the exact loop, never exact. Figure 5.8e-5 over 10 s.
+  std::printf("paper form max deviation from linear %.4g\n", m[0].max_deviation_from_linear);
+  RecordProperty("max_deviation_from_linear", hofa_test::figure(m[0].max_deviation_from_linear));
+  EXPECT_LT(m[0].max_deviation_from_linear, 1e-4);
+  EXPECT_GT(m[0].max_deviation_from_linear, 3e-5);
 }
 
 namespace {
@@ -237,39 +209,7 @@ hofa_law_v1 unfused(hofa_law_v1 law) {
   return law;
 }
 
-// The largest relative_difference of two same-shaped arrays' entries.
-double largest_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  if (a.rows() != b.rows() || a.cols() != b.cols()) return INFINITY;
-  double worst = 0;
-  for (Eigen::Index i = 0; i < a.size(); ++i) {
-    worst = std::max(worst, hofa_test::relative_difference(a.data()[i], b.data()[i]));
-  }
-  return worst;
-}
-
 }  // namespace
-
-// The fused loop of the generated header (law_abi.h sampled_run) is the runtime's loop over
-// the same law functions: the same trajectory, entry by entry, for both seed scenarios.
-TEST(ClosedLoop, FusedSampledLoopIsTheSampleBySampleOne) {
-  for (const hofa_law_v1* c : {&planar_quadrotor::law_v1(), &planar_quadrotor_aggressive::law_v1()}) {
-    ASSERT_NE(c->sampled_run, nullptr);
-    const hofa_law_v1 plain = unfused(*c);
-    const hofa::Law fused_law(*c), plain_law(plain);
-    hofa::ExactController fused_controller(fused_law, defaults(fused_law)), plain_controller(plain_law, defaults(plain_law));
-    hofa::SimulationOptions options;
-    options.duration = 3;
-    const hofa::Trajectory fused = hofa::simulate(fused_law, fused_controller, defaults(fused_law), zero_state(fused_law), options);
-    const hofa::Trajectory plain_run = hofa::simulate(plain_law, plain_controller, defaults(plain_law), zero_state(plain_law), options);
-    EXPECT_EQ(fused.time, plain_run.time);
-    EXPECT_LE(largest_difference(fused.state, plain_run.state), 1e-12) << c->model;
-    EXPECT_LE(largest_difference(fused.input, plain_run.input), 1e-12) << c->model;
-    EXPECT_LE(largest_difference(fused.output, plain_run.output), 1e-12) << c->model;
-    EXPECT_LE(largest_difference(fused.linear_output, plain_run.linear_output), 1e-12) << c->model;
-    EXPECT_EQ(fused.reference, plain_run.reference) << c->model;
-    EXPECT_EQ(fused.guard_activations, plain_run.guard_activations) << c->model;
-  }
-}
 
 // A hold too slow for the design (5 Hz) makes the loop diverge: the fused loop stops where the
 // sample-by-sample one does, with the same message.

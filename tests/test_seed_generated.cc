@@ -46,19 +46,21 @@ pq::Uz1Jets paper_jets(double u1, double du1, double ddu1) {
 class SeedGenerated : public ::testing::Test {
  protected:
   hofa_test::RandomPoints random;
-  double worst = 0;
-  void record(double a, double b) { worst = std::max(worst, relative_difference(a, b)); }
-  void TearDown() override {
-    RecordProperty("largest_relative_difference", hofa_test::figure(worst));
-    EXPECT_LE(worst, kTolerance);
+  hofa_test::Comparison compare;
+  long point = -1;
+  Point next_point() {
+    ++point;
+    return random_point(random);
   }
+  void record(double a, double b) { compare.relative(a, b, point); }
+  void TearDown() override { compare.expect_at_most(kTolerance); }
 };
 
 }  // namespace
 
 TEST_F(SeedGenerated, PsiEqualsEquation38AtRandomPoints) {
   for (int i = 0; i < kPoints; ++i) {
-    const Point p = random_point(random);
+    const Point p = next_point();
     const double th = p.state[2], dth = p.state[5];
     record(pq::psi(p.state, paper_jets(p.u1, p.du1, p.ddu1), p.parameters)[0],
            handwritten::psi(th, dth, p.u1, p.du1, p.ddu1));
@@ -67,7 +69,7 @@ TEST_F(SeedGenerated, PsiEqualsEquation38AtRandomPoints) {
 
 TEST_F(SeedGenerated, ZetaEqualsEquation38AtRandomPoints) {
   for (int i = 0; i < kPoints; ++i) {
-    const Point p = random_point(random);
+    const Point p = next_point();
     const pq::Zeta zeta = pq::zeta(p.state, paper_jets(p.u1, p.du1, p.ddu1), p.parameters);
     const Eigen::Vector2d expected = handwritten::zeta(p.state[2], p.u1);
     record(zeta(0, 0), expected[0]);
@@ -77,7 +79,7 @@ TEST_F(SeedGenerated, ZetaEqualsEquation38AtRandomPoints) {
 
 TEST_F(SeedGenerated, LeftoverLawEqualsEquation41AtRandomPoints) {
   for (int i = 0; i < kPoints; ++i) {
-    const Point p = random_point(random);
+    const Point p = next_point();
     record(pq::leftover_law(p.state, p.reference, p.parameters, p.gains)[0],
            handwritten::leftover_u1(p.state, p.reference, p.gains, p.parameters[0]));
   }
@@ -85,7 +87,7 @@ TEST_F(SeedGenerated, LeftoverLawEqualsEquation41AtRandomPoints) {
 
 TEST_F(SeedGenerated, PaperLawEqualsEquation39AtRandomPoints) {
   for (int i = 0; i < kPoints; ++i) {
-    const Point p = random_point(random);
+    const Point p = next_point();
     record(pq::paper_law(p.state, paper_jets(p.u1, p.du1, p.ddu1), p.reference, p.parameters, p.gains)[0],
            handwritten::paper_u2(p.state, p.reference, p.gains, p.u1, p.du1, p.ddu1));
   }
@@ -93,7 +95,7 @@ TEST_F(SeedGenerated, PaperLawEqualsEquation39AtRandomPoints) {
 
 TEST_F(SeedGenerated, ExactLawEqualsHandDerivedLawAtRandomPoints) {
   for (int i = 0; i < kPoints; ++i) {
-    const Point p = random_point(random);
+    const Point p = next_point();
     const pq::Input u = pq::exact_law(p.state, p.reference, p.parameters, p.gains);
     const handwritten::ExactLaw expected = handwritten::exact_law(p.state, p.reference, p.gains, p.parameters[0]);
     record(u[0], expected.u1);
@@ -103,7 +105,7 @@ TEST_F(SeedGenerated, ExactLawEqualsHandDerivedLawAtRandomPoints) {
 
 TEST_F(SeedGenerated, ExactGainIsU1OverCosTheta) {
   for (int i = 0; i < kPoints; ++i) {
-    const Point p = random_point(random);
+    const Point p = next_point();
     const pq::Singularities measures = pq::singularity_measures(p.state, p.reference, p.parameters, p.gains);
     const double u1 = handwritten::leftover_u1(p.state, p.reference, p.gains, p.parameters[0]);
     record(measures[0], std::cos(p.state[2]));      // det L
@@ -116,7 +118,7 @@ TEST_F(SeedGenerated, ExactGainIsU1OverCosTheta) {
 // its rounding error is relative to that size, so the comparison is scaled by it.
 TEST_F(SeedGenerated, PaperLawFedTrueDerivativesReturnsExactU2) {
   for (int i = 0; i < kPoints; ++i) {
-    const Point p = random_point(random);
+    const Point p = next_point();
     const pq::Input u = pq::exact_law(p.state, p.reference, p.parameters, p.gains);
     pq::Uz2 uz2;
     uz2 << u[1];
@@ -127,11 +129,28 @@ TEST_F(SeedGenerated, PaperLawFedTrueDerivativesReturnsExactU2) {
     record(jets(0, 2), expected.ddu1);
     const double paper_u2 = pq::paper_law(p.state, jets, p.reference, p.parameters, p.gains)[0];
     const double scale = std::max({1.0, std::abs(u[1]), std::abs(jets(0, 2) / (u[0] * std::cos(p.state[2])))});
-    worst = std::max(worst, std::abs(paper_u2 - u[1]) / scale);
+    compare.difference(std::abs(paper_u2 - u[1]) / scale, paper_u2, u[1], point);
   }
 }
 
-TEST_F(SeedGenerated, DefaultsAreTheSpecsDesign) {
+// The closed-loop output jets (x, x', x'', x''', z, z'): x'' = u1 sin th and
+// x''' = u1' sin th + u1 th' cos th with u1, u1' of the hand-derived exact law.
+TEST_F(SeedGenerated, OutputJetsAreTheClosedLoopDerivatives) {
+  for (int i = 0; i < kPoints; ++i) {
+    const Point p = next_point();
+    const pq::OutputJets jets = pq::output_jets(p.state, p.reference, p.parameters, p.gains);
+    const handwritten::ExactLaw law = handwritten::exact_law(p.state, p.reference, p.gains, p.parameters[0]);
+    const double th = p.state[2], dth = p.state[5];
+    record(jets[0], p.state[0]);
+    record(jets[1], p.state[3]);
+    record(jets[2], law.u1 * std::sin(th));
+    record(jets[3], law.du1 * std::sin(th) + law.u1 * dth * std::cos(th));
+    record(jets[4], p.state[1]);
+    record(jets[5], p.state[4]);
+  }
+}
+
+TEST(SeedDefaults, AreTheSpecsDesign) {
   const pq::Gains k = pq::default_gains();
   const double expected[] = {1296, 864, 216, 24, 1296, 432, 36, 64, 16, 64, 8};
   for (int i = 0; i < pq::kGains; ++i) EXPECT_EQ(k[i], expected[i]) << pq::kGainNames[i];

@@ -26,6 +26,49 @@ inline std::string figure(double x) {
 #define EXPECT_RELATIVELY_CLOSE(a, b, tolerance) \
   EXPECT_LE(::hofa_test::relative_difference((a), (b)), (tolerance)) << #a " = " << (a) << ", " #b " = " << (b)
 
+// The worst of many comparisons and where it was, for every random test. A non-finite value
+// on either side fails by itself: `worst = std::max(worst, d)` drops a NaN d, so a law that
+// returned NaN once passed.
+class Comparison {
+ public:
+  // relative_difference(actual, expected) at `point` (the index of the random point).
+  void relative(double actual, double expected, long point) {
+    add(relative_difference(actual, expected), actual, expected, point);
+  }
+  // |actual - expected|, for figures that are absolute by nature (deviations, known solutions).
+  void absolute(double actual, double expected, long point) { add(std::abs(actual - expected), actual, expected, point); }
+  // A difference the caller scaled (and the two values it came from).
+  void difference(double d, double actual, double expected, long point) { add(d, actual, expected, point); }
+
+  [[nodiscard]] double worst() const { return non_finite_ > 0 ? INFINITY : worst_; }
+
+  // Prints and records the figure as `name`; expects every value finite and the worst <= bound.
+  void expect_at_most(double bound, const std::string& name = "largest_relative_difference") const {
+    char line[256];
+    std::snprintf(line, sizeof line, "%s = %.3g at point %ld (%.17g vs %.17g) over %ld comparisons, bound %.3g\n",
+                  name.c_str(), worst_, worst_point_, worst_actual_, worst_expected_, count_, bound);
+    std::fputs(line, stdout);
+    ::testing::Test::RecordProperty(name, figure(worst()));
+    EXPECT_GT(count_, 0) << name << ": nothing compared";
+    EXPECT_EQ(non_finite_, 0) << name << ": " << non_finite_ << " non-finite values, the first at point "
+                              << first_non_finite_;
+    EXPECT_LE(worst_, bound) << line;
+  }
+
+ private:
+  void add(double d, double actual, double expected, long point) {
+    ++count_;
+    if (!std::isfinite(actual) || !std::isfinite(expected) || !std::isfinite(d)) {
+      if (non_finite_++ == 0) first_non_finite_ = point;
+      return;
+    }
+    if (d > worst_ || worst_point_ < 0) worst_ = d, worst_point_ = point, worst_actual_ = actual, worst_expected_ = expected;
+  }
+
+  double worst_ = 0, worst_actual_ = 0, worst_expected_ = 0;
+  long worst_point_ = -1, count_ = 0, non_finite_ = 0, first_non_finite_ = -1;
+};
+
 // Uniform doubles from a fixed seed, so a failure reproduces.
 class RandomPoints {
  public:

@@ -117,6 +117,10 @@ Trajectory simulate(const Law& law, Controller& controller, const LoopSettings& 
 void simulate(const Law& law, Controller& controller, const LoopSettings& settings,
               const Eigen::VectorXd& initial_state, const SimulationOptions& options, Trajectory& out) {
   const hofa_law_v1& c = law.c();
+  if (!(std::isfinite(options.duration) && options.duration > 0 && std::isfinite(options.rate) && options.rate > 0 &&
+        options.duration * options.rate >= 1 && options.duration * options.rate <= 1e8)) {
+    throw Error({}, "simulate: the duration and the rate must be positive and finite, with 1 to 1e8 samples");
+  }
   LinearClosedLoop linear(law, settings.gains);
   const int n = law.state_size(), nq = law.coordinates(), outputs = law.outputs();
   const Eigen::Map<const Eigen::MatrixXd> C(c.output_map, outputs, nq);

@@ -1,0 +1,119 @@
+// Every shipped model in closed loop, compiled in: the nonlinear loop under the generated exact
+// law against the linear loop the spec assigned. Continuous: the deviation is round-off, each
+// output bounded within 100x of its measured figure. Sampled: the fused `sampled_run` of the
+// header is the runtime's sample-by-sample loop, and the deviation is the zero-order hold's,
+// first order in the period (halving h halves it).
+#include <hofa/law_abi.h>  // before the generated headers: enables their law_v1()
+#include <flexible_joint/flexible_joint.h>
+#include <planar_quadrotor/planar_quadrotor.h>
+#include <planar_quadrotor_aggressive/planar_quadrotor_aggressive.h>
+#include <planar_quadrotor_rotors/planar_quadrotor_rotors.h>
+#include <quadrotor_6dof/quadrotor_6dof.h>
+#include <two_link_arm/two_link_arm.h>
+
+#include <hofa/controllers.h>
+#include <hofa/simulation.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "test_util.h"
+
+namespace {
+
+struct ShippedModel {
+  const hofa_law_v1& law;
+  std::vector<double> continuous_bounds;  // per output: 100x the figure measured, at most 1e-12
+};
+
+// Figures measured on the development machine (10 s, Dormand-Prince 5(4), rtol 1e-12), in the
+// comments; the bounds are 100x those, capped at 1e-12.
+const std::vector<ShippedModel>& shipped() {
+  static const std::vector<ShippedModel> models = {
+      {planar_quadrotor::law_v1(), {3e-13, 1e-14}},             // x 3.6e-15, z 1.1e-16
+      {planar_quadrotor_aggressive::law_v1(), {1e-12, 1e-14}},  // x 5.9e-14, z 1.1e-16
+      {planar_quadrotor_rotors::law_v1(), {3e-13, 8e-15}},      // x 3.3e-15, z 8.3e-17
+      {quadrotor_6dof::law_v1(), {1e-13, 1e-13, 1e-14, 2e-17}}, // x 1.6e-15, y 1.2e-15, z 1.1e-16, psi 2.2e-19
+      {two_link_arm::law_v1(), {1e-14, 1e-14}},                 // q1 1.1e-16, q2 1.1e-16
+      {flexible_joint::law_v1(), {6e-13}},                      // q1 6.6e-15
+  };
+  return models;
+}
+
+hofa::LoopSettings defaults(const hofa::Law& law) { return {law.default_parameters(), law.default_gains(), 1e-2}; }
+
+hofa::Trajectory run(const hofa_law_v1& c, bool continuous, double rate, double duration = 10) {
+  const hofa::Law law(c);
+  hofa::ExactController controller(law, defaults(law));
+  hofa::SimulationOptions options;
+  options.duration = duration;
+  options.continuous = continuous;
+  options.rate = rate;
+  return hofa::simulate(law, controller, defaults(law), Eigen::VectorXd::Zero(law.state_size()), options);
+}
+
+// The law without its fused loop: hofa::simulate then runs sample by sample.
+hofa_law_v1 unfused(hofa_law_v1 law) {
+  law.sampled_run = nullptr;
+  return law;
+}
+
+}  // namespace
+
+TEST(ClosedLoops, EveryModelFollowsItsLinearLoopContinuously) {
+  for (const ShippedModel& model : shipped()) {
+    const hofa::Trajectory trajectory = run(model.law, true, 1000);
+    const auto metrics = hofa::output_metrics(trajectory);
+    ASSERT_EQ(metrics.size(), model.continuous_bounds.size()) << model.law.model;
+    for (std::size_t o = 0; o < metrics.size(); ++o) {
+      hofa_test::Comparison deviation;
+      deviation.difference(metrics[o].max_deviation_from_linear, 0, 0, static_cast<long>(o));
+      deviation.expect_at_most(model.continuous_bounds[o],
+                               std::string(model.law.model) + "_" + model.law.output_names[o] + "_max_deviation_from_linear");
+    }
+    EXPECT_EQ(trajectory.guard_activations, 0) << model.law.model;
+  }
+}
+
+// The fused loop is the runtime's loop over the same law functions: the same trajectory, entry
+// by entry (the same arithmetic in another order: round-off apart).
+TEST(ClosedLoops, EveryFusedSampledRunIsTheSampleBySampleLoop) {
+  for (const ShippedModel& model : shipped()) {
+    ASSERT_NE(model.law.sampled_run, nullptr) << model.law.model;
+    const hofa::Trajectory fused = run(model.law, false, 1000, 3);
+    const hofa::Trajectory plain = run(unfused(model.law), false, 1000, 3);
+    ASSERT_EQ(fused.time, plain.time) << model.law.model;
+    hofa_test::Comparison compare;
+    for (const auto& [a, b] : {std::pair{&fused.state, &plain.state}, {&fused.input, &plain.input},
+                               {&fused.output, &plain.output}, {&fused.linear_output, &plain.linear_output}}) {
+      ASSERT_EQ(a->size(), b->size()) << model.law.model;
+      for (Eigen::Index i = 0; i < a->size(); ++i) compare.relative(a->data()[i], b->data()[i], static_cast<long>(i));
+    }
+    compare.expect_at_most(1e-12, std::string(model.law.model) + "_fused_vs_sample_by_sample");
+    EXPECT_EQ(fused.reference, plain.reference) << model.law.model;
+    EXPECT_EQ(fused.guard_activations, plain.guard_activations) << model.law.model;
+  }
+}
+
+// The zero-order hold alone accounts for the sampled deviation: it is O(h), halving the period
+// halves it (within 10%) from 250 Hz to 500 Hz to 1 kHz.
+TEST(ClosedLoops, SampledDeviationIsFirstOrderInThePeriod) {
+  for (const ShippedModel& model : shipped()) {
+    double previous = 0;
+    for (const double rate : {250.0, 500.0, 1000.0}) {
+      double worst = 0;
+      for (const auto& m : hofa::output_metrics(run(model.law, false, rate))) {
+        ASSERT_TRUE(std::isfinite(m.max_deviation_from_linear)) << model.law.model;
+        worst = std::max(worst, m.max_deviation_from_linear);
+      }
+      std::printf("%s at %g Hz: max deviation from linear %.4g\n", model.law.model, rate, worst);
+      ::testing::Test::RecordProperty(std::string(model.law.model) + "_deviation_" + hofa_test::figure(rate) + "_Hz",
+                                      hofa_test::figure(worst));
+      if (previous > 0) {
+        EXPECT_NEAR(previous / worst, 2.0, 0.2) << model.law.model << " from " << rate / 2 << " to " << rate << " Hz";
+      }
+      previous = worst;
+    }
+  }
+}
