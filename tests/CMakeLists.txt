@@ -71,12 +71,42 @@ target_link_libraries(test_models PRIVATE hofa_runtime GTest::gtest_main)
 hofa_strict(test_models)
 gtest_discover_tests(test_models)
 
+# Every shipped model in closed loop: continuous conformance, fused vs sample by sample, O(h).
+add_executable(test_closed_loops test_closed_loops.cc)
+target_include_directories(test_closed_loops PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_closed_loops PRIVATE hofa_runtime GTest::gtest_main)
+hofa_strict(test_closed_loops)
+gtest_discover_tests(test_closed_loops)
+
+# The README's figures reproduced (the seed experiment, quoted figures, benchmark names), and the
+# benchmarks run once in a short smoke mode (no timing asserted: speed is the benchmarks' job).
+if(TARGET hofa_bench)
+  add_executable(test_readme test_readme.cc)
+  target_compile_definitions(test_readme PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>"
+    HOFA_BENCH="$<TARGET_FILE:hofa_bench>")
+  target_link_libraries(test_readme PRIVATE GTest::gtest_main)
+  add_dependencies(test_readme hofa hofa_bench)
+  hofa_strict(test_readme)
+  gtest_discover_tests(test_readme PROPERTIES TIMEOUT 300)
+  add_test(NAME Bench.Smoke COMMAND hofa_bench --benchmark_min_time=0.0001)
+endif()
+
 # Use from another project: install, find_package(hofa), hofa_add_controller(), hofa::runtime.
 # (Not under sanitizers: the consumer is built without them and cannot link a sanitized runtime.)
 if(NOT HOFA_SANITIZE)
   add_test(NAME Consumer.InstalledPackageBuildsAndRederives
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(Consumer.InstalledPackageBuildsAndRederives PROPERTIES TIMEOUT 300)
+endif()
+
+# SECURITY.md end to end, as root and as an unprivileged user it creates (root-only parts are
+# skipped when not root): planted, linked, damaged and shared caches, concurrent runs, CXX
+# without a shell, gnuplot labels, full disks, special output files, a killed `hofa derive`.
+# (Not under sanitizers, like the consumer: its timings are sized for the plain build.)
+if(NOT HOFA_SANITIZE)
+  add_test(NAME Security.Suite
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security/run.sh $<TARGET_FILE:hofa> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Security.Suite PROPERTIES TIMEOUT 300)
 endif()
 
 # hofa_add_controller() in-tree: derive at build time, build against it.

@@ -1,0 +1,187 @@
+// The README's figures, reproduced: the seed experiment's table and the numbers its prose
+// quotes come out of `hofa sim` now, to the digits printed (a change of a figure fails here
+// until the README says the new one); the benchmarks its performance table names exist in
+// hofa_bench; the operation counts it quotes are the emitted ones.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <cstdio>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include "cli_runner.h"
+
+namespace fs = std::filesystem;
+using hofa_test::run_hofa;
+using hofa_test::slurp;
+
+namespace {
+
+const fs::path kSource = HOFA_SOURCE_DIR;
+
+// The metrics table of one `hofa sim` run: (output, controller) -> the four figures.
+using Table = std::map<std::pair<std::string, std::string>, std::vector<double>>;
+
+Table sim_table(const fs::path& dir, const std::string& spec, const std::string& mode) {
+  const hofa_test::Run run = run_hofa("sim '" + (kSource / "models" / spec).string() + "' " + mode +
+                                          " --baseline pid --paper-form",
+                                      dir, "HOFA_CACHE_DIR='" + (dir / "cache").string() + "'");
+  EXPECT_EQ(run.status, 0) << run.err;
+  Table table;
+  std::istringstream lines(run.out);
+  std::string line;
+  std::getline(lines, line);  // model: duration, mode
+  std::getline(lines, line);  // header
+  while (std::getline(lines, line)) {
+    std::istringstream cells(line);
+    std::string output, controller;
+    std::vector<double> figures(4);
+    cells >> output >> controller >> figures[0] >> figures[1] >> figures[2] >> figures[3];
+    table[{output, controller}] = figures;
+  }
+  return table;
+}
+
+// `value` printed as `like` is: the same number of significant digits, the same notation, and
+// the exponent written as `like` writes it (2e-4 or 2.000e-04).
+std::string printed_like(double value, const std::string& like) {
+  char text[64];
+  const std::size_t e = like.find('e');
+  if (e == std::string::npos) {  // fixed: 0.14
+    const std::size_t dot = like.find('.');
+    std::snprintf(text, sizeof text, "%.*f", dot == std::string::npos ? 0 : static_cast<int>(like.size() - dot - 1), value);
+    return text;
+  }
+  const std::size_t dot = like.find('.');
+  const int decimals = dot == std::string::npos || dot > e ? 0 : static_cast<int>(e - dot - 1);
+  std::snprintf(text, sizeof text, "%.*e", decimals, value);
+  std::string result = text;
+  const bool padded = like.size() - e >= 4 && like[e + 2] == '0';  // e-04 rather than e-4
+  if (!padded) result = std::regex_replace(result, std::regex("e([+-])0*([0-9])"), "e$1$2");
+  return result;
+}
+
+std::string flattened(std::string text) {  // every run of white space as one space
+  return std::regex_replace(text, std::regex("\\s+"), " ");
+}
+
+class Readme : public ::testing::Test {
+ protected:
+  void SetUp() override { dir = hofa_test::fresh_directory("readme"); }
+  void TearDown() override { fs::remove_all(dir); }
+  fs::path dir;
+  const std::string readme = slurp(kSource / "README.md");
+};
+
+}  // namespace
+
+TEST_F(Readme, TheSeedExperimentTableIsWhatHofaSimPrintsNow) {
+  const std::map<std::pair<std::string, std::string>, Table> runs = {
+      {{"seed", "1 kHz"}, sim_table(dir, "planar_quadrotor.yaml", "--rate 1000")},
+      {{"seed", "continuous"}, sim_table(dir, "planar_quadrotor.yaml", "--continuous")},
+      {{"aggressive", "1 kHz"}, sim_table(dir, "planar_quadrotor_aggressive.yaml", "--rate 1000")},
+      {{"aggressive", "continuous"}, sim_table(dir, "planar_quadrotor_aggressive.yaml", "--continuous")},
+  };
+  const std::regex row(R"(\| (seed|aggressive) \| (1 kHz|continuous) \| (hofa|paper|pid) \|(.*)\|)");
+  int rows = 0;
+  for (auto it = std::sregex_iterator(readme.begin(), readme.end(), row); it != std::sregex_iterator(); ++it) {
+    ++rows;
+    const std::vector<double>& figures = runs.at({(*it)[1], (*it)[2]}).at({"x", (*it)[3]});
+    std::istringstream cells((*it)[4].str());
+    std::string cell;
+    for (int column = 0; std::getline(cells, cell, '|'); ++column) {
+      cell = std::regex_replace(cell, std::regex(R"([ *])"), "");
+      ASSERT_LT(column, 4) << it->str();
+      EXPECT_EQ(printed_like(figures[column], cell), cell)
+          << (*it)[1] << " " << (*it)[2] << " " << (*it)[3] << ", column " << column << ": hofa sim gives "
+          << figures[column];
+    }
+  }
+  EXPECT_EQ(rows, 12);
+}
+
+// Each figure the prose quotes, with the run it comes from.
+TEST_F(Readme, TheFiguresQuotedInTheProseAreWhatHofaSimPrintsNow) {
+  const Table seed_1k = sim_table(dir, "planar_quadrotor.yaml", "--rate 1000");
+  const Table seed_c = sim_table(dir, "planar_quadrotor.yaml", "--continuous");
+  const Table aggressive_1k = sim_table(dir, "planar_quadrotor_aggressive.yaml", "--rate 1000");
+  const Table aggressive_c = sim_table(dir, "planar_quadrotor_aggressive.yaml", "--continuous");
+  const auto x = [](const Table& t, const char* controller, int column) { return t.at({"x", controller}).at(column); };
+  enum { kRms, kSteady, kMax, kDeviation };
+
+  // Pitch over the aggressive run at 1 kHz: the whole run and its second half (steady state).
+  const hofa_test::Run csv_run = run_hofa("sim '" + (kSource / "models/planar_quadrotor_aggressive.yaml").string() +
+                                              "' --csv -",
+                                          dir, "HOFA_CACHE_DIR='" + (dir / "cache").string() + "'");
+  ASSERT_EQ(csv_run.status, 0) << csv_run.err;
+  double peak = 0, steady_peak = 0;
+  std::istringstream csv(csv_run.out.substr(csv_run.out.find("\nt,") + 1));
+  std::string line;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) {
+    double t = 0, xv = 0, z = 0, theta = 0;
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &t, &xv, &z, &theta) != 4) continue;
+    peak = std::max(peak, std::abs(theta));
+    if (t >= 5) steady_peak = std::max(steady_peak, std::abs(theta));
+  }
+
+  const struct {
+    const char* text;  // the README's words, with the figure as {}
+    const char* figure;
+    double value;
+  } quoted[] = {
+      {"peak pitch {} rad in the start transient", "0.90", peak},
+      {"transient, {} rad in steady state", "0.79", steady_peak},
+      {"within {} (seed)", "4e-15", x(seed_c, "hofa", kDeviation)},
+      {"and {} (aggressive) of the assigned linear loop", "6e-14", x(aggressive_c, "hofa", kDeviation)},
+      {"accounts for the {} (seed)", "2e-4", x(seed_1k, "hofa", kDeviation)},
+      {"(seed) and {} (aggressive) deviation", "2e-3", x(aggressive_1k, "hofa", kDeviation)},
+      {"departs from the assigned loop by {},", "1.8e-2", x(seed_1k, "pid", kDeviation)},
+      {"tracks with {} steady RMS error at 1 kHz", "2.4e-5", x(aggressive_1k, "hofa", kSteady)},
+      {"1 kHz ({} continuous)", "1.2e-10", x(aggressive_c, "hofa", kSteady)},
+      {"the PID with {}, a ratio", "0.14", x(aggressive_1k, "pid", kSteady)},
+      {"a ratio of {}.", "1.7e-4", x(aggressive_1k, "hofa", kSteady) / x(aggressive_1k, "pid", kSteady)},
+      {"is lower ({} vs", "0.69", x(aggressive_1k, "pid", kMax)},
+      {"vs {}) because", "0.90", x(aggressive_1k, "hofa", kMax)},
+      {"({} steady RMS at 1 kHz in the aggressive scenario", "1.2e-4", x(aggressive_1k, "paper", kSteady)},
+      {"aggressive scenario, {}x the exact law's", "5", x(aggressive_1k, "paper", kSteady) / x(aggressive_1k, "hofa", kSteady)},
+  };
+  const std::string prose = flattened(readme);
+  for (const auto& q : quoted) {
+    std::string text = q.text;
+    text.replace(text.find("{}"), 2, q.figure);
+    EXPECT_NE(prose.find(text), std::string::npos) << "the README no longer says: " << text;
+    EXPECT_EQ(printed_like(q.value, q.figure), q.figure) << text << ": hofa sim gives " << q.value;
+  }
+}
+
+// The operation counts the performance section quotes are the emitted ones.
+TEST_F(Readme, TheQuotedOperationCountsAreTheEmittedOnes) {
+  const auto count = [&](const char* model, const char* function) {
+    const hofa_test::Run run = run_hofa(std::string("check models/") + model + ".yaml", kSource);
+    const std::size_t at = run.out.find(std::string("  ") + function + ": ");
+    EXPECT_NE(at, std::string::npos) << run.out;
+    return at == std::string::npos ? -1 : std::stoi(run.out.substr(at + std::strlen(function) + 4));
+  };
+  const std::string prose = flattened(readme);
+  EXPECT_NE(prose.find(std::to_string(count("planar_quadrotor", "exact_law")) + " operations in all"), std::string::npos);
+  EXPECT_NE(prose.find(std::to_string(count("quadrotor_6dof", "exact_law")) + " vs 5289: **0.11x**"), std::string::npos);
+}
+
+// Every benchmark the README names (a `*` standing for any rest, a family name for its members)
+// is one hofa_bench runs.
+TEST_F(Readme, EveryBenchmarkItNamesExists) {
+  const std::string command = std::string("'") + HOFA_BENCH + "' --benchmark_list_tests > '" + (dir / "list").string() + "'";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  const std::string names = slurp(dir / "list");
+  const std::regex named(R"(`(BM_[A-Za-z0-9_/*]+)`)");
+  int checked = 0;
+  for (auto it = std::sregex_iterator(readme.begin(), readme.end(), named); it != std::sregex_iterator(); ++it, ++checked) {
+    const std::string pattern = std::regex_replace((*it)[1].str(), std::regex(R"(\*)"), "[^\\n]*");
+    EXPECT_TRUE(std::regex_search(names, std::regex("(^|\\n)" + pattern + "(/[^\\n]*)?(\\n|$)")))
+        << (*it)[1] << " is not in hofa_bench";
+  }
+  EXPECT_GE(checked, 3);
+}
