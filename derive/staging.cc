@@ -11,6 +11,7 @@
 #include <fcntl.h>
 #include <filesystem>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <vector>
 
@@ -42,7 +43,10 @@ void remove_stale_staging(const std::string& root, const std::string& name) {
   if (DIR* listing = ::opendir(root.c_str())) {
     while (const dirent* e = ::readdir(listing)) {
       const std::string entry = e->d_name;
-      if (entry.rfind(prefix, 0) == 0 && !process_alive(std::strtol(entry.c_str() + prefix.size(), nullptr, 10))) {
+      struct stat s {};
+      // Only the caller's own: in a directory others can write, one of theirs is not ours to remove.
+      if (entry.rfind(prefix, 0) == 0 && ::lstat((root + "/" + entry).c_str(), &s) == 0 && S_ISDIR(s.st_mode) &&
+          s.st_uid == ::geteuid() && !process_alive(std::strtol(entry.c_str() + prefix.size(), nullptr, 10))) {
         stale.push_back(entry);
       }
     }

@@ -13,7 +13,8 @@ namespace hofa {
 // A new private directory `root`/.<name>.staging-<pid>-XXXXXX. Throws hofa::Error.
 [[nodiscard]] std::string make_staging_directory(const std::string& root, const std::string& name);
 
-// Removes `root`/.<name>.staging-<pid>-* of processes that no longer run (never following a link).
+// Removes `root`/.<name>.staging-<pid>-* of processes that no longer run, if they are the
+// caller's directories (never following a link, never another user's).
 void remove_stale_staging(const std::string& root, const std::string& name);
 
 // Creates `path` (which must not exist) with `text`, checked on close. Throws hofa::Error.
