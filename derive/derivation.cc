@@ -317,7 +317,7 @@ class Deriver {
     for (int i = 0; i < n1(); ++i)
       for (int j = nu1(); j < r(); ++j)
         if (!d_.Gz[i][j].is_zero()) {
-          throw Error(where_row(i), "(23) block form violated: z1 row '" + z_name(i) + "' is actuated by u_z2 input '" +
+          throw MethodRefusal(where_row(i), "(23) block form violated: z1 row '" + z_name(i) + "' is actuated by u_z2 input '" +
                                         p().uz_names[j] + "' through " + to_text(d_.Gz[i][j]) +
                                         "; no partition with this z1 gives a HOFA subsystem");
         }
@@ -334,7 +334,7 @@ class Deriver {
         for (int l = n1(); l < n(); ++l)
           for (int k = 1; k < m(); ++k)
             if (part.has(z(l, k))) {
-              throw Error(where_row(i), "Assumption 2 violated: z1 row '" + z_name(i) + "' depends on " +
+              throw MethodRefusal(where_row(i), "Assumption 2 violated: z1 row '" + z_name(i) + "' depends on " +
                                             z_name(l, k) + " (a derivative of z2) through " + to_text(part));
             }
     }
@@ -374,7 +374,7 @@ class Deriver {
     if (static_cast<int>(leftover.size()) != nu1()) {
       std::string rows;
       for (int i : leftover) rows += (rows.empty() ? "'" : ", '") + z_name(i) + "'";
-      throw Error(spec_.partition ? spec_.partition->where : spec_.control_where,
+      throw MethodRefusal(spec_.partition ? spec_.partition->where : spec_.control_where,
                   "the leftover system needs " + std::to_string(nu1()) + " z2 rows not actuated by u_z2 (2r - n), found " +
                       std::to_string(leftover.size()) + (rows.empty() ? "" : " (" + rows + ")"));
     }
@@ -390,7 +390,7 @@ class Deriver {
       if (!wanted.count(c.output.text)) {
         std::string list;
         for (int row : d_.output_rows) list += (list.empty() ? "" : ", ") + p().z_names[row];
-        throw Error(c.output.where, "'" + c.output.text + "' is not a controlled output of this partition (outputs: " +
+        throw MethodRefusal(c.output.where, "'" + c.output.text + "' is not a controlled output of this partition (outputs: " +
                                         list + ")");
       }
     for (std::size_t o = 0; o < d_.output_rows.size(); ++o) {
@@ -399,7 +399,7 @@ class Deriver {
       const auto found = std::find_if(spec_.control.begin(), spec_.control.end(),
                                       [&](const Spec::Control& c) { return c.output.text == name; });
       if (found == spec_.control.end()) {
-        throw Error(spec_.control_where, "control: no design for output '" + name + "'");
+        throw MethodRefusal(spec_.control_where, "control: no design for output '" + name + "'");
       }
       const bool is_z1 = row < n1();
       d_.loops.push_back(design_loop(*found, is_z1 ? 2 * m() : m(), is_z1 ? "2m for a z1 output" : "m for a leftover output"));
@@ -477,7 +477,7 @@ class Deriver {
       for (int l = n1(); l < n(); ++l) {
         const ex c = d_.leibniz.back().diff(z(l, m()));
         if (!c.diff(z(l, m())).is_zero()) {
-          throw Error(where_row(i), "z1^(2m) of '" + z_name(i) + "' is not affine in '" + z_name(l, m()) + "'");
+          throw MethodRefusal(where_row(i), "z1^(2m) of '" + z_name(i) + "' is not affine in '" + z_name(l, m()) + "'");
         }
         zeta_row.push_back(c.subs(z1_high).expand());
         psi -= c * z(l, m());
@@ -503,7 +503,7 @@ class Deriver {
     for (auto& row : d_.paper_gain)
       for (auto& g : row) g = g.expand();
     if (determinant(d_.paper_gain).is_zero()) {
-      throw Error(where_row(0), "the decoupling block zeta G22 of (33) is identically singular");
+      throw MethodRefusal(where_row(0), "the decoupling block zeta G22 of (33) is identically singular");
     }
   }
 
@@ -568,7 +568,7 @@ class Deriver {
       std::string rows, inputs;
       for (std::size_t o = n1(); o < d_.output_rows.size(); ++o) rows += (rows.empty() ? "" : ", ") + z_name(d_.output_rows[o]);
       for (int j = 0; j < nu1(); ++j) inputs += (inputs.empty() ? "" : ", ") + p().uz_names[j];
-      throw Error(where_row(d_.output_rows[n1()]), "the decoupling block L of the leftover law (21), the gain of u_z1 [" +
+      throw MethodRefusal(where_row(d_.output_rows[n1()]), "the decoupling block L of the leftover law (21), the gain of u_z1 [" +
                                                        inputs + "] on the leftover rows [" + rows +
                                                        "], is identically singular");
     }
@@ -600,7 +600,7 @@ class Deriver {
       for (std::size_t k = 0; k + 1 < ref.size(); ++k) D.set(ref[k], ref[k + 1]);
     for (int j = nu1(); j < r(); ++j) {
       D.forbid(uz(j, 0), [this, j] {
-        throw Error(where_row(0), "relative degree below 2m: the closed-loop derivatives of z1 meet u_z2 input '" +
+        throw MethodRefusal(where_row(0), "relative degree below 2m: the closed-loop derivatives of z1 meet u_z2 input '" +
                                       p().uz_names[j] + "' before z1^(2m)");
       });
     }
@@ -700,7 +700,7 @@ class Deriver {
         if (sees_uz2[uz(j, k)]) {
           for (int l = nu1(); l < r(); ++l) {
             if (!in_state(values.at(uz(j, k))).expand().has(uz(l, 0))) continue;
-            throw Error(where_row(0), "relative degree below 2m: the closed-loop derivative " +
+            throw MethodRefusal(where_row(0), "relative degree below 2m: the closed-loop derivative " +
                                           jet_name(p().uz_names[j], k) + " of u_z1 = alpha depends on u_z2 input '" +
                                           p().uz_names[l] + "', so z1 does before z1^(2m)");
           }
@@ -735,7 +735,7 @@ class Deriver {
         const GiNaC::symbol gamma_u("d" + jet_name(p().uz_names[j], m()) + "/d" + p().uz_names[l]);
         const ex c = top.diff(uz(l, 0));
         if (!c.diff(uz(l, 0)).expand().is_zero()) {
-          throw Error(where_row(0), "the closed-loop derivative " + jet_name(p().uz_names[j], m()) +
+          throw MethodRefusal(where_row(0), "the closed-loop derivative " + jet_name(p().uz_names[j], m()) +
                                         " is not affine in u_z2 '" + p().uz_names[l] + "'");
         }
         d_.intermediates.push_back({gamma_u, c, top_name + "_per_" + p().uz_names[l]});
@@ -768,7 +768,7 @@ class Deriver {
       z1_2m = simplest_z1_2m(Budget::check(z1_2m.expand()), top_parts);
       for (int j = nu1(); j < r(); ++j) {
         const ex c = z1_2m.diff(uz(j, 0)).expand();
-        if (!c.diff(uz(j, 0)).is_zero()) throw Error(where_row(i), "z1^(2m) is not affine in u_z2 '" + p().uz_names[j] + "'");
+        if (!c.diff(uz(j, 0)).is_zero()) throw MethodRefusal(where_row(i), "z1^(2m) is not affine in u_z2 '" + p().uz_names[j] + "'");
         d_.Gamma[i].push_back(c);
       }
       d_.Phi.push_back(Budget::check(z1_2m.subs(no_uz2).expand()));
@@ -777,7 +777,7 @@ class Deriver {
       d_.exact_uz2_rhs.push_back(Budget::check(rhs.expand()));
     }
     const ex det = determinant(d_.Gamma);
-    if (in_state(det).expand().is_zero()) throw Error(where_row(0), "the decoupling block Gamma of the exact law is identically singular");
+    if (in_state(det).expand().is_zero()) throw MethodRefusal(where_row(0), "the decoupling block Gamma of the exact law is identically singular");
     d_.singularities.push_back({"det_Gamma", "det of Gamma, the u_z2 gain of the exact law", det, GiNaC::symbol("inv_det_Gamma")});
     d_.checks.push_back("exact law: det Gamma not identically zero");
   }
@@ -860,6 +860,9 @@ std::vector<std::vector<int>> combinations(int n, int k) {
 Derivation derive(const Model& model, const Spec& spec) {
   const int n = model.n(), r = model.r();
   if (r > n) throw Error(spec.inputs.back().where, "more inputs than coordinates (over-actuated models are not supported)");
+  // The control section's own problems (an unstable root, an improper transfer, a reference
+  // that is not a function of t) are the spec's, whatever the partition: reported once, here.
+  for (const Spec::Control& control : spec.control) (void)read_loop_design(control);
   if (spec.partition) return Deriver(model, spec, partition_from_spec(model, *spec.partition)).run();
   if (r == n) {
     return Deriver(model, spec, make_partition(model, selection(n, {}), selection(r, {}), 0, r)).run();
@@ -901,9 +904,7 @@ Derivation derive(const Model& model, const Spec& spec) {
         try {
           return Deriver(model, spec, make_partition(model, selection(n, z1), selection(r, input_order), n - r, 2 * r - n))
               .run();
-        } catch (const BudgetExceeded&) {
-          throw;
-        } catch (const Error& e) {
+        } catch (const MethodRefusal& e) {  // this partition's; a problem of the spec is not caught
           why = e.message();
         }
       }

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "design.h"
+#include "method_refusal.h"
 #include "model.h"
 
 namespace hofa {
@@ -99,7 +100,8 @@ struct Derivation {
   [[nodiscard]] GiNaC::ex in_state(const GiNaC::ex& e) const;
 };
 
-// Derives the laws. Throws hofa::Error naming the condition, entry and expression that fail.
+// Derives the laws. Throws hofa::Error for a problem of the spec (at its place, before any
+// search), MethodRefusal naming the condition, entry and expression that fail.
 [[nodiscard]] Derivation derive(const Model& model, const Spec& spec);
 
 // A constant of the model (numbers and parameters) at the spec's parameter values, evaluated.

@@ -7,6 +7,7 @@
 
 #include "canonical_order.h"
 #include "expression_parser.h"
+#include "method_refusal.h"
 
 namespace hofa {
 namespace {
@@ -50,6 +51,16 @@ const GiNaC::symbol& time_symbol() {
 }
 
 LoopDesign design_loop(const Spec::Control& control, int degree, const std::string& why_degree) {
+  LoopDesign design = read_loop_design(control);
+  if (design.degree() != degree) {
+    throw MethodRefusal(control.characteristic.where, "the characteristic polynomial of '" + design.output +
+                                                          "' has degree " + std::to_string(design.degree()) +
+                                                          "; expected " + std::to_string(degree) + " (" + why_degree + ")");
+  }
+  return design;
+}
+
+LoopDesign read_loop_design(const Spec::Control& control) {
   LoopDesign design;
   design.output = control.output.text;
   const std::string& y = design.output;
@@ -60,11 +71,7 @@ LoopDesign design_loop(const Spec::Control& control, int degree, const std::stri
   const GiNaC::ex characteristic = parse_expression(control.characteristic.text, control.characteristic.where, in_s);
   std::vector<GiNaC::numeric> c = coefficients(characteristic, control.characteristic, "the characteristic polynomial");
   const int d = static_cast<int>(c.size()) - 1;
-  if (d != degree) {
-    throw Error(control.characteristic.where, "the characteristic polynomial of '" + y + "' has degree " +
-                                                  std::to_string(d) + "; expected " + std::to_string(degree) + " (" +
-                                                  why_degree + ")");
-  }
+  if (d < 1) throw Error(control.characteristic.where, "the characteristic polynomial of '" + y + "' has degree 0");
   const GiNaC::numeric lead = c.back();
   for (auto& ck : c) ck /= lead;
 

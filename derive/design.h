@@ -25,9 +25,13 @@ struct LoopDesign {
 // The symbol t of references, shared by every model.
 [[nodiscard]] const GiNaC::symbol& time_symbol();
 
-// Reads one `control` entry. `degree` is the order the method gives this output (2m for a
-// z1 output, m for a leftover one). Throws hofa::Error for a wrong degree, a root with
-// non-negative real part (naming it), a transfer whose numerator is not a polynomial.
+// Reads one `control` entry, whatever the partition. Throws hofa::Error for a root with
+// non-negative real part (naming it), a transfer whose numerator is not a polynomial or is of a
+// higher degree, a reference that is not a function of t.
+[[nodiscard]] LoopDesign read_loop_design(const Spec::Control& control);
+
+// The same for an output to which the method gives the order `degree` (2m for a z1 output, m
+// for a leftover one); a characteristic of another degree is this partition's MethodRefusal.
 [[nodiscard]] LoopDesign design_loop(const Spec::Control& control, int degree, const std::string& why_degree);
 
 }  // namespace hofa

@@ -189,6 +189,16 @@ TEST(Cli, RefusesAReferenceThatDependsOnTheState) {
                  "bad.yaml:18:72: error: unknown symbol 'x' in a reference (only t may appear)");
 }
 
+// A problem of the spec is reported once, at its line, before any partition is tried: without
+// the `hofa:` section an unstable characteristic once came back as "no HOFA partition found".
+TEST(Cli, ASpecProblemIsReportedBeforeThePartitionSearch) {
+  std::string spec = seed_with("s^2+16*s+64", "s^2-s+64");
+  spec.erase(spec.find("hofa:"), spec.find("control:") - spec.find("hofa:"));
+  expect_refused("unstable_search", spec,
+                 "bad.yaml:14:23: error: the characteristic polynomial of 'z' has the root 0.5+7.98436i with "
+                 "non-negative real part; the closed loop would not be stable");
+}
+
 // Refusals of the method, each naming the condition, the entry and the expression.
 TEST(Cli, RefusesAssumption2WhenZ1SeesADerivativeOfZ2) {
   expect_refused("assumption2", seed_with("x: u1*sin(theta)", "x: u1*sin(theta) + theta'/10"),

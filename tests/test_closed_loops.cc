@@ -117,3 +117,50 @@ TEST(ClosedLoops, SampledDeviationIsFirstOrderInThePeriod) {
     }
   }
 }
+
+// Every emitted function of every model, through the plain-C view, at random points (states,
+// references, parameters jittered, gains, u_z1 jets): every number it returns is finite. A law
+// guards its divisors and replaces a non-finite result (Remark 3), so a NaN anywhere is a bug.
+TEST(ClosedLoops, EveryEmittedFunctionIsFiniteAtRandomPoints) {
+  hofa_test::RandomPoints random;
+  for (const ShippedModel& model : shipped()) {
+    const hofa_law_v1& c = model.law;
+    const std::string name = c.model;
+    std::vector<double> state(c.state_size), reference(c.outputs * c.reference_jet_count), parameters(c.parameters),
+        gains(c.gains), input(c.inputs), derivative(c.state_size), uz1(c.uz1), uz1_jets(c.uz1 * (c.order + 1)),
+        uz2(c.uz2), jets(c.output_jet_count), measures(c.singularities);
+    long non_finite = 0, evaluations = 0;
+    const auto check = [&](const std::vector<double>& values) {
+      for (double v : values) non_finite += std::isfinite(v) ? 0 : 1;
+      ++evaluations;
+    };
+    for (int i = 0; i < 1000; ++i) {
+      for (double& s : state) s = random.uniform(-1, 1);
+      for (double& r : reference) r = random.uniform(-1, 1);
+      for (int p = 0; p < c.parameters; ++p) parameters[p] = c.default_parameters[p] * random.uniform(0.5, 1.5);
+      for (int k = 0; k < c.gains; ++k) gains[k] = c.default_gains[k] * random.uniform(0.5, 1.5);
+      for (double& u : uz1_jets) u = random.uniform(1, 20);
+      for (double& u : input) u = random.uniform(-10, 10);
+      c.plant(state.data(), input.data(), parameters.data(), derivative.data());
+      check(derivative);
+      c.exact_law(state.data(), reference.data(), parameters.data(), gains.data(), 1e-2, input.data());
+      check(input);
+      if (c.leftover_law) {
+        c.leftover_law(state.data(), reference.data(), parameters.data(), gains.data(), 1e-2, uz1.data());
+        check(uz1);
+      }
+      if (c.paper_law) {
+        c.paper_law(state.data(), uz1_jets.data(), reference.data(), parameters.data(), gains.data(), 1e-2, uz2.data());
+        check(uz2);
+      }
+      c.reference_jets(random.uniform(0, 10), reference.data());
+      check(reference);
+      c.output_jets(state.data(), reference.data(), parameters.data(), gains.data(), 1e-2, jets.data());
+      check(jets);
+      c.singularity_measures(state.data(), reference.data(), parameters.data(), gains.data(), 1e-2, measures.data());
+      check(measures);
+    }
+    std::printf("%s: %ld evaluations, %ld non-finite numbers\n", name.c_str(), evaluations, non_finite);
+    EXPECT_EQ(non_finite, 0) << name;
+  }
+}
