@@ -16,12 +16,13 @@ function(hofa_add_controller target)
     set(ARG_OUTPUT_DIR "${CMAKE_CURRENT_BINARY_DIR}/${target}_generated")
   endif()
   get_filename_component(output "${ARG_OUTPUT_DIR}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_BINARY_DIR}")
-  # The model's name names the generated files; it is the spec's top-level `name:`.
-  file(STRINGS "${spec}" name_line REGEX "^name:[ \t]*[A-Za-z_][A-Za-z0-9_]*")
+  # The model's name names the generated files; it is the spec's top-level `name:`, plain or
+  # quoted as YAML allows.
+  file(STRINGS "${spec}" name_line REGEX "^name:[ \t]*[\"']?[A-Za-z_][A-Za-z0-9_]*")
   if(NOT name_line)
     message(FATAL_ERROR "hofa_add_controller(${target}): ${spec} has no top-level `name:`")
   endif()
-  string(REGEX REPLACE "^name:[ \t]*([A-Za-z_][A-Za-z0-9_]*).*" "\\1" model "${name_line}")
+  string(REGEX REPLACE "^name:[ \t]*[\"']?([A-Za-z_][A-Za-z0-9_]*).*" "\\1" model "${name_line}")
   set(header "${output}/${model}/${model}.h")
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${spec}")
   add_custom_command(
