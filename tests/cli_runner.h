@@ -1,6 +1,8 @@
 // Runs the hofa executable and captures its exit status, stdout and stderr.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -56,5 +58,16 @@ inline std::filesystem::path fresh_directory(const std::string& name) {
 inline void write_file(const std::filesystem::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
+
+#ifdef HOFA_SOURCE_DIR
+// The seed spec with `from` replaced by `to` (each must occur once).
+inline std::string seed_with(const std::string& from, const std::string& to) {
+  std::string spec = slurp(std::filesystem::path(HOFA_SOURCE_DIR) / "models/planar_quadrotor.yaml");
+  const std::size_t at = spec.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  EXPECT_EQ(spec.find(from, at + 1), std::string::npos) << from;
+  return at == std::string::npos ? spec : spec.replace(at, from.size(), to);
+}
+#endif
 
 }  // namespace hofa_test

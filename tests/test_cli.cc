@@ -11,21 +11,13 @@
 namespace fs = std::filesystem;
 using hofa_test::fresh_directory;
 using hofa_test::run_hofa;
+using hofa_test::seed_with;
 using hofa_test::slurp;
 using hofa_test::write_file;
 
 namespace {
 
 const fs::path kSource = HOFA_SOURCE_DIR;
-
-// The seed spec with `from` replaced by `to` (each must occur once).
-std::string seed_with(const std::string& from, const std::string& to) {
-  std::string spec = slurp(kSource / "models/planar_quadrotor.yaml");
-  const std::size_t at = spec.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  EXPECT_EQ(spec.find(from, at + 1), std::string::npos) << from;
-  return spec.replace(at, from.size(), to);
-}
 
 // Runs `hofa derive bad.yaml -o out` on `spec` and expects exactly `message` on stderr.
 void expect_refused(const std::string& name, const std::string& spec, const std::string& message) {

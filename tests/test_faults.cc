@@ -10,19 +10,13 @@
 namespace fs = std::filesystem;
 using hofa_test::fresh_directory;
 using hofa_test::run_hofa;
+using hofa_test::seed_with;
 using hofa_test::slurp;
 using hofa_test::write_file;
 
 namespace {
 
 const fs::path kSource = HOFA_SOURCE_DIR;
-
-std::string seed_with(const std::string& from, const std::string& to) {
-  std::string spec = slurp(kSource / "models/planar_quadrotor.yaml");
-  const std::size_t at = spec.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return at == std::string::npos ? spec : spec.replace(at, from.size(), to);
-}
 
 class Faults : public ::testing::Test {
  protected:
