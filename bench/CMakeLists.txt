@@ -11,6 +11,6 @@ add_custom_command(OUTPUT ${no_cse_header}
 
 add_executable(hofa_bench hofa_bench.cc ${no_cse_header})
 target_include_directories(hofa_bench PRIVATE ${PROJECT_SOURCE_DIR}/generated ${PROJECT_SOURCE_DIR}/tests ${no_cse_dir})
-target_link_libraries(hofa_bench PRIVATE hofa_derive hofa_runtime benchmark::benchmark)
+target_link_libraries(hofa_bench PRIVATE hofa_pipeline hofa_runtime benchmark::benchmark)
 target_compile_definitions(hofa_bench PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hofa_strict(hofa_bench)

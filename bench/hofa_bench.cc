@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "handwritten/planar_quadrotor_laws.h"
-#include "pipeline.h"
+#include "pipeline/pipeline.h"
 
 namespace {
 

@@ -1,5 +1,39 @@
-# derive/: the hofa CLI and its library (spec reading, jet space and D, the HOFA methods,
-# closed-loop design, CSE and C++ emission). The only part that links GiNaC.
+# derive/: the hofa command line and the libraries of its stages, one per folder, each depending
+# only on the ones before it (docs/architecture.md):
+#   symbolic  GiNaC machinery: the budget, canonical order, D on jets, CSE into C++ statements
+#   spec      the YAML spec and its expression language
+#   model     q^(m) = f + B u from a spec, and the closed-loop design of each output
+#   method    the HOFA derivation (Sec. II-III) and the partition search
+#   codegen   the generated C++ header
+#   report    the derivation report (<model>.md)
+#   pipeline  spec file -> ... -> emission in one call; publishing generated directories
+#   cli       `hofa derive | check | sim`: the only part that links the runtime
+# Every folder's headers are included by path from here: #include "method/derivation.h".
+
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/version.h @ONLY)
+
+# Include roots shared by every stage: derive/ itself, the configured version.h, and hofa's
+# header-only error type (runtime/include/hofa/error.h), without linking the runtime.
+add_library(hofa_derive_headers INTERFACE)
+target_include_directories(hofa_derive_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}
+  ${PROJECT_SOURCE_DIR}/runtime/include)
+
+# One static library per stage: hofa_stage(<name> <dependencies...>) with the folder's .cc files.
+function(hofa_stage name)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cc)
+  add_library(hofa_${name} STATIC ${sources})
+  target_link_libraries(hofa_${name} PUBLIC hofa_derive_headers ${ARGN})
+  hofa_strict(hofa_${name})
+endfunction()
+
+hofa_stage(symbolic PkgConfig::GINAC)
+hofa_stage(spec PkgConfig::GINAC)
+target_link_libraries(hofa_spec PRIVATE yaml-cpp)
+hofa_stage(model hofa_spec hofa_symbolic Eigen3::Eigen)
+hofa_stage(method hofa_model)
+hofa_stage(codegen hofa_method)
+hofa_stage(report hofa_codegen)
+hofa_stage(pipeline hofa_report)
 
 # law_abi.h as a string, so that `hofa sim` can write it beside the law it compiles.
 file(READ ${PROJECT_SOURCE_DIR}/runtime/include/hofa/law_abi.h law_abi_text)
@@ -9,36 +43,11 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/law_abi_text.h.in
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/law_abi_text.h.in ${CMAKE_CURRENT_BINARY_DIR}/law_abi_text.h @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/runtime/include/hofa/law_abi.h)
 
-configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/version.h @ONLY)
-
-add_library(hofa_derive STATIC
-  budget.cc
-  canonical_order.cc
-  code_block.cc
-  derivation.cc
-  derivation_report.cc
-  design.cc
-  emit_controller.cc
-  expression_parser.cc
-  law_cache.cc
-  model.cc
-  multiple_angles.cc
-  pipeline.cc
-  sim_command.cc
-  spec.cc
-  staging.cc
-  total_derivative.cc
-)
-target_include_directories(hofa_derive PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
+add_executable(hofa ${cli_sources})
 get_target_property(hofa_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
-target_compile_definitions(hofa_derive PRIVATE
+target_compile_definitions(hofa PRIVATE
   HOFA_CXX_COMPILER="${CMAKE_CXX_COMPILER}" HOFA_EIGEN_INCLUDE="${hofa_eigen_include}")
-target_link_libraries(hofa_derive
-  PUBLIC PkgConfig::GINAC Eigen3::Eigen hofa_runtime
-  PRIVATE yaml-cpp OpenSSL::Crypto)
-hofa_strict(hofa_derive)
-
-add_executable(hofa main.cc)
-target_link_libraries(hofa PRIVATE hofa_derive CLI11::CLI11)
+target_link_libraries(hofa PRIVATE hofa_pipeline hofa_runtime CLI11::CLI11 OpenSSL::Crypto)
 hofa_strict(hofa)
 add_executable(hofa::hofa ALIAS hofa)

@@ -8,9 +8,13 @@ target_link_libraries(test_seed_generated PRIVATE Eigen3::Eigen GTest::gtest_mai
 hofa_strict(test_seed_generated)
 gtest_discover_tests(test_seed_generated)
 
+# The stages of derive/ depend one way: each folder includes only itself and the ones before it.
+add_test(NAME Architecture.StagesDependOneWay
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.sh ${PROJECT_SOURCE_DIR}/derive)
+
 # The derivation, symbolically.
 add_executable(test_derivation test_derivation.cc)
-target_link_libraries(test_derivation PRIVATE hofa_derive GTest::gtest_main)
+target_link_libraries(test_derivation PRIVATE hofa_pipeline GTest::gtest_main)
 target_compile_definitions(test_derivation PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hofa_strict(test_derivation)
 gtest_discover_tests(test_derivation)
@@ -119,7 +123,7 @@ gtest_discover_tests(test_add_controller)
 
 # Random mutations of the seed spec: results or clear errors, nothing else.
 add_executable(test_mutations test_mutations.cc)
-target_link_libraries(test_mutations PRIVATE hofa_derive GTest::gtest_main)
+target_link_libraries(test_mutations PRIVATE hofa_pipeline GTest::gtest_main)
 target_compile_definitions(test_mutations PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hofa_strict(test_mutations)
 gtest_discover_tests(test_mutations PROPERTIES TIMEOUT 300)

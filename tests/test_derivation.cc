@@ -9,8 +9,8 @@
 #include <map>
 #include <sstream>
 
-#include "multiple_angles.h"
-#include "pipeline.h"
+#include "symbolic/multiple_angles.h"
+#include "pipeline/pipeline.h"
 
 namespace {
 

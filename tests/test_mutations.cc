@@ -7,7 +7,7 @@
 #include <random>
 #include <sstream>
 
-#include "pipeline.h"
+#include "pipeline/pipeline.h"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // YAML -> Spec, with a position on every message (yaml-cpp marks are 0-based).
-#include "spec.h"
+#include "spec/spec.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -10,7 +10,7 @@
 #include <set>
 #include <sstream>
 
-#include "expression_parser.h"
+#include "spec/expression_parser.h"
 
 namespace hofa {
 namespace {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "derivation.h"
+#include "method/derivation.h"
 
 namespace hofa {
 

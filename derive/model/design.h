@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "spec.h"
+#include "spec/spec.h"
 
 namespace hofa {
 
@@ -29,9 +29,5 @@ struct LoopDesign {
 // non-negative real part (naming it), a transfer whose numerator is not a polynomial or is of a
 // higher degree, a reference that is not a function of t.
 [[nodiscard]] LoopDesign read_loop_design(const Spec::Control& control);
-
-// The same for an output to which the method gives the order `degree` (2m for a z1 output, m
-// for a leftover one); a characteristic of another degree is this partition's MethodRefusal.
-[[nodiscard]] LoopDesign design_loop(const Spec::Control& control, int degree, const std::string& why_degree);
 
 }  // namespace hofa

@@ -1,6 +1,6 @@
-#include "canonical_order.h"
+#include "symbolic/canonical_order.h"
 
-#include "budget.h"
+#include "symbolic/budget.h"
 
 #include <algorithm>
 #include <cctype>

@@ -1,13 +1,12 @@
-#include "design.h"
+#include "model/design.h"
 
 #include <Eigen/Eigenvalues>
 
 #include <cstdio>
 #include <sstream>
 
-#include "canonical_order.h"
-#include "expression_parser.h"
-#include "method_refusal.h"
+#include "spec/expression_parser.h"
+#include "symbolic/canonical_order.h"
 
 namespace hofa {
 namespace {
@@ -48,16 +47,6 @@ std::string format_root(std::complex<double> z) {
 const GiNaC::symbol& time_symbol() {
   static const GiNaC::symbol t("t");
   return t;
-}
-
-LoopDesign design_loop(const Spec::Control& control, int degree, const std::string& why_degree) {
-  LoopDesign design = read_loop_design(control);
-  if (design.degree() != degree) {
-    throw MethodRefusal(control.characteristic.where, "the characteristic polynomial of '" + design.output +
-                                                          "' has degree " + std::to_string(design.degree()) +
-                                                          "; expected " + std::to_string(degree) + " (" + why_degree + ")");
-  }
-  return design;
 }
 
 LoopDesign read_loop_design(const Spec::Control& control) {

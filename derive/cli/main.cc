@@ -3,8 +3,8 @@
 
 #include <iostream>
 
-#include "pipeline.h"
-#include "sim_command.h"
+#include "cli/sim_command.h"
+#include "pipeline/pipeline.h"
 #include "version.h"
 
 int main(int argc, char** argv) {

@@ -1,4 +1,4 @@
-#include "sim_command.h"
+#include "cli/sim_command.h"
 
 #include <hofa/controllers.h>
 #include <hofa/error.h>
@@ -11,9 +11,9 @@
 #include <iostream>
 #include <sstream>
 
-#include "expression_parser.h"
-#include "law_cache.h"
-#include "pipeline.h"
+#include "cli/law_cache.h"
+#include "pipeline/pipeline.h"
+#include "spec/expression_parser.h"
 #include "version.h"
 
 namespace hofa {

@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "design.h"
-#include "method_refusal.h"
-#include "model.h"
+#include "method/method_refusal.h"
+#include "model/design.h"
+#include "model/model.h"
 
 namespace hofa {
 

@@ -5,7 +5,7 @@
 #include <optional>
 #include <string>
 
-#include "budget.h"
+#include "symbolic/budget.h"
 
 namespace hofa {
 

@@ -4,7 +4,7 @@
 //   unary   := ('-' | '+') unary | power
 //   power   := primary (('^' | '**') unary)?          right-associative, -x^2 = -(x^2)
 //   primary := number | name '\''* | function '(' sum (',' sum)* ')' | '(' sum ')'
-#include "expression_parser.h"
+#include "spec/expression_parser.h"
 
 #include <algorithm>
 #include <cctype>

@@ -1,7 +1,6 @@
-#include "staging.h"
+#include "pipeline/staging.h"
 
 #include <hofa/error.h>
-#include <hofa/output_file.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -58,7 +57,14 @@ void remove_stale_staging(const std::string& root, const std::string& name) {
 void write_new_file(const std::string& path, const std::string& text, unsigned mode) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, mode);
   if (fd < 0) throw Error({path, 0, 0}, std::string("cannot write: ") + std::strerror(errno));
-  const bool written = write_all(fd, text);
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t put = ::write(fd, text.data() + done, text.size() - done);
+    if (put < 0 && errno == EINTR) continue;
+    if (put <= 0) break;
+    done += static_cast<std::size_t>(put);
+  }
+  const bool written = done == text.size();
   const int saved = errno;
   if (::close(fd) != 0 || !written) {
     throw Error({path, 0, 0}, std::string("cannot write: ") + std::strerror(written ? errno : saved));

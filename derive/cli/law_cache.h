@@ -10,7 +10,7 @@
 #include <memory>
 #include <string>
 
-#include "pipeline.h"
+#include "pipeline/pipeline.h"
 
 namespace hofa {
 

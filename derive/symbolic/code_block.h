@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "canonical_order.h"
+#include "symbolic/canonical_order.h"
 
 namespace hofa {
 

@@ -1,4 +1,4 @@
-#include "code_block.h"
+#include "symbolic/code_block.h"
 
 
 #include <algorithm>
@@ -11,7 +11,7 @@
 
 #include <hofa/error.h>
 
-#include "budget.h"
+#include "symbolic/budget.h"
 
 namespace hofa {
 namespace {

@@ -1,4 +1,4 @@
-#include "derivation.h"
+#include "method/derivation.h"
 
 #include <algorithm>
 #include <functional>
@@ -7,10 +7,10 @@
 #include <set>
 #include <sstream>
 
-#include "budget.h"
-#include "canonical_order.h"
-#include "code_block.h"
-#include "expression_parser.h"
+#include "spec/expression_parser.h"
+#include "symbolic/budget.h"
+#include "symbolic/canonical_order.h"
+#include "symbolic/code_block.h"
 
 namespace hofa {
 
@@ -402,7 +402,15 @@ class Deriver {
         throw MethodRefusal(spec_.control_where, "control: no design for output '" + name + "'");
       }
       const bool is_z1 = row < n1();
-      d_.loops.push_back(design_loop(*found, is_z1 ? 2 * m() : m(), is_z1 ? "2m for a z1 output" : "m for a leftover output"));
+      LoopDesign design = read_loop_design(*found);
+      const int degree = is_z1 ? 2 * m() : m();
+      if (design.degree() != degree) {  // the partition's, not the spec's: another may give this output another order
+        throw MethodRefusal(found->characteristic.where, "the characteristic polynomial of '" + name + "' has degree " +
+                                                             std::to_string(design.degree()) + "; expected " +
+                                                             std::to_string(degree) + (is_z1 ? " (2m for a z1 output)" :
+                                                                                               " (m for a leftover output)"));
+      }
+      d_.loops.push_back(std::move(design));
       const LoopDesign& loop = d_.loops.back();
       const int needed = static_cast<int>(loop.numerator.size()) - 1 + (is_z1 ? 0 : m());
       d_.reference_jets = std::max(d_.reference_jets, needed + 1);

@@ -4,11 +4,11 @@
 
 #include <string>
 
-#include "budget.h"
-#include "derivation.h"
-#include "emit_controller.h"
-#include "model.h"
-#include "spec.h"
+#include "codegen/emit_controller.h"
+#include "method/derivation.h"
+#include "model/model.h"
+#include "spec/spec.h"
+#include "symbolic/budget.h"
 
 namespace hofa {
 

@@ -1,10 +1,10 @@
-#include "model.h"
+#include "model/model.h"
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 
-#include "expression_parser.h"
+#include "spec/expression_parser.h"
 
 namespace hofa {
 

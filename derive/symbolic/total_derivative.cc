@@ -1,10 +1,10 @@
-#include "total_derivative.h"
+#include "symbolic/total_derivative.h"
 
 #include <algorithm>
 #include <cassert>
 #include <vector>
 
-#include "budget.h"
+#include "symbolic/budget.h"
 
 namespace hofa {
 

@@ -1,14 +1,13 @@
-#include "emit_controller.h"
+#include "codegen/emit_controller.h"
 
 #include <cassert>
 #include <cstdint>
 #include <cstdio>
 #include <sstream>
 
-#include "canonical_order.h"
-#include "code_block.h"
-#include "derivation_report.h"
-#include "multiple_angles.h"
+#include "symbolic/canonical_order.h"
+#include "symbolic/code_block.h"
+#include "symbolic/multiple_angles.h"
 #include "version.h"
 
 namespace hofa {
@@ -60,7 +59,6 @@ class Emitter {
     sampled_run();
     Emission emission;
     emission.files.push_back({file_ + ".h", header()});
-    emission.files.push_back({file_ + ".md", derivation_report(d_, spec_name_, functions_)});
     emission.functions = functions_;
     return emission;
   }

@@ -1,4 +1,4 @@
-#include "multiple_angles.h"
+#include "symbolic/multiple_angles.h"
 
 namespace hofa {
 

@@ -1,7 +1,8 @@
-#include "pipeline.h"
+#include "pipeline/pipeline.h"
 
-#include "canonical_order.h"
-#include "staging.h"
+#include "pipeline/staging.h"
+#include "report/derivation_report.h"
+#include "symbolic/canonical_order.h"
 
 #include <filesystem>
 #include <fstream>
@@ -28,6 +29,9 @@ Pipeline::Pipeline(Spec parsed, const EmitOptions& options, const BudgetLimits& 
     derivation = derive(model, spec);
     Budget::stage("code emission");
     emission = emit_controller(derivation, base_name(spec.path), canonical_text(spec), options);
+    Budget::stage("derivation report");
+    emission.files.push_back({model.name + options.suffix + ".md",
+                              derivation_report(derivation, base_name(spec.path), emission.functions)});
     derivation_seconds = budget.elapsed();
     peak_nodes = budget.peak_nodes();
   } catch (const Error& e) {

@@ -1,4 +1,4 @@
-#include "budget.h"
+#include "symbolic/budget.h"
 
 #include <algorithm>
 #include <cstdio>

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "spec.h"
-#include "total_derivative.h"
+#include "spec/spec.h"
+#include "symbolic/total_derivative.h"
 
 namespace hofa {
 

@@ -1,8 +1,8 @@
-#include "derivation_report.h"
+#include "report/derivation_report.h"
 
 #include <sstream>
 
-#include "canonical_order.h"
+#include "symbolic/canonical_order.h"
 #include "version.h"
 
 namespace hofa {

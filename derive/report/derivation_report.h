@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "derivation.h"
-#include "emit_controller.h"
+#include "codegen/emit_controller.h"
+#include "method/derivation.h"
 
 namespace hofa {
 
