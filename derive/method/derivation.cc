@@ -40,37 +40,6 @@ GiNaC::ex Derivation::in_state(const GiNaC::ex& e) const {
   return result;
 }
 
-GiNaC::ex determinant(const ExMatrix& M) {
-  if (M.empty()) return 1;
-  GiNaC::matrix g(M.size(), M.size());
-  for (std::size_t i = 0; i < M.size(); ++i)
-    for (std::size_t j = 0; j < M.size(); ++j) g(i, j) = M[i][j];
-  return g.determinant().expand();
-}
-
-ExMatrix adjugate(const ExMatrix& M) {
-  const std::size_t n = M.size();
-  ExMatrix adj(n, ExVector(n, 0));
-  if (n == 1) {
-    adj[0][0] = 1;
-    return adj;
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = 0; j < n; ++j) {
-      ExMatrix minor;
-      for (std::size_t r = 0; r < n; ++r) {
-        if (r == i) continue;
-        ExVector row;
-        for (std::size_t c = 0; c < n; ++c)
-          if (c != j) row.push_back(M[r][c]);
-        minor.push_back(row);
-      }
-      adj[j][i] = (((i + j) % 2) ? -1 : 1) * determinant(minor);
-    }
-  }
-  return adj;
-}
-
 GiNaC::ex at_spec_values(const GiNaC::ex& e, const Model& model) {
   GiNaC::exmap values;
   for (const auto& p : model.parameters) values[p.symbol] = p.value;
@@ -445,13 +414,7 @@ class Deriver {
     return D;
   }
 
-  TotalDerivative free_derivative() const {
-    TotalDerivative D;
-    for (const auto* family : {&p().z, &p().uz})
-      for (const auto& jets : *family)
-        for (std::size_t k = 0; k + 1 < jets.size(); ++k) D.set(jets[k], jets[k + 1]);
-    return D;
-  }
+  TotalDerivative free_derivative() const { return hofa::free_derivative({&p().z, &p().uz}); }
 
   // (26)-(30): psi and zeta by the Leibniz expansion, in state and u_z1 jets.
   void paper_form() {

@@ -107,8 +107,5 @@ struct Derivation {
 // A constant of the model (numbers and parameters) at the spec's parameter values, evaluated.
 [[nodiscard]] GiNaC::ex at_spec_values(const GiNaC::ex& e, const Model& model);
 
-// Adjugate of a square matrix (the transposed cofactors), so that M^-1 = adj(M) / det(M).
-[[nodiscard]] ExMatrix adjugate(const ExMatrix& M);
-[[nodiscard]] GiNaC::ex determinant(const ExMatrix& M);
 
 }  // namespace hofa

@@ -24,13 +24,7 @@ std::vector<std::string> Model::state_names() const {
   return names;
 }
 
-TotalDerivative Model::free_derivative() const {
-  TotalDerivative D;
-  for (const auto* family : {&q, &u})
-    for (const auto& jets : *family)
-      for (std::size_t k = 0; k + 1 < jets.size(); ++k) D.set(jets[k], jets[k + 1]);
-  return D;
-}
+TotalDerivative Model::free_derivative() const { return hofa::free_derivative({&q, &u}); }
 
 namespace {
 
@@ -95,21 +89,10 @@ std::vector<GiNaC::ex> manipulator_rhs(Model& model, const Spec::Manipulator& gi
     implicit.input_matrix.push_back(s_row);
   }
   model.implicit = implicit;
+  const ExMatrix adj = adjugate(implicit.mass_matrix);
   std::vector<GiNaC::ex> rhs(n, 0);
   for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      GiNaC::matrix minor(n - 1, n - 1);  // cofactor (j, i) of M: adj(M)(i, j)
-      for (int a = 0, ra = 0; a < n; ++a) {
-        if (a == j) continue;
-        for (int b = 0, cb = 0; b < n; ++b) {
-          if (b == i) continue;
-          minor(ra, cb++) = M(a, b);
-        }
-        ++ra;
-      }
-      const GiNaC::ex cofactor = (n == 1 ? GiNaC::ex(1) : minor.determinant()) * (((i + j) % 2) ? -1 : 1);
-      rhs[i] += cofactor * force[j];
-    }
+    for (int j = 0; j < n; ++j) rhs[i] += adj[i][j] * force[j];
     rhs[i] = rhs[i] / det;  // unexpanded: expanding the cofactors over det(M) only swells
   }
   return rhs;

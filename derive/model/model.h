@@ -10,12 +10,11 @@
 #include <vector>
 
 #include "spec/spec.h"
+#include "symbolic/matrices.h"
 #include "symbolic/total_derivative.h"
 
 namespace hofa {
 
-using ExVector = std::vector<GiNaC::ex>;
-using ExMatrix = std::vector<ExVector>;  // row-major, rows x cols
 
 struct Parameter {
   std::string name;

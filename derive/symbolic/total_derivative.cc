@@ -39,6 +39,14 @@ GiNaC::ex TotalDerivative::operator()(const GiNaC::ex& e) const {
   return Budget::check(result);
 }
 
+TotalDerivative free_derivative(std::initializer_list<const std::vector<std::vector<GiNaC::symbol>>*> families) {
+  TotalDerivative D;
+  for (const auto* family : families)
+    for (const auto& jets : *family)
+      for (std::size_t k = 0; k + 1 < jets.size(); ++k) D.set(jets[k], jets[k + 1]);
+  return D;
+}
+
 GiNaC::ex TotalDerivative::power(const GiNaC::ex& e, int k) const {
   GiNaC::ex result = e;
   for (int i = 0; i < k; ++i) result = (*this)(result);

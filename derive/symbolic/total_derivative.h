@@ -11,8 +11,10 @@
 #include <ginac/ginac.h>
 
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace hofa {
 
@@ -32,6 +34,11 @@ class TotalDerivative {
   std::map<GiNaC::ex, GiNaC::ex, GiNaC::ex_is_less> rules_;
   std::map<GiNaC::ex, std::function<void()>, GiNaC::ex_is_less> forbidden_;
 };
+
+// D on a free jet space: every jet of every family to the next one (x -> x' -> x'' ...), nothing
+// substituted. families[i][j][k] is the k-th derivative of variable j of family i.
+[[nodiscard]] TotalDerivative free_derivative(
+    std::initializer_list<const std::vector<std::vector<GiNaC::symbol>>*> families);
 
 // The symbols occurring in e, in canonical order.
 [[nodiscard]] GiNaC::exset symbols_of(const GiNaC::ex& e);
