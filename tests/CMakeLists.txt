@@ -54,7 +54,7 @@ gtest_discover_tests(test_runtime)
 add_executable(test_sim test_sim.cc)
 target_link_libraries(test_sim PRIVATE hofa_runtime GTest::gtest_main)
 target_compile_definitions(test_sim PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>"
-  HOFA_VERSION="${PROJECT_VERSION}")
+  HOFA_VERSION="${PROJECT_VERSION}" HOFA_EIGEN_INCLUDE="${eigen_include}")
 add_dependencies(test_sim hofa)
 hofa_strict(test_sim)
 gtest_discover_tests(test_sim)

@@ -143,3 +143,26 @@ TEST_F(Sim, RefusesABaselineTheModelCannotHave) {
   EXPECT_NE(run.err.find("--baseline: lqr not in {pid}"), std::string::npos) << run.err;
   EXPECT_FALSE(fs::exists(dir / "cache"));
 }
+
+// A law built for an older layout of law_abi.h (ABI 1: before sampled_run) is refused with a
+// message that says what to do; hofa sim's cache, keyed by law_abi.h, never offers one.
+TEST_F(Sim, TheLoaderRefusesALawOfAnotherAbiVersion) {
+  std::string header = slurp(kSource / "generated/planar_quadrotor/planar_quadrotor.h");
+  const std::string assertion = "static_assert(HOFA_LAW_ABI_VERSION == 2";
+  ASSERT_NE(header.find(assertion), std::string::npos);
+  header.erase(header.find(assertion), header.find('\n', header.find(assertion)) - header.find(assertion));
+  header.replace(header.find("      2, kModel,"), 16, "      1, kModel,");
+  hofa_test::write_file(dir / "old.h", header);
+  hofa_test::write_file(dir / "old.cc", "#include <hofa/law_abi.h>\n#define HOFA_DEFINE_C_ENTRY\n#include \"old.h\"\n");
+  const std::string compile = "cd '" + dir.string() + "' && c++ -std=c++17 -shared -fPIC -isystem " HOFA_EIGEN_INCLUDE
+                              " -I '" + (kSource / "runtime/include").string() + "' old.cc -o old.so";
+  ASSERT_EQ(std::system(compile.c_str()), 0) << compile;
+  try {
+    (void)hofa::Law::load((dir / "old.so").string(), "", HOFA_VERSION);
+    FAIL() << "loaded a law of ABI version 1";
+  } catch (const hofa::Error& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "old.so").string() +
+                                         ": error: the law was built for law ABI version 1; this hofa reads version 2 "
+                                         "(derive and build it again; hofa sim rebuilds its cache by itself)");
+  }
+}

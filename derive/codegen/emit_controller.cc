@@ -590,11 +590,12 @@ class Emitter {
         "Eigen::Map<const Gains>(k), margin";
     std::ostringstream c;
     c << "\n#ifdef HOFA_LAW_V1_DEFINED\nnamespace " << ns_ << " {\n\n"
-      << "// The law as the plain-C struct of law_abi.h (ABI 1): wrappers of the functions above.\n"
+      << "static_assert(HOFA_LAW_ABI_VERSION == 2, \"this law fills law ABI version 2: derive it again\");\n\n"
+      << "// The law as the plain-C struct of law_abi.h (ABI 2): wrappers of the functions above.\n"
       << "// operations: 0\n"
       << "inline const hofa_law_v1& law_v1() noexcept {\n"
       << "  static const hofa_law_v1 law = {\n"
-      << "      1, kModel, kToolVersion, kSpecDigest, kMethod,\n"
+      << "      2, kModel, kToolVersion, kSpecDigest, kMethod,\n"
       << "      kOrder, kCoordinates, kInputs, kStateSize, kParameters, kOutputs, kReferenceJets, kGains, kOutputJets, kUz1,\n"
       << "      kUz2, kSingularities,\n"
       << "      kStateNames, kInputNames, kOutputNames, " << (model_.parameters.empty() ? "nullptr" : "kParameterNames")

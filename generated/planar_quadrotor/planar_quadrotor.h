@@ -427,11 +427,13 @@ inline long sampled_run(State state, const Parameters& parameters, const Gains& 
 #ifdef HOFA_LAW_V1_DEFINED
 namespace planar_quadrotor {
 
-// The law as the plain-C struct of law_abi.h (ABI 1): wrappers of the functions above.
+static_assert(HOFA_LAW_ABI_VERSION == 2, "this law fills law ABI version 2: derive it again");
+
+// The law as the plain-C struct of law_abi.h (ABI 2): wrappers of the functions above.
 // operations: 0
 inline const hofa_law_v1& law_v1() noexcept {
   static const hofa_law_v1 law = {
-      1, kModel, kToolVersion, kSpecDigest, kMethod,
+      2, kModel, kToolVersion, kSpecDigest, kMethod,
       kOrder, kCoordinates, kInputs, kStateSize, kParameters, kOutputs, kReferenceJets, kGains, kOutputJets, kUz1,
       kUz2, kSingularities,
       kStateNames, kInputNames, kOutputNames, kParameterNames, kGainNames, kOutputDegrees, kNumeratorTerms,

@@ -14,7 +14,12 @@ Law Law::load(const std::string& shared_object, const std::string& expected_dige
   const auto entry = reinterpret_cast<hofa_law_v1_entry_fn>(dlsym(handle, "hofa_law_v1_entry"));
   if (entry == nullptr) throw Error({shared_object, 0, 0}, "not a hofa law: no hofa_law_v1_entry");
   const hofa_law_v1* law = entry();
-  if (law == nullptr || law->abi_version != 1) throw Error({shared_object, 0, 0}, "unsupported law ABI");
+  if (law == nullptr) throw Error({shared_object, 0, 0}, "not a hofa law: hofa_law_v1_entry returned nothing");
+  if (law->abi_version != HOFA_LAW_ABI_VERSION) {
+    throw Error({shared_object, 0, 0}, "the law was built for law ABI version " + std::to_string(law->abi_version) +
+                                           "; this hofa reads version " + std::to_string(HOFA_LAW_ABI_VERSION) +
+                                           " (derive and build it again; hofa sim rebuilds its cache by itself)");
+  }
   if (expected_digest != law->spec_digest) {
     throw Error({shared_object, 0, 0}, std::string("the law was built from another spec (digest ") + law->spec_digest +
                                            ", expected " + expected_digest + ")");

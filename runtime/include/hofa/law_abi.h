@@ -8,12 +8,16 @@
 #ifndef HOFA_LAW_V1_DEFINED
 #define HOFA_LAW_V1_DEFINED
 
+/* The layout below. 2 since `sampled_run` was added; a law of another version is refused by
+   hofa::Law::load (and rebuilt by hofa sim, whose cache is keyed by this text). */
+#define HOFA_LAW_ABI_VERSION 2
+
 #ifdef __cplusplus
 extern "C" {
 #endif
 
 typedef struct hofa_law_v1 {
-  int abi_version; /* 1 */
+  int abi_version; /* HOFA_LAW_ABI_VERSION */
   const char* model;
   const char* tool_version;
   const char* spec_digest; /* FNV-1a 64 of the spec's canonical text, hex */
