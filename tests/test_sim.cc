@@ -152,6 +152,9 @@ TEST_F(Sim, TheLoaderRefusesALawOfAnotherAbiVersion) {
   ASSERT_NE(header.find(assertion), std::string::npos);
   header.erase(header.find(assertion), header.find('\n', header.find(assertion)) - header.find(assertion));
   header.replace(header.find("      2, kModel,"), 16, "      1, kModel,");
+  // Another namespace: GCC makes the static of an inline law_v1() a process-wide unique symbol,
+  // so a second object defining planar_quadrotor::law_v1() would resolve to the first one loaded.
+  for (std::size_t at; (at = header.find("planar_quadrotor")) != std::string::npos;) header.replace(at, 16, "old_quadrotor");
   hofa_test::write_file(dir / "old.h", header);
   hofa_test::write_file(dir / "old.cc", "#include <hofa/law_abi.h>\n#define HOFA_DEFINE_C_ENTRY\n#include \"old.h\"\n");
   const std::string compile = "cd '" + dir.string() + "' && c++ -std=c++17 -shared -fPIC -isystem " HOFA_EIGEN_INCLUDE
