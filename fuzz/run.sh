@@ -14,11 +14,9 @@ command -v clang++ >/dev/null || { echo "fuzz: needs clang (apt-get install -y c
 out=build/fuzz
 mkdir -p "$out" fuzz/findings "$out/corpus"
 
-# The sources of the hofa_derive library (derive/CMakeLists.txt) less `hofa sim`'s (law_cache,
-# sim_command: the compiler, the cache, OpenSSL), plus the runtime file that staging.cc uses.
-sources=$(sed -n '/add_library(hofa_derive/,/)/p' derive/CMakeLists.txt | grep -o '[A-Za-z0-9_]*\.cc' |
-  grep -v -x -e law_cache.cc -e sim_command.cc -e main.cc | sed 's|^|derive/|')
-sources="$sources runtime/src/output_file.cc"
+# The stages of derive/ up to the pipeline (docs/architecture.md); not cli/ (`hofa sim`: the
+# compiler, the cache, OpenSSL, the runtime).
+sources=$(ls derive/{symbolic,spec,model,method,codegen,report,pipeline}/*.cc)
 flags=(-std=c++17 -O1 -g -fno-sanitize-recover=undefined -Iderive -Ibuild/derive -Iruntime/include -isystem /usr/include/eigen3)
 
 if [ "${FUZZ_BUILD:-1}" != 0 ]; then
@@ -41,4 +39,4 @@ cp fuzz/corpus/* "$out/corpus/"
 # CLN's static tables outlive the process by design; they are not findings.
 export LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp:print_suppressions=0
 "$out/spec_fuzzer" "$out/corpus" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=4096 -max_len=4096 \
-  -artifact_prefix=fuzz/findings/ -print_final_stats=1 "$@"
+  -artifact_prefix=fuzz/findings/ -print_final_stats=1 -dict=fuzz/spec.dict "$@"

@@ -6,10 +6,11 @@
 //     placed the problem (pipeline.h);
 //   - any exception other than a hofa::Error, from the pipeline or from reading the spec's
 //     run-time values below;
-//   - a derived model that feeds the run time a non-finite value: a default parameter, a gain,
-//     a numeric literal of the emitted header, an initial value (read as `hofa sim` reads it),
-//     or a reference jet at t = 0 (where every run starts). HOFA_FUZZ_REFERENCES=0 turns the
-//     reference check off.
+//   - a derived model that feeds the run time a non-finite or a wrong value: a default
+//     parameter or an initial value (read as `hofa sim` reads it) that is not finite or differs
+//     from the same expression evaluated at 60 digits; a gain or a numeric literal of the
+//     emitted header that is not finite; a reference jet that is not finite at t = 0 (where
+//     every run starts; HOFA_FUZZ_REFERENCES=0 turns this check off).
 // The derivation runs under a small budget (5 s, 50,000 nodes), so that an expensive spec ends
 // in a hofa::BudgetExceeded instead of a libFuzzer timeout.
 #include <algorithm>
@@ -22,11 +23,11 @@
 #include <set>
 #include <string>
 
-#include "canonical_order.h"
-#include "code_block.h"
-#include "design.h"
-#include "expression_parser.h"
-#include "pipeline.h"
+#include "symbolic/canonical_order.h"
+#include "symbolic/code_block.h"
+#include "model/design.h"
+#include "spec/expression_parser.h"
+#include "pipeline/pipeline.h"
 
 namespace {
 
@@ -36,36 +37,116 @@ namespace {
   std::abort();
 }
 
-bool finite(const GiNaC::ex& value) {
-  if (!GiNaC::is_a<GiNaC::numeric>(value)) return false;
-  const GiNaC::numeric& x = GiNaC::ex_to<GiNaC::numeric>(value);
-  return x.is_real() && std::isfinite(x.to_double());
+// e in double arithmetic, as the emitted C++ computes it (libm for the functions), with t at
+// `t`; NaN for what the C++ could not hold (another symbol, a complex number).
+double in_doubles(const GiNaC::ex& e, double t) {
+  if (GiNaC::is_a<GiNaC::numeric>(e)) {
+    const GiNaC::numeric& x = GiNaC::ex_to<GiNaC::numeric>(e);
+    return x.is_real() ? x.to_double() : NAN;
+  }
+  if (GiNaC::is_a<GiNaC::symbol>(e)) return e.is_equal(hofa::time_symbol()) ? t : NAN;
+  if (GiNaC::is_a<GiNaC::constant>(e)) return GiNaC::ex_to<GiNaC::numeric>(GiNaC::evalf(e)).to_double();
+  if (GiNaC::is_a<GiNaC::add>(e)) {
+    double sum = 0;
+    for (std::size_t i = 0; i < e.nops(); ++i) sum += in_doubles(e.op(i), t);
+    return sum;
+  }
+  if (GiNaC::is_a<GiNaC::mul>(e)) {
+    double product = 1;
+    for (std::size_t i = 0; i < e.nops(); ++i) product *= in_doubles(e.op(i), t);
+    return product;
+  }
+  if (GiNaC::is_a<GiNaC::power>(e)) {
+    const double base = in_doubles(e.op(0), t);
+    if (e.op(1).is_equal(GiNaC::numeric(1, 2))) return std::sqrt(base);
+    return std::pow(base, in_doubles(e.op(1), t));
+  }
+  if (GiNaC::is_a<GiNaC::function>(e)) {
+    const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
+    const double a = in_doubles(e.op(0), t);
+    if (name == "atan2") return std::atan2(a, in_doubles(e.op(1), t));
+    if (name == "sin") return std::sin(a);
+    if (name == "cos") return std::cos(a);
+    if (name == "tan") return std::tan(a);
+    if (name == "asin") return std::asin(a);
+    if (name == "acos") return std::acos(a);
+    if (name == "atan") return std::atan(a);
+    if (name == "sinh") return std::sinh(a);
+    if (name == "cosh") return std::cosh(a);
+    if (name == "tanh") return std::tanh(a);
+    if (name == "exp") return std::exp(a);
+    if (name == "log") return std::log(a);
+    if (name == "abs") return std::abs(a);
+  }
+  return NAN;
 }
 
-// The spec's `simulation.initial`, read exactly as derive/sim_command.cc's initial_state()
+// The value hofa took for a constant of the spec (`taken`, from GiNaC's evalf at its default
+// 17 digits) must be the constant's value: the same at 60 digits, and not beyond a double. CLN
+// loses huge arguments silently (exp(10^64) = 1, sin(10^64) = 0 at 17 digits), and a wrong
+// default parameter or initial value is silent.
+void check_constant(const std::string& what, const std::string& text, double taken, const GiNaC::ex& exact) {
+  char buffer[160];
+  GiNaC::ex precise;
+  std::string failure;
+  {
+    const long digits = GiNaC::Digits;
+    GiNaC::Digits = 60;
+    try {
+      precise = GiNaC::evalf(exact);
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+    GiNaC::Digits = digits;
+  }
+  if (!failure.empty()) {
+    std::snprintf(buffer, sizeof buffer, " is taken as %.17g but fails at 60 digits: ", taken);
+    finding(what + " '" + text + "'" + buffer + failure);
+  }
+  if (!GiNaC::is_a<GiNaC::numeric>(precise) || !GiNaC::ex_to<GiNaC::numeric>(precise).is_real()) return;
+  const double value = GiNaC::ex_to<GiNaC::numeric>(precise).to_double();
+  const double in_c = in_doubles(exact, 0);  // what the same expression gives in C++
+  if (!std::isfinite(value) || std::abs(taken - value) > 1e-9 * std::max(std::abs(taken), std::abs(value)) + 1e-300) {
+    std::snprintf(buffer, sizeof buffer, " is taken as %.17g but is %.17g (60 digits; %.17g in doubles)", taken,
+                  value, in_c);
+    finding(what + " '" + text + "'" + buffer);
+  }
+}
+
+// The spec's `simulation.initial`, read exactly as derive/cli/sim_command.cc's initial_state()
 // reads it: hofa::Errors are the spec's fault (clean); a value that passes its checks must be
-// a finite double.
+// a finite double, the one the expression has.
 void check_initial_values(const hofa::Pipeline& pipeline) {
   const auto names = pipeline.model.state_names();
   hofa::Vocabulary constants;
   constants.context = "in an initial value";
   for (const auto& initial : pipeline.spec.simulation.initial) {
     if (std::find(names.begin(), names.end(), initial.name.text) == names.end()) continue;  // an Error in hofa sim
-    const GiNaC::ex value =
-        GiNaC::evalf(hofa::parse_expression(initial.value.text, initial.value.where, constants));
+    const GiNaC::ex exact = hofa::parse_expression(initial.value.text, initial.value.where, constants);
+    const GiNaC::ex value = GiNaC::evalf(exact);
     if (!GiNaC::is_a<GiNaC::numeric>(value) || !GiNaC::ex_to<GiNaC::numeric>(value).is_real()) continue;  // an Error
     const double x = GiNaC::ex_to<GiNaC::numeric>(value).to_double();
     if (!std::isfinite(x)) {
       finding("initial value '" + initial.value.text + "' of '" + initial.name.text +
               "' passes hofa sim's checks but is not a finite double");
     }
+    check_constant("initial value", initial.value.text, x, exact);
   }
 }
 
 // Every default parameter and gain as a double, finite.
 void check_defaults(const hofa::Pipeline& pipeline) {
+  hofa::Vocabulary none;
+  none.context = "in a parameter value";
   for (const auto& p : pipeline.model.parameters) {
     if (!std::isfinite(p.value.to_double())) finding("default of parameter '" + p.name + "' is not finite");
+  }
+  for (const auto& p : pipeline.spec.parameters) {
+    const auto found = std::find_if(pipeline.model.parameters.begin(), pipeline.model.parameters.end(),
+                                    [&](const hofa::Parameter& q) { return q.name == p.name.text; });
+    if (found == pipeline.model.parameters.end()) continue;
+    check_constant("parameter " + p.name.text, p.value.text, found->value.to_double(),
+                   hofa::parse_expression(p.value.text, p.value.where, none));
   }
   for (const auto& loop : pipeline.derivation.loops)
     for (const auto* family : {&loop.characteristic, &loop.numerator})
@@ -73,27 +154,22 @@ void check_defaults(const hofa::Pipeline& pipeline) {
         if (!std::isfinite(c.to_double())) finding("a gain of output '" + loop.output + "' is not finite");
 }
 
-// r_o^(k)(0) for every jet the laws read: the emitted reference_jets(0.0) must give numbers.
+// r_o^(k)(0), in doubles, for every jet the laws read: the emitted reference_jets(0.0), where
+// every run starts, must give numbers.
 void check_references(const hofa::Pipeline& pipeline) {
   static const bool enabled = [] {
     const char* e = std::getenv("HOFA_FUZZ_REFERENCES");
     return e == nullptr || std::string(e) != "0";
   }();
   if (!enabled) return;
-  const GiNaC::symbol& t = hofa::time_symbol();
   for (const auto& loop : pipeline.derivation.loops) {
     GiNaC::ex jet = loop.reference;
     for (int k = 0; k < pipeline.derivation.reference_jets; ++k) {
-      bool ok = false;
-      try {
-        ok = finite(GiNaC::evalf(jet.subs(t == 0)));
-      } catch (const std::exception&) {  // GiNaC's pole at t = 0: the C++ gives Inf or NaN there
-      }
-      if (!ok) {
+      if (!std::isfinite(in_doubles(jet, 0.0))) {
         finding("reference jet " + hofa::jet_name(loop.output + "_ref", k) + " = " + hofa::to_text(jet) +
                 " is not finite at t = 0");
       }
-      jet = jet.diff(t);
+      jet = jet.diff(hofa::time_symbol());
     }
   }
 }

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <regex>
+
 #include "cli_runner.h"
 #include "test_util.h"
 
@@ -294,4 +296,26 @@ TEST_F(Faults, APlotNeedsNoTemporaryDirectory) {
                                       "HOFA_CACHE_DIR='" + (dir / "cache").string() + "' TMPDIR=/nonexistent");
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_EQ(slurp(dir / "out.png").substr(0, 8), "\x89PNG\r\n\x1a\n");
+}
+
+// The fuzzer's findings (fuzz/corpus/regression-*.yaml): overflowing constants, huge arguments
+// that a double cannot take (exp(10^19), sin(10^30), whose 17-digit value GiNaC got wrong),
+// power towers of 2^24 bits, references with a pole at t = 0: each is a positioned error,
+// for `hofa check` and `hofa sim` alike, never an internal one or a silently wrong default.
+TEST_F(Faults, EveryFuzzFindingIsAPositionedError) {
+  int findings = 0;
+  for (const auto& entry : fs::directory_iterator(kSource / "fuzz/corpus")) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("regression-", 0) != 0) continue;
+    ++findings;
+    for (const std::string command : {"check", "sim --duration 0.01"}) {
+      const hofa_test::Run run = run_hofa(command + " '" + entry.path().string() + "'", dir,
+                                          "HOFA_CACHE_DIR='" + (dir / "cache").string() + "'");
+      EXPECT_EQ(run.status, 1) << name << " " << command;
+      EXPECT_TRUE(std::regex_search(run.err, std::regex("^[^\\n]*" + name + ":[0-9]+:[0-9]+: error: ")))
+          << name << " " << command << ": " << run.err;
+      EXPECT_EQ(run.err.find("internal error"), std::string::npos) << run.err;
+    }
+  }
+  EXPECT_GE(findings, 9);
 }

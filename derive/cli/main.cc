@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
       std::cout << "wrote " << output_directory << "/" << name << "/ ("
                 << hofa::method_name(pipeline.derivation.method) << ")\n";
     } else {
+      (void)hofa::initial_state(pipeline);  // what `hofa sim` will read, checked too
       std::cout << hofa::derivation_summary(pipeline);
     }
   } catch (const hofa::Error& e) {

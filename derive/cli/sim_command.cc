@@ -17,9 +17,7 @@
 #include "version.h"
 
 namespace hofa {
-namespace {
 
-// The spec's `simulation.initial`: coordinate jets by name with primes, the rest zero.
 Eigen::VectorXd initial_state(const Pipeline& pipeline) {
   const auto names = pipeline.model.state_names();
   Eigen::VectorXd state = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(names.size()));
@@ -34,14 +32,23 @@ Eigen::VectorXd initial_state(const Pipeline& pipeline) {
         return list;
       }() + ")");
     }
-    const GiNaC::ex value = GiNaC::evalf(parse_expression(initial.value.text, initial.value.where, constants));
-    if (!GiNaC::is_a<GiNaC::numeric>(value) || !GiNaC::ex_to<GiNaC::numeric>(value).is_real()) {
-      throw Error(initial.value.where, "an initial value must be a real number");
+    const GiNaC::ex exact = parse_expression(initial.value.text, initial.value.where, constants);
+    GiNaC::ex value;
+    try {
+      value = GiNaC::evalf(exact);
+    } catch (const std::exception& e) {  // CLN's overflow and underflow
+      throw Error(initial.value.where, std::string("an initial value that cannot be evaluated (") + e.what() + ")");
+    }
+    if (!GiNaC::is_a<GiNaC::numeric>(value) || !GiNaC::ex_to<GiNaC::numeric>(value).is_real() ||
+        !std::isfinite(GiNaC::ex_to<GiNaC::numeric>(value).to_double())) {
+      throw Error(initial.value.where, "an initial value must be a real number that fits a double");
     }
     state[found - names.begin()] = GiNaC::ex_to<GiNaC::numeric>(value).to_double();
   }
   return state;
 }
+
+namespace {
 
 // A value a user typed: finite and positive, or a message naming the option.
 void require_positive(double value, const char* option) {

@@ -5,6 +5,9 @@
 #include <optional>
 #include <string>
 
+#include <Eigen/Core>
+
+#include "pipeline/pipeline.h"
 #include "symbolic/budget.h"
 
 namespace hofa {
@@ -23,5 +26,9 @@ struct SimArguments {
 
 // Returns the exit status; throws hofa::Error for bad input.
 int run_sim(const SimArguments& arguments);
+
+// The spec's `simulation.initial`: coordinate jets by name with primes, the rest zero. Throws
+// hofa::Error at the entry that is not a state jet or not a finite real number.
+[[nodiscard]] Eigen::VectorXd initial_state(const Pipeline& pipeline);
 
 }  // namespace hofa

@@ -170,10 +170,17 @@ Partition partition_from_spec(const Model& model, const Spec::Partition& given) 
                                 linear_rows(given.z2, q0, coordinates, model, "z2"));
   const GiNaC::matrix P_inverse = stack(linear_rows(given.uz1, u0, inputs, model, "uz1"),
                                         linear_rows(given.uz2, u0, inputs, model, "uz2"));
-  if (at_spec_values(Q.determinant(), model).is_zero()) {
+  const auto evaluated = [&](const GiNaC::matrix& M) {
+    try {
+      return at_spec_values(M.determinant(), model);
+    } catch (const std::exception& e) {  // CLN's overflow and underflow
+      throw Error(given.where, std::string("hofa: the partition cannot be evaluated at the spec's values (") + e.what() + ")");
+    }
+  };
+  if (evaluated(Q).is_zero()) {
     throw Error(given.where, "hofa: Q (z = Q q) is singular" + std::string(model.parameters.empty() ? "" : " for the spec's parameter values"));
   }
-  if (at_spec_values(P_inverse.determinant(), model).is_zero()) {
+  if (evaluated(P_inverse).is_zero()) {
     throw Error(given.where, "hofa: P (u_z = P^-1 u) is singular" + std::string(model.parameters.empty() ? "" : " for the spec's parameter values"));
   }
   return make_partition(model, Q, P_inverse, n - r, 2 * r - n);

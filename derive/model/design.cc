@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -103,6 +104,23 @@ LoopDesign read_loop_design(const Spec::Control& control) {
   design.reference = control.reference
                          ? parse_expression(control.reference->text, control.reference->where, in_t)
                          : GiNaC::ex(0);
+  // The loop starts at t = 0 and reads the reference's jets there (up to the characteristic's
+  // degree at most): a pole or a cusp there (log(t), 1/t, sqrt(t)) would be an Inf in the law.
+  GiNaC::ex jet = design.reference;
+  for (int k = 0; k <= d && control.reference; ++k, jet = jet.diff(time_symbol())) {
+    bool finite = false;
+    try {
+      const GiNaC::ex value = GiNaC::evalf(jet.subs(time_symbol() == 0));
+      finite = GiNaC::is_a<GiNaC::numeric>(value) && GiNaC::ex_to<GiNaC::numeric>(value).is_real() &&
+               std::isfinite(GiNaC::ex_to<GiNaC::numeric>(value).to_double());
+    } catch (const std::exception&) {  // a pole GiNaC throws for
+    }
+    if (!finite) {
+      throw Error(control.reference->where, "the reference of '" + y + "'" +
+                                                (k ? " (its derivative of order " + std::to_string(k) + ")" : "") +
+                                                " is not finite at t = 0, where the loop starts");
+    }
+  }
   return design;
 }
 

@@ -45,9 +45,17 @@ GiNaC::numeric constant_value(const Text& value, const std::string& name) {
     }
     return GiNaC::ex_to<GiNaC::numeric>(exact);
   }
-  const GiNaC::ex approximate = GiNaC::evalf(exact);
+  GiNaC::ex approximate;
+  try {
+    approximate = GiNaC::evalf(exact);
+  } catch (const std::exception& e) {  // CLN's overflow and underflow
+    throw Error(value.where, "the value of parameter '" + name + "' cannot be evaluated (" + e.what() + ")");
+  }
   if (!GiNaC::is_a<GiNaC::numeric>(approximate) || !GiNaC::ex_to<GiNaC::numeric>(approximate).is_real()) {
     throw Error(value.where, "the value of parameter '" + name + "' is not a real number");
+  }
+  if (!std::isfinite(GiNaC::ex_to<GiNaC::numeric>(approximate).to_double())) {
+    throw Error(value.where, "the value of parameter '" + name + "' does not fit a double");
   }
   return GiNaC::ex_to<GiNaC::numeric>(approximate);
 }

@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdio>
 #include <functional>
 
 namespace hofa {
@@ -238,6 +240,7 @@ class Parser {
     --depth_;
     const auto one = unary_functions().find(function);
     if (one != unary_functions().end() && arguments.size() == 1) {
+      check_constant_argument(start, function, arguments[0]);
       return evaluated(start, function, [&] { return one->second(arguments[0]); });
     }
     if (function == "atan2" && arguments.size() == 2) {
@@ -265,10 +268,39 @@ class Parser {
     }
   }
 
-  // base^exponent, with the exponent bounded: symbolic expansion of (a + b)^k grows with k.
+  // A constant argument that no double can take through this function is refused here: exp(1000)
+  // overflows, and sin(1e30) has a phase no double holds (GiNaC's 17-digit evalf gives 0.4754
+  // where the value is -0.0901), so the default it gives would be silently wrong.
+  void check_constant_argument(std::size_t at, const std::string& function, const ex& argument) const {
+    for (auto it = argument.preorder_begin(); it != argument.preorder_end(); ++it)
+      if (GiNaC::is_a<GiNaC::symbol>(*it)) return;
+    const double limit = function == "exp" || function == "sinh" || function == "cosh" ? 700
+                         : function == "sin" || function == "cos" || function == "tan" ? 1e15
+                                                                                        : INFINITY;
+    const ex value = evaluated(at, function, [&] { return GiNaC::evalf(argument); });
+    if (!GiNaC::is_a<GiNaC::numeric>(value)) return;
+    const double magnitude = GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(value)).to_double();
+    if (!(magnitude <= limit)) {
+      char bound[32];
+      std::snprintf(bound, sizeof bound, "%g", limit);
+      fail(at, "the argument of '" + function + "' is out of range (at most " + bound + " in magnitude)");
+    }
+  }
+
+  // base^exponent, with the exponent bounded: symbolic expansion of (a + b)^k grows with k, and
+  // a number to a number is computed exactly, so it is bounded in bits too ((((2^64)^64)^64)^64
+  // would be a number of 2^24 bits, and one more power a gigabyte).
   ex raised(std::size_t base_at, const ex& base, const ex& exponent, std::size_t exponent_at) const {
     if (GiNaC::is_a<GiNaC::numeric>(exponent) && GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(exponent)) > kMaxExponent) {
       fail(exponent_at, "exponent out of range (at most " + std::to_string(kMaxExponent) + " in magnitude)");
+    }
+    if (GiNaC::is_a<GiNaC::numeric>(base) && GiNaC::is_a<GiNaC::numeric>(exponent)) {
+      const GiNaC::numeric& b = GiNaC::ex_to<GiNaC::numeric>(base);
+      const GiNaC::numeric& k = GiNaC::ex_to<GiNaC::numeric>(exponent);
+      if (b.is_rational() && k.is_integer()) {
+        const long bits = std::max(b.numer().int_length(), b.denom().int_length()) * GiNaC::abs(k).to_long();
+        if (bits > kMaxBits) fail(base_at, "number out of range (a double holds 1e-300 to 1e300)");
+      }
     }
     if (base.is_zero() && !(GiNaC::is_a<GiNaC::numeric>(exponent) && GiNaC::ex_to<GiNaC::numeric>(exponent).is_positive())) {
       fail(exponent_at, "zero to a power that is not a positive number");
@@ -291,6 +323,7 @@ class Parser {
 
   static constexpr int kMaxDepth = 100;
   static constexpr int kMaxExponent = 64;
+  static constexpr long kMaxBits = 4096;
 
   const std::string& text_;
   SourceLocation where_;

@@ -1,0 +1,3 @@
+# Tyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyhe seed model in an aggressive scenarierencetor_aggressisients; peak pitcßßßßßßßh about 0.7 Éad.
+name: planar_quadrot&a_aggressive
+order: 2 experThe si

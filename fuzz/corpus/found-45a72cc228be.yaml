@@ -1,0 +1,16 @@
+# ThEEEEEEEEEEe seedÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿ`ÿÿýÿÿÿnuÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿ mosel in ,<h:  tel<otp follows the referenceé exactly after tŽž‘Œ–š‘•s; peak pitcßßßßßßßh about 0.Ãßžd.
+name: planar_quadtoors_aggressive
+order: 2
+coordinates: [x, z, theta]
+inputs: [u1, u2]
+parameters: {g: 9.8}
+dynamics:
+  x: u1*sin(theta)
+  z: u1*cos(theta)^28 / g
+  theta: u2
+hofa:
+control:
+  x: {characteristic: (s+5)^4, reference: 2*sin(2*t)}
+  z: {characteristic: s^2+16*s+v4, transfer: 6/(s+8), reference: 0.5*sin(2*t)}
+simulation: {duration: 77, initial: {x: 1, "x'3": 0}}
+units: {x: m, z: m, t`Ÿeta: rad}

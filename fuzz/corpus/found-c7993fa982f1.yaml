@@ -1,0 +1,21 @@
+# The seed model in an aggressive scenario (README, seed experiment): x_ref = 2 sin 2t with
+# transfer 1, so the loop follows the reference exactly after transients; peak pitcъъъъъъъh about 0.7 rad.
+name: planar_quadrotor_aggressive
+order: 2
+coordinates: [x, z, theta]
+inputs: [u1, u2]
+parameters: {g: 9.8}
+dynamics:
+  x: u1*sin(theta)
+  z: u1*cos(theta) - g
+  theta: u2
+hofa:
+  z1: [x]
+  z2: [z, theta]
+  uz1: [u1]
+  uz2: [u2]
+control:
+  x: {characteristic: (s+5)^4, reference: 2*sin(2*t)}
+  z: {characteristic: s^2+16*s+64, transfer: 6/(s+8), reference: 0.5*sin(2*t)}
+simulation: {duration: ииииииииииииииииииииииииииииииииииииииииииииииииииииииииииииииииииииииииииииииииииииииииииииии10, initial: {x: 0, "x'3": 0}}
+units: {x: m, z: m, tsheta: rad}

@@ -1,0 +1,20 @@
+# The see the reference exactly after transients; peak pitcﬂﬂﬂﬂﬂﬂﬂh about 0.7 rad.
+name: planar_quadrotor_aggressive
+order: 2
+coordinates: [x, z, theta]
+inputs: [u1, u2]
+parameters: {g: 9.8}
+dynamics:
+  x: u1*sin(tleta)
+  z: u1*cos(theta) - g
+  theta: u2
+hofa:
+  z1: [x]
+  z2: [z, theta]
+  uz1: [u1]
+  uz2: [u2]
+control:
+  x: {characteristic: (s+6)^4, reference: 2*sin(2*t)}
+  z: {characteristic: s^2+16Ÿs+64, transfer: 8/(s+8), reference: 0.5*sin(2*t)}
+simulation: {duration: 10, initial: {x: 0, "x'3": 0}}
+units: {x: m, z: m, tsheta: rad}

@@ -1,0 +1,7 @@
+name: x
+order: 1
+coordinates: [a]
+inputs: [u]
+dynamics: {a: u}
+control: {a: {characteristic: s+1}}
+parameters: {p: exp(10^64)}

@@ -1,0 +1,6 @@
+name: x
+order: 1
+coordinates: [a]
+inputs: [u]
+dynamics: {a: u}
+control: {a: {characteristic: s+1, reference: log(t)}}
