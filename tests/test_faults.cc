@@ -319,3 +319,14 @@ TEST_F(Faults, EveryFuzzFindingIsAPositionedError) {
   }
   EXPECT_GE(findings, 9);
 }
+
+// Constants are evaluated at 60 digits: at GiNaC's default 17, sin(10^14) loses its phase (the
+// fuzzer found sin(10^30) given as 0.4754 where it is -0.0901); the default a header bakes in
+// is the double nearest the value (-0.20940830749645230269... by 50-digit arithmetic).
+TEST_F(Faults, ConstantsAreEvaluatedToADoublesPrecision) {
+  write_file(dir / "phase.yaml", seed_with("parameters: {g: 9.8}", "parameters: {g: 9.8, p: sin(10^14)}"));
+  ASSERT_EQ(run_hofa("derive phase.yaml -o out", dir).status, 0);
+  const std::string header = slurp(dir / "out/planar_quadrotor/planar_quadrotor.h");
+  EXPECT_NE(header.find("kDefaultParameters[] = {9.8, -0.2094083074964523};"), std::string::npos)
+      << header.substr(header.find("kDefaultParameters"), 80);
+}

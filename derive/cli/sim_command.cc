@@ -14,6 +14,7 @@
 #include "cli/law_cache.h"
 #include "pipeline/pipeline.h"
 #include "spec/expression_parser.h"
+#include "symbolic/evaluate.h"
 #include "version.h"
 
 namespace hofa {
@@ -35,7 +36,7 @@ Eigen::VectorXd initial_state(const Pipeline& pipeline) {
     const GiNaC::ex exact = parse_expression(initial.value.text, initial.value.where, constants);
     GiNaC::ex value;
     try {
-      value = GiNaC::evalf(exact);
+      value = evaluated_precisely(exact);
     } catch (const std::exception& e) {  // CLN's overflow and underflow
       throw Error(initial.value.where, std::string("an initial value that cannot be evaluated (") + e.what() + ")");
     }

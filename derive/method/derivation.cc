@@ -11,6 +11,7 @@
 #include "symbolic/budget.h"
 #include "symbolic/canonical_order.h"
 #include "symbolic/code_block.h"
+#include "symbolic/evaluate.h"
 
 namespace hofa {
 
@@ -43,7 +44,7 @@ GiNaC::ex Derivation::in_state(const GiNaC::ex& e) const {
 GiNaC::ex at_spec_values(const GiNaC::ex& e, const Model& model) {
   GiNaC::exmap values;
   for (const auto& p : model.parameters) values[p.symbol] = p.value;
-  return GiNaC::evalf(e.subs(values));
+  return evaluated_precisely(e.subs(values));
 }
 
 namespace {

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "spec/expression_parser.h"
+#include "symbolic/evaluate.h"
 
 namespace hofa {
 
@@ -47,7 +48,7 @@ GiNaC::numeric constant_value(const Text& value, const std::string& name) {
   }
   GiNaC::ex approximate;
   try {
-    approximate = GiNaC::evalf(exact);
+    approximate = evaluated_precisely(exact);
   } catch (const std::exception& e) {  // CLN's overflow and underflow
     throw Error(value.where, "the value of parameter '" + name + "' cannot be evaluated (" + e.what() + ")");
   }
