@@ -63,7 +63,7 @@ gtest_discover_tests(test_sim)
 add_executable(test_faults test_faults.cc)
 target_link_libraries(test_faults PRIVATE GTest::gtest_main)
 target_compile_definitions(test_faults PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>"
-  HOFA_EIGEN_INCLUDE="${eigen_include}")
+  HOFA_EIGEN_INCLUDE="${eigen_include}" HOFA_VERSION="${PROJECT_VERSION}")
 add_dependencies(test_faults hofa)
 hofa_strict(test_faults)
 gtest_discover_tests(test_faults)

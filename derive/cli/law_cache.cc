@@ -50,39 +50,62 @@ std::string untrusted(const struct stat& s) {
   return "";
 }
 
-// Creates `path` and its missing parents with mode 0700, then checks that it is a directory
-// (not a link to one) of the caller's that no one else may write, below directories that no
-// one else may rename it out of (the caller's or root's, shared ones only with the sticky bit).
-void ensure_private_directory(const std::string& path) {
-  if (path.empty() || path.size() >= PATH_MAX) fail(path, "the law cache directory name is empty or too long");
-  std::string prefix;
-  for (std::size_t at = 0; at != std::string::npos;) {
-    const std::size_t next = path.find('/', at + 1);
-    prefix = path.substr(0, next);
-    at = next;
-    if (prefix.empty() || prefix == "/") continue;
-    if (::mkdir(prefix.c_str(), 0700) != 0 && errno != EEXIST) {
-      fail(path, "cannot create the law cache directory: " + reason() + " (" + prefix + ")");
-    }
-  }
+// A directory no one else can change or move: owned by the caller or root, and if others may
+// write it, sticky (they cannot rename what is ours in it).
+bool safe_ancestor(const struct stat& s) {
+  const bool shared = (s.st_mode & (S_IWGRP | S_IWOTH)) != 0 && (s.st_mode & S_ISVTX) == 0;
+  return (s.st_uid == 0 || s.st_uid == ::geteuid()) && !shared;
+}
+
+// Creates `path` and its missing parents with mode 0700 and returns its real path, which every
+// later operation uses: a link in the given path (which its owner could re-point between our
+// check and our use) is never traversed again. A link of another user's is refused outright, a
+// directory is created only in a safe parent, and the result must be a directory of the
+// caller's that no one else may write, below safe directories only.
+std::string private_directory(const std::string& given) {
+  if (given.empty() || given.size() >= PATH_MAX) fail(given, "the law cache directory name is empty or too long");
+  const std::string path = std::filesystem::absolute(given).lexically_normal().string();  // never "-..." for the compiler
   struct stat s {};
-  if (::lstat(path.c_str(), &s) != 0) fail(path, "cannot use the law cache directory: " + reason());
-  if (S_ISLNK(s.st_mode)) fail(path, "the law cache directory is a symbolic link; hofa follows none (set HOFA_CACHE_DIR)");
-  if (!S_ISDIR(s.st_mode)) fail(path, "the law cache path is not a directory");
-  if (const std::string why = untrusted(s); !why.empty()) {
-    fail(path, "the law cache directory is " + why + "; use a private one (set HOFA_CACHE_DIR)");
+  if (::lstat(path.c_str(), &s) == 0 && S_ISLNK(s.st_mode)) {
+    fail(given, "the law cache directory is a symbolic link; hofa follows none (set HOFA_CACHE_DIR)");
   }
-  const std::filesystem::path absolute = std::filesystem::absolute(path);
-  for (std::filesystem::path above = absolute.parent_path();; above = above.parent_path()) {
+  for (std::size_t at = path.find('/', 1); ; at = path.find('/', at + 1)) {
+    const std::string prefix = path.substr(0, at);
+    if (::lstat(prefix.c_str(), &s) == 0) {
+      if (S_ISLNK(s.st_mode) && s.st_uid != 0 && s.st_uid != ::geteuid()) {
+        fail(given, "the law cache path goes through " + prefix + ", a link of another user's; use a private directory");
+      }
+    } else if (errno == ENOENT) {
+      const std::string parent = std::filesystem::path(prefix).parent_path().string();
+      struct stat p {};
+      if (::stat(parent.c_str(), &p) != 0 || !safe_ancestor(p)) {
+        fail(given, "the law cache directory would be created in " + parent +
+                        ", which another user can change; use a private one (set HOFA_CACHE_DIR)");
+      }
+      if (::mkdir(prefix.c_str(), 0700) != 0 && errno != EEXIST) {
+        fail(given, "cannot create the law cache directory: " + reason() + " (" + prefix + ")");
+      }
+    } else {
+      fail(given, "cannot create the law cache directory: " + reason() + " (" + prefix + ")");
+    }
+    if (at == std::string::npos) break;
+  }
+  char real[PATH_MAX];
+  if (::realpath(path.c_str(), real) == nullptr) fail(given, "cannot use the law cache directory: " + reason());
+  if (::lstat(real, &s) != 0 || !S_ISDIR(s.st_mode)) fail(given, "the law cache path is not a directory");
+  if (const std::string why = untrusted(s); !why.empty()) {
+    fail(given, "the law cache directory is " + why + "; use a private one (set HOFA_CACHE_DIR)");
+  }
+  for (std::filesystem::path above = std::filesystem::path(real).parent_path();; above = above.parent_path()) {
     struct stat a {};
-    if (::stat(above.c_str(), &a) != 0) fail(path, "cannot examine " + above.string() + ": " + reason());
-    const bool shared = (a.st_mode & (S_IWGRP | S_IWOTH)) != 0 && (a.st_mode & S_ISVTX) == 0;
-    if ((a.st_uid != 0 && a.st_uid != ::geteuid()) || shared) {
-      fail(path, "the law cache directory lies in " + above.string() +
-                     ", which another user can change; use a private one (set HOFA_CACHE_DIR)");
+    if (::lstat(above.c_str(), &a) != 0) fail(given, "cannot examine " + above.string() + ": " + reason());
+    if (!safe_ancestor(a)) {
+      fail(given, "the law cache directory lies in " + above.string() +
+                      ", which another user can change; use a private one (set HOFA_CACHE_DIR)");
     }
     if (above == above.root_path() || above.empty()) break;
   }
+  return real;
 }
 
 // Reads a whole file opened relative to `directory` without following a link; "" and a
@@ -210,9 +233,7 @@ CompiledLaw compile_law(const Pipeline& pipeline) {
   // version, and change with the generator itself.
   std::string sources;
   for (const GeneratedFile& file : pipeline.emission.files) sources += file.name + '\n' + file.content;
-  std::string root = law_cache_directory();
-  while (root.size() > 1 && root.back() == '/') root.pop_back();
-  ensure_private_directory(root);
+  const std::string root = private_directory(law_cache_directory());
   const std::string entry = root + "/" + pipeline.model.name + "-" + sha256_hex(sources + kLawAbiText).substr(0, 32);
   law.shared_object = entry + "/" + kObject;
   Verified verified = verify_entry(entry);

@@ -1,6 +1,8 @@
 // The hofa command line: derive, check (and, with the runtime, sim).
 #include <CLI/CLI.hpp>
 
+#include <csignal>
+#include <cstdio>
 #include <iostream>
 
 #include "cli/sim_command.h"
@@ -50,11 +52,22 @@ int main(int argc, char** argv) {
   }
 
   CLI11_PARSE(app, argc, argv);
+  // A reader that goes away (a FIFO, `| head`) is a write error to report, not a silent death.
+  std::signal(SIGPIPE, SIG_IGN);
+  // What went to stdout must have arrived (a full disk, /dev/full): else an error, not exit 0.
+  const auto flushed = [&](int status) {
+    std::cout.flush();
+    if (status == 0 && (!std::cout || std::fflush(stdout) != 0)) {
+      std::cerr << hofa::Error({}, "cannot write to standard output").what() << "\n";
+      return 1;
+    }
+    return status;
+  };
   try {
     if (*sim) {
       if (duration_option->count() > 0) sim_arguments.duration = duration;
       sim_arguments.limits = limits;
-      return hofa::run_sim(sim_arguments);
+      return flushed(hofa::run_sim(sim_arguments));
     }
     hofa::EmitOptions options;
     if (no_cse) options = {false, "_no_cse"};
@@ -83,5 +96,5 @@ int main(int argc, char** argv) {
               << "\n";
     return 1;
   }
-  return 0;
+  return flushed(0);
 }

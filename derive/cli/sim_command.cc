@@ -75,8 +75,14 @@ int run_sim(const SimArguments& arguments) {
   const Pipeline pipeline(arguments.spec_path, {}, arguments.limits);
   Budget::disarm_watchdog();
   const double duration = arguments.duration.value_or(pipeline.spec.simulation.duration.value_or(10.0));
-  if (!arguments.continuous && duration * arguments.rate > 1e7) {
-    throw Error({}, "--duration times --rate asks for more than 10 million samples");
+  // The trajectory is recorded at the rate in both modes: bounded in samples and in memory.
+  const double samples = duration * arguments.rate;
+  const double recorded = samples * (pipeline.model.state_names().size() + pipeline.model.r() + 3.0 * pipeline.spec.control.size());
+  if (samples > 1e7 || recorded > 2e8) {
+    std::ostringstream text;
+    text << "--duration times --rate asks for " << samples << " samples (" << recorded * 8 / 1e9
+         << " GB of trajectory); at most 1e7 samples and 1.6 GB";
+    throw Error({}, text.str());
   }
   if (!arguments.continuous && duration * arguments.rate < 2) {
     std::ostringstream text;
@@ -125,6 +131,20 @@ int run_sim(const SimArguments& arguments) {
     Run run;
     run.controller = controllers[i];
     run.trajectory = simulate(law, *made[i], settings, x0, options);
+    // A reference that leaves the reals on the way (sqrt(1 - t) past t = 1) is the spec's error:
+    // the metrics would be NaN.
+    for (Eigen::Index k = 0; k < run.trajectory.reference.rows(); ++k)
+      for (Eigen::Index o = 0; o < run.trajectory.reference.cols(); ++o)
+        if (!std::isfinite(run.trajectory.reference(k, o))) {
+          const auto& control = pipeline.spec.control;
+          const auto found = std::find_if(control.begin(), control.end(),
+                                          [&](const Spec::Control& c) { return c.output.text == report.output_names[o]; });
+          std::ostringstream text;
+          text << "the reference of '" << report.output_names[o] << "' is not finite at t = " << run.trajectory.time[k];
+          throw Error(found != control.end() && found->reference ? found->reference->where
+                                                                 : SourceLocation{arguments.spec_path, 0, 0},
+                      text.str());
+        }
     run.metrics = output_metrics(run.trajectory);
     report.runs.push_back(std::move(run));
   }

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "spec/expression_parser.h"
+#include "symbolic/budget.h"
 #include "symbolic/evaluate.h"
 
 namespace hofa {
@@ -159,7 +160,9 @@ Model build_model(const Spec& spec) {
         throw Error(spec.coordinates[i].where, "coordinate '" + model.coordinate_names[i] + "' has no dynamics");
       }
       const Text& text = found->second->expression;
-      rhs.push_back(parse_expression(text.text, text.where, vocabulary).expand());
+      const GiNaC::ex parsed = parse_expression(text.text, text.where, vocabulary);
+      Budget::check_expansion(parsed);
+      rhs.push_back(Budget::check(parsed.expand()));
       model.dynamics_where.push_back(text.where);
     }
   }

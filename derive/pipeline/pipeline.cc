@@ -15,7 +15,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string base_name(const std::string& path) { return fs::path(path).filename().string(); }
+// The spec's file name as the generated files show it (in a // comment, a Markdown comment):
+// printable ASCII only, so a line break in a file name can never end the comment and become code.
+std::string base_name(const std::string& path) {
+  std::string name = fs::path(path).filename().string();
+  for (char& c : name) {
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f || c == '\\') c = '?';
+  }
+  return name;
+}
 
 }  // namespace
 

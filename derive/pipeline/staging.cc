@@ -44,8 +44,12 @@ void remove_stale_staging(const std::string& root, const std::string& name) {
       const std::string entry = e->d_name;
       struct stat s {};
       // Only the caller's own: in a directory others can write, one of theirs is not ours to remove.
-      if (entry.rfind(prefix, 0) == 0 && ::lstat((root + "/" + entry).c_str(), &s) == 0 && S_ISDIR(s.st_mode) &&
-          s.st_uid == ::geteuid() && !process_alive(std::strtol(entry.c_str() + prefix.size(), nullptr, 10))) {
+      if (entry.rfind(prefix, 0) != 0) continue;
+      char* end = nullptr;
+      const long pid = std::strtol(entry.c_str() + prefix.size(), &end, 10);
+      const bool ours = pid > 0 && *end == '-' && std::strlen(end) == 7;  // what mkdtemp made: -XXXXXX
+      if (ours && ::lstat((root + "/" + entry).c_str(), &s) == 0 && S_ISDIR(s.st_mode) && s.st_uid == ::geteuid() &&
+          !process_alive(pid)) {
         stale.push_back(entry);
       }
     }

@@ -136,7 +136,10 @@ class Parser {
     if (accept("^") || accept("**")) {
       skip_space();
       const std::size_t at = pos_;
-      return raised(base_at, base, unary(), at);
+      enter(at);  // x^x^x^... nests like parentheses (it once overflowed the stack)
+      const ex exponent = unary();
+      --depth_;
+      return raised(base_at, base, exponent, at);
     }
     return base;
   }

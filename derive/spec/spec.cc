@@ -249,11 +249,12 @@ Spec Reader::read(const std::string& source) const {
     for (const auto& entry : units) {
       const Text unit = scalar(entry.second, "a unit");
       // A unit is a plot label (gnuplot, SECURITY.md): short printable text, one line.
+      // No apostrophe: gnuplot 5.4 does not read '' inside a single-quoted string reliably.
       const bool printable = std::all_of(unit.text.begin(), unit.text.end(), [](char c) {
-        return static_cast<unsigned char>(c) >= 0x20 && c != 0x7f;
+        return static_cast<unsigned char>(c) >= 0x20 && c != 0x7f && c != '\'';
       });
       if (!printable || unit.text.size() > 32) {
-        throw Error(unit.where, "a unit must be printable text of at most 32 characters on one line");
+        throw Error(unit.where, "a unit must be printable text of at most 32 characters on one line, without '");
       }
       spec.units.emplace_back(scalar(entry.first, "a units key").text, unit.text);
     }
@@ -317,9 +318,13 @@ std::string canonical_text(const Spec& spec) {
 Spec read_spec(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
   if (!file) throw Error({path, 0, 0}, "cannot open spec file");
-  std::ostringstream bytes;
-  bytes << file.rdbuf();
-  return parse_spec(bytes.str(), path);
+  // A spec is a page of text; a larger file (a sparse file, /dev/zero) is refused unread.
+  constexpr std::size_t kMaxBytes = 1 << 20;
+  std::string bytes(kMaxBytes + 1, '\0');
+  file.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  bytes.resize(static_cast<std::size_t>(file.gcount()));
+  if (bytes.size() > kMaxBytes) throw Error({path, 0, 0}, "the spec is larger than 1 MiB");
+  return parse_spec(bytes, path);
 }
 
 }  // namespace hofa

@@ -1,6 +1,7 @@
 #include "symbolic/budget.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <vector>
 
@@ -96,6 +97,44 @@ const GiNaC::ex& Budget::check(const GiNaC::ex& e) {
                         std::to_string(active_->limits_.nodes) + " nodes (raise it with --size-limit)");
   }
   return e;
+}
+
+namespace {
+
+// An upper estimate of the number of terms of e.expand().
+double expanded_terms(const GiNaC::ex& e) {
+  if (GiNaC::is_a<GiNaC::add>(e)) {
+    double terms = 0;
+    for (std::size_t i = 0; i < e.nops(); ++i) terms += expanded_terms(e.op(i));
+    return terms;
+  }
+  if (GiNaC::is_a<GiNaC::mul>(e)) {
+    double terms = 1;
+    for (std::size_t i = 0; i < e.nops(); ++i) terms *= expanded_terms(e.op(i));
+    return terms;
+  }
+  if (GiNaC::is_a<GiNaC::power>(e) && GiNaC::is_a<GiNaC::numeric>(e.op(1)) &&
+      GiNaC::ex_to<GiNaC::numeric>(e.op(1)).is_pos_integer()) {
+    const double t = expanded_terms(e.op(0)), n = GiNaC::ex_to<GiNaC::numeric>(e.op(1)).to_double();
+    return t <= 1 ? 1 : std::exp(std::lgamma(t + n) - std::lgamma(n + 1) - std::lgamma(t));
+  }
+  return 1;
+}
+
+}  // namespace
+
+void Budget::check_expansion(const GiNaC::ex& e) {
+  check();
+  if (!active_) return;
+  const double terms = expanded_terms(e);
+  if (terms > static_cast<double>(active_->limits_.nodes)) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "an expression of stage '%s' would expand to about %.2g terms, past %zu nodes (raise it with "
+                  "--size-limit)",
+                  active_->stage_, terms, active_->limits_.nodes);
+    throw BudgetExceeded({}, text);
+  }
 }
 
 std::size_t expression_size(const GiNaC::ex& e, std::size_t cap) {

@@ -43,6 +43,10 @@ class Budget {
   static void check();
   // The same, and when e has more nodes than allowed. Returns e.
   static const GiNaC::ex& check(const GiNaC::ex& e);
+  // Before e.expand(): refuses when the expansion would pass the size limit, estimated from e's
+  // shape (a power of a sum of t terms to n has C(t + n - 1, n) terms), so that one GiNaC call
+  // never starts what no check inside it could stop.
+  static void check_expansion(const GiNaC::ex& e);
   // check() every few thousand calls: for loops over every node of an expression.
   static void tick() {
     if (active_ && ++active_->ticks_ % 4096 == 0) check();

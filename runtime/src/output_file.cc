@@ -65,10 +65,14 @@ void write_output(const std::string& path, const std::string& bytes) {
     return;
   }
   struct stat existing {};
+  bool replacing = false;
   if (::lstat(path.c_str(), &existing) == 0) {
+    replacing = S_ISREG(existing.st_mode);
     if (!S_ISREG(existing.st_mode)) {  // a device, a FIFO, a socket: written as it is
-      const int fd = ::open(path.c_str(), O_WRONLY | O_NOFOLLOW | O_CLOEXEC | O_NOCTTY);
-      if (fd < 0) fail(path, reason());
+      // O_NONBLOCK: a FIFO without a reader is an error (ENXIO), not a hang; then blocking writes.
+      const int fd = ::open(path.c_str(), O_WRONLY | O_NOFOLLOW | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
+      if (fd < 0) fail(path, errno == ENXIO ? std::string("no process reads this FIFO") : reason());
+      ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
       const bool written = write_all(fd, bytes);
       const std::string why = reason();
       if (!written) ::close(fd), fail(path, why);
@@ -82,7 +86,12 @@ void write_output(const std::string& path, const std::string& bytes) {
   const std::string partial = temporary_name(target);
   const int fd = ::open(partial.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
   if (fd < 0) fail(path, reason());
+  // The file replaced keeps its mode (private results stay private) and, where we may, its owner.
   bool ok = write_all(fd, bytes) && ::fsync(fd) == 0;
+  if (ok && replacing) {
+    ok = ::fchmod(fd, existing.st_mode & 07777) == 0;
+    if (ok && ::geteuid() == 0) ok = ::fchown(fd, existing.st_uid, existing.st_gid) == 0;
+  }
   int saved = errno;
   if (::close(fd) != 0 && ok) ok = false, saved = errno;
   if (ok && ::rename(partial.c_str(), path.c_str()) != 0) ok = false, saved = errno;

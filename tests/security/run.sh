@@ -104,18 +104,24 @@ for role in "${ROLES[@]}"; do
   chown "${UID_OF[$role]}:${GID_OF[$role]}" "${DIR[$role]}"
 done
 
-# The seed with hostile units. A unit holds at most 32 characters (spec.cc), so the gnuplot
-# payload is split over two units; the whole payload in one unit, and a unit with a line
-# break, must be spec errors.
+# The seed with hostile units. A unit holds at most 32 characters and no apostrophe (spec.cc),
+# so the gnuplot payload (double quotes, backquotes, macros, a semicolon) is split over two
+# units; an apostrophe (which would end gnuplot's single-quoted string), the whole payload in
+# one unit, and a unit with a line break must be spec errors.
 INJECTION_SPEC=$WORK/spec/injection.yaml
 LONG_UNIT_SPEC=$WORK/spec/long-unit.yaml
 NEWLINE_UNIT_SPEC=$WORK/spec/newline-unit.yaml
 grep -v '^units:' "$SPEC" >"$INJECTION_SPEC"
 cat >>"$INJECTION_SPEC" <<'EOF'
 units:
-  x: "m'; system 'touch PWNED'; x='"
-  z: "`touch PWNED2`'"
+  x: "m\"; system \"touch PWNED\"; x=\""
+  z: "`touch PWNED2`@x"
   theta: rad
+EOF
+APOSTROPHE_UNIT_SPEC=$WORK/spec/apostrophe-unit.yaml
+grep -v '^units:' "$SPEC" >"$APOSTROPHE_UNIT_SPEC"
+cat >>"$APOSTROPHE_UNIT_SPEC" <<'EOF'
+units: {x: "m'; system 'touch PWNED'; x='", z: m}
 EOF
 grep -v '^units:' "$SPEC" >"$LONG_UNIT_SPEC"
 cat >>"$LONG_UNIT_SPEC" <<'EOF'
@@ -399,7 +405,7 @@ check_foreign() {
   chmod 0777 "$shared"
   run_hofa "$role" "HOFA_CACHE_DIR=$shared/cache" sim "$SPEC" --duration 0.1
   check "$role: a cache directory inside a directory others can change is refused" exit_is 1 \
-    --and stderr_has "the law cache directory lies in $shared, which another user can change"
+    --and stderr_has "$shared, which another user can change"
 
   # Our own file with a constructor, but not the bytes the entry recorded.
   plant "$role" "${EVIL[$role]}" "$role" "$(sha256sum <<<"not this object" | cut -d' ' -f1)"
@@ -450,6 +456,27 @@ check_links() {
   run_hofa "$role" "HOFA_CACHE_DIR=$home/cache-link" sim "$SPEC" --duration 0.1
   check "$role: a cache directory that is a symbolic link is refused" exit_is 1 \
     --and stderr_has "$home/cache-link: error: the law cache directory is a symbolic link"
+
+  # A link of one's own above the cache is resolved once: the law is used at the real path, so
+  # whoever could re-point the link later changes nothing.
+  ln -s "$(dirname "${CACHE[$role]}")" "$home/parent-link"
+  own "$role" "$home/parent-link"
+  run_hofa "$role" "HOFA_CACHE_DIR=$home/parent-link/$(basename "${CACHE[$role]}")" sim "$SPEC" --duration 0.1
+  check "$role: a link of one's own above the cache is used by its real path" exit_is 0 \
+    --and stderr_has "hofa: law from cache ${CACHE[$role]}/"
+  # A link of another user's above the cache (they could re-point it mid-run) is refused; root's
+  # links are trusted like root's directories.
+  if ((IS_ROOT)) && [[ $role == root ]]; then
+    local other
+    other=$(other_of "$role")
+    ln -s "$(dirname "${CACHE[$role]}")" "$home/foreign-link"
+    own "$other" "$home/foreign-link"
+    run_hofa "$role" "HOFA_CACHE_DIR=$home/foreign-link/$(basename "${CACHE[$role]}")" sim "$SPEC" --duration 0.1
+    check "$role: a link of another user's above the cache is refused" exit_is 1 \
+      --and stderr_has "error: the law cache path goes through $home/foreign-link, a link of another user's"
+  else
+    skipped "$role: a link of another user's above the cache"
+  fi
 }
 
 # ---------------------------------------------------------------------------------------------
@@ -554,6 +581,11 @@ check_gnuplot() {
   CWD=$plot run_hofa "$role" "HOFA_CACHE_DIR=${CACHE[$role]}" sim "$spec" --duration 0.1 --plot out.png
   check "$role: a gnuplot command in a unit is a label: no marker, a valid PNG" exit_is 0 \
     --and absent "$plot/PWNED" "$plot/PWNED2" "$home/PWNED" "$home/PWNED2" --and is_png "$plot/out.png"
+
+  CWD=$plot run_hofa "$role" "HOFA_CACHE_DIR=${CACHE[$role]}" sim "$APOSTROPHE_UNIT_SPEC" --duration 0.1 --plot q.png
+  check "$role: a unit with an apostrophe is refused as a spec error" exit_is 1 \
+    --and stderr_has "a unit must be printable text of at most 32 characters on one line, without '" \
+    --and absent "$plot/PWNED" "$plot/q.png"
 
   CWD=$plot run_hofa "$role" "HOFA_CACHE_DIR=${CACHE[$role]}" sim "$long" --duration 0.1 --plot long.png
   check "$role: a unit over 32 characters is refused as a spec error" exit_is 1 \

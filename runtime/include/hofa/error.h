@@ -33,9 +33,19 @@ class Error : public std::runtime_error {
 
  private:
   static std::string format(const SourceLocation& where, const std::string& message) {
-    std::string prefix = where.file;
+    std::string prefix = printable(where.file, false);
     if (where.line > 0) prefix += ":" + std::to_string(where.line) + ":" + std::to_string(where.column);
-    return (prefix.empty() ? "" : prefix + ": ") + "error: " + message;
+    return (prefix.empty() ? "" : prefix + ": ") + "error: " + printable(message, true);
+  }
+
+  // Text from a spec or a path shown on a terminal: control characters (escape sequences that
+  // retitle or clear it) become '?'; line breaks stay only where a message lists lines.
+  static std::string printable(std::string text, bool keep_line_breaks) {
+    for (char& c : text) {
+      const auto u = static_cast<unsigned char>(c);
+      if ((u < 0x20 && !(keep_line_breaks && c == '\n')) || u == 0x7f) c = '?';
+    }
+    return text;
   }
 
   SourceLocation where_;
