@@ -320,10 +320,12 @@ Spec read_spec(const std::string& path) {
   if (!file) throw Error({path, 0, 0}, "cannot open spec file");
   // A spec is a page of text; a larger file (a sparse file, /dev/zero) is refused unread.
   constexpr std::size_t kMaxBytes = 1 << 20;
-  std::string bytes(kMaxBytes + 1, '\0');
-  file.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  bytes.resize(static_cast<std::size_t>(file.gcount()));
-  if (bytes.size() > kMaxBytes) throw Error({path, 0, 0}, "the spec is larger than 1 MiB");
+  std::string bytes;
+  char chunk[4096];
+  while (file.read(chunk, sizeof chunk) || file.gcount() > 0) {
+    bytes.append(chunk, static_cast<std::size_t>(file.gcount()));
+    if (bytes.size() > kMaxBytes) throw Error({path, 0, 0}, "the spec is larger than 1 MiB");
+  }
   return parse_spec(bytes, path);
 }
 
