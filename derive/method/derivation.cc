@@ -199,7 +199,8 @@ GiNaC::matrix selection(int size, const std::vector<int>& first) {
 
 class Deriver {
  public:
-  Deriver(const Model& model, const Spec& spec, Partition partition) : model_(model), spec_(spec) {
+  Deriver(const Model& model, const Spec& spec, const std::map<std::string, LoopDesign>& designs, Partition partition)
+      : model_(model), spec_(spec), designs_(designs) {
     d_.model = &model;
     d_.partition = std::move(partition);
   }
@@ -379,7 +380,7 @@ class Deriver {
         throw MethodRefusal(spec_.control_where, "control: no design for output '" + name + "'");
       }
       const bool is_z1 = row < n1();
-      LoopDesign design = read_loop_design(*found);
+      LoopDesign design = designs_.at(name);  // read once, before any partition
       const int degree = is_z1 ? 2 * m() : m();
       if (design.degree() != degree) {  // the partition's, not the spec's: another may give this output another order
         throw MethodRefusal(found->characteristic.where, "the characteristic polynomial of '" + name + "' has degree " +
@@ -811,6 +812,7 @@ class Deriver {
 
   const Model& model_;
   const Spec& spec_;
+  const std::map<std::string, LoopDesign>& designs_;  // per output name
   Derivation d_;
   GiNaC::exmap q_of_z_;  // q^(k) -> Q^-1 z^(k), where they differ
   ExVector alpha_numerators_;  // N_j = adj(L)_j rhs of (41), where det L is guarded
@@ -841,10 +843,11 @@ Derivation derive(const Model& model, const Spec& spec) {
   if (r > n) throw Error(spec.inputs.back().where, "more inputs than coordinates (over-actuated models are not supported)");
   // The control section's own problems (an unstable root, an improper transfer, a reference
   // that is not a function of t) are the spec's, whatever the partition: reported once, here.
-  for (const Spec::Control& control : spec.control) (void)read_loop_design(control);
-  if (spec.partition) return Deriver(model, spec, partition_from_spec(model, *spec.partition)).run();
+  std::map<std::string, LoopDesign> designs;
+  for (const Spec::Control& control : spec.control) designs.emplace(control.output.text, read_loop_design(control));
+  if (spec.partition) return Deriver(model, spec, designs, partition_from_spec(model, *spec.partition)).run();
   if (r == n) {
-    return Deriver(model, spec, make_partition(model, selection(n, {}), selection(r, {}), 0, r)).run();
+    return Deriver(model, spec, designs, make_partition(model, selection(n, {}), selection(r, {}), 0, r)).run();
   }
   if (2 * r < n) throw Error(spec.inputs.front().where, "fewer than n/2 inputs: the HOFA partition needs 2r >= n");
   // Partition search: z1 among the coordinates, u_z2 among the inputs, in a fixed order. A
@@ -881,7 +884,8 @@ Derivation derive(const Model& model, const Spec& spec) {
         std::vector<int> input_order = uz1;
         input_order.insert(input_order.end(), uz2.begin(), uz2.end());
         try {
-          return Deriver(model, spec, make_partition(model, selection(n, z1), selection(r, input_order), n - r, 2 * r - n))
+          return Deriver(model, spec, designs,
+                         make_partition(model, selection(n, z1), selection(r, input_order), n - r, 2 * r - n))
               .run();
         } catch (const MethodRefusal& e) {  // this partition's; a problem of the spec is not caught
           why = e.message();

@@ -17,7 +17,7 @@ GiNaC::exset symbols_of(const GiNaC::ex& e) {
 }
 
 GiNaC::ex TotalDerivative::operator()(const GiNaC::ex& e) const {
-  Budget::check(e);
+  Budget::check();  // time only: e's size was checked when it was made (a D result, a stage's output)
   GiNaC::ex result = 0;
   // In name order, not GiNaC's hash order, so that the unexpanded result has the same shape in
   // every run.
