@@ -263,7 +263,7 @@ TEST_F(Faults, ThePartitionSearchReportsConcisely) {
   }
   spec += "control:\n  q1: {characteristic: (s+2)^4}\n  q2: {characteristic: (s+2)^4}\n";
   write_file(dir / "wide.yaml", spec);
-  const hofa_test::Run run = run_hofa("check wide.yaml --time-limit 600", dir)  // under sanitizers it nears 60 s;
+  const hofa_test::Run run = run_hofa("check wide.yaml --time-limit 600", dir);  // near 60 s under sanitizers
   EXPECT_EQ(run.status, 1);
   EXPECT_EQ(run.err.rfind("wide.yaml:23:3: error: no HOFA partition found; tried 411840:\n"
                           "  z1 = [q1,q2,q3,q4,q5,q6,q7], uz2 = [u1,u2,u3,u4,u5,u6,u7]: (23) block form violated: z1 row "
