@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "codegen/law_interface.h"
 #include "symbolic/multiple_angles.h"
 #include "pipeline/pipeline.h"
 
@@ -245,4 +246,60 @@ TEST(Emission, OperationCountsArePinnedAndMayOnlyGoDown) {
     }
   }
   EXPECT_EQ(models, pinned.size()) << "a model was removed: unpin it";
+}
+
+// The law's interface is described once (derive/codegen/law_interface.cc): law_abi.h is that
+// description's text, and every generated header defines, and fills into its C view, exactly
+// the described functions it emits, with the described signatures.
+TEST(LawInterface, LawAbiHeaderIsTheDescription) {
+  const std::string path = std::string(HOFA_SOURCE_DIR) + "/runtime/include/hofa/law_abi.h";
+  std::ifstream in(path);
+  std::stringstream committed;
+  committed << in.rdbuf();
+  const std::string described = hofa::law_abi_header();
+  if (committed.str() != described) {
+    std::ofstream("law_abi.h.described") << described;
+    FAIL() << path << " is not the description's text; the described one is in law_abi.h.described "
+           << "(the test's working directory): copy it there if the change is meant";
+  }
+  EXPECT_NE(described.find("#define HOFA_LAW_ABI_VERSION " + std::to_string(hofa::kLawAbiVersion) + "\n"),
+            std::string::npos);
+}
+
+TEST(LawInterface, EveryHeaderDefinesAndFillsTheDescribedFunctions) {
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(HOFA_SOURCE_DIR) + "/models")) {
+    if (entry.path().extension() != ".yaml") continue;
+    const hofa::Pipeline pipeline(entry.path().string());
+    const std::string& header = pipeline.emission.files.front().content;
+    std::size_t c_fields = 0;
+    for (const auto& f : pipeline.emission.functions) {
+      const hofa::LawFunction& described = hofa::law_function(f.name);  // throws if undescribed
+      // The signature as described, [[maybe_unused]] aside.
+      std::string signature = described.cpp_signature("");
+      for (std::string unused = "[[maybe_unused]] "; signature.find(unused) != std::string::npos;) {
+        signature.erase(signature.find(unused), unused.size());
+      }
+      std::string defined = header.substr(header.find("inline " + described.result + " " + f.name + "("));
+      defined = defined.substr(7, defined.find(" noexcept {") - 7);
+      for (std::string unused = "[[maybe_unused]] "; defined.find(unused) != std::string::npos;) {
+        defined.erase(defined.find(unused), unused.size());
+      }
+      std::string flat;  // the header's line breaks and their indentation as single spaces
+      for (std::size_t i = 0; i < defined.size(); ++i) {
+        if (defined[i] != '\n') {
+          flat += defined[i];
+          continue;
+        }
+        while (i + 1 < defined.size() && defined[i + 1] == ' ') ++i;
+        if (flat.back() != '(') flat += ' ';
+      }
+      EXPECT_EQ(flat, signature) << entry.path().stem() << "::" << f.name;
+      const bool filled = header.find("    c." + f.name + " = [](") != std::string::npos;
+      EXPECT_EQ(filled, described.in_c_view) << entry.path().stem() << "::" << f.name;
+      c_fields += filled;
+    }
+    std::size_t fills = 0;
+    for (std::size_t at = header.find(" = [](") ; at != std::string::npos; at = header.find(" = [](", at + 1)) ++fills;
+    EXPECT_EQ(fills, c_fields) << entry.path().stem() << ": a C field filled for no emitted function";
+  }
 }

@@ -151,7 +151,9 @@ TEST_F(Sim, TheLoaderRefusesALawOfAnotherAbiVersion) {
   const std::string assertion = "static_assert(HOFA_LAW_ABI_VERSION == 2";
   ASSERT_NE(header.find(assertion), std::string::npos);
   header.erase(header.find(assertion), header.find('\n', header.find(assertion)) - header.find(assertion));
-  header.replace(header.find("      2, kModel,"), 16, "      1, kModel,");
+  const std::string version = "c.abi_version = HOFA_LAW_ABI_VERSION;";
+  ASSERT_NE(header.find(version), std::string::npos);
+  header.replace(header.find(version), version.size(), "c.abi_version = 1;");
   // Another namespace: GCC makes the static of an inline law_v1() a process-wide unique symbol,
   // so a second object defining planar_quadrotor::law_v1() would resolve to the first one loaded.
   for (std::size_t at; (at = header.find("planar_quadrotor")) != std::string::npos;) header.replace(at, 16, "old_quadrotor");

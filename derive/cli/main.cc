@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"pid"}));
   sim->add_flag("--paper-form", sim_arguments.paper_form,
                 "also run the paper form (eq. 33/39, u_z1 derivatives by backward differences)");
-  sim->add_option("--guard-margin", sim_arguments.guard_margin, "smallest |divisor| the laws accept (default 1e-2, Remark 3)");
+  sim->add_option("--guard-margin", sim_arguments.guard_margin, "smallest |divisor| the laws accept (Remark 3)")
+      ->capture_default_str();
   sim->add_option("--csv", sim_arguments.csv, "write the trajectory as CSV");
   sim->add_option("--json", sim_arguments.json, "write the metrics as JSON (- for stdout)");
   sim->add_option("--plot", sim_arguments.plot, "write tracking and error plots (PNG, gnuplot)");

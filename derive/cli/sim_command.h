@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include <hofa/guard.h>
 #include "pipeline/pipeline.h"
 #include "symbolic/budget.h"
 
@@ -20,7 +21,7 @@ struct SimArguments {
   std::string baseline;     // "" or "pid"
   bool paper_form = false;  // also run the paper form (eq. 33/39 with backward differences)
   std::string csv, json, plot;
-  double guard_margin = 1e-2;
+  double guard_margin = detail::kDefaultGuardMargin;
   BudgetLimits limits;
 };
 

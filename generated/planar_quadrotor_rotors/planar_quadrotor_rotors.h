@@ -12,6 +12,160 @@
 
 namespace planar_quadrotor_rotors {
 
+// The guard and the sampled loop of the runtime (hofa/guard.h, hofa/sampled_loop.h), embedded.
+namespace detail {
+// The smallest |divisor| a law accepts unless told otherwise (Remark 3).
+constexpr double kDefaultGuardMargin = 1e-2;
+
+// Remark 3: keeps a divisor at least `margin` away from zero (NaN included) and counts each clip.
+// operations: 2
+inline double guard(double value, double margin, int* activations) noexcept {
+  if (std::abs(value) >= margin) return value;
+  if (activations != nullptr) ++*activations;
+  return std::signbit(value) ? -margin : margin;
+}
+
+// No NaN or Inf leaves a law: a non-finite entry becomes 0 and counts as a guard activation.
+// operations: n + 1 for n entries (a sum and a test)
+template <typename Vector>
+inline void finite_or_zero(Vector& v, int* activations) noexcept {
+  double sum = 0.0;  // scalar adds: Eigen's packet sum() reloads the entries just stored
+  for (int i = 0; i < v.size(); ++i) sum += v.data()[i];
+  if (std::isfinite(sum)) return;  // the common case: one test
+  for (int i = 0; i < v.size(); ++i) {
+    if (std::isfinite(v.data()[i])) continue;
+    v.data()[i] = 0.0;
+    if (activations != nullptr) ++*activations;
+  }
+}
+
+// The Gains layout and the linear loops' sizes: per output o in turn, the characteristic
+// a_0..a_{d_o - 1}, then the numerator b_0..b_{p_o} (gains); y_o^(0~d_o - 1) (linear state); the
+// d_o x (d_o + 4) row-major [e^(A h), input gain] (linear step).
+struct GainsLayout {
+  int outputs;
+  const int* degrees;          // d_o
+  const int* numerator_terms;  // p_o + 1
+  // Offsets of output o's entries; at o = outputs, the sizes.
+  constexpr int characteristic(int o) const { return o == 0 ? 0 : numerator(o - 1) + numerator_terms[o - 1]; }
+  constexpr int numerator(int o) const { return characteristic(o) + degrees[o]; }
+  constexpr int linear_state(int o) const { return o == 0 ? 0 : linear_state(o - 1) + degrees[o - 1]; }
+  constexpr int linear_step(int o) const {
+    return o == 0 ? 0 : linear_step(o - 1) + degrees[o - 1] * (degrees[o - 1] + 4);
+  }
+  constexpr int gains() const { return characteristic(outputs); }
+};
+
+// Where a run writes: row k of each column-major array of `rows` rows.
+struct SampledRecord {
+  long rows;
+  double* states;
+  double* inputs;
+  double* references;      // r_o(t_k)
+  double* linear_outputs;  // y_o(t_k) of the linear closed loops
+};
+
+// v_o = b_o r_o^(0~p_o) at one instant (eq. 34, 42).
+template <class ReferenceJets>
+inline double linear_input(const GainsLayout& layout, const double* gains, const ReferenceJets& r, int o) noexcept {
+  const double* b = gains + layout.numerator(o);
+  double v = b[0] * r(o, 0);
+  for (int j = 1; j < layout.numerator_terms[o]; ++j) v += b[j] * r(o, j);
+  return v;
+}
+
+// w(t + h) = e^(A h) w(t) + (input gain) (v at t - 2h .. t + h), per output: the linear loops'
+// exact discretization (LinearClosedLoop::discretize), into `next`.
+template <class Window>
+inline void step_linear_loops(const GainsLayout& layout, const double* step, const Window& window, const double* w,
+                              double* next) noexcept {
+  for (int o = 0; o < layout.outputs; ++o) {
+    const int d = layout.degrees[o], offset = layout.linear_state(o);
+    const double* row = step + layout.linear_step(o);
+    for (int i = 0; i < d; ++i, row += d + 4) {
+      double free = row[0] * w[offset], forced = row[d] * window(o, 0);  // e^(A h) w, the input's part
+      for (int j = 1; j < d; ++j) free += row[j] * w[offset + j];
+      for (int j = 1; j < 4; ++j) forced += row[d + j] * window(o, j);
+      next[offset + i] = free + forced;
+    }
+  }
+}
+
+// The arithmetic per sample of sampled_loop() besides the system's calls, as written there: the
+// bound test (2 per state entry), v (a product per numerator term, a sum between), the linear
+// step (likewise per row of each step matrix, one more sum), three RK4 stages (2 per entry each)
+// and the update (7 per entry).
+constexpr int sampled_loop_operations(const GainsLayout& layout, int state_size) {
+  int operations = 2 * state_size + 3 * 2 * state_size + 7 * state_size;
+  for (int o = 0; o < layout.outputs; ++o) {
+    const int d = layout.degrees[o];
+    operations += 2 * layout.numerator_terms[o] - 1 + d * (2 * (d + 4) - 1);
+  }
+  return operations;
+}
+
+// The sampled closed loop for k = 0..samples: at t_k = k h the system's input at its reference
+// jets, held over [t_k, t_k + h) while the plant takes one RK4 step from the state (t = 0 at
+// `state`), and the linear loops advanced from `linear_state` by `linear_step`. Writes row k of
+// `record`; returns k at the first state with an entry beyond `limit` or NaN (its state row
+// written), else samples + 1. `linear_state` ends at the last sample's.
+//
+// System: the types State, Input, ReferenceJets (outputs x jets), Window (outputs x 4) and
+// LinearState, Eigen matrices of fixed or dynamic size; state_size(), inputs(), reference_jets(),
+// layout(), gains() and
+//   void reference(double t, ReferenceJets& r);                        r(o, k) = r_o^(k)(t)
+//   void input(double t, const State& s, const ReferenceJets& r, Input& u);  the controller
+//   void plant(const State& s, const Input& u, State& ds);             ds/dt, eq. (2)
+template <class System>
+long sampled_loop(System& system, const typename System::State& initial, long samples, double h, double limit,
+                  const double* linear_step, double* linear_state, const SampledRecord& record) noexcept {
+  using State = typename System::State;
+  const int n = system.state_size();
+  const GainsLayout& layout = system.layout();
+  State state = initial, stage = State::Zero(n), k1 = stage, k2 = stage, k3 = stage, k4 = stage;
+  typename System::Input u = System::Input::Zero(system.inputs());
+  typename System::ReferenceJets reference = System::ReferenceJets::Zero(layout.outputs, system.reference_jets());
+  typename System::Window window = System::Window::Zero(layout.outputs, 4);  // v at t_(k-3) .. t_k
+  typename System::LinearState next_linear = System::LinearState::Zero(layout.linear_state(layout.outputs));
+  for (int column = 2; column < 4; ++column) {  // v at -2h, -h
+    system.reference((column - 4) * h, reference);
+    for (int o = 0; o < layout.outputs; ++o) window(o, column) = linear_input(layout, system.gains(), reference, o);
+  }
+  for (long k = 0;; ++k) {
+    const double t = static_cast<double>(k) * h;
+    system.reference(t, reference);
+    system.input(t, state, reference, u);
+    bool diverged = false;
+    for (int i = 0; i < n; ++i) {
+      record.states[i * record.rows + k] = state[i];
+      diverged = diverged || !(std::abs(state[i]) <= limit);
+    }
+    if (diverged) return k;
+    for (int i = 0; i < u.size(); ++i) record.inputs[i * record.rows + k] = u[i];
+    // The linear loops' step from t_(k-1) to t_k, over v at t_(k-3) .. t_k.
+    for (int column = 0; column < 3; ++column) window.col(column) = window.col(column + 1);
+    for (int o = 0; o < layout.outputs; ++o) window(o, 3) = linear_input(layout, system.gains(), reference, o);
+    if (k > 0) {
+      step_linear_loops(layout, linear_step, window, linear_state, next_linear.data());
+      for (int i = 0; i < next_linear.size(); ++i) linear_state[i] = next_linear[i];
+    }
+    for (int o = 0; o < layout.outputs; ++o) {
+      record.references[o * record.rows + k] = reference(o, 0);
+      record.linear_outputs[o * record.rows + k] = linear_state[layout.linear_state(o)];
+    }
+    if (k == samples) return samples + 1;
+    system.plant(state, u, k1);
+    for (int i = 0; i < n; ++i) stage[i] = state[i] + (h / 2) * k1[i];
+    system.plant(stage, u, k2);
+    for (int i = 0; i < n; ++i) stage[i] = state[i] + (h / 2) * k2[i];
+    system.plant(stage, u, k3);
+    for (int i = 0; i < n; ++i) stage[i] = state[i] + h * k3[i];
+    system.plant(stage, u, k4);
+    for (int i = 0; i < n; ++i) state[i] += (h / 6) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  }
+}
+}  // namespace detail
+
 constexpr int kOrder = 2;  // m
 constexpr int kCoordinates = 3;  // n
 constexpr int kInputs = 2;  // r
@@ -24,7 +178,7 @@ constexpr int kOutputJets = 6;  // per output: y^(0~d-1)
 constexpr int kUz1 = 1;  // 2r - n
 constexpr int kUz2 = 1;  // n - r
 constexpr int kSingularities = 3;  // guarded divisors
-constexpr double kDefaultGuardMargin = 1e-2;  // |divisor| is kept >= this (Remark 3)
+constexpr double kDefaultGuardMargin = detail::kDefaultGuardMargin;  // |divisor| >= this (Remark 3)
 
 inline constexpr const char* kStateNames[] = {"x", "z", "theta", "x'", "z'", "theta'"};
 inline constexpr const char* kInputNames[] = {"f1", "f2"};
@@ -66,33 +220,9 @@ inline Parameters default_parameters() noexcept {
 // operations: 0
 inline Gains default_gains() noexcept { return Eigen::Map<const Gains>(kDefaultGains); }
 
-namespace detail {
-// Remark 3: keeps a divisor at least `margin` away from zero (NaN included) and counts each clip.
-// operations: 2
-inline double guard(double value, double margin, int* activations) noexcept {
-  if (std::abs(value) >= margin) return value;
-  if (activations != nullptr) ++*activations;
-  return std::signbit(value) ? -margin : margin;
-}
-
-// No NaN or Inf leaves a law: a non-finite entry becomes 0 and counts as a guard activation.
-// operations: n + 1 for n entries (a sum and a test)
-template <typename Vector>
-inline void finite_or_zero(Vector& v, int* activations) noexcept {
-  double sum = 0.0;  // scalar adds: Eigen's packet sum() reloads the entries just stored
-  for (int i = 0; i < v.size(); ++i) sum += v.data()[i];
-  if (std::isfinite(sum)) return;  // the common case: one test
-  for (int i = 0; i < v.size(); ++i) {
-    if (std::isfinite(v.data()[i])) continue;
-    v.data()[i] = 0.0;
-    if (activations != nullptr) ++*activations;
-  }
-}
-}  // namespace detail
-
 // The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u).
 // operations: 21
-inline State plant(const State& state, const Input& input, [[maybe_unused]] const Parameters& parameters) noexcept {
+inline State plant(const State& state, const Input& input, const Parameters& parameters) noexcept {
   const double s_x_d1 = state[3];
   const double s_z_d1 = state[4];
   const double s_theta_d1 = state[5];
@@ -118,7 +248,7 @@ inline State plant(const State& state, const Input& input, [[maybe_unused]] cons
 // The leftover law (eq. 21, 41): u_z1 = L^-1 (v2 - A y2^(0~m-1) - f2y), which makes each leftover
 // output y2 follow y2^(m) + A y2^(0~m-1) = v2 (eq. 22, 42).
 // operations: 13
-inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
   const double k_b_z_0 = gains[9];
@@ -142,7 +272,7 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
 // Gamma and Phi come from differentiating alpha along the closed loop (docs/design.md §2).
 // Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
 // operations: 83
-inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
   const double p_L = parameters[1];
@@ -181,11 +311,11 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double s_x = state[0];
   const double k_a_x_1 = gains[1];
   const double s_x_d1 = state[3];
-  const double gain_0_0 = inv_det_L * alpha_uz1_d0;
-  const double rhs_0 = -(-k_b_x_0 * r_x - k_b_x_1 * r_x_d1 - k_b_x_2 * r_x_d2 + (det_L * k_a_x_3 * alpha_uz1_d0 + 2.0 * inv_det_L * alpha_uz1_d1) * s_theta_d1 + (det_L_alpha_uz1_d2 * inv_det_L + k_a_x_2 * alpha_uz1_d0 + k_a_x_3 * alpha_uz1_d1) * t1 + k_a_x_0 * s_x + k_a_x_1 * s_x_d1);
-  const double det_Gamma = gain_0_0;
+  const double Gamma_0_0 = inv_det_L * alpha_uz1_d0;
+  const double Gamma_rhs_0 = -(-k_b_x_0 * r_x - k_b_x_1 * r_x_d1 - k_b_x_2 * r_x_d2 + (det_L * k_a_x_3 * alpha_uz1_d0 + 2.0 * inv_det_L * alpha_uz1_d1) * s_theta_d1 + (det_L_alpha_uz1_d2 * inv_det_L + k_a_x_2 * alpha_uz1_d0 + k_a_x_3 * alpha_uz1_d1) * t1 + k_a_x_0 * s_x + k_a_x_1 * s_x_d1);
+  const double det_Gamma = Gamma_0_0;
   const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
-  const double uz2_0 = inv_det_Gamma * rhs_0;
+  const double uz2_0 = Gamma_rhs_0 * inv_det_Gamma;
   const double inv_det_P_inverse = 1.0 / detail::guard(det_P_inverse, margin, guard_activations);
   Input result;
   result[0] = -inv_det_P_inverse * uz2_0 / p_m + p_L * inv_det_P_inverse * alpha_uz1_d0 / p_J;
@@ -196,43 +326,43 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
 
 // psi of eq. (30): z1^(2m) = psi + zeta z2^(m), with the u_z1 derivatives as inputs (paper form).
 // operations: 13
-inline Z1 psi([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const Parameters& parameters) noexcept {
+inline Z1 psi(const State& state, const Uz1Jets& uz1_jets, [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_theta = state[2];
   const double s_theta_d1 = state[5];
-  const double w_uz1_d1 = uz1_jets(0, 1);
-  const double w_uz1_d2 = uz1_jets(0, 2);
-  const double w_uz1 = uz1_jets(0, 0);
+  const double uz1_uz1_d1 = uz1_jets(0, 1);
+  const double uz1_uz1_d2 = uz1_jets(0, 2);
+  const double uz1_uz1 = uz1_jets(0, 0);
   Z1 result;
-  result[0] = -(-2.0 * std::cos(s_theta) * s_theta_d1 * w_uz1_d1 + (-w_uz1_d2 + s_theta_d1 * s_theta_d1 * w_uz1) * std::sin(s_theta));
+  result[0] = -(-2.0 * std::cos(s_theta) * s_theta_d1 * uz1_uz1_d1 + (-uz1_uz1_d2 + s_theta_d1 * s_theta_d1 * uz1_uz1) * std::sin(s_theta));
   return result;
 }
 
 // zeta of eq. (30): the coefficient of z2^(m) in z1^(2m), (n-r) x r.
 // operations: 2
-inline Zeta zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const Parameters& parameters) noexcept {
+inline Zeta zeta(const State& state, const Uz1Jets& uz1_jets, [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_theta = state[2];
-  const double w_uz1 = uz1_jets(0, 0);
+  const double uz1_uz1 = uz1_jets(0, 0);
   Zeta result;
   result(0, 0) = 0.0;
-  result(0, 1) = std::cos(s_theta) * w_uz1;
+  result(0, 1) = std::cos(s_theta) * uz1_uz1;
   return result;
 }
 
 // The paper form of the u_z2 law (eq. 33): u_z2 = -(zeta G22)^-1 (A z1^(0~2m-1) + psi + zeta (f2 + G21 u_z1)
 // - v1), with u_z1 and its derivatives taken as available signals (uz1_jets(j, k) = u_z1j^(k)).
 // operations: 31
-inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+inline Uz2 paper_law(const State& state, const Uz1Jets& uz1_jets, const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double t0 = std::cos(s_theta);
-  const double w_uz1 = uz1_jets(0, 0);
+  const double uz1_uz1 = uz1_jets(0, 0);
   const double k_a_x_3 = gains[3];
-  const double w_uz1_d1 = uz1_jets(0, 1);
+  const double uz1_uz1_d1 = uz1_jets(0, 1);
   const double s_theta_d1 = state[5];
   const double k_a_x_0 = gains[0];
   const double s_x = state[0];
   const double k_a_x_1 = gains[1];
   const double s_x_d1 = state[3];
-  const double w_uz1_d2 = uz1_jets(0, 2);
+  const double uz1_uz1_d2 = uz1_jets(0, 2);
   const double k_a_x_2 = gains[2];
   const double k_b_x_0 = gains[4];
   const double r_x = reference(0, 0);
@@ -240,11 +370,11 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
   const double r_x_d1 = reference(0, 1);
   const double k_b_x_2 = gains[6];
   const double r_x_d2 = reference(0, 2);
-  const double gain_0_0 = t0 * w_uz1;
-  const double rhs_0 = -(k_a_x_3 * w_uz1 + 2.0 * w_uz1_d1) * t0 * s_theta_d1 - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 + (-k_a_x_3 * w_uz1_d1 - w_uz1_d2 + (-k_a_x_2 + s_theta_d1 * s_theta_d1) * w_uz1) * std::sin(s_theta) + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2;
-  const double det_zeta_G22 = gain_0_0;
+  const double zeta_G22_0_0 = t0 * uz1_uz1;
+  const double zeta_G22_rhs_0 = -(k_a_x_3 * uz1_uz1 + 2.0 * uz1_uz1_d1) * t0 * s_theta_d1 - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 + (-k_a_x_3 * uz1_uz1_d1 - uz1_uz1_d2 + (-k_a_x_2 + s_theta_d1 * s_theta_d1) * uz1_uz1) * std::sin(s_theta) + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2;
+  const double det_zeta_G22 = zeta_G22_0_0;
   const double inv_det_zeta_G22 = 1.0 / detail::guard(det_zeta_G22, margin, guard_activations);
-  const double uz2_0 = inv_det_zeta_G22 * rhs_0;
+  const double uz2_0 = inv_det_zeta_G22 * zeta_G22_rhs_0;
   Uz2 result;
   result[0] = uz2_0;
   detail::finite_or_zero(result, guard_activations);
@@ -255,7 +385,7 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
 // k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit, docs/design.md §2). Orders that
 // no law reads (psi does not contain them) are 0.
 // operations: 48
-inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& reference, [[maybe_unused]] const Uz2& uz2, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& reference, const Uz2& uz2, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
   const double k_b_z_0 = gains[9];
@@ -290,7 +420,7 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
 // The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then
 // y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).
 // operations: 34
-inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, [[maybe_unused]] int* guard_activations = nullptr) noexcept {
+inline OutputJets output_jets(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
   const double k_b_z_0 = gains[9];
@@ -326,8 +456,8 @@ inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unuse
 // The singular measures the laws divide by (Remark 3): det_L (det of the leftover gain L, eq. (21)/(41)), det_Gamma (det of Gamma, the u_z2 gain of the exact law), det_P_inverse (det of P^-1, the input map of the partition).
 // A law clips each to at least `margin` in magnitude and counts the clip.
 // operations: 17
-inline Singularities singularity_measures([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin) noexcept {
-  [[maybe_unused]] int* const guard_activations = nullptr;
+inline Singularities singularity_measures(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin) noexcept {
+  int* const guard_activations = nullptr;
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
   const double k_b_z_0 = gains[9];
@@ -354,7 +484,7 @@ inline Singularities singularity_measures([[maybe_unused]] const State& state, [
 
 // The spec's references and their exact derivatives: result(o, k) = r_o^(k)(t).
 // operations: 16
-inline ReferenceJets reference_jets([[maybe_unused]] double t) noexcept {
+inline ReferenceJets reference_jets(double t) noexcept {
   const double t0 = std::sin(t);
   const double t1 = std::cos(t);
   const double t2 = t1 * t1;
@@ -370,70 +500,39 @@ inline ReferenceJets reference_jets([[maybe_unused]] double t) noexcept {
   return result;
 }
 
-// The sampled closed loop under the exact law, for k = 0..samples: at t_k = k h the law at
-// reference_jets(t_k), held over [t_k, t_k + h) while the plant takes one RK4 step from
-// `state` (t = 0), and the linear loops advanced from `linear_state` by `linear_step` (per output
-// the d x (d + 4) row-major [e^(A h), input gain] on (w, v at t - 2h .. t + h), v = b r^(0~p)).
-// Row k of the column-major (samples + 1)-row arrays gets `states`, `inputs`, and per output
-// the reference r_o(t_k) and the linear loop's y_o(t_k). Returns k at the first state with an
-// entry beyond `limit` or NaN (its row written), else samples + 1. Operations are per sample.
-// operations: 363
-inline long sampled_run(State state, const Parameters& parameters, const Gains& gains, double margin, long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, double* inputs, double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {
-  const long rows = samples + 1;
-  const auto linear_inputs = [&gains](const ReferenceJets& r) {  // v_o = b_o r_o^(0~p)
-    Eigen::Matrix<double, kOutputs, 1> v;
-    for (int o = 0, g = 0; o < kOutputs; g += kNumeratorTerms[o], ++o) {
-      g += kOutputDegrees[o];
-      v[o] = 0.0;
-      for (int j = 0; j < kNumeratorTerms[o]; ++j) v[o] += gains[g + j] * r(o, j);
-    }
-    return v;
-  };
-  Eigen::Matrix<double, kOutputs, 4> v_window = Eigen::Matrix<double, kOutputs, 4>::Zero();
-  v_window.col(2) = linear_inputs(reference_jets(-2.0 * h));
-  v_window.col(3) = linear_inputs(reference_jets(-h));
-  for (long k = 0;; ++k) {
-    const ReferenceJets reference = reference_jets(static_cast<double>(k) * h);
-    const Input u = exact_law(state, reference, parameters, gains, margin, guard_activations);
-    bool diverged = false;
-    for (int i = 0; i < kStateSize; ++i) {
-      states[i * rows + k] = state[i];
-      diverged = diverged || !(std::abs(state[i]) <= limit);
-    }
-    if (diverged) return k;
-    for (int i = 0; i < kInputs; ++i) inputs[i * rows + k] = u[i];
-    // The linear loops' step from t_(k-1) to t_k, over v at t_(k-3) .. t_k.
-    for (int i = 0; i < 3; ++i) v_window.col(i) = v_window.col(i + 1);
-    v_window.col(3) = linear_inputs(reference);
-    if (k > 0) {
-      {  // x
-        const double w0 = linear_state[0], w1 = linear_state[1], w2 = linear_state[2], w3 = linear_state[3];
-        linear_state[0] = (linear_step[0] * w0 + linear_step[1] * w1 + linear_step[2] * w2 + linear_step[3] * w3) + (linear_step[4] * v_window(0, 0) + linear_step[5] * v_window(0, 1) + linear_step[6] * v_window(0, 2) + linear_step[7] * v_window(0, 3));
-        linear_state[1] = (linear_step[8] * w0 + linear_step[9] * w1 + linear_step[10] * w2 + linear_step[11] * w3) + (linear_step[12] * v_window(0, 0) + linear_step[13] * v_window(0, 1) + linear_step[14] * v_window(0, 2) + linear_step[15] * v_window(0, 3));
-        linear_state[2] = (linear_step[16] * w0 + linear_step[17] * w1 + linear_step[18] * w2 + linear_step[19] * w3) + (linear_step[20] * v_window(0, 0) + linear_step[21] * v_window(0, 1) + linear_step[22] * v_window(0, 2) + linear_step[23] * v_window(0, 3));
-        linear_state[3] = (linear_step[24] * w0 + linear_step[25] * w1 + linear_step[26] * w2 + linear_step[27] * w3) + (linear_step[28] * v_window(0, 0) + linear_step[29] * v_window(0, 1) + linear_step[30] * v_window(0, 2) + linear_step[31] * v_window(0, 3));
-      }
-      {  // z
-        const double w0 = linear_state[4], w1 = linear_state[5];
-        linear_state[4] = (linear_step[32] * w0 + linear_step[33] * w1) + (linear_step[34] * v_window(1, 0) + linear_step[35] * v_window(1, 1) + linear_step[36] * v_window(1, 2) + linear_step[37] * v_window(1, 3));
-        linear_state[5] = (linear_step[38] * w0 + linear_step[39] * w1) + (linear_step[40] * v_window(1, 0) + linear_step[41] * v_window(1, 1) + linear_step[42] * v_window(1, 2) + linear_step[43] * v_window(1, 3));
-      }
-    }
-    for (int o = 0, w = 0; o < kOutputs; w += kOutputDegrees[o], ++o) {
-      references[o * rows + k] = reference(o, 0);
-      linear_outputs[o * rows + k] = linear_state[w];
-    }
-    if (k == samples) return rows;
-    State stage;
-    const State k1 = plant(state, u, parameters);
-    for (int i = 0; i < kStateSize; ++i) stage[i] = state[i] + (h / 2) * k1[i];
-    const State k2 = plant(stage, u, parameters);
-    for (int i = 0; i < kStateSize; ++i) stage[i] = state[i] + (h / 2) * k2[i];
-    const State k3 = plant(stage, u, parameters);
-    for (int i = 0; i < kStateSize; ++i) stage[i] = state[i] + h * k3[i];
-    const State k4 = plant(stage, u, parameters);
-    for (int i = 0; i < kStateSize; ++i) state[i] += (h / 6) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+namespace detail {
+// The exact law's closed loop as the System of detail::sampled_loop, at this law's sizes.
+struct ExactLoop {
+  using State = planar_quadrotor_rotors::State;
+  using Input = planar_quadrotor_rotors::Input;
+  using ReferenceJets = planar_quadrotor_rotors::ReferenceJets;
+  using Window = Eigen::Matrix<double, kOutputs, 4>;
+  using LinearState = OutputJets;
+  const Parameters& parameters;
+  const Gains& gain_values;
+  double margin;
+  int* guard_activations;
+  static constexpr int state_size() { return kStateSize; }
+  static constexpr int inputs() { return kInputs; }
+  static constexpr int reference_jets() { return kReferenceJets; }
+  static constexpr GainsLayout layout() { return {kOutputs, kOutputDegrees, kNumeratorTerms}; }
+  const double* gains() const { return gain_values.data(); }
+  void reference(double t, ReferenceJets& r) const { r = planar_quadrotor_rotors::reference_jets(t); }
+  void input(double, const State& s, const ReferenceJets& r, Input& u) const {
+    u = planar_quadrotor_rotors::exact_law(s, r, parameters, gain_values, margin, guard_activations);
   }
+  void plant(const State& s, const Input& u, State& ds) const { ds = planar_quadrotor_rotors::plant(s, u, parameters); }
+};
+}  // namespace detail
+
+// The sampled closed loop under the exact law (law_abi.h): detail::sampled_loop at this law's
+// sizes. Operations are per sample: the law's, the references', four plant evaluations' and
+// the loop's own (detail::sampled_loop_operations).
+// operations: 363
+inline long sampled_run(const State& initial_state, const Parameters& parameters, const Gains& gains, double margin, long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, double* inputs, double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {
+  detail::ExactLoop loop{parameters, gains, margin, guard_activations};
+  return detail::sampled_loop(loop, initial_state, samples, h, limit, linear_step, linear_state,
+                              {samples + 1, states, inputs, references, linear_outputs});
 }
 
 }  // namespace planar_quadrotor_rotors
@@ -443,59 +542,81 @@ namespace planar_quadrotor_rotors {
 
 static_assert(HOFA_LAW_ABI_VERSION == 2, "this law fills law ABI version 2: derive it again");
 
-// The law as the plain-C struct of law_abi.h (ABI 2): wrappers of the functions above.
+// The law as the plain-C struct of law_abi.h, filled field by field: wrappers of the
+// functions above (a field this law has no function for stays NULL).
 // operations: 0
 inline const hofa_law_v1& law_v1() noexcept {
-  static const hofa_law_v1 law = {
-      2, kModel, kToolVersion, kSpecDigest, kMethod,
-      kOrder, kCoordinates, kInputs, kStateSize, kParameters, kOutputs, kReferenceJets, kGains, kOutputJets, kUz1,
-      kUz2, kSingularities,
-      kStateNames, kInputNames, kOutputNames, kParameterNames, kGainNames, kOutputDegrees, kNumeratorTerms,
-      kDefaultParameters, kDefaultGains, kOutputMap, kInputMap,
-      [](const double* s, const double* u, const double* p, double* ds) {
-        Eigen::Map<State> result(ds);
-        result = plant(Eigen::Map<const State>(s), Eigen::Map<const Input>(u), Eigen::Map<const Parameters>(p));
-      },
-      [](const double* s, const double* r, const double* p, const double* k, double margin, double* u) {
-        int activations = 0;
-        Eigen::Map<Input> result(u);
-        result = exact_law(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
-        return activations;
-      },
-      [](const double* s, const double* r, const double* p, const double* k, double margin, double* uz1) {
-        int activations = 0;
-        Eigen::Map<Uz1> result(uz1);
-        result = leftover_law(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
-        return activations;
-      },
-      [](const double* s, [[maybe_unused]] const double* jets, const double* r, const double* p, const double* k,
-         double margin, double* uz2) {
-        int activations = 0;
-        Eigen::Map<Uz2> result(uz2);
-        result = paper_law(Eigen::Map<const State>(s), Eigen::Map<const Uz1Jets>(jets), Eigen::Map<const ReferenceJets>(r),
-                                         Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
-        return activations;
-      },
-      [](double t, double* r) { Eigen::Map<ReferenceJets> result(r);
-        result = reference_jets(t); },
-      [](const double* s, const double* r, const double* p, const double* k, double margin, double* jets) {
-        int activations = 0;
-        Eigen::Map<OutputJets> result(jets);
-        result = output_jets(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
-        return activations;
-      },
-      [](const double* s, const double* r, const double* p, const double* k, double margin, double* measures) {
-        Eigen::Map<Singularities> result(measures);
-        result = singularity_measures(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin);
-      },
-      [](const double* s, const double* p, const double* k, double margin, long samples, double h, double limit,
-         const double* linear_step, double* linear_state, double* states, double* inputs, double* references,
-         double* linear_outputs, int* activations) {
-        return sampled_run(Eigen::Map<const State>(s), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k),
-                           margin, samples, h, limit, linear_step, linear_state, states, inputs, references,
-                           linear_outputs, activations);
-      },
-  };
+  static const hofa_law_v1 law = [] {
+    hofa_law_v1 c{};
+    c.abi_version = HOFA_LAW_ABI_VERSION;
+    c.model = kModel;
+    c.tool_version = kToolVersion;
+    c.spec_digest = kSpecDigest;
+    c.method = kMethod;
+    c.order = kOrder;
+    c.coordinates = kCoordinates;
+    c.inputs = kInputs;
+    c.state_size = kStateSize;
+    c.parameters = kParameters;
+    c.outputs = kOutputs;
+    c.reference_jet_count = kReferenceJets;
+    c.gains = kGains;
+    c.output_jet_count = kOutputJets;
+    c.uz1 = kUz1;
+    c.uz2 = kUz2;
+    c.singularities = kSingularities;
+    c.state_names = kStateNames;
+    c.input_names = kInputNames;
+    c.output_names = kOutputNames;
+    c.parameter_names = kParameterNames;
+    c.gain_names = kGainNames;
+    c.output_degrees = kOutputDegrees;
+    c.numerator_terms = kNumeratorTerms;
+    c.default_parameters = kDefaultParameters;
+    c.default_gains = kDefaultGains;
+    c.output_map = kOutputMap;
+    c.input_map = kInputMap;
+    c.plant = [](const double* state, const double* input, const double* parameters, double* state_derivative) {
+      Eigen::Map<State> result(state_derivative);
+      result = plant(Eigen::Map<const State>(state), Eigen::Map<const Input>(input), Eigen::Map<const Parameters>(parameters));
+    };
+    c.exact_law = [](const double* state, const double* reference, const double* parameters, const double* gains, double margin, double* input) {
+      int activations = 0;
+      Eigen::Map<Input> result(input);
+      result = exact_law(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, &activations);
+      return activations;
+    };
+    c.leftover_law = [](const double* state, const double* reference, const double* parameters, const double* gains, double margin, double* uz1) {
+      int activations = 0;
+      Eigen::Map<Uz1> result(uz1);
+      result = leftover_law(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, &activations);
+      return activations;
+    };
+    c.paper_law = [](const double* state, const double* uz1_jets, const double* reference, const double* parameters, const double* gains, double margin, double* uz2) {
+      int activations = 0;
+      Eigen::Map<Uz2> result(uz2);
+      result = paper_law(Eigen::Map<const State>(state), Eigen::Map<const Uz1Jets>(uz1_jets), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, &activations);
+      return activations;
+    };
+    c.reference_jets = [](double t, double* reference) {
+      Eigen::Map<ReferenceJets> result(reference);
+      result = reference_jets(t);
+    };
+    c.output_jets = [](const double* state, const double* reference, const double* parameters, const double* gains, double margin, double* jets) {
+      int activations = 0;
+      Eigen::Map<OutputJets> result(jets);
+      result = output_jets(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, &activations);
+      return activations;
+    };
+    c.singularity_measures = [](const double* state, const double* reference, const double* parameters, const double* gains, double margin, double* measures) {
+      Eigen::Map<Singularities> result(measures);
+      result = singularity_measures(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin);
+    };
+    c.sampled_run = [](const double* initial_state, const double* parameters, const double* gains, double margin, long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, double* inputs, double* references, double* linear_outputs, int* guard_activations) {
+      return sampled_run(Eigen::Map<const State>(initial_state), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, samples, h, limit, linear_step, linear_state, states, inputs, references, linear_outputs, guard_activations);
+    };
+    return c;
+  }();
   return law;
 }
 

@@ -6,6 +6,7 @@
 
 #include "hofa/error.h"
 #include "hofa/linear_closed_loop.h"
+#include "hofa/sampled_loop.h"
 
 namespace hofa {
 namespace {
@@ -20,51 +21,32 @@ void check_bounded(const Law& law, double t, const Eigen::VectorXd& state, doubl
   throw Error({}, message.str());
 }
 
-// The sampled loop sample by sample, for controllers without a fused one: the same
-// arithmetic as law_abi.h sampled_run, through the law's functions one by one.
-long sampled_loop(const Law& law, Controller& controller, const LoopSettings& settings,
-                  const Eigen::VectorXd& initial_state, long samples, double h, double limit,
-                  const LinearClosedLoop& linear, Eigen::VectorXd& w, Trajectory& out) {
-  const hofa_law_v1& c = law.c();
-  const int n = law.state_size(), outputs = law.outputs();
-  Eigen::MatrixXd reference(outputs, c.reference_jet_count), v_window = Eigen::MatrixXd::Zero(outputs, 4);
-  Eigen::VectorXd x = initial_state, u(law.inputs()), y(outputs), w_next(w.size());
-  Eigen::VectorXd k1(n), k2(n), k3(n), k4(n), stage(n);
-  for (int i = 2; i < 4; ++i) {  // v at -2h, -h
-    c.reference_jets((i - 4) * h, reference.data());
-    linear.inputs(reference, v_window.col(i).data());
+// The sampled loop's system for any controller: the law's plant and references at run-time
+// sizes, the controller's input at each sample (detail::sampled_loop, which a generated
+// sampled_run runs at fixed sizes for the exact law).
+struct ControllerSystem {
+  using State = Eigen::VectorXd;
+  using Input = Eigen::VectorXd;
+  using ReferenceJets = Eigen::MatrixXd;
+  using Window = Eigen::MatrixXd;
+  using LinearState = Eigen::VectorXd;
+  const hofa_law_v1& c;
+  Controller& controller;
+  const LoopSettings& settings;
+  detail::GainsLayout gains_layout;
+  [[nodiscard]] int state_size() const { return c.state_size; }
+  [[nodiscard]] int inputs() const { return c.inputs; }
+  [[nodiscard]] int reference_jets() const { return c.reference_jet_count; }
+  [[nodiscard]] const detail::GainsLayout& layout() const { return gains_layout; }
+  [[nodiscard]] const double* gains() const { return settings.gains.data(); }
+  void reference(double t, Eigen::MatrixXd& r) const { c.reference_jets(t, r.data()); }
+  void input(double t, const Eigen::VectorXd& state, const Eigen::MatrixXd& r, Eigen::VectorXd& u) {
+    controller.input(t, state, r, true, u);
   }
-  const double* p = settings.parameters.data();
-  const auto plant_at = [&](double step, const Eigen::VectorXd& slope, Eigen::VectorXd& k) {
-    for (int i = 0; i < n; ++i) stage[i] = x[i] + step * slope[i];
-    c.plant(stage.data(), u.data(), p, k.data());
-  };
-  for (long k = 0;; ++k) {
-    const double t = static_cast<double>(k) * h;
-    c.reference_jets(t, reference.data());
-    controller.input(t, x, reference, true, u);
-    out.state.row(k) = x.transpose();
-    for (int i = 0; i < n; ++i)
-      if (!(std::abs(x[i]) <= limit)) return k;
-    out.input.row(k) = u.transpose();
-    // The linear loops' step from t_(k-1) to t_k, over v at t_(k-3) .. t_k.
-    for (int i = 0; i < 3; ++i) v_window.col(i) = v_window.col(i + 1);
-    linear.inputs(reference, v_window.col(3).data());
-    if (k > 0) {
-      linear.step(v_window, w, w_next);
-      w.swap(w_next);
-    }
-    linear.outputs(w, y.data());
-    out.reference.row(k) = reference.col(0).transpose();
-    out.linear_output.row(k) = y.transpose();
-    if (k == samples) return samples + 1;
-    c.plant(x.data(), u.data(), p, k1.data());
-    plant_at(h / 2, k1, k2);
-    plant_at(h / 2, k2, k3);
-    plant_at(h, k3, k4);
-    for (int i = 0; i < n; ++i) x[i] += (h / 6) * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+  void plant(const Eigen::VectorXd& state, const Eigen::VectorXd& u, Eigen::VectorXd& derivative) const {
+    c.plant(state.data(), u.data(), settings.parameters.data(), derivative.data());
   }
-}
+};
 
 // The controller inside the right-hand side, plant and linear loops integrated together by
 // Dormand-Prince and recorded at out.time; out.output is left to the caller.
@@ -152,7 +134,10 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
                                            out.input.data(), out.reference.data(), out.linear_output.data()};
     long done = controller.run_sampled(initial_state, settings, samples, h, options.divergence_limit, arrays);
     if (done < 0) {
-      done = sampled_loop(law, controller, settings, initial_state, samples, h, options.divergence_limit, linear, w, out);
+      ControllerSystem system{c, controller, settings, linear.layout()};
+      done = detail::sampled_loop(system, initial_state, samples, h, options.divergence_limit, arrays.linear_step,
+                                  arrays.linear_state, {samples + 1, arrays.states, arrays.inputs, arrays.references,
+                                                        arrays.linear_outputs});
     }
     if (done <= samples) {
       check_bounded(law, static_cast<double>(done) * h, out.state.row(done).transpose(), options.divergence_limit);

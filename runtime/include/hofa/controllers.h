@@ -12,6 +12,7 @@
 #include <memory>
 #include <string>
 
+#include "guard.h"
 #include "law.h"
 
 namespace hofa {
@@ -20,7 +21,7 @@ namespace hofa {
 struct LoopSettings {
   Eigen::VectorXd parameters;  // of the law's plant and law
   Eigen::VectorXd gains;       // characteristic and numerator coefficients, per output
-  double guard_margin = 1e-2;  // |divisor| >= margin (Remark 3)
+  double guard_margin = detail::kDefaultGuardMargin;  // |divisor| >= margin (Remark 3)
 };
 
 class Controller {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "law.h"
+#include "sampled_loop.h"
 
 namespace hofa {
 
@@ -19,7 +20,11 @@ class LinearClosedLoop {
                    const Eigen::VectorXd& gains);
   LinearClosedLoop(const Law& law, const Eigen::VectorXd& gains);
 
-  [[nodiscard]] int size() const { return size_; }
+  [[nodiscard]] int size() const { return layout().linear_state(layout().outputs); }
+  // Over this object's sizes (valid while it lives).
+  [[nodiscard]] detail::GainsLayout layout() const {
+    return {static_cast<int>(degrees_.size()), degrees_.data(), numerator_terms_.data()};
+  }
   // dw/dt for the stacked companion states, given the reference jets r(o, k) at t.
   void derivative(const Eigen::MatrixXd& reference, const Eigen::Ref<const Eigen::VectorXd>& w,
                   Eigen::Ref<Eigen::VectorXd> dw) const;
@@ -34,21 +39,16 @@ class LinearClosedLoop {
   // (the matrix exponential of the loop augmented with a cubic input), with v taken as the cubic
   // through its samples at t - 2h, t - h, t, t + h (interpolation error O(h^4), like RK4's).
   void discretize(double h);
-  // next = w(t + h) from w = w(t); v_history(o, i) = v_o(t + (i - 2) h), i = 0..3.
+  // next = w(t + h) from w = w(t); v_history(o, i) = v_o(t + (i - 2) h), i = 0..3
+  // (detail::step_linear_loops, the step of the sampled loop).
   void step(const Eigen::MatrixXd& v_history, const Eigen::VectorXd& w, Eigen::VectorXd& next) const;
   // What step() multiplies by, for each output o in turn: the d_o x (d_o + 4) row-major
   // [e^(A h), input gain], w(t + h) = [e^(A h), input gain] (w(t), v_history(o, :)) (law_abi.h).
   [[nodiscard]] const std::vector<double>& step_matrices() const { return step_matrices_; }
 
  private:
-  struct Loop {
-    int offset;
-    std::vector<double> a, b;
-    std::size_t step_offset = 0;  // of its matrix in step_matrices_
-  };
-  double input(std::size_t o, const Eigen::MatrixXd& reference) const;  // v_o
-  std::vector<Loop> loops_;
-  int size_ = 0;
+  std::vector<int> degrees_, numerator_terms_;
+  Eigen::VectorXd gains_;
   std::vector<double> step_matrices_;  // discretize()
 };
 

@@ -1,0 +1,74 @@
+// The law's interface, described once: each emitted function's C++ signature, its plain-C
+// wrapper and its field of `hofa_law_v1`, and the struct's data fields. From this one table
+// come the generated header's signatures, its `law_v1()` (filled field by field) and the text
+// of runtime/include/hofa/law_abi.h (a test checks that the committed file is this text).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace hofa {
+
+// An argument of an emitted function. An Eigen-typed one is `const T& name` in C++ and
+// `const double* name` in C (mapped back by Eigen::Map); a scalar is the same in both.
+struct LawArgument {
+  std::string type;           // "State", "double", "const double*"
+  std::string name;           // "state"
+  bool eigen = false;
+  std::string default_value;  // C++ only: "kDefaultGuardMargin"
+};
+
+// An emitted function. A function that counts guard activations takes `int* guard_activations`
+// last in C++; its C wrapper counts them and returns the count (or, where the function returns a
+// scalar itself, passes the pointer on). An Eigen result is returned in C++ and written through
+// the trailing `double* <result_name>` in C.
+struct LawFunction {
+  std::string name;  // of the C++ function and of the law_abi.h field
+  std::string result;  // C++: an Eigen type of the header, or a scalar type ("long")
+  bool eigen_result = true;
+  std::string result_name;  // C: the output array
+  std::vector<LawArgument> arguments;
+  bool counts_activations = false;
+  std::string abi_comment;  // law_abi.h, above the field; empty for none
+  bool in_c_view = true;    // a field of hofa_law_v1
+
+  // C++: "Input exact_law(const State& state, ...)"; [[maybe_unused]] on the arguments that
+  // `body` does not name.
+  [[nodiscard]] std::string cpp_signature(const std::string& body) const;
+  // C: "int (*exact_law)(const double* state, ..., double* input)", its parameters wrapped to
+  // `columns` where it starts at column `indent`.
+  [[nodiscard]] std::string c_field(int columns = 1000, int indent = 0) const;
+  // The lambda that fills the field in law_v1(): C arguments mapped onto the C++ function.
+  [[nodiscard]] std::string c_wrapper() const;
+};
+
+// Whether `identifier` occurs in `code` as a whole identifier.
+[[nodiscard]] bool mentions(const std::string& code, const std::string& identifier);
+
+// The emitted functions that the C view holds, in the order of its fields.
+[[nodiscard]] const std::vector<LawFunction>& law_functions();
+[[nodiscard]] const LawFunction& law_function(const std::string& name);
+
+// A data field of hofa_law_v1 and the header's constant that fills it.
+struct LawDatum {
+  std::string type;   // C
+  std::string name;
+  std::string value;  // C++ in the generated header
+  bool needs_parameters = false;  // NULL in a law without parameters
+  std::string comment;
+};
+[[nodiscard]] const std::vector<LawDatum>& law_data();
+
+// The version of the layout: a law built for another is refused by hofa::Law and rebuilt by
+// `hofa sim`. 2 since `sampled_run`.
+constexpr int kLawAbiVersion = 2;
+
+// runtime/include/hofa/law_abi.h.
+[[nodiscard]] std::string law_abi_header();
+
+// `<namespace>::law_v1()` and the C entry point, for a law whose header defines the functions
+// named in `emitted` (the others stay NULL) and has parameters or not.
+[[nodiscard]] std::string law_v1_definition(const std::string& ns, const std::vector<std::string>& emitted,
+                                            bool has_parameters);
+
+}  // namespace hofa
