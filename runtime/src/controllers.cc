@@ -130,18 +130,20 @@ PidController::PidController(const Law& law, LoopSettings settings) : law_(law),
 // HOFA poles and the HOFA transfer (for (s+6)^4: inner 24, 216; outer 4, 6).
 void PidController::input(double, const Eigen::VectorXd& s, const Eigen::MatrixXd& r, bool,
                           Eigen::Ref<Eigen::VectorXd> u) {
-  const Eigen::VectorXd& k = settings_.gains;
-  const int nb_x = law_.c().numerator_terms[0], nb_z = law_.c().numerator_terms[1];
-  const double a0 = k[0], a1 = k[1], a2 = k[2], a3 = k[3];
+  const detail::GainsLayout layout = law_.gains_layout();
+  const double* a_x = settings_.gains.data() + layout.characteristic(0);
+  const double* b_x = settings_.gains.data() + layout.numerator(0);
+  const double* a_z = settings_.gains.data() + layout.characteristic(1);
+  const double* b_z = settings_.gains.data() + layout.numerator(1);
+  const double a0 = a_x[0], a1 = a_x[1], a2 = a_x[2], a3 = a_x[3];
   double v1_low = 0, v1_high = 0;
-  for (int j = 0; j < nb_x; ++j) (j <= 2 ? v1_low : v1_high) += k[4 + j] * r(0, j);
-  const int z0 = 4 + nb_x;  // a_z_0, a_z_1, then b_z
+  for (int j = 0; j < layout.numerator_terms[0]; ++j) (j <= 2 ? v1_low : v1_high) += b_x[j] * r(0, j);
   double v2 = 0;
-  for (int j = 0; j < nb_z; ++j) v2 += k[z0 + 2 + j] * r(1, j);
+  for (int j = 0; j < layout.numerator_terms[1]; ++j) v2 += b_z[j] * r(1, j);
   const double x = s[x_], z = s[z_], th = s[theta_], dx = s[3 + x_], dz = s[3 + z_], dth = s[3 + theta_];
   double c = std::cos(th);
   if (std::abs(c) < settings_.guard_margin) c = std::copysign(settings_.guard_margin, c), ++guard_activations_;
-  const double u1 = (g_ - k[z0] * z - k[z0 + 1] * dz + v2) / c;
+  const double u1 = (g_ - a_z[0] * z - a_z[1] * dz + v2) / c;
   const double kd = a3, kp = a2, kd_outer = a1 / a2, kp_outer = a0 / a2;
   const double theta_command = (v1_low / kp - kd_outer * dx - kp_outer * x) / g_;
   u[0] = u1;

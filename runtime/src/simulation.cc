@@ -134,7 +134,7 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
                                            out.input.data(), out.reference.data(), out.linear_output.data()};
     long done = controller.run_sampled(initial_state, settings, samples, h, options.divergence_limit, arrays);
     if (done < 0) {
-      ControllerSystem system{c, controller, settings, linear.layout()};
+      ControllerSystem system{c, controller, settings, law.gains_layout()};
       done = detail::sampled_loop(system, initial_state, samples, h, options.divergence_limit, arrays.linear_step,
                                   arrays.linear_state, {samples + 1, arrays.states, arrays.inputs, arrays.references,
                                                         arrays.linear_outputs});

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "law_abi.h"
+#include "sampled_loop.h"
 
 namespace hofa {
 
@@ -36,6 +37,10 @@ class Law {
     return names(law_->parameter_names, law_->parameters);
   }
   [[nodiscard]] int output_degree(int o) const { return law_->output_degrees[o]; }
+  // Where each output's gains, linear state and step matrix lie (sampled_loop.h).
+  [[nodiscard]] detail::GainsLayout gains_layout() const {
+    return {law_->outputs, law_->output_degrees, law_->numerator_terms};
+  }
   [[nodiscard]] Eigen::VectorXd default_parameters() const;
   [[nodiscard]] Eigen::VectorXd default_gains() const;
 
