@@ -9,6 +9,39 @@
 #include "pipeline/pipeline.h"
 #include "version.h"
 
+namespace {
+
+// What went to stdout must have arrived (a full disk, /dev/full): else an error, not exit 0.
+int flushed(int status) {
+  std::cout.flush();
+  if (status == 0 && (!std::cout || std::fflush(stdout) != 0)) {
+    std::cerr << hofa::Error({}, "cannot write to standard output").what() << "\n";
+    return 1;
+  }
+  return status;
+}
+
+// `hofa derive` (write generated/<model>/) or `hofa check` (print the derivation summary).
+void derive_or_check(bool derive, const std::string& spec_path, const std::string& output_directory, bool no_cse,
+                     const hofa::BudgetLimits& limits) {
+  hofa::EmitOptions options;
+  if (no_cse) options = {false, "_no_cse"};
+  hofa::Budget::arm_watchdog(spec_path, limits);
+  const hofa::Pipeline pipeline(spec_path, options, limits);
+  hofa::Budget::disarm_watchdog();
+  if (derive) {
+    const std::string name = pipeline.model.name + options.suffix;
+    hofa::write_generated(output_directory, name, pipeline.emission);
+    std::cout << "wrote " << output_directory << "/" << name << "/ (" << hofa::method_name(pipeline.derivation.method)
+              << ")\n";
+  } else {
+    (void)hofa::initial_state(pipeline);  // what `hofa sim` will read, checked too
+    std::cout << hofa::derivation_summary(pipeline);
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"hofa: model spec -> modified HOFA control law -> C++"};
   app.set_version_flag("--version", std::string("hofa ") + hofa::kVersion);
@@ -55,35 +88,13 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   // A reader that goes away (a FIFO, `| head`) is a write error to report, not a silent death.
   std::signal(SIGPIPE, SIG_IGN);
-  // What went to stdout must have arrived (a full disk, /dev/full): else an error, not exit 0.
-  const auto flushed = [&](int status) {
-    std::cout.flush();
-    if (status == 0 && (!std::cout || std::fflush(stdout) != 0)) {
-      std::cerr << hofa::Error({}, "cannot write to standard output").what() << "\n";
-      return 1;
-    }
-    return status;
-  };
   try {
     if (*sim) {
       if (duration_option->count() > 0) sim_arguments.duration = duration;
       sim_arguments.limits = limits;
       return flushed(hofa::run_sim(sim_arguments));
     }
-    hofa::EmitOptions options;
-    if (no_cse) options = {false, "_no_cse"};
-    hofa::Budget::arm_watchdog(spec_path, limits);
-    const hofa::Pipeline pipeline(spec_path, options, limits);
-    hofa::Budget::disarm_watchdog();
-    if (*derive) {
-      const std::string name = pipeline.model.name + options.suffix;
-      hofa::write_generated(output_directory, name, pipeline.emission);
-      std::cout << "wrote " << output_directory << "/" << name << "/ ("
-                << hofa::method_name(pipeline.derivation.method) << ")\n";
-    } else {
-      (void)hofa::initial_state(pipeline);  // what `hofa sim` will read, checked too
-      std::cout << hofa::derivation_summary(pipeline);
-    }
+    derive_or_check(derive->parsed(), spec_path, output_directory, no_cse, limits);
   } catch (const hofa::Error& e) {
     std::cerr << e.what() << "\n";
     return 1;

@@ -60,9 +60,8 @@ void require_positive(double value, const char* option) {
   }
 }
 
-}  // namespace
-
-int run_sim(const SimArguments& arguments) {
+// The options alone, before anything is derived or written.
+void check_options(const SimArguments& arguments) {
   require_positive(arguments.rate, "--rate");
   if (arguments.duration) require_positive(*arguments.duration, "--duration");
   require_positive(arguments.guard_margin, "--guard-margin");
@@ -70,26 +69,28 @@ int run_sim(const SimArguments& arguments) {
     if (!path->empty()) check_output_path(*path);
   }
   if (arguments.plot == "-") throw Error({}, "--plot needs a file name (a PNG is not written to the terminal)");
+}
 
-  Budget::arm_watchdog(arguments.spec_path, arguments.limits);
-  const Pipeline pipeline(arguments.spec_path, {}, arguments.limits);
-  Budget::disarm_watchdog();
-  const double duration = arguments.duration.value_or(pipeline.spec.simulation.duration.value_or(10.0));
-  // The trajectory is recorded at the rate in both modes: bounded in samples and in memory.
+// The trajectory is recorded at the rate in both modes: bounded in samples and in memory.
+void check_run_size(const Pipeline& pipeline, const SimArguments& arguments, double duration) {
   const double samples = duration * arguments.rate;
-  const double recorded = samples * (pipeline.model.state_names().size() + pipeline.model.r() + 3.0 * pipeline.spec.control.size());
+  const double recorded =
+      samples * (pipeline.model.state_names().size() + pipeline.model.r() + 3.0 * pipeline.spec.control.size());
   if (samples > 1e7 || recorded > 2e8) {
     std::ostringstream text;
     text << "--duration times --rate asks for " << samples << " samples (" << recorded * 8 / 1e9
          << " GB of trajectory); at most 1e7 samples and 1.6 GB";
     throw Error({}, text.str());
   }
-  if (!arguments.continuous && duration * arguments.rate < 2) {
+  if (!arguments.continuous && samples < 2) {
     std::ostringstream text;
     text << "--rate " << arguments.rate << " Hz takes fewer than 2 samples in " << duration << " s";
     throw Error({}, text.str());
   }
-  const Eigen::VectorXd x0 = initial_state(pipeline);
+}
+
+// The law compiled (or from the cache) and loaded, saying which on stderr.
+Law load_law(const Pipeline& pipeline) {
   const CompiledLaw compiled = compile_law(pipeline);
   if (!compiled.rebuilt_because.empty()) {
     std::cerr << "hofa: rebuilding the cached law (" << compiled.rebuilt_because << ")\n";
@@ -97,14 +98,11 @@ int run_sim(const SimArguments& arguments) {
   std::cerr << (compiled.from_cache ? "hofa: law from cache " : "hofa: compiled law ") << compiled.shared_object;
   if (!compiled.from_cache) std::cerr << " in " << compiled.compile_seconds << " s";
   std::cerr << "\n";
-  const Law law = Law::load(compiled.load_path, compiled.digest, kVersion);
+  return Law::load(compiled.load_path, compiled.digest, kVersion);
+}
 
-  LoopSettings settings{law.default_parameters(), law.default_gains(), arguments.guard_margin};
-  SimulationOptions options;
-  options.duration = duration;
-  options.rate = arguments.rate;
-  options.continuous = arguments.continuous;
-
+// The report's header: the model, the mode, the outputs and their units.
+RunReport report_for(const Law& law, const Pipeline& pipeline, const SimulationOptions& options) {
   RunReport report;
   report.model = law.model();
   report.duration = options.duration;
@@ -122,29 +120,54 @@ int run_sim(const SimArguments& arguments) {
       if (key == name) unit = value;
     report.units.push_back(unit);
   }
+  return report;
+}
+
+// A reference that leaves the reals on the way (sqrt(1 - t) past t = 1) is the spec's error, at
+// the reference's place: the metrics would be NaN.
+void check_reference_finite(const Pipeline& pipeline, const std::string& spec_path, const Trajectory& trajectory,
+                            const std::vector<std::string>& outputs) {
+  for (Eigen::Index k = 0; k < trajectory.reference.rows(); ++k)
+    for (Eigen::Index o = 0; o < trajectory.reference.cols(); ++o) {
+      if (std::isfinite(trajectory.reference(k, o))) continue;
+      const auto& control = pipeline.spec.control;
+      const auto found = std::find_if(control.begin(), control.end(),
+                                      [&](const Spec::Control& c) { return c.output.text == outputs[o]; });
+      std::ostringstream text;
+      text << "the reference of '" << outputs[o] << "' is not finite at t = " << trajectory.time[k];
+      throw Error(found != control.end() && found->reference ? found->reference->where
+                                                             : SourceLocation{spec_path, 0, 0},
+                  text.str());
+    }
+}
+
+}  // namespace
+
+int run_sim(const SimArguments& arguments) {
+  check_options(arguments);
+  Budget::arm_watchdog(arguments.spec_path, arguments.limits);
+  const Pipeline pipeline(arguments.spec_path, {}, arguments.limits);
+  Budget::disarm_watchdog();
+  SimulationOptions options;
+  options.duration = arguments.duration.value_or(pipeline.spec.simulation.duration.value_or(10.0));
+  options.rate = arguments.rate;
+  options.continuous = arguments.continuous;
+  check_run_size(pipeline, arguments, options.duration);
+  const Eigen::VectorXd x0 = initial_state(pipeline);
+  const Law law = load_law(pipeline);
+  const LoopSettings settings{law.default_parameters(), law.default_gains(), arguments.guard_margin};
+
+  RunReport report = report_for(law, pipeline, options);
   std::vector<std::string> controllers{"hofa"};
   if (!arguments.baseline.empty()) controllers.push_back(arguments.baseline);
   if (arguments.paper_form) controllers.push_back("paper");
-  std::vector<std::unique_ptr<Controller>> made;
-  for (const auto& name : controllers) made.push_back(make_controller(name, law, settings, options.rate));  // refuse before running
+  std::vector<std::unique_ptr<Controller>> made;  // all made (or refused) before any runs
+  for (const auto& name : controllers) made.push_back(make_controller(name, law, settings, options.rate));
   for (std::size_t i = 0; i < controllers.size(); ++i) {
     Run run;
     run.controller = controllers[i];
     run.trajectory = simulate(law, *made[i], settings, x0, options);
-    // A reference that leaves the reals on the way (sqrt(1 - t) past t = 1) is the spec's error:
-    // the metrics would be NaN.
-    for (Eigen::Index k = 0; k < run.trajectory.reference.rows(); ++k)
-      for (Eigen::Index o = 0; o < run.trajectory.reference.cols(); ++o)
-        if (!std::isfinite(run.trajectory.reference(k, o))) {
-          const auto& control = pipeline.spec.control;
-          const auto found = std::find_if(control.begin(), control.end(),
-                                          [&](const Spec::Control& c) { return c.output.text == report.output_names[o]; });
-          std::ostringstream text;
-          text << "the reference of '" << report.output_names[o] << "' is not finite at t = " << run.trajectory.time[k];
-          throw Error(found != control.end() && found->reference ? found->reference->where
-                                                                 : SourceLocation{arguments.spec_path, 0, 0},
-                      text.str());
-        }
+    check_reference_finite(pipeline, arguments.spec_path, run.trajectory, report.output_names);
     run.metrics = output_metrics(run.trajectory);
     report.runs.push_back(std::move(run));
   }

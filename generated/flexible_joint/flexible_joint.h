@@ -53,7 +53,6 @@ struct GainsLayout {
   constexpr int linear_step(int o) const {
     return o == 0 ? 0 : linear_step(o - 1) + degrees[o - 1] * (degrees[o - 1] + 4);
   }
-  constexpr int gains() const { return characteristic(outputs); }
 };
 
 // Where a run writes: row k of each column-major array of `rows` rows.
@@ -105,8 +104,8 @@ constexpr int sampled_loop_operations(const GainsLayout& layout, int state_size)
 }
 
 // The sampled closed loop for k = 0..samples: at t_k = k h the system's input at its reference
-// jets, held over [t_k, t_k + h) while the plant takes one RK4 step from the state (t = 0 at
-// `state`), and the linear loops advanced from `linear_state` by `linear_step`. Writes row k of
+// jets, held over [t_k, t_k + h) while the plant takes one RK4 step from the state (`initial`
+// at t = 0), and the linear loops advanced from `linear_state` by `linear_step`. Writes row k of
 // `record`; returns k at the first state with an entry beyond `limit` or NaN (its state row
 // written), else samples + 1. `linear_state` ends at the last sample's.
 //
