@@ -108,15 +108,8 @@ std::vector<GiNaC::ex> manipulator_rhs(Model& model, const Spec::Manipulator& gi
   return rhs;
 }
 
-}  // namespace
-
-Model build_model(const Spec& spec) {
-  Model model;
-  model.name = spec.name.text;
-  model.order = spec.order;
-  const int m = spec.order;
-
-  // Symbols in a fixed order: parameters by name, then coordinates, then inputs.
+// Symbols in a fixed order: parameters by name, then coordinates, then inputs.
+void declare_symbols(Model& model, const Spec& spec) {
   std::vector<const Spec::Parameter*> sorted;
   for (const auto& p : spec.parameters) sorted.push_back(&p);
   std::sort(sorted.begin(), sorted.end(), [](auto* a, auto* b) { return a->name.text < b->name.text; });
@@ -125,48 +118,55 @@ Model build_model(const Spec& spec) {
   }
   for (const auto& c : spec.coordinates) {
     model.coordinate_names.push_back(c.text);
-    model.q.push_back(make_jets(c.text, coordinate_jet_depth(m)));
+    model.q.push_back(make_jets(c.text, coordinate_jet_depth(model.order)));
   }
   for (const auto& in : spec.inputs) {
     model.input_names.push_back(in.text);
-    model.u.push_back(make_jets(in.text, input_jet_depth(m)));
+    model.u.push_back(make_jets(in.text, input_jet_depth(model.order)));
   }
+}
 
+// The names the dynamics may use: parameters, q^(0~m-1) and u.
+Vocabulary dynamics_vocabulary(const Model& model) {
   Vocabulary vocabulary;
   vocabulary.context = "in the dynamics";
   for (const auto& p : model.parameters) vocabulary.add(p.name, {p.symbol});
   for (int i = 0; i < model.n(); ++i) {
-    vocabulary.add(model.coordinate_names[i], ExVector(model.q[i].begin(), model.q[i].begin() + m));
+    vocabulary.add(model.coordinate_names[i], ExVector(model.q[i].begin(), model.q[i].begin() + model.order));
   }
   for (int j = 0; j < model.r(); ++j) vocabulary.add(model.input_names[j], {model.u[j][0]});
+  return vocabulary;
+}
 
-  // The right-hand sides q_i^(m), from `dynamics` or formed from the manipulator form.
-  std::vector<GiNaC::ex> rhs;
-  if (spec.manipulator) {
-    rhs = manipulator_rhs(model, *spec.manipulator, vocabulary);
-    model.dynamics_where.assign(model.n(), spec.manipulator->where);
-  } else {
-    std::map<std::string, const Spec::Dynamics*> by_coordinate;
-    for (const auto& d : spec.dynamics) {
-      if (std::find(model.coordinate_names.begin(), model.coordinate_names.end(), d.coordinate.text) ==
-          model.coordinate_names.end()) {
-        throw Error(d.coordinate.where, "dynamics for unknown coordinate '" + d.coordinate.text + "'");
-      }
-      by_coordinate[d.coordinate.text] = &d;
+// q_i^(m) from `dynamics`, one entry per coordinate, in the coordinates' order.
+std::vector<GiNaC::ex> explicit_rhs(Model& model, const Spec& spec, const Vocabulary& vocabulary) {
+  std::map<std::string, const Spec::Dynamics*> by_coordinate;
+  for (const auto& d : spec.dynamics) {
+    if (std::find(model.coordinate_names.begin(), model.coordinate_names.end(), d.coordinate.text) ==
+        model.coordinate_names.end()) {
+      throw Error(d.coordinate.where, "dynamics for unknown coordinate '" + d.coordinate.text + "'");
     }
-    for (int i = 0; i < model.n(); ++i) {
-      const auto found = by_coordinate.find(model.coordinate_names[i]);
-      if (found == by_coordinate.end()) {
-        throw Error(spec.coordinates[i].where, "coordinate '" + model.coordinate_names[i] + "' has no dynamics");
-      }
-      const Text& text = found->second->expression;
-      const GiNaC::ex parsed = parse_expression(text.text, text.where, vocabulary);
-      Budget::check_expansion(parsed);
-      rhs.push_back(Budget::check(parsed.expand()));
-      model.dynamics_where.push_back(text.where);
-    }
+    by_coordinate[d.coordinate.text] = &d;
   }
-  // Split q^(m) = f + B u, checking affinity.
+  std::vector<GiNaC::ex> rhs;
+  for (int i = 0; i < model.n(); ++i) {
+    const auto found = by_coordinate.find(model.coordinate_names[i]);
+    if (found == by_coordinate.end()) {
+      throw Error(spec.coordinates[i].where, "coordinate '" + model.coordinate_names[i] + "' has no dynamics");
+    }
+    const Text& text = found->second->expression;
+    const GiNaC::ex parsed = parse_expression(text.text, text.where, vocabulary);
+    Budget::check_expansion(parsed);
+    rhs.push_back(Budget::check(parsed.expand()));
+    model.dynamics_where.push_back(text.where);
+  }
+  return rhs;
+}
+
+// q^(m) = f + B u (eq. 2), refused where a right-hand side is not affine in the inputs.
+void split_affine(Model& model, const std::vector<GiNaC::ex>& rhs) {
+  GiNaC::exmap zero;
+  for (int j = 0; j < model.r(); ++j) zero[model.u[j][0]] = 0;
   for (int i = 0; i < model.n(); ++i) {
     const GiNaC::ex& e = rhs[i];
     ExVector row;
@@ -180,11 +180,27 @@ Model build_model(const Spec& spec) {
       }
       row.push_back(model.implicit ? b : b.expand());
     }
-    GiNaC::exmap zero;
-    for (int j = 0; j < model.r(); ++j) zero[model.u[j][0]] = 0;
     model.f.push_back(model.implicit ? e.subs(zero) : e.subs(zero).expand());
     model.B.push_back(std::move(row));
   }
+}
+
+}  // namespace
+
+Model build_model(const Spec& spec) {
+  Model model;
+  model.name = spec.name.text;
+  model.order = spec.order;
+  declare_symbols(model, spec);
+  const Vocabulary vocabulary = dynamics_vocabulary(model);
+  std::vector<GiNaC::ex> rhs;
+  if (spec.manipulator) {
+    rhs = manipulator_rhs(model, *spec.manipulator, vocabulary);
+    model.dynamics_where.assign(model.n(), spec.manipulator->where);
+  } else {
+    rhs = explicit_rhs(model, spec, vocabulary);
+  }
+  split_affine(model, rhs);
   return model;
 }
 

@@ -111,6 +111,17 @@ class Reader {
   Spec read(const std::string& source) const;
 
  private:
+  // The sections of read(), each checking its own shape.
+  void read_parameters(const YAML::Node& root, std::set<std::string>& taken, Spec& spec) const;
+  Spec::Manipulator read_manipulator(const YAML::Node& manipulator, const Spec& spec) const;
+  std::vector<std::vector<Text>> matrix(const YAML::Node& node, std::size_t rows, std::size_t cols,
+                                        const std::string& what) const;
+  void read_dynamics(const YAML::Node& dynamics, Spec& spec) const;
+  Spec::Partition read_partition(const YAML::Node& hofa) const;
+  void read_control(const YAML::Node& control, Spec& spec) const;
+  void read_simulation(const YAML::Node& root, Spec& spec) const;
+  void read_units(const YAML::Node& root, Spec& spec) const;
+
   std::string path_;
   mutable std::vector<YAML::Node> cache_;
 };
@@ -149,7 +160,21 @@ Spec Reader::read(const std::string& source) const {
   spec.coordinates = names(required(root, "coordinates", root), "coordinate", taken);
   spec.inputs = names(required(root, "inputs", root), "input", taken);
   if (spec.coordinates.size() > 16) fail(root["coordinates"], "at most 16 coordinates are supported");
+  read_parameters(root, taken, spec);
+  if (const YAML::Node manipulator = root["manipulator"]; manipulator && !manipulator.IsNull()) {
+    if (root["dynamics"]) fail(root["dynamics"], "give either dynamics or manipulator, not both");
+    spec.manipulator = read_manipulator(manipulator, spec);
+  } else {
+    read_dynamics(required(root, "dynamics", root), spec);
+  }
+  if (const YAML::Node hofa = root["hofa"]; hofa && !hofa.IsNull()) spec.partition = read_partition(hofa);
+  read_control(required(root, "control", root), spec);
+  read_simulation(root, spec);
+  read_units(root, spec);
+  return spec;
+}
 
+void Reader::read_parameters(const YAML::Node& root, std::set<std::string>& taken, Spec& spec) const {
   if (const YAML::Node parameters = root["parameters"]; parameters && !parameters.IsNull()) {
     if (!parameters.IsMap()) fail(parameters, "parameters must be a map of name: value");
     for (const auto& entry : parameters) {
@@ -159,63 +184,65 @@ Spec Reader::read(const std::string& source) const {
     }
   }
 
-  if (const YAML::Node manipulator = root["manipulator"]; manipulator && !manipulator.IsNull()) {
-    if (root["dynamics"]) fail(root["dynamics"], "give either dynamics or manipulator, not both");
-    if (spec.order != 2) fail(manipulator, "the manipulator form needs order 2");
-    if (!manipulator.IsMap()) fail(manipulator, "manipulator must be a map with mass_matrix, bias, input_matrix");
-    only_keys(manipulator, {"mass_matrix", "bias", "input_matrix"}, "in manipulator");
-    Spec::Manipulator m;
-    m.where = at(manipulator);
-    const auto matrix = [&](const YAML::Node& node, std::size_t rows, std::size_t cols, const std::string& what) {
-      if (!node.IsSequence() || node.size() != rows) {
-        fail(node, what + " must be a list of " + std::to_string(rows) + " rows");
-      }
-      std::vector<std::vector<Text>> result;
-      for (const YAML::Node& row : node) {
-        if (!row.IsSequence() || row.size() != cols) {
-          fail(row, "each row of " + what + " must have " + std::to_string(cols) + " entries");
-        }
-        result.push_back(expressions(row, what));
-      }
-      return result;
-    };
-    const std::size_t n = spec.coordinates.size(), r = spec.inputs.size();
-    m.mass_matrix = matrix(required(manipulator, "mass_matrix", manipulator), n, n, "mass_matrix");
-    const YAML::Node& bias = required(manipulator, "bias", manipulator);
-    if (!bias.IsSequence() || bias.size() != n) fail(bias, "bias must be a list of " + std::to_string(n) + " entries");
-    m.bias = expressions(bias, "bias");
-    if (manipulator["input_matrix"]) {
-      m.input_matrix = matrix(manipulator["input_matrix"], n, r, "input_matrix");
-    } else if (r != n) {
-      fail(manipulator, "input_matrix is required when there are fewer inputs than coordinates");
-    }
-    spec.manipulator = std::move(m);
-  } else {
-    const YAML::Node& dynamics = required(root, "dynamics", root);
-    if (!dynamics.IsMap()) fail(dynamics, "dynamics must be a map of coordinate: expression");
-    std::set<std::string> seen;
-    for (const auto& entry : dynamics) {
-      Text coordinate = scalar(entry.first, "a dynamics key");
-      if (!seen.insert(coordinate.text).second) {
-        throw Error(coordinate.where, "duplicate dynamics for '" + coordinate.text + "'");
-      }
-      spec.dynamics.push_back({std::move(coordinate), scalar(entry.second, "a dynamics expression")});
-    }
-  }
+}
 
-  if (const YAML::Node hofa = root["hofa"]; hofa && !hofa.IsNull()) {
-    if (!hofa.IsMap()) fail(hofa, "hofa must be a map with z1, z2, uz1, uz2");
-    only_keys(hofa, {"z1", "z2", "uz1", "uz2"}, "in hofa");
-    Spec::Partition partition;
-    partition.where = at(hofa);
-    partition.z1 = expressions(required(hofa, "z1", hofa), "z1");
-    partition.z2 = expressions(required(hofa, "z2", hofa), "z2");
-    partition.uz1 = hofa["uz1"] ? expressions(hofa["uz1"], "uz1") : std::vector<Text>{};
-    partition.uz2 = expressions(required(hofa, "uz2", hofa), "uz2");
-    spec.partition = std::move(partition);
+Spec::Manipulator Reader::read_manipulator(const YAML::Node& manipulator, const Spec& spec) const {
+  if (spec.order != 2) fail(manipulator, "the manipulator form needs order 2");
+  if (!manipulator.IsMap()) fail(manipulator, "manipulator must be a map with mass_matrix, bias, input_matrix");
+  only_keys(manipulator, {"mass_matrix", "bias", "input_matrix"}, "in manipulator");
+  Spec::Manipulator m;
+  m.where = at(manipulator);
+  const std::size_t n = spec.coordinates.size(), r = spec.inputs.size();
+  m.mass_matrix = matrix(required(manipulator, "mass_matrix", manipulator), n, n, "mass_matrix");
+  const YAML::Node& bias = required(manipulator, "bias", manipulator);
+  if (!bias.IsSequence() || bias.size() != n) fail(bias, "bias must be a list of " + std::to_string(n) + " entries");
+  m.bias = expressions(bias, "bias");
+  if (manipulator["input_matrix"]) {
+    m.input_matrix = matrix(manipulator["input_matrix"], n, r, "input_matrix");
+  } else if (r != n) {
+    fail(manipulator, "input_matrix is required when there are fewer inputs than coordinates");
   }
+  return m;
+}
 
-  const YAML::Node& control = required(root, "control", root);
+std::vector<std::vector<Text>> Reader::matrix(const YAML::Node& node, std::size_t rows, std::size_t cols,
+                                              const std::string& what) const {
+  if (!node.IsSequence() || node.size() != rows) fail(node, what + " must be a list of " + std::to_string(rows) + " rows");
+  std::vector<std::vector<Text>> result;
+  for (const YAML::Node& row : node) {
+    if (!row.IsSequence() || row.size() != cols) {
+      fail(row, "each row of " + what + " must have " + std::to_string(cols) + " entries");
+    }
+    result.push_back(expressions(row, what));
+  }
+  return result;
+}
+
+void Reader::read_dynamics(const YAML::Node& dynamics, Spec& spec) const {
+  if (!dynamics.IsMap()) fail(dynamics, "dynamics must be a map of coordinate: expression");
+  std::set<std::string> seen;
+  for (const auto& entry : dynamics) {
+    Text coordinate = scalar(entry.first, "a dynamics key");
+    if (!seen.insert(coordinate.text).second) {
+      throw Error(coordinate.where, "duplicate dynamics for '" + coordinate.text + "'");
+    }
+    spec.dynamics.push_back({std::move(coordinate), scalar(entry.second, "a dynamics expression")});
+  }
+}
+
+Spec::Partition Reader::read_partition(const YAML::Node& hofa) const {
+  if (!hofa.IsMap()) fail(hofa, "hofa must be a map with z1, z2, uz1, uz2");
+  only_keys(hofa, {"z1", "z2", "uz1", "uz2"}, "in hofa");
+  Spec::Partition partition;
+  partition.where = at(hofa);
+  partition.z1 = expressions(required(hofa, "z1", hofa), "z1");
+  partition.z2 = expressions(required(hofa, "z2", hofa), "z2");
+  partition.uz1 = hofa["uz1"] ? expressions(hofa["uz1"], "uz1") : std::vector<Text>{};
+  partition.uz2 = expressions(required(hofa, "uz2", hofa), "uz2");
+  return partition;
+}
+
+void Reader::read_control(const YAML::Node& control, Spec& spec) const {
   if (!control.IsMap()) fail(control, "control must be a map of output: {characteristic, transfer, reference}");
   spec.control_where = at(control);
   for (const auto& entry : control) {
@@ -230,6 +257,9 @@ Spec Reader::read(const std::string& source) const {
     spec.control.push_back(std::move(c));
   }
 
+}
+
+void Reader::read_simulation(const YAML::Node& root, Spec& spec) const {
   if (const YAML::Node simulation = root["simulation"]; simulation && !simulation.IsNull()) {
     if (!simulation.IsMap()) fail(simulation, "simulation must be a map");
     only_keys(simulation, {"duration", "initial"}, "in simulation");
@@ -244,6 +274,9 @@ Spec Reader::read(const std::string& source) const {
       }
     }
   }
+}
+
+void Reader::read_units(const YAML::Node& root, Spec& spec) const {
   if (const YAML::Node units = root["units"]; units && !units.IsNull()) {
     if (!units.IsMap()) fail(units, "units must be a map of name: unit");
     for (const auto& entry : units) {
@@ -259,7 +292,6 @@ Spec Reader::read(const std::string& source) const {
       spec.units.emplace_back(scalar(entry.first, "a units key").text, unit.text);
     }
   }
-  return spec;
 }
 
 }  // namespace
