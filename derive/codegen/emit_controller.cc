@@ -135,7 +135,7 @@ class Emitter {
   // The guarded inverses of the singular measures that `expressions` use (det_L ...).
   void guard_singularities(CodeBlock& block, const ExVector& expressions, bool gamma_too) const {
     for (const Singularity& s : d_.singularities) {
-      if (s.name == "det_Gamma" && !gamma_too) continue;
+      if (!gamma_too && d_.singularities.det_Gamma && &s == &*d_.singularities.det_Gamma) continue;
       bool used = false;
       for (const ex& e : expressions) used = used || e.has(s.inverse);
       if (!used) continue;

@@ -1,11 +1,15 @@
 #include "method/derivation.h"
 
 #include <algorithm>
+#include <array>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <cassert>
+#include <optional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "spec/expression_parser.h"
 #include "symbolic/budget.h"
@@ -27,6 +31,30 @@ std::string method_name(Method method) {
       return "modified HOFA (Sec. III, Assumption 2)";
   }
   return "";
+}
+
+Singularities::const_iterator::const_iterator(const Singularities& all, std::size_t slot) : all_(&all), slot_(slot) {
+  while (slot_ < kSlots && !all_->slot(slot_)) ++slot_;
+}
+
+Singularities::const_iterator& Singularities::const_iterator::operator++() {
+  ++slot_;
+  while (slot_ < kSlots && !all_->slot(slot_)) ++slot_;
+  return *this;
+}
+
+const std::optional<Singularity>& Singularities::slot(std::size_t i) const {
+  const std::array<const std::optional<Singularity>*, kSlots> order{&det_L, &det_Gamma, &det_P_inverse};
+  return *order.at(i);
+}
+
+std::size_t Singularities::size() const { return static_cast<std::size_t>(std::distance(begin(), end())); }
+
+const Singularity& Singularities::operator[](std::size_t i) const {
+  const_iterator found = begin();
+  for (std::size_t k = 0; k < i && found != end(); ++k) ++found;
+  if (found == end()) throw std::out_of_range("Singularities: no " + std::to_string(i) + "-th singularity");
+  return *found;
 }
 
 GiNaC::ex Derivation::in_state(const GiNaC::ex& e) const {
@@ -187,6 +215,12 @@ Partition partition_from_spec(const Model& model, const Spec::Partition& given) 
   return make_partition(model, Q, P_inverse, n - r, 2 * r - n);
 }
 
+// A determinant the law divides by: a guarded inverse symbol (Remark 3), none where constant.
+std::optional<Singularity> guarded(const ex& det, const std::string& name, const std::string& meaning) {
+  if (GiNaC::is_a<GiNaC::numeric>(det)) return std::nullopt;
+  return Singularity{name, meaning, det, GiNaC::symbol("inv_" + name)};
+}
+
 // Permutation rows: `first` indices on top, the others below, in order.
 GiNaC::matrix selection(int size, const std::vector<int>& first) {
   GiNaC::matrix M(size, size);
@@ -247,14 +281,13 @@ class Deriver {
       }
       return;
     }
-    d_.singularities.push_back({"det_P_inverse", "det of P^-1, the input map of the partition", det,
-                                GiNaC::symbol("inv_det_P_inverse")});
+    d_.singularities.det_P_inverse = guarded(det, "det_P_inverse", "det of P^-1, the input map of the partition");
     ExMatrix M(r(), ExVector(r()));
     for (int i = 0; i < r(); ++i)
       for (int j = 0; j < r(); ++j) M[i][j] = P_inverse(i, j);
     d_.input_map = adjugate(M);
     for (auto& row : d_.input_map)
-      for (auto& e : row) e = (e.expand() * d_.singularities.back().inverse);
+      for (auto& e : row) e = (e.expand() * d_.singularities.det_P_inverse->inverse);
     d_.checks.push_back("P depends on parameters: det(P^-1) = " + to_text(det) + " is guarded at run time");
   }
 
@@ -487,13 +520,6 @@ class Deriver {
     }
   }
 
-  // A determinant the law divides by: a guarded inverse symbol (Remark 3).
-  ex inverse_of(const ex& det, const std::string& name, const std::string& meaning) {
-    if (GiNaC::is_a<GiNaC::numeric>(det)) return 1 / det;
-    d_.singularities.push_back({name, meaning, det, GiNaC::symbol("inv_" + name)});
-    return d_.singularities.back().inverse;
-  }
-
   // (41): u_z1 = L^-1 (v2 - A y2^(0~m-1) - f2y), L = G21 on the leftover rows.
   // Fully actuated in manipulator form: M Q^-1 z^(m) = force + S P u_z gives the computed
   // torque u_z = (S P)^-1 (M Q^-1 (v - A z^(0~m-1)) - force), without M^-1 (Prop. 1).
@@ -552,13 +578,14 @@ class Deriver {
                                                        inputs + "] on the leftover rows [" + rows +
                                                        "], is identically singular");
     }
-    const ex inverse = inverse_of(det, "det_L", "det of the leftover gain L, eq. (21)/(41)");
+    d_.singularities.det_L = guarded(det, "det_L", "det of the leftover gain L, eq. (21)/(41)");
+    const ex inverse = d_.singularities.det_L ? ex(d_.singularities.det_L->inverse) : 1 / det;
     const ExMatrix adj = adjugate(L);
     for (int j = 0; j < nu1(); ++j) {
       ex value = 0;
       for (int l = 0; l < nu1(); ++l) value += adj[j][l] * rhs[l];
       d_.alpha.push_back(inverse * value);
-      if (GiNaC::is_a<GiNaC::symbol>(inverse)) alpha_numerators_.push_back(value);
+      if (d_.singularities.det_L) alpha_numerators_.push_back(value);
     }
     d_.checks.push_back(what + ": det L = " + to_text(det) + " not identically zero");
   }
@@ -600,12 +627,12 @@ class Deriver {
     // defined, with what they refer to. The top jet u_z1j^(m) is affine in u_z2:
     // = phi_u + gamma_u u_z2, with u_z2 brought out of any intermediate that holds it.
     const bool numerators = !alpha_numerators_.empty();
-    const ex inverse_L = numerators ? ex(d_.singularities.front().inverse) : ex(1);
+    const ex inverse_L = numerators ? ex(d_.singularities.det_L->inverse) : ex(1);
     std::vector<std::vector<GiNaC::symbol>> numerator(nu1());
     for (int j = 0; j < nu1() && numerators; ++j) {
       for (int k = 0; k <= m(); ++k) numerator[j].push_back(GiNaC::symbol(jet_name("N_" + p().uz_names[j], k)));
       for (int k = 0; k < m(); ++k) D.set(numerator[j][k], numerator[j][k + 1]);
-      numerator_of_[d_.singularities.front().measure * uz(j, 0)] = numerator[j][0];
+      numerator_of_[d_.singularities.det_L->measure * uz(j, 0)] = numerator[j][0];
     }
     std::map<ex, ex, GiNaC::ex_is_less> values;  // jet symbol -> value
     std::map<ex, bool, GiNaC::ex_is_less> sees_uz2;
@@ -758,7 +785,7 @@ class Deriver {
     }
     const ex det = determinant(d_.Gamma);
     if (in_state(det).expand().is_zero()) throw MethodRefusal(where_row(0), "the decoupling block Gamma of the exact law is identically singular");
-    d_.singularities.push_back({"det_Gamma", "det of Gamma, the u_z2 gain of the exact law", det, GiNaC::symbol("inv_det_Gamma")});
+    d_.singularities.det_Gamma = Singularity{"det_Gamma", "det of Gamma, the u_z2 gain of the exact law", det, GiNaC::symbol("inv_det_Gamma")};
     d_.checks.push_back("exact law: det Gamma not identically zero");
   }
 
@@ -780,8 +807,8 @@ class Deriver {
   // Kept where it emits fewer operations than z1^(2m) with the top jets as intermediates
   // (their operations counted too).
   ex simplest_z1_2m(const ex& z1_2m, const GiNaC::exmap& top_parts) const {
-    if (d_.singularities.empty() || top_parts.empty()) return z1_2m;
-    const Singularity& L = d_.singularities.front();
+    if (!d_.singularities.det_L || top_parts.empty()) return z1_2m;
+    const Singularity& L = *d_.singularities.det_L;
     ex e = z1_2m.subs(top_parts).expand();
     e = cancel_inverses(e).expand();
     const int k = e.degree(L.inverse);

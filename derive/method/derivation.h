@@ -14,6 +14,9 @@
 
 #include <ginac/ginac.h>
 
+#include <cstddef>
+#include <iterator>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,10 +46,49 @@ struct Partition {
 // A determinant that the law divides by (Remark 3): guarded at run time, its inverse
 // stands in the expressions as `inverse`, whose total derivative D knows.
 struct Singularity {
-  std::string name;     // "det_L", "det_Gamma"
+  std::string name;     // "det_L", "det_Gamma", "det_P_inverse": the emitted C++ name
   std::string meaning;  // for documentation
   GiNaC::ex measure;    // in state, reference and parameter symbols
   GiNaC::symbol inverse;
+};
+
+// The guarded determinants by name, each present where the law divides by one that is not
+// constant. Iterating (and size, operator[]) visits those present in the documented order
+// det_L, det_Gamma, det_P_inverse: the order the generated code and the report list them in.
+struct Singularities {
+  std::optional<Singularity> det_L;          // the leftover gain L, (21)/(41)
+  std::optional<Singularity> det_Gamma;      // the u_z2 gain Gamma of the exact law (z1 models)
+  std::optional<Singularity> det_P_inverse;  // P^-1, the input map, where it holds parameters
+
+  class const_iterator {
+   public:
+    using iterator_category = std::forward_iterator_tag;
+    using value_type = Singularity;
+    using difference_type = std::ptrdiff_t;
+    using pointer = const Singularity*;
+    using reference = const Singularity&;
+
+    const_iterator(const Singularities& all, std::size_t slot);
+    reference operator*() const { return *all_->slot(slot_); }
+    pointer operator->() const { return &*all_->slot(slot_); }
+    const_iterator& operator++();
+    bool operator==(const const_iterator& other) const { return slot_ == other.slot_; }
+    bool operator!=(const const_iterator& other) const { return slot_ != other.slot_; }
+
+   private:
+    const Singularities* all_;
+    std::size_t slot_;
+  };
+  static constexpr std::size_t kSlots = 3;
+
+  [[nodiscard]] const_iterator begin() const { return {*this, 0}; }
+  [[nodiscard]] const_iterator end() const { return {*this, kSlots}; }
+  [[nodiscard]] std::size_t size() const;
+  [[nodiscard]] bool empty() const { return size() == 0; }
+  [[nodiscard]] const Singularity& operator[](std::size_t i) const;  // the i-th present
+
+ private:
+  [[nodiscard]] const std::optional<Singularity>& slot(std::size_t i) const;  // in the order above
 };
 
 struct Derivation {
@@ -75,8 +117,8 @@ struct Derivation {
   ExMatrix paper_gain;         // zeta G22
 
   // Leftover law (41) and the exact law.
-  std::vector<Singularity> singularities;  // det_L first (if any), then det_Gamma, then det_P_inverse
-  ExVector alpha;                           // u_z1
+  Singularities singularities;  // det_L, det_Gamma, det_P_inverse, where present
+  ExVector alpha;               // u_z1
   ExMatrix alpha_jets;  // alpha^(k) along the closed loop, k up to what psi reads: the jet
                         // symbols u_z1j^(k) for k < m, then the top jet, affine in u_z2
   // The closed-loop u_z1 jets as named intermediates, in definition order: u_z1j^(k) (the jet
