@@ -5,12 +5,13 @@
 #include <functional>
 #include <iterator>
 #include <map>
-#include <cassert>
 #include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
+#include "method/closed_loop_jets.h"
 #include "spec/expression_parser.h"
 #include "symbolic/budget.h"
 #include "symbolic/canonical_order.h"
@@ -57,9 +58,9 @@ const Singularity& Singularities::operator[](std::size_t i) const {
   return *found;
 }
 
-GiNaC::ex Derivation::in_state(const GiNaC::ex& e) const {
+GiNaC::ex substitute_intermediates(const GiNaC::ex& e, const std::vector<Derivation::Intermediate>& intermediates) {
   GiNaC::exmap values;
-  for (const Intermediate& i : intermediates) values[i.symbol] = i.value;
+  for (const Derivation::Intermediate& i : intermediates) values[i.symbol] = i.value;
   ex result = e;
   for (std::size_t pass = 0; pass <= intermediates.size(); ++pass) {  // values refer to earlier ones
     const ex next = result.subs(values);
@@ -68,6 +69,8 @@ GiNaC::ex Derivation::in_state(const GiNaC::ex& e) const {
   }
   return result;
 }
+
+GiNaC::ex Derivation::in_state(const GiNaC::ex& e) const { return substitute_intermediates(e, intermediates); }
 
 GiNaC::ex at_spec_values(const GiNaC::ex& e, const Model& model) {
   GiNaC::exmap values;
@@ -215,12 +218,6 @@ Partition partition_from_spec(const Model& model, const Spec::Partition& given) 
   return make_partition(model, Q, P_inverse, n - r, 2 * r - n);
 }
 
-// A determinant the law divides by: a guarded inverse symbol (Remark 3), none where constant.
-std::optional<Singularity> guarded(const ex& det, const std::string& name, const std::string& meaning) {
-  if (GiNaC::is_a<GiNaC::numeric>(det)) return std::nullopt;
-  return Singularity{name, meaning, det, GiNaC::symbol("inv_" + name)};
-}
-
 // Permutation rows: `first` indices on top, the others below, in order.
 GiNaC::matrix selection(int size, const std::vector<int>& first) {
   GiNaC::matrix M(size, size);
@@ -231,29 +228,95 @@ GiNaC::matrix selection(int size, const std::vector<int>& first) {
   return M;
 }
 
+// The values the steps of the derivation return, each handed to the steps after it.
+
+// (24): z^(m) = Fz + Gz u_z.
+struct TransformedModel {
+  ExVector Fz;
+  ExMatrix Gz;
+  GiNaC::exmap q_of_z;  // q^(k) -> Q^-1 z^(k), where they differ
+};
+
+// The controlled outputs: z1 rows, then the leftover rows y2 (indices into z), with their
+// closed-loop designs, gains and reference jets (Derivation's fields of those names).
+struct Outputs {
+  std::vector<int> rows;
+  std::vector<LoopDesign> loops;
+  SymbolJets a, b, reference;
+  int reference_jets = 0;
+  ExVector v;
+};
+
+// (26)-(33), in state and u_z1 jets (Derivation's leibniz, psi, zeta, paper_*).
+struct PaperForm {
+  ExVector leibniz, psi;
+  ExMatrix zeta;
+  ExMatrix output_jets;  // z1^(k), k = 0..2m-1
+  ExVector uz2_rhs;
+  ExMatrix gain;
+};
+
+// The rows of the leftover law: L u_z1 = rhs.
+struct LeftoverSystem {
+  ExMatrix L;
+  ExVector rhs;
+};
+
+// u_z1 along the closed loop, up to the orders psi and the z1 jets read.
+struct ClosedLoopInputs {
+  ExMatrix alpha_jets;     // Derivation::alpha_jets
+  GiNaC::exmap top_jets;   // u_z1j^(m) -> phi_u_j + gamma_u_j u_z2
+  GiNaC::exmap top_parts;  // phi_u_j, gamma_u_j -> their values
+};
+
+// z1^(2m) = Phi + Gamma u_z2 and the u_z2 law Gamma u_z2 = uz2_rhs.
+struct Decoupling {
+  ExMatrix Gamma;
+  ExVector Phi, uz2_rhs;
+  std::optional<Singularity> det_Gamma;
+};
+
+struct ExactLaw {
+  std::vector<Derivation::Intermediate> intermediates;
+  ExMatrix alpha_jets, output_jets;
+  Decoupling decoupling;  // z1 models only
+};
+
+// u = map u_z.
+struct InputMap {
+  ExMatrix map;
+  std::optional<Singularity> det_P_inverse;
+};
+
+// A determinant the law divides by: a guarded inverse symbol (Remark 3), none where constant.
+std::optional<Singularity> guarded(const ex& det, const std::string& name, const std::string& meaning) {
+  if (GiNaC::is_a<GiNaC::numeric>(det)) return std::nullopt;
+  return Singularity{name, meaning, det, GiNaC::symbol("inv_" + name)};
+}
+
+// The derivation of one partition, step by step: each step a function of the model, the spec,
+// the partition and the values of the steps before it. The only member a step writes is the
+// list of checks, which no step reads.
 class Deriver {
  public:
   Deriver(const Model& model, const Spec& spec, const std::map<std::string, LoopDesign>& designs, Partition partition)
-      : model_(model), spec_(spec), designs_(designs) {
-    d_.model = &model;
-    d_.partition = std::move(partition);
-  }
+      : model_(model), spec_(spec), designs_(designs), partition_(std::move(partition)) {}
 
   Derivation run() {
-    transform();
-    check_block_form();
-    check_assumption_2();
-    select_outputs();
-    design();
-    if (p().z1_count > 0) paper_form();
-    leftover_law();
-    exact_law();
-    input_map();
-    return std::move(d_);
+    TransformedModel transformed = transform();
+    check_block_form(transformed);
+    const Method method = check_assumption_2(transformed);
+    Outputs outputs = design(select_outputs(transformed));
+    PaperForm paper = n1() > 0 ? paper_form(transformed, outputs) : PaperForm{};
+    LeftoverLaw leftover = leftover_law(transformed, outputs);
+    ExactLaw exact = exact_law(transformed, outputs, paper, leftover);
+    InputMap input = input_map();
+    return assemble(method, std::move(transformed), std::move(outputs), std::move(paper), std::move(leftover),
+                    std::move(exact), std::move(input));
   }
 
  private:
-  const Partition& p() const { return d_.partition; }
+  const Partition& p() const { return partition_; }
   int m() const { return model_.order; }
   int n1() const { return p().z1_count; }
   int nu1() const { return p().uz1_count; }
@@ -269,38 +332,77 @@ class Deriver {
     return unit >= 0 ? model_.dynamics_where[unit] : (spec_.partition ? spec_.partition->where : none);
   }
 
+  // The steps' values into one Derivation.
+  Derivation assemble(Method method, TransformedModel transformed, Outputs outputs, PaperForm paper,
+                      LeftoverLaw leftover, ExactLaw exact, InputMap input) {
+    Derivation d;
+    d.model = &model_;
+    d.method = method;
+    d.partition = partition_;
+    d.checks = std::move(checks_);
+    d.Fz = std::move(transformed.Fz);
+    d.Gz = std::move(transformed.Gz);
+    d.output_rows = std::move(outputs.rows);
+    d.loops = std::move(outputs.loops);
+    d.a = std::move(outputs.a);
+    d.b = std::move(outputs.b);
+    d.reference = std::move(outputs.reference);
+    d.reference_jets = outputs.reference_jets;
+    d.v = std::move(outputs.v);
+    d.leibniz = std::move(paper.leibniz);
+    d.psi = std::move(paper.psi);
+    d.zeta = std::move(paper.zeta);
+    d.paper_output_jets = std::move(paper.output_jets);
+    d.paper_uz2_rhs = std::move(paper.uz2_rhs);
+    d.paper_gain = std::move(paper.gain);
+    d.singularities.det_L = std::move(leftover.det_L);
+    d.singularities.det_Gamma = std::move(exact.decoupling.det_Gamma);
+    d.singularities.det_P_inverse = std::move(input.det_P_inverse);
+    d.alpha = std::move(leftover.alpha);
+    d.alpha_jets = std::move(exact.alpha_jets);
+    d.intermediates = std::move(exact.intermediates);
+    d.output_jets = std::move(exact.output_jets);
+    d.Gamma = std::move(exact.decoupling.Gamma);
+    d.Phi = std::move(exact.decoupling.Phi);
+    d.exact_uz2_rhs = std::move(exact.decoupling.uz2_rhs);
+    d.input_map = std::move(input.map);
+    return d;
+  }
+
   // u = P u_z. Where P^-1 holds parameters, P = adj(P^-1) / det(P^-1) with the determinant
   // guarded at run time like every divisor (Remark 3): a user may set the parameters.
-  void input_map() {
+  InputMap input_map() {
     const GiNaC::matrix& P_inverse = p().P_inverse;
     const ex det = P_inverse.determinant().normal();
-    if (GiNaC::is_a<GiNaC::numeric>(det)) {
+    InputMap input;
+    input.det_P_inverse = guarded(det, "det_P_inverse", "det of P^-1, the input map of the partition");
+    if (!input.det_P_inverse) {
       for (unsigned i = 0; i < p().P.rows(); ++i) {
-        d_.input_map.emplace_back();
-        for (unsigned j = 0; j < p().P.cols(); ++j) d_.input_map.back().push_back(p().P(i, j));
+        input.map.emplace_back();
+        for (unsigned j = 0; j < p().P.cols(); ++j) input.map.back().push_back(p().P(i, j));
       }
-      return;
+      return input;
     }
-    d_.singularities.det_P_inverse = guarded(det, "det_P_inverse", "det of P^-1, the input map of the partition");
     ExMatrix M(r(), ExVector(r()));
     for (int i = 0; i < r(); ++i)
       for (int j = 0; j < r(); ++j) M[i][j] = P_inverse(i, j);
-    d_.input_map = adjugate(M);
-    for (auto& row : d_.input_map)
-      for (auto& e : row) e = (e.expand() * d_.singularities.det_P_inverse->inverse);
-    d_.checks.push_back("P depends on parameters: det(P^-1) = " + to_text(det) + " is guarded at run time");
+    input.map = adjugate(M);
+    for (auto& row : input.map)
+      for (auto& e : row) e = (e.expand() * input.det_P_inverse->inverse);
+    checks_.push_back("P depends on parameters: det(P^-1) = " + to_text(det) + " is guarded at run time");
+    return input;
   }
 
   // z^(m) = Q f(Q^-1 z) + Q B(Q^-1 z) P u_z   (24)
-  void transform() {
+  TransformedModel transform() {
     Budget::stage("z = Q q, u = P u_z (24)");
-    GiNaC::exmap q_of_z;
+    TransformedModel t;
     const GiNaC::matrix Q_inverse = p().Q.inverse();
     for (int i = 0; i < n(); ++i)
       for (int k = 0; k < m(); ++k) {
         ex value = 0;
         for (int j = 0; j < n(); ++j) value += Q_inverse(i, j) * z(j, k);
-        if (value != model_.q[i][k]) q_of_z[model_.q[i][k]] = value;
+        if (value != model_.q[i][k]) t.q_of_z[model_.q[i][k]] = value;
       }
     for (int i = 0; i < n(); ++i) {
       ex fi = 0;
@@ -312,35 +414,35 @@ class Deriver {
       }
       // A manipulator-form model keeps M^-1 unexpanded (its laws use M itself, see leftover_law).
       const bool expand = !model_.implicit;
-      d_.Fz.push_back(expand ? fi.subs(q_of_z).expand() : fi.subs(q_of_z));
-      for (auto& g : gi) g = expand ? g.subs(q_of_z).expand() : g.subs(q_of_z);
-      d_.Gz.push_back(gi);
+      t.Fz.push_back(expand ? fi.subs(t.q_of_z).expand() : fi.subs(t.q_of_z));
+      for (auto& g : gi) g = expand ? g.subs(t.q_of_z).expand() : g.subs(t.q_of_z);
+      t.Gz.push_back(gi);
     }
-    q_of_z_ = q_of_z;
     std::ostringstream words;
     words << "Q = " << to_text(p().Q) << ", P = " << to_text(p().P) << " (both invertible)";
-    d_.checks.push_back(words.str());
+    checks_.push_back(words.str());
+    return t;
   }
 
   // (23): the z1 rows of Q B P have zeros in every u_z2 column.
-  void check_block_form() {
+  void check_block_form(const TransformedModel& t) {
     Budget::stage("(23) block form");
     for (int i = 0; i < n1(); ++i)
       for (int j = nu1(); j < r(); ++j)
-        if (!d_.Gz[i][j].is_zero()) {
+        if (!t.Gz[i][j].is_zero()) {
           throw MethodRefusal(where_row(i), "(23) block form violated: z1 row '" + z_name(i) + "' is actuated by u_z2 input '" +
-                                        p().uz_names[j] + "' through " + to_text(d_.Gz[i][j]) +
+                                        p().uz_names[j] + "' through " + to_text(t.Gz[i][j]) +
                                         "; no partition with this z1 gives a HOFA subsystem");
         }
-    if (n1() > 0) d_.checks.push_back("(23) block form: the z1 rows of Q B P have zeros in every u_z2 column");
+    if (n1() > 0) checks_.push_back("(23) block form: the z1 rows of Q B P have zeros in every u_z2 column");
   }
 
   // Assumption 2 (25): f1, G1 depend on z1^(0~m-1) and z2, never on z2', z2'', ...
-  void check_assumption_2() {
+  Method check_assumption_2(const TransformedModel& t) {
     Budget::stage("Assumption 2");
     for (int i = 0; i < n1(); ++i) {
-      ExVector parts{d_.Fz[i]};
-      for (int j = 0; j < nu1(); ++j) parts.push_back(d_.Gz[i][j]);
+      ExVector parts{t.Fz[i]};
+      for (int j = 0; j < nu1(); ++j) parts.push_back(t.Gz[i][j]);
       for (const ex& part : parts)
         for (int l = n1(); l < n(); ++l)
           for (int k = 1; k < m(); ++k)
@@ -350,105 +452,123 @@ class Deriver {
             }
     }
     if (n1() == 0) {
-      d_.method = Method::kFullyActuated;
-      d_.checks.push_back("fully actuated: r = n, B invertible is checked as det L below");
-      return;
+      checks_.push_back("fully actuated: r = n, B invertible is checked as det L below");
+      return Method::kFullyActuated;
     }
-    d_.checks.push_back("Assumption 2: z1^(m) = f1(z1^(0~m-1), z2) + G1(z1^(0~m-1), z2) u_z1");
-    // Assumption 1 is the special case z1^(m) = g(z1^(0~m-1)) + B1 z2 with no u_z1 and B1
-    // constant (parameters only).
+    checks_.push_back("Assumption 2: z1^(m) = f1(z1^(0~m-1), z2) + G1(z1^(0~m-1), z2) u_z1");
+    const bool original = satisfies_assumption_1(t);
+    if (original) checks_.push_back("Assumption 1 (7): z1^(m) = g(z1^(0~m-1)) + B1 z2 with B1 constant, no u_z1");
+    return original ? Method::kOriginalHofa : Method::kModifiedHofa;
+  }
+
+  // Assumption 1 is the special case z1^(m) = g(z1^(0~m-1)) + B1 z2 with no u_z1 and B1
+  // constant (parameters only).
+  bool satisfies_assumption_1(const TransformedModel& t) const {
     bool original = nu1() == 0;
     for (int i = 0; i < n1() && original; ++i) {
-      ex g = d_.Fz[i];
+      ex g = t.Fz[i];
       for (int l = n1(); l < n(); ++l) {
-        const ex c = d_.Fz[i].diff(z(l, 0)).expand();
+        const ex c = t.Fz[i].diff(z(l, 0)).expand();
         for (const auto& jets : p().z)
           for (const auto& s : jets) original = original && !c.has(s);
         g -= c * z(l, 0);
       }
       for (int l = n1(); l < n(); ++l) original = original && !g.expand().has(z(l, 0));
     }
-    d_.method = original ? Method::kOriginalHofa : Method::kModifiedHofa;
-    if (original) d_.checks.push_back("Assumption 1 (7): z1^(m) = g(z1^(0~m-1)) + B1 z2 with B1 constant, no u_z1");
+    return original;
   }
 
-  // The leftover rows y2: z2 rows not actuated by u_z2 (15)-(22).
-  void select_outputs() {
+  // The outputs: the z1 rows, then the leftover rows y2: z2 rows not actuated by u_z2 (15)-(22).
+  std::vector<int> select_outputs(const TransformedModel& t) const {
     Budget::stage("outputs");
-    for (int i = 0; i < n1(); ++i) d_.output_rows.push_back(i);
+    std::vector<int> rows;
+    for (int i = 0; i < n1(); ++i) rows.push_back(i);
     std::vector<int> leftover;
     for (int i = n1(); i < n(); ++i) {
       bool free = true;
-      for (int j = nu1(); j < r(); ++j) free = free && d_.Gz[i][j].is_zero();
+      for (int j = nu1(); j < r(); ++j) free = free && t.Gz[i][j].is_zero();
       if (free) leftover.push_back(i);
     }
     if (static_cast<int>(leftover.size()) != nu1()) {
-      std::string rows;
-      for (int i : leftover) rows += (rows.empty() ? "'" : ", '") + z_name(i) + "'";
+      std::string names;
+      for (int i : leftover) names += (names.empty() ? "'" : ", '") + z_name(i) + "'";
       throw MethodRefusal(spec_.partition ? spec_.partition->where : spec_.control_where,
                   "the leftover system needs " + std::to_string(nu1()) + " z2 rows not actuated by u_z2 (2r - n), found " +
-                      std::to_string(leftover.size()) + (rows.empty() ? "" : " (" + rows + ")"));
+                      std::to_string(leftover.size()) + (names.empty() ? "" : " (" + names + ")"));
     }
-    d_.output_rows.insert(d_.output_rows.end(), leftover.begin(), leftover.end());
+    rows.insert(rows.end(), leftover.begin(), leftover.end());
+    return rows;
   }
 
   // Closed-loop design per output, gains and reference jets as symbols.
-  void design() {
+  Outputs design(std::vector<int> rows) const {
     Budget::stage("closed-loop design");
+    Outputs o;
+    o.rows = std::move(rows);
+    check_controlled(o.rows);
+    for (const int row : o.rows) {
+      o.loops.push_back(loop_design(row));
+      const LoopDesign& loop = o.loops.back();
+      const int needed = static_cast<int>(loop.numerator.size()) - 1 + (row < n1() ? 0 : m());
+      o.reference_jets = std::max(o.reference_jets, needed + 1);
+    }
+    for (const LoopDesign& loop : o.loops) {
+      const std::string& name = loop.output;
+      std::vector<GiNaC::symbol> a, b, ref;
+      for (int k = 0; k < loop.degree(); ++k) a.emplace_back("a_" + name + "_" + std::to_string(k));
+      for (std::size_t k = 0; k < loop.numerator.size(); ++k) b.emplace_back("b_" + name + "_" + std::to_string(k));
+      for (int k = 0; k <= o.reference_jets; ++k) ref.emplace_back(jet_name(name + "_ref", k));
+      ex v = 0;
+      for (std::size_t k = 0; k < b.size(); ++k) v += b[k] * ref[k];
+      o.a.push_back(a);
+      o.b.push_back(b);
+      o.reference.push_back(ref);
+      o.v.push_back(v);
+    }
+    return o;
+  }
+
+  // Every output the control section names is one of this partition's.
+  void check_controlled(const std::vector<int>& rows) const {
     std::set<std::string> wanted;
-    for (int row : d_.output_rows) wanted.insert(p().z_names[row]);
+    for (int row : rows) wanted.insert(p().z_names[row]);
     for (const auto& c : spec_.control)
       if (!wanted.count(c.output.text)) {
         std::string list;
-        for (int row : d_.output_rows) list += (list.empty() ? "" : ", ") + p().z_names[row];
+        for (int row : rows) list += (list.empty() ? "" : ", ") + p().z_names[row];
         throw MethodRefusal(c.output.where, "'" + c.output.text + "' is not a controlled output of this partition (outputs: " +
                                         list + ")");
       }
-    for (std::size_t o = 0; o < d_.output_rows.size(); ++o) {
-      const int row = d_.output_rows[o];
-      const std::string& name = p().z_names[row];
-      const auto found = std::find_if(spec_.control.begin(), spec_.control.end(),
-                                      [&](const Spec::Control& c) { return c.output.text == name; });
-      if (found == spec_.control.end()) {
-        throw MethodRefusal(spec_.control_where, "control: no design for output '" + name + "'");
-      }
-      const bool is_z1 = row < n1();
-      LoopDesign design = designs_.at(name);  // read once, before any partition
-      const int degree = is_z1 ? 2 * m() : m();
-      if (design.degree() != degree) {  // the partition's, not the spec's: another may give this output another order
-        throw MethodRefusal(found->characteristic.where, "the characteristic polynomial of '" + name + "' has degree " +
-                                                             std::to_string(design.degree()) + "; expected " +
-                                                             std::to_string(degree) + (is_z1 ? " (2m for a z1 output)" :
-                                                                                               " (m for a leftover output)"));
-      }
-      d_.loops.push_back(std::move(design));
-      const LoopDesign& loop = d_.loops.back();
-      const int needed = static_cast<int>(loop.numerator.size()) - 1 + (is_z1 ? 0 : m());
-      d_.reference_jets = std::max(d_.reference_jets, needed + 1);
+  }
+
+  // The design of the output of z row `row`, of degree 2m for a z1 output, m for a leftover one.
+  LoopDesign loop_design(int row) const {
+    const std::string& name = p().z_names[row];
+    const auto found = std::find_if(spec_.control.begin(), spec_.control.end(),
+                                    [&](const Spec::Control& c) { return c.output.text == name; });
+    if (found == spec_.control.end()) {
+      throw MethodRefusal(spec_.control_where, "control: no design for output '" + name + "'");
     }
-    for (std::size_t o = 0; o < d_.loops.size(); ++o) {
-      const std::string& name = d_.loops[o].output;
-      std::vector<GiNaC::symbol> a, b, ref;
-      for (int k = 0; k < d_.loops[o].degree(); ++k) a.emplace_back("a_" + name + "_" + std::to_string(k));
-      for (std::size_t k = 0; k < d_.loops[o].numerator.size(); ++k) b.emplace_back("b_" + name + "_" + std::to_string(k));
-      for (int k = 0; k <= d_.reference_jets; ++k) ref.emplace_back(jet_name(name + "_ref", k));
-      ex v = 0;
-      for (std::size_t k = 0; k < b.size(); ++k) v += b[k] * ref[k];
-      d_.a.push_back(a);
-      d_.b.push_back(b);
-      d_.reference.push_back(ref);
-      d_.v.push_back(v);
+    const bool is_z1 = row < n1();
+    LoopDesign design = designs_.at(name);  // read once, before any partition
+    const int degree = is_z1 ? 2 * m() : m();
+    if (design.degree() != degree) {  // the partition's, not the spec's: another may give this output another order
+      throw MethodRefusal(found->characteristic.where, "the characteristic polynomial of '" + name + "' has degree " +
+                                                           std::to_string(design.degree()) + "; expected " +
+                                                           std::to_string(degree) + (is_z1 ? " (2m for a z1 output)" :
+                                                                                             " (m for a leftover output)"));
     }
+    return design;
   }
 
   // D on the paper's jet space: state jets to the next, z^(m-1) to the model (24),
   // u_z jets to the next. Used for the z1 jets in terms of state and u_z1 jets.
-  TotalDerivative paper_derivative() const {
+  TotalDerivative paper_derivative(const TransformedModel& t) const {
     TotalDerivative D;
     for (int i = 0; i < n(); ++i) {
       for (int k = 0; k + 1 < m(); ++k) D.set(z(i, k), z(i, k + 1));
-      ex rhs = d_.Fz[i];
-      for (int j = 0; j < r(); ++j) rhs += d_.Gz[i][j] * uz(j, 0);
+      ex rhs = t.Fz[i];
+      for (int j = 0; j < r(); ++j) rhs += t.Gz[i][j] * uz(j, 0);
       D.set(z(i, m() - 1), rhs);
     }
     for (int j = 0; j < r(); ++j)
@@ -459,151 +579,175 @@ class Deriver {
   TotalDerivative free_derivative() const { return hofa::free_derivative({&p().z, &p().uz}); }
 
   // (26)-(30): psi and zeta by the Leibniz expansion, in state and u_z1 jets.
-  void paper_form() {
+  PaperForm paper_form(const TransformedModel& t, const Outputs& o) {
     Budget::stage("Leibniz expansion (26)-(30)");
     const TotalDerivative D = free_derivative();
-    const TotalDerivative Dp = paper_derivative();
+    PaperForm paper;
+    paper.output_jets = paper_output_jets(t);
     GiNaC::exmap z1_high;  // z1^(k), k >= m, in state and u_z1 jets
-    d_.paper_output_jets.assign(n1(), ExVector());
+    for (int i = 0; i < n1(); ++i)
+      for (int k = m(); k < 2 * m(); ++k) z1_high[z(i, k)] = paper.output_jets[i][k];
+    for (int i = 0; i < n1(); ++i) leibniz_expansion(t, D, z1_high, i, paper);
+    checks_.push_back("Leibniz expansion (26)-(30): z1^(2m) = psi + zeta z2^(m)");
+    paper_uz2_law(t, o, paper);
+    return paper;
+  }
+
+  // z1^(k), k = 0..2m-1, by the paper's D, in state and u_z1 jets.
+  ExMatrix paper_output_jets(const TransformedModel& t) const {
+    const TotalDerivative Dp = paper_derivative(t);
+    ExMatrix jets(n1(), ExVector());
     for (int i = 0; i < n1(); ++i) {
       ex jet = z(i, 0);
       for (int k = 0; k < 2 * m(); ++k) {
-        d_.paper_output_jets[i].push_back(jet);
-        if (k >= m()) z1_high[z(i, k)] = jet;
+        jets[i].push_back(jet);
         if (k + 1 < 2 * m()) jet = Dp(jet);
       }
     }
-    for (int i = 0; i < n1(); ++i) {
-      // z1^(2m) = D^m f1 + sum_k C(m,k) (D^k G1) u_z1^(m-k)     (26)
-      ex h = D.power(d_.Fz[i], m());
-      for (int j = 0; j < nu1(); ++j) {
-        ex Gk = d_.Gz[i][j];
-        for (int k = 0; k <= m(); ++k) {
-          h += GiNaC::binomial(m(), k) * Gk * uz(j, m() - k);
-          Gk = D(Gk);
-        }
-      }
-      d_.leibniz.push_back(Budget::check(h.expand()));
-      // Affine in z2^(m): the coefficient is zeta, the rest psi   (28)-(30)
-      ExVector zeta_row;
-      ex psi = d_.leibniz.back();
-      for (int l = n1(); l < n(); ++l) {
-        const ex c = d_.leibniz.back().diff(z(l, m()));
-        if (!c.diff(z(l, m())).is_zero()) {
-          throw MethodRefusal(where_row(i), "z1^(2m) of '" + z_name(i) + "' is not affine in '" + z_name(l, m()) + "'");
-        }
-        zeta_row.push_back(c.subs(z1_high).expand());
-        psi -= c * z(l, m());
-      }
-      d_.psi.push_back(Budget::check(psi.expand().subs(z1_high).expand()));
-      d_.zeta.push_back(zeta_row);
-    }
-    d_.checks.push_back("Leibniz expansion (26)-(30): z1^(2m) = psi + zeta z2^(m)");
+    return jets;
+  }
 
-    // (32)-(33): zeta G22 u_z2 = v1 - A z1^(0~2m-1) - psi - zeta (f2 + G21 u_z1)
-    d_.paper_gain.assign(n1(), ExVector(r() - nu1(), 0));
-    for (int i = 0; i < n1(); ++i) {
-      ex rhs = d_.v[i] - d_.psi[i];
-      for (int k = 0; k < 2 * m(); ++k) rhs -= d_.a[i][k] * d_.paper_output_jets[i][k];
-      for (int l = 0; l < r(); ++l) {
-        ex f2 = d_.Fz[n1() + l];
-        for (int j = 0; j < nu1(); ++j) f2 += d_.Gz[n1() + l][j] * uz(j, 0);
-        rhs -= d_.zeta[i][l] * f2;
-        for (int j = nu1(); j < r(); ++j) d_.paper_gain[i][j - nu1()] += d_.zeta[i][l] * d_.Gz[n1() + l][j];
+  // Row i of (26)-(30): paper.leibniz, psi and zeta.
+  void leibniz_expansion(const TransformedModel& t, const TotalDerivative& D, const GiNaC::exmap& z1_high, int i,
+                         PaperForm& paper) const {
+    // z1^(2m) = D^m f1 + sum_k C(m,k) (D^k G1) u_z1^(m-k)     (26)
+    ex h = D.power(t.Fz[i], m());
+    for (int j = 0; j < nu1(); ++j) {
+      ex Gk = t.Gz[i][j];
+      for (int k = 0; k <= m(); ++k) {
+        h += GiNaC::binomial(m(), k) * Gk * uz(j, m() - k);
+        Gk = D(Gk);
       }
-      d_.paper_uz2_rhs.push_back(Budget::check(rhs.expand()));
     }
-    for (auto& row : d_.paper_gain)
+    paper.leibniz.push_back(Budget::check(h.expand()));
+    // Affine in z2^(m): the coefficient is zeta, the rest psi   (28)-(30)
+    ExVector zeta_row;
+    ex psi = paper.leibniz.back();
+    for (int l = n1(); l < n(); ++l) {
+      const ex c = paper.leibniz.back().diff(z(l, m()));
+      if (!c.diff(z(l, m())).is_zero()) {
+        throw MethodRefusal(where_row(i), "z1^(2m) of '" + z_name(i) + "' is not affine in '" + z_name(l, m()) + "'");
+      }
+      zeta_row.push_back(c.subs(z1_high).expand());
+      psi -= c * z(l, m());
+    }
+    paper.psi.push_back(Budget::check(psi.expand().subs(z1_high).expand()));
+    paper.zeta.push_back(zeta_row);
+  }
+
+  // (32)-(33): zeta G22 u_z2 = v1 - A z1^(0~2m-1) - psi - zeta (f2 + G21 u_z1): paper.gain and
+  // paper.uz2_rhs.
+  void paper_uz2_law(const TransformedModel& t, const Outputs& o, PaperForm& paper) const {
+    paper.gain.assign(n1(), ExVector(r() - nu1(), 0));
+    for (int i = 0; i < n1(); ++i) {
+      ex rhs = o.v[i] - paper.psi[i];
+      for (int k = 0; k < 2 * m(); ++k) rhs -= o.a[i][k] * paper.output_jets[i][k];
+      for (int l = 0; l < r(); ++l) {
+        ex f2 = t.Fz[n1() + l];
+        for (int j = 0; j < nu1(); ++j) f2 += t.Gz[n1() + l][j] * uz(j, 0);
+        rhs -= paper.zeta[i][l] * f2;
+        for (int j = nu1(); j < r(); ++j) paper.gain[i][j - nu1()] += paper.zeta[i][l] * t.Gz[n1() + l][j];
+      }
+      paper.uz2_rhs.push_back(Budget::check(rhs.expand()));
+    }
+    for (auto& row : paper.gain)
       for (auto& g : row) g = g.expand();
-    if (determinant(d_.paper_gain).is_zero()) {
+    if (determinant(paper.gain).is_zero()) {
       throw MethodRefusal(where_row(0), "the decoupling block zeta G22 of (33) is identically singular");
     }
   }
 
   // (41): u_z1 = L^-1 (v2 - A y2^(0~m-1) - f2y), L = G21 on the leftover rows.
+  LeftoverLaw leftover_law(const TransformedModel& t, const Outputs& o) {
+    Budget::stage("leftover law (41)");
+    if (const std::optional<LeftoverSystem> torque = computed_torque(t, o)) {
+      return solve_leftover(o, *torque, "computed torque (Prop. 1, manipulator form): u = (S P)^-1 (M (v - A q) + h)");
+    }
+    if (nu1() == 0) return {};
+    return solve_leftover(o, leftover_rows(t, o), "leftover law (41)");
+  }
+
+  // L = G21 and rhs = v2 - A y2^(0~m-1) - f2y on the leftover rows.
+  LeftoverSystem leftover_rows(const TransformedModel& t, const Outputs& o) const {
+    LeftoverSystem system;
+    for (int i = n1(); i < static_cast<int>(o.rows.size()); ++i) {
+      const int row = o.rows[i];
+      system.L.emplace_back(t.Gz[row].begin(), t.Gz[row].begin() + nu1());
+      ex e = o.v[i] - t.Fz[row];
+      for (int k = 0; k < m(); ++k) e -= o.a[i][k] * z(row, k);
+      system.rhs.push_back(e);
+    }
+    return system;
+  }
+
   // Fully actuated in manipulator form: M Q^-1 z^(m) = force + S P u_z gives the computed
   // torque u_z = (S P)^-1 (M Q^-1 (v - A z^(0~m-1)) - force), without M^-1 (Prop. 1).
-  bool computed_torque(ExMatrix& L, ExVector& rhs) const {
-    if (!model_.implicit || n1() > 0) return false;
+  std::optional<LeftoverSystem> computed_torque(const TransformedModel& t, const Outputs& o) const {
+    if (!model_.implicit || n1() > 0) return std::nullopt;
     const auto& form = *model_.implicit;
     const GiNaC::matrix Q_inverse = p().Q.inverse();
     ExVector w;  // z^(m) the loop asks for, per z row
-    for (int o = 0; o < static_cast<int>(d_.output_rows.size()); ++o) {
-      const int row = d_.output_rows[o];
-      ex e = d_.v[o];
-      for (int k = 0; k < m(); ++k) e -= d_.a[o][k] * z(row, k);
+    for (int i = 0; i < static_cast<int>(o.rows.size()); ++i) {
+      const int row = o.rows[i];
+      ex e = o.v[i];
+      for (int k = 0; k < m(); ++k) e -= o.a[i][k] * z(row, k);
       w.resize(std::max<std::size_t>(w.size(), row + 1));
       w[row] = e;
     }
+    LeftoverSystem system;
     for (int i = 0; i < n(); ++i) {
       ex e = -form.force[i];
       for (int j = 0; j < n(); ++j)
         for (int l = 0; l < n(); ++l) e += form.mass_matrix[i][j] * Q_inverse(j, l) * w[l];
-      rhs.push_back(e.subs(q_of_z_));
+      system.rhs.push_back(e.subs(t.q_of_z));
       ExVector row(r(), 0);
       for (int j = 0; j < r(); ++j)
-        for (int c = 0; c < r(); ++c) row[j] += form.input_matrix[i][c].subs(q_of_z_) * p().P(c, j);
-      L.push_back(row);
+        for (int c = 0; c < r(); ++c) row[j] += form.input_matrix[i][c].subs(t.q_of_z) * p().P(c, j);
+      system.L.push_back(row);
     }
-    return true;
-  }
-
-  void leftover_law() {
-    Budget::stage("leftover law (41)");
-    ExMatrix L;
-    ExVector rhs;
-    if (computed_torque(L, rhs)) {
-      solve_leftover(L, rhs, "computed torque (Prop. 1, manipulator form): u = (S P)^-1 (M (v - A q) + h)");
-      return;
-    }
-    for (int o = n1(); o < static_cast<int>(d_.output_rows.size()); ++o) {
-      const int row = d_.output_rows[o];
-      L.emplace_back(d_.Gz[row].begin(), d_.Gz[row].begin() + nu1());
-      ex e = d_.v[o] - d_.Fz[row];
-      for (int k = 0; k < m(); ++k) e -= d_.a[o][k] * z(row, k);
-      rhs.push_back(e);
-    }
-    if (nu1() == 0) return;
-    solve_leftover(L, rhs, "leftover law (41)");
+    return system;
   }
 
   // alpha = L^-1 rhs = adj(L) rhs / det L, the determinant guarded unless constant.
-  void solve_leftover(const ExMatrix& L, const ExVector& rhs, const std::string& what) {
-    const ex det = determinant(L);
+  LeftoverLaw solve_leftover(const Outputs& o, const LeftoverSystem& system, const std::string& what) {
+    const ex det = determinant(system.L);
     if (det.expand().is_zero()) {
       std::string rows, inputs;
-      for (std::size_t o = n1(); o < d_.output_rows.size(); ++o) rows += (rows.empty() ? "" : ", ") + z_name(d_.output_rows[o]);
+      for (std::size_t i = n1(); i < o.rows.size(); ++i) rows += (rows.empty() ? "" : ", ") + z_name(o.rows[i]);
       for (int j = 0; j < nu1(); ++j) inputs += (inputs.empty() ? "" : ", ") + p().uz_names[j];
-      throw MethodRefusal(where_row(d_.output_rows[n1()]), "the decoupling block L of the leftover law (21), the gain of u_z1 [" +
+      throw MethodRefusal(where_row(o.rows[n1()]), "the decoupling block L of the leftover law (21), the gain of u_z1 [" +
                                                        inputs + "] on the leftover rows [" + rows +
                                                        "], is identically singular");
     }
-    d_.singularities.det_L = guarded(det, "det_L", "det of the leftover gain L, eq. (21)/(41)");
-    const ex inverse = d_.singularities.det_L ? ex(d_.singularities.det_L->inverse) : 1 / det;
-    const ExMatrix adj = adjugate(L);
+    LeftoverLaw law;
+    law.det_L = guarded(det, "det_L", "det of the leftover gain L, eq. (21)/(41)");
+    const ex inverse = law.det_L ? ex(law.det_L->inverse) : 1 / det;
+    const ExMatrix adj = adjugate(system.L);
     for (int j = 0; j < nu1(); ++j) {
       ex value = 0;
-      for (int l = 0; l < nu1(); ++l) value += adj[j][l] * rhs[l];
-      d_.alpha.push_back(inverse * value);
-      if (d_.singularities.det_L) alpha_numerators_.push_back(value);
+      for (int l = 0; l < nu1(); ++l) value += adj[j][l] * system.rhs[l];
+      law.alpha.push_back(inverse * value);
+      if (law.det_L) law.numerators.push_back(value);
     }
-    d_.checks.push_back(what + ": det L = " + to_text(det) + " not identically zero");
+    checks_.push_back(what + ": det L = " + to_text(det) + " not identically zero");
+    return law;
   }
 
-  // D along the closed loop: u_z1 = alpha, u_z2 a symbol that D must not meet.
   // D along the closed loop with u_z1 and its derivatives as symbols (the jets are
-  // intermediates, defined in order), u_z2 a symbol that D must not meet.
-  TotalDerivative closed_loop_derivative() const {
+  // intermediates, defined in order), u_z2 a symbol that D must not meet; D(1/det L) by the
+  // chain rule where det L is guarded.
+  TotalDerivative closed_loop_derivative(const TransformedModel& t, const Outputs& o,
+                                         const std::optional<Singularity>& det_L) const {
     TotalDerivative D;
     for (int i = 0; i < n(); ++i) {
       for (int k = 0; k + 1 < m(); ++k) D.set(z(i, k), z(i, k + 1));
-      ex rhs = d_.Fz[i];
-      for (int j = 0; j < r(); ++j) rhs += d_.Gz[i][j] * uz(j, 0);
+      ex rhs = t.Fz[i];
+      for (int j = 0; j < r(); ++j) rhs += t.Gz[i][j] * uz(j, 0);
       D.set(z(i, m() - 1), rhs.expand());
     }
     for (int j = 0; j < nu1(); ++j)
       for (std::size_t k = 0; k + 1 < p().uz[j].size(); ++k) D.set(uz(j, k), uz(j, k + 1));
-    for (const auto& ref : d_.reference)
+    for (const auto& ref : o.reference)
       for (std::size_t k = 0; k + 1 < ref.size(); ++k) D.set(ref[k], ref[k + 1]);
     for (int j = nu1(); j < r(); ++j) {
       D.forbid(uz(j, 0), [this, j] {
@@ -611,239 +755,133 @@ class Deriver {
                                       p().uz_names[j] + "' before z1^(2m)");
       });
     }
+    if (det_L) D.set(det_L->inverse, (-GiNaC::pow(det_L->inverse, 2) * D(det_L->measure)).expand());
     return D;
   }
 
-  void exact_law() {
+  // alpha substituted, differentiated along the closed loop (ClosedLoopJets), and for a z1
+  // model the coefficient Gamma of u_z2 in z1^(2m) collected.
+  ExactLaw exact_law(const TransformedModel& t, const Outputs& o, const PaperForm& paper, const LeftoverLaw& leftover) {
     Budget::stage("exact law");
-    TotalDerivative D = closed_loop_derivative();
-    for (const Singularity& s : d_.singularities) D.set(s.inverse, (-GiNaC::pow(s.inverse, 2) * D(s.measure)).expand());
-
-    // Closed-loop jets of u_z1 as intermediates, each defined from the previous one by D with
-    // the lower jets as symbols (as one derives by hand): u_z1j^(k+1) = D(u_z1j^(k)). Where
-    // det L is guarded, alpha_j = inv_det_L N_j and the jets of the numerator N_j are
-    // intermediates too (N^(k+1) = D(N^(k))); the closed loop's det L alpha_j reads N_j, and
-    // inv_det_L N_j^(k) folds back into alpha_j^(k). Only the orders psi and the z1 jets read are
-    // defined, with what they refer to. The top jet u_z1j^(m) is affine in u_z2:
-    // = phi_u + gamma_u u_z2, with u_z2 brought out of any intermediate that holds it.
-    const bool numerators = !alpha_numerators_.empty();
-    const ex inverse_L = numerators ? ex(d_.singularities.det_L->inverse) : ex(1);
-    std::vector<std::vector<GiNaC::symbol>> numerator(nu1());
-    for (int j = 0; j < nu1() && numerators; ++j) {
-      for (int k = 0; k <= m(); ++k) numerator[j].push_back(GiNaC::symbol(jet_name("N_" + p().uz_names[j], k)));
-      for (int k = 0; k < m(); ++k) D.set(numerator[j][k], numerator[j][k + 1]);
-      numerator_of_[d_.singularities.det_L->measure * uz(j, 0)] = numerator[j][0];
+    ClosedLoopJets jets(p(), m(), leftover, closed_loop_derivative(t, o, leftover.det_L), where_row(0));
+    ClosedLoopInputs inputs = closed_loop_inputs(jets, paper);
+    ExactLaw law;
+    law.output_jets = closed_loop_output_jets(o, paper);
+    if (n1() > 0) {
+      checks_.push_back("relative degree: z1^(k), k < 2m, does not depend on u_z2 in the closed loop");
+      law.decoupling = decoupling(t, o, paper, inputs, jets, leftover.det_L, law.output_jets);
+      checks_.push_back("exact law: det Gamma not identically zero");
     }
-    std::map<ex, ex, GiNaC::ex_is_less> values;  // jet symbol -> value
-    std::map<ex, bool, GiNaC::ex_is_less> sees_uz2;
-    const std::function<bool(const ex&)> depends_on_uz2 = [&](const ex& e) {
-      for (int l = nu1(); l < r(); ++l)
-        if (e.has(uz(l, 0))) return true;
-      for (const auto& [sym, v] : values)
-        if (e.has(sym) && sees_uz2[sym]) return true;
-      return false;
-    };
-    // A defined alpha jet's value where it is a product (inv_det_L N, inv_det_L (N' + ...)),
-    // wherever it appears as a factor, back into the jet.
-    const auto fold = [&](ex e) {
-      for (int i = 0; i < nu1() && numerators; ++i) {
-        for (int l = 0; l < m(); ++l) {
-          const auto it = values.find(uz(i, l));
-          if (it == values.end() || !GiNaC::is_a<GiNaC::mul>(it->second)) continue;
-          ex coefficient = 1, rest = 1;
-          for (std::size_t f = 0; f < it->second.nops(); ++f) {
-            (GiNaC::is_a<GiNaC::numeric>(it->second.op(f)) ? coefficient : rest) *= it->second.op(f);
-          }
-          e = e.subs(rest == uz(i, l) / coefficient, GiNaC::subs_options::algebraic);
-        }
-      }
-      return e;
-    };
-    std::function<void(const ex&)> define_references;
-    const auto define_jet = [&](const ex& sym, const std::function<ex()>& value, const std::string& name) {
-      if (values.count(sym)) return;
-      values[sym] = 0;  // in progress: the value refers to strictly lower jets only
-      const ex v = value();
-      define_references(v);
-      values[sym] = v;
-      sees_uz2[sym] = depends_on_uz2(v);
-      d_.intermediates.push_back({GiNaC::ex_to<GiNaC::symbol>(sym), v, name});
-    };
-    const std::function<void(int, int)> define_numerator = [&](int j, int k) {
-      define_jet(numerator[j][k], [&] {
-        if (k == 0) return alpha_numerators_[j];
-        define_numerator(j, k - 1);
-        return cancel_inverses(D(values.at(numerator[j][k - 1])));
-      }, "det_L_alpha_" + p().uz_names[j] + "_d" + std::to_string(k));
-    };
-    const std::function<void(int, int)> define = [&](int j, int k) {
-      define_jet(uz(j, k), [&] {
-        if (k == 0) return numerators ? ex(inverse_L * numerator[j][0]) : d_.alpha[j];
-        define(j, k - 1);
-        const ex v = fold(cancel_inverses(D(values.at(uz(j, k - 1)))));
-        return numerators ? v.collect(inverse_L) : v;
-      }, "alpha_" + p().uz_names[j] + "_d" + std::to_string(k));
-    };
-    define_references = [&](const ex& v) {
-      for (int i = 0; i < nu1(); ++i) {
-        for (int l = 0; l < m(); ++l)
-          if (v.has(uz(i, l))) define(i, l);
-        for (std::size_t l = 0; l < numerator[i].size(); ++l)
-          if (v.has(numerator[i][l])) define_numerator(i, static_cast<int>(l));
-      }
-    };
-    GiNaC::exmap top_jets;  // u_z1j^(m) -> phi_u_j + gamma_u_j u_z2
-    GiNaC::exmap top_parts;  // phi_u_j, gamma_u_j -> their values
-    d_.alpha_jets.assign(nu1(), ExVector());
+    law.alpha_jets = std::move(inputs.alpha_jets);
+    law.intermediates = jets.intermediates();
+    return law;
+  }
+
+  // The highest jet of u_z1j that psi and the z1 jets read (0 where none).
+  int highest_jet_read(int j, const PaperForm& paper) const {
+    int needed = 0;
+    for (int k = 1; k <= m(); ++k) {
+      for (const ex& e : paper.psi) needed = e.has(uz(j, k)) ? k : needed;
+      for (const auto& row : paper.output_jets)
+        for (const ex& e : row) needed = e.has(uz(j, k)) ? std::max(needed, k) : needed;
+    }
+    return needed;
+  }
+
+  // The closed-loop jets of each u_z1j up to the order read: symbols below m, the top jet's
+  // value at m.
+  ClosedLoopInputs closed_loop_inputs(ClosedLoopJets& jets, const PaperForm& paper) const {
+    ClosedLoopInputs inputs;
+    inputs.alpha_jets.assign(nu1(), ExVector());
     for (int j = 0; j < nu1(); ++j) {
-      int needed = 0;
-      for (int k = 1; k <= m(); ++k) {
-        for (const ex& e : d_.psi) needed = e.has(uz(j, k)) ? k : needed;
-        for (const auto& row : d_.paper_output_jets)
-          for (const ex& e : row) needed = e.has(uz(j, k)) ? std::max(needed, k) : needed;
-      }
-      for (int k = 0; k <= std::min(needed, m() - 1); ++k) {
-        define(j, k);
-        if (sees_uz2[uz(j, k)]) {
-          for (int l = nu1(); l < r(); ++l) {
-            if (!in_state(values.at(uz(j, k))).expand().has(uz(l, 0))) continue;
-            throw MethodRefusal(where_row(0), "relative degree below 2m: the closed-loop derivative " +
-                                          jet_name(p().uz_names[j], k) + " of u_z1 = alpha depends on u_z2 input '" +
-                                          p().uz_names[l] + "', so z1 does before z1^(2m)");
-          }
-        }
-        d_.alpha_jets[j].push_back(uz(j, k));
-      }
+      const int needed = highest_jet_read(j, paper);
+      for (int k = 0; k <= std::min(needed, m() - 1); ++k) inputs.alpha_jets[j].push_back(jets.lower_jet(j, k));
       if (needed < m()) continue;
-      define(j, m() - 1);
-      ex top = fold(cancel_inverses(D(values.at(uz(j, m() - 1)))));
-      define_references(top);
-      // Bring u_z2 out of the intermediates the top jet reads.
-      for (bool changed = true; changed;) {
-        changed = false;
-        for (const auto& [sym, v] : values) {
-          if (sees_uz2[sym] && top.has(sym)) {
-            top = top.subs(GiNaC::exmap{{sym, v}});
-            changed = true;
-          }
-        }
-      }
-
-      top = fewer_operations(top, Budget::check(top.expand()));
-      d_.alpha_jets[j].push_back(top);
-      GiNaC::exmap no_uz2;
-      for (int l = nu1(); l < r(); ++l) no_uz2[uz(l, 0)] = 0;
-      const std::string top_name = "alpha_" + p().uz_names[j] + "_d" + std::to_string(m());
-      const GiNaC::symbol phi_u(jet_name(p().uz_names[j], m()) + "|u_z2=0");
-      d_.intermediates.push_back({phi_u, top.subs(no_uz2), top_name + "_free"});
-      top_parts[phi_u] = top.subs(no_uz2);
-      ex split = phi_u;
-      for (int l = nu1(); l < r(); ++l) {
-        const GiNaC::symbol gamma_u("d" + jet_name(p().uz_names[j], m()) + "/d" + p().uz_names[l]);
-        const ex c = top.diff(uz(l, 0));
-        if (!c.diff(uz(l, 0)).expand().is_zero()) {
-          throw MethodRefusal(where_row(0), "the closed-loop derivative " + jet_name(p().uz_names[j], m()) +
-                                        " is not affine in u_z2 '" + p().uz_names[l] + "'");
-        }
-        d_.intermediates.push_back({gamma_u, c, top_name + "_per_" + p().uz_names[l]});
-        top_parts[gamma_u] = c;
-        split += gamma_u * uz(l, 0);
-      }
-      top_jets[uz(j, m())] = split;
+      ClosedLoopJets::TopJet top = jets.top_jet(j);
+      inputs.alpha_jets[j].push_back(top.value);
+      inputs.top_jets[uz(j, m())] = top.split;
+      inputs.top_parts.insert(top.parts.begin(), top.parts.end());
     }
+    return inputs;
+  }
 
-    // Closed-loop output jets: the paper-form jets, with the u_z1 jets as intermediates.
-    for (std::size_t o = 0; o < d_.output_rows.size(); ++o) {
-      const int row = d_.output_rows[o];
-      d_.output_jets.push_back(row < n1() ? d_.paper_output_jets[row] : ExVector());
-      for (int k = 0; k < d_.loops[o].degree() && row >= n1(); ++k) d_.output_jets[o].push_back(z(row, k));
+  // Closed-loop output jets: the paper-form jets, with the u_z1 jets as intermediates.
+  ExMatrix closed_loop_output_jets(const Outputs& o, const PaperForm& paper) const {
+    ExMatrix jets;
+    for (std::size_t i = 0; i < o.rows.size(); ++i) {
+      const int row = o.rows[i];
+      jets.push_back(row < n1() ? paper.output_jets[row] : ExVector());
+      for (int k = 0; k < o.loops[i].degree() && row >= n1(); ++k) jets[i].push_back(z(row, k));
     }
-    if (n1() == 0) return;
-    d_.checks.push_back("relative degree: z1^(k), k < 2m, does not depend on u_z2 in the closed loop");
+    return jets;
+  }
 
-    // z1^(2m) = psi(alpha^(0~m)) + zeta(alpha) (f2 + G21 alpha + G22 u_z2) = Phi + Gamma u_z2
+  // z1^(2m) = psi(alpha^(0~m)) + zeta(alpha) (f2 + G21 alpha + G22 u_z2) = Phi + Gamma u_z2, and
+  // Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi.
+  Decoupling decoupling(const TransformedModel& t, const Outputs& o, const PaperForm& paper,
+                        const ClosedLoopInputs& inputs, const ClosedLoopJets& jets,
+                        const std::optional<Singularity>& det_L, const ExMatrix& output_jets) const {
     GiNaC::exmap no_uz2;
     for (int j = nu1(); j < r(); ++j) no_uz2[uz(j, 0)] = 0;
-    d_.Gamma.assign(n1(), ExVector());
+    Decoupling law;
+    law.Gamma.assign(n1(), ExVector());
     for (int i = 0; i < n1(); ++i) {
-      ex z1_2m = d_.psi[i].subs(top_jets);
-      for (int l = 0; l < r(); ++l) {
-        ex z2_m = d_.Fz[n1() + l];
-        for (int j = 0; j < r(); ++j) z2_m += d_.Gz[n1() + l][j] * uz(j, 0);
-        z1_2m += d_.zeta[i][l] * z2_m;
-      }
-      z1_2m = simplest_z1_2m(Budget::check(z1_2m.expand()), top_parts);
+      const ex z1_2m = simplest_z1_2m(Budget::check(closed_loop_z1_2m(t, paper, inputs, i).expand()),
+                                      inputs.top_parts, jets, det_L);
       for (int j = nu1(); j < r(); ++j) {
         const ex c = z1_2m.diff(uz(j, 0)).expand();
         if (!c.diff(uz(j, 0)).is_zero()) throw MethodRefusal(where_row(i), "z1^(2m) is not affine in u_z2 '" + p().uz_names[j] + "'");
-        d_.Gamma[i].push_back(c);
+        law.Gamma[i].push_back(c);
       }
-      d_.Phi.push_back(Budget::check(z1_2m.subs(no_uz2).expand()));
-      ex rhs = d_.v[i] - d_.Phi[i];
-      for (int k = 0; k < 2 * m(); ++k) rhs -= d_.a[i][k] * d_.output_jets[i][k];
-      d_.exact_uz2_rhs.push_back(Budget::check(rhs.expand()));
+      law.Phi.push_back(Budget::check(z1_2m.subs(no_uz2).expand()));
+      ex rhs = o.v[i] - law.Phi[i];
+      for (int k = 0; k < 2 * m(); ++k) rhs -= o.a[i][k] * output_jets[i][k];
+      law.uz2_rhs.push_back(Budget::check(rhs.expand()));
     }
-    const ex det = determinant(d_.Gamma);
-    if (in_state(det).expand().is_zero()) throw MethodRefusal(where_row(0), "the decoupling block Gamma of the exact law is identically singular");
-    d_.singularities.det_Gamma = Singularity{"det_Gamma", "det of Gamma, the u_z2 gain of the exact law", det, GiNaC::symbol("inv_det_Gamma")};
-    d_.checks.push_back("exact law: det Gamma not identically zero");
+    const ex det = determinant(law.Gamma);
+    if (jets.in_state(det).expand().is_zero()) throw MethodRefusal(where_row(0), "the decoupling block Gamma of the exact law is identically singular");
+    law.det_Gamma = Singularity{"det_Gamma", "det of Gamma, the u_z2 gain of the exact law", det, GiNaC::symbol("inv_det_Gamma")};
+    return law;
   }
 
-  ex in_state(const ex& e) const { return d_.in_state(e); }
-
-  static int operations_of(const ex& e) {
-    CodeBlock block;
-    for (const ex& s : symbols_of(e)) block.bind(s, "x");
-    (void)block.compute({factor_common(e)});
-    return block.operations();
+  // z1_i^(2m) = psi_i with the top jets split, + zeta_i (f2 + G2 u_z), unexpanded.
+  ex closed_loop_z1_2m(const TransformedModel& t, const PaperForm& paper, const ClosedLoopInputs& inputs, int i) const {
+    ex z1_2m = paper.psi[i].subs(inputs.top_jets);
+    for (int l = 0; l < r(); ++l) {
+      ex z2_m = t.Fz[n1() + l];
+      for (int j = 0; j < r(); ++j) z2_m += t.Gz[n1() + l][j] * uz(j, 0);
+      z1_2m += paper.zeta[i][l] * z2_m;
+    }
+    return z1_2m;
   }
-
-  // Of two forms of one expression, the one that emits fewer operations (ties: the first).
-  static ex fewer_operations(const ex& a, const ex& b) { return operations_of(b) < operations_of(a) ? b : a; }
 
   // z1^(2m) hides sin^2 + cos^2 = 1 behind the guarded 1/det L (the seed's Gamma is
   // u1 (sin^2/cos + cos) = u1/cos, its Phi (sin N'' + 2 u1' th')/cos): with the top jets'
   // values in, times det L^k (k the power of 1/det L), the identity applied, divided back.
   // Kept where it emits fewer operations than z1^(2m) with the top jets as intermediates
   // (their operations counted too).
-  ex simplest_z1_2m(const ex& z1_2m, const GiNaC::exmap& top_parts) const {
-    if (!d_.singularities.det_L || top_parts.empty()) return z1_2m;
-    const Singularity& L = *d_.singularities.det_L;
+  static ex simplest_z1_2m(const ex& z1_2m, const GiNaC::exmap& top_parts, const ClosedLoopJets& jets,
+                           const std::optional<Singularity>& det_L) {
+    if (!det_L || top_parts.empty()) return z1_2m;
+    const Singularity& L = *det_L;
     ex e = z1_2m.subs(top_parts).expand();
-    e = cancel_inverses(e).expand();
+    e = jets.cancel_inverses(e).expand();
     const int k = e.degree(L.inverse);
     if (k <= 0) return z1_2m;
     const ex x = GiNaC::wild();
-    ex scaled = cancel_inverses((e * GiNaC::pow(L.measure, k)).expand()).expand();
+    ex scaled = jets.cancel_inverses((e * GiNaC::pow(L.measure, k)).expand()).expand();
     scaled = scaled.subs(GiNaC::pow(GiNaC::sin(x), 2) == 1 - GiNaC::pow(GiNaC::cos(x), 2), GiNaC::subs_options::algebraic).expand();
-    const ex simplified = cancel_inverses((scaled * GiNaC::pow(L.inverse, k)).expand()).expand();
+    const ex simplified = jets.cancel_inverses((scaled * GiNaC::pow(L.inverse, k)).expand()).expand();
     int before = operations_of(z1_2m);
     for (const auto& [part, value] : top_parts) before += operations_of(value);
     return operations_of(simplified) < before ? simplified : z1_2m;
   }
 
-  // measure * (1/measure) -> 1 for each guarded determinant: exact where the guard does not
-  // clip, and it keeps cos(theta) / cos(theta) out of the emitted code.
-  // Likewise det L * alpha_j -> N_j, the numerator alpha_j is formed from (41), once exact_law()
-  // has named it: the closed loop's f + G21 alpha then reads as one derives by hand.
-  ex cancel_inverses(const ex& e) const {
-    ex result = e;
-    for (const Singularity& s : d_.singularities) {
-      result = result.subs(s.measure * s.inverse == 1, GiNaC::subs_options::algebraic);
-    }
-    for (const auto& [product, numerator] : numerator_of_) {
-      result = result.subs(product == numerator, GiNaC::subs_options::algebraic);
-    }
-    return result;
-  }
-
   const Model& model_;
   const Spec& spec_;
   const std::map<std::string, LoopDesign>& designs_;  // per output name
-  Derivation d_;
-  GiNaC::exmap q_of_z_;  // q^(k) -> Q^-1 z^(k), where they differ
-  ExVector alpha_numerators_;  // N_j = adj(L)_j rhs of (41), where det L is guarded
-  GiNaC::exmap numerator_of_;  // det L * u_z1j -> the symbol of N_j (exact_law())
+  const Partition partition_;
+  std::vector<std::string> checks_;  // each condition verified, in words: only appended to
 };
 
 std::vector<std::vector<int>> combinations(int n, int k) {

@@ -142,6 +142,10 @@ struct Derivation {
   [[nodiscard]] GiNaC::ex in_state(const GiNaC::ex& e) const;
 };
 
+// e with the intermediates replaced by their values (which refer to earlier ones).
+[[nodiscard]] GiNaC::ex substitute_intermediates(const GiNaC::ex& e,
+                                                 const std::vector<Derivation::Intermediate>& intermediates);
+
 // Derives the laws. Throws hofa::Error for a problem of the spec (at its place, before any
 // search), MethodRefusal naming the condition, entry and expression that fail.
 [[nodiscard]] Derivation derive(const Model& model, const Spec& spec);
