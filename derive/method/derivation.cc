@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <functional>
 #include <iterator>
 #include <map>
 #include <optional>
@@ -884,21 +883,87 @@ class Deriver {
   std::vector<std::string> checks_;  // each condition verified, in words: only appended to
 };
 
+// The k-subsets of {0, ..., n-1}, each ascending, in lexicographic order.
 std::vector<std::vector<int>> combinations(int n, int k) {
   std::vector<std::vector<int>> all;
+  if (k < 0 || k > n) return all;
   std::vector<int> pick(k);
-  std::function<void(int, int)> next = [&](int start, int depth) {
-    if (depth == k) {
-      all.push_back(pick);
-      return;
+  for (int i = 0; i < k; ++i) pick[i] = i;
+  for (;;) {
+    all.push_back(pick);
+    int i = k - 1;  // the last entry that can still advance
+    while (i >= 0 && pick[i] == n - k + i) --i;
+    if (i < 0) return all;
+    ++pick[i];
+    for (int l = i + 1; l < k; ++l) pick[l] = pick[l - 1] + 1;
+  }
+}
+
+std::string joined_names(const std::vector<int>& picked, const std::vector<std::string>& all) {
+  std::string text;
+  for (int i : picked) text += (text.empty() ? "" : ",") + all[i];
+  return text;
+}
+
+// The first z1 row of B that meets a u_z2 column, as (row, column), or (-1, -1).
+std::pair<int, int> block_form_violation(const Model& model, const std::vector<int>& z1, const std::vector<int>& uz2) {
+  for (int i : z1)
+    for (int j : uz2)
+      if (!model.B[i][j].is_zero()) return {i, j};
+  return {-1, -1};
+}
+
+// The inputs in partition order: u_z1 (those not in uz2, ascending), then uz2.
+std::vector<int> input_order(int r, const std::vector<int>& uz2) {
+  std::vector<int> order;
+  for (int j = 0; j < r; ++j)
+    if (std::find(uz2.begin(), uz2.end(), j) == uz2.end()) order.push_back(j);
+  order.insert(order.end(), uz2.begin(), uz2.end());
+  return order;
+}
+
+// Partition search: z1 among the coordinates, u_z2 among the inputs, in a fixed order. A
+// candidate whose z1 rows of B meet a u_z2 column fails (23) at once, without a derivation;
+// the message shows the first few failures and counts the rest.
+Derivation search_partition(const Model& model, const Spec& spec, const std::map<std::string, LoopDesign>& designs) {
+  const int n = model.n(), r = model.r();
+  Budget::stage("partition search");
+  constexpr long kShown = 4;
+  std::string shown;
+  long tried = 0, block_form_failures = 0;
+  for (const auto& z1 : combinations(n, n - r)) {
+    for (const auto& uz2 : combinations(r, n - r)) {
+      ++tried;
+      Budget::check();
+      std::string why;
+      const auto [row, column] = block_form_violation(model, z1, uz2);
+      if (row >= 0) {
+        ++block_form_failures;
+        if (tried <= kShown) {
+          why = "(23) block form violated: z1 row '" + model.coordinate_names[row] + "' is actuated by u_z2 input '" +
+                model.input_names[column] + "' through " + to_text(model.B[row][column]);
+        }
+      } else {
+        try {
+          return Deriver(model, spec, designs,
+                         make_partition(model, selection(n, z1), selection(r, input_order(r, uz2)), n - r, 2 * r - n))
+              .run();
+        } catch (const MethodRefusal& e) {  // this partition's; a problem of the spec is not caught
+          why = e.message();
+        }
+      }
+      if (tried <= kShown) {
+        shown += "\n  z1 = [" + joined_names(z1, model.coordinate_names) + "], uz2 = [" +
+                 joined_names(uz2, model.input_names) + "]: " + why;
+      }
     }
-    for (int i = start; i < n; ++i) {
-      pick[depth] = i;
-      next(i + 1, depth + 1);
-    }
-  };
-  next(0, 0);
-  return all;
+  }
+  std::string summary = "no HOFA partition found; tried " + std::to_string(tried) + ":" + shown;
+  if (tried > kShown) {
+    summary += "\n  and " + std::to_string(tried - kShown) + " more (" + std::to_string(block_form_failures) + " of all " +
+               std::to_string(tried) + " fail the (23) block form)";
+  }
+  throw Error(spec.control_where, summary);
 }
 
 }  // namespace
@@ -915,58 +980,7 @@ Derivation derive(const Model& model, const Spec& spec) {
     return Deriver(model, spec, designs, make_partition(model, selection(n, {}), selection(r, {}), 0, r)).run();
   }
   if (2 * r < n) throw Error(spec.inputs.front().where, "fewer than n/2 inputs: the HOFA partition needs 2r >= n");
-  // Partition search: z1 among the coordinates, u_z2 among the inputs, in a fixed order. A
-  // candidate whose z1 rows of B meet a u_z2 column fails (23) at once, without a derivation;
-  // the message shows the first few failures and counts the rest.
-  Budget::stage("partition search");
-  constexpr long kShown = 4;
-  std::string shown;
-  long tried = 0, block_form_failures = 0;
-  const auto names = [](const std::vector<int>& picked, const std::vector<std::string>& all) {
-    std::string text;
-    for (int i : picked) text += (text.empty() ? "" : ",") + all[i];
-    return text;
-  };
-  for (const auto& z1 : combinations(n, n - r)) {
-    for (const auto& uz2 : combinations(r, n - r)) {
-      ++tried;
-      Budget::check();
-      std::string why;
-      int row = -1, column = -1;
-      for (int i : z1)
-        for (int j : uz2)
-          if (row < 0 && !model.B[i][j].is_zero()) row = i, column = j;
-      if (row >= 0) {
-        ++block_form_failures;
-        if (tried <= kShown) {
-          why = "(23) block form violated: z1 row '" + model.coordinate_names[row] + "' is actuated by u_z2 input '" +
-                model.input_names[column] + "' through " + to_text(model.B[row][column]);
-        }
-      } else {
-        std::vector<int> uz1;
-        for (int j = 0; j < r; ++j)
-          if (std::find(uz2.begin(), uz2.end(), j) == uz2.end()) uz1.push_back(j);
-        std::vector<int> input_order = uz1;
-        input_order.insert(input_order.end(), uz2.begin(), uz2.end());
-        try {
-          return Deriver(model, spec, designs,
-                         make_partition(model, selection(n, z1), selection(r, input_order), n - r, 2 * r - n))
-              .run();
-        } catch (const MethodRefusal& e) {  // this partition's; a problem of the spec is not caught
-          why = e.message();
-        }
-      }
-      if (tried <= kShown) {
-        shown += "\n  z1 = [" + names(z1, model.coordinate_names) + "], uz2 = [" + names(uz2, model.input_names) + "]: " + why;
-      }
-    }
-  }
-  std::string summary = "no HOFA partition found; tried " + std::to_string(tried) + ":" + shown;
-  if (tried > kShown) {
-    summary += "\n  and " + std::to_string(tried - kShown) + " more (" + std::to_string(block_form_failures) + " of all " +
-               std::to_string(tried) + " fail the (23) block form)";
-  }
-  throw Error(spec.control_where, summary);
+  return search_partition(model, spec, designs);
 }
 
 }  // namespace hofa
