@@ -52,9 +52,10 @@ struct Singularity {
   GiNaC::symbol inverse;
 };
 
-// The guarded determinants by name, each present where the law divides by one that is not
-// constant. Iterating (and size, operator[]) visits those present in the documented order
-// det_L, det_Gamma, det_P_inverse: the order the generated code and the report list them in.
+// The guarded determinants by name: det_L and det_P_inverse where they are not constant,
+// det_Gamma for every model with z1. Iterating (and size, operator[]) visits those present in
+// the documented order det_L, det_Gamma, det_P_inverse, the order the generated code and the
+// report list them in.
 struct Singularities {
   std::optional<Singularity> det_L;          // the leftover gain L, (21)/(41)
   std::optional<Singularity> det_Gamma;      // the u_z2 gain Gamma of the exact law (z1 models)
