@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "codegen/wrap_lines.h"
 #include "symbolic/multiple_angles.h"
 #include "pipeline/pipeline.h"
 
@@ -199,6 +200,78 @@ TEST(MultipleAngles, RewritesHarmonicsThroughTheFundamental) {
   const std::vector<GiNaC::ex> alone{GiNaC::sin(3 * t)}, beyond{GiNaC::cos(t), GiNaC::sin(9 * t)};
   EXPECT_TRUE(hofa::multiple_angles(alone)[0].is_equal(alone[0]));
   EXPECT_TRUE(hofa::multiple_angles(beyond)[1].is_equal(beyond[1]));
+}
+
+// wrap_lines: what a reader of a generated header sees at 100 columns, shown here at 40.
+TEST(WrapLines, BreaksALongSumBeforeItsLoosestOuterOperator) {
+  EXPECT_EQ(hofa::wrap_lines("  const double x = alpha * beta + gamma * delta - epsilon * zeta;\n", 40),
+            "  const double x = alpha * beta\n"
+            "      + gamma * delta - epsilon * zeta;\n");
+  // The outermost level first: inside the parentheses only where nothing outside fits.
+  EXPECT_EQ(hofa::wrap_lines("  const double rhs = (alpha * beta + gamma) * delta - (epsilon + eta) * zeta;\n", 40),
+            "  const double rhs = (alpha * beta\n"
+            "      + gamma) * delta\n"
+            "      - (epsilon + eta) * zeta;\n");
+}
+
+TEST(WrapLines, BreaksALongArgumentListAfterCommas) {
+  EXPECT_EQ(hofa::wrap_lines("inline double f(const State& state, const Gains& gains, double margin) noexcept {\n", 40),
+            "inline double f(const State& state,\n"
+            "    const Gains& gains,\n"
+            "    double margin) noexcept {\n");
+  EXPECT_EQ(hofa::wrap_lines("f(a, b, c, d, e, f, g, h, i, j, k, l, m);", 20),
+            "f(a, b, c, d, e, f,\n"
+            "    g, h, i, j, k,\n"
+            "    l, m);");  // no final newline added
+}
+
+// A comment paragraph re-flowed by words with its own indentation and `// `; a label line
+// (`operations: N`) and the line after a sentence's end begin paragraphs of their own.
+TEST(WrapLines, ReflowsALongComment) {
+  EXPECT_EQ(hofa::wrap_lines("  // The leftover law makes each leftover output follow its reference (eq. 22), with\n"
+                             "  // its own gains.\n"
+                             "  // operations: 13\n",
+                             40),
+            "  // The leftover law makes each\n"
+            "  // leftover output follow its\n"
+            "  // reference (eq. 22), with its own\n"
+            "  // gains.\n"
+            "  // operations: 13\n");
+  EXPECT_EQ(hofa::wrap_lines("// One sentence that is too long to fit the line.\n// Another that fits.\n", 40),
+            "// One sentence that is too long to fit\n"
+            "// the line.\n"
+            "// Another that fits.\n");
+  // A trailing comment that does not fit goes on its own line above the code.
+  EXPECT_EQ(hofa::wrap_lines("  x = alpha_beta_gamma;  // a trailing comment that is long\n", 40),
+            "  // a trailing comment that is long\n"
+            "  x = alpha_beta_gamma;\n");
+}
+
+TEST(WrapLines, NeverBreaksInsideAStringLiteral) {
+  EXPECT_EQ(hofa::wrap_lines("const char* k[] = {\"a, b, c\", \"d, e, f\", \"g, h\"};\n", 40),
+            "const char* k[] = {\"a, b, c\", \"d, e, f\",\n"
+            "    \"g, h\"};\n");
+  EXPECT_EQ(hofa::wrap_lines("const char* k = \"one, two, three + four - five, six, seven\";\n", 30),
+            "const char* k = \"one, two, three + four - five, six, seven\";\n");
+  // No place inside a character literal (',') or a string with an escaped quote ("\", ").
+  EXPECT_EQ(hofa::wrap_lines("x = f('a', ',', \"\\\", \", b, c, d, e);\n", 20),
+            "x = f('a', ',',\n"
+            "    \"\\\", \", b, c, d,\n"
+            "    e);\n");
+}
+
+TEST(WrapLines, LeavesWhatCannotBeBroken) {
+  const std::string unbreakable = "  const double x = a_very_long_identifier_that_cannot_be_split;\n";
+  EXPECT_EQ(hofa::wrap_lines(unbreakable, 40), unbreakable);
+  const std::string preprocessor = "#define LONG_MACRO(a, b) ((a) + (b) + (a) * (b))\n";
+  EXPECT_EQ(hofa::wrap_lines(preprocessor, 20), preprocessor);
+  const std::string raw = "auto s = R\"(a, b, c,\nd, e, f, g, h, i)\" + x;\n";
+  EXPECT_EQ(hofa::wrap_lines(raw, 10), raw);
+  const std::string splice = "  // a comment that goes on \\\n  x = alpha_beta, gamma;  // and on \\\n  y = alpha, beta;\n";
+  EXPECT_EQ(hofa::wrap_lines(splice, 20), splice);
+  const std::string fits = "short, line;\r\n\n  // short\n";
+  EXPECT_EQ(hofa::wrap_lines(fits, 40), fits);
+  EXPECT_EQ(hofa::wrap_lines("f(alpha, beta);\r\n", 10), "f(alpha,\r\n    beta);\r\n");
 }
 
 // Operation counts after CSE, pinned. They measure what the README's performance figures rest
