@@ -7,9 +7,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "codegen/wrap_lines.h"
+#include "symbolic/code_block.h"
 #include "symbolic/multiple_angles.h"
 #include "pipeline/pipeline.h"
 
@@ -200,6 +202,46 @@ TEST(MultipleAngles, RewritesHarmonicsThroughTheFundamental) {
   const std::vector<GiNaC::ex> alone{GiNaC::sin(3 * t)}, beyond{GiNaC::cos(t), GiNaC::sin(9 * t)};
   EXPECT_TRUE(hofa::multiple_angles(alone)[0].is_equal(alone[0]));
   EXPECT_TRUE(hofa::multiple_angles(beyond)[1].is_equal(beyond[1]));
+}
+
+// CSE temporaries are cse_0, cse_1, ...: no name to read as the time t. Every other local of a
+// generated function starts with a prefix of its own (s_, p_, r_, k_, w_, u_, alpha_, det_, ...),
+// so that no name from a spec can be one.
+TEST(CodeBlock, NamesTemporariesCse) {
+  const GiNaC::symbol a("a"), b("b"), c("c"), d("d");
+  hofa::CodeBlock block;
+  for (const GiNaC::symbol& s : {a, b, c, d}) block.bind(s, s.get_name());
+  const std::vector<std::string> texts = block.compute({sin(a + b) * c, sin(a + b) * d, cos(a) * c, cos(a) * d});
+  EXPECT_EQ(block.text(), "  const double cse_0 = std::sin((a + b));\n  const double cse_1 = std::cos(a);\n");
+  EXPECT_EQ(texts, (std::vector<std::string>{"cse_0 * c", "cse_0 * d", "cse_1 * c", "cse_1 * d"}));
+}
+
+// No name from a spec can be a temporary's: a spec's names reach the code with a prefix
+// (s_, u_, p_, r_, k_, w_, alpha_, det_, inv_), a temporary is cse_N. A spec that names
+// everything cse_N gets each local declared once per function all the same.
+TEST(Emission, NoSpecNameCanBecomeATemporary) {
+  const std::string spec =
+      "name: clash\norder: 2\ncoordinates: [cse_0, cse_1]\ninputs: [cse_2, cse_3]\nparameters: {cse_4: 2}\n"
+      "dynamics:\n  cse_0: cse_2/cse_4 + sin(cse_1)*cos(cse_1)*cse_0'\n  cse_1: cse_3 + sin(cse_1)*cos(cse_1)\n"
+      "control:\n  cse_0: {characteristic: (s+1)^2}\n  cse_1: {characteristic: (s+2)^2}\n";
+  const hofa::Pipeline p(hofa::parse_spec(spec, "clash.yaml"));
+  const std::string& header = p.emission.files.at(0).content;
+  int temporaries = 0;
+  for (std::size_t start = 0, end; (end = header.find("\n}\n", start)) != std::string::npos; start = end + 3) {
+    std::istringstream function(header.substr(start, end - start));
+    std::set<std::string> declared;
+    for (std::string line; std::getline(function, line);) {
+      const std::size_t at = line.rfind("  const double ", 0) == 0 ? 15 : std::string::npos;
+      if (at == std::string::npos) continue;
+      const std::string name = line.substr(at, line.find(' ', at) - at);
+      EXPECT_TRUE(declared.insert(name).second) << name << " declared twice:\n" << header;
+      temporaries += name.rfind("cse_", 0) == 0;
+    }
+  }
+  EXPECT_GT(temporaries, 0);
+  for (const char* local : {"s_cse_0 = state[0]", "s_cse_1_d1 = state[3]", "u_cse_2 = input[0]", "p_cse_4 = parameters[0]"}) {
+    EXPECT_NE(header.find(std::string("const double ") + local + ";"), std::string::npos) << local;
+  }
 }
 
 // wrap_lines: what a reader of a generated header sees at 100 columns, shown here at 40.

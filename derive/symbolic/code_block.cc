@@ -167,7 +167,7 @@ std::string CodeBlock::use(const ex& e) {
   const Printed p = print(c);
   operations_ += p.operations;
   if (uses_[c] >= 2) {
-    const std::string name = "t" + std::to_string(next_temporary_++);
+    const std::string name = "cse_" + std::to_string(next_temporary_++);
     text_ += "  const double " + name + " = " + p.text + ";\n";
     available_[c] = {name, 1};
     return name;
@@ -185,7 +185,7 @@ std::string CodeBlock::factor_text(const ex& e) {
 std::string CodeBlock::repeated(const ex& base, long exponent, int* operations, int* sign) {
   std::string b;
   if (exponent >= 2 && !is_atom(base) && !available_.count(canonical(base))) {
-    const std::string name = "t" + std::to_string(next_temporary_++);
+    const std::string name = "cse_" + std::to_string(next_temporary_++);
     const std::string text = use(base);  // canonical
     text_ += "  const double " + name + " = " + text + ";\n";
     available_[canonical(base)] = {name, 1};

@@ -1,8 +1,10 @@
 // One C++ function body built from GiNaC expressions, with common-subexpression
 // elimination across every expression of the body (GiNaC has none, docs/design.md §2).
 //
-// Symbols must be bound to C++ names before use. compute() emits `const double tN = ...;`
+// Symbols must be bound to C++ names before use. compute() emits `const double cse_N = ...;`
 // for each subexpression used more than once and returns the C++ text of each expression.
+// (The other locals of a generated function all start with a prefix of their own, s_, p_,
+// r_, k_, w_, u_, alpha_, det_, inv_, ..., so that no spec name can produce a cse_N.)
 // Output is byte-identical from run to run: operands are ordered by CanonicalOrder, never by
 // GiNaC's internal order. Small integer powers are written as products, rationals as exact-to-the-last-bit double
 // literals, each function call once per argument. operations() counts the arithmetic

@@ -120,16 +120,16 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double p_I = parameters[0];
   const double p_J = parameters[1];
   const double s_q1 = state[0];
-  const double t0 = std::cos(s_q1);
+  const double cse_0 = std::cos(s_q1);
   const double k_a_q1_3 = gains[3];
   const double s_q1_d1 = state[2];
   const double k_a_q1_2 = gains[2];
   const double p_MgL = parameters[2];
-  const double t1 = std::sin(s_q1);
+  const double cse_1 = std::sin(s_q1);
   const double k_a_q1_0 = gains[0];
   const double k_a_q1_1 = gains[1];
   const double s_q2 = state[1];
-  const double t2 = -s_q2 + s_q1;
+  const double cse_2 = -s_q2 + s_q1;
   const double s_q2_d1 = state[3];
   const double k_b_q1_0 = gains[4];
   const double r_q1 = reference(0, 0);
@@ -142,7 +142,7 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double k_b_q1_4 = gains[8];
   const double r_q1_d4 = reference(0, 4);
   const double gain_0_0 = p_k / (p_I * p_J);
-  const double rhs_0 = -(-t0 * k_a_q1_3 * s_q1_d1 / p_I + ((-k_a_q1_2 + s_q1_d1 * s_q1_d1) / p_I + t0 * p_MgL / (p_I * p_I)) * t1) * p_MgL - k_a_q1_0 * s_q1 - k_a_q1_1 * s_q1_d1 + (-((t1 + t2 * t0) * p_MgL + t2 * p_k) / (p_I * p_I) + (-t2 * p_k / p_J + (-s_q2_d1 + s_q1_d1) * k_a_q1_3 + t2 * k_a_q1_2) / p_I) * p_k + k_b_q1_0 * r_q1 + k_b_q1_1 * r_q1_d1 + k_b_q1_2 * r_q1_d2 + k_b_q1_3 * r_q1_d3 + k_b_q1_4 * r_q1_d4;
+  const double rhs_0 = -(-cse_0 * k_a_q1_3 * s_q1_d1 / p_I + ((-k_a_q1_2 + s_q1_d1 * s_q1_d1) / p_I + cse_0 * p_MgL / (p_I * p_I)) * cse_1) * p_MgL - k_a_q1_0 * s_q1 - k_a_q1_1 * s_q1_d1 + (-((cse_1 + cse_2 * cse_0) * p_MgL + cse_2 * p_k) / (p_I * p_I) + (-cse_2 * p_k / p_J + (-s_q2_d1 + s_q1_d1) * k_a_q1_3 + cse_2 * k_a_q1_2) / p_I) * p_k + k_b_q1_0 * r_q1 + k_b_q1_1 * r_q1_d1 + k_b_q1_2 * r_q1_d2 + k_b_q1_3 * r_q1_d3 + k_b_q1_4 * r_q1_d4;
   const double det_Gamma = gain_0_0;
   const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
   const double uz2_0 = inv_det_Gamma * rhs_0;
@@ -156,16 +156,16 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
 // operations: 21
 inline Z1 psi([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_q1 = state[0];
-  const double t0 = std::sin(s_q1);
+  const double cse_0 = std::sin(s_q1);
   const double s_q2 = state[1];
-  const double t1 = -s_q2 + s_q1;
-  const double t2 = std::cos(s_q1);
+  const double cse_1 = -s_q2 + s_q1;
+  const double cse_2 = std::cos(s_q1);
   const double p_MgL = parameters[2];
   const double p_k = parameters[3];
   const double p_I = parameters[0];
   const double s_q1_d1 = state[2];
   Z1 result;
-  result[0] = (((t0 + t1 * t2) * p_MgL + t1 * p_k) * p_k + t2 * t0 * p_MgL * p_MgL) / (p_I * p_I) + t0 * s_q1_d1 * s_q1_d1 * p_MgL / p_I;
+  result[0] = (((cse_0 + cse_1 * cse_2) * p_MgL + cse_1 * p_k) * p_k + cse_2 * cse_0 * p_MgL * p_MgL) / (p_I * p_I) + cse_0 * s_q1_d1 * s_q1_d1 * p_MgL / p_I;
   return result;
 }
 
@@ -187,16 +187,16 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
   const double p_I = parameters[0];
   const double p_J = parameters[1];
   const double s_q1 = state[0];
-  const double t0 = std::cos(s_q1);
+  const double cse_0 = std::cos(s_q1);
   const double k_a_q1_3 = gains[3];
   const double s_q1_d1 = state[2];
   const double k_a_q1_2 = gains[2];
   const double p_MgL = parameters[2];
-  const double t1 = std::sin(s_q1);
+  const double cse_1 = std::sin(s_q1);
   const double k_a_q1_0 = gains[0];
   const double k_a_q1_1 = gains[1];
   const double s_q2 = state[1];
-  const double t2 = -s_q2 + s_q1;
+  const double cse_2 = -s_q2 + s_q1;
   const double s_q2_d1 = state[3];
   const double k_b_q1_0 = gains[4];
   const double r_q1 = reference(0, 0);
@@ -209,7 +209,7 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
   const double k_b_q1_4 = gains[8];
   const double r_q1_d4 = reference(0, 4);
   const double gain_0_0 = p_k / (p_I * p_J);
-  const double rhs_0 = -(-t0 * k_a_q1_3 * s_q1_d1 / p_I + ((-k_a_q1_2 + s_q1_d1 * s_q1_d1) / p_I + t0 * p_MgL / (p_I * p_I)) * t1) * p_MgL - k_a_q1_0 * s_q1 - k_a_q1_1 * s_q1_d1 + (-((t1 + t2 * t0) * p_MgL + t2 * p_k) / (p_I * p_I) + (-t2 * p_k / p_J + (-s_q2_d1 + s_q1_d1) * k_a_q1_3 + t2 * k_a_q1_2) / p_I) * p_k + k_b_q1_0 * r_q1 + k_b_q1_1 * r_q1_d1 + k_b_q1_2 * r_q1_d2 + k_b_q1_3 * r_q1_d3 + k_b_q1_4 * r_q1_d4;
+  const double rhs_0 = -(-cse_0 * k_a_q1_3 * s_q1_d1 / p_I + ((-k_a_q1_2 + s_q1_d1 * s_q1_d1) / p_I + cse_0 * p_MgL / (p_I * p_I)) * cse_1) * p_MgL - k_a_q1_0 * s_q1 - k_a_q1_1 * s_q1_d1 + (-((cse_1 + cse_2 * cse_0) * p_MgL + cse_2 * p_k) / (p_I * p_I) + (-cse_2 * p_k / p_J + (-s_q2_d1 + s_q1_d1) * k_a_q1_3 + cse_2 * k_a_q1_2) / p_I) * p_k + k_b_q1_0 * r_q1 + k_b_q1_1 * r_q1_d1 + k_b_q1_2 * r_q1_d2 + k_b_q1_3 * r_q1_d3 + k_b_q1_4 * r_q1_d4;
   const double det_zeta_G22 = gain_0_0;
   const double inv_det_zeta_G22 = 1.0 / detail::guard(det_zeta_G22, margin, guard_activations);
   const double uz2_0 = inv_det_zeta_G22 * rhs_0;
@@ -255,15 +255,15 @@ inline Singularities singularity_measures([[maybe_unused]] const State& state, [
 // The spec's references and their exact derivatives: result(o, k) = r_o^(k)(t).
 // operations: 8
 inline ReferenceJets reference_jets([[maybe_unused]] double t) noexcept {
-  const double t0 = std::sin(t);
-  const double t1 = 0.5 * t0;
-  const double t2 = std::cos(t);
+  const double cse_0 = std::sin(t);
+  const double cse_1 = 0.5 * cse_0;
+  const double cse_2 = std::cos(t);
   ReferenceJets result;
-  result(0, 0) = t1;
-  result(0, 1) = 0.5 * t2;
-  result(0, 2) = -0.5 * t0;
-  result(0, 3) = -0.5 * t2;
-  result(0, 4) = t1;
+  result(0, 0) = cse_1;
+  result(0, 1) = 0.5 * cse_2;
+  result(0, 2) = -0.5 * cse_0;
+  result(0, 3) = -0.5 * cse_2;
+  result(0, 4) = cse_1;
   return result;
 }
 

@@ -153,13 +153,13 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_u1_d0 = det_L_alpha_u1_d0 * inv_det_L;
   const double r_z_d2 = reference(1, 2);
-  const double t0 = -p_g + det_L_alpha_u1_d0;
-  const double det_L_alpha_u1_d1 = -(-k_b_z_0 * r_z_d1 - k_b_z_1 * r_z_d2 + t0 * k_a_z_1 + k_a_z_0 * s_z_d1);
-  const double t1 = std::sin(s_theta);
+  const double cse_0 = -p_g + det_L_alpha_u1_d0;
+  const double det_L_alpha_u1_d1 = -(-k_b_z_0 * r_z_d1 - k_b_z_1 * r_z_d2 + cse_0 * k_a_z_1 + k_a_z_0 * s_z_d1);
+  const double cse_1 = std::sin(s_theta);
   const double s_theta_d1 = state[5];
-  const double alpha_u1_d1 = (t1 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
+  const double alpha_u1_d1 = (cse_1 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
   const double r_z_d3 = reference(1, 3);
-  const double det_L_alpha_u1_d2 = -(-k_b_z_0 * r_z_d2 - k_b_z_1 * r_z_d3 + t0 * k_a_z_0 + det_L_alpha_u1_d1 * k_a_z_1);
+  const double det_L_alpha_u1_d2 = -(-k_b_z_0 * r_z_d2 - k_b_z_1 * r_z_d3 + cse_0 * k_a_z_0 + det_L_alpha_u1_d1 * k_a_z_1);
   const double k_b_x_0 = gains[4];
   const double r_x = reference(0, 0);
   const double k_b_x_1 = gains[5];
@@ -177,7 +177,7 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double k_a_x_1 = gains[1];
   const double s_x_d1 = state[3];
   const double gain_0_0 = inv_det_L * alpha_u1_d0;
-  const double rhs_0 = -(-k_b_x_0 * r_x - k_b_x_1 * r_x_d1 - k_b_x_2 * r_x_d2 - k_b_x_3 * r_x_d3 - k_b_x_4 * r_x_d4 + (det_L * k_a_x_3 * alpha_u1_d0 + 2.0 * inv_det_L * alpha_u1_d1) * s_theta_d1 + (det_L_alpha_u1_d2 * inv_det_L + k_a_x_2 * alpha_u1_d0 + k_a_x_3 * alpha_u1_d1) * t1 + k_a_x_0 * s_x + k_a_x_1 * s_x_d1);
+  const double rhs_0 = -(-k_b_x_0 * r_x - k_b_x_1 * r_x_d1 - k_b_x_2 * r_x_d2 - k_b_x_3 * r_x_d3 - k_b_x_4 * r_x_d4 + (det_L * k_a_x_3 * alpha_u1_d0 + 2.0 * inv_det_L * alpha_u1_d1) * s_theta_d1 + (det_L_alpha_u1_d2 * inv_det_L + k_a_x_2 * alpha_u1_d0 + k_a_x_3 * alpha_u1_d1) * cse_1 + k_a_x_0 * s_x + k_a_x_1 * s_x_d1);
   const double det_Gamma = gain_0_0;
   const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
   const double uz2_0 = inv_det_Gamma * rhs_0;
@@ -217,7 +217,7 @@ inline Zeta zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1
 // operations: 35
 inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
-  const double t0 = std::cos(s_theta);
+  const double cse_0 = std::cos(s_theta);
   const double w_u1 = uz1_jets(0, 0);
   const double k_a_x_3 = gains[3];
   const double w_u1_d1 = uz1_jets(0, 1);
@@ -238,8 +238,8 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
   const double r_x_d3 = reference(0, 3);
   const double k_b_x_4 = gains[8];
   const double r_x_d4 = reference(0, 4);
-  const double gain_0_0 = t0 * w_u1;
-  const double rhs_0 = -(k_a_x_3 * w_u1 + 2.0 * w_u1_d1) * t0 * s_theta_d1 - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 + (-k_a_x_3 * w_u1_d1 - w_u1_d2 + (-k_a_x_2 + s_theta_d1 * s_theta_d1) * w_u1) * std::sin(s_theta) + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3 + k_b_x_4 * r_x_d4;
+  const double gain_0_0 = cse_0 * w_u1;
+  const double rhs_0 = -(k_a_x_3 * w_u1 + 2.0 * w_u1_d1) * cse_0 * s_theta_d1 - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 + (-k_a_x_3 * w_u1_d1 - w_u1_d2 + (-k_a_x_2 + s_theta_d1 * s_theta_d1) * w_u1) * std::sin(s_theta) + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3 + k_b_x_4 * r_x_d4;
   const double det_zeta_G22 = gain_0_0;
   const double inv_det_zeta_G22 = 1.0 / detail::guard(det_zeta_G22, margin, guard_activations);
   const double uz2_0 = inv_det_zeta_G22 * rhs_0;
@@ -269,18 +269,18 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_u1_d0 = det_L_alpha_u1_d0 * inv_det_L;
   const double r_z_d2 = reference(1, 2);
-  const double t0 = -p_g + det_L_alpha_u1_d0;
-  const double det_L_alpha_u1_d1 = -(-k_b_z_0 * r_z_d1 - k_b_z_1 * r_z_d2 + t0 * k_a_z_1 + k_a_z_0 * s_z_d1);
-  const double t1 = std::sin(s_theta);
+  const double cse_0 = -p_g + det_L_alpha_u1_d0;
+  const double det_L_alpha_u1_d1 = -(-k_b_z_0 * r_z_d1 - k_b_z_1 * r_z_d2 + cse_0 * k_a_z_1 + k_a_z_0 * s_z_d1);
+  const double cse_1 = std::sin(s_theta);
   const double s_theta_d1 = state[5];
-  const double alpha_u1_d1 = (t1 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
+  const double alpha_u1_d1 = (cse_1 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
   const double r_z_d3 = reference(1, 3);
-  const double det_L_alpha_u1_d2 = -(-k_b_z_0 * r_z_d2 - k_b_z_1 * r_z_d3 + t0 * k_a_z_0 + det_L_alpha_u1_d1 * k_a_z_1);
+  const double det_L_alpha_u1_d2 = -(-k_b_z_0 * r_z_d2 - k_b_z_1 * r_z_d3 + cse_0 * k_a_z_0 + det_L_alpha_u1_d1 * k_a_z_1);
   const double uz2_0 = uz2[0];
   Uz1Jets result;
   result(0, 0) = alpha_u1_d0;
   result(0, 1) = alpha_u1_d1;
-  result(0, 2) = ((alpha_u1_d0 * uz2_0 + 2.0 * s_theta_d1 * alpha_u1_d1) * t1 + det_L_alpha_u1_d2) * inv_det_L + s_theta_d1 * s_theta_d1 * alpha_u1_d0;
+  result(0, 2) = ((alpha_u1_d0 * uz2_0 + 2.0 * s_theta_d1 * alpha_u1_d1) * cse_1 + det_L_alpha_u1_d2) * inv_det_L + s_theta_d1 * s_theta_d1 * alpha_u1_d0;
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
@@ -305,16 +305,16 @@ inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unuse
   const double alpha_u1_d0 = det_L_alpha_u1_d0 * inv_det_L;
   const double r_z_d2 = reference(1, 2);
   const double det_L_alpha_u1_d1 = -(-k_b_z_0 * r_z_d1 - k_b_z_1 * r_z_d2 + (-p_g + det_L_alpha_u1_d0) * k_a_z_1 + k_a_z_0 * s_z_d1);
-  const double t0 = std::sin(s_theta);
+  const double cse_0 = std::sin(s_theta);
   const double s_theta_d1 = state[5];
-  const double alpha_u1_d1 = (t0 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
+  const double alpha_u1_d1 = (cse_0 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
   const double s_x = state[0];
   const double s_x_d1 = state[3];
   OutputJets result;
   result[0] = s_x;
   result[1] = s_x_d1;
-  result[2] = t0 * alpha_u1_d0;
-  result[3] = det_L * s_theta_d1 * alpha_u1_d0 + t0 * alpha_u1_d1;
+  result[2] = cse_0 * alpha_u1_d0;
+  result[3] = det_L * s_theta_d1 * alpha_u1_d0 + cse_0 * alpha_u1_d1;
   result[4] = s_z;
   result[5] = s_z_d1;
   detail::finite_or_zero(result, guard_activations);
@@ -349,20 +349,20 @@ inline Singularities singularity_measures([[maybe_unused]] const State& state, [
 // The spec's references and their exact derivatives: result(o, k) = r_o^(k)(t).
 // operations: 16
 inline ReferenceJets reference_jets([[maybe_unused]] double t) noexcept {
-  const double t0 = 2.0 * t;
-  const double t1 = std::sin(t0);
-  const double t2 = std::cos(t0);
+  const double cse_0 = 2.0 * t;
+  const double cse_1 = std::sin(cse_0);
+  const double cse_2 = std::cos(cse_0);
   ReferenceJets result;
-  result(0, 0) = 2.0 * t1;
-  result(0, 1) = 4.0 * t2;
-  result(0, 2) = -8.0 * t1;
-  result(0, 3) = -16.0 * t2;
-  result(0, 4) = 32.0 * t1;
-  result(1, 0) = 0.5 * t1;
-  result(1, 1) = t2;
-  result(1, 2) = -2.0 * t1;
-  result(1, 3) = -4.0 * t2;
-  result(1, 4) = 8.0 * t1;
+  result(0, 0) = 2.0 * cse_1;
+  result(0, 1) = 4.0 * cse_2;
+  result(0, 2) = -8.0 * cse_1;
+  result(0, 3) = -16.0 * cse_2;
+  result(0, 4) = 32.0 * cse_1;
+  result(1, 0) = 0.5 * cse_1;
+  result(1, 1) = cse_2;
+  result(1, 2) = -2.0 * cse_1;
+  result(1, 3) = -4.0 * cse_2;
+  result(1, 4) = 8.0 * cse_1;
   return result;
 }
 

@@ -96,24 +96,24 @@ inline State plant(const State& state, const Input& input, [[maybe_unused]] cons
   const double p_m1 = parameters[6];
   const double p_lc2 = parameters[5];
   const double s_q2 = state[1];
-  const double t0 = std::cos(s_q2);
+  const double cse_0 = std::cos(s_q2);
   const double p_I1 = parameters[0];
   const double p_I2 = parameters[1];
-  const double t1 = t0 * p_l1 * p_lc2 * p_m2 + p_lc2 * p_lc2 * p_m2 + p_I2;
-  const double t2 = std::sin(s_q2);
+  const double cse_1 = cse_0 * p_l1 * p_lc2 * p_m2 + p_lc2 * p_lc2 * p_m2 + p_I2;
+  const double cse_2 = std::sin(s_q2);
   const double s_q2_d1 = state[3];
   const double u_tau1 = input[0];
   const double s_q1_d1 = state[2];
   const double s_q1 = state[0];
   const double p_g = parameters[2];
-  const double t3 = std::cos(s_q1);
+  const double cse_3 = std::cos(s_q1);
   const double u_tau2 = input[1];
-  const double gain_0_0 = p_l1 * p_l1 * p_m2 + p_lc1 * p_lc1 * p_m1 + p_lc2 * p_lc2 * p_m2 + 2.0 * t0 * p_l1 * p_lc2 * p_m2 + p_I1 + p_I2;
-  const double gain_0_1 = t1;
-  const double gain_1_0 = t1;
+  const double gain_0_0 = p_l1 * p_l1 * p_m2 + p_lc1 * p_lc1 * p_m1 + p_lc2 * p_lc2 * p_m2 + 2.0 * cse_0 * p_l1 * p_lc2 * p_m2 + p_I1 + p_I2;
+  const double gain_0_1 = cse_1;
+  const double gain_1_0 = cse_1;
   const double gain_1_1 = p_lc2 * p_lc2 * p_m2 + p_I2;
-  const double rhs_0 = -(-t2 * s_q2_d1 * s_q2_d1 * p_l1 * p_lc2 * p_m2 - u_tau1 - 2.0 * t2 * p_l1 * p_lc2 * p_m2 * s_q1_d1 * s_q2_d1 + std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 + t3 * p_g * p_l1 * p_m2 + t3 * p_g * p_lc1 * p_m1);
-  const double rhs_1 = -(-u_tau2 + std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 + t2 * s_q1_d1 * s_q1_d1 * p_l1 * p_lc2 * p_m2);
+  const double rhs_0 = -(-cse_2 * s_q2_d1 * s_q2_d1 * p_l1 * p_lc2 * p_m2 - u_tau1 - 2.0 * cse_2 * p_l1 * p_lc2 * p_m2 * s_q1_d1 * s_q2_d1 + std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 + cse_3 * p_g * p_l1 * p_m2 + cse_3 * p_g * p_lc1 * p_m1);
+  const double rhs_1 = -(-u_tau2 + std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 + cse_2 * s_q1_d1 * s_q1_d1 * p_l1 * p_lc2 * p_m2);
   const double det_M = (-gain_0_1 * gain_1_0 + gain_0_0 * gain_1_1);
   const double inv_det_M = 1.0 / det_M;
   const double acceleration_0 = -(-gain_1_1 * inv_det_M * rhs_0 + gain_0_1 * inv_det_M * rhs_1);
@@ -136,7 +136,7 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
   const double p_m1 = parameters[6];
   const double s_q1 = state[0];
   const double s_q2 = state[1];
-  const double t0 = std::cos((s_q1 + s_q2));
+  const double cse_0 = std::cos((s_q1 + s_q2));
   const double p_lc2 = parameters[5];
   const double p_g = parameters[2];
   const double k_b_q1_0 = gains[2];
@@ -148,8 +148,8 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
   const double k_a_q1_0 = gains[0];
   const double k_a_q1_1 = gains[1];
   const double s_q1_d1 = state[2];
-  const double t1 = -k_b_q1_0 * r_q1 - k_b_q1_1 * r_q1_d1 - k_b_q1_2 * r_q1_d2 + k_a_q1_0 * s_q1 + k_a_q1_1 * s_q1_d1;
-  const double t2 = std::cos(s_q2);
+  const double cse_1 = -k_b_q1_0 * r_q1 - k_b_q1_1 * r_q1_d1 - k_b_q1_2 * r_q1_d2 + k_a_q1_0 * s_q1 + k_a_q1_1 * s_q1_d1;
+  const double cse_2 = std::cos(s_q2);
   const double p_I1 = parameters[0];
   const double p_I2 = parameters[1];
   const double k_b_q2_0 = gains[7];
@@ -161,13 +161,13 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
   const double k_a_q2_0 = gains[5];
   const double k_a_q2_1 = gains[6];
   const double s_q2_d1 = state[3];
-  const double t3 = -k_b_q2_0 * r_q2 - k_b_q2_1 * r_q2_d1 - k_b_q2_2 * r_q2_d2 + k_a_q2_0 * s_q2 + k_a_q2_1 * s_q2_d1;
-  const double t4 = (t2 * p_l1 + p_lc2) * p_lc2 * p_m2 + p_I2;
-  const double t5 = std::sin(s_q2);
-  const double t6 = p_lc2 * p_lc2;
+  const double cse_3 = -k_b_q2_0 * r_q2 - k_b_q2_1 * r_q2_d1 - k_b_q2_2 * r_q2_d2 + k_a_q2_0 * s_q2 + k_a_q2_1 * s_q2_d1;
+  const double cse_4 = (cse_2 * p_l1 + p_lc2) * p_lc2 * p_m2 + p_I2;
+  const double cse_5 = std::sin(s_q2);
+  const double cse_6 = p_lc2 * p_lc2;
   Uz1 result;
-  result[0] = -(-((p_l1 * p_m2 + p_lc1 * p_m1) * std::cos(s_q1) + t0 * p_lc2 * p_m2) * p_g + t1 * (((2.0 * t2 * p_lc2 + p_l1) * p_l1 + p_lc2 * p_lc2) * p_m2 + p_lc1 * p_lc1 * p_m1 + p_I1 + p_I2) + t3 * t4 + (2.0 * s_q1_d1 + s_q2_d1) * t5 * p_l1 * p_lc2 * p_m2 * s_q2_d1);
-  result[1] = -(-(t0 * p_g + t5 * s_q1_d1 * s_q1_d1 * p_l1) * p_lc2 * p_m2 + t1 * t4 + t3 * (t6 * p_m2 + p_I2));
+  result[0] = -(-((p_l1 * p_m2 + p_lc1 * p_m1) * std::cos(s_q1) + cse_0 * p_lc2 * p_m2) * p_g + cse_1 * (((2.0 * cse_2 * p_lc2 + p_l1) * p_l1 + p_lc2 * p_lc2) * p_m2 + p_lc1 * p_lc1 * p_m1 + p_I1 + p_I2) + cse_3 * cse_4 + (2.0 * s_q1_d1 + s_q2_d1) * cse_5 * p_l1 * p_lc2 * p_m2 * s_q2_d1);
+  result[1] = -(-(cse_0 * p_g + cse_5 * s_q1_d1 * s_q1_d1 * p_l1) * p_lc2 * p_m2 + cse_1 * cse_4 + cse_3 * (cse_6 * p_m2 + p_I2));
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
@@ -213,21 +213,21 @@ inline Singularities singularity_measures([[maybe_unused]] const State& state, [
 // The spec's references and their exact derivatives: result(o, k) = r_o^(k)(t).
 // operations: 23
 inline ReferenceJets reference_jets([[maybe_unused]] double t) noexcept {
-  const double t0 = std::sin(t);
-  const double t1 = 0.5 * t0;
-  const double t2 = std::cos(t);
-  const double t3 = t2 * t2;
+  const double cse_0 = std::sin(t);
+  const double cse_1 = 0.5 * cse_0;
+  const double cse_2 = std::cos(t);
+  const double cse_3 = cse_2 * cse_2;
   ReferenceJets result;
-  result(0, 0) = t1;
-  result(0, 1) = 0.5 * t2;
-  result(0, 2) = -0.5 * t0;
-  result(0, 3) = -0.5 * t2;
-  result(0, 4) = t1;
-  result(1, 0) = 0.6 * t2 * t0;
-  result(1, 1) = -(-1.2 * t3 + 0.6);
-  result(1, 2) = -2.4 * t2 * t0;
-  result(1, 3) = -4.8 * t3 + 2.4;
-  result(1, 4) = 9.6 * t2 * t0;
+  result(0, 0) = cse_1;
+  result(0, 1) = 0.5 * cse_2;
+  result(0, 2) = -0.5 * cse_0;
+  result(0, 3) = -0.5 * cse_2;
+  result(0, 4) = cse_1;
+  result(1, 0) = 0.6 * cse_2 * cse_0;
+  result(1, 1) = -(-1.2 * cse_3 + 0.6);
+  result(1, 2) = -2.4 * cse_2 * cse_0;
+  result(1, 3) = -4.8 * cse_3 + 2.4;
+  result(1, 4) = 9.6 * cse_2 * cse_0;
   return result;
 }
 
