@@ -204,6 +204,45 @@ TEST(MultipleAngles, RewritesHarmonicsThroughTheFundamental) {
   EXPECT_TRUE(hofa::multiple_angles(beyond)[1].is_equal(beyond[1]));
 }
 
+namespace {
+
+struct Printed {
+  std::string text;  // the temporaries, then the expression's own text
+  int operations;
+};
+
+// One expression printed by a CodeBlock of its own, with each symbol bound to its name.
+Printed printed(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& symbols) {
+  hofa::CodeBlock block;
+  for (const GiNaC::symbol& s : symbols) block.bind(s, s.get_name());
+  const std::vector<std::string> texts = block.compute({e});
+  return {block.text() + texts.at(0), block.operations()};
+}
+
+}  // namespace
+
+// A negated sum written out in place has its terms' signs flipped, in the sum's own order:
+// -(-b + c d + a) is written b - c d - a (the same double, one negation fewer), as a whole
+// expression, as the first factor of a leading product and as a function's argument. Inside a
+// sum the product's minus is the sum's ` - `; a shared sum is a temporary, cse_N.
+TEST(CodeBlock, WritesANegatedSumWithItsTermsFlipped) {
+  const GiNaC::symbol a("a"), b("b"), c("c"), d("d"), x("x");
+  const std::vector<GiNaC::symbol> all{a, b, c, d, x};
+  const GiNaC::ex s = a - b + c * d;  // canonically signed: printed -b + c * d + a
+  const auto expect = [&](const GiNaC::ex& e, const std::string& text, int operations) {
+    const Printed p = printed(e, all);
+    EXPECT_EQ(p.text, text) << e;
+    EXPECT_EQ(p.operations, operations) << e;
+  };
+  expect(s, "-b + c * d + a", 4);
+  expect(-s, "b - c * d - a", 3);                     // was -(-b + c * d + a), 5
+  expect(-s * x, "(b - c * d - a) * x", 4);           // was -(-b + c * d + a) * x, 6
+  expect(-s * x / d, "(b - c * d - a) * x / d", 5);   // was -(-b + c * d + a) * x / d, 7
+  expect(sin(-s), "std::sin((b - c * d - a))", 4);    // was std::sin((-(-b + c * d + a))), 6
+  expect(a - s * x, "a - (-b + c * d + a) * x", 6);  // not leading: the sum's own minus
+  expect(exp(-s) * (-s) * x, "  const double cse_0 = -b + c * d + a;\n-cse_0 * std::exp((-cse_0)) * x", 9);
+}
+
 // CSE temporaries are cse_0, cse_1, ...: no name to read as the time t. Every other local of a
 // generated function starts with a prefix of its own (s_, p_, r_, k_, w_, u_, alpha_, det_, ...),
 // so that no name from a spec can be one.
@@ -317,27 +356,27 @@ TEST(WrapLines, LeavesWhatCannotBeBroken) {
 }
 
 // Operation counts after CSE, pinned. They measure what the README's performance figures rest
-// on (the seed's 66-operation exact law, the 6-DOF's 558), so they may only go down: a rise is a
+// on (the seed's 58-operation exact law, the 6-DOF's 532), so they may only go down: a rise is a
 // regression of the derivation, the factoring or the CSE, and fails here; a fall is progress,
 // and fails here too until the pin (and the README's figure) says the new count.
 TEST(Emission, OperationCountsArePinnedAndMayOnlyGoDown) {
   const std::map<std::string, std::map<std::string, int>> pinned = {
-      {"flexible_joint", {{"plant", 19}, {"exact_law", 59}, {"psi", 21}, {"zeta", 1}, {"paper_law", 59},
-                          {"output_jets", 18}, {"singularity_measures", 2}, {"reference_jets", 8}, {"sampled_run", 272}}},
-      {"planar_quadrotor", {{"plant", 6}, {"leftover_law", 13}, {"exact_law", 66}, {"psi", 13}, {"zeta", 2},
-                            {"paper_law", 31}, {"closed_loop_uz1_jets", 48}, {"output_jets", 34},
-                            {"singularity_measures", 14}, {"reference_jets", 16}, {"sampled_run", 286}}},
-      {"planar_quadrotor_aggressive", {{"plant", 6}, {"leftover_law", 13}, {"exact_law", 70}, {"psi", 13}, {"zeta", 2},
-                                       {"paper_law", 35}, {"closed_loop_uz1_jets", 48}, {"output_jets", 34},
-                                       {"singularity_measures", 14}, {"reference_jets", 16}, {"sampled_run", 294}}},
-      {"planar_quadrotor_rotors", {{"plant", 21}, {"leftover_law", 13}, {"exact_law", 83}, {"psi", 13}, {"zeta", 2},
-                                   {"paper_law", 31}, {"closed_loop_uz1_jets", 48}, {"output_jets", 34},
-                                   {"singularity_measures", 17}, {"reference_jets", 16}, {"sampled_run", 363}}},
-      {"quadrotor_6dof", {{"plant", 69}, {"leftover_law", 45}, {"exact_law", 558}, {"psi", 139}, {"zeta", 42},
-                          {"paper_law", 368}, {"closed_loop_uz1_jets", 169}, {"output_jets", 128},
-                          {"singularity_measures", 69}, {"reference_jets", 32}, {"sampled_run", 1238}}},
-      {"two_link_arm", {{"plant", 89}, {"leftover_law", 80}, {"exact_law", 80}, {"output_jets", 0},
-                        {"singularity_measures", 0}, {"reference_jets", 23}, {"sampled_run", 573}}},
+      {"flexible_joint", {{"plant", 17}, {"exact_law", 57}, {"psi", 21}, {"zeta", 1}, {"paper_law", 57},
+                          {"output_jets", 14}, {"singularity_measures", 2}, {"reference_jets", 8}, {"sampled_run", 262}}},
+      {"planar_quadrotor", {{"plant", 6}, {"leftover_law", 11}, {"exact_law", 58}, {"psi", 11}, {"zeta", 2},
+                            {"paper_law", 31}, {"closed_loop_uz1_jets", 42}, {"output_jets", 30},
+                            {"singularity_measures", 12}, {"reference_jets", 14}, {"sampled_run", 276}}},
+      {"planar_quadrotor_aggressive", {{"plant", 6}, {"leftover_law", 11}, {"exact_law", 62}, {"psi", 11}, {"zeta", 2},
+                                       {"paper_law", 35}, {"closed_loop_uz1_jets", 42}, {"output_jets", 30},
+                                       {"singularity_measures", 12}, {"reference_jets", 16}, {"sampled_run", 286}}},
+      {"planar_quadrotor_rotors", {{"plant", 19}, {"leftover_law", 11}, {"exact_law", 75}, {"psi", 11}, {"zeta", 2},
+                                   {"paper_law", 31}, {"closed_loop_uz1_jets", 42}, {"output_jets", 30},
+                                   {"singularity_measures", 15}, {"reference_jets", 14}, {"sampled_run", 345}}},
+      {"quadrotor_6dof", {{"plant", 67}, {"leftover_law", 43}, {"exact_law", 532}, {"psi", 137}, {"zeta", 40},
+                          {"paper_law", 354}, {"closed_loop_uz1_jets", 159}, {"output_jets", 122},
+                          {"singularity_measures", 69}, {"reference_jets", 32}, {"sampled_run", 1204}}},
+      {"two_link_arm", {{"plant", 83}, {"leftover_law", 76}, {"exact_law", 76}, {"output_jets", 0},
+                        {"singularity_measures", 0}, {"reference_jets", 21}, {"sampled_run", 543}}},
   };
   std::size_t models = 0;
   for (const auto& entry : std::filesystem::directory_iterator(std::string(HOFA_SOURCE_DIR) + "/models")) {

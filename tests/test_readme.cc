@@ -167,7 +167,7 @@ TEST_F(Readme, TheQuotedOperationCountsAreTheEmittedOnes) {
   };
   const std::string prose = flattened(readme);
   EXPECT_NE(prose.find(std::to_string(count("planar_quadrotor", "exact_law")) + " operations in all"), std::string::npos);
-  EXPECT_NE(prose.find(std::to_string(count("quadrotor_6dof", "exact_law")) + " vs 5289: **0.11x**"), std::string::npos);
+  EXPECT_NE(prose.find(std::to_string(count("quadrotor_6dof", "exact_law")) + " vs 5289: **0.10x**"), std::string::npos);
 }
 
 // Every benchmark the README names (a `*` standing for any rest, a family name for its members)

@@ -94,12 +94,9 @@ void CodeBlock::count(const ex& e) {
 std::string CodeBlock::root(const ex& e) {
   const ex c = canonical(e);
   if (available_.count(c) || is_atom(c) || uses_[c] >= 2) return value(e);
-  Printed p = print(e);
+  // A negatively signed sum is printed as itself, not as -(its canonical form).
+  const Printed p = print(e, sign_of(e) < 0);
   operations_ += p.operations;
-  if (sign_of(e) < 0) {
-    p.text = "-(" + p.text + ")";
-    ++operations_;
-  }
   return p.text;
 }
 
@@ -133,6 +130,11 @@ void CodeBlock::line(const std::string& code, int operations) {
 }
 
 std::string CodeBlock::value(const ex& e) {
+  if (sign_of(e) < 0 && inline_sum(e)) {  // -(a - b) as (-a + b)
+    const Printed p = print(canonical(e), true);
+    operations_ += p.operations;
+    return "(" + p.text + ")";
+  }
   const std::string text = use(e);
   if (sign_of(e) > 0) return text;
   ++operations_;
@@ -175,14 +177,22 @@ std::string CodeBlock::use(const ex& e) {
   return p.is_sum ? "(" + p.text + ")" : p.text;
 }
 
+bool CodeBlock::inline_sum(const ex& e) {
+  if (!GiNaC::is_a<GiNaC::add>(e)) return false;
+  const ex c = canonical(e);
+  if (available_.count(c)) return false;
+  const auto found = uses_.find(c);
+  return found == uses_.end() || found->second < 2;
+}
+
 std::string CodeBlock::factor_text(const ex& e) {
   const std::string text = use(e);
   return (!text.empty() && text[0] == '-') ? "(" + text + ")" : text;
 }
 
 // base * base * ... (exponent factors) of the canonical-signed base; a compound base is
-// computed once first. *sign gets the sign the text carries relative to base^exponent.
-std::string CodeBlock::repeated(const ex& base, long exponent, int* operations, int* sign) {
+// computed once first. (Its sign relative to base^exponent: sign_of(base) if exponent is odd.)
+std::string CodeBlock::repeated(const ex& base, long exponent, int* operations) {
   std::string b;
   if (exponent >= 2 && !is_atom(base) && !available_.count(canonical(base))) {
     const std::string name = "cse_" + std::to_string(next_temporary_++);
@@ -193,14 +203,16 @@ std::string CodeBlock::repeated(const ex& base, long exponent, int* operations, 
   } else {
     b = factor_text(base);
   }
-  *sign = (sign_of(base) < 0 && exponent % 2 != 0) ? -1 : 1;
   std::string text = b;
   for (long i = 1; i < exponent; ++i) text += " * " + b;
   *operations += static_cast<int>(exponent - 1);
   return text;
 }
 
-CodeBlock::Printed CodeBlock::print_product(const ex& e, bool* negative) {
+// The product e, negated if `negate`; *negative gets the sign its text needs in front. If that
+// sign would be written as a leading minus (`leading`) and the first factor is a sum written
+// out in place, the sum's terms take the minus instead: (a - b) * c, not -(-a + b) * c.
+CodeBlock::Printed CodeBlock::print_product(const ex& e, bool negate, bool leading, bool* negative) {
   GiNaC::numeric coefficient = 1;
   struct Item {
     ex base;
@@ -227,21 +239,31 @@ CodeBlock::Printed CodeBlock::print_product(const ex& e, bool* negative) {
 
   Printed p;
   const int before = operations_;
-  int sign = coefficient.is_negative() ? -1 : 1;
+  // The sign of the text: the coefficient's and that of each odd power of a sum printed in
+  // its canonical sign.
+  int sign = (coefficient.is_negative() != negate) ? -1 : 1;
+  for (const auto* items : {&numerator, &denominator})
+    for (const Item& item : *items)
+      if (sign_of(item.base) < 0 && item.exponent % 2 != 0) sign = -sign;
+  const GiNaC::numeric magnitude = GiNaC::abs(coefficient);
+  const bool absorb = leading && sign < 0 && magnitude == 1 && !numerator.empty() && numerator[0].exponent == 1 &&
+                      inline_sum(numerator[0].base);
+  if (absorb) sign = 1;
   const auto text_of = [&](const Item& item) {
-    if (item.exponent == 1) {
-      sign *= sign_of(item.base);
-      return factor_text(item.base);
-    }
-    int s = 1;
-    const std::string text = repeated(item.base, item.exponent, &p.operations, &s);
-    sign *= s;
-    return text;
+    if (item.exponent == 1) return factor_text(item.base);
+    return repeated(item.base, item.exponent, &p.operations);
   };
   std::vector<std::string> parts;
-  const GiNaC::numeric magnitude = GiNaC::abs(coefficient);
   if (magnitude != 1 || numerator.empty()) parts.push_back(double_literal(magnitude.to_double()));
-  for (const Item& item : numerator) parts.push_back(text_of(item));
+  for (std::size_t i = 0; i < numerator.size(); ++i) {
+    if (i == 0 && absorb) {
+      const Printed first = print(canonical(numerator[0].base), true);
+      operations_ += first.operations;
+      parts.push_back("(" + first.text + ")");
+    } else {
+      parts.push_back(text_of(numerator[i]));
+    }
+  }
   for (std::size_t i = 0; i < parts.size(); ++i) p.text += (i ? " * " : "") + parts[i];
   p.operations += static_cast<int>(parts.size()) - 1;
   if (!denominator.empty()) {
@@ -258,26 +280,27 @@ CodeBlock::Printed CodeBlock::print_product(const ex& e, bool* negative) {
   return p;
 }
 
-// The text of e, canonically signed: sign_of(e) * e.
-CodeBlock::Printed CodeBlock::print(const ex& e) {
+// The text of e, canonically signed: sign_of(e) * e, or -sign_of(e) * e if `negate` (a sum's
+// terms with their signs flipped, in the same order).
+CodeBlock::Printed CodeBlock::print(const ex& e, bool negate) {
   Printed p;
   const int before = operations_;
   if (GiNaC::is_a<GiNaC::add>(e)) {
     p.is_sum = true;
-    const bool flip = sign_of(e) < 0;  // print() is called on canonical sums; this is for safety
+    const bool flip = (sign_of(e) < 0) != negate;
     const std::vector<ex> terms = order_.operands(e, sign_of(e));
     for (std::size_t i = 0; i < terms.size(); ++i) {
       const ex& term = terms[i];
       bool negative = false;
       std::string text;
       if (GiNaC::is_a<GiNaC::mul>(term) || GiNaC::is_a<GiNaC::numeric>(term) || is_integer_power(term)) {
-        const Printed t = print_product(term, &negative);
+        const Printed t = print_product(term, flip, i == 0, &negative);
         text = t.text;
         p.operations += t.operations;
       } else {
         text = value(term);
+        negative = flip;
       }
-      if (flip) negative = !negative;
       if (i == 0) {
         p.text = negative ? "-" + text : text;
         if (negative) ++p.operations;
@@ -288,7 +311,7 @@ CodeBlock::Printed CodeBlock::print(const ex& e) {
     }
   } else if (GiNaC::is_a<GiNaC::mul>(e) || is_integer_power(e)) {
     bool negative = false;
-    const Printed t = print_product(e, &negative);
+    const Printed t = print_product(e, negate, true, &negative);
     p.text = negative ? "-" + t.text : t.text;
     p.operations += t.operations + (negative ? 1 : 0);
   } else if (GiNaC::is_a<GiNaC::power>(e)) {

@@ -6,9 +6,13 @@
 // (The other locals of a generated function all start with a prefix of their own, s_, p_,
 // r_, k_, w_, u_, alpha_, det_, inv_, ..., so that no spec name can produce a cse_N.)
 // Output is byte-identical from run to run: operands are ordered by CanonicalOrder, never by
-// GiNaC's internal order. Small integer powers are written as products, rationals as exact-to-the-last-bit double
-// literals, each function call once per argument. operations() counts the arithmetic
-// operations and calls of everything emitted (the `// operations: N` figure).
+// GiNaC's internal order. Small integer powers are written as products, rationals as
+// exact-to-the-last-bit double literals, each function call once per argument. A negated sum
+// written out in place has its terms' signs flipped instead, in the same order: -(-a + b) is
+// written a - b, the same double (IEEE negation is exact, rounding sign-symmetric) except
+// where the sum cancels exactly: -(-a + a) is -0, a - a is +0 (and a NaN's sign bit may
+// differ). operations() counts the arithmetic operations and calls of everything emitted (the
+// `// operations: N` figure).
 #pragma once
 
 #include <ginac/ginac.h>
@@ -61,10 +65,11 @@ class CodeBlock {
   std::string use(const GiNaC::ex& e);    // text of sign_of(e) * e, emitting what it needs
   std::string value(const GiNaC::ex& e);  // text of e itself
   std::string root(const GiNaC::ex& e);   // text of a top-level expression of a block
-  Printed print(const GiNaC::ex& e);
-  Printed print_product(const GiNaC::ex& e, bool* negative);
+  bool inline_sum(const GiNaC::ex& e);    // a sum that use() would write out in place
+  Printed print(const GiNaC::ex& e, bool negate = false);
+  Printed print_product(const GiNaC::ex& e, bool negate, bool leading, bool* negative);
   std::string factor_text(const GiNaC::ex& e);
-  std::string repeated(const GiNaC::ex& base, long exponent, int* operations, int* sign);
+  std::string repeated(const GiNaC::ex& base, long exponent, int* operations);
 
   struct Named {
     std::string name;

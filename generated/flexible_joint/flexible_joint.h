@@ -91,7 +91,7 @@ inline void finite_or_zero(Vector& v, int* activations) noexcept {
 }  // namespace detail
 
 // The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u).
-// operations: 19
+// operations: 17
 inline State plant(const State& state, const Input& input, [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_q1_d1 = state[2];
   const double s_q2_d1 = state[3];
@@ -105,7 +105,7 @@ inline State plant(const State& state, const Input& input, [[maybe_unused]] cons
   State result;
   result[0] = s_q1_d1;
   result[1] = s_q2_d1;
-  result[2] = -(-p_k * s_q2 / p_I + std::sin(s_q1) * p_MgL / p_I + p_k * s_q1 / p_I);
+  result[2] = p_k * s_q2 / p_I - std::sin(s_q1) * p_MgL / p_I - p_k * s_q1 / p_I;
   result[3] = -p_k * s_q2 / p_J + p_k * s_q1 / p_J + u_u / p_J;
   return result;
 }
@@ -114,7 +114,7 @@ inline State plant(const State& state, const Input& input, [[maybe_unused]] cons
 // the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
 // Gamma and Phi come from differentiating alpha along the closed loop (docs/design.md §2).
 // Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
-// operations: 59
+// operations: 57
 inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double p_k = parameters[3];
   const double p_I = parameters[0];
@@ -142,7 +142,7 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double k_b_q1_4 = gains[8];
   const double r_q1_d4 = reference(0, 4);
   const double gain_0_0 = p_k / (p_I * p_J);
-  const double rhs_0 = -(-cse_0 * k_a_q1_3 * s_q1_d1 / p_I + ((-k_a_q1_2 + s_q1_d1 * s_q1_d1) / p_I + cse_0 * p_MgL / (p_I * p_I)) * cse_1) * p_MgL - k_a_q1_0 * s_q1 - k_a_q1_1 * s_q1_d1 + (-((cse_1 + cse_2 * cse_0) * p_MgL + cse_2 * p_k) / (p_I * p_I) + (-cse_2 * p_k / p_J + (-s_q2_d1 + s_q1_d1) * k_a_q1_3 + cse_2 * k_a_q1_2) / p_I) * p_k + k_b_q1_0 * r_q1 + k_b_q1_1 * r_q1_d1 + k_b_q1_2 * r_q1_d2 + k_b_q1_3 * r_q1_d3 + k_b_q1_4 * r_q1_d4;
+  const double rhs_0 = (cse_0 * k_a_q1_3 * s_q1_d1 / p_I - ((-k_a_q1_2 + s_q1_d1 * s_q1_d1) / p_I + cse_0 * p_MgL / (p_I * p_I)) * cse_1) * p_MgL - k_a_q1_0 * s_q1 - k_a_q1_1 * s_q1_d1 + (((-cse_1 - cse_2 * cse_0) * p_MgL - cse_2 * p_k) / (p_I * p_I) + (-cse_2 * p_k / p_J + (-s_q2_d1 + s_q1_d1) * k_a_q1_3 + cse_2 * k_a_q1_2) / p_I) * p_k + k_b_q1_0 * r_q1 + k_b_q1_1 * r_q1_d1 + k_b_q1_2 * r_q1_d2 + k_b_q1_3 * r_q1_d3 + k_b_q1_4 * r_q1_d4;
   const double det_Gamma = gain_0_0;
   const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
   const double uz2_0 = inv_det_Gamma * rhs_0;
@@ -181,7 +181,7 @@ inline Zeta zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1
 
 // The paper form of the u_z2 law (eq. 33): u_z2 = -(zeta G22)^-1 (A z1^(0~2m-1) + psi + zeta (f2 + G21 u_z1)
 // - v1), with u_z1 and its derivatives taken as available signals (uz1_jets(j, k) = u_z1j^(k)).
-// operations: 59
+// operations: 57
 inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double p_k = parameters[3];
   const double p_I = parameters[0];
@@ -209,7 +209,7 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
   const double k_b_q1_4 = gains[8];
   const double r_q1_d4 = reference(0, 4);
   const double gain_0_0 = p_k / (p_I * p_J);
-  const double rhs_0 = -(-cse_0 * k_a_q1_3 * s_q1_d1 / p_I + ((-k_a_q1_2 + s_q1_d1 * s_q1_d1) / p_I + cse_0 * p_MgL / (p_I * p_I)) * cse_1) * p_MgL - k_a_q1_0 * s_q1 - k_a_q1_1 * s_q1_d1 + (-((cse_1 + cse_2 * cse_0) * p_MgL + cse_2 * p_k) / (p_I * p_I) + (-cse_2 * p_k / p_J + (-s_q2_d1 + s_q1_d1) * k_a_q1_3 + cse_2 * k_a_q1_2) / p_I) * p_k + k_b_q1_0 * r_q1 + k_b_q1_1 * r_q1_d1 + k_b_q1_2 * r_q1_d2 + k_b_q1_3 * r_q1_d3 + k_b_q1_4 * r_q1_d4;
+  const double rhs_0 = (cse_0 * k_a_q1_3 * s_q1_d1 / p_I - ((-k_a_q1_2 + s_q1_d1 * s_q1_d1) / p_I + cse_0 * p_MgL / (p_I * p_I)) * cse_1) * p_MgL - k_a_q1_0 * s_q1 - k_a_q1_1 * s_q1_d1 + (((-cse_1 - cse_2 * cse_0) * p_MgL - cse_2 * p_k) / (p_I * p_I) + (-cse_2 * p_k / p_J + (-s_q2_d1 + s_q1_d1) * k_a_q1_3 + cse_2 * k_a_q1_2) / p_I) * p_k + k_b_q1_0 * r_q1 + k_b_q1_1 * r_q1_d1 + k_b_q1_2 * r_q1_d2 + k_b_q1_3 * r_q1_d3 + k_b_q1_4 * r_q1_d4;
   const double det_zeta_G22 = gain_0_0;
   const double inv_det_zeta_G22 = 1.0 / detail::guard(det_zeta_G22, margin, guard_activations);
   const double uz2_0 = inv_det_zeta_G22 * rhs_0;
@@ -221,7 +221,7 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
 
 // The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then
 // y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).
-// operations: 18
+// operations: 14
 inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, [[maybe_unused]] int* guard_activations = nullptr) noexcept {
   const double s_q1 = state[0];
   const double s_q1_d1 = state[2];
@@ -233,8 +233,8 @@ inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unuse
   OutputJets result;
   result[0] = s_q1;
   result[1] = s_q1_d1;
-  result[2] = -((-s_q2 + s_q1) * p_k + std::sin(s_q1) * p_MgL) / p_I;
-  result[3] = -(-p_k * s_q2_d1 / p_I + (std::cos(s_q1) * p_MgL + p_k) * s_q1_d1 / p_I);
+  result[2] = ((s_q2 - s_q1) * p_k - std::sin(s_q1) * p_MgL) / p_I;
+  result[3] = p_k * s_q2_d1 / p_I - (std::cos(s_q1) * p_MgL + p_k) * s_q1_d1 / p_I;
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
@@ -274,7 +274,7 @@ inline ReferenceJets reference_jets([[maybe_unused]] double t) noexcept {
 // Row k of the column-major (samples + 1)-row arrays gets `states`, `inputs`, and per output
 // the reference r_o(t_k) and the linear loop's y_o(t_k). Returns k at the first state with an
 // entry beyond `limit` or NaN (its row written), else samples + 1. Operations are per sample.
-// operations: 272
+// operations: 262
 inline long sampled_run(State state, const Parameters& parameters, const Gains& gains, double margin, long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, double* inputs, double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {
   const long rows = samples + 1;
   const auto linear_inputs = [&gains](const ReferenceJets& r) {  // v_o = b_o r_o^(0~p)

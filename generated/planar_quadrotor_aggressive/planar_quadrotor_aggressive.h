@@ -112,7 +112,7 @@ inline State plant(const State& state, const Input& input, [[maybe_unused]] cons
 
 // The leftover law (eq. 21, 41): u_z1 = L^-1 (v2 - A y2^(0~m-1) - f2y), which makes each leftover
 // output y2 follow y2^(m) + A y2^(0~m-1) = v2 (eq. 22, 42).
-// operations: 13
+// operations: 11
 inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
@@ -127,7 +127,7 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
   const double s_z_d1 = state[4];
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   Uz1 result;
-  result[0] = -(-k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1) * inv_det_L;
+  result[0] = (k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z - k_a_z_1 * s_z_d1) * inv_det_L;
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
@@ -136,7 +136,7 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
 // the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
 // Gamma and Phi come from differentiating alpha along the closed loop (docs/design.md §2).
 // Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
-// operations: 70
+// operations: 62
 inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
@@ -149,17 +149,17 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double s_z = state[1];
   const double k_a_z_1 = gains[10];
   const double s_z_d1 = state[4];
-  const double det_L_alpha_u1_d0 = -(-k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1);
+  const double det_L_alpha_u1_d0 = k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z - k_a_z_1 * s_z_d1;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_u1_d0 = det_L_alpha_u1_d0 * inv_det_L;
   const double r_z_d2 = reference(1, 2);
   const double cse_0 = -p_g + det_L_alpha_u1_d0;
-  const double det_L_alpha_u1_d1 = -(-k_b_z_0 * r_z_d1 - k_b_z_1 * r_z_d2 + cse_0 * k_a_z_1 + k_a_z_0 * s_z_d1);
+  const double det_L_alpha_u1_d1 = k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 - cse_0 * k_a_z_1 - k_a_z_0 * s_z_d1;
   const double cse_1 = std::sin(s_theta);
   const double s_theta_d1 = state[5];
   const double alpha_u1_d1 = (cse_1 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
   const double r_z_d3 = reference(1, 3);
-  const double det_L_alpha_u1_d2 = -(-k_b_z_0 * r_z_d2 - k_b_z_1 * r_z_d3 + cse_0 * k_a_z_0 + det_L_alpha_u1_d1 * k_a_z_1);
+  const double det_L_alpha_u1_d2 = k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 - cse_0 * k_a_z_0 - det_L_alpha_u1_d1 * k_a_z_1;
   const double k_b_x_0 = gains[4];
   const double r_x = reference(0, 0);
   const double k_b_x_1 = gains[5];
@@ -177,7 +177,7 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double k_a_x_1 = gains[1];
   const double s_x_d1 = state[3];
   const double gain_0_0 = inv_det_L * alpha_u1_d0;
-  const double rhs_0 = -(-k_b_x_0 * r_x - k_b_x_1 * r_x_d1 - k_b_x_2 * r_x_d2 - k_b_x_3 * r_x_d3 - k_b_x_4 * r_x_d4 + (det_L * k_a_x_3 * alpha_u1_d0 + 2.0 * inv_det_L * alpha_u1_d1) * s_theta_d1 + (det_L_alpha_u1_d2 * inv_det_L + k_a_x_2 * alpha_u1_d0 + k_a_x_3 * alpha_u1_d1) * cse_1 + k_a_x_0 * s_x + k_a_x_1 * s_x_d1);
+  const double rhs_0 = k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3 + k_b_x_4 * r_x_d4 - (det_L * k_a_x_3 * alpha_u1_d0 + 2.0 * inv_det_L * alpha_u1_d1) * s_theta_d1 - (det_L_alpha_u1_d2 * inv_det_L + k_a_x_2 * alpha_u1_d0 + k_a_x_3 * alpha_u1_d1) * cse_1 - k_a_x_0 * s_x - k_a_x_1 * s_x_d1;
   const double det_Gamma = gain_0_0;
   const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
   const double uz2_0 = inv_det_Gamma * rhs_0;
@@ -189,7 +189,7 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
 }
 
 // psi of eq. (30): z1^(2m) = psi + zeta z2^(m), with the u_z1 derivatives as inputs (paper form).
-// operations: 13
+// operations: 11
 inline Z1 psi([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_theta = state[2];
   const double s_theta_d1 = state[5];
@@ -197,7 +197,7 @@ inline Z1 psi([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jet
   const double w_u1_d2 = uz1_jets(0, 2);
   const double w_u1 = uz1_jets(0, 0);
   Z1 result;
-  result[0] = -(-2.0 * std::cos(s_theta) * s_theta_d1 * w_u1_d1 + (-w_u1_d2 + s_theta_d1 * s_theta_d1 * w_u1) * std::sin(s_theta));
+  result[0] = 2.0 * std::cos(s_theta) * s_theta_d1 * w_u1_d1 - (-w_u1_d2 + s_theta_d1 * s_theta_d1 * w_u1) * std::sin(s_theta);
   return result;
 }
 
@@ -239,7 +239,7 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
   const double k_b_x_4 = gains[8];
   const double r_x_d4 = reference(0, 4);
   const double gain_0_0 = cse_0 * w_u1;
-  const double rhs_0 = -(k_a_x_3 * w_u1 + 2.0 * w_u1_d1) * cse_0 * s_theta_d1 - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 + (-k_a_x_3 * w_u1_d1 - w_u1_d2 + (-k_a_x_2 + s_theta_d1 * s_theta_d1) * w_u1) * std::sin(s_theta) + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3 + k_b_x_4 * r_x_d4;
+  const double rhs_0 = (-k_a_x_3 * w_u1 - 2.0 * w_u1_d1) * cse_0 * s_theta_d1 - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 + (-k_a_x_3 * w_u1_d1 - w_u1_d2 + (-k_a_x_2 + s_theta_d1 * s_theta_d1) * w_u1) * std::sin(s_theta) + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3 + k_b_x_4 * r_x_d4;
   const double det_zeta_G22 = gain_0_0;
   const double inv_det_zeta_G22 = 1.0 / detail::guard(det_zeta_G22, margin, guard_activations);
   const double uz2_0 = inv_det_zeta_G22 * rhs_0;
@@ -252,7 +252,7 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
 // The true derivatives of u_z1 = alpha along the closed loop for a given u_z2: result(j, k) = u_z1j^(k),
 // k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit, docs/design.md §2). Orders that
 // no law reads (psi does not contain them) are 0.
-// operations: 48
+// operations: 42
 inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& reference, [[maybe_unused]] const Uz2& uz2, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
@@ -265,17 +265,17 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double s_z = state[1];
   const double k_a_z_1 = gains[10];
   const double s_z_d1 = state[4];
-  const double det_L_alpha_u1_d0 = -(-k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1);
+  const double det_L_alpha_u1_d0 = k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z - k_a_z_1 * s_z_d1;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_u1_d0 = det_L_alpha_u1_d0 * inv_det_L;
   const double r_z_d2 = reference(1, 2);
   const double cse_0 = -p_g + det_L_alpha_u1_d0;
-  const double det_L_alpha_u1_d1 = -(-k_b_z_0 * r_z_d1 - k_b_z_1 * r_z_d2 + cse_0 * k_a_z_1 + k_a_z_0 * s_z_d1);
+  const double det_L_alpha_u1_d1 = k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 - cse_0 * k_a_z_1 - k_a_z_0 * s_z_d1;
   const double cse_1 = std::sin(s_theta);
   const double s_theta_d1 = state[5];
   const double alpha_u1_d1 = (cse_1 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
   const double r_z_d3 = reference(1, 3);
-  const double det_L_alpha_u1_d2 = -(-k_b_z_0 * r_z_d2 - k_b_z_1 * r_z_d3 + cse_0 * k_a_z_0 + det_L_alpha_u1_d1 * k_a_z_1);
+  const double det_L_alpha_u1_d2 = k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 - cse_0 * k_a_z_0 - det_L_alpha_u1_d1 * k_a_z_1;
   const double uz2_0 = uz2[0];
   Uz1Jets result;
   result(0, 0) = alpha_u1_d0;
@@ -287,7 +287,7 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
 
 // The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then
 // y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).
-// operations: 34
+// operations: 30
 inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, [[maybe_unused]] int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
@@ -300,11 +300,11 @@ inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unuse
   const double s_z = state[1];
   const double k_a_z_1 = gains[10];
   const double s_z_d1 = state[4];
-  const double det_L_alpha_u1_d0 = -(-k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1);
+  const double det_L_alpha_u1_d0 = k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z - k_a_z_1 * s_z_d1;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_u1_d0 = det_L_alpha_u1_d0 * inv_det_L;
   const double r_z_d2 = reference(1, 2);
-  const double det_L_alpha_u1_d1 = -(-k_b_z_0 * r_z_d1 - k_b_z_1 * r_z_d2 + (-p_g + det_L_alpha_u1_d0) * k_a_z_1 + k_a_z_0 * s_z_d1);
+  const double det_L_alpha_u1_d1 = k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 - (-p_g + det_L_alpha_u1_d0) * k_a_z_1 - k_a_z_0 * s_z_d1;
   const double cse_0 = std::sin(s_theta);
   const double s_theta_d1 = state[5];
   const double alpha_u1_d1 = (cse_0 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
@@ -323,7 +323,7 @@ inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unuse
 
 // The singular measures the laws divide by (Remark 3): det_L (det of the leftover gain L, eq. (21)/(41)), det_Gamma (det of Gamma, the u_z2 gain of the exact law).
 // A law clips each to at least `margin` in magnitude and counts the clip.
-// operations: 14
+// operations: 12
 inline Singularities singularity_measures([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin) noexcept {
   [[maybe_unused]] int* const guard_activations = nullptr;
   const double s_theta = state[2];
@@ -337,7 +337,7 @@ inline Singularities singularity_measures([[maybe_unused]] const State& state, [
   const double s_z = state[1];
   const double k_a_z_1 = gains[10];
   const double s_z_d1 = state[4];
-  const double det_L_alpha_u1_d0 = -(-k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1);
+  const double det_L_alpha_u1_d0 = k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z - k_a_z_1 * s_z_d1;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_u1_d0 = det_L_alpha_u1_d0 * inv_det_L;
   Singularities result;
@@ -373,7 +373,7 @@ inline ReferenceJets reference_jets([[maybe_unused]] double t) noexcept {
 // Row k of the column-major (samples + 1)-row arrays gets `states`, `inputs`, and per output
 // the reference r_o(t_k) and the linear loop's y_o(t_k). Returns k at the first state with an
 // entry beyond `limit` or NaN (its row written), else samples + 1. Operations are per sample.
-// operations: 294
+// operations: 286
 inline long sampled_run(State state, const Parameters& parameters, const Gains& gains, double margin, long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, double* inputs, double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {
   const long rows = samples + 1;
   const auto linear_inputs = [&gains](const ReferenceJets& r) {  // v_o = b_o r_o^(0~p)

@@ -91,7 +91,7 @@ inline void finite_or_zero(Vector& v, int* activations) noexcept {
 }  // namespace detail
 
 // The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u).
-// operations: 69
+// operations: 67
 inline State plant(const State& state, const Input& input, [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_x_d1 = state[6];
   const double s_y_d1 = state[7];
@@ -130,14 +130,14 @@ inline State plant(const State& state, const Input& input, [[maybe_unused]] cons
   result[7] = -cse_1 * cse_3 * u_F / p_m - p_ky * s_y_d1 / p_m + cse_0 * cse_4 * cse_2 * u_F / p_m;
   result[8] = -p_kz * s_z_d1 / p_m - p_g + cse_0 * std::cos(s_theta) * u_F / p_m;
   result[9] = -p_Iz * s_psi_d1 * s_theta_d1 / p_Ix + p_Iy * s_psi_d1 * s_theta_d1 / p_Ix + u_tau_phi / p_Ix;
-  result[10] = -(-p_Iz * s_phi_d1 * s_psi_d1 / p_Iy - u_tau_theta / p_Iy + p_Ix * s_phi_d1 * s_psi_d1 / p_Iy);
+  result[10] = p_Iz * s_phi_d1 * s_psi_d1 / p_Iy + u_tau_theta / p_Iy - p_Ix * s_phi_d1 * s_psi_d1 / p_Iy;
   result[11] = -p_Iy * s_phi_d1 * s_theta_d1 / p_Iz + p_Ix * s_phi_d1 * s_theta_d1 / p_Iz + u_tau_psi / p_Iz;
   return result;
 }
 
 // The leftover law (eq. 21, 41): u_z1 = L^-1 (v2 - A y2^(0~m-1) - f2y), which makes each leftover
 // output y2 follow y2^(m) + A y2^(0~m-1) = v2 (eq. 22, 42).
-// operations: 45
+// operations: 43
 inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
@@ -173,7 +173,7 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
   const double s_psi_d1 = state[11];
   Uz1 result;
   result[0] = (-k_a_z_0 * s_z + (-k_a_z_1 + p_kz / p_m) * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) * inv_det_L / p_Iz;
-  result[1] = -(-k_b_psi_0 * r_psi - k_b_psi_1 * r_psi_d1 - k_b_psi_2 * r_psi_d2 + (-p_Iy + p_Ix) * s_phi_d1 * s_theta_d1 / p_Iz + k_a_psi_0 * s_psi + k_a_psi_1 * s_psi_d1) * std::cos(s_phi) * std::cos(s_theta) * inv_det_L / p_m;
+  result[1] = (k_b_psi_0 * r_psi + k_b_psi_1 * r_psi_d1 + k_b_psi_2 * r_psi_d2 - (-p_Iy + p_Ix) * s_phi_d1 * s_theta_d1 / p_Iz - k_a_psi_0 * s_psi - k_a_psi_1 * s_psi_d1) * std::cos(s_phi) * std::cos(s_theta) * inv_det_L / p_m;
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
@@ -182,7 +182,7 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
 // the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
 // Gamma and Phi come from differentiating alpha along the closed loop (docs/design.md §2).
 // Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
-// operations: 558
+// operations: 532
 inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
@@ -217,13 +217,13 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double cse_6 = cse_1 * cse_4 * s_theta_d1 + cse_2 * cse_5 * s_phi_d1;
   const double alpha_F_d1 = (cse_6 * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L;
   const double r_z_d4 = reference(2, 4);
-  const double det_L_alpha_F_d2 = -(-((-cse_2 * cse_5 * alpha_F_d0 * s_phi_d1 + (-cse_4 * alpha_F_d0 * s_theta_d1 + cse_2 * alpha_F_d1) * cse_1) * cse_0 / p_m + k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 + k_b_z_2 * r_z_d4) / p_Iz + cse_3 * (cse_0 * p_kz / p_m + k_a_z_0) / p_Iz);
+  const double det_L_alpha_F_d2 = ((-cse_2 * cse_5 * alpha_F_d0 * s_phi_d1 + (-cse_4 * alpha_F_d0 * s_theta_d1 + cse_2 * alpha_F_d1) * cse_1) * cse_0 / p_m + k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 + k_b_z_2 * r_z_d4) / p_Iz - cse_3 * (cse_0 * p_kz / p_m + k_a_z_0) / p_Iz;
   const double p_Iy = parameters[1];
   const double cse_7 = -p_Iz + p_Iy;
   const double s_psi_d1 = state[11];
   const double p_Ix = parameters[0];
   const double cse_8 = -p_Iz + p_Ix;
-  const double alpha_F_d2_free = -(-cse_6 * (2.0 * cse_6 * alpha_F_d0 / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L * inv_det_L / (p_Iz * p_m) + (-cse_6 * det_L_alpha_F_d1 * inv_det_L / (p_Iz * p_m) - det_L_alpha_F_d2 + (-(-cse_5 * cse_4 * s_phi_d1 + cse_1 * cse_2 * s_theta_d1) * s_theta_d1 / (p_Iz * p_m) - (-cse_5 * cse_4 * s_theta_d1 + cse_1 * cse_2 * s_phi_d1) * s_phi_d1 / (p_Iz * p_m) + (-cse_7 * cse_2 * cse_5 * s_psi_d1 * s_theta_d1 / p_Ix + cse_8 * cse_1 * cse_4 * s_phi_d1 * s_psi_d1 / p_Iy) / (p_Iz * p_m)) * alpha_F_d0) * inv_det_L);
+  const double alpha_F_d2_free = cse_6 * (2.0 * cse_6 * alpha_F_d0 / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L * inv_det_L / (p_Iz * p_m) - (-cse_6 * det_L_alpha_F_d1 * inv_det_L / (p_Iz * p_m) - det_L_alpha_F_d2 + ((cse_5 * cse_4 * s_phi_d1 - cse_1 * cse_2 * s_theta_d1) * s_theta_d1 / (p_Iz * p_m) - (-cse_5 * cse_4 * s_theta_d1 + cse_1 * cse_2 * s_phi_d1) * s_phi_d1 / (p_Iz * p_m) + (-cse_7 * cse_2 * cse_5 * s_psi_d1 * s_theta_d1 / p_Ix + cse_8 * cse_1 * cse_4 * s_phi_d1 * s_psi_d1 / p_Iy) / (p_Iz * p_m)) * alpha_F_d0) * inv_det_L;
   const double alpha_F_d2_per_tau_phi = cse_2 * cse_5 * alpha_F_d0 * inv_det_L / (p_Ix * p_Iz * p_m);
   const double alpha_F_d2_per_tau_theta = cse_1 * cse_4 * alpha_F_d0 * inv_det_L / (p_Iy * p_Iz * p_m);
   const double k_b_psi_0 = gains[25];
@@ -236,7 +236,7 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double k_a_psi_0 = gains[23];
   const double s_psi = state[5];
   const double k_a_psi_1 = gains[24];
-  const double det_L_alpha_tau_psi_d0 = -(-k_b_psi_0 * r_psi - k_b_psi_1 * r_psi_d1 - k_b_psi_2 * r_psi_d2 + cse_9 * s_phi_d1 * s_theta_d1 / p_Iz + k_a_psi_0 * s_psi + k_a_psi_1 * s_psi_d1) * cse_1 * cse_2 / p_m;
+  const double det_L_alpha_tau_psi_d0 = (k_b_psi_0 * r_psi + k_b_psi_1 * r_psi_d1 + k_b_psi_2 * r_psi_d2 - cse_9 * s_phi_d1 * s_theta_d1 / p_Iz - k_a_psi_0 * s_psi - k_a_psi_1 * s_psi_d1) * cse_1 * cse_2 / p_m;
   const double alpha_tau_psi_d0 = det_L_alpha_tau_psi_d0 * inv_det_L;
   const double cse_10 = std::cos(s_psi);
   const double cse_11 = std::sin(s_psi);
@@ -280,15 +280,15 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double r_y_d3 = reference(1, 3);
   const double k_b_y_4 = gains[17];
   const double r_y_d4 = reference(1, 4);
-  const double gain_0_0 = -(-(cse_10 * cse_4 * alpha_F_d2_per_tau_phi + cse_11 * alpha_F_d0 / p_Ix) * cse_1 + (-cse_11 * alpha_F_d2_per_tau_phi + cse_10 * cse_4 * alpha_F_d0 / p_Ix) * cse_5) / p_m;
+  const double gain_0_0 = ((cse_10 * cse_4 * alpha_F_d2_per_tau_phi + cse_11 * alpha_F_d0 / p_Ix) * cse_1 - (-cse_11 * alpha_F_d2_per_tau_phi + cse_10 * cse_4 * alpha_F_d0 / p_Ix) * cse_5) / p_m;
   const double gain_0_1 = (cse_12 * cse_1 * cse_10 + cse_5 * cse_11 * alpha_F_d2_per_tau_theta) / p_m;
-  const double gain_1_0 = -((-cse_11 * cse_4 * alpha_F_d2_per_tau_phi + cse_10 * alpha_F_d0 / p_Ix) * cse_1 + (cse_10 * alpha_F_d2_per_tau_phi + cse_11 * cse_4 * alpha_F_d0 / p_Ix) * cse_5) / p_m;
+  const double gain_1_0 = ((cse_11 * cse_4 * alpha_F_d2_per_tau_phi - cse_10 * alpha_F_d0 / p_Ix) * cse_1 - (cse_10 * alpha_F_d2_per_tau_phi + cse_11 * cse_4 * alpha_F_d0 / p_Ix) * cse_5) / p_m;
   const double gain_1_1 = (-cse_10 * cse_5 * alpha_F_d2_per_tau_theta + cse_12 * cse_1 * cse_11) / p_m;
-  const double rhs_0 = -((-cse_13 * alpha_F_d1 + ((-(cse_2 * s_theta_d1 + cse_4 * k_a_x_3) * cse_10 + cse_14 * cse_11) * cse_1 + (-cse_11 * k_a_x_3 + cse_15 * cse_10) * cse_5) * alpha_F_d0 + k_a_x_3 * p_kx * s_x_d1) / (p_m * p_m) + (-p_kx * s_x_d1 + cse_13 * alpha_F_d0) * p_kx / (p_m * p_m * p_m)) * p_kx - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 + (-cse_13 * alpha_F_d2_free + ((-(-cse_16 + (-s_phi_d1 + 2.0 * cse_4 * s_psi_d1) * s_phi_d1 + k_a_x_2) * cse_11 + (-alpha_tau_psi_d0 / p_Iz + cse_15 * k_a_x_3 + ((-cse_9 / p_Iz + 2.0 * cse_2) * s_phi_d1 + cse_7 * cse_4 * s_psi_d1 / p_Ix) * s_theta_d1) * cse_10) * cse_5 + ((-k_a_x_3 * s_phi_d1 + ((-cse_7 / p_Ix + 2.0 * cse_2) * s_psi_d1 + cse_9 * cse_4 * s_phi_d1 / p_Iz) * s_theta_d1 + (alpha_tau_psi_d0 / p_Iz + k_a_x_3 * s_psi_d1) * cse_4) * cse_11 + (-2.0 * s_phi_d1 * s_psi_d1 + (-k_a_x_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_4 + (-k_a_x_3 * s_theta_d1 + cse_8 * s_phi_d1 * s_psi_d1 / p_Iy) * cse_2) * cse_10) * cse_1) * alpha_F_d0 + ((-(cse_4 * k_a_x_3 + 2.0 * cse_2 * s_theta_d1) * cse_10 + 2.0 * cse_14 * cse_11) * cse_1 + (-cse_11 * k_a_x_3 + 2.0 * cse_15 * cse_10) * cse_5) * alpha_F_d1 + k_a_x_2 * p_kx * s_x_d1) / p_m + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3 + k_b_x_4 * r_x_d4;
-  const double rhs_1 = -(-k_a_y_2 * p_ky * s_y_d1 + (-((-alpha_tau_psi_d0 / p_Iz + cse_15 * k_a_y_3 + ((-cse_9 / p_Iz + 2.0 * cse_2) * s_phi_d1 + cse_7 * cse_4 * s_psi_d1 / p_Ix) * s_theta_d1) * cse_11 + (-cse_16 + (-s_phi_d1 + 2.0 * cse_4 * s_psi_d1) * s_phi_d1 + k_a_y_2) * cse_10) * cse_5 + (-(-2.0 * s_phi_d1 * s_psi_d1 + (-k_a_y_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_4 + (-k_a_y_3 * s_theta_d1 + cse_8 * s_phi_d1 * s_psi_d1 / p_Iy) * cse_2) * cse_11 + (-k_a_y_3 * s_phi_d1 + ((-cse_7 / p_Ix + 2.0 * cse_2) * s_psi_d1 + cse_9 * cse_4 * s_phi_d1 / p_Iz) * s_theta_d1 + (alpha_tau_psi_d0 / p_Iz + k_a_y_3 * s_psi_d1) * cse_4) * cse_10) * cse_1) * alpha_F_d0 + (-(cse_10 * k_a_y_3 + 2.0 * cse_15 * cse_11) * cse_5 + ((cse_4 * k_a_y_3 + 2.0 * cse_2 * s_theta_d1) * cse_11 + 2.0 * cse_14 * cse_10) * cse_1) * alpha_F_d1 + cse_17 * alpha_F_d2_free) / p_m - k_a_y_0 * s_y - k_a_y_1 * s_y_d1 + (-(-p_ky * s_y_d1 + cse_17 * alpha_F_d0) * p_ky / (p_m * p_m * p_m) + (-k_a_y_3 * p_ky * s_y_d1 + (-(cse_15 * cse_11 + cse_10 * k_a_y_3) * cse_5 + (cse_14 * cse_10 + (cse_2 * s_theta_d1 + cse_4 * k_a_y_3) * cse_11) * cse_1) * alpha_F_d0 + cse_17 * alpha_F_d1) / (p_m * p_m)) * p_ky + k_b_y_0 * r_y + k_b_y_1 * r_y_d1 + k_b_y_2 * r_y_d2 + k_b_y_3 * r_y_d3 + k_b_y_4 * r_y_d4;
+  const double rhs_0 = ((cse_13 * alpha_F_d1 - (((-cse_2 * s_theta_d1 - cse_4 * k_a_x_3) * cse_10 + cse_14 * cse_11) * cse_1 + (-cse_11 * k_a_x_3 + cse_15 * cse_10) * cse_5) * alpha_F_d0 - k_a_x_3 * p_kx * s_x_d1) / (p_m * p_m) - (-p_kx * s_x_d1 + cse_13 * alpha_F_d0) * p_kx / (p_m * p_m * p_m)) * p_kx - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 + (-cse_13 * alpha_F_d2_free + (((cse_16 - (-s_phi_d1 + 2.0 * cse_4 * s_psi_d1) * s_phi_d1 - k_a_x_2) * cse_11 + (-alpha_tau_psi_d0 / p_Iz + cse_15 * k_a_x_3 + ((-cse_9 / p_Iz + 2.0 * cse_2) * s_phi_d1 + cse_7 * cse_4 * s_psi_d1 / p_Ix) * s_theta_d1) * cse_10) * cse_5 + ((-k_a_x_3 * s_phi_d1 + ((-cse_7 / p_Ix + 2.0 * cse_2) * s_psi_d1 + cse_9 * cse_4 * s_phi_d1 / p_Iz) * s_theta_d1 + (alpha_tau_psi_d0 / p_Iz + k_a_x_3 * s_psi_d1) * cse_4) * cse_11 + (-2.0 * s_phi_d1 * s_psi_d1 + (-k_a_x_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_4 + (-k_a_x_3 * s_theta_d1 + cse_8 * s_phi_d1 * s_psi_d1 / p_Iy) * cse_2) * cse_10) * cse_1) * alpha_F_d0 + (((-cse_4 * k_a_x_3 - 2.0 * cse_2 * s_theta_d1) * cse_10 + 2.0 * cse_14 * cse_11) * cse_1 + (-cse_11 * k_a_x_3 + 2.0 * cse_15 * cse_10) * cse_5) * alpha_F_d1 + k_a_x_2 * p_kx * s_x_d1) / p_m + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3 + k_b_x_4 * r_x_d4;
+  const double rhs_1 = (k_a_y_2 * p_ky * s_y_d1 - (((alpha_tau_psi_d0 / p_Iz - cse_15 * k_a_y_3 - ((-cse_9 / p_Iz + 2.0 * cse_2) * s_phi_d1 + cse_7 * cse_4 * s_psi_d1 / p_Ix) * s_theta_d1) * cse_11 - (-cse_16 + (-s_phi_d1 + 2.0 * cse_4 * s_psi_d1) * s_phi_d1 + k_a_y_2) * cse_10) * cse_5 + ((2.0 * s_phi_d1 * s_psi_d1 - (-k_a_y_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_4 - (-k_a_y_3 * s_theta_d1 + cse_8 * s_phi_d1 * s_psi_d1 / p_Iy) * cse_2) * cse_11 + (-k_a_y_3 * s_phi_d1 + ((-cse_7 / p_Ix + 2.0 * cse_2) * s_psi_d1 + cse_9 * cse_4 * s_phi_d1 / p_Iz) * s_theta_d1 + (alpha_tau_psi_d0 / p_Iz + k_a_y_3 * s_psi_d1) * cse_4) * cse_10) * cse_1) * alpha_F_d0 - ((-cse_10 * k_a_y_3 - 2.0 * cse_15 * cse_11) * cse_5 + ((cse_4 * k_a_y_3 + 2.0 * cse_2 * s_theta_d1) * cse_11 + 2.0 * cse_14 * cse_10) * cse_1) * alpha_F_d1 - cse_17 * alpha_F_d2_free) / p_m - k_a_y_0 * s_y - k_a_y_1 * s_y_d1 + ((p_ky * s_y_d1 - cse_17 * alpha_F_d0) * p_ky / (p_m * p_m * p_m) + (-k_a_y_3 * p_ky * s_y_d1 + ((-cse_15 * cse_11 - cse_10 * k_a_y_3) * cse_5 + (cse_14 * cse_10 + (cse_2 * s_theta_d1 + cse_4 * k_a_y_3) * cse_11) * cse_1) * alpha_F_d0 + cse_17 * alpha_F_d1) / (p_m * p_m)) * p_ky + k_b_y_0 * r_y + k_b_y_1 * r_y_d1 + k_b_y_2 * r_y_d2 + k_b_y_3 * r_y_d3 + k_b_y_4 * r_y_d4;
   const double det_Gamma = (-gain_0_1 * gain_1_0 + gain_0_0 * gain_1_1);
   const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
-  const double uz2_0 = -(-gain_1_1 * inv_det_Gamma * rhs_0 + gain_0_1 * inv_det_Gamma * rhs_1);
+  const double uz2_0 = gain_1_1 * inv_det_Gamma * rhs_0 - gain_0_1 * inv_det_Gamma * rhs_1;
   const double uz2_1 = -gain_1_0 * inv_det_Gamma * rhs_0 + gain_0_0 * inv_det_Gamma * rhs_1;
   Input result;
   result[0] = alpha_F_d0;
@@ -300,7 +300,7 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
 }
 
 // psi of eq. (30): z1^(2m) = psi + zeta z2^(m), with the u_z1 derivatives as inputs (paper form).
-// operations: 139
+// operations: 137
 inline Z1 psi([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_theta = state[4];
   const double cse_0 = std::cos(s_theta);
@@ -332,13 +332,13 @@ inline Z1 psi([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jet
   const double p_ky = parameters[5];
   const double s_y_d1 = state[7];
   Z1 result;
-  result[0] = (-(cse_2 * cse_3 + 2.0 * cse_5 * cse_6) * cse_7 + (-2.0 * cse_9 * cse_3 + cse_11 * cse_6) * cse_12) / p_m + ((-cse_13 * w_F_d1 + ((-cse_3 * cse_0 * s_theta_d1 + cse_4 * cse_6) * cse_7 + cse_8 * cse_3 * cse_12) * w_F) / (p_m * p_m) + (-p_kx * s_x_d1 + cse_13 * w_F) * p_kx / (p_m * p_m * p_m)) * p_kx;
-  result[1] = -((-2.0 * cse_5 * cse_3 + cse_2 * cse_6) * cse_7 + (cse_11 * cse_3 + 2.0 * cse_9 * cse_6) * cse_12) / p_m + ((-cse_14 * w_F_d1 + (-(cse_4 * cse_3 + cse_0 * cse_6 * s_theta_d1) * cse_7 + cse_8 * cse_12 * cse_6) * w_F) / (p_m * p_m) + (-p_ky * s_y_d1 + cse_14 * w_F) * p_ky / (p_m * p_m * p_m)) * p_ky;
+  result[0] = ((-cse_2 * cse_3 - 2.0 * cse_5 * cse_6) * cse_7 + (-2.0 * cse_9 * cse_3 + cse_11 * cse_6) * cse_12) / p_m + ((-cse_13 * w_F_d1 + ((-cse_3 * cse_0 * s_theta_d1 + cse_4 * cse_6) * cse_7 + cse_8 * cse_3 * cse_12) * w_F) / (p_m * p_m) + (-p_kx * s_x_d1 + cse_13 * w_F) * p_kx / (p_m * p_m * p_m)) * p_kx;
+  result[1] = ((2.0 * cse_5 * cse_3 - cse_2 * cse_6) * cse_7 - (cse_11 * cse_3 + 2.0 * cse_9 * cse_6) * cse_12) / p_m + ((-cse_14 * w_F_d1 + ((-cse_4 * cse_3 - cse_0 * cse_6 * s_theta_d1) * cse_7 + cse_8 * cse_12 * cse_6) * w_F) / (p_m * p_m) + (-p_ky * s_y_d1 + cse_14 * w_F) * p_ky / (p_m * p_m * p_m)) * p_ky;
   return result;
 }
 
 // zeta of eq. (30): the coefficient of z2^(m) in z1^(2m), (n-r) x r.
-// operations: 42
+// operations: 40
 inline Zeta zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_psi = state[5];
   const double cse_0 = std::cos(s_psi);
@@ -355,9 +355,9 @@ inline Zeta zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1
   result(0, 0) = 0.0;
   result(0, 1) = (-cse_0 * cse_1 * cse_2 + cse_3 * cse_4) * w_F / p_m;
   result(0, 2) = cse_3 * cse_0 * cse_5 * w_F / p_m;
-  result(0, 3) = -(-cse_0 * cse_1 + cse_3 * cse_4 * cse_2) * w_F / p_m;
+  result(0, 3) = (cse_0 * cse_1 - cse_3 * cse_4 * cse_2) * w_F / p_m;
   result(1, 0) = 0.0;
-  result(1, 1) = -(cse_3 * cse_0 + cse_1 * cse_4 * cse_2) * w_F / p_m;
+  result(1, 1) = (-cse_3 * cse_0 - cse_1 * cse_4 * cse_2) * w_F / p_m;
   result(1, 2) = cse_3 * cse_5 * cse_4 * w_F / p_m;
   result(1, 3) = (cse_3 * cse_0 * cse_2 + cse_1 * cse_4) * w_F / p_m;
   return result;
@@ -365,7 +365,7 @@ inline Zeta zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1
 
 // The paper form of the u_z2 law (eq. 33): u_z2 = -(zeta G22)^-1 (A z1^(0~2m-1) + psi + zeta (f2 + G21 u_z1)
 // - v1), with u_z1 and its derivatives taken as available signals (uz1_jets(j, k) = u_z1j^(k)).
-// operations: 368
+// operations: 354
 inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_psi = state[5];
   const double cse_0 = std::cos(s_psi);
@@ -430,13 +430,13 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
   const double r_y_d4 = reference(1, 4);
   const double gain_0_0 = (-cse_0 * cse_1 * cse_2 + cse_3 * cse_4) * w_F / (p_Ix * p_m);
   const double gain_0_1 = cse_3 * cse_0 * cse_5 * w_F / (p_Iy * p_m);
-  const double gain_1_0 = -(cse_3 * cse_0 + cse_1 * cse_4 * cse_2) * w_F / (p_Ix * p_m);
+  const double gain_1_0 = (-cse_3 * cse_0 - cse_1 * cse_4 * cse_2) * w_F / (p_Ix * p_m);
   const double gain_1_1 = cse_3 * cse_5 * cse_4 * w_F / (p_Iy * p_m);
-  const double rhs_0 = -((-cse_6 * w_F_d1 + ((-(cse_5 * s_theta_d1 + cse_2 * k_a_x_3) * cse_0 + cse_7 * cse_4) * cse_3 + (-cse_4 * k_a_x_3 + cse_8 * cse_0) * cse_1) * w_F + k_a_x_3 * p_kx * s_x_d1) / (p_m * p_m) + (-p_kx * s_x_d1 + cse_6 * w_F) * p_kx / (p_m * p_m * p_m)) * p_kx - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 + (-cse_6 * w_F_d2 + ((-(-cse_9 + (-s_phi_d1 + 2.0 * cse_2 * s_psi_d1) * s_phi_d1 + k_a_x_2) * cse_4 + (-w_tau_psi / p_Iz + cse_8 * k_a_x_3 + ((-cse_10 / p_Iz + 2.0 * cse_5) * s_phi_d1 + cse_11 * cse_2 * s_psi_d1 / p_Ix) * s_theta_d1) * cse_0) * cse_1 + ((-k_a_x_3 * s_phi_d1 + ((-cse_11 / p_Ix + 2.0 * cse_5) * s_psi_d1 + cse_10 * cse_2 * s_phi_d1 / p_Iz) * s_theta_d1 + (w_tau_psi / p_Iz + k_a_x_3 * s_psi_d1) * cse_2) * cse_4 + (-2.0 * s_phi_d1 * s_psi_d1 + (-k_a_x_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_2 + (-k_a_x_3 * s_theta_d1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1 / p_Iy) * cse_5) * cse_0) * cse_3) * w_F + ((-(cse_2 * k_a_x_3 + 2.0 * cse_5 * s_theta_d1) * cse_0 + 2.0 * cse_7 * cse_4) * cse_3 + (-cse_4 * k_a_x_3 + 2.0 * cse_8 * cse_0) * cse_1) * w_F_d1 + k_a_x_2 * p_kx * s_x_d1) / p_m + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3 + k_b_x_4 * r_x_d4;
-  const double rhs_1 = -(-k_a_y_2 * p_ky * s_y_d1 + (-((-w_tau_psi / p_Iz + cse_8 * k_a_y_3 + ((-cse_10 / p_Iz + 2.0 * cse_5) * s_phi_d1 + cse_11 * cse_2 * s_psi_d1 / p_Ix) * s_theta_d1) * cse_4 + (-cse_9 + (-s_phi_d1 + 2.0 * cse_2 * s_psi_d1) * s_phi_d1 + k_a_y_2) * cse_0) * cse_1 + (-(-2.0 * s_phi_d1 * s_psi_d1 + (-k_a_y_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_2 + (-k_a_y_3 * s_theta_d1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1 / p_Iy) * cse_5) * cse_4 + (-k_a_y_3 * s_phi_d1 + ((-cse_11 / p_Ix + 2.0 * cse_5) * s_psi_d1 + cse_10 * cse_2 * s_phi_d1 / p_Iz) * s_theta_d1 + (w_tau_psi / p_Iz + k_a_y_3 * s_psi_d1) * cse_2) * cse_0) * cse_3) * w_F + (-(cse_0 * k_a_y_3 + 2.0 * cse_8 * cse_4) * cse_1 + ((cse_2 * k_a_y_3 + 2.0 * cse_5 * s_theta_d1) * cse_4 + 2.0 * cse_7 * cse_0) * cse_3) * w_F_d1 + cse_12 * w_F_d2) / p_m - k_a_y_0 * s_y - k_a_y_1 * s_y_d1 + (-(-p_ky * s_y_d1 + cse_12 * w_F) * p_ky / (p_m * p_m * p_m) + (-k_a_y_3 * p_ky * s_y_d1 + (-(cse_8 * cse_4 + cse_0 * k_a_y_3) * cse_1 + (cse_7 * cse_0 + (cse_5 * s_theta_d1 + cse_2 * k_a_y_3) * cse_4) * cse_3) * w_F + cse_12 * w_F_d1) / (p_m * p_m)) * p_ky + k_b_y_0 * r_y + k_b_y_1 * r_y_d1 + k_b_y_2 * r_y_d2 + k_b_y_3 * r_y_d3 + k_b_y_4 * r_y_d4;
+  const double rhs_0 = ((cse_6 * w_F_d1 - (((-cse_5 * s_theta_d1 - cse_2 * k_a_x_3) * cse_0 + cse_7 * cse_4) * cse_3 + (-cse_4 * k_a_x_3 + cse_8 * cse_0) * cse_1) * w_F - k_a_x_3 * p_kx * s_x_d1) / (p_m * p_m) - (-p_kx * s_x_d1 + cse_6 * w_F) * p_kx / (p_m * p_m * p_m)) * p_kx - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 + (-cse_6 * w_F_d2 + (((cse_9 - (-s_phi_d1 + 2.0 * cse_2 * s_psi_d1) * s_phi_d1 - k_a_x_2) * cse_4 + (-w_tau_psi / p_Iz + cse_8 * k_a_x_3 + ((-cse_10 / p_Iz + 2.0 * cse_5) * s_phi_d1 + cse_11 * cse_2 * s_psi_d1 / p_Ix) * s_theta_d1) * cse_0) * cse_1 + ((-k_a_x_3 * s_phi_d1 + ((-cse_11 / p_Ix + 2.0 * cse_5) * s_psi_d1 + cse_10 * cse_2 * s_phi_d1 / p_Iz) * s_theta_d1 + (w_tau_psi / p_Iz + k_a_x_3 * s_psi_d1) * cse_2) * cse_4 + (-2.0 * s_phi_d1 * s_psi_d1 + (-k_a_x_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_2 + (-k_a_x_3 * s_theta_d1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1 / p_Iy) * cse_5) * cse_0) * cse_3) * w_F + (((-cse_2 * k_a_x_3 - 2.0 * cse_5 * s_theta_d1) * cse_0 + 2.0 * cse_7 * cse_4) * cse_3 + (-cse_4 * k_a_x_3 + 2.0 * cse_8 * cse_0) * cse_1) * w_F_d1 + k_a_x_2 * p_kx * s_x_d1) / p_m + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3 + k_b_x_4 * r_x_d4;
+  const double rhs_1 = (k_a_y_2 * p_ky * s_y_d1 - (((w_tau_psi / p_Iz - cse_8 * k_a_y_3 - ((-cse_10 / p_Iz + 2.0 * cse_5) * s_phi_d1 + cse_11 * cse_2 * s_psi_d1 / p_Ix) * s_theta_d1) * cse_4 - (-cse_9 + (-s_phi_d1 + 2.0 * cse_2 * s_psi_d1) * s_phi_d1 + k_a_y_2) * cse_0) * cse_1 + ((2.0 * s_phi_d1 * s_psi_d1 - (-k_a_y_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_2 - (-k_a_y_3 * s_theta_d1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1 / p_Iy) * cse_5) * cse_4 + (-k_a_y_3 * s_phi_d1 + ((-cse_11 / p_Ix + 2.0 * cse_5) * s_psi_d1 + cse_10 * cse_2 * s_phi_d1 / p_Iz) * s_theta_d1 + (w_tau_psi / p_Iz + k_a_y_3 * s_psi_d1) * cse_2) * cse_0) * cse_3) * w_F - ((-cse_0 * k_a_y_3 - 2.0 * cse_8 * cse_4) * cse_1 + ((cse_2 * k_a_y_3 + 2.0 * cse_5 * s_theta_d1) * cse_4 + 2.0 * cse_7 * cse_0) * cse_3) * w_F_d1 - cse_12 * w_F_d2) / p_m - k_a_y_0 * s_y - k_a_y_1 * s_y_d1 + ((p_ky * s_y_d1 - cse_12 * w_F) * p_ky / (p_m * p_m * p_m) + (-k_a_y_3 * p_ky * s_y_d1 + ((-cse_8 * cse_4 - cse_0 * k_a_y_3) * cse_1 + (cse_7 * cse_0 + (cse_5 * s_theta_d1 + cse_2 * k_a_y_3) * cse_4) * cse_3) * w_F + cse_12 * w_F_d1) / (p_m * p_m)) * p_ky + k_b_y_0 * r_y + k_b_y_1 * r_y_d1 + k_b_y_2 * r_y_d2 + k_b_y_3 * r_y_d3 + k_b_y_4 * r_y_d4;
   const double det_zeta_G22 = (-gain_0_1 * gain_1_0 + gain_0_0 * gain_1_1);
   const double inv_det_zeta_G22 = 1.0 / detail::guard(det_zeta_G22, margin, guard_activations);
-  const double uz2_0 = -(-gain_1_1 * inv_det_zeta_G22 * rhs_0 + gain_0_1 * inv_det_zeta_G22 * rhs_1);
+  const double uz2_0 = gain_1_1 * inv_det_zeta_G22 * rhs_0 - gain_0_1 * inv_det_zeta_G22 * rhs_1;
   const double uz2_1 = -gain_1_0 * inv_det_zeta_G22 * rhs_0 + gain_0_0 * inv_det_zeta_G22 * rhs_1;
   Uz2 result;
   result[0] = uz2_0;
@@ -448,7 +448,7 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
 // The true derivatives of u_z1 = alpha along the closed loop for a given u_z2: result(j, k) = u_z1j^(k),
 // k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit, docs/design.md §2). Orders that
 // no law reads (psi does not contain them) are 0.
-// operations: 169
+// operations: 159
 inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& reference, [[maybe_unused]] const Uz2& uz2, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
@@ -483,7 +483,7 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double cse_6 = cse_1 * cse_4 * s_theta_d1 + cse_2 * cse_5 * s_phi_d1;
   const double alpha_F_d1 = (cse_6 * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L;
   const double r_z_d4 = reference(2, 4);
-  const double det_L_alpha_F_d2 = -(-((-cse_2 * cse_5 * alpha_F_d0 * s_phi_d1 + (-cse_4 * alpha_F_d0 * s_theta_d1 + cse_2 * alpha_F_d1) * cse_1) * cse_0 / p_m + k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 + k_b_z_2 * r_z_d4) / p_Iz + cse_3 * (cse_0 * p_kz / p_m + k_a_z_0) / p_Iz);
+  const double det_L_alpha_F_d2 = ((-cse_2 * cse_5 * alpha_F_d0 * s_phi_d1 + (-cse_4 * alpha_F_d0 * s_theta_d1 + cse_2 * alpha_F_d1) * cse_1) * cse_0 / p_m + k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 + k_b_z_2 * r_z_d4) / p_Iz - cse_3 * (cse_0 * p_kz / p_m + k_a_z_0) / p_Iz;
   const double k_b_psi_0 = gains[25];
   const double r_psi = reference(3, 0);
   const double k_b_psi_1 = gains[26];
@@ -496,14 +496,14 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double s_psi = state[5];
   const double k_a_psi_1 = gains[24];
   const double s_psi_d1 = state[11];
-  const double det_L_alpha_tau_psi_d0 = -(-k_b_psi_0 * r_psi - k_b_psi_1 * r_psi_d1 - k_b_psi_2 * r_psi_d2 + (-p_Iy + p_Ix) * s_phi_d1 * s_theta_d1 / p_Iz + k_a_psi_0 * s_psi + k_a_psi_1 * s_psi_d1) * cse_1 * cse_2 / p_m;
+  const double det_L_alpha_tau_psi_d0 = (k_b_psi_0 * r_psi + k_b_psi_1 * r_psi_d1 + k_b_psi_2 * r_psi_d2 - (-p_Iy + p_Ix) * s_phi_d1 * s_theta_d1 / p_Iz - k_a_psi_0 * s_psi - k_a_psi_1 * s_psi_d1) * cse_1 * cse_2 / p_m;
   const double alpha_tau_psi_d0 = det_L_alpha_tau_psi_d0 * inv_det_L;
   const double uz2_0 = uz2[0];
   const double uz2_1 = uz2[1];
   Uz1Jets result;
   result(0, 0) = alpha_F_d0;
   result(0, 1) = alpha_F_d1;
-  result(0, 2) = -(-cse_6 * (2.0 * cse_6 * alpha_F_d0 / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L * inv_det_L / (p_Iz * p_m) + (-cse_6 * det_L_alpha_F_d1 * inv_det_L / (p_Iz * p_m) - det_L_alpha_F_d2 + (-(-cse_5 * cse_4 * s_phi_d1 + cse_1 * cse_2 * s_theta_d1) * s_theta_d1 / (p_Iz * p_m) - (-cse_5 * cse_4 * s_theta_d1 + cse_1 * cse_2 * s_phi_d1) * s_phi_d1 / (p_Iz * p_m) + (-((-p_Iz + p_Iy) * s_psi_d1 * s_theta_d1 + uz2_0) * cse_2 * cse_5 / p_Ix + (-uz2_1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1) * cse_1 * cse_4 / p_Iy) / (p_Iz * p_m)) * alpha_F_d0) * inv_det_L);
+  result(0, 2) = cse_6 * (2.0 * cse_6 * alpha_F_d0 / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L * inv_det_L / (p_Iz * p_m) - (-cse_6 * det_L_alpha_F_d1 * inv_det_L / (p_Iz * p_m) - det_L_alpha_F_d2 + ((cse_5 * cse_4 * s_phi_d1 - cse_1 * cse_2 * s_theta_d1) * s_theta_d1 / (p_Iz * p_m) - (-cse_5 * cse_4 * s_theta_d1 + cse_1 * cse_2 * s_phi_d1) * s_phi_d1 / (p_Iz * p_m) + (((p_Iz - p_Iy) * s_psi_d1 * s_theta_d1 - uz2_0) * cse_2 * cse_5 / p_Ix + (-uz2_1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1) * cse_1 * cse_4 / p_Iy) / (p_Iz * p_m)) * alpha_F_d0) * inv_det_L;
   result(1, 0) = alpha_tau_psi_d0;
   result(1, 1) = 0.0;
   result(1, 2) = 0.0;
@@ -513,7 +513,7 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
 
 // The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then
 // y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).
-// operations: 128
+// operations: 122
 inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, [[maybe_unused]] int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
@@ -563,11 +563,11 @@ inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unuse
   result[0] = s_x;
   result[1] = s_x_d1;
   result[2] = cse_8;
-  result[3] = -(-cse_7 * alpha_F_d1 / p_m + (-(-cse_5 * cse_4 * cse_3 + cse_1 * cse_6) * s_phi_d1 / p_m - cse_1 * cse_5 * cse_2 * s_theta_d1 / p_m + cse_9 * s_psi_d1 / p_m) * alpha_F_d0 + cse_8 * p_kx / p_m);
+  result[3] = cse_7 * alpha_F_d1 / p_m - ((cse_5 * cse_4 * cse_3 - cse_1 * cse_6) * s_phi_d1 / p_m - cse_1 * cse_5 * cse_2 * s_theta_d1 / p_m + cse_9 * s_psi_d1 / p_m) * alpha_F_d0 - cse_8 * p_kx / p_m;
   result[4] = s_y;
   result[5] = s_y_d1;
   result[6] = cse_10;
-  result[7] = -(-cse_9 * alpha_F_d1 / p_m + (-cse_7 * s_psi_d1 / p_m - cse_1 * cse_2 * cse_6 * s_theta_d1 / p_m + (cse_1 * cse_5 + cse_4 * cse_6 * cse_3) * s_phi_d1 / p_m) * alpha_F_d0 + cse_10 * p_ky / p_m);
+  result[7] = cse_9 * alpha_F_d1 / p_m - (-cse_7 * s_psi_d1 / p_m - cse_1 * cse_2 * cse_6 * s_theta_d1 / p_m + (cse_1 * cse_5 + cse_4 * cse_6 * cse_3) * s_phi_d1 / p_m) * alpha_F_d0 - cse_10 * p_ky / p_m;
   result[8] = s_z;
   result[9] = s_z_d1;
   result[10] = s_psi;
@@ -637,7 +637,7 @@ inline ReferenceJets reference_jets([[maybe_unused]] double t) noexcept {
   result(0, 2) = -0.25 * cse_1;
   result(0, 3) = -0.125 * cse_2;
   result(0, 4) = 0.0625 * cse_1;
-  result(1, 0) = -(cse_2 - 1.0);
+  result(1, 0) = -cse_2 + 1.0;
   result(1, 1) = 0.5 * cse_1;
   result(1, 2) = 0.25 * cse_2;
   result(1, 3) = -0.125 * cse_1;
@@ -662,7 +662,7 @@ inline ReferenceJets reference_jets([[maybe_unused]] double t) noexcept {
 // Row k of the column-major (samples + 1)-row arrays gets `states`, `inputs`, and per output
 // the reference r_o(t_k) and the linear loop's y_o(t_k). Returns k at the first state with an
 // entry beyond `limit` or NaN (its row written), else samples + 1. Operations are per sample.
-// operations: 1238
+// operations: 1204
 inline long sampled_run(State state, const Parameters& parameters, const Gains& gains, double margin, long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, double* inputs, double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {
   const long rows = samples + 1;
   const auto linear_inputs = [&gains](const ReferenceJets& r) {  // v_o = b_o r_o^(0~p)

@@ -88,7 +88,7 @@ inline void finite_or_zero(Vector& v, int* activations) noexcept {
 }  // namespace detail
 
 // The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u), with q^(m) from M(q) q^(m) = -h + S u.
-// operations: 89
+// operations: 83
 inline State plant(const State& state, const Input& input, [[maybe_unused]] const Parameters& parameters) noexcept {
   const double p_l1 = parameters[3];
   const double p_m2 = parameters[7];
@@ -112,11 +112,11 @@ inline State plant(const State& state, const Input& input, [[maybe_unused]] cons
   const double gain_0_1 = cse_1;
   const double gain_1_0 = cse_1;
   const double gain_1_1 = p_lc2 * p_lc2 * p_m2 + p_I2;
-  const double rhs_0 = -(-cse_2 * s_q2_d1 * s_q2_d1 * p_l1 * p_lc2 * p_m2 - u_tau1 - 2.0 * cse_2 * p_l1 * p_lc2 * p_m2 * s_q1_d1 * s_q2_d1 + std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 + cse_3 * p_g * p_l1 * p_m2 + cse_3 * p_g * p_lc1 * p_m1);
-  const double rhs_1 = -(-u_tau2 + std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 + cse_2 * s_q1_d1 * s_q1_d1 * p_l1 * p_lc2 * p_m2);
+  const double rhs_0 = cse_2 * s_q2_d1 * s_q2_d1 * p_l1 * p_lc2 * p_m2 + u_tau1 + 2.0 * cse_2 * p_l1 * p_lc2 * p_m2 * s_q1_d1 * s_q2_d1 - std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 - cse_3 * p_g * p_l1 * p_m2 - cse_3 * p_g * p_lc1 * p_m1;
+  const double rhs_1 = u_tau2 - std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 - cse_2 * s_q1_d1 * s_q1_d1 * p_l1 * p_lc2 * p_m2;
   const double det_M = (-gain_0_1 * gain_1_0 + gain_0_0 * gain_1_1);
   const double inv_det_M = 1.0 / det_M;
-  const double acceleration_0 = -(-gain_1_1 * inv_det_M * rhs_0 + gain_0_1 * inv_det_M * rhs_1);
+  const double acceleration_0 = gain_1_1 * inv_det_M * rhs_0 - gain_0_1 * inv_det_M * rhs_1;
   const double acceleration_1 = -gain_1_0 * inv_det_M * rhs_0 + gain_0_0 * inv_det_M * rhs_1;
   State result;
   result[0] = s_q1_d1;
@@ -128,7 +128,7 @@ inline State plant(const State& state, const Input& input, [[maybe_unused]] cons
 
 // The leftover law (eq. 21, 41): u_z1 = L^-1 (v2 - A y2^(0~m-1) - f2y), which makes each leftover
 // output y2 follow y2^(m) + A y2^(0~m-1) = v2 (eq. 22, 42).
-// operations: 80
+// operations: 76
 inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double p_l1 = parameters[3];
   const double p_m2 = parameters[7];
@@ -166,15 +166,15 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
   const double cse_5 = std::sin(s_q2);
   const double cse_6 = p_lc2 * p_lc2;
   Uz1 result;
-  result[0] = -(-((p_l1 * p_m2 + p_lc1 * p_m1) * std::cos(s_q1) + cse_0 * p_lc2 * p_m2) * p_g + cse_1 * (((2.0 * cse_2 * p_lc2 + p_l1) * p_l1 + p_lc2 * p_lc2) * p_m2 + p_lc1 * p_lc1 * p_m1 + p_I1 + p_I2) + cse_3 * cse_4 + (2.0 * s_q1_d1 + s_q2_d1) * cse_5 * p_l1 * p_lc2 * p_m2 * s_q2_d1);
-  result[1] = -(-(cse_0 * p_g + cse_5 * s_q1_d1 * s_q1_d1 * p_l1) * p_lc2 * p_m2 + cse_1 * cse_4 + cse_3 * (cse_6 * p_m2 + p_I2));
+  result[0] = ((p_l1 * p_m2 + p_lc1 * p_m1) * std::cos(s_q1) + cse_0 * p_lc2 * p_m2) * p_g - cse_1 * (((2.0 * cse_2 * p_lc2 + p_l1) * p_l1 + p_lc2 * p_lc2) * p_m2 + p_lc1 * p_lc1 * p_m1 + p_I1 + p_I2) - cse_3 * cse_4 - (2.0 * s_q1_d1 + s_q2_d1) * cse_5 * p_l1 * p_lc2 * p_m2 * s_q2_d1;
+  result[1] = (cse_0 * p_g + cse_5 * s_q1_d1 * s_q1_d1 * p_l1) * p_lc2 * p_m2 - cse_1 * cse_4 - cse_3 * (cse_6 * p_m2 + p_I2);
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
 
 // The exact control law: u = B^-1 (v - A q^(0~m-1) - f) (Prop. 1, eq. 3-4), the leftover law
 // mapped through P. Divisors are guarded (Remark 3), NaN never leaves.
-// operations: 80
+// operations: 76
 inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const Uz1 uz = leftover_law(state, reference, parameters, gains, margin, guard_activations);
   Input result;
@@ -211,7 +211,7 @@ inline Singularities singularity_measures([[maybe_unused]] const State& state, [
 }
 
 // The spec's references and their exact derivatives: result(o, k) = r_o^(k)(t).
-// operations: 23
+// operations: 21
 inline ReferenceJets reference_jets([[maybe_unused]] double t) noexcept {
   const double cse_0 = std::sin(t);
   const double cse_1 = 0.5 * cse_0;
@@ -224,7 +224,7 @@ inline ReferenceJets reference_jets([[maybe_unused]] double t) noexcept {
   result(0, 3) = -0.5 * cse_2;
   result(0, 4) = cse_1;
   result(1, 0) = 0.6 * cse_2 * cse_0;
-  result(1, 1) = -(-1.2 * cse_3 + 0.6);
+  result(1, 1) = 1.2 * cse_3 - 0.6;
   result(1, 2) = -2.4 * cse_2 * cse_0;
   result(1, 3) = -4.8 * cse_3 + 2.4;
   result(1, 4) = 9.6 * cse_2 * cse_0;
@@ -238,7 +238,7 @@ inline ReferenceJets reference_jets([[maybe_unused]] double t) noexcept {
 // Row k of the column-major (samples + 1)-row arrays gets `states`, `inputs`, and per output
 // the reference r_o(t_k) and the linear loop's y_o(t_k). Returns k at the first state with an
 // entry beyond `limit` or NaN (its row written), else samples + 1. Operations are per sample.
-// operations: 573
+// operations: 543
 inline long sampled_run(State state, const Parameters& parameters, const Gains& gains, double margin, long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, double* inputs, double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {
   const long rows = samples + 1;
   const auto linear_inputs = [&gains](const ReferenceJets& r) {  // v_o = b_o r_o^(0~p)
