@@ -355,6 +355,17 @@ TEST(WrapLines, LeavesWhatCannotBeBroken) {
   EXPECT_EQ(hofa::wrap_lines("f(alpha, beta);\r\n", 10), "f(alpha,\r\n    beta);\r\n");
 }
 
+// Every committed header is wrapped: no line over 100 columns but one that cannot be broken.
+TEST(WrapLines, TheGeneratedHeadersFitOneHundredColumns) {
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(std::string(HOFA_SOURCE_DIR) + "/generated")) {
+    if (entry.path().extension() != ".h") continue;
+    std::ifstream in(entry.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_EQ(hofa::wrap_lines(text.str(), 100), text.str()) << entry.path();
+  }
+}
+
 // Operation counts after CSE, pinned. They measure what the README's performance figures rest
 // on (the seed's 58-operation exact law, the 6-DOF's 532), so they may only go down: a rise is a
 // regression of the derivation, the factoring or the CSE, and fails here; a fall is progress,

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "codegen/wrap_lines.h"
 #include "symbolic/canonical_order.h"
 #include "symbolic/code_block.h"
 #include "symbolic/multiple_angles.h"
@@ -58,7 +59,7 @@ class Emitter {
     reference_jets();
     sampled_run();
     Emission emission;
-    emission.files.push_back({file_ + ".h", header()});
+    emission.files.push_back({file_ + ".h", wrap_lines(header(), 100)});
     emission.functions = functions_;
     return emission;
   }

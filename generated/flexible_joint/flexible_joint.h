@@ -30,7 +30,8 @@ inline constexpr const char* kStateNames[] = {"q1", "q2", "q1'", "q2'"};
 inline constexpr const char* kInputNames[] = {"u"};
 inline constexpr const char* kOutputNames[] = {"q1"};
 inline constexpr const char* kParameterNames[] = {"I", "J", "MgL", "k"};
-inline constexpr const char* kGainNames[] = {"a_q1_0", "a_q1_1", "a_q1_2", "a_q1_3", "b_q1_0", "b_q1_1", "b_q1_2", "b_q1_3", "b_q1_4"};
+inline constexpr const char* kGainNames[] = {"a_q1_0", "a_q1_1", "a_q1_2", "a_q1_3", "b_q1_0",
+    "b_q1_1", "b_q1_2", "b_q1_3", "b_q1_4"};
 inline constexpr int kOutputDegrees[] = {4};
 inline constexpr int kNumeratorTerms[] = {5};
 
@@ -50,9 +51,11 @@ using Zeta = Eigen::Matrix<double, kCoordinates - kInputs, kInputs>;
 inline constexpr const char* kModel = "flexible_joint";
 inline constexpr const char* kMethod = "original HOFA (Sec. II-B, Assumption 1)";
 inline constexpr const char* kToolVersion = "0.1.0";
-inline constexpr const char* kSpecDigest = "5504d641272909fa";  // FNV-1a 64 of the spec's canonical text
+// FNV-1a 64 of the spec's canonical text
+inline constexpr const char* kSpecDigest = "5504d641272909fa";
 inline constexpr double kDefaultParameters[] = {0.031, 0.004, 0.8, 7.13};  // the spec's values
-inline constexpr double kDefaultGains[] = {4096.0, 2048.0, 384.0, 32.0, 4096.0, 2048.0, 384.0, 32.0, 1.0};  // the spec's design
+inline constexpr double kDefaultGains[] = {4096.0, 2048.0, 384.0, 32.0, 4096.0, 2048.0, 384.0, 32.0,
+    1.0};  // the spec's design
 inline constexpr double kOutputMap[] = {1.0, 0.0};  // y = C q, column-major
 inline constexpr double kInputMap[] = {1.0};  // u = P u_z, column-major
 
@@ -92,7 +95,8 @@ inline void finite_or_zero(Vector& v, int* activations) noexcept {
 
 // The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u).
 // operations: 17
-inline State plant(const State& state, const Input& input, [[maybe_unused]] const Parameters& parameters) noexcept {
+inline State plant(const State& state, const Input& input,
+    [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_q1_d1 = state[2];
   const double s_q2_d1 = state[3];
   const double p_k = parameters[3];
@@ -110,12 +114,15 @@ inline State plant(const State& state, const Input& input, [[maybe_unused]] cons
   return result;
 }
 
-// The exact control law: u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34) with
-// the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
+// The exact control law: u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34)
+// with the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
 // Gamma and Phi come from differentiating alpha along the closed loop (docs/design.md §2).
 // Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
 // operations: 57
-inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+inline Input exact_law(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains,
+    [[maybe_unused]] double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const double p_k = parameters[3];
   const double p_I = parameters[0];
   const double p_J = parameters[1];
@@ -142,7 +149,13 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double k_b_q1_4 = gains[8];
   const double r_q1_d4 = reference(0, 4);
   const double gain_0_0 = p_k / (p_I * p_J);
-  const double rhs_0 = (cse_0 * k_a_q1_3 * s_q1_d1 / p_I - ((-k_a_q1_2 + s_q1_d1 * s_q1_d1) / p_I + cse_0 * p_MgL / (p_I * p_I)) * cse_1) * p_MgL - k_a_q1_0 * s_q1 - k_a_q1_1 * s_q1_d1 + (((-cse_1 - cse_2 * cse_0) * p_MgL - cse_2 * p_k) / (p_I * p_I) + (-cse_2 * p_k / p_J + (-s_q2_d1 + s_q1_d1) * k_a_q1_3 + cse_2 * k_a_q1_2) / p_I) * p_k + k_b_q1_0 * r_q1 + k_b_q1_1 * r_q1_d1 + k_b_q1_2 * r_q1_d2 + k_b_q1_3 * r_q1_d3 + k_b_q1_4 * r_q1_d4;
+  const double rhs_0 = (cse_0 * k_a_q1_3 * s_q1_d1 / p_I
+      - ((-k_a_q1_2 + s_q1_d1 * s_q1_d1) / p_I + cse_0 * p_MgL / (p_I * p_I)) * cse_1) * p_MgL
+      - k_a_q1_0 * s_q1 - k_a_q1_1 * s_q1_d1
+      + (((-cse_1 - cse_2 * cse_0) * p_MgL - cse_2 * p_k) / (p_I * p_I)
+      + (-cse_2 * p_k / p_J + (-s_q2_d1 + s_q1_d1) * k_a_q1_3 + cse_2 * k_a_q1_2) / p_I) * p_k
+      + k_b_q1_0 * r_q1 + k_b_q1_1 * r_q1_d1 + k_b_q1_2 * r_q1_d2 + k_b_q1_3 * r_q1_d3
+      + k_b_q1_4 * r_q1_d4;
   const double det_Gamma = gain_0_0;
   const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
   const double uz2_0 = inv_det_Gamma * rhs_0;
@@ -154,7 +167,8 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
 
 // psi of eq. (30): z1^(2m) = psi + zeta z2^(m), with the u_z1 derivatives as inputs (paper form).
 // operations: 21
-inline Z1 psi([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const Parameters& parameters) noexcept {
+inline Z1 psi([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets,
+    [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_q1 = state[0];
   const double cse_0 = std::sin(s_q1);
   const double s_q2 = state[1];
@@ -165,13 +179,15 @@ inline Z1 psi([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jet
   const double p_I = parameters[0];
   const double s_q1_d1 = state[2];
   Z1 result;
-  result[0] = (((cse_0 + cse_1 * cse_2) * p_MgL + cse_1 * p_k) * p_k + cse_2 * cse_0 * p_MgL * p_MgL) / (p_I * p_I) + cse_0 * s_q1_d1 * s_q1_d1 * p_MgL / p_I;
+  result[0] = (((cse_0 + cse_1 * cse_2) * p_MgL + cse_1 * p_k) * p_k
+      + cse_2 * cse_0 * p_MgL * p_MgL) / (p_I * p_I) + cse_0 * s_q1_d1 * s_q1_d1 * p_MgL / p_I;
   return result;
 }
 
 // zeta of eq. (30): the coefficient of z2^(m) in z1^(2m), (n-r) x r.
 // operations: 1
-inline Zeta zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const Parameters& parameters) noexcept {
+inline Zeta zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets,
+    [[maybe_unused]] const Parameters& parameters) noexcept {
   const double p_k = parameters[3];
   const double p_I = parameters[0];
   Zeta result;
@@ -179,10 +195,14 @@ inline Zeta zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1
   return result;
 }
 
-// The paper form of the u_z2 law (eq. 33): u_z2 = -(zeta G22)^-1 (A z1^(0~2m-1) + psi + zeta (f2 + G21 u_z1)
+// The paper form of the u_z2 law (eq. 33): u_z2 = -(zeta G22)^-1 (A z1^(0~2m-1) + psi + zeta (f2 +
+// G21 u_z1)
 // - v1), with u_z1 and its derivatives taken as available signals (uz1_jets(j, k) = u_z1j^(k)).
 // operations: 57
-inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets,
+    [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters,
+    [[maybe_unused]] const Gains& gains, double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const double p_k = parameters[3];
   const double p_I = parameters[0];
   const double p_J = parameters[1];
@@ -209,7 +229,13 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
   const double k_b_q1_4 = gains[8];
   const double r_q1_d4 = reference(0, 4);
   const double gain_0_0 = p_k / (p_I * p_J);
-  const double rhs_0 = (cse_0 * k_a_q1_3 * s_q1_d1 / p_I - ((-k_a_q1_2 + s_q1_d1 * s_q1_d1) / p_I + cse_0 * p_MgL / (p_I * p_I)) * cse_1) * p_MgL - k_a_q1_0 * s_q1 - k_a_q1_1 * s_q1_d1 + (((-cse_1 - cse_2 * cse_0) * p_MgL - cse_2 * p_k) / (p_I * p_I) + (-cse_2 * p_k / p_J + (-s_q2_d1 + s_q1_d1) * k_a_q1_3 + cse_2 * k_a_q1_2) / p_I) * p_k + k_b_q1_0 * r_q1 + k_b_q1_1 * r_q1_d1 + k_b_q1_2 * r_q1_d2 + k_b_q1_3 * r_q1_d3 + k_b_q1_4 * r_q1_d4;
+  const double rhs_0 = (cse_0 * k_a_q1_3 * s_q1_d1 / p_I
+      - ((-k_a_q1_2 + s_q1_d1 * s_q1_d1) / p_I + cse_0 * p_MgL / (p_I * p_I)) * cse_1) * p_MgL
+      - k_a_q1_0 * s_q1 - k_a_q1_1 * s_q1_d1
+      + (((-cse_1 - cse_2 * cse_0) * p_MgL - cse_2 * p_k) / (p_I * p_I)
+      + (-cse_2 * p_k / p_J + (-s_q2_d1 + s_q1_d1) * k_a_q1_3 + cse_2 * k_a_q1_2) / p_I) * p_k
+      + k_b_q1_0 * r_q1 + k_b_q1_1 * r_q1_d1 + k_b_q1_2 * r_q1_d2 + k_b_q1_3 * r_q1_d3
+      + k_b_q1_4 * r_q1_d4;
   const double det_zeta_G22 = gain_0_0;
   const double inv_det_zeta_G22 = 1.0 / detail::guard(det_zeta_G22, margin, guard_activations);
   const double uz2_0 = inv_det_zeta_G22 * rhs_0;
@@ -222,7 +248,10 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
 // The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then
 // y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).
 // operations: 14
-inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, [[maybe_unused]] int* guard_activations = nullptr) noexcept {
+inline OutputJets output_jets([[maybe_unused]] const State& state,
+    [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters,
+    [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin,
+    [[maybe_unused]] int* guard_activations = nullptr) noexcept {
   const double s_q1 = state[0];
   const double s_q1_d1 = state[2];
   const double s_q2 = state[1];
@@ -239,10 +268,14 @@ inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unuse
   return result;
 }
 
-// The singular measures the laws divide by (Remark 3): det_Gamma (det of Gamma, the u_z2 gain of the exact law).
+// The singular measures the laws divide by (Remark 3): det_Gamma (det of Gamma, the u_z2 gain of
+// the exact law).
 // A law clips each to at least `margin` in magnitude and counts the clip.
 // operations: 2
-inline Singularities singularity_measures([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin) noexcept {
+inline Singularities singularity_measures([[maybe_unused]] const State& state,
+    [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters,
+    [[maybe_unused]] const Gains& gains,
+    [[maybe_unused]] double margin = kDefaultGuardMargin) noexcept {
   [[maybe_unused]] int* const guard_activations = nullptr;
   const double p_k = parameters[3];
   const double p_I = parameters[0];
@@ -275,7 +308,10 @@ inline ReferenceJets reference_jets([[maybe_unused]] double t) noexcept {
 // the reference r_o(t_k) and the linear loop's y_o(t_k). Returns k at the first state with an
 // entry beyond `limit` or NaN (its row written), else samples + 1. Operations are per sample.
 // operations: 262
-inline long sampled_run(State state, const Parameters& parameters, const Gains& gains, double margin, long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, double* inputs, double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {
+inline long sampled_run(State state, const Parameters& parameters, const Gains& gains,
+    double margin, long samples, double h, double limit, const double* linear_step,
+    double* linear_state, double* states, double* inputs, double* references,
+    double* linear_outputs, int* guard_activations = nullptr) noexcept {
   const long rows = samples + 1;
   const auto linear_inputs = [&gains](const ReferenceJets& r) {  // v_o = b_o r_o^(0~p)
     Eigen::Matrix<double, kOutputs, 1> v;
@@ -304,11 +340,24 @@ inline long sampled_run(State state, const Parameters& parameters, const Gains& 
     v_window.col(3) = linear_inputs(reference);
     if (k > 0) {
       {  // q1
-        const double w0 = linear_state[0], w1 = linear_state[1], w2 = linear_state[2], w3 = linear_state[3];
-        linear_state[0] = (linear_step[0] * w0 + linear_step[1] * w1 + linear_step[2] * w2 + linear_step[3] * w3) + (linear_step[4] * v_window(0, 0) + linear_step[5] * v_window(0, 1) + linear_step[6] * v_window(0, 2) + linear_step[7] * v_window(0, 3));
-        linear_state[1] = (linear_step[8] * w0 + linear_step[9] * w1 + linear_step[10] * w2 + linear_step[11] * w3) + (linear_step[12] * v_window(0, 0) + linear_step[13] * v_window(0, 1) + linear_step[14] * v_window(0, 2) + linear_step[15] * v_window(0, 3));
-        linear_state[2] = (linear_step[16] * w0 + linear_step[17] * w1 + linear_step[18] * w2 + linear_step[19] * w3) + (linear_step[20] * v_window(0, 0) + linear_step[21] * v_window(0, 1) + linear_step[22] * v_window(0, 2) + linear_step[23] * v_window(0, 3));
-        linear_state[3] = (linear_step[24] * w0 + linear_step[25] * w1 + linear_step[26] * w2 + linear_step[27] * w3) + (linear_step[28] * v_window(0, 0) + linear_step[29] * v_window(0, 1) + linear_step[30] * v_window(0, 2) + linear_step[31] * v_window(0, 3));
+        const double w0 = linear_state[0], w1 = linear_state[1], w2 = linear_state[2],
+            w3 = linear_state[3];
+        linear_state[0] = (linear_step[0] * w0 + linear_step[1] * w1 + linear_step[2] * w2
+            + linear_step[3] * w3)
+            + (linear_step[4] * v_window(0, 0) + linear_step[5] * v_window(0, 1)
+            + linear_step[6] * v_window(0, 2) + linear_step[7] * v_window(0, 3));
+        linear_state[1] = (linear_step[8] * w0 + linear_step[9] * w1 + linear_step[10] * w2
+            + linear_step[11] * w3)
+            + (linear_step[12] * v_window(0, 0) + linear_step[13] * v_window(0, 1)
+            + linear_step[14] * v_window(0, 2) + linear_step[15] * v_window(0, 3));
+        linear_state[2] = (linear_step[16] * w0 + linear_step[17] * w1 + linear_step[18] * w2
+            + linear_step[19] * w3)
+            + (linear_step[20] * v_window(0, 0) + linear_step[21] * v_window(0, 1)
+            + linear_step[22] * v_window(0, 2) + linear_step[23] * v_window(0, 3));
+        linear_state[3] = (linear_step[24] * w0 + linear_step[25] * w1 + linear_step[26] * w2
+            + linear_step[27] * w3)
+            + (linear_step[28] * v_window(0, 0) + linear_step[29] * v_window(0, 1)
+            + linear_step[30] * v_window(0, 2) + linear_step[31] * v_window(0, 3));
       }
     }
     for (int o = 0, w = 0; o < kOutputs; w += kOutputDegrees[o], ++o) {
@@ -324,7 +373,8 @@ inline long sampled_run(State state, const Parameters& parameters, const Gains& 
     const State k3 = plant(stage, u, parameters);
     for (int i = 0; i < kStateSize; ++i) stage[i] = state[i] + h * k3[i];
     const State k4 = plant(stage, u, parameters);
-    for (int i = 0; i < kStateSize; ++i) state[i] += (h / 6) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    for (int i = 0; i < kStateSize; ++i) state[i] += (h / 6)
+        * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   }
 }
 
@@ -340,46 +390,63 @@ static_assert(HOFA_LAW_ABI_VERSION == 2, "this law fills law ABI version 2: deri
 inline const hofa_law_v1& law_v1() noexcept {
   static const hofa_law_v1 law = {
       2, kModel, kToolVersion, kSpecDigest, kMethod,
-      kOrder, kCoordinates, kInputs, kStateSize, kParameters, kOutputs, kReferenceJets, kGains, kOutputJets, kUz1,
+      kOrder, kCoordinates, kInputs, kStateSize, kParameters, kOutputs, kReferenceJets, kGains,
+          kOutputJets, kUz1,
       kUz2, kSingularities,
-      kStateNames, kInputNames, kOutputNames, kParameterNames, kGainNames, kOutputDegrees, kNumeratorTerms,
+      kStateNames, kInputNames, kOutputNames, kParameterNames, kGainNames, kOutputDegrees,
+          kNumeratorTerms,
       kDefaultParameters, kDefaultGains, kOutputMap, kInputMap,
       [](const double* s, const double* u, const double* p, double* ds) {
         Eigen::Map<State> result(ds);
-        result = plant(Eigen::Map<const State>(s), Eigen::Map<const Input>(u), Eigen::Map<const Parameters>(p));
+        result = plant(Eigen::Map<const State>(s), Eigen::Map<const Input>(u),
+            Eigen::Map<const Parameters>(p));
       },
-      [](const double* s, const double* r, const double* p, const double* k, double margin, double* u) {
+      [](const double* s, const double* r, const double* p, const double* k, double margin,
+          double* u) {
         int activations = 0;
         Eigen::Map<Input> result(u);
-        result = exact_law(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
+        result = exact_law(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r),
+            Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
         return activations;
       },
       nullptr,
-      [](const double* s, [[maybe_unused]] const double* jets, const double* r, const double* p, const double* k,
+      [](const double* s, [[maybe_unused]] const double* jets, const double* r, const double* p,
+          const double* k,
          double margin, double* uz2) {
         int activations = 0;
         Eigen::Map<Uz2> result(uz2);
-        result = paper_law(Eigen::Map<const State>(s), Uz1Jets(), Eigen::Map<const ReferenceJets>(r),
-                                         Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
+        result = paper_law(Eigen::Map<const State>(s), Uz1Jets(),
+            Eigen::Map<const ReferenceJets>(r),
+                                         Eigen::Map<const Parameters>(p),
+                                             Eigen::Map<const Gains>(k), margin, &activations);
         return activations;
       },
       [](double t, double* r) { Eigen::Map<ReferenceJets> result(r);
         result = reference_jets(t); },
-      [](const double* s, const double* r, const double* p, const double* k, double margin, double* jets) {
+      [](const double* s, const double* r, const double* p, const double* k, double margin,
+          double* jets) {
         int activations = 0;
         Eigen::Map<OutputJets> result(jets);
-        result = output_jets(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
+        result = output_jets(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r),
+            Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
         return activations;
       },
-      [](const double* s, const double* r, const double* p, const double* k, double margin, double* measures) {
+      [](const double* s, const double* r, const double* p, const double* k, double margin,
+          double* measures) {
         Eigen::Map<Singularities> result(measures);
-        result = singularity_measures(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin);
+        result = singularity_measures(Eigen::Map<const State>(s),
+            Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p),
+            Eigen::Map<const Gains>(k), margin);
       },
-      [](const double* s, const double* p, const double* k, double margin, long samples, double h, double limit,
-         const double* linear_step, double* linear_state, double* states, double* inputs, double* references,
+      [](const double* s, const double* p, const double* k, double margin, long samples, double h,
+          double limit,
+         const double* linear_step, double* linear_state, double* states, double* inputs,
+             double* references,
          double* linear_outputs, int* activations) {
-        return sampled_run(Eigen::Map<const State>(s), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k),
-                           margin, samples, h, limit, linear_step, linear_state, states, inputs, references,
+        return sampled_run(Eigen::Map<const State>(s), Eigen::Map<const Parameters>(p),
+            Eigen::Map<const Gains>(k),
+                           margin, samples, h, limit, linear_step, linear_state, states, inputs,
+                               references,
                            linear_outputs, activations);
       },
   };

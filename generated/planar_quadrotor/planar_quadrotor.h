@@ -2,7 +2,8 @@
 // edit the spec and run `hofa derive` again.
 //
 // Model planar_quadrotor, method: modified HOFA (Sec. III, Assumption 2).
-// z = Q q with z = (x, z, theta), z1 = the first 1; u_z = P^-1 u with u_z = (u1, u2), u_z1 = the first 1.
+// z = Q q with z = (x, z, theta), z1 = the first 1; u_z = P^-1 u with u_z = (u1, u2), u_z1 = the
+// first 1.
 // Depends on the C++ standard library and Eigen only.
 #pragma once
 
@@ -30,7 +31,8 @@ inline constexpr const char* kStateNames[] = {"x", "z", "theta", "x'", "z'", "th
 inline constexpr const char* kInputNames[] = {"u1", "u2"};
 inline constexpr const char* kOutputNames[] = {"x", "z"};
 inline constexpr const char* kParameterNames[] = {"g"};
-inline constexpr const char* kGainNames[] = {"a_x_0", "a_x_1", "a_x_2", "a_x_3", "b_x_0", "b_x_1", "b_x_2", "a_z_0", "a_z_1", "b_z_0", "b_z_1"};
+inline constexpr const char* kGainNames[] = {"a_x_0", "a_x_1", "a_x_2", "a_x_3", "b_x_0", "b_x_1",
+    "b_x_2", "a_z_0", "a_z_1", "b_z_0", "b_z_1"};
 inline constexpr int kOutputDegrees[] = {4, 2};
 inline constexpr int kNumeratorTerms[] = {3, 2};
 
@@ -50,9 +52,11 @@ using Zeta = Eigen::Matrix<double, kCoordinates - kInputs, kInputs>;
 inline constexpr const char* kModel = "planar_quadrotor";
 inline constexpr const char* kMethod = "modified HOFA (Sec. III, Assumption 2)";
 inline constexpr const char* kToolVersion = "0.1.0";
-inline constexpr const char* kSpecDigest = "e7a9fa32f1876d85";  // FNV-1a 64 of the spec's canonical text
+// FNV-1a 64 of the spec's canonical text
+inline constexpr const char* kSpecDigest = "e7a9fa32f1876d85";
 inline constexpr double kDefaultParameters[] = {9.8};  // the spec's values
-inline constexpr double kDefaultGains[] = {1296.0, 864.0, 216.0, 24.0, 1296.0, 432.0, 36.0, 64.0, 16.0, 64.0, 8.0};  // the spec's design
+inline constexpr double kDefaultGains[] = {1296.0, 864.0, 216.0, 24.0, 1296.0, 432.0, 36.0, 64.0,
+    16.0, 64.0, 8.0};  // the spec's design
 inline constexpr double kOutputMap[] = {1.0, 0.0, 0.0, 1.0, 0.0, 0.0};  // y = C q, column-major
 inline constexpr double kInputMap[] = {1.0, 0.0, 0.0, 1.0};  // u = P u_z, column-major
 
@@ -92,7 +96,8 @@ inline void finite_or_zero(Vector& v, int* activations) noexcept {
 
 // The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u).
 // operations: 6
-inline State plant(const State& state, const Input& input, [[maybe_unused]] const Parameters& parameters) noexcept {
+inline State plant(const State& state, const Input& input,
+    [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_x_d1 = state[3];
   const double s_z_d1 = state[4];
   const double s_theta_d1 = state[5];
@@ -113,7 +118,10 @@ inline State plant(const State& state, const Input& input, [[maybe_unused]] cons
 // The leftover law (eq. 21, 41): u_z1 = L^-1 (v2 - A y2^(0~m-1) - f2y), which makes each leftover
 // output y2 follow y2^(m) + A y2^(0~m-1) = v2 (eq. 22, 42).
 // operations: 11
-inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+inline Uz1 leftover_law(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains,
+    [[maybe_unused]] double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
   const double k_b_z_0 = gains[9];
@@ -127,17 +135,21 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
   const double s_z_d1 = state[4];
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   Uz1 result;
-  result[0] = (k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z - k_a_z_1 * s_z_d1) * inv_det_L;
+  result[0] = (k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z - k_a_z_1 * s_z_d1)
+      * inv_det_L;
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
 
-// The exact control law: u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34) with
-// the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
+// The exact control law: u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34)
+// with the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
 // Gamma and Phi come from differentiating alpha along the closed loop (docs/design.md §2).
 // Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
 // operations: 58
-inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+inline Input exact_law(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains,
+    [[maybe_unused]] double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
   const double k_b_z_0 = gains[9];
@@ -149,17 +161,20 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
   const double s_z_d1 = state[4];
-  const double det_L_alpha_u1_d0 = k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z - k_a_z_1 * s_z_d1;
+  const double det_L_alpha_u1_d0 = k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z
+      - k_a_z_1 * s_z_d1;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_u1_d0 = det_L_alpha_u1_d0 * inv_det_L;
   const double r_z_d2 = reference(1, 2);
   const double cse_0 = -p_g + det_L_alpha_u1_d0;
-  const double det_L_alpha_u1_d1 = k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 - cse_0 * k_a_z_1 - k_a_z_0 * s_z_d1;
+  const double det_L_alpha_u1_d1 = k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 - cse_0 * k_a_z_1
+      - k_a_z_0 * s_z_d1;
   const double cse_1 = std::sin(s_theta);
   const double s_theta_d1 = state[5];
   const double alpha_u1_d1 = (cse_1 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
   const double r_z_d3 = reference(1, 3);
-  const double det_L_alpha_u1_d2 = k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 - cse_0 * k_a_z_0 - det_L_alpha_u1_d1 * k_a_z_1;
+  const double det_L_alpha_u1_d2 = k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 - cse_0 * k_a_z_0
+      - det_L_alpha_u1_d1 * k_a_z_1;
   const double k_b_x_0 = gains[4];
   const double r_x = reference(0, 0);
   const double k_b_x_1 = gains[5];
@@ -173,7 +188,10 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double k_a_x_1 = gains[1];
   const double s_x_d1 = state[3];
   const double gain_0_0 = inv_det_L * alpha_u1_d0;
-  const double rhs_0 = k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 - (det_L * k_a_x_3 * alpha_u1_d0 + 2.0 * inv_det_L * alpha_u1_d1) * s_theta_d1 - (det_L_alpha_u1_d2 * inv_det_L + k_a_x_2 * alpha_u1_d0 + k_a_x_3 * alpha_u1_d1) * cse_1 - k_a_x_0 * s_x - k_a_x_1 * s_x_d1;
+  const double rhs_0 = k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2
+      - (det_L * k_a_x_3 * alpha_u1_d0 + 2.0 * inv_det_L * alpha_u1_d1) * s_theta_d1
+      - (det_L_alpha_u1_d2 * inv_det_L + k_a_x_2 * alpha_u1_d0 + k_a_x_3 * alpha_u1_d1) * cse_1
+      - k_a_x_0 * s_x - k_a_x_1 * s_x_d1;
   const double det_Gamma = gain_0_0;
   const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
   const double uz2_0 = inv_det_Gamma * rhs_0;
@@ -186,20 +204,23 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
 
 // psi of eq. (30): z1^(2m) = psi + zeta z2^(m), with the u_z1 derivatives as inputs (paper form).
 // operations: 11
-inline Z1 psi([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const Parameters& parameters) noexcept {
+inline Z1 psi([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets,
+    [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_theta = state[2];
   const double s_theta_d1 = state[5];
   const double w_u1_d1 = uz1_jets(0, 1);
   const double w_u1_d2 = uz1_jets(0, 2);
   const double w_u1 = uz1_jets(0, 0);
   Z1 result;
-  result[0] = 2.0 * std::cos(s_theta) * s_theta_d1 * w_u1_d1 - (-w_u1_d2 + s_theta_d1 * s_theta_d1 * w_u1) * std::sin(s_theta);
+  result[0] = 2.0 * std::cos(s_theta) * s_theta_d1 * w_u1_d1
+      - (-w_u1_d2 + s_theta_d1 * s_theta_d1 * w_u1) * std::sin(s_theta);
   return result;
 }
 
 // zeta of eq. (30): the coefficient of z2^(m) in z1^(2m), (n-r) x r.
 // operations: 2
-inline Zeta zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const Parameters& parameters) noexcept {
+inline Zeta zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets,
+    [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_theta = state[2];
   const double w_u1 = uz1_jets(0, 0);
   Zeta result;
@@ -208,10 +229,14 @@ inline Zeta zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1
   return result;
 }
 
-// The paper form of the u_z2 law (eq. 33): u_z2 = -(zeta G22)^-1 (A z1^(0~2m-1) + psi + zeta (f2 + G21 u_z1)
+// The paper form of the u_z2 law (eq. 33): u_z2 = -(zeta G22)^-1 (A z1^(0~2m-1) + psi + zeta (f2 +
+// G21 u_z1)
 // - v1), with u_z1 and its derivatives taken as available signals (uz1_jets(j, k) = u_z1j^(k)).
 // operations: 31
-inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets,
+    [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters,
+    [[maybe_unused]] const Gains& gains, double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double cse_0 = std::cos(s_theta);
   const double w_u1 = uz1_jets(0, 0);
@@ -231,7 +256,10 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
   const double k_b_x_2 = gains[6];
   const double r_x_d2 = reference(0, 2);
   const double gain_0_0 = cse_0 * w_u1;
-  const double rhs_0 = (-k_a_x_3 * w_u1 - 2.0 * w_u1_d1) * cse_0 * s_theta_d1 - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 + (-k_a_x_3 * w_u1_d1 - w_u1_d2 + (-k_a_x_2 + s_theta_d1 * s_theta_d1) * w_u1) * std::sin(s_theta) + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2;
+  const double rhs_0 = (-k_a_x_3 * w_u1 - 2.0 * w_u1_d1) * cse_0 * s_theta_d1 - k_a_x_0 * s_x
+      - k_a_x_1 * s_x_d1
+      + (-k_a_x_3 * w_u1_d1 - w_u1_d2 + (-k_a_x_2 + s_theta_d1 * s_theta_d1) * w_u1)
+      * std::sin(s_theta) + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2;
   const double det_zeta_G22 = gain_0_0;
   const double inv_det_zeta_G22 = 1.0 / detail::guard(det_zeta_G22, margin, guard_activations);
   const double uz2_0 = inv_det_zeta_G22 * rhs_0;
@@ -241,11 +269,13 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
   return result;
 }
 
-// The true derivatives of u_z1 = alpha along the closed loop for a given u_z2: result(j, k) = u_z1j^(k),
-// k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit, docs/design.md §2). Orders that
-// no law reads (psi does not contain them) are 0.
+// The true derivatives of u_z1 = alpha along the closed loop for a given u_z2: result(j, k) =
+// u_z1j^(k), k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit,
+// docs/design.md §2). Orders that no law reads (psi does not contain them) are 0.
 // operations: 42
-inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& reference, [[maybe_unused]] const Uz2& uz2, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& reference,
+    [[maybe_unused]] const Uz2& uz2, const Parameters& parameters, const Gains& gains,
+    double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
   const double k_b_z_0 = gains[9];
@@ -257,22 +287,27 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
   const double s_z_d1 = state[4];
-  const double det_L_alpha_u1_d0 = k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z - k_a_z_1 * s_z_d1;
+  const double det_L_alpha_u1_d0 = k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z
+      - k_a_z_1 * s_z_d1;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_u1_d0 = det_L_alpha_u1_d0 * inv_det_L;
   const double r_z_d2 = reference(1, 2);
   const double cse_0 = -p_g + det_L_alpha_u1_d0;
-  const double det_L_alpha_u1_d1 = k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 - cse_0 * k_a_z_1 - k_a_z_0 * s_z_d1;
+  const double det_L_alpha_u1_d1 = k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 - cse_0 * k_a_z_1
+      - k_a_z_0 * s_z_d1;
   const double cse_1 = std::sin(s_theta);
   const double s_theta_d1 = state[5];
   const double alpha_u1_d1 = (cse_1 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
   const double r_z_d3 = reference(1, 3);
-  const double det_L_alpha_u1_d2 = k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 - cse_0 * k_a_z_0 - det_L_alpha_u1_d1 * k_a_z_1;
+  const double det_L_alpha_u1_d2 = k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 - cse_0 * k_a_z_0
+      - det_L_alpha_u1_d1 * k_a_z_1;
   const double uz2_0 = uz2[0];
   Uz1Jets result;
   result(0, 0) = alpha_u1_d0;
   result(0, 1) = alpha_u1_d1;
-  result(0, 2) = ((alpha_u1_d0 * uz2_0 + 2.0 * s_theta_d1 * alpha_u1_d1) * cse_1 + det_L_alpha_u1_d2) * inv_det_L + s_theta_d1 * s_theta_d1 * alpha_u1_d0;
+  result(0,
+      2) = ((alpha_u1_d0 * uz2_0 + 2.0 * s_theta_d1 * alpha_u1_d1) * cse_1 + det_L_alpha_u1_d2)
+      * inv_det_L + s_theta_d1 * s_theta_d1 * alpha_u1_d0;
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
@@ -280,7 +315,10 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
 // The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then
 // y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).
 // operations: 30
-inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, [[maybe_unused]] int* guard_activations = nullptr) noexcept {
+inline OutputJets output_jets([[maybe_unused]] const State& state,
+    [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters,
+    [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin,
+    [[maybe_unused]] int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
   const double k_b_z_0 = gains[9];
@@ -292,11 +330,13 @@ inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unuse
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
   const double s_z_d1 = state[4];
-  const double det_L_alpha_u1_d0 = k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z - k_a_z_1 * s_z_d1;
+  const double det_L_alpha_u1_d0 = k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z
+      - k_a_z_1 * s_z_d1;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_u1_d0 = det_L_alpha_u1_d0 * inv_det_L;
   const double r_z_d2 = reference(1, 2);
-  const double det_L_alpha_u1_d1 = k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 - (-p_g + det_L_alpha_u1_d0) * k_a_z_1 - k_a_z_0 * s_z_d1;
+  const double det_L_alpha_u1_d1 = k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2
+      - (-p_g + det_L_alpha_u1_d0) * k_a_z_1 - k_a_z_0 * s_z_d1;
   const double cse_0 = std::sin(s_theta);
   const double s_theta_d1 = state[5];
   const double alpha_u1_d1 = (cse_0 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
@@ -313,10 +353,14 @@ inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unuse
   return result;
 }
 
-// The singular measures the laws divide by (Remark 3): det_L (det of the leftover gain L, eq. (21)/(41)), det_Gamma (det of Gamma, the u_z2 gain of the exact law).
+// The singular measures the laws divide by (Remark 3): det_L (det of the leftover gain L, eq.
+// (21)/(41)), det_Gamma (det of Gamma, the u_z2 gain of the exact law).
 // A law clips each to at least `margin` in magnitude and counts the clip.
 // operations: 12
-inline Singularities singularity_measures([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin) noexcept {
+inline Singularities singularity_measures([[maybe_unused]] const State& state,
+    [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters,
+    [[maybe_unused]] const Gains& gains,
+    [[maybe_unused]] double margin = kDefaultGuardMargin) noexcept {
   [[maybe_unused]] int* const guard_activations = nullptr;
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
@@ -329,7 +373,8 @@ inline Singularities singularity_measures([[maybe_unused]] const State& state, [
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
   const double s_z_d1 = state[4];
-  const double det_L_alpha_u1_d0 = k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z - k_a_z_1 * s_z_d1;
+  const double det_L_alpha_u1_d0 = k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z
+      - k_a_z_1 * s_z_d1;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_u1_d0 = det_L_alpha_u1_d0 * inv_det_L;
   Singularities result;
@@ -364,7 +409,10 @@ inline ReferenceJets reference_jets([[maybe_unused]] double t) noexcept {
 // the reference r_o(t_k) and the linear loop's y_o(t_k). Returns k at the first state with an
 // entry beyond `limit` or NaN (its row written), else samples + 1. Operations are per sample.
 // operations: 276
-inline long sampled_run(State state, const Parameters& parameters, const Gains& gains, double margin, long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, double* inputs, double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {
+inline long sampled_run(State state, const Parameters& parameters, const Gains& gains,
+    double margin, long samples, double h, double limit, const double* linear_step,
+    double* linear_state, double* states, double* inputs, double* references,
+    double* linear_outputs, int* guard_activations = nullptr) noexcept {
   const long rows = samples + 1;
   const auto linear_inputs = [&gains](const ReferenceJets& r) {  // v_o = b_o r_o^(0~p)
     Eigen::Matrix<double, kOutputs, 1> v;
@@ -393,16 +441,33 @@ inline long sampled_run(State state, const Parameters& parameters, const Gains& 
     v_window.col(3) = linear_inputs(reference);
     if (k > 0) {
       {  // x
-        const double w0 = linear_state[0], w1 = linear_state[1], w2 = linear_state[2], w3 = linear_state[3];
-        linear_state[0] = (linear_step[0] * w0 + linear_step[1] * w1 + linear_step[2] * w2 + linear_step[3] * w3) + (linear_step[4] * v_window(0, 0) + linear_step[5] * v_window(0, 1) + linear_step[6] * v_window(0, 2) + linear_step[7] * v_window(0, 3));
-        linear_state[1] = (linear_step[8] * w0 + linear_step[9] * w1 + linear_step[10] * w2 + linear_step[11] * w3) + (linear_step[12] * v_window(0, 0) + linear_step[13] * v_window(0, 1) + linear_step[14] * v_window(0, 2) + linear_step[15] * v_window(0, 3));
-        linear_state[2] = (linear_step[16] * w0 + linear_step[17] * w1 + linear_step[18] * w2 + linear_step[19] * w3) + (linear_step[20] * v_window(0, 0) + linear_step[21] * v_window(0, 1) + linear_step[22] * v_window(0, 2) + linear_step[23] * v_window(0, 3));
-        linear_state[3] = (linear_step[24] * w0 + linear_step[25] * w1 + linear_step[26] * w2 + linear_step[27] * w3) + (linear_step[28] * v_window(0, 0) + linear_step[29] * v_window(0, 1) + linear_step[30] * v_window(0, 2) + linear_step[31] * v_window(0, 3));
+        const double w0 = linear_state[0], w1 = linear_state[1], w2 = linear_state[2],
+            w3 = linear_state[3];
+        linear_state[0] = (linear_step[0] * w0 + linear_step[1] * w1 + linear_step[2] * w2
+            + linear_step[3] * w3)
+            + (linear_step[4] * v_window(0, 0) + linear_step[5] * v_window(0, 1)
+            + linear_step[6] * v_window(0, 2) + linear_step[7] * v_window(0, 3));
+        linear_state[1] = (linear_step[8] * w0 + linear_step[9] * w1 + linear_step[10] * w2
+            + linear_step[11] * w3)
+            + (linear_step[12] * v_window(0, 0) + linear_step[13] * v_window(0, 1)
+            + linear_step[14] * v_window(0, 2) + linear_step[15] * v_window(0, 3));
+        linear_state[2] = (linear_step[16] * w0 + linear_step[17] * w1 + linear_step[18] * w2
+            + linear_step[19] * w3)
+            + (linear_step[20] * v_window(0, 0) + linear_step[21] * v_window(0, 1)
+            + linear_step[22] * v_window(0, 2) + linear_step[23] * v_window(0, 3));
+        linear_state[3] = (linear_step[24] * w0 + linear_step[25] * w1 + linear_step[26] * w2
+            + linear_step[27] * w3)
+            + (linear_step[28] * v_window(0, 0) + linear_step[29] * v_window(0, 1)
+            + linear_step[30] * v_window(0, 2) + linear_step[31] * v_window(0, 3));
       }
       {  // z
         const double w0 = linear_state[4], w1 = linear_state[5];
-        linear_state[4] = (linear_step[32] * w0 + linear_step[33] * w1) + (linear_step[34] * v_window(1, 0) + linear_step[35] * v_window(1, 1) + linear_step[36] * v_window(1, 2) + linear_step[37] * v_window(1, 3));
-        linear_state[5] = (linear_step[38] * w0 + linear_step[39] * w1) + (linear_step[40] * v_window(1, 0) + linear_step[41] * v_window(1, 1) + linear_step[42] * v_window(1, 2) + linear_step[43] * v_window(1, 3));
+        linear_state[4] = (linear_step[32] * w0 + linear_step[33] * w1)
+            + (linear_step[34] * v_window(1, 0) + linear_step[35] * v_window(1, 1)
+            + linear_step[36] * v_window(1, 2) + linear_step[37] * v_window(1, 3));
+        linear_state[5] = (linear_step[38] * w0 + linear_step[39] * w1)
+            + (linear_step[40] * v_window(1, 0) + linear_step[41] * v_window(1, 1)
+            + linear_step[42] * v_window(1, 2) + linear_step[43] * v_window(1, 3));
       }
     }
     for (int o = 0, w = 0; o < kOutputs; w += kOutputDegrees[o], ++o) {
@@ -418,7 +483,8 @@ inline long sampled_run(State state, const Parameters& parameters, const Gains& 
     const State k3 = plant(stage, u, parameters);
     for (int i = 0; i < kStateSize; ++i) stage[i] = state[i] + h * k3[i];
     const State k4 = plant(stage, u, parameters);
-    for (int i = 0; i < kStateSize; ++i) state[i] += (h / 6) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    for (int i = 0; i < kStateSize; ++i) state[i] += (h / 6)
+        * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   }
 }
 
@@ -434,51 +500,70 @@ static_assert(HOFA_LAW_ABI_VERSION == 2, "this law fills law ABI version 2: deri
 inline const hofa_law_v1& law_v1() noexcept {
   static const hofa_law_v1 law = {
       2, kModel, kToolVersion, kSpecDigest, kMethod,
-      kOrder, kCoordinates, kInputs, kStateSize, kParameters, kOutputs, kReferenceJets, kGains, kOutputJets, kUz1,
+      kOrder, kCoordinates, kInputs, kStateSize, kParameters, kOutputs, kReferenceJets, kGains,
+          kOutputJets, kUz1,
       kUz2, kSingularities,
-      kStateNames, kInputNames, kOutputNames, kParameterNames, kGainNames, kOutputDegrees, kNumeratorTerms,
+      kStateNames, kInputNames, kOutputNames, kParameterNames, kGainNames, kOutputDegrees,
+          kNumeratorTerms,
       kDefaultParameters, kDefaultGains, kOutputMap, kInputMap,
       [](const double* s, const double* u, const double* p, double* ds) {
         Eigen::Map<State> result(ds);
-        result = plant(Eigen::Map<const State>(s), Eigen::Map<const Input>(u), Eigen::Map<const Parameters>(p));
+        result = plant(Eigen::Map<const State>(s), Eigen::Map<const Input>(u),
+            Eigen::Map<const Parameters>(p));
       },
-      [](const double* s, const double* r, const double* p, const double* k, double margin, double* u) {
+      [](const double* s, const double* r, const double* p, const double* k, double margin,
+          double* u) {
         int activations = 0;
         Eigen::Map<Input> result(u);
-        result = exact_law(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
+        result = exact_law(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r),
+            Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
         return activations;
       },
-      [](const double* s, const double* r, const double* p, const double* k, double margin, double* uz1) {
+      [](const double* s, const double* r, const double* p, const double* k, double margin,
+          double* uz1) {
         int activations = 0;
         Eigen::Map<Uz1> result(uz1);
-        result = leftover_law(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
+        result = leftover_law(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r),
+            Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
         return activations;
       },
-      [](const double* s, [[maybe_unused]] const double* jets, const double* r, const double* p, const double* k,
+      [](const double* s, [[maybe_unused]] const double* jets, const double* r, const double* p,
+          const double* k,
          double margin, double* uz2) {
         int activations = 0;
         Eigen::Map<Uz2> result(uz2);
-        result = paper_law(Eigen::Map<const State>(s), Eigen::Map<const Uz1Jets>(jets), Eigen::Map<const ReferenceJets>(r),
-                                         Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
+        result = paper_law(Eigen::Map<const State>(s), Eigen::Map<const Uz1Jets>(jets),
+            Eigen::Map<const ReferenceJets>(r),
+                                         Eigen::Map<const Parameters>(p),
+                                             Eigen::Map<const Gains>(k), margin, &activations);
         return activations;
       },
       [](double t, double* r) { Eigen::Map<ReferenceJets> result(r);
         result = reference_jets(t); },
-      [](const double* s, const double* r, const double* p, const double* k, double margin, double* jets) {
+      [](const double* s, const double* r, const double* p, const double* k, double margin,
+          double* jets) {
         int activations = 0;
         Eigen::Map<OutputJets> result(jets);
-        result = output_jets(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
+        result = output_jets(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r),
+            Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
         return activations;
       },
-      [](const double* s, const double* r, const double* p, const double* k, double margin, double* measures) {
+      [](const double* s, const double* r, const double* p, const double* k, double margin,
+          double* measures) {
         Eigen::Map<Singularities> result(measures);
-        result = singularity_measures(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin);
+        result = singularity_measures(Eigen::Map<const State>(s),
+            Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p),
+            Eigen::Map<const Gains>(k), margin);
       },
-      [](const double* s, const double* p, const double* k, double margin, long samples, double h, double limit,
-         const double* linear_step, double* linear_state, double* states, double* inputs, double* references,
+      [](const double* s, const double* p, const double* k, double margin, long samples, double h,
+          double limit,
+         const double* linear_step, double* linear_state, double* states, double* inputs,
+             double* references,
          double* linear_outputs, int* activations) {
-        return sampled_run(Eigen::Map<const State>(s), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k),
-                           margin, samples, h, limit, linear_step, linear_state, states, inputs, references,
+        return sampled_run(Eigen::Map<const State>(s), Eigen::Map<const Parameters>(p),
+            Eigen::Map<const Gains>(k),
+                           margin, samples, h, limit, linear_step, linear_state, states, inputs,
+                               references,
                            linear_outputs, activations);
       },
   };

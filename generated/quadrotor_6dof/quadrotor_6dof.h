@@ -2,7 +2,8 @@
 // edit the spec and run `hofa derive` again.
 //
 // Model quadrotor_6dof, method: modified HOFA (Sec. III, Assumption 2).
-// z = Q q with z = (x, y, z, phi, theta, psi), z1 = the first 2; u_z = P^-1 u with u_z = (F, tau_psi, tau_phi, tau_theta), u_z1 = the first 2.
+// z = Q q with z = (x, y, z, phi, theta, psi), z1 = the first 2; u_z = P^-1 u with u_z = (F,
+// tau_psi, tau_phi, tau_theta), u_z1 = the first 2.
 // Depends on the C++ standard library and Eigen only.
 #pragma once
 
@@ -26,11 +27,15 @@ constexpr int kUz2 = 2;  // n - r
 constexpr int kSingularities = 2;  // guarded divisors
 constexpr double kDefaultGuardMargin = 1e-2;  // |divisor| is kept >= this (Remark 3)
 
-inline constexpr const char* kStateNames[] = {"x", "y", "z", "phi", "theta", "psi", "x'", "y'", "z'", "phi'", "theta'", "psi'"};
+inline constexpr const char* kStateNames[] = {"x", "y", "z", "phi", "theta", "psi", "x'", "y'",
+    "z'", "phi'", "theta'", "psi'"};
 inline constexpr const char* kInputNames[] = {"F", "tau_phi", "tau_theta", "tau_psi"};
 inline constexpr const char* kOutputNames[] = {"x", "y", "z", "psi"};
 inline constexpr const char* kParameterNames[] = {"Ix", "Iy", "Iz", "g", "kx", "ky", "kz", "m"};
-inline constexpr const char* kGainNames[] = {"a_x_0", "a_x_1", "a_x_2", "a_x_3", "b_x_0", "b_x_1", "b_x_2", "b_x_3", "b_x_4", "a_y_0", "a_y_1", "a_y_2", "a_y_3", "b_y_0", "b_y_1", "b_y_2", "b_y_3", "b_y_4", "a_z_0", "a_z_1", "b_z_0", "b_z_1", "b_z_2", "a_psi_0", "a_psi_1", "b_psi_0", "b_psi_1", "b_psi_2"};
+inline constexpr const char* kGainNames[] = {"a_x_0", "a_x_1", "a_x_2", "a_x_3", "b_x_0", "b_x_1",
+    "b_x_2", "b_x_3", "b_x_4", "a_y_0", "a_y_1", "a_y_2", "a_y_3", "b_y_0", "b_y_1", "b_y_2",
+    "b_y_3", "b_y_4", "a_z_0", "a_z_1", "b_z_0", "b_z_1", "b_z_2", "a_psi_0", "a_psi_1", "b_psi_0",
+    "b_psi_1", "b_psi_2"};
 inline constexpr int kOutputDegrees[] = {4, 4, 2, 2};
 inline constexpr int kNumeratorTerms[] = {5, 5, 3, 3};
 
@@ -50,11 +55,17 @@ using Zeta = Eigen::Matrix<double, kCoordinates - kInputs, kInputs>;
 inline constexpr const char* kModel = "quadrotor_6dof";
 inline constexpr const char* kMethod = "modified HOFA (Sec. III, Assumption 2)";
 inline constexpr const char* kToolVersion = "0.1.0";
-inline constexpr const char* kSpecDigest = "478832b92c785f70";  // FNV-1a 64 of the spec's canonical text
-inline constexpr double kDefaultParameters[] = {0.0213, 0.0213, 0.0412, 9.81, 0.1, 0.1, 0.15, 1.2};  // the spec's values
-inline constexpr double kDefaultGains[] = {81.0, 108.0, 54.0, 12.0, 81.0, 108.0, 54.0, 12.0, 1.0, 81.0, 108.0, 54.0, 12.0, 81.0, 108.0, 54.0, 12.0, 1.0, 16.0, 8.0, 16.0, 8.0, 1.0, 16.0, 8.0, 16.0, 8.0, 1.0};  // the spec's design
-inline constexpr double kOutputMap[] = {1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0};  // y = C q, column-major
-inline constexpr double kInputMap[] = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0};  // u = P u_z, column-major
+// FNV-1a 64 of the spec's canonical text
+inline constexpr const char* kSpecDigest = "478832b92c785f70";
+inline constexpr double kDefaultParameters[] = {0.0213, 0.0213, 0.0412, 9.81, 0.1, 0.1, 0.15,
+    1.2};  // the spec's values
+inline constexpr double kDefaultGains[] = {81.0, 108.0, 54.0, 12.0, 81.0, 108.0, 54.0, 12.0, 1.0,
+    81.0, 108.0, 54.0, 12.0, 81.0, 108.0, 54.0, 12.0, 1.0, 16.0, 8.0, 16.0, 8.0, 1.0, 16.0, 8.0,
+    16.0, 8.0, 1.0};  // the spec's design
+inline constexpr double kOutputMap[] = {1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0,
+    0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0};  // y = C q, column-major
+inline constexpr double kInputMap[] = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0,
+    0.0, 0.0, 1.0, 0.0};  // u = P u_z, column-major
 
 // The spec's parameter values.
 // operations: 0
@@ -92,7 +103,8 @@ inline void finite_or_zero(Vector& v, int* activations) noexcept {
 
 // The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u).
 // operations: 67
-inline State plant(const State& state, const Input& input, [[maybe_unused]] const Parameters& parameters) noexcept {
+inline State plant(const State& state, const Input& input,
+    [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_x_d1 = state[6];
   const double s_y_d1 = state[7];
   const double s_z_d1 = state[8];
@@ -129,16 +141,22 @@ inline State plant(const State& state, const Input& input, [[maybe_unused]] cons
   result[6] = -p_kx * s_x_d1 / p_m + cse_0 * cse_1 * cse_2 * u_F / p_m + cse_3 * cse_4 * u_F / p_m;
   result[7] = -cse_1 * cse_3 * u_F / p_m - p_ky * s_y_d1 / p_m + cse_0 * cse_4 * cse_2 * u_F / p_m;
   result[8] = -p_kz * s_z_d1 / p_m - p_g + cse_0 * std::cos(s_theta) * u_F / p_m;
-  result[9] = -p_Iz * s_psi_d1 * s_theta_d1 / p_Ix + p_Iy * s_psi_d1 * s_theta_d1 / p_Ix + u_tau_phi / p_Ix;
-  result[10] = p_Iz * s_phi_d1 * s_psi_d1 / p_Iy + u_tau_theta / p_Iy - p_Ix * s_phi_d1 * s_psi_d1 / p_Iy;
-  result[11] = -p_Iy * s_phi_d1 * s_theta_d1 / p_Iz + p_Ix * s_phi_d1 * s_theta_d1 / p_Iz + u_tau_psi / p_Iz;
+  result[9] = -p_Iz * s_psi_d1 * s_theta_d1 / p_Ix + p_Iy * s_psi_d1 * s_theta_d1 / p_Ix
+      + u_tau_phi / p_Ix;
+  result[10] = p_Iz * s_phi_d1 * s_psi_d1 / p_Iy + u_tau_theta / p_Iy
+      - p_Ix * s_phi_d1 * s_psi_d1 / p_Iy;
+  result[11] = -p_Iy * s_phi_d1 * s_theta_d1 / p_Iz + p_Ix * s_phi_d1 * s_theta_d1 / p_Iz
+      + u_tau_psi / p_Iz;
   return result;
 }
 
 // The leftover law (eq. 21, 41): u_z1 = L^-1 (v2 - A y2^(0~m-1) - f2y), which makes each leftover
 // output y2 follow y2^(m) + A y2^(0~m-1) = v2 (eq. 22, 42).
 // operations: 43
-inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+inline Uz1 leftover_law(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains,
+    [[maybe_unused]] double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
   const double p_Iz = parameters[2];
@@ -172,18 +190,24 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
   const double k_a_psi_1 = gains[24];
   const double s_psi_d1 = state[11];
   Uz1 result;
-  result[0] = (-k_a_z_0 * s_z + (-k_a_z_1 + p_kz / p_m) * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) * inv_det_L / p_Iz;
-  result[1] = (k_b_psi_0 * r_psi + k_b_psi_1 * r_psi_d1 + k_b_psi_2 * r_psi_d2 - (-p_Iy + p_Ix) * s_phi_d1 * s_theta_d1 / p_Iz - k_a_psi_0 * s_psi - k_a_psi_1 * s_psi_d1) * std::cos(s_phi) * std::cos(s_theta) * inv_det_L / p_m;
+  result[0] = (-k_a_z_0 * s_z + (-k_a_z_1 + p_kz / p_m) * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1
+      + k_b_z_2 * r_z_d2 + p_g) * inv_det_L / p_Iz;
+  result[1] = (k_b_psi_0 * r_psi + k_b_psi_1 * r_psi_d1 + k_b_psi_2 * r_psi_d2
+      - (-p_Iy + p_Ix) * s_phi_d1 * s_theta_d1 / p_Iz - k_a_psi_0 * s_psi - k_a_psi_1 * s_psi_d1)
+      * std::cos(s_phi) * std::cos(s_theta) * inv_det_L / p_m;
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
 
-// The exact control law: u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34) with
-// the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
+// The exact control law: u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34)
+// with the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
 // Gamma and Phi come from differentiating alpha along the closed loop (docs/design.md §2).
 // Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
 // operations: 532
-inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+inline Input exact_law(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains,
+    [[maybe_unused]] double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
   const double p_Iz = parameters[2];
@@ -202,30 +226,46 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
   const double p_g = parameters[3];
-  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + cse_0 * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
+  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + cse_0 * s_z_d1 + k_b_z_0 * r_z
+      + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
   const double cse_1 = std::cos(s_phi);
   const double cse_2 = std::cos(s_theta);
   const double cse_3 = -p_g + (-p_kz * s_z_d1 + cse_1 * cse_2 * alpha_F_d0) / p_m;
   const double r_z_d3 = reference(2, 3);
-  const double det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1 + cse_0 * cse_3 + k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
+  const double det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1 + cse_0 * cse_3 + k_b_z_0 * r_z_d1
+      + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
   const double cse_4 = std::sin(s_theta);
   const double s_theta_d1 = state[10];
   const double cse_5 = std::sin(s_phi);
   const double s_phi_d1 = state[9];
   const double cse_6 = cse_1 * cse_4 * s_theta_d1 + cse_2 * cse_5 * s_phi_d1;
-  const double alpha_F_d1 = (cse_6 * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L;
+  const double alpha_F_d1 = (cse_6 * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1)
+      * inv_det_L;
   const double r_z_d4 = reference(2, 4);
-  const double det_L_alpha_F_d2 = ((-cse_2 * cse_5 * alpha_F_d0 * s_phi_d1 + (-cse_4 * alpha_F_d0 * s_theta_d1 + cse_2 * alpha_F_d1) * cse_1) * cse_0 / p_m + k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 + k_b_z_2 * r_z_d4) / p_Iz - cse_3 * (cse_0 * p_kz / p_m + k_a_z_0) / p_Iz;
+  const double det_L_alpha_F_d2 = ((-cse_2 * cse_5 * alpha_F_d0 * s_phi_d1
+      + (-cse_4 * alpha_F_d0 * s_theta_d1 + cse_2 * alpha_F_d1) * cse_1) * cse_0 / p_m
+      + k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 + k_b_z_2 * r_z_d4) / p_Iz
+      - cse_3 * (cse_0 * p_kz / p_m + k_a_z_0) / p_Iz;
   const double p_Iy = parameters[1];
   const double cse_7 = -p_Iz + p_Iy;
   const double s_psi_d1 = state[11];
   const double p_Ix = parameters[0];
   const double cse_8 = -p_Iz + p_Ix;
-  const double alpha_F_d2_free = cse_6 * (2.0 * cse_6 * alpha_F_d0 / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L * inv_det_L / (p_Iz * p_m) - (-cse_6 * det_L_alpha_F_d1 * inv_det_L / (p_Iz * p_m) - det_L_alpha_F_d2 + ((cse_5 * cse_4 * s_phi_d1 - cse_1 * cse_2 * s_theta_d1) * s_theta_d1 / (p_Iz * p_m) - (-cse_5 * cse_4 * s_theta_d1 + cse_1 * cse_2 * s_phi_d1) * s_phi_d1 / (p_Iz * p_m) + (-cse_7 * cse_2 * cse_5 * s_psi_d1 * s_theta_d1 / p_Ix + cse_8 * cse_1 * cse_4 * s_phi_d1 * s_psi_d1 / p_Iy) / (p_Iz * p_m)) * alpha_F_d0) * inv_det_L;
-  const double alpha_F_d2_per_tau_phi = cse_2 * cse_5 * alpha_F_d0 * inv_det_L / (p_Ix * p_Iz * p_m);
-  const double alpha_F_d2_per_tau_theta = cse_1 * cse_4 * alpha_F_d0 * inv_det_L / (p_Iy * p_Iz * p_m);
+  const double alpha_F_d2_free = cse_6
+      * (2.0 * cse_6 * alpha_F_d0 / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L * inv_det_L
+      / (p_Iz * p_m)
+      - (-cse_6 * det_L_alpha_F_d1 * inv_det_L / (p_Iz * p_m) - det_L_alpha_F_d2
+      + ((cse_5 * cse_4 * s_phi_d1 - cse_1 * cse_2 * s_theta_d1) * s_theta_d1 / (p_Iz * p_m)
+      - (-cse_5 * cse_4 * s_theta_d1 + cse_1 * cse_2 * s_phi_d1) * s_phi_d1 / (p_Iz * p_m)
+      + (-cse_7 * cse_2 * cse_5 * s_psi_d1 * s_theta_d1 / p_Ix
+      + cse_8 * cse_1 * cse_4 * s_phi_d1 * s_psi_d1 / p_Iy) / (p_Iz * p_m)) * alpha_F_d0)
+      * inv_det_L;
+  const double alpha_F_d2_per_tau_phi = cse_2 * cse_5 * alpha_F_d0 * inv_det_L
+      / (p_Ix * p_Iz * p_m);
+  const double alpha_F_d2_per_tau_theta = cse_1 * cse_4 * alpha_F_d0 * inv_det_L
+      / (p_Iy * p_Iz * p_m);
   const double k_b_psi_0 = gains[25];
   const double r_psi = reference(3, 0);
   const double k_b_psi_1 = gains[26];
@@ -236,7 +276,9 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double k_a_psi_0 = gains[23];
   const double s_psi = state[5];
   const double k_a_psi_1 = gains[24];
-  const double det_L_alpha_tau_psi_d0 = (k_b_psi_0 * r_psi + k_b_psi_1 * r_psi_d1 + k_b_psi_2 * r_psi_d2 - cse_9 * s_phi_d1 * s_theta_d1 / p_Iz - k_a_psi_0 * s_psi - k_a_psi_1 * s_psi_d1) * cse_1 * cse_2 / p_m;
+  const double det_L_alpha_tau_psi_d0 = (k_b_psi_0 * r_psi + k_b_psi_1 * r_psi_d1
+      + k_b_psi_2 * r_psi_d2 - cse_9 * s_phi_d1 * s_theta_d1 / p_Iz - k_a_psi_0 * s_psi
+      - k_a_psi_1 * s_psi_d1) * cse_1 * cse_2 / p_m;
   const double alpha_tau_psi_d0 = det_L_alpha_tau_psi_d0 * inv_det_L;
   const double cse_10 = std::cos(s_psi);
   const double cse_11 = std::sin(s_psi);
@@ -280,12 +322,57 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double r_y_d3 = reference(1, 3);
   const double k_b_y_4 = gains[17];
   const double r_y_d4 = reference(1, 4);
-  const double gain_0_0 = ((cse_10 * cse_4 * alpha_F_d2_per_tau_phi + cse_11 * alpha_F_d0 / p_Ix) * cse_1 - (-cse_11 * alpha_F_d2_per_tau_phi + cse_10 * cse_4 * alpha_F_d0 / p_Ix) * cse_5) / p_m;
-  const double gain_0_1 = (cse_12 * cse_1 * cse_10 + cse_5 * cse_11 * alpha_F_d2_per_tau_theta) / p_m;
-  const double gain_1_0 = ((cse_11 * cse_4 * alpha_F_d2_per_tau_phi - cse_10 * alpha_F_d0 / p_Ix) * cse_1 - (cse_10 * alpha_F_d2_per_tau_phi + cse_11 * cse_4 * alpha_F_d0 / p_Ix) * cse_5) / p_m;
-  const double gain_1_1 = (-cse_10 * cse_5 * alpha_F_d2_per_tau_theta + cse_12 * cse_1 * cse_11) / p_m;
-  const double rhs_0 = ((cse_13 * alpha_F_d1 - (((-cse_2 * s_theta_d1 - cse_4 * k_a_x_3) * cse_10 + cse_14 * cse_11) * cse_1 + (-cse_11 * k_a_x_3 + cse_15 * cse_10) * cse_5) * alpha_F_d0 - k_a_x_3 * p_kx * s_x_d1) / (p_m * p_m) - (-p_kx * s_x_d1 + cse_13 * alpha_F_d0) * p_kx / (p_m * p_m * p_m)) * p_kx - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 + (-cse_13 * alpha_F_d2_free + (((cse_16 - (-s_phi_d1 + 2.0 * cse_4 * s_psi_d1) * s_phi_d1 - k_a_x_2) * cse_11 + (-alpha_tau_psi_d0 / p_Iz + cse_15 * k_a_x_3 + ((-cse_9 / p_Iz + 2.0 * cse_2) * s_phi_d1 + cse_7 * cse_4 * s_psi_d1 / p_Ix) * s_theta_d1) * cse_10) * cse_5 + ((-k_a_x_3 * s_phi_d1 + ((-cse_7 / p_Ix + 2.0 * cse_2) * s_psi_d1 + cse_9 * cse_4 * s_phi_d1 / p_Iz) * s_theta_d1 + (alpha_tau_psi_d0 / p_Iz + k_a_x_3 * s_psi_d1) * cse_4) * cse_11 + (-2.0 * s_phi_d1 * s_psi_d1 + (-k_a_x_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_4 + (-k_a_x_3 * s_theta_d1 + cse_8 * s_phi_d1 * s_psi_d1 / p_Iy) * cse_2) * cse_10) * cse_1) * alpha_F_d0 + (((-cse_4 * k_a_x_3 - 2.0 * cse_2 * s_theta_d1) * cse_10 + 2.0 * cse_14 * cse_11) * cse_1 + (-cse_11 * k_a_x_3 + 2.0 * cse_15 * cse_10) * cse_5) * alpha_F_d1 + k_a_x_2 * p_kx * s_x_d1) / p_m + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3 + k_b_x_4 * r_x_d4;
-  const double rhs_1 = (k_a_y_2 * p_ky * s_y_d1 - (((alpha_tau_psi_d0 / p_Iz - cse_15 * k_a_y_3 - ((-cse_9 / p_Iz + 2.0 * cse_2) * s_phi_d1 + cse_7 * cse_4 * s_psi_d1 / p_Ix) * s_theta_d1) * cse_11 - (-cse_16 + (-s_phi_d1 + 2.0 * cse_4 * s_psi_d1) * s_phi_d1 + k_a_y_2) * cse_10) * cse_5 + ((2.0 * s_phi_d1 * s_psi_d1 - (-k_a_y_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_4 - (-k_a_y_3 * s_theta_d1 + cse_8 * s_phi_d1 * s_psi_d1 / p_Iy) * cse_2) * cse_11 + (-k_a_y_3 * s_phi_d1 + ((-cse_7 / p_Ix + 2.0 * cse_2) * s_psi_d1 + cse_9 * cse_4 * s_phi_d1 / p_Iz) * s_theta_d1 + (alpha_tau_psi_d0 / p_Iz + k_a_y_3 * s_psi_d1) * cse_4) * cse_10) * cse_1) * alpha_F_d0 - ((-cse_10 * k_a_y_3 - 2.0 * cse_15 * cse_11) * cse_5 + ((cse_4 * k_a_y_3 + 2.0 * cse_2 * s_theta_d1) * cse_11 + 2.0 * cse_14 * cse_10) * cse_1) * alpha_F_d1 - cse_17 * alpha_F_d2_free) / p_m - k_a_y_0 * s_y - k_a_y_1 * s_y_d1 + ((p_ky * s_y_d1 - cse_17 * alpha_F_d0) * p_ky / (p_m * p_m * p_m) + (-k_a_y_3 * p_ky * s_y_d1 + ((-cse_15 * cse_11 - cse_10 * k_a_y_3) * cse_5 + (cse_14 * cse_10 + (cse_2 * s_theta_d1 + cse_4 * k_a_y_3) * cse_11) * cse_1) * alpha_F_d0 + cse_17 * alpha_F_d1) / (p_m * p_m)) * p_ky + k_b_y_0 * r_y + k_b_y_1 * r_y_d1 + k_b_y_2 * r_y_d2 + k_b_y_3 * r_y_d3 + k_b_y_4 * r_y_d4;
+  const double gain_0_0 = ((cse_10 * cse_4 * alpha_F_d2_per_tau_phi + cse_11 * alpha_F_d0 / p_Ix)
+      * cse_1 - (-cse_11 * alpha_F_d2_per_tau_phi + cse_10 * cse_4 * alpha_F_d0 / p_Ix) * cse_5)
+      / p_m;
+  const double gain_0_1 = (cse_12 * cse_1 * cse_10 + cse_5 * cse_11 * alpha_F_d2_per_tau_theta)
+      / p_m;
+  const double gain_1_0 = ((cse_11 * cse_4 * alpha_F_d2_per_tau_phi - cse_10 * alpha_F_d0 / p_Ix)
+      * cse_1 - (cse_10 * alpha_F_d2_per_tau_phi + cse_11 * cse_4 * alpha_F_d0 / p_Ix) * cse_5)
+      / p_m;
+  const double gain_1_1 = (-cse_10 * cse_5 * alpha_F_d2_per_tau_theta + cse_12 * cse_1 * cse_11)
+      / p_m;
+  const double rhs_0 = ((cse_13 * alpha_F_d1
+      - (((-cse_2 * s_theta_d1 - cse_4 * k_a_x_3) * cse_10 + cse_14 * cse_11) * cse_1
+      + (-cse_11 * k_a_x_3 + cse_15 * cse_10) * cse_5) * alpha_F_d0 - k_a_x_3 * p_kx * s_x_d1)
+      / (p_m * p_m) - (-p_kx * s_x_d1 + cse_13 * alpha_F_d0) * p_kx / (p_m * p_m * p_m)) * p_kx
+      - k_a_x_0 * s_x - k_a_x_1 * s_x_d1
+      + (-cse_13 * alpha_F_d2_free
+      + (((cse_16 - (-s_phi_d1 + 2.0 * cse_4 * s_psi_d1) * s_phi_d1 - k_a_x_2) * cse_11
+      + (-alpha_tau_psi_d0 / p_Iz + cse_15 * k_a_x_3
+      + ((-cse_9 / p_Iz + 2.0 * cse_2) * s_phi_d1 + cse_7 * cse_4 * s_psi_d1 / p_Ix) * s_theta_d1)
+      * cse_10) * cse_5
+      + ((-k_a_x_3 * s_phi_d1
+      + ((-cse_7 / p_Ix + 2.0 * cse_2) * s_psi_d1 + cse_9 * cse_4 * s_phi_d1 / p_Iz) * s_theta_d1
+      + (alpha_tau_psi_d0 / p_Iz + k_a_x_3 * s_psi_d1) * cse_4) * cse_11
+      + (-2.0 * s_phi_d1 * s_psi_d1
+      + (-k_a_x_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_4
+      + (-k_a_x_3 * s_theta_d1 + cse_8 * s_phi_d1 * s_psi_d1 / p_Iy) * cse_2) * cse_10) * cse_1)
+      * alpha_F_d0
+      + (((-cse_4 * k_a_x_3 - 2.0 * cse_2 * s_theta_d1) * cse_10 + 2.0 * cse_14 * cse_11) * cse_1
+      + (-cse_11 * k_a_x_3 + 2.0 * cse_15 * cse_10) * cse_5) * alpha_F_d1 + k_a_x_2 * p_kx * s_x_d1)
+      / p_m + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3
+      + k_b_x_4 * r_x_d4;
+  const double rhs_1 = (k_a_y_2 * p_ky * s_y_d1
+      - (((alpha_tau_psi_d0 / p_Iz - cse_15 * k_a_y_3
+      - ((-cse_9 / p_Iz + 2.0 * cse_2) * s_phi_d1 + cse_7 * cse_4 * s_psi_d1 / p_Ix) * s_theta_d1)
+      * cse_11 - (-cse_16 + (-s_phi_d1 + 2.0 * cse_4 * s_psi_d1) * s_phi_d1 + k_a_y_2) * cse_10)
+      * cse_5
+      + ((2.0 * s_phi_d1 * s_psi_d1
+      - (-k_a_y_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_4
+      - (-k_a_y_3 * s_theta_d1 + cse_8 * s_phi_d1 * s_psi_d1 / p_Iy) * cse_2) * cse_11
+      + (-k_a_y_3 * s_phi_d1
+      + ((-cse_7 / p_Ix + 2.0 * cse_2) * s_psi_d1 + cse_9 * cse_4 * s_phi_d1 / p_Iz) * s_theta_d1
+      + (alpha_tau_psi_d0 / p_Iz + k_a_y_3 * s_psi_d1) * cse_4) * cse_10) * cse_1) * alpha_F_d0
+      - ((-cse_10 * k_a_y_3 - 2.0 * cse_15 * cse_11) * cse_5
+      + ((cse_4 * k_a_y_3 + 2.0 * cse_2 * s_theta_d1) * cse_11 + 2.0 * cse_14 * cse_10) * cse_1)
+      * alpha_F_d1 - cse_17 * alpha_F_d2_free) / p_m - k_a_y_0 * s_y - k_a_y_1 * s_y_d1
+      + ((p_ky * s_y_d1 - cse_17 * alpha_F_d0) * p_ky / (p_m * p_m * p_m)
+      + (-k_a_y_3 * p_ky * s_y_d1
+      + ((-cse_15 * cse_11 - cse_10 * k_a_y_3) * cse_5
+      + (cse_14 * cse_10 + (cse_2 * s_theta_d1 + cse_4 * k_a_y_3) * cse_11) * cse_1) * alpha_F_d0
+      + cse_17 * alpha_F_d1) / (p_m * p_m)) * p_ky + k_b_y_0 * r_y + k_b_y_1 * r_y_d1
+      + k_b_y_2 * r_y_d2 + k_b_y_3 * r_y_d3 + k_b_y_4 * r_y_d4;
   const double det_Gamma = (-gain_0_1 * gain_1_0 + gain_0_0 * gain_1_1);
   const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
   const double uz2_0 = gain_1_1 * inv_det_Gamma * rhs_0 - gain_0_1 * inv_det_Gamma * rhs_1;
@@ -301,7 +388,8 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
 
 // psi of eq. (30): z1^(2m) = psi + zeta z2^(m), with the u_z1 derivatives as inputs (paper form).
 // operations: 137
-inline Z1 psi([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const Parameters& parameters) noexcept {
+inline Z1 psi([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets,
+    [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_theta = state[4];
   const double cse_0 = std::cos(s_theta);
   const double w_F_d1 = uz1_jets(0, 1);
@@ -311,7 +399,9 @@ inline Z1 psi([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jet
   const double s_psi_d1 = state[11];
   const double w_F_d2 = uz1_jets(0, 2);
   const double cse_1 = std::sin(s_theta);
-  const double cse_2 = -2.0 * cse_0 * w_F_d1 * s_theta_d1 - 2.0 * w_F * s_phi_d1 * s_psi_d1 + (-w_F_d2 + (s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * w_F) * cse_1;
+  const double cse_2 = -2.0 * cse_0 * w_F_d1 * s_theta_d1 - 2.0 * w_F * s_phi_d1 * s_psi_d1
+      + (-w_F_d2 + (s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * w_F)
+      * cse_1;
   const double s_psi = state[5];
   const double cse_3 = std::cos(s_psi);
   const double cse_4 = -s_phi_d1 + cse_1 * s_psi_d1;
@@ -332,14 +422,23 @@ inline Z1 psi([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jet
   const double p_ky = parameters[5];
   const double s_y_d1 = state[7];
   Z1 result;
-  result[0] = ((-cse_2 * cse_3 - 2.0 * cse_5 * cse_6) * cse_7 + (-2.0 * cse_9 * cse_3 + cse_11 * cse_6) * cse_12) / p_m + ((-cse_13 * w_F_d1 + ((-cse_3 * cse_0 * s_theta_d1 + cse_4 * cse_6) * cse_7 + cse_8 * cse_3 * cse_12) * w_F) / (p_m * p_m) + (-p_kx * s_x_d1 + cse_13 * w_F) * p_kx / (p_m * p_m * p_m)) * p_kx;
-  result[1] = ((2.0 * cse_5 * cse_3 - cse_2 * cse_6) * cse_7 - (cse_11 * cse_3 + 2.0 * cse_9 * cse_6) * cse_12) / p_m + ((-cse_14 * w_F_d1 + ((-cse_4 * cse_3 - cse_0 * cse_6 * s_theta_d1) * cse_7 + cse_8 * cse_12 * cse_6) * w_F) / (p_m * p_m) + (-p_ky * s_y_d1 + cse_14 * w_F) * p_ky / (p_m * p_m * p_m)) * p_ky;
+  result[0] = ((-cse_2 * cse_3 - 2.0 * cse_5 * cse_6) * cse_7
+      + (-2.0 * cse_9 * cse_3 + cse_11 * cse_6) * cse_12) / p_m
+      + ((-cse_13 * w_F_d1
+      + ((-cse_3 * cse_0 * s_theta_d1 + cse_4 * cse_6) * cse_7 + cse_8 * cse_3 * cse_12) * w_F)
+      / (p_m * p_m) + (-p_kx * s_x_d1 + cse_13 * w_F) * p_kx / (p_m * p_m * p_m)) * p_kx;
+  result[1] = ((2.0 * cse_5 * cse_3 - cse_2 * cse_6) * cse_7
+      - (cse_11 * cse_3 + 2.0 * cse_9 * cse_6) * cse_12) / p_m
+      + ((-cse_14 * w_F_d1
+      + ((-cse_4 * cse_3 - cse_0 * cse_6 * s_theta_d1) * cse_7 + cse_8 * cse_12 * cse_6) * w_F)
+      / (p_m * p_m) + (-p_ky * s_y_d1 + cse_14 * w_F) * p_ky / (p_m * p_m * p_m)) * p_ky;
   return result;
 }
 
 // zeta of eq. (30): the coefficient of z2^(m) in z1^(2m), (n-r) x r.
 // operations: 40
-inline Zeta zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const Parameters& parameters) noexcept {
+inline Zeta zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets,
+    [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_psi = state[5];
   const double cse_0 = std::cos(s_psi);
   const double s_phi = state[3];
@@ -363,10 +462,14 @@ inline Zeta zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1
   return result;
 }
 
-// The paper form of the u_z2 law (eq. 33): u_z2 = -(zeta G22)^-1 (A z1^(0~2m-1) + psi + zeta (f2 + G21 u_z1)
+// The paper form of the u_z2 law (eq. 33): u_z2 = -(zeta G22)^-1 (A z1^(0~2m-1) + psi + zeta (f2 +
+// G21 u_z1)
 // - v1), with u_z1 and its derivatives taken as available signals (uz1_jets(j, k) = u_z1j^(k)).
 // operations: 354
-inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets,
+    [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters,
+    [[maybe_unused]] const Gains& gains, double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const double s_psi = state[5];
   const double cse_0 = std::cos(s_psi);
   const double s_phi = state[3];
@@ -432,8 +535,46 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
   const double gain_0_1 = cse_3 * cse_0 * cse_5 * w_F / (p_Iy * p_m);
   const double gain_1_0 = (-cse_3 * cse_0 - cse_1 * cse_4 * cse_2) * w_F / (p_Ix * p_m);
   const double gain_1_1 = cse_3 * cse_5 * cse_4 * w_F / (p_Iy * p_m);
-  const double rhs_0 = ((cse_6 * w_F_d1 - (((-cse_5 * s_theta_d1 - cse_2 * k_a_x_3) * cse_0 + cse_7 * cse_4) * cse_3 + (-cse_4 * k_a_x_3 + cse_8 * cse_0) * cse_1) * w_F - k_a_x_3 * p_kx * s_x_d1) / (p_m * p_m) - (-p_kx * s_x_d1 + cse_6 * w_F) * p_kx / (p_m * p_m * p_m)) * p_kx - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 + (-cse_6 * w_F_d2 + (((cse_9 - (-s_phi_d1 + 2.0 * cse_2 * s_psi_d1) * s_phi_d1 - k_a_x_2) * cse_4 + (-w_tau_psi / p_Iz + cse_8 * k_a_x_3 + ((-cse_10 / p_Iz + 2.0 * cse_5) * s_phi_d1 + cse_11 * cse_2 * s_psi_d1 / p_Ix) * s_theta_d1) * cse_0) * cse_1 + ((-k_a_x_3 * s_phi_d1 + ((-cse_11 / p_Ix + 2.0 * cse_5) * s_psi_d1 + cse_10 * cse_2 * s_phi_d1 / p_Iz) * s_theta_d1 + (w_tau_psi / p_Iz + k_a_x_3 * s_psi_d1) * cse_2) * cse_4 + (-2.0 * s_phi_d1 * s_psi_d1 + (-k_a_x_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_2 + (-k_a_x_3 * s_theta_d1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1 / p_Iy) * cse_5) * cse_0) * cse_3) * w_F + (((-cse_2 * k_a_x_3 - 2.0 * cse_5 * s_theta_d1) * cse_0 + 2.0 * cse_7 * cse_4) * cse_3 + (-cse_4 * k_a_x_3 + 2.0 * cse_8 * cse_0) * cse_1) * w_F_d1 + k_a_x_2 * p_kx * s_x_d1) / p_m + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3 + k_b_x_4 * r_x_d4;
-  const double rhs_1 = (k_a_y_2 * p_ky * s_y_d1 - (((w_tau_psi / p_Iz - cse_8 * k_a_y_3 - ((-cse_10 / p_Iz + 2.0 * cse_5) * s_phi_d1 + cse_11 * cse_2 * s_psi_d1 / p_Ix) * s_theta_d1) * cse_4 - (-cse_9 + (-s_phi_d1 + 2.0 * cse_2 * s_psi_d1) * s_phi_d1 + k_a_y_2) * cse_0) * cse_1 + ((2.0 * s_phi_d1 * s_psi_d1 - (-k_a_y_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_2 - (-k_a_y_3 * s_theta_d1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1 / p_Iy) * cse_5) * cse_4 + (-k_a_y_3 * s_phi_d1 + ((-cse_11 / p_Ix + 2.0 * cse_5) * s_psi_d1 + cse_10 * cse_2 * s_phi_d1 / p_Iz) * s_theta_d1 + (w_tau_psi / p_Iz + k_a_y_3 * s_psi_d1) * cse_2) * cse_0) * cse_3) * w_F - ((-cse_0 * k_a_y_3 - 2.0 * cse_8 * cse_4) * cse_1 + ((cse_2 * k_a_y_3 + 2.0 * cse_5 * s_theta_d1) * cse_4 + 2.0 * cse_7 * cse_0) * cse_3) * w_F_d1 - cse_12 * w_F_d2) / p_m - k_a_y_0 * s_y - k_a_y_1 * s_y_d1 + ((p_ky * s_y_d1 - cse_12 * w_F) * p_ky / (p_m * p_m * p_m) + (-k_a_y_3 * p_ky * s_y_d1 + ((-cse_8 * cse_4 - cse_0 * k_a_y_3) * cse_1 + (cse_7 * cse_0 + (cse_5 * s_theta_d1 + cse_2 * k_a_y_3) * cse_4) * cse_3) * w_F + cse_12 * w_F_d1) / (p_m * p_m)) * p_ky + k_b_y_0 * r_y + k_b_y_1 * r_y_d1 + k_b_y_2 * r_y_d2 + k_b_y_3 * r_y_d3 + k_b_y_4 * r_y_d4;
+  const double rhs_0 = ((cse_6 * w_F_d1
+      - (((-cse_5 * s_theta_d1 - cse_2 * k_a_x_3) * cse_0 + cse_7 * cse_4) * cse_3
+      + (-cse_4 * k_a_x_3 + cse_8 * cse_0) * cse_1) * w_F - k_a_x_3 * p_kx * s_x_d1) / (p_m * p_m)
+      - (-p_kx * s_x_d1 + cse_6 * w_F) * p_kx / (p_m * p_m * p_m)) * p_kx - k_a_x_0 * s_x
+      - k_a_x_1 * s_x_d1
+      + (-cse_6 * w_F_d2
+      + (((cse_9 - (-s_phi_d1 + 2.0 * cse_2 * s_psi_d1) * s_phi_d1 - k_a_x_2) * cse_4
+      + (-w_tau_psi / p_Iz + cse_8 * k_a_x_3
+      + ((-cse_10 / p_Iz + 2.0 * cse_5) * s_phi_d1 + cse_11 * cse_2 * s_psi_d1 / p_Ix) * s_theta_d1)
+      * cse_0) * cse_1
+      + ((-k_a_x_3 * s_phi_d1
+      + ((-cse_11 / p_Ix + 2.0 * cse_5) * s_psi_d1 + cse_10 * cse_2 * s_phi_d1 / p_Iz) * s_theta_d1
+      + (w_tau_psi / p_Iz + k_a_x_3 * s_psi_d1) * cse_2) * cse_4
+      + (-2.0 * s_phi_d1 * s_psi_d1
+      + (-k_a_x_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_2
+      + (-k_a_x_3 * s_theta_d1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1 / p_Iy) * cse_5) * cse_0)
+      * cse_3) * w_F
+      + (((-cse_2 * k_a_x_3 - 2.0 * cse_5 * s_theta_d1) * cse_0 + 2.0 * cse_7 * cse_4) * cse_3
+      + (-cse_4 * k_a_x_3 + 2.0 * cse_8 * cse_0) * cse_1) * w_F_d1 + k_a_x_2 * p_kx * s_x_d1) / p_m
+      + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3 + k_b_x_4 * r_x_d4;
+  const double rhs_1 = (k_a_y_2 * p_ky * s_y_d1
+      - (((w_tau_psi / p_Iz - cse_8 * k_a_y_3
+      - ((-cse_10 / p_Iz + 2.0 * cse_5) * s_phi_d1 + cse_11 * cse_2 * s_psi_d1 / p_Ix) * s_theta_d1)
+      * cse_4 - (-cse_9 + (-s_phi_d1 + 2.0 * cse_2 * s_psi_d1) * s_phi_d1 + k_a_y_2) * cse_0)
+      * cse_1
+      + ((2.0 * s_phi_d1 * s_psi_d1
+      - (-k_a_y_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_2
+      - (-k_a_y_3 * s_theta_d1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1 / p_Iy) * cse_5) * cse_4
+      + (-k_a_y_3 * s_phi_d1
+      + ((-cse_11 / p_Ix + 2.0 * cse_5) * s_psi_d1 + cse_10 * cse_2 * s_phi_d1 / p_Iz) * s_theta_d1
+      + (w_tau_psi / p_Iz + k_a_y_3 * s_psi_d1) * cse_2) * cse_0) * cse_3) * w_F
+      - ((-cse_0 * k_a_y_3 - 2.0 * cse_8 * cse_4) * cse_1
+      + ((cse_2 * k_a_y_3 + 2.0 * cse_5 * s_theta_d1) * cse_4 + 2.0 * cse_7 * cse_0) * cse_3)
+      * w_F_d1 - cse_12 * w_F_d2) / p_m - k_a_y_0 * s_y - k_a_y_1 * s_y_d1
+      + ((p_ky * s_y_d1 - cse_12 * w_F) * p_ky / (p_m * p_m * p_m)
+      + (-k_a_y_3 * p_ky * s_y_d1
+      + ((-cse_8 * cse_4 - cse_0 * k_a_y_3) * cse_1
+      + (cse_7 * cse_0 + (cse_5 * s_theta_d1 + cse_2 * k_a_y_3) * cse_4) * cse_3) * w_F
+      + cse_12 * w_F_d1) / (p_m * p_m)) * p_ky + k_b_y_0 * r_y + k_b_y_1 * r_y_d1 + k_b_y_2 * r_y_d2
+      + k_b_y_3 * r_y_d3 + k_b_y_4 * r_y_d4;
   const double det_zeta_G22 = (-gain_0_1 * gain_1_0 + gain_0_0 * gain_1_1);
   const double inv_det_zeta_G22 = 1.0 / detail::guard(det_zeta_G22, margin, guard_activations);
   const double uz2_0 = gain_1_1 * inv_det_zeta_G22 * rhs_0 - gain_0_1 * inv_det_zeta_G22 * rhs_1;
@@ -445,11 +586,13 @@ inline Uz2 paper_law([[maybe_unused]] const State& state, [[maybe_unused]] const
   return result;
 }
 
-// The true derivatives of u_z1 = alpha along the closed loop for a given u_z2: result(j, k) = u_z1j^(k),
-// k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit, docs/design.md §2). Orders that
-// no law reads (psi does not contain them) are 0.
+// The true derivatives of u_z1 = alpha along the closed loop for a given u_z2: result(j, k) =
+// u_z1j^(k), k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit,
+// docs/design.md §2). Orders that no law reads (psi does not contain them) are 0.
 // operations: 159
-inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& reference, [[maybe_unused]] const Uz2& uz2, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& reference,
+    [[maybe_unused]] const Uz2& uz2, const Parameters& parameters, const Gains& gains,
+    double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
   const double p_Iz = parameters[2];
@@ -468,22 +611,28 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
   const double p_g = parameters[3];
-  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + cse_0 * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
+  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + cse_0 * s_z_d1 + k_b_z_0 * r_z
+      + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
   const double cse_1 = std::cos(s_phi);
   const double cse_2 = std::cos(s_theta);
   const double cse_3 = -p_g + (-p_kz * s_z_d1 + cse_1 * cse_2 * alpha_F_d0) / p_m;
   const double r_z_d3 = reference(2, 3);
-  const double det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1 + cse_0 * cse_3 + k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
+  const double det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1 + cse_0 * cse_3 + k_b_z_0 * r_z_d1
+      + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
   const double cse_4 = std::sin(s_theta);
   const double s_theta_d1 = state[10];
   const double cse_5 = std::sin(s_phi);
   const double s_phi_d1 = state[9];
   const double cse_6 = cse_1 * cse_4 * s_theta_d1 + cse_2 * cse_5 * s_phi_d1;
-  const double alpha_F_d1 = (cse_6 * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L;
+  const double alpha_F_d1 = (cse_6 * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1)
+      * inv_det_L;
   const double r_z_d4 = reference(2, 4);
-  const double det_L_alpha_F_d2 = ((-cse_2 * cse_5 * alpha_F_d0 * s_phi_d1 + (-cse_4 * alpha_F_d0 * s_theta_d1 + cse_2 * alpha_F_d1) * cse_1) * cse_0 / p_m + k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 + k_b_z_2 * r_z_d4) / p_Iz - cse_3 * (cse_0 * p_kz / p_m + k_a_z_0) / p_Iz;
+  const double det_L_alpha_F_d2 = ((-cse_2 * cse_5 * alpha_F_d0 * s_phi_d1
+      + (-cse_4 * alpha_F_d0 * s_theta_d1 + cse_2 * alpha_F_d1) * cse_1) * cse_0 / p_m
+      + k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 + k_b_z_2 * r_z_d4) / p_Iz
+      - cse_3 * (cse_0 * p_kz / p_m + k_a_z_0) / p_Iz;
   const double k_b_psi_0 = gains[25];
   const double r_psi = reference(3, 0);
   const double k_b_psi_1 = gains[26];
@@ -496,14 +645,23 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double s_psi = state[5];
   const double k_a_psi_1 = gains[24];
   const double s_psi_d1 = state[11];
-  const double det_L_alpha_tau_psi_d0 = (k_b_psi_0 * r_psi + k_b_psi_1 * r_psi_d1 + k_b_psi_2 * r_psi_d2 - (-p_Iy + p_Ix) * s_phi_d1 * s_theta_d1 / p_Iz - k_a_psi_0 * s_psi - k_a_psi_1 * s_psi_d1) * cse_1 * cse_2 / p_m;
+  const double det_L_alpha_tau_psi_d0 = (k_b_psi_0 * r_psi + k_b_psi_1 * r_psi_d1
+      + k_b_psi_2 * r_psi_d2 - (-p_Iy + p_Ix) * s_phi_d1 * s_theta_d1 / p_Iz - k_a_psi_0 * s_psi
+      - k_a_psi_1 * s_psi_d1) * cse_1 * cse_2 / p_m;
   const double alpha_tau_psi_d0 = det_L_alpha_tau_psi_d0 * inv_det_L;
   const double uz2_0 = uz2[0];
   const double uz2_1 = uz2[1];
   Uz1Jets result;
   result(0, 0) = alpha_F_d0;
   result(0, 1) = alpha_F_d1;
-  result(0, 2) = cse_6 * (2.0 * cse_6 * alpha_F_d0 / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L * inv_det_L / (p_Iz * p_m) - (-cse_6 * det_L_alpha_F_d1 * inv_det_L / (p_Iz * p_m) - det_L_alpha_F_d2 + ((cse_5 * cse_4 * s_phi_d1 - cse_1 * cse_2 * s_theta_d1) * s_theta_d1 / (p_Iz * p_m) - (-cse_5 * cse_4 * s_theta_d1 + cse_1 * cse_2 * s_phi_d1) * s_phi_d1 / (p_Iz * p_m) + (((p_Iz - p_Iy) * s_psi_d1 * s_theta_d1 - uz2_0) * cse_2 * cse_5 / p_Ix + (-uz2_1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1) * cse_1 * cse_4 / p_Iy) / (p_Iz * p_m)) * alpha_F_d0) * inv_det_L;
+  result(0, 2) = cse_6 * (2.0 * cse_6 * alpha_F_d0 / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L
+      * inv_det_L / (p_Iz * p_m)
+      - (-cse_6 * det_L_alpha_F_d1 * inv_det_L / (p_Iz * p_m) - det_L_alpha_F_d2
+      + ((cse_5 * cse_4 * s_phi_d1 - cse_1 * cse_2 * s_theta_d1) * s_theta_d1 / (p_Iz * p_m)
+      - (-cse_5 * cse_4 * s_theta_d1 + cse_1 * cse_2 * s_phi_d1) * s_phi_d1 / (p_Iz * p_m)
+      + (((p_Iz - p_Iy) * s_psi_d1 * s_theta_d1 - uz2_0) * cse_2 * cse_5 / p_Ix
+      + (-uz2_1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1) * cse_1 * cse_4 / p_Iy) / (p_Iz * p_m))
+      * alpha_F_d0) * inv_det_L;
   result(1, 0) = alpha_tau_psi_d0;
   result(1, 1) = 0.0;
   result(1, 2) = 0.0;
@@ -514,7 +672,10 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
 // The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then
 // y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).
 // operations: 122
-inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, [[maybe_unused]] int* guard_activations = nullptr) noexcept {
+inline OutputJets output_jets([[maybe_unused]] const State& state,
+    [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters,
+    [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin,
+    [[maybe_unused]] int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
   const double p_Iz = parameters[2];
@@ -533,18 +694,22 @@ inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unuse
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
   const double p_g = parameters[3];
-  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + cse_0 * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
+  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + cse_0 * s_z_d1 + k_b_z_0 * r_z
+      + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
   const double cse_1 = std::cos(s_phi);
   const double cse_2 = std::cos(s_theta);
   const double r_z_d3 = reference(2, 3);
-  const double det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1 + cse_0 * (-p_g + (-p_kz * s_z_d1 + cse_1 * cse_2 * alpha_F_d0) / p_m) + k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
+  const double det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1
+      + cse_0 * (-p_g + (-p_kz * s_z_d1 + cse_1 * cse_2 * alpha_F_d0) / p_m) + k_b_z_0 * r_z_d1
+      + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
   const double cse_3 = std::sin(s_theta);
   const double s_theta_d1 = state[10];
   const double cse_4 = std::sin(s_phi);
   const double s_phi_d1 = state[9];
-  const double alpha_F_d1 = ((cse_1 * cse_3 * s_theta_d1 + cse_2 * cse_4 * s_phi_d1) * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L;
+  const double alpha_F_d1 = ((cse_1 * cse_3 * s_theta_d1 + cse_2 * cse_4 * s_phi_d1)
+      * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L;
   const double s_x = state[0];
   const double s_x_d1 = state[6];
   const double p_kx = parameters[4];
@@ -563,11 +728,17 @@ inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unuse
   result[0] = s_x;
   result[1] = s_x_d1;
   result[2] = cse_8;
-  result[3] = cse_7 * alpha_F_d1 / p_m - ((cse_5 * cse_4 * cse_3 - cse_1 * cse_6) * s_phi_d1 / p_m - cse_1 * cse_5 * cse_2 * s_theta_d1 / p_m + cse_9 * s_psi_d1 / p_m) * alpha_F_d0 - cse_8 * p_kx / p_m;
+  result[3] = cse_7 * alpha_F_d1 / p_m
+      - ((cse_5 * cse_4 * cse_3 - cse_1 * cse_6) * s_phi_d1 / p_m
+      - cse_1 * cse_5 * cse_2 * s_theta_d1 / p_m + cse_9 * s_psi_d1 / p_m) * alpha_F_d0
+      - cse_8 * p_kx / p_m;
   result[4] = s_y;
   result[5] = s_y_d1;
   result[6] = cse_10;
-  result[7] = cse_9 * alpha_F_d1 / p_m - (-cse_7 * s_psi_d1 / p_m - cse_1 * cse_2 * cse_6 * s_theta_d1 / p_m + (cse_1 * cse_5 + cse_4 * cse_6 * cse_3) * s_phi_d1 / p_m) * alpha_F_d0 - cse_10 * p_ky / p_m;
+  result[7] = cse_9 * alpha_F_d1 / p_m
+      - (-cse_7 * s_psi_d1 / p_m - cse_1 * cse_2 * cse_6 * s_theta_d1 / p_m
+      + (cse_1 * cse_5 + cse_4 * cse_6 * cse_3) * s_phi_d1 / p_m) * alpha_F_d0
+      - cse_10 * p_ky / p_m;
   result[8] = s_z;
   result[9] = s_z_d1;
   result[10] = s_psi;
@@ -576,10 +747,14 @@ inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unuse
   return result;
 }
 
-// The singular measures the laws divide by (Remark 3): det_L (det of the leftover gain L, eq. (21)/(41)), det_Gamma (det of Gamma, the u_z2 gain of the exact law).
+// The singular measures the laws divide by (Remark 3): det_L (det of the leftover gain L, eq.
+// (21)/(41)), det_Gamma (det of Gamma, the u_z2 gain of the exact law).
 // A law clips each to at least `margin` in magnitude and counts the clip.
 // operations: 69
-inline Singularities singularity_measures([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin) noexcept {
+inline Singularities singularity_measures([[maybe_unused]] const State& state,
+    [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters,
+    [[maybe_unused]] const Gains& gains,
+    [[maybe_unused]] double margin = kDefaultGuardMargin) noexcept {
   [[maybe_unused]] int* const guard_activations = nullptr;
   const double s_phi = state[3];
   const double s_theta = state[4];
@@ -598,17 +773,20 @@ inline Singularities singularity_measures([[maybe_unused]] const State& state, [
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
   const double p_g = parameters[3];
-  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + (-k_a_z_1 + p_kz / p_m) * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
+  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + (-k_a_z_1 + p_kz / p_m) * s_z_d1 + k_b_z_0 * r_z
+      + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
   const double cse_0 = std::cos(s_theta);
   const double cse_1 = std::sin(s_phi);
   const double p_Ix = parameters[0];
-  const double alpha_F_d2_per_tau_phi = cse_0 * cse_1 * alpha_F_d0 * inv_det_L / (p_Ix * p_Iz * p_m);
+  const double alpha_F_d2_per_tau_phi = cse_0 * cse_1 * alpha_F_d0 * inv_det_L
+      / (p_Ix * p_Iz * p_m);
   const double cse_2 = std::cos(s_phi);
   const double cse_3 = std::sin(s_theta);
   const double p_Iy = parameters[1];
-  const double alpha_F_d2_per_tau_theta = cse_2 * cse_3 * alpha_F_d0 * inv_det_L / (p_Iy * p_Iz * p_m);
+  const double alpha_F_d2_per_tau_theta = cse_2 * cse_3 * alpha_F_d0 * inv_det_L
+      / (p_Iy * p_Iz * p_m);
   const double cse_4 = cse_0 * alpha_F_d0 / p_Iy + cse_3 * alpha_F_d2_per_tau_theta;
   const double s_psi = state[5];
   const double cse_5 = std::cos(s_psi);
@@ -618,7 +796,9 @@ inline Singularities singularity_measures([[maybe_unused]] const State& state, [
   const double cse_9 = cse_5 * cse_5 + cse_7 * cse_7;
   Singularities result;
   result[0] = det_L;
-  result[1] = (((cse_4 * cse_6 + cse_4 * cse_8) * cse_2 / p_Ix + cse_9 * cse_0 * cse_1 * alpha_F_d2_per_tau_phi / p_Iy) * cse_2 + cse_9 * cse_3 * cse_1 * cse_1 * alpha_F_d2_per_tau_theta / p_Ix) * alpha_F_d0 / (p_m * p_m);
+  result[1] = (((cse_4 * cse_6 + cse_4 * cse_8) * cse_2 / p_Ix
+      + cse_9 * cse_0 * cse_1 * alpha_F_d2_per_tau_phi / p_Iy) * cse_2
+      + cse_9 * cse_3 * cse_1 * cse_1 * alpha_F_d2_per_tau_theta / p_Ix) * alpha_F_d0 / (p_m * p_m);
   return result;
 }
 
@@ -663,7 +843,10 @@ inline ReferenceJets reference_jets([[maybe_unused]] double t) noexcept {
 // the reference r_o(t_k) and the linear loop's y_o(t_k). Returns k at the first state with an
 // entry beyond `limit` or NaN (its row written), else samples + 1. Operations are per sample.
 // operations: 1204
-inline long sampled_run(State state, const Parameters& parameters, const Gains& gains, double margin, long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, double* inputs, double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {
+inline long sampled_run(State state, const Parameters& parameters, const Gains& gains,
+    double margin, long samples, double h, double limit, const double* linear_step,
+    double* linear_state, double* states, double* inputs, double* references,
+    double* linear_outputs, int* guard_activations = nullptr) noexcept {
   const long rows = samples + 1;
   const auto linear_inputs = [&gains](const ReferenceJets& r) {  // v_o = b_o r_o^(0~p)
     Eigen::Matrix<double, kOutputs, 1> v;
@@ -692,28 +875,62 @@ inline long sampled_run(State state, const Parameters& parameters, const Gains& 
     v_window.col(3) = linear_inputs(reference);
     if (k > 0) {
       {  // x
-        const double w0 = linear_state[0], w1 = linear_state[1], w2 = linear_state[2], w3 = linear_state[3];
-        linear_state[0] = (linear_step[0] * w0 + linear_step[1] * w1 + linear_step[2] * w2 + linear_step[3] * w3) + (linear_step[4] * v_window(0, 0) + linear_step[5] * v_window(0, 1) + linear_step[6] * v_window(0, 2) + linear_step[7] * v_window(0, 3));
-        linear_state[1] = (linear_step[8] * w0 + linear_step[9] * w1 + linear_step[10] * w2 + linear_step[11] * w3) + (linear_step[12] * v_window(0, 0) + linear_step[13] * v_window(0, 1) + linear_step[14] * v_window(0, 2) + linear_step[15] * v_window(0, 3));
-        linear_state[2] = (linear_step[16] * w0 + linear_step[17] * w1 + linear_step[18] * w2 + linear_step[19] * w3) + (linear_step[20] * v_window(0, 0) + linear_step[21] * v_window(0, 1) + linear_step[22] * v_window(0, 2) + linear_step[23] * v_window(0, 3));
-        linear_state[3] = (linear_step[24] * w0 + linear_step[25] * w1 + linear_step[26] * w2 + linear_step[27] * w3) + (linear_step[28] * v_window(0, 0) + linear_step[29] * v_window(0, 1) + linear_step[30] * v_window(0, 2) + linear_step[31] * v_window(0, 3));
+        const double w0 = linear_state[0], w1 = linear_state[1], w2 = linear_state[2],
+            w3 = linear_state[3];
+        linear_state[0] = (linear_step[0] * w0 + linear_step[1] * w1 + linear_step[2] * w2
+            + linear_step[3] * w3)
+            + (linear_step[4] * v_window(0, 0) + linear_step[5] * v_window(0, 1)
+            + linear_step[6] * v_window(0, 2) + linear_step[7] * v_window(0, 3));
+        linear_state[1] = (linear_step[8] * w0 + linear_step[9] * w1 + linear_step[10] * w2
+            + linear_step[11] * w3)
+            + (linear_step[12] * v_window(0, 0) + linear_step[13] * v_window(0, 1)
+            + linear_step[14] * v_window(0, 2) + linear_step[15] * v_window(0, 3));
+        linear_state[2] = (linear_step[16] * w0 + linear_step[17] * w1 + linear_step[18] * w2
+            + linear_step[19] * w3)
+            + (linear_step[20] * v_window(0, 0) + linear_step[21] * v_window(0, 1)
+            + linear_step[22] * v_window(0, 2) + linear_step[23] * v_window(0, 3));
+        linear_state[3] = (linear_step[24] * w0 + linear_step[25] * w1 + linear_step[26] * w2
+            + linear_step[27] * w3)
+            + (linear_step[28] * v_window(0, 0) + linear_step[29] * v_window(0, 1)
+            + linear_step[30] * v_window(0, 2) + linear_step[31] * v_window(0, 3));
       }
       {  // y
-        const double w0 = linear_state[4], w1 = linear_state[5], w2 = linear_state[6], w3 = linear_state[7];
-        linear_state[4] = (linear_step[32] * w0 + linear_step[33] * w1 + linear_step[34] * w2 + linear_step[35] * w3) + (linear_step[36] * v_window(1, 0) + linear_step[37] * v_window(1, 1) + linear_step[38] * v_window(1, 2) + linear_step[39] * v_window(1, 3));
-        linear_state[5] = (linear_step[40] * w0 + linear_step[41] * w1 + linear_step[42] * w2 + linear_step[43] * w3) + (linear_step[44] * v_window(1, 0) + linear_step[45] * v_window(1, 1) + linear_step[46] * v_window(1, 2) + linear_step[47] * v_window(1, 3));
-        linear_state[6] = (linear_step[48] * w0 + linear_step[49] * w1 + linear_step[50] * w2 + linear_step[51] * w3) + (linear_step[52] * v_window(1, 0) + linear_step[53] * v_window(1, 1) + linear_step[54] * v_window(1, 2) + linear_step[55] * v_window(1, 3));
-        linear_state[7] = (linear_step[56] * w0 + linear_step[57] * w1 + linear_step[58] * w2 + linear_step[59] * w3) + (linear_step[60] * v_window(1, 0) + linear_step[61] * v_window(1, 1) + linear_step[62] * v_window(1, 2) + linear_step[63] * v_window(1, 3));
+        const double w0 = linear_state[4], w1 = linear_state[5], w2 = linear_state[6],
+            w3 = linear_state[7];
+        linear_state[4] = (linear_step[32] * w0 + linear_step[33] * w1 + linear_step[34] * w2
+            + linear_step[35] * w3)
+            + (linear_step[36] * v_window(1, 0) + linear_step[37] * v_window(1, 1)
+            + linear_step[38] * v_window(1, 2) + linear_step[39] * v_window(1, 3));
+        linear_state[5] = (linear_step[40] * w0 + linear_step[41] * w1 + linear_step[42] * w2
+            + linear_step[43] * w3)
+            + (linear_step[44] * v_window(1, 0) + linear_step[45] * v_window(1, 1)
+            + linear_step[46] * v_window(1, 2) + linear_step[47] * v_window(1, 3));
+        linear_state[6] = (linear_step[48] * w0 + linear_step[49] * w1 + linear_step[50] * w2
+            + linear_step[51] * w3)
+            + (linear_step[52] * v_window(1, 0) + linear_step[53] * v_window(1, 1)
+            + linear_step[54] * v_window(1, 2) + linear_step[55] * v_window(1, 3));
+        linear_state[7] = (linear_step[56] * w0 + linear_step[57] * w1 + linear_step[58] * w2
+            + linear_step[59] * w3)
+            + (linear_step[60] * v_window(1, 0) + linear_step[61] * v_window(1, 1)
+            + linear_step[62] * v_window(1, 2) + linear_step[63] * v_window(1, 3));
       }
       {  // z
         const double w0 = linear_state[8], w1 = linear_state[9];
-        linear_state[8] = (linear_step[64] * w0 + linear_step[65] * w1) + (linear_step[66] * v_window(2, 0) + linear_step[67] * v_window(2, 1) + linear_step[68] * v_window(2, 2) + linear_step[69] * v_window(2, 3));
-        linear_state[9] = (linear_step[70] * w0 + linear_step[71] * w1) + (linear_step[72] * v_window(2, 0) + linear_step[73] * v_window(2, 1) + linear_step[74] * v_window(2, 2) + linear_step[75] * v_window(2, 3));
+        linear_state[8] = (linear_step[64] * w0 + linear_step[65] * w1)
+            + (linear_step[66] * v_window(2, 0) + linear_step[67] * v_window(2, 1)
+            + linear_step[68] * v_window(2, 2) + linear_step[69] * v_window(2, 3));
+        linear_state[9] = (linear_step[70] * w0 + linear_step[71] * w1)
+            + (linear_step[72] * v_window(2, 0) + linear_step[73] * v_window(2, 1)
+            + linear_step[74] * v_window(2, 2) + linear_step[75] * v_window(2, 3));
       }
       {  // psi
         const double w0 = linear_state[10], w1 = linear_state[11];
-        linear_state[10] = (linear_step[76] * w0 + linear_step[77] * w1) + (linear_step[78] * v_window(3, 0) + linear_step[79] * v_window(3, 1) + linear_step[80] * v_window(3, 2) + linear_step[81] * v_window(3, 3));
-        linear_state[11] = (linear_step[82] * w0 + linear_step[83] * w1) + (linear_step[84] * v_window(3, 0) + linear_step[85] * v_window(3, 1) + linear_step[86] * v_window(3, 2) + linear_step[87] * v_window(3, 3));
+        linear_state[10] = (linear_step[76] * w0 + linear_step[77] * w1)
+            + (linear_step[78] * v_window(3, 0) + linear_step[79] * v_window(3, 1)
+            + linear_step[80] * v_window(3, 2) + linear_step[81] * v_window(3, 3));
+        linear_state[11] = (linear_step[82] * w0 + linear_step[83] * w1)
+            + (linear_step[84] * v_window(3, 0) + linear_step[85] * v_window(3, 1)
+            + linear_step[86] * v_window(3, 2) + linear_step[87] * v_window(3, 3));
       }
     }
     for (int o = 0, w = 0; o < kOutputs; w += kOutputDegrees[o], ++o) {
@@ -729,7 +946,8 @@ inline long sampled_run(State state, const Parameters& parameters, const Gains& 
     const State k3 = plant(stage, u, parameters);
     for (int i = 0; i < kStateSize; ++i) stage[i] = state[i] + h * k3[i];
     const State k4 = plant(stage, u, parameters);
-    for (int i = 0; i < kStateSize; ++i) state[i] += (h / 6) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    for (int i = 0; i < kStateSize; ++i) state[i] += (h / 6)
+        * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   }
 }
 
@@ -745,51 +963,70 @@ static_assert(HOFA_LAW_ABI_VERSION == 2, "this law fills law ABI version 2: deri
 inline const hofa_law_v1& law_v1() noexcept {
   static const hofa_law_v1 law = {
       2, kModel, kToolVersion, kSpecDigest, kMethod,
-      kOrder, kCoordinates, kInputs, kStateSize, kParameters, kOutputs, kReferenceJets, kGains, kOutputJets, kUz1,
+      kOrder, kCoordinates, kInputs, kStateSize, kParameters, kOutputs, kReferenceJets, kGains,
+          kOutputJets, kUz1,
       kUz2, kSingularities,
-      kStateNames, kInputNames, kOutputNames, kParameterNames, kGainNames, kOutputDegrees, kNumeratorTerms,
+      kStateNames, kInputNames, kOutputNames, kParameterNames, kGainNames, kOutputDegrees,
+          kNumeratorTerms,
       kDefaultParameters, kDefaultGains, kOutputMap, kInputMap,
       [](const double* s, const double* u, const double* p, double* ds) {
         Eigen::Map<State> result(ds);
-        result = plant(Eigen::Map<const State>(s), Eigen::Map<const Input>(u), Eigen::Map<const Parameters>(p));
+        result = plant(Eigen::Map<const State>(s), Eigen::Map<const Input>(u),
+            Eigen::Map<const Parameters>(p));
       },
-      [](const double* s, const double* r, const double* p, const double* k, double margin, double* u) {
+      [](const double* s, const double* r, const double* p, const double* k, double margin,
+          double* u) {
         int activations = 0;
         Eigen::Map<Input> result(u);
-        result = exact_law(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
+        result = exact_law(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r),
+            Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
         return activations;
       },
-      [](const double* s, const double* r, const double* p, const double* k, double margin, double* uz1) {
+      [](const double* s, const double* r, const double* p, const double* k, double margin,
+          double* uz1) {
         int activations = 0;
         Eigen::Map<Uz1> result(uz1);
-        result = leftover_law(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
+        result = leftover_law(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r),
+            Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
         return activations;
       },
-      [](const double* s, [[maybe_unused]] const double* jets, const double* r, const double* p, const double* k,
+      [](const double* s, [[maybe_unused]] const double* jets, const double* r, const double* p,
+          const double* k,
          double margin, double* uz2) {
         int activations = 0;
         Eigen::Map<Uz2> result(uz2);
-        result = paper_law(Eigen::Map<const State>(s), Eigen::Map<const Uz1Jets>(jets), Eigen::Map<const ReferenceJets>(r),
-                                         Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
+        result = paper_law(Eigen::Map<const State>(s), Eigen::Map<const Uz1Jets>(jets),
+            Eigen::Map<const ReferenceJets>(r),
+                                         Eigen::Map<const Parameters>(p),
+                                             Eigen::Map<const Gains>(k), margin, &activations);
         return activations;
       },
       [](double t, double* r) { Eigen::Map<ReferenceJets> result(r);
         result = reference_jets(t); },
-      [](const double* s, const double* r, const double* p, const double* k, double margin, double* jets) {
+      [](const double* s, const double* r, const double* p, const double* k, double margin,
+          double* jets) {
         int activations = 0;
         Eigen::Map<OutputJets> result(jets);
-        result = output_jets(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
+        result = output_jets(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r),
+            Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
         return activations;
       },
-      [](const double* s, const double* r, const double* p, const double* k, double margin, double* measures) {
+      [](const double* s, const double* r, const double* p, const double* k, double margin,
+          double* measures) {
         Eigen::Map<Singularities> result(measures);
-        result = singularity_measures(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin);
+        result = singularity_measures(Eigen::Map<const State>(s),
+            Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p),
+            Eigen::Map<const Gains>(k), margin);
       },
-      [](const double* s, const double* p, const double* k, double margin, long samples, double h, double limit,
-         const double* linear_step, double* linear_state, double* states, double* inputs, double* references,
+      [](const double* s, const double* p, const double* k, double margin, long samples, double h,
+          double limit,
+         const double* linear_step, double* linear_state, double* states, double* inputs,
+             double* references,
          double* linear_outputs, int* activations) {
-        return sampled_run(Eigen::Map<const State>(s), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k),
-                           margin, samples, h, limit, linear_step, linear_state, states, inputs, references,
+        return sampled_run(Eigen::Map<const State>(s), Eigen::Map<const Parameters>(p),
+            Eigen::Map<const Gains>(k),
+                           margin, samples, h, limit, linear_step, linear_state, states, inputs,
+                               references,
                            linear_outputs, activations);
       },
   };

@@ -2,7 +2,8 @@
 // edit the spec and run `hofa derive` again.
 //
 // Model two_link_arm, method: fully actuated (Prop. 1).
-// z = Q q with z = (q1, q2), z1 = the first 0; u_z = P^-1 u with u_z = (tau1, tau2), u_z1 = the first 2.
+// z = Q q with z = (q1, q2), z1 = the first 0; u_z = P^-1 u with u_z = (tau1, tau2), u_z1 = the
+// first 2.
 // Depends on the C++ standard library and Eigen only.
 #pragma once
 
@@ -30,7 +31,8 @@ inline constexpr const char* kStateNames[] = {"q1", "q2", "q1'", "q2'"};
 inline constexpr const char* kInputNames[] = {"tau1", "tau2"};
 inline constexpr const char* kOutputNames[] = {"q1", "q2"};
 inline constexpr const char* kParameterNames[] = {"I1", "I2", "g", "l1", "lc1", "lc2", "m1", "m2"};
-inline constexpr const char* kGainNames[] = {"a_q1_0", "a_q1_1", "b_q1_0", "b_q1_1", "b_q1_2", "a_q2_0", "a_q2_1", "b_q2_0", "b_q2_1", "b_q2_2"};
+inline constexpr const char* kGainNames[] = {"a_q1_0", "a_q1_1", "b_q1_0", "b_q1_1", "b_q1_2",
+    "a_q2_0", "a_q2_1", "b_q2_0", "b_q2_1", "b_q2_2"};
 inline constexpr int kOutputDegrees[] = {2, 2};
 inline constexpr int kNumeratorTerms[] = {3, 3};
 
@@ -47,9 +49,12 @@ using Uz1Jets = Eigen::Matrix<double, kUz1, kOrder + 1>;  // (j, k) = u_z1j^(k)
 inline constexpr const char* kModel = "two_link_arm";
 inline constexpr const char* kMethod = "fully actuated (Prop. 1)";
 inline constexpr const char* kToolVersion = "0.1.0";
-inline constexpr const char* kSpecDigest = "47f25692dd79bd6d";  // FNV-1a 64 of the spec's canonical text
-inline constexpr double kDefaultParameters[] = {0.0833, 0.0427, 9.81, 1.0, 0.5, 0.4, 1.0, 0.8};  // the spec's values
-inline constexpr double kDefaultGains[] = {25.0, 10.0, 25.0, 10.0, 1.0, 25.0, 10.0, 25.0, 10.0, 1.0};  // the spec's design
+// FNV-1a 64 of the spec's canonical text
+inline constexpr const char* kSpecDigest = "47f25692dd79bd6d";
+inline constexpr double kDefaultParameters[] = {0.0833, 0.0427, 9.81, 1.0, 0.5, 0.4, 1.0,
+    0.8};  // the spec's values
+inline constexpr double kDefaultGains[] = {25.0, 10.0, 25.0, 10.0, 1.0, 25.0, 10.0, 25.0, 10.0,
+    1.0};  // the spec's design
 inline constexpr double kOutputMap[] = {1.0, 0.0, 0.0, 1.0};  // y = C q, column-major
 inline constexpr double kInputMap[] = {1.0, 0.0, 0.0, 1.0};  // u = P u_z, column-major
 
@@ -87,9 +92,11 @@ inline void finite_or_zero(Vector& v, int* activations) noexcept {
 }
 }  // namespace detail
 
-// The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u), with q^(m) from M(q) q^(m) = -h + S u.
+// The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u), with q^(m) from M(q) q^(m) = -h + S
+// u.
 // operations: 83
-inline State plant(const State& state, const Input& input, [[maybe_unused]] const Parameters& parameters) noexcept {
+inline State plant(const State& state, const Input& input,
+    [[maybe_unused]] const Parameters& parameters) noexcept {
   const double p_l1 = parameters[3];
   const double p_m2 = parameters[7];
   const double p_lc1 = parameters[4];
@@ -108,12 +115,17 @@ inline State plant(const State& state, const Input& input, [[maybe_unused]] cons
   const double p_g = parameters[2];
   const double cse_3 = std::cos(s_q1);
   const double u_tau2 = input[1];
-  const double gain_0_0 = p_l1 * p_l1 * p_m2 + p_lc1 * p_lc1 * p_m1 + p_lc2 * p_lc2 * p_m2 + 2.0 * cse_0 * p_l1 * p_lc2 * p_m2 + p_I1 + p_I2;
+  const double gain_0_0 = p_l1 * p_l1 * p_m2 + p_lc1 * p_lc1 * p_m1 + p_lc2 * p_lc2 * p_m2
+      + 2.0 * cse_0 * p_l1 * p_lc2 * p_m2 + p_I1 + p_I2;
   const double gain_0_1 = cse_1;
   const double gain_1_0 = cse_1;
   const double gain_1_1 = p_lc2 * p_lc2 * p_m2 + p_I2;
-  const double rhs_0 = cse_2 * s_q2_d1 * s_q2_d1 * p_l1 * p_lc2 * p_m2 + u_tau1 + 2.0 * cse_2 * p_l1 * p_lc2 * p_m2 * s_q1_d1 * s_q2_d1 - std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 - cse_3 * p_g * p_l1 * p_m2 - cse_3 * p_g * p_lc1 * p_m1;
-  const double rhs_1 = u_tau2 - std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 - cse_2 * s_q1_d1 * s_q1_d1 * p_l1 * p_lc2 * p_m2;
+  const double rhs_0 = cse_2 * s_q2_d1 * s_q2_d1 * p_l1 * p_lc2 * p_m2 + u_tau1
+      + 2.0 * cse_2 * p_l1 * p_lc2 * p_m2 * s_q1_d1 * s_q2_d1
+      - std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 - cse_3 * p_g * p_l1 * p_m2
+      - cse_3 * p_g * p_lc1 * p_m1;
+  const double rhs_1 = u_tau2 - std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2
+      - cse_2 * s_q1_d1 * s_q1_d1 * p_l1 * p_lc2 * p_m2;
   const double det_M = (-gain_0_1 * gain_1_0 + gain_0_0 * gain_1_1);
   const double inv_det_M = 1.0 / det_M;
   const double acceleration_0 = gain_1_1 * inv_det_M * rhs_0 - gain_0_1 * inv_det_M * rhs_1;
@@ -129,7 +141,10 @@ inline State plant(const State& state, const Input& input, [[maybe_unused]] cons
 // The leftover law (eq. 21, 41): u_z1 = L^-1 (v2 - A y2^(0~m-1) - f2y), which makes each leftover
 // output y2 follow y2^(m) + A y2^(0~m-1) = v2 (eq. 22, 42).
 // operations: 76
-inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+inline Uz1 leftover_law(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains,
+    [[maybe_unused]] double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const double p_l1 = parameters[3];
   const double p_m2 = parameters[7];
   const double p_lc1 = parameters[4];
@@ -148,7 +163,8 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
   const double k_a_q1_0 = gains[0];
   const double k_a_q1_1 = gains[1];
   const double s_q1_d1 = state[2];
-  const double cse_1 = -k_b_q1_0 * r_q1 - k_b_q1_1 * r_q1_d1 - k_b_q1_2 * r_q1_d2 + k_a_q1_0 * s_q1 + k_a_q1_1 * s_q1_d1;
+  const double cse_1 = -k_b_q1_0 * r_q1 - k_b_q1_1 * r_q1_d1 - k_b_q1_2 * r_q1_d2 + k_a_q1_0 * s_q1
+      + k_a_q1_1 * s_q1_d1;
   const double cse_2 = std::cos(s_q2);
   const double p_I1 = parameters[0];
   const double p_I2 = parameters[1];
@@ -161,13 +177,18 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
   const double k_a_q2_0 = gains[5];
   const double k_a_q2_1 = gains[6];
   const double s_q2_d1 = state[3];
-  const double cse_3 = -k_b_q2_0 * r_q2 - k_b_q2_1 * r_q2_d1 - k_b_q2_2 * r_q2_d2 + k_a_q2_0 * s_q2 + k_a_q2_1 * s_q2_d1;
+  const double cse_3 = -k_b_q2_0 * r_q2 - k_b_q2_1 * r_q2_d1 - k_b_q2_2 * r_q2_d2 + k_a_q2_0 * s_q2
+      + k_a_q2_1 * s_q2_d1;
   const double cse_4 = (cse_2 * p_l1 + p_lc2) * p_lc2 * p_m2 + p_I2;
   const double cse_5 = std::sin(s_q2);
   const double cse_6 = p_lc2 * p_lc2;
   Uz1 result;
-  result[0] = ((p_l1 * p_m2 + p_lc1 * p_m1) * std::cos(s_q1) + cse_0 * p_lc2 * p_m2) * p_g - cse_1 * (((2.0 * cse_2 * p_lc2 + p_l1) * p_l1 + p_lc2 * p_lc2) * p_m2 + p_lc1 * p_lc1 * p_m1 + p_I1 + p_I2) - cse_3 * cse_4 - (2.0 * s_q1_d1 + s_q2_d1) * cse_5 * p_l1 * p_lc2 * p_m2 * s_q2_d1;
-  result[1] = (cse_0 * p_g + cse_5 * s_q1_d1 * s_q1_d1 * p_l1) * p_lc2 * p_m2 - cse_1 * cse_4 - cse_3 * (cse_6 * p_m2 + p_I2);
+  result[0] = ((p_l1 * p_m2 + p_lc1 * p_m1) * std::cos(s_q1) + cse_0 * p_lc2 * p_m2) * p_g
+      - cse_1
+      * (((2.0 * cse_2 * p_lc2 + p_l1) * p_l1 + p_lc2 * p_lc2) * p_m2 + p_lc1 * p_lc1 * p_m1 + p_I1
+      + p_I2) - cse_3 * cse_4 - (2.0 * s_q1_d1 + s_q2_d1) * cse_5 * p_l1 * p_lc2 * p_m2 * s_q2_d1;
+  result[1] = (cse_0 * p_g + cse_5 * s_q1_d1 * s_q1_d1 * p_l1) * p_lc2 * p_m2 - cse_1 * cse_4
+      - cse_3 * (cse_6 * p_m2 + p_I2);
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
@@ -175,7 +196,10 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
 // The exact control law: u = B^-1 (v - A q^(0~m-1) - f) (Prop. 1, eq. 3-4), the leftover law
 // mapped through P. Divisors are guarded (Remark 3), NaN never leaves.
 // operations: 76
-inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+inline Input exact_law(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains,
+    [[maybe_unused]] double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const Uz1 uz = leftover_law(state, reference, parameters, gains, margin, guard_activations);
   Input result;
   result[0] = uz[0];
@@ -187,7 +211,10 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
 // The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then
 // y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).
 // operations: 0
-inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, [[maybe_unused]] int* guard_activations = nullptr) noexcept {
+inline OutputJets output_jets([[maybe_unused]] const State& state,
+    [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters,
+    [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin,
+    [[maybe_unused]] int* guard_activations = nullptr) noexcept {
   const double s_q1 = state[0];
   const double s_q1_d1 = state[2];
   const double s_q2 = state[1];
@@ -204,7 +231,10 @@ inline OutputJets output_jets([[maybe_unused]] const State& state, [[maybe_unuse
 // The singular measures the laws divide by (Remark 3): .
 // A law clips each to at least `margin` in magnitude and counts the clip.
 // operations: 0
-inline Singularities singularity_measures([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin) noexcept {
+inline Singularities singularity_measures([[maybe_unused]] const State& state,
+    [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters,
+    [[maybe_unused]] const Gains& gains,
+    [[maybe_unused]] double margin = kDefaultGuardMargin) noexcept {
   [[maybe_unused]] int* const guard_activations = nullptr;
   Singularities result;
   return result;
@@ -239,7 +269,10 @@ inline ReferenceJets reference_jets([[maybe_unused]] double t) noexcept {
 // the reference r_o(t_k) and the linear loop's y_o(t_k). Returns k at the first state with an
 // entry beyond `limit` or NaN (its row written), else samples + 1. Operations are per sample.
 // operations: 543
-inline long sampled_run(State state, const Parameters& parameters, const Gains& gains, double margin, long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, double* inputs, double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {
+inline long sampled_run(State state, const Parameters& parameters, const Gains& gains,
+    double margin, long samples, double h, double limit, const double* linear_step,
+    double* linear_state, double* states, double* inputs, double* references,
+    double* linear_outputs, int* guard_activations = nullptr) noexcept {
   const long rows = samples + 1;
   const auto linear_inputs = [&gains](const ReferenceJets& r) {  // v_o = b_o r_o^(0~p)
     Eigen::Matrix<double, kOutputs, 1> v;
@@ -269,13 +302,21 @@ inline long sampled_run(State state, const Parameters& parameters, const Gains& 
     if (k > 0) {
       {  // q1
         const double w0 = linear_state[0], w1 = linear_state[1];
-        linear_state[0] = (linear_step[0] * w0 + linear_step[1] * w1) + (linear_step[2] * v_window(0, 0) + linear_step[3] * v_window(0, 1) + linear_step[4] * v_window(0, 2) + linear_step[5] * v_window(0, 3));
-        linear_state[1] = (linear_step[6] * w0 + linear_step[7] * w1) + (linear_step[8] * v_window(0, 0) + linear_step[9] * v_window(0, 1) + linear_step[10] * v_window(0, 2) + linear_step[11] * v_window(0, 3));
+        linear_state[0] = (linear_step[0] * w0 + linear_step[1] * w1)
+            + (linear_step[2] * v_window(0, 0) + linear_step[3] * v_window(0, 1)
+            + linear_step[4] * v_window(0, 2) + linear_step[5] * v_window(0, 3));
+        linear_state[1] = (linear_step[6] * w0 + linear_step[7] * w1)
+            + (linear_step[8] * v_window(0, 0) + linear_step[9] * v_window(0, 1)
+            + linear_step[10] * v_window(0, 2) + linear_step[11] * v_window(0, 3));
       }
       {  // q2
         const double w0 = linear_state[2], w1 = linear_state[3];
-        linear_state[2] = (linear_step[12] * w0 + linear_step[13] * w1) + (linear_step[14] * v_window(1, 0) + linear_step[15] * v_window(1, 1) + linear_step[16] * v_window(1, 2) + linear_step[17] * v_window(1, 3));
-        linear_state[3] = (linear_step[18] * w0 + linear_step[19] * w1) + (linear_step[20] * v_window(1, 0) + linear_step[21] * v_window(1, 1) + linear_step[22] * v_window(1, 2) + linear_step[23] * v_window(1, 3));
+        linear_state[2] = (linear_step[12] * w0 + linear_step[13] * w1)
+            + (linear_step[14] * v_window(1, 0) + linear_step[15] * v_window(1, 1)
+            + linear_step[16] * v_window(1, 2) + linear_step[17] * v_window(1, 3));
+        linear_state[3] = (linear_step[18] * w0 + linear_step[19] * w1)
+            + (linear_step[20] * v_window(1, 0) + linear_step[21] * v_window(1, 1)
+            + linear_step[22] * v_window(1, 2) + linear_step[23] * v_window(1, 3));
       }
     }
     for (int o = 0, w = 0; o < kOutputs; w += kOutputDegrees[o], ++o) {
@@ -291,7 +332,8 @@ inline long sampled_run(State state, const Parameters& parameters, const Gains& 
     const State k3 = plant(stage, u, parameters);
     for (int i = 0; i < kStateSize; ++i) stage[i] = state[i] + h * k3[i];
     const State k4 = plant(stage, u, parameters);
-    for (int i = 0; i < kStateSize; ++i) state[i] += (h / 6) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    for (int i = 0; i < kStateSize; ++i) state[i] += (h / 6)
+        * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   }
 }
 
@@ -307,44 +349,60 @@ static_assert(HOFA_LAW_ABI_VERSION == 2, "this law fills law ABI version 2: deri
 inline const hofa_law_v1& law_v1() noexcept {
   static const hofa_law_v1 law = {
       2, kModel, kToolVersion, kSpecDigest, kMethod,
-      kOrder, kCoordinates, kInputs, kStateSize, kParameters, kOutputs, kReferenceJets, kGains, kOutputJets, kUz1,
+      kOrder, kCoordinates, kInputs, kStateSize, kParameters, kOutputs, kReferenceJets, kGains,
+          kOutputJets, kUz1,
       kUz2, kSingularities,
-      kStateNames, kInputNames, kOutputNames, kParameterNames, kGainNames, kOutputDegrees, kNumeratorTerms,
+      kStateNames, kInputNames, kOutputNames, kParameterNames, kGainNames, kOutputDegrees,
+          kNumeratorTerms,
       kDefaultParameters, kDefaultGains, kOutputMap, kInputMap,
       [](const double* s, const double* u, const double* p, double* ds) {
         Eigen::Map<State> result(ds);
-        result = plant(Eigen::Map<const State>(s), Eigen::Map<const Input>(u), Eigen::Map<const Parameters>(p));
+        result = plant(Eigen::Map<const State>(s), Eigen::Map<const Input>(u),
+            Eigen::Map<const Parameters>(p));
       },
-      [](const double* s, const double* r, const double* p, const double* k, double margin, double* u) {
+      [](const double* s, const double* r, const double* p, const double* k, double margin,
+          double* u) {
         int activations = 0;
         Eigen::Map<Input> result(u);
-        result = exact_law(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
+        result = exact_law(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r),
+            Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
         return activations;
       },
-      [](const double* s, const double* r, const double* p, const double* k, double margin, double* uz1) {
+      [](const double* s, const double* r, const double* p, const double* k, double margin,
+          double* uz1) {
         int activations = 0;
         Eigen::Map<Uz1> result(uz1);
-        result = leftover_law(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
+        result = leftover_law(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r),
+            Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
         return activations;
       },
       nullptr,
       [](double t, double* r) { Eigen::Map<ReferenceJets> result(r);
         result = reference_jets(t); },
-      [](const double* s, const double* r, const double* p, const double* k, double margin, double* jets) {
+      [](const double* s, const double* r, const double* p, const double* k, double margin,
+          double* jets) {
         int activations = 0;
         Eigen::Map<OutputJets> result(jets);
-        result = output_jets(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
+        result = output_jets(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r),
+            Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin, &activations);
         return activations;
       },
-      [](const double* s, const double* r, const double* p, const double* k, double margin, double* measures) {
+      [](const double* s, const double* r, const double* p, const double* k, double margin,
+          double* measures) {
         Eigen::Map<Singularities> result(measures);
-        result = singularity_measures(Eigen::Map<const State>(s), Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k), margin);
+        result = singularity_measures(Eigen::Map<const State>(s),
+            Eigen::Map<const ReferenceJets>(r), Eigen::Map<const Parameters>(p),
+            Eigen::Map<const Gains>(k), margin);
       },
-      [](const double* s, const double* p, const double* k, double margin, long samples, double h, double limit,
-         const double* linear_step, double* linear_state, double* states, double* inputs, double* references,
+      [](const double* s, const double* p, const double* k, double margin, long samples, double h,
+          double limit,
+         const double* linear_step, double* linear_state, double* states, double* inputs,
+             double* references,
          double* linear_outputs, int* activations) {
-        return sampled_run(Eigen::Map<const State>(s), Eigen::Map<const Parameters>(p), Eigen::Map<const Gains>(k),
-                           margin, samples, h, limit, linear_step, linear_state, states, inputs, references,
+        return sampled_run(Eigen::Map<const State>(s), Eigen::Map<const Parameters>(p),
+            Eigen::Map<const Gains>(k),
+                           margin, samples, h, limit, linear_step, linear_state, states, inputs,
+                               references,
                            linear_outputs, activations);
       },
   };
