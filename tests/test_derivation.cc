@@ -7,9 +7,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "codegen/law_interface.h"
+#include "codegen/wrap_lines.h"
+#include "symbolic/code_block.h"
 #include "symbolic/multiple_angles.h"
 #include "pipeline/pipeline.h"
 
@@ -202,28 +205,190 @@ TEST(MultipleAngles, RewritesHarmonicsThroughTheFundamental) {
   EXPECT_TRUE(hofa::multiple_angles(beyond)[1].is_equal(beyond[1]));
 }
 
+namespace {
+
+struct Printed {
+  std::string text;  // the temporaries, then the expression's own text
+  int operations;
+};
+
+// One expression printed by a CodeBlock of its own, with each symbol bound to its name.
+Printed printed(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& symbols) {
+  hofa::CodeBlock block;
+  for (const GiNaC::symbol& s : symbols) block.bind(s, s.get_name());
+  const std::vector<std::string> texts = block.compute({e});
+  return {block.text() + texts.at(0), block.operations()};
+}
+
+}  // namespace
+
+// A negated sum written out in place has its terms' signs flipped, in the sum's own order:
+// -(-b + c d + a) is written b - c d - a (the same double, one negation fewer), as a whole
+// expression, as the first factor of a leading product and as a function's argument. Inside a
+// sum the product's minus is the sum's ` - `; a shared sum is a temporary, cse_N.
+TEST(CodeBlock, WritesANegatedSumWithItsTermsFlipped) {
+  const GiNaC::symbol a("a"), b("b"), c("c"), d("d"), x("x");
+  const std::vector<GiNaC::symbol> all{a, b, c, d, x};
+  const GiNaC::ex s = a - b + c * d;  // canonically signed: printed -b + c * d + a
+  const auto expect = [&](const GiNaC::ex& e, const std::string& text, int operations) {
+    const Printed p = printed(e, all);
+    EXPECT_EQ(p.text, text) << e;
+    EXPECT_EQ(p.operations, operations) << e;
+  };
+  expect(s, "-b + c * d + a", 4);
+  expect(-s, "b - c * d - a", 3);                     // was -(-b + c * d + a), 5
+  expect(-s * x, "(b - c * d - a) * x", 4);           // was -(-b + c * d + a) * x, 6
+  expect(-s * x / d, "(b - c * d - a) * x / d", 5);   // was -(-b + c * d + a) * x / d, 7
+  expect(sin(-s), "std::sin((b - c * d - a))", 4);    // was std::sin((-(-b + c * d + a))), 6
+  expect(a - s * x, "a - (-b + c * d + a) * x", 6);  // not leading: the sum's own minus
+  expect(exp(-s) * (-s) * x, "  const double cse_0 = -b + c * d + a;\n-cse_0 * std::exp((-cse_0)) * x", 9);
+}
+
+// CSE temporaries are cse_0, cse_1, ...: no name to read as the time t. Every other local of a
+// generated function starts with a prefix of its own (s_, p_, r_, k_, w_, u_, alpha_, det_, ...),
+// so that no name from a spec can be one.
+TEST(CodeBlock, NamesTemporariesCse) {
+  const GiNaC::symbol a("a"), b("b"), c("c"), d("d");
+  hofa::CodeBlock block;
+  for (const GiNaC::symbol& s : {a, b, c, d}) block.bind(s, s.get_name());
+  const std::vector<std::string> texts = block.compute({sin(a + b) * c, sin(a + b) * d, cos(a) * c, cos(a) * d});
+  EXPECT_EQ(block.text(), "  const double cse_0 = std::sin((a + b));\n  const double cse_1 = std::cos(a);\n");
+  EXPECT_EQ(texts, (std::vector<std::string>{"cse_0 * c", "cse_0 * d", "cse_1 * c", "cse_1 * d"}));
+}
+
+// No name from a spec can be a temporary's: a spec's names reach the code with a prefix
+// (s_, u_, p_, r_, k_, w_, alpha_, det_, inv_), a temporary is cse_N. A spec that names
+// everything cse_N gets each local declared once per function all the same.
+TEST(Emission, NoSpecNameCanBecomeATemporary) {
+  const std::string spec =
+      "name: clash\norder: 2\ncoordinates: [cse_0, cse_1]\ninputs: [cse_2, cse_3]\nparameters: {cse_4: 2}\n"
+      "dynamics:\n  cse_0: cse_2/cse_4 + sin(cse_1)*cos(cse_1)*cse_0'\n  cse_1: cse_3 + sin(cse_1)*cos(cse_1)\n"
+      "control:\n  cse_0: {characteristic: (s+1)^2}\n  cse_1: {characteristic: (s+2)^2}\n";
+  const hofa::Pipeline p(hofa::parse_spec(spec, "clash.yaml"));
+  const std::string& header = p.emission.files.at(0).content;
+  int temporaries = 0;
+  for (std::size_t start = 0, end; (end = header.find("\n}\n", start)) != std::string::npos; start = end + 3) {
+    std::istringstream function(header.substr(start, end - start));
+    std::set<std::string> declared;
+    for (std::string line; std::getline(function, line);) {
+      const std::size_t at = line.rfind("  const double ", 0) == 0 ? 15 : std::string::npos;
+      if (at == std::string::npos) continue;
+      const std::string name = line.substr(at, line.find(' ', at) - at);
+      EXPECT_TRUE(declared.insert(name).second) << name << " declared twice:\n" << header;
+      temporaries += name.rfind("cse_", 0) == 0;
+    }
+  }
+  EXPECT_GT(temporaries, 0);
+  for (const char* local : {"s_cse_0 = state[0]", "s_cse_1_d1 = state[3]", "u_cse_2 = input[0]", "p_cse_4 = parameters[0]"}) {
+    EXPECT_NE(header.find(std::string("const double ") + local + ";"), std::string::npos) << local;
+  }
+}
+
+// wrap_lines: what a reader of a generated header sees at 100 columns, shown here at 40.
+TEST(WrapLines, BreaksALongSumBeforeItsLoosestOuterOperator) {
+  EXPECT_EQ(hofa::wrap_lines("  const double x = alpha * beta + gamma * delta - epsilon * zeta;\n", 40),
+            "  const double x = alpha * beta\n"
+            "      + gamma * delta - epsilon * zeta;\n");
+  // The outermost level first: inside the parentheses only where nothing outside fits.
+  EXPECT_EQ(hofa::wrap_lines("  const double rhs = (alpha * beta + gamma) * delta - (epsilon + eta) * zeta;\n", 40),
+            "  const double rhs = (alpha * beta\n"
+            "      + gamma) * delta\n"
+            "      - (epsilon + eta) * zeta;\n");
+}
+
+TEST(WrapLines, BreaksALongArgumentListAfterCommas) {
+  EXPECT_EQ(hofa::wrap_lines("inline double f(const State& state, const Gains& gains, double margin) noexcept {\n", 40),
+            "inline double f(const State& state,\n"
+            "    const Gains& gains,\n"
+            "    double margin) noexcept {\n");
+  EXPECT_EQ(hofa::wrap_lines("f(a, b, c, d, e, f, g, h, i, j, k, l, m);", 20),
+            "f(a, b, c, d, e, f,\n"
+            "    g, h, i, j, k,\n"
+            "    l, m);");  // no final newline added
+}
+
+// A comment paragraph re-flowed by words with its own indentation and `// `; a label line
+// (`operations: N`) and the line after a sentence's end begin paragraphs of their own.
+TEST(WrapLines, ReflowsALongComment) {
+  EXPECT_EQ(hofa::wrap_lines("  // The leftover law makes each leftover output follow its reference (eq. 22), with\n"
+                             "  // its own gains.\n"
+                             "  // operations: 13\n",
+                             40),
+            "  // The leftover law makes each\n"
+            "  // leftover output follow its\n"
+            "  // reference (eq. 22), with its own\n"
+            "  // gains.\n"
+            "  // operations: 13\n");
+  EXPECT_EQ(hofa::wrap_lines("// One sentence that is too long to fit the line.\n// Another that fits.\n", 40),
+            "// One sentence that is too long to fit\n"
+            "// the line.\n"
+            "// Another that fits.\n");
+  // A trailing comment that does not fit goes on its own line above the code.
+  EXPECT_EQ(hofa::wrap_lines("  x = alpha_beta_gamma;  // a trailing comment that is long\n", 40),
+            "  // a trailing comment that is long\n"
+            "  x = alpha_beta_gamma;\n");
+}
+
+TEST(WrapLines, NeverBreaksInsideAStringLiteral) {
+  EXPECT_EQ(hofa::wrap_lines("const char* k[] = {\"a, b, c\", \"d, e, f\", \"g, h\"};\n", 40),
+            "const char* k[] = {\"a, b, c\", \"d, e, f\",\n"
+            "    \"g, h\"};\n");
+  EXPECT_EQ(hofa::wrap_lines("const char* k = \"one, two, three + four - five, six, seven\";\n", 30),
+            "const char* k = \"one, two, three + four - five, six, seven\";\n");
+  // No place inside a character literal (',') or a string with an escaped quote ("\", ").
+  EXPECT_EQ(hofa::wrap_lines("x = f('a', ',', \"\\\", \", b, c, d, e);\n", 20),
+            "x = f('a', ',',\n"
+            "    \"\\\", \", b, c, d,\n"
+            "    e);\n");
+}
+
+TEST(WrapLines, LeavesWhatCannotBeBroken) {
+  const std::string unbreakable = "  const double x = a_very_long_identifier_that_cannot_be_split;\n";
+  EXPECT_EQ(hofa::wrap_lines(unbreakable, 40), unbreakable);
+  const std::string preprocessor = "#define LONG_MACRO(a, b) ((a) + (b) + (a) * (b))\n";
+  EXPECT_EQ(hofa::wrap_lines(preprocessor, 20), preprocessor);
+  const std::string raw = "auto s = R\"(a, b, c,\nd, e, f, g, h, i)\" + x;\n";
+  EXPECT_EQ(hofa::wrap_lines(raw, 10), raw);
+  const std::string splice = "  // a comment that goes on \\\n  x = alpha_beta, gamma;  // and on \\\n  y = alpha, beta;\n";
+  EXPECT_EQ(hofa::wrap_lines(splice, 20), splice);
+  const std::string fits = "short, line;\r\n\n  // short\n";
+  EXPECT_EQ(hofa::wrap_lines(fits, 40), fits);
+  EXPECT_EQ(hofa::wrap_lines("f(alpha, beta);\r\n", 10), "f(alpha,\r\n    beta);\r\n");
+}
+
+// Every committed header is wrapped: no line over 100 columns but one that cannot be broken.
+TEST(WrapLines, TheGeneratedHeadersFitOneHundredColumns) {
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(std::string(HOFA_SOURCE_DIR) + "/generated")) {
+    if (entry.path().extension() != ".h") continue;
+    std::ifstream in(entry.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_EQ(hofa::wrap_lines(text.str(), 100), text.str()) << entry.path();
+  }
+}
+
 // Operation counts after CSE, pinned. They measure what the README's performance figures rest
-// on (the seed's 66-operation exact law, the 6-DOF's 558), so they may only go down: a rise is a
+// on (the seed's 58-operation exact law, the 6-DOF's 532), so they may only go down: a rise is a
 // regression of the derivation, the factoring or the CSE, and fails here; a fall is progress,
 // and fails here too until the pin (and the README's figure) says the new count.
 TEST(Emission, OperationCountsArePinnedAndMayOnlyGoDown) {
   const std::map<std::string, std::map<std::string, int>> pinned = {
-      {"flexible_joint", {{"plant", 19}, {"exact_law", 59}, {"psi", 21}, {"zeta", 1}, {"paper_law", 59},
-                          {"output_jets", 18}, {"singularity_measures", 2}, {"reference_jets", 8}, {"sampled_run", 272}}},
-      {"planar_quadrotor", {{"plant", 6}, {"leftover_law", 13}, {"exact_law", 66}, {"psi", 13}, {"zeta", 2},
-                            {"paper_law", 31}, {"closed_loop_uz1_jets", 48}, {"output_jets", 34},
-                            {"singularity_measures", 14}, {"reference_jets", 16}, {"sampled_run", 286}}},
-      {"planar_quadrotor_aggressive", {{"plant", 6}, {"leftover_law", 13}, {"exact_law", 70}, {"psi", 13}, {"zeta", 2},
-                                       {"paper_law", 35}, {"closed_loop_uz1_jets", 48}, {"output_jets", 34},
-                                       {"singularity_measures", 14}, {"reference_jets", 16}, {"sampled_run", 294}}},
-      {"planar_quadrotor_rotors", {{"plant", 21}, {"leftover_law", 13}, {"exact_law", 83}, {"psi", 13}, {"zeta", 2},
-                                   {"paper_law", 31}, {"closed_loop_uz1_jets", 48}, {"output_jets", 34},
-                                   {"singularity_measures", 17}, {"reference_jets", 16}, {"sampled_run", 363}}},
-      {"quadrotor_6dof", {{"plant", 69}, {"leftover_law", 45}, {"exact_law", 558}, {"psi", 139}, {"zeta", 42},
-                          {"paper_law", 368}, {"closed_loop_uz1_jets", 169}, {"output_jets", 128},
-                          {"singularity_measures", 69}, {"reference_jets", 32}, {"sampled_run", 1238}}},
-      {"two_link_arm", {{"plant", 89}, {"leftover_law", 80}, {"exact_law", 80}, {"output_jets", 0},
-                        {"singularity_measures", 0}, {"reference_jets", 23}, {"sampled_run", 573}}},
+      {"flexible_joint", {{"plant", 17}, {"exact_law", 57}, {"psi", 21}, {"zeta", 1}, {"paper_law", 57},
+                          {"output_jets", 14}, {"singularity_measures", 2}, {"reference_jets", 8}, {"sampled_run", 262}}},
+      {"planar_quadrotor", {{"plant", 6}, {"leftover_law", 11}, {"exact_law", 58}, {"psi", 11}, {"zeta", 2},
+                            {"paper_law", 31}, {"closed_loop_uz1_jets", 42}, {"output_jets", 30},
+                            {"singularity_measures", 12}, {"reference_jets", 14}, {"sampled_run", 276}}},
+      {"planar_quadrotor_aggressive", {{"plant", 6}, {"leftover_law", 11}, {"exact_law", 62}, {"psi", 11}, {"zeta", 2},
+                                       {"paper_law", 35}, {"closed_loop_uz1_jets", 42}, {"output_jets", 30},
+                                       {"singularity_measures", 12}, {"reference_jets", 16}, {"sampled_run", 286}}},
+      {"planar_quadrotor_rotors", {{"plant", 19}, {"leftover_law", 11}, {"exact_law", 75}, {"psi", 11}, {"zeta", 2},
+                                   {"paper_law", 31}, {"closed_loop_uz1_jets", 42}, {"output_jets", 30},
+                                   {"singularity_measures", 15}, {"reference_jets", 14}, {"sampled_run", 345}}},
+      {"quadrotor_6dof", {{"plant", 67}, {"leftover_law", 43}, {"exact_law", 532}, {"psi", 137}, {"zeta", 40},
+                          {"paper_law", 354}, {"closed_loop_uz1_jets", 159}, {"output_jets", 122},
+                          {"singularity_measures", 69}, {"reference_jets", 32}, {"sampled_run", 1204}}},
+      {"two_link_arm", {{"plant", 83}, {"leftover_law", 76}, {"exact_law", 76}, {"output_jets", 0},
+                        {"singularity_measures", 0}, {"reference_jets", 21}, {"sampled_run", 543}}},
   };
   std::size_t models = 0;
   for (const auto& entry : std::filesystem::directory_iterator(std::string(HOFA_SOURCE_DIR) + "/models")) {

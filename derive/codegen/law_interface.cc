@@ -245,7 +245,7 @@ std::string law_v1_definition(const std::string& ns, const std::vector<std::stri
   c << "    return c;\n  }();\n  return law;\n}\n\n"
     << "}  // namespace " << ns << "\n"
     << "#ifdef HOFA_DEFINE_C_ENTRY\n"
-    << "extern \"C\" const hofa_law_v1* hofa_law_v1_entry(void) { return &" << ns << "::law_v1(); }\n"
+    << "extern \"C\" const hofa_law_v1* hofa_law_v1_entry(void) {\n  return &" << ns << "::law_v1();\n}\n"
     << "#endif\n#endif  // HOFA_LAW_V1_DEFINED\n";
   return c.str();
 }

@@ -47,9 +47,13 @@ struct GainsLayout {
   const int* degrees;          // d_o
   const int* numerator_terms;  // p_o + 1
   // Offsets of output o's entries; at o = outputs, the sizes.
-  constexpr int characteristic(int o) const { return o == 0 ? 0 : numerator(o - 1) + numerator_terms[o - 1]; }
+  constexpr int characteristic(int o) const {
+    return o == 0 ? 0 : numerator(o - 1) + numerator_terms[o - 1];
+  }
   constexpr int numerator(int o) const { return characteristic(o) + degrees[o]; }
-  constexpr int linear_state(int o) const { return o == 0 ? 0 : linear_state(o - 1) + degrees[o - 1]; }
+  constexpr int linear_state(int o) const {
+    return o == 0 ? 0 : linear_state(o - 1) + degrees[o - 1];
+  }
   constexpr int linear_step(int o) const {
     return o == 0 ? 0 : linear_step(o - 1) + degrees[o - 1] * (degrees[o - 1] + 4);
   }
@@ -66,7 +70,8 @@ struct SampledRecord {
 
 // v_o = b_o r_o^(0~p_o) at one instant (eq. 34, 42).
 template <class ReferenceJets>
-inline double linear_input(const GainsLayout& layout, const double* gains, const ReferenceJets& r, int o) noexcept {
+inline double linear_input(const GainsLayout& layout, const double* gains, const ReferenceJets& r,
+                           int o) noexcept {
   const double* b = gains + layout.numerator(o);
   double v = b[0] * r(o, 0);
   for (int j = 1; j < layout.numerator_terms[o]; ++j) v += b[j] * r(o, j);
@@ -76,13 +81,14 @@ inline double linear_input(const GainsLayout& layout, const double* gains, const
 // w(t + h) = e^(A h) w(t) + (input gain) (v at t - 2h .. t + h), per output: the linear loops'
 // exact discretization (LinearClosedLoop::discretize), into `next`.
 template <class Window>
-inline void step_linear_loops(const GainsLayout& layout, const double* step, const Window& window, const double* w,
-                              double* next) noexcept {
+inline void step_linear_loops(const GainsLayout& layout, const double* step, const Window& window,
+                              const double* w, double* next) noexcept {
   for (int o = 0; o < layout.outputs; ++o) {
     const int d = layout.degrees[o], offset = layout.linear_state(o);
     const double* row = step + layout.linear_step(o);
     for (int i = 0; i < d; ++i, row += d + 4) {
-      double free = row[0] * w[offset], forced = row[d] * window(o, 0);  // e^(A h) w, the input's part
+      double free = row[0] * w[offset];        // e^(A h) w
+      double forced = row[d] * window(o, 0);  // the input's part
       for (int j = 1; j < d; ++j) free += row[j] * w[offset + j];
       for (int j = 1; j < 4; ++j) forced += row[d + j] * window(o, j);
       next[offset + i] = free + forced;
@@ -112,23 +118,28 @@ constexpr int sampled_loop_operations(const GainsLayout& layout, int state_size)
 // System: the types State, Input, ReferenceJets (outputs x jets), Window (outputs x 4) and
 // LinearState, Eigen matrices of fixed or dynamic size; state_size(), inputs(), reference_jets(),
 // layout(), gains() and
-//   void reference(double t, ReferenceJets& r);                        r(o, k) = r_o^(k)(t)
-//   void input(double t, const State& s, const ReferenceJets& r, Input& u);  the controller
-//   void plant(const State& s, const Input& u, State& ds);             ds/dt, eq. (2)
+//   void reference(double t, ReferenceJets& r);     r(o, k) = r_o^(k)(t)
+//   void input(double t, const State& s, const ReferenceJets& r, Input& u);   the controller
+//   void plant(const State& s, const Input& u, State& ds);    ds/dt, eq. (2)
 template <class System>
-long sampled_loop(System& system, const typename System::State& initial, long samples, double h, double limit,
-                  const double* linear_step, double* linear_state, const SampledRecord& record) noexcept {
+long sampled_loop(System& system, const typename System::State& initial, long samples, double h,
+                  double limit, const double* linear_step, double* linear_state,
+                  const SampledRecord& record) noexcept {
   using State = typename System::State;
   const int n = system.state_size();
   const GainsLayout& layout = system.layout();
+  using ReferenceJets = typename System::ReferenceJets;
+  using LinearState = typename System::LinearState;
   State state = initial, stage = State::Zero(n), k1 = stage, k2 = stage, k3 = stage, k4 = stage;
   typename System::Input u = System::Input::Zero(system.inputs());
-  typename System::ReferenceJets reference = System::ReferenceJets::Zero(layout.outputs, system.reference_jets());
-  typename System::Window window = System::Window::Zero(layout.outputs, 4);  // v at t_(k-3) .. t_k
-  typename System::LinearState next_linear = System::LinearState::Zero(layout.linear_state(layout.outputs));
+  ReferenceJets reference = ReferenceJets::Zero(layout.outputs, system.reference_jets());
+  typename System::Window window = System::Window::Zero(layout.outputs, 4);  // v, t_(k-3) .. t_k
+  LinearState next_linear = LinearState::Zero(layout.linear_state(layout.outputs));
   for (int column = 2; column < 4; ++column) {  // v at -2h, -h
     system.reference((column - 4) * h, reference);
-    for (int o = 0; o < layout.outputs; ++o) window(o, column) = linear_input(layout, system.gains(), reference, o);
+    for (int o = 0; o < layout.outputs; ++o) {
+      window(o, column) = linear_input(layout, system.gains(), reference, o);
+    }
   }
   for (long k = 0;; ++k) {
     const double t = static_cast<double>(k) * h;
@@ -143,7 +154,9 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
     for (int i = 0; i < u.size(); ++i) record.inputs[i * record.rows + k] = u[i];
     // The linear loops' step from t_(k-1) to t_k, over v at t_(k-3) .. t_k.
     for (int column = 0; column < 3; ++column) window.col(column) = window.col(column + 1);
-    for (int o = 0; o < layout.outputs; ++o) window(o, 3) = linear_input(layout, system.gains(), reference, o);
+    for (int o = 0; o < layout.outputs; ++o) {
+      window(o, 3) = linear_input(layout, system.gains(), reference, o);
+    }
     if (k > 0) {
       step_linear_loops(layout, linear_step, window, linear_state, next_linear.data());
       for (int i = 0; i < next_linear.size(); ++i) linear_state[i] = next_linear[i];
@@ -183,7 +196,8 @@ inline constexpr const char* kStateNames[] = {"q1", "q2", "q1'", "q2'"};
 inline constexpr const char* kInputNames[] = {"u"};
 inline constexpr const char* kOutputNames[] = {"q1"};
 inline constexpr const char* kParameterNames[] = {"I", "J", "MgL", "k"};
-inline constexpr const char* kGainNames[] = {"a_q1_0", "a_q1_1", "a_q1_2", "a_q1_3", "b_q1_0", "b_q1_1", "b_q1_2", "b_q1_3", "b_q1_4"};
+inline constexpr const char* kGainNames[] = {"a_q1_0", "a_q1_1", "a_q1_2", "a_q1_3", "b_q1_0",
+    "b_q1_1", "b_q1_2", "b_q1_3", "b_q1_4"};
 inline constexpr int kOutputDegrees[] = {4};
 inline constexpr int kNumeratorTerms[] = {5};
 
@@ -203,9 +217,11 @@ using Zeta = Eigen::Matrix<double, kCoordinates - kInputs, kInputs>;
 inline constexpr const char* kModel = "flexible_joint";
 inline constexpr const char* kMethod = "original HOFA (Sec. II-B, Assumption 1)";
 inline constexpr const char* kToolVersion = "0.1.0";
-inline constexpr const char* kSpecDigest = "5504d641272909fa";  // FNV-1a 64 of the spec's canonical text
+// FNV-1a 64 of the spec's canonical text
+inline constexpr const char* kSpecDigest = "5504d641272909fa";
 inline constexpr double kDefaultParameters[] = {0.031, 0.004, 0.8, 7.13};  // the spec's values
-inline constexpr double kDefaultGains[] = {4096.0, 2048.0, 384.0, 32.0, 4096.0, 2048.0, 384.0, 32.0, 1.0};  // the spec's design
+inline constexpr double kDefaultGains[] = {4096.0, 2048.0, 384.0, 32.0, 4096.0, 2048.0, 384.0, 32.0,
+    1.0};  // the spec's design
 inline constexpr double kOutputMap[] = {1.0, 0.0};  // y = C q, column-major
 inline constexpr double kInputMap[] = {1.0};  // u = P u_z, column-major
 
@@ -220,7 +236,7 @@ inline Parameters default_parameters() noexcept {
 inline Gains default_gains() noexcept { return Eigen::Map<const Gains>(kDefaultGains); }
 
 // The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u).
-// operations: 19
+// operations: 17
 inline State plant(const State& state, const Input& input, const Parameters& parameters) noexcept {
   const double s_q1_d1 = state[2];
   const double s_q2_d1 = state[3];
@@ -234,31 +250,33 @@ inline State plant(const State& state, const Input& input, const Parameters& par
   State result;
   result[0] = s_q1_d1;
   result[1] = s_q2_d1;
-  result[2] = -(-p_k * s_q2 / p_I + std::sin(s_q1) * p_MgL / p_I + p_k * s_q1 / p_I);
+  result[2] = p_k * s_q2 / p_I - std::sin(s_q1) * p_MgL / p_I - p_k * s_q1 / p_I;
   result[3] = -p_k * s_q2 / p_J + p_k * s_q1 / p_J + u_u / p_J;
   return result;
 }
 
-// The exact control law: u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34) with
-// the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
+// The exact control law: u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34)
+// with the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
 // Gamma and Phi come from differentiating alpha along the closed loop (docs/design.md §2).
 // Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
-// operations: 59
-inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+// operations: 57
+inline Input exact_law(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const double p_k = parameters[3];
   const double p_I = parameters[0];
   const double p_J = parameters[1];
   const double s_q1 = state[0];
-  const double t0 = std::cos(s_q1);
+  const double cse_0 = std::cos(s_q1);
   const double k_a_q1_3 = gains[3];
   const double s_q1_d1 = state[2];
   const double k_a_q1_2 = gains[2];
   const double p_MgL = parameters[2];
-  const double t1 = std::sin(s_q1);
+  const double cse_1 = std::sin(s_q1);
   const double k_a_q1_0 = gains[0];
   const double k_a_q1_1 = gains[1];
   const double s_q2 = state[1];
-  const double t2 = -s_q2 + s_q1;
+  const double cse_2 = -s_q2 + s_q1;
   const double s_q2_d1 = state[3];
   const double k_b_q1_0 = gains[4];
   const double r_q1 = reference(0, 0);
@@ -271,7 +289,13 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double k_b_q1_4 = gains[8];
   const double r_q1_d4 = reference(0, 4);
   const double Gamma_0_0 = p_k / (p_I * p_J);
-  const double Gamma_rhs_0 = -(-t0 * k_a_q1_3 * s_q1_d1 / p_I + ((-k_a_q1_2 + s_q1_d1 * s_q1_d1) / p_I + t0 * p_MgL / (p_I * p_I)) * t1) * p_MgL - k_a_q1_0 * s_q1 - k_a_q1_1 * s_q1_d1 + (-((t1 + t2 * t0) * p_MgL + t2 * p_k) / (p_I * p_I) + (-t2 * p_k / p_J + (-s_q2_d1 + s_q1_d1) * k_a_q1_3 + t2 * k_a_q1_2) / p_I) * p_k + k_b_q1_0 * r_q1 + k_b_q1_1 * r_q1_d1 + k_b_q1_2 * r_q1_d2 + k_b_q1_3 * r_q1_d3 + k_b_q1_4 * r_q1_d4;
+  const double Gamma_rhs_0 = (cse_0 * k_a_q1_3 * s_q1_d1 / p_I
+      - ((-k_a_q1_2 + s_q1_d1 * s_q1_d1) / p_I + cse_0 * p_MgL / (p_I * p_I)) * cse_1) * p_MgL
+      - k_a_q1_0 * s_q1 - k_a_q1_1 * s_q1_d1
+      + (((-cse_1 - cse_2 * cse_0) * p_MgL - cse_2 * p_k) / (p_I * p_I)
+      + (-cse_2 * p_k / p_J + (-s_q2_d1 + s_q1_d1) * k_a_q1_3 + cse_2 * k_a_q1_2) / p_I) * p_k
+      + k_b_q1_0 * r_q1 + k_b_q1_1 * r_q1_d1 + k_b_q1_2 * r_q1_d2 + k_b_q1_3 * r_q1_d3
+      + k_b_q1_4 * r_q1_d4;
   const double det_Gamma = Gamma_0_0;
   const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
   const double uz2_0 = Gamma_rhs_0 * inv_det_Gamma;
@@ -283,24 +307,27 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
 
 // psi of eq. (30): z1^(2m) = psi + zeta z2^(m), with the u_z1 derivatives as inputs (paper form).
 // operations: 21
-inline Z1 psi(const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, const Parameters& parameters) noexcept {
+inline Z1 psi(const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets,
+    const Parameters& parameters) noexcept {
   const double s_q1 = state[0];
-  const double t0 = std::sin(s_q1);
+  const double cse_0 = std::sin(s_q1);
   const double s_q2 = state[1];
-  const double t1 = -s_q2 + s_q1;
-  const double t2 = std::cos(s_q1);
+  const double cse_1 = -s_q2 + s_q1;
+  const double cse_2 = std::cos(s_q1);
   const double p_MgL = parameters[2];
   const double p_k = parameters[3];
   const double p_I = parameters[0];
   const double s_q1_d1 = state[2];
   Z1 result;
-  result[0] = (((t0 + t1 * t2) * p_MgL + t1 * p_k) * p_k + t2 * t0 * p_MgL * p_MgL) / (p_I * p_I) + t0 * s_q1_d1 * s_q1_d1 * p_MgL / p_I;
+  result[0] = (((cse_0 + cse_1 * cse_2) * p_MgL + cse_1 * p_k) * p_k
+      + cse_2 * cse_0 * p_MgL * p_MgL) / (p_I * p_I) + cse_0 * s_q1_d1 * s_q1_d1 * p_MgL / p_I;
   return result;
 }
 
 // zeta of eq. (30): the coefficient of z2^(m) in z1^(2m), (n-r) x r.
 // operations: 1
-inline Zeta zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, const Parameters& parameters) noexcept {
+inline Zeta zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets,
+    const Parameters& parameters) noexcept {
   const double p_k = parameters[3];
   const double p_I = parameters[0];
   Zeta result;
@@ -308,24 +335,27 @@ inline Zeta zeta([[maybe_unused]] const State& state, [[maybe_unused]] const Uz1
   return result;
 }
 
-// The paper form of the u_z2 law (eq. 33): u_z2 = -(zeta G22)^-1 (A z1^(0~2m-1) + psi + zeta (f2 + G21 u_z1)
+// The paper form of the u_z2 law (eq. 33): u_z2 = -(zeta G22)^-1 (A z1^(0~2m-1) + psi + zeta (f2 +
+// G21 u_z1)
 // - v1), with u_z1 and its derivatives taken as available signals (uz1_jets(j, k) = u_z1j^(k)).
-// operations: 59
-inline Uz2 paper_law(const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+// operations: 57
+inline Uz2 paper_law(const State& state, [[maybe_unused]] const Uz1Jets& uz1_jets,
+    const ReferenceJets& reference, const Parameters& parameters, const Gains& gains,
+    double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double p_k = parameters[3];
   const double p_I = parameters[0];
   const double p_J = parameters[1];
   const double s_q1 = state[0];
-  const double t0 = std::cos(s_q1);
+  const double cse_0 = std::cos(s_q1);
   const double k_a_q1_3 = gains[3];
   const double s_q1_d1 = state[2];
   const double k_a_q1_2 = gains[2];
   const double p_MgL = parameters[2];
-  const double t1 = std::sin(s_q1);
+  const double cse_1 = std::sin(s_q1);
   const double k_a_q1_0 = gains[0];
   const double k_a_q1_1 = gains[1];
   const double s_q2 = state[1];
-  const double t2 = -s_q2 + s_q1;
+  const double cse_2 = -s_q2 + s_q1;
   const double s_q2_d1 = state[3];
   const double k_b_q1_0 = gains[4];
   const double r_q1 = reference(0, 0);
@@ -338,7 +368,13 @@ inline Uz2 paper_law(const State& state, [[maybe_unused]] const Uz1Jets& uz1_jet
   const double k_b_q1_4 = gains[8];
   const double r_q1_d4 = reference(0, 4);
   const double zeta_G22_0_0 = p_k / (p_I * p_J);
-  const double zeta_G22_rhs_0 = -(-t0 * k_a_q1_3 * s_q1_d1 / p_I + ((-k_a_q1_2 + s_q1_d1 * s_q1_d1) / p_I + t0 * p_MgL / (p_I * p_I)) * t1) * p_MgL - k_a_q1_0 * s_q1 - k_a_q1_1 * s_q1_d1 + (-((t1 + t2 * t0) * p_MgL + t2 * p_k) / (p_I * p_I) + (-t2 * p_k / p_J + (-s_q2_d1 + s_q1_d1) * k_a_q1_3 + t2 * k_a_q1_2) / p_I) * p_k + k_b_q1_0 * r_q1 + k_b_q1_1 * r_q1_d1 + k_b_q1_2 * r_q1_d2 + k_b_q1_3 * r_q1_d3 + k_b_q1_4 * r_q1_d4;
+  const double zeta_G22_rhs_0 = (cse_0 * k_a_q1_3 * s_q1_d1 / p_I
+      - ((-k_a_q1_2 + s_q1_d1 * s_q1_d1) / p_I + cse_0 * p_MgL / (p_I * p_I)) * cse_1) * p_MgL
+      - k_a_q1_0 * s_q1 - k_a_q1_1 * s_q1_d1
+      + (((-cse_1 - cse_2 * cse_0) * p_MgL - cse_2 * p_k) / (p_I * p_I)
+      + (-cse_2 * p_k / p_J + (-s_q2_d1 + s_q1_d1) * k_a_q1_3 + cse_2 * k_a_q1_2) / p_I) * p_k
+      + k_b_q1_0 * r_q1 + k_b_q1_1 * r_q1_d1 + k_b_q1_2 * r_q1_d2 + k_b_q1_3 * r_q1_d3
+      + k_b_q1_4 * r_q1_d4;
   const double det_zeta_G22 = zeta_G22_0_0;
   const double inv_det_zeta_G22 = 1.0 / detail::guard(det_zeta_G22, margin, guard_activations);
   const double uz2_0 = inv_det_zeta_G22 * zeta_G22_rhs_0;
@@ -350,8 +386,11 @@ inline Uz2 paper_law(const State& state, [[maybe_unused]] const Uz1Jets& uz1_jet
 
 // The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then
 // y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).
-// operations: 18
-inline OutputJets output_jets(const State& state, [[maybe_unused]] const ReferenceJets& reference, const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+// operations: 14
+inline OutputJets output_jets(const State& state, [[maybe_unused]] const ReferenceJets& reference,
+    const Parameters& parameters, [[maybe_unused]] const Gains& gains,
+    [[maybe_unused]] double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const double s_q1 = state[0];
   const double s_q1_d1 = state[2];
   const double s_q2 = state[1];
@@ -362,16 +401,20 @@ inline OutputJets output_jets(const State& state, [[maybe_unused]] const Referen
   OutputJets result;
   result[0] = s_q1;
   result[1] = s_q1_d1;
-  result[2] = -((-s_q2 + s_q1) * p_k + std::sin(s_q1) * p_MgL) / p_I;
-  result[3] = -(-p_k * s_q2_d1 / p_I + (std::cos(s_q1) * p_MgL + p_k) * s_q1_d1 / p_I);
+  result[2] = ((s_q2 - s_q1) * p_k - std::sin(s_q1) * p_MgL) / p_I;
+  result[3] = p_k * s_q2_d1 / p_I - (std::cos(s_q1) * p_MgL + p_k) * s_q1_d1 / p_I;
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
 
-// The singular measures the laws divide by (Remark 3): det_Gamma (det of Gamma, the u_z2 gain of the exact law).
+// The singular measures the laws divide by (Remark 3): det_Gamma (det of Gamma, the u_z2 gain of
+// the exact law).
 // A law clips each to at least `margin` in magnitude and counts the clip.
 // operations: 2
-inline Singularities singularity_measures([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin) noexcept {
+inline Singularities singularity_measures([[maybe_unused]] const State& state,
+    [[maybe_unused]] const ReferenceJets& reference, const Parameters& parameters,
+    [[maybe_unused]] const Gains& gains,
+    [[maybe_unused]] double margin = kDefaultGuardMargin) noexcept {
   const double p_k = parameters[3];
   const double p_I = parameters[0];
   const double p_J = parameters[1];
@@ -383,15 +426,15 @@ inline Singularities singularity_measures([[maybe_unused]] const State& state, [
 // The spec's references and their exact derivatives: result(o, k) = r_o^(k)(t).
 // operations: 8
 inline ReferenceJets reference_jets(double t) noexcept {
-  const double t0 = std::sin(t);
-  const double t1 = 0.5 * t0;
-  const double t2 = std::cos(t);
+  const double cse_0 = std::sin(t);
+  const double cse_1 = 0.5 * cse_0;
+  const double cse_2 = std::cos(t);
   ReferenceJets result;
-  result(0, 0) = t1;
-  result(0, 1) = 0.5 * t2;
-  result(0, 2) = -0.5 * t0;
-  result(0, 3) = -0.5 * t2;
-  result(0, 4) = t1;
+  result(0, 0) = cse_1;
+  result(0, 1) = 0.5 * cse_2;
+  result(0, 2) = -0.5 * cse_0;
+  result(0, 3) = -0.5 * cse_2;
+  result(0, 4) = cse_1;
   return result;
 }
 
@@ -416,15 +459,19 @@ struct ExactLoop {
   void input(double, const State& s, const ReferenceJets& r, Input& u) const {
     u = flexible_joint::exact_law(s, r, parameters, gain_values, margin, guard_activations);
   }
-  void plant(const State& s, const Input& u, State& ds) const { ds = flexible_joint::plant(s, u, parameters); }
+  void plant(const State& s, const Input& u,
+      State& ds) const { ds = flexible_joint::plant(s, u, parameters); }
 };
 }  // namespace detail
 
 // The sampled closed loop under the exact law (law_abi.h): detail::sampled_loop at this law's
 // sizes. Operations are per sample: the law's, the references', four plant evaluations' and
 // the loop's own (detail::sampled_loop_operations).
-// operations: 272
-inline long sampled_run(const State& initial_state, const Parameters& parameters, const Gains& gains, double margin, long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, double* inputs, double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {
+// operations: 262
+inline long sampled_run(const State& initial_state, const Parameters& parameters,
+    const Gains& gains, double margin, long samples, double h, double limit,
+    const double* linear_step, double* linear_state, double* states, double* inputs,
+    double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {
   detail::ExactLoop loop{parameters, gains, margin, guard_activations};
   return detail::sampled_loop(loop, initial_state, samples, h, limit, linear_step, linear_state,
                               {samples + 1, states, inputs, references, linear_outputs});
@@ -471,38 +518,58 @@ inline const hofa_law_v1& law_v1() noexcept {
     c.default_gains = kDefaultGains;
     c.output_map = kOutputMap;
     c.input_map = kInputMap;
-    c.plant = [](const double* state, const double* input, const double* parameters, double* state_derivative) {
+    c.plant = [](const double* state, const double* input, const double* parameters,
+        double* state_derivative) {
       Eigen::Map<State> result(state_derivative);
-      result = plant(Eigen::Map<const State>(state), Eigen::Map<const Input>(input), Eigen::Map<const Parameters>(parameters));
+      result = plant(Eigen::Map<const State>(state), Eigen::Map<const Input>(input),
+          Eigen::Map<const Parameters>(parameters));
     };
-    c.exact_law = [](const double* state, const double* reference, const double* parameters, const double* gains, double margin, double* input) {
+    c.exact_law = [](const double* state, const double* reference, const double* parameters,
+        const double* gains, double margin, double* input) {
       int activations = 0;
       Eigen::Map<Input> result(input);
-      result = exact_law(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, &activations);
+      result = exact_law(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference),
+          Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin,
+          &activations);
       return activations;
     };
-    c.paper_law = [](const double* state, const double* uz1_jets, const double* reference, const double* parameters, const double* gains, double margin, double* uz2) {
+    c.paper_law = [](const double* state, const double* uz1_jets, const double* reference,
+        const double* parameters, const double* gains, double margin, double* uz2) {
       int activations = 0;
       Eigen::Map<Uz2> result(uz2);
-      result = paper_law(Eigen::Map<const State>(state), Eigen::Map<const Uz1Jets>(uz1_jets), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, &activations);
+      result = paper_law(Eigen::Map<const State>(state), Eigen::Map<const Uz1Jets>(uz1_jets),
+          Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
+          Eigen::Map<const Gains>(gains), margin, &activations);
       return activations;
     };
     c.reference_jets = [](double t, double* reference) {
       Eigen::Map<ReferenceJets> result(reference);
       result = reference_jets(t);
     };
-    c.output_jets = [](const double* state, const double* reference, const double* parameters, const double* gains, double margin, double* jets) {
+    c.output_jets = [](const double* state, const double* reference, const double* parameters,
+        const double* gains, double margin, double* jets) {
       int activations = 0;
       Eigen::Map<OutputJets> result(jets);
-      result = output_jets(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, &activations);
+      result = output_jets(Eigen::Map<const State>(state),
+          Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
+          Eigen::Map<const Gains>(gains), margin, &activations);
       return activations;
     };
-    c.singularity_measures = [](const double* state, const double* reference, const double* parameters, const double* gains, double margin, double* measures) {
+    c.singularity_measures = [](const double* state, const double* reference,
+        const double* parameters, const double* gains, double margin, double* measures) {
       Eigen::Map<Singularities> result(measures);
-      result = singularity_measures(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin);
+      result = singularity_measures(Eigen::Map<const State>(state),
+          Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
+          Eigen::Map<const Gains>(gains), margin);
     };
-    c.sampled_run = [](const double* initial_state, const double* parameters, const double* gains, double margin, long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, double* inputs, double* references, double* linear_outputs, int* guard_activations) {
-      return sampled_run(Eigen::Map<const State>(initial_state), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, samples, h, limit, linear_step, linear_state, states, inputs, references, linear_outputs, guard_activations);
+    c.sampled_run = [](const double* initial_state, const double* parameters, const double* gains,
+        double margin, long samples, double h, double limit, const double* linear_step,
+        double* linear_state, double* states, double* inputs, double* references,
+        double* linear_outputs, int* guard_activations) {
+      return sampled_run(Eigen::Map<const State>(initial_state),
+          Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, samples,
+          h, limit, linear_step, linear_state, states, inputs, references, linear_outputs,
+          guard_activations);
     };
     return c;
   }();
@@ -511,6 +578,8 @@ inline const hofa_law_v1& law_v1() noexcept {
 
 }  // namespace flexible_joint
 #ifdef HOFA_DEFINE_C_ENTRY
-extern "C" const hofa_law_v1* hofa_law_v1_entry(void) { return &flexible_joint::law_v1(); }
+extern "C" const hofa_law_v1* hofa_law_v1_entry(void) {
+  return &flexible_joint::law_v1();
+}
 #endif
 #endif  // HOFA_LAW_V1_DEFINED

@@ -2,7 +2,8 @@
 // edit the spec and run `hofa derive` again.
 //
 // Model planar_quadrotor, method: modified HOFA (Sec. III, Assumption 2).
-// z = Q q with z = (x, z, theta), z1 = the first 1; u_z = P^-1 u with u_z = (u1, u2), u_z1 = the first 1.
+// z = Q q with z = (x, z, theta), z1 = the first 1; u_z = P^-1 u with u_z = (u1, u2), u_z1 = the
+// first 1.
 // Depends on the C++ standard library and Eigen only.
 #pragma once
 
@@ -47,9 +48,13 @@ struct GainsLayout {
   const int* degrees;          // d_o
   const int* numerator_terms;  // p_o + 1
   // Offsets of output o's entries; at o = outputs, the sizes.
-  constexpr int characteristic(int o) const { return o == 0 ? 0 : numerator(o - 1) + numerator_terms[o - 1]; }
+  constexpr int characteristic(int o) const {
+    return o == 0 ? 0 : numerator(o - 1) + numerator_terms[o - 1];
+  }
   constexpr int numerator(int o) const { return characteristic(o) + degrees[o]; }
-  constexpr int linear_state(int o) const { return o == 0 ? 0 : linear_state(o - 1) + degrees[o - 1]; }
+  constexpr int linear_state(int o) const {
+    return o == 0 ? 0 : linear_state(o - 1) + degrees[o - 1];
+  }
   constexpr int linear_step(int o) const {
     return o == 0 ? 0 : linear_step(o - 1) + degrees[o - 1] * (degrees[o - 1] + 4);
   }
@@ -66,7 +71,8 @@ struct SampledRecord {
 
 // v_o = b_o r_o^(0~p_o) at one instant (eq. 34, 42).
 template <class ReferenceJets>
-inline double linear_input(const GainsLayout& layout, const double* gains, const ReferenceJets& r, int o) noexcept {
+inline double linear_input(const GainsLayout& layout, const double* gains, const ReferenceJets& r,
+                           int o) noexcept {
   const double* b = gains + layout.numerator(o);
   double v = b[0] * r(o, 0);
   for (int j = 1; j < layout.numerator_terms[o]; ++j) v += b[j] * r(o, j);
@@ -76,13 +82,14 @@ inline double linear_input(const GainsLayout& layout, const double* gains, const
 // w(t + h) = e^(A h) w(t) + (input gain) (v at t - 2h .. t + h), per output: the linear loops'
 // exact discretization (LinearClosedLoop::discretize), into `next`.
 template <class Window>
-inline void step_linear_loops(const GainsLayout& layout, const double* step, const Window& window, const double* w,
-                              double* next) noexcept {
+inline void step_linear_loops(const GainsLayout& layout, const double* step, const Window& window,
+                              const double* w, double* next) noexcept {
   for (int o = 0; o < layout.outputs; ++o) {
     const int d = layout.degrees[o], offset = layout.linear_state(o);
     const double* row = step + layout.linear_step(o);
     for (int i = 0; i < d; ++i, row += d + 4) {
-      double free = row[0] * w[offset], forced = row[d] * window(o, 0);  // e^(A h) w, the input's part
+      double free = row[0] * w[offset];        // e^(A h) w
+      double forced = row[d] * window(o, 0);  // the input's part
       for (int j = 1; j < d; ++j) free += row[j] * w[offset + j];
       for (int j = 1; j < 4; ++j) forced += row[d + j] * window(o, j);
       next[offset + i] = free + forced;
@@ -112,23 +119,28 @@ constexpr int sampled_loop_operations(const GainsLayout& layout, int state_size)
 // System: the types State, Input, ReferenceJets (outputs x jets), Window (outputs x 4) and
 // LinearState, Eigen matrices of fixed or dynamic size; state_size(), inputs(), reference_jets(),
 // layout(), gains() and
-//   void reference(double t, ReferenceJets& r);                        r(o, k) = r_o^(k)(t)
-//   void input(double t, const State& s, const ReferenceJets& r, Input& u);  the controller
-//   void plant(const State& s, const Input& u, State& ds);             ds/dt, eq. (2)
+//   void reference(double t, ReferenceJets& r);     r(o, k) = r_o^(k)(t)
+//   void input(double t, const State& s, const ReferenceJets& r, Input& u);   the controller
+//   void plant(const State& s, const Input& u, State& ds);    ds/dt, eq. (2)
 template <class System>
-long sampled_loop(System& system, const typename System::State& initial, long samples, double h, double limit,
-                  const double* linear_step, double* linear_state, const SampledRecord& record) noexcept {
+long sampled_loop(System& system, const typename System::State& initial, long samples, double h,
+                  double limit, const double* linear_step, double* linear_state,
+                  const SampledRecord& record) noexcept {
   using State = typename System::State;
   const int n = system.state_size();
   const GainsLayout& layout = system.layout();
+  using ReferenceJets = typename System::ReferenceJets;
+  using LinearState = typename System::LinearState;
   State state = initial, stage = State::Zero(n), k1 = stage, k2 = stage, k3 = stage, k4 = stage;
   typename System::Input u = System::Input::Zero(system.inputs());
-  typename System::ReferenceJets reference = System::ReferenceJets::Zero(layout.outputs, system.reference_jets());
-  typename System::Window window = System::Window::Zero(layout.outputs, 4);  // v at t_(k-3) .. t_k
-  typename System::LinearState next_linear = System::LinearState::Zero(layout.linear_state(layout.outputs));
+  ReferenceJets reference = ReferenceJets::Zero(layout.outputs, system.reference_jets());
+  typename System::Window window = System::Window::Zero(layout.outputs, 4);  // v, t_(k-3) .. t_k
+  LinearState next_linear = LinearState::Zero(layout.linear_state(layout.outputs));
   for (int column = 2; column < 4; ++column) {  // v at -2h, -h
     system.reference((column - 4) * h, reference);
-    for (int o = 0; o < layout.outputs; ++o) window(o, column) = linear_input(layout, system.gains(), reference, o);
+    for (int o = 0; o < layout.outputs; ++o) {
+      window(o, column) = linear_input(layout, system.gains(), reference, o);
+    }
   }
   for (long k = 0;; ++k) {
     const double t = static_cast<double>(k) * h;
@@ -143,7 +155,9 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
     for (int i = 0; i < u.size(); ++i) record.inputs[i * record.rows + k] = u[i];
     // The linear loops' step from t_(k-1) to t_k, over v at t_(k-3) .. t_k.
     for (int column = 0; column < 3; ++column) window.col(column) = window.col(column + 1);
-    for (int o = 0; o < layout.outputs; ++o) window(o, 3) = linear_input(layout, system.gains(), reference, o);
+    for (int o = 0; o < layout.outputs; ++o) {
+      window(o, 3) = linear_input(layout, system.gains(), reference, o);
+    }
     if (k > 0) {
       step_linear_loops(layout, linear_step, window, linear_state, next_linear.data());
       for (int i = 0; i < next_linear.size(); ++i) linear_state[i] = next_linear[i];
@@ -183,7 +197,8 @@ inline constexpr const char* kStateNames[] = {"x", "z", "theta", "x'", "z'", "th
 inline constexpr const char* kInputNames[] = {"u1", "u2"};
 inline constexpr const char* kOutputNames[] = {"x", "z"};
 inline constexpr const char* kParameterNames[] = {"g"};
-inline constexpr const char* kGainNames[] = {"a_x_0", "a_x_1", "a_x_2", "a_x_3", "b_x_0", "b_x_1", "b_x_2", "a_z_0", "a_z_1", "b_z_0", "b_z_1"};
+inline constexpr const char* kGainNames[] = {"a_x_0", "a_x_1", "a_x_2", "a_x_3", "b_x_0", "b_x_1",
+    "b_x_2", "a_z_0", "a_z_1", "b_z_0", "b_z_1"};
 inline constexpr int kOutputDegrees[] = {4, 2};
 inline constexpr int kNumeratorTerms[] = {3, 2};
 
@@ -203,9 +218,11 @@ using Zeta = Eigen::Matrix<double, kCoordinates - kInputs, kInputs>;
 inline constexpr const char* kModel = "planar_quadrotor";
 inline constexpr const char* kMethod = "modified HOFA (Sec. III, Assumption 2)";
 inline constexpr const char* kToolVersion = "0.1.0";
-inline constexpr const char* kSpecDigest = "e7a9fa32f1876d85";  // FNV-1a 64 of the spec's canonical text
+// FNV-1a 64 of the spec's canonical text
+inline constexpr const char* kSpecDigest = "e7a9fa32f1876d85";
 inline constexpr double kDefaultParameters[] = {9.8};  // the spec's values
-inline constexpr double kDefaultGains[] = {1296.0, 864.0, 216.0, 24.0, 1296.0, 432.0, 36.0, 64.0, 16.0, 64.0, 8.0};  // the spec's design
+inline constexpr double kDefaultGains[] = {1296.0, 864.0, 216.0, 24.0, 1296.0, 432.0, 36.0, 64.0,
+    16.0, 64.0, 8.0};  // the spec's design
 inline constexpr double kOutputMap[] = {1.0, 0.0, 0.0, 1.0, 0.0, 0.0};  // y = C q, column-major
 inline constexpr double kInputMap[] = {1.0, 0.0, 0.0, 1.0};  // u = P u_z, column-major
 
@@ -241,8 +258,10 @@ inline State plant(const State& state, const Input& input, const Parameters& par
 
 // The leftover law (eq. 21, 41): u_z1 = L^-1 (v2 - A y2^(0~m-1) - f2y), which makes each leftover
 // output y2 follow y2^(m) + A y2^(0~m-1) = v2 (eq. 22, 42).
-// operations: 13
-inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+// operations: 11
+inline Uz1 leftover_law(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
   const double k_b_z_0 = gains[9];
@@ -256,17 +275,20 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
   const double s_z_d1 = state[4];
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   Uz1 result;
-  result[0] = -(-k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1) * inv_det_L;
+  result[0] = (k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z - k_a_z_1 * s_z_d1)
+      * inv_det_L;
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
 
-// The exact control law: u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34) with
-// the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
+// The exact control law: u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34)
+// with the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
 // Gamma and Phi come from differentiating alpha along the closed loop (docs/design.md §2).
 // Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
-// operations: 66
-inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+// operations: 58
+inline Input exact_law(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
   const double k_b_z_0 = gains[9];
@@ -278,17 +300,20 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
   const double s_z_d1 = state[4];
-  const double det_L_alpha_u1_d0 = -(-k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1);
+  const double det_L_alpha_u1_d0 = k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z
+      - k_a_z_1 * s_z_d1;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_u1_d0 = det_L_alpha_u1_d0 * inv_det_L;
   const double r_z_d2 = reference(1, 2);
-  const double t0 = -p_g + det_L_alpha_u1_d0;
-  const double det_L_alpha_u1_d1 = -(-k_b_z_0 * r_z_d1 - k_b_z_1 * r_z_d2 + t0 * k_a_z_1 + k_a_z_0 * s_z_d1);
-  const double t1 = std::sin(s_theta);
+  const double cse_0 = -p_g + det_L_alpha_u1_d0;
+  const double det_L_alpha_u1_d1 = k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 - cse_0 * k_a_z_1
+      - k_a_z_0 * s_z_d1;
+  const double cse_1 = std::sin(s_theta);
   const double s_theta_d1 = state[5];
-  const double alpha_u1_d1 = (t1 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
+  const double alpha_u1_d1 = (cse_1 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
   const double r_z_d3 = reference(1, 3);
-  const double det_L_alpha_u1_d2 = -(-k_b_z_0 * r_z_d2 - k_b_z_1 * r_z_d3 + t0 * k_a_z_0 + det_L_alpha_u1_d1 * k_a_z_1);
+  const double det_L_alpha_u1_d2 = k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 - cse_0 * k_a_z_0
+      - det_L_alpha_u1_d1 * k_a_z_1;
   const double k_b_x_0 = gains[4];
   const double r_x = reference(0, 0);
   const double k_b_x_1 = gains[5];
@@ -302,7 +327,10 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double k_a_x_1 = gains[1];
   const double s_x_d1 = state[3];
   const double Gamma_0_0 = inv_det_L * alpha_u1_d0;
-  const double Gamma_rhs_0 = -(-k_b_x_0 * r_x - k_b_x_1 * r_x_d1 - k_b_x_2 * r_x_d2 + (det_L * k_a_x_3 * alpha_u1_d0 + 2.0 * inv_det_L * alpha_u1_d1) * s_theta_d1 + (det_L_alpha_u1_d2 * inv_det_L + k_a_x_2 * alpha_u1_d0 + k_a_x_3 * alpha_u1_d1) * t1 + k_a_x_0 * s_x + k_a_x_1 * s_x_d1);
+  const double Gamma_rhs_0 = k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2
+      - (det_L * k_a_x_3 * alpha_u1_d0 + 2.0 * inv_det_L * alpha_u1_d1) * s_theta_d1
+      - (det_L_alpha_u1_d2 * inv_det_L + k_a_x_2 * alpha_u1_d0 + k_a_x_3 * alpha_u1_d1) * cse_1
+      - k_a_x_0 * s_x - k_a_x_1 * s_x_d1;
   const double det_Gamma = Gamma_0_0;
   const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
   const double uz2_0 = Gamma_rhs_0 * inv_det_Gamma;
@@ -314,21 +342,24 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
 }
 
 // psi of eq. (30): z1^(2m) = psi + zeta z2^(m), with the u_z1 derivatives as inputs (paper form).
-// operations: 13
-inline Z1 psi(const State& state, const Uz1Jets& uz1_jets, [[maybe_unused]] const Parameters& parameters) noexcept {
+// operations: 11
+inline Z1 psi(const State& state, const Uz1Jets& uz1_jets,
+    [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_theta = state[2];
   const double s_theta_d1 = state[5];
   const double uz1_u1_d1 = uz1_jets(0, 1);
   const double uz1_u1_d2 = uz1_jets(0, 2);
   const double uz1_u1 = uz1_jets(0, 0);
   Z1 result;
-  result[0] = -(-2.0 * std::cos(s_theta) * s_theta_d1 * uz1_u1_d1 + (-uz1_u1_d2 + s_theta_d1 * s_theta_d1 * uz1_u1) * std::sin(s_theta));
+  result[0] = 2.0 * std::cos(s_theta) * s_theta_d1 * uz1_u1_d1
+      - (-uz1_u1_d2 + s_theta_d1 * s_theta_d1 * uz1_u1) * std::sin(s_theta);
   return result;
 }
 
 // zeta of eq. (30): the coefficient of z2^(m) in z1^(2m), (n-r) x r.
 // operations: 2
-inline Zeta zeta(const State& state, const Uz1Jets& uz1_jets, [[maybe_unused]] const Parameters& parameters) noexcept {
+inline Zeta zeta(const State& state, const Uz1Jets& uz1_jets,
+    [[maybe_unused]] const Parameters& parameters) noexcept {
   const double s_theta = state[2];
   const double uz1_u1 = uz1_jets(0, 0);
   Zeta result;
@@ -337,12 +368,15 @@ inline Zeta zeta(const State& state, const Uz1Jets& uz1_jets, [[maybe_unused]] c
   return result;
 }
 
-// The paper form of the u_z2 law (eq. 33): u_z2 = -(zeta G22)^-1 (A z1^(0~2m-1) + psi + zeta (f2 + G21 u_z1)
+// The paper form of the u_z2 law (eq. 33): u_z2 = -(zeta G22)^-1 (A z1^(0~2m-1) + psi + zeta (f2 +
+// G21 u_z1)
 // - v1), with u_z1 and its derivatives taken as available signals (uz1_jets(j, k) = u_z1j^(k)).
 // operations: 31
-inline Uz2 paper_law(const State& state, const Uz1Jets& uz1_jets, const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+inline Uz2 paper_law(const State& state, const Uz1Jets& uz1_jets, const ReferenceJets& reference,
+    [[maybe_unused]] const Parameters& parameters, const Gains& gains,
+    double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
-  const double t0 = std::cos(s_theta);
+  const double cse_0 = std::cos(s_theta);
   const double uz1_u1 = uz1_jets(0, 0);
   const double k_a_x_3 = gains[3];
   const double uz1_u1_d1 = uz1_jets(0, 1);
@@ -359,8 +393,11 @@ inline Uz2 paper_law(const State& state, const Uz1Jets& uz1_jets, const Referenc
   const double r_x_d1 = reference(0, 1);
   const double k_b_x_2 = gains[6];
   const double r_x_d2 = reference(0, 2);
-  const double zeta_G22_0_0 = t0 * uz1_u1;
-  const double zeta_G22_rhs_0 = -(k_a_x_3 * uz1_u1 + 2.0 * uz1_u1_d1) * t0 * s_theta_d1 - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 + (-k_a_x_3 * uz1_u1_d1 - uz1_u1_d2 + (-k_a_x_2 + s_theta_d1 * s_theta_d1) * uz1_u1) * std::sin(s_theta) + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2;
+  const double zeta_G22_0_0 = cse_0 * uz1_u1;
+  const double zeta_G22_rhs_0 = (-k_a_x_3 * uz1_u1 - 2.0 * uz1_u1_d1) * cse_0 * s_theta_d1
+      - k_a_x_0 * s_x - k_a_x_1 * s_x_d1
+      + (-k_a_x_3 * uz1_u1_d1 - uz1_u1_d2 + (-k_a_x_2 + s_theta_d1 * s_theta_d1) * uz1_u1)
+      * std::sin(s_theta) + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2;
   const double det_zeta_G22 = zeta_G22_0_0;
   const double inv_det_zeta_G22 = 1.0 / detail::guard(det_zeta_G22, margin, guard_activations);
   const double uz2_0 = inv_det_zeta_G22 * zeta_G22_rhs_0;
@@ -370,11 +407,13 @@ inline Uz2 paper_law(const State& state, const Uz1Jets& uz1_jets, const Referenc
   return result;
 }
 
-// The true derivatives of u_z1 = alpha along the closed loop for a given u_z2: result(j, k) = u_z1j^(k),
-// k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit, docs/design.md §2). Orders that
-// no law reads (psi does not contain them) are 0.
-// operations: 48
-inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& reference, const Uz2& uz2, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+// The true derivatives of u_z1 = alpha along the closed loop for a given u_z2: result(j, k) =
+// u_z1j^(k), k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit,
+// docs/design.md §2). Orders that no law reads (psi does not contain them) are 0.
+// operations: 42
+inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& reference,
+    const Uz2& uz2, const Parameters& parameters, const Gains& gains,
+    double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
   const double k_b_z_0 = gains[9];
@@ -386,30 +425,37 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
   const double s_z_d1 = state[4];
-  const double det_L_alpha_u1_d0 = -(-k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1);
+  const double det_L_alpha_u1_d0 = k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z
+      - k_a_z_1 * s_z_d1;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_u1_d0 = det_L_alpha_u1_d0 * inv_det_L;
   const double r_z_d2 = reference(1, 2);
-  const double t0 = -p_g + det_L_alpha_u1_d0;
-  const double det_L_alpha_u1_d1 = -(-k_b_z_0 * r_z_d1 - k_b_z_1 * r_z_d2 + t0 * k_a_z_1 + k_a_z_0 * s_z_d1);
-  const double t1 = std::sin(s_theta);
+  const double cse_0 = -p_g + det_L_alpha_u1_d0;
+  const double det_L_alpha_u1_d1 = k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 - cse_0 * k_a_z_1
+      - k_a_z_0 * s_z_d1;
+  const double cse_1 = std::sin(s_theta);
   const double s_theta_d1 = state[5];
-  const double alpha_u1_d1 = (t1 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
+  const double alpha_u1_d1 = (cse_1 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
   const double r_z_d3 = reference(1, 3);
-  const double det_L_alpha_u1_d2 = -(-k_b_z_0 * r_z_d2 - k_b_z_1 * r_z_d3 + t0 * k_a_z_0 + det_L_alpha_u1_d1 * k_a_z_1);
+  const double det_L_alpha_u1_d2 = k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 - cse_0 * k_a_z_0
+      - det_L_alpha_u1_d1 * k_a_z_1;
   const double uz2_0 = uz2[0];
   Uz1Jets result;
   result(0, 0) = alpha_u1_d0;
   result(0, 1) = alpha_u1_d1;
-  result(0, 2) = ((alpha_u1_d0 * uz2_0 + 2.0 * s_theta_d1 * alpha_u1_d1) * t1 + det_L_alpha_u1_d2) * inv_det_L + s_theta_d1 * s_theta_d1 * alpha_u1_d0;
+  result(0,
+      2) = ((alpha_u1_d0 * uz2_0 + 2.0 * s_theta_d1 * alpha_u1_d1) * cse_1 + det_L_alpha_u1_d2)
+      * inv_det_L + s_theta_d1 * s_theta_d1 * alpha_u1_d0;
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
 
 // The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then
 // y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).
-// operations: 34
-inline OutputJets output_jets(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+// operations: 30
+inline OutputJets output_jets(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
   const double k_b_z_0 = gains[9];
@@ -421,31 +467,36 @@ inline OutputJets output_jets(const State& state, const ReferenceJets& reference
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
   const double s_z_d1 = state[4];
-  const double det_L_alpha_u1_d0 = -(-k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1);
+  const double det_L_alpha_u1_d0 = k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z
+      - k_a_z_1 * s_z_d1;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_u1_d0 = det_L_alpha_u1_d0 * inv_det_L;
   const double r_z_d2 = reference(1, 2);
-  const double det_L_alpha_u1_d1 = -(-k_b_z_0 * r_z_d1 - k_b_z_1 * r_z_d2 + (-p_g + det_L_alpha_u1_d0) * k_a_z_1 + k_a_z_0 * s_z_d1);
-  const double t0 = std::sin(s_theta);
+  const double det_L_alpha_u1_d1 = k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2
+      - (-p_g + det_L_alpha_u1_d0) * k_a_z_1 - k_a_z_0 * s_z_d1;
+  const double cse_0 = std::sin(s_theta);
   const double s_theta_d1 = state[5];
-  const double alpha_u1_d1 = (t0 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
+  const double alpha_u1_d1 = (cse_0 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
   const double s_x = state[0];
   const double s_x_d1 = state[3];
   OutputJets result;
   result[0] = s_x;
   result[1] = s_x_d1;
-  result[2] = t0 * alpha_u1_d0;
-  result[3] = det_L * s_theta_d1 * alpha_u1_d0 + t0 * alpha_u1_d1;
+  result[2] = cse_0 * alpha_u1_d0;
+  result[3] = det_L * s_theta_d1 * alpha_u1_d0 + cse_0 * alpha_u1_d1;
   result[4] = s_z;
   result[5] = s_z_d1;
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
 
-// The singular measures the laws divide by (Remark 3): det_L (det of the leftover gain L, eq. (21)/(41)), det_Gamma (det of Gamma, the u_z2 gain of the exact law).
+// The singular measures the laws divide by (Remark 3): det_L (det of the leftover gain L, eq.
+// (21)/(41)), det_Gamma (det of Gamma, the u_z2 gain of the exact law).
 // A law clips each to at least `margin` in magnitude and counts the clip.
-// operations: 14
-inline Singularities singularity_measures(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin) noexcept {
+// operations: 12
+inline Singularities singularity_measures(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains,
+    double margin = kDefaultGuardMargin) noexcept {
   int* const guard_activations = nullptr;
   const double s_theta = state[2];
   const double det_L = std::cos(s_theta);
@@ -458,7 +509,8 @@ inline Singularities singularity_measures(const State& state, const ReferenceJet
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
   const double s_z_d1 = state[4];
-  const double det_L_alpha_u1_d0 = -(-k_b_z_0 * r_z - k_b_z_1 * r_z_d1 - p_g + k_a_z_0 * s_z + k_a_z_1 * s_z_d1);
+  const double det_L_alpha_u1_d0 = k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z
+      - k_a_z_1 * s_z_d1;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_u1_d0 = det_L_alpha_u1_d0 * inv_det_L;
   Singularities result;
@@ -468,20 +520,20 @@ inline Singularities singularity_measures(const State& state, const ReferenceJet
 }
 
 // The spec's references and their exact derivatives: result(o, k) = r_o^(k)(t).
-// operations: 16
+// operations: 14
 inline ReferenceJets reference_jets(double t) noexcept {
-  const double t0 = std::sin(t);
-  const double t1 = std::cos(t);
-  const double t2 = t1 * t1;
+  const double cse_0 = std::sin(t);
+  const double cse_1 = std::cos(t);
+  const double cse_2 = cse_1 * cse_1;
   ReferenceJets result;
-  result(0, 0) = t0;
-  result(0, 1) = t1;
-  result(0, 2) = -t0;
-  result(0, 3) = -t1;
-  result(1, 0) = t1 * t0;
-  result(1, 1) = -(-2.0 * t2 + 1.0);
-  result(1, 2) = -4.0 * t1 * t0;
-  result(1, 3) = -8.0 * t2 + 4.0;
+  result(0, 0) = cse_0;
+  result(0, 1) = cse_1;
+  result(0, 2) = -cse_0;
+  result(0, 3) = -cse_1;
+  result(1, 0) = cse_1 * cse_0;
+  result(1, 1) = 2.0 * cse_2 - 1.0;
+  result(1, 2) = -4.0 * cse_1 * cse_0;
+  result(1, 3) = -8.0 * cse_2 + 4.0;
   return result;
 }
 
@@ -506,15 +558,19 @@ struct ExactLoop {
   void input(double, const State& s, const ReferenceJets& r, Input& u) const {
     u = planar_quadrotor::exact_law(s, r, parameters, gain_values, margin, guard_activations);
   }
-  void plant(const State& s, const Input& u, State& ds) const { ds = planar_quadrotor::plant(s, u, parameters); }
+  void plant(const State& s, const Input& u,
+      State& ds) const { ds = planar_quadrotor::plant(s, u, parameters); }
 };
 }  // namespace detail
 
 // The sampled closed loop under the exact law (law_abi.h): detail::sampled_loop at this law's
 // sizes. Operations are per sample: the law's, the references', four plant evaluations' and
 // the loop's own (detail::sampled_loop_operations).
-// operations: 286
-inline long sampled_run(const State& initial_state, const Parameters& parameters, const Gains& gains, double margin, long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, double* inputs, double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {
+// operations: 276
+inline long sampled_run(const State& initial_state, const Parameters& parameters,
+    const Gains& gains, double margin, long samples, double h, double limit,
+    const double* linear_step, double* linear_state, double* states, double* inputs,
+    double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {
   detail::ExactLoop loop{parameters, gains, margin, guard_activations};
   return detail::sampled_loop(loop, initial_state, samples, h, limit, linear_step, linear_state,
                               {samples + 1, states, inputs, references, linear_outputs});
@@ -561,44 +617,67 @@ inline const hofa_law_v1& law_v1() noexcept {
     c.default_gains = kDefaultGains;
     c.output_map = kOutputMap;
     c.input_map = kInputMap;
-    c.plant = [](const double* state, const double* input, const double* parameters, double* state_derivative) {
+    c.plant = [](const double* state, const double* input, const double* parameters,
+        double* state_derivative) {
       Eigen::Map<State> result(state_derivative);
-      result = plant(Eigen::Map<const State>(state), Eigen::Map<const Input>(input), Eigen::Map<const Parameters>(parameters));
+      result = plant(Eigen::Map<const State>(state), Eigen::Map<const Input>(input),
+          Eigen::Map<const Parameters>(parameters));
     };
-    c.exact_law = [](const double* state, const double* reference, const double* parameters, const double* gains, double margin, double* input) {
+    c.exact_law = [](const double* state, const double* reference, const double* parameters,
+        const double* gains, double margin, double* input) {
       int activations = 0;
       Eigen::Map<Input> result(input);
-      result = exact_law(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, &activations);
+      result = exact_law(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference),
+          Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin,
+          &activations);
       return activations;
     };
-    c.leftover_law = [](const double* state, const double* reference, const double* parameters, const double* gains, double margin, double* uz1) {
+    c.leftover_law = [](const double* state, const double* reference, const double* parameters,
+        const double* gains, double margin, double* uz1) {
       int activations = 0;
       Eigen::Map<Uz1> result(uz1);
-      result = leftover_law(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, &activations);
+      result = leftover_law(Eigen::Map<const State>(state),
+          Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
+          Eigen::Map<const Gains>(gains), margin, &activations);
       return activations;
     };
-    c.paper_law = [](const double* state, const double* uz1_jets, const double* reference, const double* parameters, const double* gains, double margin, double* uz2) {
+    c.paper_law = [](const double* state, const double* uz1_jets, const double* reference,
+        const double* parameters, const double* gains, double margin, double* uz2) {
       int activations = 0;
       Eigen::Map<Uz2> result(uz2);
-      result = paper_law(Eigen::Map<const State>(state), Eigen::Map<const Uz1Jets>(uz1_jets), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, &activations);
+      result = paper_law(Eigen::Map<const State>(state), Eigen::Map<const Uz1Jets>(uz1_jets),
+          Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
+          Eigen::Map<const Gains>(gains), margin, &activations);
       return activations;
     };
     c.reference_jets = [](double t, double* reference) {
       Eigen::Map<ReferenceJets> result(reference);
       result = reference_jets(t);
     };
-    c.output_jets = [](const double* state, const double* reference, const double* parameters, const double* gains, double margin, double* jets) {
+    c.output_jets = [](const double* state, const double* reference, const double* parameters,
+        const double* gains, double margin, double* jets) {
       int activations = 0;
       Eigen::Map<OutputJets> result(jets);
-      result = output_jets(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, &activations);
+      result = output_jets(Eigen::Map<const State>(state),
+          Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
+          Eigen::Map<const Gains>(gains), margin, &activations);
       return activations;
     };
-    c.singularity_measures = [](const double* state, const double* reference, const double* parameters, const double* gains, double margin, double* measures) {
+    c.singularity_measures = [](const double* state, const double* reference,
+        const double* parameters, const double* gains, double margin, double* measures) {
       Eigen::Map<Singularities> result(measures);
-      result = singularity_measures(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin);
+      result = singularity_measures(Eigen::Map<const State>(state),
+          Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
+          Eigen::Map<const Gains>(gains), margin);
     };
-    c.sampled_run = [](const double* initial_state, const double* parameters, const double* gains, double margin, long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, double* inputs, double* references, double* linear_outputs, int* guard_activations) {
-      return sampled_run(Eigen::Map<const State>(initial_state), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, samples, h, limit, linear_step, linear_state, states, inputs, references, linear_outputs, guard_activations);
+    c.sampled_run = [](const double* initial_state, const double* parameters, const double* gains,
+        double margin, long samples, double h, double limit, const double* linear_step,
+        double* linear_state, double* states, double* inputs, double* references,
+        double* linear_outputs, int* guard_activations) {
+      return sampled_run(Eigen::Map<const State>(initial_state),
+          Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, samples,
+          h, limit, linear_step, linear_state, states, inputs, references, linear_outputs,
+          guard_activations);
     };
     return c;
   }();
@@ -607,6 +686,8 @@ inline const hofa_law_v1& law_v1() noexcept {
 
 }  // namespace planar_quadrotor
 #ifdef HOFA_DEFINE_C_ENTRY
-extern "C" const hofa_law_v1* hofa_law_v1_entry(void) { return &planar_quadrotor::law_v1(); }
+extern "C" const hofa_law_v1* hofa_law_v1_entry(void) {
+  return &planar_quadrotor::law_v1();
+}
 #endif
 #endif  // HOFA_LAW_V1_DEFINED

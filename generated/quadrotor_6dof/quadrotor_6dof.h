@@ -2,7 +2,8 @@
 // edit the spec and run `hofa derive` again.
 //
 // Model quadrotor_6dof, method: modified HOFA (Sec. III, Assumption 2).
-// z = Q q with z = (x, y, z, phi, theta, psi), z1 = the first 2; u_z = P^-1 u with u_z = (F, tau_psi, tau_phi, tau_theta), u_z1 = the first 2.
+// z = Q q with z = (x, y, z, phi, theta, psi), z1 = the first 2; u_z = P^-1 u with u_z = (F,
+// tau_psi, tau_phi, tau_theta), u_z1 = the first 2.
 // Depends on the C++ standard library and Eigen only.
 #pragma once
 
@@ -47,9 +48,13 @@ struct GainsLayout {
   const int* degrees;          // d_o
   const int* numerator_terms;  // p_o + 1
   // Offsets of output o's entries; at o = outputs, the sizes.
-  constexpr int characteristic(int o) const { return o == 0 ? 0 : numerator(o - 1) + numerator_terms[o - 1]; }
+  constexpr int characteristic(int o) const {
+    return o == 0 ? 0 : numerator(o - 1) + numerator_terms[o - 1];
+  }
   constexpr int numerator(int o) const { return characteristic(o) + degrees[o]; }
-  constexpr int linear_state(int o) const { return o == 0 ? 0 : linear_state(o - 1) + degrees[o - 1]; }
+  constexpr int linear_state(int o) const {
+    return o == 0 ? 0 : linear_state(o - 1) + degrees[o - 1];
+  }
   constexpr int linear_step(int o) const {
     return o == 0 ? 0 : linear_step(o - 1) + degrees[o - 1] * (degrees[o - 1] + 4);
   }
@@ -66,7 +71,8 @@ struct SampledRecord {
 
 // v_o = b_o r_o^(0~p_o) at one instant (eq. 34, 42).
 template <class ReferenceJets>
-inline double linear_input(const GainsLayout& layout, const double* gains, const ReferenceJets& r, int o) noexcept {
+inline double linear_input(const GainsLayout& layout, const double* gains, const ReferenceJets& r,
+                           int o) noexcept {
   const double* b = gains + layout.numerator(o);
   double v = b[0] * r(o, 0);
   for (int j = 1; j < layout.numerator_terms[o]; ++j) v += b[j] * r(o, j);
@@ -76,13 +82,14 @@ inline double linear_input(const GainsLayout& layout, const double* gains, const
 // w(t + h) = e^(A h) w(t) + (input gain) (v at t - 2h .. t + h), per output: the linear loops'
 // exact discretization (LinearClosedLoop::discretize), into `next`.
 template <class Window>
-inline void step_linear_loops(const GainsLayout& layout, const double* step, const Window& window, const double* w,
-                              double* next) noexcept {
+inline void step_linear_loops(const GainsLayout& layout, const double* step, const Window& window,
+                              const double* w, double* next) noexcept {
   for (int o = 0; o < layout.outputs; ++o) {
     const int d = layout.degrees[o], offset = layout.linear_state(o);
     const double* row = step + layout.linear_step(o);
     for (int i = 0; i < d; ++i, row += d + 4) {
-      double free = row[0] * w[offset], forced = row[d] * window(o, 0);  // e^(A h) w, the input's part
+      double free = row[0] * w[offset];        // e^(A h) w
+      double forced = row[d] * window(o, 0);  // the input's part
       for (int j = 1; j < d; ++j) free += row[j] * w[offset + j];
       for (int j = 1; j < 4; ++j) forced += row[d + j] * window(o, j);
       next[offset + i] = free + forced;
@@ -112,23 +119,28 @@ constexpr int sampled_loop_operations(const GainsLayout& layout, int state_size)
 // System: the types State, Input, ReferenceJets (outputs x jets), Window (outputs x 4) and
 // LinearState, Eigen matrices of fixed or dynamic size; state_size(), inputs(), reference_jets(),
 // layout(), gains() and
-//   void reference(double t, ReferenceJets& r);                        r(o, k) = r_o^(k)(t)
-//   void input(double t, const State& s, const ReferenceJets& r, Input& u);  the controller
-//   void plant(const State& s, const Input& u, State& ds);             ds/dt, eq. (2)
+//   void reference(double t, ReferenceJets& r);     r(o, k) = r_o^(k)(t)
+//   void input(double t, const State& s, const ReferenceJets& r, Input& u);   the controller
+//   void plant(const State& s, const Input& u, State& ds);    ds/dt, eq. (2)
 template <class System>
-long sampled_loop(System& system, const typename System::State& initial, long samples, double h, double limit,
-                  const double* linear_step, double* linear_state, const SampledRecord& record) noexcept {
+long sampled_loop(System& system, const typename System::State& initial, long samples, double h,
+                  double limit, const double* linear_step, double* linear_state,
+                  const SampledRecord& record) noexcept {
   using State = typename System::State;
   const int n = system.state_size();
   const GainsLayout& layout = system.layout();
+  using ReferenceJets = typename System::ReferenceJets;
+  using LinearState = typename System::LinearState;
   State state = initial, stage = State::Zero(n), k1 = stage, k2 = stage, k3 = stage, k4 = stage;
   typename System::Input u = System::Input::Zero(system.inputs());
-  typename System::ReferenceJets reference = System::ReferenceJets::Zero(layout.outputs, system.reference_jets());
-  typename System::Window window = System::Window::Zero(layout.outputs, 4);  // v at t_(k-3) .. t_k
-  typename System::LinearState next_linear = System::LinearState::Zero(layout.linear_state(layout.outputs));
+  ReferenceJets reference = ReferenceJets::Zero(layout.outputs, system.reference_jets());
+  typename System::Window window = System::Window::Zero(layout.outputs, 4);  // v, t_(k-3) .. t_k
+  LinearState next_linear = LinearState::Zero(layout.linear_state(layout.outputs));
   for (int column = 2; column < 4; ++column) {  // v at -2h, -h
     system.reference((column - 4) * h, reference);
-    for (int o = 0; o < layout.outputs; ++o) window(o, column) = linear_input(layout, system.gains(), reference, o);
+    for (int o = 0; o < layout.outputs; ++o) {
+      window(o, column) = linear_input(layout, system.gains(), reference, o);
+    }
   }
   for (long k = 0;; ++k) {
     const double t = static_cast<double>(k) * h;
@@ -143,7 +155,9 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
     for (int i = 0; i < u.size(); ++i) record.inputs[i * record.rows + k] = u[i];
     // The linear loops' step from t_(k-1) to t_k, over v at t_(k-3) .. t_k.
     for (int column = 0; column < 3; ++column) window.col(column) = window.col(column + 1);
-    for (int o = 0; o < layout.outputs; ++o) window(o, 3) = linear_input(layout, system.gains(), reference, o);
+    for (int o = 0; o < layout.outputs; ++o) {
+      window(o, 3) = linear_input(layout, system.gains(), reference, o);
+    }
     if (k > 0) {
       step_linear_loops(layout, linear_step, window, linear_state, next_linear.data());
       for (int i = 0; i < next_linear.size(); ++i) linear_state[i] = next_linear[i];
@@ -179,11 +193,15 @@ constexpr int kUz2 = 2;  // n - r
 constexpr int kSingularities = 2;  // guarded divisors
 constexpr double kDefaultGuardMargin = detail::kDefaultGuardMargin;  // |divisor| >= this (Remark 3)
 
-inline constexpr const char* kStateNames[] = {"x", "y", "z", "phi", "theta", "psi", "x'", "y'", "z'", "phi'", "theta'", "psi'"};
+inline constexpr const char* kStateNames[] = {"x", "y", "z", "phi", "theta", "psi", "x'", "y'",
+    "z'", "phi'", "theta'", "psi'"};
 inline constexpr const char* kInputNames[] = {"F", "tau_phi", "tau_theta", "tau_psi"};
 inline constexpr const char* kOutputNames[] = {"x", "y", "z", "psi"};
 inline constexpr const char* kParameterNames[] = {"Ix", "Iy", "Iz", "g", "kx", "ky", "kz", "m"};
-inline constexpr const char* kGainNames[] = {"a_x_0", "a_x_1", "a_x_2", "a_x_3", "b_x_0", "b_x_1", "b_x_2", "b_x_3", "b_x_4", "a_y_0", "a_y_1", "a_y_2", "a_y_3", "b_y_0", "b_y_1", "b_y_2", "b_y_3", "b_y_4", "a_z_0", "a_z_1", "b_z_0", "b_z_1", "b_z_2", "a_psi_0", "a_psi_1", "b_psi_0", "b_psi_1", "b_psi_2"};
+inline constexpr const char* kGainNames[] = {"a_x_0", "a_x_1", "a_x_2", "a_x_3", "b_x_0", "b_x_1",
+    "b_x_2", "b_x_3", "b_x_4", "a_y_0", "a_y_1", "a_y_2", "a_y_3", "b_y_0", "b_y_1", "b_y_2",
+    "b_y_3", "b_y_4", "a_z_0", "a_z_1", "b_z_0", "b_z_1", "b_z_2", "a_psi_0", "a_psi_1", "b_psi_0",
+    "b_psi_1", "b_psi_2"};
 inline constexpr int kOutputDegrees[] = {4, 4, 2, 2};
 inline constexpr int kNumeratorTerms[] = {5, 5, 3, 3};
 
@@ -203,11 +221,17 @@ using Zeta = Eigen::Matrix<double, kCoordinates - kInputs, kInputs>;
 inline constexpr const char* kModel = "quadrotor_6dof";
 inline constexpr const char* kMethod = "modified HOFA (Sec. III, Assumption 2)";
 inline constexpr const char* kToolVersion = "0.1.0";
-inline constexpr const char* kSpecDigest = "478832b92c785f70";  // FNV-1a 64 of the spec's canonical text
-inline constexpr double kDefaultParameters[] = {0.0213, 0.0213, 0.0412, 9.81, 0.1, 0.1, 0.15, 1.2};  // the spec's values
-inline constexpr double kDefaultGains[] = {81.0, 108.0, 54.0, 12.0, 81.0, 108.0, 54.0, 12.0, 1.0, 81.0, 108.0, 54.0, 12.0, 81.0, 108.0, 54.0, 12.0, 1.0, 16.0, 8.0, 16.0, 8.0, 1.0, 16.0, 8.0, 16.0, 8.0, 1.0};  // the spec's design
-inline constexpr double kOutputMap[] = {1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0};  // y = C q, column-major
-inline constexpr double kInputMap[] = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0};  // u = P u_z, column-major
+// FNV-1a 64 of the spec's canonical text
+inline constexpr const char* kSpecDigest = "478832b92c785f70";
+inline constexpr double kDefaultParameters[] = {0.0213, 0.0213, 0.0412, 9.81, 0.1, 0.1, 0.15,
+    1.2};  // the spec's values
+inline constexpr double kDefaultGains[] = {81.0, 108.0, 54.0, 12.0, 81.0, 108.0, 54.0, 12.0, 1.0,
+    81.0, 108.0, 54.0, 12.0, 81.0, 108.0, 54.0, 12.0, 1.0, 16.0, 8.0, 16.0, 8.0, 1.0, 16.0, 8.0,
+    16.0, 8.0, 1.0};  // the spec's design
+inline constexpr double kOutputMap[] = {1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0,
+    0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0};  // y = C q, column-major
+inline constexpr double kInputMap[] = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0,
+    0.0, 0.0, 1.0, 0.0};  // u = P u_z, column-major
 
 // The spec's parameter values.
 // operations: 0
@@ -220,7 +244,7 @@ inline Parameters default_parameters() noexcept {
 inline Gains default_gains() noexcept { return Eigen::Map<const Gains>(kDefaultGains); }
 
 // The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u).
-// operations: 69
+// operations: 67
 inline State plant(const State& state, const Input& input, const Parameters& parameters) noexcept {
   const double s_x_d1 = state[6];
   const double s_y_d1 = state[7];
@@ -231,14 +255,14 @@ inline State plant(const State& state, const Input& input, const Parameters& par
   const double p_kx = parameters[4];
   const double p_m = parameters[7];
   const double s_phi = state[3];
-  const double t0 = std::cos(s_phi);
+  const double cse_0 = std::cos(s_phi);
   const double s_psi = state[5];
-  const double t1 = std::cos(s_psi);
+  const double cse_1 = std::cos(s_psi);
   const double s_theta = state[4];
-  const double t2 = std::sin(s_theta);
+  const double cse_2 = std::sin(s_theta);
   const double u_F = input[0];
-  const double t3 = std::sin(s_phi);
-  const double t4 = std::sin(s_psi);
+  const double cse_3 = std::sin(s_phi);
+  const double cse_4 = std::sin(s_psi);
   const double p_ky = parameters[5];
   const double p_kz = parameters[6];
   const double p_g = parameters[3];
@@ -255,19 +279,24 @@ inline State plant(const State& state, const Input& input, const Parameters& par
   result[3] = s_phi_d1;
   result[4] = s_theta_d1;
   result[5] = s_psi_d1;
-  result[6] = -p_kx * s_x_d1 / p_m + t0 * t1 * t2 * u_F / p_m + t3 * t4 * u_F / p_m;
-  result[7] = -t1 * t3 * u_F / p_m - p_ky * s_y_d1 / p_m + t0 * t4 * t2 * u_F / p_m;
-  result[8] = -p_kz * s_z_d1 / p_m - p_g + t0 * std::cos(s_theta) * u_F / p_m;
-  result[9] = -p_Iz * s_psi_d1 * s_theta_d1 / p_Ix + p_Iy * s_psi_d1 * s_theta_d1 / p_Ix + u_tau_phi / p_Ix;
-  result[10] = -(-p_Iz * s_phi_d1 * s_psi_d1 / p_Iy - u_tau_theta / p_Iy + p_Ix * s_phi_d1 * s_psi_d1 / p_Iy);
-  result[11] = -p_Iy * s_phi_d1 * s_theta_d1 / p_Iz + p_Ix * s_phi_d1 * s_theta_d1 / p_Iz + u_tau_psi / p_Iz;
+  result[6] = -p_kx * s_x_d1 / p_m + cse_0 * cse_1 * cse_2 * u_F / p_m + cse_3 * cse_4 * u_F / p_m;
+  result[7] = -cse_1 * cse_3 * u_F / p_m - p_ky * s_y_d1 / p_m + cse_0 * cse_4 * cse_2 * u_F / p_m;
+  result[8] = -p_kz * s_z_d1 / p_m - p_g + cse_0 * std::cos(s_theta) * u_F / p_m;
+  result[9] = -p_Iz * s_psi_d1 * s_theta_d1 / p_Ix + p_Iy * s_psi_d1 * s_theta_d1 / p_Ix
+      + u_tau_phi / p_Ix;
+  result[10] = p_Iz * s_phi_d1 * s_psi_d1 / p_Iy + u_tau_theta / p_Iy
+      - p_Ix * s_phi_d1 * s_psi_d1 / p_Iy;
+  result[11] = -p_Iy * s_phi_d1 * s_theta_d1 / p_Iz + p_Ix * s_phi_d1 * s_theta_d1 / p_Iz
+      + u_tau_psi / p_Iz;
   return result;
 }
 
 // The leftover law (eq. 21, 41): u_z1 = L^-1 (v2 - A y2^(0~m-1) - f2y), which makes each leftover
 // output y2 follow y2^(m) + A y2^(0~m-1) = v2 (eq. 22, 42).
-// operations: 45
-inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+// operations: 43
+inline Uz1 leftover_law(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
   const double p_Iz = parameters[2];
@@ -301,18 +330,23 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
   const double k_a_psi_1 = gains[24];
   const double s_psi_d1 = state[11];
   Uz1 result;
-  result[0] = (-k_a_z_0 * s_z + (-k_a_z_1 + p_kz / p_m) * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) * inv_det_L / p_Iz;
-  result[1] = -(-k_b_psi_0 * r_psi - k_b_psi_1 * r_psi_d1 - k_b_psi_2 * r_psi_d2 + (-p_Iy + p_Ix) * s_phi_d1 * s_theta_d1 / p_Iz + k_a_psi_0 * s_psi + k_a_psi_1 * s_psi_d1) * std::cos(s_phi) * std::cos(s_theta) * inv_det_L / p_m;
+  result[0] = (-k_a_z_0 * s_z + (-k_a_z_1 + p_kz / p_m) * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1
+      + k_b_z_2 * r_z_d2 + p_g) * inv_det_L / p_Iz;
+  result[1] = (k_b_psi_0 * r_psi + k_b_psi_1 * r_psi_d1 + k_b_psi_2 * r_psi_d2
+      - (-p_Iy + p_Ix) * s_phi_d1 * s_theta_d1 / p_Iz - k_a_psi_0 * s_psi - k_a_psi_1 * s_psi_d1)
+      * std::cos(s_phi) * std::cos(s_theta) * inv_det_L / p_m;
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
 
-// The exact control law: u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34) with
-// the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
+// The exact control law: u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34)
+// with the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
 // Gamma and Phi come from differentiating alpha along the closed loop (docs/design.md §2).
 // Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
-// operations: 558
-inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+// operations: 532
+inline Input exact_law(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
   const double p_Iz = parameters[2];
@@ -322,7 +356,7 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double s_z = state[2];
   const double k_a_z_1 = gains[19];
   const double p_kz = parameters[6];
-  const double t0 = -k_a_z_1 + p_kz / p_m;
+  const double cse_0 = -k_a_z_1 + p_kz / p_m;
   const double s_z_d1 = state[8];
   const double k_b_z_0 = gains[20];
   const double r_z = reference(2, 0);
@@ -331,55 +365,73 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
   const double p_g = parameters[3];
-  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + t0 * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
+  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + cse_0 * s_z_d1 + k_b_z_0 * r_z
+      + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
-  const double t1 = std::cos(s_phi);
-  const double t2 = std::cos(s_theta);
-  const double t3 = -p_g + (-p_kz * s_z_d1 + t1 * t2 * alpha_F_d0) / p_m;
+  const double cse_1 = std::cos(s_phi);
+  const double cse_2 = std::cos(s_theta);
+  const double cse_3 = -p_g + (-p_kz * s_z_d1 + cse_1 * cse_2 * alpha_F_d0) / p_m;
   const double r_z_d3 = reference(2, 3);
-  const double det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1 + t0 * t3 + k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
-  const double t4 = std::sin(s_theta);
+  const double det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1 + cse_0 * cse_3 + k_b_z_0 * r_z_d1
+      + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
+  const double cse_4 = std::sin(s_theta);
   const double s_theta_d1 = state[10];
-  const double t5 = std::sin(s_phi);
+  const double cse_5 = std::sin(s_phi);
   const double s_phi_d1 = state[9];
-  const double t6 = t1 * t4 * s_theta_d1 + t2 * t5 * s_phi_d1;
-  const double alpha_F_d1 = (t6 * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L;
+  const double cse_6 = cse_1 * cse_4 * s_theta_d1 + cse_2 * cse_5 * s_phi_d1;
+  const double alpha_F_d1 = (cse_6 * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1)
+      * inv_det_L;
   const double r_z_d4 = reference(2, 4);
-  const double det_L_alpha_F_d2 = -(-((-t2 * t5 * alpha_F_d0 * s_phi_d1 + (-t4 * alpha_F_d0 * s_theta_d1 + t2 * alpha_F_d1) * t1) * t0 / p_m + k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 + k_b_z_2 * r_z_d4) / p_Iz + t3 * (t0 * p_kz / p_m + k_a_z_0) / p_Iz);
+  const double det_L_alpha_F_d2 = ((-cse_2 * cse_5 * alpha_F_d0 * s_phi_d1
+      + (-cse_4 * alpha_F_d0 * s_theta_d1 + cse_2 * alpha_F_d1) * cse_1) * cse_0 / p_m
+      + k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 + k_b_z_2 * r_z_d4) / p_Iz
+      - cse_3 * (cse_0 * p_kz / p_m + k_a_z_0) / p_Iz;
   const double p_Iy = parameters[1];
-  const double t7 = -p_Iz + p_Iy;
+  const double cse_7 = -p_Iz + p_Iy;
   const double s_psi_d1 = state[11];
   const double p_Ix = parameters[0];
-  const double t8 = -p_Iz + p_Ix;
-  const double alpha_F_d2_free = -(-t6 * (2.0 * t6 * alpha_F_d0 / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L * inv_det_L / (p_Iz * p_m) + (-t6 * det_L_alpha_F_d1 * inv_det_L / (p_Iz * p_m) - det_L_alpha_F_d2 + (-(-t5 * t4 * s_phi_d1 + t1 * t2 * s_theta_d1) * s_theta_d1 / (p_Iz * p_m) - (-t5 * t4 * s_theta_d1 + t1 * t2 * s_phi_d1) * s_phi_d1 / (p_Iz * p_m) + (-t7 * t2 * t5 * s_psi_d1 * s_theta_d1 / p_Ix + t8 * t1 * t4 * s_phi_d1 * s_psi_d1 / p_Iy) / (p_Iz * p_m)) * alpha_F_d0) * inv_det_L);
-  const double alpha_F_d2_per_tau_phi = t2 * t5 * alpha_F_d0 * inv_det_L / (p_Ix * p_Iz * p_m);
-  const double alpha_F_d2_per_tau_theta = t1 * t4 * alpha_F_d0 * inv_det_L / (p_Iy * p_Iz * p_m);
+  const double cse_8 = -p_Iz + p_Ix;
+  const double alpha_F_d2_free = cse_6
+      * (2.0 * cse_6 * alpha_F_d0 / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L * inv_det_L
+      / (p_Iz * p_m)
+      - (-cse_6 * det_L_alpha_F_d1 * inv_det_L / (p_Iz * p_m) - det_L_alpha_F_d2
+      + ((cse_5 * cse_4 * s_phi_d1 - cse_1 * cse_2 * s_theta_d1) * s_theta_d1 / (p_Iz * p_m)
+      - (-cse_5 * cse_4 * s_theta_d1 + cse_1 * cse_2 * s_phi_d1) * s_phi_d1 / (p_Iz * p_m)
+      + (-cse_7 * cse_2 * cse_5 * s_psi_d1 * s_theta_d1 / p_Ix
+      + cse_8 * cse_1 * cse_4 * s_phi_d1 * s_psi_d1 / p_Iy) / (p_Iz * p_m)) * alpha_F_d0)
+      * inv_det_L;
+  const double alpha_F_d2_per_tau_phi = cse_2 * cse_5 * alpha_F_d0 * inv_det_L
+      / (p_Ix * p_Iz * p_m);
+  const double alpha_F_d2_per_tau_theta = cse_1 * cse_4 * alpha_F_d0 * inv_det_L
+      / (p_Iy * p_Iz * p_m);
   const double k_b_psi_0 = gains[25];
   const double r_psi = reference(3, 0);
   const double k_b_psi_1 = gains[26];
   const double r_psi_d1 = reference(3, 1);
   const double k_b_psi_2 = gains[27];
   const double r_psi_d2 = reference(3, 2);
-  const double t9 = -p_Iy + p_Ix;
+  const double cse_9 = -p_Iy + p_Ix;
   const double k_a_psi_0 = gains[23];
   const double s_psi = state[5];
   const double k_a_psi_1 = gains[24];
-  const double det_L_alpha_tau_psi_d0 = -(-k_b_psi_0 * r_psi - k_b_psi_1 * r_psi_d1 - k_b_psi_2 * r_psi_d2 + t9 * s_phi_d1 * s_theta_d1 / p_Iz + k_a_psi_0 * s_psi + k_a_psi_1 * s_psi_d1) * t1 * t2 / p_m;
+  const double det_L_alpha_tau_psi_d0 = (k_b_psi_0 * r_psi + k_b_psi_1 * r_psi_d1
+      + k_b_psi_2 * r_psi_d2 - cse_9 * s_phi_d1 * s_theta_d1 / p_Iz - k_a_psi_0 * s_psi
+      - k_a_psi_1 * s_psi_d1) * cse_1 * cse_2 / p_m;
   const double alpha_tau_psi_d0 = det_L_alpha_tau_psi_d0 * inv_det_L;
-  const double t10 = std::cos(s_psi);
-  const double t11 = std::sin(s_psi);
-  const double t12 = t2 * alpha_F_d0 / p_Iy + t4 * alpha_F_d2_per_tau_theta;
-  const double t13 = t1 * t10 * t4 + t5 * t11;
+  const double cse_10 = std::cos(s_psi);
+  const double cse_11 = std::sin(s_psi);
+  const double cse_12 = cse_2 * alpha_F_d0 / p_Iy + cse_4 * alpha_F_d2_per_tau_theta;
+  const double cse_13 = cse_1 * cse_10 * cse_4 + cse_5 * cse_11;
   const double k_a_x_3 = gains[3];
-  const double t14 = -s_phi_d1 + t4 * s_psi_d1;
-  const double t15 = -s_psi_d1 + t4 * s_phi_d1;
+  const double cse_14 = -s_phi_d1 + cse_4 * s_psi_d1;
+  const double cse_15 = -s_psi_d1 + cse_4 * s_phi_d1;
   const double p_kx = parameters[4];
   const double s_x_d1 = state[6];
   const double k_a_x_0 = gains[0];
   const double s_x = state[0];
   const double k_a_x_1 = gains[1];
-  const double t16 = s_psi_d1 * s_psi_d1;
+  const double cse_16 = s_psi_d1 * s_psi_d1;
   const double k_a_x_2 = gains[2];
   const double k_b_x_0 = gains[4];
   const double r_x = reference(0, 0);
@@ -395,7 +447,7 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double p_ky = parameters[5];
   const double s_y_d1 = state[7];
   const double k_a_y_3 = gains[12];
-  const double t17 = -t10 * t5 + t1 * t11 * t4;
+  const double cse_17 = -cse_10 * cse_5 + cse_1 * cse_11 * cse_4;
   const double k_a_y_0 = gains[9];
   const double s_y = state[1];
   const double k_a_y_1 = gains[10];
@@ -409,16 +461,63 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
   const double r_y_d3 = reference(1, 3);
   const double k_b_y_4 = gains[17];
   const double r_y_d4 = reference(1, 4);
-  const double Gamma_0_0 = -(-(t10 * t4 * alpha_F_d2_per_tau_phi + t11 * alpha_F_d0 / p_Ix) * t1 + (-t11 * alpha_F_d2_per_tau_phi + t10 * t4 * alpha_F_d0 / p_Ix) * t5) / p_m;
-  const double Gamma_0_1 = (t12 * t1 * t10 + t5 * t11 * alpha_F_d2_per_tau_theta) / p_m;
-  const double Gamma_1_0 = -((-t11 * t4 * alpha_F_d2_per_tau_phi + t10 * alpha_F_d0 / p_Ix) * t1 + (t10 * alpha_F_d2_per_tau_phi + t11 * t4 * alpha_F_d0 / p_Ix) * t5) / p_m;
-  const double Gamma_1_1 = (-t10 * t5 * alpha_F_d2_per_tau_theta + t12 * t1 * t11) / p_m;
-  const double Gamma_rhs_0 = -((-t13 * alpha_F_d1 + ((-(t2 * s_theta_d1 + t4 * k_a_x_3) * t10 + t14 * t11) * t1 + (-t11 * k_a_x_3 + t15 * t10) * t5) * alpha_F_d0 + k_a_x_3 * p_kx * s_x_d1) / (p_m * p_m) + (-p_kx * s_x_d1 + t13 * alpha_F_d0) * p_kx / (p_m * p_m * p_m)) * p_kx - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 + (-t13 * alpha_F_d2_free + ((-(-t16 + (-s_phi_d1 + 2.0 * t4 * s_psi_d1) * s_phi_d1 + k_a_x_2) * t11 + (-alpha_tau_psi_d0 / p_Iz + t15 * k_a_x_3 + ((-t9 / p_Iz + 2.0 * t2) * s_phi_d1 + t7 * t4 * s_psi_d1 / p_Ix) * s_theta_d1) * t10) * t5 + ((-k_a_x_3 * s_phi_d1 + ((-t7 / p_Ix + 2.0 * t2) * s_psi_d1 + t9 * t4 * s_phi_d1 / p_Iz) * s_theta_d1 + (alpha_tau_psi_d0 / p_Iz + k_a_x_3 * s_psi_d1) * t4) * t11 + (-2.0 * s_phi_d1 * s_psi_d1 + (-k_a_x_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * t4 + (-k_a_x_3 * s_theta_d1 + t8 * s_phi_d1 * s_psi_d1 / p_Iy) * t2) * t10) * t1) * alpha_F_d0 + ((-(t4 * k_a_x_3 + 2.0 * t2 * s_theta_d1) * t10 + 2.0 * t14 * t11) * t1 + (-t11 * k_a_x_3 + 2.0 * t15 * t10) * t5) * alpha_F_d1 + k_a_x_2 * p_kx * s_x_d1) / p_m + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3 + k_b_x_4 * r_x_d4;
-  const double Gamma_rhs_1 = -(-k_a_y_2 * p_ky * s_y_d1 + (-((-alpha_tau_psi_d0 / p_Iz + t15 * k_a_y_3 + ((-t9 / p_Iz + 2.0 * t2) * s_phi_d1 + t7 * t4 * s_psi_d1 / p_Ix) * s_theta_d1) * t11 + (-t16 + (-s_phi_d1 + 2.0 * t4 * s_psi_d1) * s_phi_d1 + k_a_y_2) * t10) * t5 + (-(-2.0 * s_phi_d1 * s_psi_d1 + (-k_a_y_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * t4 + (-k_a_y_3 * s_theta_d1 + t8 * s_phi_d1 * s_psi_d1 / p_Iy) * t2) * t11 + (-k_a_y_3 * s_phi_d1 + ((-t7 / p_Ix + 2.0 * t2) * s_psi_d1 + t9 * t4 * s_phi_d1 / p_Iz) * s_theta_d1 + (alpha_tau_psi_d0 / p_Iz + k_a_y_3 * s_psi_d1) * t4) * t10) * t1) * alpha_F_d0 + (-(t10 * k_a_y_3 + 2.0 * t15 * t11) * t5 + ((t4 * k_a_y_3 + 2.0 * t2 * s_theta_d1) * t11 + 2.0 * t14 * t10) * t1) * alpha_F_d1 + t17 * alpha_F_d2_free) / p_m - k_a_y_0 * s_y - k_a_y_1 * s_y_d1 + (-(-p_ky * s_y_d1 + t17 * alpha_F_d0) * p_ky / (p_m * p_m * p_m) + (-k_a_y_3 * p_ky * s_y_d1 + (-(t15 * t11 + t10 * k_a_y_3) * t5 + (t14 * t10 + (t2 * s_theta_d1 + t4 * k_a_y_3) * t11) * t1) * alpha_F_d0 + t17 * alpha_F_d1) / (p_m * p_m)) * p_ky + k_b_y_0 * r_y + k_b_y_1 * r_y_d1 + k_b_y_2 * r_y_d2 + k_b_y_3 * r_y_d3 + k_b_y_4 * r_y_d4;
+  const double Gamma_0_0 = ((cse_10 * cse_4 * alpha_F_d2_per_tau_phi + cse_11 * alpha_F_d0 / p_Ix)
+      * cse_1 - (-cse_11 * alpha_F_d2_per_tau_phi + cse_10 * cse_4 * alpha_F_d0 / p_Ix) * cse_5)
+      / p_m;
+  const double Gamma_0_1 = (cse_12 * cse_1 * cse_10 + cse_5 * cse_11 * alpha_F_d2_per_tau_theta)
+      / p_m;
+  const double Gamma_1_0 = ((cse_11 * cse_4 * alpha_F_d2_per_tau_phi - cse_10 * alpha_F_d0 / p_Ix)
+      * cse_1 - (cse_10 * alpha_F_d2_per_tau_phi + cse_11 * cse_4 * alpha_F_d0 / p_Ix) * cse_5)
+      / p_m;
+  const double Gamma_1_1 = (-cse_10 * cse_5 * alpha_F_d2_per_tau_theta + cse_12 * cse_1 * cse_11)
+      / p_m;
+  const double Gamma_rhs_0 = ((cse_13 * alpha_F_d1
+      - (((-cse_2 * s_theta_d1 - cse_4 * k_a_x_3) * cse_10 + cse_14 * cse_11) * cse_1
+      + (-cse_11 * k_a_x_3 + cse_15 * cse_10) * cse_5) * alpha_F_d0 - k_a_x_3 * p_kx * s_x_d1)
+      / (p_m * p_m) - (-p_kx * s_x_d1 + cse_13 * alpha_F_d0) * p_kx / (p_m * p_m * p_m)) * p_kx
+      - k_a_x_0 * s_x - k_a_x_1 * s_x_d1
+      + (-cse_13 * alpha_F_d2_free
+      + (((cse_16 - (-s_phi_d1 + 2.0 * cse_4 * s_psi_d1) * s_phi_d1 - k_a_x_2) * cse_11
+      + (-alpha_tau_psi_d0 / p_Iz + cse_15 * k_a_x_3
+      + ((-cse_9 / p_Iz + 2.0 * cse_2) * s_phi_d1 + cse_7 * cse_4 * s_psi_d1 / p_Ix) * s_theta_d1)
+      * cse_10) * cse_5
+      + ((-k_a_x_3 * s_phi_d1
+      + ((-cse_7 / p_Ix + 2.0 * cse_2) * s_psi_d1 + cse_9 * cse_4 * s_phi_d1 / p_Iz) * s_theta_d1
+      + (alpha_tau_psi_d0 / p_Iz + k_a_x_3 * s_psi_d1) * cse_4) * cse_11
+      + (-2.0 * s_phi_d1 * s_psi_d1
+      + (-k_a_x_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_4
+      + (-k_a_x_3 * s_theta_d1 + cse_8 * s_phi_d1 * s_psi_d1 / p_Iy) * cse_2) * cse_10) * cse_1)
+      * alpha_F_d0
+      + (((-cse_4 * k_a_x_3 - 2.0 * cse_2 * s_theta_d1) * cse_10 + 2.0 * cse_14 * cse_11) * cse_1
+      + (-cse_11 * k_a_x_3 + 2.0 * cse_15 * cse_10) * cse_5) * alpha_F_d1 + k_a_x_2 * p_kx * s_x_d1)
+      / p_m + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3
+      + k_b_x_4 * r_x_d4;
+  const double Gamma_rhs_1 = (k_a_y_2 * p_ky * s_y_d1
+      - (((alpha_tau_psi_d0 / p_Iz - cse_15 * k_a_y_3
+      - ((-cse_9 / p_Iz + 2.0 * cse_2) * s_phi_d1 + cse_7 * cse_4 * s_psi_d1 / p_Ix) * s_theta_d1)
+      * cse_11 - (-cse_16 + (-s_phi_d1 + 2.0 * cse_4 * s_psi_d1) * s_phi_d1 + k_a_y_2) * cse_10)
+      * cse_5
+      + ((2.0 * s_phi_d1 * s_psi_d1
+      - (-k_a_y_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_4
+      - (-k_a_y_3 * s_theta_d1 + cse_8 * s_phi_d1 * s_psi_d1 / p_Iy) * cse_2) * cse_11
+      + (-k_a_y_3 * s_phi_d1
+      + ((-cse_7 / p_Ix + 2.0 * cse_2) * s_psi_d1 + cse_9 * cse_4 * s_phi_d1 / p_Iz) * s_theta_d1
+      + (alpha_tau_psi_d0 / p_Iz + k_a_y_3 * s_psi_d1) * cse_4) * cse_10) * cse_1) * alpha_F_d0
+      - ((-cse_10 * k_a_y_3 - 2.0 * cse_15 * cse_11) * cse_5
+      + ((cse_4 * k_a_y_3 + 2.0 * cse_2 * s_theta_d1) * cse_11 + 2.0 * cse_14 * cse_10) * cse_1)
+      * alpha_F_d1 - cse_17 * alpha_F_d2_free) / p_m - k_a_y_0 * s_y - k_a_y_1 * s_y_d1
+      + ((p_ky * s_y_d1 - cse_17 * alpha_F_d0) * p_ky / (p_m * p_m * p_m)
+      + (-k_a_y_3 * p_ky * s_y_d1
+      + ((-cse_15 * cse_11 - cse_10 * k_a_y_3) * cse_5
+      + (cse_14 * cse_10 + (cse_2 * s_theta_d1 + cse_4 * k_a_y_3) * cse_11) * cse_1) * alpha_F_d0
+      + cse_17 * alpha_F_d1) / (p_m * p_m)) * p_ky + k_b_y_0 * r_y + k_b_y_1 * r_y_d1
+      + k_b_y_2 * r_y_d2 + k_b_y_3 * r_y_d3 + k_b_y_4 * r_y_d4;
   const double det_Gamma = (-Gamma_0_1 * Gamma_1_0 + Gamma_0_0 * Gamma_1_1);
   const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
-  const double uz2_0 = -(-Gamma_1_1 * Gamma_rhs_0 * inv_det_Gamma + Gamma_0_1 * Gamma_rhs_1 * inv_det_Gamma);
-  const double uz2_1 = -Gamma_1_0 * Gamma_rhs_0 * inv_det_Gamma + Gamma_0_0 * Gamma_rhs_1 * inv_det_Gamma;
+  const double uz2_0 = Gamma_1_1 * Gamma_rhs_0 * inv_det_Gamma
+      - Gamma_0_1 * Gamma_rhs_1 * inv_det_Gamma;
+  const double uz2_1 = -Gamma_1_0 * Gamma_rhs_0 * inv_det_Gamma
+      + Gamma_0_0 * Gamma_rhs_1 * inv_det_Gamma;
   Input result;
   result[0] = alpha_F_d0;
   result[1] = uz2_0;
@@ -429,106 +528,121 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
 }
 
 // psi of eq. (30): z1^(2m) = psi + zeta z2^(m), with the u_z1 derivatives as inputs (paper form).
-// operations: 139
+// operations: 137
 inline Z1 psi(const State& state, const Uz1Jets& uz1_jets, const Parameters& parameters) noexcept {
   const double s_theta = state[4];
-  const double t0 = std::cos(s_theta);
+  const double cse_0 = std::cos(s_theta);
   const double uz1_F_d1 = uz1_jets(0, 1);
   const double s_theta_d1 = state[10];
   const double uz1_F = uz1_jets(0, 0);
   const double s_phi_d1 = state[9];
   const double s_psi_d1 = state[11];
   const double uz1_F_d2 = uz1_jets(0, 2);
-  const double t1 = std::sin(s_theta);
-  const double t2 = -2.0 * t0 * uz1_F_d1 * s_theta_d1 - 2.0 * uz1_F * s_phi_d1 * s_psi_d1 + (-uz1_F_d2 + (s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * uz1_F) * t1;
+  const double cse_1 = std::sin(s_theta);
+  const double cse_2 = -2.0 * cse_0 * uz1_F_d1 * s_theta_d1 - 2.0 * uz1_F * s_phi_d1 * s_psi_d1
+      + (-uz1_F_d2 + (s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * uz1_F)
+      * cse_1;
   const double s_psi = state[5];
-  const double t3 = std::cos(s_psi);
-  const double t4 = -s_phi_d1 + t1 * s_psi_d1;
-  const double t5 = t4 * uz1_F_d1 + t0 * uz1_F * s_psi_d1 * s_theta_d1;
-  const double t6 = std::sin(s_psi);
+  const double cse_3 = std::cos(s_psi);
+  const double cse_4 = -s_phi_d1 + cse_1 * s_psi_d1;
+  const double cse_5 = cse_4 * uz1_F_d1 + cse_0 * uz1_F * s_psi_d1 * s_theta_d1;
+  const double cse_6 = std::sin(s_psi);
   const double s_phi = state[3];
-  const double t7 = std::cos(s_phi);
-  const double t8 = -s_psi_d1 + t1 * s_phi_d1;
-  const double t9 = t8 * uz1_F_d1 + t0 * uz1_F * s_phi_d1 * s_theta_d1;
-  const double t10 = s_psi_d1 * s_psi_d1;
-  const double t11 = (-t10 + (-s_phi_d1 + 2.0 * t1 * s_psi_d1) * s_phi_d1) * uz1_F + uz1_F_d2;
-  const double t12 = std::sin(s_phi);
+  const double cse_7 = std::cos(s_phi);
+  const double cse_8 = -s_psi_d1 + cse_1 * s_phi_d1;
+  const double cse_9 = cse_8 * uz1_F_d1 + cse_0 * uz1_F * s_phi_d1 * s_theta_d1;
+  const double cse_10 = s_psi_d1 * s_psi_d1;
+  const double cse_11 = (-cse_10 + (-s_phi_d1 + 2.0 * cse_1 * s_psi_d1) * s_phi_d1) * uz1_F
+      + uz1_F_d2;
+  const double cse_12 = std::sin(s_phi);
   const double p_m = parameters[7];
-  const double t13 = t7 * t3 * t1 + t12 * t6;
+  const double cse_13 = cse_7 * cse_3 * cse_1 + cse_12 * cse_6;
   const double p_kx = parameters[4];
   const double s_x_d1 = state[6];
-  const double t14 = -t3 * t12 + t7 * t6 * t1;
+  const double cse_14 = -cse_3 * cse_12 + cse_7 * cse_6 * cse_1;
   const double p_ky = parameters[5];
   const double s_y_d1 = state[7];
   Z1 result;
-  result[0] = (-(t2 * t3 + 2.0 * t5 * t6) * t7 + (-2.0 * t9 * t3 + t11 * t6) * t12) / p_m + ((-t13 * uz1_F_d1 + ((-t3 * t0 * s_theta_d1 + t4 * t6) * t7 + t8 * t3 * t12) * uz1_F) / (p_m * p_m) + (-p_kx * s_x_d1 + t13 * uz1_F) * p_kx / (p_m * p_m * p_m)) * p_kx;
-  result[1] = -((-2.0 * t5 * t3 + t2 * t6) * t7 + (t11 * t3 + 2.0 * t9 * t6) * t12) / p_m + ((-t14 * uz1_F_d1 + (-(t4 * t3 + t0 * t6 * s_theta_d1) * t7 + t8 * t12 * t6) * uz1_F) / (p_m * p_m) + (-p_ky * s_y_d1 + t14 * uz1_F) * p_ky / (p_m * p_m * p_m)) * p_ky;
+  result[0] = ((-cse_2 * cse_3 - 2.0 * cse_5 * cse_6) * cse_7
+      + (-2.0 * cse_9 * cse_3 + cse_11 * cse_6) * cse_12) / p_m
+      + ((-cse_13 * uz1_F_d1
+      + ((-cse_3 * cse_0 * s_theta_d1 + cse_4 * cse_6) * cse_7 + cse_8 * cse_3 * cse_12) * uz1_F)
+      / (p_m * p_m) + (-p_kx * s_x_d1 + cse_13 * uz1_F) * p_kx / (p_m * p_m * p_m)) * p_kx;
+  result[1] = ((2.0 * cse_5 * cse_3 - cse_2 * cse_6) * cse_7
+      - (cse_11 * cse_3 + 2.0 * cse_9 * cse_6) * cse_12) / p_m
+      + ((-cse_14 * uz1_F_d1
+      + ((-cse_4 * cse_3 - cse_0 * cse_6 * s_theta_d1) * cse_7 + cse_8 * cse_12 * cse_6) * uz1_F)
+      / (p_m * p_m) + (-p_ky * s_y_d1 + cse_14 * uz1_F) * p_ky / (p_m * p_m * p_m)) * p_ky;
   return result;
 }
 
 // zeta of eq. (30): the coefficient of z2^(m) in z1^(2m), (n-r) x r.
-// operations: 42
-inline Zeta zeta(const State& state, const Uz1Jets& uz1_jets, const Parameters& parameters) noexcept {
+// operations: 40
+inline Zeta zeta(const State& state, const Uz1Jets& uz1_jets,
+    const Parameters& parameters) noexcept {
   const double s_psi = state[5];
-  const double t0 = std::cos(s_psi);
+  const double cse_0 = std::cos(s_psi);
   const double s_phi = state[3];
-  const double t1 = std::sin(s_phi);
+  const double cse_1 = std::sin(s_phi);
   const double s_theta = state[4];
-  const double t2 = std::sin(s_theta);
-  const double t3 = std::cos(s_phi);
-  const double t4 = std::sin(s_psi);
+  const double cse_2 = std::sin(s_theta);
+  const double cse_3 = std::cos(s_phi);
+  const double cse_4 = std::sin(s_psi);
   const double uz1_F = uz1_jets(0, 0);
   const double p_m = parameters[7];
-  const double t5 = std::cos(s_theta);
+  const double cse_5 = std::cos(s_theta);
   Zeta result;
   result(0, 0) = 0.0;
-  result(0, 1) = (-t0 * t1 * t2 + t3 * t4) * uz1_F / p_m;
-  result(0, 2) = t3 * t0 * t5 * uz1_F / p_m;
-  result(0, 3) = -(-t0 * t1 + t3 * t4 * t2) * uz1_F / p_m;
+  result(0, 1) = (-cse_0 * cse_1 * cse_2 + cse_3 * cse_4) * uz1_F / p_m;
+  result(0, 2) = cse_3 * cse_0 * cse_5 * uz1_F / p_m;
+  result(0, 3) = (cse_0 * cse_1 - cse_3 * cse_4 * cse_2) * uz1_F / p_m;
   result(1, 0) = 0.0;
-  result(1, 1) = -(t3 * t0 + t1 * t4 * t2) * uz1_F / p_m;
-  result(1, 2) = t3 * t5 * t4 * uz1_F / p_m;
-  result(1, 3) = (t3 * t0 * t2 + t1 * t4) * uz1_F / p_m;
+  result(1, 1) = (-cse_3 * cse_0 - cse_1 * cse_4 * cse_2) * uz1_F / p_m;
+  result(1, 2) = cse_3 * cse_5 * cse_4 * uz1_F / p_m;
+  result(1, 3) = (cse_3 * cse_0 * cse_2 + cse_1 * cse_4) * uz1_F / p_m;
   return result;
 }
 
-// The paper form of the u_z2 law (eq. 33): u_z2 = -(zeta G22)^-1 (A z1^(0~2m-1) + psi + zeta (f2 + G21 u_z1)
+// The paper form of the u_z2 law (eq. 33): u_z2 = -(zeta G22)^-1 (A z1^(0~2m-1) + psi + zeta (f2 +
+// G21 u_z1)
 // - v1), with u_z1 and its derivatives taken as available signals (uz1_jets(j, k) = u_z1j^(k)).
-// operations: 368
-inline Uz2 paper_law(const State& state, const Uz1Jets& uz1_jets, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+// operations: 354
+inline Uz2 paper_law(const State& state, const Uz1Jets& uz1_jets, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const double s_psi = state[5];
-  const double t0 = std::cos(s_psi);
+  const double cse_0 = std::cos(s_psi);
   const double s_phi = state[3];
-  const double t1 = std::sin(s_phi);
+  const double cse_1 = std::sin(s_phi);
   const double s_theta = state[4];
-  const double t2 = std::sin(s_theta);
-  const double t3 = std::cos(s_phi);
-  const double t4 = std::sin(s_psi);
+  const double cse_2 = std::sin(s_theta);
+  const double cse_3 = std::cos(s_phi);
+  const double cse_4 = std::sin(s_psi);
   const double uz1_F = uz1_jets(0, 0);
   const double p_Ix = parameters[0];
   const double p_m = parameters[7];
-  const double t5 = std::cos(s_theta);
+  const double cse_5 = std::cos(s_theta);
   const double p_Iy = parameters[1];
-  const double t6 = t3 * t0 * t2 + t1 * t4;
+  const double cse_6 = cse_3 * cse_0 * cse_2 + cse_1 * cse_4;
   const double uz1_F_d1 = uz1_jets(0, 1);
   const double s_theta_d1 = state[10];
   const double k_a_x_3 = gains[3];
   const double s_phi_d1 = state[9];
   const double s_psi_d1 = state[11];
-  const double t7 = -s_phi_d1 + t2 * s_psi_d1;
-  const double t8 = -s_psi_d1 + t2 * s_phi_d1;
+  const double cse_7 = -s_phi_d1 + cse_2 * s_psi_d1;
+  const double cse_8 = -s_psi_d1 + cse_2 * s_phi_d1;
   const double p_kx = parameters[4];
   const double s_x_d1 = state[6];
   const double k_a_x_0 = gains[0];
   const double s_x = state[0];
   const double k_a_x_1 = gains[1];
   const double uz1_F_d2 = uz1_jets(0, 2);
-  const double t9 = s_psi_d1 * s_psi_d1;
+  const double cse_9 = s_psi_d1 * s_psi_d1;
   const double k_a_x_2 = gains[2];
   const double uz1_tau_psi = uz1_jets(1, 0);
   const double p_Iz = parameters[2];
-  const double t10 = -p_Iy + p_Ix;
-  const double t11 = -p_Iz + p_Iy;
+  const double cse_10 = -p_Iy + p_Ix;
+  const double cse_11 = -p_Iz + p_Iy;
   const double k_b_x_0 = gains[4];
   const double r_x = reference(0, 0);
   const double k_b_x_1 = gains[5];
@@ -543,7 +657,7 @@ inline Uz2 paper_law(const State& state, const Uz1Jets& uz1_jets, const Referenc
   const double p_ky = parameters[5];
   const double s_y_d1 = state[7];
   const double k_a_y_3 = gains[12];
-  const double t12 = -t0 * t1 + t3 * t4 * t2;
+  const double cse_12 = -cse_0 * cse_1 + cse_3 * cse_4 * cse_2;
   const double k_a_y_0 = gains[9];
   const double s_y = state[1];
   const double k_a_y_1 = gains[10];
@@ -557,16 +671,57 @@ inline Uz2 paper_law(const State& state, const Uz1Jets& uz1_jets, const Referenc
   const double r_y_d3 = reference(1, 3);
   const double k_b_y_4 = gains[17];
   const double r_y_d4 = reference(1, 4);
-  const double zeta_G22_0_0 = (-t0 * t1 * t2 + t3 * t4) * uz1_F / (p_Ix * p_m);
-  const double zeta_G22_0_1 = t3 * t0 * t5 * uz1_F / (p_Iy * p_m);
-  const double zeta_G22_1_0 = -(t3 * t0 + t1 * t4 * t2) * uz1_F / (p_Ix * p_m);
-  const double zeta_G22_1_1 = t3 * t5 * t4 * uz1_F / (p_Iy * p_m);
-  const double zeta_G22_rhs_0 = -((-t6 * uz1_F_d1 + ((-(t5 * s_theta_d1 + t2 * k_a_x_3) * t0 + t7 * t4) * t3 + (-t4 * k_a_x_3 + t8 * t0) * t1) * uz1_F + k_a_x_3 * p_kx * s_x_d1) / (p_m * p_m) + (-p_kx * s_x_d1 + t6 * uz1_F) * p_kx / (p_m * p_m * p_m)) * p_kx - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 + (-t6 * uz1_F_d2 + ((-(-t9 + (-s_phi_d1 + 2.0 * t2 * s_psi_d1) * s_phi_d1 + k_a_x_2) * t4 + (-uz1_tau_psi / p_Iz + t8 * k_a_x_3 + ((-t10 / p_Iz + 2.0 * t5) * s_phi_d1 + t11 * t2 * s_psi_d1 / p_Ix) * s_theta_d1) * t0) * t1 + ((-k_a_x_3 * s_phi_d1 + ((-t11 / p_Ix + 2.0 * t5) * s_psi_d1 + t10 * t2 * s_phi_d1 / p_Iz) * s_theta_d1 + (uz1_tau_psi / p_Iz + k_a_x_3 * s_psi_d1) * t2) * t4 + (-2.0 * s_phi_d1 * s_psi_d1 + (-k_a_x_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * t2 + (-k_a_x_3 * s_theta_d1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1 / p_Iy) * t5) * t0) * t3) * uz1_F + ((-(t2 * k_a_x_3 + 2.0 * t5 * s_theta_d1) * t0 + 2.0 * t7 * t4) * t3 + (-t4 * k_a_x_3 + 2.0 * t8 * t0) * t1) * uz1_F_d1 + k_a_x_2 * p_kx * s_x_d1) / p_m + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3 + k_b_x_4 * r_x_d4;
-  const double zeta_G22_rhs_1 = -(-k_a_y_2 * p_ky * s_y_d1 + (-((-uz1_tau_psi / p_Iz + t8 * k_a_y_3 + ((-t10 / p_Iz + 2.0 * t5) * s_phi_d1 + t11 * t2 * s_psi_d1 / p_Ix) * s_theta_d1) * t4 + (-t9 + (-s_phi_d1 + 2.0 * t2 * s_psi_d1) * s_phi_d1 + k_a_y_2) * t0) * t1 + (-(-2.0 * s_phi_d1 * s_psi_d1 + (-k_a_y_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * t2 + (-k_a_y_3 * s_theta_d1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1 / p_Iy) * t5) * t4 + (-k_a_y_3 * s_phi_d1 + ((-t11 / p_Ix + 2.0 * t5) * s_psi_d1 + t10 * t2 * s_phi_d1 / p_Iz) * s_theta_d1 + (uz1_tau_psi / p_Iz + k_a_y_3 * s_psi_d1) * t2) * t0) * t3) * uz1_F + (-(t0 * k_a_y_3 + 2.0 * t8 * t4) * t1 + ((t2 * k_a_y_3 + 2.0 * t5 * s_theta_d1) * t4 + 2.0 * t7 * t0) * t3) * uz1_F_d1 + t12 * uz1_F_d2) / p_m - k_a_y_0 * s_y - k_a_y_1 * s_y_d1 + (-(-p_ky * s_y_d1 + t12 * uz1_F) * p_ky / (p_m * p_m * p_m) + (-k_a_y_3 * p_ky * s_y_d1 + (-(t8 * t4 + t0 * k_a_y_3) * t1 + (t7 * t0 + (t5 * s_theta_d1 + t2 * k_a_y_3) * t4) * t3) * uz1_F + t12 * uz1_F_d1) / (p_m * p_m)) * p_ky + k_b_y_0 * r_y + k_b_y_1 * r_y_d1 + k_b_y_2 * r_y_d2 + k_b_y_3 * r_y_d3 + k_b_y_4 * r_y_d4;
+  const double zeta_G22_0_0 = (-cse_0 * cse_1 * cse_2 + cse_3 * cse_4) * uz1_F / (p_Ix * p_m);
+  const double zeta_G22_0_1 = cse_3 * cse_0 * cse_5 * uz1_F / (p_Iy * p_m);
+  const double zeta_G22_1_0 = (-cse_3 * cse_0 - cse_1 * cse_4 * cse_2) * uz1_F / (p_Ix * p_m);
+  const double zeta_G22_1_1 = cse_3 * cse_5 * cse_4 * uz1_F / (p_Iy * p_m);
+  const double zeta_G22_rhs_0 = ((cse_6 * uz1_F_d1
+      - (((-cse_5 * s_theta_d1 - cse_2 * k_a_x_3) * cse_0 + cse_7 * cse_4) * cse_3
+      + (-cse_4 * k_a_x_3 + cse_8 * cse_0) * cse_1) * uz1_F - k_a_x_3 * p_kx * s_x_d1) / (p_m * p_m)
+      - (-p_kx * s_x_d1 + cse_6 * uz1_F) * p_kx / (p_m * p_m * p_m)) * p_kx - k_a_x_0 * s_x
+      - k_a_x_1 * s_x_d1
+      + (-cse_6 * uz1_F_d2
+      + (((cse_9 - (-s_phi_d1 + 2.0 * cse_2 * s_psi_d1) * s_phi_d1 - k_a_x_2) * cse_4
+      + (-uz1_tau_psi / p_Iz + cse_8 * k_a_x_3
+      + ((-cse_10 / p_Iz + 2.0 * cse_5) * s_phi_d1 + cse_11 * cse_2 * s_psi_d1 / p_Ix) * s_theta_d1)
+      * cse_0) * cse_1
+      + ((-k_a_x_3 * s_phi_d1
+      + ((-cse_11 / p_Ix + 2.0 * cse_5) * s_psi_d1 + cse_10 * cse_2 * s_phi_d1 / p_Iz) * s_theta_d1
+      + (uz1_tau_psi / p_Iz + k_a_x_3 * s_psi_d1) * cse_2) * cse_4
+      + (-2.0 * s_phi_d1 * s_psi_d1
+      + (-k_a_x_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_2
+      + (-k_a_x_3 * s_theta_d1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1 / p_Iy) * cse_5) * cse_0)
+      * cse_3) * uz1_F
+      + (((-cse_2 * k_a_x_3 - 2.0 * cse_5 * s_theta_d1) * cse_0 + 2.0 * cse_7 * cse_4) * cse_3
+      + (-cse_4 * k_a_x_3 + 2.0 * cse_8 * cse_0) * cse_1) * uz1_F_d1 + k_a_x_2 * p_kx * s_x_d1)
+      / p_m + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3
+      + k_b_x_4 * r_x_d4;
+  const double zeta_G22_rhs_1 = (k_a_y_2 * p_ky * s_y_d1
+      - (((uz1_tau_psi / p_Iz - cse_8 * k_a_y_3
+      - ((-cse_10 / p_Iz + 2.0 * cse_5) * s_phi_d1 + cse_11 * cse_2 * s_psi_d1 / p_Ix) * s_theta_d1)
+      * cse_4 - (-cse_9 + (-s_phi_d1 + 2.0 * cse_2 * s_psi_d1) * s_phi_d1 + k_a_y_2) * cse_0)
+      * cse_1
+      + ((2.0 * s_phi_d1 * s_psi_d1
+      - (-k_a_y_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_2
+      - (-k_a_y_3 * s_theta_d1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1 / p_Iy) * cse_5) * cse_4
+      + (-k_a_y_3 * s_phi_d1
+      + ((-cse_11 / p_Ix + 2.0 * cse_5) * s_psi_d1 + cse_10 * cse_2 * s_phi_d1 / p_Iz) * s_theta_d1
+      + (uz1_tau_psi / p_Iz + k_a_y_3 * s_psi_d1) * cse_2) * cse_0) * cse_3) * uz1_F
+      - ((-cse_0 * k_a_y_3 - 2.0 * cse_8 * cse_4) * cse_1
+      + ((cse_2 * k_a_y_3 + 2.0 * cse_5 * s_theta_d1) * cse_4 + 2.0 * cse_7 * cse_0) * cse_3)
+      * uz1_F_d1 - cse_12 * uz1_F_d2) / p_m - k_a_y_0 * s_y - k_a_y_1 * s_y_d1
+      + ((p_ky * s_y_d1 - cse_12 * uz1_F) * p_ky / (p_m * p_m * p_m)
+      + (-k_a_y_3 * p_ky * s_y_d1
+      + ((-cse_8 * cse_4 - cse_0 * k_a_y_3) * cse_1
+      + (cse_7 * cse_0 + (cse_5 * s_theta_d1 + cse_2 * k_a_y_3) * cse_4) * cse_3) * uz1_F
+      + cse_12 * uz1_F_d1) / (p_m * p_m)) * p_ky + k_b_y_0 * r_y + k_b_y_1 * r_y_d1
+      + k_b_y_2 * r_y_d2 + k_b_y_3 * r_y_d3 + k_b_y_4 * r_y_d4;
   const double det_zeta_G22 = (-zeta_G22_0_1 * zeta_G22_1_0 + zeta_G22_0_0 * zeta_G22_1_1);
   const double inv_det_zeta_G22 = 1.0 / detail::guard(det_zeta_G22, margin, guard_activations);
-  const double uz2_0 = -(-inv_det_zeta_G22 * zeta_G22_1_1 * zeta_G22_rhs_0 + inv_det_zeta_G22 * zeta_G22_0_1 * zeta_G22_rhs_1);
-  const double uz2_1 = -inv_det_zeta_G22 * zeta_G22_1_0 * zeta_G22_rhs_0 + inv_det_zeta_G22 * zeta_G22_0_0 * zeta_G22_rhs_1;
+  const double uz2_0 = inv_det_zeta_G22 * zeta_G22_1_1 * zeta_G22_rhs_0
+      - inv_det_zeta_G22 * zeta_G22_0_1 * zeta_G22_rhs_1;
+  const double uz2_1 = -inv_det_zeta_G22 * zeta_G22_1_0 * zeta_G22_rhs_0
+      + inv_det_zeta_G22 * zeta_G22_0_0 * zeta_G22_rhs_1;
   Uz2 result;
   result[0] = uz2_0;
   result[1] = uz2_1;
@@ -574,11 +729,13 @@ inline Uz2 paper_law(const State& state, const Uz1Jets& uz1_jets, const Referenc
   return result;
 }
 
-// The true derivatives of u_z1 = alpha along the closed loop for a given u_z2: result(j, k) = u_z1j^(k),
-// k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit, docs/design.md §2). Orders that
-// no law reads (psi does not contain them) are 0.
-// operations: 169
-inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& reference, const Uz2& uz2, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+// The true derivatives of u_z1 = alpha along the closed loop for a given u_z2: result(j, k) =
+// u_z1j^(k), k = 0..m; the m-th is affine in u_z2 (the loop the paper leaves implicit,
+// docs/design.md §2). Orders that no law reads (psi does not contain them) are 0.
+// operations: 159
+inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& reference,
+    const Uz2& uz2, const Parameters& parameters, const Gains& gains,
+    double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
   const double p_Iz = parameters[2];
@@ -588,7 +745,7 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double s_z = state[2];
   const double k_a_z_1 = gains[19];
   const double p_kz = parameters[6];
-  const double t0 = -k_a_z_1 + p_kz / p_m;
+  const double cse_0 = -k_a_z_1 + p_kz / p_m;
   const double s_z_d1 = state[8];
   const double k_b_z_0 = gains[20];
   const double r_z = reference(2, 0);
@@ -597,22 +754,28 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
   const double p_g = parameters[3];
-  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + t0 * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
+  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + cse_0 * s_z_d1 + k_b_z_0 * r_z
+      + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
-  const double t1 = std::cos(s_phi);
-  const double t2 = std::cos(s_theta);
-  const double t3 = -p_g + (-p_kz * s_z_d1 + t1 * t2 * alpha_F_d0) / p_m;
+  const double cse_1 = std::cos(s_phi);
+  const double cse_2 = std::cos(s_theta);
+  const double cse_3 = -p_g + (-p_kz * s_z_d1 + cse_1 * cse_2 * alpha_F_d0) / p_m;
   const double r_z_d3 = reference(2, 3);
-  const double det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1 + t0 * t3 + k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
-  const double t4 = std::sin(s_theta);
+  const double det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1 + cse_0 * cse_3 + k_b_z_0 * r_z_d1
+      + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
+  const double cse_4 = std::sin(s_theta);
   const double s_theta_d1 = state[10];
-  const double t5 = std::sin(s_phi);
+  const double cse_5 = std::sin(s_phi);
   const double s_phi_d1 = state[9];
-  const double t6 = t1 * t4 * s_theta_d1 + t2 * t5 * s_phi_d1;
-  const double alpha_F_d1 = (t6 * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L;
+  const double cse_6 = cse_1 * cse_4 * s_theta_d1 + cse_2 * cse_5 * s_phi_d1;
+  const double alpha_F_d1 = (cse_6 * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1)
+      * inv_det_L;
   const double r_z_d4 = reference(2, 4);
-  const double det_L_alpha_F_d2 = -(-((-t2 * t5 * alpha_F_d0 * s_phi_d1 + (-t4 * alpha_F_d0 * s_theta_d1 + t2 * alpha_F_d1) * t1) * t0 / p_m + k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 + k_b_z_2 * r_z_d4) / p_Iz + t3 * (t0 * p_kz / p_m + k_a_z_0) / p_Iz);
+  const double det_L_alpha_F_d2 = ((-cse_2 * cse_5 * alpha_F_d0 * s_phi_d1
+      + (-cse_4 * alpha_F_d0 * s_theta_d1 + cse_2 * alpha_F_d1) * cse_1) * cse_0 / p_m
+      + k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 + k_b_z_2 * r_z_d4) / p_Iz
+      - cse_3 * (cse_0 * p_kz / p_m + k_a_z_0) / p_Iz;
   const double k_b_psi_0 = gains[25];
   const double r_psi = reference(3, 0);
   const double k_b_psi_1 = gains[26];
@@ -625,14 +788,23 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double s_psi = state[5];
   const double k_a_psi_1 = gains[24];
   const double s_psi_d1 = state[11];
-  const double det_L_alpha_tau_psi_d0 = -(-k_b_psi_0 * r_psi - k_b_psi_1 * r_psi_d1 - k_b_psi_2 * r_psi_d2 + (-p_Iy + p_Ix) * s_phi_d1 * s_theta_d1 / p_Iz + k_a_psi_0 * s_psi + k_a_psi_1 * s_psi_d1) * t1 * t2 / p_m;
+  const double det_L_alpha_tau_psi_d0 = (k_b_psi_0 * r_psi + k_b_psi_1 * r_psi_d1
+      + k_b_psi_2 * r_psi_d2 - (-p_Iy + p_Ix) * s_phi_d1 * s_theta_d1 / p_Iz - k_a_psi_0 * s_psi
+      - k_a_psi_1 * s_psi_d1) * cse_1 * cse_2 / p_m;
   const double alpha_tau_psi_d0 = det_L_alpha_tau_psi_d0 * inv_det_L;
   const double uz2_0 = uz2[0];
   const double uz2_1 = uz2[1];
   Uz1Jets result;
   result(0, 0) = alpha_F_d0;
   result(0, 1) = alpha_F_d1;
-  result(0, 2) = -(-t6 * (2.0 * t6 * alpha_F_d0 / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L * inv_det_L / (p_Iz * p_m) + (-t6 * det_L_alpha_F_d1 * inv_det_L / (p_Iz * p_m) - det_L_alpha_F_d2 + (-(-t5 * t4 * s_phi_d1 + t1 * t2 * s_theta_d1) * s_theta_d1 / (p_Iz * p_m) - (-t5 * t4 * s_theta_d1 + t1 * t2 * s_phi_d1) * s_phi_d1 / (p_Iz * p_m) + (-((-p_Iz + p_Iy) * s_psi_d1 * s_theta_d1 + uz2_0) * t2 * t5 / p_Ix + (-uz2_1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1) * t1 * t4 / p_Iy) / (p_Iz * p_m)) * alpha_F_d0) * inv_det_L);
+  result(0, 2) = cse_6 * (2.0 * cse_6 * alpha_F_d0 / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L
+      * inv_det_L / (p_Iz * p_m)
+      - (-cse_6 * det_L_alpha_F_d1 * inv_det_L / (p_Iz * p_m) - det_L_alpha_F_d2
+      + ((cse_5 * cse_4 * s_phi_d1 - cse_1 * cse_2 * s_theta_d1) * s_theta_d1 / (p_Iz * p_m)
+      - (-cse_5 * cse_4 * s_theta_d1 + cse_1 * cse_2 * s_phi_d1) * s_phi_d1 / (p_Iz * p_m)
+      + (((p_Iz - p_Iy) * s_psi_d1 * s_theta_d1 - uz2_0) * cse_2 * cse_5 / p_Ix
+      + (-uz2_1 + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1) * cse_1 * cse_4 / p_Iy) / (p_Iz * p_m))
+      * alpha_F_d0) * inv_det_L;
   result(1, 0) = alpha_tau_psi_d0;
   result(1, 1) = 0.0;
   result(1, 2) = 0.0;
@@ -642,8 +814,10 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
 
 // The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then
 // y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).
-// operations: 128
-inline OutputJets output_jets(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+// operations: 122
+inline OutputJets output_jets(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
   const double p_Iz = parameters[2];
@@ -653,7 +827,7 @@ inline OutputJets output_jets(const State& state, const ReferenceJets& reference
   const double s_z = state[2];
   const double k_a_z_1 = gains[19];
   const double p_kz = parameters[6];
-  const double t0 = -k_a_z_1 + p_kz / p_m;
+  const double cse_0 = -k_a_z_1 + p_kz / p_m;
   const double s_z_d1 = state[8];
   const double k_b_z_0 = gains[20];
   const double r_z = reference(2, 0);
@@ -662,41 +836,51 @@ inline OutputJets output_jets(const State& state, const ReferenceJets& reference
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
   const double p_g = parameters[3];
-  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + t0 * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
+  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + cse_0 * s_z_d1 + k_b_z_0 * r_z
+      + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
-  const double t1 = std::cos(s_phi);
-  const double t2 = std::cos(s_theta);
+  const double cse_1 = std::cos(s_phi);
+  const double cse_2 = std::cos(s_theta);
   const double r_z_d3 = reference(2, 3);
-  const double det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1 + t0 * (-p_g + (-p_kz * s_z_d1 + t1 * t2 * alpha_F_d0) / p_m) + k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
-  const double t3 = std::sin(s_theta);
+  const double det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1
+      + cse_0 * (-p_g + (-p_kz * s_z_d1 + cse_1 * cse_2 * alpha_F_d0) / p_m) + k_b_z_0 * r_z_d1
+      + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
+  const double cse_3 = std::sin(s_theta);
   const double s_theta_d1 = state[10];
-  const double t4 = std::sin(s_phi);
+  const double cse_4 = std::sin(s_phi);
   const double s_phi_d1 = state[9];
-  const double alpha_F_d1 = ((t1 * t3 * s_theta_d1 + t2 * t4 * s_phi_d1) * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L;
+  const double alpha_F_d1 = ((cse_1 * cse_3 * s_theta_d1 + cse_2 * cse_4 * s_phi_d1)
+      * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L;
   const double s_x = state[0];
   const double s_x_d1 = state[6];
   const double p_kx = parameters[4];
   const double s_psi = state[5];
-  const double t5 = std::cos(s_psi);
-  const double t6 = std::sin(s_psi);
-  const double t7 = t1 * t5 * t3 + t4 * t6;
-  const double t8 = -p_kx * s_x_d1 / p_m + t7 * alpha_F_d0 / p_m;
-  const double t9 = -t5 * t4 + t1 * t6 * t3;
+  const double cse_5 = std::cos(s_psi);
+  const double cse_6 = std::sin(s_psi);
+  const double cse_7 = cse_1 * cse_5 * cse_3 + cse_4 * cse_6;
+  const double cse_8 = -p_kx * s_x_d1 / p_m + cse_7 * alpha_F_d0 / p_m;
+  const double cse_9 = -cse_5 * cse_4 + cse_1 * cse_6 * cse_3;
   const double s_psi_d1 = state[11];
   const double s_y = state[1];
   const double s_y_d1 = state[7];
   const double p_ky = parameters[5];
-  const double t10 = -p_ky * s_y_d1 / p_m + t9 * alpha_F_d0 / p_m;
+  const double cse_10 = -p_ky * s_y_d1 / p_m + cse_9 * alpha_F_d0 / p_m;
   OutputJets result;
   result[0] = s_x;
   result[1] = s_x_d1;
-  result[2] = t8;
-  result[3] = -(-t7 * alpha_F_d1 / p_m + (-(-t5 * t4 * t3 + t1 * t6) * s_phi_d1 / p_m - t1 * t5 * t2 * s_theta_d1 / p_m + t9 * s_psi_d1 / p_m) * alpha_F_d0 + t8 * p_kx / p_m);
+  result[2] = cse_8;
+  result[3] = cse_7 * alpha_F_d1 / p_m
+      - ((cse_5 * cse_4 * cse_3 - cse_1 * cse_6) * s_phi_d1 / p_m
+      - cse_1 * cse_5 * cse_2 * s_theta_d1 / p_m + cse_9 * s_psi_d1 / p_m) * alpha_F_d0
+      - cse_8 * p_kx / p_m;
   result[4] = s_y;
   result[5] = s_y_d1;
-  result[6] = t10;
-  result[7] = -(-t9 * alpha_F_d1 / p_m + (-t7 * s_psi_d1 / p_m - t1 * t2 * t6 * s_theta_d1 / p_m + (t1 * t5 + t4 * t6 * t3) * s_phi_d1 / p_m) * alpha_F_d0 + t10 * p_ky / p_m);
+  result[6] = cse_10;
+  result[7] = cse_9 * alpha_F_d1 / p_m
+      - (-cse_7 * s_psi_d1 / p_m - cse_1 * cse_2 * cse_6 * s_theta_d1 / p_m
+      + (cse_1 * cse_5 + cse_4 * cse_6 * cse_3) * s_phi_d1 / p_m) * alpha_F_d0
+      - cse_10 * p_ky / p_m;
   result[8] = s_z;
   result[9] = s_z_d1;
   result[10] = s_psi;
@@ -705,10 +889,13 @@ inline OutputJets output_jets(const State& state, const ReferenceJets& reference
   return result;
 }
 
-// The singular measures the laws divide by (Remark 3): det_L (det of the leftover gain L, eq. (21)/(41)), det_Gamma (det of Gamma, the u_z2 gain of the exact law).
+// The singular measures the laws divide by (Remark 3): det_L (det of the leftover gain L, eq.
+// (21)/(41)), det_Gamma (det of Gamma, the u_z2 gain of the exact law).
 // A law clips each to at least `margin` in magnitude and counts the clip.
 // operations: 69
-inline Singularities singularity_measures(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin) noexcept {
+inline Singularities singularity_measures(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains,
+    double margin = kDefaultGuardMargin) noexcept {
   int* const guard_activations = nullptr;
   const double s_phi = state[3];
   const double s_theta = state[4];
@@ -727,60 +914,65 @@ inline Singularities singularity_measures(const State& state, const ReferenceJet
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
   const double p_g = parameters[3];
-  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + (-k_a_z_1 + p_kz / p_m) * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
+  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + (-k_a_z_1 + p_kz / p_m) * s_z_d1 + k_b_z_0 * r_z
+      + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
-  const double t0 = std::cos(s_theta);
-  const double t1 = std::sin(s_phi);
+  const double cse_0 = std::cos(s_theta);
+  const double cse_1 = std::sin(s_phi);
   const double p_Ix = parameters[0];
-  const double alpha_F_d2_per_tau_phi = t0 * t1 * alpha_F_d0 * inv_det_L / (p_Ix * p_Iz * p_m);
-  const double t2 = std::cos(s_phi);
-  const double t3 = std::sin(s_theta);
+  const double alpha_F_d2_per_tau_phi = cse_0 * cse_1 * alpha_F_d0 * inv_det_L
+      / (p_Ix * p_Iz * p_m);
+  const double cse_2 = std::cos(s_phi);
+  const double cse_3 = std::sin(s_theta);
   const double p_Iy = parameters[1];
-  const double alpha_F_d2_per_tau_theta = t2 * t3 * alpha_F_d0 * inv_det_L / (p_Iy * p_Iz * p_m);
-  const double t4 = t0 * alpha_F_d0 / p_Iy + t3 * alpha_F_d2_per_tau_theta;
+  const double alpha_F_d2_per_tau_theta = cse_2 * cse_3 * alpha_F_d0 * inv_det_L
+      / (p_Iy * p_Iz * p_m);
+  const double cse_4 = cse_0 * alpha_F_d0 / p_Iy + cse_3 * alpha_F_d2_per_tau_theta;
   const double s_psi = state[5];
-  const double t5 = std::cos(s_psi);
-  const double t6 = t5 * t5;
-  const double t7 = std::sin(s_psi);
-  const double t8 = t7 * t7;
-  const double t9 = t5 * t5 + t7 * t7;
+  const double cse_5 = std::cos(s_psi);
+  const double cse_6 = cse_5 * cse_5;
+  const double cse_7 = std::sin(s_psi);
+  const double cse_8 = cse_7 * cse_7;
+  const double cse_9 = cse_5 * cse_5 + cse_7 * cse_7;
   Singularities result;
   result[0] = det_L;
-  result[1] = (((t4 * t6 + t4 * t8) * t2 / p_Ix + t9 * t0 * t1 * alpha_F_d2_per_tau_phi / p_Iy) * t2 + t9 * t3 * t1 * t1 * alpha_F_d2_per_tau_theta / p_Ix) * alpha_F_d0 / (p_m * p_m);
+  result[1] = (((cse_4 * cse_6 + cse_4 * cse_8) * cse_2 / p_Ix
+      + cse_9 * cse_0 * cse_1 * alpha_F_d2_per_tau_phi / p_Iy) * cse_2
+      + cse_9 * cse_3 * cse_1 * cse_1 * alpha_F_d2_per_tau_theta / p_Ix) * alpha_F_d0 / (p_m * p_m);
   return result;
 }
 
 // The spec's references and their exact derivatives: result(o, k) = r_o^(k)(t).
 // operations: 32
 inline ReferenceJets reference_jets(double t) noexcept {
-  const double t0 = 0.5 * t;
-  const double t1 = std::sin(t0);
-  const double t2 = std::cos(t0);
-  const double t3 = std::sin(t);
-  const double t4 = 0.3 * t3;
-  const double t5 = std::cos(t);
+  const double cse_0 = 0.5 * t;
+  const double cse_1 = std::sin(cse_0);
+  const double cse_2 = std::cos(cse_0);
+  const double cse_3 = std::sin(t);
+  const double cse_4 = 0.3 * cse_3;
+  const double cse_5 = std::cos(t);
   ReferenceJets result;
-  result(0, 0) = t1;
-  result(0, 1) = 0.5 * t2;
-  result(0, 2) = -0.25 * t1;
-  result(0, 3) = -0.125 * t2;
-  result(0, 4) = 0.0625 * t1;
-  result(1, 0) = -(t2 - 1.0);
-  result(1, 1) = 0.5 * t1;
-  result(1, 2) = 0.25 * t2;
-  result(1, 3) = -0.125 * t1;
-  result(1, 4) = -0.0625 * t2;
-  result(2, 0) = t4;
-  result(2, 1) = 0.3 * t5;
-  result(2, 2) = -0.3 * t3;
-  result(2, 3) = -0.3 * t5;
-  result(2, 4) = t4;
-  result(3, 0) = 0.2 * t1;
-  result(3, 1) = 0.1 * t2;
-  result(3, 2) = -0.05 * t1;
-  result(3, 3) = -0.025 * t2;
-  result(3, 4) = 0.0125 * t1;
+  result(0, 0) = cse_1;
+  result(0, 1) = 0.5 * cse_2;
+  result(0, 2) = -0.25 * cse_1;
+  result(0, 3) = -0.125 * cse_2;
+  result(0, 4) = 0.0625 * cse_1;
+  result(1, 0) = -cse_2 + 1.0;
+  result(1, 1) = 0.5 * cse_1;
+  result(1, 2) = 0.25 * cse_2;
+  result(1, 3) = -0.125 * cse_1;
+  result(1, 4) = -0.0625 * cse_2;
+  result(2, 0) = cse_4;
+  result(2, 1) = 0.3 * cse_5;
+  result(2, 2) = -0.3 * cse_3;
+  result(2, 3) = -0.3 * cse_5;
+  result(2, 4) = cse_4;
+  result(3, 0) = 0.2 * cse_1;
+  result(3, 1) = 0.1 * cse_2;
+  result(3, 2) = -0.05 * cse_1;
+  result(3, 3) = -0.025 * cse_2;
+  result(3, 4) = 0.0125 * cse_1;
   return result;
 }
 
@@ -805,15 +997,19 @@ struct ExactLoop {
   void input(double, const State& s, const ReferenceJets& r, Input& u) const {
     u = quadrotor_6dof::exact_law(s, r, parameters, gain_values, margin, guard_activations);
   }
-  void plant(const State& s, const Input& u, State& ds) const { ds = quadrotor_6dof::plant(s, u, parameters); }
+  void plant(const State& s, const Input& u,
+      State& ds) const { ds = quadrotor_6dof::plant(s, u, parameters); }
 };
 }  // namespace detail
 
 // The sampled closed loop under the exact law (law_abi.h): detail::sampled_loop at this law's
 // sizes. Operations are per sample: the law's, the references', four plant evaluations' and
 // the loop's own (detail::sampled_loop_operations).
-// operations: 1238
-inline long sampled_run(const State& initial_state, const Parameters& parameters, const Gains& gains, double margin, long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, double* inputs, double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {
+// operations: 1204
+inline long sampled_run(const State& initial_state, const Parameters& parameters,
+    const Gains& gains, double margin, long samples, double h, double limit,
+    const double* linear_step, double* linear_state, double* states, double* inputs,
+    double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {
   detail::ExactLoop loop{parameters, gains, margin, guard_activations};
   return detail::sampled_loop(loop, initial_state, samples, h, limit, linear_step, linear_state,
                               {samples + 1, states, inputs, references, linear_outputs});
@@ -860,44 +1056,67 @@ inline const hofa_law_v1& law_v1() noexcept {
     c.default_gains = kDefaultGains;
     c.output_map = kOutputMap;
     c.input_map = kInputMap;
-    c.plant = [](const double* state, const double* input, const double* parameters, double* state_derivative) {
+    c.plant = [](const double* state, const double* input, const double* parameters,
+        double* state_derivative) {
       Eigen::Map<State> result(state_derivative);
-      result = plant(Eigen::Map<const State>(state), Eigen::Map<const Input>(input), Eigen::Map<const Parameters>(parameters));
+      result = plant(Eigen::Map<const State>(state), Eigen::Map<const Input>(input),
+          Eigen::Map<const Parameters>(parameters));
     };
-    c.exact_law = [](const double* state, const double* reference, const double* parameters, const double* gains, double margin, double* input) {
+    c.exact_law = [](const double* state, const double* reference, const double* parameters,
+        const double* gains, double margin, double* input) {
       int activations = 0;
       Eigen::Map<Input> result(input);
-      result = exact_law(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, &activations);
+      result = exact_law(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference),
+          Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin,
+          &activations);
       return activations;
     };
-    c.leftover_law = [](const double* state, const double* reference, const double* parameters, const double* gains, double margin, double* uz1) {
+    c.leftover_law = [](const double* state, const double* reference, const double* parameters,
+        const double* gains, double margin, double* uz1) {
       int activations = 0;
       Eigen::Map<Uz1> result(uz1);
-      result = leftover_law(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, &activations);
+      result = leftover_law(Eigen::Map<const State>(state),
+          Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
+          Eigen::Map<const Gains>(gains), margin, &activations);
       return activations;
     };
-    c.paper_law = [](const double* state, const double* uz1_jets, const double* reference, const double* parameters, const double* gains, double margin, double* uz2) {
+    c.paper_law = [](const double* state, const double* uz1_jets, const double* reference,
+        const double* parameters, const double* gains, double margin, double* uz2) {
       int activations = 0;
       Eigen::Map<Uz2> result(uz2);
-      result = paper_law(Eigen::Map<const State>(state), Eigen::Map<const Uz1Jets>(uz1_jets), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, &activations);
+      result = paper_law(Eigen::Map<const State>(state), Eigen::Map<const Uz1Jets>(uz1_jets),
+          Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
+          Eigen::Map<const Gains>(gains), margin, &activations);
       return activations;
     };
     c.reference_jets = [](double t, double* reference) {
       Eigen::Map<ReferenceJets> result(reference);
       result = reference_jets(t);
     };
-    c.output_jets = [](const double* state, const double* reference, const double* parameters, const double* gains, double margin, double* jets) {
+    c.output_jets = [](const double* state, const double* reference, const double* parameters,
+        const double* gains, double margin, double* jets) {
       int activations = 0;
       Eigen::Map<OutputJets> result(jets);
-      result = output_jets(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, &activations);
+      result = output_jets(Eigen::Map<const State>(state),
+          Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
+          Eigen::Map<const Gains>(gains), margin, &activations);
       return activations;
     };
-    c.singularity_measures = [](const double* state, const double* reference, const double* parameters, const double* gains, double margin, double* measures) {
+    c.singularity_measures = [](const double* state, const double* reference,
+        const double* parameters, const double* gains, double margin, double* measures) {
       Eigen::Map<Singularities> result(measures);
-      result = singularity_measures(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin);
+      result = singularity_measures(Eigen::Map<const State>(state),
+          Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
+          Eigen::Map<const Gains>(gains), margin);
     };
-    c.sampled_run = [](const double* initial_state, const double* parameters, const double* gains, double margin, long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, double* inputs, double* references, double* linear_outputs, int* guard_activations) {
-      return sampled_run(Eigen::Map<const State>(initial_state), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, samples, h, limit, linear_step, linear_state, states, inputs, references, linear_outputs, guard_activations);
+    c.sampled_run = [](const double* initial_state, const double* parameters, const double* gains,
+        double margin, long samples, double h, double limit, const double* linear_step,
+        double* linear_state, double* states, double* inputs, double* references,
+        double* linear_outputs, int* guard_activations) {
+      return sampled_run(Eigen::Map<const State>(initial_state),
+          Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, samples,
+          h, limit, linear_step, linear_state, states, inputs, references, linear_outputs,
+          guard_activations);
     };
     return c;
   }();
@@ -906,6 +1125,8 @@ inline const hofa_law_v1& law_v1() noexcept {
 
 }  // namespace quadrotor_6dof
 #ifdef HOFA_DEFINE_C_ENTRY
-extern "C" const hofa_law_v1* hofa_law_v1_entry(void) { return &quadrotor_6dof::law_v1(); }
+extern "C" const hofa_law_v1* hofa_law_v1_entry(void) {
+  return &quadrotor_6dof::law_v1();
+}
 #endif
 #endif  // HOFA_LAW_V1_DEFINED

@@ -2,7 +2,8 @@
 // edit the spec and run `hofa derive` again.
 //
 // Model two_link_arm, method: fully actuated (Prop. 1).
-// z = Q q with z = (q1, q2), z1 = the first 0; u_z = P^-1 u with u_z = (tau1, tau2), u_z1 = the first 2.
+// z = Q q with z = (q1, q2), z1 = the first 0; u_z = P^-1 u with u_z = (tau1, tau2), u_z1 = the
+// first 2.
 // Depends on the C++ standard library and Eigen only.
 #pragma once
 
@@ -47,9 +48,13 @@ struct GainsLayout {
   const int* degrees;          // d_o
   const int* numerator_terms;  // p_o + 1
   // Offsets of output o's entries; at o = outputs, the sizes.
-  constexpr int characteristic(int o) const { return o == 0 ? 0 : numerator(o - 1) + numerator_terms[o - 1]; }
+  constexpr int characteristic(int o) const {
+    return o == 0 ? 0 : numerator(o - 1) + numerator_terms[o - 1];
+  }
   constexpr int numerator(int o) const { return characteristic(o) + degrees[o]; }
-  constexpr int linear_state(int o) const { return o == 0 ? 0 : linear_state(o - 1) + degrees[o - 1]; }
+  constexpr int linear_state(int o) const {
+    return o == 0 ? 0 : linear_state(o - 1) + degrees[o - 1];
+  }
   constexpr int linear_step(int o) const {
     return o == 0 ? 0 : linear_step(o - 1) + degrees[o - 1] * (degrees[o - 1] + 4);
   }
@@ -66,7 +71,8 @@ struct SampledRecord {
 
 // v_o = b_o r_o^(0~p_o) at one instant (eq. 34, 42).
 template <class ReferenceJets>
-inline double linear_input(const GainsLayout& layout, const double* gains, const ReferenceJets& r, int o) noexcept {
+inline double linear_input(const GainsLayout& layout, const double* gains, const ReferenceJets& r,
+                           int o) noexcept {
   const double* b = gains + layout.numerator(o);
   double v = b[0] * r(o, 0);
   for (int j = 1; j < layout.numerator_terms[o]; ++j) v += b[j] * r(o, j);
@@ -76,13 +82,14 @@ inline double linear_input(const GainsLayout& layout, const double* gains, const
 // w(t + h) = e^(A h) w(t) + (input gain) (v at t - 2h .. t + h), per output: the linear loops'
 // exact discretization (LinearClosedLoop::discretize), into `next`.
 template <class Window>
-inline void step_linear_loops(const GainsLayout& layout, const double* step, const Window& window, const double* w,
-                              double* next) noexcept {
+inline void step_linear_loops(const GainsLayout& layout, const double* step, const Window& window,
+                              const double* w, double* next) noexcept {
   for (int o = 0; o < layout.outputs; ++o) {
     const int d = layout.degrees[o], offset = layout.linear_state(o);
     const double* row = step + layout.linear_step(o);
     for (int i = 0; i < d; ++i, row += d + 4) {
-      double free = row[0] * w[offset], forced = row[d] * window(o, 0);  // e^(A h) w, the input's part
+      double free = row[0] * w[offset];        // e^(A h) w
+      double forced = row[d] * window(o, 0);  // the input's part
       for (int j = 1; j < d; ++j) free += row[j] * w[offset + j];
       for (int j = 1; j < 4; ++j) forced += row[d + j] * window(o, j);
       next[offset + i] = free + forced;
@@ -112,23 +119,28 @@ constexpr int sampled_loop_operations(const GainsLayout& layout, int state_size)
 // System: the types State, Input, ReferenceJets (outputs x jets), Window (outputs x 4) and
 // LinearState, Eigen matrices of fixed or dynamic size; state_size(), inputs(), reference_jets(),
 // layout(), gains() and
-//   void reference(double t, ReferenceJets& r);                        r(o, k) = r_o^(k)(t)
-//   void input(double t, const State& s, const ReferenceJets& r, Input& u);  the controller
-//   void plant(const State& s, const Input& u, State& ds);             ds/dt, eq. (2)
+//   void reference(double t, ReferenceJets& r);     r(o, k) = r_o^(k)(t)
+//   void input(double t, const State& s, const ReferenceJets& r, Input& u);   the controller
+//   void plant(const State& s, const Input& u, State& ds);    ds/dt, eq. (2)
 template <class System>
-long sampled_loop(System& system, const typename System::State& initial, long samples, double h, double limit,
-                  const double* linear_step, double* linear_state, const SampledRecord& record) noexcept {
+long sampled_loop(System& system, const typename System::State& initial, long samples, double h,
+                  double limit, const double* linear_step, double* linear_state,
+                  const SampledRecord& record) noexcept {
   using State = typename System::State;
   const int n = system.state_size();
   const GainsLayout& layout = system.layout();
+  using ReferenceJets = typename System::ReferenceJets;
+  using LinearState = typename System::LinearState;
   State state = initial, stage = State::Zero(n), k1 = stage, k2 = stage, k3 = stage, k4 = stage;
   typename System::Input u = System::Input::Zero(system.inputs());
-  typename System::ReferenceJets reference = System::ReferenceJets::Zero(layout.outputs, system.reference_jets());
-  typename System::Window window = System::Window::Zero(layout.outputs, 4);  // v at t_(k-3) .. t_k
-  typename System::LinearState next_linear = System::LinearState::Zero(layout.linear_state(layout.outputs));
+  ReferenceJets reference = ReferenceJets::Zero(layout.outputs, system.reference_jets());
+  typename System::Window window = System::Window::Zero(layout.outputs, 4);  // v, t_(k-3) .. t_k
+  LinearState next_linear = LinearState::Zero(layout.linear_state(layout.outputs));
   for (int column = 2; column < 4; ++column) {  // v at -2h, -h
     system.reference((column - 4) * h, reference);
-    for (int o = 0; o < layout.outputs; ++o) window(o, column) = linear_input(layout, system.gains(), reference, o);
+    for (int o = 0; o < layout.outputs; ++o) {
+      window(o, column) = linear_input(layout, system.gains(), reference, o);
+    }
   }
   for (long k = 0;; ++k) {
     const double t = static_cast<double>(k) * h;
@@ -143,7 +155,9 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
     for (int i = 0; i < u.size(); ++i) record.inputs[i * record.rows + k] = u[i];
     // The linear loops' step from t_(k-1) to t_k, over v at t_(k-3) .. t_k.
     for (int column = 0; column < 3; ++column) window.col(column) = window.col(column + 1);
-    for (int o = 0; o < layout.outputs; ++o) window(o, 3) = linear_input(layout, system.gains(), reference, o);
+    for (int o = 0; o < layout.outputs; ++o) {
+      window(o, 3) = linear_input(layout, system.gains(), reference, o);
+    }
     if (k > 0) {
       step_linear_loops(layout, linear_step, window, linear_state, next_linear.data());
       for (int i = 0; i < next_linear.size(); ++i) linear_state[i] = next_linear[i];
@@ -183,7 +197,8 @@ inline constexpr const char* kStateNames[] = {"q1", "q2", "q1'", "q2'"};
 inline constexpr const char* kInputNames[] = {"tau1", "tau2"};
 inline constexpr const char* kOutputNames[] = {"q1", "q2"};
 inline constexpr const char* kParameterNames[] = {"I1", "I2", "g", "l1", "lc1", "lc2", "m1", "m2"};
-inline constexpr const char* kGainNames[] = {"a_q1_0", "a_q1_1", "b_q1_0", "b_q1_1", "b_q1_2", "a_q2_0", "a_q2_1", "b_q2_0", "b_q2_1", "b_q2_2"};
+inline constexpr const char* kGainNames[] = {"a_q1_0", "a_q1_1", "b_q1_0", "b_q1_1", "b_q1_2",
+    "a_q2_0", "a_q2_1", "b_q2_0", "b_q2_1", "b_q2_2"};
 inline constexpr int kOutputDegrees[] = {2, 2};
 inline constexpr int kNumeratorTerms[] = {3, 3};
 
@@ -200,9 +215,12 @@ using Uz1Jets = Eigen::Matrix<double, kUz1, kOrder + 1>;  // (j, k) = u_z1j^(k)
 inline constexpr const char* kModel = "two_link_arm";
 inline constexpr const char* kMethod = "fully actuated (Prop. 1)";
 inline constexpr const char* kToolVersion = "0.1.0";
-inline constexpr const char* kSpecDigest = "47f25692dd79bd6d";  // FNV-1a 64 of the spec's canonical text
-inline constexpr double kDefaultParameters[] = {0.0833, 0.0427, 9.81, 1.0, 0.5, 0.4, 1.0, 0.8};  // the spec's values
-inline constexpr double kDefaultGains[] = {25.0, 10.0, 25.0, 10.0, 1.0, 25.0, 10.0, 25.0, 10.0, 1.0};  // the spec's design
+// FNV-1a 64 of the spec's canonical text
+inline constexpr const char* kSpecDigest = "47f25692dd79bd6d";
+inline constexpr double kDefaultParameters[] = {0.0833, 0.0427, 9.81, 1.0, 0.5, 0.4, 1.0,
+    0.8};  // the spec's values
+inline constexpr double kDefaultGains[] = {25.0, 10.0, 25.0, 10.0, 1.0, 25.0, 10.0, 25.0, 10.0,
+    1.0};  // the spec's design
 inline constexpr double kOutputMap[] = {1.0, 0.0, 0.0, 1.0};  // y = C q, column-major
 inline constexpr double kInputMap[] = {1.0, 0.0, 0.0, 1.0};  // u = P u_z, column-major
 
@@ -216,8 +234,9 @@ inline Parameters default_parameters() noexcept {
 // operations: 0
 inline Gains default_gains() noexcept { return Eigen::Map<const Gains>(kDefaultGains); }
 
-// The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u), with q^(m) from M(q) q^(m) = -h + S u.
-// operations: 89
+// The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u), with q^(m) from M(q) q^(m) = -h + S
+// u.
+// operations: 83
 inline State plant(const State& state, const Input& input, const Parameters& parameters) noexcept {
   const double p_l1 = parameters[3];
   const double p_m2 = parameters[7];
@@ -225,27 +244,32 @@ inline State plant(const State& state, const Input& input, const Parameters& par
   const double p_m1 = parameters[6];
   const double p_lc2 = parameters[5];
   const double s_q2 = state[1];
-  const double t0 = std::cos(s_q2);
+  const double cse_0 = std::cos(s_q2);
   const double p_I1 = parameters[0];
   const double p_I2 = parameters[1];
-  const double t1 = t0 * p_l1 * p_lc2 * p_m2 + p_lc2 * p_lc2 * p_m2 + p_I2;
-  const double t2 = std::sin(s_q2);
+  const double cse_1 = cse_0 * p_l1 * p_lc2 * p_m2 + p_lc2 * p_lc2 * p_m2 + p_I2;
+  const double cse_2 = std::sin(s_q2);
   const double s_q2_d1 = state[3];
   const double u_tau1 = input[0];
   const double s_q1_d1 = state[2];
   const double s_q1 = state[0];
   const double p_g = parameters[2];
-  const double t3 = std::cos(s_q1);
+  const double cse_3 = std::cos(s_q1);
   const double u_tau2 = input[1];
-  const double M_0_0 = p_l1 * p_l1 * p_m2 + p_lc1 * p_lc1 * p_m1 + p_lc2 * p_lc2 * p_m2 + 2.0 * t0 * p_l1 * p_lc2 * p_m2 + p_I1 + p_I2;
-  const double M_0_1 = t1;
-  const double M_1_0 = t1;
+  const double M_0_0 = p_l1 * p_l1 * p_m2 + p_lc1 * p_lc1 * p_m1 + p_lc2 * p_lc2 * p_m2
+      + 2.0 * cse_0 * p_l1 * p_lc2 * p_m2 + p_I1 + p_I2;
+  const double M_0_1 = cse_1;
+  const double M_1_0 = cse_1;
   const double M_1_1 = p_lc2 * p_lc2 * p_m2 + p_I2;
-  const double M_rhs_0 = -(-t2 * s_q2_d1 * s_q2_d1 * p_l1 * p_lc2 * p_m2 - u_tau1 - 2.0 * t2 * p_l1 * p_lc2 * p_m2 * s_q1_d1 * s_q2_d1 + std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 + t3 * p_g * p_l1 * p_m2 + t3 * p_g * p_lc1 * p_m1);
-  const double M_rhs_1 = -(-u_tau2 + std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 + t2 * s_q1_d1 * s_q1_d1 * p_l1 * p_lc2 * p_m2);
+  const double M_rhs_0 = cse_2 * s_q2_d1 * s_q2_d1 * p_l1 * p_lc2 * p_m2 + u_tau1
+      + 2.0 * cse_2 * p_l1 * p_lc2 * p_m2 * s_q1_d1 * s_q2_d1
+      - std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2 - cse_3 * p_g * p_l1 * p_m2
+      - cse_3 * p_g * p_lc1 * p_m1;
+  const double M_rhs_1 = u_tau2 - std::cos((s_q1 + s_q2)) * p_g * p_lc2 * p_m2
+      - cse_2 * s_q1_d1 * s_q1_d1 * p_l1 * p_lc2 * p_m2;
   const double det_M = (-M_0_1 * M_1_0 + M_0_0 * M_1_1);
   const double inv_det_M = 1.0 / det_M;
-  const double acceleration_0 = -(-M_1_1 * M_rhs_0 * inv_det_M + M_0_1 * M_rhs_1 * inv_det_M);
+  const double acceleration_0 = M_1_1 * M_rhs_0 * inv_det_M - M_0_1 * M_rhs_1 * inv_det_M;
   const double acceleration_1 = -M_1_0 * M_rhs_0 * inv_det_M + M_0_0 * M_rhs_1 * inv_det_M;
   State result;
   result[0] = s_q1_d1;
@@ -257,15 +281,18 @@ inline State plant(const State& state, const Input& input, const Parameters& par
 
 // The leftover law (eq. 21, 41): u_z1 = L^-1 (v2 - A y2^(0~m-1) - f2y), which makes each leftover
 // output y2 follow y2^(m) + A y2^(0~m-1) = v2 (eq. 22, 42).
-// operations: 80
-inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+// operations: 76
+inline Uz1 leftover_law(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains,
+    [[maybe_unused]] double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const double p_l1 = parameters[3];
   const double p_m2 = parameters[7];
   const double p_lc1 = parameters[4];
   const double p_m1 = parameters[6];
   const double s_q1 = state[0];
   const double s_q2 = state[1];
-  const double t0 = std::cos((s_q1 + s_q2));
+  const double cse_0 = std::cos((s_q1 + s_q2));
   const double p_lc2 = parameters[5];
   const double p_g = parameters[2];
   const double k_b_q1_0 = gains[2];
@@ -277,8 +304,9 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
   const double k_a_q1_0 = gains[0];
   const double k_a_q1_1 = gains[1];
   const double s_q1_d1 = state[2];
-  const double t1 = -k_b_q1_0 * r_q1 - k_b_q1_1 * r_q1_d1 - k_b_q1_2 * r_q1_d2 + k_a_q1_0 * s_q1 + k_a_q1_1 * s_q1_d1;
-  const double t2 = std::cos(s_q2);
+  const double cse_1 = -k_b_q1_0 * r_q1 - k_b_q1_1 * r_q1_d1 - k_b_q1_2 * r_q1_d2 + k_a_q1_0 * s_q1
+      + k_a_q1_1 * s_q1_d1;
+  const double cse_2 = std::cos(s_q2);
   const double p_I1 = parameters[0];
   const double p_I2 = parameters[1];
   const double k_b_q2_0 = gains[7];
@@ -290,21 +318,28 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference, cons
   const double k_a_q2_0 = gains[5];
   const double k_a_q2_1 = gains[6];
   const double s_q2_d1 = state[3];
-  const double t3 = -k_b_q2_0 * r_q2 - k_b_q2_1 * r_q2_d1 - k_b_q2_2 * r_q2_d2 + k_a_q2_0 * s_q2 + k_a_q2_1 * s_q2_d1;
-  const double t4 = (t2 * p_l1 + p_lc2) * p_lc2 * p_m2 + p_I2;
-  const double t5 = std::sin(s_q2);
-  const double t6 = p_lc2 * p_lc2;
+  const double cse_3 = -k_b_q2_0 * r_q2 - k_b_q2_1 * r_q2_d1 - k_b_q2_2 * r_q2_d2 + k_a_q2_0 * s_q2
+      + k_a_q2_1 * s_q2_d1;
+  const double cse_4 = (cse_2 * p_l1 + p_lc2) * p_lc2 * p_m2 + p_I2;
+  const double cse_5 = std::sin(s_q2);
+  const double cse_6 = p_lc2 * p_lc2;
   Uz1 result;
-  result[0] = -(-((p_l1 * p_m2 + p_lc1 * p_m1) * std::cos(s_q1) + t0 * p_lc2 * p_m2) * p_g + t1 * (((2.0 * t2 * p_lc2 + p_l1) * p_l1 + p_lc2 * p_lc2) * p_m2 + p_lc1 * p_lc1 * p_m1 + p_I1 + p_I2) + t3 * t4 + (2.0 * s_q1_d1 + s_q2_d1) * t5 * p_l1 * p_lc2 * p_m2 * s_q2_d1);
-  result[1] = -(-(t0 * p_g + t5 * s_q1_d1 * s_q1_d1 * p_l1) * p_lc2 * p_m2 + t1 * t4 + t3 * (t6 * p_m2 + p_I2));
+  result[0] = ((p_l1 * p_m2 + p_lc1 * p_m1) * std::cos(s_q1) + cse_0 * p_lc2 * p_m2) * p_g
+      - cse_1
+      * (((2.0 * cse_2 * p_lc2 + p_l1) * p_l1 + p_lc2 * p_lc2) * p_m2 + p_lc1 * p_lc1 * p_m1 + p_I1
+      + p_I2) - cse_3 * cse_4 - (2.0 * s_q1_d1 + s_q2_d1) * cse_5 * p_l1 * p_lc2 * p_m2 * s_q2_d1;
+  result[1] = (cse_0 * p_g + cse_5 * s_q1_d1 * s_q1_d1 * p_l1) * p_lc2 * p_m2 - cse_1 * cse_4
+      - cse_3 * (cse_6 * p_m2 + p_I2);
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
 
 // The exact control law: u = B^-1 (v - A q^(0~m-1) - f) (Prop. 1, eq. 3-4), the leftover law
 // mapped through P. Divisors are guarded (Remark 3), NaN never leaves.
-// operations: 80
-inline Input exact_law(const State& state, const ReferenceJets& reference, const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+// operations: 76
+inline Input exact_law(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const Uz1 uz = leftover_law(state, reference, parameters, gains, margin, guard_activations);
   Input result;
   result[0] = uz[0];
@@ -316,7 +351,10 @@ inline Input exact_law(const State& state, const ReferenceJets& reference, const
 // The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then
 // y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).
 // operations: 0
-inline OutputJets output_jets(const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+inline OutputJets output_jets(const State& state, [[maybe_unused]] const ReferenceJets& reference,
+    [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains,
+    [[maybe_unused]] double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
   const double s_q1 = state[0];
   const double s_q1_d1 = state[2];
   const double s_q2 = state[1];
@@ -333,29 +371,32 @@ inline OutputJets output_jets(const State& state, [[maybe_unused]] const Referen
 // The singular measures the laws divide by (Remark 3): .
 // A law clips each to at least `margin` in magnitude and counts the clip.
 // operations: 0
-inline Singularities singularity_measures([[maybe_unused]] const State& state, [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters, [[maybe_unused]] const Gains& gains, [[maybe_unused]] double margin = kDefaultGuardMargin) noexcept {
+inline Singularities singularity_measures([[maybe_unused]] const State& state,
+    [[maybe_unused]] const ReferenceJets& reference, [[maybe_unused]] const Parameters& parameters,
+    [[maybe_unused]] const Gains& gains,
+    [[maybe_unused]] double margin = kDefaultGuardMargin) noexcept {
   Singularities result;
   return result;
 }
 
 // The spec's references and their exact derivatives: result(o, k) = r_o^(k)(t).
-// operations: 23
+// operations: 21
 inline ReferenceJets reference_jets(double t) noexcept {
-  const double t0 = std::sin(t);
-  const double t1 = 0.5 * t0;
-  const double t2 = std::cos(t);
-  const double t3 = t2 * t2;
+  const double cse_0 = std::sin(t);
+  const double cse_1 = 0.5 * cse_0;
+  const double cse_2 = std::cos(t);
+  const double cse_3 = cse_2 * cse_2;
   ReferenceJets result;
-  result(0, 0) = t1;
-  result(0, 1) = 0.5 * t2;
-  result(0, 2) = -0.5 * t0;
-  result(0, 3) = -0.5 * t2;
-  result(0, 4) = t1;
-  result(1, 0) = 0.6 * t2 * t0;
-  result(1, 1) = -(-1.2 * t3 + 0.6);
-  result(1, 2) = -2.4 * t2 * t0;
-  result(1, 3) = -4.8 * t3 + 2.4;
-  result(1, 4) = 9.6 * t2 * t0;
+  result(0, 0) = cse_1;
+  result(0, 1) = 0.5 * cse_2;
+  result(0, 2) = -0.5 * cse_0;
+  result(0, 3) = -0.5 * cse_2;
+  result(0, 4) = cse_1;
+  result(1, 0) = 0.6 * cse_2 * cse_0;
+  result(1, 1) = 1.2 * cse_3 - 0.6;
+  result(1, 2) = -2.4 * cse_2 * cse_0;
+  result(1, 3) = -4.8 * cse_3 + 2.4;
+  result(1, 4) = 9.6 * cse_2 * cse_0;
   return result;
 }
 
@@ -380,15 +421,19 @@ struct ExactLoop {
   void input(double, const State& s, const ReferenceJets& r, Input& u) const {
     u = two_link_arm::exact_law(s, r, parameters, gain_values, margin, guard_activations);
   }
-  void plant(const State& s, const Input& u, State& ds) const { ds = two_link_arm::plant(s, u, parameters); }
+  void plant(const State& s, const Input& u,
+      State& ds) const { ds = two_link_arm::plant(s, u, parameters); }
 };
 }  // namespace detail
 
 // The sampled closed loop under the exact law (law_abi.h): detail::sampled_loop at this law's
 // sizes. Operations are per sample: the law's, the references', four plant evaluations' and
 // the loop's own (detail::sampled_loop_operations).
-// operations: 573
-inline long sampled_run(const State& initial_state, const Parameters& parameters, const Gains& gains, double margin, long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, double* inputs, double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {
+// operations: 543
+inline long sampled_run(const State& initial_state, const Parameters& parameters,
+    const Gains& gains, double margin, long samples, double h, double limit,
+    const double* linear_step, double* linear_state, double* states, double* inputs,
+    double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {
   detail::ExactLoop loop{parameters, gains, margin, guard_activations};
   return detail::sampled_loop(loop, initial_state, samples, h, limit, linear_step, linear_state,
                               {samples + 1, states, inputs, references, linear_outputs});
@@ -435,38 +480,58 @@ inline const hofa_law_v1& law_v1() noexcept {
     c.default_gains = kDefaultGains;
     c.output_map = kOutputMap;
     c.input_map = kInputMap;
-    c.plant = [](const double* state, const double* input, const double* parameters, double* state_derivative) {
+    c.plant = [](const double* state, const double* input, const double* parameters,
+        double* state_derivative) {
       Eigen::Map<State> result(state_derivative);
-      result = plant(Eigen::Map<const State>(state), Eigen::Map<const Input>(input), Eigen::Map<const Parameters>(parameters));
+      result = plant(Eigen::Map<const State>(state), Eigen::Map<const Input>(input),
+          Eigen::Map<const Parameters>(parameters));
     };
-    c.exact_law = [](const double* state, const double* reference, const double* parameters, const double* gains, double margin, double* input) {
+    c.exact_law = [](const double* state, const double* reference, const double* parameters,
+        const double* gains, double margin, double* input) {
       int activations = 0;
       Eigen::Map<Input> result(input);
-      result = exact_law(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, &activations);
+      result = exact_law(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference),
+          Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin,
+          &activations);
       return activations;
     };
-    c.leftover_law = [](const double* state, const double* reference, const double* parameters, const double* gains, double margin, double* uz1) {
+    c.leftover_law = [](const double* state, const double* reference, const double* parameters,
+        const double* gains, double margin, double* uz1) {
       int activations = 0;
       Eigen::Map<Uz1> result(uz1);
-      result = leftover_law(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, &activations);
+      result = leftover_law(Eigen::Map<const State>(state),
+          Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
+          Eigen::Map<const Gains>(gains), margin, &activations);
       return activations;
     };
     c.reference_jets = [](double t, double* reference) {
       Eigen::Map<ReferenceJets> result(reference);
       result = reference_jets(t);
     };
-    c.output_jets = [](const double* state, const double* reference, const double* parameters, const double* gains, double margin, double* jets) {
+    c.output_jets = [](const double* state, const double* reference, const double* parameters,
+        const double* gains, double margin, double* jets) {
       int activations = 0;
       Eigen::Map<OutputJets> result(jets);
-      result = output_jets(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, &activations);
+      result = output_jets(Eigen::Map<const State>(state),
+          Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
+          Eigen::Map<const Gains>(gains), margin, &activations);
       return activations;
     };
-    c.singularity_measures = [](const double* state, const double* reference, const double* parameters, const double* gains, double margin, double* measures) {
+    c.singularity_measures = [](const double* state, const double* reference,
+        const double* parameters, const double* gains, double margin, double* measures) {
       Eigen::Map<Singularities> result(measures);
-      result = singularity_measures(Eigen::Map<const State>(state), Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin);
+      result = singularity_measures(Eigen::Map<const State>(state),
+          Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
+          Eigen::Map<const Gains>(gains), margin);
     };
-    c.sampled_run = [](const double* initial_state, const double* parameters, const double* gains, double margin, long samples, double h, double limit, const double* linear_step, double* linear_state, double* states, double* inputs, double* references, double* linear_outputs, int* guard_activations) {
-      return sampled_run(Eigen::Map<const State>(initial_state), Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, samples, h, limit, linear_step, linear_state, states, inputs, references, linear_outputs, guard_activations);
+    c.sampled_run = [](const double* initial_state, const double* parameters, const double* gains,
+        double margin, long samples, double h, double limit, const double* linear_step,
+        double* linear_state, double* states, double* inputs, double* references,
+        double* linear_outputs, int* guard_activations) {
+      return sampled_run(Eigen::Map<const State>(initial_state),
+          Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, samples,
+          h, limit, linear_step, linear_state, states, inputs, references, linear_outputs,
+          guard_activations);
     };
     return c;
   }();
@@ -475,6 +540,8 @@ inline const hofa_law_v1& law_v1() noexcept {
 
 }  // namespace two_link_arm
 #ifdef HOFA_DEFINE_C_ENTRY
-extern "C" const hofa_law_v1* hofa_law_v1_entry(void) { return &two_link_arm::law_v1(); }
+extern "C" const hofa_law_v1* hofa_law_v1_entry(void) {
+  return &two_link_arm::law_v1();
+}
 #endif
 #endif  // HOFA_LAW_V1_DEFINED

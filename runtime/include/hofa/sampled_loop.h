@@ -17,9 +17,13 @@ struct GainsLayout {
   const int* degrees;          // d_o
   const int* numerator_terms;  // p_o + 1
   // Offsets of output o's entries; at o = outputs, the sizes.
-  constexpr int characteristic(int o) const { return o == 0 ? 0 : numerator(o - 1) + numerator_terms[o - 1]; }
+  constexpr int characteristic(int o) const {
+    return o == 0 ? 0 : numerator(o - 1) + numerator_terms[o - 1];
+  }
   constexpr int numerator(int o) const { return characteristic(o) + degrees[o]; }
-  constexpr int linear_state(int o) const { return o == 0 ? 0 : linear_state(o - 1) + degrees[o - 1]; }
+  constexpr int linear_state(int o) const {
+    return o == 0 ? 0 : linear_state(o - 1) + degrees[o - 1];
+  }
   constexpr int linear_step(int o) const {
     return o == 0 ? 0 : linear_step(o - 1) + degrees[o - 1] * (degrees[o - 1] + 4);
   }
@@ -36,7 +40,8 @@ struct SampledRecord {
 
 // v_o = b_o r_o^(0~p_o) at one instant (eq. 34, 42).
 template <class ReferenceJets>
-inline double linear_input(const GainsLayout& layout, const double* gains, const ReferenceJets& r, int o) noexcept {
+inline double linear_input(const GainsLayout& layout, const double* gains, const ReferenceJets& r,
+                           int o) noexcept {
   const double* b = gains + layout.numerator(o);
   double v = b[0] * r(o, 0);
   for (int j = 1; j < layout.numerator_terms[o]; ++j) v += b[j] * r(o, j);
@@ -46,13 +51,14 @@ inline double linear_input(const GainsLayout& layout, const double* gains, const
 // w(t + h) = e^(A h) w(t) + (input gain) (v at t - 2h .. t + h), per output: the linear loops'
 // exact discretization (LinearClosedLoop::discretize), into `next`.
 template <class Window>
-inline void step_linear_loops(const GainsLayout& layout, const double* step, const Window& window, const double* w,
-                              double* next) noexcept {
+inline void step_linear_loops(const GainsLayout& layout, const double* step, const Window& window,
+                              const double* w, double* next) noexcept {
   for (int o = 0; o < layout.outputs; ++o) {
     const int d = layout.degrees[o], offset = layout.linear_state(o);
     const double* row = step + layout.linear_step(o);
     for (int i = 0; i < d; ++i, row += d + 4) {
-      double free = row[0] * w[offset], forced = row[d] * window(o, 0);  // e^(A h) w, the input's part
+      double free = row[0] * w[offset];        // e^(A h) w
+      double forced = row[d] * window(o, 0);  // the input's part
       for (int j = 1; j < d; ++j) free += row[j] * w[offset + j];
       for (int j = 1; j < 4; ++j) forced += row[d + j] * window(o, j);
       next[offset + i] = free + forced;
@@ -82,23 +88,28 @@ constexpr int sampled_loop_operations(const GainsLayout& layout, int state_size)
 // System: the types State, Input, ReferenceJets (outputs x jets), Window (outputs x 4) and
 // LinearState, Eigen matrices of fixed or dynamic size; state_size(), inputs(), reference_jets(),
 // layout(), gains() and
-//   void reference(double t, ReferenceJets& r);                        r(o, k) = r_o^(k)(t)
-//   void input(double t, const State& s, const ReferenceJets& r, Input& u);  the controller
-//   void plant(const State& s, const Input& u, State& ds);             ds/dt, eq. (2)
+//   void reference(double t, ReferenceJets& r);     r(o, k) = r_o^(k)(t)
+//   void input(double t, const State& s, const ReferenceJets& r, Input& u);   the controller
+//   void plant(const State& s, const Input& u, State& ds);    ds/dt, eq. (2)
 template <class System>
-long sampled_loop(System& system, const typename System::State& initial, long samples, double h, double limit,
-                  const double* linear_step, double* linear_state, const SampledRecord& record) noexcept {
+long sampled_loop(System& system, const typename System::State& initial, long samples, double h,
+                  double limit, const double* linear_step, double* linear_state,
+                  const SampledRecord& record) noexcept {
   using State = typename System::State;
   const int n = system.state_size();
   const GainsLayout& layout = system.layout();
+  using ReferenceJets = typename System::ReferenceJets;
+  using LinearState = typename System::LinearState;
   State state = initial, stage = State::Zero(n), k1 = stage, k2 = stage, k3 = stage, k4 = stage;
   typename System::Input u = System::Input::Zero(system.inputs());
-  typename System::ReferenceJets reference = System::ReferenceJets::Zero(layout.outputs, system.reference_jets());
-  typename System::Window window = System::Window::Zero(layout.outputs, 4);  // v at t_(k-3) .. t_k
-  typename System::LinearState next_linear = System::LinearState::Zero(layout.linear_state(layout.outputs));
+  ReferenceJets reference = ReferenceJets::Zero(layout.outputs, system.reference_jets());
+  typename System::Window window = System::Window::Zero(layout.outputs, 4);  // v, t_(k-3) .. t_k
+  LinearState next_linear = LinearState::Zero(layout.linear_state(layout.outputs));
   for (int column = 2; column < 4; ++column) {  // v at -2h, -h
     system.reference((column - 4) * h, reference);
-    for (int o = 0; o < layout.outputs; ++o) window(o, column) = linear_input(layout, system.gains(), reference, o);
+    for (int o = 0; o < layout.outputs; ++o) {
+      window(o, column) = linear_input(layout, system.gains(), reference, o);
+    }
   }
   for (long k = 0;; ++k) {
     const double t = static_cast<double>(k) * h;
@@ -113,7 +124,9 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
     for (int i = 0; i < u.size(); ++i) record.inputs[i * record.rows + k] = u[i];
     // The linear loops' step from t_(k-1) to t_k, over v at t_(k-3) .. t_k.
     for (int column = 0; column < 3; ++column) window.col(column) = window.col(column + 1);
-    for (int o = 0; o < layout.outputs; ++o) window(o, 3) = linear_input(layout, system.gains(), reference, o);
+    for (int o = 0; o < layout.outputs; ++o) {
+      window(o, 3) = linear_input(layout, system.gains(), reference, o);
+    }
     if (k > 0) {
       step_linear_loops(layout, linear_step, window, linear_state, next_linear.data());
       for (int i = 0; i < next_linear.size(); ++i) linear_state[i] = next_linear[i];
