@@ -7,10 +7,12 @@
 
 #include <hofa/controllers.h>
 #include <hofa/error.h>
+#include <hofa/guard.h>
 #include <hofa/linear_closed_loop.h>
 #include <hofa/simulation.h>
 
 #include <cmath>
+#include <limits>
 
 #include "test_util.h"
 
@@ -29,6 +31,35 @@ double rk4_error(double h) {
 }
 
 }  // namespace
+
+// Remark 3's guard (hofa/guard.h, embedded in every generated header): a divisor at least the
+// margin passes, a smaller one is clipped to the margin with its sign and counted; a zero of
+// either sign and NaN clip to +margin (the sign of a zero depends on the order of a sum).
+TEST(Guard, ClipsSmallDivisorsWithTheirSignAndCountsEachClip) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  int clips = 0;
+  EXPECT_EQ(hofa::detail::guard(0.5, 0.01, &clips), 0.5);
+  EXPECT_EQ(hofa::detail::guard(-0.01, 0.01, &clips), -0.01);
+  EXPECT_EQ(clips, 0);
+  EXPECT_EQ(hofa::detail::guard(0.001, 0.01, &clips), 0.01);
+  EXPECT_EQ(hofa::detail::guard(-0.001, 0.01, &clips), -0.01);
+  EXPECT_EQ(hofa::detail::guard(0.0, 0.01, &clips), 0.01);
+  EXPECT_EQ(hofa::detail::guard(-0.0, 0.01, &clips), 0.01);
+  EXPECT_EQ(hofa::detail::guard(nan, 0.01, &clips), 0.01);
+  EXPECT_EQ(hofa::detail::guard(-nan, 0.01, &clips), 0.01);
+  EXPECT_EQ(clips, 6);
+  EXPECT_EQ(hofa::detail::guard(0.0, 0.01, nullptr), 0.01);  // counting is optional
+}
+
+TEST(Guard, FiniteOrZeroReplacesEachNonFiniteEntryAndCountsIt) {
+  Eigen::Vector4d v(1.0, std::numeric_limits<double>::infinity(), -2.0, std::numeric_limits<double>::quiet_NaN());
+  int count = 0;
+  hofa::detail::finite_or_zero(v, &count);
+  EXPECT_EQ(v, Eigen::Vector4d(1.0, 0.0, -2.0, 0.0));
+  EXPECT_EQ(count, 2);
+  hofa::detail::finite_or_zero(v, &count);  // finite now: untouched, not counted
+  EXPECT_EQ(count, 2);
+}
 
 TEST(Rk4, ErrorFallsSixteenfoldWhenTheStepHalves) {
   const double ratio = rk4_error(0.1) / rk4_error(0.05);

@@ -189,12 +189,15 @@ class Emitter {
     const std::vector<std::string> texts = block.compute(flat);
     ExMatrix g(n, ExVector(n));
     ExVector b(n);
+    // The entries' symbols are named for the canonical order, which sets the order of terms and
+    // so the rounding: the same for every solve, whatever the printed names.
     std::vector<GiNaC::symbol> scratch;
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = 0; j < n; ++j) {
-        const std::string name = gain_name + "_" + std::to_string(i) + "_" + std::to_string(j);
+        const std::string index = std::to_string(i) + "_" + std::to_string(j);
+        const std::string name = gain_name + "_" + index;
         block.line("const double " + name + " = " + texts[i * n + j] + ";");
-        scratch.emplace_back(name);
+        scratch.emplace_back("gain_" + index);
         block.bind(scratch.back(), name);
         g[i][j] = scratch.back();
       }
@@ -202,7 +205,7 @@ class Emitter {
     for (std::size_t i = 0; i < n; ++i) {
       const std::string name = gain_name + "_rhs_" + std::to_string(i);
       block.line("const double " + name + " = " + texts[n * n + i] + ";");
-      scratch.emplace_back(name);
+      scratch.emplace_back("rhs_" + std::to_string(i));
       block.bind(scratch.back(), name);
       b[i] = scratch.back();
     }

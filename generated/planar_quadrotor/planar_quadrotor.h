@@ -18,12 +18,14 @@ namespace detail {
 // The smallest |divisor| a law accepts unless told otherwise (Remark 3).
 constexpr double kDefaultGuardMargin = 1e-2;
 
-// Remark 3: keeps a divisor at least `margin` away from zero (NaN included) and counts each clip.
+// Remark 3: keeps a divisor at least `margin` away from zero and counts each clip. A clipped
+// divisor keeps its sign; a zero of either sign and NaN become +margin, so that the law does not
+// depend on the sign of a zero, which the order of a sum's terms decides.
 // operations: 2
 inline double guard(double value, double margin, int* activations) noexcept {
   if (std::abs(value) >= margin) return value;
   if (activations != nullptr) ++*activations;
-  return std::signbit(value) ? -margin : margin;
+  return value < 0.0 ? -margin : margin;
 }
 
 // No NaN or Inf leaves a law: a non-finite entry becomes 0 and counts as a guard activation.
@@ -333,7 +335,7 @@ inline Input exact_law(const State& state, const ReferenceJets& reference,
       - k_a_x_0 * s_x - k_a_x_1 * s_x_d1;
   const double det_Gamma = Gamma_0_0;
   const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
-  const double uz2_0 = Gamma_rhs_0 * inv_det_Gamma;
+  const double uz2_0 = inv_det_Gamma * Gamma_rhs_0;
   Input result;
   result[0] = alpha_u1_d0;
   result[1] = uz2_0;

@@ -18,12 +18,14 @@ namespace detail {
 // The smallest |divisor| a law accepts unless told otherwise (Remark 3).
 constexpr double kDefaultGuardMargin = 1e-2;
 
-// Remark 3: keeps a divisor at least `margin` away from zero (NaN included) and counts each clip.
+// Remark 3: keeps a divisor at least `margin` away from zero and counts each clip. A clipped
+// divisor keeps its sign; a zero of either sign and NaN become +margin, so that the law does not
+// depend on the sign of a zero, which the order of a sum's terms decides.
 // operations: 2
 inline double guard(double value, double margin, int* activations) noexcept {
   if (std::abs(value) >= margin) return value;
   if (activations != nullptr) ++*activations;
-  return std::signbit(value) ? -margin : margin;
+  return value < 0.0 ? -margin : margin;
 }
 
 // No NaN or Inf leaves a law: a non-finite entry becomes 0 and counts as a guard activation.
@@ -514,10 +516,10 @@ inline Input exact_law(const State& state, const ReferenceJets& reference,
       + k_b_y_2 * r_y_d2 + k_b_y_3 * r_y_d3 + k_b_y_4 * r_y_d4;
   const double det_Gamma = (-Gamma_0_1 * Gamma_1_0 + Gamma_0_0 * Gamma_1_1);
   const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
-  const double uz2_0 = Gamma_1_1 * Gamma_rhs_0 * inv_det_Gamma
-      - Gamma_0_1 * Gamma_rhs_1 * inv_det_Gamma;
-  const double uz2_1 = -Gamma_1_0 * Gamma_rhs_0 * inv_det_Gamma
-      + Gamma_0_0 * Gamma_rhs_1 * inv_det_Gamma;
+  const double uz2_0 = Gamma_1_1 * inv_det_Gamma * Gamma_rhs_0
+      - Gamma_0_1 * inv_det_Gamma * Gamma_rhs_1;
+  const double uz2_1 = -Gamma_1_0 * inv_det_Gamma * Gamma_rhs_0
+      + Gamma_0_0 * inv_det_Gamma * Gamma_rhs_1;
   Input result;
   result[0] = alpha_F_d0;
   result[1] = uz2_0;
@@ -718,10 +720,10 @@ inline Uz2 paper_law(const State& state, const Uz1Jets& uz1_jets, const Referenc
       + k_b_y_2 * r_y_d2 + k_b_y_3 * r_y_d3 + k_b_y_4 * r_y_d4;
   const double det_zeta_G22 = (-zeta_G22_0_1 * zeta_G22_1_0 + zeta_G22_0_0 * zeta_G22_1_1);
   const double inv_det_zeta_G22 = 1.0 / detail::guard(det_zeta_G22, margin, guard_activations);
-  const double uz2_0 = inv_det_zeta_G22 * zeta_G22_1_1 * zeta_G22_rhs_0
-      - inv_det_zeta_G22 * zeta_G22_0_1 * zeta_G22_rhs_1;
-  const double uz2_1 = -inv_det_zeta_G22 * zeta_G22_1_0 * zeta_G22_rhs_0
-      + inv_det_zeta_G22 * zeta_G22_0_0 * zeta_G22_rhs_1;
+  const double uz2_0 = zeta_G22_1_1 * inv_det_zeta_G22 * zeta_G22_rhs_0
+      - zeta_G22_0_1 * inv_det_zeta_G22 * zeta_G22_rhs_1;
+  const double uz2_1 = -zeta_G22_1_0 * inv_det_zeta_G22 * zeta_G22_rhs_0
+      + zeta_G22_0_0 * inv_det_zeta_G22 * zeta_G22_rhs_1;
   Uz2 result;
   result[0] = uz2_0;
   result[1] = uz2_1;

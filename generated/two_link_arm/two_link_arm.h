@@ -18,12 +18,14 @@ namespace detail {
 // The smallest |divisor| a law accepts unless told otherwise (Remark 3).
 constexpr double kDefaultGuardMargin = 1e-2;
 
-// Remark 3: keeps a divisor at least `margin` away from zero (NaN included) and counts each clip.
+// Remark 3: keeps a divisor at least `margin` away from zero and counts each clip. A clipped
+// divisor keeps its sign; a zero of either sign and NaN become +margin, so that the law does not
+// depend on the sign of a zero, which the order of a sum's terms decides.
 // operations: 2
 inline double guard(double value, double margin, int* activations) noexcept {
   if (std::abs(value) >= margin) return value;
   if (activations != nullptr) ++*activations;
-  return std::signbit(value) ? -margin : margin;
+  return value < 0.0 ? -margin : margin;
 }
 
 // No NaN or Inf leaves a law: a non-finite entry becomes 0 and counts as a guard activation.
@@ -269,8 +271,8 @@ inline State plant(const State& state, const Input& input, const Parameters& par
       - cse_2 * s_q1_d1 * s_q1_d1 * p_l1 * p_lc2 * p_m2;
   const double det_M = (-M_0_1 * M_1_0 + M_0_0 * M_1_1);
   const double inv_det_M = 1.0 / det_M;
-  const double acceleration_0 = M_1_1 * M_rhs_0 * inv_det_M - M_0_1 * M_rhs_1 * inv_det_M;
-  const double acceleration_1 = -M_1_0 * M_rhs_0 * inv_det_M + M_0_0 * M_rhs_1 * inv_det_M;
+  const double acceleration_0 = M_1_1 * inv_det_M * M_rhs_0 - M_0_1 * inv_det_M * M_rhs_1;
+  const double acceleration_1 = -M_1_0 * inv_det_M * M_rhs_0 + M_0_0 * inv_det_M * M_rhs_1;
   State result;
   result[0] = s_q1_d1;
   result[1] = s_q2_d1;
