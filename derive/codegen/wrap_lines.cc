@@ -55,6 +55,53 @@ struct Scan {
   std::size_t comment = npos;
 };
 
+// After the string literal that starts at line[i] (`"`): the index past it, or, for a raw string
+// that goes on past the line, past its opening with `carry` saying so.
+std::size_t after_string(const std::string& line, std::size_t i, Carry& carry) {
+  const std::size_t w = word_start(line, i);
+  const std::string prefix = line.substr(w, i - w);
+  if (prefix == "R" || prefix == "u8R" || prefix == "uR" || prefix == "UR" || prefix == "LR") {
+    const std::size_t paren = line.find('(', i + 1);
+    if (paren != npos) {
+      carry.raw_string = true;
+      carry.raw_end = ")" + line.substr(i + 1, paren - i - 1) + "\"";
+      return paren + 1;
+    }
+  }
+  for (++i; i < line.size() && line[i] != '"'; i += line[i] == '\\' ? 2 : 1) {
+  }
+  return i + 1;
+}
+
+// After the `'` at line[i]: past a character literal, or past a digit separator (1'000).
+std::size_t after_quote(const std::string& line, std::size_t i) {
+  const std::size_t w = word_start(line, i);
+  if (w < i && std::isdigit(static_cast<unsigned char>(line[w]))) return i + 1;
+  for (++i; i < line.size() && line[i] != '\''; i += line[i] == '\\' ? 2 : 1) {
+  }
+  return i + 1;
+}
+
+// Whether line[i] opens or closes a bracket (a template's <> too), kept in `open`.
+bool track_bracket(const std::string& line, std::size_t i, std::vector<char>& open) {
+  const char c = line[i];
+  const char next = i + 1 < line.size() ? line[i + 1] : '\0';
+  if (c == '(' || c == '[' || c == '{') {
+    open.push_back(c);
+  } else if (c == '<' && i > 0 && is_word(line[i - 1]) && next != '\0' && next != ' ' && next != '<' && next != '=') {
+    open.push_back('<');  // a template's argument list: Matrix<double, 3, 1>
+  } else if (c == '>' && !open.empty() && open.back() == '<' && line[i - 1] != '-') {
+    open.pop_back();
+  } else if (c == ')' || c == ']' || c == '}') {
+    const char opener = c == ')' ? '(' : c == ']' ? '[' : '{';
+    while (!open.empty() && open.back() == '<') open.pop_back();
+    if (!open.empty() && open.back() == opener) open.pop_back();
+  } else {
+    return false;
+  }
+  return true;
+}
+
 // Scans `line`, leaving in `carry` what the next line begins inside of.
 Scan scan(const std::string& line, Carry& carry) {
   Scan result;
@@ -89,44 +136,14 @@ Scan scan(const std::string& line, Carry& carry) {
       continue;
     }
     if (c == '"') {
-      const std::size_t w = word_start(line, i);
-      const std::string prefix = line.substr(w, i - w);
-      if (prefix == "R" || prefix == "u8R" || prefix == "uR" || prefix == "UR" || prefix == "LR") {
-        const std::size_t paren = line.find('(', i + 1);
-        if (paren != npos) {
-          carry.raw_string = true;
-          carry.raw_end = ")" + line.substr(i + 1, paren - i - 1) + "\"";
-          i = paren + 1;
-          continue;
-        }
-      }
-      for (++i; i < n && line[i] != '"'; i += line[i] == '\\' ? 2 : 1) {
-      }
-      ++i;
+      i = after_string(line, i, carry);
       continue;
     }
     if (c == '\'') {
-      const std::size_t w = word_start(line, i);
-      if (w < i && std::isdigit(static_cast<unsigned char>(line[w]))) {  // a digit separator: 1'000
-        ++i;
-        continue;
-      }
-      for (++i; i < n && line[i] != '\''; i += line[i] == '\\' ? 2 : 1) {
-      }
-      ++i;
+      i = after_quote(line, i);
       continue;
     }
-    if (c == '(' || c == '[' || c == '{') {
-      open.push_back(c);
-    } else if (c == '<' && i > 0 && is_word(line[i - 1]) && next != '\0' && next != ' ' && next != '<' &&
-               next != '=') {
-      open.push_back('<');  // a template's argument list: Matrix<double, 3, 1>
-    } else if (c == '>' && !open.empty() && open.back() == '<' && line[i - 1] != '-') {
-      open.pop_back();
-    } else if (c == ')' || c == ']' || c == '}') {
-      const char opener = c == ')' ? '(' : c == ']' ? '[' : '{';
-      while (!open.empty() && open.back() == '<') open.pop_back();
-      if (!open.empty() && open.back() == opener) open.pop_back();
+    if (track_bracket(line, i, open)) {
     } else if (c == ',' && next == ' ') {
       breaks.push_back({i + 1, i + 2, open.size(), 0});
     } else if (c == ' ' && i > 0 && next != '\0' && std::strchr("+-*/", next) != nullptr && i + 2 < n &&

@@ -230,104 +230,122 @@ struct Printer {
     return out.str();
   }
 
-  // `sign` * e; only a sum takes -1 (the canonical sign of a factor sum).
+  // `sign` * e; only a sum takes -1 (the canonical sign of a factor sum). Parenthesized where its
+  // level (0 sum, 1 product, 2 power, 3 atom) is below the context's.
   std::string print(const ex& e, int context, int sign = 1) {
-    int level = 3;
+    const Printed p = printed(e, sign);
+    return p.level < context ? parenthesized(p.text) : p.text;
+  }
+
+ private:
+  struct Printed {
     std::string text;
-    const std::string times = latex ? " " : "*";
-    if (GiNaC::is_a<GiNaC::add>(e)) {
-      level = 0;
-      const std::vector<ex> terms = order.operands(e, sign);
-      for (std::size_t i = 0; i < terms.size(); ++i) {
-        std::string t = print(sign < 0 ? ex(-terms[i]) : terms[i], 0);
-        if (i > 0) text += (t[0] == '-') ? " - " + t.substr(1) : " + " + t;
-        else text = t;
-      }
-    } else if (GiNaC::is_a<GiNaC::mul>(e)) {
-      level = 1;
-      std::vector<std::string> above, below;
-      GiNaC::numeric coefficient = 1;
-      for (const ex& f : order.operands(e)) {
-        if (GiNaC::is_a<GiNaC::numeric>(f)) {
-          coefficient *= GiNaC::ex_to<GiNaC::numeric>(f);
-        } else if (GiNaC::is_a<GiNaC::add>(f)) {
-          const int s = order.sign(f);
-          if (s < 0) coefficient = -coefficient;
-          above.push_back(print(f, 1, s));
-        } else if (is_integer_power_of_sum(f)) {
-          // (sum)^k with the sum in its canonical sign; an odd k carries the sign out.
-          const int s = order.sign(f.op(0));
-          const long k = GiNaC::ex_to<GiNaC::numeric>(f.op(1)).to_long();
-          if (s < 0 && k % 2 != 0) coefficient = -coefficient;
-          const std::string base = parenthesized(print(f.op(0), 0, s));
-          const long power = k < 0 ? -k : k;
-          const std::string text =
-              power == 1 ? base : (latex ? "{" + base + "}^{" + std::to_string(power) + "}" : base + "^" + std::to_string(power));
-          (k < 0 ? below : above).push_back(text);
-        } else if (GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::numeric>(f.op(1)) &&
-                   GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative()) {
-          below.push_back(print(GiNaC::pow(f.op(0), -f.op(1)), latex ? 1 : 2));
-        } else {
-          above.push_back(print(f, 1));
-        }
-      }
-      const bool negative = coefficient.is_negative();
-      coefficient = GiNaC::abs(coefficient);
-      if (coefficient.numer() != 1) above.insert(above.begin(), number(coefficient.numer()));
-      if (coefficient.denom() != 1) below.insert(below.begin(), number(coefficient.denom()));
-      std::string num, den;
-      for (std::size_t i = 0; i < above.size(); ++i) num += (i ? times : "") + above[i];
-      for (std::size_t i = 0; i < below.size(); ++i) den += (i ? times : "") + below[i];
-      if (num.empty()) num = "1";
-      if (below.empty()) {
-        text = num;
-      } else if (latex) {
-        text = "\\frac{" + num + "}{" + den + "}";
-      } else {
-        text = num + "/" + (below.size() > 1 ? "(" + den + ")" : den);
-      }
-      if (negative) text = "-" + text;
-    } else if (is_integer_power_of_sum(e)) {
-      const int s = order.sign(e.op(0));
-      const long k = GiNaC::ex_to<GiNaC::numeric>(e.op(1)).to_long();
-      level = (s < 0 && k % 2 != 0) ? 1 : 2;
-      const std::string base = parenthesized(print(e.op(0), 0, s));
-      text = (s < 0 && k % 2 != 0 ? "-" : "") +
-             (latex ? "{" + base + "}^{" + print(e.op(1), 0) + "}" : base + "^" + print(e.op(1), 3));
-    } else if (GiNaC::is_a<GiNaC::power>(e)) {
-      level = 2;
-      if (latex && e.op(1) == GiNaC::numeric(1, 2)) {
-        text = "\\sqrt{" + print(e.op(0), 0) + "}";
-        level = 3;
-      } else {
-        text = latex ? "{" + print(e.op(0), 3) + "}^{" + print(e.op(1), 0) + "}"
-                     : print(e.op(0), 3) + "^" + print(e.op(1), 3);
-      }
-    } else if (GiNaC::is_a<GiNaC::function>(e)) {
-      const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
-      std::string arguments;
-      for (std::size_t i = 0; i < e.nops(); ++i) arguments += (i ? ", " : "") + print(e.op(i), 0);
-      if (latex) {
-        const bool known = name == "sin" || name == "cos" || name == "tan" || name == "exp" || name == "log" ||
-                           name == "sinh" || name == "cosh" || name == "tanh";
-        text = (known ? "\\" + name : "\\operatorname{" + name + "}") + parenthesized(arguments);
-      } else {
-        text = name + "(" + arguments + ")";
-      }
-    } else if (GiNaC::is_a<GiNaC::symbol>(e)) {
+    int level;
+  };
+
+  Printed printed(const ex& e, int sign) {
+    if (GiNaC::is_a<GiNaC::add>(e)) return {sum(e, sign), 0};
+    if (GiNaC::is_a<GiNaC::mul>(e)) return {product(e), 1};
+    if (is_integer_power_of_sum(e)) return power_of_sum(e);
+    if (GiNaC::is_a<GiNaC::power>(e)) return power(e);
+    if (GiNaC::is_a<GiNaC::function>(e)) return {function(e), 3};
+    if (GiNaC::is_a<GiNaC::symbol>(e)) {
       const std::string& name = GiNaC::ex_to<GiNaC::symbol>(e).get_name();
-      text = latex ? latex_name(name) : name;
-    } else if (GiNaC::is_a<GiNaC::numeric>(e)) {
-      const GiNaC::numeric& x = GiNaC::ex_to<GiNaC::numeric>(e);
-      text = number(x);
-      if (!x.is_integer()) level = 1;
-      if (x.is_negative()) level = 0;
-    } else {
-      std::ostringstream out;
-      out << e;
-      text = latex && out.str() == "Pi" ? "\\pi" : out.str();
+      return {latex ? latex_name(name) : name, 3};
     }
-    return level < context ? parenthesized(text) : text;
+    if (GiNaC::is_a<GiNaC::numeric>(e)) {
+      const GiNaC::numeric& x = GiNaC::ex_to<GiNaC::numeric>(e);
+      return {number(x), x.is_negative() ? 0 : (x.is_integer() ? 3 : 1)};
+    }
+    std::ostringstream out;
+    out << e;
+    return {latex && out.str() == "Pi" ? "\\pi" : out.str(), 3};
+  }
+
+  std::string sum(const ex& e, int sign) {
+    std::string text;
+    const std::vector<ex> terms = order.operands(e, sign);
+    for (std::size_t i = 0; i < terms.size(); ++i) {
+      const std::string t = print(sign < 0 ? ex(-terms[i]) : terms[i], 0);
+      if (i > 0) text += (t[0] == '-') ? " - " + t.substr(1) : " + " + t;
+      else text = t;
+    }
+    return text;
+  }
+
+  // One factor of a product: into the numerator (`above`) or the denominator (`below`), its
+  // number and any sign carried out of a sum into `coefficient`.
+  void factor(const ex& f, GiNaC::numeric& coefficient, std::vector<std::string>& above,
+              std::vector<std::string>& below) {
+    if (GiNaC::is_a<GiNaC::numeric>(f)) {
+      coefficient *= GiNaC::ex_to<GiNaC::numeric>(f);
+    } else if (GiNaC::is_a<GiNaC::add>(f)) {
+      const int s = order.sign(f);
+      if (s < 0) coefficient = -coefficient;
+      above.push_back(print(f, 1, s));
+    } else if (is_integer_power_of_sum(f)) {
+      // (sum)^k with the sum in its canonical sign; an odd k carries the sign out.
+      const int s = order.sign(f.op(0));
+      const long k = GiNaC::ex_to<GiNaC::numeric>(f.op(1)).to_long();
+      if (s < 0 && k % 2 != 0) coefficient = -coefficient;
+      const std::string base = parenthesized(print(f.op(0), 0, s));
+      const long power = k < 0 ? -k : k;
+      const std::string text = power == 1 ? base
+                               : latex    ? "{" + base + "}^{" + std::to_string(power) + "}"
+                                          : base + "^" + std::to_string(power);
+      (k < 0 ? below : above).push_back(text);
+    } else if (GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::numeric>(f.op(1)) &&
+               GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative()) {
+      below.push_back(print(GiNaC::pow(f.op(0), -f.op(1)), latex ? 1 : 2));
+    } else {
+      above.push_back(print(f, 1));
+    }
+  }
+
+  std::string product(const ex& e) {
+    const std::string times = latex ? " " : "*";
+    std::vector<std::string> above, below;
+    GiNaC::numeric coefficient = 1;
+    for (const ex& f : order.operands(e)) factor(f, coefficient, above, below);
+    const bool negative = coefficient.is_negative();
+    coefficient = GiNaC::abs(coefficient);
+    if (coefficient.numer() != 1) above.insert(above.begin(), number(coefficient.numer()));
+    if (coefficient.denom() != 1) below.insert(below.begin(), number(coefficient.denom()));
+    std::string num, den;
+    for (std::size_t i = 0; i < above.size(); ++i) num += (i ? times : "") + above[i];
+    for (std::size_t i = 0; i < below.size(); ++i) den += (i ? times : "") + below[i];
+    if (num.empty()) num = "1";
+    std::string text = num;
+    if (!below.empty()) {
+      text = latex ? "\\frac{" + num + "}{" + den + "}" : num + "/" + (below.size() > 1 ? "(" + den + ")" : den);
+    }
+    return negative ? "-" + text : text;
+  }
+
+  Printed power_of_sum(const ex& e) {
+    const int s = order.sign(e.op(0));
+    const long k = GiNaC::ex_to<GiNaC::numeric>(e.op(1)).to_long();
+    const bool negative = s < 0 && k % 2 != 0;
+    const std::string base = parenthesized(print(e.op(0), 0, s));
+    return {(negative ? "-" : "") +
+                (latex ? "{" + base + "}^{" + print(e.op(1), 0) + "}" : base + "^" + print(e.op(1), 3)),
+            negative ? 1 : 2};
+  }
+
+  Printed power(const ex& e) {
+    if (latex && e.op(1) == GiNaC::numeric(1, 2)) return {"\\sqrt{" + print(e.op(0), 0) + "}", 3};
+    return {latex ? "{" + print(e.op(0), 3) + "}^{" + print(e.op(1), 0) + "}" : print(e.op(0), 3) + "^" + print(e.op(1), 3),
+            2};
+  }
+
+  std::string function(const ex& e) {
+    const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
+    std::string arguments;
+    for (std::size_t i = 0; i < e.nops(); ++i) arguments += (i ? ", " : "") + print(e.op(i), 0);
+    if (!latex) return name + "(" + arguments + ")";
+    const bool known = name == "sin" || name == "cos" || name == "tan" || name == "exp" || name == "log" ||
+                       name == "sinh" || name == "cosh" || name == "tanh";
+    return (known ? "\\" + name : "\\operatorname{" + name + "}") + parenthesized(arguments);
   }
 };
 

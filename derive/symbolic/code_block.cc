@@ -209,50 +209,50 @@ std::string CodeBlock::repeated(const ex& base, long exponent, int* operations) 
   return text;
 }
 
+// The factors of a product (or of one factor): numbers into the coefficient, negative integer
+// powers below the line, the rest above.
+CodeBlock::Factors CodeBlock::factors_of(const ex& e) {
+  Factors factors;
+  const std::vector<ex> operands = GiNaC::is_a<GiNaC::mul>(e) ? order_.operands(e) : std::vector<ex>{e};
+  for (const ex& f : operands) {
+    if (GiNaC::is_a<GiNaC::numeric>(f)) {
+      factors.coefficient *= GiNaC::ex_to<GiNaC::numeric>(f);
+    } else if (is_integer_power(f) && GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative()) {
+      factors.denominator.push_back({f.op(0), -GiNaC::ex_to<GiNaC::numeric>(f.op(1)).to_long()});
+    } else if (is_integer_power(f) && (f.is_equal(e) || GiNaC::is_a<GiNaC::add>(f.op(0)) || uses_[canonical(f)] < 2)) {
+      // written out as a product; a shared power of a non-sum stays one temporary instead
+      factors.numerator.push_back({f.op(0), GiNaC::ex_to<GiNaC::numeric>(f.op(1)).to_long()});
+    } else {
+      factors.numerator.push_back({f, 1});
+    }
+  }
+  return factors;
+}
+
+std::string CodeBlock::power_text(const Power& power, int* operations) {
+  if (power.exponent == 1) return factor_text(power.base);
+  return repeated(power.base, power.exponent, operations);
+}
+
 // The product e, negated if `negate`; *negative gets the sign its text needs in front. If that
 // sign would be written as a leading minus (`leading`) and the first factor is a sum written
 // out in place, the sum's terms take the minus instead: (a - b) * c, not -(-a + b) * c.
 CodeBlock::Printed CodeBlock::print_product(const ex& e, bool negate, bool leading, bool* negative) {
-  GiNaC::numeric coefficient = 1;
-  struct Item {
-    ex base;
-    long exponent;
-  };
-  std::vector<Item> numerator, denominator;
-  const auto take = [&](const ex& f) {
-    if (GiNaC::is_a<GiNaC::numeric>(f)) {
-      coefficient *= GiNaC::ex_to<GiNaC::numeric>(f);
-    } else if (is_integer_power(f) && GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative()) {
-      denominator.push_back({f.op(0), -GiNaC::ex_to<GiNaC::numeric>(f.op(1)).to_long()});
-    } else if (is_integer_power(f) && (f.is_equal(e) || GiNaC::is_a<GiNaC::add>(f.op(0)) || uses_[canonical(f)] < 2)) {
-      // written out as a product; a shared power of a non-sum stays one temporary instead
-      numerator.push_back({f.op(0), GiNaC::ex_to<GiNaC::numeric>(f.op(1)).to_long()});
-    } else {
-      numerator.push_back({f, 1});
-    }
-  };
-  if (GiNaC::is_a<GiNaC::mul>(e)) {
-    for (const ex& f : order_.operands(e)) take(f);
-  } else {
-    take(e);
-  }
-
+  const Factors factors = factors_of(e);
+  const auto& numerator = factors.numerator;
+  const auto& denominator = factors.denominator;
   Printed p;
   const int before = operations_;
   // The sign of the text: the coefficient's and that of each odd power of a sum printed in
   // its canonical sign.
-  int sign = (coefficient.is_negative() != negate) ? -1 : 1;
+  int sign = (factors.coefficient.is_negative() != negate) ? -1 : 1;
   for (const auto* items : {&numerator, &denominator})
-    for (const Item& item : *items)
+    for (const Power& item : *items)
       if (sign_of(item.base) < 0 && item.exponent % 2 != 0) sign = -sign;
-  const GiNaC::numeric magnitude = GiNaC::abs(coefficient);
+  const GiNaC::numeric magnitude = GiNaC::abs(factors.coefficient);
   const bool absorb = leading && sign < 0 && magnitude == 1 && !numerator.empty() && numerator[0].exponent == 1 &&
                       inline_sum(numerator[0].base);
   if (absorb) sign = 1;
-  const auto text_of = [&](const Item& item) {
-    if (item.exponent == 1) return factor_text(item.base);
-    return repeated(item.base, item.exponent, &p.operations);
-  };
   std::vector<std::string> parts;
   if (magnitude != 1 || numerator.empty()) parts.push_back(double_literal(magnitude.to_double()));
   for (std::size_t i = 0; i < numerator.size(); ++i) {
@@ -261,14 +261,14 @@ CodeBlock::Printed CodeBlock::print_product(const ex& e, bool negate, bool leadi
       operations_ += first.operations;
       parts.push_back("(" + first.text + ")");
     } else {
-      parts.push_back(text_of(numerator[i]));
+      parts.push_back(power_text(numerator[i], &p.operations));
     }
   }
   for (std::size_t i = 0; i < parts.size(); ++i) p.text += (i ? " * " : "") + parts[i];
   p.operations += static_cast<int>(parts.size()) - 1;
   if (!denominator.empty()) {
     std::string below;
-    for (std::size_t i = 0; i < denominator.size(); ++i) below += (i ? " * " : "") + text_of(denominator[i]);
+    for (std::size_t i = 0; i < denominator.size(); ++i) below += (i ? " * " : "") + power_text(denominator[i], &p.operations);
     const bool compound = below.find_first_of("*/ ") != std::string::npos;
     p.text += " / " + (compound ? "(" + below + ")" : below);
     p.operations += static_cast<int>(denominator.size());
@@ -280,63 +280,70 @@ CodeBlock::Printed CodeBlock::print_product(const ex& e, bool negate, bool leadi
   return p;
 }
 
+// A sum's terms in the canonical order, each with its sign (all flipped if `negate`).
+CodeBlock::Printed CodeBlock::print_sum(const ex& e, bool negate) {
+  Printed p;
+  p.is_sum = true;
+  const bool flip = (sign_of(e) < 0) != negate;
+  const std::vector<ex> terms = order_.operands(e, sign_of(e));
+  for (std::size_t i = 0; i < terms.size(); ++i) {
+    const ex& term = terms[i];
+    bool negative = false;
+    std::string text;
+    if (GiNaC::is_a<GiNaC::mul>(term) || GiNaC::is_a<GiNaC::numeric>(term) || is_integer_power(term)) {
+      const Printed t = print_product(term, flip, i == 0, &negative);
+      text = t.text;
+      p.operations += t.operations;
+    } else {
+      text = value(term);
+      negative = flip;
+    }
+    if (i == 0) {
+      p.text = negative ? "-" + text : text;
+      if (negative) ++p.operations;
+    } else {
+      p.text += (negative ? " - " : " + ") + text;
+      ++p.operations;
+    }
+  }
+  return p;
+}
+
+CodeBlock::Printed CodeBlock::print_power(const ex& e) {
+  const ex& base = e.op(0);
+  const ex& exponent = e.op(1);
+  const GiNaC::numeric* k = GiNaC::is_a<GiNaC::numeric>(exponent) ? &GiNaC::ex_to<GiNaC::numeric>(exponent) : nullptr;
+  if (k && *k == GiNaC::numeric(1, 2)) return {"std::sqrt(" + value(base) + ")", 1};
+  if (k && *k == GiNaC::numeric(-1, 2)) return {"1.0 / std::sqrt(" + value(base) + ")", 2};
+  return {"std::pow(" + value(base) + ", " + value(exponent) + ")", 1};
+}
+
+CodeBlock::Printed CodeBlock::print_function(const ex& e) {
+  const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
+  const auto found = cpp_functions().find(name);
+  if (found == cpp_functions().end()) throw std::logic_error("CodeBlock: no C++ for function " + name);
+  Printed p{found->second + "(", 1};
+  for (std::size_t i = 0; i < e.nops(); ++i) p.text += (i ? ", " : "") + value(e.op(i));
+  p.text += ")";
+  return p;
+}
+
 // The text of e, canonically signed: sign_of(e) * e, or -sign_of(e) * e if `negate` (a sum's
 // terms with their signs flipped, in the same order).
 CodeBlock::Printed CodeBlock::print(const ex& e, bool negate) {
   Printed p;
   const int before = operations_;
   if (GiNaC::is_a<GiNaC::add>(e)) {
-    p.is_sum = true;
-    const bool flip = (sign_of(e) < 0) != negate;
-    const std::vector<ex> terms = order_.operands(e, sign_of(e));
-    for (std::size_t i = 0; i < terms.size(); ++i) {
-      const ex& term = terms[i];
-      bool negative = false;
-      std::string text;
-      if (GiNaC::is_a<GiNaC::mul>(term) || GiNaC::is_a<GiNaC::numeric>(term) || is_integer_power(term)) {
-        const Printed t = print_product(term, flip, i == 0, &negative);
-        text = t.text;
-        p.operations += t.operations;
-      } else {
-        text = value(term);
-        negative = flip;
-      }
-      if (i == 0) {
-        p.text = negative ? "-" + text : text;
-        if (negative) ++p.operations;
-      } else {
-        p.text += (negative ? " - " : " + ") + text;
-        ++p.operations;
-      }
-    }
+    p = print_sum(e, negate);
   } else if (GiNaC::is_a<GiNaC::mul>(e) || is_integer_power(e)) {
     bool negative = false;
     const Printed t = print_product(e, negate, true, &negative);
     p.text = negative ? "-" + t.text : t.text;
     p.operations += t.operations + (negative ? 1 : 0);
   } else if (GiNaC::is_a<GiNaC::power>(e)) {
-    const ex& base = e.op(0);
-    const ex& exponent = e.op(1);
-    const GiNaC::numeric* k =
-        GiNaC::is_a<GiNaC::numeric>(exponent) ? &GiNaC::ex_to<GiNaC::numeric>(exponent) : nullptr;
-    if (k && *k == GiNaC::numeric(1, 2)) {
-      p.text = "std::sqrt(" + value(base) + ")";
-      p.operations += 1;
-    } else if (k && *k == GiNaC::numeric(-1, 2)) {
-      p.text = "1.0 / std::sqrt(" + value(base) + ")";
-      p.operations += 2;
-    } else {
-      p.text = "std::pow(" + value(base) + ", " + value(exponent) + ")";
-      p.operations += 1;
-    }
+    p = print_power(e);
   } else if (GiNaC::is_a<GiNaC::function>(e)) {
-    const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
-    const auto found = cpp_functions().find(name);
-    if (found == cpp_functions().end()) throw std::logic_error("CodeBlock: no C++ for function " + name);
-    p.text = found->second + "(";
-    for (std::size_t i = 0; i < e.nops(); ++i) p.text += (i ? ", " : "") + value(e.op(i));
-    p.text += ")";
-    p.operations += 1;
+    p = print_function(e);
   } else {
     p.text = use(e);
   }

@@ -67,6 +67,20 @@ class CodeBlock {
   std::string root(const GiNaC::ex& e);   // text of a top-level expression of a block
   bool inline_sum(const GiNaC::ex& e);    // a sum that use() would write out in place
   Printed print(const GiNaC::ex& e, bool negate = false);
+  Printed print_sum(const GiNaC::ex& e, bool negate);
+  Printed print_power(const GiNaC::ex& e);
+  Printed print_function(const GiNaC::ex& e);
+  // A product as a coefficient over powers of bases, above and below the line.
+  struct Power {
+    GiNaC::ex base;
+    long exponent;
+  };
+  struct Factors {
+    GiNaC::numeric coefficient = 1;
+    std::vector<Power> numerator, denominator;
+  };
+  Factors factors_of(const GiNaC::ex& e);
+  std::string power_text(const Power& power, int* operations);
   Printed print_product(const GiNaC::ex& e, bool negate, bool leading, bool* negative);
   std::string factor_text(const GiNaC::ex& e);
   std::string repeated(const GiNaC::ex& base, long exponent, int* operations);
