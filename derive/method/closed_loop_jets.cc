@@ -63,7 +63,9 @@ ClosedLoopJets::TopJet ClosedLoopJets::top_jet(int j) {
   for (int l = nu1_; l < r_; ++l) no_uz2[uz(l, 0)] = 0;
   const std::string top_name = "alpha_" + partition_.uz_names[j] + "_d" + std::to_string(m_);
   const GiNaC::symbol phi_u(jet(j, m_) + "|u_z2=0");
-  intermediates_.push_back({phi_u, result.value.subs(no_uz2), top_name + "_free"});
+  const std::string top_latex = to_latex(GiNaC::symbol(jet(j, m_)));
+  intermediates_.push_back(
+      {phi_u, result.value.subs(no_uz2), top_name + "_free", "\\left." + top_latex + "\\right|_{u_{z2}=0}"});
   result.parts[phi_u] = result.value.subs(no_uz2);
   result.split = phi_u;
   for (int l = nu1_; l < r_; ++l) {
@@ -73,7 +75,9 @@ ClosedLoopJets::TopJet ClosedLoopJets::top_jet(int j) {
       throw MethodRefusal(where_, "the closed-loop derivative " + jet(j, m_) + " is not affine in u_z2 '" +
                                       partition_.uz_names[l] + "'");
     }
-    intermediates_.push_back({gamma_u, c, top_name + "_per_" + partition_.uz_names[l]});
+    intermediates_.push_back({gamma_u, c, top_name + "_per_" + partition_.uz_names[l],
+                              "\\frac{\\partial " + top_latex + "}{\\partial " +
+                                  to_latex(GiNaC::symbol(partition_.uz_names[l])) + "}"});
     result.parts[gamma_u] = c;
     result.split += gamma_u * uz(l, 0);
   }
@@ -142,7 +146,7 @@ void ClosedLoopJets::finish_definition(const ex& symbol, const ex& value, const 
   define_references(value);
   values_[symbol] = value;
   sees_uz2_[symbol] = depends_on_uz2(value);
-  intermediates_.push_back({GiNaC::ex_to<GiNaC::symbol>(symbol), value, name});
+  intermediates_.push_back({GiNaC::ex_to<GiNaC::symbol>(symbol), value, name, ""});
 }
 
 bool ClosedLoopJets::sees_uz2(const ex& symbol) const {

@@ -288,9 +288,10 @@ struct InputMap {
 };
 
 // A determinant the law divides by: a guarded inverse symbol (Remark 3), none where constant.
-std::optional<Singularity> guarded(const ex& det, const std::string& name, const std::string& meaning) {
+std::optional<Singularity> guarded(const ex& det, const std::string& name, const std::string& meaning,
+                                   const std::string& latex) {
   if (GiNaC::is_a<GiNaC::numeric>(det)) return std::nullopt;
-  return Singularity{name, meaning, det, GiNaC::symbol("inv_" + name)};
+  return Singularity{name, meaning, det, GiNaC::symbol("inv_" + name), latex};
 }
 
 // The derivation of one partition, step by step: each step a function of the model, the spec,
@@ -374,7 +375,7 @@ class Deriver {
     const GiNaC::matrix& P_inverse = p().P_inverse;
     const ex det = P_inverse.determinant().normal();
     InputMap input;
-    input.det_P_inverse = guarded(det, "det_P_inverse", "det of P^-1, the input map of the partition");
+    input.det_P_inverse = guarded(det, "det_P_inverse", "det of P^-1, the input map of the partition", "\\det P^{-1}");
     if (!input.det_P_inverse) {
       for (unsigned i = 0; i < p().P.rows(); ++i) {
         input.map.emplace_back();
@@ -719,7 +720,7 @@ class Deriver {
                                                        "], is identically singular");
     }
     LeftoverLaw law;
-    law.det_L = guarded(det, "det_L", "det of the leftover gain L, eq. (21)/(41)");
+    law.det_L = guarded(det, "det_L", "det of the leftover gain L, eq. (21)/(41)", "\\det L");
     const ex inverse = law.det_L ? ex(law.det_L->inverse) : 1 / det;
     const ExMatrix adj = adjugate(system.L);
     for (int j = 0; j < nu1(); ++j) {
@@ -839,7 +840,8 @@ class Deriver {
     }
     const ex det = determinant(law.Gamma);
     if (jets.in_state(det).expand().is_zero()) throw MethodRefusal(where_row(0), "the decoupling block Gamma of the exact law is identically singular");
-    law.det_Gamma = Singularity{"det_Gamma", "det of Gamma, the u_z2 gain of the exact law", det, GiNaC::symbol("inv_det_Gamma")};
+    law.det_Gamma = Singularity{"det_Gamma", "det of Gamma, the u_z2 gain of the exact law", det,
+                                GiNaC::symbol("inv_det_Gamma"), "\\det \\Gamma"};
     return law;
   }
 

@@ -50,6 +50,7 @@ struct Singularity {
   std::string meaning;  // for documentation
   GiNaC::ex measure;    // in state, reference and parameter symbols
   GiNaC::symbol inverse;
+  std::string latex;    // of `measure`'s name, for the report: "\\det L"
 };
 
 // The guarded determinants by name: det_L and det_P_inverse where they are not constant,
@@ -131,6 +132,7 @@ struct Derivation {
     GiNaC::ex value;   // in state, reference, parameter, gain, singular-inverse and earlier
                        // intermediate symbols
     std::string name;  // a C++ identifier for it
+    std::string latex;  // for the report, where the symbol's name does not say it (phi_u, gamma_u)
   };
   std::vector<Intermediate> intermediates;
   ExMatrix output_jets;     // closed-loop y_o^(k), k < degree of output o

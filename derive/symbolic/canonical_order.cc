@@ -170,17 +170,8 @@ std::string latex_word(const std::string& word) {
   return word;
 }
 
-// theta'' -> \ddot{\theta}, a_z_0 -> a_{z,0}, du1''/du2 -> \partial \ddot{u}_{1} / \partial u_{2}.
+// theta'' -> \ddot{\theta}, a_z_0 -> a_{z,0}, u1 -> u_{1}.
 std::string latex_name(const std::string& name) {
-  if (name.rfind("inv_det_", 0) == 0) return "\\left(\\det " + latex_word(name.substr(8)) + "\\right)^{-1}";
-  if (const std::size_t bar = name.find('|'); bar != std::string::npos) {
-    return "\\left." + latex_name(name.substr(0, bar)) + "\\right|_{u_{z2}=0}";
-  }
-  if (name.size() > 1 && name[0] == 'd' && name.find("/d") != std::string::npos) {
-    const std::size_t slash = name.find("/d");
-    return "\\frac{\\partial " + latex_name(name.substr(1, slash - 1)) + "}{\\partial " +
-           latex_name(name.substr(slash + 2)) + "}";
-  }
   std::size_t primes = 0;
   while (primes < name.size() && name[name.size() - 1 - primes] == '\'') ++primes;
   std::string base = name.substr(0, name.size() - primes);
@@ -216,6 +207,7 @@ std::string latex_name(const std::string& name) {
 struct Printer {
   CanonicalOrder order;
   bool latex = false;
+  const LatexNames* names = nullptr;  // symbols whose names do not say their LaTeX
 
   std::string parenthesized(const std::string& text) const {
     return latex ? "\\left(" + text + "\\right)" : "(" + text + ")";
@@ -251,7 +243,9 @@ struct Printer {
     if (GiNaC::is_a<GiNaC::function>(e)) return {function(e), 3};
     if (GiNaC::is_a<GiNaC::symbol>(e)) {
       const std::string& name = GiNaC::ex_to<GiNaC::symbol>(e).get_name();
-      return {latex ? latex_name(name) : name, 3};
+      if (!latex) return {name, 3};
+      const auto given = names ? names->find(e) : LatexNames::const_iterator();
+      return {names && given != names->end() ? given->second : latex_name(name), 3};
     }
     if (GiNaC::is_a<GiNaC::numeric>(e)) {
       const GiNaC::numeric& x = GiNaC::ex_to<GiNaC::numeric>(e);
@@ -366,9 +360,10 @@ std::string to_text(const ex& e) {
   return printer.print(e, 0);
 }
 
-std::string to_latex(const ex& e) {
+std::string to_latex(const ex& e, const LatexNames& names) {
   Printer printer;
   printer.latex = true;
+  printer.names = &names;
   return printer.print(e, 0);
 }
 

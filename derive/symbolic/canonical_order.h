@@ -47,7 +47,10 @@ class CanonicalOrder {
 // Greedy factoring for emission: in each sum the factor shared by the most terms (ties by
 // canonical key) is taken out, recursively: a*b + a*c + d -> a*(b + c) + d.
 [[nodiscard]] GiNaC::ex factor_common(const GiNaC::ex& e);
+// The LaTeX of symbols whose names do not say it (a part of a closed-loop jet, a guarded
+// inverse); any other symbol's LaTeX comes from its name: theta'' -> \ddot{\theta}.
+using LatexNames = std::map<GiNaC::ex, std::string, GiNaC::ex_is_less>;
 // e as LaTeX math (for the derivation report), deterministic in the same way.
-[[nodiscard]] std::string to_latex(const GiNaC::ex& e);
+[[nodiscard]] std::string to_latex(const GiNaC::ex& e, const LatexNames& names = {});
 
 }  // namespace hofa
