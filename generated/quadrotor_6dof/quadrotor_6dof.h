@@ -49,16 +49,23 @@ struct GainsLayout {
   int outputs;
   const int* degrees;          // d_o
   const int* numerator_terms;  // p_o + 1
-  // Offsets of output o's entries; at o = outputs, the sizes.
+  // Offsets of output o's entries; at o = outputs, the sizes. (Loops, not recursion: at a
+  // law's fixed sizes they fold to constants.)
   constexpr int characteristic(int o) const {
-    return o == 0 ? 0 : numerator(o - 1) + numerator_terms[o - 1];
+    int offset = 0;
+    for (int i = 0; i < o; ++i) offset += degrees[i] + numerator_terms[i];
+    return offset;
   }
   constexpr int numerator(int o) const { return characteristic(o) + degrees[o]; }
   constexpr int linear_state(int o) const {
-    return o == 0 ? 0 : linear_state(o - 1) + degrees[o - 1];
+    int offset = 0;
+    for (int i = 0; i < o; ++i) offset += degrees[i];
+    return offset;
   }
   constexpr int linear_step(int o) const {
-    return o == 0 ? 0 : linear_step(o - 1) + degrees[o - 1] * (degrees[o - 1] + 4);
+    int offset = 0;
+    for (int i = 0; i < o; ++i) offset += degrees[i] * (degrees[i] + 4);
+    return offset;
   }
 };
 
@@ -77,6 +84,7 @@ inline double linear_input(const GainsLayout& layout, const double* gains, const
                            int o) noexcept {
   const double* b = gains + layout.numerator(o);
   double v = b[0] * r(o, 0);
+#pragma GCC unroll 16
   for (int j = 1; j < layout.numerator_terms[o]; ++j) v += b[j] * r(o, j);
   return v;
 }
@@ -86,14 +94,19 @@ inline double linear_input(const GainsLayout& layout, const double* gains, const
 template <class Window>
 inline void step_linear_loops(const GainsLayout& layout, const double* step, const Window& window,
                               const double* w, double* next) noexcept {
-  for (int o = 0; o < layout.outputs; ++o) {
-    const int d = layout.degrees[o], offset = layout.linear_state(o);
-    const double* row = step + layout.linear_step(o);
-    for (int i = 0; i < d; ++i, row += d + 4) {
-      double free = row[0] * w[offset];        // e^(A h) w
-      double forced = row[d] * window(o, 0);  // the input's part
-      for (int j = 1; j < d; ++j) free += row[j] * w[offset + j];
-      for (int j = 1; j < 4; ++j) forced += row[d + j] * window(o, j);
+  // Unrolled at a law's fixed sizes (GCC and Clang): the degrees become constants, and the rows
+  // straight-line code.
+#pragma GCC unroll 16
+  for (int o = 0, offset = 0; o < layout.outputs; offset += layout.degrees[o], ++o) {
+    const int d = layout.degrees[o];
+#pragma GCC unroll 16
+    for (int i = 0; i < d; ++i, step += d + 4) {
+      double free = step[0] * w[offset];        // e^(A h) w
+      double forced = step[d] * window(o, 0);  // the input's part
+#pragma GCC unroll 16
+      for (int j = 1; j < d; ++j) free += step[j] * w[offset + j];
+#pragma GCC unroll 4
+      for (int j = 1; j < 4; ++j) forced += step[d + j] * window(o, j);
       next[offset + i] = free + forced;
     }
   }
@@ -137,23 +150,25 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
   typename System::Input u = System::Input::Zero(system.inputs());
   ReferenceJets reference = ReferenceJets::Zero(layout.outputs, system.reference_jets());
   typename System::Window window = System::Window::Zero(layout.outputs, 4);  // v, t_(k-3) .. t_k
-  LinearState next_linear = LinearState::Zero(layout.linear_state(layout.outputs));
+  LinearState w = LinearState::Zero(layout.linear_state(layout.outputs)), next = w;
+  for (int i = 0; i < w.size(); ++i) w[i] = linear_state[i];
   for (int column = 2; column < 4; ++column) {  // v at -2h, -h
     system.reference((column - 4) * h, reference);
     for (int o = 0; o < layout.outputs; ++o) {
       window(o, column) = linear_input(layout, system.gains(), reference, o);
     }
   }
-  for (long k = 0;; ++k) {
+  long k = 0;
+  bool diverged = false;
+  for (;; ++k) {
     const double t = static_cast<double>(k) * h;
     system.reference(t, reference);
     system.input(t, state, reference, u);
-    bool diverged = false;
     for (int i = 0; i < n; ++i) {
       record.states[i * record.rows + k] = state[i];
       diverged = diverged || !(std::abs(state[i]) <= limit);
     }
-    if (diverged) return k;
+    if (diverged) break;
     for (int i = 0; i < u.size(); ++i) record.inputs[i * record.rows + k] = u[i];
     // The linear loops' step from t_(k-1) to t_k, over v at t_(k-3) .. t_k.
     for (int column = 0; column < 3; ++column) window.col(column) = window.col(column + 1);
@@ -161,14 +176,14 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
       window(o, 3) = linear_input(layout, system.gains(), reference, o);
     }
     if (k > 0) {
-      step_linear_loops(layout, linear_step, window, linear_state, next_linear.data());
-      for (int i = 0; i < next_linear.size(); ++i) linear_state[i] = next_linear[i];
+      step_linear_loops(layout, linear_step, window, w.data(), next.data());
+      w = next;
     }
-    for (int o = 0; o < layout.outputs; ++o) {
+    for (int o = 0, offset = 0; o < layout.outputs; offset += layout.degrees[o], ++o) {
       record.references[o * record.rows + k] = reference(o, 0);
-      record.linear_outputs[o * record.rows + k] = linear_state[layout.linear_state(o)];
+      record.linear_outputs[o * record.rows + k] = w[offset];
     }
-    if (k == samples) return samples + 1;
+    if (k == samples) break;
     system.plant(state, u, k1);
     for (int i = 0; i < n; ++i) stage[i] = state[i] + (h / 2) * k1[i];
     system.plant(stage, u, k2);
@@ -178,6 +193,8 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
     system.plant(stage, u, k4);
     for (int i = 0; i < n; ++i) state[i] += (h / 6) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   }
+  for (int i = 0; i < w.size(); ++i) linear_state[i] = w[i];
+  return diverged ? k : samples + 1;
 }
 }  // namespace detail
 
