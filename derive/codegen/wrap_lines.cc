@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cstddef>
 #include <cstring>
+#include <string_view>
 #include <vector>
 
 namespace hofa {
@@ -11,7 +12,7 @@ namespace {
 constexpr std::size_t npos = std::string::npos;
 
 // The columns of s[from, to): UTF-8 code points, so that `§` or `≥` in a comment counts once.
-std::size_t width(const std::string& s, std::size_t from = 0, std::size_t to = npos) {
+std::size_t width(std::string_view s, std::size_t from = 0, std::size_t to = npos) {
   if (to > s.size()) to = s.size();
   std::size_t n = 0;
   for (std::size_t i = from; i < to; ++i) n += (static_cast<unsigned char>(s[i]) & 0xC0) != 0x80;
@@ -22,7 +23,7 @@ bool is_word(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c =
 
 // Whether the line ends in a line splice, `\` (or the trigraph `??/` of C++ before 17): it
 // continues on the next line, so it is neither broken nor moved.
-bool spliced(const std::string& line) {
+bool spliced(std::string_view line) {
   return (!line.empty() && line.back() == '\\') || (line.size() >= 3 && line.compare(line.size() - 3, 3, "?\?/") == 0);
 }
 
@@ -166,12 +167,18 @@ std::vector<std::string> split(const std::string& line, const std::vector<Break>
   std::vector<std::string> pieces;
   std::string lead;  // what the current piece is written after: nothing, then the continuation indent
   std::size_t start = 0;
-  const auto fits = [&](std::size_t end) { return width(lead) + width(line, start, end) <= columns; };
-  while (!fits(line.size())) {
+  while (width(lead) + width(line, start) > columns) {
     // Of the places that fit, the outermost, the loosest, the rightmost; else the first place.
+    // The breaks are in order, so the width up to each grows: one pass, stopping at the first
+    // that does not fit.
+    const std::size_t used = width(lead);
     const Break* best = nullptr;
+    std::size_t piece = 0, at = start;
     for (const Break& b : breaks) {
-      if (b.cut <= start || !fits(b.cut)) continue;
+      if (b.cut <= start) continue;
+      piece += width(line, at, b.cut);
+      at = b.cut;
+      if (used + piece > columns) break;
       if (best == nullptr || b.depth < best->depth || (b.depth == best->depth && b.rank <= best->rank)) best = &b;
     }
     if (best == nullptr) {
@@ -262,14 +269,16 @@ std::vector<std::string> wrap_code(const std::string& line, const Scan& scanned,
 std::string wrap_lines(const std::string& text, int columns) {
   if (columns < 1) return text;
   const auto limit = static_cast<std::size_t>(columns);
-  // The lines without their endings; a CRLF ending stays CRLF, a last line without one stays so.
-  std::vector<std::string> lines;
+  // The lines without their endings, as views of `text`; a CRLF ending stays CRLF, a last line
+  // without one stays so.
+  std::vector<std::string_view> lines;
   std::vector<bool> carriage;
+  const std::string_view all(text);
   for (std::size_t pos = 0; pos < text.size();) {
     std::size_t end = text.find('\n', pos);
     if (end == npos) end = text.size();
     const bool cr = end > pos && text[end - 1] == '\r';
-    lines.push_back(text.substr(pos, end - pos - (cr ? 1 : 0)));
+    lines.push_back(all.substr(pos, end - pos - (cr ? 1 : 0)));
     carriage.push_back(cr);
     pos = end + 1;
   }
@@ -278,26 +287,37 @@ std::string wrap_lines(const std::string& text, int columns) {
   out.reserve(text.size() + text.size() / 16);
   Carry carry;
   for (std::size_t i = 0; i < lines.size(); ++i) {
-    const std::string& line = lines[i];
     const std::size_t at = i;
-    const bool continued = i > 0 && spliced(lines[i - 1]);  // the rest of the line before
     const bool inside = carry.block_comment || carry.raw_string;  // within a comment or a string
+    const bool fits = lines[i].size() <= limit || width(lines[i]) <= limit;  // bytes >= columns
+    // A line that fits and cannot open a comment or a raw string leaves the carry as it is: most
+    // lines, copied as they are.
+    const bool plain = !inside && lines[i].find("/*") == npos && lines[i].find("R\"") == npos;
+    const char* ending = carriage[at] ? "\r\n" : "\n";
+    if (fits && plain) {
+      out += lines[i];
+      if (i + 1 < lines.size() || final_newline) out += ending;
+      continue;
+    }
+    std::vector<std::string> pieces;
+    const std::string line(lines[i]);
+    const bool continued = i > 0 && spliced(lines[i - 1]);  // the rest of the line before
     const Scan scanned = scan(line, carry);
     const std::size_t first = line.find_first_not_of(" \t");
     const std::string prefix = inside ? std::string() : comment_prefix(line);
-    std::vector<std::string> pieces;
-    if (inside || continued || first == npos || width(line) <= limit || line[first] == '#' || spliced(line)) {
+    if (inside || continued || first == npos || fits || line[first] == '#' || spliced(line)) {
       pieces = {line};  // fits, or may not be broken (a preprocessor line, a splice, a raw string)
     } else if (!prefix.empty()) {
       std::vector<std::string> paragraph = {line};
-      while (i + 1 < lines.size() && continues(lines[i], lines[i + 1], prefix)) paragraph.push_back(lines[++i]);
+      while (i + 1 < lines.size() && continues(paragraph.back(), std::string(lines[i + 1]), prefix)) {
+        paragraph.emplace_back(lines[++i]);
+      }
       pieces = reflow(paragraph, prefix, limit);
     } else if (line.compare(first, 2, "//") == 0) {
       pieces = {line};  // a comment of slashes alone
     } else {
       pieces = wrap_code(line, scanned, limit);
     }
-    const std::string ending = carriage[at] ? "\r\n" : "\n";
     for (std::size_t k = 0; k < pieces.size(); ++k) {
       out += pieces[k];
       if (k + 1 < pieces.size() || i + 1 < lines.size() || final_newline) out += ending;

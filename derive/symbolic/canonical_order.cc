@@ -14,7 +14,7 @@ using GiNaC::ex;
 namespace {
 
 bool is_integer_power_of_sum(const ex& e) {
-  return GiNaC::is_a<GiNaC::power>(e) && GiNaC::is_a<GiNaC::add>(e.op(0)) && GiNaC::is_a<GiNaC::numeric>(e.op(1)) &&
+  return GiNaC::is_exactly_a<GiNaC::power>(e) && GiNaC::is_exactly_a<GiNaC::add>(e.op(0)) && GiNaC::is_exactly_a<GiNaC::numeric>(e.op(1)) &&
          GiNaC::ex_to<GiNaC::numeric>(e.op(1)).is_integer();
 }
 
@@ -37,7 +37,7 @@ std::string CanonicalOrder::product_key(Factored f) {
 
 // The canonical key of a factor; its sign (for a sum) goes into *coefficient.
 std::string CanonicalOrder::factor_key(const ex& f, GiNaC::numeric* coefficient) {
-  if (GiNaC::is_a<GiNaC::add>(f)) {
+  if (GiNaC::is_exactly_a<GiNaC::add>(f)) {
     const int s = sign(f);
     *coefficient *= s;
     return sum_key(f, s);
@@ -53,11 +53,11 @@ std::string CanonicalOrder::factor_key(const ex& f, GiNaC::numeric* coefficient)
 
 CanonicalOrder::Factored CanonicalOrder::factored(const ex& e) {
   Factored f;
-  if (GiNaC::is_a<GiNaC::numeric>(e)) {
+  if (GiNaC::is_exactly_a<GiNaC::numeric>(e)) {
     f.coefficient = GiNaC::ex_to<GiNaC::numeric>(e);
-  } else if (GiNaC::is_a<GiNaC::mul>(e)) {
+  } else if (GiNaC::is_exactly_a<GiNaC::mul>(e)) {
     for (std::size_t i = 0; i < e.nops(); ++i) {
-      if (GiNaC::is_a<GiNaC::numeric>(e.op(i))) {
+      if (GiNaC::is_exactly_a<GiNaC::numeric>(e.op(i))) {
         f.coefficient *= GiNaC::ex_to<GiNaC::numeric>(e.op(i));
       } else {
         f.factors.push_back(factor_key(e.op(i), &f.coefficient));
@@ -85,7 +85,7 @@ std::string CanonicalOrder::sum_key(const ex& sum, int s) {
 }
 
 int CanonicalOrder::sign(const ex& e) {
-  if (!GiNaC::is_a<GiNaC::add>(e)) return 1;
+  if (!GiNaC::is_exactly_a<GiNaC::add>(e)) return 1;
   if (const auto found = signs_.find(e); found != signs_.end()) return found->second;
   std::string first;
   int result = 1;
@@ -107,20 +107,20 @@ const std::string& CanonicalOrder::key(const ex& e) {
   Budget::tick();
   if (const auto found = keys_.find(e); found != keys_.end()) return found->second;
   std::string key;
-  if (GiNaC::is_a<GiNaC::symbol>(e)) {
+  if (GiNaC::is_exactly_a<GiNaC::symbol>(e)) {
     key = "s" + GiNaC::ex_to<GiNaC::symbol>(e).get_name();
-  } else if (GiNaC::is_a<GiNaC::numeric>(e)) {
+  } else if (GiNaC::is_exactly_a<GiNaC::numeric>(e)) {
     key = "n" + numeric_text(GiNaC::ex_to<GiNaC::numeric>(e));
   } else if (GiNaC::is_a<GiNaC::constant>(e)) {
     std::ostringstream out;
     out << e;
     key = "c" + out.str();
-  } else if (GiNaC::is_a<GiNaC::add>(e)) {
+  } else if (GiNaC::is_exactly_a<GiNaC::add>(e)) {
     key = sum_key(e, 1);
-  } else if (GiNaC::is_a<GiNaC::mul>(e) || is_integer_power_of_sum(e)) {
+  } else if (GiNaC::is_exactly_a<GiNaC::mul>(e) || is_integer_power_of_sum(e)) {
     key = product_key(factored(e));
   } else {
-    const std::string head = GiNaC::is_a<GiNaC::power>(e)      ? "p"
+    const std::string head = GiNaC::is_exactly_a<GiNaC::power>(e)      ? "p"
                              : GiNaC::is_a<GiNaC::function>(e) ? "f" + GiNaC::ex_to<GiNaC::function>(e).get_name()
                                                                : "?";
     key = head + "(";
@@ -133,7 +133,7 @@ const std::string& CanonicalOrder::key(const ex& e) {
 std::vector<ex> CanonicalOrder::operands(const ex& e, int sign) {
   std::vector<ex> result;
   for (std::size_t i = 0; i < e.nops(); ++i) result.push_back(e.op(i));
-  if (GiNaC::is_a<GiNaC::add>(e)) {
+  if (GiNaC::is_exactly_a<GiNaC::add>(e)) {
     std::vector<std::pair<std::string, ex>> keyed;
     for (const ex& term : result) {
       Factored f = factored(term);
@@ -142,11 +142,11 @@ std::vector<ex> CanonicalOrder::operands(const ex& e, int sign) {
     }
     std::stable_sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     for (std::size_t i = 0; i < keyed.size(); ++i) result[i] = keyed[i].second;
-  } else if (GiNaC::is_a<GiNaC::mul>(e)) {
+  } else if (GiNaC::is_exactly_a<GiNaC::mul>(e)) {
     std::vector<std::pair<std::string, ex>> keyed;
     for (const ex& f : result) {
       GiNaC::numeric unused = 1;
-      keyed.emplace_back(GiNaC::is_a<GiNaC::numeric>(f) ? std::string() : factor_key(f, &unused), f);
+      keyed.emplace_back(GiNaC::is_exactly_a<GiNaC::numeric>(f) ? std::string() : factor_key(f, &unused), f);
     }
     std::stable_sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     for (std::size_t i = 0; i < keyed.size(); ++i) result[i] = keyed[i].second;
@@ -236,18 +236,18 @@ struct Printer {
   };
 
   Printed printed(const ex& e, int sign) {
-    if (GiNaC::is_a<GiNaC::add>(e)) return {sum(e, sign), 0};
-    if (GiNaC::is_a<GiNaC::mul>(e)) return {product(e), 1};
+    if (GiNaC::is_exactly_a<GiNaC::add>(e)) return {sum(e, sign), 0};
+    if (GiNaC::is_exactly_a<GiNaC::mul>(e)) return {product(e), 1};
     if (is_integer_power_of_sum(e)) return power_of_sum(e);
-    if (GiNaC::is_a<GiNaC::power>(e)) return power(e);
+    if (GiNaC::is_exactly_a<GiNaC::power>(e)) return power(e);
     if (GiNaC::is_a<GiNaC::function>(e)) return {function(e), 3};
-    if (GiNaC::is_a<GiNaC::symbol>(e)) {
+    if (GiNaC::is_exactly_a<GiNaC::symbol>(e)) {
       const std::string& name = GiNaC::ex_to<GiNaC::symbol>(e).get_name();
       if (!latex) return {name, 3};
       const auto given = names ? names->find(e) : LatexNames::const_iterator();
       return {names && given != names->end() ? given->second : latex_name(name), 3};
     }
-    if (GiNaC::is_a<GiNaC::numeric>(e)) {
+    if (GiNaC::is_exactly_a<GiNaC::numeric>(e)) {
       const GiNaC::numeric& x = GiNaC::ex_to<GiNaC::numeric>(e);
       return {number(x), x.is_negative() ? 0 : (x.is_integer() ? 3 : 1)};
     }
@@ -271,9 +271,9 @@ struct Printer {
   // number and any sign carried out of a sum into `coefficient`.
   void factor(const ex& f, GiNaC::numeric& coefficient, std::vector<std::string>& above,
               std::vector<std::string>& below) {
-    if (GiNaC::is_a<GiNaC::numeric>(f)) {
+    if (GiNaC::is_exactly_a<GiNaC::numeric>(f)) {
       coefficient *= GiNaC::ex_to<GiNaC::numeric>(f);
-    } else if (GiNaC::is_a<GiNaC::add>(f)) {
+    } else if (GiNaC::is_exactly_a<GiNaC::add>(f)) {
       const int s = order.sign(f);
       if (s < 0) coefficient = -coefficient;
       above.push_back(print(f, 1, s));
@@ -288,7 +288,7 @@ struct Printer {
                                : latex    ? "{" + base + "}^{" + std::to_string(power) + "}"
                                           : base + "^" + std::to_string(power);
       (k < 0 ? below : above).push_back(text);
-    } else if (GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::numeric>(f.op(1)) &&
+    } else if (GiNaC::is_exactly_a<GiNaC::power>(f) && GiNaC::is_exactly_a<GiNaC::numeric>(f.op(1)) &&
                GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative()) {
       below.push_back(print(GiNaC::pow(f.op(0), -f.op(1)), latex ? 1 : 2));
     } else {
@@ -379,9 +379,9 @@ class Factorer {
   ex run(const ex& e) {
     if (const auto found = memo_.find(e); found != memo_.end()) return found->second;
     ex result = e;
-    if (GiNaC::is_a<GiNaC::add>(e)) {
+    if (GiNaC::is_exactly_a<GiNaC::add>(e)) {
       result = factor_sum(e);
-    } else if (GiNaC::is_a<GiNaC::mul>(e) || GiNaC::is_a<GiNaC::power>(e) || GiNaC::is_a<GiNaC::function>(e)) {
+    } else if (GiNaC::is_exactly_a<GiNaC::mul>(e) || GiNaC::is_exactly_a<GiNaC::power>(e) || GiNaC::is_a<GiNaC::function>(e)) {
       result = e.map(mapper_);
     }
     memo_.emplace(e, result);
@@ -399,15 +399,15 @@ class Factorer {
   static std::vector<ex> factors_of(const ex& term) {
     std::vector<ex> factors;
     const auto take = [&](const ex& f) {
-      if (GiNaC::is_a<GiNaC::numeric>(f)) return;
-      if (GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::numeric>(f.op(1)) &&
+      if (GiNaC::is_exactly_a<GiNaC::numeric>(f)) return;
+      if (GiNaC::is_exactly_a<GiNaC::power>(f) && GiNaC::is_exactly_a<GiNaC::numeric>(f.op(1)) &&
           GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_pos_integer()) {
         factors.push_back(f.op(0));  // x^k shares x
       } else {
         factors.push_back(f);
       }
     };
-    if (GiNaC::is_a<GiNaC::mul>(term)) {
+    if (GiNaC::is_exactly_a<GiNaC::mul>(term)) {
       for (std::size_t i = 0; i < term.nops(); ++i) take(term.op(i));
     } else {
       take(term);
@@ -424,7 +424,7 @@ class Factorer {
       std::set<std::string> seen;
       for (const ex& f : factors_of(t)) {
         GiNaC::numeric unused = 1;
-        const std::string key = GiNaC::is_a<GiNaC::add>(f) ? order_.key(order_.sign(f) < 0 ? ex(-f) : f) : order_.key(f);
+        const std::string key = GiNaC::is_exactly_a<GiNaC::add>(f) ? order_.key(order_.sign(f) < 0 ? ex(-f) : f) : order_.key(f);
         if (!seen.insert(key).second) continue;
         auto& entry = counts[key];
         if (entry.first == 0) entry.second = f;
@@ -443,7 +443,7 @@ class Factorer {
     ex inside = 0, outside = 0;
     for (const ex& t : terms) {
       bool has = false;
-      for (const ex& g : factors_of(t)) has = has || g.is_equal(f) || (GiNaC::is_a<GiNaC::add>(f) && (g + f).is_zero());
+      for (const ex& g : factors_of(t)) has = has || g.is_equal(f) || (GiNaC::is_exactly_a<GiNaC::add>(f) && (g + f).is_zero());
       if (has) {
         inside += t / f;
       } else {

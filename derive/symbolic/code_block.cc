@@ -19,11 +19,11 @@ namespace {
 using GiNaC::ex;
 
 bool is_atom(const ex& e) {
-  return GiNaC::is_a<GiNaC::symbol>(e) || GiNaC::is_a<GiNaC::numeric>(e) || GiNaC::is_a<GiNaC::constant>(e);
+  return GiNaC::is_exactly_a<GiNaC::symbol>(e) || GiNaC::is_exactly_a<GiNaC::numeric>(e) || GiNaC::is_a<GiNaC::constant>(e);
 }
 
 bool is_integer_power(const ex& e) {
-  return GiNaC::is_a<GiNaC::power>(e) && GiNaC::is_a<GiNaC::numeric>(e.op(1)) &&
+  return GiNaC::is_exactly_a<GiNaC::power>(e) && GiNaC::is_exactly_a<GiNaC::numeric>(e.op(1)) &&
          GiNaC::ex_to<GiNaC::numeric>(e.op(1)).is_integer();
 }
 
@@ -156,14 +156,14 @@ std::string CodeBlock::use(const ex& e) {
     available_[e] = {d.name, 1};
     return d.name;
   }
-  if (GiNaC::is_a<GiNaC::numeric>(e)) {
+  if (GiNaC::is_exactly_a<GiNaC::numeric>(e)) {
     const GiNaC::numeric& x = GiNaC::ex_to<GiNaC::numeric>(e);
     if (!x.is_real()) throw std::logic_error("CodeBlock: complex constant");
     const std::string literal = double_literal(x.to_double());
     return x.is_negative() ? "(" + literal + ")" : literal;
   }
   if (GiNaC::is_a<GiNaC::constant>(e)) return double_literal(GiNaC::ex_to<GiNaC::numeric>(GiNaC::evalf(e)).to_double());
-  if (GiNaC::is_a<GiNaC::symbol>(e)) {
+  if (GiNaC::is_exactly_a<GiNaC::symbol>(e)) {
     throw std::logic_error("CodeBlock: unbound symbol " + GiNaC::ex_to<GiNaC::symbol>(e).get_name());
   }
   const Printed p = print(c);
@@ -178,7 +178,7 @@ std::string CodeBlock::use(const ex& e) {
 }
 
 bool CodeBlock::inline_sum(const ex& e) {
-  if (!GiNaC::is_a<GiNaC::add>(e)) return false;
+  if (!GiNaC::is_exactly_a<GiNaC::add>(e)) return false;
   const ex c = canonical(e);
   if (available_.count(c)) return false;
   const auto found = uses_.find(c);
@@ -213,13 +213,13 @@ std::string CodeBlock::repeated(const ex& base, long exponent, int* operations) 
 // powers below the line, the rest above.
 CodeBlock::Factors CodeBlock::factors_of(const ex& e) {
   Factors factors;
-  const std::vector<ex> operands = GiNaC::is_a<GiNaC::mul>(e) ? order_.operands(e) : std::vector<ex>{e};
+  const std::vector<ex> operands = GiNaC::is_exactly_a<GiNaC::mul>(e) ? order_.operands(e) : std::vector<ex>{e};
   for (const ex& f : operands) {
-    if (GiNaC::is_a<GiNaC::numeric>(f)) {
+    if (GiNaC::is_exactly_a<GiNaC::numeric>(f)) {
       factors.coefficient *= GiNaC::ex_to<GiNaC::numeric>(f);
     } else if (is_integer_power(f) && GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative()) {
       factors.denominator.push_back({f.op(0), -GiNaC::ex_to<GiNaC::numeric>(f.op(1)).to_long()});
-    } else if (is_integer_power(f) && (f.is_equal(e) || GiNaC::is_a<GiNaC::add>(f.op(0)) || uses_[canonical(f)] < 2)) {
+    } else if (is_integer_power(f) && (f.is_equal(e) || GiNaC::is_exactly_a<GiNaC::add>(f.op(0)) || uses_[canonical(f)] < 2)) {
       // written out as a product; a shared power of a non-sum stays one temporary instead
       factors.numerator.push_back({f.op(0), GiNaC::ex_to<GiNaC::numeric>(f.op(1)).to_long()});
     } else {
@@ -290,7 +290,7 @@ CodeBlock::Printed CodeBlock::print_sum(const ex& e, bool negate) {
     const ex& term = terms[i];
     bool negative = false;
     std::string text;
-    if (GiNaC::is_a<GiNaC::mul>(term) || GiNaC::is_a<GiNaC::numeric>(term) || is_integer_power(term)) {
+    if (GiNaC::is_exactly_a<GiNaC::mul>(term) || GiNaC::is_exactly_a<GiNaC::numeric>(term) || is_integer_power(term)) {
       const Printed t = print_product(term, flip, i == 0, &negative);
       text = t.text;
       p.operations += t.operations;
@@ -312,7 +312,7 @@ CodeBlock::Printed CodeBlock::print_sum(const ex& e, bool negate) {
 CodeBlock::Printed CodeBlock::print_power(const ex& e) {
   const ex& base = e.op(0);
   const ex& exponent = e.op(1);
-  const GiNaC::numeric* k = GiNaC::is_a<GiNaC::numeric>(exponent) ? &GiNaC::ex_to<GiNaC::numeric>(exponent) : nullptr;
+  const GiNaC::numeric* k = GiNaC::is_exactly_a<GiNaC::numeric>(exponent) ? &GiNaC::ex_to<GiNaC::numeric>(exponent) : nullptr;
   if (k && *k == GiNaC::numeric(1, 2)) return {"std::sqrt(" + value(base) + ")", 1};
   if (k && *k == GiNaC::numeric(-1, 2)) return {"1.0 / std::sqrt(" + value(base) + ")", 2};
   return {"std::pow(" + value(base) + ", " + value(exponent) + ")", 1};
@@ -333,14 +333,14 @@ CodeBlock::Printed CodeBlock::print_function(const ex& e) {
 CodeBlock::Printed CodeBlock::print(const ex& e, bool negate) {
   Printed p;
   const int before = operations_;
-  if (GiNaC::is_a<GiNaC::add>(e)) {
+  if (GiNaC::is_exactly_a<GiNaC::add>(e)) {
     p = print_sum(e, negate);
-  } else if (GiNaC::is_a<GiNaC::mul>(e) || is_integer_power(e)) {
+  } else if (GiNaC::is_exactly_a<GiNaC::mul>(e) || is_integer_power(e)) {
     bool negative = false;
     const Printed t = print_product(e, negate, true, &negative);
     p.text = negative ? "-" + t.text : t.text;
     p.operations += t.operations + (negative ? 1 : 0);
-  } else if (GiNaC::is_a<GiNaC::power>(e)) {
+  } else if (GiNaC::is_exactly_a<GiNaC::power>(e)) {
     p = print_power(e);
   } else if (GiNaC::is_a<GiNaC::function>(e)) {
     p = print_function(e);
