@@ -14,6 +14,7 @@
 #include "cli/law_cache.h"
 #include "pipeline/pipeline.h"
 #include "spec/expression_parser.h"
+#include "symbolic/code_block.h"
 #include "symbolic/evaluate.h"
 #include "version.h"
 
@@ -27,11 +28,7 @@ Eigen::VectorXd initial_state(const Pipeline& pipeline) {
   for (const auto& initial : pipeline.spec.simulation.initial) {
     const auto found = std::find(names.begin(), names.end(), initial.name.text);
     if (found == names.end()) {
-      throw Error(initial.name.where, "'" + initial.name.text + "' is not a state entry (" + [&] {
-        std::string list;
-        for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-        return list;
-      }() + ")");
+      throw Error(initial.name.where, "'" + initial.name.text + "' is not a state entry (" + join(names, ", ") + ")");
     }
     const GiNaC::ex exact = parse_expression(initial.value.text, initial.value.where, constants);
     GiNaC::ex value;

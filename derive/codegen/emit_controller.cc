@@ -25,12 +25,6 @@ std::string local_name(const std::string& prefix, const std::string& name, int k
   return prefix + name + (k > 0 ? "_d" + std::to_string(k) : "");
 }
 
-std::string join(const std::vector<std::string>& items, const std::string& separator) {
-  std::string out;
-  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? separator : "") + items[i];
-  return out;
-}
-
 std::string quoted_list(const std::vector<std::string>& names) {
   std::vector<std::string> q;
   for (const auto& n : names) q.push_back("\"" + n + "\"");

@@ -1,5 +1,7 @@
 #include "codegen/law_interface.h"
 
+#include "symbolic/code_block.h"
+
 #include <cctype>
 #include <sstream>
 #include <stdexcept>
@@ -18,12 +20,6 @@ const LawArgument kParameters = eigen("Parameters", "parameters");
 const LawArgument kGains = eigen("Gains", "gains");
 const LawArgument kUz1Jets = eigen("Uz1Jets", "uz1_jets");
 const LawArgument kMargin = scalar("double", "margin", "kDefaultGuardMargin");
-
-std::string join(const std::vector<std::string>& items, const std::string& separator) {
-  std::string out;
-  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? separator : "") + items[i];
-  return out;
-}
 
 bool identifier_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
 

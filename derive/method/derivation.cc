@@ -534,8 +534,9 @@ class Deriver {
     for (int row : rows) wanted.insert(p().z_names[row]);
     for (const auto& c : spec_.control)
       if (!wanted.count(c.output.text)) {
-        std::string list;
-        for (int row : rows) list += (list.empty() ? "" : ", ") + p().z_names[row];
+        std::vector<std::string> outputs;
+        for (int row : rows) outputs.push_back(p().z_names[row]);
+        const std::string list = join(outputs, ", ");
         throw MethodRefusal(c.output.where, "'" + c.output.text + "' is not a controlled output of this partition (outputs: " +
                                         list + ")");
       }
@@ -712,9 +713,10 @@ class Deriver {
   LeftoverLaw solve_leftover(const Outputs& o, const LeftoverSystem& system, const std::string& what) {
     const ex det = determinant(system.L);
     if (det.expand().is_zero()) {
-      std::string rows, inputs;
-      for (std::size_t i = n1(); i < o.rows.size(); ++i) rows += (rows.empty() ? "" : ", ") + z_name(o.rows[i]);
-      for (int j = 0; j < nu1(); ++j) inputs += (inputs.empty() ? "" : ", ") + p().uz_names[j];
+      std::vector<std::string> leftover;
+      for (std::size_t i = n1(); i < o.rows.size(); ++i) leftover.push_back(z_name(o.rows[i]));
+      const std::string rows = join(leftover, ", ");
+      const std::string inputs = join({p().uz_names.begin(), p().uz_names.begin() + nu1()}, ", ");
       throw MethodRefusal(where_row(o.rows[n1()]), "the decoupling block L of the leftover law (21), the gain of u_z1 [" +
                                                        inputs + "] on the leftover rows [" + rows +
                                                        "], is identically singular");
@@ -902,9 +904,9 @@ std::vector<std::vector<int>> combinations(int n, int k) {
 }
 
 std::string joined_names(const std::vector<int>& picked, const std::vector<std::string>& all) {
-  std::string text;
-  for (int i : picked) text += (text.empty() ? "" : ",") + all[i];
-  return text;
+  std::vector<std::string> names;
+  for (int i : picked) names.push_back(all[i]);
+  return join(names, ",");
 }
 
 // The first z1 row of B that meets a u_z2 column, as (row, column), or (-1, -1).

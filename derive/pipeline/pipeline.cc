@@ -3,6 +3,7 @@
 #include "pipeline/staging.h"
 #include "report/derivation_report.h"
 #include "symbolic/canonical_order.h"
+#include "symbolic/code_block.h"
 
 #include <filesystem>
 #include <fstream>
@@ -77,9 +78,7 @@ std::string derivation_summary(const Pipeline& pipeline) {
   const Partition& p = d.partition;
   std::ostringstream out;
   const auto names = [](const std::vector<std::string>& v, std::size_t from, std::size_t to) {
-    std::string s;
-    for (std::size_t i = from; i < to; ++i) s += (i > from ? ", " : "") + v[i];
-    return "[" + s + "]";
+    return "[" + join({v.begin() + from, v.begin() + to}, ", ") + "]";
   };
   out << "model " << model.name << ": n = " << model.n() << " coordinates, r = " << model.r() << " inputs, order m = "
       << model.order << "\n";

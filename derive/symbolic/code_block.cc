@@ -352,4 +352,10 @@ CodeBlock::Printed CodeBlock::print(const ex& e, bool negate) {
   return p;
 }
 
+std::string join(const std::vector<std::string>& items, const std::string& separator) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? separator : "") + items[i];
+  return out;
+}
+
 }  // namespace hofa

@@ -107,6 +107,8 @@ class CodeBlock {
 // The shortest decimal literal that reads back as the same double: 9.8, 0.5, 1296.0.
 // A finite double as a C++ literal that reads back exactly. Throws hofa::Error for inf or NaN.
 [[nodiscard]] std::string double_literal(double value);
+// The items with `separator` between them: join({"a", "b"}, ", ") == "a, b".
+[[nodiscard]] std::string join(const std::vector<std::string>& items, const std::string& separator);
 // A user's name as a C++ identifier: a keyword (or a name the header itself uses) gets a
 // trailing underscore, `class` -> `class_`.
 [[nodiscard]] std::string cpp_identifier(const std::string& name);
