@@ -1,10 +1,10 @@
 #include "codegen/law_interface.h"
 
-#include "symbolic/code_block.h"
-
 #include <cctype>
 #include <sstream>
 #include <stdexcept>
+
+#include "symbolic/code_block.h"
 
 namespace hofa {
 namespace {

@@ -43,7 +43,7 @@ inline void finite_or_zero(Vector& v, int* activations) noexcept {
 
 // The Gains layout and the linear loops' sizes: per output o in turn, the characteristic
 // a_0..a_{d_o - 1}, then the numerator b_0..b_{p_o} (gains); y_o^(0~d_o - 1) (linear state); the
-// d_o x (d_o + 4) row-major [e^(A h), input gain] (linear step).
+// d_o x (d_o + 4) row-major [e^(A h), input gain] (linear step, read in order).
 struct GainsLayout {
   int outputs;
   const int* degrees;          // d_o
@@ -59,11 +59,6 @@ struct GainsLayout {
   constexpr int linear_state(int o) const {
     int offset = 0;
     for (int i = 0; i < o; ++i) offset += degrees[i];
-    return offset;
-  }
-  constexpr int linear_step(int o) const {
-    int offset = 0;
-    for (int i = 0; i < o; ++i) offset += degrees[i] * (degrees[i] + 4);
     return offset;
   }
 };
