@@ -49,8 +49,9 @@ struct GainsLayout {
   int outputs;
   const int* degrees;          // d_o
   const int* numerator_terms;  // p_o + 1
-  // Offsets of output o's entries; at o = outputs, the sizes. (Loops, not recursion: at a
-  // law's fixed sizes they fold to constants.)
+  // Offsets of output o's entries; characteristic(outputs) and linear_state(outputs) are the
+  // sizes. Every output has d_o >= 1 and p_o + 1 >= 1 (as every derived law does). (Loops, not
+  // recursion: at a law's fixed sizes they fold to constants.)
   constexpr int characteristic(int o) const {
     int offset = 0;
     for (int i = 0; i < o; ++i) offset += degrees[i] + numerator_terms[i];
@@ -135,7 +136,7 @@ constexpr int sampled_loop_operations(const GainsLayout& layout, int state_size)
 template <class System>
 long sampled_loop(System& system, const typename System::State& initial, long samples, double h,
                   double limit, const double* linear_step, double* linear_state,
-                  const SampledRecord& record) noexcept {
+                  const SampledRecord& record) {  // throws what the system's calls throw
   using State = typename System::State;
   const int n = system.state_size();
   const GainsLayout& layout = system.layout();
