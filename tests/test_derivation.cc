@@ -431,6 +431,16 @@ TEST(LawInterface, LawAbiHeaderIsTheDescription) {
             std::string::npos);
 }
 
+namespace {
+
+std::string without_maybe_unused(std::string text) {
+  const std::string unused = "[[maybe_unused]] ";
+  for (std::size_t at; (at = text.find(unused)) != std::string::npos;) text.erase(at, unused.size());
+  return text;
+}
+
+}  // namespace
+
 TEST(LawInterface, EveryHeaderDefinesAndFillsTheDescribedFunctions) {
   for (const auto& entry : std::filesystem::directory_iterator(std::string(HOFA_SOURCE_DIR) + "/models")) {
     if (entry.path().extension() != ".yaml") continue;
@@ -440,15 +450,9 @@ TEST(LawInterface, EveryHeaderDefinesAndFillsTheDescribedFunctions) {
     for (const auto& f : pipeline.emission.functions) {
       const hofa::LawFunction& described = hofa::law_function(f.name);  // throws if undescribed
       // The signature as described, [[maybe_unused]] aside.
-      std::string signature = described.cpp_signature("");
-      for (std::string unused = "[[maybe_unused]] "; signature.find(unused) != std::string::npos;) {
-        signature.erase(signature.find(unused), unused.size());
-      }
+      const std::string signature = without_maybe_unused(described.cpp_signature(""));
       std::string defined = header.substr(header.find("inline " + described.result + " " + f.name + "("));
-      defined = defined.substr(7, defined.find(" noexcept {") - 7);
-      for (std::string unused = "[[maybe_unused]] "; defined.find(unused) != std::string::npos;) {
-        defined.erase(defined.find(unused), unused.size());
-      }
+      defined = without_maybe_unused(defined.substr(7, defined.find(" noexcept {") - 7));
       std::string flat;  // the header's line breaks and their indentation as single spaces
       for (std::size_t i = 0; i < defined.size(); ++i) {
         if (defined[i] != '\n') {

@@ -41,7 +41,12 @@ class Emitter {
         spec_digest_(std::move(spec_digest)),
         ns_(cpp_identifier(d.model->name) + options.suffix),
         file_(d.model->name + options.suffix),
-        cse_(options.common_subexpressions) {}
+        cse_(options.common_subexpressions) {
+    for (const auto& loop : d.loops) {
+      degrees_.push_back(loop.degree());
+      numerator_terms_.push_back(static_cast<int>(loop.numerator.size()));
+    }
+  }
 
   Emission run() {
     plant();
@@ -72,16 +77,11 @@ class Emitter {
   int nu2() const { return model_.r() - nu1(); }
   int m() const { return model_.order; }
   int outputs() const { return static_cast<int>(d_.output_rows.size()); }
-  int output_jet_count() const {
-    int count = 0;
-    for (const auto& loop : d_.loops) count += loop.degree();
-    return count;
-  }
-  int gain_count() const {
-    int count = 0;
-    for (std::size_t o = 0; o < d_.a.size(); ++o) count += static_cast<int>(d_.a[o].size() + d_.b[o].size());
-    return count;
-  }
+  // The gains layout of the header (runtime/include/hofa/sampled_loop.h), over degrees_ and
+  // numerator_terms_: the sizes of the gains and of the output jets too.
+  detail::GainsLayout layout() const { return {outputs(), degrees_.data(), numerator_terms_.data()}; }
+  int output_jet_count() const { return layout().linear_state(outputs()); }
+  int gain_count() const { return layout().characteristic(outputs()); }
 
   // Expressions in z are emitted in the state's q, in a run-independent shape.
   ex in_q(const ex& e) const {
@@ -481,14 +481,8 @@ class Emitter {
   // sampled_loop.h, embedded in the header) at this law's fixed sizes, so that the law, the
   // plant's RK4 stages, the references and the linear loops compile together and overlap.
   void sampled_run() {
-    std::vector<int> degrees, numerator_terms;
-    for (const auto& loop : d_.loops) {
-      degrees.push_back(loop.degree());
-      numerator_terms.push_back(static_cast<int>(loop.numerator.size()));
-    }
-    const detail::GainsLayout layout{outputs(), degrees.data(), numerator_terms.data()};
     const int operations = operations_of("exact_law") + operations_of("reference_jets") + 4 * operations_of("plant") +
-                           detail::sampled_loop_operations(layout, model_.n() * m());
+                           detail::sampled_loop_operations(layout(), model_.n() * m());
     code_ << "\nnamespace detail {\n"
           << "// The exact law's closed loop as the System of detail::sampled_loop, at this law's sizes.\n"
           << "struct ExactLoop {\n"
@@ -576,10 +570,10 @@ class Emitter {
 
   void names(std::ostream& h) const {
     std::vector<std::string> output_names, parameter_names, gain_names, degrees, numerator_terms;
-    for (const auto& loop : d_.loops) {
-      output_names.push_back(loop.output);
-      degrees.push_back(std::to_string(loop.degree()));
-      numerator_terms.push_back(std::to_string(loop.numerator.size()));
+    for (const auto& loop : d_.loops) output_names.push_back(loop.output);
+    for (int o = 0; o < outputs(); ++o) {
+      degrees.push_back(std::to_string(degrees_[o]));
+      numerator_terms.push_back(std::to_string(numerator_terms_[o]));
     }
     for (const auto& parameter : model_.parameters) parameter_names.push_back(parameter.name);
     for (std::size_t o = 0; o < d_.a.size(); ++o)
@@ -648,6 +642,7 @@ class Emitter {
   std::string ns_;    // the namespace
   std::string file_;  // the file names
   bool cse_;
+  std::vector<int> degrees_, numerator_terms_;  // per output: d_o and p_o + 1
   std::ostringstream code_;
   std::vector<EmittedFunction> functions_;
 };
