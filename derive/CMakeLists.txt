@@ -62,6 +62,7 @@ endfunction()
 hofa_embed(law_abi.h kLawAbiText whole)           # hofa sim writes it beside the law it compiles
 hofa_embed(guard.h kGuardText region)             # every generated header embeds these two
 hofa_embed(sampled_loop.h kSampledLoopText region)
+hofa_embed(loop_effects.h kLoopEffectsText region)  # the C struct both law_abi.h and each header hold
 
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 add_executable(hofa ${cli_sources})

@@ -130,7 +130,9 @@ TEST(Emission, PrecedesEveryFunctionWithItsOperationCount) {
     const std::size_t at = header.find(expected);
     ASSERT_NE(at, std::string::npos) << f.name;
     EXPECT_NE(header.find(" " + f.name + "(", at), std::string::npos) << f.name;
-    EXPECT_GT(f.operations, 0) << f.name;
+    if (f.name != "input_map_at") {  // the seed's P is the identity: no arithmetic
+      EXPECT_GT(f.operations, 0) << f.name;
+    }
   }
 }
 
@@ -374,21 +376,25 @@ TEST(WrapLines, TheGeneratedHeadersFitOneHundredColumns) {
 TEST(Emission, OperationCountsArePinnedAndMayOnlyGoDown) {
   const std::map<std::string, std::map<std::string, int>> pinned = {
       {"flexible_joint", {{"plant", 17}, {"exact_law", 57}, {"psi", 21}, {"zeta", 1}, {"paper_law", 57},
-                          {"output_jets", 14}, {"singularity_measures", 2}, {"reference_jets", 8}, {"sampled_run", 262}}},
+                          {"output_jets", 14}, {"singularity_measures", 2}, {"reference_jets", 8}, {"sampled_run", 510}}},
       {"planar_quadrotor", {{"plant", 6}, {"leftover_law", 11}, {"exact_law", 58}, {"psi", 11}, {"zeta", 2},
                             {"paper_law", 31}, {"closed_loop_uz1_jets", 42}, {"output_jets", 30},
-                            {"singularity_measures", 12}, {"reference_jets", 14}, {"sampled_run", 276}}},
+                            {"singularity_measures", 12}, {"reference_jets", 14}, {"sampled_run", 585},
+                            {"input_map_at", 0}, {"saturated_law", 71}}},
       {"planar_quadrotor_aggressive", {{"plant", 6}, {"leftover_law", 11}, {"exact_law", 62}, {"psi", 11}, {"zeta", 2},
                                        {"paper_law", 35}, {"closed_loop_uz1_jets", 42}, {"output_jets", 30},
-                                       {"singularity_measures", 12}, {"reference_jets", 16}, {"sampled_run", 286}}},
+                                       {"singularity_measures", 12}, {"reference_jets", 16}, {"sampled_run", 595},
+                                       {"input_map_at", 0}, {"saturated_law", 75}}},
       {"planar_quadrotor_rotors", {{"plant", 19}, {"leftover_law", 11}, {"exact_law", 75}, {"psi", 11}, {"zeta", 2},
                                    {"paper_law", 31}, {"closed_loop_uz1_jets", 42}, {"output_jets", 30},
-                                   {"singularity_measures", 15}, {"reference_jets", 14}, {"sampled_run", 345}}},
+                                   {"singularity_measures", 15}, {"reference_jets", 14}, {"sampled_run", 693},
+                                   {"input_map_at", 9}, {"saturated_law", 88}}},
       {"quadrotor_6dof", {{"plant", 67}, {"leftover_law", 43}, {"exact_law", 532}, {"psi", 137}, {"zeta", 40},
                           {"paper_law", 354}, {"closed_loop_uz1_jets", 159}, {"output_jets", 122},
-                          {"singularity_measures", 69}, {"reference_jets", 32}, {"sampled_run", 1204}}},
+                          {"singularity_measures", 69}, {"reference_jets", 32}, {"sampled_run", 1978},
+                          {"input_map_at", 0}, {"saturated_law", 579}}},
       {"two_link_arm", {{"plant", 83}, {"leftover_law", 76}, {"exact_law", 76}, {"output_jets", 0},
-                        {"singularity_measures", 0}, {"reference_jets", 21}, {"sampled_run", 543}}},
+                        {"singularity_measures", 0}, {"reference_jets", 21}, {"sampled_run", 989}}},
   };
   std::size_t models = 0;
   for (const auto& entry : std::filesystem::directory_iterator(std::string(HOFA_SOURCE_DIR) + "/models")) {

@@ -219,17 +219,33 @@ class Runaway : public hofa::Controller {
 };
 }  // namespace
 
-TEST(ClosedLoop, DivergenceStopsWithTheTimeAndTheState) {
+// A run that diverges is a result: the trajectory up to the last finite instant, the time and the
+// state where it left the bound, and the guarded divisor nearest zero there, by name.
+TEST(ClosedLoop, DivergenceIsAResultWithTheTimeTheStateAndTheSmallestDivisor) {
   const hofa::Law law(planar_quadrotor::law_v1());
   Runaway runaway;
-  try {
-    (void)hofa::simulate(law, runaway, defaults(law), zero_state(law), {});
-    FAIL() << "no error";
-  } catch (const hofa::Error& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.rfind("error: the simulation diverged at t = ", 0), 0u) << what;
-    EXPECT_NE(what.find("theta' = "), std::string::npos) << what;
-  }
+  const hofa::Trajectory run = hofa::simulate(law, runaway, defaults(law), zero_state(law), {});
+  ASSERT_TRUE(run.divergence.has_value());
+  const hofa::Divergence& d = *run.divergence;
+  EXPECT_EQ(d.message.rfind("the simulation diverged at t = ", 0), 0u) << d.message;
+  EXPECT_NE(d.message.find("theta' = "), std::string::npos) << d.message;
+  // The rows before it, all finite; the divergence one sample after the last.
+  ASSERT_GT(run.time.size(), 1u);
+  EXPECT_LT(run.time.size(), 10001u);
+  EXPECT_DOUBLE_EQ(d.time, run.time.back() + 1e-3);
+  EXPECT_TRUE(run.state.allFinite() && run.input.allFinite() && run.output.allFinite());
+  EXPECT_EQ(run.state.rows(), static_cast<Eigen::Index>(run.time.size()));
+  // The smallest |measure| at the last row, recomputed.
+  const hofa_law_v1& c = law.c();
+  const Eigen::VectorXd last = run.state.bottomRows(1).transpose();
+  const Eigen::MatrixXd r = law.reference_jets(run.time.back());
+  Eigen::VectorXd measures(c.singularities);
+  c.singularity_measures(last.data(), r.data(), law.default_parameters().data(), law.default_gains().data(), 1e-2,
+                         measures.data());
+  Eigen::Index smallest = 0;
+  (void)measures.cwiseAbs().minCoeff(&smallest);
+  EXPECT_EQ(d.smallest_divisor, c.singularity_names[smallest]);
+  EXPECT_EQ(d.divisor_value, measures[smallest]);
 }
 
 namespace {
@@ -243,24 +259,22 @@ hofa_law_v1 unfused(hofa_law_v1 law) {
 }  // namespace
 
 // A hold too slow for the design (5 Hz) makes the loop diverge: the fused loop stops where the
-// sample-by-sample one does, with the same message.
-TEST(ClosedLoop, FusedSampledLoopDivergesWithTheSameMessage) {
+// sample-by-sample one does, with the same record.
+TEST(ClosedLoop, FusedSampledLoopDivergesWithTheSameRecord) {
   const hofa_law_v1 plain = unfused(planar_quadrotor::law_v1());
-  std::vector<std::string> messages;
+  std::vector<hofa::Trajectory> runs;
   for (const hofa_law_v1* c : {&planar_quadrotor::law_v1(), &plain}) {
     const hofa::Law law(*c);
     hofa::ExactController controller(law, defaults(law));
     hofa::SimulationOptions options;
     options.rate = 5;
     options.duration = 60;
-    try {
-      (void)hofa::simulate(law, controller, defaults(law), zero_state(law), options);
-      ADD_FAILURE() << "no divergence";
-    } catch (const hofa::Error& e) {
-      messages.push_back(e.what());
-    }
+    runs.push_back(hofa::simulate(law, controller, defaults(law), zero_state(law), options));
   }
-  ASSERT_EQ(messages.size(), 2u);
-  EXPECT_EQ(messages[0].rfind("error: the simulation diverged at t = ", 0), 0u) << messages[0];
-  EXPECT_EQ(messages[0], messages[1]);
+  ASSERT_TRUE(runs[0].divergence && runs[1].divergence);
+  EXPECT_EQ(runs[0].divergence->message.rfind("the simulation diverged at t = ", 0), 0u) << runs[0].divergence->message;
+  EXPECT_EQ(runs[0].divergence->message, runs[1].divergence->message);
+  EXPECT_EQ(runs[0].divergence->smallest_divisor, runs[1].divergence->smallest_divisor);
+  EXPECT_EQ(runs[0].state, runs[1].state);
+  EXPECT_EQ(runs[0].input, runs[1].input);
 }

@@ -52,7 +52,7 @@ TEST_F(Sim, PrintsTheMetricsTableAndWritesCsvAndJsonByContract) {
   ASSERT_EQ(run.status, 0) << run.err;
   const auto table = lines(run.out);
   ASSERT_EQ(table.size(), 6u) << run.out;
-  EXPECT_EQ(table[0], "planar_quadrotor: 2 s, sampled at 1000 Hz (zero-order hold, RK4)");
+  EXPECT_EQ(table[0], "planar_quadrotor: 2 s, sampled at 1000 Hz (zero-order hold, plant by Dormand-Prince 5(4))");
   EXPECT_EQ(table[2].rfind("x        hofa", 0), 0u) << table[2];
   EXPECT_EQ(table[3].rfind("x        pid", 0), 0u) << table[3];
 
@@ -140,7 +140,7 @@ TEST_F(Sim, RefusesABaselineTheModelCannotHave) {
   hofa_test::write_file(dir / "bad.yaml", spec);
   const auto run = sim("bad.yaml --baseline lqr");
   EXPECT_NE(run.status, 0);
-  EXPECT_NE(run.err.find("--baseline: lqr not in {pid}"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("--baseline: lqr not in {pid,linear}"), std::string::npos) << run.err;
   EXPECT_FALSE(fs::exists(dir / "cache"));
 }
 
@@ -148,7 +148,7 @@ TEST_F(Sim, RefusesABaselineTheModelCannotHave) {
 // message that says what to do; hofa sim's cache, keyed by law_abi.h, never offers one.
 TEST_F(Sim, TheLoaderRefusesALawOfAnotherAbiVersion) {
   std::string header = slurp(kSource / "generated/planar_quadrotor/planar_quadrotor.h");
-  const std::string assertion = "static_assert(HOFA_LAW_ABI_VERSION == 2";
+  const std::string assertion = "static_assert(HOFA_LAW_ABI_VERSION == 3";
   ASSERT_NE(header.find(assertion), std::string::npos);
   header.erase(header.find(assertion), header.find('\n', header.find(assertion)) - header.find(assertion));
   const std::string version = "c.abi_version = HOFA_LAW_ABI_VERSION;";
@@ -167,7 +167,7 @@ TEST_F(Sim, TheLoaderRefusesALawOfAnotherAbiVersion) {
     FAIL() << "loaded a law of ABI version 1";
   } catch (const hofa::Error& e) {
     EXPECT_EQ(std::string(e.what()), (dir / "old.so").string() +
-                                         ": error: the law was built for law ABI version 1; this hofa reads version 2 "
+                                         ": error: the law was built for law ABI version 1; this hofa reads version 3 "
                                          "(derive and build it again; hofa sim rebuilds its cache by itself)");
   }
 }

@@ -67,11 +67,19 @@ int main(int argc, char** argv) {
   sim->add_flag("--continuous", sim_arguments.continuous, "evaluate the law inside the integrator (adaptive)")
       ->excludes(rate);
   sim->add_option("--baseline", sim_arguments.baseline, "also run a baseline controller")
-      ->check(CLI::IsMember({"pid"}));
+      ->check(CLI::IsMember({"pid", "linear"}));
   sim->add_flag("--paper-form", sim_arguments.paper_form,
                 "also run the paper form (eq. 33/39, u_z1 derivatives by backward differences)");
   sim->add_option("--guard-margin", sim_arguments.guard_margin, "smallest |divisor| the laws accept (Remark 3)")
       ->capture_default_str();
+  hofa::ConditionArguments& conditions = sim_arguments.conditions;
+  sim->add_option("--plant", conditions.plant, "NAME=VALUE: a plant parameter the law does not know (repeatable)");
+  sim->add_option("--noise", conditions.noise,
+                  "SIGMA or NAME=SIGMA: Gaussian noise on the state the controller reads (repeatable)");
+  sim->add_option("--seed", conditions.seed, "seed of the noise (default 0)");
+  sim->add_option("--delay", conditions.delay, "seconds from a sample to its input at the plant (multiple of 1/rate)");
+  sim->add_option("--disturbance", conditions.disturbance,
+                  "COORD=EXPR: an acceleration in t added to a coordinate in the plant (repeatable)");
   sim->add_option("--csv", sim_arguments.csv, "write the trajectory as CSV");
   sim->add_option("--json", sim_arguments.json, "write the metrics as JSON (- for stdout)");
   sim->add_option("--plot", sim_arguments.plot, "write tracking and error plots (PNG, gnuplot)");

@@ -84,6 +84,11 @@ void check_run_size(const Pipeline& pipeline, const SimArguments& arguments, dou
     text << "--rate " << arguments.rate << " Hz takes fewer than 2 samples in " << duration << " s";
     throw Error({}, text.str());
   }
+  if (std::abs(samples - std::round(samples)) > 1e-9 * samples) {
+    std::ostringstream text;
+    text << "the sample period 1/" << arguments.rate << " s does not divide the duration " << duration << " s";
+    throw Error({}, text.str());
+  }
 }
 
 // The law compiled (or from the cache) and loaded, saying which on stderr.
@@ -107,10 +112,11 @@ RunReport report_for(const Law& law, const Pipeline& pipeline, const SimulationO
   if (options.continuous) {
     mode << "continuous (Dormand-Prince 5(4), rtol " << options.adaptive.relative_tolerance << ")";
   } else {
-    mode << "sampled at " << options.rate << " Hz (zero-order hold, RK4)";
+    mode << "sampled at " << options.rate << " Hz (zero-order hold, plant by Dormand-Prince 5(4))";
   }
   report.mode = mode.str();
   report.output_names = law.output_names();
+  report.input_names = law.input_names();
   for (const auto& name : report.output_names) {
     std::string unit;
     for (const auto& [key, value] : pipeline.spec.units)
@@ -150,22 +156,27 @@ int run_sim(const SimArguments& arguments) {
   options.rate = arguments.rate;
   options.continuous = arguments.continuous;
   check_run_size(pipeline, arguments, options.duration);
+  options.effects = read_effects(pipeline, arguments.conditions, options.rate, options.continuous);
   const Eigen::VectorXd x0 = initial_state(pipeline);
   const Law law = load_law(pipeline);
-  const LoopSettings settings{law.default_parameters(), law.default_gains(), arguments.guard_margin};
+  LoopSettings settings{law.default_parameters(), law.default_gains(), arguments.guard_margin};
+  read_limits(pipeline, settings);
 
   RunReport report = report_for(law, pipeline, options);
+  report.limited = settings.limited();
   std::vector<std::string> controllers{"hofa"};
   if (!arguments.baseline.empty()) controllers.push_back(arguments.baseline);
   if (arguments.paper_form) controllers.push_back("paper");
   std::vector<std::unique_ptr<Controller>> made;  // all made (or refused) before any runs
   for (const auto& name : controllers) made.push_back(make_controller(name, law, settings, options.rate));
+  bool diverged = false;
   for (std::size_t i = 0; i < controllers.size(); ++i) {
     Run run;
     run.controller = controllers[i];
     run.trajectory = simulate(law, *made[i], settings, x0, options);
     check_reference_finite(pipeline, arguments.spec_path, run.trajectory, report.output_names);
     run.metrics = output_metrics(run.trajectory);
+    diverged = diverged || run.trajectory.divergence.has_value();
     report.runs.push_back(std::move(run));
   }
 
@@ -173,7 +184,7 @@ int run_sim(const SimArguments& arguments) {
   if (!arguments.csv.empty()) write_csv(arguments.csv, law, report.runs[0]);
   if (!arguments.json.empty()) write_output(arguments.json, metrics_json(report));
   if (!arguments.plot.empty()) write_plot(arguments.plot, report);
-  return 0;
+  return diverged ? 2 : 0;
 }
 
 }  // namespace hofa

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include <hofa/guard.h>
+#include "cli/conditions.h"
 #include "pipeline/pipeline.h"
 #include "symbolic/budget.h"
 
@@ -22,10 +23,12 @@ struct SimArguments {
   bool paper_form = false;  // also run the paper form (eq. 33/39 with backward differences)
   std::string csv, json, plot;
   double guard_margin = detail::kDefaultGuardMargin;
+  ConditionArguments conditions;  // --plant, --noise, --seed, --delay, --disturbance
   BudgetLimits limits;
 };
 
-// Returns the exit status; throws hofa::Error for bad input.
+// Returns the exit status: 0, or 2 where a controller diverged (its results written up to
+// there, the others' whole); throws hofa::Error for bad input.
 int run_sim(const SimArguments& arguments);
 
 // The spec's `simulation.initial`: coordinate jets by name with primes, the rest zero. Throws

@@ -61,7 +61,7 @@ struct LawDatum {
 
 // The version of the layout: a law built for another is refused by hofa::Law and rebuilt by
 // `hofa sim`. 2 since `sampled_run`.
-constexpr int kLawAbiVersion = 2;
+constexpr int kLawAbiVersion = 3;
 
 // runtime/include/hofa/law_abi.h.
 [[nodiscard]] std::string law_abi_header();

@@ -121,6 +121,7 @@ class Reader {
   void read_control(const YAML::Node& control, Spec& spec) const;
   void read_simulation(const YAML::Node& root, Spec& spec) const;
   void read_units(const YAML::Node& root, Spec& spec) const;
+  void read_limits(const YAML::Node& root, Spec& spec) const;
 
   std::string path_;
   mutable std::vector<YAML::Node> cache_;
@@ -144,7 +145,7 @@ Spec Reader::read(const std::string& source) const {
   if (root.IsNull() || !root.IsDefined()) throw Error({path_, 0, 0}, "empty spec");
   if (!root.IsMap()) fail(root, "a spec must be a map of keys (name, order, coordinates, ...)");
   only_keys(root, {"name", "order", "coordinates", "inputs", "parameters", "dynamics", "manipulator", "hofa", "control",
-             "simulation", "units"},
+             "simulation", "units", "limits"},
             "at the top level");
 
   Spec spec;
@@ -171,6 +172,7 @@ Spec Reader::read(const std::string& source) const {
   read_control(required(root, "control", root), spec);
   read_simulation(root, spec);
   read_units(root, spec);
+  read_limits(root, spec);
   return spec;
 }
 
@@ -294,6 +296,27 @@ void Reader::read_units(const YAML::Node& root, Spec& spec) const {
   }
 }
 
+void Reader::read_limits(const YAML::Node& root, Spec& spec) const {
+  if (const YAML::Node limits = root["limits"]; limits && !limits.IsNull()) {
+    if (!limits.IsMap()) fail(limits, "limits must be a map of input: [lower, upper]");
+    std::set<std::string> seen;
+    for (const auto& entry : limits) {
+      Text input = scalar(entry.first, "a limits key");
+      if (std::none_of(spec.inputs.begin(), spec.inputs.end(), [&](const Text& u) { return u.text == input.text; })) {
+        std::string inputs;
+        for (const Text& u : spec.inputs) inputs += (inputs.empty() ? "" : ", ") + u.text;
+        throw Error(input.where, "'" + input.text + "' is not an input (" + inputs + ")");
+      }
+      if (!seen.insert(input.text).second) throw Error(input.where, "duplicate limits for '" + input.text + "'");
+      if (!entry.second.IsSequence() || entry.second.size() != 2) {
+        fail(entry.second, "the limits of '" + input.text + "' must be [lower, upper]");
+      }
+      spec.limits.push_back({std::move(input), scalar(entry.second[0], "a lower limit"),
+                             scalar(entry.second[1], "an upper limit")});
+    }
+  }
+}
+
 }  // namespace
 
 Spec parse_spec(const std::string& source, const std::string& path) {
@@ -344,6 +367,9 @@ std::string canonical_text(const Spec& spec) {
   for (const auto& i : spec.simulation.initial) initial[i.name.text] = i.value.text;
   for (const auto& [name, value] : initial) out << "initial " << name << " = " << value << "\n";
   for (const auto& [name, unit] : units) out << "unit " << name << " = " << unit << "\n";
+  std::map<std::string, std::string> limits;
+  for (const auto& l : spec.limits) limits[l.input.text] = "[" + l.lower.text + "] [" + l.upper.text + "]";
+  for (const auto& [input, bounds] : limits) out << "limit " << input << " = " << bounds << "\n";
   return out.str();
 }
 

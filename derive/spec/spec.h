@@ -71,6 +71,11 @@ struct Spec {
     std::vector<Initial> initial;
   } simulation;
   std::vector<std::pair<std::string, std::string>> units;  // optional: name -> unit, for plots
+  struct Limit {
+    Text input;
+    Text lower, upper;  // expressions of the parameters
+  };
+  std::vector<Limit> limits;  // optional: input -> [lower, upper] at the plant's input
 };
 
 // The spec's meaning as text, independent of what carries none: comments, layout, and the

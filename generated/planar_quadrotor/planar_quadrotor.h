@@ -10,6 +10,30 @@
 #include <Eigen/Core>
 
 #include <cmath>
+#include <cstdint>
+
+// The loop effects of the runtime (hofa/loop_effects.h), embedded: one C struct for every law.
+#ifndef HOFA_LOOP_EFFECTS_DEFINED
+#define HOFA_LOOP_EFFECTS_DEFINED
+/* Zero-initialized: the ideal loop. Pointers are NULL where an effect is off. */
+typedef struct hofa_loop_effects {
+  const double* plant_parameters; /* parameters: the plant's (NULL: the law's) */
+  const double* input_lower;      /* inputs: u at the plant is clipped to [lower, upper] */
+  const double* input_upper;      /* (NULL: unlimited; +-inf for one unlimited side) */
+  const double* uz1_lower;        /* uz1: the range of u_z1 the limits allow; where set, */
+  const double* uz1_upper;        /* the exact law runs saturated (saturated_law) */
+  long* saturated_samples;        /* inputs: samples at which each input was at a limit */
+  const double* noise_sigma;      /* state_size: Gaussian noise on the state the law reads */
+  unsigned long long noise_seed;  /* the noise sequence's seed */
+  long delay_samples;             /* u of t_k reaches the plant at t_(k + delay); u(t_0) before */
+  double* delay_line;             /* inputs x delay_samples doubles of scratch */
+  /* accelerations added to q^(m) in the plant at time t (coordinates; NULL: none) */
+  void (*disturbance)(void* context, double t, double* accelerations);
+  void* disturbance_context;
+  double plant_tolerance; /* per plant step, Dormand-Prince 5(4) over each hold (0: 1e-10) */
+  long* plant_steps;      /* plant steps taken, added to */
+} hofa_loop_effects;
+#endif
 
 namespace planar_quadrotor {
 
@@ -108,45 +132,122 @@ inline void step_linear_loops(const GainsLayout& layout, const double* step, con
   }
 }
 
-// The arithmetic per sample of sampled_loop() besides the system's calls, as written there: the
+// Gaussian deviates from a seed, the same on every platform (the noise of hofa_loop_effects):
+// xoshiro256** (Blackman and Vigna) seeded by SplitMix64, normals by Marsaglia's polar method.
+class NormalSequence {
+ public:
+  explicit NormalSequence(std::uint64_t seed) noexcept {
+    for (std::uint64_t& word : state_) {  // SplitMix64
+      seed += 0x9E3779B97F4A7C15ull;
+      std::uint64_t z = seed;
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      word = z ^ (z >> 31);
+    }
+  }
+  double next() noexcept {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    double a = 0, b = 0, s = 0;
+    do {
+      a = 2.0 * uniform() - 1.0;
+      b = 2.0 * uniform() - 1.0;
+      s = a * a + b * b;
+    } while (s >= 1.0 || s == 0.0);
+    const double scale = std::sqrt(-2.0 * std::log(s) / s);
+    spare_ = b * scale;
+    has_spare_ = true;
+    return a * scale;
+  }
+
+ private:
+  static std::uint64_t rotl(std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }
+  double uniform() noexcept {  // [0, 1) in steps of 2^-53
+    const std::uint64_t result = rotl(state_[1] * 5, 7) * 9, t = state_[1] << 17;
+    state_[2] ^= state_[0];
+    state_[3] ^= state_[1];
+    state_[1] ^= state_[2];
+    state_[0] ^= state_[3];
+    state_[2] ^= t;
+    state_[3] = rotl(state_[3], 45);
+    return static_cast<double>(result >> 11) * 0x1.0p-53;
+  }
+  std::uint64_t state_[4];
+  bool has_spare_ = false;
+  double spare_ = 0;
+};
+
+// The Dormand-Prince 5(4) tableau (Hairer, Norsett and Wanner, Table II.5.2): nodes, the stages'
+// coefficients row by row, the fifth-order weights (those of the last stage's row) and the
+// difference of the two solutions' weights.
+struct DormandPrince54 {
+  static constexpr double c[7] = {0, 1.0 / 5, 3.0 / 10, 4.0 / 5, 8.0 / 9, 1, 1};
+  static constexpr double a[7][6] = {
+      {},
+      {1.0 / 5},
+      {3.0 / 40, 9.0 / 40},
+      {44.0 / 45, -56.0 / 15, 32.0 / 9},
+      {19372.0 / 6561, -25360.0 / 2187, 64448.0 / 6561, -212.0 / 729},
+      {9017.0 / 3168, -355.0 / 33, 46732.0 / 5247, 49.0 / 176, -5103.0 / 18656},
+      {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84}};
+  static constexpr double e[7] = {71.0 / 57600,      0, -71.0 / 16695, 71.0 / 1920,
+      -17253.0 / 339200,
+                                  22.0 / 525, -1.0 / 40};
+};
+
+// The arithmetic of sampled_loop() besides the system's calls, as written there. Per sample: the
 // bound test (2 per state entry), v (a product per numerator term, a sum between), the linear
-// step (likewise per row of each step matrix, one more sum), three RK4 stages (2 per entry each)
-// and the update (7 per entry).
+// step (likewise per row of each step matrix, one more sum). Per plant step: the six stages'
+// sums (2 per coefficient per entry), the error (2 per weight per entry, 4 for the scale and
+// the test, 2 for the norm) and the step size (two roots, a power and 6 more).
 constexpr int sampled_loop_operations(const GainsLayout& layout, int state_size) {
-  int operations = 2 * state_size + 3 * 2 * state_size + 7 * state_size;
+  int operations = 2 * state_size;
   for (int o = 0; o < layout.outputs; ++o) {
     const int d = layout.degrees[o];
     operations += 2 * layout.numerator_terms[o] - 1 + d * (2 * (d + 4) - 1);
   }
   return operations;
 }
+constexpr int plant_step_operations(int state_size) { return (2 * 21 + 2 * 6 + 4 + 2) * state_size
+    + 9; }
 
 // The sampled closed loop for k = 0..samples: at t_k = k h the system's input at its reference
-// jets, held over [t_k, t_k + h) while the plant takes one RK4 step from the state (`initial`
-// at t = 0), and the linear loops advanced from `linear_state` by `linear_step`. Writes row k of
-// `record`; returns k at the first state with an entry beyond `limit` or NaN (its state row
-// written), else samples + 1. `linear_state` ends at the last sample's.
+// jets and the state it measures (the state, plus the effects' noise), applied to the plant
+// after the effects' delay and within their limits, and held over [t_k, t_k + h) while the plant
+// (its own parameters, plus the effects' disturbance) is integrated by Dormand-Prince 5(4) to the
+// effects' tolerance; the linear loops advanced from `linear_state` by `linear_step`. Writes
+// row k of `record` (the state, the input applied); returns k at the first state with an entry
+// beyond `limit` or NaN (its state row written), else samples + 1. `linear_state` ends at the
+// last sample's.
 //
-// System: the types State, Input, ReferenceJets (outputs x jets), Window (outputs x 4) and
-// LinearState, Eigen matrices of fixed or dynamic size; state_size(), inputs(), reference_jets(),
-// layout(), gains() and
+// System: the types State, Input, ReferenceJets (outputs x jets), Window (outputs x 4),
+// LinearState and Coordinates, Eigen matrices of fixed or dynamic size; state_size(),
+// coordinates(), inputs(), reference_jets(), layout(), gains() and
 //   void reference(double t, ReferenceJets& r);     r(o, k) = r_o^(k)(t)
 //   void input(double t, const State& s, const ReferenceJets& r, Input& u);   the controller
-//   void plant(const State& s, const Input& u, State& ds);    ds/dt, eq. (2)
+//   void plant(const State& s, const Input& u, State& ds);    ds/dt, eq. (2), the plant's
+//   parameters
 template <class System>
 long sampled_loop(System& system, const typename System::State& initial, long samples, double h,
-                  double limit, const double* linear_step, double* linear_state,
-                  const SampledRecord& record) {  // throws what the system's calls throw
+                  double limit, const hofa_loop_effects& effects, const double* linear_step,
+                  double* linear_state,
+                      const SampledRecord& record) {  // throws what the system throws
   using State = typename System::State;
-  const int n = system.state_size();
+  using Input = typename System::Input;
+  using Tableau = DormandPrince54;
+  const int n = system.state_size(), coordinates = system.coordinates();
   const GainsLayout& layout = system.layout();
-  using ReferenceJets = typename System::ReferenceJets;
-  using LinearState = typename System::LinearState;
-  State state = initial, stage = State::Zero(n), k1 = stage, k2 = stage, k3 = stage, k4 = stage;
-  typename System::Input u = System::Input::Zero(system.inputs());
-  ReferenceJets reference = ReferenceJets::Zero(layout.outputs, system.reference_jets());
+  State state = initial, measured = state, stage = State::Zero(n), next_state = stage;
+  State stages[7] = {stage, stage, stage, stage, stage, stage, stage};
+  Input u = Input::Zero(system.inputs()), applied = u;
+  typename System::Coordinates disturbance = System::Coordinates::Zero(coordinates);
+  typename System::ReferenceJets reference =
+      System::ReferenceJets::Zero(layout.outputs, system.reference_jets());
   typename System::Window window = System::Window::Zero(layout.outputs, 4);  // v, t_(k-3) .. t_k
-  LinearState w = LinearState::Zero(layout.linear_state(layout.outputs)), next = w;
+  typename System::LinearState w = System::LinearState::Zero(layout.linear_state(layout.outputs));
+  typename System::LinearState next = w;
   for (int i = 0; i < w.size(); ++i) w[i] = linear_state[i];
   for (int column = 2; column < 4; ++column) {  // v at -2h, -h
     system.reference((column - 4) * h, reference);
@@ -154,18 +255,51 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
       window(o, column) = linear_input(layout, system.gains(), reference, o);
     }
   }
-  long k = 0;
+  NormalSequence noise(effects.noise_seed);
+  const double tolerance = effects.plant_tolerance > 0 ? effects.plant_tolerance : 1e-10;
+  // ds/dt at stage time t, with the disturbance's accelerations on q^(m).
+  const auto derivative = [&](double t, const State& s, State& ds) {
+    system.plant(s, applied, ds);
+    if (effects.disturbance == nullptr) return;
+    effects.disturbance(effects.disturbance_context, t, disturbance.data());
+    for (int i = 0; i < coordinates; ++i) ds[n - coordinates + i] += disturbance[i];
+  };
+  double step = h;  // the plant's step, carried from hold to hold
+  long k = 0, plant_steps = 0;
   bool diverged = false;
   for (;; ++k) {
     const double t = static_cast<double>(k) * h;
     system.reference(t, reference);
-    system.input(t, state, reference, u);
     for (int i = 0; i < n; ++i) {
       record.states[i * record.rows + k] = state[i];
       diverged = diverged || !(std::abs(state[i]) <= limit);
     }
     if (diverged) break;
-    for (int i = 0; i < u.size(); ++i) record.inputs[i * record.rows + k] = u[i];
+    if (effects.noise_sigma != nullptr) {
+      for (int i = 0; i < n; ++i) measured[i] = state[i] + effects.noise_sigma[i] * noise.next();
+      system.input(t, measured, reference, u);
+    } else {
+      system.input(t, state, reference, u);
+    }
+    // The input that reaches the plant: u of delay samples ago (u(t_0) before), within the limits.
+    applied = u;
+    if (effects.delay_samples > 0) {
+      if (k == 0) {
+        for (long i = 0; i < effects.delay_samples
+            * u.size(); ++i) effects.delay_line[i] = u[i % u.size()];
+      }
+      double* slot = effects.delay_line + (k % effects.delay_samples) * u.size();
+      for (int i = 0; i < u.size(); ++i) applied[i] = slot[i], slot[i] = u[i];
+    }
+    if (effects.input_lower != nullptr) {
+      for (int i = 0; i < u.size(); ++i) {
+        applied[i] = std::fmin(std::fmax(applied[i], effects.input_lower[i]),
+            effects.input_upper[i]);
+        const bool bound = applied[i] == effects.input_lower[i] || applied[i] == effects.input_upper[i];
+        if (bound && effects.saturated_samples != nullptr) ++effects.saturated_samples[i];
+      }
+    }
+    for (int i = 0; i < u.size(); ++i) record.inputs[i * record.rows + k] = applied[i];
     // The linear loops' step from t_(k-1) to t_k, over v at t_(k-3) .. t_k.
     for (int column = 0; column < 3; ++column) window.col(column) = window.col(column + 1);
     for (int o = 0; o < layout.outputs; ++o) {
@@ -180,16 +314,55 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
       record.linear_outputs[o * record.rows + k] = w[offset];
     }
     if (k == samples) break;
-    system.plant(state, u, k1);
-    for (int i = 0; i < n; ++i) stage[i] = state[i] + (h / 2) * k1[i];
-    system.plant(stage, u, k2);
-    for (int i = 0; i < n; ++i) stage[i] = state[i] + (h / 2) * k2[i];
-    system.plant(stage, u, k3);
-    for (int i = 0; i < n; ++i) stage[i] = state[i] + h * k3[i];
-    system.plant(stage, u, k4);
-    for (int i = 0; i < n; ++i) state[i] += (h / 6) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    // The plant over [t, t + h) with `applied` held: Dormand-Prince 5(4), the step controlled
+    // to `tolerance` (mixed absolute and relative), the last stage reused as the next first.
+    double done = 0;
+    derivative(t, state, stages[0]);
+    while (done < h) {
+      const bool last = step >= (h - done) * (1 - 1e-12);
+      const double dt = last ? h - done : step;
+      for (int j = 1; j < 7; ++j) {
+        for (int i = 0; i < n; ++i) {
+          double sum = Tableau::a[j][0] * stages[0][i];
+          for (int l = 1; l < j; ++l) sum += Tableau::a[j][l] * stages[l][i];
+          stage[i] = state[i] + dt * sum;
+        }
+        if (j == 6) next_state = stage;
+        derivative(t + done + Tableau::c[j] * dt, stage, stages[j]);
+      }
+      double error = 0;  // the RMS of the estimate over its scale, NaN with a NaN entry
+      for (int i = 0; i < n; ++i) {
+        double difference = Tableau::e[0] * stages[0][i];
+        for (int l = 2; l < 7; ++l) difference += Tableau::e[l] * stages[l][i];
+        const double scale = tolerance
+            * (1 + std::fmax(std::abs(state[i]), std::abs(next_state[i])));
+        error += (dt * difference / scale) * (dt * difference / scale);
+      }
+      error = std::sqrt(error / n);
+      if (!(error <= 1) && dt <= 1e-9 * h) {  // no step meets the tolerance: the state is leaving
+        state = next_state;                   // every bound, which the bound test reports
+        state[0] = std::nan("");
+        break;
+      }
+      const bool accept = error <= 1;
+      if (accept) {
+        state = next_state;
+        stages[0] = stages[6];
+        done = last ? h : done + dt;
+        ++plant_steps;
+      }
+      // The next step: 0.9 error^(-1/5), between 0.2 and 5 times this one (0.2 for NaN); no growth
+      // after a rejection, and no shrinking below dt where the last step was cut short to end the
+      // hold.
+      const double factor =
+          error == 0 ? 5 : error > 0 ? std::fmin(5.0,
+              std::fmax(0.2, 0.9 * std::pow(error, -0.2))) : 0.2;
+      const double proposal = dt * (accept ? factor : std::fmin(1.0, factor));
+      step = accept && last && dt < step ? std::fmax(step, proposal) : proposal;
+    }
   }
   for (int i = 0; i < w.size(); ++i) linear_state[i] = w[i];
+  if (effects.plant_steps != nullptr) *effects.plant_steps += plant_steps;
   return diverged ? k : samples + 1;
 }
 }  // namespace detail
@@ -214,6 +387,7 @@ inline constexpr const char* kOutputNames[] = {"x", "z"};
 inline constexpr const char* kParameterNames[] = {"g"};
 inline constexpr const char* kGainNames[] = {"a_x_0", "a_x_1", "a_x_2", "a_x_3", "b_x_0", "b_x_1",
     "b_x_2", "a_z_0", "a_z_1", "b_z_0", "b_z_1"};
+inline constexpr const char* kSingularityNames[] = {"det_L", "det_Gamma"};
 inline constexpr int kOutputDegrees[] = {4, 2};
 inline constexpr int kNumeratorTerms[] = {3, 2};
 
@@ -226,6 +400,7 @@ using OutputJets = Eigen::Matrix<double, kOutputJets, 1>;
 using Singularities = Eigen::Matrix<double, kSingularities, 1>;
 using Uz1 = Eigen::Matrix<double, kUz1, 1>;
 using Uz1Jets = Eigen::Matrix<double, kUz1, kOrder + 1>;  // (j, k) = u_z1j^(k)
+using InputMap = Eigen::Matrix<double, kInputs, kInputs>;  // P of u = P u_z
 using Uz2 = Eigen::Matrix<double, kUz2, 1>;
 using Z1 = Eigen::Matrix<double, kCoordinates - kInputs, 1>;
 using Zeta = Eigen::Matrix<double, kCoordinates - kInputs, kInputs>;
@@ -465,6 +640,51 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   return result;
 }
 
+// P of u = P u_z at the given parameters, result(i, j).
+// operations: 0
+inline InputMap input_map_at([[maybe_unused]] const Parameters& parameters,
+    [[maybe_unused]] double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
+  InputMap result;
+  result(0, 0) = 1.0;
+  result(0, 1) = 0.0;
+  result(1, 0) = 0.0;
+  result(1, 1) = 1.0;
+  detail::finite_or_zero(result, guard_activations);
+  return result;
+}
+
+// The exact law with u_z1 held within [uz1_lower, uz1_upper]: where alpha (eq. 41) lies outside,
+// u_z1 is the bound, a signal with zero derivatives, and u_z2 is the paper form's (eq. 33) for
+// it, which closes the z1 loop exactly; only the leftover loop is lost (docs/design.md §2).
+// Elsewhere the exact law. Operations: the leftover law's, the test and the larger branch.
+// operations: 71
+inline Input saturated_law(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains, const Uz1& uz1_lower, const Uz1& uz1_upper,
+    double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+  int leftover_activations = 0;
+  const Uz1 uz1 = leftover_law(state, reference, parameters, gains, margin, &leftover_activations);
+  Uz1 held;
+  bool saturated = false;
+  for (int j = 0; j < kUz1; ++j) {
+    held[j] = std::fmin(std::fmax(uz1[j], uz1_lower[j]), uz1_upper[j]);
+    saturated = saturated || held[j] != uz1[j];
+  }
+  if (!saturated) {
+    return exact_law(state, reference, parameters, gains, margin, guard_activations);
+  }
+  if (guard_activations != nullptr) *guard_activations += leftover_activations;
+  Uz1Jets jets = Uz1Jets::Zero();
+  jets.col(0) = held;
+  const Uz2 uz2 = paper_law(state, jets, reference, parameters, gains, margin, guard_activations);
+  Eigen::Matrix<double, kInputs, 1> uz;  // (u_z1, u_z2)
+  for (int j = 0; j < kUz1; ++j) uz[j] = held[j];
+  for (int j = 0; j < kUz2; ++j) uz[kUz1 + j] = uz2[j];
+  Input result = input_map_at(parameters, margin, guard_activations) * uz;
+  detail::finite_or_zero(result, guard_activations);
+  return result;
+}
+
 // The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then
 // y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).
 // operations: 30
@@ -553,42 +773,62 @@ inline ReferenceJets reference_jets(double t) noexcept {
 }
 
 namespace detail {
-// The exact law's closed loop as the System of detail::sampled_loop, at this law's sizes.
+// The exact law's closed loop as the System of detail::sampled_loop, at this law's sizes: the
+// law's parameters, the plant's from the effects, and the saturated law where the effects give u_z1
+// a range.
 struct ExactLoop {
   using State = planar_quadrotor::State;
   using Input = planar_quadrotor::Input;
   using ReferenceJets = planar_quadrotor::ReferenceJets;
   using Window = Eigen::Matrix<double, kOutputs, 4>;
   using LinearState = OutputJets;
+  using Coordinates = Eigen::Matrix<double, kCoordinates, 1>;
   const Parameters& parameters;
   const Gains& gain_values;
   double margin;
   int* guard_activations;
+  const hofa_loop_effects& effects;
+  Parameters plant_parameters;
   static constexpr int state_size() { return kStateSize; }
+  static constexpr int coordinates() { return kCoordinates; }
   static constexpr int inputs() { return kInputs; }
   static constexpr int reference_jets() { return kReferenceJets; }
   static constexpr GainsLayout layout() { return {kOutputs, kOutputDegrees, kNumeratorTerms}; }
   const double* gains() const { return gain_values.data(); }
   void reference(double t, ReferenceJets& r) const { r = planar_quadrotor::reference_jets(t); }
   void input(double, const State& s, const ReferenceJets& r, Input& u) const {
+    if (effects.uz1_lower != nullptr) {
+      u = planar_quadrotor::saturated_law(s, r, parameters, gain_values,
+          Eigen::Map<const Uz1>(effects.uz1_lower),
+                        Eigen::Map<const Uz1>(effects.uz1_upper), margin, guard_activations);
+      return;
+    }
     u = planar_quadrotor::exact_law(s, r, parameters, gain_values, margin, guard_activations);
   }
   void plant(const State& s, const Input& u,
-      State& ds) const { ds = planar_quadrotor::plant(s, u, parameters); }
+      State& ds) const { ds = planar_quadrotor::plant(s, u, plant_parameters); }
 };
 }  // namespace detail
 
 // The sampled closed loop under the exact law (law_abi.h): detail::sampled_loop at this law's
-// sizes. Operations are per sample: the law's, the references', four plant evaluations' and
-// the loop's own (detail::sampled_loop_operations).
-// operations: 276
+// sizes, with the effects (NULL: none). Operations are per sample at one plant step a sample:
+// the law's, the references', the loop's own (detail::sampled_loop_operations), and the plant
+// step's: seven plant evaluations and detail::plant_step_operations.
+// operations: 585
 inline long sampled_run(const State& initial_state, const Parameters& parameters,
     const Gains& gains, double margin, long samples, double h, double limit,
-    const double* linear_step, double* linear_state, double* states, double* inputs,
-    double* references, double* linear_outputs, int* guard_activations = nullptr) noexcept {
-  detail::ExactLoop loop{parameters, gains, margin, guard_activations};
-  return detail::sampled_loop(loop, initial_state, samples, h, limit, linear_step, linear_state,
-                              {samples + 1, states, inputs, references, linear_outputs});
+    const hofa_loop_effects* effects, const double* linear_step, double* linear_state,
+    double* states, double* inputs, double* references, double* linear_outputs,
+    int* guard_activations = nullptr) noexcept {
+  const hofa_loop_effects none{};
+  const hofa_loop_effects& loop_effects = effects != nullptr ? *effects : none;
+  detail::ExactLoop loop{parameters, gains, margin, guard_activations, loop_effects,
+                         loop_effects.plant_parameters != nullptr
+                             ? Parameters(Eigen::Map<const Parameters>(loop_effects.plant_parameters))
+                             : parameters};
+  return detail::sampled_loop(loop, initial_state, samples, h, limit, loop_effects, linear_step,
+                              linear_state,
+                                  {samples + 1, states, inputs, references, linear_outputs});
 }
 
 }  // namespace planar_quadrotor
@@ -596,7 +836,7 @@ inline long sampled_run(const State& initial_state, const Parameters& parameters
 #ifdef HOFA_LAW_V1_DEFINED
 namespace planar_quadrotor {
 
-static_assert(HOFA_LAW_ABI_VERSION == 2, "this law fills law ABI version 2: derive it again");
+static_assert(HOFA_LAW_ABI_VERSION == 3, "this law fills law ABI version 3: derive it again");
 
 // The law as the plain-C struct of law_abi.h, filled field by field: wrappers of the
 // functions above (a field this law has no function for stays NULL).
@@ -626,6 +866,7 @@ inline const hofa_law_v1& law_v1() noexcept {
     c.output_names = kOutputNames;
     c.parameter_names = kParameterNames;
     c.gain_names = kGainNames;
+    c.singularity_names = kSingularityNames;
     c.output_degrees = kOutputDegrees;
     c.numerator_terms = kNumeratorTerms;
     c.default_parameters = kDefaultParameters;
@@ -665,6 +906,23 @@ inline const hofa_law_v1& law_v1() noexcept {
           Eigen::Map<const Gains>(gains), margin, &activations);
       return activations;
     };
+    c.saturated_law = [](const double* state, const double* reference, const double* parameters,
+        const double* gains, const double* uz1_lower, const double* uz1_upper, double margin,
+        double* input) {
+      int activations = 0;
+      Eigen::Map<Input> result(input);
+      result = saturated_law(Eigen::Map<const State>(state),
+          Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
+          Eigen::Map<const Gains>(gains), Eigen::Map<const Uz1>(uz1_lower),
+          Eigen::Map<const Uz1>(uz1_upper), margin, &activations);
+      return activations;
+    };
+    c.input_map_at = [](const double* parameters, double margin, double* input_map) {
+      int activations = 0;
+      Eigen::Map<InputMap> result(input_map);
+      result = input_map_at(Eigen::Map<const Parameters>(parameters), margin, &activations);
+      return activations;
+    };
     c.reference_jets = [](double t, double* reference) {
       Eigen::Map<ReferenceJets> result(reference);
       result = reference_jets(t);
@@ -686,12 +944,12 @@ inline const hofa_law_v1& law_v1() noexcept {
           Eigen::Map<const Gains>(gains), margin);
     };
     c.sampled_run = [](const double* initial_state, const double* parameters, const double* gains,
-        double margin, long samples, double h, double limit, const double* linear_step,
-        double* linear_state, double* states, double* inputs, double* references,
-        double* linear_outputs, int* guard_activations) {
+        double margin, long samples, double h, double limit, const hofa_loop_effects* effects,
+        const double* linear_step, double* linear_state, double* states, double* inputs,
+        double* references, double* linear_outputs, int* guard_activations) {
       return sampled_run(Eigen::Map<const State>(initial_state),
           Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, samples,
-          h, limit, linear_step, linear_state, states, inputs, references, linear_outputs,
+          h, limit, effects, linear_step, linear_state, states, inputs, references, linear_outputs,
           guard_activations);
     };
     return c;

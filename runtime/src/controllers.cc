@@ -2,26 +2,59 @@
 
 #include <cmath>
 
+#include <Eigen/LU>  // P^-1
+
 #include "hofa/error.h"
 
 namespace hofa {
 
+ExactController::ExactController(const Law& law, LoopSettings settings) : law_(law), settings_(std::move(settings)) {
+  const hofa_law_v1& c = law.c();
+  if (!settings_.limited() || c.saturated_law == nullptr || c.input_map_at == nullptr) return;
+  // u_z1 = (P^-1 u)_j over the box of u: from the sum of each term's smaller end to that of its larger.
+  Eigen::MatrixXd P(c.inputs, c.inputs);
+  guard_activations_ += c.input_map_at(settings_.parameters.data(), settings_.guard_margin, P.data());
+  const Eigen::MatrixXd P_inverse = P.inverse();
+  uz1_lower_ = uz1_upper_ = Eigen::VectorXd::Zero(c.uz1);
+  for (int j = 0; j < c.uz1; ++j)
+    for (int i = 0; i < c.inputs; ++i) {
+      const double a = P_inverse(j, i) * settings_.input_lower[i], b = P_inverse(j, i) * settings_.input_upper[i];
+      uz1_lower_[j] += P_inverse(j, i) == 0 ? 0 : std::fmin(a, b);
+      uz1_upper_[j] += P_inverse(j, i) == 0 ? 0 : std::fmax(a, b);
+    }
+}
+
 void ExactController::input(double, const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool,
                             Eigen::Ref<Eigen::VectorXd> u) {
-  guard_activations_ += law_.c().exact_law(state.data(), reference.data(), settings_.parameters.data(),
-                                           settings_.gains.data(), settings_.guard_margin, u.data());
+  const hofa_law_v1& c = law_.c();
+  if (uz1_lower_.size() > 0) {
+    guard_activations_ += c.saturated_law(state.data(), reference.data(), settings_.parameters.data(),
+                                          settings_.gains.data(), uz1_lower_.data(), uz1_upper_.data(),
+                                          settings_.guard_margin, u.data());
+    return;
+  }
+  guard_activations_ += c.exact_law(state.data(), reference.data(), settings_.parameters.data(), settings_.gains.data(),
+                                    settings_.guard_margin, u.data());
 }
 
 long ExactController::run_sampled(const Eigen::VectorXd& initial_state, const LoopSettings& loop, long samples,
-                                  double h, double limit, const SampledArrays& a) {
-  // The fused loop evaluates law, plant and linear loops with the controller's parameters and gains.
-  if (law_.c().sampled_run == nullptr || loop.parameters != settings_.parameters || loop.gains != settings_.gains) {
+                                  double h, double limit, const hofa_loop_effects& effects, const SampledArrays& a) {
+  // The fused loop evaluates the law with the controller's parameters, gains and limits.
+  const auto same = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return a.size() == b.size() && (a.array() == b.array()).all();
+  };
+  if (law_.c().sampled_run == nullptr || !same(loop.parameters, settings_.parameters) ||
+      !same(loop.gains, settings_.gains) || !same(loop.input_lower, settings_.input_lower) ||
+      !same(loop.input_upper, settings_.input_upper)) {
     return -1;
   }
+  hofa_loop_effects saturated = effects;
+  if (uz1_lower_.size() > 0) saturated.uz1_lower = uz1_lower_.data(), saturated.uz1_upper = uz1_upper_.data();
   int activations = 0;
   const long done = law_.c().sampled_run(initial_state.data(), settings_.parameters.data(), settings_.gains.data(),
-                                         settings_.guard_margin, samples, h, limit, a.linear_step, a.linear_state,
-                                         a.states, a.inputs, a.references, a.linear_outputs, &activations);
+                                         settings_.guard_margin, samples, h, limit, &saturated, a.linear_step,
+                                         a.linear_state, a.states, a.inputs, a.references, a.linear_outputs,
+                                         &activations);
   guard_activations_ += activations;
   return done;
 }

@@ -48,7 +48,55 @@ std::string outputs_json(const RunReport& report, const Run& run, const std::str
   return out.str();
 }
 
+// The fields every run has in the JSON besides its outputs, each line starting ",\n<indent>".
+std::string run_fields(const RunReport& report, const Run& run, const std::string& indent) {
+  const Trajectory& tr = run.trajectory;
+  std::ostringstream out;
+  out << ",\n" << indent << "\"wall_seconds\": " << number(tr.wall_seconds) << ",\n"
+      << indent << "\"guard_activations\": " << tr.guard_activations;
+  if (report.limited) {
+    const std::vector<double> fractions = saturated_fractions(tr);
+    out << ",\n" << indent << "\"saturated_fraction\": {";
+    for (std::size_t i = 0; i < fractions.size(); ++i) {
+      out << (i ? ", " : "") << quoted(report.input_names[i]) << ": " << number(fractions[i]);
+    }
+    out << "}";
+  }
+  if (tr.divergence) {
+    out << ",\n" << indent << "\"diverged_at\": " << number(tr.divergence->time);
+    if (!tr.divergence->smallest_divisor.empty()) {
+      out << ",\n" << indent << "\"smallest_divisor\": {" << quoted(tr.divergence->smallest_divisor) << ": "
+          << number(tr.divergence->divisor_value) << "}";
+    }
+  }
+  return out.str();
+}
+
 }  // namespace
+
+static std::string run_notes(const RunReport& report) {
+  std::ostringstream out;
+  for (const Run& run : report.runs) {
+    const Trajectory& tr = run.trajectory;
+    if (tr.divergence) {
+      out << run.controller << ": " << tr.divergence->message;
+      if (!tr.divergence->smallest_divisor.empty()) {
+        out << " (smallest guarded divisor " << tr.divergence->smallest_divisor << " = "
+            << scientific(tr.divergence->divisor_value) << ")";
+      }
+      out << "\n";
+    }
+    const std::vector<double> fractions = saturated_fractions(tr);
+    for (std::size_t i = 0; report.limited && i < fractions.size(); ++i) {
+      if (fractions[i] == 0) continue;
+      char line[160];
+      std::snprintf(line, sizeof line, "%s: %s saturated at %.1f%% of the samples\n", run.controller.c_str(),
+                    report.input_names[i].c_str(), 100 * fractions[i]);
+      out << line;
+    }
+  }
+  return out.str();
+}
 
 std::string metrics_table(const RunReport& report) {
   std::ostringstream out;
@@ -67,7 +115,7 @@ std::string metrics_table(const RunReport& report) {
       out << line;
     }
   }
-  return out.str();
+  return out.str() + run_notes(report);
 }
 
 void write_csv(const std::string& path, const Law& law, const Run& run) {
@@ -92,15 +140,12 @@ std::string metrics_json(const RunReport& report) {
   const Run& main = report.runs.at(0);
   std::ostringstream out;
   out << "{\n  \"model\": " << quoted(report.model) << ",\n  \"duration\": " << number(report.duration)
-      << ",\n  \"mode\": " << quoted(report.mode) << ",\n  \"wall_seconds\": " << number(main.trajectory.wall_seconds)
-      << ",\n  \"guard_activations\": " << main.trajectory.guard_activations
+      << ",\n  \"mode\": " << quoted(report.mode) << run_fields(report, main, "  ")
       << ",\n  \"outputs\": " << outputs_json(report, main, "  ");
   for (std::size_t r = 1; r < report.runs.size(); ++r) {
     const Run& run = report.runs[r];
     out << ",\n  " << (run.controller == "paper" ? "\"paper_form\"" : "\"baseline\"") << ": {\n    \"controller\": "
-        << quoted(run.controller) << ",\n    \"wall_seconds\": " << number(run.trajectory.wall_seconds)
-        << ",\n    \"guard_activations\": " << run.trajectory.guard_activations
-        << ",\n    \"outputs\": " << outputs_json(report, run, "    ") << "\n  }";
+        << quoted(run.controller) << run_fields(report, run, "    ") << ",\n    \"outputs\": " << outputs_json(report, run, "    ") << "\n  }";
   }
   out << "\n}\n";
   return out.str();

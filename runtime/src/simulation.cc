@@ -11,14 +11,17 @@
 namespace hofa {
 namespace {
 
-void check_bounded(const Law& law, double t, const Eigen::VectorXd& state, double limit) {
-  if (state.allFinite() && state.cwiseAbs().maxCoeff() <= limit) return;
+std::string divergence_message(const Law& law, double t, const Eigen::VectorXd& state) {
   std::ostringstream message;
   message.precision(6);
   message << "the simulation diverged at t = " << t << ": state";
   const auto names = law.state_names();
   for (Eigen::Index i = 0; i < state.size(); ++i) message << (i ? ", " : " ") << names[i] << " = " << state[i];
-  throw Error({}, message.str());
+  return message.str();
+}
+
+bool bounded(const Eigen::VectorXd& state, double limit) {
+  return state.allFinite() && state.cwiseAbs().maxCoeff() <= limit;
 }
 
 // The sampled loop's system for any controller: the law's plant and references at run-time
@@ -30,11 +33,14 @@ struct ControllerSystem {
   using ReferenceJets = Eigen::MatrixXd;
   using Window = Eigen::MatrixXd;
   using LinearState = Eigen::VectorXd;
+  using Coordinates = Eigen::VectorXd;
   const hofa_law_v1& c;
   Controller& controller;
   const LoopSettings& settings;
+  const double* plant_parameters;
   detail::GainsLayout gains_layout;
   [[nodiscard]] int state_size() const { return c.state_size; }
+  [[nodiscard]] int coordinates() const { return c.coordinates; }
   [[nodiscard]] int inputs() const { return c.inputs; }
   [[nodiscard]] int reference_jets() const { return c.reference_jet_count; }
   [[nodiscard]] const detail::GainsLayout& layout() const { return gains_layout; }
@@ -44,47 +50,166 @@ struct ControllerSystem {
     controller.input(t, state, r, true, u);
   }
   void plant(const Eigen::VectorXd& state, const Eigen::VectorXd& u, Eigen::VectorXd& derivative) const {
-    c.plant(state.data(), u.data(), settings.parameters.data(), derivative.data());
+    c.plant(state.data(), u.data(), plant_parameters, derivative.data());
   }
 };
 
+// The C view of a run's effects (law_abi.h hofa_loop_effects), over storage it owns.
+class EffectsView {
+ public:
+  EffectsView(const Law& law, const LoopSettings& settings, const LoopEffects& effects, Trajectory& out)
+      : effects_(effects), delay_line_(static_cast<std::size_t>(effects.delay_samples * law.inputs())) {
+    c_.plant_parameters = effects.plant_parameters.size() > 0 ? effects.plant_parameters.data() : nullptr;
+    if (settings.limited()) c_.input_lower = settings.input_lower.data(), c_.input_upper = settings.input_upper.data();
+    out.saturated_samples.assign(static_cast<std::size_t>(law.inputs()), 0);
+    c_.saturated_samples = out.saturated_samples.data();
+    c_.noise_sigma = effects.noise_sigma.size() > 0 ? effects.noise_sigma.data() : nullptr;
+    c_.noise_seed = effects.noise_seed;
+    c_.delay_samples = effects.delay_samples;
+    c_.delay_line = delay_line_.data();
+    if (effects.disturbance) c_.disturbance = &EffectsView::disturb, c_.disturbance_context = this;
+    c_.plant_tolerance = effects.plant_tolerance;
+    out.plant_steps = 0;
+    c_.plant_steps = &out.plant_steps;
+    accelerations_ = Eigen::VectorXd::Zero(law.coordinates());
+  }
+  [[nodiscard]] const hofa_loop_effects& c() const { return c_; }
+
+ private:
+  static void disturb(void* context, double t, double* accelerations) {
+    auto& self = *static_cast<EffectsView*>(context);
+    for (Eigen::Index i = 0; i < self.accelerations_.size(); ++i) accelerations[i] = 0;
+    self.effects_.disturbance(t, accelerations);
+  }
+  const LoopEffects& effects_;
+  std::vector<double> delay_line_;
+  Eigen::VectorXd accelerations_;
+  hofa_loop_effects c_{};
+};
+
+// u within the limits, counting the entries at a limit.
+void clip(const LoopSettings& settings, Eigen::VectorXd& u, std::vector<long>* saturated) {
+  if (!settings.limited()) return;
+  for (Eigen::Index i = 0; i < u.size(); ++i) {
+    u[i] = std::fmin(std::fmax(u[i], settings.input_lower[i]), settings.input_upper[i]);
+    const bool bound = u[i] == settings.input_lower[i] || u[i] == settings.input_upper[i];
+    if (bound && saturated != nullptr) ++(*saturated)[static_cast<std::size_t>(i)];
+  }
+}
+
 // The controller inside the right-hand side, plant and linear loops integrated together by
-// Dormand-Prince and recorded at out.time; out.output is left to the caller.
-void continuous_loop(const Law& law, Controller& controller, const LoopSettings& settings,
+// Dormand-Prince and recorded at out.time; returns the rows recorded (all of them, or up to a
+// failure, whose divergence it sets). out.output is left to the caller.
+long continuous_loop(const Law& law, Controller& controller, const LoopSettings& settings,
                      const Eigen::VectorXd& initial_state, const SimulationOptions& options,
                      const LinearClosedLoop& linear, const Eigen::VectorXd& w, Trajectory& out) {
   const hofa_law_v1& c = law.c();
   const int n = law.state_size();
+  const double* plant_parameters = options.effects.plant_parameters.size() > 0
+                                       ? options.effects.plant_parameters.data()
+                                       : settings.parameters.data();
   Eigen::MatrixXd reference(law.outputs(), c.reference_jet_count);
   Eigen::VectorXd y(n + linear.size()), state(n), u(law.inputs()), y_linear(law.outputs());
+  Eigen::VectorXd disturbance = Eigen::VectorXd::Zero(law.coordinates());
+  out.saturated_samples.assign(static_cast<std::size_t>(law.inputs()), 0);
   y << initial_state, w;
   const Rhs rhs = [&](double t, const Eigen::VectorXd& yy, Eigen::VectorXd& dy) {
     dy.resize(yy.size());
     state = yy.head(n);
     c.reference_jets(t, reference.data());
     controller.input(t, state, reference, false, u);
-    c.plant(state.data(), u.data(), settings.parameters.data(), dy.data());
+    clip(settings, u, nullptr);
+    c.plant(state.data(), u.data(), plant_parameters, dy.data());
+    if (options.effects.disturbance) {
+      disturbance.setZero();
+      options.effects.disturbance(t, disturbance.data());
+      dy.segment(n - law.coordinates(), law.coordinates()) += disturbance;
+    }
     linear.derivative(reference, yy.tail(linear.size()), dy.tail(linear.size()));
   };
   long recorded = 0;
   DormandPrince integrator(options.adaptive);
-  integrator.integrate(
-      rhs, 0, out.time.back(), y, out.time,
-      [&](double t, const Eigen::VectorXd& yy) {
-        state = yy.head(n);
-        c.reference_jets(t, reference.data());
-        controller.input(t, state, reference, false, u);
-        const long i = recorded++;
-        out.state.row(i) = state.transpose();
-        out.input.row(i) = u.transpose();
-        out.reference.row(i) = reference.col(0).transpose();
-        linear.outputs(yy.tail(linear.size()), y_linear.data());
-        out.linear_output.row(i) = y_linear.transpose();
-      },
-      [&](double t, const Eigen::VectorXd& yy, const Eigen::VectorXd& dy) {
-        check_bounded(law, t, yy.head(n), options.divergence_limit);
-        controller.accepted(t, yy.head(n), dy.head(n));
-      });
+  try {
+    integrator.integrate(
+        rhs, 0, out.time.back(), y, out.time,
+        [&](double t, const Eigen::VectorXd& yy) {
+          state = yy.head(n);
+          c.reference_jets(t, reference.data());
+          controller.input(t, state, reference, false, u);
+          clip(settings, u, &out.saturated_samples);
+          const long i = recorded++;
+          out.state.row(i) = state.transpose();
+          out.input.row(i) = u.transpose();
+          out.reference.row(i) = reference.col(0).transpose();
+          linear.outputs(yy.tail(linear.size()), y_linear.data());
+          out.linear_output.row(i) = y_linear.transpose();
+        },
+        [&](double t, const Eigen::VectorXd& yy, const Eigen::VectorXd& dy) {
+          if (!bounded(yy.head(n), options.divergence_limit)) throw Error({}, divergence_message(law, t, yy.head(n)));
+          controller.accepted(t, yy.head(n), dy.head(n));
+        });
+  } catch (const Error& e) {  // the step size underflowed, or the state left every bound
+    Divergence divergence;
+    divergence.time = recorded < static_cast<long>(out.time.size()) ? out.time[recorded] : out.time.back();
+    divergence.message = e.message();
+    out.divergence = divergence;
+  }
+  return recorded;
+}
+
+// Where the run stopped: the guarded divisor nearest zero at the last recorded instant.
+void describe_divergence(const Law& law, const LoopSettings& settings, long rows, Divergence& divergence,
+                         const Trajectory& out) {
+  const hofa_law_v1& c = law.c();
+  if (rows == 0 || c.singularities == 0) return;
+  const Eigen::VectorXd state = out.state.row(rows - 1).transpose();
+  Eigen::MatrixXd reference(law.outputs(), c.reference_jet_count);
+  Eigen::VectorXd measures(c.singularities);
+  c.reference_jets(out.time[static_cast<std::size_t>(rows - 1)], reference.data());
+  c.singularity_measures(state.data(), reference.data(), settings.parameters.data(), settings.gains.data(),
+                         settings.guard_margin, measures.data());
+  Eigen::Index smallest = 0;
+  (void)measures.cwiseAbs().minCoeff(&smallest);
+  divergence.smallest_divisor = c.singularity_names[smallest];
+  divergence.divisor_value = measures[smallest];
+}
+
+// Keeps the first `rows` instants.
+void truncate(Trajectory& out, long rows) {
+  out.time.resize(static_cast<std::size_t>(rows));
+  out.state.conservativeResize(rows, Eigen::NoChange);
+  out.input.conservativeResize(rows, Eigen::NoChange);
+  out.linear_output.conservativeResize(rows, Eigen::NoChange);
+  out.reference.conservativeResize(rows, Eigen::NoChange);
+}
+
+void check_options(const Law& law, const LoopSettings& settings, const Eigen::VectorXd& initial_state,
+                   const SimulationOptions& options) {
+  const auto refuse = [](const std::string& why) { throw Error({}, "simulate: " + why); };
+  if (!(std::isfinite(options.duration) && options.duration > 0 && std::isfinite(options.rate) && options.rate > 0 &&
+        options.duration * options.rate >= 1 && options.duration * options.rate <= 1e8)) {
+    refuse("the duration and the rate must be positive and finite, with 1 to 1e8 samples");
+  }
+  const LoopEffects& e = options.effects;
+  if (e.plant_parameters.size() != 0 && e.plant_parameters.size() != law.c().parameters) {
+    refuse("the plant needs " + std::to_string(law.c().parameters) + " parameters");
+  }
+  if (e.noise_sigma.size() != 0 && (e.noise_sigma.size() != law.state_size() || !e.noise_sigma.allFinite() ||
+                                    e.noise_sigma.minCoeff() < 0)) {
+    refuse("the noise needs a finite, non-negative sigma per state entry");
+  }
+  if (e.delay_samples < 0 || e.delay_samples > 1'000'000) refuse("the delay must be 0 to 1e6 samples");
+  if (!(e.plant_tolerance > 0 && e.plant_tolerance < 1)) refuse("the plant tolerance must lie in (0, 1)");
+  if (options.continuous && (e.noise_sigma.size() != 0 || e.delay_samples != 0)) {
+    refuse("noise and delay are effects of a sampled loop, not of --continuous");
+  }
+  if (settings.limited() && (settings.input_lower.size() != law.inputs() || settings.input_upper.size() != law.inputs() ||
+                             !(settings.input_lower.array() <= settings.input_upper.array()).all())) {
+    refuse("the input limits need lower <= upper per input");
+  }
+  if (!bounded(initial_state, options.divergence_limit)) {
+    refuse("the initial state is beyond the divergence limit");
+  }
 }
 
 }  // namespace
@@ -99,10 +224,7 @@ Trajectory simulate(const Law& law, Controller& controller, const LoopSettings& 
 void simulate(const Law& law, Controller& controller, const LoopSettings& settings,
               const Eigen::VectorXd& initial_state, const SimulationOptions& options, Trajectory& out) {
   const hofa_law_v1& c = law.c();
-  if (!(std::isfinite(options.duration) && options.duration > 0 && std::isfinite(options.rate) && options.rate > 0 &&
-        options.duration * options.rate >= 1 && options.duration * options.rate <= 1e8)) {
-    throw Error({}, "simulate: the duration and the rate must be positive and finite, with 1 to 1e8 samples");
-  }
+  check_options(law, settings, initial_state, options);
   LinearClosedLoop linear(law, settings.gains);
   const int n = law.state_size(), nq = law.coordinates(), outputs = law.outputs();
   const Eigen::Map<const Eigen::MatrixXd> C(c.output_map, outputs, nq);
@@ -113,9 +235,9 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
   out.time.resize(samples + 1);
   out.state.resize(samples + 1, n);
   out.input.resize(samples + 1, law.inputs());
-  out.output.resize(samples + 1, outputs);
   out.linear_output.resize(samples + 1, outputs);
   out.reference.resize(samples + 1, outputs);
+  out.divergence.reset();
   for (long k = 0; k <= samples; ++k) out.time[k] = static_cast<double>(k) * h;
 
   // The linear loops start from the outputs' jets along the exact closed loop at t = 0.
@@ -126,28 +248,48 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
                       settings.guard_margin, w.data());
   const auto start = std::chrono::steady_clock::now();
 
+  long rows = samples + 1;
   if (!options.continuous) {
-    // Zero-order hold: u held over each sample while the plant takes one RK4 step and the linear
-    // loops their exact discretization; in one call where the controller has a fused loop.
+    // Zero-order hold: u held over each sample while the plant is integrated and the linear
+    // loops take their exact discretization; in one call where the controller has a fused loop.
     linear.discretize(h);
+    const EffectsView effects(law, settings, options.effects, out);
     const Controller::SampledArrays arrays{linear.step_matrices().data(), w.data(), out.state.data(),
                                            out.input.data(), out.reference.data(), out.linear_output.data()};
-    long done = controller.run_sampled(initial_state, settings, samples, h, options.divergence_limit, arrays);
+    long done = controller.run_sampled(initial_state, settings, samples, h, options.divergence_limit, effects.c(),
+                                       arrays);
     if (done < 0) {
-      ControllerSystem system{c, controller, settings, law.gains_layout()};
-      done = detail::sampled_loop(system, initial_state, samples, h, options.divergence_limit, arrays.linear_step,
-                                  arrays.linear_state, {samples + 1, arrays.states, arrays.inputs, arrays.references,
-                                                        arrays.linear_outputs});
+      ControllerSystem system{c, controller, settings,
+                              effects.c().plant_parameters ? effects.c().plant_parameters : settings.parameters.data(),
+                              law.gains_layout()};
+      done = detail::sampled_loop(system, initial_state, samples, h, options.divergence_limit, effects.c(),
+                                  arrays.linear_step, arrays.linear_state,
+                                  {samples + 1, arrays.states, arrays.inputs, arrays.references, arrays.linear_outputs});
     }
     if (done <= samples) {
-      check_bounded(law, static_cast<double>(done) * h, out.state.row(done).transpose(), options.divergence_limit);
+      Divergence divergence;
+      divergence.time = static_cast<double>(done) * h;
+      divergence.message = divergence_message(law, divergence.time, out.state.row(done).transpose());
+      out.divergence = divergence;
+      rows = done;
     }
   } else {
-    continuous_loop(law, controller, settings, initial_state, options, linear, w, out);
+    rows = continuous_loop(law, controller, settings, initial_state, options, linear, w, out);
+  }
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (out.divergence) {
+    truncate(out, rows);
+    describe_divergence(law, settings, rows, *out.divergence, out);
   }
   out.output.noalias() = out.state.leftCols(nq) * C.transpose();
-  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.guard_activations = controller.guard_activations();
+}
+
+std::vector<double> saturated_fractions(const Trajectory& trajectory) {
+  std::vector<double> fractions;
+  const double instants = static_cast<double>(std::max<std::size_t>(trajectory.time.size(), 1));
+  for (const long count : trajectory.saturated_samples) fractions.push_back(static_cast<double>(count) / instants);
+  return fractions;
 }
 
 std::vector<OutputMetrics> output_metrics(const Trajectory& trajectory) {

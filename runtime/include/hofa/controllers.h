@@ -19,9 +19,13 @@ namespace hofa {
 
 // What every controller reads besides the state.
 struct LoopSettings {
-  Eigen::VectorXd parameters;  // of the law's plant and law
+  Eigen::VectorXd parameters;  // of the law (and of the plant unless LoopEffects say otherwise)
   Eigen::VectorXd gains;       // characteristic and numerator coefficients, per output
   double guard_margin = detail::kDefaultGuardMargin;  // |divisor| >= margin (Remark 3)
+  // The input limits, applied at the plant's input; the exact law runs saturated within them
+  // (saturated_law). Empty: unlimited.
+  Eigen::VectorXd input_lower = {}, input_upper = {};
+  [[nodiscard]] bool limited() const { return input_lower.size() > 0; }
 };
 
 class Controller {
@@ -44,7 +48,8 @@ class Controller {
     double *linear_state, *states, *inputs, *references, *linear_outputs;
   };
   virtual long run_sampled(const Eigen::VectorXd& /*initial_state*/, const LoopSettings& /*loop*/,
-                           long /*samples*/, double /*h*/, double /*limit*/, const SampledArrays& /*arrays*/) {
+                           long /*samples*/, double /*h*/, double /*limit*/, const hofa_loop_effects& /*effects*/,
+                           const SampledArrays& /*arrays*/) {
     return -1;
   }
   [[nodiscard]] int guard_activations() const { return guard_activations_; }
@@ -53,18 +58,21 @@ class Controller {
   int guard_activations_ = 0;
 };
 
+// With input limits, and where the law has a saturated law, u_z1 is held within the range the
+// limits allow it (the box of u through the rows of P^-1) and the z1 loop is closed with it.
 class ExactController : public Controller {
  public:
-  ExactController(const Law& law, LoopSettings settings) : law_(law), settings_(std::move(settings)) {}
+  ExactController(const Law& law, LoopSettings settings);
   [[nodiscard]] std::string name() const override { return "hofa"; }
   void input(double t, const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool sample,
              Eigen::Ref<Eigen::VectorXd> u) override;
   long run_sampled(const Eigen::VectorXd& initial_state, const LoopSettings& loop, long samples,
-                   double h, double limit, const SampledArrays& arrays) override;
+                   double h, double limit, const hofa_loop_effects& effects, const SampledArrays& arrays) override;
 
  private:
   const Law& law_;
   LoopSettings settings_;
+  Eigen::VectorXd uz1_lower_, uz1_upper_;  // empty: the exact law
 };
 
 // u_z1^(k) ~ k-th backward difference of u_z1 = alpha with step h = 1 / rate:

@@ -1,4 +1,4 @@
-/* The plain-C view of a generated control law (ABI version 2), CasADi style.
+/* The plain-C view of a generated control law (ABI version 3), CasADi style.
  * Produced by hofa from derive/codegen/law_interface.cc (a test checks this file is its text).
  *
  * A generated header defines `<model>::law_v1()` returning this struct when this header
@@ -11,10 +11,32 @@
 
 /* The layout below. A law of another version is refused by hofa::Law::load (and rebuilt
    by hofa sim, whose cache is keyed by this text). */
-#define HOFA_LAW_ABI_VERSION 2
+#define HOFA_LAW_ABI_VERSION 3
 
 #ifdef __cplusplus
 extern "C" {
+#endif
+
+#ifndef HOFA_LOOP_EFFECTS_DEFINED
+#define HOFA_LOOP_EFFECTS_DEFINED
+/* Zero-initialized: the ideal loop. Pointers are NULL where an effect is off. */
+typedef struct hofa_loop_effects {
+  const double* plant_parameters; /* parameters: the plant's (NULL: the law's) */
+  const double* input_lower;      /* inputs: u at the plant is clipped to [lower, upper] */
+  const double* input_upper;      /* (NULL: unlimited; +-inf for one unlimited side) */
+  const double* uz1_lower;        /* uz1: the range of u_z1 the limits allow; where set, */
+  const double* uz1_upper;        /* the exact law runs saturated (saturated_law) */
+  long* saturated_samples;        /* inputs: samples at which each input was at a limit */
+  const double* noise_sigma;      /* state_size: Gaussian noise on the state the law reads */
+  unsigned long long noise_seed;  /* the noise sequence's seed */
+  long delay_samples;             /* u of t_k reaches the plant at t_(k + delay); u(t_0) before */
+  double* delay_line;             /* inputs x delay_samples doubles of scratch */
+  /* accelerations added to q^(m) in the plant at time t (coordinates; NULL: none) */
+  void (*disturbance)(void* context, double t, double* accelerations);
+  void* disturbance_context;
+  double plant_tolerance; /* per plant step, Dormand-Prince 5(4) over each hold (0: 1e-10) */
+  long* plant_steps;      /* plant steps taken, added to */
+} hofa_loop_effects;
 #endif
 
 typedef struct hofa_law_v1 {
@@ -40,6 +62,7 @@ typedef struct hofa_law_v1 {
   const char* const* output_names; /* outputs */
   const char* const* parameter_names; /* parameters (NULL if none) */
   const char* const* gain_names; /* gains */
+  const char* const* singularity_names; /* singularities */
   const int* output_degrees; /* outputs: d_o, the characteristic's degree */
   const int* numerator_terms; /* outputs: p_o + 1; gains hold a_0..a_{d-1}, b_0..b_p per output */
   const double* default_parameters; /* parameters (NULL if none) */
@@ -58,6 +81,13 @@ typedef struct hofa_law_v1 {
   /* u_z2 of eq. (33) from given u_z1 jets (uz1 x (order + 1)); NULL without z1 */
   int (*paper_law)(const double* state, const double* uz1_jets, const double* reference,
                    const double* parameters, const double* gains, double margin, double* uz2);
+  /* u of the exact law with u_z1 held within [uz1_lower, uz1_upper] (docs/design.md §2);
+     NULL without z1 or u_z1 */
+  int (*saturated_law)(const double* state, const double* reference, const double* parameters,
+                       const double* gains, const double* uz1_lower, const double* uz1_upper,
+                       double margin, double* input);
+  /* P of u = P u_z at the parameters, inputs x inputs; NULL without z1 or u_z1 */
+  int (*input_map_at)(const double* parameters, double margin, double* input_map);
   /* r(o, k) = r_o^(k)(t), outputs x reference_jets */
   void (*reference_jets)(double t, double* reference);
   /* y_o^(0~d_o-1) per output along the exact closed loop */
@@ -67,16 +97,17 @@ typedef struct hofa_law_v1 {
   void (*singularity_measures)(const double* state, const double* reference,
                                const double* parameters, const double* gains, double margin,
                                double* measures);
-  /* The sampled closed loop under the exact law, fused (detail::sampled_loop at the law's sizes):
-     samples + 1 instants t_k = k h; rows k of the column-major (samples + 1)-row arrays states,
-     inputs, references (r_o) and linear_outputs (y_o of the linear loops, advanced from
-     linear_state by linear_step: per output, the d_o x (d_o + 4) row-major [e^(A h), input gain]
-     of LinearClosedLoop). Returns the first k whose state exceeds limit, else samples + 1. */
+  /* The sampled closed loop under the exact law, fused (detail::sampled_loop at the law's sizes),
+     with the effects (NULL: none): samples + 1 instants t_k = k h; rows k of the column-major
+     (samples + 1)-row arrays states, inputs (as applied), references (r_o) and linear_outputs
+     (y_o of the linear loops, advanced from linear_state by linear_step: per output, the
+     d_o x (d_o + 4) row-major [e^(A h), input gain] of LinearClosedLoop). Returns the first k
+     whose state exceeds limit, else samples + 1. */
   long (*sampled_run)(const double* initial_state, const double* parameters, const double* gains,
                       double margin, long samples, double h, double limit,
-                      const double* linear_step, double* linear_state, double* states,
-                      double* inputs, double* references, double* linear_outputs,
-                      int* guard_activations);
+                      const hofa_loop_effects* effects, const double* linear_step,
+                      double* linear_state, double* states, double* inputs, double* references,
+                      double* linear_outputs, int* guard_activations);
 } hofa_law_v1;
 
 /* The entry point of a shared object built with HOFA_DEFINE_C_ENTRY. */

@@ -22,13 +22,18 @@ struct RunReport {
   std::string mode;  // "sampled at 1000 Hz (RK4)" or "continuous (Dormand-Prince 5(4))"
   std::vector<std::string> output_names;
   std::vector<std::string> units;  // per output, "" if unknown
+  std::vector<std::string> input_names;
+  bool limited = false;            // the inputs have limits: report their saturation
   std::vector<Run> runs;           // HOFA first
 };
 
+// The metrics per output and controller, then a line per run that diverged or saturated.
 [[nodiscard]] std::string metrics_table(const RunReport& report);
 // CSV of the first run: t, the state by name, the inputs, then <output>_ref.
 void write_csv(const std::string& path, const Law& law, const Run& run);
 // JSON of docs/design.md §4; the second run, if any, is `baseline`, a paper-form run `paper_form`.
+// A run that diverged has "diverged_at" and "smallest_divisor": {NAME: value}; with limits,
+// "saturated_fraction": {INPUT: fraction}.
 [[nodiscard]] std::string metrics_json(const RunReport& report);
 // Tracking and error per output for every run (the seed's Figs. 3-6), through gnuplot.
 void write_plot(const std::string& path, const RunReport& report);

@@ -1,14 +1,20 @@
 // Closed loops around the nonlinear plant of a Law, beside the linear closed loop that was
 // assigned, started from the same initial output jets:
 //   sampled     zero-order hold at `rate` Hz, the controller evaluated at sample instants,
-//               the plant advanced by one RK4 step per sample, the linear loops by their
-//               exact discretization (LinearClosedLoop::step);
+//               the plant integrated over each hold by Dormand-Prince 5(4) to a tolerance, the
+//               linear loops by their exact discretization (LinearClosedLoop::step), with the
+//               real conditions of LoopEffects (docs/design.md §2 "Real conditions");
 //   continuous  the controller inside the right-hand side, everything integrated together
-//               by Dormand-Prince 5(4) at tight tolerances, recorded at `rate` Hz.
+//               by Dormand-Prince 5(4) at tight tolerances, recorded at `rate` Hz (the plant's
+//               parameters and the limits apply; noise, delay and disturbance are sampled
+//               effects).
 #pragma once
 
 #include <Eigen/Core>
 
+#include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,29 +24,56 @@
 
 namespace hofa {
 
+// The world the plant lives in, where it is not the law's (hofa_loop_effects); the input limits
+// are the LoopSettings' (the law may know them).
+struct LoopEffects {
+  Eigen::VectorXd plant_parameters;  // empty: the law's
+  Eigen::VectorXd noise_sigma;       // per state entry, on what the controller reads; empty: none
+  std::uint64_t noise_seed = 0;
+  long delay_samples = 0;  // u of t_k applied from t_(k + delay)
+  // Accelerations added to q^(m) (coordinates entries, zero on entry) at time t; empty: none.
+  std::function<void(double t, double* accelerations)> disturbance;
+  double plant_tolerance = 1e-10;  // per plant step (sampled mode)
+};
+
 struct SimulationOptions {
   double duration = 10;
   double rate = 1000;  // Hz
   bool continuous = false;
   AdaptiveOptions adaptive{1e-12, 1e-13, 1e-4, 1e-13, 0.01};
   double divergence_limit = 1e6;  // a state entry beyond this stops the run
+  LoopEffects effects;
 };
 
-// One row per recorded instant.
+// Where and why a run stopped early.
+struct Divergence {
+  double time = 0;
+  std::string message;           // "the simulation diverged at t = ...: state x = ..."
+  std::string smallest_divisor;  // the guarded divisor nearest zero at the last recorded instant
+  double divisor_value = 0;      // (empty name where the law guards none)
+};
+
+// One row per recorded instant; a run that diverged ends at the last finite one.
 struct Trajectory {
   std::vector<double> time;
-  Eigen::MatrixXd state, input, output, linear_output, reference;  // reference: r_o(t)
+  Eigen::MatrixXd state, input, output, linear_output, reference;  // input: as applied; reference: r_o(t)
   int guard_activations = 0;
+  std::vector<long> saturated_samples;  // per input: samples at which it was at a limit
+  long plant_steps = 0;                 // sampled mode: Dormand-Prince steps of the plant
+  std::optional<Divergence> divergence;
   double wall_seconds = 0;  // the simulation loop only
 };
 
-// Throws hofa::Error when the integration fails or the state diverges (naming the time and
-// the state).
+// A run that diverges (or whose integration fails) returns what it simulated up to there,
+// with `divergence` set. Throws hofa::Error for options out of range.
 [[nodiscard]] Trajectory simulate(const Law& law, Controller& controller, const LoopSettings& settings,
                                   const Eigen::VectorXd& initial_state, const SimulationOptions& options);
 // The same into `out`, reusing its storage where the sizes match (runs in a loop allocate once).
 void simulate(const Law& law, Controller& controller, const LoopSettings& settings,
               const Eigen::VectorXd& initial_state, const SimulationOptions& options, Trajectory& out);
+
+// The fraction of recorded instants at which each input was clipped.
+[[nodiscard]] std::vector<double> saturated_fractions(const Trajectory& trajectory);
 
 struct OutputMetrics {
   double rms_error = 0;         // of y - r over the whole run

@@ -1,0 +1,153 @@
+#include "cli/conditions.h"
+
+#include <hofa/error.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <sstream>
+
+#include "model/design.h"
+#include "spec/expression_parser.h"
+#include "symbolic/code_block.h"
+#include "symbolic/evaluate.h"
+#include "symbolic/time_function.h"
+
+namespace hofa {
+namespace {
+
+// NAME=VALUE split at the first '=', the name one of `names`.
+std::pair<std::size_t, std::string> named(const std::string& option, const std::string& text,
+                                          const std::vector<std::string>& names, const std::string& kind) {
+  const std::size_t equals = text.find('=');
+  if (equals == std::string::npos) throw Error({}, option + " needs NAME=VALUE, got '" + text + "'");
+  const std::string name = text.substr(0, equals);
+  const auto found = std::find(names.begin(), names.end(), name);
+  if (found == names.end()) {
+    throw Error({}, option + ": '" + name + "' is not " + kind + " (" + join(names, ", ") + ")");
+  }
+  return {static_cast<std::size_t>(found - names.begin()), text.substr(equals + 1)};
+}
+
+// A finite double written whole.
+double number(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
+  double value = std::numeric_limits<double>::quiet_NaN();
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || !std::isfinite(value)) {
+    throw Error({}, option + ": '" + text + "' is not a finite number");
+  }
+  return value;
+}
+
+// A constant expression of the parameters at their spec values.
+double bound(const Pipeline& pipeline, const Text& text) {
+  Vocabulary vocabulary;
+  vocabulary.context = "in a limit (limits may use the parameters)";
+  for (const Parameter& p : pipeline.model.parameters) vocabulary.add(p.name, {p.value});
+  GiNaC::ex value;
+  try {
+    value = evaluated_precisely(parse_expression(text.text, text.where, vocabulary));
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {  // CLN's overflow and underflow
+    throw Error(text.where, std::string("a limit that cannot be evaluated (") + e.what() + ")");
+  }
+  if (!GiNaC::is_a<GiNaC::numeric>(value) || !GiNaC::ex_to<GiNaC::numeric>(value).is_real() ||
+      std::isnan(GiNaC::ex_to<GiNaC::numeric>(value).to_double())) {
+    throw Error(text.where, "a limit must be a real number");
+  }
+  return GiNaC::ex_to<GiNaC::numeric>(value).to_double();
+}
+
+}  // namespace
+
+void read_limits(const Pipeline& pipeline, LoopSettings& settings) {
+  const auto& inputs = pipeline.model.input_names;
+  if (pipeline.spec.limits.empty()) return;
+  const double inf = std::numeric_limits<double>::infinity();
+  settings.input_lower = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(inputs.size()), -inf);
+  settings.input_upper = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(inputs.size()), inf);
+  for (const Spec::Limit& limit : pipeline.spec.limits) {
+    const auto i = std::find(inputs.begin(), inputs.end(), limit.input.text) - inputs.begin();
+    settings.input_lower[i] = bound(pipeline, limit.lower);
+    settings.input_upper[i] = bound(pipeline, limit.upper);
+    if (!(settings.input_lower[i] <= settings.input_upper[i])) {
+      std::ostringstream text;
+      text << "the lower limit of '" << limit.input.text << "' (" << settings.input_lower[i]
+           << ") lies above its upper one (" << settings.input_upper[i] << ")";
+      throw Error(limit.lower.where, text.str());
+    }
+  }
+}
+
+LoopEffects read_effects(const Pipeline& pipeline, const ConditionArguments& arguments, double rate, bool continuous) {
+  const Model& model = pipeline.model;
+  LoopEffects effects;
+  std::vector<std::string> parameters;
+  for (const Parameter& p : model.parameters) parameters.push_back(p.name);
+  for (const std::string& text : arguments.plant) {
+    if (effects.plant_parameters.size() == 0) {
+      effects.plant_parameters.resize(static_cast<Eigen::Index>(parameters.size()));
+      for (std::size_t i = 0; i < parameters.size(); ++i) effects.plant_parameters[i] = model.parameters[i].value.to_double();
+    }
+    const auto [i, value] = named("--plant", text, parameters, "a parameter");
+    effects.plant_parameters[static_cast<Eigen::Index>(i)] = number("--plant", value);
+  }
+  const std::vector<std::string> states = model.state_names();
+  for (const std::string& text : arguments.noise) {
+    if (effects.noise_sigma.size() == 0) effects.noise_sigma = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(states.size()));
+    const bool one = text.find('=') != std::string::npos;
+    const auto [i, value] = one ? named("--noise", text, states, "a state entry") : std::pair{std::size_t{0}, text};
+    const double sigma = number("--noise", value);
+    if (sigma < 0) throw Error({}, "--noise: a standard deviation cannot be negative, got " + value);
+    if (one) {
+      effects.noise_sigma[static_cast<Eigen::Index>(i)] = sigma;
+    } else {
+      effects.noise_sigma.setConstant(sigma);
+    }
+  }
+  effects.noise_seed = arguments.seed;
+  if (!(std::isfinite(arguments.delay) && arguments.delay >= 0)) {
+    std::ostringstream text;
+    text << "--delay must be a non-negative finite number of seconds, got " << arguments.delay;
+    throw Error({}, text.str());
+  }
+  const double periods = arguments.delay * rate;
+  if (std::abs(periods - std::round(periods)) > 1e-9 * std::max(1.0, periods) || periods > 1e6) {
+    std::ostringstream text;
+    text << "--delay " << arguments.delay << " s is not a multiple of the sample period " << 1 / rate
+         << " s (at most 1e6 of them)";
+    throw Error({}, text.str());
+  }
+  effects.delay_samples = std::lround(periods);
+  if (continuous && (effects.noise_sigma.size() > 0 || effects.delay_samples > 0)) {
+    throw Error({}, "--noise and --delay act at the samples of a sampled loop, not with --continuous");
+  }
+  std::vector<std::pair<int, std::shared_ptr<TimeFunction>>> disturbances;
+  for (const std::string& text : arguments.disturbance) {
+    const auto [i, expression] = named("--disturbance", text, model.coordinate_names, "a coordinate");
+    Vocabulary vocabulary;
+    vocabulary.context = "in a disturbance (an expression in t)";
+    vocabulary.add("t", {time_symbol()});
+    const SourceLocation where{"--disturbance", 1, static_cast<int>(text.find('=') + 2)};
+    const GiNaC::ex e = parse_expression(expression, where, vocabulary);
+    try {
+      disturbances.emplace_back(static_cast<int>(i), std::make_shared<TimeFunction>(e, time_symbol()));
+    } catch (const std::exception& failure) {
+      throw Error(where, std::string("a disturbance hofa cannot evaluate: ") + failure.what());
+    }
+  }
+  if (!disturbances.empty()) {
+    effects.disturbance = [disturbances](double t, double* accelerations) {
+      for (const auto& [i, f] : disturbances) accelerations[i] += (*f)(t);
+    };
+  }
+  return effects;
+}
+
+}  // namespace hofa

@@ -1,0 +1,36 @@
+// The real conditions of a closed loop (docs/design.md §2 "Real conditions"), from the spec's
+// `limits` and the command line: --plant NAME=VALUE, --noise [NAME=]SIGMA, --seed N, --delay S,
+// --disturbance COORD=EXPR. Each value is checked here, before anything is derived or run.
+#pragma once
+
+#include <hofa/controllers.h>
+#include <hofa/simulation.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pipeline/pipeline.h"
+
+namespace hofa {
+
+struct ConditionArguments {
+  std::vector<std::string> plant;        // NAME=VALUE: a plant parameter the law does not know
+  std::vector<std::string> noise;        // SIGMA (every state entry) or NAME=SIGMA
+  std::uint64_t seed = 0;                // of the noise
+  double delay = 0;                      // seconds, a multiple of the sample period
+  std::vector<std::string> disturbance;  // COORD=EXPR: an acceleration in t on the coordinate
+};
+
+// The spec's input limits at its parameter values into settings (unlimited inputs get +-inf);
+// nothing where the spec has none. Throws hofa::Error at the bound that is not a real number
+// or that lies above its upper one.
+void read_limits(const Pipeline& pipeline, LoopSettings& settings);
+
+// The effects of the arguments at sample rate `rate` (delay in samples). Throws hofa::Error
+// naming the option for a name that is not the model's, a value that is not a finite number,
+// a negative sigma, or a delay that is not a multiple of 1 / rate.
+[[nodiscard]] LoopEffects read_effects(const Pipeline& pipeline, const ConditionArguments& arguments, double rate,
+                                       bool continuous);
+
+}  // namespace hofa

@@ -1,0 +1,104 @@
+#include "symbolic/time_function.h"
+
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+#include "symbolic/evaluate.h"
+
+namespace hofa {
+namespace {
+
+double (*unary_function(const std::string& name))(double) {
+  static const std::map<std::string, double (*)(double)> functions = {
+      {"sin", [](double x) { return std::sin(x); }},   {"cos", [](double x) { return std::cos(x); }},
+      {"tan", [](double x) { return std::tan(x); }},   {"asin", [](double x) { return std::asin(x); }},
+      {"acos", [](double x) { return std::acos(x); }}, {"atan", [](double x) { return std::atan(x); }},
+      {"sinh", [](double x) { return std::sinh(x); }}, {"cosh", [](double x) { return std::cosh(x); }},
+      {"tanh", [](double x) { return std::tanh(x); }}, {"exp", [](double x) { return std::exp(x); }},
+      {"log", [](double x) { return std::log(x); }},   {"abs", [](double x) { return std::abs(x); }},
+      {"sqrt", [](double x) { return std::sqrt(x); }},
+  };
+  const auto found = functions.find(name);
+  return found == functions.end() ? nullptr : found->second;
+}
+
+}  // namespace
+
+TimeFunction::TimeFunction(const GiNaC::ex& e, const GiNaC::symbol& t) {
+  compile(e, t);
+  stack_.reserve(program_.size());
+}
+
+void TimeFunction::compile(const GiNaC::ex& e, const GiNaC::symbol& t) {
+  if (GiNaC::is_a<GiNaC::symbol>(e)) {
+    if (!e.is_equal(t)) throw std::invalid_argument("'" + GiNaC::ex_to<GiNaC::symbol>(e).get_name() + "' is not t");
+    program_.push_back({Op::kTime});
+    return;
+  }
+  if (!e.has(t)) {  // a constant subtree: one number
+    const GiNaC::ex value = evaluated_precisely(e);
+    if (!GiNaC::is_a<GiNaC::numeric>(value) || !GiNaC::ex_to<GiNaC::numeric>(value).is_real()) {
+      throw std::invalid_argument("not a real constant");
+    }
+    program_.push_back({Op::kConstant, GiNaC::ex_to<GiNaC::numeric>(value).to_double()});
+    return;
+  }
+  for (std::size_t i = 0; i < e.nops(); ++i) compile(e.op(i), t);
+  const int count = static_cast<int>(e.nops());
+  if (GiNaC::is_a<GiNaC::add>(e)) {
+    program_.push_back({Op::kAdd, 0, count});
+  } else if (GiNaC::is_a<GiNaC::mul>(e)) {
+    program_.push_back({Op::kMultiply, 0, count});
+  } else if (GiNaC::is_a<GiNaC::power>(e)) {
+    program_.push_back({Op::kPower});
+  } else if (GiNaC::is_a<GiNaC::function>(e)) {
+    const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
+    Instruction call{Op::kFunction};
+    if (count == 1) call.unary = unary_function(name);
+    if (count == 2 && name == "atan2") call.binary = [](double y, double x) { return std::atan2(y, x); };
+    if (call.unary == nullptr && call.binary == nullptr) throw std::invalid_argument("no numeric '" + name + "'");
+    program_.push_back(call);
+  } else {
+    throw std::invalid_argument("an expression hofa cannot evaluate numerically");
+  }
+}
+
+double TimeFunction::operator()(double t) const {
+  stack_.clear();
+  for (const Instruction& i : program_) {
+    switch (i.op) {
+      case Op::kConstant: stack_.push_back(i.value); break;
+      case Op::kTime: stack_.push_back(t); break;
+      case Op::kAdd:
+      case Op::kMultiply: {
+        double value = stack_[stack_.size() - i.count];
+        for (std::size_t k = stack_.size() - i.count + 1; k < stack_.size(); ++k) {
+          value = i.op == Op::kAdd ? value + stack_[k] : value * stack_[k];
+        }
+        stack_.resize(stack_.size() - i.count);
+        stack_.push_back(value);
+        break;
+      }
+      case Op::kPower: {
+        const double exponent = stack_.back();
+        stack_.pop_back();
+        stack_.back() = std::pow(stack_.back(), exponent);
+        break;
+      }
+      case Op::kFunction:
+        if (i.unary != nullptr) {
+          stack_.back() = i.unary(stack_.back());
+        } else {
+          const double x = stack_.back();
+          stack_.pop_back();
+          stack_.back() = i.binary(stack_.back(), x);
+        }
+        break;
+    }
+  }
+  return stack_.back();
+}
+
+}  // namespace hofa

@@ -1,0 +1,29 @@
+/* What a sampled run adds to the ideal closed loop (docs/design.md §2, "Real conditions"): a plant
+ * whose parameters differ from the law's, input limits, noise on what the law reads, a delay, a
+ * disturbance. Plain C, so that the law ABI (law_abi.h) and every generated header share one
+ * definition: both embed the text between the markers, at global scope. */
+#pragma once
+
+// hofa:embed begin
+#ifndef HOFA_LOOP_EFFECTS_DEFINED
+#define HOFA_LOOP_EFFECTS_DEFINED
+/* Zero-initialized: the ideal loop. Pointers are NULL where an effect is off. */
+typedef struct hofa_loop_effects {
+  const double* plant_parameters; /* parameters: the plant's (NULL: the law's) */
+  const double* input_lower;      /* inputs: u at the plant is clipped to [lower, upper] */
+  const double* input_upper;      /* (NULL: unlimited; +-inf for one unlimited side) */
+  const double* uz1_lower;        /* uz1: the range of u_z1 the limits allow; where set, */
+  const double* uz1_upper;        /* the exact law runs saturated (saturated_law) */
+  long* saturated_samples;        /* inputs: samples at which each input was at a limit */
+  const double* noise_sigma;      /* state_size: Gaussian noise on the state the law reads */
+  unsigned long long noise_seed;  /* the noise sequence's seed */
+  long delay_samples;             /* u of t_k reaches the plant at t_(k + delay); u(t_0) before */
+  double* delay_line;             /* inputs x delay_samples doubles of scratch */
+  /* accelerations added to q^(m) in the plant at time t (coordinates; NULL: none) */
+  void (*disturbance)(void* context, double t, double* accelerations);
+  void* disturbance_context;
+  double plant_tolerance; /* per plant step, Dormand-Prince 5(4) over each hold (0: 1e-10) */
+  long* plant_steps;      /* plant steps taken, added to */
+} hofa_loop_effects;
+#endif
+// hofa:embed end
