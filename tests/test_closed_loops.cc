@@ -12,6 +12,7 @@
 #include <two_link_arm/two_link_arm.h>
 
 #include <hofa/controllers.h>
+#include <hofa/integrators.h>
 #include <hofa/simulation.h>
 
 #include <cmath>
@@ -115,6 +116,34 @@ TEST(ClosedLoops, SampledDeviationIsFirstOrderInThePeriod) {
       }
       previous = worst;
     }
+  }
+}
+
+// Between samples the plant is integrated as the continuous system it is: at 20 Hz the sampled
+// run is its own inputs, held, replayed through the adaptive integrator (Dormand-Prince, rtol
+// 1e-12), to 1e-8 at every sample, for every model (docs/design.md §2 "The sampled loop").
+TEST(ClosedLoops, SampledPlantIsTheContinuousPlantUnderTheHeldInputs) {
+  for (const ShippedModel& model : shipped()) {
+    const hofa::Law law(model.law);
+    const hofa::LoopSettings settings = defaults(law);
+    const hofa::Trajectory sampled = run(model.law, false, 20, 3);
+    ASSERT_EQ(sampled.time.size(), 61u) << model.law.model;
+    hofa::AdaptiveOptions tight;
+    tight.relative_tolerance = 1e-12;
+    tight.absolute_tolerance = 1e-14;
+    Eigen::VectorXd y = sampled.state.row(0).transpose(), u(law.inputs());
+    hofa_test::Comparison compare;
+    for (Eigen::Index k = 0; k + 1 < sampled.state.rows(); ++k) {
+      u = sampled.input.row(k).transpose();
+      const hofa::Rhs held = [&](double, const Eigen::VectorXd& state, Eigen::VectorXd& derivative) {
+        derivative.resize(state.size());
+        model.law.plant(state.data(), u.data(), settings.parameters.data(), derivative.data());
+      };
+      hofa::DormandPrince integrator(tight);
+      integrator.integrate(held, sampled.time[k], sampled.time[k + 1], y, {}, {});
+      for (Eigen::Index i = 0; i < y.size(); ++i) compare.relative(sampled.state(k + 1, i), y[i], k);
+    }
+    compare.expect_at_most(1e-8, std::string(model.law.model) + "_sampled_vs_replayed_at_20_Hz");
   }
 }
 

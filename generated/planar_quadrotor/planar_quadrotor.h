@@ -30,7 +30,7 @@ typedef struct hofa_loop_effects {
   /* accelerations added to q^(m) in the plant at time t (coordinates; NULL: none) */
   void (*disturbance)(void* context, double t, double* accelerations);
   void* disturbance_context;
-  double plant_tolerance; /* per plant step, Dormand-Prince 5(4) over each hold (0: 1e-10) */
+  double plant_tolerance; /* per plant step, Dormand-Prince 5(4) over each hold (0: 1e-12) */
   long* plant_steps;      /* plant steps taken, added to */
 } hofa_loop_effects;
 #endif
@@ -256,7 +256,7 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
     }
   }
   NormalSequence noise(effects.noise_seed);
-  const double tolerance = effects.plant_tolerance > 0 ? effects.plant_tolerance : 1e-10;
+  const double tolerance = effects.plant_tolerance > 0 ? effects.plant_tolerance : 1e-12;
   // ds/dt at stage time t, with the disturbance's accelerations on q^(m).
   const auto derivative = [&](double t, const State& s, State& ds) {
     system.plant(s, applied, ds);
@@ -334,8 +334,8 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
       for (int i = 0; i < n; ++i) {
         double difference = Tableau::e[0] * stages[0][i];
         for (int l = 2; l < 7; ++l) difference += Tableau::e[l] * stages[l][i];
-        const double scale = tolerance
-            * (1 + std::fmax(std::abs(state[i]), std::abs(next_state[i])));
+        const double larger = std::abs(state[i]) > std::abs(next_state[i]) ? std::abs(state[i]) : std::abs(next_state[i]);
+        const double scale = tolerance * (1 + larger);
         error += (dt * difference / scale) * (dt * difference / scale);
       }
       error = std::sqrt(error / n);
@@ -354,9 +354,11 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
       // The next step: 0.9 error^(-1/5), between 0.2 and 5 times this one (0.2 for NaN); no growth
       // after a rejection, and no shrinking below dt where the last step was cut short to end the
       // hold.
-      const double factor =
-          error == 0 ? 5 : error > 0 ? std::fmin(5.0,
-              std::fmax(0.2, 0.9 * std::pow(error, -0.2))) : 0.2;
+      // (0.9 / 5)^5: the largest factor, no power taken
+      const double factor = error <= 1.889568e-4 ? 5
+                            : error > 0 ? std::fmin(5.0,
+                                std::fmax(0.2, 0.9 * std::pow(error, -0.2)))
+                                        : 0.2;
       const double proposal = dt * (accept ? factor : std::fmin(1.0, factor));
       step = accept && last && dt < step ? std::fmax(step, proposal) : proposal;
     }

@@ -34,7 +34,7 @@ typedef struct hofa_loop_effects {
   /* accelerations added to q^(m) in the plant at time t (coordinates; NULL: none) */
   void (*disturbance)(void* context, double t, double* accelerations);
   void* disturbance_context;
-  double plant_tolerance; /* per plant step, Dormand-Prince 5(4) over each hold (0: 1e-10) */
+  double plant_tolerance; /* per plant step, Dormand-Prince 5(4) over each hold (0: 1e-12) */
   long* plant_steps;      /* plant steps taken, added to */
 } hofa_loop_effects;
 #endif

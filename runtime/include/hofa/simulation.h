@@ -33,7 +33,7 @@ struct LoopEffects {
   long delay_samples = 0;  // u of t_k applied from t_(k + delay)
   // Accelerations added to q^(m) (coordinates entries, zero on entry) at time t; empty: none.
   std::function<void(double t, double* accelerations)> disturbance;
-  double plant_tolerance = 1e-10;  // per plant step (sampled mode)
+  double plant_tolerance = 1e-12;  // per plant step (sampled mode)
 };
 
 struct SimulationOptions {

@@ -1,0 +1,194 @@
+// The real conditions of a sampled loop (docs/design.md §2 "Real conditions"), on the seed's
+// generated law compiled in: the saturated exact law, the input limits and their count, the
+// plant's own parameters, a disturbance, the delay and the noise, each against numbers worked
+// out by hand, and the fused loop of the header against the runtime's sample-by-sample one.
+#include <hofa/law_abi.h>  // before the generated headers: enables their law_v1()
+#include <planar_quadrotor/planar_quadrotor.h>
+
+#include <hofa/controllers.h>
+#include <hofa/sampled_loop.h>
+#include <hofa/simulation.h>
+
+#include <cmath>
+#include <random>
+
+#include "test_util.h"
+
+namespace {
+
+hofa::LoopSettings defaults(const hofa::Law& law) { return {law.default_parameters(), law.default_gains(), 1e-2}; }
+constexpr double kG = 9.8;  // the seed's g
+
+// u = (t, 0): a controller whose input at a sample is its time, to see the delay line.
+class Clock : public hofa::Controller {
+ public:
+  std::string name() const override { return "clock"; }
+  void input(double t, const Eigen::VectorXd&, const Eigen::MatrixXd&, bool, Eigen::Ref<Eigen::VectorXd> u) override {
+    u << t, 0;
+  }
+};
+
+// u = 0: the plant falls freely.
+class Off : public hofa::Controller {
+ public:
+  std::string name() const override { return "off"; }
+  void input(double, const Eigen::VectorXd&, const Eigen::MatrixXd&, bool, Eigen::Ref<Eigen::VectorXd> u) override {
+    u.setZero();
+  }
+};
+
+hofa_law_v1 unfused(hofa_law_v1 law) {
+  law.sampled_run = nullptr;
+  return law;
+}
+
+}  // namespace
+
+// Outside its range, u_z1 = u1 is held at the bound and the paper form closes the x loop with
+// it: x'''' = u1 (cos(theta) u2 - sin(theta) theta'^2) (u1 constant) equals the assigned
+// v1 - a . x^(0~3) at random states; inside, the saturated law is the exact law.
+TEST(SaturatedLaw, HoldsUz1AtTheBoundAndStillClosesTheZ1LoopExactly) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> uniform(-0.5, 0.5);
+  const auto p = planar_quadrotor::default_parameters();
+  const auto k = planar_quadrotor::default_gains();
+  hofa_test::Comparison closure, exact;
+  int saturated = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    planar_quadrotor::State s;
+    for (int i = 0; i < 6; ++i) s[i] = uniform(random);
+    const auto r = planar_quadrotor::reference_jets(4 * uniform(random) + 2);
+    const double alpha = planar_quadrotor::leftover_law(s, r, p, k)[0];
+    // A range that holds alpha half of the time, the other half just below it.
+    const double upper = trial % 2 ? alpha + 1 : alpha - 0.5 - 0.5 * uniform(random);
+    const planar_quadrotor::Uz1 lower = planar_quadrotor::Uz1::Constant(-1e3), high = planar_quadrotor::Uz1::Constant(upper);
+    const auto u = planar_quadrotor::saturated_law(s, r, p, k, lower, high);
+    if (trial % 2) {
+      for (int i = 0; i < 2; ++i) exact.relative(u[i], planar_quadrotor::exact_law(s, r, p, k)[i], trial);
+      continue;
+    }
+    ++saturated;
+    EXPECT_EQ(u[0], upper);
+    const double th = s[2], dth = s[5];
+    const double x2 = u[0] * std::sin(th), x3 = u[0] * std::cos(th) * dth;
+    const double x4 = u[0] * (std::cos(th) * u[1] - std::sin(th) * dth * dth);
+    // v1 - a . x^(0~3), with the x design's gains: a_0..a_3 then b_0..b_2 (36/(s+6)^2 (s+6)^4).
+    double v = 0;
+    for (int j = 0; j < 3; ++j) v += k[4 + j] * r(0, j);
+    const double assigned = v - k[0] * s[0] - k[1] * s[3] - k[2] * x2 - k[3] * x3;
+    closure.relative(x4, assigned, trial);
+  }
+  EXPECT_EQ(saturated, 100);
+  closure.expect_at_most(1e-12, "saturated_x_loop_closure");
+  exact.expect_at_most(0, "saturated_law_inside_the_range_is_the_exact_law");
+}
+
+// The limits clip the input at the plant, and the count is of the samples at a limit: a thrust
+// limited to [0, 5] under u1 = t is at its upper limit from t = 5 on.
+TEST(Limits, ClipAtThePlantAndCountTheSamplesAtALimit) {
+  const hofa::Law law(planar_quadrotor::law_v1());
+  hofa::LoopSettings settings = defaults(law);
+  settings.input_lower = Eigen::Vector2d(0, -1);
+  settings.input_upper = Eigen::Vector2d(5, 1);
+  Clock clock;
+  hofa::SimulationOptions options;
+  options.duration = 8;
+  options.rate = 100;
+  options.divergence_limit = 1e9;
+  const hofa::Trajectory run = hofa::simulate(law, clock, settings, Eigen::VectorXd::Zero(6), options);
+  ASSERT_FALSE(run.divergence) << run.divergence->message;
+  EXPECT_EQ(run.input.col(0).maxCoeff(), 5);
+  EXPECT_EQ(run.input(300, 0), 3);  // within the limits: as commanded
+  // u1 = 0 at t = 0 (the lower limit) and 5 for t >= 5: 1 + 301 of 801 samples; u2 = 0 never is.
+  EXPECT_EQ(run.saturated_samples, (std::vector<long>{302, 0}));
+  EXPECT_DOUBLE_EQ(hofa::saturated_fractions(run)[0], 302.0 / 801.0);
+}
+
+// The plant's own parameters and a disturbance, with no input: z'' = d - g_plant, so that
+// z(t) = (d - g_plant) t^2 / 2 whatever the law's g; x and theta stay at rest.
+TEST(Plant, ItsOwnParametersAndTheDisturbanceMoveItAsWorkedOut) {
+  const hofa_law_v1 plain = unfused(planar_quadrotor::law_v1());
+  for (const hofa_law_v1* c : {&planar_quadrotor::law_v1(), &plain}) {
+    const hofa::Law law(*c);
+    Off off;
+    hofa::SimulationOptions options;
+    options.duration = 2;
+    options.rate = 50;
+    options.effects.plant_parameters = Eigen::VectorXd::Constant(1, 9.0);  // g of the plant
+    options.effects.disturbance = [](double t, double* a) { a[1] += 2 + std::sin(t); };
+    const hofa::Trajectory run = hofa::simulate(law, off, defaults(law), Eigen::VectorXd::Zero(6), options);
+    hofa_test::Comparison z;
+    for (std::size_t k = 0; k < run.time.size(); ++k) {
+      const double t = run.time[k];
+      z.absolute(run.state(k, 1), (2 - 9.0) * t * t / 2 + t - std::sin(t), static_cast<long>(k));
+      EXPECT_EQ(run.state(k, 0), 0);
+      EXPECT_EQ(run.state(k, 2), 0);
+    }
+    z.expect_at_most(1e-11, "disturbed_fall_of_a_plant_with_g_9");
+  }
+}
+
+// A delay of D samples applies u(t_k) at t_(k + D), and u(t_0) before: under u1 = t at 100 Hz
+// with D = 3, the applied u1 at t_k is t_(k-3), 0 for k < 3; the fused loop delays alike.
+TEST(Delay, AppliesEachInputDSamplesLater) {
+  const hofa::Law law(planar_quadrotor::law_v1());
+  Clock clock;
+  hofa::SimulationOptions options;
+  options.duration = 1;
+  options.rate = 100;
+  options.effects.delay_samples = 3;
+  const hofa::Trajectory run = hofa::simulate(law, clock, defaults(law), Eigen::VectorXd::Zero(6), options);
+  ASSERT_EQ(run.time.size(), 101u);
+  for (long k = 0; k <= 100; ++k) EXPECT_DOUBLE_EQ(run.input(k, 0), k < 3 ? 0 : run.time[k - 3]) << k;
+  // The exact law, fused and sample by sample, with the same delay.
+  const hofa_law_v1 plain = unfused(planar_quadrotor::law_v1());
+  std::vector<hofa::Trajectory> runs;
+  for (const hofa_law_v1* c : {&planar_quadrotor::law_v1(), &plain}) {
+    const hofa::Law l(*c);
+    hofa::ExactController controller(l, defaults(l));
+    options.duration = 3;
+    options.effects.delay_samples = 2;
+    runs.push_back(hofa::simulate(l, controller, defaults(l), Eigen::VectorXd::Zero(6), options));
+  }
+  EXPECT_EQ(runs[0].state, runs[1].state);
+  EXPECT_EQ(runs[0].input.row(1), runs[0].input.row(0));  // u(t_0) until t_2
+}
+
+// The noise: a standard normal sequence from its seed, the same on every platform (its own
+// generator), with mean 0 and variance 1; the same seed gives the same run, fused or not,
+// another seed another run, and noise takes x away from its assigned linear loop.
+TEST(Noise, IsSeededGaussianAndHurtsTrackingAsItGrows) {
+  hofa::detail::NormalSequence normal(42), again(42);
+  double sum = 0, squares = 0;
+  constexpr int kDraws = 200000;
+  for (int i = 0; i < kDraws; ++i) {
+    const double x = normal.next();
+    ASSERT_EQ(x, again.next());
+    sum += x;
+    squares += x * x;
+  }
+  EXPECT_LT(std::abs(sum / kDraws), 5.0 / std::sqrt(kDraws));  // 5 standard errors
+  EXPECT_LT(std::abs(squares / kDraws - 1), 5 * std::sqrt(2.0 / kDraws));
+
+  const hofa_law_v1 plain = unfused(planar_quadrotor::law_v1());
+  const auto deviation = [&](const hofa_law_v1& c, double sigma, std::uint64_t seed, hofa::Trajectory* out = nullptr) {
+    const hofa::Law law(c);
+    hofa::ExactController controller(law, defaults(law));
+    hofa::SimulationOptions options;
+    options.duration = 4;
+    options.effects.noise_sigma = Eigen::VectorXd::Constant(6, sigma);
+    options.effects.noise_seed = seed;
+    const hofa::Trajectory run = hofa::simulate(law, controller, defaults(law), Eigen::VectorXd::Zero(6), options);
+    if (out != nullptr) *out = run;
+    return hofa::output_metrics(run)[0].max_deviation_from_linear;
+  };
+  hofa::Trajectory fused, sample_by_sample, other;
+  (void)deviation(planar_quadrotor::law_v1(), 1e-3, 5, &fused);
+  (void)deviation(plain, 1e-3, 5, &sample_by_sample);
+  (void)deviation(planar_quadrotor::law_v1(), 1e-3, 6, &other);
+  EXPECT_EQ(fused.state, sample_by_sample.state);
+  EXPECT_NE(fused.state, other.state);
+  const double quiet = deviation(planar_quadrotor::law_v1(), 0, 0), noisy = deviation(planar_quadrotor::law_v1(), 1e-2, 0);
+  std::printf("x's deviation from its linear loop: %.4g without noise, %.4g with sigma 1e-2\n", quiet, noisy);
+  EXPECT_GT(noisy, 3 * quiet);  // measured: 1.9e-4 and 1.0e-3
+}
