@@ -66,6 +66,42 @@ class Faults : public ::testing::Test {
 
 }  // namespace
 
+// The real conditions (--plant, --noise, --seed, --delay, --disturbance) are checked before any
+// law is compiled, each refusal naming the option and what it expected.
+TEST_F(Faults, ConditionValuesAreValidated) {
+  expect_sim_refused(seed() + " --delay 0.0015", "error: --delay 0.0015 s is not a multiple of the sample period (0.001 s)");
+  expect_sim_refused(seed() + " --delay 2000", "error: --delay 2000 s is more than 1e6 sample periods (0.001 s)");
+  expect_sim_refused(seed() + " --delay -1", "error: --delay must be a non-negative finite number of seconds, got -1");
+  expect_sim_refused(seed() + " --plant mass=2", "error: --plant: 'mass' is not a parameter (g)");
+  expect_sim_refused(seed() + " --plant g=abc", "error: --plant: 'abc' is not a finite number");
+  expect_sim_refused(seed() + " --plant g=inf", "error: --plant: 'inf' is not a finite number");
+  expect_sim_refused(seed() + " --plant g", "error: --plant needs NAME=VALUE, got 'g'");
+  expect_sim_refused(seed() + " --noise x=-1", "error: --noise: a standard deviation cannot be negative, got -1");
+  expect_sim_refused(seed() + " --noise q=1", "error: --noise: 'q' is not a state entry (x, z, theta, x', z', theta')");
+  expect_sim_refused(seed() + " --noise 1e-3 --continuous",
+                     "error: --noise and --delay act at the samples of a sampled loop, not with --continuous");
+  expect_sim_refused(seed() + " --disturbance q=t", "error: --disturbance: 'q' is not a coordinate (x, z, theta)");
+  expect_sim_refused(seed() + " --disturbance z=y*t",
+                     "--disturbance:1:3: error: unknown symbol 'y' in a disturbance (an expression in t)");
+  expect_sim_refused(seed() + " --disturbance 'z=sin(t'", "--disturbance:1:8: error: expected ')' at end of expression");
+}
+
+// The spec's limits name inputs, hold two bounds, and the lower is not above the upper.
+TEST_F(Faults, LimitsAreCheckedAtTheirPlace) {
+  const auto limited = [](const std::string& limits) {
+    return seed_with("units: {x: m,", limits + "\nunits: {x: m,");
+  };
+  write_file(dir / "bad.yaml", limited("limits: {u3: [0, 1]}"));
+  expect_sim_refused("bad.yaml", "bad.yaml:21:10: error: 'u3' is not an input (u1, u2)");
+  write_file(dir / "bad.yaml", limited("limits: {u1: [0]}"));
+  expect_sim_refused("bad.yaml", "bad.yaml:21:14: error: the limits of 'u1' must be [lower, upper]");
+  write_file(dir / "bad.yaml", limited("limits: {u1: [3*g, g]}"));
+  expect_sim_refused("bad.yaml", "bad.yaml:21:15: error: the lower limit of 'u1' (29.4) lies above its upper one (9.8)");
+  write_file(dir / "bad.yaml", limited("limits: {u1: [0, m*g]}"));
+  expect_sim_refused("bad.yaml",
+                     "bad.yaml:21:18: error: unknown symbol 'm' in a limit (limits may use the parameters)");
+}
+
 // GiNaC evaluates as it builds and throws for poles; each is the spec's error at its column.
 TEST_F(Faults, PolesInTheSpecArePositionedErrors) {
   expect_refused(seed_with("g: 9.8", "g: log(0)"), "bad.yaml:7:17: error: 'log' is undefined here (log_eval(): log(0))");
@@ -129,6 +165,8 @@ TEST_F(Faults, OptionValuesAreValidated) {
   expect_sim_refused(seed() + " --guard-margin -1", "error: --guard-margin must be a positive finite number, got -1");
   expect_sim_refused(seed() + " --guard-margin inf", "error: --guard-margin must be a positive finite number, got inf");
   expect_sim_refused(seed() + " --rate 1e-9", "error: --rate 1e-09 Hz takes fewer than 2 samples in 10 s");
+  expect_sim_refused(seed() + " --rate 0", "error: --rate must be a positive finite number, got 0");
+  expect_sim_refused(seed() + " --rate 3 --duration 1.5", "error: the sample period 1/3 s does not divide the duration 1.5 s");
   expect_sim_refused(seed() + " --plot -", "error: --plot needs a file name (a PNG is not written to the terminal)");
   expect_sim_refused(seed() + " --json nodir/out.json", "nodir/out.json: error: cannot write: no directory nodir");
 }

@@ -58,7 +58,7 @@ TEST_F(Sim, PrintsTheMetricsTableAndWritesCsvAndJsonByContract) {
 
   const auto csv = lines(slurp(dir / "out.csv"));
   ASSERT_EQ(csv.size(), 2002u);  // header and 2001 samples
-  EXPECT_EQ(csv[0], "t,x,z,theta,x',z',theta',u1,u2,x_ref,z_ref");
+  EXPECT_EQ(csv[0], "t,x,z,theta,x',z',theta',u1,u2,x_ref,z_ref,x_linear,z_linear");
   EXPECT_EQ(csv[1].rfind("0,0,0,0,0,0,0,", 0), 0u) << csv[1];
   EXPECT_EQ(csv.back().rfind("2,", 0), 0u) << csv.back();
 

@@ -66,20 +66,20 @@ double bound(const Pipeline& pipeline, const Text& text) {
 
 }  // namespace
 
-void read_limits(const Pipeline& pipeline, LoopSettings& settings) {
+void read_limits(const Pipeline& pipeline, Eigen::VectorXd& lower, Eigen::VectorXd& upper) {
   const auto& inputs = pipeline.model.input_names;
   if (pipeline.spec.limits.empty()) return;
   const double inf = std::numeric_limits<double>::infinity();
-  settings.input_lower = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(inputs.size()), -inf);
-  settings.input_upper = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(inputs.size()), inf);
+  lower = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(inputs.size()), -inf);
+  upper = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(inputs.size()), inf);
   for (const Spec::Limit& limit : pipeline.spec.limits) {
     const auto i = std::find(inputs.begin(), inputs.end(), limit.input.text) - inputs.begin();
-    settings.input_lower[i] = bound(pipeline, limit.lower);
-    settings.input_upper[i] = bound(pipeline, limit.upper);
-    if (!(settings.input_lower[i] <= settings.input_upper[i])) {
+    lower[i] = bound(pipeline, limit.lower);
+    upper[i] = bound(pipeline, limit.upper);
+    if (!(lower[i] <= upper[i])) {
       std::ostringstream text;
-      text << "the lower limit of '" << limit.input.text << "' (" << settings.input_lower[i]
-           << ") lies above its upper one (" << settings.input_upper[i] << ")";
+      text << "the lower limit of '" << limit.input.text << "' (" << lower[i]
+           << ") lies above its upper one (" << upper[i] << ")";
       throw Error(limit.lower.where, text.str());
     }
   }
@@ -120,8 +120,9 @@ LoopEffects read_effects(const Pipeline& pipeline, const ConditionArguments& arg
   const double periods = arguments.delay * rate;
   if (std::abs(periods - std::round(periods)) > 1e-9 * std::max(1.0, periods) || periods > 1e6) {
     std::ostringstream text;
-    text << "--delay " << arguments.delay << " s is not a multiple of the sample period " << 1 / rate
-         << " s (at most 1e6 of them)";
+    text << "--delay " << arguments.delay << " s is "
+         << (periods > 1e6 ? "more than 1e6 sample periods" : "not a multiple of the sample period") << " (" << 1 / rate
+         << " s)";
     throw Error({}, text.str());
   }
   effects.delay_samples = std::lround(periods);

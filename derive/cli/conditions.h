@@ -22,10 +22,10 @@ struct ConditionArguments {
   std::vector<std::string> disturbance;  // COORD=EXPR: an acceleration in t on the coordinate
 };
 
-// The spec's input limits at its parameter values into settings (unlimited inputs get +-inf);
-// nothing where the spec has none. Throws hofa::Error at the bound that is not a real number
+// The spec's input limits at its parameter values (+-inf for an input without), or empty
+// vectors where the spec has none. Throws hofa::Error at the bound that is not a real number
 // or that lies above its upper one.
-void read_limits(const Pipeline& pipeline, LoopSettings& settings);
+void read_limits(const Pipeline& pipeline, Eigen::VectorXd& lower, Eigen::VectorXd& upper);
 
 // The effects of the arguments at sample rate `rate` (delay in samples). Throws hofa::Error
 // naming the option for a name that is not the model's, a value that is not a finite number,

@@ -36,6 +36,8 @@ void derive_or_check(bool derive, const std::string& spec_path, const std::strin
               << ")\n";
   } else {
     (void)hofa::initial_state(pipeline);  // what `hofa sim` will read, checked too
+    Eigen::VectorXd lower, upper;
+    hofa::read_limits(pipeline, lower, upper);
     std::cout << hofa::derivation_summary(pipeline);
   }
 }
@@ -76,7 +78,7 @@ int main(int argc, char** argv) {
   sim->add_option("--plant", conditions.plant, "NAME=VALUE: a plant parameter the law does not know (repeatable)");
   sim->add_option("--noise", conditions.noise,
                   "SIGMA or NAME=SIGMA: Gaussian noise on the state the controller reads (repeatable)");
-  sim->add_option("--seed", conditions.seed, "seed of the noise (default 0)");
+  sim->add_option("--seed", conditions.seed, "seed of the noise (default 0)")->check(CLI::NonNegativeNumber);
   sim->add_option("--delay", conditions.delay, "seconds from a sample to its input at the plant (multiple of 1/rate)");
   sim->add_option("--disturbance", conditions.disturbance,
                   "COORD=EXPR: an acceleration in t added to a coordinate in the plant (repeatable)");

@@ -158,9 +158,10 @@ int run_sim(const SimArguments& arguments) {
   check_run_size(pipeline, arguments, options.duration);
   options.effects = read_effects(pipeline, arguments.conditions, options.rate, options.continuous);
   const Eigen::VectorXd x0 = initial_state(pipeline);
+  Eigen::VectorXd lower, upper;
+  read_limits(pipeline, lower, upper);
   const Law law = load_law(pipeline);
-  LoopSettings settings{law.default_parameters(), law.default_gains(), arguments.guard_margin};
-  read_limits(pipeline, settings);
+  const LoopSettings settings{law.default_parameters(), law.default_gains(), arguments.guard_margin, lower, upper};
 
   RunReport report = report_for(law, pipeline, options);
   report.limited = settings.limited();

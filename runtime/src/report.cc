@@ -124,6 +124,7 @@ void write_csv(const std::string& path, const Law& law, const Run& run) {
   for (const auto& name : law.state_names()) out << "," << name;
   for (const auto& name : law.input_names()) out << "," << name;
   for (const auto& name : law.output_names()) out << "," << name << "_ref";
+  for (const auto& name : law.output_names()) out << "," << name << "_linear";
   out << "\n";
   const Trajectory& tr = run.trajectory;
   for (std::size_t i = 0; i < tr.time.size(); ++i) {
@@ -131,6 +132,7 @@ void write_csv(const std::string& path, const Law& law, const Run& run) {
     for (Eigen::Index j = 0; j < tr.state.cols(); ++j) out << "," << number(tr.state(i, j));
     for (Eigen::Index j = 0; j < tr.input.cols(); ++j) out << "," << number(tr.input(i, j));
     for (Eigen::Index j = 0; j < tr.reference.cols(); ++j) out << "," << number(tr.reference(i, j));
+    for (Eigen::Index j = 0; j < tr.linear_output.cols(); ++j) out << "," << number(tr.linear_output(i, j));
     out << "\n";
   }
   write_output(path, out.str());

@@ -29,7 +29,8 @@ struct RunReport {
 
 // The metrics per output and controller, then a line per run that diverged or saturated.
 [[nodiscard]] std::string metrics_table(const RunReport& report);
-// CSV of the first run: t, the state by name, the inputs, then <output>_ref.
+// CSV of the first run: t, the state by name, the inputs (as applied), <output>_ref, then
+// <output>_linear (the assigned linear loop).
 void write_csv(const std::string& path, const Law& law, const Run& run);
 // JSON of docs/design.md §4; the second run, if any, is `baseline`, a paper-form run `paper_form`.
 // A run that diverged has "diverged_at" and "smallest_divisor": {NAME: value}; with limits,
