@@ -7,6 +7,7 @@
 #include <flexible_joint/flexible_joint.h>
 #include <planar_quadrotor/planar_quadrotor.h>
 #include <planar_quadrotor_aggressive/planar_quadrotor_aggressive.h>
+#include <planar_quadrotor_forces/planar_quadrotor_forces.h>
 #include <planar_quadrotor_rotors/planar_quadrotor_rotors.h>
 #include <quadrotor_6dof/quadrotor_6dof.h>
 #include <two_link_arm/two_link_arm.h>
@@ -34,6 +35,7 @@ const std::vector<ShippedModel>& shipped() {
       {planar_quadrotor::law_v1(), {3e-13, 1e-14}},             // x 3.6e-15, z 1.1e-16
       {planar_quadrotor_aggressive::law_v1(), {1e-12, 1e-14}},  // x 5.9e-14, z 1.1e-16
       {planar_quadrotor_rotors::law_v1(), {3e-13, 8e-15}},      // x 3.3e-15, z 8.3e-17
+      {planar_quadrotor_forces::law_v1(), {3e-13, 1e-14}},      // x 3.5e-15, z 1.1e-16
       {quadrotor_6dof::law_v1(), {1e-13, 1e-13, 1e-14, 2e-17}}, // x 1.6e-15, y 1.2e-15, z 1.1e-16, psi 2.2e-19
       {two_link_arm::law_v1(), {1e-14, 1e-14}},                 // q1 1.1e-16, q2 1.1e-16
       {flexible_joint::law_v1(), {6e-13}},                      // q1 6.6e-15

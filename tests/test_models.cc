@@ -5,8 +5,11 @@
 //   quadrotor_6dof   vector modified HOFA: det(zeta G22) and the exact law by hand (jets)
 //   planar_quadrotor_rotors  the seed in rotor forces, P holding parameters: the seed's
 //                    hand-written law mapped through P, at other parameters too
+//   planar_quadrotor_forces  the seed in thrust and torque (P = I, m and I in the dynamics):
+//                    the seed's hand-written law scaled by m and I
 #include <hofa/law_abi.h>  // before the generated headers: enables their law_v1()
 #include <flexible_joint/flexible_joint.h>
+#include <planar_quadrotor_forces/planar_quadrotor_forces.h>
 #include <planar_quadrotor_rotors/planar_quadrotor_rotors.h>
 #include <quadrotor_6dof/quadrotor_6dof.h>
 #include <two_link_arm/two_link_arm.h>
@@ -232,4 +235,29 @@ TEST(PlanarQuadrotorRotors, AZeroArmLengthIsGuardedNotDividedBy) {
   EXPECT_GE(activations, 1);
   const pr::Singularities measures = pr::singularity_measures(s, pr::reference_jets(0.3), p, pr::default_gains());
   EXPECT_EQ(measures[2], 0.0);  // det_L, det_Gamma, det_P_inverse
+}
+
+// The raw-force model is the seed with u1 = F / m, u2 = tau / I: its law must be the seed's
+// hand-written exact law scaled, F = m u1 and tau = I u2, at every state, reference, gain and
+// parameter value.
+TEST(PlanarQuadrotorForces, GeneratedLawIsTheSeedsHandWrittenLawScaledByMassAndInertia) {
+  namespace pf = planar_quadrotor_forces;
+  ASSERT_EQ(std::string(pf::kParameterNames[0]) + pf::kParameterNames[1] + pf::kParameterNames[2], "Igm");
+  hofa_test::RandomPoints random;
+  hofa_test::Comparison compare;
+  for (int i = 0; i < kPoints; ++i) {
+    pf::State s;
+    pf::ReferenceJets r;
+    randomize(random, s, r);
+    s[2] = random.uniform(-1.2, 1.2);  // theta away from cos(theta) = 0
+    const pf::Parameters p = jittered(random, pf::default_parameters());
+    pf::Gains k;
+    fill(random, k, 0.5, 50);
+    const double I = p[0], g = p[1], m = p[2];
+    const handwritten::ExactLaw seed = handwritten::exact_law(s, r, k, g);
+    const pf::Input u = pf::exact_law(s, r, p, k);
+    compare.relative(u[0], m * seed.u1, i);
+    compare.relative(u[1], I * seed.u2, i);
+  }
+  compare.expect_at_most(1e-12);
 }
