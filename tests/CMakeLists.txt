@@ -75,6 +75,13 @@ target_link_libraries(test_models PRIVATE hofa_runtime GTest::gtest_main)
 hofa_strict(test_models)
 gtest_discover_tests(test_models)
 
+# The baselines: the PID's gains read from the plant.
+add_executable(test_baselines test_baselines.cc)
+target_include_directories(test_baselines PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_baselines PRIVATE hofa_runtime GTest::gtest_main)
+hofa_strict(test_baselines)
+gtest_discover_tests(test_baselines)
+
 # Every shipped model in closed loop: continuous conformance, fused vs sample by sample, O(h).
 add_executable(test_closed_loops test_closed_loops.cc)
 target_include_directories(test_closed_loops PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})

@@ -117,14 +117,35 @@ PidController::PidController(const Law& law, LoopSettings settings) : law_(law),
   const Eigen::Map<const Eigen::MatrixXd> P(c.input_map, 2, 2);
   if (!P.isIdentity()) refuse("the inputs must be (thrust, torque) with P = I");
   theta_ = 3 - x_ - z_;
-  g_ = -1;
-  for (int i = 0; i < c.parameters; ++i)
-    if (std::string(c.parameter_names[i]) == "g") g_ = settings_.parameters[i];
-  if (g_ <= 0) refuse("a positive parameter g (gravity) is needed for the hover linearization");
+  // What the loops need of the plant, read from it at hover (it is affine in u, so an input's
+  // column is f(s, e_i) - f(s, 0) exactly): g from z'' = -g without thrust, the gains of u1 on
+  // z'' and of u2 on theta'', and x''/theta at the hover thrust g / (dz''/du1) (central difference).
+  const auto accelerations = [&](const Eigen::VectorXd& s, const Eigen::VectorXd& u) {
+    return law.plant(s, u, settings_.parameters).tail(3).eval();
+  };
+  const Eigen::VectorXd rest = Eigen::VectorXd::Zero(6);
+  const Eigen::VectorXd drift = accelerations(rest, Eigen::VectorXd::Zero(2));
+  g_ = -drift[z_];
+  thrust_gain_ = accelerations(rest, Eigen::VectorXd::Unit(2, 0))[z_] - drift[z_];
+  torque_gain_ = accelerations(rest, Eigen::VectorXd::Unit(2, 1))[theta_] - drift[theta_];
+  if (!(g_ > 0 && thrust_gain_ > 0 && std::isfinite(g_ / thrust_gain_))) {
+    refuse("at hover z'' must be negative without thrust (gravity) and grow with u1");
+  }
+  if (!(std::abs(torque_gain_) > 0 && std::isfinite(torque_gain_))) refuse("u2 must act on theta''");
+  const double step = 1e-6;
+  Eigen::VectorXd tilted = rest, hover_thrust = Eigen::VectorXd::Zero(2);
+  hover_thrust[0] = g_ / thrust_gain_;
+  tilted[theta_] = step;
+  tilt_gain_ = accelerations(tilted, hover_thrust)[x_];
+  tilted[theta_] = -step;
+  tilt_gain_ = (tilt_gain_ - accelerations(tilted, hover_thrust)[x_]) / (2 * step);
+  if (!(std::abs(tilt_gain_) > 0 && std::isfinite(tilt_gain_))) refuse("a tilt at hover must accelerate x");
 }
 
-// Altitude: eq. (41). Position: theta_c = (v1 terms / kp - kd_o x' - kp_o x) / g with
-// x'' = g theta at hover; attitude: u2 = kp (theta_c - theta) - kd theta' + (b3 r''' + b4 r'''') / g.
+// With the plant's gains at hover (the seed's: g_x = g, k_z = k_theta = 1):
+// altitude: eq. (41), u1 = (g + v2 - a_z y_z^(0~1)) / (k_z cos theta) for z'' = k_z u1 cos theta - g.
+// Position: theta_c = (v1 terms / kp - kd_o x' - kp_o x) / g_x with x'' = g_x theta at hover;
+// attitude: u2 = (kp (theta_c - theta) - kd theta' + (b3 r''' + b4 r'''') / g_x) / k_theta.
 // Gains from the x characteristic a_0..a_3 (s^4 + a3 s^3 + a2 s^2 + a1 s + a0):
 // kd = a3, kp = a2, kd_o = a1 / a2, kp_o = a0 / a2, so the hover linearization has the
 // HOFA poles and the HOFA transfer (for (s+6)^4: inner 24, 216; outer 4, 6).
@@ -143,11 +164,11 @@ void PidController::input(double, const Eigen::VectorXd& s, const Eigen::MatrixX
   const double x = s[x_], z = s[z_], th = s[theta_], dx = s[3 + x_], dz = s[3 + z_], dth = s[3 + theta_];
   double c = std::cos(th);
   if (std::abs(c) < settings_.guard_margin) c = std::copysign(settings_.guard_margin, c), ++guard_activations_;
-  const double u1 = (g_ - a_z[0] * z - a_z[1] * dz + v2) / c;
+  const double u1 = (g_ - a_z[0] * z - a_z[1] * dz + v2) / (thrust_gain_ * c);
   const double kd = a3, kp = a2, kd_outer = a1 / a2, kp_outer = a0 / a2;
-  const double theta_command = (v1_low / kp - kd_outer * dx - kp_outer * x) / g_;
+  const double theta_command = (v1_low / kp - kd_outer * dx - kp_outer * x) / tilt_gain_;
   u[0] = u1;
-  u[1] = kp * (theta_command - th) - kd * dth + v1_high / g_;
+  u[1] = (kp * (theta_command - th) - kd * dth + v1_high / tilt_gain_) / torque_gain_;
 }
 
 std::unique_ptr<Controller> make_controller(const std::string& name, const Law& law, const LoopSettings& settings,

@@ -98,7 +98,8 @@ class PaperFormController : public Controller {
 class PidController : public Controller {
  public:
   // Throws hofa::Error if the law is not planar-quadrotor shaped (3 coordinates, 2 inputs,
-  // order 2, outputs z1 then a leftover y2, a parameter named g).
+  // order 2, outputs z1 then a leftover y2, P = I, gravity on z'', u1 on z'', u2 on theta'',
+  // a tilt on x''). Gravity and the input gains (a mass, an inertia) are read from the plant.
   PidController(const Law& law, LoopSettings settings);
   [[nodiscard]] std::string name() const override { return "pid"; }
   void input(double t, const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool sample,
@@ -108,7 +109,8 @@ class PidController : public Controller {
   const Law& law_;
   LoopSettings settings_;
   int x_, z_, theta_;  // coordinate indices
-  double g_;
+  // At hover: z'' = -g without thrust, dz''/du1, dtheta''/du2, dx''/dtheta.
+  double g_, thrust_gain_, torque_gain_, tilt_gain_;
 };
 
 // "hofa", "paper" (differences with step 1 / rate) or "pid".
