@@ -2,6 +2,8 @@
 # controllers, the linear closed-loop model, simulation and metrics.
 add_library(hofa_runtime STATIC
   src/controllers.cc
+  src/linear_baseline.cc
+  src/pole_placement.cc
   src/output_file.cc
   src/process.cc
   src/integrators.cc

@@ -75,7 +75,8 @@ target_link_libraries(test_models PRIVATE hofa_runtime GTest::gtest_main)
 hofa_strict(test_models)
 gtest_discover_tests(test_models)
 
-# The baselines: the PID's gains read from the plant.
+# The baselines: the linear baseline's poles on every model and its other paths, the PID's gains
+# read from the plant.
 add_executable(test_baselines test_baselines.cc)
 target_include_directories(test_baselines PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_baselines PRIVATE hofa_runtime GTest::gtest_main)

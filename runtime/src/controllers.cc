@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "hofa/error.h"
+#include "hofa/linear_baseline.h"
 
 namespace hofa {
 
@@ -176,7 +177,8 @@ std::unique_ptr<Controller> make_controller(const std::string& name, const Law& 
   if (name == "hofa") return std::make_unique<ExactController>(law, settings);
   if (name == "paper") return std::make_unique<PaperFormController>(law, settings, 1.0 / rate);
   if (name == "pid") return std::make_unique<PidController>(law, settings);
-  throw Error({}, "unknown controller '" + name + "' (hofa, paper, pid)");
+  if (name == "linear") return std::make_unique<LinearBaseline>(law, settings);
+  throw Error({}, "unknown controller '" + name + "' (hofa, paper, pid, linear)");
 }
 
 }  // namespace hofa

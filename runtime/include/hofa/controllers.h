@@ -3,7 +3,9 @@
 //   PaperFormController  the paper's eq. (33)/(39) with the u_z1 derivatives from backward
 //                        differences of the applied u_z1, as a practitioner implements it;
 //   PidController        a cascaded PD baseline for planar-quadrotor-shaped models whose
-//                        linearization at hover has the HOFA design's closed-loop poles.
+//                        linearization at hover has the HOFA design's closed-loop poles;
+//   LinearBaseline       pole placement on the linearization at the first reference, for
+//                        every model (linear_baseline.h).
 #pragma once
 
 #include <Eigen/Core>
@@ -113,7 +115,7 @@ class PidController : public Controller {
   double g_, thrust_gain_, torque_gain_, tilt_gain_;
 };
 
-// "hofa", "paper" (differences with step 1 / rate) or "pid".
+// "hofa", "paper" (differences with step 1 / rate), "pid" or "linear" (linear_baseline.h).
 [[nodiscard]] std::unique_ptr<Controller> make_controller(const std::string& name, const Law& law,
                                                           const LoopSettings& settings, double rate);
 
