@@ -127,6 +127,22 @@ TEST_F(Sim, NegativeThrustReferenceFinishesFiniteWithGuardActivations) {
   EXPECT_EQ(csv.find("inf"), std::string::npos);
 }
 
+// The linear baseline runs beside the exact law on models the PID cannot fly (the two-link arm,
+// fully actuated), shown like the PID in the table and under "baseline" in the JSON.
+TEST_F(Sim, RunsTheLinearBaselineOnAnyModel) {
+  for (const char* model : {"planar_quadrotor", "two_link_arm"}) {
+    const auto run = sim("'" + (kSource / "models" / (std::string(model) + ".yaml")).string() +
+                         "' --baseline linear --duration 1 --json out.json");
+    ASSERT_EQ(run.status, 0) << run.err;
+    const auto table = lines(run.out);
+    ASSERT_EQ(table.size(), 6u) << run.out;
+    EXPECT_NE(table[3].find(" linear "), std::string::npos) << table[3];
+    const std::string json = slurp(dir / "out.json");
+    EXPECT_NE(json.find("\"baseline\": {\n    \"controller\": \"linear\""), std::string::npos) << json;
+    EXPECT_EQ(json.find("null"), std::string::npos) << json;
+  }
+}
+
 TEST_F(Sim, WritesAPlot) {
   const auto run = sim("'" + seed().string() + "' --duration 1 --baseline pid --plot out.png");
   ASSERT_EQ(run.status, 0) << run.err;
@@ -140,7 +156,7 @@ TEST_F(Sim, RefusesABaselineTheModelCannotHave) {
   hofa_test::write_file(dir / "bad.yaml", spec);
   const auto run = sim("bad.yaml --baseline lqr");
   EXPECT_NE(run.status, 0);
-  EXPECT_NE(run.err.find("--baseline: lqr not in {pid}"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("--baseline: lqr not in {pid,linear}"), std::string::npos) << run.err;
   EXPECT_FALSE(fs::exists(dir / "cache"));
 }
 

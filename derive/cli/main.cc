@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
   sim->add_flag("--continuous", sim_arguments.continuous, "evaluate the law inside the integrator (adaptive)")
       ->excludes(rate);
   sim->add_option("--baseline", sim_arguments.baseline, "also run a baseline controller")
-      ->check(CLI::IsMember({"pid"}));
+      ->check(CLI::IsMember({"pid", "linear"}));
   sim->add_flag("--paper-form", sim_arguments.paper_form,
                 "also run the paper form (eq. 33/39, u_z1 derivatives by backward differences)");
   sim->add_option("--guard-margin", sim_arguments.guard_margin, "smallest |divisor| the laws accept (Remark 3)")

@@ -18,7 +18,7 @@ struct SimArguments {
   std::optional<double> duration;  // unset: the spec's, else 10 s
   double rate = 1000;
   bool continuous = false;
-  std::string baseline;     // "" or "pid"
+  std::string baseline;     // "", "pid" or "linear"
   bool paper_form = false;  // also run the paper form (eq. 33/39 with backward differences)
   std::string csv, json, plot;
   double guard_margin = detail::kDefaultGuardMargin;

@@ -110,6 +110,7 @@ std::string metrics_json(const RunReport& report) {
 static std::string style(const std::string& controller) {
   if (controller == "hofa") return "lw 2 lc rgb '#1f77b4'";
   if (controller == "pid") return "lw 1.5 lc rgb '#d62728'";
+  if (controller == "linear") return "lw 1.5 dt 2 lc rgb '#9467bd'";
   return "lw 1.5 dt 3 lc rgb '#2ca02c'";
 }
 
