@@ -279,6 +279,11 @@ TEST(LinearBaseline, RefusesWhatItCannotPlace) {
   EXPECT_EQ(refusal(hand_made(falling, 4, step_up)),
             "error: --baseline linear: no equilibrium at the first reference (Newton's method from u = 0 ends with a "
             "residual of 1 in q2'' = 0)");
+  hofa_law_v1 two_inputs = hand_made(coupled, 4, step_up);
+  two_inputs.inputs = 2;  // for one output: the equilibrium's equations would not be square
+  EXPECT_EQ(refusal(two_inputs),
+            "error: --baseline linear: the equilibrium needs as many controlled outputs as inputs (outputs: 1, "
+            "inputs: 2)");
   EXPECT_EQ(refusal(hand_made(washout, 4, at_rest)),
             "error: --baseline linear: the linearization's DC gain is singular (a zero at s = 0): no static "
             "feedforward tracks the reference");

@@ -88,8 +88,8 @@ class EquilibriumEquations {
 Linearization linearize_at_first_reference(const Law& law, const Eigen::VectorXd& parameters) {
   if (law.outputs() != law.inputs()) {
     std::ostringstream text;
-    text << "the equilibrium needs as many controlled outputs as inputs (" << law.outputs() << " outputs, "
-         << law.inputs() << " inputs)";
+    text << "the equilibrium needs as many controlled outputs as inputs (outputs: " << law.outputs()
+         << ", inputs: " << law.inputs() << ")";
     refuse(text.str());
   }
   // Newton's method with minimum-norm steps (the Jacobian is singular at u = 0 for a thrust
