@@ -1,5 +1,5 @@
 # runtime/: Eigen only, never GiNaC: the compiled-law interface (law_abi.h), integrators,
-# controllers, the linear closed-loop model, simulation and metrics.
+# controllers, the linear closed-loop model, simulation, sweeps and metrics.
 add_library(hofa_runtime STATIC
   src/controllers.cc
   src/linear_baseline.cc
@@ -11,11 +11,14 @@ add_library(hofa_runtime STATIC
   src/report.cc
   src/linear_closed_loop.cc
   src/simulation.cc
+  src/sweep.cc
+  src/sweep_report.cc
 )
 add_library(hofa::runtime ALIAS hofa_runtime)
 target_include_directories(hofa_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(hofa_runtime PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS})
+find_package(Threads REQUIRED)  # a sweep's trials run on threads
+target_link_libraries(hofa_runtime PUBLIC Eigen3::Eigen Threads::Threads ${CMAKE_DL_LIBS})
 hofa_strict(hofa_runtime)
 set_target_properties(hofa_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME runtime)

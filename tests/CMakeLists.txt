@@ -59,6 +59,14 @@ add_dependencies(test_sim hofa)
 hofa_strict(test_sim)
 gtest_discover_tests(test_sim)
 
+# hofa sweep: threads, shards and merge, the summary.
+add_executable(test_sweep test_sweep.cc)
+target_link_libraries(test_sweep PRIVATE hofa_runtime GTest::gtest_main)
+target_compile_definitions(test_sweep PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>")
+add_dependencies(test_sweep hofa)
+hofa_strict(test_sweep)
+gtest_discover_tests(test_sweep)
+
 # Faults a spec or a command line can cause: positioned errors, the budget, safe outputs and cache.
 add_executable(test_faults test_faults.cc)
 target_link_libraries(test_faults PRIVATE GTest::gtest_main)

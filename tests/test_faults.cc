@@ -175,7 +175,7 @@ TEST_F(Faults, OptionValuesAreValidated) {
 TEST_F(Faults, CsvDashIsStandardOutput) {
   const hofa_test::Run run = sim(seed() + " --duration 0.01 --csv -");
   ASSERT_EQ(run.status, 0) << run.err;
-  EXPECT_NE(run.out.find("\nt,x,z,theta,x',z',theta',u1,u2,x_ref,z_ref\n0,"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("\nt,x,z,theta,x',z',theta',u1,u2,x_ref,z_ref,x_linear,z_linear\n0,"), std::string::npos) << run.out;
   EXPECT_FALSE(fs::exists(dir / "-"));
 }
 

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "cli/sim_command.h"
+#include "cli/sweep_command.h"
 #include "pipeline/pipeline.h"
 #include "version.h"
 
@@ -86,9 +87,42 @@ int main(int argc, char** argv) {
   sim->add_option("--json", sim_arguments.json, "write the metrics as JSON (- for stdout)");
   sim->add_option("--plot", sim_arguments.plot, "write tracking and error plots (PNG, gnuplot)");
 
+  hofa::SweepArguments sweep_arguments;
+  CLI::App* sweep = app.add_subcommand("sweep", "Monte Carlo trials of the closed loop under mismatch, noise and delay");
+  sweep->add_option("SPEC", sweep_arguments.spec_path, "model spec (YAML)");
+  sweep->add_option("--trials", sweep_arguments.trials, "trials (default 100)");
+  sweep->add_option("--mismatch", sweep_arguments.mismatch, "each plant parameter uniform within +-FRACTION");
+  sweep->add_option("--noise", sweep_arguments.noise, "sigma of the Gaussian noise on every state entry the law reads");
+  double start = 0;
+  CLI::Option* start_option =
+      sweep->add_option("--start", start, "sigma of each trial's start around the spec's (default: the noise's)");
+  sweep->add_option("--delay", sweep_arguments.delay, "seconds from a sample to its input (multiple of 1/rate)");
+  sweep->add_option("--baseline", sweep_arguments.baseline, "also run a baseline controller")
+      ->check(CLI::IsMember({"pid", "linear"}));
+  sweep->add_option("--seed", sweep_arguments.seed, "seed of every draw (default 0)")->check(CLI::NonNegativeNumber);
+  sweep->add_option("--jobs", sweep_arguments.jobs, "threads (default 1); the results are the same for any");
+  double tolerance = 0;
+  CLI::Option* tolerance_option = sweep->add_option(
+      "--tolerance", tolerance, "steady RMS bound of a successful trial (default 10x the ideal run's + 1e-3)");
+  sweep->add_option("--shard", sweep_arguments.shard, "K/N: only the K-th of N slices of the trials, records to --json");
+  sweep->add_option("--rate", sweep_arguments.rate, "sample rate in Hz (default 1000)");
+  double sweep_duration = 0;
+  CLI::Option* sweep_duration_option =
+      sweep->add_option("--duration", sweep_duration, "seconds per trial (default: the spec's, else 10)");
+  sweep->add_option("--guard-margin", sweep_arguments.guard_margin, "smallest |divisor| the laws accept (Remark 3)")
+      ->capture_default_str();
+  sweep->add_option("--json", sweep_arguments.json, "write the summary (or a shard's records) as JSON (- for stdout)");
+  sweep->add_option("--plot", sweep_arguments.plot, "write the steady RMS distributions (PNG, gnuplot)");
+  std::vector<std::string> shard_files;
+  std::string merged_json, merged_plot;
+  CLI::App* merge = sweep->add_subcommand("merge", "combine shard records into the summary of the whole sweep");
+  merge->add_option("SHARD", shard_files, "records written by hofa sweep --shard K/N --json F")->required();
+  merge->add_option("--json", merged_json, "write the summary as JSON (- for stdout)");
+  merge->add_option("--plot", merged_plot, "write the steady RMS distributions (PNG, gnuplot)");
+
   // The derivation budget (budget.h), the same flags on every subcommand that derives.
   hofa::BudgetLimits limits;
-  for (CLI::App* command : {derive, check, sim}) {
+  for (CLI::App* command : {derive, check, sim, sweep}) {
     command->add_option("--time-limit", limits.seconds, "seconds the derivation may take (default 60)")
         ->check(CLI::PositiveNumber);
     command->add_option("--size-limit", limits.nodes, "nodes an expression of the derivation may have (default 200000)")
@@ -104,15 +138,27 @@ int main(int argc, char** argv) {
       sim_arguments.limits = limits;
       return flushed(hofa::run_sim(sim_arguments));
     }
+    if (*merge) return flushed(hofa::run_sweep_merge(shard_files, merged_json, merged_plot));
+    if (*sweep) {
+      if (sweep_arguments.spec_path.empty()) throw hofa::Error({}, "hofa sweep needs a SPEC (or: hofa sweep merge SHARD...)");
+      if (start_option->count() > 0) sweep_arguments.start = start;
+      if (tolerance_option->count() > 0) sweep_arguments.tolerance = tolerance;
+      if (sweep_duration_option->count() > 0) sweep_arguments.duration = sweep_duration;
+      sweep_arguments.limits = limits;
+      return flushed(hofa::run_sweep(sweep_arguments));
+    }
     derive_or_check(derive->parsed(), spec_path, output_directory, no_cse, limits);
   } catch (const hofa::Error& e) {
     std::cerr << e.what() << "\n";
     return 1;
   } catch (const std::bad_alloc&) {
-    std::cerr << hofa::Error({spec_path.empty() ? sim_arguments.spec_path : spec_path, 0, 0}, "out of memory").what() << "\n";
+    std::cerr << hofa::Error({spec_path.empty() ? sim_arguments.spec_path + sweep_arguments.spec_path : spec_path, 0, 0},
+                             "out of memory")
+                     .what()
+              << "\n";
     return 1;
   } catch (const std::exception& e) {  // a fault of hofa's own, reported, never an abort
-    std::cerr << hofa::Error({spec_path.empty() ? sim_arguments.spec_path : spec_path, 0, 0},
+    std::cerr << hofa::Error({spec_path.empty() ? sim_arguments.spec_path + sweep_arguments.spec_path : spec_path, 0, 0},
                              std::string("internal error: ") + e.what())
                      .what()
               << "\n";

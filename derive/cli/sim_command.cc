@@ -46,9 +46,17 @@ Eigen::VectorXd initial_state(const Pipeline& pipeline) {
   return state;
 }
 
-namespace {
+Law load_law(const Pipeline& pipeline) {
+  const CompiledLaw compiled = compile_law(pipeline);
+  if (!compiled.rebuilt_because.empty()) {
+    std::cerr << "hofa: rebuilding the cached law (" << compiled.rebuilt_because << ")\n";
+  }
+  std::cerr << (compiled.from_cache ? "hofa: law from cache " : "hofa: compiled law ") << compiled.shared_object;
+  if (!compiled.from_cache) std::cerr << " in " << compiled.compile_seconds << " s";
+  std::cerr << "\n";
+  return Law::load(compiled.load_path, compiled.digest, kVersion);
+}
 
-// A value a user typed: finite and positive, or a message naming the option.
 void require_positive(double value, const char* option) {
   if (!(std::isfinite(value) && value > 0)) {
     std::ostringstream text;
@@ -56,6 +64,8 @@ void require_positive(double value, const char* option) {
     throw Error({}, text.str());
   }
 }
+
+namespace {
 
 // The options alone, before anything is derived or written.
 void check_options(const SimArguments& arguments) {
@@ -89,18 +99,6 @@ void check_run_size(const Pipeline& pipeline, const SimArguments& arguments, dou
     text << "the sample period 1/" << arguments.rate << " s does not divide the duration " << duration << " s";
     throw Error({}, text.str());
   }
-}
-
-// The law compiled (or from the cache) and loaded, saying which on stderr.
-Law load_law(const Pipeline& pipeline) {
-  const CompiledLaw compiled = compile_law(pipeline);
-  if (!compiled.rebuilt_because.empty()) {
-    std::cerr << "hofa: rebuilding the cached law (" << compiled.rebuilt_because << ")\n";
-  }
-  std::cerr << (compiled.from_cache ? "hofa: law from cache " : "hofa: compiled law ") << compiled.shared_object;
-  if (!compiled.from_cache) std::cerr << " in " << compiled.compile_seconds << " s";
-  std::cerr << "\n";
-  return Law::load(compiled.load_path, compiled.digest, kVersion);
 }
 
 // The report's header: the model, the mode, the outputs and their units.

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include <hofa/guard.h>
+#include <hofa/law.h>
 #include "cli/conditions.h"
 #include "pipeline/pipeline.h"
 #include "symbolic/budget.h"
@@ -30,6 +31,12 @@ struct SimArguments {
 // Returns the exit status: 0, or 2 where a controller diverged (its results written up to
 // there, the others' whole); throws hofa::Error for bad input.
 int run_sim(const SimArguments& arguments);
+
+// The law of the pipeline compiled (or from the cache) and loaded, saying which on stderr.
+[[nodiscard]] Law load_law(const Pipeline& pipeline);
+
+// A value a user typed: finite and positive, or hofa::Error naming the option.
+void require_positive(double value, const char* option);
 
 // The spec's `simulation.initial`: coordinate jets by name with primes, the rest zero. Throws
 // hofa::Error at the entry that is not a state jet or not a finite real number.

@@ -4,35 +4,11 @@
 #include <cstdio>
 #include <sstream>
 
-#include "hofa/error.h"
-#include "hofa/output_file.h"
-#include "hofa/process.h"
+#include "report_text.h"
 
 namespace hofa {
 
 namespace {
-
-std::string number(double value) {
-  if (!std::isfinite(value)) return "null";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  return buffer;
-}
-
-std::string scientific(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.3e", value);
-  return buffer;
-}
-
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
 
 std::string outputs_json(const RunReport& report, const Run& run, const std::string& indent) {
   std::ostringstream out;
@@ -153,29 +129,6 @@ std::string metrics_json(const RunReport& report) {
   return out.str();
 }
 
-// One look per controller in every panel.
-static std::string style(const std::string& controller) {
-  if (controller == "hofa") return "lw 2 lc rgb '#1f77b4'";
-  if (controller == "pid") return "lw 1.5 lc rgb '#d62728'";
-  if (controller == "linear") return "lw 1.5 dt 2 lc rgb '#9467bd'";
-  return "lw 1.5 dt 3 lc rgb '#2ca02c'";
-}
-
-// A gnuplot single-quoted string: no escapes are interpreted inside one but '' (a quote), so
-// text from the spec (names, units) stays text. Line breaks, which would end the command,
-// are refused by the spec reader and replaced here all the same.
-static std::string gnuplot_string(const std::string& text) {
-  std::string out = "'";
-  for (char c : text) {
-    if (c == '\'') {
-      out += "''";
-    } else {
-      out += (static_cast<unsigned char>(c) < 0x20 ? ' ' : c);
-    }
-  }
-  return out + "'";
-}
-
 void write_plot(const std::string& path, const RunReport& report) {
   // Everything goes through gnuplot's stdin (the data as inline data blocks) and the PNG comes
   // back on its stdout: no temporary file, no shell, no path that gnuplot opens itself.
@@ -217,13 +170,7 @@ void write_plot(const std::string& path, const RunReport& report) {
     gp << "\n";
   }
   gp << "unset multiplot\n";
-  const ProcessResult gnuplot = run_process({"gnuplot"}, gp.str());
-  if (gnuplot.exit_status != 0) throw Error({path, 0, 0}, "gnuplot failed: " + gnuplot.errors);
-  static const std::string kPngSignature = "\x89PNG\r\n\x1a\n";
-  if (gnuplot.output.size() <= kPngSignature.size() || gnuplot.output.compare(0, kPngSignature.size(), kPngSignature) != 0) {
-    throw Error({path, 0, 0}, "gnuplot wrote no PNG image" + (gnuplot.errors.empty() ? "" : ": " + gnuplot.errors));
-  }
-  write_output(path, gnuplot.output);
+  write_gnuplot_png(path, gp.str());
 }
 
 }  // namespace hofa

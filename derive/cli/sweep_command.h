@@ -1,0 +1,43 @@
+// `hofa sweep`: Monte Carlo trials of the closed loop under real conditions (mismatch, noise,
+// delay, the spec's limits), on threads, in deterministic shards for a cluster's scheduler, and
+// `hofa sweep merge` of the shards' records into the summary of the whole sweep.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <hofa/guard.h>
+#include "symbolic/budget.h"
+
+namespace hofa {
+
+struct SweepArguments {
+  std::string spec_path;
+  long trials = 100;
+  double mismatch = 0;            // relative, every plant parameter
+  double noise = 0;               // sigma on every state entry
+  std::optional<double> start;    // sigma of the start's spread; unset: the noise's
+  double delay = 0;               // seconds
+  std::string baseline;           // "", "pid" or "linear"
+  std::uint64_t seed = 0;
+  int jobs = 1;
+  std::optional<double> tolerance;  // steady RMS bound for every output; unset: 10x the ideal run's + 1e-3
+  std::string shard;              // "K/N": trials of the K-th of N slices, records to --json
+  double rate = 1000;
+  std::optional<double> duration;
+  double guard_margin = detail::kDefaultGuardMargin;
+  std::string json, plot;
+  BudgetLimits limits;
+};
+
+// Returns the exit status; throws hofa::Error for bad input.
+int run_sweep(const SweepArguments& arguments);
+
+// Combines shard records (files written by `hofa sweep --shard K/N --json F`) into the summary
+// of the whole sweep, exactly that of the run without shards: on stdout as a table, as JSON to
+// `json` ("-" for stdout) and as the plot to `plot`.
+int run_sweep_merge(const std::vector<std::string>& shards, const std::string& json, const std::string& plot);
+
+}  // namespace hofa

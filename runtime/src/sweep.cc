@@ -1,0 +1,148 @@
+#include "hofa/sweep.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <thread>
+
+#include "hofa/error.h"
+#include "hofa/sampled_loop.h"
+
+namespace hofa {
+namespace {
+
+// SplitMix64's finalizer: well-mixed seeds for the streams of a trial from (seed, trial, stream).
+std::uint64_t mixed(std::uint64_t seed, long trial, std::uint64_t stream) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(trial) * 4 + stream + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+TrialOutcome outcome(const Trajectory& run) {
+  TrialOutcome o;
+  o.diverged = run.divergence.has_value();
+  o.finite = run.state.allFinite() && run.input.allFinite() && run.output.allFinite();
+  for (const OutputMetrics& m : output_metrics(run)) o.steady_rms.push_back(m.steady_rms_error);
+  o.saturated_fraction = saturated_fractions(run);
+  return o;
+}
+
+// One controller's run, into `scratch` (the trajectory's storage, reused).
+TrialOutcome run_one(const Law& law, const LoopSettings& settings, const std::string& name,
+                     const ControllerFactory& make, const Eigen::VectorXd& start, const SimulationOptions& options,
+                     Trajectory& scratch) {
+  const std::unique_ptr<Controller> controller = make(name);
+  simulate(law, *controller, settings, start, options, scratch);
+  return outcome(scratch);
+}
+
+// The q-quantile of sorted values, linearly interpolated (R's type 7).
+double quantile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return std::nan("");
+  const double at = q * static_cast<double>(sorted.size() - 1);
+  const std::size_t below = static_cast<std::size_t>(std::floor(at));
+  const std::size_t above = std::min(below + 1, sorted.size() - 1);
+  return sorted[below] + (at - static_cast<double>(below)) * (sorted[above] - sorted[below]);
+}
+
+}  // namespace
+
+std::vector<TrialOutcome> ideal_runs(const Law& law, const LoopSettings& settings,
+                                     const std::vector<std::string>& controllers, const ControllerFactory& make,
+                                     const Eigen::VectorXd& start, const SweepOptions& options) {
+  SimulationOptions ideal = options.simulation;
+  ideal.effects = LoopEffects{};
+  ideal.effects.plant_tolerance = options.simulation.effects.plant_tolerance;
+  std::vector<TrialOutcome> outcomes;
+  Trajectory scratch;
+  for (const std::string& name : controllers) outcomes.push_back(run_one(law, settings, name, make, start, ideal, scratch));
+  return outcomes;
+}
+
+std::vector<TrialRecord> run_trials(const Law& law, const LoopSettings& settings,
+                                    const std::vector<std::string>& controllers, const ControllerFactory& make,
+                                    const Eigen::VectorXd& start, const SweepOptions& options, long first, long last,
+                                    int jobs) {
+  if (!(0 <= first && first <= last && last <= options.trials)) throw Error({}, "sweep: trials out of range");
+  std::vector<TrialRecord> records(static_cast<std::size_t>(last - first));
+  std::atomic<long> next{first};
+  const auto work = [&] {
+    Trajectory scratch;
+    for (long trial; (trial = next++) < last;) {
+      // The trial's draws: its plant, its start, its noise sequence.
+      detail::NormalSequence draws(mixed(options.seed, trial, 0));
+      SimulationOptions trial_options = options.simulation;
+      LoopEffects& effects = trial_options.effects;
+      effects.plant_parameters = settings.parameters;
+      for (Eigen::Index i = 0; i < effects.plant_parameters.size(); ++i) {
+        effects.plant_parameters[i] *= 1 + options.mismatch * (2 * draws.uniform() - 1);
+      }
+      Eigen::VectorXd trial_start = start;
+      for (Eigen::Index i = 0; i < trial_start.size(); ++i) trial_start[i] += options.start * draws.next();
+      if (options.noise > 0) effects.noise_sigma = Eigen::VectorXd::Constant(law.state_size(), options.noise);
+      effects.noise_seed = mixed(options.seed, trial, 1);
+      TrialRecord& record = records[static_cast<std::size_t>(trial - first)];
+      record.trial = trial;
+      for (const std::string& name : controllers) {
+        record.controllers.push_back(run_one(law, settings, name, make, trial_start, trial_options, scratch));
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 1; j < std::max(jobs, 1); ++j) threads.emplace_back(work);
+  work();
+  for (std::thread& t : threads) t.join();
+  return records;
+}
+
+std::vector<std::vector<double>> tolerances(const std::vector<TrialOutcome>& ideal, const SweepOptions& options) {
+  std::vector<std::vector<double>> result;
+  for (const TrialOutcome& o : ideal) {
+    std::vector<double> bounds;
+    for (std::size_t i = 0; i < o.steady_rms.size(); ++i) {
+      bounds.push_back(options.tolerance.empty() ? 10 * o.steady_rms[i] + 1e-3 : options.tolerance[i]);
+    }
+    result.push_back(bounds);
+  }
+  return result;
+}
+
+SweepSummary summarize(const std::vector<TrialRecord>& records, const std::vector<std::string>& controllers,
+                       const std::vector<std::vector<double>>& tolerance) {
+  SweepSummary summary;
+  for (std::size_t c = 0; c < controllers.size(); ++c) {
+    SweepSummary::Controller s;
+    s.name = controllers[c];
+    const std::size_t outputs = tolerance[c].size();
+    std::vector<std::vector<double>> steady(outputs);
+    long successes = 0;
+    for (const TrialRecord& record : records) {
+      const TrialOutcome& o = record.controllers[c];
+      if (s.saturated_fraction.size() < o.saturated_fraction.size()) s.saturated_fraction.resize(o.saturated_fraction.size());
+      for (std::size_t i = 0; i < o.saturated_fraction.size(); ++i) s.saturated_fraction[i] += o.saturated_fraction[i];
+      if (o.diverged) {
+        ++s.diverged;
+        continue;
+      }
+      bool within = o.finite;
+      for (std::size_t i = 0; i < outputs; ++i) {
+        steady[i].push_back(o.steady_rms[i]);
+        within = within && o.steady_rms[i] <= tolerance[c][i];
+      }
+      successes += within ? 1 : 0;
+    }
+    const double trials = static_cast<double>(std::max<std::size_t>(records.size(), 1));
+    s.success_rate = static_cast<double>(successes) / trials;
+    for (double& f : s.saturated_fraction) f /= trials;
+    for (auto& values : steady) {
+      std::sort(values.begin(), values.end());
+      s.steady_rms.push_back({quantile(values, 0.5), quantile(values, 0.95), values.empty() ? std::nan("") : values.back(),
+                              static_cast<long>(values.size())});
+    }
+    summary.controllers.push_back(std::move(s));
+  }
+  return summary;
+}
+
+}  // namespace hofa

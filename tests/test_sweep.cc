@@ -1,0 +1,167 @@
+// `hofa sweep` end to end, and its summary by hand: the same numbers for any --jobs, four shards
+// merged into exactly the JSON of one run, a sweep without uncertainty equal to hofa sim's ideal
+// run, the saturation of the spec's limits, and each refusal with its message.
+#include <gtest/gtest.h>
+
+#include <hofa/sweep.h>
+
+#include <cmath>
+
+#include "cli_runner.h"
+
+namespace fs = std::filesystem;
+using hofa_test::run_hofa;
+using hofa_test::slurp;
+
+namespace {
+
+const fs::path kSource = HOFA_SOURCE_DIR;
+
+class Sweep : public ::testing::Test {
+ protected:
+  // One cache for the suite: the seed's law is compiled once.
+  static void SetUpTestSuite() { cache = hofa_test::fresh_directory("sweep_cache"); }
+  static void TearDownTestSuite() { fs::remove_all(cache); }
+  void SetUp() override { dir = hofa_test::fresh_directory("sweep"); }
+  void TearDown() override { fs::remove_all(dir); }
+  hofa_test::Run hofa(const std::string& arguments) {
+    return run_hofa(arguments, dir, "HOFA_CACHE_DIR='" + cache.string() + "'");
+  }
+  static std::string seed() { return "'" + (kSource / "models/planar_quadrotor.yaml").string() + "'"; }
+  static fs::path cache;
+  fs::path dir;
+};
+fs::path Sweep::cache;
+
+// The first number after `key` in `text`.
+double number_after(const std::string& text, const std::string& key) {
+  const std::size_t at = text.find(key);
+  EXPECT_NE(at, std::string::npos) << key << " in\n" << text;
+  return at == std::string::npos ? std::nan("") : std::stod(text.substr(at + key.size()));
+}
+
+}  // namespace
+
+// Trials are drawn from their index and the seed alone: 1, 2 or 3 threads give the same bytes,
+// and so do four shards merged; another seed gives other numbers.
+TEST_F(Sweep, ResultsAreTheSameForAnyJobsAndForShardsMerged) {
+  const std::string common = seed() + " --trials 9 --duration 2 --mismatch 0.2 --noise 1e-3 --baseline pid --seed 3";
+  for (const char* jobs : {"1", "2", "3"}) {
+    const auto run = hofa("sweep " + common + " --jobs " + jobs + " --json jobs" + jobs + ".json");
+    ASSERT_EQ(run.status, 0) << run.err;
+  }
+  const std::string one = slurp(dir / "jobs1.json");
+  EXPECT_EQ(slurp(dir / "jobs2.json"), one);
+  EXPECT_EQ(slurp(dir / "jobs3.json"), one);
+  std::string shards;
+  for (int k = 1; k <= 4; ++k) {
+    const std::string file = "shard" + std::to_string(k) + ".json";
+    const auto run = hofa("sweep " + common + " --shard " + std::to_string(k) + "/4 --json " + file);
+    ASSERT_EQ(run.status, 0) << run.err;
+    shards += " " + file;
+  }
+  const auto merged = hofa("sweep merge" + shards + " --json merged.json");
+  ASSERT_EQ(merged.status, 0) << merged.err;
+  EXPECT_EQ(slurp(dir / "merged.json"), one);
+  const auto other = hofa("sweep " + seed() + " --trials 9 --duration 2 --mismatch 0.2 --noise 1e-3 --seed 4 --json -");
+  ASSERT_EQ(other.status, 0) << other.err;
+  EXPECT_NE(number_after(other.out, "\"median\": "), number_after(one, "\"median\": "));
+  // The summary's contract (docs/design.md §4).
+  for (const char* key : {"\"model\": \"planar_quadrotor\"", "\"trials\": 9", "\"controllers\": {", "\"hofa\": {",
+                          "\"pid\": {", "\"success_rate\": ", "\"diverged\": 0", "\"saturated_fraction\": {\"u1\": 0",
+                          "\"steady_rms\": {", "\"x\": {\"median\": ", "\"p95\": ", "\"max\": "}) {
+    EXPECT_NE(one.find(key), std::string::npos) << key << " missing in\n" << one;
+  }
+}
+
+// Without uncertainty every trial is the ideal run: median, p95 and max of the steady RMS are
+// hofa sim's steady_rms_error, to the last digit.
+TEST_F(Sweep, WithoutUncertaintyEveryTrialIsTheIdealRun) {
+  const auto sweep = hofa("sweep " + seed() + " --trials 3 --duration 2 --json -");
+  ASSERT_EQ(sweep.status, 0) << sweep.err;
+  const auto sim = hofa("sim " + seed() + " --duration 2 --json -");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const double ideal = number_after(sim.out, "\"steady_rms_error\": ");
+  EXPECT_EQ(number_after(sweep.out, "\"median\": "), ideal);
+  EXPECT_EQ(number_after(sweep.out, "\"p95\": "), ideal);
+  EXPECT_EQ(number_after(sweep.out, "\"max\": "), ideal);
+  EXPECT_EQ(number_after(sweep.out, "\"success_rate\": "), 1);
+}
+
+// The spec's limits reach every trial: a thrust-crossing reference saturates u1 at the fraction
+// of samples hofa sim reports for the same run.
+TEST_F(Sweep, ReportsTheSaturationOfTheSpecsLimits) {
+  std::string spec = slurp(kSource / "models/planar_quadrotor.yaml");
+  spec.replace(spec.find("reference: 0.5*sin(2*t)"), 23, "reference: sin(t)*sin(2*t)*sin(3*t)");
+  hofa_test::write_file(dir / "limited.yaml", spec + "limits: {u1: [0.1*g, 3*g]}\n");
+  const auto sweep = hofa("sweep limited.yaml --trials 2 --json -");
+  ASSERT_EQ(sweep.status, 0) << sweep.err;
+  const auto sim = hofa("sim limited.yaml --json -");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const double fraction = number_after(sim.out, "\"saturated_fraction\": {\"u1\": ");
+  EXPECT_GT(fraction, 0);
+  EXPECT_EQ(number_after(sweep.out, "\"saturated_fraction\": {\"u1\": "), fraction);
+}
+
+// Merging checks that the shards are of one sweep and hold each trial once.
+TEST_F(Sweep, MergeRefusesShardsThatDoNotMakeOneSweep) {
+  const std::string common = seed() + " --trials 4 --duration 1";
+  ASSERT_EQ(hofa("sweep " + common + " --shard 1/2 --json a.json").status, 0);
+  ASSERT_EQ(hofa("sweep " + common + " --shard 2/2 --json b.json").status, 0);
+  ASSERT_EQ(hofa("sweep " + common + " --seed 9 --shard 2/2 --json c.json").status, 0);
+  hofa_test::write_file(dir / "bad.json", "[1, 2]\n");
+  const auto expect = [&](const std::string& shards, const std::string& message) {
+    const auto run = hofa("sweep merge " + shards + " --json out.json");
+    EXPECT_EQ(run.status, 1) << shards;
+    EXPECT_EQ(run.err, message + "\n") << shards;
+    EXPECT_FALSE(fs::exists(dir / "out.json"));
+  };
+  expect("a.json", "error: the shards hold 2 of the 4 trials (trial 2 is missing)");
+  expect("a.json a.json b.json", "a.json: error: trial 0 is in two shards");
+  expect("a.json c.json", "c.json: error: a shard of another sweep (its model, trials or settings differ from a.json's)");
+  expect("bad.json", "bad.json: error: not the records of a hofa sweep shard (hofa sweep --shard K/N --json F)");
+  expect("none.json", "none.json: error: cannot open the shard's records");
+  EXPECT_EQ(hofa("sweep merge a.json b.json --json out.json").status, 0);
+}
+
+TEST_F(Sweep, OptionValuesAreValidated) {
+  const auto expect = [&](const std::string& arguments, const std::string& message) {
+    const auto run = hofa("sweep " + arguments);
+    EXPECT_EQ(run.status, 1) << arguments;
+    EXPECT_EQ(run.err, message + "\n") << arguments;
+  };
+  expect(seed() + " --trials 0", "error: --trials must be 1 to 1e8");
+  expect(seed() + " --mismatch 1", "error: --mismatch must be a fraction in [0, 1)");
+  expect(seed() + " --noise -1", "error: --noise must be a non-negative finite sigma");
+  expect(seed() + " --jobs 0", "error: --jobs must be 1 to 1024");
+  expect(seed() + " --trials 4 --shard 5/4 --json s.json", "error: --shard needs K/N with 1 <= K <= N <= --trials, got '5/4'");
+  expect(seed() + " --shard 1/2", "error: --shard writes its trials' records: give --json");
+  expect(seed() + " --rate 3 --duration 1.5", "error: --duration times --rate must be a whole number of samples, 2 to 1e7, got 4.5");
+  expect("", "error: hofa sweep needs a SPEC (or: hofa sweep merge SHARD...)");
+}
+
+// The summary by hand: success counts trials that finished finite within every tolerance; the
+// distribution is over the trials that finished (median and p95 interpolated).
+TEST(SweepSummary, CountsSuccessesAndInterpolatesTheQuantiles) {
+  std::vector<hofa::TrialRecord> records;
+  const std::vector<double> steady = {0.5, 0.1, 0.4, 0.2, 0.3};
+  for (long i = 0; i < 6; ++i) {
+    hofa::TrialRecord r;
+    r.trial = i;
+    hofa::TrialOutcome o;
+    o.diverged = i == 5;
+    o.steady_rms = {i < 5 ? steady[static_cast<std::size_t>(i)] : 7.0};
+    o.saturated_fraction = {0.1 * static_cast<double>(i)};
+    r.controllers.push_back(o);
+    records.push_back(r);
+  }
+  const hofa::SweepSummary s = hofa::summarize(records, {"hofa"}, {{0.35}});
+  const auto& c = s.controllers.at(0);
+  EXPECT_EQ(c.diverged, 1);
+  EXPECT_DOUBLE_EQ(c.success_rate, 3.0 / 6.0);  // 0.1, 0.2, 0.3
+  EXPECT_DOUBLE_EQ(c.saturated_fraction[0], 1.5 / 6.0);
+  EXPECT_EQ(c.steady_rms[0].count, 5);
+  EXPECT_DOUBLE_EQ(c.steady_rms[0].median, 0.3);
+  EXPECT_DOUBLE_EQ(c.steady_rms[0].p95, 0.4 + 0.8 * 0.1);  // at 0.95 * 4 = 3.8
+  EXPECT_DOUBLE_EQ(c.steady_rms[0].max, 0.5);
+}
