@@ -10,6 +10,7 @@
 
 #include <hofa/controllers.h>
 #include <hofa/simulation.h>
+#include <hofa/sweep.h>
 
 #include <random>
 #include <vector>
@@ -93,7 +94,8 @@ void BM_Control_6dof_no_cse(benchmark::State& state) {
 }
 BENCHMARK(BM_Control_6dof_no_cse)->Name("BM_Control/quadrotor_6dof/no_cse");
 
-// 10 s of the seed model at 1 kHz, zero-order hold, RK4, no I/O, into a reused Trajectory;
+// 10 s of the seed model at 1 kHz, zero-order hold, the plant by Dormand-Prince 5(4) to 1e-12,
+// no I/O, into a reused Trajectory;
 // real_time_factor = simulated seconds per second.
 void BM_Simulate_planar_quadrotor(benchmark::State& state) {
   const hofa::Law law(planar_quadrotor::law_v1());
@@ -111,6 +113,30 @@ void BM_Simulate_planar_quadrotor(benchmark::State& state) {
       benchmark::Counter(10.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Simulate_planar_quadrotor)->Name("BM_Simulate/planar_quadrotor")->Unit(benchmark::kMillisecond);
+
+// A sweep of the seed model: 1000 trials of 10 s at 1 kHz, each with its plant (g within +-10%),
+// its sensor noise (sigma 1e-3 on every state entry) and its start, on one thread, through
+// hofa::run_trials as `hofa sweep` runs them; real_time_factor = simulated seconds per second.
+void BM_Sweep_planar_quadrotor(benchmark::State& state) {
+  const hofa::Law law(planar_quadrotor::law_v1());
+  const hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
+  hofa::SweepOptions options;
+  options.trials = 1000;
+  options.mismatch = 0.1;
+  options.noise = options.start = 1e-3;
+  options.simulation.duration = 10;
+  const hofa::ControllerFactory make = [&](const std::string&) {
+    return std::make_unique<hofa::ExactController>(law, settings);
+  };
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(law.state_size());
+  for (auto _ : state) {
+    const auto records = hofa::run_trials(law, settings, {"hofa"}, make, x0, options, 0, options.trials, 1);
+    benchmark::DoNotOptimize(records.data());
+  }
+  state.counters["real_time_factor"] = benchmark::Counter(
+      10.0 * static_cast<double>(options.trials) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Sweep_planar_quadrotor)->Name("BM_Sweep/planar_quadrotor")->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

@@ -163,6 +163,8 @@ int run_sim(const SimArguments& arguments) {
 
   RunReport report = report_for(law, pipeline, options);
   report.limited = settings.limited();
+  report.input_lower.assign(lower.data(), lower.data() + lower.size());
+  report.input_upper.assign(upper.data(), upper.data() + upper.size());
   std::vector<std::string> controllers{"hofa"};
   if (!arguments.baseline.empty()) controllers.push_back(arguments.baseline);
   if (arguments.paper_form) controllers.push_back("paper");

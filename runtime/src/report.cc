@@ -141,13 +141,16 @@ void write_plot(const std::string& path, const RunReport& report) {
     for (std::size_t i = 0; i < tr.time.size(); i += stride) {
       gp << tr.time[i];
       for (std::size_t o = 0; o < outputs; ++o) gp << " " << tr.output(i, o) << " " << tr.reference(i, o);
+      for (Eigen::Index j = 0; j < tr.input.cols(); ++j) gp << " " << tr.input(i, j);
       gp << "\n";
     }
     gp << "EOD\n";
   }
-  gp << "set terminal pngcairo size 1400," << 380 * outputs << " font 'Sans,10'\n"
+  // With limits, a row of panels more per two inputs: each input as applied, its limits dotted.
+  const std::size_t inputs = report.limited ? report.input_names.size() : 0, rows = outputs + (inputs + 1) / 2;
+  gp << "set terminal pngcairo size 1400," << 380 * rows << " font 'Sans,10'\n"
      << "set output\n"  // stdout
-     << "set multiplot layout " << outputs << ",2 title " << gnuplot_string(report.model + ": " + report.mode)
+     << "set multiplot layout " << rows << ",2 title " << gnuplot_string(report.model + ": " + report.mode)
      << " noenhanced\n"
      << "set grid\nset key top right opaque box\nset xlabel 'time t [s]'\n";
   for (std::size_t o = 0; o < outputs; ++o) {
@@ -166,6 +169,23 @@ void write_plot(const std::string& path, const RunReport& report) {
     for (std::size_t r = 0; r < report.runs.size(); ++r) {
       gp << (r ? ", " : "") << "$run" << r << " using 1:($" << col << "-$" << col + 1 << ") with lines "
          << style(report.runs[r].controller) << " title " << gnuplot_string(report.runs[r].controller) << " noenhanced";
+    }
+    gp << "\n";
+  }
+  for (std::size_t j = 0; j < inputs; ++j) {
+    const std::string& u = report.input_names[j];
+    const int col = static_cast<int>(2 + 2 * outputs + j);
+    gp << "set title " << gnuplot_string(u + " at the plant") << " noenhanced\nset ylabel " << gnuplot_string(u)
+       << " noenhanced\nplot ";
+    for (std::size_t r = 0; r < report.runs.size(); ++r) {
+      gp << (r ? ", " : "") << "$run" << r << " using 1:" << col << " with lines " << style(report.runs[r].controller)
+         << " title " << gnuplot_string(report.runs[r].controller) << " noenhanced";
+    }
+    bool titled = false;
+    for (const double bound : {report.input_lower[j], report.input_upper[j]}) {
+      if (!std::isfinite(bound)) continue;
+      gp << ", " << bound << " with lines dt 3 lc rgb 'black' " << (titled ? "notitle" : "title 'limits'");
+      titled = true;
     }
     gp << "\n";
   }

@@ -23,7 +23,8 @@ struct RunReport {
   std::vector<std::string> output_names;
   std::vector<std::string> units;  // per output, "" if unknown
   std::vector<std::string> input_names;
-  bool limited = false;            // the inputs have limits: report their saturation
+  bool limited = false;            // the inputs have limits: report their saturation, plot them
+  std::vector<double> input_lower, input_upper;  // with limits, per input
   std::vector<Run> runs;           // HOFA first
 };
 
