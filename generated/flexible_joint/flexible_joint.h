@@ -160,9 +160,6 @@ class NormalSequence {
     has_spare_ = true;
     return a * scale;
   }
-
- private:
-  static std::uint64_t rotl(std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }
   double uniform() noexcept {  // [0, 1) in steps of 2^-53
     const std::uint64_t result = rotl(state_[1] * 5, 7) * 9, t = state_[1] << 17;
     state_[2] ^= state_[0];
@@ -173,6 +170,9 @@ class NormalSequence {
     state_[3] = rotl(state_[3], 45);
     return static_cast<double>(result >> 11) * 0x1.0p-53;
   }
+
+ private:
+  static std::uint64_t rotl(std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }
   std::uint64_t state_[4];
   bool has_spare_ = false;
   double spare_ = 0;
