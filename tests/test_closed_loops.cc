@@ -121,9 +121,12 @@ TEST(ClosedLoops, SampledDeviationIsFirstOrderInThePeriod) {
   }
 }
 
-// Between samples the plant is integrated as the continuous system it is: at 20 Hz the sampled
-// run is its own inputs, held, replayed through the adaptive integrator (Dormand-Prince, rtol
-// 1e-12), to 1e-8 at every sample, for every model (docs/design.md §2 "The sampled loop").
+// Between samples the plant is integrated as the continuous system it is. At 20 Hz, each hold
+// of the sampled run is its input, held, integrated from the same state by the adaptive
+// integrator (Dormand-Prince, rtol 1e-12), to 1e-8 for every model; and the whole run replayed
+// from its start, hold after hold, to 1e-8 (docs/design.md §2 "The sampled loop"), but for the
+// two-link arm, whose sampled loop at 20 Hz amplifies a difference by about 3e4 in 3 s (2.5e-9
+// a hold, 7e-5 at the end): its replay measures that sensitivity, not the integration.
 TEST(ClosedLoops, SampledPlantIsTheContinuousPlantUnderTheHeldInputs) {
   for (const ShippedModel& model : shipped()) {
     const hofa::Law law(model.law);
@@ -133,19 +136,29 @@ TEST(ClosedLoops, SampledPlantIsTheContinuousPlantUnderTheHeldInputs) {
     hofa::AdaptiveOptions tight;
     tight.relative_tolerance = 1e-12;
     tight.absolute_tolerance = 1e-14;
-    Eigen::VectorXd y = sampled.state.row(0).transpose(), u(law.inputs());
-    hofa_test::Comparison compare;
+    Eigen::VectorXd replayed = sampled.state.row(0).transpose(), u(law.inputs());
+    hofa_test::Comparison per_hold, from_start;
     for (Eigen::Index k = 0; k + 1 < sampled.state.rows(); ++k) {
       u = sampled.input.row(k).transpose();
       const hofa::Rhs held = [&](double, const Eigen::VectorXd& state, Eigen::VectorXd& derivative) {
         derivative.resize(state.size());
         model.law.plant(state.data(), u.data(), settings.parameters.data(), derivative.data());
       };
-      hofa::DormandPrince integrator(tight);
-      integrator.integrate(held, sampled.time[k], sampled.time[k + 1], y, {}, {});
-      for (Eigen::Index i = 0; i < y.size(); ++i) compare.relative(sampled.state(k + 1, i), y[i], k);
+      Eigen::VectorXd hold = sampled.state.row(k).transpose();
+      hofa::DormandPrince(tight).integrate(held, sampled.time[k], sampled.time[k + 1], hold, {}, {});
+      hofa::DormandPrince(tight).integrate(held, sampled.time[k], sampled.time[k + 1], replayed, {}, {});
+      for (Eigen::Index i = 0; i < hold.size(); ++i) {
+        per_hold.relative(sampled.state(k + 1, i), hold[i], k);
+        from_start.relative(sampled.state(k + 1, i), replayed[i], k);
+      }
     }
-    compare.expect_at_most(1e-8, std::string(model.law.model) + "_sampled_vs_replayed_at_20_Hz");
+    const std::string name = model.law.model;
+    per_hold.expect_at_most(1e-8, name + "_each_hold_at_20_Hz");
+    if (name != "two_link_arm") {
+      from_start.expect_at_most(1e-8, name + "_replayed_from_the_start_at_20_Hz");
+    } else {
+      std::printf("%s replayed from the start at 20 Hz: %.3g (the loop's sensitivity)\n", name.c_str(), from_start.worst());
+    }
   }
 }
 

@@ -115,6 +115,7 @@ TEST(Plant, ItsOwnParametersAndTheDisturbanceMoveItAsWorkedOut) {
     options.duration = 2;
     options.rate = 50;
     options.effects.plant_parameters = Eigen::VectorXd::Constant(1, 9.0);  // g of the plant
+    options.effects.plant_tolerance = 1e-12;  // per step: 1e-10 over the 100 holds at most
     options.effects.disturbance = [](double t, double* a) { a[1] += 2 + std::sin(t); };
     const hofa::Trajectory run = hofa::simulate(law, off, defaults(law), Eigen::VectorXd::Zero(6), options);
     hofa_test::Comparison z;
@@ -124,7 +125,7 @@ TEST(Plant, ItsOwnParametersAndTheDisturbanceMoveItAsWorkedOut) {
       EXPECT_EQ(run.state(k, 0), 0);
       EXPECT_EQ(run.state(k, 2), 0);
     }
-    z.expect_at_most(1e-11, "disturbed_fall_of_a_plant_with_g_9");
+    z.expect_at_most(1e-10, "disturbed_fall_of_a_plant_with_g_9");
   }
 }
 

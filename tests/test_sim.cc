@@ -52,7 +52,7 @@ TEST_F(Sim, PrintsTheMetricsTableAndWritesCsvAndJsonByContract) {
   ASSERT_EQ(run.status, 0) << run.err;
   const auto table = lines(run.out);
   ASSERT_EQ(table.size(), 6u) << run.out;
-  EXPECT_EQ(table[0], "planar_quadrotor: 2 s, sampled at 1000 Hz (zero-order hold, plant by Dormand-Prince 5(4))");
+  EXPECT_EQ(table[0], "planar_quadrotor: 2 s, sampled at 1000 Hz (zero-order hold, plant by RK4 to 1e-11)");
   EXPECT_EQ(table[2].rfind("x        hofa", 0), 0u) << table[2];
   EXPECT_EQ(table[3].rfind("x        pid", 0), 0u) << table[3];
 

@@ -43,6 +43,68 @@ void derive_or_check(bool derive, const std::string& spec_path, const std::strin
   }
 }
 
+// `hofa sim` and its options (docs/design.md §4).
+CLI::App* add_sim(CLI::App& app, hofa::SimArguments& a) {
+  CLI::App* sim = app.add_subcommand("sim", "derive, compile (cached) and simulate the closed loop; print metrics");
+  sim->add_option("SPEC", a.spec_path, "model spec (YAML)")->required();
+  sim->add_option("--duration", a.duration, "seconds (default: the spec's, else 10)");
+  CLI::Option* rate = sim->add_option("--rate", a.rate, "sample rate in Hz of the zero-order hold (default 1000)");
+  sim->add_flag("--continuous", a.continuous, "evaluate the law inside the integrator (adaptive)")->excludes(rate);
+  sim->add_option("--baseline", a.baseline, "also run a baseline controller")->check(CLI::IsMember({"pid", "linear"}));
+  sim->add_flag("--paper-form", a.paper_form,
+                "also run the paper form (eq. 33/39, u_z1 derivatives by backward differences)");
+  sim->add_option("--guard-margin", a.guard_margin, "smallest |divisor| the laws accept (Remark 3)")
+      ->capture_default_str();
+  hofa::ConditionArguments& c = a.conditions;
+  sim->add_option("--plant", c.plant, "NAME=VALUE: a plant parameter the law does not know (repeatable)");
+  sim->add_option("--noise", c.noise, "SIGMA or NAME=SIGMA: Gaussian noise on the state the controller reads (repeatable)");
+  sim->add_option("--seed", c.seed, "seed of the noise (default 0)")->check(CLI::NonNegativeNumber);
+  sim->add_option("--delay", c.delay, "seconds from a sample to its input at the plant (multiple of 1/rate)");
+  sim->add_option("--disturbance", c.disturbance,
+                  "COORD=EXPR: an acceleration in t added to a coordinate in the plant (repeatable)");
+  sim->add_option("--csv", a.csv, "write the trajectory as CSV");
+  sim->add_option("--json", a.json, "write the metrics as JSON (- for stdout)");
+  sim->add_option("--plot", a.plot, "write tracking and error plots (PNG, gnuplot)");
+  return sim;
+}
+
+// `hofa sweep` and its options.
+CLI::App* add_sweep(CLI::App& app, hofa::SweepArguments& a) {
+  CLI::App* sweep = app.add_subcommand("sweep", "Monte Carlo trials of the closed loop under mismatch, noise and delay");
+  sweep->add_option("SPEC", a.spec_path, "model spec (YAML)");
+  sweep->add_option("--trials", a.trials, "trials (default 100)");
+  sweep->add_option("--mismatch", a.mismatch, "each plant parameter uniform within +-FRACTION");
+  sweep->add_option("--noise", a.noise, "sigma of the Gaussian noise on every state entry the law reads");
+  sweep->add_option("--start", a.start, "sigma of each trial's start around the spec's (default: the noise's)");
+  sweep->add_option("--delay", a.delay, "seconds from a sample to its input (multiple of 1/rate)");
+  sweep->add_option("--baseline", a.baseline, "also run a baseline controller")->check(CLI::IsMember({"pid", "linear"}));
+  sweep->add_option("--seed", a.seed, "seed of every draw (default 0)")->check(CLI::NonNegativeNumber);
+  sweep->add_option("--jobs", a.jobs, "threads (default 1); the results are the same for any");
+  sweep->add_option("--tolerance", a.tolerance, "steady RMS bound of a successful trial (default 10x the ideal run's + 1e-3)");
+  sweep->add_option("--shard", a.shard, "K/N: only the K-th of N slices of the trials, records to --json");
+  sweep->add_option("--rate", a.rate, "sample rate in Hz (default 1000)");
+  sweep->add_option("--duration", a.duration, "seconds per trial (default: the spec's, else 10)");
+  sweep->add_option("--guard-margin", a.guard_margin, "smallest |divisor| the laws accept (Remark 3)")
+      ->capture_default_str();
+  sweep->add_option("--json", a.json, "write the summary (or a shard's records) as JSON (- for stdout)");
+  sweep->add_option("--plot", a.plot, "write the steady RMS distributions (PNG, gnuplot)");
+  return sweep;
+}
+
+struct MergeArguments {
+  std::vector<std::string> shards;
+  std::string json, plot;
+};
+
+// `hofa sweep merge SHARD...`.
+CLI::App* add_merge(CLI::App& sweep, MergeArguments& a) {
+  CLI::App* merge = sweep.add_subcommand("merge", "combine shard records into the summary of the whole sweep");
+  merge->add_option("SHARD", a.shards, "records written by hofa sweep --shard K/N --json F")->required();
+  merge->add_option("--json", a.json, "write the summary as JSON (- for stdout)");
+  merge->add_option("--plot", a.plot, "write the steady RMS distributions (PNG, gnuplot)");
+  return merge;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -62,63 +124,11 @@ int main(int argc, char** argv) {
   check->add_option("SPEC", spec_path, "model spec (YAML)")->required();
 
   hofa::SimArguments sim_arguments;
-  CLI::App* sim = app.add_subcommand("sim", "derive, compile (cached) and simulate the closed loop; print metrics");
-  sim->add_option("SPEC", sim_arguments.spec_path, "model spec (YAML)")->required();
-  double duration = 0;
-  CLI::Option* duration_option = sim->add_option("--duration", duration, "seconds (default: the spec's, else 10)");
-  CLI::Option* rate = sim->add_option("--rate", sim_arguments.rate, "sample rate in Hz of the zero-order hold (default 1000)");
-  sim->add_flag("--continuous", sim_arguments.continuous, "evaluate the law inside the integrator (adaptive)")
-      ->excludes(rate);
-  sim->add_option("--baseline", sim_arguments.baseline, "also run a baseline controller")
-      ->check(CLI::IsMember({"pid", "linear"}));
-  sim->add_flag("--paper-form", sim_arguments.paper_form,
-                "also run the paper form (eq. 33/39, u_z1 derivatives by backward differences)");
-  sim->add_option("--guard-margin", sim_arguments.guard_margin, "smallest |divisor| the laws accept (Remark 3)")
-      ->capture_default_str();
-  hofa::ConditionArguments& conditions = sim_arguments.conditions;
-  sim->add_option("--plant", conditions.plant, "NAME=VALUE: a plant parameter the law does not know (repeatable)");
-  sim->add_option("--noise", conditions.noise,
-                  "SIGMA or NAME=SIGMA: Gaussian noise on the state the controller reads (repeatable)");
-  sim->add_option("--seed", conditions.seed, "seed of the noise (default 0)")->check(CLI::NonNegativeNumber);
-  sim->add_option("--delay", conditions.delay, "seconds from a sample to its input at the plant (multiple of 1/rate)");
-  sim->add_option("--disturbance", conditions.disturbance,
-                  "COORD=EXPR: an acceleration in t added to a coordinate in the plant (repeatable)");
-  sim->add_option("--csv", sim_arguments.csv, "write the trajectory as CSV");
-  sim->add_option("--json", sim_arguments.json, "write the metrics as JSON (- for stdout)");
-  sim->add_option("--plot", sim_arguments.plot, "write tracking and error plots (PNG, gnuplot)");
-
+  CLI::App* sim = add_sim(app, sim_arguments);
   hofa::SweepArguments sweep_arguments;
-  CLI::App* sweep = app.add_subcommand("sweep", "Monte Carlo trials of the closed loop under mismatch, noise and delay");
-  sweep->add_option("SPEC", sweep_arguments.spec_path, "model spec (YAML)");
-  sweep->add_option("--trials", sweep_arguments.trials, "trials (default 100)");
-  sweep->add_option("--mismatch", sweep_arguments.mismatch, "each plant parameter uniform within +-FRACTION");
-  sweep->add_option("--noise", sweep_arguments.noise, "sigma of the Gaussian noise on every state entry the law reads");
-  double start = 0;
-  CLI::Option* start_option =
-      sweep->add_option("--start", start, "sigma of each trial's start around the spec's (default: the noise's)");
-  sweep->add_option("--delay", sweep_arguments.delay, "seconds from a sample to its input (multiple of 1/rate)");
-  sweep->add_option("--baseline", sweep_arguments.baseline, "also run a baseline controller")
-      ->check(CLI::IsMember({"pid", "linear"}));
-  sweep->add_option("--seed", sweep_arguments.seed, "seed of every draw (default 0)")->check(CLI::NonNegativeNumber);
-  sweep->add_option("--jobs", sweep_arguments.jobs, "threads (default 1); the results are the same for any");
-  double tolerance = 0;
-  CLI::Option* tolerance_option = sweep->add_option(
-      "--tolerance", tolerance, "steady RMS bound of a successful trial (default 10x the ideal run's + 1e-3)");
-  sweep->add_option("--shard", sweep_arguments.shard, "K/N: only the K-th of N slices of the trials, records to --json");
-  sweep->add_option("--rate", sweep_arguments.rate, "sample rate in Hz (default 1000)");
-  double sweep_duration = 0;
-  CLI::Option* sweep_duration_option =
-      sweep->add_option("--duration", sweep_duration, "seconds per trial (default: the spec's, else 10)");
-  sweep->add_option("--guard-margin", sweep_arguments.guard_margin, "smallest |divisor| the laws accept (Remark 3)")
-      ->capture_default_str();
-  sweep->add_option("--json", sweep_arguments.json, "write the summary (or a shard's records) as JSON (- for stdout)");
-  sweep->add_option("--plot", sweep_arguments.plot, "write the steady RMS distributions (PNG, gnuplot)");
-  std::vector<std::string> shard_files;
-  std::string merged_json, merged_plot;
-  CLI::App* merge = sweep->add_subcommand("merge", "combine shard records into the summary of the whole sweep");
-  merge->add_option("SHARD", shard_files, "records written by hofa sweep --shard K/N --json F")->required();
-  merge->add_option("--json", merged_json, "write the summary as JSON (- for stdout)");
-  merge->add_option("--plot", merged_plot, "write the steady RMS distributions (PNG, gnuplot)");
+  CLI::App* sweep = add_sweep(app, sweep_arguments);
+  MergeArguments merge_arguments;
+  CLI::App* merge = add_merge(*sweep, merge_arguments);
 
   // The derivation budget (budget.h), the same flags on every subcommand that derives.
   hofa::BudgetLimits limits;
@@ -130,20 +140,17 @@ int main(int argc, char** argv) {
   }
 
   CLI11_PARSE(app, argc, argv);
+  const std::string& spec = !spec_path.empty() ? spec_path : *sim ? sim_arguments.spec_path : sweep_arguments.spec_path;
   // A reader that goes away (a FIFO, `| head`) is a write error to report, not a silent death.
   std::signal(SIGPIPE, SIG_IGN);
   try {
     if (*sim) {
-      if (duration_option->count() > 0) sim_arguments.duration = duration;
       sim_arguments.limits = limits;
       return flushed(hofa::run_sim(sim_arguments));
     }
-    if (*merge) return flushed(hofa::run_sweep_merge(shard_files, merged_json, merged_plot));
+    if (*merge) return flushed(hofa::run_sweep_merge(merge_arguments.shards, merge_arguments.json, merge_arguments.plot));
     if (*sweep) {
       if (sweep_arguments.spec_path.empty()) throw hofa::Error({}, "hofa sweep needs a SPEC (or: hofa sweep merge SHARD...)");
-      if (start_option->count() > 0) sweep_arguments.start = start;
-      if (tolerance_option->count() > 0) sweep_arguments.tolerance = tolerance;
-      if (sweep_duration_option->count() > 0) sweep_arguments.duration = sweep_duration;
       sweep_arguments.limits = limits;
       return flushed(hofa::run_sweep(sweep_arguments));
     }
@@ -152,14 +159,10 @@ int main(int argc, char** argv) {
     std::cerr << e.what() << "\n";
     return 1;
   } catch (const std::bad_alloc&) {
-    std::cerr << hofa::Error({spec_path.empty() ? sim_arguments.spec_path + sweep_arguments.spec_path : spec_path, 0, 0},
-                             "out of memory")
-                     .what()
-              << "\n";
+    std::cerr << hofa::Error({spec, 0, 0}, "out of memory").what() << "\n";
     return 1;
   } catch (const std::exception& e) {  // a fault of hofa's own, reported, never an abort
-    std::cerr << hofa::Error({spec_path.empty() ? sim_arguments.spec_path + sweep_arguments.spec_path : spec_path, 0, 0},
-                             std::string("internal error: ") + e.what())
+    std::cerr << hofa::Error({spec, 0, 0}, std::string("internal error: ") + e.what())
                      .what()
               << "\n";
     return 1;

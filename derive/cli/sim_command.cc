@@ -110,7 +110,7 @@ RunReport report_for(const Law& law, const Pipeline& pipeline, const SimulationO
   if (options.continuous) {
     mode << "continuous (Dormand-Prince 5(4), rtol " << options.adaptive.relative_tolerance << ")";
   } else {
-    mode << "sampled at " << options.rate << " Hz (zero-order hold, plant by Dormand-Prince 5(4))";
+    mode << "sampled at " << options.rate << " Hz (zero-order hold, plant by RK4 to 1e-11)";
   }
   report.mode = mode.str();
   report.output_names = law.output_names();

@@ -51,6 +51,7 @@ class Emitter {
 
   Emission run() {
     plant();
+    plant_parts();
     if (nu1() > 0) leftover_law();
     exact_law();
     if (n1() > 0) {
@@ -302,6 +303,44 @@ class Emitter {
            "plant", block, block.compute(derivative), false);
   }
 
+  // The plant's drift and input matrix, result.col(0) and result.col(1 + j): ds/dt = drift + B u
+  // (the sampled loop evaluates them once per stage and reuses the last for the next hold's u).
+  void plant_parts() {
+    if (model_.implicit) {  // the solve of M q^(m) = -h + S u is the plant's: its values at u = 0, e_j
+      CodeBlock block(cse_);
+      block.line("Input u = Input::Zero();", 0);
+      block.line("const State drift = plant(state, u, parameters);", operations_of("plant"));
+      block.line("PlantParts result;", 0);
+      block.line("result.col(0) = drift;", 0);
+      block.line("for (int j = 0; j < kInputs; ++j) {", 0);
+      block.line("  u[j] = 1;", 0);
+      block.line("  result.col(1 + j) = plant(state, u, parameters) - drift;", model_.r() * (operations_of("plant") +
+                                                                                        model_.n() * m()));
+      block.line("  u[j] = 0;", 0);
+      block.line("}", 0);
+      emitted("plant_parts", block.operations(),
+              "// The plant's drift and input matrix (eq. 2): ds/dt = result.col(0) + result.rightCols(kInputs) u,\n"
+              "// from the plant at u = 0 and at each unit input (M(q) is solved there).\n",
+              block.text() + "  return result;\n");
+      return;
+    }
+    CodeBlock block(cse_);
+    declare_state(block);
+    declare_parameters(block);
+    ExVector parts;  // row-major: per state entry, the drift then each input's coefficient
+    for (int k = 1; k < m(); ++k)
+      for (int i = 0; i < model_.n(); ++i) {
+        parts.push_back(model_.q[i][k]);
+        for (int j = 0; j < model_.r(); ++j) parts.push_back(0);
+      }
+    for (int i = 0; i < model_.n(); ++i) {
+      parts.push_back(model_.f[i].expand());
+      for (int j = 0; j < model_.r(); ++j) parts.push_back(model_.B[i][j].expand());
+    }
+    finish("// The plant's drift and input matrix (eq. 2): ds/dt = result.col(0) + result.rightCols(kInputs) u.\n",
+           "plant_parts", block, block.compute(parts), false, model_.r() + 1);
+  }
+
   void leftover_law() {
     CodeBlock block(cse_);
     declare_all(block);
@@ -536,8 +575,8 @@ class Emitter {
   // plant's RK4 stages, the references and the linear loops compile together and overlap.
   void sampled_run() {
     const int operations = operations_of("exact_law") + operations_of("reference_jets") +
-                           detail::sampled_loop_operations(layout(), model_.n() * m()) + 7 * operations_of("plant") +
-                           detail::plant_step_operations(model_.n() * m());
+                           detail::sampled_loop_operations(layout(), model_.n() * m()) +
+                           4 * operations_of("plant_parts") + detail::plant_step_operations(model_.n() * m(), model_.r());
     const bool saturable = operations_of("saturated_law") > 0;
     code_ << "\nnamespace detail {\n"
           << "// The exact law's closed loop as the System of detail::sampled_loop, at this law's sizes: the\n"
@@ -546,6 +585,7 @@ class Emitter {
           << "struct ExactLoop {\n"
           << "  using State = " << ns_ << "::State;\n"
           << "  using Input = " << ns_ << "::Input;\n"
+          << "  using PlantParts = " << ns_ << "::PlantParts;\n"
           << "  using ReferenceJets = " << ns_ << "::ReferenceJets;\n"
           << "  using Window = Eigen::Matrix<double, kOutputs, 4>;\n"
           << "  using LinearState = OutputJets;\n"
@@ -573,8 +613,8 @@ class Emitter {
     }
     code_ << "    u = " << ns_ << "::exact_law(s, r, parameters, gain_values, margin, guard_activations);\n"
           << "  }\n"
-          << "  void plant(const State& s, const Input& u, State& ds) const { ds = " << ns_
-          << "::plant(s, u, plant_parameters); }\n"
+          << "  void plant_parts(const State& s, PlantParts& p) const { p = " << ns_
+          << "::plant_parts(s, plant_parameters); }\n"
           << "};\n"
           << "}  // namespace detail\n";
     const std::string body =
@@ -590,7 +630,7 @@ class Emitter {
             "// The sampled closed loop under the exact law (law_abi.h): detail::sampled_loop at this law's\n"
             "// sizes, with the effects (NULL: none). Operations are per sample at one plant step a sample:\n"
             "// the law's, the references', the loop's own (detail::sampled_loop_operations), and the plant\n"
-            "// step's: seven plant evaluations and detail::plant_step_operations.\n",
+            "// step's: four evaluations of plant_parts and detail::plant_step_operations.\n",
             body);
   }
 
@@ -677,6 +717,7 @@ class Emitter {
   void types(std::ostream& h) const {
     h << "using State = Eigen::Matrix<double, kStateSize, 1>;\n"
       << "using Input = Eigen::Matrix<double, kInputs, 1>;\n"
+      << "using PlantParts = Eigen::Matrix<double, kStateSize, kInputs + 1>;  // (drift, B)\n"
       << "using Parameters = Eigen::Matrix<double, kParameters, 1>;\n"
       << "using Gains = Eigen::Matrix<double, kGains, 1>;\n"
       << "using ReferenceJets = Eigen::Matrix<double, kOutputs, kReferenceJets>;  // (o, k) = r_o^(k)\n"

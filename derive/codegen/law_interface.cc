@@ -30,6 +30,8 @@ std::vector<LawFunction> describe() {
   return {
       {"plant", "State", true, "state_derivative", {kState, eigen("Input", "input"), kParameters}, false,
        "ds/dt of the plant, eq. (2)"},
+      {"plant_parts", "PlantParts", true, "parts", {kState, kParameters}, false,
+       "ds/dt = parts(:, 0) + parts(:, 1:) u: the plant's drift and input matrix, state_size x (inputs + 1)"},
       {"exact_law", "Input", true, "input", {kState, kReference, kParameters, kGains, kMargin}, true,
        "u of the exact law (docs/design.md §2); reference: outputs x reference_jets"},
       {"leftover_law", "Uz1", true, "uz1", {kState, kReference, kParameters, kGains, kMargin}, true,

@@ -34,6 +34,7 @@ struct ControllerSystem {
   using Window = Eigen::MatrixXd;
   using LinearState = Eigen::VectorXd;
   using Coordinates = Eigen::VectorXd;
+  using PlantParts = Eigen::MatrixXd;
   const hofa_law_v1& c;
   Controller& controller;
   const LoopSettings& settings;
@@ -49,9 +50,20 @@ struct ControllerSystem {
   void input(double t, const Eigen::VectorXd& state, const Eigen::MatrixXd& r, Eigen::VectorXd& u) {
     controller.input(t, state, r, true, u);
   }
-  void plant(const Eigen::VectorXd& state, const Eigen::VectorXd& u, Eigen::VectorXd& derivative) const {
-    c.plant(state.data(), u.data(), plant_parameters, derivative.data());
+  // From the law's plant_parts, or (a law made by hand without them) from its plant, which is
+  // affine in u: at u = 0 and at each unit input.
+  void plant_parts(const Eigen::VectorXd& state, Eigen::MatrixXd& parts) {
+    if (c.plant_parts != nullptr) return c.plant_parts(state.data(), plant_parameters, parts.data());
+    unit.setZero(c.inputs);
+    c.plant(state.data(), unit.data(), plant_parameters, parts.col(0).data());
+    for (int j = 0; j < c.inputs; ++j) {
+      unit[j] = 1;
+      c.plant(state.data(), unit.data(), plant_parameters, parts.col(1 + j).data());
+      parts.col(1 + j) -= parts.col(0);
+      unit[j] = 0;
+    }
   }
+  Eigen::VectorXd unit;
 };
 
 // The C view of a run's effects (law_abi.h hofa_loop_effects), over storage it owns.
@@ -261,7 +273,7 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
     if (done < 0) {
       ControllerSystem system{c, controller, settings,
                               effects.c().plant_parameters ? effects.c().plant_parameters : settings.parameters.data(),
-                              law.gains_layout()};
+                              law.gains_layout(), {}};
       done = detail::sampled_loop(system, initial_state, samples, h, options.divergence_limit, effects.c(),
                                   arrays.linear_step, arrays.linear_state,
                                   {samples + 1, arrays.states, arrays.inputs, arrays.references, arrays.linear_outputs});

@@ -34,7 +34,7 @@ typedef struct hofa_loop_effects {
   /* accelerations added to q^(m) in the plant at time t (coordinates; NULL: none) */
   void (*disturbance)(void* context, double t, double* accelerations);
   void* disturbance_context;
-  double plant_tolerance; /* per plant step, Dormand-Prince 5(4) over each hold (0: 1e-12) */
+  double plant_tolerance; /* per plant step, RK4 with its 3rd-order estimate (0: 1e-11) */
   long* plant_steps;      /* plant steps taken, added to */
 } hofa_loop_effects;
 #endif
@@ -72,6 +72,8 @@ typedef struct hofa_law_v1 {
   /* ds/dt of the plant, eq. (2) */
   void (*plant)(const double* state, const double* input, const double* parameters,
                 double* state_derivative);
+  /* ds/dt = parts(:, 0) + parts(:, 1:) u: the plant's drift and input matrix, state_size x (inputs + 1) */
+  void (*plant_parts)(const double* state, const double* parameters, double* parts);
   /* u of the exact law (docs/design.md §2); reference: outputs x reference_jets */
   int (*exact_law)(const double* state, const double* reference, const double* parameters,
                    const double* gains, double margin, double* input);

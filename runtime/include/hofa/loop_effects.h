@@ -22,7 +22,7 @@ typedef struct hofa_loop_effects {
   /* accelerations added to q^(m) in the plant at time t (coordinates; NULL: none) */
   void (*disturbance)(void* context, double t, double* accelerations);
   void* disturbance_context;
-  double plant_tolerance; /* per plant step, Dormand-Prince 5(4) over each hold (0: 1e-12) */
+  double plant_tolerance; /* per plant step, RK4 with its 3rd-order estimate (0: 1e-11) */
   long* plant_steps;      /* plant steps taken, added to */
 } hofa_loop_effects;
 #endif

@@ -125,28 +125,12 @@ class NormalSequence {
   double spare_ = 0;
 };
 
-// The Dormand-Prince 5(4) tableau (Hairer, Norsett and Wanner, Table II.5.2): nodes, the stages'
-// coefficients row by row, the fifth-order weights (those of the last stage's row) and the
-// difference of the two solutions' weights.
-struct DormandPrince54 {
-  static constexpr double c[7] = {0, 1.0 / 5, 3.0 / 10, 4.0 / 5, 8.0 / 9, 1, 1};
-  static constexpr double a[7][6] = {
-      {},
-      {1.0 / 5},
-      {3.0 / 40, 9.0 / 40},
-      {44.0 / 45, -56.0 / 15, 32.0 / 9},
-      {19372.0 / 6561, -25360.0 / 2187, 64448.0 / 6561, -212.0 / 729},
-      {9017.0 / 3168, -355.0 / 33, 46732.0 / 5247, 49.0 / 176, -5103.0 / 18656},
-      {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84}};
-  static constexpr double e[7] = {71.0 / 57600,      0, -71.0 / 16695, 71.0 / 1920, -17253.0 / 339200,
-                                  22.0 / 525, -1.0 / 40};
-};
-
 // The arithmetic of sampled_loop() besides the system's calls, as written there. Per sample: the
 // bound test (2 per state entry), v (a product per numerator term, a sum between), the linear
-// step (likewise per row of each step matrix, one more sum). Per plant step: the six stages'
-// sums (2 per coefficient per entry), the error (2 per weight per entry, 4 for the scale and
-// the test, 2 for the norm) and the step size (two roots, a power and 6 more).
+// step (likewise per row of each step matrix, one more sum). Per plant step: four derivatives
+// from the plant's parts (2 per input per entry), the three stages and the update (2, 2, 2 and
+// 7 per entry), the error (6 per entry and 1) and the step size (a division, two roots and 6
+// more).
 constexpr int sampled_loop_operations(const GainsLayout& layout, int state_size) {
   int operations = 2 * state_size;
   for (int o = 0; o < layout.outputs; ++o) {
@@ -155,35 +139,44 @@ constexpr int sampled_loop_operations(const GainsLayout& layout, int state_size)
   }
   return operations;
 }
-constexpr int plant_step_operations(int state_size) { return (2 * 21 + 2 * 6 + 4 + 2) * state_size + 9; }
+constexpr int plant_step_operations(int state_size, int inputs) {
+  return (4 * 2 * inputs + 2 + 2 + 2 + 7 + 6) * state_size + 9;
+}
 
 // The sampled closed loop for k = 0..samples: at t_k = k h the system's input at its reference
 // jets and the state it measures (the state, plus the effects' noise), applied to the plant
 // after the effects' delay and within their limits, and held over [t_k, t_k + h) while the plant
-// (its own parameters, plus the effects' disturbance) is integrated by Dormand-Prince 5(4) to the
-// effects' tolerance; the linear loops advanced from `linear_state` by `linear_step`. Writes
-// row k of `record` (the state, the input applied); returns k at the first state with an entry
-// beyond `limit` or NaN (its state row written), else samples + 1. `linear_state` ends at the
-// last sample's.
+// (its own parameters, plus the effects' disturbance) is integrated to the effects' tolerance;
+// the linear loops advanced from `linear_state` by `linear_step`. Writes row k of `record` (the
+// state, the input applied); returns k at the first state with an entry beyond `limit` or NaN
+// (its state row written), else samples + 1. `linear_state` ends at the last sample's.
 //
-// System: the types State, Input, ReferenceJets (outputs x jets), Window (outputs x 4),
-// LinearState and Coordinates, Eigen matrices of fixed or dynamic size; state_size(),
-// coordinates(), inputs(), reference_jets(), layout(), gains() and
+// The plant's integration: classical RK4 steps with their embedded third-order estimate (the
+// weights (1/6, 1/3, 1/3, 0, 1/6) over the four stages and the derivative at the step's end, so
+// the error is dt/6 (k4 - k5)), the step controlled to `tolerance` on that estimate (mixed
+// absolute and relative, in every entry) and carried from hold to hold. The plant is affine in u, so
+// each stage evaluates its parts (drift, B) once: k5 is the parts at the step's end under the
+// held u, and the same parts under the next sample's u are the next hold's first stage. At
+// 1 kHz this is one step of four evaluations a hold for the shipped models.
+//
+// System: the types State, Input, PlantParts (state x (1 + inputs)), ReferenceJets (outputs x
+// jets), Window (outputs x 4), LinearState and Coordinates, Eigen matrices of fixed or dynamic
+// size; state_size(), coordinates(), inputs(), reference_jets(), layout(), gains() and
 //   void reference(double t, ReferenceJets& r);     r(o, k) = r_o^(k)(t)
 //   void input(double t, const State& s, const ReferenceJets& r, Input& u);   the controller
-//   void plant(const State& s, const Input& u, State& ds);    ds/dt, eq. (2), the plant's parameters
+//   void plant_parts(const State& s, PlantParts& p);    ds/dt = p.col(0) + p.rightCols(r) u, eq. (2)
 template <class System>
 long sampled_loop(System& system, const typename System::State& initial, long samples, double h,
                   double limit, const hofa_loop_effects& effects, const double* linear_step,
                   double* linear_state, const SampledRecord& record) {  // throws what the system throws
   using State = typename System::State;
   using Input = typename System::Input;
-  using Tableau = DormandPrince54;
   const int n = system.state_size(), coordinates = system.coordinates();
   const GainsLayout& layout = system.layout();
   State state = initial, measured = state, stage = State::Zero(n), next_state = stage;
-  State stages[7] = {stage, stage, stage, stage, stage, stage, stage};
+  State k1 = stage, k2 = stage, k3 = stage, k4 = stage, k5 = stage;
   Input u = Input::Zero(system.inputs()), applied = u;
+  typename System::PlantParts parts = System::PlantParts::Zero(n, 1 + system.inputs()), end_parts = parts;
   typename System::Coordinates disturbance = System::Coordinates::Zero(coordinates);
   typename System::ReferenceJets reference =
       System::ReferenceJets::Zero(layout.outputs, system.reference_jets());
@@ -198,14 +191,20 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
     }
   }
   NormalSequence noise(effects.noise_seed);
-  const double tolerance = effects.plant_tolerance > 0 ? effects.plant_tolerance : 1e-12;
-  // ds/dt at stage time t, with the disturbance's accelerations on q^(m).
-  const auto derivative = [&](double t, const State& s, State& ds) {
-    system.plant(s, applied, ds);
+  const double inverse_tolerance = 1 / (effects.plant_tolerance > 0 ? effects.plant_tolerance : 1e-11);
+  // ds/dt at stage time t from the plant's parts at the stage, under the held input, with the
+  // disturbance's accelerations on q^(m).
+  const auto derivative = [&](double t, const typename System::PlantParts& p, State& ds) {
+    for (int i = 0; i < n; ++i) {  // scalar loops here and below: the entries were just stored one
+      double value = p(i, 0);      // by one, and a packet load of them would wait for the stores
+      for (int j = 0; j < applied.size(); ++j) value += p(i, 1 + j) * applied[j];
+      ds[i] = value;
+    }
     if (effects.disturbance == nullptr) return;
     effects.disturbance(effects.disturbance_context, t, disturbance.data());
     for (int i = 0; i < coordinates; ++i) ds[n - coordinates + i] += disturbance[i];
   };
+  system.plant_parts(state, end_parts);  // the parts at the state, reused by the first hold
   double step = h;  // the plant's step, carried from hold to hold
   long k = 0, plant_steps = 0;
   bool diverged = false;
@@ -254,31 +253,38 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
       record.linear_outputs[o * record.rows + k] = w[offset];
     }
     if (k == samples) break;
-    // The plant over [t, t + h) with `applied` held: Dormand-Prince 5(4), the step controlled
-    // to `tolerance` (mixed absolute and relative), the last stage reused as the next first.
+    // The plant over [t, t + h) with `applied` held: RK4 steps and their third-order estimate.
     double done = 0;
-    derivative(t, state, stages[0]);
+    derivative(t, end_parts, k1);
     while (done < h) {
       const bool last = step >= (h - done) * (1 - 1e-12);
-      const double dt = last ? h - done : step;
-      for (int j = 1; j < 7; ++j) {
-        for (int i = 0; i < n; ++i) {
-          double sum = Tableau::a[j][0] * stages[0][i];
-          for (int l = 1; l < j; ++l) sum += Tableau::a[j][l] * stages[l][i];
-          stage[i] = state[i] + dt * sum;
-        }
-        if (j == 6) next_state = stage;
-        derivative(t + done + Tableau::c[j] * dt, stage, stages[j]);
-      }
-      double error = 0;  // the RMS of the estimate over its scale, NaN with a NaN entry
+      const double dt = last ? h - done : step, at = t + done;
+      const double half = dt / 2, sixth = dt / 6;
+      for (int i = 0; i < n; ++i) stage[i] = state[i] + half * k1[i];
+      system.plant_parts(stage, parts);
+      derivative(at + half, parts, k2);
+      for (int i = 0; i < n; ++i) stage[i] = state[i] + half * k2[i];
+      system.plant_parts(stage, parts);
+      derivative(at + half, parts, k3);
+      for (int i = 0; i < n; ++i) stage[i] = state[i] + dt * k3[i];
+      system.plant_parts(stage, parts);
+      derivative(at + dt, parts, k4);
       for (int i = 0; i < n; ++i) {
-        double difference = Tableau::e[0] * stages[0][i];
-        for (int l = 2; l < 7; ++l) difference += Tableau::e[l] * stages[l][i];
-        const double larger = std::abs(state[i]) > std::abs(next_state[i]) ? std::abs(state[i]) : std::abs(next_state[i]);
-        const double scale = tolerance * (1 + larger);
-        error += (dt * difference / scale) * (dt * difference / scale);
+        next_state[i] = state[i] + sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
       }
-      error = std::sqrt(error / n);
+      system.plant_parts(next_state, parts);
+      derivative(at + dt, parts, k5);
+      // The error: the largest |estimate| / (1 + |entry|) over the entries, over the tolerance
+      // (mixed absolute and relative); NaN with a NaN entry.
+      double largest = 0;
+      bool finite = true;
+      for (int i = 0; i < n; ++i) {
+        const double a = std::abs(state[i]), b = std::abs(next_state[i]), larger = a > b ? a : b;
+        const double ratio = std::abs(sixth * (k4[i] - k5[i])) / (1 + larger);
+        finite = finite && ratio == ratio;
+        largest = ratio > largest ? ratio : largest;
+      }
+      const double error = finite ? largest * inverse_tolerance : std::nan("");
       if (!(error <= 1) && dt <= 1e-9 * h) {  // no step meets the tolerance: the state is leaving
         state = next_state;                   // every bound, which the bound test reports
         state[0] = std::nan("");
@@ -287,14 +293,16 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
       const bool accept = error <= 1;
       if (accept) {
         state = next_state;
-        stages[0] = stages[6];
+        end_parts = parts;
+        k1 = k5;
         done = last ? h : done + dt;
         ++plant_steps;
       }
-      // The next step: 0.9 error^(-1/5), between 0.2 and 5 times this one (0.2 for NaN); no growth
-      // after a rejection, and no shrinking below dt where the last step was cut short to end the hold.
-      const double factor = error <= 1.889568e-4 ? 5  // (0.9 / 5)^5: the largest factor, no power taken
-                            : error > 0 ? std::fmin(5.0, std::fmax(0.2, 0.9 * std::pow(error, -0.2)))
+      // The next step: 0.9 error^(-1/4) (a third-order estimate; two roots, not a power), between
+      // 0.2 and 5 times this one (0.2 for NaN); no growth after a rejection, and no shrinking
+      // below dt where the last step was cut short to end the hold.
+      const double factor = error <= 1.04976e-3 ? 5  // (0.9 / 5)^4: the largest factor
+                            : error > 0 ? std::fmin(5.0, std::fmax(0.2, 0.9 / std::sqrt(std::sqrt(error))))
                                         : 0.2;
       const double proposal = dt * (accept ? factor : std::fmin(1.0, factor));
       step = accept && last && dt < step ? std::fmax(step, proposal) : proposal;

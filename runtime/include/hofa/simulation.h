@@ -1,7 +1,7 @@
 // Closed loops around the nonlinear plant of a Law, beside the linear closed loop that was
 // assigned, started from the same initial output jets:
 //   sampled     zero-order hold at `rate` Hz, the controller evaluated at sample instants,
-//               the plant integrated over each hold by Dormand-Prince 5(4) to a tolerance, the
+//               the plant integrated over each hold by RK4 steps controlled to a tolerance, the
 //               linear loops by their exact discretization (LinearClosedLoop::step), with the
 //               real conditions of LoopEffects (docs/design.md §2 "Real conditions");
 //   continuous  the controller inside the right-hand side, everything integrated together
@@ -33,7 +33,7 @@ struct LoopEffects {
   long delay_samples = 0;  // u of t_k applied from t_(k + delay)
   // Accelerations added to q^(m) (coordinates entries, zero on entry) at time t; empty: none.
   std::function<void(double t, double* accelerations)> disturbance;
-  double plant_tolerance = 1e-12;  // per plant step (sampled mode)
+  double plant_tolerance = 1e-11;  // per plant step, on RK4's third-order estimate (sampled mode)
 };
 
 struct SimulationOptions {
@@ -59,7 +59,7 @@ struct Trajectory {
   Eigen::MatrixXd state, input, output, linear_output, reference;  // input: as applied; reference: r_o(t)
   int guard_activations = 0;
   std::vector<long> saturated_samples;  // per input: samples at which it was at a limit
-  long plant_steps = 0;                 // sampled mode: Dormand-Prince steps of the plant
+  long plant_steps = 0;                 // sampled mode: RK4 steps of the plant
   std::optional<Divergence> divergence;
   double wall_seconds = 0;  // the simulation loop only
 };
