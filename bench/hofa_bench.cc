@@ -94,7 +94,7 @@ void BM_Control_6dof_no_cse(benchmark::State& state) {
 }
 BENCHMARK(BM_Control_6dof_no_cse)->Name("BM_Control/quadrotor_6dof/no_cse");
 
-// 10 s of the seed model at 1 kHz, zero-order hold, the plant by Dormand-Prince 5(4) to 1e-12,
+// 10 s of the seed model at 1 kHz, zero-order hold, the plant by error-controlled RK4 (1e-11),
 // no I/O, into a reused Trajectory;
 // real_time_factor = simulated seconds per second.
 void BM_Simulate_planar_quadrotor(benchmark::State& state) {

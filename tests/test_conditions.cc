@@ -11,13 +11,13 @@
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include "test_util.h"
 
 namespace {
 
 hofa::LoopSettings defaults(const hofa::Law& law) { return {law.default_parameters(), law.default_gains(), 1e-2}; }
-constexpr double kG = 9.8;  // the seed's g
 
 // u = (t, 0): a controller whose input at a sample is its time, to see the delay line.
 class Clock : public hofa::Controller {
@@ -44,8 +44,8 @@ hofa_law_v1 unfused(hofa_law_v1 law) {
 
 }  // namespace
 
-// Outside its range, u_z1 = u1 is held at the bound and the paper form closes the x loop with
-// it: x'''' = u1 (cos(theta) u2 - sin(theta) theta'^2) (u1 constant) equals the assigned
+// Outside its range (above it or below it), u_z1 = u1 is held at the bound and the paper form
+// closes the x loop with it: x'''' = u1 (cos(theta) u2 - sin(theta) theta'^2) (u1 constant) equals the assigned
 // v1 - a . x^(0~3) at random states; inside, the saturated law is the exact law.
 TEST(SaturatedLaw, HoldsUz1AtTheBoundAndStillClosesTheZ1LoopExactly) {
   std::mt19937 random(7);
@@ -59,16 +59,18 @@ TEST(SaturatedLaw, HoldsUz1AtTheBoundAndStillClosesTheZ1LoopExactly) {
     for (int i = 0; i < 6; ++i) s[i] = uniform(random);
     const auto r = planar_quadrotor::reference_jets(4 * uniform(random) + 2);
     const double alpha = planar_quadrotor::leftover_law(s, r, p, k)[0];
-    // A range that holds alpha half of the time, the other half just below it.
-    const double upper = trial % 2 ? alpha + 1 : alpha - 0.5 - 0.5 * uniform(random);
-    const planar_quadrotor::Uz1 lower = planar_quadrotor::Uz1::Constant(-1e3), high = planar_quadrotor::Uz1::Constant(upper);
-    const auto u = planar_quadrotor::saturated_law(s, r, p, k, lower, high);
+    // A range that holds alpha half of the time; the other half alpha lies above it or below it.
+    const double shift = 0.5 + 0.5 * uniform(random);
+    const double bound = trial % 4 == 0 ? alpha - shift : alpha + shift;  // the one alpha passes
+    const planar_quadrotor::Uz1 low = planar_quadrotor::Uz1::Constant(trial % 4 == 2 ? bound : alpha - 1),
+                                high = planar_quadrotor::Uz1::Constant(trial % 4 == 0 ? bound : alpha + 1);
+    const auto u = planar_quadrotor::saturated_law(s, r, p, k, low, high);
     if (trial % 2) {
       for (int i = 0; i < 2; ++i) exact.relative(u[i], planar_quadrotor::exact_law(s, r, p, k)[i], trial);
       continue;
     }
     ++saturated;
-    EXPECT_EQ(u[0], upper);
+    EXPECT_EQ(u[0], bound);
     const double th = s[2], dth = s[5];
     const double x2 = u[0] * std::sin(th), x3 = u[0] * std::cos(th) * dth;
     const double x4 = u[0] * (std::cos(th) * u[1] - std::sin(th) * dth * dth);
@@ -105,27 +107,74 @@ TEST(Limits, ClipAtThePlantAndCountTheSamplesAtALimit) {
 }
 
 // The plant's own parameters and a disturbance, with no input: z'' = d - g_plant, so that
-// z(t) = (d - g_plant) t^2 / 2 whatever the law's g; x and theta stay at rest.
+// z(t) = (d - g_plant) t^2 / 2 whatever the law's g; x and theta stay at rest. (A controller of
+// its own runs sample by sample; the fused loop under the same effects is the next test's.)
 TEST(Plant, ItsOwnParametersAndTheDisturbanceMoveItAsWorkedOut) {
+  const hofa::Law law(planar_quadrotor::law_v1());
+  Off off;
+  hofa::SimulationOptions options;
+  options.duration = 2;
+  options.rate = 50;
+  options.effects.plant_parameters = Eigen::VectorXd::Constant(1, 9.0);  // g of the plant
+  options.effects.plant_tolerance = 1e-12;  // per step: 1e-10 over the 100 holds at most
+  options.effects.disturbance = [](double t, double* a) { a[1] += 2 + std::sin(t); };
+  const hofa::Trajectory run = hofa::simulate(law, off, defaults(law), Eigen::VectorXd::Zero(6), options);
+  hofa_test::Comparison z;
+  for (std::size_t k = 0; k < run.time.size(); ++k) {
+    const double t = run.time[k];
+    z.absolute(run.state(k, 1), (2 - 9.0) * t * t / 2 + t - std::sin(t), static_cast<long>(k));
+    EXPECT_EQ(run.state(k, 0), 0);
+    EXPECT_EQ(run.state(k, 2), 0);
+  }
+  z.expect_at_most(1e-10, "disturbed_fall_of_a_plant_with_g_9");
+}
+
+// The exact law's fused loop (the header's sampled_run) under every effect at once -- limits that
+// bind (the saturated law), the plant's own g, a disturbance, a delay and noise -- is the
+// runtime's sample-by-sample loop, number for number.
+TEST(Effects, TheFusedLoopIsTheSampleBySampleLoopUnderEveryEffect) {
+  const hofa_law_v1 plain = unfused(planar_quadrotor::law_v1());
+  std::vector<hofa::Trajectory> runs;
+  for (const hofa_law_v1* c : {&planar_quadrotor::law_v1(), &plain}) {
+    const hofa::Law law(*c);
+    hofa::LoopSettings settings = defaults(law);
+    settings.input_lower = Eigen::Vector2d(9.5, -50);  // hover is 9.8: the thrust limits bind
+    settings.input_upper = Eigen::Vector2d(10.2, 50);
+    hofa::ExactController controller(law, settings);
+    hofa::SimulationOptions options;
+    options.duration = 3;
+    options.effects.plant_parameters = Eigen::VectorXd::Constant(1, 9.6);
+    options.effects.disturbance = [](double t, double* a) { a[0] += 0.3 * std::sin(5 * t); };
+    options.effects.delay_samples = 2;
+    options.effects.noise_sigma = Eigen::VectorXd::Constant(6, 1e-4);
+    options.effects.noise_seed = 11;
+    runs.push_back(hofa::simulate(law, controller, settings, Eigen::VectorXd::Zero(6), options));
+  }
+  ASSERT_FALSE(runs[0].divergence) << runs[0].divergence->message;
+  EXPECT_GT(runs[0].saturated_samples[0], 100);
+  EXPECT_EQ(runs[0].saturated_samples, runs[1].saturated_samples);
+  EXPECT_EQ(runs[0].state, runs[1].state);
+  EXPECT_EQ(runs[0].input, runs[1].input);
+}
+
+// A disturbance that throws: the run stops, and its exception reaches the caller, from the fused
+// loop (noexcept, through the C struct) as from the sample-by-sample one.
+TEST(Effects, ADisturbanceThatThrowsReachesTheCaller) {
   const hofa_law_v1 plain = unfused(planar_quadrotor::law_v1());
   for (const hofa_law_v1* c : {&planar_quadrotor::law_v1(), &plain}) {
     const hofa::Law law(*c);
-    Off off;
+    hofa::ExactController controller(law, defaults(law));
     hofa::SimulationOptions options;
-    options.duration = 2;
-    options.rate = 50;
-    options.effects.plant_parameters = Eigen::VectorXd::Constant(1, 9.0);  // g of the plant
-    options.effects.plant_tolerance = 1e-12;  // per step: 1e-10 over the 100 holds at most
-    options.effects.disturbance = [](double t, double* a) { a[1] += 2 + std::sin(t); };
-    const hofa::Trajectory run = hofa::simulate(law, off, defaults(law), Eigen::VectorXd::Zero(6), options);
-    hofa_test::Comparison z;
-    for (std::size_t k = 0; k < run.time.size(); ++k) {
-      const double t = run.time[k];
-      z.absolute(run.state(k, 1), (2 - 9.0) * t * t / 2 + t - std::sin(t), static_cast<long>(k));
-      EXPECT_EQ(run.state(k, 0), 0);
-      EXPECT_EQ(run.state(k, 2), 0);
+    options.duration = 1;
+    options.effects.disturbance = [](double t, double*) {
+      if (t > 0.5) throw std::runtime_error("no wind data past 0.5 s");
+    };
+    try {
+      (void)hofa::simulate(law, controller, defaults(law), Eigen::VectorXd::Zero(6), options);
+      ADD_FAILURE() << "no exception";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "no wind data past 0.5 s");
     }
-    z.expect_at_most(1e-10, "disturbed_fall_of_a_plant_with_g_9");
   }
 }
 

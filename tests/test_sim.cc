@@ -6,8 +6,11 @@
 #include <hofa/error.h>
 #include <hofa/law.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "cli_runner.h"
 
@@ -141,6 +144,51 @@ TEST_F(Sim, RunsTheLinearBaselineOnAnyModel) {
     EXPECT_NE(json.find("\"baseline\": {\n    \"controller\": \"linear\""), std::string::npos) << json;
     EXPECT_EQ(json.find("null"), std::string::npos) << json;
   }
+}
+
+// Thrust limited to [0.1 g, 3 g] under a reference whose thrust would cross zero
+// (docs/figures/zero_crossing.yaml): without the limits the run diverges, a result naming
+// det_Gamma; with them it finishes finite, reports the saturation and the guard, and x, thrown
+// off its assigned loop as the thrust leaves its bound (by 4.8e-2 at t = 2.47), is back on it
+// (1.1e-4) before the next saturated stretch at t = 5.06.
+TEST_F(Sim, ThrustLimitsCarryAZeroCrossingReferenceAndTheLoopRecovers) {
+  const std::string limited = slurp(kSource / "docs/figures/zero_crossing.yaml");
+  hofa_test::write_file(dir / "limited.yaml", limited);
+  std::string free = limited;
+  free.erase(free.find("limits:"));
+  hofa_test::write_file(dir / "free.yaml", free);
+  const auto diverged = sim("free.yaml --json free.json --csv free.csv");
+  EXPECT_EQ(diverged.status, 2) << diverged.err;
+  const std::string free_json = slurp(dir / "free.json");
+  EXPECT_NE(free_json.find("\"diverged_at\": 1.97"), std::string::npos) << free_json;
+  EXPECT_NE(free_json.find("\"smallest_divisor\": {\"det_Gamma\": "), std::string::npos) << free_json;
+  EXPECT_LT(lines(slurp(dir / "free.csv")).size(), 1981u);  // up to the failure
+
+  const auto run = sim("limited.yaml --json out.json --csv out.csv");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::string json = slurp(dir / "out.json");
+  EXPECT_EQ(json.find("null"), std::string::npos);
+  EXPECT_EQ(json.find("diverged_at"), std::string::npos);
+  const std::size_t at = json.find("\"saturated_fraction\": {\"u1\": ");
+  ASSERT_NE(at, std::string::npos) << json;
+  const double saturated = std::stod(json.substr(at + 29));
+  EXPECT_GT(saturated, 0.005);
+  EXPECT_LT(saturated, 0.02);
+  // x - x_linear from the CSV (columns t, x, ..., u1, u2, x_ref, z_ref, x_linear, z_linear).
+  const auto rows = lines(slurp(dir / "out.csv"));
+  ASSERT_EQ(rows.size(), 10002u);
+  const auto departure = [&](std::size_t k) {
+    std::vector<double> v;
+    std::stringstream row(rows[k + 1]);
+    for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
+    return std::abs(v[1] - v[11]);
+  };
+  double before = 0, after = 0;
+  for (std::size_t k = 0; k < 1900; ++k) before = std::max(before, departure(k));
+  for (std::size_t k = 2000; k < 3000; ++k) after = std::max(after, departure(k));
+  EXPECT_LT(before, 5e-4);
+  EXPECT_GT(after, 1e-2);                     // thrown off as the thrust leaves its bound
+  EXPECT_LT(departure(5050), 2 * before);     // and back before the next stretch
 }
 
 TEST_F(Sim, WritesAPlot) {

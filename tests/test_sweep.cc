@@ -118,10 +118,27 @@ TEST_F(Sweep, MergeRefusesShardsThatDoNotMakeOneSweep) {
   };
   expect("a.json", "error: the shards hold 2 of the 4 trials (trial 2 is missing)");
   expect("a.json a.json b.json", "a.json: error: trial 0 is in two shards");
-  expect("a.json c.json", "c.json: error: a shard of another sweep (its model, trials or settings differ from a.json's)");
+  expect("a.json c.json",
+         "c.json: error: a shard of another sweep (its model, trials, settings or tolerance differ from a.json's)");
+  std::string short_row = slurp(dir / "b.json");
+  const std::size_t tolerance = short_row.find("\"tolerance\": [[");
+  ASSERT_NE(tolerance, std::string::npos);
+  short_row.erase(short_row.find(',', tolerance), short_row.find(']', tolerance) - short_row.find(',', tolerance));
+  hofa_test::write_file(dir / "short.json", short_row);
+  expect("short.json", "short.json: error: the tolerance needs a row per controller and an entry per output");
   expect("bad.json", "bad.json: error: not the records of a hofa sweep shard (hofa sweep --shard K/N --json F)");
   expect("none.json", "none.json: error: cannot open the shard's records");
   EXPECT_EQ(hofa("sweep merge a.json b.json --json out.json").status, 0);
+}
+
+// A trial whose start the spread puts beyond the divergence limit is a trial that diverged, on
+// any thread; the sweep reports it and goes on.
+TEST_F(Sweep, ATrialThatCannotStartCountsAsDiverged) {
+  const auto run = hofa("sweep " + seed() + " --trials 4 --duration 1 --start 1e7 --jobs 2 --json -");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(number_after(run.out, "\"success_rate\": "), 0);
+  EXPECT_EQ(number_after(run.out, "\"diverged\": "), 4);
+  EXPECT_NE(run.out.find("\"median\": null"), std::string::npos) << run.out;
 }
 
 TEST_F(Sweep, OptionValuesAreValidated) {
@@ -130,7 +147,7 @@ TEST_F(Sweep, OptionValuesAreValidated) {
     EXPECT_EQ(run.status, 1) << arguments;
     EXPECT_EQ(run.err, message + "\n") << arguments;
   };
-  expect(seed() + " --trials 0", "error: --trials must be 1 to 1e8");
+  expect(seed() + " --trials 0", "error: --trials must be 1 to 1e9");
   expect(seed() + " --mismatch 1", "error: --mismatch must be a fraction in [0, 1)");
   expect(seed() + " --noise -1", "error: --noise must be a non-negative finite sigma");
   expect(seed() + " --jobs 0", "error: --jobs must be 1 to 1024");

@@ -37,7 +37,7 @@ std::pair<long, long> shard_range(const std::string& shard, long trials) {
 }
 
 void check_options(const SweepArguments& a) {
-  if (a.trials < 1 || a.trials > 100'000'000) throw Error({}, "--trials must be 1 to 1e8");
+  if (a.trials < 1 || a.trials > 1'000'000'000) throw Error({}, "--trials must be 1 to 1e9");
   if (!(std::isfinite(a.mismatch) && a.mismatch >= 0 && a.mismatch < 1)) {
     throw Error({}, "--mismatch must be a fraction in [0, 1)");
   }
@@ -126,7 +126,11 @@ Shard read_shard(const std::string& path) {
     h.outputs = root["outputs"].as<std::vector<std::string>>();
     h.inputs = root["inputs"].as<std::vector<std::string>>();
     for (const YAML::Node& row : root["tolerance"]) h.tolerance.push_back(numbers(row));
-    if (h.tolerance.size() != h.controllers.size()) throw Error({path, 0, 0}, "a tolerance per controller is missing");
+    const bool tolerances_fit = std::all_of(h.tolerance.begin(), h.tolerance.end(),
+                                            [&](const std::vector<double>& row) { return row.size() == h.outputs.size(); });
+    if (h.tolerance.size() != h.controllers.size() || !tolerances_fit) {
+      throw Error({path, 0, 0}, "the tolerance needs a row per controller and an entry per output");
+    }
     for (const YAML::Node& r : root["records"]) {
       TrialRecord record;
       record.trial = r["trial"].as<long>();
@@ -223,7 +227,7 @@ int run_sweep(const SweepArguments& arguments) {
             << " s on " << arguments.jobs << " thread(s)\n";
   if (!arguments.shard.empty()) {
     write_output(arguments.json, shard_json(header, arguments.shard, records));
-    std::cout << "wrote the records of trials " << first << " to " << last - 1 << " (shard " << arguments.shard
+    std::cerr << "hofa: wrote the records of trials " << first << " to " << last - 1 << " (shard " << arguments.shard
               << ") to " << arguments.json << "\n";
     return 0;
   }
@@ -242,8 +246,9 @@ int run_sweep_merge(const std::vector<std::string>& shards, const std::string& j
   for (std::size_t s = 0; s < read.size(); ++s) {
     const SweepHeader& h = read[s].header;
     if (h.model != header.model || h.trials != header.trials || h.settings != header.settings ||
-        h.controllers != header.controllers || h.outputs != header.outputs || h.inputs != header.inputs) {
-      throw Error({shards[s], 0, 0}, "a shard of another sweep (its model, trials or settings differ from " +
+        h.controllers != header.controllers || h.outputs != header.outputs || h.inputs != header.inputs ||
+        h.tolerance != header.tolerance) {
+      throw Error({shards[s], 0, 0}, "a shard of another sweep (its model, trials, settings or tolerance differ from " +
                                          shards.front() + "'s)");
     }
     for (TrialRecord& r : read[s].records) {

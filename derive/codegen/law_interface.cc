@@ -181,7 +181,7 @@ const std::vector<LawDatum>& law_data() {
       {"const char* const*", "output_names", "kOutputNames", false, "outputs"},
       {"const char* const*", "parameter_names", "kParameterNames", true, "parameters (NULL if none)"},
       {"const char* const*", "gain_names", "kGainNames", false, "gains"},
-      {"const char* const*", "singularity_names", "kSingularityNames", false, "singularities"},
+      {"const char* const*", "singularity_names", "kSingularityNames", false, "singularities (NULL if none)"},
       {"const int*", "output_degrees", "kOutputDegrees", false, "outputs: d_o, the characteristic's degree"},
       {"const int*", "numerator_terms", "kNumeratorTerms", false,
        "outputs: p_o + 1; gains hold a_0..a_{d-1}, b_0..b_p per output"},

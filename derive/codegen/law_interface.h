@@ -60,7 +60,8 @@ struct LawDatum {
 [[nodiscard]] const std::vector<LawDatum>& law_data();
 
 // The version of the layout: a law built for another is refused by hofa::Law and rebuilt by
-// `hofa sim`. 2 since `sampled_run`.
+// `hofa sim`. 2 since `sampled_run`; 3 since the loop effects (hofa_loop_effects), plant_parts,
+// saturated_law, input_map_at and singularity_names.
 constexpr int kLawAbiVersion = 3;
 
 // runtime/include/hofa/law_abi.h.

@@ -26,10 +26,7 @@ double (*unary_function(const std::string& name))(double) {
 
 }  // namespace
 
-TimeFunction::TimeFunction(const GiNaC::ex& e, const GiNaC::symbol& t) {
-  compile(e, t);
-  stack_.reserve(program_.size());
-}
+TimeFunction::TimeFunction(const GiNaC::ex& e, const GiNaC::symbol& t) { compile(e, t); }
 
 void TimeFunction::compile(const GiNaC::ex& e, const GiNaC::symbol& t) {
   if (GiNaC::is_a<GiNaC::symbol>(e)) {
@@ -66,6 +63,7 @@ void TimeFunction::compile(const GiNaC::ex& e, const GiNaC::symbol& t) {
 }
 
 double TimeFunction::operator()(double t) const {
+  thread_local std::vector<double> stack_;  // reused: no allocation once it has grown
   stack_.clear();
   for (const Instruction& i : program_) {
     switch (i.op) {

@@ -14,6 +14,7 @@ class TimeFunction {
   // Throws std::invalid_argument for what it cannot evaluate (another symbol, an unknown
   // function); the caller reports it at the expression's place.
   TimeFunction(const GiNaC::ex& e, const GiNaC::symbol& t);
+  // Safe to call from several threads at once (the evaluation stack is the thread's).
   [[nodiscard]] double operator()(double t) const;
 
  private:
@@ -27,7 +28,6 @@ class TimeFunction {
   };
   void compile(const GiNaC::ex& e, const GiNaC::symbol& t);
   std::vector<Instruction> program_;
-  mutable std::vector<double> stack_;
 };
 
 }  // namespace hofa

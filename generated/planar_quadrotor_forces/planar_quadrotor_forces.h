@@ -132,8 +132,9 @@ inline void step_linear_loops(const GainsLayout& layout, const double* step, con
   }
 }
 
-// Gaussian deviates from a seed, the same on every platform (the noise of hofa_loop_effects):
-// xoshiro256** (Blackman and Vigna) seeded by SplitMix64, normals by Marsaglia's polar method.
+// Gaussian deviates from a seed (the noise of hofa_loop_effects): xoshiro256** (Blackman and
+// Vigna) seeded by SplitMix64, the same bits on every platform, and normals by Marsaglia's polar
+// method (through std::log and std::sqrt, so the same numbers wherever the libm is the same).
 class NormalSequence {
  public:
   explicit NormalSequence(std::uint64_t seed) noexcept {
@@ -211,7 +212,8 @@ constexpr int plant_step_operations(int state_size, int inputs) {
 // absolute and relative, in every entry) and carried from hold to hold. The plant is affine in u,
 // so each stage evaluates its parts (drift, B) once: k5 is the parts at the step's end under the
 // held u, and the same parts under the next sample's u are the next hold's first stage. At 1 kHz
-// this is one step of four evaluations a hold for the shipped models.
+// this is one step of four evaluations a hold for the shipped models but the stiff flexible joint
+// (3.5 steps).
 //
 // System: the types State, Input, PlantParts (state x (1 + inputs)), ReferenceJets (outputs x
 // jets), Window (outputs x 4), LinearState and Coordinates, Eigen matrices of fixed or dynamic
@@ -292,6 +294,7 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
     }
     if (effects.input_lower != nullptr) {
       for (int i = 0; i < u.size(); ++i) {
+        if (applied[i] != applied[i]) continue;  // NaN passes, for the bound test to report
         applied[i] = std::fmin(std::fmax(applied[i], effects.input_lower[i]),
             effects.input_upper[i]);
         const bool bound = applied[i] == effects.input_lower[i] || applied[i] == effects.input_upper[i];
@@ -316,7 +319,7 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
     // The plant over [t, t + h) with `applied` held: RK4 steps and their third-order estimate.
     double done = 0;
     derivative(t, end_parts, k1);
-    while (done < h) {
+    for (long tries = 0; done < h; ++tries) {
       const bool last = step >= (h - done) * (1 - 1e-12);
       const double dt = last ? h - done : step, at = t + done;
       const double half = dt / 2, sixth = dt / 6;
@@ -345,9 +348,11 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
         largest = ratio > largest ? ratio : largest;
       }
       const double error = finite ? largest * inverse_tolerance : std::nan("");
-      if (!(error <= 1) && dt <= 1e-9 * h) {  // no step meets the tolerance: the state is leaving
-        state = next_state;                   // every bound, which the bound test reports
-        state[0] = std::nan("");
+      // No step meets the tolerance (the state is leaving every bound), or a million steps have
+      // not reached the hold's end (a plant too stiff to integrate): the state becomes NaN, which
+      // the bound test reports.
+      if ((!(error <= 1) && dt <= 1e-9 * h) || tries == 1'000'000) {
+        for (int i = 0; i < n; ++i) state[i] = std::nan("");
         break;
       }
       const bool accept = error <= 1;

@@ -26,9 +26,16 @@ inline std::string scientific(double value) {
   return buffer;
 }
 
+// A JSON string: quotes and backslashes escaped, control characters as \u00XX.
 inline std::string quoted(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char escape[8];
+      std::snprintf(escape, sizeof escape, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      out += escape;
+      continue;
+    }
     if (c == '"' || c == '\\') out += '\\';
     out += c;
   }

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <sstream>
 
 #include "hofa/error.h"
@@ -86,14 +87,27 @@ class EffectsView {
     accelerations_ = Eigen::VectorXd::Zero(law.coordinates());
   }
   [[nodiscard]] const hofa_loop_effects& c() const { return c_; }
+  void rethrow_failure() const {
+    if (failure_) std::rethrow_exception(failure_);
+  }
 
  private:
-  static void disturb(void* context, double t, double* accelerations) {
+  // Called from the loop, which may be a noexcept sampled_run: a disturbance that throws makes
+  // the accelerations NaN (the run stops there) and its exception is rethrown after the run.
+  static void disturb(void* context, double t, double* accelerations) noexcept {
     auto& self = *static_cast<EffectsView*>(context);
     for (Eigen::Index i = 0; i < self.accelerations_.size(); ++i) accelerations[i] = 0;
-    self.effects_.disturbance(t, accelerations);
+    try {
+      if (!self.failure_) self.effects_.disturbance(t, accelerations);
+    } catch (...) {
+      self.failure_ = std::current_exception();
+    }
+    if (self.failure_) {
+      for (Eigen::Index i = 0; i < self.accelerations_.size(); ++i) accelerations[i] = std::nan("");
+    }
   }
   const LoopEffects& effects_;
+  std::exception_ptr failure_;
   std::vector<double> delay_line_;
   Eigen::VectorXd accelerations_;
   hofa_loop_effects c_{};
@@ -103,6 +117,7 @@ class EffectsView {
 void clip(const LoopSettings& settings, Eigen::VectorXd& u, std::vector<long>* saturated) {
   if (!settings.limited()) return;
   for (Eigen::Index i = 0; i < u.size(); ++i) {
+    if (u[i] != u[i]) continue;  // NaN passes, for the bound test to report
     u[i] = std::fmin(std::fmax(u[i], settings.input_lower[i]), settings.input_upper[i]);
     const bool bound = u[i] == settings.input_lower[i] || u[i] == settings.input_upper[i];
     if (bound && saturated != nullptr) ++(*saturated)[static_cast<std::size_t>(i)];
@@ -124,6 +139,7 @@ long continuous_loop(const Law& law, Controller& controller, const LoopSettings&
   Eigen::VectorXd y(n + linear.size()), state(n), u(law.inputs()), y_linear(law.outputs());
   Eigen::VectorXd disturbance = Eigen::VectorXd::Zero(law.coordinates());
   out.saturated_samples.assign(static_cast<std::size_t>(law.inputs()), 0);
+  out.plant_steps = 0;
   y << initial_state, w;
   const Rhs rhs = [&](double t, const Eigen::VectorXd& yy, Eigen::VectorXd& dy) {
     dy.resize(yy.size());
@@ -265,7 +281,7 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
     // Zero-order hold: u held over each sample while the plant is integrated and the linear
     // loops take their exact discretization; in one call where the controller has a fused loop.
     linear.discretize(h);
-    const EffectsView effects(law, settings, options.effects, out);
+    EffectsView effects(law, settings, options.effects, out);  // not const: a disturbance failure is kept
     const Controller::SampledArrays arrays{linear.step_matrices().data(), w.data(), out.state.data(),
                                            out.input.data(), out.reference.data(), out.linear_output.data()};
     long done = controller.run_sampled(initial_state, settings, samples, h, options.divergence_limit, effects.c(),
@@ -278,6 +294,7 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
                                   arrays.linear_step, arrays.linear_state,
                                   {samples + 1, arrays.states, arrays.inputs, arrays.references, arrays.linear_outputs});
     }
+    effects.rethrow_failure();
     if (done <= samples) {
       Divergence divergence;
       divergence.time = static_cast<double>(done) * h;

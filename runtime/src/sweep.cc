@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <exception>
+#include <mutex>
 #include <thread>
 
 #include "hofa/error.h"
@@ -28,12 +30,23 @@ TrialOutcome outcome(const Trajectory& run) {
   return o;
 }
 
-// One controller's run, into `scratch` (the trajectory's storage, reused).
+// One controller's run, into `scratch` (the trajectory's storage, reused). A start that the
+// run refuses (beyond the divergence limit, where a trial's spread put it) is a trial that
+// diverged at once.
 TrialOutcome run_one(const Law& law, const LoopSettings& settings, const std::string& name,
                      const ControllerFactory& make, const Eigen::VectorXd& start, const SimulationOptions& options,
                      Trajectory& scratch) {
   const std::unique_ptr<Controller> controller = make(name);
-  simulate(law, *controller, settings, start, options, scratch);
+  try {
+    simulate(law, *controller, settings, start, options, scratch);
+  } catch (const Error&) {
+    TrialOutcome failed;
+    failed.diverged = true;
+    failed.finite = false;
+    failed.steady_rms.assign(static_cast<std::size_t>(law.outputs()), std::nan(""));
+    failed.saturated_fraction.assign(static_cast<std::size_t>(law.inputs()), 0.0);
+    return failed;
+  }
   return outcome(scratch);
 }
 
@@ -65,9 +78,10 @@ std::vector<TrialRecord> run_trials(const Law& law, const LoopSettings& settings
                                     const Eigen::VectorXd& start, const SweepOptions& options, long first, long last,
                                     int jobs) {
   if (!(0 <= first && first <= last && last <= options.trials)) throw Error({}, "sweep: trials out of range");
+  if (last - first > 10'000'000) throw Error({}, "sweep: at most 1e7 trials in one run (split the rest with --shard)");
   std::vector<TrialRecord> records(static_cast<std::size_t>(last - first));
   std::atomic<long> next{first};
-  const auto work = [&] {
+  const auto trials = [&] {
     Trajectory scratch;
     for (long trial; (trial = next++) < last;) {
       // The trial's draws: its plant, its start, its noise sequence.
@@ -89,10 +103,25 @@ std::vector<TrialRecord> run_trials(const Law& law, const LoopSettings& settings
       }
     }
   };
+  std::mutex failed;
+  std::exception_ptr failure;  // the first that a thread met, rethrown once all have joined
+  const auto work = [&] {
+    try {
+      trials();
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(failed);
+      if (!failure) failure = std::current_exception();
+      next = last;  // the others stop at their next trial
+    }
+  };
   std::vector<std::thread> threads;
-  for (int j = 1; j < std::max(jobs, 1); ++j) threads.emplace_back(work);
+  try {
+    for (int j = 1; j < std::max(jobs, 1); ++j) threads.emplace_back(work);
+  } catch (...) {  // no thread to be had: those started finish, and this one does the rest
+  }
   work();
   for (std::thread& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
   return records;
 }
 
@@ -127,7 +156,7 @@ SweepSummary summarize(const std::vector<TrialRecord>& records, const std::vecto
       }
       bool within = o.finite;
       for (std::size_t i = 0; i < outputs; ++i) {
-        steady[i].push_back(o.steady_rms[i]);
+        if (!std::isnan(o.steady_rms[i])) steady[i].push_back(o.steady_rms[i]);  // NaN would not sort
         within = within && o.steady_rms[i] <= tolerance[c][i];
       }
       successes += within ? 1 : 0;

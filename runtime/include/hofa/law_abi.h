@@ -62,7 +62,7 @@ typedef struct hofa_law_v1 {
   const char* const* output_names; /* outputs */
   const char* const* parameter_names; /* parameters (NULL if none) */
   const char* const* gain_names; /* gains */
-  const char* const* singularity_names; /* singularities */
+  const char* const* singularity_names; /* singularities (NULL if none) */
   const int* output_degrees; /* outputs: d_o, the characteristic's degree */
   const int* numerator_terms; /* outputs: p_o + 1; gains hold a_0..a_{d-1}, b_0..b_p per output */
   const double* default_parameters; /* parameters (NULL if none) */

@@ -19,7 +19,7 @@ struct Run {
 struct RunReport {
   std::string model;
   double duration = 0;
-  std::string mode;  // "sampled at 1000 Hz (RK4)" or "continuous (Dormand-Prince 5(4))"
+  std::string mode;  // "sampled at 1000 Hz (zero-order hold, ...)" or "continuous (Dormand-Prince 5(4), ...)"
   std::vector<std::string> output_names;
   std::vector<std::string> units;  // per output, "" if unknown
   std::vector<std::string> input_names;

@@ -32,6 +32,7 @@ struct LoopEffects {
   std::uint64_t noise_seed = 0;
   long delay_samples = 0;  // u of t_k applied from t_(k + delay)
   // Accelerations added to q^(m) (coordinates entries, zero on entry) at time t; empty: none.
+  // Called at every stage, on the thread of the run; what it throws is rethrown after the run.
   std::function<void(double t, double* accelerations)> disturbance;
   double plant_tolerance = 1e-11;  // per plant step, on RK4's third-order estimate (sampled mode)
 };
