@@ -27,9 +27,7 @@ void derive_or_check(bool derive, const std::string& spec_path, const std::strin
                      const hofa::BudgetLimits& limits) {
   hofa::EmitOptions options;
   if (no_cse) options = {false, "_no_cse"};
-  hofa::Budget::arm_watchdog(spec_path, limits);
-  const hofa::Pipeline pipeline(spec_path, options, limits);
-  hofa::Budget::disarm_watchdog();
+  const hofa::Pipeline pipeline = hofa::watched_pipeline(spec_path, options, limits);
   if (derive) {
     const std::string name = pipeline.model.name + options.suffix;
     hofa::write_generated(output_directory, name, pipeline.emission);

@@ -46,6 +46,21 @@ Eigen::VectorXd initial_state(const Pipeline& pipeline) {
   return state;
 }
 
+Pipeline watched_pipeline(const std::string& spec_path, const EmitOptions& options, const BudgetLimits& limits) {
+  struct Watchdog {
+    Watchdog(const std::string& spec, const BudgetLimits& l) { Budget::arm_watchdog(spec, l); }
+    ~Watchdog() { Budget::disarm_watchdog(); }
+  } const watchdog(spec_path, limits);
+  return Pipeline(spec_path, options, limits);  // built in the caller's place (no copy, no move)
+}
+
+void check_outputs(const std::vector<const std::string*>& paths, const std::string& plot) {
+  for (const std::string* path : paths) {
+    if (!path->empty()) check_output_path(*path);
+  }
+  if (plot == "-") throw Error({}, "--plot needs a file name (a PNG is not written to the terminal)");
+}
+
 Law load_law(const Pipeline& pipeline) {
   const CompiledLaw compiled = compile_law(pipeline);
   if (!compiled.rebuilt_because.empty()) {
@@ -72,10 +87,7 @@ void check_options(const SimArguments& arguments) {
   require_positive(arguments.rate, "--rate");
   if (arguments.duration) require_positive(*arguments.duration, "--duration");
   require_positive(arguments.guard_margin, "--guard-margin");
-  for (const std::string* path : {&arguments.csv, &arguments.json, &arguments.plot}) {
-    if (!path->empty()) check_output_path(*path);
-  }
-  if (arguments.plot == "-") throw Error({}, "--plot needs a file name (a PNG is not written to the terminal)");
+  check_outputs({&arguments.csv, &arguments.json, &arguments.plot}, arguments.plot);
 }
 
 // The trajectory is recorded at the rate in both modes: bounded in samples and in memory.
@@ -146,9 +158,7 @@ void check_reference_finite(const Pipeline& pipeline, const std::string& spec_pa
 
 int run_sim(const SimArguments& arguments) {
   check_options(arguments);
-  Budget::arm_watchdog(arguments.spec_path, arguments.limits);
-  const Pipeline pipeline(arguments.spec_path, {}, arguments.limits);
-  Budget::disarm_watchdog();
+  const Pipeline pipeline = watched_pipeline(arguments.spec_path, {}, arguments.limits);
   SimulationOptions options;
   options.duration = arguments.duration.value_or(pipeline.spec.simulation.duration.value_or(10.0));
   options.rate = arguments.rate;

@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -31,6 +32,15 @@ struct SimArguments {
 // Returns the exit status: 0, or 2 where a controller diverged (its results written up to
 // there, the others' whole); throws hofa::Error for bad input.
 int run_sim(const SimArguments& arguments);
+
+// The spec's pipeline under the command line's watchdog (Budget::arm_watchdog), disarmed once
+// it is built or has thrown.
+[[nodiscard]] Pipeline watched_pipeline(const std::string& spec_path, const EmitOptions& options,
+                                        const BudgetLimits& limits);
+
+// The output files a command will write, checked before any work (check_output_path); a plot
+// is a file, never "-".
+void check_outputs(const std::vector<const std::string*>& paths, const std::string& plot);
 
 // The law of the pipeline compiled (or from the cache) and loaded, saying which on stderr.
 [[nodiscard]] Law load_law(const Pipeline& pipeline);

@@ -50,10 +50,7 @@ void check_options(const SweepArguments& a) {
   require_positive(a.rate, "--rate");
   if (a.duration) require_positive(*a.duration, "--duration");
   require_positive(a.guard_margin, "--guard-margin");
-  for (const std::string* path : {&a.json, &a.plot}) {
-    if (!path->empty()) check_output_path(*path);
-  }
-  if (a.plot == "-") throw Error({}, "--plot needs a file name (a PNG is not written to the terminal)");
+  check_outputs({&a.json, &a.plot}, a.plot);
   if (!a.shard.empty()) {
     (void)shard_range(a.shard, a.trials);
     if (a.json.empty()) throw Error({}, "--shard writes its trials' records: give --json");
@@ -170,9 +167,7 @@ void write_results(const SweepHeader& header, const std::vector<TrialRecord>& re
 
 int run_sweep(const SweepArguments& arguments) {
   check_options(arguments);
-  Budget::arm_watchdog(arguments.spec_path, arguments.limits);
-  const Pipeline pipeline(arguments.spec_path, {}, arguments.limits);
-  Budget::disarm_watchdog();
+  const Pipeline pipeline = watched_pipeline(arguments.spec_path, {}, arguments.limits);
 
   SweepOptions options;
   options.trials = arguments.trials;
@@ -236,9 +231,7 @@ int run_sweep(const SweepArguments& arguments) {
 }
 
 int run_sweep_merge(const std::vector<std::string>& shards, const std::string& json, const std::string& plot) {
-  if (!json.empty()) check_output_path(json);
-  if (!plot.empty()) check_output_path(plot);
-  if (plot == "-") throw Error({}, "--plot needs a file name (a PNG is not written to the terminal)");
+  check_outputs({&json, &plot}, plot);
   std::vector<Shard> read;
   for (const std::string& path : shards) read.push_back(read_shard(path));
   const SweepHeader& header = read.front().header;

@@ -132,6 +132,14 @@ inline void step_linear_loops(const GainsLayout& layout, const double* step, con
   }
 }
 
+// An input within [lower, upper] (NaN passes, for the bound test to report); whether it is then
+// at a limit, the count of saturation.
+inline bool limit_input(double& u, double lower, double upper) noexcept {
+  if (u != u) return false;
+  u = std::fmin(std::fmax(u, lower), upper);
+  return u == lower || u == upper;
+}
+
 // Gaussian deviates from a seed (the noise of hofa_loop_effects): xoshiro256** (Blackman and
 // Vigna) seeded by SplitMix64, the same bits on every platform, and normals by Marsaglia's polar
 // method (through std::log and std::sqrt, so the same numbers wherever the libm is the same).
@@ -294,10 +302,7 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
     }
     if (effects.input_lower != nullptr) {
       for (int i = 0; i < u.size(); ++i) {
-        if (applied[i] != applied[i]) continue;  // NaN passes, for the bound test to report
-        applied[i] = std::fmin(std::fmax(applied[i], effects.input_lower[i]),
-            effects.input_upper[i]);
-        const bool bound = applied[i] == effects.input_lower[i] || applied[i] == effects.input_upper[i];
+        const bool bound = limit_input(applied[i], effects.input_lower[i], effects.input_upper[i]);
         if (bound && effects.saturated_samples != nullptr) ++effects.saturated_samples[i];
       }
     }

@@ -71,7 +71,9 @@ struct ControllerSystem {
 class EffectsView {
  public:
   EffectsView(const Law& law, const LoopSettings& settings, const LoopEffects& effects, Trajectory& out)
-      : effects_(effects), delay_line_(static_cast<std::size_t>(effects.delay_samples * law.inputs())) {
+      : effects_(effects),
+        delay_line_(static_cast<std::size_t>(effects.delay_samples * law.inputs())),
+        coordinates_(law.coordinates()) {
     c_.plant_parameters = effects.plant_parameters.size() > 0 ? effects.plant_parameters.data() : nullptr;
     if (settings.limited()) c_.input_lower = settings.input_lower.data(), c_.input_upper = settings.input_upper.data();
     out.saturated_samples.assign(static_cast<std::size_t>(law.inputs()), 0);
@@ -84,7 +86,6 @@ class EffectsView {
     c_.plant_tolerance = effects.plant_tolerance;
     out.plant_steps = 0;
     c_.plant_steps = &out.plant_steps;
-    accelerations_ = Eigen::VectorXd::Zero(law.coordinates());
   }
   [[nodiscard]] const hofa_loop_effects& c() const { return c_; }
   void rethrow_failure() const {
@@ -96,20 +97,20 @@ class EffectsView {
   // the accelerations NaN (the run stops there) and its exception is rethrown after the run.
   static void disturb(void* context, double t, double* accelerations) noexcept {
     auto& self = *static_cast<EffectsView*>(context);
-    for (Eigen::Index i = 0; i < self.accelerations_.size(); ++i) accelerations[i] = 0;
+    for (int i = 0; i < self.coordinates_; ++i) accelerations[i] = 0;
     try {
       if (!self.failure_) self.effects_.disturbance(t, accelerations);
     } catch (...) {
       self.failure_ = std::current_exception();
     }
     if (self.failure_) {
-      for (Eigen::Index i = 0; i < self.accelerations_.size(); ++i) accelerations[i] = std::nan("");
+      for (int i = 0; i < self.coordinates_; ++i) accelerations[i] = std::nan("");
     }
   }
   const LoopEffects& effects_;
   std::exception_ptr failure_;
   std::vector<double> delay_line_;
-  Eigen::VectorXd accelerations_;
+  int coordinates_;  // entries of a disturbance's accelerations
   hofa_loop_effects c_{};
 };
 
@@ -117,9 +118,7 @@ class EffectsView {
 void clip(const LoopSettings& settings, Eigen::VectorXd& u, std::vector<long>* saturated) {
   if (!settings.limited()) return;
   for (Eigen::Index i = 0; i < u.size(); ++i) {
-    if (u[i] != u[i]) continue;  // NaN passes, for the bound test to report
-    u[i] = std::fmin(std::fmax(u[i], settings.input_lower[i]), settings.input_upper[i]);
-    const bool bound = u[i] == settings.input_lower[i] || u[i] == settings.input_upper[i];
+    const bool bound = detail::limit_input(u[i], settings.input_lower[i], settings.input_upper[i]);
     if (bound && saturated != nullptr) ++(*saturated)[static_cast<std::size_t>(i)];
   }
 }
