@@ -9,9 +9,11 @@
 #include <hofa/sampled_loop.h>
 #include <hofa/simulation.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <vector>
 
 #include "test_util.h"
 
@@ -205,20 +207,39 @@ TEST(Delay, AppliesEachInputDSamplesLater) {
 }
 
 // The noise: a standard normal sequence from its seed, the same on every platform (its own
-// generator), with mean 0 and variance 1; the same seed gives the same run, fused or not,
-// another seed another run, and noise takes x away from its assigned linear loop.
+// generator): its moments, its tails (the ziggurat's wedges and its tail beyond r = 3.654) and
+// its distribution (Kolmogorov-Smirnov against the normal CDF) are the normal's; the same seed
+// gives the same run, fused or not, another seed another run, and noise takes x away from its
+// assigned linear loop.
 TEST(Noise, IsSeededGaussianAndHurtsTrackingAsItGrows) {
   hofa::detail::NormalSequence normal(42), again(42);
-  double sum = 0, squares = 0;
-  constexpr int kDraws = 200000;
-  for (int i = 0; i < kDraws; ++i) {
-    const double x = normal.next();
+  constexpr int kDraws = 1000000;
+  std::vector<double> draws(kDraws);
+  double sum = 0, squares = 0, fourth = 0;
+  for (double& x : draws) {
+    x = normal.next();
     ASSERT_EQ(x, again.next());
     sum += x;
     squares += x * x;
+    fourth += x * x * x * x;
   }
-  EXPECT_LT(std::abs(sum / kDraws), 5.0 / std::sqrt(kDraws));  // 5 standard errors
-  EXPECT_LT(std::abs(squares / kDraws - 1), 5 * std::sqrt(2.0 / kDraws));
+  const double n = kDraws;
+  EXPECT_LT(std::abs(sum / n), 5 / std::sqrt(n));  // 5 standard errors each
+  EXPECT_LT(std::abs(squares / n - 1), 5 * std::sqrt(2 / n));
+  EXPECT_LT(std::abs(fourth / n - 3), 5 * std::sqrt(96 / n));  // var(x^4) = 105 - 9
+  for (const double a : {1.0, 2.0, 3.0, 3.6541528853610088, 4.0, 4.5}) {
+    const double p = std::erfc(a / std::sqrt(2.0));  // P(|x| > a)
+    const double beyond = static_cast<double>(std::count_if(draws.begin(), draws.end(), [a](double x) { return std::abs(x) > a; }));
+    EXPECT_LT(std::abs(beyond - n * p), 5 * std::sqrt(n * p * (1 - p)) + 1) << "P(|x| > " << a << ")";
+  }
+  std::sort(draws.begin(), draws.end());
+  double distance = 0;  // the Kolmogorov-Smirnov statistic
+  for (int i = 0; i < kDraws; ++i) {
+    const double cdf = 0.5 * std::erfc(-draws[static_cast<std::size_t>(i)] / std::sqrt(2.0));
+    distance = std::max({distance, std::abs(cdf - i / n), std::abs((i + 1) / n - cdf)});
+  }
+  EXPECT_LT(distance, 1.95 / std::sqrt(n));  // the 0.1% critical value
+  EXPECT_NE(hofa::detail::NormalSequence(43).next(), hofa::detail::NormalSequence(42).next());
 
   const hofa_law_v1 plain = unfused(planar_quadrotor::law_v1());
   const auto deviation = [&](const hofa_law_v1& c, double sigma, std::uint64_t seed, hofa::Trajectory* out = nullptr) {

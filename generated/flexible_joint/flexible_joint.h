@@ -135,16 +135,19 @@ inline void step_linear_loops(const GainsLayout& layout, const double* step, con
 // at a limit, the count of saturation.
 inline bool limit_input(double& u, double lower, double upper) noexcept {
   if (u != u) return false;
-  u = std::fmin(std::fmax(u, lower), upper);
+  u = u < lower ? lower : u > upper ? upper : u;
   return u == lower || u == upper;
 }
 
 // Gaussian deviates from a seed (the noise of hofa_loop_effects): xoshiro256** (Blackman and
-// Vigna) seeded by SplitMix64, the same bits on every platform, and normals by Marsaglia's polar
-// method (through std::log and std::sqrt, so the same numbers wherever the libm is the same).
+// Vigna) seeded by SplitMix64, the same bits on every platform, and normals by the ziggurat of
+// Marsaglia and Tsang (2000) over 256 layers: one 64-bit draw gives the layer (8 bits), the sign
+// (1) and the abscissa (53), accepted at once 99% of the time; the wedges and the tail go
+// through std::exp and std::log, and the layers are computed once by them, so the numbers are
+// the same wherever the libm is the same.
 class NormalSequence {
  public:
-  explicit NormalSequence(std::uint64_t seed) noexcept {
+  explicit NormalSequence(std::uint64_t seed) noexcept : layers_(Layers::shared()) {
     for (std::uint64_t& word : state_) {  // SplitMix64
       seed += 0x9E3779B97F4A7C15ull;
       std::uint64_t z = seed;
@@ -154,22 +157,50 @@ class NormalSequence {
     }
   }
   double next() noexcept {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
+    for (;;) {
+      const std::uint64_t bits = draw();
+      const int i = static_cast<int>(bits & 255);
+      const double sign = (bits & 256) != 0 ? -1.0 : 1.0,
+          u = static_cast<double>(bits >> 11) * 0x1.0p-53;
+      const double x = u * layers_.x[i];
+      if (u < layers_.inner[i]) return sign * x;  // within the layer's rectangle under the curve
+      if (i == 0) {  // the tail beyond r: Marsaglia's exponential method
+        double a = 0, b = 0;
+        do {
+          a = -std::log(1 - uniform()) / layers_.x[1];
+          b = -std::log(1 - uniform());
+        } while (2 * b < a * a);
+        return sign * (layers_.x[1] + a);
+      }
+      const double y = layers_.f[i] + uniform() * (layers_.f[i + 1] - layers_.f[i]);  // the wedge
+      if (y < std::exp(-0.5 * x * x)) return sign * x;
     }
-    double a = 0, b = 0, s = 0;
-    do {
-      a = 2.0 * uniform() - 1.0;
-      b = 2.0 * uniform() - 1.0;
-      s = a * a + b * b;
-    } while (s >= 1.0 || s == 0.0);
-    const double scale = std::sqrt(-2.0 * std::log(s) / s);
-    spare_ = b * scale;
-    has_spare_ = true;
-    return a * scale;
   }
-  double uniform() noexcept {  // [0, 1) in steps of 2^-53
+  double uniform() noexcept { return static_cast<double>(draw() >> 11)
+      * 0x1.0p-53; }  // [0, 1) by 2^-53
+
+ private:
+  // Layer i >= 1 is the rectangle [0, x_i] x [f(x_i), f(x_(i+1))] under f(x) = exp(-x^2 / 2),
+  // layer 0 the base [0, r] x [0, f(r)] with the tail beyond r = x_1; all of area v (r and v
+  // for 256 layers, from Marsaglia and Tsang), x_0 = v / f(r), x_256 = 0; inner_i = x_(i+1) / x_i.
+  struct Layers {
+    double x[257], f[257], inner[256];
+    Layers() noexcept {
+      const double r = 3.6541528853610088, v = 4.92867323399e-3;
+      x[0] = v / std::exp(-0.5 * r * r);
+      x[1] = r;
+      for (int i = 1; i < 255; ++i) x[i
+          + 1] = std::sqrt(-2 * std::log(v / x[i] + std::exp(-0.5 * x[i] * x[i])));
+      x[256] = 0;
+      for (int i = 0; i <= 256; ++i) f[i] = std::exp(-0.5 * x[i] * x[i]);
+      for (int i = 0; i < 256; ++i) inner[i] = x[i + 1] / x[i];
+    }
+    static const Layers& shared() noexcept {
+      static const Layers layers;
+      return layers;
+    }
+  };
+  std::uint64_t draw() noexcept {  // xoshiro256**
     const std::uint64_t result = rotl(state_[1] * 5, 7) * 9, t = state_[1] << 17;
     state_[2] ^= state_[0];
     state_[3] ^= state_[1];
@@ -177,14 +208,11 @@ class NormalSequence {
     state_[0] ^= state_[3];
     state_[2] ^= t;
     state_[3] = rotl(state_[3], 45);
-    return static_cast<double>(result >> 11) * 0x1.0p-53;
+    return result;
   }
-
- private:
   static std::uint64_t rotl(std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }
+  const Layers& layers_;
   std::uint64_t state_[4];
-  bool has_spare_ = false;
-  double spare_ = 0;
 };
 
 // The arithmetic of sampled_loop() besides the system's calls, as written there. Per sample: the
@@ -370,12 +398,12 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
       // The next step: 0.9 error^(-1/4) (a third-order estimate; two roots, not a power), between
       // 0.2 and 5 times this one (0.2 for NaN); no growth after a rejection, and no shrinking
       // below dt where the last step was cut short to end the hold.
-      const double factor = error <= 1.04976e-3 ? 5  // (0.9 / 5)^4: the largest factor
-                            : error > 0 ? std::fmin(5.0,
-                                std::fmax(0.2, 0.9 / std::sqrt(std::sqrt(error))))
-                                        : 0.2;
-      const double proposal = dt * (accept ? factor : std::fmin(1.0, factor));
-      step = accept && last && dt < step ? std::fmax(step, proposal) : proposal;
+      const double factor = error <= 1.04976e-3 ? 5                                // (0.9 / 5)^4
+                            : error <= 410.0625 ? 0.9
+                                / std::sqrt(std::sqrt(error))  // (0.9 / 0.2)^4
+                                                : 0.2;
+      const double proposal = dt * (accept || factor < 1 ? factor : 1);
+      step = accept && last && dt < step && step > proposal ? step : proposal;
     }
   }
   for (int i = 0; i < w.size(); ++i) linear_state[i] = w[i];
