@@ -19,3 +19,6 @@ control:
   z: {characteristic: s^2+16*s+64, transfer: 8/(s+8), reference: 0.5*sin(2*t)}
 simulation: {duration: 10, initial: {x: 0, "x'": 0}}
 units: {x: m, z: m, theta: rad}
+# The extended-state observer (docs/design.md §2): error poles at -30 rad/s per coordinate and a
+# lumped disturbance on each coordinate's acceleration, which the rejecting law cancels.
+observer: {bandwidth: 30, disturbances: [x, z, theta]}

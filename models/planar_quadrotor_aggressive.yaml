@@ -19,3 +19,5 @@ control:
   z: {characteristic: s^2+16*s+64, transfer: 8/(s+8), reference: 0.5*sin(2*t)}
 simulation: {duration: 10, initial: {x: 0, "x'": 0}}
 units: {x: m, z: m, theta: rad}
+# The observer, with a faster attitude and disturbances on the translations only.
+observer: {bandwidth: {x: 30, z: 30, theta: 60}, disturbances: [x, z]}

@@ -25,3 +25,5 @@ control:
   psi: {characteristic: (s+4)^2, reference: 0.2*sin(0.5*t)}
 simulation: {duration: 10}
 units: {x: m, y: m, z: m, phi: rad, theta: rad, psi: rad}
+# The observer, with a lumped disturbance on every coordinate (wind, mass and inertia errors).
+observer: {bandwidth: 30, disturbances: [x, y, z, phi, theta, psi]}

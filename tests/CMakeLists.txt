@@ -8,6 +8,14 @@ target_link_libraries(test_seed_generated PRIVATE Eigen3::Eigen GTest::gtest_mai
 hofa_strict(test_seed_generated)
 gtest_discover_tests(test_seed_generated)
 
+# The observer and the rejecting law of the models that have one: bits, poles, convergence,
+# cancellation in closed loop. Eigen only.
+add_executable(test_observer test_observer.cc)
+target_include_directories(test_observer PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_observer PRIVATE Eigen3::Eigen GTest::gtest_main)
+hofa_strict(test_observer)
+gtest_discover_tests(test_observer)
+
 # The stages of derive/ depend one way: each folder includes only itself and the ones before it.
 add_test(NAME Architecture.StagesDependOneWay
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.sh ${PROJECT_SOURCE_DIR}/derive)

@@ -275,6 +275,7 @@ TEST(Cli, DeriveIgnoresTheOrderOfKeysParametersAndEntries) {
   const fs::path dir = fresh_directory("order");
   fs::create_directories(dir / "permuted");
   write_file(dir / "permuted" / "quadrotor_6dof.yaml", R"(# the same model, written in another order
+observer: {disturbances: [psi, theta, phi, z, y, x], bandwidth: 30}
 control:
   psi: {characteristic: (s+4)^2, reference: 0.2*sin(0.5*t)}
   z: {characteristic: (s+4)^2, reference: 0.3*sin(t)}

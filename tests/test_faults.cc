@@ -102,6 +102,30 @@ TEST_F(Faults, LimitsAreCheckedAtTheirPlace) {
                      "bad.yaml:21:18: error: unknown symbol 'm' in a limit (limits may use the parameters)");
 }
 
+// The observer's bandwidths are positive constants of the parameters, one for every coordinate
+// or one per coordinate; its disturbances name coordinates once. Each refusal at its place.
+TEST_F(Faults, ObserverIsCheckedAtItsPlace) {
+  const auto observer = [](const std::string& text) {
+    return seed_with("observer: {bandwidth: 30, disturbances: [x, z, theta]}", text);
+  };
+  expect_refused(observer("observer: {bandwidth: 30, disturbances: [x, w]}"),
+                 "bad.yaml:24:45: error: 'w' is not a coordinate (x, z, theta)");
+  expect_refused(observer("observer: {bandwidth: 30, disturbances: [x, x]}"), "bad.yaml:24:45: error: duplicate disturbance 'x'");
+  expect_refused(observer("observer: {bandwidth: {x: 30, z: 30}}"),
+                 "bad.yaml:24:23: error: the observer's bandwidth of 'theta' is missing");
+  expect_refused(observer("observer: {bandwidth: {x: 30, x: 30, z: 30, theta: 30}}"),
+                 "bad.yaml:24:31: error: duplicate bandwidth for 'x'");
+  expect_refused(observer("observer: {bandwidth: -30}"), "bad.yaml:24:23: error: a bandwidth must be a positive number (rad/s)");
+  expect_refused(observer("observer: {bandwidth: 30/(g - g)}"), "bad.yaml:24:26: error: division by zero");
+  expect_refused(observer("observer: {bandwidth: 3*k}"),
+                 "bad.yaml:24:25: error: unknown symbol 'k' in a bandwidth (bandwidths may use the parameters)");
+  expect_refused(observer("observer: {bandwidth: 30, gain: 2}"), "bad.yaml:24:27: error: unknown key 'gain' in observer");
+  expect_refused(observer("observer: {disturbances: [x]}"), "bad.yaml:24:11: error: missing key 'bandwidth'");
+  expect_refused(observer("observer: [30]"), "bad.yaml:24:11: error: observer must be a map with bandwidth and disturbances");
+  expect_refused(observer("observer: {bandwidth: 30, disturbances: x}"),
+                 "bad.yaml:24:41: error: disturbances must be a list of coordinates");
+}
+
 // GiNaC evaluates as it builds and throws for poles; each is the spec's error at its column.
 TEST_F(Faults, PolesInTheSpecArePositionedErrors) {
   expect_refused(seed_with("g: 9.8", "g: log(0)"), "bad.yaml:7:17: error: 'log' is undefined here (log_eval(): log(0))");

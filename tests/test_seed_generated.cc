@@ -4,7 +4,10 @@
 #include <planar_quadrotor/planar_quadrotor.h>
 
 #include "handwritten/planar_quadrotor_laws.h"
+#include "handwritten/planar_quadrotor_observer.h"
 #include "test_util.h"
+
+#include <array>
 
 namespace pq = planar_quadrotor;
 using hofa_test::relative_difference;
@@ -100,6 +103,38 @@ TEST_F(SeedGenerated, ExactLawEqualsHandDerivedLawAtRandomPoints) {
     const handwritten::ExactLaw expected = handwritten::exact_law(p.state, p.reference, p.gains, p.parameters[0]);
     record(u[0], expected.u1);
     record(u[1], expected.u2);
+  }
+}
+
+// The law that cancels constant disturbances on x'', z'', theta'' (the spec's observer lists all
+// three) is the hand-derived one, at random disturbances too.
+TEST_F(SeedGenerated, RejectingLawEqualsHandDerivedLawAtRandomPoints) {
+  for (int i = 0; i < kPoints; ++i) {
+    const Point p = next_point();
+    const pq::Disturbances d(random.uniform(-3, 3), random.uniform(-3, 3), random.uniform(-3, 3));
+    const pq::Input u = pq::rejecting_law(p.state, p.reference, p.parameters, p.gains, d);
+    const Eigen::Vector2d expected = handwritten::rejecting_law(p.state, p.reference, p.gains, p.parameters[0], d);
+    record(u[0], expected[0]);
+    record(u[1], expected[1]);
+  }
+}
+
+// The observer's step is the hand-written one (RK4 of the disturbed plant, then the gains in
+// closed form) at random estimates, measurements and inputs, at 20 Hz, 1 kHz and 10 kHz.
+TEST_F(SeedGenerated, ObserverStepEqualsHandWrittenStepAtRandomPoints) {
+  for (int i = 0; i < kPoints; ++i) {
+    const Point p = next_point();
+    pq::Estimate estimate;
+    estimate.head<pq::kStateSize>() = p.state;
+    for (int j = 0; j < pq::kDisturbances; ++j) estimate[pq::kStateSize + j] = random.uniform(-3, 3);
+    const pq::Coordinates measured = p.state.head<3>() + pq::Coordinates(random.uniform(-0.1, 0.1), random.uniform(-0.1, 0.1),
+                                                                         random.uniform(-0.1, 0.1));
+    const pq::Input u(random.uniform(0, 20), random.uniform(-5, 5));
+    const double h = std::array<double, 3>{0.05, 1e-3, 1e-4}[static_cast<std::size_t>(i % 3)];
+    const pq::Estimate next = pq::observer_step(estimate, measured, u, p.parameters, h);
+    const Eigen::Matrix<double, 9, 1> expected =
+        handwritten::observer_step(estimate, measured, u, p.parameters[0], pq::kObserverBandwidth[0], h);
+    for (int j = 0; j < 9; ++j) record(next[j], expected[j]);
   }
 }
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "model/design.h"
+#include "model/observer.h"
 #include "spec/expression_parser.h"
 #include "symbolic/code_block.h"
 #include "symbolic/evaluate.h"
@@ -44,24 +45,9 @@ double number(const std::string& option, const std::string& text) {
   return value;
 }
 
-// A constant expression of the parameters at their spec values.
+// A bound of `limits:` at the spec's parameter values.
 double bound(const Pipeline& pipeline, const Text& text) {
-  Vocabulary vocabulary;
-  vocabulary.context = "in a limit (limits may use the parameters)";
-  for (const Parameter& p : pipeline.model.parameters) vocabulary.add(p.name, {p.value});
-  GiNaC::ex value;
-  try {
-    value = evaluated_precisely(parse_expression(text.text, text.where, vocabulary));
-  } catch (const Error&) {
-    throw;
-  } catch (const std::exception& e) {  // CLN's overflow and underflow
-    throw Error(text.where, std::string("a limit that cannot be evaluated (") + e.what() + ")");
-  }
-  if (!GiNaC::is_a<GiNaC::numeric>(value) || !GiNaC::ex_to<GiNaC::numeric>(value).is_real() ||
-      std::isnan(GiNaC::ex_to<GiNaC::numeric>(value).to_double())) {
-    throw Error(text.where, "a limit must be a real number");
-  }
-  return GiNaC::ex_to<GiNaC::numeric>(value).to_double();
+  return constant_at_spec_values(pipeline.model, text, "a limit", "in a limit (limits may use the parameters)");
 }
 
 }  // namespace

@@ -35,8 +35,11 @@ std::string quoted_list(const std::vector<std::string>& names) {
 
 class Emitter {
  public:
-  Emitter(const Derivation& d, std::string spec_name, std::string spec_digest, const EmitOptions& options)
+  Emitter(const Derivation& d, std::string spec_name, std::string spec_digest, const EmitOptions& options,
+          const ObserverEmission& observer = {})
       : d_(d),
+        observer_(observer),
+        options_(options),
         model_(*d.model),
         spec_name_(std::move(spec_name)),
         spec_digest_(std::move(spec_digest)),
@@ -67,6 +70,8 @@ class Emitter {
     output_jets();
     singularity_measures();
     reference_jets();
+    if (observer_.design != nullptr) observer_step();
+    if (observer_.rejecting != nullptr) rejecting_law();
     sampled_run();
     Emission emission;
     emission.files.push_back({file_ + ".h", wrap_lines(header(), 100)});
@@ -104,8 +109,12 @@ class Emitter {
   }
   void declare_parameters(CodeBlock& block) const {
     for (std::size_t i = 0; i < model_.parameters.size(); ++i) {
-      block.declare(model_.parameters[i].symbol, "p_" + model_.parameters[i].name,
-                    "parameters[" + std::to_string(i) + "]");
+      const Parameter& p = model_.parameters[i];
+      if (i >= own_parameters_) {  // a disturbance of with_disturbances(): d_<coordinate>
+        block.declare(p.symbol, p.name, "disturbances[" + std::to_string(i - own_parameters_) + "]");
+      } else {
+        block.declare(p.symbol, "p_" + p.name, "parameters[" + std::to_string(i) + "]");
+      }
     }
   }
   void declare_reference(CodeBlock& block) const {
@@ -352,9 +361,12 @@ class Emitter {
            "leftover_law", block, block.compute(alpha), true);
   }
 
-  void exact_law() {
-    if (n1() == 0) return fully_actuated_exact_law();
+  // The exact law, or (named rejecting_law, over the derivation of the disturbed model) the
+  // law that cancels the disturbances it is given.
+  void exact_law(const std::string& name = "exact_law", const std::string& note = "") {
+    if (n1() == 0) return fully_actuated_exact_law(name, note);
     CodeBlock block(cse_);
+    if (name != "exact_law") zero_disturbances_are_the_exact_law(block);
     declare_all(block);
     ExMatrix gamma;
     ExVector rhs, targets;
@@ -386,33 +398,132 @@ class Emitter {
         "u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34) with\n"
         "// the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where\n"
         "// Gamma and Phi come from differentiating alpha along the closed loop (docs/design.md §2).";
-    finish("// The exact control law: " + what + "\n// Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.\n",
-           "exact_law", block, block.compute(u), true);
+    finish("// The exact control law: " + what + "\n" + note +
+               "// Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.\n",
+           name, block, block.compute(u), true);
   }
 
-  // Prop. 1: with no z1 the exact law is the leftover law mapped through P; it calls it.
-  void fully_actuated_exact_law() {
+  // Prop. 1: with no z1 the exact law is the leftover law mapped through P; it calls it (the
+  // rejecting law, whose leftover law is not emitted, computes it).
+  void fully_actuated_exact_law(const std::string& name, const std::string& note) {
     CodeBlock block(cse_);
-    assert(operations_of("leftover_law") > 0);  // emitted before
-    block.line("const Uz1 uz = leftover_law(state, reference, parameters, gains, margin, guard_activations);",
-               operations_of("leftover_law"));
-    ExVector u;  // u = P u_z
-    std::vector<GiNaC::symbol> uz;
-    for (int j = 0; j < model_.r(); ++j) {
-      uz.emplace_back("uz" + std::to_string(j));
-      block.bind(uz.back(), "uz[" + std::to_string(j) + "]");
+    std::vector<GiNaC::ex> uz;
+    if (name == "exact_law") {
+      assert(operations_of("leftover_law") > 0);  // emitted before
+      block.line("const Uz1 uz = leftover_law(state, reference, parameters, gains, margin, guard_activations);",
+                 operations_of("leftover_law"));
+      for (int j = 0; j < model_.r(); ++j) {
+        const GiNaC::symbol s("uz" + std::to_string(j));
+        block.bind(s, "uz[" + std::to_string(j) + "]");
+        uz.push_back(s);
+      }
+    } else {
+      zero_disturbances_are_the_exact_law(block);
+      declare_all(block);
+      for (const ex& e : d_.alpha) uz.push_back(in_q(e));
+      guard_singularities(block, uz, false);
     }
+    ExVector u;  // u = P u_z
     for (int i = 0; i < model_.r(); ++i) {
       ex e = 0;
-      for (int j = 0; j < model_.r(); ++j) e += d_.input_map[i][j] * uz[j];
+      for (int j = 0; j < model_.r(); ++j) e += d_.input_map[i][j] * uz[static_cast<std::size_t>(j)];
       u.push_back(e);
     }
     guard_singularities(block, u, false);
     finish("// The exact control law: u = B^-1 (v - A q^(0~m-1) - f) (Prop. 1, eq. 3-4), the leftover law\n"
-           "// mapped through P. Divisors are guarded (Remark 3), NaN never leaves.\n",
-           "exact_law", block, block.compute(u), true);
+           "// mapped through P." + (note.empty() ? " " : "\n" + note + "// ") + "Divisors are guarded (Remark 3), NaN never leaves.\n",
+           name, block, block.compute(u), true);
   }
 
+  // The rejecting law's first line: with d = 0 it is the exact law to the bit (its own formula,
+  // with the d terms zero, would round differently in the last bits).
+  void zero_disturbances_are_the_exact_law(CodeBlock& block) const {
+    block.line("if ((disturbances.array() == 0).all()) {", static_cast<int>(model_.parameters.size() - own_parameters_));
+    block.line("  return exact_law(state, reference, parameters, gains, margin, guard_activations);", 0);
+    block.line("}", 0);
+  }
+
+  // The law that cancels constant disturbances d_q added to the listed coordinates' q^(m): the
+  // exact law of the model with them (with_disturbances, where they are constants like the
+  // parameters, so that alpha's closed-loop jets carry them too), at the given d.
+  void rejecting_law() {
+    Emitter disturbed(*observer_.rejecting, spec_name_, spec_digest_, options_);
+    disturbed.own_parameters_ = model_.parameters.size();
+    disturbed.exact_law("rejecting_law",
+                        "// With constant disturbances d added to the q^(m) of the coordinates kDisturbanceNames (the\n"
+                        "// observer's estimate), which it cancels; with d = 0 it returns the exact law.\n");
+    functions_.push_back(disturbed.functions_.back());
+    code_ << disturbed.code_.str();
+  }
+
+  // The extended-state observer's step (docs/design.md §2 "The observer").
+  void observer_step() {
+    const ObserverDesign& design = *observer_.design;
+    const int n = model_.n(), size = n * m(), disturbances = static_cast<int>(design.disturbed.size());
+    CodeBlock block(cse_);
+    const GiNaC::symbol h("h"), z0("z0");  // z0 = e^(-bandwidth h), the poles
+    block.bind(h, "h");
+    std::vector<std::vector<std::string>> gains(static_cast<std::size_t>(n));  // per coordinate, its chain's
+    for (int i = 0; i < n; ++i) {
+      const std::string& name = model_.coordinate_names[static_cast<std::size_t>(i)];
+      const bool disturbed = std::count(design.disturbed.begin(), design.disturbed.end(), i) > 0;
+      // In w = 1 - z0 = -expm1(-bandwidth h), the gains are polynomials with no cancellation at
+      // small h (1 - z0^3 would lose digits at 10 kHz).
+      const GiNaC::symbol w("w_" + name);
+      block.declare(w, "w_" + name, "-std::expm1(-kObserverBandwidth[" + std::to_string(i) + "] * h)", 3);
+      ExVector l = injection_gains(m() + (disturbed ? 1 : 0), h, z0);
+      for (ex& e : l) e = GiNaC::normal(e.subs(z0 == 1 - w)).expand();
+      const std::vector<std::string> texts = block.compute(l);
+      for (std::size_t k = 0; k < texts.size(); ++k) {
+        gains[static_cast<std::size_t>(i)].push_back("l_" + name + "_" + std::to_string(k));
+        block.line("const double " + gains[static_cast<std::size_t>(i)].back() + " = " + texts[k] + ";");
+      }
+    }
+    std::ostringstream body;
+    body << "  // The prediction: one RK4 step of the model with the disturbances held; for each chain,\n"
+         << "  // whose solution is a polynomial of degree m <= 4 in t, it is the exact step e^(J h).\n"
+         << "  const State s = estimate.template head<kStateSize>();\n";
+    int operations = 4 * operations_of("plant") + 3 * 2 * size + 7 * size + 2 + 4 * disturbances;
+    body << "  const auto rate = [&](const State& at) noexcept {\n"
+         << "    State derivative = plant(at, input, parameters);\n";
+    for (int j = 0; j < disturbances; ++j) {
+      body << "    derivative[" << (m() - 1) * n + design.disturbed[static_cast<std::size_t>(j)] << "] += estimate["
+           << size + j << "];  // d_" << model_.coordinate_names[static_cast<std::size_t>(design.disturbed[static_cast<std::size_t>(j)])]
+           << "\n";
+    }
+    body << "    return derivative;\n"
+         << "  };\n"
+         << "  const double half = 0.5 * h;\n"
+         << "  const State k1 = rate(s);\n"
+         << "  const State k2 = rate(s + half * k1);\n"
+         << "  const State k3 = rate(s + half * k2);\n"
+         << "  const State k4 = rate(s + h * k3);\n"
+         << "  Estimate result = estimate;\n"
+         << "  result.template head<kStateSize>() = s + (h / 6) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);\n"
+         << "  // The correction: per coordinate, the innovation (measured q minus predicted q) through its\n"
+         << "  // chain's gains, which put the chain's error poles at e^(-bandwidth h).\n"
+         << block.text();
+    operations += block.operations();
+    for (int i = 0; i < n; ++i) {
+      const std::string innovation = "innovation_" + model_.coordinate_names[static_cast<std::size_t>(i)];
+      body << "  const double " << innovation << " = measured[" << i << "] - result[" << i << "];\n";
+      const auto& l = gains[static_cast<std::size_t>(i)];
+      for (int k = 0; k < m(); ++k) body << "  result[" << k * n + i << "] += " << l[static_cast<std::size_t>(k)] << " * " << innovation << ";\n";
+      const auto at = std::find(design.disturbed.begin(), design.disturbed.end(), i);
+      if (at != design.disturbed.end()) {
+        body << "  result[" << size + (at - design.disturbed.begin()) << "] += " << l.back() << " * " << innovation << ";\n";
+      }
+      operations += 1 + 2 * static_cast<int>(l.size());
+    }
+    body << "  return result;\n";
+    emitted("observer_step", operations,
+            "// The extended-state observer (docs/design.md §2): the estimate (s, d) of the state and of the\n"
+            "// lumped disturbances on the q^(m) of kDisturbanceNames (d' = 0), advanced over h by the model\n"
+            "// under `input` and corrected by the measured coordinates q, with the error poles of each\n"
+            "// coordinate's chain at e^(-kObserverBandwidth h) (those of (s + bandwidth)^N, N = m, or m + 1\n"
+            "// with a disturbance), placed for this h: stable for every sample period.\n",
+            body.str());
+  }
   void paper_inputs(CodeBlock& block) const {
     declare_state(block);
     declare_parameters(block);
@@ -682,6 +793,10 @@ class Emitter {
     int_constant(h, "kUz1", nu1(), "2r - n");
     int_constant(h, "kUz2", nu2(), "n - r");
     int_constant(h, "kSingularities", static_cast<int>(d_.singularities.size()), "guarded divisors");
+    if (observer_.design != nullptr) {
+      int_constant(h, "kDisturbances", static_cast<int>(observer_.design->disturbed.size()),
+                   "the observer's lumped disturbances (on the q^(m) of kDisturbanceNames)");
+    }
     h << "constexpr double kDefaultGuardMargin = detail::kDefaultGuardMargin;  // |divisor| >= this (Remark 3)\n\n";
   }
 
@@ -710,6 +825,14 @@ class Emitter {
     } else {
       h << "inline constexpr const char* kSingularityNames[] = {" << quoted_list(singularity_names) << "};\n";
     }
+    if (observer_.design != nullptr) {
+      std::vector<std::string> disturbed, bandwidth;
+      for (const int i : observer_.design->disturbed) disturbed.push_back(model_.coordinate_names[static_cast<std::size_t>(i)]);
+      for (const double b : observer_.design->bandwidth) bandwidth.push_back(double_literal(b));
+      if (!disturbed.empty()) h << "inline constexpr const char* kDisturbanceNames[] = {" << quoted_list(disturbed) << "};\n";
+      h << "inline constexpr double kObserverBandwidth[] = {" << join(bandwidth, ", ")
+        << "};  // rad/s per coordinate: the observer's error poles\n";
+    }
     h << "inline constexpr int kOutputDegrees[] = {" << join(degrees, ", ") << "};\n"
       << "inline constexpr int kNumeratorTerms[] = {" << join(numerator_terms, ", ") << "};\n\n";
   }
@@ -726,6 +849,11 @@ class Emitter {
       << "using Uz1 = Eigen::Matrix<double, kUz1, 1>;\n"
       << "using Uz1Jets = Eigen::Matrix<double, kUz1, kOrder + 1>;  // (j, k) = u_z1j^(k)\n"
       << "using InputMap = Eigen::Matrix<double, kInputs, kInputs>;  // P of u = P u_z\n";
+    if (observer_.design != nullptr) {
+      h << "using Coordinates = Eigen::Matrix<double, kCoordinates, 1>;  // q, as measured\n"
+        << "using Disturbances = Eigen::Matrix<double, kDisturbances, 1>;\n"
+        << "using Estimate = Eigen::Matrix<double, kStateSize + kDisturbances, 1>;  // (s, d)\n";
+    }
     if (n1() > 0) {
       h << "using Uz2 = Eigen::Matrix<double, kUz2, 1>;\n"
         << "using Z1 = Eigen::Matrix<double, kCoordinates - kInputs, 1>;\n"
@@ -762,6 +890,9 @@ class Emitter {
   }
 
   const Derivation& d_;
+  ObserverEmission observer_;
+  EmitOptions options_;
+  std::size_t own_parameters_ = static_cast<std::size_t>(-1);  // where disturbances begin among the parameters
   const Model& model_;
   std::string spec_name_;
   std::string spec_digest_;
@@ -787,8 +918,9 @@ std::string spec_digest(const std::string& source) {
 }
 
 Emission emit_controller(const Derivation& derivation, const std::string& spec_name,
-                         const std::string& spec_identity, const EmitOptions& options) {
-  return Emitter(derivation, spec_name, spec_digest(spec_identity), options).run();
+                         const std::string& spec_identity, const EmitOptions& options,
+                         const ObserverEmission& observer) {
+  return Emitter(derivation, spec_name, spec_digest(spec_identity), options, observer).run();
 }
 
 }  // namespace hofa

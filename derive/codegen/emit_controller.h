@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "method/derivation.h"
+#include "model/observer.h"
 
 namespace hofa {
 
@@ -30,11 +31,19 @@ struct EmitOptions {
   std::string suffix;                 // appended to the namespace and file names
 };
 
+// The spec's observer, if any, and the derivation of the model with its disturbances (the
+// rejecting law's), if it lists any.
+struct ObserverEmission {
+  const ObserverDesign* design = nullptr;
+  const Derivation* rejecting = nullptr;
+};
+
 // `spec_name` is the spec's file name as the preamble shows it; `spec_identity` its
 // canonical_text(), whose digest the law carries so that a loader can refuse a law built
 // from another spec.
 [[nodiscard]] Emission emit_controller(const Derivation& derivation, const std::string& spec_name,
-                                       const std::string& spec_identity, const EmitOptions& options = {});
+                                       const std::string& spec_identity, const EmitOptions& options = {},
+                                       const ObserverEmission& observer = {});
 
 // FNV-1a 64 of the bytes, as 16 hex digits.
 [[nodiscard]] std::string spec_digest(const std::string& source);

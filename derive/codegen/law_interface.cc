@@ -68,6 +68,13 @@ std::vector<LawFunction> describe() {
       {"zeta", "Zeta", true, "", {kState, kUz1Jets, kParameters}, false, "", false},
       {"closed_loop_uz1_jets", "Uz1Jets", true, "",
        {kState, kReference, eigen("Uz2", "uz2"), kParameters, kGains, kMargin}, true, "", false},
+      // The observer and the law that cancels what it estimates (a spec's `observer:`): C++ only.
+      {"observer_step", "Estimate", true, "",
+       {eigen("Estimate", "estimate"), eigen("Coordinates", "measured"), eigen("Input", "input"), kParameters,
+        scalar("double", "h")},
+       false, "", false},
+      {"rejecting_law", "Input", true, "",
+       {kState, kReference, kParameters, kGains, eigen("Disturbances", "disturbances"), kMargin}, true, "", false},
 
   };
 }

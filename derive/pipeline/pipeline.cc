@@ -35,9 +35,19 @@ Pipeline::Pipeline(Spec parsed, const EmitOptions& options, const BudgetLimits& 
   const Budget budget(limits);
   try {
     model = build_model(spec);
+    observer = read_observer(spec, model);
     derivation = derive(model, spec);
+    if (observer && !observer->disturbed.empty()) {
+      disturbed_model = with_disturbances(model, *observer);
+      rejecting = derive(*disturbed_model, spec);
+      if (rejecting->method != derivation.method || !(rejecting->partition.Q - derivation.partition.Q).is_zero_matrix() ||
+          !(rejecting->partition.P - derivation.partition.P).is_zero_matrix()) {
+        throw Error(spec.observer->where, "hofa: the observer's disturbances change the partition; give it under hofa:");
+      }
+    }
     Budget::stage("code emission");
-    emission = emit_controller(derivation, base_name(spec.path), canonical_text(spec), options);
+    emission = emit_controller(derivation, base_name(spec.path), canonical_text(spec), options,
+                               {observer ? &*observer : nullptr, rejecting ? &*rejecting : nullptr});
     Budget::stage("derivation report");
     emission.files.push_back({model.name + options.suffix + ".md",
                               derivation_report(derivation, base_name(spec.path), emission.functions)});

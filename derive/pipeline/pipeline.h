@@ -2,11 +2,13 @@
 // tests and the benchmarks; and the atomic writing of the generated files.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "codegen/emit_controller.h"
 #include "method/derivation.h"
 #include "model/model.h"
+#include "model/observer.h"
 #include "spec/spec.h"
 #include "symbolic/budget.h"
 
@@ -31,6 +33,9 @@ struct Pipeline {
   Spec spec;
   Model model;
   Derivation derivation;  // refers to model
+  std::optional<ObserverDesign> observer;  // the spec's `observer:`
+  std::optional<Model> disturbed_model;    // with the observer's disturbances (with_disturbances)
+  std::optional<Derivation> rejecting;     // refers to disturbed_model: the rejecting law's
   Emission emission;
   double derivation_seconds = 0;  // what the budget measured
   std::size_t peak_nodes = 0;

@@ -122,6 +122,7 @@ class Reader {
   void read_simulation(const YAML::Node& root, Spec& spec) const;
   void read_units(const YAML::Node& root, Spec& spec) const;
   void read_limits(const YAML::Node& root, Spec& spec) const;
+  Spec::Observer read_observer(const YAML::Node& observer, const Spec& spec) const;
 
   std::string path_;
   mutable std::vector<YAML::Node> cache_;
@@ -145,7 +146,7 @@ Spec Reader::read(const std::string& source) const {
   if (root.IsNull() || !root.IsDefined()) throw Error({path_, 0, 0}, "empty spec");
   if (!root.IsMap()) fail(root, "a spec must be a map of keys (name, order, coordinates, ...)");
   only_keys(root, {"name", "order", "coordinates", "inputs", "parameters", "dynamics", "manipulator", "hofa", "control",
-             "simulation", "units", "limits"},
+             "simulation", "units", "limits", "observer"},
             "at the top level");
 
   Spec spec;
@@ -173,6 +174,9 @@ Spec Reader::read(const std::string& source) const {
   read_simulation(root, spec);
   read_units(root, spec);
   read_limits(root, spec);
+  if (const YAML::Node observer = root["observer"]; observer && !observer.IsNull()) {
+    spec.observer = read_observer(observer, spec);
+  }
   return spec;
 }
 
@@ -317,6 +321,48 @@ void Reader::read_limits(const YAML::Node& root, Spec& spec) const {
   }
 }
 
+// The observer's shape: a bandwidth for every coordinate or a map of them, each coordinate once;
+// disturbances a list of distinct coordinates. Values are checked where the model is built.
+Spec::Observer Reader::read_observer(const YAML::Node& observer, const Spec& spec) const {
+  if (!observer.IsMap()) fail(observer, "observer must be a map with bandwidth and disturbances");
+  only_keys(observer, {"bandwidth", "disturbances"}, "in observer");
+  Spec::Observer result;
+  result.where = at(observer);
+  const auto coordinate = [&](const YAML::Node& node, const std::string& what) {
+    Text name = scalar(node, what);
+    if (std::none_of(spec.coordinates.begin(), spec.coordinates.end(), [&](const Text& q) { return q.text == name.text; })) {
+      std::string coordinates;
+      for (const Text& q : spec.coordinates) coordinates += (coordinates.empty() ? "" : ", ") + q.text;
+      throw Error(name.where, "'" + name.text + "' is not a coordinate (" + coordinates + ")");
+    }
+    return name;
+  };
+  const YAML::Node& bandwidth = required(observer, "bandwidth", observer);
+  if (bandwidth.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& entry : bandwidth) {
+      Text name = coordinate(entry.first, "a bandwidth key");
+      if (!seen.insert(name.text).second) throw Error(name.where, "duplicate bandwidth for '" + name.text + "'");
+      result.bandwidths.push_back({std::move(name), scalar(entry.second, "a bandwidth")});
+    }
+    for (const Text& q : spec.coordinates) {
+      if (seen.count(q.text) == 0) fail(bandwidth, "the observer's bandwidth of '" + q.text + "' is missing");
+    }
+  } else {
+    result.bandwidth = scalar(bandwidth, "the observer's bandwidth");
+  }
+  if (const YAML::Node disturbances = observer["disturbances"]; disturbances && !disturbances.IsNull()) {
+    if (!disturbances.IsSequence()) fail(disturbances, "disturbances must be a list of coordinates");
+    std::set<std::string> seen;
+    for (const YAML::Node& item : disturbances) {
+      Text name = coordinate(item, "a disturbance");
+      if (!seen.insert(name.text).second) throw Error(name.where, "duplicate disturbance '" + name.text + "'");
+      result.disturbances.push_back(std::move(name));
+    }
+  }
+  return result;
+}
+
 }  // namespace
 
 Spec parse_spec(const std::string& source, const std::string& path) {
@@ -370,6 +416,16 @@ std::string canonical_text(const Spec& spec) {
   std::map<std::string, std::string> limits;
   for (const auto& l : spec.limits) limits[l.input.text] = "[" + l.lower.text + "] [" + l.upper.text + "]";
   for (const auto& [input, bounds] : limits) out << "limit " << input << " = " << bounds << "\n";
+  if (spec.observer) {
+    const Spec::Observer& o = *spec.observer;
+    std::map<std::string, std::string> bandwidths;
+    for (const auto& q : spec.coordinates) bandwidths[q.text] = o.bandwidth ? o.bandwidth->text : "";
+    for (const auto& b : o.bandwidths) bandwidths[b.coordinate.text] = b.value.text;
+    for (const auto& [q, value] : bandwidths) out << "observer bandwidth " << q << " = [" << value << "]\n";
+    std::set<std::string> disturbances;
+    for (const auto& d : o.disturbances) disturbances.insert(d.text);
+    for (const auto& q : disturbances) out << "observer disturbance " << q << "\n";
+  }
   return out.str();
 }
 

@@ -76,6 +76,21 @@ struct Spec {
     Text lower, upper;  // expressions of the parameters
   };
   std::vector<Limit> limits;  // optional: input -> [lower, upper] at the plant's input
+
+  // An extended-state observer (docs/design.md §2 "The observer"): its bandwidth in rad/s, one
+  // for every coordinate or one per coordinate, and the coordinates whose dynamics get a lumped
+  // disturbance d (d' = 0) that the observer estimates and the rejecting law cancels.
+  struct Observer {
+    SourceLocation where;
+    std::optional<Text> bandwidth;  // every coordinate's
+    struct Bandwidth {
+      Text coordinate;
+      Text value;
+    };
+    std::vector<Bandwidth> bandwidths;  // per coordinate, instead: every coordinate once
+    std::vector<Text> disturbances;
+  };
+  std::optional<Observer> observer;
 };
 
 // The spec's meaning as text, independent of what carries none: comments, layout, and the

@@ -425,6 +425,8 @@ constexpr int kOutputJets = 6;  // per output: y^(0~d-1)
 constexpr int kUz1 = 1;  // 2r - n
 constexpr int kUz2 = 1;  // n - r
 constexpr int kSingularities = 2;  // guarded divisors
+// the observer's lumped disturbances (on the q^(m) of kDisturbanceNames)
+constexpr int kDisturbances = 3;
 constexpr double kDefaultGuardMargin = detail::kDefaultGuardMargin;  // |divisor| >= this (Remark 3)
 
 inline constexpr const char* kStateNames[] = {"x", "z", "theta", "x'", "z'", "theta'"};
@@ -434,6 +436,9 @@ inline constexpr const char* kParameterNames[] = {"g"};
 inline constexpr const char* kGainNames[] = {"a_x_0", "a_x_1", "a_x_2", "a_x_3", "b_x_0", "b_x_1",
     "b_x_2", "a_z_0", "a_z_1", "b_z_0", "b_z_1"};
 inline constexpr const char* kSingularityNames[] = {"det_L", "det_Gamma"};
+inline constexpr const char* kDisturbanceNames[] = {"x", "z", "theta"};
+inline constexpr double kObserverBandwidth[] = {30.0, 30.0,
+    30.0};  // rad/s per coordinate: the observer's error poles
 inline constexpr int kOutputDegrees[] = {4, 2};
 inline constexpr int kNumeratorTerms[] = {3, 2};
 
@@ -448,6 +453,9 @@ using Singularities = Eigen::Matrix<double, kSingularities, 1>;
 using Uz1 = Eigen::Matrix<double, kUz1, 1>;
 using Uz1Jets = Eigen::Matrix<double, kUz1, kOrder + 1>;  // (j, k) = u_z1j^(k)
 using InputMap = Eigen::Matrix<double, kInputs, kInputs>;  // P of u = P u_z
+using Coordinates = Eigen::Matrix<double, kCoordinates, 1>;  // q, as measured
+using Disturbances = Eigen::Matrix<double, kDisturbances, 1>;
+using Estimate = Eigen::Matrix<double, kStateSize + kDisturbances, 1>;  // (s, d)
 using Uz2 = Eigen::Matrix<double, kUz2, 1>;
 using Z1 = Eigen::Matrix<double, kCoordinates - kInputs, 1>;
 using Zeta = Eigen::Matrix<double, kCoordinates - kInputs, kInputs>;
@@ -456,7 +464,7 @@ inline constexpr const char* kModel = "planar_quadrotor";
 inline constexpr const char* kMethod = "modified HOFA (Sec. III, Assumption 2)";
 inline constexpr const char* kToolVersion = "0.1.0";
 // FNV-1a 64 of the spec's canonical text
-inline constexpr const char* kSpecDigest = "e7a9fa32f1876d85";
+inline constexpr const char* kSpecDigest = "62c193e062bc282c";
 inline constexpr double kDefaultParameters[] = {9.8};  // the spec's values
 inline constexpr double kDefaultGains[] = {1296.0, 864.0, 216.0, 24.0, 1296.0, 432.0, 36.0, 64.0,
     16.0, 64.0, 8.0};  // the spec's design
@@ -846,6 +854,135 @@ inline ReferenceJets reference_jets(double t) noexcept {
   result(1, 1) = 2.0 * cse_2 - 1.0;
   result(1, 2) = -4.0 * cse_1 * cse_0;
   result(1, 3) = -8.0 * cse_2 + 4.0;
+  return result;
+}
+
+// The extended-state observer (docs/design.md §2): the estimate (s, d) of the state and of the
+// lumped disturbances on the q^(m) of kDisturbanceNames (d' = 0), advanced over h by the model
+// under `input` and corrected by the measured coordinates q, with the error poles of each
+// coordinate's chain at e^(-kObserverBandwidth h) (those of (s + bandwidth)^N, N = m, or m + 1
+// with a disturbance), placed for this h: stable for every sample period.
+// operations: 197
+inline Estimate observer_step(const Estimate& estimate, const Coordinates& measured,
+    const Input& input, const Parameters& parameters, double h) noexcept {
+  // The prediction: one RK4 step of the model with the disturbances held; for each chain,
+  // whose solution is a polynomial of degree m <= 4 in t, it is the exact step e^(J h).
+  const State s = estimate.template head<kStateSize>();
+  const auto rate = [&](const State& at) noexcept {
+    State derivative = plant(at, input, parameters);
+    derivative[3] += estimate[6];  // d_x
+    derivative[4] += estimate[7];  // d_z
+    derivative[5] += estimate[8];  // d_theta
+    return derivative;
+  };
+  const double half = 0.5 * h;
+  const State k1 = rate(s);
+  const State k2 = rate(s + half * k1);
+  const State k3 = rate(s + half * k2);
+  const State k4 = rate(s + h * k3);
+  Estimate result = estimate;
+  result.template head<kStateSize>() = s + (h / 6) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  // The correction: per coordinate, the innovation (measured q minus predicted q) through its
+  // chain's gains, which put the chain's error poles at e^(-bandwidth h).
+  const double w_x = -std::expm1(-kObserverBandwidth[0] * h);
+  const double cse_0 = w_x * w_x;
+  const double cse_1 = w_x * w_x * w_x;
+  const double l_x_0 = w_x * w_x * w_x + 3.0 * w_x - 3.0 * cse_0;
+  const double l_x_1 = -1.5 * cse_1 / h + 3.0 * cse_0 / h;
+  const double l_x_2 = cse_1 / (h * h);
+  const double w_z = -std::expm1(-kObserverBandwidth[1] * h);
+  const double cse_2 = w_z * w_z;
+  const double cse_3 = w_z * w_z * w_z;
+  const double l_z_0 = w_z * w_z * w_z + 3.0 * w_z - 3.0 * cse_2;
+  const double l_z_1 = -1.5 * cse_3 / h + 3.0 * cse_2 / h;
+  const double l_z_2 = cse_3 / (h * h);
+  const double w_theta = -std::expm1(-kObserverBandwidth[2] * h);
+  const double cse_4 = w_theta * w_theta;
+  const double cse_5 = w_theta * w_theta * w_theta;
+  const double l_theta_0 = w_theta * w_theta * w_theta + 3.0 * w_theta - 3.0 * cse_4;
+  const double l_theta_1 = -1.5 * cse_5 / h + 3.0 * cse_4 / h;
+  const double l_theta_2 = cse_5 / (h * h);
+  const double innovation_x = measured[0] - result[0];
+  result[0] += l_x_0 * innovation_x;
+  result[3] += l_x_1 * innovation_x;
+  result[6] += l_x_2 * innovation_x;
+  const double innovation_z = measured[1] - result[1];
+  result[1] += l_z_0 * innovation_z;
+  result[4] += l_z_1 * innovation_z;
+  result[7] += l_z_2 * innovation_z;
+  const double innovation_theta = measured[2] - result[2];
+  result[2] += l_theta_0 * innovation_theta;
+  result[5] += l_theta_1 * innovation_theta;
+  result[8] += l_theta_2 * innovation_theta;
+  return result;
+}
+
+// The exact control law: u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34)
+// with the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
+// Gamma and Phi come from differentiating alpha along the closed loop (docs/design.md §2).
+// With constant disturbances d added to the q^(m) of the coordinates kDisturbanceNames (the
+// observer's estimate), which it cancels; with d = 0 it returns the exact law.
+// Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
+// operations: 68
+inline Input rejecting_law(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains, const Disturbances& disturbances,
+    double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+  if ((disturbances.array() == 0).all()) {
+    return exact_law(state, reference, parameters, gains, margin, guard_activations);
+  }
+  const double s_theta = state[2];
+  const double det_L = std::cos(s_theta);
+  const double k_b_z_0 = gains[9];
+  const double r_z = reference(1, 0);
+  const double k_b_z_1 = gains[10];
+  const double r_z_d1 = reference(1, 1);
+  const double p_g = parameters[0];
+  const double k_a_z_0 = gains[7];
+  const double s_z = state[1];
+  const double k_a_z_1 = gains[8];
+  const double s_z_d1 = state[4];
+  const double d_z = disturbances[1];
+  const double det_L_alpha_u1_d0 = k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z
+      - k_a_z_1 * s_z_d1 - d_z;
+  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
+  const double alpha_u1_d0 = det_L_alpha_u1_d0 * inv_det_L;
+  const double r_z_d2 = reference(1, 2);
+  const double cse_0 = -p_g + det_L_alpha_u1_d0 + d_z;
+  const double det_L_alpha_u1_d1 = k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 - cse_0 * k_a_z_1
+      - k_a_z_0 * s_z_d1;
+  const double cse_1 = std::sin(s_theta);
+  const double s_theta_d1 = state[5];
+  const double alpha_u1_d1 = (cse_1 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
+  const double r_z_d3 = reference(1, 3);
+  const double det_L_alpha_u1_d2 = k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 - cse_0 * k_a_z_0
+      - det_L_alpha_u1_d1 * k_a_z_1;
+  const double k_b_x_0 = gains[4];
+  const double r_x = reference(0, 0);
+  const double k_b_x_1 = gains[5];
+  const double r_x_d1 = reference(0, 1);
+  const double k_b_x_2 = gains[6];
+  const double r_x_d2 = reference(0, 2);
+  const double k_a_x_2 = gains[2];
+  const double k_a_x_3 = gains[3];
+  const double d_theta = disturbances[2];
+  const double k_a_x_0 = gains[0];
+  const double s_x = state[0];
+  const double k_a_x_1 = gains[1];
+  const double s_x_d1 = state[3];
+  const double d_x = disturbances[0];
+  const double Gamma_0_0 = inv_det_L * alpha_u1_d0;
+  const double Gamma_rhs_0 = k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2
+      - (det_L_alpha_u1_d2 * inv_det_L + k_a_x_2 * alpha_u1_d0 + k_a_x_3 * alpha_u1_d1) * cse_1
+      - (d_theta * alpha_u1_d0 + 2.0 * s_theta_d1 * alpha_u1_d1) * inv_det_L
+      - det_L * k_a_x_3 * s_theta_d1 * alpha_u1_d0 - k_a_x_0 * s_x - k_a_x_1 * s_x_d1
+      - k_a_x_2 * d_x;
+  const double det_Gamma = Gamma_0_0;
+  const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
+  const double uz2_0 = inv_det_Gamma * Gamma_rhs_0;
+  Input result;
+  result[0] = alpha_u1_d0;
+  result[1] = uz2_0;
+  detail::finite_or_zero(result, guard_activations);
   return result;
 }
 

@@ -425,6 +425,8 @@ constexpr int kOutputJets = 12;  // per output: y^(0~d-1)
 constexpr int kUz1 = 2;  // 2r - n
 constexpr int kUz2 = 2;  // n - r
 constexpr int kSingularities = 2;  // guarded divisors
+// the observer's lumped disturbances (on the q^(m) of kDisturbanceNames)
+constexpr int kDisturbances = 6;
 constexpr double kDefaultGuardMargin = detail::kDefaultGuardMargin;  // |divisor| >= this (Remark 3)
 
 inline constexpr const char* kStateNames[] = {"x", "y", "z", "phi", "theta", "psi", "x'", "y'",
@@ -437,6 +439,9 @@ inline constexpr const char* kGainNames[] = {"a_x_0", "a_x_1", "a_x_2", "a_x_3",
     "b_y_3", "b_y_4", "a_z_0", "a_z_1", "b_z_0", "b_z_1", "b_z_2", "a_psi_0", "a_psi_1", "b_psi_0",
     "b_psi_1", "b_psi_2"};
 inline constexpr const char* kSingularityNames[] = {"det_L", "det_Gamma"};
+inline constexpr const char* kDisturbanceNames[] = {"x", "y", "z", "phi", "theta", "psi"};
+inline constexpr double kObserverBandwidth[] = {30.0, 30.0, 30.0, 30.0, 30.0,
+    30.0};  // rad/s per coordinate: the observer's error poles
 inline constexpr int kOutputDegrees[] = {4, 4, 2, 2};
 inline constexpr int kNumeratorTerms[] = {5, 5, 3, 3};
 
@@ -451,6 +456,9 @@ using Singularities = Eigen::Matrix<double, kSingularities, 1>;
 using Uz1 = Eigen::Matrix<double, kUz1, 1>;
 using Uz1Jets = Eigen::Matrix<double, kUz1, kOrder + 1>;  // (j, k) = u_z1j^(k)
 using InputMap = Eigen::Matrix<double, kInputs, kInputs>;  // P of u = P u_z
+using Coordinates = Eigen::Matrix<double, kCoordinates, 1>;  // q, as measured
+using Disturbances = Eigen::Matrix<double, kDisturbances, 1>;
+using Estimate = Eigen::Matrix<double, kStateSize + kDisturbances, 1>;  // (s, d)
 using Uz2 = Eigen::Matrix<double, kUz2, 1>;
 using Z1 = Eigen::Matrix<double, kCoordinates - kInputs, 1>;
 using Zeta = Eigen::Matrix<double, kCoordinates - kInputs, kInputs>;
@@ -459,7 +467,7 @@ inline constexpr const char* kModel = "quadrotor_6dof";
 inline constexpr const char* kMethod = "modified HOFA (Sec. III, Assumption 2)";
 inline constexpr const char* kToolVersion = "0.1.0";
 // FNV-1a 64 of the spec's canonical text
-inline constexpr const char* kSpecDigest = "478832b92c785f70";
+inline constexpr const char* kSpecDigest = "9c0298c265ba024c";
 inline constexpr double kDefaultParameters[] = {0.0213, 0.0213, 0.0412, 9.81, 0.1, 0.1, 0.15,
     1.2};  // the spec's values
 inline constexpr double kDefaultGains[] = {81.0, 108.0, 54.0, 12.0, 81.0, 108.0, 54.0, 12.0, 1.0,
@@ -1359,6 +1367,300 @@ inline ReferenceJets reference_jets(double t) noexcept {
   result(3, 2) = -0.05 * cse_1;
   result(3, 3) = -0.025 * cse_2;
   result(3, 4) = 0.0125 * cse_1;
+  return result;
+}
+
+// The extended-state observer (docs/design.md §2): the estimate (s, d) of the state and of the
+// lumped disturbances on the q^(m) of kDisturbanceNames (d' = 0), advanced over h by the model
+// under `input` and corrected by the measured coordinates q, with the error poles of each
+// coordinate's chain at e^(-kObserverBandwidth h) (those of (s + bandwidth)^N, N = m, or m + 1
+// with a disturbance), placed for this h: stable for every sample period.
+// operations: 612
+inline Estimate observer_step(const Estimate& estimate, const Coordinates& measured,
+    const Input& input, const Parameters& parameters, double h) noexcept {
+  // The prediction: one RK4 step of the model with the disturbances held; for each chain,
+  // whose solution is a polynomial of degree m <= 4 in t, it is the exact step e^(J h).
+  const State s = estimate.template head<kStateSize>();
+  const auto rate = [&](const State& at) noexcept {
+    State derivative = plant(at, input, parameters);
+    derivative[6] += estimate[12];  // d_x
+    derivative[7] += estimate[13];  // d_y
+    derivative[8] += estimate[14];  // d_z
+    derivative[9] += estimate[15];  // d_phi
+    derivative[10] += estimate[16];  // d_theta
+    derivative[11] += estimate[17];  // d_psi
+    return derivative;
+  };
+  const double half = 0.5 * h;
+  const State k1 = rate(s);
+  const State k2 = rate(s + half * k1);
+  const State k3 = rate(s + half * k2);
+  const State k4 = rate(s + h * k3);
+  Estimate result = estimate;
+  result.template head<kStateSize>() = s + (h / 6) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  // The correction: per coordinate, the innovation (measured q minus predicted q) through its
+  // chain's gains, which put the chain's error poles at e^(-bandwidth h).
+  const double w_x = -std::expm1(-kObserverBandwidth[0] * h);
+  const double cse_0 = w_x * w_x;
+  const double cse_1 = w_x * w_x * w_x;
+  const double l_x_0 = w_x * w_x * w_x + 3.0 * w_x - 3.0 * cse_0;
+  const double l_x_1 = -1.5 * cse_1 / h + 3.0 * cse_0 / h;
+  const double l_x_2 = cse_1 / (h * h);
+  const double w_y = -std::expm1(-kObserverBandwidth[1] * h);
+  const double cse_2 = w_y * w_y;
+  const double cse_3 = w_y * w_y * w_y;
+  const double l_y_0 = w_y * w_y * w_y + 3.0 * w_y - 3.0 * cse_2;
+  const double l_y_1 = -1.5 * cse_3 / h + 3.0 * cse_2 / h;
+  const double l_y_2 = cse_3 / (h * h);
+  const double w_z = -std::expm1(-kObserverBandwidth[2] * h);
+  const double cse_4 = w_z * w_z;
+  const double cse_5 = w_z * w_z * w_z;
+  const double l_z_0 = w_z * w_z * w_z + 3.0 * w_z - 3.0 * cse_4;
+  const double l_z_1 = -1.5 * cse_5 / h + 3.0 * cse_4 / h;
+  const double l_z_2 = cse_5 / (h * h);
+  const double w_phi = -std::expm1(-kObserverBandwidth[3] * h);
+  const double cse_6 = w_phi * w_phi;
+  const double cse_7 = w_phi * w_phi * w_phi;
+  const double l_phi_0 = w_phi * w_phi * w_phi + 3.0 * w_phi - 3.0 * cse_6;
+  const double l_phi_1 = -1.5 * cse_7 / h + 3.0 * cse_6 / h;
+  const double l_phi_2 = cse_7 / (h * h);
+  const double w_theta = -std::expm1(-kObserverBandwidth[4] * h);
+  const double cse_8 = w_theta * w_theta;
+  const double cse_9 = w_theta * w_theta * w_theta;
+  const double l_theta_0 = w_theta * w_theta * w_theta + 3.0 * w_theta - 3.0 * cse_8;
+  const double l_theta_1 = -1.5 * cse_9 / h + 3.0 * cse_8 / h;
+  const double l_theta_2 = cse_9 / (h * h);
+  const double w_psi = -std::expm1(-kObserverBandwidth[5] * h);
+  const double cse_10 = w_psi * w_psi;
+  const double cse_11 = w_psi * w_psi * w_psi;
+  const double l_psi_0 = w_psi * w_psi * w_psi + 3.0 * w_psi - 3.0 * cse_10;
+  const double l_psi_1 = -1.5 * cse_11 / h + 3.0 * cse_10 / h;
+  const double l_psi_2 = cse_11 / (h * h);
+  const double innovation_x = measured[0] - result[0];
+  result[0] += l_x_0 * innovation_x;
+  result[6] += l_x_1 * innovation_x;
+  result[12] += l_x_2 * innovation_x;
+  const double innovation_y = measured[1] - result[1];
+  result[1] += l_y_0 * innovation_y;
+  result[7] += l_y_1 * innovation_y;
+  result[13] += l_y_2 * innovation_y;
+  const double innovation_z = measured[2] - result[2];
+  result[2] += l_z_0 * innovation_z;
+  result[8] += l_z_1 * innovation_z;
+  result[14] += l_z_2 * innovation_z;
+  const double innovation_phi = measured[3] - result[3];
+  result[3] += l_phi_0 * innovation_phi;
+  result[9] += l_phi_1 * innovation_phi;
+  result[15] += l_phi_2 * innovation_phi;
+  const double innovation_theta = measured[4] - result[4];
+  result[4] += l_theta_0 * innovation_theta;
+  result[10] += l_theta_1 * innovation_theta;
+  result[16] += l_theta_2 * innovation_theta;
+  const double innovation_psi = measured[5] - result[5];
+  result[5] += l_psi_0 * innovation_psi;
+  result[11] += l_psi_1 * innovation_psi;
+  result[17] += l_psi_2 * innovation_psi;
+  return result;
+}
+
+// The exact control law: u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34)
+// with the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
+// Gamma and Phi come from differentiating alpha along the closed loop (docs/design.md §2).
+// With constant disturbances d added to the q^(m) of the coordinates kDisturbanceNames (the
+// observer's estimate), which it cancels; with d = 0 it returns the exact law.
+// Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
+// operations: 572
+inline Input rejecting_law(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains, const Disturbances& disturbances,
+    double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+  if ((disturbances.array() == 0).all()) {
+    return exact_law(state, reference, parameters, gains, margin, guard_activations);
+  }
+  const double s_phi = state[3];
+  const double s_theta = state[4];
+  const double p_Iz = parameters[2];
+  const double p_m = parameters[7];
+  const double det_L = std::cos(s_phi) * std::cos(s_theta) / (p_Iz * p_m);
+  const double k_a_z_0 = gains[18];
+  const double s_z = state[2];
+  const double d_z = disturbances[2];
+  const double k_a_z_1 = gains[19];
+  const double p_kz = parameters[6];
+  const double cse_0 = -k_a_z_1 + p_kz / p_m;
+  const double s_z_d1 = state[8];
+  const double k_b_z_0 = gains[20];
+  const double r_z = reference(2, 0);
+  const double k_b_z_1 = gains[21];
+  const double r_z_d1 = reference(2, 1);
+  const double k_b_z_2 = gains[22];
+  const double r_z_d2 = reference(2, 2);
+  const double p_g = parameters[3];
+  const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z - d_z + cse_0 * s_z_d1 + k_b_z_0 * r_z
+      + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
+  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
+  const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
+  const double cse_1 = std::cos(s_phi);
+  const double cse_2 = std::cos(s_theta);
+  const double cse_3 = -p_g + (-p_kz * s_z_d1 + cse_1 * cse_2 * alpha_F_d0) / p_m + d_z;
+  const double r_z_d3 = reference(2, 3);
+  const double det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1 + cse_0 * cse_3 + k_b_z_0 * r_z_d1
+      + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
+  const double cse_4 = std::sin(s_theta);
+  const double s_theta_d1 = state[10];
+  const double cse_5 = std::sin(s_phi);
+  const double s_phi_d1 = state[9];
+  const double cse_6 = cse_1 * cse_4 * s_theta_d1 + cse_2 * cse_5 * s_phi_d1;
+  const double alpha_F_d1 = (cse_6 * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1)
+      * inv_det_L;
+  const double r_z_d4 = reference(2, 4);
+  const double det_L_alpha_F_d2 = ((-cse_2 * cse_5 * alpha_F_d0 * s_phi_d1
+      + (-cse_4 * alpha_F_d0 * s_theta_d1 + cse_2 * alpha_F_d1) * cse_1) * cse_0 / p_m
+      + k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 + k_b_z_2 * r_z_d4) / p_Iz
+      - cse_3 * (cse_0 * p_kz / p_m + k_a_z_0) / p_Iz;
+  const double p_Iy = parameters[1];
+  const double cse_7 = -p_Iz + p_Iy;
+  const double s_psi_d1 = state[11];
+  const double p_Ix = parameters[0];
+  const double d_phi = disturbances[3];
+  const double d_theta = disturbances[4];
+  const double alpha_F_d2_free = cse_6
+      * (2.0 * cse_6 * alpha_F_d0 / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L * inv_det_L
+      / (p_Iz * p_m)
+      - (-cse_6 * det_L_alpha_F_d1 * inv_det_L / (p_Iz * p_m) - det_L_alpha_F_d2
+      + ((cse_5 * cse_4 * s_phi_d1 - cse_1 * cse_2 * s_theta_d1) * s_theta_d1 / (p_Iz * p_m)
+      - (-cse_5 * cse_4 * s_theta_d1 + cse_1 * cse_2 * s_phi_d1) * s_phi_d1 / (p_Iz * p_m)
+      + ((-cse_7 * s_psi_d1 * s_theta_d1 / p_Ix - d_phi) * cse_2 * cse_5
+      + (-d_theta + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1 / p_Iy) * cse_1 * cse_4) / (p_Iz * p_m))
+      * alpha_F_d0) * inv_det_L;
+  const double alpha_F_d2_per_tau_phi = cse_2 * cse_5 * alpha_F_d0 * inv_det_L
+      / (p_Ix * p_Iz * p_m);
+  const double alpha_F_d2_per_tau_theta = cse_1 * cse_4 * alpha_F_d0 * inv_det_L
+      / (p_Iy * p_Iz * p_m);
+  const double k_b_psi_0 = gains[25];
+  const double r_psi = reference(3, 0);
+  const double k_b_psi_1 = gains[26];
+  const double r_psi_d1 = reference(3, 1);
+  const double k_b_psi_2 = gains[27];
+  const double r_psi_d2 = reference(3, 2);
+  const double cse_8 = -p_Iy + p_Ix;
+  const double k_a_psi_0 = gains[23];
+  const double s_psi = state[5];
+  const double k_a_psi_1 = gains[24];
+  const double d_psi = disturbances[5];
+  const double det_L_alpha_tau_psi_d0 = (k_b_psi_0 * r_psi + k_b_psi_1 * r_psi_d1
+      + k_b_psi_2 * r_psi_d2 - cse_8 * s_phi_d1 * s_theta_d1 / p_Iz - k_a_psi_0 * s_psi
+      - k_a_psi_1 * s_psi_d1 - d_psi) * cse_1 * cse_2 / p_m;
+  const double alpha_tau_psi_d0 = det_L_alpha_tau_psi_d0 * inv_det_L;
+  const double cse_9 = std::cos(s_psi);
+  const double cse_10 = std::sin(s_psi);
+  const double cse_11 = cse_2 * alpha_F_d0 / p_Iy + cse_4 * alpha_F_d2_per_tau_theta;
+  const double cse_12 = cse_1 * cse_9 * cse_4 + cse_5 * cse_10;
+  const double k_a_x_3 = gains[3];
+  const double cse_13 = -s_phi_d1 + cse_4 * s_psi_d1;
+  const double cse_14 = -s_psi_d1 + cse_4 * s_phi_d1;
+  const double s_x_d1 = state[6];
+  const double d_x = disturbances[0];
+  const double p_kx = parameters[4];
+  const double k_a_x_0 = gains[0];
+  const double s_x = state[0];
+  const double k_a_x_1 = gains[1];
+  const double k_a_x_2 = gains[2];
+  const double cse_15 = s_psi_d1 * s_psi_d1;
+  const double k_b_x_0 = gains[4];
+  const double r_x = reference(0, 0);
+  const double k_b_x_1 = gains[5];
+  const double r_x_d1 = reference(0, 1);
+  const double k_b_x_2 = gains[6];
+  const double r_x_d2 = reference(0, 2);
+  const double k_b_x_3 = gains[7];
+  const double r_x_d3 = reference(0, 3);
+  const double k_b_x_4 = gains[8];
+  const double r_x_d4 = reference(0, 4);
+  const double k_a_y_2 = gains[11];
+  const double s_y_d1 = state[7];
+  const double k_a_y_3 = gains[12];
+  const double d_y = disturbances[1];
+  const double p_ky = parameters[5];
+  const double cse_16 = -cse_9 * cse_5 + cse_1 * cse_10 * cse_4;
+  const double k_a_y_0 = gains[9];
+  const double s_y = state[1];
+  const double k_a_y_1 = gains[10];
+  const double k_b_y_0 = gains[13];
+  const double r_y = reference(1, 0);
+  const double k_b_y_1 = gains[14];
+  const double r_y_d1 = reference(1, 1);
+  const double k_b_y_2 = gains[15];
+  const double r_y_d2 = reference(1, 2);
+  const double k_b_y_3 = gains[16];
+  const double r_y_d3 = reference(1, 3);
+  const double k_b_y_4 = gains[17];
+  const double r_y_d4 = reference(1, 4);
+  const double Gamma_0_0 = ((cse_9 * cse_4 * alpha_F_d2_per_tau_phi + cse_10 * alpha_F_d0 / p_Ix)
+      * cse_1 - (-cse_10 * alpha_F_d2_per_tau_phi + cse_9 * cse_4 * alpha_F_d0 / p_Ix) * cse_5)
+      / p_m;
+  const double Gamma_0_1 = (cse_11 * cse_1 * cse_9 + cse_5 * cse_10 * alpha_F_d2_per_tau_theta)
+      / p_m;
+  const double Gamma_1_0 = ((cse_10 * cse_4 * alpha_F_d2_per_tau_phi - cse_9 * alpha_F_d0 / p_Ix)
+      * cse_1 - (cse_9 * alpha_F_d2_per_tau_phi + cse_10 * cse_4 * alpha_F_d0 / p_Ix) * cse_5)
+      / p_m;
+  const double Gamma_1_1 = (-cse_9 * cse_5 * alpha_F_d2_per_tau_theta + cse_11 * cse_1 * cse_10)
+      / p_m;
+  const double Gamma_rhs_0 = ((cse_12 * alpha_F_d1
+      - (((-cse_2 * s_theta_d1 - cse_4 * k_a_x_3) * cse_9 + cse_13 * cse_10) * cse_1
+      + (-cse_10 * k_a_x_3 + cse_14 * cse_9) * cse_5) * alpha_F_d0
+      - (k_a_x_3 * s_x_d1 + d_x) * p_kx) / (p_m * p_m)
+      - (-p_kx * s_x_d1 + cse_12 * alpha_F_d0) * p_kx / (p_m * p_m * p_m)) * p_kx - k_a_x_0 * s_x
+      - k_a_x_1 * s_x_d1 - k_a_x_2 * d_x
+      + (-cse_12 * alpha_F_d2_free
+      + (((cse_15 - (-s_phi_d1 + 2.0 * cse_4 * s_psi_d1) * s_phi_d1 - k_a_x_2) * cse_10
+      + (-alpha_tau_psi_d0 / p_Iz - k_a_x_3 * s_psi_d1 - d_psi
+      + ((-cse_8 / p_Iz + 2.0 * cse_2) * s_phi_d1 + cse_7 * cse_4 * s_psi_d1 / p_Ix) * s_theta_d1
+      + (k_a_x_3 * s_phi_d1 + d_phi) * cse_4) * cse_9) * cse_5
+      + ((-k_a_x_3 * s_phi_d1 - d_phi + (-cse_7 / p_Ix + 2.0 * cse_2) * s_psi_d1 * s_theta_d1
+      + ((cse_8 * s_phi_d1 * s_theta_d1 + alpha_tau_psi_d0) / p_Iz + k_a_x_3 * s_psi_d1 + d_psi)
+      * cse_4) * cse_10
+      + (-2.0 * s_phi_d1 * s_psi_d1
+      + (-k_a_x_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_4
+      + (-k_a_x_3 * s_theta_d1 - d_theta + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1 / p_Iy) * cse_2)
+      * cse_9) * cse_1) * alpha_F_d0
+      + (((-cse_4 * k_a_x_3 - 2.0 * cse_2 * s_theta_d1) * cse_9 + 2.0 * cse_13 * cse_10) * cse_1
+      + (-cse_10 * k_a_x_3 + 2.0 * cse_14 * cse_9) * cse_5) * alpha_F_d1
+      + (k_a_x_2 * s_x_d1 + k_a_x_3 * d_x) * p_kx) / p_m + k_b_x_0 * r_x + k_b_x_1 * r_x_d1
+      + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3 + k_b_x_4 * r_x_d4;
+  const double Gamma_rhs_1 = ((k_a_y_2 * s_y_d1 + k_a_y_3 * d_y) * p_ky
+      - (((alpha_tau_psi_d0 / p_Iz + k_a_y_3 * s_psi_d1 + d_psi
+      - ((-cse_8 / p_Iz + 2.0 * cse_2) * s_phi_d1 + cse_7 * cse_4 * s_psi_d1 / p_Ix) * s_theta_d1
+      - (k_a_y_3 * s_phi_d1 + d_phi) * cse_4) * cse_10
+      - (-cse_15 + (-s_phi_d1 + 2.0 * cse_4 * s_psi_d1) * s_phi_d1 + k_a_y_2) * cse_9) * cse_5
+      + ((2.0 * s_phi_d1 * s_psi_d1
+      - (-k_a_y_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_4
+      - (-k_a_y_3 * s_theta_d1 - d_theta + (-p_Iz + p_Ix) * s_phi_d1 * s_psi_d1 / p_Iy) * cse_2)
+      * cse_10
+      + (-k_a_y_3 * s_phi_d1 - d_phi + (-cse_7 / p_Ix + 2.0 * cse_2) * s_psi_d1 * s_theta_d1
+      + ((cse_8 * s_phi_d1 * s_theta_d1 + alpha_tau_psi_d0) / p_Iz + k_a_y_3 * s_psi_d1 + d_psi)
+      * cse_4) * cse_9) * cse_1) * alpha_F_d0
+      - ((-cse_9 * k_a_y_3 - 2.0 * cse_14 * cse_10) * cse_5
+      + ((cse_4 * k_a_y_3 + 2.0 * cse_2 * s_theta_d1) * cse_10 + 2.0 * cse_13 * cse_9) * cse_1)
+      * alpha_F_d1 - cse_16 * alpha_F_d2_free) / p_m - k_a_y_0 * s_y - k_a_y_1 * s_y_d1
+      - k_a_y_2 * d_y
+      + ((p_ky * s_y_d1 - cse_16 * alpha_F_d0) * p_ky / (p_m * p_m * p_m)
+      + ((-k_a_y_3 * s_y_d1 - d_y) * p_ky
+      + ((-cse_14 * cse_10 - cse_9 * k_a_y_3) * cse_5
+      + (cse_13 * cse_9 + (cse_2 * s_theta_d1 + cse_4 * k_a_y_3) * cse_10) * cse_1) * alpha_F_d0
+      + cse_16 * alpha_F_d1) / (p_m * p_m)) * p_ky + k_b_y_0 * r_y + k_b_y_1 * r_y_d1
+      + k_b_y_2 * r_y_d2 + k_b_y_3 * r_y_d3 + k_b_y_4 * r_y_d4;
+  const double det_Gamma = (-Gamma_0_1 * Gamma_1_0 + Gamma_0_0 * Gamma_1_1);
+  const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
+  const double uz2_0 = Gamma_1_1 * inv_det_Gamma * Gamma_rhs_0
+      - Gamma_0_1 * inv_det_Gamma * Gamma_rhs_1;
+  const double uz2_1 = -Gamma_1_0 * inv_det_Gamma * Gamma_rhs_0
+      + Gamma_0_0 * inv_det_Gamma * Gamma_rhs_1;
+  Input result;
+  result[0] = alpha_F_d0;
+  result[1] = uz2_0;
+  result[2] = uz2_1;
+  result[3] = alpha_tau_psi_d0;
+  detail::finite_or_zero(result, guard_activations);
   return result;
 }
 

@@ -1,0 +1,252 @@
+// The observer and the rejecting law of a spec's `observer:` (docs/design.md §2 "The observer")
+// on the models that have one: the rejecting law at zero disturbance is the exact law to the
+// bit; the observer's linearized error has the assigned poles at 20 Hz, 1 kHz and 10 kHz; it
+// converges to the state and to constant disturbances; and in closed loop the rejecting law
+// given the disturbances tracks as the exact law does without them. Eigen only.
+#include <planar_quadrotor/planar_quadrotor.h>
+#include <planar_quadrotor_aggressive/planar_quadrotor_aggressive.h>
+#include <quadrotor_6dof/quadrotor_6dof.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <array>
+#include <complex>
+#include <vector>
+
+#include "test_util.h"
+
+namespace {
+
+// A model's namespace as a type, for the templates below (a namespace cannot be an argument).
+#define HOFA_MODEL(NS)                                                                                  \
+  struct NS {                                                                                           \
+    using State = ::NS::State;                                                                          \
+    using Input = ::NS::Input;                                                                          \
+    using Estimate = ::NS::Estimate;                                                                    \
+    using Coordinates = ::NS::Coordinates;                                                              \
+    using Disturbances = ::NS::Disturbances;                                                            \
+    using ReferenceJets = ::NS::ReferenceJets;                                                          \
+    static constexpr int kStateSize = ::NS::kStateSize, kCoordinates = ::NS::kCoordinates;              \
+    static constexpr int kDisturbances = ::NS::kDisturbances, kOrder = ::NS::kOrder;                    \
+    static constexpr const char* const* kStateNames = ::NS::kStateNames;                                \
+    static constexpr const char* const* kDisturbanceNames = ::NS::kDisturbanceNames;                    \
+    static constexpr const double* kObserverBandwidth = ::NS::kObserverBandwidth;                       \
+    static auto default_parameters() { return ::NS::default_parameters(); }                             \
+    static auto default_gains() { return ::NS::default_gains(); }                                       \
+    static ReferenceJets reference_jets(double t) { return ::NS::reference_jets(t); }                   \
+    static Estimate observer_step(const Estimate& e, const Coordinates& y, const Input& u, double h) {  \
+      return ::NS::observer_step(e, y, u, default_parameters(), h);                                     \
+    }                                                                                                   \
+    static Input exact_law(const State& s, const ReferenceJets& r) {                                    \
+      return ::NS::exact_law(s, r, default_parameters(), default_gains());                              \
+    }                                                                                                   \
+    static State plant(const State& s, const Input& u) { return ::NS::plant(s, u, default_parameters()); } \
+    static Input rejecting_law(const State& s, const ReferenceJets& r, const Disturbances& d) {         \
+      return ::NS::rejecting_law(s, r, default_parameters(), default_gains(), d);                       \
+    }                                                                                                   \
+  }
+namespace models {
+HOFA_MODEL(planar_quadrotor);
+HOFA_MODEL(planar_quadrotor_aggressive);
+HOFA_MODEL(quadrotor_6dof);
+}  // namespace models
+#undef HOFA_MODEL
+using pq = models::planar_quadrotor;
+using pa = models::planar_quadrotor_aggressive;
+using q6 = models::quadrotor_6dof;
+
+constexpr std::array<double, 3> kPeriods = {0.05, 1e-3, 1e-4};  // 20 Hz, 1 kHz, 10 kHz
+
+// A random state of model M near hover (angles within 1 rad, rates and positions within 2).
+template <class M>
+typename M::State random_state(hofa_test::RandomPoints& random) {
+  typename M::State s;
+  for (int i = 0; i < s.size(); ++i) s[i] = random.uniform(-2, 2);
+  for (int i = 0; i < s.size(); ++i) {
+    const std::string name = M::kStateNames[i];
+    if (name.find("theta") == 0 || name.find("phi") == 0 || name.find("psi") == 0) s[i] = random.uniform(-1, 1);
+  }
+  return s;
+}
+
+// The coefficients of the monic polynomial with these roots, highest first.
+std::vector<std::complex<double>> from_roots(const std::vector<std::complex<double>>& roots) {
+  std::vector<std::complex<double>> c{1.0};
+  for (const auto& r : roots) {
+    c.push_back(0.0);
+    for (std::size_t k = c.size() - 1; k > 0; --k) c[k] -= r * c[k - 1];
+  }
+  return c;
+}
+
+// The linearized error map of observer_step at (estimate, input): the Jacobian of the step in
+// the estimate (the measurement enters additively), by central differences; its characteristic
+// polynomial against prod_i (z - e^(-b_i h))^(N_i), N_i = m or m + 1 with a disturbance. The
+// polynomial's coefficients are well conditioned where its repeated roots are not.
+template <class M>
+double pole_error(const typename M::Estimate& estimate, const typename M::Input& u, double h) {
+  constexpr int n = M::kStateSize + M::kDisturbances;
+  const typename M::Coordinates measured = estimate.template head<M::kCoordinates>();
+  Eigen::Matrix<double, n, n> jacobian;
+  for (int j = 0; j < n; ++j) {
+    const double step = 1e-6 * std::max(1.0, std::abs(estimate[j]));
+    typename M::Estimate plus = estimate, minus = estimate;
+    plus[j] += step;
+    minus[j] -= step;
+    jacobian.col(j) = (M::observer_step(plus, measured, u, h) - M::observer_step(minus, measured, u, h)) / (2 * step);
+  }
+  const Eigen::EigenSolver<Eigen::Matrix<double, n, n>> solver(jacobian, false);
+  std::vector<std::complex<double>> actual(solver.eigenvalues().data(), solver.eigenvalues().data() + n), assigned;
+  for (int i = 0; i < M::kCoordinates; ++i) {
+    bool disturbed = false;
+    for (int j = 0; j < M::kDisturbances; ++j) disturbed = disturbed || std::string(M::kDisturbanceNames[j]) == M::kStateNames[i];
+    for (int k = 0; k < M::kOrder + (disturbed ? 1 : 0); ++k) assigned.push_back(std::exp(-M::kObserverBandwidth[i] * h));
+  }
+  EXPECT_EQ(assigned.size(), static_cast<std::size_t>(n));
+  const auto a = from_roots(actual), b = from_roots(assigned);
+  double worst = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) worst = std::max(worst, std::abs(a[k] - b[k]));
+  return worst;
+}
+
+}  // namespace
+
+// With d = 0 the rejecting law returns the exact law's bits (it calls it).
+template <class M>
+void expect_rejecting_law_at_zero_is_exact_law(hofa_test::RandomPoints& random, double scale) {
+  const typename M::State s = random_state<M>(random) * scale;
+  const typename M::ReferenceJets r = M::reference_jets(random.uniform(0, 10));
+  const typename M::Input exact = M::exact_law(s, r);
+  EXPECT_EQ(M::rejecting_law(s, r, M::Disturbances::Zero()), exact);
+  // Its own formula, at a disturbance too small to matter, rounds to within 1e-13 of it.
+  const typename M::Input tiny = M::rejecting_law(s, r, M::Disturbances::Constant(1e-300));
+  for (int i = 0; i < exact.size(); ++i) EXPECT_RELATIVELY_CLOSE(tiny[i], exact[i], 1e-13);
+}
+TEST(Observer, RejectingLawWithoutDisturbancesIsTheExactLawToTheBit) {
+  hofa_test::RandomPoints random;
+  for (int i = 0; i < 1000; ++i) {
+    expect_rejecting_law_at_zero_is_exact_law<pq>(random, 1);
+    expect_rejecting_law_at_zero_is_exact_law<pa>(random, 1);
+    expect_rejecting_law_at_zero_is_exact_law<q6>(random, 0.5);
+  }
+}
+
+// The planar models' error dynamics are triangular (theta's chain drives x's and z's, never
+// back), so the linearized error map has exactly the assigned poles: each coordinate's chain
+// at e^(-b h), with its own bandwidth in the aggressive model (30, 30, 60 rad/s; theta without a
+// disturbance, a chain of two).
+TEST(Observer, LinearizedErrorHasTheAssignedPolesAtEverySamplePeriod) {
+  hofa_test::RandomPoints random;
+  hofa_test::Comparison compare;
+  long point = 0;
+  for (int i = 0; i < 60; ++i, ++point) {
+    const double h = kPeriods[static_cast<std::size_t>(i % 3)];
+    pq::Estimate e;
+    e << random_state<pq>(random), random.uniform(-2, 2), random.uniform(-2, 2), random.uniform(-2, 2);
+    compare.absolute(pole_error<pq>(e, pq::Input(random.uniform(0, 20), random.uniform(-5, 5)), h), 0, point);
+    pa::Estimate ea;
+    ea << random_state<pa>(random), random.uniform(-2, 2), random.uniform(-2, 2);
+    compare.absolute(pole_error<pa>(ea, pa::Input(random.uniform(0, 20), random.uniform(-5, 5)), h), 0, point);
+  }
+  compare.expect_at_most(1e-6, "largest_coefficient_error");
+}
+
+namespace {
+
+// The seed's plant with constant disturbances d on (x'', z'', theta''), by RK4 in `substeps`
+// steps of h / substeps under the held input.
+pq::State disturbed_plant_step(const pq::State& s, const pq::Input& u, const Eigen::Vector3d& d, double h, int substeps) {
+  const auto rate = [&](const pq::State& x) {
+    pq::State r = ::planar_quadrotor::plant(x, u, pq::default_parameters());
+    r.tail<3>() += d;
+    return r;
+  };
+  pq::State x = s;
+  const double dt = h / substeps;
+  for (int k = 0; k < substeps; ++k) {
+    const pq::State k1 = rate(x), k2 = rate(x + dt / 2 * k1), k3 = rate(x + dt / 2 * k2), k4 = rate(x + dt * k3);
+    x += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  return x;
+}
+
+}  // namespace
+
+// From a zero estimate, with exact position measurements of the seed flying under a varying
+// input and constant disturbances, the estimate of the state and of the disturbances converges
+// (bandwidth 30 rad/s: after 1 s the error has shrunk by e^-30 times a polynomial), at 20 Hz
+// too; what is left is the plant's integration within a sample, which the observer's one RK4
+// step does not reproduce exactly.
+TEST(Observer, ConvergesToTheStateAndToConstantDisturbances) {
+  const Eigen::Vector3d d(0.5, -0.3, 0.2);
+  for (const double h : kPeriods) {
+    pq::State s = pq::State::Zero();
+    s[1] = 0.2;  // the estimate starts 0.2 m off in z, and at rest
+    pq::Estimate estimate = pq::Estimate::Zero();
+    const long samples = static_cast<long>(std::lround(1.5 / h));
+    for (long k = 0; k < samples; ++k) {
+      const double t = static_cast<double>(k) * h;
+      const pq::Input u(9.8 + std::sin(t), 0.1 * std::cos(3 * t));
+      const pq::State next = disturbed_plant_step(s, u, d, h, 20);
+      estimate = pq::observer_step(estimate, next.head<3>(), u, h);
+      s = next;
+    }
+    const double state_error = (estimate.head<6>() - s).cwiseAbs().maxCoeff();
+    const double disturbance_error = (estimate.tail<3>() - d).cwiseAbs().maxCoeff();
+    std::printf("h = %g: largest state error %.3g, disturbance error %.3g after 1.5 s\n", h, state_error, disturbance_error);
+    EXPECT_LT(state_error, h > 0.01 ? 1e-7 : 1e-11) << h;  // measured: 1.2e-8, then 1.6e-13
+    EXPECT_LT(disturbance_error, h > 0.01 ? 1e-7 : 1e-10) << h;  // 1.4e-8, then 1.8e-12
+  }
+}
+
+// In closed loop the rejecting law, given the plant's constant disturbances, makes the outputs
+// follow the same assigned loops as the exact law on the undisturbed plant: once the start's
+// transient has died (the seed's after 5 s, the 6-DOF's, a fourfold pole at -3, after 12 s), the
+// two runs' outputs agree to the integration's accuracy over the next 3 s, while the exact law on
+// the disturbed plant is off by what d does to it. The seed with d on x'', z'', theta''; the 6-DOF
+// with d on all six coordinates.
+template <class M>
+void expect_cancelled(const typename M::Disturbances& d, const std::vector<int>& outputs, double settled, double bound) {
+  const double h = 1e-3;
+  const auto run = [&](const typename M::Disturbances& disturbance, bool rejecting) {
+    typename M::State s = M::State::Zero();
+    std::vector<typename M::State> trajectory;
+    const auto rate = [&](const typename M::State& x, double t) {
+      const typename M::ReferenceJets r = M::reference_jets(t);
+      typename M::State dx = M::plant(x, rejecting ? M::rejecting_law(x, r, disturbance) : M::exact_law(x, r));
+      for (int j = 0; j < M::kDisturbances; ++j) {
+        for (int i = 0; i < M::kCoordinates; ++i) {
+          if (std::string(M::kDisturbanceNames[j]) == M::kStateNames[i]) dx[M::kStateSize - M::kCoordinates + i] += disturbance[j];
+        }
+      }
+      return dx;
+    };
+    for (long k = 0; k < std::lround((settled + 3) / h); ++k) {  // the law inside RK4's stages: the continuous loop
+      const double t = static_cast<double>(k) * h;
+      const typename M::State k1 = rate(s, t), k2 = rate(s + h / 2 * k1, t + h / 2), k3 = rate(s + h / 2 * k2, t + h / 2),
+                              k4 = rate(s + h * k3, t + h);
+      s += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+      trajectory.push_back(s);
+    }
+    return trajectory;
+  };
+  const auto ideal = run(M::Disturbances::Zero(), false), cancelled = run(d, true), ignored = run(d, false);
+  double cancelled_gap = 0, ignored_gap = 0;
+  for (std::size_t k = static_cast<std::size_t>(std::lround(settled / h)); k < ideal.size(); ++k) {
+    for (const int i : outputs) {
+      cancelled_gap = std::max(cancelled_gap, std::abs(cancelled[k][i] - ideal[k][i]));
+      ignored_gap = std::max(ignored_gap, std::abs(ignored[k][i] - ideal[k][i]));
+    }
+  }
+  std::printf("outputs over the last 3 s after %g s: %.3g off the undisturbed run with the disturbances cancelled, %.3g without\n",
+              settled, cancelled_gap, ignored_gap);
+  EXPECT_LT(cancelled_gap, bound);
+  EXPECT_GT(ignored_gap, 1e-2);
+}
+
+TEST(Observer, RejectingLawCancelsConstantDisturbancesInClosedLoop) {
+  expect_cancelled<pq>(pq::Disturbances(0.5, -0.3, 0.2), {0, 1}, 5, 1e-9);  // measured: 1.8e-11
+  q6::Disturbances d;
+  d << 0.5, -0.4, 0.3, 0.2, -0.2, 0.1;
+  expect_cancelled<q6>(d, {0, 1, 2, 5}, 12, 1e-9);
+}
