@@ -263,3 +263,138 @@ TEST(Noise, IsSeededGaussianAndHurtsTrackingAsItGrows) {
   std::printf("x's deviation from its linear loop: %.4g without noise, %.4g with sigma 1e-2\n", quiet, noisy);
   EXPECT_GT(noisy, 3 * quiet);  // measured: 1.9e-4 and 1.0e-3
 }
+
+namespace {
+
+// The seed's exact law in a sampled run with these effects, fused or sample by sample, with
+// input limits where torque_limit > 0.
+hofa::Trajectory seed_run(const hofa::LoopEffects& effects, bool fused = true, double duration = 6,
+                          const Eigen::VectorXd& start = Eigen::VectorXd::Zero(6), double torque_limit = 0) {
+  static const hofa_law_v1 plain = unfused(planar_quadrotor::law_v1());
+  const hofa::Law law(fused ? planar_quadrotor::law_v1() : plain);
+  hofa::LoopSettings settings = defaults(law);
+  if (torque_limit > 0) {  // and the thrust within [0.1 g, 3 g]
+    settings.input_lower = Eigen::Vector2d(0.98, -torque_limit), settings.input_upper = Eigen::Vector2d(29.4, torque_limit);
+  }
+  hofa::ExactController controller(law, settings);
+  hofa::SimulationOptions options;
+  options.duration = duration;
+  options.effects = effects;
+  return hofa::simulate(law, controller, settings, start, options);
+}
+
+// The largest difference of the outputs (x, z) of two runs from time `from` on.
+double largest_gap(const hofa::Trajectory& a, const hofa::Trajectory& b, double from) {
+  double gap = 0;
+  for (std::size_t k = 0; k < a.time.size(); ++k) {
+    const auto row = static_cast<Eigen::Index>(k);
+    if (a.time[k] >= from) gap = std::max(gap, (a.output.row(row) - b.output.row(row)).cwiseAbs().maxCoeff());
+  }
+  return gap;
+}
+
+// The largest |u_i| over the first `until` seconds.
+double largest_input(const hofa::Trajectory& t, int i, double until) {
+  double largest = 0;
+  for (std::size_t k = 0; k < t.time.size() && t.time[k] <= until; ++k) {
+    largest = std::max(largest, std::abs(t.input(static_cast<Eigen::Index>(k), i)));
+  }
+  return largest;
+}
+
+}  // namespace
+
+// What the controller reads: q only, the derivatives by backward differences (q' = (q_k -
+// q_(k-1)) / h, so its error is h/2 |q''| at most, positions exact) or through the spec's observer;
+// the noise then on q only. Fused and sample by sample agree to the bit either way.
+TEST(Estimation, BackwardDifferencesAndTheObserverRunFusedAsSampleBySample) {
+  hofa::LoopEffects effects;
+  effects.estimator = hofa::LoopEffects::kDifferences;
+  const hofa::Trajectory differences = seed_run(effects);
+  ASSERT_FALSE(differences.divergence.has_value());
+  ASSERT_EQ(differences.estimation_error.size(), 6);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(differences.estimation_error[i], 0) << i;
+  double largest_acceleration = 0;  // |q''| over the run, from the plant
+  const hofa::Law law(planar_quadrotor::law_v1());
+  for (Eigen::Index k = 0; k < differences.state.rows(); ++k) {
+    const Eigen::VectorXd ds = law.plant(differences.state.row(k).transpose(), differences.input.row(k).transpose(),
+                                         law.default_parameters());
+    largest_acceleration = std::max(largest_acceleration, ds.tail(3).cwiseAbs().maxCoeff());
+  }
+  for (int i = 3; i < 6; ++i) {
+    EXPECT_GT(differences.estimation_error[i], 0) << i;
+    EXPECT_LE(differences.estimation_error[i], 1e-3 / 2 * largest_acceleration * 1.01) << i;
+  }
+  effects.noise_sigma = Eigen::VectorXd::Constant(6, 1e-3);
+  effects.noise_seed = 3;
+  for (const int estimator : {hofa::LoopEffects::kDifferences, hofa::LoopEffects::kObserver}) {
+    effects.estimator = estimator;
+    EXPECT_EQ(seed_run(effects).state, seed_run(effects, false).state) << estimator;
+  }
+}
+
+// Without noise the observer, started from the measured q at rest (as the seed starts), sees the
+// state as it is: the run is the full-state run to the integration's accuracy.
+TEST(Estimation, WithoutNoiseTheObserverRunIsTheFullStateRun) {
+  hofa::LoopEffects effects;
+  const hofa::Trajectory full = seed_run(effects);
+  effects.estimator = hofa::LoopEffects::kObserver;
+  const hofa::Trajectory observed = seed_run(effects);
+  const double gap = largest_gap(full, observed, 0);
+  std::printf("observer run against the full-state run: %.3g; estimation error x' %.3g\n", gap,
+              observed.estimation_error[3]);
+  EXPECT_LT(gap, 1e-9);
+  EXPECT_LT(observed.estimation_error.maxCoeff(), 1e-9);
+}
+
+// A constant wind of 0.5 m/s^2 on x: the exact law leaves the assigned loop by what it does to x;
+// through the observer the rejecting law cancels it, and the run returns to the undisturbed one.
+TEST(Estimation, TheObserverEstimatesAndCancelsAConstantWind) {
+  hofa::LoopEffects effects;
+  const hofa::Trajectory calm = seed_run(effects, true, 8);
+  effects.disturbance = [](double, double* accelerations) { accelerations[0] += 0.5; };
+  const hofa::Trajectory ignored = seed_run(effects, true, 8);
+  effects.estimator = hofa::LoopEffects::kObserver;
+  const hofa::Trajectory cancelled = seed_run(effects, true, 8);
+  const double without = largest_gap(calm, ignored, 5), with = largest_gap(calm, cancelled, 5);
+  std::printf("wind 0.5 on x, from 5 s: %.3g off the calm run without the observer, %.3g with it\n", without, with);
+  EXPECT_GT(without, 1e-2);
+  EXPECT_LT(with, 1e-4 * without);  // measured: 2.6e-5 of it (the holds' O(h) error differs)
+}
+
+// Peaking: an observer started wrong (zero velocities where the seed starts at x' = 1, z' = 0.5,
+// and 0.2 m off in x) drives its estimate through a transient of the bandwidth's size (x' off by
+// 5.4 at its worst). hofa ramps the disturbance estimate into the law over ten time constants
+// (hofa sim's default, 0.33 s at 30 rad/s), which keeps the part of the transient that the
+// estimated d carries out of the law: the torque's peak falls to a third (measured: 757 at once,
+// 265 ramped, 44 with the state known). The state estimate is used as it is. With the thrust
+// within [0.1 g, 3 g] and the torque within +-30, the law fed the transient stays bounded and
+// the run converges to the one that knew the state.
+TEST(Estimation, TheObserversStartTransientIsRampedOutOfTheLaw) {
+  Eigen::VectorXd start = Eigen::VectorXd::Zero(6);
+  start[3] = 1, start[4] = 0.5;
+  hofa::LoopEffects effects;
+  effects.estimator = hofa::LoopEffects::kObserver;
+  effects.observer_start = Eigen::VectorXd::Zero(9);
+  effects.observer_start[0] = 0.2;
+  const hofa::Trajectory at_once = seed_run(effects, true, 8, start);
+  effects.disturbance_ramp = 10.0 / 30;
+  const hofa::Trajectory ramped = seed_run(effects, true, 8, start);
+  const hofa::Trajectory known = seed_run(hofa::LoopEffects{}, true, 8, start);
+  std::printf("from a wrong estimate: largest |u1| %.3g at once, %.3g ramped (%.3g with the state known), |u2| %.3g, "
+              "%.3g (%.3g) in the first second; largest estimation error of x' %.3g\n",
+              largest_input(at_once, 0, 1), largest_input(ramped, 0, 1), largest_input(known, 0, 1),
+              largest_input(at_once, 1, 1), largest_input(ramped, 1, 1), largest_input(known, 1, 1),
+              ramped.estimation_error[3]);
+  EXPECT_GT(ramped.estimation_error[3], 1);  // the transient is there
+  EXPECT_LT(largest_input(ramped, 1, 1), largest_input(at_once, 1, 1) / 2);
+  const hofa::Trajectory limited = seed_run(effects, true, 8, start, 30);
+  const hofa::Trajectory limited_known = seed_run(hofa::LoopEffects{}, true, 8, start, 30);
+  ASSERT_FALSE(limited.divergence.has_value());
+  EXPECT_TRUE(limited.state.allFinite() && limited.input.allFinite());
+  EXPECT_GT(hofa::saturated_fractions(limited)[1], 0);  // the torque met its limit
+  const double gap = largest_gap(limited_known, limited, 5);
+  std::printf("limited: torque at its limit on %.3g of the samples; from 5 s %.3g off the known-state run\n",
+              hofa::saturated_fractions(limited)[1], gap);
+  EXPECT_LT(gap, 1e-6);
+}

@@ -84,6 +84,12 @@ TEST_F(Faults, ConditionValuesAreValidated) {
   expect_sim_refused(seed() + " --disturbance z=y*t",
                      "--disturbance:1:3: error: unknown symbol 'y' in a disturbance (an expression in t)");
   expect_sim_refused(seed() + " --disturbance 'z=sin(t'", "--disturbance:1:8: error: expected ')' at end of expression");
+  expect_sim_refused("'" + (kSource / "models/flexible_joint.yaml").string() + "' --observer",
+                     "error: --observer: the spec has no observer (add observer: {bandwidth: ...})");
+  expect_sim_refused(seed() + " --observer --continuous",
+                     "error: --observer and --measure coordinates act at the samples of a sampled loop, not with --continuous");
+  expect_sim_refused(seed() + " --measure coordinates --continuous",
+                     "error: --observer and --measure coordinates act at the samples of a sampled loop, not with --continuous");
 }
 
 // The spec's limits name inputs, hold two bounds, and the lower is not above the upper.

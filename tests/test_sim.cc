@@ -212,7 +212,7 @@ TEST_F(Sim, RefusesABaselineTheModelCannotHave) {
 // message that says what to do; hofa sim's cache, keyed by law_abi.h, never offers one.
 TEST_F(Sim, TheLoaderRefusesALawOfAnotherAbiVersion) {
   std::string header = slurp(kSource / "generated/planar_quadrotor/planar_quadrotor.h");
-  const std::string assertion = "static_assert(HOFA_LAW_ABI_VERSION == 3";
+  const std::string assertion = "static_assert(HOFA_LAW_ABI_VERSION == 4";
   ASSERT_NE(header.find(assertion), std::string::npos);
   header.erase(header.find(assertion), header.find('\n', header.find(assertion)) - header.find(assertion));
   const std::string version = "c.abi_version = HOFA_LAW_ABI_VERSION;";
@@ -231,7 +231,33 @@ TEST_F(Sim, TheLoaderRefusesALawOfAnotherAbiVersion) {
     FAIL() << "loaded a law of ABI version 1";
   } catch (const hofa::Error& e) {
     EXPECT_EQ(std::string(e.what()), (dir / "old.so").string() +
-                                         ": error: the law was built for law ABI version 1; this hofa reads version 3 "
+                                         ": error: the law was built for law ABI version 1; this hofa reads version 4 "
                                          "(derive and build it again; hofa sim rebuilds its cache by itself)");
   }
+}
+
+// Measuring positions only, with noise 1e-3 on them (the aggressive scenario at 1 kHz): backward
+// differences of the measured q feed the law the noise divided by h and the run diverges (exit
+// status 2); the spec's observer keeps the steady RMS of x within 10x of the full-state run's.
+// The JSON gives the observer's bandwidths and how far its estimate went from the state.
+TEST_F(Sim, TheObserverTracksWherePositionsAloneAreMeasured) {
+  const fs::path spec = kSource / "models/planar_quadrotor_aggressive.yaml";
+  const auto steady_x = [&](const std::string& options, std::string* json = nullptr) {
+    const auto run = sim("'" + spec.string() + "' --noise 1e-3 --seed 1 --json out.json " + options);
+    EXPECT_TRUE(run.status == 0 || run.status == 2) << run.err;
+    const std::string text = slurp(dir / "out.json");
+    if (json != nullptr) *json = text;
+    const std::size_t at = text.find("\"steady_rms_error\": ");
+    return at == std::string::npos || run.status == 2 ? INFINITY : std::stod(text.substr(at + 20));
+  };
+  std::string json;
+  const double full = steady_x(""), differences = steady_x("--measure coordinates"), observed = steady_x("--observer", &json);
+  std::printf("steady RMS of x: %.3g reading the state, %.3g by backward differences, %.3g through the observer\n", full,
+              differences, observed);
+  EXPECT_EQ(differences, INFINITY);
+  EXPECT_LT(observed, 10 * full);  // measured: 2.9e-4 against 6.7e-5
+  EXPECT_NE(json.find("\"observer\": {\"bandwidth\": {\"x\": 30, \"z\": 30, \"theta\": 60}, \"max_estimation_error\": {\"x\": "),
+            std::string::npos)
+      << json;
+  EXPECT_EQ(json.find("null"), std::string::npos);
 }

@@ -2,6 +2,7 @@
 
 #include <hofa/error.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -133,6 +134,20 @@ LoopEffects read_effects(const Pipeline& pipeline, const ConditionArguments& arg
     effects.disturbance = [disturbances](double t, double* accelerations) {
       for (const auto& [i, f] : disturbances) accelerations[i] += (*f)(t);
     };
+  }
+  // What the controller reads: with --observer or --measure coordinates only q, its noise the
+  // first `coordinates` sigmas; the observer's disturbance estimate ramped in over ten of its
+  // slowest time constants, which keeps its start's transient (peaking) out of the law.
+  if (arguments.observer && !pipeline.observer) {
+    throw Error({}, "--observer: the spec has no observer (add observer: {bandwidth: ...})");
+  }
+  if (arguments.observer || arguments.measure == "coordinates") {
+    if (continuous) throw Error({}, "--observer and --measure coordinates act at the samples of a sampled loop, not with --continuous");
+    effects.estimator = arguments.observer ? LoopEffects::kObserver : LoopEffects::kDifferences;
+  }
+  if (arguments.observer) {
+    const std::vector<double>& bandwidth = pipeline.observer->bandwidth;
+    effects.disturbance_ramp = 10 / *std::min_element(bandwidth.begin(), bandwidth.end());
   }
   return effects;
 }

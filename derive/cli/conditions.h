@@ -1,6 +1,7 @@
 // The real conditions of a closed loop (docs/design.md §2 "Real conditions"), from the spec's
 // `limits` and the command line: --plant NAME=VALUE, --noise [NAME=]SIGMA, --seed N, --delay S,
-// --disturbance COORD=EXPR. Each value is checked here, before anything is derived or run.
+// --disturbance COORD=EXPR, --measure state|coordinates, --observer. Each value is checked here,
+// before anything is derived or run.
 #pragma once
 
 #include <hofa/controllers.h>
@@ -20,6 +21,8 @@ struct ConditionArguments {
   std::uint64_t seed = 0;                // of the noise
   double delay = 0;                      // seconds, a multiple of the sample period
   std::vector<std::string> disturbance;  // COORD=EXPR: an acceleration in t on the coordinate
+  std::string measure = "state";         // what the controller reads: "state" or "coordinates" (q only)
+  bool observer = false;                 // the rest estimated by the spec's observer
 };
 
 // The spec's input limits at its parameter values (+-inf for an input without), or empty

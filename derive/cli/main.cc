@@ -60,6 +60,9 @@ CLI::App* add_sim(CLI::App& app, hofa::SimArguments& a) {
   sim->add_option("--delay", c.delay, "seconds from a sample to its input at the plant (multiple of 1/rate)");
   sim->add_option("--disturbance", c.disturbance,
                   "COORD=EXPR: an acceleration in t added to a coordinate in the plant (repeatable)");
+  sim->add_option("--measure", c.measure, "what the controller reads: state (default) or coordinates (q only; the rest by backward differences)")
+      ->check(CLI::IsMember({"state", "coordinates"}));
+  sim->add_flag("--observer", c.observer, "the controller reads q only and the spec's observer estimates the rest and the disturbances");
   sim->add_option("--csv", a.csv, "write the trajectory as CSV");
   sim->add_option("--json", a.json, "write the metrics as JSON (- for stdout)");
   sim->add_option("--plot", a.plot, "write tracking and error plots (PNG, gnuplot)");
@@ -75,6 +78,9 @@ CLI::App* add_sweep(CLI::App& app, hofa::SweepArguments& a) {
   sweep->add_option("--noise", a.noise, "sigma of the Gaussian noise on every state entry the law reads");
   sweep->add_option("--start", a.start, "sigma of each trial's start around the spec's (default: the noise's)");
   sweep->add_option("--delay", a.delay, "seconds from a sample to its input (multiple of 1/rate)");
+  sweep->add_option("--measure", a.measure, "what the controller reads: state (default) or coordinates")
+      ->check(CLI::IsMember({"state", "coordinates"}));
+  sweep->add_flag("--observer", a.observer, "the controller reads q only, through the spec's observer");
   sweep->add_option("--baseline", a.baseline, "also run a baseline controller")->check(CLI::IsMember({"pid", "linear"}));
   sweep->add_option("--seed", a.seed, "seed of every draw (default 0)")->check(CLI::NonNegativeNumber);
   sweep->add_option("--jobs", a.jobs, "threads (default 1); the results are the same for any");

@@ -123,10 +123,19 @@ RunReport report_for(const Law& law, const Pipeline& pipeline, const SimulationO
     mode << "continuous (Dormand-Prince 5(4), rtol " << options.adaptive.relative_tolerance << ")";
   } else {
     mode << "sampled at " << options.rate << " Hz (zero-order hold, plant by RK4 to 1e-11)";
+    if (options.effects.estimator == LoopEffects::kDifferences) mode << ", q measured, derivatives by backward differences";
+    if (options.effects.estimator == LoopEffects::kObserver) mode << ", q measured, the observer's estimate";
   }
   report.mode = mode.str();
   report.output_names = law.output_names();
   report.input_names = law.input_names();
+  report.state_names = law.state_names();
+  report.coordinate_names = pipeline.model.coordinate_names;
+  if (options.effects.estimator == LoopEffects::kDifferences) report.estimator = "differences";
+  if (options.effects.estimator == LoopEffects::kObserver) {
+    report.estimator = "observer";
+    report.observer_bandwidth = pipeline.observer->bandwidth;
+  }
   for (const auto& name : report.output_names) {
     std::string unit;
     for (const auto& [key, value] : pipeline.spec.units)

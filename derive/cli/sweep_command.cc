@@ -183,6 +183,8 @@ int run_sweep(const SweepArguments& arguments) {
   }
   ConditionArguments conditions;
   conditions.delay = arguments.delay;
+  conditions.measure = arguments.measure;
+  conditions.observer = arguments.observer;
   options.simulation.effects = read_effects(pipeline, conditions, options.simulation.rate, false);
   const Eigen::VectorXd start = initial_state(pipeline);
   Eigen::VectorXd lower, upper;
@@ -207,7 +209,9 @@ int run_sweep(const SweepArguments& arguments) {
   header.settings = "spec " + spec_digest(canonical_text(pipeline.spec)) + ", " + setting(options.simulation.duration) + " s at " +
                     setting(options.simulation.rate) + " Hz, mismatch " + setting(options.mismatch) + ", noise " +
                     setting(options.noise) + ", start " + setting(options.start) + ", delay " +
-                    setting(arguments.delay) + " s, seed " + std::to_string(options.seed) + ", guard margin " +
+                    setting(arguments.delay) + " s, " +
+                    (arguments.observer ? "q measured, observer" : "measuring " + arguments.measure) + ", seed " +
+                    std::to_string(options.seed) + ", guard margin " +
                     setting(arguments.guard_margin) + ", tolerance " +
                     (arguments.tolerance ? setting(*arguments.tolerance) : "10x ideal + 1e-3");
   header.tolerance = tolerances(ideal_runs(law, settings, controllers, make, start, options), options);

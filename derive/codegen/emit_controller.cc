@@ -689,6 +689,7 @@ class Emitter {
                            detail::sampled_loop_operations(layout(), model_.n() * m()) +
                            4 * operations_of("plant_parts") + detail::plant_step_operations(model_.n() * m(), model_.r());
     const bool saturable = operations_of("saturated_law") > 0;
+    const bool observer = observer_.design != nullptr, rejecting = observer_.rejecting != nullptr;
     code_ << "\nnamespace detail {\n"
           << "// The exact law's closed loop as the System of detail::sampled_loop, at this law's sizes: the\n"
           << "// law's parameters, the plant's from the effects"
@@ -701,6 +702,7 @@ class Emitter {
           << "  using Window = Eigen::Matrix<double, kOutputs, 4>;\n"
           << "  using LinearState = OutputJets;\n"
           << "  using Coordinates = Eigen::Matrix<double, kCoordinates, 1>;\n"
+          << "  using Estimate = " << (observer ? ns_ + "::Estimate" : "State") << ";\n"
           << "  const Parameters& parameters;\n"
           << "  const Gains& gain_values;\n"
           << "  double margin;\n"
@@ -711,10 +713,19 @@ class Emitter {
           << "  static constexpr int coordinates() { return kCoordinates; }\n"
           << "  static constexpr int inputs() { return kInputs; }\n"
           << "  static constexpr int reference_jets() { return kReferenceJets; }\n"
+          << "  static constexpr int disturbances() { return " << (observer ? "kDisturbances" : "0") << "; }\n"
           << "  static constexpr GainsLayout layout() { return {kOutputs, kOutputDegrees, kNumeratorTerms}; }\n"
           << "  const double* gains() const { return gain_values.data(); }\n"
           << "  void reference(double t, ReferenceJets& r) const { r = " << ns_ << "::reference_jets(t); }\n"
-          << "  void input(double, const State& s, const ReferenceJets& r, Input& u) const {\n";
+          << "  void input(double, const State& s, " << (rejecting ? "" : "[[maybe_unused]] ")
+          << "const double* d, const ReferenceJets& r, Input& u) const {\n";
+    if (rejecting) {
+      code_ << "    if (d != nullptr) {  // the observer's estimate of the disturbances, cancelled\n"
+            << "      u = " << ns_ << "::rejecting_law(s, r, parameters, gain_values, Eigen::Map<const Disturbances>(d), margin,\n"
+            << "                        guard_activations);\n"
+            << "      return;\n"
+            << "    }\n";
+    }
     if (saturable) {
       code_ << "    if (effects.uz1_lower != nullptr) {\n"
             << "      u = " << ns_ << "::saturated_law(s, r, parameters, gain_values, Eigen::Map<const Uz1>(effects.uz1_lower),\n"
@@ -725,7 +736,15 @@ class Emitter {
     code_ << "    u = " << ns_ << "::exact_law(s, r, parameters, gain_values, margin, guard_activations);\n"
           << "  }\n"
           << "  void plant_parts(const State& s, PlantParts& p) const { p = " << ns_
-          << "::plant_parts(s, plant_parameters); }\n"
+          << "::plant_parts(s, plant_parameters); }\n";
+    if (observer) {
+      code_ << "  void observe(const Coordinates& q, const Input& u, double h, Estimate& e) const {\n"
+            << "    e = " << ns_ << "::observer_step(e, q, u, parameters, h);\n"
+            << "  }\n";
+    } else {  // estimator 2 needs an observer: the runtime refuses it for this law
+      code_ << "  void observe(const Coordinates&, const Input&, double, Estimate&) const {}\n";
+    }
+    code_
           << "};\n"
           << "}  // namespace detail\n";
     const std::string body =
@@ -755,7 +774,7 @@ class Emitter {
     h << code_.str();
     std::vector<std::string> emitted;
     for (const auto& f : functions_) emitted.push_back(f.name);
-    h << "\n}  // namespace " << ns_ << "\n" << law_v1_definition(ns_, emitted, !model_.parameters.empty());
+    h << "\n}  // namespace " << ns_ << "\n" << law_v1_definition(ns_, emitted, !model_.parameters.empty(), observer_.design != nullptr);
     return h.str();
   }
 
@@ -829,7 +848,11 @@ class Emitter {
       std::vector<std::string> disturbed, bandwidth;
       for (const int i : observer_.design->disturbed) disturbed.push_back(model_.coordinate_names[static_cast<std::size_t>(i)]);
       for (const double b : observer_.design->bandwidth) bandwidth.push_back(double_literal(b));
-      if (!disturbed.empty()) h << "inline constexpr const char* kDisturbanceNames[] = {" << quoted_list(disturbed) << "};\n";
+      if (disturbed.empty()) {
+        h << "inline constexpr const char* const* kDisturbanceNames = nullptr;  // no disturbance estimated\n";
+      } else {
+        h << "inline constexpr const char* kDisturbanceNames[] = {" << quoted_list(disturbed) << "};\n";
+      }
       h << "inline constexpr double kObserverBandwidth[] = {" << join(bandwidth, ", ")
         << "};  // rad/s per coordinate: the observer's error poles\n";
     }

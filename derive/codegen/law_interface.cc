@@ -50,6 +50,16 @@ std::vector<LawFunction> describe() {
        "y_o^(0~d_o-1) per output along the exact closed loop"},
       {"singularity_measures", "Singularities", true, "measures", {kState, kReference, kParameters, kGains, kMargin},
        false, "the divisors the laws guard (Remark 3)"},
+      {"observer_step", "Estimate", true, "next",
+       {eigen("Estimate", "estimate"), eigen("Coordinates", "measured"), eigen("Input", "input"), kParameters,
+        scalar("double", "h")},
+       false,
+       "the observer (docs/design.md §2): the estimate (state, disturbances) one sample h later, from\n"
+       "q measured then and the input held over the sample; NULL without an observer"},
+      {"rejecting_law", "Input", true, "input",
+       {kState, kReference, kParameters, kGains, eigen("Disturbances", "disturbances"), kMargin}, true,
+       "u of the exact law of the model with constant disturbances (disturbances) on the q^(m) of\n"
+       "disturbance_names, which it cancels; NULL without observer disturbances"},
       {"sampled_run", "long", false, "",
        {eigen("State", "initial_state"), kParameters, kGains, scalar("double", "margin"), scalar("long", "samples"),
         scalar("double", "h"), scalar("double", "limit"), scalar("const hofa_loop_effects*", "effects"),
@@ -68,13 +78,6 @@ std::vector<LawFunction> describe() {
       {"zeta", "Zeta", true, "", {kState, kUz1Jets, kParameters}, false, "", false},
       {"closed_loop_uz1_jets", "Uz1Jets", true, "",
        {kState, kReference, eigen("Uz2", "uz2"), kParameters, kGains, kMargin}, true, "", false},
-      // The observer and the law that cancels what it estimates (a spec's `observer:`): C++ only.
-      {"observer_step", "Estimate", true, "",
-       {eigen("Estimate", "estimate"), eigen("Coordinates", "measured"), eigen("Input", "input"), kParameters,
-        scalar("double", "h")},
-       false, "", false},
-      {"rejecting_law", "Input", true, "",
-       {kState, kReference, kParameters, kGains, eigen("Disturbances", "disturbances"), kMargin}, true, "", false},
 
   };
 }
@@ -196,6 +199,11 @@ const std::vector<LawDatum>& law_data() {
       {"const double*", "default_gains", "kDefaultGains", false, "gains"},
       {"const double*", "output_map", "kOutputMap", false, "outputs x coordinates: y = C q"},
       {"const double*", "input_map", "kInputMap", false, "inputs x inputs: u = P u_z"},
+      {"int", "disturbances", "kDisturbances", false, "the observer's lumped disturbances (0 without one)", true, "0"},
+      {"const char* const*", "disturbance_names", "kDisturbanceNames", false,
+       "disturbances: the coordinates they act on (NULL if none)", true},
+      {"const double*", "observer_bandwidth", "kObserverBandwidth", false,
+       "coordinates: rad/s (NULL without an observer)", true},
   };
   return data;
 }
@@ -240,7 +248,8 @@ std::string law_abi_header() {
   return h.str();
 }
 
-std::string law_v1_definition(const std::string& ns, const std::vector<std::string>& emitted, bool has_parameters) {
+std::string law_v1_definition(const std::string& ns, const std::vector<std::string>& emitted, bool has_parameters,
+                              bool has_observer) {
   std::ostringstream c;
   c << "\n#ifdef HOFA_LAW_V1_DEFINED\nnamespace " << ns << " {\n\n"
     << "static_assert(HOFA_LAW_ABI_VERSION == " << kLawAbiVersion << ", \"this law fills law ABI version "
@@ -252,7 +261,8 @@ std::string law_v1_definition(const std::string& ns, const std::vector<std::stri
     << "  static const hofa_law_v1 law = [] {\n"
     << "    hofa_law_v1 c{};\n";
   for (const LawDatum& d : law_data()) {
-    c << "    c." << d.name << " = " << (d.needs_parameters && !has_parameters ? "nullptr" : d.value) << ";\n";
+    const bool absent = (d.needs_parameters && !has_parameters) || (d.needs_observer && !has_observer);
+    c << "    c." << d.name << " = " << (absent ? d.absent : d.value) << ";\n";
   }
   for (const LawFunction& f : law_functions()) {
     bool present = false;

@@ -56,13 +56,16 @@ struct LawDatum {
   std::string value;  // C++ in the generated header
   bool needs_parameters = false;  // NULL in a law without parameters
   std::string comment;
+  bool needs_observer = false;  // `absent` in a law without an observer
+  std::string absent = "nullptr";
 };
 [[nodiscard]] const std::vector<LawDatum>& law_data();
 
 // The version of the layout: a law built for another is refused by hofa::Law and rebuilt by
 // `hofa sim`. 2 since `sampled_run`; 3 since the loop effects (hofa_loop_effects), plant_parts,
-// saturated_law, input_map_at and singularity_names.
-constexpr int kLawAbiVersion = 3;
+// saturated_law, input_map_at and singularity_names; 4 since the observer (observer_step,
+// rejecting_law, disturbances, disturbance_names, observer_bandwidth) and the effects' estimator.
+constexpr int kLawAbiVersion = 4;
 
 // runtime/include/hofa/law_abi.h.
 [[nodiscard]] std::string law_abi_header();
@@ -70,6 +73,6 @@ constexpr int kLawAbiVersion = 3;
 // `<namespace>::law_v1()` and the C entry point, for a law whose header defines the functions
 // named in `emitted` (the others stay NULL) and has parameters or not.
 [[nodiscard]] std::string law_v1_definition(const std::string& ns, const std::vector<std::string>& emitted,
-                                            bool has_parameters);
+                                            bool has_parameters, bool has_observer);
 
 }  // namespace hofa

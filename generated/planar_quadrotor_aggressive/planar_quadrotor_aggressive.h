@@ -32,6 +32,13 @@ typedef struct hofa_loop_effects {
   void* disturbance_context;
   double plant_tolerance; /* per plant step, RK4 with its 3rd-order estimate (0: 1e-11) */
   long* plant_steps;      /* plant steps taken, added to */
+  /* What the controller reads: 0 the state (plus noise); 1 the coordinates q only (plus their
+     noise), the derivatives by backward differences; 2 q only, through the law's observer
+     (observer_step), whose disturbance estimate the law cancels (rejecting_law) */
+  int estimator;
+  const double* observer_start; /* state_size + disturbances: the first estimate (NULL: q at t_0, 0) */
+  double disturbance_ramp;      /* seconds over which the law takes the estimated d in (0: at once) */
+  double* estimation_error;     /* state_size: the largest |estimate - state| per entry, set (NULL: off) */
 } hofa_loop_effects;
 #endif
 
@@ -234,11 +241,39 @@ constexpr int plant_step_operations(int state_size, int inputs) {
   return (4 * 2 * inputs + 2 + 2 + 2 + 7 + 6) * state_size + 9;
 }
 
+// The state from q measured at t_k: q^(j) by the j-th backward difference over h, the samples
+// before t_0 taken as the first (so the derivatives start at zero); `history` keeps the last m
+// measurements, the newest first.
+template <class Coordinates, class State>
+inline void estimate_by_differences(const Coordinates& q, long k, double h, State& history,
+    State& estimate) noexcept {
+  const int coordinates = static_cast<int>(q.size()),
+      order = static_cast<int>(history.size()) / coordinates;
+  for (int j = order - 1; j >= 0; --j) {
+    for (int i = 0; i < coordinates; ++i) history[j * coordinates
+        + i] = k == 0 || j == 0 ? q[i] : history[(j - 1) * coordinates + i];
+  }
+  double scale = 1;  // h^-j
+  for (int j = 0; j < order; ++j, scale /= h) {
+    for (int i = 0; i < coordinates; ++i) {
+      double difference = 0, binomial = 1;  // sum over l of (-1)^l C(j, l) q(t_(k-l))
+      for (int l = 0; l <= j; ++l) {
+        difference += ((l & 1) != 0 ? -binomial : binomial) * history[l * coordinates + i];
+        binomial = binomial * (j - l) / (l + 1);
+      }
+      estimate[j * coordinates + i] = difference * scale;
+    }
+  }
+}
+
 // The sampled closed loop for k = 0..samples: at t_k = k h the system's input at its reference
 // jets and the state it measures (the state, plus the effects' noise), applied to the plant
 // after the effects' delay and within their limits, and held over [t_k, t_k + h) while the plant
 // (its own parameters, plus the effects' disturbance) is integrated to the effects' tolerance;
-// the linear loops advanced from `linear_state` by `linear_step`. Writes row k of `record` (the
+// the linear loops advanced from `linear_state` by `linear_step`. With the effects' estimator,
+// the controller reads q only (plus its noise) and the rest of the state is estimated, by backward
+// differences or by the system's observer (whose disturbance estimate, ramped in over the
+// effects' disturbance_ramp, the controller is given to cancel). Writes row k of `record` (the
 // state, the input applied); returns k at the first state with an entry beyond `limit` or NaN
 // (its state row written), else samples + 1. `linear_state` ends at the last sample's.
 //
@@ -252,10 +287,13 @@ constexpr int plant_step_operations(int state_size, int inputs) {
 // (3.5 steps).
 //
 // System: the types State, Input, PlantParts (state x (1 + inputs)), ReferenceJets (outputs x
-// jets), Window (outputs x 4), LinearState and Coordinates, Eigen matrices of fixed or dynamic
-// size; state_size(), coordinates(), inputs(), reference_jets(), layout(), gains() and
+// jets), Window (outputs x 4), LinearState, Coordinates and Estimate (state and disturbances),
+// Eigen matrices of fixed or dynamic size; state_size(), coordinates(), inputs(),
+// reference_jets(), disturbances() (the observer's, 0 without one), layout(), gains() and
 //   void reference(double t, ReferenceJets& r);     r(o, k) = r_o^(k)(t)
-//   void input(double t, const State& s, const ReferenceJets& r, Input& u);   the controller
+//   void input(double t, const State& s, const double* d, const ReferenceJets& r, Input& u);
+//        the controller, given the estimated disturbances d (NULL: none)
+//   void observe(const Coordinates& q, const Input& u, double h, Estimate& e);   one observer step
 //   void plant_parts(const State& s, PlantParts& p);    ds/dt = p.col(0) + p.rightCols(r) u, eq.
 //   (2)
 template <class System>
@@ -285,6 +323,10 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
       window(o, column) = linear_input(layout, system.gains(), reference, o);
     }
   }
+  typename System::Coordinates measured_q = System::Coordinates::Zero(coordinates);
+  typename System::Estimate estimate = System::Estimate::Zero(n + system.disturbances());
+  typename System::Coordinates disturbance_estimate = System::Coordinates::Zero(coordinates);
+  State history = State::Zero(n);  // q as measured at t_k, t_(k-1), ..., t_(k-m+1)
   NormalSequence noise(effects.noise_seed);
   const double inverse_tolerance = 1
       / (effects.plant_tolerance > 0 ? effects.plant_tolerance : 1e-11);
@@ -312,11 +354,42 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
       diverged = diverged || !(std::abs(state[i]) <= limit);
     }
     if (diverged) break;
-    if (effects.noise_sigma != nullptr) {
-      for (int i = 0; i < n; ++i) measured[i] = state[i] + effects.noise_sigma[i] * noise.next();
-      system.input(t, measured, reference, u);
-    } else {
-      system.input(t, state, reference, u);
+    if (effects.estimator == 0) {  // the state, plus noise
+      if (effects.noise_sigma != nullptr) {
+        for (int i = 0; i < n; ++i) measured[i] = state[i] + effects.noise_sigma[i] * noise.next();
+        system.input(t, measured, nullptr, reference, u);
+      } else {
+        system.input(t, state, nullptr, reference, u);
+      }
+    } else {  // q, plus noise, and the rest estimated
+      for (int i = 0; i < coordinates; ++i) {
+        measured_q[i] = state[i]
+            + (effects.noise_sigma != nullptr ? effects.noise_sigma[i] * noise.next() : 0.0);
+      }
+      const double* rejected = nullptr;
+      if (effects.estimator == 1) {
+        estimate_by_differences(measured_q, k, h, history, measured);
+      } else {
+        if (k == 0) {
+          for (int i = 0; i < estimate.size(); ++i) {
+            estimate[i] = effects.observer_start != nullptr ? effects.observer_start[i] : i < coordinates ? measured_q[i] : 0.0;
+          }
+        } else {
+          system.observe(measured_q, applied, h, estimate);  // over the last hold, under its input
+        }
+        for (int i = 0; i < n; ++i) measured[i] = estimate[i];
+        const double ramp = effects.disturbance_ramp > t ? t / effects.disturbance_ramp : 1.0;
+        for (int j = 0; j < estimate.size() - n; ++j) disturbance_estimate[j] = ramp
+            * estimate[n + j];
+        rejected = estimate.size() > n ? disturbance_estimate.data() : nullptr;
+      }
+      if (effects.estimation_error != nullptr) {
+        for (int i = 0; i < n; ++i) {
+          const double error = std::abs(measured[i] - state[i]);
+          if (k == 0 || !(error <= effects.estimation_error[i])) effects.estimation_error[i] = error;
+        }
+      }
+      system.input(t, measured, rejected, reference, u);
     }
     // The input that reaches the plant: u of delay samples ago (u(t_0) before), within the limits.
     applied = u;
@@ -1009,6 +1082,7 @@ struct ExactLoop {
   using Window = Eigen::Matrix<double, kOutputs, 4>;
   using LinearState = OutputJets;
   using Coordinates = Eigen::Matrix<double, kCoordinates, 1>;
+  using Estimate = planar_quadrotor_aggressive::Estimate;
   const Parameters& parameters;
   const Gains& gain_values;
   double margin;
@@ -1019,11 +1093,18 @@ struct ExactLoop {
   static constexpr int coordinates() { return kCoordinates; }
   static constexpr int inputs() { return kInputs; }
   static constexpr int reference_jets() { return kReferenceJets; }
+  static constexpr int disturbances() { return kDisturbances; }
   static constexpr GainsLayout layout() { return {kOutputs, kOutputDegrees, kNumeratorTerms}; }
   const double* gains() const { return gain_values.data(); }
   void reference(double t,
       ReferenceJets& r) const { r = planar_quadrotor_aggressive::reference_jets(t); }
-  void input(double, const State& s, const ReferenceJets& r, Input& u) const {
+  void input(double, const State& s, const double* d, const ReferenceJets& r, Input& u) const {
+    if (d != nullptr) {  // the observer's estimate of the disturbances, cancelled
+      u = planar_quadrotor_aggressive::rejecting_law(s, r, parameters, gain_values,
+          Eigen::Map<const Disturbances>(d), margin,
+                        guard_activations);
+      return;
+    }
     if (effects.uz1_lower != nullptr) {
       u = planar_quadrotor_aggressive::saturated_law(s, r, parameters, gain_values,
           Eigen::Map<const Uz1>(effects.uz1_lower),
@@ -1035,6 +1116,9 @@ struct ExactLoop {
   }
   void plant_parts(const State& s,
       PlantParts& p) const { p = planar_quadrotor_aggressive::plant_parts(s, plant_parameters); }
+  void observe(const Coordinates& q, const Input& u, double h, Estimate& e) const {
+    e = planar_quadrotor_aggressive::observer_step(e, q, u, parameters, h);
+  }
 };
 }  // namespace detail
 
@@ -1064,7 +1148,7 @@ inline long sampled_run(const State& initial_state, const Parameters& parameters
 #ifdef HOFA_LAW_V1_DEFINED
 namespace planar_quadrotor_aggressive {
 
-static_assert(HOFA_LAW_ABI_VERSION == 3, "this law fills law ABI version 3: derive it again");
+static_assert(HOFA_LAW_ABI_VERSION == 4, "this law fills law ABI version 4: derive it again");
 
 // The law as the plain-C struct of law_abi.h, filled field by field: wrappers of the
 // functions above (a field this law has no function for stays NULL).
@@ -1101,6 +1185,9 @@ inline const hofa_law_v1& law_v1() noexcept {
     c.default_gains = kDefaultGains;
     c.output_map = kOutputMap;
     c.input_map = kInputMap;
+    c.disturbances = kDisturbances;
+    c.disturbance_names = kDisturbanceNames;
+    c.observer_bandwidth = kObserverBandwidth;
     c.plant = [](const double* state, const double* input, const double* parameters,
         double* state_derivative) {
       Eigen::Map<State> result(state_derivative);
@@ -1175,6 +1262,23 @@ inline const hofa_law_v1& law_v1() noexcept {
       result = singularity_measures(Eigen::Map<const State>(state),
           Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
           Eigen::Map<const Gains>(gains), margin);
+    };
+    c.observer_step = [](const double* estimate, const double* measured, const double* input,
+        const double* parameters, double h, double* next) {
+      Eigen::Map<Estimate> result(next);
+      result = observer_step(Eigen::Map<const Estimate>(estimate),
+          Eigen::Map<const Coordinates>(measured), Eigen::Map<const Input>(input),
+          Eigen::Map<const Parameters>(parameters), h);
+    };
+    c.rejecting_law = [](const double* state, const double* reference, const double* parameters,
+        const double* gains, const double* disturbances, double margin, double* input) {
+      int activations = 0;
+      Eigen::Map<Input> result(input);
+      result = rejecting_law(Eigen::Map<const State>(state),
+          Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
+          Eigen::Map<const Gains>(gains), Eigen::Map<const Disturbances>(disturbances), margin,
+          &activations);
+      return activations;
     };
     c.sampled_run = [](const double* initial_state, const double* parameters, const double* gains,
         double margin, long samples, double h, double limit, const hofa_loop_effects* effects,

@@ -32,6 +32,13 @@ typedef struct hofa_loop_effects {
   void* disturbance_context;
   double plant_tolerance; /* per plant step, RK4 with its 3rd-order estimate (0: 1e-11) */
   long* plant_steps;      /* plant steps taken, added to */
+  /* What the controller reads: 0 the state (plus noise); 1 the coordinates q only (plus their
+     noise), the derivatives by backward differences; 2 q only, through the law's observer
+     (observer_step), whose disturbance estimate the law cancels (rejecting_law) */
+  int estimator;
+  const double* observer_start; /* state_size + disturbances: the first estimate (NULL: q at t_0, 0) */
+  double disturbance_ramp;      /* seconds over which the law takes the estimated d in (0: at once) */
+  double* estimation_error;     /* state_size: the largest |estimate - state| per entry, set (NULL: off) */
 } hofa_loop_effects;
 #endif
 
@@ -234,11 +241,39 @@ constexpr int plant_step_operations(int state_size, int inputs) {
   return (4 * 2 * inputs + 2 + 2 + 2 + 7 + 6) * state_size + 9;
 }
 
+// The state from q measured at t_k: q^(j) by the j-th backward difference over h, the samples
+// before t_0 taken as the first (so the derivatives start at zero); `history` keeps the last m
+// measurements, the newest first.
+template <class Coordinates, class State>
+inline void estimate_by_differences(const Coordinates& q, long k, double h, State& history,
+    State& estimate) noexcept {
+  const int coordinates = static_cast<int>(q.size()),
+      order = static_cast<int>(history.size()) / coordinates;
+  for (int j = order - 1; j >= 0; --j) {
+    for (int i = 0; i < coordinates; ++i) history[j * coordinates
+        + i] = k == 0 || j == 0 ? q[i] : history[(j - 1) * coordinates + i];
+  }
+  double scale = 1;  // h^-j
+  for (int j = 0; j < order; ++j, scale /= h) {
+    for (int i = 0; i < coordinates; ++i) {
+      double difference = 0, binomial = 1;  // sum over l of (-1)^l C(j, l) q(t_(k-l))
+      for (int l = 0; l <= j; ++l) {
+        difference += ((l & 1) != 0 ? -binomial : binomial) * history[l * coordinates + i];
+        binomial = binomial * (j - l) / (l + 1);
+      }
+      estimate[j * coordinates + i] = difference * scale;
+    }
+  }
+}
+
 // The sampled closed loop for k = 0..samples: at t_k = k h the system's input at its reference
 // jets and the state it measures (the state, plus the effects' noise), applied to the plant
 // after the effects' delay and within their limits, and held over [t_k, t_k + h) while the plant
 // (its own parameters, plus the effects' disturbance) is integrated to the effects' tolerance;
-// the linear loops advanced from `linear_state` by `linear_step`. Writes row k of `record` (the
+// the linear loops advanced from `linear_state` by `linear_step`. With the effects' estimator,
+// the controller reads q only (plus its noise) and the rest of the state is estimated, by backward
+// differences or by the system's observer (whose disturbance estimate, ramped in over the
+// effects' disturbance_ramp, the controller is given to cancel). Writes row k of `record` (the
 // state, the input applied); returns k at the first state with an entry beyond `limit` or NaN
 // (its state row written), else samples + 1. `linear_state` ends at the last sample's.
 //
@@ -252,10 +287,13 @@ constexpr int plant_step_operations(int state_size, int inputs) {
 // (3.5 steps).
 //
 // System: the types State, Input, PlantParts (state x (1 + inputs)), ReferenceJets (outputs x
-// jets), Window (outputs x 4), LinearState and Coordinates, Eigen matrices of fixed or dynamic
-// size; state_size(), coordinates(), inputs(), reference_jets(), layout(), gains() and
+// jets), Window (outputs x 4), LinearState, Coordinates and Estimate (state and disturbances),
+// Eigen matrices of fixed or dynamic size; state_size(), coordinates(), inputs(),
+// reference_jets(), disturbances() (the observer's, 0 without one), layout(), gains() and
 //   void reference(double t, ReferenceJets& r);     r(o, k) = r_o^(k)(t)
-//   void input(double t, const State& s, const ReferenceJets& r, Input& u);   the controller
+//   void input(double t, const State& s, const double* d, const ReferenceJets& r, Input& u);
+//        the controller, given the estimated disturbances d (NULL: none)
+//   void observe(const Coordinates& q, const Input& u, double h, Estimate& e);   one observer step
 //   void plant_parts(const State& s, PlantParts& p);    ds/dt = p.col(0) + p.rightCols(r) u, eq.
 //   (2)
 template <class System>
@@ -285,6 +323,10 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
       window(o, column) = linear_input(layout, system.gains(), reference, o);
     }
   }
+  typename System::Coordinates measured_q = System::Coordinates::Zero(coordinates);
+  typename System::Estimate estimate = System::Estimate::Zero(n + system.disturbances());
+  typename System::Coordinates disturbance_estimate = System::Coordinates::Zero(coordinates);
+  State history = State::Zero(n);  // q as measured at t_k, t_(k-1), ..., t_(k-m+1)
   NormalSequence noise(effects.noise_seed);
   const double inverse_tolerance = 1
       / (effects.plant_tolerance > 0 ? effects.plant_tolerance : 1e-11);
@@ -312,11 +354,42 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
       diverged = diverged || !(std::abs(state[i]) <= limit);
     }
     if (diverged) break;
-    if (effects.noise_sigma != nullptr) {
-      for (int i = 0; i < n; ++i) measured[i] = state[i] + effects.noise_sigma[i] * noise.next();
-      system.input(t, measured, reference, u);
-    } else {
-      system.input(t, state, reference, u);
+    if (effects.estimator == 0) {  // the state, plus noise
+      if (effects.noise_sigma != nullptr) {
+        for (int i = 0; i < n; ++i) measured[i] = state[i] + effects.noise_sigma[i] * noise.next();
+        system.input(t, measured, nullptr, reference, u);
+      } else {
+        system.input(t, state, nullptr, reference, u);
+      }
+    } else {  // q, plus noise, and the rest estimated
+      for (int i = 0; i < coordinates; ++i) {
+        measured_q[i] = state[i]
+            + (effects.noise_sigma != nullptr ? effects.noise_sigma[i] * noise.next() : 0.0);
+      }
+      const double* rejected = nullptr;
+      if (effects.estimator == 1) {
+        estimate_by_differences(measured_q, k, h, history, measured);
+      } else {
+        if (k == 0) {
+          for (int i = 0; i < estimate.size(); ++i) {
+            estimate[i] = effects.observer_start != nullptr ? effects.observer_start[i] : i < coordinates ? measured_q[i] : 0.0;
+          }
+        } else {
+          system.observe(measured_q, applied, h, estimate);  // over the last hold, under its input
+        }
+        for (int i = 0; i < n; ++i) measured[i] = estimate[i];
+        const double ramp = effects.disturbance_ramp > t ? t / effects.disturbance_ramp : 1.0;
+        for (int j = 0; j < estimate.size() - n; ++j) disturbance_estimate[j] = ramp
+            * estimate[n + j];
+        rejected = estimate.size() > n ? disturbance_estimate.data() : nullptr;
+      }
+      if (effects.estimation_error != nullptr) {
+        for (int i = 0; i < n; ++i) {
+          const double error = std::abs(measured[i] - state[i]);
+          if (k == 0 || !(error <= effects.estimation_error[i])) effects.estimation_error[i] = error;
+        }
+      }
+      system.input(t, measured, rejected, reference, u);
     }
     // The input that reaches the plant: u of delay samples ago (u(t_0) before), within the limits.
     applied = u;
@@ -425,6 +498,8 @@ constexpr int kOutputJets = 6;  // per output: y^(0~d-1)
 constexpr int kUz1 = 1;  // 2r - n
 constexpr int kUz2 = 1;  // n - r
 constexpr int kSingularities = 2;  // guarded divisors
+// the observer's lumped disturbances (on the q^(m) of kDisturbanceNames)
+constexpr int kDisturbances = 3;
 constexpr double kDefaultGuardMargin = detail::kDefaultGuardMargin;  // |divisor| >= this (Remark 3)
 
 inline constexpr const char* kStateNames[] = {"x", "z", "theta", "x'", "z'", "theta'"};
@@ -434,6 +509,9 @@ inline constexpr const char* kParameterNames[] = {"I", "g", "m"};
 inline constexpr const char* kGainNames[] = {"a_x_0", "a_x_1", "a_x_2", "a_x_3", "b_x_0", "b_x_1",
     "b_x_2", "a_z_0", "a_z_1", "b_z_0", "b_z_1"};
 inline constexpr const char* kSingularityNames[] = {"det_L", "det_Gamma"};
+inline constexpr const char* kDisturbanceNames[] = {"x", "z", "theta"};
+inline constexpr double kObserverBandwidth[] = {30.0, 30.0,
+    30.0};  // rad/s per coordinate: the observer's error poles
 inline constexpr int kOutputDegrees[] = {4, 2};
 inline constexpr int kNumeratorTerms[] = {3, 2};
 
@@ -448,6 +526,9 @@ using Singularities = Eigen::Matrix<double, kSingularities, 1>;
 using Uz1 = Eigen::Matrix<double, kUz1, 1>;
 using Uz1Jets = Eigen::Matrix<double, kUz1, kOrder + 1>;  // (j, k) = u_z1j^(k)
 using InputMap = Eigen::Matrix<double, kInputs, kInputs>;  // P of u = P u_z
+using Coordinates = Eigen::Matrix<double, kCoordinates, 1>;  // q, as measured
+using Disturbances = Eigen::Matrix<double, kDisturbances, 1>;
+using Estimate = Eigen::Matrix<double, kStateSize + kDisturbances, 1>;  // (s, d)
 using Uz2 = Eigen::Matrix<double, kUz2, 1>;
 using Z1 = Eigen::Matrix<double, kCoordinates - kInputs, 1>;
 using Zeta = Eigen::Matrix<double, kCoordinates - kInputs, kInputs>;
@@ -456,7 +537,7 @@ inline constexpr const char* kModel = "planar_quadrotor_forces";
 inline constexpr const char* kMethod = "modified HOFA (Sec. III, Assumption 2)";
 inline constexpr const char* kToolVersion = "0.1.0";
 // FNV-1a 64 of the spec's canonical text
-inline constexpr const char* kSpecDigest = "7314935a0d302c94";
+inline constexpr const char* kSpecDigest = "8b30dc618bc64a4f";
 inline constexpr double kDefaultParameters[] = {0.02, 9.8, 1.5};  // the spec's values
 inline constexpr double kDefaultGains[] = {1296.0, 864.0, 216.0, 24.0, 1296.0, 432.0, 36.0, 64.0,
     16.0, 64.0, 8.0};  // the spec's design
@@ -864,6 +945,137 @@ inline ReferenceJets reference_jets(double t) noexcept {
   return result;
 }
 
+// The extended-state observer (docs/design.md §2): the estimate (s, d) of the state and of the
+// lumped disturbances on the q^(m) of kDisturbanceNames (d' = 0), advanced over h by the model
+// under `input` and corrected by the measured coordinates q, with the error poles of each
+// coordinate's chain at e^(-kObserverBandwidth h) (those of (s + bandwidth)^N, N = m, or m + 1
+// with a disturbance), placed for this h: stable for every sample period.
+// operations: 209
+inline Estimate observer_step(const Estimate& estimate, const Coordinates& measured,
+    const Input& input, const Parameters& parameters, double h) noexcept {
+  // The prediction: one RK4 step of the model with the disturbances held; for each chain,
+  // whose solution is a polynomial of degree m <= 4 in t, it is the exact step e^(J h).
+  const State s = estimate.template head<kStateSize>();
+  const auto rate = [&](const State& at) noexcept {
+    State derivative = plant(at, input, parameters);
+    derivative[3] += estimate[6];  // d_x
+    derivative[4] += estimate[7];  // d_z
+    derivative[5] += estimate[8];  // d_theta
+    return derivative;
+  };
+  const double half = 0.5 * h;
+  const State k1 = rate(s);
+  const State k2 = rate(s + half * k1);
+  const State k3 = rate(s + half * k2);
+  const State k4 = rate(s + h * k3);
+  Estimate result = estimate;
+  result.template head<kStateSize>() = s + (h / 6) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  // The correction: per coordinate, the innovation (measured q minus predicted q) through its
+  // chain's gains, which put the chain's error poles at e^(-bandwidth h).
+  const double w_x = -std::expm1(-kObserverBandwidth[0] * h);
+  const double cse_0 = w_x * w_x;
+  const double cse_1 = w_x * w_x * w_x;
+  const double l_x_0 = w_x * w_x * w_x + 3.0 * w_x - 3.0 * cse_0;
+  const double l_x_1 = -1.5 * cse_1 / h + 3.0 * cse_0 / h;
+  const double l_x_2 = cse_1 / (h * h);
+  const double w_z = -std::expm1(-kObserverBandwidth[1] * h);
+  const double cse_2 = w_z * w_z;
+  const double cse_3 = w_z * w_z * w_z;
+  const double l_z_0 = w_z * w_z * w_z + 3.0 * w_z - 3.0 * cse_2;
+  const double l_z_1 = -1.5 * cse_3 / h + 3.0 * cse_2 / h;
+  const double l_z_2 = cse_3 / (h * h);
+  const double w_theta = -std::expm1(-kObserverBandwidth[2] * h);
+  const double cse_4 = w_theta * w_theta;
+  const double cse_5 = w_theta * w_theta * w_theta;
+  const double l_theta_0 = w_theta * w_theta * w_theta + 3.0 * w_theta - 3.0 * cse_4;
+  const double l_theta_1 = -1.5 * cse_5 / h + 3.0 * cse_4 / h;
+  const double l_theta_2 = cse_5 / (h * h);
+  const double innovation_x = measured[0] - result[0];
+  result[0] += l_x_0 * innovation_x;
+  result[3] += l_x_1 * innovation_x;
+  result[6] += l_x_2 * innovation_x;
+  const double innovation_z = measured[1] - result[1];
+  result[1] += l_z_0 * innovation_z;
+  result[4] += l_z_1 * innovation_z;
+  result[7] += l_z_2 * innovation_z;
+  const double innovation_theta = measured[2] - result[2];
+  result[2] += l_theta_0 * innovation_theta;
+  result[5] += l_theta_1 * innovation_theta;
+  result[8] += l_theta_2 * innovation_theta;
+  return result;
+}
+
+// The exact control law: u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34)
+// with the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
+// Gamma and Phi come from differentiating alpha along the closed loop (docs/design.md §2).
+// With constant disturbances d added to the q^(m) of the coordinates kDisturbanceNames (the
+// observer's estimate), which it cancels; with d = 0 it returns the exact law.
+// Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
+// operations: 77
+inline Input rejecting_law(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains, const Disturbances& disturbances,
+    double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
+  if ((disturbances.array() == 0).all()) {
+    return exact_law(state, reference, parameters, gains, margin, guard_activations);
+  }
+  const double s_theta = state[2];
+  const double p_m = parameters[2];
+  const double det_L = std::cos(s_theta) / p_m;
+  const double k_b_z_0 = gains[9];
+  const double r_z = reference(1, 0);
+  const double k_b_z_1 = gains[10];
+  const double r_z_d1 = reference(1, 1);
+  const double p_g = parameters[1];
+  const double k_a_z_0 = gains[7];
+  const double s_z = state[1];
+  const double k_a_z_1 = gains[8];
+  const double s_z_d1 = state[4];
+  const double d_z = disturbances[1];
+  const double det_L_alpha_F_d0 = k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z
+      - k_a_z_1 * s_z_d1 - d_z;
+  const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
+  const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
+  const double r_z_d2 = reference(1, 2);
+  const double cse_0 = -p_g + det_L_alpha_F_d0 + d_z;
+  const double det_L_alpha_F_d1 = k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 - cse_0 * k_a_z_1
+      - k_a_z_0 * s_z_d1;
+  const double cse_1 = std::sin(s_theta);
+  const double s_theta_d1 = state[5];
+  const double alpha_F_d1 = (cse_1 * alpha_F_d0 * s_theta_d1 / p_m + det_L_alpha_F_d1) * inv_det_L;
+  const double r_z_d3 = reference(1, 3);
+  const double det_L_alpha_F_d2 = k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 - cse_0 * k_a_z_0
+      - det_L_alpha_F_d1 * k_a_z_1;
+  const double p_I = parameters[0];
+  const double k_b_x_0 = gains[4];
+  const double r_x = reference(0, 0);
+  const double k_b_x_1 = gains[5];
+  const double r_x_d1 = reference(0, 1);
+  const double k_b_x_2 = gains[6];
+  const double r_x_d2 = reference(0, 2);
+  const double k_a_x_3 = gains[3];
+  const double k_a_x_2 = gains[2];
+  const double d_theta = disturbances[2];
+  const double k_a_x_0 = gains[0];
+  const double s_x = state[0];
+  const double k_a_x_1 = gains[1];
+  const double s_x_d1 = state[3];
+  const double d_x = disturbances[0];
+  const double Gamma_0_0 = alpha_F_d0 * inv_det_L / (p_I * p_m * p_m);
+  const double Gamma_rhs_0 = k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2
+      - ((alpha_F_d1 * k_a_x_3 + alpha_F_d0 * k_a_x_2 + det_L_alpha_F_d2 * inv_det_L) * cse_1
+      + std::cos(s_theta) * alpha_F_d0 * k_a_x_3 * s_theta_d1) / p_m
+      - (alpha_F_d0 * d_theta + 2.0 * alpha_F_d1 * s_theta_d1) * inv_det_L / (p_m * p_m)
+      - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 - k_a_x_2 * d_x;
+  const double det_Gamma = Gamma_0_0;
+  const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
+  const double uz2_0 = inv_det_Gamma * Gamma_rhs_0;
+  Input result;
+  result[0] = alpha_F_d0;
+  result[1] = uz2_0;
+  detail::finite_or_zero(result, guard_activations);
+  return result;
+}
+
 namespace detail {
 // The exact law's closed loop as the System of detail::sampled_loop, at this law's sizes: the
 // law's parameters, the plant's from the effects, and the saturated law where the effects give u_z1
@@ -876,6 +1088,7 @@ struct ExactLoop {
   using Window = Eigen::Matrix<double, kOutputs, 4>;
   using LinearState = OutputJets;
   using Coordinates = Eigen::Matrix<double, kCoordinates, 1>;
+  using Estimate = planar_quadrotor_forces::Estimate;
   const Parameters& parameters;
   const Gains& gain_values;
   double margin;
@@ -886,11 +1099,18 @@ struct ExactLoop {
   static constexpr int coordinates() { return kCoordinates; }
   static constexpr int inputs() { return kInputs; }
   static constexpr int reference_jets() { return kReferenceJets; }
+  static constexpr int disturbances() { return kDisturbances; }
   static constexpr GainsLayout layout() { return {kOutputs, kOutputDegrees, kNumeratorTerms}; }
   const double* gains() const { return gain_values.data(); }
   void reference(double t,
       ReferenceJets& r) const { r = planar_quadrotor_forces::reference_jets(t); }
-  void input(double, const State& s, const ReferenceJets& r, Input& u) const {
+  void input(double, const State& s, const double* d, const ReferenceJets& r, Input& u) const {
+    if (d != nullptr) {  // the observer's estimate of the disturbances, cancelled
+      u = planar_quadrotor_forces::rejecting_law(s, r, parameters, gain_values,
+          Eigen::Map<const Disturbances>(d), margin,
+                        guard_activations);
+      return;
+    }
     if (effects.uz1_lower != nullptr) {
       u = planar_quadrotor_forces::saturated_law(s, r, parameters, gain_values,
           Eigen::Map<const Uz1>(effects.uz1_lower),
@@ -902,6 +1122,9 @@ struct ExactLoop {
   }
   void plant_parts(const State& s,
       PlantParts& p) const { p = planar_quadrotor_forces::plant_parts(s, plant_parameters); }
+  void observe(const Coordinates& q, const Input& u, double h, Estimate& e) const {
+    e = planar_quadrotor_forces::observer_step(e, q, u, parameters, h);
+  }
 };
 }  // namespace detail
 
@@ -931,7 +1154,7 @@ inline long sampled_run(const State& initial_state, const Parameters& parameters
 #ifdef HOFA_LAW_V1_DEFINED
 namespace planar_quadrotor_forces {
 
-static_assert(HOFA_LAW_ABI_VERSION == 3, "this law fills law ABI version 3: derive it again");
+static_assert(HOFA_LAW_ABI_VERSION == 4, "this law fills law ABI version 4: derive it again");
 
 // The law as the plain-C struct of law_abi.h, filled field by field: wrappers of the
 // functions above (a field this law has no function for stays NULL).
@@ -968,6 +1191,9 @@ inline const hofa_law_v1& law_v1() noexcept {
     c.default_gains = kDefaultGains;
     c.output_map = kOutputMap;
     c.input_map = kInputMap;
+    c.disturbances = kDisturbances;
+    c.disturbance_names = kDisturbanceNames;
+    c.observer_bandwidth = kObserverBandwidth;
     c.plant = [](const double* state, const double* input, const double* parameters,
         double* state_derivative) {
       Eigen::Map<State> result(state_derivative);
@@ -1042,6 +1268,23 @@ inline const hofa_law_v1& law_v1() noexcept {
       result = singularity_measures(Eigen::Map<const State>(state),
           Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
           Eigen::Map<const Gains>(gains), margin);
+    };
+    c.observer_step = [](const double* estimate, const double* measured, const double* input,
+        const double* parameters, double h, double* next) {
+      Eigen::Map<Estimate> result(next);
+      result = observer_step(Eigen::Map<const Estimate>(estimate),
+          Eigen::Map<const Coordinates>(measured), Eigen::Map<const Input>(input),
+          Eigen::Map<const Parameters>(parameters), h);
+    };
+    c.rejecting_law = [](const double* state, const double* reference, const double* parameters,
+        const double* gains, const double* disturbances, double margin, double* input) {
+      int activations = 0;
+      Eigen::Map<Input> result(input);
+      result = rejecting_law(Eigen::Map<const State>(state),
+          Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
+          Eigen::Map<const Gains>(gains), Eigen::Map<const Disturbances>(disturbances), margin,
+          &activations);
+      return activations;
     };
     c.sampled_run = [](const double* initial_state, const double* parameters, const double* gains,
         double margin, long samples, double h, double limit, const hofa_loop_effects* effects,

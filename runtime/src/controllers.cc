@@ -28,6 +28,11 @@ ExactController::ExactController(const Law& law, LoopSettings settings) : law_(l
 void ExactController::input(double, const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool,
                             Eigen::Ref<Eigen::VectorXd> u) {
   const hofa_law_v1& c = law_.c();
+  if (disturbances_ != nullptr && c.rejecting_law != nullptr) {
+    guard_activations_ += c.rejecting_law(state.data(), reference.data(), settings_.parameters.data(),
+                                          settings_.gains.data(), disturbances_, settings_.guard_margin, u.data());
+    return;
+  }
   if (uz1_lower_.size() > 0) {
     guard_activations_ += c.saturated_law(state.data(), reference.data(), settings_.parameters.data(),
                                           settings_.gains.data(), uz1_lower_.data(), uz1_upper_.data(),

@@ -38,6 +38,23 @@ std::string run_fields(const RunReport& report, const Run& run, const std::strin
     }
     out << "}";
   }
+  if (tr.estimation_error.size() > 0) {  // the estimate the controller read, against the state
+    std::ostringstream errors;
+    for (Eigen::Index i = 0; i < tr.estimation_error.size(); ++i) {
+      errors << (i ? ", " : "") << quoted(report.state_names[static_cast<std::size_t>(i)]) << ": "
+             << number(tr.estimation_error[i]);
+    }
+    if (report.estimator == "observer") {
+      out << ",\n" << indent << "\"observer\": {\"bandwidth\": {";
+      for (std::size_t i = 0; i < report.observer_bandwidth.size(); ++i) {
+        out << (i ? ", " : "") << quoted(report.coordinate_names[i]) << ": " << number(report.observer_bandwidth[i]);
+      }
+      out << "}, \"max_estimation_error\": {" << errors.str() << "}}";
+    } else {
+      out << ",\n" << indent << "\"estimator\": " << quoted(report.estimator) << ",\n"
+          << indent << "\"max_estimation_error\": {" << errors.str() << "}";
+    }
+  }
   if (tr.divergence) {
     out << ",\n" << indent << "\"diverged_at\": " << number(tr.divergence->time);
     if (!tr.divergence->smallest_divisor.empty()) {

@@ -36,6 +36,7 @@ struct ControllerSystem {
   using LinearState = Eigen::VectorXd;
   using Coordinates = Eigen::VectorXd;
   using PlantParts = Eigen::MatrixXd;
+  using Estimate = Eigen::VectorXd;
   const hofa_law_v1& c;
   Controller& controller;
   const LoopSettings& settings;
@@ -45,11 +46,19 @@ struct ControllerSystem {
   [[nodiscard]] int coordinates() const { return c.coordinates; }
   [[nodiscard]] int inputs() const { return c.inputs; }
   [[nodiscard]] int reference_jets() const { return c.reference_jet_count; }
+  [[nodiscard]] int disturbances() const { return c.observer_step != nullptr ? c.disturbances : 0; }
   [[nodiscard]] const detail::GainsLayout& layout() const { return gains_layout; }
   [[nodiscard]] const double* gains() const { return settings.gains.data(); }
   void reference(double t, Eigen::MatrixXd& r) const { c.reference_jets(t, r.data()); }
-  void input(double t, const Eigen::VectorXd& state, const Eigen::MatrixXd& r, Eigen::VectorXd& u) {
+  void input(double t, const Eigen::VectorXd& state, const double* d, const Eigen::MatrixXd& r, Eigen::VectorXd& u) {
+    controller.estimated_disturbances(d);
     controller.input(t, state, r, true, u);
+  }
+  // The law's observer, with the law's parameters (simulate() refuses estimator 2 without one).
+  void observe(const Eigen::VectorXd& q, const Eigen::VectorXd& u, double h, Eigen::VectorXd& estimate) {
+    next.resize(estimate.size());
+    c.observer_step(estimate.data(), q.data(), u.data(), settings.parameters.data(), h, next.data());
+    estimate.swap(next);
   }
   // From the law's plant_parts, or (a law made by hand without them) from its plant, which is
   // affine in u: at u = 0 and at each unit input.
@@ -64,7 +73,7 @@ struct ControllerSystem {
       unit[j] = 0;
     }
   }
-  Eigen::VectorXd unit;
+  Eigen::VectorXd unit, next;
 };
 
 // The C view of a run's effects (law_abi.h hofa_loop_effects), over storage it owns.
@@ -84,6 +93,11 @@ class EffectsView {
     c_.delay_line = delay_line_.data();
     if (effects.disturbance) c_.disturbance = &EffectsView::disturb, c_.disturbance_context = this;
     c_.plant_tolerance = effects.plant_tolerance;
+    c_.estimator = effects.estimator;
+    c_.observer_start = effects.observer_start.size() > 0 ? effects.observer_start.data() : nullptr;
+    c_.disturbance_ramp = effects.disturbance_ramp;
+    out.estimation_error.resize(effects.estimator > 0 ? law.state_size() : 0);
+    c_.estimation_error = effects.estimator > 0 ? out.estimation_error.data() : nullptr;
     out.plant_steps = 0;
     c_.plant_steps = &out.plant_steps;
   }
@@ -227,9 +241,18 @@ void check_options(const Law& law, const LoopSettings& settings, const Eigen::Ve
   }
   if (e.delay_samples < 0 || e.delay_samples > 1'000'000) refuse("the delay must be 0 to 1e6 samples");
   if (!(e.plant_tolerance > 0 && e.plant_tolerance < 1)) refuse("the plant tolerance must lie in (0, 1)");
-  if (options.continuous && (e.noise_sigma.size() != 0 || e.delay_samples != 0)) {
-    refuse("noise and delay are effects of a sampled loop, not of --continuous");
+  if (options.continuous && (e.noise_sigma.size() != 0 || e.delay_samples != 0 || e.estimator != LoopEffects::kState)) {
+    refuse("noise, delay and estimation are effects of a sampled loop, not of --continuous");
   }
+  if (e.estimator < LoopEffects::kState || e.estimator > LoopEffects::kObserver) refuse("no such estimator");
+  if (e.estimator == LoopEffects::kObserver && law.c().observer_step == nullptr) {
+    refuse("the law has no observer (the spec needs observer: {bandwidth: ...})");
+  }
+  const long estimate_size = law.state_size() + (law.c().observer_step != nullptr ? law.c().disturbances : 0);
+  if (e.observer_start.size() != 0 && (e.observer_start.size() != estimate_size || !e.observer_start.allFinite())) {
+    refuse("the observer's start needs " + std::to_string(estimate_size) + " finite entries");
+  }
+  if (!(e.disturbance_ramp >= 0 && std::isfinite(e.disturbance_ramp))) refuse("the disturbance ramp must be >= 0 seconds");
   if (settings.limited() && (settings.input_lower.size() != law.inputs() || settings.input_upper.size() != law.inputs() ||
                              !(settings.input_lower.array() <= settings.input_upper.array()).all())) {
     refuse("the input limits need lower <= upper per input");
@@ -288,7 +311,7 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
     if (done < 0) {
       ControllerSystem system{c, controller, settings,
                               effects.c().plant_parameters ? effects.c().plant_parameters : settings.parameters.data(),
-                              law.gains_layout(), {}};
+                              law.gains_layout(), {}, {}};
       done = detail::sampled_loop(system, initial_state, samples, h, options.divergence_limit, effects.c(),
                                   arrays.linear_step, arrays.linear_state,
                                   {samples + 1, arrays.states, arrays.inputs, arrays.references, arrays.linear_outputs});

@@ -55,9 +55,14 @@ class Controller {
     return -1;
   }
   [[nodiscard]] int guard_activations() const { return guard_activations_; }
+  // The observer's estimate of the law's disturbances (law_abi.h disturbances entries) for the
+  // inputs that follow, or NULL: a controller that can cancel them does (the exact law, through
+  // rejecting_law); the others ignore it.
+  void estimated_disturbances(const double* d) { disturbances_ = d; }
 
  protected:
   int guard_activations_ = 0;
+  const double* disturbances_ = nullptr;
 };
 
 // With input limits, and where the law has a saturated law, u_z1 is held within the range the

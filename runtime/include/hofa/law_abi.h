@@ -1,4 +1,4 @@
-/* The plain-C view of a generated control law (ABI version 3), CasADi style.
+/* The plain-C view of a generated control law (ABI version 4), CasADi style.
  * Produced by hofa from derive/codegen/law_interface.cc (a test checks this file is its text).
  *
  * A generated header defines `<model>::law_v1()` returning this struct when this header
@@ -11,7 +11,7 @@
 
 /* The layout below. A law of another version is refused by hofa::Law::load (and rebuilt
    by hofa sim, whose cache is keyed by this text). */
-#define HOFA_LAW_ABI_VERSION 3
+#define HOFA_LAW_ABI_VERSION 4
 
 #ifdef __cplusplus
 extern "C" {
@@ -36,6 +36,13 @@ typedef struct hofa_loop_effects {
   void* disturbance_context;
   double plant_tolerance; /* per plant step, RK4 with its 3rd-order estimate (0: 1e-11) */
   long* plant_steps;      /* plant steps taken, added to */
+  /* What the controller reads: 0 the state (plus noise); 1 the coordinates q only (plus their
+     noise), the derivatives by backward differences; 2 q only, through the law's observer
+     (observer_step), whose disturbance estimate the law cancels (rejecting_law) */
+  int estimator;
+  const double* observer_start; /* state_size + disturbances: the first estimate (NULL: q at t_0, 0) */
+  double disturbance_ramp;      /* seconds over which the law takes the estimated d in (0: at once) */
+  double* estimation_error;     /* state_size: the largest |estimate - state| per entry, set (NULL: off) */
 } hofa_loop_effects;
 #endif
 
@@ -69,6 +76,9 @@ typedef struct hofa_law_v1 {
   const double* default_gains; /* gains */
   const double* output_map; /* outputs x coordinates: y = C q */
   const double* input_map; /* inputs x inputs: u = P u_z */
+  int disturbances; /* the observer's lumped disturbances (0 without one) */
+  const char* const* disturbance_names; /* disturbances: the coordinates they act on (NULL if none) */
+  const double* observer_bandwidth; /* coordinates: rad/s (NULL without an observer) */
   /* ds/dt of the plant, eq. (2) */
   void (*plant)(const double* state, const double* input, const double* parameters,
                 double* state_derivative);
@@ -99,6 +109,15 @@ typedef struct hofa_law_v1 {
   void (*singularity_measures)(const double* state, const double* reference,
                                const double* parameters, const double* gains, double margin,
                                double* measures);
+  /* the observer (docs/design.md §2): the estimate (state, disturbances) one sample h later, from
+     q measured then and the input held over the sample; NULL without an observer */
+  void (*observer_step)(const double* estimate, const double* measured, const double* input,
+                        const double* parameters, double h, double* next);
+  /* u of the exact law of the model with constant disturbances (disturbances) on the q^(m) of
+     disturbance_names, which it cancels; NULL without observer disturbances */
+  int (*rejecting_law)(const double* state, const double* reference, const double* parameters,
+                       const double* gains, const double* disturbances, double margin,
+                       double* input);
   /* The sampled closed loop under the exact law, fused (detail::sampled_loop at the law's sizes),
      with the effects (NULL: none): samples + 1 instants t_k = k h; rows k of the column-major
      (samples + 1)-row arrays states, inputs (as applied), references (r_o) and linear_outputs

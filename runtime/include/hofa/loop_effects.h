@@ -1,6 +1,6 @@
 /* What a sampled run adds to the ideal closed loop (docs/design.md §2, "Real conditions"): a plant
  * whose parameters differ from the law's, input limits, noise on what the law reads, a delay, a
- * disturbance. Plain C, so that the law ABI (law_abi.h) and every generated header share one
+ * disturbance; and what the controller measures and how it estimates the rest. Plain C, so that the law ABI (law_abi.h) and every generated header share one
  * definition: both embed the text between the markers, at global scope. */
 #pragma once
 
@@ -24,6 +24,13 @@ typedef struct hofa_loop_effects {
   void* disturbance_context;
   double plant_tolerance; /* per plant step, RK4 with its 3rd-order estimate (0: 1e-11) */
   long* plant_steps;      /* plant steps taken, added to */
+  /* What the controller reads: 0 the state (plus noise); 1 the coordinates q only (plus their
+     noise), the derivatives by backward differences; 2 q only, through the law's observer
+     (observer_step), whose disturbance estimate the law cancels (rejecting_law) */
+  int estimator;
+  const double* observer_start; /* state_size + disturbances: the first estimate (NULL: q at t_0, 0) */
+  double disturbance_ramp;      /* seconds over which the law takes the estimated d in (0: at once) */
+  double* estimation_error;     /* state_size: the largest |estimate - state| per entry, set (NULL: off) */
 } hofa_loop_effects;
 #endif
 // hofa:embed end

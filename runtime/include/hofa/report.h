@@ -25,6 +25,9 @@ struct RunReport {
   std::vector<std::string> input_names;
   bool limited = false;            // the inputs have limits: report their saturation, plot them
   std::vector<double> input_lower, input_upper;  // with limits, per input
+  std::string estimator;            // "": the state is read; "differences" or "observer": q only
+  std::vector<std::string> state_names, coordinate_names;
+  std::vector<double> observer_bandwidth;  // per coordinate, with the observer
   std::vector<Run> runs;           // HOFA first
 };
 

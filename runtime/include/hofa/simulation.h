@@ -35,6 +35,13 @@ struct LoopEffects {
   // Called at every stage, on the thread of the run; what it throws is rethrown after the run.
   std::function<void(double t, double* accelerations)> disturbance;
   double plant_tolerance = 1e-11;  // per plant step, on RK4's third-order estimate (sampled mode)
+  // What the controller reads (sampled mode): the state (kState); the coordinates q only, the
+  // derivatives by backward differences (kDifferences); q only, through the law's observer, whose
+  // disturbance estimate the exact law cancels (kObserver). The noise is then on q only.
+  enum Estimator { kState = 0, kDifferences = 1, kObserver = 2 };
+  int estimator = kState;
+  Eigen::VectorXd observer_start;  // state_size + disturbances; empty: q at t_0, the rest 0
+  double disturbance_ramp = 0;     // seconds over which the law takes the estimated d in
 };
 
 struct SimulationOptions {
@@ -61,6 +68,7 @@ struct Trajectory {
   int guard_activations = 0;
   std::vector<long> saturated_samples;  // per input: samples at which it was at a limit
   long plant_steps = 0;                 // sampled mode: RK4 steps of the plant
+  Eigen::VectorXd estimation_error;     // with an estimator: the largest |estimate - state| per entry
   std::optional<Divergence> divergence;
   double wall_seconds = 0;  // the simulation loop only
 };
