@@ -20,5 +20,6 @@ control:
   z: {characteristic: s^2+16*s+64, transfer: 8/(s+8), reference: 0.5*sin(2*t)}
 simulation: {duration: 10, initial: {x: 0, "x'": 0}}
 units: {x: m, z: m, theta: rad, F: N, tau: N*m}
-# The observer: a lumped disturbance on every acceleration (wind, a mass the law does not know).
-observer: {bandwidth: 30, disturbances: [x, z, theta]}
+# The observer: a lumped disturbance on every acceleration (wind, a mass the law does not know),
+# with its first two derivatives, since a mass error's disturbance follows the thrust.
+observer: {bandwidth: 30, disturbances: [x, z, theta], derivatives: 2}

@@ -130,6 +130,13 @@ TEST_F(Faults, ObserverIsCheckedAtItsPlace) {
   expect_refused(observer("observer: [30]"), "bad.yaml:24:11: error: observer must be a map with bandwidth and disturbances");
   expect_refused(observer("observer: {bandwidth: 30, disturbances: x}"),
                  "bad.yaml:24:41: error: disturbances must be a list of coordinates");
+  expect_refused(observer("observer: {bandwidth: 30, disturbances: [x], derivatives: 3}"),
+                 "bad.yaml:24:59: error: derivatives must lie between 0 and 2 (4 - order: one RK4 step is then exact for "
+                 "the chains)");
+  expect_refused(observer("observer: {bandwidth: 30, disturbances: [x], derivatives: two}"),
+                 "bad.yaml:24:59: error: derivatives must be an integer, got 'two'");
+  expect_refused(observer("observer: {bandwidth: 30, derivatives: 1}"),
+                 "bad.yaml:24:40: error: derivatives need disturbances to differentiate");
 }
 
 // GiNaC evaluates as it builds and throws for poles; each is the spec's error at its column.

@@ -5,12 +5,12 @@
 // given the disturbances tracks as the exact law does without them. Eigen only.
 #include <planar_quadrotor/planar_quadrotor.h>
 #include <planar_quadrotor_aggressive/planar_quadrotor_aggressive.h>
+#include <planar_quadrotor_forces/planar_quadrotor_forces.h>
 #include <quadrotor_6dof/quadrotor_6dof.h>
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 #include <array>
-#include <complex>
 #include <vector>
 
 #include "test_util.h"
@@ -28,6 +28,7 @@ namespace {
     using ReferenceJets = ::NS::ReferenceJets;                                                          \
     static constexpr int kStateSize = ::NS::kStateSize, kCoordinates = ::NS::kCoordinates;              \
     static constexpr int kDisturbances = ::NS::kDisturbances, kOrder = ::NS::kOrder;                    \
+    static constexpr int kDisturbanceJets = ::NS::kDisturbanceJets;                                     \
     static constexpr const char* const* kStateNames = ::NS::kStateNames;                                \
     static constexpr const char* const* kDisturbanceNames = ::NS::kDisturbanceNames;                    \
     static constexpr const double* kObserverBandwidth = ::NS::kObserverBandwidth;                       \
@@ -48,11 +49,13 @@ namespace {
 namespace models {
 HOFA_MODEL(planar_quadrotor);
 HOFA_MODEL(planar_quadrotor_aggressive);
+HOFA_MODEL(planar_quadrotor_forces);
 HOFA_MODEL(quadrotor_6dof);
 }  // namespace models
 #undef HOFA_MODEL
 using pq = models::planar_quadrotor;
 using pa = models::planar_quadrotor_aggressive;
+using pf = models::planar_quadrotor_forces;
 using q6 = models::quadrotor_6dof;
 
 constexpr std::array<double, 3> kPeriods = {0.05, 1e-3, 1e-4};  // 20 Hz, 1 kHz, 10 kHz
@@ -69,43 +72,45 @@ typename M::State random_state(hofa_test::RandomPoints& random) {
   return s;
 }
 
-// The coefficients of the monic polynomial with these roots, highest first.
-std::vector<std::complex<double>> from_roots(const std::vector<std::complex<double>>& roots) {
-  std::vector<std::complex<double>> c{1.0};
-  for (const auto& r : roots) {
-    c.push_back(0.0);
-    for (std::size_t k = c.size() - 1; k > 0; --k) c[k] -= r * c[k - 1];
-  }
-  return c;
-}
-
 // The linearized error map of observer_step at (estimate, input): the Jacobian of the step in
 // the estimate (the measurement enters additively), by central differences; its characteristic
-// polynomial against prod_i (z - e^(-b_i h))^(N_i), N_i = m or m + 1 with a disturbance. The
-// polynomial's coefficients are well conditioned where its repeated roots are not.
+// polynomial det(z I - J) against prod_i (z - e^(-b_i h))^(N_i), N_i = m, or m + the
+// disturbance's jets, at five points z away from the poles: the largest relative difference (the
+// polynomial's values are well conditioned where its repeated roots are not).
 template <class M>
 double pole_error(const typename M::Estimate& estimate, const typename M::Input& u, double h) {
   constexpr int n = M::kStateSize + M::kDisturbances;
   const typename M::Coordinates measured = estimate.template head<M::kCoordinates>();
   Eigen::Matrix<double, n, n> jacobian;
   for (int j = 0; j < n; ++j) {
-    const double step = 1e-6 * std::max(1.0, std::abs(estimate[j]));
+    // A large step: the map's nonlinearity (the trigonometry of the angles) lies in the blocks
+    // off the diagonal, which the characteristic polynomial does not see, and the disturbance
+    // jets' gains (up to 5e4 at 20 Hz) make rounding the error that matters.
+    const double step = 1e-3 * std::max(1.0, std::abs(estimate[j]));
     typename M::Estimate plus = estimate, minus = estimate;
     plus[j] += step;
     minus[j] -= step;
     jacobian.col(j) = (M::observer_step(plus, measured, u, h) - M::observer_step(minus, measured, u, h)) / (2 * step);
   }
-  const Eigen::EigenSolver<Eigen::Matrix<double, n, n>> solver(jacobian, false);
-  std::vector<std::complex<double>> actual(solver.eigenvalues().data(), solver.eigenvalues().data() + n), assigned;
+  std::vector<double> assigned;
   for (int i = 0; i < M::kCoordinates; ++i) {
     bool disturbed = false;
-    for (int j = 0; j < M::kDisturbances; ++j) disturbed = disturbed || std::string(M::kDisturbanceNames[j]) == M::kStateNames[i];
-    for (int k = 0; k < M::kOrder + (disturbed ? 1 : 0); ++k) assigned.push_back(std::exp(-M::kObserverBandwidth[i] * h));
+    for (int j = 0; j < M::kDisturbances / M::kDisturbanceJets; ++j) {
+      disturbed = disturbed || std::string(M::kDisturbanceNames[j]) == M::kStateNames[i];
+    }
+    for (int k = 0; k < M::kOrder + (disturbed ? M::kDisturbanceJets : 0); ++k) {
+      assigned.push_back(std::exp(-M::kObserverBandwidth[i] * h));
+    }
   }
   EXPECT_EQ(assigned.size(), static_cast<std::size_t>(n));
-  const auto a = from_roots(actual), b = from_roots(assigned);
+  // det(z I - J) against prod (z - z0) at points away from the poles, relatively.
   double worst = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) worst = std::max(worst, std::abs(a[k] - b[k]));
+  for (const double z : {-1.0, -0.5, 1.5, 2.0, 3.0}) {
+    const double actual = (z * Eigen::Matrix<double, n, n>::Identity() - jacobian).partialPivLu().determinant();
+    double expected = 1;
+    for (const double pole : assigned) expected *= z - pole;
+    worst = std::max(worst, std::abs(actual - expected) / std::abs(expected));
+  }
   return worst;
 }
 
@@ -134,7 +139,8 @@ TEST(Observer, RejectingLawWithoutDisturbancesIsTheExactLawToTheBit) {
 // The planar models' error dynamics are triangular (theta's chain drives x's and z's, never
 // back), so the linearized error map has exactly the assigned poles: each coordinate's chain
 // at e^(-b h), with its own bandwidth in the aggressive model (30, 30, 60 rad/s; theta without a
-// disturbance, a chain of two).
+// disturbance, a chain of two), and chains of five in the raw-thrust model, whose disturbances
+// are estimated with two derivatives.
 TEST(Observer, LinearizedErrorHasTheAssignedPolesAtEverySamplePeriod) {
   hofa_test::RandomPoints random;
   hofa_test::Comparison compare;
@@ -147,8 +153,12 @@ TEST(Observer, LinearizedErrorHasTheAssignedPolesAtEverySamplePeriod) {
     pa::Estimate ea;
     ea << random_state<pa>(random), random.uniform(-2, 2), random.uniform(-2, 2);
     compare.absolute(pole_error<pa>(ea, pa::Input(random.uniform(0, 20), random.uniform(-5, 5)), h), 0, point);
+    pf::Estimate ef;  // chains of five: q, q', d, d', d''
+    ef.head<pf::kStateSize>() = random_state<pf>(random);
+    for (int j = pf::kStateSize; j < ef.size(); ++j) ef[j] = random.uniform(-2, 2);
+    compare.absolute(pole_error<pf>(ef, pf::Input(random.uniform(0, 30), random.uniform(-0.1, 0.1)), h), 0, point);
   }
-  compare.expect_at_most(1e-6, "largest_coefficient_error");
+  compare.expect_at_most(1e-6, "largest_characteristic_polynomial_error");
 }
 
 namespace {
@@ -214,9 +224,11 @@ void expect_cancelled(const typename M::Disturbances& d, const std::vector<int>&
     const auto rate = [&](const typename M::State& x, double t) {
       const typename M::ReferenceJets r = M::reference_jets(t);
       typename M::State dx = M::plant(x, rejecting ? M::rejecting_law(x, r, disturbance) : M::exact_law(x, r));
-      for (int j = 0; j < M::kDisturbances; ++j) {
+      for (int j = 0; j < M::kDisturbances / M::kDisturbanceJets; ++j) {  // d, the first of each jet
         for (int i = 0; i < M::kCoordinates; ++i) {
-          if (std::string(M::kDisturbanceNames[j]) == M::kStateNames[i]) dx[M::kStateSize - M::kCoordinates + i] += disturbance[j];
+          if (std::string(M::kDisturbanceNames[j]) == M::kStateNames[i]) {
+            dx[M::kStateSize - M::kCoordinates + i] += disturbance[j * M::kDisturbanceJets];
+          }
         }
       }
       return dx;
@@ -249,4 +261,51 @@ TEST(Observer, RejectingLawCancelsConstantDisturbancesInClosedLoop) {
   q6::Disturbances d;
   d << 0.5, -0.4, 0.3, 0.2, -0.2, 0.1;
   expect_cancelled<q6>(d, {0, 1, 2, 5}, 12, 1e-9);
+}
+
+// With the disturbances' derivatives estimated (the raw-thrust model: d, d', d''), the rejecting
+// law cancels a disturbance that varies: given the jets of d_x(t) = 0.5 + 0.1 t - 0.02 t^2 (whose
+// third derivative is zero) the outputs follow the undisturbed run; told only its value (d' =
+// d'' = 0, as an observer of constant disturbances would), they do not.
+TEST(Observer, RejectingLawWithDisturbanceJetsCancelsAVaryingDisturbance) {
+  namespace f = ::planar_quadrotor_forces;
+  const double h = 1e-3;
+  const auto jets = [](double t, bool all) {
+    f::Disturbances d = f::Disturbances::Zero();
+    d[0] = 0.5 + 0.1 * t - 0.02 * t * t;
+    if (all) d[1] = 0.1 - 0.04 * t, d[2] = -0.04;
+    return d;
+  };
+  const auto run = [&](bool disturbed, bool all) {
+    f::State s = f::State::Zero();
+    std::vector<f::State> trajectory;
+    const auto rate = [&](const f::State& x, double t) {
+      const f::ReferenceJets r = f::reference_jets(t);
+      const f::Input u = disturbed ? f::rejecting_law(x, r, f::default_parameters(), f::default_gains(), jets(t, all))
+                                   : f::exact_law(x, r, f::default_parameters(), f::default_gains());
+      f::State dx = f::plant(x, u, f::default_parameters());
+      if (disturbed) dx[3] += jets(t, true)[0];
+      return dx;
+    };
+    for (long k = 0; k < 8000; ++k) {
+      const double t = static_cast<double>(k) * h;
+      const f::State k1 = rate(s, t), k2 = rate(s + h / 2 * k1, t + h / 2), k3 = rate(s + h / 2 * k2, t + h / 2),
+                     k4 = rate(s + h * k3, t + h);
+      s += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+      trajectory.push_back(s);
+    }
+    return trajectory;
+  };
+  const auto calm = run(false, false), cancelled = run(true, true), value_only = run(true, false);
+  double cancelled_gap = 0, value_gap = 0;
+  for (std::size_t k = 5000; k < calm.size(); ++k) {
+    for (const int i : {0, 1}) {
+      cancelled_gap = std::max(cancelled_gap, std::abs(cancelled[k][i] - calm[k][i]));
+      value_gap = std::max(value_gap, std::abs(value_only[k][i] - calm[k][i]));
+    }
+  }
+  std::printf("x, z over 5-8 s: %.3g off the calm run with d's jets cancelled, %.3g with its value only\n", cancelled_gap,
+              value_gap);
+  EXPECT_LT(cancelled_gap, 1e-9);
+  EXPECT_GT(value_gap, 1e-3);
 }

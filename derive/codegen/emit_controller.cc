@@ -459,7 +459,8 @@ class Emitter {
   // The extended-state observer's step (docs/design.md §2 "The observer").
   void observer_step() {
     const ObserverDesign& design = *observer_.design;
-    const int n = model_.n(), size = n * m(), disturbances = static_cast<int>(design.disturbed.size());
+    const int n = model_.n(), size = n * m(), jets = design.derivatives + 1;
+    const int disturbances = static_cast<int>(design.disturbed.size()), estimate_size = size + disturbances * jets;
     CodeBlock block(cse_);
     const GiNaC::symbol h("h"), z0("z0");  // z0 = e^(-bandwidth h), the poles
     block.bind(h, "h");
@@ -471,7 +472,7 @@ class Emitter {
       // small h (1 - z0^3 would lose digits at 10 kHz).
       const GiNaC::symbol w("w_" + name);
       block.declare(w, "w_" + name, "-std::expm1(-kObserverBandwidth[" + std::to_string(i) + "] * h)", 3);
-      ExVector l = injection_gains(m() + (disturbed ? 1 : 0), h, z0);
+      ExVector l = injection_gains(m() + (disturbed ? jets : 0), h, z0);
       for (ex& e : l) e = GiNaC::normal(e.subs(z0 == 1 - w)).expand();
       const std::vector<std::string> texts = block.compute(l);
       for (std::size_t k = 0; k < texts.size(); ++k) {
@@ -480,48 +481,52 @@ class Emitter {
       }
     }
     std::ostringstream body;
-    body << "  // The prediction: one RK4 step of the model with the disturbances held; for each chain,\n"
-         << "  // whose solution is a polynomial of degree m <= 4 in t, it is the exact step e^(J h).\n"
-         << "  const State s = estimate.template head<kStateSize>();\n";
-    int operations = 4 * operations_of("plant") + 3 * 2 * size + 7 * size + 2 + 4 * disturbances;
-    body << "  const auto rate = [&](const State& at) noexcept {\n"
-         << "    State derivative = plant(at, input, parameters);\n";
+    body << "  // The prediction: one RK4 step of the model with the disturbances' jets, d^(p+1) = 0; for\n"
+         << "  // each chain, whose solution is a polynomial of degree m + p <= 4 in t, the exact step e^(J h).\n"
+         << "  const auto rate = [&](const Estimate& at) noexcept {\n"
+         << "    Estimate derivative;\n"
+         << "    derivative.template head<kStateSize>() = plant(at.template head<kStateSize>(), input, parameters);\n";
     for (int j = 0; j < disturbances; ++j) {
-      body << "    derivative[" << (m() - 1) * n + design.disturbed[static_cast<std::size_t>(j)] << "] += estimate["
-           << size + j << "];  // d_" << model_.coordinate_names[static_cast<std::size_t>(design.disturbed[static_cast<std::size_t>(j)])]
-           << "\n";
+      const int first = size + j * jets;
+      body << "    derivative[" << (m() - 1) * n + design.disturbed[static_cast<std::size_t>(j)] << "] += at[" << first
+           << "];  // d_" << model_.coordinate_names[static_cast<std::size_t>(design.disturbed[static_cast<std::size_t>(j)])] << "\n";
+      for (int k = 0; k + 1 < jets; ++k) body << "    derivative[" << first + k << "] = at[" << first + k + 1 << "];\n";
+      body << "    derivative[" << first + jets - 1 << "] = 0.0;\n";
     }
     body << "    return derivative;\n"
          << "  };\n"
          << "  const double half = 0.5 * h;\n"
-         << "  const State k1 = rate(s);\n"
-         << "  const State k2 = rate(s + half * k1);\n"
-         << "  const State k3 = rate(s + half * k2);\n"
-         << "  const State k4 = rate(s + h * k3);\n"
-         << "  Estimate result = estimate;\n"
-         << "  result.template head<kStateSize>() = s + (h / 6) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);\n"
+         << "  const Estimate k1 = rate(estimate);\n"
+         << "  const Estimate k2 = rate(estimate + half * k1);\n"
+         << "  const Estimate k3 = rate(estimate + half * k2);\n"
+         << "  const Estimate k4 = rate(estimate + h * k3);\n"
+         << "  Estimate result = estimate + (h / 6) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);\n"
          << "  // The correction: per coordinate, the innovation (measured q minus predicted q) through its\n"
          << "  // chain's gains, which put the chain's error poles at e^(-bandwidth h).\n"
          << block.text();
-    operations += block.operations();
+    int operations = 4 * operations_of("plant") + 3 * 2 * estimate_size + 7 * estimate_size + 2 + 4 * disturbances +
+                     block.operations();
     for (int i = 0; i < n; ++i) {
       const std::string innovation = "innovation_" + model_.coordinate_names[static_cast<std::size_t>(i)];
       body << "  const double " << innovation << " = measured[" << i << "] - result[" << i << "];\n";
       const auto& l = gains[static_cast<std::size_t>(i)];
-      for (int k = 0; k < m(); ++k) body << "  result[" << k * n + i << "] += " << l[static_cast<std::size_t>(k)] << " * " << innovation << ";\n";
+      std::vector<int> chain;  // the chain's entries of the estimate: q_i, ..., q_i^(m-1), then d_i's jets
+      for (int k = 0; k < m(); ++k) chain.push_back(k * n + i);
       const auto at = std::find(design.disturbed.begin(), design.disturbed.end(), i);
-      if (at != design.disturbed.end()) {
-        body << "  result[" << size + (at - design.disturbed.begin()) << "] += " << l.back() << " * " << innovation << ";\n";
+      for (int k = 0; at != design.disturbed.end() && k < jets; ++k) {
+        chain.push_back(size + static_cast<int>(at - design.disturbed.begin()) * jets + k);
       }
+      for (std::size_t k = 0; k < chain.size(); ++k) body << "  result[" << chain[k] << "] += " << l[k] << " * " << innovation << ";\n";
       operations += 1 + 2 * static_cast<int>(l.size());
     }
     body << "  return result;\n";
     emitted("observer_step", operations,
             "// The extended-state observer (docs/design.md §2): the estimate (s, d) of the state and of the\n"
-            "// lumped disturbances on the q^(m) of kDisturbanceNames (d' = 0), advanced over h by the model\n"
-            "// under `input` and corrected by the measured coordinates q, with the error poles of each\n"
-            "// coordinate's chain at e^(-kObserverBandwidth h) (those of (s + bandwidth)^N, N = m, or m + 1\n"
-            "// with a disturbance), placed for this h: stable for every sample period.\n",
+            "// lumped disturbances on the q^(m) of kDisturbanceNames with kDisturbanceJets - 1 derivatives\n"
+            "// each (the next is 0), advanced over h by the model under `input` and corrected by the measured\n"
+            "// coordinates q, with the error poles of each coordinate's chain at e^(-kObserverBandwidth h)\n"
+            "// (those of (s + bandwidth)^N, N = m, or m + kDisturbanceJets with a disturbance), placed for\n"
+            "// this h: stable for every sample period.\n",
             body.str());
   }
   void paper_inputs(CodeBlock& block) const {
@@ -813,8 +818,10 @@ class Emitter {
     int_constant(h, "kUz2", nu2(), "n - r");
     int_constant(h, "kSingularities", static_cast<int>(d_.singularities.size()), "guarded divisors");
     if (observer_.design != nullptr) {
-      int_constant(h, "kDisturbances", static_cast<int>(observer_.design->disturbed.size()),
-                   "the observer's lumped disturbances (on the q^(m) of kDisturbanceNames)");
+      const int jets = observer_.design->derivatives + 1;
+      int_constant(h, "kDisturbanceJets", jets, "per disturbance: d, d', ..., as estimated (the next is 0)");
+      int_constant(h, "kDisturbances", static_cast<int>(observer_.design->disturbed.size()) * jets,
+                   "the observer's lumped disturbances' jets (on the q^(m) of kDisturbanceNames)");
     }
     h << "constexpr double kDefaultGuardMargin = detail::kDefaultGuardMargin;  // |divisor| >= this (Remark 3)\n\n";
   }

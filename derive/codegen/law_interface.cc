@@ -199,9 +199,11 @@ const std::vector<LawDatum>& law_data() {
       {"const double*", "default_gains", "kDefaultGains", false, "gains"},
       {"const double*", "output_map", "kOutputMap", false, "outputs x coordinates: y = C q"},
       {"const double*", "input_map", "kInputMap", false, "inputs x inputs: u = P u_z"},
-      {"int", "disturbances", "kDisturbances", false, "the observer's lumped disturbances (0 without one)", true, "0"},
+      {"int", "disturbances", "kDisturbances", false,
+       "the observer's lumped disturbances' jets, d, d', ... per name (0 without one)", true, "0"},
+      {"int", "disturbance_jets", "kDisturbanceJets", false, "jets per disturbance (0 without an observer)", true, "0"},
       {"const char* const*", "disturbance_names", "kDisturbanceNames", false,
-       "disturbances: the coordinates they act on (NULL if none)", true},
+       "disturbances / disturbance_jets: the coordinates they act on (NULL if none)", true},
       {"const double*", "observer_bandwidth", "kObserverBandwidth", false,
        "coordinates: rad/s (NULL without an observer)", true},
   };

@@ -574,10 +574,19 @@ class Deriver {
     }
     for (int j = 0; j < r(); ++j)
       for (std::size_t k = 0; k + 1 < p().uz[j].size(); ++k) D.set(uz(j, k), uz(j, k + 1));
+    disturbance_rules(D);
     return D;
   }
 
-  TotalDerivative free_derivative() const { return hofa::free_derivative({&p().z, &p().uz}); }
+  TotalDerivative free_derivative() const {
+    return hofa::free_derivative({&p().z, &p().uz, &model_.disturbance_jets});
+  }
+
+  // The observer's disturbances, where the model has them: each jet to the next.
+  void disturbance_rules(TotalDerivative& D) const {
+    for (const auto& jets : model_.disturbance_jets)
+      for (std::size_t k = 0; k + 1 < jets.size(); ++k) D.set(jets[k], jets[k + 1]);
+  }
 
   // (26)-(30): psi and zeta by the Leibniz expansion, in state and u_z1 jets.
   PaperForm paper_form(const TransformedModel& t, const Outputs& o) {
@@ -751,6 +760,7 @@ class Deriver {
       for (std::size_t k = 0; k + 1 < p().uz[j].size(); ++k) D.set(uz(j, k), uz(j, k + 1));
     for (const auto& ref : o.reference)
       for (std::size_t k = 0; k + 1 < ref.size(); ++k) D.set(ref[k], ref[k + 1]);
+    disturbance_rules(D);
     for (int j = nu1(); j < r(); ++j) {
       D.forbid(uz(j, 0), [this, j] {
         throw MethodRefusal(where_row(0), "relative degree below 2m: the closed-loop derivatives of z1 meet u_z2 input '" +

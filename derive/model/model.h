@@ -43,6 +43,11 @@ struct Model {
   };
   std::optional<ImplicitForm> implicit;
 
+  // with_disturbances() (observer.h): per disturbed coordinate the jets d, d', ..., d^(p) of its
+  // lumped disturbance, which D takes each to the next (d^(p) to 0); also the parameters after
+  // the model's own, so that the emitted code reads them. Empty for a spec's model.
+  std::vector<std::vector<GiNaC::symbol>> disturbance_jets;
+
   [[nodiscard]] int n() const { return static_cast<int>(q.size()); }
   [[nodiscard]] int r() const { return static_cast<int>(u.size()); }
   // The state s = (q, q', ..., q^(m-1)), coordinates fastest.

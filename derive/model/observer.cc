@@ -46,6 +46,14 @@ std::optional<ObserverDesign> read_observer(const Spec& spec, const Model& model
                                     [&](const Spec::Observer::Bandwidth& b) { return b.coordinate.text == q; });
     design.bandwidth.push_back(positive(given->value));  // the spec reader saw every coordinate
   }
+  if (o.derivatives) {
+    if (o.disturbances.empty()) throw Error(o.derivatives->where, "derivatives need disturbances to differentiate");
+    design.derivatives = std::stoi(o.derivatives->text);  // the reader checked it is an integer
+    if (design.derivatives < 0 || model.order + design.derivatives > 4) {
+      throw Error(o.derivatives->where, "derivatives must lie between 0 and " + std::to_string(4 - model.order) +
+                                            " (4 - order: one RK4 step is then exact for the chains)");
+    }
+  }
   for (int i = 0; i < model.n(); ++i) {
     const bool listed = std::any_of(o.disturbances.begin(), o.disturbances.end(),
                                     [&](const Text& d) { return d.text == model.coordinate_names[static_cast<std::size_t>(i)]; });
@@ -57,9 +65,14 @@ std::optional<ObserverDesign> read_observer(const Spec& spec, const Model& model
 Model with_disturbances(const Model& model, const ObserverDesign& observer) {
   Model disturbed = model;
   for (const int i : observer.disturbed) {
-    const std::string name = "d_" + model.coordinate_names[static_cast<std::size_t>(i)];
-    const GiNaC::symbol d(name);
-    disturbed.parameters.push_back({name, d, 0});
+    std::vector<GiNaC::symbol> jets;
+    for (int k = 0; k <= observer.derivatives; ++k) {
+      const std::string name = "d_" + model.coordinate_names[static_cast<std::size_t>(i)] + (k > 0 ? "_d" + std::to_string(k) : "");
+      jets.emplace_back(name);
+      disturbed.parameters.push_back({name, jets.back(), 0});
+    }
+    disturbed.disturbance_jets.push_back(jets);
+    const GiNaC::symbol d = jets.front();
     disturbed.f[static_cast<std::size_t>(i)] += d;
     if (disturbed.implicit) {  // M (q'' - d e_i) = force + S u: the force gains M e_i d
       for (int row = 0; row < model.n(); ++row) {

@@ -17,14 +17,16 @@ namespace hofa {
 struct ObserverDesign {
   std::vector<double> bandwidth;  // per coordinate, rad/s: error poles at s = -bandwidth
   std::vector<int> disturbed;     // the coordinates with a lumped disturbance, in coordinate order
+  int derivatives = 0;            // p: each disturbance's d, d', ..., d^(p) estimated, d^(p+1) = 0
 };
 
 // The spec's observer, or none. Throws hofa::Error at a bandwidth that is not a positive number.
 [[nodiscard]] std::optional<ObserverDesign> read_observer(const Spec& spec, const Model& model);
 
-// The model with a constant d_i added to q_i^(m) of each disturbed coordinate (in the manipulator
-// form, M d_i to the force): the d_i are parameters after the model's own, named `d_<q_i>` and
-// of value 0, so that the derivation treats them as the constants they are.
+// The model with a disturbance d_i added to q_i^(m) of each disturbed coordinate (in the
+// manipulator form, M d_i to the force): its jets d_i, ..., d_i^(p) are parameters after the
+// model's own, named `d_<q_i>`, `d_<q_i>_d1`, ... and of value 0, and Model::disturbance_jets,
+// which the derivation's D takes each to the next (d_i^(p) to 0, a constant for p = 0).
 [[nodiscard]] Model with_disturbances(const Model& model, const ObserverDesign& observer);
 
 // The injection gains l_0..l_(N-1) of a chain of N integrators sampled every h and observed at

@@ -325,7 +325,7 @@ void Reader::read_limits(const YAML::Node& root, Spec& spec) const {
 // disturbances a list of distinct coordinates. Values are checked where the model is built.
 Spec::Observer Reader::read_observer(const YAML::Node& observer, const Spec& spec) const {
   if (!observer.IsMap()) fail(observer, "observer must be a map with bandwidth and disturbances");
-  only_keys(observer, {"bandwidth", "disturbances"}, "in observer");
+  only_keys(observer, {"bandwidth", "disturbances", "derivatives"}, "in observer");
   Spec::Observer result;
   result.where = at(observer);
   const auto coordinate = [&](const YAML::Node& node, const std::string& what) {
@@ -359,6 +359,10 @@ Spec::Observer Reader::read_observer(const YAML::Node& observer, const Spec& spe
       if (!seen.insert(name.text).second) throw Error(name.where, "duplicate disturbance '" + name.text + "'");
       result.disturbances.push_back(std::move(name));
     }
+  }
+  if (const YAML::Node derivatives = observer["derivatives"]; derivatives && !derivatives.IsNull()) {
+    (void)integer(derivatives, "derivatives");
+    result.derivatives = scalar(derivatives, "derivatives");
   }
   return result;
 }
@@ -425,6 +429,7 @@ std::string canonical_text(const Spec& spec) {
     std::set<std::string> disturbances;
     for (const auto& d : o.disturbances) disturbances.insert(d.text);
     for (const auto& q : disturbances) out << "observer disturbance " << q << "\n";
+    if (o.derivatives && std::stoi(o.derivatives->text) != 0) out << "observer derivatives " << std::stoi(o.derivatives->text) << "\n";
   }
   return out.str();
 }

@@ -89,6 +89,7 @@ struct Spec {
     };
     std::vector<Bandwidth> bandwidths;  // per coordinate, instead: every coordinate once
     std::vector<Text> disturbances;
+    std::optional<Text> derivatives;  // of each disturbance estimated (an integer; default 0)
   };
   std::optional<Observer> observer;
 };

@@ -325,7 +325,8 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
   }
   typename System::Coordinates measured_q = System::Coordinates::Zero(coordinates);
   typename System::Estimate estimate = System::Estimate::Zero(n + system.disturbances());
-  typename System::Coordinates disturbance_estimate = System::Coordinates::Zero(coordinates);
+  typename System::Estimate disturbance_estimate = System::Estimate::Zero(n
+      + system.disturbances());
   State history = State::Zero(n);  // q as measured at t_k, t_(k-1), ..., t_(k-m+1)
   NormalSequence noise(effects.noise_seed);
   const double inverse_tolerance = 1
@@ -498,7 +499,8 @@ constexpr int kOutputJets = 6;  // per output: y^(0~d-1)
 constexpr int kUz1 = 1;  // 2r - n
 constexpr int kUz2 = 1;  // n - r
 constexpr int kSingularities = 2;  // guarded divisors
-// the observer's lumped disturbances (on the q^(m) of kDisturbanceNames)
+constexpr int kDisturbanceJets = 1;  // per disturbance: d, d', ..., as estimated (the next is 0)
+// the observer's lumped disturbances' jets (on the q^(m) of kDisturbanceNames)
 constexpr int kDisturbances = 3;
 constexpr double kDefaultGuardMargin = detail::kDefaultGuardMargin;  // |divisor| >= this (Remark 3)
 
@@ -931,30 +933,34 @@ inline ReferenceJets reference_jets(double t) noexcept {
 }
 
 // The extended-state observer (docs/design.md §2): the estimate (s, d) of the state and of the
-// lumped disturbances on the q^(m) of kDisturbanceNames (d' = 0), advanced over h by the model
-// under `input` and corrected by the measured coordinates q, with the error poles of each
-// coordinate's chain at e^(-kObserverBandwidth h) (those of (s + bandwidth)^N, N = m, or m + 1
-// with a disturbance), placed for this h: stable for every sample period.
-// operations: 197
+// lumped disturbances on the q^(m) of kDisturbanceNames with kDisturbanceJets - 1 derivatives
+// each (the next is 0), advanced over h by the model under `input` and corrected by the measured
+// coordinates q, with the error poles of each coordinate's chain at e^(-kObserverBandwidth h)
+// (those of (s + bandwidth)^N, N = m, or m + kDisturbanceJets with a disturbance), placed for
+// this h: stable for every sample period.
+// operations: 236
 inline Estimate observer_step(const Estimate& estimate, const Coordinates& measured,
     const Input& input, const Parameters& parameters, double h) noexcept {
-  // The prediction: one RK4 step of the model with the disturbances held; for each chain,
-  // whose solution is a polynomial of degree m <= 4 in t, it is the exact step e^(J h).
-  const State s = estimate.template head<kStateSize>();
-  const auto rate = [&](const State& at) noexcept {
-    State derivative = plant(at, input, parameters);
-    derivative[3] += estimate[6];  // d_x
-    derivative[4] += estimate[7];  // d_z
-    derivative[5] += estimate[8];  // d_theta
+  // The prediction: one RK4 step of the model with the disturbances' jets, d^(p+1) = 0; for
+  // each chain, whose solution is a polynomial of degree m + p <= 4 in t, the exact step e^(J h).
+  const auto rate = [&](const Estimate& at) noexcept {
+    Estimate derivative;
+    derivative.template head<kStateSize>() = plant(at.template head<kStateSize>(), input,
+        parameters);
+    derivative[3] += at[6];  // d_x
+    derivative[6] = 0.0;
+    derivative[4] += at[7];  // d_z
+    derivative[7] = 0.0;
+    derivative[5] += at[8];  // d_theta
+    derivative[8] = 0.0;
     return derivative;
   };
   const double half = 0.5 * h;
-  const State k1 = rate(s);
-  const State k2 = rate(s + half * k1);
-  const State k3 = rate(s + half * k2);
-  const State k4 = rate(s + h * k3);
-  Estimate result = estimate;
-  result.template head<kStateSize>() = s + (h / 6) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  const Estimate k1 = rate(estimate);
+  const Estimate k2 = rate(estimate + half * k1);
+  const Estimate k3 = rate(estimate + half * k2);
+  const Estimate k4 = rate(estimate + h * k3);
+  Estimate result = estimate + (h / 6) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   // The correction: per coordinate, the innovation (measured q minus predicted q) through its
   // chain's gains, which put the chain's error poles at e^(-bandwidth h).
   const double w_x = -std::expm1(-kObserverBandwidth[0] * h);
@@ -1173,6 +1179,7 @@ inline const hofa_law_v1& law_v1() noexcept {
     c.output_map = kOutputMap;
     c.input_map = kInputMap;
     c.disturbances = kDisturbances;
+    c.disturbance_jets = kDisturbanceJets;
     c.disturbance_names = kDisturbanceNames;
     c.observer_bandwidth = kObserverBandwidth;
     c.plant = [](const double* state, const double* input, const double* parameters,

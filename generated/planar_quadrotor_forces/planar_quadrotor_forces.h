@@ -325,7 +325,8 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
   }
   typename System::Coordinates measured_q = System::Coordinates::Zero(coordinates);
   typename System::Estimate estimate = System::Estimate::Zero(n + system.disturbances());
-  typename System::Coordinates disturbance_estimate = System::Coordinates::Zero(coordinates);
+  typename System::Estimate disturbance_estimate = System::Estimate::Zero(n
+      + system.disturbances());
   State history = State::Zero(n);  // q as measured at t_k, t_(k-1), ..., t_(k-m+1)
   NormalSequence noise(effects.noise_seed);
   const double inverse_tolerance = 1
@@ -498,8 +499,9 @@ constexpr int kOutputJets = 6;  // per output: y^(0~d-1)
 constexpr int kUz1 = 1;  // 2r - n
 constexpr int kUz2 = 1;  // n - r
 constexpr int kSingularities = 2;  // guarded divisors
-// the observer's lumped disturbances (on the q^(m) of kDisturbanceNames)
-constexpr int kDisturbances = 3;
+constexpr int kDisturbanceJets = 3;  // per disturbance: d, d', ..., as estimated (the next is 0)
+// the observer's lumped disturbances' jets (on the q^(m) of kDisturbanceNames)
+constexpr int kDisturbances = 9;
 constexpr double kDefaultGuardMargin = detail::kDefaultGuardMargin;  // |divisor| >= this (Remark 3)
 
 inline constexpr const char* kStateNames[] = {"x", "z", "theta", "x'", "z'", "theta'"};
@@ -537,7 +539,7 @@ inline constexpr const char* kModel = "planar_quadrotor_forces";
 inline constexpr const char* kMethod = "modified HOFA (Sec. III, Assumption 2)";
 inline constexpr const char* kToolVersion = "0.1.0";
 // FNV-1a 64 of the spec's canonical text
-inline constexpr const char* kSpecDigest = "8b30dc618bc64a4f";
+inline constexpr const char* kSpecDigest = "bb380091ab213a99";
 inline constexpr double kDefaultParameters[] = {0.02, 9.8, 1.5};  // the spec's values
 inline constexpr double kDefaultGains[] = {1296.0, 864.0, 216.0, 24.0, 1296.0, 432.0, 36.0, 64.0,
     16.0, 64.0, 8.0};  // the spec's design
@@ -946,62 +948,99 @@ inline ReferenceJets reference_jets(double t) noexcept {
 }
 
 // The extended-state observer (docs/design.md §2): the estimate (s, d) of the state and of the
-// lumped disturbances on the q^(m) of kDisturbanceNames (d' = 0), advanced over h by the model
-// under `input` and corrected by the measured coordinates q, with the error poles of each
-// coordinate's chain at e^(-kObserverBandwidth h) (those of (s + bandwidth)^N, N = m, or m + 1
-// with a disturbance), placed for this h: stable for every sample period.
-// operations: 209
+// lumped disturbances on the q^(m) of kDisturbanceNames with kDisturbanceJets - 1 derivatives
+// each (the next is 0), advanced over h by the model under `input` and corrected by the measured
+// coordinates q, with the error poles of each coordinate's chain at e^(-kObserverBandwidth h)
+// (those of (s + bandwidth)^N, N = m, or m + kDisturbanceJets with a disturbance), placed for
+// this h: stable for every sample period.
+// operations: 467
 inline Estimate observer_step(const Estimate& estimate, const Coordinates& measured,
     const Input& input, const Parameters& parameters, double h) noexcept {
-  // The prediction: one RK4 step of the model with the disturbances held; for each chain,
-  // whose solution is a polynomial of degree m <= 4 in t, it is the exact step e^(J h).
-  const State s = estimate.template head<kStateSize>();
-  const auto rate = [&](const State& at) noexcept {
-    State derivative = plant(at, input, parameters);
-    derivative[3] += estimate[6];  // d_x
-    derivative[4] += estimate[7];  // d_z
-    derivative[5] += estimate[8];  // d_theta
+  // The prediction: one RK4 step of the model with the disturbances' jets, d^(p+1) = 0; for
+  // each chain, whose solution is a polynomial of degree m + p <= 4 in t, the exact step e^(J h).
+  const auto rate = [&](const Estimate& at) noexcept {
+    Estimate derivative;
+    derivative.template head<kStateSize>() = plant(at.template head<kStateSize>(), input,
+        parameters);
+    derivative[3] += at[6];  // d_x
+    derivative[6] = at[7];
+    derivative[7] = at[8];
+    derivative[8] = 0.0;
+    derivative[4] += at[9];  // d_z
+    derivative[9] = at[10];
+    derivative[10] = at[11];
+    derivative[11] = 0.0;
+    derivative[5] += at[12];  // d_theta
+    derivative[12] = at[13];
+    derivative[13] = at[14];
+    derivative[14] = 0.0;
     return derivative;
   };
   const double half = 0.5 * h;
-  const State k1 = rate(s);
-  const State k2 = rate(s + half * k1);
-  const State k3 = rate(s + half * k2);
-  const State k4 = rate(s + h * k3);
-  Estimate result = estimate;
-  result.template head<kStateSize>() = s + (h / 6) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  const Estimate k1 = rate(estimate);
+  const Estimate k2 = rate(estimate + half * k1);
+  const Estimate k3 = rate(estimate + half * k2);
+  const Estimate k4 = rate(estimate + h * k3);
+  Estimate result = estimate + (h / 6) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   // The correction: per coordinate, the innovation (measured q minus predicted q) through its
   // chain's gains, which put the chain's error poles at e^(-bandwidth h).
   const double w_x = -std::expm1(-kObserverBandwidth[0] * h);
-  const double cse_0 = w_x * w_x;
-  const double cse_1 = w_x * w_x * w_x;
-  const double l_x_0 = w_x * w_x * w_x + 3.0 * w_x - 3.0 * cse_0;
-  const double l_x_1 = -1.5 * cse_1 / h + 3.0 * cse_0 / h;
-  const double l_x_2 = cse_1 / (h * h);
+  const double cse_0 = w_x * w_x * w_x;
+  const double cse_1 = w_x * w_x;
+  const double cse_2 = w_x * w_x * w_x * w_x;
+  const double cse_3 = w_x * w_x * w_x * w_x * w_x;
+  const double l_x_0 = 10.0 * cse_0 + w_x * w_x * w_x * w_x * w_x + 5.0 * w_x - 10.0 * cse_1
+      - 5.0 * cse_2;
+  const double l_x_1 = -15.0 * cse_0 / h - 2.0833333333333335 * cse_3 / h + 10.0 * cse_1 / h
+      + 9.166666666666666 * cse_2 / h;
+  const double l_x_2 = -10.0 * cse_2 / (h * h) + 10.0 * cse_0 / (h * h)
+      + 2.9166666666666665 * cse_3 / (h * h);
+  const double l_x_3 = -2.5 * cse_3 / (h * h * h) + 5.0 * cse_2 / (h * h * h);
+  const double l_x_4 = cse_3 / (h * h * h * h);
   const double w_z = -std::expm1(-kObserverBandwidth[1] * h);
-  const double cse_2 = w_z * w_z;
-  const double cse_3 = w_z * w_z * w_z;
-  const double l_z_0 = w_z * w_z * w_z + 3.0 * w_z - 3.0 * cse_2;
-  const double l_z_1 = -1.5 * cse_3 / h + 3.0 * cse_2 / h;
-  const double l_z_2 = cse_3 / (h * h);
+  const double cse_4 = w_z * w_z * w_z;
+  const double cse_5 = w_z * w_z;
+  const double cse_6 = w_z * w_z * w_z * w_z;
+  const double cse_7 = w_z * w_z * w_z * w_z * w_z;
+  const double l_z_0 = 10.0 * cse_4 + w_z * w_z * w_z * w_z * w_z + 5.0 * w_z - 10.0 * cse_5
+      - 5.0 * cse_6;
+  const double l_z_1 = -15.0 * cse_4 / h - 2.0833333333333335 * cse_7 / h + 10.0 * cse_5 / h
+      + 9.166666666666666 * cse_6 / h;
+  const double l_z_2 = -10.0 * cse_6 / (h * h) + 10.0 * cse_4 / (h * h)
+      + 2.9166666666666665 * cse_7 / (h * h);
+  const double l_z_3 = -2.5 * cse_7 / (h * h * h) + 5.0 * cse_6 / (h * h * h);
+  const double l_z_4 = cse_7 / (h * h * h * h);
   const double w_theta = -std::expm1(-kObserverBandwidth[2] * h);
-  const double cse_4 = w_theta * w_theta;
-  const double cse_5 = w_theta * w_theta * w_theta;
-  const double l_theta_0 = w_theta * w_theta * w_theta + 3.0 * w_theta - 3.0 * cse_4;
-  const double l_theta_1 = -1.5 * cse_5 / h + 3.0 * cse_4 / h;
-  const double l_theta_2 = cse_5 / (h * h);
+  const double cse_8 = w_theta * w_theta * w_theta;
+  const double cse_9 = w_theta * w_theta;
+  const double cse_10 = w_theta * w_theta * w_theta * w_theta;
+  const double cse_11 = w_theta * w_theta * w_theta * w_theta * w_theta;
+  const double l_theta_0 = 10.0 * cse_8 + w_theta * w_theta * w_theta * w_theta * w_theta
+      + 5.0 * w_theta - 10.0 * cse_9 - 5.0 * cse_10;
+  const double l_theta_1 = -15.0 * cse_8 / h - 2.0833333333333335 * cse_11 / h + 10.0 * cse_9 / h
+      + 9.166666666666666 * cse_10 / h;
+  const double l_theta_2 = -10.0 * cse_10 / (h * h) + 10.0 * cse_8 / (h * h)
+      + 2.9166666666666665 * cse_11 / (h * h);
+  const double l_theta_3 = -2.5 * cse_11 / (h * h * h) + 5.0 * cse_10 / (h * h * h);
+  const double l_theta_4 = cse_11 / (h * h * h * h);
   const double innovation_x = measured[0] - result[0];
   result[0] += l_x_0 * innovation_x;
   result[3] += l_x_1 * innovation_x;
   result[6] += l_x_2 * innovation_x;
+  result[7] += l_x_3 * innovation_x;
+  result[8] += l_x_4 * innovation_x;
   const double innovation_z = measured[1] - result[1];
   result[1] += l_z_0 * innovation_z;
   result[4] += l_z_1 * innovation_z;
-  result[7] += l_z_2 * innovation_z;
+  result[9] += l_z_2 * innovation_z;
+  result[10] += l_z_3 * innovation_z;
+  result[11] += l_z_4 * innovation_z;
   const double innovation_theta = measured[2] - result[2];
   result[2] += l_theta_0 * innovation_theta;
   result[5] += l_theta_1 * innovation_theta;
-  result[8] += l_theta_2 * innovation_theta;
+  result[12] += l_theta_2 * innovation_theta;
+  result[13] += l_theta_3 * innovation_theta;
+  result[14] += l_theta_4 * innovation_theta;
   return result;
 }
 
@@ -1011,7 +1050,7 @@ inline Estimate observer_step(const Estimate& estimate, const Coordinates& measu
 // With constant disturbances d added to the q^(m) of the coordinates kDisturbanceNames (the
 // observer's estimate), which it cancels; with d = 0 it returns the exact law.
 // Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
-// operations: 77
+// operations: 89
 inline Input rejecting_law(const State& state, const ReferenceJets& reference,
     const Parameters& parameters, const Gains& gains, const Disturbances& disturbances,
     double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
@@ -1030,21 +1069,23 @@ inline Input rejecting_law(const State& state, const ReferenceJets& reference,
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
   const double s_z_d1 = state[4];
-  const double d_z = disturbances[1];
+  const double d_z = disturbances[3];
   const double det_L_alpha_F_d0 = k_b_z_0 * r_z + k_b_z_1 * r_z_d1 + p_g - k_a_z_0 * s_z
       - k_a_z_1 * s_z_d1 - d_z;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
   const double r_z_d2 = reference(1, 2);
   const double cse_0 = -p_g + det_L_alpha_F_d0 + d_z;
+  const double d_z_d1 = disturbances[4];
   const double det_L_alpha_F_d1 = k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 - cse_0 * k_a_z_1
-      - k_a_z_0 * s_z_d1;
+      - k_a_z_0 * s_z_d1 - d_z_d1;
   const double cse_1 = std::sin(s_theta);
   const double s_theta_d1 = state[5];
   const double alpha_F_d1 = (cse_1 * alpha_F_d0 * s_theta_d1 / p_m + det_L_alpha_F_d1) * inv_det_L;
   const double r_z_d3 = reference(1, 3);
+  const double d_z_d2 = disturbances[5];
   const double det_L_alpha_F_d2 = k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 - cse_0 * k_a_z_0
-      - det_L_alpha_F_d1 * k_a_z_1;
+      - (det_L_alpha_F_d1 + d_z_d1) * k_a_z_1 - d_z_d2;
   const double p_I = parameters[0];
   const double k_b_x_0 = gains[4];
   const double r_x = reference(0, 0);
@@ -1054,18 +1095,20 @@ inline Input rejecting_law(const State& state, const ReferenceJets& reference,
   const double r_x_d2 = reference(0, 2);
   const double k_a_x_3 = gains[3];
   const double k_a_x_2 = gains[2];
-  const double d_theta = disturbances[2];
+  const double d_theta = disturbances[6];
   const double k_a_x_0 = gains[0];
   const double s_x = state[0];
   const double k_a_x_1 = gains[1];
   const double s_x_d1 = state[3];
   const double d_x = disturbances[0];
+  const double d_x_d1 = disturbances[1];
+  const double d_x_d2 = disturbances[2];
   const double Gamma_0_0 = alpha_F_d0 * inv_det_L / (p_I * p_m * p_m);
   const double Gamma_rhs_0 = k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2
       - ((alpha_F_d1 * k_a_x_3 + alpha_F_d0 * k_a_x_2 + det_L_alpha_F_d2 * inv_det_L) * cse_1
       + std::cos(s_theta) * alpha_F_d0 * k_a_x_3 * s_theta_d1) / p_m
       - (alpha_F_d0 * d_theta + 2.0 * alpha_F_d1 * s_theta_d1) * inv_det_L / (p_m * p_m)
-      - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 - k_a_x_2 * d_x;
+      - k_a_x_0 * s_x - k_a_x_1 * s_x_d1 - k_a_x_2 * d_x - k_a_x_3 * d_x_d1 - d_x_d2;
   const double det_Gamma = Gamma_0_0;
   const double inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
   const double uz2_0 = inv_det_Gamma * Gamma_rhs_0;
@@ -1192,6 +1235,7 @@ inline const hofa_law_v1& law_v1() noexcept {
     c.output_map = kOutputMap;
     c.input_map = kInputMap;
     c.disturbances = kDisturbances;
+    c.disturbance_jets = kDisturbanceJets;
     c.disturbance_names = kDisturbanceNames;
     c.observer_bandwidth = kObserverBandwidth;
     c.plant = [](const double* state, const double* input, const double* parameters,

@@ -325,7 +325,8 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
   }
   typename System::Coordinates measured_q = System::Coordinates::Zero(coordinates);
   typename System::Estimate estimate = System::Estimate::Zero(n + system.disturbances());
-  typename System::Coordinates disturbance_estimate = System::Coordinates::Zero(coordinates);
+  typename System::Estimate disturbance_estimate = System::Estimate::Zero(n
+      + system.disturbances());
   State history = State::Zero(n);  // q as measured at t_k, t_(k-1), ..., t_(k-m+1)
   NormalSequence noise(effects.noise_seed);
   const double inverse_tolerance = 1
@@ -826,6 +827,7 @@ inline const hofa_law_v1& law_v1() noexcept {
     c.output_map = kOutputMap;
     c.input_map = kInputMap;
     c.disturbances = 0;
+    c.disturbance_jets = 0;
     c.disturbance_names = nullptr;
     c.observer_bandwidth = nullptr;
     c.plant = [](const double* state, const double* input, const double* parameters,

@@ -76,8 +76,9 @@ typedef struct hofa_law_v1 {
   const double* default_gains; /* gains */
   const double* output_map; /* outputs x coordinates: y = C q */
   const double* input_map; /* inputs x inputs: u = P u_z */
-  int disturbances; /* the observer's lumped disturbances (0 without one) */
-  const char* const* disturbance_names; /* disturbances: the coordinates they act on (NULL if none) */
+  int disturbances; /* the observer's lumped disturbances' jets, d, d', ... per name (0 without one) */
+  int disturbance_jets; /* jets per disturbance (0 without an observer) */
+  const char* const* disturbance_names; /* disturbances / disturbance_jets: the coordinates they act on (NULL if none) */
   const double* observer_bandwidth; /* coordinates: rad/s (NULL without an observer) */
   /* ds/dt of the plant, eq. (2) */
   void (*plant)(const double* state, const double* input, const double* parameters,

@@ -255,7 +255,7 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
   }
   typename System::Coordinates measured_q = System::Coordinates::Zero(coordinates);
   typename System::Estimate estimate = System::Estimate::Zero(n + system.disturbances());
-  typename System::Coordinates disturbance_estimate = System::Coordinates::Zero(coordinates);
+  typename System::Estimate disturbance_estimate = System::Estimate::Zero(n + system.disturbances());
   State history = State::Zero(n);  // q as measured at t_k, t_(k-1), ..., t_(k-m+1)
   NormalSequence noise(effects.noise_seed);
   const double inverse_tolerance = 1 / (effects.plant_tolerance > 0 ? effects.plant_tolerance : 1e-11);
