@@ -159,6 +159,32 @@ TEST_F(Sweep, OptionValuesAreValidated) {
 
 // The summary by hand: success counts trials that finished finite within every tolerance; the
 // distribution is over the trials that finished (median and p95 interpolated).
+// Through the observer (the aggressive model's, with disturbances on x'' and z'') a sweep of g
+// within +-10%, noise 1e-3 on q and spread starts succeeds where the law that reads the state
+// mostly fails: the observer estimates the gravity error as a constant disturbance and the law
+// cancels it. The same bytes for any --jobs.
+TEST_F(Sweep, TheObserverCancelsTheTrialsParameterErrors) {
+  const std::string common = "'" + (kSource / "models/planar_quadrotor_aggressive.yaml").string() +
+                             "' --trials 20 --duration 6 --mismatch 0.1 --noise 1e-3 --seed 5";
+  const auto state = hofa("sweep " + common + " --json state.json");
+  ASSERT_EQ(state.status, 0) << state.err;
+  for (const char* jobs : {"1", "2"}) {
+    const auto run = hofa("sweep " + common + " --observer --jobs " + jobs + " --json observer" + jobs + ".json");
+    ASSERT_EQ(run.status, 0) << run.err;
+  }
+  const std::string observed = slurp(dir / "observer1.json");
+  EXPECT_EQ(slurp(dir / "observer2.json"), observed);
+  const double with_state = number_after(slurp(dir / "state.json"), "\"success_rate\": ");
+  const double with_observer = number_after(observed, "\"success_rate\": ");
+  const double x_state = number_after(slurp(dir / "state.json"), "\"x\": {\"median\": ");
+  const double x_observer = number_after(observed, "\"x\": {\"median\": ");
+  std::printf("success %.2f reading the state, %.2f through the observer; x's median steady RMS %.3g, %.3g\n",
+              with_state, with_observer, x_state, x_observer);
+  EXPECT_LT(with_state, 0.5);
+  EXPECT_EQ(with_observer, 1);
+  EXPECT_LT(x_observer, x_state / 10);
+}
+
 TEST(SweepSummary, CountsSuccessesAndInterpolatesTheQuantiles) {
   std::vector<hofa::TrialRecord> records;
   const std::vector<double> steady = {0.5, 0.1, 0.4, 0.2, 0.3};
