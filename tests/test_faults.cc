@@ -90,6 +90,9 @@ TEST_F(Faults, ConditionValuesAreValidated) {
                      "error: --observer and --measure coordinates act at the samples of a sampled loop, not with --continuous");
   expect_sim_refused(seed() + " --measure coordinates --continuous",
                      "error: --observer and --measure coordinates act at the samples of a sampled loop, not with --continuous");
+  expect_sim_refused(seed() + " --observer --measure state", "error: --observer reads the coordinates only: --measure state contradicts it");
+  expect_sim_refused(seed() + " --observer --noise \"x'=1e-3\"",
+                     "error: --noise: only the coordinates are measured (--observer, --measure coordinates), not 'x''");
 }
 
 // The spec's limits name inputs, hold two bounds, and the lower is not above the upper.
@@ -137,6 +140,8 @@ TEST_F(Faults, ObserverIsCheckedAtItsPlace) {
                  "bad.yaml:24:59: error: derivatives must be an integer, got 'two'");
   expect_refused(observer("observer: {bandwidth: 30, derivatives: 1}"),
                  "bad.yaml:24:40: error: derivatives need disturbances to differentiate");
+  expect_refused(seed_with("g: 9.8", "g: 9.8, d_z: 1"),
+                 "bad.yaml:24:45: error: the parameter 'd_z' has the name of this disturbance's jet; rename it");
 }
 
 // GiNaC evaluates as it builds and throws for poles; each is the spec's error at its column.

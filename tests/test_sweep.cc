@@ -157,8 +157,6 @@ TEST_F(Sweep, OptionValuesAreValidated) {
   expect("", "error: hofa sweep needs a SPEC (or: hofa sweep merge SHARD...)");
 }
 
-// The summary by hand: success counts trials that finished finite within every tolerance; the
-// distribution is over the trials that finished (median and p95 interpolated).
 // Through the observer (the aggressive model's, with disturbances on x'' and z'') a sweep of g
 // within +-10%, noise 1e-3 on q and spread starts succeeds where the law that reads the state
 // mostly fails: the observer estimates the gravity error as a constant disturbance and the law
@@ -185,6 +183,8 @@ TEST_F(Sweep, TheObserverCancelsTheTrialsParameterErrors) {
   EXPECT_LT(x_observer, x_state / 10);
 }
 
+// The summary by hand: success counts trials that finished finite within every tolerance; the
+// distribution is over the trials that finished (median and p95 interpolated).
 TEST(SweepSummary, CountsSuccessesAndInterpolatesTheQuantiles) {
   std::vector<hofa::TrialRecord> records;
   const std::vector<double> steady = {0.5, 0.1, 0.4, 0.2, 0.3};

@@ -93,6 +93,10 @@ LoopEffects read_effects(const Pipeline& pipeline, const ConditionArguments& arg
     const double sigma = number("--noise", value);
     if (sigma < 0) throw Error({}, "--noise: a standard deviation cannot be negative, got " + value);
     if (one) {
+      if (static_cast<int>(i) >= model.n() && (arguments.observer || arguments.measure == "coordinates")) {
+        throw Error({}, "--noise: only the coordinates are measured (--observer, --measure coordinates), not '" +
+                            states[i] + "'");
+      }
       effects.noise_sigma[static_cast<Eigen::Index>(i)] = sigma;
     } else {
       effects.noise_sigma.setConstant(sigma);
@@ -140,6 +144,9 @@ LoopEffects read_effects(const Pipeline& pipeline, const ConditionArguments& arg
   // slowest time constants, which keeps its start's transient (peaking) out of the law.
   if (arguments.observer && !pipeline.observer) {
     throw Error({}, "--observer: the spec has no observer (add observer: {bandwidth: ...})");
+  }
+  if (arguments.observer && arguments.measure == "state") {
+    throw Error({}, "--observer reads the coordinates only: --measure state contradicts it");
   }
   if (arguments.observer || arguments.measure == "coordinates") {
     if (continuous) throw Error({}, "--observer and --measure coordinates act at the samples of a sampled loop, not with --continuous");

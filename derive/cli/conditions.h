@@ -21,7 +21,7 @@ struct ConditionArguments {
   std::uint64_t seed = 0;                // of the noise
   double delay = 0;                      // seconds, a multiple of the sample period
   std::vector<std::string> disturbance;  // COORD=EXPR: an acceleration in t on the coordinate
-  std::string measure = "state";         // what the controller reads: "state" or "coordinates" (q only)
+  std::string measure;                   // what the controller reads: "state" (unset: the same) or "coordinates" (q only)
   bool observer = false;                 // the rest estimated by the spec's observer
 };
 

@@ -210,7 +210,7 @@ int run_sweep(const SweepArguments& arguments) {
                     setting(options.simulation.rate) + " Hz, mismatch " + setting(options.mismatch) + ", noise " +
                     setting(options.noise) + ", start " + setting(options.start) + ", delay " +
                     setting(arguments.delay) + " s, " +
-                    (arguments.observer ? "q measured, observer" : "measuring " + arguments.measure) + ", seed " +
+                    (arguments.observer ? "q measured, observer" : "measuring " + (arguments.measure.empty() ? std::string("state") : arguments.measure)) + ", seed " +
                     std::to_string(options.seed) + ", guard margin " +
                     setting(arguments.guard_margin) + ", tolerance " +
                     (arguments.tolerance ? setting(*arguments.tolerance) : "10x ideal + 1e-3");

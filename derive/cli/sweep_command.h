@@ -20,7 +20,7 @@ struct SweepArguments {
   double noise = 0;               // sigma on every state entry
   std::optional<double> start;    // sigma of the start's spread; unset: the noise's
   double delay = 0;               // seconds
-  std::string measure = "state";  // or "coordinates": q only, the rest by backward differences
+  std::string measure;            // "state" (unset: the same) or "coordinates": q only, the rest by backward differences
   bool observer = false;          // q only, the rest by the spec's observer
   std::string baseline;           // "", "pid" or "linear"
   std::uint64_t seed = 0;

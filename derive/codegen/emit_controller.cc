@@ -450,8 +450,9 @@ class Emitter {
     Emitter disturbed(*observer_.rejecting, spec_name_, spec_digest_, options_);
     disturbed.own_parameters_ = model_.parameters.size();
     disturbed.exact_law("rejecting_law",
-                        "// With constant disturbances d added to the q^(m) of the coordinates kDisturbanceNames (the\n"
-                        "// observer's estimate), which it cancels; with d = 0 it returns the exact law.\n");
+                        "// With disturbances d added to the q^(m) of the coordinates kDisturbanceNames, given by their\n"
+                        "// kDisturbanceJets jets d, d', ... (the observer's estimate), which it cancels; with d = 0 it\n"
+                        "// returns the exact law.\n");
     functions_.push_back(disturbed.functions_.back());
     code_ << disturbed.code_.str();
   }
@@ -725,8 +726,17 @@ class Emitter {
           << "  void input(double, const State& s, " << (rejecting ? "" : "[[maybe_unused]] ")
           << "const double* d, const ReferenceJets& r, Input& u) const {\n";
     if (rejecting) {
-      code_ << "    if (d != nullptr) {  // the observer's estimate of the disturbances, cancelled\n"
-            << "      u = " << ns_ << "::rejecting_law(s, r, parameters, gain_values, Eigen::Map<const Disturbances>(d), margin,\n"
+      code_ << "    if (d != nullptr) {  // the observer's estimate of the disturbances, cancelled\n";
+      if (saturable) {  // but not while u_z1 is held: the saturated law, which cancels nothing
+        code_ << "      if (effects.uz1_lower != nullptr &&\n"
+              << "          detail::outside(" << ns_ << "::leftover_law(s, r, parameters, gain_values, margin), effects.uz1_lower,\n"
+              << "                          effects.uz1_upper)) {\n"
+              << "        u = " << ns_ << "::saturated_law(s, r, parameters, gain_values, Eigen::Map<const Uz1>(effects.uz1_lower),\n"
+              << "                          Eigen::Map<const Uz1>(effects.uz1_upper), margin, guard_activations);\n"
+              << "        return;\n"
+              << "      }\n";
+      }
+      code_ << "      u = " << ns_ << "::rejecting_law(s, r, parameters, gain_values, Eigen::Map<const Disturbances>(d), margin,\n"
             << "                        guard_activations);\n"
             << "      return;\n"
             << "    }\n";
@@ -746,8 +756,10 @@ class Emitter {
       code_ << "  void observe(const Coordinates& q, const Input& u, double h, Estimate& e) const {\n"
             << "    e = " << ns_ << "::observer_step(e, q, u, parameters, h);\n"
             << "  }\n";
-    } else {  // estimator 2 needs an observer: the runtime refuses it for this law
-      code_ << "  void observe(const Coordinates&, const Input&, double, Estimate&) const {}\n";
+    } else {  // estimator 2 needs an observer: the estimate becomes NaN, which the bound test reports
+      code_ << "  void observe(const Coordinates&, const Input&, double, Estimate& e) const {\n"
+            << "    e.setConstant(std::nan(\"\"));\n"
+            << "  }\n";
     }
     code_
           << "};\n"

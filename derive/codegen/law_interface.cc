@@ -58,8 +58,8 @@ std::vector<LawFunction> describe() {
        "q measured then and the input held over the sample; NULL without an observer"},
       {"rejecting_law", "Input", true, "input",
        {kState, kReference, kParameters, kGains, eigen("Disturbances", "disturbances"), kMargin}, true,
-       "u of the exact law of the model with constant disturbances (disturbances) on the q^(m) of\n"
-       "disturbance_names, which it cancels; NULL without observer disturbances"},
+       "u of the exact law of the model with disturbances (disturbances: per name its jets) on the\n"
+       "q^(m) of disturbance_names, which it cancels; NULL without observer disturbances"},
       {"sampled_run", "long", false, "",
        {eigen("State", "initial_state"), kParameters, kGains, scalar("double", "margin"), scalar("long", "samples"),
         scalar("double", "h"), scalar("double", "limit"), scalar("const hofa_loop_effects*", "effects"),

@@ -54,6 +54,14 @@ std::optional<ObserverDesign> read_observer(const Spec& spec, const Model& model
                                             " (4 - order: one RK4 step is then exact for the chains)");
     }
   }
+  for (const Text& q : o.disturbances) {  // the disturbance jets' names must be free
+    for (int k = 0; k <= design.derivatives; ++k) {
+      const std::string name = "d_" + q.text + (k > 0 ? "_d" + std::to_string(k) : "");
+      for (const Parameter& p : model.parameters) {
+        if (p.name == name) throw Error(q.where, "the parameter '" + name + "' has the name of this disturbance's jet; rename it");
+      }
+    }
+  }
   for (int i = 0; i < model.n(); ++i) {
     const bool listed = std::any_of(o.disturbances.begin(), o.disturbances.end(),
                                     [&](const Text& d) { return d.text == model.coordinate_names[static_cast<std::size_t>(i)]; });

@@ -1,7 +1,8 @@
 // The extended-state observer of a spec's `observer:` (docs/design.md §2 "The observer"): per
-// coordinate q_i a chain of m + 1 states (q_i, ..., q_i^(m-1) and, where the spec lists q_i
-// under disturbances, a lumped disturbance d_i with d_i' = 0) driven by the model's own
-// f + B u, and the injection gains that place the chain's discrete error poles.
+// coordinate q_i a chain of states q_i, ..., q_i^(m-1) and, where the spec lists q_i under
+// disturbances, the jets d_i, ..., d_i^(p) of a lumped disturbance with d_i^(p+1) = 0 (m + p + 1
+// states), driven by the model's own f + B u, and the injection gains that place the chain's
+// discrete error poles.
 #pragma once
 
 #include <ginac/ginac.h>

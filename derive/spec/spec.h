@@ -79,7 +79,8 @@ struct Spec {
 
   // An extended-state observer (docs/design.md §2 "The observer"): its bandwidth in rad/s, one
   // for every coordinate or one per coordinate, and the coordinates whose dynamics get a lumped
-  // disturbance d (d' = 0) that the observer estimates and the rejecting law cancels.
+  // disturbance d (with `derivatives` of its derivatives, the next zero; d' = 0 by default) that
+  // the observer estimates and the rejecting law cancels.
   struct Observer {
     SourceLocation where;
     std::optional<Text> bandwidth;  // every coordinate's

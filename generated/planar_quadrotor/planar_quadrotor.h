@@ -33,12 +33,13 @@ typedef struct hofa_loop_effects {
   double plant_tolerance; /* per plant step, RK4 with its 3rd-order estimate (0: 1e-11) */
   long* plant_steps;      /* plant steps taken, added to */
   /* What the controller reads: 0 the state (plus noise); 1 the coordinates q only (plus their
-     noise), the derivatives by backward differences; 2 q only, through the law's observer
-     (observer_step), whose disturbance estimate the law cancels (rejecting_law) */
+     noise), the derivatives by backward differences; 2 (or any other value) q only, through the
+     law's observer (observer_step; NaN without one), whose disturbance estimate the law cancels
+     (rejecting_law) except while u_z1 is held */
   int estimator;
   const double* observer_start; /* state_size + disturbances: the first estimate (NULL: q at t_0, 0) */
   double disturbance_ramp;      /* seconds over which the law takes the estimated d in (0: at once) */
-  double* estimation_error;     /* state_size: the largest |estimate - state| per entry, set (NULL: off) */
+  double* estimation_error;     /* state_size: with an estimator, the largest |estimate - state| per entry */
 } hofa_loop_effects;
 #endif
 
@@ -147,10 +148,19 @@ inline bool limit_input(double& u, double lower, double upper) noexcept {
   return u == lower || u == upper;
 }
 
+// Whether an entry of v lies outside [lower, upper] (the range of u_z1 the limits allow).
+template <class Vector>
+inline bool outside(const Vector& v, const double* lower, const double* upper) noexcept {
+  for (int j = 0; j < v.size(); ++j) {
+    if (!(v[j] >= lower[j] && v[j] <= upper[j])) return true;
+  }
+  return false;
+}
+
 // Gaussian deviates from a seed (the noise of hofa_loop_effects): xoshiro256** (Blackman and
 // Vigna) seeded by SplitMix64, the same bits on every platform, and normals by the ziggurat of
 // Marsaglia and Tsang (2000) over 256 layers: one 64-bit draw gives the layer (8 bits), the sign
-// (1) and the abscissa (53), accepted at once 99% of the time; the wedges and the tail go
+// (1) and the abscissa (53), accepted at once 98.5% of the time; the wedges and the tail go
 // through std::exp and std::log, and the layers are computed once by them, so the numbers are
 // the same wherever the libm is the same.
 class NormalSequence {
@@ -999,8 +1009,9 @@ inline Estimate observer_step(const Estimate& estimate, const Coordinates& measu
 // The exact control law: u_z1 = alpha (eq. 41); u_z2 solves z1^(2m) = v1 - A z1^(0~2m-1) (eq. 34)
 // with the loop through u_z1's derivatives closed: Gamma u_z2 = v1 - A z1^(0~2m-1) - Phi, where
 // Gamma and Phi come from differentiating alpha along the closed loop (docs/design.md §2).
-// With constant disturbances d added to the q^(m) of the coordinates kDisturbanceNames (the
-// observer's estimate), which it cancels; with d = 0 it returns the exact law.
+// With disturbances d added to the q^(m) of the coordinates kDisturbanceNames, given by their
+// kDisturbanceJets jets d, d', ... (the observer's estimate), which it cancels; with d = 0 it
+// returns the exact law.
 // Returns u = P u_z. Divisors are guarded (Remark 3), NaN never leaves.
 // operations: 68
 inline Input rejecting_law(const State& state, const ReferenceJets& reference,
@@ -1094,6 +1105,15 @@ struct ExactLoop {
   void reference(double t, ReferenceJets& r) const { r = planar_quadrotor::reference_jets(t); }
   void input(double, const State& s, const double* d, const ReferenceJets& r, Input& u) const {
     if (d != nullptr) {  // the observer's estimate of the disturbances, cancelled
+      if (effects.uz1_lower != nullptr &&
+          detail::outside(planar_quadrotor::leftover_law(s, r, parameters, gain_values, margin),
+              effects.uz1_lower,
+                          effects.uz1_upper)) {
+        u = planar_quadrotor::saturated_law(s, r, parameters, gain_values,
+            Eigen::Map<const Uz1>(effects.uz1_lower),
+                          Eigen::Map<const Uz1>(effects.uz1_upper), margin, guard_activations);
+        return;
+      }
       u = planar_quadrotor::rejecting_law(s, r, parameters, gain_values,
           Eigen::Map<const Disturbances>(d), margin,
                         guard_activations);

@@ -33,12 +33,13 @@ typedef struct hofa_loop_effects {
   double plant_tolerance; /* per plant step, RK4 with its 3rd-order estimate (0: 1e-11) */
   long* plant_steps;      /* plant steps taken, added to */
   /* What the controller reads: 0 the state (plus noise); 1 the coordinates q only (plus their
-     noise), the derivatives by backward differences; 2 q only, through the law's observer
-     (observer_step), whose disturbance estimate the law cancels (rejecting_law) */
+     noise), the derivatives by backward differences; 2 (or any other value) q only, through the
+     law's observer (observer_step; NaN without one), whose disturbance estimate the law cancels
+     (rejecting_law) except while u_z1 is held */
   int estimator;
   const double* observer_start; /* state_size + disturbances: the first estimate (NULL: q at t_0, 0) */
   double disturbance_ramp;      /* seconds over which the law takes the estimated d in (0: at once) */
-  double* estimation_error;     /* state_size: the largest |estimate - state| per entry, set (NULL: off) */
+  double* estimation_error;     /* state_size: with an estimator, the largest |estimate - state| per entry */
 } hofa_loop_effects;
 #endif
 
@@ -147,10 +148,19 @@ inline bool limit_input(double& u, double lower, double upper) noexcept {
   return u == lower || u == upper;
 }
 
+// Whether an entry of v lies outside [lower, upper] (the range of u_z1 the limits allow).
+template <class Vector>
+inline bool outside(const Vector& v, const double* lower, const double* upper) noexcept {
+  for (int j = 0; j < v.size(); ++j) {
+    if (!(v[j] >= lower[j] && v[j] <= upper[j])) return true;
+  }
+  return false;
+}
+
 // Gaussian deviates from a seed (the noise of hofa_loop_effects): xoshiro256** (Blackman and
 // Vigna) seeded by SplitMix64, the same bits on every platform, and normals by the ziggurat of
 // Marsaglia and Tsang (2000) over 256 layers: one 64-bit draw gives the layer (8 bits), the sign
-// (1) and the abscissa (53), accepted at once 99% of the time; the wedges and the tail go
+// (1) and the abscissa (53), accepted at once 98.5% of the time; the wedges and the tail go
 // through std::exp and std::log, and the layers are computed once by them, so the numbers are
 // the same wherever the libm is the same.
 class NormalSequence {
@@ -759,7 +769,9 @@ struct ExactLoop {
   }
   void plant_parts(const State& s,
       PlantParts& p) const { p = two_link_arm::plant_parts(s, plant_parameters); }
-  void observe(const Coordinates&, const Input&, double, Estimate&) const {}
+  void observe(const Coordinates&, const Input&, double, Estimate& e) const {
+    e.setConstant(std::nan(""));
+  }
 };
 }  // namespace detail
 

@@ -28,7 +28,15 @@ ExactController::ExactController(const Law& law, LoopSettings settings) : law_(l
 void ExactController::input(double, const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool,
                             Eigen::Ref<Eigen::VectorXd> u) {
   const hofa_law_v1& c = law_.c();
-  if (disturbances_ != nullptr && c.rejecting_law != nullptr) {
+  // The observer's disturbances cancelled, but not while u_z1 is held (the saturated law).
+  bool held = false;
+  if (disturbances_ != nullptr && c.rejecting_law != nullptr && uz1_lower_.size() > 0) {
+    Eigen::VectorXd alpha(c.uz1);
+    c.leftover_law(state.data(), reference.data(), settings_.parameters.data(), settings_.gains.data(),
+                   settings_.guard_margin, alpha.data());
+    held = detail::outside(alpha, uz1_lower_.data(), uz1_upper_.data());
+  }
+  if (disturbances_ != nullptr && c.rejecting_law != nullptr && !held) {
     guard_activations_ += c.rejecting_law(state.data(), reference.data(), settings_.parameters.data(),
                                           settings_.gains.data(), disturbances_, settings_.guard_margin, u.data());
     return;

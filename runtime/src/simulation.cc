@@ -315,6 +315,7 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
       done = detail::sampled_loop(system, initial_state, samples, h, options.divergence_limit, effects.c(),
                                   arrays.linear_step, arrays.linear_state,
                                   {samples + 1, arrays.states, arrays.inputs, arrays.references, arrays.linear_outputs});
+      controller.estimated_disturbances(nullptr);  // the loop's estimate is gone with it
     }
     effects.rethrow_failure();
     if (done <= samples) {

@@ -37,12 +37,13 @@ typedef struct hofa_loop_effects {
   double plant_tolerance; /* per plant step, RK4 with its 3rd-order estimate (0: 1e-11) */
   long* plant_steps;      /* plant steps taken, added to */
   /* What the controller reads: 0 the state (plus noise); 1 the coordinates q only (plus their
-     noise), the derivatives by backward differences; 2 q only, through the law's observer
-     (observer_step), whose disturbance estimate the law cancels (rejecting_law) */
+     noise), the derivatives by backward differences; 2 (or any other value) q only, through the
+     law's observer (observer_step; NaN without one), whose disturbance estimate the law cancels
+     (rejecting_law) except while u_z1 is held */
   int estimator;
   const double* observer_start; /* state_size + disturbances: the first estimate (NULL: q at t_0, 0) */
   double disturbance_ramp;      /* seconds over which the law takes the estimated d in (0: at once) */
-  double* estimation_error;     /* state_size: the largest |estimate - state| per entry, set (NULL: off) */
+  double* estimation_error;     /* state_size: with an estimator, the largest |estimate - state| per entry */
 } hofa_loop_effects;
 #endif
 
@@ -114,8 +115,8 @@ typedef struct hofa_law_v1 {
      q measured then and the input held over the sample; NULL without an observer */
   void (*observer_step)(const double* estimate, const double* measured, const double* input,
                         const double* parameters, double h, double* next);
-  /* u of the exact law of the model with constant disturbances (disturbances) on the q^(m) of
-     disturbance_names, which it cancels; NULL without observer disturbances */
+  /* u of the exact law of the model with disturbances (disturbances: per name its jets) on the
+     q^(m) of disturbance_names, which it cancels; NULL without observer disturbances */
   int (*rejecting_law)(const double* state, const double* reference, const double* parameters,
                        const double* gains, const double* disturbances, double margin,
                        double* input);

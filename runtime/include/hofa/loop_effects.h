@@ -25,12 +25,13 @@ typedef struct hofa_loop_effects {
   double plant_tolerance; /* per plant step, RK4 with its 3rd-order estimate (0: 1e-11) */
   long* plant_steps;      /* plant steps taken, added to */
   /* What the controller reads: 0 the state (plus noise); 1 the coordinates q only (plus their
-     noise), the derivatives by backward differences; 2 q only, through the law's observer
-     (observer_step), whose disturbance estimate the law cancels (rejecting_law) */
+     noise), the derivatives by backward differences; 2 (or any other value) q only, through the
+     law's observer (observer_step; NaN without one), whose disturbance estimate the law cancels
+     (rejecting_law) except while u_z1 is held */
   int estimator;
   const double* observer_start; /* state_size + disturbances: the first estimate (NULL: q at t_0, 0) */
   double disturbance_ramp;      /* seconds over which the law takes the estimated d in (0: at once) */
-  double* estimation_error;     /* state_size: the largest |estimate - state| per entry, set (NULL: off) */
+  double* estimation_error;     /* state_size: with an estimator, the largest |estimate - state| per entry */
 } hofa_loop_effects;
 #endif
 // hofa:embed end

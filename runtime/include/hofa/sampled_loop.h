@@ -86,10 +86,19 @@ inline bool limit_input(double& u, double lower, double upper) noexcept {
   return u == lower || u == upper;
 }
 
+// Whether an entry of v lies outside [lower, upper] (the range of u_z1 the limits allow).
+template <class Vector>
+inline bool outside(const Vector& v, const double* lower, const double* upper) noexcept {
+  for (int j = 0; j < v.size(); ++j) {
+    if (!(v[j] >= lower[j] && v[j] <= upper[j])) return true;
+  }
+  return false;
+}
+
 // Gaussian deviates from a seed (the noise of hofa_loop_effects): xoshiro256** (Blackman and
 // Vigna) seeded by SplitMix64, the same bits on every platform, and normals by the ziggurat of
 // Marsaglia and Tsang (2000) over 256 layers: one 64-bit draw gives the layer (8 bits), the sign
-// (1) and the abscissa (53), accepted at once 99% of the time; the wedges and the tail go
+// (1) and the abscissa (53), accepted at once 98.5% of the time; the wedges and the tail go
 // through std::exp and std::log, and the layers are computed once by them, so the numbers are
 // the same wherever the libm is the same.
 class NormalSequence {
