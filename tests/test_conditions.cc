@@ -398,3 +398,30 @@ TEST(Estimation, TheObserversStartTransientIsRampedOutOfTheLaw) {
               hofa::saturated_fractions(limited)[1], gap);
   EXPECT_LT(gap, 1e-6);
 }
+
+// With the thrust limited to at most 1.1 g (at a limit on 65% of the samples), the seed's alpha
+// leaves u_z1's range in its climbs: there the observer's law gives way to the saturated law
+// (which cancels nothing), fused and sample by sample alike, and the run stays finite.
+TEST(Estimation, WhileUz1IsHeldTheSaturatedLawRunsInsteadOfTheRejectingLaw) {
+  static const hofa_law_v1 plain = unfused(planar_quadrotor::law_v1());
+  std::vector<hofa::Trajectory> runs;
+  for (const hofa_law_v1* c : {&planar_quadrotor::law_v1(), &plain}) {
+    const hofa::Law law(*c);
+    hofa::LoopSettings settings = defaults(law);
+    settings.input_lower = Eigen::Vector2d(0.98, -1e3), settings.input_upper = Eigen::Vector2d(1.1 * 9.8, 1e3);
+    hofa::ExactController controller(law, settings);
+    hofa::SimulationOptions options;
+    options.duration = 6;
+    options.effects.estimator = hofa::LoopEffects::kObserver;
+    options.effects.disturbance_ramp = 10.0 / 30;
+    options.effects.disturbance = [](double, double* accelerations) { accelerations[0] += 0.3; };
+    runs.push_back(hofa::simulate(law, controller, settings, Eigen::VectorXd::Zero(6), options));
+  }
+  ASSERT_FALSE(runs[0].divergence.has_value());
+  const double held = hofa::saturated_fractions(runs[0])[0];
+  std::printf("thrust at its limit on %.3g of the samples\n", held);
+  EXPECT_GT(held, 0.01);
+  EXPECT_TRUE(runs[0].state.allFinite() && runs[0].input.allFinite());
+  EXPECT_EQ(runs[0].state, runs[1].state);
+  EXPECT_EQ(runs[0].input, runs[1].input);
+}
