@@ -26,6 +26,8 @@ import os
 import subprocess
 import tempfile
 
+import figures
+
 AGGRESSIVE = "models/planar_quadrotor_aggressive.yaml"
 SIX_DOF = "models/quadrotor_6dof.yaml"
 
@@ -147,9 +149,7 @@ def plot(csv, path):
                "plot $ignored using 1:2 with lines lw 1.5 lc rgb '#d62728' title 'no observer', "
                "$cancelled using 1:2 with lines lw 1.5 lc rgb '#1f77b4' title 'observer of d and two derivatives'",
                "unset multiplot"]
-    png = subprocess.run(["gnuplot"], input="\n".join(script).encode(), capture_output=True, check=True).stdout
-    with open(path, "wb") as f:
-        f.write(png)
+    figures.write_png(script, path)
 
 
 def main():

@@ -18,6 +18,8 @@ import os
 import subprocess
 import tempfile
 
+import figures
+
 SCENARIOS = {
     "seed": "  x: {characteristic: (s+6)^4, transfer: 36/(s+6)^2, reference: sin(t)}\n",
     "aggressive": "  x: {characteristic: (s+6)^4, reference: 2*sin(2*t)}\n",
@@ -111,9 +113,7 @@ def plot(results, path):
             script.append("plot " + ", ".join("$%s_%s using 1:%d with linespoints %s title '%s'" %
                                               (scenario, effect, i + 2, styles[c], c) for i, c in enumerate(CONTROLLERS)))
     script.append("unset multiplot")
-    png = subprocess.run(["gnuplot"], input="\n".join(script).encode(), capture_output=True, check=True).stdout
-    with open(path, "wb") as f:
-        f.write(png)
+    figures.write_png(script, path)
 
 
 def main():

@@ -28,6 +28,10 @@ double constant_at_spec_values(const Model& model, const Text& text, const std::
   return GiNaC::ex_to<GiNaC::numeric>(value).to_double();
 }
 
+std::string disturbance_jet_name(const std::string& coordinate, int k) {
+  return "d_" + coordinate + (k > 0 ? "_d" + std::to_string(k) : "");
+}
+
 std::optional<ObserverDesign> read_observer(const Spec& spec, const Model& model) {
   if (!spec.observer) return std::nullopt;
   const Spec::Observer& o = *spec.observer;
@@ -37,11 +41,9 @@ std::optional<ObserverDesign> read_observer(const Spec& spec, const Model& model
     if (!(value > 0) || !std::isfinite(value)) throw Error(text.where, "a bandwidth must be a positive number (rad/s)");
     return value;
   };
+  if (o.bandwidth) design.bandwidth.assign(model.coordinate_names.size(), positive(*o.bandwidth));
   for (const std::string& q : model.coordinate_names) {
-    if (o.bandwidth) {
-      design.bandwidth.push_back(positive(*o.bandwidth));
-      continue;
-    }
+    if (o.bandwidth) break;
     const auto given = std::find_if(o.bandwidths.begin(), o.bandwidths.end(),
                                     [&](const Spec::Observer::Bandwidth& b) { return b.coordinate.text == q; });
     design.bandwidth.push_back(positive(given->value));  // the spec reader saw every coordinate
@@ -56,7 +58,7 @@ std::optional<ObserverDesign> read_observer(const Spec& spec, const Model& model
   }
   for (const Text& q : o.disturbances) {  // the disturbance jets' names must be free
     for (int k = 0; k <= design.derivatives; ++k) {
-      const std::string name = "d_" + q.text + (k > 0 ? "_d" + std::to_string(k) : "");
+      const std::string name = disturbance_jet_name(q.text, k);
       for (const Parameter& p : model.parameters) {
         if (p.name == name) throw Error(q.where, "the parameter '" + name + "' has the name of this disturbance's jet; rename it");
       }
@@ -75,7 +77,7 @@ Model with_disturbances(const Model& model, const ObserverDesign& observer) {
   for (const int i : observer.disturbed) {
     std::vector<GiNaC::symbol> jets;
     for (int k = 0; k <= observer.derivatives; ++k) {
-      const std::string name = "d_" + model.coordinate_names[static_cast<std::size_t>(i)] + (k > 0 ? "_d" + std::to_string(k) : "");
+      const std::string name = disturbance_jet_name(model.coordinate_names[static_cast<std::size_t>(i)], k);
       jets.emplace_back(name);
       disturbed.parameters.push_back({name, jets.back(), 0});
     }

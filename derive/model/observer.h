@@ -30,6 +30,9 @@ struct ObserverDesign {
 // which the derivation's D takes each to the next (d_i^(p) to 0, a constant for p = 0).
 [[nodiscard]] Model with_disturbances(const Model& model, const ObserverDesign& observer);
 
+// The parameter name of the k-th jet of the disturbance on `coordinate`: d_x, d_x_d1, ...
+[[nodiscard]] std::string disturbance_jet_name(const std::string& coordinate, int k);
+
 // The injection gains l_0..l_(N-1) of a chain of N integrators sampled every h and observed at
 // its first state: with the chain's exact step Phi = e^(J h) and the correction by l (y - x_0),
 // the error goes as e <- (I - l c) Phi e, whose characteristic polynomial is (z - z0)^N; in h

@@ -429,7 +429,8 @@ std::string canonical_text(const Spec& spec) {
     std::set<std::string> disturbances;
     for (const auto& d : o.disturbances) disturbances.insert(d.text);
     for (const auto& q : disturbances) out << "observer disturbance " << q << "\n";
-    if (o.derivatives && std::stoi(o.derivatives->text) != 0) out << "observer derivatives " << std::stoi(o.derivatives->text) << "\n";
+    const int derivatives = o.derivatives ? std::stoi(o.derivatives->text) : 0;  // the reader checked it
+    if (derivatives != 0) out << "observer derivatives " << derivatives << "\n";
   }
   return out.str();
 }
