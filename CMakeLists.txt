@@ -1,6 +1,6 @@
 # hofa: model spec -> GiNaC derivation of the modified HOFA law -> generated C++ -> runtime.
 cmake_minimum_required(VERSION 3.20)
-project(hofa VERSION 0.1.0 LANGUAGES CXX)
+project(hofa VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

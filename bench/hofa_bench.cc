@@ -8,6 +8,9 @@
 #include <quadrotor_6dof/quadrotor_6dof.h>
 #include <quadrotor_6dof_no_cse/quadrotor_6dof_no_cse.h>
 
+#include <c/planar_quadrotor/planar_quadrotor.h>                   // the C target, double
+#include <c_float/planar_quadrotor_float/planar_quadrotor_float.h>  // and float
+
 #include <hofa/controllers.h>
 #include <hofa/simulation.h>
 #include <hofa/sweep.h>
@@ -79,6 +82,31 @@ void BM_Control_planar_quadrotor_handwritten(benchmark::State& state) {
           [](const auto& s, const auto& r, const auto& p, const auto& k) { return handwritten::exact_law(s, r, k, p[0]); });
 }
 BENCHMARK(BM_Control_planar_quadrotor_handwritten)->Name("BM_Control/planar_quadrotor/handwritten");
+
+// The C target's seed law (a call into its static library, compiled -O3 like the rest).
+void BM_Control_planar_quadrotor_c_double(benchmark::State& state) {
+  control(state, Points<pq::State, pq::ReferenceJets>(0.8), pq::default_parameters(), pq::default_gains(),
+          [](const auto& s, const auto& r, const auto& p, const auto& k) {
+            pq::Input u;
+            planar_quadrotor_exact_law(s.data(), r.data(), p.data(), k.data(), PLANAR_QUADROTOR_DEFAULT_GUARD_MARGIN,
+                                       u.data());
+            return u;
+          });
+}
+BENCHMARK(BM_Control_planar_quadrotor_c_double)->Name("BM_Control/planar_quadrotor/c_double");
+
+void BM_Control_planar_quadrotor_c_float(benchmark::State& state) {
+  using FloatState = Eigen::Matrix<float, pq::kStateSize, 1>;
+  using FloatReferences = Eigen::Matrix<float, pq::kOutputs, pq::kReferenceJets>;
+  control(state, Points<FloatState, FloatReferences>(0.8f), pq::default_parameters().cast<float>().eval(),
+          pq::default_gains().cast<float>().eval(), [](const auto& s, const auto& r, const auto& p, const auto& k) {
+            Eigen::Matrix<float, pq::kInputs, 1> u;
+            planar_quadrotor_float_exact_law(s.data(), r.data(), p.data(), k.data(),
+                                             PLANAR_QUADROTOR_FLOAT_DEFAULT_GUARD_MARGIN, u.data());
+            return u;
+          });
+}
+BENCHMARK(BM_Control_planar_quadrotor_c_float)->Name("BM_Control/planar_quadrotor/c_float");
 
 void BM_Control_6dof_generated(benchmark::State& state) {
   control(state, Points<q6::State, q6::ReferenceJets>(0.5), q6::default_parameters(), q6::default_gains(),

@@ -5,7 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(g++ cmake ninja-build pkg-config libginac-dev libeigen3-dev libgtest-dev
-          libyaml-cpp-dev libcli11-dev libbenchmark-dev libssl-dev gnuplot-nox)
+          libyaml-cpp-dev libcli11-dev libbenchmark-dev libssl-dev gnuplot-nox
+          clang gcc-arm-none-eabi libnewlib-arm-none-eabi)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

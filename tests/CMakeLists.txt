@@ -39,6 +39,7 @@ gtest_discover_tests(test_cli)
 # Every committed generated header compiles alone with the strictest warnings, both as the
 # plain Eigen API and with the plain-C entry that `hofa sim` builds.
 file(GLOB_RECURSE generated_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*.h)
+list(FILTER generated_headers EXCLUDE REGEX "/generated/c(_float)?/")  # the C target's: below
 get_target_property(eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 foreach(header ${generated_headers})
   get_filename_component(model ${header} NAME_WE)
@@ -136,6 +137,48 @@ if(NOT HOFA_SANITIZE)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security/run.sh $<TARGET_FILE:hofa> ${PROJECT_SOURCE_DIR})
   set_tests_properties(Security.Suite PROPERTIES TIMEOUT 300)
 endif()
+
+# The C target (hofa derive --target c): every shipped model's law in C99 double, derived and
+# built at build time with the strictest C warnings, against the C++ header function by
+# function (law_vs_cpp.cc.in, configured per model); the seed's and the 6-DOF's in float
+# against the double law and in closed loop; the committed C sources compile with gcc and clang
+# and for a Cortex-M4F (toolchains.cmake: .text sizes, double-precision calls).
+set(c_warnings -Wall -Wextra -Wpedantic -Werror -Wdouble-promotion)
+file(GLOB model_specs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/models/*.yaml)
+set(c_target_sources)
+set(c_target_laws)
+set(c_target_files)
+foreach(spec ${model_specs})
+  get_filename_component(model ${spec} NAME_WE)
+  hofa_add_controller(c_${model} SPEC ${spec} TARGET c OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/c_target/c)
+  target_compile_options(c_${model} PRIVATE ${c_warnings})
+  string(TOUPPER ${model} MACRO)
+  set(MODEL ${model})
+  configure_file(c_target/law_vs_cpp.cc.in ${CMAKE_CURRENT_BINARY_DIR}/c_target/${model}_vs_cpp.cc @ONLY)
+  list(APPEND c_target_sources ${CMAKE_CURRENT_BINARY_DIR}/c_target/${model}_vs_cpp.cc)
+  list(APPEND c_target_laws c_${model})
+  list(APPEND c_target_files ${CMAKE_CURRENT_BINARY_DIR}/c_target/c/${model}/${model}.c)
+endforeach()
+foreach(model planar_quadrotor quadrotor_6dof)
+  hofa_add_controller(c_${model}_float SPEC ${PROJECT_SOURCE_DIR}/models/${model}.yaml TARGET c PRECISION float
+    NAME ${model}_float OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/c_target/c_float)
+  target_compile_options(c_${model}_float PRIVATE ${c_warnings})
+  list(APPEND c_target_laws c_${model}_float)
+  list(APPEND c_target_files ${CMAKE_CURRENT_BINARY_DIR}/c_target/c_float/${model}_float/${model}_float.c)
+endforeach()
+add_executable(test_c_target ${c_target_sources} test_c_float.cc)
+target_include_directories(test_c_target PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR}
+  ${CMAKE_CURRENT_BINARY_DIR}/c_target)
+target_link_libraries(test_c_target PRIVATE ${c_target_laws} Eigen3::Eigen GTest::gtest_main)
+hofa_strict(test_c_target)
+gtest_discover_tests(test_c_target)
+string(REPLACE ";" "|" c_target_file_list "${c_target_files}")  # one argument
+find_program(arm_gcc arm-none-eabi-gcc)
+find_program(clang_c clang)
+add_test(NAME CTarget.CompilesWithGccClangAndForCortexM4F
+  COMMAND ${CMAKE_COMMAND} -DGCC=${CMAKE_C_COMPILER} -DCLANG=${clang_c} -DARM_GCC=${arm_gcc}
+          -DFILES=${c_target_file_list} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/c_target/objects
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/c_target/toolchains.cmake)
 
 # hofa_add_controller() in-tree: derive at build time, build against it.
 hofa_add_controller(seed_law_at_build_time SPEC ${PROJECT_SOURCE_DIR}/models/planar_quadrotor.yaml)

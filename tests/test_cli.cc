@@ -55,6 +55,23 @@ TEST(Cli, CommittedGeneratedSourcesAreFresh) {
           << ".yaml -o generated";
     }
   }
+  // The seed's C target, in double and in float (generated/c/, generated/c_float/).
+  for (const auto& [options, folder] : {std::pair<std::string, std::string>{"--target c", "c"},
+                                        {"--target c --precision float", "c_float"}}) {
+    const hofa_test::Run run = run_hofa("derive models/planar_quadrotor.yaml " + options + " -o '" +
+                                            (dir / folder).string() + "'", kSource);
+    ASSERT_EQ(run.status, 0) << run.err;
+    int files = 0;
+    for (const auto& file : fs::directory_iterator(dir / folder / "planar_quadrotor")) {
+      const fs::path committed = kSource / "generated" / folder / "planar_quadrotor" / file.path().filename();
+      produced.insert(committed);
+      ++files;
+      EXPECT_TRUE(fs::exists(committed) && slurp(committed) == slurp(file.path()))
+          << committed << " is stale; regenerate with:\n  build/derive/hofa derive models/planar_quadrotor.yaml "
+          << options << " -o generated/" << folder;
+    }
+    EXPECT_EQ(files, 2) << folder << ": <model>.h and <model>.c";
+  }
   for (const auto& entry : fs::recursive_directory_iterator(kSource / "generated")) {
     if (entry.is_directory()) continue;
     EXPECT_TRUE(produced.count(entry.path())) << entry.path() << " is produced by no model in models/; remove it";
@@ -71,6 +88,36 @@ TEST(Cli, DeriveWritesTheModelDirectory) {
   EXPECT_TRUE(fs::exists(dir / "out/planar_quadrotor/planar_quadrotor.h"));
   // Nothing but the model's directory: no staging leftovers.
   EXPECT_EQ(std::distance(fs::directory_iterator(dir / "out"), fs::directory_iterator{}), 1);
+  fs::remove_all(dir);
+}
+
+// --target c writes the two C files (named by --name if given) and nothing else; bad target
+// options are refused before anything is derived or written.
+TEST(Cli, DeriveTargetCWritesTheCSourcesAndRefusesBadOptions) {
+  const fs::path dir = fresh_directory("target_c");
+  const std::string spec = "'" + (kSource / "models/planar_quadrotor.yaml").string() + "'";
+  const hofa_test::Run run = run_hofa("derive " + spec + " --target c --precision float --name pq_float -o out", dir);
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(run.out, "wrote out/pq_float/ (modified HOFA (Sec. III, Assumption 2))\n");
+  std::set<std::string> files;
+  for (const auto& file : fs::directory_iterator(dir / "out/pq_float")) files.insert(file.path().filename().string());
+  EXPECT_EQ(files, (std::set<std::string>{"pq_float.c", "pq_float.h"}));
+  EXPECT_NE(slurp(dir / "out/pq_float/pq_float.h").find("int pq_float_exact_law(const float* state,"), std::string::npos);
+  const hofa_test::Run fallback = run_hofa("derive " + spec + " --target c", dir);
+  EXPECT_EQ(fallback.out, "wrote generated/c/planar_quadrotor/ (modified HOFA (Sec. III, Assumption 2))\n");
+  for (const auto& [options, message] : {
+           std::pair<std::string, std::string>{"--precision float", "error: hofa derive: --precision float needs --target c"},
+           {"--target c --name 9lives", "error: hofa derive: --name '9lives' is not an identifier"},
+           {"--target c --name a-b", "error: hofa derive: --name 'a-b' is not an identifier"},
+       }) {
+    const hofa_test::Run refused = run_hofa("derive " + spec + " " + options + " -o refused", dir);
+    EXPECT_EQ(refused.status, 1) << options;
+    EXPECT_EQ(refused.err, message + "\n") << options;
+    EXPECT_FALSE(fs::exists(dir / "refused")) << options;
+  }
+  const hofa_test::Run unknown = run_hofa("derive " + spec + " --target rust -o refused", dir);
+  EXPECT_NE(unknown.status, 0);
+  EXPECT_EQ(unknown.err.rfind("--target: rust not in {cpp,c}", 0), 0u) << unknown.err;
   fs::remove_all(dir);
 }
 

@@ -1,6 +1,8 @@
 // The hofa command line: derive, check (and, with the runtime, sim).
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <cctype>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -22,14 +24,38 @@ int flushed(int status) {
   return status;
 }
 
-// `hofa derive` (write generated/<model>/) or `hofa check` (print the derivation summary).
-void derive_or_check(bool derive, const std::string& spec_path, const std::string& output_directory, bool no_cse,
-                     const hofa::BudgetLimits& limits) {
+// What `hofa derive` writes: the target, its precision and the name of its files.
+struct DeriveArguments {
+  std::string output_directory;  // default: generated, or generated/c for the C target
+  bool no_cse = false;
+  std::string target = "cpp", precision = "double", name;
+};
+
+// The emit options of `hofa derive`, checked.
+hofa::EmitOptions emit_options(const DeriveArguments& a) {
   hofa::EmitOptions options;
-  if (no_cse) options = {false, "_no_cse"};
+  if (a.no_cse) options.common_subexpressions = false, options.suffix = "_no_cse";
+  options.dialect.c = a.target == "c";
+  options.dialect.single = a.precision == "float";
+  if (options.dialect.single && !options.dialect.c) throw hofa::Error({}, "hofa derive: --precision float needs --target c");
+  const bool identifier = !a.name.empty() && !std::isdigit(static_cast<unsigned char>(a.name[0])) &&
+                          std::all_of(a.name.begin(), a.name.end(), [](char c) {
+                            return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+                          });
+  if (!a.name.empty() && !identifier) throw hofa::Error({}, "hofa derive: --name '" + a.name + "' is not an identifier");
+  options.name = a.name;
+  return options;
+}
+
+// `hofa derive` (write generated/<model>/) or `hofa check` (print the derivation summary).
+void derive_or_check(bool derive, const std::string& spec_path, const DeriveArguments& a,
+                     const hofa::BudgetLimits& limits) {
+  const hofa::EmitOptions options = derive ? emit_options(a) : hofa::EmitOptions{};
   const hofa::Pipeline pipeline = hofa::watched_pipeline(spec_path, options, limits);
   if (derive) {
-    const std::string name = pipeline.model.name + options.suffix;
+    const std::string output_directory =
+        !a.output_directory.empty() ? a.output_directory : options.dialect.c ? "generated/c" : "generated";
+    const std::string name = options.file_name(pipeline.model.name);
     hofa::write_generated(output_directory, name, pipeline.emission);
     std::cout << "wrote " << output_directory << "/" << name << "/ (" << hofa::method_name(pipeline.derivation.method)
               << ")\n";
@@ -117,12 +143,19 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   std::string spec_path;
-  std::string output_directory = "generated";
-  CLI::App* derive = app.add_subcommand("derive", "derive the laws and write the model's C++ sources");
+  DeriveArguments derive_arguments;
+  CLI::App* derive = app.add_subcommand("derive", "derive the laws and write the model's C++ (or C) sources");
   derive->add_option("SPEC", spec_path, "model spec (YAML)")->required();
-  derive->add_option("-o,--output", output_directory, "directory for <model>/ (default: generated)");
-  bool no_cse = false;
-  derive->add_flag("--no-cse", no_cse, "write <model>_no_cse/ without common-subexpression elimination (to measure it)");
+  derive->add_option("-o,--output", derive_arguments.output_directory,
+                     "directory for <model>/ (default: generated; generated/c for --target c)");
+  derive->add_flag("--no-cse", derive_arguments.no_cse,
+                   "write <model>_no_cse/ without common-subexpression elimination (to measure it)");
+  derive->add_option("--target", derive_arguments.target, "cpp (default): the Eigen header; c: C99 <model>.h and <model>.c")
+      ->check(CLI::IsMember({"cpp", "c"}));
+  derive->add_option("--precision", derive_arguments.precision, "double (default) or float (--target c)")
+      ->check(CLI::IsMember({"double", "float"}));
+  derive->add_option("--name", derive_arguments.name,
+                     "name the files, namespace and C functions NAME instead of the model (two builds side by side)");
 
   CLI::App* check = app.add_subcommand("check", "run every structural check and print the derivation summary");
   check->add_option("SPEC", spec_path, "model spec (YAML)")->required();
@@ -158,7 +191,7 @@ int main(int argc, char** argv) {
       sweep_arguments.limits = limits;
       return flushed(hofa::run_sweep(sweep_arguments));
     }
-    derive_or_check(derive->parsed(), spec_path, output_directory, no_cse, limits);
+    derive_or_check(derive->parsed(), spec_path, derive_arguments, limits);
   } catch (const hofa::Error& e) {
     std::cerr << e.what() << "\n";
     return 1;

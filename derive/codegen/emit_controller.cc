@@ -1,8 +1,11 @@
 #include "codegen/emit_controller.h"
 
+#include <hofa/guard.h>  // the default margin
 #include <hofa/sampled_loop.h>  // header-only: the loop's operation count
 
 #include <cassert>
+#include <cctype>
+#include <map>
 #include <cstdint>
 #include <cstdio>
 #include <sstream>
@@ -43,9 +46,11 @@ class Emitter {
         model_(*d.model),
         spec_name_(std::move(spec_name)),
         spec_digest_(std::move(spec_digest)),
-        ns_(cpp_identifier(d.model->name) + options.suffix),
-        file_(d.model->name + options.suffix),
-        cse_(options.common_subexpressions) {
+        ns_(cpp_identifier(options.name.empty() ? d.model->name : options.name) + options.suffix),
+        file_(options.file_name(d.model->name)),
+        cse_(options.common_subexpressions),
+        dialect_(options.dialect),
+        c_(options.dialect.c) {
     for (const auto& loop : d.loops) {
       degrees_.push_back(loop.degree());
       numerator_terms_.push_back(static_cast<int>(loop.numerator.size()));
@@ -72,9 +77,14 @@ class Emitter {
     reference_jets();
     if (observer_.design != nullptr) observer_step();
     if (observer_.rejecting != nullptr) rejecting_law();
-    sampled_run();
     Emission emission;
-    emission.files.push_back({file_ + ".h", wrap_lines(header(), 100)});
+    if (c_) {  // the runtime's sampled loop stays C++
+      emission.files.push_back({file_ + ".h", wrap_lines(c_header(), 100)});
+      emission.files.push_back({file_ + ".c", wrap_lines(c_source(), 100)});
+    } else {
+      sampled_run();
+      emission.files.push_back({file_ + ".h", wrap_lines(header(), 100)});
+    }
     emission.functions = functions_;
     return emission;
   }
@@ -93,6 +103,21 @@ class Emitter {
   detail::GainsLayout layout() const { return {outputs(), degrees_.data(), numerator_terms_.data()}; }
   int output_jet_count() const { return layout().linear_state(outputs()); }
   int gain_count() const { return layout().characteristic(outputs()); }
+
+  // Entry (i, j) of a column-major matrix argument of `rows` rows: "m(i, j)" in C++, "m[i + j rows]" in C.
+  std::string entry(const std::string& matrix, int i, int j, int rows) const {
+    if (c_) return matrix + "[" + std::to_string(i + j * rows) + "]";
+    return matrix + "(" + std::to_string(i) + ", " + std::to_string(j) + ")";
+  }
+  // A function of the header's own: "detail::guard" in C++, "<model>_guard" in C.
+  std::string own(const std::string& name) const { return c_ ? file_ + "_" + name : "detail::" + name; }
+  // An emitted function as called from another: "exact_law", or "<model>_exact_law" in C.
+  std::string law(const std::string& name) const { return c_ ? file_ + "_" + name : name; }
+  std::string real() const { return dialect_.real(); }
+  // 1 / the guarded divisor `name` (Remark 3).
+  std::string guarded_inverse(const std::string& name) const {
+    return dialect_.literal(1.0) + " / " + own("guard") + "(" + name + ", margin, guard_activations)";
+  }
 
   // Expressions in z are emitted in the state's q, in a run-independent shape.
   ex in_q(const ex& e) const {
@@ -120,8 +145,7 @@ class Emitter {
   void declare_reference(CodeBlock& block) const {
     for (int o = 0; o < outputs(); ++o)
       for (int k = 0; k < d_.reference_jets; ++k) {
-        block.declare(d_.reference[o][k], local_name("r_", d_.loops[o].output, k),
-                      "reference(" + std::to_string(o) + ", " + std::to_string(k) + ")");
+        block.declare(d_.reference[o][k], local_name("r_", d_.loops[o].output, k), entry("reference", o, k, outputs()));
       }
   }
   void declare_gains(CodeBlock& block) const {
@@ -136,8 +160,7 @@ class Emitter {
   void declare_uz1_jets(CodeBlock& block) const {
     for (int j = 0; j < nu1(); ++j)
       for (int k = 0; k <= m(); ++k) {
-        block.declare(d_.partition.uz[j][k], local_name("uz1_", d_.partition.uz_names[j], k),
-                      "uz1_jets(" + std::to_string(j) + ", " + std::to_string(k) + ")");
+        block.declare(d_.partition.uz[j][k], local_name("uz1_", d_.partition.uz_names[j], k), entry("uz1_jets", j, k, nu1()));
       }
   }
   void declare_all(CodeBlock& block) const {
@@ -155,7 +178,7 @@ class Emitter {
       for (const ex& e : expressions) used = used || e.has(s.inverse);
       if (!used) continue;
       block.define(s.name, in_q(s.measure));
-      block.declare(s.inverse, "inv_" + s.name, "1.0 / detail::guard(" + s.name + ", margin, guard_activations)", 1);
+      block.declare(s.inverse, "inv_" + s.name, guarded_inverse(s.name), 1);
     }
   }
 
@@ -206,7 +229,7 @@ class Emitter {
       for (std::size_t j = 0; j < n; ++j) {
         const std::string index = std::to_string(i) + "_" + std::to_string(j);
         const std::string name = gain_name + "_" + index;
-        block.line("const double " + name + " = " + texts[i * n + j] + ";");
+        block.line("const " + real() + " " + name + " = " + texts[i * n + j] + ";");
         scratch.emplace_back("gain_" + index);
         block.bind(scratch.back(), name);
         g[i][j] = scratch.back();
@@ -214,14 +237,14 @@ class Emitter {
     }
     for (std::size_t i = 0; i < n; ++i) {
       const std::string name = gain_name + "_rhs_" + std::to_string(i);
-      block.line("const double " + name + " = " + texts[n * n + i] + ";");
+      block.line("const " + real() + " " + name + " = " + texts[n * n + i] + ";");
       scratch.emplace_back("rhs_" + std::to_string(i));
       block.bind(scratch.back(), name);
       b[i] = scratch.back();
     }
     block.define(det_name, determinant(g));
-    block.line("const double inv_" + det_name + " = 1.0 / " +
-                   (guarded ? "detail::guard(" + det_name + ", margin, guard_activations)" : det_name) + ";",
+    block.line("const " + real() + " inv_" + det_name + " = " +
+                   (guarded ? guarded_inverse(det_name) : dialect_.literal(1.0) + " / " + det_name) + ";",
                1);
     const GiNaC::symbol inverse("inv_" + det_name);
     block.bind(inverse, "inv_" + det_name);
@@ -236,7 +259,7 @@ class Emitter {
     const std::vector<std::string> solved = block.compute(x);
     for (std::size_t i = 0; i < n; ++i) {
       names.push_back(prefix + std::to_string(i));
-      block.line("const double " + names.back() + " = " + solved[i] + ";");
+      block.line("const " + real() + " " + names.back() + " = " + solved[i] + ";");
     }
     return names;
   }
@@ -247,33 +270,72 @@ class Emitter {
     const LawFunction& f = law_function(name);
     std::ostringstream body;
     body << block.text();
-    body << "  " << f.result << " result;\n";
-    for (std::size_t i = 0; i < texts.size(); ++i) {
-      if (cols == 1) {
-        body << "  result[" << i << "] = " << texts[i] << ";\n";
-      } else {
-        body << "  result(" << i / cols << ", " << i % cols << ") = " << texts[i] << ";\n";
+    const std::size_t rows = texts.size() / static_cast<std::size_t>(cols);
+    if (c_ && texts.empty()) {
+      // nothing to write (a law without guarded divisors has no measures)
+    } else if (c_) {  // into a local first, so that the output may be an input too
+      body << "  " << real() << " result[" << texts.size() << "];\n";
+      for (std::size_t i = 0; i < texts.size(); ++i) {
+        body << "  result[" << i / cols + (i % cols) * rows << "] = " << texts[i] << ";\n";
       }
+      if (guarded) body << "  " << own("finite_or_zero") << "(result, " << texts.size() << ", guard_activations);\n";
+      body << "  for (int i = 0; i < " << texts.size() << "; ++i) " << f.result_name << "[i] = result[i];\n";
+    } else {
+      body << "  " << f.result << " result;\n";
+      for (std::size_t i = 0; i < texts.size(); ++i) {
+        if (cols == 1) {
+          body << "  result[" << i << "] = " << texts[i] << ";\n";
+        } else {
+          body << "  result(" << i / cols << ", " << i % cols << ") = " << texts[i] << ";\n";
+        }
+      }
+      if (guarded) body << "  detail::finite_or_zero(result, guard_activations);\n";
+      body << "  return result;\n";
     }
-    if (guarded) body << "  detail::finite_or_zero(result, guard_activations);\n";
-    body << "  return result;\n";
-    std::string text = body.str();
-    if (!f.counts_activations && mentions(text, "guard_activations")) {
-      // A measure that reads a guarded divisor (det_Gamma through det_L): its clips are not counted here.
-      text = "  int* const guard_activations = nullptr;\n" + text;
-    }
-    emitted(name, block.operations(), doc, text);
+    emitted(name, block.operations(), doc, body.str());
   }
 
-  // Records an emitted function and writes it with its signature (law_interface.h).
-  void emitted(const std::string& name, int operations, const std::string& doc, const std::string& body) {
+  // Records an emitted function and writes it with its signature (law_interface.h). In C, a
+  // function that counts guard activations counts them in a local and returns the count.
+  void emitted(const std::string& name, int operations, const std::string& doc, std::string body) {
+    const LawFunction& f = law_function(name);
     functions_.push_back({name, operations});
-    code_ << "\n" << doc << "// operations: " << operations << "\n"
-          << "inline " << law_function(name).cpp_signature(body) << " noexcept {\n" << body << "}\n";
+    if (!f.counts_activations && mentions(body, "guard_activations")) {
+      // A measure that reads a guarded divisor (det_Gamma through det_L): its clips are not counted here.
+      body = std::string("  int* const guard_activations = ") + (c_ ? "NULL" : "nullptr") + ";\n" + body;
+    }
+    if (!c_) {
+      code_ << "\n" << doc << "// operations: " << operations << "\n"
+            << "inline " << f.cpp_signature(body) << " noexcept {\n" << body << "}\n";
+      return;
+    }
+    const std::string c_doc = in_c_names(doc);
+    std::string prologue;
+    for (const std::string& unused : f.unused_c_parameters(body)) prologue += "  (void)" + unused + ";\n";
+    if (f.counts_activations) {
+      prologue += "  int activations = 0;\n";
+      if (mentions(body, "guard_activations")) prologue += "  int* const guard_activations = &activations;\n";
+      body += "  return activations;\n";
+    }
+    code_ << "\n" << c_doc << "// operations: " << operations << "\n"
+          << f.c_declaration(file_ + "_", real()) << " {\n" << prologue << body << "}\n";
+    c_declarations_ << "\n" << c_doc << c_lengths(f) << f.c_declaration(file_ + "_", real()) << ";\n";
+  }
+
+  // A comment of the C++ header in the C target's names.
+  std::string in_c_names(std::string doc) const {
+    const std::pair<std::string, std::string> names[] = {
+        {"result.col(0) + result.rightCols(kInputs) u", "parts(:, 0) + parts(:, 1:) u"},
+        {"kDisturbanceNames", file_ + "_disturbance_names"},
+        {"kDisturbanceJets", macro("DISTURBANCE_JETS")},
+        {"kObserverBandwidth", file_ + "_observer_bandwidth"}};
+    for (const auto& [cpp, c] : names)
+      for (std::size_t at = doc.find(cpp); at != std::string::npos; at = doc.find(cpp, at + c.size())) doc.replace(at, cpp.size(), c);
+    return doc;
   }
 
   void plant() {
-    CodeBlock block(cse_);
+    CodeBlock block(cse_, dialect_);
     declare_state(block);
     declare_parameters(block);
     for (int j = 0; j < model_.r(); ++j) {
@@ -316,24 +378,41 @@ class Emitter {
   // (the sampled loop evaluates them once per stage and reuses the last for the next hold's u).
   void plant_parts() {
     if (model_.implicit) {  // the solve of M q^(m) = -h + S u is the plant's: its values at u = 0, e_j
-      CodeBlock block(cse_);
-      block.line("Input u = Input::Zero();", 0);
-      block.line("const State drift = plant(state, u, parameters);", operations_of("plant"));
-      block.line("PlantParts result;", 0);
-      block.line("result.col(0) = drift;", 0);
-      block.line("for (int j = 0; j < kInputs; ++j) {", 0);
-      block.line("  u[j] = 1;", 0);
-      block.line("  result.col(1 + j) = plant(state, u, parameters) - drift;", model_.r() * (operations_of("plant") +
-                                                                                        model_.n() * m()));
-      block.line("  u[j] = 0;", 0);
-      block.line("}", 0);
+      CodeBlock block(cse_, dialect_);
+      const int operations = operations_of("plant") + model_.r() * (operations_of("plant") + model_.n() * m());
+      if (c_) {
+        const std::string s = std::to_string(model_.n() * m()), r = std::to_string(model_.r());
+        block.line(real() + " u[" + r + "];");
+        block.line(real() + " drift[" + s + "];");
+        block.line(real() + " column[" + s + "];");
+        block.line("for (int j = 0; j < " + r + "; ++j) u[j] = 0;");
+        block.line(law("plant") + "(state, u, parameters, drift);", operations);
+        block.line("for (int i = 0; i < " + s + "; ++i) parts[i] = drift[i];");
+        block.line("for (int j = 0; j < " + r + "; ++j) {");
+        block.line("  u[j] = 1;");
+        block.line("  " + law("plant") + "(state, u, parameters, column);");
+        block.line("  for (int i = 0; i < " + s + "; ++i) parts[i + (1 + j) * " + s + "] = column[i] - drift[i];");
+        block.line("  u[j] = 0;");
+        block.line("}");
+      } else {
+        block.line("Input u = Input::Zero();", 0);
+        block.line("const State drift = plant(state, u, parameters);", operations);
+        block.line("PlantParts result;", 0);
+        block.line("result.col(0) = drift;", 0);
+        block.line("for (int j = 0; j < kInputs; ++j) {", 0);
+        block.line("  u[j] = 1;", 0);
+        block.line("  result.col(1 + j) = plant(state, u, parameters) - drift;", 0);
+        block.line("  u[j] = 0;", 0);
+        block.line("}", 0);
+        block.line("return result;", 0);
+      }
       emitted("plant_parts", block.operations(),
               "// The plant's drift and input matrix (eq. 2): ds/dt = result.col(0) + result.rightCols(kInputs) u,\n"
               "// from the plant at u = 0 and at each unit input (M(q) is solved there).\n",
-              block.text() + "  return result;\n");
+              block.text());
       return;
     }
-    CodeBlock block(cse_);
+    CodeBlock block(cse_, dialect_);
     declare_state(block);
     declare_parameters(block);
     ExVector parts;  // row-major: per state entry, the drift then each input's coefficient
@@ -351,7 +430,7 @@ class Emitter {
   }
 
   void leftover_law() {
-    CodeBlock block(cse_);
+    CodeBlock block(cse_, dialect_);
     declare_all(block);
     ExVector alpha;
     for (const ex& e : d_.alpha) alpha.push_back(in_q(e));
@@ -365,7 +444,7 @@ class Emitter {
   // law that cancels the disturbances it is given.
   void exact_law(const std::string& name = "exact_law", const std::string& note = "") {
     if (n1() == 0) return fully_actuated_exact_law(name, note);
-    CodeBlock block(cse_);
+    CodeBlock block(cse_, dialect_);
     if (name != "exact_law") zero_disturbances_are_the_exact_law(block);
     declare_all(block);
     ExMatrix gamma;
@@ -406,12 +485,18 @@ class Emitter {
   // Prop. 1: with no z1 the exact law is the leftover law mapped through P; it calls it (the
   // rejecting law, whose leftover law is not emitted, computes it).
   void fully_actuated_exact_law(const std::string& name, const std::string& note) {
-    CodeBlock block(cse_);
+    CodeBlock block(cse_, dialect_);
     std::vector<GiNaC::ex> uz;
     if (name == "exact_law") {
       assert(operations_of("leftover_law") > 0);  // emitted before
-      block.line("const Uz1 uz = leftover_law(state, reference, parameters, gains, margin, guard_activations);",
-                 operations_of("leftover_law"));
+      if (c_) {
+        block.line(real() + " uz[" + std::to_string(model_.r()) + "];");
+        block.line("activations += " + law("leftover_law") + "(state, reference, parameters, gains, margin, uz);",
+                   operations_of("leftover_law"));
+      } else {
+        block.line("const Uz1 uz = leftover_law(state, reference, parameters, gains, margin, guard_activations);",
+                   operations_of("leftover_law"));
+      }
       for (int j = 0; j < model_.r(); ++j) {
         const GiNaC::symbol s("uz" + std::to_string(j));
         block.bind(s, "uz[" + std::to_string(j) + "]");
@@ -438,7 +523,15 @@ class Emitter {
   // The rejecting law's first line: with d = 0 it is the exact law to the bit (its own formula,
   // with the d terms zero, would round differently in the last bits).
   void zero_disturbances_are_the_exact_law(CodeBlock& block) const {
-    block.line("if ((disturbances.array() == 0).all()) {", static_cast<int>(model_.parameters.size() - own_parameters_));
+    const int disturbances = static_cast<int>(model_.parameters.size() - own_parameters_);
+    if (c_) {
+      block.line("int undisturbed = 1;");
+      block.line("for (int i = 0; i < " + std::to_string(disturbances) + "; ++i) undisturbed = undisturbed && disturbances[i] == 0;",
+                 disturbances);
+      block.line("if (undisturbed) return " + law("exact_law") + "(state, reference, parameters, gains, margin, input);");
+      return;
+    }
+    block.line("if ((disturbances.array() == 0).all()) {", disturbances);
     block.line("  return exact_law(state, reference, parameters, gains, margin, guard_activations);", 0);
     block.line("}", 0);
   }
@@ -455,6 +548,7 @@ class Emitter {
                         "// returns the exact law.\n");
     functions_.push_back(disturbed.functions_.back());
     code_ << disturbed.code_.str();
+    c_declarations_ << disturbed.c_declarations_.str();
   }
 
   // The extended-state observer's step (docs/design.md §2 "The observer").
@@ -462,7 +556,7 @@ class Emitter {
     const ObserverDesign& design = *observer_.design;
     const int n = model_.n(), size = n * m(), jets = design.derivatives + 1;
     const int disturbances = static_cast<int>(design.disturbed.size()), estimate_size = size + disturbances * jets;
-    CodeBlock block(cse_);
+    CodeBlock block(cse_, dialect_);
     const GiNaC::symbol h("h"), z0("z0");  // z0 = e^(-bandwidth h), the poles
     block.bind(h, "h");
     std::vector<std::vector<std::string>> gains(static_cast<std::size_t>(n));  // per coordinate, its chain's
@@ -472,44 +566,78 @@ class Emitter {
       // In w = 1 - z0 = -expm1(-bandwidth h), the gains are polynomials with no cancellation at
       // small h (1 - z0^3 would lose digits at 10 kHz).
       const GiNaC::symbol w("w_" + name);
-      block.declare(w, "w_" + name, "-std::expm1(-kObserverBandwidth[" + std::to_string(i) + "] * h)", 3);
+      block.declare(w, "w_" + name,
+                    "-" + dialect_.function("expm1") + "(-" + (c_ ? file_ + "_observer_bandwidth" : "kObserverBandwidth") +
+                        "[" + std::to_string(i) + "] * h)",
+                    3);
       ExVector l = injection_gains(m() + (disturbed ? jets : 0), h, z0);
       for (ex& e : l) e = GiNaC::normal(e.subs(z0 == 1 - w)).expand();
       const std::vector<std::string> texts = block.compute(l);
       for (std::size_t k = 0; k < texts.size(); ++k) {
         gains[static_cast<std::size_t>(i)].push_back("l_" + name + "_" + std::to_string(k));
-        block.line("const double " + gains[static_cast<std::size_t>(i)].back() + " = " + texts[k] + ";");
+        block.line("const " + real() + " " + gains[static_cast<std::size_t>(i)].back() + " = " + texts[k] + ";");
       }
     }
+    // The disturbances' part of the rate: d_i added to q_i^(m), each jet the next's derivative.
+    const auto disturbance_rate = [&](const std::string& indent) {
+      std::ostringstream out;
+      for (int j = 0; j < disturbances; ++j) {
+        const int first = size + j * jets, coordinate = design.disturbed[static_cast<std::size_t>(j)];
+        out << indent << "derivative[" << (m() - 1) * n + coordinate << "] += at[" << first << "];  // d_"
+            << model_.coordinate_names[static_cast<std::size_t>(coordinate)] << "\n";
+        for (int k = 0; k + 1 < jets; ++k) out << indent << "derivative[" << first + k << "] = at[" << first + k + 1 << "];\n";
+        out << indent << "derivative[" << first + jets - 1 << "] = " << dialect_.literal(0.0) << ";\n";
+      }
+      return out.str();
+    };
     std::ostringstream body;
     body << "  // The prediction: one RK4 step of the model with the disturbances' jets, d^(p+1) = 0; for\n"
-         << "  // each chain, whose solution is a polynomial of degree m + p <= 4 in t, the exact step e^(J h).\n"
-         << "  const auto rate = [&](const Estimate& at) noexcept {\n"
-         << "    Estimate derivative;\n"
-         << "    derivative.template head<kStateSize>() = plant(at.template head<kStateSize>(), input, parameters);\n";
-    for (int j = 0; j < disturbances; ++j) {
-      const int first = size + j * jets;
-      body << "    derivative[" << (m() - 1) * n + design.disturbed[static_cast<std::size_t>(j)] << "] += at[" << first
-           << "];  // d_" << model_.coordinate_names[static_cast<std::size_t>(design.disturbed[static_cast<std::size_t>(j)])] << "\n";
-      for (int k = 0; k + 1 < jets; ++k) body << "    derivative[" << first + k << "] = at[" << first + k + 1 << "];\n";
-      body << "    derivative[" << first + jets - 1 << "] = 0.0;\n";
+         << "  // each chain, whose solution is a polynomial of degree m + p <= 4 in t, the exact step e^(J h).\n";
+    if (c_) {
+      const std::string e = std::to_string(estimate_size), rate = file_ + "_observer_rate";
+      code_ << "\n// The rate of the observer's model: the plant, with the disturbances' jets (observer_step).\n"
+            << "static void " << rate << "(const " << real() << "* at, const " << real() << "* input, const " << real()
+            << "* parameters, " << real() << "* derivative) {\n"
+            << "  " << law("plant") << "(at, input, parameters, derivative);\n" << disturbance_rate("  ") << "}\n";
+      const auto stage = [&](const std::string& k, const std::string& from, const std::string& weight) {
+        if (!from.empty()) {
+          body << "  for (int i = 0; i < " << e << "; ++i) stage[i] = estimate[i] + " << weight << " * " << from << "[i];\n";
+        }
+        body << "  " << rate << "(" << (from.empty() ? "estimate" : "stage") << ", input, parameters, " << k << ");\n";
+      };
+      body << "  const " << real() << " half = " << dialect_.literal(0.5) << " * h;\n"
+           << "  " << real() << " k1[" << e << "], k2[" << e << "], k3[" << e << "], k4[" << e << "], stage[" << e
+           << "], result[" << e << "];\n";
+      stage("k1", "", "");
+      stage("k2", "k1", "half");
+      stage("k3", "k2", "half");
+      stage("k4", "k3", "h");
+      const std::string two = dialect_.literal(2.0);
+      body << "  for (int i = 0; i < " << e << "; ++i) {\n"
+           << "    result[i] = estimate[i] + (h / 6) * (k1[i] + " << two << " * k2[i] + " << two << " * k3[i] + k4[i]);\n"
+           << "  }\n";
+    } else {
+      body << "  const auto rate = [&](const Estimate& at) noexcept {\n"
+           << "    Estimate derivative;\n"
+           << "    derivative.template head<kStateSize>() = plant(at.template head<kStateSize>(), input, parameters);\n"
+           << disturbance_rate("    ")
+           << "    return derivative;\n"
+           << "  };\n"
+           << "  const double half = 0.5 * h;\n"
+           << "  const Estimate k1 = rate(estimate);\n"
+           << "  const Estimate k2 = rate(estimate + half * k1);\n"
+           << "  const Estimate k3 = rate(estimate + half * k2);\n"
+           << "  const Estimate k4 = rate(estimate + h * k3);\n"
+           << "  Estimate result = estimate + (h / 6) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);\n";
     }
-    body << "    return derivative;\n"
-         << "  };\n"
-         << "  const double half = 0.5 * h;\n"
-         << "  const Estimate k1 = rate(estimate);\n"
-         << "  const Estimate k2 = rate(estimate + half * k1);\n"
-         << "  const Estimate k3 = rate(estimate + half * k2);\n"
-         << "  const Estimate k4 = rate(estimate + h * k3);\n"
-         << "  Estimate result = estimate + (h / 6) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);\n"
-         << "  // The correction: per coordinate, the innovation (measured q minus predicted q) through its\n"
+    body << "  // The correction: per coordinate, the innovation (measured q minus predicted q) through its\n"
          << "  // chain's gains, which put the chain's error poles at e^(-bandwidth h).\n"
          << block.text();
     int operations = 4 * operations_of("plant") + 3 * 2 * estimate_size + 7 * estimate_size + 2 + 4 * disturbances +
                      block.operations();
     for (int i = 0; i < n; ++i) {
       const std::string innovation = "innovation_" + model_.coordinate_names[static_cast<std::size_t>(i)];
-      body << "  const double " << innovation << " = measured[" << i << "] - result[" << i << "];\n";
+      body << "  const " << real() << " " << innovation << " = measured[" << i << "] - result[" << i << "];\n";
       const auto& l = gains[static_cast<std::size_t>(i)];
       std::vector<int> chain;  // the chain's entries of the estimate: q_i, ..., q_i^(m-1), then d_i's jets
       for (int k = 0; k < m(); ++k) chain.push_back(k * n + i);
@@ -520,7 +648,11 @@ class Emitter {
       for (std::size_t k = 0; k < chain.size(); ++k) body << "  result[" << chain[k] << "] += " << l[k] << " * " << innovation << ";\n";
       operations += 1 + 2 * static_cast<int>(l.size());
     }
-    body << "  return result;\n";
+    if (c_) {
+      body << "  for (int i = 0; i < " << estimate_size << "; ++i) next[i] = result[i];\n";
+    } else {
+      body << "  return result;\n";
+    }
     emitted("observer_step", operations,
             "// The extended-state observer (docs/design.md §2): the estimate (s, d) of the state and of the\n"
             "// lumped disturbances on the q^(m) of kDisturbanceNames with kDisturbanceJets - 1 derivatives\n"
@@ -537,7 +669,7 @@ class Emitter {
   }
 
   void psi() {
-    CodeBlock block(cse_);
+    CodeBlock block(cse_, dialect_);
     paper_inputs(block);
     ExVector e;
     for (const ex& p : d_.psi) e.push_back(in_q(p));
@@ -546,7 +678,7 @@ class Emitter {
   }
 
   void zeta() {
-    CodeBlock block(cse_);
+    CodeBlock block(cse_, dialect_);
     paper_inputs(block);
     ExVector e;
     for (const auto& row : d_.zeta)
@@ -556,7 +688,7 @@ class Emitter {
   }
 
   void paper_law() {
-    CodeBlock block(cse_);
+    CodeBlock block(cse_, dialect_);
     paper_inputs(block);
     declare_reference(block);
     declare_gains(block);
@@ -575,7 +707,7 @@ class Emitter {
   }
 
   void closed_loop_uz1_jets() {
-    CodeBlock block(cse_);
+    CodeBlock block(cse_, dialect_);
     declare_all(block);
     for (int j = nu1(); j < model_.r(); ++j) {
       block.declare(d_.partition.uz[j][0], "uz2_" + std::to_string(j - nu1()), "uz2[" + std::to_string(j - nu1()) + "]");
@@ -592,7 +724,7 @@ class Emitter {
 
   // P at the given parameters (u = P u_z), for the saturated law.
   void input_map_at() {
-    CodeBlock block(cse_);
+    CodeBlock block(cse_, dialect_);
     declare_parameters(block);
     ExVector entries;
     for (const auto& row : d_.input_map) entries.insert(entries.end(), row.begin(), row.end());
@@ -609,7 +741,7 @@ class Emitter {
                            std::max(operations_of("exact_law"), operations_of("paper_law") +
                                                                     operations_of("input_map_at") +
                                                                     model_.r() * (2 * model_.r() - 1) + model_.r() + 1);
-    const std::string body =
+    const std::string body = c_ ? c_saturated_law() :
         "  int leftover_activations = 0;\n"
         "  const Uz1 uz1 = leftover_law(state, reference, parameters, gains, margin, &leftover_activations);\n"
         "  Uz1 held;\n"
@@ -639,8 +771,38 @@ class Emitter {
             body);
   }
 
+  // saturated_law() in C: arrays for the Eigen types, the laws called for their activations.
+  std::string c_saturated_law() const {
+    const std::string uz1 = std::to_string(nu1()), uz2 = std::to_string(nu2()), r = std::to_string(model_.r());
+    const std::string jets = std::to_string(nu1() * (m() + 1));
+    return "  " + real() + " uz1[" + uz1 + "];\n"
+           "  const int leftover_activations = " + law("leftover_law") + "(state, reference, parameters, gains, margin, uz1);\n"
+           "  " + real() + " held[" + uz1 + "];\n"
+           "  int saturated = 0;\n"
+           "  for (int j = 0; j < " + uz1 + "; ++j) {\n"
+           "    held[j] = " + dialect_.function("fmin") + "(" + dialect_.function("fmax") + "(uz1[j], uz1_lower[j]), uz1_upper[j]);\n"
+           "    saturated = saturated || held[j] != uz1[j];\n"
+           "  }\n"
+           "  if (!saturated) return " + law("exact_law") + "(state, reference, parameters, gains, margin, input);\n"
+           "  activations += leftover_activations;\n"
+           "  " + real() + " jets[" + jets + "];  // u_z1 held: its derivatives are 0\n"
+           "  for (int i = 0; i < " + jets + "; ++i) jets[i] = i < " + uz1 + " ? held[i] : 0;\n"
+           "  " + real() + " uz[" + r + "];  // (u_z1, u_z2)\n"
+           "  for (int j = 0; j < " + uz1 + "; ++j) uz[j] = held[j];\n"
+           "  activations += " + law("paper_law") + "(state, jets, reference, parameters, gains, margin, uz + " + uz1 + ");\n"
+           "  " + real() + " map[" + std::to_string(model_.r() * model_.r()) + "];\n"
+           "  activations += " + law("input_map_at") + "(parameters, margin, map);\n"
+           "  " + real() + " result[" + r + "];\n"
+           "  for (int i = 0; i < " + r + "; ++i) {\n"
+           "    result[i] = map[i] * uz[0];\n"
+           "    for (int j = 1; j < " + r + "; ++j) result[i] += map[i + j * " + r + "] * uz[j];\n"
+           "  }\n"
+           "  " + own("finite_or_zero") + "(result, " + r + ", &activations);\n"
+           "  for (int i = 0; i < " + r + "; ++i) input[i] = result[i];\n";
+  }
+
   void output_jets() {
-    CodeBlock block(cse_);
+    CodeBlock block(cse_, dialect_);
     declare_all(block);
     ExVector e;
     for (const auto& jets : d_.output_jets)
@@ -652,7 +814,7 @@ class Emitter {
   }
 
   void singularity_measures() {
-    CodeBlock block(cse_);
+    CodeBlock block(cse_, dialect_);
     declare_all(block);
     ExVector measures;
     for (const Singularity& s : d_.singularities) measures.push_back(in_q(s.measure));
@@ -666,7 +828,7 @@ class Emitter {
   }
 
   void reference_jets() {
-    CodeBlock block(cse_);
+    CodeBlock block(cse_, dialect_);
     block.bind(time_symbol(), "t");
     ExVector e;
     for (const auto& loop : d_.loops) {
@@ -812,6 +974,147 @@ class Emitter {
       << "namespace detail {\n" << kGuardText << "\n" << kSampledLoopText << "}  // namespace detail\n\n";
   }
 
+  // The C target: the header declares, the source defines (docs/design.md §4).
+  std::string macro(const std::string& name) const {
+    std::string upper = file_ + "_" + name;
+    for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    return upper;
+  }
+  // The length of an argument or result of an emitted type, as the header's macro.
+  std::string c_length(const std::string& type) const {
+    static const std::map<std::string, std::string> lengths = {
+        {"State", "STATE_SIZE"},     {"Input", "INPUTS"},         {"PlantParts", "PLANT_PARTS_SIZE"},
+        {"Parameters", "PARAMETERS"}, {"Gains", "GAINS"},          {"ReferenceJets", "REFERENCE_SIZE"},
+        {"OutputJets", "OUTPUT_JETS"}, {"Singularities", "SINGULARITIES"}, {"Uz1", "UZ1"},
+        {"Uz1Jets", "UZ1_JETS_SIZE"}, {"InputMap", "INPUT_MAP_SIZE"}, {"Coordinates", "COORDINATES"},
+        {"Disturbances", "DISTURBANCES"}, {"Estimate", "ESTIMATE_SIZE"}, {"Uz2", "UZ2"},
+        {"Z1", "Z1_SIZE"},           {"Zeta", "ZETA_SIZE"}};
+    return macro(lengths.at(type));
+  }
+  std::string c_lengths(const LawFunction& f) const {
+    std::vector<std::string> lengths;
+    for (const LawArgument& a : f.arguments)
+      if (a.eigen) lengths.push_back(a.name + "[" + c_length(a.type) + "]");
+    lengths.push_back(f.result_name + "[" + c_length(f.result) + "]");
+    return "// " + join(lengths, ", ") + (f.counts_activations ? "; returns the guard activations" : "") + ".\n";
+  }
+
+  std::string c_header() const {
+    const auto& p = d_.partition;
+    const std::string guard = "HOFA_" + macro("H");
+    std::ostringstream h;
+    h << "// Autogenerated by hofa " << kVersion << " from " << spec_name_ << ". Do NOT modify by hand:\n"
+      << "// edit the spec and run `hofa derive --target c` again.\n"
+      << "//\n"
+      << "// Model " << model_.name << ", method: " << method_name(d_.method) << ".\n"
+      << "// z = Q q with z = (" << join(p.z_names, ", ") << "), z1 = the first " << n1() << ";"
+      << " u_z = P^-1 u with u_z = (" << join(p.uz_names, ", ") << "), u_z1 = the first " << nu1() << ".\n"
+      << "// C99 in " << real() << ": <math.h> and <stddef.h> only, no heap, no mutable static state, every\n"
+      << "// function reentrant. Arrays are column-major, each of the length its comment names (the\n"
+      << "// layout of law_abi.h); a law returns its guard activations (Remark 3).\n"
+      << "#ifndef " << guard << "\n#define " << guard << "\n\n#include <stddef.h>\n\n"
+      << "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n";
+    const auto define = [&](const std::string& name, int value, const std::string& comment) {
+      h << "#define " << macro(name) << " " << value << "  // " << comment << "\n";
+    };
+    const int n = model_.n(), r = model_.r(), size = n * m();
+    define("ORDER", m(), "m");
+    define("COORDINATES", n, "n");
+    define("INPUTS", r, "r");
+    define("STATE_SIZE", size, "s = (q, q', ..., q^(m-1))");
+    define("PARAMETERS", static_cast<int>(model_.parameters.size()), "run-time parameters, spec defaults below");
+    define("OUTPUTS", outputs(), "controlled outputs: z1, then the leftover y2");
+    define("REFERENCE_JETS", d_.reference_jets, "r_o, r_o', ... per output");
+    define("REFERENCE_SIZE", outputs() * d_.reference_jets, "(o, k) = r_o^(k) at o + k outputs");
+    define("GAINS", gain_count(), "per output: characteristic a_0..a_{d-1}, then numerator b_0..b_p");
+    define("OUTPUT_JETS", output_jet_count(), "per output: y^(0~d-1)");
+    define("UZ1", nu1(), "2r - n");
+    define("UZ2", nu2(), "n - r");
+    define("SINGULARITIES", static_cast<int>(d_.singularities.size()), "guarded divisors");
+    define("PLANT_PARTS_SIZE", size * (r + 1), "(drift, B), state_size x (inputs + 1)");
+    define("UZ1_JETS_SIZE", nu1() * (m() + 1), "(j, k) = u_z1j^(k) at j + k uz1");
+    define("INPUT_MAP_SIZE", r * r, "P of u = P u_z");
+    if (n1() > 0) {
+      define("Z1_SIZE", n - r, "psi");
+      define("ZETA_SIZE", (n - r) * r, "zeta, (n - r) x r");
+    }
+    if (observer_.design != nullptr) {
+      const int jets = observer_.design->derivatives + 1, disturbances = static_cast<int>(observer_.design->disturbed.size()) * jets;
+      define("DISTURBANCE_JETS", jets, "per disturbance: d, d', ..., as estimated (the next is 0)");
+      define("DISTURBANCES", disturbances, "the observer's lumped disturbances' jets");
+      define("ESTIMATE_SIZE", size + disturbances, "the observer's estimate (s, d)");
+    }
+    h << "#define " << macro("DEFAULT_GUARD_MARGIN") << " " << dialect_.literal(detail::kDefaultGuardMargin)
+      << "  // |divisor| >= this (Remark 3)\n\n";
+    const SpecValues v = spec_values();
+    const auto array = [&](const std::string& type, const std::string& name, const std::vector<std::string>& values,
+                           const std::string& comment) {
+      if (values.empty()) return;
+      h << "static const " << type << " " << file_ << "_" << name << "[" << values.size() << "] = {" << join(values, ", ")
+        << "};" << (comment.empty() ? "" : "  // " + comment) << "\n";
+    };
+    const auto literals = [&](const std::vector<double>& values) {
+      std::vector<std::string> texts;
+      for (const double x : values) texts.push_back(dialect_.literal(x));
+      return texts;
+    };
+    array(real(), "default_parameters", literals(v.parameters), "the spec's values");
+    array(real(), "default_gains", literals(v.gains), "the spec's design");
+    array(real(), "output_map", literals(v.output_map), "y = C q, column-major");
+    array(real(), "input_map", literals(v.input_map), "u = P u_z, column-major");
+    if (observer_.design != nullptr) {
+      array(real(), "observer_bandwidth", literals(observer_.design->bandwidth), "rad/s per coordinate");
+    }
+    const auto quoted = [](const std::vector<std::string>& names) {
+      std::vector<std::string> q;
+      for (const auto& name : names) q.push_back("\"" + name + "\"");
+      return q;
+    };
+    array("char* const", "state_names", quoted(model_.state_names()), "");
+    array("char* const", "input_names", quoted(model_.input_names), "");
+    array("char* const", "output_names", quoted(v.output_names), "");
+    array("char* const", "parameter_names", quoted(v.parameter_names), "");
+    array("char* const", "gain_names", quoted(v.gain_names), "");
+    array("char* const", "singularity_names", quoted(v.singularity_names), "the guarded divisors");
+    array("char* const", "disturbance_names", quoted(v.disturbance_names), "the coordinates whose q^(m) the observer's d act on");
+    h << c_declarations_.str() << "\n#ifdef __cplusplus\n}\n#endif\n\n#endif  // " << guard << "\n";
+    return h.str();
+  }
+
+  std::string c_source() const {
+    const std::string code = code_.str(), real = this->real(), abs = dialect_.function("abs");
+    std::ostringstream c;
+    c << "// Autogenerated by hofa " << kVersion << " from " << spec_name_ << ". Do NOT modify by hand.\n"
+      << "// The functions of " << file_ << ".h (C99, " << real << ").\n"
+      << "#include \"" << file_ << ".h\"\n\n#include <math.h>\n";
+    if (mentions(code, own("guard"))) {
+      c << "\n// Remark 3: keeps a divisor at least `margin` away from zero and counts each clip. A clipped\n"
+        << "// divisor keeps its sign; a zero of either sign and NaN become +margin.\n"
+        << "// operations: 2\n"
+        << "static " << real << " " << own("guard") << "(" << real << " value, " << real << " margin, int* activations) {\n"
+        << "  if (" << abs << "(value) >= margin) return value;\n"
+        << "  if (activations != NULL) ++*activations;\n"
+        << "  return value < 0 ? -margin : margin;\n"
+        << "}\n";
+    }
+    if (mentions(code, own("finite_or_zero"))) {
+      c << "\n// No NaN or Inf leaves a law: a non-finite entry becomes 0 and counts as a guard activation.\n"
+        << "// operations: n + 1 for n entries (a sum and a test)\n"
+        << "static void " << own("finite_or_zero") << "(" << real << "* v, int n, int* activations) {\n"
+        << "  " << real << " sum = 0;\n"
+        << "  for (int i = 0; i < n; ++i) sum += v[i];\n"
+        << "  if (isfinite(sum)) return;  // the common case: one test\n"
+        << "  for (int i = 0; i < n; ++i) {\n"
+        << "    if (isfinite(v[i])) continue;\n"
+        << "    v[i] = 0;\n"
+        << "    if (activations != NULL) ++*activations;\n"
+        << "  }\n"
+        << "}\n";
+    }
+    c << code;
+    return c.str();
+  }
+
   static void int_constant(std::ostream& h, const std::string& name, int value, const std::string& comment) {
     h << "constexpr int " << name << " = " << value << ";  // " << comment << "\n";
   }
@@ -839,33 +1142,27 @@ class Emitter {
   }
 
   void names(std::ostream& h) const {
-    std::vector<std::string> output_names, parameter_names, gain_names, degrees, numerator_terms;
-    for (const auto& loop : d_.loops) output_names.push_back(loop.output);
+    const SpecValues v = spec_values();
+    std::vector<std::string> degrees, numerator_terms;
     for (int o = 0; o < outputs(); ++o) {
       degrees.push_back(std::to_string(degrees_[o]));
       numerator_terms.push_back(std::to_string(numerator_terms_[o]));
     }
-    for (const auto& parameter : model_.parameters) parameter_names.push_back(parameter.name);
-    for (std::size_t o = 0; o < d_.a.size(); ++o)
-      for (const auto* family : {&d_.a[o], &d_.b[o]})
-        for (const auto& g : *family) gain_names.push_back(g.get_name());
     h << "inline constexpr const char* kStateNames[] = {" << quoted_list(model_.state_names()) << "};\n"
       << "inline constexpr const char* kInputNames[] = {" << quoted_list(model_.input_names) << "};\n"
-      << "inline constexpr const char* kOutputNames[] = {" << quoted_list(output_names) << "};\n";
-    if (!parameter_names.empty()) {
-      h << "inline constexpr const char* kParameterNames[] = {" << quoted_list(parameter_names) << "};\n";
+      << "inline constexpr const char* kOutputNames[] = {" << quoted_list(v.output_names) << "};\n";
+    if (!v.parameter_names.empty()) {
+      h << "inline constexpr const char* kParameterNames[] = {" << quoted_list(v.parameter_names) << "};\n";
     }
-    std::vector<std::string> singularity_names;
-    for (const Singularity& s : d_.singularities) singularity_names.push_back(s.name);
-    h << "inline constexpr const char* kGainNames[] = {" << quoted_list(gain_names) << "};\n";
-    if (singularity_names.empty()) {
+    h << "inline constexpr const char* kGainNames[] = {" << quoted_list(v.gain_names) << "};\n";
+    if (v.singularity_names.empty()) {
       h << "inline constexpr const char* const* kSingularityNames = nullptr;  // no guarded divisor\n";
     } else {
-      h << "inline constexpr const char* kSingularityNames[] = {" << quoted_list(singularity_names) << "};\n";
+      h << "inline constexpr const char* kSingularityNames[] = {" << quoted_list(v.singularity_names) << "};\n";
     }
     if (observer_.design != nullptr) {
-      std::vector<std::string> disturbed, bandwidth;
-      for (const int i : observer_.design->disturbed) disturbed.push_back(model_.coordinate_names[static_cast<std::size_t>(i)]);
+      const std::vector<std::string>& disturbed = v.disturbance_names;
+      std::vector<std::string> bandwidth;
       for (const double b : observer_.design->bandwidth) bandwidth.push_back(double_literal(b));
       if (disturbed.empty()) {
         h << "inline constexpr const char* const* kDisturbanceNames = nullptr;  // no disturbance estimated\n";
@@ -903,18 +1200,47 @@ class Emitter {
     }
   }
 
+  // The spec's values and names, for either target.
+  struct SpecValues {
+    std::vector<double> parameters, gains, output_map, input_map;
+    std::vector<std::string> output_names, parameter_names, gain_names, singularity_names, disturbance_names;
+  };
+  SpecValues spec_values() const {
+    const auto& p = d_.partition;
+    SpecValues v;
+    for (const auto& par : model_.parameters) {
+      v.parameters.push_back(par.value.to_double());
+      v.parameter_names.push_back(par.name);
+    }
+    for (const auto& loop : d_.loops) {
+      v.output_names.push_back(loop.output);
+      for (const auto* family : {&loop.characteristic, &loop.numerator})
+        for (const auto& c : *family) v.gains.push_back(c.to_double());
+    }
+    for (std::size_t o = 0; o < d_.a.size(); ++o)
+      for (const auto* family : {&d_.a[o], &d_.b[o]})
+        for (const auto& g : *family) v.gain_names.push_back(g.get_name());
+    for (int i = 0; i < model_.n(); ++i)
+      for (int o = 0; o < outputs(); ++o) v.output_map.push_back(spec_value(p.Q(d_.output_rows[o], i)));
+    for (int j = 0; j < model_.r(); ++j)
+      for (int i = 0; i < model_.r(); ++i) v.input_map.push_back(spec_value(p.P(i, j)));
+    for (const Singularity& s : d_.singularities) v.singularity_names.push_back(s.name);
+    if (observer_.design != nullptr) {
+      for (const int i : observer_.design->disturbed) v.disturbance_names.push_back(model_.coordinate_names[static_cast<std::size_t>(i)]);
+    }
+    return v;
+  }
+
   // The spec's values: parameters, gains, the output and input maps, and where they came from.
   void spec_defaults(std::ostream& h) const {
-    const auto& p = d_.partition;
-    std::vector<std::string> parameter_values, gain_values, output_map, input_map;
-    for (const auto& par : model_.parameters) parameter_values.push_back(double_literal(par.value.to_double()));
-    for (const auto& loop : d_.loops)
-      for (const auto* family : {&loop.characteristic, &loop.numerator})
-        for (const auto& c : *family) gain_values.push_back(double_literal(c.to_double()));
-    for (int i = 0; i < model_.n(); ++i)
-      for (int o = 0; o < outputs(); ++o) output_map.push_back(double_literal(spec_value(p.Q(d_.output_rows[o], i))));
-    for (int j = 0; j < model_.r(); ++j)
-      for (int i = 0; i < model_.r(); ++i) input_map.push_back(double_literal(spec_value(p.P(i, j))));
+    const SpecValues v = spec_values();
+    const auto literals = [](const std::vector<double>& values) {
+      std::vector<std::string> texts;
+      for (const double x : values) texts.push_back(double_literal(x));
+      return texts;
+    };
+    const std::vector<std::string> parameter_values = literals(v.parameters), gain_values = literals(v.gains),
+                                   output_map = literals(v.output_map), input_map = literals(v.input_map);
     h << "\ninline constexpr const char* kModel = \"" << model_.name << "\";\n"
       << "inline constexpr const char* kMethod = \"" << method_name(d_.method) << "\";\n"
       << "inline constexpr const char* kToolVersion = \"" << kVersion << "\";\n"
@@ -941,8 +1267,11 @@ class Emitter {
   std::string ns_;    // the namespace
   std::string file_;  // the file names
   bool cse_;
+  Dialect dialect_;
+  bool c_;  // the C target
   std::vector<int> degrees_, numerator_terms_;  // per output: d_o and p_o + 1
   std::ostringstream code_;
+  std::ostringstream c_declarations_;  // the C target's header: each function's declaration
   std::vector<EmittedFunction> functions_;
 };
 

@@ -1,6 +1,9 @@
 // C++ emission of a derived model: one header `<model>.h` that depends on the standard
 // library and Eigen only. Every function is noexcept, allocates nothing, takes fixed-size
 // Eigen inputs by const reference, and is preceded by `// operations: N` (after CSE).
+// The C target (options.dialect.c): `<model>.h` and `<model>.c`, C99 with math.h and stddef.h
+// only, in double or float, the same functions as plain functions over arrays
+// (`int <model>_exact_law(const double* state, ..., double* input)`, law_abi.h's signatures).
 #pragma once
 
 #include <string>
@@ -8,6 +11,7 @@
 
 #include "method/derivation.h"
 #include "model/observer.h"
+#include "symbolic/code_block.h"
 
 namespace hofa {
 
@@ -29,6 +33,11 @@ struct Emission {
 struct EmitOptions {
   bool common_subexpressions = true;  // off only to measure what CSE buys (benchmarks)
   std::string suffix;                 // appended to the namespace and file names
+  Dialect dialect;                    // C++ (the header), or the C target's <model>.h and <model>.c
+  std::string name;                   // in place of the model's in those names (empty: the model's)
+
+  // The name of the files, the namespace and the C functions: <name or model><suffix>.
+  [[nodiscard]] std::string file_name(const std::string& model) const { return (name.empty() ? model : name) + suffix; }
 };
 
 // The spec's observer, if any, and the derivation of the model with its disturbances (the

@@ -74,9 +74,9 @@ std::vector<LawFunction> describe() {
        "d_o x (d_o + 4) row-major [e^(A h), input gain] of LinearClosedLoop). Returns the first k\n"
        "whose state exceeds limit, else samples + 1."},
       // The paper form and the loop it leaves implicit: C++ only.
-      {"psi", "Z1", true, "", {kState, kUz1Jets, kParameters}, false, "", false},
-      {"zeta", "Zeta", true, "", {kState, kUz1Jets, kParameters}, false, "", false},
-      {"closed_loop_uz1_jets", "Uz1Jets", true, "",
+      {"psi", "Z1", true, "psi", {kState, kUz1Jets, kParameters}, false, "", false},
+      {"zeta", "Zeta", true, "zeta", {kState, kUz1Jets, kParameters}, false, "", false},
+      {"closed_loop_uz1_jets", "Uz1Jets", true, "jets",
        {kState, kReference, eigen("Uz2", "uz2"), kParameters, kGains, kMargin}, true, "", false},
 
   };
@@ -154,6 +154,24 @@ std::string LawFunction::c_wrapper() const {
   }
   out << "    }";
   return out.str();
+}
+
+std::string LawFunction::c_declaration(const std::string& prefix, const std::string& real) const {
+  const auto typed = [&](const std::string& type) { return type == "double" ? real : type; };
+  std::vector<std::string> parts;
+  for (const LawArgument& a : arguments) parts.push_back((a.eigen ? "const " + real + "*" : typed(a.type)) + " " + a.name);
+  if (counts_activations && !eigen_result) parts.push_back("int* guard_activations");
+  if (eigen_result) parts.push_back(real + "* " + result_name);
+  const std::string returns = eigen_result ? (counts_activations ? "int" : "void") : typed(result);
+  return returns + " " + prefix + name + "(" + join(parts, ", ") + ")";
+}
+
+std::vector<std::string> LawFunction::unused_c_parameters(const std::string& body) const {
+  std::vector<std::string> unused;
+  for (const LawArgument& a : arguments)
+    if (!mentions(body, a.name)) unused.push_back(a.name);
+  if (eigen_result && !mentions(body, result_name)) unused.push_back(result_name);  // an empty result
+  return unused;
 }
 
 const std::vector<LawFunction>& law_functions() {

@@ -40,6 +40,11 @@ struct LawFunction {
   [[nodiscard]] std::string c_field(int columns = 1000, int indent = 0) const;
   // The lambda that fills the field in law_v1(): C arguments mapped onto the C++ function.
   [[nodiscard]] std::string c_wrapper() const;
+  // The C target's function (`--target c`): "int planar_quadrotor_exact_law(const float* state,
+  // ..., float* input)", the field's signature with `real` for double, named prefix + name.
+  [[nodiscard]] std::string c_declaration(const std::string& prefix, const std::string& real) const;
+  // Its parameters (and result) that `body` does not name (C has no [[maybe_unused]]: `(void)name;`).
+  [[nodiscard]] std::vector<std::string> unused_c_parameters(const std::string& body) const;
 };
 
 // Whether `identifier` occurs in `code` as a whole identifier.

@@ -48,9 +48,11 @@ Pipeline::Pipeline(Spec parsed, const EmitOptions& options, const BudgetLimits& 
     Budget::stage("code emission");
     emission = emit_controller(derivation, base_name(spec.path), canonical_text(spec), options,
                                {observer ? &*observer : nullptr, rejecting ? &*rejecting : nullptr});
-    Budget::stage("derivation report");
-    emission.files.push_back({model.name + options.suffix + ".md",
-                              derivation_report(derivation, base_name(spec.path), emission.functions)});
+    if (!options.dialect.c) {  // the C target writes its two files only
+      Budget::stage("derivation report");
+      emission.files.push_back({options.file_name(model.name) + ".md",
+                                derivation_report(derivation, base_name(spec.path), emission.functions)});
+    }
     derivation_seconds = budget.elapsed();
     peak_nodes = budget.peak_nodes();
   } catch (const Error& e) {

@@ -27,20 +27,36 @@ bool is_integer_power(const ex& e) {
          GiNaC::ex_to<GiNaC::numeric>(e.op(1)).is_integer();
 }
 
-const std::map<std::string, std::string>& cpp_functions() {
-  static const std::map<std::string, std::string> table = {
-      {"sin", "std::sin"},   {"cos", "std::cos"},   {"tan", "std::tan"},     {"asin", "std::asin"},
-      {"acos", "std::acos"}, {"atan", "std::atan"}, {"atan2", "std::atan2"}, {"sinh", "std::sinh"},
-      {"cosh", "std::cosh"}, {"tanh", "std::tanh"}, {"exp", "std::exp"},     {"log", "std::log"},
-      {"abs", "std::abs"},
-  };
-  return table;
+// The functions a law may call: GiNaC's names, which are C's (abs is fabs there).
+const std::set<std::string>& math_functions() {
+  static const std::set<std::string> names = {"sin",  "cos",  "tan",  "asin", "acos",  "atan",  "atan2", "sinh",
+                                              "cosh", "tanh", "exp",  "log",  "abs",   "sqrt",  "pow",   "expm1",
+                                              "fmin", "fmax"};
+  return names;
 }
 
 // "(-x)" for the negation of a printed value.
 std::string negated(const std::string& text) { return "(-" + text + ")"; }
 
 }  // namespace
+
+std::string Dialect::function(const std::string& name) const {
+  if (!math_functions().count(name)) throw std::logic_error("CodeBlock: no C++ for function " + name);
+  if (!c) return "std::" + name;
+  const std::string base = name == "abs" ? "fabs" : name;
+  return single ? base + "f" : base;
+}
+
+std::string Dialect::literal(double value) const {
+  if (!single) return double_literal(value);
+  const float rounded = static_cast<float>(value);
+  if (!std::isfinite(rounded)) throw Error({}, "a constant of the derived law does not fit a float");
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, rounded);
+  std::string text(buffer, result.ptr);
+  if (text.find_first_of(".e") == std::string::npos) text += ".0";
+  return text + "f";
+}
 
 std::string double_literal(double value) {
   if (!std::isfinite(value)) throw Error({}, "a constant of the derived law does not fit a double");
@@ -114,13 +130,13 @@ void CodeBlock::define_in_order(const std::vector<std::string>& names, const std
   for (const ex& e : values) count(e);
   for (const ex& e : later) count(e);
   for (std::size_t i = 0; i < values.size(); ++i) {
-    text_ += "  const double " + names[i] + " = " + root(values[i]) + ";\n";
+    text_ += "  const " + dialect_.real() + " " + names[i] + " = " + root(values[i]) + ";\n";
     bind(symbols[i], names[i]);
   }
 }
 
 void CodeBlock::define(const std::string& name, const ex& e) {
-  text_ += "  const double " + name + " = " + value(e) + ";\n";
+  text_ += "  const " + dialect_.real() + " " + name + " = " + value(e) + ";\n";
   available_[canonical(e)] = {name, sign_of(e)};
 }
 
@@ -151,7 +167,7 @@ std::string CodeBlock::use(const ex& e) {
   if (const auto found = declared_.find(e); found != declared_.end()) {
     const Declared d = found->second;
     declared_.erase(found);
-    text_ += "  const double " + d.name + " = " + d.source + ";\n";
+    text_ += "  const " + dialect_.real() + " " + d.name + " = " + d.source + ";\n";
     operations_ += d.operations;
     available_[e] = {d.name, 1};
     return d.name;
@@ -159,10 +175,10 @@ std::string CodeBlock::use(const ex& e) {
   if (GiNaC::is_exactly_a<GiNaC::numeric>(e)) {
     const GiNaC::numeric& x = GiNaC::ex_to<GiNaC::numeric>(e);
     if (!x.is_real()) throw std::logic_error("CodeBlock: complex constant");
-    const std::string literal = double_literal(x.to_double());
+    const std::string literal = dialect_.literal(x.to_double());
     return x.is_negative() ? "(" + literal + ")" : literal;
   }
-  if (GiNaC::is_a<GiNaC::constant>(e)) return double_literal(GiNaC::ex_to<GiNaC::numeric>(GiNaC::evalf(e)).to_double());
+  if (GiNaC::is_a<GiNaC::constant>(e)) return dialect_.literal(GiNaC::ex_to<GiNaC::numeric>(GiNaC::evalf(e)).to_double());
   if (GiNaC::is_exactly_a<GiNaC::symbol>(e)) {
     throw std::logic_error("CodeBlock: unbound symbol " + GiNaC::ex_to<GiNaC::symbol>(e).get_name());
   }
@@ -170,7 +186,7 @@ std::string CodeBlock::use(const ex& e) {
   operations_ += p.operations;
   if (uses_[c] >= 2) {
     const std::string name = "cse_" + std::to_string(next_temporary_++);
-    text_ += "  const double " + name + " = " + p.text + ";\n";
+    text_ += "  const " + dialect_.real() + " " + name + " = " + p.text + ";\n";
     available_[c] = {name, 1};
     return name;
   }
@@ -197,7 +213,7 @@ std::string CodeBlock::repeated(const ex& base, long exponent, int* operations) 
   if (exponent >= 2 && !is_atom(base) && !available_.count(canonical(base))) {
     const std::string name = "cse_" + std::to_string(next_temporary_++);
     const std::string text = use(base);  // canonical
-    text_ += "  const double " + name + " = " + text + ";\n";
+    text_ += "  const " + dialect_.real() + " " + name + " = " + text + ";\n";
     available_[canonical(base)] = {name, 1};
     b = name;
   } else {
@@ -254,7 +270,7 @@ CodeBlock::Printed CodeBlock::print_product(const ex& e, bool negate, bool leadi
                       inline_sum(numerator[0].base);
   if (absorb) sign = 1;
   std::vector<std::string> parts;
-  if (magnitude != 1 || numerator.empty()) parts.push_back(double_literal(magnitude.to_double()));
+  if (magnitude != 1 || numerator.empty()) parts.push_back(dialect_.literal(magnitude.to_double()));
   for (std::size_t i = 0; i < numerator.size(); ++i) {
     if (i == 0 && absorb) {
       const Printed first = print(canonical(numerator[0].base), true);
@@ -313,16 +329,15 @@ CodeBlock::Printed CodeBlock::print_power(const ex& e) {
   const ex& base = e.op(0);
   const ex& exponent = e.op(1);
   const GiNaC::numeric* k = GiNaC::is_exactly_a<GiNaC::numeric>(exponent) ? &GiNaC::ex_to<GiNaC::numeric>(exponent) : nullptr;
-  if (k && *k == GiNaC::numeric(1, 2)) return {"std::sqrt(" + value(base) + ")", 1};
-  if (k && *k == GiNaC::numeric(-1, 2)) return {"1.0 / std::sqrt(" + value(base) + ")", 2};
-  return {"std::pow(" + value(base) + ", " + value(exponent) + ")", 1};
+  const std::string sqrt = dialect_.function("sqrt");
+  if (k && *k == GiNaC::numeric(1, 2)) return {sqrt + "(" + value(base) + ")", 1};
+  if (k && *k == GiNaC::numeric(-1, 2)) return {dialect_.literal(1.0) + " / " + sqrt + "(" + value(base) + ")", 2};
+  return {dialect_.function("pow") + "(" + value(base) + ", " + value(exponent) + ")", 1};
 }
 
 CodeBlock::Printed CodeBlock::print_function(const ex& e) {
   const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
-  const auto found = cpp_functions().find(name);
-  if (found == cpp_functions().end()) throw std::logic_error("CodeBlock: no C++ for function " + name);
-  Printed p{found->second + "(", 1};
+  Printed p{dialect_.function(name) + "(", 1};
   for (std::size_t i = 0; i < e.nops(); ++i) p.text += (i ? ", " : "") + value(e.op(i));
   p.text += ")";
   return p;

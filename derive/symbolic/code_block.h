@@ -1,4 +1,4 @@
-// One C++ function body built from GiNaC expressions, with common-subexpression
+// One C++ (or C) function body built from GiNaC expressions, with common-subexpression
 // elimination across every expression of the body (GiNaC has none, docs/design.md §2).
 //
 // Symbols must be bound to C++ names before use. compute() emits `const double cse_N = ...;`
@@ -25,10 +25,23 @@
 
 namespace hofa {
 
+// The language a block is written in: C++ (std::sin, double) or C99 (sin, double; or sinf,
+// float, with literals 1.5f so that nothing is promoted to double).
+struct Dialect {
+  bool c = false;
+  bool single = false;  // float (C only)
+  [[nodiscard]] std::string real() const { return single ? "float" : "double"; }
+  // "sin" -> "std::sin", "sin" or "sinf"; "abs" -> "std::abs", "fabs" or "fabsf".
+  [[nodiscard]] std::string function(const std::string& name) const;
+  // A literal of the real type that reads back as the value rounded to it: "1.5" or "1.5f".
+  [[nodiscard]] std::string literal(double value) const;
+};
+
 class CodeBlock {
  public:
   // Without common_subexpressions, every expression is written out in full (for measuring).
-  explicit CodeBlock(bool common_subexpressions = true) : cse_(common_subexpressions) {}
+  explicit CodeBlock(bool common_subexpressions = true, Dialect dialect = {})
+      : cse_(common_subexpressions), dialect_(std::move(dialect)) {}
 
   // Makes `e` (a symbol, or any expression already computed) available as `cpp`.
   void bind(const GiNaC::ex& e, const std::string& cpp) { available_[canonical(e)] = {cpp, sign_of(e)}; }
@@ -99,6 +112,7 @@ class CodeBlock {
   std::map<GiNaC::ex, int, GiNaC::ex_is_less> uses_;
   CanonicalOrder order_;
   bool cse_;
+  Dialect dialect_;
   std::string text_;
   int operations_ = 0;
   int next_temporary_ = 0;
