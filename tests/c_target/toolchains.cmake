@@ -2,9 +2,9 @@
 #
 # Compiles each C file of the C target with gcc and clang (-std=c99 -Wall -Wextra -Wpedantic
 # -Werror -Wdouble-promotion -O2) and for a Cortex-M4F (arm-none-eabi-gcc -mcpu=cortex-m4
-# -mfpu=fpv4-sp-d16 -mfloat-abi=hard -O2); prints each object's .text size there and its
-# double-precision library calls (soft-float helpers, double libm), which a float law (file
-# name ending in _float) must not have.
+# -mfpu=fpv4-sp-d16 -mfloat-abi=hard -O2); prints each object's .text size there and its calls
+# into double precision (soft-float helpers, double libm: call sites by their relocations),
+# which a float law (file name ending in _float) must not have.
 string(REPLACE "|" ";" files "${FILES}")
 foreach(tool GCC CLANG ARM_GCC)
   if(NOT ${tool} OR NOT EXISTS "${${tool}}")
@@ -36,17 +36,24 @@ foreach(file ${files})
   run("arm-none-eabi-size ${name}" "${arm_bin}/arm-none-eabi-size" -A "${object}")
   string(REGEX MATCH "\n\\.text[ ]+([0-9]+)" text "${output}")
   set(text "${CMAKE_MATCH_1}")
-  run("arm-none-eabi-nm ${name}" "${arm_bin}/arm-none-eabi-nm" -u "${object}")
-  string(REPLACE "\n" ";" symbols "${output}")
+  # Each call (or tail call) the object makes, one relocation each.
+  run("arm-none-eabi-objdump ${name}" "${arm_bin}/arm-none-eabi-objdump" -r "${object}")
+  string(REPLACE "\n" ";" relocations "${output}")
+  set(count 0)
   set(doubles)
-  foreach(symbol ${symbols})
-    string(REGEX REPLACE "^[ ]*U[ ]+" "" symbol "${symbol}")
-    if(symbol MATCHES "${double_call}")
-      list(APPEND doubles "${symbol}")
+  foreach(relocation ${relocations})
+    if(NOT relocation MATCHES "R_ARM_THM_(CALL|JUMP24)[ ]+([A-Za-z0-9_]+)$")
+      continue()
+    endif()
+    set(callee "${CMAKE_MATCH_2}")
+    if(callee MATCHES "${double_call}")
+      math(EXPR count "${count} + 1")
+      list(APPEND doubles "${callee}")
     endif()
   endforeach()
-  list(LENGTH doubles count)
-  message("${name}: gcc, clang ok; Cortex-M4F .text ${text} bytes, ${count} double-precision calls ${doubles}")
+  list(REMOVE_DUPLICATES doubles)
+  list(LENGTH doubles functions)
+  message("${name}: gcc, clang ok; Cortex-M4F .text ${text} bytes, ${count} double-precision calls to ${functions} functions ${doubles}")
   if(name MATCHES "_float$" AND count GREATER 0)
     message(FATAL_ERROR "${name}: a float law calls into double precision: ${doubles}")
   endif()
