@@ -308,10 +308,12 @@ TEST(Cli, PrintsItsVersion) {
   EXPECT_EQ(run.out, std::string("hofa ") + HOFA_VERSION + "\n");
 }
 
-// The README's "Use in your project" snippets are the consumer project the ctest builds.
+// The README's "Use in your project" and "On a flight controller" snippets are the consumer
+// projects the ctest builds.
 TEST(Readme, UseInYourProjectShowsTheConsumerTestVerbatim) {
   const std::string readme = slurp(kSource / "README.md");
-  for (const char* file : {"tests/consumer/CMakeLists.txt", "tests/consumer/main.cpp"}) {
+  for (const char* file : {"tests/consumer/CMakeLists.txt", "tests/consumer/main.cpp", "tests/consumer_c/CMakeLists.txt",
+                           "tests/consumer_c/main.c"}) {
     EXPECT_NE(readme.find(slurp(kSource / file)), std::string::npos) << file << " is not in README.md verbatim";
   }
 }

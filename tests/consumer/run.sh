@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The consumer test: install hofa into a temporary prefix, build this project against it
-# with find_package(hofa), run it, edit the spec, and check that the next build re-derives.
+# with find_package(hofa), run it, edit the spec, and check that the next build re-derives;
+# then the C-only project of tests/consumer_c (the float C law).
 # Usage: run.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build=$1 source=$2
@@ -23,4 +24,12 @@ grep -q "hofa: deriving planar_quadrotor" "$work/rebuild.log"
 grep -q "kDefaultGains\[\] = {625.0, 500.0, 150.0, 20.0" "$header"  # (s+5)^4
 "$work/build/flight" | tee "$work/second.txt"
 if cmp -s "$work/first.txt" "$work/second.txt"; then echo "the edited spec changed nothing" >&2; exit 1; fi
-echo "consumer: installed package, hofa_add_controller, hofa::runtime and re-derivation all work"
+# The C target from the installed package: a C-only project builds the float law and runs it.
+mkdir "$work/project_c"
+cp "$source/tests/consumer_c/CMakeLists.txt" "$source/tests/consumer_c/main.c" "$source/models/planar_quadrotor.yaml" \
+  "$work/project_c/"
+cmake -S "$work/project_c" -B "$work/build_c" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
+cmake --build "$work/build_c" >/dev/null
+"$work/build_c/controller" | tee "$work/c.txt"
+grep -q "^u at rest: u1 = 17.8000, u2 = " "$work/c.txt"
+echo "consumer: installed package, hofa_add_controller (C++ and C), hofa::runtime and re-derivation all work"
