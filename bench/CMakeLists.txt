@@ -9,12 +9,13 @@ add_custom_command(OUTPUT ${no_cse_header}
   DEPENDS hofa ${PROJECT_SOURCE_DIR}/models/quadrotor_6dof.yaml
   COMMENT "hofa: deriving quadrotor_6dof without CSE" VERBATIM)
 
-# The seed's law from the C target, in double and (named planar_quadrotor_float) in float.
+# The seed's law from the C target, in double and (named planar_quadrotor_float) in float, built
+# under hofa_c*/ (a prefix generated/ lacks: the bench includes what was built).
 set(c_dir ${CMAKE_CURRENT_BINARY_DIR}/c_target)
 hofa_add_controller(bench_seed_c_double SPEC ${PROJECT_SOURCE_DIR}/models/planar_quadrotor.yaml TARGET c
-  OUTPUT_DIR ${c_dir}/c)
+  OUTPUT_DIR ${c_dir}/hofa_c)
 hofa_add_controller(bench_seed_c_float SPEC ${PROJECT_SOURCE_DIR}/models/planar_quadrotor.yaml TARGET c
-  PRECISION float NAME planar_quadrotor_float OUTPUT_DIR ${c_dir}/c_float)
+  PRECISION float NAME planar_quadrotor_float OUTPUT_DIR ${c_dir}/hofa_c_float)
 
 add_executable(hofa_bench hofa_bench.cc ${no_cse_header})
 target_include_directories(hofa_bench PRIVATE ${PROJECT_SOURCE_DIR}/generated ${PROJECT_SOURCE_DIR}/tests ${no_cse_dir}

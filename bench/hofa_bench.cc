@@ -8,8 +8,8 @@
 #include <quadrotor_6dof/quadrotor_6dof.h>
 #include <quadrotor_6dof_no_cse/quadrotor_6dof_no_cse.h>
 
-#include <c/planar_quadrotor/planar_quadrotor.h>                   // the C target, double
-#include <c_float/planar_quadrotor_float/planar_quadrotor_float.h>  // and float
+#include <hofa_c/planar_quadrotor/planar_quadrotor.h>                   // the C target, double
+#include <hofa_c_float/planar_quadrotor_float/planar_quadrotor_float.h>  // and float
 
 #include <hofa/controllers.h>
 #include <hofa/simulation.h>

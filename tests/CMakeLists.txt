@@ -138,38 +138,38 @@ if(NOT HOFA_SANITIZE)
   set_tests_properties(Security.Suite PROPERTIES TIMEOUT 300)
 endif()
 
-# The C target (hofa derive --target c): every shipped model's law in C99 double, derived and
-# built at build time with the strictest C warnings, against the C++ header function by
-# function (law_vs_cpp.cc.in, configured per model); the seed's and the 6-DOF's in float
-# against the double law and in closed loop; the committed C sources compile with gcc and clang
-# and for a Cortex-M4F (toolchains.cmake: .text sizes, double-precision calls).
+# The C target (hofa derive --target c): every shipped model's law in C99, double and float,
+# derived and built at build time with the strictest C warnings (into c_target/hofa_c*/, a
+# prefix generated/ lacks, so that the tests include what was built). The double law against
+# the C++ header function by function (law_vs_cpp.cc.in, configured per model); the seed's and
+# the 6-DOF's float law against the double law and in closed loop (test_c_float.cc); every
+# C source with gcc and clang and for a Cortex-M4F (toolchains.cmake: .text sizes, calls into
+# double precision).
 set(c_warnings -Wall -Wextra -Wpedantic -Werror -Wdouble-promotion)
+set(c_dir ${CMAKE_CURRENT_BINARY_DIR}/c_target)
 file(GLOB model_specs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/models/*.yaml)
 set(c_target_sources)
 set(c_target_laws)
 set(c_target_files)
 foreach(spec ${model_specs})
   get_filename_component(model ${spec} NAME_WE)
-  hofa_add_controller(c_${model} SPEC ${spec} TARGET c OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/c_target/c)
+  hofa_add_controller(c_${model} SPEC ${spec} TARGET c OUTPUT_DIR ${c_dir}/hofa_c)
+  hofa_add_controller(c_${model}_float SPEC ${spec} TARGET c PRECISION float NAME ${model}_float
+    OUTPUT_DIR ${c_dir}/hofa_c_float)
   target_compile_options(c_${model} PRIVATE ${c_warnings})
+  target_compile_options(c_${model}_float PRIVATE ${c_warnings})
   string(TOUPPER ${model} MACRO)
   set(MODEL ${model})
-  configure_file(c_target/law_vs_cpp.cc.in ${CMAKE_CURRENT_BINARY_DIR}/c_target/${model}_vs_cpp.cc @ONLY)
-  list(APPEND c_target_sources ${CMAKE_CURRENT_BINARY_DIR}/c_target/${model}_vs_cpp.cc)
+  configure_file(c_target/law_vs_cpp.cc.in ${c_dir}/${model}_vs_cpp.cc @ONLY)
+  list(APPEND c_target_sources ${c_dir}/${model}_vs_cpp.cc)
   list(APPEND c_target_laws c_${model})
-  list(APPEND c_target_files ${CMAKE_CURRENT_BINARY_DIR}/c_target/c/${model}/${model}.c)
-endforeach()
-foreach(model planar_quadrotor quadrotor_6dof)
-  hofa_add_controller(c_${model}_float SPEC ${PROJECT_SOURCE_DIR}/models/${model}.yaml TARGET c PRECISION float
-    NAME ${model}_float OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/c_target/c_float)
-  target_compile_options(c_${model}_float PRIVATE ${c_warnings})
-  list(APPEND c_target_laws c_${model}_float)
-  list(APPEND c_target_files ${CMAKE_CURRENT_BINARY_DIR}/c_target/c_float/${model}_float/${model}_float.c)
+  list(APPEND c_target_files ${c_dir}/hofa_c/${model}/${model}.c ${c_dir}/hofa_c_float/${model}_float/${model}_float.c)
 endforeach()
 add_executable(test_c_target ${c_target_sources} test_c_float.cc)
-target_include_directories(test_c_target PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR}
-  ${CMAKE_CURRENT_BINARY_DIR}/c_target)
-target_link_libraries(test_c_target PRIVATE ${c_target_laws} Eigen3::Eigen GTest::gtest_main)
+target_include_directories(test_c_target PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR} ${c_dir}
+  ${PROJECT_SOURCE_DIR}/runtime/include)  # hofa/law_abi.h: the signatures the C functions must have
+target_link_libraries(test_c_target PRIVATE ${c_target_laws} c_planar_quadrotor_float c_quadrotor_6dof_float
+  Eigen3::Eigen GTest::gtest_main)
 hofa_strict(test_c_target)
 gtest_discover_tests(test_c_target)
 string(REPLACE ";" "|" c_target_file_list "${c_target_files}")  # one argument
@@ -177,7 +177,7 @@ find_program(arm_gcc arm-none-eabi-gcc)
 find_program(clang_c clang)
 add_test(NAME CTarget.CompilesWithGccClangAndForCortexM4F
   COMMAND ${CMAKE_COMMAND} -DGCC=${CMAKE_C_COMPILER} -DCLANG=${clang_c} -DARM_GCC=${arm_gcc}
-          -DFILES=${c_target_file_list} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/c_target/objects
+          -DFILES=${c_target_file_list} -DWORK=${c_dir}/objects
           -P ${CMAKE_CURRENT_SOURCE_DIR}/c_target/toolchains.cmake)
 
 # hofa_add_controller() in-tree: derive at build time, build against it.

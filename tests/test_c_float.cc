@@ -8,14 +8,15 @@
 // so an entry near zero has an absolute error of the size of the others' rounding; relative to
 // each entry it would be unbounded, relative to the vector it is a few float epsilons (6e-8)
 // times the conditioning of the law at that point. Budget: 1e-4.
-#include <c_float/planar_quadrotor_float/planar_quadrotor_float.h>
-#include <c_float/quadrotor_6dof_float/quadrotor_6dof_float.h>
+#include <hofa_c_float/planar_quadrotor_float/planar_quadrotor_float.h>
+#include <hofa_c_float/quadrotor_6dof_float/quadrotor_6dof_float.h>
 #include <planar_quadrotor/planar_quadrotor.h>
 #include <quadrotor_6dof/quadrotor_6dof.h>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <string>
 

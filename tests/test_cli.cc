@@ -103,8 +103,17 @@ TEST(Cli, DeriveTargetCWritesTheCSourcesAndRefusesBadOptions) {
   for (const auto& file : fs::directory_iterator(dir / "out/pq_float")) files.insert(file.path().filename().string());
   EXPECT_EQ(files, (std::set<std::string>{"pq_float.c", "pq_float.h"}));
   EXPECT_NE(slurp(dir / "out/pq_float/pq_float.h").find("int pq_float_exact_law(const float* state,"), std::string::npos);
+  // The C files speak C: none of the C++ header's names in their comments either.
+  for (const char* file : {"pq_float.h", "pq_float.c"}) {
+    const std::string text = slurp(dir / "out/pq_float" / file);
+    for (const char* cpp : {"Eigen", "std::", "kDisturbance", "kObserver", "kInputs", "rightCols", "double"}) {
+      EXPECT_EQ(text.find(cpp), std::string::npos) << file << " mentions " << cpp;
+    }
+  }
   const hofa_test::Run fallback = run_hofa("derive " + spec + " --target c", dir);
   EXPECT_EQ(fallback.out, "wrote generated/c/planar_quadrotor/ (modified HOFA (Sec. III, Assumption 2))\n");
+  const hofa_test::Run fallback_float = run_hofa("derive " + spec + " --target c --precision float", dir);
+  EXPECT_EQ(fallback_float.out, "wrote generated/c_float/planar_quadrotor/ (modified HOFA (Sec. III, Assumption 2))\n");
   for (const auto& [options, message] : {
            std::pair<std::string, std::string>{"--precision float", "error: hofa derive: --precision float needs --target c"},
            {"--target c --name 9lives", "error: hofa derive: --name '9lives' is not an identifier"},

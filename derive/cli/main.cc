@@ -26,7 +26,7 @@ int flushed(int status) {
 
 // What `hofa derive` writes: the target, its precision and the name of its files.
 struct DeriveArguments {
-  std::string output_directory;  // default: generated, or generated/c for the C target
+  std::string output_directory;  // default: generated, generated/c or generated/c_float
   bool no_cse = false;
   std::string target = "cpp", precision = "double", name;
 };
@@ -53,8 +53,10 @@ void derive_or_check(bool derive, const std::string& spec_path, const DeriveArgu
   const hofa::EmitOptions options = derive ? emit_options(a) : hofa::EmitOptions{};
   const hofa::Pipeline pipeline = hofa::watched_pipeline(spec_path, options, limits);
   if (derive) {
-    const std::string output_directory =
-        !a.output_directory.empty() ? a.output_directory : options.dialect.c ? "generated/c" : "generated";
+    const std::string output_directory = !a.output_directory.empty() ? a.output_directory
+                                         : options.dialect.single   ? "generated/c_float"
+                                         : options.dialect.c        ? "generated/c"
+                                                                    : "generated";
     const std::string name = options.file_name(pipeline.model.name);
     hofa::write_generated(output_directory, name, pipeline.emission);
     std::cout << "wrote " << output_directory << "/" << name << "/ (" << hofa::method_name(pipeline.derivation.method)
@@ -147,7 +149,7 @@ int main(int argc, char** argv) {
   CLI::App* derive = app.add_subcommand("derive", "derive the laws and write the model's C++ (or C) sources");
   derive->add_option("SPEC", spec_path, "model spec (YAML)")->required();
   derive->add_option("-o,--output", derive_arguments.output_directory,
-                     "directory for <model>/ (default: generated; generated/c for --target c)");
+                     "directory for <model>/ (default: generated; generated/c for --target c, generated/c_float in float)");
   derive->add_flag("--no-cse", derive_arguments.no_cse,
                    "write <model>_no_cse/ without common-subexpression elimination (to measure it)");
   derive->add_option("--target", derive_arguments.target, "cpp (default): the Eigen header; c: C99 <model>.h and <model>.c")

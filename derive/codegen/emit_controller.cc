@@ -30,11 +30,12 @@ std::string local_name(const std::string& prefix, const std::string& name, int k
   return prefix + name + (k > 0 ? "_d" + std::to_string(k) : "");
 }
 
-std::string quoted_list(const std::vector<std::string>& names) {
+std::vector<std::string> quoted(const std::vector<std::string>& names) {
   std::vector<std::string> q;
   for (const auto& n : names) q.push_back("\"" + n + "\"");
-  return join(q, ", ");
+  return q;
 }
+std::string quoted_list(const std::vector<std::string>& names) { return join(quoted(names), ", "); }
 
 class Emitter {
  public:
@@ -773,7 +774,7 @@ class Emitter {
 
   // saturated_law() in C: arrays for the Eigen types, the laws called for their activations.
   std::string c_saturated_law() const {
-    const std::string uz1 = std::to_string(nu1()), uz2 = std::to_string(nu2()), r = std::to_string(model_.r());
+    const std::string uz1 = std::to_string(nu1()), r = std::to_string(model_.r());
     const std::string jets = std::to_string(nu1() * (m() + 1));
     return "  " + real() + " uz1[" + uz1 + "];\n"
            "  const int leftover_activations = " + law("leftover_law") + "(state, reference, parameters, gains, margin, uz1);\n"
@@ -1053,11 +1054,6 @@ class Emitter {
       h << "static const " << type << " " << file_ << "_" << name << "[" << values.size() << "] = {" << join(values, ", ")
         << "};" << (comment.empty() ? "" : "  // " + comment) << "\n";
     };
-    const auto literals = [&](const std::vector<double>& values) {
-      std::vector<std::string> texts;
-      for (const double x : values) texts.push_back(dialect_.literal(x));
-      return texts;
-    };
     array(real(), "default_parameters", literals(v.parameters), "the spec's values");
     array(real(), "default_gains", literals(v.gains), "the spec's design");
     array(real(), "output_map", literals(v.output_map), "y = C q, column-major");
@@ -1065,11 +1061,6 @@ class Emitter {
     if (observer_.design != nullptr) {
       array(real(), "observer_bandwidth", literals(observer_.design->bandwidth), "rad/s per coordinate");
     }
-    const auto quoted = [](const std::vector<std::string>& names) {
-      std::vector<std::string> q;
-      for (const auto& name : names) q.push_back("\"" + name + "\"");
-      return q;
-    };
     array("char* const", "state_names", quoted(model_.state_names()), "");
     array("char* const", "input_names", quoted(model_.input_names), "");
     array("char* const", "output_names", quoted(v.output_names), "");
@@ -1162,8 +1153,7 @@ class Emitter {
     }
     if (observer_.design != nullptr) {
       const std::vector<std::string>& disturbed = v.disturbance_names;
-      std::vector<std::string> bandwidth;
-      for (const double b : observer_.design->bandwidth) bandwidth.push_back(double_literal(b));
+      const std::vector<std::string> bandwidth = literals(observer_.design->bandwidth);
       if (disturbed.empty()) {
         h << "inline constexpr const char* const* kDisturbanceNames = nullptr;  // no disturbance estimated\n";
       } else {
@@ -1200,6 +1190,13 @@ class Emitter {
     }
   }
 
+  // Values as literals of the target's real type.
+  std::vector<std::string> literals(const std::vector<double>& values) const {
+    std::vector<std::string> texts;
+    for (const double x : values) texts.push_back(dialect_.literal(x));
+    return texts;
+  }
+
   // The spec's values and names, for either target.
   struct SpecValues {
     std::vector<double> parameters, gains, output_map, input_map;
@@ -1234,11 +1231,6 @@ class Emitter {
   // The spec's values: parameters, gains, the output and input maps, and where they came from.
   void spec_defaults(std::ostream& h) const {
     const SpecValues v = spec_values();
-    const auto literals = [](const std::vector<double>& values) {
-      std::vector<std::string> texts;
-      for (const double x : values) texts.push_back(double_literal(x));
-      return texts;
-    };
     const std::vector<std::string> parameter_values = literals(v.parameters), gain_values = literals(v.gains),
                                    output_map = literals(v.output_map), input_map = literals(v.input_map);
     h << "\ninline constexpr const char* kModel = \"" << model_.name << "\";\n"

@@ -41,7 +41,7 @@ std::string negated(const std::string& text) { return "(-" + text + ")"; }
 }  // namespace
 
 std::string Dialect::function(const std::string& name) const {
-  if (!math_functions().count(name)) throw std::logic_error("CodeBlock: no C++ for function " + name);
+  if (!math_functions().count(name)) throw std::logic_error("CodeBlock: no code for function " + name);
   if (!c) return "std::" + name;
   const std::string base = name == "abs" ? "fabs" : name;
   return single ? base + "f" : base;
