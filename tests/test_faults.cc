@@ -297,7 +297,7 @@ TEST_F(Faults, TheCompilerRunsWithoutAShell) {
                                         "HOFA_CACHE_DIR='" + (dir / "cache").string() + "' CXX=\"c++ '-DX=1\"");
   EXPECT_EQ(quote.status, 1);
   EXPECT_EQ(quote.err.find("Unterminated"), std::string::npos) << quote.err;
-  EXPECT_NE(quote.err.find("error: compiling the law failed (c++ '-DX=1 -std=c++17"), std::string::npos) << quote.err;
+  EXPECT_NE(quote.err.find("error: compiling the law failed (c++ '-DX=1 -x c -std=c99"), std::string::npos) << quote.err;
 }
 
 // The derivation budget: 398 bytes that once derived for minutes stop at the size limit,

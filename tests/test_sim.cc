@@ -89,14 +89,83 @@ TEST_F(Sim, SecondRunUsesTheCachedLawWithoutRecompiling) {
   EXPECT_EQ(first.out, second.out);
 }
 
+// The law cache is keyed by the code alone: each spec key edited in turn reuses the seed's
+// compiled law exactly when the edit leaves the code as it was (values hofa sim passes at run
+// time: gains of the same degrees, parameter values, the start, the duration, the limits, units,
+// comments) and compiles otherwise (references, dynamics, a numerator's degree, the observer,
+// the inputs, the name). A reused law gives what a fresh build of the edited spec gives.
+TEST_F(Sim, AnEditCompilesExactlyWhenItChangesTheCode) {
+  // Edited in place, as a user does: the same file name (which the header's first line names).
+  const std::string seed_text = slurp(seed());
+  fs::create_directories(dir / "edited");
+  hofa_test::write_file(dir / "edited/planar_quadrotor.yaml", seed_text);
+  const auto seed_run = sim("edited/planar_quadrotor.yaml --duration 0.05");
+  ASSERT_EQ(seed_run.status, 0) << seed_run.err;
+  const fs::path seed_law = only_shared_object(dir / "cache");
+  struct Edit {
+    const char* key;
+    std::string from, to;
+    bool compiles;
+    bool against_a_fresh_build = false;  // the values that reach the law at run time
+  };
+  const std::vector<Edit> edits = {
+      {"control: characteristic and transfer values", "characteristic: (s+6)^4, transfer: 36/(s+6)^2",
+       "characteristic: (s+5)^4, transfer: 25/(s+5)^2", false, true},
+      {"control: the issue's z edit", "characteristic: s^2+16*s+64, transfer: 8/(s+8)",
+       "characteristic: s^2+18*s+81, transfer: 9/(s+9)", false},
+      {"parameters", "parameters: {g: 9.8}", "parameters: {g: 9.81}", false, true},
+      {"simulation: initial", "initial: {x: 0, \"x'\": 0}", "initial: {x: 0.1, \"x'\": 0.2}", false, true},
+      {"simulation: duration", "duration: 10", "duration: 3", false},
+      {"limits", "units:", "limits: {u1: [0, 30]}\nunits:", false},
+      {"units", "units: {x: m,", "units: {x: ft,", false},
+      {"a comment", "name: planar_quadrotor", "# tuned\nname: planar_quadrotor", false},
+      {"control: reference", "reference: sin(t)", "reference: sin(2*t)", true},
+      {"control: the numerator's degree", "transfer: 36/(s+6)^2", "transfer: (s+36)/(s+6)^2", true},
+      {"dynamics", "theta: u2", "theta: 2*u2", true},
+      {"observer", "observer: {bandwidth: 30", "observer: {bandwidth: 40", true},
+      {"inputs", "u2", "tau", true},
+      {"name", "name: planar_quadrotor", "name: planar_quadrotor_b", true},
+  };
+  for (const Edit& edit : edits) {
+    std::string text = seed_text;
+    ASSERT_NE(text.find(edit.from), std::string::npos) << edit.key;
+    for (std::size_t at = text.find(edit.from); at != std::string::npos; at = text.find(edit.from, at + edit.to.size())) {
+      text.replace(at, edit.from.size(), edit.to);
+    }
+    hofa_test::write_file(dir / "edited/planar_quadrotor.yaml", text);
+    const auto run = sim("edited/planar_quadrotor.yaml --duration 0.05 --json edited.json");
+    ASSERT_EQ(run.status, 0) << edit.key << ": " << run.err;
+    if (edit.compiles) {
+      EXPECT_EQ(run.err.rfind("hofa: compiled law ", 0), 0u) << edit.key << ": " << run.err;
+      continue;
+    }
+    EXPECT_EQ(run.err, "hofa: law from cache " + fs::canonical(seed_law).string() + "\n") << edit.key;
+    if (!edit.against_a_fresh_build) continue;
+    // What the edited spec gives from a fresh build, but for the wall time.
+    const auto fresh = run_hofa("sim edited/planar_quadrotor.yaml --duration 0.05 --json fresh.json", dir,
+                                "HOFA_CACHE_DIR='" + (dir / "fresh_cache").string() + "'");
+    ASSERT_EQ(fresh.status, 0) << fresh.err;
+    EXPECT_EQ(fresh.err.rfind("hofa: compiled law ", 0), 0u) << fresh.err;
+    EXPECT_EQ(run.out, fresh.out) << edit.key;
+    const auto without_wall_time = [](std::string json) {
+      const std::size_t at = json.find("\"wall_seconds\": ");
+      return at == std::string::npos ? json : json.erase(at, json.find('\n', at) - at);
+    };
+    EXPECT_EQ(without_wall_time(slurp(dir / "edited.json")), without_wall_time(slurp(dir / "fresh.json"))) << edit.key;
+    fs::remove_all(dir / "fresh_cache");
+  }
+}
+
 TEST_F(Sim, TheLoaderRefusesALawBuiltFromAnotherSpecOrVersion) {
   ASSERT_EQ(sim("'" + seed().string() + "' --duration 0.01").status, 0);
   const fs::path so = only_shared_object(dir / "cache");
-  // The digest the spec has: the one its generated header, beside the object, carries.
-  const std::string header = slurp(so.parent_path() / "planar_quadrotor.h");
-  const std::size_t at = header.find("kSpecDigest = \"") + 15;
-  const std::string digest = header.substr(at, 16);
-  const hofa::Law law = hofa::Law::load(so.string(), digest, HOFA_VERSION);
+  // hofa sim's law (the C target's, beside the object) carries no spec digest and no default
+  // values: they come at run time, and the cache is keyed by the code alone.
+  const std::string source = slurp(so.parent_path() / "planar_quadrotor.c");
+  EXPECT_NE(source.find(".spec_digest = \"\","), std::string::npos);
+  EXPECT_EQ(slurp(so.parent_path() / "planar_quadrotor.h").find("default_gains"), std::string::npos);
+  const hofa::Law law = hofa::Law::load(so.string(), "", HOFA_VERSION);
+  EXPECT_THROW((void)law.default_gains(), hofa::Error);  // the caller has the spec's
   EXPECT_EQ(law.model(), "planar_quadrotor");
   try {
     (void)hofa::Law::load(so.string(), "0000000000000000", HOFA_VERSION);

@@ -165,12 +165,15 @@ std::string build(const std::string& root, const Pipeline& pipeline) {
   try {
     for (const GeneratedFile& file : pipeline.emission.files) write_new_file(staging + "/" + file.name, file.content, 0600);
     write_new_file(staging + "/law_abi.h", kLawAbiText, 0600);
-    write_new_file(staging + "/plugin.cc", "// The shared-object entry of the law (hofa sim).\n#include \"law_abi.h\"\n"
-                                      "#define HOFA_DEFINE_C_ENTRY\n#include \"" + pipeline.model.name + ".h\"\n");
+    // The C target's law (law_options()): C99, no Eigen to parse, compiled as C by the C++
+    // compiler's driver; its hofa_law_v1_entry is defined where law_abi.h comes first.
+    write_new_file(staging + "/plugin.c", "// The shared-object entry of the law (hofa sim).\n#include \"law_abi.h\"\n"
+                                     "#include \"" + pipeline.model.name + ".c\"\n");
     std::vector<std::string> command = compiler();
-    for (const char* a : {"-std=c++17", "-O2", "-shared", "-fPIC", "-isystem", HOFA_EIGEN_INCLUDE, "-o"}) command.push_back(a);
+    for (const char* a : {"-x", "c", "-std=c99", "-O2", "-shared", "-fPIC", "-o"}) command.push_back(a);
     command.push_back(staging + "/" + kObject);
-    command.push_back(staging + "/plugin.cc");
+    command.push_back(staging + "/plugin.c");
+    command.push_back("-lm");
     const ProcessResult result = run_process(command);
     write_new_file(staging + "/compile.log", result.output + result.errors, 0600);
     if (result.exit_status != 0) {
@@ -226,11 +229,18 @@ std::string law_cache_directory() {
   return std::string(tmp && *tmp ? tmp : "/tmp") + "/hofa-cache-" + std::to_string(::geteuid());
 }
 
+EmitOptions law_options() {
+  EmitOptions options;
+  options.values_at_run_time = true;
+  options.dialect.c = true;
+  return options;
+}
+
 CompiledLaw compile_law(const Pipeline& pipeline) {
   CompiledLaw law;
-  law.digest = spec_digest(canonical_text(pipeline.spec));
-  // Keyed by what is compiled: the generated sources carry the spec's digest and the tool
-  // version, and change with the generator itself.
+  law.digest = "";  // law_options(): the spec's digest is not embedded
+  // Keyed by what is compiled: the generated sources, which carry the tool version and change
+  // with the generator itself, and none of the values hofa sim passes at run time.
   std::string sources;
   for (const GeneratedFile& file : pipeline.emission.files) sources += file.name + '\n' + file.content;
   const std::string root = private_directory(law_cache_directory());

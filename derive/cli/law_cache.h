@@ -1,6 +1,9 @@
-// Compiles a derived law into a shared object with the system C++ compiler, cached by the
-// SHA-256 of the generated sources (which carry the spec's digest and the tool version), so
-// that a second `hofa sim` of the same spec reuses it. The cache trusts nothing it finds
+// Compiles a derived law, in the C target's form, into a shared object with the system C++
+// compiler's driver (as C: nothing to parse but the law), cached by the
+// SHA-256 of the generated sources (which carry the tool version), so that a second `hofa sim`
+// of a spec with the same code reuses it: the law is derived with law_options(), which embed
+// none of the spec's values (parameters, gains, its digest), and hofa sim passes those at run
+// time, so an edit of them compiles nothing while any change of the code changes the key. The cache trusts nothing it finds
 // (SECURITY.md): its directories must be the caller's and private, no link is followed, every
 // object is built in a private staging directory and published whole with its SHA-256 beside
 // it, and an object is loaded only after its bytes, read through the descriptor that is then
@@ -14,11 +17,15 @@
 
 namespace hofa {
 
+// The emit options of the law hofa sim and sweep compile: the C target in double (fast to
+// compile), the code alone (values_at_run_time).
+[[nodiscard]] EmitOptions law_options();
+
 struct CompiledLaw {
   std::string shared_object;  // where it lies in the cache, for messages
   std::string load_path;      // /proc/self/fd/N: the verified file itself, for dlopen
   std::shared_ptr<int> descriptor;  // keeps load_path valid
-  std::string digest;         // the spec's digest, which the object must carry
+  std::string digest;         // the digest the object must carry (none: its values come at run time)
   bool from_cache = false;
   std::string rebuilt_because;  // why a cached object was not used, "" if there was none
   double compile_seconds = 0;

@@ -72,6 +72,14 @@ Law load_law(const Pipeline& pipeline) {
   return Law::load(compiled.load_path, compiled.digest, kVersion);
 }
 
+LoopSettings spec_settings(const Pipeline& pipeline, double margin, const Eigen::VectorXd& lower,
+                           const Eigen::VectorXd& upper) {
+  const auto vector = [](const std::vector<double>& values) {
+    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())));
+  };
+  return {vector(spec_parameter_values(pipeline.model)), vector(spec_gain_values(pipeline.derivation)), margin, lower, upper};
+}
+
 void require_positive(double value, const char* option) {
   if (!(std::isfinite(value) && value > 0)) {
     std::ostringstream text;
@@ -167,7 +175,7 @@ void check_reference_finite(const Pipeline& pipeline, const std::string& spec_pa
 
 int run_sim(const SimArguments& arguments) {
   check_options(arguments);
-  const Pipeline pipeline = watched_pipeline(arguments.spec_path, {}, arguments.limits);
+  const Pipeline pipeline = watched_pipeline(arguments.spec_path, law_options(), arguments.limits);
   SimulationOptions options;
   options.duration = arguments.duration.value_or(pipeline.spec.simulation.duration.value_or(10.0));
   options.rate = arguments.rate;
@@ -178,7 +186,7 @@ int run_sim(const SimArguments& arguments) {
   Eigen::VectorXd lower, upper;
   read_limits(pipeline, lower, upper);
   const Law law = load_law(pipeline);
-  const LoopSettings settings{law.default_parameters(), law.default_gains(), arguments.guard_margin, lower, upper};
+  const LoopSettings settings = spec_settings(pipeline, arguments.guard_margin, lower, upper);
 
   RunReport report = report_for(law, pipeline, options);
   report.limited = settings.limited();

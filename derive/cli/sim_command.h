@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include <hofa/controllers.h>
 #include <hofa/guard.h>
 #include <hofa/law.h>
 #include "cli/conditions.h"
@@ -42,8 +43,14 @@ int run_sim(const SimArguments& arguments);
 // is a file, never "-".
 void check_outputs(const std::vector<const std::string*>& paths, const std::string& plot);
 
-// The law of the pipeline compiled (or from the cache) and loaded, saying which on stderr.
+// The law of the pipeline (derived with law_options()) compiled (or from the cache) and loaded,
+// saying which on stderr.
 [[nodiscard]] Law load_law(const Pipeline& pipeline);
+
+// The loop's settings from the spec, which the compiled law does not embed: its parameter
+// values and gains, with the guard margin and the input limits.
+[[nodiscard]] LoopSettings spec_settings(const Pipeline& pipeline, double margin, const Eigen::VectorXd& lower,
+                                         const Eigen::VectorXd& upper);
 
 // A value a user typed: finite and positive, or hofa::Error naming the option.
 void require_positive(double value, const char* option);

@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "cli/conditions.h"
+#include "cli/law_cache.h"
 #include "cli/sim_command.h"
 #include "pipeline/pipeline.h"
 #include "symbolic/code_block.h"
@@ -167,7 +168,7 @@ void write_results(const SweepHeader& header, const std::vector<TrialRecord>& re
 
 int run_sweep(const SweepArguments& arguments) {
   check_options(arguments);
-  const Pipeline pipeline = watched_pipeline(arguments.spec_path, {}, arguments.limits);
+  const Pipeline pipeline = watched_pipeline(arguments.spec_path, law_options(), arguments.limits);
 
   SweepOptions options;
   options.trials = arguments.trials;
@@ -190,7 +191,7 @@ int run_sweep(const SweepArguments& arguments) {
   Eigen::VectorXd lower, upper;
   read_limits(pipeline, lower, upper);
   const Law law = load_law(pipeline);
-  const LoopSettings settings{law.default_parameters(), law.default_gains(), arguments.guard_margin, lower, upper};
+  const LoopSettings settings = spec_settings(pipeline, arguments.guard_margin, lower, upper);
   if (arguments.tolerance) options.tolerance.assign(static_cast<std::size_t>(law.outputs()), *arguments.tolerance);
 
   std::vector<std::string> controllers{"hofa"};

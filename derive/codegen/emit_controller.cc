@@ -6,6 +6,7 @@
 #include <cassert>
 #include <cctype>
 #include <map>
+#include <set>
 #include <cstdint>
 #include <cstdio>
 #include <sstream>
@@ -46,7 +47,7 @@ class Emitter {
         options_(options),
         model_(*d.model),
         spec_name_(std::move(spec_name)),
-        spec_digest_(std::move(spec_digest)),
+        spec_digest_(options.values_at_run_time ? "" : std::move(spec_digest)),
         ns_(cpp_identifier(options.name.empty() ? d.model->name : options.name) + options.suffix),
         file_(options.file_name(d.model->name)),
         cse_(options.common_subexpressions),
@@ -954,7 +955,8 @@ class Emitter {
     h << code_.str();
     std::vector<std::string> emitted;
     for (const auto& f : functions_) emitted.push_back(f.name);
-    h << "\n}  // namespace " << ns_ << "\n" << law_v1_definition(ns_, emitted, !model_.parameters.empty(), observer_.design != nullptr);
+    h << "\n}  // namespace " << ns_ << "\n" << law_v1_definition(ns_, emitted, !model_.parameters.empty(), observer_.design != nullptr,
+                                                     !options_.values_at_run_time);
     return h.str();
   }
 
@@ -1047,29 +1049,89 @@ class Emitter {
     }
     h << "#define " << macro("DEFAULT_GUARD_MARGIN") << " " << dialect_.literal(detail::kDefaultGuardMargin)
       << "  // |divisor| >= this (Remark 3)\n\n";
-    const SpecValues v = spec_values();
-    const auto array = [&](const std::string& type, const std::string& name, const std::vector<std::string>& values,
-                           const std::string& comment) {
-      if (values.empty()) return;
-      h << "static const " << type << " " << file_ << "_" << name << "[" << values.size() << "] = {" << join(values, ", ")
-        << "};" << (comment.empty() ? "" : "  // " + comment) << "\n";
-    };
-    array(real(), "default_parameters", literals(v.parameters), "the spec's values");
-    array(real(), "default_gains", literals(v.gains), "the spec's design");
-    array(real(), "output_map", literals(v.output_map), "y = C q, column-major");
-    array(real(), "input_map", literals(v.input_map), "u = P u_z, column-major");
-    if (observer_.design != nullptr) {
-      array(real(), "observer_bandwidth", literals(observer_.design->bandwidth), "rad/s per coordinate");
+    for (const CArray& a : c_arrays()) {
+      h << "static const " << a.type << " " << file_ << "_" << a.name << "[" << a.values.size() << "] = {"
+        << join(a.values, ", ") << "};" << (a.comment.empty() ? "" : "  // " + a.comment) << "\n";
     }
-    array("char* const", "state_names", quoted(model_.state_names()), "");
-    array("char* const", "input_names", quoted(model_.input_names), "");
-    array("char* const", "output_names", quoted(v.output_names), "");
-    array("char* const", "parameter_names", quoted(v.parameter_names), "");
-    array("char* const", "gain_names", quoted(v.gain_names), "");
-    array("char* const", "singularity_names", quoted(v.singularity_names), "the guarded divisors");
-    array("char* const", "disturbance_names", quoted(v.disturbance_names), "the coordinates whose q^(m) the observer's d act on");
     h << c_declarations_.str() << "\n#ifdef __cplusplus\n}\n#endif\n\n#endif  // " << guard << "\n";
     return h.str();
+  }
+
+  // The C header's static const arrays; an empty one is left out.
+  struct CArray {
+    std::string type, name;
+    std::vector<std::string> values;
+    std::string comment;
+  };
+  std::vector<CArray> c_arrays() const {
+    const SpecValues v = spec_values();
+    std::vector<int> degrees = degrees_, terms = numerator_terms_;
+    const auto integers = [](const std::vector<int>& values) {
+      std::vector<std::string> texts;
+      for (const int x : values) texts.push_back(std::to_string(x));
+      return texts;
+    };
+    std::vector<CArray> arrays;
+    if (!options_.values_at_run_time) {
+      arrays.push_back({real(), "default_parameters", literals(v.parameters), "the spec's values"});
+      arrays.push_back({real(), "default_gains", literals(v.gains), "the spec's design"});
+    }
+    arrays.push_back({real(), "output_map", literals(v.output_map), "y = C q, column-major"});
+    arrays.push_back({real(), "input_map", literals(v.input_map), "u = P u_z, column-major"});
+    if (observer_.design != nullptr) {
+      arrays.push_back({real(), "observer_bandwidth", literals(observer_.design->bandwidth), "rad/s per coordinate"});
+    }
+    arrays.push_back({"int", "output_degrees", integers(degrees), "d_o, the characteristic's degree"});
+    arrays.push_back({"int", "numerator_terms", integers(terms), "p_o + 1"});
+    arrays.push_back({"char* const", "state_names", quoted(model_.state_names()), ""});
+    arrays.push_back({"char* const", "input_names", quoted(model_.input_names), ""});
+    arrays.push_back({"char* const", "output_names", quoted(v.output_names), ""});
+    arrays.push_back({"char* const", "parameter_names", quoted(v.parameter_names), ""});
+    arrays.push_back({"char* const", "gain_names", quoted(v.gain_names), ""});
+    arrays.push_back({"char* const", "singularity_names", quoted(v.singularity_names), "the guarded divisors"});
+    arrays.push_back({"char* const", "disturbance_names", quoted(v.disturbance_names),
+                      "the coordinates whose q^(m) the observer's d act on"});
+    arrays.erase(std::remove_if(arrays.begin(), arrays.end(), [](const CArray& a) { return a.values.empty(); }),
+                 arrays.end());
+    return arrays;
+  }
+
+  // The C law as law_abi.h's struct, for hofa sim (double only): its entry point, defined where
+  // law_abi.h is included first.
+  std::string c_law_entry() const {
+    std::set<std::string> arrays;
+    for (const CArray& a : c_arrays()) arrays.insert(a.name);
+    const auto quote = [](const std::string& text) { return "\"" + text + "\""; };
+    const std::map<std::string, std::string> scalars = {
+        {"abi_version", "HOFA_LAW_ABI_VERSION"}, {"model", quote(model_.name)}, {"tool_version", quote(kVersion)},
+        {"spec_digest", quote(spec_digest_)}, {"method", quote(method_name(d_.method))},
+        {"reference_jet_count", macro("REFERENCE_JETS")}, {"output_jet_count", macro("OUTPUT_JETS")},
+        {"state_size", macro("STATE_SIZE")}};
+    std::ostringstream c;
+    c << "\n#ifdef HOFA_LAW_V1_DEFINED\n#if HOFA_LAW_ABI_VERSION != " << kLawAbiVersion << "\n"
+      << "#error \"this law fills law ABI version " << kLawAbiVersion << ": derive it again\"\n#endif\n\n"
+      << "// The law as the plain-C struct of law_abi.h, for hofa sim (a field this law has no function\n"
+      << "// or array for stays NULL).\n"
+      << "const hofa_law_v1* hofa_law_v1_entry(void) {\n  static const hofa_law_v1 law = {\n";
+    for (const LawDatum& d : law_data()) {
+      std::string value;
+      if (const auto found = scalars.find(d.name); found != scalars.end()) {
+        value = found->second;
+      } else if (d.type == "int") {
+        const bool observed = observer_.design != nullptr;
+        value = d.needs_observer && !observed ? "0" : macro(d.name);
+      } else if (arrays.count(d.name)) {
+        value = file_ + "_" + d.name;
+      } else {
+        continue;  // NULL
+      }
+      c << "      ." << d.name << " = " << value << ",\n";
+    }
+    for (const EmittedFunction& f : functions_) {
+      if (law_function(f.name).in_c_view) c << "      ." << f.name << " = " << law(f.name) << ",\n";
+    }
+    c << "  };\n  return &law;\n}\n#endif  // HOFA_LAW_V1_DEFINED\n";
+    return c.str();
   }
 
   std::string c_source() const {
@@ -1103,6 +1165,7 @@ class Emitter {
         << "}\n";
     }
     c << code;
+    if (!dialect_.single) c << c_law_entry();
     return c.str();
   }
 
@@ -1205,15 +1268,10 @@ class Emitter {
   SpecValues spec_values() const {
     const auto& p = d_.partition;
     SpecValues v;
-    for (const auto& par : model_.parameters) {
-      v.parameters.push_back(par.value.to_double());
-      v.parameter_names.push_back(par.name);
-    }
-    for (const auto& loop : d_.loops) {
-      v.output_names.push_back(loop.output);
-      for (const auto* family : {&loop.characteristic, &loop.numerator})
-        for (const auto& c : *family) v.gains.push_back(c.to_double());
-    }
+    v.parameters = spec_parameter_values(model_);
+    v.gains = spec_gain_values(d_);
+    for (const auto& par : model_.parameters) v.parameter_names.push_back(par.name);
+    for (const auto& loop : d_.loops) v.output_names.push_back(loop.output);
     for (std::size_t o = 0; o < d_.a.size(); ++o)
       for (const auto* family : {&d_.a[o], &d_.b[o]})
         for (const auto& g : *family) v.gain_names.push_back(g.get_name());
@@ -1237,6 +1295,12 @@ class Emitter {
       << "inline constexpr const char* kMethod = \"" << method_name(d_.method) << "\";\n"
       << "inline constexpr const char* kToolVersion = \"" << kVersion << "\";\n"
       << "inline constexpr const char* kSpecDigest = \"" << spec_digest_ << "\";  // FNV-1a 64 of the spec's canonical text\n";
+    if (options_.values_at_run_time) {  // hofa sim's law: the caller passes them
+      h << "// The spec's parameter values and gains are given at run time: none is embedded.\n"
+        << "inline constexpr double kOutputMap[] = {" << join(output_map, ", ") << "};  // y = C q, column-major\n"
+        << "inline constexpr double kInputMap[] = {" << join(input_map, ", ") << "};  // u = P u_z, column-major\n";
+      return;
+    }
     if (!parameter_values.empty()) {
       h << "inline constexpr double kDefaultParameters[] = {" << join(parameter_values, ", ") << "};  // the spec's values\n";
     }
@@ -1268,6 +1332,20 @@ class Emitter {
 };
 
 }  // namespace
+
+std::vector<double> spec_parameter_values(const Model& model) {
+  std::vector<double> values;
+  for (const auto& parameter : model.parameters) values.push_back(parameter.value.to_double());
+  return values;
+}
+
+std::vector<double> spec_gain_values(const Derivation& derivation) {
+  std::vector<double> values;
+  for (const auto& loop : derivation.loops)
+    for (const auto* family : {&loop.characteristic, &loop.numerator})
+      for (const auto& c : *family) values.push_back(c.to_double());
+  return values;
+}
 
 std::string spec_digest(const std::string& source) {
   std::uint64_t hash = 14695981039346656037ULL;  // FNV-1a 64

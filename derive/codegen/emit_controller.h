@@ -35,6 +35,9 @@ struct EmitOptions {
   std::string suffix;                 // appended to the namespace and file names
   Dialect dialect;                    // C++ (the header), or the C target's <model>.h and <model>.c
   std::string name;                   // in place of the model's in those names (empty: the model's)
+  // hofa sim's law: the spec's parameter values, gains and digest are not embedded (the caller
+  // passes them at run time), so that its text, the law cache's key, is the code alone.
+  bool values_at_run_time = false;
 
   // The name of the files, the namespace and the C functions: <name or model><suffix>.
   [[nodiscard]] std::string file_name(const std::string& model) const { return (name.empty() ? model : name) + suffix; }
@@ -53,6 +56,11 @@ struct ObserverEmission {
 [[nodiscard]] Emission emit_controller(const Derivation& derivation, const std::string& spec_name,
                                        const std::string& spec_identity, const EmitOptions& options = {},
                                        const ObserverEmission& observer = {});
+
+// The spec's parameter values and its design's gains (per output: the characteristic
+// a_0..a_{d-1}, then the numerator b_0..b_p), in the layouts of Parameters and Gains.
+[[nodiscard]] std::vector<double> spec_parameter_values(const Model& model);
+[[nodiscard]] std::vector<double> spec_gain_values(const Derivation& derivation);
 
 // FNV-1a 64 of the bytes, as 16 hex digits.
 [[nodiscard]] std::string spec_digest(const std::string& source);

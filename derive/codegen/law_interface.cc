@@ -213,8 +213,10 @@ const std::vector<LawDatum>& law_data() {
       {"const int*", "output_degrees", "kOutputDegrees", false, "outputs: d_o, the characteristic's degree"},
       {"const int*", "numerator_terms", "kNumeratorTerms", false,
        "outputs: p_o + 1; gains hold a_0..a_{d-1}, b_0..b_p per output"},
-      {"const double*", "default_parameters", "kDefaultParameters", true, "parameters (NULL if none)"},
-      {"const double*", "default_gains", "kDefaultGains", false, "gains"},
+      {"const double*", "default_parameters", "kDefaultParameters", true, "parameters (NULL if none, or given at run time)",
+       false, "nullptr", true},
+      {"const double*", "default_gains", "kDefaultGains", false, "gains (NULL if given at run time)", false, "nullptr",
+       true},
       {"const double*", "output_map", "kOutputMap", false, "outputs x coordinates: y = C q"},
       {"const double*", "input_map", "kInputMap", false, "inputs x inputs: u = P u_z"},
       {"int", "disturbances", "kDisturbances", false,
@@ -269,7 +271,7 @@ std::string law_abi_header() {
 }
 
 std::string law_v1_definition(const std::string& ns, const std::vector<std::string>& emitted, bool has_parameters,
-                              bool has_observer) {
+                              bool has_observer, bool has_spec_values) {
   std::ostringstream c;
   c << "\n#ifdef HOFA_LAW_V1_DEFINED\nnamespace " << ns << " {\n\n"
     << "static_assert(HOFA_LAW_ABI_VERSION == " << kLawAbiVersion << ", \"this law fills law ABI version "
@@ -281,7 +283,8 @@ std::string law_v1_definition(const std::string& ns, const std::vector<std::stri
     << "  static const hofa_law_v1 law = [] {\n"
     << "    hofa_law_v1 c{};\n";
   for (const LawDatum& d : law_data()) {
-    const bool absent = (d.needs_parameters && !has_parameters) || (d.needs_observer && !has_observer);
+    const bool absent = (d.needs_parameters && !has_parameters) || (d.needs_observer && !has_observer) ||
+                        (d.spec_value && !has_spec_values);
     c << "    c." << d.name << " = " << (absent ? d.absent : d.value) << ";\n";
   }
   for (const LawFunction& f : law_functions()) {

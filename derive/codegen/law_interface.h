@@ -63,6 +63,7 @@ struct LawDatum {
   std::string comment;
   bool needs_observer = false;  // `absent` in a law without an observer
   std::string absent = "nullptr";
+  bool spec_value = false;  // NULL in a law whose spec values come at run time (hofa sim's)
 };
 [[nodiscard]] const std::vector<LawDatum>& law_data();
 
@@ -76,8 +77,9 @@ constexpr int kLawAbiVersion = 4;
 [[nodiscard]] std::string law_abi_header();
 
 // `<namespace>::law_v1()` and the C entry point, for a law whose header defines the functions
-// named in `emitted` (the others stay NULL) and has parameters or not.
+// named in `emitted` (the others stay NULL), has parameters, an observer and embedded spec
+// values (kDefaultParameters, kDefaultGains) or not.
 [[nodiscard]] std::string law_v1_definition(const std::string& ns, const std::vector<std::string>& emitted,
-                                            bool has_parameters, bool has_observer);
+                                            bool has_parameters, bool has_observer, bool has_spec_values = true);
 
 }  // namespace hofa

@@ -39,13 +39,24 @@ std::vector<std::string> Law::names(const char* const* list, int count) {
   return result;
 }
 
+// A law built for hofa sim carries no spec values: its caller has them.
+void Law::require_defaults() const {
+  if (law_->default_gains == nullptr || (law_->parameters > 0 && law_->default_parameters == nullptr)) {
+    throw Error({}, std::string("the law of ") + law_->model + " carries no default values (they are given at run time)");
+  }
+}
+
 Eigen::VectorXd Law::default_parameters() const {
+  require_defaults();
   Eigen::VectorXd p(law_->parameters);
   for (int i = 0; i < law_->parameters; ++i) p[i] = law_->default_parameters[i];
   return p;
 }
 
-Eigen::VectorXd Law::default_gains() const { return Eigen::Map<const Eigen::VectorXd>(law_->default_gains, law_->gains); }
+Eigen::VectorXd Law::default_gains() const {
+  require_defaults();
+  return Eigen::Map<const Eigen::VectorXd>(law_->default_gains, law_->gains);
+}
 
 Eigen::MatrixXd Law::reference_jets(double t) const {
   Eigen::MatrixXd r(law_->outputs, law_->reference_jet_count);

@@ -570,3 +570,62 @@ int planar_quadrotor_rejecting_law(const double* state, const double* reference,
   for (int i = 0; i < 2; ++i) input[i] = result[i];
   return activations;
 }
+
+#ifdef HOFA_LAW_V1_DEFINED
+#if HOFA_LAW_ABI_VERSION != 4
+#error "this law fills law ABI version 4: derive it again"
+#endif
+
+// The law as the plain-C struct of law_abi.h, for hofa sim (a field this law has no function
+// or array for stays NULL).
+const hofa_law_v1* hofa_law_v1_entry(void) {
+  static const hofa_law_v1 law = {
+      .abi_version = HOFA_LAW_ABI_VERSION,
+      .model = "planar_quadrotor",
+      .tool_version = "0.1.0",
+      .spec_digest = "62c193e062bc282c",
+      .method = "modified HOFA (Sec. III, Assumption 2)",
+      .order = PLANAR_QUADROTOR_ORDER,
+      .coordinates = PLANAR_QUADROTOR_COORDINATES,
+      .inputs = PLANAR_QUADROTOR_INPUTS,
+      .state_size = PLANAR_QUADROTOR_STATE_SIZE,
+      .parameters = PLANAR_QUADROTOR_PARAMETERS,
+      .outputs = PLANAR_QUADROTOR_OUTPUTS,
+      .reference_jet_count = PLANAR_QUADROTOR_REFERENCE_JETS,
+      .gains = PLANAR_QUADROTOR_GAINS,
+      .output_jet_count = PLANAR_QUADROTOR_OUTPUT_JETS,
+      .uz1 = PLANAR_QUADROTOR_UZ1,
+      .uz2 = PLANAR_QUADROTOR_UZ2,
+      .singularities = PLANAR_QUADROTOR_SINGULARITIES,
+      .state_names = planar_quadrotor_state_names,
+      .input_names = planar_quadrotor_input_names,
+      .output_names = planar_quadrotor_output_names,
+      .parameter_names = planar_quadrotor_parameter_names,
+      .gain_names = planar_quadrotor_gain_names,
+      .singularity_names = planar_quadrotor_singularity_names,
+      .output_degrees = planar_quadrotor_output_degrees,
+      .numerator_terms = planar_quadrotor_numerator_terms,
+      .default_parameters = planar_quadrotor_default_parameters,
+      .default_gains = planar_quadrotor_default_gains,
+      .output_map = planar_quadrotor_output_map,
+      .input_map = planar_quadrotor_input_map,
+      .disturbances = PLANAR_QUADROTOR_DISTURBANCES,
+      .disturbance_jets = PLANAR_QUADROTOR_DISTURBANCE_JETS,
+      .disturbance_names = planar_quadrotor_disturbance_names,
+      .observer_bandwidth = planar_quadrotor_observer_bandwidth,
+      .plant = planar_quadrotor_plant,
+      .plant_parts = planar_quadrotor_plant_parts,
+      .leftover_law = planar_quadrotor_leftover_law,
+      .exact_law = planar_quadrotor_exact_law,
+      .paper_law = planar_quadrotor_paper_law,
+      .input_map_at = planar_quadrotor_input_map_at,
+      .saturated_law = planar_quadrotor_saturated_law,
+      .output_jets = planar_quadrotor_output_jets,
+      .singularity_measures = planar_quadrotor_singularity_measures,
+      .reference_jets = planar_quadrotor_reference_jets,
+      .observer_step = planar_quadrotor_observer_step,
+      .rejecting_law = planar_quadrotor_rejecting_law,
+  };
+  return &law;
+}
+#endif  // HOFA_LAW_V1_DEFINED

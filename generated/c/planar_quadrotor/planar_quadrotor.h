@@ -48,6 +48,8 @@ static const double planar_quadrotor_input_map[4] = {1.0, 0.0, 0.0,
     1.0};  // u = P u_z, column-major
 static const double planar_quadrotor_observer_bandwidth[3] = {30.0, 30.0,
     30.0};  // rad/s per coordinate
+static const int planar_quadrotor_output_degrees[2] = {4, 2};  // d_o, the characteristic's degree
+static const int planar_quadrotor_numerator_terms[2] = {3, 2};  // p_o + 1
 static const char* const planar_quadrotor_state_names[6] = {"x", "z", "theta", "x'", "z'",
     "theta'"};
 static const char* const planar_quadrotor_input_names[2] = {"u1", "u2"};

@@ -41,6 +41,8 @@ class Law {
   [[nodiscard]] detail::GainsLayout gains_layout() const {
     return {law_->outputs, law_->output_degrees, law_->numerator_terms};
   }
+  // The spec's values the law embeds; throws hofa::Error for a law that embeds none (hofa sim's,
+  // derived with values_at_run_time: its caller passes the spec's).
   [[nodiscard]] Eigen::VectorXd default_parameters() const;
   [[nodiscard]] Eigen::VectorXd default_gains() const;
 
@@ -52,6 +54,7 @@ class Law {
                                       const Eigen::VectorXd& parameters) const;
 
  private:
+  void require_defaults() const;
   static std::vector<std::string> names(const char* const* list, int count);
   const hofa_law_v1* law_;
   std::shared_ptr<void> library_;  // keeps a loaded shared object open

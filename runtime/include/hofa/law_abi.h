@@ -73,8 +73,8 @@ typedef struct hofa_law_v1 {
   const char* const* singularity_names; /* singularities (NULL if none) */
   const int* output_degrees; /* outputs: d_o, the characteristic's degree */
   const int* numerator_terms; /* outputs: p_o + 1; gains hold a_0..a_{d-1}, b_0..b_p per output */
-  const double* default_parameters; /* parameters (NULL if none) */
-  const double* default_gains; /* gains */
+  const double* default_parameters; /* parameters (NULL if none, or given at run time) */
+  const double* default_gains; /* gains (NULL if given at run time) */
   const double* output_map; /* outputs x coordinates: y = C q */
   const double* input_map; /* inputs x inputs: u = P u_z */
   int disturbances; /* the observer's lumped disturbances' jets, d, d', ... per name (0 without one) */
