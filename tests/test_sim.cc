@@ -92,8 +92,9 @@ TEST_F(Sim, SecondRunUsesTheCachedLawWithoutRecompiling) {
 // The law cache is keyed by the code alone: each spec key edited in turn reuses the seed's
 // compiled law exactly when the edit leaves the code as it was (values hofa sim passes at run
 // time: gains of the same degrees, parameter values, the start, the duration, the limits, units,
-// comments) and compiles otherwise (references, dynamics, a numerator's degree, the observer,
-// the inputs, the name). A reused law gives what a fresh build of the edited spec gives.
+// comments) and compiles otherwise: the references' unit alone for a reference, the code for
+// the dynamics, a numerator's degree, the observer, the inputs, the name. A reused law gives
+// what a fresh build of the edited spec gives.
 TEST_F(Sim, AnEditCompilesExactlyWhenItChangesTheCode) {
   // Edited in place, as a user does: the same file name (which the header's first line names).
   const std::string seed_text = slurp(seed());
@@ -137,6 +138,10 @@ TEST_F(Sim, AnEditCompilesExactlyWhenItChangesTheCode) {
     ASSERT_EQ(run.status, 0) << edit.key << ": " << run.err;
     if (edit.compiles) {
       EXPECT_EQ(run.err.rfind("hofa: compiled law ", 0), 0u) << edit.key << ": " << run.err;
+      // A reference edit compiles the references' unit alone; the rest compiles the code.
+      const bool references_only = std::string(edit.key) == "control: reference";
+      EXPECT_EQ(run.err.find(" (the references; the code from cache)\n") != std::string::npos, references_only)
+          << edit.key << ": " << run.err;
       continue;
     }
     EXPECT_EQ(run.err, "hofa: law from cache " + fs::canonical(seed_law).string() + "\n") << edit.key;
@@ -161,9 +166,12 @@ TEST_F(Sim, TheLoaderRefusesALawBuiltFromAnotherSpecOrVersion) {
   const fs::path so = only_shared_object(dir / "cache");
   // hofa sim's law (the C target's, beside the object) carries no spec digest and no default
   // values: they come at run time, and the cache is keyed by the code alone.
-  const std::string source = slurp(so.parent_path() / "planar_quadrotor.c");
+  fs::path code;  // the code's unit, cached under objects/
+  for (const auto& entry : fs::directory_iterator(dir / "cache/objects"))
+    if (entry.path().filename().string().rfind("planar_quadrotor-code-", 0) == 0) code = entry.path();
+  const std::string source = slurp(code / "planar_quadrotor.c");
   EXPECT_NE(source.find(".spec_digest = \"\","), std::string::npos);
-  EXPECT_EQ(slurp(so.parent_path() / "planar_quadrotor.h").find("default_gains"), std::string::npos);
+  EXPECT_EQ(slurp(code / "planar_quadrotor.h").find("default_gains"), std::string::npos);
   const hofa::Law law = hofa::Law::load(so.string(), "", HOFA_VERSION);
   EXPECT_THROW((void)law.default_gains(), hofa::Error);  // the caller has the spec's
   EXPECT_EQ(law.model(), "planar_quadrotor");

@@ -130,25 +130,30 @@ std::string read_trusted(int directory, const char* name, std::string& bytes, st
   return "";
 }
 
-// The verified object of a cache entry, or a reason why there is none.
+// The verified object of a cache entry (its bytes, and the descriptor they were read through),
+// or a reason why there is none.
 struct Verified {
   std::shared_ptr<int> descriptor;
   std::string problem;
+  std::string bytes;
 };
 
-Verified verify_entry(const std::string& entry) {
+Verified verify_entry(const std::string& entry, const char* object_name = kObject) {
   const int directory = ::open(entry.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-  if (directory < 0) return {nullptr, errno == ENOENT ? "" : "the entry is not a directory"};
+  if (directory < 0) return {nullptr, errno == ENOENT ? "" : "the entry is not a directory", ""};
   const std::shared_ptr<int> owner = own(directory);
   struct stat s {};
-  if (::fstat(directory, &s) != 0) return {nullptr, "the entry cannot be examined"};
-  if (const std::string why = untrusted(s); !why.empty()) return {nullptr, "the entry is " + why};
-  std::string object, recorded;
+  if (::fstat(directory, &s) != 0) return {nullptr, "the entry cannot be examined", ""};
+  if (const std::string why = untrusted(s); !why.empty()) return {nullptr, "the entry is " + why, ""};
+  std::string recorded;
   Verified verified;
-  if (std::string why = read_trusted(directory, kObject, object, &verified.descriptor); !why.empty()) return {nullptr, why};
-  if (std::string why = read_trusted(directory, kObjectHash, recorded); !why.empty()) return {nullptr, why};
-  if (object.empty()) return {nullptr, "the object is empty"};
-  if (recorded != sha256_hex(object) + "\n") return {nullptr, "the object does not match its recorded SHA-256"};
+  const std::string hash_name = std::string(object_name) + ".sha256";
+  if (std::string why = read_trusted(directory, object_name, verified.bytes, &verified.descriptor); !why.empty()) {
+    return {nullptr, why, ""};
+  }
+  if (std::string why = read_trusted(directory, hash_name.c_str(), recorded); !why.empty()) return {nullptr, why, ""};
+  if (verified.bytes.empty()) return {nullptr, "the object is empty", ""};
+  if (recorded != sha256_hex(verified.bytes) + "\n") return {nullptr, "the object does not match its recorded SHA-256", ""};
   return verified;
 }
 
@@ -159,21 +164,16 @@ std::vector<std::string> compiler() {
   return words;
 }
 
-// Compiles the law into a fresh private staging directory and returns it.
-std::string build(const std::string& root, const Pipeline& pipeline) {
+// Writes `files` into a fresh private staging directory, runs the compiler there with
+// `arguments` (`@/` standing for the directory) to make `object`, records its SHA-256 beside it
+// and returns the directory.
+std::string build(const std::string& root, const std::vector<GeneratedFile>& files,
+                  const std::vector<std::string>& arguments, const char* object) {
   const std::string staging = make_staging_directory(root, kStagingName);
   try {
-    for (const GeneratedFile& file : pipeline.emission.files) write_new_file(staging + "/" + file.name, file.content, 0600);
-    write_new_file(staging + "/law_abi.h", kLawAbiText, 0600);
-    // The C target's law (law_options()): C99, no Eigen to parse, compiled as C by the C++
-    // compiler's driver; its hofa_law_v1_entry is defined where law_abi.h comes first.
-    write_new_file(staging + "/plugin.c", "// The shared-object entry of the law (hofa sim).\n#include \"law_abi.h\"\n"
-                                     "#include \"" + pipeline.model.name + ".c\"\n");
+    for (const GeneratedFile& file : files) write_new_file(staging + "/" + file.name, file.content, 0600);
     std::vector<std::string> command = compiler();
-    for (const char* a : {"-x", "c", "-std=c99", "-O2", "-shared", "-fPIC", "-o"}) command.push_back(a);
-    command.push_back(staging + "/" + kObject);
-    command.push_back(staging + "/plugin.c");
-    command.push_back("-lm");
+    for (const std::string& a : arguments) command.push_back(a.rfind("@/", 0) == 0 ? staging + a.substr(1) : a);
     const ProcessResult result = run_process(command);
     write_new_file(staging + "/compile.log", result.output + result.errors, 0600);
     if (result.exit_status != 0) {
@@ -182,14 +182,15 @@ std::string build(const std::string& root, const Pipeline& pipeline) {
       fail("", "compiling the law failed (" + words + "):\n" + result.output + result.errors);
     }
     // The compiler creates the object as the umask allows (0775 under umask 002): private here.
-    if (::chmod((staging + "/" + kObject).c_str(), 0700) != 0) fail(staging, "the compiler wrote no object");
-    std::string object;
+    const std::string path = staging + "/" + object;
+    if (::chmod(path.c_str(), 0700) != 0) fail(staging, "the compiler wrote no object");
+    std::string bytes;
     const int directory = ::open(staging.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
     const std::shared_ptr<int> owner = own(directory);
-    if (directory < 0 || !read_trusted(directory, kObject, object).empty() || object.empty()) {
+    if (directory < 0 || !read_trusted(directory, object, bytes).empty() || bytes.empty()) {
       fail(staging, "the compiler wrote no object");
     }
-    write_new_file(staging + "/" + kObjectHash, sha256_hex(object) + "\n", 0600);
+    write_new_file(path + ".sha256", sha256_hex(bytes) + "\n", 0600);
   } catch (...) {
     std::error_code ignored;
     std::filesystem::remove_all(staging, ignored);
@@ -199,14 +200,27 @@ std::string build(const std::string& root, const Pipeline& pipeline) {
 }
 
 // Moves the staged entry into place, unless a concurrent run published a good one first.
-void publish(const std::string& staging, const std::string& entry) {
+void publish(const std::string& staging, const std::string& entry, const char* object) {
   if (::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, entry.c_str(), RENAME_NOREPLACE) == 0) return;
-  if (errno == EEXIST && verify_entry(entry).descriptor) {
+  if (errno == EEXIST && verify_entry(entry, object).descriptor) {
     std::error_code ignored;
     std::filesystem::remove_all(staging, ignored);
     return;
   }
   publish_directory(staging, entry);  // replaces the bad one atomically
+}
+
+// The verified object of `entry`, compiled from `files` by `arguments` first if the entry has
+// none (or a bad one); `reused` says which.
+Verified cached_object(const std::string& root, const std::string& entry, const std::vector<GeneratedFile>& files,
+                       const std::vector<std::string>& arguments, const char* object, bool* reused) {
+  Verified verified = verify_entry(entry, object);
+  *reused = verified.descriptor != nullptr;
+  if (*reused) return verified;
+  publish(build(root, files, arguments, object), entry, object);
+  verified = verify_entry(entry, object);
+  if (!verified.descriptor) fail(entry, "the compiled law does not verify: " + verified.problem);
+  return verified;
 }
 
 }  // namespace
@@ -233,18 +247,41 @@ EmitOptions law_options() {
   EmitOptions options;
   options.values_at_run_time = true;
   options.dialect.c = true;
+  options.references_apart = true;
   return options;
 }
 
+// The law in two units (law_options()): the code (<model>.c with law_abi.h, keyed by its
+// sources) and the references (<model>_references.c with the header), each compiled to a cached
+// object, linked into law.so, cached under the key of both; a reference edit compiles its unit
+// only. Every object is verified against its SHA-256 before it is linked or loaded, and linked
+// from the verified bytes themselves.
 CompiledLaw compile_law(const Pipeline& pipeline) {
   CompiledLaw law;
   law.digest = "";  // law_options(): the spec's digest is not embedded
-  // Keyed by what is compiled: the generated sources, which carry the tool version and change
-  // with the generator itself, and none of the values hofa sim passes at run time.
-  std::string sources;
-  for (const GeneratedFile& file : pipeline.emission.files) sources += file.name + '\n' + file.content;
+  const std::string& model = pipeline.model.name;
+  const GeneratedFile* header = nullptr;
+  const GeneratedFile* code = nullptr;
+  const GeneratedFile* references = nullptr;
+  for (const GeneratedFile& file : pipeline.emission.files) {
+    if (file.name == model + ".h") header = &file;
+    if (file.name == model + ".c") code = &file;
+    if (file.name == model + "_references.c") references = &file;
+  }
+  if (!header || !code || !references) throw std::logic_error("compile_law: the pipeline was not derived with law_options()");
+  const GeneratedFile abi{"law_abi.h", kLawAbiText};
+  const GeneratedFile plugin{"plugin.c", "// The shared-object entry of the law (hofa sim).\n#include \"law_abi.h\"\n"
+                                         "#include \"" + model + ".c\"\n"};
+  const auto key = [](const std::vector<const GeneratedFile*>& files) {
+    std::string sources;
+    for (const GeneratedFile* file : files) sources += file->name + '\n' + file->content + '\0';
+    return sha256_hex(sources).substr(0, 32);
+  };
+  // Keyed by what is compiled (which carries the tool version and changes with the generator)
+  // and nothing else: none of the values hofa sim passes at run time.
+  const std::string code_key = key({header, code, &abi, &plugin}), references_key = key({header, references});
   const std::string root = private_directory(law_cache_directory());
-  const std::string entry = root + "/" + pipeline.model.name + "-" + sha256_hex(sources + kLawAbiText).substr(0, 32);
+  const std::string entry = root + "/" + model + "-" + sha256_hex(code_key + references_key).substr(0, 32);
   law.shared_object = entry + "/" + kObject;
   Verified verified = verify_entry(entry);
   law.from_cache = verified.descriptor != nullptr;
@@ -252,7 +289,24 @@ CompiledLaw compile_law(const Pipeline& pipeline) {
     law.rebuilt_because = verified.problem;
     const auto start = std::chrono::steady_clock::now();
     remove_stale_staging(root, kStagingName);
-    publish(build(root, pipeline), entry);
+    const std::string objects = private_directory(root + "/objects");
+    const std::vector<std::string> compile = {"-x", "c", "-std=c99", "-O2", "-fPIC", "-c", "-o"};
+    const auto arguments = [&](const char* object, const std::string& source) {
+      std::vector<std::string> a = compile;
+      a.push_back(std::string("@/") + object);
+      a.push_back("@/" + source);
+      return a;
+    };
+    bool reused = false;
+    const Verified code_object = cached_object(root, objects + "/" + model + "-code-" + code_key, {*header, *code, abi, plugin},
+                                               arguments("code.o", "plugin.c"), "code.o", &law.code_from_cache);
+    const Verified references_object =
+        cached_object(root, objects + "/" + model + "-references-" + references_key, {*header, *references},
+                      arguments("references.o", references->name), "references.o", &reused);
+    // Linked from the verified bytes, copied into the staging directory.
+    publish(build(root, {{"code.o", code_object.bytes}, {"references.o", references_object.bytes}},
+                  {"-shared", "-o", std::string("@/") + kObject, "@/code.o", "@/references.o", "-lm"}, kObject),
+            entry, kObject);
     verified = verify_entry(entry);
     if (!verified.descriptor) fail(entry, "the compiled law does not verify: " + verified.problem);
     law.compile_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

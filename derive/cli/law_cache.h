@@ -27,6 +27,7 @@ struct CompiledLaw {
   std::shared_ptr<int> descriptor;  // keeps load_path valid
   std::string digest;         // the digest the object must carry (none: its values come at run time)
   bool from_cache = false;
+  bool code_from_cache = false;  // compiled, but only the references: the code's object was cached
   std::string rebuilt_because;  // why a cached object was not used, "" if there was none
   double compile_seconds = 0;
 };

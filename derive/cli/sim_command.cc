@@ -68,6 +68,7 @@ Law load_law(const Pipeline& pipeline) {
   }
   std::cerr << (compiled.from_cache ? "hofa: law from cache " : "hofa: compiled law ") << compiled.shared_object;
   if (!compiled.from_cache) std::cerr << " in " << compiled.compile_seconds << " s";
+  if (!compiled.from_cache && compiled.code_from_cache) std::cerr << " (the references; the code from cache)";
   std::cerr << "\n";
   return Law::load(compiled.load_path, compiled.digest, kVersion);
 }

@@ -38,6 +38,9 @@ struct EmitOptions {
   // hofa sim's law: the spec's parameter values, gains and digest are not embedded (the caller
   // passes them at run time), so that its text, the law cache's key, is the code alone.
   bool values_at_run_time = false;
+  // The C target's reference_jets in a unit of its own, <name>_references.c (hofa sim's law: a
+  // reference edit recompiles that unit only).
+  bool references_apart = false;
 
   // The name of the files, the namespace and the C functions: <name or model><suffix>.
   [[nodiscard]] std::string file_name(const std::string& model) const { return (name.empty() ? model : name) + suffix; }

@@ -510,7 +510,7 @@ check_concurrency() {
   ((compiled >= 2)) || problems+="only $compiled of the 4 runs compiled: they did not overlap"$'\n'
   entries=$(find "$cache" -mindepth 1 -maxdepth 1 -name 'planar_quadrotor-*' 2>/dev/null)
   check "$role: 4 simultaneous runs on an empty cache ($compiled compiling at once) all succeed alike" \
-    nothing "$problems" --and holds_only "$cache" "$(basename "${entries:-none}")" \
+    nothing "$problems" --and holds_only "$cache" objects "$(basename "${entries:-none}")" \
     --and entry_whole "$role" "${entries:-none}"
 
   run_hofa "$role" "HOFA_CACHE_DIR=$cache" sim "$SPEC" --duration 0.1
@@ -521,9 +521,10 @@ check_concurrency() {
   check "$role: CXX='c++ -g' (a compiler with an argument) works" exit_is 0 --and stderr_has "hofa: compiled law"
 
   run_hofa "$role" "HOFA_CACHE_DIR=$home/cache-quote" "CXX=c++ '-DX=1" sim "$SPEC" --duration 0.1
-  local quote_ok="" published=()  # a failed compile publishes nothing and leaves no staging
+  # A failed compile publishes nothing and leaves no staging (objects/ holds the cached units).
+  local quote_ok="" published=(objects)
   if [[ $RC -eq 0 ]]; then
-    published=("$(basename "${ENTRY[$role]}")")
+    published+=("$(basename "${ENTRY[$role]}")")
   elif ! grep -qF "compiling the law failed" "$ERR_FILE"; then
     quote_ok="exit status $RC without 'compiling the law failed'"
   fi
