@@ -91,10 +91,11 @@ TEST_F(Sim, SecondRunUsesTheCachedLawWithoutRecompiling) {
 
 // The law cache is keyed by the code alone: each spec key edited in turn reuses the seed's
 // compiled law exactly when the edit leaves the code as it was (values hofa sim passes at run
-// time: gains of the same degrees, parameter values, the start, the duration, the limits, units,
-// comments) and compiles otherwise: the references' unit alone for a reference, the code for
-// the dynamics, a numerator's degree, the observer, the inputs, the name. A reused law gives
-// what a fresh build of the edited spec gives.
+// time: gains of the same degrees, parameter values, the start, the duration, the limits; units,
+// comments, a partition the search finds anyway) and compiles otherwise: the references' unit
+// alone for a reference; the code for the dynamics, a numerator's degree, the observer, the
+// inputs, the coordinates, the name. (The order cannot change alone: the dynamics are of order
+// 2.) A reused law gives what a fresh build of the edited spec gives.
 TEST_F(Sim, AnEditCompilesExactlyWhenItChangesTheCode) {
   // Edited in place, as a user does: the same file name (which the header's first line names).
   const std::string seed_text = slurp(seed());
@@ -120,11 +121,14 @@ TEST_F(Sim, AnEditCompilesExactlyWhenItChangesTheCode) {
       {"limits", "units:", "limits: {u1: [0, 30]}\nunits:", false},
       {"units", "units: {x: m,", "units: {x: ft,", false},
       {"a comment", "name: planar_quadrotor", "# tuned\nname: planar_quadrotor", false},
+      {"hofa (left to the partition search, which finds the same)", "hofa:\n  z1: [x]\n  z2: [z, theta]\n  uz1: [u1]\n  uz2: [u2]\n",
+       "", false},
       {"control: reference", "reference: sin(t)", "reference: sin(2*t)", true},
       {"control: the numerator's degree", "transfer: 36/(s+6)^2", "transfer: (s+36)/(s+6)^2", true},
       {"dynamics", "theta: u2", "theta: 2*u2", true},
       {"observer", "observer: {bandwidth: 30", "observer: {bandwidth: 40", true},
       {"inputs", "u2", "tau", true},
+      {"coordinates", "theta", "phi", true},
       {"name", "name: planar_quadrotor", "name: planar_quadrotor_b", true},
   };
   for (const Edit& edit : edits) {

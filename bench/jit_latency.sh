@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# The tuning loop's latencies (issue: a gain edit answers without compiling, a new model compiles
+# in a fraction of the Eigen header's time): the whole `hofa sim SPEC --duration 1`, for the
+# seed and the 6-DOF, on an empty cache (cold), cached, after a gain edit and after a reference
+# edit, beside compiling an empty unit that includes <Eigen/Core> with the old law's flags.
+# Medians of 5 rounds, the measurements interleaved within each round.
+# Usage: bench/jit_latency.sh [BUILD_DIR]   (default build/); prints a Markdown table.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+hofa=$PWD/$build/derive/hofa
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+eigen=$(pkg-config --cflags-only-I eigen3 | sed 's/^-I//; s/ *$//')
+echo '#include <Eigen/Core>' >"$work/empty.cc"
+
+now() { date +%s.%N; }
+# seconds COMMAND...: the wall time of one run, its output discarded.
+seconds() {
+  local start end
+  start=$(now)
+  "$@" >/dev/null 2>&1
+  end=$(now)
+  awk -v a="$start" -v b="$end" 'BEGIN { printf "%.4f\n", b - a }'
+}
+median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+
+declare -A gain=(
+  [planar_quadrotor]='s|characteristic: (s+6)^4, transfer: 36/(s+6)^2|characteristic: (s+5)^4, transfer: 25/(s+5)^2|'
+  [quadrotor_6dof]='s|x: {characteristic: (s+3)^4|x: {characteristic: (s+4)^4|')
+declare -A reference=([planar_quadrotor]='reference: sin(t)' [quadrotor_6dof]='reference: sin(0.5*t)')
+models=(planar_quadrotor quadrotor_6dof)
+for round in 1 2 3 4 5; do
+  seconds c++ -std=c++17 -O2 -shared -fPIC -isystem "$eigen" -o "$work/empty.so" "$work/empty.cc" >>"$work/eigen"
+  for model in "${models[@]}"; do
+    dir=$work/$model
+    mkdir -p "$dir"
+    cp "models/$model.yaml" "$dir/$model.yaml"
+    rm -rf "$dir/cache"
+    export HOFA_CACHE_DIR=$dir/cache
+    seconds "$hofa" sim "$dir/$model.yaml" --duration 1 >>"$work/$model.cold"
+    seconds "$hofa" sim "$dir/$model.yaml" --duration 1 >>"$work/$model.cached"
+    sed -i "${gain[$model]}" "$dir/$model.yaml"
+    seconds "$hofa" sim "$dir/$model.yaml" --duration 1 >>"$work/$model.gain"
+    # A reference no earlier round used: its unit is compiled, the law's code comes from the cache.
+    sed -i "s|${reference[$model]}|${reference[$model]} + 0.0$round|" "$dir/$model.yaml"
+    seconds "$hofa" sim "$dir/$model.yaml" --duration 1 >>"$work/$model.reference"
+  done
+done
+
+e=$(median <"$work/eigen")
+printf '| model | cold (new model) | cached | gain edit | reference edit | `#include <Eigen/Core>` alone |\n'
+printf '| --- | --- | --- | --- | --- | --- |\n'
+for model in "${models[@]}"; do
+  cold=$(median <"$work/$model.cold") cached=$(median <"$work/$model.cached")
+  g=$(median <"$work/$model.gain") r=$(median <"$work/$model.reference")
+  awk -v m="$model" -v c="$cold" -v k="$cached" -v g="$g" -v r="$r" -v e="$e" 'BEGIN {
+    printf "| %s | %.3f s (%.2fx Eigen) | %.3f s | %.3f s (%.2fx cached) | %.3f s (%.2fx Eigen) | %.3f s |\n",
+           m, c, c / e, k, g, g / k, r, r / e, e }'
+done
