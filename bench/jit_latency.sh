@@ -28,7 +28,7 @@ median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] 
 declare -A gain=(
   [planar_quadrotor]='s|characteristic: (s+6)^4, transfer: 36/(s+6)^2|characteristic: (s+5)^4, transfer: 25/(s+5)^2|'
   [quadrotor_6dof]='s|x: {characteristic: (s+3)^4|x: {characteristic: (s+4)^4|')
-declare -A reference=([planar_quadrotor]='reference: sin(t)' [quadrotor_6dof]='reference: sin(0.5*t)')
+declare -A reference=([planar_quadrotor]='reference: sin(t)' [quadrotor_6dof]='reference: sin(0\.5\*t)')
 models=(planar_quadrotor quadrotor_6dof)
 for round in 1 2 3 4 5; do
   seconds c++ -std=c++17 -O2 -shared -fPIC -isystem "$eigen" -o "$work/empty.so" "$work/empty.cc" >>"$work/eigen"
@@ -39,22 +39,31 @@ for round in 1 2 3 4 5; do
     rm -rf "$dir/cache"
     export HOFA_CACHE_DIR=$dir/cache
     seconds "$hofa" sim "$dir/$model.yaml" --duration 1 >>"$work/$model.cold"
+    # The compile step alone, as a second cold run's stderr reports it.
+    rm -rf "$dir/cache"
+    "$hofa" sim "$dir/$model.yaml" --duration 1 2>&1 >/dev/null | sed -n 's/^hofa: compiled law .* in \([0-9.e-]*\) s$/\1/p' \
+      >>"$work/$model.compile"
     seconds "$hofa" sim "$dir/$model.yaml" --duration 1 >>"$work/$model.cached"
-    sed -i "${gain[$model]}" "$dir/$model.yaml"
+    edit() {  # edit SED_SCRIPT: applies it to the spec, which must change
+      cp "$dir/$model.yaml" "$dir/before.yaml"
+      sed -i "$1" "$dir/$model.yaml"
+      ! cmp -s "$dir/$model.yaml" "$dir/before.yaml" || { echo "jit_latency: $1 changed nothing" >&2; exit 1; }
+    }
+    edit "${gain[$model]}"
     seconds "$hofa" sim "$dir/$model.yaml" --duration 1 >>"$work/$model.gain"
     # A reference no earlier round used: its unit is compiled, the law's code comes from the cache.
-    sed -i "s|${reference[$model]}|${reference[$model]} + 0.0$round|" "$dir/$model.yaml"
+    edit "s|${reference[$model]}|& + 0.0$round|"
     seconds "$hofa" sim "$dir/$model.yaml" --duration 1 >>"$work/$model.reference"
   done
 done
 
 e=$(median <"$work/eigen")
-printf '| model | cold (new model) | cached | gain edit | reference edit | `#include <Eigen/Core>` alone |\n'
+printf '| model | cold: the whole run (its compile step) | cached | gain edit | reference edit | `#include <Eigen/Core>` alone |\n'
 printf '| --- | --- | --- | --- | --- | --- |\n'
 for model in "${models[@]}"; do
-  cold=$(median <"$work/$model.cold") cached=$(median <"$work/$model.cached")
+  cold=$(median <"$work/$model.cold") cached=$(median <"$work/$model.cached") compile=$(median <"$work/$model.compile")
   g=$(median <"$work/$model.gain") r=$(median <"$work/$model.reference")
-  awk -v m="$model" -v c="$cold" -v k="$cached" -v g="$g" -v r="$r" -v e="$e" 'BEGIN {
-    printf "| %s | %.3f s (%.2fx Eigen) | %.3f s | %.3f s (%.2fx cached) | %.3f s (%.2fx Eigen) | %.3f s |\n",
-           m, c, c / e, k, g, g / k, r, r / e, e }'
+  awk -v m="$model" -v c="$cold" -v p="$compile" -v k="$cached" -v g="$g" -v r="$r" -v e="$e" 'BEGIN {
+    printf "| %s | %.3f s, %.2fx Eigen (%.3f s, %.2fx) | %.3f s | %.3f s, %.2fx cached | %.3f s, %.2fx Eigen | %.3f s |\n",
+           m, c, c / e, p, p / e, k, g, g / k, r, r / e, e }'
 done

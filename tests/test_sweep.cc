@@ -88,6 +88,25 @@ TEST_F(Sweep, WithoutUncertaintyEveryTrialIsTheIdealRun) {
   EXPECT_EQ(number_after(sweep.out, "\"success_rate\": "), 1);
 }
 
+// A sweep of 2e7 samples in all compiles the fused C++ loop (its compile repaid by a third
+// less time a sample); its trials are those of the C law's loop to the last digit: the first
+// shard of a 2000-trial sweep holds the records of a 2-trial sweep.
+TEST_F(Sweep, ALongSweepRunsTheFusedLoopWithTheSameTrials) {
+  const std::string common = seed() + " --mismatch 0.1 --noise 1e-3 --duration 10";
+  const auto fused = hofa("sweep " + common + " --trials 2000 --shard 1/1000 --json fused.json");
+  ASSERT_EQ(fused.status, 0) << fused.err;
+  const auto plain = hofa("sweep " + common + " --trials 2 --shard 1/1 --json plain.json");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  const auto entry = [&](const std::string& err) {  // the law's cache entry, from "hofa: ... law <entry>/law.so"
+    const std::size_t at = err.find(cache.string());
+    return at == std::string::npos ? fs::path() : fs::path(err.substr(at, err.find("/law.so", at) - at));
+  };
+  EXPECT_TRUE(fs::exists(entry(fused.err) / "plugin.cc")) << fused.err;  // the C++ header's loop
+  EXPECT_FALSE(fs::exists(entry(plain.err) / "plugin.cc")) << plain.err;
+  const auto records = [](const std::string& json) { return json.substr(json.find("\"records\"")); };
+  EXPECT_EQ(records(slurp(dir / "fused.json")), records(slurp(dir / "plain.json")));
+}
+
 // The spec's limits reach every trial: a thrust-crossing reference saturates u1 at the fraction
 // of samples hofa sim reports for the same run.
 TEST_F(Sweep, ReportsTheSaturationOfTheSpecsLimits) {

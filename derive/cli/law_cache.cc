@@ -10,6 +10,7 @@
 #include <fcntl.h>
 #include <filesystem>
 #include <sys/stat.h>
+#include <thread>
 #include <unistd.h>
 
 #include <hofa/output_file.h>
@@ -243,12 +244,48 @@ std::string law_cache_directory() {
   return std::string(tmp && *tmp ? tmp : "/tmp") + "/hofa-cache-" + std::to_string(::geteuid());
 }
 
-EmitOptions law_options() {
+EmitOptions law_options(LawForm form) {
   EmitOptions options;
   options.values_at_run_time = true;
+  if (form == LawForm::fused) return options;
   options.dialect.c = true;
   options.references_apart = true;
+  options.c_view_only = true;
   return options;
+}
+
+// The C++ header's law with its fused loop (law_options(LawForm::fused)): one unit, compiled
+// into law.so, keyed by its sources.
+CompiledLaw compile_fused_law(const Pipeline& pipeline) {
+  CompiledLaw law;
+  const std::string& model = pipeline.model.name;
+  const GeneratedFile* header = nullptr;
+  for (const GeneratedFile& file : pipeline.emission.files)
+    if (file.name == model + ".h") header = &file;
+  if (!header) throw std::logic_error("compile_law: the pipeline was not derived with law_options(LawForm::fused)");
+  const GeneratedFile abi{"law_abi.h", kLawAbiText};
+  const GeneratedFile plugin{"plugin.cc", "// The shared-object entry of the law (hofa sweep).\n#include \"law_abi.h\"\n"
+                                          "#define HOFA_DEFINE_C_ENTRY\n#include \"" + model + ".h\"\n"};
+  std::string sources;
+  for (const GeneratedFile* file : {header, &abi, &plugin}) sources += file->name + '\n' + file->content + '\0';
+  const std::string root = private_directory(law_cache_directory());
+  const std::string entry = root + "/" + model + "-" + sha256_hex(sources).substr(0, 32);
+  law.shared_object = entry + "/" + kObject;
+  Verified verified = verify_entry(entry);
+  law.from_cache = verified.descriptor != nullptr;
+  if (!law.from_cache) {
+    law.rebuilt_because = verified.problem;
+    const auto start = std::chrono::steady_clock::now();
+    remove_stale_staging(root, kStagingName);
+    verified = cached_object(root, entry, {*header, abi, plugin},
+                             {"-std=c++17", "-O2", "-shared", "-fPIC", "-isystem", HOFA_EIGEN_INCLUDE, "-o",
+                              std::string("@/") + kObject, "@/plugin.cc"},
+                             kObject, &law.from_cache);
+    law.compile_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  law.descriptor = verified.descriptor;
+  law.load_path = "/proc/self/fd/" + std::to_string(*verified.descriptor);
+  return law;
 }
 
 // The law in two units (law_options()): the code (<model>.c with law_abi.h, keyed by its
@@ -256,7 +293,8 @@ EmitOptions law_options() {
 // object, linked into law.so, cached under the key of both; a reference edit compiles its unit
 // only. Every object is verified against its SHA-256 before it is linked or loaded, and linked
 // from the verified bytes themselves.
-CompiledLaw compile_law(const Pipeline& pipeline) {
+CompiledLaw compile_law(const Pipeline& pipeline, LawForm form) {
+  if (form == LawForm::fused) return compile_fused_law(pipeline);
   CompiledLaw law;
   law.digest = "";  // law_options(): the spec's digest is not embedded
   const std::string& model = pipeline.model.name;
@@ -297,12 +335,29 @@ CompiledLaw compile_law(const Pipeline& pipeline) {
       a.push_back("@/" + source);
       return a;
     };
+    // The two units at once (each a compiler process), the references' beside the code's.
     bool reused = false;
-    const Verified code_object = cached_object(root, objects + "/" + model + "-code-" + code_key, {*header, *code, abi, plugin},
-                                               arguments("code.o", "plugin.c"), "code.o", &law.code_from_cache);
-    const Verified references_object =
-        cached_object(root, objects + "/" + model + "-references-" + references_key, {*header, *references},
-                      arguments("references.o", references->name), "references.o", &reused);
+    Verified references_object;
+    std::exception_ptr references_failure;
+    std::thread references_thread([&] {
+      try {
+        references_object =
+            cached_object(root, objects + "/" + model + "-references-" + references_key, {*header, *references},
+                          arguments("references.o", references->name), "references.o", &reused);
+      } catch (...) {
+        references_failure = std::current_exception();
+      }
+    });
+    Verified code_object;
+    try {
+      code_object = cached_object(root, objects + "/" + model + "-code-" + code_key, {*header, *code, abi, plugin},
+                                  arguments("code.o", "plugin.c"), "code.o", &law.code_from_cache);
+    } catch (...) {
+      references_thread.join();
+      throw;
+    }
+    references_thread.join();
+    if (references_failure) std::rethrow_exception(references_failure);
     // Linked from the verified bytes, copied into the staging directory.
     publish(build(root, {{"code.o", code_object.bytes}, {"references.o", references_object.bytes}},
                   {"-shared", "-o", std::string("@/") + kObject, "@/code.o", "@/references.o", "-lm"}, kObject),

@@ -17,9 +17,14 @@
 
 namespace hofa {
 
-// The emit options of the law hofa sim and sweep compile: the C target in double (fast to
-// compile), the code alone (values_at_run_time).
-[[nodiscard]] EmitOptions law_options();
+// The two forms of the compiled law: the C target's (fast to compile; the runtime's loop runs
+// it), or the C++ header's with its fused sampled_run (about 2 s more to compile, a third less
+// time a sample: for long sweeps).
+enum class LawForm { c, fused };
+
+// The emit options of the law hofa sim and sweep compile in that form: the code alone
+// (values_at_run_time), in C with its references apart, or the C++ header.
+[[nodiscard]] EmitOptions law_options(LawForm form = LawForm::c);
 
 struct CompiledLaw {
   std::string shared_object;  // where it lies in the cache, for messages
@@ -38,7 +43,8 @@ struct CompiledLaw {
 
 // Throws hofa::Error with the compiler's output if compilation fails, and naming the
 // directory if the cache is not private to the caller.
-[[nodiscard]] CompiledLaw compile_law(const Pipeline& pipeline);
+// The pipeline must have been derived with law_options(form).
+[[nodiscard]] CompiledLaw compile_law(const Pipeline& pipeline, LawForm form = LawForm::c);
 
 // The SHA-256 of `bytes`, in hex.
 [[nodiscard]] std::string sha256_hex(const std::string& bytes);

@@ -61,8 +61,8 @@ void check_outputs(const std::vector<const std::string*>& paths, const std::stri
   if (plot == "-") throw Error({}, "--plot needs a file name (a PNG is not written to the terminal)");
 }
 
-Law load_law(const Pipeline& pipeline) {
-  const CompiledLaw compiled = compile_law(pipeline);
+Law load_law(const Pipeline& pipeline, LawForm form) {
+  const CompiledLaw compiled = compile_law(pipeline, form);
   if (!compiled.rebuilt_because.empty()) {
     std::cerr << "hofa: rebuilding the cached law (" << compiled.rebuilt_because << ")\n";
   }

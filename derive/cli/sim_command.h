@@ -12,6 +12,7 @@
 #include <hofa/guard.h>
 #include <hofa/law.h>
 #include "cli/conditions.h"
+#include "cli/law_cache.h"
 #include "pipeline/pipeline.h"
 #include "symbolic/budget.h"
 
@@ -45,7 +46,7 @@ void check_outputs(const std::vector<const std::string*>& paths, const std::stri
 
 // The law of the pipeline (derived with law_options()) compiled (or from the cache) and loaded,
 // saying which on stderr.
-[[nodiscard]] Law load_law(const Pipeline& pipeline);
+[[nodiscard]] Law load_law(const Pipeline& pipeline, LawForm form = LawForm::c);
 
 // The loop's settings from the spec, which the compiled law does not embed: its parameter
 // values and gains, with the guard margin and the input limits.

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <cstring>
 #include <iostream>
 #include <map>
@@ -164,6 +165,10 @@ void write_results(const SweepHeader& header, const std::vector<TrialRecord>& re
   if (!plot.empty()) write_sweep_plot(plot, header, records);
 }
 
+// The samples in all from which a sweep compiles the fused loop (LawForm::fused): 2000 trials
+// of 10 s at 1 kHz.
+constexpr double kFusedSamples = 2e7;
+
 }  // namespace
 
 int run_sweep(const SweepArguments& arguments) {
@@ -190,7 +195,13 @@ int run_sweep(const SweepArguments& arguments) {
   const Eigen::VectorXd start = initial_state(pipeline);
   Eigen::VectorXd lower, upper;
   read_limits(pipeline, lower, upper);
-  const Law law = load_law(pipeline);
+  // A long sweep repays the fused loop's compile (about 2 s more for a third less time a
+  // sample): from kFusedSamples samples in all, the whole sweep's, so that its shards agree.
+  std::optional<Pipeline> fused;
+  if (static_cast<double>(options.trials) * samples >= kFusedSamples) {
+    fused.emplace(arguments.spec_path, law_options(LawForm::fused), arguments.limits);
+  }
+  const Law law = fused ? load_law(*fused, LawForm::fused) : load_law(pipeline);
   const LoopSettings settings = spec_settings(pipeline, arguments.guard_margin, lower, upper);
   if (arguments.tolerance) options.tolerance.assign(static_cast<std::size_t>(law.outputs()), *arguments.tolerance);
 

@@ -65,11 +65,13 @@ class Emitter {
     if (nu1() > 0) leftover_law();
     exact_law();
     if (n1() > 0) {
-      psi();
-      zeta();
+      if (!options_.c_view_only) {
+        psi();
+        zeta();
+      }
       paper_law();
       if (nu1() > 0) {
-        closed_loop_uz1_jets();
+        if (!options_.c_view_only) closed_loop_uz1_jets();
         input_map_at();
         saturated_law();
       }

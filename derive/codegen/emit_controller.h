@@ -41,6 +41,9 @@ struct EmitOptions {
   // The C target's reference_jets in a unit of its own, <name>_references.c (hofa sim's law: a
   // reference edit recompiles that unit only).
   bool references_apart = false;
+  // Only the functions of law_abi.h's struct, which the runtime loads (hofa sim's law: psi, zeta
+  // and closed_loop_uz1_jets, the C++ header's for reading the paper form, are left out).
+  bool c_view_only = false;
 
   // The name of the files, the namespace and the C functions: <name or model><suffix>.
   [[nodiscard]] std::string file_name(const std::string& model) const { return (name.empty() ? model : name) + suffix; }
