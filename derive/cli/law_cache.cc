@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fcntl.h>
 #include <filesystem>
+#include <functional>
 #include <sys/stat.h>
 #include <thread>
 #include <unistd.h>
@@ -254,22 +255,28 @@ EmitOptions law_options(LawForm form) {
   return options;
 }
 
-// The C++ header's law with its fused loop (law_options(LawForm::fused)): one unit, compiled
-// into law.so, keyed by its sources.
-CompiledLaw compile_fused_law(const Pipeline& pipeline) {
-  CompiledLaw law;
-  const std::string& model = pipeline.model.name;
-  const GeneratedFile* header = nullptr;
+// The generated file `name` of the pipeline, which must have been derived with law_options().
+const GeneratedFile& emitted(const Pipeline& pipeline, const std::string& name) {
   for (const GeneratedFile& file : pipeline.emission.files)
-    if (file.name == model + ".h") header = &file;
-  if (!header) throw std::logic_error("compile_law: the pipeline was not derived with law_options(LawForm::fused)");
-  const GeneratedFile abi{"law_abi.h", kLawAbiText};
-  const GeneratedFile plugin{"plugin.cc", "// The shared-object entry of the law (hofa sweep).\n#include \"law_abi.h\"\n"
-                                          "#define HOFA_DEFINE_C_ENTRY\n#include \"" + model + ".h\"\n"};
+    if (file.name == name) return file;
+  throw std::logic_error("compile_law: no " + name + ": the pipeline was not derived with law_options()");
+}
+
+// The key of what is compiled from `files`: their names and bytes (which carry the tool version
+// and change with the generator), nothing else.
+std::string key_of(const std::vector<const GeneratedFile*>& files) {
   std::string sources;
-  for (const GeneratedFile* file : {header, &abi, &plugin}) sources += file->name + '\n' + file->content + '\0';
+  for (const GeneratedFile* file : files) sources += file->name + '\n' + file->content + '\0';
+  return sha256_hex(sources).substr(0, 32);
+}
+
+// The law of the cache entry `name` under the cache: verified and loaded from there, or first
+// built by `build(root, entry)`, which publishes it there.
+CompiledLaw cached_law(const std::string& name,
+                       const std::function<void(const std::string& root, const std::string& entry)>& build) {
+  CompiledLaw law;
   const std::string root = private_directory(law_cache_directory());
-  const std::string entry = root + "/" + model + "-" + sha256_hex(sources).substr(0, 32);
+  const std::string entry = root + "/" + name;
   law.shared_object = entry + "/" + kObject;
   Verified verified = verify_entry(entry);
   law.from_cache = verified.descriptor != nullptr;
@@ -277,10 +284,9 @@ CompiledLaw compile_fused_law(const Pipeline& pipeline) {
     law.rebuilt_because = verified.problem;
     const auto start = std::chrono::steady_clock::now();
     remove_stale_staging(root, kStagingName);
-    verified = cached_object(root, entry, {*header, abi, plugin},
-                             {"-std=c++17", "-O2", "-shared", "-fPIC", "-isystem", HOFA_EIGEN_INCLUDE, "-o",
-                              std::string("@/") + kObject, "@/plugin.cc"},
-                             kObject, &law.from_cache);
+    build(root, entry);
+    verified = verify_entry(entry);
+    if (!verified.descriptor) fail(entry, "the compiled law does not verify: " + verified.problem);
     law.compile_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   law.descriptor = verified.descriptor;
@@ -288,86 +294,74 @@ CompiledLaw compile_fused_law(const Pipeline& pipeline) {
   return law;
 }
 
-// The law in two units (law_options()): the code (<model>.c with law_abi.h, keyed by its
-// sources) and the references (<model>_references.c with the header), each compiled to a cached
-// object, linked into law.so, cached under the key of both; a reference edit compiles its unit
-// only. Every object is verified against its SHA-256 before it is linked or loaded, and linked
-// from the verified bytes themselves.
+// The C++ header's law with its fused loop (LawForm::fused): one unit, compiled into law.so.
+CompiledLaw compile_fused_law(const Pipeline& pipeline) {
+  const std::string& model = pipeline.model.name;
+  const GeneratedFile& header = emitted(pipeline, model + ".h");
+  const GeneratedFile abi{"law_abi.h", kLawAbiText};
+  const GeneratedFile plugin{"plugin.cc", "// The shared-object entry of the law (hofa sweep).\n#include \"law_abi.h\"\n"
+                                          "#define HOFA_DEFINE_C_ENTRY\n#include \"" + model + ".h\"\n"};
+  return cached_law(model + "-" + key_of({&header, &abi, &plugin}), [&](const std::string& root, const std::string& entry) {
+    bool reused = false;
+    (void)cached_object(root, entry, {header, abi, plugin},
+                        {"-std=c++17", "-O2", "-shared", "-fPIC", "-isystem", HOFA_EIGEN_INCLUDE, "-o",
+                         std::string("@/") + kObject, "@/plugin.cc"},
+                        kObject, &reused);
+  });
+}
+
+// The law in two units (LawForm::c): the code (<model>.c with law_abi.h) and the references
+// (<model>_references.c with the header), each compiled to an object cached under objects/ by
+// its own sources, the two at once, then linked into law.so, cached under the key of both; a
+// reference edit compiles its unit only. Every object is verified against its SHA-256 before it
+// is linked or loaded, and linked from the verified bytes themselves.
 CompiledLaw compile_law(const Pipeline& pipeline, LawForm form) {
   if (form == LawForm::fused) return compile_fused_law(pipeline);
-  CompiledLaw law;
-  law.digest = "";  // law_options(): the spec's digest is not embedded
   const std::string& model = pipeline.model.name;
-  const GeneratedFile* header = nullptr;
-  const GeneratedFile* code = nullptr;
-  const GeneratedFile* references = nullptr;
-  for (const GeneratedFile& file : pipeline.emission.files) {
-    if (file.name == model + ".h") header = &file;
-    if (file.name == model + ".c") code = &file;
-    if (file.name == model + "_references.c") references = &file;
-  }
-  if (!header || !code || !references) throw std::logic_error("compile_law: the pipeline was not derived with law_options()");
+  const GeneratedFile& header = emitted(pipeline, model + ".h");
+  const GeneratedFile& code = emitted(pipeline, model + ".c");
+  const GeneratedFile& references = emitted(pipeline, model + "_references.c");
   const GeneratedFile abi{"law_abi.h", kLawAbiText};
   const GeneratedFile plugin{"plugin.c", "// The shared-object entry of the law (hofa sim).\n#include \"law_abi.h\"\n"
                                          "#include \"" + model + ".c\"\n"};
-  const auto key = [](const std::vector<const GeneratedFile*>& files) {
-    std::string sources;
-    for (const GeneratedFile* file : files) sources += file->name + '\n' + file->content + '\0';
-    return sha256_hex(sources).substr(0, 32);
-  };
-  // Keyed by what is compiled (which carries the tool version and changes with the generator)
-  // and nothing else: none of the values hofa sim passes at run time.
-  const std::string code_key = key({header, code, &abi, &plugin}), references_key = key({header, references});
-  const std::string root = private_directory(law_cache_directory());
-  const std::string entry = root + "/" + model + "-" + sha256_hex(code_key + references_key).substr(0, 32);
-  law.shared_object = entry + "/" + kObject;
-  Verified verified = verify_entry(entry);
-  law.from_cache = verified.descriptor != nullptr;
-  if (!law.from_cache) {
-    law.rebuilt_because = verified.problem;
-    const auto start = std::chrono::steady_clock::now();
-    remove_stale_staging(root, kStagingName);
-    const std::string objects = private_directory(root + "/objects");
-    const std::vector<std::string> compile = {"-x", "c", "-std=c99", "-O2", "-fPIC", "-c", "-o"};
-    const auto arguments = [&](const char* object, const std::string& source) {
-      std::vector<std::string> a = compile;
-      a.push_back(std::string("@/") + object);
-      a.push_back("@/" + source);
-      return a;
-    };
-    // The two units at once (each a compiler process), the references' beside the code's.
-    bool reused = false;
-    Verified references_object;
-    std::exception_ptr references_failure;
-    std::thread references_thread([&] {
-      try {
-        references_object =
-            cached_object(root, objects + "/" + model + "-references-" + references_key, {*header, *references},
-                          arguments("references.o", references->name), "references.o", &reused);
-      } catch (...) {
-        references_failure = std::current_exception();
-      }
-    });
-    Verified code_object;
-    try {
-      code_object = cached_object(root, objects + "/" + model + "-code-" + code_key, {*header, *code, abi, plugin},
-                                  arguments("code.o", "plugin.c"), "code.o", &law.code_from_cache);
-    } catch (...) {
-      references_thread.join();
-      throw;
-    }
-    references_thread.join();
-    if (references_failure) std::rethrow_exception(references_failure);
-    // Linked from the verified bytes, copied into the staging directory.
-    publish(build(root, {{"code.o", code_object.bytes}, {"references.o", references_object.bytes}},
-                  {"-shared", "-o", std::string("@/") + kObject, "@/code.o", "@/references.o", "-lm"}, kObject),
-            entry, kObject);
-    verified = verify_entry(entry);
-    if (!verified.descriptor) fail(entry, "the compiled law does not verify: " + verified.problem);
-    law.compile_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  }
-  law.descriptor = verified.descriptor;
-  law.load_path = "/proc/self/fd/" + std::to_string(*verified.descriptor);
+  const std::string code_key = key_of({&header, &code, &abi, &plugin}), references_key = key_of({&header, &references});
+  bool code_from_cache = false;
+  CompiledLaw law = cached_law(
+      model + "-" + sha256_hex(code_key + references_key).substr(0, 32), [&](const std::string& root, const std::string& entry) {
+        const std::string objects = private_directory(root + "/objects");
+        const auto compile = [&](const char* object, const std::string& source) {
+          return std::vector<std::string>{"-x", "c", "-std=c99", "-O2", "-fPIC", "-c", "-o", std::string("@/") + object,
+                                          "@/" + source};
+        };
+        // The references' unit in a thread beside the code's (each a compiler process).
+        bool references_reused = false;
+        Verified references_object;
+        std::exception_ptr references_failure;
+        std::thread references_thread([&] {
+          try {
+            references_object = cached_object(root, objects + "/" + model + "-references-" + references_key,
+                                              {header, references}, compile("references.o", references.name),
+                                              "references.o", &references_reused);
+          } catch (...) {
+            references_failure = std::current_exception();
+          }
+        });
+        Verified code_object;
+        try {
+          code_object = cached_object(root, objects + "/" + model + "-code-" + code_key, {header, code, abi, plugin},
+                                      compile("code.o", "plugin.c"), "code.o", &code_from_cache);
+        } catch (...) {
+          references_thread.join();
+          throw;
+        }
+        references_thread.join();
+        if (references_failure) std::rethrow_exception(references_failure);
+        // Linked from the verified bytes, copied into the staging directory.
+        publish(build(root, {{"code.o", code_object.bytes}, {"references.o", references_object.bytes}},
+                      {"-shared", "-o", std::string("@/") + kObject, "@/code.o", "@/references.o", "-lm"}, kObject),
+                entry, kObject);
+      });
+  law.code_from_cache = !law.from_cache && code_from_cache;
   return law;
 }
 
