@@ -15,14 +15,17 @@ eigen=$(pkg-config --cflags-only-I eigen3 | sed 's/^-I//; s/ *$//')
 echo '#include <Eigen/Core>' >"$work/empty.cc"
 
 now() { date +%s.%N; }
-# seconds COMMAND...: the wall time of one run, its output discarded.
+# seconds COMMAND...: the wall time of one run, its output discarded (its stderr kept in
+# $work/stderr, for expect).
 seconds() {
   local start end
   start=$(now)
-  "$@" >/dev/null 2>&1
+  "$@" >/dev/null 2>"$work/stderr"
   end=$(now)
   awk -v a="$start" -v b="$end" 'BEGIN { printf "%.4f\n", b - a }'
 }
+# expect TEXT: the last timed run said TEXT on stderr (it was the case it is timed as).
+expect() { grep -qF "$1" "$work/stderr" || { echo "jit_latency: expected '$1', got: $(cat "$work/stderr")" >&2; exit 1; }; }
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 
 declare -A gain=(
@@ -31,7 +34,7 @@ declare -A gain=(
 declare -A reference=([planar_quadrotor]='reference: sin(t)' [quadrotor_6dof]='reference: sin(0\.5\*t)')
 models=(planar_quadrotor quadrotor_6dof)
 for round in 1 2 3 4 5; do
-  seconds c++ -std=c++17 -O2 -shared -fPIC -isystem "$eigen" -o "$work/empty.so" "$work/empty.cc" >>"$work/eigen"
+  seconds "${CXX:-c++}" -std=c++17 -O2 -shared -fPIC -isystem "$eigen" -o "$work/empty.so" "$work/empty.cc" >>"$work/eigen"
   for model in "${models[@]}"; do
     dir=$work/$model
     mkdir -p "$dir"
@@ -51,9 +54,11 @@ for round in 1 2 3 4 5; do
     }
     edit "${gain[$model]}"
     seconds "$hofa" sim "$dir/$model.yaml" --duration 1 >>"$work/$model.gain"
+    expect "hofa: law from cache "
     # A reference no earlier round used: its unit is compiled, the law's code comes from the cache.
     edit "s|${reference[$model]}|& + 0.0$round|"
     seconds "$hofa" sim "$dir/$model.yaml" --duration 1 >>"$work/$model.reference"
+    expect "(the references; the code from cache)"
   done
 done
 

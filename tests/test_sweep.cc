@@ -101,8 +101,11 @@ TEST_F(Sweep, ALongSweepRunsTheFusedLoopWithTheSameTrials) {
     const std::size_t at = err.find(cache.string());
     return at == std::string::npos ? fs::path() : fs::path(err.substr(at, err.find("/law.so", at) - at));
   };
+  ASSERT_FALSE(entry(fused.err).empty()) << fused.err;
+  ASSERT_FALSE(entry(plain.err).empty()) << plain.err;
   EXPECT_TRUE(fs::exists(entry(fused.err) / "plugin.cc")) << fused.err;  // the C++ header's loop
   EXPECT_FALSE(fs::exists(entry(plain.err) / "plugin.cc")) << plain.err;
+  EXPECT_TRUE(fs::exists(entry(plain.err) / "code.o")) << plain.err;     // the C law's, linked
   const auto records = [](const std::string& json) { return json.substr(json.find("\"records\"")); };
   EXPECT_EQ(records(slurp(dir / "fused.json")), records(slurp(dir / "plain.json")));
 }

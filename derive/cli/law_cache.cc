@@ -255,6 +255,8 @@ EmitOptions law_options(LawForm form) {
   return options;
 }
 
+namespace {
+
 // The generated file `name` of the pipeline, which must have been derived with law_options().
 const GeneratedFile& emitted(const Pipeline& pipeline, const std::string& name) {
   for (const GeneratedFile& file : pipeline.emission.files)
@@ -262,10 +264,12 @@ const GeneratedFile& emitted(const Pipeline& pipeline, const std::string& name) 
   throw std::logic_error("compile_law: no " + name + ": the pipeline was not derived with law_options()");
 }
 
-// The key of what is compiled from `files`: their names and bytes (which carry the tool version
-// and change with the generator), nothing else.
-std::string key_of(const std::vector<const GeneratedFile*>& files) {
+// The key of what is compiled from `files` by `arguments`: the arguments, the files' names and
+// bytes (which carry the tool version and change with the generator), nothing else. (Not the
+// compiler: a cache serves one $CXX, as it always has; give another its own HOFA_CACHE_DIR.)
+std::string key_of(const std::vector<const GeneratedFile*>& files, const std::vector<std::string>& arguments) {
   std::string sources;
+  for (const std::string& argument : arguments) sources += argument + '\0';
   for (const GeneratedFile* file : files) sources += file->name + '\n' + file->content + '\0';
   return sha256_hex(sources).substr(0, 32);
 }
@@ -301,14 +305,16 @@ CompiledLaw compile_fused_law(const Pipeline& pipeline) {
   const GeneratedFile abi{"law_abi.h", kLawAbiText};
   const GeneratedFile plugin{"plugin.cc", "// The shared-object entry of the law (hofa sweep).\n#include \"law_abi.h\"\n"
                                           "#define HOFA_DEFINE_C_ENTRY\n#include \"" + model + ".h\"\n"};
-  return cached_law(model + "-" + key_of({&header, &abi, &plugin}), [&](const std::string& root, const std::string& entry) {
-    bool reused = false;
-    (void)cached_object(root, entry, {header, abi, plugin},
-                        {"-std=c++17", "-O2", "-shared", "-fPIC", "-isystem", HOFA_EIGEN_INCLUDE, "-o",
-                         std::string("@/") + kObject, "@/plugin.cc"},
-                        kObject, &reused);
-  });
+  const std::vector<std::string> arguments = {"-std=c++17", "-O2",  "-shared", "-fPIC", "-isystem", HOFA_EIGEN_INCLUDE,
+                                              "-o",         std::string("@/") + kObject, "@/plugin.cc"};
+  return cached_law(model + "-" + key_of({&header, &abi, &plugin}, arguments),
+                    [&](const std::string& root, const std::string& entry) {
+                      bool reused = false;
+                      (void)cached_object(root, entry, {header, abi, plugin}, arguments, kObject, &reused);
+                    });
 }
+
+}  // namespace
 
 // The law in two units (LawForm::c): the code (<model>.c with law_abi.h) and the references
 // (<model>_references.c with the header), each compiled to an object cached under objects/ by
@@ -323,18 +329,20 @@ CompiledLaw compile_law(const Pipeline& pipeline, LawForm form) {
   const GeneratedFile& references = emitted(pipeline, model + "_references.c");
   const GeneratedFile abi{"law_abi.h", kLawAbiText};
   const GeneratedFile plugin{"plugin.c", "// The shared-object entry of the law (hofa sim).\n#include \"law_abi.h\"\n"
-                                         "#include \"" + model + ".c\"\n"};
-  const std::string code_key = key_of({&header, &code, &abi, &plugin}), references_key = key_of({&header, &references});
-  bool code_from_cache = false;
+                                         "#define HOFA_DEFINE_C_ENTRY\n#include \"" + model + ".c\"\n"};
+  const auto compile = [&](const char* object, const std::string& source) {
+    return std::vector<std::string>{"-x", "c", "-std=c99", "-O2", "-fPIC", "-c", "-o", std::string("@/") + object,
+                                    "@/" + source};
+  };
+  const std::vector<std::string> link = {"-shared", "-o", std::string("@/") + kObject, "@/code.o", "@/references.o", "-lm"};
+  const std::string code_key = key_of({&header, &code, &abi, &plugin}, compile("code.o", "plugin.c"));
+  const std::string references_key = key_of({&header, &references}, compile("references.o", references.name));
+  bool code_from_cache = false, references_reused = false;
   CompiledLaw law = cached_law(
-      model + "-" + sha256_hex(code_key + references_key).substr(0, 32), [&](const std::string& root, const std::string& entry) {
+      model + "-" + sha256_hex(code_key + references_key + key_of({}, link)).substr(0, 32),
+      [&](const std::string& root, const std::string& entry) {
         const std::string objects = private_directory(root + "/objects");
-        const auto compile = [&](const char* object, const std::string& source) {
-          return std::vector<std::string>{"-x", "c", "-std=c99", "-O2", "-fPIC", "-c", "-o", std::string("@/") + object,
-                                          "@/" + source};
-        };
         // The references' unit in a thread beside the code's (each a compiler process).
-        bool references_reused = false;
         Verified references_object;
         std::exception_ptr references_failure;
         std::thread references_thread([&] {
@@ -357,11 +365,11 @@ CompiledLaw compile_law(const Pipeline& pipeline, LawForm form) {
         references_thread.join();
         if (references_failure) std::rethrow_exception(references_failure);
         // Linked from the verified bytes, copied into the staging directory.
-        publish(build(root, {{"code.o", code_object.bytes}, {"references.o", references_object.bytes}},
-                      {"-shared", "-o", std::string("@/") + kObject, "@/code.o", "@/references.o", "-lm"}, kObject),
+        publish(build(root, {{"code.o", code_object.bytes}, {"references.o", references_object.bytes}}, link, kObject),
                 entry, kObject);
       });
   law.code_from_cache = !law.from_cache && code_from_cache;
+  law.references_from_cache = !law.from_cache && references_reused;
   return law;
 }
 

@@ -2,8 +2,10 @@
 // compiler's driver (as C: nothing to parse but the law), cached by the
 // SHA-256 of the generated sources (which carry the tool version), so that a second `hofa sim`
 // of a spec with the same code reuses it: the law is derived with law_options(), which embed
-// none of the spec's values (parameters, gains, its digest), and hofa sim passes those at run
-// time, so an edit of them compiles nothing while any change of the code changes the key. The cache trusts nothing it finds
+// none of the values that only enter its arithmetic (parameters, gains, the spec's digest), and
+// hofa sim passes those at run time, so an edit of them compiles nothing while any change of the
+// code (a parameter evaluated into P or Q included) or of the compiler's arguments changes the
+// key (not $CXX: a cache serves one compiler). The cache trusts nothing it finds
 // (SECURITY.md): its directories must be the caller's and private, no link is followed, every
 // object is built in a private staging directory and published whole with its SHA-256 beside
 // it, and an object is loaded only after its bytes, read through the descriptor that is then
@@ -30,9 +32,9 @@ struct CompiledLaw {
   std::string shared_object;  // where it lies in the cache, for messages
   std::string load_path;      // /proc/self/fd/N: the verified file itself, for dlopen
   std::shared_ptr<int> descriptor;  // keeps load_path valid
-  std::string digest;         // the digest the object must carry (none: its values come at run time)
   bool from_cache = false;
-  bool code_from_cache = false;  // compiled, but only the references: the code's object was cached
+  bool code_from_cache = false;        // compiled, but the code's object was cached
+  bool references_from_cache = false;  // and the references' too (only the link ran)
   std::string rebuilt_because;  // why a cached object was not used, "" if there was none
   double compile_seconds = 0;
 };

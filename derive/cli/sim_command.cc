@@ -46,12 +46,19 @@ Eigen::VectorXd initial_state(const Pipeline& pipeline) {
   return state;
 }
 
-Pipeline watched_pipeline(const std::string& spec_path, const EmitOptions& options, const BudgetLimits& limits) {
+Pipeline watched_pipeline(const std::string& spec_path, const std::function<EmitOptions(const Spec&)>& options_for,
+                          const BudgetLimits& limits) {
   struct Watchdog {
     Watchdog(const std::string& spec, const BudgetLimits& l) { Budget::arm_watchdog(spec, l); }
     ~Watchdog() { Budget::disarm_watchdog(); }
   } const watchdog(spec_path, limits);
-  return Pipeline(spec_path, options, limits);  // built in the caller's place (no copy, no move)
+  Spec spec = read_spec(spec_path);
+  const EmitOptions options = options_for(spec);
+  return Pipeline(std::move(spec), options, limits);  // built in the caller's place (no copy, no move)
+}
+
+Pipeline watched_pipeline(const std::string& spec_path, const EmitOptions& options, const BudgetLimits& limits) {
+  return watched_pipeline(spec_path, [&](const Spec&) { return options; }, limits);
 }
 
 void check_outputs(const std::vector<const std::string*>& paths, const std::string& plot) {
@@ -68,9 +75,19 @@ Law load_law(const Pipeline& pipeline, LawForm form) {
   }
   std::cerr << (compiled.from_cache ? "hofa: law from cache " : "hofa: compiled law ") << compiled.shared_object;
   if (!compiled.from_cache) std::cerr << " in " << compiled.compile_seconds << " s";
-  if (!compiled.from_cache && compiled.code_from_cache) std::cerr << " (the references; the code from cache)";
+  if (!compiled.from_cache && compiled.code_from_cache) {
+    std::cerr << (compiled.references_from_cache ? " (linked from the cached code and references)"
+                                                 : " (the references; the code from cache)");
+  }
   std::cerr << "\n";
-  return Law::load(compiled.load_path, compiled.digest, kVersion);
+  Law law = Law::load(compiled.load_path, "", kVersion);  // law_options(): no spec digest embedded
+  // The loaded law has the shapes of this spec's (the values passed at run time must fit it).
+  const bool fits = law.state_size() == pipeline.model.n() * pipeline.model.order &&
+                    law.c().parameters == static_cast<int>(pipeline.model.parameters.size()) &&
+                    law.c().gains == static_cast<int>(spec_gain_values(pipeline.derivation).size()) &&
+                    law.outputs() == static_cast<int>(pipeline.derivation.loops.size()) && law.model() == pipeline.model.name;
+  if (!fits) throw Error({compiled.shared_object, 0, 0}, "the compiled law does not have the spec's sizes");
+  return law;
 }
 
 LoopSettings spec_settings(const Pipeline& pipeline, double margin, const Eigen::VectorXd& lower,
@@ -78,7 +95,11 @@ LoopSettings spec_settings(const Pipeline& pipeline, double margin, const Eigen:
   const auto vector = [](const std::vector<double>& values) {
     return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())));
   };
-  return {vector(spec_parameter_values(pipeline.model)), vector(spec_gain_values(pipeline.derivation)), margin, lower, upper};
+  const std::vector<double> gains = spec_gain_values(pipeline.derivation);
+  for (const double g : gains) {
+    if (!std::isfinite(g)) throw Error({pipeline.spec.path, 0, 0}, "a gain of the closed-loop design does not fit a double");
+  }
+  return {vector(spec_parameter_values(pipeline.model)), vector(gains), margin, lower, upper};
 }
 
 void require_positive(double value, const char* option) {

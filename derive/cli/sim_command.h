@@ -2,6 +2,7 @@
 // around the nonlinear model beside the assigned linear one, and report.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +39,11 @@ int run_sim(const SimArguments& arguments);
 // The spec's pipeline under the command line's watchdog (Budget::arm_watchdog), disarmed once
 // it is built or has thrown.
 [[nodiscard]] Pipeline watched_pipeline(const std::string& spec_path, const EmitOptions& options,
+                                        const BudgetLimits& limits);
+// The same with the options chosen from the spec as read (one read: the law and the run's values
+// come from the same text).
+[[nodiscard]] Pipeline watched_pipeline(const std::string& spec_path,
+                                        const std::function<EmitOptions(const Spec&)>& options_for,
                                         const BudgetLimits& limits);
 
 // The output files a command will write, checked before any work (check_output_path); a plot

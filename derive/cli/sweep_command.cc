@@ -173,7 +173,18 @@ constexpr double kFusedSamples = 2e7;
 
 int run_sweep(const SweepArguments& arguments) {
   check_options(arguments);
-  const Pipeline pipeline = watched_pipeline(arguments.spec_path, law_options(), arguments.limits);
+  // A long sweep repays the fused loop's compile (about 2 s more for a third less time a
+  // sample): from kFusedSamples samples in all, the whole sweep's, so that its shards agree. The
+  // spec's duration decides, in the one read of it that gives the law and the run's values.
+  LawForm form = LawForm::c;
+  const Pipeline pipeline = watched_pipeline(
+      arguments.spec_path,
+      [&](const Spec& spec) {
+        const double duration = arguments.duration.value_or(spec.simulation.duration.value_or(10.0));
+        if (static_cast<double>(arguments.trials) * duration * arguments.rate >= kFusedSamples) form = LawForm::fused;
+        return law_options(form);
+      },
+      arguments.limits);
 
   SweepOptions options;
   options.trials = arguments.trials;
@@ -195,13 +206,7 @@ int run_sweep(const SweepArguments& arguments) {
   const Eigen::VectorXd start = initial_state(pipeline);
   Eigen::VectorXd lower, upper;
   read_limits(pipeline, lower, upper);
-  // A long sweep repays the fused loop's compile (about 2 s more for a third less time a
-  // sample): from kFusedSamples samples in all, the whole sweep's, so that its shards agree.
-  std::optional<Pipeline> fused;
-  if (static_cast<double>(options.trials) * samples >= kFusedSamples) {
-    fused.emplace(arguments.spec_path, law_options(LawForm::fused), arguments.limits);
-  }
-  const Law law = fused ? load_law(*fused, LawForm::fused) : load_law(pipeline);
+  const Law law = load_law(pipeline, form);
   const LoopSettings settings = spec_settings(pipeline, arguments.guard_margin, lower, upper);
   if (arguments.tolerance) options.tolerance.assign(static_cast<std::size_t>(law.outputs()), *arguments.tolerance);
 

@@ -1114,7 +1114,7 @@ class Emitter {
   }
 
   // The C law as law_abi.h's struct, for hofa sim (double only): its entry point, defined where
-  // law_abi.h is included first.
+  // law_abi.h is included first and HOFA_DEFINE_C_ENTRY is defined (as for the C++ header).
   std::string c_law_entry() const {
     std::set<std::string> arrays;
     for (const CArray& a : c_arrays()) arrays.insert(a.name);
@@ -1125,7 +1125,8 @@ class Emitter {
         {"reference_jet_count", macro("REFERENCE_JETS")}, {"output_jet_count", macro("OUTPUT_JETS")},
         {"state_size", macro("STATE_SIZE")}};
     std::ostringstream c;
-    c << "\n#ifdef HOFA_LAW_V1_DEFINED\n#if HOFA_LAW_ABI_VERSION != " << kLawAbiVersion << "\n"
+    c << "\n#if defined(HOFA_LAW_V1_DEFINED) && defined(HOFA_DEFINE_C_ENTRY)\n#if HOFA_LAW_ABI_VERSION != " << kLawAbiVersion
+      << "\n"
       << "#error \"this law fills law ABI version " << kLawAbiVersion << ": derive it again\"\n#endif\n\n"
       << "// The law as the plain-C struct of law_abi.h, for hofa sim (a field this law has no function\n"
       << "// or array for stays NULL).\n"
@@ -1147,7 +1148,7 @@ class Emitter {
     for (const EmittedFunction& f : functions_) {
       if (law_function(f.name).in_c_view) c << "      ." << f.name << " = " << law(f.name) << ",\n";
     }
-    c << "  };\n  return &law;\n}\n#endif  // HOFA_LAW_V1_DEFINED\n";
+    c << "  };\n  return &law;\n}\n#endif  // HOFA_LAW_V1_DEFINED && HOFA_DEFINE_C_ENTRY\n";
     return c.str();
   }
 

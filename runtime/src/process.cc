@@ -77,8 +77,11 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
     a.sa_handler = SIG_IGN;
     return a;
   }();
+  // A child that exits early must not kill us with SIGPIPE; only a write to its stdin can raise
+  // it, so a run with no input leaves the disposition alone (hofa compiles two units at once, and
+  // two threads saving and restoring it could leave it changed).
   struct sigaction previous {};
-  sigaction(SIGPIPE, &ignore_pipe, &previous);  // a child that exits early must not kill us
+  if (!input.empty()) sigaction(SIGPIPE, &ignore_pipe, &previous);
   while (out.fd[0] >= 0 || err.fd[0] >= 0) {
     pollfd fds[3] = {{out.fd[0], POLLIN, 0}, {err.fd[0], POLLIN, 0}, {in.fd[1], POLLOUT, 0}};
     if (::poll(fds, 3, -1) < 0) {
@@ -102,7 +105,7 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
     }
   }
   Pipe::close(in.fd[1]);
-  sigaction(SIGPIPE, &previous, nullptr);
+  if (!input.empty()) sigaction(SIGPIPE, &previous, nullptr);
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }

@@ -571,7 +571,7 @@ int planar_quadrotor_rejecting_law(const double* state, const double* reference,
   return activations;
 }
 
-#ifdef HOFA_LAW_V1_DEFINED
+#if defined(HOFA_LAW_V1_DEFINED) && defined(HOFA_DEFINE_C_ENTRY)
 #if HOFA_LAW_ABI_VERSION != 4
 #error "this law fills law ABI version 4: derive it again"
 #endif
@@ -628,4 +628,4 @@ const hofa_law_v1* hofa_law_v1_entry(void) {
   };
   return &law;
 }
-#endif  // HOFA_LAW_V1_DEFINED
+#endif  // HOFA_LAW_V1_DEFINED && HOFA_DEFINE_C_ENTRY
