@@ -162,7 +162,17 @@ foreach(spec ${model_specs})
   set(MODEL ${model})
   configure_file(c_target/law_vs_cpp.cc.in ${c_dir}/${model}_vs_cpp.cc @ONLY)
   list(APPEND c_target_sources ${c_dir}/${model}_vs_cpp.cc)
-  list(APPEND c_target_laws c_${model})
+  # The same law with its hofa_law_v1_entry (as hofa sim builds it), renamed per model so that
+  # all link into one test: it stands in for c_${model} there.
+  file(WRITE ${c_dir}/${model}_entry.c "#include <hofa/law_abi.h>\n#define HOFA_DEFINE_C_ENTRY\n"
+       "#define hofa_law_v1_entry ${model}_law_v1_entry\n#include <hofa_c/${model}/${model}.c>\n")
+  add_library(c_${model}_entry STATIC ${c_dir}/${model}_entry.c)
+  set_target_properties(c_${model}_entry PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_include_directories(c_${model}_entry PUBLIC ${c_dir} ${PROJECT_SOURCE_DIR}/runtime/include)
+  target_compile_options(c_${model}_entry PRIVATE ${c_warnings})
+  target_link_libraries(c_${model}_entry PUBLIC m)
+  add_dependencies(c_${model}_entry c_${model})  # its .c derived first
+  list(APPEND c_target_laws c_${model}_entry)
   list(APPEND c_target_files ${c_dir}/hofa_c/${model}/${model}.c ${c_dir}/hofa_c_float/${model}_float/${model}_float.c)
 endforeach()
 add_executable(test_c_target ${c_target_sources} test_c_float.cc)
