@@ -329,9 +329,9 @@ class Emitter {
       if (mentions(body, "guard_activations")) prologue += "  int* const guard_activations = &activations;\n";
       body += "  return activations;\n";
     }
-    code_ << "\n" << c_doc << "// operations: " << operations << "\n"
-          << f.c_declaration(file_ + "_", real()) << " {\n" << prologue << body << "}\n";
-    c_declarations_ << "\n" << c_doc << c_lengths(f) << f.c_declaration(file_ + "_", real()) << ";\n";
+    const std::string declaration = f.c_declaration(file_ + "_", real());
+    code_ << "\n" << c_doc << "// operations: " << operations << "\n" << declaration << " {\n" << prologue << body << "}\n";
+    c_declarations_ << "\n" << c_doc << c_lengths(f) << declaration << ";\n";
   }
 
   // A comment of the C++ header in the C target's names.

@@ -47,25 +47,27 @@ std::string Dialect::function(const std::string& name) const {
   return single ? base + "f" : base;
 }
 
-std::string Dialect::literal(double value) const {
-  if (!single) return double_literal(value);
-  const float rounded = static_cast<float>(value);
-  if (!std::isfinite(rounded)) throw Error({}, "a constant of the derived law does not fit a float");
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, rounded);
-  std::string text(buffer, result.ptr);
-  if (text.find_first_of(".e") == std::string::npos) text += ".0";
-  return text + "f";
-}
+namespace {
 
-std::string double_literal(double value) {
-  if (!std::isfinite(value)) throw Error({}, "a constant of the derived law does not fit a double");
+// The shortest text that reads back as `value` (a double or a float), with a point or an
+// exponent so that C reads it as a floating literal.
+template <typename Real>
+std::string shortest_literal(Real value, const char* type) {
+  if (!std::isfinite(value)) throw Error({}, std::string("a constant of the derived law does not fit a ") + type);
   char buffer[64];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
   std::string text(buffer, result.ptr);
   if (text.find_first_of(".e") == std::string::npos) text += ".0";
   return text;
 }
+
+}  // namespace
+
+std::string Dialect::literal(double value) const {
+  return single ? shortest_literal(static_cast<float>(value), "float") + "f" : double_literal(value);
+}
+
+std::string double_literal(double value) { return shortest_literal(value, "double"); }
 
 std::string cpp_identifier(const std::string& name) {
   static const std::set<std::string> keywords = {
