@@ -11,6 +11,7 @@ endif()
 
 option(HOFA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HOFA_BUILD_BENCHMARKS "Build hofa_bench (Google Benchmark)" ON)
+option(HOFA_BUILD_PYTHON "Build the Python package (pybind11), where /usr/bin/python3 and pybind11 are" ON)
 option(HOFA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(HOFA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -32,6 +33,9 @@ endfunction()
 
 add_subdirectory(runtime)
 add_subdirectory(derive)
+if(HOFA_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 include(cmake/hofaAddController.cmake)
 include(cmake/install.cmake)
 

@@ -7,7 +7,7 @@
 #   codegen   the generated C++ header
 #   report    the derivation report (<model>.md)
 #   pipeline  spec file -> ... -> emission in one call; publishing generated directories
-#   cli       `hofa derive | check | sim`: the only part that links the runtime
+#   cli       `hofa derive | check | sim | sweep`: the only part that links the runtime
 # Every folder's headers are included by path from here: #include "method/derivation.h".
 
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/version.h @ONLY)
@@ -64,11 +64,18 @@ hofa_embed(guard.h kGuardText region)             # every generated header embed
 hofa_embed(sampled_loop.h kSampledLoopText region)
 hofa_embed(loop_effects.h kLoopEffectsText region)  # the C struct both law_abi.h and each header hold
 
-file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
-add_executable(hofa ${cli_sources})
+# The commands (cli/ but main.cc) are a library: the hofa executable and the Python module
+# (python/) run the same code.
+file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
+list(REMOVE_ITEM command_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cc)
+add_library(hofa_commands STATIC ${command_sources})
 get_target_property(hofa_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
-target_compile_definitions(hofa PRIVATE
+target_compile_definitions(hofa_commands PRIVATE
   HOFA_CXX_COMPILER="${CMAKE_CXX_COMPILER}" HOFA_EIGEN_INCLUDE="${hofa_eigen_include}")
-target_link_libraries(hofa PRIVATE hofa_pipeline hofa_runtime CLI11::CLI11 OpenSSL::Crypto)
+target_link_libraries(hofa_commands PUBLIC hofa_pipeline hofa_runtime PRIVATE OpenSSL::Crypto yaml-cpp)
+hofa_strict(hofa_commands)
+
+add_executable(hofa cli/main.cc)
+target_link_libraries(hofa PRIVATE hofa_commands CLI11::CLI11)
 hofa_strict(hofa)
 add_executable(hofa::hofa ALIAS hofa)

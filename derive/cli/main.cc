@@ -1,12 +1,11 @@
 // The hofa command line: derive, check (and, with the runtime, sim).
 #include <CLI/CLI.hpp>
 
-#include <algorithm>
-#include <cctype>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
 
+#include "cli/derive_command.h"
 #include "cli/sim_command.h"
 #include "cli/sweep_command.h"
 #include "pipeline/pipeline.h"
@@ -24,48 +23,15 @@ int flushed(int status) {
   return status;
 }
 
-// What `hofa derive` writes: the target, its precision and the name of its files.
-struct DeriveArguments {
-  std::string output_directory;  // default: generated, generated/c or generated/c_float
-  bool no_cse = false;
-  std::string target = "cpp", precision = "double", name;
-};
-
-// The emit options of `hofa derive`, checked.
-hofa::EmitOptions emit_options(const DeriveArguments& a) {
-  hofa::EmitOptions options;
-  if (a.no_cse) options.common_subexpressions = false, options.suffix = "_no_cse";
-  options.dialect.c = a.target == "c";
-  options.dialect.single = a.precision == "float";
-  if (options.dialect.single && !options.dialect.c) throw hofa::Error({}, "hofa derive: --precision float needs --target c");
-  const bool identifier = !a.name.empty() && !std::isdigit(static_cast<unsigned char>(a.name[0])) &&
-                          std::all_of(a.name.begin(), a.name.end(), [](char c) {
-                            return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
-                          });
-  if (!a.name.empty() && !identifier) throw hofa::Error({}, "hofa derive: --name '" + a.name + "' is not an identifier");
-  options.name = a.name;
-  return options;
-}
-
 // `hofa derive` (write generated/<model>/) or `hofa check` (print the derivation summary).
-void derive_or_check(bool derive, const std::string& spec_path, const DeriveArguments& a,
+void derive_or_check(bool derive, const std::string& spec_path, const hofa::DeriveArguments& a,
                      const hofa::BudgetLimits& limits) {
-  const hofa::EmitOptions options = derive ? emit_options(a) : hofa::EmitOptions{};
-  const hofa::Pipeline pipeline = hofa::watched_pipeline(spec_path, options, limits);
   if (derive) {
-    const std::string output_directory = !a.output_directory.empty() ? a.output_directory
-                                         : options.dialect.single   ? "generated/c_float"
-                                         : options.dialect.c        ? "generated/c"
-                                                                    : "generated";
-    const std::string name = options.file_name(pipeline.model.name);
-    hofa::write_generated(output_directory, name, pipeline.emission);
-    std::cout << "wrote " << output_directory << "/" << name << "/ (" << hofa::method_name(pipeline.derivation.method)
-              << ")\n";
+    std::string written;
+    const auto pipeline = hofa::derive_files(spec_path, a, limits, written);
+    std::cout << "wrote " << written << " (" << hofa::method_name(pipeline->derivation.method) << ")\n";
   } else {
-    (void)hofa::initial_state(pipeline);  // what `hofa sim` will read, checked too
-    Eigen::VectorXd lower, upper;
-    hofa::read_limits(pipeline, lower, upper);
-    std::cout << hofa::derivation_summary(pipeline);
+    std::cout << hofa::derivation_summary(*hofa::checked_pipeline(spec_path, limits));
   }
 }
 
@@ -145,7 +111,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   std::string spec_path;
-  DeriveArguments derive_arguments;
+  hofa::DeriveArguments derive_arguments;
   CLI::App* derive = app.add_subcommand("derive", "derive the laws and write the model's C++ (or C) sources");
   derive->add_option("SPEC", spec_path, "model spec (YAML)")->required();
   derive->add_option("-o,--output", derive_arguments.output_directory,

@@ -112,14 +112,6 @@ void require_positive(double value, const char* option) {
 
 namespace {
 
-// The options alone, before anything is derived or written.
-void check_options(const SimArguments& arguments) {
-  require_positive(arguments.rate, "--rate");
-  if (arguments.duration) require_positive(*arguments.duration, "--duration");
-  require_positive(arguments.guard_margin, "--guard-margin");
-  check_outputs({&arguments.csv, &arguments.json, &arguments.plot}, arguments.plot);
-}
-
 // The trajectory is recorded at the rate in both modes: bounded in samples and in memory.
 void check_run_size(const Pipeline& pipeline, const SimArguments& arguments, double duration) {
   const double samples = duration * arguments.rate;
@@ -195,45 +187,68 @@ void check_reference_finite(const Pipeline& pipeline, const std::string& spec_pa
 
 }  // namespace
 
-int run_sim(const SimArguments& arguments) {
-  check_options(arguments);
-  const Pipeline pipeline = watched_pipeline(arguments.spec_path, law_options(), arguments.limits);
+void check_sim_options(const SimArguments& arguments) {
+  require_positive(arguments.rate, "--rate");
+  if (arguments.duration) require_positive(*arguments.duration, "--duration");
+  require_positive(arguments.guard_margin, "--guard-margin");
+  check_outputs({&arguments.csv, &arguments.json, &arguments.plot}, arguments.plot);
+}
+
+SimulationOptions simulation_options(const Pipeline& pipeline, const SimArguments& arguments) {
   SimulationOptions options;
   options.duration = arguments.duration.value_or(pipeline.spec.simulation.duration.value_or(10.0));
   options.rate = arguments.rate;
   options.continuous = arguments.continuous;
   check_run_size(pipeline, arguments, options.duration);
   options.effects = read_effects(pipeline, arguments.conditions, options.rate, options.continuous);
+  (void)initial_state(pipeline);  // checked before anything is compiled
+  return options;
+}
+
+std::vector<std::string> sim_controllers(const SimArguments& arguments) {
+  std::vector<std::string> controllers{"hofa"};
+  if (!arguments.baseline.empty()) controllers.push_back(arguments.baseline);
+  if (arguments.paper_form) controllers.push_back("paper");
+  return controllers;
+}
+
+RunReport simulate_controllers(const Pipeline& pipeline, const Law& law, const SimArguments& arguments,
+                               const SimulationOptions& options, const std::vector<std::string>& controllers) {
   const Eigen::VectorXd x0 = initial_state(pipeline);
   Eigen::VectorXd lower, upper;
   read_limits(pipeline, lower, upper);
-  const Law law = load_law(pipeline);
   const LoopSettings settings = spec_settings(pipeline, arguments.guard_margin, lower, upper);
-
   RunReport report = report_for(law, pipeline, options);
   report.limited = settings.limited();
   report.input_lower.assign(lower.data(), lower.data() + lower.size());
   report.input_upper.assign(upper.data(), upper.data() + upper.size());
-  std::vector<std::string> controllers{"hofa"};
-  if (!arguments.baseline.empty()) controllers.push_back(arguments.baseline);
-  if (arguments.paper_form) controllers.push_back("paper");
   std::vector<std::unique_ptr<Controller>> made;  // all made (or refused) before any runs
   for (const auto& name : controllers) made.push_back(make_controller(name, law, settings, options.rate));
-  bool diverged = false;
   for (std::size_t i = 0; i < controllers.size(); ++i) {
     Run run;
     run.controller = controllers[i];
     run.trajectory = simulate(law, *made[i], settings, x0, options);
     check_reference_finite(pipeline, arguments.spec_path, run.trajectory, report.output_names);
     run.metrics = output_metrics(run.trajectory);
-    diverged = diverged || run.trajectory.divergence.has_value();
     report.runs.push_back(std::move(run));
   }
+  return report;
+}
 
+int run_sim(const SimArguments& arguments) {
+  check_sim_options(arguments);
+  const Pipeline pipeline = watched_pipeline(arguments.spec_path, law_options(), arguments.limits);
+  const SimulationOptions options = simulation_options(pipeline, arguments);
+  Eigen::VectorXd lower, upper;
+  read_limits(pipeline, lower, upper);  // refused before the compile
+  const Law law = load_law(pipeline);
+  const RunReport report = simulate_controllers(pipeline, law, arguments, options, sim_controllers(arguments));
   std::cout << metrics_table(report) << std::flush;
   if (!arguments.csv.empty()) write_csv(arguments.csv, law, report.runs[0]);
   if (!arguments.json.empty()) write_output(arguments.json, metrics_json(report));
   if (!arguments.plot.empty()) write_plot(arguments.plot, report);
+  const bool diverged = std::any_of(report.runs.begin(), report.runs.end(),
+                                    [](const Run& run) { return run.trajectory.divergence.has_value(); });
   return diverged ? 2 : 0;
 }
 

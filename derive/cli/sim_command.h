@@ -12,6 +12,8 @@
 #include <hofa/controllers.h>
 #include <hofa/guard.h>
 #include <hofa/law.h>
+#include <hofa/report.h>
+#include <hofa/simulation.h>
 #include "cli/conditions.h"
 #include "cli/law_cache.h"
 #include "pipeline/pipeline.h"
@@ -35,6 +37,19 @@ struct SimArguments {
 // Returns the exit status: 0, or 2 where a controller diverged (its results written up to
 // there, the others' whole); throws hofa::Error for bad input.
 int run_sim(const SimArguments& arguments);
+
+// The steps of run_sim, for a caller that keeps the law (the Python module):
+// the options alone, before anything is derived or written;
+void check_sim_options(const SimArguments& arguments);
+// the run's options for the spec (its size, rate and conditions checked, and its start);
+[[nodiscard]] SimulationOptions simulation_options(const Pipeline& pipeline, const SimArguments& arguments);
+// the controllers it runs: hofa, then the baseline, then the paper form;
+[[nodiscard]] std::vector<std::string> sim_controllers(const SimArguments& arguments);
+// each controller's run from the spec's start under the law (load_law of the pipeline), as
+// the report that hofa sim prints and writes.
+[[nodiscard]] RunReport simulate_controllers(const Pipeline& pipeline, const Law& law, const SimArguments& arguments,
+                                             const SimulationOptions& options,
+                                             const std::vector<std::string>& controllers);
 
 // The spec's pipeline under the command line's watchdog (Budget::arm_watchdog), disarmed once
 // it is built or has thrown.

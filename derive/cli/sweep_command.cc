@@ -15,6 +15,7 @@
 #include <optional>
 #include <cstring>
 #include <iostream>
+#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -110,10 +111,10 @@ std::vector<double> numbers(const YAML::Node& node) {
   return values;
 }
 
-Shard read_shard(const std::string& path) {
+Shard read_shard(const std::string& path, const std::string& text) {
   Shard shard;
   try {
-    const YAML::Node root = YAML::LoadFile(path);
+    const YAML::Node root = YAML::Load(text);
     if (!root.IsMap() || !root["hofa_sweep_shard"] || root["hofa_sweep_shard"].as<int>() != 1) {
       throw Error({path, 0, 0}, "not the records of a hofa sweep shard (hofa sweep --shard K/N --json F)");
     }
@@ -149,8 +150,6 @@ Shard read_shard(const std::string& path) {
       }
       shard.records.push_back(std::move(record));
     }
-  } catch (const YAML::BadFile&) {
-    throw Error({path, 0, 0}, "cannot open the shard's records");
   } catch (const YAML::Exception& e) {
     throw Error({path, e.mark.line + 1, e.mark.column + 1}, "not the records of a hofa sweep shard (" + e.msg + ")");
   }
@@ -171,30 +170,30 @@ constexpr double kFusedSamples = 2e7;
 
 }  // namespace
 
-int run_sweep(const SweepArguments& arguments) {
+PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(arguments) {
   check_options(arguments);
   // A long sweep repays the fused loop's compile (about 2 s more for a third less time a
   // sample): from kFusedSamples samples in all, the whole sweep's, so that its shards agree. The
   // spec's duration decides, in the one read of it that gives the law and the run's values.
   LawForm form = LawForm::c;
-  const Pipeline pipeline = watched_pipeline(
+  pipeline_.reset(new Pipeline(watched_pipeline(
       arguments.spec_path,
       [&](const Spec& spec) {
         const double duration = arguments.duration.value_or(spec.simulation.duration.value_or(10.0));
         if (static_cast<double>(arguments.trials) * duration * arguments.rate >= kFusedSamples) form = LawForm::fused;
         return law_options(form);
       },
-      arguments.limits);
+      arguments.limits)));
+  const Pipeline& pipeline = *pipeline_;
 
-  SweepOptions options;
-  options.trials = arguments.trials;
-  options.mismatch = arguments.mismatch;
-  options.noise = arguments.noise;
-  options.start = arguments.start.value_or(arguments.noise);
-  options.seed = arguments.seed;
-  options.simulation.duration = arguments.duration.value_or(pipeline.spec.simulation.duration.value_or(10.0));
-  options.simulation.rate = arguments.rate;
-  const double samples = options.simulation.duration * options.simulation.rate;
+  options_.trials = arguments.trials;
+  options_.mismatch = arguments.mismatch;
+  options_.noise = arguments.noise;
+  options_.start = arguments.start.value_or(arguments.noise);
+  options_.seed = arguments.seed;
+  options_.simulation.duration = arguments.duration.value_or(pipeline.spec.simulation.duration.value_or(10.0));
+  options_.simulation.rate = arguments.rate;
+  const double samples = options_.simulation.duration * options_.simulation.rate;
   if (samples < 2 || samples > 1e7 || std::abs(samples - std::round(samples)) > 1e-9 * samples) {
     throw Error({}, "--duration times --rate must be a whole number of samples, 2 to 1e7, got " + setting(samples));
   }
@@ -202,59 +201,81 @@ int run_sweep(const SweepArguments& arguments) {
   conditions.delay = arguments.delay;
   conditions.measure = arguments.measure;
   conditions.observer = arguments.observer;
-  options.simulation.effects = read_effects(pipeline, conditions, options.simulation.rate, false);
-  const Eigen::VectorXd start = initial_state(pipeline);
+  options_.simulation.effects = read_effects(pipeline, conditions, options_.simulation.rate, false);
+  start_ = initial_state(pipeline);
   Eigen::VectorXd lower, upper;
   read_limits(pipeline, lower, upper);
-  const Law law = load_law(pipeline, form);
-  const LoopSettings settings = spec_settings(pipeline, arguments.guard_margin, lower, upper);
-  if (arguments.tolerance) options.tolerance.assign(static_cast<std::size_t>(law.outputs()), *arguments.tolerance);
+  law_.emplace(load_law(pipeline, form));
+  const Law& law = *law_;
+  settings_ = spec_settings(pipeline, arguments.guard_margin, lower, upper);
+  if (arguments.tolerance) options_.tolerance.assign(static_cast<std::size_t>(law.outputs()), *arguments.tolerance);
 
   std::vector<std::string> controllers{"hofa"};
   if (!arguments.baseline.empty()) controllers.push_back(arguments.baseline);
-  const ControllerFactory make = [&](const std::string& name) {
-    return make_controller(name, law, settings, options.simulation.rate);
-  };
-  for (const std::string& name : controllers) (void)make(name);  // refused before any run
+  make_ = [this](const std::string& name) { return make_controller(name, *law_, settings_, options_.simulation.rate); };
+  for (const std::string& name : controllers) (void)make_(name);  // refused before any run
 
-  SweepHeader header;
-  header.model = law.model();
-  header.trials = options.trials;
-  header.controllers = controllers;
-  header.outputs = law.output_names();
-  header.inputs = law.input_names();
-  header.settings = "spec " + spec_digest(canonical_text(pipeline.spec)) + ", " + setting(options.simulation.duration) + " s at " +
-                    setting(options.simulation.rate) + " Hz, mismatch " + setting(options.mismatch) + ", noise " +
-                    setting(options.noise) + ", start " + setting(options.start) + ", delay " +
-                    setting(arguments.delay) + " s, " +
-                    (arguments.observer ? "q measured, observer" : "measuring " + (arguments.measure.empty() ? std::string("state") : arguments.measure)) + ", seed " +
-                    std::to_string(options.seed) + ", guard margin " +
-                    setting(arguments.guard_margin) + ", tolerance " +
-                    (arguments.tolerance ? setting(*arguments.tolerance) : "10x ideal + 1e-3");
-  header.tolerance = tolerances(ideal_runs(law, settings, controllers, make, start, options), options);
+  header_.model = law.model();
+  header_.trials = options_.trials;
+  header_.controllers = controllers;
+  header_.outputs = law.output_names();
+  header_.inputs = law.input_names();
+  header_.settings = "spec " + spec_digest(canonical_text(pipeline.spec)) + ", " + setting(options_.simulation.duration) +
+                     " s at " + setting(options_.simulation.rate) + " Hz, mismatch " + setting(options_.mismatch) +
+                     ", noise " + setting(options_.noise) + ", start " + setting(options_.start) + ", delay " +
+                     setting(arguments.delay) + " s, " +
+                     (arguments.observer ? "q measured, observer"
+                                         : "measuring " + (arguments.measure.empty() ? std::string("state") : arguments.measure)) +
+                     ", seed " + std::to_string(options_.seed) + ", guard margin " + setting(arguments.guard_margin) +
+                     ", tolerance " + (arguments.tolerance ? setting(*arguments.tolerance) : "10x ideal + 1e-3");
+  header_.tolerance = tolerances(ideal_runs(law, settings_, controllers, make_, start_, options_), options_);
+}
 
-  const auto [first, last] = arguments.shard.empty() ? std::pair<long, long>{0, options.trials}
-                                                     : shard_range(arguments.shard, options.trials);
+PreparedSweep::~PreparedSweep() = default;
+
+std::pair<long, long> PreparedSweep::trials(const std::string& shard) const {
+  return shard.empty() ? std::pair<long, long>{0, options_.trials} : shard_range(shard, options_.trials);
+}
+
+std::vector<TrialRecord> PreparedSweep::run(long first, long last) const {
   const auto began = std::chrono::steady_clock::now();
-  const std::vector<TrialRecord> records =
-      run_trials(law, settings, controllers, make, start, options, first, last, arguments.jobs);
+  std::vector<TrialRecord> records =
+      run_trials(*law_, settings_, header_.controllers, make_, start_, options_, first, last, arguments_.jobs);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
-  std::cerr << "hofa: " << (last - first) << " trials x " << controllers.size() << " controllers in " << wall
-            << " s on " << arguments.jobs << " thread(s)\n";
+  std::cerr << "hofa: " << (last - first) << " trials x " << header_.controllers.size() << " controllers in " << wall
+            << " s on " << arguments_.jobs << " thread(s)\n";
+  return records;
+}
+
+std::string PreparedSweep::summary_json(const std::vector<TrialRecord>& records) const {
+  return sweep_json(header_, summarize(records, header_.controllers, header_.tolerance));
+}
+
+std::string PreparedSweep::shard_json(const std::string& shard, const std::vector<TrialRecord>& records) const {
+  return hofa::shard_json(header_, shard, records);
+}
+
+int run_sweep(const SweepArguments& arguments) {
+  const PreparedSweep sweep(arguments);
+  const auto [first, last] = sweep.trials(arguments.shard);
+  const std::vector<TrialRecord> records = sweep.run(first, last);
   if (!arguments.shard.empty()) {
-    write_output(arguments.json, shard_json(header, arguments.shard, records));
+    write_output(arguments.json, sweep.shard_json(arguments.shard, records));
     std::cerr << "hofa: wrote the records of trials " << first << " to " << last - 1 << " (shard " << arguments.shard
               << ") to " << arguments.json << "\n";
     return 0;
   }
-  write_results(header, records, arguments.json, arguments.plot);
+  write_results(sweep.header(), records, arguments.json, arguments.plot);
   return 0;
 }
 
-int run_sweep_merge(const std::vector<std::string>& shards, const std::string& json, const std::string& plot) {
-  check_outputs({&json, &plot}, plot);
+namespace {
+
+// The shards read (path, text) as one sweep: its header and its records in trial order.
+std::pair<SweepHeader, std::vector<TrialRecord>> merged(const std::vector<std::pair<std::string, std::string>>& shards) {
   std::vector<Shard> read;
-  for (const std::string& path : shards) read.push_back(read_shard(path));
+  for (const auto& [name, text] : shards) read.push_back(read_shard(name, text));
+  if (read.empty()) throw Error({}, "no shard to merge");
   const SweepHeader& header = read.front().header;
   std::map<long, TrialRecord> trials;
   for (std::size_t s = 0; s < read.size(); ++s) {
@@ -262,15 +283,15 @@ int run_sweep_merge(const std::vector<std::string>& shards, const std::string& j
     if (h.model != header.model || h.trials != header.trials || h.settings != header.settings ||
         h.controllers != header.controllers || h.outputs != header.outputs || h.inputs != header.inputs ||
         h.tolerance != header.tolerance) {
-      throw Error({shards[s], 0, 0}, "a shard of another sweep (its model, trials, settings or tolerance differ from " +
-                                         shards.front() + "'s)");
+      throw Error({shards[s].first, 0, 0}, "a shard of another sweep (its model, trials, settings or tolerance differ from " +
+                                               shards.front().first + "'s)");
     }
     for (TrialRecord& r : read[s].records) {
       if (r.trial < 0 || r.trial >= header.trials) {
-        throw Error({shards[s], 0, 0}, "trial " + std::to_string(r.trial) + " is not one of the sweep's");
+        throw Error({shards[s].first, 0, 0}, "trial " + std::to_string(r.trial) + " is not one of the sweep's");
       }
       if (!trials.emplace(r.trial, std::move(r)).second) {
-        throw Error({shards[s], 0, 0}, "trial " + std::to_string(r.trial) + " is in two shards");
+        throw Error({shards[s].first, 0, 0}, "trial " + std::to_string(r.trial) + " is in two shards");
       }
     }
   }
@@ -282,8 +303,29 @@ int run_sweep_merge(const std::vector<std::string>& shards, const std::string& j
   }
   std::vector<TrialRecord> records;
   for (auto& [trial, record] : trials) records.push_back(std::move(record));
+  return {read.front().header, std::move(records)};
+}
+
+}  // namespace
+
+int run_sweep_merge(const std::vector<std::string>& shards, const std::string& json, const std::string& plot) {
+  check_outputs({&json, &plot}, plot);
+  std::vector<std::pair<std::string, std::string>> texts;
+  for (const std::string& path : shards) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (!in) throw Error({path, 0, 0}, "cannot open the shard's records");
+    texts.emplace_back(path, text.str());
+  }
+  const auto [header, records] = merged(texts);
   write_results(header, records, json, plot);
   return 0;
+}
+
+std::string merged_summary_json(const std::vector<std::pair<std::string, std::string>>& shards) {
+  const auto [header, records] = merged(shards);
+  return sweep_json(header, summarize(records, header.controllers, header.tolerance));
 }
 
 }  // namespace hofa

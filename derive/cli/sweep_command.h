@@ -8,7 +8,16 @@
 #include <string>
 #include <vector>
 
+#include <hofa/controllers.h>
 #include <hofa/guard.h>
+#include <hofa/law.h>
+#include <hofa/sweep.h>
+#include <hofa/sweep_report.h>
+
+#include <memory>
+#include <utility>
+
+#include "pipeline/pipeline.h"
 #include "symbolic/budget.h"
 
 namespace hofa {
@@ -36,6 +45,41 @@ struct SweepArguments {
 
 // Returns the exit status; throws hofa::Error for bad input.
 int run_sweep(const SweepArguments& arguments);
+
+// A sweep ready to run, as run_sweep prepares it: the arguments checked, the spec derived, the
+// law compiled (or from the cache) and the ideal runs done (the tolerance). The Python module
+// runs its shards one by one.
+class PreparedSweep {
+ public:
+  explicit PreparedSweep(const SweepArguments& arguments);  // throws hofa::Error for bad input
+  ~PreparedSweep();
+  PreparedSweep(const PreparedSweep&) = delete;
+  PreparedSweep& operator=(const PreparedSweep&) = delete;
+
+  // The trials [first, last) of shard "K/N" ("" for all of them).
+  [[nodiscard]] std::pair<long, long> trials(const std::string& shard) const;
+  // Those trials' records on the arguments' jobs threads (the same for any).
+  [[nodiscard]] std::vector<TrialRecord> run(long first, long last) const;
+  [[nodiscard]] const SweepHeader& header() const { return header_; }
+  // The summary of all the trials' records (hofa sweep --json), or the records of a shard
+  // (hofa sweep --shard K/N --json).
+  [[nodiscard]] std::string summary_json(const std::vector<TrialRecord>& records) const;
+  [[nodiscard]] std::string shard_json(const std::string& shard, const std::vector<TrialRecord>& records) const;
+
+ private:
+  SweepArguments arguments_;
+  std::unique_ptr<const Pipeline> pipeline_;
+  std::optional<Law> law_;
+  LoopSettings settings_;
+  SweepOptions options_;
+  Eigen::VectorXd start_;
+  ControllerFactory make_;
+  SweepHeader header_;
+};
+
+// The summary of the whole sweep from its shards' records, (name, text) each: hofa sweep merge's
+// JSON, exactly that of the run without shards. Throws hofa::Error naming the shard at fault.
+[[nodiscard]] std::string merged_summary_json(const std::vector<std::pair<std::string, std::string>>& shards);
 
 // Combines shard records (files written by `hofa sweep --shard K/N --json F`) into the summary
 // of the whole sweep, exactly that of the run without shards: on stdout as a table, as JSON to

@@ -20,6 +20,7 @@ namespace {
 char watchdog_spec[1024];
 char watchdog_seconds[32];
 const char* volatile watchdog_stage = "reading the model";
+void (*previous_alarm_handler)(int) = SIG_DFL;  // restored when the watchdog is disarmed
 
 void append(char*& at, const char* end, const char* text) {
   while (*text && at < end) *at++ = *text++;
@@ -45,7 +46,7 @@ void Budget::arm_watchdog(const std::string& spec, const BudgetLimits& limits, d
   std::snprintf(watchdog_spec, sizeof watchdog_spec, "%s", spec.c_str());
   std::snprintf(watchdog_seconds, sizeof watchdog_seconds, "%g", limits.seconds);
   watchdog_stage = "reading the model";
-  std::signal(SIGALRM, watchdog_expired);
+  previous_alarm_handler = std::signal(SIGALRM, watchdog_expired);
   itimerval timer{};
   const double total = limits.seconds + grace;
   timer.it_value.tv_sec = static_cast<time_t>(total);
@@ -56,7 +57,7 @@ void Budget::arm_watchdog(const std::string& spec, const BudgetLimits& limits, d
 void Budget::disarm_watchdog() {
   itimerval off{};
   ::setitimer(ITIMER_REAL, &off, nullptr);
-  std::signal(SIGALRM, SIG_DFL);
+  std::signal(SIGALRM, previous_alarm_handler == SIG_ERR ? SIG_DFL : previous_alarm_handler);  // a host's (Python's)
 }
 
 Budget::Budget(const BudgetLimits& limits) : limits_(limits), start_(std::chrono::steady_clock::now()), outer_(active_) {

@@ -1,0 +1,52 @@
+#include "cli/derive_command.h"
+
+#include <algorithm>
+#include <cctype>
+
+#include "cli/conditions.h"
+#include "cli/sim_command.h"
+
+namespace hofa {
+
+EmitOptions emit_options(const DeriveArguments& a) {
+  if (a.target != "cpp" && a.target != "c") throw Error({}, "hofa derive: --target must be cpp or c, got '" + a.target + "'");
+  if (a.precision != "double" && a.precision != "float") {
+    throw Error({}, "hofa derive: --precision must be double or float, got '" + a.precision + "'");
+  }
+  EmitOptions options;
+  if (a.no_cse) options.common_subexpressions = false, options.suffix = "_no_cse";
+  options.dialect.c = a.target == "c";
+  options.dialect.single = a.precision == "float";
+  if (options.dialect.single && !options.dialect.c) throw Error({}, "hofa derive: --precision float needs --target c");
+  const bool identifier = !a.name.empty() && !std::isdigit(static_cast<unsigned char>(a.name[0])) &&
+                          std::all_of(a.name.begin(), a.name.end(), [](char c) {
+                            return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+                          });
+  if (!a.name.empty() && !identifier) throw Error({}, "hofa derive: --name '" + a.name + "' is not an identifier");
+  options.name = a.name;
+  return options;
+}
+
+std::unique_ptr<const Pipeline> derive_files(const std::string& spec_path, const DeriveArguments& a,
+                                             const BudgetLimits& limits, std::string& written) {
+  const EmitOptions options = emit_options(a);
+  std::unique_ptr<const Pipeline> pipeline(new Pipeline(watched_pipeline(spec_path, options, limits)));
+  const std::string directory = !a.output_directory.empty() ? a.output_directory
+                                : options.dialect.single   ? "generated/c_float"
+                                : options.dialect.c        ? "generated/c"
+                                                           : "generated";
+  const std::string name = options.file_name(pipeline->model.name);
+  write_generated(directory, name, pipeline->emission);
+  written = directory + "/" + name + "/";
+  return pipeline;
+}
+
+std::unique_ptr<const Pipeline> checked_pipeline(const std::string& spec_path, const BudgetLimits& limits) {
+  std::unique_ptr<const Pipeline> pipeline(new Pipeline(watched_pipeline(spec_path, EmitOptions{}, limits)));
+  (void)initial_state(*pipeline);  // what `hofa sim` will read, checked too
+  Eigen::VectorXd lower, upper;
+  read_limits(*pipeline, lower, upper);
+  return pipeline;
+}
+
+}  // namespace hofa

@@ -1,0 +1,449 @@
+// hofa._hofa: the commands of the hofa CLI for Python (python/hofa/__init__.py wraps it). It runs
+// the same code as the command line: check and derive (derive_command.h), the compiled law of
+// `hofa sim` and its cache (law_cache.h), the runs of `hofa sim` (simulate_controllers) and the
+// trials of `hofa sweep` (PreparedSweep), so that the numbers are the CLI's to the last digit.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <hofa/error.h>
+#include <hofa/law.h>
+#include <hofa/report.h>
+
+#include <cstdio>
+#include <memory>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli/derive_command.h"
+#include "cli/sim_command.h"
+#include "cli/sweep_command.h"
+#include "pipeline/pipeline.h"
+#include "symbolic/canonical_order.h"
+
+namespace py = pybind11;
+
+namespace hofa {
+namespace {
+
+// Arrays in the storage order of law_abi.h (column-major), float64, converted from anything numpy takes.
+using Array = py::array_t<double, py::array::f_style | py::array::forcecast>;
+
+std::string shape_text(const std::vector<py::ssize_t>& shape) {
+  std::string text = "(";
+  for (std::size_t i = 0; i < shape.size(); ++i) text += (i ? ", " : "") + std::to_string(shape[i]);
+  return text + (shape.size() == 1 ? ",)" : ")");
+}
+
+// `value` as an array of exactly `shape`, or ValueError naming the argument and both shapes.
+Array argument(const py::handle& value, const std::vector<py::ssize_t>& shape, const char* name) {
+  Array array = Array::ensure(value);
+  if (!array) throw py::value_error(std::string(name) + " must be an array of numbers");
+  const std::vector<py::ssize_t> got(array.shape(), array.shape() + array.ndim());
+  if (got != shape) {
+    throw py::value_error(std::string(name) + " must have shape " + shape_text(shape) + ", got " + shape_text(got));
+  }
+  return array;
+}
+
+Array output(const std::vector<py::ssize_t>& shape) { return Array(shape); }
+
+std::vector<std::string> names(const char* const* list, int count) {
+  std::vector<std::string> result;
+  for (int i = 0; list != nullptr && i < count; ++i) result.emplace_back(list[i]);
+  return result;
+}
+
+// A number for a command-line condition, to the last bit ("%.17g").
+std::string exact(double value) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+
+// The derivation summary of `hofa check` as a dict: the same facts, as data.
+py::dict summary(const Pipeline& pipeline) {
+  const Derivation& d = pipeline.derivation;
+  const Partition& p = d.partition;
+  const Model& model = pipeline.model;
+  const auto slice = [](const std::vector<std::string>& v, int from, int to) {
+    return std::vector<std::string>(v.begin() + from, v.begin() + to);
+  };
+  const auto texts = [](const auto& expressions) {
+    std::vector<std::string> result;
+    for (const auto& e : expressions) result.push_back(to_text(e));
+    return result;
+  };
+  py::dict s;
+  s["model"] = model.name;
+  s["coordinates"] = model.coordinate_names;
+  s["inputs"] = model.input_names;
+  s["order"] = model.order;
+  s["method"] = method_name(d.method);
+  py::dict partition;
+  partition["z1"] = slice(p.z_names, 0, p.z1_count);
+  partition["z2"] = slice(p.z_names, p.z1_count, model.n());
+  partition["uz1"] = slice(p.uz_names, 0, p.uz1_count);
+  partition["uz2"] = slice(p.uz_names, p.uz1_count, model.r());
+  partition["Q"] = to_text(p.Q);
+  partition["P"] = to_text(p.P);
+  s["partition"] = partition;
+  s["checks"] = d.checks;
+  s["psi"] = texts(d.psi);  // eq. (30)
+  py::list zeta;
+  for (const auto& row : d.zeta) zeta.append(texts(row));
+  s["zeta"] = zeta;
+  py::dict alpha;  // eq. (41)
+  for (int j = 0; j < p.uz1_count; ++j) alpha[py::str(p.uz_names[j])] = to_text(d.alpha[j]);
+  s["alpha"] = alpha;
+  py::dict singularities;
+  for (const Singularity& x : d.singularities) {
+    py::dict entry;
+    entry["measure"] = to_text(x.measure);
+    entry["meaning"] = x.meaning;
+    singularities[py::str(x.name)] = entry;
+  }
+  s["singularities"] = singularities;
+  py::list loops;
+  for (const LoopDesign& loop : d.loops) {
+    py::dict entry;
+    std::vector<double> a, b;
+    for (const auto& c : loop.characteristic) a.push_back(c.to_double());
+    for (const auto& c : loop.numerator) b.push_back(c.to_double());
+    entry["output"] = loop.output;
+    entry["characteristic"] = a;  // a_0 .. a_(d-1) of the monic polynomial
+    entry["numerator"] = b;       // b_0 .. b_p
+    entry["reference"] = to_text(loop.reference);
+    loops.append(entry);
+  }
+  s["loops"] = loops;
+  py::dict operations;
+  for (const auto& f : pipeline.emission.functions) operations[py::str(f.name)] = f.operations;
+  s["operations"] = operations;
+  s["derivation_seconds"] = pipeline.derivation_seconds;
+  s["peak_nodes"] = pipeline.peak_nodes;
+  s["text"] = derivation_summary(pipeline);
+  return s;
+}
+
+// A law compiled by `hofa sim`'s cache, with the spec it came from and the spec's values.
+class CompiledLawObject {
+ public:
+  CompiledLawObject(const std::string& path, const BudgetLimits& limits)
+      : pipeline_(new Pipeline(watched_pipeline(path, law_options(), limits))), law_(load_law(*pipeline_)) {
+    Eigen::VectorXd lower, upper;
+    read_limits(*pipeline_, lower, upper);
+    settings_ = spec_settings(*pipeline_, detail::kDefaultGuardMargin, lower, upper);
+  }
+
+  const Pipeline& pipeline() const { return *pipeline_; }
+  const Law& law() const { return law_; }
+  const hofa_law_v1& c() const { return law_.c(); }
+  const LoopSettings& settings() const { return settings_; }
+  int guard_activations = 0;  // of the last call
+
+  // The arrays every law takes, checked: the state, the reference jets, the parameters and gains
+  // (None: the spec's).
+  Array state(const py::handle& value) const { return argument(value, {c().state_size}, "state"); }
+  Array reference(const py::handle& value) const {
+    return argument(value, {c().outputs, c().reference_jet_count}, "reference");
+  }
+  Array parameters(const py::handle& value) const {
+    return argument(value.is_none() ? py::cast(settings_.parameters).ptr() : value, {c().parameters}, "parameters");
+  }
+  Array gains(const py::handle& value) const {
+    return argument(value.is_none() ? py::cast(settings_.gains).ptr() : value, {c().gains}, "gains");
+  }
+  template <class F>
+  const F& function(F* f, const char* name) const {
+    if (f == nullptr) throw py::value_error(std::string("the law of ") + law_.model() + " has no " + name);
+    return *f;
+  }
+
+ private:
+  std::unique_ptr<const Pipeline> pipeline_;
+  Law law_;
+  LoopSettings settings_;
+};
+
+// hofa::Error as hofa.SpecError (a place in a file is to blame), hofa.OptionError (an option's
+// value; the message names it as the keyword) or hofa.Error, classes that python/hofa defines.
+// (Handles kept for the module's life, never released: the interpreter may be gone at exit.)
+py::handle spec_error, option_error, plain_error;
+
+void raise(const Error& e) {
+  const std::string& message = e.message();
+  if (!e.where().file.empty()) {
+    const py::object error = spec_error(e.what(), e.where().file, e.where().line, e.where().column, message);
+    PyErr_SetObject(spec_error.ptr(), error.ptr());
+    return;
+  }
+  static const std::regex option("--([a-z]+(-[a-z]+)*)");
+  std::string keyword, rest = message;
+  std::smatch match;
+  while (std::regex_search(rest, match, option)) {
+    std::string name = match[1];
+    for (char& ch : name) ch = ch == '-' ? '_' : ch;
+    keyword += match.prefix().str() + name;
+    rest = match.suffix();
+  }
+  keyword += rest;
+  const py::handle type = keyword != message ? option_error : plain_error;
+  PyErr_SetObject(type.ptr(), type("error: " + keyword, std::string(), 0, 0, keyword).ptr());
+}
+
+// The keyword arguments of hofa.simulate as `hofa sim`'s.
+SimArguments sim_arguments(const CompiledLawObject& law, const py::dict& k) {
+  SimArguments a;
+  a.spec_path = law.pipeline().spec.path;
+  if (!k["duration"].is_none()) a.duration = k["duration"].cast<double>();
+  a.rate = k["rate"].cast<double>();
+  a.continuous = k["continuous"].cast<bool>();
+  a.guard_margin = k["guard_margin"].cast<double>();
+  ConditionArguments& c = a.conditions;
+  for (const auto& [name, value] : k["plant"].cast<py::dict>()) {
+    c.plant.push_back(name.cast<std::string>() + "=" + exact(value.cast<double>()));
+  }
+  const py::object noise = k["noise"];
+  if (py::isinstance<py::dict>(noise)) {
+    for (const auto& [name, value] : noise.cast<py::dict>()) {
+      c.noise.push_back(name.cast<std::string>() + "=" + exact(value.cast<double>()));
+    }
+  } else if (!noise.is_none()) {
+    c.noise.push_back(exact(noise.cast<double>()));
+  }
+  c.seed = k["seed"].cast<std::uint64_t>();
+  c.delay = k["delay"].cast<double>();
+  for (const auto& [name, value] : k["disturbance"].cast<py::dict>()) {
+    c.disturbance.push_back(name.cast<std::string>() + "=" + value.cast<std::string>());
+  }
+  c.measure = k["measure"].cast<std::string>();
+  c.observer = k["observer"].cast<bool>();
+  return a;
+}
+
+// hofa.simulate: one controller's run, its trajectory as arrays and `hofa sim --json`'s text.
+py::dict simulate_law(CompiledLawObject& law, const std::string& controller, const py::dict& keywords) {
+  const SimArguments arguments = sim_arguments(law, keywords);
+  // With the interpreter's lock held: the spec's values are read through GiNaC, which is not
+  // thread-safe (a run takes milliseconds).
+  check_sim_options(arguments);
+  const SimulationOptions options = simulation_options(law.pipeline(), arguments);
+  const RunReport report = simulate_controllers(law.pipeline(), law.law(), arguments, options, {controller});
+  const Trajectory& t = report.runs.at(0).trajectory;
+  const auto matrix = [](const Eigen::MatrixXd& m) { return py::array_t<double>(py::cast(m)); };
+  py::dict result;
+  result["t"] = py::array_t<double>(py::cast(t.time));
+  result["state"] = matrix(t.state);
+  result["input"] = matrix(t.input);
+  result["output"] = matrix(t.output);
+  result["linear_output"] = matrix(t.linear_output);
+  result["reference"] = matrix(t.reference);
+  result["json"] = metrics_json(report);
+  return result;
+}
+
+// The keyword arguments of hofa.sweep as `hofa sweep`'s.
+SweepArguments sweep_arguments(const std::string& path, const py::dict& k) {
+  SweepArguments a;
+  a.spec_path = path;
+  a.trials = k["trials"].cast<long>();
+  a.mismatch = k["mismatch"].cast<double>();
+  a.noise = k["noise"].cast<double>();
+  if (!k["start"].is_none()) a.start = k["start"].cast<double>();
+  a.delay = k["delay"].cast<double>();
+  a.measure = k["measure"].cast<std::string>();
+  a.observer = k["observer"].cast<bool>();
+  a.baseline = k["baseline"].cast<std::string>();
+  a.seed = k["seed"].cast<std::uint64_t>();
+  a.jobs = k["jobs"].cast<int>();
+  if (!k["tolerance"].is_none()) a.tolerance = k["tolerance"].cast<double>();
+  a.rate = k["rate"].cast<double>();
+  if (!k["duration"].is_none()) a.duration = k["duration"].cast<double>();
+  a.guard_margin = k["guard_margin"].cast<double>();
+  return a;
+}
+
+// `hofa sweep SPEC ... --json -` (shard ""), or `--shard K/N --json -`: the JSON text.
+std::string sweep_text(const std::string& path, const py::dict& keywords, const std::string& shard) {
+  const PreparedSweep sweep(sweep_arguments(path, keywords));  // GiNaC: under the interpreter's lock
+  const auto [first, last] = sweep.trials(shard);
+  std::vector<TrialRecord> records;
+  {
+    const py::gil_scoped_release unlocked;  // the trials' numbers only, on their threads
+    records = sweep.run(first, last);
+  }
+  return shard.empty() ? sweep.summary_json(records) : sweep.shard_json(shard, records);
+}
+
+// The law functions, each `name(arrays..., parameters=None, gains=None, margin=...)` returning u or
+// the function's result as an array (law_abi.h).
+void define_law(py::module_& m) {
+  using L = CompiledLawObject;
+  const double margin = detail::kDefaultGuardMargin;
+  py::class_<L> law(m, "Law", "A control law compiled by hofa's cache (hofa.compile).");
+  law.def_property_readonly("model", [](const L& l) { return l.law().model(); })
+      .def_property_readonly("spec_path", [](const L& l) { return l.pipeline().spec.path; })
+      .def_property_readonly("method", [](const L& l) { return std::string(l.c().method); })
+      .def_property_readonly("order", [](const L& l) { return l.c().order; })
+      .def_property_readonly("state_names", [](const L& l) { return l.law().state_names(); })
+      .def_property_readonly("coordinate_names", [](const L& l) { return l.pipeline().model.coordinate_names; })
+      .def_property_readonly("input_names", [](const L& l) { return l.law().input_names(); })
+      .def_property_readonly("output_names", [](const L& l) { return l.law().output_names(); })
+      .def_property_readonly("parameter_names", [](const L& l) { return l.law().parameter_names(); })
+      .def_property_readonly("gain_names", [](const L& l) { return names(l.c().gain_names, l.c().gains); })
+      .def_property_readonly("singularity_names",
+                             [](const L& l) { return names(l.c().singularity_names, l.c().singularities); })
+      .def_property_readonly("disturbance_names",
+                             [](const L& l) {
+                               const int count = l.c().disturbance_jets > 0 ? l.c().disturbances / l.c().disturbance_jets : 0;
+                               return names(l.c().disturbance_names, count);
+                             })
+      .def_property_readonly("parameters", [](const L& l) { return Eigen::VectorXd(l.settings().parameters); },
+                             "the spec's parameter values, in parameter_names' order")
+      .def_property_readonly("gains", [](const L& l) { return Eigen::VectorXd(l.settings().gains); },
+                             "the closed-loop design's a_0..a_(d-1), b_0..b_p per output")
+      .def_property_readonly("input_lower", [](const L& l) { return Eigen::VectorXd(l.settings().input_lower); })
+      .def_property_readonly("input_upper", [](const L& l) { return Eigen::VectorXd(l.settings().input_upper); })
+      .def_property_readonly("initial_state", [](const L& l) { return initial_state(l.pipeline()); })
+      .def_property_readonly("summary", [](const L& l) { return summary(l.pipeline()); })
+      .def_readonly("guard_activations", &L::guard_activations, "guard activations of the last law call (Remark 3)")
+      .def("reference_jets", [](const L& l, double t) {
+        Array r = output({l.c().outputs, l.c().reference_jet_count});
+        l.c().reference_jets(t, r.mutable_data());
+        return r;
+      }, py::arg("t"), "r(o, k) = r_o^(k)(t), outputs x reference jets")
+      .def("outputs_of", [](const L& l, const py::handle& s) {
+        const Array state = l.state(s);
+        return l.law().outputs_of(Eigen::Map<const Eigen::VectorXd>(state.data(), l.c().state_size));
+      }, py::arg("state"), "y = C q")
+      .def("plant", [](const L& l, const py::handle& s, const py::handle& u, const py::handle& p) {
+        const Array state = l.state(s), input = argument(u, {l.c().inputs}, "input"), parameters = l.parameters(p);
+        Array ds = output({l.c().state_size});
+        l.c().plant(state.data(), input.data(), parameters.data(), ds.mutable_data());
+        return ds;
+      }, py::arg("state"), py::arg("input"), py::arg("parameters") = py::none(), "ds/dt of the plant, eq. (2)")
+      .def("plant_parts", [](const L& l, const py::handle& s, const py::handle& p) {
+        const Array state = l.state(s), parameters = l.parameters(p);
+        Array parts = output({l.c().state_size, 1 + l.c().inputs});
+        l.c().plant_parts(state.data(), parameters.data(), parts.mutable_data());
+        return parts;
+      }, py::arg("state"), py::arg("parameters") = py::none(), "[drift, B]: ds/dt = parts[:, 0] + parts[:, 1:] u")
+      .def("input_map_at", [](L& l, const py::handle& p, double margin) {
+        const Array parameters = l.parameters(p);
+        Array map = output({l.c().inputs, l.c().inputs});
+        l.guard_activations = l.function(l.c().input_map_at, "input_map_at")(parameters.data(), margin, map.mutable_data());
+        return map;
+      }, py::arg("parameters") = py::none(), py::arg("margin") = margin, "P of u = P u_z")
+      .def("observer_step", [](const L& l, const py::handle& e, const py::handle& q, const py::handle& u, double h,
+                                 const py::handle& p) {
+        const int size = l.c().state_size + l.c().disturbances;
+        const Array estimate = argument(e, {size}, "estimate"), measured = argument(q, {l.c().coordinates}, "measured"),
+                    input = argument(u, {l.c().inputs}, "input"), parameters = l.parameters(p);
+        Array next = output({size});
+        l.function(l.c().observer_step, "observer")(estimate.data(), measured.data(), input.data(), parameters.data(), h,
+                                                    next.mutable_data());
+        return next;
+      }, py::arg("estimate"), py::arg("measured"), py::arg("input"), py::arg("h"), py::arg("parameters") = py::none(),
+         "the observer's estimate (state, disturbances) one sample h later");
+  // The laws of (state, reference, ..., parameters, gains, margin).
+  using Law3 = int (*)(const double*, const double*, const double*, const double*, double, double*);
+  const auto law3 = [&](const char* name, Law3 hofa_law_v1::*member, int hofa_law_v1::*size, const char* doc) {
+    law.def(name, [member, size, name](L& l, const py::handle& s, const py::handle& r, const py::handle& p,
+                                      const py::handle& g, double margin) {
+      const Array state = l.state(s), reference = l.reference(r), parameters = l.parameters(p), gains = l.gains(g);
+      Array result = output({l.c().*size});
+      l.guard_activations = l.function(l.c().*member, name)(state.data(), reference.data(), parameters.data(),
+                                                            gains.data(), margin, result.mutable_data());
+      return result;
+    }, py::arg("state"), py::arg("reference"), py::arg("parameters") = py::none(), py::arg("gains") = py::none(),
+       py::arg("margin") = margin, doc);
+  };
+  law3("exact_law", &hofa_law_v1::exact_law, &hofa_law_v1::inputs, "u of the exact law (docs/design.md §2)");
+  law3("leftover_law", &hofa_law_v1::leftover_law, &hofa_law_v1::uz1, "u_z1 = alpha, eq. (41)");
+  law3("output_jets", &hofa_law_v1::output_jets, &hofa_law_v1::output_jet_count,
+       "y_o^(0~d_o-1) per output along the exact closed loop");
+  law.def("singularity_measures", [](const L& l, const py::handle& s, const py::handle& r, const py::handle& p,
+                                     const py::handle& g, double margin) {
+    const Array state = l.state(s), reference = l.reference(r), parameters = l.parameters(p), gains = l.gains(g);
+    Array measures = output({l.c().singularities});
+    l.c().singularity_measures(state.data(), reference.data(), parameters.data(), gains.data(), margin,
+                               measures.mutable_data());
+    return measures;
+  }, py::arg("state"), py::arg("reference"), py::arg("parameters") = py::none(), py::arg("gains") = py::none(),
+     py::arg("margin") = margin, "the divisors the laws guard (Remark 3), in singularity_names' order");
+  law.def("paper_law", [](L& l, const py::handle& s, const py::handle& j, const py::handle& r, const py::handle& p,
+                          const py::handle& g, double margin) {
+    const Array state = l.state(s), jets = argument(j, {l.c().uz1, l.c().order + 1}, "uz1_jets"),
+                reference = l.reference(r), parameters = l.parameters(p), gains = l.gains(g);
+    Array uz2 = output({l.c().uz2});
+    l.guard_activations = l.function(l.c().paper_law, "paper_law")(state.data(), jets.data(), reference.data(),
+                                                                  parameters.data(), gains.data(), margin,
+                                                                  uz2.mutable_data());
+    return uz2;
+  }, py::arg("state"), py::arg("uz1_jets"), py::arg("reference"), py::arg("parameters") = py::none(),
+     py::arg("gains") = py::none(), py::arg("margin") = margin, "u_z2 of eq. (33) from given u_z1 jets");
+  law.def("saturated_law", [](L& l, const py::handle& s, const py::handle& r, const py::handle& lo,
+                              const py::handle& hi, const py::handle& p, const py::handle& g, double margin) {
+    const Array state = l.state(s), reference = l.reference(r), lower = argument(lo, {l.c().uz1}, "uz1_lower"),
+                upper = argument(hi, {l.c().uz1}, "uz1_upper"), parameters = l.parameters(p), gains = l.gains(g);
+    Array u = output({l.c().inputs});
+    l.guard_activations = l.function(l.c().saturated_law, "saturated_law")(
+        state.data(), reference.data(), parameters.data(), gains.data(), lower.data(), upper.data(), margin,
+        u.mutable_data());
+    return u;
+  }, py::arg("state"), py::arg("reference"), py::arg("uz1_lower"), py::arg("uz1_upper"),
+     py::arg("parameters") = py::none(), py::arg("gains") = py::none(), py::arg("margin") = margin,
+     "u of the exact law with u_z1 held within [uz1_lower, uz1_upper]");
+  law.def("rejecting_law", [](L& l, const py::handle& s, const py::handle& r, const py::handle& d,
+                              const py::handle& p, const py::handle& g, double margin) {
+    const Array state = l.state(s), reference = l.reference(r), disturbances = argument(d, {l.c().disturbances}, "disturbances"),
+                parameters = l.parameters(p), gains = l.gains(g);
+    Array u = output({l.c().inputs});
+    l.guard_activations = l.function(l.c().rejecting_law, "rejecting_law")(
+        state.data(), reference.data(), parameters.data(), gains.data(), disturbances.data(), margin, u.mutable_data());
+    return u;
+  }, py::arg("state"), py::arg("reference"), py::arg("disturbances"), py::arg("parameters") = py::none(),
+     py::arg("gains") = py::none(), py::arg("margin") = margin,
+     "u of the exact law that cancels the given disturbance jets");
+}
+
+}  // namespace
+}  // namespace hofa
+
+PYBIND11_MODULE(_hofa, m) {
+  using namespace hofa;
+  m.doc() = "hofa's C++ core (use the hofa package)";
+  m.attr("default_guard_margin") = detail::kDefaultGuardMargin;
+  m.def("_set_errors", [](py::object spec, py::object option, py::object plain) {
+    spec_error = spec.release(), option_error = option.release(), plain_error = plain.release();
+  });
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const Error& e) {
+      raise(e);
+    }
+  });
+  m.def("check", [](const std::string& path) { return summary(*checked_pipeline(path, {})); }, py::arg("path"));
+  m.def("derive", [](const std::string& path, const std::string& out_dir, const std::string& target,
+                     const std::string& precision, const std::string& name) {
+    DeriveArguments arguments;
+    arguments.output_directory = out_dir;
+    arguments.target = target;
+    arguments.precision = precision;
+    arguments.name = name;
+    std::string written;
+    py::dict s = summary(*derive_files(path, arguments, {}, written));
+    s["written"] = written;
+    return s;
+  });
+  define_law(m);
+  m.def("compile", [](const std::string& path) { return new CompiledLawObject(path, {}); }, py::arg("path"));
+  m.def("simulate", &simulate_law);
+  m.def("sweep", &sweep_text);
+  m.def("merge", &merged_summary_json);
+}

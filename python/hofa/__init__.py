@@ -1,0 +1,129 @@
+"""hofa for Python: derive, compile, simulate and sweep the modified HOFA control law of a spec.
+
+Every function runs the C++ code of the ``hofa`` command line, so the numbers are the CLI's to
+the last digit::
+
+    import hofa
+    law = hofa.compile("models/planar_quadrotor.yaml")       # the JIT-compiled law (hofa sim's cache)
+    run = hofa.simulate(law, duration=10, rate=1000)           # numpy arrays and the metrics
+    u = law.exact_law(run.state[0], law.reference_jets(0.0))  # the law at one point
+
+Spec errors raise :class:`SpecError` (``file``, ``line``, ``column``, ``message``); a bad option
+value raises :class:`OptionError`, a ``ValueError``; an array of the wrong shape a ``ValueError``
+naming the shape expected.
+"""
+
+from dataclasses import dataclass, field
+import json as _json
+
+import numpy as _np
+
+
+class Error(RuntimeError):
+    """What the hofa CLI reports as ``error:``; ``str(error)`` is its diagnostic."""
+
+    def __init__(self, text, file="", line=0, column=0, message=""):
+        super().__init__(text)
+        self.file, self.line, self.column, self.message = file, line, column, message or text
+
+
+class SpecError(Error):
+    """A spec (or another file) is at fault: ``file:line:col: error: message`` (line 0: the whole file)."""
+
+
+class OptionError(Error, ValueError):
+    """An option's value is refused; the message names the keyword."""
+
+
+from . import _hofa  # noqa: E402  (the classes above are what it raises)
+
+_hofa._set_errors(SpecError, OptionError, Error)
+Law = _hofa.Law
+default_guard_margin = _hofa.default_guard_margin
+
+
+def check(path):
+    """Every structural check of ``hofa check``; the derivation summary as a dict."""
+    return _hofa.check(str(path))
+
+
+def derive(path, out_dir=None, target="cpp", precision="double", name=None):
+    """``hofa derive``: writes ``out_dir/<model>/`` (default, as the CLI: ``generated``, or
+    ``generated/c`` / ``generated/c_float`` for ``target="c"``) and returns the derivation summary,
+    with ``"written"``, the directory written."""
+    return _hofa.derive(str(path), "" if out_dir is None else str(out_dir), target, precision, name or "")
+
+
+def compile(path):  # noqa: A001  (the name the lab knows it by)
+    """The law of the spec compiled by hofa's cache (the one ``hofa sim`` uses) and loaded."""
+    return _hofa.compile(str(path))
+
+
+@dataclass
+class Simulation:
+    """One controller's closed loop: rows are the instants ``t``; ``metrics`` is that run's
+    ``hofa sim --json`` (``outputs``, ``guard_activations``, and where they apply
+    ``diverged_at``, ``smallest_divisor``, ``saturated_fraction``)."""
+
+    t: _np.ndarray
+    state: _np.ndarray
+    input: _np.ndarray
+    output: _np.ndarray
+    linear_output: _np.ndarray
+    reference: _np.ndarray
+    metrics: dict = field(repr=False)
+
+    @property
+    def diverged_at(self):
+        """The time the run diverged at, or None."""
+        return self.metrics.get("diverged_at")
+
+
+def simulate(law, duration=None, rate=1000, continuous=False, controller="hofa", guard_margin=None, plant=None,
+             noise=None, seed=0, delay=0, disturbance=None, measure="", observer=False):
+    """``hofa sim`` of one controller (``"hofa"``, ``"paper"``, ``"pid"`` or ``"linear"``).
+
+    ``duration`` defaults to the spec's, else 10 s; ``plant`` maps parameters to the plant's own
+    values, ``noise`` is a sigma for every state entry or a dict by name, ``disturbance`` maps a
+    coordinate to an acceleration in t (text); ``delay`` is in seconds; ``measure="coordinates"``
+    or ``observer=True`` make the controller read q only. Returns a :class:`Simulation`."""
+    if controller not in ("hofa", "paper", "pid", "linear"):
+        raise OptionError(f"error: controller must be hofa, paper, pid or linear, got {controller!r}")
+    result = _hofa.simulate(law, controller, dict(
+        duration=duration, rate=rate, continuous=continuous,
+        guard_margin=default_guard_margin if guard_margin is None else guard_margin,
+        plant=plant or {}, noise=noise, seed=seed, delay=delay, disturbance=disturbance or {}, measure=measure or "",
+        observer=observer))
+    return Simulation(result["t"], result["state"], result["input"], result["output"], result["linear_output"],
+                      result["reference"], _json.loads(result["json"]))
+
+
+def sweep(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, measure="", observer=False, baseline=None,
+          seed=0, jobs=1, tolerance=None, rate=1000, duration=None, guard_margin=None, client=None, chunks=None):
+    """``hofa sweep``: Monte Carlo trials; the summary of ``--json`` as a dict.
+
+    With a ``dask.distributed`` client the trials run on its cluster in ``chunks`` deterministic
+    shards (default: 4 per worker, at most one per trial), merged as ``hofa sweep merge`` does:
+    the summary is the local run's exactly."""
+    options = dict(trials=trials, mismatch=mismatch, noise=noise, start=start, delay=delay, measure=measure or "",
+                   observer=observer, baseline=baseline or "", seed=seed, jobs=jobs, tolerance=tolerance, rate=rate,
+                   duration=duration, guard_margin=default_guard_margin if guard_margin is None else guard_margin)
+    path = str(path)
+    if client is None:
+        return _json.loads(_hofa.sweep(path, options, ""))
+    if chunks is None:
+        chunks = 4 * max(1, len(client.scheduler_info()["workers"]))
+    chunks = max(1, min(int(chunks), int(trials)))
+    compile(path)  # once here, so that the workers find the law in the cache
+    futures = client.map(_shard, [path] * chunks, [options] * chunks, [f"{k}/{chunks}" for k in range(1, chunks + 1)],
+                         pure=False)
+    texts = client.gather(futures)
+    return _json.loads(_hofa.merge([(f"shard {k + 1}/{chunks}", text) for k, text in enumerate(texts)]))
+
+
+def _shard(path, options, shard):
+    """A cluster task: the records of one shard (``hofa sweep --shard K/N --json``), as text."""
+    return _hofa.sweep(path, options, shard)
+
+
+__all__ = ["Error", "SpecError", "OptionError", "Law", "Simulation", "check", "derive", "compile", "simulate", "sweep"]
