@@ -80,7 +80,8 @@ Law load_law(const Pipeline& pipeline, LawForm form) {
                                                  : " (the references; the code from cache)");
   }
   std::cerr << "\n";
-  Law law = Law::load(compiled.load_path, "", kVersion);  // law_options(): no spec digest embedded
+  // law_options(): no spec digest embedded; the descriptor of load_path lives with the law.
+  Law law = Law::load(compiled.load_path, "", kVersion, compiled.descriptor);
   // The loaded law has the shapes of this spec's (the values passed at run time must fit it).
   const bool fits = law.state_size() == pipeline.model.n() * pipeline.model.order &&
                     law.c().parameters == static_cast<int>(pipeline.model.parameters.size()) &&

@@ -7,10 +7,19 @@
 namespace hofa {
 
 Law Law::load(const std::string& shared_object, const std::string& expected_digest,
-              const std::string& expected_tool_version) {
+              const std::string& expected_tool_version, std::shared_ptr<void> name_owner) {
   void* handle = dlopen(shared_object.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (handle == nullptr) throw Error({shared_object, 0, 0}, std::string("cannot load the compiled law: ") + dlerror());
-  std::shared_ptr<void> library(handle, [](void* h) { dlclose(h); });
+  // The name is the owner's while the library is loaded: dlopen finds a loaded library by its
+  // name first, so a name given to another file while this one is loaded would load this one.
+  // A library that stays loaded after dlclose (a C++ unique symbol pins it) keeps its name.
+  std::shared_ptr<void> library(handle, [name = shared_object, owner = std::move(name_owner)](void* h) {
+    dlclose(h);
+    if (void* still = dlopen(name.c_str(), RTLD_NOW | RTLD_NOLOAD)) {
+      dlclose(still);
+      if (owner) new std::shared_ptr<void>(owner);  // never released: the name stays taken
+    }
+  });
   const auto entry = reinterpret_cast<hofa_law_v1_entry_fn>(dlsym(handle, "hofa_law_v1_entry"));
   if (entry == nullptr) throw Error({shared_object, 0, 0}, "not a hofa law: no hofa_law_v1_entry");
   const hofa_law_v1* law = entry();

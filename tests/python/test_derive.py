@@ -1,0 +1,104 @@
+"""hofa.check and hofa.derive: the CLI's summary and files, and its errors as exceptions."""
+import re
+
+import pytest
+
+import hofa
+from conftest import MODELS, SEED, SOURCE, hofa_cli
+
+
+def without_budget(text):
+    return [line for line in text.splitlines() if not line.startswith("budget:")]  # the time varies
+
+
+@pytest.mark.parametrize("model", sorted(p.name for p in MODELS.glob("*.yaml")))
+def test_check_is_the_cli_summary_as_data(model):
+    summary = hofa.check(MODELS / model)
+    _, out, _ = hofa_cli("check", MODELS / model)
+    assert without_budget(summary["text"]) == without_budget(out)
+    # The data are the text's: the partition, psi and each function's operation count.
+    p = summary["partition"]
+    assert f"partition: z1 = [{', '.join(p['z1'])}], z2 = [{', '.join(p['z2'])}]" in out
+    for i, psi in enumerate(summary["psi"]):
+        assert f"psi[{i}]  (30) = {psi}\n" in out
+    for name, count in summary["operations"].items():
+        assert f"  {name}: {count}\n" in out
+    assert summary["model"] == model[:-5] and summary["method"] in out
+
+
+def test_the_seed_summary_holds_the_design():
+    s = hofa.check(SEED)
+    assert s["coordinates"] == ["x", "z", "theta"] and s["inputs"] == ["u1", "u2"] and s["order"] == 2
+    assert s["zeta"] == [["0", "cos(theta)*u1"]]  # eq. (30) for the seed
+    assert s["singularities"]["det_L"]["measure"] == "cos(theta)"
+    x, z = s["loops"]
+    assert x["characteristic"] == [1296, 864, 216, 24] and x["numerator"] == [1296, 432, 36]  # (s+6)^4, 36 (s+6)^2
+    assert z["characteristic"] == [64, 16] and z["numerator"] == [64, 8]
+
+
+@pytest.mark.parametrize("target, precision, committed", [
+    ("cpp", "double", "generated/planar_quadrotor"),
+    ("c", "double", "generated/c/planar_quadrotor"),
+    ("c", "float", "generated/c_float/planar_quadrotor")])
+def test_derive_writes_the_committed_files(tmp_path, target, precision, committed):
+    summary = hofa.derive(SEED, tmp_path, target=target, precision=precision)
+    assert summary["written"] == f"{tmp_path}/planar_quadrotor/"
+    written = sorted(p.name for p in (tmp_path / "planar_quadrotor").iterdir())
+    expected = sorted(p.name for p in (SOURCE / committed).iterdir())
+    assert written == expected
+    for name in written:
+        assert (tmp_path / "planar_quadrotor" / name).read_bytes() == (SOURCE / committed / name).read_bytes(), name
+
+
+def test_derive_names_the_files(tmp_path):
+    hofa.derive(SEED, tmp_path, target="c", name="pq")
+    assert sorted(p.name for p in (tmp_path / "pq").iterdir()) == ["pq.c", "pq.h"]
+
+
+def spec_with(tmp_path, old, new):
+    text = SEED.read_text()
+    assert old in text
+    path = tmp_path / "bad.yaml"
+    path.write_text(text.replace(old, new, 1))
+    return path
+
+
+@pytest.mark.parametrize("old, new", [
+    ("x: u1*sin(theta)", "x: u1*sin(thetq)"),           # an unknown symbol
+    ("z2: [z, theta]", "z2: [z, z]"),                    # a partition the method refuses
+    ("reference: sin(t)}", "reference: sin(t}"),         # a YAML error
+])
+def test_a_spec_error_is_the_cli_diagnostic_with_its_place(tmp_path, old, new):
+    path = spec_with(tmp_path, old, new)
+    status, _, err = hofa_cli("check", path, check=False)
+    assert status == 1
+    with pytest.raises(hofa.SpecError) as raised:
+        hofa.check(path)
+    e = raised.value
+    assert str(e) == err.strip()
+    where = re.match(r"(.*?):(\d+):(\d+): error: (.*)", err.strip(), re.S)
+    assert where, err
+    assert (e.file, e.line, e.column, e.message) == (where[1], int(where[2]), int(where[3]), where[4])
+    assert e.file == str(path) and e.line > 0
+    with pytest.raises(hofa.SpecError):  # derive refuses it too, and writes nothing
+        hofa.derive(path, tmp_path / "out")
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_missing_spec_is_a_spec_error_of_the_whole_file(tmp_path):
+    with pytest.raises(hofa.SpecError) as raised:
+        hofa.check(tmp_path / "none.yaml")
+    assert (raised.value.file, raised.value.line, raised.value.message) == (str(tmp_path / "none.yaml"), 0,
+                                                                            "cannot open spec file")
+
+
+@pytest.mark.parametrize("keywords, message", [
+    (dict(target="rust"), "hofa derive: target must be cpp or c, got 'rust'"),
+    (dict(precision="float"), "hofa derive: precision float needs target c"),
+    (dict(target="c", name="9lives"), "hofa derive: name '9lives' is not an identifier"),
+])
+def test_bad_derive_options_are_option_errors(tmp_path, keywords, message):
+    with pytest.raises(hofa.OptionError) as raised:
+        hofa.derive(SEED, tmp_path, **keywords)
+    assert raised.value.message == message and isinstance(raised.value, ValueError)
+    assert not any(tmp_path.iterdir())

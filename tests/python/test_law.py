@@ -1,0 +1,109 @@
+"""hofa.compile: the law's functions on numpy arrays, checked against the seed's equations written
+out by hand (eq. 35, 41) at random points, and their shape errors."""
+import numpy as np
+import pytest
+
+import hofa
+from conftest import MODELS
+
+
+def random_points(law, count=50, seed=1):
+    rng = np.random.default_rng(seed)
+    for _ in range(count):
+        state = rng.uniform(-1, 1, len(law.state_names))
+        yield state, law.reference_jets(rng.uniform(0, 10)), rng.uniform(-1, 1, len(law.input_names))
+
+
+def test_names_and_values_are_the_specs(seed_law):
+    law = seed_law
+    assert law.model == "planar_quadrotor" and law.order == 2
+    assert law.state_names == ["x", "z", "theta", "x'", "z'", "theta'"]
+    assert law.input_names == ["u1", "u2"] and law.output_names == ["x", "z"]
+    assert law.coordinate_names == ["x", "z", "theta"]
+    assert law.parameter_names == ["g"] and list(law.parameters) == [9.8]
+    assert list(law.gains) == [1296, 864, 216, 24, 1296, 432, 36, 64, 16, 64, 8]
+    assert law.singularity_names == ["det_L", "det_Gamma"]
+    assert law.disturbance_names == ["x", "z", "theta"]
+    assert list(law.initial_state) == [0] * 6
+
+
+def test_the_plant_is_eq_35_and_its_parts(seed_law):
+    law = seed_law
+    for state, _, u in random_points(law):
+        x, z, theta, dx, dz, dtheta = state
+        expected = [dx, dz, dtheta, u[0] * np.sin(theta), u[0] * np.cos(theta) - 9.8, u[1]]
+        assert np.allclose(law.plant(state, u), expected, rtol=0, atol=1e-14)
+        parts = law.plant_parts(state)
+        assert parts.shape == (6, 3)
+        assert np.allclose(parts[:, 0] + parts[:, 1:] @ u, law.plant(state, u), rtol=0, atol=1e-14)
+        assert np.allclose(law.plant(state, u, parameters=[1.6])[4], u[0] * np.cos(theta) - 1.6, rtol=0, atol=1e-14)
+
+
+def test_the_exact_law_closes_the_z_loop_and_u1_is_alpha(seed_law):
+    law = seed_law
+    for state, r, _ in random_points(law):
+        x, z, theta, dx, dz, dtheta = state
+        v = 64 * r[1, 0] + 8 * r[1, 1]  # v = b_0 z_ref + b_1 z_ref'
+        alpha = (v + 9.8 - 64 * z - 16 * dz) / np.cos(theta)  # eq. (41) for the seed
+        assert law.leftover_law(state, r)[0] == pytest.approx(alpha, rel=1e-13)
+        u = law.exact_law(state, r)
+        assert u[0] == pytest.approx(alpha, rel=1e-13)
+        # z'' of the plant under u is the assigned loop's: z'' = v - a_1 z' - a_0 z.
+        assert law.plant(state, u)[4] == pytest.approx(v - 16 * dz - 64 * z, rel=1e-12, abs=1e-12)
+        assert law.singularity_measures(state, r)[0] == pytest.approx(np.cos(theta), rel=1e-15)
+        assert law.guard_activations == 0
+
+
+def test_other_gains_are_other_loops(seed_law):
+    law = seed_law
+    gains = law.gains.copy()
+    gains[7:9] = [25, 10]  # z: s^2 + 10 s + 25
+    state, r, _ = next(random_points(law))
+    u = law.exact_law(state, r, gains=gains)
+    v = 64 * r[1, 0] + 8 * r[1, 1]
+    assert law.plant(state, u)[4] == pytest.approx(v - 10 * state[4] - 25 * state[1], rel=1e-12)
+
+
+def test_the_guard_counts_a_singular_divisor(seed_law):
+    law = seed_law
+    state = np.array([0, 0, np.pi / 2, 0, 0, 0])  # cos(theta) = 0: det L vanishes (Remark 3)
+    u = law.exact_law(state, law.reference_jets(0))
+    assert np.all(np.isfinite(u)) and law.guard_activations > 0
+
+
+def test_the_other_functions_run_at_their_shapes(seed_law):
+    law = seed_law
+    state, r, u = next(random_points(law))
+    assert law.output_jets(state, r).shape == (6,)  # x^(0~3), z^(0~1)
+    assert np.allclose(law.output_jets(state, r)[[0, 4]], law.outputs_of(state))
+    jets = np.zeros((1, 3))
+    jets[0, 0] = law.leftover_law(state, r)[0]
+    assert law.paper_law(state, jets, r).shape == (1,)
+    assert np.allclose(law.saturated_law(state, r, [-1e9], [1e9]), law.exact_law(state, r))
+    assert np.allclose(law.input_map_at(), np.eye(2))
+    estimate = np.concatenate([state, np.zeros(3)])  # the state and a lumped disturbance per coordinate
+    assert law.observer_step(estimate, state[:3], u, 1e-3).shape == (9,)
+    assert np.allclose(law.rejecting_law(state, r, np.zeros(3)), law.exact_law(state, r))
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda l: l.exact_law(np.zeros(5), l.reference_jets(0)), "state must have shape (6,), got (5,)"),
+    (lambda l: l.exact_law(np.zeros(6), np.zeros((2, 3))), "reference must have shape (2, 4), got (2, 3)"),
+    (lambda l: l.exact_law(np.zeros(6), l.reference_jets(0), parameters=[1, 2]), "parameters must have shape (1,), got (2,)"),
+    (lambda l: l.exact_law(np.zeros(6), l.reference_jets(0), gains=np.zeros(3)), "gains must have shape (11,), got (3,)"),
+    (lambda l: l.plant(np.zeros((6, 1)), np.zeros(2)), "state must have shape (6,), got (6, 1)"),
+    (lambda l: l.plant(np.zeros(6), np.zeros(3)), "input must have shape (2,), got (3,)"),
+    (lambda l: l.paper_law(np.zeros(6), np.zeros(3), l.reference_jets(0)), "uz1_jets must have shape (1, 3), got (3,)"),
+    (lambda l: l.exact_law("six", l.reference_jets(0)), "state must be an array of numbers"),
+])
+def test_a_wrong_shape_is_a_value_error_naming_the_shape(seed_law, call, message):
+    with pytest.raises(ValueError) as raised:
+        call(seed_law)
+    assert str(raised.value) == message
+
+
+def test_a_law_without_a_function_says_so():
+    law = hofa.compile(MODELS / "flexible_joint.yaml")  # the original method: no u_z1, no leftover law
+    with pytest.raises(ValueError) as raised:
+        law.leftover_law(np.zeros(len(law.state_names)), law.reference_jets(0))
+    assert str(raised.value) == "the law of flexible_joint has no leftover_law"
