@@ -18,9 +18,11 @@ pybind11_add_module(hofa_python MODULE NO_EXTRAS bindings.cc)  # no LTO: a quick
 set_target_properties(hofa_python PROPERTIES OUTPUT_NAME _hofa LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/hofa)
 target_link_libraries(hofa_python PRIVATE hofa_commands)
 target_compile_options(hofa_python PRIVATE -Wall -Wextra -Wpedantic -Werror)
-add_custom_command(TARGET hofa_python POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/hofa/__init__.py
-          ${CMAKE_BINARY_DIR}/python/hofa/__init__.py)
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/python/hofa/__init__.py
+  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/hofa/__init__.py ${CMAKE_BINARY_DIR}/python/hofa/__init__.py
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hofa/__init__.py)
+add_custom_target(hofa_python_files ALL DEPENDS ${CMAKE_BINARY_DIR}/python/hofa/__init__.py)
+add_dependencies(hofa_python hofa_python_files)
 set(HOFA_PYTHON_DIR ${CMAKE_BINARY_DIR}/python PARENT_SCOPE)
 
 # `cmake --install build --component python`: into the site directory of /usr/bin/python3

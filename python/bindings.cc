@@ -169,10 +169,10 @@ class CompiledLawObject {
   LoopSettings settings_;
 };
 
-// hofa::Error as hofa.SpecError (a place in a file is to blame), hofa.OptionError (an option's
-// value; the message names it as the keyword) or hofa.Error, classes that python/hofa defines.
+// hofa::Error as hofa.SpecError (a place in a file is to blame) or else hofa.OptionError (the
+// call's arguments; the message names an option as its keyword), classes python/hofa defines.
 // (Handles kept for the module's life, never released: the interpreter may be gone at exit.)
-py::handle spec_error, option_error, plain_error;
+py::handle spec_error, option_error;
 
 void raise(const Error& e) {
   const std::string& message = e.message();
@@ -191,8 +191,7 @@ void raise(const Error& e) {
     rest = match.suffix();
   }
   keyword += rest;
-  const py::handle type = keyword != message ? option_error : plain_error;
-  PyErr_SetObject(type.ptr(), type("error: " + keyword, std::string(), 0, 0, keyword).ptr());
+  PyErr_SetObject(option_error.ptr(), option_error("error: " + keyword, std::string(), 0, 0, keyword).ptr());
 }
 
 // The keyword arguments of hofa.simulate as `hofa sim`'s.
@@ -418,8 +417,8 @@ PYBIND11_MODULE(_hofa, m) {
   using namespace hofa;
   m.doc() = "hofa's C++ core (use the hofa package)";
   m.attr("default_guard_margin") = detail::kDefaultGuardMargin;
-  m.def("_set_errors", [](py::object spec, py::object option, py::object plain) {
-    spec_error = spec.release(), option_error = option.release(), plain_error = plain.release();
+  m.def("_set_errors", [](py::object spec, py::object option) {
+    spec_error = spec.release(), option_error = option.release();
   });
   py::register_exception_translator([](std::exception_ptr p) {
     try {

@@ -6,7 +6,9 @@ cd "$(dirname "$0")/.."
 
 packages=(g++ cmake ninja-build pkg-config libginac-dev libeigen3-dev libgtest-dev
           libyaml-cpp-dev libcli11-dev libbenchmark-dev libssl-dev gnuplot-nox
-          clang gcc-arm-none-eabi libnewlib-arm-none-eabi)
+          clang gcc-arm-none-eabi libnewlib-arm-none-eabi
+          pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy python3-matplotlib
+          python3-distributed)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -24,3 +26,10 @@ fi
 
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$(nproc)"
+
+# The Python package into /usr/bin/python3's site directory (as root; else PYTHONPATH=build/python).
+if [ "$(id -u)" -eq 0 ]; then
+  cmake --install build --component python >/dev/null
+else
+  echo "setup: not root, so the Python package is not installed: use PYTHONPATH=$PWD/build/python" >&2
+fi

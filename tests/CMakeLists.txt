@@ -210,3 +210,18 @@ target_include_directories(test_conditions PRIVATE ${PROJECT_SOURCE_DIR}/generat
 target_link_libraries(test_conditions PRIVATE hofa_runtime GTest::gtest_main)
 hofa_strict(test_conditions)
 gtest_discover_tests(test_conditions)
+
+# The Python package (python/): its pytest suite, a test per file, against the build's package
+# and Debian's /usr/bin/python3 with its numpy, scipy and dask.distributed.
+if(HOFA_PYTHON_DIR)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python)  # where each file's --basetemp goes
+  foreach(file ${python_tests})
+    get_filename_component(name ${file} NAME_WE)
+    add_test(NAME Python.${name} COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+             --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python/${name} ${file}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(Python.${name} PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${HOFA_PYTHON_DIR};HOFA_BINARY=$<TARGET_FILE:hofa>;HOFA_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()

@@ -8,9 +8,9 @@ the last digit::
     run = hofa.simulate(law, duration=10, rate=1000)           # numpy arrays and the metrics
     u = law.exact_law(run.state[0], law.reference_jets(0.0))  # the law at one point
 
-Spec errors raise :class:`SpecError` (``file``, ``line``, ``column``, ``message``); a bad option
-value raises :class:`OptionError`, a ``ValueError``; an array of the wrong shape a ``ValueError``
-naming the shape expected.
+Spec errors raise :class:`SpecError` (``file``, ``line``, ``column``, ``message``); refused
+arguments raise :class:`OptionError`, a ``ValueError``; an array of the wrong shape a
+``ValueError`` naming the shape expected. Both errors are :class:`Error`.
 """
 
 from dataclasses import dataclass, field
@@ -32,12 +32,13 @@ class SpecError(Error):
 
 
 class OptionError(Error, ValueError):
-    """An option's value is refused; the message names the keyword."""
+    """The call's arguments are refused (an option's value, a combination); the message names
+    the option by its keyword."""
 
 
 from . import _hofa  # noqa: E402  (the classes above are what it raises)
 
-_hofa._set_errors(SpecError, OptionError, Error)
+_hofa._set_errors(SpecError, OptionError)
 Law = _hofa.Law
 default_guard_margin = _hofa.default_guard_margin
 
@@ -88,7 +89,8 @@ def simulate(law, duration=None, rate=1000, continuous=False, controller="hofa",
     coordinate to an acceleration in t (text); ``delay`` is in seconds; ``measure="coordinates"``
     or ``observer=True`` make the controller read q only. Returns a :class:`Simulation`."""
     if controller not in ("hofa", "paper", "pid", "linear"):
-        raise OptionError(f"error: controller must be hofa, paper, pid or linear, got {controller!r}")
+        message = f"controller must be hofa, paper, pid or linear, got {controller!r}"
+        raise OptionError("error: " + message, message=message)
     result = _hofa.simulate(law, controller, dict(
         duration=duration, rate=rate, continuous=continuous,
         guard_margin=default_guard_margin if guard_margin is None else guard_margin,

@@ -1,0 +1,106 @@
+"""hofa.simulate: the numbers of `hofa sim --json` and `--csv` to the last digit printed, and a
+closed loop integrated in Python by scipy around law.exact_law agreeing with the continuous run."""
+import csv
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import hofa
+from conftest import MODELS, SEED, cli_json, hofa_cli
+
+# (spec, CLI options, simulate's keywords), one case per condition the CLI has.
+CASES = {
+    "ideal": (SEED, [], {}),
+    "conditions": (SEED, ["--noise", "1e-3", "--seed", "3", "--delay", "0.002", "--plant", "g=10",
+                          "--disturbance", "x=0.5*sin(3*t)"],
+                   dict(noise=1e-3, seed=3, delay=0.002, plant={"g": 10}, disturbance={"x": "0.5*sin(3*t)"})),
+    "noise_by_name": (SEED, ["--noise", "theta=1e-3", "--noise", "x=2e-3", "--rate", "500"],
+                      dict(noise={"theta": 1e-3, "x": 2e-3}, rate=500)),
+    "observer": (SEED, ["--observer", "--noise", "1e-4"], dict(observer=True, noise=1e-4)),
+    "differences": (SEED, ["--measure", "coordinates", "--duration", "4"], dict(measure="coordinates", duration=4)),
+    "continuous": (SEED, ["--continuous"], dict(continuous=True)),
+    "diverged": (MODELS / "planar_quadrotor_aggressive.yaml", ["--rate", "10"], dict(rate=10)),
+    "six_dof": (MODELS / "quadrotor_6dof.yaml", ["--duration", "3"], dict(duration=3)),
+}
+
+
+def without_wall(metrics):
+    return {k: v for k, v in metrics.items() if k not in ("wall_seconds", "controller")}
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_metrics_are_hofa_sim_json(tmp_path, case):
+    spec, options, keywords = CASES[case]
+    expected = cli_json("sim", spec, *options, tmp_path=tmp_path)
+    run = hofa.simulate(hofa.compile(spec), **keywords)
+    assert without_wall(run.metrics) == without_wall(expected)
+    assert (run.diverged_at is not None) == (case == "diverged")
+
+
+@pytest.mark.parametrize("controller, option, entry", [
+    ("pid", ["--baseline", "pid"], "baseline"), ("linear", ["--baseline", "linear"], "baseline"),
+    ("paper", ["--paper-form"], "paper_form")])
+def test_another_controller_is_the_clis_second_run(tmp_path, seed_law, controller, option, entry):
+    expected = cli_json("sim", SEED, *option, "--noise", "1e-4", tmp_path=tmp_path)[entry]
+    run = hofa.simulate(seed_law, controller=controller, noise=1e-4)
+    for key in expected.keys() - {"controller", "wall_seconds"}:
+        assert run.metrics[key] == expected[key], key
+
+
+@pytest.mark.parametrize("case", ["ideal", "conditions", "diverged"])
+def test_the_arrays_are_hofa_sim_csv(tmp_path, case):
+    spec, options, keywords = CASES[case]
+    hofa_cli("sim", spec, *options, "--csv", tmp_path / "run.csv")
+    with open(tmp_path / "run.csv") as f:
+        rows = list(csv.reader(f))
+    header, values = rows[0], np.array(rows[1:], dtype=float)
+    run = hofa.simulate(hofa.compile(spec), **keywords)
+    law = hofa.compile(spec)
+    n, r, o = len(law.state_names), len(law.input_names), len(law.output_names)
+    assert header[1:1 + n] == law.state_names
+    assert values.shape[0] == len(run.t)
+    # Printed with 17 digits, so read back exactly.
+    assert np.array_equal(values[:, 0], run.t)
+    assert np.array_equal(values[:, 1:1 + n], run.state)
+    assert np.array_equal(values[:, 1 + n:1 + n + r], run.input)
+    assert np.array_equal(values[:, 1 + n + r:1 + n + r + o], run.reference)
+    assert np.array_equal(values[:, 1 + n + r + o:], run.linear_output)
+    assert np.array_equal(run.output, run.state[:, [0, 1]] if o == 2 and n == 6 else run.output)
+
+
+def test_bad_options_are_option_errors_naming_the_keyword(seed_law):
+    for keywords, message in [
+            (dict(rate=0), "rate must be a positive finite number, got 0"),
+            (dict(duration=float("nan")), "duration must be a positive finite number, got nan"),
+            (dict(guard_margin=-1), "guard_margin must be a positive finite number, got -1"),
+            (dict(duration=0.0105), "the sample period 1/1000 s does not divide the duration 0.0105 s"),
+            (dict(noise=1e-3, continuous=True), "noise and delay act at the samples of a sampled loop, not with continuous"),
+            (dict(controller="lqr"), "controller must be hofa, paper, pid or linear, got 'lqr'")]:
+        with pytest.raises(hofa.OptionError) as raised:
+            hofa.simulate(seed_law, **keywords)
+        assert raised.value.message == message
+
+
+def test_a_bad_condition_is_the_clis_error(seed_law):
+    status, _, err = hofa_cli("sim", SEED, "--plant", "mass=2", check=False)
+    assert status == 1
+    with pytest.raises(hofa.OptionError) as raised:
+        hofa.simulate(seed_law, plant={"mass": 2})
+    assert str(raised.value) == err.strip().replace("--plant", "plant")
+
+
+def test_a_closed_loop_by_scipy_around_exact_law_is_the_continuous_run(seed_law):
+    law = seed_law
+    run = hofa.simulate(law, continuous=True, rate=100)
+
+    def closed_loop(t, state):
+        return law.plant(state, law.exact_law(state, law.reference_jets(t)))
+
+    solution = solve_ivp(closed_loop, (0, run.t[-1]), law.initial_state, method="DOP853", t_eval=run.t,
+                         rtol=1e-13, atol=1e-13)
+    assert solution.success
+    deviation = np.max(np.abs(solution.y.T - run.state))
+    assert deviation < 1e-8, deviation
+    # And the law reads the loop as the linear one assigned: the outputs follow linear_output.
+    assert np.max(np.abs(run.output - run.linear_output)) < 1e-6

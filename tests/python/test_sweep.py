@@ -1,0 +1,67 @@
+"""hofa.sweep: the summary of `hofa sweep --json`, the same for any number of threads, and the
+same again when its shards run on a dask.distributed cluster."""
+import pytest
+
+import hofa
+from conftest import MODELS, SEED, cli_json
+
+TRIALS = dict(trials=8, mismatch=0.1, noise=1e-3, delay=0.001, baseline="pid", seed=5, duration=2)
+CLI = ["--trials", "8", "--mismatch", "0.1", "--noise", "1e-3", "--delay", "0.001", "--baseline", "pid", "--seed", "5",
+       "--duration", "2"]
+
+
+@pytest.fixture(scope="module")
+def local():
+    return hofa.sweep(SEED, **TRIALS)
+
+
+def test_the_summary_is_hofa_sweep_json(tmp_path, local):
+    assert local == cli_json("sweep", SEED, *CLI, tmp_path=tmp_path)
+    assert local["trials"] == 8 and set(local["controllers"]) == {"hofa", "pid"}
+    assert 0 < local["controllers"]["hofa"]["steady_rms"]["x"]["median"] < 1
+
+
+def test_threads_change_nothing(local):
+    assert hofa.sweep(SEED, **TRIALS, jobs=3) == local
+
+
+def test_the_observer_and_a_tolerance_are_the_clis(tmp_path):
+    keywords = dict(trials=3, noise=1e-4, observer=True, tolerance=0.5, duration=1, seed=2)
+    expected = cli_json("sweep", MODELS / "planar_quadrotor.yaml", "--trials", "3", "--noise", "1e-4", "--observer",
+                        "--tolerance", "0.5", "--duration", "1", "--seed", "2", tmp_path=tmp_path)
+    assert hofa.sweep(SEED, **keywords) == expected
+
+
+@pytest.mark.parametrize("keywords, message", [
+    (dict(trials=0), "trials must be 1 to 1e9"),
+    (dict(mismatch=1), "mismatch must be a fraction in [0, 1)"),
+    (dict(jobs=0), "jobs must be 1 to 1024"),
+    (dict(duration=1e-4), "duration times rate must be a whole number of samples, 2 to 1e7, got 0.1"),
+])
+def test_bad_options_are_option_errors(keywords, message):
+    with pytest.raises(hofa.OptionError) as raised:
+        hofa.sweep(SEED, **keywords)
+    assert raised.value.message == message
+
+
+def test_a_dask_cluster_runs_the_shards_and_merges_the_local_summary(local):
+    import distributed  # Debian python3-distributed, which scripts/setup.sh installs
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        assert hofa.sweep(SEED, **TRIALS, client=client, chunks=3) == local
+        assert hofa.sweep(SEED, **TRIALS, client=client) == local  # 4 chunks per worker: 8, one trial each
+
+
+def test_a_shard_of_another_sweep_is_refused():
+    first = hofa._hofa.sweep(str(SEED), dict(hofa_sweep_options(trials=4)), "1/2")
+    other = hofa._hofa.sweep(str(SEED), dict(hofa_sweep_options(trials=4, seed=1)), "2/2")
+    with pytest.raises(hofa.SpecError) as raised:
+        hofa._hofa.merge([("a", first), ("b", other)])
+    assert raised.value.file == "b" and raised.value.message.startswith("a shard of another sweep")
+
+
+def hofa_sweep_options(**changes):
+    options = dict(trials=4, mismatch=0.0, noise=0.0, start=None, delay=0.0, measure="", observer=False, baseline="",
+                   seed=0, jobs=1, tolerance=None, rate=1000, duration=1.0, guard_margin=hofa.default_guard_margin)
+    options.update(changes)
+    return options
