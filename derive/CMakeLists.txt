@@ -72,7 +72,7 @@ add_library(hofa_commands STATIC ${command_sources})
 get_target_property(hofa_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 target_compile_definitions(hofa_commands PRIVATE
   HOFA_CXX_COMPILER="${CMAKE_CXX_COMPILER}" HOFA_EIGEN_INCLUDE="${hofa_eigen_include}")
-target_link_libraries(hofa_commands PUBLIC hofa_pipeline hofa_runtime PRIVATE OpenSSL::Crypto yaml-cpp)
+target_link_libraries(hofa_commands PUBLIC hofa_pipeline hofa_runtime hofa_mujoco PRIVATE OpenSSL::Crypto yaml-cpp)
 hofa_strict(hofa_commands)
 
 add_executable(hofa cli/main.cc)

@@ -22,3 +22,11 @@ units: {x: m, z: m, theta: rad}
 # The extended-state observer (docs/design.md §2): error poles at -30 rad/s per coordinate and a
 # lumped disturbance on each coordinate's acceleration, which the rejecting law cancels.
 observer: {bandwidth: 30, disturbances: [x, z, theta]}
+# The MJCF model (models/planar_quadrotor.xml) that `hofa check --plant mujoco` compares the
+# dynamics with and `hofa sim --plant mujoco` flies: the spec's u1 = thrust/m and u2 = torque/J
+# mixed into the two rotors' thrusts (rotor1 at -L, rotor2 at +L).
+mujoco:
+  model: planar_quadrotor.xml
+  coordinates: {x: slide_x, z: slide_z, theta: pitch}
+  actuators: {rotor1: m*u1/2 + J*u2/(2*L), rotor2: m*u1/2 - J*u2/(2*L)}
+  constants: {m: 0.5, J: 0.0025, L: 0.15}

@@ -18,3 +18,8 @@ control:
   q2: {characteristic: (s+5)^2, reference: 0.3*sin(2*t)}
 simulation: {duration: 10}
 units: {q1: rad, q2: rad}
+# The MJCF model (models/two_link_arm.xml): a motor on each joint.
+mujoco:
+  model: two_link_arm.xml
+  coordinates: {q1: shoulder, q2: elbow}
+  actuators: {shoulder: tau1, elbow: tau2}

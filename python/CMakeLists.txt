@@ -5,12 +5,12 @@ set(Python_EXECUTABLE /usr/bin/python3)
 find_package(Python 3 COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 CONFIG)
 if(NOT Python_FOUND OR NOT pybind11_FOUND)
-  message(STATUS "hofa: no Python package (needs /usr/bin/python3 and pybind11-dev: scripts/setup.sh installs them)")
-  return()
+  message(FATAL_ERROR "hofa: the Python package needs /usr/bin/python3 with its headers and pybind11-dev "
+                      "(scripts/setup.sh installs them), or configure with -DHOFA_BUILD_PYTHON=OFF")
 endif()
 
 # The libraries the module links are archives; in a shared module they must be position-independent.
-foreach(stage symbolic spec model method codegen report pipeline runtime commands)
+foreach(stage symbolic spec model method codegen report pipeline runtime mujoco commands)
   set_target_properties(hofa_${stage} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endforeach()
 

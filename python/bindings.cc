@@ -11,7 +11,9 @@
 #include <hofa/law.h>
 #include <hofa/report.h>
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <regex>
 #include <sstream>
@@ -174,53 +176,116 @@ class CompiledLawObject {
 // (Handles kept for the module's life, never released: the interpreter may be gone at exit.)
 py::handle spec_error, option_error;
 
-void raise(const Error& e) {
-  const std::string& message = e.message();
-  if (!e.where().file.empty()) {
-    const py::object error = spec_error(e.what(), e.where().file, e.where().line, e.where().column, message);
-    PyErr_SetObject(spec_error.ptr(), error.ptr());
-    return;
-  }
+// "--rate must be" as "rate must be": the option by its keyword.
+std::string keywords(const std::string& message) {
   static const std::regex option("--([a-z]+(-[a-z]+)*)");
-  std::string keyword, rest = message;
+  std::string result, rest = message;
   std::smatch match;
   while (std::regex_search(rest, match, option)) {
     std::string name = match[1];
     for (char& ch : name) ch = ch == '-' ? '_' : ch;
-    keyword += match.prefix().str() + name;
+    result += match.prefix().str() + name;
     rest = match.suffix();
   }
-  keyword += rest;
-  PyErr_SetObject(option_error.ptr(), option_error("error: " + keyword, std::string(), 0, 0, keyword).ptr());
+  return result + rest;
+}
+
+void raise(const Error& e) {
+  const SourceLocation& where = e.where();
+  const bool option = where.file.empty() || where.file.rfind("--", 0) == 0;  // an option's value: "--disturbance:1:5"
+  const py::handle type = option ? option_error : spec_error;
+  if (!type) {  // _hofa imported without the package
+    PyErr_SetString(PyExc_RuntimeError, e.what());
+    return;
+  }
+  const std::string text = option ? keywords(e.what()) : e.what();
+  std::string message = e.message();
+  if (option && !where.file.empty()) {  // "disturbance:1:8: expected ')'": the option's text has the place
+    message = where.file + (where.line > 0 ? ":" + std::to_string(where.line) + ":" + std::to_string(where.column) : "") +
+              ": " + message;
+  }
+  const py::object error = type(text, option ? std::string() : where.file, option ? 0 : where.line,
+                                option ? 0 : where.column, option ? keywords(message) : message);
+  PyErr_SetObject(type.ptr(), error.ptr());
+}
+
+BudgetLimits budget(const py::dict& k);
+
+// A keyword's value of the type it needs, or hofa::Error naming it (OptionError): a number (not a
+// bool), a whole number within a range, a bool, a text.
+double real(const py::dict& k, const char* key) {
+  const py::handle value = k[key];
+  if (py::isinstance<py::bool_>(value) || !(py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value))) {
+    throw Error({}, std::string(key) + " must be a number, got " + py::repr(value).cast<std::string>());
+  }
+  return value.cast<double>();
+}
+long long whole(const py::dict& k, const char* key, long long lowest, long long highest) {
+  const py::handle value = k[key];
+  const bool integer = py::isinstance<py::int_>(value) && !py::isinstance<py::bool_>(value);
+  if (!integer || value < py::int_(lowest) || value > py::int_(highest)) {
+    throw Error({}, std::string(key) + " must be a whole number from " + std::to_string(lowest) + " to " +
+                        std::to_string(highest) + ", got " + py::repr(value).cast<std::string>());
+  }
+  return value.cast<long long>();
+}
+bool flag(const py::dict& k, const char* key) {
+  if (!py::isinstance<py::bool_>(k[key])) throw Error({}, std::string(key) + " must be True or False");
+  return k[key].cast<bool>();
+}
+std::string text(const py::handle& value, const std::string& what) {
+  if (!py::isinstance<py::str>(value)) throw Error({}, what + " must be text, got " + py::repr(value).cast<std::string>());
+  return value.cast<std::string>();
+}
+// A dict of name: number (or name: text), as the CLI's NAME=VALUE options.
+std::vector<std::string> assignments(const py::handle& value, const char* key, bool numbers) {
+  if (!py::isinstance<py::dict>(value)) throw Error({}, std::string(key) + " must be a dict");
+  std::vector<std::string> result;
+  for (const auto& [name, entry] : value.cast<py::dict>()) {
+    const std::string lhs = text(name, std::string("a name in ") + key);
+    py::dict one;
+    one[key] = entry;
+    result.push_back(lhs + "=" + (numbers ? exact(real(one, key)) : text(entry, std::string("a value in ") + key)));
+  }
+  return result;
+}
+
+// The derivation's budget: time_limit seconds and size_limit nodes (the CLI's --time-limit and
+// --size-limit; None: the defaults).
+BudgetLimits budget(const py::dict& k) {
+  BudgetLimits limits;
+  if (!k["time_limit"].is_none()) limits.seconds = real(k, "time_limit");
+  if (!k["size_limit"].is_none()) limits.nodes = static_cast<std::size_t>(whole(k, "size_limit", 1, 1'000'000'000));
+  if (!(limits.seconds > 0 && std::isfinite(limits.seconds))) throw Error({}, "time_limit must be a positive number of seconds");
+  return limits;
 }
 
 // The keyword arguments of hofa.simulate as `hofa sim`'s.
 SimArguments sim_arguments(const CompiledLawObject& law, const py::dict& k) {
   SimArguments a;
   a.spec_path = law.pipeline().spec.path;
-  if (!k["duration"].is_none()) a.duration = k["duration"].cast<double>();
-  a.rate = k["rate"].cast<double>();
-  a.continuous = k["continuous"].cast<bool>();
-  a.guard_margin = k["guard_margin"].cast<double>();
+  if (!k["duration"].is_none()) a.duration = real(k, "duration");
+  a.rate = real(k, "rate");
+  a.continuous = flag(k, "continuous");
+  a.guard_margin = real(k, "guard_margin");
   ConditionArguments& c = a.conditions;
-  for (const auto& [name, value] : k["plant"].cast<py::dict>()) {
-    c.plant.push_back(name.cast<std::string>() + "=" + exact(value.cast<double>()));
+  if (py::isinstance<py::str>(k["plant"])) {
+    if (k["plant"].cast<std::string>() != "mujoco") throw Error({}, "plant must be a dict of parameter values, or \"mujoco\"");
+    a.mujoco = true;
+  } else {
+    c.plant = assignments(k["plant"], "plant", true);
   }
-  const py::object noise = k["noise"];
+  const py::handle noise = k["noise"];
   if (py::isinstance<py::dict>(noise)) {
-    for (const auto& [name, value] : noise.cast<py::dict>()) {
-      c.noise.push_back(name.cast<std::string>() + "=" + exact(value.cast<double>()));
-    }
+    c.noise = assignments(noise, "noise", true);
   } else if (!noise.is_none()) {
-    c.noise.push_back(exact(noise.cast<double>()));
+    c.noise.push_back(exact(real(k, "noise")));
   }
-  c.seed = k["seed"].cast<std::uint64_t>();
-  c.delay = k["delay"].cast<double>();
-  for (const auto& [name, value] : k["disturbance"].cast<py::dict>()) {
-    c.disturbance.push_back(name.cast<std::string>() + "=" + value.cast<std::string>());
-  }
-  c.measure = k["measure"].cast<std::string>();
-  c.observer = k["observer"].cast<bool>();
+  c.seed = static_cast<std::uint64_t>(whole(k, "seed", 0, std::numeric_limits<long long>::max()));
+  c.delay = real(k, "delay");
+  c.disturbance = assignments(k["disturbance"], "disturbance", false);
+  c.measure = text(k["measure"], "measure");
+  c.observer = flag(k, "observer");
   return a;
 }
 
@@ -228,14 +293,14 @@ SimArguments sim_arguments(const CompiledLawObject& law, const py::dict& k) {
 py::dict simulate_law(CompiledLawObject& law, const std::string& controller, const py::dict& keywords) {
   const SimArguments arguments = sim_arguments(law, keywords);
   // With the interpreter's lock held: the spec's values are read through GiNaC, which is not
-  // thread-safe (a run takes milliseconds).
+  // thread-safe.
   check_sim_options(arguments);
   const SimulationOptions options = simulation_options(law.pipeline(), arguments);
   const RunReport report = simulate_controllers(law.pipeline(), law.law(), arguments, options, {controller});
   const Trajectory& t = report.runs.at(0).trajectory;
-  const auto matrix = [](const Eigen::MatrixXd& m) { return py::array_t<double>(py::cast(m)); };
+  const auto matrix = [](const Eigen::MatrixXd& m) { return Array({m.rows(), m.cols()}, m.data()); };
   py::dict result;
-  result["t"] = py::array_t<double>(py::cast(t.time));
+  result["t"] = py::array_t<double>(static_cast<py::ssize_t>(t.time.size()), t.time.data());
   result["state"] = matrix(t.state);
   result["input"] = matrix(t.input);
   result["output"] = matrix(t.output);
@@ -249,20 +314,21 @@ py::dict simulate_law(CompiledLawObject& law, const std::string& controller, con
 SweepArguments sweep_arguments(const std::string& path, const py::dict& k) {
   SweepArguments a;
   a.spec_path = path;
-  a.trials = k["trials"].cast<long>();
-  a.mismatch = k["mismatch"].cast<double>();
-  a.noise = k["noise"].cast<double>();
-  if (!k["start"].is_none()) a.start = k["start"].cast<double>();
-  a.delay = k["delay"].cast<double>();
-  a.measure = k["measure"].cast<std::string>();
-  a.observer = k["observer"].cast<bool>();
-  a.baseline = k["baseline"].cast<std::string>();
-  a.seed = k["seed"].cast<std::uint64_t>();
-  a.jobs = k["jobs"].cast<int>();
-  if (!k["tolerance"].is_none()) a.tolerance = k["tolerance"].cast<double>();
-  a.rate = k["rate"].cast<double>();
-  if (!k["duration"].is_none()) a.duration = k["duration"].cast<double>();
-  a.guard_margin = k["guard_margin"].cast<double>();
+  a.trials = static_cast<long>(whole(k, "trials", 1, 1'000'000'000));
+  a.mismatch = real(k, "mismatch");
+  a.noise = real(k, "noise");
+  if (!k["start"].is_none()) a.start = real(k, "start");
+  a.delay = real(k, "delay");
+  a.measure = text(k["measure"], "measure");
+  a.observer = flag(k, "observer");
+  a.baseline = text(k["baseline"], "baseline");
+  a.seed = static_cast<std::uint64_t>(whole(k, "seed", 0, std::numeric_limits<long long>::max()));
+  a.jobs = static_cast<int>(whole(k, "jobs", 1, 1024));
+  if (!k["tolerance"].is_none()) a.tolerance = real(k, "tolerance");
+  a.rate = real(k, "rate");
+  if (!k["duration"].is_none()) a.duration = real(k, "duration");
+  a.guard_margin = real(k, "guard_margin");
+  a.limits = budget(k);
   return a;
 }
 
@@ -332,19 +398,22 @@ void define_law(py::module_& m) {
         return parts;
       }, py::arg("state"), py::arg("parameters") = py::none(), "[drift, B]: ds/dt = parts[:, 0] + parts[:, 1:] u")
       .def("input_map_at", [](L& l, const py::handle& p, double margin) {
+        const auto& f = l.function(l.c().input_map_at, "input_map_at");
+        require_positive(margin, "margin");
         const Array parameters = l.parameters(p);
         Array map = output({l.c().inputs, l.c().inputs});
-        l.guard_activations = l.function(l.c().input_map_at, "input_map_at")(parameters.data(), margin, map.mutable_data());
+        l.guard_activations = f(parameters.data(), margin, map.mutable_data());
         return map;
       }, py::arg("parameters") = py::none(), py::arg("margin") = margin, "P of u = P u_z")
       .def("observer_step", [](const L& l, const py::handle& e, const py::handle& q, const py::handle& u, double h,
                                  const py::handle& p) {
+        const auto& f = l.function(l.c().observer_step, "observer");
+        require_positive(h, "h");
         const int size = l.c().state_size + l.c().disturbances;
         const Array estimate = argument(e, {size}, "estimate"), measured = argument(q, {l.c().coordinates}, "measured"),
                     input = argument(u, {l.c().inputs}, "input"), parameters = l.parameters(p);
         Array next = output({size});
-        l.function(l.c().observer_step, "observer")(estimate.data(), measured.data(), input.data(), parameters.data(), h,
-                                                    next.mutable_data());
+        f(estimate.data(), measured.data(), input.data(), parameters.data(), h, next.mutable_data());
         return next;
       }, py::arg("estimate"), py::arg("measured"), py::arg("input"), py::arg("h"), py::arg("parameters") = py::none(),
          "the observer's estimate (state, disturbances) one sample h later");
@@ -353,10 +422,11 @@ void define_law(py::module_& m) {
   const auto law3 = [&](const char* name, Law3 hofa_law_v1::*member, int hofa_law_v1::*size, const char* doc) {
     law.def(name, [member, size, name](L& l, const py::handle& s, const py::handle& r, const py::handle& p,
                                       const py::handle& g, double margin) {
+      const auto& f = l.function(l.c().*member, name);
+      require_positive(margin, "margin");
       const Array state = l.state(s), reference = l.reference(r), parameters = l.parameters(p), gains = l.gains(g);
       Array result = output({l.c().*size});
-      l.guard_activations = l.function(l.c().*member, name)(state.data(), reference.data(), parameters.data(),
-                                                            gains.data(), margin, result.mutable_data());
+      l.guard_activations = f(state.data(), reference.data(), parameters.data(), gains.data(), margin, result.mutable_data());
       return result;
     }, py::arg("state"), py::arg("reference"), py::arg("parameters") = py::none(), py::arg("gains") = py::none(),
        py::arg("margin") = margin, doc);
@@ -367,6 +437,7 @@ void define_law(py::module_& m) {
        "y_o^(0~d_o-1) per output along the exact closed loop");
   law.def("singularity_measures", [](const L& l, const py::handle& s, const py::handle& r, const py::handle& p,
                                      const py::handle& g, double margin) {
+    require_positive(margin, "margin");
     const Array state = l.state(s), reference = l.reference(r), parameters = l.parameters(p), gains = l.gains(g);
     Array measures = output({l.c().singularities});
     l.c().singularity_measures(state.data(), reference.data(), parameters.data(), gains.data(), margin,
@@ -376,34 +447,39 @@ void define_law(py::module_& m) {
      py::arg("margin") = margin, "the divisors the laws guard (Remark 3), in singularity_names' order");
   law.def("paper_law", [](L& l, const py::handle& s, const py::handle& j, const py::handle& r, const py::handle& p,
                           const py::handle& g, double margin) {
+    const auto& f = l.function(l.c().paper_law, "paper_law");
+    require_positive(margin, "margin");
     const Array state = l.state(s), jets = argument(j, {l.c().uz1, l.c().order + 1}, "uz1_jets"),
                 reference = l.reference(r), parameters = l.parameters(p), gains = l.gains(g);
     Array uz2 = output({l.c().uz2});
-    l.guard_activations = l.function(l.c().paper_law, "paper_law")(state.data(), jets.data(), reference.data(),
-                                                                  parameters.data(), gains.data(), margin,
-                                                                  uz2.mutable_data());
+    l.guard_activations = f(state.data(), jets.data(), reference.data(), parameters.data(), gains.data(), margin,
+                            uz2.mutable_data());
     return uz2;
   }, py::arg("state"), py::arg("uz1_jets"), py::arg("reference"), py::arg("parameters") = py::none(),
      py::arg("gains") = py::none(), py::arg("margin") = margin, "u_z2 of eq. (33) from given u_z1 jets");
   law.def("saturated_law", [](L& l, const py::handle& s, const py::handle& r, const py::handle& lo,
                               const py::handle& hi, const py::handle& p, const py::handle& g, double margin) {
+    const auto& f = l.function(l.c().saturated_law, "saturated_law");
+    require_positive(margin, "margin");
     const Array state = l.state(s), reference = l.reference(r), lower = argument(lo, {l.c().uz1}, "uz1_lower"),
                 upper = argument(hi, {l.c().uz1}, "uz1_upper"), parameters = l.parameters(p), gains = l.gains(g);
     Array u = output({l.c().inputs});
-    l.guard_activations = l.function(l.c().saturated_law, "saturated_law")(
-        state.data(), reference.data(), parameters.data(), gains.data(), lower.data(), upper.data(), margin,
-        u.mutable_data());
+    l.guard_activations = f(state.data(), reference.data(), parameters.data(), gains.data(), lower.data(), upper.data(),
+                            margin, u.mutable_data());
     return u;
   }, py::arg("state"), py::arg("reference"), py::arg("uz1_lower"), py::arg("uz1_upper"),
      py::arg("parameters") = py::none(), py::arg("gains") = py::none(), py::arg("margin") = margin,
      "u of the exact law with u_z1 held within [uz1_lower, uz1_upper]");
   law.def("rejecting_law", [](L& l, const py::handle& s, const py::handle& r, const py::handle& d,
                               const py::handle& p, const py::handle& g, double margin) {
-    const Array state = l.state(s), reference = l.reference(r), disturbances = argument(d, {l.c().disturbances}, "disturbances"),
-                parameters = l.parameters(p), gains = l.gains(g);
+    const auto& f = l.function(l.c().rejecting_law, "rejecting_law");
+    require_positive(margin, "margin");
+    const Array state = l.state(s), reference = l.reference(r),
+                disturbances = argument(d, {l.c().disturbances}, "disturbances"), parameters = l.parameters(p),
+                gains = l.gains(g);
     Array u = output({l.c().inputs});
-    l.guard_activations = l.function(l.c().rejecting_law, "rejecting_law")(
-        state.data(), reference.data(), parameters.data(), gains.data(), disturbances.data(), margin, u.mutable_data());
+    l.guard_activations = f(state.data(), reference.data(), parameters.data(), gains.data(), disturbances.data(), margin,
+                            u.mutable_data());
     return u;
   }, py::arg("state"), py::arg("reference"), py::arg("disturbances"), py::arg("parameters") = py::none(),
      py::arg("gains") = py::none(), py::arg("margin") = margin,
@@ -427,22 +503,23 @@ PYBIND11_MODULE(_hofa, m) {
       raise(e);
     }
   });
-  m.def("check", [](const std::string& path) { return summary(*checked_pipeline(path, {})); }, py::arg("path"));
+  m.def("check", [](const std::string& path, const py::dict& k) { return summary(*checked_pipeline(path, budget(k))); });
   m.def("derive", [](const std::string& path, const std::string& out_dir, const std::string& target,
-                     const std::string& precision, const std::string& name) {
+                     const std::string& precision, const std::string& name, const py::dict& k) {
     DeriveArguments arguments;
     arguments.output_directory = out_dir;
     arguments.target = target;
     arguments.precision = precision;
     arguments.name = name;
     std::string written;
-    py::dict s = summary(*derive_files(path, arguments, {}, written));
+    py::dict s = summary(*derive_files(path, arguments, budget(k), written));
     s["written"] = written;
     return s;
   });
   define_law(m);
-  m.def("compile", [](const std::string& path) { return new CompiledLawObject(path, {}); }, py::arg("path"));
+  m.def("compile", [](const std::string& path, const py::dict& k) { return new CompiledLawObject(path, budget(k)); });
   m.def("simulate", &simulate_law);
   m.def("sweep", &sweep_text);
+  m.def("prepare_sweep", [](const std::string& path, const py::dict& k) { (void)PreparedSweep(sweep_arguments(path, k)); });
   m.def("merge", &merged_summary_json);
 }

@@ -22,3 +22,18 @@ find_package(Threads REQUIRED)  # a sweep's trials run on threads
 target_link_libraries(hofa_runtime PUBLIC Eigen3::Eigen Threads::Threads ${CMAKE_DL_LIBS})
 hofa_strict(hofa_runtime)
 set_target_properties(hofa_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME runtime)
+
+# The MuJoCo plant (mujoco_plant.h): with Debian's libmujoco-dev where CMake finds it, else a
+# library whose plant says what is missing.
+find_package(mujoco 2.2 CONFIG QUIET)
+if(mujoco_FOUND)
+  add_library(hofa_mujoco STATIC src/mujoco_plant.cc)
+  target_link_libraries(hofa_mujoco PUBLIC hofa_runtime PRIVATE mujoco::mujoco)
+else()
+  message(STATUS "hofa: no MuJoCo (libmujoco-dev): --plant mujoco will say so")
+  add_library(hofa_mujoco STATIC src/mujoco_absent.cc)
+  target_link_libraries(hofa_mujoco PUBLIC hofa_runtime)
+endif()
+hofa_strict(hofa_mujoco)
+set_target_properties(hofa_mujoco PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set(HOFA_HAVE_MUJOCO ${mujoco_FOUND} PARENT_SCOPE)

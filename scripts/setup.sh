@@ -8,7 +8,7 @@ packages=(g++ cmake ninja-build pkg-config libginac-dev libeigen3-dev libgtest-d
           libyaml-cpp-dev libcli11-dev libbenchmark-dev libssl-dev gnuplot-nox
           clang gcc-arm-none-eabi libnewlib-arm-none-eabi
           pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy python3-matplotlib
-          python3-distributed)
+          python3-distributed libmujoco-dev libqhull-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

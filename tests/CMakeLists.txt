@@ -225,3 +225,13 @@ if(HOFA_PYTHON_DIR)
       "PYTHONPATH=${HOFA_PYTHON_DIR};HOFA_BINARY=$<TARGET_FILE:hofa>;HOFA_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
   endforeach()
 endif()
+
+# hofa check and hofa sim with --plant mujoco: the shipped MJCF models, where MuJoCo is built in.
+if(HOFA_HAVE_MUJOCO)
+  add_executable(test_mujoco test_mujoco.cc)
+  target_link_libraries(test_mujoco PRIVATE GTest::gtest_main)
+  target_compile_definitions(test_mujoco PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>")
+  add_dependencies(test_mujoco hofa)
+  hofa_strict(test_mujoco)
+  gtest_discover_tests(test_mujoco)
+endif()

@@ -13,7 +13,7 @@
 #include "spec/expression_parser.h"
 #include "symbolic/code_block.h"
 #include "symbolic/evaluate.h"
-#include "symbolic/time_function.h"
+#include "symbolic/compiled_expression.h"
 
 namespace hofa {
 namespace {
@@ -120,7 +120,7 @@ LoopEffects read_effects(const Pipeline& pipeline, const ConditionArguments& arg
   if (continuous && (effects.noise_sigma.size() > 0 || effects.delay_samples > 0)) {
     throw Error({}, "--noise and --delay act at the samples of a sampled loop, not with --continuous");
   }
-  std::vector<std::pair<int, std::shared_ptr<TimeFunction>>> disturbances;
+  std::vector<std::pair<int, std::shared_ptr<CompiledExpression>>> disturbances;
   for (const std::string& text : arguments.disturbance) {
     const auto [i, expression] = named("--disturbance", text, model.coordinate_names, "a coordinate");
     Vocabulary vocabulary;
@@ -129,7 +129,7 @@ LoopEffects read_effects(const Pipeline& pipeline, const ConditionArguments& arg
     const SourceLocation where{"--disturbance", 1, static_cast<int>(text.find('=') + 2)};
     const GiNaC::ex e = parse_expression(expression, where, vocabulary);
     try {
-      disturbances.emplace_back(static_cast<int>(i), std::make_shared<TimeFunction>(e, time_symbol()));
+      disturbances.emplace_back(static_cast<int>(i), std::make_shared<CompiledExpression>(e, std::vector<GiNaC::symbol>{time_symbol()}));
     } catch (const std::exception& failure) {
       throw Error(where, std::string("a disturbance hofa cannot evaluate: ") + failure.what());
     }

@@ -9,10 +9,8 @@
 namespace hofa {
 
 EmitOptions emit_options(const DeriveArguments& a) {
-  if (a.target != "cpp" && a.target != "c") throw Error({}, "hofa derive: --target must be cpp or c, got '" + a.target + "'");
-  if (a.precision != "double" && a.precision != "float") {
-    throw Error({}, "hofa derive: --precision must be double or float, got '" + a.precision + "'");
-  }
+  check_choice(a.target, "hofa derive: --target", {"cpp", "c"});  // CLI11 checks them too: the Python module does not
+  check_choice(a.precision, "hofa derive: --precision", {"double", "float"});
   EmitOptions options;
   if (a.no_cse) options.common_subexpressions = false, options.suffix = "_no_cse";
   options.dialect.c = a.target == "c";

@@ -1,11 +1,13 @@
 // The hofa command line: derive, check (and, with the runtime, sim).
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
 
 #include "cli/derive_command.h"
+#include "cli/mujoco_command.h"
 #include "cli/sim_command.h"
 #include "cli/sweep_command.h"
 #include "pipeline/pipeline.h"
@@ -23,10 +25,13 @@ int flushed(int status) {
   return status;
 }
 
-// `hofa derive` (write generated/<model>/) or `hofa check` (print the derivation summary).
+// `hofa derive` (write generated/<model>/) or `hofa check` (print the derivation summary, or
+// with --plant mujoco the comparison with the MJCF model).
 void derive_or_check(bool derive, const std::string& spec_path, const hofa::DeriveArguments& a,
-                     const hofa::BudgetLimits& limits) {
-  if (derive) {
+                     const std::string& plant, const hofa::BudgetLimits& limits) {
+  if (!plant.empty()) {
+    std::cout << hofa::check_against_mujoco(spec_path, limits);
+  } else if (derive) {
     std::string written;
     const auto pipeline = hofa::derive_files(spec_path, a, limits, written);
     std::cout << "wrote " << written << " (" << hofa::method_name(pipeline->derivation.method) << ")\n";
@@ -48,7 +53,8 @@ CLI::App* add_sim(CLI::App& app, hofa::SimArguments& a) {
   sim->add_option("--guard-margin", a.guard_margin, "smallest |divisor| the laws accept (Remark 3)")
       ->capture_default_str();
   hofa::ConditionArguments& c = a.conditions;
-  sim->add_option("--plant", c.plant, "NAME=VALUE: a plant parameter the law does not know (repeatable)");
+  sim->add_option("--plant", c.plant,
+                  "NAME=VALUE: a plant parameter the law does not know (repeatable); mujoco: fly the spec's MJCF model");
   sim->add_option("--noise", c.noise, "SIGMA or NAME=SIGMA: Gaussian noise on the state the controller reads (repeatable)");
   sim->add_option("--seed", c.seed, "seed of the noise (default 0)")->check(CLI::NonNegativeNumber);
   sim->add_option("--delay", c.delay, "seconds from a sample to its input at the plant (multiple of 1/rate)");
@@ -127,6 +133,9 @@ int main(int argc, char** argv) {
 
   CLI::App* check = app.add_subcommand("check", "run every structural check and print the derivation summary");
   check->add_option("SPEC", spec_path, "model spec (YAML)")->required();
+  std::string check_plant;
+  check->add_option("--plant", check_plant, "mujoco: compare the spec's dynamics with its MJCF model's (MuJoCo)")
+      ->check(CLI::IsMember({"mujoco"}));
 
   hofa::SimArguments sim_arguments;
   CLI::App* sim = add_sim(app, sim_arguments);
@@ -151,6 +160,9 @@ int main(int argc, char** argv) {
   try {
     if (*sim) {
       sim_arguments.limits = limits;
+      auto& plant = sim_arguments.conditions.plant;  // --plant mujoco, apart from --plant NAME=VALUE
+      sim_arguments.mujoco = std::find(plant.begin(), plant.end(), "mujoco") != plant.end();
+      plant.erase(std::remove(plant.begin(), plant.end(), "mujoco"), plant.end());
       return flushed(hofa::run_sim(sim_arguments));
     }
     if (*merge) return flushed(hofa::run_sweep_merge(merge_arguments.shards, merge_arguments.json, merge_arguments.plot));
@@ -159,7 +171,7 @@ int main(int argc, char** argv) {
       sweep_arguments.limits = limits;
       return flushed(hofa::run_sweep(sweep_arguments));
     }
-    derive_or_check(derive->parsed(), spec_path, derive_arguments, limits);
+    derive_or_check(derive->parsed(), spec_path, derive_arguments, check_plant, limits);
   } catch (const hofa::Error& e) {
     std::cerr << e.what() << "\n";
     return 1;

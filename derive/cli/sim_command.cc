@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "cli/law_cache.h"
+#include "cli/mujoco_command.h"
 #include "pipeline/pipeline.h"
 #include "spec/expression_parser.h"
 #include "symbolic/code_block.h"
@@ -80,8 +81,7 @@ Law load_law(const Pipeline& pipeline, LawForm form) {
                                                  : " (the references; the code from cache)");
   }
   std::cerr << "\n";
-  // law_options(): no spec digest embedded; the descriptor of load_path lives with the law.
-  Law law = Law::load(compiled.load_path, "", kVersion, compiled.descriptor);
+  Law law = Law::load(compiled.load_path, "", kVersion);  // law_options(): no spec digest embedded
   // The loaded law has the shapes of this spec's (the values passed at run time must fit it).
   const bool fits = law.state_size() == pipeline.model.n() * pipeline.model.order &&
                     law.c().parameters == static_cast<int>(pipeline.model.parameters.size()) &&
@@ -188,7 +188,15 @@ void check_reference_finite(const Pipeline& pipeline, const std::string& spec_pa
 
 }  // namespace
 
+void check_choice(const std::string& value, const char* option, const std::vector<std::string>& choices) {
+  if (!value.empty() && std::find(choices.begin(), choices.end(), value) == choices.end()) {
+    throw Error({}, std::string(option) + " must be " + join(choices, " or ") + ", got '" + value + "'");
+  }
+}
+
 void check_sim_options(const SimArguments& arguments) {
+  check_choice(arguments.baseline, "--baseline", {"pid", "linear"});
+  check_choice(arguments.conditions.measure, "--measure", {"state", "coordinates"});
   require_positive(arguments.rate, "--rate");
   if (arguments.duration) require_positive(*arguments.duration, "--duration");
   require_positive(arguments.guard_margin, "--guard-margin");
@@ -202,6 +210,11 @@ SimulationOptions simulation_options(const Pipeline& pipeline, const SimArgument
   options.continuous = arguments.continuous;
   check_run_size(pipeline, arguments, options.duration);
   options.effects = read_effects(pipeline, arguments.conditions, options.rate, options.continuous);
+  if (arguments.mujoco && options.continuous) throw Error({}, "--plant mujoco is flown at the samples, not with --continuous");
+  if (arguments.mujoco && (options.effects.plant_parameters.size() != 0 || options.effects.disturbance)) {
+    throw Error({}, "--plant mujoco has the MJCF model's own parameters and no added disturbance: drop --plant NAME=VALUE and --disturbance");
+  }
+  if (arguments.mujoco) (void)mujoco_plant(pipeline);  // its mapping checked before anything is compiled
   (void)initial_state(pipeline);  // checked before anything is compiled
   return options;
 }
@@ -223,12 +236,23 @@ RunReport simulate_controllers(const Pipeline& pipeline, const Law& law, const S
   report.limited = settings.limited();
   report.input_lower.assign(lower.data(), lower.data() + lower.size());
   report.input_upper.assign(upper.data(), upper.data() + upper.size());
+  std::unique_ptr<MujocoPlant> plant;
+  SimulationOptions run_options = options;
+  if (arguments.mujoco) {
+    plant = mujoco_plant(pipeline);
+    run_options.plant = plant.get();
+    report.plant = "mujoco";
+    std::ostringstream mode;
+    mode << "sampled at " << options.rate << " Hz (zero-order hold, the MJCF model " << pipeline.spec.mujoco->model.text
+         << " by " << plant->description(1 / options.rate) << ")";
+    report.mode = mode.str();
+  }
   std::vector<std::unique_ptr<Controller>> made;  // all made (or refused) before any runs
   for (const auto& name : controllers) made.push_back(make_controller(name, law, settings, options.rate));
   for (std::size_t i = 0; i < controllers.size(); ++i) {
     Run run;
     run.controller = controllers[i];
-    run.trajectory = simulate(law, *made[i], settings, x0, options);
+    run.trajectory = simulate(law, *made[i], settings, x0, run_options);
     check_reference_finite(pipeline, arguments.spec_path, run.trajectory, report.output_names);
     run.metrics = output_metrics(run.trajectory);
     report.runs.push_back(std::move(run));

@@ -31,6 +31,7 @@ struct SimArguments {
   std::string csv, json, plot;
   double guard_margin = detail::kDefaultGuardMargin;
   ConditionArguments conditions;  // --plant, --noise, --seed, --delay, --disturbance
+  bool mujoco = false;            // --plant mujoco: the spec's MJCF model is the plant
   BudgetLimits limits;
 };
 
@@ -76,6 +77,8 @@ void check_outputs(const std::vector<const std::string*>& paths, const std::stri
 
 // A value a user typed: finite and positive, or hofa::Error naming the option.
 void require_positive(double value, const char* option);
+// A value a user typed: empty or one of the choices, or hofa::Error naming the option.
+void check_choice(const std::string& value, const char* option, const std::vector<std::string>& choices);
 
 // The spec's `simulation.initial`: coordinate jets by name with primes, the rest zero. Throws
 // hofa::Error at the entry that is not a state jet or not a finite real number.

@@ -40,6 +40,8 @@ std::pair<long, long> shard_range(const std::string& shard, long trials) {
 }
 
 void check_options(const SweepArguments& a) {
+  check_choice(a.baseline, "--baseline", {"pid", "linear"});
+  check_choice(a.measure, "--measure", {"state", "coordinates"});
   if (a.trials < 1 || a.trials > 1'000'000'000) throw Error({}, "--trials must be 1 to 1e9");
   if (!(std::isfinite(a.mismatch) && a.mismatch >= 0 && a.mismatch < 1)) {
     throw Error({}, "--mismatch must be a fraction in [0, 1)");
@@ -271,10 +273,8 @@ int run_sweep(const SweepArguments& arguments) {
 
 namespace {
 
-// The shards read (path, text) as one sweep: its header and its records in trial order.
-std::pair<SweepHeader, std::vector<TrialRecord>> merged(const std::vector<std::pair<std::string, std::string>>& shards) {
-  std::vector<Shard> read;
-  for (const auto& [name, text] : shards) read.push_back(read_shard(name, text));
+// The shards (each named for messages) as one sweep: its header and its records in trial order.
+std::pair<SweepHeader, std::vector<TrialRecord>> merged(const std::vector<std::string>& names, std::vector<Shard> read) {
   if (read.empty()) throw Error({}, "no shard to merge");
   const SweepHeader& header = read.front().header;
   std::map<long, TrialRecord> trials;
@@ -283,15 +283,15 @@ std::pair<SweepHeader, std::vector<TrialRecord>> merged(const std::vector<std::p
     if (h.model != header.model || h.trials != header.trials || h.settings != header.settings ||
         h.controllers != header.controllers || h.outputs != header.outputs || h.inputs != header.inputs ||
         h.tolerance != header.tolerance) {
-      throw Error({shards[s].first, 0, 0}, "a shard of another sweep (its model, trials, settings or tolerance differ from " +
-                                               shards.front().first + "'s)");
+      throw Error({names[s], 0, 0}, "a shard of another sweep (its model, trials, settings or tolerance differ from " +
+                                               names.front() + "'s)");
     }
     for (TrialRecord& r : read[s].records) {
       if (r.trial < 0 || r.trial >= header.trials) {
-        throw Error({shards[s].first, 0, 0}, "trial " + std::to_string(r.trial) + " is not one of the sweep's");
+        throw Error({names[s], 0, 0}, "trial " + std::to_string(r.trial) + " is not one of the sweep's");
       }
       if (!trials.emplace(r.trial, std::move(r)).second) {
-        throw Error({shards[s].first, 0, 0}, "trial " + std::to_string(r.trial) + " is in two shards");
+        throw Error({names[s], 0, 0}, "trial " + std::to_string(r.trial) + " is in two shards");
       }
     }
   }
@@ -310,21 +310,24 @@ std::pair<SweepHeader, std::vector<TrialRecord>> merged(const std::vector<std::p
 
 int run_sweep_merge(const std::vector<std::string>& shards, const std::string& json, const std::string& plot) {
   check_outputs({&json, &plot}, plot);
-  std::vector<std::pair<std::string, std::string>> texts;
-  for (const std::string& path : shards) {
+  std::vector<Shard> read;
+  for (const std::string& path : shards) {  // each read and parsed in turn: the first at fault is reported
     std::ifstream in(path, std::ios::binary);
     std::ostringstream text;
     text << in.rdbuf();
     if (!in) throw Error({path, 0, 0}, "cannot open the shard's records");
-    texts.emplace_back(path, text.str());
+    read.push_back(read_shard(path, text.str()));
   }
-  const auto [header, records] = merged(texts);
+  const auto [header, records] = merged(shards, std::move(read));
   write_results(header, records, json, plot);
   return 0;
 }
 
 std::string merged_summary_json(const std::vector<std::pair<std::string, std::string>>& shards) {
-  const auto [header, records] = merged(shards);
+  std::vector<std::string> names;
+  std::vector<Shard> read;
+  for (const auto& [name, text] : shards) names.push_back(name), read.push_back(read_shard(name, text));
+  const auto [header, records] = merged(names, std::move(read));
   return sweep_json(header, summarize(records, header.controllers, header.tolerance));
 }
 

@@ -123,6 +123,8 @@ class Reader {
   void read_units(const YAML::Node& root, Spec& spec) const;
   void read_limits(const YAML::Node& root, Spec& spec) const;
   Spec::Observer read_observer(const YAML::Node& observer, const Spec& spec) const;
+  Spec::Mujoco read_mujoco(const YAML::Node& mujoco, const Spec& spec, std::set<std::string>& taken) const;
+  Text coordinate(const YAML::Node& node, const std::string& what, const Spec& spec) const;
 
   std::string path_;
   mutable std::vector<YAML::Node> cache_;
@@ -146,7 +148,7 @@ Spec Reader::read(const std::string& source) const {
   if (root.IsNull() || !root.IsDefined()) throw Error({path_, 0, 0}, "empty spec");
   if (!root.IsMap()) fail(root, "a spec must be a map of keys (name, order, coordinates, ...)");
   only_keys(root, {"name", "order", "coordinates", "inputs", "parameters", "dynamics", "manipulator", "hofa", "control",
-             "simulation", "units", "limits", "observer"},
+             "simulation", "units", "limits", "observer", "mujoco"},
             "at the top level");
 
   Spec spec;
@@ -177,6 +179,7 @@ Spec Reader::read(const std::string& source) const {
   if (const YAML::Node observer = root["observer"]; observer && !observer.IsNull()) {
     spec.observer = read_observer(observer, spec);
   }
+  if (const YAML::Node mujoco = root["mujoco"]; mujoco && !mujoco.IsNull()) spec.mujoco = read_mujoco(mujoco, spec, taken);
   return spec;
 }
 
@@ -328,15 +331,7 @@ Spec::Observer Reader::read_observer(const YAML::Node& observer, const Spec& spe
   only_keys(observer, {"bandwidth", "disturbances", "derivatives"}, "in observer");
   Spec::Observer result;
   result.where = at(observer);
-  const auto coordinate = [&](const YAML::Node& node, const std::string& what) {
-    Text name = scalar(node, what);
-    if (std::none_of(spec.coordinates.begin(), spec.coordinates.end(), [&](const Text& q) { return q.text == name.text; })) {
-      std::string coordinates;
-      for (const Text& q : spec.coordinates) coordinates += (coordinates.empty() ? "" : ", ") + q.text;
-      throw Error(name.where, "'" + name.text + "' is not a coordinate (" + coordinates + ")");
-    }
-    return name;
-  };
+  const auto coordinate = [&](const YAML::Node& node, const std::string& what) { return this->coordinate(node, what, spec); };
   const YAML::Node& bandwidth = required(observer, "bandwidth", observer);
   if (bandwidth.IsMap()) {
     std::set<std::string> seen;
@@ -367,6 +362,68 @@ Spec::Observer Reader::read_observer(const YAML::Node& observer, const Spec& spe
   return result;
 }
 
+
+Text Reader::coordinate(const YAML::Node& node, const std::string& what, const Spec& spec) const {
+  Text name = scalar(node, what);
+  if (std::none_of(spec.coordinates.begin(), spec.coordinates.end(), [&](const Text& q) { return q.text == name.text; })) {
+    std::string coordinates;
+    for (const Text& q : spec.coordinates) coordinates += (coordinates.empty() ? "" : ", ") + q.text;
+    throw Error(name.where, "'" + name.text + "' is not a coordinate (" + coordinates + ")");
+  }
+  return name;
+}
+
+// The MJCF mapping's shape: the model's file, every coordinate once (a joint's name, or a map
+// with joint, sign and offset), the actuators' controls, and constants that take no other name.
+// Joint and actuator names are checked against the model where it is loaded.
+Spec::Mujoco Reader::read_mujoco(const YAML::Node& mujoco, const Spec& spec, std::set<std::string>& taken) const {
+  if (!mujoco.IsMap()) fail(mujoco, "mujoco must be a map with model, coordinates and actuators");
+  only_keys(mujoco, {"model", "coordinates", "actuators", "constants"}, "in mujoco");
+  Spec::Mujoco result;
+  result.where = at(mujoco);
+  result.model = scalar(required(mujoco, "model", mujoco), "the MJCF model's file");
+  const YAML::Node& coordinates = required(mujoco, "coordinates", mujoco);
+  if (!coordinates.IsMap()) fail(coordinates, "mujoco coordinates must be a map of coordinate: joint");
+  std::set<std::string> seen;
+  for (const auto& entry : coordinates) {
+    Spec::Mujoco::Coordinate c;
+    c.coordinate = coordinate(entry.first, "a mujoco coordinate", spec);
+    if (!seen.insert(c.coordinate.text).second) throw Error(c.coordinate.where, "duplicate mujoco coordinate '" + c.coordinate.text + "'");
+    if (entry.second.IsMap()) {
+      only_keys(entry.second, {"joint", "sign", "offset"}, "in the mujoco coordinate '" + c.coordinate.text + "'");
+      c.joint = scalar(required(entry.second, "joint", entry.first), "a joint name");
+      if (entry.second["sign"]) {
+        c.sign = scalar(entry.second["sign"], "a sign");
+        if (c.sign->text != "1" && c.sign->text != "-1" && c.sign->text != "+1") fail(entry.second["sign"], "a sign is 1 or -1");
+      }
+      if (entry.second["offset"]) c.offset = scalar(entry.second["offset"], "an offset");
+    } else {
+      c.joint = scalar(entry.second, "a joint name");
+    }
+    result.coordinates.push_back(std::move(c));
+  }
+  for (const Text& q : spec.coordinates) {
+    if (seen.count(q.text) == 0) fail(coordinates, "the mujoco joint of '" + q.text + "' is missing");
+  }
+  const YAML::Node& actuators = required(mujoco, "actuators", mujoco);
+  if (!actuators.IsMap()) fail(actuators, "mujoco actuators must be a map of actuator: control expression");
+  result.actuators_where = at(actuators);
+  std::set<std::string> names;
+  for (const auto& entry : actuators) {
+    Text name = scalar(entry.first, "an actuator name");
+    if (!names.insert(name.text).second) throw Error(name.where, "duplicate actuator '" + name.text + "'");
+    result.actuators.push_back({std::move(name), scalar(entry.second, "an actuator's control")});
+  }
+  if (const YAML::Node constants = mujoco["constants"]; constants && !constants.IsNull()) {
+    if (!constants.IsMap()) fail(constants, "mujoco constants must be a map of name: value");
+    for (const auto& entry : constants) {
+      Text name = identifier(entry.first, "a constant");
+      if (!taken.insert(name.text).second) throw Error(name.where, "duplicate name '" + name.text + "'");
+      result.constants.push_back({std::move(name), scalar(entry.second, "a constant's value")});
+    }
+  }
+  return result;
+}
 }  // namespace
 
 Spec parse_spec(const std::string& source, const std::string& path) {

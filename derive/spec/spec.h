@@ -93,6 +93,29 @@ struct Spec {
     std::optional<Text> derivatives;  // of each disturbance estimated (an integer; default 0)
   };
   std::optional<Observer> observer;
+
+  // The spec mapped onto an MJCF model (docs/spec.md "mujoco"), for `hofa check --plant mujoco`
+  // and `hofa sim --plant mujoco`: a plant nobody derived with hofa. It is not part of the law
+  // (canonical_text leaves it out).
+  struct Mujoco {
+    SourceLocation where;
+    Text model;  // the MJCF file, relative to the spec's directory
+    struct Coordinate {
+      Text coordinate;              // of the spec
+      Text joint;                   // a slide or hinge joint of the model
+      std::optional<Text> sign;     // q = sign * qpos + offset: 1 (default) or -1
+      std::optional<Text> offset;   // a constant expression, default 0
+    };
+    std::vector<Coordinate> coordinates;  // every coordinate once
+    struct Actuator {
+      Text name;     // an actuator of the model
+      Text control;  // its ctrl: an expression of the inputs, parameters and constants
+    };
+    std::vector<Actuator> actuators;  // every actuator of the model
+    SourceLocation actuators_where;
+    std::vector<Parameter> constants;  // named numbers of the actuators' expressions (a mixer's)
+  };
+  std::optional<Mujoco> mujoco;
 };
 
 // The spec's meaning as text, independent of what carries none: comments, layout, and the

@@ -251,6 +251,16 @@ constexpr int plant_step_operations(int state_size, int inputs) {
   return (4 * 2 * inputs + 2 + 2 + 2 + 7 + 6) * state_size + 9;
 }
 
+// Whether the system's plant integrates itself (System::advance(u, h, state), true where it did:
+// an external plant) rather than by the loop's RK4 on its parts.
+template <class System, class Input, class State>
+inline auto advanced(System& system, const Input& u, double h, State& state,
+    int) -> decltype(system.advance(u, h, state)) {
+  return system.advance(u, h, state);
+}
+template <class System, class Input, class State>
+inline bool advanced(System&, const Input&, double, State&, long) noexcept { return false; }
+
 // The state from q measured at t_k: q^(j) by the j-th backward difference over h, the samples
 // before t_0 taken as the first (so the derivatives start at zero); `history` keeps the last m
 // measurements, the newest first.
@@ -433,6 +443,7 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
       record.linear_outputs[o * record.rows + k] = w[offset];
     }
     if (k == samples) break;
+    if (advanced(system, applied, h, state, 0)) continue;  // a plant that integrates itself
     // The plant over [t, t + h) with `applied` held: RK4 steps and their third-order estimate.
     double done = 0;
     derivative(t, end_parts, k1);

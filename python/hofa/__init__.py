@@ -43,21 +43,29 @@ Law = _hofa.Law
 default_guard_margin = _hofa.default_guard_margin
 
 
-def check(path):
+# Every call that derives takes the CLI's budget: time_limit seconds (default 60) and size_limit
+# nodes an expression may have (default 200000). Past the time limit and a grace, a derivation
+# stuck inside GiNaC ends the process, as it ends the CLI (docs/design.md §3).
+def _budget(time_limit, size_limit):
+    return dict(time_limit=time_limit, size_limit=size_limit)
+
+
+def check(path, time_limit=None, size_limit=None):
     """Every structural check of ``hofa check``; the derivation summary as a dict."""
-    return _hofa.check(str(path))
+    return _hofa.check(str(path), _budget(time_limit, size_limit))
 
 
-def derive(path, out_dir=None, target="cpp", precision="double", name=None):
+def derive(path, out_dir=None, target="cpp", precision="double", name=None, time_limit=None, size_limit=None):
     """``hofa derive``: writes ``out_dir/<model>/`` (default, as the CLI: ``generated``, or
     ``generated/c`` / ``generated/c_float`` for ``target="c"``) and returns the derivation summary,
     with ``"written"``, the directory written."""
-    return _hofa.derive(str(path), "" if out_dir is None else str(out_dir), target, precision, name or "")
+    return _hofa.derive(str(path), "" if out_dir is None else str(out_dir), target, precision, name or "",
+                        _budget(time_limit, size_limit))
 
 
-def compile(path):  # noqa: A001  (the name the lab knows it by)
+def compile(path, time_limit=None, size_limit=None):  # noqa: A001  (the name the lab knows it by)
     """The law of the spec compiled by hofa's cache (the one ``hofa sim`` uses) and loaded."""
-    return _hofa.compile(str(path))
+    return _hofa.compile(str(path), _budget(time_limit, size_limit))
 
 
 @dataclass
@@ -85,13 +93,11 @@ def simulate(law, duration=None, rate=1000, continuous=False, controller="hofa",
     """``hofa sim`` of one controller (``"hofa"``, ``"paper"``, ``"pid"`` or ``"linear"``).
 
     ``duration`` defaults to the spec's, else 10 s; ``plant`` maps parameters to the plant's own
-    values, ``noise`` is a sigma for every state entry or a dict by name, ``disturbance`` maps a
+    values (or is ``"mujoco"``: the spec's MJCF model is the plant), ``noise`` is a sigma for every
+    state entry or a dict by name, ``disturbance`` maps a
     coordinate to an acceleration in t (text); ``delay`` is in seconds; ``measure="coordinates"``
     or ``observer=True`` make the controller read q only. Returns a :class:`Simulation`."""
-    if controller not in ("hofa", "paper", "pid", "linear"):
-        message = f"controller must be hofa, paper, pid or linear, got {controller!r}"
-        raise OptionError("error: " + message, message=message)
-    result = _hofa.simulate(law, controller, dict(
+    result = _hofa.simulate(law, str(controller), dict(
         duration=duration, rate=rate, continuous=continuous,
         guard_margin=default_guard_margin if guard_margin is None else guard_margin,
         plant=plant or {}, noise=noise, seed=seed, delay=delay, disturbance=disturbance or {}, measure=measure or "",
@@ -101,22 +107,30 @@ def simulate(law, duration=None, rate=1000, continuous=False, controller="hofa",
 
 
 def sweep(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, measure="", observer=False, baseline=None,
-          seed=0, jobs=1, tolerance=None, rate=1000, duration=None, guard_margin=None, client=None, chunks=None):
+          seed=0, jobs=1, tolerance=None, rate=1000, duration=None, guard_margin=None, client=None, chunks=None,
+          time_limit=None, size_limit=None):
     """``hofa sweep``: Monte Carlo trials; the summary of ``--json`` as a dict.
 
     With a ``dask.distributed`` client the trials run on its cluster in ``chunks`` deterministic
     shards (default: 4 per worker, at most one per trial), merged as ``hofa sweep merge`` does:
-    the summary is the local run's exactly."""
+    the summary is the local run's exactly. The workers read the spec at ``path`` and compile the
+    law into their own cache (``HOFA_CACHE_DIR``): the spec must be at that path for each of them
+    (a shared file system, or the same checkout)."""
     options = dict(trials=trials, mismatch=mismatch, noise=noise, start=start, delay=delay, measure=measure or "",
                    observer=observer, baseline=baseline or "", seed=seed, jobs=jobs, tolerance=tolerance, rate=rate,
-                   duration=duration, guard_margin=default_guard_margin if guard_margin is None else guard_margin)
+                   duration=duration, guard_margin=default_guard_margin if guard_margin is None else guard_margin,
+                   **_budget(time_limit, size_limit))
     path = str(path)
     if client is None:
         return _json.loads(_hofa.sweep(path, options, ""))
+    # Here first: the options checked, the spec derived and its law (in the form the workers
+    # will use) compiled into the cache, before anything is sent.
+    _hofa.prepare_sweep(path, options)
     if chunks is None:
-        chunks = 4 * max(1, len(client.scheduler_info()["workers"]))
-    chunks = max(1, min(int(chunks), int(trials)))
-    compile(path)  # once here, so that the workers find the law in the cache
+        chunks = min(4 * max(1, len(client.scheduler_info()["workers"])), trials)
+    if isinstance(chunks, bool) or not isinstance(chunks, int) or not 1 <= chunks <= trials:
+        message = f"chunks must be a whole number from 1 to trials ({trials}), got {chunks!r}"
+        raise OptionError("error: " + message, message=message)
     futures = client.map(_shard, [path] * chunks, [options] * chunks, [f"{k}/{chunks}" for k in range(1, chunks + 1)],
                          pure=False)
     texts = client.gather(futures)

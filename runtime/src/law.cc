@@ -1,25 +1,81 @@
 #include "hofa/law.h"
 
 #include <dlfcn.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <utility>
+#include <vector>
 
 #include "hofa/error.h"
 
 namespace hofa {
+namespace {
+
+// Descriptors opened to find a free name, closed once the library is loaded.
+struct Spares {
+  std::vector<int> descriptors;
+  ~Spares() {
+    for (const int d : descriptors) ::close(d);
+  }
+};
+
+// The file a loaded library was loaded from, by handle (each load records its own).
+using Identity = std::pair<dev_t, ino_t>;
+std::map<void*, Identity>& identities() {
+  static auto* loaded = new std::map<void*, Identity>;  // never destroyed: laws may outlive statics
+  return *loaded;
+}
+
+// The name to dlopen `shared_object` (the file `identity`) by. dlopen finds a loaded library by
+// name before it opens anything, and a library keeps every name it was loaded by:
+// /proc/self/fd/N, the name of a verified law's descriptor, may still name a law loaded earlier
+// whose descriptor N was since closed and given to this file. Such a name is replaced by that of
+// a fresh copy of the descriptor until the library it names, if any, is this file (the caller
+// holds the loader's lock).
+std::string free_name(const std::string& shared_object, const Identity& identity, Spares& spares) {
+  static const std::string prefix = "/proc/self/fd/";
+  if (shared_object.rfind(prefix, 0) != 0) return shared_object;
+  const int descriptor = std::stoi(shared_object.substr(prefix.size()));
+  std::string name = shared_object;
+  while (void* taken = dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NOLOAD)) {
+    const auto known = identities().find(taken);
+    const bool same = known != identities().end() && known->second == identity;
+    dlclose(taken);
+    if (same) break;  // this very file, loaded before: dlopen gives it again
+    const int copy = ::fcntl(descriptor, F_DUPFD_CLOEXEC, 0);
+    if (copy < 0) throw Error({shared_object, 0, 0}, "cannot load the compiled law: no file descriptor left");
+    spares.descriptors.push_back(copy);
+    name = prefix + std::to_string(copy);
+  }
+  return name;
+}
+
+}  // namespace
 
 Law Law::load(const std::string& shared_object, const std::string& expected_digest,
-              const std::string& expected_tool_version, std::shared_ptr<void> name_owner) {
-  void* handle = dlopen(shared_object.c_str(), RTLD_NOW | RTLD_LOCAL);
+              const std::string& expected_tool_version) {
+  struct stat file {};
+  if (::stat(shared_object.c_str(), &file) != 0) {
+    throw Error({shared_object, 0, 0}, std::string("cannot load the compiled law: ") + std::strerror(errno));
+  }
+  const Identity identity{file.st_dev, file.st_ino};
+  void* handle = nullptr;
+  {
+    static std::mutex loading;  // one free name at a time
+    const std::lock_guard<std::mutex> lock(loading);
+    Spares spares;
+    handle = dlopen(free_name(shared_object, identity, spares).c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle != nullptr) identities()[handle] = identity;
+  }
   if (handle == nullptr) throw Error({shared_object, 0, 0}, std::string("cannot load the compiled law: ") + dlerror());
-  // The name is the owner's while the library is loaded: dlopen finds a loaded library by its
-  // name first, so a name given to another file while this one is loaded would load this one.
-  // A library that stays loaded after dlclose (a C++ unique symbol pins it) keeps its name.
-  std::shared_ptr<void> library(handle, [name = shared_object, owner = std::move(name_owner)](void* h) {
-    dlclose(h);
-    if (void* still = dlopen(name.c_str(), RTLD_NOW | RTLD_NOLOAD)) {
-      dlclose(still);
-      if (owner) new std::shared_ptr<void>(owner);  // never released: the name stays taken
-    }
-  });
+  std::shared_ptr<void> library(handle, [](void* h) { dlclose(h); });
   const auto entry = reinterpret_cast<hofa_law_v1_entry_fn>(dlsym(handle, "hofa_law_v1_entry"));
   if (entry == nullptr) throw Error({shared_object, 0, 0}, "not a hofa law: no hofa_law_v1_entry");
   const hofa_law_v1* law = entry();

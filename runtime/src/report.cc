@@ -135,7 +135,8 @@ std::string metrics_json(const RunReport& report) {
   const Run& main = report.runs.at(0);
   std::ostringstream out;
   out << "{\n  \"model\": " << quoted(report.model) << ",\n  \"duration\": " << number(report.duration)
-      << ",\n  \"mode\": " << quoted(report.mode) << run_fields(report, main, "  ")
+      << ",\n  \"mode\": " << quoted(report.mode) << (report.plant.empty() ? "" : ",\n  \"plant\": " + quoted(report.plant))
+      << run_fields(report, main, "  ")
       << ",\n  \"outputs\": " << outputs_json(report, main, "  ");
   for (std::size_t r = 1; r < report.runs.size(); ++r) {
     const Run& run = report.runs[r];

@@ -42,6 +42,7 @@ struct ControllerSystem {
   const LoopSettings& settings;
   const double* plant_parameters;
   detail::GainsLayout gains_layout;
+  ExternalPlant* external = nullptr;  // the plant, where not the law's model
   [[nodiscard]] int state_size() const { return c.state_size; }
   [[nodiscard]] int coordinates() const { return c.coordinates; }
   [[nodiscard]] int inputs() const { return c.inputs; }
@@ -59,6 +60,12 @@ struct ControllerSystem {
     next.resize(estimate.size());
     c.observer_step(estimate.data(), q.data(), u.data(), settings.parameters.data(), h, next.data());
     estimate.swap(next);
+  }
+  // The external plant's hold, or false for the loop's RK4 on the law's model.
+  bool advance(const Eigen::VectorXd& u, double h, Eigen::VectorXd& state) {
+    if (external == nullptr) return false;
+    external->advance(u.data(), h, state.data());
+    return true;
   }
   // From the law's plant_parts, or (a law made by hand without them) from its plant, which is
   // affine in u: at u = 0 and at each unit input.
@@ -245,6 +252,9 @@ void check_options(const Law& law, const LoopSettings& settings, const Eigen::Ve
     refuse("noise, delay and estimation are effects of a sampled loop, not of --continuous");
   }
   if (e.estimator < LoopEffects::kState || e.estimator > LoopEffects::kObserver) refuse("no such estimator");
+  if (options.plant != nullptr && (options.continuous || e.plant_parameters.size() != 0 || e.disturbance)) {
+    refuse("an external plant is sampled, with its own parameters and no added disturbance");
+  }
   if (e.estimator == LoopEffects::kObserver && law.c().observer_step == nullptr) {
     refuse("the law has no observer (the spec needs observer: {bandwidth: ...})");
   }
@@ -306,12 +316,13 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
     EffectsView effects(law, settings, options.effects, out);  // not const: a disturbance failure is kept
     const Controller::SampledArrays arrays{linear.step_matrices().data(), w.data(), out.state.data(),
                                            out.input.data(), out.reference.data(), out.linear_output.data()};
-    long done = controller.run_sampled(initial_state, settings, samples, h, options.divergence_limit, effects.c(),
-                                       arrays);
+    long done = options.plant != nullptr ? -1  // the fused loop integrates the law's model
+                                          : controller.run_sampled(initial_state, settings, samples, h,
+                                                                   options.divergence_limit, effects.c(), arrays);
     if (done < 0) {
       ControllerSystem system{c, controller, settings,
                               effects.c().plant_parameters ? effects.c().plant_parameters : settings.parameters.data(),
-                              law.gains_layout(), {}, {}};
+                              law.gains_layout(), options.plant, {}, {}};
       done = detail::sampled_loop(system, initial_state, samples, h, options.divergence_limit, effects.c(),
                                   arrays.linear_step, arrays.linear_state,
                                   {samples + 1, arrays.states, arrays.inputs, arrays.references, arrays.linear_outputs});

@@ -102,8 +102,48 @@ def test_a_wrong_shape_is_a_value_error_naming_the_shape(seed_law, call, message
     assert str(raised.value) == message
 
 
+def test_any_array_layout_is_the_same_point(seed_law):
+    law = seed_law
+    state, r, _ = next(random_points(law))
+    u = law.exact_law(state, r)
+    assert np.array_equal(law.exact_law(list(state), r.tolist()), u)  # lists
+    assert np.array_equal(law.exact_law(state, np.ascontiguousarray(r)), u)  # C order
+    wide = np.zeros((2, 8))
+    wide[:, ::2] = r
+    assert np.array_equal(law.exact_law(state[::-1][::-1], wide[:, ::2]), u)  # strided views
+    assert np.array_equal(law.exact_law(state.astype(np.float32).astype(np.float64), r), law.exact_law(
+        state.astype(np.float32), r))  # other dtypes converted
+
+
+@pytest.mark.parametrize("margin", [0, -1, float("nan"), float("inf")])
+def test_a_margin_that_is_not_positive_is_refused(seed_law, margin):
+    with pytest.raises(hofa.OptionError) as raised:
+        seed_law.exact_law(np.zeros(6), seed_law.reference_jets(0), margin=margin)
+    assert raised.value.message == f"margin must be a positive finite number, got {margin:g}".replace("inf", "inf")
+
+
+def test_a_spec_error_of_compile_is_a_spec_error(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text((MODELS / "planar_quadrotor.yaml").read_text().replace("u1*sin(theta)", "u1*sin(theta"))
+    with pytest.raises(hofa.SpecError) as raised:
+        hofa.compile(bad)
+    assert (raised.value.file, raised.value.line, raised.value.column) == (str(bad), 9, 18)  # the x dynamics
+
+
+def test_two_laws_of_one_process_stay_apart():
+    # Each compiled law is loaded through a descriptor of its verified file; a later law whose
+    # descriptor reuses an earlier one's number must still be itself (Law::load).
+    laws = [hofa.compile(MODELS / name) for name in ("planar_quadrotor.yaml", "two_link_arm.yaml")]
+    assert [l.model for l in laws] == ["planar_quadrotor", "two_link_arm"]
+    for _ in range(3):
+        arm = hofa.compile(MODELS / "two_link_arm.yaml")
+        seed = hofa.compile(MODELS / "planar_quadrotor.yaml")
+        assert (arm.model, seed.model) == ("two_link_arm", "planar_quadrotor")
+        del arm
+
+
 def test_a_law_without_a_function_says_so():
     law = hofa.compile(MODELS / "flexible_joint.yaml")  # the original method: no u_z1, no leftover law
-    with pytest.raises(ValueError) as raised:
-        law.leftover_law(np.zeros(len(law.state_names)), law.reference_jets(0))
+    with pytest.raises(ValueError) as raised:  # before the arguments are read
+        law.leftover_law(np.zeros(1), law.reference_jets(0))
     assert str(raised.value) == "the law of flexible_joint has no leftover_law"

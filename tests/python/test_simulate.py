@@ -66,7 +66,7 @@ def test_the_arrays_are_hofa_sim_csv(tmp_path, case):
     assert np.array_equal(values[:, 1 + n:1 + n + r], run.input)
     assert np.array_equal(values[:, 1 + n + r:1 + n + r + o], run.reference)
     assert np.array_equal(values[:, 1 + n + r + o:], run.linear_output)
-    assert np.array_equal(run.output, run.state[:, [0, 1]] if o == 2 and n == 6 else run.output)
+    assert np.array_equal(run.output, np.array([law.outputs_of(s) for s in run.state]))
 
 
 def test_bad_options_are_option_errors_naming_the_keyword(seed_law):
@@ -76,10 +76,34 @@ def test_bad_options_are_option_errors_naming_the_keyword(seed_law):
             (dict(guard_margin=-1), "guard_margin must be a positive finite number, got -1"),
             (dict(duration=0.0105), "the sample period 1/1000 s does not divide the duration 0.0105 s"),
             (dict(noise=1e-3, continuous=True), "noise and delay act at the samples of a sampled loop, not with continuous"),
-            (dict(controller="lqr"), "controller must be hofa, paper, pid or linear, got 'lqr'")]:
+            (dict(controller="lqr"), "unknown controller 'lqr' (hofa, paper, pid, linear)"),
+            (dict(rate=True), "rate must be a number, got True"),
+            (dict(rate="fast"), "rate must be a number, got 'fast'"),
+            (dict(plant={"g": "x"}), "plant must be a number, got 'x'"),
+            (dict(plant="moon"), 'plant must be a dict of parameter values, or "mujoco"'),
+            (dict(disturbance={"x": 0.5}), "a value in disturbance must be text, got 0.5"),
+            (dict(measure="coordinate"), "measure must be state or coordinates, got 'coordinate'"),
+            (dict(seed=2 ** 64), "seed must be a whole number from 0 to 9223372036854775807, got 18446744073709551616"),
+            (dict(continuous=1), "continuous must be True or False")]:
         with pytest.raises(hofa.OptionError) as raised:
             hofa.simulate(seed_law, **keywords)
         assert raised.value.message == message
+
+
+def test_a_disturbance_that_does_not_parse_is_an_option_error_at_its_column(seed_law):
+    status, _, err = hofa_cli("sim", SEED, "--disturbance", "x=sin(t", check=False)
+    assert status == 1 and err.startswith("--disturbance:1:")
+    with pytest.raises(hofa.OptionError) as raised:
+        hofa.simulate(seed_law, disturbance={"x": "sin(t"})
+    assert str(raised.value) == err.strip().replace("--disturbance", "disturbance")
+    assert raised.value.file == "" and raised.value.message.startswith("disturbance:1:")
+
+
+def test_the_mujoco_plant_is_hofa_sim_plant_mujoco(tmp_path, seed_law):
+    expected = cli_json("sim", SEED, "--plant", "mujoco", "--noise", "1e-4", tmp_path=tmp_path)
+    run = hofa.simulate(seed_law, plant="mujoco", noise=1e-4)
+    assert without_wall(run.metrics) == without_wall(expected)
+    assert run.metrics["plant"] == "mujoco"
 
 
 def test_a_bad_condition_is_the_clis_error(seed_law):

@@ -33,9 +33,15 @@ def test_the_observer_and_a_tolerance_are_the_clis(tmp_path):
 
 
 @pytest.mark.parametrize("keywords, message", [
-    (dict(trials=0), "trials must be 1 to 1e9"),
+    (dict(trials=0), "trials must be a whole number from 1 to 1000000000, got 0"),
+    (dict(trials=10.0), "trials must be a whole number from 1 to 1000000000, got 10.0"),
     (dict(mismatch=1), "mismatch must be a fraction in [0, 1)"),
-    (dict(jobs=0), "jobs must be 1 to 1024"),
+    (dict(noise=True), "noise must be a number, got True"),
+    (dict(jobs=0), "jobs must be a whole number from 1 to 1024, got 0"),
+    (dict(seed=-1), "seed must be a whole number from 0 to 9223372036854775807, got -1"),
+    (dict(baseline="hofa"), "baseline must be pid or linear, got 'hofa'"),
+    (dict(measure="x"), "measure must be state or coordinates, got 'x'"),
+    (dict(observer="yes"), "observer must be True or False"),
     (dict(duration=1e-4), "duration times rate must be a whole number of samples, 2 to 1e7, got 0.1"),
 ])
 def test_bad_options_are_option_errors(keywords, message):
@@ -52,6 +58,27 @@ def test_a_dask_cluster_runs_the_shards_and_merges_the_local_summary(local):
         assert hofa.sweep(SEED, **TRIALS, client=client) == local  # 4 chunks per worker: 8, one trial each
 
 
+@pytest.mark.parametrize("chunks", [0, 9, 2.5, True])
+def test_chunks_are_checked_before_anything_is_sent(chunks):
+    with pytest.raises(hofa.OptionError) as raised:
+        hofa.sweep(SEED, **TRIALS, client=object(), chunks=chunks)  # a client never used
+    assert raised.value.message == f"chunks must be a whole number from 1 to trials (8), got {chunks!r}"
+
+
+def test_options_are_checked_before_a_cluster_is_used():
+    with pytest.raises(hofa.OptionError) as raised:
+        hofa.sweep(SEED, trials=0, client=object())
+    assert raised.value.message.startswith("trials must be")
+
+
+def test_a_spec_error_of_a_sweep_is_a_spec_error(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(SEED.read_text().replace("order: 2", "order: 7"))
+    with pytest.raises(hofa.SpecError) as raised:
+        hofa.sweep(bad, trials=2)
+    assert (raised.value.file, raised.value.line, raised.value.message) == (str(bad), 4, "order must be between 1 and 4, got 7")
+
+
 def test_a_shard_of_another_sweep_is_refused():
     first = hofa._hofa.sweep(str(SEED), dict(hofa_sweep_options(trials=4)), "1/2")
     other = hofa._hofa.sweep(str(SEED), dict(hofa_sweep_options(trials=4, seed=1)), "2/2")
@@ -62,6 +89,7 @@ def test_a_shard_of_another_sweep_is_refused():
 
 def hofa_sweep_options(**changes):
     options = dict(trials=4, mismatch=0.0, noise=0.0, start=None, delay=0.0, measure="", observer=False, baseline="",
-                   seed=0, jobs=1, tolerance=None, rate=1000, duration=1.0, guard_margin=hofa.default_guard_margin)
+                   seed=0, jobs=1, tolerance=None, rate=1000, duration=1.0, guard_margin=hofa.default_guard_margin,
+                   time_limit=None, size_limit=None)
     options.update(changes)
     return options

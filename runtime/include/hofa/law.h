@@ -20,11 +20,8 @@ class Law {
 
   // dlopen()s `shared_object` and takes its hofa_law_v1_entry(). Throws hofa::Error if it
   // cannot be loaded, has another ABI, or was built from another spec digest or tool version.
-  // `name_owner` is what keeps the name `shared_object` this file's (the descriptor of a
-  // /proc/self/fd/N path): the law holds it as long as the library is loaded, so that a
-  // process that loads several laws never gets an earlier one by a reused name.
   [[nodiscard]] static Law load(const std::string& shared_object, const std::string& expected_digest,
-                                const std::string& expected_tool_version, std::shared_ptr<void> name_owner = nullptr);
+                                const std::string& expected_tool_version);
 
   [[nodiscard]] const hofa_law_v1& c() const { return *law_; }
   [[nodiscard]] std::string model() const { return law_->model; }

@@ -20,6 +20,7 @@ struct RunReport {
   std::string model;
   double duration = 0;
   std::string mode;  // "sampled at 1000 Hz (zero-order hold, ...)" or "continuous (Dormand-Prince 5(4), ...)"
+  std::string plant;  // "": the spec's model; "mujoco": its MJCF model
   std::vector<std::string> output_names;
   std::vector<std::string> units;  // per output, "" if unknown
   std::vector<std::string> input_names;
@@ -36,7 +37,8 @@ struct RunReport {
 // CSV of the first run: t, the state by name, the inputs (as applied), <output>_ref, then
 // <output>_linear (the assigned linear loop).
 void write_csv(const std::string& path, const Law& law, const Run& run);
-// JSON of docs/design.md §4; the second run, if any, is `baseline`, a paper-form run `paper_form`.
+// JSON of docs/design.md §4; the second run, if any, is `baseline`, a paper-form run `paper_form`;
+// "plant": "mujoco" where the plant was the MJCF model.
 // A run that diverged has "diverged_at" and "smallest_divisor": {NAME: value}; with limits,
 // "saturated_fraction": {INPUT: fraction}.
 [[nodiscard]] std::string metrics_json(const RunReport& report);

@@ -44,6 +44,17 @@ struct LoopEffects {
   double disturbance_ramp = 0;     // seconds over which the law takes the estimated d in
 };
 
+// A plant that integrates itself over a hold, in place of the law's model (the MuJoCo plant of
+// mujoco_plant.h): the sampled loop and its effects are the same, only the integration differs.
+class ExternalPlant {
+ public:
+  virtual ~ExternalPlant() = default;
+  // The state (the law's layout: q, q', ...) h seconds later, with the input held.
+  virtual void advance(const double* input, double h, double* state) = 0;
+  // What the report calls it: "MuJoCo model planar_quadrotor.xml, RK4, 1 step of 0.001 s a sample".
+  [[nodiscard]] virtual std::string description(double h) const = 0;
+};
+
 struct SimulationOptions {
   double duration = 10;
   double rate = 1000;  // Hz
@@ -51,6 +62,7 @@ struct SimulationOptions {
   AdaptiveOptions adaptive{1e-12, 1e-13, 1e-4, 1e-13, 0.01};
   double divergence_limit = 1e6;  // a state entry beyond this stops the run
   LoopEffects effects;
+  ExternalPlant* plant = nullptr;  // sampled mode: the plant, where not the law's model
 };
 
 // Where and why a run stopped early.

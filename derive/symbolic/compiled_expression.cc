@@ -1,5 +1,6 @@
-#include "symbolic/time_function.h"
+#include "symbolic/compiled_expression.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -26,15 +27,24 @@ double (*unary_function(const std::string& name))(double) {
 
 }  // namespace
 
-TimeFunction::TimeFunction(const GiNaC::ex& e, const GiNaC::symbol& t) { compile(e, t); }
+CompiledExpression::CompiledExpression(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& variables) {
+  compile(e, variables);
+}
 
-void TimeFunction::compile(const GiNaC::ex& e, const GiNaC::symbol& t) {
+void CompiledExpression::compile(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& variables) {
   if (GiNaC::is_a<GiNaC::symbol>(e)) {
-    if (!e.is_equal(t)) throw std::invalid_argument("'" + GiNaC::ex_to<GiNaC::symbol>(e).get_name() + "' is not t");
-    program_.push_back({Op::kTime});
-    return;
+    for (std::size_t i = 0; i < variables.size(); ++i) {
+      if (e.is_equal(variables[i])) {
+        program_.push_back({Op::kVariable, 0, static_cast<int>(i)});
+        return;
+      }
+    }
+    std::string names;
+    for (const GiNaC::symbol& v : variables) names += (names.empty() ? "" : ", ") + v.get_name();
+    throw std::invalid_argument("'" + GiNaC::ex_to<GiNaC::symbol>(e).get_name() + "' is not " + names);
   }
-  if (!e.has(t)) {  // a constant subtree: one number
+  const bool constant = std::none_of(variables.begin(), variables.end(), [&](const GiNaC::symbol& v) { return e.has(v); });
+  if (constant) {  // a constant subtree: one number
     const GiNaC::ex value = evaluated_precisely(e);
     if (!GiNaC::is_a<GiNaC::numeric>(value) || !GiNaC::ex_to<GiNaC::numeric>(value).is_real()) {
       throw std::invalid_argument("not a real constant");
@@ -42,7 +52,7 @@ void TimeFunction::compile(const GiNaC::ex& e, const GiNaC::symbol& t) {
     program_.push_back({Op::kConstant, GiNaC::ex_to<GiNaC::numeric>(value).to_double()});
     return;
   }
-  for (std::size_t i = 0; i < e.nops(); ++i) compile(e.op(i), t);
+  for (std::size_t i = 0; i < e.nops(); ++i) compile(e.op(i), variables);
   const int count = static_cast<int>(e.nops());
   if (GiNaC::is_a<GiNaC::add>(e)) {
     program_.push_back({Op::kAdd, 0, count});
@@ -62,13 +72,13 @@ void TimeFunction::compile(const GiNaC::ex& e, const GiNaC::symbol& t) {
   }
 }
 
-double TimeFunction::operator()(double t) const {
+double CompiledExpression::operator()(const double* values) const {
   thread_local std::vector<double> stack_;  // reused: no allocation once it has grown
   stack_.clear();
   for (const Instruction& i : program_) {
     switch (i.op) {
       case Op::kConstant: stack_.push_back(i.value); break;
-      case Op::kTime: stack_.push_back(t); break;
+      case Op::kVariable: stack_.push_back(values[i.count]); break;
       case Op::kAdd:
       case Op::kMultiply: {
         double value = stack_[stack_.size() - i.count];

@@ -1,0 +1,185 @@
+#include "cli/mujoco_command.h"
+
+#include <hofa/error.h>
+#include <hofa/sampled_loop.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "cli/conditions.h"
+#include "cli/law_cache.h"
+#include "cli/sim_command.h"
+#include "model/observer.h"
+#include "spec/expression_parser.h"
+#include "symbolic/code_block.h"
+#include "symbolic/compiled_expression.h"
+#include "symbolic/evaluate.h"
+
+namespace hofa {
+namespace {
+
+// The model's names, for a message: "(slide_x, slide_z, pitch)".
+std::string listed(const std::vector<std::string>& names) { return "(" + join(names, ", ") + ")"; }
+
+// A name of the model, or hofa::Error at `name` listing the model's.
+int find_named(const std::vector<std::string>& names, const Text& name, const std::string& kind, const std::string& file) {
+  const auto found = std::find(names.begin(), names.end(), name.text);
+  if (found == names.end()) {
+    throw Error(name.where, "'" + name.text + "' is not " + kind + " of " + file + " " + listed(names));
+  }
+  return static_cast<int>(found - names.begin());
+}
+
+// The mixer: each actuator's control as an expression of the inputs, at the parameters' and the
+// constants' values, compiled for run time.
+MujocoPlant::Mixer mixer(const Pipeline& pipeline, const Spec::Mujoco& m, const std::vector<std::string>& actuators,
+                         const std::string& file) {
+  const Model& model = pipeline.model;
+  Vocabulary vocabulary;
+  vocabulary.context = "in an actuator's control (an expression of the inputs, parameters and constants)";
+  std::vector<GiNaC::symbol> inputs;
+  for (std::size_t j = 0; j < model.input_names.size(); ++j) {
+    inputs.push_back(model.u[j][0]);
+    vocabulary.add(model.input_names[j], {model.u[j][0]});
+  }
+  for (const Parameter& p : model.parameters) vocabulary.add(p.name, {p.value});
+  for (const Spec::Parameter& c : m.constants) {
+    const double value = constant_at_spec_values(model, c.value, "a constant", "in a constant (constants may use the parameters)");
+    vocabulary.add(c.name.text, {GiNaC::numeric(value)});
+  }
+  std::vector<std::shared_ptr<const CompiledExpression>> controls(actuators.size());
+  for (const Spec::Mujoco::Actuator& a : m.actuators) {
+    const int i = find_named(actuators, a.name, "an actuator", file);
+    const GiNaC::ex e = parse_expression(a.control.text, a.control.where, vocabulary);
+    try {
+      controls[static_cast<std::size_t>(i)] = std::make_shared<const CompiledExpression>(e, inputs);
+    } catch (const std::invalid_argument& failure) {
+      throw Error(a.control.where, std::string("a control hofa cannot evaluate: ") + failure.what());
+    }
+  }
+  for (std::size_t i = 0; i < actuators.size(); ++i) {
+    if (!controls[i]) throw Error(m.actuators_where, "the actuator '" + actuators[i] + "' of " + file + " has no control");
+  }
+  return [controls](const double* u, double* ctrl) {
+    for (std::size_t i = 0; i < controls.size(); ++i) ctrl[i] = (*controls[i])(u);
+  };
+}
+
+}  // namespace
+
+std::unique_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline) {
+  const Spec& spec = pipeline.spec;
+  if (!spec.mujoco) throw Error({spec.path, 0, 0}, "--plant mujoco needs the spec's mujoco section (docs/spec.md)");
+  const Spec::Mujoco& m = *spec.mujoco;
+  if (pipeline.model.order != 2) {
+    throw Error(m.where, "a MuJoCo plant is of order 2 (q'' from forces); this spec's order is " +
+                             std::to_string(pipeline.model.order));
+  }
+  const std::filesystem::path file(m.model.text);
+  if (file.is_absolute()) throw Error(m.model.where, "the model's file must be relative to the spec's directory");
+  const std::filesystem::path path = std::filesystem::path(spec.path).parent_path() / file;
+  std::error_code ignored;
+  if (!std::filesystem::is_regular_file(path, ignored)) throw Error(m.model.where, "cannot open the MJCF model " + path.string());
+  std::unique_ptr<MujocoPlant> plant;
+  try {
+    plant = std::make_unique<MujocoPlant>(path.string());
+  } catch (const Error& e) {
+    throw Error(m.model.where, e.message());
+  }
+  const std::vector<std::string> joints = plant->joints();
+  std::vector<MujocoPlant::Coordinate> coordinates(pipeline.model.coordinate_names.size());
+  std::vector<bool> used(joints.size(), false);
+  for (const Spec::Mujoco::Coordinate& c : m.coordinates) {
+    const int joint = find_named(joints, c.joint, "a joint", m.model.text);
+    if (!plant->slide_or_hinge(joint)) {
+      throw Error(c.joint.where, "'" + c.joint.text + "' is not a slide or hinge joint (a coordinate is one degree of freedom)");
+    }
+    if (used[static_cast<std::size_t>(joint)]) throw Error(c.joint.where, "the joint '" + c.joint.text + "' is mapped twice");
+    used[static_cast<std::size_t>(joint)] = true;
+    const auto i = std::find(pipeline.model.coordinate_names.begin(), pipeline.model.coordinate_names.end(),
+                             c.coordinate.text) - pipeline.model.coordinate_names.begin();
+    const double offset = c.offset ? constant_at_spec_values(pipeline.model, *c.offset, "an offset",
+                                                             "in an offset (offsets may use the parameters)")
+                                   : 0.0;
+    if (!std::isfinite(offset)) throw Error(c.offset->where, "an offset must be a finite number");
+    coordinates[static_cast<std::size_t>(i)] = {joint, c.sign && c.sign->text == "-1" ? -1.0 : 1.0, offset};
+  }
+  if (plant->degrees_of_freedom() != static_cast<int>(coordinates.size())) {
+    std::vector<std::string> unmapped;
+    for (std::size_t j = 0; j < joints.size(); ++j)
+      if (!used[j]) unmapped.push_back(joints[j]);
+    throw Error(m.where, m.model.text + " has " + std::to_string(plant->degrees_of_freedom()) +
+                             " degrees of freedom, the spec " + std::to_string(coordinates.size()) +
+                             " coordinates (unmapped joints: " + join(unmapped, ", ") + ")");
+  }
+  plant->map(std::move(coordinates), mixer(pipeline, m, plant->actuators(), m.model.text));
+  return plant;
+}
+
+std::string check_against_mujoco(const Pipeline& pipeline, const Law& law, const LoopSettings& settings) {
+  std::unique_ptr<MujocoPlant> plant = mujoco_plant(pipeline);
+  const int n = law.coordinates(), r = law.inputs(), size = law.state_size();
+  const double duration = pipeline.spec.simulation.duration.value_or(10.0);
+  detail::NormalSequence random(20261215);
+  Eigen::VectorXd state(size), input(r), derivative(size), mujoco(n), u(r);
+  double worst = -1;
+  int worst_coordinate = 0;
+  Eigen::VectorXd worst_state, worst_input;
+  double worst_spec = 0, worst_mujoco = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    for (int i = 0; i < size; ++i) state[i] = 2 * random.uniform() - 1;
+    const Eigen::MatrixXd reference = law.reference_jets(duration * random.uniform());
+    (void)law.c().exact_law(state.data(), reference.data(), settings.parameters.data(), settings.gains.data(),
+                            settings.guard_margin, u.data());
+    for (int j = 0; j < r; ++j) {
+      const double spread = 2 * random.uniform() - 1;
+      if (settings.limited() && std::isfinite(settings.input_lower[j]) && std::isfinite(settings.input_upper[j])) {
+        input[j] = settings.input_lower[j] + (settings.input_upper[j] - settings.input_lower[j]) * (spread + 1) / 2;
+      } else {
+        input[j] = u[j] + spread * (std::abs(u[j]) + 1) / 2;
+      }
+    }
+    law.c().plant(state.data(), input.data(), settings.parameters.data(), derivative.data());
+    plant->accelerations(state.data(), input.data(), mujoco.data());
+    for (int i = 0; i < n; ++i) {
+      const double spec = derivative[n + i], difference = std::abs(spec - mujoco[i]) / std::max(1.0, std::abs(mujoco[i]));
+      if (!(difference <= worst)) {  // NaN is the worst
+        worst = std::isnan(difference) ? INFINITY : difference, worst_coordinate = i;
+        worst_state = state, worst_input = input, worst_spec = spec, worst_mujoco = mujoco[i];
+      }
+    }
+  }
+  const std::vector<std::string> states = law.state_names(), inputs = law.input_names();
+  std::ostringstream at;
+  at.precision(6);
+  for (int i = 0; i < size; ++i) at << (i ? ", " : "") << states[i] << " = " << worst_state[i];
+  for (int j = 0; j < r; ++j) at << ", " << inputs[j] << " = " << worst_input[j];
+  const std::string name = law.state_names()[n + worst_coordinate] + "'";  // q_i''
+  const Spec::Mujoco& m = *pipeline.spec.mujoco;
+  std::ostringstream text;
+  text.precision(3);
+  if (!(worst <= 1e-6)) {
+    const auto mapped = std::find_if(m.coordinates.begin(), m.coordinates.end(), [&](const Spec::Mujoco::Coordinate& c) {
+      return c.coordinate.text == pipeline.model.coordinate_names[static_cast<std::size_t>(worst_coordinate)];
+    });
+    text << "the spec's " << name << " is not the MJCF model's: " << worst_spec << " against MuJoCo's " << worst_mujoco
+         << " (relative difference " << worst << ", at most 1e-6) at " << at.str();
+    throw Error(mapped->coordinate.where, text.str());
+  }
+  text << law.model() << " against the MJCF model " << m.model.text << " at 1000 random states and inputs: largest "
+       << "relative difference " << worst << " (" << name << " at " << at.str() << "), within 1e-6\n";
+  return text.str();
+}
+
+std::string check_against_mujoco(const std::string& spec_path, const BudgetLimits& limits) {
+  const Pipeline pipeline = watched_pipeline(spec_path, law_options(), limits);
+  (void)mujoco_plant(pipeline);  // the mapping checked before the law is compiled
+  Eigen::VectorXd lower, upper;
+  read_limits(pipeline, lower, upper);
+  const Law law = load_law(pipeline);
+  return check_against_mujoco(pipeline, law, spec_settings(pipeline, detail::kDefaultGuardMargin, lower, upper));
+}
+
+}  // namespace hofa

@@ -1,0 +1,36 @@
+// An expression in a few symbols evaluated in doubles at run time, without GiNaC on the hot
+// path: the tree is flattened once into a postfix program (the disturbance of `hofa sim
+// --disturbance`, a function of t evaluated at every plant stage; a MuJoCo actuator's control,
+// a function of the inputs).
+#pragma once
+
+#include <ginac/ginac.h>
+
+#include <vector>
+
+namespace hofa {
+
+class CompiledExpression {
+ public:
+  // Throws std::invalid_argument for what it cannot evaluate (another symbol, an unknown
+  // function); the caller reports it at the expression's place.
+  CompiledExpression(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& variables);
+  // The value at variables[i] = values[i]. Safe to call from several threads at once (the
+  // evaluation stack is the thread's).
+  [[nodiscard]] double operator()(const double* values) const;
+  [[nodiscard]] double operator()(double value) const { return (*this)(&value); }  // of one variable
+
+ private:
+  enum class Op { kConstant, kVariable, kAdd, kMultiply, kPower, kFunction };
+  struct Instruction {
+    Op op;
+    double value = 0;          // kConstant
+    int count = 0;             // kAdd, kMultiply: operands; kVariable: its index
+    double (*unary)(double) = nullptr;           // kFunction of one argument
+    double (*binary)(double, double) = nullptr;  // kFunction of two (atan2)
+  };
+  void compile(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& variables);
+  std::vector<Instruction> program_;
+};
+
+}  // namespace hofa

@@ -1,0 +1,23 @@
+// The MuJoCo plant of a build without MuJoCo: every use says what is missing.
+#include "hofa/error.h"
+#include "hofa/mujoco_plant.h"
+
+namespace hofa {
+
+struct MujocoPlant::Model {};
+
+MujocoPlant::MujocoPlant(const std::string& path) {
+  throw Error({path, 0, 0}, "this hofa was built without MuJoCo: install libmujoco-dev (scripts/setup.sh does) and build again");
+}
+MujocoPlant::~MujocoPlant() = default;
+std::vector<std::string> MujocoPlant::joints() const { return {}; }
+std::vector<std::string> MujocoPlant::actuators() const { return {}; }
+bool MujocoPlant::slide_or_hinge(int) const { return false; }
+int MujocoPlant::degrees_of_freedom() const { return 0; }
+double MujocoPlant::model_timestep() const { return 0; }
+void MujocoPlant::map(std::vector<Coordinate>, Mixer) {}
+void MujocoPlant::accelerations(const double*, const double*, double*) {}
+void MujocoPlant::advance(const double*, double, double*) {}
+std::string MujocoPlant::description(double) const { return {}; }
+
+}  // namespace hofa

@@ -1,0 +1,157 @@
+// A plant nobody derived with hofa: the shipped specs against their MJCF models (hofa check
+// --plant mujoco), the mistakes that check catches and names, the mapping's positioned errors,
+// and the law flown in MuJoCo beside the own-plant run (hofa sim --plant mujoco).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <regex>
+
+#include "cli_runner.h"
+
+namespace fs = std::filesystem;
+using hofa_test::fresh_directory;
+using hofa_test::run_hofa;
+using hofa_test::seed_with;
+using hofa_test::slurp;
+using hofa_test::write_file;
+
+namespace {
+
+const fs::path kModels = fs::path(HOFA_SOURCE_DIR) / "models";
+
+// A directory holding `spec` as bad.yaml beside the seed's MJCF model, and its cache.
+fs::path with_seed_model(const std::string& name, const std::string& spec, const std::string& model = "") {
+  const fs::path dir = fresh_directory(name);
+  write_file(dir / "bad.yaml", spec);
+  write_file(dir / "planar_quadrotor.xml", model.empty() ? slurp(kModels / "planar_quadrotor.xml") : model);
+  fs::create_directory(dir / "cache");
+  fs::permissions(dir / "cache", fs::perms::owner_all);
+  return dir;
+}
+
+std::string cache(const fs::path& dir) { return "HOFA_CACHE_DIR='" + (dir / "cache").string() + "'"; }
+
+// The largest relative difference that hofa check --plant mujoco printed.
+double largest_difference(const std::string& out) {
+  std::smatch match;
+  EXPECT_TRUE(std::regex_search(out, match, std::regex("largest relative difference ([0-9.e+-]+) "))) << out;
+  return match.empty() ? 1 : std::stod(match[1]);
+}
+
+// A field of hofa sim's JSON: "max_deviation_from_linear" of the output `name`.
+double deviation(const std::string& json, const std::string& name) {
+  std::smatch match;
+  const std::regex field("\"" + name + "\": \\{[^}]*\"max_deviation_from_linear\": ([0-9.e+-]+)");
+  EXPECT_TRUE(std::regex_search(json, match, field)) << json;
+  return match.empty() ? 1 : std::stod(match[1]);
+}
+
+}  // namespace
+
+TEST(Mujoco, TheShippedSpecsAreTheirMjcfModels) {
+  const fs::path dir = with_seed_model("mujoco_shipped", "");
+  for (const std::string model : {"planar_quadrotor", "two_link_arm"}) {
+    const hofa_test::Run run = run_hofa("check '" + (kModels / (model + ".yaml")).string() + "' --plant mujoco", dir, cache(dir));
+    ASSERT_EQ(run.status, 0) << run.err;
+    EXPECT_EQ(run.out.rfind(model + " against the MJCF model " + model + ".xml at 1000 random states and inputs: ", 0), 0u)
+        << run.out;
+    EXPECT_LT(largest_difference(run.out), 1e-10) << model;  // the same dynamics, to rounding
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Mujoco, AFlippedPitchSignIsCaughtAndNamed) {
+  const fs::path dir = with_seed_model("mujoco_sign", seed_with("theta: pitch}", "theta: {joint: pitch, sign: -1}}"));
+  const hofa_test::Run run = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
+  EXPECT_EQ(run.status, 1);
+  EXPECT_NE(run.err.find("bad.yaml:30:41: error: the spec's theta'' is not the MJCF model's: "), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("(relative difference 2, at most 1e-6)"), std::string::npos) << run.err;
+  EXPECT_EQ(run.out, "");
+  fs::remove_all(dir);
+}
+
+TEST(Mujoco, AnInertiaOffByTwoIsCaughtAndNamed) {
+  // The mixer's J twice the model's, and then the model's J twice the mixer's.
+  for (const auto& [spec, model] : {std::pair<std::string, std::string>{seed_with("J: 0.0025", "J: 0.005"), ""},
+                                    {slurp(kModels / "planar_quadrotor.yaml"),
+                                     std::regex_replace(slurp(kModels / "planar_quadrotor.xml"),
+                                                        std::regex("diaginertia=\"0.0025 0.0025"), "diaginertia=\"0.0025 0.005")}}) {
+    const fs::path dir = with_seed_model("mujoco_inertia", spec, model);
+    const hofa_test::Run run = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
+    EXPECT_EQ(run.status, 1);
+    EXPECT_NE(run.err.find("bad.yaml:30:41: error: the spec's theta'' is not the MJCF model's: "), std::string::npos) << run.err;
+    EXPECT_NE(run.err.find(model.empty() ? "(relative difference 0.5," : "(relative difference 1,"), std::string::npos) << run.err;
+    fs::remove_all(dir);
+  }
+}
+
+TEST(Mujoco, MappingErrorsArePositionedAndListTheModels) {
+  const struct {
+    std::string from, to, message;
+  } cases[] = {
+      {"theta: pitch}", "theta: pitc}", "bad.yaml:30:48: error: 'pitc' is not a joint of planar_quadrotor.xml (slide_x, slide_z, pitch)"},
+      {"rotor2: m*u1/2", "rotor3: m*u1/2", "bad.yaml:31:44: error: 'rotor3' is not an actuator of planar_quadrotor.xml (rotor1, rotor2)"},
+      {"rotor2: m*u1/2 - J*u2/(2*L)", "rotor2: m*u1/2 - J*u3/(2*L)", "bad.yaml:31:63: error: unknown symbol 'u3' in an actuator's control (an expression of the inputs, parameters and constants); did you mean 'u1'?"},
+      {"model: planar_quadrotor.xml", "model: /etc/passwd", "bad.yaml:29:10: error: the model's file must be relative to the spec's directory"},
+      {"model: planar_quadrotor.xml", "model: none.xml", "bad.yaml:29:10: error: cannot open the MJCF model none.xml"},
+      {"z: slide_z, theta", "z: slide_x, theta", "bad.yaml:30:32: error: the joint 'slide_x' is mapped twice"},
+      {"actuators: {rotor1: m*u1/2 + J*u2/(2*L), ", "actuators: {",
+       "bad.yaml:31:14: error: the actuator 'rotor1' of planar_quadrotor.xml has no control"},
+      {"theta: pitch}", "theta: {joint: pitch, sign: 2}}", "bad.yaml:30:69: error: a sign is 1 or -1"},
+  };
+  for (const auto& c : cases) {
+    const fs::path dir = with_seed_model("mujoco_mapping", seed_with(c.from, c.to));
+    const hofa_test::Run run = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
+    EXPECT_EQ(run.status, 1) << c.to;
+    EXPECT_EQ(run.err.substr(0, c.message.size()), c.message) << run.err;
+    EXPECT_EQ(run.out, "");
+    fs::remove_all(dir);
+  }
+}
+
+TEST(Mujoco, TheLawFliesTheMjcfModelAsItFliesItsOwnPlant) {
+  for (const std::string model : {"planar_quadrotor", "two_link_arm"}) {
+    const fs::path dir = with_seed_model("mujoco_flight", "");
+    const std::string spec = "'" + (kModels / (model + ".yaml")).string() + "'";
+    const hofa_test::Run own = run_hofa("sim " + spec + " --json own.json", dir, cache(dir));
+    const hofa_test::Run mujoco = run_hofa("sim " + spec + " --plant mujoco --json mujoco.json", dir, cache(dir));
+    ASSERT_EQ(own.status, 0) << own.err;
+    ASSERT_EQ(mujoco.status, 0) << mujoco.err;
+    const std::string own_json = slurp(dir / "own.json"), mujoco_json = slurp(dir / "mujoco.json");
+    EXPECT_NE(mujoco_json.find("\"plant\": \"mujoco\""), std::string::npos);
+    EXPECT_NE(mujoco_json.find("by MuJoCo 2.2.2, RK4, 1 step of 0.001 s a sample"), std::string::npos) << mujoco_json;
+    EXPECT_EQ(own_json.find("\"plant\""), std::string::npos);
+    const std::vector<std::string> outputs = model == "two_link_arm" ? std::vector<std::string>{"q1", "q2"}
+                                                                      : std::vector<std::string>{"x", "z"};
+    for (const std::string& y : outputs) {
+      const double own_deviation = deviation(own_json, y), mujoco_deviation = deviation(mujoco_json, y);
+      EXPECT_GT(own_deviation, 0) << model << " " << y;
+      EXPECT_LE(mujoco_deviation, 2 * own_deviation) << model << " " << y;  // the bound
+      EXPECT_NEAR(mujoco_deviation, own_deviation, 1e-3 * own_deviation) << model << " " << y;  // RK4 both, at 1 kHz
+    }
+    fs::remove_all(dir);
+  }
+}
+
+TEST(Mujoco, OptionsThatDoNotApplyAreRefused) {
+  const fs::path dir = with_seed_model("mujoco_options", "");
+  const std::string spec = "'" + (kModels / "planar_quadrotor.yaml").string() + "'";
+  const struct {
+    std::string options, message;
+  } cases[] = {
+      {"--plant mujoco --continuous", "error: --plant mujoco is flown at the samples, not with --continuous\n"},
+      {"--plant mujoco --plant g=10", "error: --plant mujoco has the MJCF model's own parameters and no added disturbance: drop --plant NAME=VALUE and --disturbance\n"},
+      {"--plant mujoco --disturbance x=1", "error: --plant mujoco has the MJCF model's own parameters and no added disturbance: drop --plant NAME=VALUE and --disturbance\n"},
+  };
+  for (const auto& c : cases) {
+    const hofa_test::Run run = run_hofa("sim " + spec + " " + c.options, dir, cache(dir));
+    EXPECT_EQ(run.status, 1) << c.options;
+    EXPECT_EQ(run.err, c.message) << c.options;
+  }
+  // A spec without a mujoco section says what it needs.
+  write_file(dir / "plain.yaml", slurp(kModels / "flexible_joint.yaml"));
+  const hofa_test::Run run = run_hofa("check plain.yaml --plant mujoco", dir, cache(dir));
+  EXPECT_EQ(run.status, 1);
+  EXPECT_EQ(run.err, "plain.yaml: error: --plant mujoco needs the spec's mujoco section (docs/spec.md)\n");
+  fs::remove_all(dir);
+}
