@@ -3,7 +3,9 @@
 // and the law flown in MuJoCo beside the own-plant run (hofa sim --plant mujoco).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <regex>
 
 #include "cli_runner.h"
@@ -153,5 +155,30 @@ TEST(Mujoco, OptionsThatDoNotApplyAreRefused) {
   const hofa_test::Run run = run_hofa("check plain.yaml --plant mujoco", dir, cache(dir));
   EXPECT_EQ(run.status, 1);
   EXPECT_EQ(run.err, "plain.yaml: error: --plant mujoco needs the spec's mujoco section (docs/spec.md)\n");
+  fs::remove_all(dir);
+}
+
+// The README's table of own plant against MuJoCo is what hofa sim prints now.
+TEST(Mujoco, TheReadmeTableIsWhatHofaSimPrintsNow) {
+  const std::string readme = slurp(fs::path(HOFA_SOURCE_DIR) / "README.md");
+  const std::regex row(R"(\| (planar_quadrotor|two_link_arm) \| (\w+) \| ([0-9.e+-]+) \| ([0-9.e+-]+) \|)");
+  const fs::path dir = with_seed_model("mujoco_readme", "");
+  std::map<std::string, std::pair<std::string, std::string>> runs;  // model: (own JSON, MuJoCo JSON)
+  int rows = 0;
+  for (auto it = std::sregex_iterator(readme.begin(), readme.end(), row); it != std::sregex_iterator(); ++it, ++rows) {
+    const std::string model = (*it)[1], output = (*it)[2];
+    if (runs.count(model) == 0) {
+      const std::string spec = "'" + (kModels / (model + ".yaml")).string() + "'";
+      EXPECT_EQ(run_hofa("sim " + spec + " --json own.json", dir, cache(dir)).status, 0);
+      EXPECT_EQ(run_hofa("sim " + spec + " --plant mujoco --json mujoco.json", dir, cache(dir)).status, 0);
+      runs[model] = {slurp(dir / "own.json"), slurp(dir / "mujoco.json")};
+    }
+    char own[32], mujoco[32];
+    std::snprintf(own, sizeof own, "%.3e", deviation(runs[model].first, output));
+    std::snprintf(mujoco, sizeof mujoco, "%.3e", deviation(runs[model].second, output));
+    EXPECT_EQ((*it)[3].str(), own) << model << " " << output;
+    EXPECT_EQ((*it)[4].str(), mujoco) << model << " " << output;
+  }
+  EXPECT_EQ(rows, 4);
   fs::remove_all(dir);
 }
