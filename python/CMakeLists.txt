@@ -17,6 +17,7 @@ endforeach()
 pybind11_add_module(hofa_python MODULE NO_EXTRAS bindings.cc)  # no LTO: a quicker build
 set_target_properties(hofa_python PROPERTIES OUTPUT_NAME _hofa LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/hofa)
 target_link_libraries(hofa_python PRIVATE hofa_commands)
+target_compile_definitions(hofa_python PRIVATE HOFA_HAVE_MUJOCO=$<BOOL:${HOFA_HAVE_MUJOCO}>)
 target_compile_options(hofa_python PRIVATE -Wall -Wextra -Wpedantic -Werror)
 add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/python/hofa/__init__.py
   COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/hofa/__init__.py ${CMAKE_BINARY_DIR}/python/hofa/__init__.py

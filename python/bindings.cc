@@ -493,6 +493,7 @@ PYBIND11_MODULE(_hofa, m) {
   using namespace hofa;
   m.doc() = "hofa's C++ core (use the hofa package)";
   m.attr("default_guard_margin") = detail::kDefaultGuardMargin;
+  m.attr("has_mujoco") = static_cast<bool>(HOFA_HAVE_MUJOCO);  // --plant mujoco built in
   m.def("_set_errors", [](py::object spec, py::object option) {
     spec_error = spec.release(), option_error = option.release();
   });

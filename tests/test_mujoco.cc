@@ -182,3 +182,92 @@ TEST(Mujoco, TheReadmeTableIsWhatHofaSimPrintsNow) {
   EXPECT_EQ(rows, 4);
   fs::remove_all(dir);
 }
+
+// A model whose conventions differ from the spec's: the pitch hinge about -y (sign -1) and the
+// frame 2 m along x (offset 2). The check and the flight are the shipped model's.
+TEST(Mujoco, SignsAndOffsetsMapBothWays) {
+  std::string model = slurp(kModels / "planar_quadrotor.xml");
+  model = std::regex_replace(model, std::regex("<body name=\"frame\">"), "<body name=\"frame\" pos=\"2 0 0\">");
+  model = std::regex_replace(model, std::regex("type=\"hinge\" axis=\"0 1 0\""), "type=\"hinge\" axis=\"0 -1 0\"");
+  const fs::path dir = with_seed_model("mujoco_signs",
+                                       seed_with("{x: slide_x, z: slide_z, theta: pitch}",
+                                                 "{x: {joint: slide_x, offset: 2}, z: slide_z, theta: {joint: pitch, sign: -1}}"),
+                                       model);
+  const hofa_test::Run check = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
+  ASSERT_EQ(check.status, 0) << check.err;
+  EXPECT_LT(largest_difference(check.out), 1e-10);
+  const hofa_test::Run flight = run_hofa("sim bad.yaml --plant mujoco --json mine.json", dir, cache(dir));
+  const hofa_test::Run shipped = run_hofa("sim '" + (kModels / "planar_quadrotor.yaml").string() + "' --plant mujoco --json shipped.json",
+                                          dir, cache(dir));
+  ASSERT_EQ(flight.status, 0) << flight.err;
+  ASSERT_EQ(shipped.status, 0) << shipped.err;
+  for (const std::string y : {"x", "z"}) {
+    EXPECT_NEAR(deviation(slurp(dir / "mine.json"), y), deviation(slurp(dir / "shipped.json"), y),
+                1e-6 * deviation(slurp(dir / "shipped.json"), y)) << y;
+  }
+  fs::remove_all(dir);
+}
+
+// A loop that diverges in MuJoCo (a state it resets, or past the bound) is reported as with the
+// own plant, for each controller of the command, the others' results kept.
+TEST(Mujoco, ADivergenceIsEachControllersAsWithTheOwnPlant) {
+  const fs::path dir = with_seed_model("mujoco_divergence", "");
+  const std::string spec = "'" + (kModels / "planar_quadrotor.yaml").string() + "' --rate 10 --baseline pid";
+  const hofa_test::Run own = run_hofa("sim " + spec + " --json own.json", dir, cache(dir));
+  const hofa_test::Run mujoco = run_hofa("sim " + spec + " --plant mujoco --json mujoco.json", dir, cache(dir));
+  EXPECT_EQ(own.status, 2);
+  EXPECT_EQ(mujoco.status, 2);
+  const auto diverged = [](const std::string& json) {
+    std::vector<std::string> times;
+    const std::regex at("\"diverged_at\": ([0-9.e+-]+)");
+    for (auto it = std::sregex_iterator(json.begin(), json.end(), at); it != std::sregex_iterator(); ++it) times.push_back((*it)[1]);
+    return times;
+  };
+  EXPECT_EQ(diverged(slurp(dir / "mujoco.json")), (std::vector<std::string>{"1", "2.8000000000000003"}));
+  EXPECT_EQ(diverged(slurp(dir / "mujoco.json")), diverged(slurp(dir / "own.json")));
+  fs::remove_all(dir);
+}
+
+// What an MJCF model may have that a spec's dynamics cannot: refused at the model's place.
+TEST(Mujoco, WhatASpecCannotHaveIsRefused) {
+  const std::string model = slurp(kModels / "planar_quadrotor.xml");
+  const struct {
+    std::string from, to, message;
+  } cases[] = {
+      {"type=\"slide\" axis=\"1 0 0\"/>", "type=\"slide\" axis=\"1 0 0\" limited=\"true\" range=\"-5 5\"/>",
+       "bad.yaml:29:10: error: planar_quadrotor.xml has a limited joint (slide_x), which a spec's dynamics cannot have"},
+      {"<motor name=\"rotor1\" site=\"rotor1\"", "<motor name=\"rotor1\" site=\"rotor1\" ctrllimited=\"true\" ctrlrange=\"0 10\"",
+       "bad.yaml:29:10: error: planar_quadrotor.xml has a clamped actuator (rotor1; give the range in the spec's limits instead), which a spec's dynamics cannot have"},
+      {"<joint name=\"pitch\" type=\"hinge\" axis=\"0 1 0\"/>", "<joint name=\"pitch\" type=\"hinge\" axis=\"0 1 0\"/><joint name=\"roll\" type=\"hinge\" axis=\"1 0 0\"/>",
+       "bad.yaml:29:3: error: planar_quadrotor.xml has 4 degrees of freedom, the spec 3 coordinates (unmapped joints: roll)"},
+      {"<joint name=\"slide_x\" type=\"slide\" axis=\"1 0 0\"/>\n      <joint name=\"slide_z\" type=\"slide\" axis=\"0 0 1\"/>\n      <joint name=\"pitch\" type=\"hinge\" axis=\"0 1 0\"/>",
+       "<joint name=\"slide_x\" type=\"free\"/>",
+       "bad.yaml:30:20: error: 'slide_x' is not a slide or hinge joint (a coordinate is one degree of freedom)"},
+      {"<worldbody>", "<worldbody",
+       "bad.yaml:29:10: error: MuJoCo cannot load the model: XML parse error"},
+  };
+  for (const auto& c : cases) {
+    ASSERT_NE(model.find(c.from), std::string::npos) << c.from;
+    std::string changed = model;
+    changed.replace(changed.find(c.from), c.from.size(), c.to);
+    const fs::path dir = with_seed_model("mujoco_refused", slurp(kModels / "planar_quadrotor.yaml"), changed);
+    const hofa_test::Run run = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
+    EXPECT_EQ(run.status, 1) << c.to;
+    EXPECT_EQ(run.err.substr(0, c.message.size()), c.message) << run.err;
+    fs::remove_all(dir);
+  }
+  // A constant that does not fit a double, and a contact in flight (a floor under the frame).
+  const fs::path dir = with_seed_model("mujoco_constant", seed_with("L: 0.15}", "L: 1e400}"));
+  const hofa_test::Run constant = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
+  EXPECT_EQ(constant.status, 1);
+  EXPECT_NE(constant.err.find("bad.yaml:32:"), std::string::npos) << constant.err;
+  write_file(dir / "planar_quadrotor.xml",
+             std::regex_replace(model, std::regex("<worldbody>"), "<worldbody><geom type=\"plane\" size=\"5 5 0.1\" pos=\"0 0 -0.05\"/>"));
+  write_file(dir / "floor.yaml", slurp(kModels / "planar_quadrotor.yaml"));
+  std::string box = slurp(dir / "planar_quadrotor.xml");
+  write_file(dir / "planar_quadrotor.xml", std::regex_replace(box, std::regex("contype=\"0\" conaffinity=\"0\" "), ""));
+  const hofa_test::Run floor = run_hofa("sim floor.yaml --plant mujoco", dir, cache(dir));
+  EXPECT_EQ(floor.status, 1);
+  EXPECT_NE(floor.err.find("contacts or constraint forces, which the spec's dynamics have not"), std::string::npos) << floor.err;
+  fs::remove_all(dir);
+}

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <sstream>
 
 #include "cli/conditions.h"
@@ -47,6 +48,7 @@ MujocoPlant::Mixer mixer(const Pipeline& pipeline, const Spec::Mujoco& m, const 
   for (const Parameter& p : model.parameters) vocabulary.add(p.name, {p.value});
   for (const Spec::Parameter& c : m.constants) {
     const double value = constant_at_spec_values(model, c.value, "a constant", "in a constant (constants may use the parameters)");
+    if (!std::isfinite(value)) throw Error(c.value.where, "a constant must be a finite number");
     vocabulary.add(c.name.text, {GiNaC::numeric(value)});
   }
   std::vector<std::shared_ptr<const CompiledExpression>> controls(actuators.size());
@@ -55,7 +57,7 @@ MujocoPlant::Mixer mixer(const Pipeline& pipeline, const Spec::Mujoco& m, const 
     const GiNaC::ex e = parse_expression(a.control.text, a.control.where, vocabulary);
     try {
       controls[static_cast<std::size_t>(i)] = std::make_shared<const CompiledExpression>(e, inputs);
-    } catch (const std::invalid_argument& failure) {
+    } catch (const std::exception& failure) {  // a name it cannot evaluate, CLN's overflow, a pole
       throw Error(a.control.where, std::string("a control hofa cannot evaluate: ") + failure.what());
     }
   }
@@ -69,7 +71,7 @@ MujocoPlant::Mixer mixer(const Pipeline& pipeline, const Spec::Mujoco& m, const 
 
 }  // namespace
 
-std::unique_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline) {
+std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline) {
   const Spec& spec = pipeline.spec;
   if (!spec.mujoco) throw Error({spec.path, 0, 0}, "--plant mujoco needs the spec's mujoco section (docs/spec.md)");
   const Spec::Mujoco& m = *spec.mujoco;
@@ -82,11 +84,15 @@ std::unique_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline) {
   const std::filesystem::path path = std::filesystem::path(spec.path).parent_path() / file;
   std::error_code ignored;
   if (!std::filesystem::is_regular_file(path, ignored)) throw Error(m.model.where, "cannot open the MJCF model " + path.string());
-  std::unique_ptr<MujocoPlant> plant;
+  std::shared_ptr<MujocoPlant> plant;
   try {
-    plant = std::make_unique<MujocoPlant>(path.string());
+    plant = std::make_shared<MujocoPlant>(path.string());
   } catch (const Error& e) {
     throw Error(m.model.where, e.message());
+  }
+  if (!plant->warnings().empty()) std::cerr << "hofa: MuJoCo on " << m.model.text << ": " << plant->warnings() << "\n";
+  if (const std::string what = plant->unsupported(); !what.empty()) {
+    throw Error(m.model.where, m.model.text + " has " + what + ", which a spec's dynamics cannot have");
   }
   const std::vector<std::string> joints = plant->joints();
   std::vector<MujocoPlant::Coordinate> coordinates(pipeline.model.coordinate_names.size());
@@ -118,8 +124,8 @@ std::unique_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline) {
   return plant;
 }
 
-std::string check_against_mujoco(const Pipeline& pipeline, const Law& law, const LoopSettings& settings) {
-  std::unique_ptr<MujocoPlant> plant = mujoco_plant(pipeline);
+std::string check_against_mujoco(const Pipeline& pipeline, MujocoPlant& plant, const Law& law,
+                                 const LoopSettings& settings) {
   const int n = law.coordinates(), r = law.inputs(), size = law.state_size();
   const double duration = pipeline.spec.simulation.duration.value_or(10.0);
   detail::NormalSequence random(20261215);
@@ -142,7 +148,11 @@ std::string check_against_mujoco(const Pipeline& pipeline, const Law& law, const
       }
     }
     law.c().plant(state.data(), input.data(), settings.parameters.data(), derivative.data());
-    plant->accelerations(state.data(), input.data(), mujoco.data());
+    if (!plant.accelerations(state.data(), input.data(), mujoco.data())) {
+      std::ostringstream at;
+      for (int j = 0; j < r; ++j) at << (j ? ", " : "") << law.input_names()[static_cast<std::size_t>(j)] << " = " << input[j];
+      throw Error(pipeline.spec.mujoco->actuators_where, "a control is not finite at " + at.str());
+    }
     for (int i = 0; i < n; ++i) {
       const double spec = derivative[n + i], difference = std::abs(spec - mujoco[i]) / std::max(1.0, std::abs(mujoco[i]));
       if (!(difference <= worst)) {  // NaN is the worst
@@ -175,11 +185,11 @@ std::string check_against_mujoco(const Pipeline& pipeline, const Law& law, const
 
 std::string check_against_mujoco(const std::string& spec_path, const BudgetLimits& limits) {
   const Pipeline pipeline = watched_pipeline(spec_path, law_options(), limits);
-  (void)mujoco_plant(pipeline);  // the mapping checked before the law is compiled
+  const std::shared_ptr<MujocoPlant> plant = mujoco_plant(pipeline);  // checked before the law is compiled
   Eigen::VectorXd lower, upper;
   read_limits(pipeline, lower, upper);
   const Law law = load_law(pipeline);
-  return check_against_mujoco(pipeline, law, spec_settings(pipeline, detail::kDefaultGuardMargin, lower, upper));
+  return check_against_mujoco(pipeline, *plant, law, spec_settings(pipeline, detail::kDefaultGuardMargin, lower, upper));
 }
 
 }  // namespace hofa

@@ -19,13 +19,15 @@ namespace hofa {
 // actuator the model lacks (listing the model's), a joint that is not a slide or a hinge, a
 // degree of freedom or an actuator left unmapped, a control that is not an expression of the
 // inputs, parameters and constants.
-[[nodiscard]] std::unique_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline);
+// MuJoCo's compiler warnings go to stderr.
+[[nodiscard]] std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline);
 
 // `hofa check --plant mujoco`: q'' = f + B u of the law (plant) against MuJoCo's forward
 // dynamics at 1000 random states (every entry within [-1, 1]) and inputs (the exact law's there,
 // spread by half its size plus one half, or uniform within the limits): the summary line, or
 // hofa::Error at the mapping of the coordinate whose relative difference exceeds 1e-6.
-[[nodiscard]] std::string check_against_mujoco(const Pipeline& pipeline, const Law& law, const LoopSettings& settings);
+[[nodiscard]] std::string check_against_mujoco(const Pipeline& pipeline, MujocoPlant& plant, const Law& law,
+                                               const LoopSettings& settings);
 // The same from the spec's file: derived and compiled as hofa sim does (load_law).
 [[nodiscard]] std::string check_against_mujoco(const std::string& spec_path, const BudgetLimits& limits);
 

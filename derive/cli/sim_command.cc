@@ -214,7 +214,10 @@ SimulationOptions simulation_options(const Pipeline& pipeline, const SimArgument
   if (arguments.mujoco && (options.effects.plant_parameters.size() != 0 || options.effects.disturbance)) {
     throw Error({}, "--plant mujoco has the MJCF model's own parameters and no added disturbance: drop --plant NAME=VALUE and --disturbance");
   }
-  if (arguments.mujoco) (void)mujoco_plant(pipeline);  // its mapping checked before anything is compiled
+  if (arguments.mujoco) {  // the model loaded and its mapping checked before anything is compiled
+    options.plant = mujoco_plant(pipeline);
+    (void)options.plant->description(1 / options.rate);  // its steps a sample, checked
+  }
   (void)initial_state(pipeline);  // checked before anything is compiled
   return options;
 }
@@ -236,15 +239,11 @@ RunReport simulate_controllers(const Pipeline& pipeline, const Law& law, const S
   report.limited = settings.limited();
   report.input_lower.assign(lower.data(), lower.data() + lower.size());
   report.input_upper.assign(upper.data(), upper.data() + upper.size());
-  std::unique_ptr<MujocoPlant> plant;
-  SimulationOptions run_options = options;
-  if (arguments.mujoco) {
-    plant = mujoco_plant(pipeline);
-    run_options.plant = plant.get();
+  if (options.plant) {
     report.plant = "mujoco";
     std::ostringstream mode;
     mode << "sampled at " << options.rate << " Hz (zero-order hold, the MJCF model " << pipeline.spec.mujoco->model.text
-         << " by " << plant->description(1 / options.rate) << ")";
+         << " by " << options.plant->description(1 / options.rate) << ")";
     report.mode = mode.str();
   }
   std::vector<std::unique_ptr<Controller>> made;  // all made (or refused) before any runs
@@ -252,7 +251,7 @@ RunReport simulate_controllers(const Pipeline& pipeline, const Law& law, const S
   for (std::size_t i = 0; i < controllers.size(); ++i) {
     Run run;
     run.controller = controllers[i];
-    run.trajectory = simulate(law, *made[i], settings, x0, run_options);
+    run.trajectory = simulate(law, *made[i], settings, x0, options);
     check_reference_finite(pipeline, arguments.spec_path, run.trajectory, report.output_names);
     run.metrics = output_metrics(run.trajectory);
     report.runs.push_back(std::move(run));

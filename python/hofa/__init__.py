@@ -41,6 +41,7 @@ from . import _hofa  # noqa: E402  (the classes above are what it raises)
 _hofa._set_errors(SpecError, OptionError)
 Law = _hofa.Law
 default_guard_margin = _hofa.default_guard_margin
+has_mujoco = _hofa.has_mujoco  # whether plant="mujoco" can fly a spec's MJCF model (libmujoco-dev at build time)
 
 
 # Every call that derives takes the CLI's budget: time_limit seconds (default 60) and size_limit

@@ -26,7 +26,8 @@ struct Spares {
   }
 };
 
-// The file a loaded library was loaded from, by handle (each load records its own).
+// The file a loaded library was loaded from, by handle. A law stays loaded for the life of the
+// process (a few hundred kilobytes each): its handle is never reused, so this stays true.
 using Identity = std::pair<dev_t, ino_t>;
 std::map<void*, Identity>& identities() {
   static auto* loaded = new std::map<void*, Identity>;  // never destroyed: laws may outlive statics
@@ -41,20 +42,24 @@ std::map<void*, Identity>& identities() {
 // holds the loader's lock).
 std::string free_name(const std::string& shared_object, const Identity& identity, Spares& spares) {
   static const std::string prefix = "/proc/self/fd/";
-  if (shared_object.rfind(prefix, 0) != 0) return shared_object;
-  const int descriptor = std::stoi(shared_object.substr(prefix.size()));
+  const std::string number = shared_object.rfind(prefix, 0) == 0 ? shared_object.substr(prefix.size()) : "";
+  if (number.empty() || number.size() > 9 || number.find_first_not_of("0123456789") != std::string::npos) {
+    return shared_object;  // a file's own name
+  }
+  const int descriptor = std::stoi(number);
   std::string name = shared_object;
-  while (void* taken = dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NOLOAD)) {
+  for (int tries = 0;; ++tries) {
+    void* taken = dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NOLOAD);
+    if (taken == nullptr) return name;
     const auto known = identities().find(taken);
     const bool same = known != identities().end() && known->second == identity;
     dlclose(taken);
-    if (same) break;  // this very file, loaded before: dlopen gives it again
-    const int copy = ::fcntl(descriptor, F_DUPFD_CLOEXEC, 0);
-    if (copy < 0) throw Error({shared_object, 0, 0}, "cannot load the compiled law: no file descriptor left");
+    if (same) return name;  // this very file, loaded before: dlopen gives it again
+    const int copy = tries < 100000 ? ::fcntl(descriptor, F_DUPFD_CLOEXEC, 0) : -1;  // bounded by the descriptors
+    if (copy < 0) throw Error({shared_object, 0, 0}, "cannot load the compiled law: no free name for its descriptor");
     spares.descriptors.push_back(copy);
     name = prefix + std::to_string(copy);
   }
-  return name;
 }
 
 }  // namespace
@@ -75,7 +80,7 @@ Law Law::load(const std::string& shared_object, const std::string& expected_dige
     if (handle != nullptr) identities()[handle] = identity;
   }
   if (handle == nullptr) throw Error({shared_object, 0, 0}, std::string("cannot load the compiled law: ") + dlerror());
-  std::shared_ptr<void> library(handle, [](void* h) { dlclose(h); });
+  std::shared_ptr<void> library(handle, [](void*) {});  // never closed (identities())
   const auto entry = reinterpret_cast<hofa_law_v1_entry_fn>(dlsym(handle, "hofa_law_v1_entry"));
   if (entry == nullptr) throw Error({shared_object, 0, 0}, "not a hofa law: no hofa_law_v1_entry");
   const hofa_law_v1* law = entry();

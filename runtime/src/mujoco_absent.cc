@@ -14,9 +14,14 @@ std::vector<std::string> MujocoPlant::joints() const { return {}; }
 std::vector<std::string> MujocoPlant::actuators() const { return {}; }
 bool MujocoPlant::slide_or_hinge(int) const { return false; }
 int MujocoPlant::degrees_of_freedom() const { return 0; }
-double MujocoPlant::model_timestep() const { return 0; }
+const std::string& MujocoPlant::warnings() const {
+  static const std::string none;
+  return none;
+}
+std::string MujocoPlant::unsupported() const { return {}; }
+int MujocoPlant::steps_per_sample(double) const { return 0; }
 void MujocoPlant::map(std::vector<Coordinate>, Mixer) {}
-void MujocoPlant::accelerations(const double*, const double*, double*) {}
+bool MujocoPlant::accelerations(const double*, const double*, double*) { return false; }
 void MujocoPlant::advance(const double*, double, double*) {}
 std::string MujocoPlant::description(double) const { return {}; }
 

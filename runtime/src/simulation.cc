@@ -322,7 +322,7 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
     if (done < 0) {
       ControllerSystem system{c, controller, settings,
                               effects.c().plant_parameters ? effects.c().plant_parameters : settings.parameters.data(),
-                              law.gains_layout(), options.plant, {}, {}};
+                              law.gains_layout(), options.plant.get(), {}, {}};
       done = detail::sampled_loop(system, initial_state, samples, h, options.divergence_limit, effects.c(),
                                   arrays.linear_step, arrays.linear_state,
                                   {samples + 1, arrays.states, arrays.inputs, arrays.references, arrays.linear_outputs});

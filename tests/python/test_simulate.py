@@ -100,6 +100,11 @@ def test_a_disturbance_that_does_not_parse_is_an_option_error_at_its_column(seed
 
 
 def test_the_mujoco_plant_is_hofa_sim_plant_mujoco(tmp_path, seed_law):
+    if not hofa.has_mujoco:  # a build without libmujoco-dev says so
+        with pytest.raises(hofa.SpecError) as raised:
+            hofa.simulate(seed_law, plant="mujoco")
+        assert raised.value.message.startswith("this hofa was built without MuJoCo")
+        return
     expected = cli_json("sim", SEED, "--plant", "mujoco", "--noise", "1e-4", tmp_path=tmp_path)
     run = hofa.simulate(seed_law, plant="mujoco", noise=1e-4)
     assert without_wall(run.metrics) == without_wall(expected)

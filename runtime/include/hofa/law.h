@@ -20,6 +20,7 @@ class Law {
 
   // dlopen()s `shared_object` and takes its hofa_law_v1_entry(). Throws hofa::Error if it
   // cannot be loaded, has another ABI, or was built from another spec digest or tool version.
+  // A loaded law stays loaded for the life of the process (runtime/src/law.cc says why).
   [[nodiscard]] static Law load(const std::string& shared_object, const std::string& expected_digest,
                                 const std::string& expected_tool_version);
 

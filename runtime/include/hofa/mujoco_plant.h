@@ -5,7 +5,8 @@
 // the law in it, by MuJoCo's RK4 at a step that divides the sample period.
 //
 // Built with MuJoCo (Debian libmujoco-dev) where CMake finds it; without, the constructor throws
-// hofa::Error saying what is missing.
+// hofa::Error saying what is missing. MuJoCo's error and warning handlers are the process's:
+// the first plant replaces them (errors become hofa::Error, warnings are read from the counters).
 #pragma once
 
 #include <functional>
@@ -32,7 +33,15 @@ class MujocoPlant final : public ExternalPlant {
   [[nodiscard]] std::vector<std::string> actuators() const;
   [[nodiscard]] bool slide_or_hinge(int joint) const;
   [[nodiscard]] int degrees_of_freedom() const;
-  [[nodiscard]] double model_timestep() const;
+  // MuJoCo's compiler warnings on loading it (one line), or "".
+  [[nodiscard]] const std::string& warnings() const;
+  // What the model has that a spec's dynamics cannot (equality constraints, limited joints or
+  // tendons, dry friction, activation dynamics, actuators MuJoCo clamps, a time step that is not
+  // positive), in words, or "". Contacts are refused where they occur (advance, accelerations).
+  [[nodiscard]] std::string unsupported() const;
+  // MuJoCo steps a sample of h seconds: the least n with h / n no longer than the model's step;
+  // hofa::Error past 1e5.
+  [[nodiscard]] int steps_per_sample(double h) const;
 
   struct Coordinate {
     int joint;
@@ -43,10 +52,11 @@ class MujocoPlant final : public ExternalPlant {
   // The spec's coordinates (every degree of freedom of the model once) and the mixer.
   void map(std::vector<Coordinate> coordinates, Mixer mixer);
 
-  // q'' at the state (q, q') under the input u (mj_forward).
-  void accelerations(const double* state, const double* input, double* accelerations);
-  // ExternalPlant: MuJoCo's RK4 over h with the controls of u held, in steps of h / n for the
-  // least n that makes them no longer than the model's own time step.
+  // q'' at the state (q, q') under the input u (mj_forward); false where a control is not
+  // finite. Throws hofa::Error where MuJoCo fails or a contact or constraint acts.
+  [[nodiscard]] bool accelerations(const double* state, const double* input, double* accelerations);
+  // ExternalPlant: MuJoCo's RK4 over h with the controls of u held, in steps_per_sample(h)
+  // steps; a state or control gone bad is returned as NaN (the loop's divergence).
   void advance(const double* input, double h, double* state) override;
   [[nodiscard]] std::string description(double h) const override;
 

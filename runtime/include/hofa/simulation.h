@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,7 +52,7 @@ class ExternalPlant {
   virtual ~ExternalPlant() = default;
   // The state (the law's layout: q, q', ...) h seconds later, with the input held.
   virtual void advance(const double* input, double h, double* state) = 0;
-  // What the report calls it: "MuJoCo model planar_quadrotor.xml, RK4, 1 step of 0.001 s a sample".
+  // What the report calls it: "MuJoCo 2.2.2, RK4, 1 step of 0.001 s a sample".
   [[nodiscard]] virtual std::string description(double h) const = 0;
 };
 
@@ -62,7 +63,7 @@ struct SimulationOptions {
   AdaptiveOptions adaptive{1e-12, 1e-13, 1e-4, 1e-13, 0.01};
   double divergence_limit = 1e6;  // a state entry beyond this stops the run
   LoopEffects effects;
-  ExternalPlant* plant = nullptr;  // sampled mode: the plant, where not the law's model
+  std::shared_ptr<ExternalPlant> plant;  // sampled mode: the plant, where not the law's model
 };
 
 // Where and why a run stopped early.
