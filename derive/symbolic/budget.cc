@@ -20,7 +20,9 @@ namespace {
 char watchdog_spec[1024];
 char watchdog_seconds[32];
 const char* volatile watchdog_stage = "reading the model";
-void (*previous_alarm_handler)(int) = SIG_DFL;  // restored when the watchdog is disarmed
+void (*previous_alarm_handler)(int) = SIG_DFL;  // restored when the watchdog is disarmed,
+itimerval previous_timer{};                     // with the timer it replaced
+long long watchdog_armed_micros = 0;
 
 void append(char*& at, const char* end, const char* text) {
   while (*text && at < end) *at++ = *text++;
@@ -51,13 +53,26 @@ void Budget::arm_watchdog(const std::string& spec, const BudgetLimits& limits, d
   const double total = limits.seconds + grace;
   timer.it_value.tv_sec = static_cast<time_t>(total);
   timer.it_value.tv_usec = static_cast<suseconds_t>((total - static_cast<double>(timer.it_value.tv_sec)) * 1e6);
-  ::setitimer(ITIMER_REAL, &timer, nullptr);
+  watchdog_armed_micros = static_cast<long long>(timer.it_value.tv_sec) * 1000000 + timer.it_value.tv_usec;
+  ::setitimer(ITIMER_REAL, &timer, &previous_timer);
 }
 
+// The host's (Python's) handler and timer back, the time the derivation took off the timer.
 void Budget::disarm_watchdog() {
-  itimerval off{};
-  ::setitimer(ITIMER_REAL, &off, nullptr);
-  std::signal(SIGALRM, previous_alarm_handler == SIG_ERR ? SIG_DFL : previous_alarm_handler);  // a host's (Python's)
+  const itimerval off{};
+  itimerval left{};
+  ::setitimer(ITIMER_REAL, &off, &left);  // off, reading what the watchdog had left
+  std::signal(SIGALRM, previous_alarm_handler == SIG_ERR ? SIG_DFL : previous_alarm_handler);
+  if (previous_timer.it_value.tv_sec == 0 && previous_timer.it_value.tv_usec == 0) return;  // none was set
+  const auto micros = [](const timeval& t) { return static_cast<long long>(t.tv_sec) * 1000000 + t.tv_usec; };
+  // The watchdog ran (armed - left); the host's timer is that much nearer, at least 1 us.
+  const long long armed = watchdog_armed_micros, used = armed - micros(left.it_value);
+  long long remaining = micros(previous_timer.it_value) - used;
+  if (remaining < 1) remaining = 1;
+  previous_timer.it_value.tv_sec = static_cast<time_t>(remaining / 1000000);
+  previous_timer.it_value.tv_usec = static_cast<suseconds_t>(remaining % 1000000);
+  ::setitimer(ITIMER_REAL, &previous_timer, nullptr);
+  previous_timer = itimerval{};
 }
 
 Budget::Budget(const BudgetLimits& limits) : limits_(limits), start_(std::chrono::steady_clock::now()), outer_(active_) {

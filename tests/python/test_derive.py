@@ -102,3 +102,24 @@ def test_bad_derive_options_are_option_errors(tmp_path, keywords, message):
         hofa.derive(SEED, tmp_path, **keywords)
     assert raised.value.message == message and isinstance(raised.value, ValueError)
     assert not any(tmp_path.iterdir())
+
+
+def test_the_hosts_alarm_survives_a_derivation():
+    # The derivation's watchdog borrows SIGALRM and the real-time timer; Python's come back, the
+    # timer less the time the derivation took.
+    import signal
+    import time
+    fired = []
+    previous = signal.signal(signal.SIGALRM, lambda *_: fired.append(time.monotonic()))
+    try:
+        signal.setitimer(signal.ITIMER_REAL, 5.0)
+        began = time.monotonic()
+        hofa.check(SEED)
+        left = signal.getitimer(signal.ITIMER_REAL)[0]
+        assert 0 < left <= 5.0 - (time.monotonic() - began) + 0.05
+        signal.setitimer(signal.ITIMER_REAL, 0.05)  # and it still fires
+        time.sleep(0.3)
+        assert len(fired) == 1
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
