@@ -211,23 +211,29 @@ void raise(const Error& e) {
 
 BudgetLimits budget(const py::dict& k);
 
-// A keyword's value of the type it needs, or hofa::Error naming it (OptionError): a number (not a
-// bool), a whole number within a range, a bool, a text.
+// A keyword's value of the type it needs, or hofa::Error naming it (OptionError): a number (a
+// Python or numpy one, not a bool or text), a whole number within a range, a bool, a text.
 double real(const py::dict& k, const char* key) {
   const py::handle value = k[key];
-  if (py::isinstance<py::bool_>(value) || !(py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value))) {
-    throw Error({}, std::string(key) + " must be a number, got " + py::repr(value).cast<std::string>());
+  const bool number = !py::isinstance<py::bool_>(value) && !py::isinstance<py::str>(value) &&
+                      !PyBool_Check(value.ptr()) && PyNumber_Check(value.ptr()) != 0 &&
+                      std::string(Py_TYPE(value.ptr())->tp_name) != "numpy.bool_";
+  if (number) {
+    const double result = PyFloat_AsDouble(value.ptr());
+    if (!(result == -1.0 && PyErr_Occurred() != nullptr)) return result;
+    PyErr_Clear();
   }
-  return value.cast<double>();
+  throw Error({}, std::string(key) + " must be a number, got " + py::repr(value).cast<std::string>());
 }
 long long whole(const py::dict& k, const char* key, long long lowest, long long highest) {
   const py::handle value = k[key];
-  const bool integer = py::isinstance<py::int_>(value) && !py::isinstance<py::bool_>(value);
-  if (!integer || value < py::int_(lowest) || value > py::int_(highest)) {
+  const bool integer = !PyBool_Check(value.ptr()) && PyIndex_Check(value.ptr()) != 0;
+  const py::int_ number = integer ? py::int_(py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()))) : py::int_(0);
+  if (!integer || number < py::int_(lowest) || number > py::int_(highest)) {
     throw Error({}, std::string(key) + " must be a whole number from " + std::to_string(lowest) + " to " +
                         std::to_string(highest) + ", got " + py::repr(value).cast<std::string>());
   }
-  return value.cast<long long>();
+  return number.cast<long long>();
 }
 bool flag(const py::dict& k, const char* key) {
   if (!py::isinstance<py::bool_>(k[key])) throw Error({}, std::string(key) + " must be True or False");

@@ -93,3 +93,10 @@ def hofa_sweep_options(**changes):
                    time_limit=None, size_limit=None)
     options.update(changes)
     return options
+
+
+def test_numpy_numbers_are_numbers(local):
+    import numpy as np
+    assert hofa.sweep(SEED, **dict(TRIALS, trials=np.int64(8), mismatch=np.float64(0.1), seed=np.uint8(5))) == local
+    with pytest.raises(hofa.OptionError):
+        hofa.sweep(SEED, **dict(TRIALS, noise=np.bool_(True)))
