@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
-#include <regex>
+#include <sstream>
 
 #include "cli_runner.h"
 
@@ -33,19 +33,29 @@ fs::path with_seed_model(const std::string& name, const std::string& spec, const
 
 std::string cache(const fs::path& dir) { return "HOFA_CACHE_DIR='" + (dir / "cache").string() + "'"; }
 
-// The largest relative difference that hofa check --plant mujoco printed.
-double largest_difference(const std::string& out) {
-  std::smatch match;
-  EXPECT_TRUE(std::regex_search(out, match, std::regex("largest relative difference ([0-9.e+-]+) "))) << out;
-  return match.empty() ? 1 : std::stod(match[1]);
+// (No std::regex here: GCC 12 warns inside it under the sanitizers' -O2.)
+// `text` with `from`, which must occur, replaced once by `to`.
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return at == std::string::npos ? text : text.replace(at, from.size(), to);
 }
+
+// The number written after `marker` in `text`, from `start` on (1 where there is none).
+double number_after(const std::string& text, const std::string& marker, std::size_t start = 0) {
+  const std::size_t at = text.find(marker, start);
+  EXPECT_NE(at, std::string::npos) << marker << " in " << text;
+  return at == std::string::npos ? 1 : std::strtod(text.c_str() + at + marker.size(), nullptr);
+}
+
+// The largest relative difference that hofa check --plant mujoco printed.
+double largest_difference(const std::string& out) { return number_after(out, "largest relative difference "); }
 
 // A field of hofa sim's JSON: "max_deviation_from_linear" of the output `name`.
 double deviation(const std::string& json, const std::string& name) {
-  std::smatch match;
-  const std::regex field("\"" + name + "\": \\{[^}]*\"max_deviation_from_linear\": ([0-9.e+-]+)");
-  EXPECT_TRUE(std::regex_search(json, match, field)) << json;
-  return match.empty() ? 1 : std::stod(match[1]);
+  const std::size_t output = json.find("\"" + name + "\": {\"rms_error\"");
+  EXPECT_NE(output, std::string::npos) << name << " in " << json;
+  return number_after(json, "\"max_deviation_from_linear\": ", output == std::string::npos ? 0 : output);
 }
 
 }  // namespace
@@ -76,8 +86,8 @@ TEST(Mujoco, AnInertiaOffByTwoIsCaughtAndNamed) {
   // The mixer's J twice the model's, and then the model's J twice the mixer's.
   for (const auto& [spec, model] : {std::pair<std::string, std::string>{seed_with("J: 0.0025", "J: 0.005"), ""},
                                     {slurp(kModels / "planar_quadrotor.yaml"),
-                                     std::regex_replace(slurp(kModels / "planar_quadrotor.xml"),
-                                                        std::regex("diaginertia=\"0.0025 0.0025"), "diaginertia=\"0.0025 0.005")}}) {
+                                     replaced(slurp(kModels / "planar_quadrotor.xml"), "diaginertia=\"0.0025 0.0025",
+                                              "diaginertia=\"0.0025 0.005")}}) {
     const fs::path dir = with_seed_model("mujoco_inertia", spec, model);
     const hofa_test::Run run = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
     EXPECT_EQ(run.status, 1);
@@ -161,12 +171,19 @@ TEST(Mujoco, OptionsThatDoNotApplyAreRefused) {
 // The README's table of own plant against MuJoCo is what hofa sim prints now.
 TEST(Mujoco, TheReadmeTableIsWhatHofaSimPrintsNow) {
   const std::string readme = slurp(fs::path(HOFA_SOURCE_DIR) / "README.md");
-  const std::regex row(R"(\| (planar_quadrotor|two_link_arm) \| (\w+) \| ([0-9.e+-]+) \| ([0-9.e+-]+) \|)");
   const fs::path dir = with_seed_model("mujoco_readme", "");
   std::map<std::string, std::pair<std::string, std::string>> runs;  // model: (own JSON, MuJoCo JSON)
   int rows = 0;
-  for (auto it = std::sregex_iterator(readme.begin(), readme.end(), row); it != std::sregex_iterator(); ++it, ++rows) {
-    const std::string model = (*it)[1], output = (*it)[2];
+  const std::string header = "| model | output | own plant | MuJoCo |\n| --- | --- | --- | --- |\n";
+  ASSERT_NE(readme.find(header), std::string::npos);
+  std::istringstream lines(readme.substr(readme.find(header) + header.size()));
+  for (std::string line; std::getline(lines, line) && line.rfind("| ", 0) == 0;) {
+    std::vector<std::string> cells;  // | model | output | own plant | MuJoCo |
+    std::istringstream row(line.substr(1));
+    for (std::string cell; std::getline(row, cell, '|');) cells.push_back(cell.substr(1, cell.size() - 2));
+    ASSERT_EQ(cells.size(), 4u) << line;
+    ++rows;
+    const std::string& model = cells[0];
     if (runs.count(model) == 0) {
       const std::string spec = "'" + (kModels / (model + ".yaml")).string() + "'";
       EXPECT_EQ(run_hofa("sim " + spec + " --json own.json", dir, cache(dir)).status, 0);
@@ -174,10 +191,10 @@ TEST(Mujoco, TheReadmeTableIsWhatHofaSimPrintsNow) {
       runs[model] = {slurp(dir / "own.json"), slurp(dir / "mujoco.json")};
     }
     char own[32], mujoco[32];
-    std::snprintf(own, sizeof own, "%.3e", deviation(runs[model].first, output));
-    std::snprintf(mujoco, sizeof mujoco, "%.3e", deviation(runs[model].second, output));
-    EXPECT_EQ((*it)[3].str(), own) << model << " " << output;
-    EXPECT_EQ((*it)[4].str(), mujoco) << model << " " << output;
+    std::snprintf(own, sizeof own, "%.3e", deviation(runs[model].first, cells[1]));
+    std::snprintf(mujoco, sizeof mujoco, "%.3e", deviation(runs[model].second, cells[1]));
+    EXPECT_EQ(cells[2], own) << line;
+    EXPECT_EQ(cells[3], mujoco) << line;
   }
   EXPECT_EQ(rows, 4);
   fs::remove_all(dir);
@@ -187,8 +204,8 @@ TEST(Mujoco, TheReadmeTableIsWhatHofaSimPrintsNow) {
 // frame 2 m along x (offset 2). The check and the flight are the shipped model's.
 TEST(Mujoco, SignsAndOffsetsMapBothWays) {
   std::string model = slurp(kModels / "planar_quadrotor.xml");
-  model = std::regex_replace(model, std::regex("<body name=\"frame\">"), "<body name=\"frame\" pos=\"2 0 0\">");
-  model = std::regex_replace(model, std::regex("type=\"hinge\" axis=\"0 1 0\""), "type=\"hinge\" axis=\"0 -1 0\"");
+  model = replaced(model, "<body name=\"frame\">", "<body name=\"frame\" pos=\"2 0 0\">");
+  model = replaced(model, "type=\"hinge\" axis=\"0 1 0\"", "type=\"hinge\" axis=\"0 -1 0\"");
   const fs::path dir = with_seed_model("mujoco_signs",
                                        seed_with("{x: slide_x, z: slide_z, theta: pitch}",
                                                  "{x: {joint: slide_x, offset: 2}, z: slide_z, theta: {joint: pitch, sign: -1}}"),
@@ -219,8 +236,11 @@ TEST(Mujoco, ADivergenceIsEachControllersAsWithTheOwnPlant) {
   EXPECT_EQ(mujoco.status, 2);
   const auto diverged = [](const std::string& json) {
     std::vector<std::string> times;
-    const std::regex at("\"diverged_at\": ([0-9.e+-]+)");
-    for (auto it = std::sregex_iterator(json.begin(), json.end(), at); it != std::sregex_iterator(); ++it) times.push_back((*it)[1]);
+    const std::string marker = "\"diverged_at\": ";
+    for (std::size_t at = json.find(marker); at != std::string::npos; at = json.find(marker, at + 1)) {
+      const std::size_t begin = at + marker.size();
+      times.push_back(json.substr(begin, json.find_first_of(",\n}", begin) - begin));
+    }
     return times;
   };
   EXPECT_EQ(diverged(slurp(dir / "mujoco.json")), (std::vector<std::string>{"1", "2.8000000000000003"}));
@@ -262,10 +282,10 @@ TEST(Mujoco, WhatASpecCannotHaveIsRefused) {
   EXPECT_EQ(constant.status, 1);
   EXPECT_NE(constant.err.find("bad.yaml:32:"), std::string::npos) << constant.err;
   write_file(dir / "planar_quadrotor.xml",
-             std::regex_replace(model, std::regex("<worldbody>"), "<worldbody><geom type=\"plane\" size=\"5 5 0.1\" pos=\"0 0 -0.05\"/>"));
+             replaced(model, "<worldbody>", "<worldbody><geom type=\"plane\" size=\"5 5 0.1\" pos=\"0 0 -0.05\"/>"));
   write_file(dir / "floor.yaml", slurp(kModels / "planar_quadrotor.yaml"));
   std::string box = slurp(dir / "planar_quadrotor.xml");
-  write_file(dir / "planar_quadrotor.xml", std::regex_replace(box, std::regex("contype=\"0\" conaffinity=\"0\" "), ""));
+  write_file(dir / "planar_quadrotor.xml", replaced(box, "contype=\"0\" conaffinity=\"0\" ", ""));
   const hofa_test::Run floor = run_hofa("sim floor.yaml --plant mujoco", dir, cache(dir));
   EXPECT_EQ(floor.status, 1);
   EXPECT_NE(floor.err.find("contacts or constraint forces, which the spec's dynamics have not"), std::string::npos) << floor.err;
