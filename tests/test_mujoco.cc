@@ -21,18 +21,6 @@ namespace {
 
 const fs::path kModels = fs::path(HOFA_SOURCE_DIR) / "models";
 
-// A directory holding `spec` as bad.yaml beside the seed's MJCF model, and its cache.
-fs::path with_seed_model(const std::string& name, const std::string& spec, const std::string& model = "") {
-  const fs::path dir = fresh_directory(name);
-  write_file(dir / "bad.yaml", spec);
-  write_file(dir / "planar_quadrotor.xml", model.empty() ? slurp(kModels / "planar_quadrotor.xml") : model);
-  fs::create_directory(dir / "cache");
-  fs::permissions(dir / "cache", fs::perms::owner_all);
-  return dir;
-}
-
-std::string cache(const fs::path& dir) { return "HOFA_CACHE_DIR='" + (dir / "cache").string() + "'"; }
-
 // (No std::regex here: GCC 12 warns inside it under the sanitizers' -O2.)
 // `text` with `from`, which must occur, replaced once by `to`.
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
@@ -40,6 +28,30 @@ std::string replaced(std::string text, const std::string& from, const std::strin
   EXPECT_NE(at, std::string::npos) << from;
   return at == std::string::npos ? text : text.replace(at, from.size(), to);
 }
+
+// A directory holding `spec` as bad.yaml beside the MJCF model `file` of models/ (or `model`
+// in its place), and its cache.
+fs::path with_model(const std::string& name, const std::string& spec, const std::string& file, const std::string& model) {
+  const fs::path dir = fresh_directory(name);
+  write_file(dir / "bad.yaml", spec);
+  write_file(dir / file, model.empty() ? slurp(kModels / file) : model);
+  fs::create_directory(dir / "cache");
+  fs::permissions(dir / "cache", fs::perms::owner_all);
+  return dir;
+}
+
+fs::path with_seed_model(const std::string& name, const std::string& spec, const std::string& model = "") {
+  return with_model(name, spec, "planar_quadrotor.xml", model);
+}
+
+// The rigid-body 6-DOF quadrotor's spec with `from` replaced by `to`, beside its MJCF model.
+fs::path with_rigid_model(const std::string& name, const std::string& from, const std::string& to,
+                          const std::string& model = "") {
+  const std::string spec = slurp(kModels / "quadrotor_6dof_rigid.yaml");
+  return with_model(name, from.empty() ? spec : replaced(spec, from, to), "quadrotor_6dof_rigid.xml", model);
+}
+
+std::string cache(const fs::path& dir) { return "HOFA_CACHE_DIR='" + (dir / "cache").string() + "'"; }
 
 // The number written after `marker` in `text`, from `start` on (1 where there is none).
 double number_after(const std::string& text, const std::string& marker, std::size_t start = 0) {
@@ -62,7 +74,7 @@ double deviation(const std::string& json, const std::string& name) {
 
 TEST(Mujoco, TheShippedSpecsAreTheirMjcfModels) {
   const fs::path dir = with_seed_model("mujoco_shipped", "");
-  for (const std::string model : {"planar_quadrotor", "two_link_arm"}) {
+  for (const std::string model : {"planar_quadrotor", "two_link_arm", "quadrotor_6dof_rigid"}) {
     const hofa_test::Run run = run_hofa("check '" + (kModels / (model + ".yaml")).string() + "' --plant mujoco", dir, cache(dir));
     ASSERT_EQ(run.status, 0) << run.err;
     EXPECT_EQ(run.out.rfind(model + " against the MJCF model " + model + ".xml at 1000 random states and inputs: ", 0), 0u)
@@ -103,7 +115,7 @@ TEST(Mujoco, MappingErrorsArePositionedAndListTheModels) {
   } cases[] = {
       {"theta: pitch}", "theta: pitc}", "bad.yaml:30:48: error: 'pitc' is not a joint of planar_quadrotor.xml (slide_x, slide_z, pitch)"},
       {"rotor2: m*u1/2", "rotor3: m*u1/2", "bad.yaml:31:44: error: 'rotor3' is not an actuator of planar_quadrotor.xml (rotor1, rotor2)"},
-      {"rotor2: m*u1/2 - J*u2/(2*L)", "rotor2: m*u1/2 - J*u3/(2*L)", "bad.yaml:31:63: error: unknown symbol 'u3' in an actuator's control (an expression of the inputs, parameters and constants); did you mean 'u1'?"},
+      {"rotor2: m*u1/2 - J*u2/(2*L)", "rotor2: m*u1/2 - J*u3/(2*L)", "bad.yaml:31:63: error: unknown symbol 'u3' in an actuator's control (an expression of the state, inputs, parameters, constants and quantities); did you mean 'u1'?"},
       {"model: planar_quadrotor.xml", "model: /etc/passwd", "bad.yaml:29:10: error: the model's file must be relative to the spec's directory"},
       {"model: planar_quadrotor.xml", "model: none.xml", "bad.yaml:29:10: error: cannot open the MJCF model none.xml"},
       {"z: slide_z, theta", "z: slide_x, theta", "bad.yaml:30:32: error: the joint 'slide_x' is mapped twice"},
@@ -122,7 +134,9 @@ TEST(Mujoco, MappingErrorsArePositionedAndListTheModels) {
 }
 
 TEST(Mujoco, TheLawFliesTheMjcfModelAsItFliesItsOwnPlant) {
-  for (const std::string model : {"planar_quadrotor", "two_link_arm"}) {
+  const std::map<std::string, std::vector<std::string>> outputs{
+      {"planar_quadrotor", {"x", "z"}}, {"two_link_arm", {"q1", "q2"}}, {"quadrotor_6dof_rigid", {"x", "y", "z", "psi"}}};
+  for (const auto& [model, names] : outputs) {
     const fs::path dir = with_seed_model("mujoco_flight", "");
     const std::string spec = "'" + (kModels / (model + ".yaml")).string() + "'";
     const hofa_test::Run own = run_hofa("sim " + spec + " --json own.json", dir, cache(dir));
@@ -133,13 +147,13 @@ TEST(Mujoco, TheLawFliesTheMjcfModelAsItFliesItsOwnPlant) {
     EXPECT_NE(mujoco_json.find("\"plant\": \"mujoco\""), std::string::npos);
     EXPECT_NE(mujoco_json.find("by MuJoCo 2.2.2, RK4, 1 step of 0.001 s a sample"), std::string::npos) << mujoco_json;
     EXPECT_EQ(own_json.find("\"plant\""), std::string::npos);
-    const std::vector<std::string> outputs = model == "two_link_arm" ? std::vector<std::string>{"q1", "q2"}
-                                                                      : std::vector<std::string>{"x", "z"};
-    for (const std::string& y : outputs) {
+    for (const std::string& y : names) {
       const double own_deviation = deviation(own_json, y), mujoco_deviation = deviation(mujoco_json, y);
       EXPECT_GT(own_deviation, 0) << model << " " << y;
       EXPECT_LE(mujoco_deviation, 2 * own_deviation) << model << " " << y;  // the issue's bound
-      EXPECT_NEAR(mujoco_deviation, own_deviation, 1e-3 * own_deviation) << model << " " << y;  // RK4 both, at 1 kHz
+      if (model != "quadrotor_6dof_rigid") {  // the same held inputs, RK4 both, at 1 kHz
+        EXPECT_NEAR(mujoco_deviation, own_deviation, 1e-3 * own_deviation) << model << " " << y;
+      }
     }
     fs::remove_all(dir);
   }
@@ -196,7 +210,7 @@ TEST(Mujoco, TheReadmeTableIsWhatHofaSimPrintsNow) {
     EXPECT_EQ(cells[2], own) << line;
     EXPECT_EQ(cells[3], mujoco) << line;
   }
-  EXPECT_EQ(rows, 4);
+  EXPECT_EQ(rows, 8);
   fs::remove_all(dir);
 }
 
@@ -262,7 +276,9 @@ TEST(Mujoco, WhatASpecCannotHaveIsRefused) {
        "bad.yaml:29:3: error: planar_quadrotor.xml has 4 degrees of freedom, the spec 3 coordinates (unmapped joints: roll)"},
       {"<joint name=\"slide_x\" type=\"slide\" axis=\"1 0 0\"/>\n      <joint name=\"slide_z\" type=\"slide\" axis=\"0 0 1\"/>\n      <joint name=\"pitch\" type=\"hinge\" axis=\"0 1 0\"/>",
        "<joint name=\"slide_x\" type=\"free\"/>",
-       "bad.yaml:30:20: error: 'slide_x' is not a slide or hinge joint (a coordinate is one degree of freedom)"},
+       "bad.yaml:30:20: error: 'slide_x' is a free joint: give the coordinate's part (x, y, z, roll, pitch or yaw)"},
+      {"<joint name=\"pitch\" type=\"hinge\" axis=\"0 1 0\"/>", "<joint name=\"pitch\" type=\"ball\"/>",
+       "bad.yaml:30:48: error: 'pitch' is a ball joint (a coordinate is a slide's or a hinge's position, or a part of a free joint)"},
       {"<worldbody>", "<worldbody",
        "bad.yaml:29:10: error: MuJoCo cannot load the model: XML parse error"},
   };
@@ -289,5 +305,92 @@ TEST(Mujoco, WhatASpecCannotHaveIsRefused) {
   const hofa_test::Run floor = run_hofa("sim floor.yaml --plant mujoco", dir, cache(dir));
   EXPECT_EQ(floor.status, 1);
   EXPECT_NE(floor.err.find("contacts or constraint forces, which the spec's dynamics have not"), std::string::npos) << floor.err;
+  fs::remove_all(dir);
+}
+
+// The 6-DOF rigid body on a free joint: the mistakes the check names, a part mapped wrong, and
+// the approximation quadrotor_6dof.yaml makes (gyroscopic terms in Euler rates), which MuJoCo's
+// rigid body is not.
+TEST(Mujoco, TheSixDofRigidBodyIsCheckedThroughItsFreeJoint) {
+  const struct {
+    std::string from, to, message;
+  } cases[] = {
+      {"psi: {joint: root, part: yaw}", "psi: {joint: root, part: yaw, sign: -1}",
+       "bad.yaml:40:5: error: the spec's x'' is not the MJCF model's: "},  // the thrust turned the other way
+      {"Iz: 0.0412", "Iz: 0.0824", "bad.yaml:43:5: error: the spec's phi'' is not the MJCF model's: "},
+      {"c: 0.016", "c: -0.016", "bad.yaml:44:5: error: the spec's theta'' is not the MJCF model's: "},
+      {"(Iz - Iy)*q*r + ", "", "bad.yaml:43:5: error: the spec's phi'' is not the MJCF model's: "},  // no gyroscope
+      {"k*q\n", "0\n", "bad.yaml:44:5: error: the spec's theta'' is not the MJCF model's: "},  // no damping
+      {"psi: {joint: root, part: yaw}", "psi: {joint: root, part: pitch}",
+       "bad.yaml:45:30: error: the part pitch of 'root' is mapped twice"},
+      {"part: yaw}", "part: heading}", "bad.yaml:45:30: error: a free joint's part is x, y, z, roll, pitch or yaw"},
+      {"psi: {joint: root, part: yaw}", "psi: root", "bad.yaml:45:10: error: 'root' is a free joint: give the "
+       "coordinate's part (x, y, z, roll, pitch or yaw)"},
+      {"p: phi' - sin(theta)*psi'", "p: phi'' - sin(theta)*psi'", "bad.yaml:48:8: error: 'phi''' is not available in a quantity"},
+      {"tau_x: Ix*p_rate", "tau_x: Ix*p_rat", "bad.yaml:54:15: error: unknown symbol 'p_rat' in a quantity (an "
+       "expression of the state, inputs, parameters, constants and the quantities above it); did you mean 'p_rate'?"},
+  };
+  for (const auto& c : cases) {
+    const fs::path dir = with_rigid_model("mujoco_rigid", c.from, c.to);
+    const hofa_test::Run run = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
+    EXPECT_EQ(run.status, 1) << c.to;
+    EXPECT_NE(run.err.find(c.message), std::string::npos) << c.to << ": " << run.err;  // after the law's compiling
+    EXPECT_EQ(run.out, "");
+    fs::remove_all(dir);
+  }
+  // A free joint mapped in part: psi on a hinge of a second body instead of the yaw.
+  const fs::path dir = with_rigid_model(
+      "mujoco_part", "psi: {joint: root, part: yaw}", "psi: spin",
+      replaced(slurp(kModels / "quadrotor_6dof_rigid.xml"), "<site name=\"rotor1\"",
+               "<body name=\"rotor\"><joint name=\"spin\" type=\"hinge\"/><inertial pos=\"0 0 0\" mass=\"0.01\" "
+               "diaginertia=\"1e-5 1e-5 1e-5\"/></body><site name=\"rotor1\""));
+  const hofa_test::Run part = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
+  EXPECT_EQ(part.status, 1);
+  EXPECT_EQ(part.err, "bad.yaml:38:3: error: the free joint 'root' of quadrotor_6dof_rigid.xml needs all six parts mapped "
+                      "(missing: yaw)\n");
+  // The literature's attitude (quadrotor_6dof.yaml: phi'' = ((Iy - Iz)/Ix) theta' psi' + tau_phi/Ix,
+  // its drag made the model's), its torques mixed straight into the rotors, against the rigid body.
+  const std::string rigid = slurp(kModels / "quadrotor_6dof_rigid.yaml");
+  const std::string six_dof = replaced(slurp(kModels / "quadrotor_6dof.yaml"), "kz: 0.15", "kz: 0.1") +
+                              rigid.substr(rigid.find("mujoco:"), rigid.find("  constants:") - rigid.find("mujoco:")) +
+                              R"(  constants: {L: 0.2, c: 0.016}
+  actuators:
+    rotor1: F/4 + tau_psi/(4*c) - tau_theta/(2*L)
+    rotor2: F/4 - tau_psi/(4*c) + tau_phi/(2*L)
+    rotor3: F/4 + tau_psi/(4*c) + tau_theta/(2*L)
+    rotor4: F/4 - tau_psi/(4*c) - tau_phi/(2*L)
+)";
+  write_file(dir / "literature.yaml", six_dof);
+  write_file(dir / "quadrotor_6dof_rigid.xml", slurp(kModels / "quadrotor_6dof_rigid.xml"));
+  const hofa_test::Run literature = run_hofa("check literature.yaml --plant mujoco", dir, cache(dir));
+  EXPECT_EQ(literature.status, 1);
+  EXPECT_NE(literature.err.find("literature.yaml:38:5: error: the spec's psi'' is not the MJCF model's: "), std::string::npos)
+      << literature.err;
+  EXPECT_NE(literature.err.find("(relative difference 30.8, at most 1e-6)"), std::string::npos)
+      << literature.err;
+  fs::remove_all(dir);
+}
+
+// Roll and yaw are read from the quaternion on the turn of the hold's start: a yaw reference
+// past pi (a ramp to 5 rad) flies in MuJoCo as on the own plant.
+TEST(Mujoco, AYawPastPiKeepsCounting) {
+  const fs::path dir = with_rigid_model("mujoco_yaw", "psi: {characteristic: (s+4)^2, reference: 0.2*sin(0.5*t)}",
+                                        "psi: {characteristic: (s+4)^2, reference: 0.5*t}");
+  const hofa_test::Run own = run_hofa("sim bad.yaml --json own.json", dir, cache(dir));
+  const hofa_test::Run mujoco = run_hofa("sim bad.yaml --plant mujoco --json mujoco.json --csv mujoco.csv", dir, cache(dir));
+  ASSERT_EQ(own.status, 0) << own.err;
+  ASSERT_EQ(mujoco.status, 0) << mujoco.err;
+  for (const std::string y : {"x", "y", "z", "psi"}) {
+    const double own_deviation = deviation(slurp(dir / "own.json"), y);
+    EXPECT_LE(deviation(slurp(dir / "mujoco.json"), y), 2 * own_deviation) << y;
+  }
+  // The last row's psi (the CSV's columns: t, then the state) is the ramp's 5 rad, not 5 - 2 pi.
+  const std::string csv = slurp(dir / "mujoco.csv");
+  std::istringstream last(csv.substr(csv.rfind('\n', csv.size() - 2) + 1));
+  std::vector<double> row;
+  for (std::string cell; std::getline(last, cell, ',');) row.push_back(std::strtod(cell.c_str(), nullptr));
+  ASSERT_GE(row.size(), 7u);
+  EXPECT_NEAR(row[0], 10, 1e-9);
+  EXPECT_NEAR(row[6], 5, 1e-3);
   fs::remove_all(dir);
 }

@@ -4,6 +4,7 @@
 #include <hofa/sampled_loop.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -21,6 +22,9 @@
 namespace hofa {
 namespace {
 
+// A free joint's parts, in MujocoPlant's order (its position, then the ZYX Euler angles).
+const std::array<std::string, MujocoPlant::kFreeParts> kPartNames{"x", "y", "z", "roll", "pitch", "yaw"};
+
 // The model's names, for a message: "(slide_x, slide_z, pitch)".
 std::string listed(const std::vector<std::string>& names) { return "(" + join(names, ", ") + ")"; }
 
@@ -33,16 +37,21 @@ int find_named(const std::vector<std::string>& names, const Text& name, const st
   return static_cast<int>(found - names.begin());
 }
 
-// The mixer: each actuator's control as an expression of the inputs, at the parameters' and the
-// constants' values, compiled for run time.
+// The mixer: each actuator's control as an expression of the state (q, q') and the inputs, at
+// the parameters' and the constants' values, through the quantities, compiled for run time.
 MujocoPlant::Mixer mixer(const Pipeline& pipeline, const Spec::Mujoco& m, const std::vector<std::string>& actuators,
                          const std::string& file) {
   const Model& model = pipeline.model;
   Vocabulary vocabulary;
-  vocabulary.context = "in an actuator's control (an expression of the inputs, parameters and constants)";
-  std::vector<GiNaC::symbol> inputs;
+  std::vector<GiNaC::symbol> variables;  // the state, coordinates fastest, then the inputs
+  for (int k = 0; k < 2; ++k) {
+    for (const std::vector<GiNaC::symbol>& q : model.q) variables.push_back(q[static_cast<std::size_t>(k)]);
+  }
+  for (std::size_t i = 0; i < model.coordinate_names.size(); ++i) {
+    vocabulary.add(model.coordinate_names[i], {model.q[i][0], model.q[i][1]});
+  }
   for (std::size_t j = 0; j < model.input_names.size(); ++j) {
-    inputs.push_back(model.u[j][0]);
+    variables.push_back(model.u[j][0]);
     vocabulary.add(model.input_names[j], {model.u[j][0]});
   }
   for (const Parameter& p : model.parameters) vocabulary.add(p.name, {p.value});
@@ -51,12 +60,15 @@ MujocoPlant::Mixer mixer(const Pipeline& pipeline, const Spec::Mujoco& m, const 
     if (!std::isfinite(value)) throw Error(c.value.where, "a constant must be a finite number");
     vocabulary.add(c.name.text, {GiNaC::numeric(value)});
   }
+  vocabulary.context = "in a quantity (an expression of the state, inputs, parameters, constants and the quantities above it)";
+  for (const Spec::Parameter& q : m.quantities) vocabulary.add(q.name.text, {parse_expression(q.value.text, q.value.where, vocabulary)});
+  vocabulary.context = "in an actuator's control (an expression of the state, inputs, parameters, constants and quantities)";
   std::vector<std::shared_ptr<const CompiledExpression>> controls(actuators.size());
   for (const Spec::Mujoco::Actuator& a : m.actuators) {
     const int i = find_named(actuators, a.name, "an actuator", file);
     const GiNaC::ex e = parse_expression(a.control.text, a.control.where, vocabulary);
     try {
-      controls[static_cast<std::size_t>(i)] = std::make_shared<const CompiledExpression>(e, inputs);
+      controls[static_cast<std::size_t>(i)] = std::make_shared<const CompiledExpression>(e, variables);
     } catch (const std::exception& failure) {  // a name it cannot evaluate, CLN's overflow, a pole
       throw Error(a.control.where, std::string("a control hofa cannot evaluate: ") + failure.what());
     }
@@ -64,9 +76,40 @@ MujocoPlant::Mixer mixer(const Pipeline& pipeline, const Spec::Mujoco& m, const 
   for (std::size_t i = 0; i < actuators.size(); ++i) {
     if (!controls[i]) throw Error(m.actuators_where, "the actuator '" + actuators[i] + "' of " + file + " has no control");
   }
-  return [controls](const double* u, double* ctrl) {
-    for (std::size_t i = 0; i < controls.size(); ++i) ctrl[i] = (*controls[i])(u);
+  const std::size_t size = 2 * model.coordinate_names.size(), inputs = model.input_names.size();
+  return [controls, size, inputs](const double* state, const double* u, double* ctrl) {
+    double values[3 * 16];  // at most 16 coordinates, as many inputs
+    std::copy(state, state + size, values);
+    std::copy(u, u + inputs, values + size);
+    for (std::size_t i = 0; i < controls.size(); ++i) ctrl[i] = (*controls[i])(values);
   };
+}
+
+// The spec's coordinate of a mapping, as the plant takes it: the joint, its part, sign and
+// offset. Throws hofa::Error at the mapping where the joint's kind and the part disagree.
+MujocoPlant::Coordinate coordinate(const Pipeline& pipeline, const MujocoPlant& plant, const Spec::Mujoco::Coordinate& c,
+                                   int joint) {
+  MujocoPlant::Coordinate result{joint, c.sign && c.sign->text == "-1" ? -1.0 : 1.0, 0.0, -1};
+  switch (plant.kind(joint)) {
+    case MujocoPlant::JointKind::kSlideOrHinge:
+      if (c.part) throw Error(c.part->where, "'" + c.joint.text + "' is a slide or a hinge joint: it has no parts");
+      break;
+    case MujocoPlant::JointKind::kFree:
+      if (!c.part) {
+        throw Error(c.joint.where, "'" + c.joint.text + "' is a free joint: give the coordinate's part (x, y, z, roll, "
+                                   "pitch or yaw)");
+      }
+      result.part = static_cast<int>(std::find(kPartNames.begin(), kPartNames.end(), c.part->text) - kPartNames.begin());
+      break;
+    case MujocoPlant::JointKind::kBall:
+      throw Error(c.joint.where, "'" + c.joint.text + "' is a ball joint (a coordinate is a slide's or a hinge's "
+                                 "position, or a part of a free joint)");
+  }
+  if (c.offset) {
+    result.offset = constant_at_spec_values(pipeline.model, *c.offset, "an offset", "in an offset (offsets may use the parameters)");
+    if (!std::isfinite(result.offset)) throw Error(c.offset->where, "an offset must be a finite number");
+  }
+  return result;
 }
 
 }  // namespace
@@ -96,26 +139,35 @@ std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline) {
   }
   const std::vector<std::string> joints = plant->joints();
   std::vector<MujocoPlant::Coordinate> coordinates(pipeline.model.coordinate_names.size());
-  std::vector<bool> used(joints.size(), false);
+  std::vector<int> used(joints.size(), 0);  // the parts mapped of each joint, a bit each
   for (const Spec::Mujoco::Coordinate& c : m.coordinates) {
     const int joint = find_named(joints, c.joint, "a joint", m.model.text);
-    if (!plant->slide_or_hinge(joint)) {
-      throw Error(c.joint.where, "'" + c.joint.text + "' is not a slide or hinge joint (a coordinate is one degree of freedom)");
+    const MujocoPlant::Coordinate mapped = coordinate(pipeline, *plant, c, joint);
+    int& bits = used[static_cast<std::size_t>(joint)];
+    const int bit = 1 << std::max(mapped.part, 0);
+    if ((bits & bit) != 0) {
+      if (mapped.part < 0) throw Error(c.joint.where, "the joint '" + c.joint.text + "' is mapped twice");
+      throw Error(c.part->where, "the part " + c.part->text + " of '" + c.joint.text + "' is mapped twice");
     }
-    if (used[static_cast<std::size_t>(joint)]) throw Error(c.joint.where, "the joint '" + c.joint.text + "' is mapped twice");
-    used[static_cast<std::size_t>(joint)] = true;
+    bits |= bit;
     const auto i = std::find(pipeline.model.coordinate_names.begin(), pipeline.model.coordinate_names.end(),
                              c.coordinate.text) - pipeline.model.coordinate_names.begin();
-    const double offset = c.offset ? constant_at_spec_values(pipeline.model, *c.offset, "an offset",
-                                                             "in an offset (offsets may use the parameters)")
-                                   : 0.0;
-    if (!std::isfinite(offset)) throw Error(c.offset->where, "an offset must be a finite number");
-    coordinates[static_cast<std::size_t>(i)] = {joint, c.sign && c.sign->text == "-1" ? -1.0 : 1.0, offset};
+    coordinates[static_cast<std::size_t>(i)] = mapped;
+  }
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    if (plant->kind(static_cast<int>(j)) == MujocoPlant::JointKind::kFree && used[j] != 0 && used[j] != 63) {
+      std::vector<std::string> missing;
+      for (int p = 0; p < MujocoPlant::kFreeParts; ++p) {
+        if ((used[j] & (1 << p)) == 0) missing.push_back(kPartNames[static_cast<std::size_t>(p)]);
+      }
+      throw Error(m.where, "the free joint '" + joints[j] + "' of " + m.model.text + " needs all six parts mapped (missing: " +
+                               join(missing, ", ") + ")");
+    }
   }
   if (plant->degrees_of_freedom() != static_cast<int>(coordinates.size())) {
     std::vector<std::string> unmapped;
     for (std::size_t j = 0; j < joints.size(); ++j)
-      if (!used[j]) unmapped.push_back(joints[j]);
+      if (used[j] == 0) unmapped.push_back(joints[j]);
     throw Error(m.where, m.model.text + " has " + std::to_string(plant->degrees_of_freedom()) +
                              " degrees of freedom, the spec " + std::to_string(coordinates.size()) +
                              " coordinates (unmapped joints: " + join(unmapped, ", ") + ")");

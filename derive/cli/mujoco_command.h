@@ -16,9 +16,9 @@ namespace hofa {
 
 // The spec's MJCF model with its coordinates and mixer mapped. Throws hofa::Error at the entry
 // at fault: no mujoco section, an order other than 2, a file MuJoCo cannot load, a joint or an
-// actuator the model lacks (listing the model's), a joint that is not a slide or a hinge, a
-// degree of freedom or an actuator left unmapped, a control that is not an expression of the
-// inputs, parameters and constants.
+// actuator the model lacks (listing the model's), a ball joint, a free joint without its part or
+// with a part missing, a degree of freedom or an actuator left unmapped, a quantity or a control
+// that is not an expression of the state, inputs, parameters, constants and quantities above.
 // MuJoCo's compiler warnings go to stderr.
 [[nodiscard]] std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline);
 

@@ -378,7 +378,7 @@ Text Reader::coordinate(const YAML::Node& node, const std::string& what, const S
 // Joint and actuator names are checked against the model where it is loaded.
 Spec::Mujoco Reader::read_mujoco(const YAML::Node& mujoco, const Spec& spec, std::set<std::string>& taken) const {
   if (!mujoco.IsMap()) fail(mujoco, "mujoco must be a map with model, coordinates and actuators");
-  only_keys(mujoco, {"model", "coordinates", "actuators", "constants"}, "in mujoco");
+  only_keys(mujoco, {"model", "coordinates", "actuators", "constants", "quantities"}, "in mujoco");
   Spec::Mujoco result;
   result.where = at(mujoco);
   result.model = scalar(required(mujoco, "model", mujoco), "the MJCF model's file");
@@ -390,8 +390,13 @@ Spec::Mujoco Reader::read_mujoco(const YAML::Node& mujoco, const Spec& spec, std
     c.coordinate = coordinate(entry.first, "a mujoco coordinate", spec);
     if (!seen.insert(c.coordinate.text).second) throw Error(c.coordinate.where, "duplicate mujoco coordinate '" + c.coordinate.text + "'");
     if (entry.second.IsMap()) {
-      only_keys(entry.second, {"joint", "sign", "offset"}, "in the mujoco coordinate '" + c.coordinate.text + "'");
+      only_keys(entry.second, {"joint", "part", "sign", "offset"}, "in the mujoco coordinate '" + c.coordinate.text + "'");
       c.joint = scalar(required(entry.second, "joint", entry.first), "a joint name");
+      if (entry.second["part"]) {
+        c.part = scalar(entry.second["part"], "a free joint's part");
+        static const std::set<std::string> parts{"x", "y", "z", "roll", "pitch", "yaw"};
+        if (parts.count(c.part->text) == 0) fail(entry.second["part"], "a free joint's part is x, y, z, roll, pitch or yaw");
+      }
       if (entry.second["sign"]) {
         c.sign = scalar(entry.second["sign"], "a sign");
         if (c.sign->text != "1" && c.sign->text != "-1" && c.sign->text != "+1") fail(entry.second["sign"], "a sign is 1 or -1");
@@ -420,6 +425,14 @@ Spec::Mujoco Reader::read_mujoco(const YAML::Node& mujoco, const Spec& spec, std
       Text name = identifier(entry.first, "a constant");
       if (!taken.insert(name.text).second) throw Error(name.where, "duplicate name '" + name.text + "'");
       result.constants.push_back({std::move(name), scalar(entry.second, "a constant's value")});
+    }
+  }
+  if (const YAML::Node quantities = mujoco["quantities"]; quantities && !quantities.IsNull()) {
+    if (!quantities.IsMap()) fail(quantities, "mujoco quantities must be a map of name: expression");
+    for (const auto& entry : quantities) {
+      Text name = identifier(entry.first, "a quantity");
+      if (!taken.insert(name.text).second) throw Error(name.where, "duplicate name '" + name.text + "'");
+      result.quantities.push_back({std::move(name), scalar(entry.second, "a quantity's expression")});
     }
   }
   return result;

@@ -102,18 +102,20 @@ struct Spec {
     Text model;  // the MJCF file, relative to the spec's directory
     struct Coordinate {
       Text coordinate;              // of the spec
-      Text joint;                   // a slide or hinge joint of the model
+      Text joint;                   // a slide, hinge or free joint of the model
+      std::optional<Text> part;     // of a free joint: x, y, z, roll, pitch or yaw (ZYX angles)
       std::optional<Text> sign;     // q = sign * qpos + offset: 1 (default) or -1
       std::optional<Text> offset;   // a constant expression, default 0
     };
     std::vector<Coordinate> coordinates;  // every coordinate once
     struct Actuator {
       Text name;     // an actuator of the model
-      Text control;  // its ctrl: an expression of the inputs, parameters and constants
+      Text control;  // its ctrl: an expression of the state, inputs, parameters, constants and quantities
     };
     std::vector<Actuator> actuators;  // every actuator of the model
     SourceLocation actuators_where;
     std::vector<Parameter> constants;  // named numbers of the actuators' expressions (a mixer's)
+    std::vector<Parameter> quantities;  // named expressions of the controls, in order (a body's rates, torques)
   };
   std::optional<Mujoco> mujoco;
 };

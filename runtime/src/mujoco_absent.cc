@@ -12,7 +12,7 @@ MujocoPlant::MujocoPlant(const std::string& path) {
 MujocoPlant::~MujocoPlant() = default;
 std::vector<std::string> MujocoPlant::joints() const { return {}; }
 std::vector<std::string> MujocoPlant::actuators() const { return {}; }
-bool MujocoPlant::slide_or_hinge(int) const { return false; }
+MujocoPlant::JointKind MujocoPlant::kind(int) const { return JointKind::kBall; }
 int MujocoPlant::degrees_of_freedom() const { return 0; }
 const std::string& MujocoPlant::warnings() const {
   static const std::string none;

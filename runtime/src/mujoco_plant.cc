@@ -2,6 +2,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <csetjmp>
 #include <cmath>
 #include <cstdio>
@@ -58,6 +59,56 @@ void guarded(const std::string& path, const char* what, Call call) {
 
 constexpr int kMaxStepsPerSample = 100000;
 
+// A free joint's attitude as the ZYX Euler angles eta = (roll, pitch, yaw) of its quaternion,
+// R = Rz(yaw) Ry(pitch) Rx(roll) (body to world), and the body rates omega (MuJoCo's qvel of
+// the joint's rotation, in the body frame): omega = W eta', with W the rows (1, 0, -s_pitch),
+// (0, c_roll, s_roll c_pitch), (0, -s_roll, c_roll c_pitch).
+
+// MuJoCo's quaternion (w, x, y, z) of eta.
+void quaternion_of(const double* eta, double* quaternion) {
+  const double cr = std::cos(eta[0] / 2), sr = std::sin(eta[0] / 2), cp = std::cos(eta[1] / 2),
+               sp = std::sin(eta[1] / 2), cy = std::cos(eta[2] / 2), sy = std::sin(eta[2] / 2);
+  quaternion[0] = cr * cp * cy + sr * sp * sy;
+  quaternion[1] = sr * cp * cy - cr * sp * sy;
+  quaternion[2] = cr * sp * cy + sr * cp * sy;
+  quaternion[3] = cr * cp * sy - sr * sp * cy;
+}
+
+// eta of a quaternion, pitch within [-pi/2, pi/2], roll and yaw the turn nearest `near`'s (the
+// angles of the hold's start, so that a yaw past pi keeps counting).
+void euler_of(const double* quaternion, const double* near, double* eta) {
+  const double norm = std::sqrt(quaternion[0] * quaternion[0] + quaternion[1] * quaternion[1] +
+                                quaternion[2] * quaternion[2] + quaternion[3] * quaternion[3]);
+  const double w = quaternion[0] / norm, x = quaternion[1] / norm, y = quaternion[2] / norm, z = quaternion[3] / norm;
+  eta[0] = std::atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y));
+  eta[1] = std::asin(std::clamp(2 * (w * y - z * x), -1.0, 1.0));
+  eta[2] = std::atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
+  for (int k : {0, 2}) eta[k] += 2 * M_PI * std::round((near[k] - eta[k]) / (2 * M_PI));
+}
+
+// omega = W(eta) eta'.
+void body_rates(const double* eta, const double* rate, double* omega) {
+  const double cr = std::cos(eta[0]), sr = std::sin(eta[0]), cp = std::cos(eta[1]), sp = std::sin(eta[1]);
+  omega[0] = rate[0] - sp * rate[2];
+  omega[1] = cr * rate[1] + sr * cp * rate[2];
+  omega[2] = -sr * rate[1] + cr * cp * rate[2];
+}
+
+// eta' = W(eta)^-1 v (v = omega), or eta'' = W^-1 (omega' - W' eta') (v = omega', with eta').
+void euler_rates(const double* eta, const double* v, double* result, const double* rate = nullptr) {
+  const double cr = std::cos(eta[0]), sr = std::sin(eta[0]), cp = std::cos(eta[1]), sp = std::sin(eta[1]);
+  double b[3] = {v[0], v[1], v[2]};
+  if (rate != nullptr) {  // less W' eta', the derivative of W eta' at fixed eta'
+    const double roll = rate[0], pitch = rate[1], yaw = rate[2];
+    b[0] -= -cp * pitch * yaw;
+    b[1] -= -sr * roll * pitch + cr * cp * roll * yaw - sr * sp * pitch * yaw;
+    b[2] -= -cr * roll * pitch - sr * cp * roll * yaw - cr * sp * pitch * yaw;
+  }
+  result[0] = b[0] + (sr * b[1] + cr * b[2]) * sp / cp;
+  result[1] = cr * b[1] - sr * b[2];
+  result[2] = (sr * b[1] + cr * b[2]) / cp;
+}
+
 }  // namespace
 
 struct MujocoPlant::Model {
@@ -66,26 +117,98 @@ struct MujocoPlant::Model {
   mjData* data = nullptr;
   double timestep = 0;  // the model's own
   std::vector<Coordinate> coordinates;
+  std::vector<int> single;  // the coordinates of slides and hinges
+  struct FreeJoint {
+    int joint;
+    int coordinate[kFreeParts];  // of each part
+  };
+  std::vector<FreeJoint> free_joints;
   Mixer mixer;
   ~Model() {
     if (data != nullptr) mj_deleteData(data);
     if (model != nullptr) mj_deleteModel(model);
   }
+  // A free joint's parts and their rates in the spec's state.
+  void parts(const FreeJoint& f, const double* state, double* value, double* rate) const {
+    const std::size_t n = coordinates.size();
+    for (int p = 0; p < kFreeParts; ++p) {
+      const Coordinate& c = coordinates[static_cast<std::size_t>(f.coordinate[p])];
+      value[p] = (state[f.coordinate[p]] - c.offset) * c.sign;
+      rate[p] = state[n + static_cast<std::size_t>(f.coordinate[p])] * c.sign;
+    }
+  }
   // (q, q') into qpos, qvel, and the controls of u into ctrl; false where a control is not finite.
   bool set(const double* state, const double* input) const {
     const int n = static_cast<int>(coordinates.size());
-    for (int i = 0; i < n; ++i) {
+    for (int i : single) {
       const Coordinate& c = coordinates[static_cast<std::size_t>(i)];
       data->qpos[model->jnt_qposadr[c.joint]] = (state[i] - c.offset) * c.sign;
       data->qvel[model->jnt_dofadr[c.joint]] = state[n + i] * c.sign;
     }
-    mixer(input, data->ctrl);
+    for (const FreeJoint& f : free_joints) {
+      double value[kFreeParts], rate[kFreeParts];
+      parts(f, state, value, rate);
+      double* qpos = data->qpos + model->jnt_qposadr[f.joint];
+      double* qvel = data->qvel + model->jnt_dofadr[f.joint];
+      std::copy(value, value + 3, qpos);
+      quaternion_of(value + 3, qpos + 3);
+      std::copy(rate, rate + 3, qvel);
+      body_rates(value + 3, rate + 3, qvel + 3);
+    }
+    mixer(state, input, data->ctrl);
     for (int a = 0; a < model->nu; ++a) {
       if (!std::isfinite(data->ctrl[a])) return false;
     }
     data->time = 0;
     for (int w = 0; w < mjNWARNING; ++w) data->warning[w].number = 0;
     return true;
+  }
+  // (q, q') from qpos, qvel; `state` holds the state that set() was given, whose angles pick
+  // the turn of roll and yaw.
+  void get(double* state) const {
+    const int n = static_cast<int>(coordinates.size());
+    for (int i : single) {
+      const Coordinate& c = coordinates[static_cast<std::size_t>(i)];
+      state[i] = data->qpos[model->jnt_qposadr[c.joint]] * c.sign + c.offset;
+      state[n + i] = data->qvel[model->jnt_dofadr[c.joint]] * c.sign;
+    }
+    for (const FreeJoint& f : free_joints) {
+      double near[kFreeParts], ignored[kFreeParts], value[kFreeParts], rate[kFreeParts];
+      parts(f, state, near, ignored);
+      const double* qpos = data->qpos + model->jnt_qposadr[f.joint];
+      const double* qvel = data->qvel + model->jnt_dofadr[f.joint];
+      std::copy(qpos, qpos + 3, value);
+      euler_of(qpos + 3, near + 3, value + 3);
+      std::copy(qvel, qvel + 3, rate);
+      euler_rates(value + 3, qvel + 3, rate + 3);
+      scatter(f, value, rate, state);
+    }
+  }
+  // q'' from qacc at the state set() was given.
+  void accelerations(const double* state, double* result) const {
+    for (int i : single) {
+      const Coordinate& c = coordinates[static_cast<std::size_t>(i)];
+      result[i] = data->qacc[model->jnt_dofadr[c.joint]] * c.sign;
+    }
+    for (const FreeJoint& f : free_joints) {
+      double value[kFreeParts], rate[kFreeParts], acceleration[kFreeParts];
+      parts(f, state, value, rate);
+      const double* qacc = data->qacc + model->jnt_dofadr[f.joint];
+      std::copy(qacc, qacc + 3, acceleration);
+      euler_rates(value + 3, qacc + 3, acceleration + 3, rate + 3);
+      for (int p = 0; p < kFreeParts; ++p) {
+        result[f.coordinate[p]] = acceleration[p] * coordinates[static_cast<std::size_t>(f.coordinate[p])].sign;
+      }
+    }
+  }
+  // A free joint's parts and rates back into the spec's state.
+  void scatter(const FreeJoint& f, const double* value, const double* rate, double* state) const {
+    const std::size_t n = coordinates.size();
+    for (int p = 0; p < kFreeParts; ++p) {
+      const Coordinate& c = coordinates[static_cast<std::size_t>(f.coordinate[p])];
+      state[f.coordinate[p]] = value[p] * c.sign + c.offset;
+      state[n + static_cast<std::size_t>(f.coordinate[p])] = rate[p] * c.sign;
+    }
   }
   // A constraint the spec cannot have acted (contact, say): hofa::Error.
   void no_constraint_forces() const {
@@ -128,9 +251,12 @@ std::vector<std::string> MujocoPlant::joints() const { return names(model_->mode
 
 std::vector<std::string> MujocoPlant::actuators() const { return names(model_->model, mjOBJ_ACTUATOR, model_->model->nu); }
 
-bool MujocoPlant::slide_or_hinge(int joint) const {
-  const int type = model_->model->jnt_type[joint];
-  return type == mjJNT_SLIDE || type == mjJNT_HINGE;
+MujocoPlant::JointKind MujocoPlant::kind(int joint) const {
+  switch (model_->model->jnt_type[joint]) {
+    case mjJNT_FREE: return JointKind::kFree;
+    case mjJNT_BALL: return JointKind::kBall;
+    default: return JointKind::kSlideOrHinge;
+  }
 }
 
 int MujocoPlant::degrees_of_freedom() const { return model_->model->nv; }
@@ -170,8 +296,26 @@ int MujocoPlant::steps_per_sample(double h) const {
 }
 
 void MujocoPlant::map(std::vector<Coordinate> coordinates, Mixer mixer) {
-  model_->coordinates = std::move(coordinates);
-  model_->mixer = std::move(mixer);
+  Model& m = *model_;
+  m.coordinates = std::move(coordinates);
+  m.single.clear();
+  m.free_joints.clear();
+  for (std::size_t i = 0; i < m.coordinates.size(); ++i) {
+    const Coordinate& c = m.coordinates[i];
+    if (c.part < 0) {
+      m.single.push_back(static_cast<int>(i));
+      continue;
+    }
+    auto f = std::find_if(m.free_joints.begin(), m.free_joints.end(), [&](const Model::FreeJoint& j) { return j.joint == c.joint; });
+    if (f == m.free_joints.end()) f = m.free_joints.insert(f, {c.joint, {-1, -1, -1, -1, -1, -1}});
+    f->coordinate[c.part] = static_cast<int>(i);
+  }
+  for (const Model::FreeJoint& f : m.free_joints) {
+    if (std::count(f.coordinate, f.coordinate + kFreeParts, -1) > 0) {
+      throw Error({m.path, 0, 0}, "the free joint '" + joints()[static_cast<std::size_t>(f.joint)] + "' is mapped in part");
+    }
+  }
+  m.mixer = std::move(mixer);
 }
 
 bool MujocoPlant::accelerations(const double* state, const double* input, double* accelerations) {
@@ -179,10 +323,7 @@ bool MujocoPlant::accelerations(const double* state, const double* input, double
   if (!m.set(state, input)) return false;
   guarded(m.path, "in mj_forward", [&] { mj_forward(m.model, m.data); });
   m.no_constraint_forces();
-  for (std::size_t i = 0; i < m.coordinates.size(); ++i) {
-    const Coordinate& c = m.coordinates[i];
-    accelerations[i] = m.data->qacc[m.model->jnt_dofadr[c.joint]] * c.sign;
-  }
+  m.accelerations(state, accelerations);
   return true;
 }
 
@@ -203,11 +344,7 @@ void MujocoPlant::advance(const double* input, double h, double* state) {
     for (int i = 0; i < 2 * n; ++i) state[i] = std::nan("");
     return;
   }
-  for (int i = 0; i < n; ++i) {
-    const Coordinate& c = m.coordinates[static_cast<std::size_t>(i)];
-    state[i] = m.data->qpos[m.model->jnt_qposadr[c.joint]] * c.sign + c.offset;
-    state[n + i] = m.data->qvel[m.model->jnt_dofadr[c.joint]] * c.sign;
-  }
+  m.get(state);
 }
 
 std::string MujocoPlant::description(double h) const {

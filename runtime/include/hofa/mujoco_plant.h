@@ -1,8 +1,11 @@
 // An MJCF model as the plant of a second-order spec (docs/design.md §2 "A MuJoCo plant"):
-// coordinate i is sign_i qpos_j + offset_i of a slide or hinge joint j, q_i' and q_i'' are
-// sign_i times its qvel and qacc, and the actuators' controls are a function of the spec's
-// inputs (the mixer). hofa check compares its forward dynamics with the spec's; hofa sim flies
-// the law in it, by MuJoCo's RK4 at a step that divides the sample period.
+// coordinate i is sign_i p + offset_i, where p is a slide's or a hinge's qpos, or a part of a
+// free joint: a component of its position or one of the ZYX Euler angles of its quaternion
+// (R = Rz(yaw) Ry(pitch) Rx(roll)). q_i' and q_i'' follow: a joint's qvel and qacc, the Euler
+// rates W^-1 omega of the body rates omega, the Euler accelerations W^-1 (omega' - W' eta').
+// The actuators' controls are a function of the spec's state and inputs (the mixer). hofa check
+// compares its forward dynamics with the spec's; hofa sim flies the law in it, by MuJoCo's RK4
+// at a step that divides the sample period.
 //
 // Built with MuJoCo (Debian libmujoco-dev) where CMake finds it; without, the constructor throws
 // hofa::Error saying what is missing. MuJoCo's error and warning handlers are the process's:
@@ -26,12 +29,13 @@ class MujocoPlant final : public ExternalPlant {
   MujocoPlant(const MujocoPlant&) = delete;
   MujocoPlant& operator=(const MujocoPlant&) = delete;
 
-  // The model as loaded: its joints and actuators by name (in the model's order), whether a
-  // joint is a slide or a hinge (one degree of freedom, the only kinds a coordinate maps to),
-  // and its degrees of freedom in all.
+  // The model as loaded: its joints and actuators by name (in the model's order), a joint's kind
+  // (a slide or a hinge is one coordinate, a free joint six parts, a ball joint none), and its
+  // degrees of freedom in all.
   [[nodiscard]] std::vector<std::string> joints() const;
   [[nodiscard]] std::vector<std::string> actuators() const;
-  [[nodiscard]] bool slide_or_hinge(int joint) const;
+  enum class JointKind { kSlideOrHinge, kFree, kBall };
+  [[nodiscard]] JointKind kind(int joint) const;
   [[nodiscard]] int degrees_of_freedom() const;
   // MuJoCo's compiler warnings on loading it (one line), or "".
   [[nodiscard]] const std::string& warnings() const;
@@ -43,13 +47,17 @@ class MujocoPlant final : public ExternalPlant {
   // hofa::Error past 1e5.
   [[nodiscard]] int steps_per_sample(double h) const;
 
+  // The parts of a free joint, in qpos order: x, y, z, then the ZYX angles roll, pitch, yaw.
+  static constexpr int kFreeParts = 6;
   struct Coordinate {
     int joint;
     double sign, offset;
+    int part = -1;  // of a free joint, 0 to 5; -1 for a slide or a hinge
   };
-  // ctrl (one per actuator, in the model's order) of the spec's inputs.
-  using Mixer = std::function<void(const double* input, double* controls)>;
-  // The spec's coordinates (every degree of freedom of the model once) and the mixer.
+  // ctrl (one per actuator, in the model's order) of the spec's state (q, q') and inputs.
+  using Mixer = std::function<void(const double* state, const double* input, double* controls)>;
+  // The spec's coordinates (every degree of freedom of the model once: a free joint's six parts
+  // all) and the mixer.
   void map(std::vector<Coordinate> coordinates, Mixer mixer);
 
   // q'' at the state (q, q') under the input u (mj_forward); false where a control is not
