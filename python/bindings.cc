@@ -135,11 +135,9 @@ py::dict summary(const Pipeline& pipeline) {
 class CompiledLawObject {
  public:
   CompiledLawObject(const std::string& path, const BudgetLimits& limits)
-      : pipeline_(new Pipeline(watched_pipeline(path, law_options(), limits))), law_(load_law(*pipeline_)) {
-    Eigen::VectorXd lower, upper;
-    read_limits(*pipeline_, lower, upper);
-    settings_ = spec_settings(*pipeline_, detail::kDefaultGuardMargin, lower, upper);
-  }
+      : pipeline_(new Pipeline(watched_pipeline(path, law_options(), limits))),
+        settings_(spec_settings(*pipeline_, detail::kDefaultGuardMargin)),
+        law_(load_law(*pipeline_)) {}
 
   const Pipeline& pipeline() const { return *pipeline_; }
   const Law& law() const { return law_; }
@@ -167,8 +165,8 @@ class CompiledLawObject {
 
  private:
   std::unique_ptr<const Pipeline> pipeline_;
+  LoopSettings settings_;  // before the law: a bad limit is refused before the compile
   Law law_;
-  LoopSettings settings_;
 };
 
 // hofa::Error as hofa.SpecError (a place in a file is to blame) or else hofa.OptionError (the
@@ -301,8 +299,8 @@ py::dict simulate_law(CompiledLawObject& law, const std::string& controller, con
   // With the interpreter's lock held: the spec's values are read through GiNaC, which is not
   // thread-safe.
   check_sim_options(arguments);
-  const SimulationOptions options = simulation_options(law.pipeline(), arguments);
-  const RunReport report = simulate_controllers(law.pipeline(), law.law(), arguments, options, {controller});
+  const RunReport report =
+      simulate_controllers(law.pipeline(), law.law(), arguments, simulation_setup(law.pipeline(), arguments), {controller});
   const Trajectory& t = report.runs.at(0).trajectory;
   const auto matrix = [](const Eigen::MatrixXd& m) { return Array({m.rows(), m.cols()}, m.data()); };
   py::dict result;

@@ -238,10 +238,9 @@ std::string check_against_mujoco(const Pipeline& pipeline, MujocoPlant& plant, c
 std::string check_against_mujoco(const std::string& spec_path, const BudgetLimits& limits) {
   const Pipeline pipeline = watched_pipeline(spec_path, law_options(), limits);
   const std::shared_ptr<MujocoPlant> plant = mujoco_plant(pipeline);  // checked before the law is compiled
-  Eigen::VectorXd lower, upper;
-  read_limits(pipeline, lower, upper);
+  const LoopSettings settings = spec_settings(pipeline, detail::kDefaultGuardMargin);
   const Law law = load_law(pipeline);
-  return check_against_mujoco(pipeline, *plant, law, spec_settings(pipeline, detail::kDefaultGuardMargin, lower, upper));
+  return check_against_mujoco(pipeline, *plant, law, settings);
 }
 
 }  // namespace hofa

@@ -91,8 +91,9 @@ Law load_law(const Pipeline& pipeline, LawForm form) {
   return law;
 }
 
-LoopSettings spec_settings(const Pipeline& pipeline, double margin, const Eigen::VectorXd& lower,
-                           const Eigen::VectorXd& upper) {
+LoopSettings spec_settings(const Pipeline& pipeline, double margin) {
+  Eigen::VectorXd lower, upper;
+  read_limits(pipeline, lower, upper);
   const auto vector = [](const std::vector<double>& values) {
     return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())));
   };
@@ -203,8 +204,9 @@ void check_sim_options(const SimArguments& arguments) {
   check_outputs({&arguments.csv, &arguments.json, &arguments.plot}, arguments.plot);
 }
 
-SimulationOptions simulation_options(const Pipeline& pipeline, const SimArguments& arguments) {
-  SimulationOptions options;
+SimulationSetup simulation_setup(const Pipeline& pipeline, const SimArguments& arguments) {
+  SimulationSetup setup;
+  SimulationOptions& options = setup.options;
   options.duration = arguments.duration.value_or(pipeline.spec.simulation.duration.value_or(10.0));
   options.rate = arguments.rate;
   options.continuous = arguments.continuous;
@@ -218,8 +220,9 @@ SimulationOptions simulation_options(const Pipeline& pipeline, const SimArgument
     options.plant = mujoco_plant(pipeline);
     (void)options.plant->description(1 / options.rate);  // its steps a sample, checked
   }
-  (void)initial_state(pipeline);  // checked before anything is compiled
-  return options;
+  setup.start = initial_state(pipeline);
+  setup.settings = spec_settings(pipeline, arguments.guard_margin);
+  return setup;
 }
 
 std::vector<std::string> sim_controllers(const SimArguments& arguments) {
@@ -230,15 +233,13 @@ std::vector<std::string> sim_controllers(const SimArguments& arguments) {
 }
 
 RunReport simulate_controllers(const Pipeline& pipeline, const Law& law, const SimArguments& arguments,
-                               const SimulationOptions& options, const std::vector<std::string>& controllers) {
-  const Eigen::VectorXd x0 = initial_state(pipeline);
-  Eigen::VectorXd lower, upper;
-  read_limits(pipeline, lower, upper);
-  const LoopSettings settings = spec_settings(pipeline, arguments.guard_margin, lower, upper);
+                               const SimulationSetup& setup, const std::vector<std::string>& controllers) {
+  const SimulationOptions& options = setup.options;
+  const LoopSettings& settings = setup.settings;
   RunReport report = report_for(law, pipeline, options);
   report.limited = settings.limited();
-  report.input_lower.assign(lower.data(), lower.data() + lower.size());
-  report.input_upper.assign(upper.data(), upper.data() + upper.size());
+  report.input_lower.assign(settings.input_lower.data(), settings.input_lower.data() + settings.input_lower.size());
+  report.input_upper.assign(settings.input_upper.data(), settings.input_upper.data() + settings.input_upper.size());
   if (options.plant) {
     report.plant = "mujoco";
     std::ostringstream mode;
@@ -251,7 +252,7 @@ RunReport simulate_controllers(const Pipeline& pipeline, const Law& law, const S
   for (std::size_t i = 0; i < controllers.size(); ++i) {
     Run run;
     run.controller = controllers[i];
-    run.trajectory = simulate(law, *made[i], settings, x0, options);
+    run.trajectory = simulate(law, *made[i], settings, setup.start, options);
     check_reference_finite(pipeline, arguments.spec_path, run.trajectory, report.output_names);
     run.metrics = output_metrics(run.trajectory);
     report.runs.push_back(std::move(run));
@@ -262,11 +263,9 @@ RunReport simulate_controllers(const Pipeline& pipeline, const Law& law, const S
 int run_sim(const SimArguments& arguments) {
   check_sim_options(arguments);
   const Pipeline pipeline = watched_pipeline(arguments.spec_path, law_options(), arguments.limits);
-  const SimulationOptions options = simulation_options(pipeline, arguments);
-  Eigen::VectorXd lower, upper;
-  read_limits(pipeline, lower, upper);  // refused before the compile
+  const SimulationSetup setup = simulation_setup(pipeline, arguments);  // refused before the compile
   const Law law = load_law(pipeline);
-  const RunReport report = simulate_controllers(pipeline, law, arguments, options, sim_controllers(arguments));
+  const RunReport report = simulate_controllers(pipeline, law, arguments, setup, sim_controllers(arguments));
   std::cout << metrics_table(report) << std::flush;
   if (!arguments.csv.empty()) write_csv(arguments.csv, law, report.runs[0]);
   if (!arguments.json.empty()) write_output(arguments.json, metrics_json(report));

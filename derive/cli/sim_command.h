@@ -39,18 +39,25 @@ struct SimArguments {
 // there, the others' whole); throws hofa::Error for bad input.
 int run_sim(const SimArguments& arguments);
 
+// What a run takes beside the law: its options (size, rate, conditions and plant checked), the
+// spec's start and the loop's settings (spec_settings with the arguments' guard margin).
+struct SimulationSetup {
+  SimulationOptions options;
+  Eigen::VectorXd start;
+  LoopSettings settings;
+};
+
 // The steps of run_sim, for a caller that keeps the law (the Python module):
 // the options alone, before anything is derived or written;
 void check_sim_options(const SimArguments& arguments);
-// the run's options for the spec (its size, rate and conditions checked, and its start);
-[[nodiscard]] SimulationOptions simulation_options(const Pipeline& pipeline, const SimArguments& arguments);
+// the run's setup for the spec, before anything is compiled;
+[[nodiscard]] SimulationSetup simulation_setup(const Pipeline& pipeline, const SimArguments& arguments);
 // the controllers it runs: hofa, then the baseline, then the paper form;
 [[nodiscard]] std::vector<std::string> sim_controllers(const SimArguments& arguments);
-// each controller's run from the spec's start under the law (load_law of the pipeline), as
-// the report that hofa sim prints and writes.
+// each controller's run under the law (load_law of the pipeline), as the report that hofa sim
+// prints and writes.
 [[nodiscard]] RunReport simulate_controllers(const Pipeline& pipeline, const Law& law, const SimArguments& arguments,
-                                             const SimulationOptions& options,
-                                             const std::vector<std::string>& controllers);
+                                             const SimulationSetup& setup, const std::vector<std::string>& controllers);
 
 // The spec's pipeline under the command line's watchdog (Budget::arm_watchdog), disarmed once
 // it is built or has thrown.
@@ -71,9 +78,9 @@ void check_outputs(const std::vector<const std::string*>& paths, const std::stri
 [[nodiscard]] Law load_law(const Pipeline& pipeline, LawForm form = LawForm::c);
 
 // The loop's settings from the spec, which the compiled law does not embed: its parameter
-// values and gains, with the guard margin and the input limits.
-[[nodiscard]] LoopSettings spec_settings(const Pipeline& pipeline, double margin, const Eigen::VectorXd& lower,
-                                         const Eigen::VectorXd& upper);
+// values and gains, with the guard margin and the input limits (read_limits). Throws
+// hofa::Error for a bound that read_limits refuses or a gain that does not fit a double.
+[[nodiscard]] LoopSettings spec_settings(const Pipeline& pipeline, double margin);
 
 // A value a user typed: finite and positive, or hofa::Error naming the option.
 void require_positive(double value, const char* option);

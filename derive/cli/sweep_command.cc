@@ -205,11 +205,9 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
   conditions.observer = arguments.observer;
   options_.simulation.effects = read_effects(pipeline, conditions, options_.simulation.rate, false);
   start_ = initial_state(pipeline);
-  Eigen::VectorXd lower, upper;
-  read_limits(pipeline, lower, upper);
+  settings_ = spec_settings(pipeline, arguments.guard_margin);  // refused before the compile
   law_.emplace(load_law(pipeline, form));
   const Law& law = *law_;
-  settings_ = spec_settings(pipeline, arguments.guard_margin, lower, upper);
   if (arguments.tolerance) options_.tolerance.assign(static_cast<std::size_t>(law.outputs()), *arguments.tolerance);
 
   std::vector<std::string> controllers{"hofa"};
