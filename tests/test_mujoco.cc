@@ -346,7 +346,7 @@ TEST(Mujoco, TheSixDofRigidBodyIsCheckedThroughItsFreeJoint) {
                "diaginertia=\"1e-5 1e-5 1e-5\"/></body><site name=\"rotor1\""));
   const hofa_test::Run part = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
   EXPECT_EQ(part.status, 1);
-  EXPECT_EQ(part.err, "bad.yaml:38:3: error: the free joint 'root' of quadrotor_6dof_rigid.xml needs all six parts mapped "
+  EXPECT_EQ(part.err, "bad.yaml:40:16: error: the free joint 'root' of quadrotor_6dof_rigid.xml needs all six parts mapped "
                       "(missing: yaw)\n");
   // The literature's attitude (quadrotor_6dof.yaml: phi'' = ((Iy - Iz)/Ix) theta' psi' + tau_phi/Ix,
   // its drag made the model's), its torques mixed straight into the rotors, against the rigid body.
@@ -378,8 +378,11 @@ TEST(Mujoco, AYawPastPiKeepsCounting) {
                                         "psi: {characteristic: (s+4)^2, reference: 0.5*t}");
   const hofa_test::Run own = run_hofa("sim bad.yaml --json own.json", dir, cache(dir));
   const hofa_test::Run mujoco = run_hofa("sim bad.yaml --plant mujoco --json mujoco.json --csv mujoco.csv", dir, cache(dir));
+  const hofa_test::Run again = run_hofa("sim bad.yaml --plant mujoco --csv again.csv", dir, cache(dir));
   ASSERT_EQ(own.status, 0) << own.err;
   ASSERT_EQ(mujoco.status, 0) << mujoco.err;
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(slurp(dir / "mujoco.csv"), slurp(dir / "again.csv"));  // the mixer's sums in one order in every run
   for (const std::string y : {"x", "y", "z", "psi"}) {
     const double own_deviation = deviation(slurp(dir / "own.json"), y);
     EXPECT_LE(deviation(slurp(dir / "mujoco.json"), y), 2 * own_deviation) << y;
@@ -392,5 +395,106 @@ TEST(Mujoco, AYawPastPiKeepsCounting) {
   ASSERT_GE(row.size(), 7u);
   EXPECT_NEAR(row[0], 10, 1e-9);
   EXPECT_NEAR(row[6], 5, 1e-3);
+  fs::remove_all(dir);
+}
+
+// The mapping's sign and offset on free parts, both ways: x mirrored (its dynamics written for
+// -x) and z raised by 2 m. The check holds, and the flight is the own plant's, z and all.
+TEST(Mujoco, FreePartsTakeSignsAndOffsets) {
+  std::string spec = slurp(kModels / "quadrotor_6dof_rigid.yaml");
+  spec = replaced(spec, "x: -(k/m)*x' + (cos(phi)", "x: -(k/m)*x' - (cos(phi)");
+  spec = replaced(spec, "x: {joint: root, part: x}", "x: {joint: root, part: x, sign: -1}");
+  spec = replaced(spec, "z: {joint: root, part: z}", "z: {joint: root, part: z, offset: 2}");
+  const fs::path dir = with_model("mujoco_free_signs", spec, "quadrotor_6dof_rigid.xml", "");
+  const hofa_test::Run check = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
+  ASSERT_EQ(check.status, 0) << check.err;
+  EXPECT_LT(largest_difference(check.out), 1e-10);
+  const hofa_test::Run own = run_hofa("sim bad.yaml --json own.json --csv own.csv", dir, cache(dir));
+  const hofa_test::Run mujoco = run_hofa("sim bad.yaml --plant mujoco --json mujoco.json --csv mujoco.csv", dir, cache(dir));
+  ASSERT_EQ(own.status, 0) << own.err;
+  ASSERT_EQ(mujoco.status, 0) << mujoco.err;
+  for (const std::string y : {"x", "y", "z", "psi"}) {
+    EXPECT_LE(deviation(slurp(dir / "mujoco.json"), y), 2 * deviation(slurp(dir / "own.json"), y)) << y;
+  }
+  const auto last_row = [](const std::string& csv) {  // t, then the state
+    std::istringstream last(csv.substr(csv.rfind('\n', csv.size() - 2) + 1));
+    std::vector<double> row;
+    for (std::string cell; std::getline(last, cell, ',');) row.push_back(std::strtod(cell.c_str(), nullptr));
+    return row;
+  };
+  const std::vector<double> own_end = last_row(slurp(dir / "own.csv")), mujoco_end = last_row(slurp(dir / "mujoco.csv"));
+  ASSERT_GE(mujoco_end.size(), 7u);
+  for (std::size_t i = 1; i <= 6; ++i) EXPECT_NEAR(mujoco_end[i], own_end[i], 1e-3) << i;
+  fs::remove_all(dir);
+}
+
+// A free body and slides in one model: carts w and v on rails beside the quadrotor, each driven
+// by its motor, w's body before the free one (whose qpos and qvel then start at 1) and v's after
+// (its qpos at 8, its qvel at 7), each damped so that the check reads its velocity.
+TEST(Mujoco, AFreeJointBesideASlideMapsBoth) {
+  std::string spec = slurp(kModels / "quadrotor_6dof_rigid.yaml");
+  spec = replaced(spec, "coordinates: [x, y, z, phi, theta, psi]", "coordinates: [x, y, z, phi, theta, psi, w, v]");
+  spec = replaced(spec, "inputs: [F, nu_phi, nu_theta, nu_psi]", "inputs: [F, nu_phi, nu_theta, nu_psi, u_w, u_v]");
+  spec = replaced(spec, "  psi: nu_psi\n", "  psi: nu_psi\n  w: -0.4*w' + u_w/0.5\n  v: -1.2*v' + u_v/0.25\n");
+  spec = replaced(spec, "z2: [z, phi, theta, psi]", "z2: [z, phi, theta, psi, w, v]");
+  spec = replaced(spec, "uz1: [F, nu_psi]", "uz1: [F, nu_psi, u_w, u_v]");
+  spec = replaced(spec, "psi: {characteristic: (s+4)^2, reference: 0.2*sin(0.5*t)}",
+                  "psi: {characteristic: (s+4)^2, reference: 0.2*sin(0.5*t)}\n  w: {characteristic: (s+4)^2, reference: sin(t)}\n"
+                  "  v: {characteristic: (s+5)^2, reference: cos(t)}");
+  spec = replaced(spec, "    psi: {joint: root, part: yaw}", "    psi: {joint: root, part: yaw}\n    w: rail\n    v: rail2");
+  spec = replaced(spec, "    rotor4:", "    cart: u_w\n    cart2: u_v\n    rotor4:");
+  std::string model = slurp(kModels / "quadrotor_6dof_rigid.xml");
+  model = replaced(model, "<worldbody>", "<worldbody>\n    <body name=\"cart\" pos=\"0 5 0\"><joint name=\"rail\" type=\"slide\" "
+                                         "axis=\"1 0 0\" damping=\"0.2\"/><inertial pos=\"0 0 0\" mass=\"0.5\" diaginertia=\"1e-3 1e-3 1e-3\"/></body>");
+  model = replaced(model, "</worldbody>", "  <body name=\"cart2\" pos=\"0 -5 0\"><joint name=\"rail2\" type=\"slide\" "
+                                          "axis=\"1 0 0\" damping=\"0.3\"/><inertial pos=\"0 0 0\" mass=\"0.25\" diaginertia=\"1e-3 1e-3 1e-3\"/></body>\n  </worldbody>");
+  model = replaced(model, "<actuator>", "<actuator>\n    <motor name=\"cart\" joint=\"rail\"/><motor name=\"cart2\" joint=\"rail2\"/>");
+  const fs::path dir = with_model("mujoco_free_slide", spec, "quadrotor_6dof_rigid.xml", model);
+  const hofa_test::Run check = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
+  ASSERT_EQ(check.status, 0) << check.err;
+  EXPECT_LT(largest_difference(check.out), 1e-10);
+  const hofa_test::Run own = run_hofa("sim bad.yaml --json own.json", dir, cache(dir));
+  const hofa_test::Run mujoco = run_hofa("sim bad.yaml --plant mujoco --json mujoco.json", dir, cache(dir));
+  ASSERT_EQ(own.status, 0) << own.err;
+  ASSERT_EQ(mujoco.status, 0) << mujoco.err;
+  for (const std::string y : {"x", "y", "z", "psi", "w", "v"}) {
+    const double own_deviation = deviation(slurp(dir / "own.json"), y);
+    EXPECT_GT(own_deviation, 0) << y;
+    EXPECT_LE(deviation(slurp(dir / "mujoco.json"), y), 2 * own_deviation) << y;
+  }
+  // A ball joint is refused by name, mapped or not.
+  write_file(dir / "quadrotor_6dof_rigid.xml", replaced(model, "type=\"slide\" axis=\"1 0 0\" damping=\"0.2\"", "type=\"ball\""));
+  const hofa_test::Run ball = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
+  EXPECT_EQ(ball.status, 1);
+  EXPECT_NE(ball.err.find("error: 'rail' is a ball joint (a coordinate is a slide's or a hinge's position, or a part of a "
+                          "free joint)"), std::string::npos) << ball.err;
+  write_file(dir / "unmapped.yaml", slurp(kModels / "quadrotor_6dof_rigid.yaml"));
+  const hofa_test::Run unmapped = run_hofa("check unmapped.yaml --plant mujoco", dir, cache(dir));
+  EXPECT_EQ(unmapped.status, 1);
+  EXPECT_EQ(unmapped.err, "unmapped.yaml:38:3: error: 'rail' of quadrotor_6dof_rigid.xml is a ball joint, which hofa does "
+                          "not map (a spec names its angles: give the body hinges or a free joint)\n");
+  fs::remove_all(dir);
+}
+
+// The mixer's errors: a control that is not finite names its actuator and the whole point, and
+// a chain of quantities costs its length (each is evaluated once, not expanded in the next).
+TEST(Mujoco, TheMixersQuantitiesAndControlsAreEvaluatedStepByStep) {
+  const fs::path dir = with_rigid_model("mujoco_mixer", "rotor1: F/4", "rotor1: sqrt(x) + F/4");
+  const hofa_test::Run root = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
+  EXPECT_EQ(root.status, 1);
+  EXPECT_NE(root.err.find("bad.yaml:58:13: error: the control of 'rotor1' is not finite at x = -"), std::string::npos) << root.err;
+  EXPECT_NE(root.err.find(", psi' = "), std::string::npos) << root.err;  // the state, then the inputs
+  EXPECT_NE(root.err.find(", nu_psi = "), std::string::npos) << root.err;
+  // h_k = h_(k-1) + sin(h_(k-1)), 40 deep: 2^40 terms expanded.
+  std::string chain = "    h0: psi'\n";
+  for (int k = 1; k <= 40; ++k) {
+    chain += "    h" + std::to_string(k) + ": h" + std::to_string(k - 1) + " + sin(h" + std::to_string(k - 1) + ")\n";
+  }
+  std::string spec = replaced(slurp(kModels / "quadrotor_6dof_rigid.yaml"), "  quantities:\n", "  quantities:\n" + chain);
+  spec = replaced(spec, "tau_z: Iz*r_rate", "tau_z: h40/10^30 + Iz*r_rate");
+  write_file(dir / "bad.yaml", spec);
+  const hofa_test::Run deep = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
+  ASSERT_EQ(deep.status, 0) << deep.err;
+  EXPECT_LT(largest_difference(deep.out), 1e-10);
   fs::remove_all(dir);
 }

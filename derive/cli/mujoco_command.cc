@@ -37,13 +37,25 @@ int find_named(const std::vector<std::string>& names, const Text& name, const st
   return static_cast<int>(found - names.begin());
 }
 
+// An expression of the mixer compiled in `variables`, or hofa::Error at `where`.
+std::shared_ptr<const CompiledExpression> compiled(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& variables,
+                                                   const SourceLocation& where, const std::string& what) {
+  try {
+    return std::make_shared<const CompiledExpression>(e, variables);
+  } catch (const std::exception& failure) {  // a name it cannot evaluate, CLN's overflow, a pole
+    throw Error(where, what + " hofa cannot evaluate: " + failure.what());
+  }
+}
+
 // The mixer: each actuator's control as an expression of the state (q, q') and the inputs, at
 // the parameters' and the constants' values, through the quantities, compiled for run time.
+// Each quantity is a variable of those below it, evaluated once a call (so that a chain of
+// quantities is as long as it is written, not its expansion).
 MujocoPlant::Mixer mixer(const Pipeline& pipeline, const Spec::Mujoco& m, const std::vector<std::string>& actuators,
                          const std::string& file) {
   const Model& model = pipeline.model;
   Vocabulary vocabulary;
-  std::vector<GiNaC::symbol> variables;  // the state, coordinates fastest, then the inputs
+  std::vector<GiNaC::symbol> variables;  // the state, coordinates fastest, the inputs, then the quantities
   for (int k = 0; k < 2; ++k) {
     for (const std::vector<GiNaC::symbol>& q : model.q) variables.push_back(q[static_cast<std::size_t>(k)]);
   }
@@ -61,27 +73,30 @@ MujocoPlant::Mixer mixer(const Pipeline& pipeline, const Spec::Mujoco& m, const 
     vocabulary.add(c.name.text, {GiNaC::numeric(value)});
   }
   vocabulary.context = "in a quantity (an expression of the state, inputs, parameters, constants and the quantities above it)";
-  for (const Spec::Parameter& q : m.quantities) vocabulary.add(q.name.text, {parse_expression(q.value.text, q.value.where, vocabulary)});
+  std::vector<std::shared_ptr<const CompiledExpression>> quantities;
+  for (const Spec::Parameter& q : m.quantities) {
+    const GiNaC::ex e = parse_expression(q.value.text, q.value.where, vocabulary);
+    quantities.push_back(compiled(e, variables, q.value.where, "a quantity"));
+    variables.push_back(GiNaC::symbol(q.name.text));
+    vocabulary.add(q.name.text, {variables.back()});
+  }
   vocabulary.context = "in an actuator's control (an expression of the state, inputs, parameters, constants and quantities)";
   std::vector<std::shared_ptr<const CompiledExpression>> controls(actuators.size());
   for (const Spec::Mujoco::Actuator& a : m.actuators) {
     const int i = find_named(actuators, a.name, "an actuator", file);
     const GiNaC::ex e = parse_expression(a.control.text, a.control.where, vocabulary);
-    try {
-      controls[static_cast<std::size_t>(i)] = std::make_shared<const CompiledExpression>(e, variables);
-    } catch (const std::exception& failure) {  // a name it cannot evaluate, CLN's overflow, a pole
-      throw Error(a.control.where, std::string("a control hofa cannot evaluate: ") + failure.what());
-    }
+    controls[static_cast<std::size_t>(i)] = compiled(e, variables, a.control.where, "a control");
   }
   for (std::size_t i = 0; i < actuators.size(); ++i) {
     if (!controls[i]) throw Error(m.actuators_where, "the actuator '" + actuators[i] + "' of " + file + " has no control");
   }
   const std::size_t size = 2 * model.coordinate_names.size(), inputs = model.input_names.size();
-  return [controls, size, inputs](const double* state, const double* u, double* ctrl) {
-    double values[3 * 16];  // at most 16 coordinates, as many inputs
-    std::copy(state, state + size, values);
-    std::copy(u, u + inputs, values + size);
-    for (std::size_t i = 0; i < controls.size(); ++i) ctrl[i] = (*controls[i])(values);
+  return [quantities, controls, size, inputs](const double* state, const double* u, double* ctrl) {
+    std::vector<double> values(size + inputs + quantities.size());
+    std::copy(state, state + size, values.begin());
+    std::copy(u, u + inputs, values.begin() + static_cast<std::ptrdiff_t>(size));
+    for (std::size_t i = 0; i < quantities.size(); ++i) values[size + inputs + i] = (*quantities[i])(values.data());
+    for (std::size_t i = 0; i < controls.size(); ++i) ctrl[i] = (*controls[i])(values.data());
   };
 }
 
@@ -100,6 +115,7 @@ MujocoPlant::Coordinate coordinate(const Pipeline& pipeline, const MujocoPlant& 
                                    "pitch or yaw)");
       }
       result.part = static_cast<int>(std::find(kPartNames.begin(), kPartNames.end(), c.part->text) - kPartNames.begin());
+      if (result.part == MujocoPlant::kFreeParts) throw Error(c.part->where, "a free joint's part is x, y, z, roll, pitch or yaw");
       break;
     case MujocoPlant::JointKind::kBall:
       throw Error(c.joint.where, "'" + c.joint.text + "' is a ball joint (a coordinate is a slide's or a hinge's "
@@ -110,6 +126,16 @@ MujocoPlant::Coordinate coordinate(const Pipeline& pipeline, const MujocoPlant& 
     if (!std::isfinite(result.offset)) throw Error(c.offset->where, "an offset must be a finite number");
   }
   return result;
+}
+
+// A state and an input by name, for a message: "x = 0.1, ..., u2 = 3".
+std::string described(const Law& law, const Eigen::VectorXd& state, const Eigen::VectorXd& input) {
+  const std::vector<std::string> states = law.state_names(), inputs = law.input_names();
+  std::ostringstream text;
+  text.precision(6);
+  for (Eigen::Index i = 0; i < state.size(); ++i) text << (i ? ", " : "") << states[static_cast<std::size_t>(i)] << " = " << state[i];
+  for (Eigen::Index j = 0; j < input.size(); ++j) text << ", " << inputs[static_cast<std::size_t>(j)] << " = " << input[j];
+  return text.str();
 }
 
 }  // namespace
@@ -140,10 +166,12 @@ std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline) {
   const std::vector<std::string> joints = plant->joints();
   std::vector<MujocoPlant::Coordinate> coordinates(pipeline.model.coordinate_names.size());
   std::vector<int> used(joints.size(), 0);  // the parts mapped of each joint, a bit each
+  std::vector<SourceLocation> first(joints.size());  // each joint's first mapping
   for (const Spec::Mujoco::Coordinate& c : m.coordinates) {
     const int joint = find_named(joints, c.joint, "a joint", m.model.text);
     const MujocoPlant::Coordinate mapped = coordinate(pipeline, *plant, c, joint);
     int& bits = used[static_cast<std::size_t>(joint)];
+    if (bits == 0) first[static_cast<std::size_t>(joint)] = c.joint.where;
     const int bit = 1 << std::max(mapped.part, 0);
     if ((bits & bit) != 0) {
       if (mapped.part < 0) throw Error(c.joint.where, "the joint '" + c.joint.text + "' is mapped twice");
@@ -154,14 +182,20 @@ std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline) {
                              c.coordinate.text) - pipeline.model.coordinate_names.begin();
     coordinates[static_cast<std::size_t>(i)] = mapped;
   }
+  constexpr int kAllParts = (1 << MujocoPlant::kFreeParts) - 1;
   for (std::size_t j = 0; j < joints.size(); ++j) {
-    if (plant->kind(static_cast<int>(j)) == MujocoPlant::JointKind::kFree && used[j] != 0 && used[j] != 63) {
+    const MujocoPlant::JointKind kind = plant->kind(static_cast<int>(j));
+    if (kind == MujocoPlant::JointKind::kFree && used[j] != 0 && used[j] != kAllParts) {
       std::vector<std::string> missing;
       for (int p = 0; p < MujocoPlant::kFreeParts; ++p) {
         if ((used[j] & (1 << p)) == 0) missing.push_back(kPartNames[static_cast<std::size_t>(p)]);
       }
-      throw Error(m.where, "the free joint '" + joints[j] + "' of " + m.model.text + " needs all six parts mapped (missing: " +
-                               join(missing, ", ") + ")");
+      throw Error(first[j], "the free joint '" + joints[j] + "' of " + m.model.text + " needs all six parts mapped (missing: " +
+                                join(missing, ", ") + ")");
+    }
+    if (kind == MujocoPlant::JointKind::kBall) {
+      throw Error(m.where, "'" + joints[j] + "' of " + m.model.text + " is a ball joint, which hofa does not map (a spec "
+                           "names its angles: give the body hinges or a free joint)");
     }
   }
   if (plant->degrees_of_freedom() != static_cast<int>(coordinates.size())) {
@@ -201,9 +235,11 @@ std::string check_against_mujoco(const Pipeline& pipeline, MujocoPlant& plant, c
     }
     law.c().plant(state.data(), input.data(), settings.parameters.data(), derivative.data());
     if (!plant.accelerations(state.data(), input.data(), mujoco.data())) {
-      std::ostringstream at;
-      for (int j = 0; j < r; ++j) at << (j ? ", " : "") << law.input_names()[static_cast<std::size_t>(j)] << " = " << input[j];
-      throw Error(pipeline.spec.mujoco->actuators_where, "a control is not finite at " + at.str());
+      const std::string actuator = plant.actuators()[static_cast<std::size_t>(plant.bad_control())];
+      const auto& actuators = pipeline.spec.mujoco->actuators;
+      const auto mapped = std::find_if(actuators.begin(), actuators.end(),
+                                       [&](const Spec::Mujoco::Actuator& a) { return a.name.text == actuator; });
+      throw Error(mapped->control.where, "the control of '" + actuator + "' is not finite at " + described(law, state, input));
     }
     for (int i = 0; i < n; ++i) {
       const double spec = derivative[n + i], difference = std::abs(spec - mujoco[i]) / std::max(1.0, std::abs(mujoco[i]));
@@ -213,11 +249,7 @@ std::string check_against_mujoco(const Pipeline& pipeline, MujocoPlant& plant, c
       }
     }
   }
-  const std::vector<std::string> states = law.state_names(), inputs = law.input_names();
-  std::ostringstream at;
-  at.precision(6);
-  for (int i = 0; i < size; ++i) at << (i ? ", " : "") << states[i] << " = " << worst_state[i];
-  for (int j = 0; j < r; ++j) at << ", " << inputs[j] << " = " << worst_input[j];
+  const std::string at = described(law, worst_state, worst_input);
   const std::string name = law.state_names()[n + worst_coordinate] + "'";  // q_i''
   const Spec::Mujoco& m = *pipeline.spec.mujoco;
   std::ostringstream text;
@@ -227,11 +259,11 @@ std::string check_against_mujoco(const Pipeline& pipeline, MujocoPlant& plant, c
       return c.coordinate.text == pipeline.model.coordinate_names[static_cast<std::size_t>(worst_coordinate)];
     });
     text << "the spec's " << name << " is not the MJCF model's: " << worst_spec << " against MuJoCo's " << worst_mujoco
-         << " (relative difference " << worst << ", at most 1e-6) at " << at.str();
+         << " (relative difference " << worst << ", at most 1e-6) at " << at;
     throw Error(mapped->coordinate.where, text.str());
   }
   text << law.model() << " against the MJCF model " << m.model.text << " at 1000 random states and inputs: largest "
-       << "relative difference " << worst << " (" << name << " at " << at.str() << "), within 1e-6\n";
+       << "relative difference " << worst << " (" << name << " at " << at << "), within 1e-6\n";
   return text.str();
 }
 

@@ -392,11 +392,7 @@ Spec::Mujoco Reader::read_mujoco(const YAML::Node& mujoco, const Spec& spec, std
     if (entry.second.IsMap()) {
       only_keys(entry.second, {"joint", "part", "sign", "offset"}, "in the mujoco coordinate '" + c.coordinate.text + "'");
       c.joint = scalar(required(entry.second, "joint", entry.first), "a joint name");
-      if (entry.second["part"]) {
-        c.part = scalar(entry.second["part"], "a free joint's part");
-        static const std::set<std::string> parts{"x", "y", "z", "roll", "pitch", "yaw"};
-        if (parts.count(c.part->text) == 0) fail(entry.second["part"], "a free joint's part is x, y, z, roll, pitch or yaw");
-      }
+      if (entry.second["part"]) c.part = scalar(entry.second["part"], "a free joint's part");
       if (entry.second["sign"]) {
         c.sign = scalar(entry.second["sign"], "a sign");
         if (c.sign->text != "1" && c.sign->text != "-1" && c.sign->text != "+1") fail(entry.second["sign"], "a sign is 1 or -1");

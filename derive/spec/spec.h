@@ -104,7 +104,7 @@ struct Spec {
       Text coordinate;              // of the spec
       Text joint;                   // a slide, hinge or free joint of the model
       std::optional<Text> part;     // of a free joint: x, y, z, roll, pitch or yaw (ZYX angles)
-      std::optional<Text> sign;     // q = sign * qpos + offset: 1 (default) or -1
+      std::optional<Text> sign;     // q = sign * p + offset (p: qpos, or the part): 1 (default) or -1
       std::optional<Text> offset;   // a constant expression, default 0
     };
     std::vector<Coordinate> coordinates;  // every coordinate once
@@ -115,7 +115,7 @@ struct Spec {
     std::vector<Actuator> actuators;  // every actuator of the model
     SourceLocation actuators_where;
     std::vector<Parameter> constants;  // named numbers of the actuators' expressions (a mixer's)
-    std::vector<Parameter> quantities;  // named expressions of the controls, in order (a body's rates, torques)
+    std::vector<Parameter> quantities;  // named expressions (as parameters are), in order: a mixer's steps
   };
   std::optional<Mujoco> mujoco;
 };

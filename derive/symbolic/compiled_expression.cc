@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "symbolic/canonical_order.h"
 #include "symbolic/evaluate.h"
 
 namespace hofa {
@@ -28,10 +29,11 @@ double (*unary_function(const std::string& name))(double) {
 }  // namespace
 
 CompiledExpression::CompiledExpression(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& variables) {
-  compile(e, variables);
+  CanonicalOrder order;
+  compile(e, variables, order);
 }
 
-void CompiledExpression::compile(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& variables) {
+void CompiledExpression::compile(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& variables, CanonicalOrder& order) {
   if (GiNaC::is_a<GiNaC::symbol>(e)) {
     for (std::size_t i = 0; i < variables.size(); ++i) {
       if (e.is_equal(variables[i])) {
@@ -52,7 +54,9 @@ void CompiledExpression::compile(const GiNaC::ex& e, const std::vector<GiNaC::sy
     program_.push_back({Op::kConstant, GiNaC::ex_to<GiNaC::numeric>(value).to_double()});
     return;
   }
-  for (std::size_t i = 0; i < e.nops(); ++i) compile(e.op(i), variables);
+  // A sum's or a product's operands in the canonical order: GiNaC's depends on the address space,
+  // and a sum of three or more terms rounds by its order (the same run, the same numbers).
+  for (const GiNaC::ex& operand : order.operands(e)) compile(operand, variables, order);
   const int count = static_cast<int>(e.nops());
   if (GiNaC::is_a<GiNaC::add>(e)) {
     program_.push_back({Op::kAdd, 0, count});

@@ -1,7 +1,9 @@
 // An expression in a few symbols evaluated in doubles at run time, without GiNaC on the hot
 // path: the tree is flattened once into a postfix program (the disturbance of `hofa sim
-// --disturbance`, a function of t evaluated at every plant stage; a MuJoCo actuator's control,
-// a function of the inputs).
+// --disturbance`, a function of t evaluated at every plant stage; a MuJoCo mixer's quantities
+// and controls, functions of the state, the inputs and the quantities before them). Sums and
+// products take their operands in the canonical order (canonical_order.h): the same numbers in
+// every run.
 #pragma once
 
 #include <ginac/ginac.h>
@@ -9,6 +11,8 @@
 #include <vector>
 
 namespace hofa {
+
+class CanonicalOrder;
 
 class CompiledExpression {
  public:
@@ -29,7 +33,7 @@ class CompiledExpression {
     double (*unary)(double) = nullptr;           // kFunction of one argument
     double (*binary)(double, double) = nullptr;  // kFunction of two (atan2)
   };
-  void compile(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& variables);
+  void compile(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& variables, CanonicalOrder& order);
   std::vector<Instruction> program_;
 };
 

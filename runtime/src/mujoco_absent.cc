@@ -22,6 +22,7 @@ std::string MujocoPlant::unsupported() const { return {}; }
 int MujocoPlant::steps_per_sample(double) const { return 0; }
 void MujocoPlant::map(std::vector<Coordinate>, Mixer) {}
 bool MujocoPlant::accelerations(const double*, const double*, double*) { return false; }
+int MujocoPlant::bad_control() const { return -1; }
 void MujocoPlant::advance(const double*, double, double*) {}
 std::string MujocoPlant::description(double) const { return {}; }
 

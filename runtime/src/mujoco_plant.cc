@@ -94,19 +94,22 @@ void body_rates(const double* eta, const double* rate, double* omega) {
   omega[2] = -sr * rate[1] + cr * cp * rate[2];
 }
 
-// eta' = W(eta)^-1 v (v = omega), or eta'' = W^-1 (omega' - W' eta') (v = omega', with eta').
-void euler_rates(const double* eta, const double* v, double* result, const double* rate = nullptr) {
+// eta' = W(eta)^-1 omega.
+void euler_rates(const double* eta, const double* omega, double* rate) {
   const double cr = std::cos(eta[0]), sr = std::sin(eta[0]), cp = std::cos(eta[1]), sp = std::sin(eta[1]);
-  double b[3] = {v[0], v[1], v[2]};
-  if (rate != nullptr) {  // less W' eta', the derivative of W eta' at fixed eta'
-    const double roll = rate[0], pitch = rate[1], yaw = rate[2];
-    b[0] -= -cp * pitch * yaw;
-    b[1] -= -sr * roll * pitch + cr * cp * roll * yaw - sr * sp * pitch * yaw;
-    b[2] -= -cr * roll * pitch - sr * cp * roll * yaw - cr * sp * pitch * yaw;
-  }
-  result[0] = b[0] + (sr * b[1] + cr * b[2]) * sp / cp;
-  result[1] = cr * b[1] - sr * b[2];
-  result[2] = (sr * b[1] + cr * b[2]) / cp;
+  rate[0] = omega[0] + (sr * omega[1] + cr * omega[2]) * sp / cp;
+  rate[1] = cr * omega[1] - sr * omega[2];
+  rate[2] = (sr * omega[1] + cr * omega[2]) / cp;
+}
+
+// eta'' = W(eta)^-1 (omega' - W' eta'), W' eta' the derivative of W eta' at fixed eta'.
+void euler_accelerations(const double* eta, const double* rate, const double* omega_rate, double* acceleration) {
+  const double cr = std::cos(eta[0]), sr = std::sin(eta[0]), cp = std::cos(eta[1]), sp = std::sin(eta[1]);
+  const double roll = rate[0], pitch = rate[1], yaw = rate[2];
+  const double b[3] = {omega_rate[0] + cp * pitch * yaw,
+                       omega_rate[1] - (-sr * roll * pitch + cr * cp * roll * yaw - sr * sp * pitch * yaw),
+                       omega_rate[2] - (-cr * roll * pitch - sr * cp * roll * yaw - cr * sp * pitch * yaw)};
+  euler_rates(eta, b, acceleration);
 }
 
 }  // namespace
@@ -124,6 +127,7 @@ struct MujocoPlant::Model {
   };
   std::vector<FreeJoint> free_joints;
   Mixer mixer;
+  int bad_control = -1;  // the last actuator whose control was not finite
   ~Model() {
     if (data != nullptr) mj_deleteData(data);
     if (model != nullptr) mj_deleteModel(model);
@@ -138,7 +142,7 @@ struct MujocoPlant::Model {
     }
   }
   // (q, q') into qpos, qvel, and the controls of u into ctrl; false where a control is not finite.
-  bool set(const double* state, const double* input) const {
+  bool set(const double* state, const double* input) {
     const int n = static_cast<int>(coordinates.size());
     for (int i : single) {
       const Coordinate& c = coordinates[static_cast<std::size_t>(i)];
@@ -157,7 +161,10 @@ struct MujocoPlant::Model {
     }
     mixer(state, input, data->ctrl);
     for (int a = 0; a < model->nu; ++a) {
-      if (!std::isfinite(data->ctrl[a])) return false;
+      if (!std::isfinite(data->ctrl[a])) {
+        bad_control = a;
+        return false;
+      }
     }
     data->time = 0;
     for (int w = 0; w < mjNWARNING; ++w) data->warning[w].number = 0;
@@ -195,7 +202,7 @@ struct MujocoPlant::Model {
       parts(f, state, value, rate);
       const double* qacc = data->qacc + model->jnt_dofadr[f.joint];
       std::copy(qacc, qacc + 3, acceleration);
-      euler_rates(value + 3, qacc + 3, acceleration + 3, rate + 3);
+      euler_accelerations(value + 3, rate + 3, qacc + 3, acceleration + 3);
       for (int p = 0; p < kFreeParts; ++p) {
         result[f.coordinate[p]] = acceleration[p] * coordinates[static_cast<std::size_t>(f.coordinate[p])].sign;
       }
@@ -326,6 +333,8 @@ bool MujocoPlant::accelerations(const double* state, const double* input, double
   m.accelerations(state, accelerations);
   return true;
 }
+
+int MujocoPlant::bad_control() const { return model_->bad_control; }
 
 void MujocoPlant::advance(const double* input, double h, double* state) {
   Model& m = *model_;

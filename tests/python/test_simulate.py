@@ -109,6 +109,12 @@ def test_the_mujoco_plant_is_hofa_sim_plant_mujoco(tmp_path, seed_law):
     run = hofa.simulate(seed_law, plant="mujoco", noise=1e-4)
     assert without_wall(run.metrics) == without_wall(expected)
     assert run.metrics["plant"] == "mujoco"
+    # The rigid-body 6-DOF on its free joint, with its computed-torque mixer.
+    rigid = MODELS / "quadrotor_6dof_rigid.yaml"
+    expected = cli_json("sim", rigid, "--plant", "mujoco", "--duration", "2", tmp_path=tmp_path)
+    run = hofa.simulate(hofa.compile(rigid), plant="mujoco", duration=2)
+    assert without_wall(run.metrics) == without_wall(expected)
+    assert np.all(np.isfinite(run.state)) and abs(run.output[-1, 3] - run.reference[-1, 3]) < 1e-3  # psi tracks
 
 
 def test_a_bad_condition_is_the_clis_error(seed_law):

@@ -61,8 +61,11 @@ class MujocoPlant final : public ExternalPlant {
   void map(std::vector<Coordinate> coordinates, Mixer mixer);
 
   // q'' at the state (q, q') under the input u (mj_forward); false where a control is not
-  // finite. Throws hofa::Error where MuJoCo fails or a contact or constraint acts.
+  // finite (bad_control() says which). Throws hofa::Error where MuJoCo fails or a contact or
+  // constraint acts.
   [[nodiscard]] bool accelerations(const double* state, const double* input, double* accelerations);
+  // The actuator whose control was not finite in the last call that found one, or -1.
+  [[nodiscard]] int bad_control() const;
   // ExternalPlant: MuJoCo's RK4 over h with the controls of u held, in steps_per_sample(h)
   // steps; a state or control gone bad is returned as NaN (the loop's divergence).
   void advance(const double* input, double h, double* state) override;
