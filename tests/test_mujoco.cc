@@ -60,6 +60,14 @@ double number_after(const std::string& text, const std::string& marker, std::siz
   return at == std::string::npos ? 1 : std::strtod(text.c_str() + at + marker.size(), nullptr);
 }
 
+// The last row of a CSV that hofa sim wrote: t, then the state, ...
+std::vector<double> last_row(const std::string& csv) {
+  std::istringstream last(csv.substr(csv.rfind('\n', csv.size() - 2) + 1));
+  std::vector<double> row;
+  for (std::string cell; std::getline(last, cell, ',');) row.push_back(std::strtod(cell.c_str(), nullptr));
+  return row;
+}
+
 // The largest relative difference that hofa check --plant mujoco printed.
 double largest_difference(const std::string& out) { return number_after(out, "largest relative difference "); }
 
@@ -388,10 +396,7 @@ TEST(Mujoco, AYawPastPiKeepsCounting) {
     EXPECT_LE(deviation(slurp(dir / "mujoco.json"), y), 2 * own_deviation) << y;
   }
   // The last row's psi (the CSV's columns: t, then the state) is the ramp's 5 rad, not 5 - 2 pi.
-  const std::string csv = slurp(dir / "mujoco.csv");
-  std::istringstream last(csv.substr(csv.rfind('\n', csv.size() - 2) + 1));
-  std::vector<double> row;
-  for (std::string cell; std::getline(last, cell, ',');) row.push_back(std::strtod(cell.c_str(), nullptr));
+  const std::vector<double> row = last_row(slurp(dir / "mujoco.csv"));
   ASSERT_GE(row.size(), 7u);
   EXPECT_NEAR(row[0], 10, 1e-9);
   EXPECT_NEAR(row[6], 5, 1e-3);
@@ -416,12 +421,6 @@ TEST(Mujoco, FreePartsTakeSignsAndOffsets) {
   for (const std::string y : {"x", "y", "z", "psi"}) {
     EXPECT_LE(deviation(slurp(dir / "mujoco.json"), y), 2 * deviation(slurp(dir / "own.json"), y)) << y;
   }
-  const auto last_row = [](const std::string& csv) {  // t, then the state
-    std::istringstream last(csv.substr(csv.rfind('\n', csv.size() - 2) + 1));
-    std::vector<double> row;
-    for (std::string cell; std::getline(last, cell, ',');) row.push_back(std::strtod(cell.c_str(), nullptr));
-    return row;
-  };
   const std::vector<double> own_end = last_row(slurp(dir / "own.csv")), mujoco_end = last_row(slurp(dir / "mujoco.csv"));
   ASSERT_GE(mujoco_end.size(), 7u);
   for (std::size_t i = 1; i <= 6; ++i) EXPECT_NEAR(mujoco_end[i], own_end[i], 1e-3) << i;

@@ -124,6 +124,14 @@ class Reader {
   void read_limits(const YAML::Node& root, Spec& spec) const;
   Spec::Observer read_observer(const YAML::Node& observer, const Spec& spec) const;
   Spec::Mujoco read_mujoco(const YAML::Node& mujoco, const Spec& spec, std::set<std::string>& taken) const;
+  // The optional map `key` of `parent`, name: expression, each name a new one (into `taken`);
+  // `what` is the message for a value that is not a map.
+  struct Names {
+    const char* name;   // what an entry's name is, for messages ("a constant")
+    const char* value;  // and its value ("a constant's value")
+  };
+  std::vector<Spec::Parameter> named_expressions(const YAML::Node& parent, const char* key, const std::string& what,
+                                                 const Names& names, std::set<std::string>& taken) const;
   Text coordinate(const YAML::Node& node, const std::string& what, const Spec& spec) const;
 
   std::string path_;
@@ -183,16 +191,23 @@ Spec Reader::read(const std::string& source) const {
   return spec;
 }
 
-void Reader::read_parameters(const YAML::Node& root, std::set<std::string>& taken, Spec& spec) const {
-  if (const YAML::Node parameters = root["parameters"]; parameters && !parameters.IsNull()) {
-    if (!parameters.IsMap()) fail(parameters, "parameters must be a map of name: value");
-    for (const auto& entry : parameters) {
-      Text name = identifier(entry.first, "parameter");
+std::vector<Spec::Parameter> Reader::named_expressions(const YAML::Node& parent, const char* key, const std::string& what,
+                                                      const Names& names, std::set<std::string>& taken) const {
+  std::vector<Spec::Parameter> result;
+  if (const YAML::Node map = parent[key]; map && !map.IsNull()) {
+    if (!map.IsMap()) fail(map, what);
+    for (const auto& entry : map) {
+      Text name = identifier(entry.first, names.name);
       if (!taken.insert(name.text).second) throw Error(name.where, "duplicate name '" + name.text + "'");
-      spec.parameters.push_back({std::move(name), scalar(entry.second, "a parameter value")});
+      result.push_back({std::move(name), scalar(entry.second, names.value)});
     }
   }
+  return result;
+}
 
+void Reader::read_parameters(const YAML::Node& root, std::set<std::string>& taken, Spec& spec) const {
+  spec.parameters = named_expressions(root, "parameters", "parameters must be a map of name: value",
+                                      {"parameter", "a parameter value"}, taken);
 }
 
 Spec::Manipulator Reader::read_manipulator(const YAML::Node& manipulator, const Spec& spec) const {
@@ -415,22 +430,10 @@ Spec::Mujoco Reader::read_mujoco(const YAML::Node& mujoco, const Spec& spec, std
     if (!names.insert(name.text).second) throw Error(name.where, "duplicate actuator '" + name.text + "'");
     result.actuators.push_back({std::move(name), scalar(entry.second, "an actuator's control")});
   }
-  if (const YAML::Node constants = mujoco["constants"]; constants && !constants.IsNull()) {
-    if (!constants.IsMap()) fail(constants, "mujoco constants must be a map of name: value");
-    for (const auto& entry : constants) {
-      Text name = identifier(entry.first, "a constant");
-      if (!taken.insert(name.text).second) throw Error(name.where, "duplicate name '" + name.text + "'");
-      result.constants.push_back({std::move(name), scalar(entry.second, "a constant's value")});
-    }
-  }
-  if (const YAML::Node quantities = mujoco["quantities"]; quantities && !quantities.IsNull()) {
-    if (!quantities.IsMap()) fail(quantities, "mujoco quantities must be a map of name: expression");
-    for (const auto& entry : quantities) {
-      Text name = identifier(entry.first, "a quantity");
-      if (!taken.insert(name.text).second) throw Error(name.where, "duplicate name '" + name.text + "'");
-      result.quantities.push_back({std::move(name), scalar(entry.second, "a quantity's expression")});
-    }
-  }
+  result.constants = named_expressions(mujoco, "constants", "mujoco constants must be a map of name: value",
+                                       {"a constant", "a constant's value"}, taken);
+  result.quantities = named_expressions(mujoco, "quantities", "mujoco quantities must be a map of name: expression",
+                                        {"a quantity", "a quantity's expression"}, taken);
   return result;
 }
 }  // namespace
