@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "cli/derive_command.h"
+#include "cli/mujoco_command.h"
 #include "cli/sim_command.h"
 #include "cli/sweep_command.h"
 #include "pipeline/pipeline.h"
@@ -509,6 +510,16 @@ PYBIND11_MODULE(_hofa, m) {
     }
   });
   m.def("check", [](const std::string& path, const py::dict& k) { return summary(*checked_pipeline(path, budget(k))); });
+  m.def("check_mujoco", [](const std::string& path, const py::dict& k) {
+    const MujocoComparison c = check_against_mujoco(path, budget(k));
+    py::dict d;
+    d["largest_relative_difference"] = c.largest;
+    d["acceleration"] = c.acceleration;
+    d["state"] = Array({static_cast<py::ssize_t>(c.state.size())}, c.state.data());
+    d["input"] = Array({static_cast<py::ssize_t>(c.input.size())}, c.input.data());
+    d["text"] = c.text;
+    return d;
+  });
   m.def("derive", [](const std::string& path, const std::string& out_dir, const std::string& target,
                      const std::string& precision, const std::string& name, const py::dict& k) {
     DeriveArguments arguments;

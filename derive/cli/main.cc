@@ -30,7 +30,7 @@ int flushed(int status) {
 void derive_or_check(bool derive, const std::string& spec_path, const hofa::DeriveArguments& a,
                      const std::string& plant, const hofa::BudgetLimits& limits) {
   if (!plant.empty()) {
-    std::cout << hofa::check_against_mujoco(spec_path, limits);
+    std::cout << hofa::check_against_mujoco(spec_path, limits).text;
   } else if (derive) {
     std::string written;
     const auto pipeline = hofa::derive_files(spec_path, a, limits, written);

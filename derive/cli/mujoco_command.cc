@@ -210,8 +210,8 @@ std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline) {
   return plant;
 }
 
-std::string check_against_mujoco(const Pipeline& pipeline, MujocoPlant& plant, const Law& law,
-                                 const LoopSettings& settings) {
+MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& plant, const Law& law,
+                                      const LoopSettings& settings) {
   const int n = law.coordinates(), r = law.inputs(), size = law.state_size();
   const double duration = pipeline.spec.simulation.duration.value_or(10.0);
   detail::NormalSequence random(20261215);
@@ -264,10 +264,13 @@ std::string check_against_mujoco(const Pipeline& pipeline, MujocoPlant& plant, c
   }
   text << law.model() << " against the MJCF model " << m.model.text << " at 1000 random states and inputs: largest "
        << "relative difference " << worst << " (" << name << " at " << at << "), within 1e-6\n";
-  return text.str();
+  MujocoComparison result{worst, name, {}, {}, text.str()};
+  result.state.assign(worst_state.data(), worst_state.data() + worst_state.size());
+  result.input.assign(worst_input.data(), worst_input.data() + worst_input.size());
+  return result;
 }
 
-std::string check_against_mujoco(const std::string& spec_path, const BudgetLimits& limits) {
+MujocoComparison check_against_mujoco(const std::string& spec_path, const BudgetLimits& limits) {
   const Pipeline pipeline = watched_pipeline(spec_path, law_options(), limits);
   const std::shared_ptr<MujocoPlant> plant = mujoco_plant(pipeline);  // checked before the law is compiled
   const LoopSettings settings = spec_settings(pipeline, detail::kDefaultGuardMargin);

@@ -24,11 +24,18 @@ namespace hofa {
 
 // `hofa check --plant mujoco`: q'' = f + B u of the law (plant) against MuJoCo's forward
 // dynamics at 1000 random states (every entry within [-1, 1]) and inputs (the exact law's there,
-// spread by half its size plus one half, or uniform within the limits): the summary line, or
-// hofa::Error at the mapping of the coordinate whose relative difference exceeds 1e-6.
-[[nodiscard]] std::string check_against_mujoco(const Pipeline& pipeline, MujocoPlant& plant, const Law& law,
-                                               const LoopSettings& settings);
+// spread by half its size plus one half, or uniform within the limits): the largest relative
+// difference and where it is, or hofa::Error at the mapping of the coordinate whose relative
+// difference exceeds 1e-6.
+struct MujocoComparison {
+  double largest;                  // relative difference, |spec - MuJoCo| / max(1, |MuJoCo|)
+  std::string acceleration;        // where: "theta''"
+  std::vector<double> state, input;  // at
+  std::string text;                // hofa check's line
+};
+[[nodiscard]] MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& plant, const Law& law,
+                                                    const LoopSettings& settings);
 // The same from the spec's file: derived and compiled as hofa sim does (load_law).
-[[nodiscard]] std::string check_against_mujoco(const std::string& spec_path, const BudgetLimits& limits);
+[[nodiscard]] MujocoComparison check_against_mujoco(const std::string& spec_path, const BudgetLimits& limits);
 
 }  // namespace hofa
