@@ -92,7 +92,8 @@ MujocoPlant::Mixer mixer(const Pipeline& pipeline, const Spec::Mujoco& m, const 
   }
   const std::size_t size = 2 * model.coordinate_names.size(), inputs = model.input_names.size();
   return [quantities, controls, size, inputs](const double* state, const double* u, double* ctrl) {
-    std::vector<double> values(size + inputs + quantities.size());
+    thread_local std::vector<double> values;  // the call's scratch, allocated once
+    values.resize(size + inputs + quantities.size());
     std::copy(state, state + size, values.begin());
     std::copy(u, u + inputs, values.begin() + static_cast<std::ptrdiff_t>(size));
     for (std::size_t i = 0; i < quantities.size(); ++i) values[size + inputs + i] = (*quantities[i])(values.data());

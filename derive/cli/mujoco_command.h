@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "pipeline/pipeline.h"
 #include "symbolic/budget.h"
@@ -28,7 +29,7 @@ namespace hofa {
 // difference and where it is, or hofa::Error at the mapping of the coordinate whose relative
 // difference exceeds 1e-6.
 struct MujocoComparison {
-  double largest;                  // relative difference, |spec - MuJoCo| / max(1, |MuJoCo|)
+  double largest = 0;              // relative difference, |spec - MuJoCo| / max(1, |MuJoCo|)
   std::string acceleration;        // where: "theta''"
   std::vector<double> state, input;  // at
   std::string text;                // hofa check's line

@@ -55,7 +55,9 @@ void CompiledExpression::compile(const GiNaC::ex& e, const std::vector<GiNaC::sy
     return;
   }
   // A sum's or a product's operands in the canonical order: GiNaC's depends on the address space,
-  // and a sum of three or more terms rounds by its order (the same run, the same numbers).
+  // and a sum of three or more terms rounds by its order (the same run, the same numbers). Keys
+  // are of names and numbers, so only two symbols of one name could tie; a spec's names are
+  // distinct.
   for (const GiNaC::ex& operand : order.operands(e)) compile(operand, variables, order);
   const int count = static_cast<int>(e.nops());
   if (GiNaC::is_a<GiNaC::add>(e)) {

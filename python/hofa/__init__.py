@@ -51,19 +51,17 @@ def _budget(time_limit, size_limit):
     return dict(time_limit=time_limit, size_limit=size_limit)
 
 
-def check(path, plant=None, time_limit=None, size_limit=None):
+def check(path, time_limit=None, size_limit=None, plant=None):
     """Every structural check of ``hofa check``; the derivation summary as a dict. With
-    ``plant="mujoco"``, ``hofa check --plant mujoco`` too: the spec's dynamics against its MJCF
-    model, under ``"mujoco"``: ``largest_relative_difference``, the ``acceleration`` where it is,
+    ``plant="mujoco"``, ``hofa check --plant mujoco`` instead: the spec's dynamics against its
+    MJCF model, as a dict of ``largest_relative_difference``, the ``acceleration`` where it is,
     with its ``state`` and ``input``, and ``text``, the CLI's line (a difference past 1e-6 raises
     :class:`SpecError` at the coordinate's mapping)."""
     if plant not in (None, "mujoco"):
         message = f'plant must be None or "mujoco", got {plant!r}'
         raise OptionError("error: " + message, message=message)
-    summary = _hofa.check(str(path), _budget(time_limit, size_limit))
-    if plant == "mujoco":
-        summary["mujoco"] = _hofa.check_mujoco(str(path), _budget(time_limit, size_limit))
-    return summary
+    check_spec = _hofa.check_mujoco if plant == "mujoco" else _hofa.check
+    return check_spec(str(path), _budget(time_limit, size_limit))
 
 
 def derive(path, out_dir=None, target="cpp", precision="double", name=None, time_limit=None, size_limit=None):

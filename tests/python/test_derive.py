@@ -126,7 +126,7 @@ def test_the_hosts_alarm_survives_a_derivation():
 
 
 @pytest.mark.parametrize("model", ["planar_quadrotor", "quadrotor_6dof_rigid"])
-def test_check_against_mujoco_is_the_clis(model, tmp_path):
+def test_check_against_mujoco_is_the_clis(model):
     spec = MODELS / (model + ".yaml")
     if not hofa.has_mujoco:  # a build without libmujoco-dev says so
         with pytest.raises(hofa.SpecError) as raised:
@@ -134,19 +134,25 @@ def test_check_against_mujoco_is_the_clis(model, tmp_path):
         assert "built without MuJoCo" in raised.value.message
         return
     _, out, _ = hofa_cli("check", spec, "--plant", "mujoco")
-    mujoco = hofa.check(spec, plant="mujoco")["mujoco"]
+    mujoco = hofa.check(spec, plant="mujoco")
     assert mujoco["text"] == out
     assert 0 < mujoco["largest_relative_difference"] < 1e-10
     assert f"({mujoco['acceleration']} at " in out and mujoco["acceleration"].endswith("''")
     assert mujoco["state"].shape == (len(hofa.compile(spec).state_names),)
-    # A flipped sign is the CLI's error, at the mapping.
+
+
+@pytest.mark.skipif(not hofa.has_mujoco, reason="a build without libmujoco-dev (tested above)")
+def test_a_check_against_mujoco_that_fails_is_the_clis_error(tmp_path):
     (tmp_path / "planar_quadrotor.xml").write_text((MODELS / "planar_quadrotor.xml").read_text())
     bad = tmp_path / "bad.yaml"
     bad.write_text(SEED.read_text().replace("theta: pitch}", "theta: {joint: pitch, sign: -1}}"))
+    status, _, err = hofa_cli("check", bad, "--plant", "mujoco", check=False)
+    assert status == 1
     with pytest.raises(hofa.SpecError) as raised:
         hofa.check(bad, plant="mujoco")
+    assert str(raised.value) == err.strip().splitlines()[-1]
     assert (raised.value.line, raised.value.column) == (30, 41)
     assert raised.value.message.startswith("the spec's theta'' is not the MJCF model's")
     with pytest.raises(hofa.OptionError) as refused:
-        hofa.check(spec, plant="own")
+        hofa.check(SEED, plant="own")
     assert refused.value.message == "plant must be None or \"mujoco\", got 'own'"
