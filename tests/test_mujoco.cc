@@ -78,6 +78,21 @@ double deviation(const std::string& json, const std::string& name) {
   return number_after(json, "\"max_deviation_from_linear\": ", output == std::string::npos ? 0 : output);
 }
 
+// hofa sim of `spec` in `dir` on the own plant (own.json, own.csv) and in MuJoCo (mujoco.json,
+// mujoco.csv): each output deviates from the linear loop on the own plant, and in MuJoCo by at
+// most twice that (the bound).
+void fly_both(const fs::path& dir, const std::string& spec, const std::vector<std::string>& outputs) {
+  const hofa_test::Run own = run_hofa("sim " + spec + " --json own.json --csv own.csv", dir, cache(dir));
+  const hofa_test::Run mujoco = run_hofa("sim " + spec + " --plant mujoco --json mujoco.json --csv mujoco.csv", dir, cache(dir));
+  ASSERT_EQ(own.status, 0) << own.err;
+  ASSERT_EQ(mujoco.status, 0) << mujoco.err;
+  for (const std::string& y : outputs) {
+    const double own_deviation = deviation(slurp(dir / "own.json"), y);
+    EXPECT_GT(own_deviation, 0) << spec << " " << y;
+    EXPECT_LE(deviation(slurp(dir / "mujoco.json"), y), 2 * own_deviation) << spec << " " << y;
+  }
+}
+
 }  // namespace
 
 TEST(Mujoco, TheShippedSpecsAreTheirMjcfModels) {
@@ -147,20 +162,14 @@ TEST(Mujoco, TheLawFliesTheMjcfModelAsItFliesItsOwnPlant) {
   for (const auto& [model, names] : outputs) {
     const fs::path dir = with_seed_model("mujoco_flight", "");
     const std::string spec = "'" + (kModels / (model + ".yaml")).string() + "'";
-    const hofa_test::Run own = run_hofa("sim " + spec + " --json own.json", dir, cache(dir));
-    const hofa_test::Run mujoco = run_hofa("sim " + spec + " --plant mujoco --json mujoco.json", dir, cache(dir));
-    ASSERT_EQ(own.status, 0) << own.err;
-    ASSERT_EQ(mujoco.status, 0) << mujoco.err;
+    fly_both(dir, spec, names);
     const std::string own_json = slurp(dir / "own.json"), mujoco_json = slurp(dir / "mujoco.json");
     EXPECT_NE(mujoco_json.find("\"plant\": \"mujoco\""), std::string::npos);
     EXPECT_NE(mujoco_json.find("by MuJoCo 2.2.2, RK4, 1 step of 0.001 s a sample"), std::string::npos) << mujoco_json;
     EXPECT_EQ(own_json.find("\"plant\""), std::string::npos);
     for (const std::string& y : names) {
-      const double own_deviation = deviation(own_json, y), mujoco_deviation = deviation(mujoco_json, y);
-      EXPECT_GT(own_deviation, 0) << model << " " << y;
-      EXPECT_LE(mujoco_deviation, 2 * own_deviation) << model << " " << y;  // the bound
       if (model != "quadrotor_6dof_rigid") {  // the same held inputs, RK4 both, at 1 kHz
-        EXPECT_NEAR(mujoco_deviation, own_deviation, 1e-3 * own_deviation) << model << " " << y;
+        EXPECT_NEAR(deviation(mujoco_json, y), deviation(own_json, y), 1e-3 * deviation(own_json, y)) << model << " " << y;
       }
     }
     fs::remove_all(dir);
@@ -384,17 +393,10 @@ TEST(Mujoco, TheSixDofRigidBodyIsCheckedThroughItsFreeJoint) {
 TEST(Mujoco, AYawPastPiKeepsCounting) {
   const fs::path dir = with_rigid_model("mujoco_yaw", "psi: {characteristic: (s+4)^2, reference: 0.2*sin(0.5*t)}",
                                         "psi: {characteristic: (s+4)^2, reference: 0.5*t}");
-  const hofa_test::Run own = run_hofa("sim bad.yaml --json own.json", dir, cache(dir));
-  const hofa_test::Run mujoco = run_hofa("sim bad.yaml --plant mujoco --json mujoco.json --csv mujoco.csv", dir, cache(dir));
+  fly_both(dir, "bad.yaml", {"x", "y", "z", "psi"});
   const hofa_test::Run again = run_hofa("sim bad.yaml --plant mujoco --csv again.csv", dir, cache(dir));
-  ASSERT_EQ(own.status, 0) << own.err;
-  ASSERT_EQ(mujoco.status, 0) << mujoco.err;
   ASSERT_EQ(again.status, 0) << again.err;
   EXPECT_EQ(slurp(dir / "mujoco.csv"), slurp(dir / "again.csv"));  // the mixer's sums in one order in every run
-  for (const std::string y : {"x", "y", "z", "psi"}) {
-    const double own_deviation = deviation(slurp(dir / "own.json"), y);
-    EXPECT_LE(deviation(slurp(dir / "mujoco.json"), y), 2 * own_deviation) << y;
-  }
   // The last row's psi (the CSV's columns: t, then the state) is the ramp's 5 rad, not 5 - 2 pi.
   const std::vector<double> row = last_row(slurp(dir / "mujoco.csv"));
   ASSERT_GE(row.size(), 7u);
@@ -414,13 +416,7 @@ TEST(Mujoco, FreePartsTakeSignsAndOffsets) {
   const hofa_test::Run check = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
   ASSERT_EQ(check.status, 0) << check.err;
   EXPECT_LT(largest_difference(check.out), 1e-10);
-  const hofa_test::Run own = run_hofa("sim bad.yaml --json own.json --csv own.csv", dir, cache(dir));
-  const hofa_test::Run mujoco = run_hofa("sim bad.yaml --plant mujoco --json mujoco.json --csv mujoco.csv", dir, cache(dir));
-  ASSERT_EQ(own.status, 0) << own.err;
-  ASSERT_EQ(mujoco.status, 0) << mujoco.err;
-  for (const std::string y : {"x", "y", "z", "psi"}) {
-    EXPECT_LE(deviation(slurp(dir / "mujoco.json"), y), 2 * deviation(slurp(dir / "own.json"), y)) << y;
-  }
+  fly_both(dir, "bad.yaml", {"x", "y", "z", "psi"});
   const std::vector<double> own_end = last_row(slurp(dir / "own.csv")), mujoco_end = last_row(slurp(dir / "mujoco.csv"));
   ASSERT_GE(mujoco_end.size(), 7u);
   for (std::size_t i = 1; i <= 6; ++i) EXPECT_NEAR(mujoco_end[i], own_end[i], 1e-3) << i;
@@ -452,15 +448,7 @@ TEST(Mujoco, AFreeJointBesideASlideMapsBoth) {
   const hofa_test::Run check = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
   ASSERT_EQ(check.status, 0) << check.err;
   EXPECT_LT(largest_difference(check.out), 1e-10);
-  const hofa_test::Run own = run_hofa("sim bad.yaml --json own.json", dir, cache(dir));
-  const hofa_test::Run mujoco = run_hofa("sim bad.yaml --plant mujoco --json mujoco.json", dir, cache(dir));
-  ASSERT_EQ(own.status, 0) << own.err;
-  ASSERT_EQ(mujoco.status, 0) << mujoco.err;
-  for (const std::string y : {"x", "y", "z", "psi", "w", "v"}) {
-    const double own_deviation = deviation(slurp(dir / "own.json"), y);
-    EXPECT_GT(own_deviation, 0) << y;
-    EXPECT_LE(deviation(slurp(dir / "mujoco.json"), y), 2 * own_deviation) << y;
-  }
+  fly_both(dir, "bad.yaml", {"x", "y", "z", "psi", "w", "v"});
   // A ball joint is refused by name, mapped or not.
   write_file(dir / "quadrotor_6dof_rigid.xml", replaced(model, "type=\"slide\" axis=\"1 0 0\" damping=\"0.2\"", "type=\"ball\""));
   const hofa_test::Run ball = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));

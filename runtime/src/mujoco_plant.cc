@@ -86,30 +86,34 @@ void euler_of(const double* quaternion, const double* near, double* eta) {
   for (int k : {0, 2}) eta[k] += 2 * M_PI * std::round((near[k] - eta[k]) / (2 * M_PI));
 }
 
+// W(eta)'s sines and cosines of roll and pitch, computed once for the conversions below.
+struct Attitude {
+  double cr, sr, cp, sp;
+  explicit Attitude(const double* eta)
+      : cr(std::cos(eta[0])), sr(std::sin(eta[0])), cp(std::cos(eta[1])), sp(std::sin(eta[1])) {}
+};
+
 // omega = W(eta) eta'.
-void body_rates(const double* eta, const double* rate, double* omega) {
-  const double cr = std::cos(eta[0]), sr = std::sin(eta[0]), cp = std::cos(eta[1]), sp = std::sin(eta[1]);
-  omega[0] = rate[0] - sp * rate[2];
-  omega[1] = cr * rate[1] + sr * cp * rate[2];
-  omega[2] = -sr * rate[1] + cr * cp * rate[2];
+void body_rates(const Attitude& a, const double* rate, double* omega) {
+  omega[0] = rate[0] - a.sp * rate[2];
+  omega[1] = a.cr * rate[1] + a.sr * a.cp * rate[2];
+  omega[2] = -a.sr * rate[1] + a.cr * a.cp * rate[2];
 }
 
 // eta' = W(eta)^-1 omega.
-void euler_rates(const double* eta, const double* omega, double* rate) {
-  const double cr = std::cos(eta[0]), sr = std::sin(eta[0]), cp = std::cos(eta[1]), sp = std::sin(eta[1]);
-  rate[0] = omega[0] + (sr * omega[1] + cr * omega[2]) * sp / cp;
-  rate[1] = cr * omega[1] - sr * omega[2];
-  rate[2] = (sr * omega[1] + cr * omega[2]) / cp;
+void euler_rates(const Attitude& a, const double* omega, double* rate) {
+  rate[0] = omega[0] + (a.sr * omega[1] + a.cr * omega[2]) * a.sp / a.cp;
+  rate[1] = a.cr * omega[1] - a.sr * omega[2];
+  rate[2] = (a.sr * omega[1] + a.cr * omega[2]) / a.cp;
 }
 
 // eta'' = W(eta)^-1 (omega' - W' eta'), W' eta' the derivative of W eta' at fixed eta'.
-void euler_accelerations(const double* eta, const double* rate, const double* omega_rate, double* acceleration) {
-  const double cr = std::cos(eta[0]), sr = std::sin(eta[0]), cp = std::cos(eta[1]), sp = std::sin(eta[1]);
+void euler_accelerations(const Attitude& a, const double* rate, const double* omega_rate, double* acceleration) {
   const double roll = rate[0], pitch = rate[1], yaw = rate[2];
-  const double b[3] = {omega_rate[0] + cp * pitch * yaw,
-                       omega_rate[1] - (-sr * roll * pitch + cr * cp * roll * yaw - sr * sp * pitch * yaw),
-                       omega_rate[2] - (-cr * roll * pitch - sr * cp * roll * yaw - cr * sp * pitch * yaw)};
-  euler_rates(eta, b, acceleration);
+  const double b[3] = {omega_rate[0] + a.cp * pitch * yaw,
+                       omega_rate[1] - (-a.sr * roll * pitch + a.cr * a.cp * roll * yaw - a.sr * a.sp * pitch * yaw),
+                       omega_rate[2] - (-a.cr * roll * pitch - a.sr * a.cp * roll * yaw - a.cr * a.sp * pitch * yaw)};
+  euler_rates(a, b, acceleration);
 }
 
 }  // namespace
@@ -157,7 +161,7 @@ struct MujocoPlant::Model {
       std::copy(value, value + 3, qpos);
       quaternion_of(value + 3, qpos + 3);
       std::copy(rate, rate + 3, qvel);
-      body_rates(value + 3, rate + 3, qvel + 3);
+      body_rates(Attitude(value + 3), rate + 3, qvel + 3);
     }
     mixer(state, input, data->ctrl);
     for (int a = 0; a < model->nu; ++a) {
@@ -180,14 +184,14 @@ struct MujocoPlant::Model {
       state[n + i] = data->qvel[model->jnt_dofadr[c.joint]] * c.sign;
     }
     for (const FreeJoint& f : free_joints) {
-      double near[kFreeParts], ignored[kFreeParts], value[kFreeParts], rate[kFreeParts];
-      parts(f, state, near, ignored);
+      double near[kFreeParts], near_rate[kFreeParts], value[kFreeParts], rate[kFreeParts];
+      parts(f, state, near, near_rate);  // the angles at the hold's start pick the turn
       const double* qpos = data->qpos + model->jnt_qposadr[f.joint];
       const double* qvel = data->qvel + model->jnt_dofadr[f.joint];
       std::copy(qpos, qpos + 3, value);
       euler_of(qpos + 3, near + 3, value + 3);
       std::copy(qvel, qvel + 3, rate);
-      euler_rates(value + 3, qvel + 3, rate + 3);
+      euler_rates(Attitude(value + 3), qvel + 3, rate + 3);
       scatter(f, value, rate, state);
     }
   }
@@ -202,7 +206,7 @@ struct MujocoPlant::Model {
       parts(f, state, value, rate);
       const double* qacc = data->qacc + model->jnt_dofadr[f.joint];
       std::copy(qacc, qacc + 3, acceleration);
-      euler_accelerations(value + 3, rate + 3, qacc + 3, acceleration + 3);
+      euler_accelerations(Attitude(value + 3), rate + 3, qacc + 3, acceleration + 3);
       for (int p = 0; p < kFreeParts; ++p) {
         result[f.coordinate[p]] = acceleration[p] * coordinates[static_cast<std::size_t>(f.coordinate[p])].sign;
       }
