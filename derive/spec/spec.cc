@@ -93,6 +93,25 @@ class Reader {
     return result;
   }
 
+  // yaml-cpp keeps a map's repeated key and looks up its first value, where other readers (PyYAML)
+  // take the last: a spec that says two things is refused, at the second.
+  void refuse_repeated_keys(const YAML::Node& node) const {
+    if (node.IsSequence()) {
+      for (const YAML::Node& item : node) refuse_repeated_keys(item);
+    }
+    if (!node.IsMap()) return;
+    std::map<std::string, int> lines;  // key -> its first line
+    for (const auto& entry : node) {
+      if (entry.first.IsScalar()) {
+        const auto [first, fresh] = lines.emplace(entry.first.Scalar(), at(entry.first).line);
+        if (!fresh) {
+          fail(entry.first, "key '" + entry.first.Scalar() + "' given twice (first at line " + std::to_string(first->second) + ")");
+        }
+      }
+      refuse_repeated_keys(entry.second);
+    }
+  }
+
   void only_keys(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& where) const {
     for (const auto& entry : map) {
       if (!entry.first.IsScalar()) fail(entry.first, "a key must be a plain name " + where);
@@ -154,6 +173,7 @@ Spec Reader::read(const std::string& source) const {
     throw Error(at(e.mark), "invalid YAML: " + e.msg);
   }
   if (root.IsNull() || !root.IsDefined()) throw Error({path_, 0, 0}, "empty spec");
+  refuse_repeated_keys(root);
   if (!root.IsMap()) fail(root, "a spec must be a map of keys (name, order, coordinates, ...)");
   only_keys(root, {"name", "order", "coordinates", "inputs", "parameters", "dynamics", "manipulator", "hofa", "control",
              "simulation", "units", "limits", "observer", "mujoco"},
@@ -244,12 +264,8 @@ std::vector<std::vector<Text>> Reader::matrix(const YAML::Node& node, std::size_
 
 void Reader::read_dynamics(const YAML::Node& dynamics, Spec& spec) const {
   if (!dynamics.IsMap()) fail(dynamics, "dynamics must be a map of coordinate: expression");
-  std::set<std::string> seen;
   for (const auto& entry : dynamics) {
     Text coordinate = scalar(entry.first, "a dynamics key");
-    if (!seen.insert(coordinate.text).second) {
-      throw Error(coordinate.where, "duplicate dynamics for '" + coordinate.text + "'");
-    }
     spec.dynamics.push_back({std::move(coordinate), scalar(entry.second, "a dynamics expression")});
   }
 }
@@ -321,7 +337,6 @@ void Reader::read_units(const YAML::Node& root, Spec& spec) const {
 void Reader::read_limits(const YAML::Node& root, Spec& spec) const {
   if (const YAML::Node limits = root["limits"]; limits && !limits.IsNull()) {
     if (!limits.IsMap()) fail(limits, "limits must be a map of input: [lower, upper]");
-    std::set<std::string> seen;
     for (const auto& entry : limits) {
       Text input = scalar(entry.first, "a limits key");
       if (std::none_of(spec.inputs.begin(), spec.inputs.end(), [&](const Text& u) { return u.text == input.text; })) {
@@ -329,7 +344,6 @@ void Reader::read_limits(const YAML::Node& root, Spec& spec) const {
         for (const Text& u : spec.inputs) inputs += (inputs.empty() ? "" : ", ") + u.text;
         throw Error(input.where, "'" + input.text + "' is not an input (" + inputs + ")");
       }
-      if (!seen.insert(input.text).second) throw Error(input.where, "duplicate limits for '" + input.text + "'");
       if (!entry.second.IsSequence() || entry.second.size() != 2) {
         fail(entry.second, "the limits of '" + input.text + "' must be [lower, upper]");
       }
@@ -352,7 +366,7 @@ Spec::Observer Reader::read_observer(const YAML::Node& observer, const Spec& spe
     std::set<std::string> seen;
     for (const auto& entry : bandwidth) {
       Text name = coordinate(entry.first, "a bandwidth key");
-      if (!seen.insert(name.text).second) throw Error(name.where, "duplicate bandwidth for '" + name.text + "'");
+      seen.insert(name.text);
       result.bandwidths.push_back({std::move(name), scalar(entry.second, "a bandwidth")});
     }
     for (const Text& q : spec.coordinates) {
@@ -403,7 +417,7 @@ Spec::Mujoco Reader::read_mujoco(const YAML::Node& mujoco, const Spec& spec, std
   for (const auto& entry : coordinates) {
     Spec::Mujoco::Coordinate c;
     c.coordinate = coordinate(entry.first, "a mujoco coordinate", spec);
-    if (!seen.insert(c.coordinate.text).second) throw Error(c.coordinate.where, "duplicate mujoco coordinate '" + c.coordinate.text + "'");
+    seen.insert(c.coordinate.text);
     if (entry.second.IsMap()) {
       only_keys(entry.second, {"joint", "part", "sign", "offset"}, "in the mujoco coordinate '" + c.coordinate.text + "'");
       c.joint = scalar(required(entry.second, "joint", entry.first), "a joint name");
@@ -424,10 +438,8 @@ Spec::Mujoco Reader::read_mujoco(const YAML::Node& mujoco, const Spec& spec, std
   const YAML::Node& actuators = required(mujoco, "actuators", mujoco);
   if (!actuators.IsMap()) fail(actuators, "mujoco actuators must be a map of actuator: control expression");
   result.actuators_where = at(actuators);
-  std::set<std::string> names;
   for (const auto& entry : actuators) {
     Text name = scalar(entry.first, "an actuator name");
-    if (!names.insert(name.text).second) throw Error(name.where, "duplicate actuator '" + name.text + "'");
     result.actuators.push_back({std::move(name), scalar(entry.second, "an actuator's control")});
   }
   result.constants = named_expressions(mujoco, "constants", "mujoco constants must be a map of name: value",
