@@ -395,9 +395,9 @@ TEST(Cli, RefusesAUserNameThatIsAFunction) {
 // yaml-cpp would read the first of two values and PyYAML the last: neither is guessed.
 TEST(Cli, RefusesAKeyGivenTwice) {
   expect_refused("twicetop", seed_with("order: 2\n", "order: 2\norder: 3\n"),
-                 "bad.yaml:5:1: error: key 'order' given twice (first at line 4)");
+                 "bad.yaml:5:1: error: key 'order' given twice (first at line 4, column 1)");
   expect_refused("twicenested", seed_with("x: u1*sin(theta)", "x: u1*sin(theta)\n  x: 0"),
-                 "bad.yaml:10:3: error: key 'x' given twice (first at line 9)");
+                 "bad.yaml:10:3: error: key 'x' given twice (first at line 9, column 3)");
 }
 
 TEST(Cli, RefusesAnUnknownKeyAtTheTopLevel) {

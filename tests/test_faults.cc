@@ -123,7 +123,7 @@ TEST_F(Faults, ObserverIsCheckedAtItsPlace) {
   expect_refused(observer("observer: {bandwidth: {x: 30, z: 30}}"),
                  "bad.yaml:24:23: error: the observer's bandwidth of 'theta' is missing");
   expect_refused(observer("observer: {bandwidth: {x: 30, x: 30, z: 30, theta: 30}}"),
-                 "bad.yaml:24:31: error: key 'x' given twice (first at line 24)");
+                 "bad.yaml:24:31: error: key 'x' given twice (first at line 24, column 24)");
   expect_refused(observer("observer: {bandwidth: -30}"), "bad.yaml:24:23: error: a bandwidth must be a positive number (rad/s)");
   expect_refused(observer("observer: {bandwidth: 30/(g - g)}"), "bad.yaml:24:26: error: division by zero");
   expect_refused(observer("observer: {bandwidth: 3*k}"),

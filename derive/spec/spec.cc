@@ -100,12 +100,13 @@ class Reader {
       for (const YAML::Node& item : node) refuse_repeated_keys(item);
     }
     if (!node.IsMap()) return;
-    std::map<std::string, int> lines;  // key -> its first line
+    std::map<std::string, SourceLocation> first;  // key -> where it was first given
     for (const auto& entry : node) {
       if (entry.first.IsScalar()) {
-        const auto [first, fresh] = lines.emplace(entry.first.Scalar(), at(entry.first).line);
+        const auto [key, fresh] = first.emplace(entry.first.Scalar(), at(entry.first));
         if (!fresh) {
-          fail(entry.first, "key '" + entry.first.Scalar() + "' given twice (first at line " + std::to_string(first->second) + ")");
+          fail(entry.first, "key '" + key->first + "' given twice (first at line " + std::to_string(key->second.line) +
+                                ", column " + std::to_string(key->second.column) + ")");
         }
       }
       refuse_repeated_keys(entry.second);
