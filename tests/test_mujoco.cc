@@ -86,10 +86,11 @@ void fly_both(const fs::path& dir, const std::string& spec, const std::vector<st
   const hofa_test::Run mujoco = run_hofa("sim " + spec + " --plant mujoco --json mujoco.json --csv mujoco.csv", dir, cache(dir));
   ASSERT_EQ(own.status, 0) << own.err;
   ASSERT_EQ(mujoco.status, 0) << mujoco.err;
+  const std::string own_json = slurp(dir / "own.json"), mujoco_json = slurp(dir / "mujoco.json");
   for (const std::string& y : outputs) {
-    const double own_deviation = deviation(slurp(dir / "own.json"), y);
+    const double own_deviation = deviation(own_json, y);
     EXPECT_GT(own_deviation, 0) << spec << " " << y;
-    EXPECT_LE(deviation(slurp(dir / "mujoco.json"), y), 2 * own_deviation) << spec << " " << y;
+    EXPECT_LE(deviation(mujoco_json, y), 2 * own_deviation) << spec << " " << y;
   }
 }
 
@@ -169,7 +170,8 @@ TEST(Mujoco, TheLawFliesTheMjcfModelAsItFliesItsOwnPlant) {
     EXPECT_EQ(own_json.find("\"plant\""), std::string::npos);
     for (const std::string& y : names) {
       if (model != "quadrotor_6dof_rigid") {  // the same held inputs, RK4 both, at 1 kHz
-        EXPECT_NEAR(deviation(mujoco_json, y), deviation(own_json, y), 1e-3 * deviation(own_json, y)) << model << " " << y;
+        const double own_deviation = deviation(own_json, y);
+        EXPECT_NEAR(deviation(mujoco_json, y), own_deviation, 1e-3 * own_deviation) << model << " " << y;
       }
     }
     fs::remove_all(dir);
