@@ -18,6 +18,10 @@ if(HOFA_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# One rounding per operation (no fused multiply-add where the processor has one), as hofa
+# compiles the laws it runs: a trial's numbers are then the same in every build of its law.
+add_compile_options(-ffp-contract=off)
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)

@@ -23,4 +23,10 @@ target_include_directories(hofa_bench PRIVATE ${PROJECT_SOURCE_DIR}/generated ${
 target_link_libraries(hofa_bench PRIVATE hofa_pipeline hofa_runtime benchmark::benchmark bench_seed_c_double
   bench_seed_c_float)
 target_compile_definitions(hofa_bench PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The fused loops' lanes are SIMD registers only where the compiler may use this machine's
+# (the sweep's plugin is compiled the same way); no contraction, so that the numbers stay those
+# of the other builds.
+target_compile_options(hofa_bench PRIVATE -march=native -ffp-contract=off -fno-math-errno)
+# (Eigen aligned as in the runtime library, whose objects the bench shares.)
+target_compile_definitions(hofa_bench PRIVATE EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=1)
 hofa_strict(hofa_bench)

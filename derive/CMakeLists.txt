@@ -60,7 +60,9 @@ function(hofa_embed header constant part)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${path})
 endfunction()
 hofa_embed(law_abi.h kLawAbiText whole)           # hofa sim writes it beside the law it compiles
-hofa_embed(guard.h kGuardText region)             # every generated header embeds these two
+hofa_embed(guard.h kGuardText region)             # every generated header embeds these four
+hofa_embed(sine.h kSineText region)
+hofa_embed(lanes.h kLanesText region)
 hofa_embed(sampled_loop.h kSampledLoopText region)
 hofa_embed(loop_effects.h kLoopEffectsText region)  # the C struct both law_abi.h and each header hold
 

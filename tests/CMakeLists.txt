@@ -59,6 +59,13 @@ target_link_libraries(test_runtime PRIVATE hofa_runtime GTest::gtest_main)
 hofa_strict(test_runtime)
 gtest_discover_tests(test_runtime)
 
+# Trials side by side: the sine, the lanes' noise, a sweep's groups against each trial alone.
+add_executable(test_lanes test_lanes.cc)
+target_include_directories(test_lanes PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+target_link_libraries(test_lanes PRIVATE hofa_runtime GTest::gtest_main)
+hofa_strict(test_lanes)
+gtest_discover_tests(test_lanes)
+
 # hofa sim: compile, cache, load, simulate, report.
 add_executable(test_sim test_sim.cc)
 target_link_libraries(test_sim PRIVATE hofa_runtime GTest::gtest_main)

@@ -241,7 +241,7 @@ TEST(CodeBlock, WritesANegatedSumWithItsTermsFlipped) {
   expect(-s, "b - c * d - a", 3);                     // was -(-b + c * d + a), 5
   expect(-s * x, "(b - c * d - a) * x", 4);           // was -(-b + c * d + a) * x, 6
   expect(-s * x / d, "(b - c * d - a) * x / d", 5);   // was -(-b + c * d + a) * x / d, 7
-  expect(sin(-s), "std::sin((b - c * d - a))", 4);    // was std::sin((-(-b + c * d + a))), 6
+  expect(sin(-s), "detail::sin((b - c * d - a))", 4);  // was detail::sin((-(-b + c * d + a))), 6
   expect(a - s * x, "a - (-b + c * d + a) * x", 6);  // not leading: the sum's own minus
   expect(exp(-s) * (-s) * x, "  const double cse_0 = -b + c * d + a;\n-cse_0 * std::exp((-cse_0)) * x", 9);
 }
@@ -254,7 +254,7 @@ TEST(CodeBlock, NamesTemporariesCse) {
   hofa::CodeBlock block;
   for (const GiNaC::symbol& s : {a, b, c, d}) block.bind(s, s.get_name());
   const std::vector<std::string> texts = block.compute({sin(a + b) * c, sin(a + b) * d, cos(a) * c, cos(a) * d});
-  EXPECT_EQ(block.text(), "  const double cse_0 = std::sin((a + b));\n  const double cse_1 = std::cos(a);\n");
+  EXPECT_EQ(block.text(), "  const double cse_0 = detail::sin((a + b));\n  const double cse_1 = detail::cos(a);\n");
   EXPECT_EQ(texts, (std::vector<std::string>{"cse_0 * c", "cse_0 * d", "cse_1 * c", "cse_1 * d"}));
 }
 
@@ -377,38 +377,38 @@ TEST(Emission, OperationCountsArePinnedAndMayOnlyGoDown) {
   const std::map<std::string, std::map<std::string, int>> pinned = {
       {"flexible_joint", {{"plant", 17}, {"exact_law", 57}, {"psi", 21}, {"zeta", 1}, {"paper_law", 57},
                           {"plant_parts", 16}, {"output_jets", 14}, {"singularity_measures", 2},
-                          {"reference_jets", 8}, {"sampled_run", 323}}},
+                          {"reference_jets", 8}, {"sampled_run", 323}, {"sampled_lanes", 323}}},
       {"planar_quadrotor", {{"plant", 6}, {"leftover_law", 11}, {"exact_law", 58}, {"psi", 11}, {"zeta", 2},
                             {"plant_parts", 3}, {"paper_law", 31}, {"closed_loop_uz1_jets", 42}, {"output_jets", 30},
-                            {"singularity_measures", 12}, {"reference_jets", 14}, {"sampled_run", 405},
+                            {"singularity_measures", 12}, {"reference_jets", 14}, {"sampled_run", 405}, {"sampled_lanes", 405},
                             {"input_map_at", 0}, {"saturated_law", 71}, {"observer_step", 236}, {"rejecting_law", 68}}},
       {"planar_quadrotor_aggressive", {{"plant", 6}, {"leftover_law", 11}, {"exact_law", 62}, {"psi", 11},
                                        {"zeta", 2}, {"plant_parts", 3}, {"paper_law", 35},
                                        {"closed_loop_uz1_jets", 42}, {"output_jets", 30},
-                                       {"singularity_measures", 12}, {"reference_jets", 16}, {"sampled_run", 415},
+                                       {"singularity_measures", 12}, {"reference_jets", 16}, {"sampled_run", 415}, {"sampled_lanes", 415},
                                        {"input_map_at", 0}, {"saturated_law", 75}, {"observer_step", 204},
                                        {"rejecting_law", 68}}},
       {"planar_quadrotor_forces", {{"plant", 9}, {"leftover_law", 12}, {"exact_law", 68}, {"psi", 12}, {"zeta", 3},
                                    {"plant_parts", 6}, {"paper_law", 35}, {"closed_loop_uz1_jets", 46},
                                    {"output_jets", 35}, {"singularity_measures", 16}, {"reference_jets", 14},
-                                   {"sampled_run", 427}, {"input_map_at", 0}, {"saturated_law", 82},
+                                   {"sampled_run", 427}, {"sampled_lanes", 427}, {"input_map_at", 0}, {"saturated_law", 82},
                                    {"observer_step", 467}, {"rejecting_law", 89}}},
       {"planar_quadrotor_rotors", {{"plant", 19}, {"leftover_law", 11}, {"exact_law", 75}, {"psi", 11}, {"zeta", 2},
                                    {"plant_parts", 8}, {"paper_law", 31}, {"closed_loop_uz1_jets", 42},
                                    {"output_jets", 30}, {"singularity_measures", 15}, {"reference_jets", 14},
-                                   {"sampled_run", 442}, {"input_map_at", 9}, {"saturated_law", 88}}},
+                                   {"sampled_run", 442}, {"sampled_lanes", 442}, {"input_map_at", 9}, {"saturated_law", 88}}},
       {"quadrotor_6dof", {{"plant", 67}, {"leftover_law", 43}, {"exact_law", 532}, {"psi", 137}, {"zeta", 40},
                           {"plant_parts", 57}, {"paper_law", 354}, {"closed_loop_uz1_jets", 159},
                           {"output_jets", 122}, {"singularity_measures", 69}, {"reference_jets", 32},
-                          {"sampled_run", 1629}, {"input_map_at", 0}, {"saturated_law", 579},
+                          {"sampled_run", 1629}, {"sampled_lanes", 1629}, {"input_map_at", 0}, {"saturated_law", 579},
                           {"observer_step", 690}, {"rejecting_law", 572}}},
       {"quadrotor_6dof_rigid", {{"plant", 38}, {"leftover_law", 35}, {"exact_law", 428}, {"psi", 137}, {"zeta", 40},
                                 {"plant_parts", 31}, {"paper_law", 299}, {"closed_loop_uz1_jets", 113},
                                 {"output_jets", 114}, {"singularity_measures", 59}, {"reference_jets", 32},
-                                {"sampled_run", 1421}, {"input_map_at", 0}, {"saturated_law", 467}}},
+                                {"sampled_run", 1421}, {"sampled_lanes", 1421}, {"input_map_at", 0}, {"saturated_law", 467}}},
       {"two_link_arm", {{"plant", 83}, {"leftover_law", 76}, {"exact_law", 76}, {"output_jets", 0},
                         {"plant_parts", 257}, {"singularity_measures", 0}, {"reference_jets", 21},
-                        {"sampled_run", 1336}}},
+                        {"sampled_run", 1336}, {"sampled_lanes", 1336}}},
   };
 
   std::size_t models = 0;

@@ -213,7 +213,7 @@ TEST(SweepSummary, CountsSuccessesAndInterpolatesTheQuantiles) {
   for (long i = 0; i < 6; ++i) {
     hofa::TrialRecord r;
     r.trial = i;
-    hofa::TrialOutcome o;
+    hofa::RunOutcome o;
     o.diverged = i == 5;
     o.steady_rms = {i < 5 ? steady[static_cast<std::size_t>(i)] : 7.0};
     o.saturated_fraction = {0.1 * static_cast<double>(i)};

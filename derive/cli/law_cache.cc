@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fcntl.h>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <sys/stat.h>
 #include <thread>
@@ -298,16 +299,31 @@ CompiledLaw cached_law(const std::string& name,
   return law;
 }
 
-// The C++ header's law with its fused loop (LawForm::fused): one unit, compiled into law.so.
+// The instruction sets of this machine's processor (the "flags" of /proc/cpuinfo; empty where
+// there is none): a law compiled for them is cached under them, so that a cache shared with
+// another processor never hands it a law it cannot run.
+std::string processor_flags() {
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  for (std::string line; std::getline(cpuinfo, line);) {
+    if (line.rfind("flags", 0) == 0) return line;
+  }
+  return "";
+}
+
+// The C++ header's law with its fused loop (LawForm::fused): one unit, compiled into law.so for
+// this processor (its sweeps run the trials in SIMD lanes as wide as it has), one rounding per
+// operation as everywhere in hofa.
 CompiledLaw compile_fused_law(const Pipeline& pipeline) {
   const std::string& model = pipeline.model.name;
   const GeneratedFile& header = emitted(pipeline, model + ".h");
   const GeneratedFile abi{"law_abi.h", kLawAbiText};
   const GeneratedFile plugin{"plugin.cc", "// The shared-object entry of the law (hofa sweep).\n#include \"law_abi.h\"\n"
                                           "#define HOFA_DEFINE_C_ENTRY\n#include \"" + model + ".h\"\n"};
-  const std::vector<std::string> arguments = {"-std=c++17", "-O2",  "-shared", "-fPIC", "-isystem", HOFA_EIGEN_INCLUDE,
-                                              "-o",         std::string("@/") + kObject, "@/plugin.cc"};
-  return cached_law(model + "-" + key_of({&header, &abi, &plugin}, arguments),
+  const GeneratedFile processor{"processor", processor_flags()};  // (in the key only)
+  const std::vector<std::string> arguments = {
+      "-std=c++17", "-O3", "-march=native", "-ffp-contract=off", "-fno-math-errno", "-shared", "-fPIC",
+      "-isystem",   HOFA_EIGEN_INCLUDE, "-o", std::string("@/") + kObject, "@/plugin.cc"};
+  return cached_law(model + "-" + key_of({&header, &abi, &plugin, &processor}, arguments),
                     [&](const std::string& root, const std::string& entry) {
                       bool reused = false;
                       (void)cached_object(root, entry, {header, abi, plugin}, arguments, kObject, &reused);
@@ -331,8 +347,8 @@ CompiledLaw compile_law(const Pipeline& pipeline, LawForm form) {
   const GeneratedFile plugin{"plugin.c", "// The shared-object entry of the law (hofa sim).\n#include \"law_abi.h\"\n"
                                          "#define HOFA_DEFINE_C_ENTRY\n#include \"" + model + ".c\"\n"};
   const auto compile = [&](const char* object, const std::string& source) {
-    return std::vector<std::string>{"-x", "c", "-std=c99", "-O2", "-fPIC", "-c", "-o", std::string("@/") + object,
-                                    "@/" + source};
+    return std::vector<std::string>{"-x", "c", "-std=c99", "-O2", "-ffp-contract=off", "-fPIC", "-c", "-o",
+                                    std::string("@/") + object, "@/" + source};
   };
   const std::vector<std::string> link = {"-shared", "-o", std::string("@/") + kObject, "@/code.o", "@/references.o", "-lm"};
   const std::string code_key = key_of({&header, &code, &abi, &plugin}, compile("code.o", "plugin.c"));

@@ -137,7 +137,7 @@ Shard read_shard(const std::string& path, const std::string& text) {
       TrialRecord record;
       record.trial = r["trial"].as<long>();
       for (const YAML::Node& o : r["outcomes"]) {
-        TrialOutcome outcome;
+        RunOutcome outcome;
         outcome.diverged = o["diverged"].as<bool>();
         outcome.finite = o["finite"].as<bool>();
         outcome.steady_rms = numbers(o["steady_rms"]);

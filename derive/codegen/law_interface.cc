@@ -73,6 +73,20 @@ std::vector<LawFunction> describe() {
        "(y_o of the linear loops, advanced from linear_state by linear_step: per output, the\n"
        "d_o x (d_o + 4) row-major [e^(A h), input gain] of LinearClosedLoop). Returns the first k\n"
        "whose state exceeds limit, else samples + 1."},
+      {"sampled_lanes", "void", false, "",
+       {scalar("const double*", "initial_states"), kParameters, kGains, scalar("double", "margin"),
+        scalar("long", "samples"), scalar("double", "h"), scalar("double", "limit"),
+        scalar("const hofa_loop_effects*", "effects"), scalar("double*", "steady_squares"),
+        scalar("int*", "finite"), scalar("long*", "finished")},
+       true,
+       "sampled_run for HOFA_LAW_LANES trials side by side (the SIMD lanes of detail::Lanes), each\n"
+       "its own, keeping what a sweep reads of each run in place of its rows: lane l's initial state\n"
+       "at initial_states + l state_size, its effects at effects + l; per output o, the sum of\n"
+       "(y_o - r_o)^2 (y = C q) over t_k >= samples h / 2, in the order of k, at steady_squares +\n"
+       "l outputs + o (not of the run's second half where it diverged); finite[l], whether every\n"
+       "state, output and input applied was finite until it ended; sampled_run's result in\n"
+       "finished[l], guard_activations + l counting its clips. Every lane's numbers are those of\n"
+       "its trial alone. NULL: run the trials one by one."},
       // The paper form and the loop it leaves implicit: C++ only.
       {"psi", "Z1", true, "psi", {kState, kUz1Jets, kParameters}, false, "", false},
       {"zeta", "Zeta", true, "zeta", {kState, kUz1Jets, kParameters}, false, "", false},

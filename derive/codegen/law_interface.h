@@ -70,8 +70,9 @@ struct LawDatum {
 // The version of the layout: a law built for another is refused by hofa::Law and rebuilt by
 // `hofa sim`. 2 since `sampled_run`; 3 since the loop effects (hofa_loop_effects), plant_parts,
 // saturated_law, input_map_at and singularity_names; 4 since the observer (observer_step,
-// rejecting_law, disturbances, disturbance_names, observer_bandwidth) and the effects' estimator.
-constexpr int kLawAbiVersion = 4;
+// rejecting_law, disturbances, disturbance_names, observer_bandwidth) and the effects' estimator;
+// 5 since sampled_lanes.
+constexpr int kLawAbiVersion = 5;
 
 // runtime/include/hofa/law_abi.h.
 [[nodiscard]] std::string law_abi_header();

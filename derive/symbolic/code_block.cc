@@ -42,7 +42,9 @@ std::string negated(const std::string& text) { return "(-" + text + ")"; }
 
 std::string Dialect::function(const std::string& name) const {
   if (!math_functions().count(name)) throw std::logic_error("CodeBlock: no code for function " + name);
-  if (!c) return "std::" + name;
+  const bool sine = name == "sin" || name == "cos";  // hofa/sine.h's in double, the same in every target
+  if (!c) return (lanes || sine ? "detail::" : "std::") + name;
+  if (sine && !single) return "hofa_" + name;
   const std::string base = name == "abs" ? "fabs" : name;
   return single ? base + "f" : base;
 }

@@ -30,8 +30,12 @@ namespace hofa {
 struct Dialect {
   bool c = false;
   bool single = false;  // float (C only)
-  [[nodiscard]] std::string real() const { return single ? "float" : "double"; }
-  // "sin" -> "std::sin", "sin" or "sinf"; "abs" -> "std::abs", "fabs" or "fabsf".
+  bool lanes = false;   // C++ over detail::Lanes, trials side by side (hofa/lanes.h)
+  // The type of a temporary: for lanes `auto`, a double where every operand is one (a gain, a
+  // reference), lanes where any is (the state).
+  [[nodiscard]] std::string real() const { return lanes ? "auto" : single ? "float" : "double"; }
+  // "exp" -> "std::exp", "exp" or "expf" ("detail::exp" for lanes); "abs" -> "std::abs", "fabs" or
+  // "fabsf"; "sin" -> "detail::sin", "hofa_sin" or "sinf" (hofa/sine.h's in double).
   [[nodiscard]] std::string function(const std::string& name) const;
   // A literal of the real type that reads back as the value rounded to it: "1.5" or "1.5f".
   [[nodiscard]] std::string literal(double value) const;

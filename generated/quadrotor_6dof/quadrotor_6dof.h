@@ -11,10 +11,15 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
 
 // The loop effects of the runtime (hofa/loop_effects.h), embedded: one C struct for every law.
 #ifndef HOFA_LOOP_EFFECTS_DEFINED
 #define HOFA_LOOP_EFFECTS_DEFINED
+/* The trials a law's sampled_lanes runs side by side: a SIMD register of doubles (AVX-512), or
+   two to four of them. */
+#define HOFA_LAW_LANES 8
 /* Zero-initialized: the ideal loop. Pointers are NULL where an effect is off. */
 typedef struct hofa_loop_effects {
   const double* plant_parameters; /* parameters: the plant's (NULL: the law's) */
@@ -45,7 +50,8 @@ typedef struct hofa_loop_effects {
 
 namespace quadrotor_6dof {
 
-// The guard and the sampled loop of the runtime (hofa/guard.h, hofa/sampled_loop.h), embedded.
+// The guard, the sine, the lanes and the sampled loop of the runtime (hofa/guard.h,
+// hofa/sine.h, hofa/lanes.h, hofa/sampled_loop.h), embedded.
 namespace detail {
 // The smallest |divisor| a law accepts unless told otherwise (Remark 3).
 constexpr double kDefaultGuardMargin = 1e-2;
@@ -71,6 +77,319 @@ inline void finite_or_zero(Vector& v, int* activations) noexcept {
     if (std::isfinite(v.data()[i])) continue;
     v.data()[i] = 0.0;
     if (activations != nullptr) ++*activations;
+  }
+}
+
+/* sin and cos of a with |a| <= 2^19 pi/2 (hofa_sine_reaches): a reduced by pi/2 in three parts
+   (Cody and Waite, 119 bits of pi/2, as fdlibm's second round) to n pi/2 + y + yy, the kernels
+   of fdlibm (Sun Microsystems, 1993) on y and its tail yy, then the quadrant's swap and signs;
+   within 1 ulp of the correctly rounded value (tests/test_lanes.cc). hofa_sin_cos_reduced has no
+   branch and no bit cast, so that a loop over trials computes it in SIMD lanes;
+   hofa_sin_cos_near gives the same bits with a branch where n = 0 (|a| < pi/4: y = a, yy = +0
+   exactly), which one run's chain of RK4 stages waits on. */
+#ifndef HOFA_SINE_INLINE
+#if defined(__GNUC__)
+#define HOFA_SINE_INLINE __attribute__((always_inline)) static inline
+#else
+#define HOFA_SINE_INLINE static inline
+#endif
+#endif
+HOFA_SINE_INLINE int hofa_sine_reaches(double a) { return a <= 823549.6 && a >= -823549.6; }
+HOFA_SINE_INLINE double hofa_sine_quadrant(double a) { /* n = round(a 2/pi) */
+  return (a * 6.36619772367581382433e-01 + 0x1.8p52) - 0x1.8p52;
+}
+HOFA_SINE_INLINE void hofa_sin_cos_kernel(double y, double yy, double n, double* sine,
+    double* cosine) {
+  const double q = n - 4.0 * ((n * 0.25 + 0x1.8p52) - 0x1.8p52); /* n mod 4, in -2..2 */
+  const double z = y * y, v = z * y;
+  /* the kernels' polynomials (fdlibm's S1..S6 and C1..C6), by Horner */
+  const double s_tail = 2.75573137070700676789e-06 +
+                        z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10);
+  const double s_poly = 8.33333333332248946124e-03 + z * (-1.98412698298579493134e-04 + z * s_tail);
+  const double s = y - ((z * (0.5 * yy - v * s_poly) - yy) - v * -1.66666666666666324348e-01);
+  const double c_tail = -2.75573143513906633035e-07 +
+                        z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11);
+  const double c_poly = -1.38888888888741095749e-03 + z * (2.48015872894767294178e-05 + z * c_tail);
+  const double cr = z * (4.16666666666666019037e-02 + z * c_poly);
+  /* fdlibm's qx: 0 below 0.3, 0.28125 above 0.78125, else |y|/4 to a multiple of 2^-21 (so
+     that 1 - qx is exact) */
+  const double ay = y < 0 ? -y : y, quarter = (0.25 * ay + 0x1.0p31) - 0x1.0p31;
+  const double qx = ay < 0.3 ? 0.0 : ay > 0.78125 ? 0.28125 : quarter;
+  const double c = (1.0 - qx) - ((0.5 * z - qx) - (z * cr - y * yy));
+  /* quadrants 1 and 3 swap sine and cosine; 2 (and -2) turns both */
+  const int swap = (q == 1.0) | (q == -1.0), half_turn = (q == 2.0) | (q == -2.0);
+  const double s1 = swap ? c : s, c1 = swap ? s : c;
+  *sine = (q == -1.0) | half_turn ? -s1 : s1;
+  *cosine = (q == 1.0) | half_turn ? -c1 : c1;
+}
+HOFA_SINE_INLINE void hofa_sin_cos_reduced(double a, double* sine, double* cosine) {
+  const double n = hofa_sine_quadrant(a);
+  /* y + yy = a - n pi/2, with pi/2 = p1 + p2 + p2t (p1 and p2 of 33 bits: n p1, n p2 exact) */
+  const double t = a - n * 1.57079632673412561417e+00, w = n * 6.07710050630396597660e-11;
+  const double r = t - w, tail = n * 2.02226624879595063154e-21 - ((t - r) - w);
+  const double y = r - tail, yy = (r - y) - tail;
+  hofa_sin_cos_kernel(y, yy, n, sine, cosine);
+}
+HOFA_SINE_INLINE void hofa_sin_cos_near(double a, double* sine, double* cosine) {
+  if (hofa_sine_quadrant(a) == 0.0) {
+    hofa_sin_cos_kernel(a, 0.0, 0.0, sine, cosine);
+  } else {
+    hofa_sin_cos_reduced(a, sine, cosine);
+  }
+}
+
+template <int L>
+struct LaneMask {
+  std::int64_t on[L];  // 0 or 1 (as wide as a lane: bool arrays keep GCC from vectorizing)
+};
+
+template <int L>
+struct Lanes {
+  double v[L];
+  Lanes() noexcept = default;  // uninitialized, as a double is
+  Lanes(double x) noexcept {  // NOLINT: implicit, a constant is the same in every lane
+    for (int l = 0; l < L; ++l) v[l] = x;
+  }
+};
+
+// Lane-by-lane arithmetic and comparisons, with a double on either side.
+#define HOFA_LANE_OPERATOR(op, Result, result)                                                   \
+  template <int L>                                                                                \
+  inline Result operator op(const Lanes<L>& a, const Lanes<L>& b) noexcept {                      \
+    Result r;                                                                                      \
+    for (int l = 0; l < L; ++l) r.result[l] = a.v[l] op b.v[l];                                   \
+    return r;                                                                                      \
+  }                                                                                                \
+  template <int L>                                                                                \
+  inline Result operator op(double a, const Lanes<L>& b) noexcept { return Lanes<L>(a) op b; }    \
+  template <int L>                                                                                \
+  inline Result operator op(const Lanes<L>& a, double b) noexcept { return a op Lanes<L>(b); }
+HOFA_LANE_OPERATOR(+, Lanes<L>, v)
+HOFA_LANE_OPERATOR(-, Lanes<L>, v)
+HOFA_LANE_OPERATOR(*, Lanes<L>, v)
+HOFA_LANE_OPERATOR(/, Lanes<L>, v)
+HOFA_LANE_OPERATOR(<, LaneMask<L>, on)
+HOFA_LANE_OPERATOR(<=, LaneMask<L>, on)
+HOFA_LANE_OPERATOR(>, LaneMask<L>, on)
+HOFA_LANE_OPERATOR(>=, LaneMask<L>, on)
+HOFA_LANE_OPERATOR(==, LaneMask<L>, on)
+#undef HOFA_LANE_OPERATOR
+template <int L>
+inline Lanes<L> operator-(const Lanes<L>& a) noexcept {
+  Lanes<L> r;
+  for (int l = 0; l < L; ++l) r.v[l] = -a.v[l];
+  return r;
+}
+template <int L>
+inline Lanes<L>& operator+=(Lanes<L>& a, const Lanes<L>& b) noexcept { return a = a + b; }
+template <int L>
+inline LaneMask<L> operator&&(const LaneMask<L>& a, const LaneMask<L>& b) noexcept {
+  LaneMask<L> r;
+  for (int l = 0; l < L; ++l) r.on[l] = a.on[l] & b.on[l];
+  return r;
+}
+template <int L>
+inline LaneMask<L> operator||(const LaneMask<L>& a, const LaneMask<L>& b) noexcept {
+  LaneMask<L> r;
+  for (int l = 0; l < L; ++l) r.on[l] = a.on[l] | b.on[l];
+  return r;
+}
+template <int L>
+inline LaneMask<L> operator!(const LaneMask<L>& a) noexcept {
+  LaneMask<L> r;
+  for (int l = 0; l < L; ++l) r.on[l] = a.on[l] ^ 1;
+  return r;
+}
+
+// The loop's view of its scalar: how many lanes, the mask type, lane l, a condition's choice.
+template <class Real>
+struct LaneTraits {
+  static constexpr int kLanes = 1;
+  using Mask = bool;
+};
+template <int L>
+struct LaneTraits<Lanes<L>> {
+  static constexpr int kLanes = L;
+  using Mask = LaneMask<L>;
+};
+inline double& lane(double& x, int) noexcept { return x; }
+inline double lane(const double& x, int) noexcept { return x; }
+template <int L>
+inline double& lane(Lanes<L>& x, int l) noexcept { return x.v[l]; }
+template <int L>
+inline double lane(const Lanes<L>& x, int l) noexcept { return x.v[l]; }
+inline bool& lane(bool& c, int) noexcept { return c; }
+inline bool lane(const bool& c, int) noexcept { return c; }
+template <int L>
+inline std::int64_t& lane(LaneMask<L>& c, int l) noexcept { return c.on[l]; }
+template <int L>
+inline bool lane(const LaneMask<L>& c, int l) noexcept { return c.on[l] != 0; }
+// The same condition in every lane.
+template <class Real>
+inline typename LaneTraits<Real>::Mask every_lane(bool c) noexcept {
+  typename LaneTraits<Real>::Mask m;
+  for (int l = 0; l < LaneTraits<Real>::kLanes; ++l) lane(m, l) = c;
+  return m;
+}
+inline bool any(bool c) noexcept { return c; }
+template <int L>
+inline bool any(const LaneMask<L>& c) noexcept {
+  std::int64_t r = 0;
+  for (int l = 0; l < L; ++l) r |= c.on[l];
+  return r != 0;
+}
+inline bool all(bool c) noexcept { return c; }
+template <int L>
+inline bool all(const LaneMask<L>& c) noexcept {
+  std::int64_t r = 1;
+  for (int l = 0; l < L; ++l) r &= c.on[l];
+  return r != 0;
+}
+inline double select(bool c, double a, double b) noexcept { return c ? a : b; }
+template <int L>
+inline Lanes<L> select(const LaneMask<L>& c, const Lanes<L>& a, const Lanes<L>& b) noexcept {
+  Lanes<L> r;
+  for (int l = 0; l < L; ++l) r.v[l] = c.on[l] != 0 ? a.v[l] : b.v[l];
+  return r;
+}
+template <int L>
+inline LaneMask<L> select(const LaneMask<L>& c, const LaneMask<L>& a,
+    const LaneMask<L>& b) noexcept {
+  LaneMask<L> r;
+  for (int l = 0; l < L; ++l) r.on[l] = c.on[l] != 0 ? a.on[l] : b.on[l];
+  return r;
+}
+
+// A column-major matrix of lanes at fixed sizes, as much of Eigen's interface as the loop uses.
+template <class Real, int R, int C = 1>
+struct LaneMatrix {
+  Real entries[R * C > 0 ? R * C : 1];  // (a law without parameters has a matrix of none)
+  static LaneMatrix Zero(long = R, long = C) noexcept { return LaneMatrix(); }
+  static constexpr long size() { return R * C; }
+  Real& operator[](long i) noexcept { return entries[i]; }
+  const Real& operator[](long i) const noexcept { return entries[i]; }
+  Real& operator()(long i, long j) noexcept { return entries[i + j * R]; }
+  const Real& operator()(long i, long j) const noexcept { return entries[i + j * R]; }
+  Real* data() noexcept { return entries; }
+  const Real* data() const noexcept { return entries; }
+};
+
+// The functions a law may call, for double (the standard library's) and lane by lane: in each
+// lane the standard library's, but sin and cos (sin_cos below).
+#define HOFA_LANE_FUNCTION(name)                                                        \
+  inline double name(double x) noexcept { return std::name(x); }                        \
+  template <int L>                                                                      \
+  inline Lanes<L> name(const Lanes<L>& x) noexcept {                                    \
+    Lanes<L> r;                                                                         \
+    for (int l = 0; l < L; ++l) r.v[l] = std::name(x.v[l]);                             \
+    return r;                                                                           \
+  }
+HOFA_LANE_FUNCTION(tan)
+HOFA_LANE_FUNCTION(asin)
+HOFA_LANE_FUNCTION(acos)
+HOFA_LANE_FUNCTION(atan)
+HOFA_LANE_FUNCTION(sinh)
+HOFA_LANE_FUNCTION(cosh)
+HOFA_LANE_FUNCTION(tanh)
+HOFA_LANE_FUNCTION(exp)
+HOFA_LANE_FUNCTION(log)
+HOFA_LANE_FUNCTION(abs)
+HOFA_LANE_FUNCTION(sqrt)
+HOFA_LANE_FUNCTION(expm1)
+#undef HOFA_LANE_FUNCTION
+#define HOFA_LANE_FUNCTION2(name)                                                                \
+  inline double name(double x, double y) noexcept { return std::name(x, y); }                    \
+  template <int L>                                                                               \
+  inline Lanes<L> name(const Lanes<L>& x, const Lanes<L>& y) noexcept {                          \
+    Lanes<L> r;                                                                                  \
+    for (int l = 0; l < L; ++l) r.v[l] = std::name(x.v[l], y.v[l]);                              \
+    return r;                                                                                    \
+  }                                                                                              \
+  template <int L>                                                                               \
+  inline Lanes<L> name(const Lanes<L>& x, double y) noexcept { return name(x, Lanes<L>(y)); }    \
+  template <int L>                                                                               \
+  inline Lanes<L> name(double x, const Lanes<L>& y) noexcept { return name(Lanes<L>(x), y); }
+HOFA_LANE_FUNCTION2(atan2)
+HOFA_LANE_FUNCTION2(pow)
+HOFA_LANE_FUNCTION2(fmin)
+HOFA_LANE_FUNCTION2(fmax)
+#undef HOFA_LANE_FUNCTION2
+
+// sin and cos of one argument, of a double or of every lane at once: hofa_sin_cos_near or
+// hofa_sin_cos_reduced (sine.h; the same bits), and where beyond their reach, or not finite, the
+// standard library's.
+template <class Real>
+struct SinCos {
+  Real sine, cosine;
+};
+HOFA_SINE_INLINE SinCos<double> sin_cos(double x) noexcept {  // (inlined: one run waits on it)
+  SinCos<double> r;
+  if (hofa_sine_reaches(x)) {
+    hofa_sin_cos_near(x, &r.sine, &r.cosine);
+  } else {
+    r.sine = std::sin(x), r.cosine = std::cos(x);
+  }
+  return r;
+}
+template <int L>
+inline SinCos<Lanes<L>> sin_cos(const Lanes<L>& x) noexcept {
+  double a[L], sine[L], cosine[L];
+  for (int l = 0; l < L; ++l) a[l] = x.v[l];
+  std::int64_t far = 0;
+  for (int l = 0; l < L; ++l) {  // one SIMD loop
+    hofa_sin_cos_reduced(a[l], &sine[l], &cosine[l]);
+    far |= hofa_sine_reaches(a[l]) ? 0 : 1;
+  }
+  SinCos<Lanes<L>> r;
+  for (int l = 0; l < L; ++l) r.sine.v[l] = sine[l], r.cosine.v[l] = cosine[l];
+  if (!far) return r;
+  for (int l = 0; l < L; ++l) {
+    if (hofa_sine_reaches(a[l])) continue;
+    r.sine.v[l] = std::sin(a[l]);
+    r.cosine.v[l] = std::cos(a[l]);
+  }
+  return r;
+}
+template <class Real>
+inline Real sin(const Real& x) noexcept {
+  return sin_cos(x).sine;
+}
+template <class Real>
+inline Real cos(const Real& x) noexcept {
+  return sin_cos(x).cosine;
+}
+
+// guard() and finite_or_zero() lane by lane: `activations` counts per lane (L counters).
+template <int L>
+inline Lanes<L> guard(const Lanes<L>& value, double margin, int* activations) noexcept {
+  Lanes<L> r;
+  int clipped[L];
+  for (int l = 0; l < L; ++l) {  // guard() in each lane, without a branch
+    const double v = value.v[l];
+    const bool kept = std::abs(v) >= margin;
+    r.v[l] = kept ? v : v < 0.0 ? -margin : margin;
+    clipped[l] = kept ? 0 : 1;
+  }
+  if (activations != nullptr) {
+    for (int l = 0; l < L; ++l) activations[l] += clipped[l];
+  }
+  return r;
+}
+template <int L, int R, int C>
+inline void finite_or_zero(LaneMatrix<Lanes<L>, R, C>& m, int* activations) noexcept {
+  Lanes<L> sum = 0.0;  // the common case: one sum and one test a lane
+  for (int i = 0; i < R * C; ++i) sum += m.entries[i];
+  std::int64_t finite = 1;
+  for (int l = 0; l < L; ++l) finite &= sum.v[l]
+      - sum.v[l] == 0.0 ? 1 : 0;  // (NaN for NaN and Inf)
+  if (finite != 0) return;
+  for (int l = 0; l < L; ++l) {
+    if (std::isfinite(sum.v[l])) continue;
+    for (int i = 0; i < R * C; ++i) {
+      if (std::isfinite(m.entries[i].v[l])) continue;
+      m.entries[i].v[l] = 0.0;
+      if (activations != nullptr) ++activations[l];
+    }
   }
 }
 
@@ -106,6 +425,17 @@ struct SampledRecord {
   double* linear_outputs;  // y_o(t_k) of the linear closed loops
 };
 
+// What a sweep keeps of a run in place of its rows: per lane l and output o,
+// steady_squares[l outputs + o], the sum of (y_o - r_o)^2 (y = C q) over the instants of the
+// second half, t_k >= t_samples / 2, in the order of k; finite[l], whether every state, output
+// and input applied was finite until the run ended. (A run that diverged has no steady state:
+// its sums are not those of its second half.)
+struct SampledSummary {
+  const double* output_map;  // outputs x coordinates, column-major
+  double* steady_squares;
+  int* finite;
+};
+
 // v_o = b_o r_o^(0~p_o) at one instant (eq. 34, 42).
 template <class ReferenceJets>
 inline double linear_input(const GainsLayout& layout, const double* gains, const ReferenceJets& r,
@@ -119,9 +449,9 @@ inline double linear_input(const GainsLayout& layout, const double* gains, const
 
 // w(t + h) = e^(A h) w(t) + (input gain) (v at t - 2h .. t + h), per output: the linear loops'
 // exact discretization (LinearClosedLoop::discretize), into `next`.
-template <class Window>
+template <class Window, class Real>
 inline void step_linear_loops(const GainsLayout& layout, const double* step, const Window& window,
-                              const double* w, double* next) noexcept {
+                              const Real* w, Real* next) noexcept {
   // Unrolled at a law's fixed sizes (GCC and Clang): the degrees become constants, and the rows
   // straight-line code.
 #pragma GCC unroll 16
@@ -129,8 +459,8 @@ inline void step_linear_loops(const GainsLayout& layout, const double* step, con
     const int d = layout.degrees[o];
 #pragma GCC unroll 16
     for (int i = 0; i < d; ++i, step += d + 4) {
-      double free = step[0] * w[offset];        // e^(A h) w
-      double forced = step[d] * window(o, 0);  // the input's part
+      Real free = step[0] * w[offset];          // e^(A h) w
+      double forced = step[d] * window(o, 0);  // the input's part, the same in every lane
 #pragma GCC unroll 16
       for (int j = 1; j < d; ++j) free += step[j] * w[offset + j];
 #pragma GCC unroll 4
@@ -165,7 +495,8 @@ inline bool outside(const Vector& v, const double* lower, const double* upper) n
 // the same wherever the libm is the same.
 class NormalSequence {
  public:
-  explicit NormalSequence(std::uint64_t seed) noexcept : layers_(Layers::shared()) {
+  NormalSequence() noexcept : NormalSequence(0) {}
+  explicit NormalSequence(std::uint64_t seed) noexcept : layers_(&Layers::shared()) {
     for (std::uint64_t& word : state_) {  // SplitMix64
       seed += 0x9E3779B97F4A7C15ull;
       std::uint64_t z = seed;
@@ -175,24 +506,30 @@ class NormalSequence {
     }
   }
   double next() noexcept {
-    for (;;) {
-      const std::uint64_t bits = draw();
-      const int i = static_cast<int>(bits & 255);
-      const double sign = (bits & 256) != 0 ? -1.0 : 1.0,
-          u = static_cast<double>(bits >> 11) * 0x1.0p-53;
-      const double x = u * layers_.x[i];
-      if (u < layers_.inner[i]) return sign * x;  // within the layer's rectangle under the curve
-      if (i == 0) {  // the tail beyond r: Marsaglia's exponential method
-        double a = 0, b = 0;
-        do {
-          a = -std::log(1 - uniform()) / layers_.x[1];
-          b = -std::log(1 - uniform());
-        } while (2 * b < a * a);
-        return sign * (layers_.x[1] + a);
-      }
-      const double y = layers_.f[i] + uniform() * (layers_.f[i + 1] - layers_.f[i]);  // the wedge
-      if (y < std::exp(-0.5 * x * x)) return sign * x;
+    double x = 0;
+    while (!deviate(draw(), x)) {
     }
+    return x;
+  }
+  // The deviate of the 64-bit draw `bits` into x; false where the ziggurat rejects it (draw again).
+  bool deviate(std::uint64_t bits, double& x) noexcept {
+    const int i = static_cast<int>(bits & 255);
+    const double sign = (bits & 256) != 0 ? -1.0 : 1.0,
+        u = static_cast<double>(bits >> 11) * 0x1.0p-53;
+    x = u * layers_->x[i];
+    if (u < layers_->inner[i]) return x = sign * x,
+        true;  // within the layer's rectangle under the curve
+    if (i == 0) {  // the tail beyond r: Marsaglia's exponential method
+      double a = 0, b = 0;
+      do {
+        a = -std::log(1 - uniform()) / layers_->x[1];
+        b = -std::log(1 - uniform());
+      } while (2 * b < a * a);
+      return x = sign * (layers_->x[1] + a), true;
+    }
+    const double y = layers_->f[i] + uniform() * (layers_->f[i + 1] - layers_->f[i]);  // the wedge
+    if (y < std::exp(-0.5 * x * x)) return x = sign * x, true;
+    return false;
   }
   double uniform() noexcept { return static_cast<double>(draw() >> 11)
       * 0x1.0p-53; }  // [0, 1) by 2^-53
@@ -229,8 +566,64 @@ class NormalSequence {
     return result;
   }
   static std::uint64_t rotl(std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }
-  const Layers& layers_;
+  template <int L>
+  friend class NormalLanes;
+  const Layers* layers_;
   std::uint64_t state_[4];
+};
+
+// L sequences side by side: lane l's numbers are those of NormalSequence(its seed). The draws and
+// the ziggurat's rectangles (98.5% of the deviates) are computed in the lanes, a lane's rejected
+// draw lane by lane through NormalSequence.
+template <int L>
+class NormalLanes {
+ public:
+  void seed(int l, std::uint64_t seed) noexcept {
+    const NormalSequence one(seed);
+    for (int word = 0; word < 4; ++word) state_[word][l] = one.state_[word];
+  }
+  template <class Real>
+  void next(Real& deviates) noexcept {
+    std::uint64_t bits[L];
+    std::int64_t rejected[L], any_rejected = 0;  // (not bool: bool keeps GCC from vectorizing)
+    for (int l = 0; l < L; ++l) {  // xoshiro256** in each lane
+      std::uint64_t* s = &state_[0][0];
+      const std::uint64_t s1 = s[L + l], t = s1 << 17;
+      bits[l] = NormalSequence::rotl(s1 * 5, 7) * 9;
+      s[2 * L + l] ^= s[l];
+      s[3 * L + l] ^= s1;
+      s[L + l] = s1 ^ s[2 * L + l];
+      s[l] ^= s[3 * L + l];
+      s[2 * L + l] ^= t;
+      s[3 * L + l] = NormalSequence::rotl(s[3 * L + l], 45);
+    }
+    const double *abscissa = layers_->x, *inner = layers_->inner;
+    double deviate[L];
+    for (int l = 0; l < L; ++l) {  // the rectangles, in the lanes (64-bit indices: one gather)
+      const std::uint64_t i = bits[l] & 255;
+      const double u = static_cast<double>(static_cast<std::int64_t>(bits[l] >> 11))
+          * 0x1.0p-53;  // < 2^53: exact
+      const double x = u * abscissa[i];
+      rejected[l] = u < inner[i] ? 0 : 1;
+      any_rejected |= rejected[l];
+      deviate[l] = (bits[l] & 256) != 0 ? -x : x;
+    }
+    for (int l = 0; l < L; ++l) lane(deviates, l) = deviate[l];
+    if (!any_rejected) return;
+    for (int l = 0; l < L; ++l) {
+      if (!rejected[l]) continue;
+      NormalSequence one;
+      for (int word = 0; word < 4; ++word) one.state_[word] = state_[word][l];
+      double x = 0;
+      if (!one.deviate(bits[l], x)) x = one.next();
+      for (int word = 0; word < 4; ++word) state_[word][l] = one.state_[word];
+      lane(deviates, l) = x;
+    }
+  }
+
+ private:
+  std::uint64_t state_[4][L] = {};
+  const NormalSequence::Layers* layers_ = &NormalSequence::Layers::shared();
 };
 
 // The arithmetic of sampled_loop() besides the system's calls, as written there. Per sample: the
@@ -276,7 +669,9 @@ inline void estimate_by_differences(const Coordinates& q, long k, double h, Stat
   double scale = 1;  // h^-j
   for (int j = 0; j < order; ++j, scale /= h) {
     for (int i = 0; i < coordinates; ++i) {
-      double difference = 0, binomial = 1;  // sum over l of (-1)^l C(j, l) q(t_(k-l))
+      // sum over l of (-1)^l C(j, l) q(t_(k-l))
+      typename std::decay<decltype(q[0])>::type difference = 0.0;
+      double binomial = 1;
       for (int l = 0; l <= j; ++l) {
         difference += ((l & 1) != 0 ? -binomial : binomial) * history[l * coordinates + i];
         binomial = binomial * (j - l) / (l + 1);
@@ -286,6 +681,34 @@ inline void estimate_by_differences(const Coordinates& q, long k, double h, Stat
   }
 }
 
+// The step's factor from its error: 0.9 error^(-1/4) (two roots, not a power) within [0.2, 5],
+// 0.2 for NaN; for lanes every lane's (the roots computed in each).
+inline double step_factor(double error) noexcept {
+  return error <= 1.04976e-3 ? 5                                // (0.9 / 5)^4
+         : error <= 410.0625 ? 0.9 / std::sqrt(std::sqrt(error))  // (0.9 / 0.2)^4
+                             : 0.2;
+}
+template <int L>
+inline Lanes<L> step_factor(const Lanes<L>& error) noexcept {
+  std::int64_t small = 1;  // the common case at 1 kHz: every lane grows by 5, no root
+  for (int l = 0; l < L; ++l) small &= error.v[l] <= 1.04976e-3 ? 1 : 0;
+  if (small != 0) return Lanes<L>(5);
+  Lanes<L> factor;
+  for (int l = 0; l < L; ++l) {
+    const double e = error.v[l], root = 0.9 / std::sqrt(std::sqrt(e));
+    factor.v[l] = e <= 1.04976e-3 ? 5 : e <= 410.0625 ? root : 0.2;
+  }
+  return factor;
+}
+
+// System::retire(lane) where the system counts per lane (lanes), else nothing.
+template <class System>
+inline auto retired(System& system, int l, int) -> decltype(system.retire(l)) {
+  return system.retire(l);
+}
+template <class System>
+inline void retired(System&, int, long) noexcept {}
+
 // The sampled closed loop for k = 0..samples: at t_k = k h the system's input at its reference
 // jets and the state it measures (the state, plus the effects' noise), applied to the plant
 // after the effects' delay and within their limits, and held over [t_k, t_k + h) while the plant
@@ -294,8 +717,9 @@ inline void estimate_by_differences(const Coordinates& q, long k, double h, Stat
 // the controller reads q only (plus its noise) and the rest of the state is estimated, by backward
 // differences or by the system's observer (whose disturbance estimate, ramped in over the
 // effects' disturbance_ramp, the controller is given to cancel). Writes row k of `record` (the
-// state, the input applied); returns k at the first state with an entry beyond `limit` or NaN
-// (its state row written), else samples + 1. `linear_state` ends at the last sample's.
+// state, the input applied), or, without records, adds sample k to the summary; returns k at the
+// first state with an entry beyond `limit` or NaN (its state row written), else samples + 1.
+// `linear_state` ends at the last sample's (the linear loops run with the records only).
 //
 // The plant's integration: classical RK4 steps with their embedded third-order estimate (the
 // weights (1/6, 1/3, 1/3, 0, 1/6) over the four stages and the derivative at the step's end, so
@@ -308,35 +732,55 @@ inline void estimate_by_differences(const Coordinates& q, long k, double h, Stat
 //
 // System: the types State, Input, PlantParts (state x (1 + inputs)), ReferenceJets (outputs x
 // jets), Window (outputs x 4), LinearState, Coordinates and Estimate (state and disturbances),
-// Eigen matrices of fixed or dynamic size; state_size(), coordinates(), inputs(),
+// Eigen matrices of fixed or dynamic size (or LaneMatrix of lanes); Real, the scalar of the state
+// (double, or Lanes for trials side by side); state_size(), coordinates(), inputs(),
 // reference_jets(), disturbances() (the observer's, 0 without one), layout(), gains() and
 //   void reference(double t, ReferenceJets& r);     r(o, k) = r_o^(k)(t)
-//   void input(double t, const State& s, const double* d, const ReferenceJets& r, Input& u);
+//   void input(double t, const State& s, const Real* d, const ReferenceJets& r, Input& u);
 //        the controller, given the estimated disturbances d (NULL: none)
 //   void observe(const Coordinates& q, const Input& u, double h, Estimate& e);   one observer step
 //   void plant_parts(const State& s, PlantParts& p);    ds/dt = p.col(0) + p.rightCols(r) u, eq.
 //   (2)
+// and, for lanes, void retire(int lane) where a lane diverged (its guard count then stands).
+//
+// With lanes, each lane is a trial of its own: effects[l], records[l] (or the summary's lane l)
+// and finished[l] (what the scalar form returns) are lane l's, its linear state is at linear_state
+// + l * (its size), and lane l's numbers are those of its trial run alone (every step is lane by
+// lane, and the step control and the bound test are per lane). The kinds of effects (noise or not,
+// the delay, the estimator...) are effects[0]'s for all.
 template <class System>
-long sampled_loop(System& system, const typename System::State& initial, long samples, double h,
-                  double limit, const hofa_loop_effects& effects, const double* linear_step,
-                  double* linear_state,
-                      const SampledRecord& record) {  // throws what the system throws
+void sampled_loop(System& system, const typename System::State& initial, long samples, double h,
+    double limit,
+                  const hofa_loop_effects* effects, const double* linear_step, double* linear_state,
+                  const SampledRecord* records, const SampledSummary* summary,
+                  long* finished) {  // throws what the system throws
+  using Real = typename System::Real;
+  using Mask = typename LaneTraits<Real>::Mask;
   using State = typename System::State;
   using Input = typename System::Input;
+  constexpr int L = LaneTraits<Real>::kLanes;
+  const hofa_loop_effects& kinds = effects[0];
   const int n = system.state_size(), coordinates = system.coordinates();
   const GainsLayout& layout = system.layout();
+  const int linear_size = layout.linear_state(layout.outputs);
   State state = initial, measured = state, stage = State::Zero(n), next_state = stage;
   State k1 = stage, k2 = stage, k3 = stage, k4 = stage, k5 = stage;
   Input u = Input::Zero(system.inputs()), applied = u;
   typename System::PlantParts parts = System::PlantParts::Zero(n, 1 + system.inputs()),
       end_parts = parts;
-  typename System::Coordinates disturbance = System::Coordinates::Zero(coordinates);
   typename System::ReferenceJets reference =
       System::ReferenceJets::Zero(layout.outputs, system.reference_jets());
   typename System::Window window = System::Window::Zero(layout.outputs, 4);  // v, t_(k-3) .. t_k
-  typename System::LinearState w = System::LinearState::Zero(layout.linear_state(layout.outputs));
+  typename System::LinearState w = System::LinearState::Zero(linear_size);
   typename System::LinearState next = w;
-  for (int i = 0; i < w.size(); ++i) w[i] = linear_state[i];
+  const bool rows = records != nullptr;  // else the summary, and no linear loops
+  for (int i = 0; i < linear_size && rows; ++i) {
+    for (int l = 0; l < L; ++l) lane(w[i], l) = linear_state[l * linear_size + i];
+  }
+  Real squares[16];  // the summary's, per output (at most 16, as a spec has coordinates)
+  for (Real& sum : squares) sum = 0.0;
+  Mask finite = every_lane<Real>(true);
+  const double half = static_cast<double>(samples) * h / 2;
   for (int column = 2; column < 4; ++column) {  // v at -2h, -h
     system.reference((column - 4) * h, reference);
     for (int o = 0; o < layout.outputs; ++o) {
@@ -348,109 +792,176 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
   typename System::Estimate disturbance_estimate = System::Estimate::Zero(n
       + system.disturbances());
   State history = State::Zero(n);  // q as measured at t_k, t_(k-1), ..., t_(k-m+1)
-  NormalSequence noise(effects.noise_seed);
-  const double inverse_tolerance = 1
-      / (effects.plant_tolerance > 0 ? effects.plant_tolerance : 1e-11);
+  NormalLanes<L> noise;
+  State sigma = State::Zero(n);  // each lane's noise, per state entry
+  for (int i = 0; i < n && kinds.noise_sigma != nullptr; ++i) {
+    for (int l = 0; l < L; ++l) lane(sigma[i], l) = effects[l].noise_sigma[i];
+  }
+  Mask active = every_lane<Real>(true);  // the lanes still running (one that diverged stands)
+  long plant_steps[L] = {};
+  for (int l = 0; l < L; ++l) {
+    noise.seed(l, effects[l].noise_seed);
+    finished[l] = samples + 1;
+  }
+  const double inverse_tolerance = 1 / (kinds.plant_tolerance > 0 ? kinds.plant_tolerance : 1e-11);
   // ds/dt at stage time t from the plant's parts at the stage, under the held input, with the
-  // disturbance's accelerations on q^(m).
-  const auto derivative = [&](double t, const typename System::PlantParts& p, State& ds) {
+  // disturbance's accelerations on q^(m) (at most 16 coordinates, as a spec has).
+  const auto derivative = [&](const Real& t, const typename System::PlantParts& p, State& ds) {
     for (int i = 0; i < n; ++i) {  // scalar loops here and below: the entries were just stored one
-      double value = p(i, 0);      // by one, and a packet load of them would wait for the stores
+      Real value = p(i, 0);        // by one, and a packet load of them would wait for the stores
       for (int j = 0; j < applied.size(); ++j) value += p(i, 1 + j) * applied[j];
       ds[i] = value;
     }
-    if (effects.disturbance == nullptr) return;
-    effects.disturbance(effects.disturbance_context, t, disturbance.data());
-    for (int i = 0; i < coordinates; ++i) ds[n - coordinates + i] += disturbance[i];
+    if (kinds.disturbance == nullptr) return;
+    double accelerations[16];
+    for (int l = 0; l < L; ++l) {
+      for (int i = 0; i < coordinates; ++i) accelerations[i] = 0;
+      effects[l].disturbance(effects[l].disturbance_context, lane(t, l), accelerations);
+      for (int i = 0; i < coordinates; ++i) lane(ds[n - coordinates + i], l) += accelerations[i];
+    }
+  };
+  // Lane l diverged at sample k: its state row k is written, its counts and linear state stop.
+  const auto retire = [&](int l, long k) {
+    finished[l] = k;
+    lane(active, l) = false;
+    retired(system, l, 0);
+    for (int i = 0; i < linear_size && rows; ++i) linear_state[l * linear_size + i] = lane(w[i], l);
+    if (effects[l].plant_steps != nullptr) *effects[l].plant_steps += plant_steps[l];
+    for (int i = 0; i < n; ++i) lane(state[i], l) = lane(initial[i], l);  // finite from here on
   };
   system.plant_parts(state, end_parts);  // the parts at the state, reused by the first hold
-  double step = h;  // the plant's step, carried from hold to hold
-  long k = 0, plant_steps = 0;
-  bool diverged = false;
+  Real step = h;  // the plant's step, carried from hold to hold
+  long k = 0;
   for (;; ++k) {
     const double t = static_cast<double>(k) * h;
     system.reference(t, reference);
-    for (int i = 0; i < n; ++i) {
-      record.states[i * record.rows + k] = state[i];
-      diverged = diverged || !(std::abs(state[i]) <= limit);
+    for (int l = 0; l < L && rows; ++l) {
+      if (!lane(active, l)) continue;
+      for (int i = 0; i < n; ++i) records[l].states[i * records[l].rows + k] = lane(state[i], l);
     }
-    if (diverged) break;
-    if (effects.estimator == 0) {  // the state, plus noise
-      if (effects.noise_sigma != nullptr) {
-        for (int i = 0; i < n; ++i) measured[i] = state[i] + effects.noise_sigma[i] * noise.next();
+    Mask out = every_lane<Real>(false);  // the bound test
+    for (int i = 0; i < n; ++i) out = out || !(abs(state[i]) <= limit);
+    if (any(out && active)) {
+      for (int l = 0; l < L; ++l) {
+        if (lane(out, l) && lane(active, l)) retire(l, k);
+      }
+      if (!any(active)) break;
+    }
+    if (!rows) {  // sample k in the summary, for the lanes still running
+      for (int i = 0; i < n; ++i) finite = finite && (state[i] - state[i] == 0.0 || !active);
+      for (int o = 0; o < layout.outputs; ++o) {
+        Real y = summary->output_map[o] * state[0];
+        for (int j = 1; j < coordinates; ++j) y += summary->output_map[o + j * layout.outputs]
+            * state[j];
+        finite = finite && (y - y == 0.0 || !active);
+        if (t >= half) {
+          const Real e = y - reference(o, 0);
+          squares[o] += e * e;
+        }
+      }
+    }
+    if (kinds.estimator == 0) {  // the state, plus noise
+      if (kinds.noise_sigma != nullptr) {
+        for (int i = 0; i < n; ++i) {
+          Real error = 0.0;
+          noise.next(error);
+          measured[i] = state[i] + sigma[i] * error;
+        }
         system.input(t, measured, nullptr, reference, u);
       } else {
         system.input(t, state, nullptr, reference, u);
       }
     } else {  // q, plus noise, and the rest estimated
       for (int i = 0; i < coordinates; ++i) {
-        measured_q[i] = state[i]
-            + (effects.noise_sigma != nullptr ? effects.noise_sigma[i] * noise.next() : 0.0);
+        Real error = 0.0;
+        if (kinds.noise_sigma != nullptr) {
+          noise.next(error);
+          for (int l = 0; l < L; ++l) lane(error, l) *= effects[l].noise_sigma[i];
+        }
+        measured_q[i] = state[i] + error;
       }
-      const double* rejected = nullptr;
-      if (effects.estimator == 1) {
+      const Real* rejected = nullptr;
+      if (kinds.estimator == 1) {
         estimate_by_differences(measured_q, k, h, history, measured);
       } else {
         if (k == 0) {
           for (int i = 0; i < estimate.size(); ++i) {
-            estimate[i] = effects.observer_start != nullptr ? effects.observer_start[i] : i < coordinates ? measured_q[i] : 0.0;
+            for (int l = 0; l < L; ++l) {
+              const double* start = effects[l].observer_start;
+              lane(estimate[i],
+                  l) = start != nullptr ? start[i] : i < coordinates ? lane(measured_q[i], l) : 0.0;
+            }
           }
         } else {
           system.observe(measured_q, applied, h, estimate);  // over the last hold, under its input
         }
         for (int i = 0; i < n; ++i) measured[i] = estimate[i];
-        const double ramp = effects.disturbance_ramp > t ? t / effects.disturbance_ramp : 1.0;
+        const double ramp = kinds.disturbance_ramp > t ? t / kinds.disturbance_ramp : 1.0;
         for (int j = 0; j < estimate.size() - n; ++j) disturbance_estimate[j] = ramp
             * estimate[n + j];
         rejected = estimate.size() > n ? disturbance_estimate.data() : nullptr;
       }
-      if (effects.estimation_error != nullptr) {
+      for (int l = 0; l < L; ++l) {
+        double* largest = effects[l].estimation_error;
+        if (largest == nullptr || !lane(active, l)) continue;
         for (int i = 0; i < n; ++i) {
-          const double error = std::abs(measured[i] - state[i]);
-          if (k == 0 || !(error <= effects.estimation_error[i])) effects.estimation_error[i] = error;
+          const double error = std::abs(lane(measured[i], l) - lane(state[i], l));
+          if (k == 0 || !(error <= largest[i])) largest[i] = error;
         }
       }
       system.input(t, measured, rejected, reference, u);
     }
     // The input that reaches the plant: u of delay samples ago (u(t_0) before), within the limits.
     applied = u;
-    if (effects.delay_samples > 0) {
-      if (k == 0) {
-        for (long i = 0; i < effects.delay_samples
-            * u.size(); ++i) effects.delay_line[i] = u[i % u.size()];
+    for (int l = 0; l < L; ++l) {
+      const hofa_loop_effects& e = effects[l];
+      if (kinds.delay_samples > 0) {
+        if (k == 0) {
+          for (long i = 0; i < e.delay_samples
+              * u.size(); ++i) e.delay_line[i] = lane(u[i % u.size()], l);
+        }
+        double* slot = e.delay_line + (k % e.delay_samples) * u.size();
+        for (int i = 0; i < u.size(); ++i) lane(applied[i], l) = slot[i], slot[i] = lane(u[i], l);
       }
-      double* slot = effects.delay_line + (k % effects.delay_samples) * u.size();
-      for (int i = 0; i < u.size(); ++i) applied[i] = slot[i], slot[i] = u[i];
-    }
-    if (effects.input_lower != nullptr) {
-      for (int i = 0; i < u.size(); ++i) {
-        const bool bound = limit_input(applied[i], effects.input_lower[i], effects.input_upper[i]);
-        if (bound && effects.saturated_samples != nullptr) ++effects.saturated_samples[i];
+      if (kinds.input_lower != nullptr) {
+        for (int i = 0; i < u.size(); ++i) {
+          const bool bound = limit_input(lane(applied[i], l), e.input_lower[i], e.input_upper[i]);
+          if (bound && e.saturated_samples != nullptr && lane(active, l)) ++e.saturated_samples[i];
+        }
       }
+      if (!lane(active, l) || !rows) continue;
+      for (int i = 0; i < u.size(); ++i) records[l].inputs[i * records[l].rows
+          + k] = lane(applied[i], l);
     }
-    for (int i = 0; i < u.size(); ++i) record.inputs[i * record.rows + k] = applied[i];
+    for (int i = 0; i < u.size() && !rows; ++i) finite = finite && (applied[i]
+        - applied[i] == 0.0 || !active);
     // The linear loops' step from t_(k-1) to t_k, over v at t_(k-3) .. t_k.
-    for (int column = 0; column < 3; ++column) window.col(column) = window.col(column + 1);
-    for (int o = 0; o < layout.outputs; ++o) {
+    for (int column = 0; column < 3 && rows; ++column) window.col(column) = window.col(column + 1);
+    for (int o = 0; o < layout.outputs && rows; ++o) {
       window(o, 3) = linear_input(layout, system.gains(), reference, o);
     }
-    if (k > 0) {
+    if (k > 0 && rows) {
       step_linear_loops(layout, linear_step, window, w.data(), next.data());
       w = next;
     }
-    for (int o = 0, offset = 0; o < layout.outputs; offset += layout.degrees[o], ++o) {
-      record.references[o * record.rows + k] = reference(o, 0);
-      record.linear_outputs[o * record.rows + k] = w[offset];
+    for (int l = 0; l < L && rows; ++l) {
+      if (!lane(active, l)) continue;
+      for (int o = 0, offset = 0; o < layout.outputs; offset += layout.degrees[o], ++o) {
+        records[l].references[o * records[l].rows + k] = reference(o, 0);
+        records[l].linear_outputs[o * records[l].rows + k] = lane(w[offset], l);
+      }
     }
     if (k == samples) break;
     if (advanced(system, applied, h, state, 0)) continue;  // a plant that integrates itself
-    // The plant over [t, t + h) with `applied` held: RK4 steps and their third-order estimate.
-    double done = 0;
+    // The plant over [t, t + h) with `applied` held: RK4 steps and their third-order estimate,
+    // each lane to its own step.
+    Real done = 0.0;
+    Mask running = active;
     derivative(t, end_parts, k1);
-    for (long tries = 0; done < h; ++tries) {
-      const bool last = step >= (h - done) * (1 - 1e-12);
-      const double dt = last ? h - done : step, at = t + done;
-      const double half = dt / 2, sixth = dt / 6;
+    for (long tries = 0; any(running); ++tries) {
+      const Mask last = step >= (h - done) * (1 - 1e-12);
+      const Real dt = select(last, h - done, step), at = t + done;
+      const Real half = dt / 2, sixth = dt / 6;
       for (int i = 0; i < n; ++i) stage[i] = state[i] + half * k1[i];
       system.plant_parts(stage, parts);
       derivative(at + half, parts, k2);
@@ -467,44 +978,69 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
       derivative(at + dt, parts, k5);
       // The error: the largest |estimate| / (1 + |entry|) over the entries, over the tolerance
       // (mixed absolute and relative); NaN with a NaN entry.
-      double largest = 0;
-      bool finite = true;
+      Real largest = 0.0;
+      Mask finite = every_lane<Real>(true);
       for (int i = 0; i < n; ++i) {
-        const double a = std::abs(state[i]), b = std::abs(next_state[i]), larger = a > b ? a : b;
-        const double ratio = std::abs(sixth * (k4[i] - k5[i])) / (1 + larger);
+        const Real a = abs(state[i]), b = abs(next_state[i]), larger = select(a > b, a, b);
+        const Real ratio = abs(sixth * (k4[i] - k5[i])) / (1 + larger);
         finite = finite && ratio == ratio;
-        largest = ratio > largest ? ratio : largest;
+        largest = select(ratio > largest, ratio, largest);
       }
-      const double error = finite ? largest * inverse_tolerance : std::nan("");
+      const Real error = select(finite, largest * inverse_tolerance, Real(std::nan("")));
       // No step meets the tolerance (the state is leaving every bound), or a million steps have
       // not reached the hold's end (a plant too stiff to integrate): the state becomes NaN, which
       // the bound test reports.
-      if ((!(error <= 1) && dt <= 1e-9 * h) || tries == 1'000'000) {
-        for (int i = 0; i < n; ++i) state[i] = std::nan("");
-        break;
+      const Mask failed = running && ((!(error <= 1) && dt <= 1e-9
+          * h) || every_lane<Real>(tries == 1'000'000));
+      if (any(failed)) {
+        for (int i = 0; i < n; ++i) state[i] = select(failed, Real(std::nan("")), state[i]);
+        running = running && !failed;
       }
-      const bool accept = error <= 1;
-      if (accept) {
-        state = next_state;
-        end_parts = parts;
-        k1 = k5;
-        done = last ? h : done + dt;
-        ++plant_steps;
+      const Mask accept = running && error <= 1;
+      if (all(accept)) {  // the common case (and one trial's): a copy, not a choice per entry
+        state = next_state, end_parts = parts, k1 = k5;
+      } else if (any(accept)) {
+        for (int i = 0; i < n; ++i) {
+          state[i] = select(accept, next_state[i], state[i]);
+          k1[i] = select(accept, k5[i], k1[i]);
+        }
+        for (int i = 0; i < end_parts.size(); ++i) end_parts.data()[i] = select(accept,
+            parts.data()[i], end_parts.data()[i]);
       }
-      // The next step: 0.9 error^(-1/4) (a third-order estimate; two roots, not a power), between
-      // 0.2 and 5 times this one (0.2 for NaN); no growth after a rejection, and no shrinking
-      // below dt where the last step was cut short to end the hold.
-      const double factor = error <= 1.04976e-3 ? 5                                // (0.9 / 5)^4
-                            : error <= 410.0625 ? 0.9
-                                / std::sqrt(std::sqrt(error))  // (0.9 / 0.2)^4
-                                                : 0.2;
-      const double proposal = dt * (accept || factor < 1 ? factor : 1);
-      step = accept && last && dt < step && step > proposal ? step : proposal;
+      done = select(accept, select(last, Real(h), done + dt), done);
+      for (int l = 0; l < L; ++l) plant_steps[l] += lane(accept, l) ? 1 : 0;
+      // The next step: 0.9 error^(-1/4) (a third-order estimate), between 0.2 and 5 times this
+      // one (0.2 for NaN); no growth after a rejection, and no shrinking below dt where the last
+      // step was cut short to end the hold.
+      const Real factor = step_factor(error);
+      const Real proposal = dt * select(accept || factor < 1, factor, Real(1));
+      step = select(running, select(accept && last && dt < step && step > proposal, step, proposal),
+          step);
+      running = running && done < h;
     }
   }
-  for (int i = 0; i < w.size(); ++i) linear_state[i] = w[i];
-  if (effects.plant_steps != nullptr) *effects.plant_steps += plant_steps;
-  return diverged ? k : samples + 1;
+  for (int l = 0; l < L; ++l) {
+    if (!rows) {
+      for (int o = 0; o < layout.outputs; ++o) summary->steady_squares[l * layout.outputs
+          + o] = lane(squares[o], l);
+      summary->finite[l] = lane(finite, l) ? 1 : 0;
+    }
+    if (!lane(active, l)) continue;
+    for (int i = 0; i < linear_size && rows; ++i) linear_state[l * linear_size + i] = lane(w[i], l);
+    if (effects[l].plant_steps != nullptr) *effects[l].plant_steps += plant_steps[l];
+  }
+}
+
+// The loop for one trial: k at the first state beyond `limit` or NaN, else samples + 1.
+template <class System>
+long sampled_loop(System& system, const typename System::State& initial, long samples, double h,
+                  double limit, const hofa_loop_effects& effects, const double* linear_step,
+                  double* linear_state,
+                      const SampledRecord& record) {  // throws what the system throws
+  long finished = 0;
+  sampled_loop(system, initial, samples, h, limit, &effects, linear_step, linear_state, &record,
+      nullptr, &finished);
+  return finished;
 }
 }  // namespace detail
 
@@ -555,6 +1091,12 @@ using InputMap = Eigen::Matrix<double, kInputs, kInputs>;  // P of u = P u_z
 using Coordinates = Eigen::Matrix<double, kCoordinates, 1>;  // q, as measured
 using Disturbances = Eigen::Matrix<double, kDisturbances, 1>;
 using Estimate = Eigen::Matrix<double, kStateSize + kDisturbances, 1>;  // (s, d)
+// The trials of sampled_lanes side by side (hofa/lanes.h).
+using LaneReal = detail::Lanes<HOFA_LAW_LANES>;
+using LaneState = detail::LaneMatrix<LaneReal, kStateSize>;
+using LaneInput = detail::LaneMatrix<LaneReal, kInputs>;
+using LanePlantParts = detail::LaneMatrix<LaneReal, kStateSize, kInputs + 1>;
+using LaneParameters = detail::LaneMatrix<LaneReal, kParameters>;
 using Uz2 = Eigen::Matrix<double, kUz2, 1>;
 using Z1 = Eigen::Matrix<double, kCoordinates - kInputs, 1>;
 using Zeta = Eigen::Matrix<double, kCoordinates - kInputs, kInputs>;
@@ -596,14 +1138,17 @@ inline State plant(const State& state, const Input& input, const Parameters& par
   const double p_kx = parameters[4];
   const double p_m = parameters[7];
   const double s_phi = state[3];
-  const double cse_0 = std::cos(s_phi);
+  const auto sin_cos_s_phi = detail::sin_cos(s_phi);
+  const double cse_0 = sin_cos_s_phi.cosine;
   const double s_psi = state[5];
-  const double cse_1 = std::cos(s_psi);
+  const auto sin_cos_s_psi = detail::sin_cos(s_psi);
+  const double cse_1 = sin_cos_s_psi.cosine;
   const double s_theta = state[4];
-  const double cse_2 = std::sin(s_theta);
+  const auto sin_cos_s_theta = detail::sin_cos(s_theta);
+  const double cse_2 = sin_cos_s_theta.sine;
   const double u_F = input[0];
-  const double cse_3 = std::sin(s_phi);
-  const double cse_4 = std::sin(s_psi);
+  const double cse_3 = sin_cos_s_phi.sine;
+  const double cse_4 = sin_cos_s_psi.sine;
   const double p_ky = parameters[5];
   const double p_kz = parameters[6];
   const double p_g = parameters[3];
@@ -622,7 +1167,7 @@ inline State plant(const State& state, const Input& input, const Parameters& par
   result[5] = s_psi_d1;
   result[6] = -p_kx * s_x_d1 / p_m + cse_0 * cse_1 * cse_2 * u_F / p_m + cse_3 * cse_4 * u_F / p_m;
   result[7] = -cse_1 * cse_3 * u_F / p_m - p_ky * s_y_d1 / p_m + cse_0 * cse_4 * cse_2 * u_F / p_m;
-  result[8] = -p_kz * s_z_d1 / p_m - p_g + cse_0 * std::cos(s_theta) * u_F / p_m;
+  result[8] = -p_kz * s_z_d1 / p_m - p_g + cse_0 * sin_cos_s_theta.cosine * u_F / p_m;
   result[9] = -p_Iz * s_psi_d1 * s_theta_d1 / p_Ix + p_Iy * s_psi_d1 * s_theta_d1 / p_Ix
       + u_tau_phi / p_Ix;
   result[10] = p_Iz * s_phi_d1 * s_psi_d1 / p_Iy + u_tau_theta / p_Iy
@@ -644,13 +1189,16 @@ inline PlantParts plant_parts(const State& state, const Parameters& parameters) 
   const double p_kx = parameters[4];
   const double p_m = parameters[7];
   const double s_phi = state[3];
-  const double cse_0 = std::cos(s_phi);
+  const auto sin_cos_s_phi = detail::sin_cos(s_phi);
+  const double cse_0 = sin_cos_s_phi.cosine;
   const double s_psi = state[5];
-  const double cse_1 = std::cos(s_psi);
+  const auto sin_cos_s_psi = detail::sin_cos(s_psi);
+  const double cse_1 = sin_cos_s_psi.cosine;
   const double s_theta = state[4];
-  const double cse_2 = std::sin(s_theta);
-  const double cse_3 = std::sin(s_phi);
-  const double cse_4 = std::sin(s_psi);
+  const auto sin_cos_s_theta = detail::sin_cos(s_theta);
+  const double cse_2 = sin_cos_s_theta.sine;
+  const double cse_3 = sin_cos_s_phi.sine;
+  const double cse_4 = sin_cos_s_psi.sine;
   const double p_ky = parameters[5];
   const double p_kz = parameters[6];
   const double p_g = parameters[3];
@@ -702,7 +1250,7 @@ inline PlantParts plant_parts(const State& state, const Parameters& parameters) 
   result(7, 3) = 0.0;
   result(7, 4) = 0.0;
   result(8, 0) = -p_kz * s_z_d1 / p_m - p_g;
-  result(8, 1) = cse_0 * std::cos(s_theta) / p_m;
+  result(8, 1) = cse_0 * sin_cos_s_theta.cosine / p_m;
   result(8, 2) = 0.0;
   result(8, 3) = 0.0;
   result(8, 4) = 0.0;
@@ -734,7 +1282,7 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference,
   const double s_theta = state[4];
   const double p_Iz = parameters[2];
   const double p_m = parameters[7];
-  const double det_L = std::cos(s_phi) * std::cos(s_theta) / (p_Iz * p_m);
+  const double det_L = detail::cos(s_phi) * detail::cos(s_theta) / (p_Iz * p_m);
   const double k_a_z_0 = gains[18];
   const double s_z = state[2];
   const double k_a_z_1 = gains[19];
@@ -767,7 +1315,7 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference,
       + k_b_z_2 * r_z_d2 + p_g) * inv_det_L / p_Iz;
   result[1] = (k_b_psi_0 * r_psi + k_b_psi_1 * r_psi_d1 + k_b_psi_2 * r_psi_d2
       - (-p_Iy + p_Ix) * s_phi_d1 * s_theta_d1 / p_Iz - k_a_psi_0 * s_psi - k_a_psi_1 * s_psi_d1)
-      * std::cos(s_phi) * std::cos(s_theta) * inv_det_L / p_m;
+      * detail::cos(s_phi) * detail::cos(s_theta) * inv_det_L / p_m;
   detail::finite_or_zero(result, guard_activations);
   return result;
 }
@@ -784,7 +1332,9 @@ inline Input exact_law(const State& state, const ReferenceJets& reference,
   const double s_theta = state[4];
   const double p_Iz = parameters[2];
   const double p_m = parameters[7];
-  const double det_L = std::cos(s_phi) * std::cos(s_theta) / (p_Iz * p_m);
+  const auto sin_cos_s_phi = detail::sin_cos(s_phi);
+  const auto sin_cos_s_theta = detail::sin_cos(s_theta);
+  const double det_L = sin_cos_s_phi.cosine * sin_cos_s_theta.cosine / (p_Iz * p_m);
   const double k_a_z_0 = gains[18];
   const double s_z = state[2];
   const double k_a_z_1 = gains[19];
@@ -802,15 +1352,15 @@ inline Input exact_law(const State& state, const ReferenceJets& reference,
       + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
-  const double cse_1 = std::cos(s_phi);
-  const double cse_2 = std::cos(s_theta);
+  const double cse_1 = sin_cos_s_phi.cosine;
+  const double cse_2 = sin_cos_s_theta.cosine;
   const double cse_3 = -p_g + (-p_kz * s_z_d1 + cse_1 * cse_2 * alpha_F_d0) / p_m;
   const double r_z_d3 = reference(2, 3);
   const double det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1 + cse_0 * cse_3 + k_b_z_0 * r_z_d1
       + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
-  const double cse_4 = std::sin(s_theta);
+  const double cse_4 = sin_cos_s_theta.sine;
   const double s_theta_d1 = state[10];
-  const double cse_5 = std::sin(s_phi);
+  const double cse_5 = sin_cos_s_phi.sine;
   const double s_phi_d1 = state[9];
   const double cse_6 = cse_1 * cse_4 * s_theta_d1 + cse_2 * cse_5 * s_phi_d1;
   const double alpha_F_d1 = (cse_6 * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1)
@@ -852,8 +1402,9 @@ inline Input exact_law(const State& state, const ReferenceJets& reference,
       + k_b_psi_2 * r_psi_d2 - cse_9 * s_phi_d1 * s_theta_d1 / p_Iz - k_a_psi_0 * s_psi
       - k_a_psi_1 * s_psi_d1) * cse_1 * cse_2 / p_m;
   const double alpha_tau_psi_d0 = det_L_alpha_tau_psi_d0 * inv_det_L;
-  const double cse_10 = std::cos(s_psi);
-  const double cse_11 = std::sin(s_psi);
+  const auto sin_cos_s_psi = detail::sin_cos(s_psi);
+  const double cse_10 = sin_cos_s_psi.cosine;
+  const double cse_11 = sin_cos_s_psi.sine;
   const double cse_12 = cse_2 * alpha_F_d0 / p_Iy + cse_4 * alpha_F_d2_per_tau_theta;
   const double cse_13 = cse_1 * cse_10 * cse_4 + cse_5 * cse_11;
   const double k_a_x_3 = gains[3];
@@ -964,30 +1515,33 @@ inline Input exact_law(const State& state, const ReferenceJets& reference,
 // operations: 137
 inline Z1 psi(const State& state, const Uz1Jets& uz1_jets, const Parameters& parameters) noexcept {
   const double s_theta = state[4];
-  const double cse_0 = std::cos(s_theta);
+  const auto sin_cos_s_theta = detail::sin_cos(s_theta);
+  const double cse_0 = sin_cos_s_theta.cosine;
   const double uz1_F_d1 = uz1_jets(0, 1);
   const double s_theta_d1 = state[10];
   const double uz1_F = uz1_jets(0, 0);
   const double s_phi_d1 = state[9];
   const double s_psi_d1 = state[11];
   const double uz1_F_d2 = uz1_jets(0, 2);
-  const double cse_1 = std::sin(s_theta);
+  const double cse_1 = sin_cos_s_theta.sine;
   const double cse_2 = -2.0 * cse_0 * uz1_F_d1 * s_theta_d1 - 2.0 * uz1_F * s_phi_d1 * s_psi_d1
       + (-uz1_F_d2 + (s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * uz1_F)
       * cse_1;
   const double s_psi = state[5];
-  const double cse_3 = std::cos(s_psi);
+  const auto sin_cos_s_psi = detail::sin_cos(s_psi);
+  const double cse_3 = sin_cos_s_psi.cosine;
   const double cse_4 = -s_phi_d1 + cse_1 * s_psi_d1;
   const double cse_5 = cse_4 * uz1_F_d1 + cse_0 * uz1_F * s_psi_d1 * s_theta_d1;
-  const double cse_6 = std::sin(s_psi);
+  const double cse_6 = sin_cos_s_psi.sine;
   const double s_phi = state[3];
-  const double cse_7 = std::cos(s_phi);
+  const auto sin_cos_s_phi = detail::sin_cos(s_phi);
+  const double cse_7 = sin_cos_s_phi.cosine;
   const double cse_8 = -s_psi_d1 + cse_1 * s_phi_d1;
   const double cse_9 = cse_8 * uz1_F_d1 + cse_0 * uz1_F * s_phi_d1 * s_theta_d1;
   const double cse_10 = s_psi_d1 * s_psi_d1;
   const double cse_11 = (-cse_10 + (-s_phi_d1 + 2.0 * cse_1 * s_psi_d1) * s_phi_d1) * uz1_F
       + uz1_F_d2;
-  const double cse_12 = std::sin(s_phi);
+  const double cse_12 = sin_cos_s_phi.sine;
   const double p_m = parameters[7];
   const double cse_13 = cse_7 * cse_3 * cse_1 + cse_12 * cse_6;
   const double p_kx = parameters[4];
@@ -1014,16 +1568,19 @@ inline Z1 psi(const State& state, const Uz1Jets& uz1_jets, const Parameters& par
 inline Zeta zeta(const State& state, const Uz1Jets& uz1_jets,
     const Parameters& parameters) noexcept {
   const double s_psi = state[5];
-  const double cse_0 = std::cos(s_psi);
+  const auto sin_cos_s_psi = detail::sin_cos(s_psi);
+  const double cse_0 = sin_cos_s_psi.cosine;
   const double s_phi = state[3];
-  const double cse_1 = std::sin(s_phi);
+  const auto sin_cos_s_phi = detail::sin_cos(s_phi);
+  const double cse_1 = sin_cos_s_phi.sine;
   const double s_theta = state[4];
-  const double cse_2 = std::sin(s_theta);
-  const double cse_3 = std::cos(s_phi);
-  const double cse_4 = std::sin(s_psi);
+  const auto sin_cos_s_theta = detail::sin_cos(s_theta);
+  const double cse_2 = sin_cos_s_theta.sine;
+  const double cse_3 = sin_cos_s_phi.cosine;
+  const double cse_4 = sin_cos_s_psi.sine;
   const double uz1_F = uz1_jets(0, 0);
   const double p_m = parameters[7];
-  const double cse_5 = std::cos(s_theta);
+  const double cse_5 = sin_cos_s_theta.cosine;
   Zeta result;
   result(0, 0) = 0.0;
   result(0, 1) = (-cse_0 * cse_1 * cse_2 + cse_3 * cse_4) * uz1_F / p_m;
@@ -1044,17 +1601,20 @@ inline Uz2 paper_law(const State& state, const Uz1Jets& uz1_jets, const Referenc
     const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin,
     int* guard_activations = nullptr) noexcept {
   const double s_psi = state[5];
-  const double cse_0 = std::cos(s_psi);
+  const auto sin_cos_s_psi = detail::sin_cos(s_psi);
+  const double cse_0 = sin_cos_s_psi.cosine;
   const double s_phi = state[3];
-  const double cse_1 = std::sin(s_phi);
+  const auto sin_cos_s_phi = detail::sin_cos(s_phi);
+  const double cse_1 = sin_cos_s_phi.sine;
   const double s_theta = state[4];
-  const double cse_2 = std::sin(s_theta);
-  const double cse_3 = std::cos(s_phi);
-  const double cse_4 = std::sin(s_psi);
+  const auto sin_cos_s_theta = detail::sin_cos(s_theta);
+  const double cse_2 = sin_cos_s_theta.sine;
+  const double cse_3 = sin_cos_s_phi.cosine;
+  const double cse_4 = sin_cos_s_psi.sine;
   const double uz1_F = uz1_jets(0, 0);
   const double p_Ix = parameters[0];
   const double p_m = parameters[7];
-  const double cse_5 = std::cos(s_theta);
+  const double cse_5 = sin_cos_s_theta.cosine;
   const double p_Iy = parameters[1];
   const double cse_6 = cse_3 * cse_0 * cse_2 + cse_1 * cse_4;
   const double uz1_F_d1 = uz1_jets(0, 1);
@@ -1173,7 +1733,9 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double s_theta = state[4];
   const double p_Iz = parameters[2];
   const double p_m = parameters[7];
-  const double det_L = std::cos(s_phi) * std::cos(s_theta) / (p_Iz * p_m);
+  const auto sin_cos_s_phi = detail::sin_cos(s_phi);
+  const auto sin_cos_s_theta = detail::sin_cos(s_theta);
+  const double det_L = sin_cos_s_phi.cosine * sin_cos_s_theta.cosine / (p_Iz * p_m);
   const double k_a_z_0 = gains[18];
   const double s_z = state[2];
   const double k_a_z_1 = gains[19];
@@ -1191,15 +1753,15 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
       + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
-  const double cse_1 = std::cos(s_phi);
-  const double cse_2 = std::cos(s_theta);
+  const double cse_1 = sin_cos_s_phi.cosine;
+  const double cse_2 = sin_cos_s_theta.cosine;
   const double cse_3 = -p_g + (-p_kz * s_z_d1 + cse_1 * cse_2 * alpha_F_d0) / p_m;
   const double r_z_d3 = reference(2, 3);
   const double det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1 + cse_0 * cse_3 + k_b_z_0 * r_z_d1
       + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
-  const double cse_4 = std::sin(s_theta);
+  const double cse_4 = sin_cos_s_theta.sine;
   const double s_theta_d1 = state[10];
-  const double cse_5 = std::sin(s_phi);
+  const double cse_5 = sin_cos_s_phi.sine;
   const double s_phi_d1 = state[9];
   const double cse_6 = cse_1 * cse_4 * s_theta_d1 + cse_2 * cse_5 * s_phi_d1;
   const double alpha_F_d1 = (cse_6 * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1)
@@ -1312,7 +1874,9 @@ inline OutputJets output_jets(const State& state, const ReferenceJets& reference
   const double s_theta = state[4];
   const double p_Iz = parameters[2];
   const double p_m = parameters[7];
-  const double det_L = std::cos(s_phi) * std::cos(s_theta) / (p_Iz * p_m);
+  const auto sin_cos_s_phi = detail::sin_cos(s_phi);
+  const auto sin_cos_s_theta = detail::sin_cos(s_theta);
+  const double det_L = sin_cos_s_phi.cosine * sin_cos_s_theta.cosine / (p_Iz * p_m);
   const double k_a_z_0 = gains[18];
   const double s_z = state[2];
   const double k_a_z_1 = gains[19];
@@ -1330,15 +1894,15 @@ inline OutputJets output_jets(const State& state, const ReferenceJets& reference
       + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
-  const double cse_1 = std::cos(s_phi);
-  const double cse_2 = std::cos(s_theta);
+  const double cse_1 = sin_cos_s_phi.cosine;
+  const double cse_2 = sin_cos_s_theta.cosine;
   const double r_z_d3 = reference(2, 3);
   const double det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1
       + cse_0 * (-p_g + (-p_kz * s_z_d1 + cse_1 * cse_2 * alpha_F_d0) / p_m) + k_b_z_0 * r_z_d1
       + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
-  const double cse_3 = std::sin(s_theta);
+  const double cse_3 = sin_cos_s_theta.sine;
   const double s_theta_d1 = state[10];
-  const double cse_4 = std::sin(s_phi);
+  const double cse_4 = sin_cos_s_phi.sine;
   const double s_phi_d1 = state[9];
   const double alpha_F_d1 = ((cse_1 * cse_3 * s_theta_d1 + cse_2 * cse_4 * s_phi_d1)
       * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L;
@@ -1346,8 +1910,9 @@ inline OutputJets output_jets(const State& state, const ReferenceJets& reference
   const double s_x_d1 = state[6];
   const double p_kx = parameters[4];
   const double s_psi = state[5];
-  const double cse_5 = std::cos(s_psi);
-  const double cse_6 = std::sin(s_psi);
+  const auto sin_cos_s_psi = detail::sin_cos(s_psi);
+  const double cse_5 = sin_cos_s_psi.cosine;
+  const double cse_6 = sin_cos_s_psi.sine;
   const double cse_7 = cse_1 * cse_5 * cse_3 + cse_4 * cse_6;
   const double cse_8 = -p_kx * s_x_d1 / p_m + cse_7 * alpha_F_d0 / p_m;
   const double cse_9 = -cse_5 * cse_4 + cse_1 * cse_6 * cse_3;
@@ -1391,7 +1956,9 @@ inline Singularities singularity_measures(const State& state, const ReferenceJet
   const double s_theta = state[4];
   const double p_Iz = parameters[2];
   const double p_m = parameters[7];
-  const double det_L = std::cos(s_phi) * std::cos(s_theta) / (p_Iz * p_m);
+  const auto sin_cos_s_phi = detail::sin_cos(s_phi);
+  const auto sin_cos_s_theta = detail::sin_cos(s_theta);
+  const double det_L = sin_cos_s_phi.cosine * sin_cos_s_theta.cosine / (p_Iz * p_m);
   const double k_a_z_0 = gains[18];
   const double s_z = state[2];
   const double k_a_z_1 = gains[19];
@@ -1408,21 +1975,22 @@ inline Singularities singularity_measures(const State& state, const ReferenceJet
       + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
-  const double cse_0 = std::cos(s_theta);
-  const double cse_1 = std::sin(s_phi);
+  const double cse_0 = sin_cos_s_theta.cosine;
+  const double cse_1 = sin_cos_s_phi.sine;
   const double p_Ix = parameters[0];
   const double alpha_F_d2_per_tau_phi = cse_0 * cse_1 * alpha_F_d0 * inv_det_L
       / (p_Ix * p_Iz * p_m);
-  const double cse_2 = std::cos(s_phi);
-  const double cse_3 = std::sin(s_theta);
+  const double cse_2 = sin_cos_s_phi.cosine;
+  const double cse_3 = sin_cos_s_theta.sine;
   const double p_Iy = parameters[1];
   const double alpha_F_d2_per_tau_theta = cse_2 * cse_3 * alpha_F_d0 * inv_det_L
       / (p_Iy * p_Iz * p_m);
   const double cse_4 = cse_0 * alpha_F_d0 / p_Iy + cse_3 * alpha_F_d2_per_tau_theta;
   const double s_psi = state[5];
-  const double cse_5 = std::cos(s_psi);
+  const auto sin_cos_s_psi = detail::sin_cos(s_psi);
+  const double cse_5 = sin_cos_s_psi.cosine;
   const double cse_6 = cse_5 * cse_5;
-  const double cse_7 = std::sin(s_psi);
+  const double cse_7 = sin_cos_s_psi.sine;
   const double cse_8 = cse_7 * cse_7;
   const double cse_9 = cse_5 * cse_5 + cse_7 * cse_7;
   Singularities result;
@@ -1437,11 +2005,13 @@ inline Singularities singularity_measures(const State& state, const ReferenceJet
 // operations: 32
 inline ReferenceJets reference_jets(double t) noexcept {
   const double cse_0 = 0.5 * t;
-  const double cse_1 = std::sin(cse_0);
-  const double cse_2 = std::cos(cse_0);
-  const double cse_3 = std::sin(t);
+  const auto sin_cos_cse_0 = detail::sin_cos(cse_0);
+  const double cse_1 = sin_cos_cse_0.sine;
+  const double cse_2 = sin_cos_cse_0.cosine;
+  const auto sin_cos_t = detail::sin_cos(t);
+  const double cse_3 = sin_cos_t.sine;
   const double cse_4 = 0.3 * cse_3;
-  const double cse_5 = std::cos(t);
+  const double cse_5 = sin_cos_t.cosine;
   ReferenceJets result;
   result(0, 0) = cse_1;
   result(0, 1) = 0.5 * cse_2;
@@ -1584,7 +2154,9 @@ inline Input rejecting_law(const State& state, const ReferenceJets& reference,
   const double s_theta = state[4];
   const double p_Iz = parameters[2];
   const double p_m = parameters[7];
-  const double det_L = std::cos(s_phi) * std::cos(s_theta) / (p_Iz * p_m);
+  const auto sin_cos_s_phi = detail::sin_cos(s_phi);
+  const auto sin_cos_s_theta = detail::sin_cos(s_theta);
+  const double det_L = sin_cos_s_phi.cosine * sin_cos_s_theta.cosine / (p_Iz * p_m);
   const double k_a_z_0 = gains[18];
   const double s_z = state[2];
   const double d_z = disturbances[2];
@@ -1603,15 +2175,15 @@ inline Input rejecting_law(const State& state, const ReferenceJets& reference,
       + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
-  const double cse_1 = std::cos(s_phi);
-  const double cse_2 = std::cos(s_theta);
+  const double cse_1 = sin_cos_s_phi.cosine;
+  const double cse_2 = sin_cos_s_theta.cosine;
   const double cse_3 = -p_g + (-p_kz * s_z_d1 + cse_1 * cse_2 * alpha_F_d0) / p_m + d_z;
   const double r_z_d3 = reference(2, 3);
   const double det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1 + cse_0 * cse_3 + k_b_z_0 * r_z_d1
       + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
-  const double cse_4 = std::sin(s_theta);
+  const double cse_4 = sin_cos_s_theta.sine;
   const double s_theta_d1 = state[10];
-  const double cse_5 = std::sin(s_phi);
+  const double cse_5 = sin_cos_s_phi.sine;
   const double s_phi_d1 = state[9];
   const double cse_6 = cse_1 * cse_4 * s_theta_d1 + cse_2 * cse_5 * s_phi_d1;
   const double alpha_F_d1 = (cse_6 * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1)
@@ -1655,8 +2227,9 @@ inline Input rejecting_law(const State& state, const ReferenceJets& reference,
       + k_b_psi_2 * r_psi_d2 - cse_8 * s_phi_d1 * s_theta_d1 / p_Iz - k_a_psi_0 * s_psi
       - k_a_psi_1 * s_psi_d1 - d_psi) * cse_1 * cse_2 / p_m;
   const double alpha_tau_psi_d0 = det_L_alpha_tau_psi_d0 * inv_det_L;
-  const double cse_9 = std::cos(s_psi);
-  const double cse_10 = std::sin(s_psi);
+  const auto sin_cos_s_psi = detail::sin_cos(s_psi);
+  const double cse_9 = sin_cos_s_psi.cosine;
+  const double cse_10 = sin_cos_s_psi.sine;
   const double cse_11 = cse_2 * alpha_F_d0 / p_Iy + cse_4 * alpha_F_d2_per_tau_theta;
   const double cse_12 = cse_1 * cse_9 * cse_4 + cse_5 * cse_10;
   const double k_a_x_3 = gains[3];
@@ -1768,11 +2341,296 @@ inline Input rejecting_law(const State& state, const ReferenceJets& reference,
   return result;
 }
 
+// plant_parts lane by lane (detail::Lanes, the trials of sampled_lanes): in each lane the
+// numbers of plant_parts.
+// operations: 57 a lane
+inline LanePlantParts plant_parts_lanes(const LaneState& state,
+    const LaneParameters& parameters) noexcept {
+  const auto s_x_d1 = state[6];
+  const auto s_y_d1 = state[7];
+  const auto s_z_d1 = state[8];
+  const auto s_phi_d1 = state[9];
+  const auto s_theta_d1 = state[10];
+  const auto s_psi_d1 = state[11];
+  const auto p_kx = parameters[4];
+  const auto p_m = parameters[7];
+  const auto s_phi = state[3];
+  const auto sin_cos_s_phi = detail::sin_cos(s_phi);
+  const auto cse_0 = sin_cos_s_phi.cosine;
+  const auto s_psi = state[5];
+  const auto sin_cos_s_psi = detail::sin_cos(s_psi);
+  const auto cse_1 = sin_cos_s_psi.cosine;
+  const auto s_theta = state[4];
+  const auto sin_cos_s_theta = detail::sin_cos(s_theta);
+  const auto cse_2 = sin_cos_s_theta.sine;
+  const auto cse_3 = sin_cos_s_phi.sine;
+  const auto cse_4 = sin_cos_s_psi.sine;
+  const auto p_ky = parameters[5];
+  const auto p_kz = parameters[6];
+  const auto p_g = parameters[3];
+  const auto p_Iz = parameters[2];
+  const auto p_Ix = parameters[0];
+  const auto p_Iy = parameters[1];
+  const auto cse_5 = 1.0 / p_Ix;
+  const auto cse_6 = 1.0 / p_Iy;
+  const auto cse_7 = 1.0 / p_Iz;
+  LanePlantParts result;
+  result(0, 0) = s_x_d1;
+  result(0, 1) = 0.0;
+  result(0, 2) = 0.0;
+  result(0, 3) = 0.0;
+  result(0, 4) = 0.0;
+  result(1, 0) = s_y_d1;
+  result(1, 1) = 0.0;
+  result(1, 2) = 0.0;
+  result(1, 3) = 0.0;
+  result(1, 4) = 0.0;
+  result(2, 0) = s_z_d1;
+  result(2, 1) = 0.0;
+  result(2, 2) = 0.0;
+  result(2, 3) = 0.0;
+  result(2, 4) = 0.0;
+  result(3, 0) = s_phi_d1;
+  result(3, 1) = 0.0;
+  result(3, 2) = 0.0;
+  result(3, 3) = 0.0;
+  result(3, 4) = 0.0;
+  result(4, 0) = s_theta_d1;
+  result(4, 1) = 0.0;
+  result(4, 2) = 0.0;
+  result(4, 3) = 0.0;
+  result(4, 4) = 0.0;
+  result(5, 0) = s_psi_d1;
+  result(5, 1) = 0.0;
+  result(5, 2) = 0.0;
+  result(5, 3) = 0.0;
+  result(5, 4) = 0.0;
+  result(6, 0) = -p_kx * s_x_d1 / p_m;
+  result(6, 1) = cse_0 * cse_1 * cse_2 / p_m + cse_3 * cse_4 / p_m;
+  result(6, 2) = 0.0;
+  result(6, 3) = 0.0;
+  result(6, 4) = 0.0;
+  result(7, 0) = -p_ky * s_y_d1 / p_m;
+  result(7, 1) = -cse_1 * cse_3 / p_m + cse_0 * cse_4 * cse_2 / p_m;
+  result(7, 2) = 0.0;
+  result(7, 3) = 0.0;
+  result(7, 4) = 0.0;
+  result(8, 0) = -p_kz * s_z_d1 / p_m - p_g;
+  result(8, 1) = cse_0 * sin_cos_s_theta.cosine / p_m;
+  result(8, 2) = 0.0;
+  result(8, 3) = 0.0;
+  result(8, 4) = 0.0;
+  result(9, 0) = -p_Iz * s_psi_d1 * s_theta_d1 / p_Ix + p_Iy * s_psi_d1 * s_theta_d1 / p_Ix;
+  result(9, 1) = 0.0;
+  result(9, 2) = cse_5;
+  result(9, 3) = 0.0;
+  result(9, 4) = 0.0;
+  result(10, 0) = p_Iz * s_phi_d1 * s_psi_d1 / p_Iy - p_Ix * s_phi_d1 * s_psi_d1 / p_Iy;
+  result(10, 1) = 0.0;
+  result(10, 2) = 0.0;
+  result(10, 3) = cse_6;
+  result(10, 4) = 0.0;
+  result(11, 0) = -p_Iy * s_phi_d1 * s_theta_d1 / p_Iz + p_Ix * s_phi_d1 * s_theta_d1 / p_Iz;
+  result(11, 1) = 0.0;
+  result(11, 2) = 0.0;
+  result(11, 3) = 0.0;
+  result(11, 4) = cse_7;
+  return result;
+}
+
+// exact_law lane by lane (detail::Lanes, the trials of sampled_lanes): in each lane the
+// numbers of exact_law.
+// operations: 532 a lane
+inline LaneInput exact_law_lanes(const LaneState& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
+  const auto s_phi = state[3];
+  const auto s_theta = state[4];
+  const auto p_Iz = parameters[2];
+  const auto p_m = parameters[7];
+  const auto sin_cos_s_phi = detail::sin_cos(s_phi);
+  const auto sin_cos_s_theta = detail::sin_cos(s_theta);
+  const auto det_L = sin_cos_s_phi.cosine * sin_cos_s_theta.cosine / (p_Iz * p_m);
+  const auto k_a_z_0 = gains[18];
+  const auto s_z = state[2];
+  const auto k_a_z_1 = gains[19];
+  const auto p_kz = parameters[6];
+  const auto cse_0 = -k_a_z_1 + p_kz / p_m;
+  const auto s_z_d1 = state[8];
+  const auto k_b_z_0 = gains[20];
+  const auto r_z = reference(2, 0);
+  const auto k_b_z_1 = gains[21];
+  const auto r_z_d1 = reference(2, 1);
+  const auto k_b_z_2 = gains[22];
+  const auto r_z_d2 = reference(2, 2);
+  const auto p_g = parameters[3];
+  const auto det_L_alpha_F_d0 = (-k_a_z_0 * s_z + cse_0 * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1
+      + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
+  const auto inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
+  const auto alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
+  const auto cse_1 = sin_cos_s_phi.cosine;
+  const auto cse_2 = sin_cos_s_theta.cosine;
+  const auto cse_3 = -p_g + (-p_kz * s_z_d1 + cse_1 * cse_2 * alpha_F_d0) / p_m;
+  const auto r_z_d3 = reference(2, 3);
+  const auto det_L_alpha_F_d1 = (-k_a_z_0 * s_z_d1 + cse_0 * cse_3 + k_b_z_0 * r_z_d1
+      + k_b_z_1 * r_z_d2 + k_b_z_2 * r_z_d3) / p_Iz;
+  const auto cse_4 = sin_cos_s_theta.sine;
+  const auto s_theta_d1 = state[10];
+  const auto cse_5 = sin_cos_s_phi.sine;
+  const auto s_phi_d1 = state[9];
+  const auto cse_6 = cse_1 * cse_4 * s_theta_d1 + cse_2 * cse_5 * s_phi_d1;
+  const auto alpha_F_d1 = (cse_6 * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1)
+      * inv_det_L;
+  const auto r_z_d4 = reference(2, 4);
+  const auto det_L_alpha_F_d2 = ((-cse_2 * cse_5 * alpha_F_d0 * s_phi_d1
+      + (-cse_4 * alpha_F_d0 * s_theta_d1 + cse_2 * alpha_F_d1) * cse_1) * cse_0 / p_m
+      + k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 + k_b_z_2 * r_z_d4) / p_Iz
+      - cse_3 * (cse_0 * p_kz / p_m + k_a_z_0) / p_Iz;
+  const auto p_Iy = parameters[1];
+  const auto cse_7 = -p_Iz + p_Iy;
+  const auto s_psi_d1 = state[11];
+  const auto p_Ix = parameters[0];
+  const auto cse_8 = -p_Iz + p_Ix;
+  const auto alpha_F_d2_free = cse_6 * (2.0 * cse_6 * alpha_F_d0 / (p_Iz * p_m) + det_L_alpha_F_d1)
+      * inv_det_L * inv_det_L / (p_Iz * p_m)
+      - (-cse_6 * det_L_alpha_F_d1 * inv_det_L / (p_Iz * p_m) - det_L_alpha_F_d2
+      + ((cse_5 * cse_4 * s_phi_d1 - cse_1 * cse_2 * s_theta_d1) * s_theta_d1 / (p_Iz * p_m)
+      - (-cse_5 * cse_4 * s_theta_d1 + cse_1 * cse_2 * s_phi_d1) * s_phi_d1 / (p_Iz * p_m)
+      + (-cse_7 * cse_2 * cse_5 * s_psi_d1 * s_theta_d1 / p_Ix
+      + cse_8 * cse_1 * cse_4 * s_phi_d1 * s_psi_d1 / p_Iy) / (p_Iz * p_m)) * alpha_F_d0)
+      * inv_det_L;
+  const auto alpha_F_d2_per_tau_phi = cse_2 * cse_5 * alpha_F_d0 * inv_det_L / (p_Ix * p_Iz * p_m);
+  const auto alpha_F_d2_per_tau_theta = cse_1 * cse_4 * alpha_F_d0 * inv_det_L
+      / (p_Iy * p_Iz * p_m);
+  const auto k_b_psi_0 = gains[25];
+  const auto r_psi = reference(3, 0);
+  const auto k_b_psi_1 = gains[26];
+  const auto r_psi_d1 = reference(3, 1);
+  const auto k_b_psi_2 = gains[27];
+  const auto r_psi_d2 = reference(3, 2);
+  const auto cse_9 = -p_Iy + p_Ix;
+  const auto k_a_psi_0 = gains[23];
+  const auto s_psi = state[5];
+  const auto k_a_psi_1 = gains[24];
+  const auto det_L_alpha_tau_psi_d0 = (k_b_psi_0 * r_psi + k_b_psi_1 * r_psi_d1
+      + k_b_psi_2 * r_psi_d2 - cse_9 * s_phi_d1 * s_theta_d1 / p_Iz - k_a_psi_0 * s_psi
+      - k_a_psi_1 * s_psi_d1) * cse_1 * cse_2 / p_m;
+  const auto alpha_tau_psi_d0 = det_L_alpha_tau_psi_d0 * inv_det_L;
+  const auto sin_cos_s_psi = detail::sin_cos(s_psi);
+  const auto cse_10 = sin_cos_s_psi.cosine;
+  const auto cse_11 = sin_cos_s_psi.sine;
+  const auto cse_12 = cse_2 * alpha_F_d0 / p_Iy + cse_4 * alpha_F_d2_per_tau_theta;
+  const auto cse_13 = cse_1 * cse_10 * cse_4 + cse_5 * cse_11;
+  const auto k_a_x_3 = gains[3];
+  const auto cse_14 = -s_phi_d1 + cse_4 * s_psi_d1;
+  const auto cse_15 = -s_psi_d1 + cse_4 * s_phi_d1;
+  const auto p_kx = parameters[4];
+  const auto s_x_d1 = state[6];
+  const auto k_a_x_0 = gains[0];
+  const auto s_x = state[0];
+  const auto k_a_x_1 = gains[1];
+  const auto cse_16 = s_psi_d1 * s_psi_d1;
+  const auto k_a_x_2 = gains[2];
+  const auto k_b_x_0 = gains[4];
+  const auto r_x = reference(0, 0);
+  const auto k_b_x_1 = gains[5];
+  const auto r_x_d1 = reference(0, 1);
+  const auto k_b_x_2 = gains[6];
+  const auto r_x_d2 = reference(0, 2);
+  const auto k_b_x_3 = gains[7];
+  const auto r_x_d3 = reference(0, 3);
+  const auto k_b_x_4 = gains[8];
+  const auto r_x_d4 = reference(0, 4);
+  const auto k_a_y_2 = gains[11];
+  const auto p_ky = parameters[5];
+  const auto s_y_d1 = state[7];
+  const auto k_a_y_3 = gains[12];
+  const auto cse_17 = -cse_10 * cse_5 + cse_1 * cse_11 * cse_4;
+  const auto k_a_y_0 = gains[9];
+  const auto s_y = state[1];
+  const auto k_a_y_1 = gains[10];
+  const auto k_b_y_0 = gains[13];
+  const auto r_y = reference(1, 0);
+  const auto k_b_y_1 = gains[14];
+  const auto r_y_d1 = reference(1, 1);
+  const auto k_b_y_2 = gains[15];
+  const auto r_y_d2 = reference(1, 2);
+  const auto k_b_y_3 = gains[16];
+  const auto r_y_d3 = reference(1, 3);
+  const auto k_b_y_4 = gains[17];
+  const auto r_y_d4 = reference(1, 4);
+  const auto Gamma_0_0 = ((cse_10 * cse_4 * alpha_F_d2_per_tau_phi + cse_11 * alpha_F_d0 / p_Ix)
+      * cse_1 - (-cse_11 * alpha_F_d2_per_tau_phi + cse_10 * cse_4 * alpha_F_d0 / p_Ix) * cse_5)
+      / p_m;
+  const auto Gamma_0_1 = (cse_12 * cse_1 * cse_10 + cse_5 * cse_11 * alpha_F_d2_per_tau_theta)
+      / p_m;
+  const auto Gamma_1_0 = ((cse_11 * cse_4 * alpha_F_d2_per_tau_phi - cse_10 * alpha_F_d0 / p_Ix)
+      * cse_1 - (cse_10 * alpha_F_d2_per_tau_phi + cse_11 * cse_4 * alpha_F_d0 / p_Ix) * cse_5)
+      / p_m;
+  const auto Gamma_1_1 = (-cse_10 * cse_5 * alpha_F_d2_per_tau_theta + cse_12 * cse_1 * cse_11)
+      / p_m;
+  const auto Gamma_rhs_0 = ((cse_13 * alpha_F_d1
+      - (((-cse_2 * s_theta_d1 - cse_4 * k_a_x_3) * cse_10 + cse_14 * cse_11) * cse_1
+      + (-cse_11 * k_a_x_3 + cse_15 * cse_10) * cse_5) * alpha_F_d0 - k_a_x_3 * p_kx * s_x_d1)
+      / (p_m * p_m) - (-p_kx * s_x_d1 + cse_13 * alpha_F_d0) * p_kx / (p_m * p_m * p_m)) * p_kx
+      - k_a_x_0 * s_x - k_a_x_1 * s_x_d1
+      + (-cse_13 * alpha_F_d2_free
+      + (((cse_16 - (-s_phi_d1 + 2.0 * cse_4 * s_psi_d1) * s_phi_d1 - k_a_x_2) * cse_11
+      + (-alpha_tau_psi_d0 / p_Iz + cse_15 * k_a_x_3
+      + ((-cse_9 / p_Iz + 2.0 * cse_2) * s_phi_d1 + cse_7 * cse_4 * s_psi_d1 / p_Ix) * s_theta_d1)
+      * cse_10) * cse_5
+      + ((-k_a_x_3 * s_phi_d1
+      + ((-cse_7 / p_Ix + 2.0 * cse_2) * s_psi_d1 + cse_9 * cse_4 * s_phi_d1 / p_Iz) * s_theta_d1
+      + (alpha_tau_psi_d0 / p_Iz + k_a_x_3 * s_psi_d1) * cse_4) * cse_11
+      + (-2.0 * s_phi_d1 * s_psi_d1
+      + (-k_a_x_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_4
+      + (-k_a_x_3 * s_theta_d1 + cse_8 * s_phi_d1 * s_psi_d1 / p_Iy) * cse_2) * cse_10) * cse_1)
+      * alpha_F_d0
+      + (((-cse_4 * k_a_x_3 - 2.0 * cse_2 * s_theta_d1) * cse_10 + 2.0 * cse_14 * cse_11) * cse_1
+      + (-cse_11 * k_a_x_3 + 2.0 * cse_15 * cse_10) * cse_5) * alpha_F_d1 + k_a_x_2 * p_kx * s_x_d1)
+      / p_m + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2 + k_b_x_3 * r_x_d3
+      + k_b_x_4 * r_x_d4;
+  const auto Gamma_rhs_1 = (k_a_y_2 * p_ky * s_y_d1
+      - (((alpha_tau_psi_d0 / p_Iz - cse_15 * k_a_y_3
+      - ((-cse_9 / p_Iz + 2.0 * cse_2) * s_phi_d1 + cse_7 * cse_4 * s_psi_d1 / p_Ix) * s_theta_d1)
+      * cse_11 - (-cse_16 + (-s_phi_d1 + 2.0 * cse_4 * s_psi_d1) * s_phi_d1 + k_a_y_2) * cse_10)
+      * cse_5
+      + ((2.0 * s_phi_d1 * s_psi_d1
+      - (-k_a_y_2 + s_phi_d1 * s_phi_d1 + s_psi_d1 * s_psi_d1 + s_theta_d1 * s_theta_d1) * cse_4
+      - (-k_a_y_3 * s_theta_d1 + cse_8 * s_phi_d1 * s_psi_d1 / p_Iy) * cse_2) * cse_11
+      + (-k_a_y_3 * s_phi_d1
+      + ((-cse_7 / p_Ix + 2.0 * cse_2) * s_psi_d1 + cse_9 * cse_4 * s_phi_d1 / p_Iz) * s_theta_d1
+      + (alpha_tau_psi_d0 / p_Iz + k_a_y_3 * s_psi_d1) * cse_4) * cse_10) * cse_1) * alpha_F_d0
+      - ((-cse_10 * k_a_y_3 - 2.0 * cse_15 * cse_11) * cse_5
+      + ((cse_4 * k_a_y_3 + 2.0 * cse_2 * s_theta_d1) * cse_11 + 2.0 * cse_14 * cse_10) * cse_1)
+      * alpha_F_d1 - cse_17 * alpha_F_d2_free) / p_m - k_a_y_0 * s_y - k_a_y_1 * s_y_d1
+      + ((p_ky * s_y_d1 - cse_17 * alpha_F_d0) * p_ky / (p_m * p_m * p_m)
+      + (-k_a_y_3 * p_ky * s_y_d1
+      + ((-cse_15 * cse_11 - cse_10 * k_a_y_3) * cse_5
+      + (cse_14 * cse_10 + (cse_2 * s_theta_d1 + cse_4 * k_a_y_3) * cse_11) * cse_1) * alpha_F_d0
+      + cse_17 * alpha_F_d1) / (p_m * p_m)) * p_ky + k_b_y_0 * r_y + k_b_y_1 * r_y_d1
+      + k_b_y_2 * r_y_d2 + k_b_y_3 * r_y_d3 + k_b_y_4 * r_y_d4;
+  const auto det_Gamma = (-Gamma_0_1 * Gamma_1_0 + Gamma_0_0 * Gamma_1_1);
+  const auto inv_det_Gamma = 1.0 / detail::guard(det_Gamma, margin, guard_activations);
+  const auto uz2_0 = Gamma_1_1 * inv_det_Gamma * Gamma_rhs_0
+      - Gamma_0_1 * inv_det_Gamma * Gamma_rhs_1;
+  const auto uz2_1 = -Gamma_1_0 * inv_det_Gamma * Gamma_rhs_0
+      + Gamma_0_0 * inv_det_Gamma * Gamma_rhs_1;
+  LaneInput result;
+  result[0] = alpha_F_d0;
+  result[1] = uz2_0;
+  result[2] = uz2_1;
+  result[3] = alpha_tau_psi_d0;
+  detail::finite_or_zero(result, guard_activations);
+  return result;
+}
+
 namespace detail {
 // The exact law's closed loop as the System of detail::sampled_loop, at this law's sizes: the
 // law's parameters, the plant's from the effects, and the saturated law where the effects give u_z1
 // a range.
 struct ExactLoop {
+  using Real = double;
   using State = quadrotor_6dof::State;
   using Input = quadrotor_6dof::Input;
   using PlantParts = quadrotor_6dof::PlantParts;
@@ -1825,6 +2683,84 @@ struct ExactLoop {
     e = quadrotor_6dof::observer_step(e, q, u, parameters, h);
   }
 };
+
+// ExactLoop over the lanes of sampled_lanes: the plant and the exact law computed in the lanes, the
+// other laws and the observer lane by lane through ExactLoop.
+struct ExactLanes {
+  using Real = LaneReal;
+  using State = LaneState;
+  using Input = LaneInput;
+  using PlantParts = LanePlantParts;
+  using ReferenceJets = quadrotor_6dof::ReferenceJets;
+  using Window = Eigen::Matrix<double, kOutputs, 4>;
+  using LinearState = LaneMatrix<LaneReal, kOutputJets>;
+  using Coordinates = LaneMatrix<LaneReal, kCoordinates>;
+  using Estimate = LaneMatrix<LaneReal, ExactLoop::Estimate::RowsAtCompileTime>;
+  const Parameters& parameters;
+  const Gains& gain_values;
+  double margin;
+  int* guard_activations;  // HOFA_LAW_LANES counters, or NULL
+  const hofa_loop_effects* effects;  // HOFA_LAW_LANES
+  LaneParameters plant_parameters;
+  bool retired[HOFA_LAW_LANES];
+  int retired_activations[HOFA_LAW_LANES];
+  static constexpr int state_size() { return kStateSize; }
+  static constexpr int coordinates() { return kCoordinates; }
+  static constexpr int inputs() { return kInputs; }
+  static constexpr int reference_jets() { return kReferenceJets; }
+  static constexpr int disturbances() { return ExactLoop::disturbances(); }
+  static constexpr GainsLayout layout() { return ExactLoop::layout(); }
+  const double* gains() const { return gain_values.data(); }
+  void reference(double t, ReferenceJets& r) const { r = quadrotor_6dof::reference_jets(t); }
+  // Lane l as the scalar loop's system.
+  ExactLoop scalar(int l) const {
+    Parameters own;
+    for (int i = 0; i < kParameters; ++i) own[i] = plant_parameters[i].v[l];
+    return ExactLoop{parameters, gain_values, margin,
+        guard_activations != nullptr ? guard_activations + l : nullptr,
+                     effects[l], own};
+  }
+  void input(double t, const State& s, const Real* d, const ReferenceJets& r, Input& u) const {
+    if (d == nullptr && effects[0].uz1_lower == nullptr) {
+      u = quadrotor_6dof::exact_law_lanes(s, r, parameters, gain_values, margin, guard_activations);
+      return;
+    }
+    for (int l = 0; l < HOFA_LAW_LANES; ++l) {
+      ExactLoop::State state;
+      ExactLoop::Input input;
+      ExactLoop::Estimate estimated = ExactLoop::Estimate::Zero();
+      for (int i = 0; i < kStateSize; ++i) state[i] = s[i].v[l];
+      for (int i = 0; i < ExactLoop::disturbances(); ++i) estimated[i] = d != nullptr ? d[i].v[l] : 0.0;
+      scalar(l).input(t, state, d != nullptr ? estimated.data() : nullptr, r, input);
+      for (int i = 0; i < kInputs; ++i) u[i].v[l] = input[i];
+    }
+  }
+  void plant_parts(const State& s, PlantParts& p) const {
+    p = quadrotor_6dof::plant_parts_lanes(s, plant_parameters);
+  }
+  void observe(const Coordinates& q, const Input& u, double h, Estimate& e) const {
+    for (int l = 0; l < HOFA_LAW_LANES; ++l) {
+      ExactLoop::Coordinates measured;
+      ExactLoop::Input input;
+      ExactLoop::Estimate estimate;
+      for (int i = 0; i < kCoordinates; ++i) measured[i] = q[i].v[l];
+      for (int i = 0; i < kInputs; ++i) input[i] = u[i].v[l];
+      for (int i = 0; i < estimate.size(); ++i) estimate[i] = e[i].v[l];
+      scalar(l).observe(measured, input, h, estimate);
+      for (int i = 0; i < estimate.size(); ++i) e[i].v[l] = estimate[i];
+    }
+  }
+  // A lane that diverged: its count of clips stands as it was then.
+  void retire(int l) {
+    retired[l] = true;
+    if (guard_activations != nullptr) retired_activations[l] = guard_activations[l];
+  }
+  void restore_retired() const {
+    for (int l = 0; l < HOFA_LAW_LANES; ++l) {
+      if (retired[l] && guard_activations != nullptr) guard_activations[l] = retired_activations[l];
+    }
+  }
+};
 }  // namespace detail
 
 // The sampled closed loop under the exact law (law_abi.h): detail::sampled_loop at this law's
@@ -1848,12 +2784,34 @@ inline long sampled_run(const State& initial_state, const Parameters& parameters
                                   {samples + 1, states, inputs, references, linear_outputs});
 }
 
+// sampled_run for HOFA_LAW_LANES trials side by side, keeping what a sweep reads of each
+// (law_abi.h):
+// detail::sampled_loop over detail::Lanes, each lane with its effects (effects + l, none NULL) and
+// its own step control, into a detail::SampledSummary. Operations are sampled_run's, a lane.
+// operations: 1629
+inline void sampled_lanes(const double* initial_states, const Parameters& parameters,
+    const Gains& gains, double margin, long samples, double h, double limit,
+    const hofa_loop_effects* effects, double* steady_squares, int* finite, long* finished,
+    int* guard_activations = nullptr) noexcept {
+  detail::ExactLanes loop{parameters, gains, margin, guard_activations, effects, {}, {}, {}};
+  LaneState start;
+  for (int l = 0; l < HOFA_LAW_LANES; ++l) {
+    for (int i = 0; i < kStateSize; ++i) start[i].v[l] = initial_states[l * kStateSize + i];
+    const double* own = effects[l].plant_parameters != nullptr ? effects[l].plant_parameters : parameters.data();
+    for (int i = 0; i < kParameters; ++i) loop.plant_parameters[i].v[l] = own[i];
+  }
+  const detail::SampledSummary summary{kOutputMap, steady_squares, finite};
+  detail::sampled_loop(loop, start, samples, h, limit, effects, nullptr, nullptr, nullptr, &summary,
+      finished);
+  loop.restore_retired();
+}
+
 }  // namespace quadrotor_6dof
 
 #ifdef HOFA_LAW_V1_DEFINED
 namespace quadrotor_6dof {
 
-static_assert(HOFA_LAW_ABI_VERSION == 4, "this law fills law ABI version 4: derive it again");
+static_assert(HOFA_LAW_ABI_VERSION == 5, "this law fills law ABI version 5: derive it again");
 
 // The law as the plain-C struct of law_abi.h, filled field by field: wrappers of the
 // functions above (a field this law has no function for stays NULL).
@@ -1994,6 +2952,14 @@ inline const hofa_law_v1& law_v1() noexcept {
           Eigen::Map<const Parameters>(parameters), Eigen::Map<const Gains>(gains), margin, samples,
           h, limit, effects, linear_step, linear_state, states, inputs, references, linear_outputs,
           guard_activations);
+    };
+    c.sampled_lanes = [](const double* initial_states, const double* parameters,
+        const double* gains, double margin, long samples, double h, double limit,
+        const hofa_loop_effects* effects, double* steady_squares, int* finite, long* finished,
+        int* guard_activations) {
+      return sampled_lanes(initial_states, Eigen::Map<const Parameters>(parameters),
+          Eigen::Map<const Gains>(gains), margin, samples, h, limit, effects, steady_squares,
+          finite, finished, guard_activations);
     };
     return c;
   }();

@@ -51,17 +51,37 @@ void ExactController::input(double, const Eigen::VectorXd& state, const Eigen::M
                                     settings_.guard_margin, u.data());
 }
 
-long ExactController::run_sampled(const Eigen::VectorXd& initial_state, const LoopSettings& loop, long samples,
-                                  double h, double limit, const hofa_loop_effects& effects, const SampledArrays& a) {
-  // The fused loop evaluates the law with the controller's parameters, gains and limits.
+namespace {
+
+// Whether the fused loop, which evaluates the law with the controller's parameters, gains and
+// limits, runs the loop's.
+bool same_settings(const LoopSettings& loop, const LoopSettings& own) {
   const auto same = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     return a.size() == b.size() && (a.array() == b.array()).all();
   };
-  if (law_.c().sampled_run == nullptr || !same(loop.parameters, settings_.parameters) ||
-      !same(loop.gains, settings_.gains) || !same(loop.input_lower, settings_.input_lower) ||
-      !same(loop.input_upper, settings_.input_upper)) {
-    return -1;
+  return same(loop.parameters, own.parameters) && same(loop.gains, own.gains) &&
+         same(loop.input_lower, own.input_lower) && same(loop.input_upper, own.input_upper);
+}
+
+}  // namespace
+
+bool ExactController::run_lanes(const LoopSettings& loop, long samples, double h, double limit, LaneArrays& a) {
+  if (law_.c().sampled_lanes == nullptr || !same_settings(loop, settings_)) return false;
+  hofa_loop_effects effects[HOFA_LAW_LANES];
+  for (int l = 0; l < HOFA_LAW_LANES; ++l) {
+    effects[l] = a.effects[l];
+    if (uz1_lower_.size() > 0) effects[l].uz1_lower = uz1_lower_.data(), effects[l].uz1_upper = uz1_upper_.data();
   }
+  int activations[HOFA_LAW_LANES] = {};
+  law_.c().sampled_lanes(a.initial_states, settings_.parameters.data(), settings_.gains.data(), settings_.guard_margin,
+                         samples, h, limit, effects, a.steady_squares, a.finite, a.finished, activations);
+  for (const int count : activations) guard_activations_ += count;
+  return true;
+}
+
+long ExactController::run_sampled(const Eigen::VectorXd& initial_state, const LoopSettings& loop, long samples,
+                                  double h, double limit, const hofa_loop_effects& effects, const SampledArrays& a) {
+  if (law_.c().sampled_run == nullptr || !same_settings(loop, settings_)) return -1;
   hofa_loop_effects saturated = effects;
   if (uz1_lower_.size() > 0) saturated.uz1_lower = uz1_lower_.data(), saturated.uz1_upper = uz1_upper_.data();
   int activations = 0;

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <memory>
 #include <sstream>
 
 #include "hofa/error.h"
@@ -29,6 +30,7 @@ bool bounded(const Eigen::VectorXd& state, double limit) {
 // sizes, the controller's input at each sample (detail::sampled_loop, which a generated
 // sampled_run runs at fixed sizes for the exact law).
 struct ControllerSystem {
+  using Real = double;
   using State = Eigen::VectorXd;
   using Input = Eigen::VectorXd;
   using ReferenceJets = Eigen::MatrixXd;
@@ -344,8 +346,94 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
     truncate(out, rows);
     describe_divergence(law, settings, rows, *out.divergence, out);
   }
-  out.output.noalias() = out.state.leftCols(nq) * C.transpose();
+  out.output.resize(out.state.rows(), C.rows());
+  for (Eigen::Index k = 0; k < out.state.rows(); ++k) {  // y = C q in the order of sampled_loop's summary
+    for (Eigen::Index o = 0; o < C.rows(); ++o) {
+      double y = C(o, 0) * out.state(k, 0);
+      for (Eigen::Index j = 1; j < nq; ++j) y += C(o, j) * out.state(k, j);
+      out.output(k, o) = y;
+    }
+  }
   out.guard_activations = controller.guard_activations();
+}
+
+bool simulate_lanes(const Law& law, Controller& controller, const LoopSettings& settings,
+                    const std::vector<Eigen::VectorXd>& starts, const std::vector<SimulationOptions>& options,
+                    std::vector<RunOutcome>& outcomes) {
+  const std::size_t runs = starts.size();
+  if (runs == 0 || runs > HOFA_LAW_LANES || options.size() != runs || law.c().sampled_lanes == nullptr ||
+      options[0].continuous || options[0].plant != nullptr) {
+    return false;
+  }
+  const int n = law.state_size(), outputs = law.outputs();
+  const long samples = std::lround(options[0].duration * options[0].rate);
+  const double h = 1.0 / options[0].rate;
+  std::vector<bool> ok(HOFA_LAW_LANES, false);  // lane l runs run l, or (refused, or past runs) a start at rest
+  Eigen::MatrixXd start = Eigen::MatrixXd::Zero(n, HOFA_LAW_LANES);
+  std::vector<Trajectory> counts(HOFA_LAW_LANES);  // what the effects count (saturated samples)
+  std::vector<std::unique_ptr<EffectsView>> views;
+  std::vector<hofa_loop_effects> effects(HOFA_LAW_LANES);
+  for (std::size_t l = 0; l < HOFA_LAW_LANES; ++l) {
+    if (l < runs) {
+      try {
+        check_options(law, settings, starts[l], options[l]);
+        ok[l] = true;
+      } catch (const Error&) {
+      }
+    }
+    if (ok[l]) start.col(static_cast<Eigen::Index>(l)) = starts[l];
+    views.push_back(std::make_unique<EffectsView>(law, settings, options[ok[l] ? l : 0].effects, counts[l]));
+    effects[l] = views.back()->c();
+  }
+  Eigen::MatrixXd squares(outputs, HOFA_LAW_LANES);
+  Controller::LaneArrays arrays{};
+  arrays.initial_states = start.data();
+  arrays.effects = effects.data();
+  arrays.steady_squares = squares.data();
+  if (!controller.run_lanes(settings, samples, h, options[0].divergence_limit, arrays)) return false;
+  long steady_count = 0;  // the instants of the second half, as output_metrics counts them
+  for (long k = 0; k <= samples; ++k) steady_count += static_cast<double>(k) * h >= static_cast<double>(samples) * h / 2;
+  outcomes.assign(runs, RunOutcome{});
+  for (std::size_t run = 0; run < runs; ++run) {
+    try {
+      views[run]->rethrow_failure();
+    } catch (const Error&) {
+      ok[run] = false;
+    }
+    if (!ok[run]) {
+      outcomes[run] = refused_outcome(law);
+      continue;
+    }
+    RunOutcome& o = outcomes[run];
+    const long rows = std::min(arrays.finished[run], samples + 1);
+    o.diverged = arrays.finished[run] <= samples;
+    o.finite = arrays.finite[run] != 0;
+    for (int i = 0; i < outputs; ++i) {
+      o.steady_rms.push_back(o.diverged ? std::nan("") : std::sqrt(squares(i, static_cast<Eigen::Index>(run)) / static_cast<double>(steady_count)));
+    }
+    for (const long count : counts[run].saturated_samples) {
+      o.saturated_fraction.push_back(static_cast<double>(count) / static_cast<double>(std::max<long>(rows, 1)));
+    }
+  }
+  return true;
+}
+
+RunOutcome outcome(const Trajectory& run) {
+  RunOutcome o;
+  o.diverged = run.divergence.has_value();
+  o.finite = run.state.allFinite() && run.input.allFinite() && run.output.allFinite();
+  for (const OutputMetrics& m : output_metrics(run)) o.steady_rms.push_back(o.diverged ? std::nan("") : m.steady_rms_error);
+  o.saturated_fraction = saturated_fractions(run);
+  return o;
+}
+
+RunOutcome refused_outcome(const Law& law) {
+  RunOutcome failed;
+  failed.diverged = true;
+  failed.finite = false;
+  failed.steady_rms.assign(static_cast<std::size_t>(law.outputs()), std::nan(""));
+  failed.saturated_fraction.assign(static_cast<std::size_t>(law.inputs()), 0.0);
+  return failed;
 }
 
 std::vector<double> saturated_fractions(const Trajectory& trajectory) {

@@ -21,31 +21,17 @@ std::uint64_t mixed(std::uint64_t seed, long trial, std::uint64_t stream) {
   return z ^ (z >> 31);
 }
 
-TrialOutcome outcome(const Trajectory& run) {
-  TrialOutcome o;
-  o.diverged = run.divergence.has_value();
-  o.finite = run.state.allFinite() && run.input.allFinite() && run.output.allFinite();
-  for (const OutputMetrics& m : output_metrics(run)) o.steady_rms.push_back(m.steady_rms_error);
-  o.saturated_fraction = saturated_fractions(run);
-  return o;
-}
-
 // One controller's run, into `scratch` (the trajectory's storage, reused). A start that the
 // run refuses (beyond the divergence limit, where a trial's spread put it) is a trial that
 // diverged at once.
-TrialOutcome run_one(const Law& law, const LoopSettings& settings, const std::string& name,
+RunOutcome run_one(const Law& law, const LoopSettings& settings, const std::string& name,
                      const ControllerFactory& make, const Eigen::VectorXd& start, const SimulationOptions& options,
                      Trajectory& scratch) {
   const std::unique_ptr<Controller> controller = make(name);
   try {
     simulate(law, *controller, settings, start, options, scratch);
   } catch (const Error&) {
-    TrialOutcome failed;
-    failed.diverged = true;
-    failed.finite = false;
-    failed.steady_rms.assign(static_cast<std::size_t>(law.outputs()), std::nan(""));
-    failed.saturated_fraction.assign(static_cast<std::size_t>(law.inputs()), 0.0);
-    return failed;
+    return refused_outcome(law);
   }
   return outcome(scratch);
 }
@@ -61,13 +47,13 @@ double quantile(const std::vector<double>& sorted, double q) {
 
 }  // namespace
 
-std::vector<TrialOutcome> ideal_runs(const Law& law, const LoopSettings& settings,
+std::vector<RunOutcome> ideal_runs(const Law& law, const LoopSettings& settings,
                                      const std::vector<std::string>& controllers, const ControllerFactory& make,
                                      const Eigen::VectorXd& start, const SweepOptions& options) {
   SimulationOptions ideal = options.simulation;
   ideal.effects = LoopEffects{};
   ideal.effects.plant_tolerance = options.simulation.effects.plant_tolerance;
-  std::vector<TrialOutcome> outcomes;
+  std::vector<RunOutcome> outcomes;
   Trajectory scratch;
   for (const std::string& name : controllers) outcomes.push_back(run_one(law, settings, name, make, start, ideal, scratch));
   return outcomes;
@@ -81,25 +67,42 @@ std::vector<TrialRecord> run_trials(const Law& law, const LoopSettings& settings
   if (last - first > 10'000'000) throw Error({}, "sweep: at most 1e7 trials in one run (split the rest with --shard)");
   std::vector<TrialRecord> records(static_cast<std::size_t>(last - first));
   std::atomic<long> next{first};
+  // Trials go HOFA_LAW_LANES at a time to a controller with a lanes form (the lanes do not mix:
+  // each trial's numbers are its own whatever its neighbours), one at a time to the others.
   const auto trials = [&] {
     Trajectory scratch;
-    for (long trial; (trial = next++) < last;) {
-      // The trial's draws: its plant, its start, its noise sequence.
-      detail::NormalSequence draws(mixed(options.seed, trial, 0));
-      SimulationOptions trial_options = options.simulation;
-      LoopEffects& effects = trial_options.effects;
-      effects.plant_parameters = settings.parameters;
-      for (Eigen::Index i = 0; i < effects.plant_parameters.size(); ++i) {
-        effects.plant_parameters[i] *= 1 + options.mismatch * (2 * draws.uniform() - 1);
+    std::vector<RunOutcome> lanes;
+    for (long group; (group = next.fetch_add(HOFA_LAW_LANES)) < last;) {
+      const long end = std::min<long>(group + HOFA_LAW_LANES, last);
+      std::vector<Eigen::VectorXd> starts;
+      std::vector<SimulationOptions> trial_options;
+      for (long trial = group; trial < end; ++trial) {
+        // The trial's draws: its plant, its start, its noise sequence.
+        detail::NormalSequence draws(mixed(options.seed, trial, 0));
+        trial_options.push_back(options.simulation);
+        LoopEffects& effects = trial_options.back().effects;
+        effects.plant_parameters = settings.parameters;
+        for (Eigen::Index i = 0; i < effects.plant_parameters.size(); ++i) {
+          effects.plant_parameters[i] *= 1 + options.mismatch * (2 * draws.uniform() - 1);
+        }
+        starts.push_back(start);
+        for (Eigen::Index i = 0; i < start.size(); ++i) starts.back()[i] += options.start * draws.next();
+        if (options.noise > 0) effects.noise_sigma = Eigen::VectorXd::Constant(law.state_size(), options.noise);
+        effects.noise_seed = mixed(options.seed, trial, 1);
+        records[static_cast<std::size_t>(trial - first)].trial = trial;
       }
-      Eigen::VectorXd trial_start = start;
-      for (Eigen::Index i = 0; i < trial_start.size(); ++i) trial_start[i] += options.start * draws.next();
-      if (options.noise > 0) effects.noise_sigma = Eigen::VectorXd::Constant(law.state_size(), options.noise);
-      effects.noise_seed = mixed(options.seed, trial, 1);
-      TrialRecord& record = records[static_cast<std::size_t>(trial - first)];
-      record.trial = trial;
       for (const std::string& name : controllers) {
-        record.controllers.push_back(run_one(law, settings, name, make, trial_start, trial_options, scratch));
+        const std::unique_ptr<Controller> controller = make(name);
+        const bool side_by_side = simulate_lanes(law, *controller, settings, starts, trial_options, lanes);
+        for (long trial = group; trial < end; ++trial) {
+          const std::size_t i = static_cast<std::size_t>(trial - group);
+          TrialRecord& record = records[static_cast<std::size_t>(trial - first)];
+          if (!side_by_side) {
+            record.controllers.push_back(run_one(law, settings, name, make, starts[i], trial_options[i], scratch));
+          } else {
+            record.controllers.push_back(lanes[i]);
+          }
+        }
       }
     }
   };
@@ -125,9 +128,9 @@ std::vector<TrialRecord> run_trials(const Law& law, const LoopSettings& settings
   return records;
 }
 
-std::vector<std::vector<double>> tolerances(const std::vector<TrialOutcome>& ideal, const SweepOptions& options) {
+std::vector<std::vector<double>> tolerances(const std::vector<RunOutcome>& ideal, const SweepOptions& options) {
   std::vector<std::vector<double>> result;
-  for (const TrialOutcome& o : ideal) {
+  for (const RunOutcome& o : ideal) {
     std::vector<double> bounds;
     for (std::size_t i = 0; i < o.steady_rms.size(); ++i) {
       bounds.push_back(options.tolerance.empty() ? 10 * o.steady_rms[i] + 1e-3 : options.tolerance[i]);
@@ -147,7 +150,7 @@ SweepSummary summarize(const std::vector<TrialRecord>& records, const std::vecto
     std::vector<std::vector<double>> steady(outputs);
     long successes = 0;
     for (const TrialRecord& record : records) {
-      const TrialOutcome& o = record.controllers[c];
+      const RunOutcome& o = record.controllers[c];
       if (s.saturated_fraction.size() < o.saturated_fraction.size()) s.saturated_fraction.resize(o.saturated_fraction.size());
       for (std::size_t i = 0; i < o.saturated_fraction.size(); ++i) s.saturated_fraction[i] += o.saturated_fraction[i];
       if (o.diverged) {

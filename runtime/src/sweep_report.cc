@@ -56,7 +56,7 @@ std::string shard_json(const SweepHeader& header, const std::string& shard, cons
   for (std::size_t r = 0; r < records.size(); ++r) {
     out << (r ? "," : "") << "\n    {\"trial\": " << records[r].trial << ", \"outcomes\": [";
     for (std::size_t c = 0; c < records[r].controllers.size(); ++c) {
-      const TrialOutcome& o = records[r].controllers[c];
+      const RunOutcome& o = records[r].controllers[c];
       out << (c ? ", " : "") << "{\"diverged\": " << (o.diverged ? "true" : "false")
           << ", \"finite\": " << (o.finite ? "true" : "false") << ", \"steady_rms\": " << list(o.steady_rms)
           << ", \"saturated_fraction\": " << list(o.saturated_fraction) << "}";
@@ -74,7 +74,7 @@ void write_sweep_plot(const std::string& path, const SweepHeader& header, const 
     for (std::size_t o = 0; o < outputs; ++o) {
       std::vector<double> values;
       for (const TrialRecord& r : records) {
-        const TrialOutcome& t = r.controllers[c];
+        const RunOutcome& t = r.controllers[c];
         if (!t.diverged && std::isfinite(t.steady_rms[o]) && t.steady_rms[o] > 0) values.push_back(t.steady_rms[o]);
       }
       std::sort(values.begin(), values.end());

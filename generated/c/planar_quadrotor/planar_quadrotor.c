@@ -4,6 +4,77 @@
 
 #include <math.h>
 
+// The sine and cosine of every hofa law in double (hofa/sine.h), embedded.
+/* sin and cos of a with |a| <= 2^19 pi/2 (hofa_sine_reaches): a reduced by pi/2 in three parts
+   (Cody and Waite, 119 bits of pi/2, as fdlibm's second round) to n pi/2 + y + yy, the kernels
+   of fdlibm (Sun Microsystems, 1993) on y and its tail yy, then the quadrant's swap and signs;
+   within 1 ulp of the correctly rounded value (tests/test_lanes.cc). hofa_sin_cos_reduced has no
+   branch and no bit cast, so that a loop over trials computes it in SIMD lanes;
+   hofa_sin_cos_near gives the same bits with a branch where n = 0 (|a| < pi/4: y = a, yy = +0
+   exactly), which one run's chain of RK4 stages waits on. */
+#ifndef HOFA_SINE_INLINE
+#if defined(__GNUC__)
+#define HOFA_SINE_INLINE __attribute__((always_inline)) static inline
+#else
+#define HOFA_SINE_INLINE static inline
+#endif
+#endif
+HOFA_SINE_INLINE int hofa_sine_reaches(double a) { return a <= 823549.6 && a >= -823549.6; }
+HOFA_SINE_INLINE double hofa_sine_quadrant(double a) { /* n = round(a 2/pi) */
+  return (a * 6.36619772367581382433e-01 + 0x1.8p52) - 0x1.8p52;
+}
+HOFA_SINE_INLINE void hofa_sin_cos_kernel(double y, double yy, double n, double* sine,
+    double* cosine) {
+  const double q = n - 4.0 * ((n * 0.25 + 0x1.8p52) - 0x1.8p52); /* n mod 4, in -2..2 */
+  const double z = y * y, v = z * y;
+  /* the kernels' polynomials (fdlibm's S1..S6 and C1..C6), by Horner */
+  const double s_tail = 2.75573137070700676789e-06 +
+                        z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10);
+  const double s_poly = 8.33333333332248946124e-03 + z * (-1.98412698298579493134e-04 + z * s_tail);
+  const double s = y - ((z * (0.5 * yy - v * s_poly) - yy) - v * -1.66666666666666324348e-01);
+  const double c_tail = -2.75573143513906633035e-07 +
+                        z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11);
+  const double c_poly = -1.38888888888741095749e-03 + z * (2.48015872894767294178e-05 + z * c_tail);
+  const double cr = z * (4.16666666666666019037e-02 + z * c_poly);
+  /* fdlibm's qx: 0 below 0.3, 0.28125 above 0.78125, else |y|/4 to a multiple of 2^-21 (so
+     that 1 - qx is exact) */
+  const double ay = y < 0 ? -y : y, quarter = (0.25 * ay + 0x1.0p31) - 0x1.0p31;
+  const double qx = ay < 0.3 ? 0.0 : ay > 0.78125 ? 0.28125 : quarter;
+  const double c = (1.0 - qx) - ((0.5 * z - qx) - (z * cr - y * yy));
+  /* quadrants 1 and 3 swap sine and cosine; 2 (and -2) turns both */
+  const int swap = (q == 1.0) | (q == -1.0), half_turn = (q == 2.0) | (q == -2.0);
+  const double s1 = swap ? c : s, c1 = swap ? s : c;
+  *sine = (q == -1.0) | half_turn ? -s1 : s1;
+  *cosine = (q == 1.0) | half_turn ? -c1 : c1;
+}
+HOFA_SINE_INLINE void hofa_sin_cos_reduced(double a, double* sine, double* cosine) {
+  const double n = hofa_sine_quadrant(a);
+  /* y + yy = a - n pi/2, with pi/2 = p1 + p2 + p2t (p1 and p2 of 33 bits: n p1, n p2 exact) */
+  const double t = a - n * 1.57079632673412561417e+00, w = n * 6.07710050630396597660e-11;
+  const double r = t - w, tail = n * 2.02226624879595063154e-21 - ((t - r) - w);
+  const double y = r - tail, yy = (r - y) - tail;
+  hofa_sin_cos_kernel(y, yy, n, sine, cosine);
+}
+HOFA_SINE_INLINE void hofa_sin_cos_near(double a, double* sine, double* cosine) {
+  if (hofa_sine_quadrant(a) == 0.0) {
+    hofa_sin_cos_kernel(a, 0.0, 0.0, sine, cosine);
+  } else {
+    hofa_sin_cos_reduced(a, sine, cosine);
+  }
+}
+static inline double hofa_sin(double a) {
+  double sine, cosine;
+  if (!hofa_sine_reaches(a)) return sin(a);  /* beyond its reach, Inf and NaN: the C library's */
+  hofa_sin_cos_near(a, &sine, &cosine);
+  return sine;
+}
+static inline double hofa_cos(double a) {
+  double sine, cosine;
+  if (!hofa_sine_reaches(a)) return cos(a);  /* beyond its reach, Inf and NaN: the C library's */
+  hofa_sin_cos_near(a, &sine, &cosine);
+  return cosine;
+}
+
 // Remark 3: keeps a divisor at least `margin` away from zero and counts each clip. A clipped
 // divisor keeps its sign; a zero of either sign and NaN become +margin.
 // operations: 2
@@ -41,8 +112,8 @@ void planar_quadrotor_plant(const double* state, const double* input, const doub
   result[0] = s_x_d1;
   result[1] = s_z_d1;
   result[2] = s_theta_d1;
-  result[3] = sin(s_theta) * u_u1;
-  result[4] = -p_g + cos(s_theta) * u_u1;
+  result[3] = hofa_sin(s_theta) * u_u1;
+  result[4] = -p_g + hofa_cos(s_theta) * u_u1;
   result[5] = u_u2;
   for (int i = 0; i < 6; ++i) state_derivative[i] = result[i];
 }
@@ -66,10 +137,10 @@ void planar_quadrotor_plant_parts(const double* state, const double* parameters,
   result[8] = 0.0;
   result[14] = 0.0;
   result[3] = 0.0;
-  result[9] = sin(s_theta);
+  result[9] = hofa_sin(s_theta);
   result[15] = 0.0;
   result[4] = -p_g;
-  result[10] = cos(s_theta);
+  result[10] = hofa_cos(s_theta);
   result[16] = 0.0;
   result[5] = 0.0;
   result[11] = 0.0;
@@ -85,7 +156,7 @@ int planar_quadrotor_leftover_law(const double* state, const double* reference,
   int activations = 0;
   int* const guard_activations = &activations;
   const double s_theta = state[2];
-  const double det_L = cos(s_theta);
+  const double det_L = hofa_cos(s_theta);
   const double k_b_z_0 = gains[9];
   const double r_z = reference[1];
   const double k_b_z_1 = gains[10];
@@ -114,7 +185,7 @@ int planar_quadrotor_exact_law(const double* state, const double* reference,
   int activations = 0;
   int* const guard_activations = &activations;
   const double s_theta = state[2];
-  const double det_L = cos(s_theta);
+  const double det_L = hofa_cos(s_theta);
   const double k_b_z_0 = gains[9];
   const double r_z = reference[1];
   const double k_b_z_1 = gains[10];
@@ -132,7 +203,7 @@ int planar_quadrotor_exact_law(const double* state, const double* reference,
   const double cse_0 = -p_g + det_L_alpha_u1_d0;
   const double det_L_alpha_u1_d1 = k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 - cse_0 * k_a_z_1
       - k_a_z_0 * s_z_d1;
-  const double cse_1 = sin(s_theta);
+  const double cse_1 = hofa_sin(s_theta);
   const double s_theta_d1 = state[5];
   const double alpha_u1_d1 = (cse_1 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
   const double r_z_d3 = reference[7];
@@ -177,8 +248,8 @@ void planar_quadrotor_psi(const double* state, const double* uz1_jets, const dou
   const double uz1_u1_d2 = uz1_jets[2];
   const double uz1_u1 = uz1_jets[0];
   double result[1];
-  result[0] = 2.0 * cos(s_theta) * s_theta_d1 * uz1_u1_d1
-      - (-uz1_u1_d2 + s_theta_d1 * s_theta_d1 * uz1_u1) * sin(s_theta);
+  result[0] = 2.0 * hofa_cos(s_theta) * s_theta_d1 * uz1_u1_d1
+      - (-uz1_u1_d2 + s_theta_d1 * s_theta_d1 * uz1_u1) * hofa_sin(s_theta);
   for (int i = 0; i < 1; ++i) psi[i] = result[i];
 }
 
@@ -191,7 +262,7 @@ void planar_quadrotor_zeta(const double* state, const double* uz1_jets, const do
   const double uz1_u1 = uz1_jets[0];
   double result[2];
   result[0] = 0.0;
-  result[1] = cos(s_theta) * uz1_u1;
+  result[1] = hofa_cos(s_theta) * uz1_u1;
   for (int i = 0; i < 2; ++i) zeta[i] = result[i];
 }
 
@@ -205,7 +276,7 @@ int planar_quadrotor_paper_law(const double* state, const double* uz1_jets, cons
   int activations = 0;
   int* const guard_activations = &activations;
   const double s_theta = state[2];
-  const double cse_0 = cos(s_theta);
+  const double cse_0 = hofa_cos(s_theta);
   const double uz1_u1 = uz1_jets[0];
   const double k_a_x_3 = gains[3];
   const double uz1_u1_d1 = uz1_jets[1];
@@ -226,7 +297,7 @@ int planar_quadrotor_paper_law(const double* state, const double* uz1_jets, cons
   const double zeta_G22_rhs_0 = (-k_a_x_3 * uz1_u1 - 2.0 * uz1_u1_d1) * cse_0 * s_theta_d1
       - k_a_x_0 * s_x - k_a_x_1 * s_x_d1
       + (-k_a_x_3 * uz1_u1_d1 - uz1_u1_d2 + (-k_a_x_2 + s_theta_d1 * s_theta_d1) * uz1_u1)
-      * sin(s_theta) + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2;
+      * hofa_sin(s_theta) + k_b_x_0 * r_x + k_b_x_1 * r_x_d1 + k_b_x_2 * r_x_d2;
   const double det_zeta_G22 = zeta_G22_0_0;
   const double inv_det_zeta_G22 = 1.0
       / planar_quadrotor_guard(det_zeta_G22, margin, guard_activations);
@@ -247,7 +318,7 @@ int planar_quadrotor_closed_loop_uz1_jets(const double* state, const double* ref
   int activations = 0;
   int* const guard_activations = &activations;
   const double s_theta = state[2];
-  const double det_L = cos(s_theta);
+  const double det_L = hofa_cos(s_theta);
   const double k_b_z_0 = gains[9];
   const double r_z = reference[1];
   const double k_b_z_1 = gains[10];
@@ -265,7 +336,7 @@ int planar_quadrotor_closed_loop_uz1_jets(const double* state, const double* ref
   const double cse_0 = -p_g + det_L_alpha_u1_d0;
   const double det_L_alpha_u1_d1 = k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 - cse_0 * k_a_z_1
       - k_a_z_0 * s_z_d1;
-  const double cse_1 = sin(s_theta);
+  const double cse_1 = hofa_sin(s_theta);
   const double s_theta_d1 = state[5];
   const double alpha_u1_d1 = (cse_1 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
   const double r_z_d3 = reference[7];
@@ -346,7 +417,7 @@ int planar_quadrotor_output_jets(const double* state, const double* reference,
   int activations = 0;
   int* const guard_activations = &activations;
   const double s_theta = state[2];
-  const double det_L = cos(s_theta);
+  const double det_L = hofa_cos(s_theta);
   const double k_b_z_0 = gains[9];
   const double r_z = reference[1];
   const double k_b_z_1 = gains[10];
@@ -363,7 +434,7 @@ int planar_quadrotor_output_jets(const double* state, const double* reference,
   const double r_z_d2 = reference[5];
   const double det_L_alpha_u1_d1 = k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2
       - (-p_g + det_L_alpha_u1_d0) * k_a_z_1 - k_a_z_0 * s_z_d1;
-  const double cse_0 = sin(s_theta);
+  const double cse_0 = hofa_sin(s_theta);
   const double s_theta_d1 = state[5];
   const double alpha_u1_d1 = (cse_0 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
   const double s_x = state[0];
@@ -388,7 +459,7 @@ void planar_quadrotor_singularity_measures(const double* state, const double* re
     const double* parameters, const double* gains, double margin, double* measures) {
   int* const guard_activations = NULL;
   const double s_theta = state[2];
-  const double det_L = cos(s_theta);
+  const double det_L = hofa_cos(s_theta);
   const double k_b_z_0 = gains[9];
   const double r_z = reference[1];
   const double k_b_z_1 = gains[10];
@@ -411,8 +482,8 @@ void planar_quadrotor_singularity_measures(const double* state, const double* re
 // The spec's references and their exact derivatives: result(o, k) = r_o^(k)(t).
 // operations: 14
 void planar_quadrotor_reference_jets(double t, double* reference) {
-  const double cse_0 = sin(t);
-  const double cse_1 = cos(t);
+  const double cse_0 = hofa_sin(t);
+  const double cse_1 = hofa_cos(t);
   const double cse_2 = cse_1 * cse_1;
   double result[8];
   result[0] = cse_0;
@@ -515,7 +586,7 @@ int planar_quadrotor_rejecting_law(const double* state, const double* reference,
   if (undisturbed) return planar_quadrotor_exact_law(state, reference, parameters, gains, margin,
       input);
   const double s_theta = state[2];
-  const double det_L = cos(s_theta);
+  const double det_L = hofa_cos(s_theta);
   const double k_b_z_0 = gains[9];
   const double r_z = reference[1];
   const double k_b_z_1 = gains[10];
@@ -534,7 +605,7 @@ int planar_quadrotor_rejecting_law(const double* state, const double* reference,
   const double cse_0 = -p_g + det_L_alpha_u1_d0 + d_z;
   const double det_L_alpha_u1_d1 = k_b_z_0 * r_z_d1 + k_b_z_1 * r_z_d2 - cse_0 * k_a_z_1
       - k_a_z_0 * s_z_d1;
-  const double cse_1 = sin(s_theta);
+  const double cse_1 = hofa_sin(s_theta);
   const double s_theta_d1 = state[5];
   const double alpha_u1_d1 = (cse_1 * s_theta_d1 * alpha_u1_d0 + det_L_alpha_u1_d1) * inv_det_L;
   const double r_z_d3 = reference[7];
@@ -572,8 +643,8 @@ int planar_quadrotor_rejecting_law(const double* state, const double* reference,
 }
 
 #if defined(HOFA_LAW_V1_DEFINED) && defined(HOFA_DEFINE_C_ENTRY)
-#if HOFA_LAW_ABI_VERSION != 4
-#error "this law fills law ABI version 4: derive it again"
+#if HOFA_LAW_ABI_VERSION != 5
+#error "this law fills law ABI version 5: derive it again"
 #endif
 
 // The law as the plain-C struct of law_abi.h, for hofa sim (a field this law has no function

@@ -54,6 +54,20 @@ class Controller {
                            const SampledArrays& /*arrays*/) {
     return -1;
   }
+  // HOFA_LAW_LANES runs in one call, lane l with its start (initial_states + l state_size) and
+  // effects, into what a sweep keeps of it (law_abi.h sampled_lanes); false where there is no
+  // such loop (nothing is run).
+  struct LaneArrays {
+    const double* initial_states;
+    const hofa_loop_effects* effects;
+    double* steady_squares;  // HOFA_LAW_LANES x outputs
+    int finite[HOFA_LAW_LANES];
+    long finished[HOFA_LAW_LANES];
+  };
+  virtual bool run_lanes(const LoopSettings& /*loop*/, long /*samples*/, double /*h*/, double /*limit*/,
+                         LaneArrays& /*arrays*/) {
+    return false;
+  }
   [[nodiscard]] int guard_activations() const { return guard_activations_; }
   // The observer's estimate of the law's disturbances (law_abi.h disturbances entries) for the
   // inputs that follow, or NULL: a controller that can cancel them does (the exact law, through
@@ -75,6 +89,7 @@ class ExactController : public Controller {
              Eigen::Ref<Eigen::VectorXd> u) override;
   long run_sampled(const Eigen::VectorXd& initial_state, const LoopSettings& loop, long samples,
                    double h, double limit, const hofa_loop_effects& effects, const SampledArrays& arrays) override;
+  bool run_lanes(const LoopSettings& loop, long samples, double h, double limit, LaneArrays& arrays) override;
 
  private:
   const Law& law_;

@@ -1,4 +1,4 @@
-/* The plain-C view of a generated control law (ABI version 4), CasADi style.
+/* The plain-C view of a generated control law (ABI version 5), CasADi style.
  * Produced by hofa from derive/codegen/law_interface.cc (a test checks this file is its text).
  *
  * A generated header defines `<model>::law_v1()` returning this struct when this header
@@ -11,7 +11,7 @@
 
 /* The layout below. A law of another version is refused by hofa::Law::load (and rebuilt
    by hofa sim, whose cache is keyed by this text). */
-#define HOFA_LAW_ABI_VERSION 4
+#define HOFA_LAW_ABI_VERSION 5
 
 #ifdef __cplusplus
 extern "C" {
@@ -19,6 +19,9 @@ extern "C" {
 
 #ifndef HOFA_LOOP_EFFECTS_DEFINED
 #define HOFA_LOOP_EFFECTS_DEFINED
+/* The trials a law's sampled_lanes runs side by side: a SIMD register of doubles (AVX-512), or
+   two to four of them. */
+#define HOFA_LAW_LANES 8
 /* Zero-initialized: the ideal loop. Pointers are NULL where an effect is off. */
 typedef struct hofa_loop_effects {
   const double* plant_parameters; /* parameters: the plant's (NULL: the law's) */
@@ -131,6 +134,18 @@ typedef struct hofa_law_v1 {
                       const hofa_loop_effects* effects, const double* linear_step,
                       double* linear_state, double* states, double* inputs, double* references,
                       double* linear_outputs, int* guard_activations);
+  /* sampled_run for HOFA_LAW_LANES trials side by side (the SIMD lanes of detail::Lanes), each
+     its own, keeping what a sweep reads of each run in place of its rows: lane l's initial state
+     at initial_states + l state_size, its effects at effects + l; per output o, the sum of
+     (y_o - r_o)^2 (y = C q) over t_k >= samples h / 2, in the order of k, at steady_squares +
+     l outputs + o (not of the run's second half where it diverged); finite[l], whether every
+     state, output and input applied was finite until it ended; sampled_run's result in
+     finished[l], guard_activations + l counting its clips. Every lane's numbers are those of
+     its trial alone. NULL: run the trials one by one. */
+  void (*sampled_lanes)(const double* initial_states, const double* parameters,
+                        const double* gains, double margin, long samples, double h, double limit,
+                        const hofa_loop_effects* effects, double* steady_squares, int* finite,
+                        long* finished, int* guard_activations);
 } hofa_law_v1;
 
 /* The entry point of a shared object built with HOFA_DEFINE_C_ENTRY. */

@@ -7,6 +7,9 @@
 // hofa:embed begin
 #ifndef HOFA_LOOP_EFFECTS_DEFINED
 #define HOFA_LOOP_EFFECTS_DEFINED
+/* The trials a law's sampled_lanes runs side by side: a SIMD register of doubles (AVX-512), or
+   two to four of them. */
+#define HOFA_LAW_LANES 8
 /* Zero-initialized: the ideal loop. Pointers are NULL where an effect is off. */
 typedef struct hofa_loop_effects {
   const double* plant_parameters; /* parameters: the plant's (NULL: the law's) */

@@ -94,6 +94,27 @@ struct Trajectory {
 void simulate(const Law& law, Controller& controller, const LoopSettings& settings,
               const Eigen::VectorXd& initial_state, const SimulationOptions& options, Trajectory& out);
 
+// What a sweep reads of a run (one controller in one trial).
+struct RunOutcome {
+  bool diverged = false;
+  bool finite = true;              // every recorded number finite
+  std::vector<double> steady_rms;  // per output (NaN where the run diverged: it has no steady state)
+  std::vector<double> saturated_fraction;  // per input (zero without limits)
+};
+[[nodiscard]] RunOutcome outcome(const Trajectory& run);
+// A run that simulate() refused: diverged at once.
+[[nodiscard]] RunOutcome refused_outcome(const Law& law);
+
+// Up to HOFA_LAW_LANES runs of `controller` side by side (Controller::run_lanes), run l from
+// starts[l] under options[l], into outcomes[l]: to the bit outcome(simulate(...)) of that run
+// alone, without its rows, or refused_outcome() where simulate() refuses its options. The
+// options' kinds of effects must be the same for all (a sweep's are). Returns false, with nothing
+// run, where the controller has no lanes form or the options want one run at a time
+// (--continuous, an external plant).
+bool simulate_lanes(const Law& law, Controller& controller, const LoopSettings& settings,
+                    const std::vector<Eigen::VectorXd>& starts, const std::vector<SimulationOptions>& options,
+                    std::vector<RunOutcome>& outcomes);
+
 // The fraction of recorded instants at which each input was clipped.
 [[nodiscard]] std::vector<double> saturated_fractions(const Trajectory& trajectory);
 

@@ -28,17 +28,9 @@ struct SweepOptions {
   std::vector<double> tolerance;  // per output: a trial's steady RMS bound; empty: 10x the ideal run's + 1e-3
 };
 
-// What one controller did in one trial.
-struct TrialOutcome {
-  bool diverged = false;
-  bool finite = true;              // every recorded number finite
-  std::vector<double> steady_rms;  // per output
-  std::vector<double> saturated_fraction;  // per input (zero without limits)
-};
-
 struct TrialRecord {
   long trial = 0;
-  std::vector<TrialOutcome> controllers;  // in the sweep's order
+  std::vector<RunOutcome> controllers;  // in the sweep's order
 };
 
 // Makes a fresh controller of the given name (one per trial: controllers keep state).
@@ -46,7 +38,7 @@ using ControllerFactory = std::function<std::unique_ptr<Controller>(const std::s
 
 // The ideal run of each controller (nominal plant, no noise, nominal start): its steady RMS per
 // output, which sets the default tolerance.
-[[nodiscard]] std::vector<TrialOutcome> ideal_runs(const Law& law, const LoopSettings& settings,
+[[nodiscard]] std::vector<RunOutcome> ideal_runs(const Law& law, const LoopSettings& settings,
                                                    const std::vector<std::string>& controllers,
                                                    const ControllerFactory& make, const Eigen::VectorXd& start,
                                                    const SweepOptions& options);
@@ -80,7 +72,7 @@ struct SweepSummary {
                                      const std::vector<std::vector<double>>& tolerance);
 
 // The tolerance per controller and output: the options' or 10x the ideal run's + 1e-3.
-[[nodiscard]] std::vector<std::vector<double>> tolerances(const std::vector<TrialOutcome>& ideal,
+[[nodiscard]] std::vector<std::vector<double>> tolerances(const std::vector<RunOutcome>& ideal,
                                                           const SweepOptions& options);
 
 }  // namespace hofa
