@@ -134,7 +134,7 @@ TEST_F(Readme, TheFiguresQuotedInTheProseAreWhatHofaSimPrintsNow) {
   } quoted[] = {
       {"peak pitch {} rad in the start transient", "0.90", peak},
       {"transient, {} rad in steady state", "0.79", steady_peak},
-      {"within {} (seed)", "3e-15", x(seed_c, "hofa", kDeviation)},
+      {"within {} (seed)", "4e-15", x(seed_c, "hofa", kDeviation)},
       {"and {} (aggressive) of the assigned linear loop", "6e-14", x(aggressive_c, "hofa", kDeviation)},
       {"accounts for the {} (seed)", "2e-4", x(seed_1k, "hofa", kDeviation)},
       {"(seed) and {} (aggressive) deviation", "2e-3", x(aggressive_1k, "hofa", kDeviation)},

@@ -17,9 +17,9 @@
 // The loop effects of the runtime (hofa/loop_effects.h), embedded: one C struct for every law.
 #ifndef HOFA_LOOP_EFFECTS_DEFINED
 #define HOFA_LOOP_EFFECTS_DEFINED
-/* The trials a law's sampled_lanes runs side by side: a SIMD register of doubles (AVX-512), or
-   two to four of them. */
-#define HOFA_LAW_LANES 8
+/* The trials a law's sampled_lanes runs side by side: two SIMD registers of doubles (AVX-512),
+   four (AVX2) or eight (SSE2), so that two chains of operations overlap. */
+#define HOFA_LAW_LANES 16
 /* Zero-initialized: the ideal loop. Pointers are NULL where an effect is off. */
 typedef struct hofa_loop_effects {
   const double* plant_parameters; /* parameters: the plant's (NULL: the law's) */
@@ -94,23 +94,26 @@ inline void finite_or_zero(Vector& v, int* activations) noexcept {
 #define HOFA_SINE_INLINE static inline
 #endif
 #endif
-HOFA_SINE_INLINE int hofa_sine_reaches(double a) { return a <= 823549.6 && a >= -823549.6; }
+HOFA_SINE_INLINE int hofa_sine_reaches(double a) { /* (&, not &&: no branch) */
+  return (a <= 823549.6) & (a >= -823549.6);
+}
 HOFA_SINE_INLINE double hofa_sine_quadrant(double a) { /* n = round(a 2/pi) */
   return (a * 6.36619772367581382433e-01 + 0x1.8p52) - 0x1.8p52;
 }
 HOFA_SINE_INLINE void hofa_sin_cos_kernel(double y, double yy, double n, double* sine,
-    double* cosine) {
+                                          double* cosine) {
   const double q = n - 4.0 * ((n * 0.25 + 0x1.8p52) - 0x1.8p52); /* n mod 4, in -2..2 */
   const double z = y * y, v = z * y;
-  /* the kernels' polynomials (fdlibm's S1..S6 and C1..C6), by Horner */
-  const double s_tail = 2.75573137070700676789e-06 +
-                        z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10);
-  const double s_poly = 8.33333333332248946124e-03 + z * (-1.98412698298579493134e-04 + z * s_tail);
+  /* the kernels' polynomials (fdlibm's S2..S6 and C1..C6), by Estrin's scheme: half the
+     chain of Horner's, which one run's RK4 stages wait on */
+  const double z2 = z * z, z4 = z2 * z2;
+  const double s_poly = (8.33333333332248946124e-03 + z * -1.98412698298579493134e-04) +
+                        z2 * ((2.75573137070700676789e-06 + z * -2.50507602534068634195e-08) +
+                              z2 * 1.58969099521155010221e-10);
   const double s = y - ((z * (0.5 * yy - v * s_poly) - yy) - v * -1.66666666666666324348e-01);
-  const double c_tail = -2.75573143513906633035e-07 +
-                        z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11);
-  const double c_poly = -1.38888888888741095749e-03 + z * (2.48015872894767294178e-05 + z * c_tail);
-  const double cr = z * (4.16666666666666019037e-02 + z * c_poly);
+  const double cr = z * ((4.16666666666666019037e-02 + z * -1.38888888888741095749e-03) +
+                         z2 * (2.48015872894767294178e-05 + z * -2.75573143513906633035e-07) +
+                         z4 * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11));
   /* fdlibm's qx: 0 below 0.3, 0.28125 above 0.78125, else |y|/4 to a multiple of 2^-21 (so
      that 1 - qx is exact) */
   const double ay = y < 0 ? -y : y, quarter = (0.25 * ay + 0x1.0p31) - 0x1.0p31;

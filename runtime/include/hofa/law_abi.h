@@ -19,9 +19,9 @@ extern "C" {
 
 #ifndef HOFA_LOOP_EFFECTS_DEFINED
 #define HOFA_LOOP_EFFECTS_DEFINED
-/* The trials a law's sampled_lanes runs side by side: a SIMD register of doubles (AVX-512), or
-   two to four of them. */
-#define HOFA_LAW_LANES 8
+/* The trials a law's sampled_lanes runs side by side: two SIMD registers of doubles (AVX-512),
+   four (AVX2) or eight (SSE2), so that two chains of operations overlap. */
+#define HOFA_LAW_LANES 16
 /* Zero-initialized: the ideal loop. Pointers are NULL where an effect is off. */
 typedef struct hofa_loop_effects {
   const double* plant_parameters; /* parameters: the plant's (NULL: the law's) */
