@@ -22,6 +22,15 @@ std::string divergence_message(const Law& law, double t, const Eigen::VectorXd& 
   return message.str();
 }
 
+// Each input's saturated samples over the run's recorded instants.
+std::vector<double> fractions_of(const std::vector<long>& saturated_samples, long instants) {
+  std::vector<double> fractions;
+  for (const long count : saturated_samples) {
+    fractions.push_back(static_cast<double>(count) / static_cast<double>(std::max<long>(instants, 1)));
+  }
+  return fractions;
+}
+
 bool bounded(const Eigen::VectorXd& state, double limit) {
   return state.allFinite() && state.cwiseAbs().maxCoeff() <= limit;
 }
@@ -411,9 +420,7 @@ bool simulate_lanes(const Law& law, Controller& controller, const LoopSettings& 
     for (int i = 0; i < outputs; ++i) {
       o.steady_rms.push_back(o.diverged ? std::nan("") : std::sqrt(squares(i, static_cast<Eigen::Index>(run)) / static_cast<double>(steady_count)));
     }
-    for (const long count : counts[run].saturated_samples) {
-      o.saturated_fraction.push_back(static_cast<double>(count) / static_cast<double>(std::max<long>(rows, 1)));
-    }
+    o.saturated_fraction = fractions_of(counts[run].saturated_samples, rows);
   }
   return true;
 }
@@ -437,10 +444,7 @@ RunOutcome refused_outcome(const Law& law) {
 }
 
 std::vector<double> saturated_fractions(const Trajectory& trajectory) {
-  std::vector<double> fractions;
-  const double instants = static_cast<double>(std::max<std::size_t>(trajectory.time.size(), 1));
-  for (const long count : trajectory.saturated_samples) fractions.push_back(static_cast<double>(count) / instants);
-  return fractions;
+  return fractions_of(trajectory.saturated_samples, static_cast<long>(trajectory.time.size()));
 }
 
 std::vector<OutputMetrics> output_metrics(const Trajectory& trajectory) {

@@ -25,8 +25,8 @@ std::uint64_t mixed(std::uint64_t seed, long trial, std::uint64_t stream) {
 // run refuses (beyond the divergence limit, where a trial's spread put it) is a trial that
 // diverged at once.
 RunOutcome run_one(const Law& law, const LoopSettings& settings, const std::string& name,
-                     const ControllerFactory& make, const Eigen::VectorXd& start, const SimulationOptions& options,
-                     Trajectory& scratch) {
+                   const ControllerFactory& make, const Eigen::VectorXd& start, const SimulationOptions& options,
+                   Trajectory& scratch) {
   const std::unique_ptr<Controller> controller = make(name);
   try {
     simulate(law, *controller, settings, start, options, scratch);
@@ -48,8 +48,8 @@ double quantile(const std::vector<double>& sorted, double q) {
 }  // namespace
 
 std::vector<RunOutcome> ideal_runs(const Law& law, const LoopSettings& settings,
-                                     const std::vector<std::string>& controllers, const ControllerFactory& make,
-                                     const Eigen::VectorXd& start, const SweepOptions& options) {
+                                   const std::vector<std::string>& controllers, const ControllerFactory& make,
+                                   const Eigen::VectorXd& start, const SweepOptions& options) {
   SimulationOptions ideal = options.simulation;
   ideal.effects = LoopEffects{};
   ideal.effects.plant_tolerance = options.simulation.effects.plant_tolerance;
