@@ -2,7 +2,10 @@
 // `error:` with its place, exit status 1 and nothing written; never an abort, a signal, an
 // unbounded derivation or a silent loss.
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cctype>
 
@@ -230,8 +233,8 @@ TEST_F(Faults, OutputsAreNeverWrittenThroughALink) {
   EXPECT_EQ(slurp(dir / "precious"), "keep");
   fs::create_directory(dir / "generated");
   fs::create_symlink(dir / "precious", dir / "generated/planar_quadrotor");
-  ASSERT_EQ(run_hofa("derive " + seed() + " -o generated", dir).status, 0);
-  EXPECT_FALSE(fs::is_symlink(dir / "generated/planar_quadrotor"));  // the link was replaced, not followed
+  EXPECT_EQ(run_hofa("derive " + seed() + " -o generated", dir).status, 1);
+  EXPECT_TRUE(fs::is_symlink(dir / "generated/planar_quadrotor"));  // neither followed nor replaced
   EXPECT_EQ(slurp(dir / "precious"), "keep");
 }
 
@@ -497,12 +500,25 @@ TEST_F(Faults, OutputsThatCannotArriveAreErrors) {
 
 // Only hofa's own staging directories of dead runs are cleaned: .<model>.staging-<pid>-XXXXXX.
 TEST_F(Faults, DeriveRemovesOnlyItsOwnStaleStaging) {
+  const fs::path out = dir / "out";
   for (const char* name : {".planar_quadrotor.staging-backup", ".planar_quadrotor.staging-0-notes",
-                           ".planar_quadrotor.staging-999999999-abcdef"}) {
-    fs::create_directories(dir / "out" / name);
+                           ".planar_quadrotor.staging-999999999-abcdef", ".planar_quadrotor.staging-Over00",
+                           ".planar_quadrotor.staging-Live00", ".planar_quadrotor.staging-NoLock"}) {
+    fs::create_directories(out / name);
   }
+  write_file(out / ".planar_quadrotor.staging-Over00.lock", "");  // a run that is over: nobody holds it
+  write_file(out / ".planar_quadrotor.staging-Live00.lock", "");  // a live run (in any PID namespace) holds it
+  const int held = ::open((out / ".planar_quadrotor.staging-Live00.lock").c_str(), O_RDONLY | O_CLOEXEC);
+  ASSERT_GE(held, 0);
+  ASSERT_EQ(::flock(held, LOCK_EX), 0);
   ASSERT_EQ(run_hofa("derive " + seed() + " -o out", dir).status, 0);
-  EXPECT_TRUE(fs::exists(dir / "out/.planar_quadrotor.staging-backup"));
-  EXPECT_TRUE(fs::exists(dir / "out/.planar_quadrotor.staging-0-notes"));
-  EXPECT_FALSE(fs::exists(dir / "out/.planar_quadrotor.staging-999999999-abcdef"));  // no such process
+  ::close(held);
+  EXPECT_TRUE(fs::exists(out / ".planar_quadrotor.staging-backup"));
+  EXPECT_TRUE(fs::exists(out / ".planar_quadrotor.staging-0-notes"));
+  EXPECT_TRUE(fs::exists(out / ".planar_quadrotor.staging-999999999-abcdef"));  // a PID says nothing of its run
+  EXPECT_TRUE(fs::exists(out / ".planar_quadrotor.staging-NoLock"));
+  EXPECT_TRUE(fs::exists(out / ".planar_quadrotor.staging-Live00"));
+  EXPECT_TRUE(fs::exists(out / ".planar_quadrotor.staging-Live00.lock"));
+  EXPECT_FALSE(fs::exists(out / ".planar_quadrotor.staging-Over00"));
+  EXPECT_FALSE(fs::exists(out / ".planar_quadrotor.staging-Over00.lock"));
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <iostream>
 
 #include "cli/conditions.h"
 #include "cli/sim_command.h"
@@ -34,7 +35,10 @@ std::unique_ptr<const Pipeline> derive_files(const std::string& spec_path, const
                                 : options.dialect.c        ? "generated/c"
                                                            : "generated";
   const std::string name = options.file_name(pipeline->model.name);
-  write_generated(directory, name, pipeline->emission);
+  const std::string kept = write_generated(directory, name, pipeline->emission, spec_path);
+  if (!kept.empty()) {
+    std::cerr << "hofa: kept the previous output at " << printable(kept) << ": it held files hofa did not write\n";
+  }
   written = directory + "/" + name + "/";
   return pipeline;
 }

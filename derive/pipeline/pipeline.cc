@@ -5,6 +5,7 @@
 #include "symbolic/canonical_order.h"
 #include "symbolic/code_block.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -65,23 +66,64 @@ Pipeline::Pipeline(Spec parsed, const EmitOptions& options, const BudgetLimits& 
   }
 }
 
-void write_generated(const std::string& directory, const std::string& model_name, const Emission& emission) {
+namespace {
+
+// The files `hofa derive` writes for `model_name`, in any target: all that a directory it
+// replaces may hold.
+std::vector<std::string> derived_file_names(const std::string& model_name) {
+  return {model_name + ".h", model_name + ".c", model_name + ".md"};
+}
+
+// Refuses to replace `target` unless it is a directory that holds nothing but regular files
+// of `names` (what hofa derive writes), none of them `input`: a user's directory, a file, a
+// device or a link at DIR/<model> stays as it was.
+void check_replaceable(const std::string& target, const std::vector<std::string>& names, const std::string& input) {
+  struct stat s {};
+  if (::lstat(target.c_str(), &s) != 0) return;  // nothing there
+  const std::string refusal = "hofa derive replaces only a directory it wrote, and this ";
+  const std::string advice = "; remove it or choose another -o";
+  if (S_ISLNK(s.st_mode)) throw Error({target, 0, 0}, refusal + "is a symbolic link" + advice);
+  if (!S_ISDIR(s.st_mode)) throw Error({target, 0, 0}, refusal + "is not a directory" + advice);
+  struct stat spec {};
+  const bool spec_known = ::stat(input.c_str(), &spec) == 0;
+  std::error_code error;
+  for (const fs::directory_entry& entry : fs::directory_iterator(target, error)) {
+    const std::string name = entry.path().filename().string();
+    struct stat e {};
+    const bool regular = ::lstat(entry.path().c_str(), &e) == 0 && S_ISREG(e.st_mode);
+    if (!regular || std::find(names.begin(), names.end(), name) == names.end()) {
+      throw Error({target, 0, 0}, refusal + "holds '" + name + "', which hofa does not write" + advice);
+    }
+    if (spec_known && e.st_dev == spec.st_dev && e.st_ino == spec.st_ino) {
+      throw Error({target, 0, 0}, refusal + "holds the spec itself ('" + name + "')" + advice);
+    }
+  }
+  if (error) throw Error({target, 0, 0}, "cannot read the previous output: " + error.message());
+}
+
+}  // namespace
+
+std::string write_generated(const std::string& directory, const std::string& model_name, const Emission& emission,
+                            const std::string& spec_path) {
   std::error_code error;
   fs::create_directories(directory, error);
   if (error) throw Error({directory, 0, 0}, "cannot create the output directory: " + error.message());
+  const std::string target = directory + "/" + model_name;
+  const std::vector<std::string> names = derived_file_names(model_name);
+  check_replaceable(target, names, spec_path);
   remove_stale_staging(directory, model_name);
-  const std::string staging = make_staging_directory(directory, model_name);
-  try {
-    for (const GeneratedFile& file : emission.files) write_new_file(staging + "/" + file.name, file.content);
-    // mkdtemp made it private; the output is as readable as any directory the user creates.
-    const mode_t mask = ::umask(0);
-    ::umask(mask);
-    fs::permissions(staging, static_cast<fs::perms>(0777 & ~mask), error);
-  } catch (...) {
-    fs::remove_all(staging, error);
-    throw;
+  StagingDirectory staging(directory, model_name);
+  for (const GeneratedFile& file : emission.files) {
+    if (std::find(names.begin(), names.end(), file.name) == names.end()) {
+      throw std::logic_error("write_generated: " + file.name + " is not a name derived_file_names() lists");
+    }
+    write_new_file(staging.path() + "/" + file.name, file.content);
   }
-  publish_directory(staging, directory + "/" + model_name);
+  // mkdtemp made it private; the output is as readable as any directory the user creates.
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  fs::permissions(staging.path(), static_cast<fs::perms>(0777 & ~mask), error);
+  return staging.publish(target, names);
 }
 
 std::string derivation_summary(const Pipeline& pipeline) {

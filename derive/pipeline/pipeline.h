@@ -42,8 +42,12 @@ struct Pipeline {
 };
 
 // Writes the files into `directory`/<model>/ atomically: all of them appear, replacing the
-// previous ones, or (on any failure) the directory is left exactly as it was.
-void write_generated(const std::string& directory, const std::string& model_name, const Emission& emission);
+// previous ones, or (on any failure) the directory is left exactly as it was. Only a directory
+// that holds nothing but the files hofa derive writes (none of them the spec at `spec_path`) is
+// replaced: anything else at `directory`/<model> is refused with a hofa::Error. Returns "", or
+// where the previous output was kept because a file hofa did not write appeared in it meanwhile.
+std::string write_generated(const std::string& directory, const std::string& model_name, const Emission& emission,
+                            const std::string& spec_path);
 
 // The `hofa check` report: method, Q, P, the conditions checked, psi, zeta and the laws.
 [[nodiscard]] std::string derivation_summary(const Pipeline& pipeline);
