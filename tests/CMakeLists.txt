@@ -92,6 +92,15 @@ add_dependencies(test_faults hofa)
 hofa_strict(test_faults)
 gtest_discover_tests(test_faults)
 
+# What hofa writes and what it never replaces: derive's output directory, distinct outputs,
+# private temporaries, a law cache keyed by the compiler and the processor.
+add_executable(test_outputs test_outputs.cc)
+target_link_libraries(test_outputs PRIVATE hofa_commands GTest::gtest_main)
+target_compile_definitions(test_outputs PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>")
+add_dependencies(test_outputs hofa)
+hofa_strict(test_outputs)
+gtest_discover_tests(test_outputs)
+
 # The other models: hand-written laws and closed-loop conformance.
 add_executable(test_models test_models.cc)
 target_include_directories(test_models PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})

@@ -2,7 +2,9 @@
 
 #include <openssl/evp.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <climits>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +13,9 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
+#include <mutex>
+#include <sstream>
 #include <sys/stat.h>
 #include <thread>
 #include <unistd.h>
@@ -141,6 +146,24 @@ struct Verified {
   std::string bytes;
 };
 
+// The first 20 bytes of an ELF file: its class, byte order and machine (e_ident[4], e_ident[5],
+// e_machine) say which processors can load it.
+std::string elf_kind(const std::string& header) {
+  if (header.size() < 20 || header.compare(0, 4, "\x7f" "ELF") != 0) return "";
+  return header.substr(4, 2) + header.substr(18, 2);
+}
+
+// This process's own kind (of /proc/self/exe): an object of another never loads here.
+const std::string& own_elf_kind() {
+  static const std::string kind = [] {
+    std::ifstream self("/proc/self/exe", std::ios::binary);
+    std::string header(20, '\0');
+    self.read(header.data(), 20);
+    return elf_kind(self ? header : "");
+  }();
+  return kind;
+}
+
 Verified verify_entry(const std::string& entry, const char* object_name = kObject) {
   const int directory = ::open(entry.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
   if (directory < 0) return {nullptr, errno == ENOENT ? "" : "the entry is not a directory", ""};
@@ -157,7 +180,53 @@ Verified verify_entry(const std::string& entry, const char* object_name = kObjec
   if (std::string why = read_trusted(directory, hash_name.c_str(), recorded); !why.empty()) return {nullptr, why, ""};
   if (verified.bytes.empty()) return {nullptr, "the object is empty", ""};
   if (recorded != sha256_hex(verified.bytes) + "\n") return {nullptr, "the object does not match its recorded SHA-256", ""};
+  if (elf_kind(verified.bytes.substr(0, 20)) != own_elf_kind() || own_elf_kind().empty()) {
+    return {nullptr, "the object is not for this machine (its ELF class, byte order or machine differs)", ""};
+  }
   return verified;
+}
+
+// The file a program name resolves to, as posix_spawnp will find it: through PATH when it has
+// no '/', and with every link resolved; the name itself if none is found.
+std::string resolved_program(const std::string& name) {
+  std::vector<std::string> candidates;
+  if (name.find('/') != std::string::npos) {
+    candidates.push_back(name);
+  } else if (const char* path = std::getenv("PATH")) {
+    std::string directories = path;
+    for (std::size_t from = 0; from <= directories.size();) {
+      const std::size_t to = std::min(directories.find(':', from), directories.size());
+      const std::string directory = directories.substr(from, to - from);
+      candidates.push_back((directory.empty() ? "." : directory) + "/" + name);
+      from = to + 1;
+    }
+  }
+  for (const std::string& candidate : candidates) {
+    char real[PATH_MAX];
+    if (::access(candidate.c_str(), X_OK) == 0 && ::realpath(candidate.c_str(), real) != nullptr) return real;
+  }
+  return name;
+}
+
+// What the compiler is, in the key of everything it builds: its words, the file the first one
+// resolves to, and what it says of its version and of the machine it builds for. So a flag
+// (-ffast-math), an upgraded or a cross compiler never gets another's objects from the cache.
+// Asked once a process for each $CXX.
+std::string compiler_identity(const std::vector<std::string>& words) {
+  static std::mutex mutex;
+  static std::map<std::vector<std::string>, std::string> known;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (const auto found = known.find(words); found != known.end()) return found->second;
+  std::string identity;
+  for (const std::string& word : words) identity += word + '\0';
+  identity += resolved_program(words.front()) + '\0';
+  for (const char* question : {"--version", "-dumpmachine"}) {
+    std::vector<std::string> asked = words;
+    asked.push_back(question);
+    const ProcessResult answer = run_process(asked);
+    identity += std::to_string(answer.exit_status) + '\0' + answer.output + '\0';
+  }
+  return known[words] = identity;
 }
 
 std::vector<std::string> compiler() {
@@ -169,48 +238,36 @@ std::vector<std::string> compiler() {
 
 // Writes `files` into a fresh private staging directory, runs the compiler there with
 // `arguments` (`@/` standing for the directory) to make `object`, records its SHA-256 beside it
-// and returns the directory.
-std::string build(const std::string& root, const std::vector<GeneratedFile>& files,
-                  const std::vector<std::string>& arguments, const char* object) {
-  const std::string staging = make_staging_directory(root, kStagingName);
-  try {
-    for (const GeneratedFile& file : files) write_new_file(staging + "/" + file.name, file.content, 0600);
-    std::vector<std::string> command = compiler();
-    for (const std::string& a : arguments) command.push_back(a.rfind("@/", 0) == 0 ? staging + a.substr(1) : a);
-    const ProcessResult result = run_process(command);
-    write_new_file(staging + "/compile.log", result.output + result.errors, 0600);
-    if (result.exit_status != 0) {
-      std::string words;
-      for (const std::string& w : command) words += (words.empty() ? "" : " ") + w;
-      fail("", "compiling the law failed (" + words + "):\n" + result.output + result.errors);
-    }
-    // The compiler creates the object as the umask allows (0775 under umask 002): private here.
-    const std::string path = staging + "/" + object;
-    if (::chmod(path.c_str(), 0700) != 0) fail(staging, "the compiler wrote no object");
-    std::string bytes;
-    const int directory = ::open(staging.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-    const std::shared_ptr<int> owner = own(directory);
-    if (directory < 0 || !read_trusted(directory, object, bytes).empty() || bytes.empty()) {
-      fail(staging, "the compiler wrote no object");
-    }
-    write_new_file(path + ".sha256", sha256_hex(bytes) + "\n", 0600);
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove_all(staging, ignored);
-    throw;
+// and returns the directory (removed, should anything fail, when it goes).
+std::unique_ptr<StagingDirectory> build(const std::string& root, const std::vector<GeneratedFile>& files,
+                                        const std::vector<std::string>& arguments, const char* object) {
+  auto staging = std::make_unique<StagingDirectory>(root, kStagingName);
+  const std::string& directory = staging->path();
+  for (const GeneratedFile& file : files) write_new_file(directory + "/" + file.name, file.content, 0600);
+  std::vector<std::string> command = compiler();
+  for (const std::string& a : arguments) command.push_back(a.rfind("@/", 0) == 0 ? directory + a.substr(1) : a);
+  const ProcessResult result = run_process(command);
+  write_new_file(directory + "/compile.log", result.output + result.errors, 0600);
+  if (result.exit_status != 0) {
+    std::string words;
+    for (const std::string& w : command) words += (words.empty() ? "" : " ") + w;
+    fail("", "compiling the law failed (" + words + "):\n" + result.output + result.errors);
   }
+  // The compiler creates the object as the umask allows (0775 under umask 002): private here.
+  const std::string path = directory + "/" + object;
+  if (::chmod(path.c_str(), 0700) != 0) fail(directory, "the compiler wrote no object");
+  std::string bytes;
+  const int fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+  const std::shared_ptr<int> owner = own(fd);
+  if (fd < 0 || !read_trusted(fd, object, bytes).empty() || bytes.empty()) fail(directory, "the compiler wrote no object");
+  write_new_file(path + ".sha256", sha256_hex(bytes) + "\n", 0600);
   return staging;
 }
 
-// Moves the staged entry into place, unless a concurrent run published a good one first.
-void publish(const std::string& staging, const std::string& entry, const char* object) {
-  if (::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, entry.c_str(), RENAME_NOREPLACE) == 0) return;
-  if (errno == EEXIST && verify_entry(entry, object).descriptor) {
-    std::error_code ignored;
-    std::filesystem::remove_all(staging, ignored);
-    return;
-  }
-  publish_directory(staging, entry);  // replaces the bad one atomically
+// Moves the staged entry into place, unless a concurrent run published a good one first; a bad
+// one is replaced atomically.
+void publish(StagingDirectory& staging, const std::string& entry, const char* object) {
+  if (!verify_entry(entry, object).descriptor) (void)staging.publish(entry);
 }
 
 // The verified object of `entry`, compiled from `files` by `arguments` first if the entry has
@@ -220,7 +277,7 @@ Verified cached_object(const std::string& root, const std::string& entry, const 
   Verified verified = verify_entry(entry, object);
   *reused = verified.descriptor != nullptr;
   if (*reused) return verified;
-  publish(build(root, files, arguments, object), entry, object);
+  publish(*build(root, files, arguments, object), entry, object);
   verified = verify_entry(entry, object);
   if (!verified.descriptor) fail(entry, "the compiled law does not verify: " + verified.problem);
   return verified;
@@ -246,6 +303,25 @@ std::string law_cache_directory() {
   return std::string(tmp && *tmp ? tmp : "/tmp") + "/hofa-cache-" + std::to_string(::geteuid());
 }
 
+// The instruction sets of this machine's processor, as /proc/cpuinfo lists them: x86's "flags",
+// aarch64's "Features" (each processor's line: a big.LITTLE machine lists all its cores'). A law
+// compiled for them (-march=native) is cached under them, so that a cache shared with another
+// processor never hands it a law it cannot run; "" where the file says none (other
+// architectures), and the fused law is then compiled for the architecture's baseline.
+std::string processor_flags(const std::string& cpuinfo) {
+  std::istringstream lines(cpuinfo);
+  std::string flags;
+  for (std::string line; std::getline(lines, line);) {
+    const std::size_t colon = line.find(':');
+    std::string key = line.substr(0, colon);
+    key.erase(key.find_last_not_of(" \t") + 1);
+    if ((key == "flags" || key == "Features") && colon != std::string::npos && flags.find(line) == std::string::npos) {
+      flags += line + "\n";
+    }
+  }
+  return flags;
+}
+
 EmitOptions law_options(LawForm form) {
   EmitOptions options;
   options.values_at_run_time = true;
@@ -265,11 +341,11 @@ const GeneratedFile& emitted(const Pipeline& pipeline, const std::string& name) 
   throw std::logic_error("compile_law: no " + name + ": the pipeline was not derived with law_options()");
 }
 
-// The key of what is compiled from `files` by `arguments`: the arguments, the files' names and
-// bytes (which carry the tool version and change with the generator), nothing else. (Not the
-// compiler: a cache serves one $CXX, as it always has; give another its own HOFA_CACHE_DIR.)
+// The key of what is compiled from `files` by `arguments`: the compiler (compiler_identity), the
+// arguments, the files' names and bytes (which carry the tool version and change with the
+// generator).
 std::string key_of(const std::vector<const GeneratedFile*>& files, const std::vector<std::string>& arguments) {
-  std::string sources;
+  std::string sources = compiler_identity(compiler());
   for (const std::string& argument : arguments) sources += argument + '\0';
   for (const GeneratedFile* file : files) sources += file->name + '\n' + file->content + '\0';
   return sha256_hex(sources).substr(0, 32);
@@ -299,15 +375,11 @@ CompiledLaw cached_law(const std::string& name,
   return law;
 }
 
-// The instruction sets of this machine's processor (the "flags" of /proc/cpuinfo; empty where
-// there is none): a law compiled for them is cached under them, so that a cache shared with
-// another processor never hands it a law it cannot run.
 std::string processor_flags() {
   std::ifstream cpuinfo("/proc/cpuinfo");
-  for (std::string line; std::getline(cpuinfo, line);) {
-    if (line.rfind("flags", 0) == 0) return line;
-  }
-  return "";
+  std::ostringstream text;
+  text << cpuinfo.rdbuf();
+  return hofa::processor_flags(text.str());
 }
 
 // The C++ header's law with its fused loop (LawForm::fused): one unit, compiled into law.so for
@@ -320,9 +392,9 @@ CompiledLaw compile_fused_law(const Pipeline& pipeline) {
   const GeneratedFile plugin{"plugin.cc", "// The shared-object entry of the law (hofa sweep).\n#include \"law_abi.h\"\n"
                                           "#define HOFA_DEFINE_C_ENTRY\n#include \"" + model + ".h\"\n"};
   const GeneratedFile processor{"processor", processor_flags()};  // (in the key only)
-  const std::vector<std::string> arguments = {
-      "-std=c++17", "-O3", "-march=native", "-ffp-contract=off", "-fno-math-errno", "-shared", "-fPIC",
-      "-isystem",   HOFA_EIGEN_INCLUDE, "-o", std::string("@/") + kObject, "@/plugin.cc"};
+  std::vector<std::string> arguments = {"-std=c++17", "-O3", "-ffp-contract=off", "-fno-math-errno", "-shared", "-fPIC",
+                                        "-isystem", HOFA_EIGEN_INCLUDE, "-o", std::string("@/") + kObject, "@/plugin.cc"};
+  if (!processor.content.empty()) arguments.insert(arguments.begin() + 2, "-march=native");
   return cached_law(model + "-" + key_of({&header, &abi, &plugin, &processor}, arguments),
                     [&](const std::string& root, const std::string& entry) {
                       bool reused = false;
@@ -381,7 +453,7 @@ CompiledLaw compile_law(const Pipeline& pipeline, LawForm form) {
         references_thread.join();
         if (references_failure) std::rethrow_exception(references_failure);
         // Linked from the verified bytes, copied into the staging directory.
-        publish(build(root, {{"code.o", code_object.bytes}, {"references.o", references_object.bytes}}, link, kObject),
+        publish(*build(root, {{"code.o", code_object.bytes}, {"references.o", references_object.bytes}}, link, kObject),
                 entry, kObject);
       });
   law.code_from_cache = !law.from_cache && code_from_cache;

@@ -48,6 +48,10 @@ struct CompiledLaw {
 // The pipeline must have been derived with law_options(form).
 [[nodiscard]] CompiledLaw compile_law(const Pipeline& pipeline, LawForm form = LawForm::c);
 
+// The instruction-set lines of a /proc/cpuinfo text that key a law built with -march=native:
+// x86's "flags", aarch64's "Features", each distinct line once; "" if it has none.
+[[nodiscard]] std::string processor_flags(const std::string& cpuinfo);
+
 // The SHA-256 of `bytes`, in hex.
 [[nodiscard]] std::string sha256_hex(const std::string& bytes);
 

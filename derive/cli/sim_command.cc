@@ -62,11 +62,13 @@ Pipeline watched_pipeline(const std::string& spec_path, const EmitOptions& optio
   return watched_pipeline(spec_path, [&](const Spec&) { return options; }, limits);
 }
 
-void check_outputs(const std::vector<const std::string*>& paths, const std::string& plot) {
-  for (const std::string* path : paths) {
-    if (!path->empty()) check_output_path(*path);
+void check_outputs(const std::vector<std::pair<std::string, std::string>>& outputs,
+                   const std::vector<std::pair<std::string, std::string>>& inputs) {
+  for (const auto& [option, path] : outputs) {
+    if (option == "--plot" && path == "-") throw Error({}, "--plot needs a file name (a PNG is not written to the terminal)");
+    if (!path.empty()) check_output_path(path);
   }
-  if (plot == "-") throw Error({}, "--plot needs a file name (a PNG is not written to the terminal)");
+  check_distinct_outputs(outputs, inputs);
 }
 
 Law load_law(const Pipeline& pipeline, LawForm form) {
@@ -201,7 +203,8 @@ void check_sim_options(const SimArguments& arguments) {
   require_positive(arguments.rate, "--rate");
   if (arguments.duration) require_positive(*arguments.duration, "--duration");
   require_positive(arguments.guard_margin, "--guard-margin");
-  check_outputs({&arguments.csv, &arguments.json, &arguments.plot}, arguments.plot);
+  check_outputs({{"--csv", arguments.csv}, {"--json", arguments.json}, {"--plot", arguments.plot}},
+                {{"the spec", arguments.spec_path}});
 }
 
 SimulationSetup simulation_setup(const Pipeline& pipeline, const SimArguments& arguments) {

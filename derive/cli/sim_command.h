@@ -69,9 +69,11 @@ void check_sim_options(const SimArguments& arguments);
                                         const std::function<EmitOptions(const Spec&)>& options_for,
                                         const BudgetLimits& limits);
 
-// The output files a command will write, checked before any work (check_output_path); a plot
-// is a file, never "-".
-void check_outputs(const std::vector<const std::string*>& paths, const std::string& plot);
+// The output files a command will write, as (option, path), checked before any work: each as
+// check_output_path does, all distinct and none of the command's `inputs` (check_distinct_outputs);
+// a plot is a file, never "-".
+void check_outputs(const std::vector<std::pair<std::string, std::string>>& outputs,
+                   const std::vector<std::pair<std::string, std::string>>& inputs);
 
 // The law of the pipeline (derived with law_options()) compiled (or from the cache) and loaded,
 // saying which on stderr.

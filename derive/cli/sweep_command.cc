@@ -55,7 +55,7 @@ void check_options(const SweepArguments& a) {
   require_positive(a.rate, "--rate");
   if (a.duration) require_positive(*a.duration, "--duration");
   require_positive(a.guard_margin, "--guard-margin");
-  check_outputs({&a.json, &a.plot}, a.plot);
+  check_outputs({{"--json", a.json}, {"--plot", a.plot}}, {{"the spec", a.spec_path}});
   if (!a.shard.empty()) {
     (void)shard_range(a.shard, a.trials);
     if (a.json.empty()) throw Error({}, "--shard writes its trials' records: give --json");
@@ -307,7 +307,9 @@ std::pair<SweepHeader, std::vector<TrialRecord>> merged(const std::vector<std::s
 }  // namespace
 
 int run_sweep_merge(const std::vector<std::string>& shards, const std::string& json, const std::string& plot) {
-  check_outputs({&json, &plot}, plot);
+  std::vector<std::pair<std::string, std::string>> inputs;
+  for (const std::string& shard : shards) inputs.push_back({"the shard " + shard, shard});
+  check_outputs({{"--json", json}, {"--plot", plot}}, inputs);
   std::vector<Shard> read;
   for (const std::string& path : shards) {  // each read and parsed in turn: the first at fault is reported
     std::ifstream in(path, std::ios::binary);

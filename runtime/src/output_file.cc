@@ -6,7 +6,9 @@
 #include <fcntl.h>
 #include <filesystem>
 #include <random>
+#include <climits>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 
 #include "hofa/error.h"
@@ -28,7 +30,45 @@ std::string temporary_name(const std::filesystem::path& target) {
   return (target.parent_path() / ("." + target.filename().string() + ".tmp-" + tag)).string();
 }
 
+// Which file a path names: "-" for standard output; the device and inode of one that exists
+// (through links); else its real directory and its name; "" for /dev/null.
+std::string identity(const std::string& path) {
+  if (path == "-") return "-";
+  struct stat s {};
+  if (::stat(path.c_str(), &s) == 0) {
+    if (S_ISCHR(s.st_mode) && s.st_rdev == makedev(1, 3)) return "";
+    return "file " + std::to_string(s.st_dev) + ":" + std::to_string(s.st_ino);
+  }
+  const std::filesystem::path given(path);
+  const std::string parent = given.parent_path().empty() ? "." : given.parent_path().string();
+  char real[PATH_MAX];
+  if (::realpath(parent.c_str(), real) == nullptr) {
+    return "name " + std::filesystem::absolute(given).lexically_normal().string();
+  }
+  return "name " + std::string(real) + "/" + given.filename().string();
+}
+
 }  // namespace
+
+void check_distinct_outputs(const std::vector<std::pair<std::string, std::string>>& outputs,
+                            const std::vector<std::pair<std::string, std::string>>& inputs) {
+  std::vector<std::pair<std::string, std::string>> seen;  // (identity, what names it)
+  for (const auto& [what, path] : inputs) {
+    if (const std::string id = path.empty() || path == "-" ? "" : identity(path); !id.empty()) seen.push_back({id, what});
+  }
+  const std::size_t input_count = seen.size();
+  for (const auto& [what, path] : outputs) {
+    const std::string id = path.empty() ? "" : identity(path);
+    if (id.empty()) continue;
+    for (std::size_t i = 0; i < seen.size(); ++i) {
+      if (seen[i].first != id) continue;
+      if (id == "-") throw Error({}, seen[i].second + " and " + what + " would both write to standard output ('-')");
+      throw Error({path, 0, 0}, i < input_count ? what + " names " + seen[i].second + ", an input of the command"
+                                                : seen[i].second + " and " + what + " name the same file");
+    }
+    seen.push_back({id, what});
+  }
+}
 
 bool write_all(int fd, const std::string& bytes) {
   std::size_t done = 0;
@@ -39,6 +79,20 @@ bool write_all(int fd, const std::string& bytes) {
     done += static_cast<std::size_t>(put);
   }
   return true;
+}
+
+mode_t current_umask() {
+  // /proc/self/status says it without changing it: umask(2) can only read it by setting it, and a
+  // thread that creates a file meanwhile would get the mask 0.
+  std::FILE* status = std::fopen("/proc/self/status", "re");
+  unsigned mask = 0;
+  bool found = false;
+  if (status) {
+    char line[256];
+    while (!found && std::fgets(line, sizeof line, status)) found = std::sscanf(line, "Umask: %o", &mask) == 1;
+    std::fclose(status);
+  }
+  return found ? static_cast<mode_t>(mask) : static_cast<mode_t>(022);
 }
 
 void check_output_path(const std::string& path) {
@@ -84,14 +138,14 @@ void write_output(const std::string& path, const std::string& bytes) {
   }
   const std::filesystem::path target(path);
   const std::string partial = temporary_name(target);
-  const int fd = ::open(partial.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+  // Created private (0600), so that nobody reads the rows while they are written; then the file
+  // replaced keeps its mode (private results stay private) and, where we may, its owner, and a
+  // new one gets the mode the umask gives.
+  const int fd = ::open(partial.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0600);
   if (fd < 0) fail(path, reason());
-  // The file replaced keeps its mode (private results stay private) and, where we may, its owner.
   bool ok = write_all(fd, bytes) && ::fsync(fd) == 0;
-  if (ok && replacing) {
-    ok = ::fchmod(fd, existing.st_mode & 07777) == 0;
-    if (ok && ::geteuid() == 0) ok = ::fchown(fd, existing.st_uid, existing.st_gid) == 0;
-  }
+  if (ok) ok = ::fchmod(fd, replacing ? existing.st_mode & 07777 : 0666 & ~current_umask()) == 0;
+  if (ok && replacing && ::geteuid() == 0) ok = ::fchown(fd, existing.st_uid, existing.st_gid) == 0;
   int saved = errno;
   if (::close(fd) != 0 && ok) ok = false, saved = errno;
   if (ok && ::rename(partial.c_str(), path.c_str()) != 0) ok = false, saved = errno;

@@ -69,20 +69,6 @@ exec c++ "$@"
 EOF
 chmod 0755 "$WORK/bin/slow-c++"
 
-# A compiler that "builds" the seed's law by copying an object the real compiler built for the
-# same sources ($WORK/bin/law.so, kept by the first preparation). The checks in which a cached
-# entry must be refused and rebuilt use it: all of hofa's own steps (staging, hash, publication,
-# verification, loading) still run, without a full compile each time.
-cat >"$WORK/bin/copy-c++" <<EOF
-#!/bin/sh
-while [ \$# -gt 0 ]; do
-  if [ "\$1" = -o ]; then out=\$2; fi
-  shift
-done
-exec cp "$WORK/bin/law.so" "\$out"
-EOF
-chmod 0755 "$WORK/bin/copy-c++"
-
 declare -A DIR UID_OF GID_OF
 if [[ $(id -u) -eq 0 ]]; then
   IS_ROOT=1
@@ -326,7 +312,6 @@ prepare() {
   check "$role: hofa sim prepares a cache entry" exit_is 0 --and stderr_has "hofa: compiled law" \
     --and entry_whole "$role" "${ENTRY[$role]:-<none>}"
   [[ -n ${ENTRY[$role]} ]] || return 1
-  [[ -e $WORK/bin/law.so ]] || install -m 0644 "${ENTRY[$role]}/law.so" "$WORK/bin/law.so"
 
   MARKER[$role]=${DIR[$role]}/constructor-ran
   EVIL[$role]=$WORK/bin/planted-$role.so
@@ -363,8 +348,9 @@ plant() {
 # seed_sim ROLE [ARG...]: a short run of the seed on ROLE's warm cache.
 seed_sim() { run_hofa "$1" "HOFA_CACHE_DIR=${CACHE[$1]}" sim "$SPEC" --duration 0.1 "${@:2}"; }
 
-# rebuild_sim ROLE: the same with the copying compiler, for runs that must rebuild the entry.
-rebuild_sim() { run_hofa "$1" "HOFA_CACHE_DIR=${CACHE[$1]}" "CXX=$WORK/bin/copy-c++" sim "$SPEC" --duration 0.1; }
+# rebuild_sim ROLE: the same, for runs that must rebuild the entry (the compiler is part of the
+# entry's key, so it is the same compiler as seed_sim's).
+rebuild_sim() { seed_sim "$1"; }
 
 # ---------------------------------------------------------------------------------------------
 # 1. What another user planted is refused.
@@ -513,8 +499,8 @@ check_concurrency() {
     nothing "$problems" --and holds_only "$cache" objects "$(basename "${entries:-none}")" \
     --and entry_whole "$role" "${entries:-none}"
 
-  run_hofa "$role" "HOFA_CACHE_DIR=$cache" sim "$SPEC" --duration 0.1
-  check "$role: a 5th run takes the law from the cache" exit_is 0 --and stderr_has "hofa: law from cache" \
+  run_hofa "$role" "HOFA_CACHE_DIR=$cache" "CXX=$WORK/bin/slow-c++" sim "$SPEC" --duration 0.1
+  check "$role: a 5th run with the same compiler takes the law from the cache" exit_is 0 --and stderr_has "hofa: law from cache" \
     --and same_bytes "$OUT_FILE" "$WORK/log/concurrent-1.out"
 
   run_hofa "$role" "HOFA_CACHE_DIR=$home/cache-g" "CXX=c++ -g" sim "$SPEC" --duration 0.1
@@ -724,17 +710,27 @@ check_derive_killed() {
   done
   check "$role: hofa derive killed at random points ($killed of 20 mid-run) leaves a whole header" nothing "$problems"
 
-  # Besides those the kills left, a staging directory of a dead process, which must go, and one
-  # of a live process (this shell), which must stay.
-  local left dead
+  # Besides those the kills left, the staging directory of a run that is over (its lock free),
+  # which must go, and one of a run that still works, which must stay: its lock is held by a
+  # process in a PID namespace of its own where one can be made (a container, a host sharing the
+  # directory), whose PID means nothing here.
+  local left holder lock=$out/.planar_quadrotor.staging-Live00.lock tries=0
   left=$(find "$out" -mindepth 1 -maxdepth 1 -name '.planar_quadrotor.staging-*' | wc -l)
-  dead=$(sh -c 'echo $$')
-  as "$role" mkdir "$out/.planar_quadrotor.staging-$dead-Dead00" "$out/.planar_quadrotor.staging-$$-Live00"
-  as "$role" touch "$out/.planar_quadrotor.staging-$dead-Dead00/planar_quadrotor.h"
+  as "$role" mkdir "$out/.planar_quadrotor.staging-Over00" "$out/.planar_quadrotor.staging-Live00"
+  as "$role" touch "$out/.planar_quadrotor.staging-Over00/planar_quadrotor.h" "$out/.planar_quadrotor.staging-Over00.lock" \
+    "$lock"
+  local hold=(flock "$lock" sleep 30)
+  if [[ $role == root ]] && unshare --pid --fork true 2>/dev/null; then hold=(unshare --pid --fork "${hold[@]}"); fi
+  as_argv "$role" "${hold[@]}"
+  (cd "$home" && exec "${CMD[@]}") >/dev/null 2>&1 &
+  holder=$!
+  BACKGROUND+=("$holder")
+  while flock -n "$lock" true && ((tries++ < 200)); do sleep 0.05; done
   run_hofa "$role" derive "$SPEC" -o "$out"
-  check "$role: the next hofa derive removes the staging directories of dead runs ($left left by the kills)" exit_is 0 \
-    --and holds_only "$out" planar_quadrotor ".planar_quadrotor.staging-$$-Live00" \
+  check "$role: the next hofa derive removes the staging directories of runs that are over ($left left by the kills), not a live one's" \
+    exit_is 0 --and holds_only "$out" planar_quadrotor .planar_quadrotor.staging-Live00 .planar_quadrotor.staging-Live00.lock \
     --and same_bytes "$generated/planar_quadrotor.h" "$whole"
+  kill "$holder" 2>/dev/null
 }
 
 # ---------------------------------------------------------------------------------------------

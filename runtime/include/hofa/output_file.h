@@ -5,6 +5,9 @@
 #pragma once
 
 #include <string>
+#include <sys/types.h>
+#include <utility>
+#include <vector>
 
 namespace hofa {
 
@@ -13,6 +16,17 @@ void write_output(const std::string& path, const std::string& bytes);
 
 // The checks of write_output that need no bytes, so that a bad path is refused before the work.
 void check_output_path(const std::string& path);
+
+// Refuses, before any work, outputs that are not distinct files or that name an input of the
+// same command: two outputs of one file (through a link, `..` or a second name), an output that
+// is one of `inputs` (the spec, an MJCF model, a shard), "-" twice. Each is (what, path): the
+// option or role that names it ("--json", "the spec"); empty paths are left out. /dev/null may
+// take any number of outputs. Throws hofa::Error naming both.
+void check_distinct_outputs(const std::vector<std::pair<std::string, std::string>>& outputs,
+                            const std::vector<std::pair<std::string, std::string>>& inputs);
+
+// The process's file mode creation mask, read without changing it.
+[[nodiscard]] mode_t current_umask();
 
 // Writes all of `bytes` to an open descriptor; false (errno set) on any short write.
 [[nodiscard]] bool write_all(int fd, const std::string& bytes);

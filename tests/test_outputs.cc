@@ -1,0 +1,217 @@
+// What hofa writes, and what it never replaces (SECURITY.md, "Where hofa writes"): hofa derive
+// replaces only a directory it wrote; no output is an input of its command or another of its
+// outputs; a file being written is private until it is whole; the law cache's key knows the
+// compiler and the processor, and an object built for another machine is rebuilt.
+#include <gtest/gtest.h>
+#include <sys/inotify.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <thread>
+
+#include <hofa/error.h>
+#include <hofa/output_file.h>
+
+#include "cli/law_cache.h"
+#include "cli_runner.h"
+
+namespace fs = std::filesystem;
+using hofa_test::fresh_directory;
+using hofa_test::run_hofa;
+using hofa_test::seed_with;
+using hofa_test::slurp;
+using hofa_test::write_file;
+
+namespace {
+
+const fs::path kSource = HOFA_SOURCE_DIR;
+
+class Outputs : public ::testing::Test {
+ protected:
+  void SetUp() override { dir = fresh_directory(::testing::UnitTest::GetInstance()->current_test_info()->name()); }
+  void TearDown() override { fs::remove_all(dir); }
+
+  // Runs hofa with the test's own law cache.
+  hofa_test::Run hofa(const std::string& arguments, const std::string& environment = "") {
+    return run_hofa(arguments, dir, "HOFA_CACHE_DIR='" + (dir / "cache").string() + "' " + environment);
+  }
+  // `hofa derive SPEC -o out` is refused with exactly `message`.
+  void expect_derive_refused(const std::string& spec, const std::string& message) {
+    const hofa_test::Run run = hofa("derive " + spec + " -o out");
+    EXPECT_EQ(run.status, 1) << spec;
+    EXPECT_EQ(run.err, message + "\n") << spec;
+    EXPECT_EQ(run.out, "");
+  }
+  fs::path dir;
+};
+
+const std::string kSeed = (kSource / "models/planar_quadrotor.yaml").string();
+
+// The number after `"key": ` in a JSON text (the first one).
+double json_number(const std::string& json, const std::string& key) {
+  const std::size_t at = json.find("\"" + key + "\": ");
+  EXPECT_NE(at, std::string::npos) << key;
+  return at == std::string::npos ? -1 : std::stod(json.substr(at + key.size() + 4));
+}
+
+}  // namespace
+
+// A user's directory, a file, a FIFO or a link where hofa derive would write <model>/ is refused,
+// and stays as it was; a directory of hofa's own files is replaced.
+TEST_F(Outputs, DeriveReplacesOnlyADirectoryItWrote) {
+  write_file(dir / "src.yaml", seed_with("name: planar_quadrotor", "name: src"));
+  fs::create_directories(dir / "out/src/.git");
+  write_file(dir / "out/src/main.cc", "int main() {}\n");
+  expect_derive_refused("src.yaml", "out/src: error: hofa derive replaces only a directory it wrote, and this holds "
+                                    "'.git', which hofa does not write; remove it or choose another -o");
+  EXPECT_TRUE(fs::is_directory(dir / "out/src/.git"));
+  EXPECT_EQ(slurp(dir / "out/src/main.cc"), "int main() {}\n");
+
+  write_file(dir / "out/planar_quadrotor", "notes");
+  expect_derive_refused(kSeed, "out/planar_quadrotor: error: hofa derive replaces only a directory it wrote, and this "
+                               "is not a directory; remove it or choose another -o");
+  EXPECT_EQ(slurp(dir / "out/planar_quadrotor"), "notes");
+  fs::remove(dir / "out/planar_quadrotor");
+  ASSERT_EQ(::mkfifo((dir / "out/planar_quadrotor").c_str(), 0600), 0);
+  expect_derive_refused(kSeed, "out/planar_quadrotor: error: hofa derive replaces only a directory it wrote, and this "
+                               "is not a directory; remove it or choose another -o");
+  fs::remove(dir / "out/planar_quadrotor");
+  fs::create_directory(dir / "elsewhere");
+  fs::create_directory_symlink(dir / "elsewhere", dir / "out/planar_quadrotor");
+  expect_derive_refused(kSeed, "out/planar_quadrotor: error: hofa derive replaces only a directory it wrote, and this "
+                               "is a symbolic link; remove it or choose another -o");
+  EXPECT_TRUE(fs::is_symlink(dir / "out/planar_quadrotor"));
+  EXPECT_TRUE(fs::is_empty(dir / "elsewhere"));
+  fs::remove(dir / "out/planar_quadrotor");
+
+  // hofa's own output is replaced, also a C target's beside it; a file added to it is not lost.
+  ASSERT_EQ(hofa("derive " + kSeed + " -o out").status, 0);
+  const std::string header = slurp(dir / "out/planar_quadrotor/planar_quadrotor.h");
+  ASSERT_EQ(hofa("derive " + kSeed + " -o out --target c").status, 0);
+  EXPECT_TRUE(fs::exists(dir / "out/planar_quadrotor/planar_quadrotor.c"));
+  ASSERT_EQ(hofa("derive " + kSeed + " -o out").status, 0);
+  EXPECT_EQ(slurp(dir / "out/planar_quadrotor/planar_quadrotor.h"), header);
+  write_file(dir / "out/planar_quadrotor/todo.txt", "mine");
+  expect_derive_refused(kSeed, "out/planar_quadrotor: error: hofa derive replaces only a directory it wrote, and this "
+                               "holds 'todo.txt', which hofa does not write; remove it or choose another -o");
+  EXPECT_EQ(slurp(dir / "out/planar_quadrotor/todo.txt"), "mine");
+  fs::remove(dir / "out/planar_quadrotor/todo.txt");
+
+  // The spec itself, under one of the names hofa writes, is an input: never replaced.
+  fs::copy_file(kSeed, dir / "out/planar_quadrotor/planar_quadrotor.md", fs::copy_options::overwrite_existing);
+  expect_derive_refused("out/planar_quadrotor/planar_quadrotor.md",
+                        "out/planar_quadrotor: error: hofa derive replaces only a directory it wrote, and this holds "
+                        "the spec itself ('planar_quadrotor.md'); remove it or choose another -o");
+  EXPECT_EQ(slurp(dir / "out/planar_quadrotor/planar_quadrotor.md"), slurp(kSeed));
+}
+
+// Two outputs of one file, an output that is an input, "-" twice: refused before any work.
+TEST_F(Outputs, NoOutputIsAnInputOrAnotherOutput) {
+  fs::copy_file(kSeed, dir / "seed.yaml");
+  fs::create_directory(dir / "sub");
+  const std::string spec = slurp(dir / "seed.yaml");
+  write_file(dir / "old.csv", "old");
+  ASSERT_EQ(::link((dir / "old.csv").c_str(), (dir / "hard.json").c_str()), 0);
+  const std::pair<std::string, std::string> cases[] = {
+      {"sim seed.yaml --csv out --json out", "out: error: --csv and --json name the same file"},
+      {"sim seed.yaml --csv out --json ./sub/../out", "./sub/../out: error: --csv and --json name the same file"},
+      {"sim seed.yaml --csv out --json ./out", "./out: error: --csv and --json name the same file"},
+      {"sim seed.yaml --csv old.csv --plot hard.json", "hard.json: error: --csv and --plot name the same file"},
+      {"sim seed.yaml --json seed.yaml", "seed.yaml: error: --json names the spec, an input of the command"},
+      {"sim seed.yaml --csv - --json -", "error: --csv and --json would both write to standard output ('-')"},
+      {"sweep seed.yaml --trials 2 --plot seed.yaml", "seed.yaml: error: --plot names the spec, an input of the command"},
+      {"sweep merge a.json b.json --json a.json",
+       "a.json: error: --json names the shard a.json, an input of the command"},
+  };
+  for (const auto& [arguments, message] : cases) {
+    const hofa_test::Run run = hofa(arguments);
+    EXPECT_EQ(run.status, 1) << arguments;
+    EXPECT_EQ(run.err, message + "\n") << arguments;
+    EXPECT_FALSE(fs::exists(dir / "out")) << arguments;
+    EXPECT_FALSE(fs::exists(dir / "cache")) << arguments << ": compiled before refusing";
+  }
+  EXPECT_EQ(slurp(dir / "seed.yaml"), spec);
+  EXPECT_EQ(slurp(dir / "old.csv"), "old");
+  // /dev/null takes any number of outputs.
+  EXPECT_EQ(hofa("sim seed.yaml --duration 0.01 --csv /dev/null --json /dev/null").status, 0);
+}
+
+// A file replaced is written through a temporary that nobody else may read (0600) however the
+// file it replaces is set, and it keeps the old file's mode.
+TEST_F(Outputs, ATemporaryIsPrivateWhileItIsWritten) {
+  const fs::path target = dir / "rows.csv";
+  write_file(target, "old");
+  fs::permissions(target, fs::perms::owner_read | fs::perms::owner_write);
+  const int watch = ::inotify_init1(IN_CLOEXEC);
+  ASSERT_GE(watch, 0);
+  ASSERT_GE(::inotify_add_watch(watch, dir.c_str(), IN_CREATE), 0);
+  std::atomic<unsigned> seen_mode{0};
+  std::thread watcher([&] {
+    alignas(inotify_event) char buffer[4096];
+    const ssize_t got = ::read(watch, buffer, sizeof buffer);  // the temporary's creation
+    const auto* event = reinterpret_cast<const inotify_event*>(buffer);
+    struct stat s {};
+    if (got > 0 && event->len > 0 && ::stat((dir / event->name).c_str(), &s) == 0) seen_mode = s.st_mode & 07777;
+  });
+  const mode_t previous = ::umask(022);
+  hofa::write_output(target.string(), std::string(std::size_t{64} << 20, 'x'));  // long enough to be seen
+  ::umask(previous);
+  watcher.join();
+  ::close(watch);
+  EXPECT_EQ(seen_mode.load(), 0600u) << "the temporary was readable by others while it was written";
+  EXPECT_EQ(fs::status(target).permissions(), fs::perms::owner_read | fs::perms::owner_write);
+  EXPECT_EQ(fs::file_size(target), std::size_t{64} << 20);
+}
+
+// The cache's key holds the compiler: a law built with CXX="c++ -ffast-math" is never served to
+// a plain run, whose figures are those of a fresh cache.
+TEST_F(Outputs, TheLawCacheKnowsItsCompiler) {
+  const std::string run = "sim " + kSeed + " --duration 2 --json -";
+  const hofa_test::Run fast = hofa(run, "CXX='c++ -ffast-math'");
+  ASSERT_EQ(fast.status, 0) << fast.err;
+  const hofa_test::Run plain = hofa(run);
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_NE(plain.err.find("hofa: compiled law "), std::string::npos) << plain.err;
+  const fs::path alone = dir / "alone";
+  const hofa_test::Run reference = run_hofa(run, dir, "HOFA_CACHE_DIR='" + alone.string() + "'");
+  ASSERT_EQ(reference.status, 0) << reference.err;
+  EXPECT_EQ(json_number(plain.out, "max_deviation_from_linear"), json_number(reference.out, "max_deviation_from_linear"));
+  EXPECT_EQ(hofa(run).err.rfind("hofa: law from cache ", 0), 0u);
+}
+
+// An object that verifies but was built for another machine (its ELF class changed, its hash
+// recorded anew, as a cross compiler's would be) is rebuilt, never loaded or fatal.
+TEST_F(Outputs, AnObjectForAnotherMachineIsRebuilt) {
+  ASSERT_EQ(hofa("sim " + kSeed + " --duration 0.01").status, 0);
+  fs::path object;
+  for (const auto& e : fs::directory_iterator(dir / "cache"))
+    if (fs::exists(e.path() / "law.so")) object = e.path() / "law.so";
+  ASSERT_FALSE(object.empty());
+  std::string bytes = slurp(object);
+  ASSERT_GT(bytes.size(), 20u);
+  bytes[4] = bytes[4] == 2 ? 1 : 2;  // EI_CLASS: ELFCLASS32 <-> ELFCLASS64
+  fs::remove(object);
+  write_file(object, bytes);
+  fs::permissions(object, fs::perms::owner_all);
+  fs::remove(object.string() + ".sha256");
+  write_file(object.string() + ".sha256", hofa::sha256_hex(bytes) + "\n");
+  fs::permissions(object.string() + ".sha256", fs::perms::owner_read | fs::perms::owner_write);
+  const hofa_test::Run run = hofa("sim " + kSeed + " --duration 0.01");
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(run.err.rfind("hofa: rebuilding the cached law (the object is not for this machine (its ELF class, byte "
+                          "order or machine differs))\nhofa: compiled law ", 0), 0u) << run.err;
+}
+
+// The processor's key is read on every architecture: x86's flags, aarch64's Features (each
+// distinct line of a big.LITTLE machine), and none where the file lists neither.
+TEST(ProcessorFlags, AreReadOnX86AndAarch64AndEmptyElsewhere) {
+  EXPECT_EQ(hofa::processor_flags("processor\t: 0\nflags\t\t: fpu sse2 avx2\nbugs\t\t: none\n"
+                                  "processor\t: 1\nflags\t\t: fpu sse2 avx2\n"),
+            "flags\t\t: fpu sse2 avx2\n");
+  EXPECT_EQ(hofa::processor_flags("processor\t: 0\nBogoMIPS\t: 48.00\nFeatures\t: fp asimd crc32\nCPU part\t: 0xd03\n"
+                                  "processor\t: 4\nFeatures\t: fp asimd crc32 atomics\nCPU part\t: 0xd08\n"),
+            "Features\t: fp asimd crc32\nFeatures\t: fp asimd crc32 atomics\n");
+  EXPECT_EQ(hofa::processor_flags("processor\t: 0\nhart\t\t: 0\nisa\t\t: rv64imafdc\nmmu\t\t: sv39\n"), "");
+  EXPECT_EQ(hofa::processor_flags("flagsome: x\n"), "");
+}
