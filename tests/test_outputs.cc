@@ -3,12 +3,15 @@
 // outputs; a file being written is private until it is whole; the law cache's key knows the
 // compiler and the processor, and an object built for another machine is rebuilt.
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <sys/inotify.h>
+#include <sys/wait.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <thread>
+#include <vector>
 
 #include <hofa/error.h>
 #include <hofa/output_file.h>
@@ -214,4 +217,112 @@ TEST(ProcessorFlags, AreReadOnX86AndAarch64AndEmptyElsewhere) {
             "Features\t: fp asimd crc32\nFeatures\t: fp asimd crc32 atomics\n");
   EXPECT_EQ(hofa::processor_flags("processor\t: 0\nhart\t\t: 0\nisa\t\t: rv64imafdc\nmmu\t\t: sv39\n"), "");
   EXPECT_EQ(hofa::processor_flags("flagsome: x\n"), "");
+}
+
+namespace {
+
+// hofa started with `arguments` in `directory`, its law cache there; its pid.
+pid_t start_hofa(const std::vector<std::string>& arguments, const fs::path& directory) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (::chdir(directory.c_str()) != 0) ::_exit(126);
+    ::setenv("HOFA_CACHE_DIR", (directory / "cache").c_str(), 1);
+    const int null = ::open("/dev/null", O_RDWR);
+    ::dup2(null, 0), ::dup2(null, 1), ::dup2(null, 2);
+    std::vector<char*> argv{const_cast<char*>(HOFA_BINARY)};
+    for (const std::string& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(HOFA_BINARY, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// The first entry of `directory` whose name starts with `prefix`, waited for (up to 60 s).
+fs::path wait_for_entry(const fs::path& directory, const std::string& prefix) {
+  for (int tries = 0; tries < 6000; ++tries) {
+    std::error_code error;
+    for (const auto& e : fs::directory_iterator(directory, error)) {
+      if (e.path().filename().string().rfind(prefix, 0) == 0) return e.path();
+    }
+    ::usleep(10000);
+  }
+  return {};
+}
+
+// The processes whose command line names `text`.
+int processes_naming(const std::string& text) {
+  int count = 0;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string line = slurp(e.path() / "cmdline");
+    if (line.find(text) != std::string::npos) ++count;
+  }
+  return count;
+}
+
+}  // namespace
+
+// SIGTERM while the fused law compiles: hofa ends by that signal, the compiler and what it
+// started are gone, and the cache holds no staging directory or lock.
+TEST_F(Outputs, ASignalDuringTheCompileLeavesNothingBehind) {
+  const std::string spec = (kSource / "models/quadrotor_6dof_rigid.yaml").string();
+  const pid_t pid = start_hofa({"sweep", spec, "--trials", "2000", "--duration", "10"}, dir);
+  const fs::path staging = wait_for_entry(dir / "cache", ".law.staging-");
+  ASSERT_FALSE(staging.empty());
+  ASSERT_FALSE(wait_for_entry(staging, "plugin.cc").empty());
+  for (int tries = 0; tries < 500 && processes_naming(staging.string() + "/plugin.cc") < 2; ++tries) ::usleep(10000);
+  EXPECT_GE(processes_naming(staging.string() + "/plugin.cc"), 2) << "the driver and cc1plus";
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << status;
+  for (int tries = 0; tries < 100 && processes_naming(staging.string()) > 0; ++tries) ::usleep(10000);
+  EXPECT_EQ(processes_naming(staging.string()), 0) << "a compiler outlived hofa";
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir / "cache")) left.push_back(e.path().filename().string());
+  EXPECT_TRUE(left.empty() || left == std::vector<std::string>{"objects"}) << left.front();
+}
+
+// A compile past its budget is stopped, with its process group, and said so.
+TEST_F(Outputs, ACompilePastItsBudgetIsStopped) {
+  const hofa_test::Run run = hofa("sweep " + (kSource / "models/quadrotor_6dof_rigid.yaml").string() +
+                                  " --trials 2000 --duration 10 --compile-time-limit 0.5");
+  EXPECT_EQ(run.status, 1);
+  EXPECT_EQ(run.err, "error: compiling the law ran past its budget of 0.5 s and was stopped (--compile-time-limit "
+                     "raises it)\n");
+  EXPECT_EQ(processes_naming((dir / "cache").string()), 0);
+  for (const auto& e : fs::directory_iterator(dir / "cache")) ADD_FAILURE() << "left: " << e.path();
+}
+
+// SIGINT while a large CSV is written: its temporary is removed, the old file stays whole.
+TEST_F(Outputs, ASignalDuringAWriteLeavesTheOldFile) {
+  write_file(dir / "big.csv", "old");
+  ASSERT_EQ(hofa("sim " + kSeed + " --duration 0.01").status, 0);  // the law cached: the run starts at once
+  const int watch = ::inotify_init1(IN_CLOEXEC);
+  ASSERT_GE(watch, 0);
+  ASSERT_GE(::inotify_add_watch(watch, dir.c_str(), IN_CREATE), 0);
+  const pid_t pid = start_hofa({"sim", kSeed, "--duration", "1000", "--csv", "big.csv"}, dir);
+  alignas(inotify_event) char buffer[4096];
+  ASSERT_GT(::read(watch, buffer, sizeof buffer), 0);  // the temporary is created
+  ::close(watch);
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) << status;
+  EXPECT_EQ(slurp(dir / "big.csv"), "old");
+  for (const auto& e : fs::directory_iterator(dir)) {
+    EXPECT_EQ(e.path().filename().string().find(".big.csv.tmp-"), std::string::npos) << "left: " << e.path();
+  }
+}
+
+// What reaches a terminal from a spec, an MJCF file or a shard: C0 and C1 controls (U+009B is a
+// CSI, U+009D an OSC, in UTF-8 or as raw bytes) and malformed UTF-8 become '?'; text stays.
+TEST(Printable, TurnsEveryControlAndMalformedByteIntoAQuestionMark) {
+  EXPECT_EQ(hofa::printable("a\x1b]0;title\x07z"), "a?]0;title?z");
+  EXPECT_EQ(hofa::printable("\xc2\x9b" "2J and \xc2\x9d" "0;t"), "?2J and ?0;t");
+  EXPECT_EQ(hofa::printable("\x9b" "2J \x80\xff \xc0\xaf \xed\xa0\x80"), "?2J ?? ?? ???");
+  EXPECT_EQ(hofa::printable("θ' ω\xc2\xa0 ✓ \xf0\x9f\x9a\x81"), "θ' ω\xc2\xa0 ✓ \xf0\x9f\x9a\x81");
+  EXPECT_EQ(hofa::printable("two\nlines\x7f", true), "two\nlines?");
+  EXPECT_EQ(hofa::printable("two\nlines"), "two?lines");
+  EXPECT_EQ(hofa::Error({"m\xc2\x9b.yaml", 3, 4}, "bad \xc2\x9d").what(), std::string("m?.yaml:3:4: error: bad ?"));
 }

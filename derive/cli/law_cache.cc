@@ -246,12 +246,23 @@ std::unique_ptr<StagingDirectory> build(const std::string& root, const std::vect
   for (const GeneratedFile& file : files) write_new_file(directory + "/" + file.name, file.content, 0600);
   std::vector<std::string> command = compiler();
   for (const std::string& a : arguments) command.push_back(a.rfind("@/", 0) == 0 ? directory + a.substr(1) : a);
-  const ProcessResult result = run_process(command);
+  const ProcessLimits& limits = compile_limits();
+  const ProcessResult result = run_process(command, "", limits);
   write_new_file(directory + "/compile.log", result.output + result.errors, 0600);
+  std::ostringstream budget;
+  if (result.timed_out) {
+    budget << "compiling the law ran past its budget of " << limits.seconds
+           << " s and was stopped (--compile-time-limit raises it)";
+    fail("", budget.str());
+  }
   if (result.exit_status != 0) {
     std::string words;
     for (const std::string& w : command) words += (words.empty() ? "" : " ") + w;
-    fail("", "compiling the law failed (" + words + "):\n" + result.output + result.errors);
+    const std::string said = result.output + result.errors;
+    if (said.find("memory") != std::string::npos) {
+      budget << " (the compiler may use " << limits.memory_mib << " MiB a process: --compile-memory-limit raises it)";
+    }
+    fail("", "compiling the law failed (" + words + ")" + budget.str() + ":\n" + said);
   }
   // The compiler creates the object as the umask allows (0775 under umask 002): private here.
   const std::string path = directory + "/" + object;
@@ -284,6 +295,11 @@ Verified cached_object(const std::string& root, const std::string& entry, const 
 }
 
 }  // namespace
+
+ProcessLimits& compile_limits() {
+  static ProcessLimits limits{300, 4096};
+  return limits;
+}
 
 std::string sha256_hex(const std::string& bytes) {
   unsigned char digest[EVP_MAX_MD_SIZE];

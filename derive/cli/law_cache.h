@@ -15,6 +15,8 @@
 #include <memory>
 #include <string>
 
+#include <hofa/process.h>
+
 #include "pipeline/pipeline.h"
 
 namespace hofa {
@@ -51,6 +53,11 @@ struct CompiledLaw {
 // The instruction-set lines of a /proc/cpuinfo text that key a law built with -march=native:
 // x86's "flags", aarch64's "Features", each distinct line once; "" if it has none.
 [[nodiscard]] std::string processor_flags(const std::string& cpuinfo);
+
+// The budget of every compile of a law (a spec that derives within its budget can still keep a
+// compiler busy for minutes): wall time and memory, 300 s and 4096 MiB by default; the CLI's
+// --compile-time-limit and --compile-memory-limit set them for the process.
+[[nodiscard]] ProcessLimits& compile_limits();
 
 // The SHA-256 of `bytes`, in hex.
 [[nodiscard]] std::string sha256_hex(const std::string& bytes);

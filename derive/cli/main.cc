@@ -2,11 +2,16 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <iostream>
 
+#include <hofa/cleanup.h>
+
 #include "cli/derive_command.h"
+#include "cli/law_cache.h"
 #include "cli/mujoco_command.h"
 #include "cli/sim_command.h"
 #include "cli/sweep_command.h"
@@ -112,6 +117,7 @@ CLI::App* add_merge(CLI::App& sweep, MergeArguments& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  hofa::handle_termination_signals();  // before any thread: a signal leaves nothing behind (cleanup.h)
   CLI::App app{"hofa: model spec -> modified HOFA control law -> C++"};
   app.set_version_flag("--version", std::string("hofa ") + hofa::kVersion);
   app.require_subcommand(1);
@@ -151,6 +157,22 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     command->add_option("--size-limit", limits.nodes, "nodes an expression of the derivation may have (default 200000)")
         ->check(CLI::PositiveNumber);
+  }
+
+  // The compile's budget (law_cache.h), on every subcommand that compiles a law.
+  hofa::ProcessLimits& compile = hofa::compile_limits();
+  const CLI::Validator finite_positive(
+      [](const std::string& text) {
+        const double value = std::strtod(text.c_str(), nullptr);
+        return std::isfinite(value) && value > 0 ? std::string() : "must be a positive finite number, got " + text;
+      },
+      "POSITIVE");
+  for (CLI::App* command : {check, sim, sweep}) {
+    command->add_option("--compile-time-limit", compile.seconds, "seconds the law's compile may take (default 300)")
+        ->check(finite_positive);
+    command->add_option("--compile-memory-limit", compile.memory_mib,
+                        "MiB of data each compiler process may take (default 4096)")
+        ->check(finite_positive);
   }
 
   CLI11_PARSE(app, argc, argv);

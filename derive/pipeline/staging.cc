@@ -59,6 +59,8 @@ int held_lock(const std::string& root, const std::string& name, std::string& ste
 
 StagingDirectory::StagingDirectory(const std::string& root, const std::string& name) {
   lock_ = held_lock(root, name, path_);
+  pending_lock_ = std::make_unique<Cleanup::Pending>(Cleanup::Kind::file, path_ + kLockSuffix);
+  pending_directory_ = std::make_unique<Cleanup::Pending>(Cleanup::Kind::directory, path_);
 }
 
 StagingDirectory::~StagingDirectory() {
@@ -70,12 +72,13 @@ StagingDirectory::~StagingDirectory() {
 std::string StagingDirectory::publish(const std::string& target, const std::vector<std::string>& previous_files) {
   if (::renameat2(AT_FDCWD, path_.c_str(), AT_FDCWD, target.c_str(), RENAME_NOREPLACE) == 0) {
     published_ = true;
+    pending_directory_.reset();  // it is the output now
     return "";
   }
   if (errno != EEXIST || ::renameat2(AT_FDCWD, path_.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) != 0) {
     throw Error({target, 0, 0}, "cannot move the new files into place: " + reason());
   }
-  published_ = true;  // path_ now holds the previous target
+  published_ = true;  // path_ now holds the previous target (still removed on a signal: hofa's own files)
   if (previous_files.empty()) {
     remove_tree(path_);
     return "";

@@ -10,8 +10,11 @@
 // its staging to a cleanup.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
+
+#include <hofa/cleanup.h>
 
 namespace hofa {
 
@@ -38,6 +41,8 @@ class StagingDirectory {
   std::string path_;
   int lock_ = -1;
   bool published_ = false;
+  // Removed should a signal end hofa meanwhile (cleanup.h): the directory, then its lock.
+  std::unique_ptr<Cleanup::Pending> pending_directory_, pending_lock_;
 };
 
 // Removes `root`/.<name>.staging-XXXXXX of runs that are over: the caller's directories whose

@@ -11,6 +11,7 @@
 #include <sys/sysmacros.h>
 #include <unistd.h>
 
+#include "hofa/cleanup.h"
 #include "hofa/error.h"
 
 namespace hofa {
@@ -138,6 +139,7 @@ void write_output(const std::string& path, const std::string& bytes) {
   }
   const std::filesystem::path target(path);
   const std::string partial = temporary_name(target);
+  const Cleanup::Pending pending(Cleanup::Kind::file, partial);  // removed should a signal end hofa meanwhile
   // Created private (0600), so that nobody reads the rows while they are written; then the file
   // replaced keeps its mode (private results stay private) and, where we may, its owner, and a
   // new one gets the mode the umask gives.

@@ -1,14 +1,20 @@
 #include "hofa/process.h"
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "hofa/cleanup.h"
 #include "hofa/error.h"
 
 extern char** environ;
@@ -49,21 +55,71 @@ std::vector<std::string> split_words(const std::string& command) {
   return words;
 }
 
-ProcessResult run_process(const std::vector<std::string>& argv, const std::string& input) {
+namespace {
+
+// The file posix_spawnp would run for `name`: itself when it has a '/', else the first
+// executable of that name in PATH (default /usr/bin:/bin); "" if none.
+std::string program_file(const std::string& name) {
+  if (name.find('/') != std::string::npos) return name;
+  const char* path = std::getenv("PATH");
+  const std::string directories = path && *path ? path : "/usr/bin:/bin";
+  for (std::size_t from = 0; from <= directories.size();) {
+    const std::size_t to = std::min(directories.find(':', from), directories.size());
+    const std::string directory = directories.substr(from, to - from);
+    const std::string candidate = (directory.empty() ? "." : directory) + "/" + name;
+    struct stat s {};
+    if (::stat(candidate.c_str(), &s) == 0 && S_ISREG(s.st_mode) && ::access(candidate.c_str(), X_OK) == 0) {
+      return candidate;
+    }
+    from = to + 1;
+  }
+  return "";
+}
+
+}  // namespace
+
+ProcessResult run_process(const std::vector<std::string>& argv, const std::string& input, const ProcessLimits& limits) {
   if (argv.empty()) throw Error({}, "no program to run");
-  Pipe in, out, err;
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, in.fd[0], 0);
-  posix_spawn_file_actions_adddup2(&actions, out.fd[1], 1);
-  posix_spawn_file_actions_adddup2(&actions, err.fd[1], 2);
+  const std::string program = program_file(argv[0]);
+  if (program.empty()) throw Error({}, "cannot run '" + argv[0] + "': " + std::strerror(ENOENT));
+  Pipe in, out, err, exec_failure;
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  pid_t pid = 0;
-  const int spawned = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0) throw Error({}, "cannot run '" + argv[0] + "': " + std::strerror(spawned));
+  const rlimit memory{static_cast<rlim_t>(limits.memory_mib * 1048576.0), static_cast<rlim_t>(limits.memory_mib * 1048576.0)};
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw Error({}, "cannot run '" + argv[0] + "': " + std::strerror(errno));
+  if (pid == 0) {  // the child: async-signal-safe calls only, until execve
+    ::setpgid(0, 0);
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);  // hofa died before the line above
+    sigset_t none;
+    sigemptyset(&none);
+    ::pthread_sigmask(SIG_SETMASK, &none, nullptr);  // hofa blocks some (cleanup.h); the program must not
+    struct sigaction default_action {};
+    default_action.sa_handler = SIG_DFL;
+    ::sigaction(SIGPIPE, &default_action, nullptr);
+    if (limits.memory_mib > 0) ::setrlimit(RLIMIT_DATA, &memory);
+    ::dup2(in.fd[0], 0), ::dup2(out.fd[1], 1), ::dup2(err.fd[1], 2);
+    ::execve(program.c_str(), args.data(), environ);
+    const int failure = errno;
+    (void)!::write(exec_failure.fd[1], &failure, sizeof failure);
+    ::_exit(127);
+  }
+  ::setpgid(pid, pid);  // (also here: whichever runs first)
+  const Cleanup::Pending group(Cleanup::Kind::process_group, "", pid);
+  Pipe::close(exec_failure.fd[1]);
+  int failure = 0;
+  ssize_t got_failure = 0;
+  while ((got_failure = ::read(exec_failure.fd[0], &failure, sizeof failure)) < 0 && errno == EINTR) {
+  }
+  if (got_failure == sizeof failure) {
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    throw Error({}, "cannot run '" + argv[0] + "': " + std::strerror(failure));
+  }
   Pipe::close(in.fd[0]);
   Pipe::close(out.fd[1]);
   Pipe::close(err.fd[1]);
@@ -82,9 +138,20 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
   // two threads saving and restoring it could leave it changed).
   struct sigaction previous {};
   if (!input.empty()) sigaction(SIGPIPE, &ignore_pipe, &previous);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(limits.seconds);
   while (out.fd[0] >= 0 || err.fd[0] >= 0) {
     pollfd fds[3] = {{out.fd[0], POLLIN, 0}, {err.fd[0], POLLIN, 0}, {in.fd[1], POLLOUT, 0}};
-    if (::poll(fds, 3, -1) < 0) {
+    int wait_ms = -1;
+    if (limits.seconds > 0) {
+      const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+      if (left <= 0) {  // the program and everything it started, at once
+        ::kill(-pid, SIGKILL);
+        result.timed_out = true;
+        break;
+      }
+      wait_ms = static_cast<int>(std::min(left * 1000 + 1, 60000.0));
+    }
+    if (::poll(fds, 3, wait_ms) < 0) {
       if (errno == EINTR) continue;
       break;
     }

@@ -8,14 +8,25 @@
 namespace hofa {
 
 struct ProcessResult {
-  int exit_status = -1;  // the program's exit status; -1 if a signal ended it
-  std::string output;    // what it wrote to stdout
-  std::string errors;    // what it wrote to stderr
+  int exit_status = -1;    // the program's exit status; -1 if a signal ended it
+  std::string output;      // what it wrote to stdout
+  std::string errors;      // what it wrote to stderr
+  bool timed_out = false;  // it ran past ProcessLimits::seconds and was killed
+};
+
+// What a program may take: wall time (its process group is killed past it) and memory (the
+// data segment of each of its processes, RLIMIT_DATA). 0: no bound.
+struct ProcessLimits {
+  double seconds = 0;
+  double memory_mib = 0;
 };
 
 // Runs argv[0] (looked up in PATH when it has no '/') with `input` on its stdin and both
-// outputs captured. Throws hofa::Error when the program cannot be started.
-[[nodiscard]] ProcessResult run_process(const std::vector<std::string>& argv, const std::string& input = "");
+// outputs captured, in a process group of its own: on a terminating signal to hofa
+// (cleanup.h), past `limits.seconds`, or should hofa die (PR_SET_PDEATHSIG), the program and
+// what it started are killed. Throws hofa::Error when the program cannot be started.
+[[nodiscard]] ProcessResult run_process(const std::vector<std::string>& argv, const std::string& input = "",
+                                        const ProcessLimits& limits = {});
 
 // A command variable such as $CXX split into words at white space ("ccache g++ -g").
 [[nodiscard]] std::vector<std::string> split_words(const std::string& command);
