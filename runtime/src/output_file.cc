@@ -113,10 +113,20 @@ void check_output_path(const std::string& path) {
 }
 
 void write_output(const std::string& path, const std::string& bytes) {
+  write_output(path, [&](const ChunkSink& put) { put(bytes); });
+}
+
+void write_output(const std::string& path, const ChunkProducer& produce) {
+  // Every chunk to `fd` until one fails (errno then says why).
+  const auto write_chunks = [&](int fd) {
+    bool ok = true;
+    produce([&](const std::string& chunk) { return ok = ok && write_all(fd, chunk); });
+    return ok;
+  };
   check_output_path(path);
   if (path == "-") {
     std::fflush(stdout);
-    if (!write_all(STDOUT_FILENO, bytes)) fail("<stdout>", reason());
+    if (!write_chunks(STDOUT_FILENO)) fail("<stdout>", reason());
     return;
   }
   struct stat existing {};
@@ -128,7 +138,7 @@ void write_output(const std::string& path, const std::string& bytes) {
       const int fd = ::open(path.c_str(), O_WRONLY | O_NOFOLLOW | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
       if (fd < 0) fail(path, errno == ENXIO ? std::string("no process reads this FIFO") : reason());
       ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
-      const bool written = write_all(fd, bytes);
+      const bool written = write_chunks(fd);
       const std::string why = reason();
       if (!written) ::close(fd), fail(path, why);
       if (::close(fd) != 0) fail(path, reason());
@@ -145,7 +155,7 @@ void write_output(const std::string& path, const std::string& bytes) {
   // new one gets the mode the umask gives.
   const int fd = ::open(partial.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0600);
   if (fd < 0) fail(path, reason());
-  bool ok = write_all(fd, bytes) && ::fsync(fd) == 0;
+  bool ok = write_chunks(fd) && ::fsync(fd) == 0;
   if (ok) ok = ::fchmod(fd, replacing ? existing.st_mode & 07777 : 0666 & ~current_umask()) == 0;
   if (ok && replacing && ::geteuid() == 0) ok = ::fchown(fd, existing.st_uid, existing.st_gid) == 0;
   int saved = errno;

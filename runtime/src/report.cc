@@ -112,23 +112,30 @@ std::string metrics_table(const RunReport& report) {
 }
 
 void write_csv(const std::string& path, const Law& law, const Run& run) {
-  std::ostringstream out;
-  out << "t";
-  for (const auto& name : law.state_names()) out << "," << name;
-  for (const auto& name : law.input_names()) out << "," << name;
-  for (const auto& name : law.output_names()) out << "," << name << "_ref";
-  for (const auto& name : law.output_names()) out << "," << name << "_linear";
-  out << "\n";
-  const Trajectory& tr = run.trajectory;
-  for (std::size_t i = 0; i < tr.time.size(); ++i) {
-    out << number(tr.time[i]);
-    for (Eigen::Index j = 0; j < tr.state.cols(); ++j) out << "," << number(tr.state(i, j));
-    for (Eigen::Index j = 0; j < tr.input.cols(); ++j) out << "," << number(tr.input(i, j));
-    for (Eigen::Index j = 0; j < tr.reference.cols(); ++j) out << "," << number(tr.reference(i, j));
-    for (Eigen::Index j = 0; j < tr.linear_output.cols(); ++j) out << "," << number(tr.linear_output(i, j));
+  // Streamed in chunks of about 1 MB: a run of 1e7 samples would be gigabytes of text at once.
+  write_output(path, [&](const ChunkSink& put) {
+    std::ostringstream out;
+    out << "t";
+    for (const auto& name : law.state_names()) out << "," << name;
+    for (const auto& name : law.input_names()) out << "," << name;
+    for (const auto& name : law.output_names()) out << "," << name << "_ref";
+    for (const auto& name : law.output_names()) out << "," << name << "_linear";
     out << "\n";
-  }
-  write_output(path, out.str());
+    const Trajectory& tr = run.trajectory;
+    for (std::size_t i = 0; i < tr.time.size(); ++i) {
+      out << number(tr.time[i]);
+      for (Eigen::Index j = 0; j < tr.state.cols(); ++j) out << "," << number(tr.state(i, j));
+      for (Eigen::Index j = 0; j < tr.input.cols(); ++j) out << "," << number(tr.input(i, j));
+      for (Eigen::Index j = 0; j < tr.reference.cols(); ++j) out << "," << number(tr.reference(i, j));
+      for (Eigen::Index j = 0; j < tr.linear_output.cols(); ++j) out << "," << number(tr.linear_output(i, j));
+      out << "\n";
+      if (out.tellp() > (1 << 20) || i + 1 == tr.time.size()) {
+        if (!put(out.str())) return;
+        out.str("");
+      }
+    }
+    if (tr.time.empty()) put(out.str());
+  });
 }
 
 std::string metrics_json(const RunReport& report) {

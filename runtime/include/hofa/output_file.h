@@ -4,6 +4,7 @@
 // a device or a FIFO is written directly; "-" is stdout; a symbolic link is never followed.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <sys/types.h>
 #include <utility>
@@ -13,6 +14,12 @@ namespace hofa {
 
 // Throws hofa::Error naming the path and the reason (a full disk, a symlink, no directory).
 void write_output(const std::string& path, const std::string& bytes);
+
+// The same for output made piece by piece (a long trajectory's CSV), never held whole: `produce`
+// hands each chunk to the sink, which returns false once writing has failed (then stop).
+using ChunkSink = std::function<bool(const std::string& chunk)>;
+using ChunkProducer = std::function<void(const ChunkSink& put)>;
+void write_output(const std::string& path, const ChunkProducer& produce);
 
 // The checks of write_output that need no bytes, so that a bad path is refused before the work.
 void check_output_path(const std::string& path);
