@@ -11,6 +11,8 @@
 #include <hofa/law.h>
 #include <hofa/report.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -18,6 +20,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli/derive_command.h"
@@ -342,10 +345,34 @@ std::string sweep_text(const std::string& path, const py::dict& keywords, const 
   const PreparedSweep sweep(sweep_arguments(path, keywords));  // GiNaC: under the interpreter's lock
   const auto [first, last] = sweep.trials(shard);
   std::vector<TrialRecord> records;
+  std::exception_ptr failure;
+  std::atomic<bool> cancel{false}, done{false};
+  bool interrupted = false;
   {
     const py::gil_scoped_release unlocked;  // the trials' numbers only, on their threads
-    records = sweep.run(first, last);
+    std::thread trials([&] {
+      try {
+        records = sweep.run(first, last, &cancel);
+      } catch (...) {
+        failure = std::current_exception();
+      }
+      done = true;
+    });
+    // A Ctrl-C (or any signal Python handles) is honoured within a tenth of a second and a
+    // group of trials: the trials stop, and its exception is raised.
+    while (!done) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      const py::gil_scoped_acquire locked;
+      if (!done && PyErr_CheckSignals() != 0) {
+        interrupted = true;
+        cancel = true;
+        break;
+      }
+    }
+    trials.join();
   }
+  if (interrupted) throw py::error_already_set();
+  if (failure) std::rethrow_exception(failure);
   return shard.empty() ? sweep.summary_json(records) : sweep.shard_json(shard, records);
 }
 

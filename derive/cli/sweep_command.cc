@@ -237,11 +237,12 @@ std::pair<long, long> PreparedSweep::trials(const std::string& shard) const {
   return shard.empty() ? std::pair<long, long>{0, options_.trials} : shard_range(shard, options_.trials);
 }
 
-std::vector<TrialRecord> PreparedSweep::run(long first, long last) const {
+std::vector<TrialRecord> PreparedSweep::run(long first, long last, const std::atomic<bool>* cancel) const {
   const auto began = std::chrono::steady_clock::now();
   std::vector<TrialRecord> records =
-      run_trials(*law_, settings_, header_.controllers, make_, start_, options_, first, last, arguments_.jobs);
+      run_trials(*law_, settings_, header_.controllers, make_, start_, options_, first, last, arguments_.jobs, cancel);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+  if (cancel && *cancel) return records;
   std::cerr << "hofa: " << (last - first) << " trials x " << header_.controllers.size() << " controllers in " << wall
             << " s on " << arguments_.jobs << " thread(s)\n";
   return records;

@@ -58,8 +58,9 @@ class PreparedSweep {
 
   // The trials [first, last) of shard "K/N" ("" for all of them).
   [[nodiscard]] std::pair<long, long> trials(const std::string& shard) const;
-  // Those trials' records on the arguments' jobs threads (the same for any).
-  [[nodiscard]] std::vector<TrialRecord> run(long first, long last) const;
+  // Those trials' records on the arguments' jobs threads (the same for any); incomplete once
+  // `*cancel` is set (run_trials).
+  [[nodiscard]] std::vector<TrialRecord> run(long first, long last, const std::atomic<bool>* cancel = nullptr) const;
   [[nodiscard]] const SweepHeader& header() const { return header_; }
   // The summary of all the trials' records (hofa sweep --json), or the records of a shard
   // (hofa sweep --shard K/N --json).

@@ -62,7 +62,7 @@ std::vector<RunOutcome> ideal_runs(const Law& law, const LoopSettings& settings,
 std::vector<TrialRecord> run_trials(const Law& law, const LoopSettings& settings,
                                     const std::vector<std::string>& controllers, const ControllerFactory& make,
                                     const Eigen::VectorXd& start, const SweepOptions& options, long first, long last,
-                                    int jobs) {
+                                    int jobs, const std::atomic<bool>* cancel) {
   if (!(0 <= first && first <= last && last <= options.trials)) throw Error({}, "sweep: trials out of range");
   if (last - first > 10'000'000) throw Error({}, "sweep: at most 1e7 trials in one run (split the rest with --shard)");
   std::vector<TrialRecord> records(static_cast<std::size_t>(last - first));
@@ -72,7 +72,7 @@ std::vector<TrialRecord> run_trials(const Law& law, const LoopSettings& settings
   const auto trials = [&] {
     Trajectory scratch;
     std::vector<RunOutcome> lanes;
-    for (long group; (group = next.fetch_add(HOFA_LAW_LANES)) < last;) {
+    for (long group; !(cancel && *cancel) && (group = next.fetch_add(HOFA_LAW_LANES)) < last;) {
       const long end = std::min<long>(group + HOFA_LAW_LANES, last);
       std::vector<Eigen::VectorXd> starts;
       std::vector<SimulationOptions> trial_options;

@@ -1,5 +1,11 @@
 """hofa.sweep: the summary of `hofa sweep --json`, the same for any number of threads, and the
 same again when its shards run on a dask.distributed cluster."""
+import os
+import signal
+import subprocess
+import sys
+import time
+
 import pytest
 
 import hofa
@@ -100,3 +106,30 @@ def test_numpy_numbers_are_numbers(local):
     assert hofa.sweep(SEED, **dict(TRIALS, trials=np.int64(8), mismatch=np.float64(0.1), seed=np.uint8(5))) == local
     with pytest.raises(hofa.OptionError):
         hofa.sweep(SEED, **dict(TRIALS, noise=np.bool_(True)))
+
+
+def test_ctrl_c_stops_a_sweep_at_once(tmp_path):
+    """SIGINT during hofa.sweep's trials raises KeyboardInterrupt in the caller at once, not when a
+    sweep of minutes would have ended."""
+    script = tmp_path / "long_sweep.py"
+    script.write_text(
+        "import sys, hofa\n"
+        f"hofa.sweep({str(SEED)!r}, trials=2000)\n"  # the fused law of long sweeps, compiled before the signal
+        "print('ready', flush=True)\n"
+        "try:\n"
+        f"    hofa.sweep({str(SEED)!r}, trials=1_000_000)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', flush=True)\n"
+        "    sys.exit(3)\n"
+    )
+    child = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             text=True, env=dict(os.environ))
+    assert child.stdout.readline() == "ready\n"
+    time.sleep(0.5)
+    child.send_signal(signal.SIGINT)
+    try:
+        out, err = child.communicate(timeout=20)  # the million trials would take about ten minutes
+    except subprocess.TimeoutExpired:
+        child.kill()
+        raise AssertionError("hofa.sweep went on after Ctrl-C")
+    assert (child.returncode, out) == (3, "interrupted\n"), err

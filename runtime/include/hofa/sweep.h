@@ -4,6 +4,7 @@
 // records, and any partition of them the same summary.
 #pragma once
 
+#include <atomic>
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -43,11 +44,14 @@ using ControllerFactory = std::function<std::unique_ptr<Controller>(const std::s
                                                    const ControllerFactory& make, const Eigen::VectorXd& start,
                                                    const SweepOptions& options);
 
-// Trials [first, last) on `jobs` threads, in the order of their index whatever `jobs` is.
+// Trials [first, last) on `jobs` threads, in the order of their index whatever `jobs` is. Once
+// `*cancel` is set (a Ctrl-C in Python), every thread stops after its group of trials and the
+// records are incomplete.
 [[nodiscard]] std::vector<TrialRecord> run_trials(const Law& law, const LoopSettings& settings,
                                                   const std::vector<std::string>& controllers,
                                                   const ControllerFactory& make, const Eigen::VectorXd& start,
-                                                  const SweepOptions& options, long first, long last, int jobs);
+                                                  const SweepOptions& options, long first, long last, int jobs,
+                                                  const std::atomic<bool>* cancel = nullptr);
 
 // Per controller over all trials: the success rate (finished, finite, every output's steady RMS
 // within its tolerance), the count that diverged, the mean saturated fraction per input, and
