@@ -734,6 +734,74 @@ check_derive_killed() {
 }
 
 # ---------------------------------------------------------------------------------------------
+# 9. Nothing of the user's is replaced: hofa derive's directory, the outputs, the compiler's law.
+
+check_nothing_replaced() {
+  local role=$1
+  local home=${DIR[$role]}
+  local src_spec=$WORK/spec/src.yaml zero_spec=$WORK/spec/zero.yaml
+  sed 's/^name: planar_quadrotor/name: src/' "$SPEC" >"$src_spec"
+  sed 's/^name: planar_quadrotor/name: zero/' "$SPEC" >"$zero_spec"
+  chmod 0644 "$src_spec" "$zero_spec"
+
+  local project=$home/project
+  as "$role" mkdir -p "$project/src/.git"
+  as "$role" sh -c 'echo "int main() {}" >"$1"' sh "$project/src/main.cc"
+  run_hofa "$role" derive "$src_spec" -o "$project"
+  check "$role: hofa derive -o refuses a user's directory of the model's name, and keeps it" exit_is 1 \
+    --and stderr_has "$project/src: error: hofa derive replaces only a directory it wrote, and this holds" \
+    --and holds_only "$project/src" .git main.cc
+
+  if ((IS_ROOT)) && [[ $role == root ]]; then
+    local devices=$home/devices
+    mkdir "$devices"
+    mknod -m 0666 "$devices/zero" c 1 5
+    run_hofa "$role" derive "$zero_spec" -o "$devices"
+    check "$role: hofa derive -o refuses a device node of the model's name, and keeps it" exit_is 1 \
+      --and stderr_has "$devices/zero: error: hofa derive replaces only a directory it wrote, and this is not a directory" \
+      --and nothing "$([[ -c $devices/zero && $(stat -c %t:%T "$devices/zero") == 1:5 ]] || echo "$devices/zero changed")"
+  else
+    skipped "$role: a device node where hofa derive would write"
+  fi
+
+  local mine=$home/mine.yaml
+  as "$role" cp "$SPEC" "$mine"
+  run_hofa "$role" "HOFA_CACHE_DIR=${CACHE[$role]}" sim "$mine" --duration 0.1 --json "$mine"
+  check "$role: --json naming the spec is refused, the spec kept" exit_is 1 \
+    --and stderr_has "$mine: error: --json names the spec, an input of the command" --and same_bytes "$mine" "$SPEC"
+  seed_sim "$role" --csv "$home/both" --json "$home/both"
+  check "$role: --csv and --json of one file are refused before any work" exit_is 1 \
+    --and stderr_has "$home/both: error: --csv and --json name the same file" --and absent "$home/both"
+
+  # A law built by another compiler (flags included) is never served.
+  local cache=$home/compiler-cache
+  run_hofa "$role" "HOFA_CACHE_DIR=$cache" "CXX=c++ -ffast-math" sim "$SPEC" --duration 0.1
+  run_hofa "$role" "HOFA_CACHE_DIR=$cache" sim "$SPEC" --duration 0.1
+  check "$role: a law compiled with CXX='c++ -ffast-math' is not the plain compiler's" exit_is 0 \
+    --and stderr_has "hofa: compiled law" --and stderr_lacks "law from cache"
+
+  # SIGTERM while the fused law compiles leaves no compiler and no staging directory.
+  local fused=$home/fused-cache pid tries=0 staging="" rigid=$WORK/spec/rigid.yaml
+  install -m 0644 "$SOURCE_DIR/models/quadrotor_6dof_rigid.yaml" "$rigid"
+  as_argv "$role" "HOFA_CACHE_DIR=$fused" "$BIN" sweep "$rigid" --trials 2000
+  (cd "$home" && exec "${CMD[@]}") >/dev/null 2>&1 &
+  pid=$!
+  BACKGROUND+=("$pid")
+  while [[ -z $staging ]] && ((tries++ < 600)); do
+    staging=$(find "$fused" -maxdepth 1 -name '.law.staging-*' -type d 2>/dev/null | head -n 1)
+    [[ -n $staging && -e $staging/plugin.cc ]] || { staging=""; sleep 0.05; }
+  done
+  sleep 0.5
+  kill -TERM "$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+  sleep 0.2
+  check "$role: SIGTERM during the compile leaves no compiler and no staging" \
+    nothing "$([[ -n $staging ]] || echo "the compile never started")" \
+    --and nothing "$(pgrep -f "${staging:-never-started}" >/dev/null && echo "a compiler of $staging still runs")" \
+    --and nothing "$(find "$fused" -maxdepth 1 -name '.law.staging-*' | head -n 3)"
+}
+
+# ---------------------------------------------------------------------------------------------
 
 if ((!IS_ROOT)); then
   echo "# not run as root: the checks run as $(id -un) only; the root-only parts are skipped"
@@ -753,6 +821,7 @@ for role in "${ROLES[@]}"; do
   check_full_disk "$role"
   check_special_files "$role"
   check_derive_killed "$role"
+  check_nothing_replaced "$role"
 done
 
 awk -v start="$STARTED" -v end="$(date +%s.%N)" 'BEGIN { printf "# wall time: %.1f s\n", end - start }'
