@@ -326,3 +326,16 @@ TEST(Printable, TurnsEveryControlAndMalformedByteIntoAQuestionMark) {
   EXPECT_EQ(hofa::printable("two\nlines"), "two?lines");
   EXPECT_EQ(hofa::Error({"m\xc2\x9b.yaml", 3, 4}, "bad \xc2\x9d").what(), std::string("m?.yaml:3:4: error: bad ?"));
 }
+
+// A run past its wall-time budget ends with an error, whatever it was doing (here a 1e7-sample
+// flight inside the compiled law, of some seconds), and leaves no output or temporary.
+TEST_F(Outputs, ARunPastItsBudgetEnds) {
+  ASSERT_EQ(hofa("sim " + kSeed + " --duration 0.01").status, 0);  // the law cached
+  const hofa_test::Run run = hofa("sim " + kSeed + " --duration 10000 --run-time-limit 0.5 --csv rows.csv");
+  EXPECT_EQ(run.status, 1);
+  EXPECT_NE(run.err.find("\nerror: the run took more than 0.5 s (--run-time-limit raises it)\n"), std::string::npos)
+      << run.err;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    EXPECT_EQ(e.path().filename().string().find("rows.csv"), std::string::npos) << "left: " << e.path();
+  }
+}

@@ -167,7 +167,11 @@ int main(int argc, char** argv) {
         return std::isfinite(value) && value > 0 ? std::string() : "must be a positive finite number, got " + text;
       },
       "POSITIVE");
+  double run_seconds = 3600;
   for (CLI::App* command : {check, sim, sweep}) {
+    command->add_option("--run-time-limit", run_seconds,
+                        "seconds the whole command may take: derivation, compile and simulation (default 3600)")
+        ->check(finite_positive);
     command->add_option("--compile-time-limit", compile.seconds, "seconds the law's compile may take (default 300)")
         ->check(finite_positive);
     command->add_option("--compile-memory-limit", compile.memory_mib,
@@ -176,6 +180,7 @@ int main(int argc, char** argv) {
   }
 
   CLI11_PARSE(app, argc, argv);
+  if (*check || *sim || *sweep) hofa::arm_run_budget(run_seconds, "the run", "--run-time-limit");
   const std::string& spec = !spec_path.empty() ? spec_path : *sim ? sim_arguments.spec_path : sweep_arguments.spec_path;
   // A reader that goes away (a FIFO, `| head`) is a write error to report, not a silent death.
   std::signal(SIGPIPE, SIG_IGN);

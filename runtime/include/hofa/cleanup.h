@@ -1,4 +1,5 @@
-// What a terminating signal (SIGINT, SIGTERM, SIGHUP) must not leave behind (SECURITY.md):
+// What a terminating signal (SIGINT, SIGTERM, SIGHUP) or the end of a run's budget must not
+// leave behind (SECURITY.md):
 // the temporary of an output being written, a staging directory and its lock, a compiler and
 // the processes it started. Each registers itself for as long as it exists (a Pending); the
 // hofa command line waits for those signals in a thread of its own (handle_termination_signals)
@@ -10,6 +11,10 @@
 #include <signal.h>
 #include <sys/types.h>
 
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <list>
 #include <mutex>
@@ -92,6 +97,22 @@ inline void handle_termination_signals() {
     sigaddset(&only, received);
     pthread_sigmask(SIG_UNBLOCK, &only, nullptr);
     ::raise(received);
+  }).detach();
+}
+
+// For a program's main(): the whole run's wall-time budget. Past `seconds` a thread prints
+// "error: <what> took more than N s (<flag> raises it)", runs Cleanup::run() and ends the
+// process with status 1, whatever the run was doing (a law's own loop in a compiled object
+// cannot be asked to stop).
+inline void arm_run_budget(double seconds, const std::string& what, const std::string& flag) {
+  std::thread([seconds, what, flag] {
+    std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+    char seconds_text[32];
+    std::snprintf(seconds_text, sizeof seconds_text, "%g", seconds);
+    const std::string message = "error: " + what + " took more than " + seconds_text + " s (" + flag + " raises it)\n";
+    Cleanup::run();
+    (void)!::write(2, message.data(), message.size());
+    ::_exit(1);
   }).detach();
 }
 
