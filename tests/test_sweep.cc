@@ -5,7 +5,13 @@
 
 #include <hofa/sweep.h>
 
+#include <sys/stat.h>
+
 #include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <utility>
+#include <vector>
 
 #include "cli_runner.h"
 
@@ -151,6 +157,116 @@ TEST_F(Sweep, MergeRefusesShardsThatDoNotMakeOneSweep) {
   expect("bad.json", "bad.json: error: not the records of a hofa sweep shard (hofa sweep --shard K/N --json F)");
   expect("none.json", "none.json: error: cannot open the shard's records");
   EXPECT_EQ(hofa("sweep merge a.json b.json --json out.json").status, 0);
+}
+
+// A shard is read only from a regular file of at most 256 MiB: a device, a FIFO, a directory or a
+// larger (sparse) file is refused unread, never read until memory runs out or waited on.
+TEST_F(Sweep, MergeReadsOnlyRegularFilesOfAtMost256MiB) {
+  ASSERT_EQ(::mkfifo((dir / "fifo.json").c_str(), 0600), 0);
+  fs::create_directory(dir / "folder.json");
+  { std::ofstream(dir / "sparse.json"); }
+  fs::resize_file(dir / "sparse.json", (std::uintmax_t{256} << 20) + 1);
+  for (const auto& [shard, message] : std::vector<std::pair<std::string, std::string>>{
+           {"/dev/zero", "/dev/zero: error: the shard's records must be a regular file, not a character device"},
+           {"fifo.json", "fifo.json: error: the shard's records must be a regular file, not a FIFO"},
+           {"folder.json", "folder.json: error: the shard's records must be a regular file, not a directory"},
+           {"sparse.json", "sparse.json: error: the shard is larger than 256 MiB"}}) {
+    const auto run = hofa("sweep merge " + shard + " --json out.json");
+    EXPECT_EQ(run.status, 1) << shard;
+    EXPECT_EQ(run.err, message + "\n") << shard;
+    EXPECT_FALSE(fs::exists(dir / "out.json"));
+  }
+}
+
+// A shard is the JSON hofa writes and nothing more: no YAML (an anchor), no field twice or
+// unknown, nothing after it, and nesting deeper than the format's is an error at its place
+// (100,000 brackets; the reader never recurses on the text's nesting).
+TEST_F(Sweep, MergeReadsShardsAsTheJsonHofaWrites) {
+  ASSERT_EQ(hofa("sweep " + seed() + " --trials 2 --duration 1 --shard 1/1 --json a.json").status, 0);
+  const std::string genuine = slurp(dir / "a.json");
+  const auto with = [&](const std::string& from, const std::string& to) {
+    std::string text = genuine;
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return at == std::string::npos ? text : text.replace(at, from.size(), to);
+  };
+  const auto expect = [&](const std::string& text, const std::string& message) {
+    hofa_test::write_file(dir / "s.json", text);
+    const auto run = hofa("sweep merge s.json --json out.json");
+    EXPECT_EQ(run.status, 1) << text.substr(0, 200);
+    EXPECT_EQ(run.err, message + "\n") << text.substr(0, 200);
+    EXPECT_EQ(run.out, "");
+    EXPECT_FALSE(fs::exists(dir / "out.json"));
+  };
+  expect(with("\"outputs\": [", "\"outputs\": &o ["), "s.json:8:14: error: expected '['");
+  expect(with("\"trials\": 2,", "\"trials\": 2, \"trials\": 1,"), "s.json:4:16: error: the field 'trials' is given twice");
+  expect(with("\"trials\": 2,", "\"trials\": 2, \"extra\": 1,"), "s.json:4:16: error: a shard has no field 'extra'");
+  expect(genuine + "{}", "s.json:16:1: error: text after the shard's records");
+  expect(with("\"trial\": 1,", "\"trial\": 1e0,"), "s.json:13:16: error: expected ',' or '}'");
+  expect(with("\"trials\": 2,", "\"trials\": 2.5,"), "s.json:4:14: error: expected ',' or '}'");
+  expect(with("\"trials\": 2,", "\"trials\": 99999999999999999999,"),
+         "s.json:4:13: error: trials must be a whole number from 1 to 1000000000");
+  expect(with("\"tolerance\": [[", "\"tolerance\": [[1e999, "), "s.json:10:18: error: a number beyond the range of a double");
+  expect("{\"hofa_sweep_shard\": 1, \"model\": " + std::string(100000, '[') + std::string(100000, ']') + "}",
+         "s.json:1:34: error: expected a string");
+  expect(std::string(1000000, '['), "s.json: error: not the records of a hofa sweep shard (hofa sweep --shard K/N --json F)");
+  expect(with("  \"records\"", "  \"record\""), "s.json:11:3: error: a shard has no field 'record'");
+  expect(with("\"shard\": \"1/1\",\n", ""), "s.json: error: the shard has no 'shard'");
+}
+
+// Every string of a shard is one the sweep writes: the model's, outputs' and inputs' names are
+// identifiers, the controllers hofa's, the settings a line of printable ASCII; anything else
+// (a terminal's escape sequence) is refused, and shown with '?' for its control characters.
+TEST_F(Sweep, MergeRefusesShardStringsThatAreNotTheSweeps) {
+  ASSERT_EQ(hofa("sweep " + seed() + " --trials 2 --duration 1 --baseline pid --shard 1/1 --json a.json").status, 0);
+  const std::string genuine = slurp(dir / "a.json");
+  const auto expect = [&](const std::string& from, const std::string& to, const std::string& message) {
+    std::string text = genuine;
+    ASSERT_NE(text.find(from), std::string::npos) << from;
+    hofa_test::write_file(dir / "s.json", text.replace(text.find(from), from.size(), to));
+    const auto run = hofa("sweep merge s.json");
+    EXPECT_EQ(run.status, 1) << to;
+    EXPECT_EQ(run.err, message + "\n") << to;
+    EXPECT_EQ(run.out, "") << to;
+  };
+  expect("\"model\": \"planar_quadrotor\"", "\"model\": \"\\u001b]0;owned\\u0007\"",
+         "s.json:3:12: error: the model name '?]0;owned?' is not an identifier (letters, digits, '_')");
+  expect("[\"hofa\", \"pid\"]", "[\"hofa\", \"pid\\u001b[2J\"]",
+         "s.json:7:18: error: the controllers of a hofa sweep are hofa and at most one of pid and linear");
+  expect("[\"x\", \"z\"]", "[\"x\", \"z\\nplanar_quadrotor: error: forged\"]",
+         "s.json:8:20: error: an output 'z?planar_quadrotor: error: forged' is not an identifier (letters, digits, '_')");
+  expect("\"settings\": \"spec", "\"settings\": \"\\u009b2Jspec",
+         "s.json:6:16: error: a \\u escape beyond ASCII (a shard's strings are ASCII)");
+  expect("\"settings\": \"spec", "\"settings\": \"\x1b[2Jspec", "s.json:6:16: error: a control character in a string (JSON escapes it)");
+  expect("\"settings\": \"spec", "\"settings\": \"\\u001b[2Jspec", "s.json:6:15: error: the settings must be one line of printable ASCII");
+}
+
+// A sweep whose ideal run diverged (the spec's start beyond the divergence limit) has no
+// tolerance: null in its shards, which merge as one sweep into the summary of the run without
+// shards.
+TEST_F(Sweep, ShardsWhoseIdealRunDivergedMerge) {
+  hofa_test::write_file(dir / "far.yaml", hofa_test::seed_with("initial: {x: 0, \"x'\": 0}", "initial: {x: 0, \"x'\": 0, theta: 1e7}"));
+  const std::string common = "far.yaml --trials 4 --duration 1";
+  ASSERT_EQ(hofa("sweep " + common + " --json whole.json").status, 0);
+  for (const char* k : {"1", "2"}) ASSERT_EQ(hofa("sweep " + common + " --shard " + k + "/2 --json " + k + ".json").status, 0);
+  EXPECT_NE(slurp(dir / "1.json").find("\"tolerance\": [[null, null]]"), std::string::npos) << slurp(dir / "1.json");
+  const auto merged = hofa("sweep merge 1.json 2.json --json merged.json");
+  ASSERT_EQ(merged.status, 0) << merged.err;
+  EXPECT_EQ(slurp(dir / "merged.json"), slurp(dir / "whole.json"));
+  EXPECT_NE(slurp(dir / "merged.json").find("\"diverged\": 4"), std::string::npos);
+}
+
+// A shard whose records could pass the 256 MiB that merge reads is refused before its trials
+// run, with the number of shards that would do (a record of the seed with a baseline takes at
+// most 401 bytes: 669,413 trials a shard).
+TEST_F(Sweep, AShardThatMergeCouldNotReadIsRefusedBeforeItRuns) {
+  const auto run = hofa("sweep " + seed() + " --trials 1000000 --baseline pid --duration 1 --shard 1/1 --json big.json");
+  EXPECT_EQ(run.status, 1);
+  EXPECT_NE(run.err.find("error: --shard 1/1 holds 1000000 trials, whose records could pass the 256 MiB a shard may "
+                         "hold (669413 trials): use at least 2 shards\n"),
+            std::string::npos)
+      << run.err;
+  EXPECT_FALSE(fs::exists(dir / "big.json"));
 }
 
 // A trial whose start the spread puts beyond the divergence limit is a trial that diverged, on

@@ -5,23 +5,19 @@
 #include <hofa/output_file.h>
 #include <hofa/sweep_report.h>
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <optional>
 #include <cstring>
 #include <iostream>
-#include <fstream>
-#include <map>
 #include <sstream>
 
 #include "cli/conditions.h"
 #include "cli/law_cache.h"
 #include "cli/sim_command.h"
+#include "cli/sweep_shards.h"
 #include "pipeline/pipeline.h"
 #include "symbolic/code_block.h"
 
@@ -77,20 +73,22 @@ std::string setting(double value) {
 }
 
 // The table: success, divergences and the steady RMS distribution per controller and output.
+// Its names may come from shards (untrusted): shown through printable (error.h).
 std::string sweep_table(const SweepHeader& header, const SweepSummary& summary) {
   std::ostringstream out;
-  out << header.model << ": " << header.trials << " trials (" << header.settings << ")\n";
+  out << printable(header.model) << ": " << header.trials << " trials (" << printable(header.settings) << ")\n";
   char line[256];
   std::snprintf(line, sizeof line, "%-10s %8s %9s", "controller", "success", "diverged");
   out << line;
-  for (const std::string& o : header.outputs) {
+  for (const std::string& name : header.outputs) {
+    const std::string o = printable(name);
     std::snprintf(line, sizeof line, " %12s %12s %12s", (o + " median").c_str(), (o + " p95").c_str(),
                   (o + " max").c_str());
     out << line;
   }
   out << "\n";
   for (const SweepSummary::Controller& c : summary.controllers) {
-    std::snprintf(line, sizeof line, "%-10s %7.1f%% %9ld", c.name.c_str(), 100 * c.success_rate, c.diverged);
+    std::snprintf(line, sizeof line, "%-10s %7.1f%% %9ld", printable(c.name).c_str(), 100 * c.success_rate, c.diverged);
     out << line;
     for (const SweepSummary::Distribution& d : c.steady_rms) {
       std::snprintf(line, sizeof line, " %12.3e %12.3e %12.3e", d.median, d.p95, d.max);
@@ -101,61 +99,17 @@ std::string sweep_table(const SweepHeader& header, const SweepSummary& summary) 
   return out.str();
 }
 
-// A shard's file: a YAML (JSON) map, its fields checked, or an error naming the file.
-struct Shard {
-  SweepHeader header;
-  std::vector<TrialRecord> records;
-};
-
-std::vector<double> numbers(const YAML::Node& node) {
-  std::vector<double> values;
-  for (const YAML::Node& v : node) values.push_back(v.IsNull() ? std::nan("") : v.as<double>());
-  return values;
-}
-
-Shard read_shard(const std::string& path, const std::string& text) {
-  Shard shard;
-  try {
-    const YAML::Node root = YAML::Load(text);
-    if (!root.IsMap() || !root["hofa_sweep_shard"] || root["hofa_sweep_shard"].as<int>() != 1) {
-      throw Error({path, 0, 0}, "not the records of a hofa sweep shard (hofa sweep --shard K/N --json F)");
-    }
-    SweepHeader& h = shard.header;
-    h.model = root["model"].as<std::string>();
-    h.trials = root["trials"].as<long>();
-    h.settings = root["settings"].as<std::string>();
-    h.controllers = root["controllers"].as<std::vector<std::string>>();
-    h.outputs = root["outputs"].as<std::vector<std::string>>();
-    h.inputs = root["inputs"].as<std::vector<std::string>>();
-    for (const YAML::Node& row : root["tolerance"]) h.tolerance.push_back(numbers(row));
-    const bool tolerances_fit = std::all_of(h.tolerance.begin(), h.tolerance.end(),
-                                            [&](const std::vector<double>& row) { return row.size() == h.outputs.size(); });
-    if (h.tolerance.size() != h.controllers.size() || !tolerances_fit) {
-      throw Error({path, 0, 0}, "the tolerance needs a row per controller and an entry per output");
-    }
-    for (const YAML::Node& r : root["records"]) {
-      TrialRecord record;
-      record.trial = r["trial"].as<long>();
-      for (const YAML::Node& o : r["outcomes"]) {
-        RunOutcome outcome;
-        outcome.diverged = o["diverged"].as<bool>();
-        outcome.finite = o["finite"].as<bool>();
-        outcome.steady_rms = numbers(o["steady_rms"]);
-        outcome.saturated_fraction = numbers(o["saturated_fraction"]);
-        if (outcome.steady_rms.size() != h.outputs.size() || outcome.saturated_fraction.size() != h.inputs.size()) {
-          throw Error({path, 0, 0}, "trial " + std::to_string(record.trial) + " has the wrong number of entries");
-        }
-        record.controllers.push_back(std::move(outcome));
-      }
-      if (record.controllers.size() != h.controllers.size()) {
-        throw Error({path, 0, 0}, "trial " + std::to_string(record.trial) + " lacks a controller's outcome");
-      }
-      shard.records.push_back(std::move(record));
-    }
-  } catch (const YAML::Exception& e) {
-    throw Error({path, e.mark.line + 1, e.mark.column + 1}, "not the records of a hofa sweep shard (" + e.msg + ")");
-  }
-  return shard;
+// A shard's records must fit what merge reads (kMaxShardBytes), checked before its trials run.
+void check_shard_size(const SweepHeader& header, const std::string& shard, long trials) {
+  if (max_shard_bytes(header, shard, trials) <= kMaxShardBytes) return;
+  const std::size_t room = kMaxShardBytes - std::min(kMaxShardBytes, max_shard_bytes(header, shard, 0));
+  const std::size_t record = max_shard_bytes(header, shard, 1) - max_shard_bytes(header, shard, 0);
+  const long fit = static_cast<long>(room / record);  // trials a shard can hold
+  const std::string limit = std::to_string(kMaxShardBytes >> 20) + " MiB";
+  if (fit == 0) throw Error({}, "--shard: one trial's records could pass the " + limit + " a shard may hold");
+  throw Error({}, "--shard " + shard + " holds " + std::to_string(trials) + " trials, whose records could pass the " +
+                      limit + " a shard may hold (" + std::to_string(fit) + " trials): use at least " +
+                      std::to_string((header.trials + fit - 1) / fit) + " shards");
 }
 
 void write_results(const SweepHeader& header, const std::vector<TrialRecord>& records, const std::string& json,
@@ -234,7 +188,10 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
 PreparedSweep::~PreparedSweep() = default;
 
 std::pair<long, long> PreparedSweep::trials(const std::string& shard) const {
-  return shard.empty() ? std::pair<long, long>{0, options_.trials} : shard_range(shard, options_.trials);
+  if (shard.empty()) return {0, options_.trials};
+  const auto [first, last] = shard_range(shard, options_.trials);
+  check_shard_size(header_, shard, last - first);
+  return {first, last};
 }
 
 std::vector<TrialRecord> PreparedSweep::run(long first, long last) const {
@@ -269,64 +226,15 @@ int run_sweep(const SweepArguments& arguments) {
   return 0;
 }
 
-namespace {
-
-// The shards (each named for messages) as one sweep: its header and its records in trial order.
-std::pair<SweepHeader, std::vector<TrialRecord>> merged(const std::vector<std::string>& names, std::vector<Shard> read) {
-  if (read.empty()) throw Error({}, "no shard to merge");
-  const SweepHeader& header = read.front().header;
-  std::map<long, TrialRecord> trials;
-  for (std::size_t s = 0; s < read.size(); ++s) {
-    const SweepHeader& h = read[s].header;
-    if (h.model != header.model || h.trials != header.trials || h.settings != header.settings ||
-        h.controllers != header.controllers || h.outputs != header.outputs || h.inputs != header.inputs ||
-        h.tolerance != header.tolerance) {
-      throw Error({names[s], 0, 0}, "a shard of another sweep (its model, trials, settings or tolerance differ from " +
-                                               names.front() + "'s)");
-    }
-    for (TrialRecord& r : read[s].records) {
-      if (r.trial < 0 || r.trial >= header.trials) {
-        throw Error({names[s], 0, 0}, "trial " + std::to_string(r.trial) + " is not one of the sweep's");
-      }
-      if (!trials.emplace(r.trial, std::move(r)).second) {
-        throw Error({names[s], 0, 0}, "trial " + std::to_string(r.trial) + " is in two shards");
-      }
-    }
-  }
-  if (static_cast<long>(trials.size()) != header.trials) {
-    long missing = 0;
-    while (trials.count(missing) != 0) ++missing;
-    throw Error({}, "the shards hold " + std::to_string(trials.size()) + " of the " + std::to_string(header.trials) +
-                        " trials (trial " + std::to_string(missing) + " is missing)");
-  }
-  std::vector<TrialRecord> records;
-  for (auto& [trial, record] : trials) records.push_back(std::move(record));
-  return {read.front().header, std::move(records)};
-}
-
-}  // namespace
-
 int run_sweep_merge(const std::vector<std::string>& shards, const std::string& json, const std::string& plot) {
   check_outputs({&json, &plot}, plot);
   std::vector<Shard> read;
   for (const std::string& path : shards) {  // each read and parsed in turn: the first at fault is reported
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (!in) throw Error({path, 0, 0}, "cannot open the shard's records");
-    read.push_back(read_shard(path, text.str()));
+    read.push_back(parse_shard(path, read_shard_file(path)));
   }
-  const auto [header, records] = merged(shards, std::move(read));
+  const auto [header, records] = merge_shards(shards, std::move(read));
   write_results(header, records, json, plot);
   return 0;
-}
-
-std::string merged_summary_json(const std::vector<std::pair<std::string, std::string>>& shards) {
-  std::vector<std::string> names;
-  std::vector<Shard> read;
-  for (const auto& [name, text] : shards) names.push_back(name), read.push_back(read_shard(name, text));
-  const auto [header, records] = merged(names, std::move(read));
-  return sweep_json(header, summarize(records, header.controllers, header.tolerance));
 }
 
 }  // namespace hofa

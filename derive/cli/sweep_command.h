@@ -17,6 +17,7 @@
 #include <memory>
 #include <utility>
 
+#include "cli/sweep_shards.h"
 #include "pipeline/pipeline.h"
 #include "symbolic/budget.h"
 
@@ -56,7 +57,8 @@ class PreparedSweep {
   PreparedSweep(const PreparedSweep&) = delete;
   PreparedSweep& operator=(const PreparedSweep&) = delete;
 
-  // The trials [first, last) of shard "K/N" ("" for all of them).
+  // The trials [first, last) of shard "K/N" ("" for all of them); a shard whose records could
+  // pass kMaxShardBytes is refused.
   [[nodiscard]] std::pair<long, long> trials(const std::string& shard) const;
   // Those trials' records on the arguments' jobs threads (the same for any).
   [[nodiscard]] std::vector<TrialRecord> run(long first, long last) const;
@@ -76,10 +78,6 @@ class PreparedSweep {
   ControllerFactory make_;
   SweepHeader header_;
 };
-
-// The summary of the whole sweep from its shards' records, (name, text) each: hofa sweep merge's
-// JSON, exactly that of the run without shards. Throws hofa::Error naming the shard at fault.
-[[nodiscard]] std::string merged_summary_json(const std::vector<std::pair<std::string, std::string>>& shards);
 
 // Combines shard records (files written by `hofa sweep --shard K/N --json F`) into the summary
 // of the whole sweep, exactly that of the run without shards: on stdout as a table, as JSON to
