@@ -12,6 +12,7 @@
 #include <hofa/report.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <memory>
@@ -224,7 +225,8 @@ double real(const py::dict& k, const char* key) {
   }
   throw Error({}, std::string(key) + " must be a number, got " + py::repr(value).cast<std::string>());
 }
-long long whole(const py::dict& k, const char* key, long long lowest, long long highest) {
+template <typename Whole>
+Whole whole(const py::dict& k, const char* key, Whole lowest, Whole highest) {
   const py::handle value = k[key];
   const bool integer = !PyBool_Check(value.ptr()) && PyIndex_Check(value.ptr()) != 0;
   const py::int_ number = integer ? py::int_(py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()))) : py::int_(0);
@@ -232,7 +234,11 @@ long long whole(const py::dict& k, const char* key, long long lowest, long long 
     throw Error({}, std::string(key) + " must be a whole number from " + std::to_string(lowest) + " to " +
                         std::to_string(highest) + ", got " + py::repr(value).cast<std::string>());
   }
-  return number.cast<long long>();
+  return number.cast<Whole>();
+}
+// A seed: a whole number from 0 to 2^64 - 1 (the CLI's --seed).
+std::uint64_t seed(const py::dict& k) {
+  return whole<std::uint64_t>(k, "seed", 0, std::numeric_limits<std::uint64_t>::max());
 }
 bool flag(const py::dict& k, const char* key) {
   if (!py::isinstance<py::bool_>(k[key])) throw Error({}, std::string(key) + " must be True or False");
@@ -286,7 +292,7 @@ SimArguments sim_arguments(const CompiledLawObject& law, const py::dict& k) {
   } else if (!noise.is_none()) {
     c.noise.push_back(exact(real(k, "noise")));
   }
-  c.seed = static_cast<std::uint64_t>(whole(k, "seed", 0, std::numeric_limits<long long>::max()));
+  c.seed = seed(k);
   c.delay = real(k, "delay");
   c.disturbance = assignments(k["disturbance"], "disturbance", false);
   c.measure = text(k["measure"], "measure");
@@ -327,7 +333,7 @@ SweepArguments sweep_arguments(const std::string& path, const py::dict& k) {
   a.measure = text(k["measure"], "measure");
   a.observer = flag(k, "observer");
   a.baseline = text(k["baseline"], "baseline");
-  a.seed = static_cast<std::uint64_t>(whole(k, "seed", 0, std::numeric_limits<long long>::max()));
+  a.seed = seed(k);
   a.jobs = static_cast<int>(whole(k, "jobs", 1, 1024));
   if (!k["tolerance"].is_none()) a.tolerance = real(k, "tolerance");
   a.rate = real(k, "rate");

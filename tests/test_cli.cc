@@ -404,3 +404,17 @@ TEST(Cli, RefusesAnUnknownKeyAtTheTopLevel) {
   expect_refused("unknownkey", seed_with("order: 2\n", "order: 2\nordre: 3\n"),
                  "bad.yaml:5:1: error: unknown key 'ordre' at the top level");
 }
+
+// hofa sim's --seed (of the noise) is a whole number below 2^64 in decimal, as hofa sweep's: one
+// past the largest is refused, not saturated to it.
+TEST(Cli, SimRefusesASeedThatIsNotAWholeNumberBelowTwoToThe64) {
+  const fs::path dir = fresh_directory("sim_seed");
+  for (const char* bad : {"18446744073709551616", "-1", "1.5", "1e3", "0x10"}) {
+    const hofa_test::Run run = run_hofa("sim '" + (kSource / "models/planar_quadrotor.yaml").string() + "' --seed " + bad, dir);
+    EXPECT_NE(run.status, 0) << bad;
+    EXPECT_EQ(run.err, std::string("--seed: '") + bad + "' is not a whole number from 0 to 18446744073709551615\n" +
+                           "Run with --help for more information.\n");
+    EXPECT_EQ(run.out, "") << bad;
+  }
+  fs::remove_all(dir);
+}

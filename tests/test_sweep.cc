@@ -293,6 +293,24 @@ TEST_F(Sweep, OptionValuesAreValidated) {
   expect(seed() + " --shard 1/2", "error: --shard writes its trials' records: give --json");
   expect(seed() + " --rate 3 --duration 1.5", "error: --duration times --rate must be a whole number of samples, 2 to 1e7, got 4.5");
   expect("", "error: hofa sweep needs a SPEC (or: hofa sweep merge SHARD...)");
+  // A seed is a whole number below 2^64 in decimal: nothing saturates, nothing is read in octal
+  // or hexadecimal.
+  for (const char* bad : {"18446744073709551616", "99999999999999999999999", "-1", "1.5", "1e3", "0x10", "+1", ""}) {
+    const auto run = hofa("sweep " + seed() + " --seed '" + bad + "'");
+    EXPECT_NE(run.status, 0) << bad;
+    EXPECT_EQ(run.err, std::string("--seed: '") + bad + "' is not a whole number from 0 to 18446744073709551615\n" +
+                           "Run with --help for more information.\n");
+  }
+}
+
+// The largest seed is a seed of its own, and leading zeros are decimal.
+TEST_F(Sweep, SeedsRunToTwoToThe64MinusOne) {
+  const auto largest = hofa("sweep " + seed() + " --trials 1 --duration 1 --seed 018446744073709551615");
+  ASSERT_EQ(largest.status, 0) << largest.err;
+  EXPECT_NE(largest.out.find(", seed 18446744073709551615, "), std::string::npos) << largest.out;
+  const auto ten = hofa("sweep " + seed() + " --trials 1 --duration 1 --seed 010");
+  ASSERT_EQ(ten.status, 0) << ten.err;
+  EXPECT_NE(ten.out.find(", seed 10, "), std::string::npos) << ten.out;
 }
 
 // Through the observer (the aggressive model's, with disturbances on x'' and z'') a sweep of g

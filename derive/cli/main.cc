@@ -3,8 +3,11 @@
 
 #include <algorithm>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <limits>
+#include <string>
 
 #include "cli/derive_command.h"
 #include "cli/mujoco_command.h"
@@ -40,6 +43,22 @@ void derive_or_check(bool derive, const std::string& spec_path, const hofa::Deri
   }
 }
 
+// A seed: a whole number from 0 to 2^64 - 1 in decimal digits, its leading zeros dropped (CLI11
+// would read 0x10 as 16, 010 as 8 and saturate a larger number to 2^64 - 1).
+const CLI::Validator kSeed(
+    [](std::string& text) {
+      const std::string largest = std::to_string(std::numeric_limits<std::uint64_t>::max());
+      const std::size_t digits = text.find_first_not_of('0');
+      const std::string value = digits == std::string::npos ? "0" : text.substr(digits);
+      const bool whole = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+      if (!whole || value.size() > largest.size() || (value.size() == largest.size() && value > largest)) {
+        return "'" + hofa::printable(text) + "' is not a whole number from 0 to " + largest;
+      }
+      text = value;
+      return std::string();
+    },
+    "UINT64");
+
 // `hofa sim` and its options (docs/design.md §4).
 CLI::App* add_sim(CLI::App& app, hofa::SimArguments& a) {
   CLI::App* sim = app.add_subcommand("sim", "derive, compile (cached) and simulate the closed loop; print metrics");
@@ -56,7 +75,7 @@ CLI::App* add_sim(CLI::App& app, hofa::SimArguments& a) {
   sim->add_option("--plant", c.plant,
                   "NAME=VALUE: a plant parameter the law does not know (repeatable); mujoco: fly the spec's MJCF model");
   sim->add_option("--noise", c.noise, "SIGMA or NAME=SIGMA: Gaussian noise on the state the controller reads (repeatable)");
-  sim->add_option("--seed", c.seed, "seed of the noise (default 0)")->check(CLI::NonNegativeNumber);
+  sim->add_option("--seed", c.seed, "seed of the noise (default 0)")->transform(kSeed);
   sim->add_option("--delay", c.delay, "seconds from a sample to its input at the plant (multiple of 1/rate)");
   sim->add_option("--disturbance", c.disturbance,
                   "COORD=EXPR: an acceleration in t added to a coordinate in the plant (repeatable)");
@@ -82,7 +101,7 @@ CLI::App* add_sweep(CLI::App& app, hofa::SweepArguments& a) {
       ->check(CLI::IsMember({"state", "coordinates"}));
   sweep->add_flag("--observer", a.observer, "the controller reads q only, through the spec's observer");
   sweep->add_option("--baseline", a.baseline, "also run a baseline controller")->check(CLI::IsMember({"pid", "linear"}));
-  sweep->add_option("--seed", a.seed, "seed of every draw (default 0)")->check(CLI::NonNegativeNumber);
+  sweep->add_option("--seed", a.seed, "seed of every draw (default 0)")->transform(kSeed);
   sweep->add_option("--jobs", a.jobs, "threads (default 1); the results are the same for any");
   sweep->add_option("--tolerance", a.tolerance, "steady RMS bound of a successful trial (default 10x the ideal run's + 1e-3)");
   sweep->add_option("--shard", a.shard, "K/N: only the K-th of N slices of the trials, records to --json");

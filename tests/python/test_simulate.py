@@ -20,6 +20,8 @@ CASES = {
     "observer": (SEED, ["--observer", "--noise", "1e-4"], dict(observer=True, noise=1e-4)),
     "differences": (SEED, ["--measure", "coordinates", "--duration", "4"], dict(measure="coordinates", duration=4)),
     "continuous": (SEED, ["--continuous"], dict(continuous=True)),
+    "largest_seed": (SEED, ["--noise", "1e-3", "--seed", "18446744073709551615", "--duration", "2"],
+                     dict(noise=1e-3, seed=2 ** 64 - 1, duration=2)),
     "diverged": (MODELS / "planar_quadrotor_aggressive.yaml", ["--rate", "10"], dict(rate=10)),
     "six_dof": (MODELS / "quadrotor_6dof.yaml", ["--duration", "3"], dict(duration=3)),
 }
@@ -83,7 +85,10 @@ def test_bad_options_are_option_errors_naming_the_keyword(seed_law):
             (dict(plant="moon"), 'plant must be a dict of parameter values, or "mujoco"'),
             (dict(disturbance={"x": 0.5}), "a value in disturbance must be text, got 0.5"),
             (dict(measure="coordinate"), "measure must be state or coordinates, got 'coordinate'"),
-            (dict(seed=2 ** 64), "seed must be a whole number from 0 to 9223372036854775807, got 18446744073709551616"),
+            (dict(seed=2 ** 64), "seed must be a whole number from 0 to 18446744073709551615, got 18446744073709551616"),
+            (dict(seed=-1), "seed must be a whole number from 0 to 18446744073709551615, got -1"),
+            (dict(seed=1.5), "seed must be a whole number from 0 to 18446744073709551615, got 1.5"),
+            (dict(seed="7"), "seed must be a whole number from 0 to 18446744073709551615, got '7'"),
             (dict(continuous=1), "continuous must be True or False")]:
         with pytest.raises(hofa.OptionError) as raised:
             hofa.simulate(seed_law, **keywords)

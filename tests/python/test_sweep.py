@@ -38,7 +38,12 @@ def test_the_observer_and_a_tolerance_are_the_clis(tmp_path):
     (dict(mismatch=1), "mismatch must be a fraction in [0, 1)"),
     (dict(noise=True), "noise must be a number, got True"),
     (dict(jobs=0), "jobs must be a whole number from 1 to 1024, got 0"),
-    (dict(seed=-1), "seed must be a whole number from 0 to 9223372036854775807, got -1"),
+    (dict(seed=-1), "seed must be a whole number from 0 to 18446744073709551615, got -1"),
+    (dict(seed=2 ** 64), "seed must be a whole number from 0 to 18446744073709551615, got 18446744073709551616"),
+    (dict(seed=1.5), "seed must be a whole number from 0 to 18446744073709551615, got 1.5"),
+    (dict(seed=1e3), "seed must be a whole number from 0 to 18446744073709551615, got 1000.0"),
+    (dict(seed="1e3"), "seed must be a whole number from 0 to 18446744073709551615, got '1e3'"),
+    (dict(seed=True), "seed must be a whole number from 0 to 18446744073709551615, got True"),
     (dict(baseline="hofa"), "baseline must be pid or linear, got 'hofa'"),
     (dict(measure="x"), "measure must be state or coordinates, got 'x'"),
     (dict(observer="yes"), "observer must be True or False"),
@@ -48,6 +53,14 @@ def test_bad_options_are_option_errors(keywords, message):
     with pytest.raises(hofa.OptionError) as raised:
         hofa.sweep(SEED, **keywords)
     assert raised.value.message == message
+
+
+def test_the_largest_seed_is_the_clis(tmp_path):
+    largest = 2 ** 64 - 1
+    expected = cli_json("sweep", SEED, "--trials", "2", "--noise", "1e-3", "--duration", "1", "--seed", str(largest),
+                        tmp_path=tmp_path)
+    assert hofa.sweep(SEED, trials=2, noise=1e-3, duration=1, seed=largest) == expected
+    assert hofa.sweep(SEED, trials=2, noise=1e-3, duration=1, seed=largest - 1) != expected
 
 
 def test_a_dask_cluster_runs_the_shards_and_merges_the_local_summary(local):
