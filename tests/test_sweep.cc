@@ -243,17 +243,23 @@ TEST_F(Sweep, MergeRefusesShardStringsThatAreNotTheSweeps) {
 
 // A sweep whose ideal run diverged (the spec's start beyond the divergence limit) has no
 // tolerance: null in its shards, which merge as one sweep into the summary of the run without
-// shards.
+// shards, and its plot marks none.
 TEST_F(Sweep, ShardsWhoseIdealRunDivergedMerge) {
   hofa_test::write_file(dir / "far.yaml", hofa_test::seed_with("initial: {x: 0, \"x'\": 0}", "initial: {x: 0, \"x'\": 0, theta: 1e7}"));
   const std::string common = "far.yaml --trials 4 --duration 1";
   ASSERT_EQ(hofa("sweep " + common + " --json whole.json").status, 0);
   for (const char* k : {"1", "2"}) ASSERT_EQ(hofa("sweep " + common + " --shard " + k + "/2 --json " + k + ".json").status, 0);
   EXPECT_NE(slurp(dir / "1.json").find("\"tolerance\": [[null, null]]"), std::string::npos) << slurp(dir / "1.json");
-  const auto merged = hofa("sweep merge 1.json 2.json --json merged.json");
+  const auto merged = hofa("sweep merge 1.json 2.json --json merged.json --plot merged.png");
   ASSERT_EQ(merged.status, 0) << merged.err;
   EXPECT_EQ(slurp(dir / "merged.json"), slurp(dir / "whole.json"));
   EXPECT_NE(slurp(dir / "merged.json").find("\"diverged\": 4"), std::string::npos);
+  EXPECT_EQ(slurp(dir / "merged.png").substr(0, 4), "\x89PNG");  // no tolerance marked
+  // No trial finished: the table shows no distribution, not NaN.
+  EXPECT_NE(merged.out.find("\nhofa           0.0%         4            -            -            -            -"),
+            std::string::npos)
+      << merged.out;
+  EXPECT_EQ(merged.out.find("nan"), std::string::npos) << merged.out;
 }
 
 // A shard whose records could pass the 256 MiB that merge reads is refused before its trials

@@ -72,6 +72,17 @@ std::string setting(double value) {
   return shortest;
 }
 
+// A number of the table: "-" where no trial finished (NaN).
+std::string cell(double value) {
+  char text[32];
+  if (std::isnan(value)) {
+    std::snprintf(text, sizeof text, " %12s", "-");
+  } else {
+    std::snprintf(text, sizeof text, " %12.3e", value);
+  }
+  return text;
+}
+
 // The table: success, divergences and the steady RMS distribution per controller and output.
 // Its names may come from shards (untrusted): shown through printable (error.h).
 std::string sweep_table(const SweepHeader& header, const SweepSummary& summary) {
@@ -90,10 +101,7 @@ std::string sweep_table(const SweepHeader& header, const SweepSummary& summary) 
   for (const SweepSummary::Controller& c : summary.controllers) {
     std::snprintf(line, sizeof line, "%-10s %7.1f%% %9ld", printable(c.name).c_str(), 100 * c.success_rate, c.diverged);
     out << line;
-    for (const SweepSummary::Distribution& d : c.steady_rms) {
-      std::snprintf(line, sizeof line, " %12.3e %12.3e %12.3e", d.median, d.p95, d.max);
-      out << line;
-    }
+    for (const SweepSummary::Distribution& d : c.steady_rms) out << cell(d.median) << cell(d.p95) << cell(d.max);
     out << "\n";
   }
   return out.str();

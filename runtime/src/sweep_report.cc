@@ -1,6 +1,7 @@
 #include "hofa/sweep_report.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "report_text.h"
@@ -95,6 +96,7 @@ void write_sweep_plot(const std::string& path, const SweepHeader& header, const 
     gp << "set title " << gnuplot_string("steady RMS error of " + header.outputs[o]) << " noenhanced\n"
        << "set xlabel " << gnuplot_string("steady RMS of " + header.outputs[o] + " - r") << " noenhanced\nunset arrow\n";
     for (std::size_t c = 0; c < header.controllers.size(); ++c) {
+      if (!std::isfinite(header.tolerance[c][o])) continue;  // the ideal run diverged: no tolerance
       gp << "set arrow from " << header.tolerance[c][o] << ", graph 0 to " << header.tolerance[c][o]
          << ", graph 1 nohead dt 3 " << style(header.controllers[c]) << "\n";
     }
