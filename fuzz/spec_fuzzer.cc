@@ -191,6 +191,10 @@ void check_header(const hofa::Pipeline& pipeline) {
     if (c == '/' && i + 1 < h.size() && h[i + 1] == '/') {
       i = h.find('\n', i);
       if (i == std::string::npos) break;
+    } else if (c == '/' && i + 1 < h.size() && h[i + 1] == '*') {  // the runtime's /* ... */ comments
+      i = h.find("*/", i + 2);
+      if (i == std::string::npos) break;
+      i += 2;
     } else if (c == '"') {
       ++i;
       while (i < h.size() && h[i] != '"') i += (h[i] == '\\') ? 2 : 1;
