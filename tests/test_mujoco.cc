@@ -299,7 +299,7 @@ TEST(Mujoco, WhatASpecCannotHaveIsRefused) {
       {"<joint name=\"pitch\" type=\"hinge\" axis=\"0 1 0\"/>", "<joint name=\"pitch\" type=\"ball\"/>",
        "bad.yaml:30:48: error: 'pitch' is a ball joint (a coordinate is a slide's or a hinge's position, or a part of a free joint)"},
       {"<worldbody>", "<worldbody",
-       "bad.yaml:29:10: error: MuJoCo cannot load the model: XML parse error"},
+       "bad.yaml:29:10: error: MuJoCo cannot load the MJCF model 'planar_quadrotor.xml': XML parse error"},
   };
   for (const auto& c : cases) {
     ASSERT_NE(model.find(c.from), std::string::npos) << c.from;

@@ -25,8 +25,15 @@ namespace {
 // A free joint's parts, in MujocoPlant's order (its position, then the ZYX Euler angles).
 const std::array<std::string, MujocoPlant::kFreeParts> kPartNames{"x", "y", "z", "roll", "pitch", "yaw"};
 
-// The model's names, for a message: "(slide_x, slide_z, pitch)".
-std::string listed(const std::vector<std::string>& names) { return "(" + join(names, ", ") + ")"; }
+// The model's names, for a message: "(slide_x, slide_z, pitch)", each printable.
+std::string listed(const std::vector<std::string>& names) {
+  std::vector<std::string> shown;
+  for (const std::string& name : names) shown.push_back(printable(name));
+  return "(" + join(shown, ", ") + ")";
+}
+
+// A name of the MJCF model (a joint's, an actuator's, its file's) for a message.
+std::string quoted(const std::string& name) { return "'" + printable(name) + "'"; }
 
 // A name of the model, or hofa::Error at `name` listing the model's.
 int find_named(const std::vector<std::string>& names, const Text& name, const std::string& kind, const std::string& file) {
@@ -88,7 +95,7 @@ MujocoPlant::Mixer mixer(const Pipeline& pipeline, const Spec::Mujoco& m, const 
     controls[static_cast<std::size_t>(i)] = compiled(e, variables, a.control.where, "a control");
   }
   for (std::size_t i = 0; i < actuators.size(); ++i) {
-    if (!controls[i]) throw Error(m.actuators_where, "the actuator '" + actuators[i] + "' of " + file + " has no control");
+    if (!controls[i]) throw Error(m.actuators_where, "the actuator " + quoted(actuators[i]) + " of " + file + " has no control");
   }
   const std::size_t size = 2 * model.coordinate_names.size(), inputs = model.input_names.size();
   return [quantities, controls, size, inputs](const double* state, const double* u, double* ctrl) {
@@ -141,7 +148,7 @@ std::string described(const Law& law, const Eigen::VectorXd& state, const Eigen:
 
 }  // namespace
 
-std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline) {
+std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline, const BudgetLimits& limits) {
   const Spec& spec = pipeline.spec;
   if (!spec.mujoco) throw Error({spec.path, 0, 0}, "--plant mujoco needs the spec's mujoco section (docs/spec.md)");
   const Spec::Mujoco& m = *spec.mujoco;
@@ -153,23 +160,28 @@ std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline) {
   if (file.is_absolute()) throw Error(m.model.where, "the model's file must be relative to the spec's directory");
   const std::filesystem::path path = std::filesystem::path(spec.path).parent_path() / file;
   std::error_code ignored;
-  if (!std::filesystem::is_regular_file(path, ignored)) throw Error(m.model.where, "cannot open the MJCF model " + path.string());
+  const std::string file_name = printable(m.model.text);
+  if (!std::filesystem::is_regular_file(path, ignored)) {
+    throw Error(m.model.where, "cannot open the MJCF model " + printable(path.string()));
+  }
   std::shared_ptr<MujocoPlant> plant;
   try {
-    plant = std::make_shared<MujocoPlant>(path.string());
+    MjcfLimits bounds;
+    bounds.seconds = limits.seconds;
+    plant = std::make_shared<MujocoPlant>(path.string(), bounds);
   } catch (const Error& e) {
     throw Error(m.model.where, e.message());
   }
-  if (!plant->warnings().empty()) std::cerr << "hofa: MuJoCo on " << m.model.text << ": " << plant->warnings() << "\n";
+  if (!plant->warnings().empty()) std::cerr << "hofa: MuJoCo on " << file_name << ": " << printable(plant->warnings()) << "\n";
   if (const std::string what = plant->unsupported(); !what.empty()) {
-    throw Error(m.model.where, m.model.text + " has " + what + ", which a spec's dynamics cannot have");
+    throw Error(m.model.where, file_name + " has " + printable(what) + ", which a spec's dynamics cannot have");
   }
   const std::vector<std::string> joints = plant->joints();
   std::vector<MujocoPlant::Coordinate> coordinates(pipeline.model.coordinate_names.size());
   std::vector<int> used(joints.size(), 0);  // the parts mapped of each joint, a bit each
   std::vector<SourceLocation> first(joints.size());  // each joint's first mapping
   for (const Spec::Mujoco::Coordinate& c : m.coordinates) {
-    const int joint = find_named(joints, c.joint, "a joint", m.model.text);
+    const int joint = find_named(joints, c.joint, "a joint", file_name);
     const MujocoPlant::Coordinate mapped = coordinate(pipeline, *plant, c, joint);
     int& bits = used[static_cast<std::size_t>(joint)];
     if (bits == 0) first[static_cast<std::size_t>(joint)] = c.joint.where;
@@ -191,24 +203,42 @@ std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline) {
       for (int p = 0; p < MujocoPlant::kFreeParts; ++p) {
         if ((used[j] & (1 << p)) == 0) missing.push_back(kPartNames[static_cast<std::size_t>(p)]);
       }
-      throw Error(first[j], "the free joint '" + joints[j] + "' of " + m.model.text + " needs all six parts mapped (missing: " +
+      throw Error(first[j], "the free joint " + quoted(joints[j]) + " of " + file_name + " needs all six parts mapped (missing: " +
                                 join(missing, ", ") + ")");
     }
     if (kind == MujocoPlant::JointKind::kBall) {
-      throw Error(m.where, "'" + joints[j] + "' of " + m.model.text + " is a ball joint, which hofa does not map (a spec "
+      throw Error(m.where, quoted(joints[j]) + " of " + file_name + " is a ball joint, which hofa does not map (a spec "
                            "names its angles: give the body hinges or a free joint)");
     }
   }
   if (plant->degrees_of_freedom() != static_cast<int>(coordinates.size())) {
     std::vector<std::string> unmapped;
     for (std::size_t j = 0; j < joints.size(); ++j)
-      if (used[j] == 0) unmapped.push_back(joints[j]);
-    throw Error(m.where, m.model.text + " has " + std::to_string(plant->degrees_of_freedom()) +
+      if (used[j] == 0) unmapped.push_back(printable(joints[j]));
+    throw Error(m.where, file_name + " has " + std::to_string(plant->degrees_of_freedom()) +
                              " degrees of freedom, the spec " + std::to_string(coordinates.size()) +
                              " coordinates (unmapped joints: " + join(unmapped, ", ") + ")");
   }
-  plant->map(std::move(coordinates), mixer(pipeline, m, plant->actuators(), m.model.text));
+  plant->map(std::move(coordinates), mixer(pipeline, m, plant->actuators(), file_name));
   return plant;
+}
+
+void check_flight_steps(const Pipeline& pipeline, const MujocoPlant& plant, double rate, double duration) {
+  const Spec::Mujoco& m = *pipeline.spec.mujoco;
+  int steps = 0;
+  try {
+    steps = plant.steps_per_sample(1 / rate);
+  } catch (const Error& e) {
+    throw Error(m.model.where, e.message());
+  }
+  const double total = std::ceil(duration * rate - 1e-9) * steps;
+  if (total > kMaxStepsPerFlight) {
+    std::ostringstream text;
+    text << "the MJCF model's timestep (" << plant.timestep() << " s) asks for " << total << " MuJoCo steps a run of "
+         << duration << " s at " << rate << " Hz (" << steps << " a sample), more than " << kMaxStepsPerFlight
+         << " (a larger timestep, or a lower --rate)";
+    throw Error(m.model.where, text.str());
+  }
 }
 
 MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& plant, const Law& law,
@@ -240,7 +270,7 @@ MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& pla
       const auto& actuators = pipeline.spec.mujoco->actuators;
       const auto mapped = std::find_if(actuators.begin(), actuators.end(),
                                        [&](const Spec::Mujoco::Actuator& a) { return a.name.text == actuator; });
-      throw Error(mapped->control.where, "the control of '" + actuator + "' is not finite at " + described(law, state, input));
+      throw Error(mapped->control.where, "the control of " + quoted(actuator) + " is not finite at " + described(law, state, input));
     }
     for (int i = 0; i < n; ++i) {
       const double spec = derivative[n + i], difference = std::abs(spec - mujoco[i]) / std::max(1.0, std::abs(mujoco[i]));
@@ -263,7 +293,7 @@ MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& pla
          << " (relative difference " << worst << ", at most 1e-6) at " << at;
     throw Error(mapped->coordinate.where, text.str());
   }
-  text << law.model() << " against the MJCF model " << m.model.text << " at 1000 random states and inputs: largest "
+  text << law.model() << " against the MJCF model " << printable(m.model.text) << " at 1000 random states and inputs: largest "
        << "relative difference " << worst << " (" << name << " at " << at << "), within 1e-6\n";
   MujocoComparison result{worst, name, {}, {}, text.str()};
   result.state.assign(worst_state.data(), worst_state.data() + worst_state.size());
@@ -273,7 +303,7 @@ MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& pla
 
 MujocoComparison check_against_mujoco(const std::string& spec_path, const BudgetLimits& limits) {
   const Pipeline pipeline = watched_pipeline(spec_path, law_options(), limits);
-  const std::shared_ptr<MujocoPlant> plant = mujoco_plant(pipeline);  // checked before the law is compiled
+  const std::shared_ptr<MujocoPlant> plant = mujoco_plant(pipeline, limits);  // checked before the law is compiled
   const LoopSettings settings = spec_settings(pipeline, detail::kDefaultGuardMargin);
   const Law law = load_law(pipeline);
   return check_against_mujoco(pipeline, *plant, law, settings);

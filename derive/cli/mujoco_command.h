@@ -20,8 +20,17 @@ namespace hofa {
 // actuator the model lacks (listing the model's), a ball joint, a free joint without its part or
 // with a part missing, a degree of freedom or an actuator left unmapped, a quantity or a control
 // that is not an expression of the state, inputs, parameters, constants and quantities above.
-// MuJoCo's compiler warnings go to stderr.
-[[nodiscard]] std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline);
+// MuJoCo's compiler warnings go to stderr. The model is loaded within MjcfLimits
+// (mujoco_plant.h), its time the derivation's `limits.seconds` (--time-limit), and so are the
+// flights in it.
+[[nodiscard]] std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline, const BudgetLimits& limits);
+
+// MuJoCo steps a flight may take: at most MujocoPlant::kMaxStepsPerSample a sample, and
+// kMaxStepsPerFlight in all (1e8, some minutes of MuJoCo's RK4 on a small model).
+inline constexpr double kMaxStepsPerFlight = 1e8;
+// hofa::Error at the spec's `model` naming the MJCF model's timestep where a run of `duration`
+// seconds at `rate` Hz passes either.
+void check_flight_steps(const Pipeline& pipeline, const MujocoPlant& plant, double rate, double duration);
 
 // `hofa check --plant mujoco`: q'' = f + B u of the law (plant) against MuJoCo's forward
 // dynamics at 1000 random states (every entry within [-1, 1]) and inputs (the exact law's there,

@@ -216,9 +216,10 @@ SimulationSetup simulation_setup(const Pipeline& pipeline, const SimArguments& a
   if (arguments.mujoco && (options.effects.plant_parameters.size() != 0 || options.effects.disturbance)) {
     throw Error({}, "--plant mujoco has the MJCF model's own parameters and no added disturbance: drop --plant NAME=VALUE and --disturbance");
   }
-  if (arguments.mujoco) {  // the model loaded and its mapping checked before anything is compiled
-    options.plant = mujoco_plant(pipeline);
-    (void)options.plant->description(1 / options.rate);  // its steps a sample, checked
+  if (arguments.mujoco) {  // the model loaded, its mapping and its steps checked before anything is compiled
+    const std::shared_ptr<MujocoPlant> plant = mujoco_plant(pipeline, arguments.limits);
+    check_flight_steps(pipeline, *plant, options.rate, options.duration);
+    options.plant = plant;
   }
   setup.start = initial_state(pipeline);
   setup.settings = spec_settings(pipeline, arguments.guard_margin);
@@ -243,7 +244,7 @@ RunReport simulate_controllers(const Pipeline& pipeline, const Law& law, const S
   if (options.plant) {
     report.plant = "mujoco";
     std::ostringstream mode;
-    mode << "sampled at " << options.rate << " Hz (zero-order hold, the MJCF model " << pipeline.spec.mujoco->model.text
+    mode << "sampled at " << options.rate << " Hz (zero-order hold, the MJCF model " << printable(pipeline.spec.mujoco->model.text)
          << " by " << options.plant->description(1 / options.rate) << ")";
     report.mode = mode.str();
   }

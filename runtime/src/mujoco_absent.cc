@@ -6,7 +6,7 @@ namespace hofa {
 
 struct MujocoPlant::Model {};
 
-MujocoPlant::MujocoPlant(const std::string& path) {
+MujocoPlant::MujocoPlant(const std::string& path, const MjcfLimits&) {
   throw Error({path, 0, 0}, "this hofa was built without MuJoCo: install libmujoco-dev (scripts/setup.sh does) and build again");
 }
 MujocoPlant::~MujocoPlant() = default;
@@ -19,6 +19,7 @@ const std::string& MujocoPlant::warnings() const {
   return none;
 }
 std::string MujocoPlant::unsupported() const { return {}; }
+double MujocoPlant::timestep() const { return 0; }
 int MujocoPlant::steps_per_sample(double) const { return 0; }
 void MujocoPlant::map(std::vector<Coordinate>, Mixer) {}
 bool MujocoPlant::accelerations(const double*, const double*, double*) { return false; }

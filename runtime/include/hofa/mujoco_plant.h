@@ -12,6 +12,7 @@
 // the first plant replaces them (errors become hofa::Error, warnings are read from the counters).
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <string>
@@ -21,10 +22,30 @@
 
 namespace hofa {
 
+// What an MJCF model may cost (SECURITY.md, "An MJCF model"): an MJCF bundle is untrusted. hofa
+// reads its files first (the model, its includes and assets: regular files of bounded size,
+// the includes and the nesting bounded, the height fields' and textures' sizes bounded, an OBJ
+// mesh's faces within its vertices); then MuJoCo parses and compiles it in a child process under
+// the time and memory limits, which sends the compiled model back. A crash, a hang or a
+// gigabyte in MuJoCo's loader ends the child, not hofa. The flights in MuJoCo share the time
+// limit too.
+struct MjcfLimits {
+  double seconds = 60;              // the load's wall time; and the flights' time in MuJoCo
+  std::size_t megabytes = 1024;     // the load's memory (beyond what the process had)
+  std::size_t file_megabytes = 64;  // each file of the model
+  int include_files = 100;          // <include>s in all
+  int include_depth = 10;           // files included in included files
+  int element_depth = 100;          // elements nested in one another, across the includes
+  double cells = 1e7;               // a height field's rows x columns, a texture's pixels
+  bool read_files_first = true;     // hofa's reading of the files (false: MuJoCo's alone, in the child)
+};
+
 class MujocoPlant final : public ExternalPlant {
  public:
-  // Loads the MJCF file; throws hofa::Error naming it with MuJoCo's message.
-  explicit MujocoPlant(const std::string& path);
+  // Loads the MJCF file within `limits`; throws hofa::Error naming it and the bound it passed,
+  // or with MuJoCo's message, or saying how the load in the child ended (a crash by a signal,
+  // past the time or the memory).
+  explicit MujocoPlant(const std::string& path, const MjcfLimits& limits = {});
   ~MujocoPlant() override;
   MujocoPlant(const MujocoPlant&) = delete;
   MujocoPlant& operator=(const MujocoPlant&) = delete;
@@ -43,8 +64,10 @@ class MujocoPlant final : public ExternalPlant {
   // tendons, dry friction, activation dynamics, actuators MuJoCo clamps, a time step that is not
   // positive), in words, or "". Contacts are refused where they occur (advance, accelerations).
   [[nodiscard]] std::string unsupported() const;
-  // MuJoCo steps a sample of h seconds: the least n with h / n no longer than the model's step;
-  // hofa::Error past 1e5.
+  // MuJoCo steps a sample of h seconds: the least n with h / n no longer than the model's
+  // timestep; hofa::Error naming the timestep past kMaxStepsPerSample.
+  static constexpr int kMaxStepsPerSample = 10000;
+  [[nodiscard]] double timestep() const;  // the model's own
   [[nodiscard]] int steps_per_sample(double h) const;
 
   // The parts of a free joint, in qpos order: x, y, z, then the ZYX angles roll, pitch, yaw.
@@ -67,7 +90,8 @@ class MujocoPlant final : public ExternalPlant {
   // The actuator whose control was not finite in the last call that found one, or -1.
   [[nodiscard]] int bad_control() const;
   // ExternalPlant: MuJoCo's RK4 over h with the controls of u held, in steps_per_sample(h)
-  // steps; a state or control gone bad is returned as NaN (the loop's divergence).
+  // steps; a state or control gone bad is returned as NaN (the loop's divergence). Throws
+  // hofa::Error once the plant's flights have spent more than the limits' seconds in MuJoCo.
   void advance(const double* input, double h, double* state) override;
   [[nodiscard]] std::string description(double h) const override;
 
