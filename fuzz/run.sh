@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer target (Debian clang, -fsanitize=fuzzer,address,undefined) and runs it
-# for SECONDS (default 600) on the committed corpus; findings go to fuzz/findings/.
-# A crash found becomes a regression test in tests/test_mutations.cc or tests/test_cli.cc.
+# Builds a libFuzzer target (Debian clang, -fsanitize=fuzzer,address,undefined) and runs it
+# for SECONDS (default 600) on its committed corpus; findings go to fuzz/findings/.
+# A crash found becomes a regression test in tests/test_mutations.cc or tests/test_cli.cc
+# (spec), tests/test_mjcf_bounds.cc (mjcf).
+#   FUZZ_TARGET   spec (default: fuzz/spec_fuzzer.cc on fuzz/corpus/, with fuzz/spec.dict) or
+#                 mjcf (fuzz/mjcf_fuzzer.cc on fuzz/corpus_mjcf/, with fuzz/mjcf.dict: bytes as
+#                 a spec's MJCF model)
 #   FUZZ_JOBS     parallel compiles (default 2)
 #   FUZZ_BUILD=0  skip the build and only run
 #   extra arguments after SECONDS go to the fuzzer (e.g. -seed=1)
@@ -12,11 +16,25 @@ shift || true
 command -v clang++ >/dev/null || { echo "fuzz: needs clang (apt-get install -y clang)" >&2; exit 1; }
 [ -f build/derive/version.h ] || { echo "fuzz: build/derive/version.h is missing (run scripts/setup.sh)" >&2; exit 1; }
 out=build/fuzz
-mkdir -p "$out" fuzz/findings "$out/corpus"
+target=${FUZZ_TARGET:-spec}
+corpus=fuzz/corpus
+options=()
+extra_sources=()
+libraries=()
+case "$target" in
+  spec) options=(-dict=fuzz/spec.dict) ;;
+  mjcf)
+    corpus=fuzz/corpus_mjcf
+    options=(-dict=fuzz/mjcf.dict)
+    extra_sources=(runtime/src/mujoco_plant.cc runtime/src/mjcf_bundle.cc derive/cli/mujoco_mapping.cc)
+    libraries=(-lmujoco) ;;
+  *) echo "fuzz: FUZZ_TARGET is spec or mjcf, not '$target'" >&2; exit 1 ;;
+esac
+mkdir -p "$out" fuzz/findings "$out/corpus_$target"
 
 # The stages of derive/ up to the pipeline (docs/architecture.md); not cli/ (`hofa sim`: the
 # compiler, the cache, OpenSSL, the runtime).
-sources=$(ls derive/{symbolic,spec,model,method,codegen,report,pipeline}/*.cc)
+sources="$(ls derive/{symbolic,spec,model,method,codegen,report,pipeline}/*.cc) ${extra_sources[*]}"
 flags=(-std=c++17 -O1 -g -fno-sanitize-recover=undefined -Iderive -Ibuild/derive -Iruntime/include -isystem /usr/include/eigen3)
 
 if [ "${FUZZ_BUILD:-1}" != 0 ]; then
@@ -24,7 +42,7 @@ if [ "${FUZZ_BUILD:-1}" != 0 ]; then
     o="$out/$(basename "${s%.cc}").o"
     # Rebuild only what changed (its source or any header newer than the object).
     if [ -f "$o" ] && [ ! "$s" -nt "$o" ] &&
-      [ -z "$(find derive runtime/include build/derive -name '*.h' -newer "$o" | head -1)" ]; then
+      [ -z "$(find derive runtime build/derive -name '*.h' -newer "$o" | head -1)" ]; then
       continue
     fi
     echo "$s"
@@ -32,11 +50,11 @@ if [ "${FUZZ_BUILD:-1}" != 0 ]; then
     'o='"$out"'/$(basename {} .cc).o; clang++ "$@" -fsanitize=fuzzer-no-link,address,undefined -c {} -o "$o"' sh "${flags[@]}"
   objects=()
   for s in $sources; do objects+=("$out/$(basename "${s%.cc}").o"); done
-  clang++ "${flags[@]}" -fsanitize=fuzzer,address,undefined fuzz/spec_fuzzer.cc "${objects[@]}" \
-    -lyaml-cpp -lginac -lcln -o "$out/spec_fuzzer"
+  clang++ "${flags[@]}" -fsanitize=fuzzer,address,undefined "fuzz/${target}_fuzzer.cc" "${objects[@]}" \
+    -lyaml-cpp -lginac -lcln "${libraries[@]}" -o "$out/${target}_fuzzer"
 fi
-cp fuzz/corpus/* "$out/corpus/"
+cp "$corpus"/* "$out/corpus_$target/"
 # CLN's static tables outlive the process by design; they are not findings.
 export LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp:print_suppressions=0
-"$out/spec_fuzzer" "$out/corpus" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=4096 -max_len=4096 \
-  -artifact_prefix=fuzz/findings/ -print_final_stats=1 -dict=fuzz/spec.dict "$@"
+"$out/${target}_fuzzer" "$out/corpus_$target" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=4096 -max_len=4096 \
+  -artifact_prefix=fuzz/findings/ -print_final_stats=1 "${options[@]}" "$@"

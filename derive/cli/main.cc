@@ -147,7 +147,9 @@ int main(int argc, char** argv) {
   // The derivation budget (budget.h), the same flags on every subcommand that derives.
   hofa::BudgetLimits limits;
   for (CLI::App* command : {derive, check, sim, sweep}) {
-    command->add_option("--time-limit", limits.seconds, "seconds the derivation may take (default 60)")
+    command->add_option("--time-limit", limits.seconds,
+                        "seconds the derivation may take; with --plant mujoco also the MJCF model's load, and the "
+                        "flights in MuJoCo (default 60)")
         ->check(CLI::PositiveNumber);
     command->add_option("--size-limit", limits.nodes, "nodes an expression of the derivation may have (default 200000)")
         ->check(CLI::PositiveNumber);

@@ -48,27 +48,23 @@ const char* kind_of(mode_t mode) {
 class BundleFile {
  public:
   BundleFile(const std::string& model, const std::string& name, const char* what, const MjcfLimits& limits)
-      : model_(model), name_(name), what_(what) {
-    fd_ = ::open(name.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
-    if (fd_ < 0) fail(std::string("cannot be opened (") + std::strerror(errno) + ")");
+      : model_(model), name_(name), what_(what), fd_(::open(name.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC)) {
+    if (fd_.fd < 0) fail(std::string("cannot be opened (") + std::strerror(errno) + ")");
     struct stat status {};
-    if (::fstat(fd_, &status) != 0) fail(std::string("cannot be read (") + std::strerror(errno) + ")");
+    if (::fstat(fd_.fd, &status) != 0) fail(std::string("cannot be read (") + std::strerror(errno) + ")");
     if (!S_ISREG(status.st_mode)) fail(std::string("is ") + kind_of(status.st_mode) + ", not a regular file");
     size_ = static_cast<std::size_t>(status.st_size);
     if (size_ > limits.file_megabytes << 20) {
       fail("is larger than " + std::to_string(limits.file_megabytes) + " MiB");
     }
   }
-  ~BundleFile() { ::close(fd_); }
-  BundleFile(const BundleFile&) = delete;
-  BundleFile& operator=(const BundleFile&) = delete;
 
   // Its first `count` bytes at most (all of it by default).
   [[nodiscard]] std::string read(std::size_t count = SIZE_MAX) const {
     std::string text(std::min(count, size_), '\0');
     std::size_t done = 0;
     while (done < text.size()) {
-      const ssize_t n = ::pread(fd_, &text[done], text.size() - done, static_cast<off_t>(done));
+      const ssize_t n = ::pread(fd_.fd, &text[done], text.size() - done, static_cast<off_t>(done));
       if (n < 0 && errno == EINTR) continue;
       if (n <= 0) break;  // the file shrank: what it has
       done += static_cast<std::size_t>(n);
@@ -83,9 +79,18 @@ class BundleFile {
   }
 
  private:
+  struct Descriptor {
+    int fd;
+    explicit Descriptor(int f) : fd(f) {}
+    ~Descriptor() {
+      if (fd >= 0) ::close(fd);
+    }
+    Descriptor(const Descriptor&) = delete;
+    Descriptor& operator=(const Descriptor&) = delete;
+  };
   std::string model_, name_;
   const char* what_;
-  int fd_ = -1;
+  Descriptor fd_;  // closed however the constructor ends
   std::size_t size_ = 0;
 };
 

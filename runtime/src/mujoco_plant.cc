@@ -156,7 +156,7 @@ bool is_out_of_memory(const char* message) { return std::strstr(message, "alloca
     guarded(path, "to allocate its data", [&] { mj_deleteData(mj_makeData(model)); });
   } catch (const std::bad_alloc&) {
     report(fd, ChildReport::kOutOfMemory, "");
-  } catch (const Error& e) {
+  } catch (const Error&) {  // guarded's: MuJoCo's mju_error
     report(fd, is_out_of_memory(guard_message) ? ChildReport::kOutOfMemory : ChildReport::kRefused, one_line(guard_message));
   } catch (...) {
     report(fd, ChildReport::kRefused, "an exception in MuJoCo's loader");

@@ -24,9 +24,10 @@ usage() {
 HOFA_GIVEN=$1
 SOURCE_DIR=$2
 SEED_SPEC=$SOURCE_DIR/models/planar_quadrotor.yaml
+SEED_MJCF=$SOURCE_DIR/models/planar_quadrotor.xml
 SEED_HEADER=$SOURCE_DIR/generated/planar_quadrotor/planar_quadrotor.h
 [[ -x $HOFA_GIVEN ]] || { echo "$0: $HOFA_GIVEN is not an executable" >&2; exit 2; }
-for f in "$SEED_SPEC" "$SEED_HEADER"; do
+for f in "$SEED_SPEC" "$SEED_MJCF" "$SEED_HEADER"; do
   [[ -r $f ]] || { echo "$0: cannot read $f" >&2; exit 2; }
 done
 STARTED=$(date +%s.%N)
@@ -59,6 +60,8 @@ SPEC=$WORK/spec/planar_quadrotor.yaml
 COMMITTED_HEADER=$WORK/spec/planar_quadrotor.h
 install -m 0755 "$HOFA_GIVEN" "$BIN"
 install -m 0644 "$SEED_SPEC" "$SPEC"
+MJCF=$WORK/spec/planar_quadrotor.xml
+install -m 0644 "$SEED_MJCF" "$MJCF"
 install -m 0644 "$SEED_HEADER" "$COMMITTED_HEADER"
 
 # A compiler that takes its time, so that concurrent runs overlap for certain.
@@ -738,6 +741,41 @@ check_derive_killed() {
 }
 
 # ---------------------------------------------------------------------------------------------
+# 9. An MJCF bundle's devices, FIFOs and include chains end in an error, never a hang or a crash.
+
+# mjcf_bundle ROLE NAME EDIT: a directory of ROLE's with the seed's spec and its MJCF model with
+# the sed expression EDIT applied; its path in BUNDLE.
+mjcf_bundle() {
+  BUNDLE=${DIR[$1]}/mjcf-$2
+  as "$1" mkdir "$BUNDLE"
+  as "$1" cp "$SPEC" "$BUNDLE/bad.yaml"
+  as "$1" sh -c 'sed "$1" "$2" >"$3"' sh "$3" "$MJCF" "$BUNDLE/planar_quadrotor.xml"
+}
+
+check_mjcf() {
+  local role=$1
+  local mesh='s|<worldbody>|<asset><mesh name="m" file="m.obj"/></asset><worldbody>|'
+  mjcf_bundle "$role" zero "$mesh"
+  as "$role" ln -s /dev/zero "$BUNDLE/m.obj"
+  CWD=$BUNDLE run_hofa "$role" check bad.yaml --plant mujoco
+  check "$role: an MJCF mesh that is a link to /dev/zero is refused" exit_is 1 \
+    --and stderr_has "the mesh 'm.obj' of the MJCF model 'planar_quadrotor.xml' is a character device, not a regular file"
+
+  mjcf_bundle "$role" fifo "$mesh"
+  as "$role" mkfifo -m 0600 "$BUNDLE/m.obj"
+  CWD=$BUNDLE run_hofa "$role" check bad.yaml --plant mujoco
+  check "$role: an MJCF mesh that is a FIFO is refused without blocking" exit_is 1 \
+    --and stderr_has "the mesh 'm.obj' of the MJCF model 'planar_quadrotor.xml' is a FIFO, not a regular file"
+
+  mjcf_bundle "$role" includes 's|<worldbody>|<include file="i1.xml"/><worldbody>|'
+  as "$role" sh -c 'for k in $(seq 4999); do echo "<mujoco><include file=\"i$((k + 1)).xml\"/></mujoco>" >"$1/i$k.xml"; done
+    echo "<mujoco/>" >"$1/i5000.xml"' sh "$BUNDLE"
+  CWD=$BUNDLE run_hofa "$role" check bad.yaml --plant mujoco
+  check "$role: a chain of 5000 MJCF includes is refused, hofa does not crash" exit_is 1 \
+    --and stderr_has "includes 'i11.xml' more than 10 files deep"
+}
+
+# ---------------------------------------------------------------------------------------------
 
 if ((!IS_ROOT)); then
   echo "# not run as root: the checks run as $(id -un) only; the root-only parts are skipped"
@@ -757,6 +795,7 @@ for role in "${ROLES[@]}"; do
   check_full_disk "$role"
   check_special_files "$role"
   check_derive_killed "$role"
+  check_mjcf "$role"
 done
 
 awk -v start="$STARTED" -v end="$(date +%s.%N)" 'BEGIN { printf "# wall time: %.1f s\n", end - start }'
