@@ -156,3 +156,28 @@ def test_a_check_against_mujoco_that_fails_is_the_clis_error(tmp_path):
     with pytest.raises(hofa.OptionError) as refused:
         hofa.check(SEED, plant="own")
     assert refused.value.message == "plant must be None or \"mujoco\", got 'own'"
+
+
+@pytest.mark.skipif(not hofa.has_mujoco, reason="a build without libmujoco-dev (tested above)")
+def test_a_hostile_mjcf_bundle_is_an_error_in_this_process(tmp_path):
+    # A chain of 5000 includes (MuJoCo's loader overflows its stack on it) and a mesh that is
+    # /dev/zero: each a SpecError at the model's entry, and this process goes on.
+    model = (MODELS / "planar_quadrotor.xml").read_text()
+    (tmp_path / "bad.yaml").write_text(SEED.read_text())
+    (tmp_path / "planar_quadrotor.xml").write_text(model.replace("<worldbody>", '<include file="i1.xml"/><worldbody>'))
+    for k in range(1, 5001):
+        (tmp_path / f"i{k}.xml").write_text(f'<mujoco><include file="i{k + 1}.xml"/></mujoco>' if k < 5000 else "<mujoco/>")
+    with pytest.raises(hofa.SpecError) as raised:
+        hofa.check(tmp_path / "bad.yaml", plant="mujoco")
+    assert (raised.value.line, raised.value.column) == (29, 10)
+    assert raised.value.message == (f"the include '{tmp_path}/i10.xml' of the MJCF model '{tmp_path}/planar_quadrotor.xml' "
+                                    "includes 'i11.xml' more than 10 files deep (an include in an included file counts one "
+                                    "deeper)")
+    (tmp_path / "planar_quadrotor.xml").write_text(
+        model.replace("<worldbody>", '<asset><mesh name="m" file="m.obj"/></asset><worldbody>'))
+    (tmp_path / "m.obj").symlink_to("/dev/zero")
+    with pytest.raises(hofa.SpecError) as raised:
+        hofa.check(tmp_path / "bad.yaml", plant="mujoco")
+    assert raised.value.message == (f"the mesh '{tmp_path}/m.obj' of the MJCF model '{tmp_path}/planar_quadrotor.xml' is "
+                                    "a character device, not a regular file")
+    assert hofa.check(SEED, plant="mujoco")["largest_relative_difference"] < 1e-10
