@@ -144,6 +144,11 @@ TEST(MjcfBounds, DevicesAndFifosAreRefusedWithoutBlocking) {
   fs::create_symlink("/dev/zero", dir / "m.obj");
   refused(dir, "bad.yaml:29:10: error: the mesh 'm.obj' of the MJCF model 'planar_quadrotor.xml' is a character device, "
                "not a regular file\n");
+  // The file's name with character references, as tinyxml2 decodes them for MuJoCo.
+  write_file(dir / "planar_quadrotor.xml", replaced(kMeshed, "file=\"m.obj\"", "file=\"&#109;&#x2e;obj\""));
+  refused(dir, "bad.yaml:29:10: error: the mesh 'm.obj' of the MJCF model 'planar_quadrotor.xml' is a character device, "
+               "not a regular file\n");
+  write_file(dir / "planar_quadrotor.xml", kMeshed);
   fs::remove(dir / "m.obj");
   ASSERT_EQ(::mkfifo((dir / "m.obj").c_str(), 0600), 0);
   refused(dir, "bad.yaml:29:10: error: the mesh 'm.obj' of the MJCF model 'planar_quadrotor.xml' is a FIFO, not a regular file\n");

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -109,8 +110,21 @@ struct Element {
   }
 };
 
-// &lt; &gt; &amp; &quot; &apos; and &#N; &#xN; decoded (UTF-8), others kept.
+// A character reference's code point in UTF-8.
+void append_utf8(std::string& text, unsigned long code) {
+  if (code < 0x80) {
+    text += static_cast<char>(code);
+    return;
+  }
+  const int continuation = code < 0x800 ? 1 : code < 0x10000 ? 2 : 3;
+  text += static_cast<char>(((0xff00 >> (continuation + 1)) & 0xff) | (code >> (6 * continuation)));
+  for (int k = continuation - 1; k >= 0; --k) text += static_cast<char>(0x80 | ((code >> (6 * k)) & 0x3f));
+}
+
+// An attribute's value with &lt; &gt; &amp; &quot; &apos; and &#N; &#xN; decoded, as tinyxml2
+// decodes them; other entities kept as written.
 std::string decoded(const std::string& value) {
+  static const std::pair<const char*, char> named[] = {{"lt", '<'}, {"gt", '>'}, {"amp", '&'}, {"quot", '"'}, {"apos", '\''}};
   std::string text;
   for (std::size_t i = 0; i < value.size(); ++i) {
     const std::size_t end = value[i] == '&' ? value.find(';', i) : std::string::npos;
@@ -119,25 +133,13 @@ std::string decoded(const std::string& value) {
       continue;
     }
     const std::string entity = value.substr(i + 1, end - i - 1);
-    static const std::pair<const char*, char> named[] = {{"lt", '<'}, {"gt", '>'}, {"amp", '&'}, {"quot", '"'}, {"apos", '\''}};
     const auto found = std::find_if(std::begin(named), std::end(named), [&](const auto& e) { return entity == e.first; });
-    unsigned long code = 0;
+    const bool hex = entity.size() > 1 && entity[1] == 'x';
+    const unsigned long code = entity.size() > 1 && entity[0] == '#' ? std::strtoul(entity.c_str() + (hex ? 2 : 1), nullptr, hex ? 16 : 10) : 0;
     if (found != std::end(named)) {
       text += found->second;
-    } else if (entity.size() > 1 && entity[0] == '#' &&
-               (code = std::strtoul(entity.c_str() + (entity[1] == 'x' ? 2 : 1), nullptr, entity[1] == 'x' ? 16 : 10)) > 0 &&
-               code <= 0x10ffff) {
-      if (code < 0x80) {
-        text += static_cast<char>(code);
-      } else if (code < 0x800) {
-        text += static_cast<char>(0xc0 | (code >> 6)), text += static_cast<char>(0x80 | (code & 0x3f));
-      } else if (code < 0x10000) {
-        text += static_cast<char>(0xe0 | (code >> 12)), text += static_cast<char>(0x80 | ((code >> 6) & 0x3f));
-        text += static_cast<char>(0x80 | (code & 0x3f));
-      } else {
-        text += static_cast<char>(0xf0 | (code >> 18)), text += static_cast<char>(0x80 | ((code >> 12) & 0x3f));
-        text += static_cast<char>(0x80 | ((code >> 6) & 0x3f)), text += static_cast<char>(0x80 | (code & 0x3f));
-      }
+    } else if (code > 0 && code <= 0x10ffff) {
+      append_utf8(text, code);
     } else {
       text += value.substr(i, end - i + 1);
     }
