@@ -249,7 +249,7 @@ TEST(MjcfBounds, MuJoCosMemoryAndTimeAreBoundedInTheChild) {
 // The flights' time in MuJoCo is bounded: a plant with 0.01 s flies until an error says so.
 TEST(MjcfBounds, TheFlightsTimeInMuJoCoIsBounded) {
   hofa::MjcfLimits limits;
-  limits.seconds = 0.01;
+  limits.flight_seconds = 0.01;
   const std::string model = (kModels / "planar_quadrotor.xml").string();
   hofa::MujocoPlant plant(model, limits);
   plant.map({{0, 1, 0}, {1, 1, 0}, {2, 1, 0}}, [](const double*, const double*, double* controls) {

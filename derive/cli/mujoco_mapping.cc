@@ -154,7 +154,7 @@ std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline, const Budget
   std::shared_ptr<MujocoPlant> plant;
   try {
     MjcfLimits bounds;
-    bounds.seconds = limits.seconds;
+    bounds.seconds = bounds.flight_seconds = limits.seconds;
     plant = std::make_shared<MujocoPlant>(path.string(), bounds);
   } catch (const Error& e) {
     throw Error(m.model.where, e.message());

@@ -480,9 +480,9 @@ struct MujocoPlant::Model {
   // hofa::Error once the flights' time in MuJoCo, with this hold's since `start`, passes the limit.
   void within_flight_time(std::chrono::steady_clock::time_point start) const {
     const double hold = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (flight_seconds + hold > limits.seconds) {
+    if (flight_seconds + hold > limits.flight_seconds) {
       throw Error({path, 0, 0}, "flying the MJCF model '" + printable(path) + "' in MuJoCo took more than " +
-                                    seconds_text(limits.seconds) + " s");
+                                    seconds_text(limits.flight_seconds) + " s");
     }
   }
   // A constraint the spec cannot have acted (contact, say): hofa::Error.

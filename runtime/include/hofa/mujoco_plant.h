@@ -27,10 +27,11 @@ namespace hofa {
 // the includes and the nesting bounded, the height fields' and textures' sizes bounded, an OBJ
 // mesh's faces within its vertices); then MuJoCo parses and compiles it in a child process under
 // the time and memory limits, which sends the compiled model back. A crash, a hang or a
-// gigabyte in MuJoCo's loader ends the child, not hofa. The flights in MuJoCo share the time
-// limit too.
+// gigabyte in MuJoCo's loader ends the child, not hofa. The flights in MuJoCo are bounded in
+// time too.
 struct MjcfLimits {
-  double seconds = 60;              // the load's wall time; and the flights' time in MuJoCo
+  double seconds = 60;              // the load's wall time
+  double flight_seconds = 60;       // the time all the plant's flights may spend in MuJoCo
   std::size_t megabytes = 1024;     // the load's memory (beyond what the process had)
   std::size_t file_megabytes = 64;  // each file of the model
   int include_files = 100;          // <include>s in all
@@ -91,7 +92,8 @@ class MujocoPlant final : public ExternalPlant {
   [[nodiscard]] int bad_control() const;
   // ExternalPlant: MuJoCo's RK4 over h with the controls of u held, in steps_per_sample(h)
   // steps; a state or control gone bad is returned as NaN (the loop's divergence). Throws
-  // hofa::Error once the plant's flights have spent more than the limits' seconds in MuJoCo.
+  // hofa::Error once the plant's flights have spent more than the limits' flight_seconds in
+  // MuJoCo.
   void advance(const double* input, double h, double* state) override;
   [[nodiscard]] std::string description(double h) const override;
 
