@@ -18,7 +18,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <mutex>
 #include <new>
 #include <sstream>
@@ -92,12 +91,20 @@ struct ChildReport {
 
 std::size_t megabytes(std::size_t count) { return count << 20; }
 
-// A field of /proc/<pid>/statm in bytes: 0 the address space, 1 the resident memory.
+// A field of /proc/<pid>/statm in bytes: 0 the address space, 1 the resident memory (0 where
+// it cannot be read). By read(2), not a stream: the child reads it too, right after the fork.
 std::size_t statm(const std::string& pid, int field) {
-  std::ifstream in("/proc/" + pid + "/statm");
-  std::size_t pages[2] = {0, 0};
-  in >> pages[0] >> pages[1];
-  return pages[field] * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  char text[128] = "";
+  const int fd = ::open(("/proc/" + pid + "/statm").c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd >= 0) {
+    const ssize_t n = ::read(fd, text, sizeof text - 1);
+    text[n > 0 ? n : 0] = '\0';
+    ::close(fd);
+  }
+  char* at = text;
+  unsigned long long pages = 0;
+  for (int k = 0; k <= field; ++k) pages = std::strtoull(at, &at, 10);
+  return static_cast<std::size_t>(pages) * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
 }
 
 bool write_all(int fd, const void* data, std::size_t size) {
