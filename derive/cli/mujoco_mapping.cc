@@ -132,7 +132,6 @@ MujocoPlant::Coordinate coordinate(const Pipeline& pipeline, const MujocoPlant& 
   return result;
 }
 
-
 }  // namespace
 
 std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline, const BudgetLimits& limits) {
