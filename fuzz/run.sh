@@ -2,10 +2,12 @@
 # Builds a libFuzzer target (Debian clang, -fsanitize=fuzzer,address,undefined) and runs it
 # for SECONDS (default 600) on its committed corpus; findings go to fuzz/findings/.
 #   fuzz/run.sh [SECONDS] [TARGET] [FUZZER ARGUMENTS...]
-# TARGET: spec (default; fuzz/spec_fuzzer.cc on fuzz/corpus/) or merge (fuzz/merge_fuzzer.cc,
-# hofa sweep merge's shard reader, on fuzz/corpus_merge/).
-# A crash found becomes a regression test in tests/test_mutations.cc, tests/test_cli.cc or
-# tests/test_sweep.cc.
+# TARGET: spec (default; fuzz/spec_fuzzer.cc on fuzz/corpus/), merge (fuzz/merge_fuzzer.cc,
+# hofa sweep merge's shard reader, on fuzz/corpus_merge/) or mjcf (fuzz/mjcf_fuzzer.cc: bytes as
+# a spec's MJCF model through hofa's reading of the bundle, MuJoCo's load in the child and the
+# mapping, on fuzz/corpus_mjcf/).
+# A crash found becomes a regression test in tests/test_mutations.cc or tests/test_cli.cc (spec),
+# tests/test_sweep.cc (merge), tests/test_mjcf_bounds.cc (mjcf).
 #   FUZZ_JOBS     parallel compiles (default 2)
 #   FUZZ_BUILD=0  skip the build and only run
 #   extra arguments go to the fuzzer (e.g. -seed=1)
@@ -34,7 +36,15 @@ case "$target" in
     corpus=fuzz/corpus_merge
     options=(-max_len=8192 -dict=fuzz/merge.dict)
     ;;
-  *) echo "fuzz: unknown target '$target' (spec, merge)" >&2; exit 1 ;;
+  mjcf)
+    # The stages of derive/ (the spec the model is mapped from) and the MuJoCo plant.
+    sources="$(ls derive/{symbolic,spec,model,method,codegen,report,pipeline}/*.cc) runtime/src/mujoco_plant.cc
+             runtime/src/mjcf_bundle.cc derive/cli/mujoco_mapping.cc"
+    libraries=(-lyaml-cpp -lginac -lcln -lmujoco)
+    corpus=fuzz/corpus_mjcf
+    options=(-max_len=4096 -dict=fuzz/mjcf.dict)
+    ;;
+  *) echo "fuzz: unknown target '$target' (spec, merge, mjcf)" >&2; exit 1 ;;
 esac
 mkdir -p "$out" fuzz/findings "$out/corpus_$target"
 flags=(-std=c++17 -O1 -g -fno-sanitize-recover=undefined -Iderive -Ibuild/derive -Iruntime/include -isystem /usr/include/eigen3)
