@@ -173,6 +173,29 @@ TEST_F(Faults, NumbersThatDoNotFitADoubleAreRefused) {
   expect_refused(seed_with("g: 9.8", "g: (10^64)^5"), "bad.yaml:7:17: error: the value of parameter 'g' does not fit a double");
 }
 
+// A float build (--target c --precision float) holds its parameters as normal floats: one that
+// would be inf, 0 or a subnormal there is refused at its value, and so is a derived constant.
+TEST_F(Faults, NumbersThatDoNotFitAFloatAreRefusedInAFloatBuild) {
+  const std::string flags = "--target c --precision float";
+  const std::string range = "(a float holds 1.17549e-38 to 3.40282e+38)";
+  for (const char* value : {"1e-50", "1e-39", "-1e-39", "1e39"}) {
+    write_file(dir / "bad.yaml", seed_with("g: 9.8", std::string("g: ") + value));
+    const hofa_test::Run run = run_hofa("derive bad.yaml -o out " + flags, dir);
+    EXPECT_EQ(run.status, 1) << value;
+    EXPECT_EQ(run.err, "bad.yaml:7:17: error: the value of parameter 'g' does not fit a float " + range + "\n") << value;
+    EXPECT_FALSE(fs::exists(dir / "out")) << value;
+    EXPECT_EQ(run_hofa("derive bad.yaml -o out --target c", dir).status, 0) << value << ": a double holds it";
+    fs::remove_all(dir / "out");
+  }
+  write_file(dir / "bad.yaml", seed_with("x: u1*sin(theta)", "x: 1e-50*u1*sin(theta)"));
+  const hofa_test::Run derived = run_hofa("derive bad.yaml -o out " + flags, dir);
+  EXPECT_EQ(derived.status, 1);
+  EXPECT_EQ(derived.err, "bad.yaml: error: a constant of the derived law does not fit a float\n");
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  write_file(dir / "small.yaml", seed_with("g: 9.8", "g: 1.2e-38"));  // the smallest normal float is 1.17549e-38
+  EXPECT_EQ(run_hofa("derive small.yaml -o out " + flags, dir).status, 0);
+}
+
 // A C++ keyword is a valid model name (docs/design.md §4: names may be anything YAML and the parser accept):
 // the namespace becomes `class_`, and the header compiles with the strictest warnings.
 TEST_F(Faults, AKeywordAsModelNameStillCompiles) {

@@ -1580,6 +1580,7 @@ std::string spec_digest(const std::string& source) {
 Emission emit_controller(const Derivation& derivation, const std::string& spec_name,
                          const std::string& spec_identity, const EmitOptions& options,
                          const ObserverEmission& observer) {
+  if (options.dialect.single) refuse_values_no_float_holds(*derivation.model);  // at their place, before any literal
   return Emitter(derivation, spec_name, spec_digest(spec_identity), options, observer).run();
 }
 

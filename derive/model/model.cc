@@ -1,7 +1,9 @@
 #include "model/model.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "spec/expression_parser.h"
@@ -114,7 +116,8 @@ void declare_symbols(Model& model, const Spec& spec) {
   for (const auto& p : spec.parameters) sorted.push_back(&p);
   std::sort(sorted.begin(), sorted.end(), [](auto* a, auto* b) { return a->name.text < b->name.text; });
   for (const auto* p : sorted) {
-    model.parameters.push_back({p->name.text, GiNaC::symbol(p->name.text), constant_value(p->value, p->name.text)});
+    model.parameters.push_back(
+        {p->name.text, GiNaC::symbol(p->name.text), constant_value(p->value, p->name.text), p->value.where});
   }
   for (const auto& c : spec.coordinates) {
     model.coordinate_names.push_back(c.text);
@@ -202,6 +205,17 @@ Model build_model(const Spec& spec) {
   }
   split_affine(model, rhs);
   return model;
+}
+
+void refuse_values_no_float_holds(const Model& model) {
+  for (const Parameter& p : model.parameters) {
+    const double magnitude = std::abs(p.value.to_double());
+    if (magnitude == 0 || (magnitude >= FLT_MIN && magnitude <= FLT_MAX)) continue;
+    char range[96];
+    std::snprintf(range, sizeof range, "a float holds %.6g to %.6g", static_cast<double>(FLT_MIN),
+                  static_cast<double>(FLT_MAX));
+    throw Error(p.where, "the value of parameter '" + p.name + "' does not fit a float (" + range + ")");
+  }
 }
 
 }  // namespace hofa

@@ -20,6 +20,7 @@ struct Parameter {
   std::string name;
   GiNaC::symbol symbol;
   GiNaC::numeric value;  // the spec's default
+  SourceLocation where;  // of the value in the spec (none for a disturbance's jet)
 };
 
 struct Model {
@@ -66,5 +67,10 @@ inline int input_jet_depth(int order) { return 2 * order + 2; }
 
 // Builds the model from the spec. Throws hofa::Error at the offending entry.
 [[nodiscard]] Model build_model(const Spec& spec);
+
+// For a float build (`--precision float`): throws hofa::Error at the value of a parameter that
+// no normal float holds, one past FLT_MAX (it would be inf) or non-zero below FLT_MIN (it would be
+// 0 or a subnormal); every parameter is a float there (docs/spec.md "parameters").
+void refuse_values_no_float_holds(const Model& model);
 
 }  // namespace hofa

@@ -79,7 +79,7 @@ Model with_disturbances(const Model& model, const ObserverDesign& observer) {
     for (int k = 0; k <= observer.derivatives; ++k) {
       const std::string name = disturbance_jet_name(model.coordinate_names[static_cast<std::size_t>(i)], k);
       jets.emplace_back(name);
-      disturbed.parameters.push_back({name, jets.back(), 0});
+      disturbed.parameters.push_back({name, jets.back(), 0, {}});
     }
     disturbed.disturbance_jets.push_back(jets);
     const GiNaC::symbol d = jets.front();

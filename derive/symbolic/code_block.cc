@@ -5,6 +5,7 @@
 #include <cassert>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -66,6 +67,11 @@ std::string shortest_literal(Real value, const char* type) {
 }  // namespace
 
 std::string Dialect::literal(double value) const {
+  // Below the normal floats a constant would be 0 or a subnormal (fewer digits, or flushed to 0
+  // where the target runs with flush-to-zero): another number, refused as an infinite one is.
+  if (single && value != 0 && std::abs(value) < std::numeric_limits<float>::min()) {
+    throw Error({}, "a constant of the derived law does not fit a float");
+  }
   return single ? shortest_literal(static_cast<float>(value), "float") + "f" : double_literal(value);
 }
 
