@@ -258,11 +258,11 @@ std::vector<std::string> assignments(const py::handle& value, const char* key, b
 // The derivation's budget: time_limit seconds and size_limit nodes (the CLI's --time-limit and
 // --size-limit; None: the defaults).
 BudgetLimits budget(const py::dict& k) {
-  BudgetLimits limits;
-  if (!k["time_limit"].is_none()) limits.seconds = real(k, "time_limit");
-  if (!k["size_limit"].is_none()) limits.nodes = static_cast<std::size_t>(whole(k, "size_limit", 1, 1'000'000'000));
-  if (!(limits.seconds > 0 && std::isfinite(limits.seconds))) throw Error({}, "time_limit must be a positive number of seconds");
-  return limits;
+  const BudgetLimits defaults;
+  const double seconds = k["time_limit"].is_none() ? defaults.seconds : real(k, "time_limit");
+  const double nodes = k["size_limit"].is_none() ? static_cast<double>(defaults.nodes)
+                                                 : static_cast<double>(whole(k, "size_limit", 1, 1'000'000'000));
+  return checked_limits(seconds, nodes);  // its message names the option as its keyword (raise())
 }
 
 // The keyword arguments of hofa.simulate as `hofa sim`'s.

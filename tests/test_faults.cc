@@ -351,6 +351,27 @@ TEST_F(Faults, TheDerivationBudgetStopsAnExplodingSpec) {
   }
 }
 
+// The budget's limits are finite: CLI11's PositiveNumber let --time-limit nan through, and NaN
+// or inf seconds disabled the budget and its watchdog. Every command that derives refuses them.
+TEST_F(Faults, BudgetLimitsMustBeFinite) {
+  const std::string spec = slurp(kSource / "models/planar_quadrotor.yaml");
+  const std::string seconds = "error: --time-limit must be a positive finite number of seconds, at most 1e+06, got ";
+  const std::string nodes = "error: --size-limit must be a whole number from 1 to 1000000000, got ";
+  for (const auto& [flags, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--time-limit nan", seconds + "nan"},
+           {"--time-limit inf", seconds + "inf"},
+           {"--time-limit -inf", seconds + "-inf"},
+           {"--time-limit 0", seconds + "0"},
+           {"--time-limit 1e300", seconds + "1e+300"},
+           {"--size-limit nan", nodes + "nan"},
+           {"--size-limit inf", nodes + "inf"},
+           {"--size-limit 1.5", nodes + "1.5"},
+           {"--size-limit 1e30", nodes + "1e+30"}}) {
+    expect_refused(spec, message, flags);
+    expect_sim_refused(seed() + " " + flags, message);
+  }
+}
+
 // The partition search on 16 coordinates and 9 inputs (411,840 candidates) ends in seconds
 // with a short message: the first four failures and a count.
 TEST_F(Faults, ThePartitionSearchReportsConcisely) {

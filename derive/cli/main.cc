@@ -11,6 +11,7 @@
 #include "cli/sim_command.h"
 #include "cli/sweep_command.h"
 #include "pipeline/pipeline.h"
+#include "symbolic/budget.h"
 #include "version.h"
 
 namespace {
@@ -144,13 +145,13 @@ int main(int argc, char** argv) {
   MergeArguments merge_arguments;
   CLI::App* merge = add_merge(*sweep, merge_arguments);
 
-  // The derivation budget (budget.h), the same flags on every subcommand that derives.
-  hofa::BudgetLimits limits;
+  // The derivation budget (budget.h), the same flags on every subcommand that derives, checked
+  // by checked_limits below (CLI11's PositiveNumber let NaN through).
+  const hofa::BudgetLimits defaults;
+  double time_limit = defaults.seconds, size_limit = static_cast<double>(defaults.nodes);
   for (CLI::App* command : {derive, check, sim, sweep}) {
-    command->add_option("--time-limit", limits.seconds, "seconds the derivation may take (default 60)")
-        ->check(CLI::PositiveNumber);
-    command->add_option("--size-limit", limits.nodes, "nodes an expression of the derivation may have (default 200000)")
-        ->check(CLI::PositiveNumber);
+    command->add_option("--time-limit", time_limit, "seconds the derivation may take (default 60, at most 1e6)");
+    command->add_option("--size-limit", size_limit, "nodes an expression of the derivation may have (default 200000)");
   }
 
   CLI11_PARSE(app, argc, argv);
@@ -158,6 +159,7 @@ int main(int argc, char** argv) {
   // A reader that goes away (a FIFO, `| head`) is a write error to report, not a silent death.
   std::signal(SIGPIPE, SIG_IGN);
   try {
+    const hofa::BudgetLimits limits = hofa::checked_limits(time_limit, size_limit);
     if (*sim) {
       sim_arguments.limits = limits;
       auto& plant = sim_arguments.conditions.plant;  // --plant mujoco, apart from --plant NAME=VALUE

@@ -75,6 +75,24 @@ void Budget::disarm_watchdog() {
   previous_timer = itimerval{};
 }
 
+BudgetLimits checked_limits(double seconds, double nodes) {
+  char text[160];
+  if (!(seconds > 0 && seconds <= BudgetLimits::kMaxSeconds)) {  // NaN fails both
+    std::snprintf(text, sizeof text, "--time-limit must be a positive finite number of seconds, at most %g, got %g",
+                  BudgetLimits::kMaxSeconds, seconds);
+    throw Error({}, text);
+  }
+  if (!(nodes >= 1 && nodes <= BudgetLimits::kMaxNodes && nodes == std::floor(nodes))) {
+    std::snprintf(text, sizeof text, "--size-limit must be a whole number from 1 to %.0f, got %g", BudgetLimits::kMaxNodes,
+                  nodes);
+    throw Error({}, text);
+  }
+  BudgetLimits limits;
+  limits.seconds = seconds;
+  limits.nodes = static_cast<std::size_t>(nodes);
+  return limits;
+}
+
 Budget::Budget(const BudgetLimits& limits) : limits_(limits), start_(std::chrono::steady_clock::now()), outer_(active_) {
   active_ = this;
 }

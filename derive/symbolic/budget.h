@@ -26,7 +26,18 @@ class BudgetExceeded : public Error {
 struct BudgetLimits {
   double seconds = 60;        // wall time of the whole derivation
   std::size_t nodes = 200000;  // nodes of one expression (its tree, shared parts counted each time)
+
+  // The most either may be raised to: about 11.6 days (the watchdog's timer holds it), and a
+  // billion nodes.
+  static constexpr double kMaxSeconds = 1e6;
+  static constexpr double kMaxNodes = 1e9;
 };
+
+// The limits as `--time-limit` and `--size-limit` give them (or the Python module's time_limit
+// and size_limit), or hofa::Error naming the option: seconds a positive finite number of at most
+// kMaxSeconds (NaN and inf would disable the budget and its watchdog), nodes a whole number from
+// 1 to kMaxNodes.
+[[nodiscard]] BudgetLimits checked_limits(double seconds, double nodes);
 
 // The budget of the derivation in progress on this thread, from construction to destruction.
 class Budget {

@@ -104,6 +104,22 @@ def test_bad_derive_options_are_option_errors(tmp_path, keywords, message):
     assert not any(tmp_path.iterdir())
 
 
+@pytest.mark.parametrize("keywords, message", [
+    (dict(time_limit=float("nan")), "time_limit must be a positive finite number of seconds, at most 1e+06, got nan"),
+    (dict(time_limit=float("inf")), "time_limit must be a positive finite number of seconds, at most 1e+06, got inf"),
+    (dict(time_limit=0), "time_limit must be a positive finite number of seconds, at most 1e+06, got 0"),
+    (dict(size_limit=float("nan")), "size_limit must be a whole number from 1 to 1000000000, got nan"),
+])
+def test_budget_limits_must_be_finite(tmp_path, keywords, message):
+    # NaN or inf seconds would disable the budget and its watchdog: refused before any work.
+    for call in (lambda: hofa.check(SEED, **keywords), lambda: hofa.derive(SEED, tmp_path, **keywords),
+                 lambda: hofa.compile(SEED, **keywords)):
+        with pytest.raises(hofa.OptionError) as raised:
+            call()
+        assert raised.value.message == message
+    assert not any(tmp_path.iterdir())
+
+
 def test_the_hosts_alarm_survives_a_derivation():
     # The derivation's watchdog borrows SIGALRM and the real-time timer; Python's come back, the
     # timer less the time the derivation took.
