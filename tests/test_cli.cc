@@ -404,3 +404,42 @@ TEST(Cli, RefusesAnUnknownKeyAtTheTopLevel) {
   expect_refused("unknownkey", seed_with("order: 2\n", "order: 2\nordre: 3\n"),
                  "bad.yaml:5:1: error: unknown key 'ordre' at the top level");
 }
+
+// A spec reads the same to every YAML reader (docs/spec.md "YAML"): yaml-cpp reads the first
+// document only and YAML 1.2's scalars, PyYAML every document and YAML 1.1's. What they read
+// differently is refused at its place.
+TEST(Cli, RefusesWhatYamlReadersReadDifferently) {
+  const std::string seed = slurp(kSource / "models/planar_quadrotor.yaml");
+  expect_refused("second", seed + "---\nname: other\n",
+                 "bad.yaml:33:1: error: a second YAML document ('---', or text after '...'); a spec is one document");
+  expect_refused("afterend", seed + "...\nname: other\n",
+                 "bad.yaml:34:1: error: a second YAML document ('---', or text after '...'); a spec is one document");
+  expect_refused("octal", seed_with("g: 9.8", "g: 010"),
+                 "bad.yaml:7:17: error: '010' is an octal number to YAML 1.1 readers such as PyYAML; write it without the "
+                 "leading zero (YAML 1.2's decimal), or quote it");
+  expect_refused("booleanvalue", seed_with("g: 9.8", "g: no"),
+                 "bad.yaml:7:17: error: 'no' is a boolean to YAML 1.1 readers such as PyYAML; quote it (\"no\") to mean "
+                 "the text");
+  expect_refused("booleankey", seed_with("order: 2\n", "order: 2\non: 1\n"),
+                 "bad.yaml:5:1: error: 'on' is a boolean to YAML 1.1 readers such as PyYAML; quote it (\"on\") to mean "
+                 "the text");
+  expect_refused("tag", seed_with("g: 9.8", "g: !!int 010"),
+                 "bad.yaml:7:17: error: a YAML tag (tag:yaml.org,2002:int): a spec writes its values untagged");
+  expect_refused("merge", seed_with("g: 9.8}", "g: 9.8, <<: {L: 1}}"),
+                 "bad.yaml:7:22: error: '<<' is a merge key to YAML 1.1 readers such as PyYAML; write the entries out");
+}
+
+// Billion laughs: ten levels of anchors, each a list of ten aliases of the one before, stand
+// for 10^10 nodes in 570 bytes; the duplicate-key walk once visited them all. No anchor is read.
+TEST(Cli, RefusesAYamlAliasBomb) {
+  std::string bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int level = 1; level < 10; ++level) {
+    bomb += "a" + std::to_string(level) + ": &a" + std::to_string(level) + " [";
+    for (int k = 0; k < 10; ++k) bomb += (k ? ", *a" : "*a") + std::to_string(level - 1);
+    bomb += "]\n";
+  }
+  expect_refused("bomb", bomb + slurp(kSource / "models/planar_quadrotor.yaml"),
+                 "bad.yaml:1:5: error: a YAML anchor (&a0): a spec writes each value out where it is used");
+  expect_refused("anchor", seed_with("parameters: {g: 9.8}", "parameters: &p {g: 9.8}"),
+                 "bad.yaml:7:13: error: a YAML anchor (&p): a spec writes each value out where it is used");
+}

@@ -1,6 +1,7 @@
 // YAML -> Spec, with a position on every message (yaml-cpp marks are 0-based).
 #include "spec/spec.h"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -158,6 +159,81 @@ class Reader {
   mutable std::vector<YAML::Node> cache_;
 };
 
+// A plain scalar that YAML 1.1 readers (PyYAML) read as a boolean: yes/no/on/off/true/false in
+// three cases. (y and n, booleans in the YAML 1.1 type repository, are text to PyYAML as to
+// yaml-cpp: names such as a coordinate y stay allowed.)
+bool is_yaml11_boolean(const std::string& s) {
+  static const std::set<std::string> words = {"yes", "Yes", "YES", "no",   "No",   "NO",    "on",    "On",    "ON",
+                                              "off", "Off", "OFF", "true", "True", "TRUE", "false", "False", "FALSE"};
+  return words.count(s) > 0;
+}
+
+// A plain scalar that YAML 1.1 readers read as an octal number, [-+]?0[0-7_]+ (010 is 8 there,
+// 10 to yaml-cpp and to hofa's expressions).
+bool is_yaml11_octal(const std::string& s) {
+  const std::size_t zero = !s.empty() && (s[0] == '-' || s[0] == '+') ? 1 : 0;
+  if (s.size() < zero + 2 || s[zero] != '0') return false;
+  return std::all_of(s.begin() + static_cast<std::ptrdiff_t>(zero) + 1, s.end(),
+                     [](char c) { return (c >= '0' && c <= '7') || c == '_'; });
+}
+
+// One pass over the YAML events before the document is built (docs/spec.md "YAML"): a spec is
+// one document, read the same by YAML 1.1 and 1.2 readers, so that yaml-cpp (which hofa reads it
+// with) and PyYAML (which the tools around it may) see the same spec; each departure is refused
+// at its place. No anchors or aliases: a document of aliases of aliases (1.9 KB, ten levels)
+// stands for 10^10 nodes, and every walk over the built document would visit them all.
+class SameToEveryReader : public YAML::EventHandler {
+ public:
+  explicit SameToEveryReader(const Reader& reader) : reader_(reader) {}
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents_ > 1) {
+      throw Error(reader_.at(mark), "a second YAML document ('---', or text after '...'); a spec is one document");
+    }
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { refuse_anchor(mark, "alias (*)"); }
+  void OnAnchor(const YAML::Mark& mark, const std::string& name) override { refuse_anchor(mark, "anchor (&" + name + ")"); }
+  void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t, const std::string& value) override {
+    refuse_tag(mark, tag);
+    if (tag != "?") return;  // quoted ("!"): text to every reader
+    if (is_yaml11_boolean(value)) {
+      throw Error(reader_.at(mark), "'" + value + "' is a boolean to YAML 1.1 readers such as PyYAML; quote it (\"" +
+                                        value + "\") to mean the text");
+    }
+    if (is_yaml11_octal(value)) {
+      throw Error(reader_.at(mark), "'" + value + "' is an octal number to YAML 1.1 readers such as PyYAML; write it " +
+                                        "without the leading zero (YAML 1.2's decimal), or quote it");
+    }
+    if (value == "<<") {
+      throw Error(reader_.at(mark), "'<<' is a merge key to YAML 1.1 readers such as PyYAML; write the entries out");
+    }
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    refuse_tag(mark, tag);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    refuse_tag(mark, tag);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  [[noreturn]] void refuse_anchor(const YAML::Mark& mark, const std::string& what) const {
+    throw Error(reader_.at(mark), "a YAML " + what + ": a spec writes each value out where it is used");
+  }
+  // "?": no tag; "!": a quoted scalar's. Any other (!!int 010, !!str, !custom) readers resolve
+  // each their own way.
+  void refuse_tag(const YAML::Mark& mark, const std::string& tag) const {
+    if (tag != "?" && tag != "!") throw Error(reader_.at(mark), "a YAML tag (" + tag + "): a spec writes its values untagged");
+  }
+
+  const Reader& reader_;
+  int documents_ = 0;
+};
+
 bool is_text(const std::string& bytes) {
   for (unsigned char c : bytes) {
     if (c == 0 || (c < 0x20 && c != '\n' && c != '\r' && c != '\t')) return false;
@@ -169,6 +245,11 @@ Spec Reader::read(const std::string& source) const {
   if (!is_text(source)) throw Error({path_, 0, 0}, "not a text file");
   YAML::Node root;
   try {
+    std::istringstream events(source);
+    YAML::Parser parser(events);
+    SameToEveryReader same(*this);
+    while (parser.HandleNextDocument(same)) {
+    }
     root = YAML::Load(source);
   } catch (const YAML::ParserException& e) {
     throw Error(at(e.mark), "invalid YAML: " + e.msg);

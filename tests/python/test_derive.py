@@ -120,6 +120,20 @@ def test_budget_limits_must_be_finite(tmp_path, keywords, message):
     assert not any(tmp_path.iterdir())
 
 
+def test_a_yaml_alias_bomb_is_a_spec_error(tmp_path):
+    # Ten levels of lists of ten aliases stand for 10^10 nodes: refused at the first anchor, as a
+    # SpecError the caller catches (the watchdog once ended the interpreter instead).
+    bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n" + "".join(
+        f"a{level}: &a{level} [" + ", ".join([f"*a{level - 1}"] * 10) + "]\n" for level in range(1, 10))
+    path = tmp_path / "bomb.yaml"
+    path.write_text(bomb + SEED.read_text())
+    for call in (hofa.check, hofa.compile):
+        with pytest.raises(hofa.SpecError) as raised:
+            call(path)
+        assert (raised.value.file, raised.value.line, raised.value.column, raised.value.message) == (
+            str(path), 1, 5, "a YAML anchor (&a0): a spec writes each value out where it is used")
+
+
 def test_the_hosts_alarm_survives_a_derivation():
     # The derivation's watchdog borrows SIGALRM and the real-time timer; Python's come back, the
     # timer less the time the derivation took.
