@@ -220,6 +220,27 @@ TEST(Cli, RefusesAnUnstableCharacteristicNamingTheRoot) {
                  "non-negative real part; the closed loop would not be stable");
 }
 
+// Stability is decided exactly (Routh-Hurwitz on the rational coefficients), at any scale of
+// the roots: a fixed tolerance once refused (s+1e8)^4 as "the root 0" and (s+1e-30)^4 as
+// unstable. The message names the root of largest real part, found on the squarefree part.
+TEST(Cli, JudgesStabilityAtEveryScaleOfTheRoots) {
+  const std::string design = "(s+6)^4, transfer: 36/(s+6)^2";
+  for (const char* stable : {"(s+1e8)^4", "(s+1e-30)^4", "(s+1e-100)*(s+1e100)^3", "-(s+6)^4"}) {
+    const fs::path dir = fresh_directory("stable");
+    write_file(dir / "spec.yaml", seed_with(design, stable));
+    const hofa_test::Run run = run_hofa("check spec.yaml", dir);
+    EXPECT_EQ(run.status, 0) << stable << ": " << run.err;
+    fs::remove_all(dir);
+  }
+  const std::string unstable = "bad.yaml:18:23: error: the characteristic polynomial of 'x' has the root ";
+  const std::string rest = " with non-negative real part; the closed loop would not be stable";
+  expect_refused("tiny", seed_with(design, "(s-1e-30)*(s+1)^3"), unstable + "1e-30" + rest);
+  expect_refused("zero", seed_with(design, "s*(s+1)^3"), unstable + "0" + rest);
+  expect_refused("repeated", seed_with(design, "(s-1)^4"), unstable + "1" + rest);
+  expect_refused("axis", seed_with(design, "(s^2+1)^2"), unstable + "0+1i" + rest);
+  expect_refused("largest", seed_with(design, "s*(s-2)*(s+1)^2"), unstable + "2" + rest);
+}
+
 TEST(Cli, RefusesACharacteristicOfTheWrongDegree) {
   expect_refused("degree", seed_with("(s+6)^4", "(s+6)^3"),
                  "bad.yaml:18:23: error: the characteristic polynomial of 'x' has degree 3; expected 4 (2m for a z1 "

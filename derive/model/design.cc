@@ -3,7 +3,9 @@
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
+#include <complex>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 #include "spec/expression_parser.h"
@@ -33,14 +35,94 @@ std::vector<GiNaC::numeric> coefficients(const GiNaC::ex& polynomial, const Text
   return c;
 }
 
+// A root as the message shows it: a part below 1e-12 of the root's magnitude is rounding (the
+// exact test decided; this only names the root), shown as 0.
 std::string format_root(std::complex<double> z) {
+  const double negligible = 1e-12 * std::abs(z);
+  const double re = std::abs(z.real()) <= negligible ? 0.0 : z.real(), im = std::abs(z.imag()) <= negligible ? 0.0 : z.imag();
   char buffer[96];
-  if (std::abs(z.imag()) < 1e-12 * std::max(1.0, std::abs(z.real()))) {
-    std::snprintf(buffer, sizeof buffer, "%.6g", z.real() == 0 ? 0.0 : z.real());
+  if (im == 0) {
+    std::snprintf(buffer, sizeof buffer, "%.6g", re);
   } else {
-    std::snprintf(buffer, sizeof buffer, "%.6g%+.6gi", z.real(), z.imag());
+    std::snprintf(buffer, sizeof buffer, "%.6g%+.6gi", re, im);
   }
   return buffer;
+}
+
+// Whether every root of c_0 + c_1 s + ... + s^d (monic) has a negative real part: Routh-Hurwitz,
+// the first column of the Routh array all positive, in exact arithmetic. No tolerance and no scale
+// enters: (s+1e8)^4 and (s+1e-30)^4 are stable, (s-1e-30)(s+1)^3 and s (s+1)^3 are not.
+bool is_hurwitz(const std::vector<GiNaC::numeric>& c) {
+  const int d = static_cast<int>(c.size()) - 1;
+  std::vector<GiNaC::numeric> upper, lower;  // two rows of the array: c_d, c_{d-2}, ... and c_{d-1}, c_{d-3}, ...
+  for (int k = d; k >= 0; k -= 2) upper.push_back(c[static_cast<std::size_t>(k)]);
+  for (int k = d - 1; k >= 0; k -= 2) lower.push_back(c[static_cast<std::size_t>(k)]);
+  for (int row = 1; row <= d; ++row) {
+    if (lower.empty() || !lower[0].is_positive()) return false;
+    std::vector<GiNaC::numeric> next;
+    for (std::size_t j = 0; j + 1 < upper.size(); ++j) {
+      const GiNaC::numeric below = j + 1 < lower.size() ? lower[j + 1] : GiNaC::numeric(0);
+      next.push_back((lower[0] * upper[j + 1] - upper[0] * below) / lower[0]);
+    }
+    upper = std::move(lower);
+    lower = std::move(next);
+  }
+  return true;
+}
+
+// The roots of the monic c_0..c_d, simple ones (a caller's squarefree polynomial) at any scale:
+// the companion matrix's eigenvalues of the polynomial in sigma = s / rho, rho the power of 2
+// nearest |c_0|^(1/d) (the roots' geometric mean; exact, and exact in floating point too), each
+// polished by Newton's method there. Empty where the scaled coefficients do not fit a double.
+std::vector<std::complex<double>> roots_of(const std::vector<GiNaC::numeric>& c) {
+  const int d = static_cast<int>(c.size()) - 1;
+  if (c[0].is_zero()) {  // s times the rest (once: the polynomial is squarefree)
+    std::vector<std::complex<double>> roots = d > 1 ? roots_of({c.begin() + 1, c.end()}) : std::vector<std::complex<double>>{};
+    if (d > 1 && roots.empty()) return {};
+    roots.push_back(0.0);
+    return roots;
+  }
+  const int exponent = static_cast<int>(std::lround(
+      GiNaC::ex_to<GiNaC::numeric>(GiNaC::evalf(GiNaC::log(GiNaC::abs(c[0])))).to_double() / std::log(2.0) / d));
+  std::vector<double> scaled;  // sigma^k's coefficient: c_k rho^(k - d)
+  for (int k = 0; k <= d; ++k) {
+    scaled.push_back((c[static_cast<std::size_t>(k)] * GiNaC::numeric(2).power(exponent * (k - d))).to_double());
+    if (!std::isfinite(scaled.back())) return {};
+  }
+  Eigen::MatrixXd companion = Eigen::MatrixXd::Zero(d, d);
+  for (int k = 0; k < d; ++k) companion(0, k) = -scaled[static_cast<std::size_t>(d - 1 - k)];
+  for (int k = 1; k < d; ++k) companion(k, k - 1) = 1.0;
+  const Eigen::VectorXcd eigenvalues = Eigen::EigenSolver<Eigen::MatrixXd>(companion, false).eigenvalues();
+  std::vector<std::complex<double>> roots;
+  for (int i = 0; i < d; ++i) {
+    std::complex<long double> z = eigenvalues[i];
+    for (int step = 0; step < 8; ++step) {
+      std::complex<long double> p = 0, dp = 0;  // Horner, with the derivative
+      for (int k = d; k >= 0; --k) dp = dp * z + p, p = p * z + static_cast<long double>(scaled[static_cast<std::size_t>(k)]);
+      if (dp == std::complex<long double>(0)) break;
+      z -= p / dp;
+    }
+    roots.push_back(std::complex<double>(z) * std::ldexp(1.0, exponent));
+  }
+  return roots;
+}
+
+// The root of largest real part of the characteristic (of a conjugate pair, the one above the
+// axis), found on its squarefree part (exact: p / gcd(p, p')), whose roots are simple, so that a
+// repeated root is named as accurately as a single one; none where it cannot be computed.
+std::optional<std::complex<double>> most_unstable_root(const GiNaC::ex& characteristic) {
+  const GiNaC::symbol& s = laplace_symbol();
+  const GiNaC::ex p = characteristic.expand();
+  const GiNaC::ex squarefree = GiNaC::quo(p, GiNaC::gcd(p, p.diff(s)), s).expand();
+  std::vector<GiNaC::numeric> c;
+  for (int k = 0; k <= squarefree.degree(s); ++k) c.push_back(GiNaC::ex_to<GiNaC::numeric>(squarefree.coeff(s, k)));
+  const GiNaC::numeric lead = c.back();
+  for (auto& ck : c) ck /= lead;
+  std::optional<std::complex<double>> worst;
+  for (const std::complex<double>& z : roots_of(c)) {
+    if (!worst || z.real() > worst->real() || (z.real() == worst->real() && z.imag() > worst->imag())) worst = z;
+  }
+  return worst;
 }
 
 }  // namespace
@@ -53,7 +135,8 @@ const GiNaC::symbol& time_symbol() {
 namespace {
 
 // The characteristic polynomial's coefficients c_0..c_d, monic; refused unless every root has a
-// negative real part (eigenvalues of the companion matrix).
+// negative real part (decided exactly, is_hurwitz), the message naming the root of largest real
+// part.
 std::vector<GiNaC::numeric> stable_characteristic(const Spec::Control& control, const GiNaC::ex& characteristic) {
   const std::string& y = control.output.text;
   std::vector<GiNaC::numeric> c = coefficients(characteristic, control.characteristic, "the characteristic polynomial");
@@ -61,16 +144,13 @@ std::vector<GiNaC::numeric> stable_characteristic(const Spec::Control& control, 
   if (d < 1) throw Error(control.characteristic.where, "the characteristic polynomial of '" + y + "' has degree 0");
   const GiNaC::numeric lead = c.back();
   for (auto& ck : c) ck /= lead;
-  Eigen::MatrixXd companion = Eigen::MatrixXd::Zero(d, d);
-  for (int k = 0; k < d; ++k) companion(0, k) = -c[d - 1 - k].to_double();
-  for (int k = 1; k < d; ++k) companion(k, k - 1) = 1.0;
-  const Eigen::VectorXcd roots = Eigen::EigenSolver<Eigen::MatrixXd>(companion, false).eigenvalues();
-  for (int k = 0; k < d; ++k) {
-    if (roots[k].real() >= -1e-12) {
-      throw Error(control.characteristic.where, "the characteristic polynomial of '" + y + "' has the root " +
-                                                    format_root(roots[k]) +
-                                                    " with non-negative real part; the closed loop would not be stable");
-    }
+  if (!is_hurwitz(c)) {
+    const std::optional<std::complex<double>> root = most_unstable_root(characteristic);
+    std::complex<double> shown = root ? *root : std::complex<double>{};
+    shown.real(std::max(shown.real(), 0.0));  // rounding below the axis: the exact test found one on or above it
+    throw Error(control.characteristic.where, "the characteristic polynomial of '" + y + "' has " +
+                                                  (root ? "the root " + format_root(shown) : std::string("a root")) +
+                                                  " with non-negative real part; the closed loop would not be stable");
   }
   return c;
 }
