@@ -212,6 +212,28 @@ TEST_F(Faults, AKeywordAsModelNameStillCompiles) {
   EXPECT_EQ(std::system(compile.c_str()), 0) << compile;
 }
 
+// A model's files lie beside hofa's own where its law is compiled (law_abi.h, plugin.c,
+// plugin.cc), and the law cache names files after it 51 characters longer: law_abi and plugin
+// are refused, and so is a name longer than 64 (225 characters once derived but could not be
+// simulated), in the spec and as --name.
+TEST_F(Faults, AModelNameMustNotNameHofasOwnFiles) {
+  const std::string reserved = "' is reserved (hofa's own law_abi.h, plugin.c and plugin.cc lie beside the model's files "
+                               "where its law is compiled); choose another name";
+  for (const std::string name : {"law_abi", "plugin"}) {
+    expect_refused(seed_with("name: planar_quadrotor", "name: " + name),
+                   "bad.yaml:3:7: error: the model name '" + name + reserved);
+    const hofa_test::Run run = run_hofa("derive " + seed() + " -o out --name " + name, dir);
+    EXPECT_EQ(run.status, 1) << name;
+    EXPECT_EQ(run.err, "error: hofa derive: --name '" + name + reserved + "\n") << name;
+    EXPECT_FALSE(fs::exists(dir / "out")) << name;
+  }
+  expect_refused(seed_with("name: planar_quadrotor", "name: " + std::string(225, 'q')),
+                 "bad.yaml:3:7: error: the model name has 225 characters, more than 64 (the files named after it must "
+                 "fit a file name's 255)");
+  write_file(dir / "long.yaml", seed_with("name: planar_quadrotor", "name: " + std::string(64, 'q')));
+  EXPECT_EQ(run_hofa("derive long.yaml -o out", dir).status, 0) << "64 characters are allowed";
+}
+
 // Units reach the gnuplot script: one printable line, quoted there (the injection test of the
 // security suite runs it).
 TEST_F(Faults, AUnitWithALineBreakIsRefused) {

@@ -21,6 +21,9 @@ EmitOptions emit_options(const DeriveArguments& a) {
                             return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
                           });
   if (!a.name.empty() && !identifier) throw Error({}, "hofa derive: --name '" + a.name + "' is not an identifier");
+  if (const std::string problem = a.name.empty() ? "" : model_name_problem(a.name); !problem.empty()) {
+    throw Error({}, "hofa derive: --name " + problem);
+  }
   options.name = a.name;
   return options;
 }

@@ -265,6 +265,9 @@ Spec Reader::read(const std::string& source) const {
   spec.path = path_;
   spec.source = source;
   spec.name = identifier(required(root, "name", root), "the model name");
+  if (const std::string problem = model_name_problem(spec.name.text); !problem.empty()) {
+    throw Error(spec.name.where, "the model name " + problem);
+  }
   const YAML::Node& order = required(root, "order", root);
   spec.order = integer(order, "order");
   spec.order_where = at(order);
@@ -531,6 +534,18 @@ Spec::Mujoco Reader::read_mujoco(const YAML::Node& mujoco, const Spec& spec, std
   return result;
 }
 }  // namespace
+
+std::string model_name_problem(const std::string& name) {
+  if (name == "law_abi" || name == "plugin") {
+    return "'" + name + "' is reserved (hofa's own law_abi.h, plugin.c and plugin.cc lie beside the model's files where its "
+           "law is compiled); choose another name";
+  }
+  if (name.size() > kMaxModelName) {
+    return "has " + std::to_string(name.size()) + " characters, more than " + std::to_string(kMaxModelName) +
+           " (the files named after it must fit a file name's 255)";
+  }
+  return "";
+}
 
 Spec parse_spec(const std::string& source, const std::string& path) {
   try {

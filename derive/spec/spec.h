@@ -125,6 +125,17 @@ struct Spec {
 // identifies a law (a cosmetic edit or a reordering keeps the generated code byte-identical).
 [[nodiscard]] std::string canonical_text(const Spec& spec);
 
+// The longest model name (or `hofa derive --name`): the longest file hofa names after it, the
+// law cache's objects/<name>-references-<32 hex>.sha256, is 51 characters longer, and a file name
+// holds 255 (NAME_MAX); 64 leaves room.
+inline constexpr std::size_t kMaxModelName = 64;
+
+// Why an identifier cannot name a model's files, as the end of "the model name ..." ("'plugin'
+// is reserved ..."), or empty: law_abi and plugin are the names of hofa's own files beside the
+// model's where its law is compiled (law_abi.h, plugin.c, plugin.cc), and a name past
+// kMaxModelName characters makes file names no file system holds.
+[[nodiscard]] std::string model_name_problem(const std::string& name);
+
 // Reads and shape-checks a spec file. Throws hofa::Error.
 [[nodiscard]] Spec read_spec(const std::string& path);
 // The same from text already in memory; `path` is used in messages.
