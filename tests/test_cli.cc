@@ -414,6 +414,34 @@ TEST(Cli, RefusesAUserNameThatIsAFunction) {
 }
 
 // yaml-cpp would read the first of two values and PyYAML the last: neither is guessed.
+// A user's name that a generated name can take is refused at its place (docs/spec.md "Names"):
+// coordinates x and x_d1 both gave the local s_x_d1 (C and C++ that did not compile), a
+// coordinate z1 beside the partition's combination z1 took its output's labels, an input jets
+// shadowed the argument uz1_jets, and in C a model s with a coordinate guard made a local s_guard
+// beside the call s_guard().
+TEST(Cli, RefusesANameTheGeneratedCodeForms) {
+  const std::string jet = "' holds '_d1', which the generated code writes for a derivative (x_d1 is x'); choose another name";
+  expect_refused("jetname", seed_with("coordinates: [x, z, theta]", "coordinates: [x, x_d1, theta]"), "bad.yaml:5:18: error: coordinate 'x_d1" + jet);
+  expect_refused("jetinside", seed_with("[u1, u2]", "[u1, u_d1x]"),
+                 "bad.yaml:6:14: error: input 'u_d1x' holds '_d1', which the generated code writes for a derivative "
+                 "(x_d1 is x'); choose another name");
+  const std::string combination = "' is the name of a combination the partition forms (z1, z2, ... of coordinates, uz1, "
+                                  "uz2, ... of inputs); choose another name";
+  expect_refused("z1", seed_with("coordinates: [x, z, theta]", "coordinates: [x, z1, theta]"), "bad.yaml:5:18: error: coordinate 'z1" + combination);
+  expect_refused("uz1", seed_with("[u1, u2]", "[uz1, u2]"), "bad.yaml:6:10: error: input 'uz1" + combination);
+  expect_refused("jets", seed_with("[u1, u2]", "[jets, u2]"),
+                 "bad.yaml:6:10: error: input 'jets' would name its local uz1_jets, the generated code's argument of "
+                 "u_z1's jets; choose another name");
+  expect_refused("stem", seed_with("name: planar_quadrotor", "name: s"),
+                 "bad.yaml:3:7: error: the model name 's' is reserved (generated C names its functions s_<function> and "
+                 "its locals s_<name>); choose another name");
+  // Names that only look alike stay allowed: z, z1x, uz, x_d, x_dx, d1.
+  const fs::path dir = fresh_directory("alike");
+  write_file(dir / "spec.yaml", seed_with("parameters: {g: 9.8}", "parameters: {g: 9.8, z1x: 1, uz: 2, x_d: 3, x_dx: 4, d1: 5}"));
+  EXPECT_EQ(run_hofa("check spec.yaml", dir).status, 0);
+  fs::remove_all(dir);
+}
+
 TEST(Cli, RefusesAKeyGivenTwice) {
   expect_refused("twicetop", seed_with("order: 2\n", "order: 2\norder: 3\n"),
                  "bad.yaml:5:1: error: key 'order' given twice (first at line 4, column 1)");

@@ -16,6 +16,28 @@
 namespace hofa {
 namespace {
 
+// Why a coordinate or input name could be a name the derivation or the emitter forms (docs/spec.md
+// "Names"), or empty. The emitter names a jet <name>_d<k> (s_x_d1 is x', r_x_d1 the reference's
+// rate, uz1_u1_d2 u1'', alpha_u1_d2_per_u2 ...), so `_d` and a digit within a user's name would
+// let two names meet (coordinates x and x_d1 both gave s_x_d1); the partition names its
+// combinations z1, z2, ... and uz1, uz2, ... (a coordinate z1 beside one took its outputs' labels);
+// and uz1_jets is the argument that holds u_z1's jets, which an input `jets` would shadow.
+std::string generated_name_clash(const std::string& name) {
+  for (std::size_t at = name.find("_d"); at != std::string::npos; at = name.find("_d", at + 1)) {
+    if (at + 2 < name.size() && std::isdigit(static_cast<unsigned char>(name[at + 2]))) {
+      return "holds '" + name.substr(at, 3) + "', which the generated code writes for a derivative (x_d1 is x')";
+    }
+  }
+  const std::size_t digits = name.rfind("uz", 0) == 0 ? 2 : name.rfind('z', 0) == 0 ? 1 : 0;
+  if (digits > 0 && name.size() > digits &&
+      std::all_of(name.begin() + static_cast<std::ptrdiff_t>(digits), name.end(),
+                  [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
+    return "is the name of a combination the partition forms (z1, z2, ... of coordinates, uz1, uz2, ... of inputs)";
+  }
+  if (name == "jets") return "would name its local uz1_jets, the generated code's argument of u_z1's jets";
+  return "";
+}
+
 class Reader {
  public:
   explicit Reader(std::string path) : path_(std::move(path)) {}
@@ -74,13 +96,16 @@ class Reader {
     return number(node, what, "a number", [](const std::string& s, std::size_t* used) { return std::stod(s, used); });
   }
 
-  // A sequence of distinct identifiers.
+  // A sequence of distinct identifiers, each a coordinate's or an input's (generated_name_clash).
   std::vector<Text> names(const YAML::Node& node, const std::string& what, std::set<std::string>& taken) const {
     if (!node.IsSequence()) fail(node, what + "s must be a list");
     if (node.size() == 0) fail(node, what + "s must not be empty");
     std::vector<Text> result;
     for (const YAML::Node& item : node) {
       Text name = identifier(item, what);
+      if (const std::string clash = generated_name_clash(name.text); !clash.empty()) {
+        throw Error(name.where, what + " '" + name.text + "' " + clash + "; choose another name");
+      }
       if (!taken.insert(name.text).second) throw Error(name.where, "duplicate name '" + name.text + "'");
       result.push_back(std::move(name));
     }
@@ -539,6 +564,13 @@ std::string model_name_problem(const std::string& name) {
   if (name == "law_abi" || name == "plugin") {
     return "'" + name + "' is reserved (hofa's own law_abi.h, plugin.c and plugin.cc lie beside the model's files where its "
            "law is compiled); choose another name";
+  }
+  // In C the model's functions and arrays are <model>_<what>, and the generated locals
+  // <stem>_<user name>: model s and coordinate guard made a local s_guard beside the call s_guard().
+  static const std::set<std::string> stems = {"s", "p", "d", "r", "k", "u", "w", "l", "uz1", "uz2", "innovation", "alpha"};
+  if (stems.count(name)) {
+    return "'" + name + "' is reserved (generated C names its functions " + name + "_<function> and its locals " + name +
+           "_<name>); choose another name";
   }
   if (name.size() > kMaxModelName) {
     return "has " + std::to_string(name.size()) + " characters, more than " + std::to_string(kMaxModelName) +

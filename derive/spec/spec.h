@@ -132,8 +132,10 @@ inline constexpr std::size_t kMaxModelName = 64;
 
 // Why an identifier cannot name a model's files, as the end of "the model name ..." ("'plugin'
 // is reserved ..."), or empty: law_abi and plugin are the names of hofa's own files beside the
-// model's where its law is compiled (law_abi.h, plugin.c, plugin.cc), and a name past
-// kMaxModelName characters makes file names no file system holds.
+// model's where its law is compiled (law_abi.h, plugin.c, plugin.cc), the stems of generated
+// C locals (s, p, d, r, k, u, w, l, uz1, uz2, innovation, alpha: s_<coordinate> would meet
+// s_<function>) are reserved, and a name past kMaxModelName characters makes file names no file
+// system holds.
 [[nodiscard]] std::string model_name_problem(const std::string& name);
 
 // Reads and shape-checks a spec file. Throws hofa::Error.
