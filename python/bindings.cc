@@ -260,8 +260,9 @@ std::vector<std::string> assignments(const py::handle& value, const char* key, b
 BudgetLimits budget(const py::dict& k) {
   const BudgetLimits defaults;
   const double seconds = k["time_limit"].is_none() ? defaults.seconds : real(k, "time_limit");
-  const double nodes = k["size_limit"].is_none() ? static_cast<double>(defaults.nodes)
-                                                 : static_cast<double>(whole(k, "size_limit", 1, 1'000'000'000));
+  const long long most = static_cast<long long>(BudgetLimits::kMaxNodes);
+  const double nodes = static_cast<double>(k["size_limit"].is_none() ? static_cast<long long>(defaults.nodes)
+                                                                      : whole(k, "size_limit", 1, most));
   return checked_limits(seconds, nodes);  // its message names the option as its keyword (raise())
 }
 

@@ -205,7 +205,7 @@ bool is_yaml11_octal(const std::string& s) {
 // One pass over the YAML events before the document is built (docs/spec.md "YAML"): a spec is
 // one document, read the same by YAML 1.1 and 1.2 readers, so that yaml-cpp (which hofa reads it
 // with) and PyYAML (which the tools around it may) see the same spec; each departure is refused
-// at its place. No anchors or aliases: a document of aliases of aliases (1.9 KB, ten levels)
+// at its place. No anchors or aliases: a document of aliases of aliases (570 bytes, ten levels)
 // stands for 10^10 nodes, and every walk over the built document would visit them all.
 class SameToEveryReader : public YAML::EventHandler {
  public:
@@ -219,7 +219,9 @@ class SameToEveryReader : public YAML::EventHandler {
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { refuse_anchor(mark, "alias (*)"); }
-  void OnAnchor(const YAML::Mark& mark, const std::string& name) override { refuse_anchor(mark, "anchor (&" + name + ")"); }
+  void OnAnchor(const YAML::Mark& mark, const std::string& name) override {
+    refuse_anchor(mark, "anchor (&" + name + ")");
+  }
   void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t, const std::string& value) override {
     refuse_tag(mark, tag);
     if (tag != "?") return;  // quoted ("!"): text to every reader
@@ -252,7 +254,9 @@ class SameToEveryReader : public YAML::EventHandler {
   // "?": no tag; "!": a quoted scalar's. Any other (!!int 010, !!str, !custom) readers resolve
   // each their own way.
   void refuse_tag(const YAML::Mark& mark, const std::string& tag) const {
-    if (tag != "?" && tag != "!") throw Error(reader_.at(mark), "a YAML tag (" + tag + "): a spec writes its values untagged");
+    if (tag != "?" && tag != "!") {
+      throw Error(reader_.at(mark), "a YAML tag (" + tag + "): a spec writes its values untagged");
+    }
   }
 
   const Reader& reader_;
