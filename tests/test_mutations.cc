@@ -76,10 +76,17 @@ TEST(FuzzRegression, AKeyThatIsAMapIsAnErrorNotACrash) {
   const std::string spec =
       "name: a\norder: 2\ncoordinates: [x]\ninputs: [u]\ndynamics: {x: u}\ncontrol: {x: {characteristic: (s+1)^2}}\n"
       "simulation: {duration: 10,&initial: {x: 0}}\n";
-  try {
-    (void)hofa::parse_spec(spec, "fuzz.yaml");
-    FAIL() << "accepted";
-  } catch (const hofa::Error& e) {
-    EXPECT_EQ(std::string(e.what()), "fuzz.yaml:7:27: error: a key must be a plain name in simulation");
+  // `&initial:` is an anchor of a map key: refused as every anchor is (docs/spec.md "YAML"); the
+  // same key without one is refused as a key.
+  for (const auto& [text, message] : std::vector<std::pair<std::string, std::string>>{
+           {spec, "fuzz.yaml:7:27: error: a YAML anchor (&initial:): a spec writes each value out where it is used"},
+           {spec.substr(0, spec.find("&initial:")) + " {initial: 1}: {x: 0}}\n",
+            "fuzz.yaml:7:28: error: a key must be a plain name in simulation"}}) {
+    try {
+      (void)hofa::parse_spec(text, "fuzz.yaml");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const hofa::Error& e) {
+      EXPECT_EQ(std::string(e.what()), message);
+    }
   }
 }
