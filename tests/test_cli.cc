@@ -220,6 +220,27 @@ TEST(Cli, RefusesAnUnstableCharacteristicNamingTheRoot) {
                  "non-negative real part; the closed loop would not be stable");
 }
 
+// Stability is decided exactly (Routh-Hurwitz on the rational coefficients), at any scale of
+// the roots: a fixed tolerance once refused (s+1e8)^4 as "the root 0" and (s+1e-30)^4 as
+// unstable. The message names the root of largest real part, found on the squarefree part.
+TEST(Cli, JudgesStabilityAtEveryScaleOfTheRoots) {
+  const std::string design = "(s+6)^4, transfer: 36/(s+6)^2";
+  for (const char* stable : {"(s+1e8)^4", "(s+1e-30)^4", "(s+1e-100)*(s+1e100)^3", "-(s+6)^4"}) {
+    const fs::path dir = fresh_directory("stable");
+    write_file(dir / "spec.yaml", seed_with(design, stable));
+    const hofa_test::Run run = run_hofa("check spec.yaml", dir);
+    EXPECT_EQ(run.status, 0) << stable << ": " << run.err;
+    fs::remove_all(dir);
+  }
+  const std::string unstable = "bad.yaml:18:23: error: the characteristic polynomial of 'x' has the root ";
+  const std::string rest = " with non-negative real part; the closed loop would not be stable";
+  expect_refused("tiny", seed_with(design, "(s-1e-30)*(s+1)^3"), unstable + "1e-30" + rest);
+  expect_refused("zero", seed_with(design, "s*(s+1)^3"), unstable + "0" + rest);
+  expect_refused("repeated", seed_with(design, "(s-1)^4"), unstable + "1" + rest);
+  expect_refused("axis", seed_with(design, "(s^2+1)^2"), unstable + "0+1i" + rest);
+  expect_refused("largest", seed_with(design, "s*(s-2)*(s+1)^2"), unstable + "2" + rest);
+}
+
 TEST(Cli, RefusesACharacteristicOfTheWrongDegree) {
   expect_refused("degree", seed_with("(s+6)^4", "(s+6)^3"),
                  "bad.yaml:18:23: error: the characteristic polynomial of 'x' has degree 3; expected 4 (2m for a z1 "
@@ -393,6 +414,34 @@ TEST(Cli, RefusesAUserNameThatIsAFunction) {
 }
 
 // yaml-cpp would read the first of two values and PyYAML the last: neither is guessed.
+// A user's name that a generated name can take is refused at its place (docs/spec.md "Names"):
+// coordinates x and x_d1 both gave the local s_x_d1 (C and C++ that did not compile), a
+// coordinate z1 beside the partition's combination z1 took its output's labels, an input jets
+// shadowed the argument uz1_jets, and in C a model s with a coordinate guard made a local s_guard
+// beside the call s_guard().
+TEST(Cli, RefusesANameTheGeneratedCodeForms) {
+  const std::string jet = "' holds '_d1', which the generated code writes for a derivative (x_d1 is x'); choose another name";
+  expect_refused("jetname", seed_with("coordinates: [x, z, theta]", "coordinates: [x, x_d1, theta]"), "bad.yaml:5:18: error: coordinate 'x_d1" + jet);
+  expect_refused("jetinside", seed_with("[u1, u2]", "[u1, u_d1x]"),
+                 "bad.yaml:6:14: error: input 'u_d1x' holds '_d1', which the generated code writes for a derivative "
+                 "(x_d1 is x'); choose another name");
+  const std::string combination = "' is the name of a combination the partition forms (z1, z2, ... of coordinates, uz1, "
+                                  "uz2, ... of inputs); choose another name";
+  expect_refused("z1", seed_with("coordinates: [x, z, theta]", "coordinates: [x, z1, theta]"), "bad.yaml:5:18: error: coordinate 'z1" + combination);
+  expect_refused("uz1", seed_with("[u1, u2]", "[uz1, u2]"), "bad.yaml:6:10: error: input 'uz1" + combination);
+  expect_refused("jets", seed_with("[u1, u2]", "[jets, u2]"),
+                 "bad.yaml:6:10: error: input 'jets' would name its local uz1_jets, the generated code's argument of "
+                 "u_z1's jets; choose another name");
+  expect_refused("stem", seed_with("name: planar_quadrotor", "name: s"),
+                 "bad.yaml:3:7: error: the model name 's' is reserved (generated C names its functions s_<function> and "
+                 "its locals s_<name>); choose another name");
+  // Names that only look alike stay allowed: z, z1x, uz, x_d, x_dx, d1.
+  const fs::path dir = fresh_directory("alike");
+  write_file(dir / "spec.yaml", seed_with("parameters: {g: 9.8}", "parameters: {g: 9.8, z1x: 1, uz: 2, x_d: 3, x_dx: 4, d1: 5}"));
+  EXPECT_EQ(run_hofa("check spec.yaml", dir).status, 0);
+  fs::remove_all(dir);
+}
+
 TEST(Cli, RefusesAKeyGivenTwice) {
   expect_refused("twicetop", seed_with("order: 2\n", "order: 2\norder: 3\n"),
                  "bad.yaml:5:1: error: key 'order' given twice (first at line 4, column 1)");
@@ -417,4 +466,42 @@ TEST(Cli, SimRefusesASeedThatIsNotAWholeNumberBelowTwoToThe64) {
     EXPECT_EQ(run.out, "") << bad;
   }
   fs::remove_all(dir);
+
+// A spec reads the same to every YAML reader (docs/spec.md "YAML"): yaml-cpp reads the first
+// document only and YAML 1.2's scalars, PyYAML every document and YAML 1.1's. What they read
+// differently is refused at its place.
+TEST(Cli, RefusesWhatYamlReadersReadDifferently) {
+  const std::string seed = slurp(kSource / "models/planar_quadrotor.yaml");
+  expect_refused("second", seed + "---\nname: other\n",
+                 "bad.yaml:33:1: error: a second YAML document ('---', or text after '...'); a spec is one document");
+  expect_refused("afterend", seed + "...\nname: other\n",
+                 "bad.yaml:34:1: error: a second YAML document ('---', or text after '...'); a spec is one document");
+  expect_refused("octal", seed_with("g: 9.8", "g: 010"),
+                 "bad.yaml:7:17: error: '010' is an octal number to YAML 1.1 readers such as PyYAML; write it without the "
+                 "leading zero (YAML 1.2's decimal), or quote it");
+  expect_refused("booleanvalue", seed_with("g: 9.8", "g: no"),
+                 "bad.yaml:7:17: error: 'no' is a boolean to YAML 1.1 readers such as PyYAML; quote it (\"no\") to mean "
+                 "the text");
+  expect_refused("booleankey", seed_with("order: 2\n", "order: 2\non: 1\n"),
+                 "bad.yaml:5:1: error: 'on' is a boolean to YAML 1.1 readers such as PyYAML; quote it (\"on\") to mean "
+                 "the text");
+  expect_refused("tag", seed_with("g: 9.8", "g: !!int 010"),
+                 "bad.yaml:7:17: error: a YAML tag (tag:yaml.org,2002:int): a spec writes its values untagged");
+  expect_refused("merge", seed_with("g: 9.8}", "g: 9.8, <<: {L: 1}}"),
+                 "bad.yaml:7:22: error: '<<' is a merge key to YAML 1.1 readers such as PyYAML; write the entries out");
+}
+
+// Billion laughs: ten levels of anchors, each a list of ten aliases of the one before, stand
+// for 10^10 nodes in 570 bytes; the duplicate-key walk once visited them all. No anchor is read.
+TEST(Cli, RefusesAYamlAliasBomb) {
+  std::string bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int level = 1; level < 10; ++level) {
+    bomb += "a" + std::to_string(level) + ": &a" + std::to_string(level) + " [";
+    for (int k = 0; k < 10; ++k) bomb += (k ? ", *a" : "*a") + std::to_string(level - 1);
+    bomb += "]\n";
+  }
+  expect_refused("bomb", bomb + slurp(kSource / "models/planar_quadrotor.yaml"),
+                 "bad.yaml:1:5: error: a YAML anchor (&a0): a spec writes each value out where it is used");
+  expect_refused("anchor", seed_with("parameters: {g: 9.8}", "parameters: &p {g: 9.8}"),
+                 "bad.yaml:7:13: error: a YAML anchor (&p): a spec writes each value out where it is used");
 }

@@ -176,6 +176,29 @@ TEST_F(Faults, NumbersThatDoNotFitADoubleAreRefused) {
   expect_refused(seed_with("g: 9.8", "g: (10^64)^5"), "bad.yaml:7:17: error: the value of parameter 'g' does not fit a double");
 }
 
+// A float build (--target c --precision float) holds its parameters as normal floats: one that
+// would be inf, 0 or a subnormal there is refused at its value, and so is a derived constant.
+TEST_F(Faults, NumbersThatDoNotFitAFloatAreRefusedInAFloatBuild) {
+  const std::string flags = "--target c --precision float";
+  const std::string range = "(a float holds 1.17549e-38 to 3.40282e+38)";
+  for (const char* value : {"1e-50", "1e-39", "-1e-39", "1e39"}) {
+    write_file(dir / "bad.yaml", seed_with("g: 9.8", std::string("g: ") + value));
+    const hofa_test::Run run = run_hofa("derive bad.yaml -o out " + flags, dir);
+    EXPECT_EQ(run.status, 1) << value;
+    EXPECT_EQ(run.err, "bad.yaml:7:17: error: the value of parameter 'g' does not fit a float " + range + "\n") << value;
+    EXPECT_FALSE(fs::exists(dir / "out")) << value;
+    EXPECT_EQ(run_hofa("derive bad.yaml -o out --target c", dir).status, 0) << value << ": a double holds it";
+    fs::remove_all(dir / "out");
+  }
+  write_file(dir / "bad.yaml", seed_with("x: u1*sin(theta)", "x: 1e-50*u1*sin(theta)"));
+  const hofa_test::Run derived = run_hofa("derive bad.yaml -o out " + flags, dir);
+  EXPECT_EQ(derived.status, 1);
+  EXPECT_EQ(derived.err, "bad.yaml: error: a constant of the derived law does not fit a float\n");
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  write_file(dir / "small.yaml", seed_with("g: 9.8", "g: 1.2e-38"));  // the smallest normal float is 1.17549e-38
+  EXPECT_EQ(run_hofa("derive small.yaml -o out " + flags, dir).status, 0);
+}
+
 // A C++ keyword is a valid model name (docs/design.md §4: names may be anything YAML and the parser accept):
 // the namespace becomes `class_`, and the header compiles with the strictest warnings.
 TEST_F(Faults, AKeywordAsModelNameStillCompiles) {
@@ -190,6 +213,28 @@ TEST_F(Faults, AKeywordAsModelNameStillCompiles) {
   const std::string compile = "cd '" + dir.string() + "' && c++ -std=c++17 -Wall -Wextra -Wpedantic -Werror -isystem " +
                               HOFA_EIGEN_INCLUDE + " -I '" + (kSource / "runtime/include").string() + "' use.cc -o use && ./use";
   EXPECT_EQ(std::system(compile.c_str()), 0) << compile;
+}
+
+// A model's files lie beside hofa's own where its law is compiled (law_abi.h, plugin.c,
+// plugin.cc), and the law cache names files after it 51 characters longer: law_abi and plugin
+// are refused, and so is a name longer than 64 (225 characters once derived but could not be
+// simulated), in the spec and as --name.
+TEST_F(Faults, AModelNameMustNotNameHofasOwnFiles) {
+  const std::string reserved = "' is reserved (hofa's own law_abi.h, plugin.c and plugin.cc lie beside the model's files "
+                               "where its law is compiled); choose another name";
+  for (const std::string name : {"law_abi", "plugin"}) {
+    expect_refused(seed_with("name: planar_quadrotor", "name: " + name),
+                   "bad.yaml:3:7: error: the model name '" + name + reserved);
+    const hofa_test::Run run = run_hofa("derive " + seed() + " -o out --name " + name, dir);
+    EXPECT_EQ(run.status, 1) << name;
+    EXPECT_EQ(run.err, "error: hofa derive: --name '" + name + reserved + "\n") << name;
+    EXPECT_FALSE(fs::exists(dir / "out")) << name;
+  }
+  expect_refused(seed_with("name: planar_quadrotor", "name: " + std::string(225, 'q')),
+                 "bad.yaml:3:7: error: the model name has 225 characters, more than 64 (the files named after it must "
+                 "fit a file name's 255)");
+  write_file(dir / "long.yaml", seed_with("name: planar_quadrotor", "name: " + std::string(64, 'q')));
+  EXPECT_EQ(run_hofa("derive long.yaml -o out", dir).status, 0) << "64 characters are allowed";
 }
 
 // Units reach the gnuplot script: one printable line, quoted there (the injection test of the
@@ -328,6 +373,27 @@ TEST_F(Faults, TheDerivationBudgetStopsAnExplodingSpec) {
     RecordProperty(std::string(model) + "_nodes", std::to_string(nodes));
     EXPECT_LT(seconds, 60.0 / 10) << model;  // 0.07 s for the 6-DOF; 0.6 s under ASan+UBSan
     EXPECT_LT(nodes, 200000u / 100) << model;
+  }
+}
+
+// The budget's limits are finite: CLI11's PositiveNumber let --time-limit nan through, and NaN
+// or inf seconds disabled the budget and its watchdog. Every command that derives refuses them.
+TEST_F(Faults, BudgetLimitsMustBeFinite) {
+  const std::string spec = slurp(kSource / "models/planar_quadrotor.yaml");
+  const std::string seconds = "error: --time-limit must be a positive finite number of seconds, at most 1e+06, got ";
+  const std::string nodes = "error: --size-limit must be a whole number from 1 to 1000000000, got ";
+  for (const auto& [flags, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--time-limit nan", seconds + "nan"},
+           {"--time-limit inf", seconds + "inf"},
+           {"--time-limit -inf", seconds + "-inf"},
+           {"--time-limit 0", seconds + "0"},
+           {"--time-limit 1e300", seconds + "1e+300"},
+           {"--size-limit nan", nodes + "nan"},
+           {"--size-limit inf", nodes + "inf"},
+           {"--size-limit 1.5", nodes + "1.5"},
+           {"--size-limit 1e30", nodes + "1e+30"}}) {
+    expect_refused(spec, message, flags);
+    expect_sim_refused(seed() + " " + flags, message);
   }
 }
 

@@ -1,6 +1,7 @@
 // YAML -> Spec, with a position on every message (yaml-cpp marks are 0-based).
 #include "spec/spec.h"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -14,6 +15,28 @@
 
 namespace hofa {
 namespace {
+
+// Why a coordinate or input name could be a name the derivation or the emitter forms (docs/spec.md
+// "Names"), or empty. The emitter names a jet <name>_d<k> (s_x_d1 is x', r_x_d1 the reference's
+// rate, uz1_u1_d2 u1'', alpha_u1_d2_per_u2 ...), so `_d` and a digit within a user's name would
+// let two names meet (coordinates x and x_d1 both gave s_x_d1); the partition names its
+// combinations z1, z2, ... and uz1, uz2, ... (a coordinate z1 beside one took its outputs' labels);
+// and uz1_jets is the argument that holds u_z1's jets, which an input `jets` would shadow.
+std::string generated_name_clash(const std::string& name) {
+  for (std::size_t at = name.find("_d"); at != std::string::npos; at = name.find("_d", at + 1)) {
+    if (at + 2 < name.size() && std::isdigit(static_cast<unsigned char>(name[at + 2]))) {
+      return "holds '" + name.substr(at, 3) + "', which the generated code writes for a derivative (x_d1 is x')";
+    }
+  }
+  const std::size_t digits = name.rfind("uz", 0) == 0 ? 2 : name.rfind('z', 0) == 0 ? 1 : 0;
+  if (digits > 0 && name.size() > digits &&
+      std::all_of(name.begin() + static_cast<std::ptrdiff_t>(digits), name.end(),
+                  [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
+    return "is the name of a combination the partition forms (z1, z2, ... of coordinates, uz1, uz2, ... of inputs)";
+  }
+  if (name == "jets") return "would name its local uz1_jets, the generated code's argument of u_z1's jets";
+  return "";
+}
 
 class Reader {
  public:
@@ -73,13 +96,16 @@ class Reader {
     return number(node, what, "a number", [](const std::string& s, std::size_t* used) { return std::stod(s, used); });
   }
 
-  // A sequence of distinct identifiers.
+  // A sequence of distinct identifiers, each a coordinate's or an input's (generated_name_clash).
   std::vector<Text> names(const YAML::Node& node, const std::string& what, std::set<std::string>& taken) const {
     if (!node.IsSequence()) fail(node, what + "s must be a list");
     if (node.size() == 0) fail(node, what + "s must not be empty");
     std::vector<Text> result;
     for (const YAML::Node& item : node) {
       Text name = identifier(item, what);
+      if (const std::string clash = generated_name_clash(name.text); !clash.empty()) {
+        throw Error(name.where, what + " '" + name.text + "' " + clash + "; choose another name");
+      }
       if (!taken.insert(name.text).second) throw Error(name.where, "duplicate name '" + name.text + "'");
       result.push_back(std::move(name));
     }
@@ -158,6 +184,85 @@ class Reader {
   mutable std::vector<YAML::Node> cache_;
 };
 
+// A plain scalar that YAML 1.1 readers (PyYAML) read as a boolean: yes/no/on/off/true/false in
+// three cases. (y and n, booleans in the YAML 1.1 type repository, are text to PyYAML as to
+// yaml-cpp: names such as a coordinate y stay allowed.)
+bool is_yaml11_boolean(const std::string& s) {
+  static const std::set<std::string> words = {"yes", "Yes", "YES", "no",   "No",   "NO",    "on",    "On",    "ON",
+                                              "off", "Off", "OFF", "true", "True", "TRUE", "false", "False", "FALSE"};
+  return words.count(s) > 0;
+}
+
+// A plain scalar that YAML 1.1 readers read as an octal number, [-+]?0[0-7_]+ (010 is 8 there,
+// 10 to yaml-cpp and to hofa's expressions).
+bool is_yaml11_octal(const std::string& s) {
+  const std::size_t zero = !s.empty() && (s[0] == '-' || s[0] == '+') ? 1 : 0;
+  if (s.size() < zero + 2 || s[zero] != '0') return false;
+  return std::all_of(s.begin() + static_cast<std::ptrdiff_t>(zero) + 1, s.end(),
+                     [](char c) { return (c >= '0' && c <= '7') || c == '_'; });
+}
+
+// One pass over the YAML events before the document is built (docs/spec.md "YAML"): a spec is
+// one document, read the same by YAML 1.1 and 1.2 readers, so that yaml-cpp (which hofa reads it
+// with) and PyYAML (which the tools around it may) see the same spec; each departure is refused
+// at its place. No anchors or aliases: a document of aliases of aliases (570 bytes, ten levels)
+// stands for 10^10 nodes, and every walk over the built document would visit them all.
+class SameToEveryReader : public YAML::EventHandler {
+ public:
+  explicit SameToEveryReader(const Reader& reader) : reader_(reader) {}
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents_ > 1) {
+      throw Error(reader_.at(mark), "a second YAML document ('---', or text after '...'); a spec is one document");
+    }
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { refuse_anchor(mark, "alias (*)"); }
+  void OnAnchor(const YAML::Mark& mark, const std::string& name) override {
+    refuse_anchor(mark, "anchor (&" + name + ")");
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t, const std::string& value) override {
+    refuse_tag(mark, tag);
+    if (tag != "?") return;  // quoted ("!"): text to every reader
+    if (is_yaml11_boolean(value)) {
+      throw Error(reader_.at(mark), "'" + value + "' is a boolean to YAML 1.1 readers such as PyYAML; quote it (\"" +
+                                        value + "\") to mean the text");
+    }
+    if (is_yaml11_octal(value)) {
+      throw Error(reader_.at(mark), "'" + value + "' is an octal number to YAML 1.1 readers such as PyYAML; write it " +
+                                        "without the leading zero (YAML 1.2's decimal), or quote it");
+    }
+    if (value == "<<") {
+      throw Error(reader_.at(mark), "'<<' is a merge key to YAML 1.1 readers such as PyYAML; write the entries out");
+    }
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    refuse_tag(mark, tag);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    refuse_tag(mark, tag);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  [[noreturn]] void refuse_anchor(const YAML::Mark& mark, const std::string& what) const {
+    throw Error(reader_.at(mark), "a YAML " + what + ": a spec writes each value out where it is used");
+  }
+  // "?": no tag; "!": a quoted scalar's. Any other (!!int 010, !!str, !custom) readers resolve
+  // each their own way.
+  void refuse_tag(const YAML::Mark& mark, const std::string& tag) const {
+    if (tag != "?" && tag != "!") {
+      throw Error(reader_.at(mark), "a YAML tag (" + tag + "): a spec writes its values untagged");
+    }
+  }
+
+  const Reader& reader_;
+  int documents_ = 0;
+};
+
 bool is_text(const std::string& bytes) {
   for (unsigned char c : bytes) {
     if (c == 0 || (c < 0x20 && c != '\n' && c != '\r' && c != '\t')) return false;
@@ -169,6 +274,11 @@ Spec Reader::read(const std::string& source) const {
   if (!is_text(source)) throw Error({path_, 0, 0}, "not a text file");
   YAML::Node root;
   try {
+    std::istringstream events(source);
+    YAML::Parser parser(events);
+    SameToEveryReader same(*this);
+    while (parser.HandleNextDocument(same)) {
+    }
     root = YAML::Load(source);
   } catch (const YAML::ParserException& e) {
     throw Error(at(e.mark), "invalid YAML: " + e.msg);
@@ -184,6 +294,9 @@ Spec Reader::read(const std::string& source) const {
   spec.path = path_;
   spec.source = source;
   spec.name = identifier(required(root, "name", root), "the model name");
+  if (const std::string problem = model_name_problem(spec.name.text); !problem.empty()) {
+    throw Error(spec.name.where, "the model name " + problem);
+  }
   const YAML::Node& order = required(root, "order", root);
   spec.order = integer(order, "order");
   spec.order_where = at(order);
@@ -450,6 +563,25 @@ Spec::Mujoco Reader::read_mujoco(const YAML::Node& mujoco, const Spec& spec, std
   return result;
 }
 }  // namespace
+
+std::string model_name_problem(const std::string& name) {
+  if (name == "law_abi" || name == "plugin") {
+    return "'" + name + "' is reserved (hofa's own law_abi.h, plugin.c and plugin.cc lie beside the model's files where its "
+           "law is compiled); choose another name";
+  }
+  // In C the model's functions and arrays are <model>_<what>, and the generated locals
+  // <stem>_<user name>: model s and coordinate guard made a local s_guard beside the call s_guard().
+  static const std::set<std::string> stems = {"s", "p", "d", "r", "k", "u", "w", "l", "uz1", "uz2", "innovation", "alpha"};
+  if (stems.count(name)) {
+    return "'" + name + "' is reserved (generated C names its functions " + name + "_<function> and its locals " + name +
+           "_<name>); choose another name";
+  }
+  if (name.size() > kMaxModelName) {
+    return "has " + std::to_string(name.size()) + " characters, more than " + std::to_string(kMaxModelName) +
+           " (the files named after it must fit a file name's 255)";
+  }
+  return "";
+}
 
 Spec parse_spec(const std::string& source, const std::string& path) {
   try {
