@@ -271,7 +271,7 @@ BudgetLimits budget(const py::dict& k) {
   const double seconds = k["time_limit"].is_none() ? defaults.seconds : real(k, "time_limit");
   const long long most = static_cast<long long>(BudgetLimits::kMaxNodes);
   const double nodes = static_cast<double>(k["size_limit"].is_none() ? static_cast<long long>(defaults.nodes)
-                                                                      : whole(k, "size_limit", 1, most));
+                                                                      : whole<long long>(k, "size_limit", 1, most));
   return checked_limits(seconds, nodes);  // its message names the option as its keyword (raise())
 }
 

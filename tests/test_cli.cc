@@ -466,6 +466,7 @@ TEST(Cli, SimRefusesASeedThatIsNotAWholeNumberBelowTwoToThe64) {
     EXPECT_EQ(run.out, "") << bad;
   }
   fs::remove_all(dir);
+}
 
 // A spec reads the same to every YAML reader (docs/spec.md "YAML"): yaml-cpp reads the first
 // document only and YAML 1.2's scalars, PyYAML every document and YAML 1.1's. What they read

@@ -238,12 +238,13 @@ pid_t start_hofa(const std::vector<std::string>& arguments, const fs::path& dire
   return pid;
 }
 
-// The first entry of `directory` whose name starts with `prefix`, waited for (up to 60 s).
-fs::path wait_for_entry(const fs::path& directory, const std::string& prefix) {
+// The first entry of `directory` whose name starts with `prefix` (a directory, if asked: a
+// staging directory has its lock beside it), waited for (up to 60 s).
+fs::path wait_for_entry(const fs::path& directory, const std::string& prefix, bool directories_only = false) {
   for (int tries = 0; tries < 6000; ++tries) {
     std::error_code error;
     for (const auto& e : fs::directory_iterator(directory, error)) {
-      if (e.path().filename().string().rfind(prefix, 0) == 0) return e.path();
+      if (e.path().filename().string().rfind(prefix, 0) == 0 && (!directories_only || e.is_directory())) return e.path();
     }
     ::usleep(10000);
   }
@@ -267,7 +268,7 @@ int processes_naming(const std::string& text) {
 TEST_F(Outputs, ASignalDuringTheCompileLeavesNothingBehind) {
   const std::string spec = (kSource / "models/quadrotor_6dof_rigid.yaml").string();
   const pid_t pid = start_hofa({"sweep", spec, "--trials", "2000", "--duration", "10"}, dir);
-  const fs::path staging = wait_for_entry(dir / "cache", ".law.staging-");
+  const fs::path staging = wait_for_entry(dir / "cache", ".law.staging-", true);
   ASSERT_FALSE(staging.empty());
   ASSERT_FALSE(wait_for_entry(staging, "plugin.cc").empty());
   for (int tries = 0; tries < 500 && processes_naming(staging.string() + "/plugin.cc") < 2; ++tries) ::usleep(10000);
