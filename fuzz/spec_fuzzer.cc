@@ -221,7 +221,10 @@ void check_header(const hofa::Pipeline& pipeline) {
       std::size_t j = i;
       while (j < h.size() && word(h[j])) ++j;
       const std::string id = h.substr(i, j - i);
-      if (non_finite.count(id) && !names.count(id)) {
+      // The sampled loop's own NaN (a failed step's state, std::nan("")) is the runtime's text,
+      // not a value of the law; a spec's name can never be qualified by std::.
+      const bool runtime_nan = id == "nan" && i >= 5 && h.compare(i - 5, 5, "std::") == 0;
+      if (non_finite.count(id) && !names.count(id) && !runtime_nan) {
         finding("the emitted header spells a non-finite value: '" + id + "' at offset " + std::to_string(i));
       }
       i = j;
