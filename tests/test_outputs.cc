@@ -136,6 +136,13 @@ TEST_F(Outputs, NoOutputIsAnInputOrAnotherOutput) {
   }
   EXPECT_EQ(slurp(dir / "seed.yaml"), spec);
   EXPECT_EQ(slurp(dir / "old.csv"), "old");
+  // The MJCF model a --plant mujoco run flies is an input too.
+  fs::copy_file(kSource / "models/planar_quadrotor.xml", dir / "planar_quadrotor.xml");
+  const std::string model = slurp(dir / "planar_quadrotor.xml");
+  const hofa_test::Run mujoco = hofa("sim seed.yaml --plant mujoco --json planar_quadrotor.xml");
+  EXPECT_EQ(mujoco.status, 1);
+  EXPECT_EQ(mujoco.err, "planar_quadrotor.xml: error: --json names the MJCF model, an input of the command\n");
+  EXPECT_EQ(slurp(dir / "planar_quadrotor.xml"), model);
   // /dev/null takes any number of outputs.
   EXPECT_EQ(hofa("sim seed.yaml --duration 0.01 --csv /dev/null --json /dev/null").status, 0);
 }

@@ -1,5 +1,6 @@
 #include "cli/sim_command.h"
 
+#include <filesystem>
 #include <hofa/controllers.h>
 #include <hofa/error.h>
 #include <hofa/law.h>
@@ -8,6 +9,7 @@
 #include <hofa/simulation.h>
 
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -222,6 +224,12 @@ SimulationSetup simulation_setup(const Pipeline& pipeline, const SimArguments& a
   if (arguments.mujoco && options.continuous) throw Error({}, "--plant mujoco is flown at the samples, not with --continuous");
   if (arguments.mujoco && (options.effects.plant_parameters.size() != 0 || options.effects.disturbance)) {
     throw Error({}, "--plant mujoco has the MJCF model's own parameters and no added disturbance: drop --plant NAME=VALUE and --disturbance");
+  }
+  if (arguments.mujoco && pipeline.spec.mujoco) {  // the MJCF model is an input too: no output may replace it
+    const std::string model = (std::filesystem::path(pipeline.spec.path).parent_path() /
+                               pipeline.spec.mujoco->model.text).string();
+    check_outputs({{"--csv", arguments.csv}, {"--json", arguments.json}, {"--plot", arguments.plot}},
+                  {{"the MJCF model", model}});
   }
   if (arguments.mujoco) {  // the model loaded, its mapping and its steps checked before anything is compiled
     const std::shared_ptr<MujocoPlant> plant = mujoco_plant(pipeline, arguments.limits);
