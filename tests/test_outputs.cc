@@ -67,23 +67,23 @@ TEST_F(Outputs, DeriveReplacesOnlyADirectoryItWrote) {
   fs::create_directories(dir / "out/src/.git");
   write_file(dir / "out/src/main.cc", "int main() {}\n");
   expect_derive_refused("src.yaml", "out/src: error: hofa derive replaces only a directory it wrote, and this holds "
-                                    "'.git', which hofa does not write; remove it or choose another -o");
+                                    "'.git', which hofa does not write; remove it or choose another output directory");
   EXPECT_TRUE(fs::is_directory(dir / "out/src/.git"));
   EXPECT_EQ(slurp(dir / "out/src/main.cc"), "int main() {}\n");
 
   write_file(dir / "out/planar_quadrotor", "notes");
   expect_derive_refused(kSeed, "out/planar_quadrotor: error: hofa derive replaces only a directory it wrote, and this "
-                               "is not a directory; remove it or choose another -o");
+                               "is not a directory; remove it or choose another output directory");
   EXPECT_EQ(slurp(dir / "out/planar_quadrotor"), "notes");
   fs::remove(dir / "out/planar_quadrotor");
   ASSERT_EQ(::mkfifo((dir / "out/planar_quadrotor").c_str(), 0600), 0);
   expect_derive_refused(kSeed, "out/planar_quadrotor: error: hofa derive replaces only a directory it wrote, and this "
-                               "is not a directory; remove it or choose another -o");
+                               "is not a directory; remove it or choose another output directory");
   fs::remove(dir / "out/planar_quadrotor");
   fs::create_directory(dir / "elsewhere");
   fs::create_directory_symlink(dir / "elsewhere", dir / "out/planar_quadrotor");
   expect_derive_refused(kSeed, "out/planar_quadrotor: error: hofa derive replaces only a directory it wrote, and this "
-                               "is a symbolic link; remove it or choose another -o");
+                               "is a symbolic link; remove it or choose another output directory");
   EXPECT_TRUE(fs::is_symlink(dir / "out/planar_quadrotor"));
   EXPECT_TRUE(fs::is_empty(dir / "elsewhere"));
   fs::remove(dir / "out/planar_quadrotor");
@@ -97,7 +97,7 @@ TEST_F(Outputs, DeriveReplacesOnlyADirectoryItWrote) {
   EXPECT_EQ(slurp(dir / "out/planar_quadrotor/planar_quadrotor.h"), header);
   write_file(dir / "out/planar_quadrotor/todo.txt", "mine");
   expect_derive_refused(kSeed, "out/planar_quadrotor: error: hofa derive replaces only a directory it wrote, and this "
-                               "holds 'todo.txt', which hofa does not write; remove it or choose another -o");
+                               "holds 'todo.txt', which hofa does not write; remove it or choose another output directory");
   EXPECT_EQ(slurp(dir / "out/planar_quadrotor/todo.txt"), "mine");
   fs::remove(dir / "out/planar_quadrotor/todo.txt");
 
@@ -105,7 +105,7 @@ TEST_F(Outputs, DeriveReplacesOnlyADirectoryItWrote) {
   fs::copy_file(kSeed, dir / "out/planar_quadrotor/planar_quadrotor.md", fs::copy_options::overwrite_existing);
   expect_derive_refused("out/planar_quadrotor/planar_quadrotor.md",
                         "out/planar_quadrotor: error: hofa derive replaces only a directory it wrote, and this holds "
-                        "the spec itself ('planar_quadrotor.md'); remove it or choose another -o");
+                        "the spec itself ('planar_quadrotor.md'); remove it or choose another output directory");
   EXPECT_EQ(slurp(dir / "out/planar_quadrotor/planar_quadrotor.md"), slurp(kSeed));
 }
 

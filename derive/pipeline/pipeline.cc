@@ -81,7 +81,7 @@ void check_replaceable(const std::string& target, const std::vector<std::string>
   struct stat s {};
   if (::lstat(target.c_str(), &s) != 0) return;  // nothing there
   const std::string refusal = "hofa derive replaces only a directory it wrote, and this ";
-  const std::string advice = "; remove it or choose another -o";
+  const std::string advice = "; remove it or choose another output directory";
   if (S_ISLNK(s.st_mode)) throw Error({target, 0, 0}, refusal + "is a symbolic link" + advice);
   if (!S_ISDIR(s.st_mode)) throw Error({target, 0, 0}, refusal + "is not a directory" + advice);
   struct stat spec {};

@@ -211,3 +211,15 @@ def test_a_hostile_mjcf_bundle_is_an_error_in_this_process(tmp_path):
     assert raised.value.message == (f"the mesh '{tmp_path}/m.obj' of the MJCF model '{tmp_path}/planar_quadrotor.xml' is "
                                     "a character device, not a regular file")
     assert hofa.check(SEED, plant="mujoco")["largest_relative_difference"] < 1e-10
+
+
+def test_derive_replaces_only_a_directory_it_wrote(tmp_path):
+    """hofa.derive(out_dir=) keeps a user's directory of the model's name, as hofa derive -o does."""
+    mine = tmp_path / "planar_quadrotor"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("mine")
+    with pytest.raises(hofa.SpecError) as refused:
+        hofa.derive(SEED, out_dir=str(tmp_path))
+    assert str(refused.value) == (f"{mine}: error: hofa derive replaces only a directory it wrote, and this holds "
+                                  "'notes.txt', which hofa does not write; remove it or choose another output directory")
+    assert (mine / "notes.txt").read_text() == "mine"
