@@ -347,3 +347,17 @@ TEST_F(Outputs, ARunPastItsBudgetEnds) {
     EXPECT_EQ(e.path().filename().string().find("rows.csv"), std::string::npos) << "left: " << e.path();
   }
 }
+
+// The trajectories of every controller together are bounded (1.5 GB of doubles), before any
+// work: a run of 1e7 samples of the seed with three controllers would hold 3.4 GB.
+TEST_F(Outputs, EveryControllersTrajectoryCountsInTheBound) {
+  const hofa_test::Run three = hofa("sim " + kSeed + " --duration 10000 --baseline pid --paper-form --csv rows.csv");
+  EXPECT_EQ(three.status, 1);
+  EXPECT_EQ(three.err, "error: --duration times --rate asks for 1e+07 samples (3.36 GB of trajectory for 3 "
+                       "controllers); at most 1e7 samples and 1.5 GB\n");
+  const hofa_test::Run over = hofa("sim " + kSeed + " --duration 10001");
+  EXPECT_EQ(over.err, "error: --duration times --rate asks for 1.0001e+07 samples (1.12011 GB of trajectory for 1 "
+                      "controller); at most 1e7 samples and 1.5 GB\n");
+  EXPECT_FALSE(fs::exists(dir / "cache"));
+  EXPECT_FALSE(fs::exists(dir / "rows.csv"));
+}

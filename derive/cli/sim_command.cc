@@ -120,17 +120,18 @@ namespace {
 
 // The trajectory is recorded at the rate in both modes: bounded in samples and in memory.
 // Every controller's trajectory is kept (for the table, the plot, the CSV): the bound holds for
-// all of them together.
+// all of them together, 1.5 GB of doubles, so that the whole run stays within 1.6 GB
+// (SECURITY.md).
 void check_run_size(const Pipeline& pipeline, const SimArguments& arguments, double duration) {
   const double samples = duration * arguments.rate;
   const double controllers = 1.0 + !arguments.baseline.empty() + arguments.paper_form;
   const double recorded = controllers * samples *
                           (pipeline.model.state_names().size() + pipeline.model.r() + 3.0 * pipeline.spec.control.size());
-  if (samples > 1e7 || recorded > 2e8) {
+  if (samples > 1e7 || recorded * 8 > 1.5e9) {
     std::ostringstream text;
     text << "--duration times --rate asks for " << samples << " samples (" << recorded * 8 / 1e9
          << " GB of trajectory for " << controllers << " controller" << (controllers > 1 ? "s" : "")
-         << "); at most 1e7 samples and 1.6 GB";
+         << "); at most 1e7 samples and 1.5 GB";
     throw Error({}, text.str());
   }
   if (!arguments.continuous && samples < 2) {
