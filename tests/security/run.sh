@@ -840,6 +840,40 @@ check_mjcf() {
 }
 
 # ---------------------------------------------------------------------------------------------
+# 10. Nothing unbounded: a shard that is a device or a FIFO, an alias bomb, a NaN budget.
+
+check_unbounded() {
+  local role=$1
+  local home=${DIR[$role]}
+  run_hofa "$role" sweep merge /dev/zero
+  check "$role: hofa sweep merge /dev/zero is refused unread" exit_is 1 \
+    --and stderr_has "/dev/zero: error: the shard's records must be a regular file, not a character device"
+  local fifo=$home/shard.fifo
+  as "$role" mkfifo -m 0600 "$fifo"
+  run_hofa "$role" sweep merge "$fifo"
+  check "$role: a FIFO as a shard is refused without blocking" exit_is 1 \
+    --and stderr_has "$fifo: error: the shard's records must be a regular file, not a FIFO"
+
+  local bomb=$home/bomb.yaml level k
+  {
+    echo "a0: &a0 [x, x, x, x, x, x, x, x, x, x]"
+    for level in 1 2 3 4 5 6 7 8 9; do
+      printf 'a%d: &a%d [' "$level" "$level"
+      for k in 0 1 2 3 4 5 6 7 8 9; do printf '%s*a%d' "$([[ $k -eq 0 ]] || echo ', ')" $((level - 1)); done
+      echo "]"
+    done
+    cat "$SPEC"
+  } >"$WORK/log/bomb.yaml"
+  install -m 0644 "$WORK/log/bomb.yaml" "$bomb"
+  run_hofa "$role" check "$bomb"
+  check "$role: a YAML alias bomb is refused at once, not walked" exit_is 1 \
+    --and stderr_has "$bomb:1:5: error: a YAML anchor (&a0): a spec writes each value out where it is used"
+  run_hofa "$role" check "$SPEC" --time-limit nan
+  check "$role: --time-limit nan is refused, not a budget switched off" exit_is 1 \
+    --and stderr_has "error: --time-limit must be a positive finite number of seconds, at most 1e+06, got nan"
+}
+
+# ---------------------------------------------------------------------------------------------
 
 if ((!IS_ROOT)); then
   echo "# not run as root: the checks run as $(id -un) only; the root-only parts are skipped"
@@ -861,6 +895,7 @@ for role in "${ROLES[@]}"; do
   check_derive_killed "$role"
   check_nothing_replaced "$role"
   check_mjcf "$role"
+  check_unbounded "$role"
 done
 
 awk -v start="$STARTED" -v end="$(date +%s.%N)" 'BEGIN { printf "# wall time: %.1f s\n", end - start }'
