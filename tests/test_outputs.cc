@@ -361,3 +361,16 @@ TEST_F(Outputs, EveryControllersTrajectoryCountsInTheBound) {
   EXPECT_FALSE(fs::exists(dir / "cache"));
   EXPECT_FALSE(fs::exists(dir / "rows.csv"));
 }
+
+// The compile's and the run's budgets are positive finite numbers, refused otherwise before any
+// work, as the derivation's are.
+TEST_F(Outputs, BudgetsMustBePositiveAndFinite) {
+  for (const char* option : {"--run-time-limit", "--compile-time-limit", "--compile-memory-limit"}) {
+    for (const char* value : {"nan", "inf", "0", "-1"}) {
+      const hofa_test::Run run = hofa("sim " + kSeed + " " + option + " " + value);
+      EXPECT_EQ(run.status, 1) << option << " " << value;
+      EXPECT_EQ(run.err, std::string("error: ") + option + " must be a positive finite number, got " + value + "\n");
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir / "cache"));
+}

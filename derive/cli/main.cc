@@ -2,10 +2,8 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <cmath>
 #include <csignal>
 #include <cstdint>
-#include <cstdlib>
 #include <cstdio>
 #include <iostream>
 #include <limits>
@@ -181,33 +179,28 @@ int main(int argc, char** argv) {
     command->add_option("--size-limit", size_limit, "nodes an expression of the derivation may have (default 200000)");
   }
 
-  // The compile's budget (law_cache.h), on every subcommand that compiles a law.
+  // The compile's and the whole run's budgets (law_cache.h, cleanup.h), on every subcommand that
+  // compiles a law, checked with the others below.
   hofa::ProcessLimits& compile = hofa::compile_limits();
-  const CLI::Validator finite_positive(
-      [](const std::string& text) {
-        const double value = std::strtod(text.c_str(), nullptr);
-        return std::isfinite(value) && value > 0 ? std::string() : "must be a positive finite number, got " + text;
-      },
-      "POSITIVE");
   double run_seconds = 3600;
   for (CLI::App* command : {check, sim, sweep}) {
     command->add_option("--run-time-limit", run_seconds,
-                        "seconds the whole command may take: derivation, compile and simulation (default 3600)")
-        ->check(finite_positive);
-    command->add_option("--compile-time-limit", compile.seconds, "seconds the law's compile may take (default 300)")
-        ->check(finite_positive);
+                        "seconds the whole command may take: derivation, compile and simulation (default 3600)");
+    command->add_option("--compile-time-limit", compile.seconds, "seconds the law's compile may take (default 300)");
     command->add_option("--compile-memory-limit", compile.memory_mib,
-                        "MiB of data each compiler process may take (default 4096)")
-        ->check(finite_positive);
+                        "MiB of data each compiler process may take (default 4096)");
   }
 
   CLI11_PARSE(app, argc, argv);
-  if (*check || *sim || *sweep) hofa::arm_run_budget(run_seconds, "the run", "--run-time-limit");
   const std::string& spec = !spec_path.empty() ? spec_path : *sim ? sim_arguments.spec_path : sweep_arguments.spec_path;
   // A reader that goes away (a FIFO, `| head`) is a write error to report, not a silent death.
   std::signal(SIGPIPE, SIG_IGN);
   try {
     const hofa::BudgetLimits limits = hofa::checked_limits(time_limit, size_limit);
+    hofa::require_positive(run_seconds, "--run-time-limit");
+    hofa::require_positive(compile.seconds, "--compile-time-limit");
+    hofa::require_positive(compile.memory_mib, "--compile-memory-limit");
+    if (*check || *sim || *sweep) hofa::arm_run_budget(run_seconds, "the run", "--run-time-limit");
     if (*sim) {
       sim_arguments.limits = limits;
       auto& plant = sim_arguments.conditions.plant;  // --plant mujoco, apart from --plant NAME=VALUE
