@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include <hofa/error.h>
@@ -141,8 +142,25 @@ TEST_F(Outputs, NoOutputIsAnInputOrAnotherOutput) {
   const std::string model = slurp(dir / "planar_quadrotor.xml");
   const hofa_test::Run mujoco = hofa("sim seed.yaml --plant mujoco --json planar_quadrotor.xml");
   EXPECT_EQ(mujoco.status, 1);
-  EXPECT_EQ(mujoco.err, "planar_quadrotor.xml: error: --json names the MJCF model, an input of the command\n");
+  EXPECT_EQ(mujoco.err, "planar_quadrotor.xml: error: --json names the MJCF model's file planar_quadrotor.xml, an "
+                        "input of the command\n");
   EXPECT_EQ(slurp(dir / "planar_quadrotor.xml"), model);
+  // So is a file the model includes: the arm's actuators moved into act.xml.
+  fs::create_directory(dir / "arm");
+  fs::copy_file(kSource / "models/two_link_arm.yaml", dir / "arm/two_link_arm.yaml");
+  std::string arm = slurp(kSource / "models/two_link_arm.xml");
+  const std::size_t begin = arm.find("<actuator>"), end = arm.find("</actuator>") + std::string("</actuator>").size();
+  ASSERT_NE(begin, std::string::npos);
+  const std::string actuators = arm.substr(begin, end - begin);
+  arm.erase(begin, end - begin);
+  arm.insert(arm.find("<worldbody>"), "<include file=\"act.xml\"/>\n");
+  write_file(dir / "arm/two_link_arm.xml", arm);
+  write_file(dir / "arm/act.xml", "<mujoco>" + actuators + "</mujoco>\n");
+  const hofa_test::Run included = hofa("sim arm/two_link_arm.yaml --plant mujoco --duration 0.1 --json arm/act.xml");
+  EXPECT_EQ(included.status, 1);
+  EXPECT_EQ(included.err, "arm/act.xml: error: --json names the MJCF model's file arm/act.xml, an input of the command\n");
+  EXPECT_EQ(slurp(dir / "arm/act.xml"), "<mujoco>" + actuators + "</mujoco>\n");
+  EXPECT_EQ(hofa("sim arm/two_link_arm.yaml --plant mujoco --duration 0.1 --json arm/out.json").status, 0);
   // /dev/null takes any number of outputs.
   EXPECT_EQ(hofa("sim seed.yaml --duration 0.01 --csv /dev/null --json /dev/null").status, 0);
 }
@@ -228,12 +246,15 @@ TEST(ProcessorFlags, AreReadOnX86AndAarch64AndEmptyElsewhere) {
 
 namespace {
 
-// hofa started with `arguments` in `directory`, its law cache there; its pid.
+// hofa started with `arguments` in `directory`, its law cache there and its TMPDIR there
+// (directory/tmp, made first); its pid.
 pid_t start_hofa(const std::vector<std::string>& arguments, const fs::path& directory) {
+  fs::create_directories(directory / "tmp");
   const pid_t pid = ::fork();
   if (pid == 0) {
     if (::chdir(directory.c_str()) != 0) ::_exit(126);
     ::setenv("HOFA_CACHE_DIR", (directory / "cache").c_str(), 1);
+    ::setenv("TMPDIR", (directory / "tmp").c_str(), 1);
     const int null = ::open("/dev/null", O_RDWR);
     ::dup2(null, 0), ::dup2(null, 1), ::dup2(null, 2);
     std::vector<char*> argv{const_cast<char*>(HOFA_BINARY)};
@@ -289,6 +310,30 @@ TEST_F(Outputs, ASignalDuringTheCompileLeavesNothingBehind) {
   std::vector<std::string> left;
   for (const auto& e : fs::directory_iterator(dir / "cache")) left.push_back(e.path().filename().string());
   EXPECT_TRUE(left.empty() || left == std::vector<std::string>{"objects"}) << left.front();
+  // The compiler's own temporaries (cc*.s) went into the staging directory, not TMPDIR.
+  for (const auto& e : fs::directory_iterator(dir / "tmp")) ADD_FAILURE() << "left in TMPDIR: " << e.path();
+}
+
+// SIGKILL, which no handler sees, while the fused law compiles: the guardian kills the
+// compiler's group (cc1plus included, which the driver's PR_SET_PDEATHSIG does not reach); the
+// staging directory stays for the next run, whose cleanup takes its free lock.
+TEST_F(Outputs, ACompilerDiesWithAKilledHofa) {
+  const std::string spec = (kSource / "models/quadrotor_6dof_rigid.yaml").string();
+  const pid_t pid = start_hofa({"sweep", spec, "--trials", "2000", "--duration", "10"}, dir);
+  const fs::path staging = wait_for_entry(dir / "cache", ".law.staging-", true);
+  ASSERT_FALSE(staging.empty());
+  ASSERT_FALSE(wait_for_entry(staging, "plugin.cc").empty());
+  for (int tries = 0; tries < 500 && processes_naming(staging.string() + "/plugin.cc") < 2; ++tries) ::usleep(10000);
+  ASSERT_GE(processes_naming(staging.string() + "/plugin.cc"), 2) << "the driver and cc1plus";
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  for (int tries = 0; tries < 300 && processes_naming(staging.string()) > 0; ++tries) ::usleep(10000);
+  EXPECT_EQ(processes_naming(staging.string()), 0) << "a compiler outlived a killed hofa";
+  ASSERT_EQ(hofa("sim " + kSeed + " --duration 0.01").status, 0);  // a compile: it cleans the cache's staging
+  for (const auto& e : fs::directory_iterator(dir / "cache")) {
+    EXPECT_EQ(e.path().filename().string().find(".law.staging-"), std::string::npos) << "left: " << e.path();
+  }
 }
 
 // A compile past its budget is stopped, with its process group, and said so.
@@ -365,11 +410,15 @@ TEST_F(Outputs, EveryControllersTrajectoryCountsInTheBound) {
 // The compile's and the run's budgets are positive finite numbers, refused otherwise before any
 // work, as the derivation's are.
 TEST_F(Outputs, BudgetsMustBePositiveAndFinite) {
-  for (const char* option : {"--run-time-limit", "--compile-time-limit", "--compile-memory-limit"}) {
-    for (const char* value : {"nan", "inf", "0", "-1"}) {
+  const std::tuple<const char*, const char*, const char*> options[] = {
+      {"--run-time-limit", "seconds", "1e+06"}, {"--compile-time-limit", "seconds", "1e+06"},
+      {"--compile-memory-limit", "MiB", "1e+07"}};
+  for (const auto& [option, unit, most] : options) {
+    for (const char* value : {"nan", "inf", "0", "-1", "1e+19"}) {
       const hofa_test::Run run = hofa("sim " + kSeed + " " + option + " " + value);
       EXPECT_EQ(run.status, 1) << option << " " << value;
-      EXPECT_EQ(run.err, std::string("error: ") + option + " must be a positive finite number, got " + value + "\n");
+      EXPECT_EQ(run.err, std::string("error: ") + option + " must be a positive finite number of " + unit +
+                             ", at most " + most + ", got " + value + "\n");
     }
   }
   EXPECT_FALSE(fs::exists(dir / "cache"));

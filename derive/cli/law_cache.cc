@@ -247,7 +247,9 @@ std::unique_ptr<StagingDirectory> build(const std::string& root, const std::vect
   std::vector<std::string> command = compiler();
   for (const std::string& a : arguments) command.push_back(a.rfind("@/", 0) == 0 ? directory + a.substr(1) : a);
   const ProcessLimits& limits = compile_limits();
-  const ProcessResult result = run_process(command, "", limits);
+  // TMPDIR: the compiler's own temporaries (cc*.s) in the staging directory, removed with it
+  // however the compile ends.
+  const ProcessResult result = run_process(command, "", limits, {"TMPDIR=" + directory});
   write_new_file(directory + "/compile.log", result.output + result.errors, 0600);
   std::ostringstream budget;
   if (result.timed_out) {

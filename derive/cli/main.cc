@@ -2,11 +2,13 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <limits>
+#include <sstream>
 #include <string>
 
 #include <hofa/cleanup.h>
@@ -41,7 +43,7 @@ void derive_or_check(bool derive, const std::string& spec_path, const hofa::Deri
   } else if (derive) {
     std::string written;
     const auto pipeline = hofa::derive_files(spec_path, a, limits, written);
-    std::cout << "wrote " << written << " (" << hofa::method_name(pipeline->derivation.method) << ")\n";
+    std::cout << "wrote " << hofa::printable(written) << " (" << hofa::method_name(pipeline->derivation.method) << ")\n";
   } else {
     std::cout << hofa::derivation_summary(*hofa::checked_pipeline(spec_path, limits));
   }
@@ -191,15 +193,30 @@ int main(int argc, char** argv) {
                         "MiB of data each compiler process may take (default 4096)");
   }
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {  // CLI11's messages quote the arguments: shown printable
+    std::ostringstream out, err;
+    const int status = app.exit(e, out, err);
+    std::cout << hofa::printable(out.str(), true);
+    std::cerr << hofa::printable(err.str(), true);
+    return status;
+  }
   const std::string& spec = !spec_path.empty() ? spec_path : *sim ? sim_arguments.spec_path : sweep_arguments.spec_path;
   // A reader that goes away (a FIFO, `| head`) is a write error to report, not a silent death.
   std::signal(SIGPIPE, SIG_IGN);
   try {
     const hofa::BudgetLimits limits = hofa::checked_limits(time_limit, size_limit);
-    hofa::require_positive(run_seconds, "--run-time-limit");
-    hofa::require_positive(compile.seconds, "--compile-time-limit");
-    hofa::require_positive(compile.memory_mib, "--compile-memory-limit");
+    // Bounded above too: a sleep or an rlimit of 1e19 overflows.
+    const auto bounded = [](double value, const char* option, const char* unit, double most) {
+      if (std::isfinite(value) && value > 0 && value <= most) return;
+      std::ostringstream text;
+      text << option << " must be a positive finite number of " << unit << ", at most " << most << ", got " << value;
+      throw hofa::Error({}, text.str());
+    };
+    bounded(run_seconds, "--run-time-limit", "seconds", 1e6);
+    bounded(compile.seconds, "--compile-time-limit", "seconds", 1e6);
+    bounded(compile.memory_mib, "--compile-memory-limit", "MiB", 1e7);
     if (*check || *sim || *sweep) hofa::arm_run_budget(run_seconds, "the run", "--run-time-limit");
     if (*sim) {
       sim_arguments.limits = limits;

@@ -9,7 +9,6 @@
 #include <hofa/simulation.h>
 
 #include <cmath>
-#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -226,14 +225,12 @@ SimulationSetup simulation_setup(const Pipeline& pipeline, const SimArguments& a
   if (arguments.mujoco && (options.effects.plant_parameters.size() != 0 || options.effects.disturbance)) {
     throw Error({}, "--plant mujoco has the MJCF model's own parameters and no added disturbance: drop --plant NAME=VALUE and --disturbance");
   }
-  if (arguments.mujoco && pipeline.spec.mujoco) {  // the MJCF model is an input too: no output may replace it
-    const std::string model = (std::filesystem::path(pipeline.spec.path).parent_path() /
-                               pipeline.spec.mujoco->model.text).string();
-    check_outputs({{"--csv", arguments.csv}, {"--json", arguments.json}, {"--plot", arguments.plot}},
-                  {{"the MJCF model", model}});
-  }
   if (arguments.mujoco) {  // the model loaded, its mapping and its steps checked before anything is compiled
     const std::shared_ptr<MujocoPlant> plant = mujoco_plant(pipeline, arguments.limits);
+    // Its files are inputs too: no output may replace the model, an include or an asset.
+    std::vector<std::pair<std::string, std::string>> files;
+    for (const std::string& file : plant->files()) files.push_back({"the MJCF model's file " + file, file});
+    check_outputs({{"--csv", arguments.csv}, {"--json", arguments.json}, {"--plot", arguments.plot}}, files);
     check_flight_steps(pipeline, *plant, options.rate, options.duration);
     options.plant = plant;
   }

@@ -228,7 +228,7 @@ int run_sweep(const SweepArguments& arguments) {
   if (!arguments.shard.empty()) {
     write_output(arguments.json, sweep.shard_json(arguments.shard, records));
     std::cerr << "hofa: wrote the records of trials " << first << " to " << last - 1 << " (shard " << arguments.shard
-              << ") to " << arguments.json << "\n";
+              << ") to " << printable(arguments.json) << "\n";
     return 0;
   }
   write_results(sweep.header(), records, arguments.json, arguments.plot);

@@ -241,7 +241,7 @@ class BundleCheck {
   BundleCheck(const std::string& path, const MjcfLimits& limits)
       : model_(path), dir_(path.substr(0, path.find_last_of('/') + 1)), limits_(limits) {}
 
-  void run() {
+  std::vector<std::string> run() {
     struct Pending {
       std::string file;
       int depth_offset, include_depth;
@@ -251,6 +251,7 @@ class BundleCheck {
       const Pending next = pending.back();
       pending.pop_back();
       const BundleFile file(model_, next.file, "include", limits_);
+      files_.push_back(next.file);
       bool top = true;
       scan_elements(file.read(), [&](const Element& e) {
         if (next.include_depth == 0 && top && !same_name(e.name, "mujoco")) {
@@ -277,6 +278,7 @@ class BundleCheck {
       });
     }
     for (const Asset& asset : assets_) check(asset);
+    return files_;
   }
 
  private:
@@ -327,6 +329,7 @@ class BundleCheck {
   void check(const Asset& asset) const {
     const std::string name = full_name(dir_, with_slash(asset.texture_dir ? texturedir_ : meshdir_), asset.file);
     const BundleFile file(model_, name, asset.what, limits_);
+    files_.push_back(name);
     if (std::string(asset.what) == "mesh" && ends_with(name, ".obj")) check_obj(file, file.read());
     if (std::string(asset.what) == "height field" || std::string(asset.what) == "texture") {
       const double size = image_size(file.read(24));
@@ -413,6 +416,7 @@ class BundleCheck {
 
   std::string model_, dir_;
   const MjcfLimits& limits_;
+  mutable std::vector<std::string> files_;  // read so far
   int includes_ = 0;
   std::string meshdir_, texturedir_;
   std::vector<Asset> assets_;
@@ -420,6 +424,8 @@ class BundleCheck {
 
 }  // namespace
 
-void check_mjcf_bundle(const std::string& path, const MjcfLimits& limits) { BundleCheck(path, limits).run(); }
+std::vector<std::string> check_mjcf_bundle(const std::string& path, const MjcfLimits& limits) {
+  return BundleCheck(path, limits).run();
+}
 
 }  // namespace hofa

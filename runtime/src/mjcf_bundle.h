@@ -10,12 +10,14 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "hofa/mujoco_plant.h"
 
 namespace hofa {
 
-// Throws hofa::Error({path, 0, 0}, ...) naming the file at fault and the bound it passes.
-void check_mjcf_bundle(const std::string& path, const MjcfLimits& limits);
+// The files read (the model first, then its includes and assets, as named for opening). Throws
+// hofa::Error({path, 0, 0}, ...) naming the file at fault and the bound it passes.
+std::vector<std::string> check_mjcf_bundle(const std::string& path, const MjcfLimits& limits);
 
 }  // namespace hofa

@@ -19,6 +19,10 @@ const std::string& MujocoPlant::warnings() const {
   return none;
 }
 std::string MujocoPlant::unsupported() const { return {}; }
+const std::vector<std::string>& MujocoPlant::files() const {
+  static const std::vector<std::string> none;
+  return none;
+}
 double MujocoPlant::timestep() const { return 0; }
 int MujocoPlant::steps_per_sample(double) const { return 0; }
 void MujocoPlant::map(std::vector<Coordinate>, Mixer) {}

@@ -381,6 +381,7 @@ void euler_accelerations(const Attitude& a, const double* rate, const double* om
 
 struct MujocoPlant::Model {
   std::string path, warnings;
+  std::vector<std::string> files;  // the bundle's, as hofa read them
   MjcfLimits limits;
   double flight_seconds = 0;  // spent in mj_step so far
   mjModel* model = nullptr;
@@ -507,7 +508,7 @@ MujocoPlant::MujocoPlant(const std::string& path, const MjcfLimits& limits) : mo
   Model& m = *model_;
   m.path = path;
   m.limits = limits;
-  if (limits.read_files_first) check_mjcf_bundle(path, limits);
+  m.files = limits.read_files_first ? check_mjcf_bundle(path, limits) : std::vector<std::string>{path};
   m.model = load_isolated(path, limits, m.warnings);  // the warnings: the compiler's, on one line
   guarded(path, "to allocate its data", [&] { m.data = mj_makeData(m.model); });
   if (m.data == nullptr) throw Error({path, 0, 0}, "MuJoCo cannot allocate the model's data");
@@ -543,6 +544,7 @@ MujocoPlant::JointKind MujocoPlant::kind(int joint) const {
 int MujocoPlant::degrees_of_freedom() const { return model_->model->nv; }
 
 const std::string& MujocoPlant::warnings() const { return model_->warnings; }
+const std::vector<std::string>& MujocoPlant::files() const { return model_->files; }
 
 std::string MujocoPlant::unsupported() const {
   const mjModel* m = model_->model;

@@ -156,8 +156,9 @@ void write_output(const std::string& path, const ChunkProducer& produce) {
   const int fd = ::open(partial.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0600);
   if (fd < 0) fail(path, reason());
   bool ok = write_chunks(fd) && ::fsync(fd) == 0;
-  if (ok) ok = ::fchmod(fd, replacing ? existing.st_mode & 07777 : 0666 & ~current_umask()) == 0;
+  // The owner first: a change of owner clears the set-user-ID and set-group-ID bits.
   if (ok && replacing && ::geteuid() == 0) ok = ::fchown(fd, existing.st_uid, existing.st_gid) == 0;
+  if (ok) ok = ::fchmod(fd, replacing ? existing.st_mode & 07777 : 0666 & ~current_umask()) == 0;
   int saved = errno;
   if (::close(fd) != 0 && ok) ok = false, saved = errno;
   if (ok && ::rename(partial.c_str(), path.c_str()) != 0) ok = false, saved = errno;

@@ -76,9 +76,67 @@ std::string program_file(const std::string& name) {
   return "";
 }
 
+// The guardian of a program's process group: a process of hofa's own (forked, not executed) that
+// waits on a pipe for hofa's word that the program is done. Should hofa die first, however (a
+// SIGKILL included), the pipe closes without it and the guardian kills the whole group: the
+// PR_SET_PDEATHSIG of the driver does not reach what the driver started (cc1plus, as, ld).
+class Guardian {
+ public:
+  explicit Guardian(pid_t group) {
+    Pipe word;
+    pid_ = ::fork();
+    if (pid_ == 0) {  // async-signal-safe calls only
+      struct sigaction ignore {};
+      ignore.sa_handler = SIG_IGN;
+      for (const int s : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) ::sigaction(s, &ignore, nullptr);
+      for (int fd = 0; fd < 4096; ++fd) {
+        if (fd != word.fd[0]) ::close(fd);  // hofa's locks and pipes are not the guardian's to hold
+      }
+      char done = 0;
+      ssize_t got = 0;
+      while ((got = ::read(word.fd[0], &done, 1)) < 0 && errno == EINTR) {
+      }
+      if (got == 0) ::kill(-group, SIGKILL);
+      ::_exit(0);
+    }
+    if (pid_ > 0) std::swap(write_, word.fd[1]);
+  }
+  // The word (before the program is reaped: its group's ID cannot have been reused), then the
+  // guardian's end.
+  ~Guardian() {
+    if (pid_ <= 0) return;
+    (void)!::write(write_, "x", 1);
+    ::close(write_);
+    int status = 0;
+    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+  }
+  Guardian(const Guardian&) = delete;
+  Guardian& operator=(const Guardian&) = delete;
+
+ private:
+  pid_t pid_ = -1;
+  int write_ = -1;
+};
+
+// `environ` with each NAME=value of `overrides` in place of NAME's own.
+std::vector<std::string> environment_with(const std::vector<std::string>& overrides) {
+  std::vector<std::string> result;
+  const auto name_of = [](const std::string& entry) { return entry.substr(0, entry.find('=') + 1); };
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry = *e;
+    const bool replaced = std::any_of(overrides.begin(), overrides.end(),
+                                      [&](const std::string& o) { return name_of(o) == name_of(entry); });
+    if (!replaced) result.push_back(entry);
+  }
+  result.insert(result.end(), overrides.begin(), overrides.end());
+  return result;
+}
+
 }  // namespace
 
-ProcessResult run_process(const std::vector<std::string>& argv, const std::string& input, const ProcessLimits& limits) {
+ProcessResult run_process(const std::vector<std::string>& argv, const std::string& input, const ProcessLimits& limits,
+                          const std::vector<std::string>& environment) {
   if (argv.empty()) throw Error({}, "no program to run");
   const std::string program = program_file(argv[0]);
   if (program.empty()) throw Error({}, "cannot run '" + argv[0] + "': " + std::strerror(ENOENT));
@@ -86,6 +144,10 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  const std::vector<std::string> variables = environment_with(environment);
+  std::vector<char*> envp;
+  for (const std::string& v : variables) envp.push_back(const_cast<char*>(v.c_str()));
+  envp.push_back(nullptr);
   const rlimit memory{static_cast<rlim_t>(limits.memory_mib * 1048576.0), static_cast<rlim_t>(limits.memory_mib * 1048576.0)};
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
@@ -102,13 +164,14 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
     ::sigaction(SIGPIPE, &default_action, nullptr);
     if (limits.memory_mib > 0) ::setrlimit(RLIMIT_DATA, &memory);
     ::dup2(in.fd[0], 0), ::dup2(out.fd[1], 1), ::dup2(err.fd[1], 2);
-    ::execve(program.c_str(), args.data(), environ);
+    ::execve(program.c_str(), args.data(), envp.data());
     const int failure = errno;
     (void)!::write(exec_failure.fd[1], &failure, sizeof failure);
     ::_exit(127);
   }
   ::setpgid(pid, pid);  // (also here: whichever runs first)
   const Cleanup::Pending group(Cleanup::Kind::process_group, "", pid);
+  const Guardian guardian(pid);
   Pipe::close(exec_failure.fd[1]);
   int failure = 0;
   ssize_t got_failure = 0;

@@ -61,6 +61,8 @@ class MujocoPlant final : public ExternalPlant {
   [[nodiscard]] int degrees_of_freedom() const;
   // MuJoCo's compiler warnings on loading it (one line), or "".
   [[nodiscard]] const std::string& warnings() const;
+  // The model's files that hofa read before MuJoCo did: the model, its includes, its assets.
+  [[nodiscard]] const std::vector<std::string>& files() const;
   // What the model has that a spec's dynamics cannot (equality constraints, limited joints or
   // tendons, dry friction, activation dynamics, actuators MuJoCo clamps, a time step that is not
   // positive), in words, or "". Contacts are refused where they occur (advance, accelerations).

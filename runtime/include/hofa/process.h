@@ -23,10 +23,13 @@ struct ProcessLimits {
 
 // Runs argv[0] (looked up in PATH when it has no '/') with `input` on its stdin and both
 // outputs captured, in a process group of its own: on a terminating signal to hofa
-// (cleanup.h), past `limits.seconds`, or should hofa die (PR_SET_PDEATHSIG), the program and
-// what it started are killed. Throws hofa::Error when the program cannot be started.
+// (cleanup.h), past `limits.seconds`, or should hofa die however it dies (a guardian process
+// waits for that), the program and what it started are killed. `environment` holds NAME=value
+// entries that replace NAME's in hofa's environment (TMPDIR for the compiler's temporaries).
+// Throws hofa::Error when the program cannot be started.
 [[nodiscard]] ProcessResult run_process(const std::vector<std::string>& argv, const std::string& input = "",
-                                        const ProcessLimits& limits = {});
+                                        const ProcessLimits& limits = {},
+                                        const std::vector<std::string>& environment = {});
 
 // A command variable such as $CXX split into words at white space ("ccache g++ -g").
 [[nodiscard]] std::vector<std::string> split_words(const std::string& command);
