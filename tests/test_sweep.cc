@@ -212,6 +212,13 @@ TEST_F(Sweep, MergeReadsShardsAsTheJsonHofaWrites) {
   expect(std::string(1000000, '['), "s.json: error: not the records of a hofa sweep shard (hofa sweep --shard K/N --json F)");
   expect(with("  \"records\"", "  \"record\""), "s.json:11:3: error: a shard has no field 'record'");
   expect(with("\"shard\": \"1/1\",\n", ""), "s.json: error: the shard has no 'shard'");
+  // Numbers hofa never writes there: a negative RMS (once a success), a fraction above 1, a
+  // negative tolerance.
+  expect(with("\"steady_rms\": [", "\"steady_rms\": [-1e308, "),
+         "s.json:12:82: error: a steady RMS must be from 0 to 1.79769e+308, got -1e+308");
+  expect(with("\"saturated_fraction\": [", "\"saturated_fraction\": [5, "),
+         "s.json:12:149: error: a saturated fraction must be from 0 to 1, got 5");
+  expect(with("\"tolerance\": [[", "\"tolerance\": [[-1, "), "s.json:10:18: error: a tolerance must be from 0 to 1.79769e+308, got -1");
 }
 
 // Every string of a shard is one the sweep writes: the model's, outputs' and inputs' names are

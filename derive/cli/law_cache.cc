@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -209,9 +210,10 @@ std::string resolved_program(const std::string& name) {
 }
 
 // What the compiler is, in the key of everything it builds: its words, the file the first one
-// resolves to, and what it says of its version and of the machine it builds for. So a flag
-// (-ffast-math), an upgraded or a cross compiler never gets another's objects from the cache.
-// Asked once a process for each $CXX.
+// resolves to and that file's SHA-256 (a wrapper script edited in place), and what it says of its
+// version and of the machine it builds for. So a flag (-ffast-math), an edited wrapper, an
+// upgraded or a cross compiler never gets another's objects from the cache. Asked once a
+// process for each $CXX.
 std::string compiler_identity(const std::vector<std::string>& words) {
   static std::mutex mutex;
   static std::map<std::vector<std::string>, std::string> known;
@@ -219,7 +221,10 @@ std::string compiler_identity(const std::vector<std::string>& words) {
   if (const auto found = known.find(words); found != known.end()) return found->second;
   std::string identity;
   for (const std::string& word : words) identity += word + '\0';
-  identity += resolved_program(words.front()) + '\0';
+  const std::string program = resolved_program(words.front());
+  std::ifstream file(program, std::ios::binary);
+  std::string bytes(std::istreambuf_iterator<char>(file), {});
+  identity += program + '\0' + sha256_hex(bytes) + '\0';
   for (const char* question : {"--version", "-dumpmachine"}) {
     std::vector<std::string> asked = words;
     asked.push_back(question);

@@ -12,11 +12,15 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <set>
+#include <sstream>
 
 namespace hofa {
 namespace {
+
+constexpr double kLargest = std::numeric_limits<double>::max();
 
 constexpr const char* kNotAShard = "not the records of a hofa sweep shard (hofa sweep --shard K/N --json F)";
 constexpr long kMaxTrials = 1'000'000'000;  // hofa sweep's --trials
@@ -156,6 +160,23 @@ class ShardText {
     return values;
   }
 
+  // The same, each from `lowest` to `highest` (null aside): what hofa writes there can be no
+  // other (an RMS is not negative, a fraction not above 1).
+  std::vector<double> numbers(bool null_allowed, double lowest, double highest, const char* what) {
+    std::vector<double> values;
+    array([&] {
+      const std::size_t where = position();
+      const double value = number(null_allowed);
+      if (!std::isnan(value) && !(lowest <= value && value <= highest)) {
+        std::ostringstream text;
+        text << what << " must be from " << lowest << " to " << highest << ", got " << value;
+        fail_at(where, text.str());
+      }
+      values.push_back(value);
+    });
+    return values;
+  }
+
   std::vector<std::string> strings() {
     std::vector<std::string> values;
     array([&] { values.push_back(string()); });
@@ -261,9 +282,9 @@ RunOutcome outcome(ShardText& in, const std::string& name) {
     } else if (field == "finite") {
       o.finite = in.boolean();
     } else if (field == "steady_rms") {
-      o.steady_rms = in.numbers(true);  // null where the run diverged
+      o.steady_rms = in.numbers(true, 0, kLargest, "a steady RMS");  // null where the run diverged
     } else if (field == "saturated_fraction") {
-      o.saturated_fraction = in.numbers(false);
+      o.saturated_fraction = in.numbers(false, 0, 1, "a saturated fraction");
     } else {
       in.fail_at(where, "a trial's outcome has no field " + quoted_text(field));
     }
@@ -314,7 +335,7 @@ Shard fields(ShardText& in, const std::string& name) {
     } else if (field == "inputs") {
       h.inputs = identifiers(in, "an input");
     } else if (field == "tolerance") {
-      in.array([&] { h.tolerance.push_back(in.numbers(true)); });  // null where the ideal run diverged
+      in.array([&] { h.tolerance.push_back(in.numbers(true, 0, kLargest, "a tolerance")); });  // null: a diverged ideal run
     } else if (field == "records") {
       in.array([&] { shard.records.push_back(record(in, name)); });
     } else {
