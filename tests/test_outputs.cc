@@ -423,3 +423,41 @@ TEST_F(Outputs, BudgetsMustBePositiveAndFinite) {
   }
   EXPECT_FALSE(fs::exists(dir / "cache"));
 }
+
+// A replaced file keeps its set-ID bits (as root the owner is restored first: a change of owner
+// clears them).
+TEST_F(Outputs, AReplacedFileKeepsItsSetIdBits) {
+  const fs::path target = dir / "tool";
+  write_file(target, "old");
+  ASSERT_EQ(::chmod(target.c_str(), 04755), 0);
+  hofa::write_output(target.string(), "new");
+  struct stat s {};
+  ASSERT_EQ(::stat(target.c_str(), &s), 0);
+  EXPECT_EQ(s.st_mode & 07777, 04755u);
+  EXPECT_EQ(slurp(target), "new");
+}
+
+// An edited compiler wrapper is another compiler: its bytes are in the law cache's key.
+TEST_F(Outputs, AnEditedCompilerWrapperCompilesAnew) {
+  const fs::path wrapper = dir / "cxx";
+  write_file(wrapper, "#!/bin/sh\nexec c++ \"$@\"\n");
+  fs::permissions(wrapper, fs::perms::owner_all);
+  const std::string run = "sim " + kSeed + " --duration 0.01";
+  const std::string cxx = "CXX='" + wrapper.string() + "'";
+  ASSERT_EQ(hofa(run, cxx).err.rfind("hofa: compiled law ", 0), 0u);
+  ASSERT_EQ(hofa(run, cxx).err.rfind("hofa: law from cache ", 0), 0u);
+  write_file(wrapper, "#!/bin/sh\nexec c++ -ffast-math \"$@\"\n");
+  EXPECT_EQ(hofa(run, cxx).err.rfind("hofa: compiled law ", 0), 0u);
+}
+
+// What the command line quotes back (CLI11's messages, the paths hofa wrote) reaches the
+// terminal printable: no escape sequence of an argument acts on it.
+TEST_F(Outputs, ArgumentsAreQuotedBackPrintable) {
+  const hofa_test::Run rate = hofa("sim " + kSeed + " --rate \"$(printf '\\033]0;owned\\007\\033[2J')\"");
+  EXPECT_NE(rate.status, 0);
+  EXPECT_EQ(rate.err.find('\x1b'), std::string::npos) << rate.err;
+  EXPECT_NE(rate.err.find("?]0;owned??[2J"), std::string::npos) << rate.err;
+  const hofa_test::Run derived = hofa("derive " + kSeed + " -o \"$(printf 'out\\033[2J')\"");
+  EXPECT_EQ(derived.status, 0) << derived.err;
+  EXPECT_EQ(derived.out, "wrote out?[2J/planar_quadrotor/ (modified HOFA (Sec. III, Assumption 2))\n");
+}
