@@ -9,6 +9,7 @@
 
 #include <hofa/error.h>
 #include <hofa/law.h>
+#include <hofa/process.h>
 #include <hofa/report.h>
 
 #include <atomic>
@@ -541,8 +542,13 @@ PYBIND11_MODULE(_hofa, m) {
       if (p) std::rethrow_exception(p);
     } catch (const Error& e) {
       raise(e);
+    } catch (const Interrupted&) {  // a compile stopped by a Ctrl-C: Python's exception is set
+      if (PyErr_Occurred() == nullptr) PyErr_SetNone(PyExc_KeyboardInterrupt);
     }
   });
+  // A compile asks Python every tenth of a second whether to stop (a Ctrl-C), on the thread
+  // that holds the interpreter's lock only.
+  set_interrupt_check([] { return PyGILState_Check() != 0 && PyErr_CheckSignals() != 0; });
   m.def("check", [](const std::string& path, const py::dict& k) { return summary(*checked_pipeline(path, budget(k))); });
   m.def("check_mujoco", [](const std::string& path, const py::dict& k) {
     const MujocoComparison c = check_against_mujoco(path, budget(k));

@@ -1,6 +1,7 @@
 #include "hofa/process.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
@@ -76,6 +77,8 @@ std::string program_file(const std::string& name) {
   return "";
 }
 
+std::atomic<bool (*)()> interrupt_check{nullptr};
+
 // The guardian of a program's process group: a process of hofa's own (forked, not executed) that
 // waits on a pipe for hofa's word that the program is done. Should hofa die first, however (a
 // SIGKILL included), the pipe closes without it and the guardian kills the whole group: the
@@ -134,6 +137,8 @@ std::vector<std::string> environment_with(const std::vector<std::string>& overri
 }
 
 }  // namespace
+
+void set_interrupt_check(bool (*check)()) { interrupt_check = check; }
 
 ProcessResult run_process(const std::vector<std::string>& argv, const std::string& input, const ProcessLimits& limits,
                           const std::vector<std::string>& environment) {
@@ -202,6 +207,8 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
   struct sigaction previous {};
   if (!input.empty()) sigaction(SIGPIPE, &ignore_pipe, &previous);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(limits.seconds);
+  bool (*const interrupted)() = interrupt_check.load();
+  bool stopped = false;
   while (out.fd[0] >= 0 || err.fd[0] >= 0) {
     pollfd fds[3] = {{out.fd[0], POLLIN, 0}, {err.fd[0], POLLIN, 0}, {in.fd[1], POLLOUT, 0}};
     int wait_ms = -1;
@@ -214,8 +221,14 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
       }
       wait_ms = static_cast<int>(std::min(left * 1000 + 1, 60000.0));
     }
+    if (interrupted) wait_ms = wait_ms < 0 ? 100 : std::min(wait_ms, 100);
     if (::poll(fds, 3, wait_ms) < 0) {
       if (errno == EINTR) continue;
+      break;
+    }
+    if (interrupted && interrupted()) {
+      ::kill(-pid, SIGKILL);
+      stopped = true;
       break;
     }
     for (int i = 0; i < 2; ++i) {
@@ -240,6 +253,7 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   result.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (stopped) throw Interrupted();
   return result;
 }
 

@@ -146,3 +146,33 @@ def test_ctrl_c_stops_a_sweep_at_once(tmp_path):
         child.kill()
         raise AssertionError("hofa.sweep went on after Ctrl-C")
     assert (child.returncode, out) == (3, "interrupted\n"), err
+
+
+def test_ctrl_c_stops_a_sweeps_compile(tmp_path):
+    """SIGINT while hofa.sweep compiles its law stops the compiler at once: KeyboardInterrupt, and
+    no law published in the cache (the compile once ran to its end, seconds on)."""
+    cache = tmp_path / "cache"
+    script = tmp_path / "compile.py"
+    script.write_text(
+        "import sys, hofa\n"
+        "try:\n"
+        f"    hofa.sweep({str(MODELS / 'quadrotor_6dof_rigid.yaml')!r}, trials=2000)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', flush=True)\n"
+        "    sys.exit(3)\n"
+    )
+    child = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             text=True, env=dict(os.environ, HOFA_CACHE_DIR=str(cache)))
+    for _ in range(600):  # the compile has started once its staging directory holds the source
+        if any((d / "plugin.cc").exists() for d in cache.glob(".law.staging-*") if d.is_dir()):
+            break
+        time.sleep(0.05)
+    time.sleep(0.3)
+    child.send_signal(signal.SIGINT)
+    try:
+        out, err = child.communicate(timeout=60)
+    except subprocess.TimeoutExpired:
+        child.kill()
+        raise AssertionError("hofa.sweep went on after Ctrl-C")
+    assert (child.returncode, out) == (3, "interrupted\n"), err
+    assert sorted(p.name for p in cache.iterdir()) in ([], ["objects"]), "a law was published after Ctrl-C"

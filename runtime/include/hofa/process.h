@@ -2,6 +2,7 @@
 // so no character of an argument, of $CXX or of a path is ever interpreted as shell syntax.
 #pragma once
 
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,16 @@ struct ProcessLimits {
 [[nodiscard]] ProcessResult run_process(const std::vector<std::string>& argv, const std::string& input = "",
                                         const ProcessLimits& limits = {},
                                         const std::vector<std::string>& environment = {});
+
+// A program stopped because its host asked (a Ctrl-C in Python): its group was killed.
+struct Interrupted : std::runtime_error {
+  Interrupted() : std::runtime_error("interrupted") {}
+};
+
+// The host's question, asked every tenth of a second while a program runs, on the thread that
+// runs it: true stops the program and run_process throws Interrupted. nullptr (the default):
+// none. The CLI has none (its signals are cleanup.h's); the Python module asks Python.
+void set_interrupt_check(bool (*check)());
 
 // A command variable such as $CXX split into words at white space ("ccache g++ -g").
 [[nodiscard]] std::vector<std::string> split_words(const std::string& command);
