@@ -289,18 +289,27 @@ int processes_naming(const std::string& text) {
   return count;
 }
 
+// A sweep of the 6-DOF rigid model that compiles its fused law (some seconds), started in
+// `directory` and returned once the driver and cc1plus both run; `staging` its directory ("" if
+// the compile never started).
+pid_t start_fused_compile(const fs::path& directory, fs::path& staging) {
+  const std::string spec = (kSource / "models/quadrotor_6dof_rigid.yaml").string();
+  const pid_t pid = start_hofa({"sweep", spec, "--trials", "2000", "--duration", "10"}, directory);
+  staging = wait_for_entry(directory / "cache", ".law.staging-", true);
+  if (staging.empty() || wait_for_entry(staging, "plugin.cc").empty()) return staging.clear(), pid;
+  for (int tries = 0; tries < 500 && processes_naming(staging.string() + "/plugin.cc") < 2; ++tries) ::usleep(10000);
+  if (processes_naming(staging.string() + "/plugin.cc") < 2) staging.clear();  // the driver and cc1plus
+  return pid;
+}
+
 }  // namespace
 
 // SIGTERM while the fused law compiles: hofa ends by that signal, the compiler and what it
 // started are gone, and the cache holds no staging directory or lock.
 TEST_F(Outputs, ASignalDuringTheCompileLeavesNothingBehind) {
-  const std::string spec = (kSource / "models/quadrotor_6dof_rigid.yaml").string();
-  const pid_t pid = start_hofa({"sweep", spec, "--trials", "2000", "--duration", "10"}, dir);
-  const fs::path staging = wait_for_entry(dir / "cache", ".law.staging-", true);
+  fs::path staging;
+  const pid_t pid = start_fused_compile(dir, staging);
   ASSERT_FALSE(staging.empty());
-  ASSERT_FALSE(wait_for_entry(staging, "plugin.cc").empty());
-  for (int tries = 0; tries < 500 && processes_naming(staging.string() + "/plugin.cc") < 2; ++tries) ::usleep(10000);
-  EXPECT_GE(processes_naming(staging.string() + "/plugin.cc"), 2) << "the driver and cc1plus";
   ASSERT_EQ(::kill(pid, SIGTERM), 0);
   int status = 0;
   ASSERT_EQ(::waitpid(pid, &status, 0), pid);
@@ -318,13 +327,9 @@ TEST_F(Outputs, ASignalDuringTheCompileLeavesNothingBehind) {
 // compiler's group (cc1plus included, which the driver's PR_SET_PDEATHSIG does not reach); the
 // staging directory stays for the next run, whose cleanup takes its free lock.
 TEST_F(Outputs, ACompilerDiesWithAKilledHofa) {
-  const std::string spec = (kSource / "models/quadrotor_6dof_rigid.yaml").string();
-  const pid_t pid = start_hofa({"sweep", spec, "--trials", "2000", "--duration", "10"}, dir);
-  const fs::path staging = wait_for_entry(dir / "cache", ".law.staging-", true);
+  fs::path staging;
+  const pid_t pid = start_fused_compile(dir, staging);
   ASSERT_FALSE(staging.empty());
-  ASSERT_FALSE(wait_for_entry(staging, "plugin.cc").empty());
-  for (int tries = 0; tries < 500 && processes_naming(staging.string() + "/plugin.cc") < 2; ++tries) ::usleep(10000);
-  ASSERT_GE(processes_naming(staging.string() + "/plugin.cc"), 2) << "the driver and cc1plus";
   ASSERT_EQ(::kill(pid, SIGKILL), 0);
   int status = 0;
   ASSERT_EQ(::waitpid(pid, &status, 0), pid);
