@@ -1,7 +1,6 @@
 // What a terminating signal (SIGINT, SIGTERM, SIGHUP) or the end of a run's budget must not
-// leave behind (SECURITY.md):
-// the temporary of an output being written, a staging directory and its lock, a compiler and
-// the processes it started. Each registers itself for as long as it exists (a Pending); the
+// leave behind (SECURITY.md): the temporary of an output being written, a staging directory and
+// its lock, a compiler and the processes it started. Each registers itself for as long as it exists (a Pending); the
 // hofa command line waits for those signals in a thread of its own (handle_termination_signals)
 // and, on one, kills the compilers' process groups, removes the files and directories, and
 // ends with that signal. Header-only, so that every stage can use it.
@@ -10,7 +9,6 @@
 #include <pthread.h>
 #include <signal.h>
 #include <sys/types.h>
-
 #include <unistd.h>
 
 #include <chrono>
