@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <hofa/sweep.h>
+#include <hofa/sweep_report.h>
 
 #include <sys/stat.h>
 
@@ -376,4 +377,38 @@ TEST(SweepSummary, CountsSuccessesAndInterpolatesTheQuantiles) {
   EXPECT_DOUBLE_EQ(c.steady_rms[0].median, 0.3);
   EXPECT_DOUBLE_EQ(c.steady_rms[0].p95, 0.4 + 0.8 * 0.1);  // at 0.95 * 4 = 3.8
   EXPECT_DOUBLE_EQ(c.steady_rms[0].max, 0.5);
+}
+
+// The plot draws each controller's tolerance where the summary puts it: as data of the plot,
+// so that the autoscaled axis holds it (a gnuplot arrow at 0.866 was drawn near 0.016), dotted
+// in the controller's colour; the JSON reports the same bound.
+TEST_F(Sweep, ThePlotDrawsTheToleranceTheSummaryReports) {
+  const auto run = hofa("sweep " + seed() + " --trials 3 --duration 2 --mismatch 0.1 --baseline pid --json s.json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::string json = slurp(dir / "s.json");
+  const double x_tolerance = number_after(json.substr(json.find("\"pid\"")), "\"tolerance\": {\"x\": ");
+  EXPECT_GT(x_tolerance, 0.02);
+  hofa::SweepHeader header{"m", 2, "settings", {"hofa", "pid"}, {"x"}, {"u"}, {{0.25}, {x_tolerance}}};
+  const hofa::RunOutcome near{false, true, {0.09}, {0.0}}, diverged{true, true, {std::nan("")}, {0.0}};
+  const std::vector<hofa::TrialRecord> records{{0, {near, near}}, {1, {near, diverged}}};
+  const std::string script = hofa::sweep_plot_script(header, records);
+  char expected[96];
+  std::snprintf(expected, sizeof expected, "$t1o0 << EOD\n%.17g 0\n%.17g 1\nEOD\n", x_tolerance, x_tolerance);
+  EXPECT_NE(script.find(expected), std::string::npos) << script;
+  EXPECT_NE(script.find("$t1o0 using 1:2 with lines lw 1 dt 3 lc rgb '#d62728' title 'pid tolerance'"), std::string::npos)
+      << script;
+  EXPECT_EQ(script.find("set arrow"), std::string::npos) << script;
+  // The curves: the finished trials' RMS, at the fraction of all trials (the diverged never arrive).
+  EXPECT_NE(script.find("$c1o0 << EOD\n0.089999999999999997 0.5\nEOD\n"), std::string::npos) << script;
+}
+
+// Every baseline's plot renders: the linear one's dashed style once met a dash type of the
+// tolerance's and gnuplot refused the script.
+TEST_F(Sweep, EveryBaselinePlotRenders) {
+  for (const char* baseline : {"pid", "linear"}) {
+    const std::string png = std::string(baseline) + ".png";
+    const auto run = hofa("sweep " + seed() + " --trials 2 --duration 1 --baseline " + baseline + " --plot " + png);
+    ASSERT_EQ(run.status, 0) << baseline << ": " << run.err;
+    EXPECT_EQ(slurp(dir / png).substr(0, 4), "\x89PNG") << baseline;
+  }
 }

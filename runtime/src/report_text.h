@@ -42,12 +42,18 @@ inline std::string quoted(const std::string& s) {
   return out + "\"";
 }
 
-// One look per controller in every panel.
+// One look per controller in every panel: its colour, and its line (width, dash and colour).
+inline std::string colour(const std::string& controller) {
+  if (controller == "hofa") return "lc rgb '#1f77b4'";
+  if (controller == "pid") return "lc rgb '#d62728'";
+  if (controller == "linear") return "lc rgb '#9467bd'";
+  return "lc rgb '#2ca02c'";
+}
 inline std::string style(const std::string& controller) {
-  if (controller == "hofa") return "lw 2 lc rgb '#1f77b4'";
-  if (controller == "pid") return "lw 1.5 lc rgb '#d62728'";
-  if (controller == "linear") return "lw 1.5 dt 2 lc rgb '#9467bd'";
-  return "lw 1.5 dt 3 lc rgb '#2ca02c'";
+  if (controller == "hofa") return "lw 2 " + colour(controller);
+  if (controller == "pid") return "lw 1.5 " + colour(controller);
+  if (controller == "linear") return "lw 1.5 dt 2 " + colour(controller);
+  return "lw 1.5 dt 3 " + colour(controller);
 }
 
 // A gnuplot single-quoted string: no escapes are interpreted inside one but '' (a quote), so

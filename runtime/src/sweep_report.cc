@@ -40,6 +40,10 @@ std::string sweep_json(const SweepHeader& header, const SweepSummary& summary) {
       out << (o ? "," : "") << "\n        " << quoted(header.outputs[o]) << ": {\"median\": " << number(d.median)
           << ", \"p95\": " << number(d.p95) << ", \"max\": " << number(d.max) << "}";
     }
+    out << "},\n      \"tolerance\": {";
+    for (std::size_t o = 0; o < header.outputs.size(); ++o) {
+      out << (o ? ", " : "") << quoted(header.outputs[o]) << ": " << number(header.tolerance[c][o]);
+    }
     out << "}}";
   }
   out << "\n  }\n}\n";
@@ -68,9 +72,10 @@ std::string shard_json(const SweepHeader& header, const std::string& shard, cons
   return out.str();
 }
 
-void write_sweep_plot(const std::string& path, const SweepHeader& header, const std::vector<TrialRecord>& records) {
+std::string sweep_plot_script(const SweepHeader& header, const std::vector<TrialRecord>& records) {
   const std::size_t outputs = header.outputs.size();
   std::ostringstream gp;
+  gp.precision(17);
   for (std::size_t c = 0; c < header.controllers.size(); ++c)
     for (std::size_t o = 0; o < outputs; ++o) {
       std::vector<double> values;
@@ -85,6 +90,11 @@ void write_sweep_plot(const std::string& path, const SweepHeader& header, const 
       }
       if (values.empty()) gp << "1 0\n";  // every trial diverged: a flat curve at 0
       gp << "EOD\n";
+      // The tolerance as a vertical segment of data, so that the autoscaled axis includes it.
+      if (std::isfinite(header.tolerance[c][o])) {  // (the ideal run diverged: no tolerance)
+        gp << "$t" << c << "o" << o << " << EOD\n"
+           << header.tolerance[c][o] << " 0\n" << header.tolerance[c][o] << " 1\nEOD\n";
+      }
     }
   gp << "set terminal pngcairo size " << 700 * outputs << ",480 font 'Sans,10'\n"
      << "set output\n"
@@ -94,21 +104,23 @@ void write_sweep_plot(const std::string& path, const SweepHeader& header, const 
      << "set ylabel 'fraction of trials (diverged trials never arrive)'\n";
   for (std::size_t o = 0; o < outputs; ++o) {
     gp << "set title " << gnuplot_string("steady RMS error of " + header.outputs[o]) << " noenhanced\n"
-       << "set xlabel " << gnuplot_string("steady RMS of " + header.outputs[o] + " - r") << " noenhanced\nunset arrow\n";
-    for (std::size_t c = 0; c < header.controllers.size(); ++c) {
-      if (!std::isfinite(header.tolerance[c][o])) continue;  // the ideal run diverged: no tolerance
-      gp << "set arrow from " << header.tolerance[c][o] << ", graph 0 to " << header.tolerance[c][o]
-         << ", graph 1 nohead dt 3 " << style(header.controllers[c]) << "\n";
-    }
-    gp << "plot ";
+       << "set xlabel " << gnuplot_string("steady RMS of " + header.outputs[o] + " - r") << " noenhanced\nplot ";
     for (std::size_t c = 0; c < header.controllers.size(); ++c) {
       gp << (c ? ", " : "") << "$c" << c << "o" << o << " using 1:2 with steps " << style(header.controllers[c])
-         << " title " << gnuplot_string(header.controllers[c] + " (tolerance dotted)") << " noenhanced";
+         << " title " << gnuplot_string(header.controllers[c]) << " noenhanced";
+      if (std::isfinite(header.tolerance[c][o])) {
+        gp << ", $t" << c << "o" << o << " using 1:2 with lines lw 1 dt 3 " << colour(header.controllers[c])
+           << " title " << gnuplot_string(header.controllers[c] + " tolerance") << " noenhanced";
+      }
     }
     gp << "\n";
   }
   gp << "unset multiplot\n";
-  write_gnuplot_png(path, gp.str());
+  return gp.str();
+}
+
+void write_sweep_plot(const std::string& path, const SweepHeader& header, const std::vector<TrialRecord>& records) {
+  write_gnuplot_png(path, sweep_plot_script(header, records));
 }
 
 }  // namespace hofa

@@ -20,7 +20,7 @@ struct SweepHeader {
 };
 
 // {"model", "trials", "controllers": {NAME: {"success_rate", "diverged", "saturated_fraction":
-// {INPUT: mean}, "steady_rms": {OUTPUT: {"median", "p95", "max"}}}}}
+// {INPUT: mean}, "steady_rms": {OUTPUT: {"median", "p95", "max"}}, "tolerance": {OUTPUT: bound}}}}
 [[nodiscard]] std::string sweep_json(const SweepHeader& header, const SweepSummary& summary);
 
 // The header and the records of trials [first, last), shard `shard` ("K/N").
@@ -28,7 +28,8 @@ struct SweepHeader {
                                      const std::vector<TrialRecord>& records);
 
 // The cumulative distribution of each output's steady RMS over the finished trials, one curve
-// per controller, with the tolerance marked.
+// per controller, with the tolerance marked: the gnuplot script, and the PNG it renders.
+[[nodiscard]] std::string sweep_plot_script(const SweepHeader& header, const std::vector<TrialRecord>& records);
 void write_sweep_plot(const std::string& path, const SweepHeader& header, const std::vector<TrialRecord>& records);
 
 }  // namespace hofa
