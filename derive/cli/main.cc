@@ -88,8 +88,8 @@ CLI::App* add_sim(CLI::App& app, hofa::SimArguments& a) {
   sim->add_option("--measure", c.measure, "what the controller reads: state (default) or coordinates (q only; the rest by backward differences)")
       ->check(CLI::IsMember({"state", "coordinates"}));
   sim->add_flag("--observer", c.observer, "the controller reads q only and the spec's observer estimates the rest and the disturbances");
-  sim->add_option("--csv", a.csv, "write the trajectory as CSV");
-  sim->add_option("--json", a.json, "write the metrics as JSON (- for stdout)");
+  sim->add_option("--csv", a.csv, "write the trajectory as CSV (- for stdout, the table then to stderr)");
+  sim->add_option("--json", a.json, "write the metrics as JSON (- for stdout, the table then to stderr)");
   sim->add_option("--plot", a.plot, "write tracking and error plots (PNG, gnuplot)");
   return sim;
 }
@@ -115,7 +115,7 @@ CLI::App* add_sweep(CLI::App& app, hofa::SweepArguments& a) {
   sweep->add_option("--duration", a.duration, "seconds per trial (default: the spec's, else 10)");
   sweep->add_option("--guard-margin", a.guard_margin, "smallest |divisor| the laws accept (Remark 3)")
       ->capture_default_str();
-  sweep->add_option("--json", a.json, "write the summary (or a shard's records) as JSON (- for stdout)");
+  sweep->add_option("--json", a.json, "write the summary (or a shard's records) as JSON (- for stdout, the table then to stderr)");
   sweep->add_option("--plot", a.plot, "write the steady RMS distributions (PNG, gnuplot)");
   return sweep;
 }
@@ -129,7 +129,7 @@ struct MergeArguments {
 CLI::App* add_merge(CLI::App& sweep, MergeArguments& a) {
   CLI::App* merge = sweep.add_subcommand("merge", "combine shard records into the summary of the whole sweep");
   merge->add_option("SHARD", a.shards, "records written by hofa sweep --shard K/N --json F")->required();
-  merge->add_option("--json", a.json, "write the summary as JSON (- for stdout)");
+  merge->add_option("--json", a.json, "write the summary as JSON (- for stdout, the table then to stderr)");
   merge->add_option("--plot", a.plot, "write the steady RMS distributions (PNG, gnuplot)");
   return merge;
 }

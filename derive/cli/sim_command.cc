@@ -280,7 +280,7 @@ int run_sim(const SimArguments& arguments) {
   const SimulationSetup setup = simulation_setup(pipeline, arguments);  // refused before the compile
   const Law law = load_law(pipeline);
   const RunReport report = simulate_controllers(pipeline, law, arguments, setup, sim_controllers(arguments));
-  std::cout << metrics_table(report) << std::flush;
+  table_stream({arguments.csv, arguments.json}) << metrics_table(report) << std::flush;
   if (!arguments.csv.empty()) write_csv(arguments.csv, law, report.runs[0]);
   if (!arguments.json.empty()) write_output(arguments.json, metrics_json(report));
   if (!arguments.plot.empty()) write_plot(arguments.plot, report);

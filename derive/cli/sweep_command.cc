@@ -123,7 +123,7 @@ void check_shard_size(const SweepHeader& header, const std::string& shard, long 
 void write_results(const SweepHeader& header, const std::vector<TrialRecord>& records, const std::string& json,
                    const std::string& plot) {
   const SweepSummary summary = summarize(records, header.controllers, header.tolerance);
-  std::cout << sweep_table(header, summary) << std::flush;
+  table_stream({json}) << sweep_table(header, summary) << std::flush;
   if (!json.empty()) write_output(json, sweep_json(header, summary));
   if (!plot.empty()) write_sweep_plot(plot, header, records);
 }

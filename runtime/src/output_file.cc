@@ -1,10 +1,12 @@
 #include "hofa/output_file.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
 #include <filesystem>
+#include <iostream>
 #include <random>
 #include <climits>
 #include <sys/stat.h>
@@ -80,6 +82,10 @@ bool write_all(int fd, const std::string& bytes) {
     done += static_cast<std::size_t>(put);
   }
   return true;
+}
+
+std::ostream& table_stream(const std::vector<std::string>& outputs) {
+  return std::find(outputs.begin(), outputs.end(), "-") != outputs.end() ? std::cerr : std::cout;
 }
 
 mode_t current_umask() {

@@ -1,6 +1,7 @@
 """hofa.simulate: the numbers of `hofa sim --json` and `--csv` to the last digit printed, and a
 closed loop integrated in Python by scipy around law.exact_law agreeing with the continuous run."""
 import csv
+import json
 
 import numpy as np
 import pytest
@@ -144,3 +145,24 @@ def test_a_closed_loop_by_scipy_around_exact_law_is_the_continuous_run(seed_law)
     assert deviation < 1e-8, deviation
     # And the law reads the loop as the linear one assigned: the outputs follow linear_output.
     assert np.max(np.abs(run.output - run.linear_output)) < 1e-6
+
+
+@pytest.mark.parametrize("command", [["sim", SEED, "--duration", "1", "--json", "-"],
+                                     ["sim", SEED, "--duration", "1", "--baseline", "pid", "--json", "-"],
+                                     ["sweep", SEED, "--trials", "2", "--duration", "1", "--json", "-"]])
+def test_a_json_stream_on_stdout_is_json_alone(command):
+    """With --json -, standard output is the JSON stream alone: the table goes to standard error."""
+    status, out, err = hofa_cli(*command)
+    assert status == 0, err
+    parsed = json.loads(out)
+    assert parsed["model"] == "planar_quadrotor"
+    assert "controller" in err or "rms error" in err, err
+
+
+def test_a_csv_stream_on_stdout_is_csv_alone():
+    status, out, err = hofa_cli("sim", SEED, "--duration", "0.01", "--csv", "-")
+    assert status == 0, err
+    rows = list(csv.reader(out.splitlines()))
+    assert rows[0][:2] == ["t", "x"] and len(rows) == 12
+    assert all(len(row) == len(rows[0]) for row in rows)
+    float(rows[-1][0])

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <ostream>
 #include <string>
 #include <sys/types.h>
 #include <utility>
@@ -31,6 +32,10 @@ void check_output_path(const std::string& path);
 // take any number of outputs. Throws hofa::Error naming both.
 void check_distinct_outputs(const std::vector<std::pair<std::string, std::string>>& outputs,
                             const std::vector<std::pair<std::string, std::string>>& inputs);
+
+// Where a command's table goes: standard output, unless one of `outputs` is "-" (a JSON or CSV
+// stream there, which the table must not enter): then standard error.
+[[nodiscard]] std::ostream& table_stream(const std::vector<std::string>& outputs);
 
 // The process's file mode creation mask, read without changing it.
 [[nodiscard]] mode_t current_umask();
