@@ -143,12 +143,13 @@ class CompiledLawObject {
   CompiledLawObject(const std::string& path, const BudgetLimits& limits)
       : pipeline_(new Pipeline(watched_pipeline(path, law_options(), limits))),
         settings_(spec_settings(*pipeline_, detail::kDefaultGuardMargin)),
-        law_(load_law(*pipeline_)) {}
+        law_(load_law(*pipeline_, LawForm::c, compiled_)) {}
 
   const Pipeline& pipeline() const { return *pipeline_; }
   const Law& law() const { return law_; }
   const hofa_law_v1& c() const { return law_.c(); }
   const LoopSettings& settings() const { return settings_; }
+  const CompiledLaw& compiled() const { return compiled_; }
   int guard_activations = 0;  // of the last call
 
   // The arrays every law takes, checked: the state, the reference jets, the parameters and gains
@@ -172,6 +173,7 @@ class CompiledLawObject {
  private:
   std::unique_ptr<const Pipeline> pipeline_;
   LoopSettings settings_;  // before the law: a bad limit is refused before the compile
+  CompiledLaw compiled_;   // how the law was had (nothing is printed: the package is quiet)
   Law law_;
 };
 
@@ -415,6 +417,10 @@ void define_law(py::module_& m) {
       .def_property_readonly("input_upper", [](const L& l) { return Eigen::VectorXd(l.settings().input_upper); })
       .def_property_readonly("initial_state", [](const L& l) { return initial_state(l.pipeline()); })
       .def_property_readonly("summary", [](const L& l) { return summary(l.pipeline()); })
+      .def_property_readonly("from_cache", [](const L& l) { return l.compiled().from_cache; },
+                             "whether the compiled law was found in hofa's cache (else it was compiled)")
+      .def_property_readonly("shared_object", [](const L& l) { return l.compiled().shared_object; },
+                             "the compiled law's file in hofa's cache")
       .def_readonly("guard_activations", &L::guard_activations, "guard activations of the last law call (Remark 3)")
       .def("reference_jets", [](const L& l, double t) {
         Array r = output({l.c().outputs, l.c().reference_jet_count});

@@ -72,18 +72,27 @@ void check_outputs(const std::vector<std::pair<std::string, std::string>>& outpu
   check_distinct_outputs(outputs, inputs);
 }
 
-Law load_law(const Pipeline& pipeline, LawForm form) {
-  const CompiledLaw compiled = compile_law(pipeline, form);
-  if (!compiled.rebuilt_because.empty()) {
-    std::cerr << "hofa: rebuilding the cached law (" << compiled.rebuilt_because << ")\n";
-  }
-  std::cerr << (compiled.from_cache ? "hofa: law from cache " : "hofa: compiled law ") << compiled.shared_object;
-  if (!compiled.from_cache) std::cerr << " in " << compiled.compile_seconds << " s";
+std::string compile_note(const CompiledLaw& compiled) {
+  std::ostringstream note;
+  if (!compiled.rebuilt_because.empty()) note << "hofa: rebuilding the cached law (" << compiled.rebuilt_because << ")\n";
+  note << (compiled.from_cache ? "hofa: law from cache " : "hofa: compiled law ") << compiled.shared_object;
+  if (!compiled.from_cache) note << " in " << compiled.compile_seconds << " s";
   if (!compiled.from_cache && compiled.code_from_cache) {
-    std::cerr << (compiled.references_from_cache ? " (linked from the cached code and references)"
-                                                 : " (the references; the code from cache)");
+    note << (compiled.references_from_cache ? " (linked from the cached code and references)"
+                                            : " (the references; the code from cache)");
   }
-  std::cerr << "\n";
+  return note.str() + "\n";
+}
+
+Law load_law(const Pipeline& pipeline, LawForm form) {
+  CompiledLaw compiled;
+  Law law = load_law(pipeline, form, compiled);
+  std::cerr << compile_note(compiled);
+  return law;
+}
+
+Law load_law(const Pipeline& pipeline, LawForm form, CompiledLaw& compiled) {
+  compiled = compile_law(pipeline, form);
   Law law = Law::load(compiled.load_path, "", kVersion);  // law_options(): no spec digest embedded
   // The loaded law has the shapes of this spec's (the values passed at run time must fit it).
   const bool fits = law.state_size() == pipeline.model.n() * pipeline.model.order &&

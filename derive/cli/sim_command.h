@@ -76,8 +76,12 @@ void check_outputs(const std::vector<std::pair<std::string, std::string>>& outpu
                    const std::vector<std::pair<std::string, std::string>>& inputs);
 
 // The law of the pipeline (derived with law_options()) compiled (or from the cache) and loaded,
-// saying which on stderr.
+// saying which on stderr (compile_note).
 [[nodiscard]] Law load_law(const Pipeline& pipeline, LawForm form = LawForm::c);
+// The same without a word: `compiled` says how (the Python package, which prints nothing).
+[[nodiscard]] Law load_law(const Pipeline& pipeline, LawForm form, CompiledLaw& compiled);
+// "hofa: law from cache PATH" or "hofa: compiled law PATH in S s", a line.
+[[nodiscard]] std::string compile_note(const CompiledLaw& compiled);
 
 // The loop's settings from the spec, which the compiled law does not embed: its parameter
 // values and gains, with the guard margin and the input limits (read_limits). Throws

@@ -168,7 +168,7 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
   options_.simulation.effects = read_effects(pipeline, conditions, options_.simulation.rate, false);
   start_ = initial_state(pipeline);
   settings_ = spec_settings(pipeline, arguments.guard_margin);  // refused before the compile
-  law_.emplace(load_law(pipeline, form));
+  law_.emplace(load_law(pipeline, form, compiled_));
   const Law& law = *law_;
   if (arguments.tolerance) options_.tolerance.assign(static_cast<std::size_t>(law.outputs()), *arguments.tolerance);
 
@@ -203,14 +203,7 @@ std::pair<long, long> PreparedSweep::trials(const std::string& shard) const {
 }
 
 std::vector<TrialRecord> PreparedSweep::run(long first, long last, const std::atomic<bool>* cancel) const {
-  const auto began = std::chrono::steady_clock::now();
-  std::vector<TrialRecord> records =
-      run_trials(*law_, settings_, header_.controllers, make_, start_, options_, first, last, arguments_.jobs, cancel);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
-  if (cancel && *cancel) return records;
-  std::cerr << "hofa: " << (last - first) << " trials x " << header_.controllers.size() << " controllers in " << wall
-            << " s on " << arguments_.jobs << " thread(s)\n";
-  return records;
+  return run_trials(*law_, settings_, header_.controllers, make_, start_, options_, first, last, arguments_.jobs, cancel);
 }
 
 std::string PreparedSweep::summary_json(const std::vector<TrialRecord>& records) const {
@@ -223,8 +216,13 @@ std::string PreparedSweep::shard_json(const std::string& shard, const std::vecto
 
 int run_sweep(const SweepArguments& arguments) {
   const PreparedSweep sweep(arguments);
+  std::cerr << compile_note(sweep.compiled());
   const auto [first, last] = sweep.trials(arguments.shard);
+  const auto began = std::chrono::steady_clock::now();
   const std::vector<TrialRecord> records = sweep.run(first, last);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+  std::cerr << "hofa: " << (last - first) << " trials x " << sweep.header().controllers.size() << " controllers in "
+            << wall << " s on " << arguments.jobs << " thread(s)\n";
   if (!arguments.shard.empty()) {
     write_output(arguments.json, sweep.shard_json(arguments.shard, records));
     std::cerr << "hofa: wrote the records of trials " << first << " to " << last - 1 << " (shard " << arguments.shard

@@ -17,6 +17,7 @@
 #include <memory>
 #include <utility>
 
+#include "cli/law_cache.h"
 #include "cli/sweep_shards.h"
 #include "pipeline/pipeline.h"
 #include "symbolic/budget.h"
@@ -64,6 +65,8 @@ class PreparedSweep {
   // `*cancel` is set (run_trials).
   [[nodiscard]] std::vector<TrialRecord> run(long first, long last, const std::atomic<bool>* cancel = nullptr) const;
   [[nodiscard]] const SweepHeader& header() const { return header_; }
+  // How the law was had: compiled, or from the cache (the constructor says nothing).
+  [[nodiscard]] const CompiledLaw& compiled() const { return compiled_; }
   // The summary of all the trials' records (hofa sweep --json), or the records of a shard
   // (hofa sweep --shard K/N --json).
   [[nodiscard]] std::string summary_json(const std::vector<TrialRecord>& records) const;
@@ -72,6 +75,7 @@ class PreparedSweep {
  private:
   SweepArguments arguments_;
   std::unique_ptr<const Pipeline> pipeline_;
+  CompiledLaw compiled_;
   std::optional<Law> law_;
   LoopSettings settings_;
   SweepOptions options_;

@@ -147,3 +147,17 @@ def test_a_law_without_a_function_says_so():
     with pytest.raises(ValueError) as raised:  # before the arguments are read
         law.leftover_law(np.zeros(1), law.reference_jets(0))
     assert str(raised.value) == "the law of flexible_joint has no leftover_law"
+
+
+def test_the_package_says_nothing_and_counts_the_cache_hits(tmp_path, capfd):
+    """A library prints nothing: the law tells whether it came from the cache (hofa sim says it
+    on stderr). The first compile of a fresh copy builds it; every later call is a cache hit."""
+    spec = tmp_path / "fresh.yaml"
+    spec.write_text((MODELS / "planar_quadrotor.yaml").read_text().replace("{g: 9.8}", "{g: 9.8, unused_here: 2}"))
+    first = hofa.compile(spec)
+    hits = [hofa.compile(spec).from_cache for _ in range(3)]
+    hofa.sweep(spec, trials=2, duration=1)
+    assert not first.from_cache and hits == [True, True, True]
+    assert first.shared_object.endswith("law.so")
+    captured = capfd.readouterr()
+    assert captured.err == "" and captured.out == ""
