@@ -81,21 +81,62 @@ TEST_F(Faults, ConditionValuesAreValidated) {
   expect_sim_refused(seed() + " --plant g", "error: --plant needs NAME=VALUE, got 'g'");
   expect_sim_refused(seed() + " --noise x=-1", "error: --noise: a standard deviation cannot be negative, got -1");
   expect_sim_refused(seed() + " --noise q=1", "error: --noise: 'q' is not a state entry (x, z, theta, x', z', theta')");
-  expect_sim_refused(seed() + " --noise 1e-3 --continuous",
-                     "error: --noise and --delay act at the samples of a sampled loop, not with --continuous");
+  expect_sim_refused(seed() + " --noise 1e-3 --continuous", "error: --noise acts at the samples of a sampled loop, not with --continuous");
+  expect_sim_refused(seed() + " --delay 0.001 --continuous", "error: --delay acts at the samples of a sampled loop, not with --continuous");
   expect_sim_refused(seed() + " --disturbance q=t", "error: --disturbance: 'q' is not a coordinate (x, z, theta)");
   expect_sim_refused(seed() + " --disturbance z=y*t",
                      "--disturbance:1:3: error: unknown symbol 'y' in a disturbance (an expression in t)");
   expect_sim_refused(seed() + " --disturbance 'z=sin(t'", "--disturbance:1:8: error: expected ')' at end of expression");
   expect_sim_refused("'" + (kSource / "models/flexible_joint.yaml").string() + "' --observer",
                      "error: --observer: the spec has no observer (add observer: {bandwidth: ...})");
-  expect_sim_refused(seed() + " --observer --continuous",
-                     "error: --observer and --measure coordinates act at the samples of a sampled loop, not with --continuous");
+  expect_sim_refused(seed() + " --observer --continuous", "error: --observer acts at the samples of a sampled loop, not with --continuous");
   expect_sim_refused(seed() + " --measure coordinates --continuous",
-                     "error: --observer and --measure coordinates act at the samples of a sampled loop, not with --continuous");
+                     "error: --measure coordinates acts at the samples of a sampled loop, not with --continuous");
   expect_sim_refused(seed() + " --observer --measure state", "error: --observer reads the coordinates only: --measure state contradicts it");
   expect_sim_refused(seed() + " --observer --noise \"x'=1e-3\"",
                      "error: --noise: only the coordinates are measured (--observer, --measure coordinates), not 'x''");
+}
+
+// A name given twice is refused, as the spec refuses a repeat (the last once won silently), and
+// so is a plain --noise SIGMA beside another --noise.
+TEST_F(Faults, AConditionNamesEachEntryOnce) {
+  expect_sim_refused(seed() + " --noise \"theta'=1e-2\" --noise \"theta'=2e-2\"",
+                     "error: --noise: 'theta'' is given twice; give each name once");
+  expect_sim_refused(seed() + " --noise 1e-3 --noise x=2e-3",
+                     "error: --noise 1e-3 sets every state entry: give it alone, or each entry as --noise NAME=SIGMA");
+  expect_sim_refused(seed() + " --noise x=2e-3 --noise 1e-3",
+                     "error: --noise 1e-3 sets every state entry: give it alone, or each entry as --noise NAME=SIGMA");
+  expect_sim_refused(seed() + " --plant g=9 --plant g=10", "error: --plant: 'g' is given twice; give each name once");
+  expect_sim_refused(seed() + " --disturbance x=1 --disturbance 'x=sin(t)'",
+                     "error: --disturbance: 'x' is given twice; give each name once");
+}
+
+// A condition that would make the run meaningless is refused before the compile, not flown into
+// a divergence at the first sample with an irrelevant cause: a plant parameter only the limits
+// read (it would change nothing), one at which the dynamics divide by zero, a disturbance with
+// a pole or no real value inside the run (as a reference's is at t = 0).
+TEST_F(Faults, AConditionTheRunCannotHonourIsRefused) {
+  write_file(dir / "limited.yaml", seed_with("parameters: {g: 9.8}", "parameters: {g: 9.8, fmax: 30}") + "limits: {u1: [0, fmax]}\n");
+  expect_sim_refused("limited.yaml --plant fmax=7",
+                     "error: --plant: the dynamics do not read 'fmax', so the plant would not change (the law and the "
+                     "plant share the spec's limits); a plant parameter is one of g");
+  const std::string forces = "'" + (kSource / "models/planar_quadrotor_forces.yaml").string() + "'";
+  expect_sim_refused(forces + " --plant m=0",
+                     "error: --plant m=0: the dynamics of 'x' divide by zero at these values; give values at which the plant is defined");
+  expect_sim_refused(forces + " --plant m=2 --plant I=-0.0",
+                     "error: --plant m=2, I=-0.0: the dynamics of 'theta' divide by zero at these values; give values at which the "
+                     "plant is defined");
+  expect_sim_refused(seed() + " --disturbance x=1/t",
+                     "--disturbance:1:3: error: the disturbance x=1/t has no finite real value at t = 0, where the loop starts; a "
+                     "disturbance must be finite over the run");
+  expect_sim_refused(seed() + " --disturbance 'z=sqrt(t-0.7)' --duration 2",
+                     "--disturbance:1:3: error: the disturbance z=sqrt(t-0.7) has no finite real value at t = 0, where the loop "
+                     "starts; a disturbance must be finite over the run");
+  expect_sim_refused(seed() + " --disturbance 'x=1/(t-1.5)' --duration 2 --rate 500",
+                     "--disturbance:1:3: error: the disturbance x=1/(t-1.5) has no finite real value at t = 1.5; a disturbance must "
+                     "be finite over the run");
+  // Beyond the run it may do as it likes.
+  EXPECT_EQ(sim(seed() + " --disturbance 'x=1/(t-1.5)' --duration 1").status, 0);
 }
 
 // The spec's limits name inputs, hold two bounds, and the lower is not above the upper.

@@ -18,9 +18,11 @@
 namespace hofa {
 namespace {
 
-// NAME=VALUE split at the first '=', the name one of `names`.
+// NAME=VALUE split at the first '=', the name one of `names` and not in `given` (the option's
+// earlier names, which it joins): a name given twice is refused, as the spec refuses a repeat.
 std::pair<std::size_t, std::string> named(const std::string& option, const std::string& text,
-                                          const std::vector<std::string>& names, const std::string& kind) {
+                                          const std::vector<std::string>& names, const std::string& kind,
+                                          std::vector<std::string>& given) {
   const std::size_t equals = text.find('=');
   if (equals == std::string::npos) throw Error({}, option + " needs NAME=VALUE, got '" + text + "'");
   const std::string name = text.substr(0, equals);
@@ -28,7 +30,69 @@ std::pair<std::size_t, std::string> named(const std::string& option, const std::
   if (found == names.end()) {
     throw Error({}, option + ": '" + name + "' is not " + kind + " (" + join(names, ", ") + ")");
   }
+  if (std::find(given.begin(), given.end(), name) != given.end()) {
+    throw Error({}, option + ": '" + name + "' is given twice; give each name once");
+  }
+  given.push_back(name);
   return {static_cast<std::size_t>(found - names.begin()), text.substr(equals + 1)};
+}
+
+// The parameters the plant's dynamics (eq. 2) read: a --plant value of any other (one only
+// `limits:` reads) would change nothing.
+std::vector<std::string> dynamics_parameters(const Model& model) {
+  std::vector<std::string> names;
+  for (const Parameter& p : model.parameters) {
+    bool read = false;
+    for (int i = 0; i < model.n() && !read; ++i) {
+      read = model.f[i].has(p.symbol);
+      for (int j = 0; j < model.r() && !read; ++j) read = model.B[i][j].has(p.symbol);
+    }
+    if (read) names.push_back(p.name);
+  }
+  return names;
+}
+
+// Refuses plant parameters at which the dynamics divide by zero whatever the state (m = 0 in
+// u/m): GiNaC throws for the pole as the values are substituted.
+void check_plant_defined(const Model& model, const Eigen::VectorXd& values, const std::vector<std::string>& given) {
+  GiNaC::exmap at;
+  for (std::size_t p = 0; p < model.parameters.size(); ++p) {
+    at[model.parameters[p].symbol] = GiNaC::numeric(values[static_cast<Eigen::Index>(p)]);
+  }
+  for (int i = 0; i < model.n(); ++i) {
+    try {
+      (void)model.f[i].subs(at);
+      for (int j = 0; j < model.r(); ++j) (void)model.B[i][j].subs(at);
+    } catch (const std::exception&) {
+      throw Error({}, "--plant " + join(given, ", ") + ": the dynamics of '" + model.coordinate_names[static_cast<std::size_t>(i)] +
+                          "' divide by zero at these values; give values at which the plant is defined");
+    }
+  }
+}
+
+// Refuses a disturbance that is not finite at a time the run reads it: t = 0, where the loop
+// starts, and each sample instant and half-step (RK4's stages) of [0, duration] at `rate`.
+void check_disturbance_finite(const std::string& text, const GiNaC::ex& e, const CompiledExpression& f,
+                              const SourceLocation& where, double duration, double rate) {
+  bool finite = false;
+  try {
+    const GiNaC::ex value = evaluated_precisely(e.subs(time_symbol() == 0));
+    finite = GiNaC::is_a<GiNaC::numeric>(value) && GiNaC::ex_to<GiNaC::numeric>(value).is_real() &&
+             std::isfinite(GiNaC::ex_to<GiNaC::numeric>(value).to_double());
+  } catch (const std::exception&) {  // a pole GiNaC throws for
+  }
+  double at = 0;
+  const long steps = std::lround(2 * duration * rate);
+  for (long k = 1; finite && k <= steps; ++k) {
+    at = static_cast<double>(k) / (2 * rate);
+    finite = std::isfinite(f(at));
+  }
+  if (!finite) {
+    std::ostringstream message;
+    message << "the disturbance " << text << " has no finite real value at t = " << at << (at == 0 ? ", where the loop starts" : "")
+            << "; a disturbance must be finite over the run";
+    throw Error(where, message.str());
+  }
 }
 
 // A finite double written whole.
@@ -75,21 +139,32 @@ void read_limits(const Pipeline& pipeline, Eigen::VectorXd& lower, Eigen::Vector
 LoopEffects read_effects(const Pipeline& pipeline, const ConditionArguments& arguments, double rate, bool continuous) {
   const Model& model = pipeline.model;
   LoopEffects effects;
-  std::vector<std::string> parameters;
+  std::vector<std::string> parameters, given;
   for (const Parameter& p : model.parameters) parameters.push_back(p.name);
+  const std::vector<std::string> plant_reads = dynamics_parameters(model);
   for (const std::string& text : arguments.plant) {
     if (effects.plant_parameters.size() == 0) {
       effects.plant_parameters.resize(static_cast<Eigen::Index>(parameters.size()));
       for (std::size_t i = 0; i < parameters.size(); ++i) effects.plant_parameters[i] = model.parameters[i].value.to_double();
     }
-    const auto [i, value] = named("--plant", text, parameters, "a parameter");
+    const auto [i, value] = named("--plant", text, parameters, "a parameter", given);
+    if (std::find(plant_reads.begin(), plant_reads.end(), parameters[i]) == plant_reads.end()) {
+      throw Error({}, "--plant: the dynamics do not read '" + parameters[i] +
+                          "', so the plant would not change (the law and the plant share the spec's limits); "
+                          "a plant parameter is one of " + (plant_reads.empty() ? std::string("none") : join(plant_reads, ", ")));
+    }
     effects.plant_parameters[static_cast<Eigen::Index>(i)] = number("--plant", value);
   }
+  if (effects.plant_parameters.size() > 0) check_plant_defined(model, effects.plant_parameters, arguments.plant);
   const std::vector<std::string> states = model.state_names();
+  std::vector<std::string> noised;
   for (const std::string& text : arguments.noise) {
     if (effects.noise_sigma.size() == 0) effects.noise_sigma = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(states.size()));
     const bool one = text.find('=') != std::string::npos;
-    const auto [i, value] = one ? named("--noise", text, states, "a state entry") : std::pair{std::size_t{0}, text};
+    if (!one && arguments.noise.size() > 1) {
+      throw Error({}, "--noise " + text + " sets every state entry: give it alone, or each entry as --noise NAME=SIGMA");
+    }
+    const auto [i, value] = one ? named("--noise", text, states, "a state entry", noised) : std::pair{std::size_t{0}, text};
     const double sigma = number("--noise", value);
     if (sigma < 0) throw Error({}, "--noise: a standard deviation cannot be negative, got " + value);
     if (one) {
@@ -117,12 +192,16 @@ LoopEffects read_effects(const Pipeline& pipeline, const ConditionArguments& arg
     throw Error({}, text.str());
   }
   effects.delay_samples = std::lround(periods);
-  if (continuous && (effects.noise_sigma.size() > 0 || effects.delay_samples > 0)) {
-    throw Error({}, "--noise and --delay act at the samples of a sampled loop, not with --continuous");
+  if (continuous && effects.noise_sigma.size() > 0) {
+    throw Error({}, "--noise acts at the samples of a sampled loop, not with --continuous");
+  }
+  if (continuous && effects.delay_samples > 0) {
+    throw Error({}, "--delay acts at the samples of a sampled loop, not with --continuous");
   }
   std::vector<std::pair<int, std::shared_ptr<CompiledExpression>>> disturbances;
+  std::vector<std::string> disturbed;
   for (const std::string& text : arguments.disturbance) {
-    const auto [i, expression] = named("--disturbance", text, model.coordinate_names, "a coordinate");
+    const auto [i, expression] = named("--disturbance", text, model.coordinate_names, "a coordinate", disturbed);
     Vocabulary vocabulary;
     vocabulary.context = "in a disturbance (an expression in t)";
     vocabulary.add("t", {time_symbol()});
@@ -133,6 +212,7 @@ LoopEffects read_effects(const Pipeline& pipeline, const ConditionArguments& arg
     } catch (const std::exception& failure) {
       throw Error(where, std::string("a disturbance hofa cannot evaluate: ") + failure.what());
     }
+    check_disturbance_finite(printable(text), e, *disturbances.back().second, where, arguments.duration, rate);
   }
   if (!disturbances.empty()) {
     effects.disturbance = [disturbances](double t, double* accelerations) {
@@ -149,7 +229,10 @@ LoopEffects read_effects(const Pipeline& pipeline, const ConditionArguments& arg
     throw Error({}, "--observer reads the coordinates only: --measure state contradicts it");
   }
   if (arguments.observer || arguments.measure == "coordinates") {
-    if (continuous) throw Error({}, "--observer and --measure coordinates act at the samples of a sampled loop, not with --continuous");
+    if (continuous) {
+      throw Error({}, std::string(arguments.observer ? "--observer acts" : "--measure coordinates acts") +
+                          " at the samples of a sampled loop, not with --continuous");
+    }
     effects.estimator = arguments.observer ? LoopEffects::kObserver : LoopEffects::kDifferences;
   }
   if (arguments.observer) {

@@ -23,6 +23,7 @@ struct ConditionArguments {
   std::vector<std::string> disturbance;  // COORD=EXPR: an acceleration in t on the coordinate
   std::string measure;                   // what the controller reads: "state" (unset: the same) or "coordinates" (q only)
   bool observer = false;                 // the rest estimated by the spec's observer
+  double duration = 0;                   // seconds the run lasts: a disturbance must be finite over them
 };
 
 // The spec's input limits at its parameter values (+-inf for an input without), or empty
@@ -31,8 +32,10 @@ struct ConditionArguments {
 void read_limits(const Pipeline& pipeline, Eigen::VectorXd& lower, Eigen::VectorXd& upper);
 
 // The effects of the arguments at sample rate `rate` (delay in samples). Throws hofa::Error
-// naming the option for a name that is not the model's, a value that is not a finite number,
-// a negative sigma, or a delay that is not a multiple of 1 / rate.
+// naming the option for a name that is not the model's or that is given twice, a value that is
+// not a finite number, a negative sigma, a delay that is not a multiple of 1 / rate, a plant
+// parameter the dynamics do not read or at which they divide by zero, or a disturbance that is
+// not finite over the run.
 [[nodiscard]] LoopEffects read_effects(const Pipeline& pipeline, const ConditionArguments& arguments, double rate,
                                        bool continuous);
 

@@ -229,7 +229,9 @@ SimulationSetup simulation_setup(const Pipeline& pipeline, const SimArguments& a
   options.rate = arguments.rate;
   options.continuous = arguments.continuous;
   check_run_size(pipeline, arguments, options.duration);
-  options.effects = read_effects(pipeline, arguments.conditions, options.rate, options.continuous);
+  ConditionArguments conditions = arguments.conditions;
+  conditions.duration = options.duration;
+  options.effects = read_effects(pipeline, conditions, options.rate, options.continuous);
   if (arguments.mujoco && options.continuous) throw Error({}, "--plant mujoco is flown at the samples, not with --continuous");
   if (arguments.mujoco && (options.effects.plant_parameters.size() != 0 || options.effects.disturbance)) {
     throw Error({}, "--plant mujoco has the MJCF model's own parameters and no added disturbance: drop --plant NAME=VALUE and --disturbance");
