@@ -92,18 +92,23 @@ TEST_F(Sim, SecondRunUsesTheCachedLawWithoutRecompiling) {
 // The law cache is keyed by the code alone: each spec key edited in turn reuses the seed's
 // compiled law exactly when the edit leaves the code as it was (values hofa sim passes at run
 // time: gains of the same degrees, parameter values, the start, the duration, the limits; units,
-// comments, a partition the search finds anyway) and compiles otherwise: the references' unit
+// comments, a partition the search finds anyway, the file's name) and compiles otherwise: the references' unit
 // alone for a reference; the code for the dynamics, a numerator's degree, the observer, the
 // inputs, the coordinates, the name. (The order cannot change alone: the dynamics are of order
 // 2.) A reused law gives what a fresh build of the edited spec gives.
 TEST_F(Sim, AnEditCompilesExactlyWhenItChangesTheCode) {
-  // Edited in place, as a user does: the same file name (which the header's first line names).
   const std::string seed_text = slurp(seed());
   fs::create_directories(dir / "edited");
   hofa_test::write_file(dir / "edited/planar_quadrotor.yaml", seed_text);
   const auto seed_run = sim("edited/planar_quadrotor.yaml --duration 0.05");
   ASSERT_EQ(seed_run.status, 0) << seed_run.err;
   const fs::path seed_law = only_shared_object(dir / "cache");
+  // A copy under another name, in another directory, is the same law: no file name is compiled.
+  hofa_test::write_file(dir / "copy of the seed.yaml", seed_text);
+  const auto copy_run = sim("'copy of the seed.yaml' --duration 0.05");
+  ASSERT_EQ(copy_run.status, 0) << copy_run.err;
+  EXPECT_EQ(copy_run.err, "hofa: law from cache " + fs::canonical(seed_law).string() + "\n");
+  EXPECT_EQ(copy_run.out, seed_run.out);
   struct Edit {
     const char* key;
     std::string from, to;

@@ -47,7 +47,9 @@ Pipeline::Pipeline(Spec parsed, const EmitOptions& options, const BudgetLimits& 
       }
     }
     Budget::stage("code emission");
-    emission = emit_controller(derivation, base_name(spec.path), canonical_text(spec), options,
+    // hofa sim's law names no file: a copy of the spec under another name is the same law (cached).
+    const std::string spec_name = options.values_at_run_time ? "a spec of " + model.name : base_name(spec.path);
+    emission = emit_controller(derivation, spec_name, canonical_text(spec), options,
                                {observer ? &*observer : nullptr, rejecting ? &*rejecting : nullptr});
     if (!options.dialect.c && !options.values_at_run_time) {  // the C target and hofa sim's law: code only
       Budget::stage("derivation report");
