@@ -5,6 +5,7 @@
 
 #include <hofa/error.h>
 #include <hofa/law.h>
+#include <hofa/simulation.h>
 
 #include <algorithm>
 #include <cmath>
@@ -346,4 +347,29 @@ TEST_F(Sim, TheObserverTracksWherePositionsAloneAreMeasured) {
             std::string::npos)
       << json;
   EXPECT_EQ(json.find("null"), std::string::npos);
+}
+
+// A divergence names the divisor nearest zero for its scale, not by absolute value: det_L at
+// 0.997 of its start (1) against det_Gamma fallen from 95.6 to 3.2 is det_Gamma's doing; a
+// divisor that starts below the guard margin is measured against the margin.
+TEST(Divergence, TheDivisorNearestZeroIsJudgedForItsScale) {
+  EXPECT_EQ(hofa::nearest_zero_for_scale(Eigen::Vector2d(1.0, 95.6), Eigen::Vector2d(0.997, 3.2), 0.01), 1);
+  EXPECT_EQ(hofa::nearest_zero_for_scale(Eigen::Vector2d(1.0, 95.6), Eigen::Vector2d(0.02, 3.2), 0.01), 0);
+  EXPECT_EQ(hofa::nearest_zero_for_scale(Eigen::Vector2d(-1.0, -95.6), Eigen::Vector2d(-0.997, 3.2), 0.01), 1);
+  EXPECT_EQ(hofa::nearest_zero_for_scale(Eigen::Vector2d(0.0, 95.6), Eigen::Vector2d(0.005, 3.2), 0.01), 1);
+  EXPECT_EQ(hofa::nearest_zero_for_scale(Eigen::Vector2d(0.0, 95.6), Eigen::Vector2d(1e-4, 3.2), 0.01), 0);
+}
+
+// The seed with a hundredfold pitch input (det_Gamma starts at 980) told to fall at 0.98 g: the
+// thrust fades, det_Gamma with it, and the divergence names it with its start.
+TEST_F(Sim, ADivergenceNamesTheDivisorThatFell) {
+  std::string spec = hofa_test::seed_with("reference: 0.5*sin(2*t)", "reference: -4.9*t^2");
+  spec.replace(spec.find("theta: u2"), 9, "theta: 100*u2");
+  hofa_test::write_file(dir / "fall.yaml", spec);
+  const auto run = sim("fall.yaml --duration 3 --json fall.json");
+  EXPECT_EQ(run.status, 2) << run.err;
+  EXPECT_NE(run.out.find("(the guarded divisor nearest zero for its scale: det_Gamma = 5.934e-01, from 9.800e+02 at the start)\n"),
+            std::string::npos)
+      << run.out;
+  EXPECT_NE(slurp(dir / "fall.json").find("\"smallest_divisor\": {\"det_Gamma\": 0.5933"), std::string::npos);
 }

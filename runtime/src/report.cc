@@ -74,8 +74,9 @@ static std::string run_notes(const RunReport& report) {
     if (tr.divergence) {
       out << run.controller << ": " << tr.divergence->message;
       if (!tr.divergence->smallest_divisor.empty()) {
-        out << " (smallest guarded divisor " << tr.divergence->smallest_divisor << " = "
-            << scientific(tr.divergence->divisor_value) << ")";
+        out << " (the guarded divisor nearest zero for its scale: " << tr.divergence->smallest_divisor << " = "
+            << scientific(tr.divergence->divisor_value) << ", from " << scientific(tr.divergence->divisor_start)
+            << " at the start)";
       }
       out << "\n";
     }

@@ -216,21 +216,25 @@ long continuous_loop(const Law& law, Controller& controller, const LoopSettings&
   return recorded;
 }
 
-// Where the run stopped: the guarded divisor nearest zero at the last recorded instant.
+// Where the run stopped: the guarded divisor nearest zero for its scale at the last recorded instant.
 void describe_divergence(const Law& law, const LoopSettings& settings, long rows, Divergence& divergence,
                          const Trajectory& out) {
   const hofa_law_v1& c = law.c();
   if (rows == 0 || c.singularities == 0) return;
-  const Eigen::VectorXd state = out.state.row(rows - 1).transpose();
-  Eigen::MatrixXd reference(law.outputs(), c.reference_jet_count);
-  Eigen::VectorXd measures(c.singularities);
-  c.reference_jets(out.time[static_cast<std::size_t>(rows - 1)], reference.data());
-  c.singularity_measures(state.data(), reference.data(), settings.parameters.data(), settings.gains.data(),
-                         settings.guard_margin, measures.data());
-  Eigen::Index smallest = 0;
-  (void)measures.cwiseAbs().minCoeff(&smallest);
+  const auto measures_at = [&](long row) {
+    const Eigen::VectorXd state = out.state.row(row).transpose();
+    Eigen::MatrixXd reference(law.outputs(), c.reference_jet_count);
+    Eigen::VectorXd measures(c.singularities);
+    c.reference_jets(out.time[static_cast<std::size_t>(row)], reference.data());
+    c.singularity_measures(state.data(), reference.data(), settings.parameters.data(), settings.gains.data(),
+                           settings.guard_margin, measures.data());
+    return measures;
+  };
+  const Eigen::VectorXd last = measures_at(rows - 1), first = measures_at(0);
+  const Eigen::Index smallest = nearest_zero_for_scale(first, last, settings.guard_margin);
   divergence.smallest_divisor = c.singularity_names[smallest];
-  divergence.divisor_value = measures[smallest];
+  divergence.divisor_value = last[smallest];
+  divergence.divisor_start = first[smallest];
 }
 
 // Keeps the first `rows` instants.
@@ -284,6 +288,13 @@ void check_options(const Law& law, const LoopSettings& settings, const Eigen::Ve
 }
 
 }  // namespace
+
+Eigen::Index nearest_zero_for_scale(const Eigen::VectorXd& start, const Eigen::VectorXd& last, double margin) {
+  const Eigen::ArrayXd scale = start.cwiseAbs().array().max(margin);
+  Eigen::Index nearest = 0;
+  (void)(last.cwiseAbs().array() / scale).minCoeff(&nearest);
+  return nearest;
+}
 
 Trajectory simulate(const Law& law, Controller& controller, const LoopSettings& settings,
                     const Eigen::VectorXd& initial_state, const SimulationOptions& options) {

@@ -70,9 +70,16 @@ struct SimulationOptions {
 struct Divergence {
   double time = 0;
   std::string message;           // "the simulation diverged at t = ...: state x = ..."
-  std::string smallest_divisor;  // the guarded divisor nearest zero at the last recorded instant
-  double divisor_value = 0;      // (empty name where the law guards none)
+  std::string smallest_divisor;  // the guarded divisor nearest zero for its scale (its value at
+  double divisor_value = 0;      // the start) at the last recorded instant (empty name where the
+  double divisor_start = 0;      // law guards none), there and at the start
+
 };
+
+// Which of the guarded divisors is nearest zero for its scale: the smallest |last| / |start|
+// (|start| at least `margin`). Divisors differ in scale: det_L at 0.997 of its start while
+// det_Gamma falls from 95.6 to 3.2 is det_Gamma's doing, though 3.2 > 0.997.
+[[nodiscard]] Eigen::Index nearest_zero_for_scale(const Eigen::VectorXd& start, const Eigen::VectorXd& last, double margin);
 
 // One row per recorded instant; a run that diverged ends at the last finite one.
 struct Trajectory {
