@@ -373,3 +373,29 @@ TEST_F(Sim, ADivergenceNamesTheDivisorThatFell) {
       << run.out;
   EXPECT_NE(slurp(dir / "fall.json").find("\"smallest_divisor\": {\"det_Gamma\": 0.5933"), std::string::npos);
 }
+
+// The PID baseline reads its gains at hover at the first reference, not at q = 0: a thrust in
+// ground effect, u1 (1 + c/z^2), undefined at z = 0, hovering at z = 0.35 (it was refused): it
+// tracks z within 10% of the exact law's steady error (7.4%).
+TEST_F(Sim, ThePidBaselineHoversAtTheFirstReference) {
+  std::string spec = hofa_test::seed_with("parameters: {g: 9.8}", "parameters: {g: 9.8, c: 0.01}");
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"x: u1*sin(theta)", "x: u1*(1 + c/z^2)*sin(theta)"},
+           {"z: u1*cos(theta) - g", "z: u1*(1 + c/z^2)*cos(theta) - g"},
+           {"reference: 0.5*sin(2*t)", "reference: 0.35 + 0.05*sin(2*t)"},
+           {"initial: {x: 0, \"x'\": 0}", "initial: {x: 0, \"x'\": 0, z: 0.35}"}}) {
+    ASSERT_NE(spec.find(from), std::string::npos) << from;
+    spec.replace(spec.find(from), from.size(), to);
+  }
+  hofa_test::write_file(dir / "ground.yaml", spec);
+  const auto run = sim("ground.yaml --baseline pid --json ground.json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::string json = slurp(dir / "ground.json");
+  const auto steady_z = [&](std::size_t from) {
+    const std::size_t at = json.find("\"z\": {\"rms_error\": ", from);
+    return std::stod(json.substr(json.find("\"steady_rms_error\": ", at) + 20));
+  };
+  const double hofa_z = steady_z(0), pid_z = steady_z(json.find("\"baseline\""));
+  EXPECT_GT(hofa_z, 1e-3);
+  EXPECT_LT(std::abs(pid_z - hofa_z), 0.1 * hofa_z) << pid_z << " vs " << hofa_z;
+}

@@ -184,19 +184,23 @@ PidController::PidController(const Law& law, LoopSettings settings) : law_(law),
   const Eigen::Map<const Eigen::MatrixXd> P(c.input_map, 2, 2);
   if (!P.isIdentity()) refuse("the inputs must be (thrust, torque) with P = I");
   theta_ = 3 - x_ - z_;
-  // What the loops need of the plant, read from it at hover (it is affine in u, so an input's
-  // column is f(s, e_i) - f(s, 0) exactly): g from z'' = -g without thrust, the gains of u1 on
-  // z'' and of u2 on theta'', and x''/theta at the hover thrust g / (dz''/du1) (central difference).
+  // What the loops need of the plant, read from it at hover at the first reference, (x, z) = r(0)
+  // level and at rest (it is affine in u, so an input's column is f(s, e_i) - f(s, 0) exactly):
+  // g from z'' = -g without thrust, the gains of u1 on z'' and of u2 on theta'', and x''/theta at
+  // the hover thrust g / (dz''/du1) (central difference).
   const auto accelerations = [&](const Eigen::VectorXd& s, const Eigen::VectorXd& u) {
     return law.plant(s, u, settings_.parameters).tail(3).eval();
   };
-  const Eigen::VectorXd rest = Eigen::VectorXd::Zero(6);
+  const Eigen::MatrixXd first_reference = law.reference_jets(0.0);
+  Eigen::VectorXd rest = Eigen::VectorXd::Zero(6);
+  rest[x_] = first_reference(0, 0);
+  rest[z_] = first_reference(1, 0);
   const Eigen::VectorXd drift = accelerations(rest, Eigen::VectorXd::Zero(2));
   g_ = -drift[z_];
   thrust_gain_ = accelerations(rest, Eigen::VectorXd::Unit(2, 0))[z_] - drift[z_];
   torque_gain_ = accelerations(rest, Eigen::VectorXd::Unit(2, 1))[theta_] - drift[theta_];
   if (!(g_ > 0 && thrust_gain_ > 0 && std::isfinite(g_ / thrust_gain_))) {
-    refuse("at hover z'' must be negative without thrust (gravity) and grow with u1");
+    refuse("at hover at the first reference z'' must be negative without thrust (gravity) and grow with u1");
   }
   if (!(std::abs(torque_gain_) > 0 && std::isfinite(torque_gain_))) refuse("u2 must act on theta''");
   const double step = 1e-6;

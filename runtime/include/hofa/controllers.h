@@ -3,7 +3,8 @@
 //   PaperFormController  the paper's eq. (33)/(39) with the u_z1 derivatives from backward
 //                        differences of the applied u_z1, as a practitioner implements it;
 //   PidController        a cascaded PD baseline for planar-quadrotor-shaped models whose
-//                        linearization at hover has the HOFA design's closed-loop poles;
+//                        linearization at hover at the first reference has the HOFA design's
+//                        closed-loop poles;
 //   LinearBaseline       pole placement on the linearization at the first reference, for
 //                        every model (linear_baseline.h).
 #pragma once
@@ -139,7 +140,7 @@ class PidController : public Controller {
   const Law& law_;
   LoopSettings settings_;
   int x_, z_, theta_;  // coordinate indices
-  // At hover: z'' = -g without thrust, dz''/du1, dtheta''/du2, dx''/dtheta.
+  // At hover at the first reference: z'' = -g without thrust, dz''/du1, dtheta''/du2, dx''/dtheta.
   double g_, thrust_gain_, torque_gain_, tilt_gain_;
 };
 
