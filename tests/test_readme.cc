@@ -117,7 +117,7 @@ TEST_F(Readme, TheFiguresQuotedInTheProseAreWhatHofaSimPrintsNow) {
                                           dir, "HOFA_CACHE_DIR='" + (dir / "cache").string() + "'");
   ASSERT_EQ(csv_run.status, 0) << csv_run.err;
   double peak = 0, steady_peak = 0;
-  std::istringstream csv(csv_run.out.substr(csv_run.out.find("\nt,") + 1));
+  std::istringstream csv(csv_run.out);  // the CSV alone: the table goes to stderr
   std::string line;
   std::getline(csv, line);
   while (std::getline(csv, line)) {
@@ -154,6 +154,15 @@ TEST_F(Readme, TheFiguresQuotedInTheProseAreWhatHofaSimPrintsNow) {
     text.replace(text.find("{}"), 2, q.figure);
     EXPECT_NE(prose.find(text), std::string::npos) << "the README no longer says: " << text;
     EXPECT_EQ(printed_like(q.value, q.figure), q.figure) << text << ": hofa sim gives " << q.value;
+  }
+  // The aggressive model's own comment quotes the pitch the same way.
+  const std::string model =  // its comment lines as one text
+      flattened(std::regex_replace(slurp(kSource / "models/planar_quadrotor_aggressive.yaml"), std::regex("\n# "), " "));
+  for (const auto& q : {quoted[0], quoted[1]}) {
+    std::string text = q.text;
+    text.replace(text.find("{}"), 2, q.figure);
+    EXPECT_NE(model.find(text), std::string::npos)
+        << "models/planar_quadrotor_aggressive.yaml no longer says: " << text;
   }
 }
 
