@@ -306,7 +306,8 @@ TEST_F(Faults, OptionValuesAreValidated) {
 TEST_F(Faults, CsvDashIsStandardOutput) {
   const hofa_test::Run run = sim(seed() + " --duration 0.01 --csv -");
   ASSERT_EQ(run.status, 0) << run.err;
-  EXPECT_NE(run.out.find("\nt,x,z,theta,x',z',theta',u1,u2,x_ref,z_ref,x_linear,z_linear\n0,"), std::string::npos) << run.out;
+  EXPECT_EQ(run.out.rfind("t,x,z,theta,x',z',theta',u1,u2,x_ref,z_ref,x_linear,z_linear\n0,", 0), 0u) << run.out;  // the CSV alone
+  EXPECT_NE(run.err.find("output   controller"), std::string::npos) << run.err;  // the table on stderr
   EXPECT_FALSE(fs::exists(dir / "-"));
 }
 
