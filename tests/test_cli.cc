@@ -161,6 +161,31 @@ TEST(Cli, RefusesAnUnknownSymbolSuggestingTheClosest) {
                  "bad.yaml:9:13: error: unknown symbol 'thta' in the dynamics; did you mean 'theta'?");
 }
 
+// x_dot, xdot, x_ddot: a rate is written with primes, and the message says how.
+TEST(Cli, RefusesARateNotWrittenWithPrimesSayingHowToWriteIt) {
+  expect_refused("xdot", seed_with("x: u1*sin(theta)", "x: u1*sin(theta) - x_dot/10"),
+                 "bad.yaml:9:22: error: unknown symbol 'x_dot' in the dynamics; a time derivative is written with "
+                 "primes: x'");
+  expect_refused("thetadot", seed_with("x: u1*sin(theta)", "x: u1*sin(theta) - thetadot"),
+                 "bad.yaml:9:22: error: unknown symbol 'thetadot' in the dynamics; a time derivative is written with "
+                 "primes: theta'");
+}
+
+// In a flow map {...} a comma ends the entry: an unquoted pow(t, 2) once came back as
+// "unknown key '2)' in the design of 'x'".
+TEST(Cli, RefusesAnExpressionCutAtACommaSayingToQuoteIt) {
+  expect_refused("flowmap", seed_with("reference: sin(t)", "reference: pow(t, 2)"),
+                 "bad.yaml:18:65: error: 'pow(t' is cut at a comma: inside a flow map {...} a comma ends the entry, "
+                 "so an expression with a comma must be quoted: \"pow(t, 2)\"");
+  expect_refused("flowlist", seed_with("z2: [z, theta]", "z2: [z, atan2(theta, 1)]"),
+                 "bad.yaml:14:11: error: 'atan2(theta' is cut at a comma: inside a flow list [...] a comma ends the "
+                 "entry, so an expression with a comma must be quoted: \"atan2(theta, 1)\"");
+  const fs::path dir = fresh_directory("flowquoted");
+  write_file(dir / "spec.yaml", seed_with("reference: sin(t)", "reference: \"pow(sin(t), 2)\""));
+  EXPECT_EQ(run_hofa("check spec.yaml", dir).status, 0);
+  fs::remove_all(dir);
+}
+
 TEST(Cli, RefusesASyntaxErrorAtItsColumn) {
   expect_refused("syntax", seed_with("x: u1*sin(theta)", "x: u1*sin(theta"),
                  "bad.yaml:9:18: error: expected ')' at end of expression");
@@ -450,8 +475,12 @@ TEST(Cli, RefusesAKeyGivenTwice) {
 }
 
 TEST(Cli, RefusesAnUnknownKeyAtTheTopLevel) {
-  expect_refused("unknownkey", seed_with("order: 2\n", "order: 2\nordre: 3\n"),
-                 "bad.yaml:5:1: error: unknown key 'ordre' at the top level");
+  expect_refused("unknownkey", seed_with("order: 2\n", "order: 2\ncolour: 3\n"),
+                 "bad.yaml:5:1: error: unknown key 'colour' at the top level");
+  expect_refused("misspelled", seed_with("simulation:", "simulaton:"),
+                 "bad.yaml:20:1: error: unknown key 'simulaton' at the top level; did you mean 'simulation'?");
+  expect_refused("misspelleddesign", seed_with("reference: sin(t)", "refrence: sin(t)"),
+                 "bad.yaml:18:54: error: unknown key 'refrence' in the design of 'x'; did you mean 'reference'?");
 }
 
 // hofa sim's --seed (of the noise) is a whole number below 2^64 in decimal, as hofa sweep's: one

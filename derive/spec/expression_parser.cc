@@ -228,10 +228,26 @@ class Parser {
     if (call && primes == 0) return function_call(start, identifier);
     if (identifier == "Pi" && primes == 0) return GiNaC::Pi;
     std::string message = "unknown symbol '" + identifier + "' " + vocabulary_.context;
-    if (const std::string closest = suggestion(identifier); !closest.empty()) {
+    if (const std::string rate = primed_spelling(identifier); !rate.empty()) {
+      message += "; a time derivative is written with primes: " + rate;
+    } else if (const std::string closest = suggestion(identifier); !closest.empty()) {
       message += "; did you mean '" + closest + "'?";
     }
     fail(start, message);
+  }
+
+  // A known name's derivative in another notation (x_dot, xdot, x_ddot, xddot) as the spec
+  // writes it, with primes (x', x''), or empty.
+  std::string primed_spelling(const std::string& identifier) const {
+    static const std::pair<const char*, int> suffixes[] = {{"_ddot", 2}, {"ddot", 2}, {"_dot", 1}, {"dot", 1}};
+    for (const auto& [suffix, primes] : suffixes) {
+      const std::size_t length = std::char_traits<char>::length(suffix);
+      if (identifier.size() <= length || identifier.compare(identifier.size() - length, length, suffix) != 0) continue;
+      const std::string stem = identifier.substr(0, identifier.size() - length);
+      const auto known = vocabulary_.names.find(stem);
+      if (known != vocabulary_.names.end() && known->second.size() > 1) return stem + std::string(primes, '\'');
+    }
+    return "";
   }
 
   ex function_call(std::size_t start, const std::string& function) {
@@ -312,16 +328,9 @@ class Parser {
   }
 
   std::string suggestion(const std::string& identifier) const {
-    std::string best;
-    std::size_t best_distance = std::max<std::size_t>(2, identifier.size() / 3) + 1;
-    for (const auto& [known, jets] : vocabulary_.names) {
-      const std::size_t d = edit_distance(identifier, known);
-      if (d < best_distance && d < identifier.size()) {
-        best_distance = d;
-        best = known;
-      }
-    }
-    return best;
+    std::vector<std::string> known;
+    for (const auto& entry : vocabulary_.names) known.push_back(entry.first);
+    return closest_name(identifier, known);
   }
 
   static constexpr int kMaxDepth = 100;
@@ -337,6 +346,19 @@ class Parser {
 };
 
 }  // namespace
+
+std::string closest_name(const std::string& word, const std::vector<std::string>& known) {
+  std::string best;
+  std::size_t best_distance = std::max<std::size_t>(2, word.size() / 3) + 1;
+  for (const std::string& name : known) {
+    const std::size_t d = edit_distance(word, name);
+    if (d < best_distance && d < word.size()) {
+      best_distance = d;
+      best = name;
+    }
+  }
+  return best;
+}
 
 bool is_reserved_function(const std::string& name) {
   return unary_functions().count(name) > 0 || name == "atan2" || name == "pow";

@@ -27,6 +27,11 @@ struct Vocabulary {
   void add(const std::string& name, std::vector<GiNaC::ex> jets) { names[name] = std::move(jets); }
 };
 
+// The name of `known` closest to `word` by edit distance (the first of equals, in the order
+// given), for "did you mean"; empty where none is close: at most max(2, size / 3) edits, and
+// fewer than the word's own length.
+[[nodiscard]] std::string closest_name(const std::string& word, const std::vector<std::string>& known);
+
 // The functions an expression may call; a user name may not be one of these.
 [[nodiscard]] bool is_reserved_function(const std::string& name);
 

@@ -38,6 +38,23 @@ std::string generated_name_clash(const std::string& name) {
   return "";
 }
 
+bool opens_more_than_it_closes(const std::string& text) {
+  return std::count(text.begin(), text.end(), '(') > std::count(text.begin(), text.end(), ')');
+}
+
+// The text from `start` to where its parentheses balance (min(t, 2) from its 'm'), or to the
+// end of the line where they do not.
+std::string balanced_text_at(const std::string& source, std::size_t start) {
+  int depth = 0;
+  std::size_t end = start;
+  while (end < source.size() && source[end] != '\n' && source[end] != '\r') {
+    depth += source[end] == '(' ? 1 : source[end] == ')' ? -1 : 0;
+    ++end;
+    if (depth == 0 && source[end - 1] == ')') break;
+  }
+  return source.substr(start, end - start);
+}
+
 class Reader {
  public:
   explicit Reader(std::string path) : path_(std::move(path)) {}
@@ -143,7 +160,35 @@ class Reader {
     for (const auto& entry : map) {
       if (!entry.first.IsScalar()) fail(entry.first, "a key must be a plain name " + where);
       const std::string key = entry.first.Scalar();
-      if (allowed.count(key) == 0) fail(entry.first, "unknown key '" + key + "' " + where);
+      if (allowed.count(key) > 0) continue;
+      const std::string closest = closest_name(key, {allowed.begin(), allowed.end()});
+      fail(entry.first, "unknown key '" + key + "' " + where + (closest.empty() ? "" : "; did you mean '" + closest + "'?"));
+    }
+  }
+
+  // In a flow map or list ({...}, [...]) a comma ends the entry, so an unquoted `min(t, 2)`
+  // arrives as `min(t` and a key or entry `2)`: a plain scalar there that opens more
+  // parentheses than it closes is refused at its start, with the expression quoted as it
+  // should be written (docs/spec.md "YAML").
+  void refuse_expressions_cut_at_commas(const YAML::Node& node, const std::string& source) const {
+    if (!node.IsMap() && !node.IsSequence()) return;
+    const bool flow = node.Style() == YAML::EmitterStyle::Flow;
+    const auto visit = [&](const YAML::Node& child) {
+      if (flow && child.IsScalar() && child.Tag() == "?" && opens_more_than_it_closes(child.Scalar())) {
+        const char* collection = node.IsMap() ? "flow map {...}" : "flow list [...]";
+        fail(child, "'" + child.Scalar() + "' is cut at a comma: inside a " + collection +
+                        " a comma ends the entry, so an expression with a comma must be quoted: \"" +
+                        balanced_text_at(source, child.Mark().pos) + "\"");
+      }
+      refuse_expressions_cut_at_commas(child, source);
+    };
+    if (node.IsMap()) {
+      for (const auto& entry : node) {
+        visit(entry.first);
+        visit(entry.second);
+      }
+    } else {
+      for (const YAML::Node& item : node) visit(item);
     }
   }
 
@@ -284,6 +329,7 @@ Spec Reader::read(const std::string& source) const {
     throw Error(at(e.mark), "invalid YAML: " + e.msg);
   }
   if (root.IsNull() || !root.IsDefined()) throw Error({path_, 0, 0}, "empty spec");
+  refuse_expressions_cut_at_commas(root, source);
   refuse_repeated_keys(root);
   if (!root.IsMap()) fail(root, "a spec must be a map of keys (name, order, coordinates, ...)");
   only_keys(root, {"name", "order", "coordinates", "inputs", "parameters", "dynamics", "manipulator", "hofa", "control",
