@@ -306,10 +306,67 @@ TEST(Cli, RefusesAnIdenticallySingularDecouplingBlock) {
                  "leftover rows [z], is identically singular");
 }
 
+// The cause is z's dynamics (a leftover row, whose law alpha reads theta'), so the refusal
+// stands there; it once stood at x's row and read "so z1 does before z1^(2m)".
 TEST(Cli, RefusesARelativeDegreeBelowTwoM) {
   expect_refused("degree2m", seed_with("z: u1*cos(theta) - g", "z: u1*cos(theta) - g + theta'"),
-                 "bad.yaml:9:6: error: relative degree below 2m: the closed-loop derivative u1' of u_z1 = alpha "
-                 "depends on u_z2 input 'u2', so z1 does before z1^(2m)");
+                 "bad.yaml:10:6: error: relative degree below 2m: the dynamics of 'z', a leftover row that u_z1 = "
+                 "alpha controls, read theta', and u_z2 input 'u2' drives theta''; so alpha' = u1' depends on 'u2', "
+                 "and x''' meets it before x'''' (z1^(2m)); choose a partition whose leftover rows do not read the "
+                 "rates of the rows u_z2 drives");
+}
+
+// The bicopter in its rotor forces, with a partition of input combinations: a refusal names
+// them as the spec writes them, never as hofa's uz1 and uz2.
+const std::string kBicopter =
+    "name: bicopter\norder: 2\ncoordinates: [x, z, theta]\ninputs: [f1, f2]\n"
+    "parameters: {g: 9.8, m: 1.5, L: 0.25, J: 0.02}\n"
+    "dynamics:\n  x: -(f1 + f2)*sin(theta)/m\n  z: (f1 + f2)*cos(theta)/m - g\n  theta: L*(f2 - f1)/J\n"
+    "hofa: {z1: [x], z2: [z, theta], uz1: [(f1 + f2)/m], uz2: [f2 - f1]}\n"
+    "control:\n  x: {characteristic: (s+6)^4}\n  z: {characteristic: (s+8)^2}\n";
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+TEST(Cli, ARefusalNamesTheInputCombinationsAsTheSpecWritesThem) {
+  expect_refused("combinations_degree", replaced(kBicopter, "/m - g", "/m - g + theta'"),
+                 "bad.yaml:8:6: error: relative degree below 2m: the dynamics of 'z', a leftover row that u_z1 = "
+                 "alpha controls, read theta', and u_z2 input 'f2 - f1' drives theta''; so alpha' = ((f1 + f2)/m)' "
+                 "depends on 'f2 - f1', and x''' meets it before x'''' (z1^(2m)); choose a partition whose leftover "
+                 "rows do not read the rates of the rows u_z2 drives");
+}
+
+// r = n = 3 with B of rank 2: the refusal says so, and which combination no input drives, not
+// the leftover law's "decoupling block L ... is identically singular".
+TEST(Cli, RefusesAFullyActuatedModelWhoseBIsSingularNamingTheUndrivenCombination) {
+  expect_refused("rank2",
+                 "name: rank2\norder: 2\ncoordinates: [x, y, z]\ninputs: [u1, u2, u3]\n"
+                 "dynamics:\n  x: u1 + u2\n  y: u2 + u3\n  z: u1 + 2*u2 + u3\n"
+                 "control:\n  x: {characteristic: (s+2)^2}\n  y: {characteristic: (s+2)^2}\n"
+                 "  z: {characteristic: (s+2)^2}\n",
+                 "bad.yaml:8:6: error: fully actuated (r = n = 3) needs B invertible (Prop. 1), but it has rank 2: the "
+                 "inputs drive z'' exactly as they drive x'' + y'' (z'' - (x'' + y'') is free of them); the model is "
+                 "underactuated, with 2 independent input combinations: write it with 2 inputs, and hofa searches a "
+                 "HOFA partition");
+}
+
+// A ball on a beam (in the manipulator form) beside a cart y, with u_z2 the cart's force:
+// zeta G22 vanishes, and the refusal shows zeta simplified, -5/7 g cos(theta), where the
+// manipulator form's M^-1 leaves it two fractions over m^2 r^2 + Jb m.
+TEST(Cli, RefusesASingularZetaG22ShowingZetaSimplified) {
+  expect_refused("zetaG22",
+                 "name: ball_and_beam\norder: 2\ncoordinates: [r, theta, y]\ninputs: [tau, u]\n"
+                 "parameters: {g: 9.8, m: 0.1, Jb: 0.5}\nmanipulator:\n"
+                 "  mass_matrix: [[7/5*m, 0, 0], [0, Jb + m*r^2, 0], [0, 0, 1]]\n"
+                 "  bias: [m*g*sin(theta), m*g*r*cos(theta), 0]\n  input_matrix: [[0, 0], [1, 0], [0, 1]]\n"
+                 "hofa: {z1: [r], z2: [theta, y], uz1: [tau], uz2: [u]}\n"
+                 "control:\n  r: {characteristic: (s+2)^4}\n  theta: {characteristic: (s+2)^2}\n",
+                 "bad.yaml:7:3: error: the decoupling block zeta G22 of (33) is identically singular: zeta = "
+                 "[[-5*cos(theta)*g/7, 0]] (the gain of z2^(m) in z1^(2m)), G22 = [[0], [1]] (the gain of u_z2 in "
+                 "z2^(m)); choose u_z2 among the inputs that drive the z2 rows zeta sees");
 }
 
 // The cart-pole: every z1 row sees the only input, and the search says so for each candidate.

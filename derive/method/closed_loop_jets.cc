@@ -21,7 +21,7 @@ int operations_of(const ex& e) {
 ex fewer_operations(const ex& a, const ex& b) { return operations_of(b) < operations_of(a) ? b : a; }
 
 ClosedLoopJets::ClosedLoopJets(const Partition& partition, int order, const LeftoverLaw& leftover, TotalDerivative D,
-                               const SourceLocation& where)
+                               const SourceLocation& where, RelativeDegreeRefusal relative_degree)
     : partition_(partition),
       leftover_(leftover),
       m_(order),
@@ -29,6 +29,7 @@ ClosedLoopJets::ClosedLoopJets(const Partition& partition, int order, const Left
       r_(static_cast<int>(partition.uz.size())),
       D_(std::move(D)),
       where_(where),
+      relative_degree_(std::move(relative_degree)),
       inverse_L_(numerators() ? ex(leftover.det_L->inverse) : ex(1)),
       numerator_(nu1_) {
   for (int j = 0; j < nu1_ && numerators(); ++j) {
@@ -45,9 +46,9 @@ GiNaC::symbol ClosedLoopJets::lower_jet(int j, int k) {
   if (!sees_uz2(uz(j, k))) return uz(j, k);
   for (int l = nu1_; l < r_; ++l) {
     if (!in_state(values_.at(uz(j, k))).expand().has(uz(l, 0))) continue;
-    throw MethodRefusal(where_, "relative degree below 2m: the closed-loop derivative " + jet(j, k) +
-                                    " of u_z1 = alpha depends on u_z2 input '" + partition_.uz_names[l] +
-                                    "', so z1 does before z1^(2m)");
+    ex before = in_state(values_.at(uz(j, k - 1)));  // k > 0: alpha itself never holds u_z2
+    if (leftover_.det_L) before = before.subs(GiNaC::exmap{{leftover_.det_L->inverse, 1 / leftover_.det_L->measure}});
+    throw relative_degree_(j, k, l, before);
   }
   return uz(j, k);
 }
@@ -72,8 +73,8 @@ ClosedLoopJets::TopJet ClosedLoopJets::top_jet(int j) {
     const GiNaC::symbol gamma_u("d" + jet(j, m_) + "/d" + partition_.uz_names[l]);
     const ex c = result.value.diff(uz(l, 0));
     if (!c.diff(uz(l, 0)).expand().is_zero()) {
-      throw MethodRefusal(where_, "the closed-loop derivative " + jet(j, m_) + " is not affine in u_z2 '" +
-                                      partition_.uz_names[l] + "'");
+      throw MethodRefusal(where_, "the closed-loop derivative " + written_jet(partition_.uz_written[j].text, m_) + " of u_z1 = alpha is not affine in u_z2 input '" +
+                                      partition_.uz_written[l].text + "'");
     }
     intermediates_.push_back({gamma_u, c, top_name + "_per_" + partition_.uz_names[l],
                               "\\frac{\\partial " + top_latex + "}{\\partial " +

@@ -11,6 +11,7 @@
 
 #include <ginac/ginac.h>
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -35,11 +36,15 @@ struct LeftoverLaw {
 
 class ClosedLoopJets {
  public:
+  // The refusal of a relative degree below 2m: u_z1j^(k) depends on u_z2 input l, where
+  // `before`, u_z1j^(k-1) in the state, is what D took it from.
+  using RelativeDegreeRefusal = std::function<MethodRefusal(int j, int k, int l, const GiNaC::ex& before)>;
+
   // D: the total derivative along the closed loop (u_z1 jets to the next, u_z2 forbidden,
-  // inv_det_L's rule set); `order`: m; `where`: the place a refusal names. The partition and the
-  // leftover law must outlive the jets.
+  // inv_det_L's rule set); `order`: m; `where`: the place the other refusals name. The partition
+  // and the leftover law must outlive the jets.
   ClosedLoopJets(const Partition& partition, int order, const LeftoverLaw& leftover, TotalDerivative D,
-                 const SourceLocation& where);
+                 const SourceLocation& where, RelativeDegreeRefusal relative_degree);
 
   // u_z1j^(k), k < m, defined; refused where its value depends on u_z2 (z1 would meet u_z2
   // before z1^(2m)).
@@ -88,6 +93,7 @@ class ClosedLoopJets {
   int m_, nu1_, r_;
   TotalDerivative D_;
   SourceLocation where_;
+  RelativeDegreeRefusal relative_degree_;
   GiNaC::ex inverse_L_;        // inv_det_L where det L is guarded, else 1
   SymbolJets numerator_;       // N_j^(k), k = 0..m, where det L is guarded
   GiNaC::exmap numerator_of_;  // det L * u_z1j -> N_j

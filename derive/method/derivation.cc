@@ -1,6 +1,8 @@
 #include "method/derivation.h"
 
 #include <algorithm>
+#include <cassert>
+#include <cctype>
 #include <array>
 #include <iterator>
 #include <map>
@@ -71,6 +73,13 @@ GiNaC::ex substitute_intermediates(const GiNaC::ex& e, const std::vector<Derivat
 
 GiNaC::ex Derivation::in_state(const GiNaC::ex& e) const { return substitute_intermediates(e, intermediates); }
 
+std::string written_jet(const std::string& text, int k) {
+  const bool name = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  });
+  return k == 0 || name ? jet_name(text, k) : jet_name("(" + text + ")", k);
+}
+
 GiNaC::ex at_spec_values(const GiNaC::ex& e, const Model& model) {
   GiNaC::exmap values;
   for (const auto& p : model.parameters) values[p.symbol] = p.value;
@@ -78,6 +87,45 @@ GiNaC::ex at_spec_values(const GiNaC::ex& e, const Model& model) {
 }
 
 namespace {
+
+// At most this many nodes in an expression that a message simplifies: normal() and factor() are
+// cheap on a gain or a coefficient, and may grow without bound on a large expression.
+constexpr int kMaxReadableNodes = 400;
+
+bool has_at_most_nodes(const ex& e, int limit) {
+  int nodes = 0;
+  for (auto it = e.preorder_begin(); it != e.preorder_end() && nodes <= limit; ++it) ++nodes;
+  return nodes <= limit;
+}
+
+// e as a message shows it: the shortest text among e, its normal form (one fraction, common
+// factors cancelled) and that factored, so the ball on a beam's zeta reads -5/7*g*cos(theta)
+// and not as two fractions over one denominator. Ties keep the earlier form; the texts are
+// to_text's, the same in every run.
+std::string readable(const ex& e) {
+  std::string best = to_text(e);
+  if (!has_at_most_nodes(e, kMaxReadableNodes)) return best;
+  try {
+    const ex normal = e.normal();
+    const ex parts = GiNaC::numer_denom(normal);
+    const ex common = GiNaC::collect_common_factors(parts.op(0)) / GiNaC::collect_common_factors(parts.op(1));
+    for (const ex& form : {normal, common, GiNaC::factor(normal, GiNaC::factor_options::all)}) {
+      if (std::string text = to_text(form); text.size() < best.size()) best = std::move(text);
+    }
+  } catch (const std::exception&) {  // a form GiNaC cannot take (a pole it meets): e as it is
+  }
+  return best;
+}
+
+std::string readable(const ExMatrix& M) {
+  std::vector<std::string> rows;
+  for (const ExVector& row : M) {
+    std::vector<std::string> entries;
+    for (const ex& e : row) entries.push_back(readable(e));
+    rows.push_back("[" + join(entries, ", ") + "]");
+  }
+  return "[" + join(rows, ", ") + "]";
+}
 
 // Rows of constant coefficients: each entry a linear combination of the given symbols whose
 // coefficients are numbers or expressions in the parameters (constants, Sec. III).
@@ -153,8 +201,18 @@ void transformed_jets(const GiNaC::matrix& T, const SymbolJets& v, const std::ve
   }
 }
 
+// Row i of T in the spec's words: the name of the unit vector it is (and for a coordinate, its
+// dynamics' place), else the entry the spec gives for it.
+Text written_row(const GiNaC::matrix& T, unsigned i, const std::vector<std::string>& names,
+                 const std::vector<SourceLocation>& places, const std::vector<Text>& entries) {
+  const int unit = unit_index(T, i);
+  if (unit >= 0) return {names[unit], places.empty() ? SourceLocation{} : places[unit]};
+  return entries.at(i);
+}
+
+// `given`: the spec's hofa: section, where the partition is the spec's (for the rows' words).
 Partition make_partition(const Model& model, const GiNaC::matrix& Q, const GiNaC::matrix& P_inverse,
-                         int z1_count, int uz1_count) {
+                         int z1_count, int uz1_count, const Spec::Partition* given = nullptr) {
   Partition p;
   p.Q = Q;
   p.P = P_inverse.inverse();
@@ -165,6 +223,17 @@ Partition make_partition(const Model& model, const GiNaC::matrix& Q, const GiNaC
   p.uz1_count = uz1_count;
   transformed_jets(Q, model.q, model.coordinate_names, "z", p.z_names, p.z, p.z_to_q);
   transformed_jets(P_inverse, model.u, model.input_names, "uz", p.uz_names, p.uz, p.uz_to_u);
+  std::vector<Text> z_entries, uz_entries;
+  if (given) {
+    z_entries = given->z1;
+    z_entries.insert(z_entries.end(), given->z2.begin(), given->z2.end());
+    uz_entries = given->uz1;
+    uz_entries.insert(uz_entries.end(), given->uz2.begin(), given->uz2.end());
+  }
+  for (unsigned i = 0; i < Q.rows(); ++i)
+    p.z_written.push_back(written_row(Q, i, model.coordinate_names, model.dynamics_where, z_entries));
+  for (unsigned j = 0; j < P_inverse.rows(); ++j)
+    p.uz_written.push_back(written_row(P_inverse, j, model.input_names, {}, uz_entries));
   return p;
 }
 
@@ -214,7 +283,43 @@ Partition partition_from_spec(const Model& model, const Spec::Partition& given) 
   if (evaluated(P_inverse).is_zero()) {
     throw Error(given.where, "hofa: P (u_z = P^-1 u) is singular" + std::string(model.parameters.empty() ? "" : " for the spec's parameter values"));
   }
-  return make_partition(model, Q, P_inverse, n - r, 2 * r - n);
+  return make_partition(model, Q, P_inverse, n - r, 2 * r - n, &given);
+}
+
+// The first row of a singular square matrix that is a combination of the rows above it: its
+// index, the independent rows above it (`basis`) and its coefficients on them.
+struct DependentRow {
+  int row = 0;
+  std::vector<int> basis;
+  ExVector coefficients;
+};
+
+DependentRow first_dependent_row(const ExMatrix& L) {
+  DependentRow found;
+  const unsigned columns = L.empty() ? 0 : static_cast<unsigned>(L[0].size());
+  for (std::size_t i = 0; i < L.size(); ++i) {
+    GiNaC::matrix rows(static_cast<unsigned>(found.basis.size()) + 1, columns);
+    for (std::size_t b = 0; b <= found.basis.size(); ++b)
+      for (unsigned c = 0; c < columns; ++c) rows(b, c) = L[b < found.basis.size() ? found.basis[b] : i][c];
+    if (rows.rank() > found.basis.size()) {
+      found.basis.push_back(static_cast<int>(i));
+      continue;
+    }
+    // L_i = sum_b c_b L_basis[b]: the transposed basis times c is L_i's column.
+    GiNaC::matrix transposed(columns, static_cast<unsigned>(found.basis.size())), unknowns(transposed.cols(), 1),
+        target(columns, 1);
+    for (unsigned c = 0; c < columns; ++c) {
+      target(c, 0) = L[i][c];
+      for (std::size_t b = 0; b < found.basis.size(); ++b) transposed(c, static_cast<unsigned>(b)) = L[found.basis[b]][c];
+    }
+    for (unsigned b = 0; b < unknowns.rows(); ++b) unknowns(b, 0) = GiNaC::symbol("c" + std::to_string(b));
+    const GiNaC::matrix solution = transposed.solve(unknowns, target);
+    found.row = static_cast<int>(i);
+    for (unsigned b = 0; b < solution.rows(); ++b) found.coefficients.push_back(solution(b, 0).normal());
+    return found;
+  }
+  assert(false && "first_dependent_row: the matrix is not singular");
+  return found;
 }
 
 // Permutation rows: `first` indices on top, the others below, in order.
@@ -326,11 +431,11 @@ class Deriver {
   const GiNaC::symbol& uz(int j, int k) const { return p().uz[j][k]; }
   std::string z_name(int i, int k = 0) const { return jet_name(p().z_names[i], k); }
 
-  const SourceLocation& where_row(int i) const {
-    static const SourceLocation none;
-    const int unit = unit_index(p().Q, i);
-    return unit >= 0 ? model_.dynamics_where[unit] : (spec_.partition ? spec_.partition->where : none);
-  }
+  // Where a refusal of z row i stands: the coordinate's dynamics, or the hofa: entry of a combination.
+  const SourceLocation& where_row(int i) const { return p().z_written[i].where; }
+  // z row i and u_z row j (jet k) in the spec's words: x', or ((f1 + f2)/m)' for a combination.
+  std::string z_words(int i, int k = 0) const { return written_jet(p().z_written[i].text, k); }
+  std::string uz_words(int j, int k = 0) const { return written_jet(p().uz_written[j].text, k); }
 
   // The steps' values into one Derivation.
   Derivation assemble(Method method, TransformedModel transformed, Outputs outputs, PaperForm paper,
@@ -430,9 +535,9 @@ class Deriver {
     for (int i = 0; i < n1(); ++i)
       for (int j = nu1(); j < r(); ++j)
         if (!t.Gz[i][j].is_zero()) {
-          throw MethodRefusal(where_row(i), "(23) block form violated: z1 row '" + z_name(i) + "' is actuated by u_z2 input '" +
-                                        p().uz_names[j] + "' through " + to_text(t.Gz[i][j]) +
-                                        "; no partition with this z1 gives a HOFA subsystem");
+          throw MethodRefusal(where_row(i), "(23) block form violated: z1 row '" + z_words(i) +
+                                                "' is actuated by u_z2 input '" + uz_words(j) + "' through " +
+                                                readable(t.Gz[i][j]) + "; no partition with this z1 gives a HOFA subsystem");
         }
     if (n1() > 0) checks_.push_back("(23) block form: the z1 rows of Q B P have zeros in every u_z2 column");
   }
@@ -447,8 +552,8 @@ class Deriver {
         for (int l = n1(); l < n(); ++l)
           for (int k = 1; k < m(); ++k)
             if (part.has(z(l, k))) {
-              throw MethodRefusal(where_row(i), "Assumption 2 violated: z1 row '" + z_name(i) + "' depends on " +
-                                            z_name(l, k) + " (a derivative of z2) through " + to_text(part));
+              throw MethodRefusal(where_row(i), "Assumption 2 violated: z1 row '" + z_words(i) + "' depends on " +
+                                                    z_words(l, k) + " (a derivative of z2) through " + readable(part));
             }
     }
     if (n1() == 0) {
@@ -491,7 +596,7 @@ class Deriver {
     }
     if (static_cast<int>(leftover.size()) != nu1()) {
       std::string names;
-      for (int i : leftover) names += (names.empty() ? "'" : ", '") + z_name(i) + "'";
+      for (int i : leftover) names += (names.empty() ? "'" : ", '") + z_words(i) + "'";
       throw MethodRefusal(spec_.partition ? spec_.partition->where : spec_.control_where,
                   "the leftover system needs " + std::to_string(nu1()) + " z2 rows not actuated by u_z2 (2r - n), found " +
                       std::to_string(leftover.size()) + (names.empty() ? "" : " (" + names + ")"));
@@ -636,7 +741,7 @@ class Deriver {
     for (int l = n1(); l < n(); ++l) {
       const ex c = paper.leibniz.back().diff(z(l, m()));
       if (!c.diff(z(l, m())).is_zero()) {
-        throw MethodRefusal(where_row(i), "z1^(2m) of '" + z_name(i) + "' is not affine in '" + z_name(l, m()) + "'");
+        throw MethodRefusal(where_row(i), "z1^(2m) of '" + z_words(i) + "' is not affine in '" + z_words(l, m()) + "'");
       }
       zeta_row.push_back(c.subs(z1_high).expand());
       psi -= c * z(l, m());
@@ -663,7 +768,12 @@ class Deriver {
     for (auto& row : paper.gain)
       for (auto& g : row) g = g.expand();
     if (determinant(paper.gain).is_zero()) {
-      throw MethodRefusal(where_row(0), "the decoupling block zeta G22 of (33) is identically singular");
+      ExMatrix G22;
+      for (int l = n1(); l < n(); ++l) G22.emplace_back(t.Gz[l].begin() + nu1(), t.Gz[l].end());
+      throw MethodRefusal(where_row(0), "the decoupling block zeta G22 of (33) is identically singular: zeta = " +
+                                            readable(paper.zeta) + " (the gain of z2^(m) in z1^(2m)), G22 = " +
+                                            readable(G22) + " (the gain of u_z2 in z2^(m)); choose u_z2 among the inputs that drive "
+                                            "the z2 rows zeta sees");
     }
   }
 
@@ -722,13 +832,13 @@ class Deriver {
   LeftoverLaw solve_leftover(const Outputs& o, const LeftoverSystem& system, const std::string& what) {
     const ex det = determinant(system.L);
     if (det.expand().is_zero()) {
-      std::vector<std::string> leftover;
-      for (std::size_t i = n1(); i < o.rows.size(); ++i) leftover.push_back(z_name(o.rows[i]));
-      const std::string rows = join(leftover, ", ");
-      const std::string inputs = join({p().uz_names.begin(), p().uz_names.begin() + nu1()}, ", ");
+      if (n1() == 0) throw rank_deficient_inputs(o, system);
+      std::vector<std::string> leftover, inputs;
+      for (std::size_t i = n1(); i < o.rows.size(); ++i) leftover.push_back(z_words(o.rows[i]));
+      for (int j = 0; j < nu1(); ++j) inputs.push_back(uz_words(j));
       throw MethodRefusal(where_row(o.rows[n1()]), "the decoupling block L of the leftover law (21), the gain of u_z1 [" +
-                                                       inputs + "] on the leftover rows [" + rows +
-                                                       "], is identically singular");
+                                                       join(inputs, ", ") + "] on the leftover rows [" +
+                                                       join(leftover, ", ") + "], is identically singular");
     }
     LeftoverLaw law;
     law.det_L = guarded(det, "det_L", "det of the leftover gain L, eq. (21)/(41)", "\\det L");
@@ -742,6 +852,32 @@ class Deriver {
     }
     checks_.push_back(what + ": det L = " + to_text(det) + " not identically zero");
     return law;
+  }
+
+  // A fully actuated model (r = n, Prop. 1) whose input gain (B, or S P in the manipulator form)
+  // is singular: the refusal names the first row that is a combination of the rows above it, and
+  // so the combination of the q^(m) that no input drives.
+  MethodRefusal rank_deficient_inputs(const Outputs& o, const LeftoverSystem& system) const {
+    const bool manipulator = model_.implicit.has_value();
+    const auto row_words = [&](int i) {  // the system's row i: a z row, or the manipulator's row of coordinate i
+      return manipulator ? model_.coordinate_names[i] : z_words(o.rows[i]);
+    };
+    const DependentRow dependent = first_dependent_row(system.L);
+    const auto jet_symbol = [&](int i) { return GiNaC::symbol(written_jet(row_words(i), manipulator ? 0 : m())); };
+    ex combination = 0;
+    for (std::size_t k = 0; k < dependent.basis.size(); ++k) combination += dependent.coefficients[k] * jet_symbol(dependent.basis[k]);
+    const std::string row = to_text(jet_symbol(dependent.row)), rows = readable(combination);
+    const std::string rank = std::to_string(dependent.basis.size());
+    const std::string drive = manipulator ? "the row of '" + row + "' of M q'' + h = S u exactly as the combination " +
+                                                rows + " of its rows"
+                                          : row + " exactly as they drive " + rows + " (" + row + " - (" + rows +
+                                                ") is free of them)";
+    const SourceLocation& where = manipulator ? model_.dynamics_where[dependent.row] : where_row(o.rows[dependent.row]);
+    return MethodRefusal(where, "fully actuated (r = n = " + std::to_string(n()) + ") needs " +
+                                    (manipulator ? "the input matrix S" : "B") + " invertible (Prop. 1), but it has rank " +
+                                    rank + ": the inputs drive " + drive + "; the model is underactuated, with " + rank +
+                                    " independent input combinations: write it with " + rank +
+                                    " inputs, and hofa searches a HOFA partition");
   }
 
   // D along the closed loop with u_z1 and its derivatives as symbols (the jets are
@@ -763,19 +899,54 @@ class Deriver {
     disturbance_rules(D);
     for (int j = nu1(); j < r(); ++j) {
       D.forbid(uz(j, 0), [this, j] {
-        throw MethodRefusal(where_row(0), "relative degree below 2m: the closed-loop derivatives of z1 meet u_z2 input '" +
-                                      p().uz_names[j] + "' before z1^(2m)");
+        throw MethodRefusal(where_row(0), "relative degree below 2m: a closed-loop derivative of z1 below z1^(2m) meets "
+                                          "u_z2 input '" + uz_words(j) + "'");
       });
     }
     if (det_L) D.set(det_L->inverse, (-GiNaC::pow(det_L->inverse, 2) * D(det_L->measure)).expand());
     return D;
   }
 
+  // u_z1j^(k) = D(`before`) depends on u_z2 input l: `before` reads the rate z_i^(m-1) of a row
+  // that l drives. Where a leftover row's dynamics read it (alpha, their law, then does), the
+  // refusal stands there and names the rate, the leftover row and the first z1 jet that meets l.
+  MethodRefusal relative_degree_refusal(const TransformedModel& t, const Outputs& o, int j, int k, int l,
+                                        const ex& before) const {
+    const std::string meets = "'" + uz_words(l) + "'";
+    std::string z1_meets = "the derivatives of z1 below z1^(2m) meet it";
+    for (int i = 0; i < n1(); ++i)
+      if (!t.Gz[i][j].is_zero()) {
+        z1_meets = z_words(i, m() + k) + " meets it before " + z_words(i, 2 * m()) + " (z1^(2m))";
+        break;
+      }
+    const std::string alpha_jet = jet_name("alpha", k) + " = " + uz_words(j, k);
+    for (int i = 0; i < n(); ++i) {
+      const GiNaC::symbol& rate = z(i, m() - 1);
+      if (t.Gz[i][l].is_zero() || !before.has(rate)) continue;
+      for (std::size_t y = n1(); y < o.rows.size(); ++y) {
+        const int row = o.rows[y];
+        bool reads = t.Fz[row].has(rate);
+        for (int c = 0; c < nu1(); ++c) reads = reads || t.Gz[row][c].has(rate);
+        if (!reads) continue;
+        return MethodRefusal(where_row(row), "relative degree below 2m: the dynamics of '" + z_words(row) +
+                                                 "', a leftover row that u_z1 = alpha controls, read " +
+                                                 z_words(i, m() - 1) + ", and u_z2 input " + meets + " drives " +
+                                                 z_words(i, m()) + "; so " + alpha_jet + " depends on " + meets +
+                                                 ", and " + z1_meets + "; choose a partition whose leftover rows do "
+                                                 "not read the rates of the rows u_z2 drives");
+      }
+    }
+    return MethodRefusal(where_row(0), "relative degree below 2m: " + alpha_jet +
+                                           ", a closed-loop derivative of u_z1 = alpha, depends on u_z2 input " + meets +
+                                           ", and " + z1_meets);
+  }
+
   // alpha substituted, differentiated along the closed loop (ClosedLoopJets), and for a z1
   // model the coefficient Gamma of u_z2 in z1^(2m) collected.
   ExactLaw exact_law(const TransformedModel& t, const Outputs& o, const PaperForm& paper, const LeftoverLaw& leftover) {
     Budget::stage("exact law");
-    ClosedLoopJets jets(p(), m(), leftover, closed_loop_derivative(t, o, leftover.det_L), where_row(0));
+    ClosedLoopJets jets(p(), m(), leftover, closed_loop_derivative(t, o, leftover.det_L), where_row(0),
+                        [&](int j, int k, int l, const ex& before) { return relative_degree_refusal(t, o, j, k, l, before); });
     ClosedLoopInputs inputs = closed_loop_inputs(jets, paper);
     ExactLaw law;
     law.output_jets = closed_loop_output_jets(o, paper);
@@ -842,7 +1013,9 @@ class Deriver {
                                       inputs.top_parts, jets, det_L);
       for (int j = nu1(); j < r(); ++j) {
         const ex c = z1_2m.diff(uz(j, 0)).expand();
-        if (!c.diff(uz(j, 0)).is_zero()) throw MethodRefusal(where_row(i), "z1^(2m) is not affine in u_z2 '" + p().uz_names[j] + "'");
+        if (!c.diff(uz(j, 0)).is_zero()) {
+          throw MethodRefusal(where_row(i), "z1^(2m) of '" + z_words(i) + "' is not affine in u_z2 input '" + uz_words(j) + "'");
+        }
         law.Gamma[i].push_back(c);
       }
       law.Phi.push_back(Budget::check(z1_2m.subs(no_uz2).expand()));

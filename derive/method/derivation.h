@@ -38,6 +38,10 @@ struct Partition {
   int z1_count = 0;     // n - r
   int uz1_count = 0;    // 2r - n (r for a fully actuated model)
   std::vector<std::string> z_names, uz_names;
+  // The rows in the spec's words, for messages: a coordinate's or an input's name, or the hofa:
+  // entry's text where a row is a combination ("(f1 + f2)/m"); for a z row, with the place a
+  // refusal of it names: the coordinate's dynamics, or the entry.
+  std::vector<Text> z_written, uz_written;
   SymbolJets z, uz;     // jets of z (z1 first) and of u_z (u_z1 first)
   GiNaC::exmap z_to_q;  // z^(k) -> Q q^(k) where z is not simply a coordinate
   GiNaC::exmap uz_to_u;  // u_z -> P^-1 u, likewise
@@ -152,6 +156,10 @@ struct Derivation {
 // Derives the laws. Throws hofa::Error for a problem of the spec (at its place, before any
 // search), MethodRefusal naming the condition, entry and expression that fail.
 [[nodiscard]] Derivation derive(const Model& model, const Spec& spec);
+
+// The k-th derivative of a row the spec writes `text`, for messages: x'' for a name,
+// ((f1 + f2)/m)' for a combination.
+[[nodiscard]] std::string written_jet(const std::string& text, int k);
 
 // A constant of the model (numbers and parameters) at the spec's parameter values, evaluated.
 [[nodiscard]] GiNaC::ex at_spec_values(const GiNaC::ex& e, const Model& model);
