@@ -316,6 +316,13 @@ TEST(Cli, RefusesARelativeDegreeBelowTwoM) {
                  "rates of the rows u_z2 drives");
 }
 
+// Why a model with 2r = n and no constant combination of the coordinates free of the inputs
+// has no partition.
+constexpr const char* kNoLinearZ1 =
+    "(23) needs a constant combination c q of the coordinates free of the inputs (c B = 0) when every input is in "
+    "u_z2 (2r = n), and this model has none: hofa's z = Q q is linear with constant Q (Sec. III), so an output "
+    "nonlinear in q, such as an overhead crane's x + l sin(phi), cannot be its z1; the model is outside the method";
+
 // The bicopter in its rotor forces, with a partition of input combinations: a refusal names
 // them as the spec writes them, never as hofa's uz1 and uz2.
 const std::string kBicopter =
@@ -369,7 +376,9 @@ TEST(Cli, RefusesASingularZetaG22ShowingZetaSimplified) {
                  "z2^(m)); choose u_z2 among the inputs that drive the z2 rows zeta sees");
 }
 
-// The cart-pole: every z1 row sees the only input, and the search says so for each candidate.
+// The cart-pole: every z1 row sees the only input, and the search says so for each candidate,
+// and why no partition can exist: with 2r = n, (23) asks for a constant combination of the
+// coordinates that no input drives.
 TEST(Cli, RefusesTheCartPoleListingEveryPartitionTried) {
   const fs::path dir = fresh_directory("cartpole");
   write_file(dir / "cart_pole.yaml",
@@ -381,9 +390,50 @@ TEST(Cli, RefusesTheCartPoleListingEveryPartitionTried) {
             "cart_pole.yaml:10:3: error: no HOFA partition found; tried 2:\n"
             "  z1 = [x], uz2 = [u]: (23) block form violated: z1 row 'x' is actuated by u_z2 input 'u' through 1\n"
             "  z1 = [theta], uz2 = [u]: (23) block form violated: z1 row 'theta' is actuated by u_z2 input 'u' "
-            "through -cos(theta)\n");
+            "through -cos(theta)\n" + std::string(kNoLinearZ1) + "\n");
   EXPECT_FALSE(fs::exists(dir / "out"));
   fs::remove_all(dir);
+}
+
+// The overhead crane (cart x, rope angle phi, the cart's force): refused, saying why.
+TEST(Cli, RefusesTheCraneSayingItsOutputIsNotLinearInTheCoordinates) {
+  expect_refused("crane",
+                 "name: crane\norder: 2\ncoordinates: [x, phi]\ninputs: [u]\nparameters: {g: 9.8, l: 1}\n"
+                 "dynamics:\n  x: u\n  phi: -(g*sin(phi) + u*cos(phi))/l\ncontrol:\n  x: {characteristic: (s+2)^4}\n",
+                 "bad.yaml:10:3: error: no HOFA partition found; tried 2:\n"
+                 "  z1 = [x], uz2 = [u]: (23) block form violated: z1 row 'x' is actuated by u_z2 input 'u' through 1\n"
+                 "  z1 = [phi], uz2 = [u]: (23) block form violated: z1 row 'phi' is actuated by u_z2 input 'u' "
+                 "through -cos(phi)/l\n" + std::string(kNoLinearZ1));
+}
+
+// The bicopter in rotor forces without hofa:: no single input is u_z2, and the search gives the
+// partition of input combinations that derives, to copy (it once said only "no HOFA partition
+// found"); a spec's partition whose u_z2 the z1 rows see is told the directions that work.
+TEST(Cli, TheSearchGivesAPartitionOfInputCombinationsWhereOneDerives) {
+  std::string searched = kBicopter;
+  searched.erase(searched.find("hofa:"), searched.find("control:") - searched.find("hofa:"));
+  expect_refused("combinations_search", searched,
+                 "bad.yaml:11:3: error: no HOFA partition found; tried 6:\n"
+                 "  z1 = [x], uz2 = [f1]: (23) block form violated: z1 row 'x' is actuated by u_z2 input 'f1' through "
+                 "-sin(theta)/m\n"
+                 "  z1 = [x], uz2 = [f2]: (23) block form violated: z1 row 'x' is actuated by u_z2 input 'f2' through "
+                 "-sin(theta)/m\n"
+                 "  z1 = [z], uz2 = [f1]: (23) block form violated: z1 row 'z' is actuated by u_z2 input 'f1' through "
+                 "cos(theta)/m\n"
+                 "  z1 = [z], uz2 = [f2]: (23) block form violated: z1 row 'z' is actuated by u_z2 input 'f2' through "
+                 "cos(theta)/m\n"
+                 "  and 2 more (6 of all 6 fail the (23) block form)\n"
+                 "no partition of single inputs works, but one of input combinations does; copy it into the spec:\n"
+                 "  hofa: {z1: [x], z2: [z, theta], uz1: [f1 + f2], uz2: [-f1 + f2]}");
+  const fs::path dir = fresh_directory("combinations_copied");
+  write_file(dir / "spec.yaml", searched + "hofa: {z1: [x], z2: [z, theta], uz1: [f1 + f2], uz2: [-f1 + f2]}\n");
+  const hofa_test::Run copied = run_hofa("check spec.yaml", dir);
+  EXPECT_EQ(copied.status, 0) << copied.err;
+  fs::remove_all(dir);
+  expect_refused("combinations_block", replaced(kBicopter, "uz1: [(f1 + f2)/m]", "uz1: [f1]"),
+                 "bad.yaml:7:6: error: (23) block form violated: z1 row 'x' is actuated by u_z2 input 'f2 - f1' "
+                 "through -sin(theta)/m; u_z2 must act along input directions that the z1 rows do not see, as with "
+                 "uz1: [f1 + f2], uz2: [-f1 + f2]");
 }
 
 TEST(Cli, CheckSaysWhichMethodEachModelTakes) {

@@ -286,6 +286,85 @@ Partition partition_from_spec(const Model& model, const Spec::Partition& given) 
   return make_partition(model, Q, P_inverse, n - r, 2 * r - n, &given);
 }
 
+// The constant vectors w (numbers and parameters) with A w = 0 identically, A's entries being
+// functions of the state: a basis, one vector per free column of the reduced row echelon form
+// of the equations that every monomial of the state's coefficient be zero. Each row of A is first
+// brought over one denominator, so that 1/m and cos(theta)/m compare term by term.
+std::vector<ExVector> constant_null_space(const ExMatrix& A, std::size_t columns, const Model& model) {
+  GiNaC::exset parameters;
+  for (const auto& p : model.parameters) parameters.insert(p.symbol);
+  const auto constant = [&](const ex& factor) {
+    for (const ex& s : symbols_of(factor))
+      if (parameters.count(s) == 0) return false;
+    return true;
+  };
+  std::vector<ExVector> equations;
+  for (const ExVector& row : A) {
+    ExVector numerators, denominators;
+    for (const ex& e : row) {
+      const ex parts = GiNaC::numer_denom(e.normal());
+      numerators.push_back(parts.op(0));
+      denominators.push_back(parts.op(1));
+    }
+    std::map<ex, ExVector, GiNaC::ex_is_less> coefficients;  // a monomial of the state -> its equation
+    for (std::size_t j = 0; j < columns; ++j) {
+      ex scaled = numerators[j];
+      for (std::size_t k = 0; k < columns; ++k) scaled *= k == j ? ex(1) : denominators[k];
+      const ex terms = Budget::check(scaled.expand());
+      for (std::size_t t = 0; t < (GiNaC::is_a<GiNaC::add>(terms) ? terms.nops() : 1); ++t) {
+        const ex term = GiNaC::is_a<GiNaC::add>(terms) ? terms.op(t) : terms;
+        ex coefficient = 1, monomial = 1;
+        for (std::size_t f = 0; f < (GiNaC::is_a<GiNaC::mul>(term) ? term.nops() : 1); ++f) {
+          const ex factor = GiNaC::is_a<GiNaC::mul>(term) ? term.op(f) : term;
+          (constant(factor) ? coefficient : monomial) *= factor;
+        }
+        ExVector& equation = coefficients.try_emplace(monomial, ExVector(columns, 0)).first->second;
+        equation[j] += coefficient;
+      }
+    }
+    for (auto& [monomial, equation] : coefficients) equations.push_back(std::move(equation));
+  }
+  // Reduced row echelon form, pivots in column order.
+  std::vector<std::size_t> pivots;
+  std::size_t rank = 0;
+  for (std::size_t c = 0; c < columns && rank < equations.size(); ++c) {
+    std::size_t pivot = rank;
+    while (pivot < equations.size() && equations[pivot][c].normal().is_zero()) ++pivot;
+    if (pivot == equations.size()) continue;
+    std::swap(equations[rank], equations[pivot]);
+    const ex lead = equations[rank][c];
+    for (ex& e : equations[rank]) e = (e / lead).normal();
+    for (std::size_t i = 0; i < equations.size(); ++i) {
+      if (i == rank || equations[i][c].normal().is_zero()) continue;
+      const ex factor = equations[i][c];
+      for (std::size_t k = 0; k < columns; ++k) equations[i][k] = (equations[i][k] - factor * equations[rank][k]).normal();
+    }
+    pivots.push_back(c);
+    ++rank;
+  }
+  std::vector<ExVector> basis;
+  for (std::size_t free = 0; free < columns; ++free) {
+    if (std::find(pivots.begin(), pivots.end(), free) != pivots.end()) continue;
+    ExVector w(columns, 0);
+    w[free] = 1;
+    for (std::size_t p = 0; p < pivots.size(); ++p) w[pivots[p]] = (-equations[p][free]).normal();
+    basis.push_back(std::move(w));
+  }
+  return basis;
+}
+
+// The rows of `vectors` as combinations of `names`' symbols, in spec syntax: f2 - f1.
+std::vector<Text> combinations_text(const std::vector<ExVector>& vectors, const std::vector<GiNaC::symbol>& symbols,
+                                    const SourceLocation& where) {
+  std::vector<Text> texts;
+  for (const ExVector& w : vectors) {
+    ex combination = 0;
+    for (std::size_t j = 0; j < w.size(); ++j) combination += w[j] * symbols[j];
+    texts.push_back({readable(combination), where});
+  }
+  return texts;
+}
+
 // The first row of a singular square matrix that is a combination of the rows above it: its
 // index, the independent rows above it (`basis`) and its coefficients on them.
 struct DependentRow {
@@ -537,9 +616,30 @@ class Deriver {
         if (!t.Gz[i][j].is_zero()) {
           throw MethodRefusal(where_row(i), "(23) block form violated: z1 row '" + z_words(i) +
                                                 "' is actuated by u_z2 input '" + uz_words(j) + "' through " +
-                                                readable(t.Gz[i][j]) + "; no partition with this z1 gives a HOFA subsystem");
+                                                readable(t.Gz[i][j]) + "; " + block_form_remedy());
         }
     if (n1() > 0) checks_.push_back("(23) block form: the z1 rows of Q B P have zeros in every u_z2 column");
+  }
+
+  // What a (23) violation leaves: u_z2 among the input combinations that the z1 rows of Q B do
+  // not see, where there are n - r of them (constant), else no partition with this z1.
+  std::string block_form_remedy() const {
+    ExMatrix rows(n1(), ExVector(r(), 0));
+    for (int i = 0; i < n1(); ++i)
+      for (int l = 0; l < n(); ++l)
+        for (int j = 0; j < r(); ++j) rows[i][j] += p().Q(i, l) * model_.B[l][j];
+    std::vector<ExVector> uz2 = constant_null_space(rows, r(), model_);
+    if (static_cast<int>(uz2.size()) < n() - r()) return "no partition with this z1 gives a HOFA subsystem";
+    uz2.resize(n() - r());
+    std::vector<GiNaC::symbol> inputs;
+    for (const auto& jets : model_.u) inputs.push_back(jets[0]);
+    const auto list = [&](const std::vector<ExVector>& vectors) {
+      std::vector<std::string> texts;
+      for (const Text& t : combinations_text(vectors, inputs, {})) texts.push_back(t.text);
+      return "[" + join(texts, ", ") + "]";
+    };
+    return "u_z2 must act along input directions that the z1 rows do not see, as with uz1: " +
+           list(constant_null_space(uz2, r(), model_)) + ", uz2: " + list(uz2);
   }
 
   // Assumption 2 (25): f1, G1 depend on z1^(0~m-1) and z2, never on z2', z2'', ...
@@ -1109,6 +1209,66 @@ std::vector<int> input_order(int r, const std::vector<int>& uz2) {
   return order;
 }
 
+// The search's hint where every candidate failed (docs/spec.md "The partition search"):
+//  - with 2r = n, (23) asks for a constant Q1 with Q1 B = 0; where B has fewer than n - r such
+//    rows, no partition exists and z = Q q being linear is why (an overhead crane's unactuated
+//    output x + l sin(phi) is not a linear combination of the coordinates);
+//  - else, for the first choices of z1 among the coordinates, u_z2 may be combinations of the
+//    inputs that the z1 rows of B annihilate: the first such partition that derives is given as
+//    a hofa: section to copy (a rotor-force model's uz1: [f1 + f2]).
+std::string partition_hint(const Model& model, const Spec& spec, const std::map<std::string, LoopDesign>& designs) {
+  const int n = model.n(), r = model.r();
+  if (2 * r == n) {
+    ExMatrix transposed(r, ExVector(n));
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < r; ++j) transposed[j][i] = model.B[i][j];
+    if (static_cast<int>(constant_null_space(transposed, n, model).size()) >= n - r) return "";
+    return "(23) needs a constant combination c q of the coordinates free of the inputs (c B = 0) when every input "
+           "is in u_z2 (2r = n), and this model has none: hofa's z = Q q is linear with constant Q (Sec. III), so an "
+           "output nonlinear in q, such as an overhead crane's x + l sin(phi), cannot be its z1; the model is "
+           "outside the method";
+  }
+  constexpr std::size_t kChoicesTried = 16;
+  const auto choices = combinations(n, n - r);
+  std::vector<GiNaC::symbol> inputs;
+  for (const auto& jets : model.u) inputs.push_back(jets[0]);
+  for (std::size_t c = 0; c < std::min(choices.size(), kChoicesTried); ++c) {
+    Budget::check();
+    const std::vector<int>& z1 = choices[c];
+    ExMatrix rows;
+    for (int i : z1) rows.push_back(model.B[i]);
+    std::vector<ExVector> uz2 = constant_null_space(rows, r, model);
+    if (static_cast<int>(uz2.size()) < n - r) continue;
+    uz2.resize(n - r);
+    ExMatrix uz2_rows(uz2.begin(), uz2.end());
+    const std::vector<ExVector> uz1 = constant_null_space(uz2_rows, r, model);  // P^-1's u_z1 rows annihilate u_z2's columns
+    Spec::Partition given;
+    given.where = spec.control_where;
+    for (int i : z1) given.z1.push_back({model.coordinate_names[i], spec.control_where});
+    for (int i = 0; i < n; ++i)
+      if (std::find(z1.begin(), z1.end(), i) == z1.end()) given.z2.push_back({model.coordinate_names[i], spec.control_where});
+    given.uz1 = combinations_text(uz1, inputs, spec.control_where);
+    given.uz2 = combinations_text(uz2, inputs, spec.control_where);
+    GiNaC::matrix Q = selection(n, z1), P_inverse(r, r);
+    for (int j = 0; j < r; ++j)
+      for (int k = 0; k < r; ++k) P_inverse(j, k) = j < 2 * r - n ? uz1[j][k] : uz2[j - (2 * r - n)][k];
+    try {
+      (void)Deriver(model, spec, designs, make_partition(model, Q, P_inverse, n - r, 2 * r - n, &given)).run();
+    } catch (const MethodRefusal&) {
+      continue;
+    }
+    const auto list = [](const std::vector<Text>& entries) {
+      std::vector<std::string> texts;
+      for (const Text& t : entries) texts.push_back(t.text);
+      return "[" + join(texts, ", ") + "]";
+    };
+    return "no partition of single inputs works, but one of input combinations does; copy it into the spec:\n"
+           "  hofa: {z1: " + list(given.z1) + ", z2: " + list(given.z2) + ", uz1: " + list(given.uz1) + ", uz2: " +
+           list(given.uz2) + "}";
+  }
+  return "";
+}
+
 // Partition search: z1 among the coordinates, u_z2 among the inputs, in a fixed order. A
 // candidate whose z1 rows of B meet a u_z2 column fails (23) at once, without a derivation;
 // the message shows the first few failures and counts the rest.
@@ -1150,6 +1310,7 @@ Derivation search_partition(const Model& model, const Spec& spec, const std::map
     summary += "\n  and " + std::to_string(tried - kShown) + " more (" + std::to_string(block_form_failures) + " of all " +
                std::to_string(tried) + " fail the (23) block form)";
   }
+  if (const std::string hint = partition_hint(model, spec, designs); !hint.empty()) summary += "\n" + hint;
   throw Error(spec.control_where, summary);
 }
 
