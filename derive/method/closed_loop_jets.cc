@@ -73,8 +73,9 @@ ClosedLoopJets::TopJet ClosedLoopJets::top_jet(int j) {
     const GiNaC::symbol gamma_u("d" + jet(j, m_) + "/d" + partition_.uz_names[l]);
     const ex c = result.value.diff(uz(l, 0));
     if (!c.diff(uz(l, 0)).expand().is_zero()) {
-      throw MethodRefusal(where_, "the closed-loop derivative " + written_jet(partition_.uz_written[j].text, m_) + " of u_z1 = alpha is not affine in u_z2 input '" +
-                                      partition_.uz_written[l].text + "'");
+      throw MethodRefusal(where_, "the closed-loop derivative " + written_jet(partition_.uz_written[j].text, m_) +
+                                      " of u_z1 = alpha is not affine in u_z2 input '" + partition_.uz_written[l].text +
+                                      "'");
     }
     intermediates_.push_back({gamma_u, c, top_name + "_per_" + partition_.uz_names[l],
                               "\\frac{\\partial " + top_latex + "}{\\partial " +

@@ -1,9 +1,9 @@
 #include "method/derivation.h"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cctype>
-#include <array>
 #include <iterator>
 #include <map>
 #include <optional>
@@ -99,9 +99,10 @@ bool has_at_most_nodes(const ex& e, int limit) {
 }
 
 // e as a message shows it: the shortest text among e, its normal form (one fraction, common
-// factors cancelled) and that factored, so the ball on a beam's zeta reads -5/7*g*cos(theta)
-// and not as two fractions over one denominator. Ties keep the earlier form; the texts are
-// to_text's, the same in every run.
+// factors cancelled), that with the common factors of numerator and denominator taken out, and
+// that factored, so the ball on a beam's zeta reads -5*cos(theta)*g/7 and not as two fractions
+// over one denominator. Ties keep the earlier form; the texts are to_text's, the same in every
+// run.
 std::string readable(const ex& e) {
   std::string best = to_text(e);
   if (!has_at_most_nodes(e, kMaxReadableNodes)) return best;
@@ -353,17 +354,36 @@ std::vector<ExVector> constant_null_space(const ExMatrix& A, std::size_t columns
   return basis;
 }
 
-// The rows of `vectors` as combinations of `names`' symbols, in spec syntax: f2 - f1.
-std::vector<Text> combinations_text(const std::vector<ExVector>& vectors, const std::vector<GiNaC::symbol>& symbols,
-                                    const SourceLocation& where) {
-  std::vector<Text> texts;
+// Input combinations for z1 rows whose inputs are `rows` (of Q B) that meet (23): u_z2 along
+// n - r constant directions those rows do not see, u_z1 the combinations that do not see u_z2's
+// directions (so that P^-1 P is the identity on them). Empty where there are too few directions.
+struct InputCombinations {
+  std::vector<ExVector> uz1, uz2;  // rows of P^-1, as coefficients of the inputs
+};
+
+std::optional<InputCombinations> input_combinations(const ExMatrix& rows, const Model& model) {
+  const std::size_t r = static_cast<std::size_t>(model.r()), unseen = static_cast<std::size_t>(model.n() - model.r());
+  InputCombinations found;
+  found.uz2 = constant_null_space(rows, r, model);
+  if (found.uz2.size() < unseen) return std::nullopt;
+  found.uz2.resize(unseen);
+  found.uz1 = constant_null_space(found.uz2, r, model);
+  return found;
+}
+
+// Each vector as a combination of the inputs, in spec syntax: -f1 + f2.
+std::vector<std::string> input_texts(const std::vector<ExVector>& vectors, const Model& model) {
+  std::vector<std::string> texts;
   for (const ExVector& w : vectors) {
     ex combination = 0;
-    for (std::size_t j = 0; j < w.size(); ++j) combination += w[j] * symbols[j];
-    texts.push_back({readable(combination), where});
+    for (std::size_t j = 0; j < w.size(); ++j) combination += w[j] * model.u[j][0];
+    texts.push_back(readable(combination));
   }
   return texts;
 }
+
+// A YAML flow list of the texts: [f1 + f2, -f1 + f2].
+std::string flow_list(const std::vector<std::string>& texts) { return "[" + join(texts, ", ") + "]"; }
 
 // The first row of a singular square matrix that is a combination of the rows above it: its
 // index, the independent rows above it (`basis`) and its coefficients on them.
@@ -508,7 +528,6 @@ class Deriver {
   int r() const { return model_.r(); }
   const GiNaC::symbol& z(int i, int k) const { return p().z[i][k]; }
   const GiNaC::symbol& uz(int j, int k) const { return p().uz[j][k]; }
-  std::string z_name(int i, int k = 0) const { return jet_name(p().z_names[i], k); }
 
   // Where a refusal of z row i stands: the coordinate's dynamics, or the hofa: entry of a combination.
   const SourceLocation& where_row(int i) const { return p().z_written[i].where; }
@@ -628,18 +647,10 @@ class Deriver {
     for (int i = 0; i < n1(); ++i)
       for (int l = 0; l < n(); ++l)
         for (int j = 0; j < r(); ++j) rows[i][j] += p().Q(i, l) * model_.B[l][j];
-    std::vector<ExVector> uz2 = constant_null_space(rows, r(), model_);
-    if (static_cast<int>(uz2.size()) < n() - r()) return "no partition with this z1 gives a HOFA subsystem";
-    uz2.resize(n() - r());
-    std::vector<GiNaC::symbol> inputs;
-    for (const auto& jets : model_.u) inputs.push_back(jets[0]);
-    const auto list = [&](const std::vector<ExVector>& vectors) {
-      std::vector<std::string> texts;
-      for (const Text& t : combinations_text(vectors, inputs, {})) texts.push_back(t.text);
-      return "[" + join(texts, ", ") + "]";
-    };
+    const std::optional<InputCombinations> combinations = input_combinations(rows, model_);
+    if (!combinations) return "no partition with this z1 gives a HOFA subsystem";
     return "u_z2 must act along input directions that the z1 rows do not see, as with uz1: " +
-           list(constant_null_space(uz2, r(), model_)) + ", uz2: " + list(uz2);
+           flow_list(input_texts(combinations->uz1, model_)) + ", uz2: " + flow_list(input_texts(combinations->uz2, model_));
   }
 
   // Assumption 2 (25): f1, G1 depend on z1^(0~m-1) and z2, never on z2', z2'', ...
@@ -1211,8 +1222,8 @@ std::vector<int> input_order(int r, const std::vector<int>& uz2) {
 
 // The search's hint where every candidate failed (docs/spec.md "The partition search"):
 //  - with 2r = n, (23) asks for a constant Q1 with Q1 B = 0; where B has fewer than n - r such
-//    rows, no partition exists and z = Q q being linear is why (an overhead crane's unactuated
-//    output x + l sin(phi) is not a linear combination of the coordinates);
+//    rows, no partition exists and z = Q q being linear is why (an overhead crane's output
+//    x + l sin(phi) is not a linear combination of the coordinates);
 //  - else, for the first choices of z1 among the coordinates, u_z2 may be combinations of the
 //    inputs that the z1 rows of B annihilate: the first such partition that derives is given as
 //    a hofa: section to copy (a rotor-force model's uz1: [f1 + f2]).
@@ -1230,41 +1241,40 @@ std::string partition_hint(const Model& model, const Spec& spec, const std::map<
   }
   constexpr std::size_t kChoicesTried = 16;
   const auto choices = combinations(n, n - r);
-  std::vector<GiNaC::symbol> inputs;
-  for (const auto& jets : model.u) inputs.push_back(jets[0]);
   for (std::size_t c = 0; c < std::min(choices.size(), kChoicesTried); ++c) {
     Budget::check();
     const std::vector<int>& z1 = choices[c];
     ExMatrix rows;
     for (int i : z1) rows.push_back(model.B[i]);
-    std::vector<ExVector> uz2 = constant_null_space(rows, r, model);
-    if (static_cast<int>(uz2.size()) < n - r) continue;
-    uz2.resize(n - r);
-    ExMatrix uz2_rows(uz2.begin(), uz2.end());
-    const std::vector<ExVector> uz1 = constant_null_space(uz2_rows, r, model);  // P^-1's u_z1 rows annihilate u_z2's columns
-    Spec::Partition given;
-    given.where = spec.control_where;
-    for (int i : z1) given.z1.push_back({model.coordinate_names[i], spec.control_where});
-    for (int i = 0; i < n; ++i)
-      if (std::find(z1.begin(), z1.end(), i) == z1.end()) given.z2.push_back({model.coordinate_names[i], spec.control_where});
-    given.uz1 = combinations_text(uz1, inputs, spec.control_where);
-    given.uz2 = combinations_text(uz2, inputs, spec.control_where);
-    GiNaC::matrix Q = selection(n, z1), P_inverse(r, r);
+    const std::optional<InputCombinations> inputs = input_combinations(rows, model);
+    if (!inputs) continue;
+    GiNaC::matrix P_inverse(r, r);
     for (int j = 0; j < r; ++j)
-      for (int k = 0; k < r; ++k) P_inverse(j, k) = j < 2 * r - n ? uz1[j][k] : uz2[j - (2 * r - n)][k];
+      for (int k = 0; k < r; ++k) P_inverse(j, k) = j < 2 * r - n ? inputs->uz1[j][k] : inputs->uz2[j - (2 * r - n)][k];
+    if (at_spec_values(P_inverse.determinant(), model).is_zero()) continue;  // singular at the spec's values
+    std::vector<std::string> z1_names, z2_names;
+    for (int i = 0; i < n; ++i)
+      (std::find(z1.begin(), z1.end(), i) != z1.end() ? z1_names : z2_names).push_back(model.coordinate_names[i]);
+    const std::vector<std::string> uz1 = input_texts(inputs->uz1, model), uz2 = input_texts(inputs->uz2, model);
+    Spec::Partition given;  // in the words of the hofa: line below
+    const auto entries = [&](const std::vector<std::string>& texts) {
+      std::vector<Text> result;
+      for (const std::string& text : texts) result.push_back({text, spec.control_where});
+      return result;
+    };
+    given.z1 = entries(z1_names);
+    given.z2 = entries(z2_names);
+    given.uz1 = entries(uz1);
+    given.uz2 = entries(uz2);
     try {
-      (void)Deriver(model, spec, designs, make_partition(model, Q, P_inverse, n - r, 2 * r - n, &given)).run();
+      (void)Deriver(model, spec, designs, make_partition(model, selection(n, z1), P_inverse, n - r, 2 * r - n, &given))
+          .run();
     } catch (const MethodRefusal&) {
       continue;
     }
-    const auto list = [](const std::vector<Text>& entries) {
-      std::vector<std::string> texts;
-      for (const Text& t : entries) texts.push_back(t.text);
-      return "[" + join(texts, ", ") + "]";
-    };
     return "no partition of single inputs works, but one of input combinations does; copy it into the spec:\n"
-           "  hofa: {z1: " + list(given.z1) + ", z2: " + list(given.z2) + ", uz1: " + list(given.uz1) + ", uz2: " +
-           list(given.uz2) + "}";
+           "  hofa: {z1: " + flow_list(z1_names) + ", z2: " + flow_list(z2_names) + ", uz1: " + flow_list(uz1) +
+           ", uz2: " + flow_list(uz2) + "}";
   }
   return "";
 }
