@@ -176,9 +176,10 @@ class Reader {
     const auto visit = [&](const YAML::Node& child) {
       if (flow && child.IsScalar() && child.Tag() == "?" && opens_more_than_it_closes(child.Scalar())) {
         const char* collection = node.IsMap() ? "flow map {...}" : "flow list [...]";
+        const YAML::Mark mark = child.Mark();
+        const std::string whole = mark.is_null() ? child.Scalar() : balanced_text_at(source, static_cast<std::size_t>(mark.pos));
         fail(child, "'" + child.Scalar() + "' is cut at a comma: inside a " + collection +
-                        " a comma ends the entry, so an expression with a comma must be quoted: \"" +
-                        balanced_text_at(source, child.Mark().pos) + "\"");
+                        " a comma ends the entry, so an expression with a comma must be quoted: \"" + whole + "\"");
       }
       refuse_expressions_cut_at_commas(child, source);
     };
