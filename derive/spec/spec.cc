@@ -176,8 +176,9 @@ class Reader {
     const auto visit = [&](const YAML::Node& child) {
       if (flow && child.IsScalar() && child.Tag() == "?" && opens_more_than_it_closes(child.Scalar())) {
         const char* collection = node.IsMap() ? "flow map {...}" : "flow list [...]";
-        const YAML::Mark mark = child.Mark();
-        const std::string whole = mark.is_null() ? child.Scalar() : balanced_text_at(source, static_cast<std::size_t>(mark.pos));
+        const YAML::Mark mark = child.Mark();  // its offset into the source, where it has one
+        const bool placed = !mark.is_null() && mark.pos >= 0 && static_cast<std::size_t>(mark.pos) < source.size();
+        const std::string whole = placed ? balanced_text_at(source, static_cast<std::size_t>(mark.pos)) : child.Scalar();
         fail(child, "'" + child.Scalar() + "' is cut at a comma: inside a " + collection +
                         " a comma ends the entry, so an expression with a comma must be quoted: \"" + whole + "\"");
       }
