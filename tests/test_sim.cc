@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -398,4 +399,33 @@ TEST_F(Sim, ThePidBaselineHoversAtTheFirstReference) {
   const double hofa_z = steady_z(0), pid_z = steady_z(json.find("\"baseline\""));
   EXPECT_GT(hofa_z, 1e-3);
   EXPECT_LT(std::abs(pid_z - hofa_z), 0.1 * hofa_z) << pid_z << " vs " << hofa_z;
+}
+
+// The continuous loop with limits is the limit of the sampled one: the zero-crossing run at
+// 10 kHz and continuous agree on z's figures to 1e-3, and both fall. With the thrust held at
+// its floor the law keeps x on its loop by tilting: theta passes -pi/2 at t = 1.944 and the
+// thrust, now pointing down, stays at its bound (z off by 22 m after 4 s). The 1 kHz run
+// recovers (ThrustLimitsCarryAZeroCrossingReferenceAndTheLoopRecovers) by its hold's doing.
+TEST_F(Sim, ContinuousWithLimitsIsTheLimitOfFastSampling) {
+  const std::string spec = "'" + (kSource / "docs/figures/zero_crossing.yaml").string() + "' --duration 4";
+  ASSERT_EQ(sim(spec + " --rate 10000 --json fast.json").status, 0);
+  const auto run = sim(spec + " --continuous --json continuous.json --csv continuous.csv");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto z_figure = [&](const std::string& file, const std::string& key) {
+    const std::string json = slurp(dir / file);
+    const std::size_t z = json.find("\"z\": {\"rms_error\": ");
+    return std::stod(json.substr(json.find("\"" + key + "\": ", z) + key.size() + 4));
+  };
+  for (const char* key : {"rms_error", "max_error", "max_deviation_from_linear"}) {
+    const double fast = z_figure("fast.json", key), continuous = z_figure("continuous.json", key);
+    EXPECT_NEAR(fast, continuous, 1e-3 * continuous) << key;
+  }
+  EXPECT_NEAR(z_figure("continuous.json", "max_error"), 22.05, 0.01);
+  const auto rows = lines(slurp(dir / "continuous.csv"));
+  double flipped_at = -1;
+  for (std::size_t k = 1; k < rows.size() && flipped_at < 0; ++k) {
+    double t = 0, x = 0, z = 0, theta = 0;
+    if (std::sscanf(rows[k].c_str(), "%lf,%lf,%lf,%lf", &t, &x, &z, &theta) == 4 && theta < -M_PI / 2) flipped_at = t;
+  }
+  EXPECT_NEAR(flipped_at, 1.944, 1e-9);
 }
