@@ -348,9 +348,9 @@ TEST(Readme, UseInYourProjectShowsTheConsumerTestVerbatim) {
   }
 }
 
-// Order that carries no meaning changes nothing: parameters, dynamics entries, control
-// entries and top-level keys permuted, comments and layout changed.
-TEST(Cli, DeriveIgnoresTheOrderOfKeysParametersAndEntries) {
+// Order that carries no meaning changes nothing: dynamics entries, control entries and
+// top-level keys permuted, comments and layout changed (the parameters' order is their layout).
+TEST(Cli, DeriveIgnoresTheOrderOfKeysAndEntries) {
   const fs::path dir = fresh_directory("order");
   fs::create_directories(dir / "permuted");
   write_file(dir / "permuted" / "quadrotor_6dof.yaml", R"(# the same model, written in another order
@@ -361,7 +361,7 @@ control:
   y: {characteristic: (s+3)^4, reference: 1 - cos(0.5*t)}
   x: {characteristic: (s+3)^4, reference: sin(0.5*t)}
 units: {psi: rad, theta: rad, phi: rad, z: m, y: m, x: m}
-parameters: {Iz: 0.0412, Iy: 0.0213, Ix: 0.0213, kz: 0.15, ky: 0.1, kx: 0.1, g: 9.81, m: 1.2}
+parameters: {m: 1.2, g: 9.81, kx: 0.1, ky: 0.1, kz: 0.15, Ix: 0.0213, Iy: 0.0213, Iz: 0.0412}
 dynamics:
   psi: ((Ix - Iy)/Iz)*phi'*theta' + tau_psi/Iz
   theta: ((Iz - Ix)/Iy)*phi'*psi' + tau_theta/Iy
@@ -387,6 +387,46 @@ name: quadrotor_6dof
     EXPECT_EQ(slurp(dir / "out_permuted/quadrotor_6dof" / file), slurp(dir / "out_original/quadrotor_6dof" / file))
         << file;
   }
+  fs::remove_all(dir);
+}
+
+// The parameter arrays are in the order of the spec's `parameters:` map, in the C++ header and
+// the C target alike; another order is another layout (and digest), with the same arithmetic.
+TEST(Cli, ParametersKeepTheSpecsOrder) {
+  const fs::path dir = fresh_directory("parameter_order");
+  const std::string rotors = slurp(kSource / "models/planar_quadrotor_rotors.yaml");
+  const std::string given = "parameters: {g: 9.8, m: 1.5, L: 0.25, J: 0.02}";
+  ASSERT_NE(rotors.find(given), std::string::npos);
+  std::string permuted = rotors;
+  permuted.replace(permuted.find(given), given.size(), "parameters: {J: 0.02, m: 1.5, g: 9.8, L: 0.25}");
+  fs::create_directories(dir / "given");
+  fs::create_directories(dir / "permuted");
+  write_file(dir / "given/planar_quadrotor_rotors.yaml", rotors);
+  write_file(dir / "permuted/planar_quadrotor_rotors.yaml", permuted);
+  for (const char* order : {"given", "permuted"}) {
+    const std::string spec = std::string(order) + "/planar_quadrotor_rotors.yaml";
+    ASSERT_EQ(run_hofa("derive " + spec + " -o " + order + "_cpp", dir).status, 0) << order;
+    ASSERT_EQ(run_hofa("derive " + spec + " --target c -o " + order + "_c", dir).status, 0) << order;
+  }
+  const std::string cpp = slurp(dir / "given_cpp/planar_quadrotor_rotors/planar_quadrotor_rotors.h");
+  const std::string c = slurp(dir / "given_c/planar_quadrotor_rotors/planar_quadrotor_rotors.h");
+  EXPECT_NE(cpp.find("kParameterNames[] = {\"g\", \"m\", \"L\", \"J\"};"), std::string::npos);
+  EXPECT_NE(cpp.find("kDefaultParameters[] = {9.8, 1.5, 0.25, 0.02};"), std::string::npos);
+  EXPECT_NE(c.find("planar_quadrotor_rotors_parameter_names[4] = {\"g\", \"m\", \"L\", \"J\"};"), std::string::npos);
+  EXPECT_NE(c.find("planar_quadrotor_rotors_default_parameters[4] = {9.8, 1.5, 0.25,\n    0.02};"), std::string::npos);
+  const std::string other = slurp(dir / "permuted_cpp/planar_quadrotor_rotors/planar_quadrotor_rotors.h");
+  EXPECT_NE(other.find("kDefaultParameters[] = {0.02, 1.5, 9.8, 0.25};"), std::string::npos);
+  const auto digest = [](const std::string& header) { return header.substr(header.find("kSpecDigest"), 40); };
+  EXPECT_NE(digest(other), digest(cpp));
+  // The same operations, function by function: only the layout moved.
+  const auto operations = [](const std::string& header) {
+    std::string counts;
+    for (std::size_t at = header.find("// operations: "); at != std::string::npos; at = header.find("// operations: ", at + 1)) {
+      counts += header.substr(at, header.find('\n', at) - at) + "\n";
+    }
+    return counts;
+  };
+  EXPECT_EQ(operations(other), operations(cpp));
   fs::remove_all(dir);
 }
 

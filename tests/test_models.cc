@@ -59,10 +59,10 @@ TEST(TwoLinkArm, GeneratedLawIsTheHandWrittenComputedTorque) {
     arm::State s;
     arm::ReferenceJets r;
     randomize(random, s, r);
-    const arm::Parameters p = jittered(random, arm::default_parameters());  // I1, I2, g, l1, lc1, lc2, m1, m2
+    const arm::Parameters p = jittered(random, arm::default_parameters());  // m1, m2, l1, lc1, lc2, I1, I2, g
     arm::Gains k;
     fill(random, k, 1, 30);
-    const double I1 = p[0], I2 = p[1], g = p[2], l1 = p[3], lc1 = p[4], lc2 = p[5], m1 = p[6], m2 = p[7];
+    const double m1 = p[0], m2 = p[1], l1 = p[2], lc1 = p[3], lc2 = p[4], I1 = p[5], I2 = p[6], g = p[7];
     const double q1 = s[0], q2 = s[1], dq1 = s[2], dq2 = s[3];
     Eigen::Matrix2d M;
     M << m1 * lc1 * lc1 + m2 * (l1 * l1 + lc2 * lc2 + 2 * l1 * lc2 * std::cos(q2)) + I1 + I2,
@@ -129,14 +129,14 @@ TEST(Quadrotor6Dof, DecouplingDeterminantIsTheHandDerivedOne) {
     q6::State s;
     q6::ReferenceJets r;
     randomize(random, s, r);
-    const q6::Parameters p = jittered(random, q6::default_parameters());  // Ix, Iy, Iz, g, kx, ky, kz, m
+    const q6::Parameters p = jittered(random, q6::default_parameters());  // m, g, kx, ky, kz, Ix, Iy, Iz
     q6::Uz1Jets jets;
     fill(random, jets, 1, 20);
     const q6::Zeta zeta = q6::zeta(s, jets, p);  // columns z'', phi'', theta'', psi''
     Eigen::Matrix2d gain;
-    gain << zeta(0, 1) / p[0], zeta(0, 2) / p[1], zeta(1, 1) / p[0], zeta(1, 2) / p[1];
-    const double F = jets(0, 0), m = p[7], phi = s[3], theta = s[4];
-    const double expected = (F / m) * (F / m) * std::cos(phi) * std::cos(phi) * std::cos(theta) / (p[0] * p[1]);
+    gain << zeta(0, 1) / p[5], zeta(0, 2) / p[6], zeta(1, 1) / p[5], zeta(1, 2) / p[6];
+    const double F = jets(0, 0), m = p[0], phi = s[3], theta = s[4];
+    const double expected = (F / m) * (F / m) * std::cos(phi) * std::cos(phi) * std::cos(theta) / (p[5] * p[6]);
     compare.relative(gain.determinant(), expected, i);
   }
   compare.expect_at_most(1e-12);
@@ -160,14 +160,14 @@ TEST(Quadrotor6Dof, GeneratedExactLawIsTheHandWrittenOne) {
     randomize(random, s, r);
     for (int j = 3; j < 6; ++j) s[j] = random.uniform(-0.8, 0.8);  // phi, theta, psi: c_phi c_th >= 0.48
     for (int j = 6; j < 12; ++j) s[j] = random.uniform(-2, 2);  // rates
-    const q6::Parameters p = jittered(random, q6::default_parameters());  // Ix, Iy, Iz, g, kx, ky, kz, m
+    const q6::Parameters p = jittered(random, q6::default_parameters());  // m, g, kx, ky, kz, Ix, Iy, Iz
     q6::Gains k;
     fill(random, k, 0.5, 50);
     int activations = 0;
     const q6::Input u = q6::exact_law(s, r, p, k, q6::kDefaultGuardMargin, &activations);
     const handwritten::quadrotor_6dof::Input expected = handwritten::quadrotor_6dof::exact_law(s, r, p, k);
     ASSERT_EQ(activations, 0) << "point " << i << ": a guard clipped the generated law";
-    const double scale[4] = {1, 1 / p[0], 1 / p[1], 1 / p[2]};  // F, tau_phi/Ix, tau_theta/Iy, tau_psi/Iz
+    const double scale[4] = {1, 1 / p[5], 1 / p[6], 1 / p[7]};  // F, tau_phi/Ix, tau_theta/Iy, tau_psi/Iz
     for (int j = 0; j < 4; ++j) compare.relative(scale[j] * u[j], scale[j] * expected[j], i);
   }
   compare.expect_at_most(1e-12);  // figure 1.4e-13
@@ -179,7 +179,7 @@ TEST(Quadrotor6Dof, GeneratedExactLawIsTheHandWrittenOne) {
 TEST(PlanarQuadrotorRotors, GeneratedLawIsTheSeedsHandWrittenLawThroughTheRotorMap) {
   namespace pr = planar_quadrotor_rotors;
   ASSERT_EQ(std::string(pr::kParameterNames[0]) + pr::kParameterNames[1] + pr::kParameterNames[2] + pr::kParameterNames[3],
-            "JLgm");
+            "gmLJ");
   hofa_test::RandomPoints random;
   hofa_test::Comparison compare;
   for (int i = 0; i < kPoints; ++i) {
@@ -190,7 +190,7 @@ TEST(PlanarQuadrotorRotors, GeneratedLawIsTheSeedsHandWrittenLawThroughTheRotorM
     const pr::Parameters p = jittered(random, pr::default_parameters());
     pr::Gains k;
     fill(random, k, 0.5, 50);
-    const double J = p[0], L = p[1], g = p[2], m = p[3];
+    const double g = p[0], m = p[1], L = p[2], J = p[3];
     const handwritten::ExactLaw seed = handwritten::exact_law(s, r, k, g);
     const double f1 = m / 2 * seed.u1 - J / (2 * L) * seed.u2, f2 = m / 2 * seed.u1 + J / (2 * L) * seed.u2;
     const pr::Input f = pr::exact_law(s, r, p, k);
@@ -206,8 +206,8 @@ TEST(PlanarQuadrotorRotors, GeneratedLawIsTheSeedsHandWrittenLawThroughTheRotorM
 TEST(PlanarQuadrotorRotors, FollowsItsLinearClosedLoopAtOtherParameters) {
   const hofa::Law law(planar_quadrotor_rotors::law_v1());
   for (const double scale : {2.0}) {
-    Eigen::VectorXd parameters = law.default_parameters();  // J, L, g, m
-    parameters[0] *= scale, parameters[1] *= scale, parameters[3] *= scale;
+    Eigen::VectorXd parameters = law.default_parameters();  // g, m, L, J
+    parameters[1] *= scale, parameters[2] *= scale, parameters[3] *= scale;
     const hofa::LoopSettings settings{parameters, law.default_gains(), 1e-2};
     hofa::ExactController controller(law, settings);
     hofa::SimulationOptions options;
@@ -227,7 +227,7 @@ TEST(PlanarQuadrotorRotors, FollowsItsLinearClosedLoopAtOtherParameters) {
 TEST(PlanarQuadrotorRotors, AZeroArmLengthIsGuardedNotDividedBy) {
   namespace pr = planar_quadrotor_rotors;
   pr::Parameters p = pr::default_parameters();
-  p[1] = 0;  // L
+  p[2] = 0;  // L
   pr::State s = pr::State::Zero();
   int activations = 0;
   const pr::Input f = pr::exact_law(s, pr::reference_jets(0.3), p, pr::default_gains(), pr::kDefaultGuardMargin, &activations);
@@ -242,7 +242,7 @@ TEST(PlanarQuadrotorRotors, AZeroArmLengthIsGuardedNotDividedBy) {
 // parameter value.
 TEST(PlanarQuadrotorForces, GeneratedLawIsTheSeedsHandWrittenLawScaledByMassAndInertia) {
   namespace pf = planar_quadrotor_forces;
-  ASSERT_EQ(std::string(pf::kParameterNames[0]) + pf::kParameterNames[1] + pf::kParameterNames[2], "Igm");
+  ASSERT_EQ(std::string(pf::kParameterNames[0]) + pf::kParameterNames[1] + pf::kParameterNames[2], "gmI");
   hofa_test::RandomPoints random;
   hofa_test::Comparison compare;
   for (int i = 0; i < kPoints; ++i) {
@@ -253,7 +253,7 @@ TEST(PlanarQuadrotorForces, GeneratedLawIsTheSeedsHandWrittenLawScaledByMassAndI
     const pf::Parameters p = jittered(random, pf::default_parameters());
     pf::Gains k;
     fill(random, k, 0.5, 50);
-    const double I = p[0], g = p[1], m = p[2];
+    const double g = p[0], m = p[1], I = p[2];
     const handwritten::ExactLaw seed = handwritten::exact_law(s, r, k, g);
     const pf::Input u = pf::exact_law(s, r, p, k);
     compare.relative(u[0], m * seed.u1, i);

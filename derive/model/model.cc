@@ -110,15 +110,23 @@ std::vector<GiNaC::ex> manipulator_rhs(Model& model, const Spec::Manipulator& gi
   return rhs;
 }
 
+// The parameters in the spec's order (the layout of every target's parameter array), their
+// symbols created by name: a symbol's creation sets its place in GiNaC's order of terms, so the
+// emitted arithmetic does not depend on the order the spec lists them in.
+void declare_parameters(Model& model, const Spec& spec) {
+  std::vector<const Spec::Parameter*> by_name;
+  for (const auto& p : spec.parameters) by_name.push_back(&p);
+  std::sort(by_name.begin(), by_name.end(), [](auto* a, auto* b) { return a->name.text < b->name.text; });
+  std::map<const Spec::Parameter*, GiNaC::symbol> symbols;
+  for (const auto* p : by_name) symbols.emplace(p, GiNaC::symbol(p->name.text));
+  for (const auto& p : spec.parameters) {
+    model.parameters.push_back({p.name.text, symbols.at(&p), constant_value(p.value, p.name.text), p.value.where});
+  }
+}
+
 // Symbols in a fixed order: parameters by name, then coordinates, then inputs.
 void declare_symbols(Model& model, const Spec& spec) {
-  std::vector<const Spec::Parameter*> sorted;
-  for (const auto& p : spec.parameters) sorted.push_back(&p);
-  std::sort(sorted.begin(), sorted.end(), [](auto* a, auto* b) { return a->name.text < b->name.text; });
-  for (const auto* p : sorted) {
-    model.parameters.push_back(
-        {p->name.text, GiNaC::symbol(p->name.text), constant_value(p->value, p->name.text), p->value.where});
-  }
+  declare_parameters(model, spec);
   for (const auto& c : spec.coordinates) {
     model.coordinate_names.push_back(c.text);
     model.q.push_back(make_jets(c.text, coordinate_jet_depth(model.order)));

@@ -30,7 +30,7 @@ struct Model {
   std::vector<std::string> input_names;
   std::vector<std::vector<GiNaC::symbol>> q;  // q[i][k] = k-th derivative of coordinate i
   std::vector<std::vector<GiNaC::symbol>> u;  // u[j][k] = k-th derivative of input j
-  std::vector<Parameter> parameters;          // sorted by name
+  std::vector<Parameter> parameters;          // in the spec's order
   ExVector f;                                 // n
   ExMatrix B;                                 // n x r
   std::vector<SourceLocation> dynamics_where;  // per coordinate

@@ -602,9 +602,8 @@ std::string canonical_text(const Spec& spec) {
   out << "name: " << spec.name.text << "\norder: " << spec.order << "\n";
   list("coordinates", spec.coordinates);
   list("inputs", spec.inputs);
-  std::map<std::string, std::string> sorted;
-  for (const auto& p : spec.parameters) sorted[p.name.text] = p.value.text;
-  for (const auto& [name, value] : sorted) out << "parameter " << name << " = " << value << "\n";
+  // In the spec's order: the layout of the parameter arrays.
+  for (const auto& p : spec.parameters) out << "parameter " << p.name.text << " = " << p.value.text << "\n";
   for (const auto& c : spec.coordinates) {
     for (const auto& d : spec.dynamics)
       if (d.coordinate.text == c.text) out << "dynamics " << c.text << " = " << d.expression.text << "\n";

@@ -121,8 +121,10 @@ struct Spec {
 };
 
 // The spec's meaning as text, independent of what carries none: comments, layout, and the
-// order of YAML keys, parameters, dynamics entries, control entries and units. Its digest
-// identifies a law (a cosmetic edit or a reordering keeps the generated code byte-identical).
+// order of YAML keys, dynamics entries, control entries and units. The parameters keep the
+// spec's order, which is the layout of the parameter arrays. Its digest identifies a law (a
+// cosmetic edit or a reordering of what carries no meaning keeps the generated code
+// byte-identical).
 [[nodiscard]] std::string canonical_text(const Spec& spec);
 
 // The longest model name (or `hofa derive --name`): the longest file hofa names after it, the

@@ -1067,7 +1067,7 @@ constexpr double kDefaultGuardMargin = detail::kDefaultGuardMargin;  // |divisor
 inline constexpr const char* kStateNames[] = {"x", "z", "theta", "x'", "z'", "theta'"};
 inline constexpr const char* kInputNames[] = {"F", "tau"};
 inline constexpr const char* kOutputNames[] = {"x", "z"};
-inline constexpr const char* kParameterNames[] = {"I", "g", "m"};
+inline constexpr const char* kParameterNames[] = {"g", "m", "I"};
 inline constexpr const char* kGainNames[] = {"a_x_0", "a_x_1", "a_x_2", "a_x_3", "b_x_0", "b_x_1",
     "b_x_2", "a_z_0", "a_z_1", "b_z_0", "b_z_1"};
 inline constexpr const char* kSingularityNames[] = {"det_L", "det_Gamma"};
@@ -1105,8 +1105,8 @@ inline constexpr const char* kModel = "planar_quadrotor_forces";
 inline constexpr const char* kMethod = "modified HOFA (Sec. III, Assumption 2)";
 inline constexpr const char* kToolVersion = "0.1.0";
 // FNV-1a 64 of the spec's canonical text
-inline constexpr const char* kSpecDigest = "bb380091ab213a99";
-inline constexpr double kDefaultParameters[] = {0.02, 9.8, 1.5};  // the spec's values
+inline constexpr const char* kSpecDigest = "11569c730eea2abb";
+inline constexpr double kDefaultParameters[] = {9.8, 1.5, 0.02};  // the spec's values
 inline constexpr double kDefaultGains[] = {1296.0, 864.0, 216.0, 24.0, 1296.0, 432.0, 36.0, 64.0,
     16.0, 64.0, 8.0};  // the spec's design
 inline constexpr double kOutputMap[] = {1.0, 0.0, 0.0, 1.0, 0.0, 0.0};  // y = C q, column-major
@@ -1130,10 +1130,10 @@ inline State plant(const State& state, const Input& input, const Parameters& par
   const double s_theta_d1 = state[5];
   const double s_theta = state[2];
   const double u_F = input[0];
-  const double p_m = parameters[2];
-  const double p_g = parameters[1];
+  const double p_m = parameters[1];
+  const double p_g = parameters[0];
   const double u_tau = input[1];
-  const double p_I = parameters[0];
+  const double p_I = parameters[2];
   State result;
   result[0] = s_x_d1;
   result[1] = s_z_d1;
@@ -1152,9 +1152,9 @@ inline PlantParts plant_parts(const State& state, const Parameters& parameters) 
   const double s_z_d1 = state[4];
   const double s_theta_d1 = state[5];
   const double s_theta = state[2];
-  const double p_m = parameters[2];
-  const double p_g = parameters[1];
-  const double p_I = parameters[0];
+  const double p_m = parameters[1];
+  const double p_g = parameters[0];
+  const double p_I = parameters[2];
   PlantParts result;
   result(0, 0) = s_x_d1;
   result(0, 1) = 0.0;
@@ -1185,13 +1185,13 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference,
     const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin,
     int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
-  const double p_m = parameters[2];
+  const double p_m = parameters[1];
   const double det_L = detail::cos(s_theta) / p_m;
   const double k_b_z_0 = gains[9];
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[10];
   const double r_z_d1 = reference(1, 1);
-  const double p_g = parameters[1];
+  const double p_g = parameters[0];
   const double k_a_z_0 = gains[7];
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
@@ -1213,14 +1213,14 @@ inline Input exact_law(const State& state, const ReferenceJets& reference,
     const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin,
     int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
-  const double p_m = parameters[2];
+  const double p_m = parameters[1];
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const double det_L = sin_cos_s_theta.cosine / p_m;
   const double k_b_z_0 = gains[9];
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[10];
   const double r_z_d1 = reference(1, 1);
-  const double p_g = parameters[1];
+  const double p_g = parameters[0];
   const double k_a_z_0 = gains[7];
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
@@ -1239,7 +1239,7 @@ inline Input exact_law(const State& state, const ReferenceJets& reference,
   const double r_z_d3 = reference(1, 3);
   const double det_L_alpha_F_d2 = k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 - cse_0 * k_a_z_0
       - det_L_alpha_F_d1 * k_a_z_1;
-  const double p_I = parameters[0];
+  const double p_I = parameters[2];
   const double k_b_x_0 = gains[4];
   const double r_x = reference(0, 0);
   const double k_b_x_1 = gains[5];
@@ -1275,7 +1275,7 @@ inline Z1 psi(const State& state, const Uz1Jets& uz1_jets, const Parameters& par
   const double s_theta_d1 = state[5];
   const double uz1_F_d2 = uz1_jets(0, 2);
   const double uz1_F = uz1_jets(0, 0);
-  const double p_m = parameters[2];
+  const double p_m = parameters[1];
   Z1 result;
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   result[0] = (2.0 * sin_cos_s_theta.cosine * uz1_F_d1 * s_theta_d1
@@ -1289,7 +1289,7 @@ inline Zeta zeta(const State& state, const Uz1Jets& uz1_jets,
     const Parameters& parameters) noexcept {
   const double s_theta = state[2];
   const double uz1_F = uz1_jets(0, 0);
-  const double p_m = parameters[2];
+  const double p_m = parameters[1];
   Zeta result;
   result(0, 0) = 0.0;
   result(0, 1) = detail::cos(s_theta) * uz1_F / p_m;
@@ -1307,8 +1307,8 @@ inline Uz2 paper_law(const State& state, const Uz1Jets& uz1_jets, const Referenc
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const double cse_0 = sin_cos_s_theta.cosine;
   const double uz1_F = uz1_jets(0, 0);
-  const double p_I = parameters[0];
-  const double p_m = parameters[2];
+  const double p_I = parameters[2];
+  const double p_m = parameters[1];
   const double k_a_x_0 = gains[0];
   const double s_x = state[0];
   const double k_a_x_1 = gains[1];
@@ -1346,14 +1346,14 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
     const Uz2& uz2, const Parameters& parameters, const Gains& gains,
     double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
-  const double p_m = parameters[2];
+  const double p_m = parameters[1];
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const double det_L = sin_cos_s_theta.cosine / p_m;
   const double k_b_z_0 = gains[9];
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[10];
   const double r_z_d1 = reference(1, 1);
-  const double p_g = parameters[1];
+  const double p_g = parameters[0];
   const double k_a_z_0 = gains[7];
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
@@ -1373,7 +1373,7 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double det_L_alpha_F_d2 = k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 - cse_0 * k_a_z_0
       - det_L_alpha_F_d1 * k_a_z_1;
   const double uz2_0 = uz2[0];
-  const double p_I = parameters[0];
+  const double p_I = parameters[2];
   Uz1Jets result;
   result(0, 0) = alpha_F_d0;
   result(0, 1) = alpha_F_d1;
@@ -1436,14 +1436,14 @@ inline OutputJets output_jets(const State& state, const ReferenceJets& reference
     const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin,
     int* guard_activations = nullptr) noexcept {
   const double s_theta = state[2];
-  const double p_m = parameters[2];
+  const double p_m = parameters[1];
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const double det_L = sin_cos_s_theta.cosine / p_m;
   const double k_b_z_0 = gains[9];
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[10];
   const double r_z_d1 = reference(1, 1);
-  const double p_g = parameters[1];
+  const double p_g = parameters[0];
   const double k_a_z_0 = gains[7];
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
@@ -1480,13 +1480,13 @@ inline Singularities singularity_measures(const State& state, const ReferenceJet
     double margin = kDefaultGuardMargin) noexcept {
   int* const guard_activations = nullptr;
   const double s_theta = state[2];
-  const double p_m = parameters[2];
+  const double p_m = parameters[1];
   const double det_L = detail::cos(s_theta) / p_m;
   const double k_b_z_0 = gains[9];
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[10];
   const double r_z_d1 = reference(1, 1);
-  const double p_g = parameters[1];
+  const double p_g = parameters[0];
   const double k_a_z_0 = gains[7];
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
@@ -1495,7 +1495,7 @@ inline Singularities singularity_measures(const State& state, const ReferenceJet
       - k_a_z_1 * s_z_d1;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
-  const double p_I = parameters[0];
+  const double p_I = parameters[2];
   Singularities result;
   result[0] = det_L;
   result[1] = alpha_F_d0 * inv_det_L / (p_I * p_m * p_m);
@@ -1633,14 +1633,14 @@ inline Input rejecting_law(const State& state, const ReferenceJets& reference,
     return exact_law(state, reference, parameters, gains, margin, guard_activations);
   }
   const double s_theta = state[2];
-  const double p_m = parameters[2];
+  const double p_m = parameters[1];
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const double det_L = sin_cos_s_theta.cosine / p_m;
   const double k_b_z_0 = gains[9];
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[10];
   const double r_z_d1 = reference(1, 1);
-  const double p_g = parameters[1];
+  const double p_g = parameters[0];
   const double k_a_z_0 = gains[7];
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
@@ -1662,7 +1662,7 @@ inline Input rejecting_law(const State& state, const ReferenceJets& reference,
   const double d_z_d2 = disturbances[5];
   const double det_L_alpha_F_d2 = k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 - cse_0 * k_a_z_0
       - (det_L_alpha_F_d1 + d_z_d1) * k_a_z_1 - d_z_d2;
-  const double p_I = parameters[0];
+  const double p_I = parameters[2];
   const double k_b_x_0 = gains[4];
   const double r_x = reference(0, 0);
   const double k_b_x_1 = gains[5];
@@ -1704,9 +1704,9 @@ inline LanePlantParts plant_parts_lanes(const LaneState& state,
   const auto s_z_d1 = state[4];
   const auto s_theta_d1 = state[5];
   const auto s_theta = state[2];
-  const auto p_m = parameters[2];
-  const auto p_g = parameters[1];
-  const auto p_I = parameters[0];
+  const auto p_m = parameters[1];
+  const auto p_g = parameters[0];
+  const auto p_I = parameters[2];
   LanePlantParts result;
   result(0, 0) = s_x_d1;
   result(0, 1) = 0.0;
@@ -1737,14 +1737,14 @@ inline LaneInput exact_law_lanes(const LaneState& state, const ReferenceJets& re
     const Parameters& parameters, const Gains& gains, double margin = kDefaultGuardMargin,
     int* guard_activations = nullptr) noexcept {
   const auto s_theta = state[2];
-  const auto p_m = parameters[2];
+  const auto p_m = parameters[1];
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const auto det_L = sin_cos_s_theta.cosine / p_m;
   const auto k_b_z_0 = gains[9];
   const auto r_z = reference(1, 0);
   const auto k_b_z_1 = gains[10];
   const auto r_z_d1 = reference(1, 1);
-  const auto p_g = parameters[1];
+  const auto p_g = parameters[0];
   const auto k_a_z_0 = gains[7];
   const auto s_z = state[1];
   const auto k_a_z_1 = gains[8];
@@ -1763,7 +1763,7 @@ inline LaneInput exact_law_lanes(const LaneState& state, const ReferenceJets& re
   const auto r_z_d3 = reference(1, 3);
   const auto det_L_alpha_F_d2 = k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 - cse_0 * k_a_z_0
       - det_L_alpha_F_d1 * k_a_z_1;
-  const auto p_I = parameters[0];
+  const auto p_I = parameters[2];
   const auto k_b_x_0 = gains[4];
   const auto r_x = reference(0, 0);
   const auto k_b_x_1 = gains[5];

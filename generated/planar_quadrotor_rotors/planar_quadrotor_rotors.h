@@ -1064,7 +1064,7 @@ constexpr double kDefaultGuardMargin = detail::kDefaultGuardMargin;  // |divisor
 inline constexpr const char* kStateNames[] = {"x", "z", "theta", "x'", "z'", "theta'"};
 inline constexpr const char* kInputNames[] = {"f1", "f2"};
 inline constexpr const char* kOutputNames[] = {"x", "z"};
-inline constexpr const char* kParameterNames[] = {"J", "L", "g", "m"};
+inline constexpr const char* kParameterNames[] = {"g", "m", "L", "J"};
 inline constexpr const char* kGainNames[] = {"a_x_0", "a_x_1", "a_x_2", "a_x_3", "b_x_0", "b_x_1",
     "b_x_2", "a_z_0", "a_z_1", "b_z_0", "b_z_1"};
 inline constexpr const char* kSingularityNames[] = {"det_L", "det_Gamma", "det_P_inverse"};
@@ -1096,8 +1096,8 @@ inline constexpr const char* kModel = "planar_quadrotor_rotors";
 inline constexpr const char* kMethod = "modified HOFA (Sec. III, Assumption 2)";
 inline constexpr const char* kToolVersion = "0.1.0";
 // FNV-1a 64 of the spec's canonical text
-inline constexpr const char* kSpecDigest = "9bdf2ce0a4ccb1ff";
-inline constexpr double kDefaultParameters[] = {0.02, 0.25, 9.8, 1.5};  // the spec's values
+inline constexpr const char* kSpecDigest = "bea0f4a545b0d131";
+inline constexpr double kDefaultParameters[] = {9.8, 1.5, 0.25, 0.02};  // the spec's values
 inline constexpr double kDefaultGains[] = {1296.0, 864.0, 216.0, 24.0, 1296.0, 432.0, 36.0, 64.0,
     16.0, 64.0, 8.0};  // the spec's design
 inline constexpr double kOutputMap[] = {1.0, 0.0, 0.0, 1.0, 0.0, 0.0};  // y = C q, column-major
@@ -1123,12 +1123,12 @@ inline State plant(const State& state, const Input& input, const Parameters& par
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const double cse_0 = sin_cos_s_theta.sine;
   const double u_f1 = input[0];
-  const double p_m = parameters[3];
+  const double p_m = parameters[1];
   const double u_f2 = input[1];
-  const double p_g = parameters[2];
+  const double p_g = parameters[0];
   const double cse_1 = sin_cos_s_theta.cosine;
-  const double p_L = parameters[1];
-  const double p_J = parameters[0];
+  const double p_L = parameters[2];
+  const double p_J = parameters[3];
   State result;
   result[0] = s_x_d1;
   result[1] = s_z_d1;
@@ -1146,13 +1146,13 @@ inline PlantParts plant_parts(const State& state, const Parameters& parameters) 
   const double s_z_d1 = state[4];
   const double s_theta_d1 = state[5];
   const double s_theta = state[2];
-  const double p_m = parameters[3];
+  const double p_m = parameters[1];
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const double cse_0 = sin_cos_s_theta.sine / p_m;
-  const double p_g = parameters[2];
+  const double p_g = parameters[0];
   const double cse_1 = sin_cos_s_theta.cosine / p_m;
-  const double p_L = parameters[1];
-  const double p_J = parameters[0];
+  const double p_L = parameters[2];
+  const double p_J = parameters[3];
   PlantParts result;
   result(0, 0) = s_x_d1;
   result(0, 1) = 0.0;
@@ -1187,7 +1187,7 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference,
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[10];
   const double r_z_d1 = reference(1, 1);
-  const double p_g = parameters[2];
+  const double p_g = parameters[0];
   const double k_a_z_0 = gains[7];
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
@@ -1211,15 +1211,15 @@ inline Input exact_law(const State& state, const ReferenceJets& reference,
   const double s_theta = state[2];
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const double det_L = sin_cos_s_theta.cosine;
-  const double p_L = parameters[1];
-  const double p_J = parameters[0];
-  const double p_m = parameters[3];
+  const double p_L = parameters[2];
+  const double p_J = parameters[3];
+  const double p_m = parameters[1];
   const double det_P_inverse = 2.0 * p_L / (p_J * p_m);
   const double k_b_z_0 = gains[9];
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[10];
   const double r_z_d1 = reference(1, 1);
-  const double p_g = parameters[2];
+  const double p_g = parameters[0];
   const double k_a_z_0 = gains[7];
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
@@ -1348,7 +1348,7 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[10];
   const double r_z_d1 = reference(1, 1);
-  const double p_g = parameters[2];
+  const double p_g = parameters[0];
   const double k_a_z_0 = gains[7];
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
@@ -1382,9 +1382,9 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
 // operations: 9
 inline InputMap input_map_at(const Parameters& parameters, double margin = kDefaultGuardMargin,
     int* guard_activations = nullptr) noexcept {
-  const double p_L = parameters[1];
-  const double p_J = parameters[0];
-  const double p_m = parameters[3];
+  const double p_L = parameters[2];
+  const double p_J = parameters[3];
+  const double p_m = parameters[1];
   const double det_P_inverse = 2.0 * p_L / (p_J * p_m);
   const double inv_det_P_inverse = 1.0 / detail::guard(det_P_inverse, margin, guard_activations);
   const double cse_0 = p_L * inv_det_P_inverse / p_J;
@@ -1441,7 +1441,7 @@ inline OutputJets output_jets(const State& state, const ReferenceJets& reference
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[10];
   const double r_z_d1 = reference(1, 1);
-  const double p_g = parameters[2];
+  const double p_g = parameters[0];
   const double k_a_z_0 = gains[7];
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
@@ -1484,7 +1484,7 @@ inline Singularities singularity_measures(const State& state, const ReferenceJet
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[10];
   const double r_z_d1 = reference(1, 1);
-  const double p_g = parameters[2];
+  const double p_g = parameters[0];
   const double k_a_z_0 = gains[7];
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
@@ -1493,9 +1493,9 @@ inline Singularities singularity_measures(const State& state, const ReferenceJet
       - k_a_z_1 * s_z_d1;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_uz1_d0 = det_L_alpha_uz1_d0 * inv_det_L;
-  const double p_L = parameters[1];
-  const double p_J = parameters[0];
-  const double p_m = parameters[3];
+  const double p_L = parameters[2];
+  const double p_J = parameters[3];
+  const double p_m = parameters[1];
   Singularities result;
   result[0] = det_L;
   result[1] = inv_det_L * alpha_uz1_d0;
@@ -1531,13 +1531,13 @@ inline LanePlantParts plant_parts_lanes(const LaneState& state,
   const auto s_z_d1 = state[4];
   const auto s_theta_d1 = state[5];
   const auto s_theta = state[2];
-  const auto p_m = parameters[3];
+  const auto p_m = parameters[1];
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const auto cse_0 = sin_cos_s_theta.sine / p_m;
-  const auto p_g = parameters[2];
+  const auto p_g = parameters[0];
   const auto cse_1 = sin_cos_s_theta.cosine / p_m;
-  const auto p_L = parameters[1];
-  const auto p_J = parameters[0];
+  const auto p_L = parameters[2];
+  const auto p_J = parameters[3];
   LanePlantParts result;
   result(0, 0) = s_x_d1;
   result(0, 1) = 0.0;
@@ -1569,15 +1569,15 @@ inline LaneInput exact_law_lanes(const LaneState& state, const ReferenceJets& re
   const auto s_theta = state[2];
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const auto det_L = sin_cos_s_theta.cosine;
-  const auto p_L = parameters[1];
-  const auto p_J = parameters[0];
-  const auto p_m = parameters[3];
+  const auto p_L = parameters[2];
+  const auto p_J = parameters[3];
+  const auto p_m = parameters[1];
   const auto det_P_inverse = 2.0 * p_L / (p_J * p_m);
   const auto k_b_z_0 = gains[9];
   const auto r_z = reference(1, 0);
   const auto k_b_z_1 = gains[10];
   const auto r_z_d1 = reference(1, 1);
-  const auto p_g = parameters[2];
+  const auto p_g = parameters[0];
   const auto k_a_z_0 = gains[7];
   const auto s_z = state[1];
   const auto k_a_z_1 = gains[8];

@@ -1068,7 +1068,7 @@ inline constexpr const char* kStateNames[] = {"x", "y", "z", "phi", "theta", "ps
     "z'", "phi'", "theta'", "psi'"};
 inline constexpr const char* kInputNames[] = {"F", "tau_phi", "tau_theta", "tau_psi"};
 inline constexpr const char* kOutputNames[] = {"x", "y", "z", "psi"};
-inline constexpr const char* kParameterNames[] = {"Ix", "Iy", "Iz", "g", "kx", "ky", "kz", "m"};
+inline constexpr const char* kParameterNames[] = {"m", "g", "kx", "ky", "kz", "Ix", "Iy", "Iz"};
 inline constexpr const char* kGainNames[] = {"a_x_0", "a_x_1", "a_x_2", "a_x_3", "b_x_0", "b_x_1",
     "b_x_2", "b_x_3", "b_x_4", "a_y_0", "a_y_1", "a_y_2", "a_y_3", "b_y_0", "b_y_1", "b_y_2",
     "b_y_3", "b_y_4", "a_z_0", "a_z_1", "b_z_0", "b_z_1", "b_z_2", "a_psi_0", "a_psi_1", "b_psi_0",
@@ -1108,9 +1108,9 @@ inline constexpr const char* kModel = "quadrotor_6dof";
 inline constexpr const char* kMethod = "modified HOFA (Sec. III, Assumption 2)";
 inline constexpr const char* kToolVersion = "0.1.0";
 // FNV-1a 64 of the spec's canonical text
-inline constexpr const char* kSpecDigest = "9c0298c265ba024c";
-inline constexpr double kDefaultParameters[] = {0.0213, 0.0213, 0.0412, 9.81, 0.1, 0.1, 0.15,
-    1.2};  // the spec's values
+inline constexpr const char* kSpecDigest = "31ce5dd61ca52d42";
+inline constexpr double kDefaultParameters[] = {1.2, 9.81, 0.1, 0.1, 0.15, 0.0213, 0.0213,
+    0.0412};  // the spec's values
 inline constexpr double kDefaultGains[] = {81.0, 108.0, 54.0, 12.0, 81.0, 108.0, 54.0, 12.0, 1.0,
     81.0, 108.0, 54.0, 12.0, 81.0, 108.0, 54.0, 12.0, 1.0, 16.0, 8.0, 16.0, 8.0, 1.0, 16.0, 8.0,
     16.0, 8.0, 1.0};  // the spec's design
@@ -1138,8 +1138,8 @@ inline State plant(const State& state, const Input& input, const Parameters& par
   const double s_phi_d1 = state[9];
   const double s_theta_d1 = state[10];
   const double s_psi_d1 = state[11];
-  const double p_kx = parameters[4];
-  const double p_m = parameters[7];
+  const double p_kx = parameters[2];
+  const double p_m = parameters[0];
   const double s_phi = state[3];
   const auto sin_cos_s_phi = detail::sin_cos(s_phi);
   const double cse_0 = sin_cos_s_phi.cosine;
@@ -1152,12 +1152,12 @@ inline State plant(const State& state, const Input& input, const Parameters& par
   const double u_F = input[0];
   const double cse_3 = sin_cos_s_phi.sine;
   const double cse_4 = sin_cos_s_psi.sine;
-  const double p_ky = parameters[5];
-  const double p_kz = parameters[6];
-  const double p_g = parameters[3];
-  const double p_Iz = parameters[2];
-  const double p_Ix = parameters[0];
-  const double p_Iy = parameters[1];
+  const double p_ky = parameters[3];
+  const double p_kz = parameters[4];
+  const double p_g = parameters[1];
+  const double p_Iz = parameters[7];
+  const double p_Ix = parameters[5];
+  const double p_Iy = parameters[6];
   const double u_tau_phi = input[1];
   const double u_tau_theta = input[2];
   const double u_tau_psi = input[3];
@@ -1189,8 +1189,8 @@ inline PlantParts plant_parts(const State& state, const Parameters& parameters) 
   const double s_phi_d1 = state[9];
   const double s_theta_d1 = state[10];
   const double s_psi_d1 = state[11];
-  const double p_kx = parameters[4];
-  const double p_m = parameters[7];
+  const double p_kx = parameters[2];
+  const double p_m = parameters[0];
   const double s_phi = state[3];
   const auto sin_cos_s_phi = detail::sin_cos(s_phi);
   const double cse_0 = sin_cos_s_phi.cosine;
@@ -1202,12 +1202,12 @@ inline PlantParts plant_parts(const State& state, const Parameters& parameters) 
   const double cse_2 = sin_cos_s_theta.sine;
   const double cse_3 = sin_cos_s_phi.sine;
   const double cse_4 = sin_cos_s_psi.sine;
-  const double p_ky = parameters[5];
-  const double p_kz = parameters[6];
-  const double p_g = parameters[3];
-  const double p_Iz = parameters[2];
-  const double p_Ix = parameters[0];
-  const double p_Iy = parameters[1];
+  const double p_ky = parameters[3];
+  const double p_kz = parameters[4];
+  const double p_g = parameters[1];
+  const double p_Iz = parameters[7];
+  const double p_Ix = parameters[5];
+  const double p_Iy = parameters[6];
   const double cse_5 = 1.0 / p_Ix;
   const double cse_6 = 1.0 / p_Iy;
   const double cse_7 = 1.0 / p_Iz;
@@ -1283,13 +1283,13 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference,
     int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
-  const double p_Iz = parameters[2];
-  const double p_m = parameters[7];
+  const double p_Iz = parameters[7];
+  const double p_m = parameters[0];
   const double det_L = detail::cos(s_phi) * detail::cos(s_theta) / (p_Iz * p_m);
   const double k_a_z_0 = gains[18];
   const double s_z = state[2];
   const double k_a_z_1 = gains[19];
-  const double p_kz = parameters[6];
+  const double p_kz = parameters[4];
   const double s_z_d1 = state[8];
   const double k_b_z_0 = gains[20];
   const double r_z = reference(2, 0);
@@ -1297,7 +1297,7 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference,
   const double r_z_d1 = reference(2, 1);
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
-  const double p_g = parameters[3];
+  const double p_g = parameters[1];
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double k_b_psi_0 = gains[25];
   const double r_psi = reference(3, 0);
@@ -1305,8 +1305,8 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference,
   const double r_psi_d1 = reference(3, 1);
   const double k_b_psi_2 = gains[27];
   const double r_psi_d2 = reference(3, 2);
-  const double p_Iy = parameters[1];
-  const double p_Ix = parameters[0];
+  const double p_Iy = parameters[6];
+  const double p_Ix = parameters[5];
   const double s_phi_d1 = state[9];
   const double s_theta_d1 = state[10];
   const double k_a_psi_0 = gains[23];
@@ -1333,15 +1333,15 @@ inline Input exact_law(const State& state, const ReferenceJets& reference,
     int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
-  const double p_Iz = parameters[2];
-  const double p_m = parameters[7];
+  const double p_Iz = parameters[7];
+  const double p_m = parameters[0];
   const auto sin_cos_s_phi = detail::sin_cos(s_phi);
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const double det_L = sin_cos_s_phi.cosine * sin_cos_s_theta.cosine / (p_Iz * p_m);
   const double k_a_z_0 = gains[18];
   const double s_z = state[2];
   const double k_a_z_1 = gains[19];
-  const double p_kz = parameters[6];
+  const double p_kz = parameters[4];
   const double cse_0 = -k_a_z_1 + p_kz / p_m;
   const double s_z_d1 = state[8];
   const double k_b_z_0 = gains[20];
@@ -1350,7 +1350,7 @@ inline Input exact_law(const State& state, const ReferenceJets& reference,
   const double r_z_d1 = reference(2, 1);
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
-  const double p_g = parameters[3];
+  const double p_g = parameters[1];
   const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + cse_0 * s_z_d1 + k_b_z_0 * r_z
       + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
@@ -1373,10 +1373,10 @@ inline Input exact_law(const State& state, const ReferenceJets& reference,
       + (-cse_4 * alpha_F_d0 * s_theta_d1 + cse_2 * alpha_F_d1) * cse_1) * cse_0 / p_m
       + k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 + k_b_z_2 * r_z_d4) / p_Iz
       - cse_3 * (cse_0 * p_kz / p_m + k_a_z_0) / p_Iz;
-  const double p_Iy = parameters[1];
+  const double p_Iy = parameters[6];
   const double cse_7 = -p_Iz + p_Iy;
   const double s_psi_d1 = state[11];
-  const double p_Ix = parameters[0];
+  const double p_Ix = parameters[5];
   const double cse_8 = -p_Iz + p_Ix;
   const double alpha_F_d2_free = cse_6
       * (2.0 * cse_6 * alpha_F_d0 / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L * inv_det_L
@@ -1413,7 +1413,7 @@ inline Input exact_law(const State& state, const ReferenceJets& reference,
   const double k_a_x_3 = gains[3];
   const double cse_14 = -s_phi_d1 + cse_4 * s_psi_d1;
   const double cse_15 = -s_psi_d1 + cse_4 * s_phi_d1;
-  const double p_kx = parameters[4];
+  const double p_kx = parameters[2];
   const double s_x_d1 = state[6];
   const double k_a_x_0 = gains[0];
   const double s_x = state[0];
@@ -1431,7 +1431,7 @@ inline Input exact_law(const State& state, const ReferenceJets& reference,
   const double k_b_x_4 = gains[8];
   const double r_x_d4 = reference(0, 4);
   const double k_a_y_2 = gains[11];
-  const double p_ky = parameters[5];
+  const double p_ky = parameters[3];
   const double s_y_d1 = state[7];
   const double k_a_y_3 = gains[12];
   const double cse_17 = -cse_10 * cse_5 + cse_1 * cse_11 * cse_4;
@@ -1545,12 +1545,12 @@ inline Z1 psi(const State& state, const Uz1Jets& uz1_jets, const Parameters& par
   const double cse_11 = (-cse_10 + (-s_phi_d1 + 2.0 * cse_1 * s_psi_d1) * s_phi_d1) * uz1_F
       + uz1_F_d2;
   const double cse_12 = sin_cos_s_phi.sine;
-  const double p_m = parameters[7];
+  const double p_m = parameters[0];
   const double cse_13 = cse_7 * cse_3 * cse_1 + cse_12 * cse_6;
-  const double p_kx = parameters[4];
+  const double p_kx = parameters[2];
   const double s_x_d1 = state[6];
   const double cse_14 = -cse_3 * cse_12 + cse_7 * cse_6 * cse_1;
-  const double p_ky = parameters[5];
+  const double p_ky = parameters[3];
   const double s_y_d1 = state[7];
   Z1 result;
   result[0] = ((-cse_2 * cse_3 - 2.0 * cse_5 * cse_6) * cse_7
@@ -1582,7 +1582,7 @@ inline Zeta zeta(const State& state, const Uz1Jets& uz1_jets,
   const double cse_3 = sin_cos_s_phi.cosine;
   const double cse_4 = sin_cos_s_psi.sine;
   const double uz1_F = uz1_jets(0, 0);
-  const double p_m = parameters[7];
+  const double p_m = parameters[0];
   const double cse_5 = sin_cos_s_theta.cosine;
   Zeta result;
   result(0, 0) = 0.0;
@@ -1615,10 +1615,10 @@ inline Uz2 paper_law(const State& state, const Uz1Jets& uz1_jets, const Referenc
   const double cse_3 = sin_cos_s_phi.cosine;
   const double cse_4 = sin_cos_s_psi.sine;
   const double uz1_F = uz1_jets(0, 0);
-  const double p_Ix = parameters[0];
-  const double p_m = parameters[7];
+  const double p_Ix = parameters[5];
+  const double p_m = parameters[0];
   const double cse_5 = sin_cos_s_theta.cosine;
-  const double p_Iy = parameters[1];
+  const double p_Iy = parameters[6];
   const double cse_6 = cse_3 * cse_0 * cse_2 + cse_1 * cse_4;
   const double uz1_F_d1 = uz1_jets(0, 1);
   const double s_theta_d1 = state[10];
@@ -1627,7 +1627,7 @@ inline Uz2 paper_law(const State& state, const Uz1Jets& uz1_jets, const Referenc
   const double s_psi_d1 = state[11];
   const double cse_7 = -s_phi_d1 + cse_2 * s_psi_d1;
   const double cse_8 = -s_psi_d1 + cse_2 * s_phi_d1;
-  const double p_kx = parameters[4];
+  const double p_kx = parameters[2];
   const double s_x_d1 = state[6];
   const double k_a_x_0 = gains[0];
   const double s_x = state[0];
@@ -1636,7 +1636,7 @@ inline Uz2 paper_law(const State& state, const Uz1Jets& uz1_jets, const Referenc
   const double cse_9 = s_psi_d1 * s_psi_d1;
   const double k_a_x_2 = gains[2];
   const double uz1_tau_psi = uz1_jets(1, 0);
-  const double p_Iz = parameters[2];
+  const double p_Iz = parameters[7];
   const double cse_10 = -p_Iy + p_Ix;
   const double cse_11 = -p_Iz + p_Iy;
   const double k_b_x_0 = gains[4];
@@ -1650,7 +1650,7 @@ inline Uz2 paper_law(const State& state, const Uz1Jets& uz1_jets, const Referenc
   const double k_b_x_4 = gains[8];
   const double r_x_d4 = reference(0, 4);
   const double k_a_y_2 = gains[11];
-  const double p_ky = parameters[5];
+  const double p_ky = parameters[3];
   const double s_y_d1 = state[7];
   const double k_a_y_3 = gains[12];
   const double cse_12 = -cse_0 * cse_1 + cse_3 * cse_4 * cse_2;
@@ -1734,15 +1734,15 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
     double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
-  const double p_Iz = parameters[2];
-  const double p_m = parameters[7];
+  const double p_Iz = parameters[7];
+  const double p_m = parameters[0];
   const auto sin_cos_s_phi = detail::sin_cos(s_phi);
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const double det_L = sin_cos_s_phi.cosine * sin_cos_s_theta.cosine / (p_Iz * p_m);
   const double k_a_z_0 = gains[18];
   const double s_z = state[2];
   const double k_a_z_1 = gains[19];
-  const double p_kz = parameters[6];
+  const double p_kz = parameters[4];
   const double cse_0 = -k_a_z_1 + p_kz / p_m;
   const double s_z_d1 = state[8];
   const double k_b_z_0 = gains[20];
@@ -1751,7 +1751,7 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double r_z_d1 = reference(2, 1);
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
-  const double p_g = parameters[3];
+  const double p_g = parameters[1];
   const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + cse_0 * s_z_d1 + k_b_z_0 * r_z
       + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
@@ -1780,8 +1780,8 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double r_psi_d1 = reference(3, 1);
   const double k_b_psi_2 = gains[27];
   const double r_psi_d2 = reference(3, 2);
-  const double p_Iy = parameters[1];
-  const double p_Ix = parameters[0];
+  const double p_Iy = parameters[6];
+  const double p_Ix = parameters[5];
   const double k_a_psi_0 = gains[23];
   const double s_psi = state[5];
   const double k_a_psi_1 = gains[24];
@@ -1875,15 +1875,15 @@ inline OutputJets output_jets(const State& state, const ReferenceJets& reference
     int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
-  const double p_Iz = parameters[2];
-  const double p_m = parameters[7];
+  const double p_Iz = parameters[7];
+  const double p_m = parameters[0];
   const auto sin_cos_s_phi = detail::sin_cos(s_phi);
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const double det_L = sin_cos_s_phi.cosine * sin_cos_s_theta.cosine / (p_Iz * p_m);
   const double k_a_z_0 = gains[18];
   const double s_z = state[2];
   const double k_a_z_1 = gains[19];
-  const double p_kz = parameters[6];
+  const double p_kz = parameters[4];
   const double cse_0 = -k_a_z_1 + p_kz / p_m;
   const double s_z_d1 = state[8];
   const double k_b_z_0 = gains[20];
@@ -1892,7 +1892,7 @@ inline OutputJets output_jets(const State& state, const ReferenceJets& reference
   const double r_z_d1 = reference(2, 1);
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
-  const double p_g = parameters[3];
+  const double p_g = parameters[1];
   const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + cse_0 * s_z_d1 + k_b_z_0 * r_z
       + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
@@ -1911,7 +1911,7 @@ inline OutputJets output_jets(const State& state, const ReferenceJets& reference
       * det_L_alpha_F_d0 * inv_det_L / (p_Iz * p_m) + det_L_alpha_F_d1) * inv_det_L;
   const double s_x = state[0];
   const double s_x_d1 = state[6];
-  const double p_kx = parameters[4];
+  const double p_kx = parameters[2];
   const double s_psi = state[5];
   const auto sin_cos_s_psi = detail::sin_cos(s_psi);
   const double cse_5 = sin_cos_s_psi.cosine;
@@ -1922,7 +1922,7 @@ inline OutputJets output_jets(const State& state, const ReferenceJets& reference
   const double s_psi_d1 = state[11];
   const double s_y = state[1];
   const double s_y_d1 = state[7];
-  const double p_ky = parameters[5];
+  const double p_ky = parameters[3];
   const double cse_10 = -p_ky * s_y_d1 / p_m + cse_9 * alpha_F_d0 / p_m;
   OutputJets result;
   result[0] = s_x;
@@ -1957,15 +1957,15 @@ inline Singularities singularity_measures(const State& state, const ReferenceJet
   int* const guard_activations = nullptr;
   const double s_phi = state[3];
   const double s_theta = state[4];
-  const double p_Iz = parameters[2];
-  const double p_m = parameters[7];
+  const double p_Iz = parameters[7];
+  const double p_m = parameters[0];
   const auto sin_cos_s_phi = detail::sin_cos(s_phi);
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const double det_L = sin_cos_s_phi.cosine * sin_cos_s_theta.cosine / (p_Iz * p_m);
   const double k_a_z_0 = gains[18];
   const double s_z = state[2];
   const double k_a_z_1 = gains[19];
-  const double p_kz = parameters[6];
+  const double p_kz = parameters[4];
   const double s_z_d1 = state[8];
   const double k_b_z_0 = gains[20];
   const double r_z = reference(2, 0);
@@ -1973,19 +1973,19 @@ inline Singularities singularity_measures(const State& state, const ReferenceJet
   const double r_z_d1 = reference(2, 1);
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
-  const double p_g = parameters[3];
+  const double p_g = parameters[1];
   const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z + (-k_a_z_1 + p_kz / p_m) * s_z_d1 + k_b_z_0 * r_z
       + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_F_d0 = det_L_alpha_F_d0 * inv_det_L;
   const double cse_0 = sin_cos_s_theta.cosine;
   const double cse_1 = sin_cos_s_phi.sine;
-  const double p_Ix = parameters[0];
+  const double p_Ix = parameters[5];
   const double alpha_F_d2_per_tau_phi = cse_0 * cse_1 * alpha_F_d0 * inv_det_L
       / (p_Ix * p_Iz * p_m);
   const double cse_2 = sin_cos_s_phi.cosine;
   const double cse_3 = sin_cos_s_theta.sine;
-  const double p_Iy = parameters[1];
+  const double p_Iy = parameters[6];
   const double alpha_F_d2_per_tau_theta = cse_2 * cse_3 * alpha_F_d0 * inv_det_L
       / (p_Iy * p_Iz * p_m);
   const double cse_4 = cse_0 * alpha_F_d0 / p_Iy + cse_3 * alpha_F_d2_per_tau_theta;
@@ -2155,8 +2155,8 @@ inline Input rejecting_law(const State& state, const ReferenceJets& reference,
   }
   const double s_phi = state[3];
   const double s_theta = state[4];
-  const double p_Iz = parameters[2];
-  const double p_m = parameters[7];
+  const double p_Iz = parameters[7];
+  const double p_m = parameters[0];
   const auto sin_cos_s_phi = detail::sin_cos(s_phi);
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const double det_L = sin_cos_s_phi.cosine * sin_cos_s_theta.cosine / (p_Iz * p_m);
@@ -2164,7 +2164,7 @@ inline Input rejecting_law(const State& state, const ReferenceJets& reference,
   const double s_z = state[2];
   const double d_z = disturbances[2];
   const double k_a_z_1 = gains[19];
-  const double p_kz = parameters[6];
+  const double p_kz = parameters[4];
   const double cse_0 = -k_a_z_1 + p_kz / p_m;
   const double s_z_d1 = state[8];
   const double k_b_z_0 = gains[20];
@@ -2173,7 +2173,7 @@ inline Input rejecting_law(const State& state, const ReferenceJets& reference,
   const double r_z_d1 = reference(2, 1);
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
-  const double p_g = parameters[3];
+  const double p_g = parameters[1];
   const double det_L_alpha_F_d0 = (-k_a_z_0 * s_z - d_z + cse_0 * s_z_d1 + k_b_z_0 * r_z
       + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
@@ -2196,10 +2196,10 @@ inline Input rejecting_law(const State& state, const ReferenceJets& reference,
       + (-cse_4 * alpha_F_d0 * s_theta_d1 + cse_2 * alpha_F_d1) * cse_1) * cse_0 / p_m
       + k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 + k_b_z_2 * r_z_d4) / p_Iz
       - cse_3 * (cse_0 * p_kz / p_m + k_a_z_0) / p_Iz;
-  const double p_Iy = parameters[1];
+  const double p_Iy = parameters[6];
   const double cse_7 = -p_Iz + p_Iy;
   const double s_psi_d1 = state[11];
-  const double p_Ix = parameters[0];
+  const double p_Ix = parameters[5];
   const double d_phi = disturbances[3];
   const double d_theta = disturbances[4];
   const double alpha_F_d2_free = cse_6
@@ -2240,7 +2240,7 @@ inline Input rejecting_law(const State& state, const ReferenceJets& reference,
   const double cse_14 = -s_psi_d1 + cse_4 * s_phi_d1;
   const double s_x_d1 = state[6];
   const double d_x = disturbances[0];
-  const double p_kx = parameters[4];
+  const double p_kx = parameters[2];
   const double k_a_x_0 = gains[0];
   const double s_x = state[0];
   const double k_a_x_1 = gains[1];
@@ -2260,7 +2260,7 @@ inline Input rejecting_law(const State& state, const ReferenceJets& reference,
   const double s_y_d1 = state[7];
   const double k_a_y_3 = gains[12];
   const double d_y = disturbances[1];
-  const double p_ky = parameters[5];
+  const double p_ky = parameters[3];
   const double cse_16 = -cse_9 * cse_5 + cse_1 * cse_10 * cse_4;
   const double k_a_y_0 = gains[9];
   const double s_y = state[1];
@@ -2355,8 +2355,8 @@ inline LanePlantParts plant_parts_lanes(const LaneState& state,
   const auto s_phi_d1 = state[9];
   const auto s_theta_d1 = state[10];
   const auto s_psi_d1 = state[11];
-  const auto p_kx = parameters[4];
-  const auto p_m = parameters[7];
+  const auto p_kx = parameters[2];
+  const auto p_m = parameters[0];
   const auto s_phi = state[3];
   const auto sin_cos_s_phi = detail::sin_cos(s_phi);
   const auto cse_0 = sin_cos_s_phi.cosine;
@@ -2368,12 +2368,12 @@ inline LanePlantParts plant_parts_lanes(const LaneState& state,
   const auto cse_2 = sin_cos_s_theta.sine;
   const auto cse_3 = sin_cos_s_phi.sine;
   const auto cse_4 = sin_cos_s_psi.sine;
-  const auto p_ky = parameters[5];
-  const auto p_kz = parameters[6];
-  const auto p_g = parameters[3];
-  const auto p_Iz = parameters[2];
-  const auto p_Ix = parameters[0];
-  const auto p_Iy = parameters[1];
+  const auto p_ky = parameters[3];
+  const auto p_kz = parameters[4];
+  const auto p_g = parameters[1];
+  const auto p_Iz = parameters[7];
+  const auto p_Ix = parameters[5];
+  const auto p_Iy = parameters[6];
   const auto cse_5 = 1.0 / p_Ix;
   const auto cse_6 = 1.0 / p_Iy;
   const auto cse_7 = 1.0 / p_Iz;
@@ -2449,15 +2449,15 @@ inline LaneInput exact_law_lanes(const LaneState& state, const ReferenceJets& re
     int* guard_activations = nullptr) noexcept {
   const auto s_phi = state[3];
   const auto s_theta = state[4];
-  const auto p_Iz = parameters[2];
-  const auto p_m = parameters[7];
+  const auto p_Iz = parameters[7];
+  const auto p_m = parameters[0];
   const auto sin_cos_s_phi = detail::sin_cos(s_phi);
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const auto det_L = sin_cos_s_phi.cosine * sin_cos_s_theta.cosine / (p_Iz * p_m);
   const auto k_a_z_0 = gains[18];
   const auto s_z = state[2];
   const auto k_a_z_1 = gains[19];
-  const auto p_kz = parameters[6];
+  const auto p_kz = parameters[4];
   const auto cse_0 = -k_a_z_1 + p_kz / p_m;
   const auto s_z_d1 = state[8];
   const auto k_b_z_0 = gains[20];
@@ -2466,7 +2466,7 @@ inline LaneInput exact_law_lanes(const LaneState& state, const ReferenceJets& re
   const auto r_z_d1 = reference(2, 1);
   const auto k_b_z_2 = gains[22];
   const auto r_z_d2 = reference(2, 2);
-  const auto p_g = parameters[3];
+  const auto p_g = parameters[1];
   const auto det_L_alpha_F_d0 = (-k_a_z_0 * s_z + cse_0 * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1
       + k_b_z_2 * r_z_d2 + p_g) / p_Iz;
   const auto inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
@@ -2489,10 +2489,10 @@ inline LaneInput exact_law_lanes(const LaneState& state, const ReferenceJets& re
       + (-cse_4 * alpha_F_d0 * s_theta_d1 + cse_2 * alpha_F_d1) * cse_1) * cse_0 / p_m
       + k_b_z_0 * r_z_d2 + k_b_z_1 * r_z_d3 + k_b_z_2 * r_z_d4) / p_Iz
       - cse_3 * (cse_0 * p_kz / p_m + k_a_z_0) / p_Iz;
-  const auto p_Iy = parameters[1];
+  const auto p_Iy = parameters[6];
   const auto cse_7 = -p_Iz + p_Iy;
   const auto s_psi_d1 = state[11];
-  const auto p_Ix = parameters[0];
+  const auto p_Ix = parameters[5];
   const auto cse_8 = -p_Iz + p_Ix;
   const auto alpha_F_d2_free = cse_6 * (2.0 * cse_6 * alpha_F_d0 / (p_Iz * p_m) + det_L_alpha_F_d1)
       * inv_det_L * inv_det_L / (p_Iz * p_m)
@@ -2527,7 +2527,7 @@ inline LaneInput exact_law_lanes(const LaneState& state, const ReferenceJets& re
   const auto k_a_x_3 = gains[3];
   const auto cse_14 = -s_phi_d1 + cse_4 * s_psi_d1;
   const auto cse_15 = -s_psi_d1 + cse_4 * s_phi_d1;
-  const auto p_kx = parameters[4];
+  const auto p_kx = parameters[2];
   const auto s_x_d1 = state[6];
   const auto k_a_x_0 = gains[0];
   const auto s_x = state[0];
@@ -2545,7 +2545,7 @@ inline LaneInput exact_law_lanes(const LaneState& state, const ReferenceJets& re
   const auto k_b_x_4 = gains[8];
   const auto r_x_d4 = reference(0, 4);
   const auto k_a_y_2 = gains[11];
-  const auto p_ky = parameters[5];
+  const auto p_ky = parameters[3];
   const auto s_y_d1 = state[7];
   const auto k_a_y_3 = gains[12];
   const auto cse_17 = -cse_10 * cse_5 + cse_1 * cse_11 * cse_4;

@@ -1065,7 +1065,7 @@ inline constexpr const char* kStateNames[] = {"x", "y", "z", "phi", "theta", "ps
     "z'", "phi'", "theta'", "psi'"};
 inline constexpr const char* kInputNames[] = {"F", "nu_phi", "nu_theta", "nu_psi"};
 inline constexpr const char* kOutputNames[] = {"x", "y", "z", "psi"};
-inline constexpr const char* kParameterNames[] = {"g", "k", "m"};
+inline constexpr const char* kParameterNames[] = {"m", "g", "k"};
 inline constexpr const char* kGainNames[] = {"a_x_0", "a_x_1", "a_x_2", "a_x_3", "b_x_0", "b_x_1",
     "b_x_2", "b_x_3", "b_x_4", "a_y_0", "a_y_1", "a_y_2", "a_y_3", "b_y_0", "b_y_1", "b_y_2",
     "b_y_3", "b_y_4", "a_z_0", "a_z_1", "b_z_0", "b_z_1", "b_z_2", "a_psi_0", "a_psi_1", "b_psi_0",
@@ -1099,8 +1099,8 @@ inline constexpr const char* kModel = "quadrotor_6dof_rigid";
 inline constexpr const char* kMethod = "modified HOFA (Sec. III, Assumption 2)";
 inline constexpr const char* kToolVersion = "0.1.0";
 // FNV-1a 64 of the spec's canonical text
-inline constexpr const char* kSpecDigest = "82e4846b0be7ebc3";
-inline constexpr double kDefaultParameters[] = {9.81, 0.1, 1.2};  // the spec's values
+inline constexpr const char* kSpecDigest = "ae34889cfb1c81ff";
+inline constexpr double kDefaultParameters[] = {1.2, 9.81, 0.1};  // the spec's values
 inline constexpr double kDefaultGains[] = {81.0, 108.0, 54.0, 12.0, 81.0, 108.0, 54.0, 12.0, 1.0,
     81.0, 108.0, 54.0, 12.0, 81.0, 108.0, 54.0, 12.0, 1.0, 16.0, 8.0, 16.0, 8.0, 1.0, 16.0, 8.0,
     16.0, 8.0, 1.0};  // the spec's design
@@ -1128,8 +1128,8 @@ inline State plant(const State& state, const Input& input, const Parameters& par
   const double s_phi_d1 = state[9];
   const double s_theta_d1 = state[10];
   const double s_psi_d1 = state[11];
-  const double p_k = parameters[1];
-  const double p_m = parameters[2];
+  const double p_k = parameters[2];
+  const double p_m = parameters[0];
   const double s_phi = state[3];
   const auto sin_cos_s_phi = detail::sin_cos(s_phi);
   const double cse_0 = sin_cos_s_phi.cosine;
@@ -1142,7 +1142,7 @@ inline State plant(const State& state, const Input& input, const Parameters& par
   const double u_F = input[0];
   const double cse_3 = sin_cos_s_phi.sine;
   const double cse_4 = sin_cos_s_psi.sine;
-  const double p_g = parameters[0];
+  const double p_g = parameters[1];
   const double u_nu_phi = input[1];
   const double u_nu_theta = input[2];
   const double u_nu_psi = input[3];
@@ -1171,8 +1171,8 @@ inline PlantParts plant_parts(const State& state, const Parameters& parameters) 
   const double s_phi_d1 = state[9];
   const double s_theta_d1 = state[10];
   const double s_psi_d1 = state[11];
-  const double p_k = parameters[1];
-  const double p_m = parameters[2];
+  const double p_k = parameters[2];
+  const double p_m = parameters[0];
   const double s_phi = state[3];
   const auto sin_cos_s_phi = detail::sin_cos(s_phi);
   const double cse_0 = sin_cos_s_phi.cosine;
@@ -1184,7 +1184,7 @@ inline PlantParts plant_parts(const State& state, const Parameters& parameters) 
   const double cse_2 = sin_cos_s_theta.sine;
   const double cse_3 = sin_cos_s_phi.sine;
   const double cse_4 = sin_cos_s_psi.sine;
-  const double p_g = parameters[0];
+  const double p_g = parameters[1];
   PlantParts result;
   result(0, 0) = s_x_d1;
   result(0, 1) = 0.0;
@@ -1257,12 +1257,12 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference,
     int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
-  const double p_m = parameters[2];
+  const double p_m = parameters[0];
   const double det_L = detail::cos(s_phi) * detail::cos(s_theta) / p_m;
   const double k_a_z_0 = gains[18];
   const double s_z = state[2];
   const double k_a_z_1 = gains[19];
-  const double p_k = parameters[1];
+  const double p_k = parameters[2];
   const double s_z_d1 = state[8];
   const double k_b_z_0 = gains[20];
   const double r_z = reference(2, 0);
@@ -1270,7 +1270,7 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference,
   const double r_z_d1 = reference(2, 1);
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
-  const double p_g = parameters[0];
+  const double p_g = parameters[1];
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double k_b_psi_0 = gains[25];
   const double r_psi = reference(3, 0);
@@ -1301,14 +1301,14 @@ inline Input exact_law(const State& state, const ReferenceJets& reference,
     int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
-  const double p_m = parameters[2];
+  const double p_m = parameters[0];
   const auto sin_cos_s_phi = detail::sin_cos(s_phi);
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const double det_L = sin_cos_s_phi.cosine * sin_cos_s_theta.cosine / p_m;
   const double k_a_z_0 = gains[18];
   const double s_z = state[2];
   const double k_a_z_1 = gains[19];
-  const double p_k = parameters[1];
+  const double p_k = parameters[2];
   const double cse_0 = -k_a_z_1 + p_k / p_m;
   const double s_z_d1 = state[8];
   const double k_b_z_0 = gains[20];
@@ -1317,7 +1317,7 @@ inline Input exact_law(const State& state, const ReferenceJets& reference,
   const double r_z_d1 = reference(2, 1);
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
-  const double p_g = parameters[0];
+  const double p_g = parameters[1];
   const double det_L_alpha_F_d0 = -k_a_z_0 * s_z + cse_0 * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1
       + k_b_z_2 * r_z_d2 + p_g;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
@@ -1485,9 +1485,9 @@ inline Z1 psi(const State& state, const Uz1Jets& uz1_jets, const Parameters& par
   const double cse_11 = (-cse_10 + (-s_phi_d1 + 2.0 * cse_1 * s_psi_d1) * s_phi_d1) * uz1_F
       + uz1_F_d2;
   const double cse_12 = sin_cos_s_phi.sine;
-  const double p_m = parameters[2];
+  const double p_m = parameters[0];
   const double cse_13 = cse_7 * cse_3 * cse_1 + cse_12 * cse_6;
-  const double p_k = parameters[1];
+  const double p_k = parameters[2];
   const double s_x_d1 = state[6];
   const double cse_14 = -cse_3 * cse_12 + cse_7 * cse_6 * cse_1;
   const double s_y_d1 = state[7];
@@ -1521,7 +1521,7 @@ inline Zeta zeta(const State& state, const Uz1Jets& uz1_jets,
   const double cse_3 = sin_cos_s_phi.cosine;
   const double cse_4 = sin_cos_s_psi.sine;
   const double uz1_F = uz1_jets(0, 0);
-  const double p_m = parameters[2];
+  const double p_m = parameters[0];
   const double cse_5 = sin_cos_s_theta.cosine;
   Zeta result;
   result(0, 0) = 0.0;
@@ -1554,7 +1554,7 @@ inline Uz2 paper_law(const State& state, const Uz1Jets& uz1_jets, const Referenc
   const double cse_3 = sin_cos_s_phi.cosine;
   const double cse_4 = sin_cos_s_psi.sine;
   const double uz1_F = uz1_jets(0, 0);
-  const double p_m = parameters[2];
+  const double p_m = parameters[0];
   const double cse_5 = sin_cos_s_theta.cosine;
   const double k_b_x_0 = gains[4];
   const double r_x = reference(0, 0);
@@ -1574,7 +1574,7 @@ inline Uz2 paper_law(const State& state, const Uz1Jets& uz1_jets, const Referenc
   const double cse_7 = -s_psi_d1 + cse_2 * s_phi_d1;
   const double uz1_F_d1 = uz1_jets(0, 1);
   const double k_a_x_2 = gains[2];
-  const double p_k = parameters[1];
+  const double p_k = parameters[2];
   const double s_x_d1 = state[6];
   const double uz1_nu_psi = uz1_jets(1, 0);
   const double cse_8 = s_psi_d1 * s_psi_d1;
@@ -1660,14 +1660,14 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
     double margin = kDefaultGuardMargin, int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
-  const double p_m = parameters[2];
+  const double p_m = parameters[0];
   const auto sin_cos_s_phi = detail::sin_cos(s_phi);
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const double det_L = sin_cos_s_phi.cosine * sin_cos_s_theta.cosine / p_m;
   const double k_a_z_0 = gains[18];
   const double s_z = state[2];
   const double k_a_z_1 = gains[19];
-  const double p_k = parameters[1];
+  const double p_k = parameters[2];
   const double cse_0 = -k_a_z_1 + p_k / p_m;
   const double s_z_d1 = state[8];
   const double k_b_z_0 = gains[20];
@@ -1676,7 +1676,7 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double r_z_d1 = reference(2, 1);
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
-  const double p_g = parameters[0];
+  const double p_g = parameters[1];
   const double det_L_alpha_F_d0 = -k_a_z_0 * s_z + cse_0 * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1
       + k_b_z_2 * r_z_d2 + p_g;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
@@ -1793,14 +1793,14 @@ inline OutputJets output_jets(const State& state, const ReferenceJets& reference
     int* guard_activations = nullptr) noexcept {
   const double s_phi = state[3];
   const double s_theta = state[4];
-  const double p_m = parameters[2];
+  const double p_m = parameters[0];
   const auto sin_cos_s_phi = detail::sin_cos(s_phi);
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const double det_L = sin_cos_s_phi.cosine * sin_cos_s_theta.cosine / p_m;
   const double k_a_z_0 = gains[18];
   const double s_z = state[2];
   const double k_a_z_1 = gains[19];
-  const double p_k = parameters[1];
+  const double p_k = parameters[2];
   const double cse_0 = -k_a_z_1 + p_k / p_m;
   const double s_z_d1 = state[8];
   const double k_b_z_0 = gains[20];
@@ -1809,7 +1809,7 @@ inline OutputJets output_jets(const State& state, const ReferenceJets& reference
   const double r_z_d1 = reference(2, 1);
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
-  const double p_g = parameters[0];
+  const double p_g = parameters[1];
   const double det_L_alpha_F_d0 = -k_a_z_0 * s_z + cse_0 * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1
       + k_b_z_2 * r_z_d2 + p_g;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
@@ -1870,14 +1870,14 @@ inline Singularities singularity_measures(const State& state, const ReferenceJet
   int* const guard_activations = nullptr;
   const double s_phi = state[3];
   const double s_theta = state[4];
-  const double p_m = parameters[2];
+  const double p_m = parameters[0];
   const auto sin_cos_s_phi = detail::sin_cos(s_phi);
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const double det_L = sin_cos_s_phi.cosine * sin_cos_s_theta.cosine / p_m;
   const double k_a_z_0 = gains[18];
   const double s_z = state[2];
   const double k_a_z_1 = gains[19];
-  const double p_k = parameters[1];
+  const double p_k = parameters[2];
   const double s_z_d1 = state[8];
   const double k_b_z_0 = gains[20];
   const double r_z = reference(2, 0);
@@ -1885,7 +1885,7 @@ inline Singularities singularity_measures(const State& state, const ReferenceJet
   const double r_z_d1 = reference(2, 1);
   const double k_b_z_2 = gains[22];
   const double r_z_d2 = reference(2, 2);
-  const double p_g = parameters[0];
+  const double p_g = parameters[1];
   const double det_L_alpha_F_d0 = -k_a_z_0 * s_z + (-k_a_z_1 + p_k / p_m) * s_z_d1 + k_b_z_0 * r_z
       + k_b_z_1 * r_z_d1 + k_b_z_2 * r_z_d2 + p_g;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
@@ -1958,8 +1958,8 @@ inline LanePlantParts plant_parts_lanes(const LaneState& state,
   const auto s_phi_d1 = state[9];
   const auto s_theta_d1 = state[10];
   const auto s_psi_d1 = state[11];
-  const auto p_k = parameters[1];
-  const auto p_m = parameters[2];
+  const auto p_k = parameters[2];
+  const auto p_m = parameters[0];
   const auto s_phi = state[3];
   const auto sin_cos_s_phi = detail::sin_cos(s_phi);
   const auto cse_0 = sin_cos_s_phi.cosine;
@@ -1971,7 +1971,7 @@ inline LanePlantParts plant_parts_lanes(const LaneState& state,
   const auto cse_2 = sin_cos_s_theta.sine;
   const auto cse_3 = sin_cos_s_phi.sine;
   const auto cse_4 = sin_cos_s_psi.sine;
-  const auto p_g = parameters[0];
+  const auto p_g = parameters[1];
   LanePlantParts result;
   result(0, 0) = s_x_d1;
   result(0, 1) = 0.0;
@@ -2044,14 +2044,14 @@ inline LaneInput exact_law_lanes(const LaneState& state, const ReferenceJets& re
     int* guard_activations = nullptr) noexcept {
   const auto s_phi = state[3];
   const auto s_theta = state[4];
-  const auto p_m = parameters[2];
+  const auto p_m = parameters[0];
   const auto sin_cos_s_phi = detail::sin_cos(s_phi);
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const auto det_L = sin_cos_s_phi.cosine * sin_cos_s_theta.cosine / p_m;
   const auto k_a_z_0 = gains[18];
   const auto s_z = state[2];
   const auto k_a_z_1 = gains[19];
-  const auto p_k = parameters[1];
+  const auto p_k = parameters[2];
   const auto cse_0 = -k_a_z_1 + p_k / p_m;
   const auto s_z_d1 = state[8];
   const auto k_b_z_0 = gains[20];
@@ -2060,7 +2060,7 @@ inline LaneInput exact_law_lanes(const LaneState& state, const ReferenceJets& re
   const auto r_z_d1 = reference(2, 1);
   const auto k_b_z_2 = gains[22];
   const auto r_z_d2 = reference(2, 2);
-  const auto p_g = parameters[0];
+  const auto p_g = parameters[1];
   const auto det_L_alpha_F_d0 = -k_a_z_0 * s_z + cse_0 * s_z_d1 + k_b_z_0 * r_z + k_b_z_1 * r_z_d1
       + k_b_z_2 * r_z_d2 + p_g;
   const auto inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);

@@ -1064,7 +1064,7 @@ constexpr double kDefaultGuardMargin = detail::kDefaultGuardMargin;  // |divisor
 inline constexpr const char* kStateNames[] = {"q1", "q2", "q1'", "q2'"};
 inline constexpr const char* kInputNames[] = {"tau1", "tau2"};
 inline constexpr const char* kOutputNames[] = {"q1", "q2"};
-inline constexpr const char* kParameterNames[] = {"I1", "I2", "g", "l1", "lc1", "lc2", "m1", "m2"};
+inline constexpr const char* kParameterNames[] = {"m1", "m2", "l1", "lc1", "lc2", "I1", "I2", "g"};
 inline constexpr const char* kGainNames[] = {"a_q1_0", "a_q1_1", "b_q1_0", "b_q1_1", "b_q1_2",
     "a_q2_0", "a_q2_1", "b_q2_0", "b_q2_1", "b_q2_2"};
 inline constexpr const char* const* kSingularityNames = nullptr;  // no guarded divisor
@@ -1093,9 +1093,9 @@ inline constexpr const char* kModel = "two_link_arm";
 inline constexpr const char* kMethod = "fully actuated (Prop. 1)";
 inline constexpr const char* kToolVersion = "0.1.0";
 // FNV-1a 64 of the spec's canonical text
-inline constexpr const char* kSpecDigest = "47f25692dd79bd6d";
-inline constexpr double kDefaultParameters[] = {0.0833, 0.0427, 9.81, 1.0, 0.5, 0.4, 1.0,
-    0.8};  // the spec's values
+inline constexpr const char* kSpecDigest = "531bbc424d49a53f";
+inline constexpr double kDefaultParameters[] = {1.0, 0.8, 1.0, 0.5, 0.4, 0.0833, 0.0427,
+    9.81};  // the spec's values
 inline constexpr double kDefaultGains[] = {25.0, 10.0, 25.0, 10.0, 1.0, 25.0, 10.0, 25.0, 10.0,
     1.0};  // the spec's design
 inline constexpr double kOutputMap[] = {1.0, 0.0, 0.0, 1.0};  // y = C q, column-major
@@ -1115,23 +1115,23 @@ inline Gains default_gains() noexcept { return Eigen::Map<const Gains>(kDefaultG
 // u.
 // operations: 83
 inline State plant(const State& state, const Input& input, const Parameters& parameters) noexcept {
-  const double p_l1 = parameters[3];
-  const double p_m2 = parameters[7];
-  const double p_lc1 = parameters[4];
-  const double p_m1 = parameters[6];
-  const double p_lc2 = parameters[5];
+  const double p_l1 = parameters[2];
+  const double p_m2 = parameters[1];
+  const double p_lc1 = parameters[3];
+  const double p_m1 = parameters[0];
+  const double p_lc2 = parameters[4];
   const double s_q2 = state[1];
   const auto sin_cos_s_q2 = detail::sin_cos(s_q2);
   const double cse_0 = sin_cos_s_q2.cosine;
-  const double p_I1 = parameters[0];
-  const double p_I2 = parameters[1];
+  const double p_I1 = parameters[5];
+  const double p_I2 = parameters[6];
   const double cse_1 = cse_0 * p_l1 * p_lc2 * p_m2 + p_lc2 * p_lc2 * p_m2 + p_I2;
   const double cse_2 = sin_cos_s_q2.sine;
   const double s_q2_d1 = state[3];
   const double u_tau1 = input[0];
   const double s_q1_d1 = state[2];
   const double s_q1 = state[0];
-  const double p_g = parameters[2];
+  const double p_g = parameters[7];
   const double cse_3 = detail::cos(s_q1);
   const double u_tau2 = input[1];
   const double M_0_0 = p_l1 * p_l1 * p_m2 + p_lc1 * p_lc1 * p_m1 + p_lc2 * p_lc2 * p_m2
@@ -1180,15 +1180,15 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference,
     const Parameters& parameters, const Gains& gains,
     [[maybe_unused]] double margin = kDefaultGuardMargin,
     int* guard_activations = nullptr) noexcept {
-  const double p_l1 = parameters[3];
-  const double p_m2 = parameters[7];
-  const double p_lc1 = parameters[4];
-  const double p_m1 = parameters[6];
+  const double p_l1 = parameters[2];
+  const double p_m2 = parameters[1];
+  const double p_lc1 = parameters[3];
+  const double p_m1 = parameters[0];
   const double s_q1 = state[0];
   const double s_q2 = state[1];
   const double cse_0 = detail::cos((s_q1 + s_q2));
-  const double p_lc2 = parameters[5];
-  const double p_g = parameters[2];
+  const double p_lc2 = parameters[4];
+  const double p_g = parameters[7];
   const double k_b_q1_0 = gains[2];
   const double r_q1 = reference(0, 0);
   const double k_b_q1_1 = gains[3];
@@ -1202,8 +1202,8 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference,
       + k_a_q1_1 * s_q1_d1;
   const auto sin_cos_s_q2 = detail::sin_cos(s_q2);
   const double cse_2 = sin_cos_s_q2.cosine;
-  const double p_I1 = parameters[0];
-  const double p_I2 = parameters[1];
+  const double p_I1 = parameters[5];
+  const double p_I2 = parameters[6];
   const double k_b_q2_0 = gains[7];
   const double r_q2 = reference(1, 0);
   const double k_b_q2_1 = gains[8];

@@ -3,7 +3,7 @@
 // generated header:
 //   state s = (x, y, z, phi, theta, psi, x', y', z', phi', theta', psi'),
 //   input u = (F, tau_phi, tau_theta, tau_psi),
-//   parameters p = (Ix, Iy, Iz, g, kx, ky, kz, m),
+//   parameters p = (m, g, kx, ky, kz, Ix, Iy, Iz), the spec's order,
 //   gains k = per output x, y, z, psi: characteristic a_0..a_{d-1}, then numerator b_0..b_d
 //             (d = 4 for x and y, 2 for z and psi),
 //   reference(o, j) = r_o^(j), o = 0 x, 1 y, 2 z, 3 psi, j = 0..4.
@@ -182,7 +182,7 @@ struct ClosedLoop {
 
 inline ClosedLoop closed_loop(const Jet (&q)[6], const Jet (&dq)[6], const ReferenceJets& r, const Parameters& p,
                               const Gains& k, double tau_phi, double tau_theta) {
-  const double Ix = p[0], Iy = p[1], Iz = p[2], g = p[3], kx = p[4], ky = p[5], kz = p[6], m = p[7];
+  const double m = p[0], g = p[1], kx = p[2], ky = p[3], kz = p[4], Ix = p[5], Iy = p[6], Iz = p[7];
   const Jet &phi = q[3], &th = q[4], &psi = q[5];
   Jet sphi, cphi, sth, cth, spsi, cpsi;
   sin_cos(phi, sphi, cphi);
