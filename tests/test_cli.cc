@@ -475,6 +475,23 @@ TEST(Cli, RefusesANameTheGeneratedCodeForms) {
   expect_refused("stem", seed_with("name: planar_quadrotor", "name: s"),
                  "bad.yaml:3:7: error: the model name 's' is reserved (generated C names its functions s_<function> and "
                  "its locals s_<name>); choose another name");
+  // The C header's index macros spell the names in capitals (STATE_X_D1 is x'), beside its sizes.
+  expect_refused("jetcapitals", seed_with("coordinates: [x, z, theta]", "coordinates: [x, x_D1, theta]"),
+                 "bad.yaml:5:18: error: coordinate 'x_D1" + std::string(jet).replace(jet.find("'_d1'"), 5, "'_D1'"));
+  expect_refused("combinationcapitals", seed_with("coordinates: [x, z, theta]", "coordinates: [x, Z1, theta]"),
+                 "bad.yaml:5:18: error: coordinate 'Z1" + combination);
+  expect_refused("case", seed_with("coordinates: [x, z, theta]", "coordinates: [x, X, theta]"),
+                 "bad.yaml:5:18: error: coordinate 'X' differs from 'x' only in case, and the C header's index macros "
+                 "spell both X; choose another name");
+  expect_refused("parametercase", seed_with("parameters: {g: 9.8}", "parameters: {g: 9.8, G: 6.67e-11}"),
+                 "bad.yaml:7:22: error: parameter 'G' differs from 'g' only in case, and the C header's index macros "
+                 "spell both G; choose another name");
+  expect_refused("size", seed_with("coordinates: [x, z, theta]", "coordinates: [x, Size, theta]"),
+                 "bad.yaml:5:18: error: coordinate 'Size' would make the C header's index macros <MODEL>_STATE_SIZE or "
+                 "<MODEL>_REFERENCE_SIZE one of its sizes; choose another name");
+  expect_refused("mapsize", seed_with("[u1, u2]", "[u1, map_size]"),
+                 "bad.yaml:6:14: error: input 'map_size' would make the C header's index macro <MODEL>_INPUT_MAP_SIZE one "
+                 "of its sizes; choose another name");
   // Names that only look alike stay allowed: z, z1x, uz, x_d, x_dx, d1.
   const fs::path dir = fresh_directory("alike");
   write_file(dir / "spec.yaml", seed_with("parameters: {g: 9.8}", "parameters: {g: 9.8, z1x: 1, uz: 2, x_d: 3, x_dx: 4, d1: 5}"));
