@@ -64,7 +64,8 @@ hofa_embed(guard.h kGuardText region)             # every generated header embed
 hofa_embed(sine.h kSineText region)
 hofa_embed(lanes.h kLanesText region)
 hofa_embed(sampled_loop.h kSampledLoopText region)
-hofa_embed(loop_effects.h kLoopEffectsText region)  # the C struct both law_abi.h and each header hold
+hofa_embed(loop_effects.h kLoopEffectsText region)
+hofa_embed(uz1_range.h kUz1RangeText region)      # the C target's uz1_range, as the runtime's  # the C struct both law_abi.h and each header hold
 
 # The commands (cli/ but main.cc) are a library: the hofa executable and the Python module
 # (python/) run the same code.

@@ -21,3 +21,6 @@ control:
   z: {characteristic: s^2+16*s+64, transfer: 8/(s+8), reference: 0.5*sin(2*t)}
 simulation: {duration: 10, initial: {x: 0, "x'": 0}}
 units: {x: m, z: m, theta: rad, f1: N, f2: N}
+# Each rotor pushes, up to 0.8 of the weight: together 1.6 g of climb (the C target's control
+# step holds u_z1 and clips the forces within them, as hofa sim does).
+limits: {f1: [0, 0.8*m*g], f2: [0, 0.8*m*g]}

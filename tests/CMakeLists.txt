@@ -176,6 +176,7 @@ foreach(spec ${model_specs})
   target_compile_options(c_${model}_float PRIVATE ${c_warnings})
   string(TOUPPER ${model} MACRO)
   set(MODEL ${model})
+  set(C_HEADER ${c_dir}/hofa_c/${model}/${model}.h)  # read by EveryIndexMacroNamesItsEntry
   configure_file(c_target/law_vs_cpp.cc.in ${c_dir}/${model}_vs_cpp.cc @ONLY)
   list(APPEND c_target_sources ${c_dir}/${model}_vs_cpp.cc)
   # The same law with its hofa_law_v1_entry (as hofa sim builds it), renamed per model so that
@@ -191,11 +192,11 @@ foreach(spec ${model_specs})
   list(APPEND c_target_laws c_${model}_entry)
   list(APPEND c_target_files ${c_dir}/hofa_c/${model}/${model}.c ${c_dir}/hofa_c_float/${model}_float/${model}_float.c)
 endforeach()
-add_executable(test_c_target ${c_target_sources} test_c_float.cc)
+add_executable(test_c_target ${c_target_sources} test_c_float.cc test_c_header.cc)
 target_include_directories(test_c_target PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR} ${c_dir}
   ${PROJECT_SOURCE_DIR}/runtime/include)  # hofa/law_abi.h: the signatures the C functions must have
 target_link_libraries(test_c_target PRIVATE ${c_target_laws} c_planar_quadrotor_float c_quadrotor_6dof_float
-  Eigen3::Eigen GTest::gtest_main)
+  hofa_runtime GTest::gtest_main)  # the runtime: the control step against its sampled loop (test_c_header.cc)
 hofa_strict(test_c_target)
 gtest_discover_tests(test_c_target)
 string(REPLACE ";" "|" c_target_file_list "${c_target_files}")  # one argument

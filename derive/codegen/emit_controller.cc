@@ -19,6 +19,7 @@
 #include "loop_effects_text.h"  // likewise, from loop_effects.h
 #include "sampled_loop_text.h"  // likewise, from sampled_loop.h
 #include "sine_text.h"          // likewise, from sine.h
+#include "uz1_range_text.h"     // likewise, from uz1_range.h
 #include "symbolic/canonical_order.h"
 #include "symbolic/code_block.h"
 #include "symbolic/multiple_angles.h"
@@ -44,9 +45,10 @@ std::string quoted_list(const std::vector<std::string>& names) { return join(quo
 class Emitter {
  public:
   Emitter(const Derivation& d, std::string spec_name, std::string spec_digest, const EmitOptions& options,
-          const ObserverEmission& observer = {})
+          const ObserverEmission& observer = {}, std::vector<std::optional<InputLimit>> limits = {})
       : d_(d),
         observer_(observer),
+        limits_(options.values_at_run_time ? std::vector<std::optional<InputLimit>>{} : std::move(limits)),
         options_(options),
         model_(*d.model),
         spec_name_(std::move(spec_name)),
@@ -84,6 +86,7 @@ class Emitter {
     reference_jets();
     if (observer_.design != nullptr) observer_step();
     if (observer_.rejecting != nullptr) rejecting_law();
+    if (c_ && !options_.values_at_run_time) c_control_step_functions();
     Emission emission;
     if (c_) {  // the runtime's sampled loop stays C++
       emission.files.push_back({file_ + ".h", wrap_lines(c_header(), 100)});
@@ -802,6 +805,135 @@ class Emitter {
             body);
   }
 
+  // The C target's input limits, u_z1 range and control step (docs/design.md §4): a flight
+  // controller's sample, taken the way hofa sim takes it.
+  void c_control_step_functions() {
+    if (!limits_.empty()) {
+      input_limits();
+      if (saturable()) uz1_range();
+    }
+    control_step();
+  }
+  bool saturable() const { return operations_of("saturated_law") > 0; }
+  std::string huge() const { return dialect_.single ? "HUGE_VALF" : "HUGE_VAL"; }
+
+  // A function of the C target alone (not in law_abi.h): its definition and declaration.
+  void c_function(const std::string& doc, int operations, const std::string& declaration, const std::string& body) {
+    c_operations_[declaration.substr(declaration.find(file_ + "_"), declaration.find('(') - declaration.find(file_ + "_"))] =
+        operations;
+    code_ << "\n" << doc << "// operations: " << operations << "\n" << declaration << " {\n" << body << "}\n";
+    c_declarations_ << "\n" << doc << declaration << ";\n";
+  }
+  int c_operations(const std::string& function) const { return c_operations_.at(file_ + "_" + function); }
+
+  // The spec's limits at the given parameters; an input without limits is within -+HUGE_VAL.
+  void input_limits() {
+    CodeBlock block(cse_, dialect_);
+    declare_parameters(block);
+    ExVector bounds;
+    for (const auto& limit : limits_) {
+      if (!limit) continue;
+      bounds.push_back(limit->lower);
+      bounds.push_back(limit->upper);
+    }
+    const std::vector<std::string> texts = block.compute(bounds);
+    std::ostringstream body;
+    if (!mentions(block.text(), "parameters")) body << "  (void)parameters;\n";
+    body << block.text();
+    std::size_t next = 0;
+    for (std::size_t i = 0; i < limits_.size(); ++i) {
+      body << "  lower[" << i << "] = " << (limits_[i] ? texts[next++] : "-" + huge()) << ";\n";
+      body << "  upper[" << i << "] = " << (limits_[i] ? texts[next++] : huge()) << ";\n";
+    }
+    c_function("// The spec's limits (limits:) at the given parameters: each input within [lower, upper],\n"
+               "// -+" + huge() + " where the spec gives none (at the spec's values: " + file_ + "_default_input_lower,\n"
+               "// " + file_ + "_default_input_upper). parameters[" + macro("PARAMETERS") + "], lower[" + macro("INPUTS") +
+                   "],\n// upper[" + macro("INPUTS") + "].\n",
+               block.operations(),
+               "void " + file_ + "_input_limits(const " + real() + "* parameters, " + real() + "* lower, " + real() + "* upper)",
+               body.str());
+  }
+
+  // The range of u_z1 the input limits allow, from P at the given parameters (uz1_range.h, the
+  // runtime's computation, so that the saturated law holds u_z1 at hofa sim's bounds).
+  void uz1_range() {
+    const int r = model_.r();
+    const std::string map = std::to_string(r * r), work = std::to_string(2 * r * r);
+    const std::string body = "  " + real() + " map[" + map + "], work[" + work + "];\n"
+                             "  const int activations = " + law("input_map_at") + "(parameters, margin, map);\n"
+                             "  return activations + hofa_uz1_range(" + std::to_string(r) + ", " + std::to_string(nu1()) +
+                             ", map, input_lower, input_upper, work, uz1_lower, uz1_upper);\n";
+    const int elimination = r * (2 * r + 4 * r * (r - 1)) + 4 * nu1() * r;  // divisions, updates, the box's ends
+    c_function("// The range [uz1_lower, uz1_upper] of u_z1 = (P^-1 u)_j over the box of u within [input_lower,\n"
+               "// input_upper] (docs/design.md §2, \"Real conditions\"), P at the given parameters, inverted by\n"
+               "// Gauss-Jordan elimination: hofa sim's bounds for the saturated law. parameters[" + macro("PARAMETERS") +
+                   "],\n// input_lower[" + macro("INPUTS") + "], input_upper[" + macro("INPUTS") + "], uz1_lower[" +
+                   macro("UZ1") + "], uz1_upper[" + macro("UZ1") + "];\n// returns the guard activations (a singular P: u_z1 unbounded).\n",
+               operations_of("input_map_at") + elimination,
+               "int " + file_ + "_uz1_range(const " + real() + "* parameters, const " + real() + "* input_lower, const " +
+                   real() + "* input_upper, " + real() + " margin, " + real() + "* uz1_lower, " + real() + "* uz1_upper)",
+               body);
+  }
+
+  // One sample of the control loop, as hofa sim takes it (the runtime's sampled loop under
+  // ExactController): the references at t, the exact law (saturated, with u_z1 held within
+  // the range the limits allow, where the spec has limits and the law a saturated form), and
+  // the input clipped to the limits, each input's saturation flagged.
+  void control_step() {
+    const int r = model_.r();
+    const std::string rs = std::to_string(r), reference = std::to_string(outputs() * d_.reference_jets);
+    std::ostringstream body;
+    body << "  " << real() << " reference[" << reference << "];\n"
+         << "  " << law("reference_jets") << "(t, reference);\n";
+    int operations = operations_of("reference_jets");
+    if (limits_.empty()) {
+      body << "  if (saturated != NULL) {\n"
+           << "    for (int i = 0; i < " << rs << "; ++i) saturated[i] = 0;  // no limits\n"
+           << "  }\n"
+           << "  return " << law("exact_law") << "(state, reference, parameters, gains, margin, input);\n";
+      operations += operations_of("exact_law");
+    } else {
+      body << "  " << real() << " lower[" << rs << "], upper[" << rs << "];\n"
+           << "  " << law("input_limits") << "(parameters, lower, upper);\n";
+      operations += c_operations("input_limits");
+      if (saturable()) {
+        const std::string uz1 = std::to_string(nu1());
+        body << "  " << real() << " uz1_lower[" << uz1 << "], uz1_upper[" << uz1 << "];\n"
+             << "  int activations = " << law("uz1_range") << "(parameters, lower, upper, margin, uz1_lower, uz1_upper);\n"
+             << "  activations += " << law("saturated_law")
+             << "(state, reference, parameters, gains, uz1_lower, uz1_upper, margin, input);\n";
+        operations += c_operations("uz1_range") + operations_of("saturated_law");
+      } else {
+        body << "  const int activations = " << law("exact_law") << "(state, reference, parameters, gains, margin, input);\n";
+        operations += operations_of("exact_law");
+      }
+      body << "  for (int i = 0; i < " << rs << "; ++i) {  // at the plant's input: hofa/sampled_loop.h's limit_input\n"
+           << "    int bound = 0;\n"
+           << "    if (input[i] == input[i]) {\n"
+           << "      input[i] = input[i] < lower[i] ? lower[i] : input[i] > upper[i] ? upper[i] : input[i];\n"
+           << "      bound = input[i] == lower[i] || input[i] == upper[i];\n"
+           << "    }\n"
+           << "    if (saturated != NULL) saturated[i] = bound;\n"
+           << "  }\n"
+           << "  return activations;\n";
+      operations += 4 * r;
+    }
+    const std::string what =
+        limits_.empty() ? "The spec has no limits: the exact law, unclipped.\n"
+        : saturable()   ? "With the spec's limits at the given parameters (" + file_ + "_input_limits): u_z1 held\n"
+                          "// within the range they allow (" + file_ + "_uz1_range) by the saturated law, then u clipped to them.\n"
+                        : "The exact law, clipped to the spec's limits at the given parameters (" + file_ + "_input_limits).\n";
+    c_function("// One control step, as hofa sim takes each sample (docs/design.md §4): the references at t\n"
+               "// (" + file_ + "_reference_jets), then the input for the state. " + what +
+                   "// saturated[i] (NULL: not wanted) is 1 where input i is at a limit. state[" + macro("STATE_SIZE") +
+                   "],\n// parameters[" + macro("PARAMETERS") + "], gains[" + macro("GAINS") + "], input[" + macro("INPUTS") +
+                   "], saturated[" + macro("INPUTS") + "]; returns the\n// guard activations.\n",
+               operations,
+               "int " + file_ + "_control_step(const " + real() + "* state, " + real() + " t, const " + real() +
+                   "* parameters, const " + real() + "* gains, " + real() + " margin, " + real() + "* input, int* saturated)",
+               body.str());
+  }
+
   // saturated_law() in C: arrays for the Eigen types, the laws called for their activations.
   std::string c_saturated_law() const {
     const std::string uz1 = std::to_string(nu1()), r = std::to_string(model_.r());
@@ -1210,7 +1342,8 @@ class Emitter {
       << "// C99 in " << real() << ": <math.h> and <stddef.h> only, no heap, no mutable static state, every\n"
       << "// function reentrant. Arrays are column-major, each of the length its comment names (the\n"
       << "// layout of law_abi.h); a law returns its guard activations (Remark 3).\n"
-      << "#ifndef " << guard << "\n#define " << guard << "\n\n#include <stddef.h>\n\n"
+      << "#ifndef " << guard << "\n#define " << guard << "\n\n" << (limits_.empty() ? "" : "#include <math.h>  // HUGE_VAL\n")
+      << "#include <stddef.h>\n\n"
       << "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n";
     const auto define = [&](const std::string& name, int value, const std::string& comment) {
       h << "#define " << macro(name) << " " << value << "  // " << comment << "\n";
@@ -1232,6 +1365,7 @@ class Emitter {
     define("PLANT_PARTS_SIZE", size * (r + 1), "(drift, B), state_size x (inputs + 1)");
     define("UZ1_JETS_SIZE", nu1() * (m() + 1), "(j, k) = u_z1j^(k) at j + k uz1");
     define("INPUT_MAP_SIZE", r * r, "P of u = P u_z");
+    if (!options_.values_at_run_time) define("LIMITED", limits_.empty() ? 0 : 1, "1: the spec has limits (input_limits)");
     if (n1() > 0) {
       define("Z1_SIZE", n - r, "psi");
       define("ZETA_SIZE", (n - r) * r, "zeta, (n - r) x r");
@@ -1244,12 +1378,24 @@ class Emitter {
     }
     h << "#define " << macro("DEFAULT_GUARD_MARGIN") << " " << dialect_.literal(detail::kDefaultGuardMargin)
       << "  // |divisor| >= this (Remark 3)\n\n";
+    c_index_macros(h);
     for (const CArray& a : c_arrays()) {
       h << "static const " << a.type << " " << file_ << "_" << a.name << "[" << a.values.size() << "] = {"
         << join(a.values, ", ") << "};" << (a.comment.empty() ? "" : "  // " + a.comment) << "\n";
     }
     h << c_declarations_.str() << "\n#ifdef __cplusplus\n}\n#endif\n\n#endif  // " << guard << "\n";
     return h.str();
+  }
+
+  // The index macros of index_families(): parameters[<MODEL>_PARAMETER_G].
+  void c_index_macros(std::ostream& h) const {
+    h << "// Indices into the arrays, by the spec's names in capitals, a derivative as _D<k> (" << macro("STATE_")
+      << "X_D1\n// is x'): parameters[" << macro("PARAMETER_") << "<NAME>], and so on.\n";
+    for (const IndexFamily& f : index_families()) {
+      h << "// " << f.array << "\n";
+      for (const auto& [name, index] : f.entries) h << "#define " << macro(f.family + "_" + name) << " " << index << "\n";
+    }
+    h << "\n";
   }
 
   // The C header's static const arrays; an empty one is left out.
@@ -1270,6 +1416,13 @@ class Emitter {
     if (!options_.values_at_run_time) {
       arrays.push_back({real(), "default_parameters", literals(v.parameters), "the spec's values"});
       arrays.push_back({real(), "default_gains", literals(v.gains), "the spec's design"});
+      std::vector<std::string> lower, upper;
+      for (const auto& limit : limits_) {
+        lower.push_back(limit ? dialect_.literal(limit->lower_value) : "-" + huge());
+        upper.push_back(limit ? dialect_.literal(limit->upper_value) : huge());
+      }
+      arrays.push_back({real(), "default_input_lower", lower, "the spec's limits at its values"});
+      arrays.push_back({real(), "default_input_upper", upper, ""});
     }
     arrays.push_back({real(), "output_map", literals(v.output_map), "y = C q, column-major"});
     arrays.push_back({real(), "input_map", literals(v.input_map), "u = P u_z, column-major"});
@@ -1376,6 +1529,10 @@ class Emitter {
         << "  }\n"
         << "}\n";
     }
+    if (mentions(code, "hofa_uz1_range")) {
+      c << "\n// The range of u_z1 that input limits allow (hofa/uz1_range.h), embedded.\n"
+        << (dialect_.single ? "#define HOFA_REAL float\n#define HOFA_REAL_HUGE HUGE_VALF\n" : "") << kUz1RangeText;
+    }
     c << code;
     if (!dialect_.single) c << c_law_entry();
     return c.str();
@@ -1439,6 +1596,19 @@ class Emitter {
     }
     h << "inline constexpr int kOutputDegrees[] = {" << join(degrees, ", ") << "};\n"
       << "inline constexpr int kNumeratorTerms[] = {" << join(numerator_terms, ", ") << "};\n\n";
+    index_constants(h);
+  }
+
+  // The index constants of index_families() (the C header's macros without <MODEL>_):
+  // parameters[index::PARAMETER_G].
+  void index_constants(std::ostream& h) const {
+    h << "// Indices into the arrays, by the spec's names in capitals, a derivative as _D<k>\n"
+      << "// (index::STATE_X_D1 is x'): parameters[index::PARAMETER_G], and so on.\nnamespace index {\n";
+    for (const IndexFamily& f : index_families()) {
+      h << "// " << f.array << "\n";
+      for (const auto& [name, index] : f.entries) h << "constexpr int " << f.family << "_" << name << " = " << index << ";\n";
+    }
+    h << "}  // namespace index\n\n";
   }
 
   void types(std::ostream& h) const {
@@ -1476,6 +1646,52 @@ class Emitter {
     std::vector<std::string> texts;
     for (const double x : values) texts.push_back(dialect_.literal(x));
     return texts;
+  }
+
+  // The index of every entry of an array a firmware author indexes, by name (the C header's
+  // <MODEL>_<family>_<NAME> and the C++ header's index::<family>_<NAME>): the spec's names in
+  // capitals, a derivative as _D<k> (X_D1 is x'), in the arrays' order.
+  struct IndexFamily {
+    std::string family, array;  // PARAMETER, what it indexes
+    std::vector<std::pair<std::string, int>> entries;  // NAME, index
+  };
+  static std::string capitals(const std::string& name, int derivative = 0) {
+    std::string text = name;
+    for (char& c : text) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    return derivative > 0 ? text + "_D" + std::to_string(derivative) : text;
+  }
+  std::vector<IndexFamily> index_families() const {
+    const SpecValues v = spec_values();
+    const int n = model_.n();
+    std::vector<IndexFamily> families;
+    const auto listed = [&](const std::string& family, const std::string& array, const std::vector<std::string>& names) {
+      IndexFamily f{family, array, {}};
+      for (std::size_t i = 0; i < names.size(); ++i) f.entries.emplace_back(capitals(names[i]), static_cast<int>(i));
+      families.push_back(f);
+    };
+    listed("PARAMETER", "parameters[], in the spec's order", v.parameter_names);
+    IndexFamily state{"STATE", "state[]: q, q', ...", {}};
+    for (int k = 0; k < m(); ++k)
+      for (int i = 0; i < n; ++i) state.entries.emplace_back(capitals(model_.coordinate_names[static_cast<std::size_t>(i)], k), k * n + i);
+    families.push_back(state);
+    listed("INPUT", "input[]", model_.input_names);
+    listed("OUTPUT", "the controlled outputs o (the rows of reference)", v.output_names);
+    IndexFamily reference{"REFERENCE", "reference[]: r_o^(k) at o + k outputs", {}};
+    for (int k = 0; k < d_.reference_jets; ++k)
+      for (int o = 0; o < outputs(); ++o) reference.entries.emplace_back(capitals(v.output_names[static_cast<std::size_t>(o)], k), o + k * outputs());
+    families.push_back(reference);
+    listed("GAIN", "gains[]", v.gain_names);
+    listed("SINGULARITY", "the singular measures (singularity_measures)", v.singularity_names);
+    if (observer_.design != nullptr) {
+      const int jets = observer_.design->derivatives + 1;
+      IndexFamily disturbance{"DISTURBANCE", "disturbances[]: each one's jets d, d', ...", {}};
+      for (std::size_t j = 0; j < v.disturbance_names.size(); ++j)
+        for (int k = 0; k < jets; ++k) disturbance.entries.emplace_back(capitals(v.disturbance_names[j], k), static_cast<int>(j) * jets + k);
+      families.push_back(disturbance);
+    }
+    families.erase(std::remove_if(families.begin(), families.end(), [](const IndexFamily& f) { return f.entries.empty(); }),
+                   families.end());
+    return families;
   }
 
   // The spec's values and names, for either target.
@@ -1533,6 +1749,7 @@ class Emitter {
 
   const Derivation& d_;
   ObserverEmission observer_;
+  std::vector<std::optional<InputLimit>> limits_;  // per input; empty: no limits (or hofa sim's law)
   EmitOptions options_;
   std::size_t own_parameters_ = static_cast<std::size_t>(-1);  // where disturbances begin among the parameters
   const Model& model_;
@@ -1546,6 +1763,7 @@ class Emitter {
   std::vector<int> degrees_, numerator_terms_;  // per output: d_o and p_o + 1
   std::ostringstream code_;
   std::ostringstream c_declarations_;  // the C target's header: each function's declaration
+  std::map<std::string, int> c_operations_;  // the C target's own functions (c_function): operations
   std::string references_;             // reference_jets, where options_.references_apart
   std::vector<EmittedFunction> functions_;
 };
@@ -1579,9 +1797,9 @@ std::string spec_digest(const std::string& source) {
 
 Emission emit_controller(const Derivation& derivation, const std::string& spec_name,
                          const std::string& spec_identity, const EmitOptions& options,
-                         const ObserverEmission& observer) {
+                         const ObserverEmission& observer, const std::vector<std::optional<InputLimit>>& limits) {
   if (options.dialect.single) refuse_values_no_float_holds(*derivation.model);  // at their place, before any literal
-  return Emitter(derivation, spec_name, spec_digest(spec_identity), options, observer).run();
+  return Emitter(derivation, spec_name, spec_digest(spec_identity), options, observer, limits).run();
 }
 
 }  // namespace hofa

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "method/derivation.h"
+#include "model/limits.h"
 #include "model/observer.h"
 #include "symbolic/code_block.h"
 
@@ -58,10 +59,12 @@ struct ObserverEmission {
 
 // `spec_name` is the spec's file name as the preamble shows it; `spec_identity` its
 // canonical_text(), whose digest the law carries so that a loader can refuse a law built
-// from another spec.
+// from another spec. `limits` (read_input_limits) go into the C target's header and its
+// control step (none for hofa sim's law, whose limits come at run time).
 [[nodiscard]] Emission emit_controller(const Derivation& derivation, const std::string& spec_name,
                                        const std::string& spec_identity, const EmitOptions& options = {},
-                                       const ObserverEmission& observer = {});
+                                       const ObserverEmission& observer = {},
+                                       const std::vector<std::optional<InputLimit>>& limits = {});
 
 // The spec's parameter values and its design's gains (per output: the characteristic
 // a_0..a_{d-1}, then the numerator b_0..b_p), in the layouts of Parameters and Gains.

@@ -48,7 +48,8 @@ Pipeline::Pipeline(Spec parsed, const EmitOptions& options, const BudgetLimits& 
     }
     Budget::stage("code emission");
     emission = emit_controller(derivation, base_name(spec.path), canonical_text(spec), options,
-                               {observer ? &*observer : nullptr, rejecting ? &*rejecting : nullptr});
+                               {observer ? &*observer : nullptr, rejecting ? &*rejecting : nullptr},
+                               options.dialect.c ? read_input_limits(spec, model) : std::vector<std::optional<InputLimit>>{});
     if (!options.dialect.c && !options.values_at_run_time) {  // the C target and hofa sim's law: code only
       Budget::stage("derivation report");
       emission.files.push_back({options.file_name(model.name) + ".md",

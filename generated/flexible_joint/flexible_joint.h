@@ -1070,6 +1070,43 @@ inline constexpr const char* kSingularityNames[] = {"det_Gamma"};
 inline constexpr int kOutputDegrees[] = {4};
 inline constexpr int kNumeratorTerms[] = {5};
 
+// Indices into the arrays, by the spec's names in capitals, a derivative as _D<k>
+// (index::STATE_X_D1 is x'): parameters[index::PARAMETER_G], and so on.
+namespace index {
+// parameters[], in the spec's order
+constexpr int PARAMETER_I = 0;
+constexpr int PARAMETER_J = 1;
+constexpr int PARAMETER_MGL = 2;
+constexpr int PARAMETER_K = 3;
+// state[]: q, q', ...
+constexpr int STATE_Q1 = 0;
+constexpr int STATE_Q2 = 1;
+constexpr int STATE_Q1_D1 = 2;
+constexpr int STATE_Q2_D1 = 3;
+// input[]
+constexpr int INPUT_U = 0;
+// the controlled outputs o (the rows of reference)
+constexpr int OUTPUT_Q1 = 0;
+// reference[]: r_o^(k) at o + k outputs
+constexpr int REFERENCE_Q1 = 0;
+constexpr int REFERENCE_Q1_D1 = 1;
+constexpr int REFERENCE_Q1_D2 = 2;
+constexpr int REFERENCE_Q1_D3 = 3;
+constexpr int REFERENCE_Q1_D4 = 4;
+// gains[]
+constexpr int GAIN_A_Q1_0 = 0;
+constexpr int GAIN_A_Q1_1 = 1;
+constexpr int GAIN_A_Q1_2 = 2;
+constexpr int GAIN_A_Q1_3 = 3;
+constexpr int GAIN_B_Q1_0 = 4;
+constexpr int GAIN_B_Q1_1 = 5;
+constexpr int GAIN_B_Q1_2 = 6;
+constexpr int GAIN_B_Q1_3 = 7;
+constexpr int GAIN_B_Q1_4 = 8;
+// the singular measures (singularity_measures)
+constexpr int SINGULARITY_DET_GAMMA = 0;
+}  // namespace index
+
 using State = Eigen::Matrix<double, kStateSize, 1>;
 using Input = Eigen::Matrix<double, kInputs, 1>;
 using PlantParts = Eigen::Matrix<double, kStateSize, kInputs + 1>;  // (drift, B)

@@ -1077,6 +1077,54 @@ inline constexpr double kObserverBandwidth[] = {30.0, 30.0,
 inline constexpr int kOutputDegrees[] = {4, 2};
 inline constexpr int kNumeratorTerms[] = {3, 2};
 
+// Indices into the arrays, by the spec's names in capitals, a derivative as _D<k>
+// (index::STATE_X_D1 is x'): parameters[index::PARAMETER_G], and so on.
+namespace index {
+// parameters[], in the spec's order
+constexpr int PARAMETER_G = 0;
+// state[]: q, q', ...
+constexpr int STATE_X = 0;
+constexpr int STATE_Z = 1;
+constexpr int STATE_THETA = 2;
+constexpr int STATE_X_D1 = 3;
+constexpr int STATE_Z_D1 = 4;
+constexpr int STATE_THETA_D1 = 5;
+// input[]
+constexpr int INPUT_U1 = 0;
+constexpr int INPUT_U2 = 1;
+// the controlled outputs o (the rows of reference)
+constexpr int OUTPUT_X = 0;
+constexpr int OUTPUT_Z = 1;
+// reference[]: r_o^(k) at o + k outputs
+constexpr int REFERENCE_X = 0;
+constexpr int REFERENCE_Z = 1;
+constexpr int REFERENCE_X_D1 = 2;
+constexpr int REFERENCE_Z_D1 = 3;
+constexpr int REFERENCE_X_D2 = 4;
+constexpr int REFERENCE_Z_D2 = 5;
+constexpr int REFERENCE_X_D3 = 6;
+constexpr int REFERENCE_Z_D3 = 7;
+// gains[]
+constexpr int GAIN_A_X_0 = 0;
+constexpr int GAIN_A_X_1 = 1;
+constexpr int GAIN_A_X_2 = 2;
+constexpr int GAIN_A_X_3 = 3;
+constexpr int GAIN_B_X_0 = 4;
+constexpr int GAIN_B_X_1 = 5;
+constexpr int GAIN_B_X_2 = 6;
+constexpr int GAIN_A_Z_0 = 7;
+constexpr int GAIN_A_Z_1 = 8;
+constexpr int GAIN_B_Z_0 = 9;
+constexpr int GAIN_B_Z_1 = 10;
+// the singular measures (singularity_measures)
+constexpr int SINGULARITY_DET_L = 0;
+constexpr int SINGULARITY_DET_GAMMA = 1;
+// disturbances[]: each one's jets d, d', ...
+constexpr int DISTURBANCE_X = 0;
+constexpr int DISTURBANCE_Z = 1;
+constexpr int DISTURBANCE_THETA = 2;
+}  // namespace index
+
 using State = Eigen::Matrix<double, kStateSize, 1>;
 using Input = Eigen::Matrix<double, kInputs, 1>;
 using PlantParts = Eigen::Matrix<double, kStateSize, kInputs + 1>;  // (drift, B)

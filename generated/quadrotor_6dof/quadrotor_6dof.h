@@ -1080,6 +1080,103 @@ inline constexpr double kObserverBandwidth[] = {30.0, 30.0, 30.0, 30.0, 30.0,
 inline constexpr int kOutputDegrees[] = {4, 4, 2, 2};
 inline constexpr int kNumeratorTerms[] = {5, 5, 3, 3};
 
+// Indices into the arrays, by the spec's names in capitals, a derivative as _D<k>
+// (index::STATE_X_D1 is x'): parameters[index::PARAMETER_G], and so on.
+namespace index {
+// parameters[], in the spec's order
+constexpr int PARAMETER_M = 0;
+constexpr int PARAMETER_G = 1;
+constexpr int PARAMETER_KX = 2;
+constexpr int PARAMETER_KY = 3;
+constexpr int PARAMETER_KZ = 4;
+constexpr int PARAMETER_IX = 5;
+constexpr int PARAMETER_IY = 6;
+constexpr int PARAMETER_IZ = 7;
+// state[]: q, q', ...
+constexpr int STATE_X = 0;
+constexpr int STATE_Y = 1;
+constexpr int STATE_Z = 2;
+constexpr int STATE_PHI = 3;
+constexpr int STATE_THETA = 4;
+constexpr int STATE_PSI = 5;
+constexpr int STATE_X_D1 = 6;
+constexpr int STATE_Y_D1 = 7;
+constexpr int STATE_Z_D1 = 8;
+constexpr int STATE_PHI_D1 = 9;
+constexpr int STATE_THETA_D1 = 10;
+constexpr int STATE_PSI_D1 = 11;
+// input[]
+constexpr int INPUT_F = 0;
+constexpr int INPUT_TAU_PHI = 1;
+constexpr int INPUT_TAU_THETA = 2;
+constexpr int INPUT_TAU_PSI = 3;
+// the controlled outputs o (the rows of reference)
+constexpr int OUTPUT_X = 0;
+constexpr int OUTPUT_Y = 1;
+constexpr int OUTPUT_Z = 2;
+constexpr int OUTPUT_PSI = 3;
+// reference[]: r_o^(k) at o + k outputs
+constexpr int REFERENCE_X = 0;
+constexpr int REFERENCE_Y = 1;
+constexpr int REFERENCE_Z = 2;
+constexpr int REFERENCE_PSI = 3;
+constexpr int REFERENCE_X_D1 = 4;
+constexpr int REFERENCE_Y_D1 = 5;
+constexpr int REFERENCE_Z_D1 = 6;
+constexpr int REFERENCE_PSI_D1 = 7;
+constexpr int REFERENCE_X_D2 = 8;
+constexpr int REFERENCE_Y_D2 = 9;
+constexpr int REFERENCE_Z_D2 = 10;
+constexpr int REFERENCE_PSI_D2 = 11;
+constexpr int REFERENCE_X_D3 = 12;
+constexpr int REFERENCE_Y_D3 = 13;
+constexpr int REFERENCE_Z_D3 = 14;
+constexpr int REFERENCE_PSI_D3 = 15;
+constexpr int REFERENCE_X_D4 = 16;
+constexpr int REFERENCE_Y_D4 = 17;
+constexpr int REFERENCE_Z_D4 = 18;
+constexpr int REFERENCE_PSI_D4 = 19;
+// gains[]
+constexpr int GAIN_A_X_0 = 0;
+constexpr int GAIN_A_X_1 = 1;
+constexpr int GAIN_A_X_2 = 2;
+constexpr int GAIN_A_X_3 = 3;
+constexpr int GAIN_B_X_0 = 4;
+constexpr int GAIN_B_X_1 = 5;
+constexpr int GAIN_B_X_2 = 6;
+constexpr int GAIN_B_X_3 = 7;
+constexpr int GAIN_B_X_4 = 8;
+constexpr int GAIN_A_Y_0 = 9;
+constexpr int GAIN_A_Y_1 = 10;
+constexpr int GAIN_A_Y_2 = 11;
+constexpr int GAIN_A_Y_3 = 12;
+constexpr int GAIN_B_Y_0 = 13;
+constexpr int GAIN_B_Y_1 = 14;
+constexpr int GAIN_B_Y_2 = 15;
+constexpr int GAIN_B_Y_3 = 16;
+constexpr int GAIN_B_Y_4 = 17;
+constexpr int GAIN_A_Z_0 = 18;
+constexpr int GAIN_A_Z_1 = 19;
+constexpr int GAIN_B_Z_0 = 20;
+constexpr int GAIN_B_Z_1 = 21;
+constexpr int GAIN_B_Z_2 = 22;
+constexpr int GAIN_A_PSI_0 = 23;
+constexpr int GAIN_A_PSI_1 = 24;
+constexpr int GAIN_B_PSI_0 = 25;
+constexpr int GAIN_B_PSI_1 = 26;
+constexpr int GAIN_B_PSI_2 = 27;
+// the singular measures (singularity_measures)
+constexpr int SINGULARITY_DET_L = 0;
+constexpr int SINGULARITY_DET_GAMMA = 1;
+// disturbances[]: each one's jets d, d', ...
+constexpr int DISTURBANCE_X = 0;
+constexpr int DISTURBANCE_Y = 1;
+constexpr int DISTURBANCE_Z = 2;
+constexpr int DISTURBANCE_PHI = 3;
+constexpr int DISTURBANCE_THETA = 4;
+constexpr int DISTURBANCE_PSI = 5;
+}  // namespace index
+
 using State = Eigen::Matrix<double, kStateSize, 1>;
 using Input = Eigen::Matrix<double, kInputs, 1>;
 using PlantParts = Eigen::Matrix<double, kStateSize, kInputs + 1>;  // (drift, B)

@@ -1071,6 +1071,53 @@ inline constexpr const char* const* kSingularityNames = nullptr;  // no guarded 
 inline constexpr int kOutputDegrees[] = {2, 2};
 inline constexpr int kNumeratorTerms[] = {3, 3};
 
+// Indices into the arrays, by the spec's names in capitals, a derivative as _D<k>
+// (index::STATE_X_D1 is x'): parameters[index::PARAMETER_G], and so on.
+namespace index {
+// parameters[], in the spec's order
+constexpr int PARAMETER_M1 = 0;
+constexpr int PARAMETER_M2 = 1;
+constexpr int PARAMETER_L1 = 2;
+constexpr int PARAMETER_LC1 = 3;
+constexpr int PARAMETER_LC2 = 4;
+constexpr int PARAMETER_I1 = 5;
+constexpr int PARAMETER_I2 = 6;
+constexpr int PARAMETER_G = 7;
+// state[]: q, q', ...
+constexpr int STATE_Q1 = 0;
+constexpr int STATE_Q2 = 1;
+constexpr int STATE_Q1_D1 = 2;
+constexpr int STATE_Q2_D1 = 3;
+// input[]
+constexpr int INPUT_TAU1 = 0;
+constexpr int INPUT_TAU2 = 1;
+// the controlled outputs o (the rows of reference)
+constexpr int OUTPUT_Q1 = 0;
+constexpr int OUTPUT_Q2 = 1;
+// reference[]: r_o^(k) at o + k outputs
+constexpr int REFERENCE_Q1 = 0;
+constexpr int REFERENCE_Q2 = 1;
+constexpr int REFERENCE_Q1_D1 = 2;
+constexpr int REFERENCE_Q2_D1 = 3;
+constexpr int REFERENCE_Q1_D2 = 4;
+constexpr int REFERENCE_Q2_D2 = 5;
+constexpr int REFERENCE_Q1_D3 = 6;
+constexpr int REFERENCE_Q2_D3 = 7;
+constexpr int REFERENCE_Q1_D4 = 8;
+constexpr int REFERENCE_Q2_D4 = 9;
+// gains[]
+constexpr int GAIN_A_Q1_0 = 0;
+constexpr int GAIN_A_Q1_1 = 1;
+constexpr int GAIN_B_Q1_0 = 2;
+constexpr int GAIN_B_Q1_1 = 3;
+constexpr int GAIN_B_Q1_2 = 4;
+constexpr int GAIN_A_Q2_0 = 5;
+constexpr int GAIN_A_Q2_1 = 6;
+constexpr int GAIN_B_Q2_0 = 7;
+constexpr int GAIN_B_Q2_1 = 8;
+constexpr int GAIN_B_Q2_2 = 9;
+}  // namespace index
+
 using State = Eigen::Matrix<double, kStateSize, 1>;
 using Input = Eigen::Matrix<double, kInputs, 1>;
 using PlantParts = Eigen::Matrix<double, kStateSize, kInputs + 1>;  // (drift, B)

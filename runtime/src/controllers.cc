@@ -2,27 +2,22 @@
 
 #include <cmath>
 
-#include <Eigen/LU>  // P^-1
-
 #include "hofa/error.h"
 #include "hofa/linear_baseline.h"
+#include "hofa/uz1_range.h"
 
 namespace hofa {
 
 ExactController::ExactController(const Law& law, LoopSettings settings) : law_(law), settings_(std::move(settings)) {
   const hofa_law_v1& c = law.c();
   if (!settings_.limited() || c.saturated_law == nullptr || c.input_map_at == nullptr) return;
-  // u_z1 = (P^-1 u)_j over the box of u: from the sum of each term's smaller end to that of its larger.
-  Eigen::MatrixXd P(c.inputs, c.inputs);
+  // u_z1 = (P^-1 u)_j over the box of u (uz1_range.h, as the C target's control step computes it).
+  Eigen::MatrixXd P(c.inputs, c.inputs), work(c.inputs, 2 * c.inputs);
   guard_activations_ += c.input_map_at(settings_.parameters.data(), settings_.guard_margin, P.data());
-  const Eigen::MatrixXd P_inverse = P.inverse();
   uz1_lower_ = uz1_upper_ = Eigen::VectorXd::Zero(c.uz1);
-  for (int j = 0; j < c.uz1; ++j)
-    for (int i = 0; i < c.inputs; ++i) {
-      const double a = P_inverse(j, i) * settings_.input_lower[i], b = P_inverse(j, i) * settings_.input_upper[i];
-      uz1_lower_[j] += P_inverse(j, i) == 0 ? 0 : std::fmin(a, b);
-      uz1_upper_[j] += P_inverse(j, i) == 0 ? 0 : std::fmax(a, b);
-    }
+  guard_activations_ += detail::hofa_uz1_range(c.inputs, c.uz1, P.data(), settings_.input_lower.data(),
+                                               settings_.input_upper.data(), work.data(), uz1_lower_.data(),
+                                               uz1_upper_.data());
 }
 
 void ExactController::input(double, const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool,

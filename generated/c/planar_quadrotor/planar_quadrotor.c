@@ -645,6 +645,24 @@ int planar_quadrotor_rejecting_law(const double* state, const double* reference,
   return activations;
 }
 
+// One control step, as hofa sim takes each sample (docs/design.md §4): the references at t
+// (planar_quadrotor_reference_jets), then the input for the state. The spec has no limits: the
+// exact law, unclipped.
+// saturated[i] (NULL: not wanted) is 1 where input i is at a limit.
+// state[PLANAR_QUADROTOR_STATE_SIZE], parameters[PLANAR_QUADROTOR_PARAMETERS],
+// gains[PLANAR_QUADROTOR_GAINS], input[PLANAR_QUADROTOR_INPUTS],
+// saturated[PLANAR_QUADROTOR_INPUTS]; returns the guard activations.
+// operations: 72
+int planar_quadrotor_control_step(const double* state, double t, const double* parameters,
+    const double* gains, double margin, double* input, int* saturated) {
+  double reference[8];
+  planar_quadrotor_reference_jets(t, reference);
+  if (saturated != NULL) {
+    for (int i = 0; i < 2; ++i) saturated[i] = 0;  // no limits
+  }
+  return planar_quadrotor_exact_law(state, reference, parameters, gains, margin, input);
+}
+
 #if defined(HOFA_LAW_V1_DEFINED) && defined(HOFA_DEFINE_C_ENTRY)
 #if HOFA_LAW_ABI_VERSION != 5
 #error "this law fills law ABI version 5: derive it again"

@@ -32,12 +32,59 @@ extern "C" {
 #define PLANAR_QUADROTOR_PLANT_PARTS_SIZE 18  // (drift, B), state_size x (inputs + 1)
 #define PLANAR_QUADROTOR_UZ1_JETS_SIZE 3  // (j, k) = u_z1j^(k) at j + k uz1
 #define PLANAR_QUADROTOR_INPUT_MAP_SIZE 4  // P of u = P u_z
+#define PLANAR_QUADROTOR_LIMITED 0  // 1: the spec has limits (input_limits)
 #define PLANAR_QUADROTOR_Z1_SIZE 1  // psi
 #define PLANAR_QUADROTOR_ZETA_SIZE 2  // zeta, (n - r) x r
 #define PLANAR_QUADROTOR_DISTURBANCE_JETS 1  // per disturbance: d, d', ..., as estimated (the next is 0)
 #define PLANAR_QUADROTOR_DISTURBANCES 3  // the observer's lumped disturbances' jets
 #define PLANAR_QUADROTOR_ESTIMATE_SIZE 9  // the observer's estimate (s, d)
 #define PLANAR_QUADROTOR_DEFAULT_GUARD_MARGIN 0.01f  // |divisor| >= this (Remark 3)
+
+// Indices into the arrays, by the spec's names in capitals, a derivative as _D<k>
+// (PLANAR_QUADROTOR_STATE_X_D1 is x'): parameters[PLANAR_QUADROTOR_PARAMETER_<NAME>], and so on.
+// parameters[], in the spec's order
+#define PLANAR_QUADROTOR_PARAMETER_G 0
+// state[]: q, q', ...
+#define PLANAR_QUADROTOR_STATE_X 0
+#define PLANAR_QUADROTOR_STATE_Z 1
+#define PLANAR_QUADROTOR_STATE_THETA 2
+#define PLANAR_QUADROTOR_STATE_X_D1 3
+#define PLANAR_QUADROTOR_STATE_Z_D1 4
+#define PLANAR_QUADROTOR_STATE_THETA_D1 5
+// input[]
+#define PLANAR_QUADROTOR_INPUT_U1 0
+#define PLANAR_QUADROTOR_INPUT_U2 1
+// the controlled outputs o (the rows of reference)
+#define PLANAR_QUADROTOR_OUTPUT_X 0
+#define PLANAR_QUADROTOR_OUTPUT_Z 1
+// reference[]: r_o^(k) at o + k outputs
+#define PLANAR_QUADROTOR_REFERENCE_X 0
+#define PLANAR_QUADROTOR_REFERENCE_Z 1
+#define PLANAR_QUADROTOR_REFERENCE_X_D1 2
+#define PLANAR_QUADROTOR_REFERENCE_Z_D1 3
+#define PLANAR_QUADROTOR_REFERENCE_X_D2 4
+#define PLANAR_QUADROTOR_REFERENCE_Z_D2 5
+#define PLANAR_QUADROTOR_REFERENCE_X_D3 6
+#define PLANAR_QUADROTOR_REFERENCE_Z_D3 7
+// gains[]
+#define PLANAR_QUADROTOR_GAIN_A_X_0 0
+#define PLANAR_QUADROTOR_GAIN_A_X_1 1
+#define PLANAR_QUADROTOR_GAIN_A_X_2 2
+#define PLANAR_QUADROTOR_GAIN_A_X_3 3
+#define PLANAR_QUADROTOR_GAIN_B_X_0 4
+#define PLANAR_QUADROTOR_GAIN_B_X_1 5
+#define PLANAR_QUADROTOR_GAIN_B_X_2 6
+#define PLANAR_QUADROTOR_GAIN_A_Z_0 7
+#define PLANAR_QUADROTOR_GAIN_A_Z_1 8
+#define PLANAR_QUADROTOR_GAIN_B_Z_0 9
+#define PLANAR_QUADROTOR_GAIN_B_Z_1 10
+// the singular measures (singularity_measures)
+#define PLANAR_QUADROTOR_SINGULARITY_DET_L 0
+#define PLANAR_QUADROTOR_SINGULARITY_DET_GAMMA 1
+// disturbances[]: each one's jets d, d', ...
+#define PLANAR_QUADROTOR_DISTURBANCE_X 0
+#define PLANAR_QUADROTOR_DISTURBANCE_Z 1
+#define PLANAR_QUADROTOR_DISTURBANCE_THETA 2
 
 static const float planar_quadrotor_default_parameters[1] = {9.8f};  // the spec's values
 static const float planar_quadrotor_default_gains[11] = {1296.0f, 864.0f, 216.0f, 24.0f, 1296.0f,
@@ -187,6 +234,16 @@ void planar_quadrotor_observer_step(const float* estimate, const float* measured
 int planar_quadrotor_rejecting_law(const float* state, const float* reference,
     const float* parameters, const float* gains, const float* disturbances, float margin,
     float* input);
+
+// One control step, as hofa sim takes each sample (docs/design.md §4): the references at t
+// (planar_quadrotor_reference_jets), then the input for the state. The spec has no limits: the
+// exact law, unclipped.
+// saturated[i] (NULL: not wanted) is 1 where input i is at a limit.
+// state[PLANAR_QUADROTOR_STATE_SIZE], parameters[PLANAR_QUADROTOR_PARAMETERS],
+// gains[PLANAR_QUADROTOR_GAINS], input[PLANAR_QUADROTOR_INPUTS],
+// saturated[PLANAR_QUADROTOR_INPUTS]; returns the guard activations.
+int planar_quadrotor_control_step(const float* state, float t, const float* parameters,
+    const float* gains, float margin, float* input, int* saturated);
 
 #ifdef __cplusplus
 }
