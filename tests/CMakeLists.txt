@@ -196,6 +196,7 @@ add_executable(test_c_target ${c_target_sources} test_c_float.cc test_c_header.c
 target_include_directories(test_c_target PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR} ${c_dir}
   ${PROJECT_SOURCE_DIR}/runtime/include)  # hofa/law_abi.h: the signatures the C functions must have
 target_link_libraries(test_c_target PRIVATE ${c_target_laws} c_planar_quadrotor_float c_quadrotor_6dof_float
+  c_planar_quadrotor_rotors_float
   hofa_runtime GTest::gtest_main)  # the runtime: the control step against its sampled loop (test_c_header.cc)
 hofa_strict(test_c_target)
 gtest_discover_tests(test_c_target)

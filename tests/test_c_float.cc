@@ -1,6 +1,7 @@
 // The C target in float (hofa derive --target c --precision float) against the double C++ law,
 // on the seed and the 6-DOF quadrotor: its error budget at random points, and a 10 s closed loop
-// of the seed at 1 kHz flown by the float law beside the double one.
+// of the seed at 1 kHz flown by the float law beside the double one; and the rotor model's float
+// control step, with its limits, against the double one.
 //
 // What is measured: per point, the float law's input against the double law's, as
 // |u_float - u_double|_inf / |u_double|_inf. The input's own size is the right scale: the law's
@@ -8,7 +9,9 @@
 // so an entry near zero has an absolute error of the size of the others' rounding; relative to
 // each entry it would be unbounded, relative to the vector it is a few float epsilons (6e-8)
 // times the conditioning of the law at that point. Budget: 1e-4.
+#include <hofa_c/planar_quadrotor_rotors/planar_quadrotor_rotors.h>
 #include <hofa_c_float/planar_quadrotor_float/planar_quadrotor_float.h>
+#include <hofa_c_float/planar_quadrotor_rotors_float/planar_quadrotor_rotors_float.h>
 #include <hofa_c_float/quadrotor_6dof_float/quadrotor_6dof_float.h>
 #include <planar_quadrotor/planar_quadrotor.h>
 #include <quadrotor_6dof/quadrotor_6dof.h>
@@ -17,6 +20,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -120,4 +124,57 @@ TEST(CTargetFloat, TheSeedFlownByTheFloatLawStaysWithin1e3OfTheDoubleLoop) {
   EXPECT_LE(worst, 1e-3);
   EXPECT_GE(travelled, 0.9);  // it flew: x follows sin t
   std::printf("seed 10 s at 1 kHz: the float loop's largest state deviation from the double loop %.1e\n", worst);
+}
+
+// The control step in float, with the rotor model's limits (each rotor within [0, 0.8 m g]), is
+// the double one within the float law's budget (of the law's input before the clip) at 1000
+// random points, half near hover and half far, where the limits act: wherever both flag the same
+// inputs at a limit (on a bound the two may hold u_z1 on either side of it) and no guard clipped
+// a divisor (u_z1 held at zero thrust leaves the torque's divisor at the margin, Remark 3).
+// Measured: 1.6e-5 at 609 points, 391 clipped.
+TEST(CTargetFloat, TheFloatControlStepWithLimitsIsTheDoubleOne) {
+  hofa_test::RandomPoints random;
+  float parameters_float[PLANAR_QUADROTOR_ROTORS_PARAMETERS], gains_float[PLANAR_QUADROTOR_ROTORS_GAINS];
+  for (int i = 0; i < PLANAR_QUADROTOR_ROTORS_PARAMETERS; ++i) {
+    parameters_float[i] = static_cast<float>(planar_quadrotor_rotors_default_parameters[i]);
+  }
+  for (int i = 0; i < PLANAR_QUADROTOR_ROTORS_GAINS; ++i) gains_float[i] = static_cast<float>(planar_quadrotor_rotors_default_gains[i]);
+  double worst = 0;
+  int agreeing = 0, saturated_inputs = 0, guarded = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    const double spread = trial % 2 == 0 ? 0.1 : 1.0, t = random.uniform(0, 10);
+    double state[PLANAR_QUADROTOR_ROTORS_STATE_SIZE], input[2];
+    float state_float[PLANAR_QUADROTOR_ROTORS_STATE_SIZE], input_float[2];
+    for (int i = 0; i < PLANAR_QUADROTOR_ROTORS_STATE_SIZE; ++i) {
+      state[i] = random.uniform(-spread, spread);
+      state_float[i] = static_cast<float>(state[i]);
+    }
+    int saturated[2], saturated_float[2];
+    const int clips = planar_quadrotor_rotors_control_step(state, t, planar_quadrotor_rotors_default_parameters,
+                                                           planar_quadrotor_rotors_default_gains, 1e-2, input, saturated);
+    planar_quadrotor_rotors_float_control_step(state_float, static_cast<float>(t), parameters_float, gains_float, 1e-2f,
+                                               input_float, saturated_float);
+    if (clips > 0) {  // u_z1 held at a thrust of 0: det(zeta G22) = 0 is clipped to the margin (Remark 3)
+      ++guarded;
+      continue;
+    }
+    if (saturated[0] != saturated_float[0] || saturated[1] != saturated_float[1]) continue;
+    ++agreeing;
+    saturated_inputs += saturated[0] + saturated[1];
+    // The scale: the law's input before the clip (the budget's, above), here the saturated law's.
+    double lower[2], upper[2], uz1_lower[1], uz1_upper[1], reference[PLANAR_QUADROTOR_ROTORS_REFERENCE_SIZE], law[2];
+    planar_quadrotor_rotors_input_limits(planar_quadrotor_rotors_default_parameters, lower, upper);
+    planar_quadrotor_rotors_uz1_range(planar_quadrotor_rotors_default_parameters, lower, upper, 1e-2, uz1_lower, uz1_upper);
+    planar_quadrotor_rotors_reference_jets(t, reference);
+    planar_quadrotor_rotors_saturated_law(state, reference, planar_quadrotor_rotors_default_parameters,
+                                          planar_quadrotor_rotors_default_gains, uz1_lower, uz1_upper, 1e-2, law);
+    const double size = std::max(std::abs(law[0]), std::abs(law[1]));
+    for (int i = 0; i < 2; ++i) worst = std::max(worst, std::abs(input_float[i] - input[i]) / size);
+  }
+  EXPECT_LE(worst, 1e-4);
+  EXPECT_GE(agreeing + guarded, 990);
+  EXPECT_GE(agreeing, 500);
+  EXPECT_GE(saturated_inputs, 500);  // the limits act
+  std::printf("float control step with limits: worst relative input error %.1e at %d of 1000 points (%d inputs at "
+              "a limit; %d points with a clipped divisor left out)\n", worst, agreeing, saturated_inputs, guarded);
 }

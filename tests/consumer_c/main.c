@@ -3,22 +3,21 @@
 
 #include <stdio.h>
 
-// The references at t, then the law's input for the measured state; returns the guard
-// activations (> 0: a divisor was clipped near the singular set, Remark 3).
-static int control_step(float t, const float state[PLANAR_QUADROTOR_STATE_SIZE],
-                        float input[PLANAR_QUADROTOR_INPUTS]) {
-  float reference[PLANAR_QUADROTOR_REFERENCE_SIZE];
-  planar_quadrotor_reference_jets(t, reference);
-  return planar_quadrotor_exact_law(state, reference, planar_quadrotor_default_parameters,
-                                    planar_quadrotor_default_gains,
-                                    PLANAR_QUADROTOR_DEFAULT_GUARD_MARGIN, input);
-}
-
 int main(void) {
-  const float rest[PLANAR_QUADROTOR_STATE_SIZE] = {0};
+  // Every array entry has its index macro, in the spec's order: state[PLANAR_QUADROTOR_STATE_X_D1]
+  // is x', parameters[PLANAR_QUADROTOR_PARAMETER_G] is g, gains[PLANAR_QUADROTOR_GAIN_A_X_0] a_x_0.
+  const float state[PLANAR_QUADROTOR_STATE_SIZE] = {0};  // at rest
   float input[PLANAR_QUADROTOR_INPUTS];
-  const int guard_activations = control_step(0.0f, rest, input);
-  printf("u at rest: %s = %.4f, %s = %.4f (%d guard activations)\n", planar_quadrotor_input_names[0],
-         (double)input[0], planar_quadrotor_input_names[1], (double)input[1], guard_activations);
-  return guard_activations == 0 && input[0] > 9.8f ? 0 : 1;  // u1 = g + 8 z_ref'(0) = 17.8
+  int saturated[PLANAR_QUADROTOR_INPUTS];
+  // One sample as hofa sim takes it: the references at t, the exact law (held within the spec's
+  // limits where it has them), the input clipped to them; returns the guard activations (> 0: a
+  // divisor was clipped near the singular set, Remark 3).
+  const int guard_activations = planar_quadrotor_control_step(
+      state, 0.0f, planar_quadrotor_default_parameters, planar_quadrotor_default_gains,
+      PLANAR_QUADROTOR_DEFAULT_GUARD_MARGIN, input, saturated);
+  const int u1 = PLANAR_QUADROTOR_INPUT_U1, u2 = PLANAR_QUADROTOR_INPUT_U2;
+  printf("u at rest: %s = %.4f, %s = %.4f (%d guard activations, g = %.1f)\n", planar_quadrotor_input_names[u1],
+         (double)input[u1], planar_quadrotor_input_names[u2], (double)input[u2], guard_activations,
+         (double)planar_quadrotor_default_parameters[PLANAR_QUADROTOR_PARAMETER_G]);
+  return guard_activations == 0 && !saturated[u1] && input[u1] > 9.8f ? 0 : 1;  // u1 = g + 8 z_ref'(0) = 17.8
 }
