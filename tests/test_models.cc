@@ -59,10 +59,12 @@ TEST(TwoLinkArm, GeneratedLawIsTheHandWrittenComputedTorque) {
     arm::State s;
     arm::ReferenceJets r;
     randomize(random, s, r);
-    const arm::Parameters p = jittered(random, arm::default_parameters());  // m1, m2, l1, lc1, lc2, I1, I2, g
+    const arm::Parameters p = jittered(random, arm::default_parameters());
     arm::Gains k;
     fill(random, k, 1, 30);
-    const double m1 = p[0], m2 = p[1], l1 = p[2], lc1 = p[3], lc2 = p[4], I1 = p[5], I2 = p[6], g = p[7];
+    namespace at = arm::index;
+    const double m1 = p[at::PARAMETER_M1], m2 = p[at::PARAMETER_M2], l1 = p[at::PARAMETER_L1], lc1 = p[at::PARAMETER_LC1];
+    const double lc2 = p[at::PARAMETER_LC2], I1 = p[at::PARAMETER_I1], I2 = p[at::PARAMETER_I2], g = p[at::PARAMETER_G];
     const double q1 = s[0], q2 = s[1], dq1 = s[2], dq2 = s[3];
     Eigen::Matrix2d M;
     M << m1 * lc1 * lc1 + m2 * (l1 * l1 + lc2 * lc2 + 2 * l1 * lc2 * std::cos(q2)) + I1 + I2,
@@ -102,10 +104,11 @@ TEST(FlexibleJoint, GeneratedLawIsTheHandWrittenFeedbackLinearization) {
     fj::State s;
     fj::ReferenceJets r;
     randomize(random, s, r);
-    const fj::Parameters p = jittered(random, fj::default_parameters());  // I, J, MgL, k
+    const fj::Parameters p = jittered(random, fj::default_parameters());
     fj::Gains k;
     fill(random, k, 1, 30);
-    const double I = p[0], J = p[1], MgL = p[2], stiffness = p[3];
+    const double I = p[fj::index::PARAMETER_I], J = p[fj::index::PARAMETER_J], MgL = p[fj::index::PARAMETER_MGL],
+                 stiffness = p[fj::index::PARAMETER_K];
     const double a = MgL / I, b = stiffness / I;
     const double q1 = s[0], q2 = s[1], dq1 = s[2], dq2 = s[3];
     const double y2 = -a * std::sin(q1) - b * (q1 - q2);
@@ -129,14 +132,15 @@ TEST(Quadrotor6Dof, DecouplingDeterminantIsTheHandDerivedOne) {
     q6::State s;
     q6::ReferenceJets r;
     randomize(random, s, r);
-    const q6::Parameters p = jittered(random, q6::default_parameters());  // m, g, kx, ky, kz, Ix, Iy, Iz
+    const q6::Parameters p = jittered(random, q6::default_parameters());
     q6::Uz1Jets jets;
     fill(random, jets, 1, 20);
     const q6::Zeta zeta = q6::zeta(s, jets, p);  // columns z'', phi'', theta'', psi''
     Eigen::Matrix2d gain;
-    gain << zeta(0, 1) / p[5], zeta(0, 2) / p[6], zeta(1, 1) / p[5], zeta(1, 2) / p[6];
-    const double F = jets(0, 0), m = p[0], phi = s[3], theta = s[4];
-    const double expected = (F / m) * (F / m) * std::cos(phi) * std::cos(phi) * std::cos(theta) / (p[5] * p[6]);
+    const double Ix = p[q6::index::PARAMETER_IX], Iy = p[q6::index::PARAMETER_IY];
+    gain << zeta(0, 1) / Ix, zeta(0, 2) / Iy, zeta(1, 1) / Ix, zeta(1, 2) / Iy;
+    const double F = jets(0, 0), m = p[q6::index::PARAMETER_M], phi = s[3], theta = s[4];
+    const double expected = (F / m) * (F / m) * std::cos(phi) * std::cos(phi) * std::cos(theta) / (Ix * Iy);
     compare.relative(gain.determinant(), expected, i);
   }
   compare.expect_at_most(1e-12);
@@ -160,14 +164,15 @@ TEST(Quadrotor6Dof, GeneratedExactLawIsTheHandWrittenOne) {
     randomize(random, s, r);
     for (int j = 3; j < 6; ++j) s[j] = random.uniform(-0.8, 0.8);  // phi, theta, psi: c_phi c_th >= 0.48
     for (int j = 6; j < 12; ++j) s[j] = random.uniform(-2, 2);  // rates
-    const q6::Parameters p = jittered(random, q6::default_parameters());  // m, g, kx, ky, kz, Ix, Iy, Iz
+    const q6::Parameters p = jittered(random, q6::default_parameters());
     q6::Gains k;
     fill(random, k, 0.5, 50);
     int activations = 0;
     const q6::Input u = q6::exact_law(s, r, p, k, q6::kDefaultGuardMargin, &activations);
     const handwritten::quadrotor_6dof::Input expected = handwritten::quadrotor_6dof::exact_law(s, r, p, k);
     ASSERT_EQ(activations, 0) << "point " << i << ": a guard clipped the generated law";
-    const double scale[4] = {1, 1 / p[5], 1 / p[6], 1 / p[7]};  // F, tau_phi/Ix, tau_theta/Iy, tau_psi/Iz
+    const double scale[4] = {1, 1 / p[q6::index::PARAMETER_IX], 1 / p[q6::index::PARAMETER_IY],
+                             1 / p[q6::index::PARAMETER_IZ]};  // F, tau_phi/Ix, tau_theta/Iy, tau_psi/Iz
     for (int j = 0; j < 4; ++j) compare.relative(scale[j] * u[j], scale[j] * expected[j], i);
   }
   compare.expect_at_most(1e-12);  // figure 1.4e-13
@@ -190,7 +195,8 @@ TEST(PlanarQuadrotorRotors, GeneratedLawIsTheSeedsHandWrittenLawThroughTheRotorM
     const pr::Parameters p = jittered(random, pr::default_parameters());
     pr::Gains k;
     fill(random, k, 0.5, 50);
-    const double g = p[0], m = p[1], L = p[2], J = p[3];
+    const double g = p[pr::index::PARAMETER_G], m = p[pr::index::PARAMETER_M], L = p[pr::index::PARAMETER_L],
+                 J = p[pr::index::PARAMETER_J];
     const handwritten::ExactLaw seed = handwritten::exact_law(s, r, k, g);
     const double f1 = m / 2 * seed.u1 - J / (2 * L) * seed.u2, f2 = m / 2 * seed.u1 + J / (2 * L) * seed.u2;
     const pr::Input f = pr::exact_law(s, r, p, k);
@@ -206,8 +212,10 @@ TEST(PlanarQuadrotorRotors, GeneratedLawIsTheSeedsHandWrittenLawThroughTheRotorM
 TEST(PlanarQuadrotorRotors, FollowsItsLinearClosedLoopAtOtherParameters) {
   const hofa::Law law(planar_quadrotor_rotors::law_v1());
   for (const double scale : {2.0}) {
-    Eigen::VectorXd parameters = law.default_parameters();  // g, m, L, J
-    parameters[1] *= scale, parameters[2] *= scale, parameters[3] *= scale;
+    Eigen::VectorXd parameters = law.default_parameters();
+    namespace pr = planar_quadrotor_rotors;
+    parameters[pr::index::PARAMETER_M] *= scale, parameters[pr::index::PARAMETER_L] *= scale;
+    parameters[pr::index::PARAMETER_J] *= scale;
     const hofa::LoopSettings settings{parameters, law.default_gains(), 1e-2};
     hofa::ExactController controller(law, settings);
     hofa::SimulationOptions options;
@@ -227,7 +235,7 @@ TEST(PlanarQuadrotorRotors, FollowsItsLinearClosedLoopAtOtherParameters) {
 TEST(PlanarQuadrotorRotors, AZeroArmLengthIsGuardedNotDividedBy) {
   namespace pr = planar_quadrotor_rotors;
   pr::Parameters p = pr::default_parameters();
-  p[2] = 0;  // L
+  p[pr::index::PARAMETER_L] = 0;
   pr::State s = pr::State::Zero();
   int activations = 0;
   const pr::Input f = pr::exact_law(s, pr::reference_jets(0.3), p, pr::default_gains(), pr::kDefaultGuardMargin, &activations);
@@ -253,7 +261,7 @@ TEST(PlanarQuadrotorForces, GeneratedLawIsTheSeedsHandWrittenLawScaledByMassAndI
     const pf::Parameters p = jittered(random, pf::default_parameters());
     pf::Gains k;
     fill(random, k, 0.5, 50);
-    const double g = p[0], m = p[1], I = p[2];
+    const double g = p[pf::index::PARAMETER_G], m = p[pf::index::PARAMETER_M], I = p[pf::index::PARAMETER_I];
     const handwritten::ExactLaw seed = handwritten::exact_law(s, r, k, g);
     const pf::Input u = pf::exact_law(s, r, p, k);
     compare.relative(u[0], m * seed.u1, i);

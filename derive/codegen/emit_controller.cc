@@ -817,14 +817,16 @@ class Emitter {
   bool saturable() const { return operations_of("saturated_law") > 0; }
   std::string huge() const { return dialect_.single ? "HUGE_VALF" : "HUGE_VAL"; }
 
-  // A function of the C target alone (not in law_abi.h): its definition and declaration.
-  void c_function(const std::string& doc, int operations, const std::string& declaration, const std::string& body) {
-    c_operations_[declaration.substr(declaration.find(file_ + "_"), declaration.find('(') - declaration.find(file_ + "_"))] =
-        operations;
+  // A function of the C target alone (not in law_abi.h), `result <model>_name(parameters)`: its
+  // definition and declaration.
+  void c_function(const std::string& name, const std::string& result, const std::string& parameters,
+                  const std::string& doc, int operations, const std::string& body) {
+    c_operations_[name] = operations;
+    const std::string declaration = result + " " + law(name) + "(" + parameters + ")";
     code_ << "\n" << doc << "// operations: " << operations << "\n" << declaration << " {\n" << body << "}\n";
     c_declarations_ << "\n" << doc << declaration << ";\n";
   }
-  int c_operations(const std::string& function) const { return c_operations_.at(file_ + "_" + function); }
+  int c_operations(const std::string& name) const { return c_operations_.at(name); }
 
   // The spec's limits at the given parameters; an input without limits is within -+HUGE_VAL.
   void input_limits() {
@@ -845,13 +847,13 @@ class Emitter {
       body << "  lower[" << i << "] = " << (limits_[i] ? texts[next++] : "-" + huge()) << ";\n";
       body << "  upper[" << i << "] = " << (limits_[i] ? texts[next++] : huge()) << ";\n";
     }
-    c_function("// The spec's limits (limits:) at the given parameters: each input within [lower, upper],\n"
+    const std::string real = this->real();
+    c_function("input_limits", "void", "const " + real + "* parameters, " + real + "* lower, " + real + "* upper",
+               "// The spec's limits (limits:) at the given parameters: each input within [lower, upper],\n"
                "// -+" + huge() + " where the spec gives none (at the spec's values: " + file_ + "_default_input_lower,\n"
                "// " + file_ + "_default_input_upper). parameters[" + macro("PARAMETERS") + "], lower[" + macro("INPUTS") +
                    "],\n// upper[" + macro("INPUTS") + "].\n",
-               block.operations(),
-               "void " + file_ + "_input_limits(const " + real() + "* parameters, " + real() + "* lower, " + real() + "* upper)",
-               body.str());
+               block.operations(), body.str());
   }
 
   // The range of u_z1 the input limits allow, from P at the given parameters (uz1_range.h, the
@@ -863,16 +865,18 @@ class Emitter {
                              "  const int activations = " + law("input_map_at") + "(parameters, margin, map);\n"
                              "  return activations + hofa_uz1_range(" + std::to_string(r) + ", " + std::to_string(nu1()) +
                              ", map, input_lower, input_upper, work, uz1_lower, uz1_upper);\n";
-    const int elimination = r * (2 * r + 4 * r * (r - 1)) + 4 * nu1() * r;  // divisions, updates, the box's ends
-    c_function("// The range [uz1_lower, uz1_upper] of u_z1 = (P^-1 u)_j over the box of u within [input_lower,\n"
+    // Per column: 2 r divisions and 2 r (r - 1) updates of two operations; then the box's ends.
+    const int elimination = r * (2 * r + 4 * r * (r - 1)) + 4 * nu1() * r;
+    const std::string real = this->real();
+    c_function("uz1_range", "int",
+               "const " + real + "* parameters, const " + real + "* input_lower, const " + real + "* input_upper, " + real +
+                   " margin, " + real + "* uz1_lower, " + real + "* uz1_upper",
+               "// The range [uz1_lower, uz1_upper] of u_z1 = (P^-1 u)_j over the box of u within [input_lower,\n"
                "// input_upper] (docs/design.md §2, \"Real conditions\"), P at the given parameters, inverted by\n"
                "// Gauss-Jordan elimination: hofa sim's bounds for the saturated law. parameters[" + macro("PARAMETERS") +
                    "],\n// input_lower[" + macro("INPUTS") + "], input_upper[" + macro("INPUTS") + "], uz1_lower[" +
                    macro("UZ1") + "], uz1_upper[" + macro("UZ1") + "];\n// returns the guard activations (a singular P: u_z1 unbounded).\n",
-               operations_of("input_map_at") + elimination,
-               "int " + file_ + "_uz1_range(const " + real() + "* parameters, const " + real() + "* input_lower, const " +
-                   real() + "* input_upper, " + real() + " margin, " + real() + "* uz1_lower, " + real() + "* uz1_upper)",
-               body);
+               operations_of("input_map_at") + elimination, body);
   }
 
   // One sample of the control loop, as hofa sim takes it (the runtime's sampled loop under
@@ -923,15 +927,16 @@ class Emitter {
         : saturable()   ? "With the spec's limits at the given parameters (" + file_ + "_input_limits): u_z1 held\n"
                           "// within the range they allow (" + file_ + "_uz1_range) by the saturated law, then u clipped to them.\n"
                         : "The exact law, clipped to the spec's limits at the given parameters (" + file_ + "_input_limits).\n";
-    c_function("// One control step, as hofa sim takes each sample (docs/design.md §4): the references at t\n"
+    const std::string real = this->real();
+    c_function("control_step", "int",
+               "const " + real + "* state, " + real + " t, const " + real + "* parameters, const " + real + "* gains, " +
+                   real + " margin, " + real + "* input, int* saturated",
+               "// One control step, as hofa sim takes each sample (docs/design.md §4): the references at t\n"
                "// (" + file_ + "_reference_jets), then the input for the state. " + what +
                    "// saturated[i] (NULL: not wanted) is 1 where input i is at a limit. state[" + macro("STATE_SIZE") +
                    "],\n// parameters[" + macro("PARAMETERS") + "], gains[" + macro("GAINS") + "], input[" + macro("INPUTS") +
                    "], saturated[" + macro("INPUTS") + "]; returns the\n// guard activations.\n",
-               operations,
-               "int " + file_ + "_control_step(const " + real() + "* state, " + real() + " t, const " + real() +
-                   "* parameters, const " + real() + "* gains, " + real() + " margin, " + real() + "* input, int* saturated)",
-               body.str());
+               operations, body.str());
   }
 
   // saturated_law() in C: arrays for the Eigen types, the laws called for their activations.
@@ -1305,11 +1310,7 @@ class Emitter {
   }
 
   // The C target: the header declares, the source defines (docs/design.md §4).
-  std::string macro(const std::string& name) const {
-    std::string upper = file_ + "_" + name;
-    for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-    return upper;
-  }
+  std::string macro(const std::string& name) const { return capitals(file_ + "_" + name); }
   // The length of an argument or result of an emitted type, as the header's macro.
   std::string c_length(const std::string& type) const {
     static const std::map<std::string, std::string> lengths = {
@@ -1763,7 +1764,7 @@ class Emitter {
   std::vector<int> degrees_, numerator_terms_;  // per output: d_o and p_o + 1
   std::ostringstream code_;
   std::ostringstream c_declarations_;  // the C target's header: each function's declaration
-  std::map<std::string, int> c_operations_;  // the C target's own functions (c_function): operations
+  std::map<std::string, int> c_operations_;  // the C target's own functions (c_function) by name: operations
   std::string references_;             // reference_jets, where options_.references_apart
   std::vector<EmittedFunction> functions_;
 };
