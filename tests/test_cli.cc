@@ -130,6 +130,26 @@ TEST(Cli, DeriveTargetCWritesTheCSourcesAndRefusesBadOptions) {
   fs::remove_all(dir);
 }
 
+// The C target emits the spec's limits, so a limit hofa sim would refuse is refused there, at
+// its place, with nothing written.
+TEST(Cli, DeriveTargetCRefusesTheLimitsHofaSimRefuses) {
+  const fs::path dir = fresh_directory("target_c_limits");
+  const std::string seed = slurp(kSource / "models/planar_quadrotor.yaml");
+  for (const auto& [limits, message] : {
+           std::pair<std::string, std::string>{"limits: {u1: [3*g, 0.1*g]}",
+                                               "bad.yaml:33:15: error: the lower limit of 'u1' (29.4) lies above its upper one "
+                                               "(0.98)"},
+           {"limits: {u1: [0, k]}", "bad.yaml:33:18: error: unknown symbol 'k' in a limit (limits may use the parameters)"},
+       }) {
+    write_file(dir / "bad.yaml", seed + limits + "\n");
+    const hofa_test::Run run = run_hofa("derive bad.yaml --target c -o out", dir);
+    EXPECT_EQ(run.status, 1) << limits;
+    EXPECT_EQ(run.err, message + "\n") << limits;
+    EXPECT_FALSE(fs::exists(dir / "out")) << limits;
+  }
+  fs::remove_all(dir);
+}
+
 TEST(Cli, CheckPrintsMethodPsiZetaAndLaws) {
   const hofa_test::Run run = run_hofa("check models/planar_quadrotor.yaml", kSource);
   EXPECT_EQ(run.status, 0) << run.err;
