@@ -23,8 +23,8 @@ namespace detail {
 static inline int hofa_uz1_range(int r, int uz1, const HOFA_REAL* P, const HOFA_REAL* lower,
                                  const HOFA_REAL* upper, HOFA_REAL* work, HOFA_REAL* uz1_lower,
                                  HOFA_REAL* uz1_upper) {
-  HOFA_REAL* a = work;           /* P, reduced to the identity */
-  HOFA_REAL* inverse = work + r * r; /* the identity, turned into P^-1 */
+  HOFA_REAL* a = work;                /* P, reduced to the identity */
+  HOFA_REAL* inverse = work + r * r;  /* the identity, turned into P^-1 */
   for (int i = 0; i < r * r; ++i) {
     a[i] = P[i];
     inverse[i] = i % (r + 1) == 0 ? 1 : 0;
