@@ -158,9 +158,10 @@ endif()
 # derived and built at build time with the strictest C warnings (into c_target/hofa_c*/, a
 # prefix generated/ lacks, so that the tests include what was built). The double law against
 # the C++ header function by function (law_vs_cpp.cc.in, configured per model); the seed's and
-# the 6-DOF's float law against the double law and in closed loop (test_c_float.cc); every
-# C source with gcc and clang and for a Cortex-M4F (toolchains.cmake: .text sizes, calls into
-# double precision).
+# the 6-DOF's float law against the double law and in closed loop, the rotor model's float
+# control step against the double one (test_c_float.cc); the index macros, limits and control
+# step against the runtime's sampled loop (test_c_header.cc); every C source with gcc and clang
+# and for a Cortex-M4F (toolchains.cmake: .text sizes, calls into double precision).
 set(c_warnings -Wall -Wextra -Wpedantic -Werror -Wdouble-promotion)
 set(c_dir ${CMAKE_CURRENT_BINARY_DIR}/c_target)
 file(GLOB model_specs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/models/*.yaml)
