@@ -130,6 +130,26 @@ TEST(Cli, DeriveTargetCWritesTheCSourcesAndRefusesBadOptions) {
   fs::remove_all(dir);
 }
 
+// The C target emits the spec's limits, so a limit hofa sim would refuse is refused there, at
+// its place, with nothing written.
+TEST(Cli, DeriveTargetCRefusesTheLimitsHofaSimRefuses) {
+  const fs::path dir = fresh_directory("target_c_limits");
+  const std::string seed = slurp(kSource / "models/planar_quadrotor.yaml");
+  for (const auto& [limits, message] : {
+           std::pair<std::string, std::string>{"limits: {u1: [3*g, 0.1*g]}",
+                                               "bad.yaml:33:15: error: the lower limit of 'u1' (29.4) lies above its upper one "
+                                               "(0.98)"},
+           {"limits: {u1: [0, k]}", "bad.yaml:33:18: error: unknown symbol 'k' in a limit (limits may use the parameters)"},
+       }) {
+    write_file(dir / "bad.yaml", seed + limits + "\n");
+    const hofa_test::Run run = run_hofa("derive bad.yaml --target c -o out", dir);
+    EXPECT_EQ(run.status, 1) << limits;
+    EXPECT_EQ(run.err, message + "\n") << limits;
+    EXPECT_FALSE(fs::exists(dir / "out")) << limits;
+  }
+  fs::remove_all(dir);
+}
+
 TEST(Cli, CheckPrintsMethodPsiZetaAndLaws) {
   const hofa_test::Run run = run_hofa("check models/planar_quadrotor.yaml", kSource);
   EXPECT_EQ(run.status, 0) << run.err;
@@ -480,9 +500,9 @@ TEST(Readme, UseInYourProjectShowsTheConsumerTestVerbatim) {
   }
 }
 
-// Order that carries no meaning changes nothing: parameters, dynamics entries, control
-// entries and top-level keys permuted, comments and layout changed.
-TEST(Cli, DeriveIgnoresTheOrderOfKeysParametersAndEntries) {
+// Order that carries no meaning changes nothing: dynamics entries, control entries and
+// top-level keys permuted, comments and layout changed (the parameters' order is their layout).
+TEST(Cli, DeriveIgnoresTheOrderOfKeysAndEntries) {
   const fs::path dir = fresh_directory("order");
   fs::create_directories(dir / "permuted");
   write_file(dir / "permuted" / "quadrotor_6dof.yaml", R"(# the same model, written in another order
@@ -493,7 +513,7 @@ control:
   y: {characteristic: (s+3)^4, reference: 1 - cos(0.5*t)}
   x: {characteristic: (s+3)^4, reference: sin(0.5*t)}
 units: {psi: rad, theta: rad, phi: rad, z: m, y: m, x: m}
-parameters: {Iz: 0.0412, Iy: 0.0213, Ix: 0.0213, kz: 0.15, ky: 0.1, kx: 0.1, g: 9.81, m: 1.2}
+parameters: {m: 1.2, g: 9.81, kx: 0.1, ky: 0.1, kz: 0.15, Ix: 0.0213, Iy: 0.0213, Iz: 0.0412}
 dynamics:
   psi: ((Ix - Iy)/Iz)*phi'*theta' + tau_psi/Iz
   theta: ((Iz - Ix)/Iy)*phi'*psi' + tau_theta/Iy
@@ -519,6 +539,46 @@ name: quadrotor_6dof
     EXPECT_EQ(slurp(dir / "out_permuted/quadrotor_6dof" / file), slurp(dir / "out_original/quadrotor_6dof" / file))
         << file;
   }
+  fs::remove_all(dir);
+}
+
+// The parameter arrays are in the order of the spec's `parameters:` map, in the C++ header and
+// the C target alike; another order is another layout (and digest), with the same arithmetic.
+TEST(Cli, ParametersKeepTheSpecsOrder) {
+  const fs::path dir = fresh_directory("parameter_order");
+  const std::string rotors = slurp(kSource / "models/planar_quadrotor_rotors.yaml");
+  const std::string given = "parameters: {g: 9.8, m: 1.5, L: 0.25, J: 0.02}";
+  ASSERT_NE(rotors.find(given), std::string::npos);
+  std::string permuted = rotors;
+  permuted.replace(permuted.find(given), given.size(), "parameters: {J: 0.02, m: 1.5, g: 9.8, L: 0.25}");
+  fs::create_directories(dir / "given");
+  fs::create_directories(dir / "permuted");
+  write_file(dir / "given/planar_quadrotor_rotors.yaml", rotors);
+  write_file(dir / "permuted/planar_quadrotor_rotors.yaml", permuted);
+  for (const char* order : {"given", "permuted"}) {
+    const std::string spec = std::string(order) + "/planar_quadrotor_rotors.yaml";
+    ASSERT_EQ(run_hofa("derive " + spec + " -o " + order + "_cpp", dir).status, 0) << order;
+    ASSERT_EQ(run_hofa("derive " + spec + " --target c -o " + order + "_c", dir).status, 0) << order;
+  }
+  const std::string cpp = slurp(dir / "given_cpp/planar_quadrotor_rotors/planar_quadrotor_rotors.h");
+  const std::string c = slurp(dir / "given_c/planar_quadrotor_rotors/planar_quadrotor_rotors.h");
+  EXPECT_NE(cpp.find("kParameterNames[] = {\"g\", \"m\", \"L\", \"J\"};"), std::string::npos);
+  EXPECT_NE(cpp.find("kDefaultParameters[] = {9.8, 1.5, 0.25, 0.02};"), std::string::npos);
+  EXPECT_NE(c.find("planar_quadrotor_rotors_parameter_names[4] = {\"g\", \"m\", \"L\", \"J\"};"), std::string::npos);
+  EXPECT_NE(c.find("planar_quadrotor_rotors_default_parameters[4] = {9.8, 1.5, 0.25,\n    0.02};"), std::string::npos);
+  const std::string other = slurp(dir / "permuted_cpp/planar_quadrotor_rotors/planar_quadrotor_rotors.h");
+  EXPECT_NE(other.find("kDefaultParameters[] = {0.02, 1.5, 9.8, 0.25};"), std::string::npos);
+  const auto digest = [](const std::string& header) { return header.substr(header.find("kSpecDigest"), 40); };
+  EXPECT_NE(digest(other), digest(cpp));
+  // The same operations, function by function: only the layout moved.
+  const auto operations = [](const std::string& header) {
+    std::string counts;
+    for (std::size_t at = header.find("// operations: "); at != std::string::npos; at = header.find("// operations: ", at + 1)) {
+      counts += header.substr(at, header.find('\n', at) - at) + "\n";
+    }
+    return counts;
+  };
+  EXPECT_EQ(operations(other), operations(cpp));
   fs::remove_all(dir);
 }
 
@@ -567,6 +627,23 @@ TEST(Cli, RefusesANameTheGeneratedCodeForms) {
   expect_refused("stem", seed_with("name: planar_quadrotor", "name: s"),
                  "bad.yaml:3:7: error: the model name 's' is reserved (generated C names its functions s_<function> and "
                  "its locals s_<name>); choose another name");
+  // The C header's index macros spell the names in capitals (STATE_X_D1 is x'), beside its sizes.
+  expect_refused("jetcapitals", seed_with("coordinates: [x, z, theta]", "coordinates: [x, x_D1, theta]"),
+                 "bad.yaml:5:18: error: coordinate 'x_D1" + std::string(jet).replace(jet.find("'_d1'"), 5, "'_D1'"));
+  expect_refused("combinationcapitals", seed_with("coordinates: [x, z, theta]", "coordinates: [x, Z1, theta]"),
+                 "bad.yaml:5:18: error: coordinate 'Z1" + combination);
+  expect_refused("case", seed_with("coordinates: [x, z, theta]", "coordinates: [x, X, theta]"),
+                 "bad.yaml:5:18: error: coordinate 'X' differs from 'x' only in case, and the C header's index macros "
+                 "spell both X; choose another name");
+  expect_refused("parametercase", seed_with("parameters: {g: 9.8}", "parameters: {g: 9.8, G: 6.67e-11}"),
+                 "bad.yaml:7:22: error: parameter 'G' differs from 'g' only in case, and the C header's index macros "
+                 "spell both G; choose another name");
+  expect_refused("size", seed_with("coordinates: [x, z, theta]", "coordinates: [x, Size, theta]"),
+                 "bad.yaml:5:18: error: coordinate 'Size' would make the C header's index macros <MODEL>_STATE_SIZE or "
+                 "<MODEL>_REFERENCE_SIZE one of its sizes; choose another name");
+  expect_refused("mapsize", seed_with("[u1, u2]", "[u1, map_size]"),
+                 "bad.yaml:6:14: error: input 'map_size' would make the C header's index macro <MODEL>_INPUT_MAP_SIZE one "
+                 "of its sizes; choose another name");
   // Names that only look alike stay allowed: z, z1x, uz, x_d, x_dx, d1.
   const fs::path dir = fresh_directory("alike");
   write_file(dir / "spec.yaml", seed_with("parameters: {g: 9.8}", "parameters: {g: 9.8, z1x: 1, uz: 2, x_d: 3, x_dx: 4, d1: 5}"));

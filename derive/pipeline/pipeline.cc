@@ -50,7 +50,8 @@ Pipeline::Pipeline(Spec parsed, const EmitOptions& options, const BudgetLimits& 
     // hofa sim's law names no file: a copy of the spec under another name is the same law (cached).
     const std::string spec_name = options.values_at_run_time ? "a spec of " + model.name : base_name(spec.path);
     emission = emit_controller(derivation, spec_name, canonical_text(spec), options,
-                               {observer ? &*observer : nullptr, rejecting ? &*rejecting : nullptr});
+                               {observer ? &*observer : nullptr, rejecting ? &*rejecting : nullptr},
+                               options.dialect.c ? read_input_limits(spec, model) : std::vector<std::optional<InputLimit>>{});
     if (!options.dialect.c && !options.values_at_run_time) {  // the C target and hofa sim's law: code only
       Budget::stage("derivation report");
       emission.files.push_back({options.file_name(model.name) + ".md",

@@ -1064,12 +1064,60 @@ constexpr double kDefaultGuardMargin = detail::kDefaultGuardMargin;  // |divisor
 inline constexpr const char* kStateNames[] = {"x", "z", "theta", "x'", "z'", "theta'"};
 inline constexpr const char* kInputNames[] = {"f1", "f2"};
 inline constexpr const char* kOutputNames[] = {"x", "z"};
-inline constexpr const char* kParameterNames[] = {"J", "L", "g", "m"};
+inline constexpr const char* kParameterNames[] = {"g", "m", "L", "J"};
 inline constexpr const char* kGainNames[] = {"a_x_0", "a_x_1", "a_x_2", "a_x_3", "b_x_0", "b_x_1",
     "b_x_2", "a_z_0", "a_z_1", "b_z_0", "b_z_1"};
 inline constexpr const char* kSingularityNames[] = {"det_L", "det_Gamma", "det_P_inverse"};
 inline constexpr int kOutputDegrees[] = {4, 2};
 inline constexpr int kNumeratorTerms[] = {3, 2};
+
+// Indices into the arrays, by the spec's names in capitals, a derivative as _D<k>
+// (index::STATE_X_D1 is x'): parameters[index::PARAMETER_G], and so on.
+namespace index {
+// parameters[], in the spec's order
+constexpr int PARAMETER_G = 0;
+constexpr int PARAMETER_M = 1;
+constexpr int PARAMETER_L = 2;
+constexpr int PARAMETER_J = 3;
+// state[]: q, q', ...
+constexpr int STATE_X = 0;
+constexpr int STATE_Z = 1;
+constexpr int STATE_THETA = 2;
+constexpr int STATE_X_D1 = 3;
+constexpr int STATE_Z_D1 = 4;
+constexpr int STATE_THETA_D1 = 5;
+// input[]
+constexpr int INPUT_F1 = 0;
+constexpr int INPUT_F2 = 1;
+// the controlled outputs o (the rows of reference)
+constexpr int OUTPUT_X = 0;
+constexpr int OUTPUT_Z = 1;
+// reference[]: r_o^(k) at o + k outputs
+constexpr int REFERENCE_X = 0;
+constexpr int REFERENCE_Z = 1;
+constexpr int REFERENCE_X_D1 = 2;
+constexpr int REFERENCE_Z_D1 = 3;
+constexpr int REFERENCE_X_D2 = 4;
+constexpr int REFERENCE_Z_D2 = 5;
+constexpr int REFERENCE_X_D3 = 6;
+constexpr int REFERENCE_Z_D3 = 7;
+// gains[]
+constexpr int GAIN_A_X_0 = 0;
+constexpr int GAIN_A_X_1 = 1;
+constexpr int GAIN_A_X_2 = 2;
+constexpr int GAIN_A_X_3 = 3;
+constexpr int GAIN_B_X_0 = 4;
+constexpr int GAIN_B_X_1 = 5;
+constexpr int GAIN_B_X_2 = 6;
+constexpr int GAIN_A_Z_0 = 7;
+constexpr int GAIN_A_Z_1 = 8;
+constexpr int GAIN_B_Z_0 = 9;
+constexpr int GAIN_B_Z_1 = 10;
+// the singular measures (singularity_measures)
+constexpr int SINGULARITY_DET_L = 0;
+constexpr int SINGULARITY_DET_GAMMA = 1;
+constexpr int SINGULARITY_DET_P_INVERSE = 2;
+}  // namespace index
 
 using State = Eigen::Matrix<double, kStateSize, 1>;
 using Input = Eigen::Matrix<double, kInputs, 1>;
@@ -1096,8 +1144,8 @@ inline constexpr const char* kModel = "planar_quadrotor_rotors";
 inline constexpr const char* kMethod = "modified HOFA (Sec. III, Assumption 2)";
 inline constexpr const char* kToolVersion = "0.1.0";
 // FNV-1a 64 of the spec's canonical text
-inline constexpr const char* kSpecDigest = "9bdf2ce0a4ccb1ff";
-inline constexpr double kDefaultParameters[] = {0.02, 0.25, 9.8, 1.5};  // the spec's values
+inline constexpr const char* kSpecDigest = "5909fb7b442e0c8c";
+inline constexpr double kDefaultParameters[] = {9.8, 1.5, 0.25, 0.02};  // the spec's values
 inline constexpr double kDefaultGains[] = {1296.0, 864.0, 216.0, 24.0, 1296.0, 432.0, 36.0, 64.0,
     16.0, 64.0, 8.0};  // the spec's design
 inline constexpr double kOutputMap[] = {1.0, 0.0, 0.0, 1.0, 0.0, 0.0};  // y = C q, column-major
@@ -1123,12 +1171,12 @@ inline State plant(const State& state, const Input& input, const Parameters& par
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const double cse_0 = sin_cos_s_theta.sine;
   const double u_f1 = input[0];
-  const double p_m = parameters[3];
+  const double p_m = parameters[1];
   const double u_f2 = input[1];
-  const double p_g = parameters[2];
+  const double p_g = parameters[0];
   const double cse_1 = sin_cos_s_theta.cosine;
-  const double p_L = parameters[1];
-  const double p_J = parameters[0];
+  const double p_L = parameters[2];
+  const double p_J = parameters[3];
   State result;
   result[0] = s_x_d1;
   result[1] = s_z_d1;
@@ -1146,13 +1194,13 @@ inline PlantParts plant_parts(const State& state, const Parameters& parameters) 
   const double s_z_d1 = state[4];
   const double s_theta_d1 = state[5];
   const double s_theta = state[2];
-  const double p_m = parameters[3];
+  const double p_m = parameters[1];
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const double cse_0 = sin_cos_s_theta.sine / p_m;
-  const double p_g = parameters[2];
+  const double p_g = parameters[0];
   const double cse_1 = sin_cos_s_theta.cosine / p_m;
-  const double p_L = parameters[1];
-  const double p_J = parameters[0];
+  const double p_L = parameters[2];
+  const double p_J = parameters[3];
   PlantParts result;
   result(0, 0) = s_x_d1;
   result(0, 1) = 0.0;
@@ -1187,7 +1235,7 @@ inline Uz1 leftover_law(const State& state, const ReferenceJets& reference,
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[10];
   const double r_z_d1 = reference(1, 1);
-  const double p_g = parameters[2];
+  const double p_g = parameters[0];
   const double k_a_z_0 = gains[7];
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
@@ -1211,15 +1259,15 @@ inline Input exact_law(const State& state, const ReferenceJets& reference,
   const double s_theta = state[2];
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const double det_L = sin_cos_s_theta.cosine;
-  const double p_L = parameters[1];
-  const double p_J = parameters[0];
-  const double p_m = parameters[3];
+  const double p_L = parameters[2];
+  const double p_J = parameters[3];
+  const double p_m = parameters[1];
   const double det_P_inverse = 2.0 * p_L / (p_J * p_m);
   const double k_b_z_0 = gains[9];
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[10];
   const double r_z_d1 = reference(1, 1);
-  const double p_g = parameters[2];
+  const double p_g = parameters[0];
   const double k_a_z_0 = gains[7];
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
@@ -1348,7 +1396,7 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[10];
   const double r_z_d1 = reference(1, 1);
-  const double p_g = parameters[2];
+  const double p_g = parameters[0];
   const double k_a_z_0 = gains[7];
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
@@ -1382,9 +1430,9 @@ inline Uz1Jets closed_loop_uz1_jets(const State& state, const ReferenceJets& ref
 // operations: 9
 inline InputMap input_map_at(const Parameters& parameters, double margin = kDefaultGuardMargin,
     int* guard_activations = nullptr) noexcept {
-  const double p_L = parameters[1];
-  const double p_J = parameters[0];
-  const double p_m = parameters[3];
+  const double p_L = parameters[2];
+  const double p_J = parameters[3];
+  const double p_m = parameters[1];
   const double det_P_inverse = 2.0 * p_L / (p_J * p_m);
   const double inv_det_P_inverse = 1.0 / detail::guard(det_P_inverse, margin, guard_activations);
   const double cse_0 = p_L * inv_det_P_inverse / p_J;
@@ -1441,7 +1489,7 @@ inline OutputJets output_jets(const State& state, const ReferenceJets& reference
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[10];
   const double r_z_d1 = reference(1, 1);
-  const double p_g = parameters[2];
+  const double p_g = parameters[0];
   const double k_a_z_0 = gains[7];
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
@@ -1484,7 +1532,7 @@ inline Singularities singularity_measures(const State& state, const ReferenceJet
   const double r_z = reference(1, 0);
   const double k_b_z_1 = gains[10];
   const double r_z_d1 = reference(1, 1);
-  const double p_g = parameters[2];
+  const double p_g = parameters[0];
   const double k_a_z_0 = gains[7];
   const double s_z = state[1];
   const double k_a_z_1 = gains[8];
@@ -1493,9 +1541,9 @@ inline Singularities singularity_measures(const State& state, const ReferenceJet
       - k_a_z_1 * s_z_d1;
   const double inv_det_L = 1.0 / detail::guard(det_L, margin, guard_activations);
   const double alpha_uz1_d0 = det_L_alpha_uz1_d0 * inv_det_L;
-  const double p_L = parameters[1];
-  const double p_J = parameters[0];
-  const double p_m = parameters[3];
+  const double p_L = parameters[2];
+  const double p_J = parameters[3];
+  const double p_m = parameters[1];
   Singularities result;
   result[0] = det_L;
   result[1] = inv_det_L * alpha_uz1_d0;
@@ -1531,13 +1579,13 @@ inline LanePlantParts plant_parts_lanes(const LaneState& state,
   const auto s_z_d1 = state[4];
   const auto s_theta_d1 = state[5];
   const auto s_theta = state[2];
-  const auto p_m = parameters[3];
+  const auto p_m = parameters[1];
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const auto cse_0 = sin_cos_s_theta.sine / p_m;
-  const auto p_g = parameters[2];
+  const auto p_g = parameters[0];
   const auto cse_1 = sin_cos_s_theta.cosine / p_m;
-  const auto p_L = parameters[1];
-  const auto p_J = parameters[0];
+  const auto p_L = parameters[2];
+  const auto p_J = parameters[3];
   LanePlantParts result;
   result(0, 0) = s_x_d1;
   result(0, 1) = 0.0;
@@ -1569,15 +1617,15 @@ inline LaneInput exact_law_lanes(const LaneState& state, const ReferenceJets& re
   const auto s_theta = state[2];
   const auto sin_cos_s_theta = detail::sin_cos(s_theta);
   const auto det_L = sin_cos_s_theta.cosine;
-  const auto p_L = parameters[1];
-  const auto p_J = parameters[0];
-  const auto p_m = parameters[3];
+  const auto p_L = parameters[2];
+  const auto p_J = parameters[3];
+  const auto p_m = parameters[1];
   const auto det_P_inverse = 2.0 * p_L / (p_J * p_m);
   const auto k_b_z_0 = gains[9];
   const auto r_z = reference(1, 0);
   const auto k_b_z_1 = gains[10];
   const auto r_z_d1 = reference(1, 1);
-  const auto p_g = parameters[2];
+  const auto p_g = parameters[0];
   const auto k_a_z_0 = gains[7];
   const auto s_z = state[1];
   const auto k_a_z_1 = gains[8];
