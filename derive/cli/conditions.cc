@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "model/design.h"
+#include "model/limits.h"
 #include "model/observer.h"
 #include "spec/expression_parser.h"
 #include "symbolic/code_block.h"
@@ -110,29 +111,18 @@ double number(const std::string& option, const std::string& text) {
   return value;
 }
 
-// A bound of `limits:` at the spec's parameter values.
-double bound(const Pipeline& pipeline, const Text& text) {
-  return constant_at_spec_values(pipeline.model, text, "a limit", "in a limit (limits may use the parameters)");
-}
-
 }  // namespace
 
 void read_limits(const Pipeline& pipeline, Eigen::VectorXd& lower, Eigen::VectorXd& upper) {
-  const auto& inputs = pipeline.model.input_names;
-  if (pipeline.spec.limits.empty()) return;
+  const std::vector<std::optional<InputLimit>> limits = read_input_limits(pipeline.spec, pipeline.model);
+  if (limits.empty()) return;
   const double inf = std::numeric_limits<double>::infinity();
-  lower = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(inputs.size()), -inf);
-  upper = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(inputs.size()), inf);
-  for (const Spec::Limit& limit : pipeline.spec.limits) {
-    const auto i = std::find(inputs.begin(), inputs.end(), limit.input.text) - inputs.begin();
-    lower[i] = bound(pipeline, limit.lower);
-    upper[i] = bound(pipeline, limit.upper);
-    if (!(lower[i] <= upper[i])) {
-      std::ostringstream text;
-      text << "the lower limit of '" << limit.input.text << "' (" << lower[i]
-           << ") lies above its upper one (" << upper[i] << ")";
-      throw Error(limit.lower.where, text.str());
-    }
+  lower = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(limits.size()), -inf);
+  upper = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(limits.size()), inf);
+  for (std::size_t i = 0; i < limits.size(); ++i) {
+    if (!limits[i]) continue;
+    lower[static_cast<Eigen::Index>(i)] = limits[i]->lower_value;
+    upper[static_cast<Eigen::Index>(i)] = limits[i]->upper_value;
   }
 }
 
