@@ -1,0 +1,166 @@
+// The partition search (docs/spec.md "The partition search"): where the spec gives no hofa:
+// section, z1 among the coordinates and u_z2 among the inputs in a fixed order, the first
+// candidate that derives; where none does, the failures in a message and a hint: a partition of
+// input combinations to copy, or why the model is outside the method.
+#include <algorithm>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "method/steps.h"
+#include "symbolic/budget.h"
+#include "symbolic/canonical_order.h"
+#include "symbolic/code_block.h"
+
+namespace hofa::steps {
+
+namespace {
+
+// The k-subsets of {0, ..., n-1}, each ascending, in lexicographic order.
+std::vector<std::vector<int>> combinations(int n, int k) {
+  std::vector<std::vector<int>> all;
+  if (k < 0 || k > n) return all;
+  std::vector<int> pick(k);
+  for (int i = 0; i < k; ++i) pick[i] = i;
+  for (;;) {
+    all.push_back(pick);
+    int i = k - 1;  // the last entry that can still advance
+    while (i >= 0 && pick[i] == n - k + i) --i;
+    if (i < 0) return all;
+    ++pick[i];
+    for (int l = i + 1; l < k; ++l) pick[l] = pick[l - 1] + 1;
+  }
+}
+
+std::string joined_names(const std::vector<int>& picked, const std::vector<std::string>& all) {
+  std::vector<std::string> names;
+  for (int i : picked) names.push_back(all[i]);
+  return join(names, ",");
+}
+
+// The first z1 row of B that meets a u_z2 column, as (row, column), or (-1, -1).
+std::pair<int, int> block_form_violation(const Model& model, const std::vector<int>& z1, const std::vector<int>& uz2) {
+  for (int i : z1)
+    for (int j : uz2)
+      if (!model.B[i][j].is_zero()) return {i, j};
+  return {-1, -1};
+}
+
+// The inputs in partition order: u_z1 (those not in uz2, ascending), then uz2.
+std::vector<int> input_order(int r, const std::vector<int>& uz2) {
+  std::vector<int> order;
+  for (int j = 0; j < r; ++j)
+    if (std::find(uz2.begin(), uz2.end(), j) == uz2.end()) order.push_back(j);
+  order.insert(order.end(), uz2.begin(), uz2.end());
+  return order;
+}
+
+// The search's hint where every candidate failed (docs/spec.md "The partition search"):
+//  - with 2r = n, (23) asks for a constant Q1 with Q1 B = 0; where B has fewer than n - r such
+//    rows, no partition exists and z = Q q being linear is why (an overhead crane's output
+//    x + l sin(phi) is not a linear combination of the coordinates);
+//  - else, for the first choices of z1 among the coordinates, u_z2 may be combinations of the
+//    inputs that the z1 rows of B annihilate: the first such partition that derives is given as
+//    a hofa: section to copy (a rotor-force model's uz1: [f1 + f2]).
+std::string partition_hint(const Model& model, const Spec& spec, const std::map<std::string, LoopDesign>& designs) {
+  const int n = model.n(), r = model.r();
+  if (2 * r == n) {
+    ExMatrix transposed(r, ExVector(n));
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < r; ++j) transposed[j][i] = model.B[i][j];
+    if (static_cast<int>(constant_null_space(transposed, n, model).size()) >= n - r) return "";
+    return "(23) needs a constant combination c q of the coordinates free of the inputs (c B = 0) when every input "
+           "is in u_z2 (2r = n), and this model has none: hofa's z = Q q is linear with constant Q (Sec. III), so an "
+           "output nonlinear in q, such as an overhead crane's x + l sin(phi), cannot be its z1; the model is "
+           "outside the method";
+  }
+  constexpr std::size_t kChoicesTried = 16;
+  const auto choices = combinations(n, n - r);
+  for (std::size_t c = 0; c < std::min(choices.size(), kChoicesTried); ++c) {
+    Budget::check();
+    const std::vector<int>& z1 = choices[c];
+    ExMatrix rows;
+    for (int i : z1) rows.push_back(model.B[i]);
+    const std::optional<InputCombinations> inputs = input_combinations(rows, model);
+    if (!inputs) continue;
+    GiNaC::matrix P_inverse(r, r);
+    for (int j = 0; j < r; ++j)
+      for (int k = 0; k < r; ++k) P_inverse(j, k) = j < 2 * r - n ? inputs->uz1[j][k] : inputs->uz2[j - (2 * r - n)][k];
+    if (at_spec_values(P_inverse.determinant(), model).is_zero()) continue;  // singular at the spec's values
+    std::vector<std::string> z1_names, z2_names;
+    for (int i = 0; i < n; ++i)
+      (std::find(z1.begin(), z1.end(), i) != z1.end() ? z1_names : z2_names).push_back(model.coordinate_names[i]);
+    const std::vector<std::string> uz1 = input_texts(inputs->uz1, model), uz2 = input_texts(inputs->uz2, model);
+    Spec::Partition given;  // in the words of the hofa: line below
+    const auto entries = [&](const std::vector<std::string>& texts) {
+      std::vector<Text> result;
+      for (const std::string& text : texts) result.push_back({text, spec.control_where});
+      return result;
+    };
+    given.z1 = entries(z1_names);
+    given.z2 = entries(z2_names);
+    given.uz1 = entries(uz1);
+    given.uz2 = entries(uz2);
+    try {
+      (void)Deriver(model, spec, designs, make_partition(model, selection(n, z1), P_inverse, n - r, 2 * r - n, &given))
+          .run();
+    } catch (const MethodRefusal&) {
+      continue;
+    }
+    return "no partition of single inputs works, but one of input combinations does; copy it into the spec:\n"
+           "  hofa: {z1: " + flow_list(z1_names) + ", z2: " + flow_list(z2_names) + ", uz1: " + flow_list(uz1) +
+           ", uz2: " + flow_list(uz2) + "}";
+  }
+  return "";
+}
+
+}  // namespace
+
+// Partition search: z1 among the coordinates, u_z2 among the inputs, in a fixed order. A
+// candidate whose z1 rows of B meet a u_z2 column fails (23) at once, without a derivation;
+// the message shows the first few failures and counts the rest.
+Derivation search_partition(const Model& model, const Spec& spec, const std::map<std::string, LoopDesign>& designs) {
+  const int n = model.n(), r = model.r();
+  Budget::stage("partition search");
+  constexpr long kShown = 4;
+  std::string shown;
+  long tried = 0, block_form_failures = 0;
+  for (const auto& z1 : combinations(n, n - r)) {
+    for (const auto& uz2 : combinations(r, n - r)) {
+      ++tried;
+      Budget::check();
+      std::string why;
+      const auto [row, column] = block_form_violation(model, z1, uz2);
+      if (row >= 0) {
+        ++block_form_failures;
+        if (tried <= kShown) {
+          why = "(23) block form violated: z1 row '" + model.coordinate_names[row] + "' is actuated by u_z2 input '" +
+                model.input_names[column] + "' through " + to_text(model.B[row][column]);
+        }
+      } else {
+        try {
+          return Deriver(model, spec, designs,
+                         make_partition(model, selection(n, z1), selection(r, input_order(r, uz2)), n - r, 2 * r - n))
+              .run();
+        } catch (const MethodRefusal& e) {  // this partition's; a problem of the spec is not caught
+          why = e.message();
+        }
+      }
+      if (tried <= kShown) {
+        shown += "\n  z1 = [" + joined_names(z1, model.coordinate_names) + "], uz2 = [" +
+                 joined_names(uz2, model.input_names) + "]: " + why;
+      }
+    }
+  }
+  std::string summary = "no HOFA partition found; tried " + std::to_string(tried) + ":" + shown;
+  if (tried > kShown) {
+    summary += "\n  and " + std::to_string(tried - kShown) + " more (" + std::to_string(block_form_failures) + " of all " +
+               std::to_string(tried) + " fail the (23) block form)";
+  }
+  if (const std::string hint = partition_hint(model, spec, designs); !hint.empty()) summary += "\n" + hint;
+  throw Error(spec.control_where, summary);
+}
+
+}  // namespace hofa::steps
