@@ -41,7 +41,8 @@ Decoupling Deriver::decoupling(const TransformedModel& t, const Outputs& o, cons
 }
 
 // z1_i^(2m) = psi_i with the top jets split, + zeta_i (f2 + G2 u_z), unexpanded.
-ex Deriver::closed_loop_z1_2m(const TransformedModel& t, const PaperForm& paper, const ClosedLoopInputs& inputs, int i) const {
+ex Deriver::closed_loop_z1_2m(const TransformedModel& t, const PaperForm& paper, const ClosedLoopInputs& inputs,
+                              int i) const {
   ex z1_2m = paper.psi[i].subs(inputs.top_jets);
   for (int l = 0; l < r(); ++l) {
     ex z2_m = t.Fz[n1() + l];

@@ -74,7 +74,8 @@ MethodRefusal Deriver::relative_degree_refusal(const TransformedModel& t, const 
 
 // alpha substituted, differentiated along the closed loop (ClosedLoopJets), and for a z1
 // model the coefficient Gamma of u_z2 in z1^(2m) collected.
-ExactLaw Deriver::exact_law(const TransformedModel& t, const Outputs& o, const PaperForm& paper, const LeftoverLaw& leftover) {
+ExactLaw Deriver::exact_law(const TransformedModel& t, const Outputs& o, const PaperForm& paper,
+                            const LeftoverLaw& leftover) {
   Budget::stage("exact law");
   ClosedLoopJets jets(p(), m(), leftover, closed_loop_derivative(t, o, leftover.det_L), where_row(0),
                       [&](int j, int k, int l, const ex& before) { return relative_degree_refusal(t, o, j, k, l, before); });

@@ -36,8 +36,8 @@ ExMatrix Deriver::paper_output_jets(const TransformedModel& t) const {
 }
 
 // Row i of (26)-(30): paper.leibniz, psi and zeta.
-void Deriver::leibniz_expansion(const TransformedModel& t, const TotalDerivative& D, const GiNaC::exmap& z1_high, int i,
-                                PaperForm& paper) const {
+void Deriver::leibniz_expansion(const TransformedModel& t, const TotalDerivative& D, const GiNaC::exmap& z1_high,
+                                int i, PaperForm& paper) const {
   // z1^(2m) = D^m f1 + sum_k C(m,k) (D^k G1) u_z1^(m-k)     (26)
   ex h = D.power(t.Fz[i], m());
   for (int j = 0; j < nu1(); ++j) {

@@ -1,7 +1,7 @@
 // The controlled outputs: the z1 rows, then the leftover rows y2 of z2 that u_z2 does not
 // actuate (15)-(22), 2r - n of them; each with its closed-loop design c(d/dt) y = n(d/dt) r
-// (docs/design.md §2 "Closed-loop design", eq. 43), of degree 2m for z1 and m for y2, its gains
-// and its reference jets as symbols.
+// (docs/design.md §2 "Closed-loop design"), of degree 2m for z1 and m for y2, its gains and its
+// reference jets as symbols.
 #include <algorithm>
 #include <set>
 #include <string>

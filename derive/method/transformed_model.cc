@@ -1,6 +1,6 @@
 // The transformed model (24): z^(m) = Q f(Q^-1 z) + Q B(Q^-1 z) P u_z = Fz + Gz u_z, and the
-// total derivatives D on its jet space (docs/design.md §2 "The jet space and D") that the
-// Leibniz expansion (26)-(30) differentiates with.
+// total derivatives D on its jet space (docs/design.md §2 "The jet space and D") that the paper
+// form (26)-(33) differentiates with; the exact law's D adds the same disturbance rules.
 #include <sstream>
 
 #include "method/steps.h"
