@@ -1,7 +1,6 @@
 // YAML -> Spec, with a position on every message (yaml-cpp marks are 0-based).
 #include "spec/spec.h"
 
-#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -12,85 +11,11 @@
 #include <sstream>
 
 #include "spec/expression_parser.h"
+#include "spec/names.h"
+#include "spec/yaml_rules.h"
 
 namespace hofa {
 namespace {
-
-std::string in_upper_case(std::string text) {
-  for (char& c : text) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return text;
-}
-std::string in_lower_case(std::string text) {
-  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return text;
-}
-
-// Why a coordinate or input name could be a name the derivation or the emitter forms (docs/spec.md
-// "Names"), or empty. The emitter names a jet <name>_d<k> (s_x_d1 is x', r_x_d1 the reference's
-// rate, uz1_u1_d2 u1'', alpha_u1_d2_per_u2 ...), so `_d` and a digit within a user's name would
-// let two names meet (coordinates x and x_d1 both gave s_x_d1); the partition names its
-// combinations z1, z2, ... and uz1, uz2, ... (a coordinate z1 beside one took its outputs' labels);
-// and uz1_jets is the argument that holds u_z1's jets, which an input `jets` would shadow. The C
-// header's index macros spell the names in capitals (X_D1 is x'), so the first two hold in either
-// case.
-std::string generated_name_clash(const std::string& name) {
-  const std::string lower = in_lower_case(name);
-  for (std::size_t at = lower.find("_d"); at != std::string::npos; at = lower.find("_d", at + 1)) {
-    if (at + 2 < name.size() && std::isdigit(static_cast<unsigned char>(name[at + 2]))) {
-      return "holds '" + name.substr(at, 3) + "', which the generated code writes for a derivative (x_d1 is x')";
-    }
-  }
-  const std::size_t digits = lower.rfind("uz", 0) == 0 ? 2 : lower.rfind('z', 0) == 0 ? 1 : 0;
-  if (digits > 0 && name.size() > digits &&
-      std::all_of(name.begin() + static_cast<std::ptrdiff_t>(digits), name.end(),
-                  [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
-    return "is the name of a combination the partition forms (z1, z2, ... of coordinates, uz1, uz2, ... of inputs)";
-  }
-  if (name == "jets") return "would name its local uz1_jets, the generated code's argument of u_z1's jets";
-  return "";
-}
-
-bool opens_more_than_it_closes(const std::string& text) {
-  return std::count(text.begin(), text.end(), '(') > std::count(text.begin(), text.end(), ')');
-}
-
-// The text from `start` to where its parentheses balance (min(t, 2) from its 'm'), or to the
-// end of the line where they do not.
-std::string balanced_text_at(const std::string& source, std::size_t start) {
-  int depth = 0;
-  std::size_t end = start;
-  while (end < source.size() && source[end] != '\n' && source[end] != '\r') {
-    depth += source[end] == '(' ? 1 : source[end] == ')' ? -1 : 0;
-    ++end;
-    if (depth == 0 && source[end - 1] == ')') break;
-  }
-  return source.substr(start, end - start);
-}
-
-// Why a coordinate's or an input's index macro in the C header (<MODEL>_STATE_<NAME>, ...,
-// docs/spec.md "Names") would be one of the header's sizes, or empty.
-std::string c_macro_clash(const std::string& name, const std::string& what) {
-  const std::string upper = in_upper_case(name);
-  if (what == "coordinate" && (upper == "SIZE" || upper == "JETS")) {
-    return "would make the C header's index macros <MODEL>_STATE_" + upper + " or <MODEL>_REFERENCE_" + upper +
-           " one of its sizes";
-  }
-  if (what == "input" && upper == "MAP_SIZE") return "would make the C header's index macro <MODEL>_INPUT_MAP_SIZE one of its sizes";
-  return "";
-}
-
-// Refuses a name of `names` that only the case tells from an earlier one: the C header's index
-// macros spell them in capitals.
-void refuse_names_alike_but_for_case(const std::vector<Text>& names, const std::string& what) {
-  std::map<std::string, const Text*> seen;
-  for (const Text& name : names) {
-    const auto [earlier, fresh] = seen.emplace(in_upper_case(name.text), &name);
-    if (fresh) continue;
-    throw Error(name.where, what + " '" + name.text + "' differs from '" + earlier->second->text +
-                                "' only in case, and the C header's index macros spell both " + earlier->first +
-                                "; choose another name");
-  }
-}
 
 class Reader {
  public:
@@ -204,34 +129,6 @@ class Reader {
     }
   }
 
-  // In a flow map or list ({...}, [...]) a comma ends the entry, so an unquoted `min(t, 2)`
-  // arrives as `min(t` and a key or entry `2)`: a plain scalar there that opens more
-  // parentheses than it closes is refused at its start, with the expression quoted as it
-  // should be written (docs/spec.md "YAML").
-  void refuse_expressions_cut_at_commas(const YAML::Node& node, const std::string& source) const {
-    if (!node.IsMap() && !node.IsSequence()) return;
-    const bool flow = node.Style() == YAML::EmitterStyle::Flow;
-    const auto visit = [&](const YAML::Node& child) {
-      if (flow && child.IsScalar() && child.Tag() == "?" && opens_more_than_it_closes(child.Scalar())) {
-        const char* collection = node.IsMap() ? "flow map {...}" : "flow list [...]";
-        const YAML::Mark mark = child.Mark();  // its offset into the source, where it has one
-        const bool placed = !mark.is_null() && mark.pos >= 0 && static_cast<std::size_t>(mark.pos) < source.size();
-        const std::string whole = placed ? balanced_text_at(source, static_cast<std::size_t>(mark.pos)) : child.Scalar();
-        fail(child, "'" + child.Scalar() + "' is cut at a comma: inside a " + collection +
-                        " a comma ends the entry, so an expression with a comma must be quoted: \"" + whole + "\"");
-      }
-      refuse_expressions_cut_at_commas(child, source);
-    };
-    if (node.IsMap()) {
-      for (const auto& entry : node) {
-        visit(entry.first);
-        visit(entry.second);
-      }
-    } else {
-      for (const YAML::Node& item : node) visit(item);
-    }
-  }
-
   const YAML::Node& required(const YAML::Node& map, const char* key, const YAML::Node& owner) const {
     // yaml-cpp returns a fresh node from operator[]; keep it alive in the cache.
     cache_.push_back(map[key]);
@@ -269,107 +166,17 @@ class Reader {
   mutable std::vector<YAML::Node> cache_;
 };
 
-// A plain scalar that YAML 1.1 readers (PyYAML) read as a boolean: yes/no/on/off/true/false in
-// three cases. (y and n, booleans in the YAML 1.1 type repository, are text to PyYAML as to
-// yaml-cpp: names such as a coordinate y stay allowed.)
-bool is_yaml11_boolean(const std::string& s) {
-  static const std::set<std::string> words = {"yes", "Yes", "YES", "no",   "No",   "NO",    "on",    "On",    "ON",
-                                              "off", "Off", "OFF", "true", "True", "TRUE", "false", "False", "FALSE"};
-  return words.count(s) > 0;
-}
-
-// A plain scalar that YAML 1.1 readers read as an octal number, [-+]?0[0-7_]+ (010 is 8 there,
-// 10 to yaml-cpp and to hofa's expressions).
-bool is_yaml11_octal(const std::string& s) {
-  const std::size_t zero = !s.empty() && (s[0] == '-' || s[0] == '+') ? 1 : 0;
-  if (s.size() < zero + 2 || s[zero] != '0') return false;
-  return std::all_of(s.begin() + static_cast<std::ptrdiff_t>(zero) + 1, s.end(),
-                     [](char c) { return (c >= '0' && c <= '7') || c == '_'; });
-}
-
-// One pass over the YAML events before the document is built (docs/spec.md "YAML"): a spec is
-// one document, read the same by YAML 1.1 and 1.2 readers, so that yaml-cpp (which hofa reads it
-// with) and PyYAML (which the tools around it may) see the same spec; each departure is refused
-// at its place. No anchors or aliases: a document of aliases of aliases (570 bytes, ten levels)
-// stands for 10^10 nodes, and every walk over the built document would visit them all.
-class SameToEveryReader : public YAML::EventHandler {
- public:
-  explicit SameToEveryReader(const Reader& reader) : reader_(reader) {}
-
-  void OnDocumentStart(const YAML::Mark& mark) override {
-    if (++documents_ > 1) {
-      throw Error(reader_.at(mark), "a second YAML document ('---', or text after '...'); a spec is one document");
-    }
-  }
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { refuse_anchor(mark, "alias (*)"); }
-  void OnAnchor(const YAML::Mark& mark, const std::string& name) override {
-    refuse_anchor(mark, "anchor (&" + name + ")");
-  }
-  void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t, const std::string& value) override {
-    refuse_tag(mark, tag);
-    if (tag != "?") return;  // quoted ("!"): text to every reader
-    if (is_yaml11_boolean(value)) {
-      throw Error(reader_.at(mark), "'" + value + "' is a boolean to YAML 1.1 readers such as PyYAML; quote it (\"" +
-                                        value + "\") to mean the text");
-    }
-    if (is_yaml11_octal(value)) {
-      throw Error(reader_.at(mark), "'" + value + "' is an octal number to YAML 1.1 readers such as PyYAML; write it " +
-                                        "without the leading zero (YAML 1.2's decimal), or quote it");
-    }
-    if (value == "<<") {
-      throw Error(reader_.at(mark), "'<<' is a merge key to YAML 1.1 readers such as PyYAML; write the entries out");
-    }
-  }
-  void OnSequenceStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t,
-                       YAML::EmitterStyle::value) override {
-    refuse_tag(mark, tag);
-  }
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t, YAML::EmitterStyle::value) override {
-    refuse_tag(mark, tag);
-  }
-  void OnMapEnd() override {}
-
- private:
-  [[noreturn]] void refuse_anchor(const YAML::Mark& mark, const std::string& what) const {
-    throw Error(reader_.at(mark), "a YAML " + what + ": a spec writes each value out where it is used");
-  }
-  // "?": no tag; "!": a quoted scalar's. Any other (!!int 010, !!str, !custom) readers resolve
-  // each their own way.
-  void refuse_tag(const YAML::Mark& mark, const std::string& tag) const {
-    if (tag != "?" && tag != "!") {
-      throw Error(reader_.at(mark), "a YAML tag (" + tag + "): a spec writes its values untagged");
-    }
-  }
-
-  const Reader& reader_;
-  int documents_ = 0;
-};
-
-bool is_text(const std::string& bytes) {
-  for (unsigned char c : bytes) {
-    if (c == 0 || (c < 0x20 && c != '\n' && c != '\r' && c != '\t')) return false;
-  }
-  return true;
-}
-
 Spec Reader::read(const std::string& source) const {
   if (!is_text(source)) throw Error({path_, 0, 0}, "not a text file");
   YAML::Node root;
   try {
-    std::istringstream events(source);
-    YAML::Parser parser(events);
-    SameToEveryReader same(*this);
-    while (parser.HandleNextDocument(same)) {
-    }
+    refuse_what_yaml_readers_read_apart(source, path_);
     root = YAML::Load(source);
   } catch (const YAML::ParserException& e) {
     throw Error(at(e.mark), "invalid YAML: " + e.msg);
   }
   if (root.IsNull() || !root.IsDefined()) throw Error({path_, 0, 0}, "empty spec");
-  refuse_expressions_cut_at_commas(root, source);
+  refuse_expressions_cut_at_commas(root, source, path_);
   refuse_repeated_keys(root);
   if (!root.IsMap()) fail(root, "a spec must be a map of keys (name, order, coordinates, ...)");
   only_keys(root, {"name", "order", "coordinates", "inputs", "parameters", "dynamics", "manipulator", "hofa", "control",
@@ -653,25 +460,6 @@ Spec::Mujoco Reader::read_mujoco(const YAML::Node& mujoco, const Spec& spec, std
 }
 }  // namespace
 
-std::string model_name_problem(const std::string& name) {
-  if (name == "law_abi" || name == "plugin") {
-    return "'" + name + "' is reserved (hofa's own law_abi.h, plugin.c and plugin.cc lie beside the model's files where its "
-           "law is compiled); choose another name";
-  }
-  // In C the model's functions and arrays are <model>_<what>, and the generated locals
-  // <stem>_<user name>: model s and coordinate guard made a local s_guard beside the call s_guard().
-  static const std::set<std::string> stems = {"s", "p", "d", "r", "k", "u", "w", "l", "uz1", "uz2", "innovation", "alpha"};
-  if (stems.count(name)) {
-    return "'" + name + "' is reserved (generated C names its functions " + name + "_<function> and its locals " + name +
-           "_<name>); choose another name";
-  }
-  if (name.size() > kMaxModelName) {
-    return "has " + std::to_string(name.size()) + " characters, more than " + std::to_string(kMaxModelName) +
-           " (the files named after it must fit a file name's 255)";
-  }
-  return "";
-}
-
 Spec parse_spec(const std::string& source, const std::string& path) {
   try {
     return Reader(path).read(source);
@@ -679,62 +467,6 @@ Spec parse_spec(const std::string& source, const std::string& path) {
     throw Error(e.mark.is_null() ? SourceLocation{path, 0, 0} : SourceLocation{path, e.mark.line + 1, e.mark.column + 1},
                 "invalid YAML: " + e.msg);
   }
-}
-
-std::string canonical_text(const Spec& spec) {
-  std::ostringstream out;
-  const auto list = [&](const char* key, const std::vector<Text>& items) {
-    out << key << ":";
-    for (const auto& t : items) out << " [" << t.text << "]";
-    out << "\n";
-  };
-  out << "name: " << spec.name.text << "\norder: " << spec.order << "\n";
-  list("coordinates", spec.coordinates);
-  list("inputs", spec.inputs);
-  // In the spec's order: the layout of the parameter arrays.
-  for (const auto& p : spec.parameters) out << "parameter " << p.name.text << " = " << p.value.text << "\n";
-  for (const auto& c : spec.coordinates) {
-    for (const auto& d : spec.dynamics)
-      if (d.coordinate.text == c.text) out << "dynamics " << c.text << " = " << d.expression.text << "\n";
-  }
-  if (spec.manipulator) {
-    for (const auto& row : spec.manipulator->mass_matrix) list("mass_matrix", row);
-    list("bias", spec.manipulator->bias);
-    for (const auto& row : spec.manipulator->input_matrix) list("input_matrix", row);
-  }
-  if (spec.partition) {
-    list("z1", spec.partition->z1);
-    list("z2", spec.partition->z2);
-    list("uz1", spec.partition->uz1);
-    list("uz2", spec.partition->uz2);
-  }
-  std::map<std::string, std::string> control;
-  for (const auto& c : spec.control) {
-    control[c.output.text] = "[" + c.characteristic.text + "] [" + (c.transfer ? c.transfer->text : "1") + "] [" +
-                             (c.reference ? c.reference->text : "0") + "]";
-  }
-  for (const auto& [output, design] : control) out << "control " << output << " = " << design << "\n";
-  if (spec.simulation.duration) out << "duration " << *spec.simulation.duration << "\n";
-  std::map<std::string, std::string> initial, units(spec.units.begin(), spec.units.end());
-  for (const auto& i : spec.simulation.initial) initial[i.name.text] = i.value.text;
-  for (const auto& [name, value] : initial) out << "initial " << name << " = " << value << "\n";
-  for (const auto& [name, unit] : units) out << "unit " << name << " = " << unit << "\n";
-  std::map<std::string, std::string> limits;
-  for (const auto& l : spec.limits) limits[l.input.text] = "[" + l.lower.text + "] [" + l.upper.text + "]";
-  for (const auto& [input, bounds] : limits) out << "limit " << input << " = " << bounds << "\n";
-  if (spec.observer) {
-    const Spec::Observer& o = *spec.observer;
-    std::map<std::string, std::string> bandwidths;
-    for (const auto& q : spec.coordinates) bandwidths[q.text] = o.bandwidth ? o.bandwidth->text : "";
-    for (const auto& b : o.bandwidths) bandwidths[b.coordinate.text] = b.value.text;
-    for (const auto& [q, value] : bandwidths) out << "observer bandwidth " << q << " = [" << value << "]\n";
-    std::set<std::string> disturbances;
-    for (const auto& d : o.disturbances) disturbances.insert(d.text);
-    for (const auto& q : disturbances) out << "observer disturbance " << q << "\n";
-    const int derivatives = o.derivatives ? std::stoi(o.derivatives->text) : 0;  // the reader checked it
-    if (derivatives != 0) out << "observer derivatives " << derivatives << "\n";
-  }
-  return out.str();
 }
 
 Spec read_spec(const std::string& path) {
