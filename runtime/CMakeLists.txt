@@ -27,7 +27,7 @@ set_target_properties(hofa_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON EXPOR
 # library whose plant says what is missing.
 find_package(mujoco 2.2 CONFIG QUIET)
 if(mujoco_FOUND)
-  add_library(hofa_mujoco STATIC src/mujoco_plant.cc src/mjcf_bundle.cc)
+  add_library(hofa_mujoco STATIC src/mujoco_plant.cc src/mujoco_load.cc src/mjcf_bundle.cc)
   target_link_libraries(hofa_mujoco PUBLIC hofa_runtime PRIVATE mujoco::mujoco)
 else()
   message(STATUS "hofa: no MuJoCo (libmujoco-dev): --plant mujoco will say so")
