@@ -217,6 +217,70 @@ TEST(SeedGuard, SingularPointsGiveFiniteInputsAndCountActivations) {
   EXPECT_GT(activations, 0);
 }
 
+namespace {
+
+// A guarded law at a point where one divisor is 1e-4, below the margin 1e-2 (Remark 3): the
+// input it returns and the clips it counted. Exact zeros cannot tell the guard from
+// finite_or_zero (both give a finite input and count one); a small finite divisor can: unguarded,
+// it divides by 1e-4 and counts nothing.
+struct GuardedValue {
+  double value;
+  int activations;
+};
+
+// det L = cos(theta) = 1e-4 at rest with a zero reference: u1 = g / det L, clipped to g / 1e-2.
+pq::State det_L_small() {
+  pq::State state = pq::State::Zero();
+  state[2] = std::acos(1e-4);
+  return state;
+}
+
+// det Gamma = u1 / cos(theta) = 1e-4 at theta = 0: the z reference cancels all but 1e-4 of the
+// hover thrust, u1 = 64 r_z + g; x_ref' = 1 asks for u2 = b_x_1 x_ref' / det Gamma = 432 / det Gamma.
+pq::ReferenceJets det_Gamma_small() {
+  pq::ReferenceJets reference = pq::ReferenceJets::Zero();
+  reference(1, 0) = (1e-4 - 9.8) / 64;
+  reference(0, 1) = 1;
+  return reference;
+}
+
+void expect_clipped(const GuardedValue& got, double clipped, const char* where) {
+  EXPECT_RELATIVELY_CLOSE(got.value, clipped, 1e-9) << ": " << where;
+  EXPECT_EQ(got.activations, 1) << "activations: " << where;
+}
+
+}  // namespace
+
+TEST(SeedGuard, ADivisorOf1e4IsClippedToTheMarginAndCountedOnce) {
+  const pq::Parameters p = pq::default_parameters();
+  const pq::Gains k = pq::default_gains();
+  const double margin = pq::kDefaultGuardMargin;
+  const pq::Disturbances tiny = pq::Disturbances::Constant(1e-300);  // the rejecting law's own formula
+  const auto exact = [&](const pq::State& s, const pq::ReferenceJets& r, int i) {
+    int activations = 0;
+    return GuardedValue{pq::exact_law(s, r, p, k, margin, &activations)[i], activations};
+  };
+  const auto rejecting = [&](const pq::State& s, const pq::ReferenceJets& r, int i) {
+    int activations = 0;
+    return GuardedValue{pq::rejecting_law(s, r, p, k, tiny, margin, &activations)[i], activations};
+  };
+  const auto leftover = [&](const pq::State& s) {
+    int activations = 0;
+    return GuardedValue{pq::leftover_law(s, pq::ReferenceJets::Zero(), p, k, margin, &activations)[0], activations};
+  };
+  // Unguarded: u1 = 9.8e4 and u2 = 4.32e6, with no activation.
+  expect_clipped(exact(det_L_small(), pq::ReferenceJets::Zero(), 0), 980, "exact_law, det_L");
+  expect_clipped(exact(pq::State::Zero(), det_Gamma_small(), 1), 43200, "exact_law, det_Gamma");
+  expect_clipped(rejecting(det_L_small(), pq::ReferenceJets::Zero(), 0), 980, "rejecting_law, det_L");
+  expect_clipped(rejecting(pq::State::Zero(), det_Gamma_small(), 1), 43200, "rejecting_law, det_Gamma");
+  expect_clipped(leftover(det_L_small()), 980, "leftover_law, det_L");
+  // The paper form's divisor zeta G22 = u1 cos(theta), at u1 = 1e-4 given as a signal.
+  int activations = 0;
+  const double u2 = pq::paper_law(pq::State::Zero(), paper_jets(1e-4, 0, 0), det_Gamma_small(), p, k, margin,
+                                  &activations)[0];
+  expect_clipped({u2, activations}, 43200, "paper_law, det_zeta_G22");
+}
+
 TEST(SeedReference, JetsAreExactDerivatives) {
   for (double t : {0.0, 0.3, 1.7, 9.2}) {
     const pq::ReferenceJets r = pq::reference_jets(t);
