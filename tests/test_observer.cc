@@ -76,9 +76,11 @@ typename M::State random_state(hofa_test::RandomPoints& random) {
 // the estimate (the measurement enters additively), by central differences; its characteristic
 // polynomial det(z I - J) against prod_i (z - e^(-b_i h))^(N_i), N_i = m, or m + the
 // disturbance's jets, at five points z away from the poles: the largest relative difference (the
-// polynomial's values are well conditioned where its repeated roots are not).
+// polynomial's values are well conditioned where its repeated roots are not), into `compare` at
+// `point` (a NaN step fails there).
 template <class M>
-double pole_error(const typename M::Estimate& estimate, const typename M::Input& u, double h) {
+void compare_poles(hofa_test::Comparison& compare, long point, const typename M::Estimate& estimate,
+                   const typename M::Input& u, double h) {
   constexpr int n = M::kStateSize + M::kDisturbances;
   const typename M::Coordinates measured = estimate.template head<M::kCoordinates>();
   Eigen::Matrix<double, n, n> jacobian;
@@ -104,14 +106,12 @@ double pole_error(const typename M::Estimate& estimate, const typename M::Input&
   }
   EXPECT_EQ(assigned.size(), static_cast<std::size_t>(n));
   // det(z I - J) against prod (z - z0) at points away from the poles, relatively.
-  double worst = 0;
   for (const double z : {-1.0, -0.5, 1.5, 2.0, 3.0}) {
     const double actual = (z * Eigen::Matrix<double, n, n>::Identity() - jacobian).partialPivLu().determinant();
     double expected = 1;
     for (const double pole : assigned) expected *= z - pole;
-    worst = std::max(worst, std::abs(actual - expected) / std::abs(expected));
+    compare.difference(std::abs(actual - expected) / std::abs(expected), actual, expected, point);
   }
-  return worst;
 }
 
 }  // namespace
@@ -149,14 +149,14 @@ TEST(Observer, LinearizedErrorHasTheAssignedPolesAtEverySamplePeriod) {
     const double h = kPeriods[static_cast<std::size_t>(i % 3)];
     pq::Estimate e;
     e << random_state<pq>(random), random.uniform(-2, 2), random.uniform(-2, 2), random.uniform(-2, 2);
-    compare.absolute(pole_error<pq>(e, pq::Input(random.uniform(0, 20), random.uniform(-5, 5)), h), 0, point);
+    compare_poles<pq>(compare, point, e, pq::Input(random.uniform(0, 20), random.uniform(-5, 5)), h);
     pa::Estimate ea;
     ea << random_state<pa>(random), random.uniform(-2, 2), random.uniform(-2, 2);
-    compare.absolute(pole_error<pa>(ea, pa::Input(random.uniform(0, 20), random.uniform(-5, 5)), h), 0, point);
+    compare_poles<pa>(compare, point, ea, pa::Input(random.uniform(0, 20), random.uniform(-5, 5)), h);
     pf::Estimate ef;  // chains of five: q, q', d, d', d''
     ef.head<pf::kStateSize>() = random_state<pf>(random);
     for (int j = pf::kStateSize; j < ef.size(); ++j) ef[j] = random.uniform(-2, 2);
-    compare.absolute(pole_error<pf>(ef, pf::Input(random.uniform(0, 30), random.uniform(-0.1, 0.1)), h), 0, point);
+    compare_poles<pf>(compare, point, ef, pf::Input(random.uniform(0, 30), random.uniform(-0.1, 0.1)), h);
   }
   compare.expect_at_most(1e-6, "largest_characteristic_polynomial_error");
 }
@@ -216,7 +216,8 @@ TEST(Observer, ConvergesToTheStateAndToConstantDisturbances) {
 // the disturbed plant is off by what d does to it. The seed with d on x'', z'', theta''; the 6-DOF
 // with d on all six coordinates.
 template <class M>
-void expect_cancelled(const typename M::Disturbances& d, const std::vector<int>& outputs, double settled, double bound) {
+void expect_cancelled(const typename M::Disturbances& d, const std::vector<int>& outputs, double settled,
+                      double cancelled_bound, double ignored_low, double ignored_high) {
   const double h = 1e-3;
   const auto run = [&](const typename M::Disturbances& disturbance, bool rejecting) {
     typename M::State s = M::State::Zero();
@@ -243,24 +244,25 @@ void expect_cancelled(const typename M::Disturbances& d, const std::vector<int>&
     return trajectory;
   };
   const auto ideal = run(M::Disturbances::Zero(), false), cancelled = run(d, true), ignored = run(d, false);
-  double cancelled_gap = 0, ignored_gap = 0;
+  hofa_test::Comparison cancelled_gap, ignored_gap;  // the outputs after `settled` s, absolutely
   for (std::size_t k = static_cast<std::size_t>(std::lround(settled / h)); k < ideal.size(); ++k) {
     for (const int i : outputs) {
-      cancelled_gap = std::max(cancelled_gap, std::abs(cancelled[k][i] - ideal[k][i]));
-      ignored_gap = std::max(ignored_gap, std::abs(ignored[k][i] - ideal[k][i]));
+      cancelled_gap.absolute(cancelled[k][i], ideal[k][i], static_cast<long>(k));
+      ignored_gap.absolute(ignored[k][i], ideal[k][i], static_cast<long>(k));
     }
   }
-  std::printf("outputs over the last 3 s after %g s: %.3g off the undisturbed run with the disturbances cancelled, %.3g without\n",
-              settled, cancelled_gap, ignored_gap);
-  EXPECT_LT(cancelled_gap, bound);
-  EXPECT_GT(ignored_gap, 1e-2);
+  std::printf("outputs over the last 3 s after %g s, off the undisturbed run:\n", settled);
+  cancelled_gap.expect_at_most(cancelled_bound, "with_the_disturbances_cancelled");
+  ignored_gap.expect_within(ignored_low, ignored_high, "with_the_disturbances_ignored");
 }
 
+// The seed's figures are the README's ("within 1.8e-11 of the undisturbed run; 0.087 off
+// without"); the 6-DOF's measured 3.0e-13 and 0.318.
 TEST(Observer, RejectingLawCancelsConstantDisturbancesInClosedLoop) {
-  expect_cancelled<pq>(pq::Disturbances(0.5, -0.3, 0.2), {0, 1}, 5, 1e-9);  // measured: 1.8e-11
+  expect_cancelled<pq>(pq::Disturbances(0.5, -0.3, 0.2), {0, 1}, 5, 2.2e-11, 0.078, 0.096);
   q6::Disturbances d;
   d << 0.5, -0.4, 0.3, 0.2, -0.2, 0.1;
-  expect_cancelled<q6>(d, {0, 1, 2, 5}, 12, 1e-9);
+  expect_cancelled<q6>(d, {0, 1, 2, 5}, 12, 3.6e-13, 0.29, 0.35);
 }
 
 // With the disturbances' derivatives estimated (the raw-thrust model: d, d', d''), the rejecting
@@ -297,15 +299,14 @@ TEST(Observer, RejectingLawWithDisturbanceJetsCancelsAVaryingDisturbance) {
     return trajectory;
   };
   const auto calm = run(false, false), cancelled = run(true, true), value_only = run(true, false);
-  double cancelled_gap = 0, value_gap = 0;
+  hofa_test::Comparison cancelled_gap, value_gap;  // x, z over 5-8 s, absolutely
   for (std::size_t k = 5000; k < calm.size(); ++k) {
     for (const int i : {0, 1}) {
-      cancelled_gap = std::max(cancelled_gap, std::abs(cancelled[k][i] - calm[k][i]));
-      value_gap = std::max(value_gap, std::abs(value_only[k][i] - calm[k][i]));
+      cancelled_gap.absolute(cancelled[k][i], calm[k][i], static_cast<long>(k));
+      value_gap.absolute(value_only[k][i], calm[k][i], static_cast<long>(k));
     }
   }
-  std::printf("x, z over 5-8 s: %.3g off the calm run with d's jets cancelled, %.3g with its value only\n", cancelled_gap,
-              value_gap);
-  EXPECT_LT(cancelled_gap, 1e-9);
-  EXPECT_GT(value_gap, 1e-3);
+  std::printf("x, z over 5-8 s, off the calm run:\n");
+  cancelled_gap.expect_at_most(2.2e-11, "with_the_jets_of_d_cancelled");  // measured: 1.8e-11
+  value_gap.expect_within(3.2e-3, 4.0e-3, "with_the_value_of_d_only");   // 3.6e-3
 }

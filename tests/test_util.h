@@ -44,15 +44,24 @@ class Comparison {
 
   // Prints and records the figure as `name`; expects every value finite and the worst <= bound.
   void expect_at_most(double bound, const std::string& name = "largest_relative_difference") const {
-    char line[256];
-    std::snprintf(line, sizeof line, "%s = %.3g at point %ld (%.17g vs %.17g) over %ld comparisons, bound %.3g\n",
-                  name.c_str(), worst_, worst_point_, worst_actual_, worst_expected_, count_, bound);
+    expect_within(-INFINITY, bound, name);
+  }
+
+  // The same for a figure bounded on both sides, low <= worst <= high: a gap that must be there
+  // (a run without the fix), or a figure the documentation quotes.
+  void expect_within(double low, double high, const std::string& name) const {
+    char bounds[64], line[320];
+    if (std::isinf(low)) std::snprintf(bounds, sizeof bounds, "bound %.3g", high);
+    else std::snprintf(bounds, sizeof bounds, "bounds [%.3g, %.3g]", low, high);
+    std::snprintf(line, sizeof line, "%s = %.3g at point %ld (%.17g vs %.17g) over %ld comparisons, %s\n", name.c_str(),
+                  worst_, worst_point_, worst_actual_, worst_expected_, count_, bounds);
     std::fputs(line, stdout);
     ::testing::Test::RecordProperty(name, figure(worst()));
     EXPECT_GT(count_, 0) << name << ": nothing compared";
     EXPECT_EQ(non_finite_, 0) << name << ": " << non_finite_ << " non-finite values, the first at point "
                               << first_non_finite_;
-    EXPECT_LE(worst_, bound) << line;
+    EXPECT_GE(worst_, low) << line;
+    EXPECT_LE(worst_, high) << line;
   }
 
  private:
