@@ -27,19 +27,20 @@ namespace {
 struct ShippedModel {
   const hofa_law_v1& law;
   std::vector<double> continuous_bounds;  // per output: 100x the figure measured, at most 1e-12
+  double sampled_deviation;  // the largest output's deviation from its linear loop at 1 kHz, measured
 };
 
 // Figures measured on the development machine (10 s, Dormand-Prince 5(4), rtol 1e-12), in the
 // comments; the bounds are 100x those, capped at 1e-12.
 const std::vector<ShippedModel>& shipped() {
   static const std::vector<ShippedModel> models = {
-      {planar_quadrotor::law_v1(), {3e-13, 1e-14}},             // x 3.6e-15, z 1.1e-16
-      {planar_quadrotor_aggressive::law_v1(), {1e-12, 1e-14}},  // x 5.9e-14, z 1.1e-16
-      {planar_quadrotor_rotors::law_v1(), {3e-13, 8e-15}},      // x 3.3e-15, z 8.3e-17
-      {planar_quadrotor_forces::law_v1(), {3e-13, 1e-14}},      // x 3.5e-15, z 1.1e-16
-      {quadrotor_6dof::law_v1(), {1e-13, 1e-13, 1e-14, 2e-17}}, // x 1.6e-15, y 1.2e-15, z 1.1e-16, psi 2.2e-19
-      {two_link_arm::law_v1(), {1e-14, 1e-14}},                 // q1 1.1e-16, q2 1.1e-16
-      {flexible_joint::law_v1(), {6e-13}},                      // q1 6.6e-15
+      {planar_quadrotor::law_v1(), {3e-13, 1e-14}, 1.934e-4},             // x 3.6e-15, z 1.1e-16
+      {planar_quadrotor_aggressive::law_v1(), {1e-12, 1e-14}, 1.733e-3},  // x 5.9e-14, z 1.1e-16
+      {planar_quadrotor_rotors::law_v1(), {3e-13, 8e-15}, 1.934e-4},      // x 3.3e-15, z 8.3e-17
+      {planar_quadrotor_forces::law_v1(), {3e-13, 1e-14}, 1.934e-4},      // x 3.5e-15, z 1.1e-16
+      {quadrotor_6dof::law_v1(), {1e-13, 1e-13, 1e-14, 2e-17}, 2.166e-4}, // x 1.6e-15, y 1.2e-15, z 1.1e-16, psi 2.2e-19
+      {two_link_arm::law_v1(), {1e-14, 1e-14}, 2.775e-4},                 // q1 1.1e-16, q2 1.1e-16
+      {flexible_joint::law_v1(), {6e-13}, 2.563e-3},                      // q1 6.6e-15
   };
   return models;
 }
@@ -100,7 +101,8 @@ TEST(ClosedLoops, EveryFusedSampledRunIsTheSampleBySampleLoop) {
 }
 
 // The zero-order hold alone accounts for the sampled deviation: it is O(h), halving the period
-// halves it (within 10%) from 250 Hz to 500 Hz to 1 kHz.
+// halves it (within 10%) from 250 Hz to 500 Hz to 1 kHz, where it is the size measured (within
+// 10%: the seed's 1.9e-4 and the aggressive model's 1.7e-3 are the README's 2e-4 and 2e-3).
 TEST(ClosedLoops, SampledDeviationIsFirstOrderInThePeriod) {
   for (const ShippedModel& model : shipped()) {
     double previous = 0;
@@ -118,6 +120,7 @@ TEST(ClosedLoops, SampledDeviationIsFirstOrderInThePeriod) {
       }
       previous = worst;
     }
+    EXPECT_NEAR_FIGURE(previous, model.sampled_deviation, 0.1) << model.law.model << " at 1 kHz";
   }
 }
 

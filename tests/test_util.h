@@ -26,6 +26,15 @@ inline std::string figure(double x) {
 #define EXPECT_RELATIVELY_CLOSE(a, b, tolerance) \
   EXPECT_LE(::hofa_test::relative_difference((a), (b)), (tolerance)) << #a " = " << (a) << ", " #b " = " << (b)
 
+// `value` within `fraction` of `figure`, both ways: a figure measured or quoted, guarded where
+// it is. NaN and Inf fail.
+#define EXPECT_NEAR_FIGURE(value, figure, fraction) \
+  EXPECT_LE(std::abs((value) / (figure) - 1), (fraction)) << #value " = " << (value) << ", the figure " << (figure) << ": "
+
+// The larger of a running maximum and x, NaN once either is: `std::max(largest, NaN)` keeps
+// `largest`, so a NaN would vanish from the maximum it was taken into.
+inline double larger(double largest, double x) { return std::isnan(largest) || std::isnan(x) ? NAN : std::max(largest, x); }
+
 // The worst of many comparisons and where it was, for every random test. A non-finite value
 // on either side fails by itself: `worst = std::max(worst, d)` drops a NaN d, so a law that
 // returned NaN once passed.
