@@ -236,7 +236,7 @@ TEST(Noise, IsSeededGaussianAndHurtsTrackingAsItGrows) {
   double distance = 0;  // the Kolmogorov-Smirnov statistic
   for (int i = 0; i < kDraws; ++i) {
     const double cdf = 0.5 * std::erfc(-draws[static_cast<std::size_t>(i)] / std::sqrt(2.0));
-    distance = std::max({distance, std::abs(cdf - i / n), std::abs((i + 1) / n - cdf)});
+    distance = hofa_test::larger(distance, std::max(std::abs(cdf - i / n), std::abs((i + 1) / n - cdf)));
   }
   EXPECT_LT(distance, 1.95 / std::sqrt(n));  // the 0.1% critical value
   EXPECT_NE(hofa::detail::NormalSequence(43).next(), hofa::detail::NormalSequence(42).next());
@@ -261,7 +261,8 @@ TEST(Noise, IsSeededGaussianAndHurtsTrackingAsItGrows) {
   EXPECT_NE(fused.state, other.state);
   const double quiet = deviation(planar_quadrotor::law_v1(), 0, 0), noisy = deviation(planar_quadrotor::law_v1(), 1e-2, 0);
   std::printf("x's deviation from its linear loop: %.4g without noise, %.4g with sigma 1e-2\n", quiet, noisy);
-  EXPECT_GT(noisy, 3 * quiet);  // measured: 1.9e-4 and 1.0e-3
+  EXPECT_NEAR_FIGURE(quiet, 1.934e-4, 0.1);  // the sampled loop's O(h) deviation at 1 kHz
+  EXPECT_NEAR_FIGURE(noisy, 1.285e-3, 0.1);  // measured
 }
 
 namespace {
@@ -288,7 +289,7 @@ double largest_gap(const hofa::Trajectory& a, const hofa::Trajectory& b, double 
   double gap = 0;
   for (std::size_t k = 0; k < a.time.size(); ++k) {
     const auto row = static_cast<Eigen::Index>(k);
-    if (a.time[k] >= from) gap = std::max(gap, (a.output.row(row) - b.output.row(row)).cwiseAbs().maxCoeff());
+    if (a.time[k] >= from) gap = hofa_test::larger(gap, (a.output.row(row) - b.output.row(row)).cwiseAbs().maxCoeff());
   }
   return gap;
 }
@@ -297,7 +298,7 @@ double largest_gap(const hofa::Trajectory& a, const hofa::Trajectory& b, double 
 double largest_input(const hofa::Trajectory& t, int i, double until) {
   double largest = 0;
   for (std::size_t k = 0; k < t.time.size() && t.time[k] <= until; ++k) {
-    largest = std::max(largest, std::abs(t.input(static_cast<Eigen::Index>(k), i)));
+    largest = hofa_test::larger(largest, std::abs(t.input(static_cast<Eigen::Index>(k), i)));
   }
   return largest;
 }
@@ -319,7 +320,7 @@ TEST(Estimation, BackwardDifferencesAndTheObserverRunFusedAsSampleBySample) {
   for (Eigen::Index k = 0; k < differences.state.rows(); ++k) {
     const Eigen::VectorXd ds = law.plant(differences.state.row(k).transpose(), differences.input.row(k).transpose(),
                                          law.default_parameters());
-    largest_acceleration = std::max(largest_acceleration, ds.tail(3).cwiseAbs().maxCoeff());
+    largest_acceleration = hofa_test::larger(largest_acceleration, ds.tail(3).cwiseAbs().maxCoeff());
   }
   for (int i = 3; i < 6; ++i) {
     EXPECT_GT(differences.estimation_error[i], 0) << i;
@@ -358,8 +359,8 @@ TEST(Estimation, TheObserverEstimatesAndCancelsAConstantWind) {
   const hofa::Trajectory cancelled = seed_run(effects, true, 8);
   const double without = largest_gap(calm, ignored, 5), with = largest_gap(calm, cancelled, 5);
   std::printf("wind 0.5 on x, from 5 s: %.3g off the calm run without the observer, %.3g with it\n", without, with);
-  EXPECT_GT(without, 1e-2);
-  EXPECT_LT(with, 1e-4 * without);  // measured: 2.6e-5 of it (the holds' O(h) error differs)
+  EXPECT_NEAR_FIGURE(without, 8.33e-2, 0.1);  // measured
+  EXPECT_NEAR_FIGURE(with, 2.15e-6, 0.1);     // the holds' O(h) error differs
 }
 
 // Peaking: an observer started wrong (zero velocities where the seed starts at x' = 1, z' = 0.5,
@@ -386,13 +387,16 @@ TEST(Estimation, TheObserversStartTransientIsRampedOutOfTheLaw) {
               largest_input(at_once, 0, 1), largest_input(ramped, 0, 1), largest_input(known, 0, 1),
               largest_input(at_once, 1, 1), largest_input(ramped, 1, 1), largest_input(known, 1, 1),
               ramped.estimation_error[3]);
-  EXPECT_GT(ramped.estimation_error[3], 1);  // the transient is there
-  EXPECT_LT(largest_input(ramped, 1, 1), largest_input(at_once, 1, 1) / 2);
+  // The README's figures: x' off by 5.4; the torque's peak 757 at once, 265 ramped, 44 known.
+  EXPECT_NEAR_FIGURE(ramped.estimation_error[3], 5.4, 0.1);
+  EXPECT_NEAR_FIGURE(largest_input(at_once, 1, 1), 757, 0.1);
+  EXPECT_NEAR_FIGURE(largest_input(ramped, 1, 1), 265, 0.1);
+  EXPECT_NEAR_FIGURE(largest_input(known, 1, 1), 44, 0.1);
   const hofa::Trajectory limited = seed_run(effects, true, 8, start, 30);
   const hofa::Trajectory limited_known = seed_run(hofa::LoopEffects{}, true, 8, start, 30);
   ASSERT_FALSE(limited.divergence.has_value());
   EXPECT_TRUE(limited.state.allFinite() && limited.input.allFinite());
-  EXPECT_GT(hofa::saturated_fractions(limited)[1], 0);  // the torque met its limit
+  EXPECT_NEAR_FIGURE(hofa::saturated_fractions(limited)[1], 0.0444, 0.1);  // the torque met its limit
   const double gap = largest_gap(limited_known, limited, 5);
   std::printf("limited: torque at its limit on %.3g of the samples; from 5 s %.3g off the known-state run\n",
               hofa::saturated_fractions(limited)[1], gap);
@@ -420,7 +424,7 @@ TEST(Estimation, WhileUz1IsHeldTheSaturatedLawRunsInsteadOfTheRejectingLaw) {
   ASSERT_FALSE(runs[0].divergence.has_value());
   const double held = hofa::saturated_fractions(runs[0])[0];
   std::printf("thrust at its limit on %.3g of the samples\n", held);
-  EXPECT_GT(held, 0.01);
+  EXPECT_NEAR_FIGURE(held, 0.645, 0.1);
   EXPECT_TRUE(runs[0].state.allFinite() && runs[0].input.allFinite());
   EXPECT_EQ(runs[0].state, runs[1].state);
   EXPECT_EQ(runs[0].input, runs[1].input);
