@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -23,6 +24,14 @@ inline std::string slurp(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// The number that follows the first `key` in `text` (a JSON field, a line of a report); a key
+// that is not there fails and reads as NaN, which every bound then fails too.
+inline double number_after(const std::string& text, const std::string& key) {
+  const std::size_t at = text.find(key);
+  EXPECT_NE(at, std::string::npos) << key << " in\n" << text;
+  return at == std::string::npos ? std::nan("") : std::stod(text.substr(at + key.size()));
 }
 
 // `arguments` are passed to the shell as written; run in `directory`, with `environment`

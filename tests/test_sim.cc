@@ -15,9 +15,11 @@
 #include <vector>
 
 #include "cli_runner.h"
+#include "test_util.h"
 
 namespace fs = std::filesystem;
 using hofa_test::fresh_directory;
+using hofa_test::number_after;
 using hofa_test::run_hofa;
 using hofa_test::slurp;
 
@@ -236,9 +238,10 @@ TEST_F(Sim, RunsTheLinearBaselineOnAnyModel) {
 
 // Thrust limited to [0.1 g, 3 g] under a reference whose thrust would cross zero
 // (docs/figures/zero_crossing.yaml): without the limits the run diverges, a result naming
-// det_Gamma; with them it finishes finite, reports the saturation and the guard, and x, thrown
-// off its assigned loop as the thrust leaves its bound (by 4.8e-2 at t = 2.47), is back on it
-// (1.1e-4) before the next saturated stretch at t = 5.06.
+// det_Gamma; with them it finishes finite, reports the saturation (0.9% of the samples) and 80
+// guard activations, and x, thrown off its assigned loop as the thrust leaves its bound (by
+// 4.8e-2 at t = 2.47), is back on it (1.1e-4, below its departure before the first stretch,
+// 2.6e-4) before the next saturated stretch at t = 5.06: the README's figures.
 TEST_F(Sim, ThrustLimitsCarryAZeroCrossingReferenceAndTheLoopRecovers) {
   const std::string limited = slurp(kSource / "docs/figures/zero_crossing.yaml");
   hofa_test::write_file(dir / "limited.yaml", limited);
@@ -257,11 +260,8 @@ TEST_F(Sim, ThrustLimitsCarryAZeroCrossingReferenceAndTheLoopRecovers) {
   const std::string json = slurp(dir / "out.json");
   EXPECT_EQ(json.find("null"), std::string::npos);
   EXPECT_EQ(json.find("diverged_at"), std::string::npos);
-  const std::size_t at = json.find("\"saturated_fraction\": {\"u1\": ");
-  ASSERT_NE(at, std::string::npos) << json;
-  const double saturated = std::stod(json.substr(at + 29));
-  EXPECT_GT(saturated, 0.005);
-  EXPECT_LT(saturated, 0.02);
+  EXPECT_NEAR_FIGURE(number_after(json, "\"saturated_fraction\": {\"u1\": "), 0.009, 0.1);
+  EXPECT_EQ(number_after(json, "\"guard_activations\": "), 80);
   // x - x_linear from the CSV (columns t, x, ..., u1, u2, x_ref, z_ref, x_linear, z_linear).
   const auto rows = lines(slurp(dir / "out.csv"));
   ASSERT_EQ(rows.size(), 10002u);
@@ -271,12 +271,15 @@ TEST_F(Sim, ThrustLimitsCarryAZeroCrossingReferenceAndTheLoopRecovers) {
     for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
     return std::abs(v[1] - v[11]);
   };
-  double before = 0, after = 0;
-  for (std::size_t k = 0; k < 1900; ++k) before = std::max(before, departure(k));
-  for (std::size_t k = 2000; k < 3000; ++k) after = std::max(after, departure(k));
-  EXPECT_LT(before, 5e-4);
-  EXPECT_GT(after, 1e-2);                     // thrown off as the thrust leaves its bound
-  EXPECT_LT(departure(5050), 2 * before);     // and back before the next stretch
+  double before = 0, after = 0, recovered = 0;  // over 0-1.9 s, 2-3 s, 5-5.06 s
+  for (std::size_t k = 0; k < 1900; ++k) before = hofa_test::larger(before, departure(k));
+  for (std::size_t k = 2000; k < 3000; ++k) after = hofa_test::larger(after, departure(k));
+  for (std::size_t k = 5000; k < 5060; ++k) recovered = hofa_test::larger(recovered, departure(k));
+  std::printf("x off its assigned loop: %.3g before the first stretch, %.3g after it, %.3g before the next\n", before,
+              after, recovered);
+  EXPECT_NEAR_FIGURE(before, 2.6e-4, 0.1);
+  EXPECT_NEAR_FIGURE(after, 4.8e-2, 0.1);      // thrown off as the thrust leaves its bound
+  EXPECT_NEAR_FIGURE(recovered, 1.1e-4, 0.1);  // and back, closer than before the first stretch
 }
 
 TEST_F(Sim, WritesAPlot) {
@@ -326,28 +329,32 @@ TEST_F(Sim, TheLoaderRefusesALawOfAnotherAbiVersion) {
 
 // Measuring positions only, with noise 1e-3 on them (the aggressive scenario at 1 kHz): backward
 // differences of the measured q feed the law the noise divided by h and the run diverges (exit
-// status 2); the spec's observer keeps the steady RMS of x within 10x of the full-state run's.
-// The JSON gives the observer's bandwidths and how far its estimate went from the state.
+// status 2, a JSON that says when); the spec's observer keeps the steady RMS of x at 2.9e-4
+// against the full noisy state's 6.7e-5 (the README's observer table). The JSON gives the
+// observer's bandwidths and how far its estimate went from the state.
 TEST_F(Sim, TheObserverTracksWherePositionsAloneAreMeasured) {
-  const fs::path spec = kSource / "models/planar_quadrotor_aggressive.yaml";
+  const std::string noisy = "'" + (kSource / "models/planar_quadrotor_aggressive.yaml").string() +
+                            "' --noise 1e-3 --seed 1 --json out.json ";
+  // The steady RMS of x of a run that finishes (a missing key fails and reads as NaN).
   const auto steady_x = [&](const std::string& options, std::string* json = nullptr) {
-    const auto run = sim("'" + spec.string() + "' --noise 1e-3 --seed 1 --json out.json " + options);
-    EXPECT_TRUE(run.status == 0 || run.status == 2) << run.err;
+    const auto run = sim(noisy + options);
+    EXPECT_EQ(run.status, 0) << options << ": " << run.err;
     const std::string text = slurp(dir / "out.json");
     if (json != nullptr) *json = text;
-    const std::size_t at = text.find("\"steady_rms_error\": ");
-    return at == std::string::npos || run.status == 2 ? INFINITY : std::stod(text.substr(at + 20));
+    return number_after(text, "\"steady_rms_error\": ");
   };
   std::string json;
-  const double full = steady_x(""), differences = steady_x("--measure coordinates"), observed = steady_x("--observer", &json);
-  std::printf("steady RMS of x: %.3g reading the state, %.3g by backward differences, %.3g through the observer\n", full,
-              differences, observed);
-  EXPECT_EQ(differences, INFINITY);
-  EXPECT_LT(observed, 10 * full);  // measured: 2.9e-4 against 6.7e-5
+  const double full = steady_x(""), observed = steady_x("--observer", &json);
+  std::printf("steady RMS of x: %.3g reading the state, %.3g through the observer\n", full, observed);
+  EXPECT_NEAR_FIGURE(full, 6.7e-5, 0.1);
+  EXPECT_NEAR_FIGURE(observed, 2.9e-4, 0.1);
   EXPECT_NE(json.find("\"observer\": {\"bandwidth\": {\"x\": 30, \"z\": 30, \"theta\": 60}, \"max_estimation_error\": {\"x\": "),
             std::string::npos)
       << json;
   EXPECT_EQ(json.find("null"), std::string::npos);
+  const auto differences = sim(noisy + "--measure coordinates");
+  EXPECT_EQ(differences.status, 2) << differences.err;
+  EXPECT_NE(slurp(dir / "out.json").find("\"diverged_at\": "), std::string::npos);
 }
 
 // A divergence names the divisor nearest zero for its scale, not by absolute value: det_L at

@@ -15,8 +15,10 @@
 #include <vector>
 
 #include "cli_runner.h"
+#include "test_util.h"
 
 namespace fs = std::filesystem;
+using hofa_test::number_after;
 using hofa_test::run_hofa;
 using hofa_test::slurp;
 
@@ -39,13 +41,6 @@ class Sweep : public ::testing::Test {
   fs::path dir;
 };
 fs::path Sweep::cache;
-
-// The first number after `key` in `text`.
-double number_after(const std::string& text, const std::string& key) {
-  const std::size_t at = text.find(key);
-  EXPECT_NE(at, std::string::npos) << key << " in\n" << text;
-  return at == std::string::npos ? std::nan("") : std::stod(text.substr(at + key.size()));
-}
 
 }  // namespace
 
@@ -330,27 +325,37 @@ TEST_F(Sweep, SeedsRunToTwoToThe64MinusOne) {
 // Through the observer (the aggressive model's, with disturbances on x'' and z'') a sweep of g
 // within +-10%, noise 1e-3 on q and spread starts succeeds where the law that reads the state
 // mostly fails: the observer estimates the gravity error as a constant disturbance and the law
-// cancels it. The same bytes for any --jobs.
+// cancels it. The README's sweep (200 trials of 10 s): success 1.5% (3 trials) reading the
+// state, p95 steady RMS of x 6.5e-2; 100% through the observer, p95 3.1e-4. The same bytes for
+// any --jobs (a shorter sweep).
 TEST_F(Sweep, TheObserverCancelsTheTrialsParameterErrors) {
+  const std::string readme = "'" + (kSource / "models/planar_quadrotor_aggressive.yaml").string() +
+                             "' --trials 200 --mismatch 0.1 --noise 1e-3 --jobs 2";
+  const auto sweep = [&](const std::string& options) {
+    const auto run = hofa("sweep " + readme + options + " --json out.json");
+    EXPECT_EQ(run.status, 0) << run.err;
+    return slurp(dir / "out.json");
+  };
+  const std::string state = sweep(""), observed = sweep(" --observer");
+  const auto p95_of_x = [](const std::string& json) {  // in "x": {"median": ..., "p95": ...}
+    const std::size_t x = json.find("\"x\": {\"median\": ");
+    return number_after(x == std::string::npos ? "" : json.substr(x), "\"p95\": ");
+  };
+  std::printf("success %.3f reading the state, %.3f through the observer; x's p95 steady RMS %.3g, %.3g\n",
+              number_after(state, "\"success_rate\": "), number_after(observed, "\"success_rate\": "), p95_of_x(state),
+              p95_of_x(observed));
+  EXPECT_EQ(number_after(state, "\"success_rate\": "), 3.0 / 200);
+  EXPECT_EQ(number_after(observed, "\"success_rate\": "), 1);
+  EXPECT_NEAR_FIGURE(p95_of_x(state), 6.5e-2, 0.1);
+  EXPECT_NEAR_FIGURE(p95_of_x(observed), 3.1e-4, 0.1);
+
   const std::string common = "'" + (kSource / "models/planar_quadrotor_aggressive.yaml").string() +
-                             "' --trials 20 --duration 6 --mismatch 0.1 --noise 1e-3 --seed 5";
-  const auto state = hofa("sweep " + common + " --json state.json");
-  ASSERT_EQ(state.status, 0) << state.err;
+                             "' --trials 20 --duration 6 --mismatch 0.1 --noise 1e-3 --seed 5 --observer";
   for (const char* jobs : {"1", "2"}) {
-    const auto run = hofa("sweep " + common + " --observer --jobs " + jobs + " --json observer" + jobs + ".json");
+    const auto run = hofa("sweep " + common + " --jobs " + jobs + " --json jobs" + jobs + ".json");
     ASSERT_EQ(run.status, 0) << run.err;
   }
-  const std::string observed = slurp(dir / "observer1.json");
-  EXPECT_EQ(slurp(dir / "observer2.json"), observed);
-  const double with_state = number_after(slurp(dir / "state.json"), "\"success_rate\": ");
-  const double with_observer = number_after(observed, "\"success_rate\": ");
-  const double x_state = number_after(slurp(dir / "state.json"), "\"x\": {\"median\": ");
-  const double x_observer = number_after(observed, "\"x\": {\"median\": ");
-  std::printf("success %.2f reading the state, %.2f through the observer; x's median steady RMS %.3g, %.3g\n",
-              with_state, with_observer, x_state, x_observer);
-  EXPECT_LT(with_state, 0.5);
-  EXPECT_EQ(with_observer, 1);
-  EXPECT_LT(x_observer, x_state / 10);
+  EXPECT_EQ(slurp(dir / "jobs2.json"), slurp(dir / "jobs1.json"));
 }
 
 // The summary by hand: success counts trials that finished finite within every tolerance; the
