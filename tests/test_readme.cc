@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "cli_runner.h"
+#include "test_util.h"
 
 namespace fs = std::filesystem;
 using hofa_test::run_hofa;
@@ -65,6 +66,70 @@ std::string printed_like(double value, const std::string& like) {
 
 std::string flattened(std::string text) {  // every run of white space as one space
   return std::regex_replace(text, std::regex("\\s+"), " ");
+}
+
+// `text` with its `{}` replaced by `figure`: the README's words around a figure.
+std::string quoted_text(const char* text, const char* figure) {
+  std::string quoted = text;
+  quoted.replace(quoted.find("{}"), 2, figure);
+  return quoted;
+}
+
+// The aggressive scenario written in raw thrust and torque: models/planar_quadrotor_forces.yaml
+// with the aggressive model's x reference, as bench/robustness.py and bench/observer.py write
+// it, its observer estimating `derivatives` derivatives of each disturbance, `more` appended.
+std::string aggressive_in_raw_thrust(int derivatives, const std::string& more = "") {
+  std::string spec = slurp(kSource / "models/planar_quadrotor_forces.yaml");
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = spec.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) spec.replace(at, from.size(), to);
+  };
+  replace("  x: {characteristic: (s+6)^4, transfer: 36/(s+6)^2, reference: sin(t)}",
+          "  x: {characteristic: (s+6)^4, reference: 2*sin(2*t)}");
+  replace("derivatives: 2}", "derivatives: " + std::to_string(derivatives) + "}");
+  return spec + more;
+}
+
+// The steady RMS of x of each controller of one `hofa sim` run (the law's as "hofa", and
+// "pid", "paper" where --baseline pid and --paper-form ran them), from its JSON: INFINITY where
+// the controller diverged, NaN (and a failure) where a figure is missing.
+std::map<std::string, double> steady_x(const fs::path& dir, const fs::path& spec, const std::string& options) {
+  const hofa_test::Run run = run_hofa("sim '" + spec.string() + "' --json out.json " + options, dir,
+                                      "HOFA_CACHE_DIR='" + (dir / "cache").string() + "'");
+  EXPECT_TRUE(run.status == 0 || run.status == 2) << spec << " " << options << ": " << run.err;
+  const std::string json = slurp(dir / "out.json");
+  const std::size_t baseline = json.find("\"baseline\": {"), paper = json.find("\"paper_form\": {");
+  const auto figure = [&](std::size_t from, std::size_t to) -> double {
+    const std::string section = json.substr(from, to == std::string::npos ? std::string::npos : to - from);
+    if (section.find("\"diverged_at\": ") != std::string::npos) return INFINITY;
+    const std::size_t x = section.find("\"x\": {");
+    return hofa_test::number_after(x == std::string::npos ? "" : section.substr(x), "\"steady_rms_error\": ");
+  };
+  std::map<std::string, double> steady = {{"hofa", figure(0, std::min(baseline, paper))}};
+  if (baseline != std::string::npos) steady["pid"] = figure(baseline, paper);
+  if (paper != std::string::npos) steady["paper"] = figure(paper, std::string::npos);
+  return steady;
+}
+
+// A README cell's figure against a run's: "diverges ..." for a run that diverged, else a number
+// within 10%.
+void expect_cell(const std::string& cell, double value, const std::string& where) {
+  if (cell.rfind("diverges", 0) == 0) {
+    EXPECT_EQ(value, INFINITY) << where << ": the README says " << cell;
+  } else {
+    EXPECT_NEAR_FIGURE(value, std::stod(cell), 0.1) << where;
+  }
+}
+
+std::vector<std::string> split(const std::string& text, const std::string& separator) {
+  std::vector<std::string> parts;
+  for (std::size_t from = 0;;) {
+    const std::size_t at = text.find(separator, from);
+    parts.push_back(text.substr(from, at == std::string::npos ? std::string::npos : at - from));
+    if (at == std::string::npos) return parts;
+    from = at + separator.size();
+  }
 }
 
 class Readme : public ::testing::Test {
@@ -150,8 +215,7 @@ TEST_F(Readme, TheFiguresQuotedInTheProseAreWhatHofaSimPrintsNow) {
   };
   const std::string prose = flattened(readme);
   for (const auto& q : quoted) {
-    std::string text = q.text;
-    text.replace(text.find("{}"), 2, q.figure);
+    const std::string text = quoted_text(q.text, q.figure);
     EXPECT_NE(prose.find(text), std::string::npos) << "the README no longer says: " << text;
     EXPECT_EQ(printed_like(q.value, q.figure), q.figure) << text << ": hofa sim gives " << q.value;
   }
@@ -159,8 +223,7 @@ TEST_F(Readme, TheFiguresQuotedInTheProseAreWhatHofaSimPrintsNow) {
   const std::string model =  // its comment lines as one text
       flattened(std::regex_replace(slurp(kSource / "models/planar_quadrotor_aggressive.yaml"), std::regex("\n# "), " "));
   for (const auto& q : {quoted[0], quoted[1]}) {
-    std::string text = q.text;
-    text.replace(text.find("{}"), 2, q.figure);
+    const std::string text = quoted_text(q.text, q.figure);
     EXPECT_NE(model.find(text), std::string::npos)
         << "models/planar_quadrotor_aggressive.yaml no longer says: " << text;
   }
@@ -193,4 +256,85 @@ TEST_F(Readme, EveryBenchmarkItNamesExists) {
         << (*it)[1] << " is not in hofa_bench";
   }
   EXPECT_GE(checked, 3);
+}
+
+// The robustness table ("Under real conditions"), each cell within 10% of the `hofa sim` run
+// bench/robustness.py makes for it: the aggressive scenario in raw thrust at 1 kHz, noise with
+// seed 1, the plant's mass m = 1.5 off by 30%, a delay, the thrust limited.
+TEST_F(Readme, TheRobustnessTableIsWhatHofaSimGivesNow) {
+  const auto spec = [&](const std::string& name, const std::string& limits) {
+    hofa_test::write_file(dir / name, aggressive_in_raw_thrust(2, limits));
+    return dir / name;
+  };
+  const fs::path plain = spec("aggressive.yaml", ""), at_most_1_5 = spec("limit_1.5.yaml", "limits: {F: [0.1*m*g, 1.5*m*g]}\n"),
+                 at_most_1_2 = spec("limit_1.2.yaml", "limits: {F: [0.1*m*g, 1.2*m*g]}\n");
+  const std::map<std::string, std::vector<std::pair<fs::path, std::string>>> runs = {
+      {"ideal", {{plain, ""}}},
+      {"noise sigma 1e-3 / 1e-2", {{plain, "--noise 1e-3 --seed 1"}, {plain, "--noise 1e-2 --seed 1"}}},
+      {"mass -30% / +30%", {{plain, "--plant m=1.05"}, {plain, "--plant m=1.95"}}},
+      {"delay 5 ms / 20 ms", {{plain, "--delay 0.005"}, {plain, "--delay 0.02"}}},
+      {"thrust at most 1.5 m g / 1.2 m g", {{at_most_1_5, ""}, {at_most_1_2, ""}}},
+  };
+  const std::string header = "| aggressive scenario, steady RMS of x | hofa | paper | pid |\n| --- | --- | --- | --- |\n";
+  const std::size_t at = readme.find(header);
+  ASSERT_NE(at, std::string::npos) << "the README no longer has the robustness table";
+  std::istringstream lines(readme.substr(at + header.size()));
+  std::size_t rows = 0;
+  for (std::string line; std::getline(lines, line) && line.rfind("| ", 0) == 0; ++rows) {
+    const std::vector<std::string> cells = split(line.substr(2, line.size() - 4), " | ");  // label, hofa, paper, pid
+    ASSERT_EQ(cells.size(), 4u) << line;
+    ASSERT_EQ(runs.count(cells[0]), 1u) << "a row this test does not run: " << line;
+    const auto& points = runs.at(cells[0]);
+    std::vector<std::map<std::string, double>> figures;
+    for (const auto& [path, options] : points) figures.push_back(steady_x(dir, path, options + " --baseline pid --paper-form"));
+    const char* const controllers[] = {"hofa", "paper", "pid"};
+    for (int c = 0; c < 3; ++c) {
+      std::vector<std::string> parts = split(cells[static_cast<std::size_t>(c + 1)], " / ");
+      if (parts.size() == 1) parts.resize(points.size(), parts[0]);  // one figure for both points
+      ASSERT_EQ(parts.size(), points.size()) << line;
+      for (std::size_t k = 0; k < points.size(); ++k) {
+        expect_cell(parts[k], figures[k].at(controllers[c]), cells[0] + ", " + controllers[c] + ", point " + std::to_string(k));
+      }
+    }
+  }
+  EXPECT_EQ(rows, runs.size());
+}
+
+// The observer table's rows of wind, mass and the 6-DOF (bench/observer.py's runs), and the PID
+// through the observer, each figure within 10%.
+TEST_F(Readme, TheObserverTableIsWhatHofaSimGivesNow) {
+  hofa_test::write_file(dir / "jets.yaml", aggressive_in_raw_thrust(2));  // d, d', d'' estimated
+  hofa_test::write_file(dir / "value.yaml", aggressive_in_raw_thrust(0));  // d alone
+  const fs::path jets = dir / "jets.yaml", value = dir / "value.yaml", six_dof = kSource / "models/quadrotor_6dof.yaml";
+  const std::string wind = "--disturbance x=0.5", wind_and_mass = "--disturbance x=0.5 --plant m=1.65",
+                    noisy = "--noise 1e-3 --seed 1", winds = "--disturbance x=0.5 --disturbance z=-0.3";
+  const auto ignored = steady_x(dir, jets, wind_and_mass + " --baseline pid");
+  const double cancelled = steady_x(dir, jets, wind_and_mass + " --observer").at("hofa");
+  const struct {
+    const char* text;  // the README's words, with the figure as {}
+    const char* figure;
+    double value;
+  } quoted[] = {
+      {"| wind 0.5 m/s^2 on x, 10% more mass (aggressive, raw thrust) | {} (PID", "8.3e-2", ignored.at("hofa")},
+      {"(PID {}) | 1.5e-3", "0.19", ignored.at("pid")},
+      {"| {} with d, d', d'' estimated", "1.5e-3", cancelled},
+      {"estimated (1/{});", "57", ignored.at("hofa") / cancelled},
+      {"; {} with d alone |", "3.5e-2", steady_x(dir, value, wind_and_mass + " --observer").at("hofa")},
+      {"| wind alone | {} |", "8.3e-2", steady_x(dir, value, wind).at("hofa")},
+      {"| wind alone | 8.3e-2 | {} |", "2.3e-5", steady_x(dir, value, wind + " --observer").at("hofa")},
+      {"| 6-DOF, noise 1e-3 on q | backward differences: {} (", "11",
+       steady_x(dir, six_dof, noisy + " --measure coordinates").at("hofa")},
+      {"(the full noisy state: {}) | 1.4e-4 |", "1.8e-4", steady_x(dir, six_dof, noisy).at("hofa")},
+      {"(the full noisy state: 1.8e-4) | {} |", "1.4e-4", steady_x(dir, six_dof, noisy + " --observer").at("hofa")},
+      {"| 6-DOF, wind 0.5 on x and -0.3 on z | {} |", "0.32", steady_x(dir, six_dof, winds).at("hofa")},
+      {"| 6-DOF, wind 0.5 on x and -0.3 on z | 0.32 | {} |", "4.2e-6", steady_x(dir, six_dof, winds + " --observer").at("hofa")},
+      {"the PID through the same observer: {} |", "0.14",
+       steady_x(dir, kSource / "models/planar_quadrotor_aggressive.yaml", noisy + " --observer --baseline pid").at("pid")},
+  };
+  const std::string prose = flattened(readme);
+  for (const auto& q : quoted) {
+    const std::string text = quoted_text(q.text, q.figure);
+    EXPECT_NE(prose.find(text), std::string::npos) << "the README no longer says: " << text;
+    EXPECT_NEAR_FIGURE(q.value, std::stod(q.figure), 0.1) << text;
+  }
 }
