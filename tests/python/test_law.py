@@ -71,6 +71,18 @@ def test_the_guard_counts_a_singular_divisor(seed_law):
     assert np.all(np.isfinite(u)) and law.guard_activations > 0
 
 
+def test_the_guard_clips_a_small_divisor_to_the_margin(seed_law):
+    # A divisor of 1e-4 is clipped to the margin 1e-2 and counted once; without the guard the law
+    # would divide by 1e-4 (u1 = 9.8e4, u2 = 4.32e6) and count nothing.
+    law = seed_law
+    r = np.zeros_like(law.reference_jets(0))
+    state = np.array([0, 0, np.arccos(1e-4), 0, 0, 0])  # det L = cos(theta) = 1e-4: u1 = g / det L
+    assert law.exact_law(state, r)[0] == pytest.approx(980, rel=1e-9) and law.guard_activations == 1
+    r[1, 0] = (1e-4 - 9.8) / 64  # det Gamma = u1 = 64 r_z + g = 1e-4 at theta = 0
+    r[0, 1] = 1  # u2 = b_x_1 x_ref' / det Gamma = 432 / det Gamma
+    assert law.exact_law(np.zeros(6), r)[1] == pytest.approx(43200, rel=1e-9) and law.guard_activations == 1
+
+
 def test_the_other_functions_run_at_their_shapes(seed_law):
     law = seed_law
     state, r, u = next(random_points(law))
