@@ -86,13 +86,13 @@ PoleErrors pole_errors(const hofa::Law& law, const Eigen::VectorXd& gains, const
   PoleErrors errors;
   EXPECT_EQ(eigenvalues.size(), roots.size()) << law.model();
   for (std::size_t i = 0; i < std::min(eigenvalues.size(), roots.size()); ++i) {
-    errors.eigenvalues = std::max(errors.eigenvalues, std::abs(eigenvalues[i] - roots[i]) / std::abs(roots[i]));
+    errors.eigenvalues = hofa_test::larger(errors.eigenvalues, std::abs(eigenvalues[i] - roots[i]) / std::abs(roots[i]));
   }
   const auto design = clusters(roots), closed = clusters(eigenvalues);
   EXPECT_EQ(design.size(), closed.size()) << law.model();
   for (std::size_t i = 0; i < std::min(design.size(), closed.size()); ++i) {
     EXPECT_EQ(closed[i].count, design[i].count) << law.model() << ": eigenvalues near " << design[i].mean;
-    errors.clusters = std::max(errors.clusters, std::abs(closed[i].mean - design[i].mean) / std::abs(design[i].mean));
+    errors.clusters = hofa_test::larger(errors.clusters, std::abs(closed[i].mean - design[i].mean) / std::abs(design[i].mean));
   }
   Eigen::VectorXd target(0);
   const hofa::detail::GainsLayout layout = law.gains_layout();

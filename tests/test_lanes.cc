@@ -19,6 +19,8 @@
 #include <random>
 #include <vector>
 
+#include "test_util.h"
+
 namespace {
 
 constexpr int kLanes = HOFA_LAW_LANES;
@@ -55,8 +57,8 @@ TEST(Sine, IsWithinAnUlpOfTheCLibrarysAndTheSameInEveryLane) {
       const double a = points[at + l];
       const auto one = hofa::detail::sin_cos(a);
       ASSERT_TRUE(same_bits(one.sine, lanes.sine.v[l]) && same_bits(one.cosine, lanes.cosine.v[l])) << a;
-      const double d = std::max(ulps(one.sine, std::sin(a)), ulps(one.cosine, std::cos(a)));
-      worst = std::max(worst, d);
+      const double d = hofa_test::larger(ulps(one.sine, std::sin(a)), ulps(one.cosine, std::cos(a)));
+      worst = hofa_test::larger(worst, d);
       off += d > 0 ? 1 : 0;
       ++count;
     }
@@ -99,7 +101,7 @@ TEST(NormalLanes, GiveEachLaneTheNumbersOfItsOwnSequence) {
     for (int l = 0; l < kLanes; ++l) {
       const double x = alone[static_cast<std::size_t>(l)].next();
       ASSERT_TRUE(same_bits(deviates.v[l], x)) << "draw " << draw << ", lane " << l;
-      largest = std::max(largest, std::abs(x));
+      largest = hofa_test::larger(largest, std::abs(x));
     }
   }
   EXPECT_GT(largest, 3.6541528853610088);  // the tail was drawn

@@ -188,8 +188,8 @@ TEST_F(Readme, TheFiguresQuotedInTheProseAreWhatHofaSimPrintsNow) {
   while (std::getline(csv, line)) {
     double t = 0, xv = 0, z = 0, theta = 0;
     if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &t, &xv, &z, &theta) != 4) continue;
-    peak = std::max(peak, std::abs(theta));
-    if (t >= 5) steady_peak = std::max(steady_peak, std::abs(theta));
+    peak = hofa_test::larger(peak, std::abs(theta));
+    if (t >= 5) steady_peak = hofa_test::larger(steady_peak, std::abs(theta));
   }
 
   const struct {
