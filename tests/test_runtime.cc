@@ -14,6 +14,8 @@
 #include <cmath>
 #include <limits>
 
+#include <gtest/gtest-spi.h>
+
 #include "test_util.h"
 
 namespace {
@@ -59,6 +61,32 @@ TEST(Guard, FiniteOrZeroReplacesEachNonFiniteEntryAndCountsIt) {
   EXPECT_EQ(count, 2);
   hofa::detail::finite_or_zero(v, &count);  // finite now: untouched, not counted
   EXPECT_EQ(count, 2);
+}
+
+// The tests' own net (test_util.h): a NaN fails every check it enters, and a figure outside its
+// bounds fails on either side.
+TEST(TestNet, ANaNFailsEveryCheckItEntersAndABoundHoldsBothWays) {
+  EXPECT_TRUE(std::isnan(hofa_test::larger(0.0, NAN)));  // std::max(0.0, NAN) is 0
+  EXPECT_TRUE(std::isnan(hofa_test::larger(NAN, 1.0)));
+  EXPECT_EQ(hofa_test::larger(1.0, 2.0), 2.0);
+  EXPECT_NONFATAL_FAILURE(EXPECT_NEAR_FIGURE(NAN, 1.0, 0.1), "the figure 1");
+  EXPECT_NONFATAL_FAILURE(EXPECT_NEAR_FIGURE(1.2, 1.0, 0.1), "the figure 1");
+  EXPECT_NONFATAL_FAILURE(EXPECT_NEAR_FIGURE(0.8, 1.0, 0.1), "the figure 1");
+  EXPECT_NONFATAL_FAILURE(
+      {
+        hofa_test::Comparison gap;
+        gap.absolute(1.0, 0.9, 0);
+        gap.absolute(NAN, 0.0, 1);
+        gap.expect_within(0.0, 1.0, "gap");
+      },
+      "gap: 1 non-finite values, the first at point 1");
+  EXPECT_NONFATAL_FAILURE(
+      {
+        hofa_test::Comparison gap;
+        gap.absolute(1.0, 0.99, 0);
+        gap.expect_within(0.05, 1.0, "gap");
+      },
+      "bounds [0.05, 1]");
 }
 
 TEST(Rk4, ErrorFallsSixteenfoldWhenTheStepHalves) {
