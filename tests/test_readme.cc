@@ -1,7 +1,8 @@
 // The README's figures, reproduced: the seed experiment's table and the numbers its prose
 // quotes come out of `hofa sim` now, to the digits printed (a change of a figure fails here
-// until the README says the new one); the benchmarks its performance table names exist in
-// hofa_bench; the operation counts it quotes are the emitted ones.
+// until the README says the new one); the robustness table and the observer table's runs within
+// 10%; the benchmarks its performance table names exist in hofa_bench; the operation counts it
+// quotes are the emitted ones.
 #include <gtest/gtest.h>
 
 #include <cmath>
