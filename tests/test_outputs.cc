@@ -348,7 +348,9 @@ TEST_F(Outputs, ACompilePastItsBudgetIsStopped) {
   EXPECT_EQ(run.status, 1);
   EXPECT_EQ(run.err, "error: compiling the law ran past its budget of 0.5 s and was stopped (--compile-time-limit "
                      "raises it)\n");
-  EXPECT_EQ(processes_naming((dir / "cache").string()), 0);
+  // The group was killed; a compiler still exiting under load is given a second, as above.
+  for (int tries = 0; tries < 100 && processes_naming((dir / "cache").string()) > 0; ++tries) ::usleep(10000);
+  EXPECT_EQ(processes_naming((dir / "cache").string()), 0) << "a compiler outlived hofa";
   for (const auto& e : fs::directory_iterator(dir / "cache")) ADD_FAILURE() << "left: " << e.path();
 }
 
