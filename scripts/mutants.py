@@ -55,13 +55,15 @@ def locate(root, mutant):
 
 
 def regenerate(clone, log):
-    """generated/ as the mutated hofa derives it (the freshness test's files)."""
+    """generated/ as the mutated hofa derives it (the freshness test's files); the derivations
+    that its own checks refused (a kill before any test), as "hofa derive <spec>"."""
     hofa = clone / "build/derive/hofa"
-    for spec in sorted((clone / "models").glob("*.yaml")):
-        run([hofa, "derive", spec, "-o", clone / "generated"], clone, log)
+    commands = [[hofa, "derive", spec, "-o", clone / "generated"] for spec in sorted((clone / "models").glob("*.yaml"))]
     for target, folder in (("double", "c"), ("float", "c_float")):
-        run([hofa, "derive", clone / "models/planar_quadrotor.yaml", "--target", "c", "--precision", target,
-             "-o", clone / "generated" / folder], clone, log)
+        commands.append([hofa, "derive", clone / "models/planar_quadrotor.yaml", "--target", "c", "--precision", target,
+                         "-o", clone / "generated" / folder])
+    return [f"hofa derive {pathlib.Path(c[2]).name}" + (" --target c" if len(c) > 5 else "")
+            for c in commands if run(c, clone, log, check=False) != 0]
 
 
 def failed_tests(clone, log):
@@ -94,7 +96,9 @@ def try_mutant(clone, mutant, log):
     try:
         if run(["cmake", "--build", "build", "--target", "hofa"], clone, log, check=False) != 0:
             return "does not build", []
-        regenerate(clone, log)  # then the tests that compile generated/ in are built on it
+        refused = regenerate(clone, log)  # then the tests that compile generated/ in are built on it
+        if refused:
+            return "killed", refused
         if run(["cmake", "--build", "build"], clone, log, check=False) != 0:
             return "does not build", []
         failures = failed_tests(clone, log)
