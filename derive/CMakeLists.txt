@@ -59,13 +59,13 @@ function(hofa_embed header constant part)
   configure_file(${CMAKE_CURRENT_BINARY_DIR}/${stem}_text.h.in ${CMAKE_CURRENT_BINARY_DIR}/${stem}_text.h @ONLY)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${path})
 endfunction()
-hofa_embed(law_abi.h kLawAbiText whole)           # hofa sim writes it beside the law it compiles
-hofa_embed(guard.h kGuardText region)             # every generated header embeds these four
-hofa_embed(sine.h kSineText region)
-hofa_embed(lanes.h kLanesText region)
-hofa_embed(sampled_loop.h kSampledLoopText region)
-hofa_embed(loop_effects.h kLoopEffectsText region)
-hofa_embed(uz1_range.h kUz1RangeText region)      # the C target's uz1_range, as the runtime's  # the C struct both law_abi.h and each header hold
+hofa_embed(law/law_abi.h kLawAbiText whole)             # hofa sim writes it beside the law it compiles
+hofa_embed(numerics/guard.h kGuardText region)          # every generated header embeds these four
+hofa_embed(numerics/sine.h kSineText region)
+hofa_embed(numerics/lanes.h kLanesText region)
+hofa_embed(law/sampled_loop.h kSampledLoopText region)
+hofa_embed(law/loop_effects.h kLoopEffectsText region)  # the C struct both law_abi.h and each header hold
+hofa_embed(numerics/uz1_range.h kUz1RangeText region)   # the C target's uz1_range, as the runtime's
 
 # The commands (cli/ but main.cc) are a library: the hofa executable and the Python module
 # (python/) run the same code.

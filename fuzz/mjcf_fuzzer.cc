@@ -2,7 +2,7 @@
 // model that a spec's `mujoco` section names must end in a mapped plant or a hofa::Error,
 // never a crash, a sanitizer report or a hang of hofa's. The bytes go through what
 // `hofa check --plant mujoco` does to an MJCF file: hofa's reading of the bundle
-// (runtime/src/mjcf_bundle.cc), MuJoCo's load in the child process, the compiled model read back
+// (runtime/src/plants/mjcf_bundle.cc), MuJoCo's load in the child process, the compiled model read back
 // in this process, and the spec's mapping onto it (derive/cli/mujoco_mapping.cc), for two shipped
 // specs (slides and a hinge; a free joint); a mapped plant's accelerations are computed once.
 // A crash of MuJoCo's own loader ends the child and is an error here, not a finding.

@@ -38,8 +38,8 @@ case "$target" in
     ;;
   mjcf)
     # The stages of derive/ (the spec the model is mapped from) and the MuJoCo plant.
-    sources="$(ls derive/{symbolic,spec,model,method,codegen,report,pipeline}/*.cc) runtime/src/mujoco_plant.cc
-             runtime/src/mjcf_bundle.cc derive/cli/mujoco_mapping.cc"
+    sources="$(ls derive/{symbolic,spec,model,method,codegen,report,pipeline}/*.cc) runtime/src/plants/mujoco_plant.cc runtime/src/plants/mujoco_load.cc
+             runtime/src/plants/mjcf_bundle.cc derive/cli/mujoco_mapping.cc"
     libraries=(-lyaml-cpp -lginac -lcln -lmujoco)
     corpus=fuzz/corpus_mjcf
     options=(-max_len=4096 -dict=fuzz/mjcf.dict)

@@ -1,18 +1,21 @@
-# runtime/: Eigen only, never GiNaC: the compiled-law interface (law_abi.h), integrators,
-# controllers, the linear closed-loop model, simulation, sweeps and metrics.
+# runtime/: Eigen only, never GiNaC, by role in the order its folders may depend on each other
+# (docs/architecture.md; tests/architecture/check_runtime_layers.sh): base (errors, files,
+# processes), numerics, law (the ABI, the sampled loop, loading), control (the controllers and
+# baselines), simulation, plants (MuJoCo), reports, sweeps. include/hofa/<name>.h are the
+# installed names of include/hofa/<role>/<name>.h.
 add_library(hofa_runtime STATIC
-  src/controllers.cc
-  src/linear_baseline.cc
-  src/pole_placement.cc
-  src/output_file.cc
-  src/process.cc
-  src/integrators.cc
-  src/law.cc
-  src/report.cc
-  src/linear_closed_loop.cc
-  src/simulation.cc
-  src/sweep.cc
-  src/sweep_report.cc
+  src/control/controllers.cc
+  src/control/linear_baseline.cc
+  src/numerics/pole_placement.cc
+  src/base/output_file.cc
+  src/base/process.cc
+  src/numerics/integrators.cc
+  src/law/law.cc
+  src/reports/report.cc
+  src/law/linear_closed_loop.cc
+  src/simulation/simulation.cc
+  src/sweeps/sweep.cc
+  src/sweeps/sweep_report.cc
 )
 add_library(hofa::runtime ALIAS hofa_runtime)
 target_include_directories(hofa_runtime PUBLIC
@@ -27,11 +30,11 @@ set_target_properties(hofa_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON EXPOR
 # library whose plant says what is missing.
 find_package(mujoco 2.2 CONFIG QUIET)
 if(mujoco_FOUND)
-  add_library(hofa_mujoco STATIC src/mujoco_plant.cc src/mujoco_load.cc src/mjcf_bundle.cc)
+  add_library(hofa_mujoco STATIC src/plants/mujoco_plant.cc src/plants/mujoco_load.cc src/plants/mjcf_bundle.cc)
   target_link_libraries(hofa_mujoco PUBLIC hofa_runtime PRIVATE mujoco::mujoco)
 else()
   message(STATUS "hofa: no MuJoCo (libmujoco-dev): --plant mujoco will say so")
-  add_library(hofa_mujoco STATIC src/mujoco_absent.cc)
+  add_library(hofa_mujoco STATIC src/plants/mujoco_absent.cc)
   target_link_libraries(hofa_mujoco PUBLIC hofa_runtime)
 endif()
 hofa_strict(hofa_mujoco)

@@ -16,9 +16,12 @@ target_link_libraries(test_observer PRIVATE Eigen3::Eigen GTest::gtest_main)
 hofa_strict(test_observer)
 gtest_discover_tests(test_observer)
 
-# The stages of derive/ depend one way: each folder includes only itself and the ones before it.
+# The stages of derive/ depend one way: each folder includes only itself and the ones before it;
+# the runtime's roles likewise (base, numerics, law, control, simulation, plants, reports, sweeps).
 add_test(NAME Architecture.StagesDependOneWay
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.sh ${PROJECT_SOURCE_DIR}/derive)
+add_test(NAME Architecture.RuntimeRolesDependOneWay
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_runtime_layers.sh ${PROJECT_SOURCE_DIR}/runtime)
 
 # The derivation, symbolically.
 add_executable(test_derivation test_derivation.cc)
@@ -48,7 +51,7 @@ foreach(header ${generated_headers})
             -isystem ${eigen_include} -include ${header} -x c++ /dev/null)
   add_test(NAME GeneratedCompiles.${model}.c_entry
     COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -Wall -Wextra -Wpedantic -Werror -fsyntax-only -DHOFA_DEFINE_C_ENTRY
-            -isystem ${eigen_include} -include ${PROJECT_SOURCE_DIR}/runtime/include/hofa/law_abi.h
+            -isystem ${eigen_include} -include ${PROJECT_SOURCE_DIR}/runtime/include/hofa/law/law_abi.h
             -include ${header} -x c++ /dev/null)
 endforeach()
 

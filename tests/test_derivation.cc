@@ -438,7 +438,7 @@ TEST(Emission, OperationCountsArePinnedAndMayOnlyGoDown) {
 // description's text, and every generated header defines, and fills into its C view, exactly
 // the described functions it emits, with the described signatures.
 TEST(LawInterface, LawAbiHeaderIsTheDescription) {
-  const std::string path = std::string(HOFA_SOURCE_DIR) + "/runtime/include/hofa/law_abi.h";
+  const std::string path = std::string(HOFA_SOURCE_DIR) + "/runtime/include/hofa/law/law_abi.h";
   std::ifstream in(path);
   std::stringstream committed;
   committed << in.rdbuf();

@@ -1,40 +1,4 @@
-/* What a sampled run adds to the ideal closed loop (docs/design.md §2, "Real conditions"): a plant
- * whose parameters differ from the law's, input limits, noise on what the law reads, a delay, a
- * disturbance; and what the controller measures and how it estimates the rest. Plain C, so that the law ABI (law_abi.h) and every generated header share one
- * definition: both embed the text between the markers, at global scope. */
+// The installed name of hofa/law/loop_effects.h (the runtime's headers lie by role: docs/architecture.md).
 #pragma once
 
-// hofa:embed begin
-#ifndef HOFA_LOOP_EFFECTS_DEFINED
-#define HOFA_LOOP_EFFECTS_DEFINED
-/* The trials a law's sampled_lanes runs side by side: two SIMD registers of doubles (AVX-512),
-   four (AVX2) or eight (SSE2), so that two chains of operations overlap. */
-#define HOFA_LAW_LANES 16
-/* Zero-initialized: the ideal loop. Pointers are NULL where an effect is off. */
-typedef struct hofa_loop_effects {
-  const double* plant_parameters; /* parameters: the plant's (NULL: the law's) */
-  const double* input_lower;      /* inputs: u at the plant is clipped to [lower, upper] */
-  const double* input_upper;      /* (NULL: unlimited; +-inf for one unlimited side) */
-  const double* uz1_lower;        /* uz1: the range of u_z1 the limits allow; where set, */
-  const double* uz1_upper;        /* the exact law runs saturated (saturated_law) */
-  long* saturated_samples;        /* inputs: samples at which each input was at a limit */
-  const double* noise_sigma;      /* state_size: Gaussian noise on the state the law reads */
-  unsigned long long noise_seed;  /* the noise sequence's seed */
-  long delay_samples;             /* u of t_k reaches the plant at t_(k + delay); u(t_0) before */
-  double* delay_line;             /* inputs x delay_samples doubles of scratch */
-  /* accelerations added to q^(m) in the plant at time t (coordinates; NULL: none) */
-  void (*disturbance)(void* context, double t, double* accelerations);
-  void* disturbance_context;
-  double plant_tolerance; /* per plant step, RK4 with its 3rd-order estimate (0: 1e-11) */
-  long* plant_steps;      /* plant steps taken, added to */
-  /* What the controller reads: 0 the state (plus noise); 1 the coordinates q only (plus their
-     noise), the derivatives by backward differences; 2 (or any other value) q only, through the
-     law's observer (observer_step; NaN without one), whose disturbance estimate the law cancels
-     (rejecting_law) except while u_z1 is held */
-  int estimator;
-  const double* observer_start; /* state_size + disturbances: the first estimate (NULL: q at t_0, 0) */
-  double disturbance_ramp;      /* seconds over which the law takes the estimated d in (0: at once) */
-  double* estimation_error;     /* state_size: with an estimator, the largest |estimate - state| per entry */
-} hofa_loop_effects;
-#endif
-// hofa:embed end
+#include "hofa/law/loop_effects.h"

@@ -1,0 +1,151 @@
+// The controllers a closed loop can run around the plant of a Law:
+//   ExactController      the exact HOFA law (docs/design.md §2), as generated;
+//   PaperFormController  the paper's eq. (33)/(39) with the u_z1 derivatives from backward
+//                        differences of the applied u_z1, as a practitioner implements it;
+//   PidController        a cascaded PD baseline for planar-quadrotor-shaped models whose
+//                        linearization at hover at the first reference has the HOFA design's
+//                        closed-loop poles;
+//   LinearBaseline       pole placement on the linearization at the first reference, for
+//                        every model (linear_baseline.h).
+#pragma once
+
+#include <Eigen/Core>
+
+#include <deque>
+#include <memory>
+#include <string>
+
+#include "hofa/numerics/guard.h"
+#include "hofa/law/law.h"
+
+namespace hofa {
+
+// What every controller reads besides the state.
+struct LoopSettings {
+  Eigen::VectorXd parameters;  // of the law (and of the plant unless LoopEffects say otherwise)
+  Eigen::VectorXd gains;       // characteristic and numerator coefficients, per output
+  double guard_margin = detail::kDefaultGuardMargin;  // |divisor| >= margin (Remark 3)
+  // The input limits, applied at the plant's input; the exact law runs saturated within them
+  // (saturated_law). Empty: unlimited.
+  Eigen::VectorXd input_lower = {}, input_upper = {};
+  [[nodiscard]] bool limited() const { return input_lower.size() > 0; }
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  [[nodiscard]] virtual std::string name() const = 0;
+  // The input at time t into u (sized inputs; no allocation on the hot path), given the
+  // reference jets r(o, k) at t. `sample` is true at the sample instants of a sampled loop,
+  // where a controller with memory records the values it differentiates.
+  virtual void input(double t, const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool sample,
+                     Eigen::Ref<Eigen::VectorXd> u) = 0;
+  // Called after each accepted step of a continuous loop, with the state's derivative.
+  virtual void accepted(double /*t*/, const Eigen::VectorXd& /*state*/, const Eigen::VectorXd& /*derivative*/) {}
+  // The whole zero-order-hold loop in one call, where the controller has one fused with the
+  // plant for the loop's parameters and gains (law_abi.h sampled_run, whose arrays these are).
+  // Returns the samples done (samples + 1) or the first diverged one, or -1 where there is none
+  // and the loop runs sample by sample.
+  struct SampledArrays {
+    const double* linear_step;
+    double *linear_state, *states, *inputs, *references, *linear_outputs;
+  };
+  virtual long run_sampled(const Eigen::VectorXd& /*initial_state*/, const LoopSettings& /*loop*/,
+                           long /*samples*/, double /*h*/, double /*limit*/, const hofa_loop_effects& /*effects*/,
+                           const SampledArrays& /*arrays*/) {
+    return -1;
+  }
+  // HOFA_LAW_LANES runs in one call, lane l with its start (initial_states + l state_size) and
+  // effects, into what a sweep keeps of it (law_abi.h sampled_lanes); false where there is no
+  // such loop (nothing is run).
+  struct LaneArrays {
+    const double* initial_states;
+    const hofa_loop_effects* effects;
+    double* steady_squares;  // HOFA_LAW_LANES x outputs
+    int finite[HOFA_LAW_LANES];
+    long finished[HOFA_LAW_LANES];
+  };
+  virtual bool run_lanes(const LoopSettings& /*loop*/, long /*samples*/, double /*h*/, double /*limit*/,
+                         LaneArrays& /*arrays*/) {
+    return false;
+  }
+  [[nodiscard]] int guard_activations() const { return guard_activations_; }
+  // The observer's estimate of the law's disturbances (law_abi.h disturbances entries) for the
+  // inputs that follow, or NULL: a controller that can cancel them does (the exact law, through
+  // rejecting_law); the others ignore it.
+  void estimated_disturbances(const double* d) { disturbances_ = d; }
+
+ protected:
+  int guard_activations_ = 0;
+  const double* disturbances_ = nullptr;
+};
+
+// With input limits, and where the law has a saturated law, u_z1 is held within the range the
+// limits allow it (the box of u through the rows of P^-1) and the z1 loop is closed with it.
+class ExactController : public Controller {
+ public:
+  ExactController(const Law& law, LoopSettings settings);
+  [[nodiscard]] std::string name() const override { return "hofa"; }
+  void input(double t, const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool sample,
+             Eigen::Ref<Eigen::VectorXd> u) override;
+  long run_sampled(const Eigen::VectorXd& initial_state, const LoopSettings& loop, long samples,
+                   double h, double limit, const hofa_loop_effects& effects, const SampledArrays& arrays) override;
+  bool run_lanes(const LoopSettings& loop, long samples, double h, double limit, LaneArrays& arrays) override;
+
+ private:
+  const Law& law_;
+  LoopSettings settings_;
+  Eigen::VectorXd uz1_lower_, uz1_upper_;  // empty: the exact law
+};
+
+// u_z1^(k) ~ k-th backward difference of u_z1 = alpha with step h = 1 / rate:
+//   u' ~ (u(t) - u(t-h)) / h,   u'' ~ (u(t) - 2 u(t-h) + u(t-2h)) / h^2.
+// Sampled, u(t - k h) are the values applied at the previous samples; continuous, they are
+// alpha at the state of t - k h, interpolated (cubic Hermite) from the accepted steps, so
+// that the right-hand side stays smooth. Before t = 0 the values are u(0).
+class PaperFormController : public Controller {
+ public:
+  // Throws hofa::Error if the law has no paper form (no z1 or no u_z1).
+  PaperFormController(const Law& law, LoopSettings settings, double difference_step);
+  [[nodiscard]] std::string name() const override { return "paper"; }
+  void input(double t, const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool sample,
+             Eigen::Ref<Eigen::VectorXd> u) override;
+  void accepted(double t, const Eigen::VectorXd& state, const Eigen::VectorXd& derivative) override;
+
+ private:
+  Eigen::VectorXd leftover(const Eigen::MatrixXd& reference, const Eigen::VectorXd& state);
+  Eigen::VectorXd past_leftover(double t);  // continuous: alpha at the interpolated state of time t
+  const Law& law_;
+  LoopSettings settings_;
+  double h_;
+  std::deque<Eigen::VectorXd> samples_;  // sampled: previous u_z1, newest first
+  struct Step {
+    double t;
+    Eigen::VectorXd state, derivative;
+  };
+  std::deque<Step> steps_;  // continuous: accepted steps, oldest first
+};
+
+class PidController : public Controller {
+ public:
+  // Throws hofa::Error if the law is not planar-quadrotor shaped (3 coordinates, 2 inputs,
+  // order 2, outputs z1 then a leftover y2, P = I, gravity on z'', u1 on z'', u2 on theta'',
+  // a tilt on x''). Gravity and the input gains (a mass, an inertia) are read from the plant.
+  PidController(const Law& law, LoopSettings settings);
+  [[nodiscard]] std::string name() const override { return "pid"; }
+  void input(double t, const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool sample,
+             Eigen::Ref<Eigen::VectorXd> u) override;
+
+ private:
+  const Law& law_;
+  LoopSettings settings_;
+  int x_, z_, theta_;  // coordinate indices
+  // At hover at the first reference: z'' = -g without thrust, dz''/du1, dtheta''/du2, dx''/dtheta.
+  double g_, thrust_gain_, torque_gain_, tilt_gain_;
+};
+
+// "hofa", "paper" (differences with step 1 / rate), "pid" or "linear" (linear_baseline.h).
+[[nodiscard]] std::unique_ptr<Controller> make_controller(const std::string& name, const Law& law,
+                                                          const LoopSettings& settings, double rate);
+
+}  // namespace hofa

@@ -1,0 +1,158 @@
+/* The plain-C view of a generated control law (ABI version 5), CasADi style.
+ * Produced by hofa from derive/codegen/law_interface.cc (a test checks this file is its text).
+ *
+ * A generated header defines `<model>::law_v1()` returning this struct when this header
+ * is included before it, and, with HOFA_DEFINE_C_ENTRY, the entry point
+ * `hofa_law_v1_entry()` that `hofa sim` loads from a shared object. Arrays are in the
+ * storage order (column-major) of the generated Eigen types; sizes are the header's k*
+ * constants. Each law returns the number of guard activations of that call (Remark 3). */
+#ifndef HOFA_LAW_V1_DEFINED
+#define HOFA_LAW_V1_DEFINED
+
+/* The layout below. A law of another version is refused by hofa::Law::load (and rebuilt
+   by hofa sim, whose cache is keyed by this text). */
+#define HOFA_LAW_ABI_VERSION 5
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#ifndef HOFA_LOOP_EFFECTS_DEFINED
+#define HOFA_LOOP_EFFECTS_DEFINED
+/* The trials a law's sampled_lanes runs side by side: two SIMD registers of doubles (AVX-512),
+   four (AVX2) or eight (SSE2), so that two chains of operations overlap. */
+#define HOFA_LAW_LANES 16
+/* Zero-initialized: the ideal loop. Pointers are NULL where an effect is off. */
+typedef struct hofa_loop_effects {
+  const double* plant_parameters; /* parameters: the plant's (NULL: the law's) */
+  const double* input_lower;      /* inputs: u at the plant is clipped to [lower, upper] */
+  const double* input_upper;      /* (NULL: unlimited; +-inf for one unlimited side) */
+  const double* uz1_lower;        /* uz1: the range of u_z1 the limits allow; where set, */
+  const double* uz1_upper;        /* the exact law runs saturated (saturated_law) */
+  long* saturated_samples;        /* inputs: samples at which each input was at a limit */
+  const double* noise_sigma;      /* state_size: Gaussian noise on the state the law reads */
+  unsigned long long noise_seed;  /* the noise sequence's seed */
+  long delay_samples;             /* u of t_k reaches the plant at t_(k + delay); u(t_0) before */
+  double* delay_line;             /* inputs x delay_samples doubles of scratch */
+  /* accelerations added to q^(m) in the plant at time t (coordinates; NULL: none) */
+  void (*disturbance)(void* context, double t, double* accelerations);
+  void* disturbance_context;
+  double plant_tolerance; /* per plant step, RK4 with its 3rd-order estimate (0: 1e-11) */
+  long* plant_steps;      /* plant steps taken, added to */
+  /* What the controller reads: 0 the state (plus noise); 1 the coordinates q only (plus their
+     noise), the derivatives by backward differences; 2 (or any other value) q only, through the
+     law's observer (observer_step; NaN without one), whose disturbance estimate the law cancels
+     (rejecting_law) except while u_z1 is held */
+  int estimator;
+  const double* observer_start; /* state_size + disturbances: the first estimate (NULL: q at t_0, 0) */
+  double disturbance_ramp;      /* seconds over which the law takes the estimated d in (0: at once) */
+  double* estimation_error;     /* state_size: with an estimator, the largest |estimate - state| per entry */
+} hofa_loop_effects;
+#endif
+
+typedef struct hofa_law_v1 {
+  int abi_version; /* HOFA_LAW_ABI_VERSION */
+  const char* model;
+  const char* tool_version;
+  const char* spec_digest; /* FNV-1a 64 of the spec's canonical text, hex */
+  const char* method;
+  int order; /* m */
+  int coordinates; /* n */
+  int inputs; /* r */
+  int state_size; /* n m */
+  int parameters;
+  int outputs;
+  int reference_jet_count;
+  int gains;
+  int output_jet_count;
+  int uz1; /* 2r - n */
+  int uz2; /* n - r */
+  int singularities;
+  const char* const* state_names; /* state_size */
+  const char* const* input_names; /* inputs */
+  const char* const* output_names; /* outputs */
+  const char* const* parameter_names; /* parameters (NULL if none) */
+  const char* const* gain_names; /* gains */
+  const char* const* singularity_names; /* singularities (NULL if none) */
+  const int* output_degrees; /* outputs: d_o, the characteristic's degree */
+  const int* numerator_terms; /* outputs: p_o + 1; gains hold a_0..a_{d-1}, b_0..b_p per output */
+  const double* default_parameters; /* parameters (NULL if none, or given at run time) */
+  const double* default_gains; /* gains (NULL if given at run time) */
+  const double* output_map; /* outputs x coordinates: y = C q */
+  const double* input_map; /* inputs x inputs: u = P u_z */
+  int disturbances; /* the observer's lumped disturbances' jets, d, d', ... per name (0 without one) */
+  int disturbance_jets; /* jets per disturbance (0 without an observer) */
+  const char* const* disturbance_names; /* disturbances / disturbance_jets: the coordinates they act on (NULL if none) */
+  const double* observer_bandwidth; /* coordinates: rad/s (NULL without an observer) */
+  /* ds/dt of the plant, eq. (2) */
+  void (*plant)(const double* state, const double* input, const double* parameters,
+                double* state_derivative);
+  /* ds/dt = parts(:, 0) + parts(:, 1:) u: the plant's drift and input matrix, state_size x (inputs + 1) */
+  void (*plant_parts)(const double* state, const double* parameters, double* parts);
+  /* u of the exact law (docs/design.md §2); reference: outputs x reference_jets */
+  int (*exact_law)(const double* state, const double* reference, const double* parameters,
+                   const double* gains, double margin, double* input);
+  /* u_z1 = alpha, eq. (41); NULL without u_z1 */
+  int (*leftover_law)(const double* state, const double* reference, const double* parameters,
+                      const double* gains, double margin, double* uz1);
+  /* u_z2 of eq. (33) from given u_z1 jets (uz1 x (order + 1)); NULL without z1 */
+  int (*paper_law)(const double* state, const double* uz1_jets, const double* reference,
+                   const double* parameters, const double* gains, double margin, double* uz2);
+  /* u of the exact law with u_z1 held within [uz1_lower, uz1_upper] (docs/design.md §2);
+     NULL without z1 or u_z1 */
+  int (*saturated_law)(const double* state, const double* reference, const double* parameters,
+                       const double* gains, const double* uz1_lower, const double* uz1_upper,
+                       double margin, double* input);
+  /* P of u = P u_z at the parameters, inputs x inputs; NULL without z1 or u_z1 */
+  int (*input_map_at)(const double* parameters, double margin, double* input_map);
+  /* r(o, k) = r_o^(k)(t), outputs x reference_jets */
+  void (*reference_jets)(double t, double* reference);
+  /* y_o^(0~d_o-1) per output along the exact closed loop */
+  int (*output_jets)(const double* state, const double* reference, const double* parameters,
+                     const double* gains, double margin, double* jets);
+  /* the divisors the laws guard (Remark 3) */
+  void (*singularity_measures)(const double* state, const double* reference,
+                               const double* parameters, const double* gains, double margin,
+                               double* measures);
+  /* the observer (docs/design.md §2): the estimate (state, disturbances) one sample h later, from
+     q measured then and the input held over the sample; NULL without an observer */
+  void (*observer_step)(const double* estimate, const double* measured, const double* input,
+                        const double* parameters, double h, double* next);
+  /* u of the exact law of the model with disturbances (disturbances: per name its jets) on the
+     q^(m) of disturbance_names, which it cancels; NULL without observer disturbances */
+  int (*rejecting_law)(const double* state, const double* reference, const double* parameters,
+                       const double* gains, const double* disturbances, double margin,
+                       double* input);
+  /* The sampled closed loop under the exact law, fused (detail::sampled_loop at the law's sizes),
+     with the effects (NULL: none): samples + 1 instants t_k = k h; rows k of the column-major
+     (samples + 1)-row arrays states, inputs (as applied), references (r_o) and linear_outputs
+     (y_o of the linear loops, advanced from linear_state by linear_step: per output, the
+     d_o x (d_o + 4) row-major [e^(A h), input gain] of LinearClosedLoop). Returns the first k
+     whose state exceeds limit, else samples + 1. */
+  long (*sampled_run)(const double* initial_state, const double* parameters, const double* gains,
+                      double margin, long samples, double h, double limit,
+                      const hofa_loop_effects* effects, const double* linear_step,
+                      double* linear_state, double* states, double* inputs, double* references,
+                      double* linear_outputs, int* guard_activations);
+  /* sampled_run for HOFA_LAW_LANES trials side by side (the SIMD lanes of detail::Lanes), each
+     its own, keeping what a sweep reads of each run in place of its rows: lane l's initial state
+     at initial_states + l state_size, its effects at effects + l; per output o, the sum of
+     (y_o - r_o)^2 (y = C q) over t_k >= samples h / 2, in the order of k, at steady_squares +
+     l outputs + o (not of the run's second half where it diverged); finite[l], whether every
+     state, output and input applied was finite until it ended; sampled_run's result in
+     finished[l], guard_activations + l counting its clips. Every lane's numbers are those of
+     its trial alone. NULL: run the trials one by one. */
+  void (*sampled_lanes)(const double* initial_states, const double* parameters,
+                        const double* gains, double margin, long samples, double h, double limit,
+                        const hofa_loop_effects* effects, double* steady_squares, int* finite,
+                        long* finished, int* guard_activations);
+} hofa_law_v1;
+
+/* The entry point of a shared object built with HOFA_DEFINE_C_ENTRY. */
+typedef const hofa_law_v1* (*hofa_law_v1_entry_fn)(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* HOFA_LAW_V1_DEFINED */

@@ -1,0 +1,642 @@
+// The sampled closed loop under zero-order hold (docs/design.md §2 "The sampled loop"), written
+// once: hofa::simulate runs it for every controller at the law's run-time sizes, and each
+// generated header embeds the text between the embed markers into its namespace `detail`, where
+// its `sampled_run` runs it at the law's fixed sizes (so that the compiler unrolls it).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <type_traits>
+
+#include "hofa/numerics/lanes.h"
+#include "hofa/law/loop_effects.h"
+
+namespace hofa {
+namespace detail {
+// hofa:embed begin
+// The Gains layout and the linear loops' sizes: per output o in turn, the characteristic
+// a_0..a_{d_o - 1}, then the numerator b_0..b_{p_o} (gains); y_o^(0~d_o - 1) (linear state); the
+// d_o x (d_o + 4) row-major [e^(A h), input gain] (linear step, read in order).
+struct GainsLayout {
+  int outputs;
+  const int* degrees;          // d_o
+  const int* numerator_terms;  // p_o + 1
+  // Offsets of output o's entries; characteristic(outputs) and linear_state(outputs) are the
+  // sizes. Every output has d_o >= 1 and p_o + 1 >= 1 (as every derived law does). (Loops, not
+  // recursion: at a law's fixed sizes they fold to constants.)
+  constexpr int characteristic(int o) const {
+    int offset = 0;
+    for (int i = 0; i < o; ++i) offset += degrees[i] + numerator_terms[i];
+    return offset;
+  }
+  constexpr int numerator(int o) const { return characteristic(o) + degrees[o]; }
+  constexpr int linear_state(int o) const {
+    int offset = 0;
+    for (int i = 0; i < o; ++i) offset += degrees[i];
+    return offset;
+  }
+};
+
+// Where a run writes: row k of each column-major array of `rows` rows.
+struct SampledRecord {
+  long rows;
+  double* states;
+  double* inputs;
+  double* references;      // r_o(t_k)
+  double* linear_outputs;  // y_o(t_k) of the linear closed loops
+};
+
+// What a sweep keeps of a run in place of its rows: per lane l and output o,
+// steady_squares[l outputs + o], the sum of (y_o - r_o)^2 (y = C q) over the instants of the
+// second half, t_k >= t_samples / 2, in the order of k; finite[l], whether every state, output
+// and input applied was finite until the run ended. (A run that diverged has no steady state:
+// its sums are not those of its second half.)
+struct SampledSummary {
+  const double* output_map;  // outputs x coordinates, column-major
+  double* steady_squares;
+  int* finite;
+};
+
+// v_o = b_o r_o^(0~p_o) at one instant (eq. 34, 42).
+template <class ReferenceJets>
+inline double linear_input(const GainsLayout& layout, const double* gains, const ReferenceJets& r,
+                           int o) noexcept {
+  const double* b = gains + layout.numerator(o);
+  double v = b[0] * r(o, 0);
+#pragma GCC unroll 16
+  for (int j = 1; j < layout.numerator_terms[o]; ++j) v += b[j] * r(o, j);
+  return v;
+}
+
+// w(t + h) = e^(A h) w(t) + (input gain) (v at t - 2h .. t + h), per output: the linear loops'
+// exact discretization (LinearClosedLoop::discretize), into `next`.
+template <class Window, class Real>
+inline void step_linear_loops(const GainsLayout& layout, const double* step, const Window& window,
+                              const Real* w, Real* next) noexcept {
+  // Unrolled at a law's fixed sizes (GCC and Clang): the degrees become constants, and the rows
+  // straight-line code.
+#pragma GCC unroll 16
+  for (int o = 0, offset = 0; o < layout.outputs; offset += layout.degrees[o], ++o) {
+    const int d = layout.degrees[o];
+#pragma GCC unroll 16
+    for (int i = 0; i < d; ++i, step += d + 4) {
+      Real free = step[0] * w[offset];          // e^(A h) w
+      double forced = step[d] * window(o, 0);  // the input's part, the same in every lane
+#pragma GCC unroll 16
+      for (int j = 1; j < d; ++j) free += step[j] * w[offset + j];
+#pragma GCC unroll 4
+      for (int j = 1; j < 4; ++j) forced += step[d + j] * window(o, j);
+      next[offset + i] = free + forced;
+    }
+  }
+}
+
+// An input within [lower, upper] (NaN passes, for the bound test to report); whether it is then
+// at a limit, the count of saturation.
+inline bool limit_input(double& u, double lower, double upper) noexcept {
+  if (u != u) return false;
+  u = u < lower ? lower : u > upper ? upper : u;
+  return u == lower || u == upper;
+}
+
+// Whether an entry of v lies outside [lower, upper] (the range of u_z1 the limits allow).
+template <class Vector>
+inline bool outside(const Vector& v, const double* lower, const double* upper) noexcept {
+  for (int j = 0; j < v.size(); ++j) {
+    if (!(v[j] >= lower[j] && v[j] <= upper[j])) return true;
+  }
+  return false;
+}
+
+// Gaussian deviates from a seed (the noise of hofa_loop_effects): xoshiro256** (Blackman and
+// Vigna) seeded by SplitMix64, the same bits on every platform, and normals by the ziggurat of
+// Marsaglia and Tsang (2000) over 256 layers: one 64-bit draw gives the layer (8 bits), the sign
+// (1) and the abscissa (53), accepted at once 98.5% of the time; the wedges and the tail go
+// through std::exp and std::log, and the layers are computed once by them, so the numbers are
+// the same wherever the libm is the same.
+class NormalSequence {
+ public:
+  NormalSequence() noexcept : NormalSequence(0) {}
+  explicit NormalSequence(std::uint64_t seed) noexcept : layers_(&Layers::shared()) {
+    for (std::uint64_t& word : state_) {  // SplitMix64
+      seed += 0x9E3779B97F4A7C15ull;
+      std::uint64_t z = seed;
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      word = z ^ (z >> 31);
+    }
+  }
+  double next() noexcept {
+    double x = 0;
+    while (!deviate(draw(), x)) {
+    }
+    return x;
+  }
+  // The deviate of the 64-bit draw `bits` into x; false where the ziggurat rejects it (draw again).
+  bool deviate(std::uint64_t bits, double& x) noexcept {
+    const int i = static_cast<int>(bits & 255);
+    const double sign = (bits & 256) != 0 ? -1.0 : 1.0, u = static_cast<double>(bits >> 11) * 0x1.0p-53;
+    x = u * layers_->x[i];
+    if (u < layers_->inner[i]) return x = sign * x, true;  // within the layer's rectangle under the curve
+    if (i == 0) {  // the tail beyond r: Marsaglia's exponential method
+      double a = 0, b = 0;
+      do {
+        a = -std::log(1 - uniform()) / layers_->x[1];
+        b = -std::log(1 - uniform());
+      } while (2 * b < a * a);
+      return x = sign * (layers_->x[1] + a), true;
+    }
+    const double y = layers_->f[i] + uniform() * (layers_->f[i + 1] - layers_->f[i]);  // the wedge
+    if (y < std::exp(-0.5 * x * x)) return x = sign * x, true;
+    return false;
+  }
+  double uniform() noexcept { return static_cast<double>(draw() >> 11) * 0x1.0p-53; }  // [0, 1) by 2^-53
+
+ private:
+  // Layer i >= 1 is the rectangle [0, x_i] x [f(x_i), f(x_(i+1))] under f(x) = exp(-x^2 / 2),
+  // layer 0 the base [0, r] x [0, f(r)] with the tail beyond r = x_1; all of area v (r and v
+  // for 256 layers, from Marsaglia and Tsang), x_0 = v / f(r), x_256 = 0; inner_i = x_(i+1) / x_i.
+  struct Layers {
+    double x[257], f[257], inner[256];
+    Layers() noexcept {
+      const double r = 3.6541528853610088, v = 4.92867323399e-3;
+      x[0] = v / std::exp(-0.5 * r * r);
+      x[1] = r;
+      for (int i = 1; i < 255; ++i) x[i + 1] = std::sqrt(-2 * std::log(v / x[i] + std::exp(-0.5 * x[i] * x[i])));
+      x[256] = 0;
+      for (int i = 0; i <= 256; ++i) f[i] = std::exp(-0.5 * x[i] * x[i]);
+      for (int i = 0; i < 256; ++i) inner[i] = x[i + 1] / x[i];
+    }
+    static const Layers& shared() noexcept {
+      static const Layers layers;
+      return layers;
+    }
+  };
+  std::uint64_t draw() noexcept {  // xoshiro256**
+    const std::uint64_t result = rotl(state_[1] * 5, 7) * 9, t = state_[1] << 17;
+    state_[2] ^= state_[0];
+    state_[3] ^= state_[1];
+    state_[1] ^= state_[2];
+    state_[0] ^= state_[3];
+    state_[2] ^= t;
+    state_[3] = rotl(state_[3], 45);
+    return result;
+  }
+  static std::uint64_t rotl(std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }
+  template <int L>
+  friend class NormalLanes;
+  const Layers* layers_;
+  std::uint64_t state_[4];
+};
+
+// L sequences side by side: lane l's numbers are those of NormalSequence(its seed). The draws and
+// the ziggurat's rectangles (98.5% of the deviates) are computed in the lanes, a lane's rejected
+// draw lane by lane through NormalSequence.
+template <int L>
+class NormalLanes {
+ public:
+  void seed(int l, std::uint64_t seed) noexcept {
+    const NormalSequence one(seed);
+    for (int word = 0; word < 4; ++word) state_[word][l] = one.state_[word];
+  }
+  template <class Real>
+  void next(Real& deviates) noexcept {
+    std::uint64_t bits[L];
+    std::int64_t rejected[L], any_rejected = 0;  // (not bool: bool keeps GCC from vectorizing)
+    for (int l = 0; l < L; ++l) {  // xoshiro256** in each lane
+      std::uint64_t* s = &state_[0][0];
+      const std::uint64_t s1 = s[L + l], t = s1 << 17;
+      bits[l] = NormalSequence::rotl(s1 * 5, 7) * 9;
+      s[2 * L + l] ^= s[l];
+      s[3 * L + l] ^= s1;
+      s[L + l] = s1 ^ s[2 * L + l];
+      s[l] ^= s[3 * L + l];
+      s[2 * L + l] ^= t;
+      s[3 * L + l] = NormalSequence::rotl(s[3 * L + l], 45);
+    }
+    const double *abscissa = layers_->x, *inner = layers_->inner;
+    double deviate[L];
+    for (int l = 0; l < L; ++l) {  // the rectangles, in the lanes (64-bit indices: one gather)
+      const std::uint64_t i = bits[l] & 255;
+      const double u = static_cast<double>(static_cast<std::int64_t>(bits[l] >> 11)) * 0x1.0p-53;  // < 2^53: exact
+      const double x = u * abscissa[i];
+      rejected[l] = u < inner[i] ? 0 : 1;
+      any_rejected |= rejected[l];
+      deviate[l] = (bits[l] & 256) != 0 ? -x : x;
+    }
+    for (int l = 0; l < L; ++l) lane(deviates, l) = deviate[l];
+    if (!any_rejected) return;
+    for (int l = 0; l < L; ++l) {
+      if (!rejected[l]) continue;
+      NormalSequence one;
+      for (int word = 0; word < 4; ++word) one.state_[word] = state_[word][l];
+      double x = 0;
+      if (!one.deviate(bits[l], x)) x = one.next();
+      for (int word = 0; word < 4; ++word) state_[word][l] = one.state_[word];
+      lane(deviates, l) = x;
+    }
+  }
+
+ private:
+  std::uint64_t state_[4][L] = {};
+  const NormalSequence::Layers* layers_ = &NormalSequence::Layers::shared();
+};
+
+// The arithmetic of sampled_loop() besides the system's calls, as written there. Per sample: the
+// bound test (2 per state entry), v (a product per numerator term, a sum between), the linear
+// step (likewise per row of each step matrix, one more sum). Per plant step: four derivatives
+// from the plant's parts (2 per input per entry), the three stages and the update (2, 2, 2 and
+// 7 per entry), the error (6 per entry and 1) and the step size (a division, two roots and 6
+// more).
+constexpr int sampled_loop_operations(const GainsLayout& layout, int state_size) {
+  int operations = 2 * state_size;
+  for (int o = 0; o < layout.outputs; ++o) {
+    const int d = layout.degrees[o];
+    operations += 2 * layout.numerator_terms[o] - 1 + d * (2 * (d + 4) - 1);
+  }
+  return operations;
+}
+constexpr int plant_step_operations(int state_size, int inputs) {
+  return (4 * 2 * inputs + 2 + 2 + 2 + 7 + 6) * state_size + 9;
+}
+
+// Whether the system's plant integrates itself (System::advance(u, h, state), true where it did:
+// an external plant) rather than by the loop's RK4 on its parts.
+template <class System, class Input, class State>
+inline auto advanced(System& system, const Input& u, double h, State& state, int) -> decltype(system.advance(u, h, state)) {
+  return system.advance(u, h, state);
+}
+template <class System, class Input, class State>
+inline bool advanced(System&, const Input&, double, State&, long) noexcept { return false; }
+
+// The state from q measured at t_k: q^(j) by the j-th backward difference over h, the samples
+// before t_0 taken as the first (so the derivatives start at zero); `history` keeps the last m
+// measurements, the newest first.
+template <class Coordinates, class State>
+inline void estimate_by_differences(const Coordinates& q, long k, double h, State& history, State& estimate) noexcept {
+  const int coordinates = static_cast<int>(q.size()), order = static_cast<int>(history.size()) / coordinates;
+  for (int j = order - 1; j >= 0; --j) {
+    for (int i = 0; i < coordinates; ++i) history[j * coordinates + i] = k == 0 || j == 0 ? q[i] : history[(j - 1) * coordinates + i];
+  }
+  double scale = 1;  // h^-j
+  for (int j = 0; j < order; ++j, scale /= h) {
+    for (int i = 0; i < coordinates; ++i) {
+      typename std::decay<decltype(q[0])>::type difference = 0.0;  // sum over l of (-1)^l C(j, l) q(t_(k-l))
+      double binomial = 1;
+      for (int l = 0; l <= j; ++l) {
+        difference += ((l & 1) != 0 ? -binomial : binomial) * history[l * coordinates + i];
+        binomial = binomial * (j - l) / (l + 1);
+      }
+      estimate[j * coordinates + i] = difference * scale;
+    }
+  }
+}
+
+// The step's factor from its error: 0.9 error^(-1/4) (two roots, not a power) within [0.2, 5],
+// 0.2 for NaN; for lanes every lane's (the roots computed in each).
+inline double step_factor(double error) noexcept {
+  return error <= 1.04976e-3 ? 5                                // (0.9 / 5)^4
+         : error <= 410.0625 ? 0.9 / std::sqrt(std::sqrt(error))  // (0.9 / 0.2)^4
+                             : 0.2;
+}
+template <int L>
+inline Lanes<L> step_factor(const Lanes<L>& error) noexcept {
+  std::int64_t small = 1;  // the common case at 1 kHz: every lane grows by 5, no root
+  for (int l = 0; l < L; ++l) small &= error.v[l] <= 1.04976e-3 ? 1 : 0;
+  if (small != 0) return Lanes<L>(5);
+  Lanes<L> factor;
+  for (int l = 0; l < L; ++l) {
+    const double e = error.v[l], root = 0.9 / std::sqrt(std::sqrt(e));
+    factor.v[l] = e <= 1.04976e-3 ? 5 : e <= 410.0625 ? root : 0.2;
+  }
+  return factor;
+}
+
+// System::retire(lane) where the system counts per lane (lanes), else nothing.
+template <class System>
+inline auto retired(System& system, int l, int) -> decltype(system.retire(l)) {
+  return system.retire(l);
+}
+template <class System>
+inline void retired(System&, int, long) noexcept {}
+
+// The sampled closed loop for k = 0..samples: at t_k = k h the system's input at its reference
+// jets and the state it measures (the state, plus the effects' noise), applied to the plant
+// after the effects' delay and within their limits, and held over [t_k, t_k + h) while the plant
+// (its own parameters, plus the effects' disturbance) is integrated to the effects' tolerance;
+// the linear loops advanced from `linear_state` by `linear_step`. With the effects' estimator,
+// the controller reads q only (plus its noise) and the rest of the state is estimated, by backward
+// differences or by the system's observer (whose disturbance estimate, ramped in over the
+// effects' disturbance_ramp, the controller is given to cancel). Writes row k of `record` (the
+// state, the input applied), or, without records, adds sample k to the summary; returns k at the
+// first state with an entry beyond `limit` or NaN (its state row written), else samples + 1.
+// `linear_state` ends at the last sample's (the linear loops run with the records only).
+//
+// The plant's integration: classical RK4 steps with their embedded third-order estimate (the
+// weights (1/6, 1/3, 1/3, 0, 1/6) over the four stages and the derivative at the step's end, so
+// the error is dt/6 (k4 - k5)), the step controlled to `tolerance` on that estimate (mixed
+// absolute and relative, in every entry) and carried from hold to hold. The plant is affine in u, so
+// each stage evaluates its parts (drift, B) once: k5 is the parts at the step's end under the
+// held u, and the same parts under the next sample's u are the next hold's first stage. At
+// 1 kHz this is one step of four evaluations a hold for the shipped models but the stiff
+// flexible joint (3.5 steps).
+//
+// System: the types State, Input, PlantParts (state x (1 + inputs)), ReferenceJets (outputs x
+// jets), Window (outputs x 4), LinearState, Coordinates and Estimate (state and disturbances),
+// Eigen matrices of fixed or dynamic size (or LaneMatrix of lanes); Real, the scalar of the state
+// (double, or Lanes for trials side by side); state_size(), coordinates(), inputs(),
+// reference_jets(), disturbances() (the observer's, 0 without one), layout(), gains() and
+//   void reference(double t, ReferenceJets& r);     r(o, k) = r_o^(k)(t)
+//   void input(double t, const State& s, const Real* d, const ReferenceJets& r, Input& u);
+//        the controller, given the estimated disturbances d (NULL: none)
+//   void observe(const Coordinates& q, const Input& u, double h, Estimate& e);   one observer step
+//   void plant_parts(const State& s, PlantParts& p);    ds/dt = p.col(0) + p.rightCols(r) u, eq. (2)
+// and, for lanes, void retire(int lane) where a lane diverged (its guard count then stands).
+//
+// With lanes, each lane is a trial of its own: effects[l], records[l] (or the summary's lane l)
+// and finished[l] (what the scalar form returns) are lane l's, its linear state is at linear_state + l * (its size), and
+// lane l's numbers are those of its trial run alone (every step is lane by lane, and the step
+// control and the bound test are per lane). The kinds of effects (noise or not, the delay, the
+// estimator...) are effects[0]'s for all.
+template <class System>
+void sampled_loop(System& system, const typename System::State& initial, long samples, double h, double limit,
+                  const hofa_loop_effects* effects, const double* linear_step, double* linear_state,
+                  const SampledRecord* records, const SampledSummary* summary,
+                  long* finished) {  // throws what the system throws
+  using Real = typename System::Real;
+  using Mask = typename LaneTraits<Real>::Mask;
+  using State = typename System::State;
+  using Input = typename System::Input;
+  constexpr int L = LaneTraits<Real>::kLanes;
+  const hofa_loop_effects& kinds = effects[0];
+  const int n = system.state_size(), coordinates = system.coordinates();
+  const GainsLayout& layout = system.layout();
+  const int linear_size = layout.linear_state(layout.outputs);
+  State state = initial, measured = state, stage = State::Zero(n), next_state = stage;
+  State k1 = stage, k2 = stage, k3 = stage, k4 = stage, k5 = stage;
+  Input u = Input::Zero(system.inputs()), applied = u;
+  typename System::PlantParts parts = System::PlantParts::Zero(n, 1 + system.inputs()), end_parts = parts;
+  typename System::ReferenceJets reference =
+      System::ReferenceJets::Zero(layout.outputs, system.reference_jets());
+  typename System::Window window = System::Window::Zero(layout.outputs, 4);  // v, t_(k-3) .. t_k
+  typename System::LinearState w = System::LinearState::Zero(linear_size);
+  typename System::LinearState next = w;
+  const bool rows = records != nullptr;  // else the summary, and no linear loops
+  for (int i = 0; i < linear_size && rows; ++i) {
+    for (int l = 0; l < L; ++l) lane(w[i], l) = linear_state[l * linear_size + i];
+  }
+  Real squares[16];  // the summary's, per output (at most 16, as a spec has coordinates)
+  for (Real& sum : squares) sum = 0.0;
+  Mask finite = every_lane<Real>(true);
+  const double half = static_cast<double>(samples) * h / 2;
+  for (int column = 2; column < 4; ++column) {  // v at -2h, -h
+    system.reference((column - 4) * h, reference);
+    for (int o = 0; o < layout.outputs; ++o) {
+      window(o, column) = linear_input(layout, system.gains(), reference, o);
+    }
+  }
+  typename System::Coordinates measured_q = System::Coordinates::Zero(coordinates);
+  typename System::Estimate estimate = System::Estimate::Zero(n + system.disturbances());
+  typename System::Estimate disturbance_estimate = System::Estimate::Zero(n + system.disturbances());
+  State history = State::Zero(n);  // q as measured at t_k, t_(k-1), ..., t_(k-m+1)
+  NormalLanes<L> noise;
+  State sigma = State::Zero(n);  // each lane's noise, per state entry
+  for (int i = 0; i < n && kinds.noise_sigma != nullptr; ++i) {
+    for (int l = 0; l < L; ++l) lane(sigma[i], l) = effects[l].noise_sigma[i];
+  }
+  Mask active = every_lane<Real>(true);  // the lanes still running (one that diverged stands)
+  long plant_steps[L] = {};
+  for (int l = 0; l < L; ++l) {
+    noise.seed(l, effects[l].noise_seed);
+    finished[l] = samples + 1;
+  }
+  const double inverse_tolerance = 1 / (kinds.plant_tolerance > 0 ? kinds.plant_tolerance : 1e-11);
+  // ds/dt at stage time t from the plant's parts at the stage, under the held input, with the
+  // disturbance's accelerations on q^(m) (at most 16 coordinates, as a spec has).
+  const auto derivative = [&](const Real& t, const typename System::PlantParts& p, State& ds) {
+    for (int i = 0; i < n; ++i) {  // scalar loops here and below: the entries were just stored one
+      Real value = p(i, 0);        // by one, and a packet load of them would wait for the stores
+      for (int j = 0; j < applied.size(); ++j) value += p(i, 1 + j) * applied[j];
+      ds[i] = value;
+    }
+    if (kinds.disturbance == nullptr) return;
+    double accelerations[16];
+    for (int l = 0; l < L; ++l) {
+      for (int i = 0; i < coordinates; ++i) accelerations[i] = 0;
+      effects[l].disturbance(effects[l].disturbance_context, lane(t, l), accelerations);
+      for (int i = 0; i < coordinates; ++i) lane(ds[n - coordinates + i], l) += accelerations[i];
+    }
+  };
+  // Lane l diverged at sample k: its state row k is written, its counts and linear state stop.
+  const auto retire = [&](int l, long k) {
+    finished[l] = k;
+    lane(active, l) = false;
+    retired(system, l, 0);
+    for (int i = 0; i < linear_size && rows; ++i) linear_state[l * linear_size + i] = lane(w[i], l);
+    if (effects[l].plant_steps != nullptr) *effects[l].plant_steps += plant_steps[l];
+    for (int i = 0; i < n; ++i) lane(state[i], l) = lane(initial[i], l);  // finite from here on
+  };
+  system.plant_parts(state, end_parts);  // the parts at the state, reused by the first hold
+  Real step = h;  // the plant's step, carried from hold to hold
+  long k = 0;
+  for (;; ++k) {
+    const double t = static_cast<double>(k) * h;
+    system.reference(t, reference);
+    for (int l = 0; l < L && rows; ++l) {
+      if (!lane(active, l)) continue;
+      for (int i = 0; i < n; ++i) records[l].states[i * records[l].rows + k] = lane(state[i], l);
+    }
+    Mask out = every_lane<Real>(false);  // the bound test
+    for (int i = 0; i < n; ++i) out = out || !(abs(state[i]) <= limit);
+    if (any(out && active)) {
+      for (int l = 0; l < L; ++l) {
+        if (lane(out, l) && lane(active, l)) retire(l, k);
+      }
+      if (!any(active)) break;
+    }
+    if (!rows) {  // sample k in the summary, for the lanes still running
+      for (int i = 0; i < n; ++i) finite = finite && (state[i] - state[i] == 0.0 || !active);
+      for (int o = 0; o < layout.outputs; ++o) {
+        Real y = summary->output_map[o] * state[0];
+        for (int j = 1; j < coordinates; ++j) y += summary->output_map[o + j * layout.outputs] * state[j];
+        finite = finite && (y - y == 0.0 || !active);
+        if (t >= half) {
+          const Real e = y - reference(o, 0);
+          squares[o] += e * e;
+        }
+      }
+    }
+    if (kinds.estimator == 0) {  // the state, plus noise
+      if (kinds.noise_sigma != nullptr) {
+        for (int i = 0; i < n; ++i) {
+          Real error = 0.0;
+          noise.next(error);
+          measured[i] = state[i] + sigma[i] * error;
+        }
+        system.input(t, measured, nullptr, reference, u);
+      } else {
+        system.input(t, state, nullptr, reference, u);
+      }
+    } else {  // q, plus noise, and the rest estimated
+      for (int i = 0; i < coordinates; ++i) {
+        Real error = 0.0;
+        if (kinds.noise_sigma != nullptr) {
+          noise.next(error);
+          for (int l = 0; l < L; ++l) lane(error, l) *= effects[l].noise_sigma[i];
+        }
+        measured_q[i] = state[i] + error;
+      }
+      const Real* rejected = nullptr;
+      if (kinds.estimator == 1) {
+        estimate_by_differences(measured_q, k, h, history, measured);
+      } else {
+        if (k == 0) {
+          for (int i = 0; i < estimate.size(); ++i) {
+            for (int l = 0; l < L; ++l) {
+              const double* start = effects[l].observer_start;
+              lane(estimate[i], l) = start != nullptr ? start[i] : i < coordinates ? lane(measured_q[i], l) : 0.0;
+            }
+          }
+        } else {
+          system.observe(measured_q, applied, h, estimate);  // over the last hold, under its input
+        }
+        for (int i = 0; i < n; ++i) measured[i] = estimate[i];
+        const double ramp = kinds.disturbance_ramp > t ? t / kinds.disturbance_ramp : 1.0;
+        for (int j = 0; j < estimate.size() - n; ++j) disturbance_estimate[j] = ramp * estimate[n + j];
+        rejected = estimate.size() > n ? disturbance_estimate.data() : nullptr;
+      }
+      for (int l = 0; l < L; ++l) {
+        double* largest = effects[l].estimation_error;
+        if (largest == nullptr || !lane(active, l)) continue;
+        for (int i = 0; i < n; ++i) {
+          const double error = std::abs(lane(measured[i], l) - lane(state[i], l));
+          if (k == 0 || !(error <= largest[i])) largest[i] = error;
+        }
+      }
+      system.input(t, measured, rejected, reference, u);
+    }
+    // The input that reaches the plant: u of delay samples ago (u(t_0) before), within the limits.
+    applied = u;
+    for (int l = 0; l < L; ++l) {
+      const hofa_loop_effects& e = effects[l];
+      if (kinds.delay_samples > 0) {
+        if (k == 0) {
+          for (long i = 0; i < e.delay_samples * u.size(); ++i) e.delay_line[i] = lane(u[i % u.size()], l);
+        }
+        double* slot = e.delay_line + (k % e.delay_samples) * u.size();
+        for (int i = 0; i < u.size(); ++i) lane(applied[i], l) = slot[i], slot[i] = lane(u[i], l);
+      }
+      if (kinds.input_lower != nullptr) {
+        for (int i = 0; i < u.size(); ++i) {
+          const bool bound = limit_input(lane(applied[i], l), e.input_lower[i], e.input_upper[i]);
+          if (bound && e.saturated_samples != nullptr && lane(active, l)) ++e.saturated_samples[i];
+        }
+      }
+      if (!lane(active, l) || !rows) continue;
+      for (int i = 0; i < u.size(); ++i) records[l].inputs[i * records[l].rows + k] = lane(applied[i], l);
+    }
+    for (int i = 0; i < u.size() && !rows; ++i) finite = finite && (applied[i] - applied[i] == 0.0 || !active);
+    // The linear loops' step from t_(k-1) to t_k, over v at t_(k-3) .. t_k.
+    for (int column = 0; column < 3 && rows; ++column) window.col(column) = window.col(column + 1);
+    for (int o = 0; o < layout.outputs && rows; ++o) {
+      window(o, 3) = linear_input(layout, system.gains(), reference, o);
+    }
+    if (k > 0 && rows) {
+      step_linear_loops(layout, linear_step, window, w.data(), next.data());
+      w = next;
+    }
+    for (int l = 0; l < L && rows; ++l) {
+      if (!lane(active, l)) continue;
+      for (int o = 0, offset = 0; o < layout.outputs; offset += layout.degrees[o], ++o) {
+        records[l].references[o * records[l].rows + k] = reference(o, 0);
+        records[l].linear_outputs[o * records[l].rows + k] = lane(w[offset], l);
+      }
+    }
+    if (k == samples) break;
+    if (advanced(system, applied, h, state, 0)) continue;  // a plant that integrates itself
+    // The plant over [t, t + h) with `applied` held: RK4 steps and their third-order estimate,
+    // each lane to its own step.
+    Real done = 0.0;
+    Mask running = active;
+    derivative(t, end_parts, k1);
+    for (long tries = 0; any(running); ++tries) {
+      const Mask last = step >= (h - done) * (1 - 1e-12);
+      const Real dt = select(last, h - done, step), at = t + done;
+      const Real half = dt / 2, sixth = dt / 6;
+      for (int i = 0; i < n; ++i) stage[i] = state[i] + half * k1[i];
+      system.plant_parts(stage, parts);
+      derivative(at + half, parts, k2);
+      for (int i = 0; i < n; ++i) stage[i] = state[i] + half * k2[i];
+      system.plant_parts(stage, parts);
+      derivative(at + half, parts, k3);
+      for (int i = 0; i < n; ++i) stage[i] = state[i] + dt * k3[i];
+      system.plant_parts(stage, parts);
+      derivative(at + dt, parts, k4);
+      for (int i = 0; i < n; ++i) {
+        next_state[i] = state[i] + sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+      }
+      system.plant_parts(next_state, parts);
+      derivative(at + dt, parts, k5);
+      // The error: the largest |estimate| / (1 + |entry|) over the entries, over the tolerance
+      // (mixed absolute and relative); NaN with a NaN entry.
+      Real largest = 0.0;
+      Mask finite = every_lane<Real>(true);
+      for (int i = 0; i < n; ++i) {
+        const Real a = abs(state[i]), b = abs(next_state[i]), larger = select(a > b, a, b);
+        const Real ratio = abs(sixth * (k4[i] - k5[i])) / (1 + larger);
+        finite = finite && ratio == ratio;
+        largest = select(ratio > largest, ratio, largest);
+      }
+      const Real error = select(finite, largest * inverse_tolerance, Real(std::nan("")));
+      // No step meets the tolerance (the state is leaving every bound), or a million steps have
+      // not reached the hold's end (a plant too stiff to integrate): the state becomes NaN, which
+      // the bound test reports.
+      const Mask failed = running && ((!(error <= 1) && dt <= 1e-9 * h) || every_lane<Real>(tries == 1'000'000));
+      if (any(failed)) {
+        for (int i = 0; i < n; ++i) state[i] = select(failed, Real(std::nan("")), state[i]);
+        running = running && !failed;
+      }
+      const Mask accept = running && error <= 1;
+      if (all(accept)) {  // the common case (and one trial's): a copy, not a choice per entry
+        state = next_state, end_parts = parts, k1 = k5;
+      } else if (any(accept)) {
+        for (int i = 0; i < n; ++i) {
+          state[i] = select(accept, next_state[i], state[i]);
+          k1[i] = select(accept, k5[i], k1[i]);
+        }
+        for (int i = 0; i < end_parts.size(); ++i) end_parts.data()[i] = select(accept, parts.data()[i], end_parts.data()[i]);
+      }
+      done = select(accept, select(last, Real(h), done + dt), done);
+      for (int l = 0; l < L; ++l) plant_steps[l] += lane(accept, l) ? 1 : 0;
+      // The next step: 0.9 error^(-1/4) (a third-order estimate), between 0.2 and 5 times this
+      // one (0.2 for NaN); no growth after a rejection, and no shrinking below dt where the last
+      // step was cut short to end the hold.
+      const Real factor = step_factor(error);
+      const Real proposal = dt * select(accept || factor < 1, factor, Real(1));
+      step = select(running, select(accept && last && dt < step && step > proposal, step, proposal), step);
+      running = running && done < h;
+    }
+  }
+  for (int l = 0; l < L; ++l) {
+    if (!rows) {
+      for (int o = 0; o < layout.outputs; ++o) summary->steady_squares[l * layout.outputs + o] = lane(squares[o], l);
+      summary->finite[l] = lane(finite, l) ? 1 : 0;
+    }
+    if (!lane(active, l)) continue;
+    for (int i = 0; i < linear_size && rows; ++i) linear_state[l * linear_size + i] = lane(w[i], l);
+    if (effects[l].plant_steps != nullptr) *effects[l].plant_steps += plant_steps[l];
+  }
+}
+
+// The loop for one trial: k at the first state beyond `limit` or NaN, else samples + 1.
+template <class System>
+long sampled_loop(System& system, const typename System::State& initial, long samples, double h,
+                  double limit, const hofa_loop_effects& effects, const double* linear_step,
+                  double* linear_state, const SampledRecord& record) {  // throws what the system throws
+  long finished = 0;
+  sampled_loop(system, initial, samples, h, limit, &effects, linear_step, linear_state, &record, nullptr, &finished);
+  return finished;
+}
+// hofa:embed end
+}  // namespace detail
+}  // namespace hofa

@@ -1,0 +1,48 @@
+// What `hofa sim` shows of a run: the metrics table, CSV, JSON (docs/design.md §4) and gnuplot plots.
+// Files are written by write_output (output_file.h).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "hofa/law/law.h"
+#include "hofa/simulation/simulation.h"
+
+namespace hofa {
+
+struct Run {
+  std::string controller;  // "hofa", "pid", "paper"
+  Trajectory trajectory;
+  std::vector<OutputMetrics> metrics;
+};
+
+struct RunReport {
+  std::string model;
+  double duration = 0;
+  std::string mode;  // "sampled at 1000 Hz (zero-order hold, ...)" or "continuous (Dormand-Prince 5(4), ...)"
+  std::string plant;  // "": the spec's model; "mujoco": its MJCF model
+  std::vector<std::string> output_names;
+  std::vector<std::string> units;  // per output, "" if unknown
+  std::vector<std::string> input_names;
+  bool limited = false;            // the inputs have limits: report their saturation, plot them
+  std::vector<double> input_lower, input_upper;  // with limits, per input
+  std::string estimator;            // "": the state is read; "differences" or "observer": q only
+  std::vector<std::string> state_names, coordinate_names;
+  std::vector<double> observer_bandwidth;  // per coordinate, with the observer
+  std::vector<Run> runs;           // HOFA first
+};
+
+// The metrics per output and controller, then a line per run that diverged or saturated.
+[[nodiscard]] std::string metrics_table(const RunReport& report);
+// CSV of the first run: t, the state by name, the inputs (as applied), <output>_ref, then
+// <output>_linear (the assigned linear loop).
+void write_csv(const std::string& path, const Law& law, const Run& run);
+// JSON of docs/design.md §4; the second run, if any, is `baseline`, a paper-form run `paper_form`;
+// "plant": "mujoco" where the plant was the MJCF model.
+// A run that diverged has "diverged_at" and "smallest_divisor": {NAME: value}; with limits,
+// "saturated_fraction": {INPUT: fraction}.
+[[nodiscard]] std::string metrics_json(const RunReport& report);
+// Tracking and error per output for every run (the seed's Figs. 3-6), through gnuplot.
+void write_plot(const std::string& path, const RunReport& report);
+
+}  // namespace hofa

@@ -1,0 +1,137 @@
+// Closed loops around the nonlinear plant of a Law, beside the linear closed loop that was
+// assigned, started from the same initial output jets:
+//   sampled     zero-order hold at `rate` Hz, the controller evaluated at sample instants,
+//               the plant integrated over each hold by RK4 steps controlled to a tolerance, the
+//               linear loops by their exact discretization (LinearClosedLoop::step), with the
+//               real conditions of LoopEffects (docs/design.md §2 "Real conditions");
+//   continuous  the controller inside the right-hand side, everything integrated together
+//               by Dormand-Prince 5(4) at tight tolerances, recorded at `rate` Hz (the plant's
+//               parameters and the limits apply; noise, delay and disturbance are sampled
+//               effects).
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hofa/control/controllers.h"
+#include "hofa/numerics/integrators.h"
+#include "hofa/law/law.h"
+
+namespace hofa {
+
+// The world the plant lives in, where it is not the law's (hofa_loop_effects); the input limits
+// are the LoopSettings' (the law may know them).
+struct LoopEffects {
+  Eigen::VectorXd plant_parameters;  // empty: the law's
+  Eigen::VectorXd noise_sigma;       // per state entry, on what the controller reads; empty: none
+  std::uint64_t noise_seed = 0;
+  long delay_samples = 0;  // u of t_k applied from t_(k + delay)
+  // Accelerations added to q^(m) (coordinates entries, zero on entry) at time t; empty: none.
+  // Called at every stage, on the thread of the run; what it throws is rethrown after the run.
+  std::function<void(double t, double* accelerations)> disturbance;
+  double plant_tolerance = 1e-11;  // per plant step, on RK4's third-order estimate (sampled mode)
+  // What the controller reads (sampled mode): the state (kState); the coordinates q only, the
+  // derivatives by backward differences (kDifferences); q only, through the law's observer, whose
+  // disturbance estimate the exact law cancels (kObserver). The noise is then on q only.
+  enum Estimator { kState = 0, kDifferences = 1, kObserver = 2 };
+  int estimator = kState;
+  Eigen::VectorXd observer_start;  // state_size + disturbances; empty: q at t_0, the rest 0
+  double disturbance_ramp = 0;     // seconds over which the law takes the estimated d in
+};
+
+// A plant that integrates itself over a hold, in place of the law's model (the MuJoCo plant of
+// mujoco_plant.h): the sampled loop and its effects are the same, only the integration differs.
+class ExternalPlant {
+ public:
+  virtual ~ExternalPlant() = default;
+  // The state (the law's layout: q, q', ...) h seconds later, with the input held.
+  virtual void advance(const double* input, double h, double* state) = 0;
+  // What the report calls it: "MuJoCo 2.2.2, RK4, 1 step of 0.001 s a sample".
+  [[nodiscard]] virtual std::string description(double h) const = 0;
+};
+
+struct SimulationOptions {
+  double duration = 10;
+  double rate = 1000;  // Hz
+  bool continuous = false;
+  AdaptiveOptions adaptive{1e-12, 1e-13, 1e-4, 1e-13, 0.01};
+  double divergence_limit = 1e6;  // a state entry beyond this stops the run
+  LoopEffects effects;
+  std::shared_ptr<ExternalPlant> plant;  // sampled mode: the plant, where not the law's model
+};
+
+// Where and why a run stopped early.
+struct Divergence {
+  double time = 0;
+  std::string message;           // "the simulation diverged at t = ...: state x = ..."
+  std::string smallest_divisor;  // the guarded divisor nearest zero for its scale (its value at
+  double divisor_value = 0;      // the start) at the last recorded instant (empty name where the
+  double divisor_start = 0;      // law guards none), there and at the start
+
+};
+
+// Which of the guarded divisors is nearest zero for its scale: the smallest |last| / |start|
+// (|start| at least `margin`). Divisors differ in scale: det_L at 0.997 of its start while
+// det_Gamma falls from 95.6 to 3.2 is det_Gamma's doing, though 3.2 > 0.997.
+[[nodiscard]] Eigen::Index nearest_zero_for_scale(const Eigen::VectorXd& start, const Eigen::VectorXd& last, double margin);
+
+// One row per recorded instant; a run that diverged ends at the last finite one.
+struct Trajectory {
+  std::vector<double> time;
+  Eigen::MatrixXd state, input, output, linear_output, reference;  // input: as applied; reference: r_o(t)
+  int guard_activations = 0;
+  std::vector<long> saturated_samples;  // per input: samples at which it was at a limit
+  long plant_steps = 0;                 // sampled mode: RK4 steps of the plant
+  Eigen::VectorXd estimation_error;     // with an estimator: the largest |estimate - state| per entry
+  std::optional<Divergence> divergence;
+  double wall_seconds = 0;  // the simulation loop only
+};
+
+// A run that diverges (or whose integration fails) returns what it simulated up to there,
+// with `divergence` set. Throws hofa::Error for options out of range.
+[[nodiscard]] Trajectory simulate(const Law& law, Controller& controller, const LoopSettings& settings,
+                                  const Eigen::VectorXd& initial_state, const SimulationOptions& options);
+// The same into `out`, reusing its storage where the sizes match (runs in a loop allocate once).
+void simulate(const Law& law, Controller& controller, const LoopSettings& settings,
+              const Eigen::VectorXd& initial_state, const SimulationOptions& options, Trajectory& out);
+
+// What a sweep reads of a run (one controller in one trial).
+struct RunOutcome {
+  bool diverged = false;
+  bool finite = true;              // every recorded number finite
+  std::vector<double> steady_rms;  // per output (NaN where the run diverged: it has no steady state)
+  std::vector<double> saturated_fraction;  // per input (zero without limits)
+};
+[[nodiscard]] RunOutcome outcome(const Trajectory& run);
+// A run that simulate() refused: diverged at once.
+[[nodiscard]] RunOutcome refused_outcome(const Law& law);
+
+// Up to HOFA_LAW_LANES runs of `controller` side by side (Controller::run_lanes), run l from
+// starts[l] under options[l], into outcomes[l]: to the bit outcome(simulate(...)) of that run
+// alone, without its rows, or refused_outcome() where simulate() refuses its options. The
+// options' kinds of effects must be the same for all (a sweep's are). Returns false, with nothing
+// run, where the controller has no lanes form or the options want one run at a time
+// (--continuous, an external plant).
+bool simulate_lanes(const Law& law, Controller& controller, const LoopSettings& settings,
+                    const std::vector<Eigen::VectorXd>& starts, const std::vector<SimulationOptions>& options,
+                    std::vector<RunOutcome>& outcomes);
+
+// The fraction of recorded instants at which each input was clipped.
+[[nodiscard]] std::vector<double> saturated_fractions(const Trajectory& trajectory);
+
+struct OutputMetrics {
+  double rms_error = 0;         // of y - r over the whole run
+  double steady_rms_error = 0;  // over the second half
+  double max_error = 0;
+  double max_deviation_from_linear = 0;  // max |y - y_linear|
+};
+
+[[nodiscard]] std::vector<OutputMetrics> output_metrics(const Trajectory& trajectory);
+
+}  // namespace hofa

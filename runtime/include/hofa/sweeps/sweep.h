@@ -1,0 +1,82 @@
+// Monte Carlo sweeps of a closed loop (docs/design.md §2 "Real conditions"): trials whose plant
+// parameters, noise sequence and start are drawn from the trial's index and the sweep's seed
+// alone, so that any slice of the trials, on any number of threads or machines, gives the same
+// records, and any partition of them the same summary.
+#pragma once
+
+#include <atomic>
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hofa/control/controllers.h"
+#include "hofa/law/law.h"
+#include "hofa/simulation/simulation.h"
+
+namespace hofa {
+
+struct SweepOptions {
+  long trials = 100;
+  double mismatch = 0;     // each plant parameter uniform within +-mismatch of its value (relative)
+  double noise = 0;        // sigma of the sensor noise on every state entry
+  double start = 0;        // sigma of the Gaussian spread of each trial's start around the nominal one
+  std::uint64_t seed = 0;  // of every draw
+  SimulationOptions simulation;  // duration, rate, delay (effects.delay_samples); noise and plant per trial
+  std::vector<double> tolerance;  // per output: a trial's steady RMS bound; empty: 10x the ideal run's + 1e-3
+};
+
+struct TrialRecord {
+  long trial = 0;
+  std::vector<RunOutcome> controllers;  // in the sweep's order
+};
+
+// Makes a fresh controller of the given name (one per trial: controllers keep state).
+using ControllerFactory = std::function<std::unique_ptr<Controller>(const std::string& name)>;
+
+// The ideal run of each controller (nominal plant, no noise, nominal start): its steady RMS per
+// output, which sets the default tolerance.
+[[nodiscard]] std::vector<RunOutcome> ideal_runs(const Law& law, const LoopSettings& settings,
+                                                   const std::vector<std::string>& controllers,
+                                                   const ControllerFactory& make, const Eigen::VectorXd& start,
+                                                   const SweepOptions& options);
+
+// Trials [first, last) on `jobs` threads, in the order of their index whatever `jobs` is. Once
+// `*cancel` is set (a Ctrl-C in Python), every thread stops after its group of trials and the
+// records are incomplete.
+[[nodiscard]] std::vector<TrialRecord> run_trials(const Law& law, const LoopSettings& settings,
+                                                  const std::vector<std::string>& controllers,
+                                                  const ControllerFactory& make, const Eigen::VectorXd& start,
+                                                  const SweepOptions& options, long first, long last, int jobs,
+                                                  const std::atomic<bool>* cancel = nullptr);
+
+// Per controller over all trials: the success rate (finished, finite, every output's steady RMS
+// within its tolerance), the count that diverged, the mean saturated fraction per input, and
+// the median, 95th percentile and maximum of the steady RMS per output over the trials that
+// finished.
+struct SweepSummary {
+  struct Distribution {
+    double median = 0, p95 = 0, max = 0;
+    long count = 0;  // trials that finished
+  };
+  struct Controller {
+    std::string name;
+    double success_rate = 0;
+    long diverged = 0;
+    std::vector<double> saturated_fraction;  // per input
+    std::vector<Distribution> steady_rms;    // per output
+  };
+  std::vector<Controller> controllers;
+};
+
+[[nodiscard]] SweepSummary summarize(const std::vector<TrialRecord>& records, const std::vector<std::string>& controllers,
+                                     const std::vector<std::vector<double>>& tolerance);
+
+// The tolerance per controller and output: the options' or 10x the ideal run's + 1e-3.
+[[nodiscard]] std::vector<std::vector<double>> tolerances(const std::vector<RunOutcome>& ideal,
+                                                          const SweepOptions& options);
+
+}  // namespace hofa

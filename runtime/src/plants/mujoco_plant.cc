@@ -1,0 +1,352 @@
+#include "hofa/plants/mujoco_plant.h"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <new>
+#include <sstream>
+
+#include "hofa/base/error.h"
+#include "mjcf_bundle.h"
+#include "mujoco_calls.h"
+#include "mujoco_load.h"
+
+namespace hofa {
+namespace {
+
+using mujoco_calls::guarded;
+using mujoco_calls::install_handlers;
+using mujoco_calls::seconds_text;
+
+// A free joint's attitude as the ZYX Euler angles eta = (roll, pitch, yaw) of its quaternion,
+// R = Rz(yaw) Ry(pitch) Rx(roll) (body to world), and the body rates omega (MuJoCo's qvel of
+// the joint's rotation, in the body frame): omega = W eta', with W the rows (1, 0, -s_pitch),
+// (0, c_roll, s_roll c_pitch), (0, -s_roll, c_roll c_pitch).
+
+// MuJoCo's quaternion (w, x, y, z) of eta.
+void quaternion_of(const double* eta, double* quaternion) {
+  const double cr = std::cos(eta[0] / 2), sr = std::sin(eta[0] / 2), cp = std::cos(eta[1] / 2),
+               sp = std::sin(eta[1] / 2), cy = std::cos(eta[2] / 2), sy = std::sin(eta[2] / 2);
+  quaternion[0] = cr * cp * cy + sr * sp * sy;
+  quaternion[1] = sr * cp * cy - cr * sp * sy;
+  quaternion[2] = cr * sp * cy + sr * cp * sy;
+  quaternion[3] = cr * cp * sy - sr * sp * cy;
+}
+
+// eta of a quaternion, pitch within [-pi/2, pi/2], roll and yaw the turn nearest `near`'s (the
+// angles of the hold's start, so that a yaw past pi keeps counting).
+void euler_of(const double* quaternion, const double* near, double* eta) {
+  const double norm = std::sqrt(quaternion[0] * quaternion[0] + quaternion[1] * quaternion[1] +
+                                quaternion[2] * quaternion[2] + quaternion[3] * quaternion[3]);
+  const double w = quaternion[0] / norm, x = quaternion[1] / norm, y = quaternion[2] / norm, z = quaternion[3] / norm;
+  eta[0] = std::atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y));
+  eta[1] = std::asin(std::clamp(2 * (w * y - z * x), -1.0, 1.0));
+  eta[2] = std::atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
+  for (int k : {0, 2}) eta[k] += 2 * M_PI * std::round((near[k] - eta[k]) / (2 * M_PI));
+}
+
+// W(eta)'s sines and cosines of roll and pitch, computed once for the conversions below.
+struct Attitude {
+  double cr, sr, cp, sp;
+  explicit Attitude(const double* eta)
+      : cr(std::cos(eta[0])), sr(std::sin(eta[0])), cp(std::cos(eta[1])), sp(std::sin(eta[1])) {}
+};
+
+// omega = W(eta) eta'.
+void body_rates(const Attitude& a, const double* rate, double* omega) {
+  omega[0] = rate[0] - a.sp * rate[2];
+  omega[1] = a.cr * rate[1] + a.sr * a.cp * rate[2];
+  omega[2] = -a.sr * rate[1] + a.cr * a.cp * rate[2];
+}
+
+// eta' = W(eta)^-1 omega.
+void euler_rates(const Attitude& a, const double* omega, double* rate) {
+  rate[0] = omega[0] + (a.sr * omega[1] + a.cr * omega[2]) * a.sp / a.cp;
+  rate[1] = a.cr * omega[1] - a.sr * omega[2];
+  rate[2] = (a.sr * omega[1] + a.cr * omega[2]) / a.cp;
+}
+
+// eta'' = W(eta)^-1 (omega' - W' eta'), W' eta' the derivative of W eta' at fixed eta'.
+void euler_accelerations(const Attitude& a, const double* rate, const double* omega_rate, double* acceleration) {
+  const double roll = rate[0], pitch = rate[1], yaw = rate[2];
+  const double b[3] = {omega_rate[0] + a.cp * pitch * yaw,
+                       omega_rate[1] - (-a.sr * roll * pitch + a.cr * a.cp * roll * yaw - a.sr * a.sp * pitch * yaw),
+                       omega_rate[2] - (-a.cr * roll * pitch - a.sr * a.cp * roll * yaw - a.cr * a.sp * pitch * yaw)};
+  euler_rates(a, b, acceleration);
+}
+
+}  // namespace
+
+struct MujocoPlant::Model {
+  std::string path, warnings;
+  std::vector<std::string> files;  // the bundle's, as hofa read them
+  MjcfLimits limits;
+  double flight_seconds = 0;  // spent in mj_step so far
+  mjModel* model = nullptr;
+  mjData* data = nullptr;
+  double timestep = 0;  // the model's own
+  std::vector<Coordinate> coordinates;
+  std::vector<int> single;  // the coordinates of slides and hinges
+  struct FreeJoint {
+    int joint;
+    int coordinate[kFreeParts];  // of each part
+  };
+  std::vector<FreeJoint> free_joints;
+  Mixer mixer;
+  int bad_control = -1;  // the last actuator whose control was not finite
+  ~Model() {
+    if (data != nullptr) mj_deleteData(data);
+    if (model != nullptr) mj_deleteModel(model);
+  }
+  // A free joint's parts and their rates in the spec's state.
+  void parts(const FreeJoint& f, const double* state, double* value, double* rate) const {
+    const std::size_t n = coordinates.size();
+    for (int p = 0; p < kFreeParts; ++p) {
+      const Coordinate& c = coordinates[static_cast<std::size_t>(f.coordinate[p])];
+      value[p] = (state[f.coordinate[p]] - c.offset) * c.sign;
+      rate[p] = state[n + static_cast<std::size_t>(f.coordinate[p])] * c.sign;
+    }
+  }
+  // (q, q') into qpos, qvel, and the controls of u into ctrl; false where a control is not finite.
+  bool set(const double* state, const double* input) {
+    const int n = static_cast<int>(coordinates.size());
+    for (int i : single) {
+      const Coordinate& c = coordinates[static_cast<std::size_t>(i)];
+      data->qpos[model->jnt_qposadr[c.joint]] = (state[i] - c.offset) * c.sign;
+      data->qvel[model->jnt_dofadr[c.joint]] = state[n + i] * c.sign;
+    }
+    for (const FreeJoint& f : free_joints) {
+      double value[kFreeParts], rate[kFreeParts];
+      parts(f, state, value, rate);
+      double* qpos = data->qpos + model->jnt_qposadr[f.joint];
+      double* qvel = data->qvel + model->jnt_dofadr[f.joint];
+      std::copy(value, value + 3, qpos);
+      quaternion_of(value + 3, qpos + 3);
+      std::copy(rate, rate + 3, qvel);
+      body_rates(Attitude(value + 3), rate + 3, qvel + 3);
+    }
+    mixer(state, input, data->ctrl);
+    for (int a = 0; a < model->nu; ++a) {
+      if (!std::isfinite(data->ctrl[a])) {
+        bad_control = a;
+        return false;
+      }
+    }
+    data->time = 0;
+    for (int w = 0; w < mjNWARNING; ++w) data->warning[w].number = 0;
+    return true;
+  }
+  // (q, q') from qpos, qvel; `state` holds the state that set() was given, whose angles pick
+  // the turn of roll and yaw.
+  void get(double* state) const {
+    const int n = static_cast<int>(coordinates.size());
+    for (int i : single) {
+      const Coordinate& c = coordinates[static_cast<std::size_t>(i)];
+      state[i] = data->qpos[model->jnt_qposadr[c.joint]] * c.sign + c.offset;
+      state[n + i] = data->qvel[model->jnt_dofadr[c.joint]] * c.sign;
+    }
+    for (const FreeJoint& f : free_joints) {
+      double near[kFreeParts], near_rate[kFreeParts], value[kFreeParts], rate[kFreeParts];
+      parts(f, state, near, near_rate);  // the angles at the hold's start pick the turn
+      const double* qpos = data->qpos + model->jnt_qposadr[f.joint];
+      const double* qvel = data->qvel + model->jnt_dofadr[f.joint];
+      std::copy(qpos, qpos + 3, value);
+      euler_of(qpos + 3, near + 3, value + 3);
+      std::copy(qvel, qvel + 3, rate);
+      euler_rates(Attitude(value + 3), qvel + 3, rate + 3);
+      scatter(f, value, rate, state);
+    }
+  }
+  // q'' from qacc at the state set() was given.
+  void accelerations(const double* state, double* result) const {
+    for (int i : single) {
+      const Coordinate& c = coordinates[static_cast<std::size_t>(i)];
+      result[i] = data->qacc[model->jnt_dofadr[c.joint]] * c.sign;
+    }
+    for (const FreeJoint& f : free_joints) {
+      double value[kFreeParts], rate[kFreeParts], acceleration[kFreeParts];
+      parts(f, state, value, rate);
+      const double* qacc = data->qacc + model->jnt_dofadr[f.joint];
+      std::copy(qacc, qacc + 3, acceleration);
+      euler_accelerations(Attitude(value + 3), rate + 3, qacc + 3, acceleration + 3);
+      for (int p = 0; p < kFreeParts; ++p) {
+        result[f.coordinate[p]] = acceleration[p] * coordinates[static_cast<std::size_t>(f.coordinate[p])].sign;
+      }
+    }
+  }
+  // A free joint's parts and rates back into the spec's state.
+  void scatter(const FreeJoint& f, const double* value, const double* rate, double* state) const {
+    const std::size_t n = coordinates.size();
+    for (int p = 0; p < kFreeParts; ++p) {
+      const Coordinate& c = coordinates[static_cast<std::size_t>(f.coordinate[p])];
+      state[f.coordinate[p]] = value[p] * c.sign + c.offset;
+      state[n + static_cast<std::size_t>(f.coordinate[p])] = rate[p] * c.sign;
+    }
+  }
+  // hofa::Error once the flights' time in MuJoCo, with this hold's since `start`, passes the limit.
+  void within_flight_time(std::chrono::steady_clock::time_point start) const {
+    const double hold = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (flight_seconds + hold > limits.flight_seconds) {
+      throw Error({path, 0, 0}, "flying the MJCF model '" + printable(path) + "' in MuJoCo took more than " +
+                                    seconds_text(limits.flight_seconds) + " s");
+    }
+  }
+  // A constraint the spec cannot have acted (contact, say): hofa::Error.
+  void no_constraint_forces() const {
+    if (data->nefc > 0) {
+      throw Error({path, 0, 0}, "the MJCF model made " + std::to_string(data->ncon) +
+                                    " contacts or constraint forces, which the spec's dynamics have not "
+                                    "(hofa flies contact-free models)");
+    }
+  }
+};
+
+MujocoPlant::MujocoPlant(const std::string& path, const MjcfLimits& limits) : model_(std::make_unique<Model>()) {
+  install_handlers();
+  Model& m = *model_;
+  m.path = path;
+  m.limits = limits;
+  m.files = limits.read_files_first ? check_mjcf_bundle(path, limits) : std::vector<std::string>{path};
+  m.model = load_isolated(path, limits, m.warnings);  // the warnings: the compiler's, on one line
+  guarded(path, "to allocate its data", [&] { m.data = mj_makeData(m.model); });
+  if (m.data == nullptr) throw Error({path, 0, 0}, "MuJoCo cannot allocate the model's data");
+  m.timestep = m.model->opt.timestep;
+  m.model->opt.integrator = mjINT_RK4;
+}
+
+MujocoPlant::~MujocoPlant() = default;
+
+namespace {
+std::vector<std::string> names(const mjModel* model, mjtObj type, int count) {
+  std::vector<std::string> result;
+  for (int i = 0; i < count; ++i) {
+    const char* name = mj_id2name(model, type, i);
+    result.emplace_back(name != nullptr && *name != '\0' ? name : "#" + std::to_string(i));  // unnamed: by index
+  }
+  return result;
+}
+}  // namespace
+
+std::vector<std::string> MujocoPlant::joints() const { return names(model_->model, mjOBJ_JOINT, model_->model->njnt); }
+
+std::vector<std::string> MujocoPlant::actuators() const { return names(model_->model, mjOBJ_ACTUATOR, model_->model->nu); }
+
+MujocoPlant::JointKind MujocoPlant::kind(int joint) const {
+  switch (model_->model->jnt_type[joint]) {
+    case mjJNT_FREE: return JointKind::kFree;
+    case mjJNT_BALL: return JointKind::kBall;
+    default: return JointKind::kSlideOrHinge;
+  }
+}
+
+int MujocoPlant::degrees_of_freedom() const { return model_->model->nv; }
+
+const std::string& MujocoPlant::warnings() const { return model_->warnings; }
+const std::vector<std::string>& MujocoPlant::files() const { return model_->files; }
+
+std::string MujocoPlant::unsupported() const {
+  const mjModel* m = model_->model;
+  if (m->neq > 0) return "equality constraints";
+  for (int j = 0; j < m->njnt; ++j) {
+    if (m->jnt_limited[j]) return "a limited joint (" + joints()[static_cast<std::size_t>(j)] + ")";
+  }
+  for (int t = 0; t < m->ntendon; ++t) {
+    if (m->tendon_limited[t]) return "a limited tendon";
+  }
+  for (int d = 0; d < m->nv; ++d) {
+    if (m->dof_frictionloss[d] > 0) return "dry friction (frictionloss)";
+  }
+  if (m->na > 0) return "actuators with activation dynamics";
+  for (int a = 0; a < m->nu; ++a) {
+    if (m->actuator_ctrllimited[a] || m->actuator_forcelimited[a]) {
+      return "a clamped actuator (" + actuators()[static_cast<std::size_t>(a)] +
+             "; give the range in the spec's limits instead)";
+    }
+  }
+  if (!(std::isfinite(model_->timestep) && model_->timestep > 0)) return "a time step that is not a positive number";
+  return "";
+}
+
+double MujocoPlant::timestep() const { return model_->timestep; }
+
+int MujocoPlant::steps_per_sample(double h) const {
+  const double steps = std::ceil(h / model_->timestep - 1e-9);
+  if (!(steps <= kMaxStepsPerSample)) {
+    std::ostringstream text;
+    text << "the MJCF model's timestep (" << model_->timestep << " s) asks for " << steps << " MuJoCo steps a sample of "
+         << h << " s, more than " << kMaxStepsPerSample << " (a larger timestep, or a lower --rate)";
+    throw Error({model_->path, 0, 0}, text.str());
+  }
+  return std::max(1, static_cast<int>(steps));
+}
+
+void MujocoPlant::map(std::vector<Coordinate> coordinates, Mixer mixer) {
+  Model& m = *model_;
+  m.coordinates = std::move(coordinates);
+  m.single.clear();
+  m.free_joints.clear();
+  for (std::size_t i = 0; i < m.coordinates.size(); ++i) {
+    const Coordinate& c = m.coordinates[i];
+    if (c.part < 0) {
+      m.single.push_back(static_cast<int>(i));
+      continue;
+    }
+    auto f = std::find_if(m.free_joints.begin(), m.free_joints.end(), [&](const Model::FreeJoint& j) { return j.joint == c.joint; });
+    if (f == m.free_joints.end()) f = m.free_joints.insert(f, {c.joint, {-1, -1, -1, -1, -1, -1}});
+    f->coordinate[c.part] = static_cast<int>(i);
+  }
+  for (const Model::FreeJoint& f : m.free_joints) {
+    if (std::count(f.coordinate, f.coordinate + kFreeParts, -1) > 0) {
+      throw Error({m.path, 0, 0}, "the free joint '" + joints()[static_cast<std::size_t>(f.joint)] + "' is mapped in part");
+    }
+  }
+  m.mixer = std::move(mixer);
+}
+
+bool MujocoPlant::accelerations(const double* state, const double* input, double* accelerations) {
+  Model& m = *model_;
+  if (!m.set(state, input)) return false;
+  guarded(m.path, "in mj_forward", [&] { mj_forward(m.model, m.data); });
+  m.no_constraint_forces();
+  m.accelerations(state, accelerations);
+  return true;
+}
+
+int MujocoPlant::bad_control() const { return model_->bad_control; }
+
+void MujocoPlant::advance(const double* input, double h, double* state) {
+  Model& m = *model_;
+  const int steps = steps_per_sample(h), n = static_cast<int>(m.coordinates.size());
+  m.model->opt.timestep = h / steps;
+  // A control or a state that went bad (NaN, or beyond 1e10: MuJoCo resets it to the model's
+  // start and counts a warning) is the run's divergence, reported as a NaN state.
+  bool bad = !m.set(state, input);
+  const auto start = std::chrono::steady_clock::now();
+  for (int k = 0; k < steps && !bad; ++k) {
+    guarded(m.path, "in mj_step", [&] { mj_step(m.model, m.data); });
+    m.no_constraint_forces();
+    bad = m.data->warning[mjWARN_BADQPOS].number + m.data->warning[mjWARN_BADQVEL].number +
+              m.data->warning[mjWARN_BADQACC].number + m.data->warning[mjWARN_BADCTRL].number > 0;
+    m.within_flight_time(start);
+  }
+  m.flight_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (bad) {
+    for (int i = 0; i < 2 * n; ++i) state[i] = std::nan("");
+    return;
+  }
+  m.get(state);
+}
+
+std::string MujocoPlant::description(double h) const {
+  const int steps = steps_per_sample(h);
+  char text[160];
+  std::snprintf(text, sizeof text, "MuJoCo %s, RK4, %d step%s of %g s a sample", mj_versionString(), steps,
+                steps == 1 ? "" : "s", h / steps);
+  return text;
+}
+
+}  // namespace hofa

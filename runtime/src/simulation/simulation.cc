@@ -1,0 +1,484 @@
+#include "hofa/simulation/simulation.h"
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <memory>
+#include <sstream>
+
+#include "hofa/base/error.h"
+#include "hofa/law/linear_closed_loop.h"
+#include "hofa/law/sampled_loop.h"
+
+namespace hofa {
+namespace {
+
+std::string divergence_message(const Law& law, double t, const Eigen::VectorXd& state) {
+  std::ostringstream message;
+  message.precision(6);
+  message << "the simulation diverged at t = " << t << ": state";
+  const auto names = law.state_names();
+  for (Eigen::Index i = 0; i < state.size(); ++i) message << (i ? ", " : " ") << names[i] << " = " << state[i];
+  return message.str();
+}
+
+// Each input's saturated samples over the run's recorded instants.
+std::vector<double> fractions_of(const std::vector<long>& saturated_samples, long instants) {
+  std::vector<double> fractions;
+  for (const long count : saturated_samples) {
+    fractions.push_back(static_cast<double>(count) / static_cast<double>(std::max<long>(instants, 1)));
+  }
+  return fractions;
+}
+
+bool bounded(const Eigen::VectorXd& state, double limit) {
+  return state.allFinite() && state.cwiseAbs().maxCoeff() <= limit;
+}
+
+// The sampled loop's system for any controller: the law's plant and references at run-time
+// sizes, the controller's input at each sample (detail::sampled_loop, which a generated
+// sampled_run runs at fixed sizes for the exact law).
+struct ControllerSystem {
+  using Real = double;
+  using State = Eigen::VectorXd;
+  using Input = Eigen::VectorXd;
+  using ReferenceJets = Eigen::MatrixXd;
+  using Window = Eigen::MatrixXd;
+  using LinearState = Eigen::VectorXd;
+  using Coordinates = Eigen::VectorXd;
+  using PlantParts = Eigen::MatrixXd;
+  using Estimate = Eigen::VectorXd;
+  const hofa_law_v1& c;
+  Controller& controller;
+  const LoopSettings& settings;
+  const double* plant_parameters;
+  detail::GainsLayout gains_layout;
+  ExternalPlant* external = nullptr;  // the plant, where not the law's model
+  [[nodiscard]] int state_size() const { return c.state_size; }
+  [[nodiscard]] int coordinates() const { return c.coordinates; }
+  [[nodiscard]] int inputs() const { return c.inputs; }
+  [[nodiscard]] int reference_jets() const { return c.reference_jet_count; }
+  [[nodiscard]] int disturbances() const { return c.observer_step != nullptr ? c.disturbances : 0; }
+  [[nodiscard]] const detail::GainsLayout& layout() const { return gains_layout; }
+  [[nodiscard]] const double* gains() const { return settings.gains.data(); }
+  void reference(double t, Eigen::MatrixXd& r) const { c.reference_jets(t, r.data()); }
+  void input(double t, const Eigen::VectorXd& state, const double* d, const Eigen::MatrixXd& r, Eigen::VectorXd& u) {
+    controller.estimated_disturbances(d);
+    controller.input(t, state, r, true, u);
+  }
+  // The law's observer, with the law's parameters (simulate() refuses estimator 2 without one).
+  void observe(const Eigen::VectorXd& q, const Eigen::VectorXd& u, double h, Eigen::VectorXd& estimate) {
+    next.resize(estimate.size());
+    c.observer_step(estimate.data(), q.data(), u.data(), settings.parameters.data(), h, next.data());
+    estimate.swap(next);
+  }
+  // The external plant's hold, or false for the loop's RK4 on the law's model.
+  bool advance(const Eigen::VectorXd& u, double h, Eigen::VectorXd& state) {
+    if (external == nullptr) return false;
+    external->advance(u.data(), h, state.data());
+    return true;
+  }
+  // From the law's plant_parts, or (a law made by hand without them) from its plant, which is
+  // affine in u: at u = 0 and at each unit input.
+  void plant_parts(const Eigen::VectorXd& state, Eigen::MatrixXd& parts) {
+    if (c.plant_parts != nullptr) return c.plant_parts(state.data(), plant_parameters, parts.data());
+    unit.setZero(c.inputs);
+    c.plant(state.data(), unit.data(), plant_parameters, parts.col(0).data());
+    for (int j = 0; j < c.inputs; ++j) {
+      unit[j] = 1;
+      c.plant(state.data(), unit.data(), plant_parameters, parts.col(1 + j).data());
+      parts.col(1 + j) -= parts.col(0);
+      unit[j] = 0;
+    }
+  }
+  Eigen::VectorXd unit, next;
+};
+
+// The C view of a run's effects (law_abi.h hofa_loop_effects), over storage it owns.
+class EffectsView {
+ public:
+  EffectsView(const Law& law, const LoopSettings& settings, const LoopEffects& effects, Trajectory& out)
+      : effects_(effects),
+        delay_line_(static_cast<std::size_t>(effects.delay_samples * law.inputs())),
+        coordinates_(law.coordinates()) {
+    c_.plant_parameters = effects.plant_parameters.size() > 0 ? effects.plant_parameters.data() : nullptr;
+    if (settings.limited()) c_.input_lower = settings.input_lower.data(), c_.input_upper = settings.input_upper.data();
+    out.saturated_samples.assign(static_cast<std::size_t>(law.inputs()), 0);
+    c_.saturated_samples = out.saturated_samples.data();
+    c_.noise_sigma = effects.noise_sigma.size() > 0 ? effects.noise_sigma.data() : nullptr;
+    c_.noise_seed = effects.noise_seed;
+    c_.delay_samples = effects.delay_samples;
+    c_.delay_line = delay_line_.data();
+    if (effects.disturbance) c_.disturbance = &EffectsView::disturb, c_.disturbance_context = this;
+    c_.plant_tolerance = effects.plant_tolerance;
+    c_.estimator = effects.estimator;
+    c_.observer_start = effects.observer_start.size() > 0 ? effects.observer_start.data() : nullptr;
+    c_.disturbance_ramp = effects.disturbance_ramp;
+    out.estimation_error.resize(effects.estimator > 0 ? law.state_size() : 0);
+    c_.estimation_error = effects.estimator > 0 ? out.estimation_error.data() : nullptr;
+    out.plant_steps = 0;
+    c_.plant_steps = &out.plant_steps;
+  }
+  [[nodiscard]] const hofa_loop_effects& c() const { return c_; }
+  void rethrow_failure() const {
+    if (failure_) std::rethrow_exception(failure_);
+  }
+
+ private:
+  // Called from the loop, which may be a noexcept sampled_run: a disturbance that throws makes
+  // the accelerations NaN (the run stops there) and its exception is rethrown after the run.
+  static void disturb(void* context, double t, double* accelerations) noexcept {
+    auto& self = *static_cast<EffectsView*>(context);
+    for (int i = 0; i < self.coordinates_; ++i) accelerations[i] = 0;
+    try {
+      if (!self.failure_) self.effects_.disturbance(t, accelerations);
+    } catch (...) {
+      self.failure_ = std::current_exception();
+    }
+    if (self.failure_) {
+      for (int i = 0; i < self.coordinates_; ++i) accelerations[i] = std::nan("");
+    }
+  }
+  const LoopEffects& effects_;
+  std::exception_ptr failure_;
+  std::vector<double> delay_line_;
+  int coordinates_;  // entries of a disturbance's accelerations
+  hofa_loop_effects c_{};
+};
+
+// u within the limits, counting the entries at a limit.
+void clip(const LoopSettings& settings, Eigen::VectorXd& u, std::vector<long>* saturated) {
+  if (!settings.limited()) return;
+  for (Eigen::Index i = 0; i < u.size(); ++i) {
+    const bool bound = detail::limit_input(u[i], settings.input_lower[i], settings.input_upper[i]);
+    if (bound && saturated != nullptr) ++(*saturated)[static_cast<std::size_t>(i)];
+  }
+}
+
+// The controller inside the right-hand side, plant and linear loops integrated together by
+// Dormand-Prince and recorded at out.time; returns the rows recorded (all of them, or up to a
+// failure, whose divergence it sets). out.output is left to the caller.
+long continuous_loop(const Law& law, Controller& controller, const LoopSettings& settings,
+                     const Eigen::VectorXd& initial_state, const SimulationOptions& options,
+                     const LinearClosedLoop& linear, const Eigen::VectorXd& w, Trajectory& out) {
+  const hofa_law_v1& c = law.c();
+  const int n = law.state_size();
+  const double* plant_parameters = options.effects.plant_parameters.size() > 0
+                                       ? options.effects.plant_parameters.data()
+                                       : settings.parameters.data();
+  Eigen::MatrixXd reference(law.outputs(), c.reference_jet_count);
+  Eigen::VectorXd y(n + linear.size()), state(n), u(law.inputs()), y_linear(law.outputs());
+  Eigen::VectorXd disturbance = Eigen::VectorXd::Zero(law.coordinates());
+  out.saturated_samples.assign(static_cast<std::size_t>(law.inputs()), 0);
+  out.plant_steps = 0;
+  y << initial_state, w;
+  const Rhs rhs = [&](double t, const Eigen::VectorXd& yy, Eigen::VectorXd& dy) {
+    dy.resize(yy.size());
+    state = yy.head(n);
+    c.reference_jets(t, reference.data());
+    controller.input(t, state, reference, false, u);
+    clip(settings, u, nullptr);
+    c.plant(state.data(), u.data(), plant_parameters, dy.data());
+    if (options.effects.disturbance) {
+      disturbance.setZero();
+      options.effects.disturbance(t, disturbance.data());
+      dy.segment(n - law.coordinates(), law.coordinates()) += disturbance;
+    }
+    linear.derivative(reference, yy.tail(linear.size()), dy.tail(linear.size()));
+  };
+  long recorded = 0;
+  DormandPrince integrator(options.adaptive);
+  try {
+    integrator.integrate(
+        rhs, 0, out.time.back(), y, out.time,
+        [&](double t, const Eigen::VectorXd& yy) {
+          state = yy.head(n);
+          c.reference_jets(t, reference.data());
+          controller.input(t, state, reference, false, u);
+          clip(settings, u, &out.saturated_samples);
+          const long i = recorded++;
+          out.state.row(i) = state.transpose();
+          out.input.row(i) = u.transpose();
+          out.reference.row(i) = reference.col(0).transpose();
+          linear.outputs(yy.tail(linear.size()), y_linear.data());
+          out.linear_output.row(i) = y_linear.transpose();
+        },
+        [&](double t, const Eigen::VectorXd& yy, const Eigen::VectorXd& dy) {
+          if (!bounded(yy.head(n), options.divergence_limit)) throw Error({}, divergence_message(law, t, yy.head(n)));
+          controller.accepted(t, yy.head(n), dy.head(n));
+        });
+  } catch (const Error& e) {  // the step size underflowed, or the state left every bound
+    Divergence divergence;
+    divergence.time = recorded < static_cast<long>(out.time.size()) ? out.time[recorded] : out.time.back();
+    divergence.message = e.message();
+    out.divergence = divergence;
+  }
+  return recorded;
+}
+
+// Where the run stopped: the guarded divisor nearest zero for its scale at the last recorded instant.
+void describe_divergence(const Law& law, const LoopSettings& settings, long rows, Divergence& divergence,
+                         const Trajectory& out) {
+  const hofa_law_v1& c = law.c();
+  if (rows == 0 || c.singularities == 0) return;
+  const auto measures_at = [&](long row) {
+    const Eigen::VectorXd state = out.state.row(row).transpose();
+    Eigen::MatrixXd reference(law.outputs(), c.reference_jet_count);
+    Eigen::VectorXd measures(c.singularities);
+    c.reference_jets(out.time[static_cast<std::size_t>(row)], reference.data());
+    c.singularity_measures(state.data(), reference.data(), settings.parameters.data(), settings.gains.data(),
+                           settings.guard_margin, measures.data());
+    return measures;
+  };
+  const Eigen::VectorXd last = measures_at(rows - 1), first = measures_at(0);
+  const Eigen::Index smallest = nearest_zero_for_scale(first, last, settings.guard_margin);
+  divergence.smallest_divisor = c.singularity_names[smallest];
+  divergence.divisor_value = last[smallest];
+  divergence.divisor_start = first[smallest];
+}
+
+// Keeps the first `rows` instants.
+void truncate(Trajectory& out, long rows) {
+  out.time.resize(static_cast<std::size_t>(rows));
+  out.state.conservativeResize(rows, Eigen::NoChange);
+  out.input.conservativeResize(rows, Eigen::NoChange);
+  out.linear_output.conservativeResize(rows, Eigen::NoChange);
+  out.reference.conservativeResize(rows, Eigen::NoChange);
+}
+
+void check_options(const Law& law, const LoopSettings& settings, const Eigen::VectorXd& initial_state,
+                   const SimulationOptions& options) {
+  const auto refuse = [](const std::string& why) { throw Error({}, "simulate: " + why); };
+  if (!(std::isfinite(options.duration) && options.duration > 0 && std::isfinite(options.rate) && options.rate > 0 &&
+        options.duration * options.rate >= 1 && options.duration * options.rate <= 1e8)) {
+    refuse("the duration and the rate must be positive and finite, with 1 to 1e8 samples");
+  }
+  const LoopEffects& e = options.effects;
+  if (e.plant_parameters.size() != 0 && e.plant_parameters.size() != law.c().parameters) {
+    refuse("the plant needs " + std::to_string(law.c().parameters) + " parameters");
+  }
+  if (e.noise_sigma.size() != 0 && (e.noise_sigma.size() != law.state_size() || !e.noise_sigma.allFinite() ||
+                                    e.noise_sigma.minCoeff() < 0)) {
+    refuse("the noise needs a finite, non-negative sigma per state entry");
+  }
+  if (e.delay_samples < 0 || e.delay_samples > 1'000'000) refuse("the delay must be 0 to 1e6 samples");
+  if (!(e.plant_tolerance > 0 && e.plant_tolerance < 1)) refuse("the plant tolerance must lie in (0, 1)");
+  if (options.continuous && (e.noise_sigma.size() != 0 || e.delay_samples != 0 || e.estimator != LoopEffects::kState)) {
+    refuse("noise, delay and estimation are effects of a sampled loop, not of --continuous");
+  }
+  if (e.estimator < LoopEffects::kState || e.estimator > LoopEffects::kObserver) refuse("no such estimator");
+  if (options.plant != nullptr && (options.continuous || e.plant_parameters.size() != 0 || e.disturbance)) {
+    refuse("an external plant is sampled, with its own parameters and no added disturbance");
+  }
+  if (e.estimator == LoopEffects::kObserver && law.c().observer_step == nullptr) {
+    refuse("the law has no observer (the spec needs observer: {bandwidth: ...})");
+  }
+  const long estimate_size = law.state_size() + (law.c().observer_step != nullptr ? law.c().disturbances : 0);
+  if (e.observer_start.size() != 0 && (e.observer_start.size() != estimate_size || !e.observer_start.allFinite())) {
+    refuse("the observer's start needs " + std::to_string(estimate_size) + " finite entries");
+  }
+  if (!(e.disturbance_ramp >= 0 && std::isfinite(e.disturbance_ramp))) refuse("the disturbance ramp must be >= 0 seconds");
+  if (settings.limited() && (settings.input_lower.size() != law.inputs() || settings.input_upper.size() != law.inputs() ||
+                             !(settings.input_lower.array() <= settings.input_upper.array()).all())) {
+    refuse("the input limits need lower <= upper per input");
+  }
+  if (!bounded(initial_state, options.divergence_limit)) {
+    refuse("the initial state is beyond the divergence limit");
+  }
+}
+
+}  // namespace
+
+Eigen::Index nearest_zero_for_scale(const Eigen::VectorXd& start, const Eigen::VectorXd& last, double margin) {
+  const Eigen::ArrayXd scale = start.cwiseAbs().array().max(margin);
+  Eigen::Index nearest = 0;
+  (void)(last.cwiseAbs().array() / scale).minCoeff(&nearest);
+  return nearest;
+}
+
+Trajectory simulate(const Law& law, Controller& controller, const LoopSettings& settings,
+                    const Eigen::VectorXd& initial_state, const SimulationOptions& options) {
+  Trajectory out;
+  simulate(law, controller, settings, initial_state, options, out);
+  return out;
+}
+
+void simulate(const Law& law, Controller& controller, const LoopSettings& settings,
+              const Eigen::VectorXd& initial_state, const SimulationOptions& options, Trajectory& out) {
+  const hofa_law_v1& c = law.c();
+  check_options(law, settings, initial_state, options);
+  LinearClosedLoop linear(law, settings.gains);
+  const int n = law.state_size(), nq = law.coordinates(), outputs = law.outputs();
+  const Eigen::Map<const Eigen::MatrixXd> C(c.output_map, outputs, nq);
+  const long samples = std::lround(options.duration * options.rate);
+  const double h = 1.0 / options.rate;
+
+  // Everything the loops touch is allocated here, once.
+  out.time.resize(samples + 1);
+  out.state.resize(samples + 1, n);
+  out.input.resize(samples + 1, law.inputs());
+  out.linear_output.resize(samples + 1, outputs);
+  out.reference.resize(samples + 1, outputs);
+  out.divergence.reset();
+  for (long k = 0; k <= samples; ++k) out.time[k] = static_cast<double>(k) * h;
+
+  // The linear loops start from the outputs' jets along the exact closed loop at t = 0.
+  Eigen::MatrixXd reference(outputs, c.reference_jet_count);
+  Eigen::VectorXd w(linear.size());
+  c.reference_jets(0, reference.data());
+  (void)c.output_jets(initial_state.data(), reference.data(), settings.parameters.data(), settings.gains.data(),
+                      settings.guard_margin, w.data());
+  const auto start = std::chrono::steady_clock::now();
+
+  long rows = samples + 1;
+  if (!options.continuous) {
+    // Zero-order hold: u held over each sample while the plant is integrated and the linear
+    // loops take their exact discretization; in one call where the controller has a fused loop.
+    linear.discretize(h);
+    EffectsView effects(law, settings, options.effects, out);  // not const: a disturbance failure is kept
+    const Controller::SampledArrays arrays{linear.step_matrices().data(), w.data(), out.state.data(),
+                                           out.input.data(), out.reference.data(), out.linear_output.data()};
+    long done = options.plant != nullptr ? -1  // the fused loop integrates the law's model
+                                          : controller.run_sampled(initial_state, settings, samples, h,
+                                                                   options.divergence_limit, effects.c(), arrays);
+    if (done < 0) {
+      ControllerSystem system{c, controller, settings,
+                              effects.c().plant_parameters ? effects.c().plant_parameters : settings.parameters.data(),
+                              law.gains_layout(), options.plant.get(), {}, {}};
+      done = detail::sampled_loop(system, initial_state, samples, h, options.divergence_limit, effects.c(),
+                                  arrays.linear_step, arrays.linear_state,
+                                  {samples + 1, arrays.states, arrays.inputs, arrays.references, arrays.linear_outputs});
+      controller.estimated_disturbances(nullptr);  // the loop's estimate is gone with it
+    }
+    effects.rethrow_failure();
+    if (done <= samples) {
+      Divergence divergence;
+      divergence.time = static_cast<double>(done) * h;
+      divergence.message = divergence_message(law, divergence.time, out.state.row(done).transpose());
+      out.divergence = divergence;
+      rows = done;
+    }
+  } else {
+    rows = continuous_loop(law, controller, settings, initial_state, options, linear, w, out);
+  }
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (out.divergence) {
+    truncate(out, rows);
+    describe_divergence(law, settings, rows, *out.divergence, out);
+  }
+  out.output.resize(out.state.rows(), C.rows());
+  for (Eigen::Index k = 0; k < out.state.rows(); ++k) {  // y = C q in the order of sampled_loop's summary
+    for (Eigen::Index o = 0; o < C.rows(); ++o) {
+      double y = C(o, 0) * out.state(k, 0);
+      for (Eigen::Index j = 1; j < nq; ++j) y += C(o, j) * out.state(k, j);
+      out.output(k, o) = y;
+    }
+  }
+  out.guard_activations = controller.guard_activations();
+}
+
+bool simulate_lanes(const Law& law, Controller& controller, const LoopSettings& settings,
+                    const std::vector<Eigen::VectorXd>& starts, const std::vector<SimulationOptions>& options,
+                    std::vector<RunOutcome>& outcomes) {
+  const std::size_t runs = starts.size();
+  if (runs == 0 || runs > HOFA_LAW_LANES || options.size() != runs || law.c().sampled_lanes == nullptr ||
+      options[0].continuous || options[0].plant != nullptr) {
+    return false;
+  }
+  const int n = law.state_size(), outputs = law.outputs();
+  const long samples = std::lround(options[0].duration * options[0].rate);
+  const double h = 1.0 / options[0].rate;
+  std::vector<bool> ok(HOFA_LAW_LANES, false);  // lane l runs run l, or (refused, or past runs) a start at rest
+  Eigen::MatrixXd start = Eigen::MatrixXd::Zero(n, HOFA_LAW_LANES);
+  std::vector<Trajectory> counts(HOFA_LAW_LANES);  // what the effects count (saturated samples)
+  std::vector<std::unique_ptr<EffectsView>> views;
+  std::vector<hofa_loop_effects> effects(HOFA_LAW_LANES);
+  for (std::size_t l = 0; l < HOFA_LAW_LANES; ++l) {
+    if (l < runs) {
+      try {
+        check_options(law, settings, starts[l], options[l]);
+        ok[l] = true;
+      } catch (const Error&) {
+      }
+    }
+    if (ok[l]) start.col(static_cast<Eigen::Index>(l)) = starts[l];
+    views.push_back(std::make_unique<EffectsView>(law, settings, options[ok[l] ? l : 0].effects, counts[l]));
+    effects[l] = views.back()->c();
+  }
+  Eigen::MatrixXd squares(outputs, HOFA_LAW_LANES);
+  Controller::LaneArrays arrays{};
+  arrays.initial_states = start.data();
+  arrays.effects = effects.data();
+  arrays.steady_squares = squares.data();
+  if (!controller.run_lanes(settings, samples, h, options[0].divergence_limit, arrays)) return false;
+  long steady_count = 0;  // the instants of the second half, as output_metrics counts them
+  for (long k = 0; k <= samples; ++k) steady_count += static_cast<double>(k) * h >= static_cast<double>(samples) * h / 2;
+  outcomes.assign(runs, RunOutcome{});
+  for (std::size_t run = 0; run < runs; ++run) {
+    try {
+      views[run]->rethrow_failure();
+    } catch (const Error&) {
+      ok[run] = false;
+    }
+    if (!ok[run]) {
+      outcomes[run] = refused_outcome(law);
+      continue;
+    }
+    RunOutcome& o = outcomes[run];
+    const long rows = std::min(arrays.finished[run], samples + 1);
+    o.diverged = arrays.finished[run] <= samples;
+    o.finite = arrays.finite[run] != 0;
+    for (int i = 0; i < outputs; ++i) {
+      o.steady_rms.push_back(o.diverged ? std::nan("") : std::sqrt(squares(i, static_cast<Eigen::Index>(run)) / static_cast<double>(steady_count)));
+    }
+    o.saturated_fraction = fractions_of(counts[run].saturated_samples, rows);
+  }
+  return true;
+}
+
+RunOutcome outcome(const Trajectory& run) {
+  RunOutcome o;
+  o.diverged = run.divergence.has_value();
+  o.finite = run.state.allFinite() && run.input.allFinite() && run.output.allFinite();
+  for (const OutputMetrics& m : output_metrics(run)) o.steady_rms.push_back(o.diverged ? std::nan("") : m.steady_rms_error);
+  o.saturated_fraction = saturated_fractions(run);
+  return o;
+}
+
+RunOutcome refused_outcome(const Law& law) {
+  RunOutcome failed;
+  failed.diverged = true;
+  failed.finite = false;
+  failed.steady_rms.assign(static_cast<std::size_t>(law.outputs()), std::nan(""));
+  failed.saturated_fraction.assign(static_cast<std::size_t>(law.inputs()), 0.0);
+  return failed;
+}
+
+std::vector<double> saturated_fractions(const Trajectory& trajectory) {
+  return fractions_of(trajectory.saturated_samples, static_cast<long>(trajectory.time.size()));
+}
+
+std::vector<OutputMetrics> output_metrics(const Trajectory& trajectory) {
+  const std::size_t outputs = static_cast<std::size_t>(trajectory.output.cols());
+  std::vector<OutputMetrics> metrics(outputs);
+  if (trajectory.time.empty()) return metrics;
+  const double half = trajectory.time.back() / 2;
+  for (std::size_t o = 0; o < outputs; ++o) {
+    double sum = 0, steady_sum = 0;
+    long steady_count = 0;
+    OutputMetrics& m = metrics[o];
+    for (std::size_t i = 0; i < trajectory.time.size(); ++i) {
+      const double e = trajectory.output(i, o) - trajectory.reference(i, o);
+      sum += e * e;
+      if (trajectory.time[i] >= half) steady_sum += e * e, ++steady_count;
+      m.max_error = std::max(m.max_error, std::abs(e));
+      m.max_deviation_from_linear =
+          std::max(m.max_deviation_from_linear, std::abs(trajectory.output(i, o) - trajectory.linear_output(i, o)));
+    }
+    m.rms_error = std::sqrt(sum / static_cast<double>(trajectory.time.size()));
+    m.steady_rms_error = steady_count ? std::sqrt(steady_sum / static_cast<double>(steady_count)) : 0;
+  }
+  return metrics;
+}
+
+}  // namespace hofa

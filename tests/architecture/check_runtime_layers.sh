@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The runtime's folders depend one way (docs/architecture.md): a file under include/hofa/<role>/
+# or src/<role>/ includes only the headers of its own role and of the roles before it. Prints
+# each violation; exits 1 if there is one.
+set -uo pipefail
+runtime=${1:?usage: check_runtime_layers.sh RUNTIME_DIR}
+layers=(base numerics law control simulation plants reports sweeps)
+violations=0
+for i in "${!layers[@]}"; do
+  layer=${layers[$i]}
+  allowed=" ${layers[*]:0:$((i + 1))} "
+  while IFS=: read -r file line include; do
+    used=$(sed -E 's/.*#include "(hofa\/)?(\.\.\/)?([a-z_]+)\/.*/\3/' <<<"$include")
+    if [[ $allowed != *" $used "* ]]; then
+      echo "$file:$line: $layer/ includes $used/ ($include)"
+      violations=$((violations + 1))
+    fi
+  done < <(grep -n '#include "\(hofa/\|\.\./\)[a-z_]*/' "$runtime/include/hofa/$layer"/*.h "$runtime/src/$layer"/*.cc \
+             "$runtime/src/$layer"/*.h 2>/dev/null)
+done
+# Every header lies in a role's folder; include/hofa/<name>.h only forwards to it.
+for header in "$runtime"/include/hofa/*.h; do
+  name=$(basename "$header")
+  if ! grep -q "^#include \"hofa/[a-z_]*/$name\"$" "$header" || [[ $(grep -c '^#include' "$header") -ne 1 ]]; then
+    echo "$header: an installed name that does not forward to hofa/<role>/$name"
+    violations=$((violations + 1))
+  fi
+done
+echo "layers: ${#layers[@]}, violations: $violations"
+[[ $violations -eq 0 ]]
