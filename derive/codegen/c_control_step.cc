@@ -16,7 +16,7 @@ void CControlStep::functions() {
 // A function of the C target alone (not in law_abi.h), `result <model>_name(parameters)`: its
 // definition and declaration.
 void CControlStep::c_function(const std::string& name, const std::string& result, const std::string& parameters,
-                const std::string& doc, int operations, const std::string& body) {
+                              const std::string& doc, int operations, const std::string& body) {
   c_operations_[name] = operations;
   const std::string declaration = result + " " + law(name) + "(" + parameters + ")";
   code_ << "\n" << doc << "// operations: " << operations << "\n" << declaration << " {\n" << body << "}\n";

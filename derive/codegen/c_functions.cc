@@ -32,8 +32,8 @@ class CTargetWriter final : public Target {
 
 // Into a local first, so that the output may be an input too; a law without guarded divisors
 // has no measures, and nothing to write.
-void CTargetWriter::result(std::ostream& body, const LawFunction& f, const std::vector<std::string>& texts, bool guarded,
-                           int cols) const {
+void CTargetWriter::result(std::ostream& body, const LawFunction& f, const std::vector<std::string>& texts,
+                           bool guarded, int cols) const {
   if (texts.empty()) return;
   const std::size_t rows = texts.size() / static_cast<std::size_t>(cols);
   body << "  " << real() << " result[" << texts.size() << "];\n";

@@ -1,3 +1,5 @@
+// The core of the emission (emitter.h): the names, the code blocks' inputs, the guarded solve,
+// and the record of each function, which the target writes.
 #include "codegen/emitter.h"
 
 #include <cctype>
@@ -63,7 +65,6 @@ double Emitter::spec_value(const ex& e) const {
 
 detail::GainsLayout Emitter::layout() const { return {outputs(), degrees_.data(), numerator_terms_.data()}; }
 
-// Expressions in z are emitted in the state's q, in a run-independent shape.
 ex Emitter::in_q(const ex& e) const {
   const ex in_state = d_.partition.z_to_q.empty() ? e : e.subs(d_.partition.z_to_q).expand();
   return cse_ ? factor_common(in_state) : in_state;
@@ -162,8 +163,9 @@ void Emitter::emit_intermediates(CodeBlock& block, const ExVector& expressions) 
 // Solves gain * x = rhs (square, symbolic adjugate over a guarded determinant); binds
 // and returns the names of x.
 // The entries are named <gain>_i_j and <gain>_rhs_i, x <prefix>i.
-std::vector<std::string> Emitter::solve(CodeBlock& block, const ExMatrix& gain, const ExVector& rhs, const std::string& gain_name,
-                               const std::string& prefix, const std::string& det_name, bool guarded) const {
+std::vector<std::string> Emitter::solve(CodeBlock& block, const ExMatrix& gain, const ExVector& rhs,
+                                        const std::string& gain_name, const std::string& prefix,
+                                        const std::string& det_name, bool guarded) const {
   const std::size_t n = rhs.size();
   ExVector flat;
   for (const auto& row : gain) flat.insert(flat.end(), row.begin(), row.end());
@@ -215,8 +217,8 @@ std::vector<std::string> Emitter::solve(CodeBlock& block, const ExMatrix& gain, 
 
 // Writes `result[i] = texts[i];` (the target's spelling) and the function `name` (law_interface.h)
 // around the block.
-void Emitter::finish(const std::string& doc, const std::string& name, CodeBlock& block, const std::vector<std::string>& texts,
-            bool guarded, int cols) {
+void Emitter::finish(const std::string& doc, const std::string& name, CodeBlock& block,
+                     const std::vector<std::string>& texts, bool guarded, int cols) {
   const LawFunction& f = law_function(name);
   std::ostringstream body;
   body << block.text();
@@ -245,13 +247,11 @@ int Emitter::operations_of(const std::string& function) const {
   return 0;
 }
 
-// Entry (i, j) of a column-major matrix argument of `rows` rows: "m(i, j)" in C++, "m[i + j rows]" in C.
 std::string Emitter::entry(const std::string& matrix, int i, int j, int rows) const {
   if (c_) return matrix + "[" + std::to_string(i + j * rows) + "]";
   return matrix + "(" + std::to_string(i) + ", " + std::to_string(j) + ")";
 }
 
-// 1 / the guarded divisor `name` (Remark 3).
 std::string Emitter::guarded_inverse(const std::string& name) const {
   return dialect_.literal(1.0) + " / " + own("guard") + "(" + name + ", margin, guard_activations)";
 }

@@ -1,12 +1,14 @@
 // The emission of a derived model inside codegen/ (emit_controller.h is its interface), by role:
 //  - Emitter, the core (emitter.cc): the derivation and the options, the dialect and the names,
-//    the CSE'd code blocks and their inputs, solve with its guard, and the function's record;
+//    the CSE'd code blocks and their inputs, solve with its guard, and the record of each
+//    function;
 //  - what each function computes, by family: PlantFamily (plant.cc), LawFamily (laws.cc),
 //    ObserverFamily (observer.cc), JetFamily (jets.cc: the closed-loop, output and reference jets
 //    and the singular measures), LaneFamily (lanes.cc: the lane forms and the fused sampled loop);
-//  - how a target writes it, Target: the C++ header (cpp_header.cc) or the C target's header and
-//    source (c_target.cc, with its control step in c_control_step.cc), one writer each, chosen
-//    once by the dialect; the tables both print (tables.cc).
+//  - how a target writes it, a Target chosen once by the dialect: the C++ header's writer
+//    (cpp_header.cc) or the C target's (c_functions.cc), whose header and source are
+//    c_target.cc's and its own functions c_control_step.cc's; the spec's tables that both print
+//    (tables.cc).
 // A family or a writer is a copy of the core that writes into the same EmittedCode.
 #pragma once
 
@@ -221,6 +223,7 @@ class Target : public Tables {
   virtual void deliver(std::ostream& body, const LawFunction& f, std::size_t size) const = 0;
   // The function f around `body`, with its signature (law_interface.h).
   virtual void function(const LawFunction& f, int operations, const std::string& doc, std::string body) const = 0;
+  // A null pointer: nullptr or NULL.
   virtual std::string null_pointer() const = 0;
   // An implicit plant's parts: the plant at u = 0 and at each unit input.
   virtual void plant_parts_from_plant(CodeBlock& block, int operations) const = 0;
@@ -234,6 +237,7 @@ class Target : public Tables {
   // disturbances' part of it, into the local `result` of `estimate_size` entries.
   virtual void observer_prediction(std::ostream& body, int estimate_size,
                                    const std::function<std::string(const std::string&)>& disturbance_rate) const = 0;
+  // The saturated law's body: the leftover law, u_z1 held, the paper form and P.
   virtual std::string saturated_law_body() const = 0;
   // The target's files, after its own functions.
   virtual std::vector<GeneratedFile> files() = 0;

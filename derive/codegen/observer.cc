@@ -27,6 +27,7 @@ void ObserverFamily::rejecting_law() {
 // The extended-state observer's step (docs/design.md §2 "The observer").
 void ObserverFamily::observer_step() {
   const ObserverDesign& design = *observer_.design;
+  const std::unique_ptr<Target> writer = target();
   const int n = model_.n(), size = n * m(), jets = design.derivatives + 1;
   const int disturbances = static_cast<int>(design.disturbed.size()), estimate_size = size + disturbances * jets;
   CodeBlock block(cse_, dialect_);
@@ -40,7 +41,7 @@ void ObserverFamily::observer_step() {
     // small h (1 - z0^3 would lose digits at 10 kHz).
     const GiNaC::symbol w("w_" + name);
     block.declare(w, "w_" + name,
-                  "-" + dialect_.function("expm1") + "(-" + target()->observer_bandwidth() +
+                  "-" + dialect_.function("expm1") + "(-" + writer->observer_bandwidth() +
                       "[" + std::to_string(i) + "] * h)",
                   3);
     ExVector l = injection_gains(m() + (disturbed ? jets : 0), h, z0);
@@ -66,7 +67,7 @@ void ObserverFamily::observer_step() {
   std::ostringstream body;
   body << "  // The prediction: one RK4 step of the model with the disturbances' jets, d^(p+1) = 0; for\n"
        << "  // each chain, whose solution is a polynomial of degree m + p <= 4 in t, the exact step e^(J h).\n";
-  target()->observer_prediction(body, estimate_size, disturbance_rate);
+  writer->observer_prediction(body, estimate_size, disturbance_rate);
   body << "  // The correction: per coordinate, the innovation (measured q minus predicted q) through its\n"
        << "  // chain's gains, which put the chain's error poles at e^(-bandwidth h).\n"
        << block.text();
@@ -85,7 +86,7 @@ void ObserverFamily::observer_step() {
     for (std::size_t k = 0; k < chain.size(); ++k) body << "  result[" << chain[k] << "] += " << l[k] << " * " << innovation << ";\n";
     operations += 1 + 2 * static_cast<int>(l.size());
   }
-  target()->deliver(body, law_function("observer_step"), static_cast<std::size_t>(estimate_size));
+  writer->deliver(body, law_function("observer_step"), static_cast<std::size_t>(estimate_size));
   emitted("observer_step", operations,
           "// The extended-state observer (docs/design.md §2): the estimate (s, d) of the state and of the\n"
           "// lumped disturbances on the q^(m) of kDisturbanceNames with kDisturbanceJets - 1 derivatives\n"
