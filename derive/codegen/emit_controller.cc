@@ -1,3 +1,5 @@
+// emit_controller(): the core (emitter.h) runs the families in the header's order and the
+// target writes the files; the spec's values and its digest.
 #include "codegen/emit_controller.h"
 
 #include <cstdint>
@@ -6,7 +8,6 @@
 #include "codegen/emitter.h"
 
 namespace hofa {
-
 namespace codegen {
 
 // The functions in the header's order, by family, then the target's own and its files.
