@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The stages of derive/ depend one way (docs/architecture.md): a folder includes only its own
-# headers and those of the folders before it. Prints each violation; exits 1 if there is one.
+# headers and those of the folders before it, and no source file passes 500 lines. Prints each
+# violation; exits 1 if there is one.
 set -uo pipefail
 derive=${1:?usage: check_layers.sh DERIVE_DIR}
 layers=(symbolic spec model method codegen report pipeline cli)
@@ -18,5 +19,13 @@ for i in "${!layers[@]}"; do
     fi
   done < <(grep -n '#include "[a-z_]*/' "$derive/$layer"/*.h "$derive/$layer"/*.cc 2>/dev/null)
 done
+# No source file over 500 lines: a file holds one role (docs/architecture.md).
+while read -r lines file; do
+  [[ $file == total ]] && continue
+  if (( lines > 500 )); then
+    echo "$file: $lines lines, more than 500"
+    violations=$((violations + 1))
+  fi
+done < <(find "$derive" -name '*.cc' -o -name '*.h' | xargs wc -l)
 echo "layers: ${#layers[@]}, violations: $violations"
 [[ $violations -eq 0 ]]

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The runtime's folders depend one way (docs/architecture.md): a file under include/hofa/<role>/
-# or src/<role>/ includes only the headers of its own role and of the roles before it. Prints
+# or src/<role>/ includes only the headers of its own role and of the roles before it, and no
+# source file passes 500 lines. Prints
 # each violation; exits 1 if there is one.
 set -uo pipefail
 runtime=${1:?usage: check_runtime_layers.sh RUNTIME_DIR}
@@ -26,5 +27,13 @@ for header in "$runtime"/include/hofa/*.h; do
     violations=$((violations + 1))
   fi
 done
+# No source file over 500 lines: a file holds one role (docs/architecture.md).
+while read -r lines file; do
+  [[ $file == total ]] && continue
+  if (( lines > 500 )); then
+    echo "$file: $lines lines, more than 500"
+    violations=$((violations + 1))
+  fi
+done < <(find "$runtime" -name '*.cc' -o -name '*.h' | xargs wc -l)
 echo "layers: ${#layers[@]}, violations: $violations"
 [[ $violations -eq 0 ]]
