@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
 # The runtime's folders depend one way (docs/architecture.md): a file under include/hofa/<role>/
 # or src/<role>/ includes only the headers of its own role and of the roles before it, and no
-# source file passes 500 lines. Prints
-# each violation; exits 1 if there is one.
+# source file passes 500 lines. Prints each violation; exits 1 if there is one.
 set -uo pipefail
 runtime=${1:?usage: check_runtime_layers.sh RUNTIME_DIR}
 layers=(base numerics law control simulation plants reports sweeps)
