@@ -26,17 +26,24 @@ target_link_libraries(hofa_runtime PUBLIC Eigen3::Eigen Threads::Threads ${CMAKE
 hofa_strict(hofa_runtime)
 set_target_properties(hofa_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME runtime)
 
-# The MuJoCo plant (mujoco_plant.h): with Debian's libmujoco-dev where CMake finds it, else a
-# library whose plant says what is missing.
-find_package(mujoco 2.2 CONFIG QUIET)
-if(mujoco_FOUND)
+# The MuJoCo plant (mujoco_plant.h), with Debian's libmujoco-dev: a part the project needs, so a
+# machine without it fails here rather than building a suite without its MuJoCo tests; with
+# -DHOFA_WITH_MUJOCO=OFF, a library whose plant says what is missing.
+if(HOFA_WITH_MUJOCO)
+  find_package(mujoco 2.2 CONFIG)
+  if(NOT mujoco_FOUND)
+    message(FATAL_ERROR "hofa: the MuJoCo plant needs libmujoco-dev (scripts/setup.sh installs it), "
+                        "or configure with -DHOFA_WITH_MUJOCO=OFF")
+  endif()
+endif()
+if(HOFA_WITH_MUJOCO)
   add_library(hofa_mujoco STATIC src/plants/mujoco_plant.cc src/plants/mujoco_load.cc src/plants/mjcf_bundle.cc)
   target_link_libraries(hofa_mujoco PUBLIC hofa_runtime PRIVATE mujoco::mujoco)
 else()
-  message(STATUS "hofa: no MuJoCo (libmujoco-dev): --plant mujoco will say so")
+  message(STATUS "hofa: without MuJoCo (-DHOFA_WITH_MUJOCO=OFF): --plant mujoco will say so")
   add_library(hofa_mujoco STATIC src/plants/mujoco_absent.cc)
   target_link_libraries(hofa_mujoco PUBLIC hofa_runtime)
 endif()
 hofa_strict(hofa_mujoco)
 set_target_properties(hofa_mujoco PROPERTIES POSITION_INDEPENDENT_CODE ON)
-set(HOFA_HAVE_MUJOCO ${mujoco_FOUND} PARENT_SCOPE)
+set(HOFA_HAVE_MUJOCO ${HOFA_WITH_MUJOCO} PARENT_SCOPE)

@@ -1,4 +1,5 @@
 """hofa.check and hofa.derive: the CLI's summary and files, and its errors as exceptions."""
+import os
 import re
 
 import pytest
@@ -223,3 +224,9 @@ def test_derive_replaces_only_a_directory_it_wrote(tmp_path):
     assert str(refused.value) == (f"{mine}: error: hofa derive replaces only a directory it wrote, and this holds "
                                   "'notes.txt', which hofa does not write; remove it or choose another output directory")
     assert (mine / "notes.txt").read_text() == "mine"
+
+
+def test_the_build_has_mujoco_where_it_was_configured_with_it():
+    """A build configured with MuJoCo (the default, -DHOFA_WITH_MUJOCO=ON) has it, so that its
+    MuJoCo tests run rather than skip; only a build configured without it skips them."""
+    assert hofa.has_mujoco == (os.environ["HOFA_WITH_MUJOCO"] == "1")
