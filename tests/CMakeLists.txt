@@ -136,6 +136,15 @@ if(TARGET hofa_bench)
   add_test(NAME Bench.Smoke COMMAND hofa_bench --benchmark_min_time=0.0001)
 endif()
 
+# The documents' sessions run as shown: docs/tutorial.md's commands (to a C controller compiled
+# and flown) and the README's tour of the seed.
+add_executable(test_tutorial test_tutorial.cc)
+target_compile_definitions(test_tutorial PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>")
+target_link_libraries(test_tutorial PRIVATE GTest::gtest_main)
+add_dependencies(test_tutorial hofa)
+hofa_strict(test_tutorial)
+gtest_discover_tests(test_tutorial PROPERTIES TIMEOUT 300)
+
 # Use from another project: install, find_package(hofa), hofa_add_controller(), hofa::runtime.
 # (Not under sanitizers: the consumer is built without them and cannot link a sanitized runtime.)
 if(NOT HOFA_SANITIZE)

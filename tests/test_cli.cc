@@ -490,13 +490,19 @@ TEST(Cli, PrintsItsVersion) {
   EXPECT_EQ(run.out, std::string("hofa ") + HOFA_VERSION + "\n");
 }
 
-// The README's "Use in your project" and "On a flight controller" snippets are the consumer
-// projects the ctest builds.
+// The snippets of docs/cpp.md ("In a C++ project") and docs/c_target.md ("In a C flight
+// controller") are the consumer projects the ctest builds.
 TEST(Readme, UseInYourProjectShowsTheConsumerTestVerbatim) {
-  const std::string readme = slurp(kSource / "README.md");
-  for (const char* file : {"tests/consumer/CMakeLists.txt", "tests/consumer/main.cpp", "tests/consumer_c/CMakeLists.txt",
-                           "tests/consumer_c/main.c"}) {
-    EXPECT_NE(readme.find(slurp(kSource / file)), std::string::npos) << file << " is not in README.md verbatim";
+  const struct {
+    const char* page;
+    const char* file;
+  } shown[] = {{"docs/cpp.md", "tests/consumer/CMakeLists.txt"},
+               {"docs/cpp.md", "tests/consumer/main.cpp"},
+               {"docs/c_target.md", "tests/consumer_c/CMakeLists.txt"},
+               {"docs/c_target.md", "tests/consumer_c/main.c"}};
+  for (const auto& s : shown) {
+    EXPECT_NE(slurp(kSource / s.page).find(slurp(kSource / s.file)), std::string::npos)
+        << s.file << " is not in " << s.page << " verbatim";
   }
 }
 

@@ -201,15 +201,15 @@ TEST(Mujoco, OptionsThatDoNotApplyAreRefused) {
   fs::remove_all(dir);
 }
 
-// The README's table of own plant against MuJoCo is what hofa sim prints now.
+// docs/mujoco.md's table of own plant against MuJoCo is what hofa sim prints now.
 TEST(Mujoco, TheReadmeTableIsWhatHofaSimPrintsNow) {
-  const std::string readme = slurp(fs::path(HOFA_SOURCE_DIR) / "README.md");
+  const std::string page = slurp(fs::path(HOFA_SOURCE_DIR) / "docs/mujoco.md");
   const fs::path dir = with_seed_model("mujoco_readme", "");
   std::map<std::string, std::pair<std::string, std::string>> runs;  // model: (own JSON, MuJoCo JSON)
   int rows = 0;
   const std::string header = "| model | output | own plant | MuJoCo |\n| --- | --- | --- | --- |\n";
-  ASSERT_NE(readme.find(header), std::string::npos);
-  std::istringstream lines(readme.substr(readme.find(header) + header.size()));
+  ASSERT_NE(page.find(header), std::string::npos);
+  std::istringstream lines(page.substr(page.find(header) + header.size()));
   for (std::string line; std::getline(lines, line) && line.rfind("| ", 0) == 0;) {
     std::vector<std::string> cells;  // | model | output | own plant | MuJoCo |
     std::istringstream row(line.substr(1));

@@ -1,8 +1,9 @@
-// The README's figures, reproduced: the seed experiment's table and the numbers its prose
-// quotes come out of `hofa sim` now, to the digits printed (a change of a figure fails here
-// until the README says the new one); the robustness table and the observer table's runs within
-// 10%; the benchmarks its performance table names exist in hofa_bench; the operation counts it
-// quotes are the emitted ones.
+// The figures of the README and of the docs pages it links, reproduced: the seed experiment's
+// table and the numbers its prose quotes (docs/seed_experiment.md, and the README's tour) come
+// out of `hofa sim` now, to the digits printed (a change of a figure fails here until the page
+// says the new one); the robustness table (docs/robustness.md) and the observer table's runs
+// (docs/observer.md) within 10%; the benchmarks docs/performance.md names exist in hofa_bench;
+// the operation counts it quotes are the emitted ones.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -113,11 +114,11 @@ std::map<std::string, double> steady_x(const fs::path& dir, const fs::path& spec
   return steady;
 }
 
-// A README cell's figure against a run's: "diverges ..." for a run that diverged, else a number
+// A table cell's figure against a run's: "diverges ..." for a run that diverged, else a number
 // within 10%.
 void expect_cell(const std::string& cell, double value, const std::string& where) {
   if (cell.rfind("diverges", 0) == 0) {
-    EXPECT_EQ(value, INFINITY) << where << ": the README says " << cell;
+    EXPECT_EQ(value, INFINITY) << where << ": the page says " << cell;
   } else {
     EXPECT_NEAR_FIGURE(value, std::stod(cell), 0.1) << where;
   }
@@ -139,6 +140,10 @@ class Readme : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir); }
   fs::path dir;
   const std::string readme = slurp(kSource / "README.md");
+  const std::string seed_experiment = slurp(kSource / "docs/seed_experiment.md");
+  const std::string performance = slurp(kSource / "docs/performance.md");
+  const std::string robustness = slurp(kSource / "docs/robustness.md");
+  const std::string observer = slurp(kSource / "docs/observer.md");
 };
 
 }  // namespace
@@ -152,7 +157,8 @@ TEST_F(Readme, TheSeedExperimentTableIsWhatHofaSimPrintsNow) {
   };
   const std::regex row(R"(\| (seed|aggressive) \| (1 kHz|continuous) \| (hofa|paper|pid) \|(.*)\|)");
   int rows = 0;
-  for (auto it = std::sregex_iterator(readme.begin(), readme.end(), row); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(seed_experiment.begin(), seed_experiment.end(), row); it != std::sregex_iterator();
+       ++it) {
     ++rows;
     const std::vector<double>& figures = runs.at({(*it)[1], (*it)[2]}).at({"x", (*it)[3]});
     std::istringstream cells((*it)[4].str());
@@ -168,7 +174,8 @@ TEST_F(Readme, TheSeedExperimentTableIsWhatHofaSimPrintsNow) {
   EXPECT_EQ(rows, 12);
 }
 
-// Each figure the prose quotes, with the run it comes from.
+// Each figure the prose of the seed experiment and of the README's tour quotes, with the run it
+// comes from.
 TEST_F(Readme, TheFiguresQuotedInTheProseAreWhatHofaSimPrintsNow) {
   const Table seed_1k = sim_table(dir, "planar_quadrotor.yaml", "--rate 1000");
   const Table seed_c = sim_table(dir, "planar_quadrotor.yaml", "--continuous");
@@ -194,7 +201,7 @@ TEST_F(Readme, TheFiguresQuotedInTheProseAreWhatHofaSimPrintsNow) {
   }
 
   const struct {
-    const char* text;  // the README's words, with the figure as {}
+    const char* text;  // the page's words, with the figure as {}
     const char* figure;
     double value;
   } quoted[] = {
@@ -214,10 +221,25 @@ TEST_F(Readme, TheFiguresQuotedInTheProseAreWhatHofaSimPrintsNow) {
       {"({} steady RMS at 1 kHz in the aggressive scenario", "1.2e-4", x(aggressive_1k, "paper", kSteady)},
       {"aggressive scenario, {}x the exact law's", "5", x(aggressive_1k, "paper", kSteady) / x(aggressive_1k, "hofa", kSteady)},
   };
-  const std::string prose = flattened(readme);
+  const std::string prose = flattened(seed_experiment);
   for (const auto& q : quoted) {
     const std::string text = quoted_text(q.text, q.figure);
-    EXPECT_NE(prose.find(text), std::string::npos) << "the README no longer says: " << text;
+    EXPECT_NE(prose.find(text), std::string::npos) << "docs/seed_experiment.md no longer says: " << text;
+    EXPECT_EQ(printed_like(q.value, q.figure), q.figure) << text << ": hofa sim gives " << q.value;
+  }
+  const struct {
+    const char* text;  // the tour's words, with the figure as {}
+    const char* figure;
+    double value;
+  } toured[] = {
+      {"keeps x within {} of the linear loop", "1.9e-4", x(seed_1k, "hofa", kDeviation)},
+      {"doing; {} in continuous time", "4e-15", x(seed_c, "hofa", kDeviation)},
+      {"departs from it by {}.", "1.8e-2", x(seed_1k, "pid", kDeviation)},
+  };
+  const std::string tour = flattened(readme);
+  for (const auto& q : toured) {
+    const std::string text = quoted_text(q.text, q.figure);
+    EXPECT_NE(tour.find(text), std::string::npos) << "README.md no longer says: " << text;
     EXPECT_EQ(printed_like(q.value, q.figure), q.figure) << text << ": hofa sim gives " << q.value;
   }
   // The aggressive model's own comment quotes the pitch the same way.
@@ -230,7 +252,7 @@ TEST_F(Readme, TheFiguresQuotedInTheProseAreWhatHofaSimPrintsNow) {
   }
 }
 
-// The operation counts the performance section quotes are the emitted ones.
+// The operation counts docs/performance.md quotes are the emitted ones.
 TEST_F(Readme, TheQuotedOperationCountsAreTheEmittedOnes) {
   const auto count = [&](const char* model, const char* function) {
     const hofa_test::Run run = run_hofa(std::string("check models/") + model + ".yaml", kSource);
@@ -238,12 +260,12 @@ TEST_F(Readme, TheQuotedOperationCountsAreTheEmittedOnes) {
     EXPECT_NE(at, std::string::npos) << run.out;
     return at == std::string::npos ? -1 : std::stoi(run.out.substr(at + std::strlen(function) + 4));
   };
-  const std::string prose = flattened(readme);
+  const std::string prose = flattened(performance);
   EXPECT_NE(prose.find(std::to_string(count("planar_quadrotor", "exact_law")) + " operations in all"), std::string::npos);
   EXPECT_NE(prose.find(std::to_string(count("quadrotor_6dof", "exact_law")) + " vs 5289: **0.10x**"), std::string::npos);
 }
 
-// Every benchmark the README names (a `*` standing for any rest, a family name for its members)
+// Every benchmark docs/performance.md names (a `*` standing for any rest, a family name for its members)
 // is one hofa_bench runs.
 TEST_F(Readme, EveryBenchmarkItNamesExists) {
   const std::string command = std::string("'") + HOFA_BENCH + "' --benchmark_list_tests > '" + (dir / "list").string() + "'";
@@ -251,7 +273,8 @@ TEST_F(Readme, EveryBenchmarkItNamesExists) {
   const std::string names = slurp(dir / "list");
   const std::regex named(R"(`(BM_[A-Za-z0-9_/*]+)`)");
   int checked = 0;
-  for (auto it = std::sregex_iterator(readme.begin(), readme.end(), named); it != std::sregex_iterator(); ++it, ++checked) {
+  for (auto it = std::sregex_iterator(performance.begin(), performance.end(), named); it != std::sregex_iterator();
+       ++it, ++checked) {
     const std::string pattern = std::regex_replace((*it)[1].str(), std::regex(R"(\*)"), "[^\\n]*");
     EXPECT_TRUE(std::regex_search(names, std::regex("(^|\\n)" + pattern + "(/[^\\n]*)?(\\n|$)")))
         << (*it)[1] << " is not in hofa_bench";
@@ -259,7 +282,7 @@ TEST_F(Readme, EveryBenchmarkItNamesExists) {
   EXPECT_GE(checked, 3);
 }
 
-// The robustness table ("Under real conditions"), each cell within 10% of the `hofa sim` run
+// The robustness table (docs/robustness.md), each cell within 10% of the `hofa sim` run
 // bench/robustness.py makes for it: the aggressive scenario in raw thrust at 1 kHz, noise with
 // seed 1, the plant's mass m = 1.5 off by 30%, a delay, the thrust limited.
 TEST_F(Readme, TheRobustnessTableIsWhatHofaSimGivesNow) {
@@ -277,9 +300,9 @@ TEST_F(Readme, TheRobustnessTableIsWhatHofaSimGivesNow) {
       {"thrust at most 1.5 m g / 1.2 m g", {{at_most_1_5, ""}, {at_most_1_2, ""}}},
   };
   const std::string header = "| aggressive scenario, steady RMS of x | hofa | paper | pid |\n| --- | --- | --- | --- |\n";
-  const std::size_t at = readme.find(header);
-  ASSERT_NE(at, std::string::npos) << "the README no longer has the robustness table";
-  std::istringstream lines(readme.substr(at + header.size()));
+  const std::size_t at = robustness.find(header);
+  ASSERT_NE(at, std::string::npos) << "docs/robustness.md no longer has the robustness table";
+  std::istringstream lines(robustness.substr(at + header.size()));
   std::size_t rows = 0;
   for (std::string line; std::getline(lines, line) && line.rfind("| ", 0) == 0; ++rows) {
     const std::vector<std::string> cells = split(line.substr(2, line.size() - 4), " | ");  // label, hofa, paper, pid
@@ -301,7 +324,7 @@ TEST_F(Readme, TheRobustnessTableIsWhatHofaSimGivesNow) {
   EXPECT_EQ(rows, runs.size());
 }
 
-// The observer table's rows of wind, mass and the 6-DOF (bench/observer.py's runs), and the PID
+// The observer table's (docs/observer.md) rows of wind, mass and the 6-DOF (bench/observer.py's runs), and the PID
 // through the observer, each figure within 10%.
 TEST_F(Readme, TheObserverTableIsWhatHofaSimGivesNow) {
   hofa_test::write_file(dir / "jets.yaml", aggressive_in_raw_thrust(2));  // d, d', d'' estimated
@@ -312,7 +335,7 @@ TEST_F(Readme, TheObserverTableIsWhatHofaSimGivesNow) {
   const auto ignored = steady_x(dir, jets, wind_and_mass + " --baseline pid");
   const double cancelled = steady_x(dir, jets, wind_and_mass + " --observer").at("hofa");
   const struct {
-    const char* text;  // the README's words, with the figure as {}
+    const char* text;  // the page's words, with the figure as {}
     const char* figure;
     double value;
   } quoted[] = {
@@ -332,10 +355,10 @@ TEST_F(Readme, TheObserverTableIsWhatHofaSimGivesNow) {
       {"the PID through the same observer: {} |", "0.14",
        steady_x(dir, kSource / "models/planar_quadrotor_aggressive.yaml", noisy + " --observer --baseline pid").at("pid")},
   };
-  const std::string prose = flattened(readme);
+  const std::string prose = flattened(observer);
   for (const auto& q : quoted) {
     const std::string text = quoted_text(q.text, q.figure);
-    EXPECT_NE(prose.find(text), std::string::npos) << "the README no longer says: " << text;
+    EXPECT_NE(prose.find(text), std::string::npos) << "docs/observer.md no longer says: " << text;
     EXPECT_NEAR_FIGURE(q.value, std::stod(q.figure), 0.1) << text;
   }
 }

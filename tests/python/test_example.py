@@ -1,4 +1,4 @@
-"""examples/seed_in_python.py, as the README shows it: under 30 lines, and it runs."""
+"""examples/seed_in_python.py, as docs/python.md shows it: under 30 lines, and it runs."""
 import os
 import subprocess
 import sys
@@ -21,6 +21,6 @@ def test_the_example_derives_simulates_and_plots(tmp_path):
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 20000
 
 
-def test_the_readme_shows_the_example_as_it_is():
-    readme = (SOURCE / "README.md").read_text()
-    assert "```python\n" + (SOURCE / "examples" / "seed_in_python.py").read_text() + "```\n" in readme
+def test_the_python_page_shows_the_example_as_it_is():
+    page = (SOURCE / "docs" / "python.md").read_text()
+    assert "```python\n" + (SOURCE / "examples" / "seed_in_python.py").read_text() + "```\n" in page
