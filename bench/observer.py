@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The README's observer figures: what the spec's extended-state observer buys and costs, one
+"""docs/observer.md's figures: what the spec's extended-state observer buys and costs, one
 `hofa sim` (10 s at 1 kHz) per figure, steady RMS of x over the second half. Standard library
 only; run from the repository root after building:
 

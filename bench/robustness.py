@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The README's robustness curves: steady RMS of x (second half of 10 s at 1 kHz) and the
+"""docs/robustness.md's curves: steady RMS of x (second half of 10 s at 1 kHz) and the
 largest departure of x from its assigned linear loop, for the exact law (hofa), the paper form
 (paper) and the PID baseline (pid), on the seed and the aggressive scenario, against sensor
 noise, mass mismatch, delay and a thrust limit, one `hofa sim` per point. Standard library only; run from the repository root after building:

@@ -1,4 +1,4 @@
-# The seed model in an aggressive scenario (README, seed experiment): x_ref = 2 sin 2t with
+# The seed model in an aggressive scenario (docs/seed_experiment.md): x_ref = 2 sin 2t with
 # transfer 1, so the loop follows the reference exactly after transients; peak pitch 0.90 rad in
 # the start transient, 0.79 rad in steady state (tests/test_readme.cc measures both).
 name: planar_quadrotor_aggressive

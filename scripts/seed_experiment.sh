@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The seed experiment of the README: two scenarios, sampled at 1 kHz and continuous, three
+# The seed experiment of docs/seed_experiment.md: two scenarios, sampled at 1 kHz and continuous, three
 # controllers (exact HOFA, paper form with backward differences, cascaded PID).
 set -euo pipefail
 cd "$(dirname "$0")/.."

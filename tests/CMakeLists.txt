@@ -123,7 +123,7 @@ target_link_libraries(test_closed_loops PRIVATE hofa_runtime GTest::gtest_main)
 hofa_strict(test_closed_loops)
 gtest_discover_tests(test_closed_loops)
 
-# The README's figures reproduced (the seed experiment, quoted figures, benchmark names), and the
+# The figures of the README and docs/ reproduced (the seed experiment, quoted figures, benchmark names), and the
 # benchmarks run once in a short smoke mode (no timing asserted: speed is the benchmarks' job).
 if(TARGET hofa_bench)
   add_executable(test_readme test_readme.cc)

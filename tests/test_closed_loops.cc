@@ -102,7 +102,7 @@ TEST(ClosedLoops, EveryFusedSampledRunIsTheSampleBySampleLoop) {
 
 // The zero-order hold alone accounts for the sampled deviation: it is O(h), halving the period
 // halves it (within 10%) from 250 Hz to 500 Hz to 1 kHz, where it is the size measured (within
-// 10%: the seed's 1.9e-4 and the aggressive model's 1.7e-3 are the README's 2e-4 and 2e-3).
+// 10%: the seed's 1.9e-4 and the aggressive model's 1.7e-3 are docs/seed_experiment.md's 2e-4 and 2e-3).
 TEST(ClosedLoops, SampledDeviationIsFirstOrderInThePeriod) {
   for (const ShippedModel& model : shipped()) {
     double previous = 0;

@@ -387,7 +387,7 @@ TEST(Estimation, TheObserversStartTransientIsRampedOutOfTheLaw) {
               largest_input(at_once, 0, 1), largest_input(ramped, 0, 1), largest_input(known, 0, 1),
               largest_input(at_once, 1, 1), largest_input(ramped, 1, 1), largest_input(known, 1, 1),
               ramped.estimation_error[3]);
-  // The README's figures: x' off by 5.4; the torque's peak 757 at once, 265 ramped, 44 known.
+  // docs/observer.md's figures: x' off by 5.4; the torque's peak 757 at once, 265 ramped, 44 known.
   EXPECT_NEAR_FIGURE(ramped.estimation_error[3], 5.4, 0.1);
   EXPECT_NEAR_FIGURE(largest_input(at_once, 1, 1), 757, 0.1);
   EXPECT_NEAR_FIGURE(largest_input(ramped, 1, 1), 265, 0.1);

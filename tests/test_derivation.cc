@@ -369,10 +369,10 @@ TEST(WrapLines, TheGeneratedHeadersFitOneHundredColumns) {
   }
 }
 
-// Operation counts after CSE, pinned. They measure what the README's performance figures rest
+// Operation counts after CSE, pinned. They measure what docs/performance.md's figures rest
 // on (the seed's 58-operation exact law, the 6-DOF's 532), so they may only go down: a rise is a
 // regression of the derivation, the factoring or the CSE, and fails here; a fall is progress,
-// and fails here too until the pin (and the README's figure) says the new count.
+// and fails here too until the pin (and docs/performance.md's figure) says the new count.
 TEST(Emission, OperationCountsArePinnedAndMayOnlyGoDown) {
   const std::map<std::string, std::map<std::string, int>> pinned = {
       {"flexible_joint", {{"plant", 17}, {"exact_law", 57}, {"psi", 21}, {"zeta", 1}, {"paper_law", 57},
@@ -428,7 +428,7 @@ TEST(Emission, OperationCountsArePinnedAndMayOnlyGoDown) {
       EXPECT_LE(found->second, pin) << model << "::" << function << " grew from " << pin << " to " << found->second
                                     << " operations: a regression";
       EXPECT_GE(found->second, pin) << model << "::" << function << " fell from " << pin << " to " << found->second
-                                    << " operations: progress; lower the pin (and the README's figure if it is quoted)";
+                                    << " operations: progress; lower the pin (and docs/performance.md's figure if it is quoted)";
     }
   }
   EXPECT_EQ(models, pinned.size()) << "a model was removed: unpin it";

@@ -256,7 +256,7 @@ void expect_cancelled(const typename M::Disturbances& d, const std::vector<int>&
   ignored_gap.expect_within(ignored_low, ignored_high, "with_the_disturbances_ignored");
 }
 
-// The seed's figures are the README's ("within 1.8e-11 of the undisturbed run; 0.087 off
+// The seed's figures are docs/observer.md's ("within 1.8e-11 of the undisturbed run; 0.087 off
 // without"); the 6-DOF's measured 3.0e-13 and 0.318.
 TEST(Observer, RejectingLawCancelsConstantDisturbancesInClosedLoop) {
   expect_cancelled<pq>(pq::Disturbances(0.5, -0.3, 0.2), {0, 1}, 5, 2.2e-11, 0.078, 0.096);

@@ -197,7 +197,7 @@ TEST(ClosedLoop, AggressiveScenarioBeatsThePidBaselineThousandfold) {
   hofa::PidController pid(law, defaults(law));
   const auto exact = hofa::output_metrics(hofa::simulate(law, hofa_law, defaults(law), zero_state(law), options));
   const auto baseline = hofa::output_metrics(hofa::simulate(law, pid, defaults(law), zero_state(law), options));
-  hofa_test::Comparison ratio;  // figure 1.7e-4 (README), bound within 10x of it
+  hofa_test::Comparison ratio;  // figure 1.7e-4 (docs/seed_experiment.md), bound within 10x of it
   ratio.difference(exact[0].steady_rms_error / baseline[0].steady_rms_error, exact[0].steady_rms_error,
                    baseline[0].steady_rms_error, 0);
   ratio.expect_at_most(1e-3, "steady_rms_ratio");

@@ -241,7 +241,7 @@ TEST_F(Sim, RunsTheLinearBaselineOnAnyModel) {
 // det_Gamma; with them it finishes finite, reports the saturation (0.9% of the samples) and 80
 // guard activations, and x, thrown off its assigned loop as the thrust leaves its bound (by
 // 4.8e-2 at t = 2.47), is back on it (1.1e-4, below its departure before the first stretch,
-// 2.6e-4) before the next saturated stretch at t = 5.06: the README's figures.
+// 2.6e-4) before the next saturated stretch at t = 5.06: docs/usage.md's figures.
 TEST_F(Sim, ThrustLimitsCarryAZeroCrossingReferenceAndTheLoopRecovers) {
   const std::string limited = slurp(kSource / "docs/figures/zero_crossing.yaml");
   hofa_test::write_file(dir / "limited.yaml", limited);
@@ -330,7 +330,7 @@ TEST_F(Sim, TheLoaderRefusesALawOfAnotherAbiVersion) {
 // Measuring positions only, with noise 1e-3 on them (the aggressive scenario at 1 kHz): backward
 // differences of the measured q feed the law the noise divided by h and the run diverges (exit
 // status 2, a JSON that says when); the spec's observer keeps the steady RMS of x at 2.9e-4
-// against the full noisy state's 6.7e-5 (the README's observer table). The JSON gives the
+// against the full noisy state's 6.7e-5 (docs/observer.md's table). The JSON gives the
 // observer's bandwidths and how far its estimate went from the state.
 TEST_F(Sim, TheObserverTracksWherePositionsAloneAreMeasured) {
   const std::string noisy = "'" + (kSource / "models/planar_quadrotor_aggressive.yaml").string() +

@@ -325,7 +325,7 @@ TEST_F(Sweep, SeedsRunToTwoToThe64MinusOne) {
 // Through the observer (the aggressive model's, with disturbances on x'' and z'') a sweep of g
 // within +-10%, noise 1e-3 on q and spread starts succeeds where the law that reads the state
 // mostly fails: the observer estimates the gravity error as a constant disturbance and the law
-// cancels it. The README's sweep (200 trials of 10 s): success 1.5% (3 trials) reading the
+// cancels it. docs/observer.md's sweep (200 trials of 10 s): success 1.5% (3 trials) reading the
 // state, p95 steady RMS of x 6.5e-2; 100% through the observer, p95 3.1e-4. The same bytes for
 // any --jobs (a shorter sweep).
 TEST_F(Sweep, TheObserverCancelsTheTrialsParameterErrors) {
