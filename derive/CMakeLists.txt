@@ -13,7 +13,7 @@
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/version.h @ONLY)
 
 # Include roots shared by every stage: derive/ itself, the configured version.h, and hofa's
-# header-only error type (runtime/include/hofa/error.h), without linking the runtime.
+# header-only error type (runtime/include/hofa/base/error.h), without linking the runtime.
 add_library(hofa_derive_headers INTERFACE)
 target_include_directories(hofa_derive_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}
   ${PROJECT_SOURCE_DIR}/runtime/include)

@@ -31,7 +31,7 @@ case "$target" in
     ;;
   merge)
     # The shard reader of cli/ and the runtime it summarizes with (not the MuJoCo plant).
-    sources="derive/cli/sweep_shards.cc $(ls runtime/src/*.cc | grep -v mujoco)"
+    sources="derive/cli/sweep_shards.cc $(ls runtime/src/*/*.cc | grep -v mujoco)"
     libraries=(-ldl -lpthread)
     corpus=fuzz/corpus_merge
     options=(-max_len=8192 -dict=fuzz/merge.dict)

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The mutation audit of the test net (docs/mutants.md): each mutant of the catalogue
+"""The mutation audit of the test net (docs/testing.md): each mutant of the catalogue
 (scripts/mutant_catalogue.py), a small plausible mistake in the source that is not generated,
 is applied to a clone of this repository, built, generated/ re-derived with the mutated hofa,
 and the whole suite run without the freshness test (which compares bytes, so re-deriving

@@ -139,7 +139,7 @@ if(TARGET hofa_bench)
   add_test(NAME Bench.Smoke COMMAND hofa_bench --benchmark_min_time=0.0001)
 endif()
 
-# The documents' sessions run as shown: docs/tutorial.md's commands (to a C controller compiled
+# The documents' command blocks run as shown: docs/tutorial.md's commands (to a C controller compiled
 # and flown) and the README's tour of the seed.
 add_executable(test_tutorial test_tutorial.cc)
 target_compile_definitions(test_tutorial PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>")

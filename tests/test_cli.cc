@@ -501,6 +501,7 @@ TEST(Readme, UseInYourProjectShowsTheConsumerTestVerbatim) {
                {"docs/c_target.md", "tests/consumer_c/CMakeLists.txt"},
                {"docs/c_target.md", "tests/consumer_c/main.c"}};
   for (const auto& s : shown) {
+    ASSERT_FALSE(slurp(kSource / s.file).empty()) << s.file;
     EXPECT_NE(slurp(kSource / s.page).find(slurp(kSource / s.file)), std::string::npos)
         << s.file << " is not in " << s.page << " verbatim";
   }

@@ -118,8 +118,8 @@ TEST_F(Faults, AConditionNamesEachEntryOnce) {
 TEST_F(Faults, AConditionTheRunCannotHonourIsRefused) {
   write_file(dir / "limited.yaml", seed_with("parameters: {g: 9.8}", "parameters: {g: 9.8, fmax: 30}") + "limits: {u1: [0, fmax]}\n");
   expect_sim_refused("limited.yaml --plant fmax=7",
-                     "error: --plant: the dynamics do not read 'fmax', so the plant would not change (the law and the "
-                     "plant share the spec's limits); a plant parameter is one of g");
+                     "error: --plant: the dynamics do not read 'fmax' (only the law does: its limits, observer or "
+                     "partition), so the plant would not change; a plant parameter is one of g");
   const std::string forces = "'" + (kSource / "models/planar_quadrotor_forces.yaml").string() + "'";
   expect_sim_refused(forces + " --plant m=0",
                      "error: --plant m=0: the dynamics of 'x' divide by zero at these values; give values at which the plant is defined");
@@ -128,13 +128,13 @@ TEST_F(Faults, AConditionTheRunCannotHonourIsRefused) {
                      "plant is defined");
   expect_sim_refused(seed() + " --disturbance x=1/t",
                      "--disturbance:1:3: error: the disturbance x=1/t has no finite real value at t = 0, where the loop starts; a "
-                     "disturbance must be finite over the run");
+                     "disturbance must be finite at every sample and half-step of the run");
   expect_sim_refused(seed() + " --disturbance 'z=sqrt(t-0.7)' --duration 2",
                      "--disturbance:1:3: error: the disturbance z=sqrt(t-0.7) has no finite real value at t = 0, where the loop "
-                     "starts; a disturbance must be finite over the run");
+                     "starts; a disturbance must be finite at every sample and half-step of the run");
   expect_sim_refused(seed() + " --disturbance 'x=1/(t-1.5)' --duration 2 --rate 500",
                      "--disturbance:1:3: error: the disturbance x=1/(t-1.5) has no finite real value at t = 1.5; a disturbance must "
-                     "be finite over the run");
+                     "be finite at every sample and half-step of the run");
   // Beyond the run it may do as it likes.
   EXPECT_EQ(sim(seed() + " --disturbance 'x=1/(t-1.5)' --duration 1").status, 0);
 }

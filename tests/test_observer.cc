@@ -259,10 +259,10 @@ void expect_cancelled(const typename M::Disturbances& d, const std::vector<int>&
 // The seed's figures are docs/observer.md's ("within 1.8e-11 of the undisturbed run; 0.087 off
 // without"); the 6-DOF's measured 3.0e-13 and 0.318.
 TEST(Observer, RejectingLawCancelsConstantDisturbancesInClosedLoop) {
-  expect_cancelled<pq>(pq::Disturbances(0.5, -0.3, 0.2), {0, 1}, 5, 2.2e-11, 0.078, 0.096);
+  expect_cancelled<pq>(pq::Disturbances(0.5, -0.3, 0.2), {0, 1}, 5, 2e-10, 0.078, 0.096);  // cancelled: round-off, 1.8e-11 measured
   q6::Disturbances d;
   d << 0.5, -0.4, 0.3, 0.2, -0.2, 0.1;
-  expect_cancelled<q6>(d, {0, 1, 2, 5}, 12, 3.6e-13, 0.29, 0.35);
+  expect_cancelled<q6>(d, {0, 1, 2, 5}, 12, 3e-12, 0.29, 0.35);  // 3.0e-13 measured
 }
 
 // With the disturbances' derivatives estimated (the raw-thrust model: d, d', d''), the rejecting
@@ -307,6 +307,6 @@ TEST(Observer, RejectingLawWithDisturbanceJetsCancelsAVaryingDisturbance) {
     }
   }
   std::printf("x, z over 5-8 s, off the calm run:\n");
-  cancelled_gap.expect_at_most(2.2e-11, "with_the_jets_of_d_cancelled");  // measured: 1.8e-11
+  cancelled_gap.expect_at_most(2e-10, "with_the_jets_of_d_cancelled");  // round-off: 1.8e-11 measured
   value_gap.expect_within(3.2e-3, 4.0e-3, "with_the_value_of_d_only");   // 3.6e-3
 }

@@ -383,7 +383,7 @@ TEST_F(Sim, ADivergenceNamesTheDivisorThatFell) {
 }
 
 // The PID baseline reads its gains at hover at the first reference, not at q = 0: a thrust in
-// ground effect, u1 (1 + c/z^2), undefined at z = 0, hovering at z = 0.35 (it was refused): it
+// ground effect, u1 (1 + c/z^2), undefined at z = 0, hovering at z = 0.35: it
 // tracks z within 10% of the exact law's steady error (7.4%).
 TEST_F(Sim, ThePidBaselineHoversAtTheFirstReference) {
   std::string spec = hofa_test::seed_with("parameters: {g: 9.8}", "parameters: {g: 9.8, c: 0.01}");

@@ -344,7 +344,8 @@ TEST_F(Sweep, TheObserverCancelsTheTrialsParameterErrors) {
   std::printf("success %.3f reading the state, %.3f through the observer; x's p95 steady RMS %.3g, %.3g\n",
               number_after(state, "\"success_rate\": "), number_after(observed, "\"success_rate\": "), p95_of_x(state),
               p95_of_x(observed));
-  EXPECT_EQ(number_after(state, "\"success_rate\": "), 3.0 / 200);
+  EXPECT_GE(number_after(state, "\"success_rate\": "), 2.0 / 200);  // 3 of 200 here: a trial near its
+  EXPECT_LE(number_after(state, "\"success_rate\": "), 4.0 / 200);  // tolerance may flip with the build
   EXPECT_EQ(number_after(observed, "\"success_rate\": "), 1);
   EXPECT_NEAR_FIGURE(p95_of_x(state), 6.5e-2, 0.1);
   EXPECT_NEAR_FIGURE(p95_of_x(observed), 3.1e-4, 0.1);

@@ -1,4 +1,4 @@
-// The documents' sessions run as they are shown: docs/tutorial.md's commands, in order, in a
+// The documents' command blocks run as they are shown: docs/tutorial.md's commands, in order, in a
 // scratch directory holding docs/tutorial/'s files, and the README's tour of the seed. Each
 // ```sh block is run (a command ending in `# exit status N` must exit N, every other 0), and the
 // ```text block after it, if any, is what those commands print: each of its lines, but for the
@@ -74,15 +74,15 @@ std::string checked_script(const std::string& commands) {
 
 // Runs the page's ```sh blocks in `dir` with the build's hofa first on the PATH, and checks each
 // against the ```text block after it.
-void expect_sessions_as_shown(const std::string& page, const fs::path& dir, int expected_sessions) {
+void expect_command_blocks_as_shown(const std::string& page, const fs::path& dir, int expected_command_blocks) {
   const std::vector<Block> blocks = fenced_blocks(page);
-  const std::string path = fs::path(HOFA_BINARY).parent_path().string() + ":" + std::getenv("PATH");
-  int sessions = 0;
+  const std::string path = fs::path(HOFA_BINARY).parent_path().string() + ":" + (std::getenv("PATH") ? std::getenv("PATH") : "/usr/bin:/bin");
+  int command_blocks = 0;
   for (std::size_t b = 0; b < blocks.size(); ++b) {
     if (blocks[b].language != "sh") continue;
-    ++sessions;
-    const fs::path script = dir / ("session_" + std::to_string(sessions) + ".sh"),
-                   output = dir / ("session_" + std::to_string(sessions) + ".out");
+    ++command_blocks;
+    const fs::path script = dir / ("block_" + std::to_string(command_blocks) + ".sh"),
+                   output = dir / ("block_" + std::to_string(command_blocks) + ".out");
     write_file(script, checked_script(blocks[b].text));
     const std::string command = "cd " + quoted(dir.string()) + " && PATH=" + quoted(path) + " HOFA_CACHE_DIR=" +
                                 quoted((dir / "cache").string()) + " bash " + quoted(script.string()) + " >" +
@@ -102,7 +102,7 @@ void expect_sessions_as_shown(const std::string& page, const fs::path& dir, int 
       ++at;
     }
   }
-  EXPECT_EQ(sessions, expected_sessions);
+  EXPECT_EQ(command_blocks, expected_command_blocks);
 }
 
 // The page's only block in `language`.
@@ -136,7 +136,7 @@ TEST_F(Tutorial, ShowsItsFilesVerbatim) {
 // derive --target c, and main.c compiled by gcc -std=c99 -Wall -Wextra -Werror and flown.
 TEST_F(Tutorial, EveryCommandRunsAndPrintsWhatItShows) {
   for (const char* file : {"bicopter.yaml", "main.c"}) fs::copy_file(kSource / "docs/tutorial" / file, dir / file);
-  expect_sessions_as_shown(slurp(kSource / "docs/tutorial.md"), dir, 6);
+  expect_command_blocks_as_shown(slurp(kSource / "docs/tutorial.md"), dir, 6);
   EXPECT_TRUE(fs::exists(dir / "generated/bicopter/bicopter.h"));
   EXPECT_TRUE(fs::exists(dir / "bicopter.png"));
   EXPECT_TRUE(fs::exists(dir / "controller"));
@@ -148,13 +148,14 @@ using ReadmeTour = Documented;
 // (the Quick start's block, scripts to set the machine up, is the suite's own way in: not run).
 TEST_F(ReadmeTour, RunsAndPrintsWhatItShows) {
   const std::string readme = slurp(kSource / "README.md");
+  ASSERT_NE(readme.find("## A tour of the seed"), std::string::npos);
   const std::string tour = readme.substr(readme.find("## A tour of the seed"));
   const std::string spec = only_block(tour, "yaml");
   EXPECT_FALSE(spec.empty());
   EXPECT_NE(slurp(kSource / "models/planar_quadrotor.yaml").find(spec), std::string::npos)
       << "the tour's spec is not models/planar_quadrotor.yaml's text";
   fs::create_directory_symlink(kSource / "models", dir / "models");
-  expect_sessions_as_shown(tour, dir, 1);
+  expect_command_blocks_as_shown(tour, dir, 1);
   EXPECT_TRUE(fs::exists(dir / "tour/planar_quadrotor/planar_quadrotor.h"));
   EXPECT_TRUE(fs::exists(dir / "seed.png"));
 }

@@ -38,8 +38,8 @@ std::pair<std::size_t, std::string> named(const std::string& option, const std::
   return {static_cast<std::size_t>(found - names.begin()), text.substr(equals + 1)};
 }
 
-// The parameters the plant's dynamics (eq. 2) read: a --plant value of any other (one only
-// `limits:` reads) would change nothing.
+// The parameters the plant's dynamics (eq. 2) read: a --plant value of any other (one only the
+// law reads: its limits, observer bandwidths or partition) would change nothing.
 std::vector<std::string> dynamics_parameters(const Model& model) {
   std::vector<std::string> names;
   for (const Parameter& p : model.parameters) {
@@ -91,7 +91,7 @@ void check_disturbance_finite(const std::string& text, const GiNaC::ex& e, const
   if (!finite) {
     std::ostringstream message;
     message << "the disturbance " << text << " has no finite real value at t = " << at << (at == 0 ? ", where the loop starts" : "")
-            << "; a disturbance must be finite over the run";
+            << "; a disturbance must be finite at every sample and half-step of the run";
     throw Error(where, message.str());
   }
 }
@@ -140,7 +140,7 @@ LoopEffects read_effects(const Pipeline& pipeline, const ConditionArguments& arg
     const auto [i, value] = named("--plant", text, parameters, "a parameter", given);
     if (std::find(plant_reads.begin(), plant_reads.end(), parameters[i]) == plant_reads.end()) {
       throw Error({}, "--plant: the dynamics do not read '" + parameters[i] +
-                          "', so the plant would not change (the law and the plant share the spec's limits); "
+                          "' (only the law does: its limits, observer or partition), so the plant would not change; "
                           "a plant parameter is one of " + (plant_reads.empty() ? std::string("none") : join(plant_reads, ", ")));
     }
     effects.plant_parameters[static_cast<Eigen::Index>(i)] = number("--plant", value);

@@ -35,7 +35,7 @@ void read_limits(const Pipeline& pipeline, Eigen::VectorXd& lower, Eigen::Vector
 // naming the option for a name that is not the model's or that is given twice, a value that is
 // not a finite number, a negative sigma, a delay that is not a multiple of 1 / rate, a plant
 // parameter the dynamics do not read or at which they divide by zero, or a disturbance that is
-// not finite over the run.
+// not finite at every sample and half-step of the run.
 [[nodiscard]] LoopEffects read_effects(const Pipeline& pipeline, const ConditionArguments& arguments, double rate,
                                        bool continuous);
 

@@ -74,8 +74,10 @@ void check_outputs(const std::vector<std::pair<std::string, std::string>>& outpu
 
 std::string compile_note(const CompiledLaw& compiled) {
   std::ostringstream note;
-  if (!compiled.rebuilt_because.empty()) note << "hofa: rebuilding the cached law (" << compiled.rebuilt_because << ")\n";
-  note << (compiled.from_cache ? "hofa: law from cache " : "hofa: compiled law ") << compiled.shared_object;
+  if (!compiled.rebuilt_because.empty()) {
+    note << "hofa: rebuilding the cached law (" << printable(compiled.rebuilt_because) << ")\n";
+  }
+  note << (compiled.from_cache ? "hofa: law from cache " : "hofa: compiled law ") << printable(compiled.shared_object);
   if (!compiled.from_cache) note << " in " << compiled.compile_seconds << " s";
   if (!compiled.from_cache && compiled.code_from_cache) {
     note << (compiled.references_from_cache ? " (linked from the cached code and references)"

@@ -3,8 +3,7 @@
 
 namespace hofa::codegen {
 
-// The C target's input limits, u_z1 range and control step (docs/design.md §4): a flight
-// controller's sample, taken the way hofa sim takes it.
+// A flight controller's sample, taken the way hofa sim takes it.
 void CControlStep::functions() {
   if (!limits_.empty()) {
     input_limits();

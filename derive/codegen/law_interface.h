@@ -1,7 +1,7 @@
 // The law's interface, described once: each emitted function's C++ signature, its plain-C
 // wrapper and its field of `hofa_law_v1`, and the struct's data fields. From this one table
 // come the generated header's signatures, its `law_v1()` (filled field by field) and the text
-// of runtime/include/hofa/law_abi.h (a test checks that the committed file is this text).
+// of runtime/include/hofa/law/law_abi.h (a test checks that the committed file is this text).
 #pragma once
 
 #include <string>
@@ -74,7 +74,7 @@ struct LawDatum {
 // 5 since sampled_lanes.
 constexpr int kLawAbiVersion = 5;
 
-// runtime/include/hofa/law_abi.h.
+// runtime/include/hofa/law/law_abi.h.
 [[nodiscard]] std::string law_abi_header();
 
 // `<namespace>::law_v1()` and the C entry point, for a law whose header defines the functions

@@ -19,13 +19,6 @@ for i in "${!layers[@]}"; do
     fi
   done < <(grep -n '#include "[a-z_]*/' "$derive/$layer"/*.h "$derive/$layer"/*.cc 2>/dev/null)
 done
-# No source file over 500 lines: a file holds one role (docs/architecture.md).
-while read -r lines file; do
-  [[ $file == total ]] && continue
-  if (( lines > 500 )); then
-    echo "$file: $lines lines, more than 500"
-    violations=$((violations + 1))
-  fi
-done < <(find "$derive" -name '*.cc' -o -name '*.h' | xargs wc -l)
+bash "$(dirname "$0")/check_file_sizes.sh" "$derive" || violations=$((violations + 1))
 echo "layers: ${#layers[@]}, violations: $violations"
 [[ $violations -eq 0 ]]

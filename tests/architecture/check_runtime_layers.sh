@@ -18,6 +18,11 @@ for i in "${!layers[@]}"; do
   done < <(grep -n '#include "\(hofa/\|\.\./\)[a-z_]*/' "$runtime/include/hofa/$layer"/*.h "$runtime/src/$layer"/*.cc \
              "$runtime/src/$layer"/*.h 2>/dev/null)
 done
+# Inside the roles, headers are named by their role: a forwarding name would hide an arrow.
+while IFS=: read -r file line include; do
+  echo "$file:$line: names an installed forwarding header ($include); name hofa/<role>/ instead"
+  violations=$((violations + 1))
+done < <(grep -nE '#include [<"]hofa/[a-z_0-9]+\.h[>"]' "$runtime"/include/hofa/*/*.h "$runtime"/src/*/*.cc "$runtime"/src/*/*.h 2>/dev/null)
 # Every header lies in a role's folder; include/hofa/<name>.h only forwards to it.
 for header in "$runtime"/include/hofa/*.h; do
   name=$(basename "$header")
@@ -26,13 +31,6 @@ for header in "$runtime"/include/hofa/*.h; do
     violations=$((violations + 1))
   fi
 done
-# No source file over 500 lines: a file holds one role (docs/architecture.md).
-while read -r lines file; do
-  [[ $file == total ]] && continue
-  if (( lines > 500 )); then
-    echo "$file: $lines lines, more than 500"
-    violations=$((violations + 1))
-  fi
-done < <(find "$runtime" -name '*.cc' -o -name '*.h' | xargs wc -l)
+bash "$(dirname "$0")/check_file_sizes.sh" "$runtime" || violations=$((violations + 1))
 echo "layers: ${#layers[@]}, violations: $violations"
 [[ $violations -eq 0 ]]

@@ -229,4 +229,6 @@ def test_derive_replaces_only_a_directory_it_wrote(tmp_path):
 def test_the_build_has_mujoco_where_it_was_configured_with_it():
     """A build configured with MuJoCo (the default, -DHOFA_WITH_MUJOCO=ON) has it, so that its
     MuJoCo tests run rather than skip; only a build configured without it skips them."""
+    if "HOFA_WITH_MUJOCO" not in os.environ:
+        pytest.skip("run outside ctest: the build's configuration is unknown")
     assert hofa.has_mujoco == (os.environ["HOFA_WITH_MUJOCO"] == "1")

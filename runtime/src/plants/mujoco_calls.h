@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
+#include <sstream>
 #include <string>
 
 #include "hofa/base/error.h"
@@ -23,7 +24,7 @@ inline thread_local char guard_message[1000];
 inline void on_error(const char* message) {
   std::snprintf(guard_message, sizeof guard_message, "%s", message);
   if (guard_point != nullptr) std::longjmp(*guard_point, 1);
-  std::fprintf(stderr, "hofa: MuJoCo error outside hofa's calls: %s\n", message);
+  std::fprintf(stderr, "hofa: MuJoCo error outside hofa's calls: %s\n", printable(message).c_str());
   std::abort();
 }
 
