@@ -6,12 +6,13 @@
 // a page shows (```yaml, ```c) are the files the commands use, verbatim.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
-#include <regex>
 #include <sys/wait.h>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli_runner.h"
@@ -54,18 +55,29 @@ std::vector<Block> fenced_blocks(const std::string& page) {
 }
 
 std::string quoted(const std::string& text) {  // for the shell, in single quotes
-  return "'" + std::regex_replace(text, std::regex("'"), "'\\''") + "'";
+  std::string out = "'";
+  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// "COMMAND  # exit status N" as (COMMAND, N); (line, 0) for a line without the mark. (No
+// std::regex: GCC 12 warns inside it under the sanitizers' flags.)
+std::pair<std::string, std::string> command_and_status(const std::string& line) {
+  const std::string mark = "# exit status ";
+  const std::size_t at = line.rfind(mark);
+  const std::string digits = at == std::string::npos ? "" : line.substr(at + mark.size());
+  if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) return {line, "0"};
+  std::string command = line.substr(0, at);
+  while (!command.empty() && std::isspace(static_cast<unsigned char>(command.back()))) command.pop_back();
+  return {command, digits};
 }
 
 // A script that runs the block's commands in turn, each checked for its documented exit status.
 std::string checked_script(const std::string& commands) {
   std::string script;
-  const std::regex expected_status("(.*?)\\s*# exit status ([0-9]+)$");
   for (const std::string& line : lines_of(commands)) {
     if (line.empty() || line[0] == '#') continue;
-    std::smatch m;
-    const bool failing = std::regex_match(line, m, expected_status);
-    const std::string command = failing ? m[1].str() : line, status = failing ? m[2].str() : "0";
+    const auto [command, status] = command_and_status(line);
     script += command + "\nstatus=$?\nif [ $status -ne " + status + " ]; then echo " + quoted("documented: " + command) +
               "; echo \"exited $status, not " + status + "\"; exit 99; fi\n";
   }
