@@ -17,6 +17,7 @@ import argparse
 import os
 import pathlib
 import re
+import shutil
 import subprocess
 import sys
 import time
@@ -56,14 +57,23 @@ def locate(root, mutant):
 
 def regenerate(clone, log):
     """generated/ as the mutated hofa derives it (the freshness test's files); the derivations
-    that its own checks refused (a kill before any test), as "hofa derive <spec>"."""
-    hofa = clone / "build/derive/hofa"
-    commands = [[hofa, "derive", spec, "-o", clone / "generated"] for spec in sorted((clone / "models").glob("*.yaml"))]
+    that its own checks refused (a kill before any test), as "hofa derive <spec>". The files are
+    derived into a scratch folder and only those that differ are copied in, so that a mutant
+    which leaves generated/ as it is does not rebuild every test that includes it."""
+    hofa, scratch = clone / "build/derive/hofa", clone / "build/mutant-generated"
+    shutil.rmtree(scratch, ignore_errors=True)
+    commands = [[hofa, "derive", spec, "-o", scratch] for spec in sorted((clone / "models").glob("*.yaml"))]
     for target, folder in (("double", "c"), ("float", "c_float")):
         commands.append([hofa, "derive", clone / "models/planar_quadrotor.yaml", "--target", "c", "--precision", target,
-                         "-o", clone / "generated" / folder])
-    return [f"hofa derive {pathlib.Path(c[2]).name}" + (" --target c" if len(c) > 5 else "")
-            for c in commands if run(c, clone, log, check=False) != 0]
+                         "-o", scratch / folder])
+    refused = [f"hofa derive {pathlib.Path(c[2]).name}" + (" --target c" if len(c) > 5 else "")
+               for c in commands if run(c, clone, log, check=False) != 0]
+    for derived in sorted(p for p in scratch.rglob("*") if p.is_file()):
+        committed = clone / "generated" / derived.relative_to(scratch)
+        if not committed.exists() or committed.read_bytes() != derived.read_bytes():
+            committed.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(derived, committed)
+    return refused
 
 
 def failed_tests(clone, log):
@@ -158,10 +168,9 @@ def main():
         outcome, tests = try_mutant(clone, m, log)
         rows.append((m, where, outcome, tests))
         print(f"{m['id']:28} {outcome:14} {len(tests):3} tests  {time.monotonic() - began:6.0f} s", flush=True)
-    text = table(rows)
-    print(text)
-    if arguments.table:
-        pathlib.Path(arguments.table).write_text(text)
+        if arguments.table:  # after each mutant, so that a long run stopped early keeps its rows
+            pathlib.Path(arguments.table).write_text(table(rows))
+    print(table(rows))
     return 0
 
 
