@@ -218,7 +218,7 @@ find_program(arm_gcc arm-none-eabi-gcc)
 find_program(clang_c clang)
 add_test(NAME CTarget.CompilesWithGccClangAndForCortexM4F
   COMMAND ${CMAKE_COMMAND} -DGCC=${CMAKE_C_COMPILER} -DCLANG=${clang_c} -DARM_GCC=${arm_gcc}
-          -DFILES=${c_target_file_list} -DWORK=${c_dir}/objects
+          -DFILES=${c_target_file_list} -DWORK=${c_dir}/objects -DDOCUMENTED=${PROJECT_SOURCE_DIR}/docs/c_target.md
           -P ${CMAKE_CURRENT_SOURCE_DIR}/c_target/toolchains.cmake)
 
 # hofa_add_controller() in-tree: derive at build time, build against it.

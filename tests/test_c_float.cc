@@ -55,7 +55,7 @@ double worst_relative_error(DoubleLaw double_law, FloatLaw float_law, References
     std::array<float, 64> out{};
     float_law(to_float(s).data(), to_float(r).data(), out.data());
     for (int i = 0; i < u.size(); ++i) u_float[i] = out[static_cast<std::size_t>(i)];
-    worst = std::max(worst, (u_float - u).cwiseAbs().maxCoeff() / u.cwiseAbs().maxCoeff());
+    worst = hofa_test::larger(worst, (u_float - u).cwiseAbs().maxCoeff() / u.cwiseAbs().maxCoeff());
   }
   return worst;
 }
@@ -93,8 +93,9 @@ TEST(CTargetFloat, TheFloatLawIsTheDoubleLawToARelative1e4AtRandomPoints) {
 // The seed for 10 s at 1 kHz from rest, the plant integrated in double (four RK4 steps a
 // sample) under the held input: the float law reads the state and its own float references at
 // float t, as on a flight controller; the double loop runs the C++ law. The states stay within
-// 1e-3 of each other at every sample.
-TEST(CTargetFloat, TheSeedFlownByTheFloatLawStaysWithin1e3OfTheDoubleLoop) {
+// 2e-6 of each other at every sample (measured: 8.3e-7, the float law's rounding carried by a
+// stable loop, not grown by it).
+TEST(CTargetFloat, TheSeedFlownByTheFloatLawStaysWithin2e6OfTheDoubleLoop) {
   namespace pq = planar_quadrotor;
   const pq::Parameters p = pq::default_parameters();
   const auto p_float = to_float(p), gains_float = to_float(pq::default_gains());
@@ -118,10 +119,10 @@ TEST(CTargetFloat, TheSeedFlownByTheFloatLawStaysWithin1e3OfTheDoubleLoop) {
                                      PLANAR_QUADROTOR_FLOAT_DEFAULT_GUARD_MARGIN, u);
     s_double = hold(s_double, u_double);
     s_float = hold(s_float, pq::Input(u[0], u[1]));
-    worst = std::max(worst, (s_float - s_double).cwiseAbs().maxCoeff());
-    travelled = std::max(travelled, s_double.cwiseAbs().maxCoeff());
+    worst = hofa_test::larger(worst, (s_float - s_double).cwiseAbs().maxCoeff());
+    travelled = hofa_test::larger(travelled, s_double.cwiseAbs().maxCoeff());
   }
-  EXPECT_LE(worst, 1e-3);
+  EXPECT_LE(worst, 2e-6);
   EXPECT_GE(travelled, 0.9);  // it flew: x follows sin t
   std::printf("seed 10 s at 1 kHz: the float loop's largest state deviation from the double loop %.1e\n", worst);
 }
@@ -169,7 +170,7 @@ TEST(CTargetFloat, TheFloatControlStepWithLimitsIsTheDoubleOne) {
     planar_quadrotor_rotors_saturated_law(state, reference, planar_quadrotor_rotors_default_parameters,
                                           planar_quadrotor_rotors_default_gains, uz1_lower, uz1_upper, 1e-2, law);
     const double size = std::max(std::abs(law[0]), std::abs(law[1]));
-    for (int i = 0; i < 2; ++i) worst = std::max(worst, std::abs(input_float[i] - input[i]) / size);
+    for (int i = 0; i < 2; ++i) worst = hofa_test::larger(worst, std::abs(input_float[i] - input[i]) / size);
   }
   EXPECT_LE(worst, 1e-4);
   EXPECT_GE(agreeing + guarded, 990);

@@ -1,11 +1,37 @@
-# cmake -DGCC=.. -DCLANG=.. -DARM_GCC=.. -DFILES=a.c|b.c -DWORK=dir -P toolchains.cmake
+# cmake -DGCC=.. -DCLANG=.. -DARM_GCC=.. -DFILES=a.c|b.c -DWORK=dir -DDOCUMENTED=c_target.md -P toolchains.cmake
 #
 # Compiles each C file of the C target with gcc and clang (-std=c99 -Wall -Wextra -Wpedantic
 # -Werror -Wdouble-promotion -O2) and for a Cortex-M4F (arm-none-eabi-gcc -mcpu=cortex-m4
 # -mfpu=fpv4-sp-d16 -mfloat-abi=hard -O2); prints each object's .text size there and its calls
 # into double precision (soft-float helpers, double libm: call sites by their relocations),
-# which a float law (file name ending in _float) must not have.
+# which a float law (file name ending in _float) must not have; and each size and count that
+# DOCUMENTED's table quotes ("| model, float | 4524 B | 0 |") within 10% of the one measured.
 string(REPLACE "|" ";" files "${FILES}")
+file(STRINGS "${DOCUMENTED}" rows REGEX "^\\| [a-z0-9_]+, (float|double) \\| [0-9]+ B \\| [0-9]+")
+if(NOT rows)
+  message(FATAL_ERROR "${DOCUMENTED}: no row of the size table found")
+endif()
+foreach(row ${rows})
+  string(REGEX MATCH "^\\| ([a-z0-9_]+), (float|double) \\| ([0-9]+) B \\| ([0-9]+)" _ "${row}")
+  set(object "${CMAKE_MATCH_1}")
+  if(CMAKE_MATCH_2 STREQUAL "float")
+    set(object "${object}_float")
+  endif()
+  set(documented_${object} "${CMAKE_MATCH_3};${CMAKE_MATCH_4}")
+  list(APPEND documented "${object}")
+endforeach()
+
+# Whether `measured` is within 10% of `quoted` (both integers; 0 only as 0).
+function(expect_near what measured quoted)
+  math(EXPR difference "${measured} - ${quoted}")
+  if(difference LESS 0)
+    math(EXPR difference "-${difference}")
+  endif()
+  math(EXPR allowed "${quoted} / 10")
+  if(difference GREATER allowed)
+    message(FATAL_ERROR "${what}: measured ${measured}, ${DOCUMENTED} quotes ${quoted} (more than 10% apart)")
+  endif()
+endfunction()
 foreach(tool GCC CLANG ARM_GCC)
   if(NOT ${tool} OR NOT EXISTS "${${tool}}")
     message(FATAL_ERROR "${tool} not found: scripts/setup.sh installs clang and gcc-arm-none-eabi")
@@ -57,4 +83,14 @@ foreach(file ${files})
   if(name MATCHES "_float$" AND count GREATER 0)
     message(FATAL_ERROR "${name}: a float law calls into double precision: ${doubles}")
   endif()
+  if(DEFINED documented_${name})
+    list(GET documented_${name} 0 quoted_text)
+    list(GET documented_${name} 1 quoted_calls)
+    expect_near("${name}'s .text" "${text}" "${quoted_text}")
+    expect_near("${name}'s double-precision calls" "${count}" "${quoted_calls}")
+    list(REMOVE_ITEM documented "${name}")
+  endif()
 endforeach()
+if(documented)
+  message(FATAL_ERROR "${DOCUMENTED} quotes sizes of ${documented}, which were not compiled")
+endif()

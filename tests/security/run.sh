@@ -8,7 +8,9 @@
 # Every check runs as the caller and, when the caller is root (as in CI), also as an
 # unprivileged system user created for the run: root passes permission checks that an attacker's
 # victim would meet, so both sides are exercised. Parts that need root (planting files owned by
-# someone else, mounting a tiny file system) are skipped, with a note, when not run as root.
+# someone else, mounting a tiny file system) need root: run otherwise, the suite fails after the
+# rest has run, unless HOFA_SECURITY_UNPRIVILEGED=1 accepts the unprivileged half (a missing part
+# must fail the suite, not shrink it).
 # The binary and the seed spec are copied into a fresh world-readable directory first, since the
 # source and build trees may not be readable by the unprivileged user.
 #
@@ -204,7 +206,17 @@ all_hold() {
   done
 }
 
-skipped() { echo "# skipped (needs root): $*"; }
+# A part that needs root: skipped and counted when not run as root; run as root, a part that only
+# root's role takes (an unprivileged user cannot plant another's file or make a device node).
+SKIPPED=0
+skipped() {
+  if ((IS_ROOT)); then
+    echo "# root's part only: $*"
+  else
+    echo "# skipped (needs root): $*"
+    SKIPPED=$((SKIPPED + 1))
+  fi
+}
 
 last_stderr() {
   echo "command: $LAST"
@@ -876,7 +888,7 @@ check_unbounded() {
 # ---------------------------------------------------------------------------------------------
 
 if ((!IS_ROOT)); then
-  echo "# not run as root: the checks run as $(id -un) only; the root-only parts are skipped"
+  echo "# not run as root: the checks run as $(id -un) only; the root-only parts are skipped, which fails the suite unless HOFA_SECURITY_UNPRIVILEGED=1"
 else
   echo "# running every check as root and as the unprivileged user $SEC_USER (uid ${UID_OF[user]})"
 fi
@@ -888,7 +900,8 @@ for role in "${ROLES[@]}"; do
     check_damaged "$role"
     check_gnuplot "$role"
   else
-    echo "# $role: no cache entry was prepared; the checks of the law cache are left out"
+    echo "FAIL: $role: no cache entry was prepared, so the checks of the law cache could not run"
+    FAILED=$((FAILED + 1))
   fi
   check_full_disk "$role"
   check_special_files "$role"
@@ -899,6 +912,9 @@ for role in "${ROLES[@]}"; do
 done
 
 awk -v start="$STARTED" -v end="$(date +%s.%N)" 'BEGIN { printf "# wall time: %.1f s\n", end - start }'
-((IS_ROOT)) || echo "# not run as root: the root-only parts were skipped"
-echo "$PASSED passed, $FAILED failed"
+echo "$PASSED passed, $FAILED failed, $SKIPPED skipped"
+if ((SKIPPED > 0)) && [[ ${HOFA_SECURITY_UNPRIVILEGED:-} != 1 ]]; then
+  echo "FAIL: $SKIPPED parts need root: run the suite as root (as CI does), or set HOFA_SECURITY_UNPRIVILEGED=1 to accept the unprivileged half"
+  exit 1
+fi
 ((FAILED == 0))
