@@ -12,6 +12,7 @@
 #include <hofa/simulation.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <gtest/gtest-spi.h>
@@ -116,6 +117,38 @@ TEST(DormandPrince, MeetsItsToleranceOnTheHarmonicOscillator) {
     compare.expect_at_most(100 * tolerance, "max_error_rtol_" + hofa_test::figure(tolerance));
     EXPECT_LT(std::abs(y[0] - std::cos(10.0)), 100 * tolerance);
   }
+}
+
+// The step control's exponent is the method's: where the error estimate is exactly C h^5 at a
+// constant scale (y' = 5 t^4, the embedded 4th-order pair exact to degree 3; an absolute tolerance
+// alone), h_next = 0.9 h (C h^5 / tol)^(-1/5) is the same step whatever h was, so once the growth
+// (at most 5x a step) stops, every step is that one until the last, cut to end at t1. Another
+// exponent (1/4, 1/6) settles only geometrically, its steps differing by percents.
+TEST(DormandPrince, ItsStepSettlesInOneStepWhereTheErrorIsFifthOrder) {
+  const hofa::Rhs quartic = [](double t, const Eigen::VectorXd&, Eigen::VectorXd& dy) {
+    dy.resize(1);
+    dy[0] = 5 * t * t * t * t;
+  };
+  std::vector<double> times;
+  hofa::DormandPrince integrator({0, 1e-10});
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(1);
+  integrator.integrate(quartic, 0, 1, y, {}, {}, [&](double t, const Eigen::VectorXd&, const Eigen::VectorXd&) {
+    times.push_back(t);
+  });
+  std::vector<double> steps;
+  for (std::size_t i = 1; i + 1 < times.size(); ++i) steps.push_back(times[i] - times[i - 1]);  // the last cut
+  std::size_t settled = 1;
+  while (settled < steps.size() && std::abs(steps[settled] / (5 * steps[settled - 1]) - 1) < 1e-12) ++settled;  // growth
+  ASSERT_GE(steps.size(), settled + 8) << "too few steps after the growth to see the control settle";
+  double spread = 0;
+  for (std::size_t i = settled + 1; i < steps.size(); ++i) {
+    spread = hofa_test::larger(spread, std::abs(steps[i] / steps[settled] - 1));
+  }
+  EXPECT_LE(spread, 1e-6) << steps.size() - settled << " steps after the growth, from h = " << steps[settled];
+  EXPECT_EQ(integrator.statistics().rejected, 0);
+  EXPECT_NEAR(y[0], 1.0, 1e-9);
+  std::printf("y' = 5 t^4 at tolerance 1e-10: %zu settled steps of %.6g, spread %.1e\n", steps.size() - settled,
+              steps[settled], spread);
 }
 
 TEST(DormandPrince, FailsWithTheTimeOfABlowUpInsteadOfHanging) {
