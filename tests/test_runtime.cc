@@ -90,6 +90,25 @@ TEST(TestNet, ANaNFailsEveryCheckItEntersAndABoundHoldsBothWays) {
       "bounds [0.05, 1]");
 }
 
+// The run's metrics on seven samples written by hand (t = 0..6 s, so the steady state is t >= 3:
+// the last four), errors e = y - r of 1, -2, 2, 3, -4, 0, 1 and the linear loop 1 off at t = 3:
+// rms = sqrt(35 / 7), steady rms = sqrt(26 / 4), the largest |e| 4, the deviation 1.
+TEST(OutputMetrics, AreTheFormulasOnASmallRunComputedByHand) {
+  hofa::Trajectory run;
+  run.time = {0, 1, 2, 3, 4, 5, 6};
+  run.reference = Eigen::MatrixXd::Constant(7, 1, 10);
+  run.output.resize(7, 1);
+  run.output << 11, 8, 12, 13, 6, 10, 11;
+  run.linear_output = run.output;
+  run.linear_output(3, 0) = 12;
+  const auto metrics = hofa::output_metrics(run);
+  ASSERT_EQ(metrics.size(), 1u);
+  EXPECT_DOUBLE_EQ(metrics[0].rms_error, std::sqrt(35.0 / 7));
+  EXPECT_DOUBLE_EQ(metrics[0].steady_rms_error, std::sqrt(26.0 / 4));
+  EXPECT_EQ(metrics[0].max_error, 4);
+  EXPECT_EQ(metrics[0].max_deviation_from_linear, 1);
+}
+
 TEST(Rk4, ErrorFallsSixteenfoldWhenTheStepHalves) {
   const double ratio = rk4_error(0.1) / rk4_error(0.05);
   EXPECT_GT(ratio, 15.0);
