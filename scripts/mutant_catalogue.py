@@ -83,7 +83,7 @@ CATALOGUE = [
     # derive/cli: the law cache's key and the conditions
     dict(id="cache_key_arguments", mistake="the compiler's arguments left out of the law cache's key",
          original="for (const std::string& argument : arguments) sources += argument + '\\0';",
-         mutated="for (const std::string& argument : arguments) sources += std::string() + '\\0';"),
+         mutated="for (const std::string& argument : arguments) sources += argument.empty() ? '\\0' : '\\0';"),
     dict(id="cache_key_compiler_bytes", mistake="the compiler's bytes left out of its identity",
          original="identity += program + '\\0' + sha256_hex(bytes) + '\\0';",
          mutated="identity += program + '\\0';"),

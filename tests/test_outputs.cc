@@ -208,6 +208,40 @@ TEST_F(Outputs, TheLawCacheKnowsItsCompiler) {
   EXPECT_EQ(hofa(run).err.rfind("hofa: law from cache ", 0), 0u);
 }
 
+// Each field of the law cache's key changed alone changes the key: an argument, a file's name,
+// a file's bytes, the compiler's words ($CXX).
+TEST(LawCacheKey, EachFieldChangedAloneChangesTheKey) {
+  const hofa::GeneratedFile code{"law.c", "int law;\n"}, renamed{"other.c", code.content}, edited{"law.c", "int law ;\n"};
+  const std::vector<std::string> arguments = {"-O2", "-c"};
+  ::setenv("CXX", "c++", 1);
+  const std::string key = hofa::law_cache_key({&code}, arguments);
+  EXPECT_EQ(hofa::law_cache_key({&code}, arguments), key);
+  EXPECT_NE(hofa::law_cache_key({&code}, {"-O3", "-c"}), key);
+  EXPECT_NE(hofa::law_cache_key({&renamed}, arguments), key);
+  EXPECT_NE(hofa::law_cache_key({&edited}, arguments), key);
+  ::setenv("CXX", "c++ -ffast-math", 1);
+  EXPECT_NE(hofa::law_cache_key({&code}, arguments), key);
+  ::unsetenv("CXX");
+}
+
+// The compiler's bytes are its identity too: a compiler replaced at the same path (an upgrade)
+// never gets the objects of the one before. Here a wrapper of c++ gains a comment.
+TEST_F(Outputs, TheLawCacheKnowsItsCompilersBytes) {
+  const fs::path wrapper = dir / "cxx";
+  write_file(wrapper, "#!/bin/sh\nexec c++ \"$@\"\n");
+  fs::permissions(wrapper, fs::perms::owner_all);
+  const std::string run = "sim " + kSeed + " --duration 0.01";
+  const std::string cxx = "CXX='" + wrapper.string() + "'";
+  ASSERT_EQ(hofa(run, cxx).status, 0);
+  const hofa_test::Run cached = hofa(run, cxx);
+  EXPECT_EQ(cached.err.rfind("hofa: law from cache ", 0), 0u) << cached.err;
+  write_file(wrapper, "#!/bin/sh\n# upgraded\nexec c++ \"$@\"\n");
+  fs::permissions(wrapper, fs::perms::owner_all);
+  const hofa_test::Run upgraded = hofa(run, cxx);
+  ASSERT_EQ(upgraded.status, 0) << upgraded.err;
+  EXPECT_NE(upgraded.err.find("hofa: compiled law "), std::string::npos) << upgraded.err;
+}
+
 // An object that verifies but was built for another machine (its ELF class changed, its hash
 // recorded anew, as a cross compiler's would be) is rebuilt, never loaded or fatal.
 TEST_F(Outputs, AnObjectForAnotherMachineIsRebuilt) {

@@ -355,6 +355,13 @@ EmitOptions law_options(LawForm form) {
   return options;
 }
 
+std::string law_cache_key(const std::vector<const GeneratedFile*>& files, const std::vector<std::string>& arguments) {
+  std::string sources = compiler_identity(compiler());
+  for (const std::string& argument : arguments) sources += argument + '\0';
+  for (const GeneratedFile* file : files) sources += file->name + '\n' + file->content + '\0';
+  return sha256_hex(sources).substr(0, 32);
+}
+
 namespace {
 
 // The generated file `name` of the pipeline, which must have been derived with law_options().
@@ -364,15 +371,6 @@ const GeneratedFile& emitted(const Pipeline& pipeline, const std::string& name) 
   throw std::logic_error("compile_law: no " + name + ": the pipeline was not derived with law_options()");
 }
 
-// The key of what is compiled from `files` by `arguments`: the compiler (compiler_identity), the
-// arguments, the files' names and bytes (which carry the tool version and change with the
-// generator).
-std::string key_of(const std::vector<const GeneratedFile*>& files, const std::vector<std::string>& arguments) {
-  std::string sources = compiler_identity(compiler());
-  for (const std::string& argument : arguments) sources += argument + '\0';
-  for (const GeneratedFile* file : files) sources += file->name + '\n' + file->content + '\0';
-  return sha256_hex(sources).substr(0, 32);
-}
 
 // The law of the cache entry `name` under the cache: verified and loaded from there, or first
 // built by `build(root, entry)`, which publishes it there.
@@ -418,7 +416,7 @@ CompiledLaw compile_fused_law(const Pipeline& pipeline) {
   std::vector<std::string> arguments = {"-std=c++17", "-O3", "-ffp-contract=off", "-fno-math-errno", "-shared", "-fPIC",
                                         "-isystem", HOFA_EIGEN_INCLUDE, "-o", std::string("@/") + kObject, "@/plugin.cc"};
   if (!processor.content.empty()) arguments.insert(arguments.begin() + 2, "-march=native");
-  return cached_law(model + "-" + key_of({&header, &abi, &plugin, &processor}, arguments),
+  return cached_law(model + "-" + law_cache_key({&header, &abi, &plugin, &processor}, arguments),
                     [&](const std::string& root, const std::string& entry) {
                       bool reused = false;
                       (void)cached_object(root, entry, {header, abi, plugin}, arguments, kObject, &reused);
@@ -446,11 +444,11 @@ CompiledLaw compile_law(const Pipeline& pipeline, LawForm form) {
                                     std::string("@/") + object, "@/" + source};
   };
   const std::vector<std::string> link = {"-shared", "-o", std::string("@/") + kObject, "@/code.o", "@/references.o", "-lm"};
-  const std::string code_key = key_of({&header, &code, &abi, &plugin}, compile("code.o", "plugin.c"));
-  const std::string references_key = key_of({&header, &references}, compile("references.o", references.name));
+  const std::string code_key = law_cache_key({&header, &code, &abi, &plugin}, compile("code.o", "plugin.c"));
+  const std::string references_key = law_cache_key({&header, &references}, compile("references.o", references.name));
   bool code_from_cache = false, references_reused = false;
   CompiledLaw law = cached_law(
-      model + "-" + sha256_hex(code_key + references_key + key_of({}, link)).substr(0, 32),
+      model + "-" + sha256_hex(code_key + references_key + law_cache_key({}, link)).substr(0, 32),
       [&](const std::string& root, const std::string& entry) {
         const std::string objects = private_directory(root + "/objects");
         // The references' unit in a thread beside the code's (each a compiler process).

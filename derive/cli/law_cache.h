@@ -50,6 +50,13 @@ struct CompiledLaw {
 // The pipeline must have been derived with law_options(form).
 [[nodiscard]] CompiledLaw compile_law(const Pipeline& pipeline, LawForm form = LawForm::c);
 
+// The key of what is compiled from `files` by `arguments` with $CXX: the compiler's identity (its
+// words, its program's path and bytes, what it answers to --version and -dumpmachine, asked once
+// a process), the arguments, the files' names and bytes (which carry the tool version and change
+// with the generator); each changed alone changes the key.
+[[nodiscard]] std::string law_cache_key(const std::vector<const GeneratedFile*>& files,
+                                        const std::vector<std::string>& arguments);
+
 // The instruction-set lines of a /proc/cpuinfo text that key a law built with -march=native:
 // x86's "flags", aarch64's "Features", each distinct line once; "" if it has none.
 [[nodiscard]] std::string processor_flags(const std::string& cpuinfo);
