@@ -38,7 +38,7 @@ CATALOGUE = [
          mutated="if (bound && e.saturated_samples != nullptr && lane(active, l) && i > 0) ++e.saturated_samples[i];"),
     dict(id="uz1_range_test", mistake="u_z1 judged outside its range only below it",
          original="if (!(v[j] >= lower[j] && v[j] <= upper[j])) return true;",
-         mutated="if (!(v[j] >= lower[j])) return true;"),
+         mutated="if (!(v[j] >= lower[j] && (v[j] <= upper[j] || upper[j] == upper[j]))) return true;"),
     dict(id="noise_sigma", mistake="the noise on what the law reads not scaled by its sigma",
          original="for (int l = 0; l < L; ++l) lane(error, l) *= effects[l].noise_sigma[i];",
          mutated="for (int l = 0; l < L; ++l) lane(error, l) *= 1.0;"),
