@@ -79,6 +79,44 @@ TEST_F(Sim, PrintsTheMetricsTableAndWritesCsvAndJsonByContract) {
   EXPECT_EQ(json.find("null"), std::string::npos);
 }
 
+// A delay is a whole number of samples, rounded (0.29 s at 100 Hz is 28.999999999999996
+// periods in double, 29 samples): the input of t_0 is applied at t_0 .. t_29, and the law's
+// second input first at t_30.
+TEST_F(Sim, ADelayIsRoundedToWholeSamples) {
+  const auto run = sim("'" + seed().string() + "' --rate 100 --delay 0.29 --duration 0.5 --csv out.csv");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto csv = lines(slurp(dir / "out.csv"));
+  ASSERT_EQ(csv.size(), 52u);
+  const auto inputs = [&](std::size_t row) {  // the u1 and u2 columns, as written
+    std::istringstream fields(csv[row]);
+    std::string field, u;
+    for (int column = 0; std::getline(fields, field, ','); ++column) {
+      if (column == 7 || column == 8) u += field + ",";
+    }
+    return u;
+  };
+  std::size_t held = 1;
+  while (held + 1 < csv.size() && inputs(held + 1) == inputs(1)) ++held;
+  EXPECT_EQ(held, 30u) << "rows 1.." << held << " hold the first input " << inputs(1);
+}
+
+// --noise NAME=SIGMA reaches that entry alone: with the same seed, noise on theta is a run of its
+// own, neither the noiseless one nor the one with the same sigma on every entry.
+TEST_F(Sim, NoiseByNameReachesThatEntryAlone) {
+  int runs = 0;
+  const auto csv_of = [&](const std::string& noise) {
+    const std::string name = "run" + std::to_string(++runs) + ".csv";
+    const auto run = sim("'" + seed().string() + "' --duration 0.5 --seed 7 --csv " + name + noise);
+    EXPECT_EQ(run.status, 0) << run.err;
+    return slurp(dir / name);
+  };
+  const std::string theta = csv_of(" --noise theta=1e-3"), every = csv_of(" --noise 1e-3"), none = csv_of("");
+  EXPECT_NE(theta, every);
+  EXPECT_NE(theta, none);
+  EXPECT_NE(every, none);
+  EXPECT_EQ(csv_of(" --noise theta=1e-3"), theta);  // the same seed, the same run
+}
+
 TEST_F(Sim, SecondRunUsesTheCachedLawWithoutRecompiling) {
   const auto first = sim("'" + seed().string() + "' --duration 0.1");
   ASSERT_EQ(first.status, 0) << first.err;
