@@ -21,6 +21,8 @@ CASES = {
     "observer": (SEED, ["--observer", "--noise", "1e-4"], dict(observer=True, noise=1e-4)),
     "differences": (SEED, ["--measure", "coordinates", "--duration", "4"], dict(measure="coordinates", duration=4)),
     "continuous": (SEED, ["--continuous"], dict(continuous=True)),
+    # a margin above u1 (about g): every sample clips det L (4002 guard activations in 2 s)
+    "guard_margin": (SEED, ["--guard-margin", "10", "--duration", "2"], dict(guard_margin=10, duration=2)),
     "largest_seed": (SEED, ["--noise", "1e-3", "--seed", "18446744073709551615", "--duration", "2"],
                      dict(noise=1e-3, seed=2 ** 64 - 1, duration=2)),
     "diverged": (MODELS / "planar_quadrotor_aggressive.yaml", ["--rate", "10"], dict(rate=10)),

@@ -38,6 +38,15 @@ def test_the_observer_and_a_tolerance_are_the_clis(tmp_path):
     assert hofa.sweep(SEED, **keywords) == expected
 
 
+def test_the_start_is_the_clis(tmp_path):
+    """A start apart from the noise (its sigma defaults to the noise's) reaches the trials."""
+    keywords = dict(trials=3, noise=1e-4, start=0.05, duration=1, seed=2)
+    expected = cli_json("sweep", SEED, "--trials", "3", "--noise", "1e-4", "--start", "0.05", "--duration", "1",
+                        "--seed", "2", tmp_path=tmp_path)
+    assert hofa.sweep(SEED, **keywords) == expected
+    assert hofa.sweep(SEED, **dict(keywords, start=None)) != expected
+
+
 @pytest.mark.parametrize("keywords, message", [
     (dict(trials=0), "trials must be a whole number from 1 to 1000000000, got 0"),
     (dict(trials=10.0), "trials must be a whole number from 1 to 1000000000, got 10.0"),
