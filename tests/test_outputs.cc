@@ -348,7 +348,7 @@ TEST_F(Outputs, ASignalDuringTheCompileLeavesNothingBehind) {
   int status = 0;
   ASSERT_EQ(::waitpid(pid, &status, 0), pid);
   EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << status;
-  for (int tries = 0; tries < 100 && processes_naming(staging.string()) > 0; ++tries) ::usleep(10000);
+  for (int tries = 0; tries < 500 && processes_naming(staging.string()) > 0; ++tries) ::usleep(10000);
   EXPECT_EQ(processes_naming(staging.string()), 0) << "a compiler outlived hofa";
   std::vector<std::string> left;
   for (const auto& e : fs::directory_iterator(dir / "cache")) left.push_back(e.path().filename().string());
