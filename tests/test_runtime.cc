@@ -107,6 +107,9 @@ TEST(OutputMetrics, AreTheFormulasOnASmallRunComputedByHand) {
   EXPECT_DOUBLE_EQ(metrics[0].steady_rms_error, std::sqrt(26.0 / 4));
   EXPECT_EQ(metrics[0].max_error, 4);
   EXPECT_EQ(metrics[0].max_deviation_from_linear, 1);
+  run.linear_output(1, 0) = NAN;  // a NaN is not dropped from the maximum it enters
+  EXPECT_TRUE(std::isnan(hofa::output_metrics(run)[0].max_deviation_from_linear));
+  EXPECT_EQ(hofa::output_metrics(run)[0].max_error, 4);
 }
 
 TEST(Rk4, ErrorFallsSixteenfoldWhenTheStepHalves) {

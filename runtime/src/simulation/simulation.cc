@@ -1,5 +1,6 @@
 #include "hofa/simulation/simulation.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -12,6 +13,10 @@
 
 namespace hofa {
 namespace {
+
+// The larger of a running maximum and x, NaN once either is (std::max would drop a NaN x, and a
+// metric would hide the NaN it was taken over).
+double larger(double largest, double x) { return std::isnan(largest) || std::isnan(x) ? NAN : std::max(largest, x); }
 
 std::string divergence_message(const Law& law, double t, const Eigen::VectorXd& state) {
   std::ostringstream message;
@@ -471,9 +476,9 @@ std::vector<OutputMetrics> output_metrics(const Trajectory& trajectory) {
       const double e = trajectory.output(i, o) - trajectory.reference(i, o);
       sum += e * e;
       if (trajectory.time[i] >= half) steady_sum += e * e, ++steady_count;
-      m.max_error = std::max(m.max_error, std::abs(e));
+      m.max_error = larger(m.max_error, std::abs(e));
       m.max_deviation_from_linear =
-          std::max(m.max_deviation_from_linear, std::abs(trajectory.output(i, o) - trajectory.linear_output(i, o)));
+          larger(m.max_deviation_from_linear, std::abs(trajectory.output(i, o) - trajectory.linear_output(i, o)));
     }
     m.rms_error = std::sqrt(sum / static_cast<double>(trajectory.time.size()));
     m.steady_rms_error = steady_count ? std::sqrt(steady_sum / static_cast<double>(steady_count)) : 0;
