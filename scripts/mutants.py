@@ -80,7 +80,7 @@ def failed_tests(clone, log):
     """The ctest names that fail, the freshness test left out."""
     listing = clone / "build/mutant-ctest.log"
     run(["ctest", "--test-dir", "build", "-E", "^" + re.escape(FRESHNESS) + "$", "-j", str(os.cpu_count() or 2),
-         "--output-log", listing], clone, log, check=False)
+         "--timeout", "300", "--output-log", listing], clone, log, check=False)  # a mutant may make a test hang
     text = listing.read_text() if listing.exists() else ""
     block = text.split("The following tests FAILED:")[-1] if "The following tests FAILED:" in text else ""
     return re.findall(r"^\s*\d+ - (\S+)", block, re.M)
