@@ -72,7 +72,7 @@ CATALOGUE = [
     # runtime: the divergence report
     dict(id="divisor_scale", mistake="the divisor nearest zero judged by absolute value",
          original="const Eigen::ArrayXd scale = start.cwiseAbs().array().max(margin);",
-         mutated="const Eigen::ArrayXd scale = Eigen::ArrayXd::Ones(start.size());"),
+         mutated="const Eigen::ArrayXd scale = Eigen::ArrayXd::Constant(start.size(), margin);"),
     # runtime: the guard of Remark 3
     dict(id="guard_sign", mistake="a clipped divisor loses its sign",
          original="  return value < 0.0 ? -margin : margin;\n}\n\n// No NaN",
