@@ -192,6 +192,20 @@ TEST_F(Outputs, ATemporaryIsPrivateWhileItIsWritten) {
   EXPECT_EQ(fs::file_size(target), std::size_t{64} << 20);
 }
 
+// A new file gets the mode the umask gives (0666 & ~umask), as any program's output does: 0644
+// under 022, 0640 under 027; only its temporary was private.
+TEST_F(Outputs, ANewFileGetsTheUmasksMode) {
+  for (const auto& [mask, mode] : {std::pair{mode_t{022}, 0644u}, std::pair{mode_t{027}, 0640u}}) {
+    const fs::path target = dir / ("new-" + std::to_string(mode) + ".csv");
+    const mode_t previous = ::umask(mask);
+    hofa::write_output(target.string(), "t,x\n0,0\n");
+    ::umask(previous);
+    struct stat s {};
+    ASSERT_EQ(::stat(target.c_str(), &s), 0);
+    EXPECT_EQ(s.st_mode & 07777, mode) << "umask " << mask;
+  }
+}
+
 // The cache's key holds the compiler: a law built with CXX="c++ -ffast-math" is never served to
 // a plain run, whose figures are those of a fresh cache.
 TEST_F(Outputs, TheLawCacheKnowsItsCompiler) {
