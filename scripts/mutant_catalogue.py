@@ -79,7 +79,7 @@ CATALOGUE = [
          mutated="  return margin;\n}\n\n// No NaN"),
     dict(id="guard_count", mistake="a clip not counted as a guard activation",
          original="  if (activations != nullptr) ++*activations;\n  return value < 0.0",
-         mutated="  return value < 0.0"),
+         mutated="  if (activations != nullptr) *activations += 0;\n  return value < 0.0"),
     # derive/cli: the law cache's key and the conditions
     dict(id="cache_key_arguments", mistake="the compiler's arguments left out of the law cache's key",
          original="for (const std::string& argument : arguments) sources += argument + '\\0';",
