@@ -9,6 +9,7 @@
 #include <hofa/error.h>
 #include <hofa/guard.h>
 #include <hofa/linear_closed_loop.h>
+#include <hofa/sampled_loop.h>
 #include <hofa/simulation.h>
 
 #include <cmath>
@@ -110,6 +111,19 @@ TEST(OutputMetrics, AreTheFormulasOnASmallRunComputedByHand) {
   run.linear_output(1, 0) = NAN;  // a NaN is not dropped from the maximum it enters
   EXPECT_TRUE(std::isnan(hofa::output_metrics(run)[0].max_deviation_from_linear));
   EXPECT_EQ(hofa::output_metrics(run)[0].max_error, 4);
+}
+
+// The range test of u_z1 (the saturated law holds u_z1 where it is outside its range): outside
+// on either side, and for NaN; inside at the bounds themselves.
+TEST(Uz1Range, OutsideIsEitherSideOfTheRangeAndNaN) {
+  const double lower[2] = {0, -1}, upper[2] = {15.68, 1};
+  EXPECT_FALSE(hofa::detail::outside(Eigen::Vector2d(1, 0), lower, upper));
+  EXPECT_FALSE(hofa::detail::outside(Eigen::Vector2d(0, -1), lower, upper));
+  EXPECT_FALSE(hofa::detail::outside(Eigen::Vector2d(15.68, 1), lower, upper));
+  EXPECT_TRUE(hofa::detail::outside(Eigen::Vector2d(-1e-9, 0), lower, upper));
+  EXPECT_TRUE(hofa::detail::outside(Eigen::Vector2d(15.69, 0), lower, upper));
+  EXPECT_TRUE(hofa::detail::outside(Eigen::Vector2d(1, 1.5), lower, upper));
+  EXPECT_TRUE(hofa::detail::outside(Eigen::Vector2d(1, NAN), lower, upper));
 }
 
 TEST(Rk4, ErrorFallsSixteenfoldWhenTheStepHalves) {
