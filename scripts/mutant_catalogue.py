@@ -121,7 +121,7 @@ CATALOGUE = [
          mutated='solve(block, gain, rhs, "zeta_G22", "uz2_", "det_zeta_G22", false)'),
     dict(id="emit_finite_check", mistake="a law's results emitted without the finite check",
          original='  if (guarded) body << "  detail::finite_or_zero(result, guard_activations);\\n";',
-         mutated='  if (false) body << "  detail::finite_or_zero(result, guard_activations);\\n";'),
+         mutated='  if (guarded && false) body << "  detail::finite_or_zero(result, guard_activations);\\n";'),
     dict(id="emit_observer_half", mistake="the observer's prediction with a full step where it takes half",
          original='body << "  const " << real() << " half = " << dialect_.literal(0.5) << " * h;\\n"',
          mutated='body << "  const " << real() << " half = " << dialect_.literal(1.0) << " * h;\\n"'),
