@@ -62,7 +62,7 @@ void CppHeaderWriter::result(std::ostream& body, const LawFunction& f, const std
 }
 
 // An inline noexcept function; a lane form is name_lanes over LaneState (and, for the plant,
-// LaneParameters).
+// LaneInput and LaneParameters).
 void CppHeaderWriter::function(const LawFunction& f, int operations, const std::string& doc, std::string body) const {
   const std::string& name = f.name;
   if (dialect_.lanes) {
@@ -70,7 +70,8 @@ void CppHeaderWriter::function(const LawFunction& f, int operations, const std::
     lanes.name += "_lanes";
     lanes.result = "Lane" + f.result;
     for (LawArgument& a : lanes.arguments) {
-      if (a.type == "State" || (a.type == "Parameters" && name == "plant_parts")) a.type = "Lane" + a.type;
+      const bool plant = name == "plant" || name == "plant_parts";  // a trial's own input and parameters
+      if (a.type == "State" || (plant && (a.type == "Input" || a.type == "Parameters"))) a.type = "Lane" + a.type;
     }
     body = paired_sines(body);
     code_ << "\n// " << name << " lane by lane (detail::Lanes, the trials of sampled_lanes): in each lane the\n"

@@ -10,7 +10,10 @@ namespace hofa::codegen {
 void LaneFamily::lane_functions() {
   LaneFamily lanes = *this;
   lanes.dialect_.lanes = true;
-  if (lane_plant()) PlantFamily(lanes).plant_parts();
+  if (lane_plant()) {
+    PlantFamily(lanes).plant();
+    PlantFamily(lanes).plant_parts();
+  }
   if (lane_law()) LawFamily(lanes).exact_law();
 }
 
@@ -20,7 +23,8 @@ void LaneFamily::lane_functions() {
 void LaneFamily::sampled_run() {
   const int operations = operations_of("exact_law") + operations_of("reference_jets") +
                          detail::sampled_loop_operations(layout(), model_.n() * m()) +
-                         4 * operations_of("plant_parts") + detail::plant_step_operations(model_.n() * m(), model_.r());
+                         3 * operations_of("plant") + operations_of("plant_parts") +
+                         detail::plant_step_operations(model_.n() * m(), model_.r());
   const bool saturable = operations_of("saturated_law") > 0;
   const bool observer = observer_.design != nullptr, rejecting = observer_.rejecting != nullptr;
   code_ << "\nnamespace detail {\n"
@@ -78,6 +82,8 @@ void LaneFamily::sampled_run() {
   }
   code_ << "    u = " << ns_ << "::exact_law(s, r, parameters, gain_values, margin, guard_activations);\n"
         << "  }\n"
+        << "  void plant(const State& s, const Input& u, State& ds) const { ds = " << ns_
+        << "::plant(s, u, plant_parameters); }\n"
         << "  void plant_parts(const State& s, PlantParts& p) const { p = " << ns_
         << "::plant_parts(s, plant_parameters); }\n";
   if (observer) {
@@ -105,7 +111,7 @@ void LaneFamily::sampled_run() {
           "// The sampled closed loop under the exact law (law_abi.h): detail::sampled_loop at this law's\n"
           "// sizes, with the effects (NULL: none). Operations are per sample at one plant step a sample:\n"
           "// the law's, the references', the loop's own (detail::sampled_loop_operations), and the plant\n"
-          "// step's: four evaluations of plant_parts and detail::plant_step_operations.\n",
+          "// step's: three evaluations of the plant, one of plant_parts and detail::plant_step_operations.\n",
           body);
   const std::string lanes_body =
       "  detail::ExactLanes loop{parameters, gains, margin, guard_activations, effects, {}, {}, {}};\n"
@@ -183,6 +189,20 @@ void LaneFamily::lane_system() {
         << "      for (int i = 0; i < kInputs; ++i) u[i].v[l] = input[i];\n"
         << "    }\n"
         << "  }\n"
+        << "  void plant(const State& s, const Input& u, State& ds) const {\n";
+  if (lane_plant()) {
+    code_ << "    ds = " << ns_ << "::plant_lanes(s, u, plant_parameters);\n";
+  } else {
+    code_ << "    for (int l = 0; l < " << lanes << "; ++l) {\n"
+          << "      ExactLoop::State state, derivative;\n"
+          << "      ExactLoop::Input input;\n"
+          << "      for (int i = 0; i < kStateSize; ++i) state[i] = s[i].v[l];\n"
+          << "      for (int i = 0; i < kInputs; ++i) input[i] = u[i].v[l];\n"
+          << "      scalar(l).plant(state, input, derivative);\n"
+          << "      for (int i = 0; i < kStateSize; ++i) ds[i].v[l] = derivative[i];\n"
+          << "    }\n";
+  }
+  code_ << "  }\n"
         << "  void plant_parts(const State& s, PlantParts& p) const {\n";
   if (lane_plant()) {
     code_ << "    p = " << ns_ << "::plant_parts_lanes(s, plant_parameters);\n";

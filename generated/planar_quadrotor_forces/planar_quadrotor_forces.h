@@ -631,10 +631,10 @@ class NormalLanes {
 
 // The arithmetic of sampled_loop() besides the system's calls, as written there. Per sample: the
 // bound test (2 per state entry), v (a product per numerator term, a sum between), the linear
-// step (likewise per row of each step matrix, one more sum). Per plant step: four derivatives
-// from the plant's parts (2 per input per entry), the three stages and the update (2, 2, 2 and
-// 7 per entry), the error (6 per entry and 1) and the step size (a division, two roots and 6
-// more).
+// step (likewise per row of each step matrix, one more sum). Per plant step, besides the three
+// plant evaluations of its inner stages: the derivative at its end from the plant's parts (2 per
+// input per entry), the three stages and the update (2, 2, 2 and 7 per entry), the error (6 per
+// entry and 1) and the step size (a division, two roots and 6 more).
 constexpr int sampled_loop_operations(const GainsLayout& layout, int state_size) {
   int operations = 2 * state_size;
   for (int o = 0; o < layout.outputs; ++o) {
@@ -644,18 +644,8 @@ constexpr int sampled_loop_operations(const GainsLayout& layout, int state_size)
   return operations;
 }
 constexpr int plant_step_operations(int state_size, int inputs) {
-  return (4 * 2 * inputs + 2 + 2 + 2 + 7 + 6) * state_size + 9;
+  return (2 * inputs + 2 + 2 + 2 + 7 + 6) * state_size + 9;
 }
-
-// Whether the system's plant integrates itself (System::advance(u, h, state), true where it did:
-// an external plant) rather than by the loop's RK4 on its parts.
-template <class System, class Input, class State>
-inline auto advanced(System& system, const Input& u, double h, State& state,
-    int) -> decltype(system.advance(u, h, state)) {
-  return system.advance(u, h, state);
-}
-template <class System, class Input, class State>
-inline bool advanced(System&, const Input&, double, State&, long) noexcept { return false; }
 
 // The state from q measured at t_k: q^(j) by the j-th backward difference over h, the samples
 // before t_0 taken as the first (so the derivatives start at zero); `history` keeps the last m
@@ -684,6 +674,34 @@ inline void estimate_by_differences(const Coordinates& q, long k, double h, Stat
   }
 }
 
+// Whether the system's plant integrates itself (System::advance(u, h, state), true where it did:
+// an external plant) rather than by the loop's RK4 on its parts.
+template <class System, class Input, class State>
+inline auto advanced(System& system, const Input& u, double h, State& state,
+    int) -> decltype(system.advance(u, h, state)) {
+  return system.advance(u, h, state);
+}
+template <class System, class Input, class State>
+inline bool advanced(System&, const Input&, double, State&, long) noexcept { return false; }
+
+// ds/dt = plant(s, u) by the system's plant where it has one (System::plant(s, u, ds)): true;
+// else false, and the loop takes ds/dt from the plant's parts.
+template <class System, class State, class Input>
+inline auto planted(System& system, const State& s, const Input& u, State& ds, int)
+    -> decltype(system.plant(s, u, ds), true) {
+  system.plant(s, u, ds);
+  return true;
+}
+template <class System, class State, class Input>
+inline bool planted(System&, const State&, const Input&, State&, long) noexcept { return false; }
+
+// System::retire(lane) where the system counts per lane (lanes), else nothing.
+template <class System>
+inline auto retired(System& system, int l, int) -> decltype(system.retire(l)) {
+  return system.retire(l);
+}
+template <class System>
+inline void retired(System&, int, long) noexcept {}
 // The step's factor from its error: 0.9 error^(-1/4) (two roots, not a power) within [0.2, 5],
 // 0.2 for NaN; for lanes every lane's (the roots computed in each).
 inline double step_factor(double error) noexcept {
@@ -704,14 +722,6 @@ inline Lanes<L> step_factor(const Lanes<L>& error) noexcept {
   return factor;
 }
 
-// System::retire(lane) where the system counts per lane (lanes), else nothing.
-template <class System>
-inline auto retired(System& system, int l, int) -> decltype(system.retire(l)) {
-  return system.retire(l);
-}
-template <class System>
-inline void retired(System&, int, long) noexcept {}
-
 // The sampled closed loop for k = 0..samples: at t_k = k h the system's input at its reference
 // jets and the state it measures (the state, plus the effects' noise), applied to the plant
 // after the effects' delay and within their limits, and held over [t_k, t_k + h) while the plant
@@ -728,10 +738,11 @@ inline void retired(System&, int, long) noexcept {}
 // weights (1/6, 1/3, 1/3, 0, 1/6) over the four stages and the derivative at the step's end, so
 // the error is dt/6 (k4 - k5)), the step controlled to `tolerance` on that estimate (mixed
 // absolute and relative, in every entry) and carried from hold to hold. The plant is affine in u,
-// so each stage evaluates its parts (drift, B) once: k5 is the parts at the step's end under the
-// held u, and the same parts under the next sample's u are the next hold's first stage. At 1 kHz
-// this is one step of four evaluations a hold for the shipped models but the stiff flexible joint
-// (3.5 steps).
+// so the step's end is evaluated as its parts (drift, B): k5 is the parts under the held u, and the
+// same parts under the next sample's u are the next hold's first stage; the inner stages are one
+// evaluation of the plant each (System::plant), or, for a system without one, of its parts. At 1
+// kHz this is one step of four evaluations a hold for the shipped models but the stiff flexible
+// joint (3.5 steps).
 //
 // System: the types State, Input, PlantParts (state x (1 + inputs)), ReferenceJets (outputs x
 // jets), Window (outputs x 4), LinearState, Coordinates and Estimate (state and disturbances),
@@ -742,8 +753,8 @@ inline void retired(System&, int, long) noexcept {}
 //   void input(double t, const State& s, const Real* d, const ReferenceJets& r, Input& u);
 //        the controller, given the estimated disturbances d (NULL: none)
 //   void observe(const Coordinates& q, const Input& u, double h, Estimate& e);   one observer step
-//   void plant_parts(const State& s, PlantParts& p);    ds/dt = p.col(0) + p.rightCols(r) u, eq.
-//   (2)
+//   void plant_parts(const State& s, PlantParts& p);   ds/dt = p.col(0) + p.rightCols(r) u (2)
+//   void plant(const State& s, const Input& u, State& ds);   ds/dt at (s, u) (2), if it has one
 // and, for lanes, void retire(int lane) where a lane diverged (its guard count then stands).
 //
 // With lanes, each lane is a trial of its own: effects[l], records[l] (or the summary's lane l)
@@ -807,22 +818,40 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
     finished[l] = samples + 1;
   }
   const double inverse_tolerance = 1 / (kinds.plant_tolerance > 0 ? kinds.plant_tolerance : 1e-11);
-  // ds/dt at stage time t from the plant's parts at the stage, under the held input, with the
-  // disturbance's accelerations on q^(m) (at most 16 coordinates, as a spec has).
-  const auto derivative = [&](const Real& t, const typename System::PlantParts& p, State& ds) {
+  // The disturbance's accelerations on q^(m) at time t, lane by lane (at most 16 coordinates, as
+  // a spec has): evaluated once per stage time, before the stages, which then add them (zeros
+  // without a disturbance: an addition, not a branch, in the chain of stages, where a branch
+  // would keep the stage's derivative in memory; it turns a -0 acceleration into +0, nothing else).
+  const bool disturbed = kinds.disturbance != nullptr;
+  const auto disturbance_at = [&](const Real& t, State& pushed) {
+    double accelerations[16];
+    for (int l = 0; l < L; ++l) {
+      for (int i = 0; i < coordinates; ++i) accelerations[i] = 0;
+      effects[l].disturbance(effects[l].disturbance_context, lane(t, l), accelerations);
+      for (int i = 0; i < coordinates; ++i) lane(pushed[n - coordinates + i], l) = accelerations[i];
+    }
+  };
+  const auto disturb = [&](const State& pushed, State& ds) {
+    for (int i = 0; i < n; ++i) ds[i] += pushed[i];
+  };
+  // ds/dt from the plant's parts, under the held input; at an inner stage, the plant at the stage
+  // where the system has it (one evaluation), else from its parts.
+  const auto derivative = [&](const typename System::PlantParts& p, State& ds) {
     for (int i = 0; i < n; ++i) {  // scalar loops here and below: the entries were just stored one
       Real value = p(i, 0);        // by one, and a packet load of them would wait for the stores
       for (int j = 0; j < applied.size(); ++j) value += p(i, 1 + j) * applied[j];
       ds[i] = value;
     }
-    if (kinds.disturbance == nullptr) return;
-    double accelerations[16];
-    for (int l = 0; l < L; ++l) {
-      for (int i = 0; i < coordinates; ++i) accelerations[i] = 0;
-      effects[l].disturbance(effects[l].disturbance_context, lane(t, l), accelerations);
-      for (int i = 0; i < coordinates; ++i) lane(ds[n - coordinates + i], l) += accelerations[i];
-    }
   };
+  const auto stage_derivative = [&](const State& s, const State& pushed, State& ds) {
+    if (!planted(system, s, applied, ds, 0)) {
+      system.plant_parts(s, parts);
+      derivative(parts, ds);
+    }
+    disturb(pushed, ds);
+  };
+  State pushed_start = State::Zero(n), pushed_half = pushed_start,
+      pushed_end = pushed_start;  // t, +dt/2, +dt
   // Lane l diverged at sample k: its state row k is written, its counts and linear state stop.
   const auto retire = [&](int l, long k) {
     finished[l] = k;
@@ -960,25 +989,29 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
     // each lane to its own step.
     Real done = 0.0;
     Mask running = active;
-    derivative(t, end_parts, k1);
+    derivative(end_parts, k1);
+    if (disturbed) disturbance_at(Real(t), pushed_start);
+    disturb(pushed_start, k1);
     for (long tries = 0; any(running); ++tries) {
       const Mask last = step >= (h - done) * (1 - 1e-12);
       const Real dt = select(last, h - done, step), at = t + done;
       const Real half = dt / 2, sixth = dt / 6;
+      if (disturbed) {
+        disturbance_at(at + half, pushed_half);
+        disturbance_at(at + dt, pushed_end);
+      }
       for (int i = 0; i < n; ++i) stage[i] = state[i] + half * k1[i];
-      system.plant_parts(stage, parts);
-      derivative(at + half, parts, k2);
+      stage_derivative(stage, pushed_half, k2);
       for (int i = 0; i < n; ++i) stage[i] = state[i] + half * k2[i];
-      system.plant_parts(stage, parts);
-      derivative(at + half, parts, k3);
+      stage_derivative(stage, pushed_half, k3);
       for (int i = 0; i < n; ++i) stage[i] = state[i] + dt * k3[i];
-      system.plant_parts(stage, parts);
-      derivative(at + dt, parts, k4);
+      stage_derivative(stage, pushed_end, k4);
       for (int i = 0; i < n; ++i) {
         next_state[i] = state[i] + sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
       }
       system.plant_parts(next_state, parts);
-      derivative(at + dt, parts, k5);
+      derivative(parts, k5);
+      disturb(pushed_end, k5);
       // The error: the largest |estimate| / (1 + |entry|) over the entries, over the tolerance
       // (mixed absolute and relative); NaN with a NaN entry.
       Real largest = 0.0;
@@ -1751,6 +1784,31 @@ inline Input rejecting_law(const State& state, const ReferenceJets& reference,
   return result;
 }
 
+// plant lane by lane (detail::Lanes, the trials of sampled_lanes): in each lane the
+// numbers of plant.
+// operations: 9 a lane
+inline LaneState plant_lanes(const LaneState& state, const LaneInput& input,
+    const LaneParameters& parameters) noexcept {
+  const auto s_x_d1 = state[3];
+  const auto s_z_d1 = state[4];
+  const auto s_theta_d1 = state[5];
+  const auto s_theta = state[2];
+  const auto u_F = input[0];
+  const auto p_m = parameters[1];
+  const auto p_g = parameters[0];
+  const auto u_tau = input[1];
+  const auto p_I = parameters[2];
+  LaneState result;
+  result[0] = s_x_d1;
+  result[1] = s_z_d1;
+  result[2] = s_theta_d1;
+  const auto sin_cos_s_theta = detail::sin_cos(s_theta);
+  result[3] = sin_cos_s_theta.sine * u_F / p_m;
+  result[4] = -p_g + sin_cos_s_theta.cosine * u_F / p_m;
+  result[5] = u_tau / p_I;
+  return result;
+}
+
 // plant_parts lane by lane (detail::Lanes, the trials of sampled_lanes): in each lane the
 // numbers of plant_parts.
 // operations: 6 a lane
@@ -1901,6 +1959,8 @@ struct ExactLoop {
     u = planar_quadrotor_forces::exact_law(s, r, parameters, gain_values, margin,
         guard_activations);
   }
+  void plant(const State& s, const Input& u,
+      State& ds) const { ds = planar_quadrotor_forces::plant(s, u, plant_parameters); }
   void plant_parts(const State& s,
       PlantParts& p) const { p = planar_quadrotor_forces::plant_parts(s, plant_parameters); }
   void observe(const Coordinates& q, const Input& u, double h, Estimate& e) const {
@@ -1961,6 +2021,9 @@ struct ExactLanes {
       for (int i = 0; i < kInputs; ++i) u[i].v[l] = input[i];
     }
   }
+  void plant(const State& s, const Input& u, State& ds) const {
+    ds = planar_quadrotor_forces::plant_lanes(s, u, plant_parameters);
+  }
   void plant_parts(const State& s, PlantParts& p) const {
     p = planar_quadrotor_forces::plant_parts_lanes(s, plant_parameters);
   }
@@ -1992,8 +2055,8 @@ struct ExactLanes {
 // The sampled closed loop under the exact law (law_abi.h): detail::sampled_loop at this law's
 // sizes, with the effects (NULL: none). Operations are per sample at one plant step a sample:
 // the law's, the references', the loop's own (detail::sampled_loop_operations), and the plant
-// step's: four evaluations of plant_parts and detail::plant_step_operations.
-// operations: 427
+// step's: three evaluations of the plant, one of plant_parts and detail::plant_step_operations.
+// operations: 364
 inline long sampled_run(const State& initial_state, const Parameters& parameters,
     const Gains& gains, double margin, long samples, double h, double limit,
     const hofa_loop_effects* effects, const double* linear_step, double* linear_state,
@@ -2014,7 +2077,7 @@ inline long sampled_run(const State& initial_state, const Parameters& parameters
 // (law_abi.h):
 // detail::sampled_loop over detail::Lanes, each lane with its effects (effects + l, none NULL) and
 // its own step control, into a detail::SampledSummary. Operations are sampled_run's, a lane.
-// operations: 427
+// operations: 364
 inline void sampled_lanes(const double* initial_states, const Parameters& parameters,
     const Gains& gains, double margin, long samples, double h, double limit,
     const hofa_loop_effects* effects, double* steady_squares, int* finite, long* finished,

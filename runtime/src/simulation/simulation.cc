@@ -83,6 +83,10 @@ struct ControllerSystem {
     external->advance(u.data(), h, state.data());
     return true;
   }
+  // ds/dt at (state, u): the law's plant (eq. 2), with the plant's parameters.
+  void plant(const Eigen::VectorXd& state, const Eigen::VectorXd& u, Eigen::VectorXd& ds) {
+    c.plant(state.data(), u.data(), plant_parameters, ds.data());
+  }
   // From the law's plant_parts, or (a law made by hand without them) from its plant, which is
   // affine in u: at u = 0 and at each unit input.
   void plant_parts(const Eigen::VectorXd& state, Eigen::MatrixXd& parts) {
