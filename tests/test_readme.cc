@@ -263,6 +263,9 @@ TEST_F(Readme, TheQuotedOperationCountsAreTheEmittedOnes) {
   const std::string prose = flattened(performance);
   EXPECT_NE(prose.find(std::to_string(count("planar_quadrotor", "exact_law")) + " operations in all"), std::string::npos);
   EXPECT_NE(prose.find(std::to_string(count("quadrotor_6dof", "exact_law")) + " vs 5289: **0.10x**"), std::string::npos);
+  EXPECT_NE(prose.find("`sampled_run`'s " + std::to_string(count("planar_quadrotor", "sampled_run")) + " against the law's " +
+                       std::to_string(count("planar_quadrotor", "exact_law"))),
+            std::string::npos);
 }
 
 // Every benchmark docs/performance.md names (a `*` standing for any rest, a family name for its members)

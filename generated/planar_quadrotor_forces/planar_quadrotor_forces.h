@@ -818,10 +818,10 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
     finished[l] = samples + 1;
   }
   const double inverse_tolerance = 1 / (kinds.plant_tolerance > 0 ? kinds.plant_tolerance : 1e-11);
-  // The disturbance's accelerations on q^(m) at time t, lane by lane (at most 16 coordinates, as
-  // a spec has): evaluated once per stage time, before the stages, which then add them (zeros
-  // without a disturbance: an addition, not a branch, in the chain of stages, where a branch
-  // would keep the stage's derivative in memory; it turns a -0 acceleration into +0, nothing else).
+  // The disturbance's accelerations on q^(m) at time t, lane by lane (at most 16 coordinates, as a
+  // spec has): evaluated once per stage time, before the stages, which then add them. One run adds
+  // the whole vector (zeros without one: a -0 becomes +0): a branch, or an update of the entries
+  // just stored, would keep the stage's derivative in memory through the chain of stages.
   const bool disturbed = kinds.disturbance != nullptr;
   const auto disturbance_at = [&](const Real& t, State& pushed) {
     double accelerations[16];
@@ -832,7 +832,8 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
     }
   };
   const auto disturb = [&](const State& pushed, State& ds) {
-    for (int i = 0; i < n; ++i) ds[i] += pushed[i];
+    const int first = L == 1 ? 0 : disturbed ? n - coordinates : n;  // lanes are in memory anyway
+    for (int i = first; i < n; ++i) ds[i] += pushed[i];
   };
   // ds/dt from the plant's parts, under the held input; at an inner stage, the plant at the stage
   // where the system has it (one evaluation), else from its parts.
