@@ -227,6 +227,11 @@ TEST_F(Outputs, TheLawCacheKnowsItsCompiler) {
 TEST(LawCacheKey, EachFieldChangedAloneChangesTheKey) {
   const hofa::GeneratedFile code{"law.c", "int law;\n"}, renamed{"other.c", code.content}, edited{"law.c", "int law ;\n"};
   const std::vector<std::string> arguments = {"-O2", "-c"};
+  struct Restore {  // $CXX as the process had it, for the tests after this one, whatever fails
+    const char* given = std::getenv("CXX");
+    std::string before = given != nullptr ? given : "";
+    ~Restore() { given != nullptr ? ::setenv("CXX", before.c_str(), 1) : ::unsetenv("CXX"); }
+  } restore;
   ::setenv("CXX", "c++", 1);
   const std::string key = hofa::law_cache_key({&code}, arguments);
   EXPECT_EQ(hofa::law_cache_key({&code}, arguments), key);
@@ -235,7 +240,6 @@ TEST(LawCacheKey, EachFieldChangedAloneChangesTheKey) {
   EXPECT_NE(hofa::law_cache_key({&edited}, arguments), key);
   ::setenv("CXX", "c++ -ffast-math", 1);
   EXPECT_NE(hofa::law_cache_key({&code}, arguments), key);
-  ::unsetenv("CXX");
 }
 
 // The compiler's bytes are its identity too: a compiler replaced at the same path (an upgrade)
