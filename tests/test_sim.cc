@@ -5,12 +5,15 @@
 
 #include <hofa/error.h>
 #include <hofa/law.h>
+#include <hofa/report.h>
 #include <hofa/simulation.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -52,7 +55,47 @@ fs::path only_shared_object(const fs::path& cache) {
   return found;
 }
 
+// A report of the seed's shape, filled by hand: coordinates x, z, theta, outputs x and z, inputs
+// u1 (limited to [1, 20]) and u2, one run of three samples.
+hofa::RunReport seed_like_report() {
+  hofa::RunReport report;
+  report.model = "seed_like";
+  report.duration = 0.002;
+  report.mode = "sampled at 1000 Hz";
+  report.output_names = {"x", "z"};
+  report.units = {"m", "m"};
+  report.input_names = {"u1", "u2"};
+  report.limited = true;
+  report.input_lower = {1, -std::numeric_limits<double>::infinity()};
+  report.input_upper = {20, std::numeric_limits<double>::infinity()};
+  report.coordinate_names = {"x", "z", "theta"};
+  report.state_names = {"x", "z", "theta", "x'", "z'", "theta'"};
+  hofa::Run run;
+  run.controller = "hofa";
+  hofa::Trajectory& tr = run.trajectory;
+  tr.time = {0, 0.001, 0.002};
+  tr.state = Eigen::MatrixXd::Zero(3, 6);
+  tr.state(1, 2) = 0.25;  // theta
+  tr.input = Eigen::MatrixXd::Constant(3, 2, 9.8);
+  tr.input(2, 1) = -3;
+  tr.output = Eigen::MatrixXd::Zero(3, 2);
+  tr.output(1, 0) = 0.12345678901234567;
+  tr.reference = Eigen::MatrixXd::Zero(3, 2);
+  tr.linear_output = Eigen::MatrixXd::Zero(3, 2);
+  report.runs.push_back(run);
+  return report;
+}
+
 }  // namespace
+
+// The plot's data carry every digit of a double: at the 6 of an ostream's default, an error of
+// 1e-5 was drawn as a staircase.
+TEST(Plot, DataCarrySeventeenSignificantDigits) {
+  const std::string script = hofa::plot_script(seed_like_report());
+  EXPECT_NE(script.find("$run0 << EOD\n0 0 0 0 0 9.8000000000000007 9.8000000000000007"), std::string::npos) << script;
+  EXPECT_NE(script.find("\n0.001 0.12345678901234566 0 0 0 "), std::string::npos) << script;
+  EXPECT_EQ(std::strtod("0.12345678901234566", nullptr), 0.12345678901234567);
+}
 
 TEST_F(Sim, PrintsTheMetricsTableAndWritesCsvAndJsonByContract) {
   const auto run = sim("'" + seed().string() + "' --baseline pid --csv out.csv --json out.json --duration 2");

@@ -155,9 +155,16 @@ std::string metrics_json(const RunReport& report) {
   return out.str();
 }
 
-void write_plot(const std::string& path, const RunReport& report) {
-  // Everything goes through gnuplot's stdin (the data as inline data blocks) and the PNG comes
-  // back on its stdout: no temporary file, no shell, no path that gnuplot opens itself.
+// A value in a plot's data block: 17 significant digits, which read back as the same double (a
+// 1e-5 error drawn from 6 digits was a staircase); NaN, which gnuplot skips, where not finite.
+static std::string datum(double value) {
+  if (!std::isfinite(value)) return "NaN";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", value);
+  return buffer;
+}
+
+std::string plot_script(const RunReport& report) {
   const std::size_t outputs = report.output_names.size();
   std::ostringstream gp;
   for (std::size_t r = 0; r < report.runs.size(); ++r) {
@@ -165,9 +172,9 @@ void write_plot(const std::string& path, const RunReport& report) {
     const Trajectory& tr = report.runs[r].trajectory;
     const std::size_t stride = std::max<std::size_t>(1, tr.time.size() / 4000);
     for (std::size_t i = 0; i < tr.time.size(); i += stride) {
-      gp << tr.time[i];
-      for (std::size_t o = 0; o < outputs; ++o) gp << " " << tr.output(i, o) << " " << tr.reference(i, o);
-      for (Eigen::Index j = 0; j < tr.input.cols(); ++j) gp << " " << tr.input(i, j);
+      gp << datum(tr.time[i]);
+      for (std::size_t o = 0; o < outputs; ++o) gp << " " << datum(tr.output(i, o)) << " " << datum(tr.reference(i, o));
+      for (Eigen::Index j = 0; j < tr.input.cols(); ++j) gp << " " << datum(tr.input(i, j));
       gp << "\n";
     }
     gp << "EOD\n";
@@ -216,7 +223,13 @@ void write_plot(const std::string& path, const RunReport& report) {
     gp << "\n";
   }
   gp << "unset multiplot\n";
-  write_gnuplot_png(path, gp.str());
+  return gp.str();
+}
+
+void write_plot(const std::string& path, const RunReport& report) {
+  // Everything goes through gnuplot's stdin (the data as inline data blocks) and the PNG comes
+  // back on its stdout: no temporary file, no shell, no path that gnuplot opens itself.
+  write_gnuplot_png(path, plot_script(report));
 }
 
 }  // namespace hofa

@@ -42,6 +42,9 @@ void write_csv(const std::string& path, const Law& law, const Run& run);
 // A run that diverged has "diverged_at" and "smallest_divisor": {NAME: value}; with limits,
 // "saturated_fraction": {INPUT: fraction}.
 [[nodiscard]] std::string metrics_json(const RunReport& report);
+// The gnuplot script of write_plot: the runs as inline data blocks at 17 significant digits,
+// then a PNG on gnuplot's stdout.
+[[nodiscard]] std::string plot_script(const RunReport& report);
 // Tracking and error per output for every run (the seed's Figs. 3-6), through gnuplot.
 void write_plot(const std::string& path, const RunReport& report);
 
