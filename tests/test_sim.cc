@@ -69,6 +69,8 @@ hofa::RunReport seed_like_report() {
   report.input_lower = {1, -std::numeric_limits<double>::infinity()};
   report.input_upper = {20, std::numeric_limits<double>::infinity()};
   report.coordinate_names = {"x", "z", "theta"};
+  report.coordinate_units = {"m", "m", "rad"};
+  report.input_units = {"m/s^2", ""};
   report.state_names = {"x", "z", "theta", "x'", "z'", "theta'"};
   hofa::Run run;
   run.controller = "hofa";
@@ -95,6 +97,64 @@ TEST(Plot, DataCarrySeventeenSignificantDigits) {
   EXPECT_NE(script.find("$run0 << EOD\n0 0 0 0 0 9.8000000000000007 9.8000000000000007"), std::string::npos) << script;
   EXPECT_NE(script.find("\n0.001 0.12345678901234566 0 0 0 "), std::string::npos) << script;
   EXPECT_EQ(std::strtod("0.12345678901234566", nullptr), 0.12345678901234567);
+}
+
+// Columns of $run0: t, x, x_ref, z, z_ref, u1, u2, then the state x, z, theta, x', z', theta'.
+// Every coordinate no output shows has its panel from the state (the seed's pitch angle), with
+// its unit; the outputs' coordinates have none besides their tracking.
+TEST(Plot, EveryCoordinateThatIsNoOutputHasItsPanel) {
+  const std::string script = hofa::plot_script(seed_like_report());
+  EXPECT_NE(script.find("\n0.001 0.12345678901234566 0 0 0 9.8000000000000007 9.8000000000000007 0 0 0.25 0 0 0\n"),
+            std::string::npos)
+      << script;
+  EXPECT_NE(script.find("set title 'coordinate theta' noenhanced\nset xlabel 'time t [s]'\nset ylabel 'theta [rad]' "
+                        "noenhanced\nplot $run0 using 1:10 with lines lw 2 lc rgb '#1f77b4' title 'hofa' noenhanced\n"),
+            std::string::npos)
+      << script;
+  EXPECT_EQ(script.find("'coordinate x'"), std::string::npos) << script;
+  EXPECT_EQ(script.find("'coordinate z'"), std::string::npos) << script;
+  EXPECT_NE(script.find("set title 'tracking of x' noenhanced\nset xlabel 'time t [s]'\nset ylabel 'x [m]' noenhanced\n"),
+            std::string::npos)
+      << script;
+  EXPECT_NE(script.find("set ylabel 'x - x_ref [m]' noenhanced\n"), std::string::npos) << script;
+}
+
+// Every input has its panel, limited or not, labelled with its unit where it has one; the
+// limits are dotted inside a y-range that holds them and the data with room to spare, so that
+// no limit line is drawn on the frame.
+TEST(Plot, EveryInputHasItsPanelWithItsLimitsInsideTheRange) {
+  const std::string script = hofa::plot_script(seed_like_report());
+  const std::size_t u1 = script.find("set title 'u1 as applied at the plant' noenhanced\nset xlabel 'time t [s]'\n"
+                                     "set ylabel 'u1 [m/s^2]' noenhanced\nset yrange [");
+  ASSERT_NE(u1, std::string::npos) << script;
+  const std::size_t range = script.find("set yrange [", u1) + 12;
+  const double lo = std::strtod(script.c_str() + range, nullptr);
+  const double hi = std::strtod(script.c_str() + script.find(':', range) + 1, nullptr);
+  EXPECT_LT(lo, 1);  // the lower limit, strictly inside
+  EXPECT_GT(hi, 20);  // the upper limit
+  EXPECT_NEAR(lo, 1 - 0.08 * 19, 1e-12);
+  EXPECT_NEAR(hi, 20 + 0.08 * 19, 1e-12);
+  EXPECT_NE(script.find("plot $run0 using 1:6 with lines lw 2 lc rgb '#1f77b4' title 'hofa' noenhanced, 1 with lines lw "
+                        "1.5 dt 3 lc rgb 'black' title 'limits', 20 with lines lw 1.5 dt 3 lc rgb 'black' notitle\n"
+                        "set autoscale y\n",
+                        u1),
+            std::string::npos)
+      << script;
+  // u2 has no limits and no unit: its panel all the same, its range the data's (-3 to 9.8) padded.
+  const std::size_t u2 = script.find("set title 'u2 as applied at the plant' noenhanced\nset xlabel 'time t [s]'\n"
+                                     "set ylabel 'u2' noenhanced\nset yrange [");
+  ASSERT_NE(u2, std::string::npos) << script;
+  EXPECT_NE(script.find("plot $run0 using 1:7 with lines lw 2 lc rgb '#1f77b4' title 'hofa' noenhanced\nset autoscale y\n",
+                        u2),
+            std::string::npos)
+      << script;
+  // Without limits at all, every input still has its panel.
+  hofa::RunReport unlimited = seed_like_report();
+  unlimited.limited = false;
+  const std::string free = hofa::plot_script(unlimited);
+  EXPECT_NE(free.find("set title 'u1 as applied at the plant'"), std::string::npos) << free;
+  EXPECT_NE(free.find("set title 'u2 as applied at the plant'"), std::string::npos) << free;
+  EXPECT_EQ(free.find("'limits'"), std::string::npos) << free;
 }
 
 TEST_F(Sim, PrintsTheMetricsTableAndWritesCsvAndJsonByContract) {

@@ -179,12 +179,16 @@ RunReport report_for(const Law& law, const Pipeline& pipeline, const SimulationO
     report.estimator = "observer";
     report.observer_bandwidth = pipeline.observer->bandwidth;
   }
-  for (const auto& name : report.output_names) {
+  // The spec's `units:` by name, "" where it gives none: the plot's axes.
+  const auto unit_of = [&](const std::string& name) {
     std::string unit;
     for (const auto& [key, value] : pipeline.spec.units)
       if (key == name) unit = value;
-    report.units.push_back(unit);
-  }
+    return unit;
+  };
+  for (const auto& name : report.output_names) report.units.push_back(unit_of(name));
+  for (const auto& name : report.coordinate_names) report.coordinate_units.push_back(unit_of(name));
+  for (const auto& name : report.input_names) report.input_units.push_back(unit_of(name));
   return report;
 }
 

@@ -1,7 +1,10 @@
 #include "hofa/reports/report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <optional>
 #include <sstream>
 
 #include "report_text.h"
@@ -164,8 +167,54 @@ static std::string datum(double value) {
   return buffer;
 }
 
+namespace {
+
+// The column of the state holding `name`; none where the report does not name it.
+std::optional<std::size_t> state_column(const RunReport& report, const std::string& name) {
+  const auto found = std::find(report.state_names.begin(), report.state_names.end(), name);
+  if (found == report.state_names.end()) return std::nullopt;
+  return static_cast<std::size_t>(found - report.state_names.begin());
+}
+
+// An axis label: the name and the unit units[i] in brackets, the name alone where no unit is known.
+std::string labelled(const std::string& name, const std::vector<std::string>& units, std::size_t i) {
+  return i < units.size() && !units[i].empty() ? name + " [" + units[i] + "]" : name;
+}
+constexpr double kNoLimit = std::numeric_limits<double>::quiet_NaN();
+
+// A value of the trajectory's matrix, NaN past its columns (a run that recorded fewer).
+double entry(const Eigen::MatrixXd& m, std::size_t row, std::size_t col) {
+  return static_cast<Eigen::Index>(col) < m.cols() ? m(static_cast<Eigen::Index>(row), static_cast<Eigen::Index>(col))
+                                                   : std::nan("");
+}
+
+// The y-range of an input's panel: its values in every run and its finite limits, padded by 8%
+// of their span each side, so that no limit line lies on the frame.
+std::pair<double, double> input_range(const RunReport& report, std::size_t j) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  const auto hold = [&](double v) {
+    if (!std::isfinite(v)) return;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  };
+  for (const Run& run : report.runs)
+    for (std::size_t i = 0; i < run.trajectory.time.size(); ++i) hold(entry(run.trajectory.input, i, j));
+  if (report.limited && j < report.input_lower.size()) hold(report.input_lower[j]);
+  if (report.limited && j < report.input_upper.size()) hold(report.input_upper[j]);
+  if (lo > hi) return {-1, 1};  // nothing finite to show
+  const double pad = hi > lo ? 0.08 * (hi - lo) : 0.08 * std::max(1.0, std::abs(hi));
+  return {lo - pad, hi + pad};
+}
+
+}  // namespace
+
 std::string plot_script(const RunReport& report) {
-  const std::size_t outputs = report.output_names.size();
+  const std::size_t outputs = report.output_names.size(), inputs = report.input_names.size(),
+                    states = report.state_names.size();
+  // Each run's data block: t, each output and its reference, the inputs as applied, the state.
+  const auto output_col = [](std::size_t o) { return 2 + 2 * o; };
+  const auto input_col = [&](std::size_t j) { return 2 + 2 * outputs + j; };
+  const auto state_col = [&](std::size_t s) { return 2 + 2 * outputs + inputs + s; };
   std::ostringstream gp;
   for (std::size_t r = 0; r < report.runs.size(); ++r) {
     gp << "$run" << r << " << EOD\n";
@@ -173,55 +222,73 @@ std::string plot_script(const RunReport& report) {
     const std::size_t stride = std::max<std::size_t>(1, tr.time.size() / 4000);
     for (std::size_t i = 0; i < tr.time.size(); i += stride) {
       gp << datum(tr.time[i]);
-      for (std::size_t o = 0; o < outputs; ++o) gp << " " << datum(tr.output(i, o)) << " " << datum(tr.reference(i, o));
-      for (Eigen::Index j = 0; j < tr.input.cols(); ++j) gp << " " << datum(tr.input(i, j));
+      for (std::size_t o = 0; o < outputs; ++o) gp << " " << datum(entry(tr.output, i, o)) << " " << datum(entry(tr.reference, i, o));
+      for (std::size_t j = 0; j < inputs; ++j) gp << " " << datum(entry(tr.input, i, j));
+      for (std::size_t s = 0; s < states; ++s) gp << " " << datum(entry(tr.state, i, s));
       gp << "\n";
     }
     gp << "EOD\n";
   }
-  // With limits, a row of panels more per two inputs: each input as applied, its limits dotted.
-  const std::size_t inputs = report.limited ? report.input_names.size() : 0, rows = outputs + (inputs + 1) / 2;
+  const auto each_run = [&](std::ostringstream& out, const std::string& using_columns, const std::string& label) {
+    for (std::size_t r = 0; r < report.runs.size(); ++r) {
+      const std::string& controller = report.runs[r].controller;
+      out << (r ? ", " : "") << "$run" << r << " using " << using_columns << " with lines " << style(controller)
+          << " title " << gnuplot_string(label.empty() ? controller : label + " (" + controller + ")") << " noenhanced";
+    }
+  };
+  std::vector<std::string> panels;  // each: its settings and its plot command
+  for (std::size_t o = 0; o < outputs; ++o) {
+    const std::string& y = report.output_names[o];
+    const std::size_t col = output_col(o);
+    std::ostringstream tracking, error;
+    tracking << "set title " << gnuplot_string("tracking of " + y) << " noenhanced\nset xlabel 'time t [s]'\nset ylabel "
+             << gnuplot_string(labelled(y, report.units, o)) << " noenhanced\nplot $run0 using 1:" << col + 1
+             << " with lines lw 2 dt 2 lc rgb 'black' title " << gnuplot_string(y + "_ref") << " noenhanced, ";
+    each_run(tracking, "1:" + std::to_string(col), y);
+    panels.push_back(tracking.str());
+    error << "set title " << gnuplot_string("tracking error of " + y) << " noenhanced\nset xlabel 'time t [s]'\nset ylabel "
+          << gnuplot_string(labelled(y + " - " + y + "_ref", report.units, o))
+          << " noenhanced\nplot ";
+    each_run(error, "1:($" + std::to_string(col) + "-$" + std::to_string(col + 1) + ")", "");
+    panels.push_back(error.str());
+  }
+  // Every coordinate that no output shows (the seed's pitch angle theta), from the state.
+  for (std::size_t c = 0; c < report.coordinate_names.size(); ++c) {
+    const std::string& q = report.coordinate_names[c];
+    const std::optional<std::size_t> s = state_column(report, q);
+    if (!s || std::find(report.output_names.begin(), report.output_names.end(), q) != report.output_names.end()) continue;
+    std::ostringstream panel;
+    panel << "set title " << gnuplot_string("coordinate " + q) << " noenhanced\nset xlabel 'time t [s]'\nset ylabel "
+          << gnuplot_string(labelled(q, report.coordinate_units, c)) << " noenhanced\nplot ";
+    each_run(panel, "1:" + std::to_string(state_col(*s)), "");
+    panels.push_back(panel.str());
+  }
+  // Every input as applied, its limits dotted, inside the panel's range.
+  for (std::size_t j = 0; j < inputs; ++j) {
+    const std::string& u = report.input_names[j];
+    const auto [lo, hi] = input_range(report, j);
+    std::ostringstream panel;
+    panel << "set title " << gnuplot_string(u + " as applied at the plant") << " noenhanced\nset xlabel 'time t [s]'\n"
+          << "set ylabel " << gnuplot_string(labelled(u, report.input_units, j)) << " noenhanced\nset yrange ["
+          << datum(lo) << ":" << datum(hi) << "]\nplot ";
+    each_run(panel, "1:" + std::to_string(input_col(j)), "");
+    bool titled = false;
+    for (const double bound : {report.limited && j < report.input_lower.size() ? report.input_lower[j] : kNoLimit,
+                               report.limited && j < report.input_upper.size() ? report.input_upper[j] : kNoLimit}) {
+      if (!std::isfinite(bound)) continue;
+      panel << ", " << datum(bound) << " with lines lw 1.5 dt 3 lc rgb 'black' " << (titled ? "notitle" : "title 'limits'");
+      titled = true;
+    }
+    panel << "\nset autoscale y";
+    panels.push_back(panel.str());
+  }
+  const std::size_t rows = std::max<std::size_t>(1, (panels.size() + 1) / 2);
   gp << "set terminal pngcairo size 1400," << 380 * rows << " font 'Sans,10'\n"
      << "set output\n"  // stdout
      << "set multiplot layout " << rows << ",2 title " << gnuplot_string(report.model + ": " + report.mode)
      << " noenhanced\n"
-     << "set grid\nset key top right opaque box\nset xlabel 'time t [s]'\n";
-  for (std::size_t o = 0; o < outputs; ++o) {
-    const std::string& y = report.output_names[o];
-    const std::string unit = report.units[o].empty() ? "" : " [" + report.units[o] + "]";
-    const int col = static_cast<int>(2 + 2 * o);
-    gp << "set title " << gnuplot_string("tracking of " + y) << " noenhanced\nset ylabel " << gnuplot_string(y + unit)
-       << " noenhanced\nplot $run0 using 1:" << col + 1 << " with lines lw 2 dt 2 lc rgb 'black' title "
-       << gnuplot_string(y + "_ref") << " noenhanced";
-    for (std::size_t r = 0; r < report.runs.size(); ++r) {
-      gp << ", $run" << r << " using 1:" << col << " with lines " << style(report.runs[r].controller) << " title "
-         << gnuplot_string(y + " (" + report.runs[r].controller + ")") << " noenhanced";
-    }
-    gp << "\nset title " << gnuplot_string("tracking error of " + y) << " noenhanced\nset ylabel "
-       << gnuplot_string(y + " - " + y + "_ref" + unit) << " noenhanced\nplot ";
-    for (std::size_t r = 0; r < report.runs.size(); ++r) {
-      gp << (r ? ", " : "") << "$run" << r << " using 1:($" << col << "-$" << col + 1 << ") with lines "
-         << style(report.runs[r].controller) << " title " << gnuplot_string(report.runs[r].controller) << " noenhanced";
-    }
-    gp << "\n";
-  }
-  for (std::size_t j = 0; j < inputs; ++j) {
-    const std::string& u = report.input_names[j];
-    const int col = static_cast<int>(2 + 2 * outputs + j);
-    gp << "set title " << gnuplot_string(u + " at the plant") << " noenhanced\nset ylabel " << gnuplot_string(u)
-       << " noenhanced\nplot ";
-    for (std::size_t r = 0; r < report.runs.size(); ++r) {
-      gp << (r ? ", " : "") << "$run" << r << " using 1:" << col << " with lines " << style(report.runs[r].controller)
-         << " title " << gnuplot_string(report.runs[r].controller) << " noenhanced";
-    }
-    bool titled = false;
-    for (const double bound : {report.input_lower[j], report.input_upper[j]}) {
-      if (!std::isfinite(bound)) continue;
-      gp << ", " << bound << " with lines dt 3 lc rgb 'black' " << (titled ? "notitle" : "title 'limits'");
-      titled = true;
-    }
-    gp << "\n";
-  }
+     << "set grid\nset key top right opaque box\n";
+  for (const std::string& panel : panels) gp << panel << "\n";
   gp << "unset multiplot\n";
   return gp.str();
 }

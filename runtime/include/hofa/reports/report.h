@@ -28,6 +28,7 @@ struct RunReport {
   std::vector<double> input_lower, input_upper;  // with limits, per input
   std::string estimator;            // "": the state is read; "differences" or "observer": q only
   std::vector<std::string> state_names, coordinate_names;
+  std::vector<std::string> coordinate_units, input_units;  // per coordinate, per input: "" if unknown
   std::vector<double> observer_bandwidth;  // per coordinate, with the observer
   std::vector<Run> runs;           // HOFA first
 };
