@@ -157,6 +157,43 @@ TEST(Plot, EveryInputHasItsPanelWithItsLimitsInsideTheRange) {
   EXPECT_EQ(free.find("'limits'"), std::string::npos) << free;
 }
 
+// A planar model's path, z against x, at equal scale across the canvas below the panels: the
+// run's from the state, the reference path dashed from the outputs' references.
+TEST(Plot, APlanarModelHasItsPathAtEqualScale) {
+  const std::string script = hofa::plot_script(seed_like_report());
+  const std::size_t path = script.find("set origin 0,0\nset size ratio -1 1,");
+  ASSERT_NE(path, std::string::npos) << script;
+  EXPECT_NE(script.find("set title 'path (z against x)' noenhanced\nset xlabel 'x [m]' noenhanced\nset ylabel 'z [m]' "
+                        "noenhanced\nplot $run0 using 3:5 with lines lw 2 dt 2 lc rgb 'black' title 'reference path', "
+                        "$run0 using 8:9 with lines lw 2 lc rgb '#1f77b4' title 'hofa' noenhanced\n",
+                        path),
+            std::string::npos)
+      << script;
+  EXPECT_EQ(script.find("size ratio"), path + 19);
+  EXPECT_EQ(script.rfind("size ratio"), path + 19) << "one path panel";
+}
+
+// A model with x, y and z has its path seen from above (its altitude is z's own panel); one with
+// neither has no path panel.
+TEST(Plot, ASixDofModelHasItsTopViewAndAnArmNone) {
+  hofa::RunReport report = seed_like_report();
+  report.coordinate_names = {"x", "y", "z"};
+  report.coordinate_units = {"m", "m", "m"};
+  report.state_names = {"x", "y", "z", "x'", "y'", "z'"};
+  std::string script = hofa::plot_script(report);
+  EXPECT_NE(script.find("set title 'path seen from above (y against x)' noenhanced\nset xlabel 'x [m]' noenhanced\n"
+                        "set ylabel 'y [m]' noenhanced\nplot $run0 using 8:9 with lines"),
+            std::string::npos)
+      << script;
+  EXPECT_NE(script.find("set title 'coordinate y'"), std::string::npos) << script;
+  EXPECT_NE(script.find("set size ratio -1 1,"), std::string::npos) << script;
+  report.coordinate_names = {"q1", "q2", "q3"};
+  report.state_names = {"q1", "q2", "q3", "q1'", "q2'", "q3'"};
+  script = hofa::plot_script(report);
+  EXPECT_EQ(script.find("path"), std::string::npos) << script;
+  EXPECT_EQ(script.find("size ratio"), std::string::npos) << script;
+}
+
 TEST_F(Sim, PrintsTheMetricsTableAndWritesCsvAndJsonByContract) {
   const auto run = sim("'" + seed().string() + "' --baseline pid --csv out.csv --json out.json --duration 2");
   ASSERT_EQ(run.status, 0) << run.err;

@@ -237,6 +237,7 @@ std::string plot_script(const RunReport& report) {
     }
   };
   std::vector<std::string> panels;  // each: its settings and its plot command
+  std::string path;                 // the path's panel, where the model has one
   for (std::size_t o = 0; o < outputs; ++o) {
     const std::string& y = report.output_names[o];
     const std::size_t col = output_col(o);
@@ -282,13 +283,53 @@ std::string plot_script(const RunReport& report) {
     panel << "\nset autoscale y";
     panels.push_back(panel.str());
   }
-  const std::size_t rows = std::max<std::size_t>(1, (panels.size() + 1) / 2);
-  gp << "set terminal pngcairo size 1400," << 380 * rows << " font 'Sans,10'\n"
+  // The path at equal scale: z against x for a planar model (coordinates x and z, no y), the top
+  // view y against x for one with x, y and z (its altitude z is a panel of its own above); the
+  // reference path dashed where both are outputs.
+  const auto index_of = [](const std::vector<std::string>& names, const std::string& name) -> std::optional<std::size_t> {
+    const auto found = std::find(names.begin(), names.end(), name);
+    if (found == names.end()) return std::nullopt;
+    return static_cast<std::size_t>(found - names.begin());
+  };
+  const std::vector<std::string>& coordinates = report.coordinate_names;
+  const std::optional<std::size_t> qx = index_of(coordinates, "x"), qy = index_of(coordinates, "y"),
+                                   qz = index_of(coordinates, "z");
+  const std::optional<std::size_t> qv = qx && qy && qz ? qy : qx && qz ? qz : std::nullopt;  // the vertical axis
+  if (qv && state_column(report, "x") && state_column(report, coordinates[*qv])) {
+    const std::string& v = coordinates[*qv];
+    const auto columns = [](std::size_t a, std::size_t b) { return std::to_string(a) + ":" + std::to_string(b); };
+    std::ostringstream panel;
+    panel << "set title " << gnuplot_string(v == "y" ? "path seen from above (y against x)" : "path (z against x)")
+          << " noenhanced\nset xlabel " << gnuplot_string(labelled("x", report.coordinate_units, *qx))
+          << " noenhanced\nset ylabel " << gnuplot_string(labelled(v, report.coordinate_units, *qv))
+          << " noenhanced\nplot ";
+    const std::optional<std::size_t> ox = index_of(report.output_names, "x"), ov = index_of(report.output_names, v);
+    if (ox && ov) {
+      panel << "$run0 using " << columns(output_col(*ox) + 1, output_col(*ov) + 1)
+            << " with lines lw 2 dt 2 lc rgb 'black' title 'reference path', ";
+    }
+    each_run(panel, columns(state_col(*state_column(report, "x")), state_col(*state_column(report, v))), "");
+    path = panel.str();
+  }
+  // Two panels a row, each 1400/2 x 360 pixels (a model's panels stay readable however many it
+  // has), under the title; the path below them across the width, twice as tall, at equal scale.
+  constexpr int kWidth = 1400, kRow = 360, kTitle = 30;
+  const int rows = static_cast<int>((panels.size() + 1) / 2), path_height = path.empty() ? 0 : 2 * kRow;
+  const int height = kTitle + rows * kRow + path_height;
+  gp << "set terminal pngcairo size " << kWidth << "," << height << " font 'Sans,10'\n"
      << "set output\n"  // stdout
-     << "set multiplot layout " << rows << ",2 title " << gnuplot_string(report.model + ": " + report.mode)
-     << " noenhanced\n"
-     << "set grid\nset key top right opaque box\n";
-  for (const std::string& panel : panels) gp << panel << "\n";
+     << "set multiplot title " << gnuplot_string(report.model + ": " + report.mode) << " noenhanced\n"
+     << "set grid\nset key outside right top vertical\n"
+     << "set autoscale noextend\nset offsets 0, 0, graph 0.05, graph 0.05\n";  // autoscaled data off the frame
+  for (std::size_t i = 0; i < panels.size(); ++i) {
+    const int bottom = height - kTitle - (static_cast<int>(i / 2) + 1) * kRow;
+    gp << "set origin " << (i % 2 ? "0.5" : "0") << "," << bottom << ".0/" << height << "\nset size 0.5," << kRow << ".0/"
+       << height << "\n" << panels[i] << "\n";
+  }
+  if (!path.empty()) {
+    gp << "set origin 0,0\nset size ratio -1 1," << path_height << ".0/" << height << "\n"
+       << "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n" << path << "\n";
+  }
   gp << "unset multiplot\n";
   return gp.str();
 }
