@@ -194,6 +194,37 @@ TEST(Plot, ASixDofModelHasItsTopViewAndAnArmNone) {
   EXPECT_EQ(script.find("size ratio"), std::string::npos) << script;
 }
 
+// Waypoints are marked on each of their outputs' tracking, at (t, value), and on the path, at
+// (x, z), from a data block of their own at full precision; without them, no marker.
+TEST(Plot, WaypointsAreMarkedOnTheTrackingAndThePath) {
+  hofa::RunReport report = seed_like_report();
+  EXPECT_EQ(hofa::plot_script(report).find("waypoints"), std::string::npos);
+  report.waypoint_outputs = {"x", "z"};
+  report.waypoints = {{0.001, 0.12345678901234567, 0.5}, {0.002, 1, -0.25}};
+  const std::string script = hofa::plot_script(report);
+  EXPECT_NE(script.find("$waypoints << EOD\n0.001 0.12345678901234566 0.5\n0.002 1 -0.25\nEOD\n"), std::string::npos)
+      << script;
+  const std::string marker = " with points pt 7 ps 1.5 lc rgb 'black' title 'waypoints'";
+  const std::size_t x = script.find("set title 'tracking of x'"), z = script.find("set title 'tracking of z'"),
+                    path = script.find("set title 'path (z against x)'");
+  ASSERT_NE(path, std::string::npos) << script;
+  ASSERT_NE(x, std::string::npos) << script;
+  ASSERT_NE(z, std::string::npos) << script;
+  EXPECT_NE(script.find("title 'x (hofa)' noenhanced, $waypoints using 1:2" + marker + "\n", x), std::string::npos)
+      << script;
+  EXPECT_NE(script.find("title 'z (hofa)' noenhanced, $waypoints using 1:3" + marker + "\n", z), std::string::npos)
+      << script;
+  EXPECT_NE(script.find("title 'hofa' noenhanced, $waypoints using 2:3" + marker + "\n", path), std::string::npos)
+      << script;
+  // Only the outputs it names: a waypoint of z alone marks z's tracking, not x's, nor the path.
+  report.waypoint_outputs = {"z"};
+  report.waypoints = {{0.001, 0.5}};
+  const std::string z_only = hofa::plot_script(report);
+  EXPECT_NE(z_only.find("title 'z (hofa)' noenhanced, $waypoints using 1:2" + marker), std::string::npos) << z_only;
+  EXPECT_EQ(z_only.find("title 'x (hofa)' noenhanced, $waypoints"), std::string::npos) << z_only;
+  EXPECT_EQ(z_only.find("title 'hofa' noenhanced, $waypoints"), std::string::npos) << z_only;
+}
+
 TEST_F(Sim, PrintsTheMetricsTableAndWritesCsvAndJsonByContract) {
   const auto run = sim("'" + seed().string() + "' --baseline pid --csv out.csv --json out.json --duration 2");
   ASSERT_EQ(run.status, 0) << run.err;

@@ -229,6 +229,25 @@ std::string plot_script(const RunReport& report) {
     }
     gp << "EOD\n";
   }
+  // The waypoints: t, then each of waypoint_outputs; a marker each where a panel shows them.
+  const bool waypoints = !report.waypoints.empty() && !report.waypoint_outputs.empty();
+  if (waypoints) {
+    gp << "$waypoints << EOD\n";
+    for (const std::vector<double>& row : report.waypoints) {
+      for (std::size_t k = 0; k <= report.waypoint_outputs.size(); ++k)
+        gp << (k ? " " : "") << datum(k < row.size() ? row[k] : std::nan(""));
+      gp << "\n";
+    }
+    gp << "EOD\n";
+  }
+  const auto waypoint_col = [&](const std::string& name) -> std::optional<std::size_t> {
+    const auto found = std::find(report.waypoint_outputs.begin(), report.waypoint_outputs.end(), name);
+    if (!waypoints || found == report.waypoint_outputs.end()) return std::nullopt;
+    return 2 + static_cast<std::size_t>(found - report.waypoint_outputs.begin());
+  };
+  const auto markers = [](const std::string& columns) {
+    return ", $waypoints using " + columns + " with points pt 7 ps 1.5 lc rgb 'black' title 'waypoints'";
+  };
   const auto each_run = [&](std::ostringstream& out, const std::string& using_columns, const std::string& label) {
     for (std::size_t r = 0; r < report.runs.size(); ++r) {
       const std::string& controller = report.runs[r].controller;
@@ -246,6 +265,7 @@ std::string plot_script(const RunReport& report) {
              << gnuplot_string(labelled(y, report.units, o)) << " noenhanced\nplot $run0 using 1:" << col + 1
              << " with lines lw 2 dt 2 lc rgb 'black' title " << gnuplot_string(y + "_ref") << " noenhanced, ";
     each_run(tracking, "1:" + std::to_string(col), y);
+    if (const auto w = waypoint_col(y)) tracking << markers("1:" + std::to_string(*w));
     panels.push_back(tracking.str());
     error << "set title " << gnuplot_string("tracking error of " + y) << " noenhanced\nset xlabel 'time t [s]'\nset ylabel "
           << gnuplot_string(labelled(y + " - " + y + "_ref", report.units, o))
@@ -309,6 +329,7 @@ std::string plot_script(const RunReport& report) {
             << " with lines lw 2 dt 2 lc rgb 'black' title 'reference path', ";
     }
     each_run(panel, columns(state_col(*state_column(report, "x")), state_col(*state_column(report, v))), "");
+    if (const auto wx = waypoint_col("x"), wv = waypoint_col(v); wx && wv) panel << markers(columns(*wx, *wv));
     path = panel.str();
   }
   // Two panels a row, each 1400/2 x 360 pixels (a model's panels stay readable however many it

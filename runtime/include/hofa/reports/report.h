@@ -31,6 +31,10 @@ struct RunReport {
   std::vector<std::string> coordinate_units, input_units;  // per coordinate, per input: "" if unknown
   std::vector<double> observer_bandwidth;  // per coordinate, with the observer
   std::vector<Run> runs;           // HOFA first
+  // The waypoints to pass: each row t, then the value of each of waypoint_outputs at t. The plot
+  // marks them on those outputs' tracking and on the path.
+  std::vector<std::string> waypoint_outputs;
+  std::vector<std::vector<double>> waypoints;
 };
 
 // The metrics per output and controller, then a line per run that diverged or saturated.
@@ -43,10 +47,15 @@ void write_csv(const std::string& path, const Law& law, const Run& run);
 // A run that diverged has "diverged_at" and "smallest_divisor": {NAME: value}; with limits,
 // "saturated_fraction": {INPUT: fraction}.
 [[nodiscard]] std::string metrics_json(const RunReport& report);
-// The gnuplot script of write_plot: the runs as inline data blocks at 17 significant digits,
-// then a PNG on gnuplot's stdout.
+// The gnuplot script of write_plot: the runs (and the waypoints) as inline data blocks at 17
+// significant digits, then a PNG on gnuplot's stdout of these panels, two a row: per output its
+// tracking (the waypoints marked) and its tracking error; every coordinate that is no output;
+// every input as applied, its limits dotted inside the panel's y-range; then across the width,
+// at equal scale, the path: z against x for a model with coordinates x and z (no y), y against
+// x (seen from above) for one with x, y and z, the reference path dashed where both are outputs,
+// the waypoints marked. Each axis carries its unit where the report has one.
 [[nodiscard]] std::string plot_script(const RunReport& report);
-// Tracking and error per output for every run (the seed's Figs. 3-6), through gnuplot.
+// plot_script's PNG, through gnuplot (no shell, no temporary file).
 void write_plot(const std::string& path, const RunReport& report);
 
 }  // namespace hofa
