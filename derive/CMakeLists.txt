@@ -29,7 +29,7 @@ endfunction()
 hofa_stage(symbolic PkgConfig::GINAC)
 hofa_stage(spec PkgConfig::GINAC)
 target_link_libraries(hofa_spec PRIVATE yaml-cpp)
-hofa_stage(model hofa_spec hofa_symbolic Eigen3::Eigen)
+hofa_stage(model hofa_spec hofa_symbolic hofa_path_design Eigen3::Eigen)
 hofa_stage(method hofa_model)
 hofa_stage(codegen hofa_method)
 hofa_stage(report hofa_codegen)
@@ -79,6 +79,7 @@ hofa_embed(numerics/guard.h kGuardText region)          # every generated header
 hofa_embed(numerics/sine.h kSineText region)
 hofa_embed(numerics/lanes.h kLanesText region)
 hofa_embed(law/sampled_loop.h kSampledLoopText region)
+hofa_embed(law/path.h kPathText region)                 # the C target's path evaluator
 hofa_embed(law/loop_effects.h kLoopEffectsText region)  # the C struct both law_abi.h and each header hold
 hofa_embed(numerics/uz1_range.h kUz1RangeText region)   # the C target's uz1_range, as the runtime's
 

@@ -3,6 +3,16 @@
 # processes), numerics, law (the ABI, the sampled loop, loading), control (the controllers and
 # baselines), simulation, plants (MuJoCo), reports, sweeps. include/hofa/<name>.h are the
 # installed names of include/hofa/<role>/<name>.h.
+# The path design (numerics/path_design.h) on its own, Eigen only: derive/model solves a mission's
+# paths with it without linking the runtime.
+add_library(hofa_path_design STATIC src/numerics/path_design.cc)
+target_include_directories(hofa_path_design PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(hofa_path_design PUBLIC Eigen3::Eigen)
+hofa_strict(hofa_path_design)
+set_target_properties(hofa_path_design PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME path_design)
+
 add_library(hofa_runtime STATIC
   src/control/controllers.cc
   src/control/linear_baseline.cc
@@ -11,6 +21,7 @@ add_library(hofa_runtime STATIC
   src/base/process.cc
   src/numerics/integrators.cc
   src/law/law.cc
+  src/law/reference_path.cc
   src/reports/report.cc
   src/law/linear_closed_loop.cc
   src/simulation/simulation.cc
@@ -22,7 +33,7 @@ target_include_directories(hofa_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 find_package(Threads REQUIRED)  # a sweep's trials run on threads
-target_link_libraries(hofa_runtime PUBLIC Eigen3::Eigen Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(hofa_runtime PUBLIC hofa_path_design Eigen3::Eigen Threads::Threads ${CMAKE_DL_LIBS})
 hofa_strict(hofa_runtime)
 set_target_properties(hofa_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME runtime)
 

@@ -273,3 +273,9 @@ if(HOFA_HAVE_MUJOCO)
   hofa_strict(test_mjcf_bounds)
   gtest_discover_tests(test_mjcf_bounds)
 endif()
+
+# Reference paths: the minimum-derivative path through waypoints and the C evaluator.
+add_executable(test_path test_path.cc)
+target_link_libraries(test_path PRIVATE hofa_runtime GTest::gtest_main)
+hofa_strict(test_path)
+gtest_discover_tests(test_path)

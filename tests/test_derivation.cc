@@ -375,6 +375,10 @@ TEST(WrapLines, TheGeneratedHeadersFitOneHundredColumns) {
 // and fails here too until the pin (and docs/performance.md's figure) says the new count.
 TEST(Emission, OperationCountsArePinnedAndMayOnlyGoDown) {
   const std::map<std::string, std::map<std::string, int>> pinned = {
+      {"bicopter_mission", {{"plant", 26}, {"leftover_law", 17}, {"exact_law", 120}, {"psi", 29}, {"zeta", 2},
+                            {"plant_parts", 14}, {"paper_law", 63}, {"closed_loop_uz1_jets", 58}, {"output_jets", 48},
+                            {"singularity_measures", 21}, {"reference_jets", 0}, {"sampled_run", 467},
+                            {"sampled_lanes", 467}, {"input_map_at", 9}, {"saturated_law", 139}}},
       {"flexible_joint", {{"plant", 17}, {"exact_law", 57}, {"psi", 21}, {"zeta", 1}, {"paper_law", 57},
                           {"plant_parts", 16}, {"output_jets", 14}, {"singularity_measures", 2},
                           {"reference_jets", 8}, {"sampled_run", 302}, {"sampled_lanes", 302}}},

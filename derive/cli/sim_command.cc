@@ -102,7 +102,9 @@ Law load_law(const Pipeline& pipeline, LawForm form, CompiledLaw& compiled) {
                     law.c().gains == static_cast<int>(spec_gain_values(pipeline.derivation).size()) &&
                     law.outputs() == static_cast<int>(pipeline.derivation.loops.size()) && law.model() == pipeline.model.name;
   if (!fits) throw Error({compiled.shared_object, 0, 0}, "the compiled law does not have the spec's sizes");
-  return law;
+  if (!pipeline.mission) return law;
+  // The mission's paths as data: the law follows them without being compiled again.
+  return law.with_reference_path(std::make_shared<const ReferencePath>(pipeline.mission->paths, law.c().reference_jet_count));
 }
 
 LoopSettings spec_settings(const Pipeline& pipeline, double margin) {
@@ -189,6 +191,14 @@ RunReport report_for(const Law& law, const Pipeline& pipeline, const SimulationO
   for (const auto& name : report.output_names) report.units.push_back(unit_of(name));
   for (const auto& name : report.coordinate_names) report.coordinate_units.push_back(unit_of(name));
   for (const auto& name : report.input_names) report.input_units.push_back(unit_of(name));
+  if (pipeline.mission) {  // the waypoints, marked on the plots
+    report.waypoint_outputs = pipeline.mission->outputs;
+    for (std::size_t i = 0; i < pipeline.mission->times.size(); ++i) {
+      std::vector<double> row{pipeline.mission->times[i]};
+      row.insert(row.end(), pipeline.mission->values[i].begin(), pipeline.mission->values[i].end());
+      report.waypoints.push_back(std::move(row));
+    }
+  }
   return report;
 }
 

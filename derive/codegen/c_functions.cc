@@ -11,7 +11,9 @@ class CTargetWriter final : public Target {
   explicit CTargetWriter(const Emitter& core) : Target(core) {}
 
   void result(std::ostream& body, const LawFunction& f, const std::vector<std::string>& texts, bool guarded,
-              int cols) const override;
+              int cols, const std::string& before_delivery) const override;
+  void mission_data(std::ostream& out, const Mission& mission) const override;
+  [[nodiscard]] std::string mission_call(int size) const override;
   void deliver(std::ostream& body, const LawFunction& f, std::size_t size) const override;
   void function(const LawFunction& f, int operations, const std::string& doc, std::string body) const override;
   std::string null_pointer() const override { return "NULL"; }
@@ -33,7 +35,7 @@ class CTargetWriter final : public Target {
 // Into a local first, so that the output may be an input too; a law without guarded divisors
 // has no measures, and nothing to write.
 void CTargetWriter::result(std::ostream& body, const LawFunction& f, const std::vector<std::string>& texts,
-                           bool guarded, int cols) const {
+                           bool guarded, int cols, const std::string& before_delivery) const {
   if (texts.empty()) return;
   const std::size_t rows = texts.size() / static_cast<std::size_t>(cols);
   body << "  " << real() << " result[" << texts.size() << "];\n";
@@ -41,7 +43,25 @@ void CTargetWriter::result(std::ostream& body, const LawFunction& f, const std::
     body << "  result[" << i / cols + (i % cols) * rows << "] = " << texts[i] << ";\n";
   }
   if (guarded) body << "  " << own("finite_or_zero") << "(result, " << texts.size() << ", guard_activations);\n";
+  body << before_delivery;
   deliver(body, f, texts.size());
+}
+
+void CTargetWriter::mission_data(std::ostream& out, const Mission& mission) const {
+  const MissionArrays a = mission_arrays(mission, dialect_);
+  out << "\n// The spec's mission (docs/spec.md \"mission\"), which " << law("reference_jets") << " follows: per output its\n"
+      << "// pieces (0: off the mission) and their degree, the knots, each piece's coefficients of (t - its knot)^j.\n"
+      << "static const int " << file_ << "_mission_pieces[" << macro("OUTPUTS") << "] = {" << a.pieces << "};\n"
+      << "static const int " << file_ << "_mission_degree[" << macro("OUTPUTS") << "] = {" << a.degree << "};\n"
+      << "static const " << real() << " " << file_ << "_mission_knots[] = {" << a.knots << "};\n"
+      << "static const " << real() << " " << file_ << "_mission_coefficients[] = {" << a.coefficients << "};\n"
+      << "const " << c_path() << " " << file_ << "_mission_path = {" << macro("OUTPUTS") << ", " << macro("REFERENCE_JETS") << ", "
+      << file_ << "_mission_pieces, " << file_ << "_mission_degree, " << file_ << "_mission_knots, " << file_
+      << "_mission_coefficients};\n";
+}
+
+std::string CTargetWriter::mission_call(int) const {
+  return "  " + c_path() + "_jets(&" + file_ + "_mission_path, t, result);  // the mission's outputs\n";
 }
 
 void CTargetWriter::deliver(std::ostream& body, const LawFunction& f, std::size_t size) const {

@@ -22,7 +22,9 @@ class CppHeaderWriter final : public Target {
   explicit CppHeaderWriter(const Emitter& core) : Target(core) {}
 
   void result(std::ostream& body, const LawFunction& f, const std::vector<std::string>& texts, bool guarded,
-              int cols) const override;
+              int cols, const std::string& before_delivery) const override;
+  void mission_data(std::ostream& out, const Mission& mission) const override;
+  [[nodiscard]] std::string mission_call(int size) const override;
   void deliver(std::ostream& body, const LawFunction&, std::size_t) const override { body << "  return result;\n"; }
   void function(const LawFunction& f, int operations, const std::string& doc, std::string body) const override;
   std::string null_pointer() const override { return "nullptr"; }
@@ -48,7 +50,7 @@ class CppHeaderWriter final : public Target {
 };
 
 void CppHeaderWriter::result(std::ostream& body, const LawFunction& f, const std::vector<std::string>& texts,
-                             bool guarded, int cols) const {
+                             bool guarded, int cols, const std::string& before_delivery) const {
   body << "  " << (dialect_.lanes ? "Lane" : "") << f.result << " result;\n";
   for (std::size_t i = 0; i < texts.size(); ++i) {
     if (cols == 1) {
@@ -58,7 +60,24 @@ void CppHeaderWriter::result(std::ostream& body, const LawFunction& f, const std
     }
   }
   if (guarded) body << "  detail::finite_or_zero(result, guard_activations);\n";
+  body << before_delivery;
   deliver(body, f, texts.size());
+}
+
+void CppHeaderWriter::mission_data(std::ostream& out, const Mission& mission) const {
+  const MissionArrays a = mission_arrays(mission, dialect_);
+  out << "\n// The spec's mission (docs/spec.md \"mission\"), which reference_jets follows: per output its pieces\n"
+      << "// (0: off the mission) and their degree, the knots, each piece's coefficients of (t - its knot)^j.\n"
+      << "inline constexpr int kMissionPieces[kOutputs] = {" << a.pieces << "};\n"
+      << "inline constexpr int kMissionDegree[kOutputs] = {" << a.degree << "};\n"
+      << "inline constexpr double kMissionKnots[] = {" << a.knots << "};\n"
+      << "inline constexpr double kMissionCoefficients[] = {" << a.coefficients << "};\n"
+      << "inline constexpr hofa_path kMissionPath = {kOutputs, kReferenceJets, kMissionPieces, kMissionDegree,\n"
+      << "                                          kMissionKnots, kMissionCoefficients};\n";
+}
+
+std::string CppHeaderWriter::mission_call(int) const {
+  return "  hofa_path_jets(&kMissionPath, t, result.data());  // the mission's outputs\n";
 }
 
 // An inline noexcept function; a lane form is name_lanes over LaneState (and, for the plant,

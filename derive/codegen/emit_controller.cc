@@ -72,10 +72,11 @@ std::string spec_digest(const std::string& source) {
 
 Emission emit_controller(const Derivation& derivation, const std::string& spec_name,
                          const std::string& spec_identity, const EmitOptions& options,
-                         const ObserverEmission& observer, const std::vector<std::optional<InputLimit>>& limits) {
+                         const ObserverEmission& observer, const std::vector<std::optional<InputLimit>>& limits,
+                         const Mission* mission) {
   if (options.dialect.single) refuse_values_no_float_holds(*derivation.model);  // at their place, before any literal
   codegen::EmittedCode code;
-  return codegen::Emitter(derivation, spec_name, spec_digest(spec_identity), options, observer, limits, code).run();
+  return codegen::Emitter(derivation, spec_name, spec_digest(spec_identity), options, observer, limits, mission, code).run();
 }
 
 }  // namespace hofa

@@ -28,10 +28,12 @@ std::string capitals(const std::string& name, int derivative) {
 }
 
 Emitter::Emitter(const Derivation& d, std::string spec_name, std::string spec_digest, const EmitOptions& options,
-                 const ObserverEmission& observer, std::vector<std::optional<InputLimit>> limits, EmittedCode& out)
+                 const ObserverEmission& observer, std::vector<std::optional<InputLimit>> limits, const Mission* mission,
+                 EmittedCode& out)
     : d_(d),
       observer_(observer),
       limits_(options.values_at_run_time ? std::vector<std::optional<InputLimit>>{} : std::move(limits)),
+      mission_(options.values_at_run_time ? nullptr : mission),
       options_(options),
       model_(*d.model),
       spec_name_(std::move(spec_name)),
@@ -54,7 +56,7 @@ Emitter::Emitter(const Derivation& d, std::string spec_name, std::string spec_di
 std::unique_ptr<Target> Emitter::target() const { return c_ ? c_target_writer(*this) : cpp_header_writer(*this); }
 
 Emitter Emitter::disturbed(EmittedCode& out) const {
-  Emitter disturbed(*observer_.rejecting, spec_name_, spec_digest_, options_, {}, {}, out);
+  Emitter disturbed(*observer_.rejecting, spec_name_, spec_digest_, options_, {}, {}, nullptr, out);
   disturbed.own_parameters_ = model_.parameters.size();
   return disturbed;
 }
@@ -218,11 +220,11 @@ std::vector<std::string> Emitter::solve(CodeBlock& block, const ExMatrix& gain, 
 // Writes `result[i] = texts[i];` (the target's spelling) and the function `name` (law_interface.h)
 // around the block.
 void Emitter::finish(const std::string& doc, const std::string& name, CodeBlock& block,
-                     const std::vector<std::string>& texts, bool guarded, int cols) {
+                     const std::vector<std::string>& texts, bool guarded, int cols, const std::string& before_delivery) {
   const LawFunction& f = law_function(name);
   std::ostringstream body;
   body << block.text();
-  target()->result(body, f, texts, guarded, cols);
+  target()->result(body, f, texts, guarded, cols, before_delivery);
   emitted(name, block.operations(), doc, body.str());
 }
 
@@ -239,6 +241,18 @@ void Emitter::emitted(const std::string& name, int operations, const std::string
     }
   }
   writer->function(f, operations, doc, std::move(body));
+}
+
+Emitter::MissionArrays Emitter::mission_arrays(const Mission& mission, const Dialect& dialect) {
+  std::vector<std::string> pieces, degree, knots, coefficients;
+  for (const auto& path : mission.paths) {
+    pieces.push_back(std::to_string(path ? path->pieces() : 0));
+    degree.push_back(std::to_string(path ? path->degree : 0));
+    if (!path) continue;
+    for (const double t : path->knots) knots.push_back(dialect.literal(t));
+    for (const double c : path->coefficients) coefficients.push_back(dialect.literal(c));
+  }
+  return {join(pieces, ", "), join(degree, ", "), join(knots, ", "), join(coefficients, ", ")};
 }
 
 int Emitter::operations_of(const std::string& function) const {

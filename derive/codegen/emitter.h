@@ -49,7 +49,8 @@ class Target;
 class Emitter {
  public:
   Emitter(const Derivation& d, std::string spec_name, std::string spec_digest, const EmitOptions& options,
-          const ObserverEmission& observer, std::vector<std::optional<InputLimit>> limits, EmittedCode& out);
+          const ObserverEmission& observer, std::vector<std::optional<InputLimit>> limits, const Mission* mission,
+          EmittedCode& out);
 
   // Every function of the law, in the order of the header, and the target's files.
   [[nodiscard]] Emission run();
@@ -76,6 +77,8 @@ class Emitter {
   // An emitted function as called from another: "exact_law", or "<model>_exact_law" in C.
   std::string law(const std::string& name) const { return c_ ? file_ + "_" + name : name; }
   std::string real() const { return dialect_.real(); }
+  // The C target's path type (path.h): hofa_path, or in float hofa_path_float.
+  std::string c_path() const { return dialect_.single ? "hofa_path_float" : "hofa_path"; }
   // 1 / the guarded divisor `name` (Remark 3).
   [[nodiscard]] std::string guarded_inverse(const std::string& name) const;
   // The C target's macro <MODEL>_<NAME>.
@@ -96,9 +99,16 @@ class Emitter {
   std::vector<std::string> solve(CodeBlock& block, const ExMatrix& gain, const ExVector& rhs, const std::string& gain_name,
                                  const std::string& prefix, const std::string& det_name, bool guarded = true) const;
   void finish(const std::string& doc, const std::string& name, CodeBlock& block, const std::vector<std::string>& texts,
-              bool guarded, int cols = 1);
+              bool guarded, int cols = 1, const std::string& before_delivery = "");
   void emitted(const std::string& name, int operations, const std::string& doc, std::string body);
   [[nodiscard]] int operations_of(const std::string& function) const;
+
+  // The mission's arrays as initializer texts: pieces and degree per output, knots, coefficients
+  // (hofa_path's layout, path.h), the numbers as the dialect's literals.
+  struct MissionArrays {
+    std::string pieces, degree, knots, coefficients;
+  };
+  [[nodiscard]] static MissionArrays mission_arrays(const Mission& mission, const Dialect& dialect);
 
   // The writer of this dialect's target, over this core.
   [[nodiscard]] std::unique_ptr<Target> target() const;
@@ -108,6 +118,7 @@ class Emitter {
   const Derivation& d_;
   ObserverEmission observer_;
   std::vector<std::optional<InputLimit>> limits_;  // per input; empty: no limits (or hofa sim's law)
+  const Mission* mission_;  // the spec's, as data in reference_jets (nullptr: none, or hofa sim's law, given it at run time)
   EmitOptions options_;
   std::size_t own_parameters_ = static_cast<std::size_t>(-1);  // where disturbances begin among the parameters
   const Model& model_;
@@ -218,7 +229,11 @@ class Target : public Tables {
   // `result[i] = texts[i];` (row-major texts of a `cols`-column result), non-finite entries
   // zeroed where `guarded`, and the result delivered.
   virtual void result(std::ostream& body, const LawFunction& f, const std::vector<std::string>& texts, bool guarded,
-                      int cols) const = 0;
+                      int cols, const std::string& before_delivery = "") const = 0;
+  // The mission's path as data (before reference_jets), and the statements that apply it to the
+  // local `result` of reference_jets (`size` entries).
+  virtual void mission_data(std::ostream& out, const Mission& mission) const = 0;
+  [[nodiscard]] virtual std::string mission_call(int size) const = 0;
   // The local `result` of `size` entries as f's result.
   virtual void deliver(std::ostream& body, const LawFunction& f, std::size_t size) const = 0;
   // The function f around `body`, with its signature (law_interface.h).

@@ -72,7 +72,7 @@ struct LawDatum {
 // saturated_law, input_map_at and singularity_names; 4 since the observer (observer_step,
 // rejecting_law, disturbances, disturbance_names, observer_bandwidth) and the effects' estimator;
 // 5 since sampled_lanes.
-constexpr int kLawAbiVersion = 5;
+constexpr int kLawAbiVersion = 6;
 
 // runtime/include/hofa/law/law_abi.h.
 [[nodiscard]] std::string law_abi_header();

@@ -38,6 +38,9 @@ Pipeline::Pipeline(Spec parsed, const EmitOptions& options, const BudgetLimits& 
     model = build_model(spec);
     observer = read_observer(spec, model);
     derivation = derive(model, spec);
+    std::vector<std::string> outputs;
+    for (const LoopDesign& loop : derivation.loops) outputs.push_back(loop.output);
+    mission = read_mission(spec, model, outputs, derivation.reference_jets);
     if (observer && !observer->disturbed.empty()) {
       disturbed_model = with_disturbances(model, *observer);
       rejecting = derive(*disturbed_model, spec);
@@ -51,7 +54,8 @@ Pipeline::Pipeline(Spec parsed, const EmitOptions& options, const BudgetLimits& 
     const std::string spec_name = options.values_at_run_time ? "a spec of " + model.name : base_name(spec.path);
     emission = emit_controller(derivation, spec_name, canonical_text(spec), options,
                                {observer ? &*observer : nullptr, rejecting ? &*rejecting : nullptr},
-                               options.dialect.c ? read_input_limits(spec, model) : std::vector<std::optional<InputLimit>>{});
+                               options.dialect.c ? read_input_limits(spec, model) : std::vector<std::optional<InputLimit>>{},
+                               mission ? &*mission : nullptr);
     if (!options.dialect.c && !options.values_at_run_time) {  // the C target and hofa sim's law: code only
       Budget::stage("derivation report");
       emission.files.push_back({options.file_name(model.name) + ".md",

@@ -8,6 +8,7 @@
 #include "codegen/emit_controller.h"
 #include "method/derivation.h"
 #include "model/model.h"
+#include "model/mission.h"
 #include "model/observer.h"
 #include "spec/spec.h"
 #include "symbolic/budget.h"
@@ -36,6 +37,7 @@ struct Pipeline {
   std::optional<ObserverDesign> observer;  // the spec's `observer:`
   std::optional<Model> disturbed_model;    // with the observer's disturbances (with_disturbances)
   std::optional<Derivation> rejecting;     // refers to disturbed_model: the rejecting law's
+  std::optional<Mission> mission;          // the spec's `mission:`, its paths for the law's outputs
   Emission emission;
   double derivation_seconds = 0;  // what the budget measured
   std::size_t peak_nodes = 0;

@@ -60,6 +60,19 @@ std::string canonical_text(const Spec& spec) {
     const int derivatives = o.derivatives ? std::stoi(o.derivatives->text) : 0;  // the reader checked it
     if (derivatives != 0) out << "observer derivatives " << derivatives << "\n";
   }
+  if (spec.mission) {  // the waypoints in their order, each one's entries by name
+    const Spec::Mission& m = *spec.mission;
+    out << "mission minimize " << (m.minimize ? m.minimize->text : "snap") << " speed [" << (m.speed ? m.speed->text : "")
+        << "]\n";
+    for (const auto& w : m.waypoints) {
+      std::map<std::string, std::string> values;
+      for (const auto& v : w.values) values[v.name.text] = v.value.text;
+      out << "waypoint t [" << (w.t ? w.t->text : "") << "] derivatives [" << (w.derivatives ? w.derivatives->text : "")
+          << "]";
+      for (const auto& [name, value] : values) out << " " << name << " = [" << value << "]";
+      out << "\n";
+    }
+  }
   return out.str();
 }
 

@@ -12,161 +12,12 @@
 
 #include "spec/expression_parser.h"
 #include "spec/names.h"
+#include "spec/reader.h"
 #include "spec/yaml_rules.h"
 
 namespace hofa {
-namespace {
 
-class Reader {
- public:
-  explicit Reader(std::string path) : path_(std::move(path)) {}
-
-  SourceLocation at(const YAML::Node& node) const {
-    const YAML::Mark mark = node.Mark();
-    if (mark.is_null()) return {path_, 0, 0};
-    return {path_, mark.line + 1, mark.column + 1};
-  }
-  SourceLocation at(const YAML::Mark& mark) const { return {path_, mark.line + 1, mark.column + 1}; }
-
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& message) const {
-    throw Error(at(node), message);
-  }
-
-  // A scalar; for an expression the location points at its first character.
-  Text scalar(const YAML::Node& node, const std::string& what) const {
-    if (!node.IsScalar()) fail(node, what + " must be a scalar");
-    SourceLocation where = at(node);
-    const std::string& tag = node.Tag();
-    if (tag == "!") where = where.shifted(1);  // quoted: the text starts after the quote
-    return {node.Scalar(), where};
-  }
-
-  // A C++-safe identifier that is not one of the expression functions.
-  Text identifier(const YAML::Node& node, const std::string& what) const {
-    Text name = scalar(node, what);
-    const std::string& s = name.text;
-    bool valid = !s.empty() && (std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_');
-    for (char c : s) valid = valid && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
-    if (!valid) throw Error(name.where, what + " '" + s + "' is not an identifier (letters, digits, '_')");
-    if (is_reserved_function(s)) {
-      throw Error(name.where, what + " '" + s + "' is the name of a function; choose another name");
-    }
-    return name;
-  }
-
-  // A scalar read whole by `convert` (std::stoi, std::stod), or an error naming `kind`.
-  template <typename Convert>
-  auto number(const YAML::Node& node, const std::string& what, const char* kind, Convert convert) const {
-    const Text t = scalar(node, what);
-    std::size_t used = 0;
-    decltype(convert(t.text, &used)) value{};
-    try {
-      value = convert(t.text, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != t.text.size()) throw Error(t.where, what + " must be " + kind + ", got '" + t.text + "'");
-    return value;
-  }
-  int integer(const YAML::Node& node, const std::string& what) const {
-    return number(node, what, "an integer", [](const std::string& s, std::size_t* used) { return std::stoi(s, used); });
-  }
-  double real(const YAML::Node& node, const std::string& what) const {
-    return number(node, what, "a number", [](const std::string& s, std::size_t* used) { return std::stod(s, used); });
-  }
-
-  // A sequence of distinct identifiers, each a coordinate's or an input's (generated_name_clash).
-  std::vector<Text> names(const YAML::Node& node, const std::string& what, std::set<std::string>& taken) const {
-    if (!node.IsSequence()) fail(node, what + "s must be a list");
-    if (node.size() == 0) fail(node, what + "s must not be empty");
-    std::vector<Text> result;
-    for (const YAML::Node& item : node) {
-      Text name = identifier(item, what);
-      for (const std::string& clash : {generated_name_clash(name.text), c_macro_clash(name.text, what)}) {
-        if (!clash.empty()) throw Error(name.where, what + " '" + name.text + "' " + clash + "; choose another name");
-      }
-      if (!taken.insert(name.text).second) throw Error(name.where, "duplicate name '" + name.text + "'");
-      result.push_back(std::move(name));
-    }
-    refuse_names_alike_but_for_case(result, what);
-    return result;
-  }
-
-  std::vector<Text> expressions(const YAML::Node& node, const std::string& what) const {
-    if (!node.IsSequence()) fail(node, what + " must be a list");
-    std::vector<Text> result;
-    for (const YAML::Node& item : node) result.push_back(scalar(item, "an entry of " + what));
-    return result;
-  }
-
-  // yaml-cpp keeps a map's repeated key and looks up its first value, where other readers (PyYAML)
-  // take the last: a spec that says two things is refused, at the second.
-  void refuse_repeated_keys(const YAML::Node& node) const {
-    if (node.IsSequence()) {
-      for (const YAML::Node& item : node) refuse_repeated_keys(item);
-    }
-    if (!node.IsMap()) return;
-    std::map<std::string, SourceLocation> first;  // key -> where it was first given
-    for (const auto& entry : node) {
-      if (entry.first.IsScalar()) {
-        const auto [key, fresh] = first.emplace(entry.first.Scalar(), at(entry.first));
-        if (!fresh) {
-          fail(entry.first, "key '" + key->first + "' given twice (first at line " + std::to_string(key->second.line) +
-                                ", column " + std::to_string(key->second.column) + ")");
-        }
-      }
-      refuse_repeated_keys(entry.second);
-    }
-  }
-
-  void only_keys(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& where) const {
-    for (const auto& entry : map) {
-      if (!entry.first.IsScalar()) fail(entry.first, "a key must be a plain name " + where);
-      const std::string key = entry.first.Scalar();
-      if (allowed.count(key) > 0) continue;
-      const std::string closest = closest_name(key, {allowed.begin(), allowed.end()});
-      fail(entry.first, "unknown key '" + key + "' " + where + (closest.empty() ? "" : "; did you mean '" + closest + "'?"));
-    }
-  }
-
-  const YAML::Node& required(const YAML::Node& map, const char* key, const YAML::Node& owner) const {
-    // yaml-cpp returns a fresh node from operator[]; keep it alive in the cache.
-    cache_.push_back(map[key]);
-    if (!cache_.back().IsDefined() || cache_.back().IsNull()) fail(owner, std::string("missing key '") + key + "'");
-    return cache_.back();
-  }
-
-  Spec read(const std::string& source) const;
-
- private:
-  // The sections of read(), each checking its own shape.
-  void read_parameters(const YAML::Node& root, std::set<std::string>& taken, Spec& spec) const;
-  Spec::Manipulator read_manipulator(const YAML::Node& manipulator, const Spec& spec) const;
-  std::vector<std::vector<Text>> matrix(const YAML::Node& node, std::size_t rows, std::size_t cols,
-                                        const std::string& what) const;
-  void read_dynamics(const YAML::Node& dynamics, Spec& spec) const;
-  Spec::Partition read_partition(const YAML::Node& hofa) const;
-  void read_control(const YAML::Node& control, Spec& spec) const;
-  void read_simulation(const YAML::Node& root, Spec& spec) const;
-  void read_units(const YAML::Node& root, Spec& spec) const;
-  void read_limits(const YAML::Node& root, Spec& spec) const;
-  Spec::Observer read_observer(const YAML::Node& observer, const Spec& spec) const;
-  Spec::Mujoco read_mujoco(const YAML::Node& mujoco, const Spec& spec, std::set<std::string>& taken) const;
-  // The optional map `key` of `parent`, name: expression, each name a new one (into `taken`);
-  // `what` is the message for a value that is not a map.
-  struct Names {
-    const char* name;   // what an entry's name is, for messages ("a constant")
-    const char* value;  // and its value ("a constant's value")
-  };
-  std::vector<Spec::Parameter> named_expressions(const YAML::Node& parent, const char* key, const std::string& what,
-                                                 const Names& names, std::set<std::string>& taken) const;
-  Text coordinate(const YAML::Node& node, const std::string& what, const Spec& spec) const;
-
-  std::string path_;
-  mutable std::vector<YAML::Node> cache_;
-};
-
-Spec Reader::read(const std::string& source) const {
+Spec SpecReader::read(const std::string& source) const {
   if (!is_text(source)) throw Error({path_, 0, 0}, "not a text file");
   YAML::Node root;
   try {
@@ -180,7 +31,7 @@ Spec Reader::read(const std::string& source) const {
   refuse_repeated_keys(root);
   if (!root.IsMap()) fail(root, "a spec must be a map of keys (name, order, coordinates, ...)");
   only_keys(root, {"name", "order", "coordinates", "inputs", "parameters", "dynamics", "manipulator", "hofa", "control",
-             "simulation", "units", "limits", "observer", "mujoco"},
+             "simulation", "units", "limits", "observer", "mujoco", "mission"},
             "at the top level");
 
   Spec spec;
@@ -208,6 +59,7 @@ Spec Reader::read(const std::string& source) const {
   }
   if (const YAML::Node hofa = root["hofa"]; hofa && !hofa.IsNull()) spec.partition = read_partition(hofa);
   read_control(required(root, "control", root), spec);
+  if (const YAML::Node mission = root["mission"]; mission && !mission.IsNull()) spec.mission = read_mission(mission);
   read_simulation(root, spec);
   read_units(root, spec);
   read_limits(root, spec);
@@ -218,7 +70,7 @@ Spec Reader::read(const std::string& source) const {
   return spec;
 }
 
-std::vector<Spec::Parameter> Reader::named_expressions(const YAML::Node& parent, const char* key, const std::string& what,
+std::vector<Spec::Parameter> SpecReader::named_expressions(const YAML::Node& parent, const char* key, const std::string& what,
                                                       const Names& names, std::set<std::string>& taken) const {
   std::vector<Spec::Parameter> result;
   if (const YAML::Node map = parent[key]; map && !map.IsNull()) {
@@ -232,7 +84,7 @@ std::vector<Spec::Parameter> Reader::named_expressions(const YAML::Node& parent,
   return result;
 }
 
-void Reader::read_parameters(const YAML::Node& root, std::set<std::string>& taken, Spec& spec) const {
+void SpecReader::read_parameters(const YAML::Node& root, std::set<std::string>& taken, Spec& spec) const {
   spec.parameters = named_expressions(root, "parameters", "parameters must be a map of name: value",
                                       {"parameter", "a parameter value"}, taken);
   std::vector<Text> names;
@@ -240,7 +92,7 @@ void Reader::read_parameters(const YAML::Node& root, std::set<std::string>& take
   refuse_names_alike_but_for_case(names, "parameter");
 }
 
-Spec::Manipulator Reader::read_manipulator(const YAML::Node& manipulator, const Spec& spec) const {
+Spec::Manipulator SpecReader::read_manipulator(const YAML::Node& manipulator, const Spec& spec) const {
   if (spec.order != 2) fail(manipulator, "the manipulator form needs order 2");
   if (!manipulator.IsMap()) fail(manipulator, "manipulator must be a map with mass_matrix, bias, input_matrix");
   only_keys(manipulator, {"mass_matrix", "bias", "input_matrix"}, "in manipulator");
@@ -259,7 +111,7 @@ Spec::Manipulator Reader::read_manipulator(const YAML::Node& manipulator, const 
   return m;
 }
 
-std::vector<std::vector<Text>> Reader::matrix(const YAML::Node& node, std::size_t rows, std::size_t cols,
+std::vector<std::vector<Text>> SpecReader::matrix(const YAML::Node& node, std::size_t rows, std::size_t cols,
                                               const std::string& what) const {
   if (!node.IsSequence() || node.size() != rows) fail(node, what + " must be a list of " + std::to_string(rows) + " rows");
   std::vector<std::vector<Text>> result;
@@ -272,7 +124,7 @@ std::vector<std::vector<Text>> Reader::matrix(const YAML::Node& node, std::size_
   return result;
 }
 
-void Reader::read_dynamics(const YAML::Node& dynamics, Spec& spec) const {
+void SpecReader::read_dynamics(const YAML::Node& dynamics, Spec& spec) const {
   if (!dynamics.IsMap()) fail(dynamics, "dynamics must be a map of coordinate: expression");
   for (const auto& entry : dynamics) {
     Text coordinate = scalar(entry.first, "a dynamics key");
@@ -280,7 +132,7 @@ void Reader::read_dynamics(const YAML::Node& dynamics, Spec& spec) const {
   }
 }
 
-Spec::Partition Reader::read_partition(const YAML::Node& hofa) const {
+Spec::Partition SpecReader::read_partition(const YAML::Node& hofa) const {
   if (!hofa.IsMap()) fail(hofa, "hofa must be a map with z1, z2, uz1, uz2");
   only_keys(hofa, {"z1", "z2", "uz1", "uz2"}, "in hofa");
   Spec::Partition partition;
@@ -292,7 +144,7 @@ Spec::Partition Reader::read_partition(const YAML::Node& hofa) const {
   return partition;
 }
 
-void Reader::read_control(const YAML::Node& control, Spec& spec) const {
+void SpecReader::read_control(const YAML::Node& control, Spec& spec) const {
   if (!control.IsMap()) fail(control, "control must be a map of output: {characteristic, transfer, reference}");
   spec.control_where = at(control);
   for (const auto& entry : control) {
@@ -309,7 +161,7 @@ void Reader::read_control(const YAML::Node& control, Spec& spec) const {
 
 }
 
-void Reader::read_simulation(const YAML::Node& root, Spec& spec) const {
+void SpecReader::read_simulation(const YAML::Node& root, Spec& spec) const {
   if (const YAML::Node simulation = root["simulation"]; simulation && !simulation.IsNull()) {
     if (!simulation.IsMap()) fail(simulation, "simulation must be a map");
     only_keys(simulation, {"duration", "initial"}, "in simulation");
@@ -326,7 +178,7 @@ void Reader::read_simulation(const YAML::Node& root, Spec& spec) const {
   }
 }
 
-void Reader::read_units(const YAML::Node& root, Spec& spec) const {
+void SpecReader::read_units(const YAML::Node& root, Spec& spec) const {
   if (const YAML::Node units = root["units"]; units && !units.IsNull()) {
     if (!units.IsMap()) fail(units, "units must be a map of name: unit");
     for (const auto& entry : units) {
@@ -344,7 +196,7 @@ void Reader::read_units(const YAML::Node& root, Spec& spec) const {
   }
 }
 
-void Reader::read_limits(const YAML::Node& root, Spec& spec) const {
+void SpecReader::read_limits(const YAML::Node& root, Spec& spec) const {
   if (const YAML::Node limits = root["limits"]; limits && !limits.IsNull()) {
     if (!limits.IsMap()) fail(limits, "limits must be a map of input: [lower, upper]");
     for (const auto& entry : limits) {
@@ -365,7 +217,7 @@ void Reader::read_limits(const YAML::Node& root, Spec& spec) const {
 
 // The observer's shape: a bandwidth for every coordinate or a map of them, each coordinate once;
 // disturbances a list of distinct coordinates. Values are checked where the model is built.
-Spec::Observer Reader::read_observer(const YAML::Node& observer, const Spec& spec) const {
+Spec::Observer SpecReader::read_observer(const YAML::Node& observer, const Spec& spec) const {
   if (!observer.IsMap()) fail(observer, "observer must be a map with bandwidth and disturbances");
   only_keys(observer, {"bandwidth", "disturbances", "derivatives"}, "in observer");
   Spec::Observer result;
@@ -402,7 +254,7 @@ Spec::Observer Reader::read_observer(const YAML::Node& observer, const Spec& spe
 }
 
 
-Text Reader::coordinate(const YAML::Node& node, const std::string& what, const Spec& spec) const {
+Text SpecReader::coordinate(const YAML::Node& node, const std::string& what, const Spec& spec) const {
   Text name = scalar(node, what);
   if (std::none_of(spec.coordinates.begin(), spec.coordinates.end(), [&](const Text& q) { return q.text == name.text; })) {
     std::string coordinates;
@@ -415,7 +267,7 @@ Text Reader::coordinate(const YAML::Node& node, const std::string& what, const S
 // The MJCF mapping's shape: the model's file, every coordinate once (a joint's name, or a map
 // with joint, sign and offset), the actuators' controls, and constants that take no other name.
 // Joint and actuator names are checked against the model where it is loaded.
-Spec::Mujoco Reader::read_mujoco(const YAML::Node& mujoco, const Spec& spec, std::set<std::string>& taken) const {
+Spec::Mujoco SpecReader::read_mujoco(const YAML::Node& mujoco, const Spec& spec, std::set<std::string>& taken) const {
   if (!mujoco.IsMap()) fail(mujoco, "mujoco must be a map with model, coordinates and actuators");
   only_keys(mujoco, {"model", "coordinates", "actuators", "constants", "quantities"}, "in mujoco");
   Spec::Mujoco result;
@@ -458,11 +310,10 @@ Spec::Mujoco Reader::read_mujoco(const YAML::Node& mujoco, const Spec& spec, std
                                         {"a quantity", "a quantity's expression"}, taken);
   return result;
 }
-}  // namespace
 
 Spec parse_spec(const std::string& source, const std::string& path) {
   try {
-    return Reader(path).read(source);
+    return SpecReader(path).read(source);
   } catch (const YAML::Exception& e) {  // a shape yaml-cpp could not convert: still the spec's fault
     throw Error(e.mark.is_null() ? SourceLocation{path, 0, 0} : SourceLocation{path, e.mark.line + 1, e.mark.column + 1},
                 "invalid YAML: " + e.msg);

@@ -62,6 +62,26 @@ struct Spec {
   SourceLocation control_where;
   std::vector<Control> control;
 
+  // A mission (docs/spec.md "mission"): the references of some outputs as one path through
+  // jointly timed waypoints (model/mission.h solves it). Shape only here.
+  struct Mission {
+    SourceLocation where;
+    std::optional<Text> minimize;  // the derivative whose squared integral is least: snap by default
+    std::optional<Text> speed;     // times from the distances between waypoints, instead of t
+    struct Waypoint {
+      SourceLocation where;
+      std::optional<Text> t;
+      std::optional<Text> derivatives;  // rest (every derivative the path keeps is 0; the ends' default) or free
+      struct Value {
+        Text name;   // an output, with primes for a derivative (x')
+        Text value;  // a constant expression of the parameters
+      };
+      std::vector<Value> values;
+    };
+    std::vector<Waypoint> waypoints;
+  };
+  std::optional<Mission> mission;
+
   struct Initial {
     Text name;  // a coordinate with primes, `x'`
     Text value;

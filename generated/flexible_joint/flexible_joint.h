@@ -14,6 +14,63 @@
 #include <type_traits>
 
 // The loop effects of the runtime (hofa/loop_effects.h), embedded: one C struct for every law.
+#ifndef HOFA_PATH_DEFINED
+#define HOFA_PATH_DEFINED
+/* Output o (of `outputs`, the law's) is on the path where pieces[o] > 0: its pieces[o] + 1
+   increasing knots, then per piece degree[o] + 1 coefficients c_j of (t - its first knot)^j,
+   output after output in `knots` and `coefficients`. An output with pieces[o] == 0 keeps the
+   law's reference. Beyond the first and the last knot the path goes on as its Taylor polynomial
+   of degree jets - 1 there: every jet it writes stays continuous, and an end at rest holds. */
+typedef struct hofa_path {
+  int outputs;
+  int jets;                   /* r_o^(0~jets-1) written per output on the path (the law's reference_jets) */
+  const int* pieces;          /* outputs */
+  const int* degree;          /* outputs */
+  const double* knots;        /* sum over the outputs on the path of pieces + 1 */
+  const double* coefficients; /* sum over the outputs on the path of pieces (degree + 1) */
+} hofa_path;
+
+/* r(o, k) = r_o^(k)(t) into r[o + outputs k] (outputs x jets, column-major, the law's layout) for
+   each output on the path; the other outputs' entries are left as they are. At most 32 jets. */
+static inline void hofa_path_jets(const hofa_path* path, double t, double* r) {
+  const double* knots = path->knots;
+  const double* c = path->coefficients;
+  const int jets = path->jets < 32 ? path->jets : 32;
+  if (jets <= 0) return;
+  for (int o = 0; o < path->outputs; ++o) {
+    const int n = path->pieces[o], d = path->degree[o];
+    if (n <= 0) continue;
+    int piece = 0, high = n - 1; /* the last piece whose first knot is <= t (0 before the path) */
+    while (piece < high) {
+      const int middle = (piece + high + 1) / 2;
+      if (knots[middle] <= t) piece = middle; else high = middle - 1;
+    }
+    const double* a = c + piece * (d + 1);
+    /* where the polynomial is evaluated: t, or the end it is continued from */
+    const double at = t < knots[0] ? knots[0] : t > knots[n] ? knots[n] : t;
+    const double tau = at - knots[piece];
+    double b[32], jet[32];
+    const int terms = d + 1 < 32 ? d + 1 : 32;
+    for (int j = 0; j < terms; ++j) b[j] = a[j];
+    for (int k = 0; k < jets; ++k) { /* Horner on b, the k-th derivative's coefficients */
+      const int top = terms - 1 - k;
+      double value = 0;
+      for (int j = top; j >= 0; --j) value = value * tau + b[j];
+      jet[k] = top >= 0 ? value : 0;
+      for (int j = 0; j < top; ++j) b[j] = (double)(j + 1) * b[j + 1];
+    }
+    const double beyond = t - at; /* 0 on the path */
+    for (int k = 0; k < jets; ++k) {
+      double value = jet[jets
+          - 1]; /* the Taylor polynomial of degree jets - 1 - k in beyond, by Horner */
+      for (int j = jets - 2; j >= k; --j) value = value * beyond / (double)(j - k + 1) + jet[j];
+      r[o + path->outputs * k] = beyond == 0 ? jet[k] : value;
+    }
+    knots += n + 1;
+    c += n * (d + 1);
+  }
+}
+#endif
 #ifndef HOFA_LOOP_EFFECTS_DEFINED
 #define HOFA_LOOP_EFFECTS_DEFINED
 /* The trials a law's sampled_lanes runs side by side: two SIMD registers of doubles (AVX-512),
@@ -44,6 +101,7 @@ typedef struct hofa_loop_effects {
   const double* observer_start; /* state_size + disturbances: the first estimate (NULL: q at t_0, 0) */
   double disturbance_ramp;      /* seconds over which the law takes the estimated d in (0: at once) */
   double* estimation_error;     /* state_size: with an estimator, the largest |estimate - state| per entry */
+  const hofa_path* reference_path; /* the references of the outputs on it, in place of the law's (NULL: the law's) */
 } hofa_loop_effects;
 #endif
 
@@ -728,10 +786,11 @@ inline Lanes<L> step_factor(const Lanes<L>& error) noexcept {
 // the linear loops advanced from `linear_state` by `linear_step`. With the effects' estimator,
 // the controller reads q only (plus its noise) and the rest of the state is estimated, by backward
 // differences or by the system's observer (whose disturbance estimate, ramped in over the
-// effects' disturbance_ramp, the controller is given to cancel). Writes row k of `record` (the
-// state, the input applied), or, without records, adds sample k to the summary; returns k at the
-// first state with an entry beyond `limit` or NaN (its state row written), else samples + 1.
-// `linear_state` ends at the last sample's (the linear loops run with the records only).
+// effects' disturbance_ramp, the controller is given to cancel); the references the system's and
+// the effects' path's. Writes row k of `record` (the state, the input applied), or, without
+// records, adds sample k to the summary; returns k at the first state with an entry beyond `limit`
+// or NaN (its state row written), else samples + 1. `linear_state` ends at the last sample's (the
+// linear loops run with the records only).
 //
 // The plant's integration: classical RK4 steps with their embedded third-order estimate (the
 // weights (1/6, 1/3, 1/3, 0, 1/6) over the four stages and the derivative at the step's end, so
@@ -787,15 +846,18 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
   typename System::LinearState w = System::LinearState::Zero(linear_size);
   typename System::LinearState next = w;
   const bool rows = records != nullptr;  // else the summary, and no linear loops
-  for (int i = 0; i < linear_size && rows; ++i) {
+  for (int i = 0; i < linear_size && rows; ++i)
     for (int l = 0; l < L; ++l) lane(w[i], l) = linear_state[l * linear_size + i];
-  }
   Real squares[16];  // the summary's, per output (at most 16, as a spec has coordinates)
   for (Real& sum : squares) sum = 0.0;
   Mask finite = every_lane<Real>(true);
   const double half = static_cast<double>(samples) * h / 2;
+  const auto reference_at = [&](double t) {  // the system's, then the path's for the outputs on it
+    system.reference(t, reference);
+    if (kinds.reference_path != nullptr) hofa_path_jets(kinds.reference_path, t, reference.data());
+  };
   for (int column = 2; column < 4; ++column) {  // v at -2h, -h
-    system.reference((column - 4) * h, reference);
+    reference_at((column - 4) * h);
     for (int o = 0; o < layout.outputs; ++o) {
       window(o, column) = linear_input(layout, system.gains(), reference, o);
     }
@@ -807,15 +869,11 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
   State history = State::Zero(n);  // q as measured at t_k, t_(k-1), ..., t_(k-m+1)
   NormalLanes<L> noise;
   State sigma = State::Zero(n);  // each lane's noise, per state entry
-  for (int i = 0; i < n && kinds.noise_sigma != nullptr; ++i) {
+  for (int i = 0; i < n && kinds.noise_sigma != nullptr; ++i)
     for (int l = 0; l < L; ++l) lane(sigma[i], l) = effects[l].noise_sigma[i];
-  }
   Mask active = every_lane<Real>(true);  // the lanes still running (one that diverged stands)
   long plant_steps[L] = {};
-  for (int l = 0; l < L; ++l) {
-    noise.seed(l, effects[l].noise_seed);
-    finished[l] = samples + 1;
-  }
+  for (int l = 0; l < L; ++l) noise.seed(l, effects[l].noise_seed), finished[l] = samples + 1;
   const double inverse_tolerance = 1 / (kinds.plant_tolerance > 0 ? kinds.plant_tolerance : 1e-11);
   // The disturbance's accelerations on q^(m) at time t, lane by lane (at most 16 coordinates, as a
   // spec has): evaluated once per stage time, before the stages, which then add them. One run adds
@@ -866,7 +924,7 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
   long k = 0;
   for (;; ++k) {
     const double t = static_cast<double>(k) * h;
-    system.reference(t, reference);
+    reference_at(t);
     for (int l = 0; l < L && rows; ++l) {
       if (!lane(active, l)) continue;
       for (int i = 0; i < n; ++i) records[l].states[i * records[l].rows + k] = lane(state[i], l);
@@ -1682,7 +1740,7 @@ inline void sampled_lanes(const double* initial_states, const Parameters& parame
 #ifdef HOFA_LAW_V1_DEFINED
 namespace flexible_joint {
 
-static_assert(HOFA_LAW_ABI_VERSION == 5, "this law fills law ABI version 5: derive it again");
+static_assert(HOFA_LAW_ABI_VERSION == 6, "this law fills law ABI version 6: derive it again");
 
 // The law as the plain-C struct of law_abi.h, filled field by field: wrappers of the
 // functions above (a field this law has no function for stays NULL).

@@ -100,6 +100,10 @@ static void planar_quadrotor_finite_or_zero(double* v, int n, int* activations) 
   }
 }
 
+void planar_quadrotor_path_jets(const hofa_path* path, double t, double* jets) {
+  hofa_path_jets(path, t, jets);
+}
+
 // The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u).
 // operations: 6
 void planar_quadrotor_plant(const double* state, const double* input, const double* parameters,
@@ -664,8 +668,8 @@ int planar_quadrotor_control_step(const double* state, double t, const double* p
 }
 
 #if defined(HOFA_LAW_V1_DEFINED) && defined(HOFA_DEFINE_C_ENTRY)
-#if HOFA_LAW_ABI_VERSION != 5
-#error "this law fills law ABI version 5: derive it again"
+#if HOFA_LAW_ABI_VERSION != 6
+#error "this law fills law ABI version 6: derive it again"
 #endif
 
 // The law as the plain-C struct of law_abi.h, for hofa sim (a field this law has no function

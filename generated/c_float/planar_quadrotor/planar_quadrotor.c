@@ -26,6 +26,10 @@ static void planar_quadrotor_finite_or_zero(float* v, int n, int* activations) {
   }
 }
 
+void planar_quadrotor_path_jets(const hofa_path_float* path, float t, float* jets) {
+  hofa_path_float_jets(path, t, jets);
+}
+
 // The plant (eq. 2): ds/dt = (q', ..., q^(m-1), f(s) + B(s) u).
 // operations: 6
 void planar_quadrotor_plant(const float* state, const float* input, const float* parameters,

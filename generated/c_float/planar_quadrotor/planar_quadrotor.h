@@ -86,6 +86,69 @@ extern "C" {
 #define PLANAR_QUADROTOR_DISTURBANCE_Z 1
 #define PLANAR_QUADROTOR_DISTURBANCE_THETA 2
 
+// A reference path as data (hofa/path.h, in float): a mission's, or one firmware builds from its
+// own trajectory generator; planar_quadrotor_path_jets writes its jets in the layout the laws read.
+#ifndef HOFA_PATH_FLOAT_DEFINED
+#define HOFA_PATH_FLOAT_DEFINED
+/* Output o (of `outputs`, the law's) is on the path where pieces[o] > 0: its pieces[o] + 1
+   increasing knots, then per piece degree[o] + 1 coefficients c_j of (t - its first knot)^j,
+   output after output in `knots` and `coefficients`. An output with pieces[o] == 0 keeps the
+   law's reference. Beyond the first and the last knot the path goes on as its Taylor polynomial
+   of degree jets - 1 there: every jet it writes stays continuous, and an end at rest holds. */
+typedef struct hofa_path_float {
+  int outputs;
+  int jets;                   /* r_o^(0~jets-1) written per output on the path (the law's reference_jets) */
+  const int* pieces;          /* outputs */
+  const int* degree;          /* outputs */
+  const float* knots;        /* sum over the outputs on the path of pieces + 1 */
+  const float* coefficients; /* sum over the outputs on the path of pieces (degree + 1) */
+} hofa_path_float;
+
+/* r(o, k) = r_o^(k)(t) into r[o + outputs k] (outputs x jets, column-major, the law's layout) for
+   each output on the path; the other outputs' entries are left as they are. At most 32 jets. */
+static inline void hofa_path_float_jets(const hofa_path_float* path, float t, float* r) {
+  const float* knots = path->knots;
+  const float* c = path->coefficients;
+  const int jets = path->jets < 32 ? path->jets : 32;
+  if (jets <= 0) return;
+  for (int o = 0; o < path->outputs; ++o) {
+    const int n = path->pieces[o], d = path->degree[o];
+    if (n <= 0) continue;
+    int piece = 0, high = n - 1; /* the last piece whose first knot is <= t (0 before the path) */
+    while (piece < high) {
+      const int middle = (piece + high + 1) / 2;
+      if (knots[middle] <= t) piece = middle; else high = middle - 1;
+    }
+    const float* a = c + piece * (d + 1);
+    /* where the polynomial is evaluated: t, or the end it is continued from */
+    const float at = t < knots[0] ? knots[0] : t > knots[n] ? knots[n] : t;
+    const float tau = at - knots[piece];
+    float b[32], jet[32];
+    const int terms = d + 1 < 32 ? d + 1 : 32;
+    for (int j = 0; j < terms; ++j) b[j] = a[j];
+    for (int k = 0; k < jets; ++k) { /* Horner on b, the k-th derivative's coefficients */
+      const int top = terms - 1 - k;
+      float value = 0;
+      for (int j = top; j >= 0; --j) value = value * tau + b[j];
+      jet[k] = top >= 0 ? value : 0;
+      for (int j = 0; j < top; ++j) b[j] = (float)(j + 1) * b[j + 1];
+    }
+    const float beyond = t - at; /* 0 on the path */
+    for (int k = 0; k < jets; ++k) {
+      float value = jet[jets
+          - 1]; /* the Taylor polynomial of degree jets - 1 - k in beyond, by Horner */
+      for (int j = jets - 2; j >= k; --j) value = value * beyond / (float)(j - k + 1) + jet[j];
+      r[o + path->outputs * k] = beyond == 0 ? jet[k] : value;
+    }
+    knots += n + 1;
+    c += n * (d + 1);
+  }
+}
+#endif
+// r(o, k) = r_o^(k)(t) of the outputs on `path` into jets[o + PLANAR_QUADROTOR_OUTPUTS k]; the
+// other outputs' entries are left as they are. No heap, reentrant.
+void planar_quadrotor_path_jets(const hofa_path_float* path, float t, float* jets);
+
 static const float planar_quadrotor_default_parameters[1] = {9.8f};  // the spec's values
 static const float planar_quadrotor_default_gains[11] = {1296.0f, 864.0f, 216.0f, 24.0f, 1296.0f,
     432.0f, 36.0f, 64.0f, 16.0f, 64.0f, 8.0f};  // the spec's design

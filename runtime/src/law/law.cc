@@ -130,7 +130,7 @@ Eigen::VectorXd Law::default_gains() const {
 
 Eigen::MatrixXd Law::reference_jets(double t) const {
   Eigen::MatrixXd r(law_->outputs, law_->reference_jet_count);
-  law_->reference_jets(t, r.data());
+  reference_jets(t, r.data());
   return r;
 }
 

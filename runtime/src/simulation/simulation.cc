@@ -66,7 +66,7 @@ struct ControllerSystem {
   [[nodiscard]] int disturbances() const { return c.observer_step != nullptr ? c.disturbances : 0; }
   [[nodiscard]] const detail::GainsLayout& layout() const { return gains_layout; }
   [[nodiscard]] const double* gains() const { return settings.gains.data(); }
-  void reference(double t, Eigen::MatrixXd& r) const { c.reference_jets(t, r.data()); }
+  void reference(double t, Eigen::MatrixXd& r) const { c.reference_jets(t, r.data()); }  // the loop adds the path
   void input(double t, const Eigen::VectorXd& state, const double* d, const Eigen::MatrixXd& r, Eigen::VectorXd& u) {
     controller.estimated_disturbances(d);
     controller.input(t, state, r, true, u);
@@ -127,6 +127,7 @@ class EffectsView {
     c_.estimation_error = effects.estimator > 0 ? out.estimation_error.data() : nullptr;
     out.plant_steps = 0;
     c_.plant_steps = &out.plant_steps;
+    c_.reference_path = law.reference_path();
   }
   [[nodiscard]] const hofa_loop_effects& c() const { return c_; }
   void rethrow_failure() const {
@@ -184,7 +185,7 @@ long continuous_loop(const Law& law, Controller& controller, const LoopSettings&
   const Rhs rhs = [&](double t, const Eigen::VectorXd& yy, Eigen::VectorXd& dy) {
     dy.resize(yy.size());
     state = yy.head(n);
-    c.reference_jets(t, reference.data());
+    law.reference_jets(t, reference.data());
     controller.input(t, state, reference, false, u);
     clip(settings, u, nullptr);
     c.plant(state.data(), u.data(), plant_parameters, dy.data());
@@ -202,7 +203,7 @@ long continuous_loop(const Law& law, Controller& controller, const LoopSettings&
         rhs, 0, out.time.back(), y, out.time,
         [&](double t, const Eigen::VectorXd& yy) {
           state = yy.head(n);
-          c.reference_jets(t, reference.data());
+          law.reference_jets(t, reference.data());
           controller.input(t, state, reference, false, u);
           clip(settings, u, &out.saturated_samples);
           const long i = recorded++;
@@ -234,7 +235,7 @@ void describe_divergence(const Law& law, const LoopSettings& settings, long rows
     const Eigen::VectorXd state = out.state.row(row).transpose();
     Eigen::MatrixXd reference(law.outputs(), c.reference_jet_count);
     Eigen::VectorXd measures(c.singularities);
-    c.reference_jets(out.time[static_cast<std::size_t>(row)], reference.data());
+    law.reference_jets(out.time[static_cast<std::size_t>(row)], reference.data());
     c.singularity_measures(state.data(), reference.data(), settings.parameters.data(), settings.gains.data(),
                            settings.guard_margin, measures.data());
     return measures;
@@ -334,7 +335,7 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
   // The linear loops start from the outputs' jets along the exact closed loop at t = 0.
   Eigen::MatrixXd reference(outputs, c.reference_jet_count);
   Eigen::VectorXd w(linear.size());
-  c.reference_jets(0, reference.data());
+  law.reference_jets(0, reference.data());
   (void)c.output_jets(initial_state.data(), reference.data(), settings.parameters.data(), settings.gains.data(),
                       settings.guard_margin, w.data());
   const auto start = std::chrono::steady_clock::now();

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "hofa/law/law_abi.h"
+#include "hofa/law/reference_path.h"
 #include "hofa/law/sampled_loop.h"
 
 namespace hofa {
@@ -47,8 +48,21 @@ class Law {
   [[nodiscard]] Eigen::VectorXd default_parameters() const;
   [[nodiscard]] Eigen::VectorXd default_gains() const;
 
-  // r_o^(k)(t), outputs x reference_jets.
+  // r_o^(k)(t), outputs x reference_jets: the law's, or its reference path's where one is set.
   [[nodiscard]] Eigen::MatrixXd reference_jets(double t) const;
+  void reference_jets(double t, double* r) const {
+    law_->reference_jets(t, r);
+    if (path_) path_->jets(t, r);
+  }
+  // The same law following `path` (a mission's or a CSV's, as data: nothing is compiled) for
+  // the outputs on it; nullptr: the law's own references.
+  [[nodiscard]] Law with_reference_path(std::shared_ptr<const ReferencePath> path) const {
+    Law law = *this;
+    law.path_ = std::move(path);
+    return law;
+  }
+  // The path's C view for hofa_loop_effects, or NULL.
+  [[nodiscard]] const hofa_path* reference_path() const { return path_ ? &path_->c() : nullptr; }
   // y = C q: the controlled outputs of a state.
   [[nodiscard]] Eigen::VectorXd outputs_of(const Eigen::VectorXd& state) const;
   [[nodiscard]] Eigen::VectorXd plant(const Eigen::VectorXd& state, const Eigen::VectorXd& input,
@@ -59,6 +73,7 @@ class Law {
   static std::vector<std::string> names(const char* const* list, int count);
   const hofa_law_v1* law_;
   std::shared_ptr<void> library_;  // keeps a loaded shared object open
+  std::shared_ptr<const ReferencePath> path_;
 };
 
 }  // namespace hofa

@@ -4,7 +4,10 @@
  * definition: both embed the text between the markers, at global scope. */
 #pragma once
 
+#include "hofa/law/path.h"
+
 // hofa:embed begin
+// hofa:embed law/path.h
 #ifndef HOFA_LOOP_EFFECTS_DEFINED
 #define HOFA_LOOP_EFFECTS_DEFINED
 /* The trials a law's sampled_lanes runs side by side: two SIMD registers of doubles (AVX-512),
@@ -35,6 +38,7 @@ typedef struct hofa_loop_effects {
   const double* observer_start; /* state_size + disturbances: the first estimate (NULL: q at t_0, 0) */
   double disturbance_ramp;      /* seconds over which the law takes the estimated d in (0: at once) */
   double* estimation_error;     /* state_size: with an estimator, the largest |estimate - state| per entry */
+  const hofa_path* reference_path; /* the references of the outputs on it, in place of the law's (NULL: the law's) */
 } hofa_loop_effects;
 #endif
 // hofa:embed end

@@ -160,10 +160,11 @@ inline Lanes<L> step_factor(const Lanes<L>& error) noexcept {
 // the linear loops advanced from `linear_state` by `linear_step`. With the effects' estimator,
 // the controller reads q only (plus its noise) and the rest of the state is estimated, by backward
 // differences or by the system's observer (whose disturbance estimate, ramped in over the
-// effects' disturbance_ramp, the controller is given to cancel). Writes row k of `record` (the
-// state, the input applied), or, without records, adds sample k to the summary; returns k at the
-// first state with an entry beyond `limit` or NaN (its state row written), else samples + 1.
-// `linear_state` ends at the last sample's (the linear loops run with the records only).
+// effects' disturbance_ramp, the controller is given to cancel); the references the system's and
+// the effects' path's. Writes row k of `record` (the state, the input applied), or, without
+// records, adds sample k to the summary; returns k at the first state with an entry beyond `limit`
+// or NaN (its state row written), else samples + 1. `linear_state` ends at the last sample's (the
+// linear loops run with the records only).
 //
 // The plant's integration: classical RK4 steps with their embedded third-order estimate (the
 // weights (1/6, 1/3, 1/3, 0, 1/6) over the four stages and the derivative at the step's end, so
@@ -217,15 +218,18 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
   typename System::LinearState w = System::LinearState::Zero(linear_size);
   typename System::LinearState next = w;
   const bool rows = records != nullptr;  // else the summary, and no linear loops
-  for (int i = 0; i < linear_size && rows; ++i) {
+  for (int i = 0; i < linear_size && rows; ++i)
     for (int l = 0; l < L; ++l) lane(w[i], l) = linear_state[l * linear_size + i];
-  }
   Real squares[16];  // the summary's, per output (at most 16, as a spec has coordinates)
   for (Real& sum : squares) sum = 0.0;
   Mask finite = every_lane<Real>(true);
   const double half = static_cast<double>(samples) * h / 2;
+  const auto reference_at = [&](double t) {  // the system's, then the path's for the outputs on it
+    system.reference(t, reference);
+    if (kinds.reference_path != nullptr) hofa_path_jets(kinds.reference_path, t, reference.data());
+  };
   for (int column = 2; column < 4; ++column) {  // v at -2h, -h
-    system.reference((column - 4) * h, reference);
+    reference_at((column - 4) * h);
     for (int o = 0; o < layout.outputs; ++o) {
       window(o, column) = linear_input(layout, system.gains(), reference, o);
     }
@@ -236,15 +240,11 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
   State history = State::Zero(n);  // q as measured at t_k, t_(k-1), ..., t_(k-m+1)
   NormalLanes<L> noise;
   State sigma = State::Zero(n);  // each lane's noise, per state entry
-  for (int i = 0; i < n && kinds.noise_sigma != nullptr; ++i) {
+  for (int i = 0; i < n && kinds.noise_sigma != nullptr; ++i)
     for (int l = 0; l < L; ++l) lane(sigma[i], l) = effects[l].noise_sigma[i];
-  }
   Mask active = every_lane<Real>(true);  // the lanes still running (one that diverged stands)
   long plant_steps[L] = {};
-  for (int l = 0; l < L; ++l) {
-    noise.seed(l, effects[l].noise_seed);
-    finished[l] = samples + 1;
-  }
+  for (int l = 0; l < L; ++l) noise.seed(l, effects[l].noise_seed), finished[l] = samples + 1;
   const double inverse_tolerance = 1 / (kinds.plant_tolerance > 0 ? kinds.plant_tolerance : 1e-11);
   // The disturbance's accelerations on q^(m) at time t, lane by lane (at most 16 coordinates, as a
   // spec has): evaluated once per stage time, before the stages, which then add them. One run adds
@@ -294,7 +294,7 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
   long k = 0;
   for (;; ++k) {
     const double t = static_cast<double>(k) * h;
-    system.reference(t, reference);
+    reference_at(t);
     for (int l = 0; l < L && rows; ++l) {
       if (!lane(active, l)) continue;
       for (int i = 0; i < n; ++i) records[l].states[i * records[l].rows + k] = lane(state[i], l);
