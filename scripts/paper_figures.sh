@@ -2,7 +2,8 @@
 # The seed paper's Figs. 3-6 (Sec. V) as hofa flies them (docs/paper_figures.md): the HOFA design
 # of eq. (44) against a poorly tuned cascaded PID (Figs. 3-4, tracking and errors), and the HOFA
 # designs of eq. (44) and eq. (45) against a well-tuned one (Figs. 5-6). Draws
-# docs/figures/paper_fig{3,4,5,6}.png and prints the Markdown table of docs/paper_figures.md.
+# docs/figures/paper_fig{3,4,5,6}.png and prints the Markdown table of docs/paper_figures.md (with
+# two rows no figure draws: the exact law of the poorly tuned design, the PID of eq. (45)).
 #
 #   scripts/paper_figures.sh [BUILD_DIR]    (default: build)
 #
@@ -50,19 +51,21 @@ for name, spec in runs.items():
     np.savetxt(f"{work}/{name}_pid.csv", np.column_stack([pid.t, pid.output, pid.reference]), fmt="%.17g",
                delimiter=",", header=",".join(["t"] + names + [o + "_ref" for o in names]), comments="")
 
-rows = [  # curve suffix, controller, figures, run, section of its --json
-    ("", "HOFA, eq. (44)", "3-6", "eq44", None),
-    ("_h", "PID, poorly tuned", "3-4", "poor", "baseline"),
-    ("_a", "HOFA, eq. (45)", "5-6", "eq45", None),
-    ("_h", "PID, well tuned", "5-6", "eq44", "baseline"),
+rows = [  # controller, its curve in the figures, run, section of the run's --json
+    ("HOFA, eq. (44)", "{} in Figs. 3-6", "eq44", None),
+    ("PID, poorly tuned", "{}_h in Figs. 3-4", "poor", "baseline"),
+    ("HOFA, eq. (45)", "{}_a in Figs. 5-6", "eq45", None),
+    ("PID, well tuned", "{}_h in Figs. 5-6", "eq44", "baseline"),
+    ("HOFA, the poorly tuned PID's design", "not drawn", "poor", None),
+    ("PID, tuned to eq. (45)", "not drawn", "eq45", "baseline"),
 ]
-print("| curve | controller | figures | RMS error [m] | steady RMS, t >= 5 s [m] | max error [m] |")
+print("| output | controller | curve | RMS error [m] | steady RMS, t >= 5 s [m] | max error [m] |")
 print("| --- | --- | --- | --- | --- | --- |")
 for output in ("x", "z"):
-    for suffix, controller, figures, name, section in rows:
+    for controller, curve, name, section in rows:
         m = (metrics[name][section] if section else metrics[name])["outputs"][output]
-        cells = (f"{m[key]:.3e}" for key in ("rms_error", "steady_rms_error", "max_error"))
-        print(f"| {output}{suffix} | {controller} | {figures} | " + " | ".join(cells) + " |")
+        cells = [f"{m[key]:.3e}" for key in ("rms_error", "steady_rms_error", "max_error")]
+        print("| " + " | ".join([output, controller, curve.format(output)] + cells) + " |")
 PYTHON
 
 # The four figures: per output a panel, x above z, the reference dashed black, the PIDs dashed
