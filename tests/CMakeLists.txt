@@ -139,6 +139,15 @@ if(TARGET hofa_bench)
   add_test(NAME Bench.Smoke COMMAND hofa_bench --benchmark_min_time=0.0001)
 endif()
 
+# docs/paper_figures.md's table and quoted figures: what `hofa sim` gives for the specs
+# scripts/paper_figures.sh flies (the script's gnuplot and Python are not run).
+add_executable(test_paper_figures test_paper_figures.cc)
+target_compile_definitions(test_paper_figures PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>")
+target_link_libraries(test_paper_figures PRIVATE GTest::gtest_main)
+add_dependencies(test_paper_figures hofa)
+hofa_strict(test_paper_figures)
+gtest_discover_tests(test_paper_figures PROPERTIES TIMEOUT 300)
+
 # The documents' command blocks run as shown: docs/tutorial.md's commands (to a C controller compiled
 # and flown) and the README's tour of the seed.
 add_executable(test_tutorial test_tutorial.cc)
