@@ -288,3 +288,11 @@ add_executable(test_path test_path.cc)
 target_link_libraries(test_path PRIVATE hofa_runtime GTest::gtest_main)
 hofa_strict(test_path)
 gtest_discover_tests(test_path)
+
+# Missions from the command line: the path flown, hofa plan against a flight, refusals.
+add_executable(test_mission test_mission.cc)
+target_link_libraries(test_mission PRIVATE GTest::gtest_main)
+target_compile_definitions(test_mission PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>")
+add_dependencies(test_mission hofa)
+hofa_strict(test_mission)
+gtest_discover_tests(test_mission)

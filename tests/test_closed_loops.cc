@@ -4,6 +4,7 @@
 // header is the runtime's sample-by-sample loop, and the deviation is the zero-order hold's,
 // first order in the period (halving h halves it).
 #include <hofa/law_abi.h>  // before the generated headers: enables their law_v1()
+#include <bicopter_mission/bicopter_mission.h>
 #include <flexible_joint/flexible_joint.h>
 #include <planar_quadrotor/planar_quadrotor.h>
 #include <planar_quadrotor_aggressive/planar_quadrotor_aggressive.h>
@@ -41,6 +42,7 @@ const std::vector<ShippedModel>& shipped() {
       {quadrotor_6dof::law_v1(), {1e-13, 1e-13, 1e-14, 2e-17}, 2.166e-4}, // x 1.6e-15, y 1.2e-15, z 1.1e-16, psi 2.2e-19
       {two_link_arm::law_v1(), {1e-14, 1e-14}, 2.775e-4},                 // q1 1.1e-16, q2 1.1e-16
       {flexible_joint::law_v1(), {6e-13}, 2.563e-3},                      // q1 6.6e-15
+      {bicopter_mission::law_v1(), {4e-13, 3e-14}, 7.388e-4},             // its mission: x 3.6e-15, z 2.2e-16
   };
   return models;
 }

@@ -16,6 +16,7 @@
 #include "cli/derive_command.h"
 #include "cli/law_cache.h"
 #include "cli/mujoco_command.h"
+#include "cli/plan_command.h"
 #include "cli/sim_command.h"
 #include "cli/sweep_command.h"
 #include "pipeline/pipeline.h"
@@ -91,6 +92,7 @@ CLI::App* add_sim(CLI::App& app, hofa::SimArguments& a) {
   sim->add_option("--csv", a.csv, "write the trajectory as CSV (- for stdout, the table then to stderr)");
   sim->add_option("--json", a.json, "write the metrics as JSON (- for stdout, the table then to stderr)");
   sim->add_option("--plot", a.plot, "write tracking and error plots (PNG, gnuplot)");
+  sim->add_flag("--fly-infeasible", a.fly_infeasible, "fly a mission that hofa plan finds beyond the spec's limits (saturated)");
   return sim;
 }
 
@@ -118,6 +120,16 @@ CLI::App* add_sweep(CLI::App& app, hofa::SweepArguments& a) {
   sweep->add_option("--json", a.json, "write the summary (or a shard's records) as JSON (- for stdout, the table then to stderr)");
   sweep->add_option("--plot", a.plot, "write the steady RMS distributions (PNG, gnuplot)");
   return sweep;
+}
+
+// `hofa plan` and its options.
+CLI::App* add_plan(CLI::App& app, hofa::PlanArguments& a) {
+  CLI::App* plan = app.add_subcommand("plan", "what the mission asks of the vehicle along the assigned closed loop, before any compile");
+  plan->add_option("SPEC", a.spec_path, "model spec (YAML)")->required();
+  plan->add_option("--duration", a.duration, "seconds (default: the spec's, else 10)");
+  plan->add_option("--rate", a.rate, "samples a second (default 1000)");
+  plan->add_option("--json", a.json, "write the peaks as JSON (- for stdout, the table then to stderr)");
+  return plan;
 }
 
 struct MergeArguments {
@@ -169,12 +181,14 @@ int main(int argc, char** argv) {
   CLI::App* sweep = add_sweep(app, sweep_arguments);
   MergeArguments merge_arguments;
   CLI::App* merge = add_merge(*sweep, merge_arguments);
+  hofa::PlanArguments plan_arguments;
+  CLI::App* plan = add_plan(app, plan_arguments);
 
   // The derivation budget (budget.h), the same flags on every subcommand that derives, checked
   // by checked_limits below (CLI11's PositiveNumber let NaN through).
   const hofa::BudgetLimits defaults;
   double time_limit = defaults.seconds, size_limit = static_cast<double>(defaults.nodes);
-  for (CLI::App* command : {derive, check, sim, sweep}) {
+  for (CLI::App* command : {derive, check, sim, sweep, plan}) {
     command->add_option("--time-limit", time_limit,
                         "seconds the derivation may take; with --plant mujoco also the MJCF model's load, and the "
                         "flights in MuJoCo (default 60, at most 1e6)");
@@ -202,7 +216,10 @@ int main(int argc, char** argv) {
     std::cerr << hofa::printable(err.str(), true);
     return status;
   }
-  const std::string& spec = !spec_path.empty() ? spec_path : *sim ? sim_arguments.spec_path : sweep_arguments.spec_path;
+  const std::string& spec = !spec_path.empty() ? spec_path
+                            : *sim              ? sim_arguments.spec_path
+                            : *plan             ? plan_arguments.spec_path
+                                                : sweep_arguments.spec_path;
   // A reader that goes away (a FIFO, `| head`) is a write error to report, not a silent death.
   std::signal(SIGPIPE, SIG_IGN);
   try {
@@ -224,6 +241,10 @@ int main(int argc, char** argv) {
       sim_arguments.mujoco = std::find(plant.begin(), plant.end(), "mujoco") != plant.end();
       plant.erase(std::remove(plant.begin(), plant.end(), "mujoco"), plant.end());
       return flushed(hofa::run_sim(sim_arguments));
+    }
+    if (*plan) {
+      plan_arguments.limits = limits;
+      return flushed(hofa::run_plan(plan_arguments));
     }
     if (*merge) return flushed(hofa::run_sweep_merge(merge_arguments.shards, merge_arguments.json, merge_arguments.plot));
     if (*sweep) {

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "cli/law_cache.h"
+#include "cli/plan_command.h"
 #include "cli/mujoco_command.h"
 #include "pipeline/pipeline.h"
 #include "spec/expression_parser.h"
@@ -305,6 +306,13 @@ int run_sim(const SimArguments& arguments) {
   check_sim_options(arguments);
   const Pipeline pipeline = watched_pipeline(arguments.spec_path, law_options(), arguments.limits);
   const SimulationSetup setup = simulation_setup(pipeline, arguments);  // refused before the compile
+  if (pipeline.mission && setup.settings.limited() && !arguments.fly_infeasible) {  // hofa plan, before the compile
+    const Plan plan = plan_mission(pipeline, setup.options.duration, setup.options.rate);
+    if (!plan.feasible()) {
+      throw Error(pipeline.spec.mission->where, violation_text(plan.violations.front()) +
+                                                    "; hofa plan shows the mission's peaks, --fly-infeasible flies it anyway");
+    }
+  }
   const Law law = load_law(pipeline);
   const RunReport report = simulate_controllers(pipeline, law, arguments, setup, sim_controllers(arguments));
   table_stream({arguments.csv, arguments.json}) << metrics_table(report) << std::flush;

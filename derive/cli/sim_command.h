@@ -32,6 +32,7 @@ struct SimArguments {
   double guard_margin = detail::kDefaultGuardMargin;
   ConditionArguments conditions;  // --plant, --noise, --seed, --delay, --disturbance
   bool mujoco = false;            // --plant mujoco: the spec's MJCF model is the plant
+  bool fly_infeasible = false;    // fly a mission that hofa plan finds beyond the limits
   BudgetLimits limits;
 };
 
