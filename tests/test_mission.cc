@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
+
 #include "cli_runner.h"
 
 namespace fs = std::filesystem;
@@ -200,4 +202,66 @@ TEST(Mission, AVelocityAtAWaypointAndTimesFromASpeed) {
     }
   }
   EXPECT_EQ(seen, 3);
+}
+
+// A reference from a CSV file's samples: sin t sampled at 100 Hz flies as the closed form does.
+TEST(CsvReference, SamplesOfTheSeedsSineFlyAsTheClosedForm) {
+  const fs::path dir = fresh_directory("csv_sine");
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "t, x_ref, count\n";
+  for (int i = 0; i <= 1100; ++i) csv << i * 0.01 << ", " << std::sin(i * 0.01) << ", " << i << "\n";
+  write_file(dir / "ref.csv", csv.str());
+  write_file(dir / "seed.yaml", hofa_test::seed_with("reference: sin(t)}", "reference: {csv: ref.csv, column: x_ref}}"));
+  const std::string cache = "HOFA_CACHE_DIR=" + (dir / "cache").string();
+  const hofa_test::Run data = run_hofa("sim seed.yaml --json data.json", dir, cache);
+  ASSERT_EQ(data.status, 0) << data.err;
+  const hofa_test::Run closed = run_hofa("sim '" + (kSource / "models/planar_quadrotor.yaml").string() + "' --json closed.json", dir, cache);
+  ASSERT_EQ(closed.status, 0) << closed.err;
+  const std::string a = slurp(dir / "data.json"), b = slurp(dir / "closed.json");
+  for (const char* key : {"\"rms_error\": ", "\"max_error\": ", "\"max_deviation_from_linear\": "}) {
+    EXPECT_NEAR(number_after(a, key), number_after(b, key), 1e-9) << key;
+  }
+  // An edit of the data compiles nothing.
+  write_file(dir / "ref.csv", csv.str() + "11.01, 0.99999, 1101\n");
+  const hofa_test::Run edited = run_hofa("sim seed.yaml", dir, cache);
+  ASSERT_EQ(edited.status, 0) << edited.err;
+  EXPECT_NE(edited.err.find("hofa: law from cache "), std::string::npos) << edited.err;
+}
+
+// A CSV file is untrusted input: each fault at its row and column, nothing written.
+TEST(CsvReference, EachFaultOfTheFileIsPlacedAndWritesNothing) {
+  const fs::path dir = fresh_directory("csv_faults");
+  write_file(dir / "seed.yaml", hofa_test::seed_with("reference: sin(t)}", "reference: {csv: ref.csv, column: x_ref}}"));
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"t,x_ref\n0,0\n0.1,0.1\n0.2,abc\n0.3,0.3\n", "ref.csv:4:5: error: 'abc' is not a finite number"},
+      {"t,x_ref\n0,0\n0.1,0.1\n0.2,nan\n0.3,0.3\n", "ref.csv:4:5: error: 'nan' is not a finite number"},
+      {"t,x_ref\n0,0\n0.2,0.1\n0.1,0.2\n0.3,0.3\n", "ref.csv:4:1: error: t = 0.10000000000000001 does not follow t = 0.20000000000000001: the times must increase"},
+      {"t,x_ref\n0,0\n0.1,0.1,7\n", "ref.csv:3:1: error: a row of 3 cells where the header names 2"},
+      {"time,x_ref\n0,0\n", "ref.csv:1:1: error: the CSV's header has no column t (it names time, x_ref)"},
+      {"t,x_ref\n0,0\n0.1,0.1\n0.2,0.2\n", "ref.csv: error: a CSV reference needs 4 rows or more (it has 3)"},
+      {"t,y\n0,0\n", "seed.yaml:18:88: error: the CSV file 'ref.csv' has no column 'x_ref' (it names t, y)"},
+  };
+  for (const auto& [content, message] : cases) {
+    write_file(dir / "ref.csv", content);
+    const hofa_test::Run run = run_hofa("sim seed.yaml --json run.json", dir, "HOFA_CACHE_DIR=" + (dir / "cache").string());
+    EXPECT_EQ(run.status, 1) << content;
+    EXPECT_EQ(run.err, message + "\n") << content;
+    EXPECT_FALSE(fs::exists(dir / "run.json"));
+    EXPECT_FALSE(fs::exists(dir / "cache"));
+  }
+  // A link to a file, a FIFO, a path out of the spec's directory: refused unread.
+  fs::remove(dir / "ref.csv");
+  write_file(dir / "real.csv", "t,x_ref\n0,0\n1,1\n2,2\n3,3\n");
+  fs::create_symlink(dir / "real.csv", dir / "ref.csv");
+  hofa_test::Run run = run_hofa("sim seed.yaml", dir, "HOFA_CACHE_DIR=" + (dir / "cache").string());
+  EXPECT_EQ(run.err, "seed.yaml:18:71: error: the CSV file 'ref.csv' is a symbolic link, which hofa does not follow\n");
+  fs::remove(dir / "ref.csv");
+  ASSERT_EQ(::mkfifo((dir / "ref.csv").c_str(), 0600), 0);
+  run = run_hofa("sim seed.yaml", dir, "HOFA_CACHE_DIR=" + (dir / "cache").string());
+  EXPECT_EQ(run.err, "seed.yaml:18:71: error: the CSV file 'ref.csv' is not a regular file\n");
+  write_file(dir / "up.yaml", hofa_test::seed_with("reference: sin(t)}", "reference: {csv: ../ref.csv, column: x_ref}}"));
+  run = run_hofa("sim up.yaml", dir, "HOFA_CACHE_DIR=" + (dir / "cache").string());
+  EXPECT_EQ(run.err, "up.yaml:18:71: error: a CSV reference is a file in the spec's directory or below it, a relative path without '..'\n");
+  EXPECT_FALSE(fs::exists(dir / "cache"));
 }

@@ -74,7 +74,7 @@ ClosedLoopEvaluator::ClosedLoopEvaluator(const Pipeline& pipeline, double guard_
       references_.back().emplace_back(jet, std::vector<GiNaC::symbol>{time_symbol()});
     }
   }
-  if (pipeline.mission) path_ = std::make_shared<const ReferencePath>(pipeline.mission->paths, jets_);
+  if (!pipeline.reference_paths.empty()) path_ = std::make_shared<const ReferencePath>(pipeline.reference_paths, jets_);
 }
 
 void ClosedLoopEvaluator::reference_jets(double t, Eigen::MatrixXd& r) const {

@@ -103,9 +103,9 @@ Law load_law(const Pipeline& pipeline, LawForm form, CompiledLaw& compiled) {
                     law.c().gains == static_cast<int>(spec_gain_values(pipeline.derivation).size()) &&
                     law.outputs() == static_cast<int>(pipeline.derivation.loops.size()) && law.model() == pipeline.model.name;
   if (!fits) throw Error({compiled.shared_object, 0, 0}, "the compiled law does not have the spec's sizes");
-  if (!pipeline.mission) return law;
-  // The mission's paths as data: the law follows them without being compiled again.
-  return law.with_reference_path(std::make_shared<const ReferencePath>(pipeline.mission->paths, law.c().reference_jet_count));
+  if (pipeline.reference_paths.empty()) return law;
+  // The mission's and the CSV references' paths as data: the law follows them, compiled once.
+  return law.with_reference_path(std::make_shared<const ReferencePath>(pipeline.reference_paths, law.c().reference_jet_count));
 }
 
 LoopSettings spec_settings(const Pipeline& pipeline, double margin) {

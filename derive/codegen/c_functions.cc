@@ -12,8 +12,8 @@ class CTargetWriter final : public Target {
 
   void result(std::ostream& body, const LawFunction& f, const std::vector<std::string>& texts, bool guarded,
               int cols, const std::string& before_delivery) const override;
-  void mission_data(std::ostream& out, const Mission& mission) const override;
-  [[nodiscard]] std::string mission_call(int size) const override;
+  void path_data(std::ostream& out, const ReferencePaths& paths) const override;
+  [[nodiscard]] std::string path_call() const override;
   void deliver(std::ostream& body, const LawFunction& f, std::size_t size) const override;
   void function(const LawFunction& f, int operations, const std::string& doc, std::string body) const override;
   std::string null_pointer() const override { return "NULL"; }
@@ -47,21 +47,23 @@ void CTargetWriter::result(std::ostream& body, const LawFunction& f, const std::
   deliver(body, f, texts.size());
 }
 
-void CTargetWriter::mission_data(std::ostream& out, const Mission& mission) const {
-  const MissionArrays a = mission_arrays(mission, dialect_);
-  out << "\n// The spec's mission (docs/spec.md \"mission\"), which " << law("reference_jets") << " follows: per output its\n"
-      << "// pieces (0: off the mission) and their degree, the knots, each piece's coefficients of (t - its knot)^j.\n"
-      << "static const int " << file_ << "_mission_pieces[" << macro("OUTPUTS") << "] = {" << a.pieces << "};\n"
-      << "static const int " << file_ << "_mission_degree[" << macro("OUTPUTS") << "] = {" << a.degree << "};\n"
-      << "static const " << real() << " " << file_ << "_mission_knots[] = {" << a.knots << "};\n"
-      << "static const " << real() << " " << file_ << "_mission_coefficients[] = {" << a.coefficients << "};\n"
-      << "const " << c_path() << " " << file_ << "_mission_path = {" << macro("OUTPUTS") << ", " << macro("REFERENCE_JETS") << ", "
-      << file_ << "_mission_pieces, " << file_ << "_mission_degree, " << file_ << "_mission_knots, " << file_
-      << "_mission_coefficients};\n";
+void CTargetWriter::path_data(std::ostream& out, const ReferencePaths& paths) const {
+  const PathArrays a = path_arrays(paths, dialect_);
+  const std::string outputs = "[" + macro("OUTPUTS") + "]";
+  out << "\n// The spec's reference paths (its mission's, its CSV references'; docs/spec.md), which " << law("reference_jets")
+      << "\n// follows: per output its pieces (0: none) and their degree, the knots, each piece's coefficients of\n"
+      << "// (t - its knot)^j (" << c_path() << ").\n"
+      << "static const int " << file_ << "_path_pieces" << outputs << " = {" << a.pieces << "};\n"
+      << "static const int " << file_ << "_path_degree" << outputs << " = {" << a.degree << "};\n"
+      << "static const " << real() << " " << file_ << "_path_knots[] = {" << a.knots << "};\n"
+      << "static const " << real() << " " << file_ << "_path_coefficients[] = {" << a.coefficients << "};\n"
+      << "const " << c_path() << " " << file_ << "_reference_path = {" << macro("OUTPUTS") << ", " << macro("REFERENCE_JETS")
+      << ", " << file_ << "_path_pieces, " << file_ << "_path_degree, " << file_ << "_path_knots, " << file_
+      << "_path_coefficients};\n";
 }
 
-std::string CTargetWriter::mission_call(int) const {
-  return "  " + c_path() + "_jets(&" + file_ + "_mission_path, t, result);  // the mission's outputs\n";
+std::string CTargetWriter::path_call() const {
+  return "  " + c_path() + "_jets(&" + file_ + "_reference_path, t, result);  // the outputs on a path\n";
 }
 
 void CTargetWriter::deliver(std::ostream& body, const LawFunction& f, std::size_t size) const {

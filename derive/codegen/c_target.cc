@@ -94,9 +94,9 @@ std::string CTargetFiles::c_header() const {
     << "// r(o, k) = r_o^(k)(t) of the outputs on `path` into jets[o + " << macro("OUTPUTS")
     << " k]; the other outputs' entries are left\n// as they are. No heap, reentrant.\n"
     << "void " << file_ << "_path_jets(const " << c_path() << "* path, " << real() << " t, " << real() << "* jets);\n";
-  if (mission_ != nullptr) {
-    h << "// The spec's mission (docs/spec.md \"mission\"), which " << law("reference_jets") << " follows.\n"
-      << "extern const " << c_path() << " " << file_ << "_mission_path;\n";
+  if (paths_ != nullptr) {
+    h << "// The spec's reference paths (its mission's, its CSV references'), which " << law("reference_jets") << " follows.\n"
+      << "extern const " << c_path() << " " << file_ << "_reference_path;\n";
   }
   h << "\n";
   for (const CArray& a : c_arrays()) {

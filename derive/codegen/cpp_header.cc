@@ -23,8 +23,8 @@ class CppHeaderWriter final : public Target {
 
   void result(std::ostream& body, const LawFunction& f, const std::vector<std::string>& texts, bool guarded,
               int cols, const std::string& before_delivery) const override;
-  void mission_data(std::ostream& out, const Mission& mission) const override;
-  [[nodiscard]] std::string mission_call(int size) const override;
+  void path_data(std::ostream& out, const ReferencePaths& paths) const override;
+  [[nodiscard]] std::string path_call() const override;
   void deliver(std::ostream& body, const LawFunction&, std::size_t) const override { body << "  return result;\n"; }
   void function(const LawFunction& f, int operations, const std::string& doc, std::string body) const override;
   std::string null_pointer() const override { return "nullptr"; }
@@ -64,20 +64,21 @@ void CppHeaderWriter::result(std::ostream& body, const LawFunction& f, const std
   deliver(body, f, texts.size());
 }
 
-void CppHeaderWriter::mission_data(std::ostream& out, const Mission& mission) const {
-  const MissionArrays a = mission_arrays(mission, dialect_);
-  out << "\n// The spec's mission (docs/spec.md \"mission\"), which reference_jets follows: per output its pieces\n"
-      << "// (0: off the mission) and their degree, the knots, each piece's coefficients of (t - its knot)^j.\n"
-      << "inline constexpr int kMissionPieces[kOutputs] = {" << a.pieces << "};\n"
-      << "inline constexpr int kMissionDegree[kOutputs] = {" << a.degree << "};\n"
-      << "inline constexpr double kMissionKnots[] = {" << a.knots << "};\n"
-      << "inline constexpr double kMissionCoefficients[] = {" << a.coefficients << "};\n"
-      << "inline constexpr hofa_path kMissionPath = {kOutputs, kReferenceJets, kMissionPieces, kMissionDegree,\n"
-      << "                                          kMissionKnots, kMissionCoefficients};\n";
+void CppHeaderWriter::path_data(std::ostream& out, const ReferencePaths& paths) const {
+  const PathArrays a = path_arrays(paths, dialect_);
+  out << "\n// The spec's reference paths (its mission's, its CSV references'; docs/spec.md), which reference_jets\n"
+      << "// follows: per output its pieces (0: none) and their degree, the knots, each piece's coefficients of\n"
+      << "// (t - its knot)^j (hofa_path).\n"
+      << "inline constexpr int kPathPieces[kOutputs] = {" << a.pieces << "};\n"
+      << "inline constexpr int kPathDegree[kOutputs] = {" << a.degree << "};\n"
+      << "inline constexpr double kPathKnots[] = {" << a.knots << "};\n"
+      << "inline constexpr double kPathCoefficients[] = {" << a.coefficients << "};\n"
+      << "inline constexpr hofa_path kReferencePath = {kOutputs, kReferenceJets, kPathPieces, kPathDegree, kPathKnots,\n"
+      << "                                            kPathCoefficients};\n";
 }
 
-std::string CppHeaderWriter::mission_call(int) const {
-  return "  hofa_path_jets(&kMissionPath, t, result.data());  // the mission's outputs\n";
+std::string CppHeaderWriter::path_call() const {
+  return "  hofa_path_jets(&kReferencePath, t, result.data());  // the outputs on a path\n";
 }
 
 // An inline noexcept function; a lane form is name_lanes over LaneState (and, for the plant,

@@ -73,10 +73,10 @@ std::string spec_digest(const std::string& source) {
 Emission emit_controller(const Derivation& derivation, const std::string& spec_name,
                          const std::string& spec_identity, const EmitOptions& options,
                          const ObserverEmission& observer, const std::vector<std::optional<InputLimit>>& limits,
-                         const Mission* mission) {
+                         const ReferencePaths* paths) {
   if (options.dialect.single) refuse_values_no_float_holds(*derivation.model);  // at their place, before any literal
   codegen::EmittedCode code;
-  return codegen::Emitter(derivation, spec_name, spec_digest(spec_identity), options, observer, limits, mission, code).run();
+  return codegen::Emitter(derivation, spec_name, spec_digest(spec_identity), options, observer, limits, paths, code).run();
 }
 
 }  // namespace hofa

@@ -11,7 +11,7 @@
 
 #include "method/derivation.h"
 #include "model/limits.h"
-#include "model/mission.h"
+#include "model/reference_paths.h"
 #include "model/observer.h"
 #include "symbolic/code_block.h"
 
@@ -61,13 +61,14 @@ struct ObserverEmission {
 // `spec_name` is the spec's file name as the preamble shows it; `spec_identity` its
 // canonical_text(), whose digest the law carries so that a loader can refuse a law built
 // from another spec. `limits` (read_input_limits) go into the C target's header and its
-// control step (none for hofa sim's law, whose limits come at run time); `mission` (read_mission)
-// into reference_jets as data (none for hofa sim's law, which is given its path at run time).
+// control step (none for hofa sim's law, whose limits come at run time); `paths` (the mission's
+// and the CSV references', reference_paths.h) into reference_jets as data (none for hofa sim's
+// law, which is given them at run time).
 [[nodiscard]] Emission emit_controller(const Derivation& derivation, const std::string& spec_name,
                                        const std::string& spec_identity, const EmitOptions& options = {},
                                        const ObserverEmission& observer = {},
                                        const std::vector<std::optional<InputLimit>>& limits = {},
-                                       const Mission* mission = nullptr);
+                                       const ReferencePaths* paths = nullptr);
 
 // The spec's parameter values and its design's gains (per output: the characteristic
 // a_0..a_{d-1}, then the numerator b_0..b_p), in the layouts of Parameters and Gains.

@@ -28,12 +28,12 @@ std::string capitals(const std::string& name, int derivative) {
 }
 
 Emitter::Emitter(const Derivation& d, std::string spec_name, std::string spec_digest, const EmitOptions& options,
-                 const ObserverEmission& observer, std::vector<std::optional<InputLimit>> limits, const Mission* mission,
+                 const ObserverEmission& observer, std::vector<std::optional<InputLimit>> limits, const ReferencePaths* paths,
                  EmittedCode& out)
     : d_(d),
       observer_(observer),
       limits_(options.values_at_run_time ? std::vector<std::optional<InputLimit>>{} : std::move(limits)),
-      mission_(options.values_at_run_time ? nullptr : mission),
+      paths_(options.values_at_run_time || paths == nullptr || paths->empty() ? nullptr : paths),
       options_(options),
       model_(*d.model),
       spec_name_(std::move(spec_name)),
@@ -243,9 +243,9 @@ void Emitter::emitted(const std::string& name, int operations, const std::string
   writer->function(f, operations, doc, std::move(body));
 }
 
-Emitter::MissionArrays Emitter::mission_arrays(const Mission& mission, const Dialect& dialect) {
+Emitter::PathArrays Emitter::path_arrays(const ReferencePaths& paths, const Dialect& dialect) {
   std::vector<std::string> pieces, degree, knots, coefficients;
-  for (const auto& path : mission.paths) {
+  for (const auto& path : paths) {
     pieces.push_back(std::to_string(path ? path->pieces() : 0));
     degree.push_back(std::to_string(path ? path->degree : 0));
     if (!path) continue;

@@ -49,7 +49,7 @@ class Target;
 class Emitter {
  public:
   Emitter(const Derivation& d, std::string spec_name, std::string spec_digest, const EmitOptions& options,
-          const ObserverEmission& observer, std::vector<std::optional<InputLimit>> limits, const Mission* mission,
+          const ObserverEmission& observer, std::vector<std::optional<InputLimit>> limits, const ReferencePaths* paths,
           EmittedCode& out);
 
   // Every function of the law, in the order of the header, and the target's files.
@@ -103,12 +103,12 @@ class Emitter {
   void emitted(const std::string& name, int operations, const std::string& doc, std::string body);
   [[nodiscard]] int operations_of(const std::string& function) const;
 
-  // The mission's arrays as initializer texts: pieces and degree per output, knots, coefficients
+  // The paths' arrays as initializer texts: pieces and degree per output, knots, coefficients
   // (hofa_path's layout, path.h), the numbers as the dialect's literals.
-  struct MissionArrays {
+  struct PathArrays {
     std::string pieces, degree, knots, coefficients;
   };
-  [[nodiscard]] static MissionArrays mission_arrays(const Mission& mission, const Dialect& dialect);
+  [[nodiscard]] static PathArrays path_arrays(const ReferencePaths& paths, const Dialect& dialect);
 
   // The writer of this dialect's target, over this core.
   [[nodiscard]] std::unique_ptr<Target> target() const;
@@ -118,7 +118,7 @@ class Emitter {
   const Derivation& d_;
   ObserverEmission observer_;
   std::vector<std::optional<InputLimit>> limits_;  // per input; empty: no limits (or hofa sim's law)
-  const Mission* mission_;  // the spec's, as data in reference_jets (nullptr: none, or hofa sim's law, given it at run time)
+  const ReferencePaths* paths_;  // the spec's, as data in reference_jets (nullptr: none, or hofa sim's law, given them at run time)
   EmitOptions options_;
   std::size_t own_parameters_ = static_cast<std::size_t>(-1);  // where disturbances begin among the parameters
   const Model& model_;
@@ -230,10 +230,10 @@ class Target : public Tables {
   // zeroed where `guarded`, and the result delivered.
   virtual void result(std::ostream& body, const LawFunction& f, const std::vector<std::string>& texts, bool guarded,
                       int cols, const std::string& before_delivery = "") const = 0;
-  // The mission's path as data (before reference_jets), and the statements that apply it to the
-  // local `result` of reference_jets (`size` entries).
-  virtual void mission_data(std::ostream& out, const Mission& mission) const = 0;
-  [[nodiscard]] virtual std::string mission_call(int size) const = 0;
+  // The spec's reference paths as data (before reference_jets), and the statement that applies
+  // them to the local `result` of reference_jets.
+  virtual void path_data(std::ostream& out, const ReferencePaths& paths) const = 0;
+  [[nodiscard]] virtual std::string path_call() const = 0;
   // The local `result` of `size` entries as f's result.
   virtual void deliver(std::ostream& body, const LawFunction& f, std::size_t size) const = 0;
   // The function f around `body`, with its signature (law_interface.h).

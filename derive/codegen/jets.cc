@@ -63,12 +63,11 @@ void JetFamily::reference_jets() {
   }
   e = multiple_angles(e);  // sin(2t) from sin(t), cos(t)
   const std::size_t before = code_.tellp() < 0 ? 0 : static_cast<std::size_t>(code_.tellp());
-  if (mission_ != nullptr) target()->mission_data(code_, *mission_);
-  finish(mission_ != nullptr ? "// The spec's references and their exact derivatives, result(o, k) = r_o^(k)(t), the mission's\n"
-                               "// outputs' from its path (hofa_path_jets).\n"
-                             : "// The spec's references and their exact derivatives: result(o, k) = r_o^(k)(t).\n",
-         "reference_jets", block, block.compute(e), false, d_.reference_jets,
-         mission_ != nullptr ? target()->mission_call(outputs() * d_.reference_jets) : "");
+  if (paths_ != nullptr) target()->path_data(code_, *paths_);
+  finish(paths_ != nullptr ? "// The spec's references and their exact derivatives, result(o, k) = r_o^(k)(t); the outputs on a\n"
+                             "// path from it (hofa_path_jets).\n"
+                           : "// The spec's references and their exact derivatives: result(o, k) = r_o^(k)(t).\n",
+         "reference_jets", block, block.compute(e), false, d_.reference_jets, paths_ != nullptr ? target()->path_call() : "");
   if (c_ && options_.references_apart) {  // moved into <name>_references.c
     const std::string code = code_.str();
     references_ = code.substr(before);

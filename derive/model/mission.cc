@@ -80,8 +80,8 @@ std::optional<Mission> read_mission(const Spec& spec, const Model& model, const 
   }
   for (const Spec::Control& c : spec.control) {
     const auto o = std::find(outputs.begin(), outputs.end(), c.output.text);
-    if (o != outputs.end() && on[static_cast<std::size_t>(o - outputs.begin())] && c.reference) {
-      throw Error(c.reference->where, "'" + c.output.text + "' follows the mission: give it no reference");
+    if (o != outputs.end() && on[static_cast<std::size_t>(o - outputs.begin())] && (c.reference || c.csv)) {
+      throw Error(c.reference ? c.reference->where : c.csv->where, "'" + c.output.text + "' follows the mission: give it no reference");
     }
   }
   for (std::size_t o = 0; o < outputs.size(); ++o) {

@@ -10,6 +10,7 @@
 #include <hofa/path_design.h>
 
 #include "model/model.h"
+#include "model/reference_paths.h"
 #include "spec/spec.h"
 
 namespace hofa {
@@ -28,7 +29,7 @@ struct MissionShape {
 struct Mission {
   MissionShape shape;
   std::vector<double> times;                               // of the waypoints
-  std::vector<std::optional<PiecewisePolynomial>> paths;  // per output (nullopt: off the mission)
+  ReferencePaths paths;  // per output (nullopt: off the mission)
   // The waypoints for plots: per output on the mission (names), its value at each waypoint
   // (NaN where the waypoint leaves it free).
   std::vector<std::string> outputs;

@@ -41,6 +41,7 @@ Pipeline::Pipeline(Spec parsed, const EmitOptions& options, const BudgetLimits& 
     std::vector<std::string> outputs;
     for (const LoopDesign& loop : derivation.loops) outputs.push_back(loop.output);
     mission = read_mission(spec, model, outputs, derivation.reference_jets);
+    reference_paths = hofa::reference_paths(spec, outputs, derivation.reference_jets, mission ? &*mission : nullptr);
     if (observer && !observer->disturbed.empty()) {
       disturbed_model = with_disturbances(model, *observer);
       rejecting = derive(*disturbed_model, spec);
@@ -55,7 +56,7 @@ Pipeline::Pipeline(Spec parsed, const EmitOptions& options, const BudgetLimits& 
     emission = emit_controller(derivation, spec_name, canonical_text(spec), options,
                                {observer ? &*observer : nullptr, rejecting ? &*rejecting : nullptr},
                                options.dialect.c ? read_input_limits(spec, model) : std::vector<std::optional<InputLimit>>{},
-                               mission ? &*mission : nullptr);
+                               &reference_paths);
     if (!options.dialect.c && !options.values_at_run_time) {  // the C target and hofa sim's law: code only
       Budget::stage("derivation report");
       emission.files.push_back({options.file_name(model.name) + ".md",

@@ -9,6 +9,7 @@
 #include "method/derivation.h"
 #include "model/model.h"
 #include "model/mission.h"
+#include "model/reference_paths.h"
 #include "model/observer.h"
 #include "spec/spec.h"
 #include "symbolic/budget.h"
@@ -38,6 +39,7 @@ struct Pipeline {
   std::optional<Model> disturbed_model;    // with the observer's disturbances (with_disturbances)
   std::optional<Derivation> rejecting;     // refers to disturbed_model: the rejecting law's
   std::optional<Mission> mission;          // the spec's `mission:`, its paths for the law's outputs
+  ReferencePaths reference_paths;          // the mission's and the CSV references', per output (empty: none)
   Emission emission;
   double derivation_seconds = 0;  // what the budget measured
   std::size_t peak_nodes = 0;

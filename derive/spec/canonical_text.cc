@@ -37,7 +37,8 @@ std::string canonical_text(const Spec& spec) {
   std::map<std::string, std::string> control;
   for (const auto& c : spec.control) {
     control[c.output.text] = "[" + c.characteristic.text + "] [" + (c.transfer ? c.transfer->text : "1") + "] [" +
-                             (c.reference ? c.reference->text : "0") + "]";
+                             (c.reference ? c.reference->text : c.csv ? "csv " + c.csv->file.text + " column " + c.csv->column.text : "0") +
+                             "]";
   }
   for (const auto& [output, design] : control) out << "control " << output << " = " << design << "\n";
   if (spec.simulation.duration) out << "duration " << *spec.simulation.duration << "\n";

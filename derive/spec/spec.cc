@@ -155,7 +155,13 @@ void SpecReader::read_control(const YAML::Node& control, Spec& spec) const {
     only_keys(design, {"characteristic", "transfer", "reference"}, "in the design of '" + c.output.text + "'");
     c.characteristic = scalar(required(design, "characteristic", entry.first), "characteristic");
     if (design["transfer"]) c.transfer = scalar(design["transfer"], "transfer");
-    if (design["reference"]) c.reference = scalar(design["reference"], "reference");
+    if (const YAML::Node reference = design["reference"]; reference && reference.IsMap()) {
+      only_keys(reference, {"csv", "column"}, "in the reference of '" + c.output.text + "'");
+      c.csv = {at(reference), scalar(required(reference, "csv", reference), "csv"),
+               scalar(required(reference, "column", reference), "column")};
+    } else if (reference) {
+      c.reference = scalar(reference, "reference");
+    }
     spec.control.push_back(std::move(c));
   }
 

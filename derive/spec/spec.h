@@ -58,6 +58,12 @@ struct Spec {
     Text characteristic;               // polynomial in s
     std::optional<Text> transfer;      // default 1
     std::optional<Text> reference;     // expression in t, default 0
+    struct Csv {                       // reference: {csv: FILE, column: NAME}, data instead
+      SourceLocation where;
+      Text file;    // relative to the spec's directory
+      Text column;  // beside the file's column t
+    };
+    std::optional<Csv> csv;
   };
   SourceLocation control_where;
   std::vector<Control> control;

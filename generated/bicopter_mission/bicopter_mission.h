@@ -1703,12 +1703,14 @@ inline Singularities singularity_measures(const State& state, const ReferenceJet
   return result;
 }
 
-// The spec's mission (docs/spec.md "mission"), which reference_jets follows: per output its pieces
-// (0: off the mission) and their degree, the knots, each piece's coefficients of (t - its knot)^j.
-inline constexpr int kMissionPieces[kOutputs] = {3, 3};
-inline constexpr int kMissionDegree[kOutputs] = {9, 9};
-inline constexpr double kMissionKnots[] = {0.0, 4.0, 8.0, 12.0, 0.0, 4.0, 8.0, 12.0};
-inline constexpr double kMissionCoefficients[] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.010228746966444538,
+// The spec's reference paths (its mission's, its CSV references'; docs/spec.md), which
+// reference_jets
+// follows: per output its pieces (0: none) and their degree, the knots, each piece's coefficients
+// of (t - its knot)^j (hofa_path).
+inline constexpr int kPathPieces[kOutputs] = {3, 3};
+inline constexpr int kPathDegree[kOutputs] = {9, 9};
+inline constexpr double kPathKnots[] = {0.0, 4.0, 8.0, 12.0, 0.0, 4.0, 8.0, 12.0};
+inline constexpr double kPathCoefficients[] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.010228746966444538,
     -0.0035944375430585146, 0.0004987501367489434, -3.2563058545068864e-05, 8.053193933235712e-07,
     2.0, 1.5156272695916155, 0.20928548125991042, -0.08569393267718718, -0.020514244410973093,
     0.0008126724062034767, 0.00011171311622856839, 0.00040774077189427226, -9.56186984702343e-05,
@@ -1721,11 +1723,12 @@ inline constexpr double kMissionCoefficients[] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.010
     -1.5461637784950904e-06, 1.0, -0.11570531425572346, 0.06735776198976735, 0.0011811238809460933,
     -0.00511666952729076, 9.042904937218684e-05, -0.00014304645628970226, 0.00021324102830691462,
     -5.1053442518974406e-05, 3.680377484668807e-06};
-inline constexpr hofa_path kMissionPath = {kOutputs, kReferenceJets, kMissionPieces, kMissionDegree,
-                                          kMissionKnots, kMissionCoefficients};
+inline constexpr hofa_path kReferencePath = {kOutputs, kReferenceJets, kPathPieces, kPathDegree,
+    kPathKnots,
+                                            kPathCoefficients};
 
-// The spec's references and their exact derivatives, result(o, k) = r_o^(k)(t), the mission's
-// outputs' from its path (hofa_path_jets).
+// The spec's references and their exact derivatives, result(o, k) = r_o^(k)(t); the outputs on a
+// path from it (hofa_path_jets).
 // operations: 0
 inline ReferenceJets reference_jets(double t) noexcept {
   ReferenceJets result;
@@ -1739,7 +1742,7 @@ inline ReferenceJets reference_jets(double t) noexcept {
   result(1, 2) = 0.0;
   result(1, 3) = 0.0;
   result(1, 4) = 0.0;
-  hofa_path_jets(&kMissionPath, t, result.data());  // the mission's outputs
+  hofa_path_jets(&kReferencePath, t, result.data());  // the outputs on a path
   return result;
 }
 
