@@ -1,7 +1,7 @@
 # A planar bicopter in rotor forces (f1 at -L, f2 at +L, each 0..7 N) with linear drag, flying a
 # waypoint mission: hover at (0, 1), then (2, 1.5) at 4 s, (4, 1) at 8 s and back to (0, 1) at
-# 12 s, at rest at both ends, along the minimum-snap path through the waypoints
-# (docs/spec.md "mission").
+# 12 s, at rest at both ends, along the minimum-crackle path through the waypoints (the x loop
+# reads r'''' of its reference: docs/spec.md "mission").
 name: bicopter_mission
 order: 2
 coordinates: [x, z, theta]

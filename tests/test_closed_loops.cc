@@ -11,6 +11,7 @@
 #include <planar_quadrotor_forces/planar_quadrotor_forces.h>
 #include <planar_quadrotor_rotors/planar_quadrotor_rotors.h>
 #include <quadrotor_6dof/quadrotor_6dof.h>
+#include <quadrotor_6dof_mission/quadrotor_6dof_mission.h>
 #include <two_link_arm/two_link_arm.h>
 
 #include <hofa/controllers.h>
@@ -43,6 +44,7 @@ const std::vector<ShippedModel>& shipped() {
       {two_link_arm::law_v1(), {1e-14, 1e-14}, 2.775e-4},                 // q1 1.1e-16, q2 1.1e-16
       {flexible_joint::law_v1(), {6e-13}, 2.563e-3},                      // q1 6.6e-15
       {bicopter_mission::law_v1(), {4e-13, 3e-14}, 7.388e-4},             // its mission: x 3.6e-15, z 2.2e-16
+      {quadrotor_6dof_mission::law_v1(), {6e-13, 1e-12, 5e-14, 6e-15}, 1.245e-4},  // x 5.3e-15, y 1.3e-14, z 4.4e-16, psi 5.6e-17
   };
   return models;
 }

@@ -118,15 +118,15 @@ TEST(Mission, AnInfeasibleMissionIsRefusedBeforeAnyCompile) {
   write_file(dir / "tight.yaml", bicopter_with("fmax: 7}", "fmax: 6}"));
   const hofa_test::Run plan = run_hofa("plan tight.yaml", dir);
   EXPECT_EQ(plan.status, 2);
-  EXPECT_NE(plan.out.find("not feasible: the mission asks f2 = 6.013 N at t = 2.095 s, above its upper limit 6 N "
-                          "(first beyond it at t = 1.686 s)\n"),
+  EXPECT_NE(plan.out.find("not feasible: the mission asks f2 = 6.021 N at t = 2.435 s, above its upper limit 6 N "
+                          "(first beyond it at t = 1.863 s)\n"),
             std::string::npos)
       << plan.out;
   const std::string cache = "HOFA_CACHE_DIR=" + (dir / "cache").string();
   const hofa_test::Run sim = run_hofa("sim tight.yaml --json run.json", dir, cache);
   EXPECT_EQ(sim.status, 1);
-  EXPECT_EQ(sim.err, "tight.yaml:23:3: error: the mission asks f2 = 6.013 N at t = 2.095 s, above its upper limit 6 N "
-                     "(first beyond it at t = 1.686 s); hofa plan shows the mission's peaks, --fly-infeasible flies it anyway\n");
+  EXPECT_EQ(sim.err, "tight.yaml:23:3: error: the mission asks f2 = 6.021 N at t = 2.435 s, above its upper limit 6 N "
+                     "(first beyond it at t = 1.863 s); hofa plan shows the mission's peaks, --fly-infeasible flies it anyway\n");
   EXPECT_FALSE(fs::exists(dir / "cache"));
   EXPECT_FALSE(fs::exists(dir / "run.json"));
   const hofa_test::Run flown = run_hofa("sim tight.yaml --fly-infeasible", dir, cache);
@@ -155,6 +155,9 @@ TEST(Mission, EachMistakeIsRefusedAtItsPlace) {
       {{"- {t: 4, x: 2, z: 1.5}", "- {t: 4, x: 2, z: 1.5, derivatives: rest, \"x'\": 1}"},
        "bad.yaml:25:48: error: a waypoint at rest takes no derivative; say derivatives: free, or leave it out"},
       {{"- {t: 4, x: 2, z: 1.5}", "- {x: 2, z: 1.5}"}, "bad.yaml:25:7: error: a waypoint needs its time t (or the mission a speed)"},
+      {{"  waypoints:", "  minimize: snap\n  waypoints:"},
+       "bad.yaml:23:13: error: the law reads r up to its derivative 4, which minimum snap leaves discontinuous at a "
+       "waypoint at rest: minimize crackle or a higher derivative"},
   };
   for (const auto& [edit, message] : cases) {
     write_file(dir / "bad.yaml", bicopter_with(edit.first, edit.second));

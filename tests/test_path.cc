@@ -186,3 +186,36 @@ TEST(Path, RefusesTimesThatDoNotIncreaseAndConditionsThatContradict) {
     EXPECT_EQ(e.message(), "the waypoints do not determine one path: a condition is missing or two contradict each other");
   }
 }
+
+// A stop inside the path (derivatives 1..k-1 fixed at an inner knot): the derivatives k..2k-2
+// may jump there, as the optimum's natural conditions say, and nothing else does. Without that
+// freedom the conditions overdetermine the path; with continuity forced past the stops, minimum
+// snap of degree 9 takes y through 0, 0, 0, 4, 0, 0 to -35.
+TEST(Path, AStopInsideLetsOnlyTheNaturalDerivativesJump) {
+  PathProblem p;
+  p.knots = {0, 3, 7, 11, 15, 18};
+  const double y[] = {0, 0, 0, 4, 0, 0};
+  const bool stop[] = {true, false, true, true, false, true};
+  p.minimized = 5, p.continuity = 8, p.degree = 9;
+  for (int i = 0; i < 6; ++i) {
+    p.conditions.push_back({i, 0, y[i]});
+    for (int m = 1; m <= 4 && stop[i]; ++m) p.conditions.push_back({i, m, 0});
+  }
+  const PiecewisePolynomial path = hofa::minimum_derivative_path(p);
+  double lowest = 0, highest = 0;  // through the free knot at 15 it swings below 0, as the optimum does
+  for (double t = 0; t <= 18; t += 0.01) lowest = std::min(lowest, path.value(t)), highest = std::max(highest, path.value(t));
+  EXPECT_GT(lowest, -0.5);
+  EXPECT_NEAR(highest, 4, 1e-9);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(path.value(p.knots[static_cast<std::size_t>(i)]), y[i], 1e-12);
+  // Continuous through the 4th derivative at every knot (a law that reads the 4th needs it);
+  // through the 8th at the free knot 3; at the stop 7 the 5th jumps.
+  for (int m = 0; m <= 4; ++m) EXPECT_LE(largest_jump(path, m), 1e-9) << m;
+  PiecewisePolynomial first_two = path;
+  first_two.knots = {0, 3, 7};  // pieces 0 and 1: the free knot at 3 alone
+  first_two.coefficients.resize(20);
+  for (int m = 5; m <= 8; ++m) EXPECT_LE(largest_jump(first_two, m), 1e-8) << m;
+  PiecewisePolynomial at_stop = path;
+  at_stop.knots = {3, 7, 11};  // pieces 1 and 2: the stop at 7
+  at_stop.coefficients.assign(path.coefficients.begin() + 10, path.coefficients.begin() + 30);
+  EXPECT_GT(largest_jump(at_stop, 5), 1e-6);
+}

@@ -33,27 +33,27 @@ std::pair<std::string, int> split_primes(const std::string& name) {
 
 }  // namespace
 
-MissionShape mission_shape(int minimized, int jets) {
-  MissionShape s;
-  s.minimized = minimized;
-  s.rest = std::max(minimized - 1, jets - 1);
-  s.continuity = std::max(2 * minimized - 2, jets - 1);
-  s.degree = std::max(2 * minimized - 1, 2 * s.rest + 1);
-  return s;
+MissionShape mission_shape(int minimized) {
+  return {minimized, minimized - 1, 2 * minimized - 2, 2 * minimized - 1};
 }
 
 std::optional<Mission> read_mission(const Spec& spec, const Model& model, const std::vector<std::string>& outputs,
                                     int jets) {
   if (!spec.mission) return std::nullopt;
   const Spec::Mission& m = *spec.mission;
-  int minimized = 4;
+  int minimized = std::max(4, jets);  // snap, or the first derivative the law does not read
   if (m.minimize) {
     const auto word = std::find(kDerivativeWords.begin(), kDerivativeWords.end(), m.minimize->text);
     if (word == kDerivativeWords.end()) throw Error(m.minimize->where, "minimize must be " + listed(kDerivativeWords));
     minimized = static_cast<int>(word - kDerivativeWords.begin()) + 1;
+    if (minimized < jets) {
+      throw Error(m.minimize->where, "the law reads r up to its derivative " + std::to_string(jets - 1) + ", which minimum " +
+                                         m.minimize->text + " leaves discontinuous at a waypoint at rest: minimize " +
+                                         kDerivativeWords[static_cast<std::size_t>(jets - 1)] + " or a higher derivative");
+    }
   }
   Mission mission;
-  mission.shape = mission_shape(minimized, jets);
+  mission.shape = mission_shape(minimized);
   const MissionShape& shape = mission.shape;
   const std::size_t points = m.waypoints.size();
 
@@ -69,9 +69,9 @@ std::optional<Mission> read_mission(const Spec& spec, const Model& model, const 
         throw Error(v.name.where, "'" + base + "' is not a controlled output (control: has " + listed(outputs) + ")" +
                                       (closest.empty() ? "" : "; did you mean '" + closest + "'?"));
       }
-      if (primes > shape.continuity) {
-        throw Error(v.name.where, "a waypoint gives derivatives up to the path's continuity, " +
-                                      std::to_string(shape.continuity) + " primes");
+      if (primes > shape.rest) {
+        throw Error(v.name.where, "a waypoint gives derivatives below the minimized one, up to " +
+                                      std::to_string(shape.rest) + " primes");
       }
       const int index = static_cast<int>(o - outputs.begin());
       on[static_cast<std::size_t>(index)] = true;
@@ -155,7 +155,7 @@ std::optional<Mission> read_mission(const Spec& spec, const Model& model, const 
       const bool end = i == 0 || i + 1 == points;
       const bool explicit_rest = w.derivatives && w.derivatives->text == "rest";
       const bool rest = w.derivatives ? explicit_rest : end;
-      for (int k = 0; k <= shape.continuity; ++k) {
+      for (int k = 0; k <= shape.rest; ++k) {
         const auto entry = entries[i].find({static_cast<int>(o), k});
         if (entry != entries[i].end()) {
           if (explicit_rest && k > 0) {

@@ -15,16 +15,18 @@
 
 namespace hofa {
 
-// How a mission's paths are formed for a law that reads `jets` reference jets r, r', ...: the
-// squared integral of the `minimized` derivative least; at a waypoint at rest, every derivative
-// 1..rest zero; derivatives 0..continuity continuous at the others; pieces of `degree`.
+// How a mission's paths are formed: the squared integral of the k-th derivative least (k =
+// `minimized`); at a waypoint at rest every derivative 1..k-1 zero; derivatives 0..2k-2
+// continuous at the others (one of them free where a derivative is given); pieces of degree
+// 2k - 1. For a law that reads r, r', ..., r^(jets-1), k >= jets keeps every jet it reads
+// continuous at a stop too, and an end at rest holds.
 struct MissionShape {
   int minimized = 4;
-  int rest = 3;        // max(minimized - 1, jets - 1)
-  int continuity = 6;  // max(2 minimized - 2, jets - 1)
-  int degree = 7;      // max(2 minimized - 1, 2 rest + 1)
+  int rest = 3;        // k - 1
+  int continuity = 6;  // 2k - 2
+  int degree = 7;      // 2k - 1
 };
-[[nodiscard]] MissionShape mission_shape(int minimized, int jets);
+[[nodiscard]] MissionShape mission_shape(int minimized);
 
 struct Mission {
   MissionShape shape;

@@ -89,10 +89,17 @@ PiecewisePolynomial minimum_derivative_path(const PathProblem& problem) {
     }
     add_row(std::move(r), c.value * Tm);
   }
+  // The orders that may jump at each inner knot: 2k - 1 - j where the knot fixes derivative j.
+  std::vector<std::vector<bool>> jumps(static_cast<std::size_t>(n) + 1, std::vector<bool>(static_cast<std::size_t>(D) + 1, false));
+  for (const PathCondition& c : problem.conditions) {
+    const int order = 2 * k - 1 - c.derivative;
+    if (c.derivative >= 1 && c.derivative < k && order <= D) jumps[static_cast<std::size_t>(c.knot)][static_cast<std::size_t>(order)] = true;
+  }
   for (int knot = 1; knot < n; ++knot) {
     const double before = T[static_cast<std::size_t>(knot) - 1], after = T[static_cast<std::size_t>(knot)];
     const double scale = std::min(before, after);
     for (int m = 0; m <= problem.continuity; ++m) {
+      if (jumps[static_cast<std::size_t>(knot)][static_cast<std::size_t>(m)]) continue;
       std::vector<std::pair<int, double>> r;
       for (int j = m; j <= D; ++j) r.emplace_back(at(knot - 1, j), falling(j, m) * std::pow(scale / before, m));
       r.emplace_back(at(knot, m), -falling(m, m) * std::pow(scale / after, m));

@@ -20,8 +20,12 @@ struct PathProblem {
   std::vector<double> knots;  // t_0 < t_1 < ... < t_N: N pieces
   std::vector<PathCondition> conditions;
   int minimized = 4;   // k: the integral of (p^(k))^2 over [t_0, t_N]
-  int continuity = 6;  // derivatives 0..continuity equal on both sides of each inner knot
-  int degree = 7;      // of each piece; at least continuity + 1
+  // Derivatives 0..continuity equal on both sides of each inner knot, but where the knot fixes
+  // its derivative j (1 <= j < minimized): there the derivative 2 minimized - 1 - j may jump,
+  // as the optimum's natural conditions say (with continuity 2 minimized - 2, the path is the
+  // optimum over all functions that meet the conditions).
+  int continuity = 6;
+  int degree = 7;  // of each piece; at least continuity + 1
 };
 
 // Per piece i, degree + 1 coefficients c_j of (t - knots[i])^j.
