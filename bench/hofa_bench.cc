@@ -12,9 +12,13 @@
 #include <hofa_c_float/planar_quadrotor_float/planar_quadrotor_float.h>  // and float
 
 #include <hofa/controllers.h>
+#include <hofa/path_design.h>
+#include <hofa/reference_path.h>
 #include <hofa/simulation.h>
 #include <hofa/sweep.h>
 
+#include <cmath>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -167,5 +171,48 @@ void BM_Sweep_planar_quadrotor(benchmark::State& state) {
 BENCHMARK(BM_Sweep_planar_quadrotor)->Name("BM_Sweep/planar_quadrotor")->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
+
+// The references per sample: the seed's closed forms (sin t, 0.5 sin 2t and their jets) against
+// the same two outputs on waypoint paths (one waypoint a second on each sine, minimum snap, the
+// seed's 4 jets), evaluated as a mission's are (hofa_path_jets), at 64 instants in turn.
+std::vector<double> instants() {
+  std::vector<double> t;
+  for (int i = 0; i < 64; ++i) t.push_back(0.15625 * i);
+  return t;
+}
+
+void BM_Reference_planar_quadrotor_closed_form(benchmark::State& state) {
+  const std::vector<double> t = instants();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const pq::ReferenceJets r = pq::reference_jets(t[i]);
+    benchmark::DoNotOptimize(r);
+    i = (i + 1) & 63;
+  }
+}
+BENCHMARK(BM_Reference_planar_quadrotor_closed_form)->Name("BM_Reference/planar_quadrotor/closed_form");
+
+void BM_Reference_planar_quadrotor_waypoints(benchmark::State& state) {
+  std::vector<std::optional<hofa::PiecewisePolynomial>> paths;
+  for (const auto& [amplitude, frequency] : {std::pair{1.0, 1.0}, std::pair{0.5, 2.0}}) {
+    hofa::PathProblem problem;
+    for (int k = 0; k <= 12; ++k) {
+      problem.knots.push_back(k);
+      problem.conditions.push_back({k, 0, amplitude * std::sin(frequency * k)});
+    }
+    for (int m = 1; m <= 3; ++m) problem.conditions.push_back({0, m, 0}), problem.conditions.push_back({12, m, 0});
+    paths.push_back(hofa::minimum_derivative_path(problem));
+  }
+  const hofa::ReferencePath path(paths, pq::kReferenceJets);
+  const std::vector<double> t = instants();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    pq::ReferenceJets r;
+    path.jets(t[i], r.data());
+    benchmark::DoNotOptimize(r);
+    i = (i + 1) & 63;
+  }
+}
+BENCHMARK(BM_Reference_planar_quadrotor_waypoints)->Name("BM_Reference/planar_quadrotor/waypoints");
 
 BENCHMARK_MAIN();

@@ -83,7 +83,7 @@ std::string CTargetFiles::c_header() const {
     << "  // |divisor| >= this (Remark 3)\n\n";
   c_index_macros(h);
   // In float, a type and evaluator of their own (hofa_path_float): a unit may hold law_abi.h's too.
-  std::string path = kPathText;
+  std::string path = std::string("#define HOFA_PATH_SMALL  // the evaluator's loops alone: less flash, the same operations\n") + kPathText;
   const auto replace = [&](const std::string& from, const std::string& to) {
     for (std::size_t at = 0; (at = path.find(from, at)) != std::string::npos; at += to.size()) path.replace(at, from.size(), to);
   };
