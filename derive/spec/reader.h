@@ -1,5 +1,5 @@
-// The spec's YAML reader (spec.cc and the sections read in files of their own, mission.cc): a
-// position on every message (yaml-cpp marks are 0-based). Internal to derive/spec.
+// The spec's YAML reader (spec.cc and the sections read in files of their own, mission.cc and
+// envelope.cc): a position on every message (yaml-cpp marks are 0-based). Internal to derive/spec.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -152,6 +152,7 @@ class SpecReader {
   void read_limits(const YAML::Node& root, Spec& spec) const;
   Spec::Observer read_observer(const YAML::Node& observer, const Spec& spec) const;
   Spec::Mission read_mission(const YAML::Node& mission) const;  // mission.cc
+  void read_envelope(const YAML::Node& root, Spec& spec) const;  // envelope.cc
   Spec::Mujoco read_mujoco(const YAML::Node& mujoco, const Spec& spec, std::set<std::string>& taken) const;
   // The optional map `key` of `parent`, name: expression, each name a new one (into `taken`);
   // `what` is the message for a value that is not a map.

@@ -31,7 +31,8 @@ Spec SpecReader::read(const std::string& source) const {
   refuse_repeated_keys(root);
   if (!root.IsMap()) fail(root, "a spec must be a map of keys (name, order, coordinates, ...)");
   only_keys(root, {"name", "order", "coordinates", "inputs", "parameters", "dynamics", "manipulator", "hofa", "control",
-             "simulation", "units", "limits", "observer", "mujoco", "mission"},
+             "simulation", "units", "limits", "observer", "mujoco", "mission",
+             "envelope"},
             "at the top level");
 
   Spec spec;
@@ -63,6 +64,7 @@ Spec SpecReader::read(const std::string& source) const {
   read_simulation(root, spec);
   read_units(root, spec);
   read_limits(root, spec);
+  read_envelope(root, spec);
   if (const YAML::Node observer = root["observer"]; observer && !observer.IsNull()) {
     spec.observer = read_observer(observer, spec);
   }

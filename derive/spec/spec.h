@@ -96,6 +96,14 @@ struct Spec {
     Text lower, upper;  // expressions of the parameters
   };
   std::vector<Limit> limits;  // optional: input -> [lower, upper] at the plant's input
+  // Where a run may go (docs/spec.md "envelope"): a state entry (x, x') and its [lower, upper],
+  // expressions of the parameters; a run that leaves it ends as a failure. Not part of the law
+  // (canonical_text leaves it out).
+  struct Bound {
+    Text entry;
+    Text lower, upper;
+  };
+  std::vector<Bound> envelope;
 
   // An extended-state observer (docs/design.md §2 "The observer"): its bandwidth in rad/s, one
   // for every coordinate or one per coordinate, and the coordinates whose dynamics get a lumped
