@@ -18,6 +18,7 @@
 #include <hofa/simulation.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -100,6 +101,46 @@ TEST(ClosedLoops, EveryFusedSampledRunIsTheSampleBySampleLoop) {
     EXPECT_EQ(fused.reference, plain.reference) << model.law.model;
     EXPECT_EQ(fused.guard_activations, plain.guard_activations) << model.law.model;
   }
+}
+
+// The envelope ends a run at the first sample outside it, in the fused sampled_run as in the
+// sample-by-sample loop (the same sample and entry, its value round-off apart), and in the
+// continuous loop within the sample before: the seed's pitch within +-0.2 rad, passed at t = 0.225 s.
+TEST(ClosedLoops, EveryLoopLeavesTheEnvelopeWhereTheOthersDo) {
+  const auto left = [](const hofa_law_v1& c, bool continuous) {
+    const hofa::Law law(c);
+    hofa::ExactController controller(law, defaults(law));
+    hofa::SimulationOptions options;
+    options.duration = 1;
+    options.continuous = continuous;
+    const double inf = std::numeric_limits<double>::infinity();
+    options.effects.envelope_lower = Eigen::VectorXd::Constant(law.state_size(), -inf);
+    options.effects.envelope_upper = Eigen::VectorXd::Constant(law.state_size(), inf);
+    options.effects.envelope_lower[2] = -0.2;  // theta
+    options.effects.envelope_upper[2] = 0.2;
+    return hofa::simulate(law, controller, defaults(law), Eigen::VectorXd::Zero(law.state_size()), options);
+  };
+  const hofa::Trajectory fused = left(planar_quadrotor::law_v1(), false);
+  const hofa::Trajectory plain = left(unfused(planar_quadrotor::law_v1()), false);
+  const hofa::Trajectory continuous = left(planar_quadrotor::law_v1(), true);
+  for (const hofa::Trajectory* run : {&fused, &plain, &continuous}) {
+    ASSERT_TRUE(run->divergence.has_value());
+    EXPECT_EQ(run->divergence->envelope_entry, "theta");
+    EXPECT_TRUE(run->divergence->smallest_divisor.empty());  // nothing diverged
+    EXPECT_GE(run->divergence->envelope_value, 0.2);
+    EXPECT_LT(run->divergence->envelope_value, 0.2005);
+  }
+  EXPECT_EQ(fused.divergence->time, 0.225);
+  EXPECT_EQ(plain.divergence->time, fused.divergence->time);
+  EXPECT_EQ(fused.time.size(), 225u);  // the rows before it
+  EXPECT_EQ(plain.time.size(), 225u);
+  EXPECT_NEAR(plain.divergence->envelope_value, fused.divergence->envelope_value, 1e-13);
+  EXPECT_EQ(fused.divergence->message, "left the envelope at t = 0.225: theta = 0.200422 (envelope [-0.2, 0.2])");
+  EXPECT_EQ(plain.divergence->message, fused.divergence->message);
+  EXPECT_GT(continuous.divergence->time, 0.224);
+  EXPECT_LE(continuous.divergence->time, 0.225);
+  // Without the envelope the run goes on: 0.2 rad is no bound of the loop's.
+  EXPECT_FALSE(run(planar_quadrotor::law_v1(), false, 1000, 1).divergence.has_value());
 }
 
 // The zero-order hold alone accounts for the sampled deviation: it is O(h), halving the period

@@ -110,8 +110,10 @@ TEST(NormalLanes, GiveEachLaneTheNumbersOfItsOwnSequence) {
 // A group of trials side by side (simulate_lanes) gives each trial's outcome to the bit, as that
 // trial run alone and read from its rows: trials with their own plant, noise and start, one that
 // leaves the bound and one whose start is refused, with the input limits (the saturated law, lane
-// by lane) and without.
-void expect_lanes_are_trials_alone(const hofa::LoopSettings& settings, int diverging, bool some_saturate) {
+// by lane) and without, and with an envelope of each lane's own (the pitch within +-envelope rad,
+// wider lane by lane) where `envelope` is not 0.
+void expect_lanes_are_trials_alone(const hofa::LoopSettings& settings, int diverging, bool some_saturate,
+                                   double envelope = 0) {
   const hofa::Law law(planar_quadrotor::law_v1());
   std::vector<Eigen::VectorXd> starts;
   std::vector<hofa::SimulationOptions> options;
@@ -123,6 +125,13 @@ void expect_lanes_are_trials_alone(const hofa::LoopSettings& settings, int diver
     o.effects.noise_sigma = Eigen::VectorXd::Constant(law.state_size(), 1e-3 * (l + 1));
     o.effects.noise_seed = 100 + static_cast<std::uint64_t>(l);
     starts.push_back(Eigen::VectorXd::Constant(law.state_size(), 0.01 * l));
+    if (envelope != 0) {
+      const double inf = std::numeric_limits<double>::infinity();
+      o.effects.envelope_lower = Eigen::VectorXd::Constant(law.state_size(), -inf);
+      o.effects.envelope_upper = Eigen::VectorXd::Constant(law.state_size(), inf);
+      o.effects.envelope_lower[2] = -(envelope + 0.005 * l);  // theta
+      o.effects.envelope_upper[2] = envelope + 0.005 * l;
+    }
     options.push_back(o);
   }
   starts[5][0] = 25;  // refused: beyond the bound at t = 0
@@ -170,6 +179,12 @@ TEST(LanesOfASweep, AreEachTrialAloneToTheBitWithTheInputLimits) {
   settings.input_lower = Eigen::Vector2d(0.1 * g, -100);
   settings.input_upper = Eigen::Vector2d(1.05 * g, 100);
   expect_lanes_are_trials_alone(settings, 1, true);  // lane 5: the limits keep lane 6 bounded
+}
+
+TEST(LanesOfASweep, AreEachTrialAloneToTheBitWithAnEnvelope) {
+  const hofa::Law law(planar_quadrotor::law_v1());
+  // lanes 5 and 6, and four of the others that leave their envelope (0.15 to 0.225 rad)
+  expect_lanes_are_trials_alone({law.default_parameters(), law.default_gains(), 1e-2}, 6, false, 0.15);
 }
 
 }  // namespace

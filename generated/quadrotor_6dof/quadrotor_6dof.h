@@ -103,6 +103,8 @@ typedef struct hofa_loop_effects {
   double disturbance_ramp;      /* seconds over which the law takes the estimated d in (0: at once) */
   double* estimation_error;     /* state_size: with an estimator, the largest |estimate - state| per entry */
   const hofa_path* reference_path; /* the references of the outputs on it, in place of the law's (NULL: the law's) */
+  const double* envelope_lower;    /* state_size: a state outside [lower, upper] ends the run as a */
+  const double* envelope_upper;    /* divergence does (NULL: no envelope; +-inf for an open side) */
 } hofa_loop_effects;
 #endif
 
@@ -489,8 +491,7 @@ struct SampledRecord {
 // What a sweep keeps of a run in place of its rows: per lane l and output o,
 // steady_squares[l outputs + o], the sum of (y_o - r_o)^2 (y = C q) over the instants of the
 // second half, t_k >= t_samples / 2, in the order of k; finite[l], whether every state, output
-// and input applied was finite until the run ended. (A run that diverged has no steady state:
-// its sums are not those of its second half.)
+// and input applied was finite until the run ended (a run that stopped has no steady state).
 struct SampledSummary {
   const double* output_map;  // outputs x coordinates, column-major
   double* steady_squares;
@@ -531,8 +532,7 @@ inline void step_linear_loops(const GainsLayout& layout, const double* step, con
   }
 }
 
-// An input within [lower, upper] (NaN passes, for the bound test to report); whether it is then
-// at a limit, the count of saturation.
+// u within [lower, upper] (NaN passes, for the bound test); whether it is then at a limit.
 inline bool limit_input(double& u, double lower, double upper) noexcept {
   if (u != u) return false;
   u = u < lower ? lower : u > upper ? upper : u;
@@ -687,12 +687,12 @@ class NormalLanes {
   const NormalSequence::Layers* layers_ = &NormalSequence::Layers::shared();
 };
 
-// The arithmetic of sampled_loop() besides the system's calls, as written there. Per sample: the
-// bound test (2 per state entry), v (a product per numerator term, a sum between), the linear
-// step (likewise per row of each step matrix, one more sum). Per plant step, besides the three
-// plant evaluations of its inner stages: the derivative at its end from the plant's parts (2 per
-// input per entry), the three stages and the update (2, 2, 2 and 7 per entry), the error (6 per
-// entry and 1) and the step size (a division, two roots and 6 more).
+// The arithmetic of sampled_loop() besides the system's calls, without effects. Per sample: the
+// bound test (2 per state entry), v (a product per numerator term, a sum between), the linear step
+// (likewise per row of each step matrix, one more sum). Per plant step, besides the three plant
+// evaluations of its inner stages: the derivative at its end from the plant's parts (2 per input
+// per entry), the three stages and the update (2, 2, 2 and 7 per entry), the error (6 per entry and
+// 1) and the step size (a division, two roots and 6 more).
 constexpr int sampled_loop_operations(const GainsLayout& layout, int state_size) {
   int operations = 2 * state_size;
   for (int o = 0; o < layout.outputs; ++o) {
@@ -780,28 +780,27 @@ inline Lanes<L> step_factor(const Lanes<L>& error) noexcept {
   return factor;
 }
 
-// The sampled closed loop for k = 0..samples: at t_k = k h the system's input at its reference
-// jets and the state it measures (the state, plus the effects' noise), applied to the plant
-// after the effects' delay and within their limits, and held over [t_k, t_k + h) while the plant
-// (its own parameters, plus the effects' disturbance) is integrated to the effects' tolerance;
-// the linear loops advanced from `linear_state` by `linear_step`. With the effects' estimator,
-// the controller reads q only (plus its noise) and the rest of the state is estimated, by backward
-// differences or by the system's observer (whose disturbance estimate, ramped in over the
-// effects' disturbance_ramp, the controller is given to cancel); the references the system's and
-// the effects' path's. Writes row k of `record` (the state, the input applied), or, without
-// records, adds sample k to the summary; returns k at the first state with an entry beyond `limit`
-// or NaN (its state row written), else samples + 1. `linear_state` ends at the last sample's (the
-// linear loops run with the records only).
+// The sampled closed loop for k = 0..samples: at t_k = k h the system's input at its reference jets
+// and the state it measures (the state, plus the effects' noise), applied to the plant after the
+// effects' delay and within their limits, and held over [t_k, t_k + h) while the plant (its own
+// parameters, plus the effects' disturbance) is integrated to the effects' tolerance; the linear
+// loops advanced from `linear_state` by `linear_step`. With the effects' estimator, the controller
+// reads q only (plus its noise) and the rest of the state is estimated, by backward differences or
+// by the system's observer (whose disturbance estimate, ramped in over the effects'
+// disturbance_ramp, the controller is given to cancel); the references the system's and the
+// effects' path's. Writes row k of `record` (the state, the input applied), or, without records,
+// adds sample k to the summary; returns k at the first state with an entry beyond `limit`, NaN or
+// outside the effects' envelope (its state row written), else samples + 1. `linear_state` ends at
+// the last sample's (the linear loops run with the records only).
 //
 // The plant's integration: classical RK4 steps with their embedded third-order estimate (the
-// weights (1/6, 1/3, 1/3, 0, 1/6) over the four stages and the derivative at the step's end, so
-// the error is dt/6 (k4 - k5)), the step controlled to `tolerance` on that estimate (mixed
-// absolute and relative, in every entry) and carried from hold to hold. The plant is affine in u,
-// so the step's end is evaluated as its parts (drift, B): k5 is the parts under the held u, and the
-// same parts under the next sample's u are the next hold's first stage; the inner stages are one
-// evaluation of the plant each (System::plant), or, for a system without one, of its parts. At 1
-// kHz this is one step of four evaluations a hold for the shipped models but the stiff flexible
-// joint (3.5 steps).
+// weights (1/6, 1/3, 1/3, 0, 1/6) over the four stages and the derivative at the step's end, so the
+// error is dt/6 (k4 - k5)), the step controlled to `tolerance` on that estimate (mixed absolute and
+// relative, in every entry) and carried from hold to hold. The plant is affine in u, so the step's
+// end is evaluated as its parts (drift, B): k5 is the parts under the held u, and the same parts
+// under the next sample's u are the next hold's first stage; the inner stages are one evaluation of
+// the plant each (System::plant), or, for a system without one, of its parts. At 1 kHz this is one
+// step of four evaluations a hold for the shipped models but the stiff flexible joint (3.5 steps).
 //
 // System: the types State, Input, PlantParts (state x (1 + inputs)), ReferenceJets (outputs x
 // jets), Window (outputs x 4), LinearState, Coordinates and Estimate (state and disturbances),
@@ -816,11 +815,11 @@ inline Lanes<L> step_factor(const Lanes<L>& error) noexcept {
 //   void plant(const State& s, const Input& u, State& ds);   ds/dt at (s, u) (2), if it has one
 // and, for lanes, void retire(int lane) where a lane diverged (its guard count then stands).
 //
-// With lanes, each lane is a trial of its own: effects[l], records[l] (or the summary's lane l)
-// and finished[l] (what the scalar form returns) are lane l's, its linear state is at linear_state
-// + l * (its size), and lane l's numbers are those of its trial run alone (every step is lane by
-// lane, and the step control and the bound test are per lane). The kinds of effects (noise or not,
-// the delay, the estimator...) are effects[0]'s for all.
+// With lanes, each lane is a trial of its own: effects[l], records[l] (or the summary's lane l) and
+// finished[l] (what the scalar form returns) are lane l's, its linear state is at linear_state +
+// l * (its size), and lane l's numbers are those of its trial run alone (every step, the step
+// control and the bound test are per lane). The kinds of effects (noise or not, the delay, the
+// estimator, an envelope or not...) are effects[0]'s for all.
 template <class System>
 void sampled_loop(System& system, const typename System::State& initial, long samples, double h,
     double limit,
@@ -872,14 +871,18 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
   State sigma = State::Zero(n);  // each lane's noise, per state entry
   for (int i = 0; i < n && kinds.noise_sigma != nullptr; ++i)
     for (int l = 0; l < L; ++l) lane(sigma[i], l) = effects[l].noise_sigma[i];
+  const bool enveloped = kinds.envelope_lower != nullptr;
+  State lowest = State::Zero(n), highest = lowest;  // each lane's envelope, per state entry
+  for (int i = 0; i < n && enveloped; ++i)
+    for (int l = 0; l < L; ++l) lane(lowest[i], l) = effects[l].envelope_lower[i],
+        lane(highest[i], l) = effects[l].envelope_upper[i];
   Mask active = every_lane<Real>(true);  // the lanes still running (one that diverged stands)
   long plant_steps[L] = {};
   for (int l = 0; l < L; ++l) noise.seed(l, effects[l].noise_seed), finished[l] = samples + 1;
   const double inverse_tolerance = 1 / (kinds.plant_tolerance > 0 ? kinds.plant_tolerance : 1e-11);
-  // The disturbance's accelerations on q^(m) at time t, lane by lane (at most 16 coordinates, as a
-  // spec has): evaluated once per stage time, before the stages, which then add them. One run adds
-  // the whole vector (zeros without one: a -0 becomes +0): a branch, or an update of the entries
-  // just stored, would keep the stage's derivative in memory through the chain of stages.
+  // The disturbance's accelerations on q^(m) at t, lane by lane (at most 16 coordinates), once per
+  // stage time, before the stages, which add the whole vector (zeros without one: -0 becomes +0): a
+  // branch, or an update of entries just stored, would keep the stage's derivative in memory.
   const bool disturbed = kinds.disturbance != nullptr;
   const auto disturbance_at = [&](const Real& t, State& pushed) {
     double accelerations[16];
@@ -930,8 +933,9 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
       if (!lane(active, l)) continue;
       for (int i = 0; i < n; ++i) records[l].states[i * records[l].rows + k] = lane(state[i], l);
     }
-    Mask out = every_lane<Real>(false);  // the bound test
+    Mask out = every_lane<Real>(false);  // the bound test, and the envelope's
     for (int i = 0; i < n; ++i) out = out || !(abs(state[i]) <= limit);
+    for (int i = 0; i < n && enveloped; ++i) out = out || !(state[i] >= lowest[i] && state[i] <= highest[i]);
     if (any(out && active)) {
       for (int l = 0; l < L; ++l) {
         if (lane(out, l) && lane(active, l)) retire(l, k);
@@ -1126,7 +1130,7 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
   }
 }
 
-// The loop for one trial: k at the first state beyond `limit` or NaN, else samples + 1.
+// The loop for one trial: k where the loop above stops, else samples + 1.
 template <class System>
 long sampled_loop(System& system, const typename System::State& initial, long samples, double h,
                   double limit, const hofa_loop_effects& effects, const double* linear_step,
@@ -3061,7 +3065,7 @@ inline void sampled_lanes(const double* initial_states, const Parameters& parame
 #ifdef HOFA_LAW_V1_DEFINED
 namespace quadrotor_6dof {
 
-static_assert(HOFA_LAW_ABI_VERSION == 6, "this law fills law ABI version 6: derive it again");
+static_assert(HOFA_LAW_ABI_VERSION == 7, "this law fills law ABI version 7: derive it again");
 
 // The law as the plain-C struct of law_abi.h, filled field by field: wrappers of the
 // functions above (a field this law has no function for stays NULL).

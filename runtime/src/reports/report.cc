@@ -60,6 +60,11 @@ std::string run_fields(const RunReport& report, const Run& run, const std::strin
   }
   if (tr.divergence) {
     out << ",\n" << indent << "\"diverged_at\": " << number(tr.divergence->time);
+    if (!tr.divergence->envelope_entry.empty()) {
+      out << ",\n" << indent << "\"left_envelope\": {\"t\": " << number(tr.divergence->time)
+          << ", \"name\": " << quoted(tr.divergence->envelope_entry) << ", \"value\": " << number(tr.divergence->envelope_value)
+          << "}";
+    }
     if (!tr.divergence->smallest_divisor.empty()) {
       out << ",\n" << indent << "\"smallest_divisor\": {" << quoted(tr.divergence->smallest_divisor) << ": "
           << number(tr.divergence->divisor_value) << "}";

@@ -14,10 +14,6 @@
 namespace hofa {
 namespace {
 
-// The larger of a running maximum and x, NaN once either is (std::max would drop a NaN x, and a
-// metric would hide the NaN it was taken over).
-double larger(double largest, double x) { return std::isnan(largest) || std::isnan(x) ? NAN : std::max(largest, x); }
-
 std::string divergence_message(const Law& law, double t, const Eigen::VectorXd& state) {
   std::ostringstream message;
   message.precision(6);
@@ -38,6 +34,33 @@ std::vector<double> fractions_of(const std::vector<long>& saturated_samples, lon
 
 bool bounded(const Eigen::VectorXd& state, double limit) {
   return state.allFinite() && state.cwiseAbs().maxCoeff() <= limit;
+}
+
+// The first state entry outside the effects' envelope, or -1 (none, or no envelope).
+Eigen::Index outside_envelope(const LoopEffects& e, const Eigen::VectorXd& state) {
+  for (Eigen::Index i = 0; i < e.envelope_lower.size(); ++i) {
+    if (!(state[i] >= e.envelope_lower[i] && state[i] <= e.envelope_upper[i])) return i;
+  }
+  return -1;
+}
+
+// Why a run stopped at t with `state`: it left the envelope where the state is finite and within
+// the divergence limit, else it diverged.
+Divergence stopped(const Law& law, const SimulationOptions& options, double t, const Eigen::VectorXd& state) {
+  Divergence divergence;
+  divergence.time = t;
+  const Eigen::Index i = bounded(state, options.divergence_limit) ? outside_envelope(options.effects, state) : -1;
+  if (i < 0) {
+    divergence.message = divergence_message(law, t, state);
+    return divergence;
+  }
+  divergence.envelope_entry = law.state_names()[static_cast<std::size_t>(i)];
+  divergence.envelope_value = state[i];
+  std::ostringstream message;
+  message << "left the envelope at t = " << t << ": " << divergence.envelope_entry << " = " << state[i] << " (envelope ["
+          << options.effects.envelope_lower[i] << ", " << options.effects.envelope_upper[i] << "])";
+  divergence.message = message.str();
+  return divergence;
 }
 
 // The sampled loop's system for any controller: the law's plant and references at run-time
@@ -128,6 +151,7 @@ class EffectsView {
     out.plant_steps = 0;
     c_.plant_steps = &out.plant_steps;
     c_.reference_path = law.reference_path();
+    if (effects.envelope_lower.size() > 0) c_.envelope_lower = effects.envelope_lower.data(), c_.envelope_upper = effects.envelope_upper.data();
   }
   [[nodiscard]] const hofa_loop_effects& c() const { return c_; }
   void rethrow_failure() const {
@@ -197,11 +221,18 @@ long continuous_loop(const Law& law, Controller& controller, const LoopSettings&
     linear.derivative(reference, yy.tail(linear.size()), dy.tail(linear.size()));
   };
   long recorded = 0;
+  std::optional<Divergence> left;  // where the state left the envelope, at a step's end or a row
+  const auto leave = [&](double t, const Eigen::VectorXd& s) {
+    if (!bounded(s, options.divergence_limit) || outside_envelope(options.effects, s) < 0) return;
+    left = stopped(law, options, t, s);
+    throw Error({}, left->message);
+  };
   DormandPrince integrator(options.adaptive);
   try {
     integrator.integrate(
         rhs, 0, out.time.back(), y, out.time,
         [&](double t, const Eigen::VectorXd& yy) {
+          leave(t, yy.head(n));
           state = yy.head(n);
           law.reference_jets(t, reference.data());
           controller.input(t, state, reference, false, u);
@@ -215,12 +246,15 @@ long continuous_loop(const Law& law, Controller& controller, const LoopSettings&
         },
         [&](double t, const Eigen::VectorXd& yy, const Eigen::VectorXd& dy) {
           if (!bounded(yy.head(n), options.divergence_limit)) throw Error({}, divergence_message(law, t, yy.head(n)));
+          leave(t, yy.head(n));
           controller.accepted(t, yy.head(n), dy.head(n));
         });
-  } catch (const Error& e) {  // the step size underflowed, or the state left every bound
-    Divergence divergence;
-    divergence.time = recorded < static_cast<long>(out.time.size()) ? out.time[recorded] : out.time.back();
-    divergence.message = e.message();
+  } catch (const Error& e) {  // the step size underflowed, or the state left every bound (or the envelope)
+    Divergence divergence = left.value_or(Divergence{});
+    if (!left) {
+      divergence.time = recorded < static_cast<long>(out.time.size()) ? out.time[recorded] : out.time.back();
+      divergence.message = e.message();
+    }
     out.divergence = divergence;
   }
   return recorded;
@@ -230,7 +264,7 @@ long continuous_loop(const Law& law, Controller& controller, const LoopSettings&
 void describe_divergence(const Law& law, const LoopSettings& settings, long rows, Divergence& divergence,
                          const Trajectory& out) {
   const hofa_law_v1& c = law.c();
-  if (rows == 0 || c.singularities == 0) return;
+  if (rows == 0 || c.singularities == 0 || !divergence.envelope_entry.empty()) return;
   const auto measures_at = [&](long row) {
     const Eigen::VectorXd state = out.state.row(row).transpose();
     Eigen::MatrixXd reference(law.outputs(), c.reference_jet_count);
@@ -291,6 +325,11 @@ void check_options(const Law& law, const LoopSettings& settings, const Eigen::Ve
   if (settings.limited() && (settings.input_lower.size() != law.inputs() || settings.input_upper.size() != law.inputs() ||
                              !(settings.input_lower.array() <= settings.input_upper.array()).all())) {
     refuse("the input limits need lower <= upper per input");
+  }
+  const Eigen::Index lower = e.envelope_lower.size(), upper = e.envelope_upper.size();
+  if ((lower != 0 || upper != 0) && (lower != law.state_size() || upper != lower ||
+                                     !(e.envelope_lower.array() <= e.envelope_upper.array()).all())) {
+    refuse("the envelope needs lower <= upper per state entry");
   }
   if (!bounded(initial_state, options.divergence_limit)) {
     refuse("the initial state is beyond the divergence limit");
@@ -362,10 +401,7 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
     }
     effects.rethrow_failure();
     if (done <= samples) {
-      Divergence divergence;
-      divergence.time = static_cast<double>(done) * h;
-      divergence.message = divergence_message(law, divergence.time, out.state.row(done).transpose());
-      out.divergence = divergence;
+      out.divergence = stopped(law, options, static_cast<double>(done) * h, out.state.row(done).transpose());
       rows = done;
     }
   } else {
@@ -446,49 +482,8 @@ bool simulate_lanes(const Law& law, Controller& controller, const LoopSettings& 
   return true;
 }
 
-RunOutcome outcome(const Trajectory& run) {
-  RunOutcome o;
-  o.diverged = run.divergence.has_value();
-  o.finite = run.state.allFinite() && run.input.allFinite() && run.output.allFinite();
-  for (const OutputMetrics& m : output_metrics(run)) o.steady_rms.push_back(o.diverged ? std::nan("") : m.steady_rms_error);
-  o.saturated_fraction = saturated_fractions(run);
-  return o;
-}
-
-RunOutcome refused_outcome(const Law& law) {
-  RunOutcome failed;
-  failed.diverged = true;
-  failed.finite = false;
-  failed.steady_rms.assign(static_cast<std::size_t>(law.outputs()), std::nan(""));
-  failed.saturated_fraction.assign(static_cast<std::size_t>(law.inputs()), 0.0);
-  return failed;
-}
-
 std::vector<double> saturated_fractions(const Trajectory& trajectory) {
   return fractions_of(trajectory.saturated_samples, static_cast<long>(trajectory.time.size()));
-}
-
-std::vector<OutputMetrics> output_metrics(const Trajectory& trajectory) {
-  const std::size_t outputs = static_cast<std::size_t>(trajectory.output.cols());
-  std::vector<OutputMetrics> metrics(outputs);
-  if (trajectory.time.empty()) return metrics;
-  const double half = trajectory.time.back() / 2;
-  for (std::size_t o = 0; o < outputs; ++o) {
-    double sum = 0, steady_sum = 0;
-    long steady_count = 0;
-    OutputMetrics& m = metrics[o];
-    for (std::size_t i = 0; i < trajectory.time.size(); ++i) {
-      const double e = trajectory.output(i, o) - trajectory.reference(i, o);
-      sum += e * e;
-      if (trajectory.time[i] >= half) steady_sum += e * e, ++steady_count;
-      m.max_error = larger(m.max_error, std::abs(e));
-      m.max_deviation_from_linear =
-          larger(m.max_deviation_from_linear, std::abs(trajectory.output(i, o) - trajectory.linear_output(i, o)));
-    }
-    m.rms_error = std::sqrt(sum / static_cast<double>(trajectory.time.size()));
-    m.steady_rms_error = steady_count ? std::sqrt(steady_sum / static_cast<double>(steady_count)) : 0;
-  }
-  return metrics;
 }
 
 }  // namespace hofa

@@ -53,6 +53,8 @@ std::vector<RunOutcome> ideal_runs(const Law& law, const LoopSettings& settings,
   SimulationOptions ideal = options.simulation;
   ideal.effects = LoopEffects{};
   ideal.effects.plant_tolerance = options.simulation.effects.plant_tolerance;
+  ideal.effects.envelope_lower = options.simulation.effects.envelope_lower;  // where a run may go: no effect
+  ideal.effects.envelope_upper = options.simulation.effects.envelope_upper;
   std::vector<RunOutcome> outcomes;
   Trajectory scratch;
   for (const std::string& name : controllers) outcomes.push_back(run_one(law, settings, name, make, start, ideal, scratch));

@@ -1,4 +1,4 @@
-/* The plain-C view of a generated control law (ABI version 6), CasADi style.
+/* The plain-C view of a generated control law (ABI version 7), CasADi style.
  * Produced by hofa from derive/codegen/law_interface.cc (a test checks this file is its text).
  *
  * A generated header defines `<model>::law_v1()` returning this struct when this header
@@ -11,7 +11,7 @@
 
 /* The layout below. A law of another version is refused by hofa::Law::load (and rebuilt
    by hofa sim, whose cache is keyed by this text). */
-#define HOFA_LAW_ABI_VERSION 6
+#define HOFA_LAW_ABI_VERSION 7
 
 #ifdef __cplusplus
 extern "C" {
@@ -104,6 +104,8 @@ typedef struct hofa_loop_effects {
   double disturbance_ramp;      /* seconds over which the law takes the estimated d in (0: at once) */
   double* estimation_error;     /* state_size: with an estimator, the largest |estimate - state| per entry */
   const hofa_path* reference_path; /* the references of the outputs on it, in place of the law's (NULL: the law's) */
+  const double* envelope_lower;    /* state_size: a state outside [lower, upper] ends the run as a */
+  const double* envelope_upper;    /* divergence does (NULL: no envelope; +-inf for an open side) */
 } hofa_loop_effects;
 #endif
 

@@ -1,6 +1,6 @@
 /* What a sampled run adds to the ideal closed loop (docs/design.md §2, "Real conditions"): a plant
  * whose parameters differ from the law's, input limits, noise on what the law reads, a delay, a
- * disturbance; and what the controller measures and how it estimates the rest. Plain C, so that the law ABI (law_abi.h) and every generated header share one
+ * disturbance; what the controller measures and how it estimates the rest; where the run may go. Plain C, so that the law ABI (law_abi.h) and every generated header share one
  * definition: both embed the text between the markers, at global scope. */
 #pragma once
 
@@ -39,6 +39,8 @@ typedef struct hofa_loop_effects {
   double disturbance_ramp;      /* seconds over which the law takes the estimated d in (0: at once) */
   double* estimation_error;     /* state_size: with an estimator, the largest |estimate - state| per entry */
   const hofa_path* reference_path; /* the references of the outputs on it, in place of the law's (NULL: the law's) */
+  const double* envelope_lower;    /* state_size: a state outside [lower, upper] ends the run as a */
+  const double* envelope_upper;    /* divergence does (NULL: no envelope; +-inf for an open side) */
 } hofa_loop_effects;
 #endif
 // hofa:embed end

@@ -44,7 +44,8 @@ struct RunReport {
 void write_csv(const std::string& path, const Law& law, const Run& run);
 // JSON of docs/design.md §4; the second run, if any, is `baseline`, a paper-form run `paper_form`;
 // "plant": "mujoco" where the plant was the MJCF model.
-// A run that diverged has "diverged_at" and "smallest_divisor": {NAME: value}; with limits,
+// A run that diverged has "diverged_at" and "smallest_divisor": {NAME: value}; one that left the
+// envelope "diverged_at" and "left_envelope": {"t", "name", "value"}; with limits,
 // "saturated_fraction": {INPUT: fraction}.
 [[nodiscard]] std::string metrics_json(const RunReport& report);
 // The gnuplot script of write_plot: the runs (and the waypoints) as inline data blocks at 17

@@ -43,6 +43,9 @@ struct LoopEffects {
   int estimator = kState;
   Eigen::VectorXd observer_start;  // state_size + disturbances; empty: q at t_0, the rest 0
   double disturbance_ramp = 0;     // seconds over which the law takes the estimated d in
+  // Where the run may go, per state entry (+-inf where an entry has no bound): a state outside
+  // [lower, upper] ends the run as a divergence does (either mode). Empty: no envelope.
+  Eigen::VectorXd envelope_lower, envelope_upper;
 };
 
 // A plant that integrates itself over a hold, in place of the law's model (the MuJoCo plant of
@@ -70,10 +73,12 @@ struct SimulationOptions {
 struct Divergence {
   double time = 0;
   std::string message;           // "the simulation diverged at t = ...: state x = ..."
+  std::string envelope_entry;    // the state entry outside the envelope where the run left it
+  double envelope_value = 0;     // ("left the envelope at t = ...: theta = ..."), its value there;
+                                 // empty where the state diverged
   std::string smallest_divisor;  // the guarded divisor nearest zero for its scale (its value at
   double divisor_value = 0;      // the start) at the last recorded instant (empty name where the
   double divisor_start = 0;      // law guards none), there and at the start
-
 };
 
 // Which of the guarded divisors is nearest zero for its scale: the smallest |last| / |start|
