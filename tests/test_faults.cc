@@ -8,6 +8,9 @@
 #include <unistd.h>
 
 #include <cctype>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "cli_runner.h"
 #include "test_util.h"
@@ -153,6 +156,33 @@ TEST_F(Faults, LimitsAreCheckedAtTheirPlace) {
   write_file(dir / "bad.yaml", limited("limits: {u1: [0, m*g]}"));
   expect_sim_refused("bad.yaml",
                      "bad.yaml:21:18: error: unknown symbol 'm' in a limit (limits may use the parameters)");
+}
+
+// The spec's envelope names state entries (a coordinate with fewer primes than the order) and
+// holds two bounds, finite constants of the parameters, the lower not above the upper; hofa
+// check refuses what hofa sim refuses.
+TEST_F(Faults, TheEnvelopeIsCheckedAtItsPlace) {
+  const auto enveloped = [](const std::string& envelope) {
+    return seed_with("units: {x: m,", envelope + "\nunits: {x: m,");
+  };
+  for (const auto& [envelope, message] : std::vector<std::pair<std::string, std::string>>{
+           {"envelope: {w: [0, 1]}", "bad.yaml:21:12: error: 'w' is not a state entry (x, z, theta, x', z', theta')"},
+           {"envelope: {\"theta''\": [0, 1]}",
+            "bad.yaml:21:13: error: 'theta''' is not a state entry (x, z, theta, x', z', theta')"},
+           {"envelope: {theta: [1]}", "bad.yaml:21:19: error: the envelope of 'theta' must be [lower, upper]"},
+           {"envelope: {theta: [2, 1]}",
+            "bad.yaml:21:20: error: the envelope's lower bound of 'theta' (2) lies above its upper one (1)"},
+           {"envelope: {\"x'\": [-g, k]}",
+            "bad.yaml:21:23: error: unknown symbol 'k' in an envelope (bounds may use the parameters)"},
+           {"envelope: {z: [0, 1e300*1e300]}", "bad.yaml:21:19: error: an envelope bound must be a real number that fits a double"},
+           {"envelope: [theta]", "bad.yaml:21:11: error: envelope must be a map of state entry: [lower, upper]"},
+       }) {
+    write_file(dir / "bad.yaml", enveloped(envelope));
+    expect_sim_refused("bad.yaml", message);
+    const hofa_test::Run check = run_hofa("check bad.yaml", dir);
+    EXPECT_EQ(check.status, 1) << envelope;
+    EXPECT_EQ(check.err, message + "\n") << envelope;
+  }
 }
 
 // The observer's bandwidths are positive constants of the parameters, one for every coordinate

@@ -337,6 +337,7 @@ TEST_F(Sim, AnEditCompilesExactlyWhenItChangesTheCode) {
       {"simulation: initial", "initial: {x: 0, \"x'\": 0}", "initial: {x: 0.1, \"x'\": 0.2}", false, true},
       {"simulation: duration", "duration: 10", "duration: 3", false},
       {"limits", "units:", "limits: {u1: [0, 30]}\nunits:", false},
+      {"envelope", "units:", "envelope: {theta: [-1.4, 1.4]}\nunits:", false},
       {"units", "units: {x: m,", "units: {x: ft,", false},
       {"a comment", "name: planar_quadrotor", "# tuned\nname: planar_quadrotor", false},
       {"hofa (left to the partition search, which finds the same)", "hofa:\n  z1: [x]\n  z2: [z, theta]\n  uz1: [u1]\n  uz2: [u2]\n",
@@ -381,6 +382,47 @@ TEST_F(Sim, AnEditCompilesExactlyWhenItChangesTheCode) {
     EXPECT_EQ(without_wall_time(slurp(dir / "edited.json")), without_wall_time(slurp(dir / "fresh.json"))) << edit.key;
     fs::remove_all(dir / "fresh_cache");
   }
+}
+
+// The spec's envelope ends a run that leaves it as a failure: the seed's pitch passes 0.2 rad at
+// t = 0.225 s (its peak is 0.2185 rad at t = 0.296 s), so an envelope of +-0.2 rad ends the run
+// there, with exit status 2, the table's line and the JSON's record (no divisor: nothing
+// diverged); one of +-1.4 rad is never met, and the run is the run without it, to the bit.
+TEST_F(Sim, AnEnvelopeEndsTheRunThatLeavesIt) {
+  const auto enveloped = [&](const std::string& name, const std::string& envelope) {
+    std::string text = slurp(seed());
+    text.replace(text.find("units:"), 6, envelope + "\nunits:");
+    hofa_test::write_file(dir / name, text);
+  };
+  enveloped("narrow.yaml", "envelope: {theta: [-0.2, 0.2]}");
+  const auto narrow = sim("narrow.yaml --json narrow.json");
+  EXPECT_EQ(narrow.status, 2) << narrow.err;
+  EXPECT_NE(narrow.out.find("\nhofa: left the envelope at t = 0.225: theta = 0.200422 (envelope [-0.2, 0.2])\n"),
+            std::string::npos)
+      << narrow.out;
+  const std::string json = slurp(dir / "narrow.json");
+  EXPECT_NE(json.find("  \"diverged_at\": 0.22500000000000001,\n"
+                      "  \"left_envelope\": {\"t\": 0.22500000000000001, \"name\": \"theta\", \"value\": 0.2004220251"),
+            std::string::npos)
+      << json;
+  EXPECT_EQ(json.find("smallest_divisor"), std::string::npos) << json;
+  // The continuous loop leaves it within the sample before.
+  const auto continuous = sim("narrow.yaml --continuous --json continuous.json");
+  EXPECT_EQ(continuous.status, 2) << continuous.err;
+  const double left = number_after(slurp(dir / "continuous.json"), "\"left_envelope\": {\"t\": ");
+  EXPECT_GT(left, 0.224);
+  EXPECT_LE(left, 0.225);
+  enveloped("wide.yaml", "envelope: {theta: [-1.4, 1.4], z: [-20, 20]}");
+  const auto wide = sim("wide.yaml --json wide.json");
+  ASSERT_EQ(wide.status, 0) << wide.err;
+  const auto plain = sim("'" + seed().string() + "' --json plain.json");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_EQ(wide.out, plain.out);
+  const auto without_wall_time = [](std::string json) {
+    for (std::size_t at; (at = json.find("\"wall_seconds\": ")) != std::string::npos;) json.erase(at, json.find('\n', at) - at);
+    return json;
+  };
+  EXPECT_EQ(without_wall_time(slurp(dir / "wide.json")), without_wall_time(slurp(dir / "plain.json")));
 }
 
 TEST_F(Sim, TheLoaderRefusesALawBuiltFromAnotherSpecOrVersion) {

@@ -127,6 +127,26 @@ TEST_F(Sweep, ReportsTheSaturationOfTheSpecsLimits) {
   EXPECT_EQ(number_after(sweep.out, "\"saturated_fraction\": {\"u1\": "), fraction);
 }
 
+// A trial that leaves the spec's envelope fails, counted among the divergences: with the pitch
+// within +-0.22 rad (the ideal run's peak is 0.2185 rad), 27 of 64 trials spread in their start
+// leave it; without the key all 64 succeed. The envelope is a setting of the sweep (a shard of
+// one merges with no shard of the other).
+TEST_F(Sweep, ATrialThatLeavesTheEnvelopeFails) {
+  std::string spec = slurp(kSource / "models/planar_quadrotor.yaml");
+  spec.replace(spec.find("units:"), 6, "envelope: {theta: [-0.22, 0.22]}\nunits:");
+  hofa_test::write_file(dir / "enveloped.yaml", spec);
+  const auto with = hofa("sweep enveloped.yaml --trials 64 --start 0.02 --json with.json");
+  ASSERT_EQ(with.status, 0) << with.err;
+  const auto without = hofa("sweep " + seed() + " --trials 64 --start 0.02 --json without.json");
+  ASSERT_EQ(without.status, 0) << without.err;
+  EXPECT_EQ(number_after(slurp(dir / "without.json"), "\"success_rate\": "), 1);
+  EXPECT_EQ(number_after(slurp(dir / "without.json"), "\"diverged\": "), 0);
+  EXPECT_EQ(number_after(slurp(dir / "with.json"), "\"success_rate\": "), 37.0 / 64);
+  EXPECT_EQ(number_after(slurp(dir / "with.json"), "\"diverged\": "), 27);
+  EXPECT_NE(with.out.find(", envelope theta [-0.22, 0.22])\n"), std::string::npos) << with.out;
+  EXPECT_EQ(without.out.find("envelope"), std::string::npos) << without.out;
+}
+
 // Merging checks that the shards are of one sweep and hold each trial once.
 TEST_F(Sweep, MergeRefusesShardsThatDoNotMakeOneSweep) {
   const std::string common = seed() + " --trials 4 --duration 1";

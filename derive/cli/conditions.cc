@@ -7,8 +7,10 @@
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <tuple>
 
 #include "model/design.h"
+#include "model/envelope.h"
 #include "model/limits.h"
 #include "model/observer.h"
 #include "spec/expression_parser.h"
@@ -126,9 +128,21 @@ void read_limits(const Pipeline& pipeline, Eigen::VectorXd& lower, Eigen::Vector
   }
 }
 
+void read_envelope(const Pipeline& pipeline, Eigen::VectorXd& lower, Eigen::VectorXd& upper) {
+  const std::vector<std::optional<std::pair<double, double>>> envelope = read_envelope(pipeline.spec, pipeline.model);
+  if (envelope.empty()) return;
+  const double inf = std::numeric_limits<double>::infinity();
+  lower = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(envelope.size()), -inf);
+  upper = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(envelope.size()), inf);
+  for (std::size_t i = 0; i < envelope.size(); ++i) {
+    if (envelope[i]) std::tie(lower[static_cast<Eigen::Index>(i)], upper[static_cast<Eigen::Index>(i)]) = *envelope[i];
+  }
+}
+
 LoopEffects read_effects(const Pipeline& pipeline, const ConditionArguments& arguments, double rate, bool continuous) {
   const Model& model = pipeline.model;
   LoopEffects effects;
+  read_envelope(pipeline, effects.envelope_lower, effects.envelope_upper);
   std::vector<std::string> parameters, given;
   for (const Parameter& p : model.parameters) parameters.push_back(p.name);
   const std::vector<std::string> plant_reads = dynamics_parameters(model);

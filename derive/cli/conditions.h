@@ -30,8 +30,12 @@ struct ConditionArguments {
 // vectors where the spec has none. Throws hofa::Error at the bound that is not a real number
 // or that lies above its upper one.
 void read_limits(const Pipeline& pipeline, Eigen::VectorXd& lower, Eigen::VectorXd& upper);
+// The spec's envelope likewise, per state entry (+-inf for an entry without); empty vectors
+// where the spec has none. Throws hofa::Error at a name that is not a state entry or a bound
+// that is not a finite constant, or that lies above its upper one.
+void read_envelope(const Pipeline& pipeline, Eigen::VectorXd& lower, Eigen::VectorXd& upper);
 
-// The effects of the arguments at sample rate `rate` (delay in samples). Throws hofa::Error
+// The effects of the arguments at sample rate `rate` (delay in samples), with the spec's envelope. Throws hofa::Error
 // naming the option for a name that is not the model's or that is given twice, a value that is
 // not a finite number, a negative sigma, a delay that is not a multiple of 1 / rate, a plant
 // parameter the dynamics do not read or at which they divide by zero, or a disturbance that is

@@ -51,6 +51,7 @@ std::unique_ptr<const Pipeline> checked_pipeline(const std::string& spec_path, c
   (void)initial_state(*pipeline);  // what `hofa sim` will read, checked too
   Eigen::VectorXd lower, upper;
   read_limits(*pipeline, lower, upper);
+  read_envelope(*pipeline, lower, upper);
   return pipeline;
 }
 

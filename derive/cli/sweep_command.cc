@@ -190,6 +190,12 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
                                          : "measuring " + (arguments.measure.empty() ? std::string("state") : arguments.measure)) +
                      ", seed " + std::to_string(options_.seed) + ", guard margin " + setting(arguments.guard_margin) +
                      ", tolerance " + (arguments.tolerance ? setting(*arguments.tolerance) : "10x ideal + 1e-3");
+  const LoopEffects& effects = options_.simulation.effects;  // the spec's envelope: a trial that leaves it fails
+  for (Eigen::Index i = 0; i < effects.envelope_lower.size(); ++i) {
+    if (std::isinf(effects.envelope_lower[i]) && std::isinf(effects.envelope_upper[i])) continue;
+    header_.settings += ", envelope " + law.state_names()[static_cast<std::size_t>(i)] + " [" +
+                        setting(effects.envelope_lower[i]) + ", " + setting(effects.envelope_upper[i]) + "]";
+  }
   header_.tolerance = tolerances(ideal_runs(law, settings_, controllers, make_, start_, options_), options_);
 }
 
