@@ -2,7 +2,8 @@
 # The tuning loop's latencies (issue: a gain edit answers without compiling, a new model compiles
 # in a fraction of the Eigen header's time): the whole `hofa sim SPEC --duration 1`, for the
 # seed and the 6-DOF, on an empty cache (cold), cached, after a gain edit and after a reference
-# edit, beside compiling an empty unit that includes <Eigen/Core> with the old law's flags.
+# edit, beside compiling an empty unit that includes <Eigen/Core> with the old law's flags; and
+# the bicopter's mission cached and after a waypoint edit.
 # Medians of 5 rounds, the measurements interleaved within each round.
 # Usage: bench/jit_latency.sh [BUILD_DIR]   (default build/); prints a Markdown table.
 set -euo pipefail
@@ -60,6 +61,19 @@ for round in 1 2 3 4 5; do
     seconds "$hofa" sim "$dir/$model.yaml" --duration 1 >>"$work/$model.reference"
     expect "(the references; the code from cache)"
   done
+  # A mission's waypoint moved (a value no earlier round used): the path is data, nothing compiles.
+  dir=$work/mission
+  mkdir -p "$dir"
+  cp models/bicopter_mission.yaml "$dir/mission.yaml"
+  export HOFA_CACHE_DIR=$dir/cache
+  "$hofa" sim "$dir/mission.yaml" --duration 1 >/dev/null 2>&1  # compiled once (the first round) or cached
+  seconds "$hofa" sim "$dir/mission.yaml" --duration 1 >>"$work/mission.cached"
+  cp "$dir/mission.yaml" "$dir/before.yaml"
+  sed -i "s|- {t: 4, x: 2, z: 1.5}|- {t: 4, x: 2.0$round, z: 1.5}|" "$dir/mission.yaml"
+  ! cmp -s "$dir/mission.yaml" "$dir/before.yaml" || { echo "jit_latency: the waypoint edit changed nothing" >&2; exit 1; }
+  seconds "$hofa" sim "$dir/mission.yaml" --duration 1 >>"$work/mission.waypoint"
+  expect "hofa: law from cache "
+  cp "$dir/before.yaml" "$dir/mission.yaml"
 done
 
 e=$(median <"$work/eigen")
@@ -72,3 +86,6 @@ for model in "${models[@]}"; do
     printf "| %s | %.3f s, %.2fx Eigen (%.3f s, %.2fx) | %.3f s | %.3f s, %.2fx cached | %.3f s, %.2fx Eigen | %.3f s |\n",
            m, c, c / e, p, p / e, k, g, g / k, r, r / e, e }'
 done
+k=$(median <"$work/mission.cached") w=$(median <"$work/mission.waypoint")
+printf '\n| mission | cached | waypoint edit |\n| --- | --- | --- |\n'
+awk -v k="$k" -v w="$w" 'BEGIN { printf "| bicopter_mission | %.3f s | %.3f s, %.2fx cached |\n", k, w, w / k }'

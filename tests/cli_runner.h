@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
@@ -32,6 +34,26 @@ inline double number_after(const std::string& text, const std::string& key) {
   const std::size_t at = text.find(key);
   EXPECT_NE(at, std::string::npos) << key << " in\n" << text;
   return at == std::string::npos ? std::nan("") : std::stod(text.substr(at + key.size()));
+}
+
+// `value` printed as `like` is: the same number of significant digits, the same notation, and
+// the exponent written as `like` writes it (2e-4 or 2.000e-04). A documented figure is tested as
+// EXPECT_EQ(printed_like(value, cell), cell).
+inline std::string printed_like(double value, const std::string& like) {
+  char text[64];
+  const std::size_t e = like.find('e');
+  if (e == std::string::npos) {  // fixed: 0.14
+    const std::size_t dot = like.find('.');
+    std::snprintf(text, sizeof text, "%.*f", dot == std::string::npos ? 0 : static_cast<int>(like.size() - dot - 1), value);
+    return text;
+  }
+  const std::size_t dot = like.find('.');
+  const int decimals = dot == std::string::npos || dot > e ? 0 : static_cast<int>(e - dot - 1);
+  std::snprintf(text, sizeof text, "%.*e", decimals, value);
+  std::string result = text;
+  const bool padded = like.size() - e >= 4 && like[e + 2] == '0';  // e-04 rather than e-4
+  if (!padded) result = std::regex_replace(result, std::regex("e([+-])0*([0-9])"), "e$1$2");
+  return result;
 }
 
 // `arguments` are passed to the shell as written; run in `directory`, with `environment`

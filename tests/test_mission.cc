@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -267,4 +268,37 @@ TEST(CsvReference, EachFaultOfTheFileIsPlacedAndWritesNothing) {
   run = run_hofa("sim up.yaml", dir, "HOFA_CACHE_DIR=" + (dir / "cache").string());
   EXPECT_EQ(run.err, "up.yaml:18:71: error: a CSV reference is a file in the spec's directory or below it, a relative path without '..'\n");
   EXPECT_FALSE(fs::exists(dir / "cache"));
+}
+
+// docs/missions.md's tables: each shipped mission flown at 1 kHz and planned, at the printed digits.
+TEST(Mission, TheDocumentedTablesAreWhatHofaGivesNow) {
+  const fs::path dir = fresh_directory("mission_docs");
+  const std::string doc = slurp(kSource / "docs/missions.md");
+  std::map<std::string, std::pair<std::string, std::string>> runs;  // mission -> (sim JSON, plan JSON)
+  for (const std::string mission : {"bicopter_mission", "quadrotor_6dof_mission"}) {
+    const std::string spec = "'" + (kSource / "models" / (mission + ".yaml")).string() + "'";
+    const hofa_test::Run sim = run_hofa("sim " + spec + " --json sim.json", dir, "HOFA_CACHE_DIR=" + (dir / "cache").string());
+    ASSERT_EQ(sim.status, 0) << sim.err;
+    const hofa_test::Run plan = run_hofa("plan " + spec + " --json plan.json", dir);
+    ASSERT_EQ(plan.status, 0) << plan.err;
+    runs[mission] = {slurp(dir / "sim.json"), slurp(dir / "plan.json")};
+  }
+  const std::regex flown(R"(\| (\w+_mission) \| (\w+) \| ([0-9.e+-]+) \| ([0-9.e+-]+) \|)");
+  int rows = 0;
+  for (auto it = std::sregex_iterator(doc.begin(), doc.end(), flown); it != std::sregex_iterator(); ++it, ++rows) {
+    const std::string& json = runs.at((*it)[1]).first;
+    const std::string output = json.substr(json.find("\"" + (*it)[2].str() + "\": {\"rms_error\""));
+    EXPECT_EQ(hofa_test::printed_like(number_after(output, "\"max_error\": "), (*it)[3]), (*it)[3]) << it->str();
+    EXPECT_EQ(hofa_test::printed_like(number_after(output, "\"max_deviation_from_linear\": "), (*it)[4]), (*it)[4]) << it->str();
+  }
+  EXPECT_EQ(rows, 6);
+  const std::regex planned(R"(\| (\w+_mission) \| (\w+) \| (-?[0-9.]+) \w+ \| ([0-9.]+) \|)");
+  rows = 0;
+  for (auto it = std::sregex_iterator(doc.begin(), doc.end(), planned); it != std::sregex_iterator(); ++it, ++rows) {
+    const std::string& json = runs.at((*it)[1]).second;
+    const std::string key = "\"" + (*it)[2].str() + "\": {\"value\": ";
+    EXPECT_EQ(hofa_test::printed_like(number_after(json, key), (*it)[3]), (*it)[3]) << it->str();
+    EXPECT_EQ(hofa_test::printed_like(number_after(json.substr(json.find(key)), "\"t\": "), (*it)[4]), (*it)[4]) << it->str();
+  }
+  EXPECT_EQ(rows, 6);
 }

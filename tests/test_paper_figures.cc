@@ -17,6 +17,8 @@
 #include "cli_runner.h"
 #include "test_util.h"
 
+using hofa_test::printed_like;
+
 namespace fs = std::filesystem;
 using hofa_test::run_hofa;
 using hofa_test::slurp;
@@ -105,24 +107,6 @@ ErrorOfX error_of_x(const fs::path& dir, const std::string& spec) {
   return error;
 }
 
-// `value` printed as `like` is: the same number of significant digits, the same notation, and
-// the exponent written as `like` writes it (2e-4 or 2.000e-04), as in test_readme.cc.
-std::string printed_like(double value, const std::string& like) {
-  char text[64];
-  const std::size_t e = like.find('e');
-  if (e == std::string::npos) {  // fixed: 0.14
-    const std::size_t dot = like.find('.');
-    std::snprintf(text, sizeof text, "%.*f", dot == std::string::npos ? 0 : static_cast<int>(like.size() - dot - 1), value);
-    return text;
-  }
-  const std::size_t dot = like.find('.');
-  const int decimals = dot == std::string::npos || dot > e ? 0 : static_cast<int>(e - dot - 1);
-  std::snprintf(text, sizeof text, "%.*e", decimals, value);
-  std::string result = text;
-  const bool padded = like.size() - e >= 4 && like[e + 2] == '0';  // e-04 rather than e-4
-  if (!padded) result = std::regex_replace(result, std::regex("e([+-])0*([0-9])"), "e$1$2");
-  return result;
-}
 
 std::string flattened(const std::string& text) {  // every run of white space as one space
   return std::regex_replace(text, std::regex("\\s+"), " ");
