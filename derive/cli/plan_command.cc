@@ -125,6 +125,7 @@ Plan plan_mission(const Pipeline& pipeline, double duration, double rate) {
     accelerations.emplace_back(e.subs(values), plant_variables);
   }
   const LoopSettings settings = spec_settings(pipeline, detail::kDefaultGuardMargin);
+  plan.limited = settings.limited();
 
   const long samples = std::lround(duration * rate);
   const double h = 1 / rate;
@@ -180,6 +181,10 @@ Plan plan_mission(const Pipeline& pipeline, double duration, double rate) {
       factor(0);
     }
     evaluator.exact_law(state, reference, u);
+    if (!u.allFinite()) {
+      throw Error({pipeline.spec.path, 0, 0}, "the closed loop reaches a singular point at t = " + shown(t) +
+                                                  ": the exact law has no finite input there");
+    }
     Eigen::VectorXd watched(static_cast<Eigen::Index>(names.size()));
     watched.head(n) = state;
     std::vector<double> point(state.data(), state.data() + n);
@@ -226,7 +231,9 @@ std::string plan_table(const Plan& plan) {
         << p.value << std::setw(11) << std::fixed << std::setprecision(3) << p.t << "  " << p.unit << "\n";
   }
   out << std::defaultfloat;
-  if (plan.feasible()) {
+  if (!plan.limited) {
+    out << "feasible: the spec gives no limits to check\n";
+  } else if (plan.feasible()) {
     out << "feasible: every input stays within its limits\n";
   } else {
     for (const Plan::Violation& v : plan.violations) out << "not feasible: " << violation_text(v) << "\n";

@@ -40,6 +40,7 @@ struct Plan {
     double value = 0, t = 0;  // its farthest beyond, and when
   };
   std::vector<Violation> violations;  // per input beyond a limit
+  bool limited = false;               // the spec has limits: they were checked
   [[nodiscard]] bool feasible() const { return violations.empty(); }
 };
 
