@@ -302,3 +302,14 @@ TEST(Mission, TheDocumentedTablesAreWhatHofaGivesNow) {
   }
   EXPECT_EQ(rows, 6);
 }
+
+// A spec without limits and without a mission: hofa plan gives its peaks and says there is nothing
+// to check; the seed's start asks u1 = g + 8 z_ref'(0) = 17.8 (its first sample).
+TEST(Mission, APlanWithoutLimitsHasNothingToCheck) {
+  const fs::path dir = fresh_directory("plan_seed");
+  const hofa_test::Run plan = run_hofa("plan '" + (kSource / "models/planar_quadrotor.yaml").string() + "' --json -", dir);
+  ASSERT_EQ(plan.status, 0) << plan.err;
+  EXPECT_NE(plan.err.find("feasible: the spec gives no limits to check\n"), std::string::npos) << plan.err;
+  EXPECT_NE(plan.out.find("\"feasible\": true"), std::string::npos);
+  EXPECT_NEAR(number_after(plan.out, "\"u1\": {\"value\": "), 17.8, 1e-9);
+}
