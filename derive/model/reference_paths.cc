@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <sstream>
+#include <utility>
 
 #include "model/mission.h"
 
@@ -67,6 +68,34 @@ std::vector<Cell> cells_of(const std::string& line) {
 
 }  // namespace
 
+PiecewisePolynomial sampled_reference(const std::vector<double>& t, const std::vector<double>& values) {
+  if (t.size() != values.size()) {
+    throw Error({}, "t has " + std::to_string(t.size()) + " samples and the values " + std::to_string(values.size()) +
+                        ": they must be as many");
+  }
+  if (t.size() < 4) throw Error({}, "a sampled reference needs 4 samples or more (it has " + std::to_string(t.size()) + ")");
+  PathProblem problem;
+  problem.minimized = 4, problem.continuity = 6, problem.degree = 7;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    for (const auto& [name, x] : {std::pair<const char*, double>{"t", t[i]}, {"values", values[i]}}) {
+      if (std::isfinite(x)) continue;
+      std::ostringstream message;
+      message << name << "[" << i << "] = " << (std::isnan(x) ? "nan" : x < 0 ? "-inf" : "inf") << " is not a finite number";
+      throw Error({}, message.str());
+    }
+    if (i > 0 && !(t[i] > t[i - 1])) {
+      std::ostringstream message;
+      message.precision(17);
+      message << "t[" << i << "] = " << t[i] << " does not follow t[" << i - 1 << "] = " << t[i - 1]
+              << ": the times must increase";
+      throw Error({}, message.str());
+    }
+    problem.conditions.push_back({static_cast<int>(i), 0, values[i]});
+    problem.knots.push_back(t[i]);
+  }
+  return minimum_derivative_path(problem);
+}
+
 PiecewisePolynomial read_csv_reference(const Spec& spec, const Spec::Control::Csv& csv, const CsvLimits& limits) {
   const std::string& name = csv.file.text;
   bool climbs = name.empty() || name[0] == '/';
@@ -102,8 +131,7 @@ PiecewisePolynomial read_csv_reference(const Spec& spec, const Spec::Control::Cs
   if (t_column < 0) throw Error({path, 1, 1}, "the CSV's header has no column t (it names " + names + ")");
   if (value_column < 0) throw Error(csv.column.where, "the CSV file '" + path + "' has no column '" + csv.column.text + "' (it names " + names + ")");
   if (lines.size() - 1 > limits.rows) throw Error({path, 0, 0}, "a CSV reference holds at most " + std::to_string(limits.rows) + " rows");
-  PathProblem problem;
-  problem.minimized = 4, problem.continuity = 6, problem.degree = 7;
+  std::vector<double> times, samples;
   for (std::size_t row = 1; row < lines.size(); ++row) {
     const int line = static_cast<int>(row) + 1;
     const std::vector<Cell> cells = cells_of(lines[row]);
@@ -122,18 +150,18 @@ PiecewisePolynomial read_csv_reference(const Spec& spec, const Spec::Control::Cs
       }
       values[k] = x;
     }
-    if (!problem.knots.empty() && !(values[0] > problem.knots.back())) {
+    if (!times.empty() && !(values[0] > times.back())) {
       std::ostringstream message;
       message.precision(17);
-      message << "t = " << values[0] << " does not follow t = " << problem.knots.back() << ": the times must increase";
+      message << "t = " << values[0] << " does not follow t = " << times.back() << ": the times must increase";
       throw Error({path, line, cells[static_cast<std::size_t>(t_column)].column}, message.str());
     }
-    problem.conditions.push_back({static_cast<int>(problem.knots.size()), 0, values[1]});
-    problem.knots.push_back(values[0]);
+    times.push_back(values[0]);
+    samples.push_back(values[1]);
   }
-  if (problem.knots.size() < 4) throw Error({path, 0, 0}, "a CSV reference needs 4 rows or more (it has " + std::to_string(problem.knots.size()) + ")");
+  if (times.size() < 4) throw Error({path, 0, 0}, "a CSV reference needs 4 rows or more (it has " + std::to_string(times.size()) + ")");
   try {
-    return minimum_derivative_path(problem);
+    return sampled_reference(times, samples);
   } catch (const Error& e) {
     throw Error(csv.where, "the CSV reference's path: " + e.message());
   }

@@ -23,9 +23,14 @@ struct CsvLimits {
   std::size_t rows = 100000;
 };
 
-// `csv`'s column through its samples: the interpolating spline that minimizes the squared
-// integral of the 4th derivative, C^6 at every sample, free at the ends and continued beyond as
-// its Taylor polynomial (hofa_path): continuous in every jet a law reads up to 7. The file is
+// The interpolating spline through the samples (t[i], values[i]): degree 7, minimizing the
+// squared integral of the 4th derivative, C^6 at every sample, free at the ends and continued
+// beyond as its Taylor polynomial (hofa_path): continuous in every jet a law reads up to 7.
+// Throws hofa::Error without a place (the caller gives it one) for t and values of different
+// lengths, fewer than 4 samples, a number that is not finite or times that do not increase.
+[[nodiscard]] PiecewisePolynomial sampled_reference(const std::vector<double>& t, const std::vector<double>& values);
+
+// `csv`'s column through its samples: sampled_reference of its t and that column. The file is
 // the spec's directory's (no absolute path, no `..`, no link followed); it holds a header of
 // names (one of them t, increasing) and rows of numbers. Throws hofa::Error at FILE:ROW:COL
 // for a bad cell, at the spec's entry for a file it cannot use.
