@@ -12,6 +12,7 @@
 #include <hofa/process.h>
 #include <hofa/report.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -307,14 +308,64 @@ SimArguments sim_arguments(const CompiledLawObject& law, const py::dict& k) {
   return a;
 }
 
+// One of a sampled reference's arrays: 1-D float64 numbers, or hofa::Error naming it.
+std::vector<double> samples(const py::handle& value, const std::string& what) {
+  const auto array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+  if (!array) throw Error({}, what + " must be a 1-D array of numbers");
+  if (array.ndim() != 1) {
+    throw Error({}, what + " must be a 1-D array, got shape " +
+                        shape_text(std::vector<py::ssize_t>(array.shape(), array.shape() + array.ndim())));
+  }
+  return std::vector<double>(array.data(), array.data() + array.size());
+}
+
+// hofa.simulate's reference={output: (t, values)}: the law following, for each output named, the
+// spline through its samples (sampled_reference, a CSV reference's spline), and the spec's own
+// paths (its mission's, its CSV references') for the others; the law as compiled where None.
+// Data the law reads at run time, as load_law attaches the spec's: nothing is compiled.
+Law law_following(const CompiledLawObject& compiled, const py::handle& value) {
+  const Law& law = compiled.law();
+  if (value.is_none()) return law;
+  if (!py::isinstance<py::dict>(value)) throw Error({}, "reference must be a dict of output: (t, values)");
+  const std::vector<std::string> outputs = law.output_names();
+  const ReferencePaths& spec_paths = compiled.pipeline().reference_paths;
+  ReferencePaths paths = spec_paths.empty() ? ReferencePaths(outputs.size()) : spec_paths;
+  const int jets = compiled.c().reference_jet_count;
+  for (const auto& [key, entry] : value.cast<py::dict>()) {
+    const std::string name = text(key, "a name in reference");
+    const auto o = std::find(outputs.begin(), outputs.end(), name);
+    if (o == outputs.end()) {
+      std::string names;
+      for (const std::string& output : outputs) names += (names.empty() ? "" : ", ") + output;
+      throw Error({}, "reference: '" + printable(name) + "' is not a controlled output (" + names + ")");
+    }
+    const std::string what = "reference['" + printable(name) + "']";
+    const bool pair = (py::isinstance<py::tuple>(entry) || py::isinstance<py::list>(entry)) && py::len(entry) == 2;
+    if (!pair) throw Error({}, what + " must be a pair (t, values) of 1-D arrays");
+    const py::sequence both = entry.cast<py::sequence>();
+    const std::vector<double> t = samples(both[0], what + "'s t"), values = samples(both[1], what + "'s values");
+    if (jets - 1 > 6) {
+      throw Error({}, what + ": the law reads r up to its derivative " + std::to_string(jets - 1) +
+                          "; a sampled reference is continuous up to the 6th");
+    }
+    try {
+      paths[static_cast<std::size_t>(o - outputs.begin())] = sampled_reference(t, values);
+    } catch (const Error& e) {
+      throw Error({}, what + ": " + e.message());
+    }
+  }
+  return law.with_reference_path(std::make_shared<const ReferencePath>(paths, jets));
+}
+
 // hofa.simulate: one controller's run, its trajectory as arrays and `hofa sim --json`'s text.
 py::dict simulate_law(CompiledLawObject& law, const std::string& controller, const py::dict& keywords) {
   const SimArguments arguments = sim_arguments(law, keywords);
+  const Law followed = law_following(law, keywords["reference"]);
   // With the interpreter's lock held: the spec's values are read through GiNaC, which is not
   // thread-safe.
   check_sim_options(arguments);
   const RunReport report =
-      simulate_controllers(law.pipeline(), law.law(), arguments, simulation_setup(law.pipeline(), arguments), {controller});
+      simulate_controllers(law.pipeline(), followed, arguments, simulation_setup(law.pipeline(), arguments), {controller});
   const Trajectory& t = report.runs.at(0).trajectory;
   const auto matrix = [](const Eigen::MatrixXd& m) { return Array({m.rows(), m.cols()}, m.data()); };
   py::dict result;

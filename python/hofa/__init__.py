@@ -98,19 +98,23 @@ class Simulation:
 
 
 def simulate(law, duration=None, rate=1000, continuous=False, controller="hofa", guard_margin=None, plant=None,
-             noise=None, seed=0, delay=0, disturbance=None, measure="", observer=False):
+             noise=None, seed=0, delay=0, disturbance=None, measure="", observer=False, reference=None):
     """``hofa sim`` of one controller (``"hofa"``, ``"paper"``, ``"pid"`` or ``"linear"``).
 
     ``duration`` defaults to the spec's, else 10 s; ``plant`` maps parameters to the plant's own
     values (or is ``"mujoco"``: the spec's MJCF model is the plant), ``noise`` is a sigma for every
     state entry or a dict by name, ``disturbance`` maps a
     coordinate to an acceleration in t (text); ``delay`` is in seconds; ``measure="coordinates"``
-    or ``observer=True`` make the controller read q only. Returns a :class:`Simulation`."""
+    or ``observer=True`` make the controller read q only. ``reference`` maps an output to samples
+    ``(t, values)``, 1-D arrays of one length (4 or more, t increasing): the output follows the
+    interpolating spline through them, the one a ``reference: {csv: FILE, column: NAME}`` of the
+    same numbers gives; the outputs not named keep the spec's references. The law is not
+    compiled again. Returns a :class:`Simulation`."""
     result = _hofa.simulate(law, str(controller), dict(
         duration=duration, rate=rate, continuous=continuous,
         guard_margin=default_guard_margin if guard_margin is None else guard_margin,
         plant=plant or {}, noise=noise, seed=seed, delay=delay, disturbance=disturbance or {}, measure=measure or "",
-        observer=observer))
+        observer=observer, reference=reference))
     return Simulation(result["t"], result["state"], result["input"], result["output"], result["linear_output"],
                       result["reference"], _json.loads(result["json"]))
 
