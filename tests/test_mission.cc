@@ -313,3 +313,36 @@ TEST(Mission, APlanWithoutLimitsHasNothingToCheck) {
   EXPECT_NE(plan.out.find("\"feasible\": true"), std::string::npos);
   EXPECT_NEAR(number_after(plan.out, "\"u1\": {\"value\": "), 17.8, 1e-9);
 }
+
+// A hand-written piecewise mission: x steps from 1 to 3 over [1, 4] by smoothstep; the reference
+// and its jets are exact (the continuous loop is the linear one to round-off), and smoothstep
+// elsewhere than in a reference is refused at its place.
+TEST(Smoothstep, AStepInAReferenceIsFollowedExactly) {
+  const fs::path dir = fresh_directory("smoothstep");
+  write_file(dir / "step.yaml", hofa_test::seed_with("reference: sin(t)}", "reference: 1 + 2*smoothstep((t - 1)/3)}"));
+  const hofa_test::Run run = run_hofa("sim step.yaml --continuous --csv step.csv --json step.json", dir,
+                                      "HOFA_CACHE_DIR=" + (dir / "cache").string());
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_LT(number_after(slurp(dir / "step.json"), "\"max_deviation_from_linear\": "), 1e-13);
+  std::istringstream rows(slurp(dir / "step.csv"));
+  std::string row, header;
+  std::getline(rows, header);
+  const std::size_t x_ref = static_cast<std::size_t>(std::count(header.begin(), header.begin() + static_cast<std::ptrdiff_t>(header.find(",x_ref")), ',')) + 1;
+  std::map<double, double> expected{{0.5, 1}, {2.5, 2}, {4.5, 3}};
+  int seen = 0;
+  while (std::getline(rows, row)) {
+    std::vector<double> v;
+    std::stringstream cells(row);
+    for (std::string cell; std::getline(cells, cell, ',');) v.push_back(std::stod(cell));
+    for (const auto& [t, x] : expected) {
+      if (std::abs(v[0] - t) > 1e-9) continue;
+      EXPECT_NEAR(v[x_ref], x, 1e-14) << t;
+      ++seen;
+    }
+  }
+  EXPECT_EQ(seen, 3);
+  write_file(dir / "bad.yaml", hofa_test::seed_with("x: u1*sin(theta)", "x: u1*sin(theta)*smoothstep(x)"));
+  const hofa_test::Run bad = run_hofa("check bad.yaml", dir);
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_EQ(bad.err, "bad.yaml:9:20: error: smoothstep is a step for references; it is not available in the dynamics\n");
+}

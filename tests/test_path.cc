@@ -10,6 +10,7 @@
 #include "hofa/base/error.h"
 #include "hofa/law/reference_path.h"
 #include "hofa/numerics/path_design.h"
+#include "hofa/numerics/smoothstep.h"
 
 namespace {
 
@@ -218,4 +219,34 @@ TEST(Path, AStopInsideLetsOnlyTheNaturalDerivativesJump) {
   at_stop.knots = {3, 7, 11};  // pieces 1 and 2: the stop at 7
   at_stop.coefficients.assign(path.coefficients.begin() + 10, path.coefficients.begin() + 30);
   EXPECT_GT(largest_jump(at_stop, 5), 1e-6);
+}
+
+// The spec's smoothstep: 0 below 0, 1 above 1, symmetric about 1/2, its first six derivatives
+// vanishing at both ends (C^6), each derivative the difference quotient of the one before.
+TEST(Smoothstep, IsASixTimesContinuousStep) {
+  EXPECT_EQ(hofa_smoothstep(0, -0.5), 0);
+  EXPECT_EQ(hofa_smoothstep(0, 0), 0);
+  EXPECT_EQ(hofa_smoothstep(0, 1), 1);
+  EXPECT_EQ(hofa_smoothstep(0, 7), 1);
+  EXPECT_NEAR(hofa_smoothstep(0, 0.5), 0.5, 1e-15);
+  for (const double x : {0.1, 0.3, 0.77}) EXPECT_NEAR(hofa_smoothstep(0, x) + hofa_smoothstep(0, 1 - x), 1, 1e-14);
+  // Near an end the n-th derivative is of order e^(7 - n): 1716 7!/(7 - n)! e^(7 - n) and less.
+  const double e = 1e-3;
+  for (int n = 1; n <= 6; ++n) {
+    double bound = 1716 * std::pow(e, 7 - n);
+    for (int i = 7 - n + 1; i <= 7; ++i) bound *= i;
+    EXPECT_LE(std::abs(hofa_smoothstep(n, e)), bound) << n;
+    EXPECT_LE(std::abs(hofa_smoothstep(n, 1 - e)), bound) << n;
+    EXPECT_EQ(hofa_smoothstep(n, 1.5), 0);
+  }
+  EXPECT_GT(std::abs(hofa_smoothstep(7, 1e-9)), 1e3);  // the 7th jumps: C^6, not C^7
+  for (int n = 1; n <= 7; ++n) {
+    for (const double x : {0.2, 0.5, 0.9}) {
+      const double h = 1e-6, quotient = (hofa_smoothstep(n - 1, x + h) - hofa_smoothstep(n - 1, x - h)) / (2 * h);
+      EXPECT_NEAR(hofa_smoothstep(n, x), quotient, 1e-5 * (1 + std::abs(hofa_smoothstep(n - 1, x)) + std::abs(quotient)))
+          << n << " at " << x;
+    }
+  }
+  double previous = 0;
+  for (double x = 0; x <= 1; x += 1e-3) EXPECT_GE(hofa_smoothstep(0, x), previous), previous = hofa_smoothstep(0, x);
 }

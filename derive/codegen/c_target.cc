@@ -87,7 +87,10 @@ std::string CTargetFiles::c_header() const {
   const auto replace = [&](const std::string& from, const std::string& to) {
     for (std::size_t at = 0; (at = path.find(from, at)) != std::string::npos; at += to.size()) path.replace(at, from.size(), to);
   };
-  if (dialect_.single) replace("double", "float"), replace("hofa_path", "hofa_path_float"), replace("HOFA_PATH", "HOFA_PATH_FLOAT");
+  if (dialect_.single) {
+    replace("double", "float"), replace("hofa_path", "hofa_path_float"), replace("HOFA_PATH", "HOFA_PATH_FLOAT");
+    replace("hofa_smoothstep", "hofa_smoothstepf"), replace("HOFA_SMOOTHSTEP", "HOFA_SMOOTHSTEPF");
+  }
   h << "// A reference path as data (hofa/path.h, in " << real() << "): a mission's, or one firmware builds from its\n"
     << "// own trajectory generator; " << file_ << "_path_jets writes its jets in the layout the laws read.\n"
     << path

@@ -187,6 +187,7 @@ GiNaC::ex reference_of(const Spec::Control& control, int d) {
   if (!control.reference) return 0;
   Vocabulary in_t;
   in_t.context = "in a reference (only t may appear)";
+  in_t.steps = true;
   in_t.add("t", {time_symbol()});
   const GiNaC::ex reference = parse_expression(control.reference->text, control.reference->where, in_t);
   GiNaC::ex jet = reference;

@@ -6,6 +6,8 @@
 //   primary := number | name '\''* | function '(' sum (',' sum)* ')' | '(' sum ')'
 #include "spec/expression_parser.h"
 
+#include "spec/smoothstep.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -262,11 +264,15 @@ class Parser {
       check_constant_argument(start, function, arguments[0]);
       return evaluated(start, function, [&] { return one->second(arguments[0]); });
     }
+    if (function == "smoothstep" && arguments.size() == 1) {
+      if (!vocabulary_.steps) fail(start, "smoothstep is a step for references; it is not available " + vocabulary_.context);
+      return evaluated(start, function, [&] { return hofa_smoothstep(0, arguments[0]); });
+    }
     if (function == "atan2" && arguments.size() == 2) {
       return evaluated(start, function, [&] { return GiNaC::atan2(arguments[0], arguments[1]); });
     }
     if (function == "pow" && arguments.size() == 2) return raised(start, arguments[0], arguments[1], start);
-    if (one != unary_functions().end() || function == "atan2" || function == "pow") {
+    if (one != unary_functions().end() || function == "atan2" || function == "pow" || function == "smoothstep") {
       fail(start, "wrong number of arguments to '" + function + "'");
     }
     fail(start, "unknown function '" + function + "'");
@@ -361,7 +367,7 @@ std::string closest_name(const std::string& word, const std::vector<std::string>
 }
 
 bool is_reserved_function(const std::string& name) {
-  return unary_functions().count(name) > 0 || name == "atan2" || name == "pow";
+  return unary_functions().count(name) > 0 || name == "atan2" || name == "pow" || name == "smoothstep";
 }
 
 GiNaC::ex parse_expression(const std::string& text, const SourceLocation& where,

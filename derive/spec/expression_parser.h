@@ -23,6 +23,7 @@ namespace hofa {
 struct Vocabulary {
   std::map<std::string, std::vector<GiNaC::ex>> names;
   std::string context;  // "in the dynamics", for messages
+  bool steps = false;   // smoothstep(x) may appear (a reference's)
 
   void add(const std::string& name, std::vector<GiNaC::ex> jets) { names[name] = std::move(jets); }
 };

@@ -32,7 +32,7 @@ bool is_integer_power(const ex& e) {
 const std::set<std::string>& math_functions() {
   static const std::set<std::string> names = {"sin",  "cos",  "tan",  "asin", "acos",  "atan",  "atan2", "sinh",
                                               "cosh", "tanh", "exp",  "log",  "abs",   "sqrt",  "pow",   "expm1",
-                                              "fmin", "fmax"};
+                                              "fmin", "fmax", "hofa_smoothstep"};
   return names;
 }
 
@@ -44,6 +44,10 @@ std::string negated(const std::string& text) { return "(-" + text + ")"; }
 std::string Dialect::function(const std::string& name) const {
   if (!math_functions().count(name)) throw std::logic_error("CodeBlock: no code for function " + name);
   const bool sine = name == "sin" || name == "cos";  // hofa/sine.h's in double, the same in every target
+  if (name == "hofa_smoothstep") {  // hofa/smoothstep.h's, embedded at global scope: references only, never lanes
+    if (lanes) throw std::logic_error("CodeBlock: smoothstep in a lane form");
+    return c && single ? "hofa_smoothstepf" : "hofa_smoothstep";
+  }
   if (!c) return (lanes || sine ? "detail::" : "std::") + name;
   if (sine && !single) return "hofa_" + name;
   const std::string base = name == "abs" ? "fabs" : name;

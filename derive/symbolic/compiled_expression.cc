@@ -1,5 +1,7 @@
 #include "symbolic/compiled_expression.h"
 
+#include <hofa/smoothstep.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -71,6 +73,7 @@ void CompiledExpression::compile(const GiNaC::ex& e, const std::vector<GiNaC::sy
     Instruction call{Op::kFunction};
     if (count == 1) call.unary = unary_function(name);
     if (count == 2 && name == "atan2") call.binary = [](double y, double x) { return std::atan2(y, x); };
+    if (count == 2 && name == "hofa_smoothstep") call.binary = [](double n, double x) { return ::hofa_smoothstep(n, x); };
     if (call.unary == nullptr && call.binary == nullptr) throw std::invalid_argument("no numeric '" + name + "'");
     program_.push_back(call);
   } else {

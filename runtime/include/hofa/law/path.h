@@ -5,7 +5,10 @@
  * definition and one evaluator: each embeds the text between the markers, at global scope. */
 #pragma once
 
+#include "hofa/numerics/smoothstep.h"
+
 // hofa:embed begin
+// hofa:embed numerics/smoothstep.h
 #ifndef HOFA_PATH_DEFINED
 #define HOFA_PATH_DEFINED
 /* Output o (of `outputs`, the law's) is on the path where pieces[o] > 0: its pieces[o] + 1
