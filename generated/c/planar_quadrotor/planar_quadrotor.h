@@ -141,6 +141,24 @@ static const double hofa_path_factorial[32] = {1, 1, 2, 6, 24, 120, 720, 5040, 4
     265252859812191058636308480000000.0, 8222838654177922817725562880000000.0};
 
 #ifndef HOFA_PATH_SMALL /* the C target defines it: the loops alone, in less flash */
+/* Jets 0..3 of a piece of degree 7 or less (minimum snap) over k!, by Estrin's scheme on each
+   derivative's coefficients: a chain of three multiply-adds where the synthetic division has
+   eight, so that its time is the operations' and not their latency. */
+static inline void hofa_path_estrin7(const double* a, int d, double h, double* x) {
+  double padded[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  const double* c = a; /* a piece of degree 7 is read in place; a lower one padded with zeros */
+  if (d < 7) {
+    for (int j = 0; j <= d; ++j) padded[j] = a[j];
+    c = padded;
+  }
+  const double h2 = h * h, h4 = h2 * h2;
+  x[0] = (c[0] + c[1] * h) + h2 * (c[2] + c[3] * h)
+      + h4 * ((c[4] + c[5] * h) + h2 * (c[6] + c[7] * h));
+  x[1] = (c[1] + 2 * c[2] * h) + h2 * (3 * c[3] + 4 * c[4] * h)
+      + h4 * ((5 * c[5] + 6 * c[6] * h) + h2 * (7 * c[7]));
+  x[2] = (c[2] + 3 * c[3] * h) + h2 * (6 * c[4] + 10 * c[5] * h) + h4 * (15 * c[6] + 21 * c[7] * h);
+  x[3] = (c[3] + 4 * c[4] * h) + h2 * (10 * c[5] + 20 * c[6] * h) + h4 * (35 * c[7]);
+}
 /* Four or eight jets of two pieces at once (p^(k)(tau) / k!), the accumulators in registers. */
 static inline void hofa_path_pair4(int top, const double* a, int da, double ha, const double* b,
     int db, double hb,
@@ -208,7 +226,10 @@ static inline void hofa_path_jets(const hofa_path* path, double t, double* r) {
   for (int p = 0; p < count; p += 2) {
     const int q = p + 1 < count ? p + 1 : p; /* an odd last output goes with itself */
 #ifndef HOFA_PATH_SMALL
-    if (jets <= 4) {
+    if (jets <= 4 && top <= 7) {
+      hofa_path_estrin7(a[p], degree[p], tau[p], acc[p]);
+      if (q != p) hofa_path_estrin7(a[q], degree[q], tau[q], acc[q]);
+    } else if (jets <= 4) {
       hofa_path_pair4(top, a[p], degree[p], tau[p], a[q], degree[q], tau[q], acc[p], acc[q]);
     } else if (jets <= 8) {
       hofa_path_pair8(top, a[p], degree[p], tau[p], a[q], degree[q], tau[q], acc[p], acc[q]);
