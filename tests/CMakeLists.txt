@@ -296,3 +296,13 @@ target_compile_definitions(test_mission PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURC
 add_dependencies(test_mission hofa)
 hofa_strict(test_mission)
 gtest_discover_tests(test_mission)
+
+# GCC 12 warns of a maybe-uninitialized std::function inside libstdc++'s std::regex when it
+# optimizes under the sanitizers (-O2 with ASan): a false positive of the library's own code, in
+# the tests that read documents' tables with std::regex; everywhere else -Werror holds.
+if(HOFA_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  foreach(test_target test_paper_figures test_mission)
+    target_compile_options(${test_target} PRIVATE -Wno-error=maybe-uninitialized)
+  endforeach()
+endif()
+
