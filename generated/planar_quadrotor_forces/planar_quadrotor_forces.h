@@ -85,18 +85,7 @@ static inline void hofa_path_estrin7(const double* a, int d, double h, double* x
   x[2] = (c[2] + 3 * c[3] * h) + h2 * (6 * c[4] + 10 * c[5] * h) + h4 * (15 * c[6] + 21 * c[7] * h);
   x[3] = (c[3] + 4 * c[4] * h) + h2 * (10 * c[5] + 20 * c[6] * h) + h4 * (35 * c[7]);
 }
-/* Four or eight jets of two pieces at once (p^(k)(tau) / k!), the accumulators in registers. */
-static inline void hofa_path_pair4(int top, const double* a, int da, double ha, const double* b,
-    int db, double hb,
-                                   double* x, double* y) {
-  double x0 = 0, x1 = 0, x2 = 0, x3 = 0, y0 = 0, y1 = 0, y2 = 0, y3 = 0;
-  for (int j = top; j >= 0; --j) {
-    const double ca = j <= da ? a[j] : 0, cb = j <= db ? b[j] : 0;
-    x3 = x3 * ha + x2, x2 = x2 * ha + x1, x1 = x1 * ha + x0, x0 = x0 * ha + ca;
-    y3 = y3 * hb + y2, y2 = y2 * hb + y1, y1 = y1 * hb + y0, y0 = y0 * hb + cb;
-  }
-  x[0] = x0, x[1] = x1, x[2] = x2, x[3] = x3, y[0] = y0, y[1] = y1, y[2] = y2, y[3] = y3;
-}
+/* Eight jets of two pieces at once (p^(k)(tau) / k!), the accumulators in registers. */
 static inline void hofa_path_pair8(int top, const double* a, int da, double ha, const double* b,
     int db, double hb,
                                    double* x, double* y) {
@@ -155,8 +144,6 @@ static inline void hofa_path_jets(const hofa_path* path, double t, double* r) {
     if (jets <= 4 && top <= 7) {
       hofa_path_estrin7(a[p], degree[p], tau[p], acc[p]);
       if (q != p) hofa_path_estrin7(a[q], degree[q], tau[q], acc[q]);
-    } else if (jets <= 4) {
-      hofa_path_pair4(top, a[p], degree[p], tau[p], a[q], degree[q], tau[q], acc[p], acc[q]);
     } else if (jets <= 8) {
       hofa_path_pair8(top, a[p], degree[p], tau[p], a[q], degree[q], tau[q], acc[p], acc[q]);
     } else
