@@ -284,7 +284,7 @@ if(HOFA_HAVE_MUJOCO)
 endif()
 
 # Reference paths: the minimum-derivative path through waypoints and the C evaluator.
-add_executable(test_path test_path.cc)
+add_executable(test_path test_path.cc path_lane_by_lane.c)
 target_link_libraries(test_path PRIVATE hofa_runtime GTest::gtest_main)
 hofa_strict(test_path)
 gtest_discover_tests(test_path)

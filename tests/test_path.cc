@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "hofa/base/error.h"
@@ -131,6 +132,11 @@ TEST(Path, SixRandomWaypointsArePassedContinuouslyAndNoPerturbationCostsLess) {
   }
 }
 
+extern "C" void path_jets_lane_by_lane(const hofa_path* path, double t, double* r);  // path_lane_by_lane.c
+#if defined(__GNUC__)  // this unit has the vector form that path_lane_by_lane.c is compared with
+static_assert(sizeof(hofa_path_lanes) == 2 * sizeof(double), "path.h's vector form");
+#endif
+
 TEST(Path, TheCEvaluatorIsThePolynomialAndContinuesAsItsTaylorPolynomialBeyond) {
   const PiecewisePolynomial p = hofa::minimum_derivative_path(through({0, 1.5, 4, 6}, {0, 2, -1, 0.5}, 3, 4, 7));
   // Two outputs: the first on the path, the second keeping what is there.
@@ -174,6 +180,42 @@ TEST(Path, TheCEvaluatorIsThePolynomialAndContinuesAsItsTaylorPolynomialBeyond) 
   EXPECT_NEAR(s[0], 1 + 0.5 * 1, 1e-12);
   EXPECT_NEAR(s[1], 0.5, 1e-12);
   EXPECT_NEAR(s[2], 0, 1e-12);
+}
+
+// A run's cursor (hofa_path_jets_at) changes the time a sample takes, never its jets: along a run
+// forwards, backwards, with jumps, beyond both ends and at NaN, one cursor gives the bits of a
+// fresh search, and the lane-by-lane form the vector form's. Three outputs on the path (a pair
+// and an odd one, of degrees 7 and 5) beside one that keeps the law's reference.
+TEST(Path, ACursorAndTheVectorFormChangeNoBit) {
+  const PiecewisePolynomial snap = hofa::minimum_derivative_path(through({0, 1, 2.5, 3, 5}, {0, 1, -1, 2, 0}, 3, 4, 7));
+  const PiecewisePolynomial jerk = hofa::minimum_derivative_path(through({0.5, 2, 4}, {1, 0, 1}, 2, 3, 5));
+  const PiecewisePolynomial other = hofa::minimum_derivative_path(through({-1, 0, 6}, {0, 3, 1}, 3, 4, 7));
+  std::vector<double> times;
+  for (int i = -300; i <= 700; ++i) times.push_back(0.01 * i);  // a run at 100 Hz from -3 s to 7 s
+  for (int i = 700; i >= -300; i -= 7) times.push_back(0.01 * i);  // backwards
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> anywhere(-4, 8);
+  for (int i = 0; i < 500; ++i) times.push_back(anywhere(random));  // jumps
+  times.push_back(std::nan(""));
+  for (const int jets : {4, 3, 6}) {
+    const hofa::ReferencePath path({snap, std::nullopt, jerk, other}, jets);
+    hofa_path_cursor cursor{};
+    for (const double t : times) {
+      std::vector<double> along(4 * static_cast<std::size_t>(jets), 7.0), fresh = along, lanes = along;
+      path.jets(t, along.data(), cursor);
+      path.jets(t, fresh.data());
+      path_jets_lane_by_lane(&path.c(), t, lanes.data());
+      for (std::size_t i = 0; i < along.size(); ++i) {
+        EXPECT_EQ(std::memcmp(&along[i], &fresh[i], sizeof(double)), 0) << "t " << t << " entry " << i;
+        EXPECT_EQ(std::memcmp(&lanes[i], &fresh[i], sizeof(double)), 0) << "t " << t << " entry " << i;
+      }
+      for (int k = 0; k < jets && t >= 0.5 && t <= 4; ++k) {  // on the path, its polynomial
+        const double value = jerk.value(t, k);
+        EXPECT_NEAR(along[static_cast<std::size_t>(2 + 4 * k)], value, 1e-11 * (1 + std::abs(value))) << t << " " << k;
+      }
+      EXPECT_EQ(along[1], 7);  // off the path: the law's
+    }
+  }
 }
 
 TEST(Path, RefusesTimesThatDoNotIncreaseAndConditionsThatContradict) {

@@ -66,24 +66,22 @@ static const double hofa_path_factorial[32] = {1, 1, 2, 6, 24, 120, 720, 5040, 4
     265252859812191058636308480000000.0, 8222838654177922817725562880000000.0};
 
 #ifndef HOFA_PATH_SMALL /* the C target defines it: the loops alone, in less flash */
-/* Jets 0..3 of a piece of degree 7 or less (minimum snap) over k!, by Estrin's scheme on each
-   derivative's coefficients: a chain of three multiply-adds where the synthetic division has
-   eight, so that its time is the operations' and not their latency. */
-static inline void hofa_path_estrin7(const double* a, int d, double h, double* x) {
-  double padded[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  const double* c = a; /* a piece of degree 7 is read in place; a lower one padded with zeros */
-  if (d < 7) {
-    for (int j = 0; j <= d; ++j) padded[j] = a[j];
-    c = padded;
-  }
-  const double h2 = h * h, h4 = h2 * h2;
-  x[0] = (c[0] + c[1] * h) + h2 * (c[2] + c[3] * h)
-      + h4 * ((c[4] + c[5] * h) + h2 * (c[6] + c[7] * h));
-  x[1] = (c[1] + 2 * c[2] * h) + h2 * (3 * c[3] + 4 * c[4] * h)
-      + h4 * ((5 * c[5] + 6 * c[6] * h) + h2 * (7 * c[7]));
-  x[2] = (c[2] + 3 * c[3] * h) + h2 * (6 * c[4] + 10 * c[5] * h) + h4 * (15 * c[6] + 21 * c[7] * h);
-  x[3] = (c[3] + 4 * c[4] * h) + h2 * (10 * c[5] + 20 * c[6] * h) + h4 * (35 * c[7]);
-}
+/* Jets 0..3 over k! of a piece of degree 7 (minimum snap; a lower degree padded with zeros) from
+   its coefficients c[0..7] and h, by Estrin's scheme on each derivative's coefficients: a chain
+   of three multiply-adds where the synthetic division has eight, so that its time is the
+   operations' and not their latency. T: a double, or a vector of the two of a pair. */
+#define HOFA_PATH_ESTRIN7(T, c, h, x) \
+  do { \
+    const T h2 = (h) * (h), h4 = h2 * h2; \
+    x[0] = (c[0] + c[1] * h) + h2 * (c[2] + c[3] * h) + h4 * ((c[4] + c[5] * h) + h2 * (c[6] + c[7] * h)); \
+    x[1] = (c[1] + 2 * c[2] * h) + h2 * (3 * c[3] + 4 * c[4] * h) + h4 * ((5 * c[5] + 6 * c[6] * h) + h2 * (7 * c[7])); \
+    x[2] = (c[2] + 3 * c[3] * h) + h2 * (6 * c[4] + 10 * c[5] * h) + h4 * (15 * c[6] + 21 * c[7] * h); \
+    x[3] = (c[3] + 4 * c[4] * h) + h2 * (10 * c[5] + 20 * c[6] * h) + h4 * (35 * c[7]); \
+  } while (0)
+#if defined(__GNUC__) && !defined(HOFA_PATH_NO_VECTOR) /* GCC and Clang: a pair side by side in one register */
+#define HOFA_PATH_VECTOR
+typedef double hofa_path_lanes __attribute__((vector_size(16)));
+#endif
 /* Eight jets of two pieces at once (p^(k)(tau) / k!), the accumulators in registers. */
 static inline void hofa_path_pair8(int top, const double* a, int da, double ha, const double* b,
     int db, double hb,
@@ -102,74 +100,160 @@ static inline void hofa_path_pair8(int top, const double* a, int da, double ha, 
 }
 #endif
 
+/* Where the last evaluation found each output's piece (the outputs on the path in their order),
+   so that the next at a nearby t, a run's next sample, costs two comparisons and no search. All
+   zero is a valid start; the jets do not depend on it, only the time they take. One per run. */
+typedef struct hofa_path_cursor {
+  int piece[16];
+} hofa_path_cursor;
+
+/* The last piece whose first knot is <= t (0 before the path, n - 1 after it, 0 for NaN): the
+   hint where it still holds, else a guess from where t lies between the ends (exact for evenly
+   spaced knots), corrected, and kept as the next hint. */
+static inline int hofa_path_piece(const double* knots, int n, double t, int* hint) {
+  int piece = *hint;
+  if (piece >= 0 && piece < n && (piece == 0 || knots[piece] <= t) && (piece
+      + 1 == n || t < knots[piece + 1]))
+    return piece;
+  const double span = knots[n] - knots[0], where = (t - knots[0]) / span * n;
+  piece = where >= 1 ? (where < n ? (int)where : n - 1) : 0; /* NaN: 0 */
+  while (piece > 0 && knots[piece] > t) --piece;
+  while (piece + 1 < n && knots[piece + 1] <= t) ++piece;
+  *hint = piece;
+  return piece;
+}
+
+/* One output's piece at t: its coefficients, their degree, t - its first knot where it is
+   evaluated (t, or the end the path is continued from) and t beyond that end. */
+typedef struct hofa_path_point {
+  int output, degree;
+  const double* a;
+  double tau, beyond;
+} hofa_path_point;
+
+/* x[k] = p^(k)(tau) / k! for k < jets, the synthetic division repeated in memory (every case
+   the register forms below leave). */
+static inline void hofa_path_divide(int jets, const hofa_path_point* p, double* x) {
+  for (int k = 0; k < jets; ++k) x[k] = 0;
+  for (int j = p->degree; j >= 0; --j) {
+    for (int k = jets - 1; k >= 1; --k) x[k] = x[k] * p->tau + x[k - 1];
+    x[0] = x[0] * p->tau + p->a[j];
+  }
+}
+
+/* The jets x[k] / k! made r_o^(k)(t), continued beyond an end as the Taylor polynomial of degree
+   jets - 1 there (Horner in each jet), into the law's column-major r. */
+static inline void hofa_path_write(const hofa_path* path, int jets, const hofa_path_point* p,
+    double* x, double* r) {
+  for (int k = 2; k < jets; ++k) x[k] *= hofa_path_factorial[k];
+  if (p->beyond != 0) {
+    for (int k = 0; k < jets; ++k) {
+      double value = x[jets - 1];
+      for (int j = jets - 2; j >= k; --j) value = value * p->beyond / (double)(j - k + 1) + x[j];
+      x[k] = value; /* x[k..] are read for the next k only from index k + 1 on: x[k] is free */
+    }
+  }
+  for (int k = 0; k < jets; ++k) r[p->output + path->outputs * k] = x[k];
+}
+
+#ifndef HOFA_PATH_SMALL
+/* The jets of two outputs on pieces of degree 7 or less when 4 are read (minimum snap), p's and
+   q's (q == p for an odd last one), by Estrin's scheme, then as hofa_path_write makes them. */
+static inline void hofa_path_snap_pair(const hofa_path* path, const hofa_path_point* p,
+    const hofa_path_point* q,
+                                       double* r) {
+  double x[4], y[4];
+#ifdef HOFA_PATH_VECTOR
+  hofa_path_lanes c[8], v[4];
+  const hofa_path_lanes h = {p->tau, q->tau};
+  for (int j = 0; j < 8; ++j) {
+    const hofa_path_lanes cj = {j <= p->degree ? p->a[j] : 0, j <= q->degree ? q->a[j] : 0};
+    c[j] = cj;
+  }
+  HOFA_PATH_ESTRIN7(hofa_path_lanes, c, h, v);
+  for (int k = 0; k < 4; ++k) x[k] = v[k][0], y[k] = v[k][1];
+#else /* the same operations lane by lane: the same bits where the compiler fuses no multiply-add */
+  double ca[8], cb[8];
+  for (int j = 0; j < 8; ++j) ca[j] = j <= p->degree ? p->a[j] : 0,
+      cb[j] = j <= q->degree ? q->a[j] : 0;
+  HOFA_PATH_ESTRIN7(double, ca, p->tau, x);
+  HOFA_PATH_ESTRIN7(double, cb, q->tau, y);
+#endif
+  hofa_path_write(path, 4, p, x, r);
+  if (q != p) hofa_path_write(path, 4, q, y, r);
+}
+#undef HOFA_PATH_ESTRIN7
+#undef HOFA_PATH_VECTOR
+#endif
+
+/* Two outputs' jets at once (q == p for an odd last one), in registers where 8 jets or fewer are
+   read (the pair's chains side by side, so that their operations overlap), else in memory. */
+#if defined(__GNUC__) /* kept out of line: the common case below stays small enough to inline */
+__attribute__((noinline, unused)) static void
+#else
+static inline void
+#endif
+hofa_path_pair_any(const hofa_path* path, int jets, const hofa_path_point* p,
+                                      const hofa_path_point* q, double* r) {
+  double x[32], y[32];
+#ifndef HOFA_PATH_SMALL
+  if (jets <= 8) {
+    const int top = p->degree > q->degree ? p->degree : q->degree;
+    hofa_path_pair8(top, p->a, p->degree, p->tau, q->a, q->degree, q->tau, x, y);
+  } else
+#endif
+  {
+    hofa_path_divide(jets, p, x);
+    if (q != p) hofa_path_divide(jets, q, y);
+  }
+  hofa_path_write(path, jets, p, x, r);
+  if (q != p) hofa_path_write(path, jets, q, y, r);
+}
+
+/* The same, by Estrin's scheme for two minimum-snap pieces (the common case): an output's jets
+   whatever the other's piece, inside its path or beyond it. */
+static inline void hofa_path_pair(const hofa_path* path, int jets, const hofa_path_point* p,
+    const hofa_path_point* q,
+                                  double* r) {
+#ifndef HOFA_PATH_SMALL
+  if (jets == 4 && p->degree <= 7 && q->degree <= 7) {
+    hofa_path_snap_pair(path, p, q, r);
+    return;
+  }
+#endif
+  hofa_path_pair_any(path, jets, p, q, r);
+}
+
 /* r(o, k) = r_o^(k)(t) into r[o + outputs k] (outputs x jets, column-major, the law's layout) for
    each output on the path; the other outputs' entries are left as they are. At most 16 outputs on
    the path and 32 jets. Every output's jets in one pass over its coefficients (repeated synthetic
-   division), the outputs side by side so that their chains of operations overlap. */
-static inline void hofa_path_jets(const hofa_path* path, double t, double* r) {
-  enum { kOutputs = 16, kJets = 32 };
-  const int jets = path->jets < kJets ? path->jets : kJets;
+   division, or Estrin's scheme for minimum snap), two outputs at a time. */
+static inline void hofa_path_jets_at(const hofa_path* path, hofa_path_cursor* cursor, double t,
+    double* r) {
+  const int jets = path->jets < 32 ? path->jets : 32;
   if (jets <= 0) return;
-  int on[kOutputs], degree[kOutputs], count = 0, top = 0;
-  double tau[kOutputs], beyond[kOutputs];
-  const double* a[kOutputs];
+  hofa_path_point held[2];
+  int count = 0;
   const double* knots = path->knots;
   const double* c = path->coefficients;
-  for (int o = 0; o < path->outputs && count < kOutputs; ++o) {
+  for (int o = 0; o < path->outputs && count < 16; ++o) {
     const int n = path->pieces[o], d = path->degree[o];
     if (n <= 0) continue;
-    /* the last piece whose first knot is <= t (0 before the path, n - 1 after it): a guess from
-       where t lies between the ends (exact for evenly spaced knots), then corrected */
-    const double span = knots[n] - knots[0], where = (t - knots[0]) / span * n;
-    int piece = where >= 1 ? (where < n ? (int)where : n - 1) : 0; /* NaN: 0 */
-    while (piece > 0 && knots[piece] > t) --piece;
-    while (piece + 1 < n && knots[piece + 1] <= t) ++piece;
-    /* where the polynomial is evaluated: t, or the end it is continued from */
+    const int piece = hofa_path_piece(knots, n, t, &cursor->piece[count]);
     const double at = t < knots[0] ? knots[0] : t > knots[n] ? knots[n] : t;
-    on[count] = o, degree[count] = d < 31 ? d : 31, tau[count] = at - knots[piece],
-        beyond[count] = t - at;
-    a[count] = c + piece * (d + 1);
-    top = degree[count] > top ? degree[count] : top;
-    ++count;
+    hofa_path_point* point = &held[count & 1]; /* the pair's first or second */
+    point->output = o, point->degree = d < 31 ? d : 31, point->a = c + piece * (d + 1);
+    point->tau = at - knots[piece], point->beyond = t - at;
+    if ((++count & 1) == 0) hofa_path_pair(path, jets, &held[0], &held[1], r);
     knots += n + 1;
     c += n * (d + 1);
   }
-  /* acc[p][k] = p^(k)(tau) / k!: per coefficient from the top, acc[k] = acc[k] tau + acc[k - 1];
-     two outputs at a time in registers where 8 jets or fewer are read (the common case) */
-  double acc[kOutputs][kJets];
-  for (int p = 0; p < count; p += 2) {
-    const int q = p + 1 < count ? p + 1 : p; /* an odd last output goes with itself */
-#ifndef HOFA_PATH_SMALL
-    if (jets <= 4 && top <= 7) {
-      hofa_path_estrin7(a[p], degree[p], tau[p], acc[p]);
-      if (q != p) hofa_path_estrin7(a[q], degree[q], tau[q], acc[q]);
-    } else if (jets <= 8) {
-      hofa_path_pair8(top, a[p], degree[p], tau[p], a[q], degree[q], tau[q], acc[p], acc[q]);
-    } else
-#endif
-    { /* the same operations in the same order, the accumulators in memory */
-      for (int s = p; s <= q; ++s) {
-        double* x = acc[s];
-        for (int k = 0; k < jets; ++k) x[k] = 0;
-        for (int j = degree[s]; j >= 0; --j) {
-          for (int k = jets - 1; k >= 1; --k) x[k] = x[k] * tau[s] + x[k - 1];
-          x[0] = x[0] * tau[s] + a[s][j];
-        }
-      }
-    }
-  }
-  for (int p = 0; p < count; ++p) {
-    double* x = acc[p];
-    for (int k = 2; k < jets; ++k) x[k] *= hofa_path_factorial[k];
-    if (beyond[p] != 0) { /* the Taylor polynomial of degree jets - 1 at the end, by Horner in each jet */
-      for (int k = 0; k < jets; ++k) {
-        double value = x[jets - 1];
-        for (int j = jets - 2; j >= k; --j) value = value * beyond[p] / (double)(j - k + 1) + x[j];
-        x[k] = value; /* x[k..] are read for the next k only from index k + 1 on: x[k] is free */
-      }
-    }
-    for (int k = 0; k < jets; ++k) r[on[p] + path->outputs * k] = x[k];
-  }
+  if (count & 1) hofa_path_pair(path, jets, &held[0], &held[0], r);
+}
+/* The same without a cursor: each output's piece searched afresh. */
+static inline void hofa_path_jets(const hofa_path* path, double t, double* r) {
+  hofa_path_cursor cursor = {{0}};
+  hofa_path_jets_at(path, &cursor, t, r);
 }
 #endif
 #ifndef HOFA_LOOP_EFFECTS_DEFINED
@@ -952,9 +1036,11 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
   for (Real& sum : squares) sum = 0.0;
   Mask finite = every_lane<Real>(true);
   const double half = static_cast<double>(samples) * h / 2;
+  hofa_path_cursor cursor{};  // each output's last piece on the path (t advances)
   const auto reference_at = [&](double t) {  // the system's, then the path's for the outputs on it
     system.reference(t, reference);
-    if (kinds.reference_path != nullptr) hofa_path_jets(kinds.reference_path, t, reference.data());
+    if (kinds.reference_path != nullptr) hofa_path_jets_at(kinds.reference_path, &cursor, t,
+        reference.data());
   };
   for (int column = 2; column < 4; ++column) {  // v at -2h, -h
     reference_at((column - 4) * h);
@@ -1148,8 +1234,7 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
     }
     if (k == samples) break;
     if (advanced(system, applied, h, state, 0)) continue;  // a plant that integrates itself
-    // The plant over [t, t + h) with `applied` held: RK4 steps and their third-order estimate,
-    // each lane to its own step.
+    // The plant over [t, t + h) with `applied` held: RK4 steps, a third-order estimate, per lane.
     Real done = 0.0;
     Mask running = active;
     derivative(end_parts, k1);

@@ -21,6 +21,8 @@ class ReferencePath {
   [[nodiscard]] const hofa_path& c() const { return path_; }
   // r(o, k) for the outputs on the path into r (outputs x jets, column-major).
   void jets(double t, double* r) const { hofa_path_jets(&path_, t, r); }
+  // The same from where `cursor` last found each piece (a run's: the next sample's t is near).
+  void jets(double t, double* r, hofa_path_cursor& cursor) const { hofa_path_jets_at(&path_, &cursor, t, r); }
   // Output o's path, or nullptr.
   [[nodiscard]] const PiecewisePolynomial* output(int o) const;
 

@@ -221,9 +221,10 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
   for (Real& sum : squares) sum = 0.0;
   Mask finite = every_lane<Real>(true);
   const double half = static_cast<double>(samples) * h / 2;
+  hofa_path_cursor cursor{};  // each output's last piece on the path (t advances)
   const auto reference_at = [&](double t) {  // the system's, then the path's for the outputs on it
     system.reference(t, reference);
-    if (kinds.reference_path != nullptr) hofa_path_jets(kinds.reference_path, t, reference.data());
+    if (kinds.reference_path != nullptr) hofa_path_jets_at(kinds.reference_path, &cursor, t, reference.data());
   };
   for (int column = 2; column < 4; ++column) {  // v at -2h, -h
     reference_at((column - 4) * h);
@@ -408,8 +409,7 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
     }
     if (k == samples) break;
     if (advanced(system, applied, h, state, 0)) continue;  // a plant that integrates itself
-    // The plant over [t, t + h) with `applied` held: RK4 steps and their third-order estimate,
-    // each lane to its own step.
+    // The plant over [t, t + h) with `applied` held: RK4 steps, a third-order estimate, per lane.
     Real done = 0.0;
     Mask running = active;
     derivative(end_parts, k1);
