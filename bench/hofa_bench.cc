@@ -154,8 +154,8 @@ void BM_Sweep_planar_quadrotor(benchmark::State& state) {
   const hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
   hofa::SweepOptions options;
   options.trials = 1000;
-  options.mismatch = 0.1;
-  options.noise = options.start = 1e-3;
+  options.mismatch = Eigen::VectorXd::Constant(1, 0.1);  // g, the seed's one parameter
+  options.simulation.effects.noise_sigma = options.start = Eigen::VectorXd::Constant(law.state_size(), 1e-3);
   options.simulation.duration = 10;
   const hofa::ControllerFactory make = [&](const std::string&) {
     return std::make_unique<hofa::ExactController>(law, settings);
@@ -174,7 +174,7 @@ BENCHMARK(BM_Sweep_planar_quadrotor)->Name("BM_Sweep/planar_quadrotor")->Unit(be
 
 // The references per sample: the seed's closed forms (sin t, 0.5 sin 2t and their jets) against
 // the same two outputs on waypoint paths (one waypoint a second on each sine, minimum snap, the
-// seed's 4 jets), evaluated as a mission's are (hofa_path_jets), at 64 instants in turn.
+// seed's 4 jets), evaluated as a run's are (hofa_path_jets_at, its cursor), at 64 instants in turn.
 std::vector<double> instants() {
   std::vector<double> t;
   for (int i = 0; i < 64; ++i) t.push_back(0.15625 * i);
@@ -206,9 +206,10 @@ void BM_Reference_planar_quadrotor_waypoints(benchmark::State& state) {
   const hofa::ReferencePath path(paths, pq::kReferenceJets);
   const std::vector<double> t = instants();
   std::size_t i = 0;
+  hofa_path_cursor cursor{};
   for (auto _ : state) {
     pq::ReferenceJets r;
-    path.jets(t[i], r.data());
+    path.jets(t[i], r.data(), cursor);
     benchmark::DoNotOptimize(r);
     i = (i + 1) & 63;
   }

@@ -2,8 +2,9 @@
 # The tuning loop's latencies (issue: a gain edit answers without compiling, a new model compiles
 # in a fraction of the Eigen header's time): the whole `hofa sim SPEC --duration 1`, for the
 # seed and the 6-DOF, on an empty cache (cold), cached, after a gain edit and after a reference
-# edit, beside compiling an empty unit that includes <Eigen/Core> with the old law's flags; and
-# the bicopter's mission cached and after a waypoint edit.
+# edit, with a loop's design given on the command line (--characteristic, --bandwidth: no edit),
+# beside compiling an empty unit that includes <Eigen/Core> with the old law's flags; and the
+# bicopter's mission cached and after a waypoint edit.
 # Medians of 5 rounds, the measurements interleaved within each round.
 # Usage: bench/jit_latency.sh [BUILD_DIR]   (default build/); prints a Markdown table.
 set -euo pipefail
@@ -32,6 +33,9 @@ median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] 
 declare -A gain=(
   [planar_quadrotor]='s|characteristic: (s+6)^4, transfer: 36/(s+6)^2|characteristic: (s+5)^4, transfer: 25/(s+5)^2|'
   [quadrotor_6dof]='s|x: {characteristic: (s+3)^4|x: {characteristic: (s+4)^4|')
+declare -A override=(
+  [planar_quadrotor]='--characteristic x=(s+5)^2*(s+6)^2'
+  [quadrotor_6dof]='--bandwidth x=4')
 declare -A reference=([planar_quadrotor]='reference: sin(t)' [quadrotor_6dof]='reference: sin(0\.5\*t)')
 models=(planar_quadrotor quadrotor_6dof)
 for round in 1 2 3 4 5; do
@@ -48,6 +52,9 @@ for round in 1 2 3 4 5; do
     "$hofa" sim "$dir/$model.yaml" --duration 1 2>&1 >/dev/null | sed -n 's/^hofa: compiled law .* in \([0-9.e-]*\) s$/\1/p' \
       >>"$work/$model.compile"
     seconds "$hofa" sim "$dir/$model.yaml" --duration 1 >>"$work/$model.cached"
+    # shellcheck disable=SC2086  # the option and its value, split
+    seconds "$hofa" sim "$dir/$model.yaml" --duration 1 ${override[$model]} >>"$work/$model.override"
+    expect "hofa: law from cache "
     edit() {  # edit SED_SCRIPT: applies it to the spec, which must change
       cp "$dir/$model.yaml" "$dir/before.yaml"
       sed -i "$1" "$dir/$model.yaml"
@@ -77,14 +84,14 @@ for round in 1 2 3 4 5; do
 done
 
 e=$(median <"$work/eigen")
-printf '| model | cold: the whole run (its compile step) | cached | gain edit | reference edit | `#include <Eigen/Core>` alone |\n'
-printf '| --- | --- | --- | --- | --- | --- |\n'
+printf '| model | cold: the whole run (its compile step) | cached | gain edit | design option | reference edit | `#include <Eigen/Core>` alone |\n'
+printf '| --- | --- | --- | --- | --- | --- | --- |\n'
 for model in "${models[@]}"; do
   cold=$(median <"$work/$model.cold") cached=$(median <"$work/$model.cached") compile=$(median <"$work/$model.compile")
-  g=$(median <"$work/$model.gain") r=$(median <"$work/$model.reference")
-  awk -v m="$model" -v c="$cold" -v p="$compile" -v k="$cached" -v g="$g" -v r="$r" -v e="$e" 'BEGIN {
-    printf "| %s | %.3f s, %.2fx Eigen (%.3f s, %.2fx) | %.3f s | %.3f s, %.2fx cached | %.3f s, %.2fx Eigen | %.3f s |\n",
-           m, c, c / e, p, p / e, k, g, g / k, r, r / e, e }'
+  g=$(median <"$work/$model.gain") o=$(median <"$work/$model.override") r=$(median <"$work/$model.reference")
+  awk -v m="$model" -v c="$cold" -v p="$compile" -v k="$cached" -v g="$g" -v o="$o" -v r="$r" -v e="$e" 'BEGIN {
+    printf "| %s | %.3f s, %.2fx Eigen (%.3f s, %.2fx) | %.3f s | %.3f s, %.2fx cached | %.3f s, %.2fx cached | %.3f s, %.2fx Eigen | %.3f s |\n",
+           m, c, c / e, p, p / e, k, g, g / k, o, o / k, r, r / e, e }'
 done
 k=$(median <"$work/mission.cached") w=$(median <"$work/mission.waypoint")
 printf '\n| mission | cached | waypoint edit |\n| --- | --- | --- |\n'

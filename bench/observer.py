@@ -57,7 +57,7 @@ def sim(hofa, spec, options, csv=None):
 
 
 def sweep(hofa, spec, options):
-    run = subprocess.run([hofa, "sweep", spec, "--trials", "200", "--mismatch", "0.1", "--noise", "1e-3", "--jobs", "2",
+    run = subprocess.run([hofa, "sweep", spec, "--trials", "200", "--mismatch", "g=0.1", "--noise", "1e-3", "--jobs", "2",
                           "--json", "-"] + options, capture_output=True, text=True, check=True)
     summary = json.loads(run.stdout[run.stdout.index("{"):])["controllers"]["hofa"]
     return summary["success_rate"], summary["steady_rms"]["x"]["p95"]

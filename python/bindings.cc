@@ -279,6 +279,14 @@ BudgetLimits budget(const py::dict& k) {
   return checked_limits(seconds, nodes);  // its message names the option as its keyword (raise())
 }
 
+// bandwidth= and characteristic=, dicts by output: --bandwidth and --characteristic.
+GainOverrides gain_overrides(const py::dict& k) {
+  GainOverrides gains;
+  if (k.contains("bandwidth")) gains.bandwidth = assignments(k["bandwidth"], "bandwidth", true);
+  if (k.contains("characteristic")) gains.characteristic = assignments(k["characteristic"], "characteristic", false);
+  return gains;
+}
+
 // The keyword arguments of hofa.simulate as `hofa sim`'s.
 SimArguments sim_arguments(const CompiledLawObject& law, const py::dict& k) {
   SimArguments a;
@@ -305,6 +313,7 @@ SimArguments sim_arguments(const CompiledLawObject& law, const py::dict& k) {
   c.disturbance = assignments(k["disturbance"], "disturbance", false);
   c.measure = text(k["measure"], "measure");
   c.observer = flag(k, "observer");
+  a.gains = gain_overrides(k);
   return a;
 }
 
@@ -384,8 +393,16 @@ SweepArguments sweep_arguments(const std::string& path, const py::dict& k) {
   SweepArguments a;
   a.spec_path = path;
   a.trials = static_cast<long>(whole(k, "trials", 1, 1'000'000'000));
-  a.mismatch = real(k, "mismatch");
-  a.noise = real(k, "noise");
+  if (py::isinstance<py::dict>(k["mismatch"])) {
+    a.mismatch = assignments(k["mismatch"], "mismatch", true);
+  } else {
+    a.mismatch.push_back(exact(real(k, "mismatch")));
+  }
+  if (py::isinstance<py::dict>(k["noise"])) {
+    a.noise = assignments(k["noise"], "noise", true);
+  } else {
+    a.noise.push_back(exact(real(k, "noise")));
+  }
   if (!k["start"].is_none()) a.start = real(k, "start");
   a.delay = real(k, "delay");
   a.measure = text(k["measure"], "measure");
@@ -398,6 +415,7 @@ SweepArguments sweep_arguments(const std::string& path, const py::dict& k) {
   if (!k["duration"].is_none()) a.duration = real(k, "duration");
   a.guard_margin = real(k, "guard_margin");
   a.limits = budget(k);
+  a.gains = gain_overrides(k);
   return a;
 }
 

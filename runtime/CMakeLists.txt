@@ -20,6 +20,7 @@ add_library(hofa_runtime STATIC
   src/base/output_file.cc
   src/base/process.cc
   src/numerics/integrators.cc
+  src/numerics/loop_margins.cc
   src/law/law.cc
   src/law/reference_path.cc
   src/reports/report.cc

@@ -30,6 +30,25 @@ target_compile_definitions(test_derivation PRIVATE HOFA_SOURCE_DIR="${PROJECT_SO
 hofa_strict(test_derivation)
 gtest_discover_tests(test_derivation)
 
+add_executable(test_overrides test_overrides.cc)
+target_link_libraries(test_overrides PRIVATE GTest::gtest_main)
+target_compile_definitions(test_overrides PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>")
+add_dependencies(test_overrides hofa)
+hofa_strict(test_overrides)
+gtest_discover_tests(test_overrides)
+
+add_executable(test_partition_search test_partition_search.cc)
+target_link_libraries(test_partition_search PRIVATE hofa_commands GTest::gtest_main)
+target_compile_definitions(test_partition_search PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+hofa_strict(test_partition_search)
+gtest_discover_tests(test_partition_search)
+
+add_executable(test_shapes test_shapes.cc)
+target_link_libraries(test_shapes PRIVATE hofa_pipeline GTest::gtest_main)
+target_compile_definitions(test_shapes PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>")
+hofa_strict(test_shapes)
+gtest_discover_tests(test_shapes)
+
 # The command line.
 add_executable(test_cli test_cli.cc)
 target_link_libraries(test_cli PRIVATE GTest::gtest_main)
@@ -297,12 +316,21 @@ add_dependencies(test_mission hofa)
 hofa_strict(test_mission)
 gtest_discover_tests(test_mission)
 
+# The margins of the sampled loop (hofa check --rate): the continuous loop's figures, the linear
+# loop's onset simulated, the nonlinear loop's flown by hofa sim --delay, the CLI's output.
+add_executable(test_margins test_margins.cc)
+target_link_libraries(test_margins PRIVATE hofa_runtime GTest::gtest_main)
+target_compile_definitions(test_margins PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>")
+add_dependencies(test_margins hofa)
+hofa_strict(test_margins)
+gtest_discover_tests(test_margins)
+
 # GCC 12 warns of a maybe-uninitialized std::function inside libstdc++'s std::regex when it
 # optimizes under the sanitizers (-O2 with ASan): a false positive of the library's own code, in
-# the tests that read documents' tables with std::regex; everywhere else -Werror holds.
+# the tests that read documents' tables or compare printed figures (printed_like) with std::regex;
+# everywhere else -Werror holds.
 if(HOFA_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  foreach(test_target test_paper_figures test_mission)
+  foreach(test_target test_paper_figures test_mission test_margins)
     target_compile_options(${test_target} PRIVATE -Wno-error=maybe-uninitialized)
   endforeach()
 endif()
-

@@ -167,6 +167,37 @@ TEST(Cli, CheckPrintsMethodPsiZetaAndLaws) {
   }
 }
 
+// A design from a bandwidth: its roots in the summary, and each way to get it wrong at its place.
+TEST(Cli, CheckPrintsTheRootsOfADesignFromABandwidth) {
+  const fs::path dir = fresh_directory("bandwidth");
+  write_file(dir / "spec.yaml", seed_with("characteristic: (s+6)^4, transfer: 36/(s+6)^2", "bandwidth: 6, shape: butterworth"));
+  const hofa_test::Run run = run_hofa("check spec.yaml", dir);
+  EXPECT_EQ(run.status, 0) << run.err;
+  for (const char* line : {"  x^(4) + 15.678755578516519", "\n    roots -2.2961+-5.54328i, -5.54328+-2.2961i  (butterworth, bandwidth 6 rad/s)\n",
+                           "\n    roots -8 (2 times)\n"}) {
+    EXPECT_NE(run.out.find(line), std::string::npos) << "missing: " << line << "\nin:\n" << run.out;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Cli, RefusesABandwidthDesignGivenWrong) {
+  const std::string x = "characteristic: (s+6)^4, transfer: 36/(s+6)^2";
+  expect_refused("shape", seed_with(x, "bandwidth: 6, shape: bessell"),
+                 "bad.yaml:18:28: error: unknown shape 'bessell' (binomial, butterworth, bessel, itae)");
+  expect_refused("negative", seed_with(x, "bandwidth: -6"), "bad.yaml:18:18: error: bandwidth must be a positive number (rad/s), got '-6'");
+  expect_refused("nan", seed_with(x, "bandwidth: nan"), "bad.yaml:18:18: error: bandwidth must be a positive number (rad/s), got 'nan'");
+  expect_refused("both", seed_with(x, "characteristic: (s+6)^4, bandwidth: 6"),
+                 "bad.yaml:18:43: error: the design of 'x' gives a characteristic and a bandwidth; give one");
+  expect_refused("shapeonly", seed_with(x, "shape: itae"), "bad.yaml:18:14: error: a shape needs a bandwidth beside it");
+  expect_refused("neither", seed_with(x, "transfer: 1"), "bad.yaml:18:3: error: missing key 'characteristic' (or 'bandwidth')");
+  // order 4: x, a z1 output, asks for degree 8, past the ITAE table; z at m = 4 has it
+  std::string order4 = seed_with("order: 2", "order: 4");
+  order4.replace(order4.find(x), x.size(), "bandwidth: 6, shape: itae");
+  order4.replace(order4.find("characteristic: s^2+16*s+64, transfer: 8/(s+8)"),
+                 std::string("characteristic: s^2+16*s+64, transfer: 8/(s+8)").size(), "bandwidth: 3, shape: itae");
+  expect_refused("itae", order4, "bad.yaml:18:28: error: the ITAE table goes to degree 6; the loop of 'x' has degree 8: choose another shape");
+}
+
 TEST(Cli, RefusesAMissingFile) {
   const fs::path dir = fresh_directory("missing");
   const hofa_test::Run run = run_hofa("derive nothing.yaml -o out", dir);
@@ -426,29 +457,18 @@ TEST(Cli, RefusesTheCraneSayingItsOutputIsNotLinearInTheCoordinates) {
                  "through -cos(phi)/l\n" + std::string(kNoLinearZ1));
 }
 
-// The bicopter in rotor forces without hofa:: no single input is u_z2, and the search gives the
-// partition of input combinations that derives, to copy (it once said only "no HOFA partition
-// found"); a spec's partition whose u_z2 the z1 rows see is told the directions that work.
-TEST(Cli, TheSearchGivesAPartitionOfInputCombinationsWhereOneDerives) {
+// The bicopter in rotor forces without hofa:: no single input is u_z2, and the search goes on
+// among input combinations and derives (hofa check names them); a spec's partition whose u_z2
+// the z1 rows see is told the directions that work.
+TEST(Cli, TheSearchFindsAPartitionOfInputCombinationsWhereNoSingleInputFits) {
   std::string searched = kBicopter;
   searched.erase(searched.find("hofa:"), searched.find("control:") - searched.find("hofa:"));
-  expect_refused("combinations_search", searched,
-                 "bad.yaml:11:3: error: no HOFA partition found; tried 6:\n"
-                 "  z1 = [x], uz2 = [f1]: (23) block form violated: z1 row 'x' is actuated by u_z2 input 'f1' through "
-                 "-sin(theta)/m\n"
-                 "  z1 = [x], uz2 = [f2]: (23) block form violated: z1 row 'x' is actuated by u_z2 input 'f2' through "
-                 "-sin(theta)/m\n"
-                 "  z1 = [z], uz2 = [f1]: (23) block form violated: z1 row 'z' is actuated by u_z2 input 'f1' through "
-                 "cos(theta)/m\n"
-                 "  z1 = [z], uz2 = [f2]: (23) block form violated: z1 row 'z' is actuated by u_z2 input 'f2' through "
-                 "cos(theta)/m\n"
-                 "  and 2 more (6 of all 6 fail the (23) block form)\n"
-                 "no partition of single inputs works, but one of input combinations does; copy it into the spec:\n"
-                 "  hofa: {z1: [x], z2: [z, theta], uz1: [f1 + f2], uz2: [-f1 + f2]}");
-  const fs::path dir = fresh_directory("combinations_copied");
-  write_file(dir / "spec.yaml", searched + "hofa: {z1: [x], z2: [z, theta], uz1: [f1 + f2], uz2: [-f1 + f2]}\n");
-  const hofa_test::Run copied = run_hofa("check spec.yaml", dir);
-  EXPECT_EQ(copied.status, 0) << copied.err;
+  const fs::path dir = fresh_directory("combinations_search");
+  write_file(dir / "spec.yaml", searched);
+  const hofa_test::Run found = run_hofa("check spec.yaml", dir);
+  EXPECT_EQ(found.status, 0) << found.err;
+  EXPECT_NE(found.out.find("\npartition: z1 = [x], z2 = [z, theta], u_z1 = [uz1], u_z2 = [uz2]  (uz1 = f1 + f2, uz2 = -f1 + f2)\n"),
+            std::string::npos) << found.out;
   fs::remove_all(dir);
   expect_refused("combinations_block", replaced(kBicopter, "uz1: [(f1 + f2)/m]", "uz1: [f1]"),
                  "bad.yaml:7:6: error: (23) block form violated: z1 row 'x' is actuated by u_z2 input 'f2 - f1' "

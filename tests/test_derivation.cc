@@ -15,6 +15,7 @@
 #include "symbolic/code_block.h"
 #include "symbolic/multiple_angles.h"
 #include "pipeline/pipeline.h"
+#include "pipeline_util.h"
 
 namespace {
 
@@ -136,29 +137,8 @@ TEST(Emission, PrecedesEveryFunctionWithItsOperationCount) {
   }
 }
 
-namespace {
-
-// The spec without its `hofa` section, so that the partition is searched.
-hofa::Spec without_partition(const std::string& model) {
-  std::ifstream in(std::string(HOFA_SOURCE_DIR) + "/models/" + model + ".yaml");
-  std::string text, line;
-  while (std::getline(in, line)) {
-    if (line.rfind("hofa:", 0) == 0 || line.rfind("  z1:", 0) == 0 || line.rfind("  z2:", 0) == 0 ||
-        line.rfind("  uz1:", 0) == 0 || line.rfind("  uz2:", 0) == 0) {
-      continue;
-    }
-    text += line + "\n";
-  }
-  return hofa::parse_spec(text, model + ".yaml");
-}
-
-std::string function_text(const hofa::Pipeline& p, const std::string& name) {
-  const std::string& h = p.emission.files.at(0).content;
-  const std::size_t start = h.find(" " + name + "(");
-  return h.substr(start, h.find("\n}\n", start) - start);
-}
-
-}  // namespace
+using hofa_test::function_text;
+using hofa_test::without_partition;
 
 // Found without a `hofa` section: the same partition and the same emitted laws.
 TEST(PartitionSearch, FindsTheSeedAndSixDofPartitionsWithTheSameLaw) {

@@ -349,7 +349,7 @@ pid_t start_fused_compile(const fs::path& directory, fs::path& staging) {
   const pid_t pid = start_hofa({"sweep", spec, "--trials", "2000", "--duration", "10"}, directory);
   staging = wait_for_entry(directory / "cache", ".law.staging-", true);
   if (staging.empty() || wait_for_entry(staging, "plugin.cc").empty()) return staging.clear(), pid;
-  for (int tries = 0; tries < 500 && processes_naming(staging.string() + "/plugin.cc") < 2; ++tries) ::usleep(10000);
+  for (int tries = 0; tries < 3000 && processes_naming(staging.string() + "/plugin.cc") < 2; ++tries) ::usleep(10000);
   if (processes_naming(staging.string() + "/plugin.cc") < 2) staging.clear();  // the driver and cc1plus
   return pid;
 }

@@ -47,7 +47,7 @@ fs::path Sweep::cache;
 // Trials are drawn from their index and the seed alone: 1, 2 or 3 threads give the same bytes,
 // and so do four shards merged; another seed gives other numbers.
 TEST_F(Sweep, ResultsAreTheSameForAnyJobsAndForShardsMerged) {
-  const std::string common = seed() + " --trials 9 --duration 2 --mismatch 0.2 --noise 1e-3 --baseline pid --seed 3";
+  const std::string common = seed() + " --trials 9 --duration 2 --mismatch g=0.2 --noise 1e-3 --baseline pid --seed 3";
   for (const char* jobs : {"1", "2", "3"}) {
     const auto run = hofa("sweep " + common + " --jobs " + jobs + " --json jobs" + jobs + ".json");
     ASSERT_EQ(run.status, 0) << run.err;
@@ -65,7 +65,7 @@ TEST_F(Sweep, ResultsAreTheSameForAnyJobsAndForShardsMerged) {
   const auto merged = hofa("sweep merge" + shards + " --json merged.json");
   ASSERT_EQ(merged.status, 0) << merged.err;
   EXPECT_EQ(slurp(dir / "merged.json"), one);
-  const auto other = hofa("sweep " + seed() + " --trials 9 --duration 2 --mismatch 0.2 --noise 1e-3 --seed 4 --json -");
+  const auto other = hofa("sweep " + seed() + " --trials 9 --duration 2 --mismatch g=0.2 --noise 1e-3 --seed 4 --json -");
   ASSERT_EQ(other.status, 0) << other.err;
   EXPECT_NE(number_after(other.out, "\"median\": "), number_after(one, "\"median\": "));
   // The summary's contract (docs/design.md §4).
@@ -94,7 +94,7 @@ TEST_F(Sweep, WithoutUncertaintyEveryTrialIsTheIdealRun) {
 // less time a sample); its trials are those of the C law's loop to the last digit: the first
 // shard of a 2000-trial sweep holds the records of a 2-trial sweep.
 TEST_F(Sweep, ALongSweepRunsTheFusedLoopWithTheSameTrials) {
-  const std::string common = seed() + " --mismatch 0.1 --noise 1e-3 --duration 10";
+  const std::string common = seed() + " --mismatch g=0.1 --noise 1e-3 --duration 10";
   const auto fused = hofa("sweep " + common + " --trials 2000 --shard 1/1000 --json fused.json");
   ASSERT_EQ(fused.status, 0) << fused.err;
   const auto plain = hofa("sweep " + common + " --trials 2 --shard 1/1 --json plain.json");
@@ -315,8 +315,12 @@ TEST_F(Sweep, OptionValuesAreValidated) {
     EXPECT_EQ(run.err, message + "\n") << arguments;
   };
   expect(seed() + " --trials 0", "error: --trials must be 1 to 1e9");
-  expect(seed() + " --mismatch 1", "error: --mismatch must be a fraction in [0, 1)");
-  expect(seed() + " --noise -1", "error: --noise must be a non-negative finite sigma");
+  expect(seed() + " --mismatch 1", "error: --mismatch must be a fraction in [0, 1), got '1'");
+  expect(seed() + " --noise -1", "error: --noise: a standard deviation cannot be negative, got -1");
+  expect(seed() + " --noise 1e-3 --noise x=1e-3",
+         "error: --noise 1e-3 sets every state entry: give it alone, or each entry as --noise NAME=SIGMA");
+  expect(seed() + " --measure coordinates --noise x\\'=1e-3",
+         "error: --noise: only the coordinates are measured (--observer, --measure coordinates), not 'x''");
   expect(seed() + " --jobs 0", "error: --jobs must be 1 to 1024");
   expect(seed() + " --trials 4 --shard 5/4 --json s.json", "error: --shard needs K/N with 1 <= K <= N <= --trials, got '5/4'");
   expect(seed() + " --shard 1/2", "error: --shard writes its trials' records: give --json");
@@ -350,7 +354,7 @@ TEST_F(Sweep, SeedsRunToTwoToThe64MinusOne) {
 // any --jobs (a shorter sweep).
 TEST_F(Sweep, TheObserverCancelsTheTrialsParameterErrors) {
   const std::string readme = "'" + (kSource / "models/planar_quadrotor_aggressive.yaml").string() +
-                             "' --trials 200 --mismatch 0.1 --noise 1e-3 --jobs 2";
+                             "' --trials 200 --mismatch g=0.1 --noise 1e-3 --jobs 2";
   const auto sweep = [&](const std::string& options) {
     const auto run = hofa("sweep " + readme + options + " --json out.json");
     EXPECT_EQ(run.status, 0) << run.err;
@@ -371,12 +375,70 @@ TEST_F(Sweep, TheObserverCancelsTheTrialsParameterErrors) {
   EXPECT_NEAR_FIGURE(p95_of_x(observed), 3.1e-4, 0.1);
 
   const std::string common = "'" + (kSource / "models/planar_quadrotor_aggressive.yaml").string() +
-                             "' --trials 20 --duration 6 --mismatch 0.1 --noise 1e-3 --seed 5 --observer";
+                             "' --trials 20 --duration 6 --mismatch g=0.1 --noise 1e-3 --seed 5 --observer";
   for (const char* jobs : {"1", "2"}) {
     const auto run = hofa("sweep " + common + " --jobs " + jobs + " --json jobs" + jobs + ".json");
     ASSERT_EQ(run.status, 0) << run.err;
   }
   EXPECT_EQ(slurp(dir / "jobs2.json"), slurp(dir / "jobs1.json"));
+}
+
+// --mismatch FRACTION draws every parameter the dynamics read but gravity (the bicopter's m, L, J,
+// cx and cz; not g, not the rotor limit fmax, which only the limits read), NAME=FRACTION that one,
+// g too; the table's head says which. A plain fraction is the same trials as each of those named.
+TEST_F(Sweep, AMismatchDrawsTheDynamicsParametersButGravityUnlessNamed) {
+  const std::string spec = "sweep '" + (kSource / "models/bicopter_mission.yaml").string() + "' --trials 4 --duration 1";
+  const auto plain = hofa(spec + " --mismatch 0.1 --json plain.json");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_NE(plain.out.find(", mismatch 0.1 (m, L, J, cx, cz), noise 0,"), std::string::npos) << plain.out;
+  const auto named = hofa(spec + " --mismatch m=0.1 --mismatch L=0.1 --mismatch J=0.1 --mismatch cx=0.1 --mismatch cz=0.1"
+                                 " --json named.json");
+  ASSERT_EQ(named.status, 0) << named.err;
+  EXPECT_EQ(slurp(dir / "named.json"), slurp(dir / "plain.json"));
+  const auto none = hofa(spec + " --json none.json");
+  ASSERT_EQ(none.status, 0) << none.err;
+  EXPECT_NE(slurp(dir / "none.json"), slurp(dir / "plain.json"));
+  const auto gravity = hofa(spec + " --mismatch 0.1 --mismatch g=0.05 --json gravity.json");
+  ASSERT_EQ(gravity.status, 0) << gravity.err;
+  EXPECT_NE(gravity.out.find(", mismatch 0.1 (m, L, J, cx, cz) g=0.05, noise 0,"), std::string::npos) << gravity.out;
+  EXPECT_NE(slurp(dir / "gravity.json"), slurp(dir / "plain.json"));
+  const auto named_over_plain = hofa(spec + " --mismatch m=0.3 --mismatch 0.1");  // m at its own, in the spec's order
+  EXPECT_NE(named_over_plain.out.find(", mismatch 0.1 (L, J, cx, cz) m=0.3, noise 0,"), std::string::npos) << named_over_plain.out;
+  // The seed's dynamics read only g: a plain fraction would draw nothing, and says so.
+  const auto seed_plain = hofa("sweep " + seed() + " --trials 2 --mismatch 0.1");
+  EXPECT_EQ(seed_plain.status, 1);
+  EXPECT_EQ(seed_plain.err,
+            "error: --mismatch 0.1 draws no parameter: the dynamics read g, gravity drawn only when named (--mismatch NAME=FRACTION)\n");
+  for (const auto& [options, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--mismatch fmax=0.1", "error: --mismatch: 'fmax' is not a parameter the dynamics read (g, m, L, J, cx, cz)"},
+           {"--mismatch m=1", "error: --mismatch m must be a fraction in [0, 1), got '1'"},
+           {"--mismatch 0.1 --mismatch 0.2", "error: --mismatch FRACTION is given twice; give it once (and NAME=FRACTION for others)"},
+           {"--mismatch m=0.1 --mismatch m=0.2", "error: --mismatch: 'm' is given twice; give each name once"},
+           {"--mismatch m=0x0.1", "error: --mismatch m must be a fraction in [0, 1), got '0x0.1'"}}) {
+    const auto run = hofa(spec + " " + options);
+    EXPECT_EQ(run.status, 1) << options;
+    EXPECT_EQ(run.err, message + "\n") << options;
+  }
+}
+
+// --noise NAME=SIGMA as in hofa sim: each entry named with the sigma of the plain form is the
+// plain form's sweep, the same draws; the head names the entries, and the start's spread
+// follows the noise's unless --start gives it.
+TEST_F(Sweep, NoiseIsGivenPerStateEntryAsInHofaSim) {
+  const std::string common = "sweep " + seed() + " --trials 6 --duration 2 --seed 2";
+  const auto plain = hofa(common + " --noise 1e-3 --json plain.json");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_NE(plain.out.find(", noise 0.001, start 0.001,"), std::string::npos) << plain.out;
+  const auto each = hofa(common + " --noise x=1e-3 --noise z=1e-3 --noise theta=1e-3 --noise x\\'=1e-3"
+                                  " --noise z\\'=1e-3 --noise theta\\'=1e-3 --json each.json");
+  ASSERT_EQ(each.status, 0) << each.err;
+  EXPECT_EQ(slurp(dir / "each.json"), slurp(dir / "plain.json"));
+  const auto some = hofa(common + " --noise x=1e-3 --noise theta=2e-3 --json some.json");
+  ASSERT_EQ(some.status, 0) << some.err;
+  EXPECT_NE(some.out.find(", noise x=0.001 theta=0.002, start x=0.001 theta=0.002,"), std::string::npos) << some.out;
+  EXPECT_NE(slurp(dir / "some.json"), slurp(dir / "plain.json"));
+  const auto started = hofa(common + " --noise x=1e-3 --start 0");
+  EXPECT_NE(started.out.find(", noise x=0.001, start 0,"), std::string::npos) << started.out;
 }
 
 // The summary by hand: success counts trials that finished finite within every tolerance; the
@@ -409,7 +471,7 @@ TEST(SweepSummary, CountsSuccessesAndInterpolatesTheQuantiles) {
 // so that the autoscaled axis holds it (a gnuplot arrow at 0.866 was drawn near 0.016), dotted
 // in the controller's colour; the JSON reports the same bound.
 TEST_F(Sweep, ThePlotDrawsTheToleranceTheSummaryReports) {
-  const auto run = hofa("sweep " + seed() + " --trials 3 --duration 2 --mismatch 0.1 --baseline pid --json s.json");
+  const auto run = hofa("sweep " + seed() + " --trials 3 --duration 2 --mismatch g=0.1 --baseline pid --json s.json");
   ASSERT_EQ(run.status, 0) << run.err;
   const std::string json = slurp(dir / "s.json");
   const double x_tolerance = number_after(json.substr(json.find("\"pid\"")), "\"tolerance\": {\"x\": ");

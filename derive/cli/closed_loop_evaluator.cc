@@ -17,7 +17,8 @@ GiNaC::ex in_q(const Derivation& d, const GiNaC::ex& e) {
 
 }  // namespace
 
-ClosedLoopEvaluator::ClosedLoopEvaluator(const Pipeline& pipeline, double guard_margin) : margin_(guard_margin) {
+ClosedLoopEvaluator::ClosedLoopEvaluator(const Pipeline& pipeline, double guard_margin, const std::vector<double>& gains)
+    : margin_(guard_margin) {
   const Derivation& d = pipeline.derivation;
   const Model& model = pipeline.model;
   const int n = model.n(), m = model.order;
@@ -33,7 +34,6 @@ ClosedLoopEvaluator::ClosedLoopEvaluator(const Pipeline& pipeline, double guard_
     for (int o = 0; o < outputs_; ++o) variables_.push_back(d.reference[static_cast<std::size_t>(o)][static_cast<std::size_t>(k)]);
   std::vector<double> fixed = spec_parameter_values(model);
   for (const Parameter& p : model.parameters) variables_.push_back(p.symbol);
-  const std::vector<double> gains = spec_gain_values(d);
   for (std::size_t o = 0; o < d.a.size(); ++o)
     for (const auto* family : {&d.a[o], &d.b[o]})
       for (const auto& g : *family) variables_.push_back(g);

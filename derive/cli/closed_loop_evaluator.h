@@ -18,7 +18,8 @@ namespace hofa {
 class ClosedLoopEvaluator {
  public:
   // Throws hofa::Error where an expression holds what CompiledExpression cannot evaluate.
-  ClosedLoopEvaluator(const Pipeline& pipeline, double guard_margin);
+  // The loops' gains in spec_gain_values' layout (the spec's, or a run's overridden_gains).
+  ClosedLoopEvaluator(const Pipeline& pipeline, double guard_margin, const std::vector<double>& gains);
 
   [[nodiscard]] int state_size() const { return state_size_; }
   [[nodiscard]] int outputs() const { return outputs_; }

@@ -40,21 +40,6 @@ std::pair<std::size_t, std::string> named(const std::string& option, const std::
   return {static_cast<std::size_t>(found - names.begin()), text.substr(equals + 1)};
 }
 
-// The parameters the plant's dynamics (eq. 2) read: a --plant value of any other (one only the
-// law reads: its limits, observer bandwidths or partition) would change nothing.
-std::vector<std::string> dynamics_parameters(const Model& model) {
-  std::vector<std::string> names;
-  for (const Parameter& p : model.parameters) {
-    bool read = false;
-    for (int i = 0; i < model.n() && !read; ++i) {
-      read = model.f[i].has(p.symbol);
-      for (int j = 0; j < model.r() && !read; ++j) read = model.B[i][j].has(p.symbol);
-    }
-    if (read) names.push_back(p.name);
-  }
-  return names;
-}
-
 // Refuses plant parameters at which the dynamics divide by zero whatever the state (m = 0 in
 // u/m): GiNaC throws for the pole as the values are substituted.
 void check_plant_defined(const Model& model, const Eigen::VectorXd& values, const std::vector<std::string>& given) {
@@ -114,6 +99,21 @@ double number(const std::string& option, const std::string& text) {
 }
 
 }  // namespace
+
+// A --plant value of a parameter the dynamics do not read (one only the law reads: its limits,
+// observer bandwidths or partition) would change nothing.
+std::vector<std::string> dynamics_parameters(const Model& model) {
+  std::vector<std::string> names;
+  for (const Parameter& p : model.parameters) {
+    bool read = false;
+    for (int i = 0; i < model.n() && !read; ++i) {
+      read = model.f[i].has(p.symbol);
+      for (int j = 0; j < model.r() && !read; ++j) read = model.B[i][j].has(p.symbol);
+    }
+    if (read) names.push_back(p.name);
+  }
+  return names;
+}
 
 void read_limits(const Pipeline& pipeline, Eigen::VectorXd& lower, Eigen::VectorXd& upper) {
   const std::vector<std::optional<InputLimit>> limits = read_input_limits(pipeline.spec, pipeline.model);

@@ -35,6 +35,9 @@ void read_limits(const Pipeline& pipeline, Eigen::VectorXd& lower, Eigen::Vector
 // that is not a finite constant, or that lies above its upper one.
 void read_envelope(const Pipeline& pipeline, Eigen::VectorXd& lower, Eigen::VectorXd& upper);
 
+// The parameters the plant's dynamics (eq. 2) read, in the spec's order.
+[[nodiscard]] std::vector<std::string> dynamics_parameters(const Model& model);
+
 // The effects of the arguments at sample rate `rate` (delay in samples), with the spec's envelope. Throws hofa::Error
 // naming the option for a name that is not the model's or that is given twice, a value that is
 // not a finite number, a negative sigma, a delay that is not a multiple of 1 / rate, a plant

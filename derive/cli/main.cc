@@ -13,9 +13,9 @@
 
 #include <hofa/cleanup.h>
 
+#include "cli/check_command.h"
 #include "cli/derive_command.h"
 #include "cli/law_cache.h"
-#include "cli/mujoco_command.h"
 #include "cli/plan_command.h"
 #include "cli/sim_command.h"
 #include "cli/sweep_command.h"
@@ -35,19 +35,11 @@ int flushed(int status) {
   return status;
 }
 
-// `hofa derive` (write generated/<model>/) or `hofa check` (print the derivation summary, or
-// with --plant mujoco the comparison with the MJCF model).
-void derive_or_check(bool derive, const std::string& spec_path, const hofa::DeriveArguments& a,
-                     const std::string& plant, const hofa::BudgetLimits& limits) {
-  if (!plant.empty()) {
-    std::cout << hofa::check_against_mujoco(spec_path, limits).text;
-  } else if (derive) {
-    std::string written;
-    const auto pipeline = hofa::derive_files(spec_path, a, limits, written);
-    std::cout << "wrote " << hofa::printable(written) << " (" << hofa::method_name(pipeline->derivation.method) << ")\n";
-  } else {
-    std::cout << hofa::derivation_summary(*hofa::checked_pipeline(spec_path, limits));
-  }
+// `hofa derive`: write generated/<model>/.
+void derive_spec(const std::string& spec_path, const hofa::DeriveArguments& a, const hofa::BudgetLimits& limits) {
+  std::string written;
+  const auto pipeline = hofa::derive_files(spec_path, a, limits, written);
+  std::cout << "wrote " << hofa::printable(written) << " (" << hofa::method_name(pipeline->derivation.method) << ")\n";
 }
 
 // A seed: a whole number from 0 to 2^64 - 1 in decimal digits, its leading zeros dropped (CLI11
@@ -65,6 +57,13 @@ const CLI::Validator kSeed(
       return std::string();
     },
     "UINT64");
+
+// --bandwidth and --characteristic: a loop's design at run time, nothing compiled.
+void add_gain_overrides(CLI::App& command, hofa::GainOverrides& gains) {
+  command.add_option("--bandwidth", gains.bandwidth,
+                     "OUTPUT=W: the loop designed from bandwidth W rad/s, its spec's shape (else binomial) (repeatable)");
+  command.add_option("--characteristic", gains.characteristic, "OUTPUT=POLY: the loop's characteristic polynomial in s (repeatable)");
+}
 
 // `hofa sim` and its options (docs/design.md §4).
 CLI::App* add_sim(CLI::App& app, hofa::SimArguments& a) {
@@ -93,6 +92,7 @@ CLI::App* add_sim(CLI::App& app, hofa::SimArguments& a) {
   sim->add_option("--json", a.json, "write the metrics as JSON (- for stdout, the table then to stderr)");
   sim->add_option("--plot", a.plot, "write tracking and error plots (PNG, gnuplot)");
   sim->add_flag("--fly-infeasible", a.fly_infeasible, "fly a mission that hofa plan finds beyond the spec's limits (saturated)");
+  add_gain_overrides(*sim, a.gains);
   return sim;
 }
 
@@ -101,8 +101,10 @@ CLI::App* add_sweep(CLI::App& app, hofa::SweepArguments& a) {
   CLI::App* sweep = app.add_subcommand("sweep", "Monte Carlo trials of the closed loop under mismatch, noise and delay");
   sweep->add_option("SPEC", a.spec_path, "model spec (YAML)");
   sweep->add_option("--trials", a.trials, "trials (default 100)");
-  sweep->add_option("--mismatch", a.mismatch, "each plant parameter uniform within +-FRACTION");
-  sweep->add_option("--noise", a.noise, "sigma of the Gaussian noise on every state entry the law reads");
+  sweep->add_option("--mismatch", a.mismatch,
+                    "FRACTION: each parameter the dynamics read but g uniform within +-FRACTION; NAME=FRACTION: that one (repeatable)");
+  sweep->add_option("--noise", a.noise,
+                    "SIGMA or NAME=SIGMA: Gaussian noise on the state the controller reads, as hofa sim's (repeatable)");
   sweep->add_option("--start", a.start, "sigma of each trial's start around the spec's (default: the noise's)");
   sweep->add_option("--delay", a.delay, "seconds from a sample to its input (multiple of 1/rate)");
   sweep->add_option("--measure", a.measure, "what the controller reads: state (default) or coordinates")
@@ -119,6 +121,7 @@ CLI::App* add_sweep(CLI::App& app, hofa::SweepArguments& a) {
       ->capture_default_str();
   sweep->add_option("--json", a.json, "write the summary (or a shard's records) as JSON (- for stdout, the table then to stderr)");
   sweep->add_option("--plot", a.plot, "write the steady RMS distributions (PNG, gnuplot)");
+  add_gain_overrides(*sweep, a.gains);
   return sweep;
 }
 
@@ -171,9 +174,12 @@ int main(int argc, char** argv) {
 
   CLI::App* check = app.add_subcommand("check", "run every structural check and print the derivation summary");
   check->add_option("SPEC", spec_path, "model spec (YAML)")->required();
-  std::string check_plant;
-  check->add_option("--plant", check_plant, "mujoco: compare the spec's dynamics with its MJCF model's (MuJoCo)")
+  hofa::CheckArguments check_arguments;
+  check->add_option("--plant", check_arguments.plant, "mujoco: compare the spec's dynamics with its MJCF model's (MuJoCo)")
       ->check(CLI::IsMember({"mujoco"}));
+  check->add_option("--rate", check_arguments.rate,
+                    "samples a second: also each assigned loop's delay and gain margins, sampled at this rate");
+  check->add_option("--json", check_arguments.json, "write the margins as JSON (- for stdout, the rest then to stderr; needs --rate)");
 
   hofa::SimArguments sim_arguments;
   CLI::App* sim = add_sim(app, sim_arguments);
@@ -252,7 +258,12 @@ int main(int argc, char** argv) {
       sweep_arguments.limits = limits;
       return flushed(hofa::run_sweep(sweep_arguments));
     }
-    derive_or_check(derive->parsed(), spec_path, derive_arguments, check_plant, limits);
+    if (*check) {
+      check_arguments.spec_path = spec_path;
+      check_arguments.limits = limits;
+      return flushed(hofa::run_check(check_arguments));
+    }
+    derive_spec(spec_path, derive_arguments, limits);
   } catch (const hofa::Error& e) {
     std::cerr << e.what() << "\n";
     return 1;

@@ -9,6 +9,7 @@
 #include <hofa/output_file.h>
 
 #include "cli/closed_loop_evaluator.h"
+#include "cli/json_text.h"
 #include "cli/law_cache.h"
 #include "cli/sim_command.h"
 #include "symbolic/compiled_expression.h"
@@ -22,28 +23,12 @@ std::string shown(double x, int digits = 6) {
   return s.str();
 }
 
-std::string json_number(double x) {
-  if (!std::isfinite(x)) return "null";
-  std::ostringstream s;
-  s << std::setprecision(17) << x;
-  return s.str();
-}
-
-std::string quoted(const std::string& text) {
-  std::string q = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') q += '\\';
-    q += c;
-  }
-  return q + "\"";
-}
-
 // The linear loops y_o^(d) = -a_o y_o^(0~d-1) + b_o r_o^(0~p) (eq. 34, 42), their states
 // output after output as the output jets are, over [t, t + h] by RK4 in `steps` steps.
 class LinearLoops {
  public:
-  LinearLoops(const Derivation& d, const ClosedLoopEvaluator& evaluator) : evaluator_(evaluator) {
-    const std::vector<double> gains = spec_gain_values(d);
+  LinearLoops(const Derivation& d, const std::vector<double>& gains, const ClosedLoopEvaluator& evaluator)
+      : evaluator_(evaluator) {
     std::size_t at = 0;
     for (const LoopDesign& loop : d.loops) {
       const int degree = loop.degree(), terms = static_cast<int>(loop.numerator.size());
@@ -87,8 +72,8 @@ class LinearLoops {
 
 }  // namespace
 
-Plan plan_mission(const Pipeline& pipeline, double duration, double rate) {
-  const ClosedLoopEvaluator evaluator(pipeline, detail::kDefaultGuardMargin);
+Plan plan_mission(const Pipeline& pipeline, double duration, double rate, const std::vector<double>& gains) {
+  const ClosedLoopEvaluator evaluator(pipeline, detail::kDefaultGuardMargin, gains);
   const Model& model = pipeline.model;
   const int n = evaluator.state_size(), coordinates = model.n(), r = evaluator.inputs();
   if (evaluator.output_jet_count() != n) {
@@ -133,7 +118,7 @@ Plan plan_mission(const Pipeline& pipeline, double duration, double rate) {
   Eigen::MatrixXd reference;
   evaluator.reference_jets(0, reference);
   evaluator.output_jets(state, reference, target);  // the linear loops start where the closed loop does
-  const LinearLoops loops(pipeline.derivation, evaluator);
+  const LinearLoops loops(pipeline.derivation, gains, evaluator);
   Eigen::PartialPivLU<Eigen::MatrixXd> jacobian;
   bool fresh = false;
   const auto factor = [&](double t) {  // the output jets' Jacobian in the state, by differences
@@ -243,18 +228,18 @@ std::string plan_table(const Plan& plan) {
 
 std::string plan_json(const Plan& plan) {
   std::ostringstream out;
-  out << "{\n  \"model\": " << quoted(plan.model) << ",\n  \"duration\": " << json_number(plan.duration)
+  out << "{\n  \"model\": " << json_quoted(plan.model) << ",\n  \"duration\": " << json_number(plan.duration)
       << ",\n  \"rate\": " << json_number(plan.rate) << ",\n  \"feasible\": " << (plan.feasible() ? "true" : "false")
       << ",\n  \"peaks\": {";
   for (std::size_t i = 0; i < plan.peaks.size(); ++i) {
     const Plan::Peak& p = plan.peaks[i];
-    out << (i ? "," : "") << "\n    " << quoted(p.name) << ": {\"value\": " << json_number(p.value)
+    out << (i ? "," : "") << "\n    " << json_quoted(p.name) << ": {\"value\": " << json_number(p.value)
         << ", \"t\": " << json_number(p.t) << "}";
   }
   out << "\n  },\n  \"violations\": [";
   for (std::size_t i = 0; i < plan.violations.size(); ++i) {
     const Plan::Violation& v = plan.violations[i];
-    out << (i ? "," : "") << "\n    {\"input\": " << quoted(v.input) << ", \"limit\": " << json_number(v.bound)
+    out << (i ? "," : "") << "\n    {\"input\": " << json_quoted(v.input) << ", \"limit\": " << json_number(v.bound)
         << ", \"side\": " << (v.upper ? "\"upper\"" : "\"lower\"") << ", \"first\": " << json_number(v.first)
         << ", \"value\": " << json_number(v.value) << ", \"t\": " << json_number(v.t) << "}";
   }
@@ -269,7 +254,7 @@ int run_plan(const PlanArguments& arguments) {
   const Pipeline pipeline = watched_pipeline(arguments.spec_path, law_options(), arguments.limits);
   const double duration = arguments.duration.value_or(pipeline.spec.simulation.duration.value_or(10.0));
   if (duration * arguments.rate > 1e7) throw Error({}, "hofa plan takes at most 1e7 samples (--duration times --rate)");
-  const Plan plan = plan_mission(pipeline, duration, arguments.rate);
+  const Plan plan = plan_mission(pipeline, duration, arguments.rate, spec_gain_values(pipeline.derivation));
   table_stream({arguments.json}) << plan_table(plan) << std::flush;
   if (!arguments.json.empty()) write_output(arguments.json, plan_json(plan));
   return plan.feasible() ? 0 : 2;

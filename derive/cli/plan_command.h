@@ -44,9 +44,10 @@ struct Plan {
   [[nodiscard]] bool feasible() const { return violations.empty(); }
 };
 
-// The plan of the pipeline's spec over `duration` s at `rate` Hz. Throws hofa::Error where the
-// closed loop meets a point at which its output jets do not determine the state.
-[[nodiscard]] Plan plan_mission(const Pipeline& pipeline, double duration, double rate);
+// The plan of the pipeline's spec over `duration` s at `rate` Hz, its loops of `gains`
+// (spec_gain_values' layout). Throws hofa::Error where the closed loop meets a point at which
+// its output jets do not determine the state.
+[[nodiscard]] Plan plan_mission(const Pipeline& pipeline, double duration, double rate, const std::vector<double>& gains);
 // "the mission asks f1 = 7.31 N at t = 3.2 s, above its upper limit 7 N (first beyond it at t = 3.05 s)"
 [[nodiscard]] std::string violation_text(const Plan::Violation& v);
 [[nodiscard]] std::string plan_table(const Plan& plan);

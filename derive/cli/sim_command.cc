@@ -108,13 +108,14 @@ Law load_law(const Pipeline& pipeline, LawForm form, CompiledLaw& compiled) {
   return law.with_reference_path(std::make_shared<const ReferencePath>(pipeline.reference_paths, law.c().reference_jet_count));
 }
 
-LoopSettings spec_settings(const Pipeline& pipeline, double margin) {
+LoopSettings spec_settings(const Pipeline& pipeline, double margin, const GainOverrides& overrides) {
   Eigen::VectorXd lower, upper;
   read_limits(pipeline, lower, upper);
   const auto vector = [](const std::vector<double>& values) {
     return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())));
   };
-  const std::vector<double> gains = spec_gain_values(pipeline.derivation);
+  const std::vector<double> gains =
+      overrides.empty() ? spec_gain_values(pipeline.derivation) : overridden_gains(pipeline, overrides);
   for (const double g : gains) {
     if (!std::isfinite(g)) throw Error({pipeline.spec.path, 0, 0}, "a gain of the closed-loop design does not fit a double");
   }
@@ -263,7 +264,7 @@ SimulationSetup simulation_setup(const Pipeline& pipeline, const SimArguments& a
     options.plant = plant;
   }
   setup.start = initial_state(pipeline);
-  setup.settings = spec_settings(pipeline, arguments.guard_margin);
+  setup.settings = spec_settings(pipeline, arguments.guard_margin, arguments.gains);
   return setup;
 }
 
@@ -307,7 +308,8 @@ int run_sim(const SimArguments& arguments) {
   const Pipeline pipeline = watched_pipeline(arguments.spec_path, law_options(), arguments.limits);
   const SimulationSetup setup = simulation_setup(pipeline, arguments);  // refused before the compile
   if (pipeline.mission && setup.settings.limited() && !arguments.fly_infeasible) {  // hofa plan, before the compile
-    const Plan plan = plan_mission(pipeline, setup.options.duration, setup.options.rate);
+    const Plan plan = plan_mission(pipeline, setup.options.duration, setup.options.rate,
+                                   {setup.settings.gains.data(), setup.settings.gains.data() + setup.settings.gains.size()});
     if (!plan.feasible()) {
       throw Error(pipeline.spec.mission->where, violation_text(plan.violations.front()) +
                                                     "; hofa plan shows the mission's peaks, --fly-infeasible flies it anyway");

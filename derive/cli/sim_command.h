@@ -15,6 +15,7 @@
 #include <hofa/report.h>
 #include <hofa/simulation.h>
 #include "cli/conditions.h"
+#include "cli/gain_overrides.h"
 #include "cli/law_cache.h"
 #include "pipeline/pipeline.h"
 #include "symbolic/budget.h"
@@ -31,6 +32,7 @@ struct SimArguments {
   std::string csv, json, plot;
   double guard_margin = detail::kDefaultGuardMargin;
   ConditionArguments conditions;  // --plant, --noise, --seed, --delay, --disturbance
+  GainOverrides gains;            // --bandwidth, --characteristic
   bool mujoco = false;            // --plant mujoco: the spec's MJCF model is the plant
   bool fly_infeasible = false;    // fly a mission that hofa plan finds beyond the limits
   BudgetLimits limits;
@@ -85,9 +87,10 @@ void check_outputs(const std::vector<std::pair<std::string, std::string>>& outpu
 [[nodiscard]] std::string compile_note(const CompiledLaw& compiled);
 
 // The loop's settings from the spec, which the compiled law does not embed: its parameter
-// values and gains, with the guard margin and the input limits (read_limits). Throws
-// hofa::Error for a bound that read_limits refuses or a gain that does not fit a double.
-[[nodiscard]] LoopSettings spec_settings(const Pipeline& pipeline, double margin);
+// values and gains (those of `overrides` where it names a loop), with the guard margin and the
+// input limits (read_limits). Throws hofa::Error for a bound that read_limits refuses, an
+// override that overridden_gains refuses, or a gain that does not fit a double.
+[[nodiscard]] LoopSettings spec_settings(const Pipeline& pipeline, double margin, const GainOverrides& overrides = {});
 
 // A value a user typed: finite and positive, or hofa::Error naming the option.
 void require_positive(double value, const char* option);

@@ -6,12 +6,14 @@
 #include <hofa/sweep_report.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "cli/conditions.h"
@@ -39,10 +41,6 @@ void check_options(const SweepArguments& a) {
   check_choice(a.baseline, "--baseline", {"pid", "linear"});
   check_choice(a.measure, "--measure", {"state", "coordinates"});
   if (a.trials < 1 || a.trials > 1'000'000'000) throw Error({}, "--trials must be 1 to 1e9");
-  if (!(std::isfinite(a.mismatch) && a.mismatch >= 0 && a.mismatch < 1)) {
-    throw Error({}, "--mismatch must be a fraction in [0, 1)");
-  }
-  if (!(std::isfinite(a.noise) && a.noise >= 0)) throw Error({}, "--noise must be a non-negative finite sigma");
   if (a.start && !(std::isfinite(*a.start) && *a.start >= 0)) {
     throw Error({}, "--start must be a non-negative finite sigma");
   }
@@ -70,6 +68,75 @@ std::string setting(double value) {
     }
   }
   return shortest;
+}
+
+// Gravity's names: a physical constant that a plain --mismatch leaves alone (named, it is drawn).
+bool is_gravity(const std::string& name) { return name == "g" || name == "g0" || name == "gravity"; }
+
+// Per parameter its mismatch fraction from --mismatch FRACTION (every parameter the dynamics
+// read but gravity) and --mismatch NAME=FRACTION (that one, gravity too); `described` gets what
+// the header says ("0.1 (m, J)", "m=0.2 g=0.05", "0.1 (m, J) g=0.05"; "0" for none).
+Eigen::VectorXd parameter_mismatch(const Model& model, const std::vector<std::string>& given, std::string& described) {
+  const std::vector<std::string> read = dynamics_parameters(model);
+  const auto reads = [&](const std::string& name) { return std::find(read.begin(), read.end(), name) != read.end(); };
+  const auto value = [](const std::string& option, const std::string& text) {
+    char* end = nullptr;
+    const double f = std::strtod(text.c_str(), &end);
+    if (text.empty() || text.find_first_not_of("0123456789.eE+-") != std::string::npos || *end != '\0' ||
+        !(f >= 0 && f < 1)) {  // a decimal number: no hex, no blanks, no inf
+      throw Error({}, option + " must be a fraction in [0, 1), got '" + text + "'");
+    }
+    return f;
+  };
+  const std::size_t count = model.parameters.size();
+  std::vector<std::optional<double>> named(count);
+  std::optional<double> plain;
+  for (const std::string& text : given) {
+    const std::size_t equals = text.find('=');
+    if (equals == std::string::npos) {
+      if (plain) throw Error({}, "--mismatch FRACTION is given twice; give it once (and NAME=FRACTION for others)");
+      plain = value("--mismatch", text);
+      continue;
+    }
+    const std::string name = text.substr(0, equals);
+    if (!reads(name)) throw Error({}, "--mismatch: '" + name + "' is not a parameter the dynamics read (" + join(read, ", ") + ")");
+    std::size_t i = 0;
+    while (model.parameters[i].name != name) ++i;
+    if (named[i]) throw Error({}, "--mismatch: '" + name + "' is given twice; give each name once");
+    named[i] = value("--mismatch " + name, text.substr(equals + 1));
+  }
+  Eigen::VectorXd fraction = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(count));
+  std::vector<std::string> drawn, parts;
+  for (std::size_t i = 0; i < count; ++i) {  // in the spec's order: one sweep, one head, however it is written
+    const std::string& name = model.parameters[i].name;
+    if (named[i]) {
+      fraction[static_cast<Eigen::Index>(i)] = *named[i];
+      parts.push_back(name + "=" + setting(*named[i]));
+    } else if (plain && reads(name) && !is_gravity(name)) {
+      fraction[static_cast<Eigen::Index>(i)] = *plain;
+      drawn.push_back(name);
+    }
+  }
+  if (plain && *plain > 0) {
+    if (drawn.empty() && parts.empty()) {
+      throw Error({}, "--mismatch " + setting(*plain) + " draws no parameter: the dynamics read " + join(read, ", ") +
+                          ", gravity drawn only when named (--mismatch NAME=FRACTION)");
+    }
+    if (!drawn.empty()) parts.insert(parts.begin(), setting(*plain) + " (" + join(drawn, ", ") + ")");
+  }
+  described = parts.empty() ? "0" : join(parts, " ");
+  return fraction;
+}
+
+// Per state entry sigmas as the head says them: "0" (none), "0.001" (every entry alike) or
+// "x=0.001 z=0.002" (those not zero).
+std::string sigmas(const Eigen::VectorXd& sigma, const std::vector<std::string>& names) {
+  if (sigma.size() == 0 || sigma.isZero(0)) return "0";
+  if (sigma.isConstant(sigma[0], 0)) return setting(sigma[0]);
+  std::vector<std::string> parts;
+  for (Eigen::Index i = 0; i < sigma.size(); ++i)
+    if (sigma[i] != 0) parts.push_back(names[static_cast<std::size_t>(i)] + "=" + setting(sigma[i]));
+  return join(parts, " ");
 }
 
 // A number of the table: "-" where no trial finished (NaN).
@@ -151,9 +218,8 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
   const Pipeline& pipeline = *pipeline_;
 
   options_.trials = arguments.trials;
-  options_.mismatch = arguments.mismatch;
-  options_.noise = arguments.noise;
-  options_.start = arguments.start.value_or(arguments.noise);
+  std::string mismatch;
+  options_.mismatch = parameter_mismatch(pipeline.model, arguments.mismatch, mismatch);
   options_.seed = arguments.seed;
   options_.simulation.duration = arguments.duration.value_or(pipeline.spec.simulation.duration.value_or(10.0));
   options_.simulation.rate = arguments.rate;
@@ -162,12 +228,16 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
     throw Error({}, "--duration times --rate must be a whole number of samples, 2 to 1e7, got " + setting(samples));
   }
   ConditionArguments conditions;
+  conditions.noise = arguments.noise;
   conditions.delay = arguments.delay;
   conditions.measure = arguments.measure;
   conditions.observer = arguments.observer;
   options_.simulation.effects = read_effects(pipeline, conditions, options_.simulation.rate, false);
+  if (options_.simulation.effects.noise_sigma.isZero(0)) options_.simulation.effects.noise_sigma.resize(0);  // none drawn
+  const Eigen::VectorXd& noise = options_.simulation.effects.noise_sigma;
+  options_.start = arguments.start ? Eigen::VectorXd::Constant(pipeline.model.n() * pipeline.model.order, *arguments.start) : noise;
   start_ = initial_state(pipeline);
-  settings_ = spec_settings(pipeline, arguments.guard_margin);  // refused before the compile
+  settings_ = spec_settings(pipeline, arguments.guard_margin, arguments.gains);  // refused before the compile
   law_.emplace(load_law(pipeline, form, compiled_));
   const Law& law = *law_;
   if (arguments.tolerance) options_.tolerance.assign(static_cast<std::size_t>(law.outputs()), *arguments.tolerance);
@@ -183,13 +253,19 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
   header_.outputs = law.output_names();
   header_.inputs = law.input_names();
   header_.settings = "spec " + spec_digest(canonical_text(pipeline.spec)) + ", " + setting(options_.simulation.duration) +
-                     " s at " + setting(options_.simulation.rate) + " Hz, mismatch " + setting(options_.mismatch) +
-                     ", noise " + setting(options_.noise) + ", start " + setting(options_.start) + ", delay " +
+                     " s at " + setting(options_.simulation.rate) + " Hz, mismatch " + mismatch +
+                     ", noise " + sigmas(noise, pipeline.model.state_names()) + ", start " +
+                     sigmas(options_.start, pipeline.model.state_names()) + ", delay " +
                      setting(arguments.delay) + " s, " +
                      (arguments.observer ? "q measured, observer"
                                          : "measuring " + (arguments.measure.empty() ? std::string("state") : arguments.measure)) +
                      ", seed " + std::to_string(options_.seed) + ", guard margin " + setting(arguments.guard_margin) +
                      ", tolerance " + (arguments.tolerance ? setting(*arguments.tolerance) : "10x ideal + 1e-3");
+  if (!arguments.gains.empty()) {  // the designs by their polynomials: one sweep, one head
+    std::string designs;
+    (void)overridden_gains(pipeline, arguments.gains, &designs);
+    header_.settings += ", designs " + designs;
+  }
   const LoopEffects& effects = options_.simulation.effects;  // the spec's envelope: a trial that leaves it fails
   for (Eigen::Index i = 0; i < effects.envelope_lower.size(); ++i) {
     if (std::isinf(effects.envelope_lower[i]) && std::isinf(effects.envelope_upper[i])) continue;

@@ -17,6 +17,7 @@
 #include <memory>
 #include <utility>
 
+#include "cli/gain_overrides.h"
 #include "cli/law_cache.h"
 #include "cli/sweep_shards.h"
 #include "pipeline/pipeline.h"
@@ -27,9 +28,9 @@ namespace hofa {
 struct SweepArguments {
   std::string spec_path;
   long trials = 100;
-  double mismatch = 0;            // relative, every plant parameter
-  double noise = 0;               // sigma on every state entry
-  std::optional<double> start;    // sigma of the start's spread; unset: the noise's
+  std::vector<std::string> mismatch;  // FRACTION (the dynamics' parameters but g), NAME=FRACTION
+  std::vector<std::string> noise;  // SIGMA (every state entry) or NAME=SIGMA, as hofa sim's
+  std::optional<double> start;    // sigma of the start's spread, every entry; unset: the noise's
   double delay = 0;               // seconds
   std::string measure;            // "state" (unset: the same) or "coordinates": q only, the rest by backward differences
   bool observer = false;          // q only, the rest by the spec's observer
@@ -43,6 +44,7 @@ struct SweepArguments {
   double guard_margin = detail::kDefaultGuardMargin;
   std::string json, plot;
   BudgetLimits limits;
+  GainOverrides gains;  // --bandwidth, --characteristic
 };
 
 // Returns the exit status; throws hofa::Error for bad input.

@@ -51,9 +51,11 @@ std::vector<double> spec_parameter_values(const Model& model) {
   return values;
 }
 
-std::vector<double> spec_gain_values(const Derivation& derivation) {
+std::vector<double> spec_gain_values(const Derivation& derivation) { return gain_values(derivation.loops); }
+
+std::vector<double> gain_values(const std::vector<LoopDesign>& loops) {
   std::vector<double> values;
-  for (const auto& loop : derivation.loops)
+  for (const auto& loop : loops)
     for (const auto* family : {&loop.characteristic, &loop.numerator})
       for (const auto& c : *family) values.push_back(c.to_double());
   return values;

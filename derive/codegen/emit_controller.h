@@ -74,6 +74,8 @@ struct ObserverEmission {
 // a_0..a_{d-1}, then the numerator b_0..b_p), in the layouts of Parameters and Gains.
 [[nodiscard]] std::vector<double> spec_parameter_values(const Model& model);
 [[nodiscard]] std::vector<double> spec_gain_values(const Derivation& derivation);
+// The same of any loops' designs (a run's, gain_overrides.h).
+[[nodiscard]] std::vector<double> gain_values(const std::vector<LoopDesign>& loops);
 
 // FNV-1a 64 of the bytes, as 16 hex digits.
 [[nodiscard]] std::string spec_digest(const std::string& source);

@@ -199,8 +199,7 @@ Derivation derive(const Model& model, const Spec& spec) {
   if (r > n) throw Error(spec.inputs.back().where, "more inputs than coordinates (over-actuated models are not supported)");
   // The control section's own problems (an unstable root, an improper transfer, a reference
   // that is not a function of t) are the spec's, whatever the partition: reported once, here.
-  std::map<std::string, LoopDesign> designs;
-  for (const Spec::Control& control : spec.control) designs.emplace(control.output.text, read_loop_design(control));
+  const LoopDesigns designs = read_loop_designs(spec, {model.order, 2 * model.order});  // leftover, z1
   if (spec.partition) return Deriver(model, spec, designs, partition_from_spec(model, *spec.partition)).run();
   if (r == n) {
     return Deriver(model, spec, designs, make_partition(model, selection(n, {}), selection(r, {}), 0, r)).run();

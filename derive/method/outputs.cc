@@ -87,15 +87,24 @@ LoopDesign Deriver::loop_design(int row) const {
     throw MethodRefusal(spec_.control_where, "control: no design for output '" + name + "'");
   }
   const bool is_z1 = row < n1();
-  LoopDesign design = designs_.at(name);  // read once, before any partition
+  const std::map<int, LoopDesign>& of = designs_.at(name);  // read once, before any partition
   const int degree = is_z1 ? 2 * m() : m();
-  if (design.degree() != degree) {  // the partition's, not the spec's: another may give this output another order
+  const auto design = of.find(degree);
+  if (design == of.end() && found->bandwidth) {  // refused at this degree (a transfer, ITAE's table): why
+    try {
+      return read_loop_design(*found, degree);
+    } catch (const Error& e) {
+      throw MethodRefusal(e.where(), e.message());
+    }
+  }
+  if (design == of.end()) {  // the partition's, not the spec's: another may give this output another order (of
+                             // holds the characteristic's one degree: a bandwidth's returned above)
     throw MethodRefusal(found->characteristic.where, "the characteristic polynomial of '" + name + "' has degree " +
-                                                         std::to_string(design.degree()) + "; expected " +
+                                                         std::to_string(of.begin()->first) + "; expected " +
                                                          std::to_string(degree) + (is_z1 ? " (2m for a z1 output)" :
                                                                                            " (m for a leftover output)"));
   }
-  return design;
+  return design->second;
 }
 
 }  // namespace hofa::steps

@@ -1,7 +1,8 @@
 // The partition search (docs/spec.md "The partition search"): where the spec gives no hofa:
 // section, z1 among the coordinates and u_z2 among the inputs in a fixed order, the first
-// candidate that derives; where none does, the failures in a message and a hint: a partition of
-// input combinations to copy, or why the model is outside the method.
+// candidate that derives; where none does, the first partition of input combinations that
+// derives; where none does either, the failures in a message, and why the model is outside the
+// method where that is known.
 #include <algorithm>
 #include <map>
 #include <optional>
@@ -57,25 +58,30 @@ std::vector<int> input_order(int r, const std::vector<int>& uz2) {
   return order;
 }
 
-// The search's hint where every candidate failed (docs/spec.md "The partition search"):
-//  - with 2r = n, (23) asks for a constant Q1 with Q1 B = 0; where B has fewer than n - r such
-//    rows, no partition exists and z = Q q being linear is why (an overhead crane's output
-//    x + l sin(phi) is not a linear combination of the coordinates);
-//  - else, for the first choices of z1 among the coordinates, u_z2 may be combinations of the
-//    inputs that the z1 rows of B annihilate: the first such partition that derives is given as
-//    a hofa: section to copy (a rotor-force model's uz1: [f1 + f2]).
-std::string partition_hint(const Model& model, const Spec& spec, const std::map<std::string, LoopDesign>& designs) {
+// Why no partition exists where every input is in u_z2 (2r = n): (23) asks for a constant Q1
+// with Q1 B = 0, and where B has fewer than n - r such rows z = Q q being linear is why (an
+// overhead crane's output x + l sin(phi) is not a linear combination of the coordinates); "" where
+// it has them.
+std::string partition_hint(const Model& model) {
   const int n = model.n(), r = model.r();
-  if (2 * r == n) {
-    ExMatrix transposed(r, ExVector(n));
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < r; ++j) transposed[j][i] = model.B[i][j];
-    if (static_cast<int>(constant_null_space(transposed, n, model).size()) >= n - r) return "";
-    return "(23) needs a constant combination c q of the coordinates free of the inputs (c B = 0) when every input "
-           "is in u_z2 (2r = n), and this model has none: hofa's z = Q q is linear with constant Q (Sec. III), so an "
-           "output nonlinear in q, such as an overhead crane's x + l sin(phi), cannot be its z1; the model is "
-           "outside the method";
-  }
+  if (2 * r != n) return "";
+  ExMatrix transposed(r, ExVector(n));
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < r; ++j) transposed[j][i] = model.B[i][j];
+  if (static_cast<int>(constant_null_space(transposed, n, model).size()) >= n - r) return "";
+  return "(23) needs a constant combination c q of the coordinates free of the inputs (c B = 0) when every input "
+         "is in u_z2 (2r = n), and this model has none: hofa's z = Q q is linear with constant Q (Sec. III), so an "
+         "output nonlinear in q, such as an overhead crane's x + l sin(phi), cannot be its z1; the model is "
+         "outside the method";
+}
+
+// The search's second stage, where no partition of single inputs derives (2r > n): for the
+// first choices of z1 among the coordinates, u_z2 as the combinations of the inputs that the z1
+// rows of B annihilate and u_z1 the rest (input_combinations: a rotor-force model's
+// u_z1 = f1 + f2, u_z2 = f2 - f1); the first that derives, or nullopt.
+std::optional<Derivation> combination_partition(const Model& model, const Spec& spec, const LoopDesigns& designs) {
+  const int n = model.n(), r = model.r();
+  if (2 * r == n) return std::nullopt;
   constexpr std::size_t kChoicesTried = 16;
   const auto choices = combinations(n, n - r);
   for (std::size_t c = 0; c < std::min(choices.size(), kChoicesTried); ++c) {
@@ -104,16 +110,13 @@ std::string partition_hint(const Model& model, const Spec& spec, const std::map<
     given.uz1 = entries(uz1);
     given.uz2 = entries(uz2);
     try {
-      (void)Deriver(model, spec, designs, make_partition(model, selection(n, z1), P_inverse, n - r, 2 * r - n, &given))
+      return Deriver(model, spec, designs, make_partition(model, selection(n, z1), P_inverse, n - r, 2 * r - n, &given))
           .run();
     } catch (const MethodRefusal&) {
       continue;
     }
-    return "no partition of single inputs works, but one of input combinations does; copy it into the spec:\n"
-           "  hofa: {z1: " + flow_list(z1_names) + ", z2: " + flow_list(z2_names) + ", uz1: " + flow_list(uz1) +
-           ", uz2: " + flow_list(uz2) + "}";
   }
-  return "";
+  return std::nullopt;
 }
 
 }  // namespace
@@ -121,7 +124,7 @@ std::string partition_hint(const Model& model, const Spec& spec, const std::map<
 // Partition search: z1 among the coordinates, u_z2 among the inputs, in a fixed order. A
 // candidate whose z1 rows of B meet a u_z2 column fails (23) at once, without a derivation;
 // the message shows the first few failures and counts the rest.
-Derivation search_partition(const Model& model, const Spec& spec, const std::map<std::string, LoopDesign>& designs) {
+Derivation search_partition(const Model& model, const Spec& spec, const LoopDesigns& designs) {
   const int n = model.n(), r = model.r();
   Budget::stage("partition search");
   constexpr long kShown = 4;
@@ -154,12 +157,13 @@ Derivation search_partition(const Model& model, const Spec& spec, const std::map
       }
     }
   }
+  if (std::optional<Derivation> combined = combination_partition(model, spec, designs)) return std::move(*combined);
   std::string summary = "no HOFA partition found; tried " + std::to_string(tried) + ":" + shown;
   if (tried > kShown) {
     summary += "\n  and " + std::to_string(tried - kShown) + " more (" + std::to_string(block_form_failures) + " of all " +
                std::to_string(tried) + " fail the (23) block form)";
   }
-  if (const std::string hint = partition_hint(model, spec, designs); !hint.empty()) summary += "\n" + hint;
+  if (const std::string hint = partition_hint(model); !hint.empty()) summary += "\n" + hint;
   throw Error(spec.control_where, summary);
 }
 

@@ -65,7 +65,7 @@ std::string flow_list(const std::vector<std::string>& texts);
 
 // partition_search.cc: z1 among the coordinates, u_z2 among the inputs, the first partition
 // that derives; a hofa::Error listing the failures where none does.
-Derivation search_partition(const Model& model, const Spec& spec, const std::map<std::string, LoopDesign>& designs);
+Derivation search_partition(const Model& model, const Spec& spec, const LoopDesigns& designs);
 
 // The values the steps of the derivation return, each handed to the steps after it.
 
@@ -132,7 +132,7 @@ struct InputMap {
 // list of checks, which no step reads.
 class Deriver {
  public:
-  Deriver(const Model& model, const Spec& spec, const std::map<std::string, LoopDesign>& designs, Partition partition)
+  Deriver(const Model& model, const Spec& spec, const LoopDesigns& designs, Partition partition)
       : model_(model), spec_(spec), designs_(designs), partition_(std::move(partition)) {}
 
   Derivation run();  // derivation.cc
@@ -210,7 +210,7 @@ class Deriver {
 
   const Model& model_;
   const Spec& spec_;
-  const std::map<std::string, LoopDesign>& designs_;  // per output name
+  const LoopDesigns& designs_;  // per output name
   const Partition partition_;
   std::vector<std::string> checks_;  // each condition verified, in words: only appended to
 };

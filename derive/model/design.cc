@@ -2,12 +2,14 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
 #include <optional>
 #include <sstream>
 
+#include "model/shapes.h"
 #include "spec/expression_parser.h"
 #include "symbolic/canonical_order.h"
 
@@ -210,18 +212,112 @@ GiNaC::ex reference_of(const Spec::Control& control, int d) {
 
 }  // namespace
 
-LoopDesign read_loop_design(const Spec::Control& control) {
+namespace {
+
+// The characteristic a bandwidth asks for at `degree`: w^d p(s / w) of its shape (model/shapes.h).
+GiNaC::ex formed_characteristic(const Spec::Control& control, int degree) {
+  const Text shape = control.shape ? *control.shape : Text{"binomial", control.bandwidth->where};
+  if (!is_shape(shape.text)) throw Error(shape.where, "unknown shape '" + shape.text + "' (" + shape_names() + ")");
+  const std::optional<std::vector<GiNaC::numeric>> p = normalized_shape(shape.text, degree);
+  if (!p) {
+    throw Error(shape.where, "the ITAE table goes to degree " + std::to_string(kItaeDegrees) + "; the loop of '" +
+                                 control.output.text + "' has degree " + std::to_string(degree) + ": choose another shape");
+  }
+  Vocabulary constants;
+  constants.context = "in a bandwidth";
+  const GiNaC::ex w = parse_expression(control.bandwidth->text, control.bandwidth->where, constants);
+  GiNaC::ex characteristic = 0;
+  for (int j = 0; j <= degree; ++j) characteristic += (*p)[static_cast<std::size_t>(j)] * GiNaC::pow(w, degree - j) * GiNaC::pow(laplace_symbol(), j);
+  return characteristic;
+}
+
+}  // namespace
+
+LoopDesign read_loop_design(const Spec::Control& control, int degree) {
   Vocabulary in_s;
   in_s.context = "in a polynomial in s";
   in_s.add("s", {laplace_symbol()});
-  const GiNaC::ex characteristic = parse_expression(control.characteristic.text, control.characteristic.where, in_s);
+  const GiNaC::ex characteristic = control.bandwidth ? formed_characteristic(control, degree)
+                                                     : parse_expression(control.characteristic.text, control.characteristic.where, in_s);
   const std::vector<GiNaC::numeric> c = stable_characteristic(control, characteristic);
   LoopDesign design;
   design.output = control.output.text;
   design.characteristic.assign(c.begin(), c.end() - 1);
   design.numerator = numerator_of(control, characteristic, in_s, design.degree());
   design.reference = reference_of(control, design.degree());
+  if (control.bandwidth) {
+    design.formed = (control.shape ? control.shape->text : std::string("binomial")) + ", bandwidth " +
+                    control.bandwidth->text + " rad/s";
+  }
   return design;
+}
+
+LoopDesigns read_loop_designs(const Spec& spec, const std::vector<int>& degrees) {
+  LoopDesigns designs;
+  for (const Spec::Control& control : spec.control) {
+    std::map<int, LoopDesign>& of = designs[control.output.text];
+    if (!control.bandwidth) {
+      LoopDesign design = read_loop_design(control, 0);
+      of.emplace(design.degree(), std::move(design));
+    }
+    if (!control.bandwidth) continue;
+    // At each degree a partition may ask; one that fails there (a transfer that needs a degree,
+    // ITAE's table) is refused only where a partition asks for it, unless every degree fails.
+    std::optional<Error> failed;
+    for (int degree : degrees) {
+      try {
+        of.emplace(degree, read_loop_design(control, degree));
+      } catch (const Error& e) {
+        if (!failed) failed = e;
+      }
+    }
+    if (of.empty() && failed) throw *failed;
+  }
+  return designs;
+}
+
+std::vector<Root> characteristic_roots(const LoopDesign& design) {
+  const GiNaC::symbol& s = laplace_symbol();
+  GiNaC::ex p = GiNaC::pow(s, design.degree());
+  for (int k = 0; k < design.degree(); ++k) p += design.characteristic[static_cast<std::size_t>(k)] * GiNaC::pow(s, k);
+  // p / gcd(p, p') holds each root once; dividing it out again and again counts the multiplicities
+  std::vector<Root> roots;
+  GiNaC::ex rest = p.expand();
+  for (int multiplicity = 1; rest.degree(s) > 0; ++multiplicity) {
+    const GiNaC::ex squarefree = GiNaC::quo(rest, GiNaC::gcd(rest, rest.diff(s)), s).expand();
+    const GiNaC::ex repeated = GiNaC::quo(rest, squarefree, s).expand();  // the roots of rest that repeat
+    const GiNaC::ex once = GiNaC::quo(squarefree, GiNaC::gcd(squarefree, repeated), s).expand();  // those that do not
+    std::vector<GiNaC::numeric> c;
+    for (int k = 0; k <= once.degree(s); ++k) c.push_back(GiNaC::ex_to<GiNaC::numeric>(once.coeff(s, k)));
+    const GiNaC::numeric lead = c.back();
+    for (auto& ck : c) ck /= lead;
+    if (c.size() > 1)
+      for (const std::complex<double>& z : roots_of(c)) roots.push_back({z, multiplicity});
+    rest = repeated;
+  }
+  std::sort(roots.begin(), roots.end(), [](const Root& a, const Root& b) {  // the slowest first
+    return a.value.real() != b.value.real() ? a.value.real() > b.value.real() : a.value.imag() > b.value.imag();
+  });
+  return roots;
+}
+
+GiNaC::ex printable_coefficient(const GiNaC::numeric& c) {
+  if (c.is_rational() && c.denom() <= GiNaC::numeric(1 << 20)) return c;
+  char digits[32];  // the double's 17 significant digits, which read back to it
+  std::snprintf(digits, sizeof digits, "%.17g", c.to_double());
+  return GiNaC::numeric(digits);
+}
+
+std::string roots_text(const std::vector<Root>& roots) {
+  std::string text;
+  for (const Root& root : roots) {
+    if (root.value.imag() < 0) continue;  // its conjugate's pair, shown there
+    const std::complex<double> shown = root.value.imag() > 0 ? std::complex<double>(root.value.real(), 0) : root.value;
+    std::string entry = format_root(shown);
+    if (root.value.imag() > 0) entry += "+-" + format_root(root.value.imag()) + "i";
+    text += (text.empty() ? "" : ", ") + entry + (root.multiplicity > 1 ? " (" + std::to_string(root.multiplicity) + " times)" : "");
+  }
+  return text;
 }
 
 }  // namespace hofa

@@ -6,6 +6,8 @@
 
 #include <ginac/ginac.h>
 
+#include <complex>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -18,6 +20,7 @@ struct LoopDesign {
   std::vector<GiNaC::numeric> characteristic;  // a_0 .. a_{d-1}; the polynomial is monic
   std::vector<GiNaC::numeric> numerator;       // b_0 .. b_p of n(s)
   GiNaC::ex reference;                         // r(t), an expression in `time`
+  std::string formed;                          // from a bandwidth: "butterworth, bandwidth 8 rad/s"; else empty
 
   [[nodiscard]] int degree() const { return static_cast<int>(characteristic.size()); }
 };
@@ -25,9 +28,30 @@ struct LoopDesign {
 // The symbol t of references, shared by every model.
 [[nodiscard]] const GiNaC::symbol& time_symbol();
 
-// Reads one `control` entry, whatever the partition. Throws hofa::Error for a root with
+// Reads one `control` entry, whatever the partition; a design from a bandwidth at `degree`
+// (model/shapes.h), one from a characteristic at its own. Throws hofa::Error for a root with
 // non-negative real part (naming it), a transfer whose numerator is not a polynomial or is of a
-// higher degree, a reference that is not a function of t.
-[[nodiscard]] LoopDesign read_loop_design(const Spec::Control& control);
+// higher degree, a reference that is not a function of t, an unknown shape.
+[[nodiscard]] LoopDesign read_loop_design(const Spec::Control& control, int degree);
+
+// Every output's designs, per degree: a characteristic's at its degree, a bandwidth's at each of
+// `degrees` (those a partition may ask of the output: m and 2m) where it is one (a transfer may
+// hold at one degree only; throws where it holds at none).
+using LoopDesigns = std::map<std::string, std::map<int, LoopDesign>>;
+[[nodiscard]] LoopDesigns read_loop_designs(const Spec& spec, const std::vector<int>& degrees);
+
+// The roots of the design's characteristic with their multiplicities (of its squarefree factors,
+// so that a repeated root is as accurate as a simple one), the slowest first.
+struct Root {
+  std::complex<double> value;
+  int multiplicity;
+};
+[[nodiscard]] std::vector<Root> characteristic_roots(const LoopDesign& design);
+// A design's coefficient as printed: itself where it is a short rational (1296, 7/5), else the
+// double it is, as a floating-point number (a Butterworth coefficient: 2.6131259297527531).
+[[nodiscard]] GiNaC::ex printable_coefficient(const GiNaC::numeric& c);
+// "-6 (4 times)", "-2.2961+-5.54328i, -5.54328+-2.2961i": the roots as hofa prints them, a
+// conjugate pair once.
+[[nodiscard]] std::string roots_text(const std::vector<Root>& roots);
 
 }  // namespace hofa

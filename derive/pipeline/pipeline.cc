@@ -146,8 +146,14 @@ std::string derivation_summary(const Pipeline& pipeline) {
       << model.order << "\n";
   out << "method: " << method_name(d.method) << "\n";
   out << "partition: z1 = " << names(p.z_names, 0, p.z1_count) << ", z2 = " << names(p.z_names, p.z1_count, model.n())
-      << ", u_z1 = " << names(p.uz_names, 0, p.uz1_count) << ", u_z2 = " << names(p.uz_names, p.uz1_count, model.r())
-      << "\n";
+      << ", u_z1 = " << names(p.uz_names, 0, p.uz1_count) << ", u_z2 = " << names(p.uz_names, p.uz1_count, model.r());
+  std::vector<std::string> combinations;  // the rows that are combinations, as written (or found by the search)
+  for (std::size_t i = 0; i < p.z_written.size(); ++i)
+    if (p.z_written[i].text != p.z_names[i]) combinations.push_back(p.z_names[i] + " = " + p.z_written[i].text);
+  for (std::size_t j = 0; j < p.uz_written.size(); ++j)
+    if (p.uz_written[j].text != p.uz_names[j]) combinations.push_back(p.uz_names[j] + " = " + p.uz_written[j].text);
+  if (!combinations.empty()) out << "  (" << join(combinations, ", ") << ")";
+  out << "\n";
   out << "Q = " << to_text(p.Q) << "\nP = " << to_text(p.P) << "\n";
   out << "conditions checked:\n";
   for (const auto& c : d.checks) out << "  ok  " << c << "\n";
@@ -169,13 +175,16 @@ std::string derivation_summary(const Pipeline& pipeline) {
     const LoopDesign& loop = d.loops[o];
     out << "  " << loop.output << "^(" << loop.degree() << ")";
     for (int k = loop.degree() - 1; k >= 0; --k) {
-      out << " + " << loop.characteristic[k] << " " << jet_name(loop.output, k);
+      out << " + " << printable_coefficient(loop.characteristic[k]) << " " << jet_name(loop.output, k);
     }
     out << " = v,  v =";
     for (std::size_t k = 0; k < loop.numerator.size(); ++k) {
-      out << (k ? " + " : " ") << loop.numerator[k] << " " << jet_name(loop.output + "_ref", static_cast<int>(k));
+      out << (k ? " + " : " ") << printable_coefficient(loop.numerator[k]) << " "
+          << jet_name(loop.output + "_ref", static_cast<int>(k));
     }
     out << ",  reference " << to_text(loop.reference) << "\n";
+    out << "    roots " << roots_text(characteristic_roots(loop)) << (loop.formed.empty() ? "" : "  (" + loop.formed + ")")
+        << "\n";
   }
   out << "budget: " << pipeline.derivation_seconds << " s, largest expression " << pipeline.peak_nodes
       << " nodes\n";

@@ -79,10 +79,10 @@ class Report {
     out_ << "## Closed loop\n\n";
     for (const LoopDesign& loop : d_.loops) {
       std::string lhs = highest(loop.output, loop.degree());
-      for (int k = loop.degree() - 1; k >= 0; --k) lhs += " + " + latex(loop.characteristic[k]) + " " + jet(loop.output, k);
+      for (int k = loop.degree() - 1; k >= 0; --k) lhs += " + " + latex(printable_coefficient(loop.characteristic[k])) + " " + jet(loop.output, k);
       std::string v;
       for (std::size_t k = 0; k < loop.numerator.size(); ++k) {
-        v += (k ? " + " : "") + latex(loop.numerator[k]) + " " + highest(loop.output + "_ref", static_cast<int>(k));
+        v += (k ? " + " : "") + latex(printable_coefficient(loop.numerator[k])) + " " + highest(loop.output + "_ref", static_cast<int>(k));
       }
       out_ << display(lhs + " = " + v);
     }

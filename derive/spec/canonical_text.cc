@@ -36,7 +36,9 @@ std::string canonical_text(const Spec& spec) {
   }
   std::map<std::string, std::string> control;
   for (const auto& c : spec.control) {
-    control[c.output.text] = "[" + c.characteristic.text + "] [" + (c.transfer ? c.transfer->text : "1") + "] [" +
+    const std::string characteristic =
+        c.bandwidth ? "bandwidth " + c.bandwidth->text + " shape " + (c.shape ? c.shape->text : "binomial") : c.characteristic.text;
+    control[c.output.text] = "[" + characteristic + "] [" + (c.transfer ? c.transfer->text : "1") + "] [" +
                              (c.reference ? c.reference->text : c.csv ? "csv " + c.csv->file.text + " column " + c.csv->column.text : "0") +
                              "]";
   }

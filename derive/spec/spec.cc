@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <set>
@@ -147,15 +148,32 @@ Spec::Partition SpecReader::read_partition(const YAML::Node& hofa) const {
 }
 
 void SpecReader::read_control(const YAML::Node& control, Spec& spec) const {
-  if (!control.IsMap()) fail(control, "control must be a map of output: {characteristic, transfer, reference}");
+  if (!control.IsMap()) fail(control, "control must be a map of output: {characteristic or bandwidth, transfer, reference}");
   spec.control_where = at(control);
   for (const auto& entry : control) {
     Spec::Control c;
     c.output = scalar(entry.first, "a controlled output");
     const YAML::Node& design = entry.second;
     if (!design.IsMap()) fail(design, "the design of '" + c.output.text + "' must be a map");
-    only_keys(design, {"characteristic", "transfer", "reference"}, "in the design of '" + c.output.text + "'");
-    c.characteristic = scalar(required(design, "characteristic", entry.first), "characteristic");
+    only_keys(design, {"characteristic", "bandwidth", "shape", "transfer", "reference"},
+              "in the design of '" + c.output.text + "'");
+    if (design["characteristic"] && design["bandwidth"]) {
+      fail(design["bandwidth"], "the design of '" + c.output.text + "' gives a characteristic and a bandwidth; give one");
+    }
+    if (design["shape"] && !design["bandwidth"]) fail(design["shape"], "a shape needs a bandwidth beside it");
+    if (design["bandwidth"]) {
+      c.bandwidth = scalar(design["bandwidth"], "bandwidth");
+      c.characteristic = {"", c.bandwidth->where};
+      if (const double w = real(design["bandwidth"], "bandwidth"); !(w > 0) || !std::isfinite(w)) {
+        fail(design["bandwidth"], "bandwidth must be a positive number (rad/s), got '" + c.bandwidth->text + "'");
+      }
+      if (design["shape"]) c.shape = scalar(design["shape"], "shape");  // its name checked by model/shapes.h
+    } else {
+      if (!design["characteristic"] || design["characteristic"].IsNull()) {
+        fail(entry.first, "missing key 'characteristic' (or 'bandwidth')");
+      }
+      c.characteristic = scalar(design["characteristic"], "characteristic");
+    }
     if (design["transfer"]) c.transfer = scalar(design["transfer"], "transfer");
     if (const YAML::Node reference = design["reference"]; reference && reference.IsMap()) {
       only_keys(reference, {"csv", "column"}, "in the reference of '" + c.output.text + "'");

@@ -55,7 +55,9 @@ struct Spec {
 
   struct Control {
     Text output;
-    Text characteristic;               // polynomial in s
+    Text characteristic;               // polynomial in s; with a bandwidth, where that is
+    std::optional<Text> bandwidth;     // rad/s: the characteristic formed from it (model/shapes.h)
+    std::optional<Text> shape;         // binomial (default), butterworth, bessel, itae
     std::optional<Text> transfer;      // default 1
     std::optional<Text> reference;     // expression in t, default 0
     struct Csv {                       // reference: {csv: FILE, column: NAME}, data instead

@@ -98,7 +98,8 @@ class Simulation:
 
 
 def simulate(law, duration=None, rate=1000, continuous=False, controller="hofa", guard_margin=None, plant=None,
-             noise=None, seed=0, delay=0, disturbance=None, measure="", observer=False, reference=None):
+             noise=None, seed=0, delay=0, disturbance=None, measure="", observer=False, reference=None, bandwidth=None,
+             characteristic=None):
     """``hofa sim`` of one controller (``"hofa"``, ``"paper"``, ``"pid"`` or ``"linear"``).
 
     ``duration`` defaults to the spec's, else 10 s; ``plant`` maps parameters to the plant's own
@@ -108,31 +109,38 @@ def simulate(law, duration=None, rate=1000, continuous=False, controller="hofa",
     or ``observer=True`` make the controller read q only. ``reference`` maps an output to samples
     ``(t, values)``, 1-D arrays of one length (4 or more, t increasing): the output follows the
     interpolating spline through them, the one a ``reference: {csv: FILE, column: NAME}`` of the
-    same numbers gives; the outputs not named keep the spec's references. The law is not
+    same numbers gives; the outputs not named keep the spec's references. ``bandwidth`` maps an
+    output to a bandwidth in rad/s and ``characteristic`` to a polynomial in s (text): that loop's
+    design for this run, as ``--bandwidth`` and ``--characteristic`` give it. The law is not
     compiled again. Returns a :class:`Simulation`."""
     result = _hofa.simulate(law, str(controller), dict(
         duration=duration, rate=rate, continuous=continuous,
         guard_margin=default_guard_margin if guard_margin is None else guard_margin,
         plant=plant or {}, noise=noise, seed=seed, delay=delay, disturbance=disturbance or {}, measure=measure or "",
-        observer=observer, reference=reference))
+        observer=observer, reference=reference, bandwidth=bandwidth or {}, characteristic=characteristic or {}))
     return Simulation(result["t"], result["state"], result["input"], result["output"], result["linear_output"],
                       result["reference"], _json.loads(result["json"]))
 
 
 def sweep(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, measure="", observer=False, baseline=None,
           seed=0, jobs=1, tolerance=None, rate=1000, duration=None, guard_margin=None, client=None, chunks=None,
-          time_limit=None, size_limit=None):
+          time_limit=None, size_limit=None, bandwidth=None, characteristic=None):
     """``hofa sweep``: Monte Carlo trials; the summary of ``--json`` as a dict.
+
+    ``mismatch`` is a fraction for every parameter the dynamics read but gravity, or a dict of
+    fractions by parameter name (``{"g": 0.1}``), as ``--mismatch`` gives them; ``noise`` a sigma for
+    every state entry or a dict by name, as :func:`simulate`'s.
 
     With a ``dask.distributed`` client the trials run on its cluster in ``chunks`` deterministic
     shards (default: 4 per worker, at most one per trial), merged as ``hofa sweep merge`` does:
     the summary is the local run's exactly. The workers read the spec at ``path`` and compile the
     law into their own cache (``HOFA_CACHE_DIR``): the spec must be at that path for each of them
-    (a shared file system, or the same checkout)."""
+    (a shared file system, or the same checkout). ``bandwidth`` and ``characteristic`` are
+    :func:`simulate`'s."""
     options = dict(trials=trials, mismatch=mismatch, noise=noise, start=start, delay=delay, measure=measure or "",
                    observer=observer, baseline=baseline or "", seed=seed, jobs=jobs, tolerance=tolerance, rate=rate,
                    duration=duration, guard_margin=default_guard_margin if guard_margin is None else guard_margin,
-                   **_budget(time_limit, size_limit))
+                   bandwidth=bandwidth or {}, characteristic=characteristic or {}, **_budget(time_limit, size_limit))
     path = str(path)
     if client is None:
         return _json.loads(_hofa.sweep(path, options, ""))

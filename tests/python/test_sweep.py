@@ -11,8 +11,8 @@ import pytest
 import hofa
 from conftest import MODELS, SEED, cli_json
 
-TRIALS = dict(trials=8, mismatch=0.1, noise=1e-3, delay=0.001, baseline="pid", seed=5, duration=2)
-CLI = ["--trials", "8", "--mismatch", "0.1", "--noise", "1e-3", "--delay", "0.001", "--baseline", "pid", "--seed", "5",
+TRIALS = dict(trials=8, mismatch={"g": 0.1}, noise=1e-3, delay=0.001, baseline="pid", seed=5, duration=2)
+CLI = ["--trials", "8", "--mismatch", "g=0.1", "--noise", "1e-3", "--delay", "0.001", "--baseline", "pid", "--seed", "5",
        "--duration", "2"]
 
 
@@ -50,7 +50,7 @@ def test_the_start_is_the_clis(tmp_path):
 @pytest.mark.parametrize("keywords, message", [
     (dict(trials=0), "trials must be a whole number from 1 to 1000000000, got 0"),
     (dict(trials=10.0), "trials must be a whole number from 1 to 1000000000, got 10.0"),
-    (dict(mismatch=1), "mismatch must be a fraction in [0, 1)"),
+    (dict(mismatch=1), "mismatch must be a fraction in [0, 1), got '1'"),
     (dict(noise=True), "noise must be a number, got True"),
     (dict(jobs=0), "jobs must be a whole number from 1 to 1024, got 0"),
     (dict(seed=-1), "seed must be a whole number from 0 to 18446744073709551615, got -1"),
@@ -118,14 +118,14 @@ def test_a_shard_of_another_sweep_is_refused():
 def hofa_sweep_options(**changes):
     options = dict(trials=4, mismatch=0.0, noise=0.0, start=None, delay=0.0, measure="", observer=False, baseline="",
                    seed=0, jobs=1, tolerance=None, rate=1000, duration=1.0, guard_margin=hofa.default_guard_margin,
-                   time_limit=None, size_limit=None)
+                   time_limit=None, size_limit=None, bandwidth={}, characteristic={})
     options.update(changes)
     return options
 
 
 def test_numpy_numbers_are_numbers(local):
     import numpy as np
-    assert hofa.sweep(SEED, **dict(TRIALS, trials=np.int64(8), mismatch=np.float64(0.1), seed=np.uint8(5))) == local
+    assert hofa.sweep(SEED, **dict(TRIALS, trials=np.int64(8), mismatch={"g": np.float64(0.1)}, seed=np.uint8(5))) == local
     with pytest.raises(hofa.OptionError):
         hofa.sweep(SEED, **dict(TRIALS, noise=np.bool_(True)))
 

@@ -84,12 +84,14 @@ std::vector<TrialRecord> run_trials(const Law& law, const LoopSettings& settings
         trial_options.push_back(options.simulation);
         LoopEffects& effects = trial_options.back().effects;
         effects.plant_parameters = settings.parameters;
-        for (Eigen::Index i = 0; i < effects.plant_parameters.size(); ++i) {
-          effects.plant_parameters[i] *= 1 + options.mismatch * (2 * draws.uniform() - 1);
+        for (Eigen::Index i = 0; i < effects.plant_parameters.size(); ++i) {  // a draw each, mismatched or not
+          const double fraction = i < options.mismatch.size() ? options.mismatch[i] : 0.0;
+          effects.plant_parameters[i] *= 1 + fraction * (2 * draws.uniform() - 1);
         }
         starts.push_back(start);
-        for (Eigen::Index i = 0; i < start.size(); ++i) starts.back()[i] += options.start * draws.next();
-        if (options.noise > 0) effects.noise_sigma = Eigen::VectorXd::Constant(law.state_size(), options.noise);
+        for (Eigen::Index i = 0; i < start.size(); ++i) {  // a draw each, spread or not
+          starts.back()[i] += (i < options.start.size() ? options.start[i] : 0.0) * draws.next();
+        }
         effects.noise_seed = mixed(options.seed, trial, 1);
         records[static_cast<std::size_t>(trial - first)].trial = trial;
       }

@@ -21,11 +21,10 @@ namespace hofa {
 
 struct SweepOptions {
   long trials = 100;
-  double mismatch = 0;     // each plant parameter uniform within +-mismatch of its value (relative)
-  double noise = 0;        // sigma of the sensor noise on every state entry
-  double start = 0;        // sigma of the Gaussian spread of each trial's start around the nominal one
+  Eigen::VectorXd mismatch;  // per parameter: its plant value uniform within +-mismatch[i] of it (relative); empty: none
+  Eigen::VectorXd start;   // per state entry: sigma of each trial's start's Gaussian spread around the nominal one; empty: none
   std::uint64_t seed = 0;  // of every draw
-  SimulationOptions simulation;  // duration, rate, delay (effects.delay_samples); noise and plant per trial
+  SimulationOptions simulation;  // duration, rate, delay, noise sigmas (effects); each trial's plant and noise seed its own
   std::vector<double> tolerance;  // per output: a trial's steady RMS bound; empty: 10x the ideal run's + 1e-3
 };
 
