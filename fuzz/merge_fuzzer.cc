@@ -32,8 +32,12 @@ bool same_shard(const hofa::Shard& a, const hofa::Shard& b) {
   const hofa::SweepHeader &x = a.header, &y = b.header;
   bool equal = x.model == y.model && x.trials == y.trials && x.settings == y.settings &&
                x.controllers == y.controllers && x.outputs == y.outputs && x.inputs == y.inputs &&
-               x.tolerance.size() == y.tolerance.size() && a.shard == b.shard && a.records.size() == b.records.size();
-  for (std::size_t c = 0; equal && c < x.tolerance.size(); ++c) equal = same(x.tolerance[c], y.tolerance[c]);
+               x.tolerance.absolute.size() == y.tolerance.absolute.size() &&
+               x.tolerance.relative.size() == y.tolerance.relative.size() && a.shard == b.shard &&
+               a.records.size() == b.records.size();
+  for (std::size_t c = 0; equal && c < x.tolerance.absolute.size(); ++c) {
+    equal = same(x.tolerance.absolute[c], y.tolerance.absolute[c]) && same(x.tolerance.relative[c], y.tolerance.relative[c]);
+  }
   for (std::size_t r = 0; equal && r < a.records.size(); ++r) {
     const hofa::TrialRecord &p = a.records[r], &q = b.records[r];
     equal = p.trial == q.trial && p.controllers.size() == q.controllers.size();

@@ -411,6 +411,8 @@ SweepArguments sweep_arguments(const std::string& path, const py::dict& k) {
   a.seed = seed(k);
   a.jobs = static_cast<int>(whole(k, "jobs", 1, 1024));
   if (!k["tolerance"].is_none()) a.tolerance = real(k, "tolerance");
+  a.relative_tolerance = real(k, "relative_tolerance");
+  a.window = text(k["window"], "window");
   a.rate = real(k, "rate");
   if (!k["duration"].is_none()) a.duration = real(k, "duration");
   a.guard_margin = real(k, "guard_margin");

@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <sstream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -88,6 +90,64 @@ TEST_F(Sweep, WithoutUncertaintyEveryTrialIsTheIdealRun) {
   EXPECT_EQ(number_after(sweep.out, "\"p95\": "), ideal);
   EXPECT_EQ(number_after(sweep.out, "\"max\": "), ideal);
   EXPECT_EQ(number_after(sweep.out, "\"success_rate\": "), 1);
+}
+
+// --window START:END takes the steady RMS over those seconds: without uncertainty, the RMS of
+// x - x_ref over the rows of hofa sim's CSV with t in [0.5, 1.5] (the lanes' loop); the pid's
+// (the one-at-a-time loop) moves off its second half's too; the head says the window. Bad
+// windows are refused.
+TEST_F(Sweep, TheWindowTakesTheSteadyRmsOverItsSeconds) {
+  const std::string common = "sweep " + seed() + " --trials 2 --duration 2 --baseline pid --json -";
+  const auto sweep = hofa(common + " --window 0.5:1.5"), plain = hofa(common);
+  ASSERT_EQ(sweep.status, 0) << sweep.err;
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_NE(sweep.err.find(", steady 0.5 to 1.5 s)"), std::string::npos) << sweep.err;
+  const auto sim = hofa("sim " + seed() + " --duration 2 --csv rows.csv");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  std::istringstream rows(slurp(dir / "rows.csv"));
+  std::string line;
+  std::getline(rows, line);  // t,x,z,theta,x',z',theta',u1,u2,x_ref,...
+  double sum = 0;
+  long count = 0;
+  while (std::getline(rows, line)) {
+    std::vector<double> v;
+    std::istringstream fields(line);
+    for (std::string f; std::getline(fields, f, ',');) v.push_back(std::strtod(f.c_str(), nullptr));
+    const double e = v.at(1) - v.at(9);
+    if (v[0] >= 0.5 && v[0] <= 1.5) sum += e * e, ++count;
+  }
+  EXPECT_EQ(count, 1001);
+  const auto x_median = [](const std::string& json, const std::string& controller) {
+    return number_after(json.substr(json.find("\"" + controller + "\": {")), "\"x\": {\"median\": ");
+  };
+  EXPECT_NEAR(x_median(sweep.out, "hofa"), std::sqrt(sum / static_cast<double>(count)), 1e-12);
+  EXPECT_GT(std::abs(x_median(sweep.out, "hofa") - x_median(plain.out, "hofa")), 1e-3);
+  EXPECT_GT(std::abs(x_median(sweep.out, "pid") - x_median(plain.out, "pid")), 1e-3);
+  for (const char* window : {"1.5:0.5", "0:3", "a:1", "1", "-1:1"}) {
+    const auto bad = hofa("sweep " + seed() + " --trials 2 --duration 2 --window " + window);
+    EXPECT_EQ(bad.status, 1) << window;
+    EXPECT_EQ(bad.err, std::string("error: --window needs START:END in seconds with 0 <= START < END <= the duration (2 s), got '") +
+                           window + "'\n");
+  }
+}
+
+// The absolute tolerance is every controller's (0.05 beyond what the design leaves by itself),
+// the relative one each controller's own, and both are reported: on the aggressive seed under 10%
+// gravity error, hofa's x error is half the linear baseline's and the absolute figure says so,
+// where the relative one, against each one's ideal run, reads the other way.
+TEST_F(Sweep, TheAbsoluteToleranceIsEveryControllersAndTheRelativeOneIsReportedBeside) {
+  const auto run = hofa("sweep '" + (kSource / "models/planar_quadrotor_aggressive.yaml").string() +
+                        "' --trials 8 --mismatch g=0.1 --noise 1e-3 --baseline linear --jobs 2 --json -");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::string hofa_part = run.out.substr(0, run.out.find("\"linear\": {")), linear = run.out.substr(run.out.find("\"linear\": {"));
+  EXPECT_NEAR(number_after(hofa_part, "\"tolerance\": {\"x\": "), 0.05, 1e-6);  // the x loop follows its reference
+  EXPECT_EQ(number_after(linear, "\"tolerance\": {\"x\": "), number_after(hofa_part, "\"tolerance\": {\"x\": "));
+  EXPECT_GT(number_after(hofa_part, "\"success_rate\": "), number_after(linear, "\"success_rate\": "));
+  EXPECT_LT(number_after(hofa_part, "\"relative_success_rate\": "), number_after(linear, "\"relative_success_rate\": "));
+  EXPECT_LT(number_after(hofa_part, "\"x\": {\"median\": "), 0.5 * number_after(linear, "\"x\": {\"median\": "));
+  EXPECT_NE(run.err.find(", tolerance 0.05 + the design's (z 0.0865) (relative: 10x ideal + 1e-3), steady second half"),
+            std::string::npos)
+      << run.err;
 }
 
 // A sweep of 2e7 samples in all compiles the fused C++ loop (its compile repaid by a third
@@ -169,7 +229,7 @@ TEST_F(Sweep, MergeRefusesShardsThatDoNotMakeOneSweep) {
   ASSERT_NE(tolerance, std::string::npos);
   short_row.erase(short_row.find(',', tolerance), short_row.find(']', tolerance) - short_row.find(',', tolerance));
   hofa_test::write_file(dir / "short.json", short_row);
-  expect("short.json", "short.json: error: the tolerance needs a row per controller and an entry per output");
+  expect("short.json", "short.json: error: the tolerances need a row per controller and an entry per output");
   expect("bad.json", "bad.json: error: not the records of a hofa sweep shard (hofa sweep --shard K/N --json F)");
   expect("none.json", "none.json: error: cannot open the shard's records");
   EXPECT_EQ(hofa("sweep merge a.json b.json --json out.json").status, 0);
@@ -217,24 +277,30 @@ TEST_F(Sweep, MergeReadsShardsAsTheJsonHofaWrites) {
   expect(with("\"outputs\": [", "\"outputs\": &o ["), "s.json:8:14: error: expected '['");
   expect(with("\"trials\": 2,", "\"trials\": 2, \"trials\": 1,"), "s.json:4:16: error: the field 'trials' is given twice");
   expect(with("\"trials\": 2,", "\"trials\": 2, \"extra\": 1,"), "s.json:4:16: error: a shard has no field 'extra'");
-  expect(genuine + "{}", "s.json:16:1: error: text after the shard's records");
-  expect(with("\"trial\": 1,", "\"trial\": 1e0,"), "s.json:13:16: error: expected ',' or '}'");
+  expect(genuine + "{}", "s.json:17:1: error: text after the shard's records");
+  expect(with("\"trial\": 1,", "\"trial\": 1e0,"), "s.json:14:16: error: expected ',' or '}'");
   expect(with("\"trials\": 2,", "\"trials\": 2.5,"), "s.json:4:14: error: expected ',' or '}'");
   expect(with("\"trials\": 2,", "\"trials\": 99999999999999999999,"),
          "s.json:4:13: error: trials must be a whole number from 1 to 1000000000");
   expect(with("\"tolerance\": [[", "\"tolerance\": [[1e999, "), "s.json:10:18: error: a number beyond the range of a double");
-  expect("{\"hofa_sweep_shard\": 1, \"model\": " + std::string(100000, '[') + std::string(100000, ']') + "}",
+  expect("{\"hofa_sweep_shard\": 2, \"model\": " + std::string(100000, '[') + std::string(100000, ']') + "}",
          "s.json:1:34: error: expected a string");
   expect(std::string(1000000, '['), "s.json: error: not the records of a hofa sweep shard (hofa sweep --shard K/N --json F)");
-  expect(with("  \"records\"", "  \"record\""), "s.json:11:3: error: a shard has no field 'record'");
+  expect(with("  \"records\"", "  \"record\""), "s.json:12:3: error: a shard has no field 'record'");
   expect(with("\"shard\": \"1/1\",\n", ""), "s.json: error: the shard has no 'shard'");
   // Numbers hofa never writes there: a negative RMS (once a success), a fraction above 1, a
   // negative tolerance.
   expect(with("\"steady_rms\": [", "\"steady_rms\": [-1e308, "),
-         "s.json:12:82: error: a steady RMS must be from 0 to 1.79769e+308, got -1e+308");
+         "s.json:13:82: error: a steady RMS must be from 0 to 1.79769e+308, got -1e+308");
   expect(with("\"saturated_fraction\": [", "\"saturated_fraction\": [5, "),
-         "s.json:12:149: error: a saturated fraction must be from 0 to 1, got 5");
+         "s.json:13:149: error: a saturated fraction must be from 0 to 1, got 5");
   expect(with("\"tolerance\": [[", "\"tolerance\": [[-1, "), "s.json:10:18: error: a tolerance must be from 0 to 1.79769e+308, got -1");
+  expect(with("\"tolerance\": [[", "\"tolerance\": [[null, "), "s.json:10:18: error: expected a number");
+  expect(with("\"relative_tolerance\": [[", "\"relative_tolerance\": [[-1, "),
+         "s.json:11:27: error: a relative tolerance must be from 0 to 1.79769e+308, got -1");
+  // A shard of the format before the relative tolerance: said so, not misread.
+  expect(with("\"hofa_sweep_shard\": 2", "\"hofa_sweep_shard\": 1"),
+         "s.json: error: a shard of format 1, without the relative tolerance: run the shard again");
 }
 
 // Every string of a shard is one the sweep writes: the model's, outputs' and inputs' names are
@@ -265,21 +331,22 @@ TEST_F(Sweep, MergeRefusesShardStringsThatAreNotTheSweeps) {
 }
 
 // A sweep whose ideal run diverged (the spec's start beyond the divergence limit) has no
-// tolerance: null in its shards, which merge as one sweep into the summary of the run without
-// shards, and its plot marks none.
+// relative tolerance: null in its shards, which merge as one sweep into the summary of the run
+// without shards, and its plot marks the absolute one only (the design's own error: none, 0.05).
 TEST_F(Sweep, ShardsWhoseIdealRunDivergedMerge) {
   hofa_test::write_file(dir / "far.yaml", hofa_test::seed_with("initial: {x: 0, \"x'\": 0}", "initial: {x: 0, \"x'\": 0, theta: 1e7}"));
   const std::string common = "far.yaml --trials 4 --duration 1";
   ASSERT_EQ(hofa("sweep " + common + " --json whole.json").status, 0);
   for (const char* k : {"1", "2"}) ASSERT_EQ(hofa("sweep " + common + " --shard " + k + "/2 --json " + k + ".json").status, 0);
-  EXPECT_NE(slurp(dir / "1.json").find("\"tolerance\": [[null, null]]"), std::string::npos) << slurp(dir / "1.json");
+  EXPECT_NE(slurp(dir / "1.json").find("\"relative_tolerance\": [[null, null]]"), std::string::npos) << slurp(dir / "1.json");
+  EXPECT_NE(slurp(dir / "1.json").find("\"tolerance\": [[0.050000000000000003, 0.050000000000000003]]"), std::string::npos);
   const auto merged = hofa("sweep merge 1.json 2.json --json merged.json --plot merged.png");
   ASSERT_EQ(merged.status, 0) << merged.err;
   EXPECT_EQ(slurp(dir / "merged.json"), slurp(dir / "whole.json"));
   EXPECT_NE(slurp(dir / "merged.json").find("\"diverged\": 4"), std::string::npos);
   EXPECT_EQ(slurp(dir / "merged.png").substr(0, 4), "\x89PNG");  // no tolerance marked
   // No trial finished: the table shows no distribution, not NaN.
-  EXPECT_NE(merged.out.find("\nhofa           0.0%         4            -            -            -            -"),
+  EXPECT_NE(merged.out.find("\nhofa           0.0%      0.0%         4            -            -            -            -"),
             std::string::npos)
       << merged.out;
   EXPECT_EQ(merged.out.find("nan"), std::string::npos) << merged.out;
@@ -349,8 +416,8 @@ TEST_F(Sweep, SeedsRunToTwoToThe64MinusOne) {
 // Through the observer (the aggressive model's, with disturbances on x'' and z'') a sweep of g
 // within +-10%, noise 1e-3 on q and spread starts succeeds where the law that reads the state
 // mostly fails: the observer estimates the gravity error as a constant disturbance and the law
-// cancels it. docs/observer.md's sweep (200 trials of 10 s): success 1.5% (3 trials) reading the
-// state, p95 steady RMS of x 6.5e-2; 100% through the observer, p95 3.1e-4. The same bytes for
+// cancels it. docs/observer.md's sweep (200 trials of 10 s): success 74.5% (relative 1.5%, 3
+// trials) reading the state, p95 steady RMS of x 6.5e-2; 100% through the observer, p95 3.1e-4. The same bytes for
 // any --jobs (a shorter sweep).
 TEST_F(Sweep, TheObserverCancelsTheTrialsParameterErrors) {
   const std::string readme = "'" + (kSource / "models/planar_quadrotor_aggressive.yaml").string() +
@@ -365,11 +432,15 @@ TEST_F(Sweep, TheObserverCancelsTheTrialsParameterErrors) {
     const std::size_t x = json.find("\"x\": {\"median\": ");
     return number_after(x == std::string::npos ? "" : json.substr(x), "\"p95\": ");
   };
-  std::printf("success %.3f reading the state, %.3f through the observer; x's p95 steady RMS %.3g, %.3g\n",
-              number_after(state, "\"success_rate\": "), number_after(observed, "\"success_rate\": "), p95_of_x(state),
-              p95_of_x(observed));
-  EXPECT_GE(number_after(state, "\"success_rate\": "), 2.0 / 200);  // 3 of 200 here: a trial near its
-  EXPECT_LE(number_after(state, "\"success_rate\": "), 4.0 / 200);  // tolerance may flip with the build
+  std::printf("success %.3f (relative %.3f) reading the state, %.3f (%.3f) through the observer; x's p95 steady RMS %.3g, %.3g\n",
+              number_after(state, "\"success_rate\": "), number_after(state, "\"relative_success_rate\": "),
+              number_after(observed, "\"success_rate\": "), number_after(observed, "\"relative_success_rate\": "),
+              p95_of_x(state), p95_of_x(observed));
+  EXPECT_GE(number_after(state, "\"relative_success_rate\": "), 2.0 / 200);  // 3 of 200 here: a trial near
+  EXPECT_LE(number_after(state, "\"relative_success_rate\": "), 4.0 / 200);  // its tolerance may flip with the build
+  EXPECT_EQ(number_after(observed, "\"relative_success_rate\": "), 1);
+  EXPECT_GE(number_after(state, "\"success_rate\": "), 140.0 / 200);  // 149 of 200 within 0.05 (+ the design's)
+  EXPECT_LE(number_after(state, "\"success_rate\": "), 158.0 / 200);
   EXPECT_EQ(number_after(observed, "\"success_rate\": "), 1);
   EXPECT_NEAR_FIGURE(p95_of_x(state), 6.5e-2, 0.1);
   EXPECT_NEAR_FIGURE(p95_of_x(observed), 3.1e-4, 0.1);
@@ -441,8 +512,9 @@ TEST_F(Sweep, NoiseIsGivenPerStateEntryAsInHofaSim) {
   EXPECT_NE(started.out.find(", noise x=0.001, start 0,"), std::string::npos) << started.out;
 }
 
-// The summary by hand: success counts trials that finished finite within every tolerance; the
-// distribution is over the trials that finished (median and p95 interpolated).
+// The summary by hand: success counts trials that finished finite within every tolerance, the
+// absolute and the relative one each; the distribution is over the trials that finished (median
+// and p95 interpolated).
 TEST(SweepSummary, CountsSuccessesAndInterpolatesTheQuantiles) {
   std::vector<hofa::TrialRecord> records;
   const std::vector<double> steady = {0.5, 0.1, 0.4, 0.2, 0.3};
@@ -456,10 +528,11 @@ TEST(SweepSummary, CountsSuccessesAndInterpolatesTheQuantiles) {
     r.controllers.push_back(o);
     records.push_back(r);
   }
-  const hofa::SweepSummary s = hofa::summarize(records, {"hofa"}, {{0.35}});
+  const hofa::SweepSummary s = hofa::summarize(records, {"hofa"}, {{{0.35}}, {{0.25}}});
   const auto& c = s.controllers.at(0);
   EXPECT_EQ(c.diverged, 1);
-  EXPECT_DOUBLE_EQ(c.success_rate, 3.0 / 6.0);  // 0.1, 0.2, 0.3
+  EXPECT_DOUBLE_EQ(c.success_rate, 3.0 / 6.0);           // 0.1, 0.2, 0.3
+  EXPECT_DOUBLE_EQ(c.relative_success_rate, 2.0 / 6.0);  // 0.1, 0.2
   EXPECT_DOUBLE_EQ(c.saturated_fraction[0], 1.5 / 6.0);
   EXPECT_EQ(c.steady_rms[0].count, 5);
   EXPECT_DOUBLE_EQ(c.steady_rms[0].median, 0.3);
@@ -467,24 +540,31 @@ TEST(SweepSummary, CountsSuccessesAndInterpolatesTheQuantiles) {
   EXPECT_DOUBLE_EQ(c.steady_rms[0].max, 0.5);
 }
 
-// The plot draws each controller's tolerance where the summary puts it: as data of the plot,
-// so that the autoscaled axis holds it (a gnuplot arrow at 0.866 was drawn near 0.016), dotted
-// in the controller's colour; the JSON reports the same bound.
-TEST_F(Sweep, ThePlotDrawsTheToleranceTheSummaryReports) {
+// The plot draws the tolerances where the summary puts them: as data of the plot, so that the
+// autoscaled axis holds them (a gnuplot arrow at 0.866 was drawn near 0.016), the absolute one
+// once and each controller's relative one dotted in its colour; the JSON reports the same bounds.
+TEST_F(Sweep, ThePlotDrawsTheTolerancesTheSummaryReports) {
   const auto run = hofa("sweep " + seed() + " --trials 3 --duration 2 --mismatch g=0.1 --baseline pid --json s.json");
   ASSERT_EQ(run.status, 0) << run.err;
   const std::string json = slurp(dir / "s.json");
-  const double x_tolerance = number_after(json.substr(json.find("\"pid\"")), "\"tolerance\": {\"x\": ");
-  EXPECT_GT(x_tolerance, 0.02);
-  hofa::SweepHeader header{"m", 2, "settings", {"hofa", "pid"}, {"x"}, {"u"}, {{0.25}, {x_tolerance}}};
+  const std::string pid = json.substr(json.find("\"pid\""));
+  const double x_relative = number_after(pid, "\"relative_tolerance\": {\"x\": ");
+  EXPECT_GT(x_relative, 0.02);
+  // The absolute one, the same for both: 0.05 beyond what the seed's x design leaves by itself.
+  EXPECT_GT(number_after(pid, "\"tolerance\": {\"x\": "), hofa::kDefaultTolerance + 0.1);
+  EXPECT_EQ(number_after(pid, "\"tolerance\": {\"x\": "), number_after(json, "\"tolerance\": {\"x\": "));
+  hofa::SweepHeader header{"m", 2, "settings", {"hofa", "pid"}, {"x"}, {"u"}, {{{0.05}, {0.05}}, {{0.25}, {x_relative}}}};
   const hofa::RunOutcome near{false, true, {0.09}, {0.0}}, diverged{true, true, {std::nan("")}, {0.0}};
   const std::vector<hofa::TrialRecord> records{{0, {near, near}}, {1, {near, diverged}}};
   const std::string script = hofa::sweep_plot_script(header, records);
   char expected[96];
-  std::snprintf(expected, sizeof expected, "$t1o0 << EOD\n%.17g 0\n%.17g 1\nEOD\n", x_tolerance, x_tolerance);
+  std::snprintf(expected, sizeof expected, "$r1o0 << EOD\n%.17g 0\n%.17g 1\nEOD\n", x_relative, x_relative);
   EXPECT_NE(script.find(expected), std::string::npos) << script;
-  EXPECT_NE(script.find("$t1o0 using 1:2 with lines lw 1 dt 3 lc rgb '#d62728' title 'pid tolerance'"), std::string::npos)
+  EXPECT_NE(script.find("$r1o0 using 1:2 with lines lw 1 dt 3 lc rgb '#d62728' title 'pid relative tolerance'"),
+            std::string::npos)
       << script;
+  EXPECT_NE(script.find("$t0 << EOD\n0.050000000000000003 0\n0.050000000000000003 1\nEOD\n"), std::string::npos) << script;
+  EXPECT_NE(script.find(", $t0 using 1:2 with lines lw 2 dt 2 lc rgb 'black' title 'tolerance'"), std::string::npos) << script;
   EXPECT_EQ(script.find("set arrow"), std::string::npos) << script;
   // The curves: the finished trials' RMS, at the fraction of all trials (the diverged never arrive).
   EXPECT_NE(script.find("$c1o0 << EOD\n0.089999999999999997 0.5\nEOD\n"), std::string::npos) << script;

@@ -113,7 +113,11 @@ CLI::App* add_sweep(CLI::App& app, hofa::SweepArguments& a) {
   sweep->add_option("--baseline", a.baseline, "also run a baseline controller")->check(CLI::IsMember({"pid", "linear"}));
   sweep->add_option("--seed", a.seed, "seed of every draw (default 0)")->transform(kSeed);
   sweep->add_option("--jobs", a.jobs, "threads (default 1); the results are the same for any");
-  sweep->add_option("--tolerance", a.tolerance, "steady RMS bound of a successful trial (default 10x the ideal run's + 1e-3)");
+  sweep->add_option("--tolerance", a.tolerance, "steady RMS bound of a successful trial, in the output's units (default 0.05)");
+  sweep->add_option("--relative-tolerance", a.relative_tolerance,
+                    "the relative success figure's bound: this many times the controller's ideal run's + 1e-3")
+      ->capture_default_str();
+  sweep->add_option("--window", a.window, "START:END: the seconds whose error the steady RMS takes (default the second half)");
   sweep->add_option("--shard", a.shard, "K/N: only the K-th of N slices of the trials, records to --json");
   sweep->add_option("--rate", a.rate, "sample rate in Hz (default 1000)");
   sweep->add_option("--duration", a.duration, "seconds per trial (default: the spec's, else 10)");

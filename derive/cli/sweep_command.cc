@@ -46,6 +46,7 @@ void check_options(const SweepArguments& a) {
   }
   if (a.jobs < 1 || a.jobs > 1024) throw Error({}, "--jobs must be 1 to 1024");
   if (a.tolerance) require_positive(*a.tolerance, "--tolerance");
+  require_positive(a.relative_tolerance, "--relative-tolerance");
   require_positive(a.rate, "--rate");
   if (a.duration) require_positive(*a.duration, "--duration");
   require_positive(a.guard_margin, "--guard-margin");
@@ -68,6 +69,39 @@ std::string setting(double value) {
     }
   }
   return shortest;
+}
+
+// --window START:END within [0, duration], START < END (decimal seconds).
+SteadyWindow steady_window(const std::string& text, double duration) {
+  if (text.empty()) return {};
+  const auto seconds = [&](const std::string& part, double& value) {
+    char* end = nullptr;
+    value = std::strtod(part.c_str(), &end);
+    return !part.empty() && part.find_first_not_of("0123456789.eE+-") == std::string::npos && *end == '\0';
+  };
+  const std::size_t colon = text.find(':');
+  SteadyWindow window;
+  if (colon == std::string::npos || !seconds(text.substr(0, colon), window.start) ||
+      !seconds(text.substr(colon + 1), window.end) || !(0 <= window.start && window.start < window.end) ||
+      window.end > duration) {
+    throw Error({}, "--window needs START:END in seconds with 0 <= START < END <= the duration (" + setting(duration) +
+                        " s), got '" + text + "'");
+  }
+  return window;
+}
+
+// The absolute tolerance as the head says it: "0.01" (--tolerance), or the default and the
+// design's own steady RMS it adds, where any is 1e-6 or more ("0.05 + the design's (x 0.238, z 0.0865)").
+std::string tolerance_text(const IdealRuns& ideal, const std::vector<std::string>& outputs, const SweepArguments& a) {
+  if (a.tolerance) return setting(*a.tolerance);
+  std::vector<std::string> parts;
+  for (std::size_t o = 0; o < outputs.size(); ++o) {
+    char figure[32];
+    std::snprintf(figure, sizeof figure, "%.3g", ideal.design_steady_rms[o]);
+    if (ideal.design_steady_rms[o] >= 1e-6) parts.push_back(outputs[o] + " " + figure);
+  }
+  const std::string base = setting(kDefaultTolerance);
+  return parts.empty() ? base : base + " + the design's (" + join(parts, ", ") + ")";
 }
 
 // Gravity's names: a physical constant that a plain --mismatch leaves alone (named, it is drawn).
@@ -156,7 +190,7 @@ std::string sweep_table(const SweepHeader& header, const SweepSummary& summary) 
   std::ostringstream out;
   out << printable(header.model) << ": " << header.trials << " trials (" << printable(header.settings) << ")\n";
   char line[256];
-  std::snprintf(line, sizeof line, "%-10s %8s %9s", "controller", "success", "diverged");
+  std::snprintf(line, sizeof line, "%-10s %8s %9s %9s", "controller", "success", "relative", "diverged");
   out << line;
   for (const std::string& name : header.outputs) {
     const std::string o = printable(name);
@@ -166,7 +200,8 @@ std::string sweep_table(const SweepHeader& header, const SweepSummary& summary) 
   }
   out << "\n";
   for (const SweepSummary::Controller& c : summary.controllers) {
-    std::snprintf(line, sizeof line, "%-10s %7.1f%% %9ld", printable(c.name).c_str(), 100 * c.success_rate, c.diverged);
+    std::snprintf(line, sizeof line, "%-10s %7.1f%% %8.1f%% %9ld", printable(c.name).c_str(), 100 * c.success_rate,
+                  100 * c.relative_success_rate, c.diverged);
     out << line;
     for (const SweepSummary::Distribution& d : c.steady_rms) out << cell(d.median) << cell(d.p95) << cell(d.max);
     out << "\n";
@@ -241,12 +276,15 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
   law_.emplace(load_law(pipeline, form, compiled_));
   const Law& law = *law_;
   if (arguments.tolerance) options_.tolerance.assign(static_cast<std::size_t>(law.outputs()), *arguments.tolerance);
+  options_.relative_tolerance = arguments.relative_tolerance;
+  options_.simulation.effects.steady = steady_window(arguments.window, options_.simulation.duration);
 
   std::vector<std::string> controllers{"hofa"};
   if (!arguments.baseline.empty()) controllers.push_back(arguments.baseline);
   make_ = [this](const std::string& name) { return make_controller(name, *law_, settings_, options_.simulation.rate); };
   for (const std::string& name : controllers) (void)make_(name);  // refused before any run
 
+  const IdealRuns ideal = ideal_runs(law, settings_, controllers, make_, start_, options_);
   header_.model = law.model();
   header_.trials = options_.trials;
   header_.controllers = controllers;
@@ -260,7 +298,11 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
                      (arguments.observer ? "q measured, observer"
                                          : "measuring " + (arguments.measure.empty() ? std::string("state") : arguments.measure)) +
                      ", seed " + std::to_string(options_.seed) + ", guard margin " + setting(arguments.guard_margin) +
-                     ", tolerance " + (arguments.tolerance ? setting(*arguments.tolerance) : "10x ideal + 1e-3");
+                     ", tolerance " + tolerance_text(ideal, law.output_names(), arguments) + " (relative: " +
+                     setting(arguments.relative_tolerance) + "x ideal + 1e-3), steady " +
+                     (arguments.window.empty() ? std::string("second half")
+                                               : setting(options_.simulation.effects.steady.start) + " to " +
+                                                     setting(options_.simulation.effects.steady.end) + " s");
   if (!arguments.gains.empty()) {  // the designs by their polynomials: one sweep, one head
     std::string designs;
     (void)overridden_gains(pipeline, arguments.gains, &designs);
@@ -272,7 +314,7 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
     header_.settings += ", envelope " + law.state_names()[static_cast<std::size_t>(i)] + " [" +
                         setting(effects.envelope_lower[i]) + ", " + setting(effects.envelope_upper[i]) + "]";
   }
-  header_.tolerance = tolerances(ideal_runs(law, settings_, controllers, make_, start_, options_), options_);
+  header_.tolerance = tolerances(ideal, options_);
 }
 
 PreparedSweep::~PreparedSweep() = default;

@@ -37,7 +37,9 @@ struct SweepArguments {
   std::string baseline;           // "", "pid" or "linear"
   std::uint64_t seed = 0;
   int jobs = 1;
-  std::optional<double> tolerance;  // steady RMS bound for every output; unset: 10x the ideal run's + 1e-3
+  std::optional<double> tolerance;  // steady RMS bound for every output, in its units; unset: kDefaultTolerance
+  double relative_tolerance = 10;   // the relative figure: this many times each controller's ideal run's + 1e-3
+  std::string window;               // "START:END", seconds: the steady RMS's instants; "": the second half
   std::string shard;              // "K/N": trials of the K-th of N slices, records to --json
   double rate = 1000;
   std::optional<double> duration;

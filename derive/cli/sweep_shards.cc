@@ -315,7 +315,7 @@ Shard fields(ShardText& in, const std::string& name) {
   long format = 0;
   const std::set<std::string> given = in.object([&](const std::string& field, std::size_t where) {
     if (field == "hofa_sweep_shard") {
-      format = in.whole(1, 1, "the shard format");
+      format = in.whole(1, 2, "the shard format");
     } else if (field == "model") {
       h.model = identifier(in, "the model name");
     } else if (field == "trials") {
@@ -335,25 +335,29 @@ Shard fields(ShardText& in, const std::string& name) {
     } else if (field == "inputs") {
       h.inputs = identifiers(in, "an input");
     } else if (field == "tolerance") {
-      in.array([&] { h.tolerance.push_back(in.numbers(true, 0, kLargest, "a tolerance")); });  // null: a diverged ideal run
+      in.array([&] { h.tolerance.absolute.push_back(in.numbers(false, 0, kLargest, "a tolerance")); });
+    } else if (field == "relative_tolerance") {  // null: a diverged ideal run
+      in.array([&] { h.tolerance.relative.push_back(in.numbers(true, 0, kLargest, "a relative tolerance")); });
     } else if (field == "records") {
       in.array([&] { shard.records.push_back(record(in, name)); });
     } else {
       in.fail_at(where, "a shard has no field " + quoted_text(field));
     }
   });
-  if (format != 1) throw Error({name, 0, 0}, kNotAShard);
-  require(given, {"model", "trials", "shard", "settings", "controllers", "outputs", "inputs", "tolerance", "records"},
-          name, "the shard");
+  if (format != 2) throw Error({name, 0, 0}, format == 1 ? "a shard of format 1, without the relative tolerance: run the shard again" : kNotAShard);
+  require(given, {"model", "trials", "shard", "settings", "controllers", "outputs", "inputs", "tolerance", "relative_tolerance",
+                  "records"}, name, "the shard");
   return shard;
 }
 
 // Every list has the length the header gives it.
 void check_lengths(const Shard& shard, const std::string& name) {
   const SweepHeader& h = shard.header;
-  bool tolerances_fit = h.tolerance.size() == h.controllers.size();
-  for (const std::vector<double>& row : h.tolerance) tolerances_fit = tolerances_fit && row.size() == h.outputs.size();
-  if (!tolerances_fit) throw Error({name, 0, 0}, "the tolerance needs a row per controller and an entry per output");
+  for (const auto* bounds : {&h.tolerance.absolute, &h.tolerance.relative}) {
+    bool fit = bounds->size() == h.controllers.size();
+    for (const std::vector<double>& row : *bounds) fit = fit && row.size() == h.outputs.size();
+    if (!fit) throw Error({name, 0, 0}, "the tolerances need a row per controller and an entry per output");
+  }
   for (const TrialRecord& r : shard.records) {
     if (r.controllers.size() != h.controllers.size()) {
       throw Error({name, 0, 0}, "trial " + std::to_string(r.trial) + " lacks a controller's outcome");
@@ -379,7 +383,8 @@ bool same_numbers(const std::vector<std::vector<double>>& a, const std::vector<s
 
 bool same_sweep(const SweepHeader& a, const SweepHeader& b) {
   return a.model == b.model && a.trials == b.trials && a.settings == b.settings && a.controllers == b.controllers &&
-         a.outputs == b.outputs && a.inputs == b.inputs && same_numbers(a.tolerance, b.tolerance);
+         a.outputs == b.outputs && a.inputs == b.inputs && same_numbers(a.tolerance.absolute, b.tolerance.absolute) &&
+         same_numbers(a.tolerance.relative, b.tolerance.relative);
 }
 
 // The longest number hofa writes (%.17g).

@@ -82,8 +82,9 @@ std::vector<LawFunction> describe() {
        "sampled_run for HOFA_LAW_LANES trials side by side (the SIMD lanes of detail::Lanes), each\n"
        "its own, keeping what a sweep reads of each run in place of its rows: lane l's initial state\n"
        "at initial_states + l state_size, its effects at effects + l; per output o, the sum of\n"
-       "(y_o - r_o)^2 (y = C q) over t_k >= samples h / 2, in the order of k, at steady_squares +\n"
-       "l outputs + o (not of the run's second half where it diverged); finite[l], whether every\n"
+       "(y_o - r_o)^2 (y = C q) over the effects' steady window (t_k >= samples h / 2 by default),\n"
+       "in the order of k, at steady_squares + l outputs + o (not of the whole window where it\n"
+       "diverged); finite[l], whether every\n"
        "state, output and input applied was finite until it ended; sampled_run's result in\n"
        "finished[l], guard_activations + l counting its clips. Every lane's numbers are those of\n"
        "its trial alone. NULL: run the trials one by one."},

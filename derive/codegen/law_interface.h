@@ -72,7 +72,7 @@ struct LawDatum {
 // saturated_law, input_map_at and singularity_names; 4 since the observer (observer_step,
 // rejecting_law, disturbances, disturbance_names, observer_bandwidth) and the effects' estimator;
 // 5 since sampled_lanes; 6 since the reference path (hofa_path); 7 since the envelope.
-constexpr int kLawAbiVersion = 7;
+constexpr int kLawAbiVersion = 8;
 
 // runtime/include/hofa/law/law_abi.h.
 [[nodiscard]] std::string law_abi_header();

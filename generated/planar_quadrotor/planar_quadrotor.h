@@ -290,6 +290,9 @@ typedef struct hofa_loop_effects {
   const hofa_path* reference_path; /* the references of the outputs on it, in place of the law's (NULL: the law's) */
   const double* envelope_lower;    /* state_size: a state outside [lower, upper] ends the run as a */
   const double* envelope_upper;    /* divergence does (NULL: no envelope; +-inf for an open side) */
+  /* the instants t_k in [steady_start, steady_end] whose error a summary sums (both 0: the second half) */
+  double steady_start;
+  double steady_end;
 } hofa_loop_effects;
 #endif
 
@@ -673,10 +676,10 @@ struct SampledRecord {
   double* linear_outputs;  // y_o(t_k) of the linear closed loops
 };
 
-// What a sweep keeps of a run in place of its rows: per lane l and output o,
-// steady_squares[l outputs + o], the sum of (y_o - r_o)^2 (y = C q) over the instants of the
-// second half, t_k >= t_samples / 2, in the order of k; finite[l], whether every state, output
-// and input applied was finite until the run ended (a run that stopped has no steady state).
+// What a sweep keeps of a run in place of its rows: per lane l and output o, steady_squares[l
+// outputs + o], the sum of (y_o - r_o)^2 (y = C q) over t_k in the effects' steady window (by
+// default t_k >= t_samples / 2), in the order of k; finite[l], whether every state, output and
+// input applied was finite until the run ended (a run that stopped has no steady state).
 struct SampledSummary {
   const double* output_map;  // outputs x coordinates, column-major
   double* steady_squares;
@@ -1010,7 +1013,7 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
     double limit,
                   const hofa_loop_effects* effects, const double* linear_step, double* linear_state,
                   const SampledRecord* records, const SampledSummary* summary,
-                  long* finished) {  // throws what the system throws
+                      long* finished) {  // throws what the system throws
   using Real = typename System::Real;
   using Mask = typename LaneTraits<Real>::Mask;
   using State = typename System::State;
@@ -1025,8 +1028,8 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
   Input u = Input::Zero(system.inputs()), applied = u;
   typename System::PlantParts parts = System::PlantParts::Zero(n, 1 + system.inputs()),
       end_parts = parts;
-  typename System::ReferenceJets reference =
-      System::ReferenceJets::Zero(layout.outputs, system.reference_jets());
+  typename System::ReferenceJets reference = System::ReferenceJets::Zero(layout.outputs,
+      system.reference_jets());
   typename System::Window window = System::Window::Zero(layout.outputs, 4);  // v, t_(k-3) .. t_k
   typename System::LinearState w = System::LinearState::Zero(linear_size);
   typename System::LinearState next = w;
@@ -1036,7 +1039,10 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
   Real squares[16];  // the summary's, per output (at most 16, as a spec has coordinates)
   for (Real& sum : squares) sum = 0.0;
   Mask finite = every_lane<Real>(true);
-  const double half = static_cast<double>(samples) * h / 2;
+  // the summary's instants: [from, to]
+  const bool windowed = kinds.steady_end > kinds.steady_start;
+  const double steady_from = windowed ? kinds.steady_start : static_cast<double>(samples) * h / 2,
+               steady_to = windowed ? kinds.steady_end : static_cast<double>(samples) * h;
   hofa_path_cursor cursor{};  // each output's last piece on the path (t advances)
   const auto reference_at = [&](double t) {  // the system's, then the path's for the outputs on it
     system.reference(t, reference);
@@ -1136,7 +1142,7 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
         for (int j = 1; j < coordinates; ++j) y += summary->output_map[o + j * layout.outputs]
             * state[j];
         finite = finite && (y - y == 0.0 || !active);
-        if (t >= half) {
+        if (t >= steady_from && t <= steady_to) {
           const Real e = y - reference(o, 0);
           squares[o] += e * e;
         }
@@ -2278,7 +2284,7 @@ inline void sampled_lanes(const double* initial_states, const Parameters& parame
 #ifdef HOFA_LAW_V1_DEFINED
 namespace planar_quadrotor {
 
-static_assert(HOFA_LAW_ABI_VERSION == 7, "this law fills law ABI version 7: derive it again");
+static_assert(HOFA_LAW_ABI_VERSION == 8, "this law fills law ABI version 8: derive it again");
 
 // The law as the plain-C struct of law_abi.h, filled field by field: wrappers of the
 // functions above (a field this law has no function for stays NULL).

@@ -123,13 +123,18 @@ def simulate(law, duration=None, rate=1000, continuous=False, controller="hofa",
 
 
 def sweep(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, measure="", observer=False, baseline=None,
-          seed=0, jobs=1, tolerance=None, rate=1000, duration=None, guard_margin=None, client=None, chunks=None,
-          time_limit=None, size_limit=None, bandwidth=None, characteristic=None):
+          seed=0, jobs=1, tolerance=None, relative_tolerance=10, window=None, rate=1000, duration=None,
+          guard_margin=None, client=None, chunks=None, time_limit=None, size_limit=None, bandwidth=None,
+          characteristic=None):
     """``hofa sweep``: Monte Carlo trials; the summary of ``--json`` as a dict.
 
     ``mismatch`` is a fraction for every parameter the dynamics read but gravity, or a dict of
     fractions by parameter name (``{"g": 0.1}``), as ``--mismatch`` gives them; ``noise`` a sigma for
-    every state entry or a dict by name, as :func:`simulate`'s.
+    every state entry or a dict by name, as :func:`simulate`'s. ``tolerance`` is the steady RMS
+    bound of a successful trial in the outputs' units (default 0.05), ``relative_tolerance`` the
+    factor of the relative figure (``relative_success_rate``), ``window`` ``"START:END"`` the
+    seconds the steady RMS takes (default the second half), as ``--tolerance``,
+    ``--relative-tolerance`` and ``--window`` give them.
 
     With a ``dask.distributed`` client the trials run on its cluster in ``chunks`` deterministic
     shards (default: 4 per worker, at most one per trial), merged as ``hofa sweep merge`` does:
@@ -138,7 +143,8 @@ def sweep(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, meas
     (a shared file system, or the same checkout). ``bandwidth`` and ``characteristic`` are
     :func:`simulate`'s."""
     options = dict(trials=trials, mismatch=mismatch, noise=noise, start=start, delay=delay, measure=measure or "",
-                   observer=observer, baseline=baseline or "", seed=seed, jobs=jobs, tolerance=tolerance, rate=rate,
+                   observer=observer, baseline=baseline or "", seed=seed, jobs=jobs, tolerance=tolerance,
+                   relative_tolerance=relative_tolerance, window=window or "", rate=rate,
                    duration=duration, guard_margin=default_guard_margin if guard_margin is None else guard_margin,
                    bandwidth=bandwidth or {}, characteristic=characteristic or {}, **_budget(time_limit, size_limit))
     path = str(path)

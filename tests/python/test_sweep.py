@@ -117,7 +117,8 @@ def test_a_shard_of_another_sweep_is_refused():
 
 def hofa_sweep_options(**changes):
     options = dict(trials=4, mismatch=0.0, noise=0.0, start=None, delay=0.0, measure="", observer=False, baseline="",
-                   seed=0, jobs=1, tolerance=None, rate=1000, duration=1.0, guard_margin=hofa.default_guard_margin,
+                   seed=0, jobs=1, tolerance=None, relative_tolerance=10, window="", rate=1000, duration=1.0,
+                   guard_margin=hofa.default_guard_margin,
                    time_limit=None, size_limit=None, bandwidth={}, characteristic={})
     options.update(changes)
     return options
@@ -185,3 +186,17 @@ def test_ctrl_c_stops_a_sweeps_compile(tmp_path):
         raise AssertionError("hofa.sweep went on after Ctrl-C")
     assert (child.returncode, out) == (3, "interrupted\n"), err
     assert sorted(p.name for p in cache.iterdir()) in ([], ["objects"]), "a law was published after Ctrl-C"
+
+
+def test_the_tolerances_and_the_window_are_the_commands():
+    # --tolerance, --relative-tolerance and --window as keywords: the same summary as hofa sweep's.
+    windowed = hofa.sweep(SEED, trials=2, duration=2, window="0.5:1.5", tolerance=0.3, relative_tolerance=2)
+    plain = hofa.sweep(SEED, trials=2, duration=2)
+    x = windowed["controllers"]["hofa"]
+    assert x["tolerance"] == {"x": 0.3, "z": 0.3}
+    assert x["relative_tolerance"]["x"] == pytest.approx(2 * x["steady_rms"]["x"]["median"] + 1e-3, rel=1e-12)
+    assert x["success_rate"] == 1 and x["relative_success_rate"] == 1
+    assert abs(x["steady_rms"]["x"]["median"] - plain["controllers"]["hofa"]["steady_rms"]["x"]["median"]) > 1e-3
+    with pytest.raises(hofa.OptionError) as raised:
+        hofa.sweep(SEED, trials=2, duration=2, window="2:1")
+    assert raised.value.message.startswith("window needs START:END")

@@ -13,11 +13,11 @@ double larger(double largest, double x) { return std::isnan(largest) || std::isn
 
 }  // namespace
 
-RunOutcome outcome(const Trajectory& run) {
+RunOutcome outcome(const Trajectory& run, const SteadyWindow& steady) {
   RunOutcome o;
   o.diverged = run.divergence.has_value();
   o.finite = run.state.allFinite() && run.input.allFinite() && run.output.allFinite();
-  for (const OutputMetrics& m : output_metrics(run)) o.steady_rms.push_back(o.diverged ? std::nan("") : m.steady_rms_error);
+  for (const OutputMetrics& m : output_metrics(run, steady)) o.steady_rms.push_back(o.diverged ? std::nan("") : m.steady_rms_error);
   o.saturated_fraction = saturated_fractions(run);
   return o;
 }
@@ -31,11 +31,11 @@ RunOutcome refused_outcome(const Law& law) {
   return failed;
 }
 
-std::vector<OutputMetrics> output_metrics(const Trajectory& trajectory) {
+std::vector<OutputMetrics> output_metrics(const Trajectory& trajectory, const SteadyWindow& steady) {
   const std::size_t outputs = static_cast<std::size_t>(trajectory.output.cols());
   std::vector<OutputMetrics> metrics(outputs);
   if (trajectory.time.empty()) return metrics;
-  const double half = trajectory.time.back() / 2;
+  const double duration = trajectory.time.back();
   for (std::size_t o = 0; o < outputs; ++o) {
     double sum = 0, steady_sum = 0;
     long steady_count = 0;
@@ -43,7 +43,7 @@ std::vector<OutputMetrics> output_metrics(const Trajectory& trajectory) {
     for (std::size_t i = 0; i < trajectory.time.size(); ++i) {
       const double e = trajectory.output(i, o) - trajectory.reference(i, o);
       sum += e * e;
-      if (trajectory.time[i] >= half) steady_sum += e * e, ++steady_count;
+      if (steady.holds(trajectory.time[i], duration)) steady_sum += e * e, ++steady_count;
       m.max_error = larger(m.max_error, std::abs(e));
       m.max_deviation_from_linear =
           larger(m.max_deviation_from_linear, std::abs(trajectory.output(i, o) - trajectory.linear_output(i, o)));

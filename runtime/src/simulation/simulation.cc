@@ -151,6 +151,7 @@ class EffectsView {
     out.plant_steps = 0;
     c_.plant_steps = &out.plant_steps;
     c_.reference_path = law.reference_path();
+    c_.steady_start = effects.steady.start, c_.steady_end = effects.steady.end;
     if (effects.envelope_lower.size() > 0) c_.envelope_lower = effects.envelope_lower.data(), c_.envelope_upper = effects.envelope_upper.data();
   }
   [[nodiscard]] const hofa_loop_effects& c() const { return c_; }
@@ -457,8 +458,10 @@ bool simulate_lanes(const Law& law, Controller& controller, const LoopSettings& 
   arrays.effects = effects.data();
   arrays.steady_squares = squares.data();
   if (!controller.run_lanes(settings, samples, h, options[0].divergence_limit, arrays)) return false;
-  long steady_count = 0;  // the instants of the second half, as output_metrics counts them
-  for (long k = 0; k <= samples; ++k) steady_count += static_cast<double>(k) * h >= static_cast<double>(samples) * h / 2;
+  long steady_count = 0;  // the instants of the steady window, as output_metrics counts them
+  for (long k = 0; k <= samples; ++k) {
+    steady_count += options[0].effects.steady.holds(static_cast<double>(k) * h, static_cast<double>(samples) * h);
+  }
   outcomes.assign(runs, RunOutcome{});
   for (std::size_t run = 0; run < runs; ++run) {
     try {

@@ -33,7 +33,7 @@ RunOutcome run_one(const Law& law, const LoopSettings& settings, const std::stri
   } catch (const Error&) {
     return refused_outcome(law);
   }
-  return outcome(scratch);
+  return outcome(scratch, options.effects.steady);
 }
 
 // The q-quantile of sorted values, linearly interpolated (R's type 7).
@@ -47,18 +47,35 @@ double quantile(const std::vector<double>& sorted, double q) {
 
 }  // namespace
 
-std::vector<RunOutcome> ideal_runs(const Law& law, const LoopSettings& settings,
-                                   const std::vector<std::string>& controllers, const ControllerFactory& make,
-                                   const Eigen::VectorXd& start, const SweepOptions& options) {
+IdealRuns ideal_runs(const Law& law, const LoopSettings& settings, const std::vector<std::string>& controllers,
+                     const ControllerFactory& make, const Eigen::VectorXd& start, const SweepOptions& options) {
   SimulationOptions ideal = options.simulation;
   ideal.effects = LoopEffects{};
   ideal.effects.plant_tolerance = options.simulation.effects.plant_tolerance;
   ideal.effects.envelope_lower = options.simulation.effects.envelope_lower;  // where a run may go: no effect
   ideal.effects.envelope_upper = options.simulation.effects.envelope_upper;
-  std::vector<RunOutcome> outcomes;
+  ideal.effects.steady = options.simulation.effects.steady;  // what the summary sums: no effect
+  IdealRuns runs;
   Trajectory scratch;
-  for (const std::string& name : controllers) outcomes.push_back(run_one(law, settings, name, make, start, ideal, scratch));
-  return outcomes;
+  for (const std::string& name : controllers) {
+    runs.controllers.push_back(run_one(law, settings, name, make, start, ideal, scratch));
+    if (runs.design_steady_rms.empty()) {  // the first run's linear loops, where it ran (0 where it did not)
+      runs.design_steady_rms.assign(static_cast<std::size_t>(law.outputs()), 0.0);
+      const double duration = scratch.time.empty() ? 0.0 : scratch.time.back();
+      for (Eigen::Index o = 0; o < scratch.linear_output.cols() && !runs.controllers[0].diverged; ++o) {
+        double sum = 0;
+        long count = 0;
+        for (std::size_t i = 0; i < scratch.time.size(); ++i) {
+          if (!ideal.effects.steady.holds(scratch.time[i], duration)) continue;
+          const double e = scratch.linear_output(static_cast<Eigen::Index>(i), o) - scratch.reference(static_cast<Eigen::Index>(i), o);
+          sum += e * e, ++count;
+        }
+        const double rms = count ? std::sqrt(sum / static_cast<double>(count)) : 0.0;
+        runs.design_steady_rms[static_cast<std::size_t>(o)] = std::isfinite(rms) ? rms : 0.0;
+      }
+    }
+  }
+  return runs;
 }
 
 std::vector<TrialRecord> run_trials(const Law& law, const LoopSettings& settings,
@@ -132,27 +149,29 @@ std::vector<TrialRecord> run_trials(const Law& law, const LoopSettings& settings
   return records;
 }
 
-std::vector<std::vector<double>> tolerances(const std::vector<RunOutcome>& ideal, const SweepOptions& options) {
-  std::vector<std::vector<double>> result;
-  for (const RunOutcome& o : ideal) {
-    std::vector<double> bounds;
+Tolerances tolerances(const IdealRuns& ideal, const SweepOptions& options) {
+  Tolerances result;
+  for (const RunOutcome& o : ideal.controllers) {
+    std::vector<double> absolute, relative;
     for (std::size_t i = 0; i < o.steady_rms.size(); ++i) {
-      bounds.push_back(options.tolerance.empty() ? 10 * o.steady_rms[i] + 1e-3 : options.tolerance[i]);
+      absolute.push_back(options.tolerance.empty() ? kDefaultTolerance + ideal.design_steady_rms[i] : options.tolerance[i]);
+      relative.push_back(options.relative_tolerance * o.steady_rms[i] + 1e-3);
     }
-    result.push_back(bounds);
+    result.absolute.push_back(absolute);
+    result.relative.push_back(relative);
   }
   return result;
 }
 
 SweepSummary summarize(const std::vector<TrialRecord>& records, const std::vector<std::string>& controllers,
-                       const std::vector<std::vector<double>>& tolerance) {
+                       const Tolerances& tolerance) {
   SweepSummary summary;
   for (std::size_t c = 0; c < controllers.size(); ++c) {
     SweepSummary::Controller s;
     s.name = controllers[c];
-    const std::size_t outputs = tolerance[c].size();
+    const std::size_t outputs = tolerance.absolute[c].size();
     std::vector<std::vector<double>> steady(outputs);
-    long successes = 0;
+    long successes = 0, relative_successes = 0;
     for (const TrialRecord& record : records) {
       const RunOutcome& o = record.controllers[c];
       if (s.saturated_fraction.size() < o.saturated_fraction.size()) s.saturated_fraction.resize(o.saturated_fraction.size());
@@ -161,15 +180,18 @@ SweepSummary summarize(const std::vector<TrialRecord>& records, const std::vecto
         ++s.diverged;
         continue;
       }
-      bool within = o.finite;
+      bool within = o.finite, relatively = o.finite;
       for (std::size_t i = 0; i < outputs; ++i) {
         if (!std::isnan(o.steady_rms[i])) steady[i].push_back(o.steady_rms[i]);  // NaN would not sort
-        within = within && o.steady_rms[i] <= tolerance[c][i];
+        within = within && o.steady_rms[i] <= tolerance.absolute[c][i];
+        relatively = relatively && o.steady_rms[i] <= tolerance.relative[c][i];
       }
       successes += within ? 1 : 0;
+      relative_successes += relatively ? 1 : 0;
     }
     const double trials = static_cast<double>(std::max<std::size_t>(records.size(), 1));
     s.success_rate = static_cast<double>(successes) / trials;
+    s.relative_success_rate = static_cast<double>(relative_successes) / trials;
     for (double& f : s.saturated_fraction) f /= trials;
     for (auto& values : steady) {
       std::sort(values.begin(), values.end());

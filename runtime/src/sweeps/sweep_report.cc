@@ -29,7 +29,7 @@ std::string sweep_json(const SweepHeader& header, const SweepSummary& summary) {
   for (std::size_t c = 0; c < summary.controllers.size(); ++c) {
     const SweepSummary::Controller& s = summary.controllers[c];
     out << (c ? "," : "") << "\n    " << quoted(s.name) << ": {\"success_rate\": " << number(s.success_rate)
-        << ", \"diverged\": " << s.diverged << ",\n      \"saturated_fraction\": {";
+        << ", \"relative_success_rate\": " << number(s.relative_success_rate) << ", \"diverged\": " << s.diverged << ",\n      \"saturated_fraction\": {";
     for (std::size_t i = 0; i < header.inputs.size(); ++i) {
       out << (i ? ", " : "") << quoted(header.inputs[i]) << ": "
           << number(i < s.saturated_fraction.size() ? s.saturated_fraction[i] : 0.0);
@@ -40,9 +40,12 @@ std::string sweep_json(const SweepHeader& header, const SweepSummary& summary) {
       out << (o ? "," : "") << "\n        " << quoted(header.outputs[o]) << ": {\"median\": " << number(d.median)
           << ", \"p95\": " << number(d.p95) << ", \"max\": " << number(d.max) << "}";
     }
-    out << "},\n      \"tolerance\": {";
-    for (std::size_t o = 0; o < header.outputs.size(); ++o) {
-      out << (o ? ", " : "") << quoted(header.outputs[o]) << ": " << number(header.tolerance[c][o]);
+    for (const auto& [key, bounds] : {std::pair{"tolerance", &header.tolerance.absolute},
+                                      std::pair{"relative_tolerance", &header.tolerance.relative}}) {
+      out << "},\n      " << quoted(key) << ": {";
+      for (std::size_t o = 0; o < header.outputs.size(); ++o) {
+        out << (o ? ", " : "") << quoted(header.outputs[o]) << ": " << number((*bounds)[c][o]);
+      }
     }
     out << "}}";
   }
@@ -52,11 +55,13 @@ std::string sweep_json(const SweepHeader& header, const SweepSummary& summary) {
 
 std::string shard_json(const SweepHeader& header, const std::string& shard, const std::vector<TrialRecord>& records) {
   std::ostringstream out;
-  out << "{\n  \"hofa_sweep_shard\": 1,\n  \"model\": " << quoted(header.model) << ",\n  \"trials\": " << header.trials
+  out << "{\n  \"hofa_sweep_shard\": 2,\n  \"model\": " << quoted(header.model) << ",\n  \"trials\": " << header.trials
       << ",\n  \"shard\": " << quoted(shard) << ",\n  \"settings\": " << quoted(header.settings)
       << ",\n  \"controllers\": " << names(header.controllers) << ",\n  \"outputs\": " << names(header.outputs)
       << ",\n  \"inputs\": " << names(header.inputs) << ",\n  \"tolerance\": [";
-  for (std::size_t c = 0; c < header.tolerance.size(); ++c) out << (c ? ", " : "") << list(header.tolerance[c]);
+  for (std::size_t c = 0; c < header.tolerance.absolute.size(); ++c) out << (c ? ", " : "") << list(header.tolerance.absolute[c]);
+  out << "],\n  \"relative_tolerance\": [";
+  for (std::size_t c = 0; c < header.tolerance.relative.size(); ++c) out << (c ? ", " : "") << list(header.tolerance.relative[c]);
   out << "],\n  \"records\": [";
   for (std::size_t r = 0; r < records.size(); ++r) {
     out << (r ? "," : "") << "\n    {\"trial\": " << records[r].trial << ", \"outcomes\": [";
@@ -90,10 +95,14 @@ std::string sweep_plot_script(const SweepHeader& header, const std::vector<Trial
       }
       if (values.empty()) gp << "1 0\n";  // every trial diverged: a flat curve at 0
       gp << "EOD\n";
-      // The tolerance as a vertical segment of data, so that the autoscaled axis includes it.
-      if (std::isfinite(header.tolerance[c][o])) {  // (the ideal run diverged: no tolerance)
-        gp << "$t" << c << "o" << o << " << EOD\n"
-           << header.tolerance[c][o] << " 0\n" << header.tolerance[c][o] << " 1\nEOD\n";
+      // The tolerances as vertical segments of data, so that the autoscaled axis includes them:
+      // the absolute one, every controller's, and the controller's relative one (none where its
+      // ideal run diverged, or from a shard that says null).
+      const double relative = header.tolerance.relative[c][o];
+      if (std::isfinite(relative) && relative > 0) gp << "$r" << c << "o" << o << " << EOD\n" << relative << " 0\n" << relative << " 1\nEOD\n";
+      if (c == 0) {
+        const double absolute = header.tolerance.absolute[0][o];
+        gp << "$t" << o << " << EOD\n" << absolute << " 0\n" << absolute << " 1\nEOD\n";
       }
     }
   gp << "set terminal pngcairo size " << 700 * outputs << ",480 font 'Sans,10'\n"
@@ -108,11 +117,12 @@ std::string sweep_plot_script(const SweepHeader& header, const std::vector<Trial
     for (std::size_t c = 0; c < header.controllers.size(); ++c) {
       gp << (c ? ", " : "") << "$c" << c << "o" << o << " using 1:2 with steps " << style(header.controllers[c])
          << " title " << gnuplot_string(header.controllers[c]) << " noenhanced";
-      if (std::isfinite(header.tolerance[c][o])) {
-        gp << ", $t" << c << "o" << o << " using 1:2 with lines lw 1 dt 3 " << colour(header.controllers[c])
-           << " title " << gnuplot_string(header.controllers[c] + " tolerance") << " noenhanced";
+      if (std::isfinite(header.tolerance.relative[c][o]) && header.tolerance.relative[c][o] > 0) {
+        gp << ", $r" << c << "o" << o << " using 1:2 with lines lw 1 dt 3 " << colour(header.controllers[c])
+           << " title " << gnuplot_string(header.controllers[c] + " relative tolerance") << " noenhanced";
       }
     }
+    if (header.tolerance.absolute[0][o] > 0) gp << ", $t" << o << " using 1:2 with lines lw 2 dt 2 lc rgb 'black' title 'tolerance'";
     gp << "\n";
   }
   gp << "unset multiplot\n";

@@ -1,4 +1,4 @@
-/* The plain-C view of a generated control law (ABI version 7), CasADi style.
+/* The plain-C view of a generated control law (ABI version 8), CasADi style.
  * Produced by hofa from derive/codegen/law_interface.cc (a test checks this file is its text).
  *
  * A generated header defines `<model>::law_v1()` returning this struct when this header
@@ -11,7 +11,7 @@
 
 /* The layout below. A law of another version is refused by hofa::Law::load (and rebuilt
    by hofa sim, whose cache is keyed by this text). */
-#define HOFA_LAW_ABI_VERSION 7
+#define HOFA_LAW_ABI_VERSION 8
 
 #ifdef __cplusplus
 extern "C" {
@@ -284,6 +284,9 @@ typedef struct hofa_loop_effects {
   const hofa_path* reference_path; /* the references of the outputs on it, in place of the law's (NULL: the law's) */
   const double* envelope_lower;    /* state_size: a state outside [lower, upper] ends the run as a */
   const double* envelope_upper;    /* divergence does (NULL: no envelope; +-inf for an open side) */
+  /* the instants t_k in [steady_start, steady_end] whose error a summary sums (both 0: the second half) */
+  double steady_start;
+  double steady_end;
 } hofa_loop_effects;
 #endif
 
@@ -374,8 +377,9 @@ typedef struct hofa_law_v1 {
   /* sampled_run for HOFA_LAW_LANES trials side by side (the SIMD lanes of detail::Lanes), each
      its own, keeping what a sweep reads of each run in place of its rows: lane l's initial state
      at initial_states + l state_size, its effects at effects + l; per output o, the sum of
-     (y_o - r_o)^2 (y = C q) over t_k >= samples h / 2, in the order of k, at steady_squares +
-     l outputs + o (not of the run's second half where it diverged); finite[l], whether every
+     (y_o - r_o)^2 (y = C q) over the effects' steady window (t_k >= samples h / 2 by default),
+     in the order of k, at steady_squares + l outputs + o (not of the whole window where it
+     diverged); finite[l], whether every
      state, output and input applied was finite until it ended; sampled_run's result in
      finished[l], guard_activations + l counting its clips. Every lane's numbers are those of
      its trial alone. NULL: run the trials one by one. */

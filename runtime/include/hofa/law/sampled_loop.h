@@ -50,10 +50,10 @@ struct SampledRecord {
   double* linear_outputs;  // y_o(t_k) of the linear closed loops
 };
 
-// What a sweep keeps of a run in place of its rows: per lane l and output o,
-// steady_squares[l outputs + o], the sum of (y_o - r_o)^2 (y = C q) over the instants of the
-// second half, t_k >= t_samples / 2, in the order of k; finite[l], whether every state, output
-// and input applied was finite until the run ended (a run that stopped has no steady state).
+// What a sweep keeps of a run in place of its rows: per lane l and output o, steady_squares[l
+// outputs + o], the sum of (y_o - r_o)^2 (y = C q) over t_k in the effects' steady window (by
+// default t_k >= t_samples / 2), in the order of k; finite[l], whether every state, output and
+// input applied was finite until the run ended (a run that stopped has no steady state).
 struct SampledSummary {
   const double* output_map;  // outputs x coordinates, column-major
   double* steady_squares;
@@ -194,8 +194,7 @@ inline Lanes<L> step_factor(const Lanes<L>& error) noexcept {
 template <class System>
 void sampled_loop(System& system, const typename System::State& initial, long samples, double h, double limit,
                   const hofa_loop_effects* effects, const double* linear_step, double* linear_state,
-                  const SampledRecord* records, const SampledSummary* summary,
-                  long* finished) {  // throws what the system throws
+                  const SampledRecord* records, const SampledSummary* summary, long* finished) {  // throws what the system throws
   using Real = typename System::Real;
   using Mask = typename LaneTraits<Real>::Mask;
   using State = typename System::State;
@@ -209,8 +208,7 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
   State k1 = stage, k2 = stage, k3 = stage, k4 = stage, k5 = stage;
   Input u = Input::Zero(system.inputs()), applied = u;
   typename System::PlantParts parts = System::PlantParts::Zero(n, 1 + system.inputs()), end_parts = parts;
-  typename System::ReferenceJets reference =
-      System::ReferenceJets::Zero(layout.outputs, system.reference_jets());
+  typename System::ReferenceJets reference = System::ReferenceJets::Zero(layout.outputs, system.reference_jets());
   typename System::Window window = System::Window::Zero(layout.outputs, 4);  // v, t_(k-3) .. t_k
   typename System::LinearState w = System::LinearState::Zero(linear_size);
   typename System::LinearState next = w;
@@ -220,7 +218,9 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
   Real squares[16];  // the summary's, per output (at most 16, as a spec has coordinates)
   for (Real& sum : squares) sum = 0.0;
   Mask finite = every_lane<Real>(true);
-  const double half = static_cast<double>(samples) * h / 2;
+  const bool windowed = kinds.steady_end > kinds.steady_start;  // the summary's instants: [from, to]
+  const double steady_from = windowed ? kinds.steady_start : static_cast<double>(samples) * h / 2,
+               steady_to = windowed ? kinds.steady_end : static_cast<double>(samples) * h;
   hofa_path_cursor cursor{};  // each output's last piece on the path (t advances)
   const auto reference_at = [&](double t) {  // the system's, then the path's for the outputs on it
     system.reference(t, reference);
@@ -315,7 +315,7 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
         Real y = summary->output_map[o] * state[0];
         for (int j = 1; j < coordinates; ++j) y += summary->output_map[o + j * layout.outputs] * state[j];
         finite = finite && (y - y == 0.0 || !active);
-        if (t >= half) {
+        if (t >= steady_from && t <= steady_to) {
           const Real e = y - reference(o, 0);
           squares[o] += e * e;
         }

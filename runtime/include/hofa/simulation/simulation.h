@@ -27,6 +27,15 @@ namespace hofa {
 
 // The world the plant lives in, where it is not the law's (hofa_loop_effects); the input limits
 // are the LoopSettings' (the law may know them).
+// The instants over which a run's steady RMS is taken: t in [start, end]; both 0 (the default),
+// the second half of the run, t >= duration / 2 (hofa sweep --window).
+struct SteadyWindow {
+  double start = 0, end = 0;
+  [[nodiscard]] bool holds(double t, double duration) const {
+    return end > start ? t >= start && t <= end : t >= duration / 2;
+  }
+};
+
 struct LoopEffects {
   Eigen::VectorXd plant_parameters;  // empty: the law's
   Eigen::VectorXd noise_sigma;       // per state entry, on what the controller reads; empty: none
@@ -46,6 +55,7 @@ struct LoopEffects {
   // Where the run may go, per state entry (+-inf where an entry has no bound): a state outside
   // [lower, upper] ends the run as a divergence does (either mode). Empty: no envelope.
   Eigen::VectorXd envelope_lower, envelope_upper;
+  SteadyWindow steady;  // not an effect on the loop: what a summary of the run sums, carried to the law with them
 };
 
 // A plant that integrates itself over a hold, in place of the law's model (the MuJoCo plant of
@@ -113,7 +123,7 @@ struct RunOutcome {
   std::vector<double> steady_rms;  // per output (NaN where the run diverged: it has no steady state)
   std::vector<double> saturated_fraction;  // per input (zero without limits)
 };
-[[nodiscard]] RunOutcome outcome(const Trajectory& run);
+[[nodiscard]] RunOutcome outcome(const Trajectory& run, const SteadyWindow& steady = {});
 // A run that simulate() refused: diverged at once.
 [[nodiscard]] RunOutcome refused_outcome(const Law& law);
 
@@ -132,11 +142,11 @@ bool simulate_lanes(const Law& law, Controller& controller, const LoopSettings& 
 
 struct OutputMetrics {
   double rms_error = 0;         // of y - r over the whole run
-  double steady_rms_error = 0;  // over the second half
+  double steady_rms_error = 0;  // over the steady window (the second half)
   double max_error = 0;
   double max_deviation_from_linear = 0;  // max |y - y_linear|
 };
 
-[[nodiscard]] std::vector<OutputMetrics> output_metrics(const Trajectory& trajectory);
+[[nodiscard]] std::vector<OutputMetrics> output_metrics(const Trajectory& trajectory, const SteadyWindow& steady = {});
 
 }  // namespace hofa

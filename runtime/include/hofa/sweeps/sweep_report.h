@@ -16,11 +16,12 @@ struct SweepHeader {
   long trials = 0;
   std::string settings;  // the options as one canonical line: shards of one sweep have the same
   std::vector<std::string> controllers, outputs, inputs;
-  std::vector<std::vector<double>> tolerance;  // per controller and output
+  Tolerances tolerance;  // per controller and output, absolute and relative
 };
 
-// {"model", "trials", "controllers": {NAME: {"success_rate", "diverged", "saturated_fraction":
-// {INPUT: mean}, "steady_rms": {OUTPUT: {"median", "p95", "max"}}, "tolerance": {OUTPUT: bound}}}}
+// {"model", "trials", "controllers": {NAME: {"success_rate", "relative_success_rate", "diverged",
+// "saturated_fraction": {INPUT: mean}, "steady_rms": {OUTPUT: {"median", "p95", "max"}},
+// "tolerance": {OUTPUT: bound}, "relative_tolerance": {OUTPUT: bound}}}}
 [[nodiscard]] std::string sweep_json(const SweepHeader& header, const SweepSummary& summary);
 
 // The header and the records of trials [first, last), shard `shard` ("K/N").
@@ -28,7 +29,7 @@ struct SweepHeader {
                                      const std::vector<TrialRecord>& records);
 
 // The cumulative distribution of each output's steady RMS over the finished trials, one curve
-// per controller, with the tolerance marked: the gnuplot script, and the PNG it renders.
+// per controller, with the (absolute) tolerance marked: the gnuplot script, and the PNG it renders.
 [[nodiscard]] std::string sweep_plot_script(const SweepHeader& header, const std::vector<TrialRecord>& records);
 void write_sweep_plot(const std::string& path, const SweepHeader& header, const std::vector<TrialRecord>& records);
 
