@@ -20,7 +20,7 @@ hofa_add_controller(bench_seed_c_float SPEC ${PROJECT_SOURCE_DIR}/models/planar_
 add_executable(hofa_bench hofa_bench.cc ${no_cse_header})
 target_include_directories(hofa_bench PRIVATE ${PROJECT_SOURCE_DIR}/generated ${PROJECT_SOURCE_DIR}/tests ${no_cse_dir}
   ${c_dir})
-target_link_libraries(hofa_bench PRIVATE hofa_pipeline hofa_runtime benchmark::benchmark bench_seed_c_double
+target_link_libraries(hofa_bench PRIVATE hofa_commands hofa_pipeline hofa_runtime benchmark::benchmark bench_seed_c_double
   bench_seed_c_float)
 target_compile_definitions(hofa_bench PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The fused loops' lanes are SIMD registers only where the compiler may use this machine's

@@ -18,10 +18,13 @@
 #include <hofa/sweep.h>
 
 #include <cmath>
+#include <iostream>
 #include <optional>
+#include <sstream>
 #include <random>
 #include <vector>
 
+#include "cli/tune_command.h"
 #include "handwritten/planar_quadrotor_laws.h"
 #include "pipeline/pipeline.h"
 
@@ -215,5 +218,30 @@ void BM_Reference_planar_quadrotor_waypoints(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Reference_planar_quadrotor_waypoints)->Name("BM_Reference/planar_quadrotor/waypoints");
+
+// hofa tune of the bicopter's mission as the command runs it: 20 designs (x at its spec's
+// bandwidth and z at 9 from 2 to 16 rad/s, binomial and Butterworth, one pass) x 200 trials of
+// 14 s under 10% mismatch, noise 1e-3 and a 20 ms delay, on two threads; the derivation and the
+// law from the cache included, the table discarded.
+void BM_Tune_bicopter_mission(benchmark::State& state) {
+  hofa::TuneArguments a;
+  a.sweep.spec_path = std::string(HOFA_SOURCE_DIR) + "/models/bicopter_mission.yaml";
+  a.sweep.trials = 200;
+  a.sweep.mismatch = {"0.1"};
+  a.sweep.noise = {"1e-3"};
+  a.sweep.delay = 0.02;
+  a.sweep.jobs = 2;
+  a.bandwidths = {"x=3:3:1", "z=2:16:9"};
+  a.shapes = {"binomial", "butterworth"};
+  a.passes = 1;
+  std::ostringstream discarded;
+  std::streambuf* out = std::cout.rdbuf(discarded.rdbuf());
+  std::streambuf* err = std::cerr.rdbuf(discarded.rdbuf());
+  (void)hofa::run_tune(a);  // the law into the cache
+  for (auto _ : state) benchmark::DoNotOptimize(hofa::run_tune(a));
+  std::cout.rdbuf(out);
+  std::cerr.rdbuf(err);
+}
+BENCHMARK(BM_Tune_bicopter_mission)->Name("BM_Tune/bicopter_mission")->Unit(benchmark::kSecond)->Iterations(1);
 
 BENCHMARK_MAIN();

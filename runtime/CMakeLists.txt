@@ -29,6 +29,7 @@ add_library(hofa_runtime STATIC
   src/simulation/simulation.cc
   src/sweeps/sweep.cc
   src/sweeps/sweep_report.cc
+  src/sweeps/tune_report.cc
 )
 add_library(hofa::runtime ALIAS hofa_runtime)
 target_include_directories(hofa_runtime PUBLIC

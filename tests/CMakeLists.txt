@@ -334,3 +334,11 @@ if(HOFA_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     target_compile_options(${test_target} PRIVATE -Wno-error=maybe-uninitialized)
   endforeach()
 endif()
+
+# hofa tune: the search over the loops' bandwidths and shapes on the sweep's trials.
+add_executable(test_tune test_tune.cc)
+target_link_libraries(test_tune PRIVATE GTest::gtest_main)
+target_compile_definitions(test_tune PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>")
+add_dependencies(test_tune hofa)
+hofa_strict(test_tune)
+gtest_discover_tests(test_tune)

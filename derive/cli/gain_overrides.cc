@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "codegen/emit_controller.h"
@@ -23,6 +24,19 @@ std::vector<double> overridden_gains(const Pipeline& pipeline, const GainOverrid
   std::vector<std::string> outputs, given;
   for (const LoopDesign& loop : loops) outputs.push_back(loop.output);
   std::vector<bool> replaced(loops.size(), false);
+  std::map<std::string, Text> shapes;  // --shape OUT=SHAPE, for --bandwidth OUT=W
+  for (const std::string& text : overrides.shape) {
+    const std::size_t equals = text.find('=');
+    if (equals == std::string::npos) throw Error({"--shape", 1, 1}, "--shape needs OUTPUT=SHAPE, got '" + text + "'");
+    const std::string name = text.substr(0, equals);
+    if (!shapes.emplace(name, Text{text.substr(equals + 1), {"--shape", 1, static_cast<int>(equals) + 2}}).second) {
+      throw Error({"--shape", 1, 1}, "the shape of '" + name + "' is given twice; give each output once");
+    }
+    const auto given_bandwidth = [&](const std::string& b) { return b.rfind(name + "=", 0) == 0; };
+    if (std::none_of(overrides.bandwidth.begin(), overrides.bandwidth.end(), given_bandwidth)) {
+      throw Error({"--shape", 1, 1}, "--shape " + name + "=... shapes the design of --bandwidth " + name + "=W; give it");
+    }
+  }
   const auto replace = [&](const std::string& option, const std::string& text, bool from_bandwidth) {
     const std::size_t equals = text.find('=');
     if (equals == std::string::npos) throw Error({option, 1, 1}, option + " needs OUTPUT=VALUE, got '" + text + "'");
@@ -47,6 +61,7 @@ std::vector<double> overridden_gains(const Pipeline& pipeline, const GainOverrid
       }
       control.bandwidth = Text{value, where};
       control.characteristic = Text{"", where};
+      if (const auto shape = shapes.find(name); shape != shapes.end()) control.shape = shape->second;
     } else {
       control.characteristic = Text{value, where};
       control.bandwidth.reset();
@@ -56,7 +71,7 @@ std::vector<double> overridden_gains(const Pipeline& pipeline, const GainOverrid
     try {
       design = read_loop_design(control, loop.degree());
     } catch (const Error& e) {  // one of the spec's, met with this design (its transfer): said with the option
-      if (e.where().file == option) throw;
+      if (e.where().file == option || e.where().file == "--shape") throw;
       throw Error(where, e.message() + " (" + printable(e.where().file) + ":" + std::to_string(e.where().line) + ":" +
                              std::to_string(e.where().column) + ")");
     }

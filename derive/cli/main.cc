@@ -19,6 +19,7 @@
 #include "cli/plan_command.h"
 #include "cli/sim_command.h"
 #include "cli/sweep_command.h"
+#include "cli/tune_command.h"
 #include "pipeline/pipeline.h"
 #include "symbolic/budget.h"
 #include "version.h"
@@ -63,6 +64,7 @@ void add_gain_overrides(CLI::App& command, hofa::GainOverrides& gains) {
   command.add_option("--bandwidth", gains.bandwidth,
                      "OUTPUT=W: the loop designed from bandwidth W rad/s, its spec's shape (else binomial) (repeatable)");
   command.add_option("--characteristic", gains.characteristic, "OUTPUT=POLY: the loop's characteristic polynomial in s (repeatable)");
+  command.add_option("--shape", gains.shape, "OUTPUT=SHAPE: the shape of --bandwidth OUTPUT's design (repeatable)");
 }
 
 // `hofa sim` and its options (docs/design.md §4).
@@ -96,10 +98,8 @@ CLI::App* add_sim(CLI::App& app, hofa::SimArguments& a) {
   return sim;
 }
 
-// `hofa sweep` and its options.
-CLI::App* add_sweep(CLI::App& app, hofa::SweepArguments& a) {
-  CLI::App* sweep = app.add_subcommand("sweep", "Monte Carlo trials of the closed loop under mismatch, noise and delay");
-  sweep->add_option("SPEC", a.spec_path, "model spec (YAML)");
+// The trials' conditions and figures, hofa sweep's and hofa tune's.
+void add_trial_options(CLI::App* sweep, hofa::SweepArguments& a) {
   sweep->add_option("--trials", a.trials, "trials (default 100)");
   sweep->add_option("--mismatch", a.mismatch,
                     "FRACTION: each parameter the dynamics read but g uniform within +-FRACTION; NAME=FRACTION: that one (repeatable)");
@@ -118,15 +118,37 @@ CLI::App* add_sweep(CLI::App& app, hofa::SweepArguments& a) {
                     "the relative success figure's bound: this many times the controller's ideal run's + 1e-3")
       ->capture_default_str();
   sweep->add_option("--window", a.window, "START:END: the seconds whose error the steady RMS takes (default the second half)");
-  sweep->add_option("--shard", a.shard, "K/N: only the K-th of N slices of the trials, records to --json");
   sweep->add_option("--rate", a.rate, "sample rate in Hz (default 1000)");
   sweep->add_option("--duration", a.duration, "seconds per trial (default: the spec's, else 10)");
   sweep->add_option("--guard-margin", a.guard_margin, "smallest |divisor| the laws accept (Remark 3)")
       ->capture_default_str();
+}
+
+// `hofa sweep` and its options.
+CLI::App* add_sweep(CLI::App& app, hofa::SweepArguments& a) {
+  CLI::App* sweep = app.add_subcommand("sweep", "Monte Carlo trials of the closed loop under mismatch, noise and delay");
+  sweep->add_option("SPEC", a.spec_path, "model spec (YAML)");
+  add_trial_options(sweep, a);
+  sweep->add_option("--shard", a.shard, "K/N: only the K-th of N slices of the trials, records to --json");
   sweep->add_option("--json", a.json, "write the summary (or a shard's records) as JSON (- for stdout, the table then to stderr)");
   sweep->add_option("--plot", a.plot, "write the steady RMS distributions (PNG, gnuplot)");
   add_gain_overrides(*sweep, a.gains);
   return sweep;
+}
+
+// `hofa tune` and its options.
+CLI::App* add_tune(CLI::App& app, hofa::TuneArguments& a) {
+  CLI::App* tune = app.add_subcommand("tune", "search each loop's bandwidth and shape over a sweep's trials");
+  tune->add_option("SPEC", a.sweep.spec_path, "model spec (YAML)")->required();
+  add_trial_options(tune, a.sweep);
+  tune->add_option("--bandwidths", a.bandwidths,
+                   "OUTPUT=LOW:HIGH:COUNT: the loop's bandwidths tried, geometric (default 0.25x to 4x the spec's, 9) (repeatable)");
+  tune->add_option("--shapes", a.shapes, "the shapes tried (default binomial butterworth bessel itae)")->delimiter(',');
+  tune->add_option("--passes", a.passes, "times over every loop in turn (default 2)");
+  tune->add_option("--json", a.json, "write the designs tried as JSON (- for stdout, the table then to stderr)");
+  tune->add_option("--yaml", a.yaml, "write the chosen control: section as YAML (- for stdout)");
+  tune->add_option("--plot", a.plot, "write the trade-off: bandwidth against p95 error and success (PNG, gnuplot)");
+  return tune;
 }
 
 // `hofa plan` and its options.
@@ -193,12 +215,14 @@ int main(int argc, char** argv) {
   CLI::App* merge = add_merge(*sweep, merge_arguments);
   hofa::PlanArguments plan_arguments;
   CLI::App* plan = add_plan(app, plan_arguments);
+  hofa::TuneArguments tune_arguments;
+  CLI::App* tune = add_tune(app, tune_arguments);
 
   // The derivation budget (budget.h), the same flags on every subcommand that derives, checked
   // by checked_limits below (CLI11's PositiveNumber let NaN through).
   const hofa::BudgetLimits defaults;
   double time_limit = defaults.seconds, size_limit = static_cast<double>(defaults.nodes);
-  for (CLI::App* command : {derive, check, sim, sweep, plan}) {
+  for (CLI::App* command : {derive, check, sim, sweep, plan, tune}) {
     command->add_option("--time-limit", time_limit,
                         "seconds the derivation may take; with --plant mujoco also the MJCF model's load, and the "
                         "flights in MuJoCo (default 60, at most 1e6)");
@@ -209,7 +233,7 @@ int main(int argc, char** argv) {
   // compiles a law, checked with the others below.
   hofa::ProcessLimits& compile = hofa::compile_limits();
   double run_seconds = 3600;
-  for (CLI::App* command : {check, sim, sweep}) {
+  for (CLI::App* command : {check, sim, sweep, tune}) {
     command->add_option("--run-time-limit", run_seconds,
                         "seconds the whole command may take: derivation, compile and simulation (default 3600)");
     command->add_option("--compile-time-limit", compile.seconds, "seconds the law's compile may take (default 300)");
@@ -229,6 +253,7 @@ int main(int argc, char** argv) {
   const std::string& spec = !spec_path.empty() ? spec_path
                             : *sim              ? sim_arguments.spec_path
                             : *plan             ? plan_arguments.spec_path
+                            : *tune             ? tune_arguments.sweep.spec_path
                                                 : sweep_arguments.spec_path;
   // A reader that goes away (a FIFO, `| head`) is a write error to report, not a silent death.
   std::signal(SIGPIPE, SIG_IGN);
@@ -244,7 +269,7 @@ int main(int argc, char** argv) {
     bounded(run_seconds, "--run-time-limit", "seconds", 1e6);
     bounded(compile.seconds, "--compile-time-limit", "seconds", 1e6);
     bounded(compile.memory_mib, "--compile-memory-limit", "MiB", 1e7);
-    if (*check || *sim || *sweep) hofa::arm_run_budget(run_seconds, "the run", "--run-time-limit");
+    if (*check || *sim || *sweep || *tune) hofa::arm_run_budget(run_seconds, "the run", "--run-time-limit");
     if (*sim) {
       sim_arguments.limits = limits;
       auto& plant = sim_arguments.conditions.plant;  // --plant mujoco, apart from --plant NAME=VALUE
@@ -255,6 +280,10 @@ int main(int argc, char** argv) {
     if (*plan) {
       plan_arguments.limits = limits;
       return flushed(hofa::run_plan(plan_arguments));
+    }
+    if (*tune) {
+      tune_arguments.sweep.limits = limits;
+      return flushed(hofa::run_tune(tune_arguments));
     }
     if (*merge) return flushed(hofa::run_sweep_merge(merge_arguments.shards, merge_arguments.json, merge_arguments.plot));
     if (*sweep) {

@@ -58,19 +58,6 @@ void check_options(const SweepArguments& a) {
   }
 }
 
-// The shortest text that reads back as `value` (0.1, not 0.10000000000000001).
-std::string setting(double value) {
-  std::string shortest;
-  for (int digits = 17; digits >= 1; --digits) {
-    char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
-    if (std::strtod(buffer, nullptr) == value && (shortest.empty() || std::strlen(buffer) <= shortest.size())) {
-      shortest = buffer;
-    }
-  }
-  return shortest;
-}
-
 // --window START:END within [0, duration], START < END (decimal seconds).
 SteadyWindow steady_window(const std::string& text, double duration) {
   if (text.empty()) return {};
@@ -236,6 +223,18 @@ constexpr double kFusedSamples = 2e7;
 
 }  // namespace
 
+std::string setting(double value) {
+  std::string shortest;
+  for (int digits = 17; digits >= 1; --digits) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+    if (std::strtod(buffer, nullptr) == value && (shortest.empty() || std::strlen(buffer) <= shortest.size())) {
+      shortest = buffer;
+    }
+  }
+  return shortest;
+}
+
 PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(arguments) {
   check_options(arguments);
   // A long sweep repays the fused loop's compile (about 2 s more for a third less time a
@@ -328,6 +327,21 @@ std::pair<long, long> PreparedSweep::trials(const std::string& shard) const {
 
 std::vector<TrialRecord> PreparedSweep::run(long first, long last, const std::atomic<bool>* cancel) const {
   return run_trials(*law_, settings_, header_.controllers, make_, start_, options_, first, last, arguments_.jobs, cancel);
+}
+
+PreparedSweep::Redesigned PreparedSweep::run_design(const GainOverrides& gains, long first, long last) const {
+  Redesigned result;
+  const LoopSettings settings = spec_settings(*pipeline_, arguments_.guard_margin, gains);
+  (void)overridden_gains(*pipeline_, gains, &result.described);
+  const ControllerFactory make = [&](const std::string& name) {
+    return make_controller(name, *law_, settings, options_.simulation.rate);
+  };
+  Tolerances tolerance = tolerances(ideal_runs(*law_, settings, header_.controllers, make, start_, options_), options_);
+  tolerance.absolute = header_.tolerance.absolute;
+  const std::vector<TrialRecord> records =
+      run_trials(*law_, settings, header_.controllers, make, start_, options_, first, last, arguments_.jobs);
+  result.summary = summarize(records, header_.controllers, tolerance);
+  return result;
 }
 
 std::string PreparedSweep::summary_json(const std::vector<TrialRecord>& records) const {

@@ -49,6 +49,9 @@ struct SweepArguments {
   GainOverrides gains;  // --bandwidth, --characteristic
 };
 
+// The shortest text that reads back as `value` (0.1, not 0.10000000000000001): the head's.
+[[nodiscard]] std::string setting(double value);
+
 // Returns the exit status; throws hofa::Error for bad input.
 int run_sweep(const SweepArguments& arguments);
 
@@ -69,6 +72,16 @@ class PreparedSweep {
   // `*cancel` is set (run_trials).
   [[nodiscard]] std::vector<TrialRecord> run(long first, long last, const std::atomic<bool>* cancel = nullptr) const;
   [[nodiscard]] const SweepHeader& header() const { return header_; }
+  // The same trials [first, last) under other designs of the loops (`gains`, as --bandwidth and
+  // --characteristic give them; nothing derived or compiled again), against the header's
+  // absolute tolerance (the sweep's designs': one bound for every design compared) and each
+  // controller's relative one from the design's own ideal runs (hofa tune).
+  struct Redesigned {
+    SweepSummary summary;
+    std::string described;  // the designs as polynomials (overridden_gains)
+  };
+  [[nodiscard]] Redesigned run_design(const GainOverrides& gains, long first, long last) const;
+  [[nodiscard]] const Pipeline& pipeline() const { return *pipeline_; }
   // How the law was had: compiled, or from the cache (the constructor says nothing).
   [[nodiscard]] const CompiledLaw& compiled() const { return compiled_; }
   // The summary of all the trials' records (hofa sweep --json), or the records of a shard

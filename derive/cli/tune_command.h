@@ -1,0 +1,31 @@
+// `hofa tune SPEC`: over a sweep's conditions (mismatch, noise, delay, the spec's limits), each
+// loop's bandwidth and shape searched for the design that maximizes the success rate and then
+// minimizes the p95 tracking error (docs/usage.md "Tuning"). Every design flies the same trials
+// (the sweep's seed) on the sweep's lanes, with its gains as run-time data: one derivation, one
+// compile.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "cli/sweep_command.h"
+
+namespace hofa {
+
+struct TuneArguments {
+  SweepArguments sweep;                 // the conditions, trials, seed, jobs and tolerance (its json, plot, gains unused)
+  std::vector<std::string> bandwidths;  // OUT=LOW:HIGH:COUNT, geometric; unset: 0.25x to 4x the spec's, 9 points
+  std::vector<std::string> shapes;      // unset: binomial, butterworth, bessel, itae
+  int passes = 2;                       // over every loop in turn
+  std::string json, yaml, plot;
+};
+
+// The loops tuned in spec order, one after the other and `passes` times over, each over its grid
+// of bandwidths and shapes with the others at their design so far (the spec's until chosen); a
+// loop keeps its design unless a candidate beats it: more successes, or as many and a smaller
+// p95 steady RMS of its output. Prints the designs tried;
+// writes them as JSON (`json`), the chosen `control:` section as YAML to paste (`yaml`), the
+// trade-off plot (`plot`). Returns the exit status; throws hofa::Error for bad input.
+int run_tune(const TuneArguments& arguments);
+
+}  // namespace hofa

@@ -1,0 +1,121 @@
+// hofa tune: the search over each loop's bandwidth and shape, on the sweep's trials.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "cli_runner.h"
+#include "test_util.h"
+
+namespace fs = std::filesystem;
+using hofa_test::number_after;
+using hofa_test::run_hofa;
+using hofa_test::slurp;
+
+namespace {
+
+const fs::path kSource = HOFA_SOURCE_DIR;
+
+class Tune : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { cache = hofa_test::fresh_directory("tune_cache"); }
+  static void TearDownTestSuite() { fs::remove_all(cache); }
+  void SetUp() override { dir = hofa_test::fresh_directory("tune"); }
+  void TearDown() override { fs::remove_all(dir); }
+  hofa_test::Run hofa(const std::string& arguments) {
+    return run_hofa(arguments, dir, "HOFA_CACHE_DIR='" + cache.string() + "'");
+  }
+  static fs::path cache;
+  fs::path dir;
+};
+fs::path Tune::cache;
+
+// The bicopter's mission under 10% mismatch of its parameters, noise 1e-3 and a 20 ms delay:
+// the spec's design, z at (s+4)^2, succeeds in 79 of 100 trials (its height sags past the
+// tolerance); the tune over z's bandwidth finds a design that succeeds in at least 95%, and the
+// control: section it writes, pasted into the spec, flies the same trials to the same figures.
+const char* kConditions = " --trials 100 --mismatch 0.1 --noise 1e-3 --delay 0.02 --jobs 2";
+
+TEST_F(Tune, TheBicopterUnderMismatchNoiseAndDelayGetsADesignOf95Percent) {
+  const std::string spec = (kSource / "models/bicopter_mission.yaml").string();
+  const auto tune = hofa("tune '" + spec + "'" + kConditions +
+                         " --shapes binomial,butterworth --bandwidths x=3:3:1 --bandwidths z=2:8:5 --passes 1"
+                         " --json tune.json --yaml control.yaml --plot tune.png");
+  ASSERT_EQ(tune.status, 0) << tune.err;
+  const std::string json = slurp(dir / "tune.json");
+  const std::size_t spec_row = json.find("{\"loop\": null");
+  ASSERT_NE(spec_row, std::string::npos) << json;
+  const double spec_success = number_after(json.substr(spec_row), "\"success_rate\": ");
+  EXPECT_LT(spec_success, 0.95);
+  const std::size_t chosen = json.rfind("{\"loop\"", json.rfind("\"chosen\": true"));
+  ASSERT_NE(chosen, std::string::npos) << json;
+  const std::string row = json.substr(chosen, json.find("\n", chosen) - chosen);
+  const double tuned_success = number_after(row, "\"success_rate\": ");
+  EXPECT_GE(tuned_success, 0.95) << row;
+  EXPECT_NE(row.find("\"loop\": \"z\""), std::string::npos) << row;
+  std::printf("spec's design %.2f, tuned %.2f: %s\n", spec_success, tuned_success, row.c_str());
+  // 2 shapes x (1 + 5) bandwidths, and the spec's row.
+  std::size_t rows = 0;
+  for (std::size_t at = json.find("{\"loop\""); at != std::string::npos; at = json.find("{\"loop\"", at + 1)) ++rows;
+  EXPECT_EQ(rows, 13u);
+  EXPECT_EQ(slurp(dir / "tune.png").substr(0, 4), "\x89PNG");
+
+  // The YAML, pasted over the spec's control: section, is the design chosen: the same trials fly
+  // to the same success.
+  std::string text = slurp(spec);
+  const std::size_t from = text.find("control:\n"), to = text.find("mission:");
+  ASSERT_NE(from, std::string::npos);
+  ASSERT_NE(to, std::string::npos);
+  text.replace(from, to - from, slurp(dir / "control.yaml"));
+  hofa_test::write_file(dir / "tuned.yaml", text);
+  const auto sweep = hofa("sweep tuned.yaml" + std::string(kConditions) + " --json -");
+  ASSERT_EQ(sweep.status, 0) << sweep.err;
+  EXPECT_EQ(number_after(sweep.out, "\"success_rate\": "), tuned_success) << slurp(dir / "control.yaml");
+  EXPECT_NE(slurp(dir / "control.yaml").find("\n  z: {bandwidth: "), std::string::npos) << slurp(dir / "control.yaml");
+}
+
+// The same designs and figures for any --jobs, to the byte; the table marks the chosen one. The
+// aggressive seed's z loop, whose transfer 8/(s+8) fixes a factor of its characteristic, keeps
+// the spec's design and says why; naming it in --bandwidths is an error.
+TEST_F(Tune, IsTheSameForAnyJobs) {
+  const std::string common = "tune '" + (kSource / "models/planar_quadrotor_aggressive.yaml").string() +
+                             "' --trials 8 --duration 4 --mismatch g=0.1 --noise 1e-3 --shapes binomial"
+                             " --bandwidths x=1.5:6:3";
+  const auto one = hofa(common + " --jobs 1 --json one.json"), two = hofa(common + " --jobs 2 --json two.json");
+  ASSERT_EQ(one.status, 0) << one.err;
+  ASSERT_EQ(two.status, 0) << two.err;
+  EXPECT_EQ(slurp(dir / "one.json"), slurp(dir / "two.json"));
+  EXPECT_EQ(one.out, two.out);
+  EXPECT_NE(one.out.find("  *\n"), std::string::npos) << one.out;
+  EXPECT_NE(one.out.find("\nchosen: "), std::string::npos) << one.out;
+  EXPECT_NE(one.err.find("hofa: z keeps the spec's design: the transfer of 'z' times its characteristic polynomial is "
+                         "not a polynomial"),
+            std::string::npos)
+      << one.err;
+  EXPECT_EQ(one.out.find("\nz "), std::string::npos) << one.out;  // no design of z tried
+  const auto named = hofa(common + " --bandwidths z=3:12:3");
+  EXPECT_EQ(named.status, 1);
+  EXPECT_NE(named.err.find("error: the transfer of 'z' times its characteristic polynomial is not a polynomial"),
+            std::string::npos)
+      << named.err;
+}
+
+// Bad options are refused before any trial, each with its message, nothing written.
+TEST_F(Tune, RefusesBadOptions) {
+  const std::string spec = "'" + (kSource / "models/planar_quadrotor.yaml").string() + "' --trials 2 --json out.json";
+  for (const auto& [options, message] : std::vector<std::pair<std::string, std::string>>{
+           {" --shapes binomial,chebyshev", "error: --shapes: 'chebyshev' is not a shape (binomial, butterworth, bessel, itae)"},
+           {" --bandwidths x=1:2", "error: --bandwidths needs OUTPUT=LOW:HIGH:COUNT, got 'x=1:2'"},
+           {" --bandwidths y=1:2:3", "error: --bandwidths: 'y' is not a controlled output (x, z)"},
+           {" --bandwidths x=2:1:3", "error: --bandwidths needs LOW <= HIGH and a COUNT of 1 (LOW = HIGH) to 1000, got 'x=2:1:3'"},
+           {" --bandwidths x=0:1:3", "error: --bandwidths: LOW must be a positive number, got '0'"},
+           {" --bandwidths x=1:2:3 --bandwidths x=1:2:3", "error: --bandwidths: 'x' is given twice; give each output once"},
+           {" --passes 0", "error: --passes must be 1 to 10"}}) {
+    const auto run = hofa("tune " + spec + options);
+    EXPECT_EQ(run.status, 1) << options;
+    EXPECT_EQ(run.err.substr(run.err.find("error:")), message + "\n") << options;
+    EXPECT_FALSE(fs::exists(dir / "out.json")) << options;
+  }
+}
+
+}  // namespace
