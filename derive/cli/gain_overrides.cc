@@ -7,17 +7,9 @@
 
 #include "codegen/emit_controller.h"
 #include "model/design.h"
+#include "symbolic/code_block.h"
 
 namespace hofa {
-namespace {
-
-std::string joined(const std::vector<std::string>& names) {
-  std::string text;
-  for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
-  return text;
-}
-
-}  // namespace
 
 std::vector<double> overridden_gains(const Pipeline& pipeline, const GainOverrides& overrides, std::string* described) {
   std::vector<LoopDesign> loops = pipeline.derivation.loops;
@@ -43,7 +35,7 @@ std::vector<double> overridden_gains(const Pipeline& pipeline, const GainOverrid
     const std::string name = text.substr(0, equals), value = text.substr(equals + 1);
     const SourceLocation at_name{option, 1, 1}, where{option, 1, static_cast<int>(equals) + 2};
     const auto found = std::find(outputs.begin(), outputs.end(), name);
-    if (found == outputs.end()) throw Error(at_name, "'" + name + "' is not a controlled output (" + joined(outputs) + ")");
+    if (found == outputs.end()) throw Error(at_name, "'" + name + "' is not a controlled output (" + join(outputs, ", ") + ")");
     if (std::find(given.begin(), given.end(), name) != given.end()) {
       throw Error(at_name, "the design of '" + name + "' is given twice; give each output once");
     }
