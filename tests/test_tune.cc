@@ -1,8 +1,13 @@
 // hofa tune: the search over each loop's bandwidth and shape, on the sweep's trials.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cli_runner.h"
 #include "test_util.h"
@@ -98,6 +103,46 @@ TEST_F(Tune, IsTheSameForAnyJobs) {
   EXPECT_NE(named.err.find("error: the transfer of 'z' times its characteristic polynomial is not a polynomial"),
             std::string::npos)
       << named.err;
+}
+
+namespace {
+
+// The band of a loop in a tune's JSON as docs/tuning.md gives it: "LOW .. HIGH, KEPT" over the
+// last `grid` designs of the loop (the last pass), %.3g each; "none" where no design reaches 95%.
+std::string band(const std::string& json, const std::string& loop, std::size_t grid) {
+  std::vector<std::pair<double, double>> rows;  // bandwidth, success
+  double kept = 0;
+  const std::string key = "{\"loop\": \"" + loop + "\"";
+  for (std::size_t at = json.find(key); at != std::string::npos; at = json.find(key, at + 1)) {
+    const std::string row = json.substr(at, json.find('\n', at) - at);
+    rows.push_back({number_after(row, "\"bandwidth\": "), number_after(row, "\"success_rate\": ")});
+    if (row.find("\"chosen\": true") != std::string::npos) kept = rows.back().first;
+  }
+  double low = INFINITY, high = 0;
+  for (std::size_t i = rows.size() - std::min(grid, rows.size()); i < rows.size(); ++i) {
+    if (rows[i].second >= 0.95) low = std::min(low, rows[i].first), high = std::max(high, rows[i].first);
+  }
+  char text[96];
+  if (high > 0) {
+    std::snprintf(text, sizeof text, "%.3g .. %.3g, %.3g", low, high, kept);
+  } else {
+    std::snprintf(text, sizeof text, "none, %.3g", kept);
+  }
+  return text;
+}
+
+}  // namespace
+
+// docs/tuning.md's row for a 50 ms delay is what bench/tuning_guide.sh's tune gives now.
+TEST_F(Tune, TheGuidesDelayRowIsWhatHofaTuneGivesNow) {
+  const auto run = hofa("tune '" + (kSource / "models/bicopter_mission.yaml").string() +
+                        "' --trials 50 --mismatch 0.1 --jobs 2 --shapes binomial --passes 2 --bandwidths x=0.75:48:13"
+                        " --bandwidths z=1:64:13 --noise 1e-3 --delay 0.05 --json tune.json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::string json = slurp(dir / "tune.json");
+  const std::string row = "| 1 kHz, noise 1e-3, delay 50 ms | 78% / 100% | " + band(json, "x", 13) + " | " +
+                          band(json, "z", 13) + " |\n";
+  EXPECT_NE(slurp(kSource / "docs/tuning.md").find(row), std::string::npos) << row;
 }
 
 // Bad options are refused before any trial, each with its message, nothing written.

@@ -84,6 +84,13 @@ bool better(const SweepSummary::Controller& a, const SweepSummary::Controller& b
   return !std::isnan(pa) && (std::isnan(pb) || pa < pb);
 }
 
+// A bandwidth as the table and the notes show it (the JSON and the YAML keep every digit).
+std::string figure(double bandwidth) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", bandwidth);
+  return text;
+}
+
 std::string percent(double rate) {
   char text[16];
   std::snprintf(text, sizeof text, "%.1f%%", 100 * rate);
@@ -104,9 +111,8 @@ std::string tune_table(const TuneReport& report) {
   }
   out << "\n";
   for (const TunedDesign& d : report.designs) {
-    char bandwidth[32] = "-";
-    if (!d.loop.empty()) std::snprintf(bandwidth, sizeof bandwidth, "%.4g", d.bandwidth);
-    std::snprintf(line, sizeof line, "%-6s %12s %-12s %8s %9s %9ld", d.loop.empty() ? "spec" : d.loop.c_str(), bandwidth,
+    const std::string bandwidth = d.loop.empty() ? "-" : figure(d.bandwidth);
+    std::snprintf(line, sizeof line, "%-6s %12s %-12s %8s %9s %9ld", d.loop.empty() ? "spec" : d.loop.c_str(), bandwidth.c_str(),
                   d.loop.empty() ? "-" : d.shape.c_str(), percent(d.figures.success_rate).c_str(),
                   percent(d.figures.relative_success_rate).c_str(), d.figures.diverged);
     out << line;
@@ -225,7 +231,7 @@ int run_tune(const TuneArguments& arguments) {
   if (chosen.empty()) report.designs[0].chosen = true;
 
   std::vector<std::string> said;
-  for (const auto& [loop, design] : chosen) said.push_back(loop + " bandwidth " + setting(design.first) + " " + design.second);
+  for (const auto& [loop, design] : chosen) said.push_back(loop + " bandwidth " + figure(design.first) + " " + design.second);
   table_stream({arguments.json}) << tune_table(report) << "chosen: " << (said.empty() ? "the spec's design" : join(said, ", "))
                                  << ": success " << percent(best.figures.success_rate) << "\n"
                                  << std::flush;
