@@ -348,7 +348,36 @@ TEST(Cli, ASpecProblemIsReportedBeforeThePartitionSearch) {
 TEST(Cli, RefusesAssumption2WhenZ1SeesADerivativeOfZ2) {
   expect_refused("assumption2", seed_with("x: u1*sin(theta)", "x: u1*sin(theta) + theta'/10"),
                  "bad.yaml:9:6: error: Assumption 2 violated: z1 row 'x' depends on theta' (a derivative of z2) "
-                 "through theta'/10");
+                 "through theta'/10; (25) lets the z1 rows read z2 but none of its derivatives: the model fits "
+                 "without this term, where it may be neglected");
+}
+
+// The full ball on a beam (ball r, beam theta, the beam's torque): the search's one candidate of
+// the right form is refused by Assumption 2, naming the term that breaks it, the ball's
+// centripetal 5/7 r theta'^2, out of its row; without that term (the approximate model of
+// Hauser, Sastry and Kokotovic) it derives.
+const std::string kBallOnBeam =
+    "name: ball_on_beam\norder: 2\ncoordinates: [r, theta]\ninputs: [tau]\nparameters: {g: 9.8, m: 0.1, Jb: 0.5}\n"
+    "manipulator:\n  mass_matrix: [[7/5*m, 0], [0, Jb + m*r^2]]\n"
+    "  bias: [m*g*sin(theta) - m*r*theta'^2, m*g*r*cos(theta) + 2*m*r*r'*theta']\n  input_matrix: [[0], [1]]\n"
+    "control:\n  r: {characteristic: (s+2)^4}\n";
+
+TEST(Cli, RefusesTheFullBallOnABeamNamingTheTermThatBreaksAssumption2) {
+  expect_refused("ball_on_beam", kBallOnBeam,
+                 "bad.yaml:11:3: error: no HOFA partition found; tried 2:\n"
+                 "  z1 = [r], uz2 = [tau]: Assumption 2 violated: z1 row 'r' depends on theta' (a derivative of z2) "
+                 "through 5*theta'^2*r/7 (of -5*sin(theta)*g/7 + 5*theta'^2*r/7); (25) lets the z1 rows read z2 but "
+                 "none of its derivatives: the model fits without this term, where it may be neglected\n"
+                 "  z1 = [theta], uz2 = [tau]: (23) block form violated: z1 row 'theta' is actuated by u_z2 input "
+                 "'tau' through m/(m^2*r^2 + Jb*m)");
+  const fs::path dir = fresh_directory("ball_on_beam_approximate");
+  std::string approximate = kBallOnBeam;
+  approximate.erase(approximate.find(" - m*r*theta'^2"), std::string(" - m*r*theta'^2").size());
+  write_file(dir / "approximate.yaml", approximate);
+  const hofa_test::Run run = run_hofa("check approximate.yaml", dir);
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.out.find("\npartition: z1 = [r], z2 = [theta], u_z1 = [], u_z2 = [tau]\n"), std::string::npos) << run.out;
+  fs::remove_all(dir);
 }
 
 TEST(Cli, RefusesAnIdenticallySingularDecouplingBlock) {

@@ -131,6 +131,22 @@ std::string Deriver::block_form_remedy() const {
          flow_list(input_texts(combinations->uz1, model_)) + ", uz2: " + flow_list(input_texts(combinations->uz2, model_));
 }
 
+namespace {
+
+// The terms of `part` that read `symbol`, where expanded it is a sum small enough to read (a ball
+// on a beam's 5/7 r theta'^2 out of its row -5/7 g sin(theta) + 5/7 r theta'^2); else `part`.
+ex terms_reading(const ex& part, const ex& symbol) {
+  if (to_text(part).size() > 2000) return part;
+  const ex expanded = part.expand();
+  if (!GiNaC::is_a<GiNaC::add>(expanded)) return part;
+  ex terms = 0;
+  for (const ex& term : expanded)
+    if (term.has(symbol)) terms += term;
+  return terms;
+}
+
+}  // namespace
+
 // Assumption 2 (25): f1, G1 depend on z1^(0~m-1) and z2, never on z2', z2'', ...
 Method Deriver::check_assumption_2(const TransformedModel& t) {
   Budget::stage("Assumption 2");
@@ -141,8 +157,12 @@ Method Deriver::check_assumption_2(const TransformedModel& t) {
       for (int l = n1(); l < n(); ++l)
         for (int k = 1; k < m(); ++k)
           if (part.has(z(l, k))) {
+            const ex terms = terms_reading(part, z(l, k));
             throw MethodRefusal(where_row(i), "Assumption 2 violated: z1 row '" + z_words(i) + "' depends on " +
-                                                  z_words(l, k) + " (a derivative of z2) through " + readable(part));
+                                                  z_words(l, k) + " (a derivative of z2) through " + readable(terms) +
+                                                  (terms == part ? "" : " (of " + readable(part) + ")") +
+                                                  "; (25) lets the z1 rows read z2 but none of its derivatives: the "
+                                                  "model fits without this term, where it may be neglected");
           }
   }
   if (n1() == 0) {
