@@ -30,6 +30,8 @@
 #include "cli/mujoco_command.h"
 #include "cli/sim_command.h"
 #include "cli/sweep_command.h"
+#include "cli/sweep_shards.h"
+#include "cli/tune_command.h"
 #include "pipeline/pipeline.h"
 #include "symbolic/canonical_order.h"
 
@@ -279,11 +281,12 @@ BudgetLimits budget(const py::dict& k) {
   return checked_limits(seconds, nodes);  // its message names the option as its keyword (raise())
 }
 
-// bandwidth= and characteristic=, dicts by output: --bandwidth and --characteristic.
+// bandwidth=, characteristic= and shape=, dicts by output: --bandwidth, --characteristic, --shape.
 GainOverrides gain_overrides(const py::dict& k) {
   GainOverrides gains;
   if (k.contains("bandwidth")) gains.bandwidth = assignments(k["bandwidth"], "bandwidth", true);
   if (k.contains("characteristic")) gains.characteristic = assignments(k["characteristic"], "characteristic", false);
+  if (k.contains("shape")) gains.shape = assignments(k["shape"], "shape", false);
   return gains;
 }
 
@@ -455,6 +458,44 @@ std::string sweep_text(const std::string& path, const py::dict& keywords, const 
   if (interrupted) throw py::error_already_set();
   if (failure) std::rethrow_exception(failure);
   return shard.empty() ? sweep.summary_json(records) : sweep.shard_json(shard, records);
+}
+
+// `hofa tune SPEC ... --json -`: the JSON text. Each design's trials come from `evaluate`
+// (bandwidth and shape dicts: the texts of its shards' records, hofa.sweep's), or run here.
+std::string tune_text(const std::string& path, const py::dict& k, const py::object& evaluate) {
+  TuneArguments a;
+  a.sweep = sweep_arguments(path, k);
+  if (!k["bandwidths"].is_none()) {
+    if (!py::isinstance<py::dict>(k["bandwidths"])) throw Error({}, "bandwidths must be a dict of (low, high, count)");
+    for (const auto& [name, grid] : k["bandwidths"].cast<py::dict>()) {
+      const py::tuple range = py::reinterpret_borrow<py::object>(grid).cast<py::tuple>();
+      if (range.size() != 3) throw Error({}, "bandwidths of " + text(name, "an output") + " must be (low, high, count)");
+      py::dict parts;
+      parts["low"] = range[0], parts["high"] = range[1], parts["count"] = range[2];
+      a.bandwidths.push_back(text(name, "an output") + "=" + exact(real(parts, "low")) + ":" + exact(real(parts, "high")) +
+                             ":" + std::to_string(whole(parts, "count", 1, 1000)));
+    }
+  }
+  if (!k["shapes"].is_none()) {
+    for (const py::handle& shape : k["shapes"]) a.shapes.push_back(text(shape, "a shape"));
+  }
+  a.passes = static_cast<int>(whole(k, "passes", 1, 10));
+  DesignTrials trials;
+  if (!evaluate.is_none()) {
+    trials = [&](const GainOverrides& gains) {
+      py::dict bandwidth, shape;  // "OUT=W" and "OUT=SHAPE" back into dicts
+      for (const std::string& b : gains.bandwidth) bandwidth[py::str(b.substr(0, b.find('=')))] = std::stod(b.substr(b.find('=') + 1));
+      for (const std::string& s : gains.shape) shape[py::str(s.substr(0, s.find('=')))] = s.substr(s.find('=') + 1);
+      std::vector<std::string> names;
+      std::vector<Shard> shards;
+      for (const py::handle& record : evaluate(bandwidth, shape)) {
+        names.push_back("shard " + std::to_string(names.size() + 1));
+        shards.push_back(parse_shard(names.back(), text(record, "a shard's records")));
+      }
+      return merge_shards(names, std::move(shards)).second;
+    };
+  }
+  return tune_json(tune(a, trials).report);
 }
 
 // The law functions, each `name(arrays..., parameters=None, gains=None, margin=...)` returning u or
@@ -655,4 +696,5 @@ PYBIND11_MODULE(_hofa, m) {
   m.def("sweep", &sweep_text);
   m.def("prepare_sweep", [](const std::string& path, const py::dict& k) { (void)PreparedSweep(sweep_arguments(path, k)); });
   m.def("merge", &merged_summary_json);
+  m.def("tune", &tune_text);
 }

@@ -123,6 +123,9 @@ TEST_F(Sweep, TheWindowTakesTheSteadyRmsOverItsSeconds) {
   EXPECT_NEAR(x_median(sweep.out, "hofa"), std::sqrt(sum / static_cast<double>(count)), 1e-12);
   EXPECT_GT(std::abs(x_median(sweep.out, "hofa") - x_median(plain.out, "hofa")), 1e-3);
   EXPECT_GT(std::abs(x_median(sweep.out, "pid") - x_median(plain.out, "pid")), 1e-3);
+  const auto empty = hofa("sweep " + seed() + " --trials 2 --duration 2 --window 1.0001:1.0009");
+  EXPECT_EQ(empty.status, 1);
+  EXPECT_EQ(empty.err, "error: --window 1.0001:1.0009 holds no sample instant at 1000 Hz: widen it\n");
   for (const char* window : {"1.5:0.5", "0:3", "a:1", "1", "-1:1"}) {
     const auto bad = hofa("sweep " + seed() + " --trials 2 --duration 2 --window " + window);
     EXPECT_EQ(bad.status, 1) << window;
@@ -142,8 +145,10 @@ TEST_F(Sweep, TheAbsoluteToleranceIsEveryControllersAndTheRelativeOneIsReportedB
   const std::string hofa_part = run.out.substr(0, run.out.find("\"linear\": {")), linear = run.out.substr(run.out.find("\"linear\": {"));
   EXPECT_NEAR(number_after(hofa_part, "\"tolerance\": {\"x\": "), 0.05, 1e-6);  // the x loop follows its reference
   EXPECT_EQ(number_after(linear, "\"tolerance\": {\"x\": "), number_after(hofa_part, "\"tolerance\": {\"x\": "));
-  EXPECT_GT(number_after(hofa_part, "\"success_rate\": "), number_after(linear, "\"success_rate\": "));
-  EXPECT_LT(number_after(hofa_part, "\"relative_success_rate\": "), number_after(linear, "\"relative_success_rate\": "));
+  EXPECT_EQ(number_after(hofa_part, "\"success_rate\": "), 0.5);  // docs/usage.md's figures
+  EXPECT_EQ(number_after(hofa_part, "\"relative_success_rate\": "), 0);
+  EXPECT_EQ(number_after(linear, "\"success_rate\": "), 0);
+  EXPECT_EQ(number_after(linear, "\"relative_success_rate\": "), 1);
   EXPECT_LT(number_after(hofa_part, "\"x\": {\"median\": "), 0.5 * number_after(linear, "\"x\": {\"median\": "));
   EXPECT_NE(run.err.find(", tolerance 0.05 + the design's (z 0.0865) (relative: 10x ideal + 1e-3), steady second half"),
             std::string::npos)

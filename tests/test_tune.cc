@@ -52,6 +52,7 @@ TEST_F(Tune, TheBicopterUnderMismatchNoiseAndDelayGetsADesignOf95Percent) {
   ASSERT_NE(spec_row, std::string::npos) << json;
   const double spec_success = number_after(json.substr(spec_row), "\"success_rate\": ");
   EXPECT_LT(spec_success, 0.95);
+  ASSERT_NE(json.find("\"chosen\": true"), std::string::npos) << json;
   const std::size_t chosen = json.rfind("{\"loop\"", json.rfind("\"chosen\": true"));
   ASSERT_NE(chosen, std::string::npos) << json;
   const std::string row = json.substr(chosen, json.find("\n", chosen) - chosen);
@@ -98,6 +99,10 @@ TEST_F(Tune, IsTheSameForAnyJobs) {
             std::string::npos)
       << one.err;
   EXPECT_EQ(one.out.find("\nz "), std::string::npos) << one.out;  // no design of z tried
+  const auto yaml = hofa(common + " --jobs 2 --yaml -");  // the YAML alone on stdout, the table on stderr
+  ASSERT_EQ(yaml.status, 0) << yaml.err;
+  EXPECT_EQ(yaml.out.rfind("control:\n  x: {", 0), 0u) << yaml.out;
+  EXPECT_NE(yaml.err.find("\nchosen: "), std::string::npos) << yaml.err;
   const auto named = hofa(common + " --bandwidths z=3:12:3");
   EXPECT_EQ(named.status, 1);
   EXPECT_NE(named.err.find("error: the transfer of 'z' times its characteristic polynomial is not a polynomial"),
@@ -140,8 +145,14 @@ TEST_F(Tune, TheGuidesDelayRowIsWhatHofaTuneGivesNow) {
                         " --bandwidths z=1:64:13 --noise 1e-3 --delay 0.05 --json tune.json");
   ASSERT_EQ(run.status, 0) << run.err;
   const std::string json = slurp(dir / "tune.json");
-  const std::string row = "| 1 kHz, noise 1e-3, delay 50 ms | 78% / 100% | " + band(json, "x", 13) + " | " +
-                          band(json, "z", 13) + " |\n";
+  double tuned = 0;  // the best success of a chosen row (bench/tuning_guide.sh's figure)
+  for (std::size_t at = json.find("\"chosen\": true"); at != std::string::npos; at = json.find("\"chosen\": true", at + 1)) {
+    tuned = std::max(tuned, number_after(json.substr(json.rfind("{\"loop\"", at)), "\"success_rate\": "));
+  }
+  char success[64];
+  std::snprintf(success, sizeof success, "%.0f%% / %.0f%%", 100 * number_after(json, "\"success_rate\": "), 100 * tuned);
+  const std::string row = "| 1 kHz, noise 1e-3, delay 50 ms | " + std::string(success) + " | " + band(json, "x", 13) +
+                          " | " + band(json, "z", 13) + " |\n";
   EXPECT_NE(slurp(kSource / "docs/tuning.md").find(row), std::string::npos) << row;
 }
 
@@ -155,11 +166,29 @@ TEST_F(Tune, RefusesBadOptions) {
            {" --bandwidths x=2:1:3", "error: --bandwidths needs LOW <= HIGH and a COUNT of 1 (LOW = HIGH) to 1000, got 'x=2:1:3'"},
            {" --bandwidths x=0:1:3", "error: --bandwidths: LOW must be a positive number, got '0'"},
            {" --bandwidths x=1:2:3 --bandwidths x=1:2:3", "error: --bandwidths: 'x' is given twice; give each output once"},
-           {" --passes 0", "error: --passes must be 1 to 10"}}) {
+           {" --passes 0", "error: --passes must be 1 to 10"},
+           {" --baseline pid", "error: hofa tune designs the exact law's loops: give no --baseline"}}) {
     const auto run = hofa("tune " + spec + options);
     EXPECT_EQ(run.status, 1) << options;
     EXPECT_EQ(run.err.substr(run.err.find("error:")), message + "\n") << options;
     EXPECT_FALSE(fs::exists(dir / "out.json")) << options;
+  }
+}
+
+// --shape OUT=SHAPE shapes --bandwidth OUT=W's design (hofa sim and sweep): refused without its
+// bandwidth, twice, or for no shape, each at its option.
+TEST_F(Tune, TheShapeOfABandwidthDesignIsAnOption) {
+  const std::string seed = "sim '" + (kSource / "models/bicopter_mission.yaml").string() + "' --duration 1";
+  const auto shaped = hofa(seed + " --bandwidth z=5 --shape z=bessel --json -");
+  ASSERT_EQ(shaped.status, 0) << shaped.err;
+  for (const auto& [options, message] : std::vector<std::pair<std::string, std::string>>{
+           {" --shape z=bessel", "--shape:1:1: error: --shape z=... shapes the design of --bandwidth z=W; give it"},
+           {" --bandwidth z=5 --shape z=bessel --shape z=itae",
+            "--shape:1:1: error: the shape of 'z' is given twice; give each output once"},
+           {" --bandwidth z=5 --shape z=bessell", "--shape:1:3: error: unknown shape 'bessell' (binomial, butterworth, bessel, itae)"}}) {
+    const auto run = hofa(seed + options);
+    EXPECT_EQ(run.status, 1) << options;
+    EXPECT_EQ(run.err.substr(run.err.find("--shape:")), message + "\n") << options;
   }
 }
 

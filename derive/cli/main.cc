@@ -113,7 +113,7 @@ void add_trial_options(CLI::App* sweep, hofa::SweepArguments& a) {
   sweep->add_option("--baseline", a.baseline, "also run a baseline controller")->check(CLI::IsMember({"pid", "linear"}));
   sweep->add_option("--seed", a.seed, "seed of every draw (default 0)")->transform(kSeed);
   sweep->add_option("--jobs", a.jobs, "threads (default 1); the results are the same for any");
-  sweep->add_option("--tolerance", a.tolerance, "steady RMS bound of a successful trial, in the output's units (default 0.05)");
+  sweep->add_option("--tolerance", a.tolerance, "steady RMS bound of a successful trial, in the output's units (default 0.05 beyond the assigned loop's own)");
   sweep->add_option("--relative-tolerance", a.relative_tolerance,
                     "the relative success figure's bound: this many times the controller's ideal run's + 1e-3")
       ->capture_default_str();

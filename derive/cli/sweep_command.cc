@@ -46,7 +46,7 @@ void check_options(const SweepArguments& a) {
   }
   if (a.jobs < 1 || a.jobs > 1024) throw Error({}, "--jobs must be 1 to 1024");
   if (a.tolerance) require_positive(*a.tolerance, "--tolerance");
-  require_positive(a.relative_tolerance, "--relative-tolerance");
+  if (!(a.relative_tolerance > 0 && a.relative_tolerance <= 1e6)) throw Error({}, "--relative-tolerance must be positive, at most 1e6");
   require_positive(a.rate, "--rate");
   if (a.duration) require_positive(*a.duration, "--duration");
   require_positive(a.guard_margin, "--guard-margin");
@@ -58,8 +58,9 @@ void check_options(const SweepArguments& a) {
   }
 }
 
-// --window START:END within [0, duration], START < END (decimal seconds).
-SteadyWindow steady_window(const std::string& text, double duration) {
+// --window START:END within [0, duration], START < END (decimal seconds), holding a sample
+// instant k / rate.
+SteadyWindow steady_window(const std::string& text, double duration, double rate) {
   if (text.empty()) return {};
   const auto seconds = [&](const std::string& part, double& value) {
     char* end = nullptr;
@@ -74,6 +75,12 @@ SteadyWindow steady_window(const std::string& text, double duration) {
     throw Error({}, "--window needs START:END in seconds with 0 <= START < END <= the duration (" + setting(duration) +
                         " s), got '" + text + "'");
   }
+  const long samples = std::lround(duration * rate);
+  bool holds = false;
+  for (long k = static_cast<long>(std::floor(window.start * rate)); k <= samples && !holds; ++k) {
+    holds = window.holds(static_cast<double>(k) * (1.0 / rate), duration);  // the loop's t_k = k h
+  }
+  if (!holds) throw Error({}, "--window " + text + " holds no sample instant at " + setting(rate) + " Hz: widen it");
   return window;
 }
 
@@ -261,12 +268,14 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
   if (samples < 2 || samples > 1e7 || std::abs(samples - std::round(samples)) > 1e-9 * samples) {
     throw Error({}, "--duration times --rate must be a whole number of samples, 2 to 1e7, got " + setting(samples));
   }
+  const SteadyWindow steady = steady_window(arguments.window, options_.simulation.duration, options_.simulation.rate);
   ConditionArguments conditions;
   conditions.noise = arguments.noise;
   conditions.delay = arguments.delay;
   conditions.measure = arguments.measure;
   conditions.observer = arguments.observer;
   options_.simulation.effects = read_effects(pipeline, conditions, options_.simulation.rate, false);
+  options_.simulation.effects.steady = steady;
   if (options_.simulation.effects.noise_sigma.isZero(0)) options_.simulation.effects.noise_sigma.resize(0);  // none drawn
   const Eigen::VectorXd& noise = options_.simulation.effects.noise_sigma;
   options_.start = arguments.start ? Eigen::VectorXd::Constant(pipeline.model.n() * pipeline.model.order, *arguments.start) : noise;
@@ -276,7 +285,6 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
   const Law& law = *law_;
   if (arguments.tolerance) options_.tolerance.assign(static_cast<std::size_t>(law.outputs()), *arguments.tolerance);
   options_.relative_tolerance = arguments.relative_tolerance;
-  options_.simulation.effects.steady = steady_window(arguments.window, options_.simulation.duration);
 
   std::vector<std::string> controllers{"hofa"};
   if (!arguments.baseline.empty()) controllers.push_back(arguments.baseline);
@@ -329,19 +337,27 @@ std::vector<TrialRecord> PreparedSweep::run(long first, long last, const std::at
   return run_trials(*law_, settings_, header_.controllers, make_, start_, options_, first, last, arguments_.jobs, cancel);
 }
 
-PreparedSweep::Redesigned PreparedSweep::run_design(const GainOverrides& gains, long first, long last) const {
-  Redesigned result;
+namespace {
+
+ControllerFactory factory(const Law& law, const LoopSettings& settings, double rate) {
+  return [&law, settings, rate](const std::string& name) { return make_controller(name, law, settings, rate); };
+}
+
+}  // namespace
+
+std::vector<TrialRecord> PreparedSweep::run(long first, long last, const GainOverrides& gains,
+                                            const std::atomic<bool>* cancel) const {
   const LoopSettings settings = spec_settings(*pipeline_, arguments_.guard_margin, gains);
-  (void)overridden_gains(*pipeline_, gains, &result.described);
-  const ControllerFactory make = [&](const std::string& name) {
-    return make_controller(name, *law_, settings, options_.simulation.rate);
-  };
+  const ControllerFactory make = factory(*law_, settings, options_.simulation.rate);
+  return run_trials(*law_, settings, header_.controllers, make, start_, options_, first, last, arguments_.jobs, cancel);
+}
+
+Tolerances PreparedSweep::tolerance(const GainOverrides& gains) const {
+  const LoopSettings settings = spec_settings(*pipeline_, arguments_.guard_margin, gains);
+  const ControllerFactory make = factory(*law_, settings, options_.simulation.rate);
   Tolerances tolerance = tolerances(ideal_runs(*law_, settings, header_.controllers, make, start_, options_), options_);
   tolerance.absolute = header_.tolerance.absolute;
-  const std::vector<TrialRecord> records =
-      run_trials(*law_, settings, header_.controllers, make, start_, options_, first, last, arguments_.jobs);
-  result.summary = summarize(records, header_.controllers, tolerance);
-  return result;
+  return tolerance;
 }
 
 std::string PreparedSweep::summary_json(const std::vector<TrialRecord>& records) const {

@@ -72,15 +72,14 @@ class PreparedSweep {
   // `*cancel` is set (run_trials).
   [[nodiscard]] std::vector<TrialRecord> run(long first, long last, const std::atomic<bool>* cancel = nullptr) const;
   [[nodiscard]] const SweepHeader& header() const { return header_; }
-  // The same trials [first, last) under other designs of the loops (`gains`, as --bandwidth and
-  // --characteristic give them; nothing derived or compiled again), against the header's
-  // absolute tolerance (the sweep's designs': one bound for every design compared) and each
-  // controller's relative one from the design's own ideal runs (hofa tune).
-  struct Redesigned {
-    SweepSummary summary;
-    std::string described;  // the designs as polynomials (overridden_gains)
-  };
-  [[nodiscard]] Redesigned run_design(const GainOverrides& gains, long first, long last) const;
+  // The same trials under other designs of the loops (`gains`, as --bandwidth, --shape and
+  // --characteristic give them, in place of the arguments'): nothing derived or compiled again
+  // (hofa tune).
+  [[nodiscard]] std::vector<TrialRecord> run(long first, long last, const GainOverrides& gains,
+                                             const std::atomic<bool>* cancel = nullptr) const;
+  // Their tolerances: the header's absolute one (the arguments' designs', one bound for every
+  // design compared) and the relative one of each controller's ideal runs under `gains`.
+  [[nodiscard]] Tolerances tolerance(const GainOverrides& gains) const;
   [[nodiscard]] const Pipeline& pipeline() const { return *pipeline_; }
   // How the law was had: compiled, or from the cache (the constructor says nothing).
   [[nodiscard]] const CompiledLaw& compiled() const { return compiled_; }

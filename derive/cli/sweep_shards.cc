@@ -21,7 +21,6 @@ namespace hofa {
 namespace {
 
 constexpr double kLargest = std::numeric_limits<double>::max();
-
 constexpr const char* kNotAShard = "not the records of a hofa sweep shard (hofa sweep --shard K/N --json F)";
 constexpr long kMaxTrials = 1'000'000'000;  // hofa sweep's --trials
 constexpr std::size_t kMaxNumberLength = 32;  // hofa writes at most 24 characters (%.17g)
@@ -315,7 +314,8 @@ Shard fields(ShardText& in, const std::string& name) {
   long format = 0;
   const std::set<std::string> given = in.object([&](const std::string& field, std::size_t where) {
     if (field == "hofa_sweep_shard") {
-      format = in.whole(1, 2, "the shard format");
+      format = in.whole(1, 2, "the shard format");  // hofa writes it first: a shard of format 1 is said so at once
+      if (format == 1) throw Error({name, 0, 0}, "a shard of format 1, without the relative tolerance: run the shard again");
     } else if (field == "model") {
       h.model = identifier(in, "the model name");
     } else if (field == "trials") {
@@ -344,9 +344,9 @@ Shard fields(ShardText& in, const std::string& name) {
       in.fail_at(where, "a shard has no field " + quoted_text(field));
     }
   });
-  if (format != 2) throw Error({name, 0, 0}, format == 1 ? "a shard of format 1, without the relative tolerance: run the shard again" : kNotAShard);
-  require(given, {"model", "trials", "shard", "settings", "controllers", "outputs", "inputs", "tolerance", "relative_tolerance",
-                  "records"}, name, "the shard");
+  if (format != 2) throw Error({name, 0, 0}, kNotAShard);
+  require(given, {"model", "trials", "shard", "settings", "controllers", "outputs", "inputs", "tolerance",
+                  "relative_tolerance", "records"}, name, "the shard");
   return shard;
 }
 

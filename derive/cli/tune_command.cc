@@ -21,7 +21,7 @@
 namespace hofa {
 namespace {
 
-constexpr int kMostDesigns = 1000;  // bandwidths x shapes of one loop
+constexpr int kMostDesigns = 1000;  // bandwidths of one loop (--bandwidths' COUNT)
 
 // A positive decimal number of --bandwidths.
 double positive(const std::string& text, const std::string& what) {
@@ -161,29 +161,38 @@ std::string control_yaml(const Spec& spec, const std::map<std::string, std::pair
 
 }  // namespace
 
-int run_tune(const TuneArguments& arguments) {
+Tuned tune(const TuneArguments& arguments, const DesignTrials& design_trials) {
   std::vector<std::string> shapes = arguments.shapes;
   if (shapes.empty()) shapes = {"binomial", "butterworth", "bessel", "itae"};
   for (const std::string& shape : shapes) {
     if (!is_shape(shape)) throw Error({}, "--shapes: '" + shape + "' is not a shape (" + shape_names() + ")");
   }
+  if (arguments.passes < 1 || arguments.passes > 10) throw Error({}, "--passes must be 1 to 10");
+  if (!arguments.sweep.baseline.empty()) throw Error({}, "hofa tune designs the exact law's loops: give no --baseline");
   check_outputs({{"--json", arguments.json}, {"--yaml", arguments.yaml}, {"--plot", arguments.plot}},
                 {{"the spec", arguments.sweep.spec_path}});
-  if (arguments.passes < 1 || arguments.passes > 10) throw Error({}, "--passes must be 1 to 10");
   const PreparedSweep sweep(arguments.sweep);
-  std::cerr << compile_note(sweep.compiled());
+  Tuned tuned;
+  tuned.compiled = compile_note(sweep.compiled());
   const Pipeline& pipeline = sweep.pipeline();
   const std::map<std::string, std::vector<double>> grids = bandwidth_grids(pipeline, arguments.bandwidths);
+  const long trials = sweep.header().trials;
+  std::map<std::string, SweepSummary::Controller> measured;  // by the design's options: a design flies once
+  const auto figures = [&](const GainOverrides& gains) {  // the exact law's, over every trial
+    const std::string key = join(gains.bandwidth, " ") + " " + join(gains.shape, " ");
+    if (const auto known = measured.find(key); known != measured.end()) return known->second;
+    const std::vector<TrialRecord> records = design_trials ? design_trials(gains) : sweep.run(0, trials, gains);
+    return measured[key] = summarize(records, sweep.header().controllers, sweep.tolerance(gains)).controllers.at(0);
+  };
 
-  TuneReport report;
+  TuneReport& report = tuned.report;
   report.model = sweep.header().model;
-  report.trials = sweep.header().trials;
+  report.trials = trials;
   report.settings = sweep.header().settings;
   report.outputs = sweep.header().outputs;
   report.tolerance = sweep.header().tolerance.absolute.at(0);
-  const long trials = sweep.header().trials;
   TunedDesign best;  // the design so far: the spec's
-  best.figures = sweep.run_design({}, 0, trials).summary.controllers.at(0);
+  best.figures = figures({});
   report.designs.push_back(best);
   std::map<std::string, std::pair<double, std::string>> chosen;  // loop: bandwidth, shape
   const auto overrides = [&](const std::map<std::string, std::pair<double, std::string>>& designs) {
@@ -202,7 +211,7 @@ int run_tune(const TuneArguments& arguments) {
     } catch (const Error& e) {
       const auto named = [&](const std::string& text) { return text.rfind(loop.output + "=", 0) == 0; };
       if (std::any_of(arguments.bandwidths.begin(), arguments.bandwidths.end(), named)) throw;
-      std::cerr << "hofa: " << loop.output << " keeps the spec's design: " << e.message() << "\n";
+      tuned.notes.push_back(loop.output + " keeps the spec's design: " + e.message());
       tunable.push_back(false);
     }
   }
@@ -216,8 +225,7 @@ int run_tune(const TuneArguments& arguments) {
         for (const double w : grids.at(loop.output)) {
           std::map<std::string, std::pair<double, std::string>> designs = chosen;
           designs[loop.output] = {w, shape};
-          const GainOverrides gains = overrides(designs);
-          TunedDesign tried{loop.output, w, shape, sweep.run_design(gains, 0, trials).summary.controllers.at(0), false};
+          TunedDesign tried{loop.output, w, shape, figures(overrides(designs)), false};
           if (better(tried.figures, best.figures, o)) best = tried, kept[loop.output] = report.designs.size();
           report.designs.push_back(tried);
         }
@@ -227,24 +235,41 @@ int run_tune(const TuneArguments& arguments) {
       }
     }
   }
-  for (const auto& [loop, row] : kept) report.designs[row].chosen = true;
+  // Marked: per loop the row of its last pass with its chosen design (the figures then measured).
+  for (const auto& [loop, design] : chosen) {
+    for (std::size_t d = report.designs.size(); d-- > 0;) {
+      const TunedDesign& row = report.designs[d];
+      if (row.loop == loop && row.bandwidth == design.first && row.shape == design.second) {
+        report.designs[d].chosen = true;
+        break;
+      }
+    }
+  }
   if (chosen.empty()) report.designs[0].chosen = true;
 
   std::vector<std::string> said;
   for (const auto& [loop, design] : chosen) said.push_back(loop + " bandwidth " + figure(design.first) + " " + design.second);
-  table_stream({arguments.json}) << tune_table(report) << "chosen: " << (said.empty() ? "the spec's design" : join(said, ", "))
-                                 << ": success " << percent(best.figures.success_rate) << "\n"
-                                 << std::flush;
+  tuned.table = tune_table(report) + "chosen: " + (said.empty() ? "the spec's design" : join(said, ", ")) + ": success " +
+                percent(best.figures.success_rate) + "\n";
   for (const auto& [loop, design] : chosen) {  // a design at the grid's end: the best may lie beyond
     const std::vector<double>& grid = grids.at(loop);
     if (grid.size() > 1 && (design.first == grid.front() || design.first == grid.back())) {
-      std::cerr << "hofa: " << loop << "'s chosen bandwidth is the " << (design.first == grid.front() ? "lowest" : "highest")
-                << " tried; --bandwidths " << loop << "=LOW:HIGH:COUNT tries beyond\n";
+      tuned.notes.push_back(loop + "'s chosen bandwidth is the " + (design.first == grid.front() ? "lowest" : "highest") +
+                            " tried; --bandwidths " + loop + "=LOW:HIGH:COUNT tries beyond");
     }
   }
-  if (!arguments.json.empty()) write_output(arguments.json, tune_json(report));
-  if (!arguments.yaml.empty()) write_output(arguments.yaml, control_yaml(pipeline.spec, chosen));
-  if (!arguments.plot.empty()) write_tune_plot(arguments.plot, report);
+  report.control = control_yaml(pipeline.spec, chosen);
+  return tuned;
+}
+
+int run_tune(const TuneArguments& arguments) {
+  const Tuned tuned = tune(arguments);
+  std::cerr << tuned.compiled;
+  table_stream({arguments.json, arguments.yaml}) << tuned.table << std::flush;
+  for (const std::string& note : tuned.notes) std::cerr << "hofa: " << note << "\n";
+  if (!arguments.json.empty()) write_output(arguments.json, tune_json(tuned.report));
+  if (!arguments.yaml.empty()) write_output(arguments.yaml, tuned.report.control);
+  if (!arguments.plot.empty()) write_tune_plot(arguments.plot, tuned.report);
   return 0;
 }
 

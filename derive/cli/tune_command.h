@@ -5,6 +5,9 @@
 // compile.
 #pragma once
 
+#include <hofa/tune_report.h>
+
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,5 +30,17 @@ struct TuneArguments {
 // writes them as JSON (`json`), the chosen `control:` section as YAML to paste (`yaml`), the
 // trade-off plot (`plot`). Returns the exit status; throws hofa::Error for bad input.
 int run_tune(const TuneArguments& arguments);
+
+// The records of every trial, in trial order, under the loops' designs `gains` (as --bandwidth
+// and --shape give them): the Python module's runs them on a dask cluster.
+using DesignTrials = std::function<std::vector<TrialRecord>(const GainOverrides& gains)>;
+
+struct Tuned {
+  TuneReport report;              // its control: the chosen section as YAML
+  std::string table, compiled;    // what run_tune prints: the designs tried, how the law was had
+  std::vector<std::string> notes;  // a loop not tuned, a choice at its grid's end
+};
+// The search run_tune prints, its trials run here (`trials` empty) or by `trials`.
+[[nodiscard]] Tuned tune(const TuneArguments& arguments, const DesignTrials& trials = {});
 
 }  // namespace hofa

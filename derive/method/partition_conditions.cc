@@ -4,6 +4,7 @@
 // z2'', ...), of which Assumption 1 (7) is the special case that the original HOFA of Sec. II-B
 // needs.
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <string>
@@ -133,16 +134,35 @@ std::string Deriver::block_form_remedy() const {
 
 namespace {
 
-// The terms of `part` that read `symbol`, where expanded it is a sum small enough to read (a ball
-// on a beam's 5/7 r theta'^2 out of its row -5/7 g sin(theta) + 5/7 r theta'^2); else `part`.
+// How many terms e has expanded, at most kMostTerms + 1: a sum's add, a product's and a whole
+// power's multiply (so that (q1 + ... + q9)^60 is not expanded to learn it).
+constexpr double kMostTerms = 1000;
+double expanded_terms(const ex& e) {
+  double terms = 1;
+  if (GiNaC::is_a<GiNaC::add>(e)) {
+    terms = 0;
+    for (const ex& term : e) terms += expanded_terms(term);
+  } else if (GiNaC::is_a<GiNaC::mul>(e)) {
+    for (const ex& factor : e) terms *= expanded_terms(factor);
+  } else if (GiNaC::is_a<GiNaC::power>(e) && e.op(1).info(GiNaC::info_flags::posint)) {
+    const double base = expanded_terms(e.op(0)), exponent = GiNaC::ex_to<GiNaC::numeric>(e.op(1)).to_double();
+    terms = base <= 1 ? 1 : std::pow(base, std::min(exponent, 64.0));
+  }
+  return std::min(terms, kMostTerms + 1);
+}
+
+// The terms of `part` that read `symbol`: over its denominator, those of its expanded numerator
+// (a ball on a beam's 5/7 r theta'^2 out of its row -5/7 g sin(theta) + 5/7 r theta'^2); `part`
+// where they are all of it or the numerator would expand past kMostTerms terms.
 ex terms_reading(const ex& part, const ex& symbol) {
-  if (to_text(part).size() > 2000) return part;
-  const ex expanded = part.expand();
-  if (!GiNaC::is_a<GiNaC::add>(expanded)) return part;
+  const ex fraction = GiNaC::numer_denom(part.normal());
+  if (expanded_terms(fraction.op(0)) > kMostTerms) return part;
+  const ex numerator = fraction.op(0).expand();
+  if (!GiNaC::is_a<GiNaC::add>(numerator)) return part;
   ex terms = 0;
-  for (const ex& term : expanded)
+  for (const ex& term : numerator)
     if (term.has(symbol)) terms += term;
-  return terms;
+  return terms == numerator ? part : terms / fraction.op(1);
 }
 
 }  // namespace

@@ -290,7 +290,7 @@ typedef struct hofa_loop_effects {
   const hofa_path* reference_path; /* the references of the outputs on it, in place of the law's (NULL: the law's) */
   const double* envelope_lower;    /* state_size: a state outside [lower, upper] ends the run as a */
   const double* envelope_upper;    /* divergence does (NULL: no envelope; +-inf for an open side) */
-  /* the instants t_k in [steady_start, steady_end] whose error a summary sums (both 0: the second half) */
+  /* the instants t_k in [steady_start, steady_end] whose error a summary sums (end <= start, as both 0: the second half) */
   double steady_start;
   double steady_end;
 } hofa_loop_effects;

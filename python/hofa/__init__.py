@@ -131,7 +131,8 @@ def sweep(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, meas
     ``mismatch`` is a fraction for every parameter the dynamics read but gravity, or a dict of
     fractions by parameter name (``{"g": 0.1}``), as ``--mismatch`` gives them; ``noise`` a sigma for
     every state entry or a dict by name, as :func:`simulate`'s. ``tolerance`` is the steady RMS
-    bound of a successful trial in the outputs' units (default 0.05), ``relative_tolerance`` the
+    bound of a successful trial in the outputs' units (default 0.05 beyond what the assigned loop
+    itself leaves), ``relative_tolerance`` the
     factor of the relative figure (``relative_success_rate``), ``window`` ``"START:END"`` the
     seconds the steady RMS takes (default the second half), as ``--tolerance``,
     ``--relative-tolerance`` and ``--window`` give them.
@@ -162,6 +163,41 @@ def sweep(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, meas
                          pure=False)
     texts = client.gather(futures)
     return _json.loads(_hofa.merge([(f"shard {k + 1}/{chunks}", text) for k, text in enumerate(texts)]))
+
+
+def tune(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, measure="", observer=False, seed=0, jobs=1,
+         tolerance=None, relative_tolerance=10, window=None, rate=1000, duration=None, guard_margin=None,
+         bandwidths=None, shapes=None, passes=2, client=None, chunks=None, time_limit=None, size_limit=None):
+    """``hofa tune``: the designs tried and the chosen ``control:`` section (``"control"``, YAML
+    to paste), the dict of ``--json``.
+
+    The trial options are :func:`sweep`'s; ``bandwidths`` maps an output to ``(low, high,
+    count)``, ``shapes`` lists the shapes tried, as ``--bandwidths`` and ``--shapes`` give them.
+    Each design's trials run as a :func:`sweep` of them: here, or with a ``dask.distributed``
+    client on its cluster in ``chunks`` deterministic shards (default: 4 per worker, at most one
+    per trial); the result is the same either way."""
+    options = dict(trials=trials, mismatch=mismatch, noise=noise, start=start, delay=delay, measure=measure or "",
+                   observer=observer, baseline="", seed=seed, jobs=jobs, tolerance=tolerance,
+                   relative_tolerance=relative_tolerance, window=window or "", rate=rate, duration=duration,
+                   guard_margin=default_guard_margin if guard_margin is None else guard_margin, bandwidths=bandwidths,
+                   shapes=shapes, passes=passes, **_budget(time_limit, size_limit))
+    path = str(path)
+    if client is None:
+        def evaluate(bandwidth, shape):
+            return [_hofa.sweep(path, dict(options, bandwidth=bandwidth, shape=shape), "1/1")]
+    else:
+        _hofa.prepare_sweep(path, options)
+        if chunks is None:
+            chunks = min(4 * max(1, len(client.scheduler_info()["workers"])), trials)
+        if isinstance(chunks, bool) or not isinstance(chunks, int) or not 1 <= chunks <= trials:
+            message = f"chunks must be a whole number from 1 to trials ({trials}), got {chunks!r}"
+            raise OptionError("error: " + message, message=message)
+        shards = [f"{k}/{chunks}" for k in range(1, chunks + 1)]
+
+        def evaluate(bandwidth, shape):
+            designed = dict(options, bandwidth=bandwidth, shape=shape)
+            return client.gather(client.map(_shard, [path] * chunks, [designed] * chunks, shards, pure=False))
+    return _json.loads(_hofa.tune(path, options, evaluate))
 
 
 def _shard(path, options, shard):

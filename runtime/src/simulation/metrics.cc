@@ -37,19 +37,23 @@ std::vector<OutputMetrics> output_metrics(const Trajectory& trajectory, const St
   if (trajectory.time.empty()) return metrics;
   const double duration = trajectory.time.back();
   for (std::size_t o = 0; o < outputs; ++o) {
-    double sum = 0, steady_sum = 0;
+    double sum = 0, steady_sum = 0, linear_sum = 0;
     long steady_count = 0;
     OutputMetrics& m = metrics[o];
     for (std::size_t i = 0; i < trajectory.time.size(); ++i) {
       const double e = trajectory.output(i, o) - trajectory.reference(i, o);
       sum += e * e;
-      if (steady.holds(trajectory.time[i], duration)) steady_sum += e * e, ++steady_count;
+      if (steady.holds(trajectory.time[i], duration)) {
+        const double linear = trajectory.linear_output(i, o) - trajectory.reference(i, o);
+        steady_sum += e * e, linear_sum += linear * linear, ++steady_count;
+      }
       m.max_error = larger(m.max_error, std::abs(e));
       m.max_deviation_from_linear =
           larger(m.max_deviation_from_linear, std::abs(trajectory.output(i, o) - trajectory.linear_output(i, o)));
     }
     m.rms_error = std::sqrt(sum / static_cast<double>(trajectory.time.size()));
     m.steady_rms_error = steady_count ? std::sqrt(steady_sum / static_cast<double>(steady_count)) : 0;
+    m.linear_steady_rms_error = steady_count ? std::sqrt(linear_sum / static_cast<double>(steady_count)) : 0;
   }
   return metrics;
 }

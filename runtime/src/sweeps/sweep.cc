@@ -61,17 +61,11 @@ IdealRuns ideal_runs(const Law& law, const LoopSettings& settings, const std::ve
     runs.controllers.push_back(run_one(law, settings, name, make, start, ideal, scratch));
     if (runs.design_steady_rms.empty()) {  // the first run's linear loops, where it ran (0 where it did not)
       runs.design_steady_rms.assign(static_cast<std::size_t>(law.outputs()), 0.0);
-      const double duration = scratch.time.empty() ? 0.0 : scratch.time.back();
-      for (Eigen::Index o = 0; o < scratch.linear_output.cols() && !runs.controllers[0].diverged; ++o) {
-        double sum = 0;
-        long count = 0;
-        for (std::size_t i = 0; i < scratch.time.size(); ++i) {
-          if (!ideal.effects.steady.holds(scratch.time[i], duration)) continue;
-          const double e = scratch.linear_output(static_cast<Eigen::Index>(i), o) - scratch.reference(static_cast<Eigen::Index>(i), o);
-          sum += e * e, ++count;
-        }
-        const double rms = count ? std::sqrt(sum / static_cast<double>(count)) : 0.0;
-        runs.design_steady_rms[static_cast<std::size_t>(o)] = std::isfinite(rms) ? rms : 0.0;
+      if (runs.controllers[0].diverged) continue;
+      const std::vector<OutputMetrics> metrics = output_metrics(scratch, ideal.effects.steady);
+      for (std::size_t o = 0; o < metrics.size(); ++o) {
+        const double rms = metrics[o].linear_steady_rms_error;
+        runs.design_steady_rms[o] = std::isfinite(rms) ? rms : 0.0;
       }
     }
   }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <set>
 #include <sstream>
 
 #include "../reports/report_text.h"
@@ -30,14 +29,30 @@ std::string tune_json(const TuneReport& report) {
     }
     out << "}, \"chosen\": " << (design.chosen ? "true" : "false") << "}";
   }
-  out << "\n  ]\n}\n";
+  out << "\n  ],\n  \"control\": " << quoted(report.control) << "\n}\n";
   return out.str();
 }
 
+namespace {
+
+// A p95 as plot data: "NaN" (gnuplot's missing value here) where it is no positive number.
+std::string plotted(double p95) {
+  std::ostringstream text;
+  text.precision(17);
+  if (std::isfinite(p95) && p95 > 0) {
+    text << p95;
+  } else {
+    text << "NaN";
+  }
+  return text.str();
+}
+
+}  // namespace
+
 std::string tune_plot_script(const TuneReport& report) {
-  std::vector<std::string> loops;  // in the order tuned
+  std::vector<std::string> loops;  // in the order tuned, each once
   for (const TunedDesign& d : report.designs) {
-    if (!d.loop.empty() && (loops.empty() || loops.back() != d.loop)) loops.push_back(d.loop);
+    if (!d.loop.empty() && std::find(loops.begin(), loops.end(), d.loop) == loops.end()) loops.push_back(d.loop);
   }
   std::ostringstream gp;
   gp.precision(17);
@@ -47,23 +62,29 @@ std::string tune_plot_script(const TuneReport& report) {
   for (std::size_t l = 0; l < loops.size(); ++l) {
     const std::size_t o = static_cast<std::size_t>(
         std::find(report.outputs.begin(), report.outputs.end(), loops[l]) - report.outputs.begin());
-    std::set<std::string> shapes;
-    for (const TunedDesign& d : report.designs)
-      if (d.loop == loops[l]) shapes.insert(d.shape);
-    for (const std::string& shape : shapes) {  // bandwidth, p95 (a finite positive one), success in %
+    std::size_t end = report.designs.size();  // the loop's last pass: its last run of rows
+    while (report.designs[end - 1].loop != loops[l]) --end;
+    std::size_t begin = end;
+    while (begin > 0 && report.designs[begin - 1].loop == loops[l]) --begin;
+    std::vector<std::string> shapes;
+    for (std::size_t d = begin; d < end; ++d)
+      if (std::find(shapes.begin(), shapes.end(), report.designs[d].shape) == shapes.end()) shapes.push_back(report.designs[d].shape);
+    for (const std::string& shape : shapes) {  // bandwidth, p95, success in %
       gp << "$d" << block << " << EOD\n";
-      for (const TunedDesign& d : report.designs) {
-        if (d.loop != loops[l] || d.shape != shape) continue;
-        const double p95 = d.figures.steady_rms[o].p95;
-        gp << d.bandwidth << " " << (std::isfinite(p95) && p95 > 0 ? p95 : NAN) << " " << 100 * d.figures.success_rate << "\n";
+      for (std::size_t d = begin; d < end; ++d) {
+        const TunedDesign& design = report.designs[d];
+        if (design.shape != shape) continue;
+        gp << design.bandwidth << " " << plotted(design.figures.steady_rms[o].p95) << " " << 100 * design.figures.success_rate
+           << "\n";
       }
       gp << "EOD\n";
       curves[l].push_back({shape, block++});
     }
-    for (const TunedDesign& d : report.designs) {
-      if (d.loop != loops[l] || !d.chosen) continue;
-      gp << "$d" << block << " << EOD\n" << d.bandwidth << " " << d.figures.steady_rms[o].p95 << " "
-         << 100 * d.figures.success_rate << "\nEOD\n";
+    for (std::size_t d = begin; d < end; ++d) {
+      const TunedDesign& design = report.designs[d];
+      if (!design.chosen) continue;
+      gp << "$d" << block << " << EOD\n" << design.bandwidth << " " << plotted(design.figures.steady_rms[o].p95) << " "
+         << 100 * design.figures.success_rate << "\nEOD\n";
       chosen[l] = block++;
     }
   }

@@ -143,6 +143,7 @@ bool simulate_lanes(const Law& law, Controller& controller, const LoopSettings& 
 struct OutputMetrics {
   double rms_error = 0;         // of y - r over the whole run
   double steady_rms_error = 0;  // over the steady window (the second half)
+  double linear_steady_rms_error = 0;  // of y_linear - r there: what the assigned loop itself leaves
   double max_error = 0;
   double max_deviation_from_linear = 0;  // max |y - y_linear|
 };

@@ -26,10 +26,12 @@ struct TuneReport {
   std::vector<std::string> outputs;
   std::vector<double> tolerance;  // per output: the absolute one every design is held to
   std::vector<TunedDesign> designs;  // in the order tried: the spec's first
+  std::string control;               // the chosen control: section, YAML to paste over the spec's
 };
 
 // {"model", "trials", "settings", "tolerance": {OUTPUT: bound}, "designs": [{"loop", "bandwidth",
-// "shape", "success_rate", "relative_success_rate", "diverged", "p95": {OUTPUT: ...}, "chosen"}]}
+// "shape", "success_rate", "relative_success_rate", "diverged", "p95": {OUTPUT: ...}, "chosen"}],
+// "control": YAML text}
 [[nodiscard]] std::string tune_json(const TuneReport& report);
 
 // Per loop, the p95 steady RMS of its output (log scale) and the success rate against the
