@@ -151,18 +151,22 @@ def sweep(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, meas
     path = str(path)
     if client is None:
         return _json.loads(_hofa.sweep(path, options, ""))
-    # Here first: the options checked, the spec derived and its law (in the form the workers
-    # will use) compiled into the cache, before anything is sent.
+    shards = _cluster_shards(path, options, client, chunks, trials)
+    texts = client.gather(client.map(_shard, [path] * len(shards), [options] * len(shards), shards, pure=False))
+    return _json.loads(_hofa.merge([(f"shard {k + 1}/{len(shards)}", text) for k, text in enumerate(texts)]))
+
+
+def _cluster_shards(path, options, client, chunks, trials):
+    """The shards ``"K/N"`` a cluster runs: ``chunks`` of them (default: 4 per worker, at most one
+    per trial), after the options are checked, the spec derived and its law (in the form the
+    workers will use) compiled into the cache here, before anything is sent."""
     _hofa.prepare_sweep(path, options)
     if chunks is None:
         chunks = min(4 * max(1, len(client.scheduler_info()["workers"])), trials)
     if isinstance(chunks, bool) or not isinstance(chunks, int) or not 1 <= chunks <= trials:
         message = f"chunks must be a whole number from 1 to trials ({trials}), got {chunks!r}"
         raise OptionError("error: " + message, message=message)
-    futures = client.map(_shard, [path] * chunks, [options] * chunks, [f"{k}/{chunks}" for k in range(1, chunks + 1)],
-                         pure=False)
-    texts = client.gather(futures)
-    return _json.loads(_hofa.merge([(f"shard {k + 1}/{chunks}", text) for k, text in enumerate(texts)]))
+    return [f"{k}/{chunks}" for k in range(1, chunks + 1)]
 
 
 def tune(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, measure="", observer=False, seed=0, jobs=1,
@@ -186,17 +190,11 @@ def tune(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, measu
         def evaluate(bandwidth, shape):
             return [_hofa.sweep(path, dict(options, bandwidth=bandwidth, shape=shape), "1/1")]
     else:
-        _hofa.prepare_sweep(path, options)
-        if chunks is None:
-            chunks = min(4 * max(1, len(client.scheduler_info()["workers"])), trials)
-        if isinstance(chunks, bool) or not isinstance(chunks, int) or not 1 <= chunks <= trials:
-            message = f"chunks must be a whole number from 1 to trials ({trials}), got {chunks!r}"
-            raise OptionError("error: " + message, message=message)
-        shards = [f"{k}/{chunks}" for k in range(1, chunks + 1)]
+        shards = _cluster_shards(path, options, client, chunks, trials)
 
         def evaluate(bandwidth, shape):
             designed = dict(options, bandwidth=bandwidth, shape=shape)
-            return client.gather(client.map(_shard, [path] * chunks, [designed] * chunks, shards, pure=False))
+            return client.gather(client.map(_shard, [path] * len(shards), [designed] * len(shards), shards, pure=False))
     return _json.loads(_hofa.tune(path, options, evaluate))
 
 
