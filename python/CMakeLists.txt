@@ -14,7 +14,7 @@ foreach(stage symbolic spec model method codegen report pipeline runtime mujoco 
   set_target_properties(hofa_${stage} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endforeach()
 
-pybind11_add_module(hofa_python MODULE NO_EXTRAS bindings.cc)  # no LTO: a quicker build
+pybind11_add_module(hofa_python MODULE NO_EXTRAS bindings.cc keywords.cc law_functions.cc runs.cc)  # no LTO: a quicker build
 set_target_properties(hofa_python PROPERTIES OUTPUT_NAME _hofa LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/hofa)
 target_link_libraries(hofa_python PRIVATE hofa_commands)
 target_compile_definitions(hofa_python PRIVATE HOFA_HAVE_MUJOCO=$<BOOL:${HOFA_HAVE_MUJOCO}>)
