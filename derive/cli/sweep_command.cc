@@ -228,6 +228,11 @@ void write_results(const SweepHeader& header, const std::vector<TrialRecord>& re
 // of 10 s at 1 kHz.
 constexpr double kFusedSamples = 2e7;
 
+// Makes each trial's controller of `name` for the law under `settings` (a copy: designs differ).
+ControllerFactory factory(const Law& law, const LoopSettings& settings, double rate) {
+  return [&law, settings, rate](const std::string& name) { return make_controller(name, law, settings, rate); };
+}
+
 }  // namespace
 
 std::string setting(double value) {
@@ -288,7 +293,7 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
 
   std::vector<std::string> controllers{"hofa"};
   if (!arguments.baseline.empty()) controllers.push_back(arguments.baseline);
-  make_ = [this](const std::string& name) { return make_controller(name, *law_, settings_, options_.simulation.rate); };
+  make_ = factory(*law_, settings_, options_.simulation.rate);
   for (const std::string& name : controllers) (void)make_(name);  // refused before any run
 
   const IdealRuns ideal = ideal_runs(law, settings_, controllers, make_, start_, options_);
@@ -336,14 +341,6 @@ std::pair<long, long> PreparedSweep::trials(const std::string& shard) const {
 std::vector<TrialRecord> PreparedSweep::run(long first, long last, const std::atomic<bool>* cancel) const {
   return run_trials(*law_, settings_, header_.controllers, make_, start_, options_, first, last, arguments_.jobs, cancel);
 }
-
-namespace {
-
-ControllerFactory factory(const Law& law, const LoopSettings& settings, double rate) {
-  return [&law, settings, rate](const std::string& name) { return make_controller(name, law, settings, rate); };
-}
-
-}  // namespace
 
 std::vector<TrialRecord> PreparedSweep::run(long first, long last, const GainOverrides& gains,
                                             const std::atomic<bool>* cancel) const {
