@@ -80,6 +80,7 @@ hofa_embed(numerics/sine.h kSineText region)
 hofa_embed(numerics/lanes.h kLanesText region)
 hofa_embed(law/sampled_loop.h kSampledLoopText region)
 hofa_embed(law/path.h kPathText region)                 # the C target's path evaluator
+hofa_embed(law/error_integrals.h kErrorIntegralsText region)  # a header whose law integrates its errors
 hofa_embed(law/loop_effects.h kLoopEffectsText region)  # the C struct both law_abi.h and each header hold
 hofa_embed(numerics/uz1_range.h kUz1RangeText region)   # the C target's uz1_range, as the runtime's
 

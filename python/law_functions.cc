@@ -46,10 +46,11 @@ void define_law(py::module_& m) {
                              "the compiled law's file in hofa's cache")
       .def_readonly("guard_activations", &L::guard_activations, "guard activations of the last law call (Remark 3)")
       .def("reference_jets", [](const L& l, double t) {
-        Array r = output({l.c().outputs, l.c().reference_jet_count});
+        Array r = output({l.c().outputs, l.law().reference_columns()});
         l.c().reference_jets(t, r.mutable_data());
         return r;
-      }, py::arg("t"), "r(o, k) = r_o^(k)(t), outputs x reference jets")
+      }, py::arg("t"), "r(o, k) = r_o^(k)(t), outputs x reference jets (and, with integral action, a last column "
+                       "of the integrals xi_o, 0 here)")
       .def("outputs_of", [](const L& l, const py::handle& s) {
         const Array state = l.state(s);
         return l.law().outputs_of(Eigen::Map<const Eigen::VectorXd>(state.data(), l.c().state_size));

@@ -55,7 +55,7 @@ class CompiledLawObject {
   // (None: the spec's).
   Array state(const py::handle& value) const { return argument(value, {c().state_size}, "state"); }
   Array reference(const py::handle& value) const {
-    return argument(value, {c().outputs, c().reference_jet_count}, "reference");
+    return argument(value, {c().outputs, law().reference_columns()}, "reference");
   }
   Array parameters(const py::handle& value) const {
     return argument(value.is_none() ? py::cast(settings_.parameters).ptr() : value, {c().parameters}, "parameters");

@@ -139,6 +139,12 @@ hofa_strict(test_baselines)
 gtest_discover_tests(test_baselines)
 
 # Every shipped model in closed loop: continuous conformance, fused vs sample by sample, O(h).
+add_executable(test_integral_action test_integral_action.cc)
+target_include_directories(test_integral_action PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_integral_action PRIVATE hofa_runtime GTest::gtest_main)
+hofa_strict(test_integral_action)
+gtest_discover_tests(test_integral_action)
+
 add_executable(test_closed_loops test_closed_loops.cc)
 target_include_directories(test_closed_loops PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_closed_loops PRIVATE hofa_runtime GTest::gtest_main)

@@ -2,11 +2,12 @@
 // the limits are the spec's, and <model>_control_step takes each sample the way hofa sim takes
 // it (the runtime's sampled loop under ExactController, with the same C law): on the rotor-force
 // model, whose spec limits each rotor to [0, 0.8 m g] and whose P holds parameters, and on the
-// seed, which has no limits.
+// seed, which has no limits; and with integral action, whose step keeps the integrals.
 #include <hofa/controllers.h>
 #include <hofa/sampled_loop.h>  // detail::limit_input: the plant's input
 #include <hofa/simulation.h>
 #include <hofa_c/planar_quadrotor/planar_quadrotor.h>
+#include <hofa_c/planar_quadrotor_integral/planar_quadrotor_integral.h>
 #include <hofa_c/planar_quadrotor_rotors/planar_quadrotor_rotors.h>
 #include <planar_quadrotor_rotors/planar_quadrotor_rotors.h>  // the C++ header's index constants
 
@@ -17,7 +18,8 @@
 
 #include "test_util.h"
 
-extern "C" const hofa_law_v1* planar_quadrotor_rotors_law_v1_entry(void);  // the C law (tests/CMakeLists.txt)
+extern "C" const hofa_law_v1* planar_quadrotor_rotors_law_v1_entry(void);  // the C laws (tests/CMakeLists.txt)
+extern "C" const hofa_law_v1* planar_quadrotor_integral_law_v1_entry(void);
 
 namespace {
 
@@ -171,6 +173,36 @@ TEST(CHeader, TheControlStepFliesTheRuntimesLoop) {
   RecordProperty("saturated_f1", static_cast<int>(run.saturated_samples[0]));
   RecordProperty("saturated_f2", static_cast<int>(run.saturated_samples[1]));
   EXPECT_GE(run.saturated_samples[0] + run.saturated_samples[1], 10);  // the climb hits a limit
+}
+
+// With integral action the control step keeps the integrals in the memory it is handed: over
+// the states of hofa::simulate with the same C law (the held point, 10% more mass than the law
+// knows), it gives the inputs applied, to the bit, its integrals doing work.
+TEST(CHeader, TheIntegralControlStepFliesTheRuntimesLoop) {
+  const hofa::Law law(*planar_quadrotor_integral_law_v1_entry());
+  const hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
+  hofa::ExactController controller(law, settings);
+  hofa::SimulationOptions options;
+  options.duration = 5;
+  options.effects.plant_parameters = settings.parameters;
+  options.effects.plant_parameters[PLANAR_QUADROTOR_INTEGRAL_PARAMETER_M] *= 1.1;
+  const hofa::Trajectory run = hofa::simulate(law, controller, settings, Eigen::VectorXd::Zero(law.state_size()), options);
+  ASSERT_FALSE(run.divergence) << run.divergence->message;
+  planar_quadrotor_integral_integrals memory{};
+  long differing = 0;
+  double largest = 0;
+  for (Eigen::Index k = 0; k < run.state.rows(); ++k) {
+    const Eigen::VectorXd state = run.state.row(k).transpose();
+    double input[PLANAR_QUADROTOR_INTEGRAL_INPUTS];
+    (void)planar_quadrotor_integral_control_step(state.data(), &memory, run.time[static_cast<std::size_t>(k)],
+                                                 settings.parameters.data(), settings.gains.data(), settings.guard_margin,
+                                                 input, nullptr);
+    for (int i = 0; i < PLANAR_QUADROTOR_INTEGRAL_INPUTS; ++i) differing += input[i] != run.input(k, i);
+    for (const double xi : memory.xi) largest = std::max(largest, std::abs(xi));
+  }
+  EXPECT_EQ(differing, 0);
+  EXPECT_GT(largest, 1e-3);  // the integrals hold the mass error's thrust
+  RecordProperty("largest_integral", hofa_test::figure(largest));
 }
 
 // Without limits the control step is the exact law at the references of t, unclipped.

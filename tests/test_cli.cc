@@ -198,6 +198,33 @@ TEST(Cli, RefusesABandwidthDesignGivenWrong) {
   expect_refused("itae", order4, "bad.yaml:18:28: error: the ITAE table goes to degree 6; the loop of 'x' has degree 8: choose another shape");
 }
 
+// integral: true (docs/spec.md "control"): a flag, its characteristic one degree above the loop's
+// order, its steady gain 1; check prints the augmented loop. true and false are booleans to every
+// YAML reader, and text nowhere else.
+TEST(Cli, ReadsIntegralActionAndRefusesItGivenWrong) {
+  const std::string x = "characteristic: (s+6)^4, transfer: 36/(s+6)^2";
+  expect_refused("degree", seed_with(x, "characteristic: (s+6)^4, integral: true"),
+                 "bad.yaml:18:23: error: the characteristic polynomial of 'x' has degree 4; expected 5 (2m for a z1 "
+                 "output, plus one for the integrator)");
+  expect_refused("gain", seed_with(x, "characteristic: (s+6)^5, transfer: 6/(s+6)*6/7, integral: true"),
+                 "bad.yaml:18:42: error: with integral action the steady gain of 'x' is 1, but its transfer is 6/7 "
+                 "at s = 0; give a transfer that is 1 there");
+  expect_refused("flag", seed_with(x, "characteristic: (s+6)^5, integral: 1"),
+                 "bad.yaml:18:42: error: integral must be true or false");
+  expect_refused("yes", seed_with(x, "characteristic: (s+6)^5, integral: yes"),
+                 "bad.yaml:18:42: error: 'yes' is a boolean to YAML 1.1 readers such as PyYAML; quote it (\"yes\") "
+                 "to mean the text");
+  expect_refused("text", seed_with("reference: sin(t)", "reference: true"),
+                 "bad.yaml:18:65: error: 'true' is a boolean to YAML readers; quote it (\"true\") to mean the text");
+  const fs::path dir = fresh_directory("integral");
+  write_file(dir / "spec.yaml", seed_with(x, "characteristic: (s+6)^5, integral: true, transfer: 6/(s+6)"));
+  const hofa_test::Run run = run_hofa("check spec.yaml", dir);
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.out.find("roots -6 (5 times)"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("integral"), std::string::npos) << run.out;
+  fs::remove_all(dir);
+}
+
 TEST(Cli, RefusesAMissingFile) {
   const fs::path dir = fresh_directory("missing");
   const hofa_test::Run run = run_hofa("derive nothing.yaml -o out", dir);

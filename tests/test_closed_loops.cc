@@ -9,6 +9,7 @@
 #include <planar_quadrotor/planar_quadrotor.h>
 #include <planar_quadrotor_aggressive/planar_quadrotor_aggressive.h>
 #include <planar_quadrotor_forces/planar_quadrotor_forces.h>
+#include <planar_quadrotor_integral/planar_quadrotor_integral.h>
 #include <planar_quadrotor_rotors/planar_quadrotor_rotors.h>
 #include <quadrotor_6dof/quadrotor_6dof.h>
 #include <quadrotor_6dof_mission/quadrotor_6dof_mission.h>
@@ -46,6 +47,7 @@ const std::vector<ShippedModel>& shipped() {
       {flexible_joint::law_v1(), {6e-13}, 2.563e-3},                      // q1 6.6e-15
       {bicopter_mission::law_v1(), {4e-13, 3e-14}, 7.388e-4},             // its mission: x 3.6e-15, z 2.2e-16
       {quadrotor_6dof_mission::law_v1(), {6e-13, 1e-12, 5e-14, 6e-15}, 1.245e-4},  // x 5.3e-15, y 1.3e-14, z 4.4e-16, psi 5.6e-17
+      {planar_quadrotor_integral::law_v1(), {1e-12, 1e-12}, 1.585e-4},   // integral action: x 4.7e-14, z 2.2e-14
   };
   return models;
 }
@@ -218,7 +220,7 @@ TEST(ClosedLoops, EveryEmittedFunctionIsFiniteAtRandomPoints) {
   for (const ShippedModel& model : shipped()) {
     const hofa_law_v1& c = model.law;
     const std::string name = c.model;
-    std::vector<double> state(c.state_size), reference(c.outputs * c.reference_jet_count), parameters(c.parameters),
+    std::vector<double> state(c.state_size), reference(c.outputs * hofa::Law(c).reference_columns()), parameters(c.parameters),
         gains(c.gains), input(c.inputs), derivative(c.state_size), uz1(c.uz1), uz1_jets(c.uz1 * (c.order + 1)),
         uz2(c.uz2), jets(c.output_jet_count), measures(c.singularities);
     long non_finite = 0, evaluations = 0;

@@ -3,6 +3,7 @@
 // of trials against each trial run alone, to the last bit.
 #include <hofa/law_abi.h>  // before the generated headers: enables their law_v1()
 #include <planar_quadrotor/planar_quadrotor.h>
+#include <planar_quadrotor_integral/planar_quadrotor_integral.h>
 
 #include <gtest/gtest.h>
 
@@ -113,8 +114,8 @@ TEST(NormalLanes, GiveEachLaneTheNumbersOfItsOwnSequence) {
 // by lane) and without, and with an envelope of each lane's own (the pitch within +-envelope rad,
 // wider lane by lane) where `envelope` is not 0.
 void expect_lanes_are_trials_alone(const hofa::LoopSettings& settings, int diverging, bool some_saturate,
-                                   double envelope = 0) {
-  const hofa::Law law(planar_quadrotor::law_v1());
+                                   double envelope = 0, const hofa_law_v1& c = planar_quadrotor::law_v1()) {
+  const hofa::Law law(c);
   std::vector<Eigen::VectorXd> starts;
   std::vector<hofa::SimulationOptions> options;
   for (int l = 0; l < kLanes; ++l) {
@@ -185,6 +186,13 @@ TEST(LanesOfASweep, AreEachTrialAloneToTheBitWithAnEnvelope) {
   const hofa::Law law(planar_quadrotor::law_v1());
   // lanes 5 and 6, and four of the others that leave their envelope (0.15 to 0.225 rad)
   expect_lanes_are_trials_alone({law.default_parameters(), law.default_gains(), 1e-2}, 6, false, 0.15);
+}
+
+// With integral action each lane keeps its own integrals (the law then runs lane by lane).
+TEST(LanesOfASweep, AreEachTrialAloneToTheBitWithIntegralAction) {
+  const hofa::Law law(planar_quadrotor_integral::law_v1());
+  expect_lanes_are_trials_alone({law.default_parameters(), law.default_gains(), 1e-2}, 2, false, 0,
+                                planar_quadrotor_integral::law_v1());  // lanes 5 and 6
 }
 
 }  // namespace

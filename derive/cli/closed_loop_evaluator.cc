@@ -1,6 +1,7 @@
 #include "cli/closed_loop_evaluator.h"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -25,6 +26,8 @@ ClosedLoopEvaluator::ClosedLoopEvaluator(const Pipeline& pipeline, double guard_
   state_size_ = n * m;
   outputs_ = static_cast<int>(d.loops.size());
   jets_ = d.reference_jets;
+  for (const GiNaC::ex& xi : d.integral) columns_ = xi.is_zero() ? columns_ : jets_ + 1;
+  columns_ = std::max(columns_, jets_);
   uz1_ = d.partition.uz1_count;
   // The variables: the state, the references (column-major), the parameters and gains, then
   // the guarded inverses and the intermediates, whose values are computed in that order.
@@ -32,6 +35,10 @@ ClosedLoopEvaluator::ClosedLoopEvaluator(const Pipeline& pipeline, double guard_
     for (int i = 0; i < n; ++i) variables_.push_back(model.q[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)]);
   for (int k = 0; k < jets_; ++k)
     for (int o = 0; o < outputs_; ++o) variables_.push_back(d.reference[static_cast<std::size_t>(o)][static_cast<std::size_t>(k)]);
+  for (int o = 0; o < outputs_ && columns_ > jets_; ++o) {  // the integrals (integral action), after the jets
+    const GiNaC::ex& xi = d.integral[static_cast<std::size_t>(o)];
+    variables_.push_back(xi.is_zero() ? GiNaC::symbol("no_integral") : GiNaC::ex_to<GiNaC::symbol>(xi));
+  }
   std::vector<double> fixed = spec_parameter_values(model);
   for (const Parameter& p : model.parameters) variables_.push_back(p.symbol);
   for (std::size_t o = 0; o < d.a.size(); ++o)
@@ -42,7 +49,7 @@ ClosedLoopEvaluator::ClosedLoopEvaluator(const Pipeline& pipeline, double guard_
   for (const Singularity& s : d.singularities) variables_.push_back(s.inverse);
   for (const auto& i : d.intermediates) variables_.push_back(i.symbol);
   values_.assign(variables_.size(), 0.0);
-  for (std::size_t i = 0; i < fixed.size(); ++i) values_[static_cast<std::size_t>(state_size_ + outputs_ * jets_) + i] = fixed[i];
+  for (std::size_t i = 0; i < fixed.size(); ++i) values_[static_cast<std::size_t>(state_size_ + outputs_ * columns_) + i] = fixed[i];
   const auto compiled = [&](const GiNaC::ex& e) {
     try {
       return CompiledExpression(in_q(d, e), variables_);
@@ -78,7 +85,7 @@ ClosedLoopEvaluator::ClosedLoopEvaluator(const Pipeline& pipeline, double guard_
 }
 
 void ClosedLoopEvaluator::reference_jets(double t, Eigen::MatrixXd& r) const {
-  r.resize(outputs_, jets_);
+  r.setZero(outputs_, columns_);
   for (int o = 0; o < outputs_; ++o)
     for (int k = 0; k < jets_; ++k) r(o, k) = references_[static_cast<std::size_t>(o)][static_cast<std::size_t>(k)](t);
   if (path_) path_->jets(t, r.data());
@@ -86,7 +93,7 @@ void ClosedLoopEvaluator::reference_jets(double t, Eigen::MatrixXd& r) const {
 
 void ClosedLoopEvaluator::bind(const Eigen::VectorXd& state, const Eigen::MatrixXd& r) const {
   for (int i = 0; i < state_size_; ++i) values_[static_cast<std::size_t>(i)] = state[i];
-  for (int i = 0; i < outputs_ * jets_; ++i) values_[static_cast<std::size_t>(state_size_ + i)] = r.data()[i];
+  for (int i = 0; i < outputs_ * columns_; ++i) values_[static_cast<std::size_t>(state_size_ + i)] = r.data()[i];
   for (const Step& s : steps_) {
     double value = s.value(values_.data());
     if (s.guarded) {  // Remark 3, as the law guards it

@@ -27,7 +27,8 @@ class ClosedLoopEvaluator {
   [[nodiscard]] int output_jet_count() const { return static_cast<int>(output_jets_.size()); }
   [[nodiscard]] int inputs() const { return static_cast<int>(input_map_.size()); }
 
-  // r(o, k) = r_o^(k)(t), outputs x reference_jets.
+  // r(o, k) = r_o^(k)(t), outputs x reference_jets, then with integral action a column of the
+  // integrals xi_o (0 here; the caller sets them).
   void reference_jets(double t, Eigen::MatrixXd& r) const;
   // y_o^(k) along the closed loop from the state, output by output (the law's output_jets).
   void output_jets(const Eigen::VectorXd& state, const Eigen::MatrixXd& r, Eigen::VectorXd& w) const;
@@ -38,7 +39,7 @@ class ClosedLoopEvaluator {
   // values_ at the state and the references, then the guarded inverses and the intermediates.
   void bind(const Eigen::VectorXd& state, const Eigen::MatrixXd& r) const;
 
-  int state_size_ = 0, outputs_ = 0, jets_ = 0, uz1_ = 0;
+  int state_size_ = 0, outputs_ = 0, jets_ = 0, columns_ = 0, uz1_ = 0;
   double margin_;
   std::vector<GiNaC::symbol> variables_;
   mutable std::vector<double> values_;

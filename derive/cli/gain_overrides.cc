@@ -69,7 +69,8 @@ std::vector<double> overridden_gains(const Pipeline& pipeline, const GainOverrid
     }
     if (design.degree() != loop.degree()) {
       throw Error(where, "the characteristic polynomial of '" + name + "' has degree " + std::to_string(design.degree()) +
-                             "; the law's loop has degree " + std::to_string(loop.degree()));
+                             "; the law's loop has degree " + std::to_string(loop.degree()) +
+                             (loop.integral ? " (order " + std::to_string(loop.order()) + ", plus one for its integrator)" : ""));
     }
     // n = transfer * characteristic has the law's terms: the transfer is the spec's, the degree the law's
     loop.characteristic = design.characteristic;

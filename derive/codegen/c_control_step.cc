@@ -79,11 +79,11 @@ void CControlStep::uz1_range() {
 // the input clipped to the limits, each input's saturation flagged.
 void CControlStep::control_step() {
   const int r = model_.r();
-  const std::string rs = std::to_string(r), reference = std::to_string(outputs() * d_.reference_jets);
+  const std::string rs = std::to_string(r), reference = std::to_string(outputs() * reference_columns());
   std::ostringstream body;
   body << "  " << real() << " reference[" << reference << "];\n"
        << "  " << law("reference_jets") << "(t, reference);\n";
-  int operations = operations_of("reference_jets");
+  int operations = operations_of("reference_jets") + (integral_action() ? integrate(body) : 0);
   if (limits_.empty()) {
     body << "  if (saturated != NULL) {\n"
          << "    for (int i = 0; i < " << rs << "; ++i) saturated[i] = 0;  // no limits\n"
@@ -121,16 +121,52 @@ void CControlStep::control_step() {
       : saturable()   ? "With the spec's limits at the given parameters (" + file_ + "_input_limits): u_z1 held\n"
                         "// within the range they allow (" + file_ + "_uz1_range) by the saturated law, then u clipped to them.\n"
                       : "The exact law, clipped to the spec's limits at the given parameters (" + file_ + "_input_limits).\n";
-  const std::string real = this->real();
+  const std::string real = this->real(), memory = file_ + "_integrals";
+  if (integral_action()) {
+    c_declarations_ << "\n// The memory of integral action across control steps (docs/design.md §2): per output xi_o =\n"
+                    << "// int (y_o - r_o) dt by the trapezoidal rule over the steps, the error at the last step and\n"
+                    << "// its time. Zero it (= {0}) before the first step.\n"
+                    << "typedef struct " << memory << " {\n  " << real << " xi[" << macro("OUTPUTS") << "];\n  " << real
+                    << " error[" << macro("OUTPUTS") << "];\n  " << real << " last;\n  int started;\n} " << memory << ";\n";
+  }
   c_function("control_step", "int",
-             "const " + real + "* state, " + real + " t, const " + real + "* parameters, const " + real + "* gains, " +
-                 real + " margin, " + real + "* input, int* saturated",
+             "const " + real + "* state, " + (integral_action() ? memory + "* integrals, " : "") + real + " t, const " +
+                 real + "* parameters, const " + real + "* gains, " + real + " margin, " + real + "* input, int* saturated",
              "// One control step, as hofa sim takes each sample (docs/design.md §4): the references at t\n"
-             "// (" + file_ + "_reference_jets), then the input for the state. " + what +
+             "// (" + file_ + "_reference_jets), " +
+                 (integral_action() ? "the integrals advanced to t (from the state's outputs), " : "") +
+                 "then the input for the state. " + what +
                  "// saturated[i] (NULL: not wanted) is 1 where input i is at a limit. state[" + macro("STATE_SIZE") +
                  "],\n// parameters[" + macro("PARAMETERS") + "], gains[" + macro("GAINS") + "], input[" + macro("INPUTS") +
                  "], saturated[" + macro("INPUTS") + "]; returns the\n// guard activations.\n",
              operations, body.str());
+}
+
+// Integral action: each integral advanced to t by the trapezoidal rule (hofa/law/error_integrals.h,
+// as hofa sim's loop does) and written after the reference jets; its operations.
+int CControlStep::integrate(std::ostream& body) const {
+  int operations = 0;
+  for (int o = 0; o < outputs(); ++o) {
+    if (d_.integral[o].is_zero()) continue;
+    std::string y;
+    for (int j = 0; j < model_.n(); ++j) {
+      const double c = spec_value(d_.partition.Q(d_.output_rows[o], j));  // y = C q
+      if (c == 0) continue;
+      y += (y.empty() ? "" : " + ") + (c == 1 ? "" : dialect_.literal(c) + " * ") + "state[" + std::to_string(j) + "]";
+      operations += 2;
+    }
+    const std::string at = std::to_string(o), xi = "integrals->xi[" + at + "]", error = "integrals->error[" + at + "]";
+    body << "  {  // xi_" << d_.loops[o].output << "\n"
+         << "    const " << real() << " e = " << y << " - reference[" << o << "];\n"
+         << "    if (integrals->started) " << xi << " += (" << error << " + e) * (" << dialect_.literal(0.5)
+         << " * (t - integrals->last));\n"
+         << "    " << error << " = e;\n"
+         << "    reference[" << o + d_.reference_jets * outputs() << "] = " << xi << ";\n"
+         << "  }\n";
+    operations += 6;
+  }
+  body << "  integrals->last = t;\n  integrals->started = 1;\n";
+  return operations;
 }
 
 }  // namespace hofa::codegen

@@ -59,7 +59,9 @@ std::string CTargetFiles::c_header() const {
   define("PARAMETERS", static_cast<int>(model_.parameters.size()), "run-time parameters, spec defaults below");
   define("OUTPUTS", outputs(), "controlled outputs: z1, then the leftover y2");
   define("REFERENCE_JETS", d_.reference_jets, "r_o, r_o', ... per output");
-  define("REFERENCE_SIZE", outputs() * d_.reference_jets, "(o, k) = r_o^(k) at o + k outputs");
+  define("REFERENCE_SIZE", outputs() * reference_columns(),
+         integral_action() ? "(o, k) = r_o^(k) at o + k outputs, then xi_o (integral action)"
+                           : "(o, k) = r_o^(k) at o + k outputs");
   define("GAINS", gain_count(), "per output: characteristic a_0..a_{d-1}, then numerator b_0..b_p");
   define("OUTPUT_JETS", output_jet_count(), "per output: y^(0~d-1)");
   define("UZ1", nu1(), "2r - n");
@@ -145,6 +147,11 @@ std::vector<CTargetFiles::CArray> CTargetFiles::c_arrays() const {
   arrays.push_back({real(), "input_map", literals(v.input_map), "u = P u_z, column-major"});
   if (observer_.design != nullptr) {
     arrays.push_back({real(), "observer_bandwidth", literals(observer_.design->bandwidth), "rad/s per coordinate"});
+  }
+  if (integral_action()) {
+    std::vector<int> integral;
+    for (const GiNaC::ex& xi : d_.integral) integral.push_back(xi.is_zero() ? 0 : 1);
+    arrays.push_back({"int", "integral_action", integers(integral), "whether output o's loop integrates its error"});
   }
   arrays.push_back({"int", "output_degrees", integers(degrees), "d_o, the characteristic's degree"});
   arrays.push_back({"int", "numerator_terms", integers(terms), "p_o + 1"});

@@ -92,10 +92,21 @@ void Emitter::declare_parameters(CodeBlock& block) const {
 }
 
 void Emitter::declare_reference(CodeBlock& block) const {
-  for (int o = 0; o < outputs(); ++o)
+  for (int o = 0; o < outputs(); ++o) {
     for (int k = 0; k < d_.reference_jets; ++k) {
       block.declare(d_.reference[o][k], local_name("r_", d_.loops[o].output, k), entry("reference", o, k, outputs()));
     }
+    if (!d_.integral[o].is_zero()) {  // the integral, after the jets
+      block.declare(d_.integral[o], local_name("xi_", d_.loops[o].output, 0),
+                    entry("reference", o, d_.reference_jets, outputs()));
+    }
+  }
+}
+
+bool Emitter::integral_action() const {
+  for (const GiNaC::ex& xi : d_.integral)
+    if (!xi.is_zero()) return true;
+  return false;
 }
 
 void Emitter::declare_gains(CodeBlock& block) const {

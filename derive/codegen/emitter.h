@@ -68,6 +68,10 @@ class Emitter {
   // numerator_terms_: the sizes of the gains and of the output jets too.
   [[nodiscard]] detail::GainsLayout layout() const;
   int output_jet_count() const { return layout().linear_state(outputs()); }
+  // Whether a loop integrates its error: the reference arrays then have a column of integrals
+  // after the jets (law_abi.h integral_action).
+  [[nodiscard]] bool integral_action() const;
+  int reference_columns() const { return d_.reference_jets + (integral_action() ? 1 : 0); }
   int gain_count() const { return layout().characteristic(outputs()); }
 
   // Entry (i, j) of a column-major matrix argument of `rows` rows: "m(i, j)" in C++, "m[i + j rows]" in C.
@@ -192,7 +196,9 @@ class LaneFamily : public Emitter {
   // plant_parts and exact_law over lanes, where the model's are closed forms (an implicit plant,
   // and a fully actuated law, run lane by lane through the scalar ones in ExactLanes).
   bool lane_plant() const { return !model_.implicit; }
-  bool lane_law() const { return n1() > 0; }
+  // The exact law in the lanes: where there is z1, and no integrals (each lane's own, where the
+  // lane law reads one reference for all).
+  bool lane_law() const { return n1() > 0 && !integral_action(); }
   void lane_system();
 };
 
@@ -296,6 +302,7 @@ class CControlStep : public Emitter {
   void input_limits();
   void uz1_range();
   void control_step();
+  int integrate(std::ostream& body) const;
 
   std::map<std::string, int> c_operations_;  // the C target's own functions (c_function) by name: operations
 };

@@ -64,10 +64,15 @@ void JetFamily::reference_jets() {
   e = multiple_angles(e);  // sin(2t) from sin(t), cos(t)
   const std::size_t before = code_.tellp() < 0 ? 0 : static_cast<std::size_t>(code_.tellp());
   if (paths_ != nullptr) target()->path_data(code_, *paths_);
+  std::vector<std::string> texts = block.compute(e);
+  const int columns = reference_columns();
+  for (int o = 0; o < outputs() && columns > d_.reference_jets; ++o) {  // the integrals' column, 0
+    texts.insert(texts.begin() + (o + 1) * columns - 1, dialect_.literal(0.0));
+  }
   finish(paths_ != nullptr ? "// The spec's references and their exact derivatives, result(o, k) = r_o^(k)(t); the outputs on a\n"
                              "// path from it (hofa_path_jets).\n"
                            : "// The spec's references and their exact derivatives: result(o, k) = r_o^(k)(t).\n",
-         "reference_jets", block, block.compute(e), false, d_.reference_jets, paths_ != nullptr ? target()->path_call() : "");
+         "reference_jets", block, texts, false, columns, paths_ != nullptr ? target()->path_call() : "");
   if (c_ && options_.references_apart) {  // moved into <name>_references.c
     const std::string code = code_.str();
     references_ = code.substr(before);

@@ -27,6 +27,8 @@ void LaneFamily::sampled_run() {
                          detail::plant_step_operations(model_.n() * m(), model_.r());
   const bool saturable = operations_of("saturated_law") > 0;
   const bool observer = observer_.design != nullptr, rejecting = observer_.rejecting != nullptr;
+  const bool integral = integral_action();
+  const std::string columns = integral ? "kReferenceColumns" : "kReferenceJets";
   code_ << "\nnamespace detail {\n"
         << "// The exact law's closed loop as the System of detail::sampled_loop, at this law's sizes: the\n"
         << "// law's parameters, the plant's from the effects"
@@ -47,16 +49,29 @@ void LaneFamily::sampled_run() {
         << "  int* guard_activations;\n"
         << "  const hofa_loop_effects& effects;\n"
         << "  Parameters plant_parameters;\n"
+        << (integral ? "  ErrorIntegrals<double> integrals;  // of the loops with integral action\n" : "")
         << "  static constexpr int state_size() { return kStateSize; }\n"
         << "  static constexpr int coordinates() { return kCoordinates; }\n"
         << "  static constexpr int inputs() { return kInputs; }\n"
-        << "  static constexpr int reference_jets() { return kReferenceJets; }\n"
+        << "  static constexpr int reference_jets() { return " << columns << "; }\n"
         << "  static constexpr int disturbances() { return " << (observer ? "kDisturbances" : "0") << "; }\n"
         << "  static constexpr GainsLayout layout() { return {kOutputs, kOutputDegrees, kNumeratorTerms}; }\n"
         << "  const double* gains() const { return gain_values.data(); }\n"
-        << "  void reference(double t, ReferenceJets& r) const { r = " << ns_ << "::reference_jets(t); }\n"
-        << "  void input(double, const State& s, " << (rejecting ? "" : "[[maybe_unused]] ")
-        << "const double* d, const ReferenceJets& r, Input& u) const {\n";
+        << "  void reference(double t, ReferenceJets& r) const { r = " << ns_ << "::reference_jets(t); }\n";
+  if (integral) {  // the sample's integrals, then the law at them
+    code_ << "  void input(double t, const State& s, const double* d, const ReferenceJets& r, Input& u) {\n"
+          << "    integrals.sample(t, kIntegralAction, kOutputs, kCoordinates, kOutputMap, s, r);\n"
+          << "    ReferenceJets with = r;\n"
+          << "    integrals.into(with, kReferenceJets);\n"
+          << "    law_input(s, d, with, u);\n"
+          << "  }\n"
+          << "  // The input at the integrals the reference holds.\n"
+          << "  void law_input(const State& s, " << (rejecting ? "" : "[[maybe_unused]] ")
+          << "const double* d, const ReferenceJets& r, Input& u) const {\n";
+  } else {
+    code_ << "  void input(double, const State& s, " << (rejecting ? "" : "[[maybe_unused]] ")
+          << "const double* d, const ReferenceJets& r, Input& u) const {\n";
+  }
   if (rejecting) {
     code_ << "    if (d != nullptr) {  // the observer's estimate of the disturbances, cancelled\n";
     if (saturable) {  // but not while u_z1 is held: the saturated law, which cancels nothing
@@ -104,7 +119,7 @@ void LaneFamily::sampled_run() {
       "  detail::ExactLoop loop{parameters, gains, margin, guard_activations, loop_effects,\n"
       "                         loop_effects.plant_parameters != nullptr\n"
       "                             ? Parameters(Eigen::Map<const Parameters>(loop_effects.plant_parameters))\n"
-      "                             : parameters};\n"
+      "                             : parameters" + std::string(integral ? ", {}" : "") + "};\n"
       "  return detail::sampled_loop(loop, initial_state, samples, h, limit, loop_effects, linear_step,\n"
       "                              linear_state, {samples + 1, states, inputs, references, linear_outputs});\n";
   emitted("sampled_run", operations,
@@ -114,7 +129,8 @@ void LaneFamily::sampled_run() {
           "// step's: three evaluations of the plant, one of plant_parts and detail::plant_step_operations.\n",
           body);
   const std::string lanes_body =
-      "  detail::ExactLanes loop{parameters, gains, margin, guard_activations, effects, {}, {}, {}};\n"
+      "  detail::ExactLanes loop{parameters, gains, margin, guard_activations, effects, {}, {}, {}" +
+      std::string(integral ? ", {}" : "") + "};\n"
       "  LaneState start;\n"
       "  for (int l = 0; l < HOFA_LAW_LANES; ++l) {\n"
       "    for (int i = 0; i < kStateSize; ++i) start[i].v[l] = initial_states[l * kStateSize + i];\n"
@@ -136,6 +152,7 @@ void LaneFamily::sampled_run() {
 // observer run lane by lane through ExactLoop.
 void LaneFamily::lane_system() {
   const std::string lanes = "HOFA_LAW_LANES";
+  const bool integral = integral_action();
   code_ << "// ExactLoop over the lanes of sampled_lanes: the plant and the exact law computed in the lanes"
         << (lane_plant() && lane_law() ? "" : " where they\n// have a lane form") << ", the other laws and the observer"
         << " lane by lane through ExactLoop.\n"
@@ -157,10 +174,11 @@ void LaneFamily::lane_system() {
         << "  LaneParameters plant_parameters;\n"
         << "  bool retired[" << lanes << "];\n"
         << "  int retired_activations[" << lanes << "];\n"
+        << (integral ? "  ErrorIntegrals<LaneReal> integrals;  // each lane's\n" : "")
         << "  static constexpr int state_size() { return kStateSize; }\n"
         << "  static constexpr int coordinates() { return kCoordinates; }\n"
         << "  static constexpr int inputs() { return kInputs; }\n"
-        << "  static constexpr int reference_jets() { return kReferenceJets; }\n"
+        << "  static constexpr int reference_jets() { return ExactLoop::reference_jets(); }\n"
         << "  static constexpr int disturbances() { return ExactLoop::disturbances(); }\n"
         << "  static constexpr GainsLayout layout() { return ExactLoop::layout(); }\n"
         << "  const double* gains() const { return gain_values.data(); }\n"
@@ -170,9 +188,14 @@ void LaneFamily::lane_system() {
         << "    Parameters own;\n"
         << "    for (int i = 0; i < kParameters; ++i) own[i] = plant_parameters[i].v[l];\n"
         << "    return ExactLoop{parameters, gain_values, margin, guard_activations != nullptr ? guard_activations + l : nullptr,\n"
-        << "                     effects[l], own};\n"
-        << "  }\n"
-        << "  void input(double t, const State& s, const Real* d, const ReferenceJets& r, Input& u) const {\n";
+        << "                     effects[l], own" << (integral ? ", {}" : "") << "};\n"
+        << "  }\n";
+  if (integral) {
+    code_ << "  void input(double t, const State& s, const Real* d, const ReferenceJets& r, Input& u) {\n"
+          << "    integrals.sample(t, kIntegralAction, kOutputs, kCoordinates, kOutputMap, s, r);\n";
+  } else {
+    code_ << "  void input(double t, const State& s, const Real* d, const ReferenceJets& r, Input& u) const {\n";
+  }
   if (lane_law()) {
     code_ << "    if (d == nullptr && effects[0].uz1_lower == nullptr) {\n"
           << "      u = " << ns_ << "::exact_law_lanes(s, r, parameters, gain_values, margin, guard_activations);\n"
@@ -185,7 +208,10 @@ void LaneFamily::lane_system() {
         << "      ExactLoop::Estimate estimated = ExactLoop::Estimate::Zero();\n"
         << "      for (int i = 0; i < kStateSize; ++i) state[i] = s[i].v[l];\n"
         << "      for (int i = 0; i < ExactLoop::disturbances(); ++i) estimated[i] = d != nullptr ? d[i].v[l] : 0.0;\n"
-        << "      scalar(l).input(t, state, d != nullptr ? estimated.data() : nullptr, r, input);\n"
+        << (integral ? "      ReferenceJets with = r;\n"
+                       "      integrals.into(with, kReferenceJets, l);\n"
+                       "      scalar(l).law_input(state, d != nullptr ? estimated.data() : nullptr, with, input);\n"
+                     : "      scalar(l).input(t, state, d != nullptr ? estimated.data() : nullptr, r, input);\n")
         << "      for (int i = 0; i < kInputs; ++i) u[i].v[l] = input[i];\n"
         << "    }\n"
         << "  }\n"

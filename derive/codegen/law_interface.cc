@@ -33,7 +33,9 @@ std::vector<LawFunction> describe() {
       {"plant_parts", "PlantParts", true, "parts", {kState, kParameters}, false,
        "ds/dt = parts(:, 0) + parts(:, 1:) u: the plant's drift and input matrix, state_size x (inputs + 1)"},
       {"exact_law", "Input", true, "input", {kState, kReference, kParameters, kGains, kMargin}, true,
-       "u of the exact law (docs/design.md §2); reference: outputs x reference_jets"},
+       "u of the exact law (docs/design.md §2); reference: outputs x reference_jets, and with\n"
+       "integral_action one column more, the integrals xi_o = int_0^t (y_o - r_o) dt (0 for an output\n"
+       "without): every law's reference and reference_jets' is then outputs x (reference_jets + 1)"},
       {"leftover_law", "Uz1", true, "uz1", {kState, kReference, kParameters, kGains, kMargin}, true,
        "u_z1 = alpha, eq. (41); NULL without u_z1"},
       {"paper_law", "Uz2", true, "uz2", {kState, kUz1Jets, kReference, kParameters, kGains, kMargin}, true,
@@ -241,6 +243,8 @@ const std::vector<LawDatum>& law_data() {
        "disturbances / disturbance_jets: the coordinates they act on (NULL if none)", true},
       {"const double*", "observer_bandwidth", "kObserverBandwidth", false,
        "coordinates: rad/s (NULL without an observer)", true},
+      {"const int*", "integral_action", "kIntegralAction", false,
+       "outputs: 1 where the output's loop integrates its error (NULL: none; see exact_law)"},
   };
   return data;
 }

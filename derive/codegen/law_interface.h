@@ -71,8 +71,9 @@ struct LawDatum {
 // `hofa sim`. 2 since `sampled_run`; 3 since the loop effects (hofa_loop_effects), plant_parts,
 // saturated_law, input_map_at and singularity_names; 4 since the observer (observer_step,
 // rejecting_law, disturbances, disturbance_names, observer_bandwidth) and the effects' estimator;
-// 5 since sampled_lanes; 6 since the reference path (hofa_path); 7 since the envelope.
-constexpr int kLawAbiVersion = 8;
+// 5 since sampled_lanes; 6 since the reference path (hofa_path); 7 since the envelope; 8 since
+// the steady window; 9 since integral action (integral_action).
+constexpr int kLawAbiVersion = 9;
 
 // runtime/include/hofa/law/law_abi.h.
 [[nodiscard]] std::string law_abi_header();

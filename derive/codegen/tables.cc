@@ -32,6 +32,12 @@ std::vector<Tables::IndexFamily> Tables::index_families() const {
   for (int k = 0; k < d_.reference_jets; ++k)
     for (int o = 0; o < outputs(); ++o) reference.entries.emplace_back(capitals(v.output_names[static_cast<std::size_t>(o)], k), o + k * outputs());
   families.push_back(reference);
+  IndexFamily integral{"INTEGRAL", "reference[]: xi_o = int (y_o - r_o) dt after the jets (integral action)", {}};
+  for (int o = 0; o < outputs(); ++o) {
+    if (d_.integral[static_cast<std::size_t>(o)].is_zero()) continue;
+    integral.entries.emplace_back(capitals(v.output_names[static_cast<std::size_t>(o)]), o + d_.reference_jets * outputs());
+  }
+  families.push_back(integral);
   listed("GAIN", "gains[]", v.gain_names);
   listed("SINGULARITY", "the singular measures (singularity_measures)", v.singularity_names);
   if (observer_.design != nullptr) {

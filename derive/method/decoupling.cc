@@ -30,7 +30,7 @@ Decoupling Deriver::decoupling(const TransformedModel& t, const Outputs& o, cons
     }
     law.Phi.push_back(Budget::check(z1_2m.subs(no_uz2).expand()));
     ex rhs = o.v[i] - law.Phi[i];
-    for (int k = 0; k < 2 * m(); ++k) rhs -= o.a[i][k] * output_jets[i][k];
+    for (int k = 0; k < 2 * m(); ++k) rhs -= o.feedback[i][k] * output_jets[i][k];
     law.uz2_rhs.push_back(Budget::check(rhs.expand()));
   }
   const ex det = determinant(law.Gamma);

@@ -166,6 +166,7 @@ Derivation Deriver::assemble(Method method, TransformedModel transformed, Output
   d.reference = std::move(outputs.reference);
   d.reference_jets = outputs.reference_jets;
   d.v = std::move(outputs.v);
+  d.integral = std::move(outputs.integral);
   d.leibniz = std::move(paper.leibniz);
   d.psi = std::move(paper.psi);
   d.zeta = std::move(paper.zeta);

@@ -112,7 +112,10 @@ struct Derivation {
   SymbolJets a, b;                // characteristic and numerator gains per output
   SymbolJets reference;           // r_o^(k)
   int reference_jets = 0;         // how many jets r_o, r_o', ... the laws read
-  ExVector v;                     // v_o = n_o(d/dt) r_o
+  ExVector v;                     // v_o = n_o(d/dt) r_o; with integral action (LoopDesign) the
+                                  // (n_o(s) - a_0) / s of it, minus a_0 xi_o
+  ExVector integral;              // xi_o = int (y_o - r_o) dt with integral action, else 0: the
+                                  // laws read it after the reference jets (law_abi.h)
 
   // Paper form, in state and u_z1 jets (the u_z1 derivatives as available signals).
   ExVector leibniz;   // (26): z1^(2m) on the free jet space

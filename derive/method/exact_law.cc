@@ -27,6 +27,8 @@ TotalDerivative Deriver::closed_loop_derivative(const TransformedModel& t, const
     for (std::size_t k = 0; k + 1 < p().uz[j].size(); ++k) D.set(uz(j, k), uz(j, k + 1));
   for (const auto& ref : o.reference)
     for (std::size_t k = 0; k + 1 < ref.size(); ++k) D.set(ref[k], ref[k + 1]);
+  for (std::size_t i = 0; i < o.rows.size(); ++i)  // xi_o' = y_o - r_o
+    if (!o.integral[i].is_zero()) D.set(GiNaC::ex_to<GiNaC::symbol>(o.integral[i]), z(o.rows[i], 0) - o.reference[i][0]);
   disturbance_rules(D);
   for (int j = nu1(); j < r(); ++j) {
     D.forbid(uz(j, 0), [this, j] {
@@ -120,13 +122,18 @@ ClosedLoopInputs Deriver::closed_loop_inputs(ClosedLoopJets& jets, const PaperFo
   return inputs;
 }
 
-// Closed-loop output jets: the paper-form jets, with the u_z1 jets as intermediates.
+// Closed-loop output jets: the paper-form jets, with the u_z1 jets as intermediates; with integral
+// action one more, y^(d) = v - sum_k feedback_k y^(k), which the loop assigns.
 ExMatrix Deriver::closed_loop_output_jets(const Outputs& o, const PaperForm& paper) const {
   ExMatrix jets;
   for (std::size_t i = 0; i < o.rows.size(); ++i) {
     const int row = o.rows[i];
     jets.push_back(row < n1() ? paper.output_jets[row] : ExVector());
-    for (int k = 0; k < o.loops[i].degree() && row >= n1(); ++k) jets[i].push_back(z(row, k));
+    for (int k = 0; k < o.loops[i].order() && row >= n1(); ++k) jets[i].push_back(z(row, k));
+    if (!o.loops[i].integral) continue;
+    ex top = o.v[i];
+    for (int k = 0; k < o.loops[i].order(); ++k) top -= o.feedback[i][k] * jets[i][k];
+    jets[i].push_back(top);
   }
   return jets;
 }

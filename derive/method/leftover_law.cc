@@ -72,7 +72,7 @@ LeftoverSystem Deriver::leftover_rows(const TransformedModel& t, const Outputs& 
     const int row = o.rows[i];
     system.L.emplace_back(t.Gz[row].begin(), t.Gz[row].begin() + nu1());
     ex e = o.v[i] - t.Fz[row];
-    for (int k = 0; k < m(); ++k) e -= o.a[i][k] * z(row, k);
+    for (int k = 0; k < m(); ++k) e -= o.feedback[i][k] * z(row, k);
     system.rhs.push_back(e);
   }
   return system;
@@ -88,7 +88,7 @@ std::optional<LeftoverSystem> Deriver::computed_torque(const TransformedModel& t
   for (int i = 0; i < static_cast<int>(o.rows.size()); ++i) {
     const int row = o.rows[i];
     ex e = o.v[i];
-    for (int k = 0; k < m(); ++k) e -= o.a[i][k] * z(row, k);
+    for (int k = 0; k < m(); ++k) e -= o.feedback[i][k] * z(row, k);
     w.resize(std::max<std::size_t>(w.size(), row + 1));
     w[row] = e;
   }

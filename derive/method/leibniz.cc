@@ -69,7 +69,7 @@ void Deriver::paper_uz2_law(const TransformedModel& t, const Outputs& o, PaperFo
   paper.gain.assign(n1(), ExVector(r() - nu1(), 0));
   for (int i = 0; i < n1(); ++i) {
     ex rhs = o.v[i] - paper.psi[i];
-    for (int k = 0; k < 2 * m(); ++k) rhs -= o.a[i][k] * paper.output_jets[i][k];
+    for (int k = 0; k < 2 * m(); ++k) rhs -= o.feedback[i][k] * paper.output_jets[i][k];
     for (int l = 0; l < r(); ++l) {
       ex f2 = t.Fz[n1() + l];
       for (int j = 0; j < nu1(); ++j) f2 += t.Gz[n1() + l][j] * uz(j, 0);

@@ -1,7 +1,7 @@
 // The controlled outputs: the z1 rows, then the leftover rows y2 of z2 that u_z2 does not
 // actuate (15)-(22), 2r - n of them; each with its closed-loop design c(d/dt) y = n(d/dt) r
-// (docs/design.md §2 "Closed-loop design"), of degree 2m for z1 and m for y2, its gains and its
-// reference jets as symbols.
+// (docs/design.md §2 "Closed-loop design"), of order 2m for z1 and m for y2 (the characteristic
+// one degree higher with integral action), its gains, reference jets and integral as symbols.
 #include <algorithm>
 #include <set>
 #include <string>
@@ -54,8 +54,19 @@ Outputs Deriver::design(std::vector<int> rows) const {
     for (int k = 0; k < loop.degree(); ++k) a.emplace_back("a_" + name + "_" + std::to_string(k));
     for (std::size_t k = 0; k < loop.numerator.size(); ++k) b.emplace_back("b_" + name + "_" + std::to_string(k));
     for (int k = 0; k <= o.reference_jets; ++k) ref.emplace_back(jet_name(name + "_ref", k));
+    // v = n(d/dt) r; with integral action (design.h) v = sum_k b_(k+1) r^(k) - a_0 xi, and the
+    // feedback on y^(k) is a_(k+1).
+    const int shift = loop.integral ? 1 : 0;
     ex v = 0;
-    for (std::size_t k = 0; k < b.size(); ++k) v += b[k] * ref[k];
+    for (std::size_t k = shift; k < b.size(); ++k) v += b[k] * ref[k - shift];
+    ExVector feedback(a.begin() + shift, a.end());
+    ex integral = 0;
+    if (loop.integral) {
+      integral = GiNaC::symbol("xi_" + name);
+      v -= a[0] * integral;
+    }
+    o.feedback.push_back(feedback);
+    o.integral.push_back(integral);
     o.a.push_back(a);
     o.b.push_back(b);
     o.reference.push_back(ref);
@@ -99,10 +110,12 @@ LoopDesign Deriver::loop_design(int row) const {
   }
   if (design == of.end()) {  // the partition's, not the spec's: another may give this output another order (of
                              // holds the characteristic's one degree: a bandwidth's returned above)
+    const bool integral = of.begin()->second.integral;
     throw MethodRefusal(found->characteristic.where, "the characteristic polynomial of '" + name + "' has degree " +
-                                                         std::to_string(of.begin()->first) + "; expected " +
-                                                         std::to_string(degree) + (is_z1 ? " (2m for a z1 output)" :
-                                                                                           " (m for a leftover output)"));
+                                                         std::to_string(of.begin()->second.degree()) + "; expected " +
+                                                         std::to_string(degree + (integral ? 1 : 0)) +
+                                                         (is_z1 ? " (2m for a z1 output" : " (m for a leftover output") +
+                                                         (integral ? ", plus one for the integrator)" : ")"));
   }
   return design->second;
 }

@@ -84,6 +84,8 @@ struct Outputs {
   SymbolJets a, b, reference;
   int reference_jets = 0;
   ExVector v;
+  ExMatrix feedback;  // the gain on y_o^(k), k < order: a_o_k, or a_o_(k+1) with integral action
+  ExVector integral;  // xi_o = int (y_o - r_o) dt with integral action, else 0
 };
 
 // (26)-(33), in state and u_z1 jets (Derivation's leibniz, psi, zeta, paper_*).

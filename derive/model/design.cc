@@ -183,6 +183,16 @@ std::vector<GiNaC::numeric> numerator_of(const Spec::Control& control, const GiN
   return numerator;
 }
 
+// Integral action forces the steady gain from r to y to 1 (docs/design.md §2 "Integral action"):
+// n(0) = a_0, or throws naming the transfer's gain at s = 0.
+void steady_gain_is_one(const Spec::Control& control, const LoopDesign& design) {
+  const GiNaC::numeric gain = design.numerator[0] / design.characteristic[0];
+  if (gain == 1) return;
+  const SourceLocation& where = control.transfer ? control.transfer->where : *control.integral;
+  throw Error(where, "with integral action the steady gain of '" + control.output.text +
+                         "' is 1, but its transfer is " + to_text(gain) + " at s = 0; give a transfer that is 1 there");
+}
+
 // The reference r(t). The loop starts at t = 0 and reads its jets there (up to the degree d at
 // most): a pole or a cusp there (log(t), 1/t, sqrt(t)) would be an Inf in the law.
 GiNaC::ex reference_of(const Spec::Control& control, int d) {
@@ -244,6 +254,8 @@ LoopDesign read_loop_design(const Spec::Control& control, int degree) {
   design.output = control.output.text;
   design.characteristic.assign(c.begin(), c.end() - 1);
   design.numerator = numerator_of(control, characteristic, in_s, design.degree());
+  design.integral = control.integral.has_value();
+  if (design.integral) steady_gain_is_one(control, design);
   design.reference = reference_of(control, design.degree());
   if (control.bandwidth) {
     design.formed = (control.shape ? control.shape->text : std::string("binomial")) + ", bandwidth " +
@@ -252,21 +264,26 @@ LoopDesign read_loop_design(const Spec::Control& control, int degree) {
   return design;
 }
 
-LoopDesigns read_loop_designs(const Spec& spec, const std::vector<int>& degrees) {
+LoopDesigns read_loop_designs(const Spec& spec, const std::vector<int>& orders) {
   LoopDesigns designs;
   for (const Spec::Control& control : spec.control) {
     std::map<int, LoopDesign>& of = designs[control.output.text];
     if (!control.bandwidth) {
       LoopDesign design = read_loop_design(control, 0);
-      of.emplace(design.degree(), std::move(design));
+      if (design.integral && design.degree() < 2) {
+        throw Error(control.characteristic.where, "with integral action the characteristic polynomial of '" +
+                                                      control.output.text + "' needs degree 2 or more (the order of the "
+                                                      "output's loop, plus one for the integrator)");
+      }
+      of.emplace(design.order(), std::move(design));
     }
     if (!control.bandwidth) continue;
-    // At each degree a partition may ask; one that fails there (a transfer that needs a degree,
-    // ITAE's table) is refused only where a partition asks for it, unless every degree fails.
+    // At each order a partition may ask; one that fails there (a transfer that needs a degree,
+    // ITAE's table) is refused only where a partition asks for it, unless every order fails.
     std::optional<Error> failed;
-    for (int degree : degrees) {
+    for (int order : orders) {
       try {
-        of.emplace(degree, read_loop_design(control, degree));
+        of.emplace(order, read_loop_design(control, order + (control.integral ? 1 : 0)));
       } catch (const Error& e) {
         if (!failed) failed = e;
       }

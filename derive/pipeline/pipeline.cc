@@ -185,6 +185,11 @@ std::string derivation_summary(const Pipeline& pipeline) {
     out << ",  reference " << to_text(loop.reference) << "\n";
     out << "    roots " << roots_text(characteristic_roots(loop)) << (loop.formed.empty() ? "" : "  (" + loop.formed + ")")
         << "\n";
+    if (loop.integral) {
+      out << "    integral action: the law integrates xi = int (" << loop.output << " - " << loop.output
+          << "_ref) dt and assigns " << jet_name(loop.output, loop.order()) << " with -"
+          << printable_coefficient(loop.characteristic[0]) << " xi\n";
+    }
   }
   out << "budget: " << pipeline.derivation_seconds << " s, largest expression " << pipeline.peak_nodes
       << " nodes\n";

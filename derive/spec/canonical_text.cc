@@ -40,7 +40,7 @@ std::string canonical_text(const Spec& spec) {
         c.bandwidth ? "bandwidth " + c.bandwidth->text + " shape " + (c.shape ? c.shape->text : "binomial") : c.characteristic.text;
     control[c.output.text] = "[" + characteristic + "] [" + (c.transfer ? c.transfer->text : "1") + "] [" +
                              (c.reference ? c.reference->text : c.csv ? "csv " + c.csv->file.text + " column " + c.csv->column.text : "0") +
-                             "]";
+                             "]" + (c.integral ? " integral" : "");
   }
   for (const auto& [output, design] : control) out << "control " << output << " = " << design << "\n";
   if (spec.simulation.duration) out << "duration " << *spec.simulation.duration << "\n";

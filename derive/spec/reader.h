@@ -32,13 +32,23 @@ class SpecReader {
     throw Error(at(node), message);
   }
 
-  // A scalar; for an expression the location points at its first character.
+  // A scalar; for an expression the location points at its first character. A plain true or
+  // false is a boolean to every YAML reader, not text.
   Text scalar(const YAML::Node& node, const std::string& what) const {
     if (!node.IsScalar()) fail(node, what + " must be a scalar");
     SourceLocation where = at(node);
     const std::string& tag = node.Tag();
     if (tag == "!") where = where.shifted(1);  // quoted: the text starts after the quote
+    if (tag == "?" && boolean(node.Scalar())) {
+      fail(node, "'" + node.Scalar() + "' is a boolean to YAML readers; quote it (\"" + node.Scalar() + "\") to mean the text");
+    }
     return {node.Scalar(), where};
+  }
+
+  // A flag: a plain true or false (in YAML's three cases).
+  bool flag(const YAML::Node& node, const std::string& what) const {
+    if (!node.IsScalar() || node.Tag() != "?" || !boolean(node.Scalar())) fail(node, what + " must be true or false");
+    return node.Scalar()[0] == 't' || node.Scalar()[0] == 'T';
   }
 
   // A C++-safe identifier that is not one of the expression functions.
@@ -139,6 +149,12 @@ class SpecReader {
   Spec read(const std::string& source) const;
 
  private:
+  static bool boolean(const std::string& s) {
+    for (const char* word : {"true", "True", "TRUE", "false", "False", "FALSE"})
+      if (s == word) return true;
+    return false;
+  }
+
   // The sections of read(), each checking its own shape.
   void read_parameters(const YAML::Node& root, std::set<std::string>& taken, Spec& spec) const;
   Spec::Manipulator read_manipulator(const YAML::Node& manipulator, const Spec& spec) const;

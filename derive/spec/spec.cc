@@ -148,14 +148,14 @@ Spec::Partition SpecReader::read_partition(const YAML::Node& hofa) const {
 }
 
 void SpecReader::read_control(const YAML::Node& control, Spec& spec) const {
-  if (!control.IsMap()) fail(control, "control must be a map of output: {characteristic or bandwidth, transfer, reference}");
+  if (!control.IsMap()) fail(control, "control must be a map of output: {characteristic or bandwidth, transfer, reference, integral}");
   spec.control_where = at(control);
   for (const auto& entry : control) {
     Spec::Control c;
     c.output = scalar(entry.first, "a controlled output");
     const YAML::Node& design = entry.second;
     if (!design.IsMap()) fail(design, "the design of '" + c.output.text + "' must be a map");
-    only_keys(design, {"characteristic", "bandwidth", "shape", "transfer", "reference"},
+    only_keys(design, {"characteristic", "bandwidth", "shape", "transfer", "reference", "integral"},
               "in the design of '" + c.output.text + "'");
     if (design["characteristic"] && design["bandwidth"]) {
       fail(design["bandwidth"], "the design of '" + c.output.text + "' gives a characteristic and a bandwidth; give one");
@@ -175,6 +175,7 @@ void SpecReader::read_control(const YAML::Node& control, Spec& spec) const {
       c.characteristic = scalar(design["characteristic"], "characteristic");
     }
     if (design["transfer"]) c.transfer = scalar(design["transfer"], "transfer");
+    if (design["integral"] && flag(design["integral"], "integral")) c.integral = at(design["integral"]);
     if (const YAML::Node reference = design["reference"]; reference && reference.IsMap()) {
       only_keys(reference, {"csv", "column"}, "in the reference of '" + c.output.text + "'");
       c.csv = {at(reference), scalar(required(reference, "csv", reference), "csv"),

@@ -60,6 +60,7 @@ struct Spec {
     std::optional<Text> shape;         // binomial (default), butterworth, bessel, itae
     std::optional<Text> transfer;      // default 1
     std::optional<Text> reference;     // expression in t, default 0
+    std::optional<SourceLocation> integral;  // where `integral: true` asks for integral action
     struct Csv {                       // reference: {csv: FILE, column: NAME}, data instead
       SourceLocation where;
       Text file;    // relative to the spec's directory

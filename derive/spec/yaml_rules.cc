@@ -11,12 +11,13 @@
 namespace hofa {
 namespace {
 
-// A plain scalar that YAML 1.1 readers (PyYAML) read as a boolean: yes/no/on/off/true/false in
-// three cases. (y and n, booleans in the YAML 1.1 type repository, are text to PyYAML as to
-// yaml-cpp: names such as a coordinate y stay allowed.)
+// A plain scalar that YAML 1.1 readers (PyYAML) read as a boolean and YAML 1.2 ones as text:
+// yes/no/on/off in three cases. (y and n, booleans in the YAML 1.1 type repository, are text to
+// PyYAML as to yaml-cpp: names such as a coordinate y stay allowed. true and false are booleans to
+// every reader: the spec reader takes them where a key is a flag, and refuses them as text.)
 bool is_yaml11_boolean(const std::string& s) {
-  static const std::set<std::string> words = {"yes", "Yes", "YES", "no",   "No",   "NO",    "on",    "On",    "ON",
-                                              "off", "Off", "OFF", "true", "True", "TRUE", "false", "False", "FALSE"};
+  static const std::set<std::string> words = {"yes", "Yes", "YES", "no", "No", "NO",
+                                              "on",  "On",  "ON",  "off", "Off", "OFF"};
   return words.count(s) > 0;
 }
 

@@ -1356,6 +1356,7 @@ inline constexpr const char* kParameterNames[] = {"g", "m", "L", "J", "cx", "cz"
 inline constexpr const char* kGainNames[] = {"a_x_0", "a_x_1", "a_x_2", "a_x_3", "b_x_0", "b_x_1",
     "b_x_2", "b_x_3", "b_x_4", "a_z_0", "a_z_1", "b_z_0", "b_z_1", "b_z_2"};
 inline constexpr const char* kSingularityNames[] = {"det_L", "det_Gamma", "det_P_inverse"};
+inline constexpr const int* kIntegralAction = nullptr;  // no loop integrates its error
 inline constexpr int kOutputDegrees[] = {4, 2};
 inline constexpr int kNumeratorTerms[] = {5, 3};
 
@@ -2160,7 +2161,7 @@ struct ExactLanes {
   static constexpr int state_size() { return kStateSize; }
   static constexpr int coordinates() { return kCoordinates; }
   static constexpr int inputs() { return kInputs; }
-  static constexpr int reference_jets() { return kReferenceJets; }
+  static constexpr int reference_jets() { return ExactLoop::reference_jets(); }
   static constexpr int disturbances() { return ExactLoop::disturbances(); }
   static constexpr GainsLayout layout() { return ExactLoop::layout(); }
   const double* gains() const { return gain_values.data(); }
@@ -2268,7 +2269,7 @@ inline void sampled_lanes(const double* initial_states, const Parameters& parame
 #ifdef HOFA_LAW_V1_DEFINED
 namespace bicopter_mission {
 
-static_assert(HOFA_LAW_ABI_VERSION == 8, "this law fills law ABI version 8: derive it again");
+static_assert(HOFA_LAW_ABI_VERSION == 9, "this law fills law ABI version 9: derive it again");
 
 // The law as the plain-C struct of law_abi.h, filled field by field: wrappers of the
 // functions above (a field this law has no function for stays NULL).
@@ -2309,6 +2310,7 @@ inline const hofa_law_v1& law_v1() noexcept {
     c.disturbance_jets = 0;
     c.disturbance_names = nullptr;
     c.observer_bandwidth = nullptr;
+    c.integral_action = kIntegralAction;
     c.plant = [](const double* state, const double* input, const double* parameters,
         double* state_derivative) {
       Eigen::Map<State> result(state_derivative);

@@ -1362,6 +1362,7 @@ inline constexpr const char* kSingularityNames[] = {"det_L", "det_Gamma"};
 inline constexpr const char* kDisturbanceNames[] = {"x", "z", "theta"};
 inline constexpr double kObserverBandwidth[] = {30.0, 30.0,
     30.0};  // rad/s per coordinate: the observer's error poles
+inline constexpr const int* kIntegralAction = nullptr;  // no loop integrates its error
 inline constexpr int kOutputDegrees[] = {4, 2};
 inline constexpr int kNumeratorTerms[] = {3, 2};
 
@@ -2246,7 +2247,7 @@ struct ExactLanes {
   static constexpr int state_size() { return kStateSize; }
   static constexpr int coordinates() { return kCoordinates; }
   static constexpr int inputs() { return kInputs; }
-  static constexpr int reference_jets() { return kReferenceJets; }
+  static constexpr int reference_jets() { return ExactLoop::reference_jets(); }
   static constexpr int disturbances() { return ExactLoop::disturbances(); }
   static constexpr GainsLayout layout() { return ExactLoop::layout(); }
   const double* gains() const { return gain_values.data(); }
@@ -2355,7 +2356,7 @@ inline void sampled_lanes(const double* initial_states, const Parameters& parame
 #ifdef HOFA_LAW_V1_DEFINED
 namespace planar_quadrotor_forces {
 
-static_assert(HOFA_LAW_ABI_VERSION == 8, "this law fills law ABI version 8: derive it again");
+static_assert(HOFA_LAW_ABI_VERSION == 9, "this law fills law ABI version 9: derive it again");
 
 // The law as the plain-C struct of law_abi.h, filled field by field: wrappers of the
 // functions above (a field this law has no function for stays NULL).
@@ -2396,6 +2397,7 @@ inline const hofa_law_v1& law_v1() noexcept {
     c.disturbance_jets = kDisturbanceJets;
     c.disturbance_names = kDisturbanceNames;
     c.observer_bandwidth = kObserverBandwidth;
+    c.integral_action = kIntegralAction;
     c.plant = [](const double* state, const double* input, const double* parameters,
         double* state_derivative) {
       Eigen::Map<State> result(state_derivative);

@@ -1356,6 +1356,7 @@ inline constexpr const char* kParameterNames[] = {"m1", "m2", "l1", "lc1", "lc2"
 inline constexpr const char* kGainNames[] = {"a_q1_0", "a_q1_1", "b_q1_0", "b_q1_1", "b_q1_2",
     "a_q2_0", "a_q2_1", "b_q2_0", "b_q2_1", "b_q2_2"};
 inline constexpr const char* const* kSingularityNames = nullptr;  // no guarded divisor
+inline constexpr const int* kIntegralAction = nullptr;  // no loop integrates its error
 inline constexpr int kOutputDegrees[] = {2, 2};
 inline constexpr int kNumeratorTerms[] = {3, 3};
 
@@ -1694,7 +1695,7 @@ struct ExactLanes {
   static constexpr int state_size() { return kStateSize; }
   static constexpr int coordinates() { return kCoordinates; }
   static constexpr int inputs() { return kInputs; }
-  static constexpr int reference_jets() { return kReferenceJets; }
+  static constexpr int reference_jets() { return ExactLoop::reference_jets(); }
   static constexpr int disturbances() { return ExactLoop::disturbances(); }
   static constexpr GainsLayout layout() { return ExactLoop::layout(); }
   const double* gains() const { return gain_values.data(); }
@@ -1810,7 +1811,7 @@ inline void sampled_lanes(const double* initial_states, const Parameters& parame
 #ifdef HOFA_LAW_V1_DEFINED
 namespace two_link_arm {
 
-static_assert(HOFA_LAW_ABI_VERSION == 8, "this law fills law ABI version 8: derive it again");
+static_assert(HOFA_LAW_ABI_VERSION == 9, "this law fills law ABI version 9: derive it again");
 
 // The law as the plain-C struct of law_abi.h, filled field by field: wrappers of the
 // functions above (a field this law has no function for stays NULL).
@@ -1851,6 +1852,7 @@ inline const hofa_law_v1& law_v1() noexcept {
     c.disturbance_jets = 0;
     c.disturbance_names = nullptr;
     c.observer_bandwidth = nullptr;
+    c.integral_action = kIntegralAction;
     c.plant = [](const double* state, const double* input, const double* parameters,
         double* state_derivative) {
       Eigen::Map<State> result(state_derivative);

@@ -129,7 +129,7 @@ Eigen::VectorXd Law::default_gains() const {
 }
 
 Eigen::MatrixXd Law::reference_jets(double t) const {
-  Eigen::MatrixXd r(law_->outputs, law_->reference_jet_count);
+  Eigen::MatrixXd r = Eigen::MatrixXd::Zero(law_->outputs, reference_columns());
   reference_jets(t, r.data());
   return r;
 }

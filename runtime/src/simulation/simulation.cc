@@ -10,6 +10,7 @@
 #include "hofa/base/error.h"
 #include "hofa/law/linear_closed_loop.h"
 #include "hofa/law/sampled_loop.h"
+#include "controller_system.h"
 
 namespace hofa {
 namespace {
@@ -62,69 +63,6 @@ Divergence stopped(const Law& law, const SimulationOptions& options, double t, c
   divergence.message = message.str();
   return divergence;
 }
-
-// The sampled loop's system for any controller: the law's plant and references at run-time
-// sizes, the controller's input at each sample (detail::sampled_loop, which a generated
-// sampled_run runs at fixed sizes for the exact law).
-struct ControllerSystem {
-  using Real = double;
-  using State = Eigen::VectorXd;
-  using Input = Eigen::VectorXd;
-  using ReferenceJets = Eigen::MatrixXd;
-  using Window = Eigen::MatrixXd;
-  using LinearState = Eigen::VectorXd;
-  using Coordinates = Eigen::VectorXd;
-  using PlantParts = Eigen::MatrixXd;
-  using Estimate = Eigen::VectorXd;
-  const hofa_law_v1& c;
-  Controller& controller;
-  const LoopSettings& settings;
-  const double* plant_parameters;
-  detail::GainsLayout gains_layout;
-  ExternalPlant* external = nullptr;  // the plant, where not the law's model
-  [[nodiscard]] int state_size() const { return c.state_size; }
-  [[nodiscard]] int coordinates() const { return c.coordinates; }
-  [[nodiscard]] int inputs() const { return c.inputs; }
-  [[nodiscard]] int reference_jets() const { return c.reference_jet_count; }
-  [[nodiscard]] int disturbances() const { return c.observer_step != nullptr ? c.disturbances : 0; }
-  [[nodiscard]] const detail::GainsLayout& layout() const { return gains_layout; }
-  [[nodiscard]] const double* gains() const { return settings.gains.data(); }
-  void reference(double t, Eigen::MatrixXd& r) const { c.reference_jets(t, r.data()); }  // the loop adds the path
-  void input(double t, const Eigen::VectorXd& state, const double* d, const Eigen::MatrixXd& r, Eigen::VectorXd& u) {
-    controller.estimated_disturbances(d);
-    controller.input(t, state, r, true, u);
-  }
-  // The law's observer, with the law's parameters (simulate() refuses estimator 2 without one).
-  void observe(const Eigen::VectorXd& q, const Eigen::VectorXd& u, double h, Eigen::VectorXd& estimate) {
-    next.resize(estimate.size());
-    c.observer_step(estimate.data(), q.data(), u.data(), settings.parameters.data(), h, next.data());
-    estimate.swap(next);
-  }
-  // The external plant's hold, or false for the loop's RK4 on the law's model.
-  bool advance(const Eigen::VectorXd& u, double h, Eigen::VectorXd& state) {
-    if (external == nullptr) return false;
-    external->advance(u.data(), h, state.data());
-    return true;
-  }
-  // ds/dt at (state, u): the law's plant (eq. 2), with the plant's parameters.
-  void plant(const Eigen::VectorXd& state, const Eigen::VectorXd& u, Eigen::VectorXd& ds) {
-    c.plant(state.data(), u.data(), plant_parameters, ds.data());
-  }
-  // From the law's plant_parts, or (a law made by hand without them) from its plant, which is
-  // affine in u: at u = 0 and at each unit input.
-  void plant_parts(const Eigen::VectorXd& state, Eigen::MatrixXd& parts) {
-    if (c.plant_parts != nullptr) return c.plant_parts(state.data(), plant_parameters, parts.data());
-    unit.setZero(c.inputs);
-    c.plant(state.data(), unit.data(), plant_parameters, parts.col(0).data());
-    for (int j = 0; j < c.inputs; ++j) {
-      unit[j] = 1;
-      c.plant(state.data(), unit.data(), plant_parameters, parts.col(1 + j).data());
-      parts.col(1 + j) -= parts.col(0);
-      unit[j] = 0;
-    }
-  }
-  Eigen::VectorXd unit, next;
-};
 
 // The C view of a run's effects (law_abi.h hofa_loop_effects), over storage it owns.
 class EffectsView {
@@ -201,16 +139,26 @@ long continuous_loop(const Law& law, Controller& controller, const LoopSettings&
   const double* plant_parameters = options.effects.plant_parameters.size() > 0
                                        ? options.effects.plant_parameters.data()
                                        : settings.parameters.data();
-  Eigen::MatrixXd reference(law.outputs(), c.reference_jet_count);
-  Eigen::VectorXd y(n + linear.size()), state(n), u(law.inputs()), y_linear(law.outputs());
+  // With integral action the integrals xi_o are integrated with the plant (after the linear
+  // loops), xi_o' = y_o - r_o, and the law reads them after the reference jets (law_abi.h).
+  const int outputs = law.outputs(), integrals = c.integral_action != nullptr ? outputs : 0;
+  const Eigen::Map<const Eigen::MatrixXd> C(c.output_map, outputs, law.coordinates());
+  Eigen::MatrixXd reference = Eigen::MatrixXd::Zero(outputs, law.reference_columns());
+  Eigen::VectorXd y(n + linear.size() + integrals), state(n), u(law.inputs()), y_linear(outputs);
   Eigen::VectorXd disturbance = Eigen::VectorXd::Zero(law.coordinates());
   out.saturated_samples.assign(static_cast<std::size_t>(law.inputs()), 0);
   out.plant_steps = 0;
-  y << initial_state, w;
+  y << initial_state, w, Eigen::VectorXd::Zero(integrals);
+  const auto references_at = [&](double t, const Eigen::VectorXd& yy) {
+    law.reference_jets(t, reference.data());
+    for (int o = 0; o < integrals; ++o) {
+      reference(o, c.reference_jet_count) = c.integral_action[o] != 0 ? yy[n + linear.size() + o] : 0.0;
+    }
+  };
   const Rhs rhs = [&](double t, const Eigen::VectorXd& yy, Eigen::VectorXd& dy) {
     dy.resize(yy.size());
     state = yy.head(n);
-    law.reference_jets(t, reference.data());
+    references_at(t, yy);
     controller.input(t, state, reference, false, u);
     clip(settings, u, nullptr);
     c.plant(state.data(), u.data(), plant_parameters, dy.data());
@@ -219,7 +167,10 @@ long continuous_loop(const Law& law, Controller& controller, const LoopSettings&
       options.effects.disturbance(t, disturbance.data());
       dy.segment(n - law.coordinates(), law.coordinates()) += disturbance;
     }
-    linear.derivative(reference, yy.tail(linear.size()), dy.tail(linear.size()));
+    linear.derivative(reference, yy.segment(n, linear.size()), dy.segment(n, linear.size()));
+    for (int o = 0; o < integrals; ++o) {
+      dy[n + linear.size() + o] = c.integral_action[o] != 0 ? C.row(o).dot(state.head(law.coordinates())) - reference(o, 0) : 0.0;
+    }
   };
   long recorded = 0;
   std::optional<Divergence> left;  // where the state left the envelope, at a step's end or a row
@@ -235,14 +186,14 @@ long continuous_loop(const Law& law, Controller& controller, const LoopSettings&
         [&](double t, const Eigen::VectorXd& yy) {
           leave(t, yy.head(n));
           state = yy.head(n);
-          law.reference_jets(t, reference.data());
+          references_at(t, yy);
           controller.input(t, state, reference, false, u);
           clip(settings, u, &out.saturated_samples);
           const long i = recorded++;
           out.state.row(i) = state.transpose();
           out.input.row(i) = u.transpose();
           out.reference.row(i) = reference.col(0).transpose();
-          linear.outputs(yy.tail(linear.size()), y_linear.data());
+          linear.outputs(yy.segment(n, linear.size()), y_linear.data());
           out.linear_output.row(i) = y_linear.transpose();
         },
         [&](double t, const Eigen::VectorXd& yy, const Eigen::VectorXd& dy) {
@@ -268,9 +219,8 @@ void describe_divergence(const Law& law, const LoopSettings& settings, long rows
   if (rows == 0 || c.singularities == 0 || !divergence.envelope_entry.empty()) return;
   const auto measures_at = [&](long row) {
     const Eigen::VectorXd state = out.state.row(row).transpose();
-    Eigen::MatrixXd reference(law.outputs(), c.reference_jet_count);
+    Eigen::MatrixXd reference = law.reference_jets(out.time[static_cast<std::size_t>(row)]);  // integrals 0
     Eigen::VectorXd measures(c.singularities);
-    law.reference_jets(out.time[static_cast<std::size_t>(row)], reference.data());
     c.singularity_measures(state.data(), reference.data(), settings.parameters.data(), settings.gains.data(),
                            settings.guard_margin, measures.data());
     return measures;
@@ -373,9 +323,8 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
   for (long k = 0; k <= samples; ++k) out.time[k] = static_cast<double>(k) * h;
 
   // The linear loops start from the outputs' jets along the exact closed loop at t = 0.
-  Eigen::MatrixXd reference(outputs, c.reference_jet_count);
+  const Eigen::MatrixXd reference = law.reference_jets(0);  // the integrals 0 at t = 0
   Eigen::VectorXd w(linear.size());
-  law.reference_jets(0, reference.data());
   (void)c.output_jets(initial_state.data(), reference.data(), settings.parameters.data(), settings.gains.data(),
                       settings.guard_margin, w.data());
   const auto start = std::chrono::steady_clock::now();
@@ -394,7 +343,7 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
     if (done < 0) {
       ControllerSystem system{c, controller, settings,
                               effects.c().plant_parameters ? effects.c().plant_parameters : settings.parameters.data(),
-                              law.gains_layout(), options.plant.get(), {}, {}};
+                              law.gains_layout(), options.plant.get(), {}, {}, {}, {}};
       done = detail::sampled_loop(system, initial_state, samples, h, options.divergence_limit, effects.c(),
                                   arrays.linear_step, arrays.linear_state,
                                   {samples + 1, arrays.states, arrays.inputs, arrays.references, arrays.linear_outputs});

@@ -48,7 +48,13 @@ class Law {
   [[nodiscard]] Eigen::VectorXd default_parameters() const;
   [[nodiscard]] Eigen::VectorXd default_gains() const;
 
-  // r_o^(k)(t), outputs x reference_jets: the law's, or its reference path's where one is set.
+  // The columns of a law's reference array: the jets, then, with integral action, the integrals
+  // xi_o (law_abi.h integral_action).
+  [[nodiscard]] int reference_columns() const {
+    return law_->reference_jet_count + (law_->integral_action != nullptr ? 1 : 0);
+  }
+  // r_o^(k)(t), outputs x reference_columns() (the integrals 0): the law's, or its reference
+  // path's where one is set.
   [[nodiscard]] Eigen::MatrixXd reference_jets(double t) const;
   void reference_jets(double t, double* r) const {
     law_->reference_jets(t, r);

@@ -1,4 +1,4 @@
-/* The plain-C view of a generated control law (ABI version 8), CasADi style.
+/* The plain-C view of a generated control law (ABI version 9), CasADi style.
  * Produced by hofa from derive/codegen/law_interface.cc (a test checks this file is its text).
  *
  * A generated header defines `<model>::law_v1()` returning this struct when this header
@@ -11,7 +11,7 @@
 
 /* The layout below. A law of another version is refused by hofa::Law::load (and rebuilt
    by hofa sim, whose cache is keyed by this text). */
-#define HOFA_LAW_ABI_VERSION 8
+#define HOFA_LAW_ABI_VERSION 9
 
 #ifdef __cplusplus
 extern "C" {
@@ -324,12 +324,15 @@ typedef struct hofa_law_v1 {
   int disturbance_jets; /* jets per disturbance (0 without an observer) */
   const char* const* disturbance_names; /* disturbances / disturbance_jets: the coordinates they act on (NULL if none) */
   const double* observer_bandwidth; /* coordinates: rad/s (NULL without an observer) */
+  const int* integral_action; /* outputs: 1 where the output's loop integrates its error (NULL: none; see exact_law) */
   /* ds/dt of the plant, eq. (2) */
   void (*plant)(const double* state, const double* input, const double* parameters,
                 double* state_derivative);
   /* ds/dt = parts(:, 0) + parts(:, 1:) u: the plant's drift and input matrix, state_size x (inputs + 1) */
   void (*plant_parts)(const double* state, const double* parameters, double* parts);
-  /* u of the exact law (docs/design.md §2); reference: outputs x reference_jets */
+  /* u of the exact law (docs/design.md §2); reference: outputs x reference_jets, and with
+     integral_action one column more, the integrals xi_o = int_0^t (y_o - r_o) dt (0 for an output
+     without): every law's reference and reference_jets' is then outputs x (reference_jets + 1) */
   int (*exact_law)(const double* state, const double* reference, const double* parameters,
                    const double* gains, double margin, double* input);
   /* u_z1 = alpha, eq. (41); NULL without u_z1 */

@@ -1,0 +1,83 @@
+// Integral action (docs/design.md §2 "Integral action"): a loop that integrates its tracking error
+// leaves no steady error under a constant disturbance or a parameter error, where the same loop
+// without it leaves centimetres. The planar quadrotor in thrust and torque
+// (models/planar_quadrotor_integral.yaml, both loops integral) against planar_quadrotor_forces
+// (the same plant without integral action), each holding a point with 10% more mass than its law
+// knows and a 0.5 m/s^2 wind on x, sampled at 1 kHz.
+#include <hofa/law_abi.h>  // before the generated headers: enables their law_v1()
+#include <planar_quadrotor_forces/planar_quadrotor_forces.h>
+#include <planar_quadrotor_integral/planar_quadrotor_integral.h>
+
+#include <gtest/gtest.h>
+
+#include <hofa/controllers.h>
+#include <hofa/reference_path.h>
+#include <hofa/simulation.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "test_util.h"
+
+namespace {
+
+constexpr double kHeldX = 1, kHeldZ = 0.5;  // the point the integral spec's references step to
+
+// The run under the wind and the mass error, from `start`, for `duration` seconds.
+hofa::Trajectory windy(const hofa::Law& law, int mass, const Eigen::VectorXd& start, double duration) {
+  const hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
+  hofa::ExactController controller(law, settings);
+  hofa::SimulationOptions options;
+  options.duration = duration;
+  options.effects.plant_parameters = settings.parameters;
+  options.effects.plant_parameters[mass] *= 1.1;
+  options.effects.disturbance = [](double, double* accelerations) { accelerations[0] = 0.5; };  // on x''
+  return hofa::simulate(law, controller, settings, start, options);
+}
+
+// The largest |y_o - r_o| over the run's last second.
+double last_second_error(const hofa::Trajectory& run, int o) {
+  double worst = 0;
+  for (std::size_t k = 0; k < run.time.size(); ++k) {
+    if (run.time[k] < run.time.back() - 1) continue;
+    const Eigen::Index row = static_cast<Eigen::Index>(k);
+    worst = std::max(worst, std::abs(run.output(row, o) - run.reference(row, o)));
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST(IntegralAction, AHeldPointUnderMassErrorAndWindLeavesNoSteadyError) {
+  const hofa::Law integral(planar_quadrotor_integral::law_v1());
+  const hofa::Trajectory with = windy(integral, planar_quadrotor_integral::index::PARAMETER_M,
+                                      Eigen::VectorXd::Zero(integral.state_size()), 30);
+  ASSERT_FALSE(with.divergence.has_value());
+  EXPECT_EQ(with.reference(with.time.size() - 1, 0), kHeldX);
+  EXPECT_EQ(with.reference(with.time.size() - 1, 1), kHeldZ);
+
+  // Without integral action: the forces model held at the same point from rest there.
+  const hofa::Law forces(planar_quadrotor_forces::law_v1());
+  std::vector<std::optional<hofa::PiecewisePolynomial>> held(2);
+  held[0] = hofa::PiecewisePolynomial{{0, 30}, 0, {kHeldX}};
+  held[1] = hofa::PiecewisePolynomial{{0, 30}, 0, {kHeldZ}};
+  const hofa::Law holding = forces.with_reference_path(std::make_shared<const hofa::ReferencePath>(held, forces.c().reference_jet_count));
+  Eigen::VectorXd start = Eigen::VectorXd::Zero(forces.state_size());
+  start[planar_quadrotor_forces::index::STATE_X] = kHeldX;
+  start[planar_quadrotor_forces::index::STATE_Z] = kHeldZ;
+  const hofa::Trajectory without = windy(holding, planar_quadrotor_forces::index::PARAMETER_M, start, 30);
+  ASSERT_FALSE(without.divergence.has_value());
+
+  for (int o = 0; o < 2; ++o) {
+    const double steady = last_second_error(with, o), sag = last_second_error(without, o);
+    std::printf("%s: steady error %.3g with integral action, %.3g without\n", o == 0 ? "x" : "z", steady, sag);
+    ::testing::Test::RecordProperty(o == 0 ? "x_with" : "z_with", hofa_test::figure(steady));
+    ::testing::Test::RecordProperty(o == 0 ? "x_without" : "z_without", hofa_test::figure(sag));
+    EXPECT_LE(steady, 1e-6) << o;
+    EXPECT_GE(sag, 1e-2) << o;  // centimetres
+  }
+}
