@@ -1,7 +1,6 @@
 #include "cli/closed_loop_evaluator.h"
 
 #include <Eigen/LU>
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -26,8 +25,9 @@ ClosedLoopEvaluator::ClosedLoopEvaluator(const Pipeline& pipeline, double guard_
   state_size_ = n * m;
   outputs_ = static_cast<int>(d.loops.size());
   jets_ = d.reference_jets;
-  for (const GiNaC::ex& xi : d.integral) columns_ = xi.is_zero() ? columns_ : jets_ + 1;
-  columns_ = std::max(columns_, jets_);
+  for (int o = 0; o < outputs_; ++o)
+    if (!d.integral[static_cast<std::size_t>(o)].is_zero()) integral_outputs_.push_back(o);
+  columns_ = jets_ + (integral_outputs_.empty() ? 0 : 1);
   uz1_ = d.partition.uz1_count;
   // The variables: the state, the references (column-major), the parameters and gains, then
   // the guarded inverses and the intermediates, whose values are computed in that order.

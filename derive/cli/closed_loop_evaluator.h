@@ -26,6 +26,8 @@ class ClosedLoopEvaluator {
   [[nodiscard]] int reference_jets() const { return jets_; }
   [[nodiscard]] int output_jet_count() const { return static_cast<int>(output_jets_.size()); }
   [[nodiscard]] int inputs() const { return static_cast<int>(input_map_.size()); }
+  // The outputs whose loops integrate their error (their xi_o in the reference's last column).
+  [[nodiscard]] const std::vector<int>& integral_outputs() const { return integral_outputs_; }
 
   // r(o, k) = r_o^(k)(t), outputs x reference_jets, then with integral action a column of the
   // integrals xi_o (0 here; the caller sets them).
@@ -40,6 +42,7 @@ class ClosedLoopEvaluator {
   void bind(const Eigen::VectorXd& state, const Eigen::MatrixXd& r) const;
 
   int state_size_ = 0, outputs_ = 0, jets_ = 0, columns_ = 0, uz1_ = 0;
+  std::vector<int> integral_outputs_;
   double margin_;
   std::vector<GiNaC::symbol> variables_;
   mutable std::vector<double> values_;

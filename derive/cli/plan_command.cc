@@ -76,10 +76,14 @@ Plan plan_mission(const Pipeline& pipeline, double duration, double rate, const 
   const ClosedLoopEvaluator evaluator(pipeline, detail::kDefaultGuardMargin, gains);
   const Model& model = pipeline.model;
   const int n = evaluator.state_size(), coordinates = model.n(), r = evaluator.inputs();
-  if (evaluator.output_jet_count() != n) {
+  // The unknowns: the state, then the integrals of the loops with integral action (which the
+  // law reads after the reference jets; the outputs' top jets depend on them).
+  const std::vector<int>& integral = evaluator.integral_outputs();
+  const int unknowns = n + static_cast<int>(integral.size());
+  if (evaluator.output_jet_count() != unknowns) {
     throw Error({pipeline.spec.path, 0, 0}, "hofa plan needs outputs whose jets determine the state (" +
                                                 std::to_string(evaluator.output_jet_count()) + " jets, " +
-                                                std::to_string(n) + " state entries)");
+                                                std::to_string(unknowns) + " state entries and integrals)");
   }
   Plan plan;
   plan.model = model.name;
@@ -114,22 +118,31 @@ Plan plan_mission(const Pipeline& pipeline, double duration, double rate, const 
 
   const long samples = std::lround(duration * rate);
   const double h = 1 / rate;
-  Eigen::VectorXd state = initial_state(pipeline), w, target, residual, u, trial;
+  Eigen::VectorXd state = Eigen::VectorXd::Zero(unknowns), w, target, residual, u, trial, at;
+  state.head(n) = initial_state(pipeline);  // the integrals 0
   Eigen::MatrixXd reference;
+  // The state of the unknowns x, their integrals into the reference's last column.
+  const auto in = [&](const Eigen::VectorXd& x) -> const Eigen::VectorXd& {
+    for (std::size_t i = 0; i < integral.size(); ++i) {
+      reference(integral[i], evaluator.reference_jets()) = x[n + static_cast<Eigen::Index>(i)];
+    }
+    at = x.head(n);
+    return at;
+  };
   evaluator.reference_jets(0, reference);
-  evaluator.output_jets(state, reference, target);  // the linear loops start where the closed loop does
+  evaluator.output_jets(in(state), reference, target);  // the linear loops start where the closed loop does
   const LinearLoops loops(pipeline.derivation, gains, evaluator);
   Eigen::PartialPivLU<Eigen::MatrixXd> jacobian;
   bool fresh = false;
   const auto factor = [&](double t) {  // the output jets' Jacobian in the state, by differences
-    Eigen::MatrixXd J(n, n);
-    evaluator.output_jets(state, reference, w);
-    for (int i = 0; i < n; ++i) {
+    Eigen::MatrixXd J(unknowns, unknowns);
+    evaluator.output_jets(in(state), reference, w);
+    for (int i = 0; i < unknowns; ++i) {
       trial = state;
       const double step = 1e-7 * (1 + std::abs(state[i]));
       trial[i] += step;
       Eigen::VectorXd moved;
-      evaluator.output_jets(trial, reference, moved);
+      evaluator.output_jets(in(trial), reference, moved);
       J.col(i) = (moved - w) / step;
     }
     jacobian.compute(J);
@@ -152,7 +165,7 @@ Plan plan_mission(const Pipeline& pipeline, double duration, double rate, const 
       fresh = false;
       int iterations = 0;
       for (;; ++iterations) {
-        evaluator.output_jets(state, reference, w);
+        evaluator.output_jets(in(state), reference, w);
         residual = w - target;
         if (residual.lpNorm<Eigen::Infinity>() <= tolerance) break;
         if (iterations == 40 || !residual.allFinite()) {
@@ -165,13 +178,13 @@ Plan plan_mission(const Pipeline& pipeline, double duration, double rate, const 
     } else {
       factor(0);
     }
-    evaluator.exact_law(state, reference, u);
+    evaluator.exact_law(in(state), reference, u);
     if (!u.allFinite()) {
       throw Error({pipeline.spec.path, 0, 0}, "the closed loop reaches a singular point at t = " + shown(t) +
                                                   ": the exact law has no finite input there");
     }
     Eigen::VectorXd watched(static_cast<Eigen::Index>(names.size()));
-    watched.head(n) = state;
+    watched.head(n) = state.head(n);
     std::vector<double> point(state.data(), state.data() + n);
     point.insert(point.end(), u.data(), u.data() + r);
     for (int i = 0; i < coordinates; ++i) watched[n + i] = accelerations[static_cast<std::size_t>(i)](point.data());

@@ -34,6 +34,13 @@ double positive(const std::string& text, const std::string& what) {
   return value;
 }
 
+// value to `digits` significant digits, as text.
+std::string setting_digits(double value, int digits) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+  return buffer;
+}
+
 // The geometric grid of each loop's bandwidths: --bandwidths OUT=LOW:HIGH:COUNT, else 0.25x to
 // 4x the spec's design's (the geometric mean of its roots' magnitudes, a_0^(1/d)), 9 points.
 std::map<std::string, std::vector<double>> bandwidth_grids(const Pipeline& pipeline, const std::vector<std::string>& given) {
@@ -41,8 +48,11 @@ std::map<std::string, std::vector<double>> bandwidth_grids(const Pipeline& pipel
   std::vector<std::string> outputs;
   for (const LoopDesign& loop : pipeline.derivation.loops) {
     outputs.push_back(loop.output);
-    const double w = std::pow(loop.characteristic.at(0).to_double(), 1.0 / loop.degree());
-    for (int k = -4; k <= 4; ++k) grids[loop.output].push_back(w * std::pow(2.0, k / 2.0));
+    // rounded to 12 digits: (s+4)^3 gives 4, not 64^(1/3) = 3.9999999999999996
+    const double w = std::stod(setting_digits(std::pow(loop.characteristic.at(0).to_double(), 1.0 / loop.degree()), 12));
+    for (int k = -4; k <= 4; ++k) {
+      grids[loop.output].push_back(std::stod(setting_digits(w * std::pow(2.0, k / 2.0), 12)));
+    }
   }
   std::vector<std::string> named;
   for (const std::string& text : given) {
@@ -147,6 +157,7 @@ std::string control_yaml(const Spec& spec, const std::map<std::string, std::pair
       out << YAML::Key << "characteristic" << YAML::Value << c.characteristic.text;
     }
     if (c.transfer) out << YAML::Key << "transfer" << YAML::Value << c.transfer->text;
+    if (c.integral) out << YAML::Key << "integral" << YAML::Value << true;
     if (c.csv) {
       out << YAML::Key << "reference" << YAML::Value << YAML::BeginMap << YAML::Key << "csv" << YAML::Value
           << c.csv->file.text << YAML::Key << "column" << YAML::Value << c.csv->column.text << YAML::EndMap;
