@@ -7,7 +7,7 @@ name: planar_quadrotor_integral
 order: 2
 coordinates: [x, z, theta]
 inputs: [F, tau]
-parameters: {g: 9.8, m: 1.5, I: 0.02}
+parameters: {g: 9.8, m: 1.5, I: 0.02, fmax: 25}
 dynamics:
   x: F*sin(theta)/m
   z: F*cos(theta)/m - g
@@ -22,3 +22,5 @@ control:
   z: {characteristic: (s+4)^3, integral: true, reference: 0.5*smoothstep((t - 0.5)/2)}
 simulation: {duration: 10}
 units: {x: m, z: m, theta: rad, F: N, tau: N*m}
+# The thrust and torque the rotors give; at a limit the integrals hold (anti-windup).
+limits: {F: [0, fmax], tau: [-1, 1]}

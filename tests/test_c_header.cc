@@ -177,10 +177,15 @@ TEST(CHeader, TheControlStepFliesTheRuntimesLoop) {
 
 // With integral action the control step keeps the integrals in the memory it is handed: over
 // the states of hofa::simulate with the same C law (the held point, 10% more mass than the law
-// knows), it gives the inputs applied, to the bit, its integrals doing work.
+// knows, the thrust limited to fmax = 17.5 N, which the climb reaches), it gives the inputs
+// applied and their limits' flags, to the bit, its integrals doing work and held at the limits.
 TEST(CHeader, TheIntegralControlStepFliesTheRuntimesLoop) {
   const hofa::Law law(*planar_quadrotor_integral_law_v1_entry());
-  const hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
+  hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
+  settings.parameters[PLANAR_QUADROTOR_INTEGRAL_PARAMETER_FMAX] = 17.5;
+  settings.input_lower.resize(PLANAR_QUADROTOR_INTEGRAL_INPUTS);
+  settings.input_upper.resize(PLANAR_QUADROTOR_INTEGRAL_INPUTS);
+  planar_quadrotor_integral_input_limits(settings.parameters.data(), settings.input_lower.data(), settings.input_upper.data());
   hofa::ExactController controller(law, settings);
   hofa::SimulationOptions options;
   options.duration = 5;
@@ -189,19 +194,27 @@ TEST(CHeader, TheIntegralControlStepFliesTheRuntimesLoop) {
   const hofa::Trajectory run = hofa::simulate(law, controller, settings, Eigen::VectorXd::Zero(law.state_size()), options);
   ASSERT_FALSE(run.divergence) << run.divergence->message;
   planar_quadrotor_integral_integrals memory{};
-  long differing = 0;
+  long differing = 0, saturated_samples = 0, held = 0;
   double largest = 0;
   for (Eigen::Index k = 0; k < run.state.rows(); ++k) {
     const Eigen::VectorXd state = run.state.row(k).transpose();
     double input[PLANAR_QUADROTOR_INTEGRAL_INPUTS];
+    int saturated[PLANAR_QUADROTOR_INTEGRAL_INPUTS];
     (void)planar_quadrotor_integral_control_step(state.data(), &memory, run.time[static_cast<std::size_t>(k)],
                                                  settings.parameters.data(), settings.gains.data(), settings.guard_margin,
-                                                 input, nullptr);
-    for (int i = 0; i < PLANAR_QUADROTOR_INTEGRAL_INPUTS; ++i) differing += input[i] != run.input(k, i);
+                                                 input, saturated);
+    for (int i = 0; i < PLANAR_QUADROTOR_INTEGRAL_INPUTS; ++i) {
+      differing += input[i] != run.input(k, i);
+      saturated_samples += saturated[i];
+    }
+    held += memory.held;
     for (const double xi : memory.xi) largest = std::max(largest, std::abs(xi));
   }
   EXPECT_EQ(differing, 0);
+  EXPECT_EQ(saturated_samples, run.saturated_samples[0] + run.saturated_samples[1]);
+  EXPECT_GE(held, 100);       // the climb at the thrust limit
   EXPECT_GT(largest, 1e-3);  // the integrals hold the mass error's thrust
+  RecordProperty("held_steps", static_cast<int>(held));
   RecordProperty("largest_integral", hofa_test::figure(largest));
 }
 

@@ -81,3 +81,59 @@ TEST(IntegralAction, AHeldPointUnderMassErrorAndWindLeavesNoSteadyError) {
     EXPECT_GE(sag, 1e-2) << o;  // centimetres
   }
 }
+
+// Anti-windup by conditional integration: over a hold whose input was at a limit the integrals
+// keep their values. The climb of the integral spec with the thrust limited to 17.5 N (hover
+// takes 16.2 N of the plant's 10% heavier frame) saturates; the fused loop's inputs are, to the
+// bit, those of the controller given integrals kept by hand with that rule, and not those of
+// integrals that wind up.
+TEST(IntegralAction, IntegralsHoldWhileTheInputIsAtALimit) {
+  const hofa::Law law(planar_quadrotor_integral::law_v1());
+  hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
+  settings.input_lower = Eigen::Vector2d(0, -1);
+  settings.input_upper = Eigen::Vector2d(17.5, 1);
+  hofa::ExactController controller(law, settings);
+  hofa::SimulationOptions options;
+  options.duration = 10;
+  options.effects.plant_parameters = settings.parameters;
+  options.effects.plant_parameters[planar_quadrotor_integral::index::PARAMETER_M] *= 1.1;
+  const hofa::Trajectory run = hofa::simulate(law, controller, settings, Eigen::VectorXd::Zero(law.state_size()), options);
+  ASSERT_FALSE(run.divergence.has_value());
+  ASSERT_GE(run.saturated_samples[0], 100);  // the climb is at the thrust limit
+
+  const int jets = law.c().reference_jet_count;
+  const Eigen::Map<const Eigen::MatrixXd> C(law.c().output_map, law.outputs(), law.coordinates());
+  for (const bool hold : {true, false}) {
+    hofa::ExactController by_hand(law, settings);
+    Eigen::Vector2d xi = Eigen::Vector2d::Zero(), last_error = Eigen::Vector2d::Zero(), u;
+    bool limited = false;
+    long differing = 0;
+    double before = 0;
+    for (Eigen::Index k = 0; k < run.state.rows(); ++k) {
+      const double t = run.time[static_cast<std::size_t>(k)];
+      const Eigen::VectorXd state = run.state.row(k).transpose();
+      Eigen::MatrixXd r = law.reference_jets(t);
+      const Eigen::Vector2d error = C * state.head(law.coordinates()) - r.col(0);
+      if (k > 0 && !(hold && limited)) xi += (last_error + error) * (0.5 * (t - before));
+      last_error = error, before = t;
+      r.col(jets) = xi;
+      by_hand.input(t, state, r, true, u);
+      limited = false;
+      for (int i = 0; i < 2; ++i) {
+        limited = limited || u[i] <= settings.input_lower[i] || u[i] >= settings.input_upper[i];
+        u[i] = std::min(std::max(u[i], settings.input_lower[i]), settings.input_upper[i]);
+        differing += u[i] != run.input(k, i);
+      }
+    }
+    std::printf("integrals %s: %ld inputs differ from the loop's\n", hold ? "held at the limits" : "winding up", differing);
+    if (hold) {
+      EXPECT_EQ(differing, 0);
+    } else {
+      EXPECT_GT(differing, 100);
+    }
+  }
+  double overshoot = 0;  // z beyond its held 0.5 m
+  for (Eigen::Index k = 0; k < run.state.rows(); ++k) overshoot = std::max(overshoot, run.output(k, 1) - kHeldZ);
+  RecordProperty("z_overshoot", hofa_test::figure(overshoot));
+  std::printf("z overshoot %.3g m with anti-windup\n", overshoot);
+}

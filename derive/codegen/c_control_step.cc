@@ -105,6 +105,7 @@ void CControlStep::control_step() {
       body << "  const int activations = " << law("exact_law") << "(state, reference, parameters, gains, margin, input);\n";
       operations += operations_of("exact_law");
     }
+    if (integral_action()) body << "  int limited = 0;\n";
     body << "  for (int i = 0; i < " << rs << "; ++i) {  // at the plant's input: hofa/sampled_loop.h's limit_input\n"
          << "    int bound = 0;\n"
          << "    if (input[i] == input[i]) {\n"
@@ -112,7 +113,9 @@ void CControlStep::control_step() {
          << "      bound = input[i] == lower[i] || input[i] == upper[i];\n"
          << "    }\n"
          << "    if (saturated != NULL) saturated[i] = bound;\n"
+         << (integral_action() ? "    limited = limited || bound;\n" : "")
          << "  }\n"
+         << (integral_action() ? "  integrals->held = limited;  // the next step holds the integrals (anti-windup)\n" : "")
          << "  return activations;\n";
     operations += 4 * r;
   }
@@ -125,9 +128,11 @@ void CControlStep::control_step() {
   if (integral_action()) {
     c_declarations_ << "\n// The memory of integral action across control steps (docs/design.md §2): per output xi_o =\n"
                     << "// int (y_o - r_o) dt by the trapezoidal rule over the steps, the error at the last step and\n"
-                    << "// its time. Zero it (= {0}) before the first step.\n"
+                    << "// its time; held over a step whose input was at a limit. Zero it (= {0}) before the first step.\n"
                     << "typedef struct " << memory << " {\n  " << real << " xi[" << macro("OUTPUTS") << "];\n  " << real
-                    << " error[" << macro("OUTPUTS") << "];\n  " << real << " last;\n  int started;\n} " << memory << ";\n";
+                    << " error[" << macro("OUTPUTS") << "];\n  " << real << " last;\n  int started;\n"
+                    << "  int held;  // the last step's input was at a limit: the next holds the integrals\n} " << memory
+                    << ";\n";
   }
   c_function("control_step", "int",
              "const " + real + "* state, " + (integral_action() ? memory + "* integrals, " : "") + real + " t, const " +
@@ -158,8 +163,8 @@ int CControlStep::integrate(std::ostream& body) const {
     const std::string at = std::to_string(o), xi = "integrals->xi[" + at + "]", error = "integrals->error[" + at + "]";
     body << "  {  // xi_" << d_.loops[o].output << "\n"
          << "    const " << real() << " e = " << y << " - reference[" << o << "];\n"
-         << "    if (integrals->started) " << xi << " += (" << error << " + e) * (" << dialect_.literal(0.5)
-         << " * (t - integrals->last));\n"
+         << "    if (integrals->started && !integrals->held) " << xi << " += (" << error << " + e) * ("
+         << dialect_.literal(0.5) << " * (t - integrals->last));\n"
          << "    " << error << " = e;\n"
          << "    reference[" << o + d_.reference_jets * outputs() << "] = " << xi << ";\n"
          << "  }\n";

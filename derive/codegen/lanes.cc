@@ -64,6 +64,7 @@ void LaneFamily::sampled_run() {
           << "    ReferenceJets with = r;\n"
           << "    integrals.into(with, kReferenceJets);\n"
           << "    law_input(s, d, with, u);\n"
+          << "    integrals.limited(0, u, kInputs, effects.input_lower, effects.input_upper);\n"
           << "  }\n"
           << "  // The input at the integrals the reference holds.\n"
           << "  void law_input(const State& s, " << (rejecting ? "" : "[[maybe_unused]] ")
@@ -211,6 +212,7 @@ void LaneFamily::lane_system() {
         << (integral ? "      ReferenceJets with = r;\n"
                        "      integrals.into(with, kReferenceJets, l);\n"
                        "      scalar(l).law_input(state, d != nullptr ? estimated.data() : nullptr, with, input);\n"
+                       "      integrals.limited(l, input, kInputs, effects[l].input_lower, effects[l].input_upper);\n"
                      : "      scalar(l).input(t, state, d != nullptr ? estimated.data() : nullptr, r, input);\n")
         << "      for (int i = 0; i < kInputs; ++i) u[i].v[l] = input[i];\n"
         << "    }\n"

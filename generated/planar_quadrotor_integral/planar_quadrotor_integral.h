@@ -1338,15 +1338,27 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
 // Per output o whose loop integrates its error (integral[o] != 0), xi_o = int_0^t (y_o - r_o) dt
 // over the samples the controller has seen, by the trapezoidal rule: 0 at the first sample, then
 // xi_o += (t_k - t_(k-1)) (e_o(t_(k-1)) + e_o(t_k)) / 2, with y = C q of the state as measured;
-// 0 for the other outputs. Real: double, or Lanes for trials side by side (each lane its own).
+// 0 for the other outputs. Anti-windup by conditional integration: over a hold whose input was at
+// or beyond a limit (limited()), the integrals keep their values. Real: double, or Lanes for trials
+// side by side (each lane its own).
 template <class Real>
 struct ErrorIntegrals {
   Real xi[16];     // per output (at most 16, as a spec has coordinates)
   Real error[16];  // e_o at the last sample
+  Real open = 1.0; // 0 where the last sample's input was at a limit (the next step holds)
   double last = 0;
   bool started = false;
   ErrorIntegrals() noexcept {
     for (int o = 0; o < 16; ++o) xi[o] = 0.0, error[o] = 0.0;
+  }
+  // Whether lane l's input u (inputs entries) is at or beyond [lower, upper] (as the plant's
+  // clip counts it: NaN is not; no limits: never): the step to the next sample then holds.
+  template <class Input>
+  void limited(int l, const Input& u, int inputs, const double* lower,
+      const double* upper) noexcept {
+    bool at = false;
+    for (int i = 0; i < inputs && lower != nullptr; ++i) at = at || u[i] <= lower[i] || u[i] >= upper[i];
+    lane(open, l) = at ? 0.0 : 1.0;
   }
   // The sample at t, the next after the last: C is outputs x coordinates, column-major; the
   // state's first entries are q.
@@ -1358,7 +1370,7 @@ struct ErrorIntegrals {
       Real y = output_map[o] * state[0];
       for (int j = 1; j < coordinates; ++j) y += output_map[o + j * outputs] * state[j];
       const Real e = y - reference(o, 0);
-      if (started) xi[o] += (error[o] + e) * (0.5 * (t - last));
+      if (started) xi[o] += open * ((error[o] + e) * (0.5 * (t - last)));
       error[o] = e;
     }
     last = t, started = true;
@@ -1375,7 +1387,7 @@ constexpr int kOrder = 2;  // m
 constexpr int kCoordinates = 3;  // n
 constexpr int kInputs = 2;  // r
 constexpr int kStateSize = 6;  // s = (q, q', ..., q^(m-1))
-constexpr int kParameters = 3;  // run-time parameters, spec defaults below
+constexpr int kParameters = 4;  // run-time parameters, spec defaults below
 constexpr int kOutputs = 2;  // controlled outputs: z1, then the leftover y2
 constexpr int kReferenceJets = 6;  // r_o, r_o', ... per output
 constexpr int kReferenceColumns = 7;  // the jets, then xi_o = int (y_o - r_o) dt (integral action)
@@ -1389,7 +1401,7 @@ constexpr double kDefaultGuardMargin = detail::kDefaultGuardMargin;  // |divisor
 inline constexpr const char* kStateNames[] = {"x", "z", "theta", "x'", "z'", "theta'"};
 inline constexpr const char* kInputNames[] = {"F", "tau"};
 inline constexpr const char* kOutputNames[] = {"x", "z"};
-inline constexpr const char* kParameterNames[] = {"g", "m", "I"};
+inline constexpr const char* kParameterNames[] = {"g", "m", "I", "fmax"};
 inline constexpr const char* kGainNames[] = {"a_x_0", "a_x_1", "a_x_2", "a_x_3", "a_x_4", "b_x_0",
     "b_x_1", "b_x_2", "b_x_3", "b_x_4", "b_x_5", "a_z_0", "a_z_1", "a_z_2", "b_z_0", "b_z_1",
     "b_z_2", "b_z_3"};
@@ -1406,6 +1418,7 @@ namespace index {
 constexpr int PARAMETER_G = 0;
 constexpr int PARAMETER_M = 1;
 constexpr int PARAMETER_I = 2;
+constexpr int PARAMETER_FMAX = 3;
 // state[]: q, q', ...
 constexpr int STATE_X = 0;
 constexpr int STATE_Z = 1;
@@ -1485,8 +1498,8 @@ inline constexpr const char* kModel = "planar_quadrotor_integral";
 inline constexpr const char* kMethod = "modified HOFA (Sec. III, Assumption 2)";
 inline constexpr const char* kToolVersion = "0.1.0";
 // FNV-1a 64 of the spec's canonical text
-inline constexpr const char* kSpecDigest = "cce599e5c0b19b3b";
-inline constexpr double kDefaultParameters[] = {9.8, 1.5, 0.02};  // the spec's values
+inline constexpr const char* kSpecDigest = "d962fd4335c3c051";
+inline constexpr double kDefaultParameters[] = {9.8, 1.5, 0.02, 25.0};  // the spec's values
 inline constexpr double kDefaultGains[] = {243.0, 405.0, 270.0, 90.0, 15.0, 243.0, 405.0, 270.0,
     90.0, 15.0, 1.0, 64.0, 48.0, 12.0, 64.0, 48.0, 12.0, 1.0};  // the spec's design
 inline constexpr double kOutputMap[] = {1.0, 0.0, 0.0, 1.0, 0.0, 0.0};  // y = C q, column-major
@@ -2056,6 +2069,7 @@ struct ExactLoop {
     ReferenceJets with = r;
     integrals.into(with, kReferenceJets);
     law_input(s, d, with, u);
+    integrals.limited(0, u, kInputs, effects.input_lower, effects.input_upper);
   }
   // The input at the integrals the reference holds.
   void law_input(const State& s, [[maybe_unused]] const double* d, const ReferenceJets& r,
@@ -2127,6 +2141,7 @@ struct ExactLanes {
       ReferenceJets with = r;
       integrals.into(with, kReferenceJets, l);
       scalar(l).law_input(state, d != nullptr ? estimated.data() : nullptr, with, input);
+      integrals.limited(l, input, kInputs, effects[l].input_lower, effects[l].input_upper);
       for (int i = 0; i < kInputs; ++i) u[i].v[l] = input[i];
     }
   }

@@ -46,6 +46,7 @@ struct ControllerSystem {
     with_integrals = r;
     integrals.into(with_integrals, c.reference_jet_count);
     controller.input(t, state, with_integrals, true, u);
+    if (settings.limited()) integrals.limited(0, u, c.inputs, settings.input_lower.data(), settings.input_upper.data());
   }
   // The law's observer, with the law's parameters (simulate() refuses estimator 2 without one).
   void observe(const Eigen::VectorXd& q, const Eigen::VectorXd& u, double h, Eigen::VectorXd& estimate) {

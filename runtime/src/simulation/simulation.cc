@@ -119,6 +119,12 @@ class EffectsView {
   hofa_loop_effects c_{};
 };
 
+// Whether an entry of u (clipped) is at a limit.
+bool limited_input(const LoopSettings& settings, const Eigen::VectorXd& u) {
+  if (!settings.limited()) return false;
+  return ((u.array() <= settings.input_lower.array()) || (u.array() >= settings.input_upper.array())).any();
+}
+
 // u within the limits, counting the entries at a limit.
 void clip(const LoopSettings& settings, Eigen::VectorXd& u, std::vector<long>* saturated) {
   if (!settings.limited()) return;
@@ -168,8 +174,10 @@ long continuous_loop(const Law& law, Controller& controller, const LoopSettings&
       dy.segment(n - law.coordinates(), law.coordinates()) += disturbance;
     }
     linear.derivative(reference, yy.segment(n, linear.size()), dy.segment(n, linear.size()));
+    const bool hold = integrals > 0 && limited_input(settings, u);  // anti-windup (error_integrals.h)
     for (int o = 0; o < integrals; ++o) {
-      dy[n + linear.size() + o] = c.integral_action[o] != 0 ? C.row(o).dot(state.head(law.coordinates())) - reference(o, 0) : 0.0;
+      const bool integrates = c.integral_action[o] != 0 && !hold;
+      dy[n + linear.size() + o] = integrates ? C.row(o).dot(state.head(law.coordinates())) - reference(o, 0) : 0.0;
     }
   };
   long recorded = 0;
