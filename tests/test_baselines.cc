@@ -279,6 +279,12 @@ TEST(LinearBaseline, RefusesWhatItCannotPlace) {
   EXPECT_EQ(refusal(hand_made(falling, 4, step_up)),
             "error: --baseline linear: no equilibrium at the first reference (Newton's method from u = 0 ends with a "
             "residual of 1 in q2'' = 0)");
+  hofa_law_v1 integral = hand_made(coupled, 4, step_up);
+  const int integral_action[] = {1};
+  integral.integral_action = integral_action;
+  EXPECT_EQ(refusal(integral),
+            "error: --baseline linear: the design has integral action, whose poles the baseline's state feedback "
+            "cannot place (it has no integrators): compare the baseline with the design without integral: true");
   hofa_law_v1 two_inputs = hand_made(coupled, 4, step_up);
   two_inputs.inputs = 2;  // for one output: the equilibrium's equations would not be square
   EXPECT_EQ(refusal(two_inputs),

@@ -146,6 +146,10 @@ LinearBaseline::LinearBaseline(const Law& law, LoopSettings settings) : settings
     degrees += layout.degrees[o];
     target_ = polynomial_product(target_, settings_.gains.segment(layout.characteristic(o), layout.degrees[o]));
   }
+  if (law.c().integral_action != nullptr) {  // its poles need integrator states the plant has not
+    refuse("the design has integral action, whose poles the baseline's state feedback cannot place "
+           "(it has no integrators): compare the baseline with the design without integral: true");
+  }
   if (degrees != N) {
     std::ostringstream text;
     text << "the design's closed-loop degrees sum to " << degrees << " but the state has " << N
