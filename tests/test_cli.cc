@@ -214,6 +214,11 @@ TEST(Cli, ReadsIntegralActionAndRefusesItGivenWrong) {
   expect_refused("yes", seed_with(x, "characteristic: (s+6)^5, integral: yes"),
                  "bad.yaml:18:42: error: 'yes' is a boolean to YAML 1.1 readers such as PyYAML; quote it (\"yes\") "
                  "to mean the text");
+  // order 3: x's loop asks for degree 7 with its integrator, past the ITAE table (z's 4 has it)
+  std::string order3 = seed_with("order: 2", "order: 3");
+  order3.replace(order3.find(x), x.size(), "bandwidth: 6, shape: itae, integral: true");
+  expect_refused("itae", order3,
+                 "bad.yaml:18:28: error: the ITAE table goes to degree 6; the loop of 'x' has degree 7: choose another shape");
   expect_refused("text", seed_with("reference: sin(t)", "reference: true"),
                  "bad.yaml:18:65: error: 'true' is a boolean to YAML readers; quote it (\"true\") to mean the text");
   const fs::path dir = fresh_directory("integral");

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <hofa/controllers.h>
+#include <hofa/error.h>
 #include <hofa/reference_path.h>
 #include <hofa/simulation.h>
 
@@ -136,4 +137,25 @@ TEST(IntegralAction, IntegralsHoldWhileTheInputIsAtALimit) {
   for (Eigen::Index k = 0; k < run.state.rows(); ++k) overshoot = std::max(overshoot, run.output(k, 1) - kHeldZ);
   RecordProperty("z_overshoot", hofa_test::figure(overshoot));
   std::printf("z overshoot %.3g m with anti-windup\n", overshoot);
+}
+
+// The paper form differences alpha at past instants: sampled, each its own integrals; the
+// continuous loop keeps none of the past, so that run is refused.
+TEST(IntegralAction, ThePaperFormRunsSampled) {
+  const hofa::Law law(planar_quadrotor_integral::law_v1());
+  const hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
+  hofa::PaperFormController paper(law, settings, 1e-3);
+  hofa::SimulationOptions options;
+  options.duration = 1;
+  options.continuous = true;
+  try {
+    (void)hofa::simulate(law, paper, settings, Eigen::VectorXd::Zero(law.state_size()), options);
+    ADD_FAILURE() << "no refusal";
+  } catch (const hofa::Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "error: simulate: the paper form runs sampled with integral action (its differences need past integrals)");
+  }
+  options.continuous = false;
+  const hofa::Trajectory sampled = hofa::simulate(law, paper, settings, Eigen::VectorXd::Zero(law.state_size()), options);
+  EXPECT_FALSE(sampled.divergence.has_value());
 }

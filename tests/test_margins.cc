@@ -163,9 +163,12 @@ TEST(Margins, ContinuousBinomialLoopsOfDegreeFour) {
 // each hold integrated by RK4 in `substeps` steps on each side of the instant where the delayed
 // input switches. Whether the response grows: the largest |y| over the last quarter of `samples`
 // against the largest over the second quarter.
-bool linear_loop_grows(const std::vector<double>& a, double h, double tau, long samples) {
+bool linear_loop_grows(const std::vector<double>& a, double h, double tau, long samples, bool integral = false) {
   using State = std::array<double, 8>;  // a model's degrees are at most 8 here
-  const int d = static_cast<int>(a.size()), substeps = 2;
+  // With integral action a_0 weighs xi, the trapezoidal integral of y over the samples, and the
+  // chain has one integrator less (hofa/law/error_integrals.h).
+  const int d = static_cast<int>(a.size()) - (integral ? 1 : 0), substeps = 2, shift = integral ? 1 : 0;
+  double xi = 0, y_before = 0;
   EXPECT_LE(d, 8);
   const long D = static_cast<long>(std::floor(tau / h));
   const double theta = tau - static_cast<double>(D) * h;
@@ -189,7 +192,12 @@ bool linear_loop_grows(const std::vector<double>& a, double h, double tau, long 
   double second = 0, last = 0;
   for (long k = 0; k < samples; ++k) {
     double v = 0;
-    for (int i = 0; i < d; ++i) v -= a[static_cast<std::size_t>(i)] * x[static_cast<std::size_t>(i)];
+    for (int i = 0; i < d; ++i) v -= a[static_cast<std::size_t>(i + shift)] * x[static_cast<std::size_t>(i)];
+    if (integral) {
+      if (k > 0) xi += (y_before + x[0]) * (0.5 * h);
+      y_before = x[0];
+      v -= a[0] * xi;
+    }
     inputs.push_back(v);
     integrate(theta, v_at(k - D - 1));  // [t_k, t_k + theta): the input of t_(k-D-1)
     integrate(h - theta, v_at(k - D));  // [t_k + theta, t_(k+1)): that of t_(k-D)
@@ -201,14 +209,14 @@ bool linear_loop_grows(const std::vector<double>& a, double h, double tau, long 
 }
 
 // The smallest delay at which the simulated loop grows, bisected to 1e-4 relative.
-double simulated_onset(const std::vector<double>& a, double h, double predicted) {
+double simulated_onset(const std::vector<double>& a, double h, double predicted, bool integral = false) {
   const long samples = std::lround(400 * predicted / h);  // ~ 60 periods of the crossover
   double stable = predicted / 2, growing = 2 * predicted;
-  EXPECT_FALSE(linear_loop_grows(a, h, stable, samples));
-  EXPECT_TRUE(linear_loop_grows(a, h, growing, samples));
+  EXPECT_FALSE(linear_loop_grows(a, h, stable, samples, integral));
+  EXPECT_TRUE(linear_loop_grows(a, h, growing, samples, integral));
   while (growing - stable > 1e-4 * growing) {
     const double middle = (stable + growing) / 2;
-    (linear_loop_grows(a, h, middle, samples) ? growing : stable) = middle;
+    (linear_loop_grows(a, h, middle, samples, integral) ? growing : stable) = middle;
   }
   return (stable + growing) / 2;
 }
@@ -229,7 +237,8 @@ class Check : public ::testing::Test {
   fs::path dir;
 };
 
-const char* const kModels[] = {"planar_quadrotor.yaml", "planar_quadrotor_aggressive.yaml", "bicopter_mission.yaml"};
+const char* const kModels[] = {"planar_quadrotor.yaml", "planar_quadrotor_aggressive.yaml", "bicopter_mission.yaml",
+                                "planar_quadrotor_integral.yaml"};
 
 TEST_F(Check, SampledDelayMarginIsTheSimulatedLinearLoopsOnset) {
   for (const char* model : kModels) {
@@ -239,7 +248,8 @@ TEST_F(Check, SampledDelayMarginIsTheSimulatedLinearLoopsOnset) {
     for (const auto& [output, m] : margins.fields) {
       std::vector<double> a;
       for (const Json& c : m["characteristic"].items) a.push_back(c.value);
-      const double predicted = m["delay_s"].value, onset = simulated_onset(a, 1e-3, predicted);
+      const bool integral = m.fields.count("integral") > 0;  // integral action: the controller's integrator in the loop
+      const double predicted = m["delay_s"].value, onset = simulated_onset(a, 1e-3, predicted, integral);
       EXPECT_NEAR(onset / predicted, 1, 0.01) << model << " " << output << ": predicted " << predicted << " s, simulated "
                                               << onset << " s";
       char figures[96];
@@ -304,6 +314,9 @@ class NonlinearOnset : public Check {
 
 TEST_F(NonlinearOnset, SeedNearTheSampledLoopsMargin) { expect_onset_near_the_margin("planar_quadrotor.yaml"); }
 TEST_F(NonlinearOnset, BicopterMissionNearTheSampledLoopsMargin) { expect_onset_near_the_margin("bicopter_mission.yaml"); }
+TEST_F(NonlinearOnset, IntegralActionNearTheSampledLoopsMargin) {
+  expect_onset_near_the_margin("planar_quadrotor_integral.yaml");
+}
 // Flown, the aggressive seed (x: 2 sin(2t) with no transfer, its attitude rates past 50 rad/s in
 // the first half second) diverges from 37 samples (0.037 s), 24% short of x's sampled margin of
 // 0.049 s: the linear loop's margin is no bound for a manoeuvre that large (docs/usage.md says

@@ -33,11 +33,12 @@ std::vector<LoopMargins> loop_margins(const Derivation& derivation, double rate)
     m.continuous = continuous_margins(m.characteristic);
     // A loop whose margin passes what sampled_margins computes is refused before any other's work.
     if (m.continuous.delay_s * rate > static_cast<double>(kMostDelaySamples)) {
-      (void)sampled_margins(m.characteristic, 1 / rate);
+      (void)sampled_margins(m.characteristic, 1 / rate, loop.integral);
     }
+    m.integral = loop.integral;
     margins.push_back(std::move(m));
   }
-  for (LoopMargins& m : margins) m.sampled = sampled_margins(m.characteristic, 1 / rate);
+  for (LoopMargins& m : margins) m.sampled = sampled_margins(m.characteristic, 1 / rate, m.integral);
   return margins;
 }
 
@@ -75,7 +76,7 @@ std::string margins_json(const std::string& model, double rate, const std::vecto
         << ", \"phase_margin_deg\": " << json_number(m.continuous.phase_margin_deg)
         << ", \"stable\": " << (s.stable ? "true" : "false") << ", \"characteristic\": [";
     for (std::size_t k = 0; k < m.characteristic.size(); ++k) out << (k ? ", " : "") << json_number(m.characteristic[k]);
-    out << "]}";
+    out << "]" << (m.integral ? ", \"integral\": true" : "") << "}";
   }
   out << (margins.empty() ? "" : "\n  ") << "}\n}\n";
   return out.str();

@@ -28,6 +28,7 @@ struct CheckArguments {
 struct LoopMargins {
   std::string output;
   std::vector<double> characteristic;
+  bool integral = false;  // integral action: the controller's integrator in the loop
   ContinuousMargins continuous;
   SampledMargins sampled;
 };

@@ -92,6 +92,9 @@ void ClosedLoopEvaluator::reference_jets(double t, Eigen::MatrixXd& r) const {
 }
 
 void ClosedLoopEvaluator::bind(const Eigen::VectorXd& state, const Eigen::MatrixXd& r) const {
+  if (state.size() != state_size_ || r.rows() != outputs_ || r.cols() != columns_) {
+    throw std::logic_error("ClosedLoopEvaluator: a state or reference of the wrong size");
+  }
   for (int i = 0; i < state_size_; ++i) values_[static_cast<std::size_t>(i)] = state[i];
   for (int i = 0; i < outputs_ * columns_; ++i) values_[static_cast<std::size_t>(state_size_ + i)] = r.data()[i];
   for (const Step& s : steps_) {

@@ -24,6 +24,8 @@ class ClosedLoopEvaluator {
   [[nodiscard]] int state_size() const { return state_size_; }
   [[nodiscard]] int outputs() const { return outputs_; }
   [[nodiscard]] int reference_jets() const { return jets_; }
+  // The reference's columns: the jets, then with integral action the integrals.
+  [[nodiscard]] int reference_columns() const { return columns_; }
   [[nodiscard]] int output_jet_count() const { return static_cast<int>(output_jets_.size()); }
   [[nodiscard]] int inputs() const { return static_cast<int>(input_map_.size()); }
   // The outputs whose loops integrate their error (their xi_o in the reference's last column).

@@ -47,7 +47,7 @@ std::vector<LawFunction> describe() {
       {"input_map_at", "InputMap", true, "input_map", {kParameters, kMargin}, true,
        "P of u = P u_z at the parameters, inputs x inputs; NULL without z1 or u_z1"},
       {"reference_jets", "ReferenceJets", true, "reference", {scalar("double", "t")}, false,
-       "r(o, k) = r_o^(k)(t), outputs x reference_jets"},
+       "r(o, k) = r_o^(k)(t), outputs x reference_jets (with integral_action one column more, of 0s)"},
       {"output_jets", "OutputJets", true, "jets", {kState, kReference, kParameters, kGains, kMargin}, true,
        "y_o^(0~d_o-1) per output along the exact closed loop"},
       {"singularity_measures", "Singularities", true, "measures", {kState, kReference, kParameters, kGains, kMargin},

@@ -48,6 +48,19 @@ Outputs Deriver::design(std::vector<int> rows) const {
     const int needed = static_cast<int>(loop.numerator.size()) - 1 + (row < n1() ? 0 : m());
     o.reference_jets = std::max(o.reference_jets, needed + 1);
   }
+  for (std::size_t i = 0; i < o.loops.size(); ++i) {  // the integral is of y = C q at the spec's C
+    if (!o.loops[i].integral) continue;
+    const auto control = std::find_if(spec_.control.begin(), spec_.control.end(),
+                                      [&](const Spec::Control& c) { return c.output.text == o.loops[i].output; });
+    for (int j = 0; j < n(); ++j) {
+      if (GiNaC::is_a<GiNaC::numeric>(p().Q(o.rows[i], j))) continue;
+      throw MethodRefusal(*control->integral, "integral action on '" + o.loops[i].output +
+                                                           "' needs an output that is a constant combination of "
+                                                           "the coordinates; this partition's is " +
+                                                           to_text(p().Q(o.rows[i], j)) + " times " +
+                                                           model_.coordinate_names[j]);
+    }
+  }
   for (const LoopDesign& loop : o.loops) {
     const std::string& name = loop.output;
     std::vector<GiNaC::symbol> a, b, ref;
@@ -103,7 +116,7 @@ LoopDesign Deriver::loop_design(int row) const {
   const auto design = of.find(degree);
   if (design == of.end() && found->bandwidth) {  // refused at this degree (a transfer, ITAE's table): why
     try {
-      return read_loop_design(*found, degree);
+      return read_loop_design(*found, degree + (found->integral ? 1 : 0));
     } catch (const Error& e) {
       throw MethodRefusal(e.where(), e.message());
     }

@@ -1338,21 +1338,22 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
 // Per output o whose loop integrates its error (integral[o] != 0), xi_o = int_0^t (y_o - r_o) dt
 // over the samples the controller has seen, by the trapezoidal rule: 0 at the first sample, then
 // xi_o += (t_k - t_(k-1)) (e_o(t_(k-1)) + e_o(t_k)) / 2, with y = C q of the state as measured;
-// 0 for the other outputs. Anti-windup by conditional integration: over a hold whose input was at
-// or beyond a limit (limited()), the integrals keep their values. Real: double, or Lanes for trials
-// side by side (each lane its own).
+// 0 for the other outputs. Anti-windup by conditional integration: after a sample whose command
+// was at or beyond a limit (limited()) the integrals keep their values to the next. Real: double,
+// or Lanes for trials side by side (each lane its own).
 template <class Real>
 struct ErrorIntegrals {
   Real xi[16];     // per output (at most 16, as a spec has coordinates)
   Real error[16];  // e_o at the last sample
-  Real open = 1.0; // 0 where the last sample's input was at a limit (the next step holds)
+  Real open = 1.0;  // 0 where the last sample's command was at a limit (the next step holds)
   double last = 0;
   bool started = false;
   ErrorIntegrals() noexcept {
     for (int o = 0; o < 16; ++o) xi[o] = 0.0, error[o] = 0.0;
   }
-  // Whether lane l's input u (inputs entries) is at or beyond [lower, upper] (as the plant's
-  // clip counts it: NaN is not; no limits: never): the step to the next sample then holds.
+  // Whether lane l's command u (inputs entries) is at or beyond [lower, upper] (as the plant's
+  // clip counts it: NaN is not; no limits: never): the step to the next sample then holds. (The
+  // command, not the input a delay holds at the plant: what a controller knows of its own.)
   template <class Input>
   void limited(int l, const Input& u, int inputs, const double* lower,
       const double* upper) noexcept {
@@ -1370,7 +1371,7 @@ struct ErrorIntegrals {
       Real y = output_map[o] * state[0];
       for (int j = 1; j < coordinates; ++j) y += output_map[o + j * outputs] * state[j];
       const Real e = y - reference(o, 0);
-      if (started) xi[o] += open * ((error[o] + e) * (0.5 * (t - last)));
+      if (started) xi[o] = select(open > 0.0, xi[o] + (error[o] + e) * (0.5 * (t - last)), xi[o]);
       error[o] = e;
     }
     last = t, started = true;

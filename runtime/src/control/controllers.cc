@@ -164,6 +164,10 @@ PidController::PidController(const Law& law, LoopSettings settings) : law_(law),
   const auto refuse = [&](const std::string& why) {
     throw Error({}, "--baseline pid is defined for planar-quadrotor-shaped models: " + why);
   };
+  if (c.integral_action != nullptr) {
+    throw Error({}, "--baseline pid: the design has integral action, which the cascaded PD baseline has not: compare "
+                    "the baseline with the design without integral: true");
+  }
   if (c.coordinates != 3 || c.inputs != 2 || c.order != 2 || c.outputs != 2 || c.output_degrees[0] != 4 ||
       c.output_degrees[1] != 2) {
     refuse("3 coordinates, 2 inputs, order 2, outputs x (degree 4) and z (degree 2)");

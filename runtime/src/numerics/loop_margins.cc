@@ -124,40 +124,49 @@ ContinuousMargins continuous_margins(const std::vector<double>& a) {
   return margins;
 }
 
-Eigen::MatrixXd sampled_loop_matrix(const std::vector<double>& a, double h, double tau, double g) {
-  const int d = static_cast<int>(a.size());
+Eigen::MatrixXd sampled_loop_matrix(const std::vector<double>& a, double h, double tau, double g, bool integral) {
+  // The plant's chain has d integrators; with integral action a_0 weighs the controller's xi and
+  // the state carries xi_(k-1) and y_(k-1) (columns d, d + 1) before the buffer.
+  const int d = static_cast<int>(a.size()) - (integral ? 1 : 0), memory = integral ? 2 : 0;
   long whole = static_cast<long>(std::floor(tau / h));
   double theta = tau - static_cast<double>(whole) * h;
   if (theta >= h) ++whole, theta = 0;  // rounding
   if (theta < 0) theta = 0;
-  const int D = static_cast<int>(whole), n = d + D + 1;
+  const int D = static_cast<int>(whole), buffer = d + memory, n = buffer + D + 1;
   const Eigen::MatrixXd Phi = chain_exponential(d, h);
   const Eigen::VectorXd gamma1 = chain_input(d, h - theta);
   const Eigen::VectorXd gamma2 = chain_exponential(d, h - theta) * chain_input(d, theta);
-  Eigen::RowVectorXd K(d);
-  for (int i = 0; i < d; ++i) K[i] = g * a[static_cast<std::size_t>(i)];
+  // v_k = V (the state): -g K x_k, and with integral action -g a_0 xi_k, where
+  // xi_k = xi_(k-1) + h/2 (y_(k-1) + y_k) (hofa/law/error_integrals.h's trapezoid).
+  Eigen::RowVectorXd V = Eigen::RowVectorXd::Zero(n);
+  for (int i = 0; i < d; ++i) V[i] = -g * a[static_cast<std::size_t>(i + (integral ? 1 : 0))];
+  if (integral) V[0] -= g * a[0] * h / 2, V[d] = -g * a[0], V[d + 1] = -g * a[0] * h / 2;
   Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
   M.topLeftCorner(d, d) = Phi;
-  // v_{k-D}: v_k = -g K x_k itself without delay, else the buffer's entry D (column d + D - 1).
+  // v_{k-D}: v_k itself without delay, else the buffer's entry D (column buffer + D - 1).
   if (D == 0) {
-    M.topLeftCorner(d, d) -= gamma1 * K;
+    M.topRows(d) += gamma1 * V;
   } else {
-    M.block(0, d + D - 1, d, 1) = gamma1;
+    M.block(0, buffer + D - 1, d, 1) = gamma1;
   }
-  M.block(0, d + D, d, 1) = gamma2;  // v_{k-D-1}
-  M.block(d, 0, 1, d) = -K;          // the buffer: v_k, then each entry moved one on
-  for (int j = 1; j <= D; ++j) M(d + j, d + j - 1) = 1;
+  M.block(0, buffer + D, d, 1) = gamma2;  // v_{k-D-1}
+  if (integral) {
+    M(d, d) = 1, M(d, d + 1) = h / 2, M(d, 0) = h / 2;  // xi_k
+    M(d + 1, 0) = 1;                                   // y_k
+  }
+  M.row(buffer) = V;  // the buffer: v_k, then each entry moved one on
+  for (int j = 1; j <= D; ++j) M(buffer + j, buffer + j - 1) = 1;
   return M;
 }
 
-double sampled_spectral_radius(const std::vector<double>& a, double h, double tau, double g) {
-  const Eigen::EigenSolver<Eigen::MatrixXd> solver(sampled_loop_matrix(a, h, tau, g), false);
+double sampled_spectral_radius(const std::vector<double>& a, double h, double tau, double g, bool integral) {
+  const Eigen::EigenSolver<Eigen::MatrixXd> solver(sampled_loop_matrix(a, h, tau, g, integral), false);
   return solver.eigenvalues().cwiseAbs().maxCoeff();
 }
 
-SampledMargins sampled_margins(const std::vector<double>& a, double h) {
+SampledMargins sampled_margins(const std::vector<double>& a, double h, bool integral) {
   SampledMargins margins;
-  const auto unstable = [&](double tau, double g) { return !(sampled_spectral_radius(a, h, tau, g) < 1); };
+  const auto unstable = [&](double tau, double g) { return !(sampled_spectral_radius(a, h, tau, g, integral) < 1); };
   if (unstable(0, 1)) return margins;
   margins.stable = true;
   // The delay margin: the first unstable point of the grid, then its step bisected.
@@ -175,7 +184,7 @@ SampledMargins sampled_margins(const std::vector<double>& a, double h) {
     const double tau = static_cast<double>(i) * step;
     if (tau / h > static_cast<double>(kMostDelaySamples)) refuse();
     if (unstable(tau, 1)) {
-      margins.delay_s = crossing(lower, tau, [&](double t) { return sampled_spectral_radius(a, h, t, 1) - 1; });
+      margins.delay_s = crossing(lower, tau, [&](double t) { return sampled_spectral_radius(a, h, t, 1, integral) - 1; });
       break;
     }
     lower = tau;

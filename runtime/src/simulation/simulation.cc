@@ -315,6 +315,10 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
               const Eigen::VectorXd& initial_state, const SimulationOptions& options, Trajectory& out) {
   const hofa_law_v1& c = law.c();
   check_options(law, settings, initial_state, options);
+  if (options.continuous && c.integral_action != nullptr && controller.name() == "paper") {
+    // its differences read alpha at past instants, whose integrals the continuous loop does not keep
+    throw Error({}, "simulate: the paper form runs sampled with integral action (its differences need past integrals)");
+  }
   LinearClosedLoop linear(law, settings.gains);
   const int n = law.state_size(), nq = law.coordinates(), outputs = law.outputs();
   const Eigen::Map<const Eigen::MatrixXd> C(c.output_map, outputs, nq);

@@ -348,7 +348,7 @@ typedef struct hofa_law_v1 {
                        double margin, double* input);
   /* P of u = P u_z at the parameters, inputs x inputs; NULL without z1 or u_z1 */
   int (*input_map_at)(const double* parameters, double margin, double* input_map);
-  /* r(o, k) = r_o^(k)(t), outputs x reference_jets */
+  /* r(o, k) = r_o^(k)(t), outputs x reference_jets (with integral_action one column more, of 0s) */
   void (*reference_jets)(double t, double* reference);
   /* y_o^(0~d_o-1) per output along the exact closed loop */
   int (*output_jets)(const double* state, const double* reference, const double* parameters,

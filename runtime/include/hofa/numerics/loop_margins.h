@@ -16,6 +16,10 @@
 // and bisected to 1e-9 relative (the lower end 0 where the loop is still stable at 2^-20: a loop
 // of degree 1, or 2 where a_1 > a_0 h / 2). The continuous loop's L(s) = K(s) / s^d: its crossovers |L(j w)| = 1, its phase margin
 // 180 deg + arg L(j w) and its delay margin (phase margin in rad) / w, the least over crossovers.
+// With integral action (docs/design.md §2 "Integral action") the characteristic a_0 .. a_d has one
+// degree more than the plant's chain of d integrators: v = -g (a_0 xi + a_1 y + ... + a_d y^(d-1)),
+// xi the controller's trapezoidal integral of y over the samples (its state beside x), and the
+// continuous L(s) is the same K(s) / s^(d+1).
 #pragma once
 
 #include <Eigen/Core>
@@ -41,14 +45,16 @@ struct SampledMargins {
 [[nodiscard]] ContinuousMargins continuous_margins(const std::vector<double>& a);
 
 // The augmented matrix of the sampled loop at period h, input delay tau >= 0 and gain g: the state
-// x_k, then v_{k-1} .. v_{k-D-1}.
-[[nodiscard]] Eigen::MatrixXd sampled_loop_matrix(const std::vector<double>& a, double h, double tau, double g);
-[[nodiscard]] double sampled_spectral_radius(const std::vector<double>& a, double h, double tau, double g);
+// x_k (with integral action xi_(k-1), y_(k-1)), then v_{k-1} .. v_{k-D-1}.
+[[nodiscard]] Eigen::MatrixXd sampled_loop_matrix(const std::vector<double>& a, double h, double tau, double g,
+                                                  bool integral = false);
+[[nodiscard]] double sampled_spectral_radius(const std::vector<double>& a, double h, double tau, double g,
+                                             bool integral = false);
 
 // Each point of the delay's scan is an eigenvalue problem of the augmented size d + D + 1, whose
 // cost grows as its cube: the seed's two loops take 0.05 s at 1 kHz (48 and 80 samples), 20 s at
 // 10 kHz (494 and 808). Throws hofa::Error where the delay margin passes kMostDelaySamples samples.
 constexpr long kMostDelaySamples = 1000;
-[[nodiscard]] SampledMargins sampled_margins(const std::vector<double>& a, double h);
+[[nodiscard]] SampledMargins sampled_margins(const std::vector<double>& a, double h, bool integral = false);
 
 }  // namespace hofa
