@@ -156,6 +156,71 @@ TEST_F(Tune, TheGuidesDelayRowIsWhatHofaTuneGivesNow) {
   EXPECT_NE(slurp(kSource / "docs/tuning.md").find(row), std::string::npos) << row;
 }
 
+// hofa tune on a cluster, as hofa sweep: each round's designs (`--next`: a line each, their
+// hofa sweep options) flown by `hofa sweep --shard K/N` jobs, the next round asked with their
+// shards `--from`, until none is left; the result from the shards alone is the local run's, to
+// the byte, with no design flown twice.
+TEST_F(Tune, ShardedIntoSweepsIsTheLocalRun) {
+  const std::string spec = "'" + (kSource / "models/bicopter_mission.yaml").string() + "'";
+  const std::string trials = " --trials 6 --mismatch 0.1 --noise 1e-3 --duration 3";
+  const std::string grid = " --shapes binomial,bessel --bandwidths x=2:4:2 --bandwidths z=2:8:3 --passes 2";
+  const auto local = hofa("tune " + spec + trials + grid + " --json local.json");
+  ASSERT_EQ(local.status, 0) << local.err;
+  std::string from;
+  std::vector<std::size_t> rounds;  // designs a round
+  for (int round = 1;; ++round) {
+    ASSERT_LE(round, 5) << "the search asks for more rounds than it has scans";
+    const auto next = hofa("tune " + spec + trials + grid + from + " --next -");
+    ASSERT_EQ(next.status, 0) << next.err;
+    if (next.out.empty()) {
+      EXPECT_NE(next.err.find("hofa: the shards hold every design of the search: run without --next for its result\n"),
+                std::string::npos)
+          << next.err;
+      break;
+    }
+    std::vector<std::string> designs;
+    for (std::size_t at = 0; at < next.out.size(); at = next.out.find('\n', at) + 1) {
+      designs.push_back(next.out.substr(at, next.out.find('\n', at) - at));
+    }
+    rounds.push_back(designs.size());
+    for (std::size_t d = 0; d < designs.size(); ++d) {
+      for (int k = 1; k <= 2; ++k) {
+        const std::string file = "r" + std::to_string(round) + "d" + std::to_string(d) + "s" + std::to_string(k) + ".json";
+        const auto shard = hofa("sweep " + spec + trials + " " + designs[d] + " --shard " + std::to_string(k) + "/2 --json " + file);
+        ASSERT_EQ(shard.status, 0) << designs[d] << ": " << shard.err;
+        from += " --from " + file;
+      }
+    }
+  }
+  // The spec's design (an empty line) and x's scan; z's; x's second pass but for its design kept.
+  EXPECT_EQ(rounds, (std::vector<std::size_t>{5, 6, 3}));
+  const auto sharded = hofa("tune " + spec + trials + grid + from + " --json sharded.json");
+  ASSERT_EQ(sharded.status, 0) << sharded.err;
+  EXPECT_EQ(slurp(dir / "sharded.json"), slurp(dir / "local.json"));
+  EXPECT_EQ(sharded.out, local.out);
+  EXPECT_NE(sharded.err.find("hofa: 14 designs' records from the shards, 0 flown here\n"), std::string::npos) << sharded.err;
+
+  // A shard of another sweep (another seed) is of no design; one design's shards short of a trial.
+  const auto other = hofa("sweep " + spec + trials + " --seed 1 --shard 1/2 --json other.json");
+  ASSERT_EQ(other.status, 0) << other.err;
+  const auto stray = hofa("tune " + spec + trials + grid + from + " --from other.json --json out.json");
+  EXPECT_EQ(stray.status, 1);
+  EXPECT_EQ(stray.err.substr(stray.err.find("other.json")),
+            "other.json: error: a shard of no design this search flies (its sweep's settings differ: another spec, trial "
+            "option or design)\n");
+  const auto short_of = hofa("tune " + spec + trials + grid + " --from r1d0s1.json --next -");
+  EXPECT_EQ(short_of.status, 1);
+  EXPECT_NE(short_of.err.find("error: the shards hold 3 of the 6 trials (trial 3 is missing)\n"), std::string::npos)
+      << short_of.err;
+  const auto both = hofa("tune " + spec + trials + grid + " --next next.txt --json out.json");
+  EXPECT_EQ(both.status, 1);
+  EXPECT_NE(both.err.find("error: --next writes the designs to fly next and nothing else: give no --json, --yaml or --plot\n"),
+            std::string::npos)
+      << both.err;
+  EXPECT_FALSE(fs::exists(dir / "out.json"));
+  EXPECT_FALSE(fs::exists(dir / "next.txt"));
+}
+
 // Bad options are refused before any trial, each with its message, nothing written.
 TEST_F(Tune, RefusesBadOptions) {
   const std::string spec = "'" + (kSource / "models/planar_quadrotor.yaml").string() + "' --trials 2 --json out.json";

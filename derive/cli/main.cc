@@ -145,6 +145,10 @@ CLI::App* add_tune(CLI::App& app, hofa::TuneArguments& a) {
                    "OUTPUT=LOW:HIGH:COUNT: the loop's bandwidths tried, geometric (default 0.25x to 4x the spec's, 9) (repeatable)");
   tune->add_option("--shapes", a.shapes, "the shapes tried (default binomial butterworth bessel itae)")->delimiter(',');
   tune->add_option("--passes", a.passes, "times over every loop in turn (default 2)");
+  tune->add_option("--from", a.from, "shards of hofa sweep --shard K/N --json F, of the spec's or a design's sweep: its records "
+                                      "(repeatable)");
+  tune->add_option("--next", a.next, "fly nothing; write the hofa sweep options of the designs the search needs next, a line "
+                                     "each (- for stdout)");
   tune->add_option("--json", a.json, "write the designs tried as JSON (- for stdout, the table then to stderr)");
   tune->add_option("--yaml", a.yaml, "write the chosen control: section as YAML (- for stdout)");
   tune->add_option("--plot", a.plot, "write the trade-off: bandwidth against p95 error and success (PNG, gnuplot)");

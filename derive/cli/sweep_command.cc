@@ -264,8 +264,7 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
   const Pipeline& pipeline = *pipeline_;
 
   options_.trials = arguments.trials;
-  std::string mismatch;
-  options_.mismatch = parameter_mismatch(pipeline.model, arguments.mismatch, mismatch);
+  options_.mismatch = parameter_mismatch(pipeline.model, arguments.mismatch, mismatch_);
   options_.seed = arguments.seed;
   options_.simulation.duration = arguments.duration.value_or(pipeline.spec.simulation.duration.value_or(10.0));
   options_.simulation.rate = arguments.rate;
@@ -291,20 +290,28 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
   if (arguments.tolerance) options_.tolerance.assign(static_cast<std::size_t>(law.outputs()), *arguments.tolerance);
   options_.relative_tolerance = arguments.relative_tolerance;
 
-  std::vector<std::string> controllers{"hofa"};
-  if (!arguments.baseline.empty()) controllers.push_back(arguments.baseline);
+  controllers_ = {"hofa"};
+  if (!arguments.baseline.empty()) controllers_.push_back(arguments.baseline);
   make_ = factory(*law_, settings_, options_.simulation.rate);
-  for (const std::string& name : controllers) (void)make_(name);  // refused before any run
+  for (const std::string& name : controllers_) (void)make_(name);  // refused before any run
+  header_ = header(arguments.gains);
+}
 
-  const IdealRuns ideal = ideal_runs(law, settings_, controllers, make_, start_, options_);
-  header_.model = law.model();
-  header_.trials = options_.trials;
-  header_.controllers = controllers;
-  header_.outputs = law.output_names();
-  header_.inputs = law.input_names();
-  header_.settings = "spec " + spec_digest(canonical_text(pipeline.spec)) + ", " + setting(options_.simulation.duration) +
-                     " s at " + setting(options_.simulation.rate) + " Hz, mismatch " + mismatch +
-                     ", noise " + sigmas(noise, pipeline.model.state_names()) + ", start " +
+SweepHeader PreparedSweep::header(const GainOverrides& gains) const {
+  const Pipeline& pipeline = *pipeline_;
+  const Law& law = *law_;
+  const SweepArguments& arguments = arguments_;
+  const LoopSettings settings = spec_settings(pipeline, arguments.guard_margin, gains);
+  const IdealRuns ideal = ideal_runs(law, settings, controllers_, factory(law, settings, options_.simulation.rate), start_, options_);
+  SweepHeader head;
+  head.model = law.model();
+  head.trials = options_.trials;
+  head.controllers = controllers_;
+  head.outputs = law.output_names();
+  head.inputs = law.input_names();
+  head.settings = "spec " + spec_digest(canonical_text(pipeline.spec)) + ", " + setting(options_.simulation.duration) +
+                     " s at " + setting(options_.simulation.rate) + " Hz, mismatch " + mismatch_ +
+                     ", noise " + sigmas(options_.simulation.effects.noise_sigma, pipeline.model.state_names()) + ", start " +
                      sigmas(options_.start, pipeline.model.state_names()) + ", delay " +
                      setting(arguments.delay) + " s, " +
                      (arguments.observer ? "q measured, observer"
@@ -315,18 +322,19 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
                      (arguments.window.empty() ? std::string("second half")
                                                : setting(options_.simulation.effects.steady.start) + " to " +
                                                      setting(options_.simulation.effects.steady.end) + " s");
-  if (!arguments.gains.empty()) {  // the designs by their polynomials: one sweep, one head
+  if (!gains.empty()) {  // the designs by their polynomials: one sweep, one head
     std::string designs;
-    (void)overridden_gains(pipeline, arguments.gains, &designs);
-    header_.settings += ", designs " + designs;
+    (void)overridden_gains(pipeline, gains, &designs);
+    head.settings += ", designs " + designs;
   }
   const LoopEffects& effects = options_.simulation.effects;  // the spec's envelope: a trial that leaves it fails
   for (Eigen::Index i = 0; i < effects.envelope_lower.size(); ++i) {
     if (std::isinf(effects.envelope_lower[i]) && std::isinf(effects.envelope_upper[i])) continue;
-    header_.settings += ", envelope " + law.state_names()[static_cast<std::size_t>(i)] + " [" +
+    head.settings += ", envelope " + law.state_names()[static_cast<std::size_t>(i)] + " [" +
                         setting(effects.envelope_lower[i]) + ", " + setting(effects.envelope_upper[i]) + "]";
   }
-  header_.tolerance = tolerances(ideal, options_);
+  head.tolerance = tolerances(ideal, options_);
+  return head;
 }
 
 PreparedSweep::~PreparedSweep() = default;

@@ -72,6 +72,9 @@ class PreparedSweep {
   // `*cancel` is set (run_trials).
   [[nodiscard]] std::vector<TrialRecord> run(long first, long last, const std::atomic<bool>* cancel = nullptr) const;
   [[nodiscard]] const SweepHeader& header() const { return header_; }
+  // The header of the same sweep under other designs of the loops (`gains`): that of `hofa sweep`
+  // with those --bandwidth, --shape and --characteristic, whose shards hofa tune --from reads.
+  [[nodiscard]] SweepHeader header(const GainOverrides& gains) const;
   // The same trials under other designs of the loops (`gains`, as --bandwidth, --shape and
   // --characteristic give them, in place of the arguments'): nothing derived or compiled again
   // (hofa tune).
@@ -96,6 +99,8 @@ class PreparedSweep {
   LoopSettings settings_;
   SweepOptions options_;
   Eigen::VectorXd start_;
+  std::string mismatch_;                  // the header's account of the mismatch
+  std::vector<std::string> controllers_;  // "hofa", and the baseline's
   ControllerFactory make_;
   SweepHeader header_;
 };

@@ -381,12 +381,6 @@ bool same_numbers(const std::vector<std::vector<double>>& a, const std::vector<s
   return equal;
 }
 
-bool same_sweep(const SweepHeader& a, const SweepHeader& b) {
-  return a.model == b.model && a.trials == b.trials && a.settings == b.settings && a.controllers == b.controllers &&
-         a.outputs == b.outputs && a.inputs == b.inputs && same_numbers(a.tolerance.absolute, b.tolerance.absolute) &&
-         same_numbers(a.tolerance.relative, b.tolerance.relative);
-}
-
 // The longest number hofa writes (%.17g).
 constexpr double kLongestNumber = -2.2250738585072014e-308;
 
@@ -412,6 +406,12 @@ std::string file_kind(mode_t mode) {
 }
 
 }  // namespace
+
+bool same_sweep(const SweepHeader& a, const SweepHeader& b) {
+  return a.model == b.model && a.trials == b.trials && a.settings == b.settings && a.controllers == b.controllers &&
+         a.outputs == b.outputs && a.inputs == b.inputs && same_numbers(a.tolerance.absolute, b.tolerance.absolute) &&
+         same_numbers(a.tolerance.relative, b.tolerance.relative);
+}
 
 std::size_t max_shard_bytes(const SweepHeader& header, const std::string& shard, long trials) {
   TrialRecord longest;

@@ -38,6 +38,10 @@ struct Shard {
 // hofa::Error placed at the fault (name:line:col).
 [[nodiscard]] Shard parse_shard(const std::string& name, const std::string& text);
 
+// Whether two shards' headers are of one sweep: the same model, trials, settings, controllers,
+// outputs, inputs and tolerances.
+[[nodiscard]] bool same_sweep(const SweepHeader& a, const SweepHeader& b);
+
 // The shards (each named for messages) as one sweep: its header and its records in trial order.
 [[nodiscard]] std::pair<SweepHeader, std::vector<TrialRecord>> merge_shards(const std::vector<std::string>& names,
                                                                             std::vector<Shard> shards);

@@ -12,6 +12,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "cli/sim_command.h"
@@ -172,6 +173,18 @@ std::string control_yaml(const Spec& spec, const std::map<std::string, std::pair
 
 }  // namespace
 
+std::string tune_next(const std::vector<GainOverrides>& designs) {
+  std::string lines;
+  for (const GainOverrides& gains : designs) {
+    std::vector<std::string> words;
+    for (std::size_t i = 0; i < gains.bandwidth.size(); ++i) {
+      words.push_back("--bandwidth " + gains.bandwidth[i] + " --shape " + gains.shape[i]);
+    }
+    lines += join(words, " ") + "\n";
+  }
+  return lines;
+}
+
 Tuned tune(const TuneArguments& arguments, const DesignTrials& design_trials) {
   std::vector<std::string> shapes = arguments.shapes;
   if (shapes.empty()) shapes = {"binomial", "butterworth", "bessel", "itae"};
@@ -180,19 +193,55 @@ Tuned tune(const TuneArguments& arguments, const DesignTrials& design_trials) {
   }
   if (arguments.passes < 1 || arguments.passes > 10) throw Error({}, "--passes must be 1 to 10");
   if (!arguments.sweep.baseline.empty()) throw Error({}, "hofa tune designs the exact law's loops: give no --baseline");
-  check_outputs({{"--json", arguments.json}, {"--yaml", arguments.yaml}, {"--plot", arguments.plot}},
-                {{"the spec", arguments.sweep.spec_path}});
+  if (!arguments.next.empty() && !(arguments.json + arguments.yaml + arguments.plot).empty()) {
+    throw Error({}, "--next writes the designs to fly next and nothing else: give no --json, --yaml or --plot");
+  }
+  std::vector<std::pair<std::string, std::string>> inputs{{"the spec", arguments.sweep.spec_path}};
+  for (const std::string& shard : arguments.from) inputs.push_back({"the shard " + shard, shard});
+  check_outputs({{"--json", arguments.json}, {"--yaml", arguments.yaml}, {"--plot", arguments.plot}, {"--next", arguments.next}},
+                inputs);
+  std::vector<std::optional<Shard>> given;  // --from's, each taken by the design whose sweep it is of
+  for (const std::string& path : arguments.from) given.emplace_back(parse_shard(path, read_shard_file(path)));
   const PreparedSweep sweep(arguments.sweep);
   Tuned tuned;
   tuned.compiled = compile_note(sweep.compiled());
   const Pipeline& pipeline = sweep.pipeline();
   const std::map<std::string, std::vector<double>> grids = bandwidth_grids(pipeline, arguments.bandwidths);
   const long trials = sweep.header().trials;
+  const auto from_shards = [&](const GainOverrides& gains) {  // the design's records in the shards given, if any
+    const SweepHeader head = sweep.header(gains);
+    std::vector<std::string> names;
+    std::vector<Shard> shards;
+    for (std::size_t s = 0; s < given.size(); ++s) {
+      if (given[s] && same_sweep(given[s]->header, head)) names.push_back(arguments.from[s]), shards.push_back(*std::move(given[s])), given[s].reset();
+    }
+    return shards.empty() ? std::vector<TrialRecord>{} : merge_shards(names, std::move(shards)).second;
+  };
+  const auto no_stray_shard = [&] {  // every shard given is of a design flown so far
+    for (std::size_t s = 0; s < given.size(); ++s) {
+      if (given[s]) {
+        throw Error({arguments.from[s], 0, 0}, "a shard of no design this search flies (its sweep's settings differ: "
+                                               "another spec, trial option or design)");
+      }
+    }
+  };
+  long read = 0, flown = 0;  // designs
   std::map<std::string, SweepSummary::Controller> measured;  // by the design's options: a design flies once
   const auto figures = [&](const GainOverrides& gains) {  // the exact law's, over every trial
     const std::string key = join(gains.bandwidth, " ") + " " + join(gains.shape, " ");
     if (const auto known = measured.find(key); known != measured.end()) return known->second;
-    const std::vector<TrialRecord> records = design_trials ? design_trials(gains) : sweep.run(0, trials, gains);
+    std::vector<TrialRecord> records = from_shards(gains);
+    if (!records.empty()) {
+      ++read;
+    } else if (!arguments.next.empty()) {  // a design of the next round: no figures yet, beaten by any
+      tuned.next.push_back(gains);
+      SweepSummary::Controller none;
+      none.steady_rms.assign(sweep.header().outputs.size(), {NAN, NAN, NAN, 0});
+      return none;
+    } else {
+      records = design_trials ? design_trials(gains) : sweep.run(0, trials, gains);
+      ++flown;
+    }
     return measured[key] = summarize(records, sweep.header().controllers, sweep.tolerance(gains)).controllers.at(0);
   };
 
@@ -241,10 +290,19 @@ Tuned tune(const TuneArguments& arguments, const DesignTrials& design_trials) {
           report.designs.push_back(tried);
         }
       }
+      if (!tuned.next.empty() && tunable[o]) {  // the scan's figures decide the next designs
+        no_stray_shard();
+        return tuned;
+      }
       if (const auto row = kept.find(loop.output); row != kept.end()) {
         chosen[loop.output] = {report.designs[row->second].bandwidth, report.designs[row->second].shape};
       }
     }
+  }
+  no_stray_shard();
+  if (!tuned.next.empty()) return tuned;  // the spec's design alone: no loop is tuned
+  if (!arguments.from.empty()) {
+    tuned.notes.push_back(std::to_string(read) + " designs' records from the shards, " + std::to_string(flown) + " flown here");
   }
   // Marked: per loop the row of its last pass with its chosen design (the figures then measured).
   for (const auto& [loop, design] : chosen) {
@@ -276,6 +334,14 @@ Tuned tune(const TuneArguments& arguments, const DesignTrials& design_trials) {
 int run_tune(const TuneArguments& arguments) {
   const Tuned tuned = tune(arguments);
   std::cerr << tuned.compiled;
+  if (!arguments.next.empty()) {
+    write_output(arguments.next, tune_next(tuned.next));
+    std::cerr << "hofa: " << (tuned.next.empty() ? "the shards hold every design of the search: run without --next for its result"
+                                                 : std::to_string(tuned.next.size()) + " designs to fly next, their hofa sweep "
+                                                                                        "options a line each")
+              << "\n";
+    return 0;
+  }
   table_stream({arguments.json, arguments.yaml}) << tuned.table << std::flush;
   for (const std::string& note : tuned.notes) std::cerr << "hofa: " << note << "\n";
   if (!arguments.json.empty()) write_output(arguments.json, tune_json(tuned.report));

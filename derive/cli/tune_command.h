@@ -20,6 +20,10 @@ struct TuneArguments {
   std::vector<std::string> bandwidths;  // OUT=LOW:HIGH:COUNT, geometric; unset: 0.25x to 4x the spec's, 9 points
   std::vector<std::string> shapes;      // unset: binomial, butterworth, bessel, itae
   int passes = 2;                       // over every loop in turn
+  // Shards of `hofa sweep --shard K/N --json F`, each of the spec's or a design's sweep under
+  // these trial options: a design whose shards are given flies none of its trials here.
+  std::vector<std::string> from;
+  std::string next;  // set: fly nothing, write the designs the search needs next (tune_next)
   std::string json, yaml, plot;
 };
 
@@ -39,8 +43,17 @@ struct Tuned {
   TuneReport report;              // its control: the chosen section as YAML
   std::string table, compiled;    // what run_tune prints: the designs tried, how the law was had
   std::vector<std::string> notes;  // a loop not tuned, a choice at its grid's end
+  // With `next`: the designs of the search's next round that no shard of `from` holds (each
+  // loop's scan over its grid flies designs that do not depend on one another), where the
+  // search stopped; empty once the shards hold every design, the report then complete.
+  std::vector<GainOverrides> next;
 };
-// The search run_tune prints, its trials run here (`trials` empty) or by `trials`.
+// The designs as `hofa tune --next` writes them: a line each, the options of `hofa sweep` that
+// fly it (--bandwidth OUT=W --shape OUT=SHAPE per loop tuned so far; empty: the spec's design).
+[[nodiscard]] std::string tune_next(const std::vector<GainOverrides>& designs);
+
+// The search run_tune prints, each design's trials from `from`'s shards, else run here
+// (`trials` empty) or by `trials`.
 [[nodiscard]] Tuned tune(const TuneArguments& arguments, const DesignTrials& trials = {});
 
 }  // namespace hofa
