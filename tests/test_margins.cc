@@ -228,9 +228,9 @@ class Check : public ::testing::Test {
   hofa_test::Run hofa(const std::string& arguments) {
     return run_hofa(arguments, dir, "HOFA_CACHE_DIR='" + (dir / "cache").string() + "'");
   }
-  // `hofa check MODEL --rate 1000 --json -`, read.
-  Json margins_of(const std::string& model) {
-    const hofa_test::Run run = hofa("check '" + (kSource / "models" / model).string() + "' --rate 1000 --json -");
+  // `hofa check SPEC --rate 1000 --json -`, read.
+  Json margins_of(const fs::path& spec) {
+    const hofa_test::Run run = hofa("check '" + spec.string() + "' --rate 1000 --json -");
     EXPECT_EQ(run.status, 0) << run.err;
     return parsed(run.out);
   }
@@ -242,7 +242,7 @@ const char* const kModels[] = {"planar_quadrotor.yaml", "planar_quadrotor_aggres
 
 TEST_F(Check, SampledDelayMarginIsTheSimulatedLinearLoopsOnset) {
   for (const char* model : kModels) {
-    const Json margins = margins_of(model)["margins"];
+    const Json margins = margins_of(kSource / "models" / model)["margins"];
     ASSERT_EQ(margins.kind, Json::object) << model;
     EXPECT_EQ(margins.fields.size(), 2u) << model;
     for (const auto& [output, m] : margins.fields) {
@@ -280,10 +280,10 @@ class NonlinearOnset : public Check {
     if (run.status == 2) return -1;
     return parsed(run.out)["outputs"][output]["steady_rms_error"].value;
   }
-  long onset(const std::string& model, std::string& output, double& predicted) {
-    const std::string spec = (kSource / "models" / model).string();
+  long onset(const fs::path& path, std::string& output, double& predicted) {
+    const std::string spec = path.string();
     predicted = std::numeric_limits<double>::infinity();
-    const Json margins = margins_of(model)["margins"];
+    const Json margins = margins_of(path)["margins"];
     for (const auto& [name, m] : margins.fields) {
       if (m["delay_s"].value < predicted) predicted = m["delay_s"].value, output = name;
     }
@@ -293,18 +293,19 @@ class NonlinearOnset : public Check {
       return e < 0 || e > 10 * (e0 + static_cast<double>(samples) * (e1 - e0));
     };
     long stable = std::lround(500 * predicted), unstable = std::lround(1500 * predicted);
-    EXPECT_FALSE(blows_up(stable)) << model << " at " << stable << " samples";
-    EXPECT_TRUE(blows_up(unstable)) << model << " at " << unstable << " samples";
+    EXPECT_FALSE(blows_up(stable)) << spec << " at " << stable << " samples";
+    EXPECT_TRUE(blows_up(unstable)) << spec << " at " << unstable << " samples";
     while (unstable - stable > 1) {
       const long middle = (stable + unstable) / 2;
       (blows_up(middle) ? unstable : stable) = middle;
     }
     return unstable;
   }
-  void expect_onset_near_the_margin(const std::string& model) {
+  void expect_onset_near_the_margin(const fs::path& spec) {
+    const std::string model = spec.filename().string();
     std::string output;
     double predicted = 0;
-    const long samples = onset(model, output, predicted);
+    const long samples = onset(spec, output, predicted);
     const double flown = static_cast<double>(samples) / 1000;
     EXPECT_NEAR(flown / predicted, 1, 0.2) << model << ": " << output << "'s sampled loop's margin " << predicted
                                            << " s, the nonlinear loop's onset " << flown << " s";
@@ -312,19 +313,36 @@ class NonlinearOnset : public Check {
   }
 };
 
-TEST_F(NonlinearOnset, SeedNearTheSampledLoopsMargin) { expect_onset_near_the_margin("planar_quadrotor.yaml"); }
-TEST_F(NonlinearOnset, BicopterMissionNearTheSampledLoopsMargin) { expect_onset_near_the_margin("bicopter_mission.yaml"); }
-TEST_F(NonlinearOnset, IntegralActionNearTheSampledLoopsMargin) {
-  expect_onset_near_the_margin("planar_quadrotor_integral.yaml");
+TEST_F(NonlinearOnset, SeedNearTheSampledLoopsMargin) { expect_onset_near_the_margin(kSource / "models/planar_quadrotor.yaml"); }
+TEST_F(NonlinearOnset, BicopterMissionNearTheSampledLoopsMargin) {
+  expect_onset_near_the_margin(kSource / "models/bicopter_mission.yaml");
 }
-// Flown, the aggressive seed (x: 2 sin(2t) with no transfer, its attitude rates past 50 rad/s in
-// the first half second) diverges from 37 samples (0.037 s), 24% short of x's sampled margin of
-// 0.049 s: the linear loop's margin is no bound for a manoeuvre that large (docs/usage.md says
-// so). What holds, and is held here: it diverges before the margin, by more than 10%.
-TEST_F(NonlinearOnset, TheAggressiveSeedDivergesBeforeItsLinearMargin) {
+TEST_F(NonlinearOnset, IntegralActionNearTheSampledLoopsMargin) {
+  expect_onset_near_the_margin(kSource / "models/planar_quadrotor_integral.yaml");
+}
+// A margin is the loop's about its reference: the aggressive seed flown from a start on its
+// reference, x = 2 sin(2t) giving x' = 4 and x'' = 0 (theta = 0), and x''' = u1 theta' = -16
+// with u1 = g + z'' = g + 8 r_z'(0) = g + 8 (z's loop 8/(s+8) at rest under r_z = 0.5 sin(2t),
+// its zero-state response: z = z' = 0).
+TEST_F(NonlinearOnset, TheAggressiveSeedOnItsReferenceNearTheSampledLoopsMargin) {
+  std::string text = hofa_test::slurp(kSource / "models/planar_quadrotor_aggressive.yaml");
+  const std::string start = "initial: {x: 0, \"x'\": 0}";
+  ASSERT_NE(text.find(start), std::string::npos);
+  char on_reference[96];
+  std::snprintf(on_reference, sizeof on_reference, "initial: {x: 0, \"x'\": 4, \"theta'\": %.17g}", -16 / (9.8 + 8));
+  text.replace(text.find(start), start.size(), on_reference);
+  hofa_test::write_file(dir / "planar_quadrotor_aggressive_on_reference.yaml", text);
+  expect_onset_near_the_margin(dir / "planar_quadrotor_aggressive_on_reference.yaml");
+}
+// From the spec's start, 4 m/s and 16 m/s^3 off its reference (its attitude rates past 50 rad/s
+// in the first half second), it diverges from 37 samples (0.037 s), 24% short of x's sampled
+// margin of 0.049 s, where the loop flown from its reference is stable: the start's transient
+// leaves the delayed loop's region of attraction, which no margin of a linear loop bounds
+// (docs/usage.md says so). Held here: it diverges before the margin, by more than 10%.
+TEST_F(NonlinearOnset, TheAggressiveSeedFromItsSpecsStartDivergesBeforeTheMargin) {
   std::string output;
   double predicted = 0;
-  const double flown = static_cast<double>(onset("planar_quadrotor_aggressive.yaml", output, predicted)) / 1000;
+  const double flown = static_cast<double>(onset(kSource / "models/planar_quadrotor_aggressive.yaml", output, predicted)) / 1000;
   EXPECT_LT(flown, 0.9 * predicted) << output << ": predicted " << predicted << " s, flown " << flown << " s";
   EXPECT_GT(flown, 0.5 * predicted) << output << ": predicted " << predicted << " s, flown " << flown << " s";
 }
