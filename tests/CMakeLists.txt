@@ -74,17 +74,36 @@ foreach(header ${generated_headers})
             -include ${header} -x c++ /dev/null)
 endforeach()
 
+# Each committed generated law's table compiled once (laws/generated_laws.h.in).
+set(laws_dir ${CMAKE_CURRENT_BINARY_DIR}/generated_laws)
+file(GLOB generated_entries LIST_DIRECTORIES true CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*)
+set(law_sources)
+set(LAW_DECLARATIONS "")
+foreach(entry ${generated_entries})
+  get_filename_component(MODEL ${entry} NAME)
+  if(IS_DIRECTORY ${entry} AND EXISTS ${entry}/${MODEL}.h)  # not c/ and c_float/, the C target's
+    configure_file(laws/generated_law.cc.in ${laws_dir}/${MODEL}.cc @ONLY)
+    list(APPEND law_sources ${laws_dir}/${MODEL}.cc)
+    string(APPEND LAW_DECLARATIONS "const hofa_law_v1& ${MODEL}();\n")
+  endif()
+endforeach()
+configure_file(laws/generated_laws.h.in ${laws_dir}/generated_laws.h @ONLY)
+add_library(hofa_generated_laws STATIC ${law_sources})
+target_include_directories(hofa_generated_laws PUBLIC ${laws_dir} PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+target_link_libraries(hofa_generated_laws PUBLIC hofa_runtime)
+hofa_strict(hofa_generated_laws)
+
 # The runtime around the compiled-in generated laws: integrators, linear loop, closed loops.
 add_executable(test_runtime test_runtime.cc)
 target_include_directories(test_runtime PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_runtime PRIVATE hofa_runtime GTest::gtest_main)
+target_link_libraries(test_runtime PRIVATE hofa_generated_laws hofa_runtime GTest::gtest_main)
 hofa_strict(test_runtime)
 gtest_discover_tests(test_runtime)
 
 # Trials side by side: the sine, the lanes' noise, a sweep's groups against each trial alone.
 add_executable(test_lanes test_lanes.cc)
 target_include_directories(test_lanes PRIVATE ${PROJECT_SOURCE_DIR}/generated)
-target_link_libraries(test_lanes PRIVATE hofa_runtime GTest::gtest_main)
+target_link_libraries(test_lanes PRIVATE hofa_generated_laws hofa_runtime GTest::gtest_main)
 hofa_strict(test_lanes)
 gtest_discover_tests(test_lanes)
 
@@ -126,7 +145,7 @@ gtest_discover_tests(test_outputs)
 # The other models: hand-written laws and closed-loop conformance.
 add_executable(test_models test_models.cc)
 target_include_directories(test_models PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_models PRIVATE hofa_runtime GTest::gtest_main)
+target_link_libraries(test_models PRIVATE hofa_generated_laws hofa_runtime GTest::gtest_main)
 hofa_strict(test_models)
 gtest_discover_tests(test_models)
 
@@ -134,20 +153,20 @@ gtest_discover_tests(test_models)
 # read from the plant.
 add_executable(test_baselines test_baselines.cc)
 target_include_directories(test_baselines PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_baselines PRIVATE hofa_runtime GTest::gtest_main)
+target_link_libraries(test_baselines PRIVATE hofa_generated_laws hofa_runtime GTest::gtest_main)
 hofa_strict(test_baselines)
 gtest_discover_tests(test_baselines)
 
 # Every shipped model in closed loop: continuous conformance, fused vs sample by sample, O(h).
 add_executable(test_integral_action test_integral_action.cc)
 target_include_directories(test_integral_action PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_integral_action PRIVATE hofa_runtime GTest::gtest_main)
+target_link_libraries(test_integral_action PRIVATE hofa_generated_laws hofa_runtime GTest::gtest_main)
 hofa_strict(test_integral_action)
 gtest_discover_tests(test_integral_action)
 
 add_executable(test_closed_loops test_closed_loops.cc)
 target_include_directories(test_closed_loops PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_closed_loops PRIVATE hofa_runtime GTest::gtest_main)
+target_link_libraries(test_closed_loops PRIVATE hofa_generated_laws hofa_runtime GTest::gtest_main)
 hofa_strict(test_closed_loops)
 gtest_discover_tests(test_closed_loops)
 
@@ -242,7 +261,7 @@ endforeach()
 add_executable(test_c_target ${c_target_sources} test_c_float.cc test_c_header.cc)
 target_include_directories(test_c_target PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR} ${c_dir}
   ${PROJECT_SOURCE_DIR}/runtime/include)  # hofa/law_abi.h: the signatures the C functions must have
-target_link_libraries(test_c_target PRIVATE ${c_target_laws} c_planar_quadrotor_float c_quadrotor_6dof_float
+target_link_libraries(test_c_target PRIVATE hofa_generated_laws ${c_target_laws} c_planar_quadrotor_float c_quadrotor_6dof_float
   c_planar_quadrotor_rotors_float
   hofa_runtime GTest::gtest_main)  # the runtime: the control step against its sampled loop (test_c_header.cc)
 hofa_strict(test_c_target)
@@ -272,7 +291,7 @@ gtest_discover_tests(test_mutations PROPERTIES TIMEOUT 300)
 
 add_executable(test_conditions test_conditions.cc)
 target_include_directories(test_conditions PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_conditions PRIVATE hofa_runtime GTest::gtest_main)
+target_link_libraries(test_conditions PRIVATE hofa_generated_laws hofa_runtime GTest::gtest_main)
 hofa_strict(test_conditions)
 gtest_discover_tests(test_conditions)
 

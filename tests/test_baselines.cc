@@ -3,13 +3,6 @@
 // every shipped model and tracks the seed like the exact law; its other paths (MIMO pole
 // placement, the refusals) on hand-made laws; the cascaded PID reads a raw-force model's mass
 // and inertia from the plant.
-#include <hofa/law_abi.h>  // before the generated headers: enables their law_v1()
-#include <flexible_joint/flexible_joint.h>
-#include <planar_quadrotor/planar_quadrotor.h>
-#include <planar_quadrotor_forces/planar_quadrotor_forces.h>
-#include <planar_quadrotor_rotors/planar_quadrotor_rotors.h>
-#include <quadrotor_6dof/quadrotor_6dof.h>
-#include <two_link_arm/two_link_arm.h>
 
 #include <hofa/controllers.h>
 #include <hofa/error.h>
@@ -25,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "generated_laws.h"
 #include "test_util.h"
 
 namespace {
@@ -110,9 +104,9 @@ PoleErrors pole_errors(const hofa::Law& law, const Eigen::VectorXd& gains, const
 // the coefficients to 1e-6 relative (a single eigenvalue of the quadruple root of (s+6)^4 only to
 // about the fourth root of round-off: recorded, bounded loosely).
 TEST(LinearBaseline, ClosedLoopPolesAreTheDesignsOnEveryModel) {
-  for (const hofa_law_v1* c : {&planar_quadrotor::law_v1(), &planar_quadrotor_rotors::law_v1(),
-                               &planar_quadrotor_forces::law_v1(), &two_link_arm::law_v1(),
-                               &flexible_joint::law_v1(), &quadrotor_6dof::law_v1()}) {
+  for (const hofa_law_v1* c : {&hofa_test::laws::planar_quadrotor(), &hofa_test::laws::planar_quadrotor_rotors(),
+                               &hofa_test::laws::planar_quadrotor_forces(), &hofa_test::laws::two_link_arm(),
+                               &hofa_test::laws::flexible_joint(), &hofa_test::laws::quadrotor_6dof()}) {
     const hofa::Law law(*c);
     const hofa::LinearBaseline baseline(law, defaults(law));
     EXPECT_EQ(baseline.construction(), hofa::LinearBaseline::Construction::decoupled) << law.model();
@@ -133,7 +127,7 @@ TEST(LinearBaseline, ClosedLoopPolesAreTheDesignsOnEveryModel) {
 // has the same poles and transfer (x and z steady RMS within 1%), and within 5% of the exact law,
 // measured beside both.
 TEST(LinearBaseline, TracksTheSeedLikeThePidAndTheExactLaw) {
-  const hofa::Law law(planar_quadrotor::law_v1());
+  const hofa::Law law(hofa_test::laws::planar_quadrotor());
   hofa::ExactController exact(law, defaults(law));
   hofa::PidController pid(law, defaults(law));
   hofa::LinearBaseline linear(law, defaults(law));
@@ -158,7 +152,7 @@ TEST(LinearBaseline, TracksTheSeedLikeThePidAndTheExactLaw) {
 // The general path on a real linearization: place_poles() on the seed's (A, B), with the product
 // of the design's polynomials, gives it those poles too (the decoupled law is not the only K).
 TEST(LinearBaseline, PolePlacementGivesTheSeedsLinearizationTheDesignsPoles) {
-  const hofa::Law law(planar_quadrotor::law_v1());
+  const hofa::Law law(hofa_test::laws::planar_quadrotor());
   const hofa::LinearBaseline baseline(law, defaults(law));
   const hofa::Linearization& lin = baseline.linearization();
   EXPECT_EQ(hofa::controllability_rank(lin.A, lin.B), law.state_size());
@@ -298,7 +292,7 @@ TEST(LinearBaseline, RefusesWhatItCannotPlace) {
 // The cascaded PID reads gravity and the input gains from the plant: on the raw-force model
 // (F = m u1, tau = I u2) its loops are the seed's, so it tracks with the seed's figures.
 TEST(PidBaseline, ReadsTheMassAndInertiaOfARawForceModel) {
-  const hofa::Law seed(planar_quadrotor::law_v1()), forces(planar_quadrotor_forces::law_v1());
+  const hofa::Law seed(hofa_test::laws::planar_quadrotor()), forces(hofa_test::laws::planar_quadrotor_forces());
   std::vector<std::vector<hofa::OutputMetrics>> metrics;
   for (const hofa::Law* law : {&seed, &forces}) {
     hofa::PidController pid(*law, defaults(*law));

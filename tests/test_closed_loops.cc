@@ -3,17 +3,6 @@
 // output bounded within 100x of its measured figure. Sampled: the fused `sampled_run` of the
 // header is the runtime's sample-by-sample loop, and the deviation is the zero-order hold's,
 // first order in the period (halving h halves it).
-#include <hofa/law_abi.h>  // before the generated headers: enables their law_v1()
-#include <bicopter_mission/bicopter_mission.h>
-#include <flexible_joint/flexible_joint.h>
-#include <planar_quadrotor/planar_quadrotor.h>
-#include <planar_quadrotor_aggressive/planar_quadrotor_aggressive.h>
-#include <planar_quadrotor_forces/planar_quadrotor_forces.h>
-#include <planar_quadrotor_integral/planar_quadrotor_integral.h>
-#include <planar_quadrotor_rotors/planar_quadrotor_rotors.h>
-#include <quadrotor_6dof/quadrotor_6dof.h>
-#include <quadrotor_6dof_mission/quadrotor_6dof_mission.h>
-#include <two_link_arm/two_link_arm.h>
 
 #include <hofa/controllers.h>
 #include <hofa/integrators.h>
@@ -24,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "generated_laws.h"
 #include "test_util.h"
 
 namespace {
@@ -38,16 +28,16 @@ struct ShippedModel {
 // comments; the bounds are 100x those, capped at 1e-12.
 const std::vector<ShippedModel>& shipped() {
   static const std::vector<ShippedModel> models = {
-      {planar_quadrotor::law_v1(), {3e-13, 1e-14}, 1.934e-4},             // x 3.6e-15, z 1.1e-16
-      {planar_quadrotor_aggressive::law_v1(), {1e-12, 1e-14}, 1.733e-3},  // x 5.9e-14, z 1.1e-16
-      {planar_quadrotor_rotors::law_v1(), {3e-13, 8e-15}, 1.934e-4},      // x 3.3e-15, z 8.3e-17
-      {planar_quadrotor_forces::law_v1(), {3e-13, 1e-14}, 1.934e-4},      // x 3.5e-15, z 1.1e-16
-      {quadrotor_6dof::law_v1(), {1e-13, 1e-13, 1e-14, 2e-17}, 2.166e-4}, // x 1.6e-15, y 1.2e-15, z 1.1e-16, psi 2.2e-19
-      {two_link_arm::law_v1(), {1e-14, 1e-14}, 2.775e-4},                 // q1 1.1e-16, q2 1.1e-16
-      {flexible_joint::law_v1(), {6e-13}, 2.563e-3},                      // q1 6.6e-15
-      {bicopter_mission::law_v1(), {4e-13, 3e-14}, 7.388e-4},             // its mission: x 3.6e-15, z 2.2e-16
-      {quadrotor_6dof_mission::law_v1(), {6e-13, 1e-12, 5e-14, 6e-15}, 1.245e-4},  // x 5.3e-15, y 1.3e-14, z 4.4e-16, psi 5.6e-17
-      {planar_quadrotor_integral::law_v1(), {1e-12, 1e-12}, 1.585e-4},   // integral action: x 4.7e-14, z 2.2e-14
+      {hofa_test::laws::planar_quadrotor(), {3e-13, 1e-14}, 1.934e-4},             // x 3.6e-15, z 1.1e-16
+      {hofa_test::laws::planar_quadrotor_aggressive(), {1e-12, 1e-14}, 1.733e-3},  // x 5.9e-14, z 1.1e-16
+      {hofa_test::laws::planar_quadrotor_rotors(), {3e-13, 8e-15}, 1.934e-4},      // x 3.3e-15, z 8.3e-17
+      {hofa_test::laws::planar_quadrotor_forces(), {3e-13, 1e-14}, 1.934e-4},      // x 3.5e-15, z 1.1e-16
+      {hofa_test::laws::quadrotor_6dof(), {1e-13, 1e-13, 1e-14, 2e-17}, 2.166e-4}, // x 1.6e-15, y 1.2e-15, z 1.1e-16, psi 2.2e-19
+      {hofa_test::laws::two_link_arm(), {1e-14, 1e-14}, 2.775e-4},                 // q1 1.1e-16, q2 1.1e-16
+      {hofa_test::laws::flexible_joint(), {6e-13}, 2.563e-3},                      // q1 6.6e-15
+      {hofa_test::laws::bicopter_mission(), {4e-13, 3e-14}, 7.388e-4},             // its mission: x 3.6e-15, z 2.2e-16
+      {hofa_test::laws::quadrotor_6dof_mission(), {6e-13, 1e-12, 5e-14, 6e-15}, 1.245e-4},  // x 5.3e-15, y 1.3e-14, z 4.4e-16, psi 5.6e-17
+      {hofa_test::laws::planar_quadrotor_integral(), {1e-12, 1e-12}, 1.585e-4},   // integral action: x 4.7e-14, z 2.2e-14
   };
   return models;
 }
@@ -124,9 +114,9 @@ TEST(ClosedLoops, EveryLoopLeavesTheEnvelopeWhereTheOthersDo) {
     options.effects.envelope_upper[2] = 0.2;
     return hofa::simulate(law, controller, defaults(law), Eigen::VectorXd::Zero(law.state_size()), options);
   };
-  const hofa::Trajectory fused = left(planar_quadrotor::law_v1(), false);
-  const hofa::Trajectory plain = left(unfused(planar_quadrotor::law_v1()), false);
-  const hofa::Trajectory continuous = left(planar_quadrotor::law_v1(), true);
+  const hofa::Trajectory fused = left(hofa_test::laws::planar_quadrotor(), false);
+  const hofa::Trajectory plain = left(unfused(hofa_test::laws::planar_quadrotor()), false);
+  const hofa::Trajectory continuous = left(hofa_test::laws::planar_quadrotor(), true);
   for (const hofa::Trajectory* run : {&fused, &plain, &continuous}) {
     ASSERT_TRUE(run->divergence.has_value());
     EXPECT_EQ(run->divergence->envelope_entry, "theta");
@@ -144,7 +134,7 @@ TEST(ClosedLoops, EveryLoopLeavesTheEnvelopeWhereTheOthersDo) {
   EXPECT_GT(continuous.divergence->time, 0.224);
   EXPECT_LE(continuous.divergence->time, 0.225);
   // Without the envelope the run goes on: 0.2 rad is no bound of the loop's.
-  EXPECT_FALSE(run(planar_quadrotor::law_v1(), false, 1000, 1).divergence.has_value());
+  EXPECT_FALSE(run(hofa_test::laws::planar_quadrotor(), false, 1000, 1).divergence.has_value());
 }
 
 // The zero-order hold alone accounts for the sampled deviation: it is O(h), halving the period

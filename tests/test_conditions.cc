@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "generated_laws.h"
 #include "test_util.h"
 
 namespace {
@@ -90,7 +91,7 @@ TEST(SaturatedLaw, HoldsUz1AtTheBoundAndStillClosesTheZ1LoopExactly) {
 // The limits clip the input at the plant, and the count is of the samples at a limit: a thrust
 // limited to [0, 5] under u1 = t is at its upper limit from t = 5 on.
 TEST(Limits, ClipAtThePlantAndCountTheSamplesAtALimit) {
-  const hofa::Law law(planar_quadrotor::law_v1());
+  const hofa::Law law(hofa_test::laws::planar_quadrotor());
   hofa::LoopSettings settings = defaults(law);
   settings.input_lower = Eigen::Vector2d(0, -1);
   settings.input_upper = Eigen::Vector2d(5, 1);
@@ -112,7 +113,7 @@ TEST(Limits, ClipAtThePlantAndCountTheSamplesAtALimit) {
 // z(t) = (d - g_plant) t^2 / 2 whatever the law's g; x and theta stay at rest. (A controller of
 // its own runs sample by sample; the fused loop under the same effects is the next test's.)
 TEST(Plant, ItsOwnParametersAndTheDisturbanceMoveItAsWorkedOut) {
-  const hofa::Law law(planar_quadrotor::law_v1());
+  const hofa::Law law(hofa_test::laws::planar_quadrotor());
   Off off;
   hofa::SimulationOptions options;
   options.duration = 2;
@@ -135,9 +136,9 @@ TEST(Plant, ItsOwnParametersAndTheDisturbanceMoveItAsWorkedOut) {
 // bind (the saturated law), the plant's own g, a disturbance, a delay and noise -- is the
 // runtime's sample-by-sample loop, number for number.
 TEST(Effects, TheFusedLoopIsTheSampleBySampleLoopUnderEveryEffect) {
-  const hofa_law_v1 plain = unfused(planar_quadrotor::law_v1());
+  const hofa_law_v1 plain = unfused(hofa_test::laws::planar_quadrotor());
   std::vector<hofa::Trajectory> runs;
-  for (const hofa_law_v1* c : {&planar_quadrotor::law_v1(), &plain}) {
+  for (const hofa_law_v1* c : {&hofa_test::laws::planar_quadrotor(), &plain}) {
     const hofa::Law law(*c);
     hofa::LoopSettings settings = defaults(law);
     settings.input_lower = Eigen::Vector2d(9.5, -50);  // hover is 9.8: the thrust limits bind
@@ -162,8 +163,8 @@ TEST(Effects, TheFusedLoopIsTheSampleBySampleLoopUnderEveryEffect) {
 // A disturbance that throws: the run stops, and its exception reaches the caller, from the fused
 // loop (noexcept, through the C struct) as from the sample-by-sample one.
 TEST(Effects, ADisturbanceThatThrowsReachesTheCaller) {
-  const hofa_law_v1 plain = unfused(planar_quadrotor::law_v1());
-  for (const hofa_law_v1* c : {&planar_quadrotor::law_v1(), &plain}) {
+  const hofa_law_v1 plain = unfused(hofa_test::laws::planar_quadrotor());
+  for (const hofa_law_v1* c : {&hofa_test::laws::planar_quadrotor(), &plain}) {
     const hofa::Law law(*c);
     hofa::ExactController controller(law, defaults(law));
     hofa::SimulationOptions options;
@@ -183,7 +184,7 @@ TEST(Effects, ADisturbanceThatThrowsReachesTheCaller) {
 // A delay of D samples applies u(t_k) at t_(k + D), and u(t_0) before: under u1 = t at 100 Hz
 // with D = 3, the applied u1 at t_k is t_(k-3), 0 for k < 3; the fused loop delays alike.
 TEST(Delay, AppliesEachInputDSamplesLater) {
-  const hofa::Law law(planar_quadrotor::law_v1());
+  const hofa::Law law(hofa_test::laws::planar_quadrotor());
   Clock clock;
   hofa::SimulationOptions options;
   options.duration = 1;
@@ -193,9 +194,9 @@ TEST(Delay, AppliesEachInputDSamplesLater) {
   ASSERT_EQ(run.time.size(), 101u);
   for (long k = 0; k <= 100; ++k) EXPECT_DOUBLE_EQ(run.input(k, 0), k < 3 ? 0 : run.time[k - 3]) << k;
   // The exact law, fused and sample by sample, with the same delay.
-  const hofa_law_v1 plain = unfused(planar_quadrotor::law_v1());
+  const hofa_law_v1 plain = unfused(hofa_test::laws::planar_quadrotor());
   std::vector<hofa::Trajectory> runs;
-  for (const hofa_law_v1* c : {&planar_quadrotor::law_v1(), &plain}) {
+  for (const hofa_law_v1* c : {&hofa_test::laws::planar_quadrotor(), &plain}) {
     const hofa::Law l(*c);
     hofa::ExactController controller(l, defaults(l));
     options.duration = 3;
@@ -241,7 +242,7 @@ TEST(Noise, IsSeededGaussianAndHurtsTrackingAsItGrows) {
   EXPECT_LT(distance, 1.95 / std::sqrt(n));  // the 0.1% critical value
   EXPECT_NE(hofa::detail::NormalSequence(43).next(), hofa::detail::NormalSequence(42).next());
 
-  const hofa_law_v1 plain = unfused(planar_quadrotor::law_v1());
+  const hofa_law_v1 plain = unfused(hofa_test::laws::planar_quadrotor());
   const auto deviation = [&](const hofa_law_v1& c, double sigma, std::uint64_t seed, hofa::Trajectory* out = nullptr) {
     const hofa::Law law(c);
     hofa::ExactController controller(law, defaults(law));
@@ -254,12 +255,12 @@ TEST(Noise, IsSeededGaussianAndHurtsTrackingAsItGrows) {
     return hofa::output_metrics(run)[0].max_deviation_from_linear;
   };
   hofa::Trajectory fused, sample_by_sample, other;
-  (void)deviation(planar_quadrotor::law_v1(), 1e-3, 5, &fused);
+  (void)deviation(hofa_test::laws::planar_quadrotor(), 1e-3, 5, &fused);
   (void)deviation(plain, 1e-3, 5, &sample_by_sample);
-  (void)deviation(planar_quadrotor::law_v1(), 1e-3, 6, &other);
+  (void)deviation(hofa_test::laws::planar_quadrotor(), 1e-3, 6, &other);
   EXPECT_EQ(fused.state, sample_by_sample.state);
   EXPECT_NE(fused.state, other.state);
-  const double quiet = deviation(planar_quadrotor::law_v1(), 0, 0), noisy = deviation(planar_quadrotor::law_v1(), 1e-2, 0);
+  const double quiet = deviation(hofa_test::laws::planar_quadrotor(), 0, 0), noisy = deviation(hofa_test::laws::planar_quadrotor(), 1e-2, 0);
   std::printf("x's deviation from its linear loop: %.4g without noise, %.4g with sigma 1e-2\n", quiet, noisy);
   EXPECT_NEAR_FIGURE(quiet, 1.934e-4, 0.1);  // the sampled loop's O(h) deviation at 1 kHz
   EXPECT_NEAR_FIGURE(noisy, 1.285e-3, 0.1);  // measured
@@ -271,8 +272,8 @@ namespace {
 // input limits where torque_limit > 0.
 hofa::Trajectory seed_run(const hofa::LoopEffects& effects, bool fused = true, double duration = 6,
                           const Eigen::VectorXd& start = Eigen::VectorXd::Zero(6), double torque_limit = 0) {
-  static const hofa_law_v1 plain = unfused(planar_quadrotor::law_v1());
-  const hofa::Law law(fused ? planar_quadrotor::law_v1() : plain);
+  static const hofa_law_v1 plain = unfused(hofa_test::laws::planar_quadrotor());
+  const hofa::Law law(fused ? hofa_test::laws::planar_quadrotor() : plain);
   hofa::LoopSettings settings = defaults(law);
   if (torque_limit > 0) {  // and the thrust within [0.1 g, 3 g]
     settings.input_lower = Eigen::Vector2d(0.98, -torque_limit), settings.input_upper = Eigen::Vector2d(29.4, torque_limit);
@@ -316,7 +317,7 @@ TEST(Estimation, BackwardDifferencesAndTheObserverRunFusedAsSampleBySample) {
   ASSERT_EQ(differences.estimation_error.size(), 6);
   for (int i = 0; i < 3; ++i) EXPECT_EQ(differences.estimation_error[i], 0) << i;
   double largest_acceleration = 0;  // |q''| over the run, from the plant
-  const hofa::Law law(planar_quadrotor::law_v1());
+  const hofa::Law law(hofa_test::laws::planar_quadrotor());
   for (Eigen::Index k = 0; k < differences.state.rows(); ++k) {
     const Eigen::VectorXd ds = law.plant(differences.state.row(k).transpose(), differences.input.row(k).transpose(),
                                          law.default_parameters());
@@ -407,9 +408,9 @@ TEST(Estimation, TheObserversStartTransientIsRampedOutOfTheLaw) {
 // leaves u_z1's range in its climbs: there the observer's law gives way to the saturated law
 // (which cancels nothing), fused and sample by sample alike, and the run stays finite.
 TEST(Estimation, WhileUz1IsHeldTheSaturatedLawRunsInsteadOfTheRejectingLaw) {
-  static const hofa_law_v1 plain = unfused(planar_quadrotor::law_v1());
+  static const hofa_law_v1 plain = unfused(hofa_test::laws::planar_quadrotor());
   std::vector<hofa::Trajectory> runs;
-  for (const hofa_law_v1* c : {&planar_quadrotor::law_v1(), &plain}) {
+  for (const hofa_law_v1* c : {&hofa_test::laws::planar_quadrotor(), &plain}) {
     const hofa::Law law(*c);
     hofa::LoopSettings settings = defaults(law);
     settings.input_lower = Eigen::Vector2d(0.98, -1e3), settings.input_upper = Eigen::Vector2d(1.1 * 9.8, 1e3);

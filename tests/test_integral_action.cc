@@ -22,6 +22,7 @@
 #include <optional>
 #include <vector>
 
+#include "generated_laws.h"
 #include "test_util.h"
 
 namespace {
@@ -54,7 +55,7 @@ double last_second_error(const hofa::Trajectory& run, int o) {
 }  // namespace
 
 TEST(IntegralAction, AHeldPointUnderMassErrorAndWindLeavesNoSteadyError) {
-  const hofa::Law integral(planar_quadrotor_integral::law_v1());
+  const hofa::Law integral(hofa_test::laws::planar_quadrotor_integral());
   const hofa::Trajectory with = windy(integral, planar_quadrotor_integral::index::PARAMETER_M,
                                       Eigen::VectorXd::Zero(integral.state_size()), 30);
   ASSERT_FALSE(with.divergence.has_value());
@@ -62,7 +63,7 @@ TEST(IntegralAction, AHeldPointUnderMassErrorAndWindLeavesNoSteadyError) {
   EXPECT_EQ(with.reference(with.time.size() - 1, 1), kHeldZ);
 
   // Without integral action: the forces model held at the same point from rest there.
-  const hofa::Law forces(planar_quadrotor_forces::law_v1());
+  const hofa::Law forces(hofa_test::laws::planar_quadrotor_forces());
   std::vector<std::optional<hofa::PiecewisePolynomial>> held(2);
   held[0] = hofa::PiecewisePolynomial{{0, 30}, 0, {kHeldX}};
   held[1] = hofa::PiecewisePolynomial{{0, 30}, 0, {kHeldZ}};
@@ -89,7 +90,7 @@ TEST(IntegralAction, AHeldPointUnderMassErrorAndWindLeavesNoSteadyError) {
 // bit, those of the controller given integrals kept by hand with that rule, and not those of
 // integrals that wind up.
 TEST(IntegralAction, IntegralsHoldWhileTheInputIsAtALimit) {
-  const hofa::Law law(planar_quadrotor_integral::law_v1());
+  const hofa::Law law(hofa_test::laws::planar_quadrotor_integral());
   hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
   settings.input_lower = Eigen::Vector2d(0, -1);
   settings.input_upper = Eigen::Vector2d(17.5, 1);
@@ -142,7 +143,7 @@ TEST(IntegralAction, IntegralsHoldWhileTheInputIsAtALimit) {
 // The paper form differences alpha at past instants: sampled, each its own integrals; the
 // continuous loop keeps none of the past, so that run is refused.
 TEST(IntegralAction, ThePaperFormRunsSampled) {
-  const hofa::Law law(planar_quadrotor_integral::law_v1());
+  const hofa::Law law(hofa_test::laws::planar_quadrotor_integral());
   const hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
   hofa::PaperFormController paper(law, settings, 1e-3);
   hofa::SimulationOptions options;

@@ -1,9 +1,6 @@
 // Trials side by side (hofa/lanes.h, hofa/sine.h, hofa/sampled_loop.h): the sine of every law
 // against the C library's, the lanes' noise against one sequence at a time, and a sweep's groups
 // of trials against each trial run alone, to the last bit.
-#include <hofa/law_abi.h>  // before the generated headers: enables their law_v1()
-#include <planar_quadrotor/planar_quadrotor.h>
-#include <planar_quadrotor_integral/planar_quadrotor_integral.h>
 
 #include <gtest/gtest.h>
 
@@ -20,6 +17,7 @@
 #include <random>
 #include <vector>
 
+#include "generated_laws.h"
 #include "test_util.h"
 
 namespace {
@@ -114,7 +112,7 @@ TEST(NormalLanes, GiveEachLaneTheNumbersOfItsOwnSequence) {
 // by lane) and without, and with an envelope of each lane's own (the pitch within +-envelope rad,
 // wider lane by lane) where `envelope` is not 0.
 void expect_lanes_are_trials_alone(const hofa::LoopSettings& settings, int diverging, bool some_saturate,
-                                   double envelope = 0, const hofa_law_v1& c = planar_quadrotor::law_v1()) {
+                                   double envelope = 0, const hofa_law_v1& c = hofa_test::laws::planar_quadrotor()) {
   const hofa::Law law(c);
   std::vector<Eigen::VectorXd> starts;
   std::vector<hofa::SimulationOptions> options;
@@ -169,12 +167,12 @@ void expect_lanes_are_trials_alone(const hofa::LoopSettings& settings, int diver
 }
 
 TEST(LanesOfASweep, AreEachTrialAloneToTheBit) {
-  const hofa::Law law(planar_quadrotor::law_v1());
+  const hofa::Law law(hofa_test::laws::planar_quadrotor());
   expect_lanes_are_trials_alone({law.default_parameters(), law.default_gains(), 1e-2}, 2, false);  // lanes 5 and 6
 }
 
 TEST(LanesOfASweep, AreEachTrialAloneToTheBitWithTheInputLimits) {
-  const hofa::Law law(planar_quadrotor::law_v1());
+  const hofa::Law law(hofa_test::laws::planar_quadrotor());
   hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
   const double g = settings.parameters[0];  // u1 is thrust per mass: [0.1 g, 1.05 g] saturates the climb
   settings.input_lower = Eigen::Vector2d(0.1 * g, -100);
@@ -183,16 +181,16 @@ TEST(LanesOfASweep, AreEachTrialAloneToTheBitWithTheInputLimits) {
 }
 
 TEST(LanesOfASweep, AreEachTrialAloneToTheBitWithAnEnvelope) {
-  const hofa::Law law(planar_quadrotor::law_v1());
+  const hofa::Law law(hofa_test::laws::planar_quadrotor());
   // lanes 5 and 6, and four of the others that leave their envelope (0.15 to 0.225 rad)
   expect_lanes_are_trials_alone({law.default_parameters(), law.default_gains(), 1e-2}, 6, false, 0.15);
 }
 
 // With integral action each lane keeps its own integrals (the law then runs lane by lane).
 TEST(LanesOfASweep, AreEachTrialAloneToTheBitWithIntegralAction) {
-  const hofa::Law law(planar_quadrotor_integral::law_v1());
+  const hofa::Law law(hofa_test::laws::planar_quadrotor_integral());
   expect_lanes_are_trials_alone({law.default_parameters(), law.default_gains(), 1e-2}, 2, false, 0,
-                                planar_quadrotor_integral::law_v1());  // lanes 5 and 6
+                                hofa_test::laws::planar_quadrotor_integral());  // lanes 5 and 6
 }
 
 }  // namespace

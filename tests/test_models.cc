@@ -7,7 +7,6 @@
 //                    hand-written law mapped through P, at other parameters too
 //   planar_quadrotor_forces  the seed in thrust and torque (P = I, m and I in the dynamics):
 //                    the seed's hand-written law scaled by m and I
-#include <hofa/law_abi.h>  // before the generated headers: enables their law_v1()
 #include <flexible_joint/flexible_joint.h>
 #include <planar_quadrotor_forces/planar_quadrotor_forces.h>
 #include <planar_quadrotor_rotors/planar_quadrotor_rotors.h>
@@ -19,6 +18,7 @@
 
 #include <Eigen/Dense>
 
+#include "generated_laws.h"
 #include "handwritten/planar_quadrotor_laws.h"
 #include "handwritten/quadrotor_6dof_laws.h"
 #include "test_util.h"
@@ -210,7 +210,7 @@ TEST(PlanarQuadrotorRotors, GeneratedLawIsTheSeedsHandWrittenLawThroughTheRotorM
 // too (an airframe twice as heavy, with a longer arm): P is formed from them at run time.
 // Figures 3.1e-15 (x), 1.1e-16 (z); at the spec's parameters see test_closed_loops.cc.
 TEST(PlanarQuadrotorRotors, FollowsItsLinearClosedLoopAtOtherParameters) {
-  const hofa::Law law(planar_quadrotor_rotors::law_v1());
+  const hofa::Law law(hofa_test::laws::planar_quadrotor_rotors());
   for (const double scale : {2.0}) {
     Eigen::VectorXd parameters = law.default_parameters();
     namespace pr = planar_quadrotor_rotors;

@@ -1,9 +1,6 @@
 // The runtime: integrators on known solutions, the linear closed loop on its closed-form step
 // response, and the headline figure: the nonlinear closed loop of the generated seed law
 // is the assigned linear one. The laws are compiled in (no GiNaC, no compiler at run time).
-#include <hofa/law_abi.h>  // before the generated headers: enables their law_v1()
-#include <planar_quadrotor/planar_quadrotor.h>
-#include <planar_quadrotor_aggressive/planar_quadrotor_aggressive.h>
 
 #include <hofa/controllers.h>
 #include <hofa/error.h>
@@ -18,6 +15,7 @@
 
 #include <gtest/gtest-spi.h>
 
+#include "generated_laws.h"
 #include "test_util.h"
 
 namespace {
@@ -260,7 +258,7 @@ TEST(LinearClosedLoop, SampledStepMatchesTheContinuousLoop) {
 // Aggressive scenario (x_ref = 2 sin 2t, transfer 1) at 1 kHz: the exact law's steady RMS
 // error is at most 0.1% of the cascaded PID's, whose hover linearization has the same poles.
 TEST(ClosedLoop, AggressiveScenarioBeatsThePidBaselineThousandfold) {
-  const hofa::Law law(planar_quadrotor_aggressive::law_v1());
+  const hofa::Law law(hofa_test::laws::planar_quadrotor_aggressive());
   hofa::SimulationOptions options;
   hofa::ExactController hofa_law(law, defaults(law));
   hofa::PidController pid(law, defaults(law));
@@ -274,7 +272,7 @@ TEST(ClosedLoop, AggressiveScenarioBeatsThePidBaselineThousandfold) {
 
 // The PID's gains reproduce the HOFA poles at hover: for small motions the two loops agree.
 TEST(PidBaseline, LinearizationAtHoverHasTheHofaClosedLoop) {
-  const hofa::Law law(planar_quadrotor::law_v1());
+  const hofa::Law law(hofa_test::laws::planar_quadrotor());
   hofa::LoopSettings settings = defaults(law);
   // No references: hover, and a small initial offset of x decays.
   settings.gains[4] = settings.gains[5] = settings.gains[6] = settings.gains[9] = settings.gains[10] = 0;
@@ -293,7 +291,7 @@ TEST(PidBaseline, LinearizationAtHoverHasTheHofaClosedLoop) {
 }
 
 TEST(PaperForm, FollowsTheExactLawClosely) {
-  const hofa::Law law(planar_quadrotor::law_v1());
+  const hofa::Law law(hofa_test::laws::planar_quadrotor());
   hofa::PaperFormController paper(law, defaults(law), 1e-3);
   hofa::SimulationOptions options;
   options.continuous = true;
@@ -319,7 +317,7 @@ class Runaway : public hofa::Controller {
 // A run that diverges is a result: the trajectory up to the last finite instant, the time and the
 // state where it left the bound, and the guarded divisor nearest zero there, by name.
 TEST(ClosedLoop, DivergenceIsAResultWithTheTimeTheStateAndTheSmallestDivisor) {
-  const hofa::Law law(planar_quadrotor::law_v1());
+  const hofa::Law law(hofa_test::laws::planar_quadrotor());
   Runaway runaway;
   const hofa::Trajectory run = hofa::simulate(law, runaway, defaults(law), zero_state(law), {});
   ASSERT_TRUE(run.divergence.has_value());
@@ -358,9 +356,9 @@ hofa_law_v1 unfused(hofa_law_v1 law) {
 // A hold too slow for the design (5 Hz) makes the loop diverge: the fused loop stops where the
 // sample-by-sample one does, with the same record.
 TEST(ClosedLoop, FusedSampledLoopDivergesWithTheSameRecord) {
-  const hofa_law_v1 plain = unfused(planar_quadrotor::law_v1());
+  const hofa_law_v1 plain = unfused(hofa_test::laws::planar_quadrotor());
   std::vector<hofa::Trajectory> runs;
-  for (const hofa_law_v1* c : {&planar_quadrotor::law_v1(), &plain}) {
+  for (const hofa_law_v1* c : {&hofa_test::laws::planar_quadrotor(), &plain}) {
     const hofa::Law law(*c);
     hofa::ExactController controller(law, defaults(law));
     hofa::SimulationOptions options;
