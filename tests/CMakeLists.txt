@@ -367,3 +367,11 @@ target_compile_definitions(test_tune PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_D
 add_dependencies(test_tune hofa)
 hofa_strict(test_tune)
 gtest_discover_tests(test_tune)
+
+# The spec's plant: section: flown in place of the model, by hofa sim and hofa sweep.
+add_executable(test_plant test_plant.cc)
+target_link_libraries(test_plant PRIVATE GTest::gtest_main)
+target_compile_definitions(test_plant PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOFA_BINARY="$<TARGET_FILE:hofa>")
+add_dependencies(test_plant hofa)
+hofa_strict(test_plant)
+gtest_discover_tests(test_plant)

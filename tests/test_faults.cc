@@ -88,7 +88,7 @@ TEST_F(Faults, ConditionValuesAreValidated) {
   expect_sim_refused(seed() + " --delay 0.001 --continuous", "error: --delay acts at the samples of a sampled loop, not with --continuous");
   expect_sim_refused(seed() + " --disturbance q=t", "error: --disturbance: 'q' is not a coordinate (x, z, theta)");
   expect_sim_refused(seed() + " --disturbance z=y*t",
-                     "--disturbance:1:3: error: unknown symbol 'y' in a disturbance (an expression in t)");
+                     "--disturbance:1:3: error: unknown symbol 'y' in a disturbance (an expression in t and the state)");
   expect_sim_refused(seed() + " --disturbance 'z=sin(t'", "--disturbance:1:8: error: expected ')' at end of expression");
   expect_sim_refused("'" + (kSource / "models/flexible_joint.yaml").string() + "' --observer",
                      "error: --observer: the spec has no observer (add observer: {bandwidth: ...})");

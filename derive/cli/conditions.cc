@@ -83,6 +83,13 @@ void check_disturbance_finite(const std::string& text, const GiNaC::ex& e, const
   }
 }
 
+// Whether `name` is a parameter of the spec's plant: section.
+bool is_flown_plant_parameter(const Spec& spec, const std::string& name) {
+  if (!spec.plant) return false;
+  const auto& own = spec.plant->parameters;
+  return std::any_of(own.begin(), own.end(), [&](const Spec::Parameter& p) { return p.name.text == name; });
+}
+
 // A finite double written whole.
 double number(const std::string& option, const std::string& text) {
   std::size_t used = 0;
@@ -139,6 +146,27 @@ void read_envelope(const Pipeline& pipeline, Eigen::VectorXd& lower, Eigen::Vect
   }
 }
 
+GiNaC::ex parse_disturbance(const Model& model, const std::string& expression, const SourceLocation& where) {
+  Vocabulary vocabulary;
+  vocabulary.context = "in a disturbance (an expression in t and the state)";
+  vocabulary.flown = true;
+  vocabulary.add("t", {time_symbol()});
+  for (int i = 0; i < model.n(); ++i) {
+    const std::vector<GiNaC::symbol>& q = model.q[static_cast<std::size_t>(i)];
+    vocabulary.add(model.coordinate_names[static_cast<std::size_t>(i)], {q.begin(), q.begin() + model.order});
+  }
+  return parse_expression(expression, where, vocabulary);
+}
+
+bool reads_state(const Model& model, const GiNaC::ex& e) {
+  for (const std::vector<GiNaC::symbol>& q : model.q) {
+    for (const GiNaC::symbol& jet : q) {
+      if (e.has(jet)) return true;
+    }
+  }
+  return false;
+}
+
 LoopEffects read_effects(const Pipeline& pipeline, const ConditionArguments& arguments, double rate, bool continuous) {
   const Model& model = pipeline.model;
   LoopEffects effects;
@@ -147,6 +175,7 @@ LoopEffects read_effects(const Pipeline& pipeline, const ConditionArguments& arg
   for (const Parameter& p : model.parameters) parameters.push_back(p.name);
   const std::vector<std::string> plant_reads = dynamics_parameters(model);
   for (const std::string& text : arguments.plant) {
+    if (is_flown_plant_parameter(pipeline.spec, text.substr(0, text.find('=')))) continue;  // flown_plant.h's
     if (effects.plant_parameters.size() == 0) {
       effects.plant_parameters.resize(static_cast<Eigen::Index>(parameters.size()));
       for (std::size_t i = 0; i < parameters.size(); ++i) effects.plant_parameters[i] = model.parameters[i].value.to_double();
@@ -206,11 +235,9 @@ LoopEffects read_effects(const Pipeline& pipeline, const ConditionArguments& arg
   std::vector<std::string> disturbed;
   for (const std::string& text : arguments.disturbance) {
     const auto [i, expression] = named("--disturbance", text, model.coordinate_names, "a coordinate", disturbed);
-    Vocabulary vocabulary;
-    vocabulary.context = "in a disturbance (an expression in t)";
-    vocabulary.add("t", {time_symbol()});
     const SourceLocation where{"--disturbance", 1, static_cast<int>(text.find('=') + 2)};
-    const GiNaC::ex e = parse_expression(expression, where, vocabulary);
+    const GiNaC::ex e = parse_disturbance(model, expression, where);
+    if (reads_state(model, e)) continue;  // the flown plant's (flown_plant.h)
     try {
       disturbances.emplace_back(static_cast<int>(i), std::make_shared<CompiledExpression>(e, std::vector<GiNaC::symbol>{time_symbol()}));
     } catch (const std::exception& failure) {

@@ -38,6 +38,12 @@ void read_envelope(const Pipeline& pipeline, Eigen::VectorXd& lower, Eigen::Vect
 // The parameters the plant's dynamics (eq. 2) read, in the spec's order.
 [[nodiscard]] std::vector<std::string> dynamics_parameters(const Model& model);
 
+// A disturbance's expression (the text after COORD= of --disturbance, at `where`): in t and the
+// state (q, q', ..., q^(m-1)), with the grammar's rules. Throws hofa::Error at a name it has not.
+[[nodiscard]] GiNaC::ex parse_disturbance(const Model& model, const std::string& expression, const SourceLocation& where);
+// Whether `e` reads the state (then the flown plant of flown_plant.h adds it, not the loop).
+[[nodiscard]] bool reads_state(const Model& model, const GiNaC::ex& e);
+
 // The effects of the arguments at sample rate `rate` (delay in samples), with the spec's envelope. Throws hofa::Error
 // naming the option for a name that is not the model's or that is given twice, a value that is
 // not a finite number, a negative sigma, a delay that is not a multiple of 1 / rate, a plant

@@ -14,6 +14,7 @@
 
 #include "cli/law_cache.h"
 #include "cli/plan_command.h"
+#include "cli/flown_plant.h"
 #include "cli/mujoco_command.h"
 #include "pipeline/pipeline.h"
 #include "spec/expression_parser.h"
@@ -263,6 +264,14 @@ SimulationSetup simulation_setup(const Pipeline& pipeline, const SimArguments& a
     check_flight_steps(pipeline, *plant, options.rate, options.duration);
     options.plant = plant;
   }
+  if (flies_own_plant(pipeline, conditions)) {  // its parameters and disturbances go with it
+    if (options.continuous) {
+      throw Error({}, "the spec's plant: section and a disturbance of the state are flown at the samples, not with --continuous");
+    }
+    if (arguments.mujoco) throw Error({}, "--plant mujoco flies the MJCF model, not the spec's plant: section");
+    options.plant = flown_plant(pipeline, conditions, options.effects.disturbance);
+    options.effects.disturbance = nullptr;  // the flown plant's; --plant's values reach it (for_run)
+  }
   setup.start = initial_state(pipeline);
   setup.settings = spec_settings(pipeline, arguments.guard_margin, arguments.gains);
   return setup;
@@ -283,10 +292,13 @@ RunReport simulate_controllers(const Pipeline& pipeline, const Law& law, const S
   report.limited = settings.limited();
   report.input_lower.assign(settings.input_lower.data(), settings.input_lower.data() + settings.input_lower.size());
   report.input_upper.assign(settings.input_upper.data(), settings.input_upper.data() + settings.input_upper.size());
+  const bool flown = dynamic_cast<const FlownPlant*>(options.plant.get()) != nullptr;
   if (options.plant) {
-    report.plant = "mujoco";
+    report.plant = flown ? "spec" : "mujoco";
     std::ostringstream mode;
-    mode << "sampled at " << options.rate << " Hz (zero-order hold, the MJCF model " << printable(pipeline.spec.mujoco->model.text)
+    mode << "sampled at " << options.rate << " Hz (zero-order hold, "
+         << (flown ? std::string(pipeline.spec.plant ? "the spec's plant: section" : "the model with a disturbance of the state")
+                   : "the MJCF model " + printable(pipeline.spec.mujoco->model.text))
          << " by " << options.plant->description(1 / options.rate) << ")";
     report.mode = mode.str();
   }
@@ -298,6 +310,18 @@ RunReport simulate_controllers(const Pipeline& pipeline, const Law& law, const S
     run.trajectory = simulate(law, *made[i], settings, setup.start, options);
     check_reference_finite(pipeline, arguments.spec_path, run.trajectory, report.output_names);
     run.metrics = output_metrics(run.trajectory);
+    if (flown) {  // beside it, the same loop on the design model: what the plant changes
+      SimulationOptions design = options;  // at the spec's parameters, undisturbed
+      design.plant = nullptr;
+      design.effects.plant_parameters.resize(0);
+      const std::unique_ptr<Controller> same = make_controller(controllers[i], law, settings, options.rate);
+      const Trajectory model_run = simulate(law, *same, settings, setup.start, design);
+      const Eigen::Index rows = std::min(run.trajectory.output.rows(), model_run.output.rows());
+      for (Eigen::Index o = 0; o < run.trajectory.output.cols(); ++o) {
+        run.metrics[static_cast<std::size_t>(o)].max_deviation_from_design =
+            (run.trajectory.output.col(o).head(rows) - model_run.output.col(o).head(rows)).cwiseAbs().maxCoeff();
+      }
+    }
     report.runs.push_back(std::move(run));
   }
   return report;

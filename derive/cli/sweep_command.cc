@@ -18,6 +18,7 @@
 
 #include "cli/conditions.h"
 #include "cli/law_cache.h"
+#include "cli/flown_plant.h"
 #include "cli/sim_command.h"
 #include "cli/sweep_shards.h"
 #include "pipeline/pipeline.h"
@@ -279,6 +280,7 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
   conditions.measure = arguments.measure;
   conditions.observer = arguments.observer;
   options_.simulation.effects = read_effects(pipeline, conditions, options_.simulation.rate, false);
+  if (flies_own_plant(pipeline, conditions)) options_.simulation.plant = flown_plant(pipeline, conditions, nullptr);
   options_.simulation.effects.steady = steady;
   if (options_.simulation.effects.noise_sigma.isZero(0)) options_.simulation.effects.noise_sigma.resize(0);  // none drawn
   const Eigen::VectorXd& noise = options_.simulation.effects.noise_sigma;
@@ -327,6 +329,7 @@ SweepHeader PreparedSweep::header(const GainOverrides& gains) const {
     (void)overridden_gains(pipeline, gains, &designs);
     head.settings += ", designs " + designs;
   }
+  if (options_.simulation.plant) head.settings += ", plant " + spec_digest(plant_text(pipeline.spec));  // flown_plant.h
   const LoopEffects& effects = options_.simulation.effects;  // the spec's envelope: a trial that leaves it fails
   for (Eigen::Index i = 0; i < effects.envelope_lower.size(); ++i) {
     if (std::isinf(effects.envelope_lower[i]) && std::isinf(effects.envelope_upper[i])) continue;

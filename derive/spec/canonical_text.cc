@@ -79,4 +79,20 @@ std::string canonical_text(const Spec& spec) {
   return out.str();
 }
 
+std::string plant_text(const Spec& spec) {
+  if (!spec.plant) return "";
+  std::ostringstream out;
+  const Spec::Plant& p = *spec.plant;
+  for (const auto& q : p.parameters) out << "plant parameter " << q.name.text << " = [" << q.value.text << "]\n";  // in order
+  for (const auto& q : p.states) out << "plant state " << q.name.text << " = [" << q.value.text << "]\n";  // the layout
+  std::map<std::string, std::string> dynamics, initial, lag;
+  for (const auto& d : p.dynamics) dynamics[d.coordinate.text] = d.expression.text;
+  for (const auto& i : p.initial) initial[i.name.text] = i.value.text;
+  for (const auto& l : p.lag) lag[l.name.text] = l.value.text;
+  for (const auto& [q, e] : dynamics) out << "plant dynamics " << q << " = [" << e << "]\n";
+  for (const auto& [name, e] : initial) out << "plant initial " << name << " = [" << e << "]\n";
+  for (const auto& [input, e] : lag) out << "plant lag " << input << " = [" << e << "]\n";
+  return out.str();
+}
+
 }  // namespace hofa

@@ -268,11 +268,19 @@ class Parser {
       if (!vocabulary_.steps) fail(start, "smoothstep is a step for references; it is not available " + vocabulary_.context);
       return evaluated(start, function, [&] { return hofa_smoothstep(0, arguments[0]); });
     }
+    if (function == "abs" && arguments.size() == 1 && vocabulary_.flown) {
+      return evaluated(start, function, [&] { return GiNaC::abs(arguments[0]); });
+    }
+    if (function == "abs" && vocabulary_.flown == false) {
+      fail(start, "abs is not available " + vocabulary_.context +
+                      ": it has no derivative at 0, which the derivation would take; a plant: section and a disturbance may use it");
+    }
     if (function == "atan2" && arguments.size() == 2) {
       return evaluated(start, function, [&] { return GiNaC::atan2(arguments[0], arguments[1]); });
     }
     if (function == "pow" && arguments.size() == 2) return raised(start, arguments[0], arguments[1], start);
-    if (one != unary_functions().end() || function == "atan2" || function == "pow" || function == "smoothstep") {
+    if (one != unary_functions().end() || function == "atan2" || function == "pow" || function == "smoothstep" ||
+        function == "abs") {
       fail(start, "wrong number of arguments to '" + function + "'");
     }
     fail(start, "unknown function '" + function + "'");

@@ -24,6 +24,7 @@ struct Vocabulary {
   std::map<std::string, std::vector<GiNaC::ex>> names;
   std::string context;  // "in the dynamics", for messages
   bool steps = false;   // smoothstep(x) may appear (a reference's)
+  bool flown = false;   // abs(x) may appear (what is flown, never differentiated: a plant's, a disturbance's)
 
   void add(const std::string& name, std::vector<GiNaC::ex> jets) { names[name] = std::move(jets); }
 };

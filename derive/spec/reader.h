@@ -170,6 +170,7 @@ class SpecReader {
   Spec::Mission read_mission(const YAML::Node& mission) const;  // mission.cc
   void read_envelope(const YAML::Node& root, Spec& spec) const;  // envelope.cc
   Spec::Mujoco read_mujoco(const YAML::Node& mujoco, const Spec& spec, std::set<std::string>& taken) const;
+  Spec::Plant read_plant(const YAML::Node& plant, const Spec& spec, std::set<std::string>& taken) const;  // plant.cc
   // The optional map `key` of `parent`, name: expression, each name a new one (into `taken`);
   // `what` is the message for a value that is not a map.
   struct Names {

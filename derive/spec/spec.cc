@@ -33,7 +33,7 @@ Spec SpecReader::read(const std::string& source) const {
   if (!root.IsMap()) fail(root, "a spec must be a map of keys (name, order, coordinates, ...)");
   only_keys(root, {"name", "order", "coordinates", "inputs", "parameters", "dynamics", "manipulator", "hofa", "control",
              "simulation", "units", "limits", "observer", "mujoco", "mission",
-             "envelope"},
+             "envelope", "plant"},
             "at the top level");
 
   Spec spec;
@@ -70,6 +70,7 @@ Spec SpecReader::read(const std::string& source) const {
     spec.observer = read_observer(observer, spec);
   }
   if (const YAML::Node mujoco = root["mujoco"]; mujoco && !mujoco.IsNull()) spec.mujoco = read_mujoco(mujoco, spec, taken);
+  if (const YAML::Node plant = root["plant"]; plant && !plant.IsNull()) spec.plant = read_plant(plant, spec, taken);
   return spec;
 }
 

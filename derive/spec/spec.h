@@ -155,6 +155,19 @@ struct Spec {
     std::vector<Parameter> quantities;  // named expressions (as parameters are), in order: a mixer's steps
   };
   std::optional<Mujoco> mujoco;
+
+  // The plant a run flies in place of `dynamics:` (docs/spec.md "plant"): the same coordinates
+  // and inputs, other or extra terms, extra states (actuator dynamics) and parameters of its own.
+  // The world the law meets, not part of the law (canonical_text leaves it out).
+  struct Plant {
+    SourceLocation where;
+    std::vector<Dynamics> dynamics;     // q_i^(m) of the coordinates it gives; the others the model's
+    std::vector<Parameter> states;      // an extra state: its name, its derivative
+    std::vector<Parameter> initial;     // a state's value at the start (default 0)
+    std::vector<Parameter> parameters;  // the plant's own, constants
+    std::vector<Parameter> lag;         // an input: the time constant of its first-order lag
+  };
+  std::optional<Plant> plant;
 };
 
 // The spec's meaning as text, independent of what carries none: comments, layout, and the
@@ -163,6 +176,8 @@ struct Spec {
 // cosmetic edit or a reordering of what carries no meaning keeps the generated code
 // byte-identical).
 [[nodiscard]] std::string canonical_text(const Spec& spec);
+// The plant: section's meaning likewise ("" without one): what a sweep's header says it flew.
+[[nodiscard]] std::string plant_text(const Spec& spec);
 
 // The longest model name (or `hofa derive --name`): the longest file hofa names after it, the
 // law cache's objects/<name>-references-<32 hex>.sha256, is 51 characters longer, and a file name

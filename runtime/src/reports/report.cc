@@ -21,7 +21,10 @@ std::string outputs_json(const RunReport& report, const Run& run, const std::str
     out << (o ? "," : "") << "\n" << indent << "  " << quoted(report.output_names[o]) << ": {"
         << "\"rms_error\": " << number(m.rms_error) << ", \"steady_rms_error\": " << number(m.steady_rms_error)
         << ", \"max_error\": " << number(m.max_error)
-        << ", \"max_deviation_from_linear\": " << number(m.max_deviation_from_linear) << "}";
+        << ", \"max_deviation_from_linear\": " << number(m.max_deviation_from_linear)
+        << (std::isnan(m.max_deviation_from_design) ? ""
+                                                    : ", \"max_deviation_from_design\": " + number(m.max_deviation_from_design))
+        << "}";
   }
   out << "\n" << indent << "}";
   return out.str();
@@ -104,17 +107,23 @@ std::string metrics_table(const RunReport& report) {
   std::ostringstream out;
   out << report.model << ": " << report.duration << " s, " << report.mode << "\n";
   char line[160];
-  std::snprintf(line, sizeof line, "%-8s %-10s %12s %12s %12s %15s %8s\n", "output", "controller", "rms_error",
+  const bool design = report.plant == "spec";  // a flown plant apart from the design model: its deviation
+  std::snprintf(line, sizeof line, "%-8s %-10s %12s %12s %12s %15s %8s", "output", "controller", "rms_error",
                 "steady_rms", "max_error", "max_dev_linear", "guards");
-  out << line;
+  out << line << (design ? "  max_dev_design\n" : "\n");  // %15s
   for (std::size_t o = 0; o < report.output_names.size(); ++o) {
     for (const Run& run : report.runs) {
       const OutputMetrics& m = run.metrics[o];
-      std::snprintf(line, sizeof line, "%-8s %-10s %12s %12s %12s %15s %8d\n", report.output_names[o].c_str(),
+      std::snprintf(line, sizeof line, "%-8s %-10s %12s %12s %12s %15s %8d", report.output_names[o].c_str(),
                     run.controller.c_str(), scientific(m.rms_error).c_str(), scientific(m.steady_rms_error).c_str(),
                     scientific(m.max_error).c_str(), scientific(m.max_deviation_from_linear).c_str(),
                     run.trajectory.guard_activations);
       out << line;
+      if (design) {
+        std::snprintf(line, sizeof line, " %15s", scientific(m.max_deviation_from_design).c_str());
+        out << line;
+      }
+      out << "\n";
     }
   }
   return out.str() + run_notes(report);

@@ -270,8 +270,10 @@ void check_options(const Law& law, const LoopSettings& settings, const Eigen::Ve
     refuse("noise, delay and estimation are effects of a sampled loop, not of --continuous");
   }
   if (e.estimator < LoopEffects::kState || e.estimator > LoopEffects::kObserver) refuse("no such estimator");
-  if (options.plant != nullptr && (options.continuous || e.plant_parameters.size() != 0 || e.disturbance)) {
-    refuse("an external plant is sampled, with its own parameters and no added disturbance");
+  if (options.plant != nullptr &&
+      (options.continuous || (e.plant_parameters.size() != 0 && options.plant->for_run(e.plant_parameters) == nullptr) ||
+       e.disturbance)) {
+    refuse("an external plant is sampled, with no added disturbance, and its own parameters unless it takes the law's");
   }
   if (e.estimator == LoopEffects::kObserver && law.c().observer_step == nullptr) {
     refuse("the law has no observer (the spec needs observer: {bandwidth: ...})");
@@ -353,9 +355,16 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
                                           : controller.run_sampled(initial_state, settings, samples, h,
                                                                    options.divergence_limit, effects.c(), arrays);
     if (done < 0) {
+      std::shared_ptr<ExternalPlant> plant = options.plant;  // the run's own, where it takes parameters
+      if (plant != nullptr) {
+        if (std::shared_ptr<ExternalPlant> own =
+                plant->for_run(options.effects.plant_parameters.size() != 0 ? options.effects.plant_parameters : settings.parameters)) {
+          plant = std::move(own);
+        }
+      }
       ControllerSystem system{c, controller, settings,
                               effects.c().plant_parameters ? effects.c().plant_parameters : settings.parameters.data(),
-                              law.gains_layout(), options.plant.get(), {}, {}, {}, {}};
+                              law.gains_layout(), plant.get(), {}, {}, {}, {}};
       done = detail::sampled_loop(system, initial_state, samples, h, options.divergence_limit, effects.c(),
                                   arrays.linear_step, arrays.linear_state,
                                   {samples + 1, arrays.states, arrays.inputs, arrays.references, arrays.linear_outputs});

@@ -20,7 +20,7 @@ struct RunReport {
   std::string model;
   double duration = 0;
   std::string mode;  // "sampled at 1000 Hz (zero-order hold, ...)" or "continuous (Dormand-Prince 5(4), ...)"
-  std::string plant;  // "": the spec's model; "mujoco": its MJCF model
+  std::string plant;  // "": the spec's model; "mujoco": its MJCF model; "spec": its plant: section (flown_plant.h)
   std::vector<std::string> output_names;
   std::vector<std::string> units;  // per output, "" if unknown
   std::vector<std::string> input_names;

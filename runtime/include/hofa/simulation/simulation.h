@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -63,6 +64,13 @@ struct LoopEffects {
 class ExternalPlant {
  public:
   virtual ~ExternalPlant() = default;
+  // The plant of one run at the parameters `values` (the law's layout: a sweep's trial draws
+  // them), its own state at its start; null for a plant that takes no parameters (MuJoCo's),
+  // which a run flies as it is.
+  [[nodiscard]] virtual std::shared_ptr<ExternalPlant> for_run(const Eigen::VectorXd& values) const {
+    (void)values;
+    return nullptr;
+  }
   // The state (the law's layout: q, q', ...) h seconds later, with the input held.
   virtual void advance(const double* input, double h, double* state) = 0;
   // What the report calls it: "MuJoCo 2.2.2, RK4, 1 step of 0.001 s a sample".
@@ -146,6 +154,9 @@ struct OutputMetrics {
   double linear_steady_rms_error = 0;  // of y_linear - r there: what the assigned loop itself leaves
   double max_error = 0;
   double max_deviation_from_linear = 0;  // max |y - y_linear|
+  // max |y - y_design|, the same loop flown on the design model, where the plant was another
+  // (the spec's plant: section); NaN otherwise
+  double max_deviation_from_design = std::numeric_limits<double>::quiet_NaN();
 };
 
 [[nodiscard]] std::vector<OutputMetrics> output_metrics(const Trajectory& trajectory, const SteadyWindow& steady = {});

@@ -1,0 +1,62 @@
+// The plant a run flies in place of the model its law was derived on (docs/spec.md "plant"):
+// the spec's `plant:` section, and any `--disturbance` that reads the state. Its state is the
+// model's (q, q', ..., q^(m-1), coordinates fastest) and after it the plant's own: a lagged
+// input's actuator each (in input order), then the section's `states:`. Over each hold, the
+// input held, the whole is integrated by Dormand-Prince 5(4) to 1e-12; the run sees the model's
+// part. The derivation is unchanged: this is the world the law meets.
+#pragma once
+
+#include <hofa/simulation.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/conditions.h"
+#include "pipeline/pipeline.h"
+
+namespace hofa {
+
+class CompiledExpression;
+
+class FlownPlant final : public ExternalPlant {
+ public:
+  // The expressions' values are, in order: t, the model's state, each input as it reaches the
+  // plant's dynamics (its lag's actuator where the input is lagged, else the command), the extra
+  // states, the model's parameters. `lag` per input: its time constant, 0 for none.
+  struct Parts {
+    int coordinates = 0, order = 0;
+    std::vector<double> lag;
+    std::vector<std::shared_ptr<const CompiledExpression>> accelerations;  // q_i^(m), per coordinate
+    std::vector<std::shared_ptr<const CompiledExpression>> derivatives;    // per extra state
+    std::vector<double> initial;                                           // per extra state
+    std::vector<std::pair<int, std::shared_ptr<const CompiledExpression>>> disturbances;  // added to q_i^(m)
+    std::function<void(double t, double* accelerations)> disturbance;      // of t only (the effects'), if any
+  };
+  FlownPlant(std::shared_ptr<const Parts> parts, const Eigen::VectorXd& parameters);
+
+  [[nodiscard]] std::shared_ptr<ExternalPlant> for_run(const Eigen::VectorXd& values) const override;
+  void advance(const double* input, double h, double* state) override;
+  [[nodiscard]] std::string description(double h) const override;
+
+ private:
+  std::shared_ptr<const Parts> parts_;
+  Eigen::VectorXd parameters_;
+  std::vector<int> lagged_;  // the inputs with a lag
+  std::vector<double> own_;  // the plant's own state: its lags', then its states'
+  long holds_ = 0;
+};
+
+// Whether the spec's plant: section or the conditions' disturbances make the flown plant other
+// than the model: a dynamics entry, an extra state, a lag other than 0, a disturbance of the state.
+[[nodiscard]] bool flies_own_plant(const Pipeline& pipeline, const ConditionArguments& conditions);
+
+// The flown plant of the spec and the conditions, at the model's parameters of the spec (a run
+// takes its own, for_run) and the plant section's (after --plant NAME=VALUE of those), with the
+// effects' disturbance of t `disturbance`. Throws hofa::Error at an expression that names what the
+// plant has not, or that hofa cannot evaluate.
+[[nodiscard]] std::shared_ptr<FlownPlant> flown_plant(const Pipeline& pipeline, const ConditionArguments& conditions,
+                                                      std::function<void(double t, double* accelerations)> disturbance);
+
+}  // namespace hofa
