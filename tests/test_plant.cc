@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -164,6 +165,36 @@ TEST_F(FlownPlant, IsWhatASweepFlies) {
   EXPECT_EQ(model.err.find(", plant "), std::string::npos) << model.err;
 }
 
+// docs/plants.md's rotor-lag table: its 30 ms row (the sweeps and the nominal runs, state read
+// and observer) and the onsets it quotes are what bench/rotor_lag.sh's commands give now.
+TEST_F(FlownPlant, TheRotorLagTableIsWhatHofaGivesNow) {
+  const std::string spec = "'" + (kSource / "docs/figures/seed_rotor_lag.yaml").string() + "' --plant tau=";
+  const std::string sweep = " --trials 64 --mismatch g=0.05 --noise 1e-4 --jobs 2 --json -";
+  std::string row = "| 30 ms |";
+  for (const std::string read : {"", " --observer"}) {
+    const auto trials = hofa("sweep " + spec + "0.030" + sweep + read);
+    const auto nominal = hofa("sim " + spec + "0.030 --json -" + read);
+    ASSERT_EQ(trials.status, 0) << trials.err;
+    ASSERT_EQ(nominal.status, 0) << nominal.err;
+    char cells[96];
+    const std::string x = trials.out.substr(trials.out.find("\"x\": {"));
+    std::snprintf(cells, sizeof cells, " %.0f%% | %.3g | %.2g |", 100 * number_after(trials.out, "\"success_rate\": "),
+                  number_after(x, "\"p95\": "),
+                  number_after(nominal.out.substr(nominal.out.find("\"x\": {")), "\"max_deviation_from_linear\": "));
+    row += cells;
+  }
+  const std::string doc = slurp(kSource / "docs/plants.md");
+  EXPECT_NE(doc.find(row + "\n"), std::string::npos) << row;
+  // The onsets, to the millisecond: the last lag that flies, the first that diverges.
+  for (const auto& [read, flies, diverges] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"", "0.098", "0.099"}, {" --observer", "0.033", "0.034"}}) {
+    EXPECT_EQ(hofa("sim " + spec + flies + read).status, 0) << read << " at " << flies;
+    EXPECT_EQ(hofa("sim " + spec + diverges + read).status, 2) << read << " at " << diverges;
+  }
+  EXPECT_NE(doc.find("The nominal run diverges from a lag of 99 ms with the state read, 34 ms with the observer."),
+            std::string::npos);
+}
+
 // Each refusal of a plant: section with its place and message, and what is flown only sampled.
 TEST_F(FlownPlant, RefusesWhatItCannotFly) {
   for (const auto& [plant, message] : std::vector<std::pair<std::string, std::string>>{
@@ -187,6 +218,10 @@ TEST_F(FlownPlant, RefusesWhatItCannotFly) {
   const auto model_abs = hofa("sim " + bicopter("", "model.yaml") + " --duration 1 --disturbance \"x=abs(x')\" --continuous");
   EXPECT_EQ(model_abs.status, 1);
   EXPECT_EQ(model_abs.err, continuous.err);
+  const auto drawn = hofa("sweep " + bicopter("plant: {parameters: {tau: 0.02}, lag: {f1: tau}}\n") + " --trials 2 --plant m=2");
+  EXPECT_EQ(drawn.status, 1);
+  EXPECT_EQ(drawn.err, "error: --plant: 'm' is not a parameter of the spec's plant: section (tau); hofa sweep draws the "
+                       "model's parameters with --mismatch\n");
 }
 
 }  // namespace

@@ -103,6 +103,7 @@ void add_trial_options(CLI::App* sweep, hofa::SweepArguments& a) {
   sweep->add_option("--trials", a.trials, "trials (default 100)");
   sweep->add_option("--mismatch", a.mismatch,
                     "FRACTION: each parameter the dynamics read but g uniform within +-FRACTION; NAME=FRACTION: that one (repeatable)");
+  sweep->add_option("--plant", a.plant, "NAME=VALUE: a parameter of the spec's plant: section (repeatable)");
   sweep->add_option("--noise", a.noise,
                     "SIGMA or NAME=SIGMA: Gaussian noise on the state the controller reads, as hofa sim's (repeatable)");
   sweep->add_option("--start", a.start, "sigma of each trial's start around the spec's (default: the noise's)");

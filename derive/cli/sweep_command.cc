@@ -276,6 +276,18 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
   const SteadyWindow steady = steady_window(arguments.window, options_.simulation.duration, options_.simulation.rate);
   ConditionArguments conditions;
   conditions.noise = arguments.noise;
+  conditions.plant = arguments.plant;
+  for (const std::string& text : arguments.plant) {  // the model's are drawn (--mismatch)
+    const std::string name = text.substr(0, text.find('='));
+    const auto own = pipeline.spec.plant ? pipeline.spec.plant->parameters : std::vector<Spec::Parameter>{};
+    if (std::none_of(own.begin(), own.end(), [&](const Spec::Parameter& p) { return p.name.text == name; })) {
+      std::vector<std::string> names;
+      for (const Spec::Parameter& p : own) names.push_back(p.name.text);
+      throw Error({}, "--plant: '" + name + "' is not a parameter of the spec's plant: section (" +
+                          (names.empty() ? std::string("none") : join(names, ", ")) +
+                          "); hofa sweep draws the model's parameters with --mismatch");
+    }
+  }
   conditions.delay = arguments.delay;
   conditions.measure = arguments.measure;
   conditions.observer = arguments.observer;
@@ -329,7 +341,10 @@ SweepHeader PreparedSweep::header(const GainOverrides& gains) const {
     (void)overridden_gains(pipeline, gains, &designs);
     head.settings += ", designs " + designs;
   }
-  if (options_.simulation.plant) head.settings += ", plant " + spec_digest(plant_text(pipeline.spec));  // flown_plant.h
+  if (options_.simulation.plant) {  // flown_plant.h
+    head.settings += ", plant " + spec_digest(plant_text(pipeline.spec));
+    for (const std::string& text : arguments.plant) head.settings += " " + printable(text);
+  }
   const LoopEffects& effects = options_.simulation.effects;  // the spec's envelope: a trial that leaves it fails
   for (Eigen::Index i = 0; i < effects.envelope_lower.size(); ++i) {
     if (std::isinf(effects.envelope_lower[i]) && std::isinf(effects.envelope_upper[i])) continue;
