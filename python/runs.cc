@@ -136,6 +136,7 @@ SweepArguments sweep_arguments(const std::string& path, const py::dict& k) {
     a.noise.push_back(exact(real(k, "noise")));
   }
   if (!k["start"].is_none()) a.start = real(k, "start");
+  a.plant = assignments(k["plant"], "plant", true);
   a.delay = real(k, "delay");
   a.measure = text(k["measure"], "measure");
   a.observer = flag(k, "observer");

@@ -125,7 +125,7 @@ def simulate(law, duration=None, rate=1000, continuous=False, controller="hofa",
 def sweep(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, measure="", observer=False, baseline=None,
           seed=0, jobs=1, tolerance=None, relative_tolerance=10, window=None, rate=1000, duration=None,
           guard_margin=None, client=None, chunks=None, time_limit=None, size_limit=None, bandwidth=None,
-          characteristic=None):
+          characteristic=None, plant=None):
     """``hofa sweep``: Monte Carlo trials; the summary of ``--json`` as a dict.
 
     ``mismatch`` is a fraction for every parameter the dynamics read but gravity, or a dict of
@@ -142,8 +142,10 @@ def sweep(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, meas
     the summary is the local run's exactly. The workers read the spec at ``path`` and compile the
     law into their own cache (``HOFA_CACHE_DIR``): the spec must be at that path for each of them
     (a shared file system, or the same checkout). ``bandwidth`` and ``characteristic`` are
-    :func:`simulate`'s."""
+    :func:`simulate`'s; ``plant`` maps parameters of the spec's ``plant:`` section to values, as
+    ``--plant NAME=VALUE``."""
     options = dict(trials=trials, mismatch=mismatch, noise=noise, start=start, delay=delay, measure=measure or "",
+                   plant=plant or {},
                    observer=observer, baseline=baseline or "", seed=seed, jobs=jobs, tolerance=tolerance,
                    relative_tolerance=relative_tolerance, window=window or "", rate=rate,
                    duration=duration, guard_margin=default_guard_margin if guard_margin is None else guard_margin,
@@ -171,7 +173,7 @@ def _cluster_shards(path, options, client, chunks, trials):
 
 def tune(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, measure="", observer=False, seed=0, jobs=1,
          tolerance=None, relative_tolerance=10, window=None, rate=1000, duration=None, guard_margin=None,
-         bandwidths=None, shapes=None, passes=2, client=None, chunks=None, time_limit=None, size_limit=None):
+         bandwidths=None, shapes=None, passes=2, client=None, chunks=None, time_limit=None, size_limit=None, plant=None):
     """``hofa tune``: the designs tried and the chosen ``control:`` section (``"control"``, YAML
     to paste), the dict of ``--json``.
 
@@ -181,7 +183,7 @@ def tune(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, measu
     client on its cluster in ``chunks`` deterministic shards (default: 4 per worker, at most one
     per trial); the result is the same either way."""
     options = dict(trials=trials, mismatch=mismatch, noise=noise, start=start, delay=delay, measure=measure or "",
-                   observer=observer, baseline="", seed=seed, jobs=jobs, tolerance=tolerance,
+                   plant=plant or {}, observer=observer, baseline="", seed=seed, jobs=jobs, tolerance=tolerance,
                    relative_tolerance=relative_tolerance, window=window or "", rate=rate, duration=duration,
                    guard_margin=default_guard_margin if guard_margin is None else guard_margin, bandwidths=bandwidths,
                    shapes=shapes, passes=passes, **_budget(time_limit, size_limit))

@@ -5,7 +5,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import hofa
-from conftest import SOURCE
+from conftest import SOURCE, cli_json
 
 BALL_BEAM = SOURCE / "examples" / "ball_beam.yaml"
 
@@ -29,3 +29,13 @@ def test_the_full_ball_on_a_beam_under_the_approximate_law_is_its_equations_inte
         states.append(state)
     deviation = np.max(np.abs(np.array(states) - run.state))
     assert deviation < 1e-8, deviation
+
+
+def test_a_sweep_with_the_plants_parameters_is_hofa_sweeps(tmp_path):
+    lagged = SOURCE / "docs" / "figures" / "seed_rotor_lag.yaml"
+    options = dict(trials=6, duration=2, mismatch={"g": 0.05}, noise=1e-4)
+    summary = hofa.sweep(lagged, plant={"tau": 0.03}, **options)
+    expected = cli_json("sweep", lagged, "--plant", "tau=0.03", "--trials", "6", "--duration", "2", "--mismatch", "g=0.05",
+                        "--noise", "1e-4", tmp_path=tmp_path)
+    assert summary == expected
+    assert summary != hofa.sweep(lagged, plant={"tau": 0.06}, **options)
