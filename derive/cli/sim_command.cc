@@ -252,7 +252,7 @@ SimulationSetup simulation_setup(const Pipeline& pipeline, const SimArguments& a
   conditions.duration = options.duration;
   options.effects = read_effects(pipeline, conditions, options.rate, options.continuous);
   if (arguments.mujoco && options.continuous) throw Error({}, "--plant mujoco is flown at the samples, not with --continuous");
-  if (arguments.mujoco && (options.effects.plant_parameters.size() != 0 || options.effects.disturbance)) {
+  if (arguments.mujoco && (!conditions.plant.empty() || !conditions.disturbance.empty())) {
     throw Error({}, "--plant mujoco has the MJCF model's own parameters and no added disturbance: drop --plant NAME=VALUE and --disturbance");
   }
   if (arguments.mujoco) {  // the model loaded, its mapping and its steps checked before anything is compiled
@@ -264,11 +264,10 @@ SimulationSetup simulation_setup(const Pipeline& pipeline, const SimArguments& a
     check_flight_steps(pipeline, *plant, options.rate, options.duration);
     options.plant = plant;
   }
-  if (flies_own_plant(pipeline, conditions)) {  // its parameters and disturbances go with it
+  if (!arguments.mujoco && flies_own_plant(pipeline, conditions)) {  // its disturbances go with it
     if (options.continuous) {
       throw Error({}, "the spec's plant: section and a disturbance of the state are flown at the samples, not with --continuous");
     }
-    if (arguments.mujoco) throw Error({}, "--plant mujoco flies the MJCF model, not the spec's plant: section");
     options.plant = flown_plant(pipeline, conditions, options.effects.disturbance);
     options.effects.disturbance = nullptr;  // the flown plant's; --plant's values reach it (for_run)
   }
