@@ -21,16 +21,6 @@ namespace {
 
 constexpr double kTolerance = 1e-12;  // Dormand-Prince's, relative and absolute, a hold
 
-// `e` compiled in `variables`, or hofa::Error at `where`.
-std::shared_ptr<const CompiledExpression> compiled(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& variables,
-                                                   const SourceLocation& where, const std::string& what) {
-  try {
-    return std::make_shared<const CompiledExpression>(e, variables);
-  } catch (const std::exception& failure) {  // a name it cannot evaluate, CLN's overflow, a pole
-    throw Error(where, what + " hofa cannot evaluate: " + failure.what());
-  }
-}
-
 // A constant of the plant section (a parameter's value, a lag, an initial value): an
 // expression of the model's parameters and the section's parameters before it, finite.
 double constant(const GiNaC::ex& e, const Text& text, const std::string& what) {
@@ -216,19 +206,19 @@ std::shared_ptr<FlownPlant> flown_plant(const Pipeline& pipeline, const Conditio
                                     [&](const Spec::Dynamics& d) { return d.coordinate.text == name; });
     if (given != plant.dynamics.end()) {
       const GiNaC::ex e = parse_expression(given->expression.text, given->expression.where, vocabulary);
-      parts.accelerations.push_back(compiled(e, variables, given->expression.where, "a plant dynamics expression"));
+      parts.accelerations.push_back(compiled_at(e, variables, given->expression.where, "a plant dynamics expression"));
     } else {  // the model's own, eq. (2)
       GiNaC::ex e = model.f[static_cast<std::size_t>(i)];
       for (int j = 0; j < model.r(); ++j) {
         e += model.B[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] * model.u[static_cast<std::size_t>(j)][0];
       }
-      parts.accelerations.push_back(compiled(e, variables, model.dynamics_where[static_cast<std::size_t>(i)],
+      parts.accelerations.push_back(compiled_at(e, variables, model.dynamics_where[static_cast<std::size_t>(i)],
                                              "the model's dynamics"));
     }
   }
   vocabulary.context = "in a plant state's derivative (an expression of t, the state, the inputs, the plant's states and parameters)";
   for (const Spec::Parameter& s : plant.states) {
-    parts.derivatives.push_back(compiled(parse_expression(s.value.text, s.value.where, vocabulary), variables, s.value.where,
+    parts.derivatives.push_back(compiled_at(parse_expression(s.value.text, s.value.where, vocabulary), variables, s.value.where,
                                          "a plant state's derivative"));
     const auto initial = std::find_if(plant.initial.begin(), plant.initial.end(),
                                       [&](const Spec::Parameter& i) { return i.name.text == s.name.text; });
@@ -246,7 +236,7 @@ std::shared_ptr<FlownPlant> flown_plant(const Pipeline& pipeline, const Conditio
     const std::size_t i = static_cast<std::size_t>(
         std::find(model.coordinate_names.begin(), model.coordinate_names.end(), text.substr(0, equals)) -
         model.coordinate_names.begin());
-    parts.disturbances.emplace_back(static_cast<int>(i), compiled(e, variables, where, "a disturbance"));
+    parts.disturbances.emplace_back(static_cast<int>(i), compiled_at(e, variables, where, "a disturbance"));
   }
   return std::make_shared<FlownPlant>(std::make_shared<const FlownPlant::Parts>(std::move(parts)),
                                       Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())));

@@ -40,16 +40,6 @@ int find_named(const std::vector<std::string>& names, const Text& name, const st
   return static_cast<int>(found - names.begin());
 }
 
-// An expression of the mixer compiled in `variables`, or hofa::Error at `where`.
-std::shared_ptr<const CompiledExpression> compiled(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& variables,
-                                                   const SourceLocation& where, const std::string& what) {
-  try {
-    return std::make_shared<const CompiledExpression>(e, variables);
-  } catch (const std::exception& failure) {  // a name it cannot evaluate, CLN's overflow, a pole
-    throw Error(where, what + " hofa cannot evaluate: " + failure.what());
-  }
-}
-
 // The mixer: each actuator's control as an expression of the state (q, q') and the inputs, at
 // the parameters' and the constants' values, through the quantities, compiled for run time.
 // Each quantity is a variable of those below it, evaluated once a call (so that a chain of
@@ -79,7 +69,7 @@ MujocoPlant::Mixer mixer(const Pipeline& pipeline, const Spec::Mujoco& m, const 
   std::vector<std::shared_ptr<const CompiledExpression>> quantities;
   for (const Spec::Parameter& q : m.quantities) {
     const GiNaC::ex e = parse_expression(q.value.text, q.value.where, vocabulary);
-    quantities.push_back(compiled(e, variables, q.value.where, "a quantity"));
+    quantities.push_back(compiled_at(e, variables, q.value.where, "a quantity"));
     variables.push_back(GiNaC::symbol(q.name.text));
     vocabulary.add(q.name.text, {variables.back()});
   }
@@ -88,7 +78,7 @@ MujocoPlant::Mixer mixer(const Pipeline& pipeline, const Spec::Mujoco& m, const 
   for (const Spec::Mujoco::Actuator& a : m.actuators) {
     const int i = find_named(actuators, a.name, "an actuator", file);
     const GiNaC::ex e = parse_expression(a.control.text, a.control.where, vocabulary);
-    controls[static_cast<std::size_t>(i)] = compiled(e, variables, a.control.where, "a control");
+    controls[static_cast<std::size_t>(i)] = compiled_at(e, variables, a.control.where, "a control");
   }
   for (std::size_t i = 0; i < actuators.size(); ++i) {
     if (!controls[i]) throw Error(m.actuators_where, "the actuator " + quoted(actuators[i]) + " of " + file + " has no control");

@@ -118,4 +118,13 @@ double CompiledExpression::operator()(const double* values) const {
   return stack_.back();
 }
 
+std::shared_ptr<const CompiledExpression> compiled_at(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& variables,
+                                                     const SourceLocation& where, const std::string& what) {
+  try {
+    return std::make_shared<const CompiledExpression>(e, variables);
+  } catch (const std::exception& failure) {
+    throw Error(where, what + " hofa cannot evaluate: " + failure.what());
+  }
+}
+
 }  // namespace hofa

@@ -8,7 +8,11 @@
 
 #include <ginac/ginac.h>
 
+#include <memory>
+#include <string>
 #include <vector>
+
+#include <hofa/error.h>
 
 namespace hofa {
 
@@ -36,5 +40,10 @@ class CompiledExpression {
   void compile(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& variables, CanonicalOrder& order);
   std::vector<Instruction> program_;
 };
+
+// `e` compiled in `variables`, or hofa::Error at `where`: "WHAT hofa cannot evaluate: ..." (a
+// name it has not, CLN's overflow, a pole).
+[[nodiscard]] std::shared_ptr<const CompiledExpression> compiled_at(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& variables,
+                                                                    const SourceLocation& where, const std::string& what);
 
 }  // namespace hofa
