@@ -25,7 +25,9 @@ for ms in 0 10 20 30 40 60 80 95; do
     options=()
     [ "$read" = observer ] && options=(--observer)
     "$hofa" sweep "$spec" --plant tau="$(lag "$ms")" "${sweep[@]}" "${options[@]}" --json "$work/$read.json" >/dev/null 2>&1
-    "$hofa" sim "$spec" --plant tau="$(lag "$ms")" "${options[@]}" --json "$work/$read.sim.json" >/dev/null 2>&1 || true
+    rc=0
+    "$hofa" sim "$spec" --plant tau="$(lag "$ms")" "${options[@]}" --json "$work/$read.sim.json" >/dev/null 2>&1 || rc=$?
+    [ "$rc" -le 2 ] || { echo "hofa sim failed (exit $rc) at $ms ms" >&2; exit 1; }  # 2: diverged, its JSON written
   done
   /usr/bin/python3 - "$ms" "$work" <<'PY'
 import json, sys
@@ -47,7 +49,13 @@ onset() {  # the smallest lag in ms (to 200) at which the nominal run diverges, 
   local stable=0 diverging=200 middle
   while [ $((diverging - stable)) -gt 1 ]; do
     middle=$(((stable + diverging) / 2))
-    if "$hofa" sim "$spec" --plant tau="$(lag "$middle")" "$@" >/dev/null 2>&1; then stable=$middle; else diverging=$middle; fi
+    local rc=0
+    "$hofa" sim "$spec" --plant tau="$(lag "$middle")" "$@" >/dev/null 2>&1 || rc=$?
+    case $rc in
+      0) stable=$middle ;;
+      2) diverging=$middle ;;
+      *) echo "hofa sim failed (exit $rc) at $middle ms" >&2; exit 1 ;;
+    esac
   done
   echo "$diverging"
 }

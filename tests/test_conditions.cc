@@ -2,7 +2,6 @@
 // generated law compiled in: the saturated exact law, the input limits and their count, the
 // plant's own parameters, a disturbance, the delay and the noise, each against numbers worked
 // out by hand, and the fused loop of the header against the runtime's sample-by-sample one.
-#include <hofa/law_abi.h>  // before the generated headers: enables their law_v1()
 #include <planar_quadrotor/planar_quadrotor.h>
 
 #include <hofa/controllers.h>

@@ -4,7 +4,6 @@
 // (models/planar_quadrotor_integral.yaml, both loops integral) against planar_quadrotor_forces
 // (the same plant without integral action), each holding a point with 10% more mass than its law
 // knows and a 0.5 m/s^2 wind on x, sampled at 1 kHz.
-#include <hofa/law_abi.h>  // before the generated headers: enables their law_v1()
 #include <planar_quadrotor_forces/planar_quadrotor_forces.h>
 #include <planar_quadrotor_integral/planar_quadrotor_integral.h>
 

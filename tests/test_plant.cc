@@ -148,20 +148,55 @@ TEST_F(FlownPlant, IsItsEquationsIntegrated) {
   EXPECT_GT(number_after(lagged.out.substr(lagged.out.find("\"x\": {")), "\"max_deviation_from_design\": "), 1e-5);
 }
 
-// hofa sweep flies the plant too, each trial's mismatched parameters in its equations; its head
-// names the plant (shards of another plant are of another sweep).
+// Every number after `key` in `text`, in order.
+std::vector<double> numbers_after(const std::string& text, const std::string& key) {
+  std::vector<double> found;
+  for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + 1)) {
+    found.push_back(number_after(text.substr(at), key));
+  }
+  return found;
+}
+
+// The section's constants are of the run's parameters: a parameter k = m g and a state T that
+// starts at m g and stays there, entering as T - k, leave the plant the model's under --plant
+// m=1.3 (baked at the spec's m = 1.2 they would push by 0.98 N).
+TEST_F(FlownPlant, ItsConstantsAreOfTheRunsParameters) {
+  const std::string shifted = bicopter(
+      "plant:\n  parameters: {k: m*g}\n  states: {T: 0}\n  initial: {T: m*g}\n  dynamics:\n"
+      "    z: (f1 + f2 + T - k)*cos(theta)/m - g - cz*z'/m\n");
+  const auto model = hofa("sim " + bicopter("", "model.yaml") + " --duration 3 --plant m=1.3 --csv model.csv");
+  const auto flown = hofa("sim " + shifted + " --duration 3 --plant m=1.3 --csv flown.csv");
+  ASSERT_EQ(model.status, 0) << model.err;
+  ASSERT_EQ(flown.status, 0) << flown.err;
+  const auto a = csv_rows(slurp(dir / "model.csv")), b = csv_rows(slurp(dir / "flown.csv"));
+  ASSERT_EQ(a.size(), b.size());
+  hofa_test::Comparison compare;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    for (std::size_t i = 1; i <= 6; ++i) compare.absolute(b[k][i], a[k][i], static_cast<long>(k));
+  }
+  compare.expect_at_most(1e-12, "constants_at_the_runs_parameters");
+}
+
+// hofa sweep flies the plant too, each trial's mismatched parameters in its equations, the same
+// on any number of threads; its head names the plant and its --plant values (shards of another
+// plant are of another sweep).
 TEST_F(FlownPlant, IsWhatASweepFlies) {
   const std::string trials = " --trials 4 --duration 2 --mismatch 0.1 --json -";
   const auto model = hofa("sweep " + bicopter("", "model.yaml") + trials);
   const auto same = hofa("sweep " + bicopter("plant:\n  dynamics:\n    theta: L*(f2 - f1)/J\n", "same.yaml") + trials);
-  const auto lagged = hofa("sweep " + bicopter("plant: {lag: {f1: 0.05, f2: 0.05}}\n", "lagged.yaml") + trials);
-  ASSERT_EQ(model.status, 0) << model.err;
-  ASSERT_EQ(same.status, 0) << same.err;
-  ASSERT_EQ(lagged.status, 0) << lagged.err;
-  const double p95 = number_after(model.out, "\"p95\": ");
-  EXPECT_NEAR(number_after(same.out, "\"p95\": "), p95, 1e-12 + 1e-9 * p95);
-  EXPECT_GT(std::abs(number_after(lagged.out, "\"p95\": ") - p95), 1e-6);
-  EXPECT_NE(lagged.err.find(", plant "), std::string::npos) << lagged.err;  // the table's head
+  const std::string lagged = bicopter("plant: {parameters: {tau: 0.05}, lag: {f1: tau, f2: tau}}\n", "lagged.yaml");
+  const auto one = hofa("sweep " + lagged + trials), two = hofa("sweep " + lagged + trials + " --jobs 2");
+  const auto slower = hofa("sweep " + lagged + trials + " --plant tau=0.08");
+  for (const auto* run : {&model, &same, &one, &two, &slower}) ASSERT_EQ(run->status, 0) << run->err;
+  const std::vector<double> expected = numbers_after(model.out, "\"p95\": "), flown = numbers_after(same.out, "\"p95\": ");
+  ASSERT_EQ(expected.size(), 2u);
+  ASSERT_EQ(flown.size(), expected.size());
+  for (std::size_t o = 0; o < expected.size(); ++o) EXPECT_NEAR(flown[o], expected[o], 1e-12 + 1e-9 * expected[o]) << o;
+  EXPECT_GT(std::abs(numbers_after(one.out, "\"p95\": ")[0] - expected[0]), 1e-6);
+  EXPECT_EQ(two.out, one.out);
+  EXPECT_NE(slower.out, one.out);
+  EXPECT_NE(one.err.find(", plant "), std::string::npos) << one.err;  // the table's head
+  EXPECT_NE(slower.err.find(" tau=0.08)"), std::string::npos) << slower.err;
   EXPECT_EQ(model.err.find(", plant "), std::string::npos) << model.err;
 }
 
@@ -218,6 +253,22 @@ TEST_F(FlownPlant, RefusesWhatItCannotFly) {
   const auto model_abs = hofa("sim " + bicopter("", "model.yaml") + " --duration 1 --disturbance \"x=abs(x')\" --continuous");
   EXPECT_EQ(model_abs.status, 1);
   EXPECT_EQ(model_abs.err, continuous.err);
+  hofa_test::write_file(dir / "model_abs.yaml", hofa_test::slurp(kSource / "models/bicopter_mission.yaml").replace(
+                                                   slurp(kSource / "models/bicopter_mission.yaml").find("cx*x'/m"), 7, "cx*abs(x')/m"));
+  const auto in_model = hofa("derive model_abs.yaml -o out");
+  EXPECT_EQ(in_model.status, 1);
+  EXPECT_EQ(in_model.err.substr(in_model.err.find(".yaml:") + 5),
+            ":11:34: error: abs is not available in the dynamics: it has no derivative at 0, which the derivation would take; "
+            "a plant: section and a disturbance may use it\n");
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  const auto named_t = hofa("sim " + bicopter("plant: {parameters: {t: 1}}\n") + " --duration 1");
+  EXPECT_EQ(named_t.status, 1);
+  EXPECT_EQ(named_t.err.substr(named_t.err.find(".yaml:") + 5),
+            ":31:22: error: 't' is the time in a plant's expressions; choose another name\n");
+  const auto twice = hofa("sim " + bicopter("plant: {parameters: {tau: 0.02}, lag: {f1: tau}}\n") +
+                          " --duration 1 --plant tau=0.01 --plant tau=0.02");
+  EXPECT_EQ(twice.status, 1);
+  EXPECT_EQ(twice.err, "error: --plant: 'tau' is given twice; give each name once\n");
   const auto drawn = hofa("sweep " + bicopter("plant: {parameters: {tau: 0.02}, lag: {f1: tau}}\n") + " --trials 2 --plant m=2");
   EXPECT_EQ(drawn.status, 1);
   EXPECT_EQ(drawn.err, "error: --plant: 'm' is not a parameter of the spec's plant: section (tau); hofa sweep draws the "

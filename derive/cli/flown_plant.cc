@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <sstream>
 
 #include "model/design.h"
@@ -20,11 +22,18 @@ namespace hofa {
 namespace {
 
 constexpr double kTolerance = 1e-12;  // Dormand-Prince's, relative and absolute, a hold
+constexpr long kMostSteps = 100'000;  // a hold's: a plant stiffer than that (a lag of 1e-9 s) diverges
 
-// A constant of the plant section (a parameter's value, a lag, an initial value): an
-// expression of the model's parameters and the section's parameters before it, finite.
-double constant(const GiNaC::ex& e, const Text& text, const std::string& what) {
-  const GiNaC::ex value = GiNaC::evalf(e);
+// A constant of the plant section (a parameter's value, a lag, an initial value) at the spec's
+// parameters: finite, or hofa::Error at its text.
+double constant(const GiNaC::ex& e, const Model& model, const Text& text, const std::string& what) {
+  GiNaC::exmap at;
+  for (const Parameter& p : model.parameters) at[p.symbol] = p.value;
+  GiNaC::ex value;
+  try {
+    value = GiNaC::evalf(e.subs(at));
+  } catch (const std::exception&) {  // a pole GiNaC throws for
+  }
   if (!GiNaC::is_a<GiNaC::numeric>(value) || !GiNaC::ex_to<GiNaC::numeric>(value).is_real() ||
       !std::isfinite(GiNaC::ex_to<GiNaC::numeric>(value).to_double())) {
     throw Error(text.where, what + " must be a finite number (an expression of the parameters), got '" + text.text + "'");
@@ -32,43 +41,42 @@ double constant(const GiNaC::ex& e, const Text& text, const std::string& what) {
   return GiNaC::ex_to<GiNaC::numeric>(value).to_double();
 }
 
-// NAME=VALUE of --plant naming a parameter of the plant section, as a number.
-std::optional<double> overridden(const ConditionArguments& conditions, const std::string& name) {
-  for (const std::string& text : conditions.plant) {
-    if (text.substr(0, text.find('=')) != name) continue;
-    char* end = nullptr;
-    const std::string value = text.substr(text.find('=') + 1);
-    const double v = std::strtod(value.c_str(), &end);
-    if (value.empty() || *end != '\0' || !std::isfinite(v)) throw Error({}, "--plant: '" + value + "' is not a finite number");
-    return v;
-  }
-  return std::nullopt;
-}
-
-// The parameters' values by name: the model's at `values`, then the section's in order (each
-// an expression of those above it, or --plant NAME=VALUE's).
-Vocabulary plant_numbers(const Model& model, const Spec::Plant& plant, const ConditionArguments& conditions,
-                         const std::vector<double>& values) {
-  Vocabulary numbers;
-  for (std::size_t p = 0; p < model.parameters.size(); ++p) numbers.add(model.parameters[p].name, {GiNaC::numeric(values[p])});
-  numbers.context = "in a plant parameter (an expression of the parameters above it)";
+// The names of the section's constants: the model's parameters as their symbols (a run's values
+// reach them), then the section's parameters in order, each an expression of those above it (or
+// --plant NAME=VALUE's number), finite at the spec's values.
+Vocabulary plant_terms(const Model& model, const Spec::Plant& plant, const std::map<std::string, double>& given) {
+  Vocabulary terms;
+  terms.flown = true;
+  for (const Parameter& p : model.parameters) terms.add(p.name, {p.symbol});
+  terms.context = "in a plant parameter (an expression of the parameters above it)";
   for (const Spec::Parameter& p : plant.parameters) {
-    const std::optional<double> given = overridden(conditions, p.name.text);
-    const double value = given ? *given : constant(parse_expression(p.value.text, p.value.where, numbers), p.value, "a plant parameter");
-    numbers.add(p.name.text, {GiNaC::numeric(value)});
+    if (const auto value = given.find(p.name.text); value != given.end()) {
+      terms.add(p.name.text, {GiNaC::numeric(value->second)});
+      continue;
+    }
+    const GiNaC::ex e = parse_expression(p.value.text, p.value.where, terms);
+    (void)constant(e, model, p.value, "a plant parameter");
+    terms.add(p.name.text, {e});
   }
-  return numbers;
+  return terms;
 }
 
-// Each input's lag (0: none), from the section's lag: map.
-std::vector<double> lag_constants(const Model& model, const Spec::Plant& plant, Vocabulary numbers) {
-  std::vector<double> lag(static_cast<std::size_t>(model.r()), 0.0);
-  numbers.context = "in a lag (an expression of the parameters)";
+// Each input's lag (0: none) as an expression of the parameters, from the section's lag: map,
+// at least 0 at the spec's values.
+std::vector<GiNaC::ex> lag_terms(const Model& model, const Spec::Plant& plant, Vocabulary terms) {
+  std::vector<GiNaC::ex> lag(static_cast<std::size_t>(model.r()), GiNaC::ex(0));
+  terms.context = "in a lag (an expression of the parameters)";
   for (const Spec::Parameter& l : plant.lag) {
     const std::size_t j = static_cast<std::size_t>(
         std::find(model.input_names.begin(), model.input_names.end(), l.name.text) - model.input_names.begin());
-    lag[j] = constant(parse_expression(l.value.text, l.value.where, numbers), l.value, "a lag");
-    if (lag[j] < 0) throw Error(l.value.where, "a lag is a time constant in seconds, at least 0, got '" + l.value.text + "'");
+    lag[j] = parse_expression(l.value.text, l.value.where, terms);
+    const double tau = constant(lag[j], model, l.value, "a lag");
+    if (tau < 0) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%.15g", tau);
+      throw Error(l.value.where, "a lag is a time constant in seconds, at least 0, got '" + printable(l.value.text) + "'" +
+                                     (l.value.text == value ? "" : std::string(" = ") + value));
+    }
   }
   return lag;
 }
@@ -77,11 +85,12 @@ std::vector<double> lag_constants(const Model& model, const Spec::Plant& plant, 
 
 FlownPlant::FlownPlant(std::shared_ptr<const Parts> parts, const Eigen::VectorXd& parameters)
     : parts_(std::move(parts)), parameters_(parameters) {
-  for (std::size_t j = 0; j < parts_->lag.size(); ++j) {
-    if (parts_->lag[j] > 0) lagged_.push_back(static_cast<int>(j));
+  for (std::size_t j = 0; j < parts_->lag.size(); ++j) {  // at the run's parameters: 0 or below is none
+    lag_.push_back(parts_->lag[j] ? std::max(0.0, (*parts_->lag[j])(parameters_.data())) : 0.0);
+    if (lag_.back() > 0) lagged_.push_back(static_cast<int>(j));
   }
   own_.assign(lagged_.size(), 0.0);
-  own_.insert(own_.end(), parts_->initial.begin(), parts_->initial.end());
+  for (const auto& initial : parts_->initial) own_.push_back((*initial)(parameters_.data()));
 }
 
 std::shared_ptr<ExternalPlant> FlownPlant::for_run(const Eigen::VectorXd& values) const {
@@ -120,7 +129,7 @@ void FlownPlant::advance(const double* input, double h, double* state) {
     }
     for (int a = 0; a < lags; ++a) {
       const int j = lagged_[static_cast<std::size_t>(a)];
-      ds[size + a] = (input[j] - s[size + a]) / parts.lag[static_cast<std::size_t>(j)];
+      ds[size + a] = (input[j] - s[size + a]) / lag_[static_cast<std::size_t>(j)];
     }
     for (int e = 0; e < extra; ++e) ds[size + lags + e] = (*parts.derivatives[static_cast<std::size_t>(e)])(values.data());
   };
@@ -128,7 +137,12 @@ void FlownPlant::advance(const double* input, double h, double* state) {
   AdaptiveOptions options;
   options.relative_tolerance = options.absolute_tolerance = kTolerance;
   options.initial_step = h / 4;
-  DormandPrince(options).integrate(rhs, t0, t0 + h, y, {}, {});
+  options.max_steps = kMostSteps;
+  try {
+    DormandPrince(options).integrate(rhs, t0, t0 + h, y, {}, {});
+  } catch (const Error&) {  // a derivative gone bad, a step too small, too many: the run diverged
+    y.setConstant(std::nan(""));
+  }
   for (int i = 0; i < size; ++i) state[i] = y[i];
   for (int i = 0; i < lags + extra; ++i) own_[static_cast<std::size_t>(i)] = y[size + i];
   ++holds_;
@@ -138,6 +152,24 @@ std::string FlownPlant::description(double) const {
   std::ostringstream text;
   text << "Dormand-Prince 5(4) to " << kTolerance << " a hold";
   return text.str();
+}
+
+std::map<std::string, double> plant_values(const Spec& spec, const std::vector<std::string>& given) {
+  std::map<std::string, double> values;
+  if (!spec.plant) return values;
+  for (const std::string& text : given) {
+    const std::string name = text.substr(0, text.find('='));
+    const auto& own = spec.plant->parameters;
+    if (std::none_of(own.begin(), own.end(), [&](const Spec::Parameter& p) { return p.name.text == name; })) continue;
+    const std::string value = text.substr(text.find('=') + 1);
+    char* end = nullptr;
+    const double v = std::strtod(value.c_str(), &end);
+    if (value.empty() || value.find_first_not_of("0123456789.eE+-") != std::string::npos || *end != '\0' || !std::isfinite(v)) {
+      throw Error({}, "--plant: '" + printable(value) + "' is not a finite number");
+    }
+    if (!values.emplace(name, v).second) throw Error({}, "--plant: '" + name + "' is given twice; give each name once");
+  }
+  return values;
 }
 
 bool flies_own_plant(const Pipeline& pipeline, const ConditionArguments& conditions) {
@@ -151,10 +183,9 @@ bool flies_own_plant(const Pipeline& pipeline, const ConditionArguments& conditi
   }
   if (!pipeline.spec.plant) return false;
   const Spec::Plant& plant = *pipeline.spec.plant;
-  std::vector<double> values;
-  for (const Parameter& p : model.parameters) values.push_back(p.value.to_double());
-  const std::vector<double> lags = lag_constants(model, plant, plant_numbers(model, plant, conditions, values));
-  return !plant.dynamics.empty() || !plant.states.empty() || std::any_of(lags.begin(), lags.end(), [](double tau) { return tau != 0; });
+  if (!plant.dynamics.empty() || !plant.states.empty()) return true;
+  const std::vector<GiNaC::ex> lags = lag_terms(model, plant, plant_terms(model, plant, plant_values(pipeline.spec, conditions.plant)));
+  return std::any_of(lags.begin(), lags.end(), [&](const GiNaC::ex& tau) { return !tau.is_zero(); });
 }
 
 std::shared_ptr<FlownPlant> flown_plant(const Pipeline& pipeline, const ConditionArguments& conditions,
@@ -162,20 +193,20 @@ std::shared_ptr<FlownPlant> flown_plant(const Pipeline& pipeline, const Conditio
   const Model& model = pipeline.model;
   const int n = model.n(), m = model.order;
   const Spec::Plant plant = pipeline.spec.plant.value_or(Spec::Plant{});  // none: the model, disturbed
-  std::vector<double> values;  // the spec's: the plant section's constants are of these
-  for (const Parameter& p : model.parameters) values.push_back(p.value.to_double());
   FlownPlant::Parts parts;
   parts.coordinates = n;
   parts.order = m;
   parts.disturbance = std::move(disturbance);
+  std::vector<GiNaC::symbol> parameters;  // the constants' variables
+  for (const Parameter& p : model.parameters) parameters.push_back(p.symbol);
+  Vocabulary vocabulary = plant_terms(model, plant, plant_values(pipeline.spec, conditions.plant));
+  for (const GiNaC::ex& tau : lag_terms(model, plant, vocabulary)) {
+    parts.lag.push_back(tau.is_zero() ? nullptr : compiled_at(tau, parameters, plant.where, "a lag"));
+  }
 
-  Vocabulary numbers = plant_numbers(model, plant, conditions, values);
-  parts.lag = lag_constants(model, plant, numbers);
-
-  // The variables: t, the state, the inputs at the plant, the extra states.
+  // The variables: t, the state, the inputs at the plant, the extra states, the parameters (a
+  // run's own values, for_run: a sweep's trial draws them).
   std::vector<GiNaC::symbol> variables{time_symbol()};
-  Vocabulary vocabulary = numbers;
-  vocabulary.flown = true;
   vocabulary.add("t", {time_symbol()});
   for (int k = 0; k < m; ++k) {
     for (int i = 0; i < n; ++i) variables.push_back(model.q[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)]);
@@ -194,10 +225,7 @@ std::shared_ptr<FlownPlant> flown_plant(const Pipeline& pipeline, const Conditio
     variables.push_back(extra.back());
     vocabulary.add(s.name.text, {extra.back()});
   }
-  for (const Parameter& p : model.parameters) {  // a run's own values (for_run): a sweep's trial draws them
-    variables.push_back(p.symbol);
-    vocabulary.add(p.name, {p.symbol});
-  }
+  variables.insert(variables.end(), parameters.begin(), parameters.end());
 
   vocabulary.context = "in the plant's dynamics (an expression of t, the state, the inputs, the plant's states and parameters)";
   for (int i = 0; i < n; ++i) {
@@ -213,20 +241,23 @@ std::shared_ptr<FlownPlant> flown_plant(const Pipeline& pipeline, const Conditio
         e += model.B[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] * model.u[static_cast<std::size_t>(j)][0];
       }
       parts.accelerations.push_back(compiled_at(e, variables, model.dynamics_where[static_cast<std::size_t>(i)],
-                                             "the model's dynamics"));
+                                                "the model's dynamics"));
     }
   }
   vocabulary.context = "in a plant state's derivative (an expression of t, the state, the inputs, the plant's states and parameters)";
+  Vocabulary constants = plant_terms(model, plant, plant_values(pipeline.spec, conditions.plant));
+  constants.context = "in a plant state's initial value (an expression of the parameters)";
   for (const Spec::Parameter& s : plant.states) {
     parts.derivatives.push_back(compiled_at(parse_expression(s.value.text, s.value.where, vocabulary), variables, s.value.where,
-                                         "a plant state's derivative"));
+                                            "a plant state's derivative"));
     const auto initial = std::find_if(plant.initial.begin(), plant.initial.end(),
                                       [&](const Spec::Parameter& i) { return i.name.text == s.name.text; });
-    numbers.context = "in a plant state's initial value (an expression of the parameters)";
-    parts.initial.push_back(initial == plant.initial.end()
-                                ? 0.0
-                                : constant(parse_expression(initial->value.text, initial->value.where, numbers),
-                                           initial->value, "an initial value"));
+    GiNaC::ex value = 0;
+    if (initial != plant.initial.end()) {
+      value = parse_expression(initial->value.text, initial->value.where, constants);
+      (void)constant(value, model, initial->value, "an initial value");
+    }
+    parts.initial.push_back(compiled_at(value, parameters, s.value.where, "an initial value"));
   }
   for (const std::string& text : conditions.disturbance) {
     const std::size_t equals = text.find('=');
@@ -238,6 +269,8 @@ std::shared_ptr<FlownPlant> flown_plant(const Pipeline& pipeline, const Conditio
         model.coordinate_names.begin());
     parts.disturbances.emplace_back(static_cast<int>(i), compiled_at(e, variables, where, "a disturbance"));
   }
+  std::vector<double> values;  // the spec's
+  for (const Parameter& p : model.parameters) values.push_back(p.value.to_double());
   return std::make_shared<FlownPlant>(std::make_shared<const FlownPlant::Parts>(std::move(parts)),
                                       Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())));
 }

@@ -9,6 +9,7 @@
 #include <hofa/simulation.h>
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,13 +25,14 @@ class FlownPlant final : public ExternalPlant {
  public:
   // The expressions' values are, in order: t, the model's state, each input as it reaches the
   // plant's dynamics (its lag's actuator where the input is lagged, else the command), the extra
-  // states, the model's parameters. `lag` per input: its time constant, 0 for none.
+  // states, the model's parameters (the run's).
   struct Parts {
     int coordinates = 0, order = 0;
-    std::vector<double> lag;
+    // Of the parameters alone: per input its lag's time constant (null: none; 0 or below at a
+    // run's parameters: none), per extra state its value at the start.
+    std::vector<std::shared_ptr<const CompiledExpression>> lag, initial;
     std::vector<std::shared_ptr<const CompiledExpression>> accelerations;  // q_i^(m), per coordinate
     std::vector<std::shared_ptr<const CompiledExpression>> derivatives;    // per extra state
-    std::vector<double> initial;                                           // per extra state
     std::vector<std::pair<int, std::shared_ptr<const CompiledExpression>>> disturbances;  // added to q_i^(m)
     std::function<void(double t, double* accelerations)> disturbance;      // of t only (the effects'), if any
   };
@@ -43,10 +45,15 @@ class FlownPlant final : public ExternalPlant {
  private:
   std::shared_ptr<const Parts> parts_;
   Eigen::VectorXd parameters_;
+  std::vector<double> lag_;  // per input, at the run's parameters
   std::vector<int> lagged_;  // the inputs with a lag
   std::vector<double> own_;  // the plant's own state: its lags', then its states'
   long holds_ = 0;
 };
+
+// The values of --plant NAME=VALUE (`given`) that name a parameter of the spec's plant: section,
+// by name; throws hofa::Error for a value that is not a finite decimal number or a name given twice.
+[[nodiscard]] std::map<std::string, double> plant_values(const Spec& spec, const std::vector<std::string>& given);
 
 // Whether the spec's plant: section or the conditions' disturbances make the flown plant other
 // than the model: a dynamics entry, an extra state, a lag other than 0, a disturbance of the state.

@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <sstream>
 
@@ -343,7 +344,10 @@ SweepHeader PreparedSweep::header(const GainOverrides& gains) const {
   }
   if (options_.simulation.plant) {  // flown_plant.h
     head.settings += ", plant " + spec_digest(plant_text(pipeline.spec));
-    for (const std::string& text : arguments.plant) head.settings += " " + printable(text);
+    const std::map<std::string, double> given = plant_values(pipeline.spec, arguments.plant);
+    for (const Spec::Parameter& p : pipeline.spec.plant.value_or(Spec::Plant{}).parameters) {  // in the section's order, each value's shortest text
+      if (const auto value = given.find(p.name.text); value != given.end()) head.settings += " " + value->first + "=" + setting(value->second);
+    }
   }
   const LoopEffects& effects = options_.simulation.effects;  // the spec's envelope: a trial that leaves it fails
   for (Eigen::Index i = 0; i < effects.envelope_lower.size(); ++i) {

@@ -13,6 +13,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "cli/sim_command.h"
@@ -209,6 +210,9 @@ Tuned tune(const TuneArguments& arguments, const DesignTrials& design_trials) {
   const std::map<std::string, std::vector<double>> grids = bandwidth_grids(pipeline, arguments.bandwidths);
   const long trials = sweep.header().trials;
   const auto from_shards = [&](const GainOverrides& gains) {  // the design's records in the shards given, if any
+    if (std::none_of(given.begin(), given.end(), [](const std::optional<Shard>& s) { return s.has_value(); })) {
+      return std::vector<TrialRecord>{};
+    }
     const SweepHeader head = sweep.header(gains);
     std::vector<std::string> names;
     std::vector<Shard> shards;
@@ -227,14 +231,16 @@ Tuned tune(const TuneArguments& arguments, const DesignTrials& design_trials) {
   };
   long read = 0, flown = 0;  // designs
   std::map<std::string, SweepSummary::Controller> measured;  // by the design's options: a design flies once
+  std::set<std::string> pending;  // --next's designs, by their polynomials
   const auto figures = [&](const GainOverrides& gains) {  // the exact law's, over every trial
-    const std::string key = join(gains.bandwidth, " ") + " " + join(gains.shape, " ");
+    std::string key;  // the design's polynomials (shapes alike at degree 1 are one design)
+    (void)overridden_gains(pipeline, gains, &key);
     if (const auto known = measured.find(key); known != measured.end()) return known->second;
     std::vector<TrialRecord> records = from_shards(gains);
     if (!records.empty()) {
       ++read;
     } else if (!arguments.next.empty()) {  // a design of the next round: no figures yet, beaten by any
-      tuned.next.push_back(gains);
+      if (pending.insert(key).second) tuned.next.push_back(gains);
       SweepSummary::Controller none;
       none.steady_rms.assign(sweep.header().outputs.size(), {NAN, NAN, NAN, 0});
       return none;

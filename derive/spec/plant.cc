@@ -18,6 +18,11 @@ Spec::Plant SpecReader::read_plant(const YAML::Node& plant, const Spec& spec, st
                                         {"a plant parameter", "a plant parameter's value"}, taken);
   result.states = named_expressions(plant, "states", "plant states must be a map of name: derivative",
                                     {"a plant state", "a plant state's derivative"}, taken);
+  for (const std::vector<Spec::Parameter>* named : {&result.parameters, &result.states}) {
+    for (const Spec::Parameter& p : *named) {
+      if (p.name.text == "t") throw Error(p.name.where, "'t' is the time in a plant's expressions; choose another name");
+    }
+  }
   // A map of NAME: expression whose names are among `known` ("a state of plant states"), each once.
   const auto entries = [&](const char* key, const std::string& what, const std::vector<Text>& known,
                            const std::string& kind) {

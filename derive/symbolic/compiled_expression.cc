@@ -23,6 +23,8 @@ double (*unary_function(const std::string& name))(double) {
       {"tanh", [](double x) { return std::tanh(x); }}, {"exp", [](double x) { return std::exp(x); }},
       {"log", [](double x) { return std::log(x); }},   {"abs", [](double x) { return std::abs(x); }},
       {"sqrt", [](double x) { return std::sqrt(x); }},
+      // GiNaC writes abs(v)^2 as v conjugate(v): the values here are real
+      {"conjugate", [](double x) { return x; }},
   };
   const auto found = functions.find(name);
   return found == functions.end() ? nullptr : found->second;
