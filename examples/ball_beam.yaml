@@ -1,6 +1,6 @@
 # A ball on a beam, designed on the approximate model (r'' = -B g sin(theta), the centripetal
 # term r theta'^2 left out so that the method applies) and flown on the full one by its plant:
-# section (docs/spec.md "plant"): the law meets the world it was not derived on.
+# section (docs/spec.md "The flown plant"): the law meets the world it was not derived on.
 name: ball_beam
 order: 2
 coordinates: [r, theta]

@@ -1,4 +1,4 @@
-// The spec's plant: section (docs/spec.md "plant"): the world a law meets, flown in place of the
+// The spec's plant: section (docs/spec.md "The flown plant"): the world a law meets, flown in place of the
 // model it was derived on, by hofa sim, hofa sweep and Python (tests/python/test_plant.py).
 #include <gtest/gtest.h>
 

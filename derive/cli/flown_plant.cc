@@ -36,7 +36,8 @@ double constant(const GiNaC::ex& e, const Model& model, const Text& text, const 
   }
   if (!GiNaC::is_a<GiNaC::numeric>(value) || !GiNaC::ex_to<GiNaC::numeric>(value).is_real() ||
       !std::isfinite(GiNaC::ex_to<GiNaC::numeric>(value).to_double())) {
-    throw Error(text.where, what + " must be a finite number (an expression of the parameters), got '" + text.text + "'");
+    throw Error(text.where,
+                what + " must be a finite number (an expression of the parameters), got '" + text.text + "'");
   }
   return GiNaC::ex_to<GiNaC::numeric>(value).to_double();
 }
@@ -74,8 +75,8 @@ std::vector<GiNaC::ex> lag_terms(const Model& model, const Spec::Plant& plant, V
     if (tau < 0) {
       char value[32];
       std::snprintf(value, sizeof value, "%.15g", tau);
-      throw Error(l.value.where, "a lag is a time constant in seconds, at least 0, got '" + printable(l.value.text) + "'" +
-                                     (l.value.text == value ? "" : std::string(" = ") + value));
+      throw Error(l.value.where, "a lag is a time constant in seconds, at least 0, got '" + printable(l.value.text) +
+                                     "'" + (l.value.text == value ? "" : std::string(" = ") + value));
     }
   }
   return lag;
@@ -109,7 +110,8 @@ void FlownPlant::advance(const double* input, double h, double* state) {
   for (int i = 0; i < lags + extra; ++i) y[size + i] = own_[static_cast<std::size_t>(i)];
   const std::size_t at_parameters = static_cast<std::size_t>(1 + size + inputs + extra);
   std::vector<double> values(at_parameters + static_cast<std::size_t>(parameters_.size()));
-  for (Eigen::Index p = 0; p < parameters_.size(); ++p) values[at_parameters + static_cast<std::size_t>(p)] = parameters_[p];
+  for (Eigen::Index p = 0; p < parameters_.size(); ++p)
+    values[at_parameters + static_cast<std::size_t>(p)] = parameters_[p];
   std::vector<double> pushed(static_cast<std::size_t>(n));
   const Rhs rhs = [&](double t, const Eigen::VectorXd& s, Eigen::VectorXd& ds) {
     values[0] = t;
@@ -125,13 +127,15 @@ void FlownPlant::advance(const double* input, double h, double* state) {
     if (parts.disturbance) parts.disturbance(t, pushed.data());
     for (const auto& [i, d] : parts.disturbances) pushed[static_cast<std::size_t>(i)] += (*d)(values.data());
     for (int i = 0; i < n; ++i) {
-      ds[size - n + i] = (*parts.accelerations[static_cast<std::size_t>(i)])(values.data()) + pushed[static_cast<std::size_t>(i)];
+      ds[size - n + i] =
+          (*parts.accelerations[static_cast<std::size_t>(i)])(values.data()) + pushed[static_cast<std::size_t>(i)];
     }
     for (int a = 0; a < lags; ++a) {
       const int j = lagged_[static_cast<std::size_t>(a)];
       ds[size + a] = (input[j] - s[size + a]) / lag_[static_cast<std::size_t>(j)];
     }
-    for (int e = 0; e < extra; ++e) ds[size + lags + e] = (*parts.derivatives[static_cast<std::size_t>(e)])(values.data());
+    for (int e = 0; e < extra; ++e)
+      ds[size + lags + e] = (*parts.derivatives[static_cast<std::size_t>(e)])(values.data());
   };
   const double t0 = static_cast<double>(holds_) * h;  // t = k h: no sum of h's drifts
   AdaptiveOptions options;
@@ -164,7 +168,8 @@ std::map<std::string, double> plant_values(const Spec& spec, const std::vector<s
     const std::string value = text.substr(text.find('=') + 1);
     char* end = nullptr;
     const double v = std::strtod(value.c_str(), &end);
-    if (value.empty() || value.find_first_not_of("0123456789.eE+-") != std::string::npos || *end != '\0' || !std::isfinite(v)) {
+    if (value.empty() || value.find_first_not_of("0123456789.eE+-") != std::string::npos || *end != '\0' ||
+        !std::isfinite(v)) {
       throw Error({}, "--plant: '" + printable(value) + "' is not a finite number");
     }
     if (!values.emplace(name, v).second) throw Error({}, "--plant: '" + name + "' is given twice; give each name once");
@@ -177,14 +182,16 @@ bool flies_own_plant(const Pipeline& pipeline, const ConditionArguments& conditi
   for (const std::string& text : conditions.disturbance) {
     const std::size_t equals = text.find('=');
     if (equals == std::string::npos) continue;  // read_effects says so
-    if (reads_state(model, parse_disturbance(model, text.substr(equals + 1), {"--disturbance", 1, static_cast<int>(equals + 2)}))) {
+    if (reads_state(model, parse_disturbance(model, text.substr(equals + 1),
+                                             {"--disturbance", 1, static_cast<int>(equals + 2)}))) {
       return true;
     }
   }
   if (!pipeline.spec.plant) return false;
   const Spec::Plant& plant = *pipeline.spec.plant;
   if (!plant.dynamics.empty() || !plant.states.empty()) return true;
-  const std::vector<GiNaC::ex> lags = lag_terms(model, plant, plant_terms(model, plant, plant_values(pipeline.spec, conditions.plant)));
+  const std::vector<GiNaC::ex> lags =
+      lag_terms(model, plant, plant_terms(model, plant, plant_values(pipeline.spec, conditions.plant)));
   return std::any_of(lags.begin(), lags.end(), [&](const GiNaC::ex& tau) { return !tau.is_zero(); });
 }
 
@@ -227,7 +234,8 @@ std::shared_ptr<FlownPlant> flown_plant(const Pipeline& pipeline, const Conditio
   }
   variables.insert(variables.end(), parameters.begin(), parameters.end());
 
-  vocabulary.context = "in the plant's dynamics (an expression of t, the state, the inputs, the plant's states and parameters)";
+  vocabulary.context =
+      "in the plant's dynamics (an expression of t, the state, the inputs, the plant's states and parameters)";
   for (int i = 0; i < n; ++i) {
     const std::string& name = model.coordinate_names[static_cast<std::size_t>(i)];
     const auto given = std::find_if(plant.dynamics.begin(), plant.dynamics.end(),
@@ -238,18 +246,20 @@ std::shared_ptr<FlownPlant> flown_plant(const Pipeline& pipeline, const Conditio
     } else {  // the model's own, eq. (2)
       GiNaC::ex e = model.f[static_cast<std::size_t>(i)];
       for (int j = 0; j < model.r(); ++j) {
-        e += model.B[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] * model.u[static_cast<std::size_t>(j)][0];
+        e +=
+            model.B[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] * model.u[static_cast<std::size_t>(j)][0];
       }
-      parts.accelerations.push_back(compiled_at(e, variables, model.dynamics_where[static_cast<std::size_t>(i)],
-                                                "the model's dynamics"));
+      parts.accelerations.push_back(
+          compiled_at(e, variables, model.dynamics_where[static_cast<std::size_t>(i)], "the model's dynamics"));
     }
   }
-  vocabulary.context = "in a plant state's derivative (an expression of t, the state, the inputs, the plant's states and parameters)";
+  vocabulary.context =
+      "in a plant state's derivative (an expression of t, the state, the inputs, the plant's states and parameters)";
   Vocabulary constants = plant_terms(model, plant, plant_values(pipeline.spec, conditions.plant));
   constants.context = "in a plant state's initial value (an expression of the parameters)";
   for (const Spec::Parameter& s : plant.states) {
-    parts.derivatives.push_back(compiled_at(parse_expression(s.value.text, s.value.where, vocabulary), variables, s.value.where,
-                                            "a plant state's derivative"));
+    parts.derivatives.push_back(compiled_at(parse_expression(s.value.text, s.value.where, vocabulary), variables,
+                                            s.value.where, "a plant state's derivative"));
     const auto initial = std::find_if(plant.initial.begin(), plant.initial.end(),
                                       [&](const Spec::Parameter& i) { return i.name.text == s.name.text; });
     GiNaC::ex value = 0;
@@ -271,8 +281,9 @@ std::shared_ptr<FlownPlant> flown_plant(const Pipeline& pipeline, const Conditio
   }
   std::vector<double> values;  // the spec's
   for (const Parameter& p : model.parameters) values.push_back(p.value.to_double());
-  return std::make_shared<FlownPlant>(std::make_shared<const FlownPlant::Parts>(std::move(parts)),
-                                      Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())));
+  return std::make_shared<FlownPlant>(
+      std::make_shared<const FlownPlant::Parts>(std::move(parts)),
+      Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())));
 }
 
 }  // namespace hofa

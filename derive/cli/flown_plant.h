@@ -1,4 +1,4 @@
-// The plant a run flies in place of the model its law was derived on (docs/spec.md "plant"):
+// The plant a run flies in place of the model its law was derived on (docs/spec.md "The flown plant"):
 // the spec's `plant:` section, and any `--disturbance` that reads the state. Its state is the
 // model's (q, q', ..., q^(m-1), coordinates fastest) and after it the plant's own: a lagged
 // input's actuator each (in input order), then the section's `states:`. Over each hold, the
@@ -31,10 +31,10 @@ class FlownPlant final : public ExternalPlant {
     // Of the parameters alone: per input its lag's time constant (null: none; 0 or below at a
     // run's parameters: none), per extra state its value at the start.
     std::vector<std::shared_ptr<const CompiledExpression>> lag, initial;
-    std::vector<std::shared_ptr<const CompiledExpression>> accelerations;  // q_i^(m), per coordinate
-    std::vector<std::shared_ptr<const CompiledExpression>> derivatives;    // per extra state
+    std::vector<std::shared_ptr<const CompiledExpression>> accelerations;                 // q_i^(m), per coordinate
+    std::vector<std::shared_ptr<const CompiledExpression>> derivatives;                   // per extra state
     std::vector<std::pair<int, std::shared_ptr<const CompiledExpression>>> disturbances;  // added to q_i^(m)
-    std::function<void(double t, double* accelerations)> disturbance;      // of t only (the effects'), if any
+    std::function<void(double t, double* accelerations)> disturbance;  // of t only (the effects'), if any
   };
   FlownPlant(std::shared_ptr<const Parts> parts, const Eigen::VectorXd& parameters);
 

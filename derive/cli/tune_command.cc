@@ -217,7 +217,10 @@ Tuned tune(const TuneArguments& arguments, const DesignTrials& design_trials) {
     std::vector<std::string> names;
     std::vector<Shard> shards;
     for (std::size_t s = 0; s < given.size(); ++s) {
-      if (given[s] && same_sweep(given[s]->header, head)) names.push_back(arguments.from[s]), shards.push_back(*std::move(given[s])), given[s].reset();
+      if (!given[s] || !same_sweep(given[s]->header, head)) continue;
+      names.push_back(arguments.from[s]);
+      shards.push_back(*std::move(given[s]));
+      given[s].reset();
     }
     return shards.empty() ? std::vector<TrialRecord>{} : merge_shards(names, std::move(shards)).second;
   };
@@ -230,7 +233,7 @@ Tuned tune(const TuneArguments& arguments, const DesignTrials& design_trials) {
     }
   };
   long read = 0, flown = 0;  // designs
-  std::map<std::string, SweepSummary::Controller> measured;  // by the design's options: a design flies once
+  std::map<std::string, SweepSummary::Controller> measured;  // by the design's polynomials: a design flies once
   std::set<std::string> pending;  // --next's designs, by their polynomials
   const auto figures = [&](const GainOverrides& gains) {  // the exact law's, over every trial
     std::string key;  // the design's polynomials (shapes alike at degree 1 are one design)

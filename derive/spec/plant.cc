@@ -1,4 +1,4 @@
-// The shape of the spec's `plant:` section (docs/spec.md "plant"); its expressions are given
+// The shape of the spec's `plant:` section (docs/spec.md "The flown plant"); its expressions are given
 // their meaning where the plant is flown (cli/flown_plant.h).
 #include <yaml-cpp/yaml.h>
 
@@ -20,7 +20,8 @@ Spec::Plant SpecReader::read_plant(const YAML::Node& plant, const Spec& spec, st
                                     {"a plant state", "a plant state's derivative"}, taken);
   for (const std::vector<Spec::Parameter>* named : {&result.parameters, &result.states}) {
     for (const Spec::Parameter& p : *named) {
-      if (p.name.text == "t") throw Error(p.name.where, "'t' is the time in a plant's expressions; choose another name");
+      if (p.name.text == "t")
+        throw Error(p.name.where, "'t' is the time in a plant's expressions; choose another name");
     }
   }
   // A map of NAME: expression whose names are among `known` ("a state of plant states"), each once.

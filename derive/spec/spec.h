@@ -156,7 +156,7 @@ struct Spec {
   };
   std::optional<Mujoco> mujoco;
 
-  // The plant a run flies in place of `dynamics:` (docs/spec.md "plant"): the same coordinates
+  // The plant a run flies in place of `dynamics:` (docs/spec.md "The flown plant"): the same coordinates
   // and inputs, other or extra terms, extra states (actuator dynamics) and parameters of its own.
   // The world the law meets, not part of the law (canonical_text leaves it out).
   struct Plant {
