@@ -58,6 +58,18 @@ std::vector<std::vector<double>> csv_rows(const std::string& text) {
   return rows;
 }
 
+// The bicopter's six state entries of two runs' CSVs (flown against expected), sample by sample,
+// within `bound`.
+void expect_same_states(const std::string& flown, const std::string& expected, double bound, const std::string& name) {
+  const auto a = csv_rows(expected), b = csv_rows(flown);
+  ASSERT_EQ(a.size(), b.size()) << name;
+  hofa_test::Comparison compare;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    for (std::size_t i = 1; i <= 6; ++i) compare.absolute(b[k][i], a[k][i], static_cast<long>(k));
+  }
+  compare.expect_at_most(bound, name);
+}
+
 // A plant: section that changes nothing (lags of 0) flies the model's own loop: the run is the
 // model's to the bit, and says nothing of a plant.
 TEST_F(FlownPlant, ThatChangesNothingFliesTheModelToTheBit) {
@@ -91,13 +103,7 @@ TEST_F(FlownPlant, WhoseDynamicsAreTheModelsFliesTheModelsRun) {
     const std::string row = json.substr(json.find(output));
     EXPECT_LE(number_after(row, "\"max_deviation_from_design\": "), 1e-12) << row;
   }
-  const auto a = csv_rows(slurp(dir / "model.csv")), b = csv_rows(slurp(dir / "flown.csv"));
-  ASSERT_EQ(a.size(), b.size());
-  hofa_test::Comparison compare;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    for (std::size_t i = 1; i <= 6; ++i) compare.absolute(b[k][i], a[k][i], static_cast<long>(k));
-  }
-  compare.expect_at_most(1e-12, "flown_model_vs_model");
+  expect_same_states(slurp(dir / "flown.csv"), slurp(dir / "model.csv"), 1e-12, "flown_model_vs_model");
 }
 
 // The flown plant is its equations integrated: rotor lags of 40 ms, a quadratic drag on x (a
@@ -168,13 +174,7 @@ TEST_F(FlownPlant, ItsConstantsAreOfTheRunsParameters) {
   const auto flown = hofa("sim " + shifted + " --duration 3 --plant m=1.3 --csv flown.csv");
   ASSERT_EQ(model.status, 0) << model.err;
   ASSERT_EQ(flown.status, 0) << flown.err;
-  const auto a = csv_rows(slurp(dir / "model.csv")), b = csv_rows(slurp(dir / "flown.csv"));
-  ASSERT_EQ(a.size(), b.size());
-  hofa_test::Comparison compare;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    for (std::size_t i = 1; i <= 6; ++i) compare.absolute(b[k][i], a[k][i], static_cast<long>(k));
-  }
-  compare.expect_at_most(1e-12, "constants_at_the_runs_parameters");
+  expect_same_states(slurp(dir / "flown.csv"), slurp(dir / "model.csv"), 1e-12, "constants_at_the_runs_parameters");
 }
 
 // hofa sweep flies the plant too, each trial's mismatched parameters in its equations, the same
