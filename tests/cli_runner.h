@@ -90,6 +90,23 @@ inline void write_file(const std::filesystem::path& path, const std::string& tex
   std::ofstream(path, std::ios::binary) << text;
 }
 
+// A suite of hofa commands: each test in a fresh directory of its own, the suite's laws in one
+// cache (compiled once for the tests one process runs). `Suite` is the fixture deriving from it,
+// so that each suite has its own cache.
+template <typename Suite>
+class CliSuite : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { cache = fresh_directory("cli_cache"); }
+  static void TearDownTestSuite() { std::filesystem::remove_all(cache); }
+  void SetUp() override { dir = fresh_directory("cli"); }
+  void TearDown() override { std::filesystem::remove_all(dir); }
+  hofa_test::Run hofa(const std::string& arguments) {
+    return run_hofa(arguments, dir, "HOFA_CACHE_DIR='" + cache.string() + "'");
+  }
+  inline static std::filesystem::path cache;
+  std::filesystem::path dir;
+};
+
 #ifdef HOFA_SOURCE_DIR
 // The seed spec with `from` replaced by `to` (each must occur once).
 inline std::string seed_with(const std::string& from, const std::string& to) {

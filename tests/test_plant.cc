@@ -24,24 +24,14 @@ namespace {
 
 const fs::path kSource = HOFA_SOURCE_DIR;
 
-class FlownPlant : public ::testing::Test {
+class FlownPlant : public hofa_test::CliSuite<FlownPlant> {
  protected:
-  static void SetUpTestSuite() { cache = hofa_test::fresh_directory("plant_cache"); }
-  static void TearDownTestSuite() { fs::remove_all(cache); }
-  void SetUp() override { dir = hofa_test::fresh_directory("plant"); }
-  void TearDown() override { fs::remove_all(dir); }
-  hofa_test::Run hofa(const std::string& arguments) {
-    return run_hofa(arguments, dir, "HOFA_CACHE_DIR='" + cache.string() + "'");
-  }
   // The bicopter mission (rotor forces f1, f2, within [0, 7] N) with `plant` after it, as a spec.
   std::string bicopter(const std::string& plant, const std::string& name = "bicopter.yaml") {
     hofa_test::write_file(dir / name, slurp(kSource / "models/bicopter_mission.yaml") + plant);
     return name;
   }
-  static fs::path cache;
-  fs::path dir;
 };
-fs::path FlownPlant::cache;
 
 // The rows of a CSV of numbers (its head dropped).
 std::vector<std::vector<double>> csv_rows(const std::string& text) {

@@ -28,21 +28,10 @@ namespace {
 
 const fs::path kSource = HOFA_SOURCE_DIR;
 
-class Sweep : public ::testing::Test {
+class Sweep : public hofa_test::CliSuite<Sweep> {
  protected:
-  // One cache for the suite: the seed's law is compiled once.
-  static void SetUpTestSuite() { cache = hofa_test::fresh_directory("sweep_cache"); }
-  static void TearDownTestSuite() { fs::remove_all(cache); }
-  void SetUp() override { dir = hofa_test::fresh_directory("sweep"); }
-  void TearDown() override { fs::remove_all(dir); }
-  hofa_test::Run hofa(const std::string& arguments) {
-    return run_hofa(arguments, dir, "HOFA_CACHE_DIR='" + cache.string() + "'");
-  }
   static std::string seed() { return "'" + (kSource / "models/planar_quadrotor.yaml").string() + "'"; }
-  static fs::path cache;
-  fs::path dir;
 };
-fs::path Sweep::cache;
 
 }  // namespace
 

@@ -21,19 +21,7 @@ namespace {
 
 const fs::path kSource = HOFA_SOURCE_DIR;
 
-class Tune : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() { cache = hofa_test::fresh_directory("tune_cache"); }
-  static void TearDownTestSuite() { fs::remove_all(cache); }
-  void SetUp() override { dir = hofa_test::fresh_directory("tune"); }
-  void TearDown() override { fs::remove_all(dir); }
-  hofa_test::Run hofa(const std::string& arguments) {
-    return run_hofa(arguments, dir, "HOFA_CACHE_DIR='" + cache.string() + "'");
-  }
-  static fs::path cache;
-  fs::path dir;
-};
-fs::path Tune::cache;
+class Tune : public hofa_test::CliSuite<Tune> {};
 
 // The bicopter's mission under 10% mismatch of its parameters, noise 1e-3 and a 20 ms delay:
 // the spec's design, z at (s+4)^2, succeeds in 79 of 100 trials (its height sags past the
