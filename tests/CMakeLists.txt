@@ -100,6 +100,12 @@ target_link_libraries(test_runtime PRIVATE hofa_generated_laws hofa_runtime GTes
 hofa_strict(test_runtime)
 gtest_discover_tests(test_runtime)
 
+# The allocation of an input within its limits, u_z2 first, against a brute-force search.
+add_executable(test_allocation test_allocation.cc)
+target_link_libraries(test_allocation PRIVATE hofa_runtime GTest::gtest_main)
+hofa_strict(test_allocation)
+gtest_discover_tests(test_allocation)
+
 # Trials side by side: the sine, the lanes' noise, a sweep's groups against each trial alone.
 add_executable(test_lanes test_lanes.cc)
 target_include_directories(test_lanes PRIVATE ${PROJECT_SOURCE_DIR}/generated)

@@ -1,0 +1,166 @@
+// The allocation of an input within its limits, u_z2 first (hofa/numerics/allocation.h), against
+// a brute-force search over the box's faces: at random P, boxes and commands inside and outside.
+#include <gtest/gtest.h>
+#include <hofa/numerics/allocation.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+struct Box {
+  VectorXd lower, upper;
+};
+
+// The points of the box with (Q u)_z2 = w (Q = P^-1, u_z2 its rows uz1..): on each face with r - uz1
+// inputs free and the others at a bound, the free ones solved for and kept where inside. A set
+// {u : Q2 u = w} of dimension uz1 that meets the box meets such a face, so the points found are
+// that set's vertices within the box, and none are found where it misses the box.
+std::vector<VectorXd> face_points(const MatrixXd& Q, int uz1, const Box& box, const VectorXd& w) {
+  const int r = static_cast<int>(Q.rows()), free = r - uz1;
+  const MatrixXd Q2 = Q.bottomRows(free);
+  std::vector<VectorXd> points;
+  for (int mask = 0; mask < (1 << r); ++mask) {  // the free inputs: mask's bits
+    if (__builtin_popcount(static_cast<unsigned>(mask)) != free) continue;
+    std::vector<int> fixed, loose;
+    for (int i = 0; i < r; ++i) (mask >> i & 1 ? loose : fixed).push_back(i);
+    for (int ends = 0; ends < (1 << fixed.size()); ++ends) {
+      VectorXd u = VectorXd::Zero(r);
+      bool finite = true;
+      for (std::size_t f = 0; f < fixed.size(); ++f) {
+        u[fixed[f]] = ends >> f & 1 ? box.upper[fixed[f]] : box.lower[fixed[f]];
+        finite = finite && std::isfinite(u[fixed[f]]);
+      }
+      if (!finite) continue;
+      MatrixXd A(free, free);
+      VectorXd b = w;
+      for (int k = 0; k < free; ++k) A.col(k) = Q2.col(loose[k]);
+      for (int f : fixed) b -= Q2.col(f) * u[f];
+      const Eigen::FullPivLU<MatrixXd> lu(A);
+      if (!lu.isInvertible()) continue;
+      const VectorXd x = lu.solve(b);
+      bool inside = true;
+      for (int k = 0; k < free; ++k) {
+        u[loose[k]] = x[k];
+        const double slack = 1e-9 * (1 + std::abs(x[k]));
+        inside = inside && x[k] >= box.lower[loose[k]] - slack && x[k] <= box.upper[loose[k]] + slack;
+      }
+      if (inside) points.push_back(u);
+    }
+  }
+  return points;
+}
+
+// The largest beta in [0, 1] for which face_points(beta w) finds a point: the largest of 200
+// steps that has one, then bisection to the next (the betas that have one are an interval); -1
+// where no step has one.
+double largest_scale(const MatrixXd& Q, int uz1, const Box& box, const VectorXd& w) {
+  constexpr int kSteps = 200;
+  int step = kSteps;
+  while (step >= 0 && face_points(Q, uz1, box, (step / double(kSteps)) * w).empty()) --step;
+  if (step < 0) return -1;
+  double low = step / double(kSteps), high = std::min(1.0, low + 1.0 / kSteps);
+  for (int i = 0; i < 40; ++i) {
+    const double middle = 0.5 * (low + high);
+    (face_points(Q, uz1, box, middle * w).empty() ? high : low) = middle;
+  }
+  return low;
+}
+
+TEST(Allocation, KeepsUz2WhereTheBoxCanAndMovesUz1TheLeastAgainstABruteForceSearchOverItsFaces) {
+  std::mt19937_64 random(35);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  int feasible = 0, moved = 0, scaled = 0, clipped = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    const int r = 2 + trial % 3, uz1 = 1 + (trial / 3) % std::min(3, r - 1);
+    MatrixXd P = MatrixXd::Identity(r, r);  // well conditioned, full
+    for (int i = 0; i < r; ++i)
+      for (int j = 0; j < r; ++j) P(i, j) += 0.7 * unit(random);
+    Box box{VectorXd(r), VectorXd(r)};
+    for (int i = 0; i < r; ++i) {  // about 0, but one box in ten away from it (u_z2 = 0 outside, often)
+      box.lower[i] = (trial % 10 == 0 ? 0.5 : -0.1) - std::abs(unit(random));
+      box.upper[i] = box.lower[i] + 0.2 + 2 * std::abs(unit(random));
+    }
+    const VectorXd command = VectorXd::NullaryExpr(r, [&] { return (trial % 4 == 0 ? 0.3 : 2.5) * unit(random); });
+    VectorXd applied(r), uz(r);
+    const int result = hofa::detail::hofa_allocate(r, uz1, P.data(), box.lower.data(), box.upper.data(), command.data(),
+                                                   applied.data(), uz.data());
+    ASSERT_TRUE((applied.array() >= box.lower.array()).all() && (applied.array() <= box.upper.array()).all());
+    EXPECT_LT((P * uz - applied).cwiseAbs().maxCoeff(), 1e-12);  // uz is what is applied
+    const MatrixXd Q = P.inverse();
+    const VectorXd wanted = Q * command, w = wanted.tail(r - uz1);
+    if ((command.array() >= box.lower.array()).all() && (command.array() <= box.upper.array()).all()) {
+      EXPECT_EQ(result, HOFA_ALLOCATION_FEASIBLE);
+      EXPECT_EQ(applied, command);  // bit for bit
+      ++feasible;
+      continue;
+    }
+    const std::vector<VectorXd> points = face_points(Q, uz1, box, w);
+    if (!points.empty()) {  // u_z2 kept exactly, u_z1 no farther than any point of the box with it
+      ASSERT_EQ(result, HOFA_ALLOCATION_UZ1_MOVED) << trial;
+      EXPECT_LT((uz.tail(r - uz1) - w).cwiseAbs().maxCoeff(), 1e-9 * (1 + w.cwiseAbs().maxCoeff())) << trial;
+      const double distance = (uz.head(uz1) - wanted.head(uz1)).norm();
+      for (std::size_t a = 0; a < points.size(); ++a) {
+        for (std::size_t b = a; b < points.size(); ++b) {  // the vertices and the segments between them
+          for (double t : {0.0, 0.25, 0.5}) {
+            const VectorXd point = (1 - t) * points[a] + t * points[b];
+            EXPECT_LE(distance, ((Q * point).head(uz1) - wanted.head(uz1)).norm() + 1e-9) << trial;
+          }
+        }
+      }
+      ++moved;
+      continue;
+    }
+    const double beta = largest_scale(Q, uz1, box, w);       // no point has u_z2: the largest scale one has
+    if (beta < 0 && result == HOFA_ALLOCATION_UZ2_SCALED) {  // a scale between the steps: a point has it
+      const double found = uz.tail(r - uz1).dot(w) / w.squaredNorm();
+      EXPECT_FALSE(face_points(Q, uz1, box, found * w).empty()) << trial;
+      ++scaled;
+      continue;
+    }
+    if (beta < 0) {  // no scale in [0, 1]: clipped
+      EXPECT_EQ(result, HOFA_ALLOCATION_CLIPPED) << trial;
+      EXPECT_EQ(applied, command.cwiseMax(box.lower).cwiseMin(box.upper)) << trial;
+      ++clipped;
+      continue;
+    }
+    ASSERT_EQ(result, HOFA_ALLOCATION_UZ2_SCALED) << trial;
+    EXPECT_LT((uz.tail(r - uz1) - beta * w).cwiseAbs().maxCoeff(), 1e-6 * (1 + w.cwiseAbs().maxCoeff())) << trial;
+    ++scaled;
+  }
+  EXPECT_GT(feasible, 50);  // every kind of command met often
+  EXPECT_GT(moved, 200);
+  EXPECT_GT(scaled, 200);
+  EXPECT_GT(clipped, 5);
+  std::printf("feasible %d, u_z1 moved %d, u_z2 scaled %d, clipped %d\n", feasible, moved, scaled, clipped);
+}
+
+// The rotor-force bicopter's mixer (u_z1 = (f1 + f2)/m, u_z2 = L (f2 - f1)/J, 0 <= f <= 7 N): a
+// differential command beyond what 7 N leaves is kept by trading collective thrust; one beyond
+// 7 N of difference is scaled to it.
+TEST(Allocation, TheBicoptersRotorsKeepTheAttitudeCommandFirst) {
+  const double m = 1.2, L = 0.2, J = 0.015, lower[2] = {0, 0}, upper[2] = {7, 7};
+  Eigen::Matrix2d P;  // u = P u_z: f1 = (m T - J a / L)/2, f2 = (m T + J a / L)/2
+  P << m / 2, -J / (2 * L), m / 2, J / (2 * L);
+  Eigen::Vector2d applied, uz;
+  const Eigen::Vector2d climb = P * Eigen::Vector2d(12, 80);  // f = (4.2, 10.2): over 7
+  EXPECT_EQ(hofa::detail::hofa_allocate(2, 1, P.data(), lower, upper, climb.data(), applied.data(), uz.data()),
+            HOFA_ALLOCATION_UZ1_MOVED);
+  EXPECT_NEAR(uz[1], 80, 1e-12);      // the attitude command whole
+  EXPECT_NEAR(applied[1], 7, 1e-12);  // the thrust the most it leaves: f2 at 7, f1 = 7 - J a / L
+  EXPECT_NEAR(applied[0], 7 - 80 * J / L, 1e-12);
+  const Eigen::Vector2d flip = P * Eigen::Vector2d(8, 1000);  // a difference of 75 N: none holds it
+  EXPECT_EQ(hofa::detail::hofa_allocate(2, 1, P.data(), lower, upper, flip.data(), applied.data(), uz.data()),
+            HOFA_ALLOCATION_UZ2_SCALED);
+  EXPECT_NEAR(uz[1], 7 * L / J, 1e-9);  // scaled to 7 N of difference
+  EXPECT_NEAR(applied[0], 0, 1e-12);
+  EXPECT_NEAR(applied[1], 7, 1e-12);
+}
+
+}  // namespace
