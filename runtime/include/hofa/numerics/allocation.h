@@ -17,8 +17,6 @@ namespace detail {
 #define HOFA_REAL double
 #define HOFA_REAL_HUGE HUGE_VAL
 #endif
-#ifndef HOFA_ALLOCATION_DEFINED
-#define HOFA_ALLOCATION_DEFINED
 /* The sizes the allocation holds on the stack: r inputs, u_z1 of at most 3 entries. */
 #define HOFA_ALLOCATION_MOST_INPUTS 12
 #define HOFA_ALLOCATION_MOST_UZ1 3
@@ -71,7 +69,7 @@ static inline int hofa_allocation_inside(int r, int uz1, const HOFA_REAL* P, con
       u += term;
       size += term < 0 ? -term : term;
     }
-    const HOFA_REAL slack = (sizeof(HOFA_REAL) < sizeof(double) ? 1e-5 : 1e-11) * size;
+    const HOFA_REAL slack = (HOFA_REAL)(sizeof(HOFA_REAL) < sizeof(1.0) ? 1e-5 : 1e-11) * size;
     if (!(u >= lower[i] - slack && u <= upper[i] + slack)) return 0; /* NaN is outside */
   }
   return 1;
@@ -95,10 +93,11 @@ static inline int hofa_allocation_next(int n, int size, int* pick) {
 
 /* The s nearest `target` (Euclidean) with A s + c in the box: the projection of target onto each
    face's affine hull (at most uz1 of the finite bounds active, their rows of A independent) that
-   lies in the box, the nearest of them. 1 and s where the box has such a point, else 0. */
+   lies in the box, the nearest of them. 1 and s where the box has such a point, its active
+   bounds (constraints q, as hofa_allocation_bound's) in active[0 .. *actives - 1]; else 0. */
 static inline int hofa_allocation_nearest(int r, int uz1, const HOFA_REAL* P, const HOFA_REAL* c,
                                           const HOFA_REAL* lower, const HOFA_REAL* upper, const HOFA_REAL* target,
-                                          HOFA_REAL* s) {
+                                          HOFA_REAL* s, int* active, int* actives) {
   int found = 0;
   HOFA_REAL best = 0;
   for (int size = 0; size <= uz1; ++size) {
@@ -132,6 +131,8 @@ static inline int hofa_allocation_nearest(int r, int uz1, const HOFA_REAL* P, co
       found = 1;
       best = distance;
       for (int j = 0; j < uz1; ++j) s[j] = candidate[j];
+      for (int a = 0; a < size; ++a) active[a] = pick[a];
+      *actives = size;
     } while (size > 0 && hofa_allocation_next(2 * r, size, pick));
   }
   return found;
@@ -166,7 +167,7 @@ static inline HOFA_REAL hofa_allocation_scale(int r, int uz1, const HOFA_REAL* P
     }
     if (!finite || hofa_allocation_solve(size, a, x) != 0) continue;
     const HOFA_REAL beta = x[uz1];
-    if (!(beta >= -1e-12 && beta <= 1 + 1e-12) || !(beta > best)) continue;
+    if (!(beta >= (HOFA_REAL)-1e-12 && beta <= 1 + (HOFA_REAL)1e-12) || !(beta > best)) continue;
     if (hofa_allocation_inside(r, uz1, P, c, lower, upper, x, beta)) best = beta < 0 ? 0 : beta > 1 ? 1 : beta;
   } while (hofa_allocation_next(constraints, size, pick));
   return best;
@@ -178,10 +179,10 @@ static inline HOFA_REAL hofa_allocation_scale(int r, int uz1, const HOFA_REAL* P
    command is inside, applied is the command. Else u_z2 = w of the command is kept and u_z1 is the
    nearest to the command's that the box allows with it; where none does, u_z2 = beta w with the
    largest beta in [0, 1) that some point of the box has, and u_z1 the nearest at it. applied is
-   clamped to the box last (round-off). It clips (and uz is P^-1 of the clipped input) where P is
-   singular, where no point of the box has u_z2 = 0, where an input without limits leaves that
-   set without a vertex, or beyond HOFA_ALLOCATION_MOST_INPUTS inputs or
-   HOFA_ALLOCATION_MOST_UZ1 entries of u_z1. */
+   clamped to the box last (round-off), and each bound the nearest point lies on is met exactly. It clips (and uz is
+   P^-1 of the clipped input) where P is singular, where no point of the box has u_z2 = 0, where an input without limits
+   leaves that set without a vertex, or beyond HOFA_ALLOCATION_MOST_INPUTS inputs or HOFA_ALLOCATION_MOST_UZ1 entries of
+   u_z1. */
 static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_REAL* lower, const HOFA_REAL* upper,
                                 const HOFA_REAL* command, HOFA_REAL* applied, HOFA_REAL* uz) {
   int inside = 1;
@@ -197,18 +198,20 @@ static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_R
       r <= HOFA_ALLOCATION_MOST_INPUTS && uz1 <= HOFA_ALLOCATION_MOST_UZ1 && hofa_allocation_solve(r, a, uz) == 0;
   if (inside) return HOFA_ALLOCATION_FEASIBLE;
   if (solvable) {
-    HOFA_REAL c[HOFA_ALLOCATION_MOST_INPUTS], s[HOFA_ALLOCATION_MOST_UZ1];
+    HOFA_REAL c[HOFA_ALLOCATION_MOST_INPUTS] = {0}, s[HOFA_ALLOCATION_MOST_UZ1] = {0};
     for (int i = 0; i < r; ++i) {
       c[i] = 0;
       for (int j = uz1; j < r; ++j) c[i] += P[i + j * r] * uz[j];
     }
     HOFA_REAL beta = 1;
+    int active[HOFA_ALLOCATION_MOST_UZ1] = {0}, actives = 0;
     result = HOFA_ALLOCATION_UZ1_MOVED;
-    if (!hofa_allocation_nearest(r, uz1, P, c, lower, upper, uz, s)) {
+    if (!hofa_allocation_nearest(r, uz1, P, c, lower, upper, uz, s, active, &actives)) {
       beta = hofa_allocation_scale(r, uz1, P, c, lower, upper);
       for (int i = 0; i < r; ++i) c[i] *= beta;
-      result = beta >= 0 && hofa_allocation_nearest(r, uz1, P, c, lower, upper, uz, s) ? HOFA_ALLOCATION_UZ2_SCALED
-                                                                                       : HOFA_ALLOCATION_CLIPPED;
+      result = beta >= 0 && hofa_allocation_nearest(r, uz1, P, c, lower, upper, uz, s, active, &actives)
+                   ? HOFA_ALLOCATION_UZ2_SCALED
+                   : HOFA_ALLOCATION_CLIPPED;
     }
     if (result != HOFA_ALLOCATION_CLIPPED) {
       for (int j = 0; j < uz1; ++j) uz[j] = s[j];
@@ -217,6 +220,7 @@ static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_R
         applied[i] = c[i];
         for (int j = 0; j < uz1; ++j) applied[i] += P[i + j * r] * s[j];
       }
+      for (int a = 0; a < actives; ++a) applied[active[a] / 2] = hofa_allocation_bound(active[a], lower, upper);
     }
   }
   for (int i = 0; i < r; ++i) {
@@ -230,7 +234,6 @@ static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_R
   }
   return result;
 }
-#endif
 // hofa:embed end
 }  // namespace detail
 }  // namespace hofa
