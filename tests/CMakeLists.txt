@@ -102,7 +102,7 @@ gtest_discover_tests(test_runtime)
 
 # The allocation of an input within its limits, u_z2 first, against a brute-force search.
 add_executable(test_allocation test_allocation.cc)
-target_link_libraries(test_allocation PRIVATE hofa_runtime GTest::gtest_main)
+target_link_libraries(test_allocation PRIVATE hofa_generated_laws hofa_runtime GTest::gtest_main)
 hofa_strict(test_allocation)
 gtest_discover_tests(test_allocation)
 

@@ -1,13 +1,19 @@
 // The allocation of an input within its limits, u_z2 first (hofa/numerics/allocation.h), against
 // a brute-force search over the box's faces: at random P, boxes and commands inside and outside.
 #include <gtest/gtest.h>
+#include <hofa/control/controllers.h>
+#include <hofa/law/law.h>
 #include <hofa/numerics/allocation.h>
+#include <hofa/numerics/uz1_range.h>
+#include <hofa/simulation/simulation.h>
 
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
 #include <random>
 #include <vector>
+
+#include "generated_laws.h"
 
 namespace {
 
@@ -164,3 +170,48 @@ TEST(Allocation, TheBicoptersRotorsKeepTheAttitudeCommandFirst) {
 }
 
 }  // namespace
+
+namespace {
+
+// hofa::ExactController without its fused loop: the runtime's sample by sample.
+class SampleBySample final : public hofa::Controller {
+ public:
+  explicit SampleBySample(hofa::ExactController& exact) : exact_(exact) {}
+  std::string name() const override { return "sample by sample"; }
+  void input(double t, const VectorXd& state, const MatrixXd& reference, bool sample, Eigen::Ref<VectorXd> u) override {
+    exact_.input(t, state, reference, sample, u);
+  }
+
+ private:
+  hofa::ExactController& exact_;
+};
+
+}  // namespace
+
+// The bicopter's mission (models/bicopter_mission.yaml) flown with 10% more mass than the law
+// knows on rotors limited to 0..6.5 N (not 7), which the climbs reach: the allocated law's
+// inputs lie in the box, and its fused loop is the runtime's sample by sample, to the bit.
+TEST(AllocatedLaw, TheFusedLoopIsTheRuntimesSampleBySampleWhereTheRotorsSaturate) {
+  const hofa::Law law(hofa_test::laws::bicopter_mission());
+  hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
+  settings.input_lower = VectorXd::Zero(2);
+  settings.input_upper = VectorXd::Constant(2, 6.5);
+  hofa::SimulationOptions options;
+  options.duration = 14;
+  options.effects.plant_parameters = settings.parameters;
+  options.effects.plant_parameters[1] *= 1.1;  // m
+  VectorXd start = VectorXd::Zero(law.state_size());
+  start[1] = 1;  // z, the spec's start
+  hofa::ExactController allocated(law, settings);
+  const hofa::Trajectory fused = hofa::simulate(law, allocated, settings, start, options);
+  hofa::ExactController again(law, settings);
+  SampleBySample one_by_one(again);
+  const hofa::Trajectory runtime = hofa::simulate(law, one_by_one, settings, start, options);
+  ASSERT_FALSE(fused.divergence);
+  ASSERT_FALSE(runtime.divergence);
+  EXPECT_EQ(fused.state, runtime.state);
+  EXPECT_EQ(fused.input, runtime.input);
+  EXPECT_EQ(fused.saturated_samples, runtime.saturated_samples);
+  EXPECT_GT(fused.saturated_samples[0] + fused.saturated_samples[1], 1000);  // the limits act
+  EXPECT_TRUE((fused.input.array() >= 0).all() && (fused.input.array() <= 6.5).all());
+}

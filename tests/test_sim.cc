@@ -253,6 +253,24 @@ TEST_F(Sim, PrintsTheMetricsTableAndWritesCsvAndJsonByContract) {
 // A delay is a whole number of samples, rounded (0.29 s at 100 Hz is 28.999999999999996
 // periods in double, 29 samples): the input of t_0 is applied at t_0 .. t_29, and the law's
 // second input first at t_30.
+// The bicopter on 0..7 N rotors along tanh steps (docs/figures/bicopter_tight.yaml): where the
+// climbs saturate a rotor, the allocated law keeps the attitude command and gives up thrust, the
+// x loop closed with the thrust applied. Its x error stays within the 0.062 m (0.026 m steady) of
+// an attitude-first mixer written by hand; the saturated law clipped behind it (before the
+// allocation, 27365e9) left 0.247 m (0.081 m steady), 7.5% and 8.3% of the samples at a limit.
+TEST_F(Sim, TheTightBicopterKeepsItsAttitudeOnItsRotorsLimits) {
+  const auto run = sim("'" + (kSource / "docs/figures/bicopter_tight.yaml").string() + "' --json out.json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::string json = slurp(dir / "out.json");
+  const std::string x = json.substr(json.find("\"x\": {"));
+  EXPECT_LT(number_after(x, "\"max_error\": "), 0.062);
+  EXPECT_LT(number_after(x, "\"steady_rms_error\": "), 0.026);
+  const double f1 = number_after(json, "\"f1\": "), f2 = number_after(json, "\"f2\": ");
+  EXPECT_GT(f1 + f2, 0.02);  // the limits act
+  std::printf("x max %.4g, steady %.4g; saturated f1 %.3g, f2 %.3g\n", number_after(x, "\"max_error\": "),
+              number_after(x, "\"steady_rms_error\": "), f1, f2);
+}
+
 TEST_F(Sim, ADelayIsRoundedToWholeSamples) {
   const auto run = sim("'" + seed().string() + "' --rate 100 --delay 0.29 --duration 0.5 --csv out.csv");
   ASSERT_EQ(run.status, 0) << run.err;
@@ -554,7 +572,7 @@ TEST_F(Sim, RefusesABaselineTheModelCannotHave) {
 // message that says what to do; hofa sim's cache, keyed by law_abi.h, never offers one.
 TEST_F(Sim, TheLoaderRefusesALawOfAnotherAbiVersion) {
   std::string header = slurp(kSource / "generated/planar_quadrotor/planar_quadrotor.h");
-  const std::string assertion = "static_assert(HOFA_LAW_ABI_VERSION == 9";
+  const std::string assertion = "static_assert(HOFA_LAW_ABI_VERSION == 10";
   ASSERT_NE(header.find(assertion), std::string::npos);
   header.erase(header.find(assertion), header.find('\n', header.find(assertion)) - header.find(assertion));
   const std::string version = "c.abi_version = HOFA_LAW_ABI_VERSION;";
@@ -573,7 +591,7 @@ TEST_F(Sim, TheLoaderRefusesALawOfAnotherAbiVersion) {
     FAIL() << "loaded a law of ABI version 1";
   } catch (const hofa::Error& e) {
     EXPECT_EQ(std::string(e.what()), (dir / "old.so").string() +
-                                         ": error: the law was built for law ABI version 1; this hofa reads version 9 "
+                                         ": error: the law was built for law ABI version 1; this hofa reads version 10 "
                                          "(derive and build it again; hofa sim rebuilds its cache by itself)");
   }
 }

@@ -98,9 +98,9 @@ void CControlStep::control_step() {
       const std::string uz1 = std::to_string(nu1());
       body << "  " << real() << " uz1_lower[" << uz1 << "], uz1_upper[" << uz1 << "];\n"
            << "  int activations = " << law("uz1_range") << "(parameters, lower, upper, margin, uz1_lower, uz1_upper);\n"
-           << "  activations += " << law("saturated_law")
-           << "(state, reference, parameters, gains, uz1_lower, uz1_upper, margin, input);\n";
-      operations += c_operations("uz1_range") + operations_of("saturated_law");
+           << "  activations += " << law("allocated_law")
+           << "(state, reference, parameters, gains, uz1_lower, uz1_upper, lower, upper, margin, input);\n";
+      operations += c_operations("uz1_range") + operations_of("allocated_law");
     } else {
       body << "  const int activations = " << law("exact_law") << "(state, reference, parameters, gains, margin, input);\n";
       operations += operations_of("exact_law");
@@ -122,7 +122,8 @@ void CControlStep::control_step() {
   const std::string what =
       limits_.empty() ? "The spec has no limits: the exact law, unclipped.\n"
       : saturable()   ? "With the spec's limits at the given parameters (" + file_ + "_input_limits): u_z1 held\n"
-                        "// within the range they allow (" + file_ + "_uz1_range) by the saturated law, then u clipped to them.\n"
+                        "// within the range they allow (" + file_ + "_uz1_range) and u allocated within them, u_z2 first, by the\n"
+                        "// allocated law, then u clipped to them (round-off).\n"
                       : "The exact law, clipped to the spec's limits at the given parameters (" + file_ + "_input_limits).\n";
   const std::string real = this->real(), memory = file_ + "_integrals";
   if (integral_action()) {

@@ -24,6 +24,7 @@ class CTargetWriter final : public Target {
   void observer_prediction(std::ostream& body, int estimate_size,
                            const std::function<std::string(const std::string&)>& disturbance_rate) const override;
   std::string saturated_law_body() const override;
+  std::string allocated_law_body() const override;
   std::vector<GeneratedFile> files() override;
 
  private:
@@ -171,6 +172,30 @@ std::string CTargetWriter::saturated_law_body() const {
          "  }\n"
          "  " + own("finite_or_zero") + "(result, " + r + ", &activations);\n"
          "  for (int i = 0; i < " + r + "; ++i) input[i] = result[i];\n";
+}
+
+// allocated_law() in C: the C++ body's steps on arrays (hofa/numerics/allocation.h embedded).
+std::string CTargetWriter::allocated_law_body() const {
+  const int r = model_.r();
+  const std::string uz1 = std::to_string(nu1()), rs = std::to_string(r);
+  const std::string jets = std::to_string(nu1() * (m() + 1));
+  const std::string allocate = "hofa_allocate(" + rs + ", " + uz1 + ", map, input_lower, input_upper, command, input, uz)";
+  return "  " + real() + " command[" + rs + "];\n"
+         "  activations += " + law("saturated_law") +
+         "(state, reference, parameters, gains, uz1_lower, uz1_upper, margin, command);\n"
+         "  " + real() + " map[" + std::to_string(r * r) + "];\n"
+         "  activations += " + law("input_map_at") + "(parameters, margin, map);\n"
+         "  " + real() + " uz[" + rs + "];  // (u_z1, u_z2) of what is applied\n"
+         "  if (" + allocate + " == HOFA_ALLOCATION_FEASIBLE) return activations;\n"
+         "  " + real() + " jets[" + jets + "];  // u_z1 as allocated, held: its derivatives are 0\n"
+         "  for (int i = 0; i < " + jets + "; ++i) jets[i] = i < " + uz1 + " ? uz[i] : 0;\n"
+         "  activations += " + law("paper_law") + "(state, jets, reference, parameters, gains, margin, uz + " + uz1 + ");\n"
+         "  for (int i = 0; i < " + rs + "; ++i) {\n"
+         "    command[i] = map[i] * uz[0];\n"
+         "    for (int j = 1; j < " + rs + "; ++j) command[i] += map[i + j * " + rs + "] * uz[j];\n"
+         "  }\n"
+         "  " + own("finite_or_zero") + "(command, " + rs + ", &activations);\n"
+         "  (void)" + allocate + ";\n";
 }
 
 // A comment of the C++ header in the C target's names.

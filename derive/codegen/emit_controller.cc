@@ -28,6 +28,8 @@ Emission Emitter::run() {
       if (!options_.c_view_only) JetFamily(*this).closed_loop_uz1_jets();
       laws.input_map_at();
       laws.saturated_law();
+      // The C target has it where its control step limits the inputs; hofa sim's law, always.
+      if (!dialect_.c || !limits_.empty() || options_.values_at_run_time) laws.allocated_law();
     }
   }
   JetFamily jets(*this);

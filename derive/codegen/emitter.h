@@ -160,6 +160,7 @@ class LawFamily : public Emitter {
   void paper_law();
   void input_map_at();
   void saturated_law();
+  void allocated_law();
 
  private:
   void fully_actuated_exact_law(const std::string& name, const std::string& note);
@@ -260,6 +261,8 @@ class Target : public Tables {
                                    const std::function<std::string(const std::string&)>& disturbance_rate) const = 0;
   // The saturated law's body: the leftover law, u_z1 held, the paper form and P.
   virtual std::string saturated_law_body() const = 0;
+  // The allocated law's body: the saturated law, its input allocated, the z1 loop closed again.
+  virtual std::string allocated_law_body() const = 0;
   // The target's files, after its own functions.
   virtual std::vector<GeneratedFile> files() = 0;
 };

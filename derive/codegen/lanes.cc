@@ -26,13 +26,17 @@ void LaneFamily::sampled_run() {
                          3 * operations_of("plant") + operations_of("plant_parts") +
                          detail::plant_step_operations(model_.n() * m(), model_.r());
   const bool saturable = operations_of("saturated_law") > 0;
+  const std::string allocated =  // where the effects give u_z1 a range, they limit the inputs
+      ns_ + "::allocated_law(s, r, parameters, gain_values, Eigen::Map<const Uz1>(effects.uz1_lower),\n"
+            "          Eigen::Map<const Uz1>(effects.uz1_upper), Eigen::Map<const Input>(effects.input_lower),\n"
+            "          Eigen::Map<const Input>(effects.input_upper), margin, guard_activations)";
   const bool observer = observer_.design != nullptr, rejecting = observer_.rejecting != nullptr;
   const bool integral = integral_action();
   const std::string columns = integral ? "kReferenceColumns" : "kReferenceJets";
   code_ << "\nnamespace detail {\n"
         << "// The exact law's closed loop as the System of detail::sampled_loop, at this law's sizes: the\n"
         << "// law's parameters, the plant's from the effects"
-        << (saturable ? ", and the saturated law where the effects give u_z1 a range" : "") << ".\n"
+        << (saturable ? ", and the allocated law where the effects give u_z1 a range" : "") << ".\n"
         << "struct ExactLoop {\n"
         << "  using Real = double;\n"
         << "  using State = " << ns_ << "::State;\n"
@@ -79,8 +83,7 @@ void LaneFamily::sampled_run() {
       code_ << "      if (effects.uz1_lower != nullptr &&\n"
             << "          detail::outside(" << ns_ << "::leftover_law(s, r, parameters, gain_values, margin), effects.uz1_lower,\n"
             << "                          effects.uz1_upper)) {\n"
-            << "        u = " << ns_ << "::saturated_law(s, r, parameters, gain_values, Eigen::Map<const Uz1>(effects.uz1_lower),\n"
-            << "                          Eigen::Map<const Uz1>(effects.uz1_upper), margin, guard_activations);\n"
+            << "        u = " << allocated << ";\n"
             << "        return;\n"
             << "      }\n";
     }
@@ -91,8 +94,7 @@ void LaneFamily::sampled_run() {
   }
   if (saturable) {
     code_ << "    if (effects.uz1_lower != nullptr) {\n"
-          << "      u = " << ns_ << "::saturated_law(s, r, parameters, gain_values, Eigen::Map<const Uz1>(effects.uz1_lower),\n"
-          << "                        Eigen::Map<const Uz1>(effects.uz1_upper), margin, guard_activations);\n"
+          << "      u = " << allocated << ";\n"
           << "      return;\n"
           << "    }\n";
   }

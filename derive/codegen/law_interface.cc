@@ -44,6 +44,13 @@ std::vector<LawFunction> describe() {
        {kState, kReference, kParameters, kGains, eigen("Uz1", "uz1_lower"), eigen("Uz1", "uz1_upper"), kMargin}, true,
        "u of the exact law with u_z1 held within [uz1_lower, uz1_upper] (docs/design.md §2);\n"
        "NULL without z1 or u_z1"},
+      {"allocated_law", "Input", true, "input",
+       {kState, kReference, kParameters, kGains, eigen("Uz1", "uz1_lower"), eigen("Uz1", "uz1_upper"),
+        eigen("Input", "input_lower"), eigen("Input", "input_upper"), kMargin},
+       true,
+       "the saturated law's u allocated within [input_lower, input_upper], u_z2 first, and the z1 loop\n"
+       "closed with the u_z1 allocated (hofa/numerics/allocation.h, docs/design.md §2); NULL without z1\n"
+       "or u_z1"},
       {"input_map_at", "InputMap", true, "input_map", {kParameters, kMargin}, true,
        "P of u = P u_z at the parameters, inputs x inputs; NULL without z1 or u_z1"},
       {"reference_jets", "ReferenceJets", true, "reference", {scalar("double", "t")}, false,

@@ -1333,6 +1333,239 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
       nullptr, &finished);
   return finished;
 }
+
+// The allocation of an input within its limits, u_z2 first (hofa/numerics/allocation.h), embedded.
+#ifndef HOFA_REAL
+#define HOFA_REAL double
+#define HOFA_REAL_HUGE HUGE_VAL
+#endif
+/* The sizes the allocation holds on the stack: r inputs, u_z1 of at most 3 entries. */
+#define HOFA_ALLOCATION_MOST_INPUTS 12
+#define HOFA_ALLOCATION_MOST_UZ1 3
+/* What hofa_allocate did, as its result. */
+#define HOFA_ALLOCATION_FEASIBLE 0   /* the command lies in the box: applied as it is */
+#define HOFA_ALLOCATION_UZ1_MOVED 1  /* u_z2 kept, u_z1 the nearest the box leaves with it */
+#define HOFA_ALLOCATION_UZ2_SCALED 2 /* no point of the box has u_z2: it is scaled, then as 1 */
+#define HOFA_ALLOCATION_CLIPPED 3    /* P singular, or the box has no point with u_z2 = 0: clipped */
+
+/* x = a^-1 b for the n x n column-major a (overwritten), b into x; partial pivoting. 1 where a
+   is singular (a pivot of 0), else 0. */
+static inline int hofa_allocation_solve(int n, HOFA_REAL* a, HOFA_REAL* b) {
+  for (int column = 0; column < n; ++column) {
+    int pivot = column;
+    for (int i = column + 1; i < n; ++i) {
+      const HOFA_REAL candidate = a[i + column * n] < 0 ? -a[i + column * n] : a[i + column * n];
+      const HOFA_REAL best = a[pivot + column * n] < 0 ? -a[pivot + column * n] : a[pivot
+          + column * n];
+      if (candidate > best) pivot = i;
+    }
+    if (!(a[pivot + column * n] != 0)) return 1;
+    for (int k = column; k < n; ++k) {
+      const HOFA_REAL held = a[column + k * n];
+      a[column + k * n] = a[pivot + k * n];
+      a[pivot + k * n] = held;
+    }
+    const HOFA_REAL held = b[column];
+    b[column] = b[pivot];
+    b[pivot] = held;
+    for (int i = column + 1; i < n; ++i) {
+      const HOFA_REAL factor = a[i + column * n] / a[column + column * n];
+      for (int k = column; k < n; ++k) a[i + k * n] -= factor * a[column + k * n];
+      b[i] -= factor * b[column];
+    }
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    for (int k = i + 1; k < n; ++k) b[i] -= a[i + k * n] * b[k];
+    b[i] /= a[i + i * n];
+  }
+  return 0;
+}
+
+/* Whether s (uz1 entries) and beta, with u = P (s, beta w) = A s + beta c, lie within the box to
+   round-off: A the first uz1 columns of P (r x r, column-major), c = P (0, w). */
+static inline int hofa_allocation_inside(int r, int uz1, const HOFA_REAL* P, const HOFA_REAL* c,
+    const HOFA_REAL* lower,
+                                         const HOFA_REAL* upper, const HOFA_REAL* s,
+                                             HOFA_REAL beta) {
+  for (int i = 0; i < r; ++i) {
+    HOFA_REAL u = beta * c[i], size = 1 + (c[i] < 0 ? -c[i] : c[i]);
+    for (int j = 0; j < uz1; ++j) {
+      const HOFA_REAL term = P[i + j * r] * s[j];
+      u += term;
+      size += term < 0 ? -term : term;
+    }
+    const HOFA_REAL slack = (HOFA_REAL)(sizeof(HOFA_REAL) < sizeof(1.0) ? 1e-5 : 1e-11) * size;
+    if (!(u >= lower[i] - slack && u <= upper[i] + slack)) return 0; /* NaN is outside */
+  }
+  return 1;
+}
+
+/* Constraint q of the box's 2r: row q / 2 of u, its lower bound (q even) or upper (odd). */
+static inline HOFA_REAL hofa_allocation_bound(int q, const HOFA_REAL* lower,
+    const HOFA_REAL* upper) {
+  return q % 2 == 0 ? lower[q / 2] : upper[q / 2];
+}
+
+/* The next subset of `size` ascending entries of {0, ..., n - 1} in `pick` (lexicographic
+   order); 0 after the last. */
+static inline int hofa_allocation_next(int n, int size, int* pick) {
+  int i = size - 1;
+  while (i >= 0 && pick[i] == n - size + i) --i;
+  if (i < 0) return 0;
+  ++pick[i];
+  for (int l = i + 1; l < size; ++l) pick[l] = pick[l - 1] + 1;
+  return 1;
+}
+
+/* The s nearest `target` (Euclidean) with A s + c in the box: the projection of target onto each
+   face's affine hull (at most uz1 of the finite bounds active, their rows of A independent) that
+   lies in the box, the nearest of them. 1 and s where the box has such a point, else 0. */
+static inline int hofa_allocation_nearest(int r, int uz1, const HOFA_REAL* P, const HOFA_REAL* c,
+                                          const HOFA_REAL* lower, const HOFA_REAL* upper,
+                                              const HOFA_REAL* target,
+                                          HOFA_REAL* s) {
+  int found = 0;
+  HOFA_REAL best = 0;
+  for (int size = 0; size <= uz1; ++size) {
+    int pick[HOFA_ALLOCATION_MOST_UZ1];
+    for (int i = 0; i < size; ++i) pick[i] = i;
+    if (size > 2 * r) break;
+    do {
+      int finite = 1;
+      HOFA_REAL gram[HOFA_ALLOCATION_MOST_UZ1 * HOFA_ALLOCATION_MOST_UZ1] = {0},
+          lambda[HOFA_ALLOCATION_MOST_UZ1] = {0};
+      for (int a = 0; a < size; ++a) {
+        const int row = pick[a] / 2;
+        const HOFA_REAL bound = hofa_allocation_bound(pick[a], lower, upper);
+        finite = finite && bound - bound == 0;
+        lambda[a] = bound - c[row];
+        for (int j = 0; j < uz1; ++j) lambda[a] -= P[row + j * r] * target[j];
+        for (int b = 0; b < size; ++b) {
+          HOFA_REAL dot = 0;
+          for (int j = 0; j < uz1; ++j) dot += P[row + j * r] * P[pick[b] / 2 + j * r];
+          gram[a + b * size] = dot;
+        }
+      }
+      if (!finite || hofa_allocation_solve(size, gram, lambda) != 0) continue;
+      HOFA_REAL candidate[HOFA_ALLOCATION_MOST_UZ1], distance = 0;
+      for (int j = 0; j < uz1; ++j) {
+        candidate[j] = target[j];
+        for (int a = 0; a < size; ++a) candidate[j] += P[pick[a] / 2 + j * r] * lambda[a];
+        distance += (candidate[j] - target[j]) * (candidate[j] - target[j]);
+      }
+      if (!hofa_allocation_inside(r, uz1, P, c, lower, upper, candidate, 1)) continue;
+      if (found && !(distance < best)) continue;
+      found = 1;
+      best = distance;
+      for (int j = 0; j < uz1; ++j) s[j] = candidate[j];
+    } while (size > 0 && hofa_allocation_next(2 * r, size, pick));
+  }
+  return found;
+}
+
+/* The largest beta in [0, 1] for which some s has A s + beta c in the box: the vertices of that
+   polyhedron in (s, beta), uz1 + 1 of its constraints (the box's finite bounds, beta = 0,
+   beta = 1) active, the largest beta among those inside. -1 where it has no vertex inside. */
+static inline HOFA_REAL hofa_allocation_scale(int r, int uz1, const HOFA_REAL* P,
+    const HOFA_REAL* c,
+                                              const HOFA_REAL* lower, const HOFA_REAL* upper) {
+  const int size = uz1 + 1, constraints = 2 * r + 2; /* the box's, then beta = 0 and beta = 1 */
+  HOFA_REAL best = -1;
+  int pick[HOFA_ALLOCATION_MOST_UZ1 + 1];
+  for (int i = 0; i < size; ++i) pick[i] = i;
+  if (size > constraints) return best;
+  do {
+    HOFA_REAL a[(HOFA_ALLOCATION_MOST_UZ1 + 1) * (HOFA_ALLOCATION_MOST_UZ1 + 1)] = {0},
+                                                                             x[HOFA_ALLOCATION_MOST_UZ1
+                                                                                 + 1] = {0};
+    int finite = 1;
+    for (int e = 0; e < size; ++e) { /* row e: (A_row, c_row) (s, beta) = bound, or beta = 0, 1 */
+      const int q = pick[e];
+      for (int j = 0; j <= uz1; ++j) a[e + j * size] = 0;
+      if (q >= 2 * r) {
+        a[e + uz1 * size] = 1;
+        x[e] = q == 2 * r ? 0 : 1;
+        continue;
+      }
+      for (int j = 0; j < uz1; ++j) a[e + j * size] = P[q / 2 + j * r];
+      a[e + uz1 * size] = c[q / 2];
+      x[e] = hofa_allocation_bound(q, lower, upper);
+      finite = finite && x[e] - x[e] == 0;
+    }
+    if (!finite || hofa_allocation_solve(size, a, x) != 0) continue;
+    const HOFA_REAL beta = x[uz1];
+    if (!(beta >= (HOFA_REAL)-1e-12 && beta <= 1 + (HOFA_REAL)1e-12) || !(beta > best)) continue;
+    if (hofa_allocation_inside(r, uz1, P, c, lower, upper, x,
+        beta)) best = beta < 0 ? 0 : beta > 1 ? 1 : beta;
+  } while (hofa_allocation_next(constraints, size, pick));
+  return best;
+}
+
+/* The command `command` (r inputs; u = P u_z, P r x r column-major, u_z's first uz1 entries
+   u_z1) allocated within [lower, upper] (+-HUGE_VAL where an input has no limit) into `applied`,
+   with its u_z = P^-1 applied in `uz`; the result says how (HOFA_ALLOCATION_*). Where the
+   command is inside, applied is the command. Else u_z2 = w of the command is kept and u_z1 is the
+   nearest to the command's that the box allows with it; where none does, u_z2 = beta w with the
+   largest beta in [0, 1) that some point of the box has, and u_z1 the nearest at it. applied is
+   clamped to the box last, and set on each bound it meets to round-off (where allocated). It clips (and uz is
+   P^-1 of the clipped input) where P is singular, where no point of the box has u_z2 = 0, where an input without limits
+   leaves that set without a vertex, or beyond HOFA_ALLOCATION_MOST_INPUTS inputs or HOFA_ALLOCATION_MOST_UZ1 entries of
+   u_z1. */
+static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_REAL* lower,
+    const HOFA_REAL* upper,
+                                const HOFA_REAL* command, HOFA_REAL* applied, HOFA_REAL* uz) {
+  int inside = 1;
+  for (int i = 0; i < r; ++i) {
+    applied[i] = command[i];
+    inside = inside && command[i] >= lower[i] && command[i] <= upper[i];
+  }
+  int result = HOFA_ALLOCATION_CLIPPED;
+  HOFA_REAL a[HOFA_ALLOCATION_MOST_INPUTS * HOFA_ALLOCATION_MOST_INPUTS];
+  for (int i = 0; i < r; ++i) uz[i] = command[i];
+  for (int i = 0; i < r * r && r <= HOFA_ALLOCATION_MOST_INPUTS; ++i) a[i] = P[i];
+  const int solvable =
+      r <= HOFA_ALLOCATION_MOST_INPUTS && uz1 <= HOFA_ALLOCATION_MOST_UZ1 && hofa_allocation_solve(r,
+          a, uz) == 0;
+  if (inside) return HOFA_ALLOCATION_FEASIBLE;
+  if (solvable) {
+    HOFA_REAL c[HOFA_ALLOCATION_MOST_INPUTS] = {0}, s[HOFA_ALLOCATION_MOST_UZ1] = {0};
+    for (int i = 0; i < r; ++i) {
+      c[i] = 0;
+      for (int j = uz1; j < r; ++j) c[i] += P[i + j * r] * uz[j];
+    }
+    HOFA_REAL beta = 1;
+    result = HOFA_ALLOCATION_UZ1_MOVED;
+    if (!hofa_allocation_nearest(r, uz1, P, c, lower, upper, uz, s)) {
+      beta = hofa_allocation_scale(r, uz1, P, c, lower, upper);
+      for (int i = 0; i < r; ++i) c[i] *= beta;
+      result = beta >= 0 && hofa_allocation_nearest(r, uz1, P, c, lower, upper, uz,
+          s) ? HOFA_ALLOCATION_UZ2_SCALED
+                                                                                       : HOFA_ALLOCATION_CLIPPED;
+    }
+    if (result != HOFA_ALLOCATION_CLIPPED) {
+      for (int j = 0; j < uz1; ++j) uz[j] = s[j];
+      for (int j = uz1; j < r; ++j) uz[j] *= beta;
+      for (int i = 0; i < r; ++i) {
+        applied[i] = c[i];
+        for (int j = 0; j < uz1; ++j) applied[i] += P[i + j * r] * s[j];
+      }
+    }
+  }
+  for (int i = 0; i < r; ++i) { /* within the box, and on a bound it meets to round-off exactly */
+    if (!(applied[i] == applied[i])) continue;
+    const HOFA_REAL slack =
+        (HOFA_REAL)(sizeof(HOFA_REAL) < sizeof(1.0) ? 1e-5 : 1e-11)
+            * (1 + (applied[i] < 0 ? -applied[i] : applied[i]));
+    if (applied[i] < lower[i] + slack) applied[i] = lower[i];
+    if (applied[i] > upper[i] - slack) applied[i] = upper[i];
+  }
+  if (result != HOFA_ALLOCATION_FEASIBLE && solvable) { /* u_z of what is applied, after the clamp */
+    for (int i = 0; i < r; ++i) uz[i] = applied[i];
+    for (int i = 0; i < r * r; ++i) a[i] = P[i];
+    (void)hofa_allocation_solve(r, a, uz);
+  }
+  return result;
+}
 }  // namespace detail
 
 constexpr int kOrder = 2;  // m
@@ -2159,6 +2392,36 @@ inline Input saturated_law(const State& state, const ReferenceJets& reference,
   return result;
 }
 
+// The saturated law's u allocated within [input_lower, input_upper] (hofa/numerics/allocation.h):
+// inside, u itself; else u_z2 kept where some point of the box has it and u_z1 the nearest the
+// box leaves with it (u_z2 scaled by the largest factor the box allows where none has it), the
+// z1 loop closed again by the paper form (eq. 33) with that u_z1 held, and allocated once more.
+// operations: 799
+inline Input allocated_law(const State& state, const ReferenceJets& reference,
+    const Parameters& parameters, const Gains& gains, const Uz1& uz1_lower, const Uz1& uz1_upper,
+    const Input& input_lower, const Input& input_upper, double margin = kDefaultGuardMargin,
+    int* guard_activations = nullptr) noexcept {
+  Input command = saturated_law(state, reference, parameters, gains, uz1_lower, uz1_upper, margin,
+                              guard_activations);
+  const InputMap P = input_map_at(parameters, margin, guard_activations);
+  Input applied;
+  Eigen::Matrix<double, kInputs, 1> uz;  // (u_z1, u_z2) of what is applied
+  if (detail::hofa_allocate(kInputs, kUz1, P.data(), input_lower.data(), input_upper.data(),
+      command.data(),
+                            applied.data(), uz.data()) == HOFA_ALLOCATION_FEASIBLE) {
+    return applied;
+  }
+  Uz1Jets jets = Uz1Jets::Zero();  // u_z1 as allocated, held: its derivatives are 0
+  jets.col(0) = uz.head<kUz1>();
+  uz.tail<kUz2>() = paper_law(state, jets, reference, parameters, gains, margin, guard_activations);
+  command = P * uz;
+  detail::finite_or_zero(command, guard_activations);
+  (void)detail::hofa_allocate(kInputs, kUz1, P.data(), input_lower.data(), input_upper.data(),
+      command.data(),
+                              applied.data(), uz.data());
+  return applied;
+}
+
 // The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then
 // y2^(0~m-1) (the initial conditions of the linear closed loops, eq. 34 and 42).
 // operations: 114
@@ -2618,7 +2881,7 @@ inline LaneInput exact_law_lanes(const LaneState& state, const ReferenceJets& re
 
 namespace detail {
 // The exact law's closed loop as the System of detail::sampled_loop, at this law's sizes: the
-// law's parameters, the plant's from the effects, and the saturated law where the effects give u_z1
+// law's parameters, the plant's from the effects, and the allocated law where the effects give u_z1
 // a range.
 struct ExactLoop {
   using Real = double;
@@ -2647,9 +2910,10 @@ struct ExactLoop {
   void input(double, const State& s, [[maybe_unused]] const double* d, const ReferenceJets& r,
       Input& u) const {
     if (effects.uz1_lower != nullptr) {
-      u = quadrotor_6dof_rigid::saturated_law(s, r, parameters, gain_values,
+      u = quadrotor_6dof_rigid::allocated_law(s, r, parameters, gain_values,
           Eigen::Map<const Uz1>(effects.uz1_lower),
-                        Eigen::Map<const Uz1>(effects.uz1_upper), margin, guard_activations);
+          Eigen::Map<const Uz1>(effects.uz1_upper), Eigen::Map<const Input>(effects.input_lower),
+          Eigen::Map<const Input>(effects.input_upper), margin, guard_activations);
       return;
     }
     u = quadrotor_6dof_rigid::exact_law(s, r, parameters, gain_values, margin, guard_activations);
@@ -2794,7 +3058,7 @@ inline void sampled_lanes(const double* initial_states, const Parameters& parame
 #ifdef HOFA_LAW_V1_DEFINED
 namespace quadrotor_6dof_rigid {
 
-static_assert(HOFA_LAW_ABI_VERSION == 9, "this law fills law ABI version 9: derive it again");
+static_assert(HOFA_LAW_ABI_VERSION == 10, "this law fills law ABI version 10: derive it again");
 
 // The law as the plain-C struct of law_abi.h, filled field by field: wrappers of the
 // functions above (a field this law has no function for stays NULL).
@@ -2883,6 +3147,18 @@ inline const hofa_law_v1& law_v1() noexcept {
           Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
           Eigen::Map<const Gains>(gains), Eigen::Map<const Uz1>(uz1_lower),
           Eigen::Map<const Uz1>(uz1_upper), margin, &activations);
+      return activations;
+    };
+    c.allocated_law = [](const double* state, const double* reference, const double* parameters,
+        const double* gains, const double* uz1_lower, const double* uz1_upper,
+        const double* input_lower, const double* input_upper, double margin, double* input) {
+      int activations = 0;
+      Eigen::Map<Input> result(input);
+      result = allocated_law(Eigen::Map<const State>(state),
+          Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
+          Eigen::Map<const Gains>(gains), Eigen::Map<const Uz1>(uz1_lower),
+          Eigen::Map<const Uz1>(uz1_upper), Eigen::Map<const Input>(input_lower),
+          Eigen::Map<const Input>(input_upper), margin, &activations);
       return activations;
     };
     c.input_map_at = [](const double* parameters, double margin, double* input_map) {

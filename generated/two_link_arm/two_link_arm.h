@@ -1811,7 +1811,7 @@ inline void sampled_lanes(const double* initial_states, const Parameters& parame
 #ifdef HOFA_LAW_V1_DEFINED
 namespace two_link_arm {
 
-static_assert(HOFA_LAW_ABI_VERSION == 9, "this law fills law ABI version 9: derive it again");
+static_assert(HOFA_LAW_ABI_VERSION == 10, "this law fills law ABI version 10: derive it again");
 
 // The law as the plain-C struct of law_abi.h, filled field by field: wrappers of the
 // functions above (a field this law has no function for stays NULL).

@@ -10,7 +10,7 @@ namespace hofa {
 
 ExactController::ExactController(const Law& law, LoopSettings settings) : law_(law), settings_(std::move(settings)) {
   const hofa_law_v1& c = law.c();
-  if (!settings_.limited() || c.saturated_law == nullptr || c.input_map_at == nullptr) return;
+  if (!settings_.limited() || c.allocated_law == nullptr || c.input_map_at == nullptr) return;
   // u_z1 = (P^-1 u)_j over the box of u (uz1_range.h, as the C target's control step computes it).
   Eigen::MatrixXd P(c.inputs, c.inputs), work(c.inputs, 2 * c.inputs);
   guard_activations_ += c.input_map_at(settings_.parameters.data(), settings_.guard_margin, P.data());
@@ -37,8 +37,9 @@ void ExactController::input(double, const Eigen::VectorXd& state, const Eigen::M
     return;
   }
   if (uz1_lower_.size() > 0) {
-    guard_activations_ += c.saturated_law(state.data(), reference.data(), settings_.parameters.data(),
+    guard_activations_ += c.allocated_law(state.data(), reference.data(), settings_.parameters.data(),
                                           settings_.gains.data(), uz1_lower_.data(), uz1_upper_.data(),
+                                          settings_.input_lower.data(), settings_.input_upper.data(),
                                           settings_.guard_margin, u.data());
     return;
   }
@@ -65,7 +66,10 @@ bool ExactController::run_lanes(const LoopSettings& loop, long samples, double h
   hofa_loop_effects effects[HOFA_LAW_LANES];
   for (int l = 0; l < HOFA_LAW_LANES; ++l) {
     effects[l] = a.effects[l];
-    if (uz1_lower_.size() > 0) effects[l].uz1_lower = uz1_lower_.data(), effects[l].uz1_upper = uz1_upper_.data();
+    if (uz1_lower_.size() > 0) {  // the allocated law: the range of u_z1 and the box it allocates in
+      effects[l].uz1_lower = uz1_lower_.data(), effects[l].uz1_upper = uz1_upper_.data();
+      effects[l].input_lower = settings_.input_lower.data(), effects[l].input_upper = settings_.input_upper.data();
+    }
   }
   int activations[HOFA_LAW_LANES] = {};
   law_.c().sampled_lanes(a.initial_states, settings_.parameters.data(), settings_.gains.data(), settings_.guard_margin,
@@ -78,7 +82,10 @@ long ExactController::run_sampled(const Eigen::VectorXd& initial_state, const Lo
                                   double h, double limit, const hofa_loop_effects& effects, const SampledArrays& a) {
   if (law_.c().sampled_run == nullptr || !same_settings(loop, settings_)) return -1;
   hofa_loop_effects saturated = effects;
-  if (uz1_lower_.size() > 0) saturated.uz1_lower = uz1_lower_.data(), saturated.uz1_upper = uz1_upper_.data();
+  if (uz1_lower_.size() > 0) {  // the allocated law: the range of u_z1 and the box it allocates in
+    saturated.uz1_lower = uz1_lower_.data(), saturated.uz1_upper = uz1_upper_.data();
+    saturated.input_lower = settings_.input_lower.data(), saturated.input_upper = settings_.input_upper.data();
+  }
   int activations = 0;
   const long done = law_.c().sampled_run(initial_state.data(), settings_.parameters.data(), settings_.gains.data(),
                                          settings_.guard_margin, samples, h, limit, &saturated, a.linear_step,

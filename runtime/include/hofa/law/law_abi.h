@@ -1,4 +1,4 @@
-/* The plain-C view of a generated control law (ABI version 9), CasADi style.
+/* The plain-C view of a generated control law (ABI version 10), CasADi style.
  * Produced by hofa from derive/codegen/law_interface.cc (a test checks this file is its text).
  *
  * A generated header defines `<model>::law_v1()` returning this struct when this header
@@ -11,7 +11,7 @@
 
 /* The layout below. A law of another version is refused by hofa::Law::load (and rebuilt
    by hofa sim, whose cache is keyed by this text). */
-#define HOFA_LAW_ABI_VERSION 9
+#define HOFA_LAW_ABI_VERSION 10
 
 #ifdef __cplusplus
 extern "C" {
@@ -346,6 +346,13 @@ typedef struct hofa_law_v1 {
   int (*saturated_law)(const double* state, const double* reference, const double* parameters,
                        const double* gains, const double* uz1_lower, const double* uz1_upper,
                        double margin, double* input);
+  /* the saturated law's u allocated within [input_lower, input_upper], u_z2 first, and the z1 loop
+     closed with the u_z1 allocated (hofa/numerics/allocation.h, docs/design.md §2); NULL without z1
+     or u_z1 */
+  int (*allocated_law)(const double* state, const double* reference, const double* parameters,
+                       const double* gains, const double* uz1_lower, const double* uz1_upper,
+                       const double* input_lower, const double* input_upper, double margin,
+                       double* input);
   /* P of u = P u_z at the parameters, inputs x inputs; NULL without z1 or u_z1 */
   int (*input_map_at)(const double* parameters, double margin, double* input_map);
   /* r(o, k) = r_o^(k)(t), outputs x reference_jets (with integral_action one column more, of 0s) */

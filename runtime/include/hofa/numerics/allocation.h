@@ -93,11 +93,10 @@ static inline int hofa_allocation_next(int n, int size, int* pick) {
 
 /* The s nearest `target` (Euclidean) with A s + c in the box: the projection of target onto each
    face's affine hull (at most uz1 of the finite bounds active, their rows of A independent) that
-   lies in the box, the nearest of them. 1 and s where the box has such a point, its active
-   bounds (constraints q, as hofa_allocation_bound's) in active[0 .. *actives - 1]; else 0. */
+   lies in the box, the nearest of them. 1 and s where the box has such a point, else 0. */
 static inline int hofa_allocation_nearest(int r, int uz1, const HOFA_REAL* P, const HOFA_REAL* c,
                                           const HOFA_REAL* lower, const HOFA_REAL* upper, const HOFA_REAL* target,
-                                          HOFA_REAL* s, int* active, int* actives) {
+                                          HOFA_REAL* s) {
   int found = 0;
   HOFA_REAL best = 0;
   for (int size = 0; size <= uz1; ++size) {
@@ -131,8 +130,6 @@ static inline int hofa_allocation_nearest(int r, int uz1, const HOFA_REAL* P, co
       found = 1;
       best = distance;
       for (int j = 0; j < uz1; ++j) s[j] = candidate[j];
-      for (int a = 0; a < size; ++a) active[a] = pick[a];
-      *actives = size;
     } while (size > 0 && hofa_allocation_next(2 * r, size, pick));
   }
   return found;
@@ -179,7 +176,7 @@ static inline HOFA_REAL hofa_allocation_scale(int r, int uz1, const HOFA_REAL* P
    command is inside, applied is the command. Else u_z2 = w of the command is kept and u_z1 is the
    nearest to the command's that the box allows with it; where none does, u_z2 = beta w with the
    largest beta in [0, 1) that some point of the box has, and u_z1 the nearest at it. applied is
-   clamped to the box last (round-off), and each bound the nearest point lies on is met exactly. It clips (and uz is
+   clamped to the box last, and set on each bound it meets to round-off (where allocated). It clips (and uz is
    P^-1 of the clipped input) where P is singular, where no point of the box has u_z2 = 0, where an input without limits
    leaves that set without a vertex, or beyond HOFA_ALLOCATION_MOST_INPUTS inputs or HOFA_ALLOCATION_MOST_UZ1 entries of
    u_z1. */
@@ -204,14 +201,12 @@ static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_R
       for (int j = uz1; j < r; ++j) c[i] += P[i + j * r] * uz[j];
     }
     HOFA_REAL beta = 1;
-    int active[HOFA_ALLOCATION_MOST_UZ1] = {0}, actives = 0;
     result = HOFA_ALLOCATION_UZ1_MOVED;
-    if (!hofa_allocation_nearest(r, uz1, P, c, lower, upper, uz, s, active, &actives)) {
+    if (!hofa_allocation_nearest(r, uz1, P, c, lower, upper, uz, s)) {
       beta = hofa_allocation_scale(r, uz1, P, c, lower, upper);
       for (int i = 0; i < r; ++i) c[i] *= beta;
-      result = beta >= 0 && hofa_allocation_nearest(r, uz1, P, c, lower, upper, uz, s, active, &actives)
-                   ? HOFA_ALLOCATION_UZ2_SCALED
-                   : HOFA_ALLOCATION_CLIPPED;
+      result = beta >= 0 && hofa_allocation_nearest(r, uz1, P, c, lower, upper, uz, s) ? HOFA_ALLOCATION_UZ2_SCALED
+                                                                                       : HOFA_ALLOCATION_CLIPPED;
     }
     if (result != HOFA_ALLOCATION_CLIPPED) {
       for (int j = 0; j < uz1; ++j) uz[j] = s[j];
@@ -220,12 +215,14 @@ static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_R
         applied[i] = c[i];
         for (int j = 0; j < uz1; ++j) applied[i] += P[i + j * r] * s[j];
       }
-      for (int a = 0; a < actives; ++a) applied[active[a] / 2] = hofa_allocation_bound(active[a], lower, upper);
     }
   }
-  for (int i = 0; i < r; ++i) {
-    if (applied[i] == applied[i])
-      applied[i] = applied[i] < lower[i] ? lower[i] : applied[i] > upper[i] ? upper[i] : applied[i];
+  for (int i = 0; i < r; ++i) { /* within the box, and on a bound it meets to round-off exactly */
+    if (!(applied[i] == applied[i])) continue;
+    const HOFA_REAL slack =
+        (HOFA_REAL)(sizeof(HOFA_REAL) < sizeof(1.0) ? 1e-5 : 1e-11) * (1 + (applied[i] < 0 ? -applied[i] : applied[i]));
+    if (applied[i] < lower[i] + slack) applied[i] = lower[i];
+    if (applied[i] > upper[i] - slack) applied[i] = upper[i];
   }
   if (result != HOFA_ALLOCATION_FEASIBLE && solvable) { /* u_z of what is applied, after the clamp */
     for (int i = 0; i < r; ++i) uz[i] = applied[i];
