@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <hofa/law_abi.h>  // before the generated headers: enables their law_v1()
+#include <bicopter_mission/bicopter_mission.h>
 #include <planar_quadrotor/planar_quadrotor.h>
 #include <quadrotor_6dof/quadrotor_6dof.h>
 #include <quadrotor_6dof_no_cse/quadrotor_6dof_no_cse.h>
@@ -128,6 +129,85 @@ void BM_Control_6dof_no_cse(benchmark::State& state) {
           });
 }
 BENCHMARK(BM_Control_6dof_no_cse)->Name("BM_Control/quadrotor_6dof/no_cse");
+
+// The allocation (hofa/numerics/allocation.h) on the bicopter's rotors (0..7 N): the exact law at
+// the points, the allocation of those inputs (most outside the box there) alone, and the
+// allocated law whole (the saturated law, the allocation, and where u_z1 moved the paper form
+// and the allocation again).
+namespace bm = bicopter_mission;
+const Points<bm::State, bm::ReferenceJets>& bicopter_points() {
+  static const Points<bm::State, bm::ReferenceJets> points(0.8);
+  return points;
+}
+
+void BM_Allocation_bicopter_exact_law(benchmark::State& state) {
+  control(state, bicopter_points(), bm::default_parameters(), bm::default_gains(),
+          [](const auto& s, const auto& r, const auto& p, const auto& k) { return bm::exact_law(s, r, p, k); });
+}
+BENCHMARK(BM_Allocation_bicopter_exact_law)->Name("BM_Allocation/bicopter_mission/exact_law");
+
+// The allocation alone, over `commands` within 0..upper N, cycled through.
+void allocate(benchmark::State& state, const std::vector<bm::Input>& commands, double upper) {
+  const bm::InputMap P = bm::input_map_at(bm::default_parameters());
+  const double lower[2] = {0, 0}, uppers[2] = {upper, upper};
+  std::size_t i = 0;
+  for (auto _ : state) {
+    double applied[2], uz[2];
+    benchmark::DoNotOptimize(bm::detail::hofa_allocate(2, 1, P.data(), lower, uppers, commands[i].data(), applied, uz));
+    benchmark::DoNotOptimize(applied);
+    i = i + 1 == commands.size() ? 0 : i + 1;
+  }
+  long outside = 0;
+  for (const auto& u : commands) outside += u[0] < 0 || u[0] > upper || u[1] < 0 || u[1] > upper;
+  state.counters["outside"] = static_cast<double>(outside) / static_cast<double>(commands.size());
+}
+
+// At the random points: most of the exact law's inputs there are outside 0..7 N.
+void BM_Allocation_bicopter_allocation(benchmark::State& state) {
+  const auto& points = bicopter_points();
+  std::vector<bm::Input> commands;
+  for (int i = 0; i < 64; ++i) {
+    commands.push_back(bm::exact_law(points.states[i], points.references[i], bm::default_parameters(), bm::default_gains()));
+  }
+  allocate(state, commands, 7);
+}
+BENCHMARK(BM_Allocation_bicopter_allocation)->Name("BM_Allocation/bicopter_mission/allocation");
+
+// Along a flight: the saturated law's inputs at each sample of the mission flown with 10% more
+// mass than the law knows on 0..6.5 N rotors (test AllocatedLaw.TheFusedLoopIsTheRuntimesSample...).
+void BM_Allocation_bicopter_allocation_in_flight(benchmark::State& state) {
+  const hofa::Law law(bm::law_v1());
+  hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
+  settings.input_lower = Eigen::VectorXd::Zero(2);
+  settings.input_upper = Eigen::VectorXd::Constant(2, 6.5);
+  hofa::SimulationOptions options;
+  options.duration = 14;
+  options.effects.plant_parameters = settings.parameters;
+  options.effects.plant_parameters[1] *= 1.1;  // m
+  Eigen::VectorXd start = Eigen::VectorXd::Zero(law.state_size());
+  start[1] = 1;
+  hofa::ExactController controller(law, settings);
+  const hofa::Trajectory run = hofa::simulate(law, controller, settings, start, options);
+  const bm::Uz1 uz1_lower = bm::Uz1::Constant(0), uz1_upper = bm::Uz1::Constant(13 / 1.2);
+  std::vector<bm::Input> commands;
+  for (Eigen::Index k = 0; k < run.state.rows(); ++k) {
+    const bm::State s = run.state.row(k).transpose();
+    commands.push_back(bm::saturated_law(s, bm::reference_jets(run.time[static_cast<std::size_t>(k)]),
+                                         bm::default_parameters(), bm::default_gains(), uz1_lower, uz1_upper));
+  }
+  allocate(state, commands, 6.5);
+}
+BENCHMARK(BM_Allocation_bicopter_allocation_in_flight)->Name("BM_Allocation/bicopter_mission/allocation_in_flight");
+
+void BM_Allocation_bicopter_allocated_law(benchmark::State& state) {
+  const bm::Uz1 uz1_lower = bm::Uz1::Constant(0), uz1_upper = bm::Uz1::Constant(14 / 1.2);
+  const bm::Input lower = bm::Input::Zero(), upper = bm::Input::Constant(7);
+  control(state, bicopter_points(), bm::default_parameters(), bm::default_gains(),
+          [&](const auto& s, const auto& r, const auto& p, const auto& k) {
+            return bm::allocated_law(s, r, p, k, uz1_lower, uz1_upper, lower, upper);
+          });
+}
+BENCHMARK(BM_Allocation_bicopter_allocated_law)->Name("BM_Allocation/bicopter_mission/allocated_law");
 
 // 10 s of the seed model at 1 kHz, zero-order hold, the plant by error-controlled RK4 (1e-11),
 // no I/O, into a reused Trajectory;

@@ -178,17 +178,17 @@ std::string CppHeaderWriter::allocated_law_body() const {
          "  const InputMap P = input_map_at(parameters, margin, guard_activations);\n"
          "  Input applied;\n"
          "  Eigen::Matrix<double, kInputs, 1> uz;  // (u_z1, u_z2) of what is applied\n"
-         "  if (detail::hofa_allocate(kInputs, kUz1, P.data(), input_lower.data(), input_upper.data(), command.data(),\n"
-         "                            applied.data(), uz.data()) == HOFA_ALLOCATION_FEASIBLE) {\n"
-         "    return applied;\n"
-         "  }\n"
+         "  const auto allocate = [&] {\n"
+         "    return detail::hofa_allocate(kInputs, kUz1, P.data(), input_lower.data(), input_upper.data(),\n"
+         "                                 command.data(), applied.data(), uz.data());\n"
+         "  };\n"
+         "  if (allocate() == HOFA_ALLOCATION_FEASIBLE) return applied;\n"
          "  Uz1Jets jets = Uz1Jets::Zero();  // u_z1 as allocated, held: its derivatives are 0\n"
          "  jets.col(0) = uz.head<kUz1>();\n"
          "  uz.tail<kUz2>() = paper_law(state, jets, reference, parameters, gains, margin, guard_activations);\n"
          "  command = P * uz;\n"
          "  detail::finite_or_zero(command, guard_activations);\n"
-         "  (void)detail::hofa_allocate(kInputs, kUz1, P.data(), input_lower.data(), input_upper.data(), command.data(),\n"
-         "                              applied.data(), uz.data());\n"
+         "  (void)allocate();\n"
          "  return applied;\n";
 }
 

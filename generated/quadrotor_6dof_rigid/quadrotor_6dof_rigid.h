@@ -1501,11 +1501,75 @@ static inline HOFA_REAL hofa_allocation_scale(int r, int uz1, const HOFA_REAL* P
   return best;
 }
 
+/* u_z1 a scalar (uz1 = 1): the interval [from, to] of s with a s + beta c in the box, a = P's first
+   column, row by row; 0 where a row without s leaves the box or the interval is empty. */
+static inline int hofa_allocation_interval(int r, const HOFA_REAL* a, const HOFA_REAL* c,
+    HOFA_REAL beta,
+                                           const HOFA_REAL* lower, const HOFA_REAL* upper,
+                                               HOFA_REAL* from,
+                                           HOFA_REAL* to) {
+  *from = -HOFA_REAL_HUGE;
+  *to = HOFA_REAL_HUGE;
+  for (int i = 0; i < r; ++i) {
+    const HOFA_REAL rest = beta * c[i];
+    if (a[i] == 0) {
+      if (!(rest >= lower[i] && rest <= upper[i])) return 0;
+      continue;
+    }
+    const HOFA_REAL one = (lower[i] - rest) / a[i], other = (upper[i] - rest) / a[i];
+    const HOFA_REAL low = a[i] > 0 ? one : other, high = a[i] > 0 ? other : one;
+    if (low > *from) *from = low;
+    if (high < *to) *to = high;
+  }
+  return *from <= *to;
+}
+
+/* u_z1 a scalar: the largest beta in [0, 1] for which the interval is not empty, in closed form:
+   each pair of rows' ends (the lower of row i no higher than the upper of row j), affine in beta,
+   and each row without s bound it; -1 where no beta in [0, 1] has one. */
+static inline HOFA_REAL hofa_allocation_line_scale(int r, const HOFA_REAL* a, const HOFA_REAL* c,
+                                                   const HOFA_REAL* lower, const HOFA_REAL* upper) {
+  HOFA_REAL least = 0, most = 1;
+  for (int i = 0; i < r; ++i) {
+    if (a[i] == 0) { /* lower <= beta c <= upper */
+      if (c[i] > 0) {
+        if (lower[i] / c[i] > least) least = lower[i] / c[i];
+        if (upper[i] / c[i] < most) most = upper[i] / c[i];
+      } else if (c[i] < 0) {
+        if (upper[i] / c[i] > least) least = upper[i] / c[i];
+        if (lower[i] / c[i] < most) most = lower[i] / c[i];
+      } else if (!(lower[i] <= 0 && 0 <= upper[i])) {
+        return -1;
+      }
+      continue;
+    }
+    /* row i's lower end (bound - beta c_i) / a_i: its bound and its slope in beta */
+    const HOFA_REAL low_bound = (a[i] > 0 ? lower[i] : upper[i]) / a[i], low_slope = -c[i] / a[i];
+    for (int j = 0; j < r; ++j) {
+      if (a[j] == 0) continue;
+      const HOFA_REAL high_bound = (a[j] > 0 ? upper[j] : lower[j]) / a[j],
+          high_slope = -c[j] / a[j];
+      if (!(low_bound - low_bound == 0) || !(high_bound
+          - high_bound == 0)) continue; /* an open end */
+      const HOFA_REAL p = low_bound - high_bound,
+          q = low_slope - high_slope;         /* p + q beta <= 0 */
+      if (q > 0) {
+        if (-p / q < most) most = -p / q;
+      } else if (q < 0) {
+        if (-p / q > least) least = -p / q;
+      } else if (p > 0) {
+        return -1;
+      }
+    }
+  }
+  return least <= most ? most : -1;
+}
+
 /* The command `command` (r inputs; u = P u_z, P r x r column-major, u_z's first uz1 entries
    u_z1) allocated within [lower, upper] (+-HUGE_VAL where an input has no limit) into `applied`,
-   with its u_z = P^-1 applied in `uz`; the result says how (HOFA_ALLOCATION_*). Where the
-   command is inside, applied is the command. Else u_z2 = w of the command is kept and u_z1 is the
-   nearest to the command's that the box allows with it; where none does, u_z2 = beta w with the
+   with its u_z = P^-1 applied (to round-off) in `uz` where it is not the command; the result says
+   how (HOFA_ALLOCATION_*). Where the command is inside, applied is the command (uz unset). Else u_z2 = w of the command
+   is kept and u_z1 is the nearest to the command's that the box allows with it; where none does, u_z2 = beta w with the
    largest beta in [0, 1) that some point of the box has, and u_z1 the nearest at it. applied is
    clamped to the box last, and set on each bound it meets to round-off (where allocated). It clips (and uz is
    P^-1 of the clipped input) where P is singular, where no point of the box has u_z2 = 0, where an input without limits
@@ -1519,6 +1583,7 @@ static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_R
     applied[i] = command[i];
     inside = inside && command[i] >= lower[i] && command[i] <= upper[i];
   }
+  if (inside) return HOFA_ALLOCATION_FEASIBLE;
   int result = HOFA_ALLOCATION_CLIPPED;
   HOFA_REAL a[HOFA_ALLOCATION_MOST_INPUTS * HOFA_ALLOCATION_MOST_INPUTS];
   for (int i = 0; i < r; ++i) uz[i] = command[i];
@@ -1526,16 +1591,24 @@ static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_R
   const int solvable =
       r <= HOFA_ALLOCATION_MOST_INPUTS && uz1 <= HOFA_ALLOCATION_MOST_UZ1 && hofa_allocation_solve(r,
           a, uz) == 0;
-  if (inside) return HOFA_ALLOCATION_FEASIBLE;
   if (solvable) {
     HOFA_REAL c[HOFA_ALLOCATION_MOST_INPUTS] = {0}, s[HOFA_ALLOCATION_MOST_UZ1] = {0};
     for (int i = 0; i < r; ++i) {
       c[i] = 0;
       for (int j = uz1; j < r; ++j) c[i] += P[i + j * r] * uz[j];
     }
-    HOFA_REAL beta = 1;
+    HOFA_REAL beta = 1, from = 0, to = 0;
     result = HOFA_ALLOCATION_UZ1_MOVED;
-    if (!hofa_allocation_nearest(r, uz1, P, c, lower, upper, uz, s)) {
+    if (uz1 == 1) { /* u_z1 a scalar: its interval in closed form */
+      if (!hofa_allocation_interval(r, P, c, 1, lower, upper, &from, &to)) {
+        beta = hofa_allocation_line_scale(r, P, c, lower, upper);
+        result = beta >= 0 ? HOFA_ALLOCATION_UZ2_SCALED : HOFA_ALLOCATION_CLIPPED;
+        if (beta >= 0) (void)hofa_allocation_interval(r, P, c, beta, lower, upper, &from, &to);
+        for (int i = 0; i < r; ++i) c[i] *= beta;
+      }
+      s[0] = from > to ? (from + to)
+          / 2 : uz[0] < from ? from : uz[0] > to ? to : uz[0]; /* to round-off */
+    } else if (!hofa_allocation_nearest(r, uz1, P, c, lower, upper, uz, s)) {
       beta = hofa_allocation_scale(r, uz1, P, c, lower, upper);
       for (int i = 0; i < r; ++i) c[i] *= beta;
       result = beta >= 0 && hofa_allocation_nearest(r, uz1, P, c, lower, upper, uz,
@@ -1559,7 +1632,7 @@ static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_R
     if (applied[i] < lower[i] + slack) applied[i] = lower[i];
     if (applied[i] > upper[i] - slack) applied[i] = upper[i];
   }
-  if (result != HOFA_ALLOCATION_FEASIBLE && solvable) { /* u_z of what is applied, after the clamp */
+  if (result == HOFA_ALLOCATION_CLIPPED && solvable) { /* u_z of what is applied */
     for (int i = 0; i < r; ++i) uz[i] = applied[i];
     for (int i = 0; i < r * r; ++i) a[i] = P[i];
     (void)hofa_allocation_solve(r, a, uz);
@@ -2406,19 +2479,17 @@ inline Input allocated_law(const State& state, const ReferenceJets& reference,
   const InputMap P = input_map_at(parameters, margin, guard_activations);
   Input applied;
   Eigen::Matrix<double, kInputs, 1> uz;  // (u_z1, u_z2) of what is applied
-  if (detail::hofa_allocate(kInputs, kUz1, P.data(), input_lower.data(), input_upper.data(),
-      command.data(),
-                            applied.data(), uz.data()) == HOFA_ALLOCATION_FEASIBLE) {
-    return applied;
-  }
+  const auto allocate = [&] {
+    return detail::hofa_allocate(kInputs, kUz1, P.data(), input_lower.data(), input_upper.data(),
+                                 command.data(), applied.data(), uz.data());
+  };
+  if (allocate() == HOFA_ALLOCATION_FEASIBLE) return applied;
   Uz1Jets jets = Uz1Jets::Zero();  // u_z1 as allocated, held: its derivatives are 0
   jets.col(0) = uz.head<kUz1>();
   uz.tail<kUz2>() = paper_law(state, jets, reference, parameters, gains, margin, guard_activations);
   command = P * uz;
   detail::finite_or_zero(command, guard_activations);
-  (void)detail::hofa_allocate(kInputs, kUz1, P.data(), input_lower.data(), input_upper.data(),
-      command.data(),
-                              applied.data(), uz.data());
+  (void)allocate();
   return applied;
 }
 
