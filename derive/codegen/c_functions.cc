@@ -25,6 +25,7 @@ class CTargetWriter final : public Target {
                            const std::function<std::string(const std::string&)>& disturbance_rate) const override;
   std::string saturated_law_body() const override;
   std::string allocated_law_body() const override;
+  std::string map_times_uz(const std::string& into) const;
   std::vector<GeneratedFile> files() override;
 
  private:
@@ -144,6 +145,15 @@ void CTargetWriter::observer_prediction(std::ostream& body, int estimate_size,
 }
 
 
+// `into` = map uz, P times u_z (map column-major r x r), in C.
+std::string CTargetWriter::map_times_uz(const std::string& into) const {
+  const std::string r = std::to_string(model_.r());
+  return "  for (int i = 0; i < " + r + "; ++i) {\n"
+         "    " + into + "[i] = map[i] * uz[0];\n"
+         "    for (int j = 1; j < " + r + "; ++j) " + into + "[i] += map[i + j * " + r + "] * uz[j];\n"
+         "  }\n";
+}
+
 // saturated_law() in C: arrays for the Eigen types, the laws called for their activations.
 std::string CTargetWriter::saturated_law_body() const {
   const std::string uz1 = std::to_string(nu1()), r = std::to_string(model_.r());
@@ -166,10 +176,7 @@ std::string CTargetWriter::saturated_law_body() const {
          "  " + real() + " map[" + std::to_string(model_.r() * model_.r()) + "];\n"
          "  activations += " + law("input_map_at") + "(parameters, margin, map);\n"
          "  " + real() + " result[" + r + "];\n"
-         "  for (int i = 0; i < " + r + "; ++i) {\n"
-         "    result[i] = map[i] * uz[0];\n"
-         "    for (int j = 1; j < " + r + "; ++j) result[i] += map[i + j * " + r + "] * uz[j];\n"
-         "  }\n"
+         + map_times_uz("result") +
          "  " + own("finite_or_zero") + "(result, " + r + ", &activations);\n"
          "  for (int i = 0; i < " + r + "; ++i) input[i] = result[i];\n";
 }
@@ -190,10 +197,7 @@ std::string CTargetWriter::allocated_law_body() const {
          "  " + real() + " jets[" + jets + "];  // u_z1 as allocated, held: its derivatives are 0\n"
          "  for (int i = 0; i < " + jets + "; ++i) jets[i] = i < " + uz1 + " ? uz[i] : 0;\n"
          "  activations += " + law("paper_law") + "(state, jets, reference, parameters, gains, margin, uz + " + uz1 + ");\n"
-         "  for (int i = 0; i < " + rs + "; ++i) {\n"
-         "    command[i] = map[i] * uz[0];\n"
-         "    for (int j = 1; j < " + rs + "; ++j) command[i] += map[i + j * " + rs + "] * uz[j];\n"
-         "  }\n"
+         + map_times_uz("command") +
          "  " + own("finite_or_zero") + "(command, " + rs + ", &activations);\n"
          "  (void)" + allocate + ";\n";
 }
