@@ -96,8 +96,9 @@ TEST(CHeader, TheLimitsAreTheSpecs) {
 }
 
 // At random states and times, half of them far from hover so that the limits act: the C control
-// step is the runtime's sample to the bit (ExactController's input, the saturated law with u_z1
-// held, then the clip at the plant's input), its saturation flags and guard activations too.
+// step is the runtime's sample to the bit (ExactController's input, the allocated law: u_z1
+// held, the input allocated within the limits, then the clip at the plant's input), its
+// saturation flags and guard activations too.
 TEST(CHeader, TheControlStepIsTheRuntimesSample) {
   const RuntimeLoop loop(Eigen::Map<const Eigen::VectorXd>(planar_quadrotor_rotors_default_parameters, 4));
   hofa_test::RandomPoints random;

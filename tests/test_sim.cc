@@ -250,9 +250,6 @@ TEST_F(Sim, PrintsTheMetricsTableAndWritesCsvAndJsonByContract) {
   EXPECT_EQ(json.find("null"), std::string::npos);
 }
 
-// A delay is a whole number of samples, rounded (0.29 s at 100 Hz is 28.999999999999996
-// periods in double, 29 samples): the input of t_0 is applied at t_0 .. t_29, and the law's
-// second input first at t_30.
 // The bicopter on 0..7 N rotors along tanh steps (docs/figures/bicopter_tight.yaml): where the
 // climbs saturate a rotor, the allocated law keeps the attitude command and gives up thrust, the
 // x loop closed with the thrust applied. Its x error stays within the 0.062 m (0.026 m steady) of
@@ -271,6 +268,9 @@ TEST_F(Sim, TheTightBicopterKeepsItsAttitudeOnItsRotorsLimits) {
               number_after(x, "\"steady_rms_error\": "), f1, f2);
 }
 
+// A delay is a whole number of samples, rounded (0.29 s at 100 Hz is 28.999999999999996
+// periods in double, 29 samples): the input of t_0 is applied at t_0 .. t_29, and the law's
+// second input first at t_30.
 TEST_F(Sim, ADelayIsRoundedToWholeSamples) {
   const auto run = sim("'" + seed().string() + "' --rate 100 --delay 0.29 --duration 0.5 --csv out.csv");
   ASSERT_EQ(run.status, 0) << run.err;

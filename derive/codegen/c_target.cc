@@ -258,8 +258,9 @@ std::string CTargetFiles::c_source() const {
   // texts' double default left out.
   const auto embedded = [&](const std::string& text) {
     if (!dialect_.single) return text;
-    const std::size_t from = text.find("#ifndef HOFA_REAL\n"), to = text.find("#endif\n", from);
-    return text.substr(0, from) + text.substr(to + 7);
+    const std::size_t from = text.find("#ifndef HOFA_REAL\n");
+    if (from == std::string::npos) return text;
+    return text.substr(0, from) + text.substr(text.find("#endif\n", from) + 7);
   };
   if (dialect_.single && (mentions(code, "hofa_uz1_range") || mentions(code, "hofa_allocate"))) {
     c << "\n#define HOFA_REAL float\n#define HOFA_REAL_HUGE HUGE_VALF\n";

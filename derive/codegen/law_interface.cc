@@ -50,7 +50,7 @@ std::vector<LawFunction> describe() {
        true,
        "the saturated law's u allocated within [input_lower, input_upper], u_z2 first, and the z1 loop\n"
        "closed with the u_z1 allocated (hofa/numerics/allocation.h, docs/design.md §2); NULL without z1\n"
-       "or u_z1"},
+       "or u_z1, and in a C target whose spec has no limits"},
       {"input_map_at", "InputMap", true, "input_map", {kParameters, kMargin}, true,
        "P of u = P u_z at the parameters, inputs x inputs; NULL without z1 or u_z1"},
       {"reference_jets", "ReferenceJets", true, "reference", {scalar("double", "t")}, false,

@@ -266,8 +266,8 @@ typedef struct hofa_loop_effects {
   const double* plant_parameters; /* parameters: the plant's (NULL: the law's) */
   const double* input_lower;      /* inputs: u at the plant is clipped to [lower, upper] */
   const double* input_upper;      /* (NULL: unlimited; +-inf for one unlimited side) */
-  const double* uz1_lower;        /* uz1: the range of u_z1 the limits allow; where set, */
-  const double* uz1_upper;        /* the exact law runs saturated (saturated_law) */
+  const double* uz1_lower;        /* uz1: the range of u_z1 the limits allow; where set (and */
+  const double* uz1_upper;        /* input_lower, input_upper), the law runs allocated (allocated_law) */
   long* saturated_samples;        /* inputs: samples at which each input was at a limit */
   const double* noise_sigma;      /* state_size: Gaussian noise on the state the law reads */
   unsigned long long noise_seed;  /* the noise sequence's seed */

@@ -267,8 +267,8 @@ typedef struct hofa_loop_effects {
   const double* plant_parameters; /* parameters: the plant's (NULL: the law's) */
   const double* input_lower;      /* inputs: u at the plant is clipped to [lower, upper] */
   const double* input_upper;      /* (NULL: unlimited; +-inf for one unlimited side) */
-  const double* uz1_lower;        /* uz1: the range of u_z1 the limits allow; where set, */
-  const double* uz1_upper;        /* the exact law runs saturated (saturated_law) */
+  const double* uz1_lower;        /* uz1: the range of u_z1 the limits allow; where set (and */
+  const double* uz1_upper;        /* input_lower, input_upper), the law runs allocated (allocated_law) */
   long* saturated_samples;        /* inputs: samples at which each input was at a limit */
   const double* noise_sigma;      /* state_size: Gaussian noise on the state the law reads */
   unsigned long long noise_seed;  /* the noise sequence's seed */
@@ -1508,12 +1508,13 @@ static inline int hofa_allocation_interval(int r, const HOFA_REAL* a, const HOFA
                                            const HOFA_REAL* lower, const HOFA_REAL* upper,
                                                HOFA_REAL* from,
                                            HOFA_REAL* to) {
+  int inside = 1; /* every row read, whatever a row without s says */
   *from = -HOFA_REAL_HUGE;
   *to = HOFA_REAL_HUGE;
   for (int i = 0; i < r; ++i) {
     const HOFA_REAL rest = beta * c[i];
     if (a[i] == 0) {
-      if (!(rest >= lower[i] && rest <= upper[i])) return 0;
+      inside = inside && rest >= lower[i] && rest <= upper[i];
       continue;
     }
     const HOFA_REAL one = (lower[i] - rest) / a[i], other = (upper[i] - rest) / a[i];
@@ -1521,7 +1522,7 @@ static inline int hofa_allocation_interval(int r, const HOFA_REAL* a, const HOFA
     if (low > *from) *from = low;
     if (high < *to) *to = high;
   }
-  return *from <= *to;
+  return inside && *from <= *to;
 }
 
 /* u_z1 a scalar: the largest beta in [0, 1] for which the interval is not empty, in closed form:
@@ -1570,20 +1571,23 @@ static inline HOFA_REAL hofa_allocation_line_scale(int r, const HOFA_REAL* a, co
    with its u_z = P^-1 applied (to round-off) in `uz` where it is not the command; the result says
    how (HOFA_ALLOCATION_*). Where the command is inside, applied is the command (uz unset). Else u_z2 = w of the command
    is kept and u_z1 is the nearest to the command's that the box allows with it; where none does, u_z2 = beta w with the
-   largest beta in [0, 1) that some point of the box has, and u_z1 the nearest at it. applied is
-   clamped to the box last, and set on each bound it meets to round-off (where allocated). It clips (and uz is
-   P^-1 of the clipped input) where P is singular, where no point of the box has u_z2 = 0, where an input without limits
-   leaves that set without a vertex, or beyond HOFA_ALLOCATION_MOST_INPUTS inputs or HOFA_ALLOCATION_MOST_UZ1 entries of
-   u_z1. */
+   largest beta in [0, 1] that some point of the box has, and u_z1 the nearest at it. applied is
+   clamped to the box last, and set on each bound it meets to round-off (where allocated). It clips (uz
+   then P^-1 of the clipped input, unset where P is singular) where no point of the box has u_z2 = 0,
+   where an input without limits leaves that set without a vertex, where P is singular, beyond
+   HOFA_ALLOCATION_MOST_INPUTS inputs or HOFA_ALLOCATION_MOST_UZ1 entries of u_z1, and returns a
+   command that is not finite as it is. */
 static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_REAL* lower,
     const HOFA_REAL* upper,
                                 const HOFA_REAL* command, HOFA_REAL* applied, HOFA_REAL* uz) {
-  int inside = 1;
+  int inside = 1, finite = 1;
   for (int i = 0; i < r; ++i) {
     applied[i] = command[i];
     inside = inside && command[i] >= lower[i] && command[i] <= upper[i];
+    finite = finite && command[i] - command[i] == 0;
   }
   if (inside) return HOFA_ALLOCATION_FEASIBLE;
+  if (!finite) return HOFA_ALLOCATION_CLIPPED; /* a NaN or infinite command, as it is (uz unset) */
   int result = HOFA_ALLOCATION_CLIPPED;
   HOFA_REAL a[HOFA_ALLOCATION_MOST_INPUTS * HOFA_ALLOCATION_MOST_INPUTS];
   for (int i = 0; i < r; ++i) uz[i] = command[i];
@@ -2483,7 +2487,8 @@ inline Input allocated_law(const State& state, const ReferenceJets& reference,
     return detail::hofa_allocate(kInputs, kUz1, P.data(), input_lower.data(), input_upper.data(),
                                  command.data(), applied.data(), uz.data());
   };
-  if (allocate() == HOFA_ALLOCATION_FEASIBLE) return applied;
+  const int allocation = allocate();
+  if (allocation == HOFA_ALLOCATION_FEASIBLE || allocation == HOFA_ALLOCATION_CLIPPED) return applied;
   Uz1Jets jets = Uz1Jets::Zero();  // u_z1 as allocated, held: its derivatives are 0
   jets.col(0) = uz.head<kUz1>();
   uz.tail<kUz2>() = paper_law(state, jets, reference, parameters, gains, margin, guard_activations);

@@ -25,8 +25,8 @@ struct LoopSettings {
   Eigen::VectorXd parameters;  // of the law (and of the plant unless LoopEffects say otherwise)
   Eigen::VectorXd gains;       // characteristic and numerator coefficients, per output
   double guard_margin = detail::kDefaultGuardMargin;  // |divisor| >= margin (Remark 3)
-  // The input limits, applied at the plant's input; the exact law runs saturated within them
-  // (saturated_law). Empty: unlimited.
+  // The input limits, applied at the plant's input; the exact law runs saturated and allocated
+  // within them (allocated_law). Empty: unlimited.
   Eigen::VectorXd input_lower = {}, input_upper = {};
   [[nodiscard]] bool limited() const { return input_lower.size() > 0; }
 };
@@ -80,8 +80,9 @@ class Controller {
   const double* disturbances_ = nullptr;
 };
 
-// With input limits, and where the law has a saturated law, u_z1 is held within the range the
-// limits allow it (the box of u through the rows of P^-1) and the z1 loop is closed with it.
+// With input limits, and where the law has an allocated law, u_z1 is held within the range the
+// limits allow it (the box of u through the rows of P^-1), the input allocated within the box
+// with u_z2 first, and the z1 loop closed with the u_z1 applied (allocated_law).
 class ExactController : public Controller {
  public:
   ExactController(const Law& law, LoopSettings settings);

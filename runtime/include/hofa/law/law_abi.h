@@ -261,8 +261,8 @@ typedef struct hofa_loop_effects {
   const double* plant_parameters; /* parameters: the plant's (NULL: the law's) */
   const double* input_lower;      /* inputs: u at the plant is clipped to [lower, upper] */
   const double* input_upper;      /* (NULL: unlimited; +-inf for one unlimited side) */
-  const double* uz1_lower;        /* uz1: the range of u_z1 the limits allow; where set, */
-  const double* uz1_upper;        /* the exact law runs saturated (saturated_law) */
+  const double* uz1_lower;        /* uz1: the range of u_z1 the limits allow; where set (and */
+  const double* uz1_upper;        /* input_lower, input_upper), the law runs allocated (allocated_law) */
   long* saturated_samples;        /* inputs: samples at which each input was at a limit */
   const double* noise_sigma;      /* state_size: Gaussian noise on the state the law reads */
   unsigned long long noise_seed;  /* the noise sequence's seed */
@@ -348,7 +348,7 @@ typedef struct hofa_law_v1 {
                        double margin, double* input);
   /* the saturated law's u allocated within [input_lower, input_upper], u_z2 first, and the z1 loop
      closed with the u_z1 allocated (hofa/numerics/allocation.h, docs/design.md §2); NULL without z1
-     or u_z1 */
+     or u_z1, and in a C target whose spec has no limits */
   int (*allocated_law)(const double* state, const double* reference, const double* parameters,
                        const double* gains, const double* uz1_lower, const double* uz1_upper,
                        const double* input_lower, const double* input_upper, double margin,

@@ -175,12 +175,13 @@ static inline HOFA_REAL hofa_allocation_scale(int r, int uz1, const HOFA_REAL* P
 static inline int hofa_allocation_interval(int r, const HOFA_REAL* a, const HOFA_REAL* c, HOFA_REAL beta,
                                            const HOFA_REAL* lower, const HOFA_REAL* upper, HOFA_REAL* from,
                                            HOFA_REAL* to) {
+  int inside = 1; /* every row read, whatever a row without s says */
   *from = -HOFA_REAL_HUGE;
   *to = HOFA_REAL_HUGE;
   for (int i = 0; i < r; ++i) {
     const HOFA_REAL rest = beta * c[i];
     if (a[i] == 0) {
-      if (!(rest >= lower[i] && rest <= upper[i])) return 0;
+      inside = inside && rest >= lower[i] && rest <= upper[i];
       continue;
     }
     const HOFA_REAL one = (lower[i] - rest) / a[i], other = (upper[i] - rest) / a[i];
@@ -188,7 +189,7 @@ static inline int hofa_allocation_interval(int r, const HOFA_REAL* a, const HOFA
     if (low > *from) *from = low;
     if (high < *to) *to = high;
   }
-  return *from <= *to;
+  return inside && *from <= *to;
 }
 
 /* u_z1 a scalar: the largest beta in [0, 1] for which the interval is not empty, in closed form:
@@ -234,19 +235,22 @@ static inline HOFA_REAL hofa_allocation_line_scale(int r, const HOFA_REAL* a, co
    with its u_z = P^-1 applied (to round-off) in `uz` where it is not the command; the result says
    how (HOFA_ALLOCATION_*). Where the command is inside, applied is the command (uz unset). Else u_z2 = w of the command
    is kept and u_z1 is the nearest to the command's that the box allows with it; where none does, u_z2 = beta w with the
-   largest beta in [0, 1) that some point of the box has, and u_z1 the nearest at it. applied is
-   clamped to the box last, and set on each bound it meets to round-off (where allocated). It clips (and uz is
-   P^-1 of the clipped input) where P is singular, where no point of the box has u_z2 = 0, where an input without limits
-   leaves that set without a vertex, or beyond HOFA_ALLOCATION_MOST_INPUTS inputs or HOFA_ALLOCATION_MOST_UZ1 entries of
-   u_z1. */
+   largest beta in [0, 1] that some point of the box has, and u_z1 the nearest at it. applied is
+   clamped to the box last, and set on each bound it meets to round-off (where allocated). It clips (uz
+   then P^-1 of the clipped input, unset where P is singular) where no point of the box has u_z2 = 0,
+   where an input without limits leaves that set without a vertex, where P is singular, beyond
+   HOFA_ALLOCATION_MOST_INPUTS inputs or HOFA_ALLOCATION_MOST_UZ1 entries of u_z1, and returns a
+   command that is not finite as it is. */
 static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_REAL* lower, const HOFA_REAL* upper,
                                 const HOFA_REAL* command, HOFA_REAL* applied, HOFA_REAL* uz) {
-  int inside = 1;
+  int inside = 1, finite = 1;
   for (int i = 0; i < r; ++i) {
     applied[i] = command[i];
     inside = inside && command[i] >= lower[i] && command[i] <= upper[i];
+    finite = finite && command[i] - command[i] == 0;
   }
   if (inside) return HOFA_ALLOCATION_FEASIBLE;
+  if (!finite) return HOFA_ALLOCATION_CLIPPED; /* a NaN or infinite command, as it is (uz unset) */
   int result = HOFA_ALLOCATION_CLIPPED;
   HOFA_REAL a[HOFA_ALLOCATION_MOST_INPUTS * HOFA_ALLOCATION_MOST_INPUTS];
   for (int i = 0; i < r; ++i) uz[i] = command[i];
