@@ -1346,7 +1346,7 @@ long sampled_loop(System& system, const typename System::State& initial, long sa
 #define HOFA_ALLOCATION_FEASIBLE 0   /* the command lies in the box: applied as it is */
 #define HOFA_ALLOCATION_UZ1_MOVED 1  /* u_z2 kept, u_z1 the nearest the box leaves with it */
 #define HOFA_ALLOCATION_UZ2_SCALED 2 /* no point of the box has u_z2: it is scaled, then as 1 */
-#define HOFA_ALLOCATION_CLIPPED 3    /* P singular, or the box has no point with u_z2 = 0: clipped */
+#define HOFA_ALLOCATION_CLIPPED 3    /* no scale in [0, 1] has a point, P singular: clipped */
 
 /* x = a^-1 b for the n x n column-major a (overwritten), b into x; partial pivoting. 1 where a
    is singular (a pivot of 0), else 0. */
