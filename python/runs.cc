@@ -45,6 +45,7 @@ SimArguments sim_arguments(const CompiledLawObject& law, const py::dict& k) {
   c.disturbance = assignments(k["disturbance"], "disturbance", false);
   c.measure = text(k["measure"], "measure");
   c.observer = flag(k, "observer");
+  a.limiting = text(k["limits"], "limits");
   a.gains = gain_overrides(k);
   return a;
 }
@@ -149,6 +150,7 @@ SweepArguments sweep_arguments(const std::string& path, const py::dict& k) {
   a.rate = real(k, "rate");
   if (!k["duration"].is_none()) a.duration = real(k, "duration");
   a.guard_margin = real(k, "guard_margin");
+  a.limiting = text(k["limits"], "limits");
   a.limits = budget(k);
   a.gains = gain_overrides(k);
   return a;

@@ -187,6 +187,7 @@ class SampleBySample final : public hofa::Controller {
   std::string name() const override { return "sample by sample"; }
   void input(double t, const VectorXd& state, const MatrixXd& reference, bool sample, Eigen::Ref<VectorXd> u) override {
     exact_.input(t, state, reference, sample, u);
+    authority_lost_ = exact_.authority_lost();
   }
 
  private:
@@ -220,4 +221,10 @@ TEST(AllocatedLaw, TheFusedLoopIsTheRuntimesSampleBySampleWhereTheRotorsSaturate
   EXPECT_EQ(fused.input, runtime.input);
   EXPECT_EQ(fused.saturated_samples, runtime.saturated_samples);
   EXPECT_GT(fused.saturated_samples[0] + fused.saturated_samples[1], 1000);  // the limits act
+  EXPECT_EQ(fused.allocation_samples, runtime.allocation_samples);  // where the loops lost authority
+  ASSERT_EQ(fused.allocation_samples.size(), 3U);
+  EXPECT_GT(fused.allocation_samples[0], 100);  // u_z1 held or moved
+  RecordProperty("uz1_moved", static_cast<int>(fused.allocation_samples[0]));
+  RecordProperty("uz2_scaled", static_cast<int>(fused.allocation_samples[1]));
+  RecordProperty("clipped", static_cast<int>(fused.allocation_samples[2]));
 }

@@ -139,7 +139,7 @@ void expect_lanes_are_trials_alone(const hofa::LoopSettings& settings, int diver
   std::vector<hofa::RunOutcome> side_by_side;
   ASSERT_TRUE(hofa::simulate_lanes(law, lanes_controller, settings, starts, options, side_by_side));
   ASSERT_EQ(side_by_side.size(), static_cast<std::size_t>(kLanes));
-  int diverged = 0, saturated = 0;
+  int diverged = 0, saturated = 0, lost = 0;
   for (int l = 0; l < kLanes; ++l) {
     hofa::RunOutcome alone;
     hofa::ExactController controller(law, settings);
@@ -159,11 +159,14 @@ void expect_lanes_are_trials_alone(const hofa::LoopSettings& settings, int diver
           << "lane " << l << ", output " << o << ": " << lane.steady_rms[o] << " against " << alone.steady_rms[o];
     }
     EXPECT_EQ(lane.saturated_fraction, alone.saturated_fraction) << "lane " << l;
+    EXPECT_EQ(lane.authority_lost, alone.authority_lost) << "lane " << l;  // until it ended
     diverged += alone.diverged ? 1 : 0;
     saturated += !alone.saturated_fraction.empty() && alone.saturated_fraction[0] > 0 ? 1 : 0;
+    lost += alone.authority_lost[0] > 0 ? 1 : 0;
   }
   EXPECT_EQ(diverged, diverging);
   EXPECT_EQ(saturated > 0, some_saturate) << saturated;
+  EXPECT_EQ(lost > 0, some_saturate) << lost;  // the thrust held where the climb saturates it
 }
 
 TEST(LanesOfASweep, AreEachTrialAloneToTheBit) {
@@ -178,6 +181,16 @@ TEST(LanesOfASweep, AreEachTrialAloneToTheBitWithTheInputLimits) {
   settings.input_lower = Eigen::Vector2d(0.1 * g, -100);
   settings.input_upper = Eigen::Vector2d(1.05 * g, 100);
   expect_lanes_are_trials_alone(settings, 1, true);  // lane 5: the limits keep lane 6 bounded
+}
+
+// Lanes that leave their envelope while the limits act: what they counted stands as it was then.
+TEST(LanesOfASweep, AreEachTrialAloneToTheBitWithTheInputLimitsAndAnEnvelope) {
+  const hofa::Law law(hofa_test::laws::planar_quadrotor());
+  hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
+  const double g = settings.parameters[0];
+  settings.input_lower = Eigen::Vector2d(0.1 * g, -100);
+  settings.input_upper = Eigen::Vector2d(1.05 * g, 100);
+  expect_lanes_are_trials_alone(settings, 7, true, 0.15);  // lane 5, and six that leave their envelope
 }
 
 TEST(LanesOfASweep, AreEachTrialAloneToTheBitWithAnEnvelope) {

@@ -253,19 +253,56 @@ TEST_F(Sim, PrintsTheMetricsTableAndWritesCsvAndJsonByContract) {
 // The bicopter on 0..7 N rotors along tanh steps (docs/figures/bicopter_tight.yaml): where the
 // climbs saturate a rotor, the allocated law keeps the attitude command and gives up thrust, the
 // x loop closed with the thrust applied. Its x error stays within the 0.062 m (0.026 m steady) of
-// an attitude-first mixer written by hand; the saturated law clipped behind it (before the
-// allocation, 27365e9) left 0.247 m (0.081 m steady), 7.5% and 8.3% of the samples at a limit.
+// an attitude-first mixer written by hand; the saturated law clipped behind it (--limits
+// saturate) leaves 0.247 m (0.081 m steady), 7.5% and 8.3% of the samples at a limit. The run
+// says which loops lost authority: the allocated law's x loop only (u_z1 held or moved), where
+// clipped behind the law every loop, at the same samples.
 TEST_F(Sim, TheTightBicopterKeepsItsAttitudeOnItsRotorsLimits) {
-  const auto run = sim("'" + (kSource / "docs/figures/bicopter_tight.yaml").string() + "' --json out.json");
-  ASSERT_EQ(run.status, 0) << run.err;
-  const std::string json = slurp(dir / "out.json");
-  const std::string x = json.substr(json.find("\"x\": {"));
-  EXPECT_LT(number_after(x, "\"max_error\": "), 0.062);
-  EXPECT_LT(number_after(x, "\"steady_rms_error\": "), 0.026);
-  const double f1 = number_after(json, "\"f1\": "), f2 = number_after(json, "\"f2\": ");
-  EXPECT_GT(f1 + f2, 0.02);  // the limits act
-  std::printf("x max %.4g, steady %.4g; saturated f1 %.3g, f2 %.3g\n", number_after(x, "\"max_error\": "),
-              number_after(x, "\"steady_rms_error\": "), f1, f2);
+  const std::string spec = "'" + (kSource / "docs/figures/bicopter_tight.yaml").string() + "'";
+  struct Flown {
+    double max, steady, f1, f2, z1, z2, clipped;
+    std::string table;
+  };
+  const auto fly = [&](const std::string& limits) {
+    const auto run = sim(spec + limits + " --json out.json");
+    EXPECT_EQ(run.status, 0) << run.err;
+    const std::string json = slurp(dir / "out.json");
+    const std::string x = json.substr(json.find("\"x\": {")), lost = json.substr(json.find("\"authority_lost\": "));
+    return Flown{number_after(x, "\"max_error\": "), number_after(x, "\"steady_rms_error\": "),
+                 number_after(json, "\"f1\": "), number_after(json, "\"f2\": "),
+                 number_after(lost, "\"z1\": {\"loops\": [\"x\"], \"fraction\": "),
+                 number_after(lost, "\"z2\": {\"loops\": [\"z\", \"theta\"], \"fraction\": "),
+                 number_after(lost, "\"clipped\": {\"fraction\": "), run.out};
+  };
+  const Flown allocated = fly(""), clipped = fly(" --limits saturate");
+  EXPECT_LT(allocated.max, 0.062);
+  EXPECT_LT(allocated.steady, 0.026);
+  EXPECT_GT(allocated.f1 + allocated.f2, 0.02);  // the limits act
+  EXPECT_NEAR_FIGURE(clipped.max, 0.247, 0.01);
+  EXPECT_NEAR_FIGURE(clipped.steady, 0.081, 0.01);
+  EXPECT_NEAR_FIGURE(clipped.f1, 0.075, 0.01);
+  EXPECT_NEAR_FIGURE(clipped.f2, 0.083, 0.01);
+  EXPECT_GT(allocated.z1, 0.05);  // the thrust held or moved where a rotor would leave its range
+  EXPECT_EQ(allocated.z2, 0.0);   // the attitude kept throughout
+  EXPECT_EQ(allocated.clipped, 0.0);
+  EXPECT_GT(clipped.clipped, clipped.f1);  // behind the law: every loop, wherever a rotor is cut
+  EXPECT_EQ(clipped.z2, clipped.clipped);
+  EXPECT_NE(allocated.table.find("hofa: the z1 loop (x) lost authority to the limits at "), std::string::npos)
+      << allocated.table;
+  EXPECT_EQ(allocated.table.find("the z2 loops"), std::string::npos) << allocated.table;
+  EXPECT_NE(clipped.table.find("hofa: every loop (the input clipped behind the law) lost authority to the limits at "),
+            std::string::npos)
+      << clipped.table;
+  std::printf("allocated: x max %.4g, steady %.4g; f1 %.3g, f2 %.3g at a limit; x lost authority at %.3g\n"
+              "clipped: x max %.4g, steady %.4g; f1 %.3g, f2 %.3g; every loop lost authority at %.3g\n",
+              allocated.max, allocated.steady, allocated.f1, allocated.f2, allocated.z1, clipped.max, clipped.steady,
+              clipped.f1, clipped.f2, clipped.clipped);
+}
+
+TEST_F(Sim, LimitsTakesTheThreeWaysOnly) {
+  const auto run = sim("'" + seed().string() + "' --limits mixer");
+  EXPECT_NE(run.status, 0);
+  EXPECT_NE(run.err.find("--limits: mixer not in {allocate,saturate,clip}"), std::string::npos) << run.err;
 }
 
 // A delay is a whole number of samples, rounded (0.29 s at 100 Hz is 28.999999999999996
@@ -572,7 +609,7 @@ TEST_F(Sim, RefusesABaselineTheModelCannotHave) {
 // message that says what to do; hofa sim's cache, keyed by law_abi.h, never offers one.
 TEST_F(Sim, TheLoaderRefusesALawOfAnotherAbiVersion) {
   std::string header = slurp(kSource / "generated/planar_quadrotor/planar_quadrotor.h");
-  const std::string assertion = "static_assert(HOFA_LAW_ABI_VERSION == 10";
+  const std::string assertion = "static_assert(HOFA_LAW_ABI_VERSION == 11";
   ASSERT_NE(header.find(assertion), std::string::npos);
   header.erase(header.find(assertion), header.find('\n', header.find(assertion)) - header.find(assertion));
   const std::string version = "c.abi_version = HOFA_LAW_ABI_VERSION;";
@@ -591,7 +628,7 @@ TEST_F(Sim, TheLoaderRefusesALawOfAnotherAbiVersion) {
     FAIL() << "loaded a law of ABI version 1";
   } catch (const hofa::Error& e) {
     EXPECT_EQ(std::string(e.what()), (dir / "old.so").string() +
-                                         ": error: the law was built for law ABI version 1; this hofa reads version 10 "
+                                         ": error: the law was built for law ABI version 1; this hofa reads version 11 "
                                          "(derive and build it again; hofa sim rebuilds its cache by itself)");
   }
 }

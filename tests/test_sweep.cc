@@ -277,7 +277,7 @@ TEST_F(Sweep, MergeReadsShardsAsTheJsonHofaWrites) {
   expect(with("\"trials\": 2,", "\"trials\": 99999999999999999999,"),
          "s.json:4:13: error: trials must be a whole number from 1 to 1000000000");
   expect(with("\"tolerance\": [[", "\"tolerance\": [[1e999, "), "s.json:10:18: error: a number beyond the range of a double");
-  expect("{\"hofa_sweep_shard\": 2, \"model\": " + std::string(100000, '[') + std::string(100000, ']') + "}",
+  expect("{\"hofa_sweep_shard\": 3, \"model\": " + std::string(100000, '[') + std::string(100000, ']') + "}",
          "s.json:1:34: error: expected a string");
   expect(std::string(1000000, '['), "s.json: error: not the records of a hofa sweep shard (hofa sweep --shard K/N --json F)");
   expect(with("  \"records\"", "  \"record\""), "s.json:12:3: error: a shard has no field 'record'");
@@ -293,8 +293,13 @@ TEST_F(Sweep, MergeReadsShardsAsTheJsonHofaWrites) {
   expect(with("\"relative_tolerance\": [[", "\"relative_tolerance\": [[-1, "),
          "s.json:11:27: error: a relative tolerance must be from 0 to 1.79769e+308, got -1");
   // A shard of the format before the relative tolerance: said so, not misread.
-  expect(with("\"hofa_sweep_shard\": 2", "\"hofa_sweep_shard\": 1"),
+  expect(with("\"hofa_sweep_shard\": 3", "\"hofa_sweep_shard\": 1"),
          "s.json: error: a shard of format 1, without the relative tolerance: run the shard again");
+  expect(with("\"hofa_sweep_shard\": 3", "\"hofa_sweep_shard\": 2"),
+         "s.json: error: a shard of format 2, without the loops' authority: run the shard again");
+  expect(with("\"authority_lost\": [", "\"authority_lost\": [2, "),
+         "s.json:13:175: error: a fraction of lost authority must be from 0 to 1, got 2");
+  expect(with("\"authority_lost\": [", "\"authority_lost\": [0, "), "s.json: error: trial 0 has the wrong number of entries");
 }
 
 // Every string of a shard is one the sweep writes: the model's, outputs' and inputs' names are
@@ -348,12 +353,12 @@ TEST_F(Sweep, ShardsWhoseIdealRunDivergedMerge) {
 
 // A shard whose records could pass the 256 MiB that merge reads is refused before its trials
 // run, with the number of shards that would do (a record of the seed with a baseline takes at
-// most 401 bytes: 669,413 trials a shard).
+// most 597 bytes: 449,639 trials a shard).
 TEST_F(Sweep, AShardThatMergeCouldNotReadIsRefusedBeforeItRuns) {
   const auto run = hofa("sweep " + seed() + " --trials 1000000 --baseline pid --duration 1 --shard 1/1 --json big.json");
   EXPECT_EQ(run.status, 1);
   EXPECT_NE(run.err.find("error: --shard 1/1 holds 1000000 trials, whose records could pass the 256 MiB a shard may "
-                         "hold (669413 trials): use at least 2 shards\n"),
+                         "hold (449639 trials): use at least 3 shards\n"),
             std::string::npos)
       << run.err;
   EXPECT_FALSE(fs::exists(dir / "big.json"));
@@ -548,7 +553,7 @@ TEST_F(Sweep, ThePlotDrawsTheTolerancesTheSummaryReports) {
   EXPECT_GT(number_after(pid, "\"tolerance\": {\"x\": "), hofa::kDefaultTolerance + 0.1);
   EXPECT_EQ(number_after(pid, "\"tolerance\": {\"x\": "), number_after(json, "\"tolerance\": {\"x\": "));
   hofa::SweepHeader header{"m", 2, "settings", {"hofa", "pid"}, {"x"}, {"u"}, {{{0.05}, {0.05}}, {{0.25}, {x_relative}}}};
-  const hofa::RunOutcome near{false, true, {0.09}, {0.0}}, diverged{true, true, {std::nan("")}, {0.0}};
+  const hofa::RunOutcome near{false, true, {0.09}, {0.0}, {0, 0, 0}}, diverged{true, true, {std::nan("")}, {0.0}, {0, 0, 0}};
   const std::vector<hofa::TrialRecord> records{{0, {near, near}}, {1, {near, diverged}}};
   const std::string script = hofa::sweep_plot_script(header, records);
   char expected[96];

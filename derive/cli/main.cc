@@ -59,6 +59,11 @@ const CLI::Validator kSeed(
     },
     "UINT64");
 
+// --limits: how the exact law meets the spec's input limits (LoopSettings::Limiting).
+const char* const kLimitsHelp =
+    "allocate (default): u_z2 first, the z1 loop closed with what is applied; saturate: u_z1 held, the input "
+    "clipped; clip: the exact law clipped at the plant";
+
 // --bandwidth and --characteristic: a loop's design at run time, nothing compiled.
 void add_gain_overrides(CLI::App& command, hofa::GainOverrides& gains) {
   command.add_option("--bandwidth", gains.bandwidth,
@@ -94,6 +99,7 @@ CLI::App* add_sim(CLI::App& app, hofa::SimArguments& a) {
   sim->add_option("--json", a.json, "write the metrics as JSON (- for stdout, the table then to stderr)");
   sim->add_option("--plot", a.plot, "write tracking and error plots (PNG, gnuplot)");
   sim->add_flag("--fly-infeasible", a.fly_infeasible, "fly a mission that hofa plan finds beyond the spec's limits (saturated)");
+  sim->add_option("--limits", a.limiting, kLimitsHelp)->check(CLI::IsMember({"allocate", "saturate", "clip"}));
   add_gain_overrides(*sim, a.gains);
   return sim;
 }
@@ -123,6 +129,7 @@ void add_trial_options(CLI::App* sweep, hofa::SweepArguments& a) {
   sweep->add_option("--duration", a.duration, "seconds per trial (default: the spec's, else 10)");
   sweep->add_option("--guard-margin", a.guard_margin, "smallest |divisor| the laws accept (Remark 3)")
       ->capture_default_str();
+  sweep->add_option("--limits", a.limiting, kLimitsHelp)->check(CLI::IsMember({"allocate", "saturate", "clip"}));
 }
 
 // `hofa sweep` and its options.

@@ -109,7 +109,8 @@ Law load_law(const Pipeline& pipeline, LawForm form, CompiledLaw& compiled) {
   return law.with_reference_path(std::make_shared<const ReferencePath>(pipeline.reference_paths, law.c().reference_jet_count));
 }
 
-LoopSettings spec_settings(const Pipeline& pipeline, double margin, const GainOverrides& overrides) {
+LoopSettings spec_settings(const Pipeline& pipeline, double margin, const GainOverrides& overrides,
+                           const std::string& limiting) {
   Eigen::VectorXd lower, upper;
   read_limits(pipeline, lower, upper);
   const auto vector = [](const std::vector<double>& values) {
@@ -120,7 +121,10 @@ LoopSettings spec_settings(const Pipeline& pipeline, double margin, const GainOv
   for (const double g : gains) {
     if (!std::isfinite(g)) throw Error({pipeline.spec.path, 0, 0}, "a gain of the closed-loop design does not fit a double");
   }
-  return {vector(spec_parameter_values(pipeline.model)), vector(gains), margin, lower, upper};
+  LoopSettings settings{vector(spec_parameter_values(pipeline.model)), vector(gains), margin, lower, upper};
+  if (limiting == "saturate") settings.limiting = LoopSettings::Limiting::saturated;
+  if (limiting == "clip") settings.limiting = LoopSettings::Limiting::clipped;
+  return settings;
 }
 
 void require_positive(double value, const char* option) {
@@ -234,6 +238,7 @@ void check_choice(const std::string& value, const char* option, const std::vecto
 void check_sim_options(const SimArguments& arguments) {
   check_choice(arguments.baseline, "--baseline", {"pid", "linear"});
   check_choice(arguments.conditions.measure, "--measure", {"state", "coordinates"});
+  check_choice(arguments.limiting, "--limits", {"allocate", "saturate", "clip"});
   require_positive(arguments.rate, "--rate");
   if (arguments.duration) require_positive(*arguments.duration, "--duration");
   require_positive(arguments.guard_margin, "--guard-margin");
@@ -272,7 +277,7 @@ SimulationSetup simulation_setup(const Pipeline& pipeline, const SimArguments& a
     options.effects.disturbance = nullptr;  // the flown plant's; --plant's values reach it (for_run)
   }
   setup.start = initial_state(pipeline);
-  setup.settings = spec_settings(pipeline, arguments.guard_margin, arguments.gains);
+  setup.settings = spec_settings(pipeline, arguments.guard_margin, arguments.gains, arguments.limiting);
   return setup;
 }
 
@@ -291,6 +296,12 @@ RunReport simulate_controllers(const Pipeline& pipeline, const Law& law, const S
   report.limited = settings.limited();
   report.input_lower.assign(settings.input_lower.data(), settings.input_lower.data() + settings.input_lower.size());
   report.input_upper.assign(settings.input_upper.data(), settings.input_upper.data() + settings.input_upper.size());
+  const Partition& partition = pipeline.derivation.partition;
+  if (partition.z1_count > 0 && partition.uz1_count > 0) {
+    const auto z = partition.z_names.begin();  // the loops whose authority the exact law's run reports
+    report.z1_names.assign(z, z + partition.z1_count);
+    report.z2_names.assign(z + partition.z1_count, partition.z_names.end());
+  }
   const bool flown = dynamic_cast<const FlownPlant*>(options.plant.get()) != nullptr;
   if (options.plant) {
     report.plant = flown ? "spec" : "mujoco";

@@ -35,6 +35,7 @@ struct SimArguments {
   GainOverrides gains;            // --bandwidth, --characteristic
   bool mujoco = false;            // --plant mujoco: the spec's MJCF model is the plant
   bool fly_infeasible = false;    // fly a mission that hofa plan finds beyond the limits
+  std::string limiting;           // --limits: "allocate" (unset: the same), "saturate" or "clip"
   BudgetLimits limits;
 };
 
@@ -88,9 +89,11 @@ void check_outputs(const std::vector<std::pair<std::string, std::string>>& outpu
 
 // The loop's settings from the spec, which the compiled law does not embed: its parameter
 // values and gains (those of `overrides` where it names a loop), with the guard margin and the
-// input limits (read_limits). Throws hofa::Error for a bound that read_limits refuses, an
-// override that overridden_gains refuses, or a gain that does not fit a double.
-[[nodiscard]] LoopSettings spec_settings(const Pipeline& pipeline, double margin, const GainOverrides& overrides = {});
+// input limits (read_limits), met as `limiting` says (--limits: "allocate" or "", "saturate",
+// "clip"). Throws hofa::Error for a bound that read_limits refuses, an override that
+// overridden_gains refuses, or a gain that does not fit a double.
+[[nodiscard]] LoopSettings spec_settings(const Pipeline& pipeline, double margin, const GainOverrides& overrides = {},
+                                         const std::string& limiting = "");
 
 // A value a user typed: finite and positive, or hofa::Error naming the option.
 void require_positive(double value, const char* option);

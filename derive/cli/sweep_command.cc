@@ -42,6 +42,7 @@ std::pair<long, long> shard_range(const std::string& shard, long trials) {
 void check_options(const SweepArguments& a) {
   check_choice(a.baseline, "--baseline", {"pid", "linear"});
   check_choice(a.measure, "--measure", {"state", "coordinates"});
+  check_choice(a.limiting, "--limits", {"allocate", "saturate", "clip"});
   if (a.trials < 1 || a.trials > 1'000'000'000) throw Error({}, "--trials must be 1 to 1e9");
   if (a.start && !(std::isfinite(*a.start) && *a.start >= 0)) {
     throw Error({}, "--start must be a non-negative finite sigma");
@@ -299,7 +300,7 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
   const Eigen::VectorXd& noise = options_.simulation.effects.noise_sigma;
   options_.start = arguments.start ? Eigen::VectorXd::Constant(pipeline.model.n() * pipeline.model.order, *arguments.start) : noise;
   start_ = initial_state(pipeline);
-  settings_ = spec_settings(pipeline, arguments.guard_margin, arguments.gains);  // refused before the compile
+  settings_ = spec_settings(pipeline, arguments.guard_margin, arguments.gains, arguments.limiting);  // refused before the compile
   law_.emplace(load_law(pipeline, form, compiled_));
   const Law& law = *law_;
   if (arguments.tolerance) options_.tolerance.assign(static_cast<std::size_t>(law.outputs()), *arguments.tolerance);
@@ -316,7 +317,7 @@ SweepHeader PreparedSweep::header(const GainOverrides& gains) const {
   const Pipeline& pipeline = *pipeline_;
   const Law& law = *law_;
   const SweepArguments& arguments = arguments_;
-  const LoopSettings settings = spec_settings(pipeline, arguments.guard_margin, gains);
+  const LoopSettings settings = spec_settings(pipeline, arguments.guard_margin, gains, arguments.limiting);
   const IdealRuns ideal = ideal_runs(law, settings, controllers_, factory(law, settings, options_.simulation.rate), start_, options_);
   SweepHeader head;
   head.model = law.model();
@@ -337,6 +338,9 @@ SweepHeader PreparedSweep::header(const GainOverrides& gains) const {
                      (arguments.window.empty() ? std::string("second half")
                                                : setting(options_.simulation.effects.steady.start) + " to " +
                                                      setting(options_.simulation.effects.steady.end) + " s");
+  if (!arguments.limiting.empty() && arguments.limiting != "allocate" && settings.limited()) {  // the default unsaid
+    head.settings += ", limits " + arguments.limiting + "d";
+  }
   if (!gains.empty()) {  // the designs by their polynomials: one sweep, one head
     std::string designs;
     (void)overridden_gains(pipeline, gains, &designs);
@@ -374,13 +378,13 @@ std::vector<TrialRecord> PreparedSweep::run(long first, long last, const std::at
 
 std::vector<TrialRecord> PreparedSweep::run(long first, long last, const GainOverrides& gains,
                                             const std::atomic<bool>* cancel) const {
-  const LoopSettings settings = spec_settings(*pipeline_, arguments_.guard_margin, gains);
+  const LoopSettings settings = spec_settings(*pipeline_, arguments_.guard_margin, gains, arguments_.limiting);
   const ControllerFactory make = factory(*law_, settings, options_.simulation.rate);
   return run_trials(*law_, settings, header_.controllers, make, start_, options_, first, last, arguments_.jobs, cancel);
 }
 
 Tolerances PreparedSweep::tolerance(const GainOverrides& gains) const {
-  const LoopSettings settings = spec_settings(*pipeline_, arguments_.guard_margin, gains);
+  const LoopSettings settings = spec_settings(*pipeline_, arguments_.guard_margin, gains, arguments_.limiting);
   const ControllerFactory make = factory(*law_, settings, options_.simulation.rate);
   Tolerances tolerance = tolerances(ideal_runs(*law_, settings, header_.controllers, make, start_, options_), options_);
   tolerance.absolute = header_.tolerance.absolute;

@@ -45,6 +45,7 @@ struct SweepArguments {
   double rate = 1000;
   std::optional<double> duration;
   double guard_margin = detail::kDefaultGuardMargin;
+  std::string limiting;  // --limits: "allocate" (unset: the same), "saturate" or "clip", as hofa sim's
   std::string json, plot;
   BudgetLimits limits;
   GainOverrides gains;  // --bandwidth, --characteristic

@@ -39,13 +39,7 @@ class ShardText {
 
   [[noreturn]] void fail_at(std::size_t at, const std::string& message) const {
     int line = 1, column = 1;
-    for (std::size_t i = 0; i < at && i < text_.size(); ++i) {
-      if (text_[i] == '\n') {
-        ++line, column = 1;
-      } else {
-        ++column;
-      }
-    }
+    for (std::size_t i = 0; i < at && i < text_.size(); ++i) column = text_[i] == '\n' ? (++line, 1) : column + 1;
     throw Error({name_, line, column}, message);
   }
 
@@ -284,11 +278,13 @@ RunOutcome outcome(ShardText& in, const std::string& name) {
       o.steady_rms = in.numbers(true, 0, kLargest, "a steady RMS");  // null where the run diverged
     } else if (field == "saturated_fraction") {
       o.saturated_fraction = in.numbers(false, 0, 1, "a saturated fraction");
+    } else if (field == "authority_lost") {
+      o.authority_lost = in.numbers(false, 0, 1, "a fraction of lost authority");
     } else {
       in.fail_at(where, "a trial's outcome has no field " + quoted_text(field));
     }
   });
-  require(given, {"diverged", "finite", "steady_rms", "saturated_fraction"}, name, "a trial's outcome");
+  require(given, {"diverged", "finite", "steady_rms", "saturated_fraction", "authority_lost"}, name, "a trial's outcome");
   return o;
 }
 
@@ -314,8 +310,9 @@ Shard fields(ShardText& in, const std::string& name) {
   long format = 0;
   const std::set<std::string> given = in.object([&](const std::string& field, std::size_t where) {
     if (field == "hofa_sweep_shard") {
-      format = in.whole(1, 2, "the shard format");  // hofa writes it first: a shard of format 1 is said so at once
-      if (format == 1) throw Error({name, 0, 0}, "a shard of format 1, without the relative tolerance: run the shard again");
+      format = in.whole(1, 3, "the shard format");  // hofa writes it first: an older shard is said so at once
+      const char* lacking = format == 1 ? "1, without the relative tolerance" : "2, without the loops' authority";
+      if (format < 3) throw Error({name, 0, 0}, std::string("a shard of format ") + lacking + ": run the shard again");
     } else if (field == "model") {
       h.model = identifier(in, "the model name");
     } else if (field == "trials") {
@@ -344,7 +341,7 @@ Shard fields(ShardText& in, const std::string& name) {
       in.fail_at(where, "a shard has no field " + quoted_text(field));
     }
   });
-  if (format != 2) throw Error({name, 0, 0}, kNotAShard);
+  if (format != 3) throw Error({name, 0, 0}, kNotAShard);
   require(given, {"model", "trials", "shard", "settings", "controllers", "outputs", "inputs", "tolerance",
                   "relative_tolerance", "records"}, name, "the shard");
   return shard;
@@ -363,7 +360,8 @@ void check_lengths(const Shard& shard, const std::string& name) {
       throw Error({name, 0, 0}, "trial " + std::to_string(r.trial) + " lacks a controller's outcome");
     }
     for (const RunOutcome& o : r.controllers) {
-      if (o.steady_rms.size() != h.outputs.size() || o.saturated_fraction.size() != h.inputs.size()) {
+      if (o.steady_rms.size() != h.outputs.size() || o.saturated_fraction.size() != h.inputs.size() ||
+          o.authority_lost.size() != 3) {
         throw Error({name, 0, 0}, "trial " + std::to_string(r.trial) + " has the wrong number of entries");
       }
     }
@@ -420,6 +418,7 @@ std::size_t max_shard_bytes(const SweepHeader& header, const std::string& shard,
   o.diverged = o.finite = false;
   o.steady_rms.assign(header.outputs.size(), kLongestNumber);
   o.saturated_fraction.assign(header.inputs.size(), kLongestNumber);
+  o.authority_lost.assign(3, kLongestNumber);
   longest.controllers.assign(header.controllers.size(), o);
   const std::size_t none = shard_json(header, shard, {}).size();
   const std::size_t record = shard_json(header, shard, {longest}).size() - none + 1;  // and its comma

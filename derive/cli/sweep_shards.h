@@ -14,10 +14,10 @@
 
 namespace hofa {
 
-// The most a shard may hold: 256 MiB, 669,413 trials of the seed (two outputs, two inputs) with
-// a baseline, 1,209,166 without, with every number at its longest. `hofa sweep --shard` refuses a
+// The most a shard may hold: 256 MiB, 449,639 trials of the seed (two outputs, two inputs) with
+// a baseline, 844,134 without, with every number at its longest. `hofa sweep --shard` refuses a
 // slice whose records could pass it (max_shard_bytes), so that every shard hofa writes, merge
-// reads: the largest sweep of the seed (1e9 trials) in 828 shards or more, 1,494 with a baseline.
+// reads: the largest sweep of the seed (1e9 trials) in 1,193 shards or more, 2,236 with a baseline.
 inline constexpr std::size_t kMaxShardBytes = std::size_t{256} << 20;
 
 struct Shard {

@@ -99,7 +99,7 @@ void CControlStep::control_step() {
       body << "  " << real() << " uz1_lower[" << uz1 << "], uz1_upper[" << uz1 << "];\n"
            << "  int activations = " << law("uz1_range") << "(parameters, lower, upper, margin, uz1_lower, uz1_upper);\n"
            << "  activations += " << law("allocated_law")
-           << "(state, reference, parameters, gains, uz1_lower, uz1_upper, lower, upper, margin, input);\n";
+           << "(state, reference, parameters, gains, uz1_lower, uz1_upper, lower, upper, margin, NULL, input);\n";
       operations += c_operations("uz1_range") + operations_of("allocated_law");
     } else {
       body << "  const int activations = " << law("exact_law") << "(state, reference, parameters, gains, margin, input);\n";

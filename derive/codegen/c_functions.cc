@@ -25,7 +25,7 @@ class CTargetWriter final : public Target {
                            const std::function<std::string(const std::string&)>& disturbance_rate) const override;
   std::string saturated_law_body() const override;
   std::string allocated_law_body() const override;
-  std::string map_times_uz(const std::string& into) const;
+  std::string map_times_uz(const std::string& into, const std::string& indent = "  ") const;
   std::vector<GeneratedFile> files() override;
 
  private:
@@ -146,12 +146,12 @@ void CTargetWriter::observer_prediction(std::ostream& body, int estimate_size,
 
 
 // `into` = map uz, P times u_z (map column-major r x r), in C.
-std::string CTargetWriter::map_times_uz(const std::string& into) const {
+std::string CTargetWriter::map_times_uz(const std::string& into, const std::string& indent) const {
   const std::string r = std::to_string(model_.r());
-  return "  for (int i = 0; i < " + r + "; ++i) {\n"
-         "    " + into + "[i] = map[i] * uz[0];\n"
-         "    for (int j = 1; j < " + r + "; ++j) " + into + "[i] += map[i + j * " + r + "] * uz[j];\n"
-         "  }\n";
+  return indent + "for (int i = 0; i < " + r + "; ++i) {\n" +
+         indent + "  " + into + "[i] = map[i] * uz[0];\n" +
+         indent + "  for (int j = 1; j < " + r + "; ++j) " + into + "[i] += map[i + j * " + r + "] * uz[j];\n" +
+         indent + "}\n";
 }
 
 // saturated_law() in C: arrays for the Eigen types, the laws called for their activations.
@@ -187,20 +187,33 @@ std::string CTargetWriter::allocated_law_body() const {
   const std::string uz1 = std::to_string(nu1()), rs = std::to_string(r);
   const std::string jets = std::to_string(nu1() * (m() + 1));
   const std::string allocate = "hofa_allocate(" + rs + ", " + uz1 + ", map, input_lower, input_upper, command, input, uz)";
+  const std::string fmin = dialect_.function("fmin"), fmax = dialect_.function("fmax");
   return "  " + real() + " command[" + rs + "];\n"
          "  activations += " + law("saturated_law") +
          "(state, reference, parameters, gains, uz1_lower, uz1_upper, margin, command);\n"
+         "  int worst = HOFA_ALLOCATION_FEASIBLE;  /* the loops that lost authority in this call */\n"
+         "  if (authority != NULL) {  /* u_z1 held by the saturated law */\n"
+         "    " + real() + " alpha[" + uz1 + "];\n"
+         "    (void)" + law("leftover_law") + "(state, reference, parameters, gains, margin, alpha);\n"
+         "    for (int j = 0; j < " + uz1 + "; ++j) {\n"
+         "      if (" + fmin + "(" + fmax + "(alpha[j], uz1_lower[j]), uz1_upper[j]) != alpha[j]) worst = HOFA_ALLOCATION_UZ1_MOVED;\n"
+         "    }\n"
+         "  }\n"
          "  " + real() + " map[" + std::to_string(r * r) + "];\n"
          "  activations += " + law("input_map_at") + "(parameters, margin, map);\n"
          "  " + real() + " uz[" + rs + "];  // (u_z1, u_z2) of what is applied\n"
          "  const int allocation = " + allocate + ";\n"
-         "  if (allocation == HOFA_ALLOCATION_FEASIBLE || allocation == HOFA_ALLOCATION_CLIPPED) return activations;\n"
-         "  " + real() + " jets[" + jets + "];  // u_z1 as allocated, held: its derivatives are 0\n"
-         "  for (int i = 0; i < " + jets + "; ++i) jets[i] = i < " + uz1 + " ? uz[i] : 0;\n"
-         "  activations += " + law("paper_law") + "(state, jets, reference, parameters, gains, margin, uz + " + uz1 + ");\n"
-         + map_times_uz("command") +
-         "  " + own("finite_or_zero") + "(command, " + rs + ", &activations);\n"
-         "  (void)" + allocate + ";\n";
+         "  if (allocation > worst) worst = allocation;\n"
+         "  if (allocation != HOFA_ALLOCATION_FEASIBLE && allocation != HOFA_ALLOCATION_CLIPPED) {\n"
+         "    " + real() + " jets[" + jets + "];  // u_z1 as allocated, held: its derivatives are 0\n"
+         "    for (int i = 0; i < " + jets + "; ++i) jets[i] = i < " + uz1 + " ? uz[i] : 0;\n"
+         "    activations += " + law("paper_law") + "(state, jets, reference, parameters, gains, margin, uz + " + uz1 + ");\n"
+         + map_times_uz("command", "    ") +
+         "    " + own("finite_or_zero") + "(command, " + rs + ", &activations);\n"
+         "    const int again = " + allocate + ";\n"
+         "    if (again > worst) worst = again;\n"
+         "  }\n"
+         "  if (authority != NULL) *authority = worst;\n";
 }
 
 // A comment of the C++ header in the C target's names.

@@ -29,7 +29,8 @@ void LaneFamily::sampled_run() {
   const std::string allocated =  // where the effects give u_z1 a range, they limit the inputs
       ns_ + "::allocated_law(s, r, parameters, gain_values, Eigen::Map<const Uz1>(effects.uz1_lower),\n"
             "          Eigen::Map<const Uz1>(effects.uz1_upper), Eigen::Map<const Input>(effects.input_lower),\n"
-            "          Eigen::Map<const Input>(effects.input_upper), margin, guard_activations)";
+            "          Eigen::Map<const Input>(effects.input_upper), margin, &authority, guard_activations);\n"
+            "      count_authority(authority)";
   const bool observer = observer_.design != nullptr, rejecting = observer_.rejecting != nullptr;
   const bool integral = integral_action();
   const std::string columns = integral ? "kReferenceColumns" : "kReferenceJets";
@@ -77,6 +78,7 @@ void LaneFamily::sampled_run() {
     code_ << "  void input(double, const State& s, " << (rejecting ? "" : "[[maybe_unused]] ")
           << "const double* d, const ReferenceJets& r, Input& u) const {\n";
   }
+  if (saturable) code_ << "    int authority = HOFA_ALLOCATION_FEASIBLE;\n";
   if (rejecting) {
     code_ << "    if (d != nullptr) {  // the observer's estimate of the disturbances, cancelled\n";
     if (saturable) {  // but not while u_z1 is held: the saturated law, which cancels nothing
@@ -99,7 +101,15 @@ void LaneFamily::sampled_run() {
           << "    }\n";
   }
   code_ << "    u = " << ns_ << "::exact_law(s, r, parameters, gain_values, margin, guard_activations);\n"
-        << "  }\n"
+        << "  }\n";
+  if (saturable) {
+    code_ << "  // The sample's loss of authority (allocated_law), counted where the effects count it.\n"
+          << "  void count_authority(int authority) const {\n"
+          << "    long* const counts = effects.allocation_samples;\n"
+          << "    if (authority > 0 && counts != nullptr) ++counts[authority - 1];\n"
+          << "  }\n";
+  }
+  code_
         << "  void plant(const State& s, const Input& u, State& ds) const { ds = " << ns_
         << "::plant(s, u, plant_parameters); }\n"
         << "  void plant_parts(const State& s, PlantParts& p) const { p = " << ns_
@@ -132,7 +142,7 @@ void LaneFamily::sampled_run() {
           "// step's: three evaluations of the plant, one of plant_parts and detail::plant_step_operations.\n",
           body);
   const std::string lanes_body =
-      "  detail::ExactLanes loop{parameters, gains, margin, guard_activations, effects, {}, {}, {}" +
+      "  detail::ExactLanes loop{parameters, gains, margin, guard_activations, effects, {}, {}, {}, {}" +
       std::string(integral ? ", {}" : "") + "};\n"
       "  LaneState start;\n"
       "  for (int l = 0; l < HOFA_LAW_LANES; ++l) {\n"
@@ -177,6 +187,7 @@ void LaneFamily::lane_system() {
         << "  LaneParameters plant_parameters;\n"
         << "  bool retired[" << lanes << "];\n"
         << "  int retired_activations[" << lanes << "];\n"
+        << "  long retired_authority[" << lanes << "][3];\n"
         << (integral ? "  ErrorIntegrals<LaneReal> integrals;  // each lane's\n" : "")
         << "  static constexpr int state_size() { return kStateSize; }\n"
         << "  static constexpr int coordinates() { return kCoordinates; }\n"
@@ -258,14 +269,20 @@ void LaneFamily::lane_system() {
         << "      for (int i = 0; i < estimate.size(); ++i) e[i].v[l] = estimate[i];\n"
         << "    }\n"
         << "  }\n"
-        << "  // A lane that diverged: its count of clips stands as it was then.\n"
+        << "  // A lane that diverged: its counts of clips and of lost authority stand as they were then.\n"
         << "  void retire(int l) {\n"
         << "    retired[l] = true;\n"
         << "    if (guard_activations != nullptr) retired_activations[l] = guard_activations[l];\n"
+        << "    for (int i = 0; i < 3 && effects[l].allocation_samples != nullptr; ++i) {\n"
+        << "      retired_authority[l][i] = effects[l].allocation_samples[i];\n"
+        << "    }\n"
         << "  }\n"
         << "  void restore_retired() const {\n"
         << "    for (int l = 0; l < " << lanes << "; ++l) {\n"
         << "      if (retired[l] && guard_activations != nullptr) guard_activations[l] = retired_activations[l];\n"
+        << "      for (int i = 0; i < 3 && retired[l] && effects[l].allocation_samples != nullptr; ++i) {\n"
+        << "        effects[l].allocation_samples[i] = retired_authority[l][i];\n"
+        << "      }\n"
         << "    }\n"
         << "  }\n"
         << "};\n";

@@ -46,11 +46,13 @@ std::vector<LawFunction> describe() {
        "NULL without z1 or u_z1"},
       {"allocated_law", "Input", true, "input",
        {kState, kReference, kParameters, kGains, eigen("Uz1", "uz1_lower"), eigen("Uz1", "uz1_upper"),
-        eigen("Input", "input_lower"), eigen("Input", "input_upper"), kMargin},
+        eigen("Input", "input_lower"), eigen("Input", "input_upper"), kMargin, scalar("int*", "authority", "nullptr")},
        true,
        "the saturated law's u allocated within [input_lower, input_upper], u_z2 first, and the z1 loop\n"
-       "closed with the u_z1 allocated (hofa/numerics/allocation.h, docs/design.md §2); NULL without z1\n"
-       "or u_z1, and in a C target whose spec has no limits"},
+       "closed with the u_z1 allocated (hofa/numerics/allocation.h, docs/design.md §2); where authority\n"
+       "is not NULL, which loops lost it: 0 none, 1 u_z1 held or moved (the z1 loops), 2 u_z2 scaled\n"
+       "(the z2 loops too), 3 clipped (HOFA_ALLOCATION_*, the worst of the call). NULL without z1 or\n"
+       "u_z1, and in a C target whose spec has no limits"},
       {"input_map_at", "InputMap", true, "input_map", {kParameters, kMargin}, true,
        "P of u = P u_z at the parameters, inputs x inputs; NULL without z1 or u_z1"},
       {"reference_jets", "ReferenceJets", true, "reference", {scalar("double", "t")}, false,

@@ -73,7 +73,7 @@ struct LawDatum {
 // rejecting_law, disturbances, disturbance_names, observer_bandwidth) and the effects' estimator;
 // 5 since sampled_lanes; 6 since the reference path (hofa_path); 7 since the envelope; 8 since
 // the steady window; 9 since integral action (integral_action).
-constexpr int kLawAbiVersion = 10;
+constexpr int kLawAbiVersion = 11;
 
 // runtime/include/hofa/law/law_abi.h.
 [[nodiscard]] std::string law_abi_header();

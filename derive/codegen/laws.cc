@@ -174,17 +174,20 @@ void LawFamily::saturated_law() {
 // The saturated law's input allocated within the box of the limits (docs/design.md §2 "Real
 // conditions", hofa/numerics/allocation.h): u_z2 kept where the box can, u_z1 moved the least;
 // where u_z1 moved, the z1 loop is closed again by the paper form (eq. 33) with it held, and that
-// input allocated once more. Operations: the saturated law's, P, and the paper form's branch
-// (the allocation's own are counted by BM_Allocation).
+// input allocated once more. Operations: the saturated law's, P, the paper form's branch and the
+// leftover law's (which tells where the saturated law held u_z1, for authority); the allocation's
+// own are counted by BM_Allocation.
 void LawFamily::allocated_law() {
   const int r = model_.r();
   const int operations = operations_of("saturated_law") + operations_of("input_map_at") +
-                         operations_of("paper_law") + r * (2 * r - 1) + r + 1;
+                         operations_of("paper_law") + operations_of("leftover_law") + r * (2 * r - 1) + r + 1;
   emitted("allocated_law", operations,
           "// The saturated law's u allocated within [input_lower, input_upper] (hofa/numerics/allocation.h):\n"
           "// inside, u itself; else u_z2 kept where some point of the box has it and u_z1 the nearest the\n"
           "// box leaves with it (u_z2 scaled by the largest factor the box allows where none has it), the\n"
-          "// z1 loop closed again by the paper form (eq. 33) with that u_z1 held, and allocated once more.\n",
+          "// z1 loop closed again by the paper form (eq. 33) with that u_z1 held, and allocated once more;\n"
+          "// into authority (unless NULL), which loops lost authority: the worst HOFA_ALLOCATION_* of the\n"
+          "// call, HOFA_ALLOCATION_UZ1_MOVED also where the saturated law held u_z1.\n",
           target()->allocated_law_body());
 }
 

@@ -269,6 +269,9 @@ typedef struct hofa_loop_effects {
   const double* uz1_lower;        /* uz1: the range of u_z1 the limits allow; where set (and */
   const double* uz1_upper;        /* input_lower, input_upper), the law runs allocated (allocated_law) */
   long* saturated_samples;        /* inputs: samples at which each input was at a limit */
+  /* 3: samples at which the allocated law's loops lost authority (allocation.h): u_z1 held or moved
+     (the z1 loops), u_z2 scaled (the z2 loops), the input clipped (every loop); NULL: not counted */
+  long* allocation_samples;
   const double* noise_sigma;      /* state_size: Gaussian noise on the state the law reads */
   unsigned long long noise_seed;  /* the noise sequence's seed */
   long delay_samples;             /* u of t_k reaches the plant at t_(k + delay); u(t_0) before */
@@ -1827,6 +1830,7 @@ struct ExactLanes {
   LaneParameters plant_parameters;
   bool retired[HOFA_LAW_LANES];
   int retired_activations[HOFA_LAW_LANES];
+  long retired_authority[HOFA_LAW_LANES][3];
   static constexpr int state_size() { return kStateSize; }
   static constexpr int coordinates() { return kCoordinates; }
   static constexpr int inputs() { return kInputs; }
@@ -1876,14 +1880,20 @@ struct ExactLanes {
       for (int i = 0; i < estimate.size(); ++i) e[i].v[l] = estimate[i];
     }
   }
-  // A lane that diverged: its count of clips stands as it was then.
+  // A lane that diverged: its counts of clips and of lost authority stand as they were then.
   void retire(int l) {
     retired[l] = true;
     if (guard_activations != nullptr) retired_activations[l] = guard_activations[l];
+    for (int i = 0; i < 3 && effects[l].allocation_samples != nullptr; ++i) {
+      retired_authority[l][i] = effects[l].allocation_samples[i];
+    }
   }
   void restore_retired() const {
     for (int l = 0; l < HOFA_LAW_LANES; ++l) {
       if (retired[l] && guard_activations != nullptr) guard_activations[l] = retired_activations[l];
+      for (int i = 0; i < 3 && retired[l] && effects[l].allocation_samples != nullptr; ++i) {
+        effects[l].allocation_samples[i] = retired_authority[l][i];
+      }
     }
   }
 };
@@ -1919,7 +1929,7 @@ inline void sampled_lanes(const double* initial_states, const Parameters& parame
     const Gains& gains, double margin, long samples, double h, double limit,
     const hofa_loop_effects* effects, double* steady_squares, int* finite, long* finished,
     int* guard_activations = nullptr) noexcept {
-  detail::ExactLanes loop{parameters, gains, margin, guard_activations, effects, {}, {}, {}};
+  detail::ExactLanes loop{parameters, gains, margin, guard_activations, effects, {}, {}, {}, {}};
   LaneState start;
   for (int l = 0; l < HOFA_LAW_LANES; ++l) {
     for (int i = 0; i < kStateSize; ++i) start[i].v[l] = initial_states[l * kStateSize + i];
@@ -1937,7 +1947,7 @@ inline void sampled_lanes(const double* initial_states, const Parameters& parame
 #ifdef HOFA_LAW_V1_DEFINED
 namespace flexible_joint {
 
-static_assert(HOFA_LAW_ABI_VERSION == 10, "this law fills law ABI version 10: derive it again");
+static_assert(HOFA_LAW_ABI_VERSION == 11, "this law fills law ABI version 11: derive it again");
 
 // The law as the plain-C struct of law_abi.h, filled field by field: wrappers of the
 // functions above (a field this law has no function for stays NULL).

@@ -270,6 +270,9 @@ typedef struct hofa_loop_effects {
   const double* uz1_lower;        /* uz1: the range of u_z1 the limits allow; where set (and */
   const double* uz1_upper;        /* input_lower, input_upper), the law runs allocated (allocated_law) */
   long* saturated_samples;        /* inputs: samples at which each input was at a limit */
+  /* 3: samples at which the allocated law's loops lost authority (allocation.h): u_z1 held or moved
+     (the z1 loops), u_z2 scaled (the z2 loops), the input clipped (every loop); NULL: not counted */
+  long* allocation_samples;
   const double* noise_sigma;      /* state_size: Gaussian noise on the state the law reads */
   unsigned long long noise_seed;  /* the noise sequence's seed */
   long delay_samples;             /* u of t_k reaches the plant at t_(k + delay); u(t_0) before */
@@ -2080,30 +2083,47 @@ inline Input saturated_law(const State& state, const ReferenceJets& reference,
 // The saturated law's u allocated within [input_lower, input_upper] (hofa/numerics/allocation.h):
 // inside, u itself; else u_z2 kept where some point of the box has it and u_z1 the nearest the
 // box leaves with it (u_z2 scaled by the largest factor the box allows where none has it), the
-// z1 loop closed again by the paper form (eq. 33) with that u_z1 held, and allocated once more.
-// operations: 119
+// z1 loop closed again by the paper form (eq. 33) with that u_z1 held, and allocated once more;
+// into authority (unless NULL), which loops lost authority: the worst HOFA_ALLOCATION_* of the
+// call, HOFA_ALLOCATION_UZ1_MOVED also where the saturated law held u_z1.
+// operations: 130
 inline Input allocated_law(const State& state, const ReferenceJets& reference,
     const Parameters& parameters, const Gains& gains, const Uz1& uz1_lower, const Uz1& uz1_upper,
     const Input& input_lower, const Input& input_upper, double margin = kDefaultGuardMargin,
-    int* guard_activations = nullptr) noexcept {
+    int* authority = nullptr, int* guard_activations = nullptr) noexcept {
   Input command = saturated_law(state, reference, parameters, gains, uz1_lower, uz1_upper, margin,
                               guard_activations);
+  int worst = HOFA_ALLOCATION_FEASIBLE;  // the loops that lost authority in this call
+  if (authority != nullptr) {  // u_z1 held by the saturated law
+    const Uz1 alpha = leftover_law(state, reference, parameters, gains, margin);
+    for (int j = 0; j < kUz1; ++j) {
+      if (std::fmin(std::fmax(alpha[j], uz1_lower[j]),
+          uz1_upper[j]) != alpha[j]) worst = HOFA_ALLOCATION_UZ1_MOVED;
+    }
+  }
   const InputMap P = input_map_at(parameters, margin, guard_activations);
   Input applied;
   Eigen::Matrix<double, kInputs, 1> uz;  // (u_z1, u_z2) of what is applied
   const auto allocate = [&] {
-    return detail::hofa_allocate(kInputs, kUz1, P.data(), input_lower.data(), input_upper.data(),
-                                 command.data(), applied.data(), uz.data());
+    const int result = detail::hofa_allocate(kInputs, kUz1, P.data(), input_lower.data(),
+        input_upper.data(),
+                                             command.data(), applied.data(), uz.data());
+    worst = result > worst ? result : worst;
+    return result;
+  };
+  const auto report = [&] {
+    if (authority != nullptr) *authority = worst;
+    return applied;
   };
   const int allocation = allocate();
-  if (allocation == HOFA_ALLOCATION_FEASIBLE || allocation == HOFA_ALLOCATION_CLIPPED) return applied;
+  if (allocation == HOFA_ALLOCATION_FEASIBLE || allocation == HOFA_ALLOCATION_CLIPPED) return report();
   Uz1Jets jets = Uz1Jets::Zero();  // u_z1 as allocated, held: its derivatives are 0
   jets.col(0) = uz.head<kUz1>();
   uz.tail<kUz2>() = paper_law(state, jets, reference, parameters, gains, margin, guard_activations);
   command = P * uz;
   detail::finite_or_zero(command, guard_activations);
   (void)allocate();
-  return applied;
+  return report();
 }
 
 // The controlled outputs' jets along the exact closed loop, output by output: z1^(0~2m-1), then
@@ -2480,6 +2500,7 @@ struct ExactLoop {
   void reference(double t,
       ReferenceJets& r) const { r = planar_quadrotor_aggressive::reference_jets(t); }
   void input(double, const State& s, const double* d, const ReferenceJets& r, Input& u) const {
+    int authority = HOFA_ALLOCATION_FEASIBLE;
     if (d != nullptr) {  // the observer's estimate of the disturbances, cancelled
       if (effects.uz1_lower != nullptr &&
           detail::outside(planar_quadrotor_aggressive::leftover_law(s, r, parameters, gain_values,
@@ -2488,7 +2509,8 @@ struct ExactLoop {
         u = planar_quadrotor_aggressive::allocated_law(s, r, parameters, gain_values,
             Eigen::Map<const Uz1>(effects.uz1_lower),
           Eigen::Map<const Uz1>(effects.uz1_upper), Eigen::Map<const Input>(effects.input_lower),
-          Eigen::Map<const Input>(effects.input_upper), margin, guard_activations);
+          Eigen::Map<const Input>(effects.input_upper), margin, &authority, guard_activations);
+      count_authority(authority);
         return;
       }
       u = planar_quadrotor_aggressive::rejecting_law(s, r, parameters, gain_values,
@@ -2500,11 +2522,17 @@ struct ExactLoop {
       u = planar_quadrotor_aggressive::allocated_law(s, r, parameters, gain_values,
           Eigen::Map<const Uz1>(effects.uz1_lower),
           Eigen::Map<const Uz1>(effects.uz1_upper), Eigen::Map<const Input>(effects.input_lower),
-          Eigen::Map<const Input>(effects.input_upper), margin, guard_activations);
+          Eigen::Map<const Input>(effects.input_upper), margin, &authority, guard_activations);
+      count_authority(authority);
       return;
     }
     u = planar_quadrotor_aggressive::exact_law(s, r, parameters, gain_values, margin,
         guard_activations);
+  }
+  // The sample's loss of authority (allocated_law), counted where the effects count it.
+  void count_authority(int authority) const {
+    long* const counts = effects.allocation_samples;
+    if (authority > 0 && counts != nullptr) ++counts[authority - 1];
   }
   void plant(const State& s, const Input& u,
       State& ds) const { ds = planar_quadrotor_aggressive::plant(s, u, plant_parameters); }
@@ -2535,6 +2563,7 @@ struct ExactLanes {
   LaneParameters plant_parameters;
   bool retired[HOFA_LAW_LANES];
   int retired_activations[HOFA_LAW_LANES];
+  long retired_authority[HOFA_LAW_LANES][3];
   static constexpr int state_size() { return kStateSize; }
   static constexpr int coordinates() { return kCoordinates; }
   static constexpr int inputs() { return kInputs; }
@@ -2586,14 +2615,20 @@ struct ExactLanes {
       for (int i = 0; i < estimate.size(); ++i) e[i].v[l] = estimate[i];
     }
   }
-  // A lane that diverged: its count of clips stands as it was then.
+  // A lane that diverged: its counts of clips and of lost authority stand as they were then.
   void retire(int l) {
     retired[l] = true;
     if (guard_activations != nullptr) retired_activations[l] = guard_activations[l];
+    for (int i = 0; i < 3 && effects[l].allocation_samples != nullptr; ++i) {
+      retired_authority[l][i] = effects[l].allocation_samples[i];
+    }
   }
   void restore_retired() const {
     for (int l = 0; l < HOFA_LAW_LANES; ++l) {
       if (retired[l] && guard_activations != nullptr) guard_activations[l] = retired_activations[l];
+      for (int i = 0; i < 3 && retired[l] && effects[l].allocation_samples != nullptr; ++i) {
+        effects[l].allocation_samples[i] = retired_authority[l][i];
+      }
     }
   }
 };
@@ -2629,7 +2664,7 @@ inline void sampled_lanes(const double* initial_states, const Parameters& parame
     const Gains& gains, double margin, long samples, double h, double limit,
     const hofa_loop_effects* effects, double* steady_squares, int* finite, long* finished,
     int* guard_activations = nullptr) noexcept {
-  detail::ExactLanes loop{parameters, gains, margin, guard_activations, effects, {}, {}, {}};
+  detail::ExactLanes loop{parameters, gains, margin, guard_activations, effects, {}, {}, {}, {}};
   LaneState start;
   for (int l = 0; l < HOFA_LAW_LANES; ++l) {
     for (int i = 0; i < kStateSize; ++i) start[i].v[l] = initial_states[l * kStateSize + i];
@@ -2647,7 +2682,7 @@ inline void sampled_lanes(const double* initial_states, const Parameters& parame
 #ifdef HOFA_LAW_V1_DEFINED
 namespace planar_quadrotor_aggressive {
 
-static_assert(HOFA_LAW_ABI_VERSION == 10, "this law fills law ABI version 10: derive it again");
+static_assert(HOFA_LAW_ABI_VERSION == 11, "this law fills law ABI version 11: derive it again");
 
 // The law as the plain-C struct of law_abi.h, filled field by field: wrappers of the
 // functions above (a field this law has no function for stays NULL).
@@ -2740,14 +2775,15 @@ inline const hofa_law_v1& law_v1() noexcept {
     };
     c.allocated_law = [](const double* state, const double* reference, const double* parameters,
         const double* gains, const double* uz1_lower, const double* uz1_upper,
-        const double* input_lower, const double* input_upper, double margin, double* input) {
+        const double* input_lower, const double* input_upper, double margin, int* authority,
+        double* input) {
       int activations = 0;
       Eigen::Map<Input> result(input);
       result = allocated_law(Eigen::Map<const State>(state),
           Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
           Eigen::Map<const Gains>(gains), Eigen::Map<const Uz1>(uz1_lower),
           Eigen::Map<const Uz1>(uz1_upper), Eigen::Map<const Input>(input_lower),
-          Eigen::Map<const Input>(input_upper), margin, &activations);
+          Eigen::Map<const Input>(input_upper), margin, authority, &activations);
       return activations;
     };
     c.input_map_at = [](const double* parameters, double margin, double* input_map) {

@@ -81,7 +81,7 @@ def compile(path, time_limit=None, size_limit=None):  # noqa: A001  (the name th
 class Simulation:
     """One controller's closed loop: rows are the instants ``t``; ``metrics`` is that run's
     ``hofa sim --json`` (``outputs``, ``guard_activations``, and where they apply
-    ``diverged_at``, ``smallest_divisor``, ``saturated_fraction``)."""
+    ``diverged_at``, ``smallest_divisor``, ``saturated_fraction``, ``authority_lost``)."""
 
     t: _np.ndarray
     state: _np.ndarray
@@ -99,7 +99,7 @@ class Simulation:
 
 def simulate(law, duration=None, rate=1000, continuous=False, controller="hofa", guard_margin=None, plant=None,
              noise=None, seed=0, delay=0, disturbance=None, measure="", observer=False, reference=None, bandwidth=None,
-             characteristic=None):
+             characteristic=None, limits="allocate"):
     """``hofa sim`` of one controller (``"hofa"``, ``"paper"``, ``"pid"`` or ``"linear"``).
 
     ``duration`` defaults to the spec's, else 10 s; ``plant`` maps parameters to the plant's own
@@ -111,13 +111,15 @@ def simulate(law, duration=None, rate=1000, continuous=False, controller="hofa",
     interpolating spline through them, the one a ``reference: {csv: FILE, column: NAME}`` of the
     same numbers gives; the outputs not named keep the spec's references. ``bandwidth`` maps an
     output to a bandwidth in rad/s and ``characteristic`` to a polynomial in s (text): that loop's
-    design for this run, as ``--bandwidth`` and ``--characteristic`` give it. The law is not
-    compiled again. Returns a :class:`Simulation`."""
+    design for this run, as ``--bandwidth`` and ``--characteristic`` give it. ``limits`` is how
+    the law meets the spec's limits, as ``--limits`` says: ``"allocate"``, ``"saturate"`` or
+    ``"clip"``. The law is not compiled again. Returns a :class:`Simulation`."""
     result = _hofa.simulate(law, str(controller), dict(
         duration=duration, rate=rate, continuous=continuous,
         guard_margin=default_guard_margin if guard_margin is None else guard_margin,
         plant=plant or {}, noise=noise, seed=seed, delay=delay, disturbance=disturbance or {}, measure=measure or "",
-        observer=observer, reference=reference, bandwidth=bandwidth or {}, characteristic=characteristic or {}))
+        observer=observer, reference=reference, bandwidth=bandwidth or {}, characteristic=characteristic or {},
+        limits=limits or ""))
     return Simulation(result["t"], result["state"], result["input"], result["output"], result["linear_output"],
                       result["reference"], _json.loads(result["json"]))
 
@@ -125,7 +127,7 @@ def simulate(law, duration=None, rate=1000, continuous=False, controller="hofa",
 def sweep(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, measure="", observer=False, baseline=None,
           seed=0, jobs=1, tolerance=None, relative_tolerance=10, window=None, rate=1000, duration=None,
           guard_margin=None, client=None, chunks=None, time_limit=None, size_limit=None, bandwidth=None,
-          characteristic=None, plant=None):
+          characteristic=None, plant=None, limits="allocate"):
     """``hofa sweep``: Monte Carlo trials; the summary of ``--json`` as a dict.
 
     ``mismatch`` is a fraction for every parameter the dynamics read but gravity, or a dict of
@@ -143,13 +145,14 @@ def sweep(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, meas
     law into their own cache (``HOFA_CACHE_DIR``): the spec must be at that path for each of them
     (a shared file system, or the same checkout). ``bandwidth`` and ``characteristic`` are
     :func:`simulate`'s; ``plant`` maps parameters of the spec's ``plant:`` section to values, as
-    ``--plant NAME=VALUE``."""
+    ``--plant NAME=VALUE``; ``limits`` is :func:`simulate`'s."""
     options = dict(trials=trials, mismatch=mismatch, noise=noise, start=start, delay=delay, measure=measure or "",
                    plant=plant or {},
                    observer=observer, baseline=baseline or "", seed=seed, jobs=jobs, tolerance=tolerance,
                    relative_tolerance=relative_tolerance, window=window or "", rate=rate,
                    duration=duration, guard_margin=default_guard_margin if guard_margin is None else guard_margin,
-                   bandwidth=bandwidth or {}, characteristic=characteristic or {}, **_budget(time_limit, size_limit))
+                   bandwidth=bandwidth or {}, characteristic=characteristic or {}, limits=limits or "",
+                   **_budget(time_limit, size_limit))
     path = str(path)
     if client is None:
         return _json.loads(_hofa.sweep(path, options, ""))
@@ -173,7 +176,8 @@ def _cluster_shards(path, options, client, chunks, trials):
 
 def tune(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, measure="", observer=False, seed=0, jobs=1,
          tolerance=None, relative_tolerance=10, window=None, rate=1000, duration=None, guard_margin=None,
-         bandwidths=None, shapes=None, passes=2, client=None, chunks=None, time_limit=None, size_limit=None, plant=None):
+         bandwidths=None, shapes=None, passes=2, client=None, chunks=None, time_limit=None, size_limit=None, plant=None,
+         limits="allocate"):
     """``hofa tune``: the designs tried and the chosen ``control:`` section (``"control"``, YAML
     to paste), the dict of ``--json``.
 
@@ -186,7 +190,7 @@ def tune(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, measu
                    plant=plant or {}, observer=observer, baseline="", seed=seed, jobs=jobs, tolerance=tolerance,
                    relative_tolerance=relative_tolerance, window=window or "", rate=rate, duration=duration,
                    guard_margin=default_guard_margin if guard_margin is None else guard_margin, bandwidths=bandwidths,
-                   shapes=shapes, passes=passes, **_budget(time_limit, size_limit))
+                   shapes=shapes, passes=passes, limits=limits or "", **_budget(time_limit, size_limit))
     path = str(path)
     if client is None:
         def evaluate(bandwidth, shape):

@@ -8,7 +8,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import hofa
-from conftest import MODELS, SEED, cli_json, hofa_cli
+from conftest import MODELS, SEED, SOURCE, cli_json, hofa_cli
 
 # (spec, CLI options, simulate's keywords), one case per condition the CLI has.
 CASES = {
@@ -27,6 +27,10 @@ CASES = {
                      dict(noise=1e-3, seed=2 ** 64 - 1, duration=2)),
     "diverged": (MODELS / "planar_quadrotor_aggressive.yaml", ["--rate", "10"], dict(rate=10)),
     "six_dof": (MODELS / "quadrotor_6dof.yaml", ["--duration", "3"], dict(duration=3)),
+    # rotors at their limits: the allocated law (the default) and u_z1 held with the input clipped
+    "allocated": (SOURCE / "docs/figures/bicopter_tight.yaml", ["--duration", "4"], dict(duration=4)),
+    "saturated": (SOURCE / "docs/figures/bicopter_tight.yaml", ["--duration", "4", "--limits", "saturate"],
+                  dict(duration=4, limits="saturate")),
 }
 
 
@@ -41,6 +45,11 @@ def test_metrics_are_hofa_sim_json(tmp_path, case):
     run = hofa.simulate(hofa.compile(spec), **keywords)
     assert without_wall(run.metrics) == without_wall(expected)
     assert (run.diverged_at is not None) == (case == "diverged")
+    if case in ("allocated", "saturated"):  # where the limits took the loops' authority, and for how long
+        lost = run.metrics["authority_lost"]
+        assert lost["z1"]["loops"] == ["x"] and lost["z2"]["loops"] == ["z", "theta"]
+        assert lost["z1"]["fraction"] > 0.01
+        assert (lost["clipped"]["fraction"] > 0) == (case == "saturated")
 
 
 @pytest.mark.parametrize("controller, option, entry", [

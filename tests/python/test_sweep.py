@@ -119,7 +119,7 @@ def hofa_sweep_options(**changes):
     options = dict(trials=4, mismatch=0.0, noise=0.0, start=None, delay=0.0, measure="", observer=False, baseline="",
                    seed=0, jobs=1, tolerance=None, relative_tolerance=10, window="", rate=1000, duration=1.0,
                    guard_margin=hofa.default_guard_margin,
-                   time_limit=None, size_limit=None, bandwidth={}, characteristic={}, plant={})
+                   time_limit=None, size_limit=None, bandwidth={}, characteristic={}, plant={}, limits="")
     options.update(changes)
     return options
 

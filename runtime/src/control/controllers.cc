@@ -4,13 +4,17 @@
 
 #include "hofa/base/error.h"
 #include "hofa/control/linear_baseline.h"
+#include "hofa/numerics/allocation.h"
 #include "hofa/numerics/uz1_range.h"
 
 namespace hofa {
 
 ExactController::ExactController(const Law& law, LoopSettings settings) : law_(law), settings_(std::move(settings)) {
   const hofa_law_v1& c = law.c();
-  if (!settings_.limited() || c.allocated_law == nullptr || c.input_map_at == nullptr) return;
+  if (!settings_.limited() || settings_.limiting == LoopSettings::Limiting::clipped || c.saturated_law == nullptr ||
+      c.input_map_at == nullptr) {
+    return;
+  }
   // u_z1 = (P^-1 u)_j over the box of u (uz1_range.h, as the C target's control step computes it).
   Eigen::MatrixXd P(c.inputs, c.inputs), work(c.inputs, 2 * c.inputs);
   guard_activations_ += c.input_map_at(settings_.parameters.data(), settings_.guard_margin, P.data());
@@ -20,9 +24,19 @@ ExactController::ExactController(const Law& law, LoopSettings settings) : law_(l
                                                uz1_upper_.data());
 }
 
+bool ExactController::fused() const {
+  return !settings_.limited() || allocated() || law_.c().saturated_law == nullptr;
+}
+
+bool ExactController::allocated() const {
+  return uz1_lower_.size() > 0 && settings_.limiting == LoopSettings::Limiting::allocated &&
+         law_.c().allocated_law != nullptr;
+}
+
 void ExactController::input(double, const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool,
                             Eigen::Ref<Eigen::VectorXd> u) {
   const hofa_law_v1& c = law_.c();
+  authority_lost_ = 0;
   // The observer's disturbances cancelled, but not while u_z1 is held (the saturated law).
   bool held = false;
   if (disturbances_ != nullptr && c.rejecting_law != nullptr && uz1_lower_.size() > 0) {
@@ -36,15 +50,29 @@ void ExactController::input(double, const Eigen::VectorXd& state, const Eigen::M
                                           settings_.gains.data(), disturbances_, settings_.guard_margin, u.data());
     return;
   }
-  if (uz1_lower_.size() > 0) {
+  if (allocated()) {
     guard_activations_ += c.allocated_law(state.data(), reference.data(), settings_.parameters.data(),
                                           settings_.gains.data(), uz1_lower_.data(), uz1_upper_.data(),
                                           settings_.input_lower.data(), settings_.input_upper.data(),
-                                          settings_.guard_margin, u.data());
+                                          settings_.guard_margin, &authority_lost_, u.data());
     return;
   }
-  guard_activations_ += c.exact_law(state.data(), reference.data(), settings_.parameters.data(), settings_.gains.data(),
-                                    settings_.guard_margin, u.data());
+  if (uz1_lower_.size() > 0) {  // saturated: u_z1 held, the input clipped at the plant
+    Eigen::VectorXd alpha(c.uz1);
+    c.leftover_law(state.data(), reference.data(), settings_.parameters.data(), settings_.gains.data(),
+                   settings_.guard_margin, alpha.data());
+    authority_lost_ = detail::outside(alpha, uz1_lower_.data(), uz1_upper_.data()) ? 1 : 0;
+    guard_activations_ += c.saturated_law(state.data(), reference.data(), settings_.parameters.data(),
+                                          settings_.gains.data(), uz1_lower_.data(), uz1_upper_.data(),
+                                          settings_.guard_margin, u.data());
+  } else {
+    guard_activations_ += c.exact_law(state.data(), reference.data(), settings_.parameters.data(),
+                                      settings_.gains.data(), settings_.guard_margin, u.data());
+  }
+  if (c.saturated_law != nullptr && settings_.limited() &&
+      detail::outside(u, settings_.input_lower.data(), settings_.input_upper.data())) {
+    authority_lost_ = HOFA_ALLOCATION_CLIPPED;  // behind the law, at the plant (a law with u_z1: fused() says why)
+  }
 }
 
 namespace {
@@ -62,11 +90,13 @@ bool same_settings(const LoopSettings& loop, const LoopSettings& own) {
 }  // namespace
 
 bool ExactController::run_lanes(const LoopSettings& loop, long samples, double h, double limit, LaneArrays& a) {
-  if (law_.c().sampled_lanes == nullptr || !same_settings(loop, settings_)) return false;
+  if (law_.c().sampled_lanes == nullptr || !same_settings(loop, settings_) || !fused()) {
+    return false;
+  }
   hofa_loop_effects effects[HOFA_LAW_LANES];
   for (int l = 0; l < HOFA_LAW_LANES; ++l) {
     effects[l] = a.effects[l];
-    if (uz1_lower_.size() > 0) {  // the allocated law: the range of u_z1 and the box it allocates in
+    if (allocated()) {  // the allocated law: the range of u_z1 and the box it allocates in
       effects[l].uz1_lower = uz1_lower_.data(), effects[l].uz1_upper = uz1_upper_.data();
       effects[l].input_lower = settings_.input_lower.data(), effects[l].input_upper = settings_.input_upper.data();
     }
@@ -80,9 +110,11 @@ bool ExactController::run_lanes(const LoopSettings& loop, long samples, double h
 
 long ExactController::run_sampled(const Eigen::VectorXd& initial_state, const LoopSettings& loop, long samples,
                                   double h, double limit, const hofa_loop_effects& effects, const SampledArrays& a) {
-  if (law_.c().sampled_run == nullptr || !same_settings(loop, settings_)) return -1;
+  if (law_.c().sampled_run == nullptr || !same_settings(loop, settings_) || !fused()) {
+    return -1;
+  }
   hofa_loop_effects saturated = effects;
-  if (uz1_lower_.size() > 0) {  // the allocated law: the range of u_z1 and the box it allocates in
+  if (allocated()) {  // the allocated law: the range of u_z1 and the box it allocates in
     saturated.uz1_lower = uz1_lower_.data(), saturated.uz1_upper = uz1_upper_.data();
     saturated.input_lower = settings_.input_lower.data(), saturated.input_upper = settings_.input_upper.data();
   }

@@ -13,6 +13,27 @@ namespace hofa {
 
 namespace {
 
+// Which loops lost authority to the limits, and for how long (Trajectory::allocation_samples).
+struct AuthorityLost {
+  const char* key;                       // "z1", "z2", "clipped"
+  const std::vector<std::string>* loops;  // NULL for "clipped"
+  long samples;
+  double fraction, seconds;
+};
+
+std::vector<AuthorityLost> authority_lost(const RunReport& report, const Run& run) {
+  const Trajectory& tr = run.trajectory;  // the exact law's run: the others' inputs are clipped
+  if (!report.limited || report.z1_names.empty() || run.controller != "hofa" || tr.allocation_samples.size() != 3) return {};
+  const std::vector<long>& a = tr.allocation_samples;
+  const double rows = static_cast<double>(std::max<std::size_t>(tr.time.size(), 1));
+  const double h = tr.time.size() > 1 ? tr.time[1] - tr.time[0] : 0.0;
+  const auto lost = [&](const char* key, const std::vector<std::string>* loops, long samples) {
+    return AuthorityLost{key, loops, samples, static_cast<double>(samples) / rows, static_cast<double>(samples) * h};
+  };
+  return {lost("z1", &report.z1_names, a[0] + a[1] + a[2]), lost("z2", &report.z2_names, a[1] + a[2]),
+          lost("clipped", nullptr, a[2])};
+}
+
 std::string outputs_json(const RunReport& report, const Run& run, const std::string& indent) {
   std::ostringstream out;
   out << "{";
@@ -41,6 +62,20 @@ std::string run_fields(const RunReport& report, const Run& run, const std::strin
     out << ",\n" << indent << "\"saturated_fraction\": {";
     for (std::size_t i = 0; i < fractions.size(); ++i) {
       out << (i ? ", " : "") << quoted(report.input_names[i]) << ": " << number(fractions[i]);
+    }
+    out << "}";
+  }
+  const std::vector<AuthorityLost> lost = authority_lost(report, run);
+  if (!lost.empty()) {
+    out << ",\n" << indent << "\"authority_lost\": {";
+    for (std::size_t i = 0; i < lost.size(); ++i) {
+      out << (i ? ", " : "") << quoted(lost[i].key) << ": {";
+      if (lost[i].loops != nullptr) {
+        out << "\"loops\": [";
+        for (std::size_t j = 0; j < lost[i].loops->size(); ++j) out << (j ? ", " : "") << quoted((*lost[i].loops)[j]);
+        out << "], ";
+      }
+      out << "\"fraction\": " << number(lost[i].fraction) << ", \"seconds\": " << number(lost[i].seconds) << "}";
     }
     out << "}";
   }
@@ -97,6 +132,19 @@ static std::string run_notes(const RunReport& report) {
       char line[160];
       std::snprintf(line, sizeof line, "%s: %s saturated at %.1f%% of the samples\n", run.controller.c_str(),
                     report.input_names[i].c_str(), 100 * fractions[i]);
+      out << line;
+    }
+    for (const AuthorityLost& lost : authority_lost(report, run)) {
+      if (lost.samples == 0) continue;
+      std::string loops = "every loop (the input clipped behind the law)";
+      if (lost.loops != nullptr) {
+        loops = std::string("the ") + lost.key + (lost.loops->size() > 1 ? " loops (" : " loop (");
+        for (std::size_t j = 0; j < lost.loops->size(); ++j) loops += (j ? ", " : "") + (*lost.loops)[j];
+        loops += ")";
+      }
+      char line[240];
+      std::snprintf(line, sizeof line, "%s: %s lost authority to the limits at %.1f%% of the samples (%.3g s in all)\n",
+                    run.controller.c_str(), loops.c_str(), 100 * lost.fraction, lost.seconds);
       out << line;
     }
   }

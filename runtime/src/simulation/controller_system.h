@@ -29,6 +29,7 @@ struct ControllerSystem {
   const double* plant_parameters;
   detail::GainsLayout gains_layout;
   ExternalPlant* external = nullptr;  // the plant, where not the law's model
+  long* allocation_samples = nullptr;  // 3: the samples at which the loops lost authority (loop_effects.h)
   [[nodiscard]] int state_size() const { return c.state_size; }
   [[nodiscard]] int coordinates() const { return c.coordinates; }
   [[nodiscard]] int inputs() const { return c.inputs; }
@@ -41,12 +42,17 @@ struct ControllerSystem {
   void reference(double t, Eigen::MatrixXd& r) const { c.reference_jets(t, r.data()); }  // the loop adds the path
   void input(double t, const Eigen::VectorXd& state, const double* d, const Eigen::MatrixXd& r, Eigen::VectorXd& u) {
     controller.estimated_disturbances(d);
-    if (c.integral_action == nullptr) return controller.input(t, state, r, true, u);
-    integrals.sample(t, c.integral_action, c.outputs, c.coordinates, c.output_map, state, r);
-    with_integrals = r;
-    integrals.into(with_integrals, c.reference_jet_count);
-    controller.input(t, state, with_integrals, true, u);
-    if (settings.limited()) integrals.limited(0, u, c.inputs, settings.input_lower.data(), settings.input_upper.data());
+    if (c.integral_action == nullptr) {
+      controller.input(t, state, r, true, u);
+    } else {
+      integrals.sample(t, c.integral_action, c.outputs, c.coordinates, c.output_map, state, r);
+      with_integrals = r;
+      integrals.into(with_integrals, c.reference_jet_count);
+      controller.input(t, state, with_integrals, true, u);
+      if (settings.limited()) integrals.limited(0, u, c.inputs, settings.input_lower.data(), settings.input_upper.data());
+    }
+    const int lost = controller.authority_lost();
+    if (lost > 0 && allocation_samples != nullptr) ++allocation_samples[lost - 1];
   }
   // The law's observer, with the law's parameters (simulate() refuses estimator 2 without one).
   void observe(const Eigen::VectorXd& q, const Eigen::VectorXd& u, double h, Eigen::VectorXd& estimate) {

@@ -19,6 +19,7 @@ RunOutcome outcome(const Trajectory& run, const SteadyWindow& steady) {
   o.finite = run.state.allFinite() && run.input.allFinite() && run.output.allFinite();
   for (const OutputMetrics& m : output_metrics(run, steady)) o.steady_rms.push_back(o.diverged ? std::nan("") : m.steady_rms_error);
   o.saturated_fraction = saturated_fractions(run);
+  o.authority_lost = authority_fractions(run);
   return o;
 }
 
@@ -28,6 +29,7 @@ RunOutcome refused_outcome(const Law& law) {
   failed.finite = false;
   failed.steady_rms.assign(static_cast<std::size_t>(law.outputs()), std::nan(""));
   failed.saturated_fraction.assign(static_cast<std::size_t>(law.inputs()), 0.0);
+  failed.authority_lost.assign(3, 0.0);
   return failed;
 }
 

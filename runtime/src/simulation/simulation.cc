@@ -75,6 +75,8 @@ class EffectsView {
     if (settings.limited()) c_.input_lower = settings.input_lower.data(), c_.input_upper = settings.input_upper.data();
     out.saturated_samples.assign(static_cast<std::size_t>(law.inputs()), 0);
     c_.saturated_samples = out.saturated_samples.data();
+    out.allocation_samples.assign(3, 0);
+    c_.allocation_samples = out.allocation_samples.data();
     c_.noise_sigma = effects.noise_sigma.size() > 0 ? effects.noise_sigma.data() : nullptr;
     c_.noise_seed = effects.noise_seed;
     c_.delay_samples = effects.delay_samples;
@@ -153,6 +155,7 @@ long continuous_loop(const Law& law, Controller& controller, const LoopSettings&
   Eigen::VectorXd y(n + linear.size() + integrals), state(n), u(law.inputs()), y_linear(outputs);
   Eigen::VectorXd disturbance = Eigen::VectorXd::Zero(law.coordinates());
   out.saturated_samples.assign(static_cast<std::size_t>(law.inputs()), 0);
+  out.allocation_samples.assign(3, 0);
   out.plant_steps = 0;
   y << initial_state, w, Eigen::VectorXd::Zero(integrals);
   const auto references_at = [&](double t, const Eigen::VectorXd& yy) {
@@ -196,6 +199,7 @@ long continuous_loop(const Law& law, Controller& controller, const LoopSettings&
           state = yy.head(n);
           references_at(t, yy);
           controller.input(t, state, reference, false, u);
+          if (controller.authority_lost() > 0) ++out.allocation_samples[controller.authority_lost() - 1];
           clip(settings, u, &out.saturated_samples);
           const long i = recorded++;
           out.state.row(i) = state.transpose();
@@ -364,7 +368,7 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
       }
       ControllerSystem system{c, controller, settings,
                               effects.c().plant_parameters ? effects.c().plant_parameters : settings.parameters.data(),
-                              law.gains_layout(), plant.get(), {}, {}, {}, {}};
+                              law.gains_layout(), plant.get(), effects.c().allocation_samples, {}, {}, {}, {}};
       done = detail::sampled_loop(system, initial_state, samples, h, options.divergence_limit, effects.c(),
                                   arrays.linear_step, arrays.linear_state,
                                   {samples + 1, arrays.states, arrays.inputs, arrays.references, arrays.linear_outputs});
@@ -451,12 +455,19 @@ bool simulate_lanes(const Law& law, Controller& controller, const LoopSettings& 
       o.steady_rms.push_back(o.diverged ? std::nan("") : std::sqrt(squares(i, static_cast<Eigen::Index>(run)) / static_cast<double>(steady_count)));
     }
     o.saturated_fraction = fractions_of(counts[run].saturated_samples, rows);
+    o.authority_lost = fractions_of(counts[run].allocation_samples, rows);
   }
   return true;
 }
 
 std::vector<double> saturated_fractions(const Trajectory& trajectory) {
   return fractions_of(trajectory.saturated_samples, static_cast<long>(trajectory.time.size()));
+}
+
+std::vector<double> authority_fractions(const Trajectory& trajectory) {
+  std::vector<double> fractions = fractions_of(trajectory.allocation_samples, static_cast<long>(trajectory.time.size()));
+  fractions.resize(3, 0.0);
+  return fractions;
 }
 
 }  // namespace hofa

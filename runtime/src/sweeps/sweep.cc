@@ -170,6 +170,8 @@ SweepSummary summarize(const std::vector<TrialRecord>& records, const std::vecto
       const RunOutcome& o = record.controllers[c];
       if (s.saturated_fraction.size() < o.saturated_fraction.size()) s.saturated_fraction.resize(o.saturated_fraction.size());
       for (std::size_t i = 0; i < o.saturated_fraction.size(); ++i) s.saturated_fraction[i] += o.saturated_fraction[i];
+      s.authority_lost.resize(3, 0.0);
+      for (std::size_t i = 0; i < o.authority_lost.size() && i < 3; ++i) s.authority_lost[i] += o.authority_lost[i];
       if (o.diverged) {
         ++s.diverged;
         continue;
@@ -187,6 +189,7 @@ SweepSummary summarize(const std::vector<TrialRecord>& records, const std::vecto
     s.success_rate = static_cast<double>(successes) / trials;
     s.relative_success_rate = static_cast<double>(relative_successes) / trials;
     for (double& f : s.saturated_fraction) f /= trials;
+    for (double& f : s.authority_lost) f /= trials;
     for (auto& values : steady) {
       std::sort(values.begin(), values.end());
       s.steady_rms.push_back({quantile(values, 0.5), quantile(values, 0.95), values.empty() ? std::nan("") : values.back(),

@@ -34,6 +34,11 @@ std::string sweep_json(const SweepHeader& header, const SweepSummary& summary) {
       out << (i ? ", " : "") << quoted(header.inputs[i]) << ": "
           << number(i < s.saturated_fraction.size() ? s.saturated_fraction[i] : 0.0);
     }
+    if (s.name == "hofa" && s.authority_lost.size() == 3) {  // the z1 loops lost it at every kind, the z2 at the last two
+      const std::vector<double>& a = s.authority_lost;
+      out << "},\n      \"authority_lost\": {\"z1\": " << number(a[0] + a[1] + a[2]) << ", \"z2\": " << number(a[1] + a[2])
+          << ", \"clipped\": " << number(a[2]);
+    }
     out << "},\n      \"steady_rms\": {";
     for (std::size_t o = 0; o < header.outputs.size(); ++o) {
       const SweepSummary::Distribution& d = s.steady_rms[o];
@@ -55,7 +60,7 @@ std::string sweep_json(const SweepHeader& header, const SweepSummary& summary) {
 
 std::string shard_json(const SweepHeader& header, const std::string& shard, const std::vector<TrialRecord>& records) {
   std::ostringstream out;
-  out << "{\n  \"hofa_sweep_shard\": 2,\n  \"model\": " << quoted(header.model) << ",\n  \"trials\": " << header.trials
+  out << "{\n  \"hofa_sweep_shard\": 3,\n  \"model\": " << quoted(header.model) << ",\n  \"trials\": " << header.trials
       << ",\n  \"shard\": " << quoted(shard) << ",\n  \"settings\": " << quoted(header.settings)
       << ",\n  \"controllers\": " << names(header.controllers) << ",\n  \"outputs\": " << names(header.outputs)
       << ",\n  \"inputs\": " << names(header.inputs) << ",\n  \"tolerance\": [";
@@ -69,7 +74,8 @@ std::string shard_json(const SweepHeader& header, const std::string& shard, cons
       const RunOutcome& o = records[r].controllers[c];
       out << (c ? ", " : "") << "{\"diverged\": " << (o.diverged ? "true" : "false")
           << ", \"finite\": " << (o.finite ? "true" : "false") << ", \"steady_rms\": " << list(o.steady_rms)
-          << ", \"saturated_fraction\": " << list(o.saturated_fraction) << "}";
+          << ", \"saturated_fraction\": " << list(o.saturated_fraction)
+          << ", \"authority_lost\": " << list(o.authority_lost) << "}";
     }
     out << "]}";
   }

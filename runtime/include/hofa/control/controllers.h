@@ -28,6 +28,11 @@ struct LoopSettings {
   // The input limits, applied at the plant's input; the exact law runs saturated and allocated
   // within them (allocated_law). Empty: unlimited.
   Eigen::VectorXd input_lower = {}, input_upper = {};
+  // How the exact law meets the limits: allocated (allocated_law), saturated (u_z1 held within
+  // its range, saturated_law, the input clipped at the plant) or clipped (the exact law as it is,
+  // clipped at the plant). A law without an allocated law runs saturated; one without u_z1 clipped.
+  enum class Limiting { allocated, saturated, clipped };
+  Limiting limiting = Limiting::allocated;
   [[nodiscard]] bool limited() const { return input_lower.size() > 0; }
 };
 
@@ -70,6 +75,9 @@ class Controller {
     return false;
   }
   [[nodiscard]] int guard_activations() const { return guard_activations_; }
+  // Which loops lost authority at the last input (law_abi.h allocated_law): 0 none, 1 the z1
+  // loops (u_z1 held or moved), 2 the z2 loops too (u_z2 scaled), 3 every loop (clipped).
+  [[nodiscard]] int authority_lost() const { return authority_lost_; }
   // The observer's estimate of the law's disturbances (law_abi.h disturbances entries) for the
   // inputs that follow, or NULL: a controller that can cancel them does (the exact law, through
   // rejecting_law); the others ignore it.
@@ -77,12 +85,16 @@ class Controller {
 
  protected:
   int guard_activations_ = 0;
+  int authority_lost_ = 0;
   const double* disturbances_ = nullptr;
 };
 
 // With input limits, and where the law has an allocated law, u_z1 is held within the range the
 // limits allow it (the box of u through the rows of P^-1), the input allocated within the box
-// with u_z2 first, and the z1 loop closed with the u_z1 applied (allocated_law).
+// with u_z2 first, and the z1 loop closed with the u_z1 applied (allocated_law); or as
+// LoopSettings::limiting says (a saturated or clipped run goes sample by sample). authority_lost()
+// says where the limits took authority from the loops: where u_z1 was held or moved, u_z2 scaled,
+// or the input clipped at the plant.
 class ExactController : public Controller {
  public:
   ExactController(const Law& law, LoopSettings settings);
@@ -96,6 +108,10 @@ class ExactController : public Controller {
  private:
   const Law& law_;
   LoopSettings settings_;
+  [[nodiscard]] bool allocated() const;  // the limits met by allocated_law
+  // Whether the fused loops (which count authority in the allocated law only) may run it: without
+  // limits, allocated, or a law without u_z1 (whose loops' authority is not reported).
+  [[nodiscard]] bool fused() const;
   Eigen::VectorXd uz1_lower_, uz1_upper_;  // empty: the exact law
 };
 

@@ -1,4 +1,4 @@
-/* The plain-C view of a generated control law (ABI version 10), CasADi style.
+/* The plain-C view of a generated control law (ABI version 11), CasADi style.
  * Produced by hofa from derive/codegen/law_interface.cc (a test checks this file is its text).
  *
  * A generated header defines `<model>::law_v1()` returning this struct when this header
@@ -11,7 +11,7 @@
 
 /* The layout below. A law of another version is refused by hofa::Law::load (and rebuilt
    by hofa sim, whose cache is keyed by this text). */
-#define HOFA_LAW_ABI_VERSION 10
+#define HOFA_LAW_ABI_VERSION 11
 
 #ifdef __cplusplus
 extern "C" {
@@ -264,6 +264,9 @@ typedef struct hofa_loop_effects {
   const double* uz1_lower;        /* uz1: the range of u_z1 the limits allow; where set (and */
   const double* uz1_upper;        /* input_lower, input_upper), the law runs allocated (allocated_law) */
   long* saturated_samples;        /* inputs: samples at which each input was at a limit */
+  /* 3: samples at which the allocated law's loops lost authority (allocation.h): u_z1 held or moved
+     (the z1 loops), u_z2 scaled (the z2 loops), the input clipped (every loop); NULL: not counted */
+  long* allocation_samples;
   const double* noise_sigma;      /* state_size: Gaussian noise on the state the law reads */
   unsigned long long noise_seed;  /* the noise sequence's seed */
   long delay_samples;             /* u of t_k reaches the plant at t_(k + delay); u(t_0) before */
@@ -347,12 +350,14 @@ typedef struct hofa_law_v1 {
                        const double* gains, const double* uz1_lower, const double* uz1_upper,
                        double margin, double* input);
   /* the saturated law's u allocated within [input_lower, input_upper], u_z2 first, and the z1 loop
-     closed with the u_z1 allocated (hofa/numerics/allocation.h, docs/design.md §2); NULL without z1
-     or u_z1, and in a C target whose spec has no limits */
+     closed with the u_z1 allocated (hofa/numerics/allocation.h, docs/design.md §2); where authority
+     is not NULL, which loops lost it: 0 none, 1 u_z1 held or moved (the z1 loops), 2 u_z2 scaled
+     (the z2 loops too), 3 clipped (HOFA_ALLOCATION_*, the worst of the call). NULL without z1 or
+     u_z1, and in a C target whose spec has no limits */
   int (*allocated_law)(const double* state, const double* reference, const double* parameters,
                        const double* gains, const double* uz1_lower, const double* uz1_upper,
                        const double* input_lower, const double* input_upper, double margin,
-                       double* input);
+                       int* authority, double* input);
   /* P of u = P u_z at the parameters, inputs x inputs; NULL without z1 or u_z1 */
   int (*input_map_at)(const double* parameters, double margin, double* input_map);
   /* r(o, k) = r_o^(k)(t), outputs x reference_jets (with integral_action one column more, of 0s) */

@@ -26,6 +26,9 @@ struct RunReport {
   std::vector<std::string> input_names;
   bool limited = false;            // the inputs have limits: report their saturation, plot them
   std::vector<double> input_lower, input_upper;  // with limits, per input
+  // The partition's loops (z = Q q: z1, then z2) where the law has u_z1: with limits, which of
+  // them lost authority to the limits and for how long (Trajectory::allocation_samples).
+  std::vector<std::string> z1_names, z2_names;
   std::string estimator;            // "": the state is read; "differences" or "observer": q only
   std::vector<std::string> state_names, coordinate_names;
   std::vector<std::string> coordinate_units, input_units;  // per coordinate, per input: "" if unknown
@@ -46,7 +49,10 @@ void write_csv(const std::string& path, const Law& law, const Run& run);
 // "plant": "mujoco" where the plant was the MJCF model.
 // A run that diverged has "diverged_at" and "smallest_divisor": {NAME: value}; one that left the
 // envelope "diverged_at" and "left_envelope": {"t", "name", "value"}; with limits,
-// "saturated_fraction": {INPUT: fraction}.
+// "saturated_fraction": {INPUT: fraction}, and where the law has u_z1, "authority_lost":
+// {"z1": {"loops": [NAME...], "fraction", "seconds"}, "z2": {...}, "clipped": {"fraction", "seconds"}}:
+// the z1 loops lost it where u_z1 was held or moved (or u_z2 scaled, or the input clipped), the
+// z2 loops where u_z2 was scaled (or clipped).
 [[nodiscard]] std::string metrics_json(const RunReport& report);
 // The gnuplot script of write_plot: the runs (and the waypoints) as inline data blocks at 17
 // significant digits, then a PNG on gnuplot's stdout of these panels, two a row: per output its

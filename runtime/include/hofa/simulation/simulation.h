@@ -110,6 +110,9 @@ struct Trajectory {
   Eigen::MatrixXd state, input, output, linear_output, reference;  // input: as applied; reference: r_o(t)
   int guard_activations = 0;
   std::vector<long> saturated_samples;  // per input: samples at which it was at a limit
+  // 3: samples (recorded instants, continuous) at which the exact law's loops lost authority to
+  // the limits (law_abi.h allocated_law): u_z1 held or moved, u_z2 scaled, the input clipped
+  std::vector<long> allocation_samples;
   long plant_steps = 0;                 // sampled mode: RK4 steps of the plant
   Eigen::VectorXd estimation_error;     // with an estimator: the largest |estimate - state| per entry
   std::optional<Divergence> divergence;
@@ -130,6 +133,8 @@ struct RunOutcome {
   bool finite = true;              // every recorded number finite
   std::vector<double> steady_rms;  // per output (NaN where the run diverged: it has no steady state)
   std::vector<double> saturated_fraction;  // per input (zero without limits)
+  // 3: the fractions of allocation_samples (the exact law's, with u_z1; zero for the others)
+  std::vector<double> authority_lost;
 };
 [[nodiscard]] RunOutcome outcome(const Trajectory& run, const SteadyWindow& steady = {});
 // A run that simulate() refused: diverged at once.
@@ -147,6 +152,8 @@ bool simulate_lanes(const Law& law, Controller& controller, const LoopSettings& 
 
 // The fraction of recorded instants at which each input was clipped.
 [[nodiscard]] std::vector<double> saturated_fractions(const Trajectory& trajectory);
+// The fraction of recorded instants at which the loops lost authority, per kind of allocation_samples.
+[[nodiscard]] std::vector<double> authority_fractions(const Trajectory& trajectory);
 
 struct OutputMetrics {
   double rms_error = 0;         // of y - r over the whole run

@@ -77,6 +77,7 @@ struct SweepSummary {
     double relative_success_rate = 0;  // by the relative one
     long diverged = 0;
     std::vector<double> saturated_fraction;  // per input
+    std::vector<double> authority_lost;      // 3: the means of RunOutcome::authority_lost
     std::vector<Distribution> steady_rms;    // per output
   };
   std::vector<Controller> controllers;
