@@ -228,3 +228,33 @@ TEST(AllocatedLaw, TheFusedLoopIsTheRuntimesSampleBySampleWhereTheRotorsSaturate
   RecordProperty("uz2_scaled", static_cast<int>(fused.allocation_samples[1]));
   RecordProperty("clipped", static_cast<int>(fused.allocation_samples[2]));
 }
+
+// A law without an allocated law (a C target from a spec without limits, given limits at run
+// time) runs saturated, not unlimited: u_z1 held within its range, the input clipped at the
+// plant, every loop's authority lost where it is, as --limits saturate flies the full law.
+TEST(AllocatedLaw, ALawWithoutOneRunsSaturated) {
+  hofa_law_v1 without = hofa_test::laws::bicopter_mission();
+  without.allocated_law = nullptr;
+  const hofa::Law full(hofa_test::laws::bicopter_mission()), bare(without);
+  hofa::LoopSettings settings{full.default_parameters(), full.default_gains(), 1e-2};
+  settings.input_lower = VectorXd::Zero(2);
+  settings.input_upper = VectorXd::Constant(2, 6.5);
+  hofa::SimulationOptions options;
+  options.duration = 14;
+  options.effects.plant_parameters = settings.parameters;
+  options.effects.plant_parameters[1] *= 1.1;  // m: the climbs reach the limits
+  VectorXd start = VectorXd::Zero(full.state_size());
+  start[1] = 1;
+  hofa::ExactController fallback(bare, settings), allocated(full, settings);
+  const hofa::Trajectory a = hofa::simulate(bare, fallback, settings, start, options);
+  const hofa::Trajectory b = hofa::simulate(full, allocated, settings, start, options);
+  hofa::LoopSettings saturating = settings;
+  saturating.limiting = hofa::LoopSettings::Limiting::saturated;
+  hofa::ExactController saturated(full, saturating);
+  const hofa::Trajectory c = hofa::simulate(full, saturated, saturating, start, options);
+  EXPECT_EQ(a.state, c.state);
+  EXPECT_EQ(a.allocation_samples, c.allocation_samples);
+  EXPECT_GT(a.allocation_samples[2], 100);  // clipped behind the law
+  EXPECT_NE(a.state, b.state);  // not the allocated law's flight
+  EXPECT_EQ(b.allocation_samples[2], 0);
+}
