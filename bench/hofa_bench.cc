@@ -18,6 +18,7 @@
 #include <hofa/simulation.h>
 #include <hofa/sweep.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -208,6 +209,41 @@ void BM_Allocation_bicopter_allocated_law(benchmark::State& state) {
           });
 }
 BENCHMARK(BM_Allocation_bicopter_allocated_law)->Name("BM_Allocation/bicopter_mission/allocated_law");
+
+// The allocation of the 6-DOF's four inputs (u_z1 of two entries: its faces and vertices
+// enumerated) at BM_Control/quadrotor_6dof/generated's points, within a box of each input's
+// quartiles over them: most commands leave it (counter "outside").
+void BM_Allocation_6dof_allocation(benchmark::State& state) {
+  const Points<q6::State, q6::ReferenceJets> points(0.5);
+  std::vector<q6::Input> commands;
+  for (int i = 0; i < 64; ++i) {
+    commands.push_back(q6::exact_law(points.states[i], points.references[i], q6::default_parameters(), q6::default_gains()));
+  }
+  double lower[q6::kInputs], upper[q6::kInputs];
+  for (int j = 0; j < q6::kInputs; ++j) {
+    std::vector<double> values;
+    for (const auto& u : commands) values.push_back(u[j]);
+    std::sort(values.begin(), values.end());
+    lower[j] = values[16], upper[j] = values[48];
+  }
+  const q6::InputMap P = q6::input_map_at(q6::default_parameters());
+  std::size_t i = 0;
+  for (auto _ : state) {
+    double applied[q6::kInputs], uz[q6::kInputs];
+    benchmark::DoNotOptimize(
+        q6::detail::hofa_allocate(q6::kInputs, q6::kUz1, P.data(), lower, upper, commands[i].data(), applied, uz));
+    benchmark::DoNotOptimize(applied);
+    i = i + 1 == commands.size() ? 0 : i + 1;
+  }
+  long outside = 0;
+  for (const auto& u : commands) {
+    bool out = false;
+    for (int j = 0; j < q6::kInputs; ++j) out = out || u[j] < lower[j] || u[j] > upper[j];
+    outside += out;
+  }
+  state.counters["outside"] = static_cast<double>(outside) / static_cast<double>(commands.size());
+}
+BENCHMARK(BM_Allocation_6dof_allocation)->Name("BM_Allocation/quadrotor_6dof/allocation");
 
 // 10 s of the seed model at 1 kHz, zero-order hold, the plant by error-controlled RK4 (1e-11),
 // no I/O, into a reused Trajectory;

@@ -290,7 +290,7 @@ TEST_F(Sim, TheTightBicopterKeepsItsAttitudeOnItsRotorsLimits) {
   EXPECT_NE(allocated.table.find("hofa: the z1 loop (x) lost authority to the limits at "), std::string::npos)
       << allocated.table;
   EXPECT_EQ(allocated.table.find("the z2 loops"), std::string::npos) << allocated.table;
-  EXPECT_NE(clipped.table.find("hofa: every loop (the input clipped behind the law) lost authority to the limits at "),
+  EXPECT_NE(clipped.table.find("hofa: every loop (the input clipped) lost authority to the limits at "),
             std::string::npos)
       << clipped.table;
   std::printf("allocated: x max %.4g, steady %.4g; f1 %.3g, f2 %.3g at a limit; x lost authority at %.3g\n"

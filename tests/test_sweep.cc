@@ -181,6 +181,29 @@ TEST_F(Sweep, ReportsTheSaturationOfTheSpecsLimits) {
   EXPECT_EQ(number_after(sweep.out, "\"saturated_fraction\": {\"u1\": "), fraction);
 }
 
+// The loops' authority a sweep reports is hofa sim's, trial by trial: with --trials 1 (no noise
+// nor mismatch, the nominal run) the summary's mean is that run's fraction (the lanes' count
+// against the runtime's sample by sample): allocated (the x loop alone), clipped behind the
+// saturated law (every loop, the way named in the head), and the seed on limits it cannot keep
+// with the observer's rejecting law, whose input the plant clips.
+TEST_F(Sweep, ReportsWhereTheLimitsTookTheLoopsAuthority) {
+  std::string seed_text = slurp(kSource / "models/planar_quadrotor.yaml");
+  seed_text.replace(seed_text.find("reference: 0.5*sin(2*t)"), 23, "reference: sin(t)*sin(2*t)*sin(3*t)");
+  hofa_test::write_file(dir / "limited.yaml", seed_text + "limits: {u1: [0.1*g, 3*g], u2: [-3, 3]}\n");
+  const std::string bicopter = "'" + (kSource / "docs/figures/bicopter_tight.yaml").string() + "'";
+  for (const std::string& run : {bicopter, bicopter + " --limits saturate", std::string("limited.yaml --observer")}) {
+    const auto sweep = hofa("sweep " + run + " --trials 1 --json -");
+    ASSERT_EQ(sweep.status, 0) << sweep.err;
+    const auto sim = hofa("sim " + run + " --json -");
+    ASSERT_EQ(sim.status, 0) << sim.err;
+    const std::string lost = sweep.out.substr(sweep.out.find("\"authority_lost\": "));
+    EXPECT_EQ(number_after(lost, "\"z1\": "), number_after(sim.out, "\"z1\": {\"loops\": [\"x\"], \"fraction\": "));
+    EXPECT_EQ(number_after(lost, "\"clipped\": "), number_after(sim.out, "\"clipped\": {\"fraction\": "));
+    EXPECT_EQ(number_after(lost, "\"clipped\": ") > 0, run != bicopter) << run << ": " << lost;
+    EXPECT_EQ(sweep.err.find(", limits saturated") != std::string::npos, run.find("saturate") != std::string::npos);
+  }
+}
+
 // A trial that leaves the spec's envelope fails, counted among the divergences: with the pitch
 // within +-0.22 rad (the ideal run's peak is 0.2185 rad), 27 of 64 trials spread in their start
 // leave it; without the key all 64 succeed. The envelope is a setting of the sweep (a shard of
@@ -300,6 +323,8 @@ TEST_F(Sweep, MergeReadsShardsAsTheJsonHofaWrites) {
   expect(with("\"authority_lost\": [", "\"authority_lost\": [2, "),
          "s.json:13:175: error: a fraction of lost authority must be from 0 to 1, got 2");
   expect(with("\"authority_lost\": [", "\"authority_lost\": [0, "), "s.json: error: trial 0 has the wrong number of entries");
+  expect(with("\"authority_lost\": [0, 0, 0]", "\"authority_lost\": [0.5, 0.5, 0.5]"),
+         "s.json: error: trial 0's fractions of lost authority add up to more than 1");
 }
 
 // Every string of a shard is one the sweep writes: the model's, outputs' and inputs' names are

@@ -338,8 +338,8 @@ SweepHeader PreparedSweep::header(const GainOverrides& gains) const {
                      (arguments.window.empty() ? std::string("second half")
                                                : setting(options_.simulation.effects.steady.start) + " to " +
                                                      setting(options_.simulation.effects.steady.end) + " s");
-  if (!arguments.limiting.empty() && arguments.limiting != "allocate" && settings.limited()) {  // the default unsaid
-    head.settings += ", limits " + arguments.limiting + "d";
+  if (settings.limiting != LoopSettings::Limiting::allocated && settings.limited()) {  // the default unsaid
+    head.settings += settings.limiting == LoopSettings::Limiting::saturated ? ", limits saturated" : ", limits clipped";
   }
   if (!gains.empty()) {  // the designs by their polynomials: one sweep, one head
     std::string designs;

@@ -356,14 +356,15 @@ void check_lengths(const Shard& shard, const std::string& name) {
     if (!fit) throw Error({name, 0, 0}, "the tolerances need a row per controller and an entry per output");
   }
   for (const TrialRecord& r : shard.records) {
-    if (r.controllers.size() != h.controllers.size()) {
-      throw Error({name, 0, 0}, "trial " + std::to_string(r.trial) + " lacks a controller's outcome");
-    }
+    const auto refuse = [&](const std::string& why) { throw Error({name, 0, 0}, "trial " + std::to_string(r.trial) + why); };
+    if (r.controllers.size() != h.controllers.size()) refuse(" lacks a controller's outcome");
     for (const RunOutcome& o : r.controllers) {
       if (o.steady_rms.size() != h.outputs.size() || o.saturated_fraction.size() != h.inputs.size() ||
           o.authority_lost.size() != 3) {
-        throw Error({name, 0, 0}, "trial " + std::to_string(r.trial) + " has the wrong number of entries");
+        refuse(" has the wrong number of entries");
       }
+      const double lost = o.authority_lost[0] + o.authority_lost[1] + o.authority_lost[2];  // of disjoint samples
+      if (!(lost <= 1 + 1e-9)) refuse("'s fractions of lost authority add up to more than 1");
     }
   }
 }

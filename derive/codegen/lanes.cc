@@ -29,7 +29,7 @@ void LaneFamily::sampled_run() {
   const std::string allocated =  // where the effects give u_z1 a range, they limit the inputs
       ns_ + "::allocated_law(s, r, parameters, gain_values, Eigen::Map<const Uz1>(effects.uz1_lower),\n"
             "          Eigen::Map<const Uz1>(effects.uz1_upper), Eigen::Map<const Input>(effects.input_lower),\n"
-            "          Eigen::Map<const Input>(effects.input_upper), margin, &authority, guard_activations);\n"
+            "          Eigen::Map<const Input>(effects.input_upper), margin, guard_activations, &authority);\n"
             "      count_authority(authority)";
   const bool observer = observer_.design != nullptr, rejecting = observer_.rejecting != nullptr;
   const bool integral = integral_action();
@@ -90,8 +90,13 @@ void LaneFamily::sampled_run() {
             << "      }\n";
     }
     code_ << "      u = " << ns_ << "::rejecting_law(s, r, parameters, gain_values, Eigen::Map<const Disturbances>(d), margin,\n"
-          << "                        guard_activations);\n"
-          << "      return;\n"
+          << "                        guard_activations);\n";
+    if (saturable) {  // its input clipped at the plant: every loop without authority
+      code_ << "      if (effects.input_lower != nullptr && detail::outside(u, effects.input_lower, effects.input_upper)) {\n"
+            << "        count_authority(HOFA_ALLOCATION_CLIPPED);\n"
+            << "      }\n";
+    }
+    code_ << "      return;\n"
           << "    }\n";
   }
   if (saturable) {

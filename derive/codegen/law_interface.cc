@@ -10,10 +10,11 @@
 namespace hofa {
 namespace {
 
-LawArgument eigen(const std::string& type, const std::string& name) { return {type, name, true, ""}; }
+LawArgument eigen(const std::string& type, const std::string& name) { return {type, name, true, "", false}; }
 LawArgument scalar(const std::string& type, const std::string& name, const std::string& default_value = "") {
-  return {type, name, false, default_value};
+  return {type, name, false, default_value, false};
 }
+LawArgument trailing(const std::string& type, const std::string& name) { return {type, name, false, "nullptr", true}; }
 
 const LawArgument kState = eigen("State", "state");
 const LawArgument kReference = eigen("ReferenceJets", "reference");
@@ -46,7 +47,7 @@ std::vector<LawFunction> describe() {
        "NULL without z1 or u_z1"},
       {"allocated_law", "Input", true, "input",
        {kState, kReference, kParameters, kGains, eigen("Uz1", "uz1_lower"), eigen("Uz1", "uz1_upper"),
-        eigen("Input", "input_lower"), eigen("Input", "input_upper"), kMargin, scalar("int*", "authority", "nullptr")},
+        eigen("Input", "input_lower"), eigen("Input", "input_upper"), kMargin, trailing("int*", "authority")},
        true,
        "the saturated law's u allocated within [input_lower, input_upper], u_z2 first, and the z1 loop\n"
        "closed with the u_z1 allocated (hofa/numerics/allocation.h, docs/design.md §2); where authority\n"
@@ -120,15 +121,18 @@ bool mentions(const std::string& code, const std::string& identifier) {
 
 std::string LawFunction::cpp_signature(const std::string& body) const {
   std::vector<std::string> parts;
-  for (const LawArgument& a : arguments) {
-    std::string text = mentions(body, a.name) ? "" : "[[maybe_unused]] ";
-    text += a.eigen ? "const " + a.type + "& " + a.name : a.type + " " + a.name;
-    if (!a.default_value.empty()) text += " = " + a.default_value;
-    parts.push_back(text);
-  }
-  if (counts_activations) {
-    parts.push_back(std::string(mentions(body, "guard_activations") ? "" : "[[maybe_unused]] ") +
-                    "int* guard_activations = nullptr");
+  for (const bool after : {false, true}) {
+    for (const LawArgument& a : arguments) {
+      if (a.after_activations != after) continue;
+      std::string text = mentions(body, a.name) ? "" : "[[maybe_unused]] ";
+      text += a.eigen ? "const " + a.type + "& " + a.name : a.type + " " + a.name;
+      if (!a.default_value.empty()) text += " = " + a.default_value;
+      parts.push_back(text);
+    }
+    if (counts_activations && !after) {
+      parts.push_back(std::string(mentions(body, "guard_activations") ? "" : "[[maybe_unused]] ") +
+                      "int* guard_activations = nullptr");
+    }
   }
   return result + " " + name + "(" + join(parts, ", ") + ")";
 }
@@ -159,13 +163,14 @@ std::string LawFunction::c_field(int columns, int indent) const {
 }
 
 std::string LawFunction::c_wrapper() const {
-  std::vector<std::string> parameters, calls;
+  std::vector<std::string> parameters, calls, trailing_calls;  // calls in the C++ order (cpp_signature)
   for (const LawArgument& a : arguments) {
     parameters.push_back(c_type(a) + " " + a.name);
-    calls.push_back(a.eigen ? "Eigen::Map<const " + a.type + ">(" + a.name + ")" : a.name);
+    (a.after_activations ? trailing_calls : calls).push_back(a.eigen ? "Eigen::Map<const " + a.type + ">(" + a.name + ")" : a.name);
   }
   if (counts_activations && !eigen_result) parameters.push_back("int* guard_activations");
   if (counts_activations) calls.push_back(eigen_result ? "&activations" : "guard_activations");
+  calls.insert(calls.end(), trailing_calls.begin(), trailing_calls.end());
   if (eigen_result) parameters.push_back("double* " + result_name);
   const std::string call = name + "(" + join(calls, ", ") + ")";
   std::ostringstream out;

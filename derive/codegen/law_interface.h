@@ -16,6 +16,9 @@ struct LawArgument {
   std::string name;           // "state"
   bool eigen = false;
   std::string default_value;  // C++ only: "kDefaultGuardMargin"
+  // C++ only: after guard_activations (an out-argument added to a function of the ABI, where an
+  // older call's last pointer must not land)
+  bool after_activations = false;
 };
 
 // An emitted function. A function that counts guard activations takes `int* guard_activations`
@@ -72,7 +75,8 @@ struct LawDatum {
 // saturated_law, input_map_at and singularity_names; 4 since the observer (observer_step,
 // rejecting_law, disturbances, disturbance_names, observer_bandwidth) and the effects' estimator;
 // 5 since sampled_lanes; 6 since the reference path (hofa_path); 7 since the envelope; 8 since
-// the steady window; 9 since integral action (integral_action).
+// the steady window; 9 since integral action (integral_action); 10 since allocated_law; 11 since
+// its authority and the effects' allocation_samples.
 constexpr int kLawAbiVersion = 11;
 
 // runtime/include/hofa/law/law_abi.h.

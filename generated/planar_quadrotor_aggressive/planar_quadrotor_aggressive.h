@@ -2090,7 +2090,7 @@ inline Input saturated_law(const State& state, const ReferenceJets& reference,
 inline Input allocated_law(const State& state, const ReferenceJets& reference,
     const Parameters& parameters, const Gains& gains, const Uz1& uz1_lower, const Uz1& uz1_upper,
     const Input& input_lower, const Input& input_upper, double margin = kDefaultGuardMargin,
-    int* authority = nullptr, int* guard_activations = nullptr) noexcept {
+    int* guard_activations = nullptr, int* authority = nullptr) noexcept {
   Input command = saturated_law(state, reference, parameters, gains, uz1_lower, uz1_upper, margin,
                               guard_activations);
   int worst = HOFA_ALLOCATION_FEASIBLE;  // the loops that lost authority in this call
@@ -2509,20 +2509,24 @@ struct ExactLoop {
         u = planar_quadrotor_aggressive::allocated_law(s, r, parameters, gain_values,
             Eigen::Map<const Uz1>(effects.uz1_lower),
           Eigen::Map<const Uz1>(effects.uz1_upper), Eigen::Map<const Input>(effects.input_lower),
-          Eigen::Map<const Input>(effects.input_upper), margin, &authority, guard_activations);
+          Eigen::Map<const Input>(effects.input_upper), margin, guard_activations, &authority);
       count_authority(authority);
         return;
       }
       u = planar_quadrotor_aggressive::rejecting_law(s, r, parameters, gain_values,
           Eigen::Map<const Disturbances>(d), margin,
                         guard_activations);
+      if (effects.input_lower != nullptr && detail::outside(u, effects.input_lower,
+          effects.input_upper)) {
+        count_authority(HOFA_ALLOCATION_CLIPPED);
+      }
       return;
     }
     if (effects.uz1_lower != nullptr) {
       u = planar_quadrotor_aggressive::allocated_law(s, r, parameters, gain_values,
           Eigen::Map<const Uz1>(effects.uz1_lower),
           Eigen::Map<const Uz1>(effects.uz1_upper), Eigen::Map<const Input>(effects.input_lower),
-          Eigen::Map<const Input>(effects.input_upper), margin, &authority, guard_activations);
+          Eigen::Map<const Input>(effects.input_upper), margin, guard_activations, &authority);
       count_authority(authority);
       return;
     }
@@ -2783,7 +2787,7 @@ inline const hofa_law_v1& law_v1() noexcept {
           Eigen::Map<const ReferenceJets>(reference), Eigen::Map<const Parameters>(parameters),
           Eigen::Map<const Gains>(gains), Eigen::Map<const Uz1>(uz1_lower),
           Eigen::Map<const Uz1>(uz1_upper), Eigen::Map<const Input>(input_lower),
-          Eigen::Map<const Input>(input_upper), margin, authority, &activations);
+          Eigen::Map<const Input>(input_upper), margin, &activations, authority);
       return activations;
     };
     c.input_map_at = [](const double* parameters, double margin, double* input_map) {

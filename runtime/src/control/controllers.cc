@@ -48,16 +48,13 @@ void ExactController::input(double, const Eigen::VectorXd& state, const Eigen::M
   if (disturbances_ != nullptr && c.rejecting_law != nullptr && !held) {
     guard_activations_ += c.rejecting_law(state.data(), reference.data(), settings_.parameters.data(),
                                           settings_.gains.data(), disturbances_, settings_.guard_margin, u.data());
-    return;
-  }
-  if (allocated()) {
+  } else if (allocated()) {  // within the limits, or clipped by the allocation, which says so
     guard_activations_ += c.allocated_law(state.data(), reference.data(), settings_.parameters.data(),
                                           settings_.gains.data(), uz1_lower_.data(), uz1_upper_.data(),
                                           settings_.input_lower.data(), settings_.input_upper.data(),
                                           settings_.guard_margin, &authority_lost_, u.data());
     return;
-  }
-  if (uz1_lower_.size() > 0) {  // saturated: u_z1 held, the input clipped at the plant
+  } else if (uz1_lower_.size() > 0) {  // saturated: u_z1 held, the input clipped at the plant
     Eigen::VectorXd alpha(c.uz1);
     c.leftover_law(state.data(), reference.data(), settings_.parameters.data(), settings_.gains.data(),
                    settings_.guard_margin, alpha.data());

@@ -136,7 +136,7 @@ static std::string run_notes(const RunReport& report) {
     }
     for (const AuthorityLost& lost : authority_lost(report, run)) {
       if (lost.samples == 0) continue;
-      std::string loops = "every loop (the input clipped behind the law)";
+      std::string loops = "every loop (the input clipped)";
       if (lost.loops != nullptr) {
         loops = std::string("the ") + lost.key + (lost.loops->size() > 1 ? " loops (" : " loop (");
         for (std::size_t j = 0; j < lost.loops->size(); ++j) loops += (j ? ", " : "") + (*lost.loops)[j];

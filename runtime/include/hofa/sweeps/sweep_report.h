@@ -20,7 +20,8 @@ struct SweepHeader {
 };
 
 // {"model", "trials", "controllers": {NAME: {"success_rate", "relative_success_rate", "diverged",
-// "saturated_fraction": {INPUT: mean}, "steady_rms": {OUTPUT: {"median", "p95", "max"}},
+// "saturated_fraction": {INPUT: mean}, for hofa "authority_lost": {"z1", "z2", "clipped"} (the
+// mean fractions of samples at which those loops lost authority), "steady_rms": {OUTPUT: {"median", "p95", "max"}},
 // "tolerance": {OUTPUT: bound}, "relative_tolerance": {OUTPUT: bound}}}}
 [[nodiscard]] std::string sweep_json(const SweepHeader& header, const SweepSummary& summary);
 
