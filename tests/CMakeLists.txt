@@ -357,7 +357,7 @@ hofa_strict(test_margins)
 gtest_discover_tests(test_margins)
 
 # GCC 12 warns of a maybe-uninitialized std::function inside libstdc++'s std::regex when it
-# optimizes under the sanitizers (-O2 with ASan): a false positive of the library's own code, in
+# optimizes under the sanitizers (with ASan at -O1 or -O2): a false positive of the library's own code, in
 # the tests that read documents' tables or compare printed figures (printed_like) with std::regex;
 # everywhere else -Werror holds.
 if(HOFA_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

@@ -186,6 +186,7 @@ class SampleBySample final : public hofa::Controller {
   explicit SampleBySample(hofa::ExactController& exact) : exact_(exact) {}
   std::string name() const override { return "sample by sample"; }
   void input(double t, const VectorXd& state, const MatrixXd& reference, bool sample, Eigen::Ref<VectorXd> u) override {
+    exact_.estimated_disturbances(disturbances_);  // the observer's, where the loop has one
     exact_.input(t, state, reference, sample, u);
     authority_lost_ = exact_.authority_lost();
   }
@@ -194,22 +195,32 @@ class SampleBySample final : public hofa::Controller {
   hofa::ExactController& exact_;
 };
 
+// The bicopter's mission (models/bicopter_mission.yaml) flown with 10% more mass than the law
+// knows on rotors limited to 0..6.5 N (not 7), which the climbs reach.
+struct HeavyBicopter {
+  explicit HeavyBicopter(const hofa::Law& law)
+      : settings{law.default_parameters(), law.default_gains(), 1e-2}, start(VectorXd::Zero(law.state_size())) {
+    settings.input_lower = VectorXd::Zero(2);
+    settings.input_upper = VectorXd::Constant(2, 6.5);
+    options.duration = 14;
+    options.effects.plant_parameters = settings.parameters;
+    options.effects.plant_parameters[1] *= 1.1;  // m
+    start[1] = 1;                                // z, the spec's start
+  }
+  hofa::LoopSettings settings;
+  hofa::SimulationOptions options;
+  VectorXd start;
+};
+
 }  // namespace
 
-// The bicopter's mission (models/bicopter_mission.yaml) flown with 10% more mass than the law
-// knows on rotors limited to 0..6.5 N (not 7), which the climbs reach: the allocated law's
-// fused loop is the runtime's sample by sample, to the bit.
+// The heavy bicopter: the allocated law's fused loop is the runtime's sample by sample, to the bit.
 TEST(AllocatedLaw, TheFusedLoopIsTheRuntimesSampleBySampleWhereTheRotorsSaturate) {
   const hofa::Law law(hofa_test::laws::bicopter_mission());
-  hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
-  settings.input_lower = VectorXd::Zero(2);
-  settings.input_upper = VectorXd::Constant(2, 6.5);
-  hofa::SimulationOptions options;
-  options.duration = 14;
-  options.effects.plant_parameters = settings.parameters;
-  options.effects.plant_parameters[1] *= 1.1;  // m
-  VectorXd start = VectorXd::Zero(law.state_size());
-  start[1] = 1;  // z, the spec's start
+  const HeavyBicopter flight(law);
+  const hofa::LoopSettings& settings = flight.settings;
+  const hofa::SimulationOptions& options = flight.options;
+  const VectorXd& start = flight.start;
   hofa::ExactController allocated(law, settings);
   const hofa::Trajectory fused = hofa::simulate(law, allocated, settings, start, options);
   hofa::ExactController again(law, settings);
@@ -236,15 +247,10 @@ TEST(AllocatedLaw, ALawWithoutOneRunsSaturated) {
   hofa_law_v1 without = hofa_test::laws::bicopter_mission();
   without.allocated_law = nullptr;
   const hofa::Law full(hofa_test::laws::bicopter_mission()), bare(without);
-  hofa::LoopSettings settings{full.default_parameters(), full.default_gains(), 1e-2};
-  settings.input_lower = VectorXd::Zero(2);
-  settings.input_upper = VectorXd::Constant(2, 6.5);
-  hofa::SimulationOptions options;
-  options.duration = 14;
-  options.effects.plant_parameters = settings.parameters;
-  options.effects.plant_parameters[1] *= 1.1;  // m: the climbs reach the limits
-  VectorXd start = VectorXd::Zero(full.state_size());
-  start[1] = 1;
+  const HeavyBicopter flight(full);
+  const hofa::LoopSettings& settings = flight.settings;
+  const hofa::SimulationOptions& options = flight.options;
+  const VectorXd& start = flight.start;
   hofa::ExactController fallback(bare, settings), allocated(full, settings);
   const hofa::Trajectory a = hofa::simulate(bare, fallback, settings, start, options);
   const hofa::Trajectory b = hofa::simulate(full, allocated, settings, start, options);

@@ -182,10 +182,11 @@ TEST_F(Sweep, ReportsTheSaturationOfTheSpecsLimits) {
 }
 
 // The loops' authority a sweep reports is hofa sim's, trial by trial: with --trials 1 (no noise
-// nor mismatch, the nominal run) the summary's mean is that run's fraction (the lanes' count
-// against the runtime's sample by sample): allocated (the x loop alone), clipped behind the
-// saturated law (every loop, the way named in the head), and the seed on limits it cannot keep
-// with the observer's rejecting law, whose input the plant clips.
+// nor mismatch, the nominal run) the summary's mean is that run's fraction: the lanes' count (the
+// C++ header's) against the runtime's sample by sample (hofa sim's law, the C target, has no
+// fused loop): allocated (the x loop alone), clipped behind the saturated law (every loop, the
+// way named in the head), and the seed on limits it cannot keep with the observer's rejecting
+// law, whose input the plant clips.
 TEST_F(Sweep, ReportsWhereTheLimitsTookTheLoopsAuthority) {
   std::string seed_text = slurp(kSource / "models/planar_quadrotor.yaml");
   seed_text.replace(seed_text.find("reference: 0.5*sin(2*t)"), 23, "reference: sin(t)*sin(2*t)*sin(3*t)");
@@ -196,8 +197,10 @@ TEST_F(Sweep, ReportsWhereTheLimitsTookTheLoopsAuthority) {
     ASSERT_EQ(sweep.status, 0) << sweep.err;
     const auto sim = hofa("sim " + run + " --json -");
     ASSERT_EQ(sim.status, 0) << sim.err;
+    ASSERT_NE(sweep.out.find("\"authority_lost\": "), std::string::npos) << sweep.out;
     const std::string lost = sweep.out.substr(sweep.out.find("\"authority_lost\": "));
-    EXPECT_EQ(number_after(lost, "\"z1\": "), number_after(sim.out, "\"z1\": {\"loops\": [\"x\"], \"fraction\": "));
+    // z1: the summary adds the trial's three fractions, sim divides the sum of its counts
+    EXPECT_DOUBLE_EQ(number_after(lost, "\"z1\": "), number_after(sim.out, "\"z1\": {\"loops\": [\"x\"], \"fraction\": "));
     EXPECT_EQ(number_after(lost, "\"clipped\": "), number_after(sim.out, "\"clipped\": {\"fraction\": "));
     EXPECT_EQ(number_after(lost, "\"clipped\": ") > 0, run != bicopter) << run << ": " << lost;
     EXPECT_EQ(sweep.err.find(", limits saturated") != std::string::npos, run.find("saturate") != std::string::npos);

@@ -108,7 +108,8 @@ void LaneFamily::sampled_run() {
   code_ << "    u = " << ns_ << "::exact_law(s, r, parameters, gain_values, margin, guard_activations);\n"
         << "  }\n";
   if (saturable) {
-    code_ << "  // The sample's loss of authority (allocated_law), counted where the effects count it.\n"
+    code_ << "  // The sample's loss of authority (allocated_law; 3 where the plant cuts the rejecting law's\n"
+          << "  // input), counted where the effects count it.\n"
           << "  void count_authority(int authority) const {\n"
           << "    long* const counts = effects.allocation_samples;\n"
           << "    if (authority > 0 && counts != nullptr) ++counts[authority - 1];\n"

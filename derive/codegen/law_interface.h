@@ -22,7 +22,7 @@ struct LawArgument {
 };
 
 // An emitted function. A function that counts guard activations takes `int* guard_activations`
-// last in C++; its C wrapper counts them and returns the count (or, where the function returns a
+// last in C++ (but for the arguments after_activations); its C wrapper counts them and returns the count (or, where the function returns a
 // scalar itself, passes the pointer on). An Eigen result is returned in C++ and written through
 // the trailing `double* <result_name>` in C.
 struct LawFunction {

@@ -270,8 +270,9 @@ typedef struct hofa_loop_effects {
   const double* uz1_lower;        /* uz1: the range of u_z1 the limits allow; where set (and */
   const double* uz1_upper;        /* input_lower, input_upper), the law runs allocated (allocated_law) */
   long* saturated_samples;        /* inputs: samples at which each input was at a limit */
-  /* 3: samples at which the allocated law's loops lost authority (allocation.h): u_z1 held or moved
-     (the z1 loops), u_z2 scaled (the z2 loops), the input clipped (every loop); NULL: not counted */
+  /* 3: samples at which the exact law's loops lost authority to the limits (allocated_law): u_z1
+     held or moved (the z1 loops), u_z2 scaled (the z2 loops), the input clipped (every loop; also
+     the observer's rejecting law's, cut at the plant); NULL: not counted */
   long* allocation_samples;
   const double* noise_sigma;      /* state_size: Gaussian noise on the state the law reads */
   unsigned long long noise_seed;  /* the noise sequence's seed */

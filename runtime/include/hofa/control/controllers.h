@@ -109,8 +109,9 @@ class ExactController : public Controller {
   const Law& law_;
   LoopSettings settings_;
   [[nodiscard]] bool allocated() const;  // the limits met by allocated_law
-  // Whether the fused loops (which count authority in the allocated law only) may run it: without
-  // limits, allocated, or a law without u_z1 (whose loops' authority is not reported).
+  // Whether the fused loops (which count authority where the allocated law or the observer's
+  // rejecting law runs) may run it: without limits, allocated, or a law without u_z1 (whose loops'
+  // authority is not reported).
   [[nodiscard]] bool fused() const;
   Eigen::VectorXd uz1_lower_, uz1_upper_;  // empty: the exact law
 };
