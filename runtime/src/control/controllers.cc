@@ -37,15 +37,17 @@ void ExactController::input(double, const Eigen::VectorXd& state, const Eigen::M
                             Eigen::Ref<Eigen::VectorXd> u) {
   const hofa_law_v1& c = law_.c();
   authority_lost_ = 0;
-  // The observer's disturbances cancelled, but not while u_z1 is held (the saturated law).
+  // Whether u_z1 is held (alpha outside its range), where the rejecting or the saturated law asks:
+  // the observer's disturbances are cancelled, but not while it is.
+  const bool rejects = disturbances_ != nullptr && c.rejecting_law != nullptr;
   bool held = false;
-  if (disturbances_ != nullptr && c.rejecting_law != nullptr && uz1_lower_.size() > 0) {
+  if (uz1_lower_.size() > 0 && (rejects || !allocated())) {
     Eigen::VectorXd alpha(c.uz1);
     c.leftover_law(state.data(), reference.data(), settings_.parameters.data(), settings_.gains.data(),
                    settings_.guard_margin, alpha.data());
     held = detail::outside(alpha, uz1_lower_.data(), uz1_upper_.data());
   }
-  if (disturbances_ != nullptr && c.rejecting_law != nullptr && !held) {
+  if (rejects && !held) {
     guard_activations_ += c.rejecting_law(state.data(), reference.data(), settings_.parameters.data(),
                                           settings_.gains.data(), disturbances_, settings_.guard_margin, u.data());
   } else if (allocated()) {  // within the limits, or clipped by the allocation, which says so
@@ -55,10 +57,7 @@ void ExactController::input(double, const Eigen::VectorXd& state, const Eigen::M
                                           settings_.guard_margin, &authority_lost_, u.data());
     return;
   } else if (uz1_lower_.size() > 0) {  // saturated: u_z1 held, the input clipped at the plant
-    Eigen::VectorXd alpha(c.uz1);
-    c.leftover_law(state.data(), reference.data(), settings_.parameters.data(), settings_.gains.data(),
-                   settings_.guard_margin, alpha.data());
-    authority_lost_ = detail::outside(alpha, uz1_lower_.data(), uz1_upper_.data()) ? 1 : 0;
+    authority_lost_ = held ? 1 : 0;
     guard_activations_ += c.saturated_law(state.data(), reference.data(), settings_.parameters.data(),
                                           settings_.gains.data(), uz1_lower_.data(), uz1_upper_.data(),
                                           settings_.guard_margin, u.data());
