@@ -26,6 +26,7 @@ add_library(hofa_runtime STATIC
   src/reports/report.cc
   src/law/linear_closed_loop.cc
   src/simulation/metrics.cc
+  src/simulation/run_options.cc
   src/simulation/simulation.cc
   src/sweeps/sweep.cc
   src/sweeps/sweep_report.cc

@@ -5,6 +5,7 @@
 #include <planar_quadrotor/planar_quadrotor.h>
 
 #include <hofa/controllers.h>
+#include <hofa/error.h>
 #include <hofa/sampled_loop.h>
 #include <hofa/simulation.h>
 
@@ -12,6 +13,8 @@
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include "generated_laws.h"
@@ -131,9 +134,69 @@ TEST(Plant, ItsOwnParametersAndTheDisturbanceMoveItAsWorkedOut) {
   z.expect_at_most(1e-10, "disturbed_fall_of_a_plant_with_g_9");
 }
 
+// u = (1, 0) from t_1 on, 0 at t_0: a step of thrust a sample in.
+class Step : public hofa::Controller {
+ public:
+  std::string name() const override { return "step"; }
+  void input(double t, const Eigen::VectorXd&, const Eigen::MatrixXd&, bool, Eigen::Ref<Eigen::VectorXd> u) override {
+    u << (t > 0 ? 1 : 0), 0;
+  }
+};
+
+// A lag of tau on the thrust, in a plant without gravity: the actuator a starts at u(t_0) = 0 and
+// follows the step from t_1 = h on, a = 1 - e^(-s / tau) (s = t - h), so z'' = a gives
+// z = s^2 / 2 - tau s + tau^2 (1 - e^(-s / tau)), whatever the holds; x and theta stay at rest.
+// Without the lag z = s^2 / 2 (to round-off: RK4 is exact on it). 2 s at 100 Hz, tau = 30 ms:
+// three holds a time constant, the plant's tolerance 1e-12 a step, 1e-10 over the 200 holds.
+TEST(Lag, ItsActuatorFollowsTheStepAsWorkedOut) {
+  const hofa::Law law(hofa_test::laws::planar_quadrotor());
+  const double tau = 0.03, h = 0.01;
+  for (const bool lagged : {true, false}) {
+    Step step;
+    hofa::SimulationOptions options;
+    options.duration = 2;
+    options.rate = 1 / h;
+    options.effects.plant_parameters = Eigen::VectorXd::Zero(1);  // g
+    options.effects.plant_tolerance = 1e-12;
+    if (lagged) options.effects.input_lag = Eigen::Vector2d(tau, 0);
+    const hofa::Trajectory run = hofa::simulate(law, step, defaults(law), Eigen::VectorXd::Zero(6), options);
+    hofa_test::Comparison z;
+    for (std::size_t k = 0; k < run.time.size(); ++k) {
+      const double s = std::max(run.time[k] - h, 0.0);
+      z.absolute(run.state(k, 1), s * s / 2 - (lagged ? tau * s - tau * tau * (1 - std::exp(-s / tau)) : 0),
+                 static_cast<long>(k));
+      EXPECT_EQ(run.state(k, 0), 0);
+      EXPECT_EQ(run.state(k, 2), 0);
+    }
+    z.expect_at_most(lagged ? 1e-10 : 1e-14, lagged ? "lagged_step" : "step_without_lag");
+  }
+}
+
+// A lag is an effect of the sampled loop, one time constant >= 0 per input.
+TEST(Lag, IsRefusedWhereItCannotAct) {
+  const hofa::Law law(hofa_test::laws::planar_quadrotor());
+  Off off;
+  for (const auto& [lag, continuous, message] : std::vector<std::tuple<Eigen::VectorXd, bool, std::string>>{
+           {Eigen::VectorXd::Constant(1, 0.1), false, "error: simulate: the input lag needs a finite time constant >= 0 per input"},
+           {Eigen::Vector2d(0.1, -1e-3), false, "error: simulate: the input lag needs a finite time constant >= 0 per input"},
+           {Eigen::Vector2d(0.1, std::nan("")), false, "error: simulate: the input lag needs a finite time constant >= 0 per input"},
+           {Eigen::Vector2d(0.1, 0), true, "error: simulate: noise, delay, lags and estimation are effects of a sampled loop, not of --continuous"}}) {
+    hofa::SimulationOptions options;
+    options.duration = 1;
+    options.continuous = continuous;
+    options.effects.input_lag = lag;
+    try {
+      (void)hofa::simulate(law, off, defaults(law), Eigen::VectorXd::Zero(6), options);
+      ADD_FAILURE() << message;
+    } catch (const hofa::Error& e) {
+      EXPECT_EQ(std::string(e.what()), message);
+    }
+  }
+}
+
 // The exact law's fused loop (the header's sampled_run) under every effect at once -- limits that
-// bind (the saturated law), the plant's own g, a disturbance, a delay and noise -- is the
-// runtime's sample-by-sample loop, number for number.
+// bind (the saturated law), the plant's own g, a disturbance, a delay, noise and the actuators'
+// lags -- is the runtime's sample-by-sample loop, number for number.
 TEST(Effects, TheFusedLoopIsTheSampleBySampleLoopUnderEveryEffect) {
   const hofa_law_v1 plain = unfused(hofa_test::laws::planar_quadrotor());
   std::vector<hofa::Trajectory> runs;
@@ -150,6 +213,7 @@ TEST(Effects, TheFusedLoopIsTheSampleBySampleLoopUnderEveryEffect) {
     options.effects.delay_samples = 2;
     options.effects.noise_sigma = Eigen::VectorXd::Constant(6, 1e-4);
     options.effects.noise_seed = 11;
+    options.effects.input_lag = Eigen::Vector2d(0.03, 0.01);
     runs.push_back(hofa::simulate(law, controller, settings, Eigen::VectorXd::Zero(6), options));
   }
   ASSERT_FALSE(runs[0].divergence) << runs[0].divergence->message;

@@ -109,10 +109,12 @@ TEST(NormalLanes, GiveEachLaneTheNumbersOfItsOwnSequence) {
 // A group of trials side by side (simulate_lanes) gives each trial's outcome to the bit, as that
 // trial run alone and read from its rows: trials with their own plant, noise and start, one that
 // leaves the bound and one whose start is refused, with the input limits (the saturated law, lane
-// by lane) and without, and with an envelope of each lane's own (the pitch within +-envelope rad,
-// wider lane by lane) where `envelope` is not 0.
+// by lane) and without, with an envelope of each lane's own (the pitch within +-envelope rad,
+// wider lane by lane) where `envelope` is not 0, and with the inputs' lags `lag` (slower lane by
+// lane) where given.
 void expect_lanes_are_trials_alone(const hofa::LoopSettings& settings, int diverging, bool some_saturate,
-                                   double envelope = 0, const hofa_law_v1& c = hofa_test::laws::planar_quadrotor()) {
+                                   double envelope = 0, const hofa_law_v1& c = hofa_test::laws::planar_quadrotor(),
+                                   const Eigen::VectorXd& lag = {}) {
   const hofa::Law law(c);
   std::vector<Eigen::VectorXd> starts;
   std::vector<hofa::SimulationOptions> options;
@@ -123,6 +125,7 @@ void expect_lanes_are_trials_alone(const hofa::LoopSettings& settings, int diver
     o.effects.plant_parameters = settings.parameters * (1 + 0.03 * l);
     o.effects.noise_sigma = Eigen::VectorXd::Constant(law.state_size(), 1e-3 * (l + 1));
     o.effects.noise_seed = 100 + static_cast<std::uint64_t>(l);
+    if (lag.size() > 0) o.effects.input_lag = lag * (1 + 0.1 * l);
     starts.push_back(Eigen::VectorXd::Constant(law.state_size(), 0.01 * l));
     if (envelope != 0) {
       const double inf = std::numeric_limits<double>::infinity();
@@ -197,6 +200,17 @@ TEST(LanesOfASweep, AreEachTrialAloneToTheBitWithAnEnvelope) {
   const hofa::Law law(hofa_test::laws::planar_quadrotor());
   // lanes 5 and 6, and four of the others that leave their envelope (0.15 to 0.225 rad)
   expect_lanes_are_trials_alone({law.default_parameters(), law.default_gains(), 1e-2}, 6, false, 0.15);
+}
+
+// Each lane's actuators lag by their own time constants (8 to 20 ms on the thrust, a fifth of
+// that on the pitch), with the limits binding.
+TEST(LanesOfASweep, AreEachTrialAloneToTheBitWithLaggedInputs) {
+  const hofa::Law law(hofa_test::laws::planar_quadrotor());
+  hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
+  const double g = settings.parameters[0];
+  settings.input_lower = Eigen::Vector2d(0.1 * g, -100);
+  settings.input_upper = Eigen::Vector2d(1.05 * g, 100);
+  expect_lanes_are_trials_alone(settings, 1, true, 0, hofa_test::laws::planar_quadrotor(), Eigen::Vector2d(8e-3, 1.6e-3));
 }
 
 // With integral action each lane keeps its own integrals (the law then runs lane by lane).

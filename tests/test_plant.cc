@@ -144,6 +144,26 @@ TEST_F(FlownPlant, IsItsEquationsIntegrated) {
   EXPECT_GT(number_after(lagged.out.substr(lagged.out.find("\"x\": {")), "\"max_deviation_from_design\": "), 1e-5);
 }
 
+// A section of lags alone is the model with its inputs lagged, which the loop flies itself (RK4,
+// the lags in closed form over each hold, a gust in t through the loop): the same run as the
+// plant's own integrator gives where a dynamics entry that repeats the model's sends it there,
+// to 1e-12 over 3 s.
+TEST_F(FlownPlant, OfLagsAloneIsTheModelWithItsLagsFlownByTheLoop) {
+  const std::string lags = "plant:\n  parameters: {tau: 0.04}\n  lag: {f1: tau, f2: tau}\n";
+  const std::string gust = " --duration 3 --disturbance \"z=0.1*sin(2*t)\"";
+  const auto alone = hofa("sim " + bicopter(lags) + gust + " --csv alone.csv");
+  const auto integrated =
+      hofa("sim " + bicopter(lags + "  dynamics: {theta: L*(f2 - f1)/J}\n", "integrated.yaml") + gust + " --csv integrated.csv");
+  ASSERT_EQ(alone.status, 0) << alone.err;
+  ASSERT_EQ(integrated.status, 0) << integrated.err;
+  EXPECT_NE(alone.out.find("(zero-order hold, the spec's plant: section by the model's RK4 to 1e-11 a step, its inputs' "
+                           "lags exact over each hold)"),
+            std::string::npos)
+      << alone.out;
+  EXPECT_NE(integrated.out.find("by Dormand-Prince 5(4) to 1e-12 a hold"), std::string::npos) << integrated.out;
+  expect_same_states(slurp(dir / "alone.csv"), slurp(dir / "integrated.csv"), 1e-12, "lags_alone_vs_integrated");
+}
+
 // Every number after `key` in `text`, in order.
 std::vector<double> numbers_after(const std::string& text, const std::string& key) {
   std::vector<double> found;
@@ -212,11 +232,11 @@ TEST_F(FlownPlant, TheRotorLagTableIsWhatHofaGivesNow) {
   EXPECT_NE(doc.find(row + "\n"), std::string::npos) << row;
   // The onsets, to the millisecond: the last lag that flies, the first that diverges.
   for (const auto& [read, flies, diverges] : std::vector<std::tuple<std::string, std::string, std::string>>{
-           {"", "0.098", "0.099"}, {" --observer", "0.033", "0.034"}}) {
+           {"", "0.098", "0.099"}, {" --observer", "0.032", "0.033"}}) {
     EXPECT_EQ(hofa("sim " + spec + flies + read).status, 0) << read << " at " << flies;
     EXPECT_EQ(hofa("sim " + spec + diverges + read).status, 2) << read << " at " << diverges;
   }
-  EXPECT_NE(doc.find("The nominal run diverges from a lag of 99 ms with the state read, 34 ms with the observer."),
+  EXPECT_NE(doc.find("The nominal run diverges from a lag of 99 ms with the state read, 33 ms with the observer."),
             std::string::npos);
 }
 

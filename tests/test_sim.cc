@@ -609,7 +609,7 @@ TEST_F(Sim, RefusesABaselineTheModelCannotHave) {
 // message that says what to do; hofa sim's cache, keyed by law_abi.h, never offers one.
 TEST_F(Sim, TheLoaderRefusesALawOfAnotherAbiVersion) {
   std::string header = slurp(kSource / "generated/planar_quadrotor/planar_quadrotor.h");
-  const std::string assertion = "static_assert(HOFA_LAW_ABI_VERSION == 11";
+  const std::string assertion = "static_assert(HOFA_LAW_ABI_VERSION == 12";
   ASSERT_NE(header.find(assertion), std::string::npos);
   header.erase(header.find(assertion), header.find('\n', header.find(assertion)) - header.find(assertion));
   const std::string version = "c.abi_version = HOFA_LAW_ABI_VERSION;";
@@ -628,7 +628,7 @@ TEST_F(Sim, TheLoaderRefusesALawOfAnotherAbiVersion) {
     FAIL() << "loaded a law of ABI version 1";
   } catch (const hofa::Error& e) {
     EXPECT_EQ(std::string(e.what()), (dir / "old.so").string() +
-                                         ": error: the law was built for law ABI version 1; this hofa reads version 11 "
+                                         ": error: the law was built for law ABI version 1; this hofa reads version 12 "
                                          "(derive and build it again; hofa sim rebuilds its cache by itself)");
   }
 }

@@ -152,7 +152,13 @@ void FlownPlant::advance(const double* input, double h, double* state) {
   ++holds_;
 }
 
+Eigen::VectorXd FlownPlant::input_lags() const {
+  if (!parts_->lags_only) return {};
+  return Eigen::Map<const Eigen::VectorXd>(lag_.data(), static_cast<Eigen::Index>(lag_.size()));
+}
+
 std::string FlownPlant::description(double) const {
+  if (parts_->lags_only) return "the model's RK4 to 1e-11 a step, its inputs' lags exact over each hold";
   std::ostringstream text;
   text << "Dormand-Prince 5(4) to " << kTolerance << " a hold";
   return text.str();
@@ -203,7 +209,6 @@ std::shared_ptr<FlownPlant> flown_plant(const Pipeline& pipeline, const Conditio
   FlownPlant::Parts parts;
   parts.coordinates = n;
   parts.order = m;
-  parts.disturbance = std::move(disturbance);
   std::vector<GiNaC::symbol> parameters;  // the constants' variables
   for (const Parameter& p : model.parameters) parameters.push_back(p.symbol);
   Vocabulary vocabulary = plant_terms(model, plant, plant_values(pipeline.spec, conditions.plant));
@@ -279,6 +284,8 @@ std::shared_ptr<FlownPlant> flown_plant(const Pipeline& pipeline, const Conditio
         model.coordinate_names.begin());
     parts.disturbances.emplace_back(static_cast<int>(i), compiled_at(e, variables, where, "a disturbance"));
   }
+  parts.lags_only = plant.dynamics.empty() && plant.states.empty() && parts.disturbances.empty();
+  if (!parts.lags_only) parts.disturbance = std::move(disturbance);
   std::vector<double> values;  // the spec's
   for (const Parameter& p : model.parameters) values.push_back(p.value.to_double());
   return std::make_shared<FlownPlant>(

@@ -3,7 +3,9 @@
 // model's (q, q', ..., q^(m-1), coordinates fastest) and after it the plant's own: a lagged
 // input's actuator each (in input order), then the section's `states:`. Over each hold, the
 // input held, the whole is integrated by Dormand-Prince 5(4) to 1e-12; the run sees the model's
-// part. The derivation is unchanged: this is the world the law meets.
+// part. A section of lags alone (the model's dynamics, no state of its own, no disturbance of the
+// state) is the model with its inputs lagged, which the loop flies itself (input_lags()). The
+// derivation is unchanged: this is the world the law meets.
 #pragma once
 
 #include <hofa/simulation.h>
@@ -35,10 +37,12 @@ class FlownPlant final : public ExternalPlant {
     std::vector<std::shared_ptr<const CompiledExpression>> derivatives;                   // per extra state
     std::vector<std::pair<int, std::shared_ptr<const CompiledExpression>>> disturbances;  // added to q_i^(m)
     std::function<void(double t, double* accelerations)> disturbance;  // of t only (the effects'), if any
+    bool lags_only = false;  // the model's dynamics with lags: the loop flies it (input_lags())
   };
   FlownPlant(std::shared_ptr<const Parts> parts, const Eigen::VectorXd& parameters);
 
   [[nodiscard]] std::shared_ptr<ExternalPlant> for_run(const Eigen::VectorXd& values) const override;
+  [[nodiscard]] Eigen::VectorXd input_lags() const override;
   void advance(const double* input, double h, double* state) override;
   [[nodiscard]] std::string description(double h) const override;
 
@@ -61,7 +65,8 @@ class FlownPlant final : public ExternalPlant {
 
 // The flown plant of the spec and the conditions, at the model's parameters of the spec (a run
 // takes its own, for_run) and the plant section's (after --plant NAME=VALUE of those), with the
-// effects' disturbance of t `disturbance`. Throws hofa::Error at an expression that names what the
+// effects' disturbance of t `disturbance` (not taken where the section is lags alone: the loop's
+// then, which flies the model with them). Throws hofa::Error at an expression that names what the
 // plant has not, or that hofa cannot evaluate.
 [[nodiscard]] std::shared_ptr<FlownPlant> flown_plant(const Pipeline& pipeline, const ConditionArguments& conditions,
                                                       std::function<void(double t, double* accelerations)> disturbance);

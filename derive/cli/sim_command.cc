@@ -274,7 +274,8 @@ SimulationSetup simulation_setup(const Pipeline& pipeline, const SimArguments& a
       throw Error({}, "the spec's plant: section and a disturbance of the state are flown at the samples, not with --continuous");
     }
     options.plant = flown_plant(pipeline, conditions, options.effects.disturbance);
-    options.effects.disturbance = nullptr;  // the flown plant's; --plant's values reach it (for_run)
+    // the flown plant's, where it integrates itself; --plant's values reach it (for_run)
+    if (options.plant->input_lags().size() == 0) options.effects.disturbance = nullptr;
   }
   setup.start = initial_state(pipeline);
   setup.settings = spec_settings(pipeline, arguments.guard_margin, arguments.gains, arguments.limiting);

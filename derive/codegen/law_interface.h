@@ -77,7 +77,7 @@ struct LawDatum {
 // 5 since sampled_lanes; 6 since the reference path (hofa_path); 7 since the envelope; 8 since
 // the steady window; 9 since integral action (integral_action); 10 since allocated_law; 11 since
 // its authority and the effects' allocation_samples.
-constexpr int kLawAbiVersion = 11;
+constexpr int kLawAbiVersion = 12;
 
 // runtime/include/hofa/law/law_abi.h.
 [[nodiscard]] std::string law_abi_header();

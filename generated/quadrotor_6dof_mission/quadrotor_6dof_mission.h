@@ -283,6 +283,9 @@ typedef struct hofa_loop_effects {
   void* disturbance_context;
   double plant_tolerance; /* per plant step, RK4 with its 3rd-order estimate (0: 1e-11) */
   long* plant_steps;      /* plant steps taken, added to */
+  /* inputs: each actuator's first-order lag a' = (u - a) / tau between the input applied and the
+     plant's dynamics, tau in seconds (0: none), a(t_0) = u(t_0); exact over each hold. NULL: none */
+  const double* input_lag;
   /* What the controller reads: 0 the state (plus noise); 1 the coordinates q only (plus their
      noise), the derivatives by backward differences; 2 (or any other value) q only, through the
      law's observer (observer_step; NaN without one), whose disturbance estimate the law cancels
@@ -671,25 +674,6 @@ struct GainsLayout {
   }
 };
 
-// Where a run writes: row k of each column-major array of `rows` rows.
-struct SampledRecord {
-  long rows;
-  double* states;
-  double* inputs;
-  double* references;      // r_o(t_k)
-  double* linear_outputs;  // y_o(t_k) of the linear closed loops
-};
-
-// What a sweep keeps of a run in place of its rows: per lane l and output o, steady_squares[l
-// outputs + o], the sum of (y_o - r_o)^2 (y = C q) over t_k in the effects' steady window (by
-// default t_k >= t_samples / 2), in the order of k; finite[l], whether every state, output and
-// input applied was finite until the run ended (a run that stopped has no steady state).
-struct SampledSummary {
-  const double* output_map;  // outputs x coordinates, column-major
-  double* steady_squares;
-  int* finite;
-};
-
 // v_o = b_o r_o^(0~p_o) at one instant (eq. 34, 42).
 template <class ReferenceJets>
 inline double linear_input(const GainsLayout& layout, const double* gains, const ReferenceJets& r,
@@ -723,6 +707,24 @@ inline void step_linear_loops(const GainsLayout& layout, const double* step, con
     }
   }
 }
+// Where a run writes: row k of each column-major array of `rows` rows.
+struct SampledRecord {
+  long rows;
+  double* states;
+  double* inputs;
+  double* references;      // r_o(t_k)
+  double* linear_outputs;  // y_o(t_k) of the linear closed loops
+};
+
+// What a sweep keeps of a run in place of its rows: per lane l and output o, steady_squares[l
+// outputs + o], the sum of (y_o - r_o)^2 (y = C q) over t_k in the effects' steady window (by
+// default t_k >= t_samples / 2), in the order of k; finite[l], whether every state, output and
+// input applied was finite until the run ended (a run that stopped has no steady state).
+struct SampledSummary {
+  const double* output_map;  // outputs x coordinates, column-major
+  double* steady_squares;
+  int* finite;
+};
 
 // u within [lower, upper] (NaN passes, for the bound test); whether it is then at a limit.
 inline bool limit_input(double& u, double lower, double upper) noexcept {
@@ -993,6 +995,11 @@ inline Lanes<L> step_factor(const Lanes<L>& error) noexcept {
 // under the next sample's u are the next hold's first stage; the inner stages are one evaluation of
 // the plant each (System::plant), or, for a system without one, of its parts. At 1 kHz this is one
 // step of four evaluations a hold for the shipped models but the stiff flexible joint (3.5 steps).
+// With the effects' input_lag, what drives the dynamics is each actuator a, which follows the
+// applied u by a' = (u - a) / tau: over a hold a(t_k + s) = u + (a(t_k) - u) e^(-s / tau) exactly,
+// evaluated at each stage's time (the plant then not autonomous within the hold, which RK4 and its
+// estimate take as they are), a(t_0) = u(t_0); a is continuous, so the step's end still gives the
+// next hold's first stage.
 //
 // System: the types State, Input, PlantParts (state x (1 + inputs)), ReferenceJets (outputs x
 // jets), Window (outputs x 4), LinearState, Coordinates and Estimate (state and disturbances),
@@ -1030,6 +1037,11 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
   State state = initial, measured = state, stage = State::Zero(n), next_state = stage;
   State k1 = stage, k2 = stage, k3 = stage, k4 = stage, k5 = stage;
   Input u = Input::Zero(system.inputs()), applied = u;
+  // The actuators' lags: per lane 1 / tau (infinite where an input has none), e^(-s / tau) at the
+  // common s = h / 2 and h (a hold of one step), a at the hold's start, a at a step's middle and
+  // end.
+  const bool lagged = kinds.input_lag != nullptr;
+  Input rate = u, decay_half = u, decay_whole = u, actuator = u, acting_half = u, acting_end = u;
   typename System::PlantParts parts = System::PlantParts::Zero(n, 1 + system.inputs()),
       end_parts = parts;
   typename System::ReferenceJets reference = System::ReferenceJets::Zero(layout.outputs,
@@ -1089,23 +1101,45 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
       for (int i = 0; i < coordinates; ++i) lane(pushed[n - coordinates + i], l) = accelerations[i];
     }
   };
+  for (int j = 0; j < rate.size() && lagged; ++j) {
+    for (int l = 0; l < L; ++l) {
+      const double r = lane(rate[j], l) = effects[l].input_lag[j] > 0 ? 1
+          / effects[l].input_lag[j] : HUGE_VAL;
+      lane(decay_half[j], l) = std::exp(-r * (h / 2)), lane(decay_whole[j], l) = std::exp(-r * h);
+    }
+  }
+  const auto lag = [&](const Real& s, Input& a) {  // a(t_k + s) over the hold
+    const bool half = all(s == h / 2), whole = all(s == h);
+    for (int j = 0; j < a.size(); ++j) {
+      Real decay = half ? decay_half[j] : decay_whole[j];
+      for (int l = 0; l < L && !half && !whole; ++l) {  // a lane's step shorter than the hold
+        const double at = lane(s, l);
+        lane(decay, l) = at == h ? lane(decay_whole[j], l) : at == h / 2 ? lane(decay_half[j], l)
+                                                                       : std::exp(-lane(rate[j], l)
+                                                                           * at);
+      }
+      a[j] = applied[j] + (actuator[j] - applied[j]) * decay;
+    }
+  };
   const auto disturb = [&](const State& pushed, State& ds) {
     const int first = L == 1 ? 0 : disturbed ? n - coordinates : n;  // lanes are in memory anyway
     for (int i = first; i < n; ++i) ds[i] += pushed[i];
   };
-  // ds/dt from the plant's parts, under the held input; at an inner stage, the plant at the stage
-  // where the system has it (one evaluation), else from its parts.
-  const auto derivative = [&](const typename System::PlantParts& p, State& ds) {
+  // ds/dt from the plant's parts, under the input `a` at the dynamics (the held input, or its
+  // actuators'); at an inner stage, the plant at the stage where the system has it (one
+  // evaluation), else from its parts.
+  const auto derivative = [&](const typename System::PlantParts& p, const Input& a, State& ds) {
     for (int i = 0; i < n; ++i) {  // scalar loops here and below: the entries were just stored one
       Real value = p(i, 0);        // by one, and a packet load of them would wait for the stores
-      for (int j = 0; j < applied.size(); ++j) value += p(i, 1 + j) * applied[j];
+      for (int j = 0; j < a.size(); ++j) value += p(i, 1 + j) * a[j];
       ds[i] = value;
     }
   };
-  const auto stage_derivative = [&](const State& s, const State& pushed, State& ds) {
-    if (!planted(system, s, applied, ds, 0)) {
+  const auto stage_derivative = [&](const State& s, const State& pushed, const Input& a,
+      State& ds) {
+    if (!planted(system, s, a, ds, 0)) {
       system.plant_parts(s, parts);
-      derivative(parts, ds);
+      derivative(parts, a, ds);
     }
     disturb(pushed, ds);
   };
@@ -1248,7 +1282,14 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
     // The plant over [t, t + h) with `applied` held: RK4 steps, a third-order estimate, per lane.
     Real done = 0.0;
     Mask running = active;
-    derivative(end_parts, k1);
+    for (int j = 0; j < applied.size() && lagged; ++j) {  // a(t_0) = u(t_0); a = u where no lag
+      for (int l = 0; l < L; ++l) {
+        if (k == 0 || !(lane(rate[j], l) < HUGE_VAL)) lane(actuator[j], l) = lane(applied[j], l);
+      }
+    }
+    const Input& at_half = lagged ? acting_half : applied;
+    const Input& at_end = lagged ? acting_end : applied;
+    derivative(end_parts, lagged ? actuator : applied, k1);
     if (disturbed) disturbance_at(Real(t), pushed_start);
     disturb(pushed_start, k1);
     for (long tries = 0; any(running); ++tries) {
@@ -1259,17 +1300,18 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
         disturbance_at(at + half, pushed_half);
         disturbance_at(at + dt, pushed_end);
       }
+      if (lagged) lag(done + half, acting_half), lag(done + dt, acting_end);
       for (int i = 0; i < n; ++i) stage[i] = state[i] + half * k1[i];
-      stage_derivative(stage, pushed_half, k2);
+      stage_derivative(stage, pushed_half, at_half, k2);
       for (int i = 0; i < n; ++i) stage[i] = state[i] + half * k2[i];
-      stage_derivative(stage, pushed_half, k3);
+      stage_derivative(stage, pushed_half, at_half, k3);
       for (int i = 0; i < n; ++i) stage[i] = state[i] + dt * k3[i];
-      stage_derivative(stage, pushed_end, k4);
+      stage_derivative(stage, pushed_end, at_end, k4);
       for (int i = 0; i < n; ++i) {
         next_state[i] = state[i] + sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
       }
       system.plant_parts(next_state, parts);
-      derivative(parts, k5);
+      derivative(parts, at_end, k5);
       disturb(pushed_end, k5);
       // The error: the largest |estimate| / (1 + |entry|) over the entries, over the tolerance
       // (mixed absolute and relative); NaN with a NaN entry.
@@ -1313,6 +1355,7 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
           step);
       running = running && done < h;
     }
+    if (lagged) lag(Real(h), actuator);  // a at the next hold's start
   }
   for (int l = 0; l < L; ++l) {
     if (!rows) {
@@ -3329,7 +3372,7 @@ inline void sampled_lanes(const double* initial_states, const Parameters& parame
 #ifdef HOFA_LAW_V1_DEFINED
 namespace quadrotor_6dof_mission {
 
-static_assert(HOFA_LAW_ABI_VERSION == 11, "this law fills law ABI version 11: derive it again");
+static_assert(HOFA_LAW_ABI_VERSION == 12, "this law fills law ABI version 12: derive it again");
 
 // The law as the plain-C struct of law_abi.h, filled field by field: wrappers of the
 // functions above (a field this law has no function for stays NULL).

@@ -668,8 +668,8 @@ int planar_quadrotor_control_step(const double* state, double t, const double* p
 }
 
 #if defined(HOFA_LAW_V1_DEFINED) && defined(HOFA_DEFINE_C_ENTRY)
-#if HOFA_LAW_ABI_VERSION != 11
-#error "this law fills law ABI version 11: derive it again"
+#if HOFA_LAW_ABI_VERSION != 12
+#error "this law fills law ABI version 12: derive it again"
 #endif
 
 // The law as the plain-C struct of law_abi.h, for hofa sim (a field this law has no function

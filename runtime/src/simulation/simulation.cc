@@ -5,12 +5,14 @@
 #include <cmath>
 #include <exception>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "hofa/base/error.h"
 #include "hofa/law/linear_closed_loop.h"
 #include "hofa/law/sampled_loop.h"
 #include "controller_system.h"
+#include "run_options.h"
 
 namespace hofa {
 namespace {
@@ -83,6 +85,7 @@ class EffectsView {
     c_.delay_line = delay_line_.data();
     if (effects.disturbance) c_.disturbance = &EffectsView::disturb, c_.disturbance_context = this;
     c_.plant_tolerance = effects.plant_tolerance;
+    c_.input_lag = effects.input_lag.size() > 0 ? effects.input_lag.data() : nullptr;
     c_.estimator = effects.estimator;
     c_.observer_start = effects.observer_start.size() > 0 ? effects.observer_start.data() : nullptr;
     c_.disturbance_ramp = effects.disturbance_ramp;
@@ -253,54 +256,6 @@ void truncate(Trajectory& out, long rows) {
   out.reference.conservativeResize(rows, Eigen::NoChange);
 }
 
-void check_options(const Law& law, const LoopSettings& settings, const Eigen::VectorXd& initial_state,
-                   const SimulationOptions& options) {
-  const auto refuse = [](const std::string& why) { throw Error({}, "simulate: " + why); };
-  if (!(std::isfinite(options.duration) && options.duration > 0 && std::isfinite(options.rate) && options.rate > 0 &&
-        options.duration * options.rate >= 1 && options.duration * options.rate <= 1e8)) {
-    refuse("the duration and the rate must be positive and finite, with 1 to 1e8 samples");
-  }
-  const LoopEffects& e = options.effects;
-  if (e.plant_parameters.size() != 0 && e.plant_parameters.size() != law.c().parameters) {
-    refuse("the plant needs " + std::to_string(law.c().parameters) + " parameters");
-  }
-  if (e.noise_sigma.size() != 0 && (e.noise_sigma.size() != law.state_size() || !e.noise_sigma.allFinite() ||
-                                    e.noise_sigma.minCoeff() < 0)) {
-    refuse("the noise needs a finite, non-negative sigma per state entry");
-  }
-  if (e.delay_samples < 0 || e.delay_samples > 1'000'000) refuse("the delay must be 0 to 1e6 samples");
-  if (!(e.plant_tolerance > 0 && e.plant_tolerance < 1)) refuse("the plant tolerance must lie in (0, 1)");
-  if (options.continuous && (e.noise_sigma.size() != 0 || e.delay_samples != 0 || e.estimator != LoopEffects::kState)) {
-    refuse("noise, delay and estimation are effects of a sampled loop, not of --continuous");
-  }
-  if (e.estimator < LoopEffects::kState || e.estimator > LoopEffects::kObserver) refuse("no such estimator");
-  if (options.plant != nullptr &&
-      (options.continuous || (e.plant_parameters.size() != 0 && options.plant->for_run(e.plant_parameters) == nullptr) ||
-       e.disturbance)) {
-    refuse("an external plant is sampled, with no added disturbance, and its own parameters unless it takes the law's");
-  }
-  if (e.estimator == LoopEffects::kObserver && law.c().observer_step == nullptr) {
-    refuse("the law has no observer (the spec needs observer: {bandwidth: ...})");
-  }
-  const long estimate_size = law.state_size() + (law.c().observer_step != nullptr ? law.c().disturbances : 0);
-  if (e.observer_start.size() != 0 && (e.observer_start.size() != estimate_size || !e.observer_start.allFinite())) {
-    refuse("the observer's start needs " + std::to_string(estimate_size) + " finite entries");
-  }
-  if (!(e.disturbance_ramp >= 0 && std::isfinite(e.disturbance_ramp))) refuse("the disturbance ramp must be >= 0 seconds");
-  if (settings.limited() && (settings.input_lower.size() != law.inputs() || settings.input_upper.size() != law.inputs() ||
-                             !(settings.input_lower.array() <= settings.input_upper.array()).all())) {
-    refuse("the input limits need lower <= upper per input");
-  }
-  const Eigen::Index lower = e.envelope_lower.size(), upper = e.envelope_upper.size();
-  if ((lower != 0 || upper != 0) && (lower != law.state_size() || upper != lower ||
-                                     !(e.envelope_lower.array() <= e.envelope_upper.array()).all())) {
-    refuse("the envelope needs lower <= upper per state entry");
-  }
-  if (!bounded(initial_state, options.divergence_limit)) {
-    refuse("the initial state is beyond the divergence limit");
-  }
-}
-
 }  // namespace
 
 Eigen::Index nearest_zero_for_scale(const Eigen::VectorXd& start, const Eigen::VectorXd& last, double margin) {
@@ -319,6 +274,10 @@ Trajectory simulate(const Law& law, Controller& controller, const LoopSettings& 
 
 void simulate(const Law& law, Controller& controller, const LoopSettings& settings,
               const Eigen::VectorXd& initial_state, const SimulationOptions& options, Trajectory& out) {
+  if (const std::optional<SimulationOptions> model = lagged_model(settings, options)) {
+    simulate(law, controller, settings, initial_state, *model, out);
+    return;
+  }
   const hofa_law_v1& c = law.c();
   check_options(law, settings, initial_state, options);
   if (options.continuous && c.integral_action != nullptr && controller.name() == "paper") {
@@ -399,8 +358,15 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
 }
 
 bool simulate_lanes(const Law& law, Controller& controller, const LoopSettings& settings,
-                    const std::vector<Eigen::VectorXd>& starts, const std::vector<SimulationOptions>& options,
+                    const std::vector<Eigen::VectorXd>& starts, const std::vector<SimulationOptions>& given,
                     std::vector<RunOutcome>& outcomes) {
+  std::vector<SimulationOptions> lagged;  // a lagged model's runs as the model's with their lags
+  for (const SimulationOptions& run : given) {
+    std::optional<SimulationOptions> model = lagged_model(settings, run);
+    if (!model) break;
+    lagged.push_back(std::move(*model));
+  }
+  const std::vector<SimulationOptions>& options = lagged.size() == given.size() && !given.empty() ? lagged : given;
   const std::size_t runs = starts.size();
   if (runs == 0 || runs > HOFA_LAW_LANES || options.size() != runs || law.c().sampled_lanes == nullptr ||
       options[0].continuous || options[0].plant != nullptr) {

@@ -1,4 +1,4 @@
-/* The plain-C view of a generated control law (ABI version 11), CasADi style.
+/* The plain-C view of a generated control law (ABI version 12), CasADi style.
  * Produced by hofa from derive/codegen/law_interface.cc (a test checks this file is its text).
  *
  * A generated header defines `<model>::law_v1()` returning this struct when this header
@@ -11,7 +11,7 @@
 
 /* The layout below. A law of another version is refused by hofa::Law::load (and rebuilt
    by hofa sim, whose cache is keyed by this text). */
-#define HOFA_LAW_ABI_VERSION 11
+#define HOFA_LAW_ABI_VERSION 12
 
 #ifdef __cplusplus
 extern "C" {
@@ -277,6 +277,9 @@ typedef struct hofa_loop_effects {
   void* disturbance_context;
   double plant_tolerance; /* per plant step, RK4 with its 3rd-order estimate (0: 1e-11) */
   long* plant_steps;      /* plant steps taken, added to */
+  /* inputs: each actuator's first-order lag a' = (u - a) / tau between the input applied and the
+     plant's dynamics, tau in seconds (0: none), a(t_0) = u(t_0); exact over each hold. NULL: none */
+  const double* input_lag;
   /* What the controller reads: 0 the state (plus noise); 1 the coordinates q only (plus their
      noise), the derivatives by backward differences; 2 (or any other value) q only, through the
      law's observer (observer_step; NaN without one), whose disturbance estimate the law cancels

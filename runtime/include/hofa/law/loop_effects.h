@@ -1,5 +1,5 @@
 /* What a sampled run adds to the ideal closed loop (docs/design.md §2, "Real conditions"): a plant
- * whose parameters differ from the law's, input limits, noise on what the law reads, a delay, a
+ * whose parameters differ from the law's, input limits, actuators' lags, noise on what the law reads, a delay, a
  * disturbance; what the controller measures and how it estimates the rest; where the run may go. Plain C, so that the law ABI (law_abi.h) and every generated header share one
  * definition: both embed the text between the markers, at global scope. */
 #pragma once
@@ -34,6 +34,9 @@ typedef struct hofa_loop_effects {
   void* disturbance_context;
   double plant_tolerance; /* per plant step, RK4 with its 3rd-order estimate (0: 1e-11) */
   long* plant_steps;      /* plant steps taken, added to */
+  /* inputs: each actuator's first-order lag a' = (u - a) / tau between the input applied and the
+     plant's dynamics, tau in seconds (0: none), a(t_0) = u(t_0); exact over each hold. NULL: none */
+  const double* input_lag;
   /* What the controller reads: 0 the state (plus noise); 1 the coordinates q only (plus their
      noise), the derivatives by backward differences; 2 (or any other value) q only, through the
      law's observer (observer_step; NaN without one), whose disturbance estimate the law cancels

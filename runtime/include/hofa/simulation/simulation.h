@@ -46,6 +46,10 @@ struct LoopEffects {
   // Called at every stage, on the thread of the run; what it throws is rethrown after the run.
   std::function<void(double t, double* accelerations)> disturbance;
   double plant_tolerance = 1e-11;  // per plant step, on RK4's third-order estimate (sampled mode)
+  // Per input, the time constant tau in seconds (0: none) of a first-order lag a' = (u - a) / tau
+  // between the input applied and the plant's dynamics (sampled mode; a(t_0) = u(t_0), exact
+  // over each hold: sampled_loop.h). Empty: none.
+  Eigen::VectorXd input_lag;
   // What the controller reads (sampled mode): the state (kState); the coordinates q only, the
   // derivatives by backward differences (kDifferences); q only, through the law's observer, whose
   // disturbance estimate the exact law cancels (kObserver). The noise is then on q only.
@@ -71,6 +75,10 @@ class ExternalPlant {
     (void)values;
     return nullptr;
   }
+  // Where this plant is the law's own model with first-order lags on its inputs and nothing else,
+  // their time constants at its parameters (0 for an input without): a run then flies the model
+  // with those lags (LoopEffects::input_lag) and never calls advance(). Empty: it is other.
+  [[nodiscard]] virtual Eigen::VectorXd input_lags() const { return {}; }
   // The state (the law's layout: q, q', ...) h seconds later, with the input held.
   virtual void advance(const double* input, double h, double* state) = 0;
   // What the report calls it: "MuJoCo 2.2.2, RK4, 1 step of 0.001 s a sample".
