@@ -17,11 +17,15 @@ hofa_add_controller(bench_seed_c_double SPEC ${PROJECT_SOURCE_DIR}/models/planar
 hofa_add_controller(bench_seed_c_float SPEC ${PROJECT_SOURCE_DIR}/models/planar_quadrotor.yaml TARGET c
   PRECISION float NAME planar_quadrotor_float OUTPUT_DIR ${c_dir}/hofa_c_float)
 
+# The 7 N bicopter of docs/figures/bicopter_tight.yaml: its allocation along its mission.
+hofa_add_controller(bench_bicopter_tight SPEC ${PROJECT_SOURCE_DIR}/docs/figures/bicopter_tight.yaml
+  OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/tight)
+
 add_executable(hofa_bench hofa_bench.cc ${no_cse_header})
 target_include_directories(hofa_bench PRIVATE ${PROJECT_SOURCE_DIR}/generated ${PROJECT_SOURCE_DIR}/tests ${no_cse_dir}
   ${c_dir})
 target_link_libraries(hofa_bench PRIVATE hofa_commands hofa_pipeline hofa_runtime benchmark::benchmark bench_seed_c_double
-  bench_seed_c_float)
+  bench_seed_c_float bench_bicopter_tight)
 target_compile_definitions(hofa_bench PRIVATE HOFA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The fused loops' lanes are SIMD registers only where the compiler may use this machine's
 # (the sweep's plugin is compiled the same way); no contraction, so that the numbers stay those

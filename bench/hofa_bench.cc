@@ -5,6 +5,7 @@
 
 #include <hofa/law_abi.h>  // before the generated headers: enables their law_v1()
 #include <bicopter_mission/bicopter_mission.h>
+#include <bicopter_tight/bicopter_tight.h>
 #include <planar_quadrotor/planar_quadrotor.h>
 #include <quadrotor_6dof/quadrotor_6dof.h>
 #include <quadrotor_6dof_no_cse/quadrotor_6dof_no_cse.h>
@@ -209,6 +210,67 @@ void BM_Allocation_bicopter_allocated_law(benchmark::State& state) {
           });
 }
 BENCHMARK(BM_Allocation_bicopter_allocated_law)->Name("BM_Allocation/bicopter_mission/allocated_law");
+
+// Along the mission it was built for: the 7 N bicopter (docs/figures/bicopter_tight.yaml) flown
+// allocated as `hofa sim` flies it (test Sim.TheTightBicopterKeepsItsAttitudeOnItsRotorsLimits),
+// and at each of its samples the exact law, and the allocation of the saturated law's input
+// (what allocated_law allocates), each cycled through the flight's 12,001 samples.
+namespace bt = bicopter_tight;
+struct TightFlight {
+  std::vector<bt::State> states;
+  std::vector<bt::ReferenceJets> references;
+  std::vector<bt::Input> commands;
+  TightFlight() {
+    const hofa::Law law(bt::law_v1());
+    hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
+    settings.input_lower = Eigen::VectorXd::Zero(2);
+    settings.input_upper = Eigen::VectorXd::Constant(2, 7);
+    hofa::SimulationOptions options;
+    options.duration = 12;
+    Eigen::VectorXd start = Eigen::VectorXd::Zero(law.state_size());
+    start[1] = 1;  // z
+    hofa::ExactController controller(law, settings);
+    const hofa::Trajectory run = hofa::simulate(law, controller, settings, start, options);
+    const bt::Uz1 lower = bt::Uz1::Constant(0), upper = bt::Uz1::Constant(14 / 1.2);  // (f1 + f2) / m
+    for (Eigen::Index k = 0; k < run.state.rows(); ++k) {
+      states.push_back(run.state.row(k).transpose());
+      references.push_back(bt::reference_jets(run.time[static_cast<std::size_t>(k)]));
+      commands.push_back(bt::saturated_law(states.back(), references.back(), bt::default_parameters(),
+                                           bt::default_gains(), lower, upper));
+    }
+  }
+};
+const TightFlight& tight_flight() {
+  static const TightFlight flight;
+  return flight;
+}
+
+void BM_Allocation_tight_exact_law(benchmark::State& state) {
+  const TightFlight& flight = tight_flight();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(bt::exact_law(flight.states[i], flight.references[i], bt::default_parameters(), bt::default_gains()));
+    i = i + 1 == flight.states.size() ? 0 : i + 1;
+  }
+}
+BENCHMARK(BM_Allocation_tight_exact_law)->Name("BM_Allocation/bicopter_tight/exact_law_in_flight");
+
+void BM_Allocation_tight_allocation(benchmark::State& state) {
+  const TightFlight& flight = tight_flight();
+  const bt::InputMap P = bt::input_map_at(bt::default_parameters());
+  const double lower[2] = {0, 0}, upper[2] = {7, 7};
+  std::size_t i = 0;
+  for (auto _ : state) {
+    double applied[2], uz[2];
+    benchmark::DoNotOptimize(bt::detail::hofa_allocate(2, 1, P.data(), lower, upper, flight.commands[i].data(), applied, uz));
+    benchmark::DoNotOptimize(applied);
+    i = i + 1 == flight.commands.size() ? 0 : i + 1;
+  }
+  long outside = 0;
+  for (const auto& u : flight.commands) outside += u[0] < 0 || u[0] > 7 || u[1] < 0 || u[1] > 7;
+  state.counters["outside"] = static_cast<double>(outside) / static_cast<double>(flight.commands.size());
+}
+BENCHMARK(BM_Allocation_tight_allocation)->Name("BM_Allocation/bicopter_tight/allocation_in_flight");
 
 // The allocation of the 6-DOF's four inputs (u_z1 of two entries: its faces and vertices
 // enumerated) at BM_Control/quadrotor_6dof/generated's points, within a box of each input's

@@ -26,9 +26,38 @@ namespace detail {
 #define HOFA_ALLOCATION_UZ2_SCALED 2 /* no point of the box has u_z2: it is scaled, then as 1 */
 #define HOFA_ALLOCATION_CLIPPED 3    /* no scale in [0, 1] has a point, P singular: clipped */
 
-/* x = a^-1 b for the n x n column-major a (overwritten), b into x; partial pivoting. 1 where a
-   is singular (a pivot of 0), else 0. */
+/* x = a^-1 b for the n x n column-major a (overwritten), b into x; partial pivoting (n <= 3 by
+   Cramer's rule, the faces and vertices of u_z1's at most 3 entries). 1 where a is singular (a
+   pivot or the determinant 0), else 0. */
 static inline int hofa_allocation_solve(int n, HOFA_REAL* a, HOFA_REAL* b) {
+  if (n == 1) {
+    if (!(a[0] != 0)) return 1;
+    b[0] /= a[0];
+    return 0;
+  }
+  if (n == 2) {
+    const HOFA_REAL determinant = a[0] * a[3] - a[2] * a[1];
+    if (!(determinant != 0)) return 1;
+    const HOFA_REAL first = (a[3] * b[0] - a[2] * b[1]) / determinant;
+    b[1] = (a[0] * b[1] - a[1] * b[0]) / determinant;
+    b[0] = first;
+    return 0;
+  }
+  if (n == 3) { /* x = adj(a) b / det(a), the adjugate's rows from the cofactors */
+    const HOFA_REAL m00 = a[0], m10 = a[1], m20 = a[2], m01 = a[3], m11 = a[4], m21 = a[5], m02 = a[6], m12 = a[7],
+                    m22 = a[8];
+    const HOFA_REAL i00 = m11 * m22 - m12 * m21, i01 = m02 * m21 - m01 * m22, i02 = m01 * m12 - m02 * m11;
+    const HOFA_REAL i10 = m12 * m20 - m10 * m22, i11 = m00 * m22 - m02 * m20, i12 = m02 * m10 - m00 * m12;
+    const HOFA_REAL i20 = m10 * m21 - m11 * m20, i21 = m01 * m20 - m00 * m21, i22 = m00 * m11 - m01 * m10;
+    const HOFA_REAL determinant = m00 * i00 + m01 * i10 + m02 * i20;
+    if (!(determinant != 0)) return 1;
+    const HOFA_REAL x0 = (i00 * b[0] + i01 * b[1] + i02 * b[2]) / determinant;
+    const HOFA_REAL x1 = (i10 * b[0] + i11 * b[1] + i12 * b[2]) / determinant;
+    b[2] = (i20 * b[0] + i21 * b[1] + i22 * b[2]) / determinant;
+    b[0] = x0;
+    b[1] = x1;
+    return 0;
+  }
   for (int column = 0; column < n; ++column) {
     int pivot = column;
     for (int i = column + 1; i < n; ++i) {
@@ -148,7 +177,9 @@ static inline HOFA_REAL hofa_allocation_scale(int r, int uz1, const HOFA_REAL* P
   do {
     HOFA_REAL a[(HOFA_ALLOCATION_MOST_UZ1 + 1) * (HOFA_ALLOCATION_MOST_UZ1 + 1)] = {0},
                                                                              x[HOFA_ALLOCATION_MOST_UZ1 + 1] = {0};
-    int finite = 1;
+    int finite = 1, parallel = 0; /* both bounds of one input: no vertex */
+    for (int e = 1; e < size; ++e) parallel = parallel || (pick[e] < 2 * r && pick[e] / 2 == pick[e - 1] / 2);
+    if (parallel) continue;
     for (int e = 0; e < size; ++e) { /* row e: (A_row, c_row) (s, beta) = bound, or beta = 0, 1 */
       const int q = pick[e];
       for (int j = 0; j <= uz1; ++j) a[e + j * size] = 0;
