@@ -1649,6 +1649,55 @@ static inline HOFA_REAL hofa_allocation_line_scale(int r, const HOFA_REAL* a, co
   return least <= most ? most : -1;
 }
 
+/* Where P is a scaled permutation (one entry a row and a column: each input one entry of u_z
+   times a factor), the box in u is a box in u_z, and the allocation goes entry by entry: u_z2's
+   entries kept where each lies in its interval, else all scaled by the largest beta in [0, 1] that
+   puts each in its interval; u_z1's entries clamped to theirs (the nearest point, entry by entry).
+   The allocated u_z into uz and its input into applied (where not clipped); the result is
+   hofa_allocate's, or -1 where P is not such a matrix. */
+static inline int hofa_allocation_separable(int r, int uz1, const HOFA_REAL* P,
+    const HOFA_REAL* lower,
+                                            const HOFA_REAL* upper, const HOFA_REAL* command,
+                                                HOFA_REAL* uz,
+                                            HOFA_REAL* applied) {
+  int row[HOFA_ALLOCATION_MOST_INPUTS], taken[HOFA_ALLOCATION_MOST_INPUTS] = {0};
+  HOFA_REAL from[HOFA_ALLOCATION_MOST_INPUTS], to[HOFA_ALLOCATION_MOST_INPUTS], least = 0, most = 1;
+  int kept = 1;
+  for (int j = 0; j < r; ++j) { /* column j's one entry, in a row of its own */
+    row[j] = -1;
+    for (int i = 0; i < r; ++i) {
+      if (P[i + j * r] == 0) continue;
+      if (row[j] >= 0 || taken[i]) return -1;
+      row[j] = i;
+      taken[i] = 1;
+    }
+    if (row[j] < 0) return -1;
+  }
+  for (int j = 0; j < r; ++j) {
+    const HOFA_REAL p = P[row[j] + j * r], inverse = 1 / p, one = lower[row[j]] * inverse,
+        other = upper[row[j]] * inverse;
+    from[j] = p > 0 ? one : other;
+    to[j] = p > 0 ? other : one;
+    uz[j] = command[row[j]] * inverse;
+  }
+  for (int j = uz1; j < r; ++j) { /* beta uz_j within [from_j, to_j] */
+    kept = kept && uz[j] >= from[j] && uz[j] <= to[j];
+    if (uz[j] == 0) {
+      if (!(from[j] <= 0 && 0 <= to[j])) least = 2; /* no beta */
+      continue;
+    }
+    const HOFA_REAL inverse = 1 / uz[j], low = (uz[j] > 0 ? from[j] : to[j]) * inverse,
+                    high = (uz[j] > 0 ? to[j] : from[j]) * inverse;
+    if (low > least) least = low;
+    if (high < most) most = high;
+  }
+  if (!kept && !(least <= most)) return HOFA_ALLOCATION_CLIPPED;
+  for (int j = uz1; j < r && !kept; ++j) uz[j] *= most;
+  for (int j = 0; j < uz1; ++j) uz[j] = uz[j] < from[j] ? from[j] : uz[j] > to[j] ? to[j] : uz[j];
+  for (int j = 0; j < r; ++j) applied[row[j]] = P[row[j] + j * r] * uz[j];
+  return kept ? HOFA_ALLOCATION_UZ1_MOVED : HOFA_ALLOCATION_UZ2_SCALED;
+}
+
 /* The command `command` (r inputs; u = P u_z, P r x r column-major, u_z's first uz1 entries
    u_z1) allocated within [lower, upper] (+-HUGE_VAL where an input has no limit) into `applied`,
    with its u_z = P^-1 applied (to round-off) in `uz` where it is not the command; the result says
@@ -1671,14 +1720,15 @@ static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_R
   }
   if (inside) return HOFA_ALLOCATION_FEASIBLE;
   if (!finite) return HOFA_ALLOCATION_CLIPPED; /* a NaN or infinite command, as it is (uz unset) */
-  int result = HOFA_ALLOCATION_CLIPPED;
+  const int fits = r <= HOFA_ALLOCATION_MOST_INPUTS && uz1 <= HOFA_ALLOCATION_MOST_UZ1;
+  const int separable = fits ? hofa_allocation_separable(r, uz1, P, lower, upper, command, uz,
+      applied) : -1;
+  int result = separable >= 0 ? separable : HOFA_ALLOCATION_CLIPPED;
   HOFA_REAL a[HOFA_ALLOCATION_MOST_INPUTS * HOFA_ALLOCATION_MOST_INPUTS];
-  for (int i = 0; i < r; ++i) uz[i] = command[i];
-  for (int i = 0; i < r * r && r <= HOFA_ALLOCATION_MOST_INPUTS; ++i) a[i] = P[i];
-  const int solvable =
-      r <= HOFA_ALLOCATION_MOST_INPUTS && uz1 <= HOFA_ALLOCATION_MOST_UZ1 && hofa_allocation_solve(r,
-          a, uz) == 0;
-  if (solvable) {
+  for (int i = 0; i < r * r && fits && separable < 0; ++i) a[i] = P[i];
+  for (int i = 0; i < r && separable < 0; ++i) uz[i] = command[i];
+  const int solvable = separable >= 0 || (fits && hofa_allocation_solve(r, a, uz) == 0);
+  if (separable < 0 && solvable) {
     HOFA_REAL c[HOFA_ALLOCATION_MOST_INPUTS] = {0}, s[HOFA_ALLOCATION_MOST_UZ1] = {0};
     for (int i = 0; i < r; ++i) {
       c[i] = 0;
