@@ -5,6 +5,8 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cmath>
+#include <algorithm>
 #include <map>
 #include <sstream>
 
@@ -289,8 +291,6 @@ TEST(Mujoco, WhatASpecCannotHaveIsRefused) {
   } cases[] = {
       {"type=\"slide\" axis=\"1 0 0\"/>", "type=\"slide\" axis=\"1 0 0\" limited=\"true\" range=\"-5 5\"/>",
        "bad.yaml:29:10: error: planar_quadrotor.xml has a limited joint (slide_x), which a spec's dynamics cannot have"},
-      {"<motor name=\"rotor1\" site=\"rotor1\"", "<motor name=\"rotor1\" site=\"rotor1\" ctrllimited=\"true\" ctrlrange=\"0 10\"",
-       "bad.yaml:29:10: error: planar_quadrotor.xml has a clamped actuator (rotor1; give the range in the spec's limits instead), which a spec's dynamics cannot have"},
       {"<joint name=\"pitch\" type=\"hinge\" axis=\"0 1 0\"/>", "<joint name=\"pitch\" type=\"hinge\" axis=\"0 1 0\"/><joint name=\"roll\" type=\"hinge\" axis=\"1 0 0\"/>",
        "bad.yaml:29:3: error: planar_quadrotor.xml has 4 degrees of freedom, the spec 3 coordinates (unmapped joints: roll)"},
       {"<joint name=\"slide_x\" type=\"slide\" axis=\"1 0 0\"/>\n      <joint name=\"slide_z\" type=\"slide\" axis=\"0 0 1\"/>\n      <joint name=\"pitch\" type=\"hinge\" axis=\"0 1 0\"/>",
@@ -324,6 +324,68 @@ TEST(Mujoco, WhatASpecCannotHaveIsRefused) {
   const hofa_test::Run floor = run_hofa("sim floor.yaml --plant mujoco", dir, cache(dir));
   EXPECT_EQ(floor.status, 1);
   EXPECT_NE(floor.err.find("contacts or constraint forces, which the spec's dynamics have not"), std::string::npos) << floor.err;
+  fs::remove_all(dir);
+}
+
+// Actuators that MuJoCo clamps (rotors of 0 to 2.9 N, where the seed's mission asks up to 5.7 N)
+// are flown as they are, and every run reports each actuator's controls: the CSV's columns are
+// the mixer of the spec (m u1 / 2 -+ J u2 / (2 L)) at each row's state and input, the JSON's
+// peak their largest and its clamped fraction the rows outside 0..2.9 (and the table says both);
+// hofa check compares where no actuator clamps, and says how many points it left out.
+TEST(Mujoco, AClampedActuatorIsFlownAndEachActuatorsControlsAreReported) {
+  std::string model = slurp(kModels / "planar_quadrotor.xml");
+  for (const std::string rotor : {"rotor1", "rotor2"}) {
+    model = replaced(model, "<motor name=\"" + rotor + "\" site=\"" + rotor + "\" gear=\"0 0 1 0 0 0\"/>",
+                     "<motor name=\"" + rotor + "\" site=\"" + rotor + "\" gear=\"0 0 1 0 0 0\" ctrllimited=\"true\" ctrlrange=\"0 2.9\"/>");
+  }
+  const fs::path dir = with_seed_model("mujoco_clamped", slurp(kModels / "planar_quadrotor.yaml"), model);
+  const hofa_test::Run run = run_hofa("sim bad.yaml --plant mujoco --csv run.csv --json run.json", dir, cache(dir));
+  ASSERT_EQ(run.status, 0) << run.err;
+  std::istringstream csv(slurp(dir / "run.csv"));
+  std::string head;
+  std::getline(csv, head);
+  ASSERT_NE(head.find(",x_linear,z_linear,rotor1_control,rotor2_control"), std::string::npos) << head;
+  const double m = 0.5, J = 0.0025, L = 0.15;
+  double peak[2] = {0, 0}, largest = 0;
+  long outside[2] = {0, 0}, rows = 0;
+  for (std::string line; std::getline(csv, line); ++rows) {
+    std::vector<double> cells;  // t, 6 states, u1, u2, 2 references, 2 linear outputs, 2 controls
+    std::istringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(std::strtod(cell.c_str(), nullptr));
+    ASSERT_EQ(cells.size(), 15u) << line;
+    const double controls[2] = {m * cells[7] / 2 + J * cells[8] / (2 * L), m * cells[7] / 2 - J * cells[8] / (2 * L)};
+    for (int a = 0; a < 2; ++a) {
+      largest = std::max(largest, std::abs(cells[13 + a] - controls[a]) / (1 + std::abs(controls[a])));
+      if (std::abs(controls[a]) > std::abs(peak[a])) peak[a] = controls[a];
+      outside[a] += controls[a] < 0 || controls[a] > 2.9;
+    }
+  }
+  EXPECT_LE(largest, 1e-15);
+  const std::string json = slurp(dir / "run.json");
+  for (int a = 0; a < 2; ++a) {
+    const std::string name = a == 0 ? "\"rotor1\": {" : "\"rotor2\": {";
+    const std::size_t at = json.find(name);
+    ASSERT_NE(at, std::string::npos) << json;
+    EXPECT_NEAR(number_after(json, "\"peak\": ", at), peak[a], 1e-14 * std::abs(peak[a])) << name;
+    EXPECT_GT(peak[a], 5);  // the climb asks twice the range
+    EXPECT_EQ(number_after(json, "\"clamped_fraction\": ", at), static_cast<double>(outside[a]) / static_cast<double>(rows)) << name;
+    EXPECT_GT(outside[a], rows / 5);
+  }
+  EXPECT_NE(run.out.find("hofa: actuator rotor1 peaked at 5.656 (its range 0 to 2.9, clamped at 25.9% of the samples)\n"),
+            std::string::npos) << run.out;
+  const hofa_test::Run check = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
+  ASSERT_EQ(check.status, 0) << check.err;
+  EXPECT_NE(check.out.find(" random states and inputs (of 1000: at "), std::string::npos) << check.out;
+  EXPECT_LE(largest_difference(check.out), 1e-12);
+  // The shipped model's actuators clamp nothing: their peaks, and no range.
+  write_file(dir / "planar_quadrotor.xml", slurp(kModels / "planar_quadrotor.xml"));
+  const hofa_test::Run free = run_hofa("sim bad.yaml --plant mujoco --json -", dir, cache(dir));
+  ASSERT_EQ(free.status, 0) << free.err;
+  EXPECT_NE(free.out.find("\"rotor1\": {\"peak\": "), std::string::npos) << free.out;
+  EXPECT_EQ(number_after(free.out, "\"clamped_fraction\": "), 0);
+  const hofa_test::Run table = run_hofa("sim bad.yaml --plant mujoco", dir, cache(dir));
+  EXPECT_NE(table.out.find("hofa: actuator rotor2 peaked at "), std::string::npos) << table.out;
+  EXPECT_EQ(table.out.find("its range"), std::string::npos) << table.out;
   fs::remove_all(dir);
 }
 

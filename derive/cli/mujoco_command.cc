@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <sstream>
 
 #include "cli/conditions.h"
@@ -29,6 +30,24 @@ std::string described(const Law& law, const Eigen::VectorXd& state, const Eigen:
 
 }  // namespace
 
+void record_actuation(MujocoPlant& plant, Run& run) {
+  const Trajectory& tr = run.trajectory;
+  const std::size_t actuators = plant.actuators().size();
+  run.controls.resize(tr.state.rows(), static_cast<Eigen::Index>(actuators));
+  run.clamped_samples.assign(actuators, 0);
+  std::unique_ptr<bool[]> clamped(new bool[actuators + 1]);
+  Eigen::VectorXd controls(static_cast<Eigen::Index>(actuators));
+  for (Eigen::Index k = 0; k < tr.state.rows(); ++k) {
+    const Eigen::VectorXd state = tr.state.row(k).transpose(), input = tr.input.row(k).transpose();
+    if (!plant.actuation(state.data(), input.data(), controls.data(), clamped.get())) {
+      run.controls.row(k).setConstant(std::nan(""));
+      continue;
+    }
+    run.controls.row(k) = controls.transpose();
+    for (std::size_t a = 0; a < actuators; ++a) run.clamped_samples[a] += clamped[a] ? 1 : 0;
+  }
+}
+
 MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& plant, const Law& law,
                                       const LoopSettings& settings) {
   const int n = law.coordinates(), r = law.inputs(), size = law.state_size();
@@ -39,6 +58,9 @@ MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& pla
   int worst_coordinate = 0;
   Eigen::VectorXd worst_state, worst_input;
   double worst_spec = 0, worst_mujoco = 0;
+  int clamped = 0;  // points where MuJoCo clamps an actuator, which the spec's dynamics do not
+  std::vector<double> controls(plant.actuators().size());
+  std::unique_ptr<bool[]> at_range(new bool[controls.size() + 1]);
   for (int trial = 0; trial < 1000; ++trial) {
     for (int i = 0; i < size; ++i) state[i] = 2 * random.uniform() - 1;
     const Eigen::MatrixXd reference = law.reference_jets(duration * random.uniform());
@@ -53,6 +75,11 @@ MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& pla
       }
     }
     law.c().plant(state.data(), input.data(), settings.parameters.data(), derivative.data());
+    if (plant.actuation(state.data(), input.data(), controls.data(), at_range.get()) &&
+        std::any_of(at_range.get(), at_range.get() + controls.size(), [](bool b) { return b; })) {
+      ++clamped;
+      continue;
+    }
     if (!plant.accelerations(state.data(), input.data(), mujoco.data())) {
       const std::string actuator = plant.actuators()[static_cast<std::size_t>(plant.bad_control())];
       const auto& actuators = pipeline.spec.mujoco->actuators;
@@ -68,6 +95,11 @@ MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& pla
       }
     }
   }
+  if (clamped == 1000) {
+    throw Error(pipeline.spec.mujoco->model.where,
+                "MuJoCo clamps an actuator (its ctrlrange or forcerange) at each of the 1000 random states and inputs: "
+                "nothing to compare (give the spec limits within the actuators' ranges)");
+  }
   const std::string at = described(law, worst_state, worst_input);
   const std::string name = law.state_names()[n + worst_coordinate] + "'";  // q_i''
   const Spec::Mujoco& m = *pipeline.spec.mujoco;
@@ -81,8 +113,9 @@ MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& pla
          << " (relative difference " << worst << ", at most 1e-6) at " << at;
     throw Error(mapped->coordinate.where, text.str());
   }
-  text << law.model() << " against the MJCF model " << printable(m.model.text) << " at 1000 random states and inputs: largest "
-       << "relative difference " << worst << " (" << name << " at " << at << "), within 1e-6\n";
+  text << law.model() << " against the MJCF model " << printable(m.model.text) << " at " << 1000 - clamped
+       << " random states and inputs" << (clamped > 0 ? " (of 1000: at " + std::to_string(clamped) + " MuJoCo clamps an actuator)" : "")
+       << ": largest relative difference " << worst << " (" << name << " at " << at << "), within 1e-6\n";
   MujocoComparison result{worst, name, {}, {}, text.str()};
   result.state.assign(worst_state.data(), worst_state.data() + worst_state.size());
   result.input.assign(worst_input.data(), worst_input.data() + worst_input.size());

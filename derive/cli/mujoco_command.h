@@ -5,6 +5,7 @@
 #include <hofa/controllers.h>
 #include <hofa/law.h>
 #include <hofa/mujoco_plant.h>
+#include <hofa/report.h>
 
 #include <memory>
 #include <string>
@@ -32,11 +33,18 @@ inline constexpr double kMaxStepsPerFlight = 1e8;
 // seconds at `rate` Hz passes either.
 void check_flight_steps(const Pipeline& pipeline, const MujocoPlant& plant, double rate, double duration);
 
+// A run flown in the MJCF model: at each of its recorded samples each actuator's control as the
+// mixer computes it from the state and the input applied (what MuJoCo held over the sample's
+// hold), and per actuator the samples at which MuJoCo clamped it (MujocoPlant::actuation) into
+// run.controls and run.clamped_samples; a control that is not finite is NaN.
+void record_actuation(MujocoPlant& plant, Run& run);
+
 // `hofa check --plant mujoco`: q'' = f + B u of the law (plant) against MuJoCo's forward
 // dynamics at 1000 random states (every entry within [-1, 1]) and inputs (the exact law's there,
 // spread by half its size plus one half, or uniform within the limits): the largest relative
 // difference and where it is, or hofa::Error at the mapping of the coordinate whose relative
-// difference exceeds 1e-6.
+// difference exceeds 1e-6. A point where MuJoCo clamps an actuator (ctrlrange, forcerange) is
+// left out and counted (hofa::Error where every point is).
 struct MujocoComparison {
   double largest = 0;              // relative difference, |spec - MuJoCo| / max(1, |MuJoCo|)
   std::string acceleration;        // where: "theta''"

@@ -304,6 +304,14 @@ RunReport simulate_controllers(const Pipeline& pipeline, const Law& law, const S
     report.z2_names.assign(z + partition.z1_count, partition.z_names.end());
   }
   const bool flown = dynamic_cast<const FlownPlant*>(options.plant.get()) != nullptr;
+  MujocoPlant* const mujoco = dynamic_cast<MujocoPlant*>(options.plant.get());
+  if (mujoco != nullptr) {  // its actuators' controls, reported per run
+    report.actuator_names = mujoco->actuators();
+    for (const auto& [lower, upper] : mujoco->control_ranges()) {
+      report.actuator_lower.push_back(lower);
+      report.actuator_upper.push_back(upper);
+    }
+  }
   if (options.plant) {
     report.plant = flown ? "spec" : "mujoco";
     std::ostringstream mode;
@@ -319,6 +327,7 @@ RunReport simulate_controllers(const Pipeline& pipeline, const Law& law, const S
     Run run;
     run.controller = controllers[i];
     run.trajectory = simulate(law, *made[i], settings, setup.start, options);
+    if (mujoco != nullptr) record_actuation(*mujoco, run);
     check_reference_finite(pipeline, arguments.spec_path, run.trajectory, report.output_names);
     run.metrics = output_metrics(run.trajectory);
     if (flown) {  // beside it, the same loop on the design model: what the plant changes
@@ -353,7 +362,7 @@ int run_sim(const SimArguments& arguments) {
   const Law law = load_law(pipeline);
   const RunReport report = simulate_controllers(pipeline, law, arguments, setup, sim_controllers(arguments));
   table_stream({arguments.csv, arguments.json}) << metrics_table(report) << std::flush;
-  if (!arguments.csv.empty()) write_csv(arguments.csv, law, report.runs[0]);
+  if (!arguments.csv.empty()) write_csv(arguments.csv, law, report.runs[0], report.actuator_names);
   if (!arguments.json.empty()) write_output(arguments.json, metrics_json(report));
   if (!arguments.plot.empty()) write_plot(arguments.plot, report);
   const bool diverged = std::any_of(report.runs.begin(), report.runs.end(),

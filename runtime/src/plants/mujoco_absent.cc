@@ -28,6 +28,8 @@ int MujocoPlant::steps_per_sample(double) const { return 0; }
 void MujocoPlant::map(std::vector<Coordinate>, Mixer) {}
 bool MujocoPlant::accelerations(const double*, const double*, double*) { return false; }
 int MujocoPlant::bad_control() const { return -1; }
+std::vector<std::pair<double, double>> MujocoPlant::control_ranges() const { return {}; }
+bool MujocoPlant::actuation(const double*, const double*, double*, bool*) { return false; }
 void MujocoPlant::advance(const double*, double, double*) {}
 std::string MujocoPlant::description(double) const { return {}; }
 

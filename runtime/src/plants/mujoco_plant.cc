@@ -261,12 +261,6 @@ std::string MujocoPlant::unsupported() const {
     if (m->dof_frictionloss[d] > 0) return "dry friction (frictionloss)";
   }
   if (m->na > 0) return "actuators with activation dynamics";
-  for (int a = 0; a < m->nu; ++a) {
-    if (m->actuator_ctrllimited[a] || m->actuator_forcelimited[a]) {
-      return "a clamped actuator (" + actuators()[static_cast<std::size_t>(a)] +
-             "; give the range in the spec's limits instead)";
-    }
-  }
   if (!(std::isfinite(model_->timestep) && model_->timestep > 0)) return "a time step that is not a positive number";
   return "";
 }
@@ -317,6 +311,32 @@ bool MujocoPlant::accelerations(const double* state, const double* input, double
 }
 
 int MujocoPlant::bad_control() const { return model_->bad_control; }
+
+std::vector<std::pair<double, double>> MujocoPlant::control_ranges() const {
+  const mjModel* m = model_->model;
+  std::vector<std::pair<double, double>> ranges;
+  for (int a = 0; a < m->nu; ++a) {
+    ranges.emplace_back(m->actuator_ctrllimited[a] ? m->actuator_ctrlrange[2 * a] : -INFINITY,
+                        m->actuator_ctrllimited[a] ? m->actuator_ctrlrange[2 * a + 1] : INFINITY);
+  }
+  return ranges;
+}
+
+bool MujocoPlant::actuation(const double* state, const double* input, double* controls, bool* clamped) {
+  Model& m = *model_;
+  const mjModel* model = m.model;
+  if (!m.set(state, input)) return false;
+  std::copy(m.data->ctrl, m.data->ctrl + model->nu, controls);
+  guarded(m.path, "in mj_forward", [&] { mj_forward(m.model, m.data); });
+  for (int a = 0; a < model->nu; ++a) {
+    const double* control = model->actuator_ctrlrange + 2 * a;
+    const double* force = model->actuator_forcerange + 2 * a;
+    const double f = m.data->actuator_force[a];
+    clamped[a] = (model->actuator_ctrllimited[a] && !(controls[a] >= control[0] && controls[a] <= control[1])) ||
+                 (model->actuator_forcelimited[a] && (f <= force[0] || f >= force[1]));
+  }
+  return true;
+}
 
 void MujocoPlant::advance(const double* input, double h, double* state) {
   Model& m = *model_;

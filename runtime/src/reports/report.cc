@@ -34,6 +34,26 @@ std::vector<AuthorityLost> authority_lost(const RunReport& report, const Run& ru
           lost("clipped", nullptr, a[2])};
 }
 
+// Each MJCF actuator's control of largest size over the run (signed; finite controls only), and
+// the fraction of the run's samples at which MuJoCo clamped it (Run::controls).
+struct Actuation {
+  double peak = 0, clamped_fraction = 0;
+};
+
+std::vector<Actuation> actuation(const Run& run) {
+  std::vector<Actuation> actuators(static_cast<std::size_t>(run.controls.cols()));
+  const double rows = static_cast<double>(std::max<Eigen::Index>(run.controls.rows(), 1));
+  for (Eigen::Index a = 0; a < run.controls.cols(); ++a) {
+    Actuation& x = actuators[static_cast<std::size_t>(a)];
+    for (Eigen::Index k = 0; k < run.controls.rows(); ++k) {
+      const double c = run.controls(k, a);
+      if (std::isfinite(c) && std::abs(c) > std::abs(x.peak)) x.peak = c;
+    }
+    x.clamped_fraction = static_cast<double>(run.clamped_samples.at(static_cast<std::size_t>(a))) / rows;
+  }
+  return actuators;
+}
+
 std::string outputs_json(const RunReport& report, const Run& run, const std::string& indent) {
   std::ostringstream out;
   out << "{";
@@ -62,6 +82,15 @@ std::string run_fields(const RunReport& report, const Run& run, const std::strin
     out << ",\n" << indent << "\"saturated_fraction\": {";
     for (std::size_t i = 0; i < fractions.size(); ++i) {
       out << (i ? ", " : "") << quoted(report.input_names[i]) << ": " << number(fractions[i]);
+    }
+    out << "}";
+  }
+  const std::vector<Actuation> actuators = actuation(run);
+  if (!actuators.empty()) {
+    out << ",\n" << indent << "\"actuators\": {";
+    for (std::size_t a = 0; a < actuators.size(); ++a) {
+      out << (a ? ", " : "") << quoted(report.actuator_names.at(a)) << ": {\"peak\": " << number(actuators[a].peak)
+          << ", \"clamped_fraction\": " << number(actuators[a].clamped_fraction) << "}";
     }
     out << "}";
   }
@@ -134,6 +163,20 @@ static std::string run_notes(const RunReport& report) {
                     report.input_names[i].c_str(), 100 * fractions[i]);
       out << line;
     }
+    const std::vector<Actuation> actuators = actuation(run);
+    for (std::size_t a = 0; a < actuators.size(); ++a) {
+      const double lower = report.actuator_lower.at(a), upper = report.actuator_upper.at(a);
+      char line[240];
+      std::snprintf(line, sizeof line, "%s: actuator %s peaked at %.4g", run.controller.c_str(),
+                    report.actuator_names[a].c_str(), actuators[a].peak);
+      out << line;
+      if (std::isfinite(lower) || std::isfinite(upper)) {
+        std::snprintf(line, sizeof line, " (its range %.4g to %.4g, clamped at %.1f%% of the samples)", lower, upper,
+                      100 * actuators[a].clamped_fraction);
+        out << line;
+      }
+      out << "\n";
+    }
     for (const AuthorityLost& lost : authority_lost(report, run)) {
       if (lost.samples == 0) continue;
       std::string loops = "every loop (the input clipped)";
@@ -177,7 +220,7 @@ std::string metrics_table(const RunReport& report) {
   return out.str() + run_notes(report);
 }
 
-void write_csv(const std::string& path, const Law& law, const Run& run) {
+void write_csv(const std::string& path, const Law& law, const Run& run, const std::vector<std::string>& actuators) {
   // Streamed in chunks of about 1 MB: a run of 1e7 samples would be gigabytes of text at once.
   write_output(path, [&](const ChunkSink& put) {
     std::ostringstream out;
@@ -186,6 +229,7 @@ void write_csv(const std::string& path, const Law& law, const Run& run) {
     for (const auto& name : law.input_names()) out << "," << name;
     for (const auto& name : law.output_names()) out << "," << name << "_ref";
     for (const auto& name : law.output_names()) out << "," << name << "_linear";
+    for (const auto& name : actuators) out << "," << name << "_control";
     out << "\n";
     const Trajectory& tr = run.trajectory;
     for (std::size_t i = 0; i < tr.time.size(); ++i) {
@@ -194,6 +238,7 @@ void write_csv(const std::string& path, const Law& law, const Run& run) {
       for (Eigen::Index j = 0; j < tr.input.cols(); ++j) out << "," << number(tr.input(i, j));
       for (Eigen::Index j = 0; j < tr.reference.cols(); ++j) out << "," << number(tr.reference(i, j));
       for (Eigen::Index j = 0; j < tr.linear_output.cols(); ++j) out << "," << number(tr.linear_output(i, j));
+      for (Eigen::Index j = 0; j < run.controls.cols(); ++j) out << "," << number(run.controls(static_cast<Eigen::Index>(i), j));
       out << "\n";
       if (out.tellp() > (1 << 20) || i + 1 == tr.time.size()) {
         if (!put(out.str())) return;

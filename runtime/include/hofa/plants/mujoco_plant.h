@@ -15,6 +15,7 @@
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -64,8 +65,9 @@ class MujocoPlant final : public ExternalPlant {
   // The model's files that hofa read before MuJoCo did: the model, its includes, its assets.
   [[nodiscard]] const std::vector<std::string>& files() const;
   // What the model has that a spec's dynamics cannot (equality constraints, limited joints or
-  // tendons, dry friction, activation dynamics, actuators MuJoCo clamps, a time step that is not
-  // positive), in words, or "". Contacts are refused where they occur (advance, accelerations).
+  // tendons, dry friction, activation dynamics, a time step that is not positive), in words, or
+  // "". Contacts are refused where they occur (advance, accelerations). Actuators that MuJoCo
+  // clamps (ctrlrange, forcerange) are flown as they are: actuation() says where they clamp.
   [[nodiscard]] std::string unsupported() const;
   // MuJoCo steps a sample of h seconds: the least n with h / n no longer than the model's
   // timestep; hofa::Error naming the timestep past kMaxStepsPerSample.
@@ -92,6 +94,13 @@ class MujocoPlant final : public ExternalPlant {
   [[nodiscard]] bool accelerations(const double* state, const double* input, double* accelerations);
   // The actuator whose control was not finite in the last call that found one, or -1.
   [[nodiscard]] int bad_control() const;
+  // Each actuator's range of controls (ctrlrange; -+inf where MuJoCo does not clamp it).
+  [[nodiscard]] std::vector<std::pair<double, double>> control_ranges() const;
+  // At the state (q, q') under the input u, as a hold starts: each actuator's control as the
+  // mixer computes it (before MuJoCo clamps it) into `controls`, and into `clamped` whether
+  // MuJoCo clamps it there, its control outside its ctrlrange or its force (mj_forward's) at its
+  // forcerange; false where a control is not finite. Contacts are not refused here.
+  [[nodiscard]] bool actuation(const double* state, const double* input, double* controls, bool* clamped);
   // ExternalPlant: MuJoCo's RK4 over h with the controls of u held, in steps_per_sample(h)
   // steps; a state or control gone bad is returned as NaN (the loop's divergence). Throws
   // hofa::Error once the plant's flights have spent more than the limits' flight_seconds in

@@ -14,6 +14,10 @@ struct Run {
   std::string controller;  // "hofa", "pid", "paper"
   Trajectory trajectory;
   std::vector<OutputMetrics> metrics;
+  // With an MJCF plant, per recorded sample (row) and actuator (column) its control as the mixer
+  // computed it, and per actuator the samples at which MuJoCo clamped it; empty otherwise.
+  Eigen::MatrixXd controls;
+  std::vector<long> clamped_samples;
 };
 
 struct RunReport {
@@ -24,6 +28,8 @@ struct RunReport {
   std::vector<std::string> output_names;
   std::vector<std::string> units;  // per output, "" if unknown
   std::vector<std::string> input_names;
+  std::vector<std::string> actuator_names;  // with an MJCF plant, its actuators (Run::controls)
+  std::vector<double> actuator_lower, actuator_upper;  // their ctrlrange (-+inf: none)
   bool limited = false;            // the inputs have limits: report their saturation, plot them
   std::vector<double> input_lower, input_upper;  // with limits, per input
   // The partition's loops (z = Q q: z1, then z2) where the law has u_z1: with limits, which of
@@ -43,13 +49,14 @@ struct RunReport {
 // The metrics per output and controller, then a line per run that diverged or saturated.
 [[nodiscard]] std::string metrics_table(const RunReport& report);
 // CSV of the first run: t, the state by name, the inputs (as applied), <output>_ref, then
-// <output>_linear (the assigned linear loop).
-void write_csv(const std::string& path, const Law& law, const Run& run);
+// <output>_linear (the assigned linear loop), then with an MJCF plant <actuator>_control.
+void write_csv(const std::string& path, const Law& law, const Run& run, const std::vector<std::string>& actuators = {});
 // JSON of docs/design.md §4; the second run, if any, is `baseline`, a paper-form run `paper_form`;
 // "plant": "mujoco" where the plant was the MJCF model.
 // A run that diverged has "diverged_at" and "smallest_divisor": {NAME: value}; one that left the
 // envelope "diverged_at" and "left_envelope": {"t", "name", "value"}; with limits,
-// "saturated_fraction": {INPUT: fraction}, and where the law has u_z1, "authority_lost":
+// "saturated_fraction": {INPUT: fraction}; with an MJCF plant "actuators": {NAME: {"peak" (the
+// control of largest size, signed), "clamped_fraction"}}; and where the law has u_z1, "authority_lost":
 // {"z1": {"loops": [NAME...], "fraction", "seconds"}, "z2": {...}, "clipped": {"fraction", "seconds"}}:
 // the z1 loops lost it where u_z1 was held or moved (or u_z2 scaled, or the input clipped), the
 // z2 loops where u_z2 was scaled (or clipped).
