@@ -311,7 +311,8 @@ TEST(Mujoco, WhatASpecCannotHaveIsRefused) {
     EXPECT_EQ(run.err.substr(0, c.message.size()), c.message) << run.err;
     fs::remove_all(dir);
   }
-  // A constant that does not fit a double, and a contact in flight (a floor under the frame).
+  // A constant that does not fit a double, and a contact in flight (a floor under the frame: the
+  // run stops there, its results written, and says when and what touched).
   const fs::path dir = with_seed_model("mujoco_constant", seed_with("L: 0.15}", "L: 1e400}"));
   const hofa_test::Run constant = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
   EXPECT_EQ(constant.status, 1);
@@ -321,9 +322,18 @@ TEST(Mujoco, WhatASpecCannotHaveIsRefused) {
   write_file(dir / "floor.yaml", slurp(kModels / "planar_quadrotor.yaml"));
   std::string box = slurp(dir / "planar_quadrotor.xml");
   write_file(dir / "planar_quadrotor.xml", replaced(box, "contype=\"0\" conaffinity=\"0\" ", ""));
-  const hofa_test::Run floor = run_hofa("sim floor.yaml --plant mujoco", dir, cache(dir));
-  EXPECT_EQ(floor.status, 1);
-  EXPECT_NE(floor.err.find("contacts or constraint forces, which the spec's dynamics have not"), std::string::npos) << floor.err;
+  const hofa_test::Run floor = run_hofa("sim floor.yaml --plant mujoco --json floor.json", dir, cache(dir));
+  EXPECT_EQ(floor.status, 2) << floor.err;
+  EXPECT_NE(floor.out.find("hofa: the run stopped at t = 1.72: a contact of world and frame in the hold before, which the "
+                           "spec's dynamics have not\n"),
+            std::string::npos)
+      << floor.out;
+  const std::string json = slurp(dir / "floor.json");
+  EXPECT_NE(json.find("\"diverged_at\": 1.72,\n  \"contact\": {\"t\": 1.72, \"bodies\": [\"world\", \"frame\"]}"), std::string::npos)
+      << json;
+  const hofa_test::Run touching = run_hofa("check floor.yaml --plant mujoco", dir, cache(dir));  // the check refuses it
+  EXPECT_EQ(touching.status, 1);
+  EXPECT_NE(touching.err.find("contacts or constraint forces, which the spec's dynamics have not"), std::string::npos) << touching.err;
   fs::remove_all(dir);
 }
 

@@ -31,6 +31,7 @@ int MujocoPlant::bad_control() const { return -1; }
 std::vector<std::pair<double, double>> MujocoPlant::control_ranges() const { return {}; }
 bool MujocoPlant::actuation(const double*, const double*, double*, bool*) { return false; }
 void MujocoPlant::advance(const double*, double, double*) {}
+std::vector<std::string> MujocoPlant::contact() const { return {}; }
 std::string MujocoPlant::description(double) const { return {}; }
 
 }  // namespace hofa

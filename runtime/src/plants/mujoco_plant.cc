@@ -98,6 +98,7 @@ struct MujocoPlant::Model {
   std::vector<FreeJoint> free_joints;
   Mixer mixer;
   int bad_control = -1;  // the last actuator whose control was not finite
+  std::vector<std::string> contact;  // the bodies of the contact that stopped the last hold
   ~Model() {
     if (data != nullptr) mj_deleteData(data);
     if (model != nullptr) mj_deleteModel(model);
@@ -345,12 +346,24 @@ void MujocoPlant::advance(const double* input, double h, double* state) {
   // A control or a state that went bad (NaN, or beyond 1e10: MuJoCo resets it to the model's
   // start and counts a warning) is the run's divergence, reported as a NaN state.
   bool bad = !m.set(state, input);
+  m.contact.clear();
   const auto start = std::chrono::steady_clock::now();
   for (int k = 0; k < steps && !bad; ++k) {
     guarded(m.path, "in mj_step", [&] { mj_step(m.model, m.data); });
-    m.no_constraint_forces();
-    bad = m.data->warning[mjWARN_BADQPOS].number + m.data->warning[mjWARN_BADQVEL].number +
-              m.data->warning[mjWARN_BADQACC].number + m.data->warning[mjWARN_BADCTRL].number > 0;
+    if (m.data->nefc > 0) {  // a contact (or another constraint) acts: the flight ends here
+      for (int c = 0; c < m.data->ncon; ++c) {
+        for (const int geom : {m.data->contact[c].geom1, m.data->contact[c].geom2}) {
+          const int body = m.model->geom_bodyid[geom];
+          const char* name = mj_id2name(m.model, mjOBJ_BODY, body);
+          const std::string named = name != nullptr && *name != '\0' ? printable(name) : "#" + std::to_string(body);
+          if (std::find(m.contact.begin(), m.contact.end(), named) == m.contact.end()) m.contact.push_back(named);
+        }
+      }
+      if (m.contact.empty()) m.contact.push_back("a constraint");
+      bad = true;
+    }
+    bad = bad || m.data->warning[mjWARN_BADQPOS].number + m.data->warning[mjWARN_BADQVEL].number +
+                     m.data->warning[mjWARN_BADQACC].number + m.data->warning[mjWARN_BADCTRL].number > 0;
     m.within_flight_time(start);
   }
   m.flight_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -360,6 +373,8 @@ void MujocoPlant::advance(const double* input, double h, double* state) {
   }
   m.get(state);
 }
+
+std::vector<std::string> MujocoPlant::contact() const { return model_->contact; }
 
 std::string MujocoPlant::description(double h) const {
   const int steps = steps_per_sample(h);

@@ -132,6 +132,11 @@ std::string run_fields(const RunReport& report, const Run& run, const std::strin
           << ", \"name\": " << quoted(tr.divergence->envelope_entry) << ", \"value\": " << number(tr.divergence->envelope_value)
           << "}";
     }
+    if (!tr.divergence->contact.empty()) {
+      out << ",\n" << indent << "\"contact\": {\"t\": " << number(tr.divergence->time) << ", \"bodies\": [";
+      for (std::size_t i = 0; i < tr.divergence->contact.size(); ++i) out << (i ? ", " : "") << quoted(tr.divergence->contact[i]);
+      out << "]}";
+    }
     if (!tr.divergence->smallest_divisor.empty()) {
       out << ",\n" << indent << "\"smallest_divisor\": {" << quoted(tr.divergence->smallest_divisor) << ": "
           << number(tr.divergence->divisor_value) << "}";

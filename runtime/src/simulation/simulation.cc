@@ -231,7 +231,7 @@ long continuous_loop(const Law& law, Controller& controller, const LoopSettings&
 void describe_divergence(const Law& law, const LoopSettings& settings, long rows, Divergence& divergence,
                          const Trajectory& out) {
   const hofa_law_v1& c = law.c();
-  if (rows == 0 || c.singularities == 0 || !divergence.envelope_entry.empty()) return;
+  if (rows == 0 || c.singularities == 0 || !divergence.envelope_entry.empty() || !divergence.contact.empty()) return;
   const auto measures_at = [&](long row) {
     const Eigen::VectorXd state = out.state.row(row).transpose();
     Eigen::MatrixXd reference = law.reference_jets(out.time[static_cast<std::size_t>(row)]);  // integrals 0
@@ -317,6 +317,7 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
     long done = options.plant != nullptr ? -1  // the fused loop integrates the law's model
                                           : controller.run_sampled(initial_state, settings, samples, h,
                                                                    options.divergence_limit, effects.c(), arrays);
+    std::vector<std::string> contact;  // where the external plant stopped the run
     if (done < 0) {
       std::shared_ptr<ExternalPlant> plant = options.plant;  // the run's own, where it takes parameters
       if (plant != nullptr) {
@@ -332,11 +333,20 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
                                   arrays.linear_step, arrays.linear_state,
                                   {samples + 1, arrays.states, arrays.inputs, arrays.references, arrays.linear_outputs});
       controller.estimated_disturbances(nullptr);  // the loop's estimate is gone with it
+      if (plant != nullptr) contact = plant->contact();
     }
     effects.rethrow_failure();
     if (done <= samples) {
       out.divergence = stopped(law, options, static_cast<double>(done) * h, out.state.row(done).transpose());
       rows = done;
+      if (!contact.empty()) {
+        std::ostringstream message;
+        message << "the run stopped at t = " << out.divergence->time << ": a contact of ";
+        for (std::size_t i = 0; i < contact.size(); ++i) message << (i ? " and " : "") << contact[i];
+        message << " in the hold before, which the spec's dynamics have not";
+        out.divergence->message = message.str();
+        out.divergence->contact = contact;
+      }
     }
   } else {
     rows = continuous_loop(law, controller, settings, initial_state, options, linear, w, out);

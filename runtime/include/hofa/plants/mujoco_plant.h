@@ -66,7 +66,7 @@ class MujocoPlant final : public ExternalPlant {
   [[nodiscard]] const std::vector<std::string>& files() const;
   // What the model has that a spec's dynamics cannot (equality constraints, limited joints or
   // tendons, dry friction, activation dynamics, a time step that is not positive), in words, or
-  // "". Contacts are refused where they occur (advance, accelerations). Actuators that MuJoCo
+  // "". A contact ends a flight where it occurs (advance) and is refused by accelerations(). Actuators that MuJoCo
   // clamps (ctrlrange, forcerange) are flown as they are: actuation() says where they clamp.
   [[nodiscard]] std::string unsupported() const;
   // MuJoCo steps a sample of h seconds: the least n with h / n no longer than the model's
@@ -102,10 +102,11 @@ class MujocoPlant final : public ExternalPlant {
   // forcerange; false where a control is not finite. Contacts are not refused here.
   [[nodiscard]] bool actuation(const double* state, const double* input, double* controls, bool* clamped);
   // ExternalPlant: MuJoCo's RK4 over h with the controls of u held, in steps_per_sample(h)
-  // steps; a state or control gone bad is returned as NaN (the loop's divergence). Throws
-  // hofa::Error once the plant's flights have spent more than the limits' flight_seconds in
-  // MuJoCo.
+  // steps; a state or control gone bad, or a contact or constraint force (contact() names the
+  // bodies), is returned as NaN (the loop's divergence). Throws hofa::Error once the plant's
+  // flights have spent more than the limits' flight_seconds in MuJoCo.
   void advance(const double* input, double h, double* state) override;
+  [[nodiscard]] std::vector<std::string> contact() const override;
   [[nodiscard]] std::string description(double h) const override;
 
  private:

@@ -54,7 +54,8 @@ void write_csv(const std::string& path, const Law& law, const Run& run, const st
 // JSON of docs/design.md §4; the second run, if any, is `baseline`, a paper-form run `paper_form`;
 // "plant": "mujoco" where the plant was the MJCF model.
 // A run that diverged has "diverged_at" and "smallest_divisor": {NAME: value}; one that left the
-// envelope "diverged_at" and "left_envelope": {"t", "name", "value"}; with limits,
+// envelope "diverged_at" and "left_envelope": {"t", "name", "value"}; one an MJCF plant stopped at
+// a contact "diverged_at" and "contact": {"t", "bodies": [NAME...]}; with limits,
 // "saturated_fraction": {INPUT: fraction}; with an MJCF plant "actuators": {NAME: {"peak" (the
 // control of largest size, signed), "clamped_fraction"}}; and where the law has u_z1, "authority_lost":
 // {"z1": {"loops": [NAME...], "fraction", "seconds"}, "z2": {...}, "clipped": {"fraction", "seconds"}}:

@@ -81,6 +81,9 @@ class ExternalPlant {
   [[nodiscard]] virtual Eigen::VectorXd input_lags() const { return {}; }
   // The state (the law's layout: q, q', ...) h seconds later, with the input held.
   virtual void advance(const double* input, double h, double* state) = 0;
+  // Where the last advance() stopped the run at a contact (its state then NaN), the bodies that
+  // touched; else empty. The run's divergence names them (Divergence::contact).
+  [[nodiscard]] virtual std::vector<std::string> contact() const { return {}; }
   // What the report calls it: "MuJoCo 2.2.2, RK4, 1 step of 0.001 s a sample".
   [[nodiscard]] virtual std::string description(double h) const = 0;
 };
@@ -102,6 +105,7 @@ struct Divergence {
   std::string envelope_entry;    // the state entry outside the envelope where the run left it
   double envelope_value = 0;     // ("left the envelope at t = ...: theta = ..."), its value there;
                                  // empty where the state diverged
+  std::vector<std::string> contact;  // an external plant's bodies in contact, where one stopped the run
   std::string smallest_divisor;  // the guarded divisor nearest zero for its scale (its value at
   double divisor_value = 0;      // the start) at the last recorded instant (empty name where the
   double divisor_start = 0;      // law guards none), there and at the start
