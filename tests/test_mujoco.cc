@@ -399,6 +399,48 @@ TEST(Mujoco, AClampedActuatorIsFlownAndEachActuatorsControlsAreReported) {
   fs::remove_all(dir);
 }
 
+// Where the check disagrees it says what in the model usually causes that: both rotors at the
+// centre (actuators of rank 1 for 2 inputs), a medium of water's density, and the 6-DOF's free
+// joint 3 cm from its body's centre of mass; none of them where the model is the spec's.
+TEST(Mujoco, ADisagreementSaysWhatUsuallyCausesIt) {
+  const std::string seed = slurp(kModels / "planar_quadrotor.xml");
+  const struct {
+    std::string from, to, hint;
+  } cases[] = {
+      {"<site name=\"rotor1\" pos=\"-0.15 0 0\"/>\n      <site name=\"rotor2\" pos=\"0.15 0 0\"/>",
+       "<site name=\"rotor1\" pos=\"0 0 0\"/>\n      <site name=\"rotor2\" pos=\"0 0 0\"/>",
+       "; what usually causes it, and this model has: the actuators move 1 direction of the model where the spec has 2 "
+       "inputs (the mixer's layout)\n"},
+      {"timestep=\"0.001\"/>", "timestep=\"0.001\" density=\"1000\"/>",
+       "; what usually causes it, and this model has: the model's fluid forces (density 1e+03, viscosity 0), which the "
+       "spec's dynamics have not\n"},
+  };
+  for (const auto& c : cases) {
+    const fs::path dir = with_seed_model("mujoco_hint", slurp(kModels / "planar_quadrotor.yaml"), replaced(seed, c.from, c.to));
+    const hofa_test::Run run = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
+    EXPECT_EQ(run.status, 1);
+    EXPECT_NE(run.err.find("is not the MJCF model's"), std::string::npos) << run.err;
+    EXPECT_EQ(run.err.substr(run.err.find("; what usually")), c.hint) << run.err;
+    fs::remove_all(dir);
+  }
+  const std::string rigid = slurp(kModels / "quadrotor_6dof_rigid.xml");
+  const fs::path dir = with_rigid_model("mujoco_hint_free", "", "",
+                                        replaced(rigid, "<inertial pos=\"0 0 0\" mass=\"1.2\"", "<inertial pos=\"0.03 0 0\" mass=\"1.2\""));
+  const hofa_test::Run off = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
+  EXPECT_EQ(off.status, 1);
+  EXPECT_NE(off.err.find("; what usually causes it, and this model has: the free joint 'root' is 0.03 m from its body's "
+                         "centre of mass (its rotation then moves the centre)\n"),
+            std::string::npos)
+      << off.err;
+  fs::remove_all(dir);
+  const fs::path flipped = with_seed_model("mujoco_hint_none", slurp(kModels / "planar_quadrotor.yaml"),
+                                           replaced(seed, "axis=\"0 1 0\"", "axis=\"0 -1 0\""));
+  const hofa_test::Run sign = run_hofa("check bad.yaml --plant mujoco", flipped, cache(flipped));
+  EXPECT_EQ(sign.status, 1);
+  EXPECT_EQ(sign.err.find("what usually causes it"), std::string::npos) << sign.err;  // a sign: no such pattern
+  fs::remove_all(flipped);
+}
+
 // The 6-DOF rigid body on a free joint: the mistakes the check names, a part mapped wrong, and
 // the approximation quadrotor_6dof.yaml makes (gyroscopic terms in Euler rates), which MuJoCo's
 // rigid body is not.

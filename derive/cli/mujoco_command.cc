@@ -111,6 +111,8 @@ MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& pla
     });
     text << "the spec's " << name << " is not the MJCF model's: " << worst_spec << " against MuJoCo's " << worst_mujoco
          << " (relative difference " << worst << ", at most 1e-6) at " << at;
+    const std::vector<std::string> hints = plant.hints(worst_state.data(), worst_input.data(), r);
+    if (!hints.empty()) text << "; what usually causes it, and this model has: " << join(hints, "; ");
     throw Error(mapped->coordinate.where, text.str());
   }
   text << law.model() << " against the MJCF model " << printable(m.model.text) << " at " << 1000 - clamped

@@ -2,6 +2,8 @@
 
 #include <mujoco/mujoco.h>
 
+#include <Eigen/SVD>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -312,6 +314,55 @@ bool MujocoPlant::accelerations(const double* state, const double* input, double
 }
 
 int MujocoPlant::bad_control() const { return model_->bad_control; }
+
+std::vector<std::string> MujocoPlant::hints(const double* state, const double* input, int inputs) {
+  Model& m = *model_;
+  const mjModel* model = m.model;
+  std::vector<std::string> found;
+  char text[240];
+  for (int j = 0; j < model->njnt; ++j) {  // a free joint away from its body's centre of mass
+    if (model->jnt_type[j] != mjJNT_FREE) continue;
+    const mjtNum* at = model->body_ipos + 3 * model->jnt_bodyid[j];
+    const double away = std::sqrt(at[0] * at[0] + at[1] * at[1] + at[2] * at[2]);
+    if (away > 1e-12) {
+      std::snprintf(text, sizeof text, "the free joint '%s' is %.3g m from its body's centre of mass (its rotation then moves the centre)",
+                    printable(joints()[static_cast<std::size_t>(j)]).c_str(), away);
+      found.emplace_back(text);
+    }
+  }
+  if (model->opt.density > 0 || model->opt.viscosity > 0) {
+    std::snprintf(text, sizeof text, "the model's fluid forces (density %.3g, viscosity %.3g), which the spec's dynamics have not",
+                  model->opt.density, model->opt.viscosity);
+    found.emplace_back(text);
+  }
+  // The actuators' generalized forces against each input, by central differences.
+  const int nv = model->nv;
+  std::vector<double> u(input, input + inputs), jacobian(static_cast<std::size_t>(nv * inputs), 0.0);
+  bool finite = true;
+  for (int k = 0; k < inputs && finite; ++k) {
+    const double step = 1e-6 * (1 + std::abs(input[k]));
+    for (const double sign : {1.0, -1.0}) {
+      u[static_cast<std::size_t>(k)] = input[k] + sign * step;
+      finite = finite && m.set(state, u.data());
+      if (!finite) break;
+      guarded(m.path, "in mj_forward", [&] { mj_forward(m.model, m.data); });
+      for (int d = 0; d < nv; ++d) jacobian[static_cast<std::size_t>(d + k * nv)] += sign * m.data->qfrc_actuator[d] / (2 * step);
+    }
+    u[static_cast<std::size_t>(k)] = input[k];
+  }
+  if (finite) {
+    const Eigen::Map<const Eigen::MatrixXd> J(jacobian.data(), nv, inputs);
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
+    const Eigen::VectorXd& s = svd.singularValues();
+    const long rank = s.size() == 0 ? 0 : (s.array() > 1e-6 * s[0]).count();
+    if (rank < inputs) {
+      std::snprintf(text, sizeof text, "the actuators move %ld direction%s of the model where the spec has %d inputs (the mixer's layout)",
+                    rank, rank == 1 ? "" : "s", inputs);
+      found.emplace_back(text);
+    }
+  }
+  return found;
+}
 
 std::vector<std::pair<double, double>> MujocoPlant::control_ranges() const {
   const mjModel* m = model_->model;

@@ -94,6 +94,11 @@ class MujocoPlant final : public ExternalPlant {
   [[nodiscard]] bool accelerations(const double* state, const double* input, double* accelerations);
   // The actuator whose control was not finite in the last call that found one, or -1.
   [[nodiscard]] int bad_control() const;
+  // What in the model usually makes a spec's dynamics disagree with MuJoCo's, in words (empty
+  // where none is found): a free joint away from its body's centre of mass, fluid forces (the
+  // medium's density or viscosity), actuators that at (q, q') under u move fewer directions
+  // (the rank of d qfrc_actuator / du, by differences) than the spec has inputs.
+  [[nodiscard]] std::vector<std::string> hints(const double* state, const double* input, int inputs);
   // Each actuator's range of controls (ctrlrange; -+inf where MuJoCo does not clamp it).
   [[nodiscard]] std::vector<std::pair<double, double>> control_ranges() const;
   // At the state (q, q') under the input u, as a hold starts: each actuator's control as the
