@@ -118,6 +118,8 @@ py::dict simulate_law(CompiledLawObject& law, const std::string& controller, con
   result["linear_output"] = matrix(t.linear_output);
   result["reference"] = matrix(t.reference);
   result["json"] = metrics_json(report);
+  const Eigen::MatrixXd& controls = report.runs.at(0).controls;
+  if (controls.size() > 0) result["controls"] = matrix(controls);
   return result;
 }
 

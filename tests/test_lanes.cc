@@ -111,7 +111,7 @@ TEST(NormalLanes, GiveEachLaneTheNumbersOfItsOwnSequence) {
 // leaves the bound and one whose start is refused, with the input limits (the saturated law, lane
 // by lane) and without, with an envelope of each lane's own (the pitch within +-envelope rad,
 // wider lane by lane) where `envelope` is not 0, and with the inputs' lags `lag` (slower lane by
-// lane) where given.
+// lane, lane 0 without any) where given.
 void expect_lanes_are_trials_alone(const hofa::LoopSettings& settings, int diverging, bool some_saturate,
                                    double envelope = 0, const hofa_law_v1& c = hofa_test::laws::planar_quadrotor(),
                                    const Eigen::VectorXd& lag = {}) {
@@ -125,7 +125,7 @@ void expect_lanes_are_trials_alone(const hofa::LoopSettings& settings, int diver
     o.effects.plant_parameters = settings.parameters * (1 + 0.03 * l);
     o.effects.noise_sigma = Eigen::VectorXd::Constant(law.state_size(), 1e-3 * (l + 1));
     o.effects.noise_seed = 100 + static_cast<std::uint64_t>(l);
-    if (lag.size() > 0) o.effects.input_lag = lag * (1 + 0.1 * l);
+    if (lag.size() > 0 && l > 0) o.effects.input_lag = lag * (1 + 0.1 * l);  // lane 0 without
     starts.push_back(Eigen::VectorXd::Constant(law.state_size(), 0.01 * l));
     if (envelope != 0) {
       const double inf = std::numeric_limits<double>::infinity();

@@ -387,6 +387,18 @@ TEST(Mujoco, AClampedActuatorIsFlownAndEachActuatorsControlsAreReported) {
   ASSERT_EQ(check.status, 0) << check.err;
   EXPECT_NE(check.out.find(" random states and inputs (of 1000: at "), std::string::npos) << check.out;
   EXPECT_LE(largest_difference(check.out), 1e-12);
+  // The rotors' forces clamped to the same range in their place (a forcerange alone): the same
+  // flight, and the same samples clamped.
+  const std::string ranged = "ctrllimited=\"true\" ctrlrange=\"0 2.9\"", forced = "forcelimited=\"true\" forcerange=\"0 2.9\"";
+  write_file(dir / "planar_quadrotor.xml", replaced(replaced(model, ranged, forced), ranged, forced));
+  const hofa_test::Run force = run_hofa("sim bad.yaml --plant mujoco --json -", dir, cache(dir));
+  ASSERT_EQ(force.status, 0) << force.err;
+  EXPECT_EQ(number_after(force.out, "\"clamped_fraction\": "), static_cast<double>(outside[0]) / static_cast<double>(rows));
+  EXPECT_EQ(number_after(force.out, "\"clamped_fraction\": ", force.out.find("\"rotor2\": {")),
+            static_cast<double>(outside[1]) / static_cast<double>(rows));
+  const hofa_test::Run force_table = run_hofa("sim bad.yaml --plant mujoco", dir, cache(dir));
+  EXPECT_NE(force_table.out.find("hofa: actuator rotor1 peaked at 5.656 (its force clamped at 25.9% of the samples)\n"),
+            std::string::npos) << force_table.out;
   // The shipped model's actuators clamp nothing: their peaks, and no range.
   write_file(dir / "planar_quadrotor.xml", slurp(kModels / "planar_quadrotor.xml"));
   const hofa_test::Run free = run_hofa("sim bad.yaml --plant mujoco --json -", dir, cache(dir));

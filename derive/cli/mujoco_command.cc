@@ -75,12 +75,13 @@ MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& pla
       }
     }
     law.c().plant(state.data(), input.data(), settings.parameters.data(), derivative.data());
-    if (plant.actuation(state.data(), input.data(), controls.data(), at_range.get()) &&
+    const bool finite = plant.accelerations(state.data(), input.data(), mujoco.data());  // refuses contacts
+    if (finite && plant.actuation(state.data(), input.data(), controls.data(), at_range.get()) &&
         std::any_of(at_range.get(), at_range.get() + controls.size(), [](bool b) { return b; })) {
       ++clamped;
       continue;
     }
-    if (!plant.accelerations(state.data(), input.data(), mujoco.data())) {
+    if (!finite) {
       const std::string actuator = plant.actuators()[static_cast<std::size_t>(plant.bad_control())];
       const auto& actuators = pipeline.spec.mujoco->actuators;
       const auto mapped = std::find_if(actuators.begin(), actuators.end(),

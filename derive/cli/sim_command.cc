@@ -307,6 +307,7 @@ RunReport simulate_controllers(const Pipeline& pipeline, const Law& law, const S
   MujocoPlant* const mujoco = dynamic_cast<MujocoPlant*>(options.plant.get());
   if (mujoco != nullptr) {  // its actuators' controls, reported per run
     report.actuator_names = mujoco->actuators();
+    report.actuator_clamps = mujoco->clamping();
     for (const auto& [lower, upper] : mujoco->control_ranges()) {
       report.actuator_lower.push_back(lower);
       report.actuator_upper.push_back(upper);
@@ -334,6 +335,7 @@ RunReport simulate_controllers(const Pipeline& pipeline, const Law& law, const S
       SimulationOptions design = options;  // at the spec's parameters, undisturbed
       design.plant = nullptr;
       design.effects.plant_parameters.resize(0);
+      design.effects.disturbance = nullptr;  // a lagged model's, which the loop flew
       const std::unique_ptr<Controller> same = make_controller(controllers[i], law, settings, options.rate);
       const Trajectory model_run = simulate(law, *same, settings, setup.start, design);
       const Eigen::Index rows = std::min(run.trajectory.output.rows(), model_run.output.rows());

@@ -1040,7 +1040,8 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
   // The actuators' lags: per lane 1 / tau (infinite where an input has none), e^(-s / tau) at the
   // common s = h / 2 and h (a hold of one step), a at the hold's start, a at a step's middle and
   // end.
-  const bool lagged = kinds.input_lag != nullptr;
+  bool lagged = false;  // any lane's (a lane without: none)
+  for (int l = 0; l < L; ++l) lagged = lagged || effects[l].input_lag != nullptr;
   Input rate = u, decay_half = u, decay_whole = u, actuator = u, acting_half = u, acting_end = u;
   typename System::PlantParts parts = System::PlantParts::Zero(n, 1 + system.inputs()),
       end_parts = parts;
@@ -1103,8 +1104,8 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
   };
   for (int j = 0; j < rate.size() && lagged; ++j) {
     for (int l = 0; l < L; ++l) {
-      const double r = lane(rate[j], l) = effects[l].input_lag[j] > 0 ? 1
-          / effects[l].input_lag[j] : HUGE_VAL;
+      const double tau = effects[l].input_lag != nullptr ? effects[l].input_lag[j] : 0;
+      const double r = lane(rate[j], l) = tau > 0 ? 1 / tau : HUGE_VAL;
       lane(decay_half[j], l) = std::exp(-r * (h / 2)), lane(decay_whole[j], l) = std::exp(-r * h);
     }
   }
@@ -1706,7 +1707,8 @@ static inline int hofa_allocation_separable(int r, int uz1, const HOFA_REAL* P,
    largest beta in [0, 1] that some point of the box has, and u_z1 the nearest at it. applied is
    clamped to the box last, and set on each bound it meets to round-off (where allocated). It clips (uz
    then P^-1 of the clipped input, unset where P is singular) where no point of the box has u_z2 = 0,
-   where an input without limits leaves that set without a vertex, where P is singular, beyond
+   where an input without limits leaves that set without a vertex (the faces' enumeration; entry by
+   entry the scale is the largest the finite bounds allow), where P is singular, beyond
    HOFA_ALLOCATION_MOST_INPUTS inputs or HOFA_ALLOCATION_MOST_UZ1 entries of u_z1, and returns a
    command that is not finite as it is. */
 static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_REAL* lower,

@@ -1040,7 +1040,8 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
   // The actuators' lags: per lane 1 / tau (infinite where an input has none), e^(-s / tau) at the
   // common s = h / 2 and h (a hold of one step), a at the hold's start, a at a step's middle and
   // end.
-  const bool lagged = kinds.input_lag != nullptr;
+  bool lagged = false;  // any lane's (a lane without: none)
+  for (int l = 0; l < L; ++l) lagged = lagged || effects[l].input_lag != nullptr;
   Input rate = u, decay_half = u, decay_whole = u, actuator = u, acting_half = u, acting_end = u;
   typename System::PlantParts parts = System::PlantParts::Zero(n, 1 + system.inputs()),
       end_parts = parts;
@@ -1103,8 +1104,8 @@ void sampled_loop(System& system, const typename System::State& initial, long sa
   };
   for (int j = 0; j < rate.size() && lagged; ++j) {
     for (int l = 0; l < L; ++l) {
-      const double r = lane(rate[j], l) = effects[l].input_lag[j] > 0 ? 1
-          / effects[l].input_lag[j] : HUGE_VAL;
+      const double tau = effects[l].input_lag != nullptr ? effects[l].input_lag[j] : 0;
+      const double r = lane(rate[j], l) = tau > 0 ? 1 / tau : HUGE_VAL;
       lane(decay_half[j], l) = std::exp(-r * (h / 2)), lane(decay_whole[j], l) = std::exp(-r * h);
     }
   }

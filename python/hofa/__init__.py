@@ -81,7 +81,9 @@ def compile(path, time_limit=None, size_limit=None):  # noqa: A001  (the name th
 class Simulation:
     """One controller's closed loop: rows are the instants ``t``; ``metrics`` is that run's
     ``hofa sim --json`` (``outputs``, ``guard_activations``, and where they apply
-    ``diverged_at``, ``smallest_divisor``, ``saturated_fraction``, ``authority_lost``)."""
+    ``diverged_at``, ``smallest_divisor``, ``saturated_fraction``, ``authority_lost``,
+    ``actuators``, ``contact``); ``controls``, with the MJCF plant, each actuator's control as the
+    mixer computed it at each instant (the CSV's ``NAME_control`` columns), else None."""
 
     t: _np.ndarray
     state: _np.ndarray
@@ -90,6 +92,7 @@ class Simulation:
     linear_output: _np.ndarray
     reference: _np.ndarray
     metrics: dict = field(repr=False)
+    controls: _np.ndarray = field(default=None, repr=False)
 
     @property
     def diverged_at(self):
@@ -121,7 +124,7 @@ def simulate(law, duration=None, rate=1000, continuous=False, controller="hofa",
         observer=observer, reference=reference, bandwidth=bandwidth or {}, characteristic=characteristic or {},
         limits=limits or ""))
     return Simulation(result["t"], result["state"], result["input"], result["output"], result["linear_output"],
-                      result["reference"], _json.loads(result["json"]))
+                      result["reference"], _json.loads(result["json"]), result.get("controls"))
 
 
 def sweep(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, measure="", observer=False, baseline=None,

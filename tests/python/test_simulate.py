@@ -127,6 +127,16 @@ def test_the_mujoco_plant_is_hofa_sim_plant_mujoco(tmp_path, seed_law):
     run = hofa.simulate(seed_law, plant="mujoco", noise=1e-4)
     assert without_wall(run.metrics) == without_wall(expected)
     assert run.metrics["plant"] == "mujoco"
+    # Each actuator's control is the spec's mixer (m u1 / 2 -+ J u2 / (2 L)) at each instant, its
+    # peak the metrics'.
+    m, J, L = 0.5, 0.0025, 0.15
+    mixed = np.column_stack([m * run.input[:, 0] / 2 + J * run.input[:, 1] / (2 * L),
+                             m * run.input[:, 0] / 2 - J * run.input[:, 1] / (2 * L)])
+    assert run.controls.shape == mixed.shape and np.max(np.abs(run.controls - mixed)) < 1e-13
+    for a, name in enumerate(["rotor1", "rotor2"]):
+        assert run.metrics["actuators"][name]["peak"] == run.controls[np.argmax(np.abs(run.controls[:, a])), a]
+        assert run.metrics["actuators"][name]["clamped_fraction"] == 0
+    assert hofa.simulate(seed_law, duration=1).controls is None
     # The rigid-body 6-DOF on its free joint, with its computed-torque mixer.
     rigid = MODELS / "quadrotor_6dof_rigid.yaml"
     expected = cli_json("sim", rigid, "--plant", "mujoco", "--duration", "2", tmp_path=tmp_path)

@@ -29,6 +29,7 @@ void MujocoPlant::map(std::vector<Coordinate>, Mixer) {}
 bool MujocoPlant::accelerations(const double*, const double*, double*) { return false; }
 int MujocoPlant::bad_control() const { return -1; }
 std::vector<std::pair<double, double>> MujocoPlant::control_ranges() const { return {}; }
+std::vector<bool> MujocoPlant::clamping() const { return {}; }
 std::vector<std::string> MujocoPlant::hints(const double*, const double*, int) { return {}; }
 bool MujocoPlant::actuation(const double*, const double*, double*, bool*) { return false; }
 void MujocoPlant::advance(const double*, double, double*) {}

@@ -376,18 +376,29 @@ std::vector<std::pair<double, double>> MujocoPlant::control_ranges() const {
 
 bool MujocoPlant::actuation(const double* state, const double* input, double* controls, bool* clamped) {
   Model& m = *model_;
-  const mjModel* model = m.model;
+  mjModel* model = m.model;
   if (!m.set(state, input)) return false;
   std::copy(m.data->ctrl, m.data->ctrl + model->nu, controls);
+  // The forces as they would be unclamped: mj_forward with the force ranges off for the call.
+  std::vector<mjtByte> limited(model->actuator_forcelimited, model->actuator_forcelimited + model->nu);
+  std::fill(model->actuator_forcelimited, model->actuator_forcelimited + model->nu, mjtByte{0});
   guarded(m.path, "in mj_forward", [&] { mj_forward(m.model, m.data); });
+  std::copy(limited.begin(), limited.end(), model->actuator_forcelimited);
   for (int a = 0; a < model->nu; ++a) {
     const double* control = model->actuator_ctrlrange + 2 * a;
     const double* force = model->actuator_forcerange + 2 * a;
     const double f = m.data->actuator_force[a];
     clamped[a] = (model->actuator_ctrllimited[a] && !(controls[a] >= control[0] && controls[a] <= control[1])) ||
-                 (model->actuator_forcelimited[a] && (f <= force[0] || f >= force[1]));
+                 (limited[static_cast<std::size_t>(a)] && !(f >= force[0] && f <= force[1]));
   }
   return true;
+}
+
+std::vector<bool> MujocoPlant::clamping() const {
+  const mjModel* m = model_->model;
+  std::vector<bool> clamps;
+  for (int a = 0; a < m->nu; ++a) clamps.push_back(m->actuator_ctrllimited[a] || m->actuator_forcelimited[a]);
+  return clamps;
 }
 
 void MujocoPlant::advance(const double* input, double h, double* state) {

@@ -173,11 +173,14 @@ static std::string run_notes(const RunReport& report) {
       const double lower = report.actuator_lower.at(a), upper = report.actuator_upper.at(a);
       char line[240];
       std::snprintf(line, sizeof line, "%s: actuator %s peaked at %.4g", run.controller.c_str(),
-                    report.actuator_names[a].c_str(), actuators[a].peak);
+                    printable(report.actuator_names[a]).c_str(), actuators[a].peak);
       out << line;
       if (std::isfinite(lower) || std::isfinite(upper)) {
         std::snprintf(line, sizeof line, " (its range %.4g to %.4g, clamped at %.1f%% of the samples)", lower, upper,
                       100 * actuators[a].clamped_fraction);
+        out << line;
+      } else if (report.actuator_clamps.at(a)) {  // a forcerange alone
+        std::snprintf(line, sizeof line, " (its force clamped at %.1f%% of the samples)", 100 * actuators[a].clamped_fraction);
         out << line;
       }
       out << "\n";
@@ -234,7 +237,11 @@ void write_csv(const std::string& path, const Law& law, const Run& run, const st
     for (const auto& name : law.input_names()) out << "," << name;
     for (const auto& name : law.output_names()) out << "," << name << "_ref";
     for (const auto& name : law.output_names()) out << "," << name << "_linear";
-    for (const auto& name : actuators) out << "," << name << "_control";
+    for (std::string name : actuators) {  // an MJCF model's name: printable, no comma
+      name = printable(name);
+      std::replace(name.begin(), name.end(), ',', '_');
+      out << "," << name << "_control";
+    }
     out << "\n";
     const Trajectory& tr = run.trajectory;
     for (std::size_t i = 0; i < tr.time.size(); ++i) {

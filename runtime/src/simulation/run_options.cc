@@ -36,8 +36,8 @@ void check_options(const Law& law, const LoopSettings& settings, const Eigen::Ve
   if (e.estimator < LoopEffects::kState || e.estimator > LoopEffects::kObserver) refuse("no such estimator");
   if (options.plant != nullptr &&
       (options.continuous || (e.plant_parameters.size() != 0 && options.plant->for_run(e.plant_parameters) == nullptr) ||
-       e.disturbance)) {
-    refuse("an external plant is sampled, with no added disturbance, and its own parameters unless it takes the law's");
+       e.disturbance || e.input_lag.size() != 0)) {
+    refuse("an external plant is sampled, with no added disturbance or lag, and its own parameters unless it takes the law's");
   }
   if (e.estimator == LoopEffects::kObserver && law.c().observer_step == nullptr) {
     refuse("the law has no observer (the spec needs observer: {bandwidth: ...})");
@@ -62,15 +62,18 @@ void check_options(const Law& law, const LoopSettings& settings, const Eigen::Ve
 }
 
 std::optional<SimulationOptions> lagged_model(const LoopSettings& settings, const SimulationOptions& options) {
-  if (options.plant == nullptr) return std::nullopt;
-  const Eigen::VectorXd& parameters =
-      options.effects.plant_parameters.size() != 0 ? options.effects.plant_parameters : settings.parameters;
-  const std::shared_ptr<ExternalPlant> own = options.plant->for_run(parameters);
+  const Eigen::VectorXd& given = options.effects.plant_parameters;
+  // (a plant beside lags of the caller's, a continuous run, or parameters of another size: check_options refuses them)
+  if (options.plant == nullptr || options.effects.input_lag.size() != 0 || options.continuous ||
+      (given.size() != 0 && given.size() != settings.parameters.size())) {
+    return std::nullopt;
+  }
+  const std::shared_ptr<ExternalPlant> own = options.plant->for_run(given.size() != 0 ? given : settings.parameters);
   const Eigen::VectorXd lags = (own != nullptr ? *own : *options.plant).input_lags();
   if (lags.size() == 0) return std::nullopt;
   SimulationOptions model = options;
   model.plant = nullptr;
-  if ((lags.array() != 0).any()) model.effects.input_lag = lags;
+  model.effects.input_lag = lags;  // zeros too: a lag of 0 is none, to the bit
   return model;
 }
 

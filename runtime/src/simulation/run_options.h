@@ -14,8 +14,8 @@ void check_options(const Law& law, const LoopSettings& settings, const Eigen::Ve
                    const SimulationOptions& options);
 
 // Where the options' plant is the law's model with lags on its inputs (ExternalPlant::input_lags)
-// at the run's parameters, the same run as the model flown with those lags (none where every lag
-// is 0: the model's run to the bit); else nothing: the options as they are.
+// at the run's parameters, the same run as the model flown with those lags (a lag of 0 is none,
+// to the bit); else nothing: the options as they are (check_options refuses what no run takes).
 [[nodiscard]] std::optional<SimulationOptions> lagged_model(const LoopSettings& settings, const SimulationOptions& options);
 
 }  // namespace hofa

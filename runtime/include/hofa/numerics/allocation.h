@@ -316,7 +316,8 @@ static inline int hofa_allocation_separable(int r, int uz1, const HOFA_REAL* P, 
    largest beta in [0, 1] that some point of the box has, and u_z1 the nearest at it. applied is
    clamped to the box last, and set on each bound it meets to round-off (where allocated). It clips (uz
    then P^-1 of the clipped input, unset where P is singular) where no point of the box has u_z2 = 0,
-   where an input without limits leaves that set without a vertex, where P is singular, beyond
+   where an input without limits leaves that set without a vertex (the faces' enumeration; entry by
+   entry the scale is the largest the finite bounds allow), where P is singular, beyond
    HOFA_ALLOCATION_MOST_INPUTS inputs or HOFA_ALLOCATION_MOST_UZ1 entries of u_z1, and returns a
    command that is not finite as it is. */
 static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_REAL* lower, const HOFA_REAL* upper,

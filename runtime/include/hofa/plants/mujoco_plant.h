@@ -99,12 +99,15 @@ class MujocoPlant final : public ExternalPlant {
   // medium's density or viscosity), actuators that at (q, q') under u move fewer directions
   // (the rank of d qfrc_actuator / du, by differences) than the spec has inputs.
   [[nodiscard]] std::vector<std::string> hints(const double* state, const double* input, int inputs);
-  // Each actuator's range of controls (ctrlrange; -+inf where MuJoCo does not clamp it).
+  // Each actuator's range of controls (ctrlrange; -+inf where it has none), and whether MuJoCo
+  // clamps it (a ctrlrange or a forcerange).
+  [[nodiscard]] std::vector<bool> clamping() const;
   [[nodiscard]] std::vector<std::pair<double, double>> control_ranges() const;
   // At the state (q, q') under the input u, as a hold starts: each actuator's control as the
   // mixer computes it (before MuJoCo clamps it) into `controls`, and into `clamped` whether
-  // MuJoCo clamps it there, its control outside its ctrlrange or its force (mj_forward's) at its
-  // forcerange; false where a control is not finite. Contacts are not refused here.
+  // MuJoCo clamps it there: its control outside its ctrlrange, or its force (mj_forward's,
+  // unclamped) outside its forcerange; false where a control is not finite. Contacts are not
+  // refused here.
   [[nodiscard]] bool actuation(const double* state, const double* input, double* controls, bool* clamped);
   // ExternalPlant: MuJoCo's RK4 over h with the controls of u held, in steps_per_sample(h)
   // steps; a state or control gone bad, or a contact or constraint force (contact() names the

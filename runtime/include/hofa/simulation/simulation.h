@@ -47,8 +47,8 @@ struct LoopEffects {
   std::function<void(double t, double* accelerations)> disturbance;
   double plant_tolerance = 1e-11;  // per plant step, on RK4's third-order estimate (sampled mode)
   // Per input, the time constant tau in seconds (0: none) of a first-order lag a' = (u - a) / tau
-  // between the input applied and the plant's dynamics (sampled mode; a(t_0) = u(t_0), exact
-  // over each hold: sampled_loop.h). Empty: none.
+  // between the input applied and the plant's dynamics (sampled mode, the law's model; a(t_0) =
+  // u(t_0), exact over each hold: sampled_loop.h). Empty: none.
   Eigen::VectorXd input_lag;
   // What the controller reads (sampled mode): the state (kState); the coordinates q only, the
   // derivatives by backward differences (kDifferences); q only, through the law's observer, whose
