@@ -329,14 +329,17 @@ BENCHMARK(BM_Simulate_planar_quadrotor)->Name("BM_Simulate/planar_quadrotor")->U
 
 // A sweep of the seed model: 1000 trials of 10 s at 1 kHz, each with its plant (g within +-10%),
 // its sensor noise (sigma 1e-3 on every state entry) and its start, on one thread, through
-// hofa::run_trials as `hofa sweep` runs them; real_time_factor = simulated seconds per second.
-void BM_Sweep_planar_quadrotor(benchmark::State& state) {
+// hofa::run_trials as `hofa sweep` runs them, both inputs behind first-order lags of `lag`
+// seconds where it is not 0; real_time_factor = simulated seconds per second, and with lags the
+// nominal trial's RK4 steps a hold.
+void sweep_planar_quadrotor(benchmark::State& state, double lag) {
   const hofa::Law law(planar_quadrotor::law_v1());
   const hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
   hofa::SweepOptions options;
   options.trials = 1000;
   options.mismatch = Eigen::VectorXd::Constant(1, 0.1);  // g, the seed's one parameter
   options.simulation.effects.noise_sigma = options.start = Eigen::VectorXd::Constant(law.state_size(), 1e-3);
+  if (lag != 0) options.simulation.effects.input_lag = Eigen::VectorXd::Constant(2, lag);
   options.simulation.duration = 10;
   const hofa::ControllerFactory make = [&](const std::string&) {
     return std::make_unique<hofa::ExactController>(law, settings);
@@ -348,34 +351,16 @@ void BM_Sweep_planar_quadrotor(benchmark::State& state) {
   }
   state.counters["real_time_factor"] = benchmark::Counter(
       10.0 * static_cast<double>(options.trials) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-}
-BENCHMARK(BM_Sweep_planar_quadrotor)->Name("BM_Sweep/planar_quadrotor")->Unit(benchmark::kSecond)->Iterations(1);
-
-// The same sweep with both inputs behind first-order lags of 20 ms (LoopEffects::input_lag: the
-// flown plant of docs/figures/seed_rotor_lag.yaml, a plant: section of lags alone, at tau = 0.02).
-void BM_Sweep_planar_quadrotor_lag(benchmark::State& state) {
-  const hofa::Law law(planar_quadrotor::law_v1());
-  const hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
-  hofa::SweepOptions options;
-  options.trials = 1000;
-  options.mismatch = Eigen::VectorXd::Constant(1, 0.1);
-  options.simulation.effects.noise_sigma = options.start = Eigen::VectorXd::Constant(law.state_size(), 1e-3);
-  options.simulation.effects.input_lag = Eigen::VectorXd::Constant(2, 0.02);
-  options.simulation.duration = 10;
-  const hofa::ControllerFactory make = [&](const std::string&) {
-    return std::make_unique<hofa::ExactController>(law, settings);
-  };
-  const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(law.state_size());
-  for (auto _ : state) {
-    const auto records = hofa::run_trials(law, settings, {"hofa"}, make, x0, options, 0, options.trials, 1);
-    benchmark::DoNotOptimize(records.data());
-  }
-  state.counters["real_time_factor"] = benchmark::Counter(
-      10.0 * static_cast<double>(options.trials) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  hofa::ExactController controller(law, settings);  // the nominal trial's RK4 steps a hold
+  if (lag == 0) return;
+  hofa::ExactController controller(law, settings);
   const hofa::Trajectory run = hofa::simulate(law, controller, settings, x0, options.simulation);
   state.counters["steps_a_hold"] = static_cast<double>(run.plant_steps) / static_cast<double>(run.time.size() - 1);
 }
+void BM_Sweep_planar_quadrotor(benchmark::State& state) { sweep_planar_quadrotor(state, 0); }
+BENCHMARK(BM_Sweep_planar_quadrotor)->Name("BM_Sweep/planar_quadrotor")->Unit(benchmark::kSecond)->Iterations(1);
+// With lags of 20 ms (LoopEffects::input_lag: the flown plant of docs/figures/seed_rotor_lag.yaml,
+// a plant: section of lags alone, at tau = 0.02).
+void BM_Sweep_planar_quadrotor_lag(benchmark::State& state) { sweep_planar_quadrotor(state, 0.02); }
 BENCHMARK(BM_Sweep_planar_quadrotor_lag)->Name("BM_Sweep/planar_quadrotor_lag")->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
