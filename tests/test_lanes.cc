@@ -172,28 +172,28 @@ void expect_lanes_are_trials_alone(const hofa::LoopSettings& settings, int diver
   EXPECT_EQ(lost > 0, some_saturate) << lost;  // the thrust held where the climb saturates it
 }
 
+// The seed's settings with u1 (thrust per mass) within [0.1 g, 1.05 g]: the limits saturate the climb.
+hofa::LoopSettings climb_limited() {
+  const hofa::Law law(hofa_test::laws::planar_quadrotor());
+  hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
+  const double g = settings.parameters[0];
+  settings.input_lower = Eigen::Vector2d(0.1 * g, -100);
+  settings.input_upper = Eigen::Vector2d(1.05 * g, 100);
+  return settings;
+}
+
 TEST(LanesOfASweep, AreEachTrialAloneToTheBit) {
   const hofa::Law law(hofa_test::laws::planar_quadrotor());
   expect_lanes_are_trials_alone({law.default_parameters(), law.default_gains(), 1e-2}, 2, false);  // lanes 5 and 6
 }
 
 TEST(LanesOfASweep, AreEachTrialAloneToTheBitWithTheInputLimits) {
-  const hofa::Law law(hofa_test::laws::planar_quadrotor());
-  hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
-  const double g = settings.parameters[0];  // u1 is thrust per mass: [0.1 g, 1.05 g] saturates the climb
-  settings.input_lower = Eigen::Vector2d(0.1 * g, -100);
-  settings.input_upper = Eigen::Vector2d(1.05 * g, 100);
-  expect_lanes_are_trials_alone(settings, 1, true);  // lane 5: the limits keep lane 6 bounded
+  expect_lanes_are_trials_alone(climb_limited(), 1, true);  // lane 5: the limits keep lane 6 bounded
 }
 
 // Lanes that leave their envelope while the limits act: what they counted stands as it was then.
 TEST(LanesOfASweep, AreEachTrialAloneToTheBitWithTheInputLimitsAndAnEnvelope) {
-  const hofa::Law law(hofa_test::laws::planar_quadrotor());
-  hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
-  const double g = settings.parameters[0];
-  settings.input_lower = Eigen::Vector2d(0.1 * g, -100);
-  settings.input_upper = Eigen::Vector2d(1.05 * g, 100);
-  expect_lanes_are_trials_alone(settings, 7, true, 0.15);  // lane 5, and six that leave their envelope
+  expect_lanes_are_trials_alone(climb_limited(), 7, true, 0.15);  // lane 5, and six that leave their envelope
 }
 
 TEST(LanesOfASweep, AreEachTrialAloneToTheBitWithAnEnvelope) {
@@ -205,12 +205,7 @@ TEST(LanesOfASweep, AreEachTrialAloneToTheBitWithAnEnvelope) {
 // Each lane's actuators lag by their own time constants (8 to 20 ms on the thrust, a fifth of
 // that on the pitch), with the limits binding.
 TEST(LanesOfASweep, AreEachTrialAloneToTheBitWithLaggedInputs) {
-  const hofa::Law law(hofa_test::laws::planar_quadrotor());
-  hofa::LoopSettings settings{law.default_parameters(), law.default_gains(), 1e-2};
-  const double g = settings.parameters[0];
-  settings.input_lower = Eigen::Vector2d(0.1 * g, -100);
-  settings.input_upper = Eigen::Vector2d(1.05 * g, 100);
-  expect_lanes_are_trials_alone(settings, 1, true, 0, hofa_test::laws::planar_quadrotor(), Eigen::Vector2d(8e-3, 1.6e-3));
+  expect_lanes_are_trials_alone(climb_limited(), 1, true, 0, hofa_test::laws::planar_quadrotor(), Eigen::Vector2d(8e-3, 1.6e-3));
 }
 
 // With integral action each lane keeps its own integrals (the law then runs lane by lane).

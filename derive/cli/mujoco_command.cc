@@ -61,6 +61,8 @@ MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& pla
   int clamped = 0;  // points where MuJoCo clamps an actuator, which the spec's dynamics do not
   std::vector<double> controls(plant.actuators().size());
   std::unique_ptr<bool[]> at_range(new bool[controls.size() + 1]);
+  const std::vector<bool> clamping = plant.clamping();  // a model that clamps nothing: no point to skip
+  const bool clamps = std::find(clamping.begin(), clamping.end(), true) != clamping.end();
   for (int trial = 0; trial < 1000; ++trial) {
     for (int i = 0; i < size; ++i) state[i] = 2 * random.uniform() - 1;
     const Eigen::MatrixXd reference = law.reference_jets(duration * random.uniform());
@@ -76,7 +78,7 @@ MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& pla
     }
     law.c().plant(state.data(), input.data(), settings.parameters.data(), derivative.data());
     const bool finite = plant.accelerations(state.data(), input.data(), mujoco.data());  // refuses contacts
-    if (finite && plant.actuation(state.data(), input.data(), controls.data(), at_range.get()) &&
+    if (finite && clamps && plant.actuation(state.data(), input.data(), controls.data(), at_range.get()) &&
         std::any_of(at_range.get(), at_range.get() + controls.size(), [](bool b) { return b; })) {
       ++clamped;
       continue;
