@@ -139,7 +139,12 @@ SweepArguments sweep_arguments(const std::string& path, const py::dict& k) {
     a.noise.push_back(exact(real(k, "noise")));
   }
   if (!k["start"].is_none()) a.start = real(k, "start");
-  a.plant = assignments(k["plant"], "plant", true);
+  if (py::isinstance<py::str>(k["plant"])) {  // hofa sweep --plant mujoco
+    if (k["plant"].cast<std::string>() != "mujoco") throw Error({}, "plant must be a dict of parameter values, or \"mujoco\"");
+    a.plant = {"mujoco"};
+  } else {
+    a.plant = assignments(k["plant"], "plant", true);
+  }
   a.delay = real(k, "delay");
   a.measure = text(k["measure"], "measure");
   a.observer = flag(k, "observer");

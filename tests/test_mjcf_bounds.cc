@@ -263,6 +263,18 @@ TEST(MjcfBounds, TheFlightsTimeInMuJoCoIsBounded) {
     message = e.what();
   }
   EXPECT_EQ(message, model + ": error: flying the MJCF model '" + model + "' in MuJoCo took more than 0.01 s");
+  // A fresh plant (a run's own) counts its time from 0, and copies share no data: two fly alike.
+  const std::shared_ptr<hofa::ExternalPlant> first = plant.fresh(), second = plant.fresh();
+  ASSERT_NE(first, nullptr);
+  double a[6] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6}, b[6] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
+  for (int k = 0; k < 5; ++k) {
+    first->advance(nullptr, 0.001, a);
+    second->advance(nullptr, 0.001, b);
+  }
+  EXPECT_EQ(std::vector<double>(a, a + 6), std::vector<double>(b, b + 6));
+  EXPECT_NE(a[0], 0.1);
+  EXPECT_THROW(
+      for (long k = 0; k < 100000000; ++k) first->advance(nullptr, 0.001, a), hofa::PlantError);
   try {
     (void)plant.steps_per_sample(20);
     ADD_FAILURE() << "20 s a sample";

@@ -283,6 +283,81 @@ TEST(Mujoco, ADivergenceIsEachControllersAsWithTheOwnPlant) {
   fs::remove_all(dir);
 }
 
+// Every trial's steady RMS, in order, from a sweep's shard records.
+std::vector<double> steady_rms_of(const std::string& records) {
+  std::vector<double> all;
+  const std::string marker = "\"steady_rms\": [";
+  for (std::size_t at = records.find(marker); at != std::string::npos; at = records.find(marker, at + 1)) {
+    const char* p = records.c_str() + at + marker.size();
+    for (char* end = nullptr;; p = end + 1) {
+      all.push_back(std::strtod(p, &end));
+      if (*end != ',') break;
+    }
+  }
+  return all;
+}
+
+// hofa sweep --plant mujoco flies the own plant's trials (their starts and noise) in the MJCF
+// model, each on a plant of its own: on the seed's model, the same numbers within rounding; on a
+// frame 20% heavier, other numbers; on any number of threads, the same records.
+TEST(Mujoco, ASweepFliesTheOwnPlantsTrialsInTheMjcfModel) {
+  const fs::path dir = with_seed_model("mujoco_sweep", "");
+  const std::string spec = "'" + (kModels / "planar_quadrotor.yaml").string() + "' --trials 12 --noise 0.001 --shard 1/1";
+  const hofa_test::Run own = run_hofa("sweep " + spec + " --json own.json", dir, cache(dir));
+  const hofa_test::Run mujoco = run_hofa("sweep " + spec + " --plant mujoco --jobs 2 --json mujoco.json", dir, cache(dir));
+  const hofa_test::Run one = run_hofa("sweep " + spec + " --plant mujoco --json one.json", dir, cache(dir));
+  ASSERT_EQ(own.status, 0) << own.err;
+  ASSERT_EQ(mujoco.status, 0) << mujoco.err;
+  ASSERT_EQ(one.status, 0) << one.err;
+  EXPECT_EQ(slurp(dir / "one.json"), slurp(dir / "mujoco.json"));
+  const std::string records = slurp(dir / "mujoco.json");
+  const std::size_t head = records.find(", plant mujoco ");
+  ASSERT_NE(head, std::string::npos) << records;
+  EXPECT_EQ(records.substr(head + 31, 2), "\",");  // the MJCF files' digest, 16 hex digits
+  const std::vector<double> in_mujoco = steady_rms_of(records), on_own = steady_rms_of(slurp(dir / "own.json"));
+  ASSERT_EQ(in_mujoco.size(), 24u);
+  ASSERT_EQ(on_own.size(), 24u);
+  double worst = 0;
+  for (std::size_t i = 0; i < on_own.size(); ++i) worst = std::max(worst, std::abs(in_mujoco[i] - on_own[i]) / on_own[i]);
+  EXPECT_LT(worst, 1e-9);  // the same held inputs, RK4 both, at 1 kHz
+  EXPECT_GT(*std::max_element(on_own.begin(), on_own.end()) - *std::min_element(on_own.begin(), on_own.end()), 1e-6);
+  // The plant is MuJoCo's: a heavier frame there is not the spec's.
+  const fs::path heavy = with_seed_model("mujoco_sweep_heavy", "",
+                                         replaced(slurp(kModels / "planar_quadrotor.xml"), "mass=\"0.5\"", "mass=\"0.6\""));
+  fs::copy_file(kModels / "planar_quadrotor.yaml", heavy / "seed.yaml");
+  const hofa_test::Run heavier = run_hofa("sweep seed.yaml --trials 12 --noise 0.001 --shard 1/1 --plant mujoco --json heavy.json",
+                                          heavy, cache(heavy));
+  ASSERT_EQ(heavier.status, 0) << heavier.err;
+  const std::vector<double> on_heavy = steady_rms_of(slurp(heavy / "heavy.json"));
+  ASSERT_EQ(on_heavy.size(), 24u);
+  for (std::size_t i = 0; i < on_own.size(); ++i) EXPECT_GT(std::abs(on_heavy[i] - on_own[i]), 1e-4 * on_own[i]) << i;
+  EXPECT_NE(slurp(heavy / "heavy.json").substr(head, 31), records.substr(head, 31));  // another model, another digest
+  // A flight past its time in MuJoCo ends the sweep with the error, not as a failed trial.
+  write_file(heavy / "planar_quadrotor.xml",
+             replaced(slurp(kModels / "planar_quadrotor.xml"), "timestep=\"0.001\"", "timestep=\"0.00001\""));
+  const hofa_test::Run slow = run_hofa("sweep seed.yaml --trials 4 --duration 2 --plant mujoco --time-limit 0.5 --json slow.json",
+                                       heavy, cache(heavy));
+  EXPECT_EQ(slow.status, 1);
+  EXPECT_EQ(slow.err, "planar_quadrotor.xml: error: flying the MJCF model 'planar_quadrotor.xml' in MuJoCo took more than 0.5 s\n");
+  EXPECT_FALSE(fs::exists(heavy / "slow.json"));
+  // What MuJoCo's plant does not take is refused before anything runs.
+  const struct {
+    std::string options, message;
+  } refused[] = {
+      {"--plant mujoco --mismatch g=0.1",
+       "error: --plant mujoco flies the MJCF model's own parameters, which --mismatch does not draw: drop --mismatch\n"},
+      {"--plant mujoco --plant g=10", "error: --plant mujoco has the MJCF model's own parameters: drop --plant NAME=VALUE\n"},
+  };
+  for (const auto& c : refused) {
+    const hofa_test::Run run = run_hofa("sweep " + spec + " " + c.options + " --json refused.json", dir, cache(dir));
+    EXPECT_EQ(run.status, 1) << c.options;
+    EXPECT_EQ(run.err, c.message) << c.options;
+    EXPECT_FALSE(fs::exists(dir / "refused.json"));
+  }
+  fs::remove_all(dir);
+  fs::remove_all(heavy);
+}
+
 // What an MJCF model may have that a spec's dynamics cannot: refused at the model's place.
 TEST(Mujoco, WhatASpecCannotHaveIsRefused) {
   const std::string model = slurp(kModels / "planar_quadrotor.xml");

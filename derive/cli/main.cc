@@ -109,7 +109,8 @@ void add_trial_options(CLI::App* sweep, hofa::SweepArguments& a) {
   sweep->add_option("--trials", a.trials, "trials (default 100)");
   sweep->add_option("--mismatch", a.mismatch,
                     "FRACTION: each parameter the dynamics read but g uniform within +-FRACTION; NAME=FRACTION: that one (repeatable)");
-  sweep->add_option("--plant", a.plant, "NAME=VALUE: a parameter of the spec's plant: section (repeatable)");
+  sweep->add_option("--plant", a.plant,
+                    "NAME=VALUE: a parameter of the spec's plant: section (repeatable); mujoco: fly the trials in the spec's MJCF model");
   sweep->add_option("--noise", a.noise,
                     "SIGMA or NAME=SIGMA: Gaussian noise on the state the controller reads, as hofa sim's (repeatable)");
   sweep->add_option("--start", a.start, "sigma of each trial's start around the spec's (default: the noise's)");
@@ -236,8 +237,8 @@ int main(int argc, char** argv) {
   double time_limit = defaults.seconds, size_limit = static_cast<double>(defaults.nodes);
   for (CLI::App* command : {derive, check, sim, sweep, plan, tune}) {
     command->add_option("--time-limit", time_limit,
-                        "seconds the derivation may take; with --plant mujoco also the MJCF model's load, and the "
-                        "flights in MuJoCo (default 60, at most 1e6)");
+                        "seconds the derivation may take; with --plant mujoco also the MJCF model's load, and each "
+                        "flight in MuJoCo (default 60, at most 1e6)");
     command->add_option("--size-limit", size_limit, "nodes an expression of the derivation may have (default 200000)");
   }
 

@@ -1,4 +1,4 @@
-// `--plant mujoco` of hofa check and hofa sim: the spec's `mujoco` section resolved against its
+// `--plant mujoco` of hofa check, sim and sweep: the spec's `mujoco` section resolved against its
 // MJCF model (docs/spec.md "mujoco"), and the check of the spec's dynamics against MuJoCo's.
 #pragma once
 
@@ -22,9 +22,13 @@ namespace hofa {
 // with a part missing, a degree of freedom or an actuator left unmapped, a quantity or a control
 // that is not an expression of the state, inputs, parameters, constants and quantities above.
 // MuJoCo's compiler warnings go to stderr. The model is loaded within MjcfLimits
-// (mujoco_plant.h), its time the derivation's `limits.seconds` (--time-limit), and so are the
-// flights in it.
+// (mujoco_plant.h), its time the derivation's `limits.seconds` (--time-limit), and so is each
+// flight in it.
 [[nodiscard]] std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline, const BudgetLimits& limits);
+
+// The digest (FNV-1a 64, 16 hex digits) of the MJCF model's files' contents as read now, in order: a
+// sweep's head, so that shards of other models are not merged.
+[[nodiscard]] std::string mjcf_digest(const MujocoPlant& plant);
 
 // MuJoCo steps a flight may take: at most MujocoPlant::kMaxStepsPerSample a sample, and
 // kMaxStepsPerFlight in all (1e8, some minutes of MuJoCo's RK4 on a small model).

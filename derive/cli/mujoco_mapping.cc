@@ -6,10 +6,12 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
 #include "cli/mujoco_command.h"
+#include "codegen/emit_controller.h"
 #include "model/observer.h"
 #include "spec/expression_parser.h"
 #include "symbolic/code_block.h"
@@ -197,6 +199,16 @@ std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline, const Budget
   }
   plant->map(std::move(coordinates), mixer(pipeline, m, plant->actuators(), file_name));
   return plant;
+}
+
+std::string mjcf_digest(const MujocoPlant& plant) {
+  std::string bytes;
+  for (const std::string& file : plant.files()) {  // each a regular file of bounded size (check_mjcf_bundle)
+    std::ifstream in(file, std::ios::binary);
+    const std::string content{std::istreambuf_iterator<char>(in), {}};
+    bytes += std::to_string(content.size()) + ':' + content;  // the contents alone: shards run from anywhere
+  }
+  return spec_digest(bytes);
 }
 
 void check_flight_steps(const Pipeline& pipeline, const MujocoPlant& plant, double rate, double duration) {

@@ -20,6 +20,7 @@
 #include "cli/conditions.h"
 #include "cli/law_cache.h"
 #include "cli/flown_plant.h"
+#include "cli/mujoco_command.h"
 #include "cli/sim_command.h"
 #include "cli/sweep_shards.h"
 #include "pipeline/pipeline.h"
@@ -278,8 +279,12 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
   const SteadyWindow steady = steady_window(arguments.window, options_.simulation.duration, options_.simulation.rate);
   ConditionArguments conditions;
   conditions.noise = arguments.noise;
-  conditions.plant = arguments.plant;
-  for (const std::string& text : arguments.plant) {  // the model's are drawn (--mismatch)
+  conditions.plant = arguments.plant;  // --plant mujoco, apart from --plant NAME=VALUE
+  const auto mujoco = std::remove(conditions.plant.begin(), conditions.plant.end(), "mujoco");
+  const bool in_mujoco = mujoco != conditions.plant.end();
+  conditions.plant.erase(mujoco, conditions.plant.end());
+  if (in_mujoco && !conditions.plant.empty()) throw Error({}, "--plant mujoco has the MJCF model's own parameters: drop --plant NAME=VALUE");
+  for (const std::string& text : conditions.plant) {  // the model's are drawn (--mismatch)
     const std::string name = text.substr(0, text.find('='));
     const auto own = pipeline.spec.plant ? pipeline.spec.plant->parameters : std::vector<Spec::Parameter>{};
     if (std::none_of(own.begin(), own.end(), [&](const Spec::Parameter& p) { return p.name.text == name; })) {
@@ -294,7 +299,20 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
   conditions.measure = arguments.measure;
   conditions.observer = arguments.observer;
   options_.simulation.effects = read_effects(pipeline, conditions, options_.simulation.rate, false);
-  if (flies_own_plant(pipeline, conditions)) options_.simulation.plant = flown_plant(pipeline, conditions, nullptr);
+  if (in_mujoco) {  // the model loaded, its mapping and its steps checked before anything is compiled
+    if (!options_.mismatch.isZero(0)) {
+      throw Error({}, "--plant mujoco flies the MJCF model's own parameters, which --mismatch does not draw: drop --mismatch");
+    }
+    const std::shared_ptr<MujocoPlant> plant = mujoco_plant(pipeline, arguments.limits);
+    std::vector<std::pair<std::string, std::string>> files;  // no output may replace one of its files
+    for (const std::string& file : plant->files()) files.push_back({"the MJCF model's file " + file, file});
+    check_outputs({{"--json", arguments.json}, {"--plot", arguments.plot}}, files);
+    check_flight_steps(pipeline, *plant, options_.simulation.rate, options_.simulation.duration);
+    plant_setting_ = ", plant mujoco " + mjcf_digest(*plant);
+    options_.simulation.plant = plant;
+  } else if (flies_own_plant(pipeline, conditions)) {
+    options_.simulation.plant = flown_plant(pipeline, conditions, nullptr);
+  }
   options_.simulation.effects.steady = steady;
   if (options_.simulation.effects.noise_sigma.isZero(0)) options_.simulation.effects.noise_sigma.resize(0);  // none drawn
   const Eigen::VectorXd& noise = options_.simulation.effects.noise_sigma;
@@ -346,7 +364,8 @@ SweepHeader PreparedSweep::header(const GainOverrides& gains) const {
     (void)overridden_gains(pipeline, gains, &designs);
     head.settings += ", designs " + designs;
   }
-  if (options_.simulation.plant) {  // flown_plant.h
+  head.settings += plant_setting_;
+  if (options_.simulation.plant && plant_setting_.empty()) {  // flown_plant.h
     head.settings += ", plant " + spec_digest(plant_text(pipeline.spec));
     const std::map<std::string, double> given = plant_values(pipeline.spec, arguments.plant);
     for (const Spec::Parameter& p : pipeline.spec.plant.value_or(Spec::Plant{}).parameters) {  // in the section's order, each value's shortest text

@@ -29,7 +29,7 @@ struct SweepArguments {
   std::string spec_path;
   long trials = 100;
   std::vector<std::string> mismatch;  // FRACTION (the dynamics' parameters but g), NAME=FRACTION
-  std::vector<std::string> plant;     // NAME=VALUE: a parameter of the spec's plant: section
+  std::vector<std::string> plant;     // NAME=VALUE: a parameter of the spec's plant: section; mujoco: its MJCF model
   std::vector<std::string> noise;  // SIGMA (every state entry) or NAME=SIGMA, as hofa sim's
   std::optional<double> start;    // sigma of the start's spread, every entry; unset: the noise's
   double delay = 0;               // seconds
@@ -102,6 +102,7 @@ class PreparedSweep {
   SweepOptions options_;
   Eigen::VectorXd start_;
   std::string mismatch_;                  // the header's account of the mismatch
+  std::string plant_setting_;             // ", plant mujoco DIGEST" (the MJCF files'), or ""
   std::vector<std::string> controllers_;  // "hofa", and the baseline's
   ControllerFactory make_;
   SweepHeader header_;

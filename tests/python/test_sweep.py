@@ -31,6 +31,17 @@ def test_threads_change_nothing(local):
     assert hofa.sweep(SEED, **TRIALS, jobs=3) == local
 
 
+@pytest.mark.skipif(not hofa.has_mujoco, reason="this build has no MuJoCo")
+def test_a_sweep_in_mujoco_is_the_clis(tmp_path):
+    """plant="mujoco" is `hofa sweep --plant mujoco`: the own plant's trials in the MJCF model."""
+    keywords = dict(trials=4, noise=1e-3, duration=2, seed=3)
+    in_mujoco = hofa.sweep(SEED, plant="mujoco", **keywords)
+    assert in_mujoco == cli_json("sweep", SEED, "--trials", "4", "--noise", "1e-3", "--duration", "2", "--seed", "3",
+                                 "--plant", "mujoco", tmp_path=tmp_path)
+    own = hofa.sweep(SEED, **keywords)["controllers"]["hofa"]["steady_rms"]["x"]
+    assert in_mujoco["controllers"]["hofa"]["steady_rms"]["x"] == pytest.approx(own, rel=1e-9)
+
+
 def test_the_observer_and_a_tolerance_are_the_clis(tmp_path):
     keywords = dict(trials=3, noise=1e-4, observer=True, tolerance=0.5, duration=1, seed=2)
     expected = cli_json("sweep", MODELS / "planar_quadrotor.yaml", "--trials", "3", "--noise", "1e-4", "--observer",

@@ -9,7 +9,9 @@ struct MujocoPlant::Model {};
 MujocoPlant::MujocoPlant(const std::string& path, const MjcfLimits&) {
   throw Error({path, 0, 0}, "this hofa was built without MuJoCo: install libmujoco-dev (scripts/setup.sh does) and build again");
 }
+MujocoPlant::MujocoPlant(std::unique_ptr<Model> model) : model_(std::move(model)) {}
 MujocoPlant::~MujocoPlant() = default;
+std::shared_ptr<ExternalPlant> MujocoPlant::fresh() const { return nullptr; }
 std::vector<std::string> MujocoPlant::joints() const { return {}; }
 std::vector<std::string> MujocoPlant::actuators() const { return {}; }
 MujocoPlant::JointKind MujocoPlant::kind(int) const { return JointKind::kBall; }

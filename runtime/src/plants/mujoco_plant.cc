@@ -101,6 +101,22 @@ struct MujocoPlant::Model {
   Mixer mixer;
   int bad_control = -1;  // the last actuator whose control was not finite
   std::vector<std::string> contact;  // the bodies of the contact that stopped the last hold
+  Model() = default;
+  // The same model as loaded and mapped, with a copy of MuJoCo's model and data of its own.
+  Model(const Model& other)
+      : path(other.path), warnings(other.warnings), files(other.files), limits(other.limits),
+        timestep(other.timestep), coordinates(other.coordinates), single(other.single),
+        free_joints(other.free_joints), mixer(other.mixer) {
+    guarded(path, "to copy the model", [&] {
+      model = mj_copyModel(nullptr, other.model);
+      if (model != nullptr) data = mj_makeData(model);
+    });
+    if (data == nullptr) {
+      if (model != nullptr) mj_deleteModel(model);
+      throw Error({path, 0, 0}, "MuJoCo cannot copy the model and its data");
+    }
+  }
+  Model& operator=(const Model&) = delete;
   ~Model() {
     if (data != nullptr) mj_deleteData(data);
     if (model != nullptr) mj_deleteModel(model);
@@ -194,7 +210,7 @@ struct MujocoPlant::Model {
   void within_flight_time(std::chrono::steady_clock::time_point start) const {
     const double hold = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (flight_seconds + hold > limits.flight_seconds) {
-      throw Error({path, 0, 0}, "flying the MJCF model '" + printable(path) + "' in MuJoCo took more than " +
+      throw PlantError({path, 0, 0}, "flying the MJCF model '" + printable(path) + "' in MuJoCo took more than " +
                                     seconds_text(limits.flight_seconds) + " s");
     }
   }
@@ -221,7 +237,13 @@ MujocoPlant::MujocoPlant(const std::string& path, const MjcfLimits& limits) : mo
   m.model->opt.integrator = mjINT_RK4;
 }
 
+MujocoPlant::MujocoPlant(std::unique_ptr<Model> model) : model_(std::move(model)) {}
+
 MujocoPlant::~MujocoPlant() = default;
+
+std::shared_ptr<ExternalPlant> MujocoPlant::fresh() const {
+  return std::shared_ptr<MujocoPlant>(new MujocoPlant(std::make_unique<Model>(*model_)));
+}
 
 namespace {
 std::vector<std::string> names(const mjModel* model, mjtObj type, int count) {
@@ -401,7 +423,7 @@ std::vector<bool> MujocoPlant::clamping() const {
   return clamps;
 }
 
-void MujocoPlant::advance(const double* input, double h, double* state) {
+void MujocoPlant::advance(const double* input, double h, double* state) try {
   Model& m = *model_;
   const int steps = steps_per_sample(h), n = static_cast<int>(m.coordinates.size());
   m.model->opt.timestep = h / steps;
@@ -434,6 +456,10 @@ void MujocoPlant::advance(const double* input, double h, double* state) {
     return;
   }
   m.get(state);
+} catch (const PlantError&) {
+  throw;
+} catch (const Error& e) {  // MuJoCo's error in flight: the command's, not the run's outcome
+  throw PlantError(e.where(), e.message());
 }
 
 std::vector<std::string> MujocoPlant::contact() const { return model_->contact; }

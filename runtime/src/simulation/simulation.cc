@@ -319,12 +319,12 @@ void simulate(const Law& law, Controller& controller, const LoopSettings& settin
                                                                    options.divergence_limit, effects.c(), arrays);
     std::vector<std::string> contact;  // where the external plant stopped the run
     if (done < 0) {
-      std::shared_ptr<ExternalPlant> plant = options.plant;  // the run's own, where it takes parameters
+      std::shared_ptr<ExternalPlant> plant = options.plant;  // the run's own, at its parameters or fresh
       if (plant != nullptr) {
-        if (std::shared_ptr<ExternalPlant> own =
-                plant->for_run(options.effects.plant_parameters.size() != 0 ? options.effects.plant_parameters : settings.parameters)) {
-          plant = std::move(own);
-        }
+        std::shared_ptr<ExternalPlant> own =
+            plant->for_run(options.effects.plant_parameters.size() != 0 ? options.effects.plant_parameters : settings.parameters);
+        if (own == nullptr) own = plant->fresh();
+        if (own != nullptr) plant = std::move(own);
       }
       ControllerSystem system{c, controller, settings,
                               effects.c().plant_parameters ? effects.c().plant_parameters : settings.parameters.data(),

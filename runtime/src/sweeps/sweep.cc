@@ -23,13 +23,15 @@ std::uint64_t mixed(std::uint64_t seed, long trial, std::uint64_t stream) {
 
 // One controller's run, into `scratch` (the trajectory's storage, reused). A start that the
 // run refuses (beyond the divergence limit, where a trial's spread put it) is a trial that
-// diverged at once.
+// diverged at once; a plant that cannot go on (PlantError) ends the sweep.
 RunOutcome run_one(const Law& law, const LoopSettings& settings, const std::string& name,
                    const ControllerFactory& make, const Eigen::VectorXd& start, const SimulationOptions& options,
                    Trajectory& scratch) {
   const std::unique_ptr<Controller> controller = make(name);
   try {
     simulate(law, *controller, settings, start, options, scratch);
+  } catch (const PlantError&) {
+    throw;
   } catch (const Error&) {
     return refused_outcome(law);
   }
@@ -78,6 +80,12 @@ std::vector<TrialRecord> run_trials(const Law& law, const LoopSettings& settings
                                     int jobs, const std::atomic<bool>* cancel) {
   if (!(0 <= first && first <= last && last <= options.trials)) throw Error({}, "sweep: trials out of range");
   if (last - first > 10'000'000) throw Error({}, "sweep: at most 1e7 trials in one run (split the rest with --shard)");
+  // A plant with parameters of its own (MuJoCo's) takes no draws of the law's: none to mismatch.
+  const std::shared_ptr<ExternalPlant>& plant = options.simulation.plant;
+  const bool drawn = plant == nullptr || plant->for_run(settings.parameters) != nullptr;
+  if (!drawn && options.mismatch.size() != 0 && !options.mismatch.isZero(0)) {
+    throw Error({}, "sweep: the plant has parameters of its own: no mismatch to draw");
+  }
   std::vector<TrialRecord> records(static_cast<std::size_t>(last - first));
   std::atomic<long> next{first};
   // Trials go HOFA_LAW_LANES at a time to a controller with a lanes form (the lanes do not mix:
@@ -99,6 +107,7 @@ std::vector<TrialRecord> run_trials(const Law& law, const LoopSettings& settings
           const double fraction = i < options.mismatch.size() ? options.mismatch[i] : 0.0;
           effects.plant_parameters[i] *= 1 + fraction * (2 * draws.uniform() - 1);
         }
+        if (!drawn) effects.plant_parameters.resize(0);  // the same draws: the same starts and noise
         starts.push_back(start);
         for (Eigen::Index i = 0; i < start.size(); ++i) {  // a draw each, spread or not
           starts.back()[i] += (i < options.start.size() ? options.start[i] : 0.0) * draws.next();

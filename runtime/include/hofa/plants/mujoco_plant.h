@@ -111,14 +111,18 @@ class MujocoPlant final : public ExternalPlant {
   [[nodiscard]] bool actuation(const double* state, const double* input, double* controls, bool* clamped);
   // ExternalPlant: MuJoCo's RK4 over h with the controls of u held, in steps_per_sample(h)
   // steps; a state or control gone bad, or a contact or constraint force (contact() names the
-  // bodies), is returned as NaN (the loop's divergence). Throws hofa::Error once the plant's
-  // flights have spent more than the limits' flight_seconds in MuJoCo.
+  // bodies), is returned as NaN (the loop's divergence). Throws hofa::Error once this plant's
+  // flights have spent more than the limits' flight_seconds in MuJoCo (a run flies a fresh one).
   void advance(const double* input, double h, double* state) override;
+  // ExternalPlant: a copy of the model as loaded and mapped, with data of its own (a sweep's
+  // trials fly side by side), its flight time counted from 0.
+  [[nodiscard]] std::shared_ptr<ExternalPlant> fresh() const override;
   [[nodiscard]] std::vector<std::string> contact() const override;
   [[nodiscard]] std::string description(double h) const override;
 
  private:
   struct Model;
+  explicit MujocoPlant(std::unique_ptr<Model> model);
   std::unique_ptr<Model> model_;
 };
 

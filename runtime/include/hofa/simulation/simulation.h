@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "hofa/base/error.h"
 #include "hofa/control/controllers.h"
 #include "hofa/numerics/integrators.h"
 #include "hofa/law/law.h"
@@ -65,6 +66,13 @@ struct LoopEffects {
 
 // A plant that integrates itself over a hold, in place of the law's model (the MuJoCo plant of
 // mujoco_plant.h): the sampled loop and its effects are the same, only the integration differs.
+// What an external plant throws where it cannot go on (MuJoCo's error, its flight time past its
+// limit): the command's failure, never one trial's outcome (a sweep stops with it).
+class PlantError : public Error {
+ public:
+  using Error::Error;
+};
+
 class ExternalPlant {
  public:
   virtual ~ExternalPlant() = default;
@@ -75,6 +83,9 @@ class ExternalPlant {
     (void)values;
     return nullptr;
   }
+  // A plant like this one at its start, for a run of its own, where this one keeps state that
+  // runs side by side cannot share (MuJoCo's data) and for_run gives none; null: runs share it.
+  [[nodiscard]] virtual std::shared_ptr<ExternalPlant> fresh() const { return nullptr; }
   // Where this plant is the law's own model with first-order lags on its inputs and nothing else,
   // their time constants at its parameters (0 for an input without): a run then flies the model
   // with those lags (LoopEffects::input_lag) and never calls advance(). Empty: it is other.
