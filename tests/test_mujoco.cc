@@ -103,7 +103,7 @@ TEST(Mujoco, TheShippedSpecsAreTheirMjcfModels) {
   for (const std::string model : {"planar_quadrotor", "two_link_arm", "quadrotor_6dof_rigid"}) {
     const hofa_test::Run run = run_hofa("check '" + (kModels / (model + ".yaml")).string() + "' --plant mujoco", dir, cache(dir));
     ASSERT_EQ(run.status, 0) << run.err;
-    EXPECT_EQ(run.out.rfind(model + " against the MJCF model " + model + ".xml at 1000 random states and inputs: ", 0), 0u)
+    EXPECT_EQ(run.out.rfind(model + " against the MJCF model " + model + ".xml at 2000 random states and inputs: ", 0), 0u)
         << run.out;
     EXPECT_LT(largest_difference(run.out), 1e-10) << model;  // the same dynamics, to rounding
   }
@@ -460,7 +460,7 @@ TEST(Mujoco, AClampedActuatorIsFlownAndEachActuatorsControlsAreReported) {
             std::string::npos) << run.out;
   const hofa_test::Run check = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
   ASSERT_EQ(check.status, 0) << check.err;
-  EXPECT_NE(check.out.find(" random states and inputs (of 1000: at "), std::string::npos) << check.out;
+  EXPECT_NE(check.out.find(" random states and inputs (of 2000: at "), std::string::npos) << check.out;
   EXPECT_LE(largest_difference(check.out), 1e-12);
   // The rotors' forces clamped to the same range in their place (a forcerange alone): the same
   // flight, and the same samples clamped.
@@ -528,6 +528,23 @@ TEST(Mujoco, ADisagreementSaysWhatUsuallyCausesIt) {
   fs::remove_all(flipped);
 }
 
+// The check samples beyond hover: a sine's series that is within 1e-12 of it over +-1 rad (to
+// theta^13) is caught at a pitch that only a flight's range reaches.
+TEST(Mujoco, TheCheckSamplesTheRangeAFlightVisits) {
+  const std::string series = "(theta - theta^3/6 + theta^5/120 - theta^7/5040 + theta^9/362880 - theta^11/39916800 + "
+                             "theta^13/6227020800)";
+  const fs::path dir = with_seed_model("mujoco_range", replaced(slurp(kModels / "planar_quadrotor.yaml"),
+                                                                "x: u1*sin(theta)", "x: u1*" + series));
+  const hofa_test::Run run = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
+  EXPECT_EQ(run.status, 1);
+  EXPECT_EQ(run.err.find("bad.yaml:30:"), run.err.find("bad.yaml:")) << run.err;  // at x's mapping
+  EXPECT_NE(run.err.find("error: the spec's x'' is not the MJCF model's: "), std::string::npos) << run.err;
+  const double theta = number_after(run.err, "theta = ");
+  EXPECT_GT(std::abs(theta), 2.5) << run.err;  // where the series parts from the sine by more than 1e-6
+  EXPECT_LE(std::abs(theta), M_PI);
+  fs::remove_all(dir);
+}
+
 // The 6-DOF rigid body on a free joint: the mistakes the check names, a part mapped wrong, and
 // the approximation quadrotor_6dof.yaml makes (gyroscopic terms in Euler rates), which MuJoCo's
 // rigid body is not.
@@ -540,7 +557,7 @@ TEST(Mujoco, TheSixDofRigidBodyIsCheckedThroughItsFreeJoint) {
       {"Iz: 0.0412", "Iz: 0.0824", "bad.yaml:43:5: error: the spec's phi'' is not the MJCF model's: "},
       {"c: 0.016", "c: -0.016", "bad.yaml:44:5: error: the spec's theta'' is not the MJCF model's: "},
       {"(Iz - Iy)*q*r + ", "", "bad.yaml:43:5: error: the spec's phi'' is not the MJCF model's: "},  // no gyroscope
-      {"k*q\n", "0\n", "bad.yaml:44:5: error: the spec's theta'' is not the MJCF model's: "},  // no damping
+      {"k*q\n", "0\n", "bad.yaml:45:5: error: the spec's psi'' is not the MJCF model's: "},  // no damping: W^-1 at a far attitude
       {"psi: {joint: root, part: yaw}", "psi: {joint: root, part: pitch}",
        "bad.yaml:45:30: error: the part pitch of 'root' is mapped twice"},
       {"part: yaw}", "part: heading}", "bad.yaml:45:30: error: a free joint's part is x, y, z, roll, pitch or yaw"},
@@ -584,9 +601,9 @@ TEST(Mujoco, TheSixDofRigidBodyIsCheckedThroughItsFreeJoint) {
   write_file(dir / "quadrotor_6dof_rigid.xml", slurp(kModels / "quadrotor_6dof_rigid.xml"));
   const hofa_test::Run literature = run_hofa("check literature.yaml --plant mujoco", dir, cache(dir));
   EXPECT_EQ(literature.status, 1);
-  EXPECT_NE(literature.err.find("literature.yaml:38:5: error: the spec's psi'' is not the MJCF model's: "), std::string::npos)
+  EXPECT_NE(literature.err.find("literature.yaml:37:5: error: the spec's theta'' is not the MJCF model's: "), std::string::npos)
       << literature.err;
-  EXPECT_NE(literature.err.find("(relative difference 30.8, at most 1e-6)"), std::string::npos)
+  EXPECT_NE(literature.err.find("(relative difference 2.05e+03, at most 1e-6)"), std::string::npos)
       << literature.err;
   fs::remove_all(dir);
 }

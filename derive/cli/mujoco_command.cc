@@ -52,8 +52,12 @@ MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& pla
                                       const LoopSettings& settings) {
   const int n = law.coordinates(), r = law.inputs(), size = law.state_size();
   const double duration = pipeline.spec.simulation.duration.value_or(10.0);
-  detail::NormalSequence random(20261215);
+  // 1000 points near hover (every state entry within [-1, 1]), then 1000 over the range a
+  // flight may visit (MujocoPlant::flight_range, the rates within +-3), each from its own draws.
+  detail::NormalSequence near(20261215), far(20261225);
+  const std::vector<std::pair<double, double>> range = plant.flight_range();
   Eigen::VectorXd state(size), input(r), derivative(size), mujoco(n), u(r);
+  Eigen::VectorXd hover_scale = Eigen::VectorXd::Ones(r);  // the largest |u_j| of the points near hover
   double worst = -1;
   int worst_coordinate = 0;
   Eigen::VectorXd worst_state, worst_input;
@@ -63,17 +67,33 @@ MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& pla
   std::unique_ptr<bool[]> at_range(new bool[controls.size() + 1]);
   const std::vector<bool> clamping = plant.clamping();  // a model that clamps nothing: no point to skip
   const bool clamps = std::find(clamping.begin(), clamping.end(), true) != clamping.end();
-  for (int trial = 0; trial < 1000; ++trial) {
-    for (int i = 0; i < size; ++i) state[i] = 2 * random.uniform() - 1;
-    const Eigen::MatrixXd reference = law.reference_jets(duration * random.uniform());
-    (void)law.c().exact_law(state.data(), reference.data(), settings.parameters.data(), settings.gains.data(),
-                            settings.guard_margin, u.data());
+  for (int trial = 0; trial < kCheckPoints; ++trial) {
+    const bool wide = trial >= kCheckPoints / 2;
+    detail::NormalSequence& random = wide ? far : near;
+    for (int i = 0; i < size; ++i) {
+      const double x = random.uniform();
+      if (!wide) {
+        state[i] = 2 * x - 1;
+      } else if (i < n) {
+        state[i] = range[static_cast<std::size_t>(i)].first + x * (range[static_cast<std::size_t>(i)].second - range[static_cast<std::size_t>(i)].first);
+      } else {
+        state[i] = 3 * (2 * x - 1);
+      }
+    }
+    if (!wide) {
+      const Eigen::MatrixXd reference = law.reference_jets(duration * random.uniform());
+      (void)law.c().exact_law(state.data(), reference.data(), settings.parameters.data(), settings.gains.data(),
+                              settings.guard_margin, u.data());
+    }
     for (int j = 0; j < r; ++j) {
       const double spread = 2 * random.uniform() - 1;
       if (settings.limited() && std::isfinite(settings.input_lower[j]) && std::isfinite(settings.input_upper[j])) {
         input[j] = settings.input_lower[j] + (settings.input_upper[j] - settings.input_lower[j]) * (spread + 1) / 2;
+      } else if (wide) {  // on the scale of the inputs near hover: a flight's, not the law's far from its reference
+        input[j] = spread * hover_scale[j];
       } else {
         input[j] = u[j] + spread * (std::abs(u[j]) + 1) / 2;
+        if (std::isfinite(input[j])) hover_scale[j] = std::max(hover_scale[j], std::abs(input[j]));
       }
     }
     law.c().plant(state.data(), input.data(), settings.parameters.data(), derivative.data());
@@ -98,9 +118,10 @@ MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& pla
       }
     }
   }
-  if (clamped == 1000) {
+  if (clamped == kCheckPoints) {
     throw Error(pipeline.spec.mujoco->model.where,
-                "MuJoCo clamps an actuator (its ctrlrange or forcerange) at each of the 1000 random states and inputs: "
+                "MuJoCo clamps an actuator (its ctrlrange or forcerange) at each of the " + std::to_string(kCheckPoints) +
+                    " random states and inputs: "
                 "nothing to compare (give the spec limits within the actuators' ranges)");
   }
   const std::string at = described(law, worst_state, worst_input);
@@ -118,8 +139,9 @@ MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& pla
     if (!hints.empty()) text << "; what usually causes it, and this model has: " << join(hints, "; ");
     throw Error(mapped->coordinate.where, text.str());
   }
-  text << law.model() << " against the MJCF model " << printable(m.model.text) << " at " << 1000 - clamped
-       << " random states and inputs" << (clamped > 0 ? " (of 1000: at " + std::to_string(clamped) + " MuJoCo clamps an actuator)" : "")
+  text << law.model() << " against the MJCF model " << printable(m.model.text) << " at " << kCheckPoints - clamped
+       << " random states and inputs"
+       << (clamped > 0 ? " (of " + std::to_string(kCheckPoints) + ": at " + std::to_string(clamped) + " MuJoCo clamps an actuator)" : "")
        << ": largest relative difference " << worst << " (" << name << " at " << at << "), within 1e-6\n";
   MujocoComparison result{worst, name, {}, {}, text.str()};
   result.state.assign(worst_state.data(), worst_state.data() + worst_state.size());

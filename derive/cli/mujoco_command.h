@@ -44,11 +44,14 @@ void check_flight_steps(const Pipeline& pipeline, const MujocoPlant& plant, doub
 void record_actuation(MujocoPlant& plant, Run& run);
 
 // `hofa check --plant mujoco`: q'' = f + B u of the law (plant) against MuJoCo's forward
-// dynamics at 1000 random states (every entry within [-1, 1]) and inputs (the exact law's there,
-// spread by half its size plus one half, or uniform within the limits): the largest relative
-// difference and where it is, or hofa::Error at the mapping of the coordinate whose relative
-// difference exceeds 1e-6. A point where MuJoCo clamps an actuator (ctrlrange, forcerange) is
+// dynamics at kCheckPoints random states, half near hover (every entry within [-1, 1]), half
+// over the range a flight may visit (q within MujocoPlant::flight_range: angles to +-pi, a free
+// joint's pitch to +-1.4; q' within +-3), and inputs (near hover the exact law's there, spread
+// by half its size plus one half; far from it within +-the largest of those; or uniform within
+// the limits): the largest relative difference and where it is, or hofa::Error at the mapping
+// of the coordinate whose relative difference exceeds 1e-6. A point where MuJoCo clamps an actuator (ctrlrange, forcerange) is
 // left out and counted (hofa::Error where every point is).
+inline constexpr int kCheckPoints = 2000;
 struct MujocoComparison {
   double largest = 0;              // relative difference, |spec - MuJoCo| / max(1, |MuJoCo|)
   std::string acceleration;        // where: "theta''"

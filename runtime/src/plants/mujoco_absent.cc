@@ -28,6 +28,7 @@ const std::vector<std::string>& MujocoPlant::files() const {
 double MujocoPlant::timestep() const { return 0; }
 int MujocoPlant::steps_per_sample(double) const { return 0; }
 void MujocoPlant::map(std::vector<Coordinate>, Mixer) {}
+std::vector<std::pair<double, double>> MujocoPlant::flight_range() const { return {}; }
 bool MujocoPlant::accelerations(const double*, const double*, double*) { return false; }
 int MujocoPlant::bad_control() const { return -1; }
 std::vector<std::pair<double, double>> MujocoPlant::control_ranges() const { return {}; }

@@ -326,6 +326,17 @@ void MujocoPlant::map(std::vector<Coordinate> coordinates, Mixer mixer) {
   m.mixer = std::move(mixer);
 }
 
+std::vector<std::pair<double, double>> MujocoPlant::flight_range() const {
+  const Model& m = *model_;
+  std::vector<std::pair<double, double>> ranges;
+  for (const Coordinate& c : m.coordinates) {
+    const bool angle = c.part < 0 ? m.model->jnt_type[c.joint] == mjJNT_HINGE : c.part >= 3;
+    const double reach = c.part == 4 ? 1.4 : angle ? M_PI : 1.0;  // the pitch short of +-pi/2
+    ranges.emplace_back(c.offset - reach, c.offset + reach);
+  }
+  return ranges;
+}
+
 bool MujocoPlant::accelerations(const double* state, const double* input, double* accelerations) {
   Model& m = *model_;
   if (!m.set(state, input)) return false;

@@ -88,6 +88,10 @@ class MujocoPlant final : public ExternalPlant {
   // all) and the mixer.
   void map(std::vector<Coordinate> coordinates, Mixer mixer);
 
+  // Per spec coordinate the interval of q that a flight may visit, for a check to sample beyond
+  // hover: a slide's or a free joint's position within +-1 of its offset, a hinge's angle and a
+  // free joint's roll and yaw within +-pi, its pitch within +-1.4 (the ZYX angles end at +-pi/2).
+  [[nodiscard]] std::vector<std::pair<double, double>> flight_range() const;
   // q'' at the state (q, q') under the input u (mj_forward); false where a control is not
   // finite (bad_control() says which). Throws hofa::Error where MuJoCo fails or a contact or
   // constraint acts.
