@@ -178,7 +178,7 @@ TEST(MjcfBounds, TheModelsNameReachesTheTerminalPrintable) {
                                         "model: \"quad\\e]0;owned\\a\\e[2J.xml\""));
   const hofa_test::Run check = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
   ASSERT_EQ(check.status, 0) << check.err;
-  EXPECT_EQ(check.out.rfind("planar_quadrotor against the MJCF model quad?]0;owned??[2J.xml at 1000 random states", 0), 0u)
+  EXPECT_EQ(check.out.rfind("planar_quadrotor against the MJCF model quad?]0;owned??[2J.xml at 2000 random states", 0), 0u)
       << check.out;
   EXPECT_EQ(check.err.find('\x1b'), std::string::npos);
   const hofa_test::Run sim = run_hofa("sim bad.yaml --plant mujoco --duration 0.1", dir, cache(dir));
