@@ -14,6 +14,7 @@ hofa_strict(hofa_path_design)
 set_target_properties(hofa_path_design PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME path_design)
 
 add_library(hofa_runtime STATIC
+  src/control/actuator_allocation.cc
   src/control/controllers.cc
   src/control/linear_baseline.cc
   src/numerics/pole_placement.cc

@@ -413,7 +413,7 @@ TEST(Mujoco, WhatASpecCannotHaveIsRefused) {
 }
 
 // Actuators that MuJoCo clamps (rotors of 0 to 2.9 N, where the seed's mission asks up to 5.7 N)
-// are flown as they are, and every run reports each actuator's controls: the CSV's columns are
+// are flown as they are (with --limits clip, the law unaware of them), and every run reports each actuator's controls: the CSV's columns are
 // the mixer of the spec (m u1 / 2 -+ J u2 / (2 L)) at each row's state and input, the JSON's
 // peak their largest and its clamped fraction the rows outside 0..2.9 (and the table says both);
 // hofa check compares where no actuator clamps, and says how many points it left out.
@@ -424,7 +424,7 @@ TEST(Mujoco, AClampedActuatorIsFlownAndEachActuatorsControlsAreReported) {
                      "<motor name=\"" + rotor + "\" site=\"" + rotor + "\" gear=\"0 0 1 0 0 0\" ctrllimited=\"true\" ctrlrange=\"0 2.9\"/>");
   }
   const fs::path dir = with_seed_model("mujoco_clamped", slurp(kModels / "planar_quadrotor.yaml"), model);
-  const hofa_test::Run run = run_hofa("sim bad.yaml --plant mujoco --csv run.csv --json run.json", dir, cache(dir));
+  const hofa_test::Run run = run_hofa("sim bad.yaml --plant mujoco --limits clip --csv run.csv --json run.json", dir, cache(dir));
   ASSERT_EQ(run.status, 0) << run.err;
   std::istringstream csv(slurp(dir / "run.csv"));
   std::string head;
@@ -483,6 +483,134 @@ TEST(Mujoco, AClampedActuatorIsFlownAndEachActuatorsControlsAreReported) {
   const hofa_test::Run table = run_hofa("sim bad.yaml --plant mujoco", dir, cache(dir));
   EXPECT_NE(table.out.find("hofa: actuator rotor2 peaked at "), std::string::npos) << table.out;
   EXPECT_EQ(table.out.find("its range"), std::string::npos) << table.out;
+  fs::remove_all(dir);
+}
+
+// The seed's rotors of 0 to 2.9 N in its MJCF model, whose mixer is linear in u: the law
+// allocates within their ranges (thrust moved, torque kept) and closes its loops with what was
+// applied. The flight is that of an independent spec in rotor forces with the same box as its
+// limits, flown on its own plant, to rounding; the rotors stay in range; the z1 loop's lost
+// authority is reported; clipped behind the law, x leaves its linear loop 100 times as far. A
+// sweep's trials are the rotor spec's too. A mixer that is not linear is clamped by MuJoCo alone.
+TEST(Mujoco, TheLawAllocatesWithinTheActuatorsRanges) {
+  std::string model = slurp(kModels / "planar_quadrotor.xml");
+  for (const std::string rotor : {"rotor1", "rotor2"}) {
+    model = replaced(model, "<motor name=\"" + rotor + "\" site=\"" + rotor + "\" gear=\"0 0 1 0 0 0\"/>",
+                     "<motor name=\"" + rotor + "\" site=\"" + rotor + "\" gear=\"0 0 1 0 0 0\" ctrllimited=\"true\" ctrlrange=\"0 2.9\"/>");
+  }
+  const fs::path dir = with_seed_model("mujoco_allocated", slurp(kModels / "planar_quadrotor.yaml"), model);
+  write_file(dir / "rotors.yaml", R"(name: seed_rotors
+order: 2
+coordinates: [x, z, theta]
+inputs: [f1, f2]
+parameters: {g: 9.8, m: 0.5, J: 0.0025, L: 0.15}
+dynamics:
+  x: (f1 + f2)*sin(theta)/m
+  z: (f1 + f2)*cos(theta)/m - g
+  theta: L*(f1 - f2)/J
+hofa: {z1: [x], z2: [z, theta], uz1: [(f1 + f2)/m], uz2: [L*(f1 - f2)/J]}
+control:
+  x: {characteristic: (s+6)^4, transfer: 36/(s+6)^2, reference: sin(t)}
+  z: {characteristic: s^2+16*s+64, transfer: 8/(s+8), reference: 0.5*sin(2*t)}
+simulation: {duration: 10, initial: {x: 0, "x'": 0}}
+limits: {f1: [0, 2.9], f2: [0, 2.9]}
+)");
+  const hofa_test::Run mujoco = run_hofa("sim bad.yaml --plant mujoco --csv mujoco.csv --json mujoco.json", dir, cache(dir));
+  const hofa_test::Run own = run_hofa("sim rotors.yaml --csv rotors.csv --json rotors.json", dir, cache(dir));
+  const hofa_test::Run clipped = run_hofa("sim bad.yaml --plant mujoco --limits clip --json clipped.json", dir, cache(dir));
+  ASSERT_EQ(mujoco.status, 0) << mujoco.err;
+  ASSERT_EQ(own.status, 0) << own.err;
+  ASSERT_EQ(clipped.status, 0) << clipped.err;
+  std::istringstream in_mujoco(slurp(dir / "mujoco.csv")), on_own(slurp(dir / "rotors.csv"));
+  std::string line, other;
+  std::getline(in_mujoco, line), std::getline(on_own, other);
+  double state_difference = 0, below = 0, above = 0;
+  long rows = 0;
+  for (; std::getline(in_mujoco, line) && std::getline(on_own, other); ++rows) {
+    std::vector<double> a, b;  // t, 6 states, 2 inputs, 2 references, 2 linear outputs, (2 controls)
+    std::istringstream ra(line), rb(other);
+    for (std::string cell; std::getline(ra, cell, ',');) a.push_back(std::strtod(cell.c_str(), nullptr));
+    for (std::string cell; std::getline(rb, cell, ',');) b.push_back(std::strtod(cell.c_str(), nullptr));
+    ASSERT_EQ(a.size(), 15u);
+    for (std::size_t i = 1; i <= 6; ++i) state_difference = std::max(state_difference, std::abs(a[i] - b[i]));
+    for (std::size_t j = 13; j <= 14; ++j) below = std::min(below, a[j]), above = std::max(above, a[j] - 2.9);
+  }
+  EXPECT_EQ(rows, 10001);
+  EXPECT_LT(state_difference, 1e-12);
+  EXPECT_GT(below, -1e-12);  // the rotors in range, to rounding
+  EXPECT_LT(above, 1e-12);
+  EXPECT_NE(mujoco.out.find("hofa: actuator rotor1 peaked at 2.9 (its range 0 to 2.9, clamped at 0.0% of the samples)\n"),
+            std::string::npos) << mujoco.out;
+  EXPECT_NE(mujoco.out.find("hofa: the z1 loop (x) lost authority to the limits at 26.6% of the samples (2.66 s in all)\n"),
+            std::string::npos) << mujoco.out;
+  EXPECT_NE(own.out.find("hofa: the z1 loop (x) lost authority to the limits at 26.6% of the samples (2.66 s in all)\n"),
+            std::string::npos) << own.out;
+  const double allocated_x = deviation(slurp(dir / "mujoco.json"), "x"), clipped_x = deviation(slurp(dir / "clipped.json"), "x");
+  EXPECT_LT(allocated_x, 4e-3);
+  EXPECT_GT(clipped_x, 100 * allocated_x);
+  EXPECT_EQ(clipped.out.find("lost authority"), std::string::npos) << clipped.out;  // the law did not know
+  // A sweep: each trial as the rotor spec's on its own plant.
+  const std::string trials = " --trials 6 --noise 0.001 --shard 1/1";
+  const hofa_test::Run swept = run_hofa("sweep bad.yaml --plant mujoco --jobs 2 --json swept.json" + trials, dir, cache(dir));
+  const hofa_test::Run swept_own = run_hofa("sweep rotors.yaml --json swept_own.json" + trials, dir, cache(dir));
+  ASSERT_EQ(swept.status, 0) << swept.err;
+  ASSERT_EQ(swept_own.status, 0) << swept_own.err;
+  const std::vector<double> a = steady_rms_of(slurp(dir / "swept.json")), b = steady_rms_of(slurp(dir / "swept_own.json"));
+  ASSERT_EQ(a.size(), 12u);
+  ASSERT_EQ(b.size(), 12u);
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-9 * b[i]) << i;
+  // A mixer that is not linear in u (a term in u1^2, 1e-9 N): MuJoCo clamps, the law unaware.
+  write_file(dir / "square.yaml", replaced(slurp(kModels / "planar_quadrotor.yaml"), "rotor1: m*u1/2 + J*u2/(2*L)",
+                                           "rotor1: m*u1/2 + J*u2/(2*L) + 1e-9*u1^2"));
+  const hofa_test::Run square = run_hofa("sim square.yaml --plant mujoco", dir, cache(dir));
+  ASSERT_EQ(square.status, 0) << square.err;
+  EXPECT_NE(square.out.find("hofa: actuator rotor1 peaked at 5.656 (its range 0 to 2.9, clamped at 25.9% of the samples)\n"),
+            std::string::npos) << square.out;
+  EXPECT_EQ(square.out.find("lost authority"), std::string::npos) << square.out;
+  fs::remove_all(dir);
+}
+
+// The 6-DOF rigid body on rotors of 0 to 13 N (a Skydio X2's ctrlrange) turning half a circle in
+// a second: its yaw asks each rotor for about 12 N of differential thrust over its 2.9 N of hover.
+// Allocated (u_z2, roll and pitch, kept; thrust and yaw moved), the rotors stay in range and the
+// vehicle follows its path (x within 0.23 m through the turn); clamped behind the law it tumbles.
+TEST(Mujoco, ASixDofHalfTurnInASecondFliesOnRotorsOfZeroTo13N) {
+  std::string model = slurp(kModels / "quadrotor_6dof_rigid.xml");
+  for (const std::string rotor : {"rotor1\" site=\"rotor1\" gear=\"0 0 1 0 0 0.016\"", "rotor2\" site=\"rotor2\" gear=\"0 0 1 0 0 -0.016\"",
+                                  "rotor3\" site=\"rotor3\" gear=\"0 0 1 0 0 0.016\"", "rotor4\" site=\"rotor4\" gear=\"0 0 1 0 0 -0.016\""}) {
+    model = replaced(model, rotor + "/>", rotor + " ctrllimited=\"true\" ctrlrange=\"0 13\"/>");
+  }
+  const fs::path dir = with_rigid_model("mujoco_half_turn", "reference: 0.2*sin(0.5*t)", "reference: 3.14159*(1 + tanh((t - 3)/0.25))/2",
+                                        model);
+  const hofa_test::Run allocated = run_hofa("sim bad.yaml --plant mujoco --csv turn.csv --json turn.json", dir, cache(dir));
+  const hofa_test::Run clipped = run_hofa("sim bad.yaml --plant mujoco --limits clip --json clipped.json", dir, cache(dir));
+  ASSERT_EQ(allocated.status, 0) << allocated.err;
+  std::istringstream csv(slurp(dir / "turn.csv"));
+  std::string line;
+  std::getline(csv, line);
+  ASSERT_NE(line.find(",rotor1_control,rotor2_control,rotor3_control,rotor4_control"), std::string::npos) << line;
+  double lowest = INFINITY, highest = -INFINITY;
+  for (; std::getline(csv, line);) {
+    std::vector<double> cells;
+    std::istringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(std::strtod(cell.c_str(), nullptr));
+    ASSERT_GE(cells.size(), 4u);
+    for (std::size_t a = cells.size() - 4; a < cells.size(); ++a) lowest = std::min(lowest, cells[a]), highest = std::max(highest, cells[a]);
+  }
+  EXPECT_GT(lowest, -1e-12);
+  EXPECT_LT(highest, 13);
+  for (const std::string rotor : {"rotor1", "rotor2", "rotor3", "rotor4"}) {  // each its own line, none clamped
+    const std::size_t at = allocated.out.find("hofa: actuator " + rotor + " peaked at ");
+    ASSERT_NE(at, std::string::npos) << allocated.out;
+    const std::string said = allocated.out.substr(at, allocated.out.find('\n', at) - at);
+    EXPECT_NE(said.find(" (its range 0 to 13, clamped at 0.0% of the samples)"), std::string::npos) << said;
+  }
+  EXPECT_NE(allocated.out.find("hofa: the z1 loops (x, y) lost authority to the limits at 14.7% of the samples"), std::string::npos)
+      << allocated.out;
+  const std::string turn = slurp(dir / "turn.json"), tumbled = slurp(dir / "clipped.json");
+  EXPECT_LT(number_after(turn, "\"max_error\": ", turn.find("\"x\": {")), 0.25) << turn;
+  EXPECT_LT(number_after(turn, "\"steady_rms_error\": ", turn.find("\"psi\": {")), 0.01) << turn;
+  EXPECT_GT(number_after(tumbled, "\"max_error\": ", tumbled.find("\"x\": {")), 10) << tumbled;
   fs::remove_all(dir);
 }
 

@@ -26,6 +26,16 @@ namespace hofa {
 // flight in it.
 [[nodiscard]] std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline, const BudgetLimits& limits);
 
+// The MJCF model's actuators as the law's allocation takes them (LoopSettings::actuators):
+// where the mixer is affine in the inputs, the actuators are as many as the inputs, one has a
+// ctrlrange and the partition has u_z1 and z1; else null (MuJoCo clamps, the law unaware).
+[[nodiscard]] std::shared_ptr<const ActuatorRanges> actuator_ranges(const Pipeline& pipeline,
+                                                                    std::shared_ptr<const MujocoPlant> plant);
+
+// Where `plant` is MuJoCo's, the law allocates (settings.limiting) and the spec has no limits of
+// its own: settings.actuators = actuator_ranges, so that the law allocates within their box.
+void allocate_in_actuators(const Pipeline& pipeline, const std::shared_ptr<ExternalPlant>& plant, LoopSettings& settings);
+
 // The digest (FNV-1a 64, 16 hex digits) of the MJCF model's files' contents as read now, in order: a
 // sweep's head, so that shards of other models are not merged.
 [[nodiscard]] std::string mjcf_digest(const MujocoPlant& plant);

@@ -45,9 +45,10 @@ int find_named(const std::vector<std::string>& names, const Text& name, const st
 // The mixer: each actuator's control as an expression of the state (q, q') and the inputs, at
 // the parameters' and the constants' values, through the quantities, compiled for run time.
 // Each quantity is a variable of those below it, evaluated once a call (so that a chain of
-// quantities is as long as it is written, not its expansion).
+// quantities is as long as it is written, not its expansion). `affine`: whether every control is
+// affine in the inputs through the quantities (c = M(q, q') u + m), as far as its expressions show.
 MujocoPlant::Mixer mixer(const Pipeline& pipeline, const Spec::Mujoco& m, const std::vector<std::string>& actuators,
-                         const std::string& file) {
+                         const std::string& file, bool& affine) {
   const Model& model = pipeline.model;
   Vocabulary vocabulary;
   std::vector<GiNaC::symbol> variables;  // the state, coordinates fastest, the inputs, then the quantities
@@ -68,11 +69,29 @@ MujocoPlant::Mixer mixer(const Pipeline& pipeline, const Spec::Mujoco& m, const 
     vocabulary.add(c.name.text, {GiNaC::numeric(value)});
   }
   vocabulary.context = "in a quantity (an expression of the state, inputs, parameters, constants and the quantities above it)";
+  // Affine in the inputs, read off the expressions as written (a chain of quantities is not put
+  // in, which could grow without bound): the symbols that depend on an input (the inputs, and the
+  // quantities that read one), each affine or not; an expression is affine where each such symbol
+  // it reads is, and its derivative in each is free of them all.
+  std::vector<std::pair<GiNaC::symbol, bool>> live;
+  for (const std::vector<GiNaC::symbol>& u : model.u) live.push_back({u[0], true});
+  const auto reads_inputs = [&live](const GiNaC::ex& e, bool& linear) {
+    bool reads = false;
+    for (const auto& [v, affine_v] : live) {
+      if (!e.has(v)) continue;
+      reads = true;
+      const GiNaC::ex slope = e.diff(v);
+      linear = linear && affine_v && std::none_of(live.begin(), live.end(), [&](const auto& w) { return slope.has(w.first); });
+    }
+    return reads;
+  };
   std::vector<std::shared_ptr<const CompiledExpression>> quantities;
   for (const Spec::Parameter& q : m.quantities) {
     const GiNaC::ex e = parse_expression(q.value.text, q.value.where, vocabulary);
     quantities.push_back(compiled_at(e, variables, q.value.where, "a quantity"));
     variables.push_back(GiNaC::symbol(q.name.text));
+    bool linear = true;
+    if (reads_inputs(e, linear)) live.push_back({variables.back(), linear});
     vocabulary.add(q.name.text, {variables.back()});
   }
   vocabulary.context = "in an actuator's control (an expression of the state, inputs, parameters, constants and quantities)";
@@ -81,6 +100,7 @@ MujocoPlant::Mixer mixer(const Pipeline& pipeline, const Spec::Mujoco& m, const 
     const int i = find_named(actuators, a.name, "an actuator", file);
     const GiNaC::ex e = parse_expression(a.control.text, a.control.where, vocabulary);
     controls[static_cast<std::size_t>(i)] = compiled_at(e, variables, a.control.where, "a control");
+    (void)reads_inputs(e, affine);
   }
   for (std::size_t i = 0; i < actuators.size(); ++i) {
     if (!controls[i]) throw Error(m.actuators_where, "the actuator " + quoted(actuators[i]) + " of " + file + " has no control");
@@ -197,8 +217,36 @@ std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline, const Budget
                              " degrees of freedom, the spec " + std::to_string(coordinates.size()) +
                              " coordinates (unmapped joints: " + join(unmapped, ", ") + ")");
   }
-  plant->map(std::move(coordinates), mixer(pipeline, m, plant->actuators(), file_name));
+  bool affine = true;
+  MujocoPlant::Mixer mix = mixer(pipeline, m, plant->actuators(), file_name, affine);
+  plant->map(std::move(coordinates), std::move(mix), affine);
   return plant;
+}
+
+std::shared_ptr<const ActuatorRanges> actuator_ranges(const Pipeline& pipeline, std::shared_ptr<const MujocoPlant> plant) {
+  const Partition& partition = pipeline.derivation.partition;
+  const std::vector<std::pair<double, double>> ranges = plant->control_ranges();
+  const bool ranged = std::any_of(ranges.begin(), ranges.end(), [](const auto& r) { return std::isfinite(r.first) || std::isfinite(r.second); });
+  if (!plant->affine() || !ranged || ranges.size() != pipeline.model.input_names.size() || partition.z1_count == 0 ||
+      partition.uz1_count == 0) {
+    return nullptr;
+  }
+  auto actuators = std::make_shared<ActuatorRanges>();
+  actuators->mix = [plant](const double* state, const double* input, double* controls) { plant->mix(state, input, controls); };
+  actuators->lower.resize(static_cast<Eigen::Index>(ranges.size()));
+  actuators->upper.resize(static_cast<Eigen::Index>(ranges.size()));
+  for (std::size_t a = 0; a < ranges.size(); ++a) {
+    actuators->lower[static_cast<Eigen::Index>(a)] = ranges[a].first;
+    actuators->upper[static_cast<Eigen::Index>(a)] = ranges[a].second;
+  }
+  return actuators;
+}
+
+void allocate_in_actuators(const Pipeline& pipeline, const std::shared_ptr<ExternalPlant>& plant, LoopSettings& settings) {
+  const std::shared_ptr<const MujocoPlant> mujoco = std::dynamic_pointer_cast<const MujocoPlant>(plant);
+  if (mujoco != nullptr && settings.limiting == LoopSettings::Limiting::allocated && !settings.limited()) {
+    settings.actuators = actuator_ranges(pipeline, mujoco);
+  }
 }
 
 std::string mjcf_digest(const MujocoPlant& plant) {

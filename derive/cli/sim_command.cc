@@ -279,6 +279,7 @@ SimulationSetup simulation_setup(const Pipeline& pipeline, const SimArguments& a
   }
   setup.start = initial_state(pipeline);
   setup.settings = spec_settings(pipeline, arguments.guard_margin, arguments.gains, arguments.limiting);
+  allocate_in_actuators(pipeline, options.plant, setup.settings);
   return setup;
 }
 
@@ -295,6 +296,7 @@ RunReport simulate_controllers(const Pipeline& pipeline, const Law& law, const S
   const LoopSettings& settings = setup.settings;
   RunReport report = report_for(law, pipeline, options);
   report.limited = settings.limited();
+  report.actuators_allocated = settings.actuators != nullptr;
   report.input_lower.assign(settings.input_lower.data(), settings.input_lower.data() + settings.input_lower.size());
   report.input_upper.assign(settings.input_upper.data(), settings.input_upper.data() + settings.input_upper.size());
   const Partition& partition = pipeline.derivation.partition;

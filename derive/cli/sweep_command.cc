@@ -318,7 +318,7 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
   const Eigen::VectorXd& noise = options_.simulation.effects.noise_sigma;
   options_.start = arguments.start ? Eigen::VectorXd::Constant(pipeline.model.n() * pipeline.model.order, *arguments.start) : noise;
   start_ = initial_state(pipeline);
-  settings_ = spec_settings(pipeline, arguments.guard_margin, arguments.gains, arguments.limiting);  // refused before the compile
+  settings_ = loop_settings(arguments.gains);  // refused before the compile
   law_.emplace(load_law(pipeline, form, compiled_));
   const Law& law = *law_;
   if (arguments.tolerance) options_.tolerance.assign(static_cast<std::size_t>(law.outputs()), *arguments.tolerance);
@@ -335,7 +335,7 @@ SweepHeader PreparedSweep::header(const GainOverrides& gains) const {
   const Pipeline& pipeline = *pipeline_;
   const Law& law = *law_;
   const SweepArguments& arguments = arguments_;
-  const LoopSettings settings = spec_settings(pipeline, arguments.guard_margin, gains, arguments.limiting);
+  const LoopSettings settings = loop_settings(gains);
   const IdealRuns ideal = ideal_runs(law, settings, controllers_, factory(law, settings, options_.simulation.rate), start_, options_);
   SweepHeader head;
   head.model = law.model();
@@ -382,6 +382,12 @@ SweepHeader PreparedSweep::header(const GainOverrides& gains) const {
   return head;
 }
 
+LoopSettings PreparedSweep::loop_settings(const GainOverrides& gains) const {
+  LoopSettings settings = spec_settings(*pipeline_, arguments_.guard_margin, gains, arguments_.limiting);
+  allocate_in_actuators(*pipeline_, options_.simulation.plant, settings);  // an MJCF model's ranges
+  return settings;
+}
+
 PreparedSweep::~PreparedSweep() = default;
 
 std::pair<long, long> PreparedSweep::trials(const std::string& shard) const {
@@ -397,13 +403,13 @@ std::vector<TrialRecord> PreparedSweep::run(long first, long last, const std::at
 
 std::vector<TrialRecord> PreparedSweep::run(long first, long last, const GainOverrides& gains,
                                             const std::atomic<bool>* cancel) const {
-  const LoopSettings settings = spec_settings(*pipeline_, arguments_.guard_margin, gains, arguments_.limiting);
+  const LoopSettings settings = loop_settings(gains);
   const ControllerFactory make = factory(*law_, settings, options_.simulation.rate);
   return run_trials(*law_, settings, header_.controllers, make, start_, options_, first, last, arguments_.jobs, cancel);
 }
 
 Tolerances PreparedSweep::tolerance(const GainOverrides& gains) const {
-  const LoopSettings settings = spec_settings(*pipeline_, arguments_.guard_margin, gains, arguments_.limiting);
+  const LoopSettings settings = loop_settings(gains);
   const ControllerFactory make = factory(*law_, settings, options_.simulation.rate);
   Tolerances tolerance = tolerances(ideal_runs(*law_, settings, header_.controllers, make, start_, options_), options_);
   tolerance.absolute = header_.tolerance.absolute;

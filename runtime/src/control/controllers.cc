@@ -1,8 +1,11 @@
 #include "hofa/control/controllers.h"
 
+#include "actuator_allocation.h"
+
 #include <cmath>
 
 #include "hofa/base/error.h"
+#include "hofa/law/sampled_loop.h"
 #include "hofa/control/linear_baseline.h"
 #include "hofa/numerics/allocation.h"
 #include "hofa/numerics/uz1_range.h"
@@ -11,6 +14,11 @@ namespace hofa {
 
 ExactController::ExactController(const Law& law, LoopSettings settings) : law_(law), settings_(std::move(settings)) {
   const hofa_law_v1& c = law.c();
+  if (settings_.actuators != nullptr && settings_.limiting == LoopSettings::Limiting::allocated) {
+    if (settings_.limited()) throw Error({}, "the law allocates within the input limits or the actuators' ranges, not both");
+    actuators_ = std::make_unique<detail::ActuatorAllocation>(law_, settings_);
+    return;
+  }
   if (!settings_.limited() || settings_.limiting == LoopSettings::Limiting::clipped || c.saturated_law == nullptr ||
       c.input_map_at == nullptr) {
     return;
@@ -24,8 +32,10 @@ ExactController::ExactController(const Law& law, LoopSettings settings) : law_(l
                                                uz1_upper_.data());
 }
 
+ExactController::~ExactController() = default;
+
 bool ExactController::fused() const {
-  return !settings_.limited() || allocated() || law_.c().saturated_law == nullptr;
+  return actuators_ == nullptr && (!settings_.limited() || allocated() || law_.c().saturated_law == nullptr);
 }
 
 bool ExactController::allocated() const {
@@ -41,6 +51,10 @@ void ExactController::input(double, const Eigen::VectorXd& state, const Eigen::M
   // the observer's disturbances are cancelled, but not while it is.
   const bool rejects = disturbances_ != nullptr && c.rejecting_law != nullptr;
   bool held = false;
+  if (actuators_ != nullptr) {
+    actuator_input(state, reference, rejects, u);
+    return;
+  }
   if (uz1_lower_.size() > 0 && (rejects || !allocated())) {
     Eigen::VectorXd alpha(c.uz1);
     c.leftover_law(state.data(), reference.data(), settings_.parameters.data(), settings_.gains.data(),
@@ -69,6 +83,31 @@ void ExactController::input(double, const Eigen::VectorXd& state, const Eigen::M
       detail::outside(u, settings_.input_lower.data(), settings_.input_upper.data())) {
     authority_lost_ = HOFA_ALLOCATION_CLIPPED;  // behind the law, at the plant (a law with u_z1: fused() says why)
   }
+}
+
+// The input within the actuators' box (actuator_allocation.h); the rejecting law where u_z1 is
+// within its range there, as within the input limits.
+void ExactController::actuator_input(const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool rejects,
+                                     Eigen::Ref<Eigen::VectorXd> u) {
+  const hofa_law_v1& c = law_.c();
+  if (!actuators_->at(state.data())) {  // no allocation at this state: the exact law, as the actuators take it
+    guard_activations_ += c.exact_law(state.data(), reference.data(), settings_.parameters.data(),
+                                      settings_.gains.data(), settings_.guard_margin, u.data());
+    authority_lost_ = HOFA_ALLOCATION_CLIPPED;
+    return;
+  }
+  if (rejects) {
+    Eigen::VectorXd alpha(c.uz1);
+    c.leftover_law(state.data(), reference.data(), settings_.parameters.data(), settings_.gains.data(),
+                   settings_.guard_margin, alpha.data());
+    if (!detail::outside(alpha, actuators_->uz1_lower().data(), actuators_->uz1_upper().data())) {
+      guard_activations_ += c.rejecting_law(state.data(), reference.data(), settings_.parameters.data(),
+                                            settings_.gains.data(), disturbances_, settings_.guard_margin, u.data());
+      if (actuators_->outside(u.data())) authority_lost_ = HOFA_ALLOCATION_CLIPPED;  // the actuators clamp it
+      return;
+    }
+  }
+  authority_lost_ = actuators_->allocate(state.data(), reference.data(), u.data(), guard_activations_);
 }
 
 namespace {

@@ -27,7 +27,9 @@ const std::vector<std::string>& MujocoPlant::files() const {
 }
 double MujocoPlant::timestep() const { return 0; }
 int MujocoPlant::steps_per_sample(double) const { return 0; }
-void MujocoPlant::map(std::vector<Coordinate>, Mixer) {}
+void MujocoPlant::map(std::vector<Coordinate>, Mixer, bool) {}
+void MujocoPlant::mix(const double*, const double*, double*) const {}
+bool MujocoPlant::affine() const { return false; }
 std::vector<std::pair<double, double>> MujocoPlant::flight_range() const { return {}; }
 bool MujocoPlant::accelerations(const double*, const double*, double*) { return false; }
 int MujocoPlant::bad_control() const { return -1; }

@@ -99,6 +99,7 @@ struct MujocoPlant::Model {
   };
   std::vector<FreeJoint> free_joints;
   Mixer mixer;
+  bool affine = false;  // the mixer's controls affine in the inputs
   int bad_control = -1;  // the last actuator whose control was not finite
   std::vector<std::string> contact;  // the bodies of the contact that stopped the last hold
   Model() = default;
@@ -106,7 +107,7 @@ struct MujocoPlant::Model {
   Model(const Model& other)
       : path(other.path), warnings(other.warnings), files(other.files), limits(other.limits),
         timestep(other.timestep), coordinates(other.coordinates), single(other.single),
-        free_joints(other.free_joints), mixer(other.mixer) {
+        free_joints(other.free_joints), mixer(other.mixer), affine(other.affine) {
     guarded(path, "to copy the model", [&] {
       model = mj_copyModel(nullptr, other.model);
       if (model != nullptr) data = mj_makeData(model);
@@ -303,8 +304,15 @@ int MujocoPlant::steps_per_sample(double h) const {
   return std::max(1, static_cast<int>(steps));
 }
 
-void MujocoPlant::map(std::vector<Coordinate> coordinates, Mixer mixer) {
+void MujocoPlant::mix(const double* state, const double* input, double* controls) const {
+  model_->mixer(state, input, controls);
+}
+
+bool MujocoPlant::affine() const { return model_->affine; }
+
+void MujocoPlant::map(std::vector<Coordinate> coordinates, Mixer mixer, bool affine) {
   Model& m = *model_;
+  m.affine = affine;
   m.coordinates = std::move(coordinates);
   m.single.clear();
   m.free_joints.clear();
@@ -421,8 +429,13 @@ bool MujocoPlant::actuation(const double* state, const double* input, double* co
     const double* control = model->actuator_ctrlrange + 2 * a;
     const double* force = model->actuator_forcerange + 2 * a;
     const double f = m.data->actuator_force[a];
-    clamped[a] = (model->actuator_ctrllimited[a] && !(controls[a] >= control[0] && controls[a] <= control[1])) ||
-                 (limited[static_cast<std::size_t>(a)] && !(f >= force[0] && f <= force[1]));
+    // beyond a bound by more than rounding (an allocation's controls land on it to round-off)
+    const auto within = [](double x, const double* range) {
+      const double slack = 1e-12 * (1 + std::max(std::abs(range[0]), std::abs(range[1])));
+      return x >= range[0] - slack && x <= range[1] + slack;
+    };
+    clamped[a] = (model->actuator_ctrllimited[a] && !within(controls[a], control)) ||
+                 (limited[static_cast<std::size_t>(a)] && !within(f, force));
   }
   return true;
 }

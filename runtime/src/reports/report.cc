@@ -23,7 +23,7 @@ struct AuthorityLost {
 
 std::vector<AuthorityLost> authority_lost(const RunReport& report, const Run& run) {
   const Trajectory& tr = run.trajectory;  // the exact law's run: the others' inputs are clipped
-  if (!report.limited || report.z1_names.empty() || run.controller != "hofa" || tr.allocation_samples.size() != 3) return {};
+  if (!(report.limited || report.actuators_allocated) || report.z1_names.empty() || run.controller != "hofa" || tr.allocation_samples.size() != 3) return {};
   const std::vector<long>& a = tr.allocation_samples;
   const double rows = static_cast<double>(std::max<std::size_t>(tr.time.size(), 1));
   const double h = tr.time.size() > 1 ? tr.time[1] - tr.time[0] : 0.0;

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include <deque>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -19,8 +20,18 @@
 #include "hofa/law/law.h"
 
 namespace hofa {
+namespace detail {
+class ActuatorAllocation;  // actuator_allocation.h
+}  // namespace detail
 
 // What every controller reads besides the state.
+// Actuators with ranges of their own behind the law's inputs (an MJCF model's ctrlrange), as
+// many as the inputs, whose controls c = mix(state, u) are affine in u (docs/mujoco.md).
+struct ActuatorRanges {
+  std::function<void(const double* state, const double* input, double* controls)> mix;
+  Eigen::VectorXd lower, upper;  // per actuator; -+inf where one has none
+};
+
 struct LoopSettings {
   Eigen::VectorXd parameters;  // of the law (and of the plant unless LoopEffects say otherwise)
   Eigen::VectorXd gains;       // characteristic and numerator coefficients, per output
@@ -33,6 +44,9 @@ struct LoopSettings {
   // clipped at the plant). A law without an allocated law runs saturated; one without u_z1 clipped.
   enum class Limiting { allocated, saturated, clipped };
   Limiting limiting = Limiting::allocated;
+  // Where set (and allocated, without input limits): the exact law allocated within the
+  // actuators' box instead (actuator_allocation.h), sample by sample.
+  std::shared_ptr<const ActuatorRanges> actuators = nullptr;
   [[nodiscard]] bool limited() const { return input_lower.size() > 0; }
 };
 
@@ -94,10 +108,11 @@ class Controller {
 // with u_z2 first, and the z1 loop closed with the u_z1 applied (allocated_law); or as
 // LoopSettings::limiting says (a saturated or clipped run goes sample by sample). authority_lost()
 // says where the limits took authority from the loops: where u_z1 was held or moved, u_z2 scaled,
-// or the input clipped at the plant.
+// or the input clipped at the plant. With LoopSettings::actuators, the same within their box.
 class ExactController : public Controller {
  public:
   ExactController(const Law& law, LoopSettings settings);
+  ~ExactController() override;
   [[nodiscard]] std::string name() const override { return "hofa"; }
   void input(double t, const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool sample,
              Eigen::Ref<Eigen::VectorXd> u) override;
@@ -109,11 +124,14 @@ class ExactController : public Controller {
   const Law& law_;
   LoopSettings settings_;
   [[nodiscard]] bool allocated() const;  // the limits met by allocated_law
+  void actuator_input(const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool rejects,
+                      Eigen::Ref<Eigen::VectorXd> u);
   // Whether the fused loops (which count authority where the allocated law or the observer's
   // rejecting law runs) may run it: without limits, allocated, or a law without u_z1 (whose loops'
   // authority is not reported).
   [[nodiscard]] bool fused() const;
   Eigen::VectorXd uz1_lower_, uz1_upper_;  // empty: the exact law
+  std::unique_ptr<detail::ActuatorAllocation> actuators_;  // LoopSettings::actuators, where set
 };
 
 // u_z1^(k) ~ k-th backward difference of u_z1 = alpha with step h = 1 / rate:

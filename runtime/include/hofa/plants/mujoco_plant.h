@@ -85,8 +85,11 @@ class MujocoPlant final : public ExternalPlant {
   // ctrl (one per actuator, in the model's order) of the spec's state (q, q') and inputs.
   using Mixer = std::function<void(const double* state, const double* input, double* controls)>;
   // The spec's coordinates (every degree of freedom of the model once: a free joint's six parts
-  // all) and the mixer.
-  void map(std::vector<Coordinate> coordinates, Mixer mixer);
+  // all) and the mixer, and whether its controls are affine in the inputs (c = M(q, q') u + m).
+  void map(std::vector<Coordinate> coordinates, Mixer mixer, bool affine = false);
+  // The mixer's controls of the state and the input (thread-safe), and whether they are affine.
+  void mix(const double* state, const double* input, double* controls) const;
+  [[nodiscard]] bool affine() const;
 
   // Per spec coordinate the interval of q that a flight may visit, for a check to sample beyond
   // hover: a slide's or a free joint's position within +-1 of its offset, a hinge's angle and a
@@ -110,7 +113,8 @@ class MujocoPlant final : public ExternalPlant {
   // At the state (q, q') under the input u, as a hold starts: each actuator's control as the
   // mixer computes it (before MuJoCo clamps it) into `controls`, and into `clamped` whether
   // MuJoCo clamps it there: its control outside its ctrlrange, or its force (mj_forward's,
-  // unclamped) outside its forcerange; false where a control is not finite. Contacts are not
+  // unclamped) outside its forcerange, by more than rounding (1e-12 (1 + its larger bound));
+  // false where a control is not finite. Contacts are not
   // refused here.
   [[nodiscard]] bool actuation(const double* state, const double* input, double* controls, bool* clamped);
   // ExternalPlant: MuJoCo's RK4 over h with the controls of u held, in steps_per_sample(h)

@@ -32,6 +32,7 @@ struct RunReport {
   std::vector<double> actuator_lower, actuator_upper;  // their ctrlrange (-+inf: none)
   std::vector<bool> actuator_clamps;  // whether MuJoCo clamps each (a ctrlrange or a forcerange)
   bool limited = false;            // the inputs have limits: report their saturation, plot them
+  bool actuators_allocated = false;  // the law allocates within an MJCF model's actuator ranges
   std::vector<double> input_lower, input_upper;  // with limits, per input
   // The partition's loops (z = Q q: z1, then z2) where the law has u_z1: with limits, which of
   // them lost authority to the limits and for how long (Trajectory::allocation_samples).
