@@ -1651,10 +1651,10 @@ static inline HOFA_REAL hofa_allocation_line_scale(int r, const HOFA_REAL* a, co
 }
 
 /* Where P is a scaled permutation (one entry a row and a column: each input one entry of u_z
-   times a factor), the box in u is a box in u_z, and the allocation goes entry by entry: u_z2's
-   entries kept where each lies in its interval, else all scaled by the largest beta in [0, 1] that
-   puts each in its interval; u_z1's entries clamped to theirs (the nearest point, entry by entry).
-   The allocated u_z into uz and its input into applied (where not clipped); the result is
+   times a factor), the box in u is a box in u_z, and the allocation goes entry by entry, in u:
+   u_z2's inputs kept where each lies in its interval, else all scaled by the largest beta in
+   [0, 1] that puts each in its interval; u_z1's inputs clamped to theirs (the nearest point,
+   entry by entry). The input into applied and its u_z into uz (where not clipped); the result is
    hofa_allocate's, or -1 where P is not such a matrix. */
 static inline int hofa_allocation_separable(int r, int uz1, const HOFA_REAL* P,
     const HOFA_REAL* lower,
@@ -1662,7 +1662,7 @@ static inline int hofa_allocation_separable(int r, int uz1, const HOFA_REAL* P,
                                                 HOFA_REAL* uz,
                                             HOFA_REAL* applied) {
   int row[HOFA_ALLOCATION_MOST_INPUTS], taken[HOFA_ALLOCATION_MOST_INPUTS] = {0};
-  HOFA_REAL from[HOFA_ALLOCATION_MOST_INPUTS], to[HOFA_ALLOCATION_MOST_INPUTS], least = 0, most = 1;
+  HOFA_REAL least = 0, most = 1;
   int kept = 1;
   for (int j = 0; j < r; ++j) { /* column j's one entry, in a row of its own */
     row[j] = -1;
@@ -1674,28 +1674,26 @@ static inline int hofa_allocation_separable(int r, int uz1, const HOFA_REAL* P,
     }
     if (row[j] < 0) return -1;
   }
-  for (int j = 0; j < r; ++j) {
-    const HOFA_REAL p = P[row[j] + j * r], inverse = 1 / p, one = lower[row[j]] * inverse,
-        other = upper[row[j]] * inverse;
-    from[j] = p > 0 ? one : other;
-    to[j] = p > 0 ? other : one;
-    uz[j] = command[row[j]] * inverse;
-  }
-  for (int j = uz1; j < r; ++j) { /* beta uz_j within [from_j, to_j] */
-    kept = kept && uz[j] >= from[j] && uz[j] <= to[j];
-    if (uz[j] == 0) {
-      if (!(from[j] <= 0 && 0 <= to[j])) least = 2; /* no beta */
+  for (int j = uz1; j < r; ++j) kept = kept && command[row[j]] >= lower[row[j]] && command[row[j]] <= upper[row[j]];
+  for (int j = uz1; j < r && !kept; ++j) { /* beta command_i within [lower_i, upper_i] */
+    const HOFA_REAL c = command[row[j]], below = lower[row[j]], above = upper[row[j]];
+    if (c == 0) {
+      if (!(below <= 0 && 0 <= above)) least = 2; /* no beta */
       continue;
     }
-    const HOFA_REAL inverse = 1 / uz[j], low = (uz[j] > 0 ? from[j] : to[j]) * inverse,
-                    high = (uz[j] > 0 ? to[j] : from[j]) * inverse;
-    if (low > least) least = low;
-    if (high < most) most = high;
+    const HOFA_REAL inverse = 1 / c, low = (c > 0 ? below : above) * inverse,
+        high = (c > 0 ? above : below) * inverse;
+    least = low > least ? low : least;
+    most = high < most ? high : most;
   }
   if (!kept && !(least <= most)) return HOFA_ALLOCATION_CLIPPED;
-  for (int j = uz1; j < r && !kept; ++j) uz[j] *= most;
-  for (int j = 0; j < uz1; ++j) uz[j] = uz[j] < from[j] ? from[j] : uz[j] > to[j] ? to[j] : uz[j];
-  for (int j = 0; j < r; ++j) applied[row[j]] = P[row[j] + j * r] * uz[j];
+  for (int j = 0; j < r; ++j) {
+    const int i = row[j];
+    const HOFA_REAL c = command[i];
+    applied[i] = j < uz1 ? (c < lower[i] ? lower[i] : c > upper[i] ? upper[i] : c) : kept ? c : most
+        * c;
+    uz[j] = applied[i] / P[i + j * r];
+  }
   return kept ? HOFA_ALLOCATION_UZ1_MOVED : HOFA_ALLOCATION_UZ2_SCALED;
 }
 
