@@ -416,7 +416,7 @@ TEST(Mujoco, WhatASpecCannotHaveIsRefused) {
 // are flown as they are (with --limits clip, the law unaware of them), and every run reports each actuator's controls: the CSV's columns are
 // the mixer of the spec (m u1 / 2 -+ J u2 / (2 L)) at each row's state and input, the JSON's
 // peak their largest and its clamped fraction the rows outside 0..2.9 (and the table says both);
-// hofa check compares where no actuator clamps, and says how many points it left out.
+// hofa check compares the dynamics at every point, the ranges lifted.
 TEST(Mujoco, AClampedActuatorIsFlownAndEachActuatorsControlsAreReported) {
   std::string model = slurp(kModels / "planar_quadrotor.xml");
   for (const std::string rotor : {"rotor1", "rotor2"}) {
@@ -460,8 +460,8 @@ TEST(Mujoco, AClampedActuatorIsFlownAndEachActuatorsControlsAreReported) {
             std::string::npos) << run.out;
   const hofa_test::Run check = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
   ASSERT_EQ(check.status, 0) << check.err;
-  EXPECT_NE(check.out.find(" random states and inputs (of 2000: at "), std::string::npos) << check.out;
-  EXPECT_LE(largest_difference(check.out), 1e-12);
+  EXPECT_NE(check.out.find(" at 2000 random states and inputs: "), std::string::npos) << check.out;  // the ranges lifted
+  EXPECT_LE(largest_difference(check.out), 1e-11);
   // The rotors' forces clamped to the same range in their place (a forcerange alone): the same
   // flight, and the same samples clamped.
   const std::string ranged = "ctrllimited=\"true\" ctrlrange=\"0 2.9\"", forced = "forcelimited=\"true\" forcerange=\"0 2.9\"";
@@ -570,25 +570,27 @@ limits: {f1: [0, 2.9], f2: [0, 2.9]}
   fs::remove_all(dir);
 }
 
-// The 6-DOF rigid body on rotors of 0 to 13 N (a Skydio X2's ctrlrange) turning half a circle in
-// a second: its yaw asks each rotor for about 12 N of differential thrust over its 2.9 N of hover.
-// Allocated (u_z2, roll and pitch, kept; thrust and yaw moved), the rotors stay in range and the
-// vehicle follows its path (x within 0.23 m through the turn); clamped behind the law it tumbles.
-TEST(Mujoco, ASixDofHalfTurnInASecondFliesOnRotorsOfZeroTo13N) {
-  std::string model = slurp(kModels / "quadrotor_6dof_rigid.xml");
-  for (const std::string rotor : {"rotor1\" site=\"rotor1\" gear=\"0 0 1 0 0 0.016\"", "rotor2\" site=\"rotor2\" gear=\"0 0 1 0 0 -0.016\"",
-                                  "rotor3\" site=\"rotor3\" gear=\"0 0 1 0 0 0.016\"", "rotor4\" site=\"rotor4\" gear=\"0 0 1 0 0 -0.016\""}) {
-    model = replaced(model, rotor + "/>", rotor + " ctrllimited=\"true\" ctrlrange=\"0 13\"/>");
-  }
-  const fs::path dir = with_rigid_model("mujoco_half_turn", "reference: 0.2*sin(0.5*t)", "reference: 3.14159*(1 + tanh((t - 3)/0.25))/2",
-                                        model);
+// The Skydio X2 as adapted in docs/figures/x2_adapted.* (Menagerie's mass, rotor layout, yaw
+// coefficient and ctrlrange of 0 to 13 N) keeps its ranges and flies half a turn of yaw in about
+// a second, which asks each rotor for more differential thrust than its 3.25 N of hover: the
+// check holds over every point (the ranges lifted for it), the law allocates within the ranges
+// (roll and pitch kept; thrust and yaw moved), the rotors stay in them and x within 0.23 m of
+// its path; clamped behind the law it tumbles. Menagerie's yaw directions (rotors 1 and 4 alike,
+// on one edge) tie yaw to roll: the check says the actuators move 3 directions for 4 inputs.
+TEST(Mujoco, TheAdaptedSkydioX2KeepsItsRangesAndFliesAHalfTurn) {
+  const fs::path figures = fs::path(HOFA_SOURCE_DIR) / "docs" / "figures";
+  const fs::path dir = with_model("mujoco_x2", slurp(figures / "x2_adapted.yaml"), "x2_adapted.xml", slurp(figures / "x2_adapted.xml"));
+  const hofa_test::Run check = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
+  ASSERT_EQ(check.status, 0) << check.err;
+  EXPECT_EQ(check.out.rfind("x2_adapted against the MJCF model x2_adapted.xml at 2000 random states and inputs: ", 0), 0u) << check.out;
+  EXPECT_LT(largest_difference(check.out), 1e-9);
   const hofa_test::Run allocated = run_hofa("sim bad.yaml --plant mujoco --csv turn.csv --json turn.json", dir, cache(dir));
   const hofa_test::Run clipped = run_hofa("sim bad.yaml --plant mujoco --limits clip --json clipped.json", dir, cache(dir));
   ASSERT_EQ(allocated.status, 0) << allocated.err;
   std::istringstream csv(slurp(dir / "turn.csv"));
   std::string line;
   std::getline(csv, line);
-  ASSERT_NE(line.find(",rotor1_control,rotor2_control,rotor3_control,rotor4_control"), std::string::npos) << line;
+  ASSERT_NE(line.find(",thrust1_control,thrust2_control,thrust3_control,thrust4_control"), std::string::npos) << line;
   double lowest = INFINITY, highest = -INFINITY;
   for (; std::getline(csv, line);) {
     std::vector<double> cells;
@@ -599,18 +601,29 @@ TEST(Mujoco, ASixDofHalfTurnInASecondFliesOnRotorsOfZeroTo13N) {
   }
   EXPECT_GT(lowest, -1e-12);
   EXPECT_LT(highest, 13);
-  for (const std::string rotor : {"rotor1", "rotor2", "rotor3", "rotor4"}) {  // each its own line, none clamped
+  EXPECT_GT(highest, 6);  // the turn asks for it
+  for (const std::string rotor : {"thrust1", "thrust2", "thrust3", "thrust4"}) {  // each its own line, none clamped
     const std::size_t at = allocated.out.find("hofa: actuator " + rotor + " peaked at ");
     ASSERT_NE(at, std::string::npos) << allocated.out;
     const std::string said = allocated.out.substr(at, allocated.out.find('\n', at) - at);
     EXPECT_NE(said.find(" (its range 0 to 13, clamped at 0.0% of the samples)"), std::string::npos) << said;
   }
-  EXPECT_NE(allocated.out.find("hofa: the z1 loops (x, y) lost authority to the limits at 14.7% of the samples"), std::string::npos)
+  EXPECT_NE(allocated.out.find("hofa: the z1 loops (x, y) lost authority to the limits at 11.6% of the samples"), std::string::npos)
       << allocated.out;
   const std::string turn = slurp(dir / "turn.json"), tumbled = slurp(dir / "clipped.json");
   EXPECT_LT(number_after(turn, "\"max_error\": ", turn.find("\"x\": {")), 0.25) << turn;
   EXPECT_LT(number_after(turn, "\"steady_rms_error\": ", turn.find("\"psi\": {")), 0.01) << turn;
   EXPECT_GT(number_after(tumbled, "\"max_error\": ", tumbled.find("\"x\": {")), 10) << tumbled;
+  // Menagerie's yaw directions: thrust3 and thrust4 turned the other way.
+  std::string menagerie = replaced(slurp(figures / "x2_adapted.xml"), "site=\"thrust3\" gear=\"0 0 1 0 0 -0.0201\"",
+                                   "site=\"thrust3\" gear=\"0 0 1 0 0 0.0201\"");
+  menagerie = replaced(menagerie, "site=\"thrust4\" gear=\"0 0 1 0 0 0.0201\"", "site=\"thrust4\" gear=\"0 0 1 0 0 -0.0201\"");
+  write_file(dir / "x2_adapted.xml", menagerie);
+  const hofa_test::Run tied = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
+  EXPECT_EQ(tied.status, 1);
+  EXPECT_NE(tied.err.find("; what usually causes it, and this model has: the actuators move 3 directions of the model where "
+                          "the spec has 4 inputs (the mixer's layout)\n"),
+            std::string::npos) << tied.err;
   fs::remove_all(dir);
 }
 

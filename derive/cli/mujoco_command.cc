@@ -62,11 +62,6 @@ MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& pla
   int worst_coordinate = 0;
   Eigen::VectorXd worst_state, worst_input;
   double worst_spec = 0, worst_mujoco = 0;
-  int clamped = 0;  // points where MuJoCo clamps an actuator, which the spec's dynamics do not
-  std::vector<double> controls(plant.actuators().size());
-  std::unique_ptr<bool[]> at_range(new bool[controls.size() + 1]);
-  const std::vector<bool> clamping = plant.clamping();  // a model that clamps nothing: no point to skip
-  const bool clamps = std::find(clamping.begin(), clamping.end(), true) != clamping.end();
   for (int trial = 0; trial < kCheckPoints; ++trial) {
     const bool wide = trial >= kCheckPoints / 2;
     detail::NormalSequence& random = wide ? far : near;
@@ -98,11 +93,6 @@ MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& pla
     }
     law.c().plant(state.data(), input.data(), settings.parameters.data(), derivative.data());
     const bool finite = plant.accelerations(state.data(), input.data(), mujoco.data());  // refuses contacts
-    if (finite && clamps && plant.actuation(state.data(), input.data(), controls.data(), at_range.get()) &&
-        std::any_of(at_range.get(), at_range.get() + controls.size(), [](bool b) { return b; })) {
-      ++clamped;
-      continue;
-    }
     if (!finite) {
       const std::string actuator = plant.actuators()[static_cast<std::size_t>(plant.bad_control())];
       const auto& actuators = pipeline.spec.mujoco->actuators;
@@ -117,12 +107,6 @@ MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& pla
         worst_state = state, worst_input = input, worst_spec = spec, worst_mujoco = mujoco[i];
       }
     }
-  }
-  if (clamped == kCheckPoints) {
-    throw Error(pipeline.spec.mujoco->model.where,
-                "MuJoCo clamps an actuator (its ctrlrange or forcerange) at each of the " + std::to_string(kCheckPoints) +
-                    " random states and inputs: "
-                "nothing to compare (give the spec limits within the actuators' ranges)");
   }
   const std::string at = described(law, worst_state, worst_input);
   const std::string name = law.state_names()[n + worst_coordinate] + "'";  // q_i''
@@ -139,9 +123,8 @@ MujocoComparison check_against_mujoco(const Pipeline& pipeline, MujocoPlant& pla
     if (!hints.empty()) text << "; what usually causes it, and this model has: " << join(hints, "; ");
     throw Error(mapped->coordinate.where, text.str());
   }
-  text << law.model() << " against the MJCF model " << printable(m.model.text) << " at " << kCheckPoints - clamped
+  text << law.model() << " against the MJCF model " << printable(m.model.text) << " at " << kCheckPoints
        << " random states and inputs"
-       << (clamped > 0 ? " (of " + std::to_string(kCheckPoints) + ": at " + std::to_string(clamped) + " MuJoCo clamps an actuator)" : "")
        << ": largest relative difference " << worst << " (" << name << " at " << at << "), within 1e-6\n";
   MujocoComparison result{worst, name, {}, {}, text.str()};
   result.state.assign(worst_state.data(), worst_state.data() + worst_state.size());

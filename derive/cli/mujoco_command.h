@@ -59,8 +59,8 @@ void record_actuation(MujocoPlant& plant, Run& run);
 // joint's pitch to +-1.4; q' within +-3), and inputs (near hover the exact law's there, spread
 // by half its size plus one half; far from it within +-the largest of those; or uniform within
 // the limits): the largest relative difference and where it is, or hofa::Error at the mapping
-// of the coordinate whose relative difference exceeds 1e-6. A point where MuJoCo clamps an actuator (ctrlrange, forcerange) is
-// left out and counted (hofa::Error where every point is).
+// of the coordinate whose relative difference exceeds 1e-6. MuJoCo's actuator ranges are
+// lifted for the comparison (MujocoPlant::accelerations): the dynamics are compared, not the clamps.
 inline constexpr int kCheckPoints = 2000;
 struct MujocoComparison {
   double largest = 0;              // relative difference, |spec - MuJoCo| / max(1, |MuJoCo|)

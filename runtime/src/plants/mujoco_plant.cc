@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "hofa/base/error.h"
+#include "euler_angles.h"
 #include "mjcf_bundle.h"
 #include "mujoco_calls.h"
 #include "mujoco_load.h"
@@ -23,63 +24,32 @@ namespace {
 using mujoco_calls::guarded;
 using mujoco_calls::install_handlers;
 using mujoco_calls::seconds_text;
+using namespace euler_angles;  // NOLINT: the free joint's angles, throughout
 
-// A free joint's attitude as the ZYX Euler angles eta = (roll, pitch, yaw) of its quaternion,
-// R = Rz(yaw) Ry(pitch) Rx(roll) (body to world), and the body rates omega (MuJoCo's qvel of
-// the joint's rotation, in the body frame): omega = W eta', with W the rows (1, 0, -s_pitch),
-// (0, c_roll, s_roll c_pitch), (0, -s_roll, c_roll c_pitch).
+// MuJoCo's actuator ranges lifted while it lives: the ctrlranges too where `controls`, and the
+// forcerange always (the forces as they are unclamped).
+class Unclamped {
+ public:
+  Unclamped(mjModel* model, bool controls)
+      : model_(model), controls_(controls),
+        ctrl_(model->actuator_ctrllimited, model->actuator_ctrllimited + model->nu),
+        force_(model->actuator_forcelimited, model->actuator_forcelimited + model->nu) {
+    if (controls_) std::fill(model->actuator_ctrllimited, model->actuator_ctrllimited + model->nu, mjtByte{0});
+    std::fill(model->actuator_forcelimited, model->actuator_forcelimited + model->nu, mjtByte{0});
+  }
+  ~Unclamped() {
+    std::copy(ctrl_.begin(), ctrl_.end(), model_->actuator_ctrllimited);
+    std::copy(force_.begin(), force_.end(), model_->actuator_forcelimited);
+  }
+  Unclamped(const Unclamped&) = delete;
+  Unclamped& operator=(const Unclamped&) = delete;
+  [[nodiscard]] bool force_limited(int a) const { return force_[static_cast<std::size_t>(a)] != 0; }
 
-// MuJoCo's quaternion (w, x, y, z) of eta.
-void quaternion_of(const double* eta, double* quaternion) {
-  const double cr = std::cos(eta[0] / 2), sr = std::sin(eta[0] / 2), cp = std::cos(eta[1] / 2),
-               sp = std::sin(eta[1] / 2), cy = std::cos(eta[2] / 2), sy = std::sin(eta[2] / 2);
-  quaternion[0] = cr * cp * cy + sr * sp * sy;
-  quaternion[1] = sr * cp * cy - cr * sp * sy;
-  quaternion[2] = cr * sp * cy + sr * cp * sy;
-  quaternion[3] = cr * cp * sy - sr * sp * cy;
-}
-
-// eta of a quaternion, pitch within [-pi/2, pi/2], roll and yaw the turn nearest `near`'s (the
-// angles of the hold's start, so that a yaw past pi keeps counting).
-void euler_of(const double* quaternion, const double* near, double* eta) {
-  const double norm = std::sqrt(quaternion[0] * quaternion[0] + quaternion[1] * quaternion[1] +
-                                quaternion[2] * quaternion[2] + quaternion[3] * quaternion[3]);
-  const double w = quaternion[0] / norm, x = quaternion[1] / norm, y = quaternion[2] / norm, z = quaternion[3] / norm;
-  eta[0] = std::atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y));
-  eta[1] = std::asin(std::clamp(2 * (w * y - z * x), -1.0, 1.0));
-  eta[2] = std::atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
-  for (int k : {0, 2}) eta[k] += 2 * M_PI * std::round((near[k] - eta[k]) / (2 * M_PI));
-}
-
-// W(eta)'s sines and cosines of roll and pitch, computed once for the conversions below.
-struct Attitude {
-  double cr, sr, cp, sp;
-  explicit Attitude(const double* eta)
-      : cr(std::cos(eta[0])), sr(std::sin(eta[0])), cp(std::cos(eta[1])), sp(std::sin(eta[1])) {}
+ private:
+  mjModel* model_;
+  bool controls_;
+  std::vector<mjtByte> ctrl_, force_;
 };
-
-// omega = W(eta) eta'.
-void body_rates(const Attitude& a, const double* rate, double* omega) {
-  omega[0] = rate[0] - a.sp * rate[2];
-  omega[1] = a.cr * rate[1] + a.sr * a.cp * rate[2];
-  omega[2] = -a.sr * rate[1] + a.cr * a.cp * rate[2];
-}
-
-// eta' = W(eta)^-1 omega.
-void euler_rates(const Attitude& a, const double* omega, double* rate) {
-  rate[0] = omega[0] + (a.sr * omega[1] + a.cr * omega[2]) * a.sp / a.cp;
-  rate[1] = a.cr * omega[1] - a.sr * omega[2];
-  rate[2] = (a.sr * omega[1] + a.cr * omega[2]) / a.cp;
-}
-
-// eta'' = W(eta)^-1 (omega' - W' eta'), W' eta' the derivative of W eta' at fixed eta'.
-void euler_accelerations(const Attitude& a, const double* rate, const double* omega_rate, double* acceleration) {
-  const double roll = rate[0], pitch = rate[1], yaw = rate[2];
-  const double b[3] = {omega_rate[0] + a.cp * pitch * yaw,
-                       omega_rate[1] - (-a.sr * roll * pitch + a.cr * a.cp * roll * yaw - a.sr * a.sp * pitch * yaw),
-                       omega_rate[2] - (-a.cr * roll * pitch - a.sr * a.cp * roll * yaw - a.cr * a.sp * pitch * yaw)};
-  euler_rates(a, b, acceleration);
-}
 
 }  // namespace
 
@@ -348,6 +318,7 @@ std::vector<std::pair<double, double>> MujocoPlant::flight_range() const {
 bool MujocoPlant::accelerations(const double* state, const double* input, double* accelerations) {
   Model& m = *model_;
   if (!m.set(state, input)) return false;
+  const Unclamped unclamped(m.model, true);  // the spec's dynamics have no ranges
   guarded(m.path, "in mj_forward", [&] { mj_forward(m.model, m.data); });
   m.no_constraint_forces();
   m.accelerations(state, accelerations);
@@ -376,7 +347,8 @@ std::vector<std::string> MujocoPlant::hints(const double* state, const double* i
                   model->opt.density, model->opt.viscosity);
     found.emplace_back(text);
   }
-  // The actuators' generalized forces against each input, by central differences.
+  // The actuators' generalized forces against each input, by central differences, unclamped.
+  const Unclamped unclamped(m.model, true);
   const int nv = model->nv;
   std::vector<double> u(input, input + inputs), jacobian(static_cast<std::size_t>(nv * inputs), 0.0);
   bool finite = true;
@@ -420,11 +392,8 @@ bool MujocoPlant::actuation(const double* state, const double* input, double* co
   mjModel* model = m.model;
   if (!m.set(state, input)) return false;
   std::copy(m.data->ctrl, m.data->ctrl + model->nu, controls);
-  // The forces as they would be unclamped: mj_forward with the force ranges off for the call.
-  std::vector<mjtByte> limited(model->actuator_forcelimited, model->actuator_forcelimited + model->nu);
-  std::fill(model->actuator_forcelimited, model->actuator_forcelimited + model->nu, mjtByte{0});
+  const Unclamped unclamped(model, false);  // the forces as they would be unclamped
   guarded(m.path, "in mj_forward", [&] { mj_forward(m.model, m.data); });
-  std::copy(limited.begin(), limited.end(), model->actuator_forcelimited);
   for (int a = 0; a < model->nu; ++a) {
     const double* control = model->actuator_ctrlrange + 2 * a;
     const double* force = model->actuator_forcerange + 2 * a;
@@ -435,7 +404,7 @@ bool MujocoPlant::actuation(const double* state, const double* input, double* co
       return x >= range[0] - slack && x <= range[1] + slack;
     };
     clamped[a] = (model->actuator_ctrllimited[a] && !within(controls[a], control)) ||
-                 (limited[static_cast<std::size_t>(a)] && !within(f, force));
+                 (unclamped.force_limited(a) && !within(f, force));
   }
   return true;
 }

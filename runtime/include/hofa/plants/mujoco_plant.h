@@ -95,8 +95,8 @@ class MujocoPlant final : public ExternalPlant {
   // hover: a slide's or a free joint's position within +-1 of its offset, a hinge's angle and a
   // free joint's roll and yaw within +-pi, its pitch within +-1.4 (the ZYX angles end at +-pi/2).
   [[nodiscard]] std::vector<std::pair<double, double>> flight_range() const;
-  // q'' at the state (q, q') under the input u (mj_forward); false where a control is not
-  // finite (bad_control() says which). Throws hofa::Error where MuJoCo fails or a contact or
+  // q'' at the state (q, q') under the input u (mj_forward), with the actuators' ranges lifted
+  // (a spec's dynamics have none); false where a control is not finite (bad_control() says which). Throws hofa::Error where MuJoCo fails or a contact or
   // constraint acts.
   [[nodiscard]] bool accelerations(const double* state, const double* input, double* accelerations);
   // The actuator whose control was not finite in the last call that found one, or -1.
