@@ -4,6 +4,8 @@
 // child process, ends in an error where hofa's reading is turned off (the plant in this
 // process, which goes on). The hostile files are made here, in a temporary directory.
 #include <gtest/gtest.h>
+
+#include <thread>
 #include <hofa/error.h>
 #include <hofa/mujoco_plant.h>
 #include <sys/stat.h>
@@ -263,18 +265,23 @@ TEST(MjcfBounds, TheFlightsTimeInMuJoCoIsBounded) {
     message = e.what();
   }
   EXPECT_EQ(message, model + ": error: flying the MJCF model '" + model + "' in MuJoCo took more than 0.01 s");
-  // A fresh plant (a run's own) counts its time from 0, and copies share no data: two fly alike.
-  const std::shared_ptr<hofa::ExternalPlant> first = plant.fresh(), second = plant.fresh();
+  // A fresh plant (a run's own) counts its time from 0, and copies share no data: two flown on
+  // two threads at once from other states each fly as a third does alone, to the bit.
+  const std::shared_ptr<hofa::ExternalPlant> first = plant.fresh(), second = plant.fresh(), alone = plant.fresh();
   ASSERT_NE(first, nullptr);
-  double a[6] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6}, b[6] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
-  for (int k = 0; k < 5; ++k) {
-    first->advance(nullptr, 0.001, a);
-    second->advance(nullptr, 0.001, b);
-  }
-  EXPECT_EQ(std::vector<double>(a, a + 6), std::vector<double>(b, b + 6));
-  EXPECT_NE(a[0], 0.1);
+  const auto fly = [](hofa::ExternalPlant& p, double offset) {
+    std::vector<double> s{0.1 + offset, 0.2, 0.3 - offset, 0.4, 0.5 * offset, 0.6};
+    for (int k = 0; k < 300; ++k) p.advance(nullptr, 0.001, s.data());  // within the 0.01 s each
+    return s;
+  };
+  std::vector<double> a, b;
+  std::thread one([&] { a = fly(*first, 0.0); }), other([&] { b = fly(*second, 1.0); });
+  one.join(), other.join();
+  EXPECT_EQ(a, fly(*alone, 0.0));
+  EXPECT_EQ(b, fly(*alone, 1.0));
+  EXPECT_NE(a, b);
   EXPECT_THROW(
-      for (long k = 0; k < 100000000; ++k) first->advance(nullptr, 0.001, a), hofa::PlantError);
+      for (long k = 0; k < 100000000; ++k) first->advance(nullptr, 0.001, a.data()), hofa::PlantError);
   try {
     (void)plant.steps_per_sample(20);
     ADD_FAILURE() << "20 s a sample";

@@ -331,7 +331,10 @@ TEST(Mujoco, ASweepFliesTheOwnPlantsTrialsInTheMjcfModel) {
   const std::vector<double> on_heavy = steady_rms_of(slurp(heavy / "heavy.json"));
   ASSERT_EQ(on_heavy.size(), 24u);
   for (std::size_t i = 0; i < on_own.size(); ++i) EXPECT_GT(std::abs(on_heavy[i] - on_own[i]), 1e-4 * on_own[i]) << i;
-  EXPECT_NE(slurp(heavy / "heavy.json").substr(head, 31), records.substr(head, 31));  // another model, another digest
+  const std::string heavy_records = slurp(heavy / "heavy.json");
+  const std::size_t heavy_head = heavy_records.find(", plant mujoco ");
+  ASSERT_NE(heavy_head, std::string::npos);
+  EXPECT_NE(heavy_records.substr(heavy_head, 31), records.substr(head, 31));  // another model, another digest
   // A flight past its time in MuJoCo ends the sweep with the error, not as a failed trial.
   write_file(heavy / "planar_quadrotor.xml",
              replaced(slurp(kModels / "planar_quadrotor.xml"), "timestep=\"0.001\"", "timestep=\"0.00001\""));
@@ -545,6 +548,10 @@ limits: {f1: [0, 2.9], f2: [0, 2.9]}
             std::string::npos) << mujoco.out;
   EXPECT_NE(own.out.find("hofa: the z1 loop (x) lost authority to the limits at 26.6% of the samples (2.66 s in all)\n"),
             std::string::npos) << own.out;
+  EXPECT_NE(mujoco.out.find(" by MuJoCo 2.2.2, RK4, 1 step of 0.001 s a sample), the law allocated within its actuators' ranges\n"),
+            std::string::npos) << mujoco.out;
+  EXPECT_NE(slurp(dir / "mujoco.json").find("\n  \"actuators_allocated\": true"), std::string::npos);
+  EXPECT_EQ(slurp(dir / "clipped.json").find("actuators_allocated"), std::string::npos);
   const double allocated_x = deviation(slurp(dir / "mujoco.json"), "x"), clipped_x = deviation(slurp(dir / "clipped.json"), "x");
   EXPECT_LT(allocated_x, 4e-3);
   EXPECT_GT(clipped_x, 100 * allocated_x);
@@ -559,6 +566,10 @@ limits: {f1: [0, 2.9], f2: [0, 2.9]}
   ASSERT_EQ(a.size(), 12u);
   ASSERT_EQ(b.size(), 12u);
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-9 * b[i]) << i;
+  EXPECT_NE(slurp(dir / "swept.json").find(", allocated in the MJCF actuators' ranges"), std::string::npos);  // its head
+  const hofa_test::Run swept_clipped = run_hofa("sweep bad.yaml --plant mujoco --limits clip --json clipped_swept.json" + trials, dir, cache(dir));
+  ASSERT_EQ(swept_clipped.status, 0) << swept_clipped.err;
+  EXPECT_NE(slurp(dir / "clipped_swept.json").find(", limits clipped"), std::string::npos);  // another sweep, another head
   // A mixer that is not linear in u (a term in u1^2, 1e-9 N): MuJoCo clamps, the law unaware.
   write_file(dir / "square.yaml", replaced(slurp(kModels / "planar_quadrotor.yaml"), "rotor1: m*u1/2 + J*u2/(2*L)",
                                            "rotor1: m*u1/2 + J*u2/(2*L) + 1e-9*u1^2"));
@@ -566,6 +577,8 @@ limits: {f1: [0, 2.9], f2: [0, 2.9]}
   ASSERT_EQ(square.status, 0) << square.err;
   EXPECT_NE(square.out.find("hofa: actuator rotor1 peaked at 5.656 (its range 0 to 2.9, clamped at 25.9% of the samples)\n"),
             std::string::npos) << square.out;
+  EXPECT_NE(square.err.find("hofa: MuJoCo clamps the actuators' ranges behind the law (the mixer is not linear in the inputs)\n"),
+            std::string::npos) << square.err;
   EXPECT_EQ(square.out.find("lost authority"), std::string::npos) << square.out;
   fs::remove_all(dir);
 }
@@ -600,7 +613,7 @@ TEST(Mujoco, TheAdaptedSkydioX2KeepsItsRangesAndFliesAHalfTurn) {
     for (std::size_t a = cells.size() - 4; a < cells.size(); ++a) lowest = std::min(lowest, cells[a]), highest = std::max(highest, cells[a]);
   }
   EXPECT_GT(lowest, -1e-12);
-  EXPECT_LT(highest, 13);
+  EXPECT_LT(highest, 13 + 1e-12);
   EXPECT_GT(highest, 6);  // the turn asks for it
   for (const std::string rotor : {"thrust1", "thrust2", "thrust3", "thrust4"}) {  // each its own line, none clamped
     const std::size_t at = allocated.out.find("hofa: actuator " + rotor + " peaked at ");

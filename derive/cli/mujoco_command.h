@@ -26,15 +26,22 @@ namespace hofa {
 // flight in it.
 [[nodiscard]] std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline, const BudgetLimits& limits);
 
+// The random points of hofa check --plant mujoco (check_against_mujoco).
+inline constexpr int kCheckPoints = 2000;
+
 // The MJCF model's actuators as the law's allocation takes them (LoopSettings::actuators):
-// where the mixer is affine in the inputs, the actuators are as many as the inputs, one has a
-// ctrlrange and the partition has u_z1 and z1; else null (MuJoCo clamps, the law unaware).
+// where one has a ctrlrange, the mixer is affine in the inputs, the actuators are as many as the
+// inputs and the partition has z1 and u_z1; else null (MuJoCo clamps, the law unaware), with
+// the reason in `why` where there are ranges.
 [[nodiscard]] std::shared_ptr<const ActuatorRanges> actuator_ranges(const Pipeline& pipeline,
-                                                                    std::shared_ptr<const MujocoPlant> plant);
+                                                                    std::shared_ptr<const MujocoPlant> plant,
+                                                                    std::string* why = nullptr);
 
 // Where `plant` is MuJoCo's, the law allocates (settings.limiting) and the spec has no limits of
-// its own: settings.actuators = actuator_ranges, so that the law allocates within their box.
-void allocate_in_actuators(const Pipeline& pipeline, const std::shared_ptr<ExternalPlant>& plant, LoopSettings& settings);
+// its own: settings.actuators = actuator_ranges, so that the law allocates within their box;
+// where the model has ranges that it cannot allocate within, a line on stderr says why (`say`).
+void allocate_in_actuators(const Pipeline& pipeline, const std::shared_ptr<ExternalPlant>& plant, LoopSettings& settings,
+                           bool say = true);
 
 // The digest (FNV-1a 64, 16 hex digits) of the MJCF model's files' contents as read now, in order: a
 // sweep's head, so that shards of other models are not merged.
@@ -61,7 +68,6 @@ void record_actuation(MujocoPlant& plant, Run& run);
 // the limits): the largest relative difference and where it is, or hofa::Error at the mapping
 // of the coordinate whose relative difference exceeds 1e-6. MuJoCo's actuator ranges are
 // lifted for the comparison (MujocoPlant::accelerations): the dynamics are compared, not the clamps.
-inline constexpr int kCheckPoints = 2000;
 struct MujocoComparison {
   double largest = 0;              // relative difference, |spec - MuJoCo| / max(1, |MuJoCo|)
   std::string acceleration;        // where: "theta''"

@@ -223,12 +223,21 @@ std::shared_ptr<MujocoPlant> mujoco_plant(const Pipeline& pipeline, const Budget
   return plant;
 }
 
-std::shared_ptr<const ActuatorRanges> actuator_ranges(const Pipeline& pipeline, std::shared_ptr<const MujocoPlant> plant) {
+std::shared_ptr<const ActuatorRanges> actuator_ranges(const Pipeline& pipeline, std::shared_ptr<const MujocoPlant> plant,
+                                                      std::string* why) {
   const Partition& partition = pipeline.derivation.partition;
   const std::vector<std::pair<double, double>> ranges = plant->control_ranges();
-  const bool ranged = std::any_of(ranges.begin(), ranges.end(), [](const auto& r) { return std::isfinite(r.first) || std::isfinite(r.second); });
-  if (!plant->affine() || !ranged || ranges.size() != pipeline.model.input_names.size() || partition.z1_count == 0 ||
-      partition.uz1_count == 0) {
+  const auto finite = [](const auto& r) { return std::isfinite(r.first) || std::isfinite(r.second); };
+  if (std::none_of(ranges.begin(), ranges.end(), finite)) return nullptr;  // nothing to allocate within
+  const std::size_t inputs = pipeline.model.input_names.size();
+  std::string reason;
+  if (!plant->affine()) reason = "the mixer is not linear in the inputs";
+  if (reason.empty() && ranges.size() != inputs) {
+    reason = std::to_string(ranges.size()) + " actuators for " + std::to_string(inputs) + " inputs";
+  }
+  if (reason.empty() && (partition.z1_count == 0 || partition.uz1_count == 0)) reason = "the partition has no z1 loop or no u_z1";
+  if (!reason.empty()) {
+    if (why != nullptr) *why = reason;
     return nullptr;
   }
   auto actuators = std::make_shared<ActuatorRanges>();
@@ -242,10 +251,13 @@ std::shared_ptr<const ActuatorRanges> actuator_ranges(const Pipeline& pipeline, 
   return actuators;
 }
 
-void allocate_in_actuators(const Pipeline& pipeline, const std::shared_ptr<ExternalPlant>& plant, LoopSettings& settings) {
+void allocate_in_actuators(const Pipeline& pipeline, const std::shared_ptr<ExternalPlant>& plant, LoopSettings& settings,
+                           bool say) {
   const std::shared_ptr<const MujocoPlant> mujoco = std::dynamic_pointer_cast<const MujocoPlant>(plant);
   if (mujoco != nullptr && settings.limiting == LoopSettings::Limiting::allocated && !settings.limited()) {
-    settings.actuators = actuator_ranges(pipeline, mujoco);
+    std::string why;
+    settings.actuators = actuator_ranges(pipeline, mujoco, &why);
+    if (say && !why.empty()) std::cerr << "hofa: MuJoCo clamps the actuators' ranges behind the law (" << why << ")\n";
   }
 }
 

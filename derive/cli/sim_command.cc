@@ -321,7 +321,8 @@ RunReport simulate_controllers(const Pipeline& pipeline, const Law& law, const S
     mode << "sampled at " << options.rate << " Hz (zero-order hold, "
          << (flown ? std::string(pipeline.spec.plant ? "the spec's plant: section" : "the model with a disturbance of the state")
                    : "the MJCF model " + printable(pipeline.spec.mujoco->model.text))
-         << " by " << options.plant->description(1 / options.rate) << ")";
+         << " by " << options.plant->description(1 / options.rate) << ")"
+         << (settings.actuators != nullptr ? ", the law allocated within its actuators' ranges" : "");
     report.mode = mode.str();
   }
   std::vector<std::unique_ptr<Controller>> made;  // all made (or refused) before any runs

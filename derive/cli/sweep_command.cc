@@ -319,6 +319,7 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
   options_.start = arguments.start ? Eigen::VectorXd::Constant(pipeline.model.n() * pipeline.model.order, *arguments.start) : noise;
   start_ = initial_state(pipeline);
   settings_ = loop_settings(arguments.gains);  // refused before the compile
+  allocate_in_actuators(pipeline, options_.simulation.plant, settings_);  // the same, said once
   law_.emplace(load_law(pipeline, form, compiled_));
   const Law& law = *law_;
   if (arguments.tolerance) options_.tolerance.assign(static_cast<std::size_t>(law.outputs()), *arguments.tolerance);
@@ -356,7 +357,8 @@ SweepHeader PreparedSweep::header(const GainOverrides& gains) const {
                      (arguments.window.empty() ? std::string("second half")
                                                : setting(options_.simulation.effects.steady.start) + " to " +
                                                      setting(options_.simulation.effects.steady.end) + " s");
-  if (settings.limiting != LoopSettings::Limiting::allocated && settings.limited()) {  // the default unsaid
+  if (settings.actuators != nullptr) head.settings += ", allocated in the MJCF actuators' ranges";
+  if (settings.limiting != LoopSettings::Limiting::allocated && (settings.limited() || !plant_setting_.empty())) {  // the default unsaid
     head.settings += settings.limiting == LoopSettings::Limiting::saturated ? ", limits saturated" : ", limits clipped";
   }
   if (!gains.empty()) {  // the designs by their polynomials: one sweep, one head
@@ -384,7 +386,7 @@ SweepHeader PreparedSweep::header(const GainOverrides& gains) const {
 
 LoopSettings PreparedSweep::loop_settings(const GainOverrides& gains) const {
   LoopSettings settings = spec_settings(*pipeline_, arguments_.guard_margin, gains, arguments_.limiting);
-  allocate_in_actuators(*pipeline_, options_.simulation.plant, settings);  // an MJCF model's ranges
+  allocate_in_actuators(*pipeline_, options_.simulation.plant, settings, false);  // an MJCF model's ranges
   return settings;
 }
 

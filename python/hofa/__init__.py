@@ -148,7 +148,8 @@ def sweep(path, trials=100, mismatch=0.0, noise=0.0, start=None, delay=0.0, meas
     law into their own cache (``HOFA_CACHE_DIR``): the spec must be at that path for each of them
     (a shared file system, or the same checkout). ``bandwidth`` and ``characteristic`` are
     :func:`simulate`'s; ``plant`` maps parameters of the spec's ``plant:`` section to values, as
-    ``--plant NAME=VALUE``; ``limits`` is :func:`simulate`'s."""
+    ``--plant NAME=VALUE``, or is ``"mujoco"``, as ``--plant mujoco`` (the spec's MJCF model, whose
+    files the workers then read at their paths too); ``limits`` is :func:`simulate`'s."""
     options = dict(trials=trials, mismatch=mismatch, noise=noise, start=start, delay=delay, measure=measure or "",
                    plant=plant or {},
                    observer=observer, baseline=baseline or "", seed=seed, jobs=jobs, tolerance=tolerance,

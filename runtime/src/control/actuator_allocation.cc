@@ -45,7 +45,7 @@ bool ActuatorAllocation::at(const double* state) {
   }
   if (!(M_.allFinite() && m_.allFinite())) return false;
   lu_.compute(M_);
-  if (!(std::abs(lu_.determinant()) > 0)) return false;
+  if (!(lu_.rcond() > 1e-12)) return false;  // singular to working precision
   MP_.noalias() = M_ * P_;
   lower_ = a.lower - m_;  // -+inf stay so
   upper_ = a.upper - m_;
@@ -53,11 +53,11 @@ bool ActuatorAllocation::at(const double* state) {
                         upper_.data(), work_.data(), uz1_lower_.data(), uz1_upper_.data()) == 0;
 }
 
-bool ActuatorAllocation::outside(const double* u) {
-  const Eigen::Map<const Eigen::VectorXd> input(u, m_.size());
-  controls_.noalias() = M_ * input;
+bool ActuatorAllocation::outside(const double* state, const double* u) {
+  const ActuatorRanges& a = *settings_.actuators;
+  a.mix(state, u, controls_.data());
   for (Eigen::Index j = 0; j < m_.size(); ++j) {
-    if (!(controls_[j] >= lower_[j] && controls_[j] <= upper_[j])) return true;
+    if (!(controls_[j] >= a.lower[j] && controls_[j] <= a.upper[j])) return true;
   }
   return false;
 }

@@ -7,7 +7,9 @@
 // lower - m <= (M P) u_z <= upper - m: u_z1 is held within the range that box allows it
 // (hofa_uz1_range through M P), the command allocated in it, u_z2 first (hofa_allocate through
 // M P), the z1 loop closed with the u_z1 applied (paper_law), allocated once more, and
-// u = M^-1 (c - m) of the controls allocated. Heap-free after construction.
+// u = M^-1 (c - m) of the controls allocated. Heap-free after construction (but for the mixer's
+// own scratch, once a thread). M and m are taken at the state the law reads (measured, delayed
+// or estimated), MuJoCo mixes at the plant's: what is left outside, MuJoCo clamps.
 #pragma once
 
 #include <Eigen/Core>
@@ -24,13 +26,13 @@ class ActuatorAllocation {
   // actuators are not as many as the inputs.
   ActuatorAllocation(const Law& law, const LoopSettings& settings);
 
-  // M, m and the range of u_z1 at `state`; false where M is singular there (nothing allocates:
-  // the command goes to the actuators as it is).
+  // M, m and the range of u_z1 at `state`; false where M is singular there (to working
+  // precision) or not finite: nothing allocates there.
   bool at(const double* state);
   [[nodiscard]] const Eigen::VectorXd& uz1_lower() const { return uz1_lower_; }
   [[nodiscard]] const Eigen::VectorXd& uz1_upper() const { return uz1_upper_; }
-  // Whether the controls of u (at the state of the last at()) lie outside the box.
-  [[nodiscard]] bool outside(const double* u);
+  // Whether the controls of u at `state` lie outside the box.
+  [[nodiscard]] bool outside(const double* state, const double* u);
   // After at() returned true: the saturated law's command allocated into u; returns the worst
   // HOFA_ALLOCATION_* of the call (HOFA_ALLOCATION_UZ1_MOVED also where u_z1 was held) and adds
   // the laws' guard activations to `activations`.

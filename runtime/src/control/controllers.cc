@@ -90,22 +90,24 @@ void ExactController::input(double, const Eigen::VectorXd& state, const Eigen::M
 void ExactController::actuator_input(const Eigen::VectorXd& state, const Eigen::MatrixXd& reference, bool rejects,
                                      Eigen::Ref<Eigen::VectorXd> u) {
   const hofa_law_v1& c = law_.c();
-  if (!actuators_->at(state.data())) {  // no allocation at this state: the exact law, as the actuators take it
-    guard_activations_ += c.exact_law(state.data(), reference.data(), settings_.parameters.data(),
-                                      settings_.gains.data(), settings_.guard_margin, u.data());
-    authority_lost_ = HOFA_ALLOCATION_CLIPPED;
-    return;
-  }
-  if (rejects) {
+  const bool allocates = actuators_->at(state.data());  // else (M singular here) the law as it is
+  bool held = false;
+  if (rejects && allocates) {
     Eigen::VectorXd alpha(c.uz1);
     c.leftover_law(state.data(), reference.data(), settings_.parameters.data(), settings_.gains.data(),
                    settings_.guard_margin, alpha.data());
-    if (!detail::outside(alpha, actuators_->uz1_lower().data(), actuators_->uz1_upper().data())) {
+    held = detail::outside(alpha, actuators_->uz1_lower().data(), actuators_->uz1_upper().data());
+  }
+  if (!allocates || (rejects && !held)) {
+    if (rejects) {
       guard_activations_ += c.rejecting_law(state.data(), reference.data(), settings_.parameters.data(),
                                             settings_.gains.data(), disturbances_, settings_.guard_margin, u.data());
-      if (actuators_->outside(u.data())) authority_lost_ = HOFA_ALLOCATION_CLIPPED;  // the actuators clamp it
-      return;
+    } else {
+      guard_activations_ += c.exact_law(state.data(), reference.data(), settings_.parameters.data(),
+                                        settings_.gains.data(), settings_.guard_margin, u.data());
     }
+    if (actuators_->outside(state.data(), u.data())) authority_lost_ = HOFA_ALLOCATION_CLIPPED;  // the actuators clamp it
+    return;
   }
   authority_lost_ = actuators_->allocate(state.data(), reference.data(), u.data(), guard_activations_);
 }

@@ -78,13 +78,15 @@ struct MujocoPlant::Model {
       : path(other.path), warnings(other.warnings), files(other.files), limits(other.limits),
         timestep(other.timestep), coordinates(other.coordinates), single(other.single),
         free_joints(other.free_joints), mixer(other.mixer), affine(other.affine) {
-    guarded(path, "to copy the model", [&] {
-      model = mj_copyModel(nullptr, other.model);
-      if (model != nullptr) data = mj_makeData(model);
-    });
-    if (data == nullptr) {
+    try {  // a plant that cannot be had: the command's failure (PlantError), the copy freed
+      guarded(path, "to copy the model", [&] {
+        model = mj_copyModel(nullptr, other.model);
+        if (model != nullptr) data = mj_makeData(model);
+      });
+      if (data == nullptr) throw PlantError({path, 0, 0}, "MuJoCo cannot copy the model and its data");
+    } catch (const Error& e) {
       if (model != nullptr) mj_deleteModel(model);
-      throw Error({path, 0, 0}, "MuJoCo cannot copy the model and its data");
+      throw PlantError(e.where(), e.message());
     }
   }
   Model& operator=(const Model&) = delete;
@@ -309,8 +311,8 @@ std::vector<std::pair<double, double>> MujocoPlant::flight_range() const {
   std::vector<std::pair<double, double>> ranges;
   for (const Coordinate& c : m.coordinates) {
     const bool angle = c.part < 0 ? m.model->jnt_type[c.joint] == mjJNT_HINGE : c.part >= 3;
-    const double reach = c.part == 4 ? 1.4 : angle ? M_PI : 1.0;  // the pitch short of +-pi/2
-    ranges.emplace_back(c.offset - reach, c.offset + reach);
+    const double reach = c.part == 4 ? 1.4 : M_PI;  // the pitch short of +-pi/2
+    ranges.emplace_back(angle ? c.offset - reach : -1.0, angle ? c.offset + reach : 1.0);
   }
   return ranges;
 }

@@ -266,6 +266,7 @@ std::string metrics_json(const RunReport& report) {
   std::ostringstream out;
   out << "{\n  \"model\": " << quoted(report.model) << ",\n  \"duration\": " << number(report.duration)
       << ",\n  \"mode\": " << quoted(report.mode) << (report.plant.empty() ? "" : ",\n  \"plant\": " + quoted(report.plant))
+      << (report.actuators_allocated ? ",\n  \"actuators_allocated\": true" : "")
       << run_fields(report, main, "  ")
       << ",\n  \"outputs\": " << outputs_json(report, main, "  ");
   for (std::size_t r = 1; r < report.runs.size(); ++r) {

@@ -92,8 +92,8 @@ class MujocoPlant final : public ExternalPlant {
   [[nodiscard]] bool affine() const;
 
   // Per spec coordinate the interval of q that a flight may visit, for a check to sample beyond
-  // hover: a slide's or a free joint's position within +-1 of its offset, a hinge's angle and a
-  // free joint's roll and yaw within +-pi, its pitch within +-1.4 (the ZYX angles end at +-pi/2).
+  // hover: a hinge's angle and a free joint's roll and yaw within +-pi of its offset, its pitch
+  // within +-1.4 (the ZYX angles end at +-pi/2); a position within +-1, as near hover.
   [[nodiscard]] std::vector<std::pair<double, double>> flight_range() const;
   // q'' at the state (q, q') under the input u (mj_forward), with the actuators' ranges lifted
   // (a spec's dynamics have none); false where a control is not finite (bad_control() says which). Throws hofa::Error where MuJoCo fails or a contact or
@@ -119,11 +119,13 @@ class MujocoPlant final : public ExternalPlant {
   [[nodiscard]] bool actuation(const double* state, const double* input, double* controls, bool* clamped);
   // ExternalPlant: MuJoCo's RK4 over h with the controls of u held, in steps_per_sample(h)
   // steps; a state or control gone bad, or a contact or constraint force (contact() names the
-  // bodies), is returned as NaN (the loop's divergence). Throws hofa::Error once this plant's
-  // flights have spent more than the limits' flight_seconds in MuJoCo (a run flies a fresh one).
+  // bodies), is returned as NaN (the loop's divergence). Throws hofa::PlantError once this
+  // plant's flights have spent more than the limits' flight_seconds in MuJoCo (a run flies a
+  // fresh one), and where MuJoCo fails.
   void advance(const double* input, double h, double* state) override;
   // ExternalPlant: a copy of the model as loaded and mapped, with data of its own (a sweep's
-  // trials fly side by side), its flight time counted from 0.
+  // trials fly side by side), its flight time counted from 0; hofa::PlantError where MuJoCo
+  // cannot make it.
   [[nodiscard]] std::shared_ptr<ExternalPlant> fresh() const override;
   [[nodiscard]] std::vector<std::string> contact() const override;
   [[nodiscard]] std::string description(double h) const override;

@@ -64,21 +64,22 @@ struct LoopEffects {
   SteadyWindow steady;  // not an effect on the loop: what a summary of the run sums, carried to the law with them
 };
 
-// A plant that integrates itself over a hold, in place of the law's model (the MuJoCo plant of
-// mujoco_plant.h): the sampled loop and its effects are the same, only the integration differs.
 // What an external plant throws where it cannot go on (MuJoCo's error, its flight time past its
-// limit): the command's failure, never one trial's outcome (a sweep stops with it).
+// limit, a copy it cannot make): the command's failure, never one trial's outcome (a sweep stops
+// with it).
 class PlantError : public Error {
  public:
   using Error::Error;
 };
 
+// A plant that integrates itself over a hold, in place of the law's model (the MuJoCo plant of
+// mujoco_plant.h): the sampled loop and its effects are the same, only the integration differs.
 class ExternalPlant {
  public:
   virtual ~ExternalPlant() = default;
   // The plant of one run at the parameters `values` (the law's layout: a sweep's trial draws
   // them), its own state at its start; null for a plant that takes no parameters (MuJoCo's),
-  // which a run flies as it is.
+  // which a run flies fresh().
   [[nodiscard]] virtual std::shared_ptr<ExternalPlant> for_run(const Eigen::VectorXd& values) const {
     (void)values;
     return nullptr;
