@@ -96,6 +96,16 @@ void fly_both(const fs::path& dir, const std::string& spec, const std::vector<st
   }
 }
 
+// The seed's MJCF model with rotors of 0 to 2.9 N (ctrlrange), where its mission asks up to 5.7 N.
+std::string seed_on_rotors_of_2_9() {
+  std::string model = slurp(kModels / "planar_quadrotor.xml");
+  for (const std::string rotor : {"rotor1", "rotor2"}) {
+    model = replaced(model, "<motor name=\"" + rotor + "\" site=\"" + rotor + "\" gear=\"0 0 1 0 0 0\"/>",
+                     "<motor name=\"" + rotor + "\" site=\"" + rotor + "\" gear=\"0 0 1 0 0 0\" ctrllimited=\"true\" ctrlrange=\"0 2.9\"/>");
+  }
+  return model;
+}
+
 }  // namespace
 
 TEST(Mujoco, TheShippedSpecsAreTheirMjcfModels) {
@@ -416,16 +426,13 @@ TEST(Mujoco, WhatASpecCannotHaveIsRefused) {
 }
 
 // Actuators that MuJoCo clamps (rotors of 0 to 2.9 N, where the seed's mission asks up to 5.7 N)
-// are flown as they are (with --limits clip, the law unaware of them), and every run reports each actuator's controls: the CSV's columns are
-// the mixer of the spec (m u1 / 2 -+ J u2 / (2 L)) at each row's state and input, the JSON's
+// are flown as they are (with --limits clip, the law unaware of them), and every run reports
+// each actuator's controls: the CSV's columns are the mixer of the spec (m u1 / 2 -+ J u2 / (2 L))
+// at each row's state and input, the JSON's
 // peak their largest and its clamped fraction the rows outside 0..2.9 (and the table says both);
 // hofa check compares the dynamics at every point, the ranges lifted.
 TEST(Mujoco, AClampedActuatorIsFlownAndEachActuatorsControlsAreReported) {
-  std::string model = slurp(kModels / "planar_quadrotor.xml");
-  for (const std::string rotor : {"rotor1", "rotor2"}) {
-    model = replaced(model, "<motor name=\"" + rotor + "\" site=\"" + rotor + "\" gear=\"0 0 1 0 0 0\"/>",
-                     "<motor name=\"" + rotor + "\" site=\"" + rotor + "\" gear=\"0 0 1 0 0 0\" ctrllimited=\"true\" ctrlrange=\"0 2.9\"/>");
-  }
+  const std::string model = seed_on_rotors_of_2_9();
   const fs::path dir = with_seed_model("mujoco_clamped", slurp(kModels / "planar_quadrotor.yaml"), model);
   const hofa_test::Run run = run_hofa("sim bad.yaml --plant mujoco --limits clip --csv run.csv --json run.json", dir, cache(dir));
   ASSERT_EQ(run.status, 0) << run.err;
@@ -496,11 +503,7 @@ TEST(Mujoco, AClampedActuatorIsFlownAndEachActuatorsControlsAreReported) {
 // authority is reported; clipped behind the law, x leaves its linear loop 100 times as far. A
 // sweep's trials are the rotor spec's too. A mixer that is not linear is clamped by MuJoCo alone.
 TEST(Mujoco, TheLawAllocatesWithinTheActuatorsRanges) {
-  std::string model = slurp(kModels / "planar_quadrotor.xml");
-  for (const std::string rotor : {"rotor1", "rotor2"}) {
-    model = replaced(model, "<motor name=\"" + rotor + "\" site=\"" + rotor + "\" gear=\"0 0 1 0 0 0\"/>",
-                     "<motor name=\"" + rotor + "\" site=\"" + rotor + "\" gear=\"0 0 1 0 0 0\" ctrllimited=\"true\" ctrlrange=\"0 2.9\"/>");
-  }
+  const std::string model = seed_on_rotors_of_2_9();
   const fs::path dir = with_seed_model("mujoco_allocated", slurp(kModels / "planar_quadrotor.yaml"), model);
   write_file(dir / "rotors.yaml", R"(name: seed_rotors
 order: 2
