@@ -471,7 +471,7 @@ TEST(Mujoco, AClampedActuatorIsFlownAndEachActuatorsControlsAreReported) {
   const hofa_test::Run check = run_hofa("check bad.yaml --plant mujoco", dir, cache(dir));
   ASSERT_EQ(check.status, 0) << check.err;
   EXPECT_NE(check.out.find(" at 2000 random states and inputs: "), std::string::npos) << check.out;  // the ranges lifted
-  EXPECT_LE(largest_difference(check.out), 1e-11);
+  EXPECT_LE(largest_difference(check.out), 1e-12);
   // The rotors' forces clamped to the same range in their place (a forcerange alone): the same
   // flight, and the same samples clamped.
   const std::string ranged = "ctrllimited=\"true\" ctrlrange=\"0 2.9\"", forced = "forcelimited=\"true\" forcerange=\"0 2.9\"";

@@ -318,8 +318,7 @@ PreparedSweep::PreparedSweep(const SweepArguments& arguments) : arguments_(argum
   const Eigen::VectorXd& noise = options_.simulation.effects.noise_sigma;
   options_.start = arguments.start ? Eigen::VectorXd::Constant(pipeline.model.n() * pipeline.model.order, *arguments.start) : noise;
   start_ = initial_state(pipeline);
-  settings_ = loop_settings(arguments.gains);  // refused before the compile
-  allocate_in_actuators(pipeline, options_.simulation.plant, settings_);  // the same, said once
+  settings_ = loop_settings(arguments.gains, true);  // refused before the compile
   law_.emplace(load_law(pipeline, form, compiled_));
   const Law& law = *law_;
   if (arguments.tolerance) options_.tolerance.assign(static_cast<std::size_t>(law.outputs()), *arguments.tolerance);
@@ -384,9 +383,9 @@ SweepHeader PreparedSweep::header(const GainOverrides& gains) const {
   return head;
 }
 
-LoopSettings PreparedSweep::loop_settings(const GainOverrides& gains) const {
+LoopSettings PreparedSweep::loop_settings(const GainOverrides& gains, bool say) const {
   LoopSettings settings = spec_settings(*pipeline_, arguments_.guard_margin, gains, arguments_.limiting);
-  allocate_in_actuators(*pipeline_, options_.simulation.plant, settings, false);  // an MJCF model's ranges
+  allocate_in_actuators(*pipeline_, options_.simulation.plant, settings, say);  // an MJCF model's ranges
   return settings;
 }
 

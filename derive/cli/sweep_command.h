@@ -94,8 +94,9 @@ class PreparedSweep {
   [[nodiscard]] std::string shard_json(const std::string& shard, const std::vector<TrialRecord>& records) const;
 
  private:
-  // The loop's settings under `gains` (spec_settings), allocated in an MJCF model's actuators' ranges where it has them.
-  [[nodiscard]] LoopSettings loop_settings(const GainOverrides& gains) const;
+  // The loop's settings under `gains` (spec_settings), allocated in an MJCF model's actuators'
+  // ranges where it has them (allocate_in_actuators, which says so on stderr where `say`).
+  [[nodiscard]] LoopSettings loop_settings(const GainOverrides& gains, bool say = false) const;
   SweepArguments arguments_;
   std::unique_ptr<const Pipeline> pipeline_;
   CompiledLaw compiled_;
