@@ -101,7 +101,7 @@ hofa_strict(test_runtime)
 gtest_discover_tests(test_runtime)
 
 # The allocation of an input within its limits, u_z2 first, against a brute-force search.
-add_executable(test_allocation test_allocation.cc)
+add_executable(test_allocation test_allocation.cc allocation_in_float.cc)
 target_link_libraries(test_allocation PRIVATE hofa_generated_laws hofa_runtime GTest::gtest_main)
 hofa_strict(test_allocation)
 gtest_discover_tests(test_allocation)

@@ -9,10 +9,12 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <random>
 #include <vector>
 
+#include "allocation_in_float.h"
 #include "generated_laws.h"
 
 namespace {
@@ -48,8 +50,8 @@ std::vector<VectorXd> face_points(const MatrixXd& Q, int uz1, const Box& box, co
       VectorXd b = w;
       for (int k = 0; k < free; ++k) A.col(k) = Q2.col(loose[k]);
       for (int f : fixed) b -= Q2.col(f) * u[f];
-      const Eigen::FullPivLU<MatrixXd> lu(A);
-      if (!lu.isInvertible()) continue;
+      const Eigen::FullPivLU<MatrixXd> lu(A);  // a face parallel to the set to round-off has none
+      if (!lu.isInvertible() || std::abs(lu.determinant()) <= 1e-12 * std::pow(Q2.cwiseAbs().maxCoeff(), free)) continue;
       const VectorXd x = lu.solve(b);
       bool inside = true;
       for (int k = 0; k < free; ++k) {
@@ -79,27 +81,52 @@ double largest_scale(const MatrixXd& Q, int uz1, const Box& box, const VectorXd&
   return low;
 }
 
+// One of the random allocations: r of 2 to 4 inputs, u_z1 of 1 to 3 entries, P well conditioned
+// (one in seven a scaled permutation: zeros in u_z1's columns; one in eleven two rows parallel in
+// them, as a rotor mixer's; one in eleven an input that u_z1 does not move), a box about 0 (one in
+// ten away from it: u_z2 = 0 outside, often; one in five an input without an upper limit) and a
+// command inside it or not.
+struct Case {
+  int r, uz1;
+  MatrixXd P;
+  Box box;
+  VectorXd command;
+};
+constexpr int kTrials = 3000;
+Case random_case(int trial, std::mt19937_64& random) {
+  std::uniform_real_distribution<double> unit(-1, 1);
+  const int r = 2 + trial % 3, uz1 = 1 + (trial / 3) % std::min(3, r - 1);
+  MatrixXd P = MatrixXd::Identity(r, r);
+  for (int i = 0; i < r; ++i)
+    for (int j = 0; j < r; ++j) P(i, j) += 0.7 * unit(random);
+  if (trial % 7 == 3) {
+    P.setZero();
+    for (int i = 0; i < r; ++i) P(i, (i + trial / 7) % r) = (unit(random) < 0 ? -1 : 1) * (0.5 + std::abs(unit(random)));
+  } else if (trial % 11 == 5) {
+    for (int j = 0; j < uz1; ++j) P(1, j) = -2 * P(0, j);  // exactly
+  } else if (trial % 11 == 8) {
+    for (int j = 0; j < uz1; ++j) P(0, j) = 0;
+  }
+  Box box{VectorXd(r), VectorXd(r)};
+  for (int i = 0; i < r; ++i) {
+    box.lower[i] = (trial % 10 == 0 ? 0.5 : -0.1) - std::abs(unit(random));
+    box.upper[i] = box.lower[i] + 0.2 + 2 * std::abs(unit(random));
+  }
+  if (trial % 5 == 2) box.upper[trial % r] = HUGE_VAL;
+  const VectorXd command = VectorXd::NullaryExpr(r, [&] { return (trial % 4 == 0 ? 0.3 : 2.5) * unit(random); });
+  return {r, uz1, P, box, command};
+}
+
 TEST(Allocation, KeepsUz2WhereTheBoxCanAndMovesUz1TheLeastAgainstABruteForceSearchOverItsFaces) {
   std::mt19937_64 random(35);
-  std::uniform_real_distribution<double> unit(-1, 1);
   int feasible = 0, moved = 0, scaled = 0, clipped = 0;
-  for (int trial = 0; trial < 1000; ++trial) {
-    const int r = 2 + trial % 3, uz1 = 1 + (trial / 3) % std::min(3, r - 1);
-    MatrixXd P = MatrixXd::Identity(r, r);  // well conditioned, full
-    for (int i = 0; i < r; ++i)
-      for (int j = 0; j < r; ++j) P(i, j) += 0.7 * unit(random);
-    if (trial % 7 == 3) {  // one in seven a scaled permutation: zeros in u_z1's columns of P
-      P.setZero();
-      for (int i = 0; i < r; ++i)
-        P(i, (i + trial / 7) % r) = (unit(random) < 0 ? -1 : 1) * (0.5 + std::abs(unit(random)));
-    }
-    Box box{VectorXd(r), VectorXd(r)};
-    for (int i = 0; i < r; ++i) {  // about 0, but one box in ten away from it (u_z2 = 0 outside, often)
-      box.lower[i] = (trial % 10 == 0 ? 0.5 : -0.1) - std::abs(unit(random));
-      box.upper[i] = box.lower[i] + 0.2 + 2 * std::abs(unit(random));
-    }
-    if (trial % 5 == 2) box.upper[trial % r] = HUGE_VAL;  // one in five an input without an upper limit
-    const VectorXd command = VectorXd::NullaryExpr(r, [&] { return (trial % 4 == 0 ? 0.3 : 2.5) * unit(random); });
+  int dense[4][2] = {};  // u_z2 kept, scaled, by u_z1's entries, P not a permutation: each closed form's
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Case c = random_case(trial, random);
+    const int r = c.r, uz1 = c.uz1;
+    const MatrixXd& P = c.P;
+    const Box& box = c.box;
+    const VectorXd& command = c.command;
     VectorXd applied(r), uz(r);
     const int result = hofa::detail::hofa_allocate(r, uz1, P.data(), box.lower.data(), box.upper.data(), command.data(),
                                                    applied.data(), uz.data());
@@ -123,11 +150,12 @@ TEST(Allocation, KeepsUz2WhereTheBoxCanAndMovesUz1TheLeastAgainstABruteForceSear
         for (std::size_t b = a; b < points.size(); ++b) {  // the vertices and the segments between them
           for (double t : {0.0, 0.25, 0.5}) {
             const VectorXd point = (1 - t) * points[a] + t * points[b];
-            EXPECT_LE(distance, ((Q * point).head(uz1) - wanted.head(uz1)).norm() + 1e-9) << trial;
+            EXPECT_LE(distance, ((Q * point).head(uz1) - wanted.head(uz1)).norm() + 1e-9 * (1 + distance)) << trial;
           }
         }
       }
       ++moved;
+      dense[uz1][0] += trial % 7 != 3;
       continue;
     }
     const double beta = largest_scale(Q, uz1, box, w);       // no point has u_z2: the largest scale one has
@@ -145,13 +173,89 @@ TEST(Allocation, KeepsUz2WhereTheBoxCanAndMovesUz1TheLeastAgainstABruteForceSear
     }
     ASSERT_EQ(result, HOFA_ALLOCATION_UZ2_SCALED) << trial;
     EXPECT_LT((uz.tail(r - uz1) - beta * w).cwiseAbs().maxCoeff(), 1e-6 * (1 + w.cwiseAbs().maxCoeff())) << trial;
+    const double found = uz.tail(r - uz1).dot(w) / w.squaredNorm(), distance = (uz.head(uz1) - wanted.head(uz1)).norm();
+    for (const VectorXd& point : face_points(Q, uz1, box, found * w)) {  // u_z1 the nearest at that scale
+      EXPECT_LE(distance, ((Q * point).head(uz1) - wanted.head(uz1)).norm() + 1e-6 * (1 + distance)) << trial;
+    }
     ++scaled;
+    dense[uz1][1] += trial % 7 != 3;
+  }
+  for (int entries = 1; entries <= 3; ++entries) {
+    EXPECT_GT(dense[entries][0], 50) << entries;
+    EXPECT_GT(dense[entries][1], 50) << entries;
+    std::printf("u_z1 of %d entries, P dense: u_z2 kept %d, scaled %d\n", entries, dense[entries][0], dense[entries][1]);
   }
   EXPECT_GT(feasible, 50);  // every kind of command met often
   EXPECT_GT(moved, 200);
   EXPECT_GT(scaled, 200);
   EXPECT_GT(clipped, 5);
   std::printf("feasible %d, u_z1 moved %d, u_z2 scaled %d, clipped %d\n", feasible, moved, scaled, clipped);
+}
+
+// The allocation in other units: box and command times 2^20 (PWM microseconds, a heavy lifter's
+// newtons; a power of two, so that only the allocation's own tolerances see the units) give the
+// input times 2^20; in float, at 1 and at 2^10, the input of double to float's round-off.
+TEST(Allocation, GivesTheSameInputInOtherUnitsAndInFloat) {
+  std::mt19937_64 random(35);
+  constexpr double kUnits = 1 << 20;
+  double worst_units = 0, worst_float = 0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Case c = random_case(trial, random);
+    VectorXd applied(c.r), uz(c.r), big(c.r);
+    (void)hofa::detail::hofa_allocate(c.r, c.uz1, c.P.data(), c.box.lower.data(), c.box.upper.data(), c.command.data(),
+                                      applied.data(), uz.data());
+    const double size = 1 + applied.cwiseAbs().maxCoeff();
+    const VectorXd lower = kUnits * c.box.lower, upper = kUnits * c.box.upper, command = kUnits * c.command;
+    (void)hofa::detail::hofa_allocate(c.r, c.uz1, c.P.data(), lower.data(), upper.data(), command.data(), big.data(),
+                                      uz.data());
+    worst_units = std::max(worst_units, (big / kUnits - applied).cwiseAbs().maxCoeff() / size);
+    EXPECT_LT((big / kUnits - applied).cwiseAbs().maxCoeff(), 1e-9 * size) << trial;
+    for (const double units : {1.0, 1024.0}) {
+      const Eigen::MatrixXf P = c.P.cast<float>();
+      const Eigen::VectorXf lower_f = (units * c.box.lower).cast<float>(), upper_f = (units * c.box.upper).cast<float>(),
+                            command_f = (units * c.command).cast<float>();
+      Eigen::VectorXf applied_f(c.r), uz_f(c.r);
+      (void)allocate_in_float(c.r, c.uz1, P.data(), lower_f.data(), upper_f.data(), command_f.data(), applied_f.data(),
+                              uz_f.data());
+      const double deviation = (applied_f.cast<double>() / units - applied).cwiseAbs().maxCoeff() / size;
+      worst_float = std::max(worst_float, deviation);
+      EXPECT_LT(deviation, 1e-4) << trial << " in units of " << units;
+    }
+  }
+  std::printf("the input in units of 2^20: %.2g off; in float: %.2g off (of 1 + its largest entry)\n", worst_units,
+              worst_float);
+}
+
+// Rows that stay constant along a bound's line, at the largest scale, sit on their bounds to
+// round-off of those bounds' size (here 1e6 in double, 1e3 in float): an input without u_z1 and a
+// pair of parallel rows, in both precisions.
+TEST(Allocation, KeepsTheLargestScaleWhereRowsSitOnTheirBoundsInLargeUnits) {
+  const Eigen::Matrix3d without = (Eigen::Matrix3d() << 0, 0, 1, 1, 0, 1, 1, 1, 0).finished();  // row 0: u = w
+  for (const double units : {1e6, 1e3}) {  // u_z = (0, 0, units): w scaled to row 0's bound
+    const double lower[3] = {-units, -units, -units}, upper[3] = {units, units, units};
+    const double command[3] = {3 * units + 0.4, 5 * units + 0.4, 2 * units};
+    const Eigen::Vector3d expected(units, units, 0);
+    Eigen::Vector3d applied, uz;
+    EXPECT_EQ(hofa::detail::hofa_allocate(3, 2, without.data(), lower, upper, command, applied.data(), uz.data()),
+              HOFA_ALLOCATION_UZ2_SCALED);
+    EXPECT_LT((applied - expected).cwiseAbs().maxCoeff(), 1e-9 * units) << units;
+    const Eigen::Matrix3f P = without.cast<float>();
+    const Eigen::Vector3f lower_f = Eigen::Vector3d(lower).cast<float>(), upper_f = Eigen::Vector3d(upper).cast<float>(),
+                          command_f = Eigen::Vector3d(command).cast<float>();
+    Eigen::Vector3f applied_f, uz_f;
+    EXPECT_EQ(allocate_in_float(3, 2, P.data(), lower_f.data(), upper_f.data(), command_f.data(), applied_f.data(),
+                                uz_f.data()),
+              HOFA_ALLOCATION_UZ2_SCALED);
+    EXPECT_LT((applied_f.cast<double>() - expected).cwiseAbs().maxCoeff(), 1e-5 * units) << units;
+  }
+  // u = (s1 + w, s1 - w, s2) with the first two in [1e6, 2e6]: w scaled to 1e6 / 2, s1 to 1.5e6
+  const Eigen::Matrix3d parallel = (Eigen::Matrix3d() << 1, 0, 1, 1, 0, -1, 0, 1, 0).finished();
+  const double lower[3] = {1e6, 1e6, -1}, upper[3] = {2e6, 2e6, 1}, command[3] = {4800000.3, 2400000, 0.5};
+  Eigen::Vector3d applied, uz;
+  EXPECT_EQ(hofa::detail::hofa_allocate(3, 2, parallel.data(), lower, upper, command, applied.data(), uz.data()),
+            HOFA_ALLOCATION_UZ2_SCALED);
+  EXPECT_LT((applied - Eigen::Vector3d(2e6, 1e6, 0.5)).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_NEAR(uz[2], 1e6 / 2, 1e-3);
 }
 
 // The rotor-force bicopter's mixer (u_z1 = (f1 + f2)/m, u_z2 = L (f2 - f1)/J, 0 <= f <= 7 N): a

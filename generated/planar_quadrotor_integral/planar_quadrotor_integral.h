@@ -1431,7 +1431,8 @@ struct ErrorIntegrals {
   }
 };
 
-// The allocation of an input within its limits, u_z2 first (hofa/numerics/allocation.h), embedded.
+// The allocation of an input within its limits, u_z2 first
+// (hofa/numerics/allocation_closed_forms.h, hofa/numerics/allocation.h), embedded.
 #ifndef HOFA_REAL
 #define HOFA_REAL double
 #define HOFA_REAL_HUGE HUGE_VAL
@@ -1445,8 +1446,215 @@ struct ErrorIntegrals {
 #define HOFA_ALLOCATION_UZ2_SCALED 2 /* no point of the box has u_z2: it is scaled, then as 1 */
 #define HOFA_ALLOCATION_CLIPPED 3    /* no scale in [0, 1] has a point, P singular: clipped */
 
-/* x = a^-1 b for the n x n column-major a (overwritten), b into x; partial pivoting (n <= 3 by
-   Cramer's rule, the faces and vertices of u_z1's at most 3 entries). 1 where a is singular (a
+/* beta's bound from p - beta q >= 0 (p +inf where a bound is open), into [least, most]. */
+static inline void hofa_allocation_beta(HOFA_REAL p, HOFA_REAL q, HOFA_REAL* least,
+    HOFA_REAL* most) {
+  if (q > 0) {
+    if (p / q < *most) *most = p / q;
+  } else if (q < 0) {
+    if (p / q > *least) *least = p / q;
+  } else if (!(p >= 0)) {
+    *least = 2; /* no beta */
+  }
+}
+
+/* u_z1 a scalar (uz1 = 1), in sigma = s - beta s0 (s0 the command's u_z1): u = beta command + a sigma,
+   a = P's first column, so the command alone gives each row's bounds and no solve is needed. Row i
+   with a_i != 0 holds sigma within [lambda_i - beta e_i, eta_i - beta e_i] (its bounds and the
+   command over a_i); a row without s holds beta command_i within its bounds. beta is 1 where that
+   interval is not empty at 1, else the largest in [0, 1] at which it is not (each pair of rows'
+   ends, affine in beta: one division a pair), and sigma the point of it nearest (1 - beta) s0
+   (s nearest s0). Returns hofa_allocate's result for them (CLIPPED where no beta has a point). */
+static inline int hofa_allocation_line(int r, const HOFA_REAL* a, const HOFA_REAL* command,
+    const HOFA_REAL* lower,
+                                       const HOFA_REAL* upper, HOFA_REAL s0, HOFA_REAL* sigma,
+                                           HOFA_REAL* beta) {
+  HOFA_REAL lambda[HOFA_ALLOCATION_MOST_INPUTS], eta[HOFA_ALLOCATION_MOST_INPUTS],
+      e[HOFA_ALLOCATION_MOST_INPUTS];
+  HOFA_REAL from = -HOFA_REAL_HUGE, to = HOFA_REAL_HUGE, least = 0, most = 1, target = 0;
+  int kept = 1;
+  for (int i = 0; i < r; ++i) {
+    const HOFA_REAL c = command[i];
+    if (a[i] == 0) { /* lower <= beta c <= upper; no bound on sigma */
+      kept = kept && c >= lower[i] && c <= upper[i];
+      hofa_allocation_beta(upper[i], c, &least, &most);
+      hofa_allocation_beta(-lower[i], -c, &least, &most);
+      lambda[i] = -HOFA_REAL_HUGE, eta[i] = HOFA_REAL_HUGE, e[i] = 0;
+      continue;
+    }
+    lambda[i] = (a[i] > 0 ? lower[i] : upper[i]) / a[i]; /* -inf where that bound is open */
+    eta[i] = (a[i] > 0 ? upper[i] : lower[i]) / a[i];
+    e[i] = c / a[i];
+    from = lambda[i] - e[i] > from ? lambda[i] - e[i] : from;
+    to = eta[i] - e[i] < to ? eta[i] - e[i] : to;
+  }
+  *beta = 1;
+  if (!kept || !(from <= to)) {
+    for (int i = 0; i < r; ++i) { /* lambda_i - beta e_i <= eta_j - beta e_j: p <= beta q */
+      for (int j = 0; j < r; ++j) {
+        const HOFA_REAL p = lambda[i] - eta[j], q = e[i] - e[j]; /* p -inf or finite */
+        if (q > 0) {
+          least = p / q > least ? p / q : least;
+        } else if (q < 0) {
+          most = p / q < most ? p / q : most;
+        } else if (p > 0) {
+          least = 2;
+        }
+      }
+    }
+    if (!(least <= most)) return HOFA_ALLOCATION_CLIPPED;
+    *beta = most;
+    target = (1 - most) * s0;
+    from = -HOFA_REAL_HUGE, to = HOFA_REAL_HUGE;
+    for (int i = 0; i < r; ++i) {
+      from = lambda[i] - most * e[i] > from ? lambda[i] - most * e[i] : from;
+      to = eta[i] - most * e[i] < to ? eta[i] - most * e[i] : to;
+    }
+  }
+  *sigma = from > to ? (from + to)
+      / 2 : target < from ? from : target > to ? to : target; /* to round-off */
+  return *beta == 1 ? HOFA_ALLOCATION_UZ1_MOVED : HOFA_ALLOCATION_UZ2_SCALED;
+}
+
+/* Whether rows (a0, a1) and (b0, b1) are parallel to round-off: their cross product x against
+   their sizes. */
+static inline int hofa_allocation_parallel(HOFA_REAL x, HOFA_REAL a0, HOFA_REAL a1, HOFA_REAL b0,
+    HOFA_REAL b1) {
+  const HOFA_REAL size = ((a0 < 0 ? -a0 : a0) + (a1 < 0 ? -a1 : a1))
+      * ((b0 < 0 ? -b0 : b0) + (b1 < 0 ? -b1 : b1));
+  return (x < 0 ? -x : x) <= (HOFA_REAL)(sizeof(HOFA_REAL) < sizeof(1.0) ? 1e-6 : 1e-13) * size;
+}
+
+/* u_z1 of two entries (uz1 = 2): u = beta command + A sigma with A = P's first two columns
+   (column-major: A0, A1) and sigma = s - beta s0. Row i's bound on side g (+1 upper, -1 lower) is
+   a half-plane of sigma: g A_i sigma <= g bound_i - beta g command_i. The range [least, most] of
+   beta in [0, 1] at which they meet: by Helly's theorem where every three do, and three meet
+   unless a positive combination of their normals is 0 (Farkas); for rows i, j, k that combination
+   is |X_jk|, |X_ki|, |X_ij| (X_ij = A_i x A_j) on one pattern of sides and on its opposite, each
+   a bound on beta. A pair of parallel rows, and a row with A_i = 0, bound it alone. */
+static inline void hofa_allocation_plane_scale(int r, const HOFA_REAL* A0, const HOFA_REAL* A1,
+                                               const HOFA_REAL* command, const HOFA_REAL* lower,
+                                               const HOFA_REAL* upper, HOFA_REAL* least,
+                                                   HOFA_REAL* most) {
+  for (int i = 0; i < r; ++i) {
+    const int zero_i = A0[i] == 0 && A1[i] == 0;
+    if (zero_i) { /* lower <= beta command_i <= upper */
+      hofa_allocation_beta(upper[i], command[i], least, most);
+      hofa_allocation_beta(-lower[i], -command[i], least, most);
+    }
+    for (int j = i + 1; j < r; ++j) {
+      const HOFA_REAL xij = A0[i] * A1[j] - A1[i] * A0[j];
+      const int parallel_ij = hofa_allocation_parallel(xij, A0[i], A1[i], A0[j], A1[j]);
+      if (parallel_ij && !zero_i && !(A0[j] == 0 && A1[j] == 0)) { /* A_j = lambda A_i */
+        const HOFA_REAL lambda = (A0[i] * A0[j] + A1[i] * A1[j]) / (A0[i] * A0[i] + A1[i] * A1[i]);
+        const HOFA_REAL size = lambda < 0 ? -lambda : lambda,
+            g = lambda < 0 ? 1 : -1; /* j's side to i's upper */
+        hofa_allocation_beta(size * upper[i] + (g > 0 ? upper[j] : -lower[j]),
+            size * command[i] + g * command[j],
+                             least, most);
+        hofa_allocation_beta(-size * lower[i] + (g > 0 ? -lower[j] : upper[j]),
+            -size * command[i] - g * command[j],
+                             least, most);
+      }
+      for (int k = j + 1; k < r; ++k) {
+        const HOFA_REAL xjk = A0[j] * A1[k] - A1[j] * A0[k], xki = A0[k] * A1[i] - A1[k] * A0[i];
+        if (parallel_ij || hofa_allocation_parallel(xjk, A0[j], A1[j], A0[k], A1[k]) ||
+            hofa_allocation_parallel(xki, A0[k], A1[k], A0[i], A1[i])) {
+          continue; /* a parallel pair (or a row without sigma): its own bound, above */
+        }
+        const HOFA_REAL s = (xij > 0) ^ (xjk > 0) ^ (xki > 0) ? 1 : -1; /* the sign of X_ij X_jk X_ki */
+        const HOFA_REAL gj = xij > 0 ? s : -s, gk = xki > 0 ? s : -s;  /* the sides to i's upper */
+        const HOFA_REAL mi = xjk < 0 ? -xjk : xjk, mj = xki < 0 ? -xki : xki,
+            mk = xij < 0 ? -xij : xij;
+        const HOFA_REAL q = mi * command[i] + gj * mj * command[j] + gk * mk * command[k];
+        hofa_allocation_beta(mi * upper[i] + mj * (gj > 0 ? upper[j] : -lower[j])
+            + mk * (gk > 0 ? upper[k] : -lower[k]),
+                             q, least, most);
+        hofa_allocation_beta(-mi * lower[i] + mj * (gj > 0 ? -lower[j] : upper[j])
+            + mk * (gk > 0 ? -lower[k] : upper[k]),
+                             -q, least, most);
+      }
+    }
+  }
+}
+
+/* The point sigma of the polygon at beta nearest t: the nearest point has a bound that t violates
+   active (its optimality conditions), so it is the nearest of the points that the segments of
+   those bounds' lines within the other rows have nearest t. 1 where such a segment is not empty,
+   else 0 with sigma on the one nearest to being so (round-off where beta is the largest) or t. */
+static inline int hofa_allocation_plane_nearest(int r, const HOFA_REAL* A0, const HOFA_REAL* A1,
+                                                const HOFA_REAL* command, const HOFA_REAL* lower,
+                                                const HOFA_REAL* upper, HOFA_REAL beta,
+                                                    const HOFA_REAL* t,
+                                                HOFA_REAL* sigma) {
+  const HOFA_REAL tolerance = (HOFA_REAL)(sizeof(HOFA_REAL) < sizeof(1.0) ? 1e-5 : 1e-11);
+  HOFA_REAL best = HOFA_REAL_HUGE, gap_best = HOFA_REAL_HUGE;
+  int found = 0;
+  sigma[0] = t[0], sigma[1] = t[1];
+  for (int i = 0; i < r; ++i) {
+    const HOFA_REAL low_i = lower[i] - beta * command[i], high_i = upper[i] - beta * command[i];
+    const HOFA_REAL v = A0[i] * t[0] + A1[i] * t[1], norm = A0[i] * A0[i] + A1[i] * A1[i];
+    if (norm == 0 || (v >= low_i && v <= high_i)) continue;
+    const HOFA_REAL f = ((v < low_i ? low_i : high_i) - v)
+        / norm; /* p = t + f A_i on the line, d along it */
+    const HOFA_REAL p0 = t[0] + f * A0[i], p1 = t[1] + f * A1[i], d0 = -A1[i], d1 = A0[i];
+    HOFA_REAL from = -HOFA_REAL_HUGE, to = HOFA_REAL_HUGE, miss = 0;
+    for (int j = 0; j < r; ++j) { /* lower_j <= A_j (p + tau d) + beta command_j <= upper_j */
+      const HOFA_REAL x = A0[j] * d0 + A1[j] * d1, y = A0[j] * p0 + A1[j] * p1;
+      const HOFA_REAL low = lower[j] - beta * command[j] - y,
+          high = upper[j] - beta * command[j] - y;
+      if (j == i) continue; /* p on its bound */
+      if (hofa_allocation_parallel(x, A0[j], A1[j], d0,
+          d1)) { /* row j constant along the line: its miss */
+        const HOFA_REAL bc = beta * command[j], terms = 1 + (y < 0 ? -y : y) + (bc < 0 ? -bc : bc);
+        const HOFA_REAL below = low - tolerance * (terms + (lower[j] < 0 ? -lower[j] : lower[j]));
+        const HOFA_REAL above = -high - tolerance * (terms + (upper[j] < 0 ? -upper[j] : upper[j]));
+        miss = below > miss ? below : miss; /* beyond the terms' round-off; -inf where the bound is open */
+        miss = above > miss ? above : miss;
+        continue;
+      }
+      const HOFA_REAL one = (x > 0 ? low : high) / x, other = (x > 0 ? high : low) / x;
+      from = one > from ? one : from;
+      to = other < to ? other : to;
+    }
+    const HOFA_REAL tau = from > to ? (from + to) / 2 : from > 0 ? from : to < 0 ? to : 0;
+    const HOFA_REAL distance = (f * f + tau * tau) * norm, gap = (from > to ? from - to : 0) + miss;
+    if (gap <= 0 ? found && !(distance < best) : found || !(gap < gap_best)) continue;
+    found = found || gap <= 0;
+    best = distance, gap_best = gap;
+    sigma[0] = p0 + tau * d0, sigma[1] = p1 + tau * d1;
+  }
+  return found;
+}
+
+/* u_z1 of two entries: sigma and beta as hofa_allocation_line's, in closed form. The command's
+   u_z2 first (beta = 1, sigma nearest 0) where a row without sigma allows it and a segment has a
+   point; else beta the largest of hofa_allocation_plane_scale and sigma nearest (1 - beta) s0. */
+static inline int hofa_allocation_plane(int r, const HOFA_REAL* P, const HOFA_REAL* command,
+    const HOFA_REAL* lower,
+                                        const HOFA_REAL* upper, const HOFA_REAL* s0,
+                                            HOFA_REAL* sigma,
+                                        HOFA_REAL* beta) {
+  const HOFA_REAL *A0 = P, *A1 = P + r, zero[2] = {0, 0};
+  HOFA_REAL least = 0, most = 1, target[2];
+  int kept = 1;
+  for (int i = 0; i < r; ++i) {
+    kept = kept && !(A0[i] == 0 && A1[i] == 0 && !(command[i] >= lower[i] && command[i] <= upper[i]));
+  }
+  *beta = 1;
+  if (kept && hofa_allocation_plane_nearest(r, A0, A1, command, lower, upper, 1, zero, sigma)) {
+    return HOFA_ALLOCATION_UZ1_MOVED;
+  }
+  hofa_allocation_plane_scale(r, A0, A1, command, lower, upper, &least, &most);
+  if (!(least <= most)) return HOFA_ALLOCATION_CLIPPED;
+  *beta = most;
+  target[0] = (1 - most) * s0[0], target[1] = (1 - most) * s0[1];
+  (void)hofa_allocation_plane_nearest(r, A0, A1, command, lower, upper, most, target, sigma);
+  return most == 1 ? HOFA_ALLOCATION_UZ1_MOVED : HOFA_ALLOCATION_UZ2_SCALED;
+}
+
+/* x = a^-1 b for the n x n column-major a (overwritten), b into x; partial pivoting (n <= 4 by
+   Cramer's rule: the faces and vertices of u_z1's at most 3 entries, and four inputs). 1 where a is singular (a
    pivot or the determinant 0), else 0. */
 static inline int hofa_allocation_solve(int n, HOFA_REAL* a, HOFA_REAL* b) {
   if (n == 1) {
@@ -1479,6 +1687,36 @@ static inline int hofa_allocation_solve(int n, HOFA_REAL* a, HOFA_REAL* b) {
     b[2] = (i20 * b[0] + i21 * b[1] + i22 * b[2]) / determinant;
     b[0] = x0;
     b[1] = x1;
+    return 0;
+  }
+  if (n == 4) { /* x = adj(a) b / det(a), the cofactors from the 2 x 2 minors of rows 0, 1 (s) and 2, 3 (c) */
+    const HOFA_REAL a00 = a[0], a10 = a[1], a20 = a[2], a30 = a[3], a01 = a[4], a11 = a[5],
+        a21 = a[6], a31 = a[7];
+    const HOFA_REAL a02 = a[8], a12 = a[9], a22 = a[10], a32 = a[11], a03 = a[12], a13 = a[13],
+        a23 = a[14], a33 = a[15];
+    const HOFA_REAL s0 = a00 * a11 - a10 * a01, s1 = a00 * a12 - a10 * a02,
+        s2 = a00 * a13 - a10 * a03;
+    const HOFA_REAL s3 = a01 * a12 - a11 * a02, s4 = a01 * a13 - a11 * a03,
+        s5 = a02 * a13 - a12 * a03;
+    const HOFA_REAL c5 = a22 * a33 - a32 * a23, c4 = a21 * a33 - a31 * a23,
+        c3 = a21 * a32 - a31 * a22;
+    const HOFA_REAL c2 = a20 * a33 - a30 * a23, c1 = a20 * a32 - a30 * a22,
+        c0 = a20 * a31 - a30 * a21;
+    const HOFA_REAL determinant = s0 * c5 - s1 * c4 + s2 * c3 + s3 * c2 - s4 * c1 + s5 * c0;
+    if (!(determinant != 0)) return 1;
+    const HOFA_REAL b0 = b[0], b1 = b[1], b2 = b[2], b3 = b[3];
+    b[0] = ((a11 * c5 - a12 * c4 + a13 * c3) * b0 + (-a01 * c5 + a02 * c4 - a03 * c3) * b1 +
+            (a31 * s5 - a32 * s4 + a33 * s3) * b2
+                + (-a21 * s5 + a22 * s4 - a23 * s3) * b3) / determinant;
+    b[1] = ((-a10 * c5 + a12 * c2 - a13 * c1) * b0 + (a00 * c5 - a02 * c2 + a03 * c1) * b1 +
+            (-a30 * s5 + a32 * s2 - a33 * s1) * b2
+                + (a20 * s5 - a22 * s2 + a23 * s1) * b3) / determinant;
+    b[2] = ((a10 * c4 - a11 * c2 + a13 * c0) * b0 + (-a00 * c4 + a01 * c2 - a03 * c0) * b1 +
+            (a30 * s4 - a31 * s2 + a33 * s0) * b2
+                + (-a20 * s4 + a21 * s2 - a23 * s0) * b3) / determinant;
+    b[3] = ((-a10 * c3 + a11 * c1 - a12 * c0) * b0 + (a00 * c3 - a01 * c1 + a02 * c0) * b1 +
+            (-a30 * s3 + a31 * s1 - a32 * s0) * b2
+                + (a20 * s3 - a21 * s1 + a22 * s0) * b3) / determinant;
     return 0;
   }
   for (int column = 0; column < n; ++column) {
@@ -1564,6 +1802,8 @@ static inline int hofa_allocation_nearest(int r, int uz1, const HOFA_REAL* P, co
       int finite = 1;
       HOFA_REAL gram[HOFA_ALLOCATION_MOST_UZ1 * HOFA_ALLOCATION_MOST_UZ1] = {0},
           lambda[HOFA_ALLOCATION_MOST_UZ1] = {0};
+      HOFA_REAL factors[HOFA_ALLOCATION_MOST_UZ1 * HOFA_ALLOCATION_MOST_UZ1],
+          residual[HOFA_ALLOCATION_MOST_UZ1];
       for (int a = 0; a < size; ++a) {
         const int row = pick[a] / 2;
         const HOFA_REAL bound = hofa_allocation_bound(pick[a], lower, upper);
@@ -1576,13 +1816,25 @@ static inline int hofa_allocation_nearest(int r, int uz1, const HOFA_REAL* P, co
           gram[a + b * size] = dot;
         }
       }
-      if (!finite || hofa_allocation_solve(size, gram, lambda) != 0) continue;
+      for (int i = 0; i < size * size; ++i) factors[i] = gram[i];
+      if (!finite || hofa_allocation_solve(size, factors, lambda) != 0) continue;
       HOFA_REAL candidate[HOFA_ALLOCATION_MOST_UZ1], distance = 0;
       for (int j = 0; j < uz1; ++j) {
         candidate[j] = target[j];
         for (int a = 0; a < size; ++a) candidate[j] += P[pick[a] / 2 + j * r] * lambda[a];
-        distance += (candidate[j] - target[j]) * (candidate[j] - target[j]);
       }
+      for (int a = 0; a < size; ++a) { /* one step of refinement: on the faces to round-off of s, not of target */
+        const int row = pick[a] / 2;
+        residual[a] = hofa_allocation_bound(pick[a], lower, upper) - c[row];
+        for (int j = 0; j < uz1; ++j) residual[a] -= P[row + j * r] * candidate[j];
+      }
+      for (int i = 0; i < size * size; ++i) factors[i] = gram[i];
+      if (size > 0 && hofa_allocation_solve(size, factors, residual) == 0) {
+        for (int j = 0; j < uz1; ++j)
+          for (int a = 0; a < size; ++a) candidate[j] += P[pick[a] / 2 + j * r] * residual[a];
+      }
+      for (int j = 0; j < uz1; ++j) distance += (candidate[j] - target[j])
+          * (candidate[j] - target[j]);
       if (!hofa_allocation_inside(r, uz1, P, c, lower, upper, candidate, 1)) continue;
       if (found && !(distance < best)) continue;
       found = 1;
@@ -1627,76 +1879,12 @@ static inline HOFA_REAL hofa_allocation_scale(int r, int uz1, const HOFA_REAL* P
     }
     if (!finite || hofa_allocation_solve(size, a, x) != 0) continue;
     const HOFA_REAL beta = x[uz1];
-    if (!(beta >= (HOFA_REAL)-1e-12 && beta <= 1 + (HOFA_REAL)1e-12) || !(beta > best)) continue;
+    const HOFA_REAL margin = (HOFA_REAL)(sizeof(HOFA_REAL) < sizeof(1.0) ? 1e-6 : 1e-12);
+    if (!(beta >= -margin && beta <= 1 + margin) || !(beta > best)) continue;
     if (hofa_allocation_inside(r, uz1, P, c, lower, upper, x,
         beta)) best = beta < 0 ? 0 : beta > 1 ? 1 : beta;
   } while (hofa_allocation_next(constraints, size, pick));
   return best;
-}
-
-/* u_z1 a scalar (uz1 = 1): the interval [from, to] of s with a s + beta c in the box, a = P's first
-   column, row by row; 0 where a row without s leaves the box or the interval is empty. */
-static inline int hofa_allocation_interval(int r, const HOFA_REAL* a, const HOFA_REAL* c,
-    HOFA_REAL beta,
-                                           const HOFA_REAL* lower, const HOFA_REAL* upper,
-                                               HOFA_REAL* from,
-                                           HOFA_REAL* to) {
-  int inside = 1; /* every row read, whatever a row without s says */
-  *from = -HOFA_REAL_HUGE;
-  *to = HOFA_REAL_HUGE;
-  for (int i = 0; i < r; ++i) {
-    const HOFA_REAL rest = beta * c[i];
-    if (a[i] == 0) {
-      inside = inside && rest >= lower[i] && rest <= upper[i];
-      continue;
-    }
-    const HOFA_REAL one = (lower[i] - rest) / a[i], other = (upper[i] - rest) / a[i];
-    const HOFA_REAL low = a[i] > 0 ? one : other, high = a[i] > 0 ? other : one;
-    if (low > *from) *from = low;
-    if (high < *to) *to = high;
-  }
-  return inside && *from <= *to;
-}
-
-/* u_z1 a scalar: the largest beta in [0, 1] for which the interval is not empty, in closed form:
-   each pair of rows' ends (the lower of row i no higher than the upper of row j), affine in beta,
-   and each row without s bound it; -1 where no beta in [0, 1] has one. */
-static inline HOFA_REAL hofa_allocation_line_scale(int r, const HOFA_REAL* a, const HOFA_REAL* c,
-                                                   const HOFA_REAL* lower, const HOFA_REAL* upper) {
-  HOFA_REAL least = 0, most = 1;
-  for (int i = 0; i < r; ++i) {
-    if (a[i] == 0) { /* lower <= beta c <= upper */
-      if (c[i] > 0) {
-        if (lower[i] / c[i] > least) least = lower[i] / c[i];
-        if (upper[i] / c[i] < most) most = upper[i] / c[i];
-      } else if (c[i] < 0) {
-        if (upper[i] / c[i] > least) least = upper[i] / c[i];
-        if (lower[i] / c[i] < most) most = lower[i] / c[i];
-      } else if (!(lower[i] <= 0 && 0 <= upper[i])) {
-        return -1;
-      }
-      continue;
-    }
-    /* row i's lower end (bound - beta c_i) / a_i: its bound and its slope in beta */
-    const HOFA_REAL low_bound = (a[i] > 0 ? lower[i] : upper[i]) / a[i], low_slope = -c[i] / a[i];
-    for (int j = 0; j < r; ++j) {
-      if (a[j] == 0) continue;
-      const HOFA_REAL high_bound = (a[j] > 0 ? upper[j] : lower[j]) / a[j],
-          high_slope = -c[j] / a[j];
-      if (!(low_bound - low_bound == 0) || !(high_bound
-          - high_bound == 0)) continue; /* an open end */
-      const HOFA_REAL p = low_bound - high_bound,
-          q = low_slope - high_slope;         /* p + q beta <= 0 */
-      if (q > 0) {
-        if (-p / q < most) most = -p / q;
-      } else if (q < 0) {
-        if (-p / q > least) least = -p / q;
-      } else if (p > 0) {
-        return -1;
-      }
-    }
-  }
-  return least <= most ? most : -1;
 }
 
 /* Where P is a scaled permutation (one entry a row and a column: each input one entry of u_z
@@ -1725,15 +1913,8 @@ static inline int hofa_allocation_separable(int r, int uz1, const HOFA_REAL* P,
   }
   for (int j = uz1; j < r; ++j) kept = kept && command[row[j]] >= lower[row[j]] && command[row[j]] <= upper[row[j]];
   for (int j = uz1; j < r && !kept; ++j) { /* beta command_i within [lower_i, upper_i] */
-    const HOFA_REAL c = command[row[j]], below = lower[row[j]], above = upper[row[j]];
-    if (c == 0) {
-      if (!(below <= 0 && 0 <= above)) least = 2; /* no beta */
-      continue;
-    }
-    const HOFA_REAL inverse = 1 / c, low = (c > 0 ? below : above) * inverse,
-        high = (c > 0 ? above : below) * inverse;
-    least = low > least ? low : least;
-    most = high < most ? high : most;
+    hofa_allocation_beta(upper[row[j]], command[row[j]], &least, &most);
+    hofa_allocation_beta(-lower[row[j]], -command[row[j]], &least, &most);
   }
   if (!kept && !(least <= most)) return HOFA_ALLOCATION_CLIPPED;
   for (int j = 0; j < r; ++j) {
@@ -1754,8 +1935,8 @@ static inline int hofa_allocation_separable(int r, int uz1, const HOFA_REAL* P,
    largest beta in [0, 1] that some point of the box has, and u_z1 the nearest at it. applied is
    clamped to the box last, and set on each bound it meets to round-off (where allocated). It clips (uz
    then P^-1 of the clipped input, unset where P is singular) where no point of the box has u_z2 = 0,
-   where an input without limits leaves that set without a vertex (the faces' enumeration; entry by
-   entry the scale is the largest the finite bounds allow), where P is singular, beyond
+   where an input without limits leaves that set without a vertex (u_z1 of three entries: the
+   faces' enumeration), where P is singular, beyond
    HOFA_ALLOCATION_MOST_INPUTS inputs or HOFA_ALLOCATION_MOST_UZ1 entries of u_z1, and returns a
    command that is not finite as it is. */
 static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_REAL* lower,
@@ -1777,24 +1958,31 @@ static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_R
   for (int i = 0; i < r * r && fits && separable < 0; ++i) a[i] = P[i];
   for (int i = 0; i < r && separable < 0; ++i) uz[i] = command[i];
   const int solvable = separable >= 0 || (fits && hofa_allocation_solve(r, a, uz) == 0);
-  if (separable < 0 && solvable) {
-    HOFA_REAL c[HOFA_ALLOCATION_MOST_INPUTS] = {0}, s[HOFA_ALLOCATION_MOST_UZ1] = {0};
+  if (separable < 0 && solvable && uz1 == 1) { /* u_z1 a scalar: in closed form, u = beta command + a sigma */
+    HOFA_REAL sigma = 0, beta = 1;
+    result = hofa_allocation_line(r, P, command, lower, upper, uz[0], &sigma, &beta);
+    if (result != HOFA_ALLOCATION_CLIPPED) {
+      uz[0] = sigma + beta * uz[0];
+      for (int j = 1; j < r; ++j) uz[j] *= beta;
+      for (int i = 0; i < r; ++i) applied[i] = beta * command[i] + P[i] * sigma;
+    }
+  } else if (separable < 0 && solvable && uz1 == 2) { /* u_z1 of two entries: in closed form */
+    HOFA_REAL sigma[2] = {0, 0}, beta = 1;
+    result = hofa_allocation_plane(r, P, command, lower, upper, uz, sigma, &beta);
+    if (result != HOFA_ALLOCATION_CLIPPED) {
+      uz[0] = sigma[0] + beta * uz[0], uz[1] = sigma[1] + beta * uz[1];
+      for (int j = 2; j < r; ++j) uz[j] *= beta;
+      for (int i = 0; i < r; ++i) applied[i] = beta * command[i] + P[i] * sigma[0]
+          + P[i + r] * sigma[1];
+    }
+  } else if (separable < 0 && solvable) {
+    HOFA_REAL c[HOFA_ALLOCATION_MOST_INPUTS] = {0}, s[HOFA_ALLOCATION_MOST_UZ1] = {0}, beta = 1;
     for (int i = 0; i < r; ++i) {
       c[i] = 0;
       for (int j = uz1; j < r; ++j) c[i] += P[i + j * r] * uz[j];
     }
-    HOFA_REAL beta = 1, from = 0, to = 0;
     result = HOFA_ALLOCATION_UZ1_MOVED;
-    if (uz1 == 1) { /* u_z1 a scalar: its interval in closed form */
-      if (!hofa_allocation_interval(r, P, c, 1, lower, upper, &from, &to)) {
-        beta = hofa_allocation_line_scale(r, P, c, lower, upper);
-        result = beta >= 0 ? HOFA_ALLOCATION_UZ2_SCALED : HOFA_ALLOCATION_CLIPPED;
-        if (beta >= 0) (void)hofa_allocation_interval(r, P, c, beta, lower, upper, &from, &to);
-        for (int i = 0; i < r; ++i) c[i] *= beta;
-      }
-      s[0] = from > to ? (from + to)
-          / 2 : uz[0] < from ? from : uz[0] > to ? to : uz[0]; /* to round-off */
-    } else if (!hofa_allocation_nearest(r, uz1, P, c, lower, upper, uz, s)) {
+    if (!hofa_allocation_nearest(r, uz1, P, c, lower, upper, uz, s)) {
       beta = hofa_allocation_scale(r, uz1, P, c, lower, upper);
       for (int i = 0; i < r; ++i) c[i] *= beta;
       result = beta >= 0 && hofa_allocation_nearest(r, uz1, P, c, lower, upper, uz,

@@ -3,32 +3,21 @@
 // replaced by the point of the box that keeps u_z2 (the z1 loops: a vehicle's attitude) and moves
 // u_z1 (its thrust) the least, as a desaturating mixer does; where no point of the box has that
 // u_z2, u_z2 is scaled towards 0 by the largest factor some point of the box allows. Solved
-// exactly for the box (its faces enumerated; entry by entry where P is a scaled permutation, the
-// box in u then a box in u_z), not by clipping. The text between the embed markers
-// is C99 and C++17 both: the generated laws' allocated_law (C++ header and C target) run it. It
-// computes in HOFA_REAL (double unless the includer says float) and allocates nothing.
+// exactly for the box, not by clipping: entry by entry where P is a scaled permutation (the box in
+// u then a box in u_z); in closed form for u_z1 of one entry and of two
+// (allocation_closed_forms.h); its faces enumerated for three. The text between the embed markers
+// is C99 and C++17 both: the generated laws' allocated_law (C++ header and C target) run it, after
+// the closed forms'. It computes in HOFA_REAL (double unless the includer says float) and
+// allocates nothing.
 #pragma once
 
-#include <cmath>  // HUGE_VAL
+#include "hofa/numerics/allocation_closed_forms.h"
 
 namespace hofa {
 namespace detail {
 // hofa:embed begin
-#ifndef HOFA_REAL
-#define HOFA_REAL double
-#define HOFA_REAL_HUGE HUGE_VAL
-#endif
-/* The sizes the allocation holds on the stack: r inputs, u_z1 of at most 3 entries. */
-#define HOFA_ALLOCATION_MOST_INPUTS 12
-#define HOFA_ALLOCATION_MOST_UZ1 3
-/* What hofa_allocate did, as its result. */
-#define HOFA_ALLOCATION_FEASIBLE 0   /* the command lies in the box: applied as it is */
-#define HOFA_ALLOCATION_UZ1_MOVED 1  /* u_z2 kept, u_z1 the nearest the box leaves with it */
-#define HOFA_ALLOCATION_UZ2_SCALED 2 /* no point of the box has u_z2: it is scaled, then as 1 */
-#define HOFA_ALLOCATION_CLIPPED 3    /* no scale in [0, 1] has a point, P singular: clipped */
-
-/* x = a^-1 b for the n x n column-major a (overwritten), b into x; partial pivoting (n <= 3 by
-   Cramer's rule, the faces and vertices of u_z1's at most 3 entries). 1 where a is singular (a
+/* x = a^-1 b for the n x n column-major a (overwritten), b into x; partial pivoting (n <= 4 by
+   Cramer's rule: the faces and vertices of u_z1's at most 3 entries, and four inputs). 1 where a is singular (a
    pivot or the determinant 0), else 0. */
 static inline int hofa_allocation_solve(int n, HOFA_REAL* a, HOFA_REAL* b) {
   if (n == 1) {
@@ -57,6 +46,26 @@ static inline int hofa_allocation_solve(int n, HOFA_REAL* a, HOFA_REAL* b) {
     b[2] = (i20 * b[0] + i21 * b[1] + i22 * b[2]) / determinant;
     b[0] = x0;
     b[1] = x1;
+    return 0;
+  }
+  if (n == 4) { /* x = adj(a) b / det(a), the cofactors from the 2 x 2 minors of rows 0, 1 (s) and 2, 3 (c) */
+    const HOFA_REAL a00 = a[0], a10 = a[1], a20 = a[2], a30 = a[3], a01 = a[4], a11 = a[5], a21 = a[6], a31 = a[7];
+    const HOFA_REAL a02 = a[8], a12 = a[9], a22 = a[10], a32 = a[11], a03 = a[12], a13 = a[13], a23 = a[14], a33 = a[15];
+    const HOFA_REAL s0 = a00 * a11 - a10 * a01, s1 = a00 * a12 - a10 * a02, s2 = a00 * a13 - a10 * a03;
+    const HOFA_REAL s3 = a01 * a12 - a11 * a02, s4 = a01 * a13 - a11 * a03, s5 = a02 * a13 - a12 * a03;
+    const HOFA_REAL c5 = a22 * a33 - a32 * a23, c4 = a21 * a33 - a31 * a23, c3 = a21 * a32 - a31 * a22;
+    const HOFA_REAL c2 = a20 * a33 - a30 * a23, c1 = a20 * a32 - a30 * a22, c0 = a20 * a31 - a30 * a21;
+    const HOFA_REAL determinant = s0 * c5 - s1 * c4 + s2 * c3 + s3 * c2 - s4 * c1 + s5 * c0;
+    if (!(determinant != 0)) return 1;
+    const HOFA_REAL b0 = b[0], b1 = b[1], b2 = b[2], b3 = b[3];
+    b[0] = ((a11 * c5 - a12 * c4 + a13 * c3) * b0 + (-a01 * c5 + a02 * c4 - a03 * c3) * b1 +
+            (a31 * s5 - a32 * s4 + a33 * s3) * b2 + (-a21 * s5 + a22 * s4 - a23 * s3) * b3) / determinant;
+    b[1] = ((-a10 * c5 + a12 * c2 - a13 * c1) * b0 + (a00 * c5 - a02 * c2 + a03 * c1) * b1 +
+            (-a30 * s5 + a32 * s2 - a33 * s1) * b2 + (a20 * s5 - a22 * s2 + a23 * s1) * b3) / determinant;
+    b[2] = ((a10 * c4 - a11 * c2 + a13 * c0) * b0 + (-a00 * c4 + a01 * c2 - a03 * c0) * b1 +
+            (a30 * s4 - a31 * s2 + a33 * s0) * b2 + (-a20 * s4 + a21 * s2 - a23 * s0) * b3) / determinant;
+    b[3] = ((-a10 * c3 + a11 * c1 - a12 * c0) * b0 + (a00 * c3 - a01 * c1 + a02 * c0) * b1 +
+            (-a30 * s3 + a31 * s1 - a32 * s0) * b2 + (a20 * s3 - a21 * s1 + a22 * s0) * b3) / determinant;
     return 0;
   }
   for (int column = 0; column < n; ++column) {
@@ -136,6 +145,7 @@ static inline int hofa_allocation_nearest(int r, int uz1, const HOFA_REAL* P, co
     do {
       int finite = 1;
       HOFA_REAL gram[HOFA_ALLOCATION_MOST_UZ1 * HOFA_ALLOCATION_MOST_UZ1] = {0}, lambda[HOFA_ALLOCATION_MOST_UZ1] = {0};
+      HOFA_REAL factors[HOFA_ALLOCATION_MOST_UZ1 * HOFA_ALLOCATION_MOST_UZ1], residual[HOFA_ALLOCATION_MOST_UZ1];
       for (int a = 0; a < size; ++a) {
         const int row = pick[a] / 2;
         const HOFA_REAL bound = hofa_allocation_bound(pick[a], lower, upper);
@@ -148,13 +158,24 @@ static inline int hofa_allocation_nearest(int r, int uz1, const HOFA_REAL* P, co
           gram[a + b * size] = dot;
         }
       }
-      if (!finite || hofa_allocation_solve(size, gram, lambda) != 0) continue;
+      for (int i = 0; i < size * size; ++i) factors[i] = gram[i];
+      if (!finite || hofa_allocation_solve(size, factors, lambda) != 0) continue;
       HOFA_REAL candidate[HOFA_ALLOCATION_MOST_UZ1], distance = 0;
       for (int j = 0; j < uz1; ++j) {
         candidate[j] = target[j];
         for (int a = 0; a < size; ++a) candidate[j] += P[pick[a] / 2 + j * r] * lambda[a];
-        distance += (candidate[j] - target[j]) * (candidate[j] - target[j]);
       }
+      for (int a = 0; a < size; ++a) { /* one step of refinement: on the faces to round-off of s, not of target */
+        const int row = pick[a] / 2;
+        residual[a] = hofa_allocation_bound(pick[a], lower, upper) - c[row];
+        for (int j = 0; j < uz1; ++j) residual[a] -= P[row + j * r] * candidate[j];
+      }
+      for (int i = 0; i < size * size; ++i) factors[i] = gram[i];
+      if (size > 0 && hofa_allocation_solve(size, factors, residual) == 0) {
+        for (int j = 0; j < uz1; ++j)
+          for (int a = 0; a < size; ++a) candidate[j] += P[pick[a] / 2 + j * r] * residual[a];
+      }
+      for (int j = 0; j < uz1; ++j) distance += (candidate[j] - target[j]) * (candidate[j] - target[j]);
       if (!hofa_allocation_inside(r, uz1, P, c, lower, upper, candidate, 1)) continue;
       if (found && !(distance < best)) continue;
       found = 1;
@@ -196,70 +217,11 @@ static inline HOFA_REAL hofa_allocation_scale(int r, int uz1, const HOFA_REAL* P
     }
     if (!finite || hofa_allocation_solve(size, a, x) != 0) continue;
     const HOFA_REAL beta = x[uz1];
-    if (!(beta >= (HOFA_REAL)-1e-12 && beta <= 1 + (HOFA_REAL)1e-12) || !(beta > best)) continue;
+    const HOFA_REAL margin = (HOFA_REAL)(sizeof(HOFA_REAL) < sizeof(1.0) ? 1e-6 : 1e-12);
+    if (!(beta >= -margin && beta <= 1 + margin) || !(beta > best)) continue;
     if (hofa_allocation_inside(r, uz1, P, c, lower, upper, x, beta)) best = beta < 0 ? 0 : beta > 1 ? 1 : beta;
   } while (hofa_allocation_next(constraints, size, pick));
   return best;
-}
-
-/* u_z1 a scalar (uz1 = 1): the interval [from, to] of s with a s + beta c in the box, a = P's first
-   column, row by row; 0 where a row without s leaves the box or the interval is empty. */
-static inline int hofa_allocation_interval(int r, const HOFA_REAL* a, const HOFA_REAL* c, HOFA_REAL beta,
-                                           const HOFA_REAL* lower, const HOFA_REAL* upper, HOFA_REAL* from,
-                                           HOFA_REAL* to) {
-  int inside = 1; /* every row read, whatever a row without s says */
-  *from = -HOFA_REAL_HUGE;
-  *to = HOFA_REAL_HUGE;
-  for (int i = 0; i < r; ++i) {
-    const HOFA_REAL rest = beta * c[i];
-    if (a[i] == 0) {
-      inside = inside && rest >= lower[i] && rest <= upper[i];
-      continue;
-    }
-    const HOFA_REAL one = (lower[i] - rest) / a[i], other = (upper[i] - rest) / a[i];
-    const HOFA_REAL low = a[i] > 0 ? one : other, high = a[i] > 0 ? other : one;
-    if (low > *from) *from = low;
-    if (high < *to) *to = high;
-  }
-  return inside && *from <= *to;
-}
-
-/* u_z1 a scalar: the largest beta in [0, 1] for which the interval is not empty, in closed form:
-   each pair of rows' ends (the lower of row i no higher than the upper of row j), affine in beta,
-   and each row without s bound it; -1 where no beta in [0, 1] has one. */
-static inline HOFA_REAL hofa_allocation_line_scale(int r, const HOFA_REAL* a, const HOFA_REAL* c,
-                                                   const HOFA_REAL* lower, const HOFA_REAL* upper) {
-  HOFA_REAL least = 0, most = 1;
-  for (int i = 0; i < r; ++i) {
-    if (a[i] == 0) { /* lower <= beta c <= upper */
-      if (c[i] > 0) {
-        if (lower[i] / c[i] > least) least = lower[i] / c[i];
-        if (upper[i] / c[i] < most) most = upper[i] / c[i];
-      } else if (c[i] < 0) {
-        if (upper[i] / c[i] > least) least = upper[i] / c[i];
-        if (lower[i] / c[i] < most) most = lower[i] / c[i];
-      } else if (!(lower[i] <= 0 && 0 <= upper[i])) {
-        return -1;
-      }
-      continue;
-    }
-    /* row i's lower end (bound - beta c_i) / a_i: its bound and its slope in beta */
-    const HOFA_REAL low_bound = (a[i] > 0 ? lower[i] : upper[i]) / a[i], low_slope = -c[i] / a[i];
-    for (int j = 0; j < r; ++j) {
-      if (a[j] == 0) continue;
-      const HOFA_REAL high_bound = (a[j] > 0 ? upper[j] : lower[j]) / a[j], high_slope = -c[j] / a[j];
-      if (!(low_bound - low_bound == 0) || !(high_bound - high_bound == 0)) continue; /* an open end */
-      const HOFA_REAL p = low_bound - high_bound, q = low_slope - high_slope;         /* p + q beta <= 0 */
-      if (q > 0) {
-        if (-p / q < most) most = -p / q;
-      } else if (q < 0) {
-        if (-p / q > least) least = -p / q;
-      } else if (p > 0) {
-        return -1;
-      }
-    }
-  }
-  return least <= most ? most : -1;
 }
 
 /* Where P is a scaled permutation (one entry a row and a column: each input one entry of u_z
@@ -286,14 +248,8 @@ static inline int hofa_allocation_separable(int r, int uz1, const HOFA_REAL* P, 
   }
   for (int j = uz1; j < r; ++j) kept = kept && command[row[j]] >= lower[row[j]] && command[row[j]] <= upper[row[j]];
   for (int j = uz1; j < r && !kept; ++j) { /* beta command_i within [lower_i, upper_i] */
-    const HOFA_REAL c = command[row[j]], below = lower[row[j]], above = upper[row[j]];
-    if (c == 0) {
-      if (!(below <= 0 && 0 <= above)) least = 2; /* no beta */
-      continue;
-    }
-    const HOFA_REAL inverse = 1 / c, low = (c > 0 ? below : above) * inverse, high = (c > 0 ? above : below) * inverse;
-    least = low > least ? low : least;
-    most = high < most ? high : most;
+    hofa_allocation_beta(upper[row[j]], command[row[j]], &least, &most);
+    hofa_allocation_beta(-lower[row[j]], -command[row[j]], &least, &most);
   }
   if (!kept && !(least <= most)) return HOFA_ALLOCATION_CLIPPED;
   for (int j = 0; j < r; ++j) {
@@ -313,8 +269,8 @@ static inline int hofa_allocation_separable(int r, int uz1, const HOFA_REAL* P, 
    largest beta in [0, 1] that some point of the box has, and u_z1 the nearest at it. applied is
    clamped to the box last, and set on each bound it meets to round-off (where allocated). It clips (uz
    then P^-1 of the clipped input, unset where P is singular) where no point of the box has u_z2 = 0,
-   where an input without limits leaves that set without a vertex (the faces' enumeration; entry by
-   entry the scale is the largest the finite bounds allow), where P is singular, beyond
+   where an input without limits leaves that set without a vertex (u_z1 of three entries: the
+   faces' enumeration), where P is singular, beyond
    HOFA_ALLOCATION_MOST_INPUTS inputs or HOFA_ALLOCATION_MOST_UZ1 entries of u_z1, and returns a
    command that is not finite as it is. */
 static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_REAL* lower, const HOFA_REAL* upper,
@@ -334,23 +290,30 @@ static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_R
   for (int i = 0; i < r * r && fits && separable < 0; ++i) a[i] = P[i];
   for (int i = 0; i < r && separable < 0; ++i) uz[i] = command[i];
   const int solvable = separable >= 0 || (fits && hofa_allocation_solve(r, a, uz) == 0);
-  if (separable < 0 && solvable) {
-    HOFA_REAL c[HOFA_ALLOCATION_MOST_INPUTS] = {0}, s[HOFA_ALLOCATION_MOST_UZ1] = {0};
+  if (separable < 0 && solvable && uz1 == 1) { /* u_z1 a scalar: in closed form, u = beta command + a sigma */
+    HOFA_REAL sigma = 0, beta = 1;
+    result = hofa_allocation_line(r, P, command, lower, upper, uz[0], &sigma, &beta);
+    if (result != HOFA_ALLOCATION_CLIPPED) {
+      uz[0] = sigma + beta * uz[0];
+      for (int j = 1; j < r; ++j) uz[j] *= beta;
+      for (int i = 0; i < r; ++i) applied[i] = beta * command[i] + P[i] * sigma;
+    }
+  } else if (separable < 0 && solvable && uz1 == 2) { /* u_z1 of two entries: in closed form */
+    HOFA_REAL sigma[2] = {0, 0}, beta = 1;
+    result = hofa_allocation_plane(r, P, command, lower, upper, uz, sigma, &beta);
+    if (result != HOFA_ALLOCATION_CLIPPED) {
+      uz[0] = sigma[0] + beta * uz[0], uz[1] = sigma[1] + beta * uz[1];
+      for (int j = 2; j < r; ++j) uz[j] *= beta;
+      for (int i = 0; i < r; ++i) applied[i] = beta * command[i] + P[i] * sigma[0] + P[i + r] * sigma[1];
+    }
+  } else if (separable < 0 && solvable) {
+    HOFA_REAL c[HOFA_ALLOCATION_MOST_INPUTS] = {0}, s[HOFA_ALLOCATION_MOST_UZ1] = {0}, beta = 1;
     for (int i = 0; i < r; ++i) {
       c[i] = 0;
       for (int j = uz1; j < r; ++j) c[i] += P[i + j * r] * uz[j];
     }
-    HOFA_REAL beta = 1, from = 0, to = 0;
     result = HOFA_ALLOCATION_UZ1_MOVED;
-    if (uz1 == 1) { /* u_z1 a scalar: its interval in closed form */
-      if (!hofa_allocation_interval(r, P, c, 1, lower, upper, &from, &to)) {
-        beta = hofa_allocation_line_scale(r, P, c, lower, upper);
-        result = beta >= 0 ? HOFA_ALLOCATION_UZ2_SCALED : HOFA_ALLOCATION_CLIPPED;
-        if (beta >= 0) (void)hofa_allocation_interval(r, P, c, beta, lower, upper, &from, &to);
-        for (int i = 0; i < r; ++i) c[i] *= beta;
-      }
-      s[0] = from > to ? (from + to) / 2 : uz[0] < from ? from : uz[0] > to ? to : uz[0]; /* to round-off */
-    } else if (!hofa_allocation_nearest(r, uz1, P, c, lower, upper, uz, s)) {
+    if (!hofa_allocation_nearest(r, uz1, P, c, lower, upper, uz, s)) {
       beta = hofa_allocation_scale(r, uz1, P, c, lower, upper);
       for (int i = 0; i < r; ++i) c[i] *= beta;
       result = beta >= 0 && hofa_allocation_nearest(r, uz1, P, c, lower, upper, uz, s) ? HOFA_ALLOCATION_UZ2_SCALED
