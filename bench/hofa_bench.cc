@@ -272,14 +272,17 @@ void BM_Allocation_tight_allocation(benchmark::State& state) {
 }
 BENCHMARK(BM_Allocation_tight_allocation)->Name("BM_Allocation/bicopter_tight/allocation_in_flight");
 
-// The allocation of the 6-DOF's four inputs (u_z1 of two entries: its faces and vertices
-// enumerated) at BM_Control/quadrotor_6dof/generated's points, within a box of each input's
-// quartiles over them: most commands leave it (counter "outside").
-void BM_Allocation_6dof_allocation(benchmark::State& state) {
+// The allocation of the 6-DOF's four inputs (u_z1 of two entries) at BM_Control/quadrotor_6dof/
+// generated's points, within a box of each input's quartiles over them: most commands leave it
+// (counter "outside"). Its P a permutation: entry by entry. Through a rotor mixer c = M u (an X
+// quadrotor's four rotors: thrust, roll, pitch and yaw differentials), the box on c: M P dense, the
+// closed form for two entries (hofa_allocation_plane), as an MJCF model's actuators allocate.
+void allocate_6dof(benchmark::State& state, const Eigen::Matrix4d& M) {
   const Points<q6::State, q6::ReferenceJets> points(0.5);
   std::vector<q6::Input> commands;
   for (int i = 0; i < 64; ++i) {
-    commands.push_back(q6::exact_law(points.states[i], points.references[i], q6::default_parameters(), q6::default_gains()));
+    commands.push_back(M * q6::exact_law(points.states[i], points.references[i], q6::default_parameters(),
+                                         q6::default_gains()));
   }
   double lower[q6::kInputs], upper[q6::kInputs];
   for (int j = 0; j < q6::kInputs; ++j) {
@@ -288,7 +291,7 @@ void BM_Allocation_6dof_allocation(benchmark::State& state) {
     std::sort(values.begin(), values.end());
     lower[j] = values[16], upper[j] = values[48];
   }
-  const q6::InputMap P = q6::input_map_at(q6::default_parameters());
+  const q6::InputMap P = M * q6::input_map_at(q6::default_parameters());
   std::size_t i = 0;
   for (auto _ : state) {
     double applied[q6::kInputs], uz[q6::kInputs];
@@ -305,7 +308,15 @@ void BM_Allocation_6dof_allocation(benchmark::State& state) {
   }
   state.counters["outside"] = static_cast<double>(outside) / static_cast<double>(commands.size());
 }
+void BM_Allocation_6dof_allocation(benchmark::State& state) { allocate_6dof(state, Eigen::Matrix4d::Identity()); }
 BENCHMARK(BM_Allocation_6dof_allocation)->Name("BM_Allocation/quadrotor_6dof/allocation");
+
+void BM_Allocation_6dof_allocation_in_rotors(benchmark::State& state) {
+  Eigen::Matrix4d M;  // rows: the rotors; columns: F, tau_phi, tau_theta, tau_psi
+  M << 0.25, -1, 1, 0.5, 0.25, 1, 1, -0.5, 0.25, 1, -1, 0.5, 0.25, -1, -1, -0.5;
+  allocate_6dof(state, M);
+}
+BENCHMARK(BM_Allocation_6dof_allocation_in_rotors)->Name("BM_Allocation/quadrotor_6dof/allocation_in_rotors");
 
 // 10 s of the seed model at 1 kHz, zero-order hold, the plant by error-controlled RK4 (1e-11),
 // no I/O, into a reused Trajectory;
