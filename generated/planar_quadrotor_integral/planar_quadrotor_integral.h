@@ -1482,9 +1482,10 @@ static inline int hofa_allocation_line(int r, const HOFA_REAL* a, const HOFA_REA
       lambda[i] = -HOFA_REAL_HUGE, eta[i] = HOFA_REAL_HUGE, e[i] = 0;
       continue;
     }
-    lambda[i] = (a[i] > 0 ? lower[i] : upper[i]) / a[i]; /* -inf where that bound is open */
-    eta[i] = (a[i] > 0 ? upper[i] : lower[i]) / a[i];
-    e[i] = c / a[i];
+    const HOFA_REAL k = 1 / a[i];
+    lambda[i] = (a[i] > 0 ? lower[i] : upper[i]) * k; /* -inf where that bound is open */
+    eta[i] = (a[i] > 0 ? upper[i] : lower[i]) * k;
+    e[i] = c * k;
     from = lambda[i] - e[i] > from ? lambda[i] - e[i] : from;
     to = eta[i] - e[i] < to ? eta[i] - e[i] : to;
   }
@@ -1887,17 +1888,24 @@ static inline HOFA_REAL hofa_allocation_scale(int r, int uz1, const HOFA_REAL* P
   return best;
 }
 
+/* The separable case inlined into hofa_allocate where the compiler allows it: a law's r and uz1
+   are constants there, so that its loops unroll (GCC's, Clang's). */
+#if defined(__GNUC__)
+#define HOFA_ALLOCATION_HOT static inline __attribute__((always_inline))
+#else
+#define HOFA_ALLOCATION_HOT static inline
+#endif
 /* Where P is a scaled permutation (one entry a row and a column: each input one entry of u_z
    times a factor), the box in u is a box in u_z, and the allocation goes entry by entry, in u:
    u_z2's inputs kept where each lies in its interval, else all scaled by the largest beta in
    [0, 1] that puts each in its interval; u_z1's inputs clamped to theirs (the nearest point,
    entry by entry). The input into applied and its u_z into uz (where not clipped); the result is
    hofa_allocate's, or -1 where P is not such a matrix. */
-static inline int hofa_allocation_separable(int r, int uz1, const HOFA_REAL* P,
+HOFA_ALLOCATION_HOT int hofa_allocation_separable(int r, int uz1, const HOFA_REAL* P,
     const HOFA_REAL* lower,
-                                            const HOFA_REAL* upper, const HOFA_REAL* command,
-                                                HOFA_REAL* uz,
-                                            HOFA_REAL* applied) {
+                                                 const HOFA_REAL* upper, const HOFA_REAL* command,
+                                                     HOFA_REAL* uz,
+                                                 HOFA_REAL* applied) {
   int row[HOFA_ALLOCATION_MOST_INPUTS], taken[HOFA_ALLOCATION_MOST_INPUTS] = {0};
   HOFA_REAL least = 0, most = 1;
   int kept = 1;
@@ -1913,8 +1921,15 @@ static inline int hofa_allocation_separable(int r, int uz1, const HOFA_REAL* P,
   }
   for (int j = uz1; j < r; ++j) kept = kept && command[row[j]] >= lower[row[j]] && command[row[j]] <= upper[row[j]];
   for (int j = uz1; j < r && !kept; ++j) { /* beta command_i within [lower_i, upper_i] */
-    hofa_allocation_beta(upper[row[j]], command[row[j]], &least, &most);
-    hofa_allocation_beta(-lower[row[j]], -command[row[j]], &least, &most);
+    const HOFA_REAL c = command[row[j]], below = lower[row[j]], above = upper[row[j]];
+    if (c == 0) {
+      if (!(below <= 0 && 0 <= above)) least = 2; /* no beta */
+      continue;
+    }
+    const HOFA_REAL inverse = 1 / c, low = (c > 0 ? below : above) * inverse,
+        high = (c > 0 ? above : below) * inverse;
+    least = low > least ? low : least;
+    most = high < most ? high : most;
   }
   if (!kept && !(least <= most)) return HOFA_ALLOCATION_CLIPPED;
   for (int j = 0; j < r; ++j) {
@@ -1927,18 +1942,32 @@ static inline int hofa_allocation_separable(int r, int uz1, const HOFA_REAL* P,
   return kept ? HOFA_ALLOCATION_UZ1_MOVED : HOFA_ALLOCATION_UZ2_SCALED;
 }
 
+/* applied within the box, and on a bound it meets to round-off exactly. */
+static inline void hofa_allocation_clamp(int r, const HOFA_REAL* lower, const HOFA_REAL* upper,
+    HOFA_REAL* applied) {
+  for (int i = 0; i < r; ++i) {
+    if (!(applied[i] == applied[i])) continue;
+    const HOFA_REAL slack =
+        (HOFA_REAL)(sizeof(HOFA_REAL) < sizeof(1.0) ? 1e-5 : 1e-11)
+            * (1 + (applied[i] < 0 ? -applied[i] : applied[i]));
+    if (applied[i] < lower[i] + slack) applied[i] = lower[i];
+    if (applied[i] > upper[i] - slack) applied[i] = upper[i];
+  }
+}
+
 /* The command `command` (r inputs; u = P u_z, P r x r column-major, u_z's first uz1 entries
    u_z1) allocated within [lower, upper] (+-HUGE_VAL where an input has no limit) into `applied`,
    with its u_z = P^-1 applied (to round-off) in `uz` where it is not the command; the result says
-   how (HOFA_ALLOCATION_*). Where the command is inside, applied is the command (uz unset). Else u_z2 = w of the command
-   is kept and u_z1 is the nearest to the command's that the box allows with it; where none does, u_z2 = beta w with the
-   largest beta in [0, 1] that some point of the box has, and u_z1 the nearest at it. applied is
-   clamped to the box last, and set on each bound it meets to round-off (where allocated). It clips (uz
-   then P^-1 of the clipped input, unset where P is singular) where no point of the box has u_z2 = 0,
-   where an input without limits leaves that set without a vertex (u_z1 of three entries: the
-   faces' enumeration), where P is singular, beyond
-   HOFA_ALLOCATION_MOST_INPUTS inputs or HOFA_ALLOCATION_MOST_UZ1 entries of u_z1, and returns a
-   command that is not finite as it is. */
+   how (HOFA_ALLOCATION_*, with the sizes in allocation_closed_forms.h). Where the command is
+   inside, applied is the command (uz unspecified). Else u_z2 = w of the command is kept and u_z1
+   is the nearest to the command's that the box allows with it; where none does, u_z2 = beta w
+   with the largest beta in [0, 1] that some point of the box has, and u_z1 the nearest at it.
+   applied is clamped to the box last, and set on each bound it meets to round-off (where
+   allocated). It clips (uz then P^-1 of the clipped input, unspecified where P is singular) where
+   no point of the box has u_z2 = 0, where an input without limits leaves that set without a vertex
+   (u_z1 of three entries: the faces' enumeration), where P is singular, beyond
+   HOFA_ALLOCATION_MOST_INPUTS inputs or HOFA_ALLOCATION_MOST_UZ1 entries of u_z1 (or uz1 not in
+   1..r), and returns a command that is not finite as it is. */
 static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_REAL* lower,
     const HOFA_REAL* upper,
                                 const HOFA_REAL* command, HOFA_REAL* applied, HOFA_REAL* uz) {
@@ -1950,10 +1979,14 @@ static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_R
   }
   if (inside) return HOFA_ALLOCATION_FEASIBLE;
   if (!finite) return HOFA_ALLOCATION_CLIPPED; /* a NaN or infinite command, as it is (uz unset) */
-  const int fits = r <= HOFA_ALLOCATION_MOST_INPUTS && uz1 <= HOFA_ALLOCATION_MOST_UZ1;
+  const int fits = r <= HOFA_ALLOCATION_MOST_INPUTS && uz1 >= 1 && uz1 <= r && uz1 <= HOFA_ALLOCATION_MOST_UZ1;
   const int separable = fits ? hofa_allocation_separable(r, uz1, P, lower, upper, command, uz,
       applied) : -1;
-  int result = separable >= 0 ? separable : HOFA_ALLOCATION_CLIPPED;
+  if (separable == HOFA_ALLOCATION_UZ1_MOVED || separable == HOFA_ALLOCATION_UZ2_SCALED) {
+    hofa_allocation_clamp(r, lower, upper, applied);
+    return separable;
+  }
+  int result = HOFA_ALLOCATION_CLIPPED;
   HOFA_REAL a[HOFA_ALLOCATION_MOST_INPUTS * HOFA_ALLOCATION_MOST_INPUTS];
   for (int i = 0; i < r * r && fits && separable < 0; ++i) a[i] = P[i];
   for (int i = 0; i < r && separable < 0; ++i) uz[i] = command[i];
@@ -1998,14 +2031,7 @@ static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_R
       }
     }
   }
-  for (int i = 0; i < r; ++i) { /* within the box, and on a bound it meets to round-off exactly */
-    if (!(applied[i] == applied[i])) continue;
-    const HOFA_REAL slack =
-        (HOFA_REAL)(sizeof(HOFA_REAL) < sizeof(1.0) ? 1e-5 : 1e-11)
-            * (1 + (applied[i] < 0 ? -applied[i] : applied[i]));
-    if (applied[i] < lower[i] + slack) applied[i] = lower[i];
-    if (applied[i] > upper[i] - slack) applied[i] = upper[i];
-  }
+  hofa_allocation_clamp(r, lower, upper, applied);
   if (result == HOFA_ALLOCATION_CLIPPED && solvable) { /* u_z of what is applied */
     for (int i = 0; i < r; ++i) uz[i] = applied[i];
     for (int i = 0; i < r * r; ++i) a[i] = P[i];

@@ -57,9 +57,10 @@ static inline int hofa_allocation_line(int r, const HOFA_REAL* a, const HOFA_REA
       lambda[i] = -HOFA_REAL_HUGE, eta[i] = HOFA_REAL_HUGE, e[i] = 0;
       continue;
     }
-    lambda[i] = (a[i] > 0 ? lower[i] : upper[i]) / a[i]; /* -inf where that bound is open */
-    eta[i] = (a[i] > 0 ? upper[i] : lower[i]) / a[i];
-    e[i] = c / a[i];
+    const HOFA_REAL k = 1 / a[i];
+    lambda[i] = (a[i] > 0 ? lower[i] : upper[i]) * k; /* -inf where that bound is open */
+    eta[i] = (a[i] > 0 ? upper[i] : lower[i]) * k;
+    e[i] = c * k;
     from = lambda[i] - e[i] > from ? lambda[i] - e[i] : from;
     to = eta[i] - e[i] < to ? eta[i] - e[i] : to;
   }
