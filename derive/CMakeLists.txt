@@ -84,7 +84,6 @@ hofa_embed(law/error_integrals.h kErrorIntegralsText region)  # a header whose l
 hofa_embed(law/loop_effects.h kLoopEffectsText region)  # the C struct both law_abi.h and each header hold
 hofa_embed(numerics/uz1_range.h kUz1RangeText region)   # the C target's uz1_range, as the runtime's
 hofa_embed(numerics/allocation.h kAllocationText region)  # the allocated law's, in both targets
-hofa_embed(numerics/allocation_closed_forms.h kAllocationClosedFormsText region)  # before it
 
 # The commands (cli/ but main.cc) are a library: the hofa executable and the Python module
 # (python/) run the same code.

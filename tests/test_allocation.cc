@@ -119,7 +119,7 @@ Case random_case(int trial, std::mt19937_64& random) {
 
 TEST(Allocation, KeepsUz2WhereTheBoxCanAndMovesUz1TheLeastAgainstABruteForceSearchOverItsFaces) {
   std::mt19937_64 random(35);
-  int feasible = 0, moved = 0, scaled = 0, clipped = 0;
+  int feasible = 0, moved = 0, scaled = 0, clipped = 0, nearest_at_scale = 0;
   int dense[4][2] = {};  // u_z2 kept, scaled, by u_z1's entries, P not a permutation: each closed form's
   for (int trial = 0; trial < kTrials; ++trial) {
     const Case c = random_case(trial, random);
@@ -174,9 +174,13 @@ TEST(Allocation, KeepsUz2WhereTheBoxCanAndMovesUz1TheLeastAgainstABruteForceSear
     ASSERT_EQ(result, HOFA_ALLOCATION_UZ2_SCALED) << trial;
     EXPECT_LT((uz.tail(r - uz1) - beta * w).cwiseAbs().maxCoeff(), 1e-6 * (1 + w.cwiseAbs().maxCoeff())) << trial;
     const double found = uz.tail(r - uz1).dot(w) / w.squaredNorm(), distance = (uz.head(uz1) - wanted.head(uz1)).norm();
-    for (const VectorXd& point : face_points(Q, uz1, box, found * w)) {  // u_z1 the nearest at that scale
+    const std::vector<VectorXd> at_scale = face_points(Q, uz1, box, found * w);
+    for (const VectorXd& point : at_scale) {  // u_z1 the nearest at that scale
       EXPECT_LE(distance, ((Q * point).head(uz1) - wanted.head(uz1)).norm() + 1e-6 * (1 + distance)) << trial;
     }
+    double spread = 0;  // a set of more than one point at that scale: a nearest to compare
+    for (const VectorXd& point : at_scale) spread = std::max(spread, (point - at_scale.front()).norm());
+    nearest_at_scale += spread > 1e-6;
     ++scaled;
     dense[uz1][1] += trial % 7 != 3;
   }
@@ -189,7 +193,9 @@ TEST(Allocation, KeepsUz2WhereTheBoxCanAndMovesUz1TheLeastAgainstABruteForceSear
   EXPECT_GT(moved, 200);
   EXPECT_GT(scaled, 200);
   EXPECT_GT(clipped, 5);
-  std::printf("feasible %d, u_z1 moved %d, u_z2 scaled %d, clipped %d\n", feasible, moved, scaled, clipped);
+  EXPECT_GT(nearest_at_scale, 200);
+  std::printf("feasible %d, u_z1 moved %d, u_z2 scaled %d (%d with points to compare), clipped %d\n", feasible, moved,
+              scaled, nearest_at_scale, clipped);
 }
 
 // The allocation in other units: box and command times 2^20 (PWM microseconds, a heavy lifter's
@@ -227,8 +233,8 @@ TEST(Allocation, GivesTheSameInputInOtherUnitsAndInFloat) {
 }
 
 // Rows that stay constant along a bound's line, at the largest scale, sit on their bounds to
-// round-off of those bounds' size (here 1e6 in double, 1e3 in float): an input without u_z1 and a
-// pair of parallel rows, in both precisions.
+// round-off of those bounds' size: an input without u_z1 in units of 1e6 and 1e3, in double and
+// in float, and a pair of parallel rows in units of 1e6, in double.
 TEST(Allocation, KeepsTheLargestScaleWhereRowsSitOnTheirBoundsInLargeUnits) {
   const Eigen::Matrix3d without = (Eigen::Matrix3d() << 0, 0, 1, 1, 0, 1, 1, 1, 0).finished();  // row 0: u = w
   for (const double units : {1e6, 1e3}) {  // u_z = (0, 0, units): w scaled to row 0's bound

@@ -1604,7 +1604,6 @@ static inline int hofa_allocation_plane(int r, const HOFA_REAL* P, const HOFA_RE
   (void)hofa_allocation_plane_nearest(r, A0, A1, command, lower, upper, most, target, sigma);
   return most == 1 ? HOFA_ALLOCATION_UZ1_MOVED : HOFA_ALLOCATION_UZ2_SCALED;
 }
-
 /* x = a^-1 b for the n x n column-major a (overwritten), b into x; partial pivoting (n <= 4 by
    Cramer's rule: the faces and vertices of u_z1's at most 3 entries, and four inputs). 1 where a is singular (a
    pivot or the determinant 0), else 0. */
@@ -1914,11 +1913,12 @@ static inline void hofa_allocation_clamp(int r, const HOFA_REAL* lower, const HO
    is the nearest to the command's that the box allows with it; where none does, u_z2 = beta w
    with the largest beta in [0, 1] that some point of the box has, and u_z1 the nearest at it.
    applied is clamped to the box last, and set on each bound it meets to round-off (where
-   allocated). It clips (uz then P^-1 of the clipped input, unspecified where P is singular) where
-   no point of the box has u_z2 = 0, where an input without limits leaves that set without a vertex
-   (u_z1 of three entries: the faces' enumeration), where P is singular, beyond
-   HOFA_ALLOCATION_MOST_INPUTS inputs or HOFA_ALLOCATION_MOST_UZ1 entries of u_z1 (or uz1 not in
-   1..r), and returns a command that is not finite as it is. */
+   allocated). It clips (uz then P^-1 of the clipped input; unspecified where P is singular, and
+   the command where the sizes do not fit) where no point of the box has u_z2 = 0, where an input
+   without limits leaves that set without a vertex (u_z1 of three entries: the faces'
+   enumeration), where P is singular, beyond HOFA_ALLOCATION_MOST_INPUTS inputs or
+   HOFA_ALLOCATION_MOST_UZ1 entries of u_z1 (or uz1 not in 1..r), and returns a command that is
+   not finite as it is. */
 static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_REAL* lower,
     const HOFA_REAL* upper,
                                 const HOFA_REAL* command, HOFA_REAL* applied, HOFA_REAL* uz) {

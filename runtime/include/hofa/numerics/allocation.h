@@ -6,8 +6,8 @@
 // exactly for the box, not by clipping: entry by entry where P is a scaled permutation (the box in
 // u then a box in u_z); in closed form for u_z1 of one entry and of two
 // (allocation_closed_forms.h); its faces enumerated for three. The text between the embed markers
-// is C99 and C++17 both: the generated laws' allocated_law (C++ header and C target) run it, after
-// the closed forms'. It computes in HOFA_REAL (double unless the includer says float) and
+// is C99 and C++17 both, the closed forms' in it: the generated laws' allocated_law (C++ header
+// and C target) run it. It computes in HOFA_REAL (double unless the includer says float) and
 // allocates nothing.
 #pragma once
 
@@ -16,6 +16,7 @@
 namespace hofa {
 namespace detail {
 // hofa:embed begin
+// hofa:embed numerics/allocation_closed_forms.h
 /* x = a^-1 b for the n x n column-major a (overwritten), b into x; partial pivoting (n <= 4 by
    Cramer's rule: the faces and vertices of u_z1's at most 3 entries, and four inputs). 1 where a is singular (a
    pivot or the determinant 0), else 0. */
@@ -293,11 +294,12 @@ static inline void hofa_allocation_clamp(int r, const HOFA_REAL* lower, const HO
    is the nearest to the command's that the box allows with it; where none does, u_z2 = beta w
    with the largest beta in [0, 1] that some point of the box has, and u_z1 the nearest at it.
    applied is clamped to the box last, and set on each bound it meets to round-off (where
-   allocated). It clips (uz then P^-1 of the clipped input, unspecified where P is singular) where
-   no point of the box has u_z2 = 0, where an input without limits leaves that set without a vertex
-   (u_z1 of three entries: the faces' enumeration), where P is singular, beyond
-   HOFA_ALLOCATION_MOST_INPUTS inputs or HOFA_ALLOCATION_MOST_UZ1 entries of u_z1 (or uz1 not in
-   1..r), and returns a command that is not finite as it is. */
+   allocated). It clips (uz then P^-1 of the clipped input; unspecified where P is singular, and
+   the command where the sizes do not fit) where no point of the box has u_z2 = 0, where an input
+   without limits leaves that set without a vertex (u_z1 of three entries: the faces'
+   enumeration), where P is singular, beyond HOFA_ALLOCATION_MOST_INPUTS inputs or
+   HOFA_ALLOCATION_MOST_UZ1 entries of u_z1 (or uz1 not in 1..r), and returns a command that is
+   not finite as it is. */
 static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_REAL* lower, const HOFA_REAL* upper,
                                 const HOFA_REAL* command, HOFA_REAL* applied, HOFA_REAL* uz) {
   int inside = 1, finite = 1;

@@ -3,7 +3,7 @@
 // u_z2's factor) and of two (a polygon: each three rows a bound on the factor, by Helly's
 // theorem). Both work in sigma = s - beta s0 (s0 the command's u_z1), so that u = beta command +
 // P_z1 sigma needs no solve. The text between the embed markers is C99 and C++17 both, embedded
-// before allocation.h's; it computes in HOFA_REAL (double unless the includer says float) and
+// in allocation.h's; it computes in HOFA_REAL (double unless the includer says float) and
 // allocates nothing.
 #pragma once
 
