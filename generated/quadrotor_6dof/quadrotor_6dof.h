@@ -1409,6 +1409,21 @@ static inline void hofa_allocation_beta(HOFA_REAL p, HOFA_REAL q, HOFA_REAL* lea
   }
 }
 
+/* beta's bounds from lower <= beta c <= upper (a row without u_z1), into [least, most]: one
+   division. */
+static inline void hofa_allocation_within(HOFA_REAL c, HOFA_REAL lower, HOFA_REAL upper,
+    HOFA_REAL* least,
+                                          HOFA_REAL* most) {
+  if (c == 0) {
+    if (!(lower <= 0 && 0 <= upper)) *least = 2; /* no beta */
+    return;
+  }
+  const HOFA_REAL inverse = 1 / c, low = (c > 0 ? lower : upper) * inverse,
+      high = (c > 0 ? upper : lower) * inverse;
+  if (low > *least) *least = low;
+  if (high < *most) *most = high;
+}
+
 /* u_z1 a scalar (uz1 = 1), in sigma = s - beta s0 (s0 the command's u_z1): u = beta command + a sigma,
    a = P's first column, so the command alone gives each row's bounds and no solve is needed. Row i
    with a_i != 0 holds sigma within [lambda_i - beta e_i, eta_i - beta e_i] (its bounds and the
@@ -1428,8 +1443,7 @@ static inline int hofa_allocation_line(int r, const HOFA_REAL* a, const HOFA_REA
     const HOFA_REAL c = command[i];
     if (a[i] == 0) { /* lower <= beta c <= upper; no bound on sigma */
       kept = kept && c >= lower[i] && c <= upper[i];
-      hofa_allocation_beta(upper[i], c, &least, &most);
-      hofa_allocation_beta(-lower[i], -c, &least, &most);
+      hofa_allocation_within(c, lower[i], upper[i], &least, &most);
       lambda[i] = -HOFA_REAL_HUGE, eta[i] = HOFA_REAL_HUGE, e[i] = 0;
       continue;
     }
@@ -1442,17 +1456,9 @@ static inline int hofa_allocation_line(int r, const HOFA_REAL* a, const HOFA_REA
   }
   *beta = 1;
   if (!kept || !(from <= to)) {
-    for (int i = 0; i < r; ++i) { /* lambda_i - beta e_i <= eta_j - beta e_j: p <= beta q */
-      for (int j = 0; j < r; ++j) {
-        const HOFA_REAL p = lambda[i] - eta[j], q = e[i] - e[j]; /* p -inf or finite */
-        if (q > 0) {
-          least = p / q > least ? p / q : least;
-        } else if (q < 0) {
-          most = p / q < most ? p / q : most;
-        } else if (p > 0) {
-          least = 2;
-        }
-      }
+    for (int i = 0; i < r; ++i) { /* lambda_i - beta e_i <= eta_j - beta e_j: (eta_j - lambda_i) - beta (e_j - e_i) >= 0 */
+      for (int j = 0; j < r; ++j) hofa_allocation_beta(eta[j] - lambda[i], e[j] - e[i], &least,
+          &most);
     }
     if (!(least <= most)) return HOFA_ALLOCATION_CLIPPED;
     *beta = most;
@@ -1491,8 +1497,7 @@ static inline void hofa_allocation_plane_scale(int r, const HOFA_REAL* A0, const
   for (int i = 0; i < r; ++i) {
     const int zero_i = A0[i] == 0 && A1[i] == 0;
     if (zero_i) { /* lower <= beta command_i <= upper */
-      hofa_allocation_beta(upper[i], command[i], least, most);
-      hofa_allocation_beta(-lower[i], -command[i], least, most);
+      hofa_allocation_within(command[i], lower[i], upper[i], least, most);
     }
     for (int j = i + 1; j < r; ++j) {
       const HOFA_REAL xij = A0[i] * A1[j] - A1[i] * A0[j];
@@ -1871,15 +1876,7 @@ HOFA_ALLOCATION_HOT int hofa_allocation_separable(int r, int uz1, const HOFA_REA
   }
   for (int j = uz1; j < r; ++j) kept = kept && command[row[j]] >= lower[row[j]] && command[row[j]] <= upper[row[j]];
   for (int j = uz1; j < r && !kept; ++j) { /* beta command_i within [lower_i, upper_i] */
-    const HOFA_REAL c = command[row[j]], below = lower[row[j]], above = upper[row[j]];
-    if (c == 0) {
-      if (!(below <= 0 && 0 <= above)) least = 2; /* no beta */
-      continue;
-    }
-    const HOFA_REAL inverse = 1 / c, low = (c > 0 ? below : above) * inverse,
-        high = (c > 0 ? above : below) * inverse;
-    least = low > least ? low : least;
-    most = high < most ? high : most;
+    hofa_allocation_within(command[row[j]], lower[row[j]], upper[row[j]], &least, &most);
   }
   if (!kept && !(least <= most)) return HOFA_ALLOCATION_CLIPPED;
   for (int j = 0; j < r; ++j) {
@@ -1942,22 +1939,16 @@ static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_R
   for (int i = 0; i < r * r && fits && separable < 0; ++i) a[i] = P[i];
   for (int i = 0; i < r && separable < 0; ++i) uz[i] = command[i];
   const int solvable = separable >= 0 || (fits && hofa_allocation_solve(r, a, uz) == 0);
-  if (separable < 0 && solvable && uz1 == 1) { /* u_z1 a scalar: in closed form, u = beta command + a sigma */
-    HOFA_REAL sigma = 0, beta = 1;
-    result = hofa_allocation_line(r, P, command, lower, upper, uz[0], &sigma, &beta);
-    if (result != HOFA_ALLOCATION_CLIPPED) {
-      uz[0] = sigma + beta * uz[0];
-      for (int j = 1; j < r; ++j) uz[j] *= beta;
-      for (int i = 0; i < r; ++i) applied[i] = beta * command[i] + P[i] * sigma;
-    }
-  } else if (separable < 0 && solvable && uz1 == 2) { /* u_z1 of two entries: in closed form */
+  if (separable < 0 && solvable && uz1 <= 2) { /* in closed form: u = beta command + A sigma */
     HOFA_REAL sigma[2] = {0, 0}, beta = 1;
-    result = hofa_allocation_plane(r, P, command, lower, upper, uz, sigma, &beta);
+    result = uz1 == 1 ? hofa_allocation_line(r, P, command, lower, upper, uz[0], sigma, &beta)
+                      : hofa_allocation_plane(r, P, command, lower, upper, uz, sigma, &beta);
     if (result != HOFA_ALLOCATION_CLIPPED) {
-      uz[0] = sigma[0] + beta * uz[0], uz[1] = sigma[1] + beta * uz[1];
-      for (int j = 2; j < r; ++j) uz[j] *= beta;
-      for (int i = 0; i < r; ++i) applied[i] = beta * command[i] + P[i] * sigma[0]
-          + P[i + r] * sigma[1];
+      for (int j = 0; j < r; ++j) uz[j] = j < uz1 ? sigma[j] + beta * uz[j] : beta * uz[j];
+      for (int i = 0; i < r; ++i) {
+        applied[i] = beta * command[i];
+        for (int j = 0; j < uz1; ++j) applied[i] += P[i + j * r] * sigma[j];
+      }
     }
   } else if (separable < 0 && solvable) {
     HOFA_REAL c[HOFA_ALLOCATION_MOST_INPUTS] = {0}, s[HOFA_ALLOCATION_MOST_UZ1] = {0}, beta = 1;

@@ -256,14 +256,7 @@ HOFA_ALLOCATION_HOT int hofa_allocation_separable(int r, int uz1, const HOFA_REA
   }
   for (int j = uz1; j < r; ++j) kept = kept && command[row[j]] >= lower[row[j]] && command[row[j]] <= upper[row[j]];
   for (int j = uz1; j < r && !kept; ++j) { /* beta command_i within [lower_i, upper_i] */
-    const HOFA_REAL c = command[row[j]], below = lower[row[j]], above = upper[row[j]];
-    if (c == 0) {
-      if (!(below <= 0 && 0 <= above)) least = 2; /* no beta */
-      continue;
-    }
-    const HOFA_REAL inverse = 1 / c, low = (c > 0 ? below : above) * inverse, high = (c > 0 ? above : below) * inverse;
-    least = low > least ? low : least;
-    most = high < most ? high : most;
+    hofa_allocation_within(command[row[j]], lower[row[j]], upper[row[j]], &least, &most);
   }
   if (!kept && !(least <= most)) return HOFA_ALLOCATION_CLIPPED;
   for (int j = 0; j < r; ++j) {
@@ -321,21 +314,16 @@ static inline int hofa_allocate(int r, int uz1, const HOFA_REAL* P, const HOFA_R
   for (int i = 0; i < r * r && fits && separable < 0; ++i) a[i] = P[i];
   for (int i = 0; i < r && separable < 0; ++i) uz[i] = command[i];
   const int solvable = separable >= 0 || (fits && hofa_allocation_solve(r, a, uz) == 0);
-  if (separable < 0 && solvable && uz1 == 1) { /* u_z1 a scalar: in closed form, u = beta command + a sigma */
-    HOFA_REAL sigma = 0, beta = 1;
-    result = hofa_allocation_line(r, P, command, lower, upper, uz[0], &sigma, &beta);
-    if (result != HOFA_ALLOCATION_CLIPPED) {
-      uz[0] = sigma + beta * uz[0];
-      for (int j = 1; j < r; ++j) uz[j] *= beta;
-      for (int i = 0; i < r; ++i) applied[i] = beta * command[i] + P[i] * sigma;
-    }
-  } else if (separable < 0 && solvable && uz1 == 2) { /* u_z1 of two entries: in closed form */
+  if (separable < 0 && solvable && uz1 <= 2) { /* in closed form: u = beta command + A sigma */
     HOFA_REAL sigma[2] = {0, 0}, beta = 1;
-    result = hofa_allocation_plane(r, P, command, lower, upper, uz, sigma, &beta);
+    result = uz1 == 1 ? hofa_allocation_line(r, P, command, lower, upper, uz[0], sigma, &beta)
+                      : hofa_allocation_plane(r, P, command, lower, upper, uz, sigma, &beta);
     if (result != HOFA_ALLOCATION_CLIPPED) {
-      uz[0] = sigma[0] + beta * uz[0], uz[1] = sigma[1] + beta * uz[1];
-      for (int j = 2; j < r; ++j) uz[j] *= beta;
-      for (int i = 0; i < r; ++i) applied[i] = beta * command[i] + P[i] * sigma[0] + P[i + r] * sigma[1];
+      for (int j = 0; j < r; ++j) uz[j] = j < uz1 ? sigma[j] + beta * uz[j] : beta * uz[j];
+      for (int i = 0; i < r; ++i) {
+        applied[i] = beta * command[i];
+        for (int j = 0; j < uz1; ++j) applied[i] += P[i + j * r] * sigma[j];
+      }
     }
   } else if (separable < 0 && solvable) {
     HOFA_REAL c[HOFA_ALLOCATION_MOST_INPUTS] = {0}, s[HOFA_ALLOCATION_MOST_UZ1] = {0}, beta = 1;

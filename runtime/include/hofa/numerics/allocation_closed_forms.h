@@ -36,6 +36,19 @@ static inline void hofa_allocation_beta(HOFA_REAL p, HOFA_REAL q, HOFA_REAL* lea
   }
 }
 
+/* beta's bounds from lower <= beta c <= upper (a row without u_z1), into [least, most]: one
+   division. */
+static inline void hofa_allocation_within(HOFA_REAL c, HOFA_REAL lower, HOFA_REAL upper, HOFA_REAL* least,
+                                          HOFA_REAL* most) {
+  if (c == 0) {
+    if (!(lower <= 0 && 0 <= upper)) *least = 2; /* no beta */
+    return;
+  }
+  const HOFA_REAL inverse = 1 / c, low = (c > 0 ? lower : upper) * inverse, high = (c > 0 ? upper : lower) * inverse;
+  if (low > *least) *least = low;
+  if (high < *most) *most = high;
+}
+
 /* u_z1 a scalar (uz1 = 1), in sigma = s - beta s0 (s0 the command's u_z1): u = beta command + a sigma,
    a = P's first column, so the command alone gives each row's bounds and no solve is needed. Row i
    with a_i != 0 holds sigma within [lambda_i - beta e_i, eta_i - beta e_i] (its bounds and the
@@ -52,8 +65,7 @@ static inline int hofa_allocation_line(int r, const HOFA_REAL* a, const HOFA_REA
     const HOFA_REAL c = command[i];
     if (a[i] == 0) { /* lower <= beta c <= upper; no bound on sigma */
       kept = kept && c >= lower[i] && c <= upper[i];
-      hofa_allocation_beta(upper[i], c, &least, &most);
-      hofa_allocation_beta(-lower[i], -c, &least, &most);
+      hofa_allocation_within(c, lower[i], upper[i], &least, &most);
       lambda[i] = -HOFA_REAL_HUGE, eta[i] = HOFA_REAL_HUGE, e[i] = 0;
       continue;
     }
@@ -66,17 +78,8 @@ static inline int hofa_allocation_line(int r, const HOFA_REAL* a, const HOFA_REA
   }
   *beta = 1;
   if (!kept || !(from <= to)) {
-    for (int i = 0; i < r; ++i) { /* lambda_i - beta e_i <= eta_j - beta e_j: p <= beta q */
-      for (int j = 0; j < r; ++j) {
-        const HOFA_REAL p = lambda[i] - eta[j], q = e[i] - e[j]; /* p -inf or finite */
-        if (q > 0) {
-          least = p / q > least ? p / q : least;
-        } else if (q < 0) {
-          most = p / q < most ? p / q : most;
-        } else if (p > 0) {
-          least = 2;
-        }
-      }
+    for (int i = 0; i < r; ++i) { /* lambda_i - beta e_i <= eta_j - beta e_j: (eta_j - lambda_i) - beta (e_j - e_i) >= 0 */
+      for (int j = 0; j < r; ++j) hofa_allocation_beta(eta[j] - lambda[i], e[j] - e[i], &least, &most);
     }
     if (!(least <= most)) return HOFA_ALLOCATION_CLIPPED;
     *beta = most;
@@ -111,8 +114,7 @@ static inline void hofa_allocation_plane_scale(int r, const HOFA_REAL* A0, const
   for (int i = 0; i < r; ++i) {
     const int zero_i = A0[i] == 0 && A1[i] == 0;
     if (zero_i) { /* lower <= beta command_i <= upper */
-      hofa_allocation_beta(upper[i], command[i], least, most);
-      hofa_allocation_beta(-lower[i], -command[i], least, most);
+      hofa_allocation_within(command[i], lower[i], upper[i], least, most);
     }
     for (int j = i + 1; j < r; ++j) {
       const HOFA_REAL xij = A0[i] * A1[j] - A1[i] * A0[j];
